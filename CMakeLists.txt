@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(smc VERSION 0.1.0 DESCRIPTION "Sliding-mode controller design, simulation and tuning"
+        LANGUAGES CXX)
+
+include(GNUInstallDirs)
+
+option(SMC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SMC_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+set(SMC_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(SMC_SANITIZE)
+  add_compile_options(-fsanitize=${SMC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SMC_SANITIZE})
+endif()
+
+# Build tree mirrors the install tree, so `bin/smc` finds `lib/smc/plugins` in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(SMC_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/smc/plugins)
+set(SMC_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/smc/plugins)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED COMPONENTS filesystem)
+find_package(NLopt 2.7 REQUIRED)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Warnings as errors for our own targets only.
+add_library(smc_warnings INTERFACE)
+target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Werror)
+
+include(cmake/SmcPlugin.cmake)
+
+add_subdirectory(framework)
+add_subdirectory(designers)
+add_subdirectory(plugins)
+add_subdirectory(framework/compose)
+add_subdirectory(framework/cli)
+add_subdirectory(plants)
+
+if(SMC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SMC_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

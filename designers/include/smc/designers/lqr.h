@@ -1,0 +1,33 @@
+#pragma once
+/// @file lqr.h
+/// The paper's LQR sliding surface (Eqs. 10'-14).
+
+#include <Eigen/Core>
+#include <smc/surface_designer.h>
+
+namespace smc {
+
+/// Minimizes ∫ xᵀ Q x dt on the sliding surface. With T Q Tᵀ = [Q11 Q12; Q21 Q22]:
+/// Q* = Q11 − Q12 Q22⁻¹ Q21, A* = A11 − A12 Q22⁻¹ Q21, P solves the CARE of
+/// (A*, A12, Q*, Q22), and K = Q22⁻¹ (Q21 + A12ᵀ P).
+/// Diagnostics: "riccati_residual" (normalized), "newton_steps", "q_min_eigenvalue".
+class LqrDesigner final : public SurfaceDesigner {
+ public:
+  /// @param Q n×n symmetric positive definite weight in the plant's own coordinates.
+  /// @throws InvalidArgument if Q is not square, finite, symmetric (relative 1e-12) and
+  ///         positive definite (naming its smallest eigenvalue).
+  explicit LqrDesigner(Eigen::MatrixXd Q);
+
+  std::string name() const override { return "lqr"; }
+
+  /// @throws InvalidArgument if Q's size is not the plant's n.
+  /// @throws CareError when the reduced Riccati equation has no stabilizing solution.
+  Surface design(const linalg::RegularForm& rf) const override;
+
+  const Eigen::MatrixXd& Q() const { return Q_; }
+
+ private:
+  Eigen::MatrixXd Q_;
+};
+
+}  // namespace smc

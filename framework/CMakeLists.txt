@@ -1,0 +1,40 @@
+# Floor 0: the plant runtime every plugin links against (shared, so host and plugins agree on
+# one Plant vtable and typeinfo).
+add_library(smc_plant SHARED
+  src/linear_model.cc
+  src/nearest.cc
+  src/parameters.cc
+  src/plant.cc)
+add_library(smc::plant ALIAS smc_plant)
+target_include_directories(smc_plant PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(smc_plant PUBLIC Eigen3::Eigen PRIVATE smc_warnings)
+set_target_properties(smc_plant PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+# Floor 1: pure numerical linear algebra.
+add_library(smc_linalg STATIC
+  src/linalg/care.cc
+  src/linalg/ctrb.cc
+  src/linalg/lyap.cc
+  src/linalg/pinv.cc
+  src/linalg/place.cc
+  src/linalg/regular_form.cc
+  src/linalg/schur.cc)
+add_library(smc::linalg ALIAS smc_linalg)
+target_include_directories(smc_linalg PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(smc_linalg PUBLIC Eigen3::Eigen PRIVATE smc_warnings)
+set_target_properties(smc_linalg PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Floor 2: the design core (surfaces, laws, feedforward, uncertainty).
+add_library(smc_framework STATIC
+  src/design.cc
+  src/feedforward.cc
+  src/surface_designer.cc
+  src/uncertainty.cc
+  src/unit_vector_law.cc)
+add_library(smc::framework ALIAS smc_framework)
+target_link_libraries(smc_framework PUBLIC smc::linalg smc::plant PRIVATE smc_warnings)
+set_target_properties(smc_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,2 @@
+add_executable(smc main.cc)
+target_link_libraries(smc PRIVATE smc::compose CLI11::CLI11 smc_warnings)

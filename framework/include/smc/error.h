@@ -1,0 +1,72 @@
+#pragma once
+/// @file error.h
+/// The exception family of smc. Every error message names the problem and the fix.
+
+#include <stdexcept>
+#include <string>
+
+namespace smc {
+
+/// Base of every error smc throws on purpose. Catch this to report any smc failure.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A matrix, vector or option handed to an algorithm is malformed: wrong size, non-finite,
+/// not symmetric, not definite, rank deficient. The message names the argument.
+class InvalidArgument : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A configuration file or `--set` override is invalid. The message carries
+/// `file:line:column` where the value came from.
+class ConfigError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A design step failed for a reason of control theory (uncontrollable pair, non-Hurwitz
+/// `Λ3*`, unreachable pole set), not of input syntax.
+class DesignError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// The continuous algebraic Riccati equation could not be solved. `kind()` says why.
+class CareError : public Error {
+ public:
+  enum class Kind {
+    kUnstabilizable,       ///< (A, B) has an unstable mode that B cannot reach.
+    kImaginaryAxis,        ///< The Hamiltonian has eigenvalues on the imaginary axis.
+    kSingularU11,          ///< The stable invariant subspace is not a graph: U11 singular.
+    kNotConverged,         ///< Newton refinement did not reach the residual bound.
+  };
+  CareError(Kind kind, const std::string& what) : Error(what), kind_(kind) {}
+  Kind kind() const noexcept { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+/// A plant plugin could not be found, loaded or trusted. `kind()` says which check failed.
+class PluginError : public Error {
+ public:
+  enum class Kind {
+    kNotFound,       ///< No plugin of that name on the search path.
+    kLoadFailed,     ///< The dynamic loader refused the file.
+    kNotAPlugin,     ///< The library exports no smc ABI record or factory.
+    kAbiMismatch,    ///< The ABI record differs from the host's.
+    kFactoryThrew,   ///< The plugin's factory or configure threw.
+    kBadMetadata,    ///< Names, dimensions or parameters are inconsistent.
+    kNonFinite,      ///< The nominal model has NaN or Inf entries.
+  };
+  PluginError(Kind kind, const std::string& what) : Error(what), kind_(kind) {}
+  Kind kind() const noexcept { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+}  // namespace smc

@@ -1,0 +1,43 @@
+#pragma once
+/// @file surface_designer.h
+/// The abstract sliding-surface designer and the Surface it returns.
+
+#include <Eigen/Core>
+#include <smc/linalg/regular_form.h>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace smc {
+
+/// A sliding surface s = G x with G = [K I] T (the paper's normalization, G B = B2).
+struct Surface {
+  std::string designer;             ///< Name of the designer that made it.
+  Eigen::MatrixXd K;                ///< m×(n−m): q2 = −K q1 on the surface.
+  Eigen::MatrixXd G;                ///< m×n.
+  Eigen::VectorXcd sliding_poles;   ///< eig(A11 − A12 K), sorted by real part.
+  /// Named figures of merit, e.g. {"riccati_residual", 3e-16}.
+  std::vector<std::pair<std::string, double>> diagnostics;
+  std::vector<std::string> notes;   ///< Human remarks (e.g. "A12 has rank 1 < m = 2").
+};
+
+/// Designs K for the reduced-order system q̇1 = A11 q1 + A12 q2 (q2 as the virtual input).
+/// Implementations are immutable after construction and `design` is const and thread safe.
+class SurfaceDesigner {
+ public:
+  virtual ~SurfaceDesigner();
+
+  /// Registry name, e.g. "lqr".
+  virtual std::string name() const = 0;
+
+  /// Designs the surface for `rf`.
+  /// @throws InvalidArgument when the designer's options do not fit the plant's sizes.
+  /// @throws DesignError (or CareError) when the design cannot be done.
+  virtual Surface design(const linalg::RegularForm& rf) const = 0;
+};
+
+/// Builds the Surface record from K: G = [K I] T and the sliding poles eig(A11 − A12 K).
+Surface make_surface(const std::string& designer, const linalg::RegularForm& rf,
+                     const Eigen::MatrixXd& K);
+
+}  // namespace smc

@@ -1,0 +1,98 @@
+#include <set>
+#include <smc/error.h>
+#include <smc/plant.h>
+
+namespace smc {
+
+Plant::~Plant() = default;
+
+namespace {
+
+void check_names(const std::vector<std::string>& names, const std::string& what) {
+  std::set<std::string> seen;
+  for (const auto& name : names) {
+    if (name.empty()) throw InvalidArgument(what + " name is empty; give every " + what + " a name");
+    if (!seen.insert(name).second) {
+      throw InvalidArgument(what + " name '" + name + "' appears twice; names must be unique");
+    }
+  }
+}
+
+void check_units(const std::vector<std::string>& units, std::size_t count, const std::string& what) {
+  if (!units.empty() && units.size() != count) {
+    throw InvalidArgument("there are " + std::to_string(count) + " " + what + "s but " +
+                          std::to_string(units.size()) + " " + what +
+                          " units; give one unit per " + what + " or none");
+  }
+}
+
+}  // namespace
+
+void validate(const PlantInfo& info) {
+  if (info.name.empty()) throw InvalidArgument("the plant has an empty name");
+  if (info.version.empty()) throw InvalidArgument("plant '" + info.name + "' has no version");
+  check_names(info.state_names, "state");
+  check_names(info.input_names, "input");
+  check_units(info.state_units, info.state_names.size(), "state");
+  check_units(info.input_units, info.input_names.size(), "input");
+}
+
+PlantInfo Plant::info() const {
+  PlantInfo result = do_info();
+  validate(result);
+  return result;
+}
+
+void Plant::configure(const ParameterSet& given) {
+  const PlantInfo before = do_info();
+  const ParameterSet resolved = resolve_parameters(do_parameters(), given, before.name);
+  configured_ = false;
+  do_configure(resolved);
+  resolved_ = resolved;
+  const PlantInfo after = info();
+  if (after.state_names.empty() || after.input_names.empty()) {
+    throw InvalidArgument("plant '" + after.name +
+                          "' reports no states or no inputs after configuration");
+  }
+  n_ = static_cast<Eigen::Index>(after.state_names.size());
+  m_ = static_cast<Eigen::Index>(after.input_names.size());
+  configured_ = true;
+}
+
+LinearModel Plant::linear_model() const {
+  if (!configured_) {
+    throw InvalidArgument("plant is not configured: call configure() before linear_model()");
+  }
+  LinearModel model = do_linear_model();
+  const PlantInfo meta = do_info();
+  if (model.state_names.empty()) model.state_names = meta.state_names;
+  if (model.input_names.empty()) model.input_names = meta.input_names;
+  if (model.A.rows() != n_ || model.B.cols() != m_) {
+    throw InvalidArgument("plant '" + meta.name + "' declares " + std::to_string(n_) +
+                          " states and " + std::to_string(m_) + " inputs, but its linear model " +
+                          "has A " + std::to_string(model.A.rows()) + "x" +
+                          std::to_string(model.A.cols()) + " and B " +
+                          std::to_string(model.B.rows()) + "x" + std::to_string(model.B.cols()));
+  }
+  if (model.state_names != meta.state_names || model.input_names != meta.input_names) {
+    throw InvalidArgument("plant '" + meta.name +
+                          "' names its linear model's channels differently from its info()");
+  }
+  validate(model);
+  return model;
+}
+
+void Plant::derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                        const Eigen::Ref<const Eigen::VectorXd>& u,
+                        Eigen::Ref<Eigen::VectorXd> dx) const {
+  if (!configured_) throw InvalidArgument("plant is not configured: call configure() first");
+  if (x.size() != n_ || u.size() != m_ || dx.size() != n_) {
+    throw InvalidArgument("derivatives() wants x and dx of size " + std::to_string(n_) +
+                          " and u of size " + std::to_string(m_) + ", got " +
+                          std::to_string(x.size()) + ", " + std::to_string(dx.size()) + ", " +
+                          std::to_string(u.size()));
+  }
+  do_derivatives(t, x, u, dx);
+}
+
+}  // namespace smc

@@ -1,0 +1,2 @@
+add_subdirectory(aircraft_longitudinal)
+add_subdirectory(linear)

@@ -1,0 +1,1 @@
+smc_add_plant_plugin(aircraft_longitudinal aircraft_longitudinal.cc)

@@ -1,0 +1,15 @@
+# The SDK a plant author sees: plant.h (via smc::plant) and plugin_api.h.
+add_library(smc_plugin_api INTERFACE)
+add_library(smc::plugin_api ALIAS smc_plugin_api)
+target_include_directories(smc_plugin_api INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(smc_plugin_api INTERFACE smc::plant Boost::headers)
+
+# The loader (host side).
+add_library(smc_plugins STATIC src/plugin_loader.cc)
+add_library(smc::plugins ALIAS smc_plugins)
+target_link_libraries(smc_plugins PUBLIC smc::plugin_api PRIVATE Boost::filesystem ${CMAKE_DL_LIBS} smc_warnings)
+target_compile_definitions(smc_plugins PRIVATE
+  SMC_INSTALLED_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${SMC_INSTALL_PLUGIN_DIR}")
+set_target_properties(smc_plugins PROPERTIES POSITION_INDEPENDENT_CODE ON)

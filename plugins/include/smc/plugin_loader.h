@@ -1,0 +1,64 @@
+#pragma once
+/// @file plugin_loader.h
+/// Finds, checks and loads plant plugins with Boost.DLL.
+///
+/// Resolution order for a plant reference: an explicit path (it contains '/' or ends in
+/// ".so") is used as is; otherwise `<name>.so` is looked up in the search folders:
+/// `SMC_PLUGIN_PATH` (colon separated) first, then the plugin folder next to the running
+/// program (`<exe>/../lib/smc/plugins`), then the installed plugin folder. The working
+/// directory is never searched implicitly.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <smc/parameters.h>
+#include <smc/plant.h>
+#include <string>
+#include <vector>
+
+namespace smc {
+
+/// Ordered list of folders that plugins are looked up in.
+struct PluginSearchPath {
+  std::vector<std::filesystem::path> folders;
+
+  /// SMC_PLUGIN_PATH, then `<exe>/../lib/smc/plugins`, then the installed plugin folder;
+  /// folders that do not exist are kept (they are listed in not-found errors) but skipped.
+  static PluginSearchPath from_environment();
+};
+
+/// A configured plant and where it came from. The plant keeps its library loaded.
+struct LoadedPlant {
+  std::shared_ptr<Plant> plant;
+  std::filesystem::path path;  ///< Canonical path of the library.
+  PlantInfo info;              ///< info() after configuration.
+};
+
+/// Turns a reference (name or path) into a library path.
+/// @throws PluginError kNotFound listing the folders searched and the plants available there.
+std::filesystem::path resolve_plugin(const std::string& reference, const PluginSearchPath& path);
+
+/// Loads the library at `library`, checks its ABI record, creates the plant, configures it with
+/// `params` and checks its metadata and nominal model (dimensions, finiteness).
+/// @throws PluginError with the kind of the first failed check; the message names the fix.
+LoadedPlant load_plant_library(const std::filesystem::path& library, const ParameterSet& params);
+
+/// resolve_plugin() then load_plant_library().
+LoadedPlant load_plant(const std::string& reference, const ParameterSet& params,
+                       const PluginSearchPath& path = PluginSearchPath::from_environment());
+
+/// One entry of a plugin listing.
+struct PluginListing {
+  std::filesystem::path path;
+  std::optional<PlantInfo> info;  ///< Unconfigured metadata; empty when loading failed.
+  std::string version;            ///< info->version, for convenience.
+  long states = -1;               ///< −1 when the dimensions depend on required parameters.
+  long inputs = -1;
+  std::string error;              ///< Why it could not be listed, when info is empty.
+};
+
+/// Every `*.so` in the search folders (first occurrence of a name wins), loaded and described.
+/// A broken library is listed with its error rather than thrown.
+std::vector<PluginListing> list_plugins(const PluginSearchPath& path);
+
+}  // namespace smc

@@ -1,0 +1,19 @@
+smc_add_test(smc_linalg_tests
+  SOURCES
+    linalg/care_test.cc
+    linalg/ctrb_test.cc
+    linalg/lyap_test.cc
+    linalg/pinv_test.cc
+    linalg/place_test.cc
+    linalg/regular_form_test.cc
+    linalg/schur_test.cc
+  LIBS smc::linalg)
+
+smc_add_test(smc_framework_tests
+  SOURCES
+    aircraft_reference_test.cc
+    feedforward_test.cc
+    parameters_test.cc
+    uncertainty_test.cc
+    unit_vector_law_test.cc
+  LIBS smc::framework smc::designers)
