@@ -1,1 +1,58 @@
-// placeholder: being written
+#include <smc/designers/lqr.h>
+#include <smc/error.h>
+#include <smc/linalg/care.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+namespace smc {
+
+LqrDesigner::LqrDesigner(Eigen::MatrixXd Q) : Q_(std::move(Q)) {
+  if (Q_.rows() != Q_.cols() || Q_.rows() == 0) {
+    throw InvalidArgument("surface.Q must be a square matrix, got " + std::to_string(Q_.rows()) +
+                          "x" + std::to_string(Q_.cols()));
+  }
+  if (!Q_.allFinite()) throw InvalidArgument("surface.Q has NaN or infinite entries");
+  if ((Q_ - Q_.transpose()).norm() > 1e-12 * std::max(1.0, Q_.norm())) {
+    throw InvalidArgument("surface.Q must be symmetric; use (Q + Qᵀ)/2");
+  }
+  const double min_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q_).eigenvalues()(0);
+  if (!(min_eig > 0.0) || Q_.llt().info() != Eigen::Success) {
+    throw InvalidArgument("surface.Q must be positive definite, but its smallest eigenvalue is " +
+                          std::to_string(min_eig) + "; add a positive multiple of the identity");
+  }
+}
+
+Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
+  const Eigen::Index n = rf.n();
+  const Eigen::Index m = rf.m();
+  const Eigen::Index r = n - m;
+  if (Q_.rows() != n) {
+    throw InvalidArgument("surface.Q is " + std::to_string(Q_.rows()) + "x" +
+                          std::to_string(Q_.cols()) + " but the plant has " + std::to_string(n) +
+                          " states");
+  }
+  // Eq. 11: weights in regular-form coordinates, cross term removed.
+  const Eigen::MatrixXd Qt = rf.T * Q_ * rf.T.transpose();
+  const Eigen::MatrixXd Q11 = Qt.topLeftCorner(r, r);
+  const Eigen::MatrixXd Q12 = Qt.topRightCorner(r, m);
+  const Eigen::MatrixXd Q21 = Qt.bottomLeftCorner(m, r);
+  Eigen::MatrixXd Q22 = Qt.bottomRightCorner(m, m);
+  Q22 = 0.5 * (Q22 + Q22.transpose()).eval();
+  const Eigen::LLT<Eigen::MatrixXd> q22(Q22);
+  const Eigen::MatrixXd Q22inv_Q21 = q22.solve(Q21);
+  Eigen::MatrixXd Qstar = Q11 - Q12 * Q22inv_Q21;
+  Qstar = 0.5 * (Qstar + Qstar.transpose()).eval();
+  const Eigen::MatrixXd Astar = rf.A11 - rf.A12 * Q22inv_Q21;
+  // Eqs. 12-13.
+  const linalg::CareSolution sol = linalg::care(Astar, rf.A12, Qstar, Q22);
+  const Eigen::MatrixXd K = q22.solve(Q21 + rf.A12.transpose() * sol.X);
+  Surface surface = make_surface(name(), rf, K);
+  surface.diagnostics.emplace_back("riccati_residual", sol.residual);
+  surface.diagnostics.emplace_back("newton_steps", sol.newton_steps);
+  surface.diagnostics.emplace_back(
+      "q_min_eigenvalue", Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q_).eigenvalues()(0));
+  surface.riccati_P = sol.X;
+  return surface;
+}
+
+}  // namespace smc

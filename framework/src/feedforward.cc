@@ -1,1 +1,57 @@
-// placeholder: being written
+#include <smc/error.h>
+#include <smc/feedforward.h>
+#include <smc/linalg/pinv.h>
+#include <Eigen/LU>
+
+namespace smc {
+
+Feedforward command_generator_feedforward(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                          const Eigen::MatrixXd& H, const Eigen::MatrixXd& L) {
+  const Eigen::Index n = A.rows();
+  const Eigen::Index m = B.cols();
+  const Eigen::Index p = H.rows();
+  if (A.cols() != n || B.rows() != n || H.cols() != n || p == 0 || L.rows() != m || L.cols() != n) {
+    throw InvalidArgument("command_generator_feedforward: sizes disagree (A " +
+                          std::to_string(A.rows()) + "x" + std::to_string(A.cols()) + ", B " +
+                          std::to_string(B.rows()) + "x" + std::to_string(m) + ", H " +
+                          std::to_string(p) + "x" + std::to_string(H.cols()) + ", L " +
+                          std::to_string(L.rows()) + "x" + std::to_string(L.cols()) + ")");
+  }
+  if (!A.allFinite() || !B.allFinite() || !H.allFinite() || !L.allFinite()) {
+    throw InvalidArgument("command_generator_feedforward: non-finite entries");
+  }
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n + p, n + m);
+  S.topLeftCorner(n, n) = A;
+  S.topRightCorner(n, m) = B;
+  S.bottomLeftCorner(p, n) = H;
+  Feedforward ff;
+  ff.H = H;
+  Eigen::MatrixXd Omega;
+  if (n + p == n + m) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(S);
+    if (lu.rcond() > 1e-13) {
+      Omega = lu.inverse();
+      ff.square = true;
+    }
+  }
+  if (!ff.square) Omega = linalg::pinv(S);
+  ff.x_ss = Omega.topRightCorner(n, p);
+  ff.u_ss = Omega.bottomRightCorner(m, p);
+  ff.F = ff.u_ss - L * ff.x_ss;
+  Eigen::MatrixXd target = Eigen::MatrixXd::Zero(n + p, p);
+  target.bottomRows(p).setIdentity();
+  Eigen::MatrixXd stacked(n + m, p);
+  stacked << ff.x_ss, ff.u_ss;
+  ff.residual = (S * stacked - target).norm();
+  if (ff.residual > 1e-8) {
+    throw DesignError(
+        "the tracked output(s) cannot be held at a constant command: [A B; H 0] "
+        "has no right inverse (residual " +
+        std::to_string(ff.residual) +
+        "), i.e. the plant has a transmission zero at s = 0 from the inputs to "
+        "these outputs. Track other states, or fewer outputs than inputs");
+  }
+  return ff;
+}
+
+}  // namespace smc

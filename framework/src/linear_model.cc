@@ -1,7 +1,7 @@
-#include <set>
 #include <smc/error.h>
 #include <smc/linear_model.h>
 #include <smc/nearest.h>
+#include <set>
 
 namespace smc {
 

@@ -1,6 +1,6 @@
+#include <smc/nearest.h>
 #include <algorithm>
 #include <numeric>
-#include <smc/nearest.h>
 
 namespace smc {
 

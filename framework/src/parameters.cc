@@ -1,8 +1,8 @@
-#include <algorithm>
-#include <cmath>
 #include <smc/error.h>
 #include <smc/nearest.h>
 #include <smc/parameters.h>
+#include <algorithm>
+#include <cmath>
 
 namespace smc {
 
@@ -30,8 +30,8 @@ template <typename T>
 const T& get_as(const ParameterSet& set, const std::string& name, ParameterKind kind) {
   const ParameterValue& value = set.at(name);
   if (const T* p = std::get_if<T>(&value)) return *p;
-  throw InvalidArgument("parameter '" + name + "' is a " + to_string(kind_of(value)) +
-                        ", but a " + to_string(kind) + " was asked for");
+  throw InvalidArgument("parameter '" + name + "' is a " + to_string(kind_of(value)) + ", but a " +
+                        to_string(kind) + " was asked for");
 }
 
 bool all_finite(const ParameterValue& value) {
@@ -76,9 +76,9 @@ ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs, const P
     auto it = std::find_if(specs.begin(), specs.end(),
                            [&](const ParameterSpec& s) { return s.name == name; });
     if (it == specs.end()) {
-      throw InvalidArgument("plant '" + plant_name + "' has no parameter '" + name + "'" +
-                            did_you_mean(name, names) + "; its parameters are: " +
-                            (names.empty() ? std::string("(none)") : join(names)));
+      throw InvalidArgument(
+          "plant '" + plant_name + "' has no parameter '" + name + "'" + did_you_mean(name, names) +
+          "; its parameters are: " + (names.empty() ? std::string("(none)") : join(names)));
     }
     ParameterKind kind = kind_of(value);
     // A single row given for a vector parameter, or a vector for a one-column matrix, is fine.

@@ -1,6 +1,6 @@
-#include <set>
 #include <smc/error.h>
 #include <smc/plant.h>
+#include <set>
 
 namespace smc {
 
@@ -11,18 +11,20 @@ namespace {
 void check_names(const std::vector<std::string>& names, const std::string& what) {
   std::set<std::string> seen;
   for (const auto& name : names) {
-    if (name.empty()) throw InvalidArgument(what + " name is empty; give every " + what + " a name");
+    if (name.empty())
+      throw InvalidArgument(what + " name is empty; give every " + what + " a name");
     if (!seen.insert(name).second) {
       throw InvalidArgument(what + " name '" + name + "' appears twice; names must be unique");
     }
   }
 }
 
-void check_units(const std::vector<std::string>& units, std::size_t count, const std::string& what) {
+void check_units(const std::vector<std::string>& units, std::size_t count,
+                 const std::string& what) {
   if (!units.empty() && units.size() != count) {
     throw InvalidArgument("there are " + std::to_string(count) + " " + what + "s but " +
-                          std::to_string(units.size()) + " " + what +
-                          " units; give one unit per " + what + " or none");
+                          std::to_string(units.size()) + " " + what + " units; give one unit per " +
+                          what + " or none");
   }
 }
 

@@ -1,6 +1,6 @@
-#include <Eigen/Eigenvalues>
 #include <smc/linalg/schur.h>
 #include <smc/surface_designer.h>
+#include <Eigen/Eigenvalues>
 
 namespace smc {
 

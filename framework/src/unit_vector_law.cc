@@ -1,1 +1,63 @@
-// placeholder: being written
+#include <smc/error.h>
+#include <smc/linalg/lyap.h>
+#include <smc/unit_vector_law.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <sstream>
+
+namespace smc {
+
+UnitVectorGains unit_vector_law(const linalg::RegularForm& rf, const Eigen::MatrixXd& K,
+                                const Eigen::MatrixXd& Lambda3_star) {
+  const Eigen::Index n = rf.n();
+  const Eigen::Index m = rf.m();
+  const Eigen::Index r = n - m;
+  if (K.rows() != m || K.cols() != r || !K.allFinite()) {
+    throw InvalidArgument("unit_vector_law: K must be finite and " + std::to_string(m) + "x" +
+                          std::to_string(r));
+  }
+  if (Lambda3_star.rows() != m || Lambda3_star.cols() != m || !Lambda3_star.allFinite()) {
+    throw InvalidArgument("unit_vector_law: Λ3* (reaching.lambda) must be finite and " +
+                          std::to_string(m) + "x" + std::to_string(m) + " (one per input), got " +
+                          std::to_string(Lambda3_star.rows()) + "x" +
+                          std::to_string(Lambda3_star.cols()));
+  }
+  const Eigen::VectorXcd eig = Lambda3_star.eigenvalues();
+  if (eig.real().maxCoeff() >= 0.0) {
+    std::ostringstream msg;
+    msg << "Λ3* (reaching.lambda) must be Hurwitz, but its eigenvalues are [" << eig.transpose()
+        << "]; choose every eigenvalue with a negative real part, e.g. lambda = [-3.0, -3.0]";
+    throw DesignError(msg.str());
+  }
+
+  UnitVectorGains g;
+  g.Lambda3_star = Lambda3_star;
+  g.Lambda1 = rf.A11 - rf.A12 * K;
+  g.Lambda2 = K * g.Lambda1 + rf.A21 - rf.A22 * K;
+  g.Lambda3 = K * rf.A12 + rf.A22;
+  const Eigen::PartialPivLU<Eigen::MatrixXd> b2(rf.B2);
+  Eigen::MatrixXd blocks(m, n);
+  blocks << g.Lambda2, g.Lambda3 - Lambda3_star;
+  g.Theta = b2.solve(blocks);
+  g.T2 = Eigen::MatrixXd::Identity(n, n);
+  g.T2.bottomLeftCorner(m, r) = K;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
+  g.P1 = linalg::lyap(Lambda3_star.transpose(), I);
+  g.lyapunov_residual = linalg::lyap_residual(Lambda3_star.transpose(), I, g.P1);
+  const Eigen::MatrixXd T2T = g.T2 * rf.T;
+  g.L = -g.Theta * T2T;
+  g.M = g.P1 * T2T.bottomRows(m);
+  g.N = -b2.solve(g.M);
+  return g;
+}
+
+double reaching_identity_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                  const Eigen::MatrixXd& G, const Eigen::MatrixXd& L,
+                                  const Eigen::MatrixXd& Lambda3_star) {
+  const Eigen::MatrixXd lhs = G * (A + B * L);
+  const double scale = G.norm() * (A.norm() + (B * L).norm());
+  const double num = (lhs - Lambda3_star * G).norm();
+  return scale > 0 ? num / scale : num;
+}
+
+}  // namespace smc

@@ -38,10 +38,10 @@ class DesignError : public Error {
 class CareError : public Error {
  public:
   enum class Kind {
-    kUnstabilizable,       ///< (A, B) has an unstable mode that B cannot reach.
-    kImaginaryAxis,        ///< The Hamiltonian has eigenvalues on the imaginary axis.
-    kSingularU11,          ///< The stable invariant subspace is not a graph: U11 singular.
-    kNotConverged,         ///< Newton refinement did not reach the residual bound.
+    kUnstabilizable,  ///< (A, B) has an unstable mode that B cannot reach.
+    kImaginaryAxis,   ///< The Hamiltonian has eigenvalues on the imaginary axis.
+    kSingularU11,     ///< The stable invariant subspace is not a graph: U11 singular.
+    kNotConverged,    ///< Newton refinement did not reach the residual bound.
   };
   CareError(Kind kind, const std::string& what) : Error(what), kind_(kind) {}
   Kind kind() const noexcept { return kind_; }
@@ -54,13 +54,13 @@ class CareError : public Error {
 class PluginError : public Error {
  public:
   enum class Kind {
-    kNotFound,       ///< No plugin of that name on the search path.
-    kLoadFailed,     ///< The dynamic loader refused the file.
-    kNotAPlugin,     ///< The library exports no smc ABI record or factory.
-    kAbiMismatch,    ///< The ABI record differs from the host's.
-    kFactoryThrew,   ///< The plugin's factory or configure threw.
-    kBadMetadata,    ///< Names, dimensions or parameters are inconsistent.
-    kNonFinite,      ///< The nominal model has NaN or Inf entries.
+    kNotFound,      ///< No plugin of that name on the search path.
+    kLoadFailed,    ///< The dynamic loader refused the file.
+    kNotAPlugin,    ///< The library exports no smc ABI record or factory.
+    kAbiMismatch,   ///< The ABI record differs from the host's.
+    kFactoryThrew,  ///< The plugin's factory or configure threw.
+    kBadMetadata,   ///< Names, dimensions or parameters are inconsistent.
+    kNonFinite,     ///< The nominal model has NaN or Inf entries.
   };
   PluginError(Kind kind, const std::string& what) : Error(what), kind_(kind) {}
   Kind kind() const noexcept { return kind_; }

@@ -2,8 +2,8 @@
 /// @file linear_model.h
 /// A continuous-time linear time-invariant model ẋ = A x + B u with named channels.
 
-#include <Eigen/Core>
 #include <smc/export.h>
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 

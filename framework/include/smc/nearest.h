@@ -15,9 +15,11 @@ SMC_API std::size_t edit_distance(const std::string& a, const std::string& b);
 SMC_API std::string nearest(const std::string& name, const std::vector<std::string>& candidates);
 
 /// " (did you mean 'x'?)" or "" when nothing is close.
-SMC_API std::string did_you_mean(const std::string& name, const std::vector<std::string>& candidates);
+SMC_API std::string did_you_mean(const std::string& name,
+                                 const std::vector<std::string>& candidates);
 
 /// "a, b, c".
-SMC_API std::string join(const std::vector<std::string>& items, const std::string& separator = ", ");
+SMC_API std::string join(const std::vector<std::string>& items,
+                         const std::string& separator = ", ");
 
 }  // namespace smc

@@ -2,10 +2,10 @@
 /// @file parameters.h
 /// Named plant parameters: scalars, vectors, matrices and string lists, with specifications.
 
+#include <smc/export.h>
 #include <Eigen/Core>
 #include <map>
 #include <optional>
-#include <smc/export.h>
 #include <string>
 #include <variant>
 #include <vector>
@@ -57,7 +57,7 @@ class SMC_API ParameterSet {
 /// Merges `given` over the defaults of `specs`.
 /// @throws InvalidArgument for an unknown name (with the nearest known one), a kind mismatch,
 ///         a non-finite number, or a required parameter left out.
-SMC_API ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs, const ParameterSet& given,
-                                const std::string& plant_name);
+SMC_API ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs,
+                                        const ParameterSet& given, const std::string& plant_name);
 
 }  // namespace smc

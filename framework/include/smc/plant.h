@@ -17,10 +17,10 @@
 /// The public functions (non-virtual interface) check what the caller hands in and what the
 /// implementation hands back, so that a broken plugin is caught at the boundary.
 
-#include <Eigen/Core>
 #include <smc/export.h>
 #include <smc/linear_model.h>
 #include <smc/parameters.h>
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 

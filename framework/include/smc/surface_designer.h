@@ -2,8 +2,8 @@
 /// @file surface_designer.h
 /// The abstract sliding-surface designer and the Surface it returns.
 
-#include <Eigen/Core>
 #include <smc/linalg/regular_form.h>
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,13 +12,14 @@ namespace smc {
 
 /// A sliding surface s = G x with G = [K I] T (the paper's normalization, G B = B2).
 struct Surface {
-  std::string designer;             ///< Name of the designer that made it.
-  Eigen::MatrixXd K;                ///< m×(n−m): q2 = −K q1 on the surface.
-  Eigen::MatrixXd G;                ///< m×n.
-  Eigen::VectorXcd sliding_poles;   ///< eig(A11 − A12 K), sorted by real part.
+  std::string designer;            ///< Name of the designer that made it.
+  Eigen::MatrixXd K;               ///< m×(n−m): q2 = −K q1 on the surface.
+  Eigen::MatrixXd G;               ///< m×n.
+  Eigen::VectorXcd sliding_poles;  ///< eig(A11 − A12 K), sorted by real part.
   /// Named figures of merit, e.g. {"riccati_residual", 3e-16}.
   std::vector<std::pair<std::string, double>> diagnostics;
-  std::vector<std::string> notes;   ///< Human remarks (e.g. "A12 has rank 1 < m = 2").
+  std::vector<std::string> notes;  ///< Human remarks (e.g. "A12 has rank 1 < m = 2").
+  Eigen::MatrixXd riccati_P;       ///< Riccati solution of an LQR design; empty otherwise.
 };
 
 /// Designs K for the reduced-order system q̇1 = A11 q1 + A12 q2 (q2 as the virtual input).

@@ -1,1 +1,166 @@
-// placeholder: being written
+#include <smc/error.h>
+#include <smc/linalg/care.h>
+#include <smc/linalg/ctrb.h>
+#include <smc/linalg/lyap.h>
+#include <smc/linalg/schur.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <limits>
+#include <sstream>
+
+namespace smc::linalg {
+
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+void check_inputs(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                  const Eigen::MatrixXd& R) {
+  const Eigen::Index n = A.rows();
+  const auto size = [](const Eigen::MatrixXd& M) {
+    return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
+  };
+  if (A.cols() != n || n == 0) throw InvalidArgument("care: A must be square, got " + size(A));
+  if (B.rows() != n || B.cols() == 0) {
+    throw InvalidArgument("care: B must have " + std::to_string(n) + " rows, got " + size(B));
+  }
+  if (Q.rows() != n || Q.cols() != n) {
+    throw InvalidArgument("care: Q must be " + std::to_string(n) + "x" + std::to_string(n) +
+                          ", got " + size(Q));
+  }
+  const Eigen::Index m = B.cols();
+  if (R.rows() != m || R.cols() != m) {
+    throw InvalidArgument("care: R must be " + std::to_string(m) + "x" + std::to_string(m) +
+                          ", got " + size(R));
+  }
+  if (!A.allFinite() || !B.allFinite() || !Q.allFinite() || !R.allFinite()) {
+    throw InvalidArgument("care: A, B, Q or R has NaN or infinite entries");
+  }
+  if ((Q - Q.transpose()).norm() > 1e-12 * std::max(1.0, Q.norm())) {
+    throw InvalidArgument("care: Q must be symmetric; use (Q + Qᵀ)/2");
+  }
+  if ((R - R.transpose()).norm() > 1e-12 * std::max(1.0, R.norm())) {
+    throw InvalidArgument("care: R must be symmetric; use (R + Rᵀ)/2");
+  }
+}
+
+Eigen::MatrixXd riccati_operator(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G,
+                                 const Eigen::MatrixXd& Q, const Eigen::MatrixXd& X) {
+  Eigen::MatrixXd res = A.transpose() * X + X * A - X * G * X + Q;
+  return 0.5 * (res + res.transpose());
+}
+
+double normalized(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
+                  const Eigen::MatrixXd& X, const Eigen::MatrixXd& res) {
+  const double xn = X.norm();
+  const double denom = Q.norm() + 2.0 * A.norm() * xn + G.norm() * xn * xn;
+  return denom > 0 ? res.norm() / denom : res.norm();
+}
+
+}  // namespace
+
+double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                     const Eigen::MatrixXd& R, const Eigen::MatrixXd& X) {
+  const Eigen::MatrixXd G = B * R.llt().solve(B.transpose());
+  return normalized(A, G, Q, X, riccati_operator(A, G, Q, X));
+}
+
+CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                  const Eigen::MatrixXd& R, const CareOptions& options) {
+  check_inputs(A, B, Q, R);
+  const Eigen::Index n = A.rows();
+  const Eigen::LLT<Eigen::MatrixXd> rllt(R);
+  if (rllt.info() != Eigen::Success) {
+    throw InvalidArgument(
+        "care: R must be positive definite; its smallest eigenvalue is " +
+        std::to_string(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R).eigenvalues().minCoeff()));
+  }
+
+  std::vector<std::complex<double>> unstable_unreachable;
+  for (const auto& mode : uncontrollable_modes(A, B)) {
+    if (mode.real() >= -1e-10 * std::max(1.0, A.norm())) unstable_unreachable.push_back(mode);
+  }
+  if (!unstable_unreachable.empty()) {
+    std::ostringstream msg;
+    msg << "care: (A, B) is not stabilizable: the mode(s)";
+    for (const auto& mode : unstable_unreachable) msg << " " << mode;
+    msg << " are not in the left half plane and cannot be moved by B; no stabilizing solution "
+           "exists. Change the input matrix or the model";
+    throw CareError(CareError::Kind::kUnstabilizable, msg.str());
+  }
+
+  const Eigen::MatrixXd G = B * rllt.solve(B.transpose());
+  Eigen::MatrixXd H(2 * n, 2 * n);
+  H << A, -G, -Q, -A.transpose();
+
+  const OrderedSchur schur =
+      ordered_schur(H, [](std::complex<double> lambda) { return lambda.real() < 0.0; });
+  const double axis_tol = 1e3 * kEps * std::max(1.0, H.norm());
+  for (Eigen::Index i = 0; i < 2 * n; ++i) {
+    const std::complex<double> lambda = schur.S(i, i);
+    if (std::abs(lambda.real()) <= axis_tol) {
+      std::ostringstream msg;
+      msg << "care: the Hamiltonian has an eigenvalue on the imaginary axis (" << lambda
+          << "): a mode on the axis is unobservable through Q, so no stabilizing solution "
+             "exists. Make Q weight that mode (e.g. Q positive definite)";
+      throw CareError(CareError::Kind::kImaginaryAxis, msg.str());
+    }
+  }
+  if (schur.selected != n) {
+    throw CareError(CareError::Kind::kImaginaryAxis,
+                    "care: the Hamiltonian has " + std::to_string(schur.selected) +
+                        " stable eigenvalues, expected " + std::to_string(n));
+  }
+
+  const Eigen::MatrixXcd U11 = schur.U.topLeftCorner(n, n);
+  const Eigen::MatrixXcd U21 = schur.U.bottomLeftCorner(n, n);
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U11.transpose());
+  const double rcond = lu.rcond();
+  if (!(rcond > 1e3 * kEps)) {
+    throw CareError(CareError::Kind::kSingularU11,
+                    "care: the stable invariant subspace is not the graph of a matrix (U11 has "
+                    "reciprocal condition " +
+                        std::to_string(rcond) +
+                        "); the problem is not stabilizable-detectable or is badly scaled");
+  }
+  Eigen::MatrixXd X = lu.solve(U21.transpose()).transpose().real();
+  X = 0.5 * (X + X.transpose()).eval();
+
+  CareSolution sol;
+  Eigen::MatrixXd res = riccati_operator(A, G, Q, X);
+  double r = normalized(A, G, Q, X, res);
+  for (int step = 0; step < options.max_newton_steps && r > options.residual_tolerance; ++step) {
+    // Newton-Kleinman: (A − G X)ᵀ ΔX + ΔX (A − G X) = −R(X).
+    const Eigen::MatrixXd Ac = A - G * X;
+    Eigen::MatrixXd dX;
+    try {
+      dX = lyap(Ac.transpose(), res);
+    } catch (const DesignError&) {
+      break;  // Closed loop too close to singular for a Newton step; keep the Schur solution.
+    }
+    Eigen::MatrixXd candidate = X + dX;
+    candidate = 0.5 * (candidate + candidate.transpose()).eval();
+    const Eigen::MatrixXd cres = riccati_operator(A, G, Q, candidate);
+    const double cr = normalized(A, G, Q, candidate, cres);
+    if (!(cr < r)) break;
+    X = candidate;
+    res = cres;
+    r = cr;
+    ++sol.newton_steps;
+  }
+
+  sol.X = X;
+  sol.K = rllt.solve(B.transpose() * X);
+  sol.residual = r;
+  const Eigen::MatrixXd closed = A - B * sol.K;
+  sol.closed_loop_poles = sorted_by_real_part(closed.eigenvalues());
+  if (sol.closed_loop_poles.real().maxCoeff() >= 0.0) {
+    throw CareError(CareError::Kind::kNotConverged,
+                    "care: the computed solution does not stabilize A − B K (residual " +
+                        std::to_string(r) + "); the problem is too ill-conditioned");
+  }
+  return sol;
+}
+
+}  // namespace smc::linalg

@@ -2,8 +2,8 @@
 /// @file lqr.h
 /// The paper's LQR sliding surface (Eqs. 10'-14).
 
-#include <Eigen/Core>
 #include <smc/surface_designer.h>
+#include <Eigen/Core>
 
 namespace smc {
 

@@ -2,8 +2,8 @@
 /// @file pole_placement.h
 /// Sliding surface by placing the n − m sliding poles, eig(A11 − A12 K).
 
-#include <Eigen/Core>
 #include <smc/surface_designer.h>
+#include <Eigen/Core>
 
 namespace smc {
 

@@ -8,17 +8,17 @@ namespace smc::linalg {
 
 /// Options of care().
 struct CareOptions {
-  int max_newton_steps = 4;          ///< Newton-Kleinman refinements after the Schur solve.
+  int max_newton_steps = 4;           ///< Newton-Kleinman refinements after the Schur solve.
   double residual_tolerance = 1e-13;  ///< Stop refining below this normalized residual.
 };
 
 /// Solution of the CARE.
 struct CareSolution {
-  Eigen::MatrixXd X;                    ///< Stabilizing solution, symmetric.
-  Eigen::MatrixXd K;                    ///< R⁻¹ Bᵀ X, the LQR gain (u = −K x).
-  Eigen::VectorXcd closed_loop_poles;   ///< eig(A − B K), sorted by real part.
-  double residual = 0.0;                ///< care_residual() of X.
-  int newton_steps = 0;                 ///< Refinements applied.
+  Eigen::MatrixXd X;                   ///< Stabilizing solution, symmetric.
+  Eigen::MatrixXd K;                   ///< R⁻¹ Bᵀ X, the LQR gain (u = −K x).
+  Eigen::VectorXcd closed_loop_poles;  ///< eig(A − B K), sorted by real part.
+  double residual = 0.0;               ///< care_residual() of X.
+  int newton_steps = 0;                ///< Refinements applied.
 };
 
 /// Laub's Schur method on the Hamiltonian H = [A −B R⁻¹ Bᵀ; −Q −Aᵀ] with an ordered complex

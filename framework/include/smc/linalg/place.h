@@ -8,18 +8,18 @@ namespace smc::linalg {
 
 /// Options of place().
 struct PlaceOptions {
-  int max_iterations = 30;   ///< Sweeps of the robust eigenvector update (multi-input).
-  double rtol = 1e-3;        ///< Stop when the relative change of |det X| falls below this.
+  int max_iterations = 30;  ///< Sweeps of the robust eigenvector update (multi-input).
+  double rtol = 1e-3;       ///< Stop when the relative change of |det X| falls below this.
 };
 
 /// Result of place().
 struct PlaceResult {
-  Eigen::MatrixXd K;                 ///< m×n gain, A − B K has the requested poles.
-  Eigen::VectorXcd requested_poles;  ///< As given, conjugate pairs completed and sorted.
-  Eigen::VectorXcd achieved_poles;   ///< eig(A − B K), matched to requested_poles.
-  double max_pole_error = 0.0;       ///< max |achieved − requested| / max(1, |requested|).
+  Eigen::MatrixXd K;                   ///< m×n gain, A − B K has the requested poles.
+  Eigen::VectorXcd requested_poles;    ///< As given, conjugate pairs completed and sorted.
+  Eigen::VectorXcd achieved_poles;     ///< eig(A − B K), matched to requested_poles.
+  double max_pole_error = 0.0;         ///< max |achieved − requested| / max(1, |requested|).
   double eigenvector_condition = 0.0;  ///< cond₂ of the closed-loop eigenvector matrix.
-  int iterations = 0;                ///< Sweeps performed (0 for a single input).
+  int iterations = 0;                  ///< Sweeps performed (0 for a single input).
 };
 
 /// Robust pole placement (Kautz-Nichols-Van Dooren method 0 with conjugate-pair handling as in
@@ -29,7 +29,7 @@ struct PlaceResult {
 ///         number of poles, or multiplicity above rank(B).
 /// @throws DesignError when (A, B) is not controllable (naming the uncontrollable modes) or
 ///         the achieved poles miss the requested ones by more than 1e-6 relative.
-PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                  const Eigen::VectorXcd& poles, const PlaceOptions& options = {});
+PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXcd& poles,
+                  const PlaceOptions& options = {});
 
 }  // namespace smc::linalg
