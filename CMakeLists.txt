@@ -37,7 +37,9 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings as errors for our own targets only.
 add_library(smc_warnings INTERFACE)
-target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Werror)
+target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Werror
+  # GCC 12 reports false -Wrestrict on std::string concatenation (GCC bug 105651).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 include(cmake/SmcPlugin.cmake)
 

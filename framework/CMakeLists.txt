@@ -32,6 +32,8 @@ set_target_properties(smc_linalg PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(smc_framework STATIC
   src/design.cc
   src/feedforward.cc
+  src/format.cc
+  src/linearize.cc
   src/surface_designer.cc
   src/uncertainty.cc
   src/unit_vector_law.cc)

@@ -1,1 +1,103 @@
-int main() { return 0; }
+// The `smc` command-line tool: parses arguments, calls compose, prints and writes.
+
+#include <smc/error.h>
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <sstream>
+
+#include "compose/atomic_write.h"
+#include "compose/config.h"
+#include "compose/design_config.h"
+#include "compose/report.h"
+
+namespace {
+
+using namespace smc;
+
+struct DesignArgs {
+  std::string config;
+  bool json = false;
+  std::string output;
+  std::vector<std::string> sets;
+};
+
+compose::Config load_config(const std::string& file, const std::vector<std::string>& sets) {
+  compose::Config config =
+      file.empty() ? compose::Config::from_string(compose::default_design_config(),
+                                                  "<embedded default: paper example 2>", ".")
+                   : compose::Config::from_file(file);
+  for (const auto& assignment : sets) config.apply_override(assignment);
+  return config;
+}
+
+int run_design(const DesignArgs& args) {
+  const compose::Config config = load_config(args.config, args.sets);
+  const compose::DesignJob job = compose::run_design(config, PluginSearchPath::from_environment());
+  std::ostringstream text;
+  if (args.json) {
+    text << compose::design_json(job).dump(2) << "\n";
+  } else {
+    compose::print_design(text, job);
+  }
+  if (args.output.empty()) {
+    std::cout << text.str();
+  } else {
+    compose::atomic_write(args.output, text.str());
+  }
+  return 0;
+}
+
+int run_plugins(bool json) {
+  const PluginSearchPath path = PluginSearchPath::from_environment();
+  const auto listing = list_plugins(path);
+  if (json) {
+    std::cout << compose::plugins_json(listing, path).dump(2) << "\n";
+  } else {
+    compose::print_plugins(std::cout, listing, path);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"smc: design, simulate and tune sliding-mode controllers"};
+  app.set_version_flag("--version", "smc 0.1.0");
+  app.require_subcommand(1);
+
+  bool plugins_json = false;
+  CLI::App* plugins = app.add_subcommand("plugins", "List the plant plugins on the search path");
+  plugins->add_flag("--json", plugins_json, "Print the listing as JSON");
+
+  DesignArgs design_args;
+  CLI::App* design = app.add_subcommand(
+      "design", "Design the sliding surface and unit-vector law (default: paper example 2)");
+  design->add_option("config", design_args.config,
+                     "TOML configuration file (omit for the embedded aircraft example 2)");
+  design->add_flag("--json", design_args.json, "Print one JSON object instead of the summary");
+  design->add_option("-o,--output", design_args.output,
+                     "Write to this file (atomically) instead of standard output");
+  design
+      ->add_option("--set", design_args.sets,
+                   "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")
+      ->allow_extra_args(false);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*plugins) return run_plugins(plugins_json);
+    if (*design) return run_design(design_args);
+  } catch (const smc::Error& e) {
+    std::cerr << "smc: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "smc: internal error: " << e.what() << "\n";
+    return 3;
+  }
+  return 0;
+}

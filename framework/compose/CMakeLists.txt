@@ -1,5 +1,6 @@
 # The only room that knows every other: configuration -> objects.
 add_library(smc_compose STATIC
+  atomic_write.cc
   config.cc
   design_config.cc
   registry.cc
@@ -10,3 +11,11 @@ target_link_libraries(smc_compose
   PUBLIC smc::framework smc::designers smc::plugins tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json
   PRIVATE smc_warnings)
+
+# The embedded default configuration is the shipped example 2, compiled in.
+set(SMC_DEFAULT_CONFIG_FILE ${PROJECT_SOURCE_DIR}/plants/aircraft_longitudinal/examples/example2.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SMC_DEFAULT_CONFIG_FILE})
+file(READ ${SMC_DEFAULT_CONFIG_FILE} SMC_DEFAULT_CONFIG)
+configure_file(default_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/compose/default_config.h
+               @ONLY)
+target_include_directories(smc_compose PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,1 +1,241 @@
-// placeholder: being written
+#include "compose/design_config.h"
+
+#include <compose/default_config.h>
+#include <smc/format.h>
+#include <smc/linearize.h>
+#include <smc/nearest.h>
+#include <Eigen/Eigenvalues>
+#include <sstream>
+
+#include "compose/registry.h"
+
+namespace smc::compose {
+
+namespace {
+
+nlohmann::json to_json(const toml::table& table) {
+  std::ostringstream out;
+  out << toml::json_formatter{table};
+  return nlohmann::json::parse(out.str());
+}
+
+ParameterSet plant_parameters(const Section& params) {
+  ParameterSet set;
+  for (const std::string& key : params.keys()) {
+    set.set(key,
+            to_parameter(params.node(key), params.name() + "." + key, params.location(key).source));
+  }
+  return set;
+}
+
+// Attaches the location of the parameter a plant's message names, if any.
+[[noreturn]] void rethrow_with_location(const std::exception& e, const Section& plant,
+                                        const Section& params) {
+  for (const std::string& key : params.keys()) {
+    if (std::string(e.what()).find("'" + key + "'") != std::string::npos) {
+      throw params.error(key, e.what());
+    }
+  }
+  throw plant.error("plugin", e.what());
+}
+
+LoadedPlant load_configured_plant(const Config& config, const Section& plant,
+                                  const PluginSearchPath& path) {
+  plant.allow_only({"plugin", "params"});
+  const std::string reference = plant.string("plugin");
+  std::string resolved_reference = reference;
+  const bool explicit_path =
+      reference.find('/') != std::string::npos ||
+      (reference.size() > 3 && reference.compare(reference.size() - 3, 3, ".so") == 0);
+  if (explicit_path && std::filesystem::path(reference).is_relative()) {
+    resolved_reference = (config.base_dir() / reference).string();  // relative to the file.
+  }
+  const Section params = plant.table("params");
+  const ParameterSet given = plant_parameters(params);
+  try {
+    return load_plant(resolved_reference, given, path);
+  } catch (const PluginError& e) {
+    if (e.kind() == PluginError::Kind::kNotFound || e.kind() == PluginError::Kind::kLoadFailed ||
+        e.kind() == PluginError::Kind::kNotAPlugin || e.kind() == PluginError::Kind::kAbiMismatch) {
+      throw PluginError(e.kind(), plant.location("plugin").str() + ": plant.plugin: " + e.what());
+    }
+    throw;
+  } catch (const InvalidArgument& e) {
+    rethrow_with_location(e, plant, params);
+  }
+}
+
+Eigen::MatrixXd lambda3_star(const Section& reaching, const LinearModel& model) {
+  const Eigen::Index m = model.num_inputs();
+  const Eigen::MatrixXd given = reaching.matrix("lambda");
+  Eigen::MatrixXd lambda;
+  if (given.cols() == 1) {
+    if (given.rows() != m) {
+      throw reaching.error("lambda",
+                           "must have " + std::to_string(m) + " entries, one per input (" +
+                               join(model.input_names) + "), or be a " + std::to_string(m) + "x" +
+                               std::to_string(m) + " matrix; got " + std::to_string(given.rows()));
+    }
+    lambda = given.col(0).asDiagonal();
+  } else {
+    if (given.rows() != m || given.cols() != m) {
+      throw reaching.error("lambda", "must be " + std::to_string(m) + "x" + std::to_string(m) +
+                                         ", got " + std::to_string(given.rows()) + "x" +
+                                         std::to_string(given.cols()));
+    }
+    lambda = given;
+  }
+  const Eigen::VectorXcd eig = lambda.eigenvalues();
+  if (eig.real().maxCoeff() >= 0.0) {
+    throw reaching.error("lambda",
+                         "Λ3* must be Hurwitz (every eigenvalue with a negative real part) for "
+                         "the sliding mode to be reached; its eigenvalues are " +
+                             format_complex_list(eig) + ". Use e.g. lambda = [-3.0, -3.0]");
+  }
+  return lambda;
+}
+
+std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant& plant,
+                                             const LinearModel& nominal, std::string& origin) {
+  if (!u.present()) return std::nullopt;
+  u.allow_only({"from_truth", "delta_A", "delta_B", "C", "v_max", "w_max"});
+  UncertaintyBounds b;
+  const Eigen::Index n = nominal.num_states();
+  const Eigen::Index m = nominal.num_inputs();
+  bool from_truth = false;
+  if (u.has("from_truth")) {
+    const std::optional<bool> flag = u.node("from_truth").value<bool>();
+    if (!u.node("from_truth").is_boolean() || !flag) {
+      throw u.error("from_truth", "must be true or false");
+    }
+    from_truth = *flag;
+  }
+  if (from_truth && (u.has("delta_A") || u.has("delta_B"))) {
+    throw u.error("from_truth", "give either from_truth = true or delta_A/delta_B, not both");
+  }
+  if (from_truth) {
+    const LinearModel truth =
+        linearize(*plant.plant, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(m));
+    b.delta_A = truth.A - nominal.A;
+    b.delta_B = truth.B - nominal.B;
+    // Central differences of a linear model are exact up to rounding: drop that noise.
+    const double tol_a = 1e-8 * std::max(1.0, nominal.A.cwiseAbs().maxCoeff());
+    const double tol_b = 1e-8 * std::max(1.0, nominal.B.cwiseAbs().maxCoeff());
+    *b.delta_A = b.delta_A->unaryExpr([&](double v) { return std::abs(v) < tol_a ? 0.0 : v; });
+    *b.delta_B = b.delta_B->unaryExpr([&](double v) { return std::abs(v) < tol_b ? 0.0 : v; });
+    origin = "from_truth: linearized truth model at x = 0, u = 0 minus the nominal model";
+  } else {
+    const auto sized = [&](const std::string& key, Eigen::Index rows, Eigen::Index cols) {
+      const Eigen::MatrixXd M = u.matrix(key);
+      if (M.rows() != rows || (cols > 0 && M.cols() != cols)) {
+        throw u.error(key, "must be " + std::to_string(rows) + "x" +
+                               (cols > 0 ? std::to_string(cols) : std::string("l")) + ", got " +
+                               std::to_string(M.rows()) + "x" + std::to_string(M.cols()));
+      }
+      return M;
+    };
+    if (u.has("delta_A")) b.delta_A = sized("delta_A", n, n);
+    if (u.has("delta_B")) b.delta_B = sized("delta_B", n, m);
+    origin = "declared delta_A/delta_B";
+  }
+  if (u.has("C")) b.C = u.matrix("C");
+  if (b.C && b.C->rows() != n) throw u.error("C", "must have " + std::to_string(n) + " rows");
+  b.v_max = u.number_or("v_max", 0.0);
+  b.w_max = u.number_or("w_max", 0.0);
+  if (b.v_max < 0.0) throw u.error("v_max", "must be >= 0");
+  if (b.w_max < 0.0) throw u.error("w_max", "must be >= 0");
+  if (b.v_max > 0.0 && !b.C) throw u.error("v_max", "needs the disturbance input matrix C");
+  return b;
+}
+
+}  // namespace
+
+const std::vector<std::string>& design_sections() {
+  static const std::vector<std::string> sections = {
+      "title", "plant", "surface", "reaching", "smoothing", "reference", "uncertainty"};
+  return sections;
+}
+
+const char* default_design_config() {
+  return generated::kDefaultDesignConfig;
+}
+
+DesignJob run_design(const Config& config, const PluginSearchPath& path) {
+  const Section top = config.top();
+  top.allow_only(design_sections());
+  for (const std::string& key : top.keys()) {
+    if (key != "title" && !top.node(key).is_table()) {
+      throw top.error(key, "must be a table: write [" + key + "]");
+    }
+  }
+  if (top.has("title")) (void)top.string("title");
+
+  DesignJob job;
+  job.config_source = config.source();
+  job.config = to_json(config.root());
+
+  const Section plant = top.table("plant");
+  if (!plant.present()) {
+    throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
+  }
+  job.plant = load_configured_plant(config, plant, path);
+  const LinearModel model = job.plant.plant->linear_model();
+
+  const Section surface = top.table("surface");
+  const std::unique_ptr<SurfaceDesigner> designer = make_designer(surface, model);
+
+  const Section reaching = top.table("reaching");
+  reaching.allow_only({"law", "lambda", "rho"});
+  job.reaching_law = reaching.string_or("law", "unit_vector");
+  if (reaching_law_registry().count(job.reaching_law) == 0) {
+    const auto names = names_of(reaching_law_registry());
+    throw reaching.error("law", "unknown reaching law '" + job.reaching_law + "'" +
+                                    did_you_mean(job.reaching_law, names) +
+                                    "; available: " + join(names));
+  }
+  job.options.lambda3_star = lambda3_star(reaching, model);
+  job.rho = reaching.number("rho");
+  if (job.rho < 0.0) throw reaching.error("rho", "must be >= 0 (0 keeps the linear part only)");
+
+  const Section smoothing = top.table("smoothing");
+  smoothing.allow_only({"kind", "delta"});
+  job.smoothing = smoothing.string_or("kind", "unit_vector_delta");
+  if (smoothing_registry().count(job.smoothing) == 0) {
+    const auto names = names_of(smoothing_registry());
+    throw smoothing.error("kind", "unknown smoothing '" + job.smoothing + "'" +
+                                      did_you_mean(job.smoothing, names) +
+                                      "; available: " + join(names));
+  }
+  if (job.smoothing == "none") {
+    if (smoothing.has("delta")) {
+      throw smoothing.error("delta", "does not apply to kind = \"none\" (the exact unit vector)");
+    }
+  } else {
+    job.delta = smoothing.number("delta");
+    if (job.delta < 0.0) {
+      throw smoothing.error(
+          "delta", "must be >= 0 (0 is the discontinuous law), got " + std::to_string(job.delta));
+    }
+  }
+
+  const Section reference = top.table("reference");
+  reference.allow_only({"output"});
+  if (reference.has("output")) {
+    job.options.tracked_outputs = reference.strings("output");
+    for (const std::string& name : job.options.tracked_outputs) {
+      if (std::find(model.state_names.begin(), model.state_names.end(), name) ==
+          model.state_names.end()) {
+        throw reference.error("output", "no state named '" + name + "'" +
+                                            did_you_mean(name, model.state_names) +
+                                            "; the states are: " + join(model.state_names));
+      }
+    }
+  }
+
+  job.options.uncertainty =
+      uncertainty(top.table("uncertainty"), job.plant, model, job.uncertainty_origin);
+  job.design = design_controller(model, *designer, job.options);
+  return job;
+}
+
+}  // namespace smc::compose

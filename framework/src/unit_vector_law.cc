@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/linalg/lyap.h>
 #include <smc/unit_vector_law.h>
 #include <Eigen/Eigenvalues>
@@ -24,10 +25,9 @@ UnitVectorGains unit_vector_law(const linalg::RegularForm& rf, const Eigen::Matr
   }
   const Eigen::VectorXcd eig = Lambda3_star.eigenvalues();
   if (eig.real().maxCoeff() >= 0.0) {
-    std::ostringstream msg;
-    msg << "Λ3* (reaching.lambda) must be Hurwitz, but its eigenvalues are [" << eig.transpose()
-        << "]; choose every eigenvalue with a negative real part, e.g. lambda = [-3.0, -3.0]";
-    throw DesignError(msg.str());
+    throw DesignError("Λ3* (reaching.lambda) must be Hurwitz, but its eigenvalues are " +
+                      format_complex_list(eig) +
+                      "; choose every eigenvalue with a negative real part, e.g. [-3.0, -3.0]");
   }
 
   UnitVectorGains g;

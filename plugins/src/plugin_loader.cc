@@ -1,1 +1,443 @@
-// placeholder: being written
+#include <smc/plugin_loader.h>
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include <smc/error.h>
+#include <smc/nearest.h>
+#include <smc/plugin_api.h>
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+
+namespace smc {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Library = boost::dll::shared_library;
+using Kind = PluginError::Kind;
+
+constexpr const char* kAbiSymbol = "smc_plugin_abi";
+constexpr const char* kFactorySymbol = "smc_create_plant";
+constexpr const char* kFixHint = "set SMC_PLUGIN_PATH or give a path to the .so";
+
+std::string quoted(const fs::path& path) {
+  return "'" + path.string() + "'";
+}
+
+// Deletes the plant, then lets go of the library: the plugin's code (the plant's destructor)
+// runs while the library is still mapped, and the library is unloaded as soon as the last
+// plant made from it is gone, whatever weak_ptrs remain.
+struct PlantDeleter {
+  std::shared_ptr<Library> library;
+  void operator()(Plant* plant) noexcept {
+    delete plant;
+    library.reset();
+  }
+};
+
+// Runs `call` (which enters plugin code) and turns any exception into a PluginError of `kind`.
+// The plugin's message is copied into a host-owned string inside the handler, so the exception
+// object (whose vtable and what() may live in the plugin) is destroyed before anything else
+// happens, in particular before the library can be unloaded.
+template <typename Call>
+auto guarded(Kind kind, const std::string& context, Call&& call) -> decltype(call()) {
+  std::string message;
+  try {
+    return call();
+  } catch (const std::exception& e) {
+    message = e.what();
+  } catch (...) {
+    message = "an exception not derived from std::exception";
+  }
+  throw PluginError(kind, context + message);
+}
+
+// Reads the plant's nominal model before Plant::linear_model() checks it, so that a
+// non-finite model is reported as kNonFinite rather than by whichever check fires first.
+// (&RawModel::do_linear_model names the protected member through a derived class, which is
+// allowed, and yields a pointer to Plant's member usable on any Plant.)
+struct RawModel : Plant {
+  static LinearModel of(const Plant& plant) { return (plant.*&RawModel::do_linear_model)(); }
+};
+
+bool is_explicit_path(const std::string& reference) {
+  return reference.find('/') != std::string::npos ||
+         (reference.size() >= 3 && reference.compare(reference.size() - 3, 3, ".so") == 0);
+}
+
+bool folder_exists(const fs::path& folder) {
+  std::error_code ec;
+  return fs::is_directory(folder, ec);
+}
+
+bool file_exists(const fs::path& file) {
+  std::error_code ec;
+  return fs::is_regular_file(file, ec);
+}
+
+// The `*.so` files of a folder, sorted by name; unreadable folders give nothing.
+std::vector<fs::path> plugin_files(const fs::path& folder) {
+  std::vector<fs::path> files;
+  if (!folder_exists(folder)) return files;
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path& file = it->path();
+    if (file.extension() == ".so" && file_exists(file)) files.push_back(file);
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Plant names (file stems) available in the search folders, sorted, without duplicates.
+std::vector<std::string> available_names(const PluginSearchPath& path) {
+  std::set<std::string> names;
+  for (const auto& folder : path.folders) {
+    for (const auto& file : plugin_files(folder)) names.insert(file.stem().string());
+  }
+  return {names.begin(), names.end()};
+}
+
+std::string describe_folders(const PluginSearchPath& path) {
+  if (path.folders.empty()) return "[] (no folders)";
+  std::vector<std::string> items;
+  for (const auto& folder : path.folders) {
+    items.push_back(folder.string() + (folder_exists(folder) ? "" : " (missing)"));
+  }
+  return "[" + join(items) + "]";
+}
+
+PluginError missing_file(const fs::path& library) {
+  std::string where;
+  if (library.is_relative()) {
+    std::error_code ec;
+    where = " (relative to the working directory " + fs::current_path(ec).string() + ")";
+  }
+  return PluginError(Kind::kNotFound,
+                     "no plugin file " + quoted(library) + where + "; " + kFixHint);
+}
+
+fs::path canonical_or_throw(const fs::path& library) {
+  std::error_code ec;
+  fs::path canonical = fs::canonical(library, ec);
+  if (ec || !file_exists(canonical)) throw missing_file(library);
+  return canonical;
+}
+
+std::shared_ptr<Library> open_library(const fs::path& library) {
+  auto handle = std::make_shared<Library>();
+  boost::dll::fs::error_code ec;
+  // rtld_now: undefined symbols are reported here rather than as a crash on first call.
+  handle->load(boost::dll::fs::path(library.string()),
+               boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local, ec);
+  if (!ec && handle->is_loaded()) return handle;
+  // The error_code form leaves the loader's own message (dlerror) for us to read.
+  const char* loader_message = dlerror();
+  throw PluginError(Kind::kLoadFailed,
+                    "the dynamic loader refused " + quoted(library) + ": " +
+                        (loader_message != nullptr ? std::string(loader_message) : ec.message()));
+}
+
+std::string eigen_version(int world, int major, int minor) {
+  return std::to_string(world) + "." + std::to_string(major) + "." + std::to_string(minor);
+}
+
+// Compares the library's ABI record with the host's; nothing of the plugin runs before this.
+void check_abi(const Library& library, const fs::path& path) {
+  const std::string file = quoted(path.filename());
+  if (!library.has(kAbiSymbol)) {
+    throw PluginError(Kind::kNotAPlugin, file + " exports no smc plant (missing symbol " +
+                                             kAbiSymbol +
+                                             "); was it built with smc_add_plant_plugin?");
+  }
+  const plugin::AbiRecord& theirs = library.get<const plugin::AbiRecord>(kAbiSymbol);
+  constexpr plugin::AbiRecord ours = plugin::current_abi_record();
+  const std::string rebuild =
+      "; rebuild the plugin against this smc (and its Eigen) with smc_add_plant_plugin [" +
+      path.string() + "]";
+
+  // Only the first field is known to exist in a record of another ABI version.
+  if (theirs.abi_version != ours.abi_version) {
+    throw PluginError(Kind::kAbiMismatch, file + " was built for smc plugin ABI version " +
+                                              std::to_string(theirs.abi_version) +
+                                              ", but this program uses ABI version " +
+                                              std::to_string(ours.abi_version) + rebuild);
+  }
+  if (theirs.record_size != ours.record_size) {
+    throw PluginError(Kind::kAbiMismatch,
+                      file + " has an ABI record of " + std::to_string(theirs.record_size) +
+                          " bytes, but this program's is " + std::to_string(ours.record_size) +
+                          " bytes (same ABI version " + std::to_string(ours.abi_version) + ")" +
+                          rebuild);
+  }
+
+  struct Field {
+    const char* name;
+    long plugin;
+    long host;
+  };
+  const Field fields[] = {
+      {"record_align", theirs.record_align, ours.record_align},
+      {"sizeof(PlantInfo)", theirs.plant_info_size, ours.plant_info_size},
+      {"sizeof(std::string)", theirs.string_size, ours.string_size},
+      {"sizeof(Eigen::MatrixXd)", theirs.matrix_size, ours.matrix_size},
+      {"EIGEN_WORLD_VERSION", theirs.eigen_world, ours.eigen_world},
+      {"EIGEN_MAJOR_VERSION", theirs.eigen_major, ours.eigen_major},
+      {"EIGEN_MINOR_VERSION", theirs.eigen_minor, ours.eigen_minor},
+      {"EIGEN_MAX_ALIGN_BYTES", theirs.eigen_max_align_bytes, ours.eigen_max_align_bytes},
+  };
+  std::vector<std::string> differences;
+  for (const Field& field : fields) {
+    if (field.plugin != field.host) {
+      differences.push_back(std::string(field.name) + " is " + std::to_string(field.plugin) +
+                            " in the plugin but " + std::to_string(field.host) + " here");
+    }
+  }
+  if (!differences.empty()) {
+    throw PluginError(
+        Kind::kAbiMismatch,
+        file + " does not match this program's plugin ABI: " + join(differences, "; ") +
+            " (plugin built with Eigen " +
+            eigen_version(theirs.eigen_world, theirs.eigen_major, theirs.eigen_minor) +
+            ", this program with Eigen " +
+            eigen_version(ours.eigen_world, ours.eigen_major, ours.eigen_minor) + ")" + rebuild);
+  }
+}
+
+// Calls the plugin's factory; the returned plant keeps `library` loaded.
+std::shared_ptr<Plant> create_plant(const std::shared_ptr<Library>& library, const fs::path& path) {
+  const std::string file = quoted(path.filename());
+  if (!library->has(kFactorySymbol)) {
+    throw PluginError(Kind::kNotAPlugin,
+                      file + " exports no smc plant factory (missing symbol " + kFactorySymbol +
+                          "); was it built with smc_add_plant_plugin and SMC_REGISTER_PLANT?");
+  }
+  auto& factory = library->get_alias<plugin::Factory>(kFactorySymbol);
+  Plant* raw = guarded(Kind::kFactoryThrew,
+                       "the factory of " + file + " threw: ", [&] { return factory().release(); });
+  if (raw == nullptr) {
+    throw PluginError(Kind::kFactoryThrew, "the factory of " + file + " returned no plant");
+  }
+  return std::shared_ptr<Plant>(raw, PlantDeleter{library});
+}
+
+// info() of a plant, with every failure reported as kBadMetadata.
+PlantInfo checked_info(const Plant& plant, const fs::path& path, const char* when) {
+  PlantInfo info =
+      guarded(Kind::kBadMetadata,
+              "plant in " + quoted(path.filename()) + " has inconsistent metadata " + when + ": ",
+              [&] { return plant.info(); });
+  const std::string stem = path.stem().string();
+  if (info.name != stem) {
+    throw PluginError(Kind::kBadMetadata,
+                      "plant in " + quoted(path.filename()) + " calls itself '" + info.name +
+                          "', but a plugin's plant name must equal its file stem '" + stem +
+                          "'; rename the file or fix PlantInfo::name");
+  }
+  return info;
+}
+
+// The plugin's own parameter specifications must be consistent before a user's values are
+// resolved against them.
+void check_specs(const std::vector<ParameterSpec>& specs, const std::string& plant,
+                 const fs::path& path) {
+  std::set<std::string> seen;
+  for (const auto& spec : specs) {
+    const std::string where = "plant '" + plant + "' in " + quoted(path.filename()) + " declares ";
+    if (spec.name.empty()) {
+      throw PluginError(Kind::kBadMetadata, where + "a parameter with no name");
+    }
+    if (!seen.insert(spec.name).second) {
+      throw PluginError(Kind::kBadMetadata, where + "parameter '" + spec.name + "' twice");
+    }
+    if (spec.default_value && kind_of(*spec.default_value) != spec.kind) {
+      throw PluginError(Kind::kBadMetadata, where + "parameter '" + spec.name + "' as a " +
+                                                to_string(spec.kind) + " but its default is a " +
+                                                to_string(kind_of(*spec.default_value)) +
+                                                "; fix its do_parameters()");
+    }
+  }
+}
+
+std::string first_non_finite(const Eigen::MatrixXd& matrix, const char* name) {
+  for (Eigen::Index j = 0; j < matrix.cols(); ++j) {
+    for (Eigen::Index i = 0; i < matrix.rows(); ++i) {
+      if (!std::isfinite(matrix(i, j))) {
+        std::ostringstream out;
+        out << name << "(" << i << ", " << j << ") = " << matrix(i, j);
+        return out.str();
+      }
+    }
+  }
+  return {};
+}
+
+void configure_plant(Plant& plant, const ParameterSet& params, const std::string& name,
+                     const fs::path& path) {
+  const std::string file = quoted(path.filename());
+  const std::vector<ParameterSpec> specs = guarded(
+      Kind::kFactoryThrew, "parameters() of plant '" + name + "' in " + file + " threw: ", [&] {
+        return plant.parameters();
+      });
+  check_specs(specs, name, path);
+  // A user's unknown, mistyped, non-finite or missing parameter is the user's mistake, not the
+  // plugin's: it propagates as InvalidArgument naming the parameter (thrown by the host-side
+  // plant runtime, so the exception is host-owned).
+  const ParameterSet resolved = resolve_parameters(specs, params, name);
+
+  std::optional<std::string> error;
+  try {
+    plant.configure(params);
+  } catch (const std::exception& e) {
+    error = e.what();
+  } catch (...) {
+    error = "an exception not derived from std::exception";
+  }
+  if (!error) return;
+  // Plant::configure() stores the resolved values only after do_configure() returned, so a
+  // stored set means the plant accepted the values and the later metadata checks failed.
+  bool accepted = !plant.parameter_values().values().empty();
+  if (resolved.values().empty()) {
+    // Nothing to tell the cases apart by: decide by the metadata itself.
+    try {
+      const PlantInfo info = plant.info();
+      accepted = info.state_names.empty() || info.input_names.empty();
+    } catch (const std::exception&) {
+      accepted = true;
+    }
+  }
+  if (accepted) {
+    throw PluginError(Kind::kBadMetadata,
+                      "plant '" + name + "' in " + file +
+                          " has inconsistent metadata after configuration: " + *error);
+  }
+  throw PluginError(Kind::kFactoryThrew, "plant '" + name + "' (" + path.string() +
+                                             ") refused its parameters: " + *error);
+}
+
+void check_model(const Plant& plant, const std::string& name, const fs::path& path) {
+  const std::string file = quoted(path.filename());
+  const LinearModel raw = guarded(
+      Kind::kFactoryThrew, "linear_model() of plant '" + name + "' in " + file + " threw: ", [&] {
+        return RawModel::of(plant);
+      });
+  for (const auto& [matrix, label] : {std::pair{&raw.A, "A"}, std::pair{&raw.B, "B"}}) {
+    const std::string bad = first_non_finite(*matrix, label);
+    if (!bad.empty()) {
+      throw PluginError(Kind::kNonFinite, "plant '" + name + "' in " + file +
+                                              " has a non-finite nominal model: " + bad +
+                                              "; check its parameters and its do_linear_model()");
+    }
+  }
+  guarded(Kind::kBadMetadata, "plant '" + name + "' in " + file + " has an inconsistent model: ",
+          [&] { return plant.linear_model(); });
+}
+
+}  // namespace
+
+PluginSearchPath PluginSearchPath::from_environment() {
+  PluginSearchPath path;
+  auto add = [&](fs::path folder) {
+    folder = folder.lexically_normal();
+    if (std::find(path.folders.begin(), path.folders.end(), folder) == path.folders.end()) {
+      path.folders.push_back(std::move(folder));
+    }
+  };
+  if (const char* env = std::getenv("SMC_PLUGIN_PATH")) {
+    std::stringstream entries(env);
+    std::string entry;
+    // An empty entry would mean the working directory in PATH-like variables: skip it.
+    while (std::getline(entries, entry, ':')) {
+      if (entry.empty()) continue;
+      std::error_code ec;
+      const fs::path absolute = fs::absolute(entry, ec);
+      add(ec ? fs::path(entry) : absolute);
+    }
+  }
+  boost::dll::fs::error_code ec;
+  const boost::dll::fs::path program = boost::dll::program_location(ec);
+  if (!ec && !program.empty()) {
+    add(fs::path(program.string()).parent_path() / ".." / "lib" / "smc" / "plugins");
+  }
+#ifdef SMC_INSTALLED_PLUGIN_DIR
+  add(fs::path(SMC_INSTALLED_PLUGIN_DIR));
+#endif
+  return path;
+}
+
+fs::path resolve_plugin(const std::string& reference, const PluginSearchPath& path) {
+  if (reference.empty()) {
+    throw PluginError(Kind::kNotFound, "empty plant name; name a plant (available: " +
+                                           join(available_names(path)) + ") or " + kFixHint);
+  }
+  if (is_explicit_path(reference)) {
+    if (!file_exists(reference)) throw missing_file(reference);
+    return fs::path(reference);
+  }
+  for (const auto& folder : path.folders) {
+    const fs::path candidate = folder / (reference + ".so");
+    if (file_exists(candidate)) return candidate;
+  }
+  const std::vector<std::string> names = available_names(path);
+  throw PluginError(Kind::kNotFound, "no plant named '" + reference + "' on the plugin path " +
+                                         describe_folders(path) + "; available: " +
+                                         (names.empty() ? std::string("(none)") : join(names)) +
+                                         did_you_mean(reference, names) + "; " + kFixHint);
+}
+
+LoadedPlant load_plant_library(const fs::path& library, const ParameterSet& params) {
+  const fs::path path = canonical_or_throw(library);
+  const std::shared_ptr<Library> handle = open_library(path);
+  check_abi(*handle, path);
+  LoadedPlant loaded;
+  loaded.path = path;
+  loaded.plant = create_plant(handle, path);
+  const PlantInfo before = checked_info(*loaded.plant, path, "before configuration");
+  configure_plant(*loaded.plant, params, before.name, path);
+  loaded.info = checked_info(*loaded.plant, path, "after configuration");
+  check_model(*loaded.plant, loaded.info.name, path);
+  return loaded;
+}
+
+LoadedPlant load_plant(const std::string& reference, const ParameterSet& params,
+                       const PluginSearchPath& path) {
+  return load_plant_library(resolve_plugin(reference, path), params);
+}
+
+std::vector<PluginListing> list_plugins(const PluginSearchPath& path) {
+  std::vector<PluginListing> listings;
+  std::set<std::string> seen;
+  for (const auto& folder : path.folders) {
+    for (const auto& file : plugin_files(folder)) {
+      if (!seen.insert(file.stem().string()).second) continue;
+      PluginListing entry;
+      entry.path = file;
+      try {
+        entry.path = canonical_or_throw(file);
+        const std::shared_ptr<Library> handle = open_library(entry.path);
+        check_abi(*handle, entry.path);
+        const std::shared_ptr<Plant> plant = create_plant(handle, entry.path);
+        PlantInfo info = checked_info(*plant, entry.path, "before configuration");
+        entry.version = info.version;
+        if (!info.state_names.empty()) entry.states = static_cast<long>(info.state_names.size());
+        if (!info.input_names.empty()) entry.inputs = static_cast<long>(info.input_names.size());
+        entry.info = std::move(info);
+      } catch (const std::exception& e) {
+        // Host-owned: every exception from plugin code was already copied into a PluginError.
+        entry.error = e.what();
+      }
+      listings.push_back(std::move(entry));
+    }
+  }
+  return listings;
+}
+
+}  // namespace smc

@@ -1,1 +1,46 @@
-# owned by the plugin work
+# Fixture plugins: deliberately broken (and one good) plants, built next to the tests so that they
+# never land in the real plugin folder ${SMC_PLUGIN_OUTPUT_DIR}.
+set(SMC_FIXTURE_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/fixtures)
+set(SMC_SHADOW_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/shadow)
+
+set(smc_fixture_plugins
+  bad_abi_version
+  bad_eigen
+  bad_param_spec
+  duplicate_names
+  good_plant
+  missing_symbol
+  nan_model
+  no_factory
+  no_states
+  throwing_factory
+  wrong_dims
+  wrong_name)
+
+set(smc_fixture_targets)
+foreach(fixture IN LISTS smc_fixture_plugins)
+  smc_add_plant_plugin(smc_fixture_${fixture} fixtures/${fixture}.cc)
+  set_target_properties(smc_fixture_${fixture} PROPERTIES
+    OUTPUT_NAME ${fixture}
+    LIBRARY_OUTPUT_DIRECTORY ${SMC_FIXTURE_PLUGIN_DIR})
+  list(APPEND smc_fixture_targets smc_fixture_${fixture})
+endforeach()
+
+# A plant named "linear" in its own folder, to test that SMC_PLUGIN_PATH comes first.
+smc_add_plant_plugin(smc_fixture_shadow_linear fixtures/shadow_linear.cc)
+set_target_properties(smc_fixture_shadow_linear PROPERTIES
+  OUTPUT_NAME linear
+  LIBRARY_OUTPUT_DIRECTORY ${SMC_SHADOW_PLUGIN_DIR})
+list(APPEND smc_fixture_targets smc_fixture_shadow_linear)
+
+smc_add_test(smc_plugin_tests
+  SOURCES
+    plugin_loader_test.cc
+    aircraft_longitudinal_test.cc
+    linear_test.cc
+  LIBS smc::plugins ${CMAKE_DL_LIBS})
+add_dependencies(smc_plugin_tests ${smc_fixture_targets} aircraft_longitudinal linear)
+target_compile_definitions(smc_plugin_tests PRIVATE
+  SMC_FIXTURE_PLUGIN_DIR="${SMC_FIXTURE_PLUGIN_DIR}"
+  SMC_SHADOW_PLUGIN_DIR="${SMC_SHADOW_PLUGIN_DIR}"
+  SMC_REAL_PLUGIN_DIR="${SMC_PLUGIN_OUTPUT_DIR}")

@@ -1,6 +1,7 @@
 #pragma once
 /// @file plugin_api.h
-/// Everything a plant plugin needs: the Plant base class and the registration macro.
+/// Everything a plant plugin needs: the Plant base class, the smc exceptions and the
+/// registration macro.
 ///
 /// A plugin is one C++ file:
 /// @code
@@ -17,6 +18,7 @@
 #include <boost/dll/alias.hpp>
 #include <cstdint>
 #include <memory>
+#include <smc/error.h>  // smc::InvalidArgument, for plants refusing a parameter value.
 #include <smc/plant.h>
 #include <string>
 

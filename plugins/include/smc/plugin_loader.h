@@ -41,6 +41,10 @@ std::filesystem::path resolve_plugin(const std::string& reference, const PluginS
 /// Loads the library at `library`, checks its ABI record, creates the plant, configures it with
 /// `params` and checks its metadata and nominal model (dimensions, finiteness).
 /// @throws PluginError with the kind of the first failed check; the message names the fix.
+///         A plant that refuses a parameter value in its own validation gives kFactoryThrew
+///         with the plant's message.
+/// @throws InvalidArgument when `params` do not fit the plant's parameter list (an unknown,
+///         mistyped, non-finite or missing parameter): the user's mistake, named precisely.
 LoadedPlant load_plant_library(const std::filesystem::path& library, const ParameterSet& params);
 
 /// resolve_plugin() then load_plant_library().
