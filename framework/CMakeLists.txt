@@ -14,6 +14,7 @@ set_target_properties(smc_plant PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 
 
 # Floor 1: pure numerical linear algebra.
 add_library(smc_linalg STATIC
+  src/format.cc
   src/linalg/care.cc
   src/linalg/ctrb.cc
   src/linalg/lyap.cc
@@ -32,7 +33,6 @@ set_target_properties(smc_linalg PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(smc_framework STATIC
   src/design.cc
   src/feedforward.cc
-  src/format.cc
   src/linearize.cc
   src/surface_designer.cc
   src/uncertainty.cc

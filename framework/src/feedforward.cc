@@ -1,7 +1,7 @@
 #include <smc/error.h>
 #include <smc/feedforward.h>
-#include <smc/linalg/pinv.h>
 #include <Eigen/LU>
+#include <Eigen/QR>
 
 namespace smc {
 
@@ -26,22 +26,26 @@ Feedforward command_generator_feedforward(const Eigen::MatrixXd& A, const Eigen:
   S.bottomLeftCorner(p, n) = H;
   Feedforward ff;
   ff.H = H;
-  Eigen::MatrixXd Omega;
-  if (n + p == n + m) {
+  // [Ω12; Ω22] = [A B; H 0]⁺ [0; I]: only these columns of the (pseudo-)inverse are needed.
+  Eigen::MatrixXd target = Eigen::MatrixXd::Zero(n + p, p);
+  target.bottomRows(p).setIdentity();
+  Eigen::MatrixXd stacked;
+  if (p == m) {
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(S);
     if (lu.rcond() > 1e-13) {
-      Omega = lu.inverse();
+      stacked = lu.solve(target);
       ff.square = true;
     }
   }
-  if (!ff.square) Omega = linalg::pinv(S);
-  ff.x_ss = Omega.topRightCorner(n, p);
-  ff.u_ss = Omega.bottomRightCorner(m, p);
+  if (!ff.square) {
+    // Minimum-norm least-squares solution, i.e. the Moore-Penrose pseudo-inverse applied to the
+    // target, by a rank-revealing complete orthogonal decomposition (cheaper than an SVD).
+    const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(S);
+    stacked = cod.solve(target);
+  }
+  ff.x_ss = stacked.topRows(n);
+  ff.u_ss = stacked.bottomRows(m);
   ff.F = ff.u_ss - L * ff.x_ss;
-  Eigen::MatrixXd target = Eigen::MatrixXd::Zero(n + p, p);
-  target.bottomRows(p).setIdentity();
-  Eigen::MatrixXd stacked(n + m, p);
-  stacked << ff.x_ss, ff.u_ss;
   ff.residual = (S * stacked - target).norm();
   if (ff.residual > 1e-8) {
     throw DesignError(

@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/linalg/care.h>
 #include <smc/linalg/ctrb.h>
 #include <smc/linalg/lyap.h>
@@ -58,6 +59,11 @@ double normalized(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eige
   return denom > 0 ? res.norm() / denom : res.norm();
 }
 
+void throw_if_unstabilizable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
+CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                         const Eigen::MatrixXd& Q, const Eigen::LLT<Eigen::MatrixXd>& rllt,
+                         const CareOptions& options);
+
 }  // namespace
 
 double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
@@ -69,7 +75,6 @@ double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
 CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                   const Eigen::MatrixXd& R, const CareOptions& options) {
   check_inputs(A, B, Q, R);
-  const Eigen::Index n = A.rows();
   const Eigen::LLT<Eigen::MatrixXd> rllt(R);
   if (rllt.info() != Eigen::Success) {
     throw InvalidArgument(
@@ -77,19 +82,36 @@ CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
         std::to_string(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R).eigenvalues().minCoeff()));
   }
 
+  try {
+    return solve_schur(A, B, Q, rllt, options);
+  } catch (const CareError&) {
+    // Tell an unstabilizable pair (the usual cause) apart from the other failures. The PBH test
+    // costs as much as the solve itself, so it runs only when the solve fails.
+    throw_if_unstabilizable(A, B);
+    throw;
+  }
+}
+
+namespace {
+
+void throw_if_unstabilizable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
   std::vector<std::complex<double>> unstable_unreachable;
   for (const auto& mode : uncontrollable_modes(A, B)) {
     if (mode.real() >= -1e-10 * std::max(1.0, A.norm())) unstable_unreachable.push_back(mode);
   }
-  if (!unstable_unreachable.empty()) {
-    std::ostringstream msg;
-    msg << "care: (A, B) is not stabilizable: the mode(s)";
-    for (const auto& mode : unstable_unreachable) msg << " " << mode;
-    msg << " are not in the left half plane and cannot be moved by B; no stabilizing solution "
-           "exists. Change the input matrix or the model";
-    throw CareError(CareError::Kind::kUnstabilizable, msg.str());
-  }
+  if (unstable_unreachable.empty()) return;
+  std::ostringstream msg;
+  msg << "care: (A, B) is not stabilizable: the mode(s)";
+  for (const auto& mode : unstable_unreachable) msg << " " << format_complex(mode);
+  msg << " are not in the open left half plane and cannot be moved by B; no stabilizing "
+         "solution exists. Change the input matrix or the model";
+  throw CareError(CareError::Kind::kUnstabilizable, msg.str());
+}
 
+CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                         const Eigen::MatrixXd& Q, const Eigen::LLT<Eigen::MatrixXd>& rllt,
+                         const CareOptions& options) {
+  const Eigen::Index n = A.rows();
   const Eigen::MatrixXd G = B * rllt.solve(B.transpose());
   Eigen::MatrixXd H(2 * n, 2 * n);
   H << A, -G, -Q, -A.transpose();
@@ -162,5 +184,7 @@ CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   }
   return sol;
 }
+
+}  // namespace
 
 }  // namespace smc::linalg

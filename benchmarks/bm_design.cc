@@ -1,0 +1,107 @@
+// Design-chain benchmarks. Figures are quoted as ratios to BM_Baseline_* measured in the same
+// run (README, "Benchmarks"), because these machines are shared and noisy.
+
+#include <benchmark/benchmark.h>
+
+#include <smc/design.h>
+#include <smc/designers/lqr.h>
+#include <smc/designers/pole_placement.h>
+#include <smc/linalg/care.h>
+#include <smc/linalg/place.h>
+#include <smc/plugin_loader.h>
+#include <Eigen/Eigenvalues>
+#include <random>
+
+namespace {
+
+smc::LinearModel aircraft_model() {
+  static const smc::LinearModel model = [] {
+    smc::PluginSearchPath path;
+    path.folders = {SMC_PLUGIN_DIR};
+    return smc::load_plant("aircraft_longitudinal", {}, path).plant->linear_model();
+  }();
+  return model;
+}
+
+smc::DesignOptions example2_options() {
+  smc::DesignOptions options;
+  options.lambda3_star = Eigen::Vector2d(-3.0, -3.0).asDiagonal();
+  options.tracked_outputs = {"h"};
+  return options;
+}
+
+// The whole chain of paper example 2: regular form, LQR surface, L, M, N, P1 and F_F.
+void BM_DesignAircraftLqr(benchmark::State& state) {
+  const smc::LinearModel model = aircraft_model();
+  const smc::DesignOptions options = example2_options();
+  const smc::LqrDesigner designer(Eigen::MatrixXd::Identity(8, 8));
+  for (auto _ : state) {
+    smc::Design d = smc::design_controller(model, designer, options);
+    benchmark::DoNotOptimize(d.law.L.data());
+  }
+}
+BENCHMARK(BM_DesignAircraftLqr);
+
+// The same chain with the sliding poles placed at the LQR design's poles.
+void BM_DesignAircraftPolePlacement(benchmark::State& state) {
+  const smc::LinearModel model = aircraft_model();
+  const smc::DesignOptions options = example2_options();
+  const smc::LqrDesigner lqr(Eigen::MatrixXd::Identity(8, 8));
+  const Eigen::VectorXcd poles = smc::design_controller(model, lqr, options).surface.sliding_poles;
+  const smc::PolePlacementDesigner designer(poles);
+  for (auto _ : state) {
+    smc::Design d = smc::design_controller(model, designer, options);
+    benchmark::DoNotOptimize(d.law.L.data());
+  }
+}
+BENCHMARK(BM_DesignAircraftPolePlacement);
+
+// Baseline: one Eigen complex Schur decomposition of the 12x12 Hamiltonian the LQR surface
+// needs, the largest single step of the chain.
+void BM_Baseline_HamiltonianSchur(benchmark::State& state) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  const Eigen::MatrixXd H = Eigen::MatrixXd::NullaryExpr(12, 12, [&] { return normal(rng); });
+  for (auto _ : state) {
+    Eigen::ComplexSchur<Eigen::MatrixXcd> schur(H.cast<std::complex<double>>());
+    benchmark::DoNotOptimize(schur.matrixT().data());
+  }
+}
+BENCHMARK(BM_Baseline_HamiltonianSchur);
+
+// Scaling of the two designer kernels on random systems of n states and n/10 + 1 inputs.
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> random_system(int n, int m) {
+  std::mt19937 rng(42);
+  std::normal_distribution<double> normal;
+  const Eigen::MatrixXd A = Eigen::MatrixXd::NullaryExpr(n, n, [&] { return normal(rng); });
+  const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, m, [&] { return normal(rng); });
+  return {A, B};
+}
+
+void BM_Care(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto [A, B] = random_system(n, n / 10 + 1);
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(B.cols(), B.cols());
+  for (auto _ : state) {
+    auto sol = smc::linalg::care(A, B, Q, R);
+    benchmark::DoNotOptimize(sol.X.data());
+  }
+}
+BENCHMARK(BM_Care)->Arg(8)->Arg(20)->Arg(60)->Unit(benchmark::kMicrosecond);
+
+void BM_Place(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto [A, B] = random_system(n, n / 10 + 1);
+  Eigen::VectorXcd poles(n);
+  for (int i = 0; i < n; ++i) poles(i) = -1.0 - 0.5 * i;
+  for (auto _ : state) {
+    auto result = smc::linalg::place(A, B, poles);
+    benchmark::DoNotOptimize(result.K.data());
+  }
+}
+BENCHMARK(BM_Place)->Arg(8)->Arg(20)->Arg(60)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
