@@ -1,1 +1,9 @@
-
+smc_add_test(smc_cli_tests
+  SOURCES
+    design_command_test.cc
+    plugins_command_test.cc
+  LIBS Eigen3::Eigen)
+add_dependencies(smc_cli_tests smc aircraft_longitudinal linear)
+target_compile_definitions(smc_cli_tests PRIVATE
+  SMC_EXE="$<TARGET_FILE:smc>"
+  SMC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/plants/aircraft_longitudinal/examples")

@@ -1,0 +1,55 @@
+// `smc plugins`: the listing a user sees.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <support/run_command.h>
+#include <nlohmann/json.hpp>
+
+namespace smc {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(PluginsCommand, ListsTheShippedPlantsWithVersionAndDimensions) {
+  const test::CommandResult r = test::run_smc("plugins --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  bool aircraft = false;
+  bool linear = false;
+  for (const auto& p : j["plugins"]) {
+    if (p.value("name", "") == "aircraft_longitudinal") {
+      aircraft = true;
+      EXPECT_EQ(p["states"], 8);
+      EXPECT_EQ(p["inputs"], 2);
+      EXPECT_EQ(p["version"], "1.0.0");
+      EXPECT_THAT(p["path"].get<std::string>(), HasSubstr("aircraft_longitudinal.so"));
+    }
+    if (p.value("name", "") == "linear") {
+      linear = true;
+      EXPECT_EQ(p["states"], -1);  // dimensions come from the parameters A and B
+    }
+  }
+  EXPECT_TRUE(aircraft);
+  EXPECT_TRUE(linear);
+  EXPECT_FALSE(j["search_path"].empty());
+}
+
+TEST(PluginsCommand, TableShowsSearchPathAndPlants) {
+  const test::CommandResult r = test::run_smc("plugins");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Plugin search path"));
+  EXPECT_THAT(r.out, HasSubstr("aircraft_longitudinal   1.0.0     8       2"));
+}
+
+TEST(PluginsCommand, PluginPathFolderIsSearchedFirst) {
+  test::TempDir dir;
+  const test::CommandResult r =
+      test::run_smc("plugins --json", "SMC_PLUGIN_PATH='" + dir.path().string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["search_path"][0], dir.path().string());
+}
+
+}  // namespace
+}  // namespace smc
