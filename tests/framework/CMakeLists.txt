@@ -13,6 +13,7 @@ smc_add_test(smc_framework_tests
   SOURCES
     aircraft_reference_test.cc
     feedforward_test.cc
+    linearize_test.cc
     parameters_test.cc
     uncertainty_test.cc
     unit_vector_law_test.cc
