@@ -34,7 +34,7 @@ Feedforward command_generator_feedforward(const Eigen::MatrixXd& A, const Eigen:
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(S);
     if (lu.rcond() > 1e-13) {
       stacked = lu.solve(target);
-      ff.square = true;
+      ff.square = stacked.allFinite();  // an exactly singular S fools rcond()
     }
   }
   if (!ff.square) {

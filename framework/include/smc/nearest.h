@@ -11,7 +11,7 @@ namespace smc {
 /// Levenshtein distance between two strings.
 SMC_API std::size_t edit_distance(const std::string& a, const std::string& b);
 
-/// The candidate closest to `name`, or "" when none is close (distance over half its length).
+/// The candidate closest to `name`, or "" when none is within max(2, ⌈len/2⌉) edits of it.
 SMC_API std::string nearest(const std::string& name, const std::vector<std::string>& candidates);
 
 /// " (did you mean 'x'?)" or "" when nothing is close.
