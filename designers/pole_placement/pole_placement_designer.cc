@@ -1,1 +1,147 @@
-// placeholder: being written
+#include <smc/designers/pole_placement.h>
+#include <smc/error.h>
+#include <smc/linalg/pinv.h>
+#include <smc/linalg/place.h>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace smc {
+
+namespace {
+
+using Complex = std::complex<double>;
+using Eigen::Index;
+
+constexpr double kSameTol = 1e-10;  // As in linalg::place: relative tolerance for equal poles.
+
+std::string format(Complex z) {
+  std::ostringstream out;
+  out.precision(6);
+  out << z.real();
+  if (z.imag() != 0.0) out << (z.imag() < 0 ? "-" : "+") << std::abs(z.imag()) << "i";
+  return out.str();
+}
+
+double scale_of(Complex z) {
+  return std::max(1.0, std::abs(z));
+}
+
+// Every complex pole needs its own conjugate partner (within kSameTol).
+void check_conjugate_pairs(const Eigen::VectorXcd& poles) {
+  const Index n = poles.size();
+  std::vector<bool> used(static_cast<std::size_t>(n), false);
+  const auto is_real = [](Complex z) { return std::abs(z.imag()) <= kSameTol * scale_of(z); };
+  for (Index i = 0; i < n; ++i) {
+    if (is_real(poles(i)) || used[static_cast<std::size_t>(i)]) continue;
+    const Complex target = std::conj(poles(i));
+    Index best = -1;
+    for (Index j = 0; j < n; ++j) {
+      if (j == i || used[static_cast<std::size_t>(j)] || is_real(poles(j))) continue;
+      if (poles(j).imag() * poles(i).imag() >= 0.0) continue;
+      if (best < 0 || std::abs(poles(j) - target) < std::abs(poles(best) - target)) best = j;
+    }
+    if (best < 0 || std::abs(poles(best) - target) > kSameTol * scale_of(target)) {
+      throw InvalidArgument("surface.poles: pole " + format(poles(i)) +
+                            " has no conjugate partner " + format(target) +
+                            "; complex sliding poles must come in conjugate pairs");
+    }
+    used[static_cast<std::size_t>(i)] = used[static_cast<std::size_t>(best)] = true;
+  }
+}
+
+Index max_multiplicity(const Eigen::VectorXcd& poles, Complex* which) {
+  Index most = 0;
+  for (Index i = 0; i < poles.size(); ++i) {
+    Index count = 0;
+    for (Index j = 0; j < poles.size(); ++j) {
+      if (std::abs(poles(j) - poles(i)) <= kSameTol * scale_of(poles(i))) ++count;
+    }
+    if (count > most) {
+      most = count;
+      *which = poles(i);
+    }
+  }
+  return most;
+}
+
+}  // namespace
+
+PolePlacementDesigner::PolePlacementDesigner(Eigen::VectorXcd poles) : poles_(std::move(poles)) {
+  if (!poles_.allFinite()) throw InvalidArgument("surface.poles has NaN or infinite entries");
+  check_conjugate_pairs(poles_);
+  for (const Complex& p : poles_) {
+    if (!(p.real() < 0.0)) {
+      throw InvalidArgument("surface.poles: pole " + format(p) +
+                            " is not in the open left half plane; the sliding motion must be "
+                            "stable, so every sliding pole needs a negative real part");
+    }
+  }
+}
+
+Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
+  const Index n = rf.n();
+  const Index m = rf.m();
+  const Index r = n - m;
+  if (rf.A11.rows() != r || rf.A11.cols() != r || rf.A12.rows() != r || rf.A12.cols() != m) {
+    throw InvalidArgument("pole_placement: the regular form is inconsistent: A11 is " +
+                          std::to_string(rf.A11.rows()) + "x" + std::to_string(rf.A11.cols()) +
+                          " and A12 is " + std::to_string(rf.A12.rows()) + "x" +
+                          std::to_string(rf.A12.cols()) + " for n = " + std::to_string(n) +
+                          ", m = " + std::to_string(m));
+  }
+  if (poles_.size() != r) {
+    throw InvalidArgument("surface.poles: the plant has n - m = " + std::to_string(r) +
+                          " sliding poles (n = " + std::to_string(n) +
+                          ", m = " + std::to_string(m) + "), but " + std::to_string(poles_.size()) +
+                          " were given");
+  }
+  if (r == 0) {
+    Surface surface = make_surface(name(), rf, Eigen::MatrixXd::Zero(m, 0));
+    surface.diagnostics = {
+        {"max_pole_error", 0.0}, {"eigenvector_condition", 1.0}, {"a12_rank", 0.0}};
+    surface.notes.push_back("m = n: there are no sliding poles to place");
+    return surface;
+  }
+
+  // Effective virtual input: the range of A12 (A12 = U_q Σ_q V_qᵀ, K = V_q K_q).
+  const Index q = linalg::rank(rf.A12);
+  Complex repeated(0.0, 0.0);
+  const Index multiplicity = max_multiplicity(poles_, &repeated);
+  if (q > 0 && multiplicity > q) {  // q = 0: place() reports the uncontrollable modes.
+    throw InvalidArgument("surface.poles: pole " + format(repeated) + " is requested " +
+                          std::to_string(multiplicity) +
+                          " times but rank A12 = " + std::to_string(q) +
+                          "; a sliding pole may repeat at most rank A12 times, so spread them");
+  }
+  Eigen::MatrixXd K;
+  linalg::PlaceResult placed;
+  if (q == m) {
+    placed = linalg::place(rf.A11, rf.A12, poles_);
+    K = placed.K;
+  } else {
+    const Eigen::BDCSVD<Eigen::MatrixXd> svd(rf.A12, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::MatrixXd A12q =
+        svd.matrixU().leftCols(q) * svd.singularValues().head(q).asDiagonal();
+    placed = linalg::place(rf.A11, A12q, poles_);
+    K = svd.matrixV().leftCols(q) * placed.K;
+  }
+
+  Surface surface = make_surface(name(), rf, K);
+  surface.diagnostics.emplace_back("max_pole_error", placed.max_pole_error);
+  surface.diagnostics.emplace_back("eigenvector_condition", placed.eigenvector_condition);
+  surface.diagnostics.emplace_back("a12_rank", static_cast<double>(q));
+  if (q < m) {
+    surface.notes.push_back("A12 has rank " + std::to_string(q) + " < m = " + std::to_string(m) +
+                            ": the sliding poles were placed with the " + std::to_string(q) +
+                            "-dimensional range of A12 (K = V_r K_r)");
+  }
+  return surface;
+}
+
+}  // namespace smc

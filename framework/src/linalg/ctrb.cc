@@ -54,22 +54,33 @@ std::vector<Complex> uncontrollable_modes(const Eigen::MatrixXd& A, const Eigen:
 
   Eigen::MatrixXcd AB(n, n + m);
   AB << A.cast<Complex>(), B.cast<Complex>();
-  const double scale = Eigen::JacobiSVD<Eigen::MatrixXd>(AB.real()).singularValues()(0);
+  const double scale = Eigen::BDCSVD<Eigen::MatrixXd>(AB.real()).singularValues()(0);
   const double threshold = tol * scale;
   // Computed copies of one semisimple eigenvalue agree to roundoff; report such a mode once.
   const double same = 1e-8 * std::max(1.0, scale);
 
+  // Eigenvalues of a real A come in exact conjugate pairs: test the upper one of each.
   const Eigen::VectorXcd eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
   for (Eigen::Index i = 0; i < n; ++i) {
     const Complex lambda = eigenvalues(i);
-    Eigen::MatrixXcd M = AB;
-    M.leftCols(n).diagonal().array() -= lambda;
-    // M is n×(n+m): its n-th singular value is the distance to rank deficiency.
-    const double sigma_min = Eigen::BDCSVD<Eigen::MatrixXcd>(M).singularValues()(n - 1);
+    if (lambda.imag() < 0.0) continue;
+    // [A − λI, B] is n×(n+m): its n-th singular value is the distance to rank deficiency.
+    double sigma_min = 0.0;
+    if (lambda.imag() == 0.0) {
+      Eigen::MatrixXd M = AB.real();
+      M.leftCols(n).diagonal().array() -= lambda.real();
+      sigma_min = Eigen::BDCSVD<Eigen::MatrixXd>(M).singularValues()(n - 1);
+    } else {
+      Eigen::MatrixXcd M = AB;
+      M.leftCols(n).diagonal().array() -= lambda;
+      sigma_min = Eigen::BDCSVD<Eigen::MatrixXcd>(M).singularValues()(n - 1);
+    }
     if (sigma_min > threshold) continue;
-    const bool seen = std::any_of(modes.begin(), modes.end(),
-                                  [&](const Complex& mu) { return std::abs(mu - lambda) <= same; });
-    if (!seen) modes.push_back(lambda);
+    for (const Complex mode : {lambda, std::conj(lambda)}) {
+      const bool seen = std::any_of(modes.begin(), modes.end(),
+                                    [&](const Complex& mu) { return std::abs(mu - mode) <= same; });
+      if (!seen) modes.push_back(mode);
+    }
   }
   return modes;
 }

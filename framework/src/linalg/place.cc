@@ -221,8 +221,8 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   const std::vector<Complex> stuck = uncontrollable_modes(A, B);
   if (!stuck.empty()) {
     throw DesignError("place: (A, B) is not controllable: the modes " + format_list(stuck) +
-                      " of A cannot be moved by any feedback; give B a component that reaches "
-                      "them or request these modes among the poles of a reduced model");
+                      " of A stay fixed under any feedback; give B a component that reaches "
+                      "them or remove them from the model");
   }
 
   // Work with a full-column-rank B_r: B = U_r Σ_r V_rᵀ, B_r = U_r Σ_r, K = V_r K_r.
@@ -300,18 +300,40 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   }
 
   // KNV method 0: each x_i in turn maximizes |det X| with the other columns fixed; a pair
-  // moves together. No freedom for a single input.
+  // moves together. No freedom for a single input. The direction orthogonal to the other
+  // columns is X⁻ᴴ e_i; X⁻¹ is refactored every sweep and kept by rank-one updates within it.
   double log_det = log_abs_det(X);
   Eigen::MatrixXcd best_X = X;
   double best_log_det = log_det;
   if (r >= 2) {
     for (int sweep = 1; sweep <= options.max_iterations; ++sweep) {
+      bool have_inverse = std::isfinite(log_det);
+      Eigen::MatrixXcd Xinv;
+      if (have_inverse) Xinv = X.partialPivLu().inverse();
+      const auto replace_column = [&](Index j, const Eigen::VectorXcd& x) {
+        if (have_inverse) {
+          // Sherman-Morrison for X + (x − x_j) e_jᵀ; the denominator is det X' / det X.
+          const Eigen::VectorXcd w = Xinv * (x - X.col(j));
+          const Complex denominator = 1.0 + w(j);
+          if (std::abs(denominator) > 1e-8) {
+            Xinv -= (w / denominator) * Xinv.row(j);
+          } else {
+            have_inverse = false;
+          }
+        }
+        X.col(j) = x;
+      };
       for (const Index i : free) {
         const Eigen::MatrixXcd& Si = S[static_cast<std::size_t>(i)];
-        const Eigen::VectorXcd y = orthogonal_to_others(X, i);
-        const Eigen::VectorXcd x = is_real(lambda(i)) ? best_real_direction(Si, y)
-                                                      : Eigen::VectorXcd(Si * (Si.adjoint() * y));
-        if (x.norm() > 1e-12) set_column(i, x);
+        const Eigen::VectorXcd y =
+            have_inverse ? Eigen::VectorXcd(Xinv.row(i).adjoint()) : orthogonal_to_others(X, i);
+        Eigen::VectorXcd x = is_real(lambda(i)) ? best_real_direction(Si, y)
+                                                : Eigen::VectorXcd(Si * (Si.adjoint() * y));
+        if (!(x.norm() > 1e-12 * y.norm())) continue;
+        x.normalize();
+        replace_column(i, x);
+        const Index p = partner[static_cast<std::size_t>(i)];
+        if (p != kNone) replace_column(p, x.conjugate());
       }
       result.iterations = sweep;
       const double new_log_det = log_abs_det(X);
@@ -328,7 +350,7 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
     X = best_X;
   }
 
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(X).singularValues();
+  const Eigen::VectorXd sv = Eigen::BDCSVD<Eigen::MatrixXcd>(X).singularValues();
   result.eigenvector_condition = sv(0) / sv(n - 1);
   if (!(sv(n - 1) > 0.0) || !std::isfinite(result.eigenvector_condition)) {
     throw DesignError("place: no independent closed-loop eigenvectors exist for the poles " +

@@ -12,7 +12,8 @@ namespace smc::linalg {
 Eigen::MatrixXd ctrb(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
 
 /// Eigenvalues λ of A with rank [A − λI, B] < n by the PBH test (smallest singular value of
-/// [A − λI, B] below tol·‖[A B]‖, default tol = 1e-10). Empty when (A, B) is controllable.
+/// [A − λI, B] below tol·‖[A B]‖, default tol = 1e-10), each distinct mode once. Empty when
+/// (A, B) is controllable. Defective (Jordan) modes split by about ε^(1/k) and may be missed.
 /// @throws InvalidArgument for sizes or non-finite entries.
 std::vector<std::complex<double>> uncontrollable_modes(const Eigen::MatrixXd& A,
                                                        const Eigen::MatrixXd& B,

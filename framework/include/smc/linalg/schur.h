@@ -20,7 +20,8 @@ struct OrderedSchur {
 OrderedSchur ordered_schur(const Eigen::MatrixXd& M,
                            const std::function<bool(std::complex<double>)>& select);
 
-/// Sorts eigenvalues by real part, then imaginary part (for reports and comparisons).
+/// Sorts eigenvalues by ascending real part, then descending imaginary part (a + bi before
+/// a − bi), for reports and comparisons.
 Eigen::VectorXcd sorted_by_real_part(const Eigen::VectorXcd& values);
 
 }  // namespace smc::linalg
