@@ -40,6 +40,11 @@ add_library(smc_warnings INTERFACE)
 target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Werror
   # GCC 12 reports false -Wrestrict on std::string concatenation (GCC bug 105651).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
+if(SMC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Sanitizer instrumentation makes GCC's flow analysis report false "may be used
+  # uninitialized" on std::variant and Eigen storage; the sanitizers check that for real.
+  target_compile_options(smc_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
 
 include(cmake/SmcPlugin.cmake)
 
