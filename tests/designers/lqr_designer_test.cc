@@ -18,7 +18,9 @@
 #include <smc/error.h>
 #include <smc/linalg/lyap.h>
 #include <smc/linalg/regular_form.h>
+#include <support/expect.h>
 #include <support/json_matrix.h>
+#include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -32,28 +34,12 @@
 namespace smc {
 namespace {
 
+using test::message_of;
+using test::randn;
+
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kC = 1.0;
 constexpr double kNewtonStop = 1e-13;
-
-Eigen::MatrixXd randn(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> dist(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
-  }
-  return M;
-}
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
 
 double diagnostic(const Surface& s, const std::string& name) {
   for (const auto& [key, value] : s.diagnostics) {

@@ -5,6 +5,8 @@
 
 #include <smc/designers/pole_placement.h>
 #include <smc/error.h>
+#include <support/expect.h>
+#include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
@@ -18,6 +20,9 @@
 
 namespace {
 
+using test::message_of;
+using test::randn;
+
 using Complex = std::complex<double>;
 using Eigen::Index;
 using smc::DesignError;
@@ -27,22 +32,15 @@ using smc::Surface;
 using smc::linalg::RegularForm;
 using ::testing::HasSubstr;
 
-Eigen::MatrixXd random_matrix(std::mt19937& gen, Index rows, Index cols) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (Index k = 0; k < M.size(); ++k) M.data()[k] = normal(gen);
-  return M;
-}
-
 // A regular form with the given orthogonal T and random blocks; B2 upper triangular.
 RegularForm make_form(std::mt19937& gen, Index n, Index m, const Eigen::MatrixXd& T) {
   RegularForm rf;
   rf.T = T;
-  rf.A11 = random_matrix(gen, n - m, n - m);
-  rf.A12 = random_matrix(gen, n - m, m);
-  rf.A21 = random_matrix(gen, m, n - m);
-  rf.A22 = random_matrix(gen, m, m);
-  rf.B2 = random_matrix(gen, m, m).triangularView<Eigen::Upper>();
+  rf.A11 = randn(gen, n - m, n - m);
+  rf.A12 = randn(gen, n - m, m);
+  rf.A21 = randn(gen, m, n - m);
+  rf.A22 = randn(gen, m, m);
+  rf.B2 = randn(gen, m, m).triangularView<Eigen::Upper>();
   rf.B2.diagonal().array() += 3.0;  // safely nonsingular
   return rf;
 }
@@ -74,15 +72,6 @@ std::optional<double> diagnostic(const Surface& s, const std::string& name) {
     if (key == name) return value;
   }
   return std::nullopt;
-}
-
-std::string what_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
 }
 
 // The invariants of any pole-placement surface: the sliding poles, computed here from A11 − A12 K,
@@ -138,7 +127,7 @@ TEST(PolePlacementDesignerTest, RotatedCoordinatesKeepGBEqualB2) {
     const Index n = size.n;
     const Index m = size.m;
     const Eigen::MatrixXd T =
-        Eigen::HouseholderQR<Eigen::MatrixXd>(random_matrix(gen, n, n)).householderQ();
+        Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, n, n)).householderQ();
     const RegularForm rf = make_form(gen, n, m, T);
     Eigen::VectorXcd poles(n - m);
     for (Index k = 0; k < n - m; ++k) poles(k) = -1.0 - 0.7 * static_cast<double>(k);
@@ -159,7 +148,7 @@ TEST(PolePlacementDesignerTest, RepeatedSlidingPoleUpToRankA12) {
 TEST(PolePlacementDesignerTest, RankDeficientA12IsPlacedInItsRange) {
   std::mt19937 gen(4);
   RegularForm rf = make_form(gen, 6, 2);
-  rf.A12 = random_matrix(gen, 4, 1) * random_matrix(gen, 1, 2);
+  rf.A12 = randn(gen, 4, 1) * randn(gen, 1, 2);
   Eigen::VectorXcd poles(4);
   poles << -1.0, -2.0, Complex(-1.5, 0.5), Complex(-1.5, -0.5);
   const Surface s = PolePlacementDesigner(poles).design(rf);
@@ -174,7 +163,7 @@ TEST(PolePlacementDesignerTest, RankDeficientA12IsPlacedInItsRange) {
   // With one virtual input a sliding pole may not repeat.
   Eigen::VectorXcd repeated = poles;
   repeated(1) = -1.0;
-  EXPECT_THAT(what_of([&] { PolePlacementDesigner(repeated).design(rf); }),
+  EXPECT_THAT(message_of([&] { PolePlacementDesigner(repeated).design(rf); }),
               HasSubstr("rank A12 = 1"));
 }
 
@@ -182,15 +171,15 @@ TEST(PolePlacementDesignerTest, ConstructorRejectsBadPoles) {
   Eigen::VectorXcd poles(2);
   poles << -1.0, std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(PolePlacementDesigner{poles}, InvalidArgument);
-  EXPECT_THAT(what_of([&] { PolePlacementDesigner{poles}; }), HasSubstr("NaN or infinite"));
+  EXPECT_THAT(message_of([&] { PolePlacementDesigner{poles}; }), HasSubstr("NaN or infinite"));
   poles << Complex(-1, 1), Complex(-1, 2);
-  EXPECT_THAT(what_of([&] { PolePlacementDesigner{poles}; }),
+  EXPECT_THAT(message_of([&] { PolePlacementDesigner{poles}; }),
               HasSubstr("pole -1+1i has no conjugate partner -1-1i"));
   poles << -1.0, 0.0;
-  EXPECT_THAT(what_of([&] { PolePlacementDesigner{poles}; }),
+  EXPECT_THAT(message_of([&] { PolePlacementDesigner{poles}; }),
               HasSubstr("pole 0 is not in the open left half plane"));
   poles << Complex(0.5, 1), Complex(0.5, -1);
-  EXPECT_THAT(what_of([&] { PolePlacementDesigner{poles}; }), HasSubstr("open left half plane"));
+  EXPECT_THAT(message_of([&] { PolePlacementDesigner{poles}; }), HasSubstr("open left half plane"));
 }
 
 TEST(PolePlacementDesignerTest, DesignRejectsWrongPoleCount) {
@@ -199,7 +188,7 @@ TEST(PolePlacementDesignerTest, DesignRejectsWrongPoleCount) {
   Eigen::VectorXcd poles(2);
   poles << -1.0, -2.0;
   EXPECT_THROW(PolePlacementDesigner(poles).design(rf), InvalidArgument);
-  EXPECT_THAT(what_of([&] { PolePlacementDesigner(poles).design(rf); }),
+  EXPECT_THAT(message_of([&] { PolePlacementDesigner(poles).design(rf); }),
               HasSubstr("n - m = 3 sliding poles"));
 }
 
@@ -214,7 +203,7 @@ TEST(PolePlacementDesignerTest, UncontrollableReducedPairThrowsDesignError) {
   Eigen::VectorXcd poles(3);
   poles << -1.0, -2.0, -3.0;
   EXPECT_THROW(PolePlacementDesigner(poles).design(rf), DesignError);
-  EXPECT_THAT(what_of([&] { PolePlacementDesigner(poles).design(rf); }), HasSubstr("-0.25"));
+  EXPECT_THAT(message_of([&] { PolePlacementDesigner(poles).design(rf); }), HasSubstr("-0.25"));
 }
 
 TEST(PolePlacementDesignerTest, ZeroA12ThrowsDesignError) {

@@ -9,6 +9,7 @@
 #include <smc/feedforward.h>
 #include <smc/linalg/care.h>
 #include <support/json_matrix.h>
+#include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -21,14 +22,7 @@
 namespace smc {
 namespace {
 
-Eigen::MatrixXd randn(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> dist(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
-  }
-  return M;
-}
+using test::randn;
 
 // A stabilizing linear law u = L x (LQR with identity weights).
 Eigen::MatrixXd stabilizing_L(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {

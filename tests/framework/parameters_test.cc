@@ -6,6 +6,7 @@
 #include <smc/error.h>
 #include <smc/nearest.h>
 #include <smc/parameters.h>
+#include <support/expect.h>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -16,15 +17,7 @@
 namespace smc {
 namespace {
 
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
+using test::message_of;
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;

@@ -7,6 +7,8 @@
 
 #include <smc/error.h>
 #include <smc/uncertainty.h>
+#include <support/expect.h>
+#include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <cmath>
@@ -17,14 +19,8 @@
 namespace smc {
 namespace {
 
-Eigen::MatrixXd randn(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> dist(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
-  }
-  return M;
-}
+using test::message_of;
+using test::randn;
 
 // ‖M‖₂ = √λmax(MᵀM).
 double norm2(const Eigen::MatrixXd& M) {
@@ -41,16 +37,6 @@ Eigen::MatrixXd complement_projector(const Eigen::MatrixXd& B) {
       Eigen::HouseholderQR<Eigen::MatrixXd>(B).householderQ() * Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd Q1 = Q.leftCols(B.cols());
   return Eigen::MatrixXd::Identity(n, n) - Q1 * Q1.transpose();
-}
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
 }
 
 TEST(Match, MatchedPerturbationRecoversD) {

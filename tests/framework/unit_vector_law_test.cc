@@ -12,6 +12,8 @@
 #include <smc/error.h>
 #include <smc/linalg/regular_form.h>
 #include <smc/unit_vector_law.h>
+#include <support/expect.h>
+#include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -25,17 +27,11 @@
 namespace smc {
 namespace {
 
+using test::message_of;
+using test::randn;
+
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kC = 2.0;
-
-Eigen::MatrixXd randn(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> dist(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
-  }
-  return M;
-}
 
 struct Built {
   linalg::RegularForm rf;
@@ -95,16 +91,6 @@ double multiset_distance(std::vector<std::complex<double>> a, std::vector<std::c
 std::vector<std::complex<double>> eig(const Eigen::MatrixXd& M) {
   const Eigen::VectorXcd e = M.eigenvalues();
   return std::vector<std::complex<double>>(e.data(), e.data() + e.size());
-}
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
 }
 
 struct Worst {

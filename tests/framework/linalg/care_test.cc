@@ -15,7 +15,9 @@
 
 #include <smc/error.h>
 #include <smc/linalg/care.h>
+#include <support/expect.h>
 #include <support/json_matrix.h>
+#include <support/random.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -28,6 +30,9 @@
 namespace smc::linalg {
 namespace {
 
+using test::message_of;
+using test::randn;
+
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kResidualC = 1.0;
 constexpr double kDefaultTolerance = 1e-13;  // CareOptions{}.residual_tolerance
@@ -36,15 +41,6 @@ CareOptions refine_to_floor() {
   CareOptions o;
   o.residual_tolerance = 0.0;
   return o;
-}
-
-Eigen::MatrixXd randn(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> dist(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
-  }
-  return M;
 }
 
 // Recomputed from the definition in care.h, without calling care_residual().
@@ -338,16 +334,6 @@ TEST(Care, OptimalCostIsBelowThatOfAnotherStabilizingGain) {
 }
 
 // ---- errors ----
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
 
 TEST(CareErrors, UnstabilizablePair) {
   // Mode +1.5 is decoupled and its input row is zero.

@@ -6,6 +6,8 @@
 #include <smc/error.h>
 #include <smc/linalg/ctrb.h>
 #include <smc/linalg/pinv.h>
+#include <support/expect.h>
+#include <support/random.h>
 #include <Eigen/QR>
 #include <algorithm>
 #include <complex>
@@ -17,6 +19,9 @@
 
 namespace {
 
+using test::message_of;
+using test::randn;
+
 using Complex = std::complex<double>;
 using Eigen::Index;
 using smc::InvalidArgument;
@@ -26,15 +31,8 @@ using smc::linalg::is_stabilizable;
 using smc::linalg::uncontrollable_modes;
 using ::testing::HasSubstr;
 
-Eigen::MatrixXd random_matrix(std::mt19937& gen, Index rows, Index cols) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (Index k = 0; k < M.size(); ++k) M.data()[k] = normal(gen);
-  return M;
-}
-
 Eigen::MatrixXd random_orthogonal(std::mt19937& gen, Index n) {
-  return Eigen::HouseholderQR<Eigen::MatrixXd>(random_matrix(gen, n, n)).householderQ();
+  return Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, n, n)).householderQ();
 }
 
 // (A, B) = Q (blockdiag(A1, A2), [B1; 0]) Qᵀ: the modes of A2 are uncontrollable.
@@ -45,11 +43,11 @@ struct HiddenModes {
 HiddenModes hide(std::mt19937& gen, const Eigen::MatrixXd& A2, Index n1, Index m) {
   const Index n = n1 + A2.rows();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-  A.topLeftCorner(n1, n1) = random_matrix(gen, n1, n1);
+  A.topLeftCorner(n1, n1) = randn(gen, n1, n1);
   A.bottomRightCorner(A2.rows(), A2.rows()) = A2;
-  A.topRightCorner(n1, A2.rows()) = random_matrix(gen, n1, A2.rows());  // coupling into A1
+  A.topRightCorner(n1, A2.rows()) = randn(gen, n1, A2.rows());  // coupling into A1
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, m);
-  B.topRows(n1) = random_matrix(gen, n1, m);
+  B.topRows(n1) = randn(gen, n1, m);
   const Eigen::MatrixXd Q = random_orthogonal(gen, n);
   return {Q * A * Q.transpose(), Q * B};
 }
@@ -60,19 +58,10 @@ bool contains(const std::vector<Complex>& modes, Complex z, double tol) {
   });
 }
 
-std::string what_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
-
 TEST(CtrbTest, KalmanMatrixHasBlocksAkB) {
   std::mt19937 gen(1);
-  const Eigen::MatrixXd A = random_matrix(gen, 5, 5);
-  const Eigen::MatrixXd B = random_matrix(gen, 5, 2);
+  const Eigen::MatrixXd A = randn(gen, 5, 5);
+  const Eigen::MatrixXd B = randn(gen, 5, 2);
   const Eigen::MatrixXd C = ctrb(A, B);
   ASSERT_EQ(C.rows(), 5);
   ASSERT_EQ(C.cols(), 10);
@@ -135,8 +124,8 @@ TEST(CtrbTest, RandomPairsAreControllable) {
   for (const Index n : {1, 2, 5, 10, 30}) {
     for (const Index m : {1, 2, 4}) {
       std::mt19937 gen(static_cast<unsigned>(10 * n + m));
-      const Eigen::MatrixXd A = random_matrix(gen, n, n);
-      const Eigen::MatrixXd B = random_matrix(gen, n, m);
+      const Eigen::MatrixXd A = randn(gen, n, n);
+      const Eigen::MatrixXd B = randn(gen, n, m);
       EXPECT_TRUE(uncontrollable_modes(A, B).empty()) << "n = " << n << ", m = " << m;
       EXPECT_TRUE(is_controllable(A, B));
       EXPECT_TRUE(is_stabilizable(A, B));
@@ -157,14 +146,14 @@ TEST(CtrbTest, RejectsMalformedArguments) {
   const Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(3, 1);
   EXPECT_THROW(uncontrollable_modes(Eigen::MatrixXd::Ones(3, 2), B), InvalidArgument);
-  EXPECT_THAT(what_of([&] { uncontrollable_modes(Eigen::MatrixXd::Ones(3, 2), B); }),
+  EXPECT_THAT(message_of([&] { uncontrollable_modes(Eigen::MatrixXd::Ones(3, 2), B); }),
               HasSubstr("A must be square"));
-  EXPECT_THAT(what_of([&] { ctrb(A, Eigen::MatrixXd::Ones(2, 1)); }),
+  EXPECT_THAT(message_of([&] { ctrb(A, Eigen::MatrixXd::Ones(2, 1)); }),
               HasSubstr("B must have 3 rows"));
   Eigen::MatrixXd bad = A;
   bad(0, 2) = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(what_of([&] { is_controllable(bad, B); }), HasSubstr("NaN or infinite"));
-  EXPECT_THAT(what_of([&] { uncontrollable_modes(A, B, -1.0); }), HasSubstr("tol"));
+  EXPECT_THAT(message_of([&] { is_controllable(bad, B); }), HasSubstr("NaN or infinite"));
+  EXPECT_THAT(message_of([&] { uncontrollable_modes(A, B, -1.0); }), HasSubstr("tol"));
 }
 
 }  // namespace

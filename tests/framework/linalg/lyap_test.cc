@@ -12,6 +12,8 @@
 
 #include <smc/error.h>
 #include <smc/linalg/lyap.h>
+#include <support/expect.h>
+#include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -23,17 +25,11 @@
 namespace smc::linalg {
 namespace {
 
+using test::message_of;
+using test::randn;
+
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kResidualC = 1.0;
-
-Eigen::MatrixXd randn(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> dist(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
-  }
-  return M;
-}
 
 // Random Hurwitz matrix: a non-normal random matrix shifted so max Re λ = −margin.
 Eigen::MatrixXd random_hurwitz(std::mt19937& gen, Eigen::Index n, double margin = 0.5) {
@@ -88,16 +84,6 @@ double sylvester_res(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
 
 double min_eig(const Eigen::MatrixXd& S) {
   return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S).eigenvalues().minCoeff();
-}
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
 }
 
 TEST(Lyap, RandomHurwitzResidualSymmetryAndDefiniteness) {

@@ -5,6 +5,7 @@
 
 #include <smc/error.h>
 #include <smc/linalg/pinv.h>
+#include <support/random.h>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -14,22 +15,17 @@
 
 namespace {
 
+using test::randn;
+
 using Eigen::Index;
 using smc::InvalidArgument;
 using smc::linalg::pinv;
 using smc::linalg::rank;
 using ::testing::HasSubstr;
 
-Eigen::MatrixXd random_matrix(std::mt19937& gen, Index rows, Index cols) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (Index k = 0; k < M.size(); ++k) M.data()[k] = normal(gen);
-  return M;
-}
-
 // Random rows×cols matrix of rank r (a product of Gaussian factors).
 Eigen::MatrixXd random_of_rank(std::mt19937& gen, Index rows, Index cols, Index r) {
-  return random_matrix(gen, rows, r) * random_matrix(gen, r, cols);
+  return randn(gen, rows, r) * randn(gen, r, cols);
 }
 
 // M X M = M, X M X = X, (M X)ᵀ = M X, (X M)ᵀ = X M. Gaussian factors keep the nonzero singular
@@ -56,7 +52,7 @@ TEST(PinvTest, PenroseIdentitiesFullRank) {
   for (const Shape s : {Shape{1, 1}, Shape{5, 5}, Shape{8, 3}, Shape{3, 8}, Shape{40, 17}}) {
     SCOPED_TRACE(std::to_string(s.rows) + "x" + std::to_string(s.cols));
     std::mt19937 gen(static_cast<unsigned>(s.rows * 100 + s.cols));
-    const Eigen::MatrixXd M = random_matrix(gen, s.rows, s.cols);
+    const Eigen::MatrixXd M = randn(gen, s.rows, s.cols);
     const Eigen::MatrixXd X = pinv(M);
     expect_penrose(M, X);
     EXPECT_EQ(rank(M), std::min(s.rows, s.cols));
@@ -65,7 +61,7 @@ TEST(PinvTest, PenroseIdentitiesFullRank) {
 
 TEST(PinvTest, SquareNonsingularIsTheInverse) {
   std::mt19937 gen(7);
-  const Eigen::MatrixXd M = random_matrix(gen, 6, 6);
+  const Eigen::MatrixXd M = randn(gen, 6, 6);
   EXPECT_LE((pinv(M) * M - Eigen::MatrixXd::Identity(6, 6)).norm(), 1e-10);
 }
 
@@ -83,7 +79,7 @@ TEST(PinvTest, PenroseIdentitiesRankDeficient) {
     EXPECT_EQ(rank(M), c.r);
     EXPECT_EQ(rank(X), c.r);
     // The least-squares solution of minimum norm lies in the row space of M.
-    const Eigen::VectorXd b = random_matrix(gen, c.rows, 1);
+    const Eigen::VectorXd b = randn(gen, c.rows, 1);
     const Eigen::VectorXd x = X * b;
     EXPECT_LE((M.transpose() * (M * x - b)).norm(), 1e-10 * M.norm() * M.norm() * x.norm());
   }
@@ -101,10 +97,8 @@ TEST(PinvTest, ZeroAndEmptyMatrices) {
 
 TEST(PinvTest, ThresholdDecidesTheRank) {
   std::mt19937 gen(3);
-  const Eigen::MatrixXd U =
-      Eigen::HouseholderQR<Eigen::MatrixXd>(random_matrix(gen, 4, 4)).householderQ();
-  const Eigen::MatrixXd V =
-      Eigen::HouseholderQR<Eigen::MatrixXd>(random_matrix(gen, 3, 3)).householderQ();
+  const Eigen::MatrixXd U = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, 4, 4)).householderQ();
+  const Eigen::MatrixXd V = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, 3, 3)).householderQ();
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(4, 3);
   S.diagonal() << 2.0, 1.0, 1e-9;
   const Eigen::MatrixXd M = U * S * V.transpose();

@@ -16,6 +16,8 @@
 #include <smc/error.h>
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/place.h>
+#include <support/expect.h>
+#include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -34,6 +36,9 @@
 
 namespace {
 
+using test::message_of;
+using test::randn;
+
 using Complex = std::complex<double>;
 using Eigen::Index;
 using smc::DesignError;
@@ -42,13 +47,6 @@ using smc::linalg::place;
 using smc::linalg::PlaceOptions;
 using smc::linalg::PlaceResult;
 using ::testing::HasSubstr;
-
-Eigen::MatrixXd random_matrix(std::mt19937& gen, Index rows, Index cols) {
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd M(rows, cols);
-  for (Index k = 0; k < M.size(); ++k) M.data()[k] = normal(gen);
-  return M;
-}
 
 // n poles in the box [−box, −0.5] × [−box, box], pairwise at least `separation` apart (a pair
 // also from its own conjugate), complex ones in exact conjugate pairs.
@@ -128,15 +126,6 @@ std::string scientific(double x) {
   return out.str();
 }
 
-std::string what_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
-
 TEST(PlaceTest, RandomMultiInputModerateSizes) {
   struct Size {
     Index n, m;
@@ -148,8 +137,8 @@ TEST(PlaceTest, RandomMultiInputModerateSizes) {
       SCOPED_TRACE("n = " + std::to_string(size.n) + ", m = " + std::to_string(size.m) +
                    ", seed = " + std::to_string(seed));
       std::mt19937 gen(seed * 7919u + static_cast<unsigned>(size.n * 31 + size.m));
-      const Eigen::MatrixXd A = random_matrix(gen, size.n, size.n);
-      const Eigen::MatrixXd B = random_matrix(gen, size.n, size.m);
+      const Eigen::MatrixXd A = randn(gen, size.n, size.n);
+      const Eigen::MatrixXd B = randn(gen, size.n, size.m);
       // Seed 3: real poles only, on a segment long enough to keep them 0.5 apart.
       const bool mixed = seed != 3;
       const double box = mixed ? 8.0 : std::max(8.0, static_cast<double>(size.n));
@@ -169,8 +158,8 @@ TEST(PlaceTest, RandomSixtyStatesSixInputs) {
   for (unsigned seed = 1; seed <= 3; ++seed) {
     SCOPED_TRACE("seed = " + std::to_string(seed));
     std::mt19937 gen(seed);
-    const Eigen::MatrixXd A = random_matrix(gen, 60, 60);
-    const Eigen::MatrixXd B = random_matrix(gen, 60, 6);
+    const Eigen::MatrixXd A = randn(gen, 60, 60);
+    const Eigen::MatrixXd B = randn(gen, 60, 6);
     const Eigen::VectorXcd poles = random_poles(gen, 60, 10.0, 0.5);
     const PlaceResult result = place(A, B, poles);
     expect_placed(A, B, poles, result, 1e-7);
@@ -184,8 +173,8 @@ TEST(PlaceTest, SingleInputHasNoIterations) {
     for (unsigned seed = 1; seed <= 5; ++seed) {
       SCOPED_TRACE("n = " + std::to_string(n) + ", seed = " + std::to_string(seed));
       std::mt19937 gen(100u * seed + static_cast<unsigned>(n));
-      const Eigen::MatrixXd A = random_matrix(gen, n, n);
-      const Eigen::MatrixXd b = random_matrix(gen, n, 1);
+      const Eigen::MatrixXd A = randn(gen, n, n);
+      const Eigen::MatrixXd b = randn(gen, n, 1);
       const Eigen::VectorXcd poles = random_poles(gen, n, 4.0, 0.5);
       const PlaceResult result = place(A, b, poles);
       expect_placed(A, b, poles, result, 1e-7);
@@ -198,8 +187,8 @@ TEST(PlaceTest, SingleInputHasNoIterations) {
 TEST(PlaceTest, SingleInputMatchesAckermann) {
   for (const Index n : {2, 3, 4}) {
     std::mt19937 gen(7u + static_cast<unsigned>(n));
-    const Eigen::MatrixXd A = random_matrix(gen, n, n);
-    const Eigen::MatrixXd b = random_matrix(gen, n, 1);
+    const Eigen::MatrixXd A = randn(gen, n, n);
+    const Eigen::MatrixXd b = randn(gen, n, 1);
     const Eigen::VectorXcd poles = random_poles(gen, n, 3.0, 0.5);
     Eigen::MatrixXd C(n, n);
     C.col(0) = b;
@@ -233,8 +222,8 @@ TEST(PlaceTest, RepeatedPolesUpToRankBAreSemisimple) {
     SCOPED_TRACE("case " + std::to_string(c));
     const Case& test = cases[c];
     std::mt19937 gen(static_cast<unsigned>(c) + 11u);
-    const Eigen::MatrixXd A = random_matrix(gen, test.n, test.n);
-    const Eigen::MatrixXd B = random_matrix(gen, test.n, test.m);
+    const Eigen::MatrixXd A = randn(gen, test.n, test.n);
+    const Eigen::MatrixXd B = randn(gen, test.n, test.m);
     Eigen::VectorXcd poles(test.n);
     Index k = 0;
     for (const auto& [p, count] : test.poles) {
@@ -257,8 +246,8 @@ TEST(PlaceTest, RepeatedPolesUpToRankBAreSemisimple) {
 // B of rank 2 with 4 columns: place works in the range of B and K lies in the row space of B.
 TEST(PlaceTest, RankDeficientB) {
   std::mt19937 gen(5);
-  const Eigen::MatrixXd A = random_matrix(gen, 8, 8);
-  const Eigen::MatrixXd B = random_matrix(gen, 8, 2) * random_matrix(gen, 2, 4);
+  const Eigen::MatrixXd A = randn(gen, 8, 8);
+  const Eigen::MatrixXd B = randn(gen, 8, 2) * randn(gen, 2, 4);
   ASSERT_EQ(smc::linalg::rank(B), 2);
   Eigen::VectorXcd poles(8);  // a double pole is allowed with rank B = 2
   poles << -1.5, -1.5, -2.0, -3.0, Complex(-1, 1), Complex(-1, -1), Complex(-4, 2), Complex(-4, -2);
@@ -269,7 +258,7 @@ TEST(PlaceTest, RankDeficientB) {
 
   Eigen::VectorXcd triple = poles;
   triple(2) = -1.5;
-  EXPECT_THAT(what_of([&] { place(A, B, triple); }),
+  EXPECT_THAT(message_of([&] { place(A, B, triple); }),
               HasSubstr("is requested 3 times but rank(B) = 2"));
 }
 
@@ -318,8 +307,8 @@ TEST(PlaceTest, EdwardsSpurgeonPlants) {
 
 TEST(PlaceTest, ZeroIterationsStillPlaces) {
   std::mt19937 gen(3);
-  const Eigen::MatrixXd A = random_matrix(gen, 10, 10);
-  const Eigen::MatrixXd B = random_matrix(gen, 10, 3);
+  const Eigen::MatrixXd A = randn(gen, 10, 10);
+  const Eigen::MatrixXd B = randn(gen, 10, 3);
   const Eigen::VectorXcd poles = random_poles(gen, 10, 5.0, 0.5);
   PlaceOptions options;
   options.max_iterations = 0;
@@ -330,8 +319,8 @@ TEST(PlaceTest, ZeroIterationsStillPlaces) {
 
 TEST(PlaceTest, NearlyConjugatePairIsCompletedExactly) {
   std::mt19937 gen(9);
-  const Eigen::MatrixXd A = random_matrix(gen, 3, 3);
-  const Eigen::MatrixXd B = random_matrix(gen, 3, 1);
+  const Eigen::MatrixXd A = randn(gen, 3, 3);
+  const Eigen::MatrixXd B = randn(gen, 3, 1);
   Eigen::VectorXcd poles(3);
   poles << Complex(-1, 2), Complex(-1 + 1e-13, -2 - 1e-13), Complex(-3, 1e-14);
   const PlaceResult result = place(A, B, poles);
@@ -348,46 +337,46 @@ TEST(PlaceTest, RejectsMalformedArguments) {
   const Eigen::VectorXcd poles =
       Eigen::VectorXcd::Constant(3, -1.0) - Eigen::VectorXcd::LinSpaced(3, 0.0, 2.0);
   EXPECT_THROW(place(Eigen::MatrixXd::Random(3, 2), B, poles), InvalidArgument);
-  EXPECT_THAT(what_of([&] { place(Eigen::MatrixXd::Random(3, 2), B, poles); }),
+  EXPECT_THAT(message_of([&] { place(Eigen::MatrixXd::Random(3, 2), B, poles); }),
               HasSubstr("A must be square"));
-  EXPECT_THAT(what_of([&] { place(A, Eigen::MatrixXd::Random(4, 2), poles); }),
+  EXPECT_THAT(message_of([&] { place(A, Eigen::MatrixXd::Random(4, 2), poles); }),
               HasSubstr("B must have 3 rows"));
-  EXPECT_THAT(what_of([&] { place(A, B, poles.head(2)); }), HasSubstr("expected 3 poles"));
+  EXPECT_THAT(message_of([&] { place(A, B, poles.head(2)); }), HasSubstr("expected 3 poles"));
   Eigen::MatrixXd bad = A;
   bad(1, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(what_of([&] { place(bad, B, poles); }), HasSubstr("NaN"));
+  EXPECT_THAT(message_of([&] { place(bad, B, poles); }), HasSubstr("NaN"));
   Eigen::VectorXcd bad_poles = poles;
   bad_poles(0) = std::numeric_limits<double>::infinity();
-  EXPECT_THAT(what_of([&] { place(A, B, bad_poles); }), HasSubstr("pole is NaN or infinite"));
+  EXPECT_THAT(message_of([&] { place(A, B, bad_poles); }), HasSubstr("pole is NaN or infinite"));
   PlaceOptions options;
   options.max_iterations = -1;
-  EXPECT_THAT(what_of([&] { place(A, B, poles, options); }), HasSubstr("max_iterations"));
+  EXPECT_THAT(message_of([&] { place(A, B, poles, options); }), HasSubstr("max_iterations"));
   options = PlaceOptions{};
   options.rtol = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THAT(what_of([&] { place(A, B, poles, options); }), HasSubstr("rtol"));
+  EXPECT_THAT(message_of([&] { place(A, B, poles, options); }), HasSubstr("rtol"));
 }
 
 TEST(PlaceTest, RejectsUnpairedComplexPole) {
   std::mt19937 gen(2);
-  const Eigen::MatrixXd A = random_matrix(gen, 3, 3);
-  const Eigen::MatrixXd B = random_matrix(gen, 3, 2);
+  const Eigen::MatrixXd A = randn(gen, 3, 3);
+  const Eigen::MatrixXd B = randn(gen, 3, 2);
   Eigen::VectorXcd poles(3);
   poles << Complex(-1, 2), Complex(-1, -2.5), -3.0;
   EXPECT_THROW(place(A, B, poles), InvalidArgument);
-  EXPECT_THAT(what_of([&] { place(A, B, poles); }),
+  EXPECT_THAT(message_of([&] { place(A, B, poles); }),
               HasSubstr("pole -1+2i has no conjugate partner -1-2i"));
   poles << Complex(-1, 2), Complex(-1, 2), -3.0;
-  EXPECT_THAT(what_of([&] { place(A, B, poles); }), HasSubstr("no conjugate partner"));
+  EXPECT_THAT(message_of([&] { place(A, B, poles); }), HasSubstr("no conjugate partner"));
 }
 
 TEST(PlaceTest, RejectsMultiplicityAboveRankB) {
   std::mt19937 gen(4);
-  const Eigen::MatrixXd A = random_matrix(gen, 4, 4);
-  const Eigen::MatrixXd b = random_matrix(gen, 4, 1);
+  const Eigen::MatrixXd A = randn(gen, 4, 4);
+  const Eigen::MatrixXd b = randn(gen, 4, 1);
   Eigen::VectorXcd poles(4);
   poles << -1.0, -1.0, -2.0, -3.0;
   EXPECT_THROW(place(A, b, poles), InvalidArgument);
-  EXPECT_THAT(what_of([&] { place(A, b, poles); }),
+  EXPECT_THAT(message_of([&] { place(A, b, poles); }),
               HasSubstr("pole -1 is requested 2 times but rank(B) = 1"));
 }
 
@@ -395,18 +384,17 @@ TEST(PlaceTest, UncontrollablePairThrowsDesignErrorNamingTheMode) {
   // A decoupled mode at 7.25 that B does not reach, hidden by an orthogonal change of basis.
   std::mt19937 gen(6);
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(4, 4);
-  A.topLeftCorner(3, 3) = random_matrix(gen, 3, 3);
+  A.topLeftCorner(3, 3) = randn(gen, 3, 3);
   A(3, 3) = 7.25;
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(4, 2);
-  B.topRows(3) = random_matrix(gen, 3, 2);
-  const Eigen::MatrixXd Q =
-      Eigen::HouseholderQR<Eigen::MatrixXd>(random_matrix(gen, 4, 4)).householderQ();
+  B.topRows(3) = randn(gen, 3, 2);
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, 4, 4)).householderQ();
   const Eigen::MatrixXd At = Q * A * Q.transpose();
   const Eigen::MatrixXd Bt = Q * B;
   Eigen::VectorXcd poles(4);
   poles << -1.0, -2.0, -3.0, -4.0;
   EXPECT_THROW(place(At, Bt, poles), DesignError);
-  const std::string message = what_of([&] { place(At, Bt, poles); });
+  const std::string message = message_of([&] { place(At, Bt, poles); });
   EXPECT_THAT(message, HasSubstr("not controllable"));
   EXPECT_THAT(message, HasSubstr("[7.25]"));
 }
@@ -415,12 +403,12 @@ TEST(PlaceTest, UncontrollablePairThrowsDesignErrorNamingTheMode) {
 // block, whose eigenvalues no floating-point method resolves to better than ≈ ε^(1/4).
 TEST(PlaceTest, InaccuratePlacementThrowsDesignError) {
   std::mt19937 gen(8);
-  const Eigen::MatrixXd A = random_matrix(gen, 4, 4);
-  const Eigen::MatrixXd b = random_matrix(gen, 4, 1);
+  const Eigen::MatrixXd A = randn(gen, 4, 4);
+  const Eigen::MatrixXd b = randn(gen, 4, 1);
   Eigen::VectorXcd poles(4);
   poles << -1.0, -1.0 - 1e-7, -1.0 - 2e-7, -1.0 - 3e-7;
   EXPECT_THROW(place(A, b, poles), DesignError);
-  const std::string message = what_of([&] { place(A, b, poles); });
+  const std::string message = message_of([&] { place(A, b, poles); });
   EXPECT_THAT(message, HasSubstr("could not be placed accurately"));
   EXPECT_THAT(message, HasSubstr("requested [-1, -1, -1, -1]"));
   EXPECT_THAT(message, HasSubstr("achieved ["));

@@ -12,7 +12,9 @@
 
 #include <smc/error.h>
 #include <smc/linalg/regular_form.h>
+#include <support/expect.h>
 #include <support/json_matrix.h>
+#include <support/random.h>
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -24,27 +26,11 @@
 namespace smc::linalg {
 namespace {
 
+using test::message_of;
+using test::randn;
+
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kC = 10.0;
-
-Eigen::MatrixXd randn(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> dist(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
-  }
-  return M;
-}
-
-template <typename F>
-std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
 
 struct Worst {
   double orthogonality = 0, top_block = 0, reassembly = 0;

@@ -10,6 +10,7 @@
 
 #include <smc/error.h>
 #include <smc/linalg/schur.h>
+#include <support/random.h>
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
@@ -22,18 +23,11 @@
 namespace smc::linalg {
 namespace {
 
+using test::randn;
+
 using Complex = std::complex<double>;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kC = 10.0;
-
-Eigen::MatrixXd randn(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
-  std::normal_distribution<double> dist(0.0, 1.0);
-  Eigen::MatrixXd M(rows, cols);
-  for (Eigen::Index j = 0; j < cols; ++j) {
-    for (Eigen::Index i = 0; i < rows; ++i) M(i, j) = dist(gen);
-  }
-  return M;
-}
 
 struct Known {
   Eigen::MatrixXd M;
