@@ -13,13 +13,13 @@
 /// The macro exports an ABI record `smc_plugin_abi` that the loader checks before it calls
 /// anything, and a factory `smc_create_plant`.
 
+#include <smc/error.h>  // smc::InvalidArgument, for plants refusing a parameter value.
+#include <smc/plant.h>
 #include <Eigen/Core>
 #include <boost/config.hpp>
 #include <boost/dll/alias.hpp>
 #include <cstdint>
 #include <memory>
-#include <smc/error.h>  // smc::InvalidArgument, for plants refusing a parameter value.
-#include <smc/plant.h>
 #include <string>
 
 namespace smc::plugin {
@@ -62,12 +62,14 @@ using Factory = std::unique_ptr<Plant>();
 
 /// Exports `record` as the ABI record and a factory making `PlantClass`. Plugins use
 /// SMC_REGISTER_PLANT; this form exists for tests that need a foreign record.
-#define SMC_REGISTER_PLANT_WITH_RECORD(PlantClass, record)                                  \
-  extern "C" BOOST_SYMBOL_EXPORT const ::smc::plugin::AbiRecord smc_plugin_abi;             \
-  extern "C" BOOST_SYMBOL_EXPORT const ::smc::plugin::AbiRecord smc_plugin_abi = record;    \
-  namespace smc_plugin_detail {                                                             \
-  std::unique_ptr<::smc::Plant> create_plant() { return std::make_unique<PlantClass>(); } \
-  }                                                                                         \
+#define SMC_REGISTER_PLANT_WITH_RECORD(PlantClass, record)                               \
+  extern "C" BOOST_SYMBOL_EXPORT const ::smc::plugin::AbiRecord smc_plugin_abi;          \
+  extern "C" BOOST_SYMBOL_EXPORT const ::smc::plugin::AbiRecord smc_plugin_abi = record; \
+  namespace smc_plugin_detail {                                                          \
+  std::unique_ptr<::smc::Plant> create_plant() {                                         \
+    return std::make_unique<PlantClass>();                                               \
+  }                                                                                      \
+  }                                                                                      \
   BOOST_DLL_ALIAS(smc_plugin_detail::create_plant, smc_create_plant)
 
 /// Registers `PlantClass` (default-constructible, derived from smc::Plant) as this plugin's

@@ -8,11 +8,11 @@
 /// program (`<exe>/../lib/smc/plugins`), then the installed plugin folder. The working
 /// directory is never searched implicitly.
 
+#include <smc/parameters.h>
+#include <smc/plant.h>
 #include <filesystem>
 #include <memory>
 #include <optional>
-#include <smc/parameters.h>
-#include <smc/plant.h>
 #include <string>
 #include <vector>
 
@@ -58,7 +58,7 @@ struct PluginListing {
   std::string version;            ///< info->version, for convenience.
   long states = -1;               ///< −1 when the dimensions depend on required parameters.
   long inputs = -1;
-  std::string error;              ///< Why it could not be listed, when info is empty.
+  std::string error;  ///< Why it could not be listed, when info is empty.
 };
 
 /// Every `*.so` in the search folders (first occurrence of a name wins), loaded and described.

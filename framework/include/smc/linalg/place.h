@@ -15,7 +15,7 @@ struct PlaceOptions {
 /// Result of place().
 struct PlaceResult {
   Eigen::MatrixXd K;                   ///< m×n gain, A − B K has the requested poles.
-  Eigen::VectorXcd requested_poles;    ///< As given, conjugate pairs completed and sorted.
+  Eigen::VectorXcd requested_poles;    ///< As given (near-pairs made exactly conjugate), sorted.
   Eigen::VectorXcd achieved_poles;     ///< eig(A − B K), matched to requested_poles.
   double max_pole_error = 0.0;         ///< max |achieved − requested| / max(1, |requested|).
   double eigenvector_condition = 0.0;  ///< cond₂ of the closed-loop eigenvector matrix.
