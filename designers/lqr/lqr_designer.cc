@@ -15,10 +15,11 @@ LqrDesigner::LqrDesigner(Eigen::MatrixXd Q) : Q_(std::move(Q)) {
   if ((Q_ - Q_.transpose()).norm() > 1e-12 * std::max(1.0, Q_.norm())) {
     throw InvalidArgument("surface.Q must be symmetric; use (Q + Qᵀ)/2");
   }
-  const double min_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q_).eigenvalues()(0);
-  if (!(min_eig > 0.0) || Q_.llt().info() != Eigen::Success) {
+  q_min_eigenvalue_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q_).eigenvalues()(0);
+  if (!(q_min_eigenvalue_ > 0.0) || Q_.llt().info() != Eigen::Success) {
     throw InvalidArgument("surface.Q must be positive definite, but its smallest eigenvalue is " +
-                          std::to_string(min_eig) + "; add a positive multiple of the identity");
+                          std::to_string(q_min_eigenvalue_) +
+                          "; add a positive multiple of the identity");
   }
 }
 
@@ -49,8 +50,7 @@ Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
   Surface surface = make_surface(name(), rf, K);
   surface.diagnostics.emplace_back("riccati_residual", sol.residual);
   surface.diagnostics.emplace_back("newton_steps", sol.newton_steps);
-  surface.diagnostics.emplace_back(
-      "q_min_eigenvalue", Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q_).eigenvalues()(0));
+  surface.diagnostics.emplace_back("q_min_eigenvalue", q_min_eigenvalue_);
   surface.riccati_P = sol.X;
   return surface;
 }

@@ -28,6 +28,7 @@ class LqrDesigner final : public SurfaceDesigner {
 
  private:
   Eigen::MatrixXd Q_;
+  double q_min_eigenvalue_ = 0.0;
 };
 
 }  // namespace smc
