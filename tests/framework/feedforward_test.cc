@@ -22,7 +22,7 @@
 namespace smc {
 namespace {
 
-using test::randn;
+using smc::test::randn;
 
 // A stabilizing linear law u = L x (LQR with identity weights).
 Eigen::MatrixXd stabilizing_L(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {

@@ -17,7 +17,7 @@
 namespace smc {
 namespace {
 
-using test::message_of;
+using smc::test::message_of;
 
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;

@@ -19,8 +19,8 @@
 namespace smc {
 namespace {
 
-using test::message_of;
-using test::randn;
+using smc::test::message_of;
+using smc::test::randn;
 
 // ‖M‖₂ = √λmax(MᵀM).
 double norm2(const Eigen::MatrixXd& M) {

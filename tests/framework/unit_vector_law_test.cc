@@ -27,8 +27,8 @@
 namespace smc {
 namespace {
 
-using test::message_of;
-using test::randn;
+using smc::test::message_of;
+using smc::test::randn;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kC = 2.0;

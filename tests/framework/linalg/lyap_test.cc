@@ -25,8 +25,8 @@
 namespace smc::linalg {
 namespace {
 
-using test::message_of;
-using test::randn;
+using smc::test::message_of;
+using smc::test::randn;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kResidualC = 1.0;

@@ -15,7 +15,7 @@
 
 namespace {
 
-using test::randn;
+using smc::test::randn;
 
 using Eigen::Index;
 using smc::InvalidArgument;

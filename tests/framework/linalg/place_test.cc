@@ -36,8 +36,8 @@
 
 namespace {
 
-using test::message_of;
-using test::randn;
+using smc::test::message_of;
+using smc::test::randn;
 
 using Complex = std::complex<double>;
 using Eigen::Index;

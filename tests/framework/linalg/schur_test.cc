@@ -23,7 +23,7 @@
 namespace smc::linalg {
 namespace {
 
-using test::randn;
+using smc::test::randn;
 
 using Complex = std::complex<double>;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
