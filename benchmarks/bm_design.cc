@@ -94,10 +94,15 @@ void BM_Place(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const auto [A, B] = random_system(n, n / 10 + 1);
   Eigen::VectorXcd poles(n);
-  for (int i = 0; i < n; ++i) poles(i) = -1.0 - 0.5 * i;
+  for (int i = 0; i < n; ++i) poles(i) = -1.0 - 5.0 * i / n;  // distinct, in [-1, -6)
   for (auto _ : state) {
-    auto result = smc::linalg::place(A, B, poles);
-    benchmark::DoNotOptimize(result.K.data());
+    try {
+      auto result = smc::linalg::place(A, B, poles);
+      benchmark::DoNotOptimize(result.K.data());
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      break;
+    }
   }
 }
 BENCHMARK(BM_Place)->Arg(8)->Arg(20)->Arg(60)->Unit(benchmark::kMicrosecond);
