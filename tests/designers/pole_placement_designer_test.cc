@@ -6,6 +6,7 @@
 #include <smc/designers/pole_placement.h>
 #include <smc/error.h>
 #include <support/expect.h>
+#include <support/poles.h>
 #include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -21,6 +22,7 @@
 namespace {
 
 using smc::test::message_of;
+using smc::test::pole_error;
 using smc::test::randn;
 
 using Complex = std::complex<double>;
@@ -47,24 +49,6 @@ RegularForm make_form(std::mt19937& gen, Index n, Index m, const Eigen::MatrixXd
 
 RegularForm make_form(std::mt19937& gen, Index n, Index m) {
   return make_form(gen, n, m, Eigen::MatrixXd::Identity(n, n));
-}
-
-// Max relative distance from each requested pole to a distinct eigenvalue (nearest unused).
-double pole_error(const Eigen::VectorXcd& requested, const Eigen::VectorXcd& eigenvalues) {
-  std::vector<bool> used(static_cast<std::size_t>(eigenvalues.size()), false);
-  double worst =
-      requested.size() == eigenvalues.size() ? 0.0 : std::numeric_limits<double>::infinity();
-  for (const Complex& p : requested) {
-    Index best = -1;
-    for (Index j = 0; j < eigenvalues.size(); ++j) {
-      if (used[static_cast<std::size_t>(j)]) continue;
-      if (best < 0 || std::abs(eigenvalues(j) - p) < std::abs(eigenvalues(best) - p)) best = j;
-    }
-    if (best < 0) return std::numeric_limits<double>::infinity();
-    used[static_cast<std::size_t>(best)] = true;
-    worst = std::max(worst, std::abs(eigenvalues(best) - p) / std::max(1.0, std::abs(p)));
-  }
-  return worst;
 }
 
 std::optional<double> diagnostic(const Surface& s, const std::string& name) {

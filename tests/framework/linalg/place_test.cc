@@ -17,6 +17,7 @@
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/place.h>
 #include <support/expect.h>
+#include <support/poles.h>
 #include <support/random.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -37,6 +38,7 @@
 namespace {
 
 using smc::test::message_of;
+using smc::test::pole_error;
 using smc::test::randn;
 
 using Complex = std::complex<double>;
@@ -69,24 +71,6 @@ Eigen::VectorXcd random_poles(std::mt19937& gen, Index n, double box, double sep
   }
   std::shuffle(poles.begin(), poles.end(), gen);
   return Eigen::Map<Eigen::VectorXcd>(poles.data(), n);
-}
-
-// Max relative distance between requested poles and eigenvalues, each eigenvalue used once
-// (requested poles in turn take the nearest unused eigenvalue).
-double pole_error(const Eigen::VectorXcd& requested, const Eigen::VectorXcd& eigenvalues) {
-  std::vector<bool> used(static_cast<std::size_t>(eigenvalues.size()), false);
-  double worst = 0.0;
-  for (const Complex& p : requested) {
-    Index best = -1;
-    for (Index j = 0; j < eigenvalues.size(); ++j) {
-      if (used[static_cast<std::size_t>(j)]) continue;
-      if (best < 0 || std::abs(eigenvalues(j) - p) < std::abs(eigenvalues(best) - p)) best = j;
-    }
-    if (best < 0) return std::numeric_limits<double>::infinity();
-    used[static_cast<std::size_t>(best)] = true;
-    worst = std::max(worst, std::abs(eigenvalues(best) - p) / std::max(1.0, std::abs(p)));
-  }
-  return worst;
 }
 
 Eigen::VectorXcd closed_loop_eigenvalues(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
