@@ -62,7 +62,7 @@ int run_plugins(bool json) {
 
 int main(int argc, char** argv) {
   CLI::App app{"smc: design, simulate and tune sliding-mode controllers"};
-  app.set_version_flag("--version", "smc 0.1.0");
+  app.set_version_flag("--version", std::string("smc ") + SMC_VERSION);
   app.require_subcommand(1);
 
   bool plugins_json = false;

@@ -6,4 +6,5 @@ smc_add_test(smc_cli_tests
 add_dependencies(smc_cli_tests smc aircraft_longitudinal linear)
 target_compile_definitions(smc_cli_tests PRIVATE
   SMC_EXE="$<TARGET_FILE:smc>"
+  SMC_PROJECT_VERSION="${PROJECT_VERSION}"
   SMC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/plants/aircraft_longitudinal/examples")

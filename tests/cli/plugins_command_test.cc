@@ -53,3 +53,15 @@ TEST(PluginsCommand, PluginPathFolderIsSearchedFirst) {
 
 }  // namespace
 }  // namespace smc
+
+namespace smc {
+namespace {
+
+TEST(Cli, VersionIsTheProjectVersion) {
+  const test::CommandResult r = test::run_smc("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out, std::string("smc ") + SMC_PROJECT_VERSION + "\n");
+}
+
+}  // namespace
+}  // namespace smc
