@@ -4,7 +4,8 @@ add_library(smc_plant SHARED
   src/linear_model.cc
   src/nearest.cc
   src/parameters.cc
-  src/plant.cc)
+  src/plant.cc
+  src/linearize.cc)
 add_library(smc::plant ALIAS smc_plant)
 target_include_directories(smc_plant PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -33,7 +34,6 @@ set_target_properties(smc_linalg PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(smc_framework STATIC
   src/design.cc
   src/feedforward.cc
-  src/linearize.cc
   src/surface_designer.cc
   src/uncertainty.cc
   src/unit_vector_law.cc)

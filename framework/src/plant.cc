@@ -1,5 +1,8 @@
 #include <smc/error.h>
+#include <smc/linearize.h>
 #include <smc/plant.h>
+#include <cmath>
+#include <limits>
 #include <set>
 
 namespace smc {
@@ -37,6 +40,25 @@ void validate(const PlantInfo& info) {
   check_names(info.input_names, "input");
   check_units(info.state_units, info.state_names.size(), "state");
   check_units(info.input_units, info.input_names.size(), "input");
+  const auto check_limits = [&](const std::vector<double>& limits, const std::string& what) {
+    if (!limits.empty() && limits.size() != info.input_names.size()) {
+      throw InvalidArgument("plant '" + info.name + "' gives " + std::to_string(limits.size()) +
+                            " input " + what + " limits for " +
+                            std::to_string(info.input_names.size()) +
+                            " inputs; give one per input or none");
+    }
+    for (double v : limits) {
+      if (std::isnan(v)) throw InvalidArgument("plant '" + info.name + "' has a NaN input limit");
+    }
+  };
+  check_limits(info.input_min, "lower");
+  check_limits(info.input_max, "upper");
+  for (std::size_t i = 0; i < info.input_min.size() && i < info.input_max.size(); ++i) {
+    if (!(info.input_min[i] <= info.input_max[i])) {
+      throw InvalidArgument("plant '" + info.name + "': input '" + info.input_names[i] +
+                            "' has its lower limit above its upper limit");
+    }
+  }
 }
 
 PlantInfo Plant::info() const {
@@ -58,7 +80,52 @@ void Plant::configure(const ParameterSet& given) {
   }
   n_ = static_cast<Eigen::Index>(after.state_names.size());
   m_ = static_cast<Eigen::Index>(after.input_names.size());
+  const double inf = std::numeric_limits<double>::infinity();
+  input_min_ = Eigen::VectorXd::Constant(m_, -inf);
+  input_max_ = Eigen::VectorXd::Constant(m_, inf);
+  for (Eigen::Index i = 0; i < m_; ++i) {
+    if (!after.input_min.empty()) input_min_(i) = after.input_min[static_cast<std::size_t>(i)];
+    if (!after.input_max.empty()) input_max_(i) = after.input_max[static_cast<std::size_t>(i)];
+  }
   configured_ = true;
+}
+
+OperatingPoint Plant::do_operating_point() const {
+  return {Eigen::VectorXd::Zero(n_), Eigen::VectorXd::Zero(m_)};
+}
+
+OperatingPoint Plant::operating_point() const {
+  if (!configured_) throw InvalidArgument("plant is not configured: call configure() first");
+  OperatingPoint op = do_operating_point();
+  if (op.x.size() != n_ || op.u.size() != m_ || !op.x.allFinite() || !op.u.allFinite()) {
+    throw InvalidArgument("plant '" + do_info().name + "' gives an operating point of sizes " +
+                          std::to_string(op.x.size()) + " and " + std::to_string(op.u.size()) +
+                          " (or non-finite); it must have " + std::to_string(n_) + " states and " +
+                          std::to_string(m_) + " inputs");
+  }
+  return op;
+}
+
+LinearModel Plant::do_linear_model() const {
+  const OperatingPoint op = operating_point();
+  return linearize(*this, op.x, op.u);
+}
+
+void Plant::do_actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             Eigen::Ref<Eigen::VectorXd> actual) const {
+  actual = u.cwiseMax(input_min_).cwiseMin(input_max_);
+}
+
+void Plant::actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& x,
+                          const Eigen::Ref<const Eigen::VectorXd>& u,
+                          Eigen::Ref<Eigen::VectorXd> actual) const {
+  if (!configured_) throw InvalidArgument("plant is not configured: call configure() first");
+  if (x.size() != n_ || u.size() != m_ || actual.size() != m_) {
+    throw InvalidArgument("actual_inputs() wants x of size " + std::to_string(n_) +
+                          " and u, actual of size " + std::to_string(m_));
+  }
+  do_actual_inputs(x, u, actual);
 }
 
 LinearModel Plant::linear_model() const {

@@ -11,6 +11,7 @@
 /// A_LO and B_LO, a slower elevator actuator).
 
 #include <algorithm>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -93,6 +94,10 @@ class AircraftLongitudinal final : public smc::Plant {
     info.state_units = {"ft/s", "rad", "rad/s", "rad", "ft", "rad", "-", "1/s"};
     info.input_names = {"dE_cmd", "dTH_cmd"};
     info.input_units = {"rad", "-"};
+    // Limits of the inputs as they act on the airframe (see do_actual_inputs).
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    info.input_min = {elevator_min_, -kInf};
+    info.input_max = {elevator_max_, kInf};
     return info;
   }
 
@@ -180,6 +185,14 @@ class AircraftLongitudinal final : public smc::Plant {
     model.B = Eigen::MatrixXd::Zero(8, 2);
     model.B.bottomRows<3>() = b_act();
     return model;
+  }
+
+  // What reaches the airframe: the saturated elevator deflection and the throttle position.
+  void do_actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& x,
+                        const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
+                        Eigen::Ref<Eigen::VectorXd> actual) const override {
+    actual(0) = std::clamp(x(5), elevator_min_, elevator_max_);
+    actual(1) = x(6);
   }
 
   void do_derivatives(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -66,6 +66,8 @@ class Linear final : public smc::Plant {
     info.description = "Linear time-invariant plant dx/dt = A x + B sat(u) from parameters";
     info.state_names = state_names_;
     info.input_names = input_names_;
+    info.input_min.assign(lower_.data(), lower_.data() + lower_.size());
+    info.input_max.assign(upper_.data(), upper_.data() + upper_.size());
     return info;
   }
 

@@ -12,7 +12,7 @@ namespace smc {
 /// with a step h_j = ε^(1/3) · max(1, |z_j|) per coordinate (exact to rounding for a linear f).
 /// Names are taken from the plant's info().
 /// @throws InvalidArgument for wrong sizes, an unconfigured plant or a non-finite derivative.
-LinearModel linearize(const Plant& plant, const Eigen::VectorXd& x0, const Eigen::VectorXd& u0,
-                      double t = 0.0);
+SMC_API LinearModel linearize(const Plant& plant, const Eigen::VectorXd& x0,
+                              const Eigen::VectorXd& u0, double t = 0.0);
 
 }  // namespace smc

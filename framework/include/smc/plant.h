@@ -8,7 +8,12 @@
 /// - `do_parameters` lists every parameter with its kind; a parameter without a default is
 ///   required. `do_configure` receives every parameter resolved (defaults filled in) and may
 ///   throw smc::InvalidArgument (or any std::exception) to refuse a value.
-/// - `do_linear_model` returns the nominal model (finite, of the dimensions of `do_info`).
+/// - `do_linear_model` returns the nominal model (finite, of the dimensions of `do_info`). It is
+///   optional: by default the truth model is linearized numerically (central differences) about
+///   `do_operating_point`, which defaults to x = 0, u = 0.
+/// - `do_actual_inputs` is optional: the inputs as they act on the plant after its actuators and
+///   limits, for plots and the saturation metric. By default u clamped to the input limits of
+///   `do_info` (none by default).
 /// - `do_derivatives` writes ẋ = f(t, x, u) into `dx`: the truth model, with actuators,
 ///   saturations and perturbations. It may assume x and u have the sizes of `do_info` and
 ///   finite entries. It must not allocate, keep references, or change the plant: it is
@@ -35,6 +40,14 @@ struct PlantInfo {
   std::vector<std::string> state_units;  ///< Empty, or one per state.
   std::vector<std::string> input_names;
   std::vector<std::string> input_units;  ///< Empty, or one per input.
+  std::vector<double> input_min;         ///< Empty, or one lower limit per input (-inf: none).
+  std::vector<double> input_max;         ///< Empty, or one upper limit per input (+inf: none).
+};
+
+/// An equilibrium (or trim) point of the truth model: f(t, x, u) ≈ 0.
+struct OperatingPoint {
+  Eigen::VectorXd x;
+  Eigen::VectorXd u;
 };
 
 /// Checks a PlantInfo for empty or duplicate names and unit counts.
@@ -73,6 +86,16 @@ class SMC_API Plant {
   Eigen::Index num_states() const { return n_; }
   Eigen::Index num_inputs() const { return m_; }
 
+  /// The point the nominal model is linearized about (x = 0, u = 0 unless the plant says).
+  /// @throws InvalidArgument if unconfigured or of the wrong sizes.
+  OperatingPoint operating_point() const;
+
+  /// The inputs as they act on the plant (after actuators and limits), written to `actual`.
+  /// Sizes are checked (InvalidArgument); values are not.
+  void actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& x,
+                     const Eigen::Ref<const Eigen::VectorXd>& u,
+                     Eigen::Ref<Eigen::VectorXd> actual) const;
+
   /// ẋ = f(t, x, u). Sizes are checked (InvalidArgument); values are not, for speed.
   void derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                    const Eigen::Ref<const Eigen::VectorXd>& u,
@@ -82,7 +105,11 @@ class SMC_API Plant {
   virtual PlantInfo do_info() const = 0;
   virtual std::vector<ParameterSpec> do_parameters() const { return {}; }
   virtual void do_configure(const ParameterSet& /*resolved*/) {}
-  virtual LinearModel do_linear_model() const = 0;
+  virtual LinearModel do_linear_model() const;
+  virtual OperatingPoint do_operating_point() const;
+  virtual void do_actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                const Eigen::Ref<const Eigen::VectorXd>& u,
+                                Eigen::Ref<Eigen::VectorXd> actual) const;
   virtual void do_derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                               const Eigen::Ref<const Eigen::VectorXd>& u,
                               Eigen::Ref<Eigen::VectorXd> dx) const = 0;
@@ -92,6 +119,8 @@ class SMC_API Plant {
   ParameterSet resolved_;
   Eigen::Index n_ = 0;
   Eigen::Index m_ = 0;
+  Eigen::VectorXd input_min_;  // Resolved limits (±inf where none), cached by configure().
+  Eigen::VectorXd input_max_;
 };
 
 }  // namespace smc
