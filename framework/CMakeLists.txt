@@ -36,7 +36,17 @@ add_library(smc_framework STATIC
   src/feedforward.cc
   src/surface_designer.cc
   src/uncertainty.cc
-  src/unit_vector_law.cc)
+  src/unit_vector_law.cc
+  # Closed-loop simulation: laws, smoothing, controllers, references, integrators, metrics.
+  src/sim/controller.cc
+  src/sim/dopri5.cc
+  src/sim/metrics.cc
+  src/sim/reaching_law.cc
+  src/sim/reference.cc
+  src/sim/rk4.cc
+  src/sim/simulation.cc
+  src/sim/smoothing.cc)
 add_library(smc::framework ALIAS smc_framework)
-target_link_libraries(smc_framework PUBLIC smc::linalg smc::plant PRIVATE smc_warnings)
+target_include_directories(smc_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(smc_framework PUBLIC smc::linalg smc::plant PRIVATE Boost::boost smc_warnings)
 set_target_properties(smc_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)

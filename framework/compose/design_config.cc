@@ -39,6 +39,8 @@ ParameterSet plant_parameters(const Section& params) {
   throw plant.error("plugin", e.what());
 }
 
+}  // namespace
+
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path) {
   plant.allow_only({"plugin", "params"});
@@ -65,35 +67,7 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
   }
 }
 
-Eigen::MatrixXd lambda3_star(const Section& reaching, const LinearModel& model) {
-  const Eigen::Index m = model.num_inputs();
-  const Eigen::MatrixXd given = reaching.matrix("lambda");
-  Eigen::MatrixXd lambda;
-  if (given.cols() == 1) {
-    if (given.rows() != m) {
-      throw reaching.error("lambda",
-                           "must have " + std::to_string(m) + " entries, one per input (" +
-                               join(model.input_names) + "), or be a " + std::to_string(m) + "x" +
-                               std::to_string(m) + " matrix; got " + std::to_string(given.rows()));
-    }
-    lambda = given.col(0).asDiagonal();
-  } else {
-    if (given.rows() != m || given.cols() != m) {
-      throw reaching.error("lambda", "must be " + std::to_string(m) + "x" + std::to_string(m) +
-                                         ", got " + std::to_string(given.rows()) + "x" +
-                                         std::to_string(given.cols()));
-    }
-    lambda = given;
-  }
-  const Eigen::VectorXcd eig = lambda.eigenvalues();
-  if (eig.real().maxCoeff() >= 0.0) {
-    throw reaching.error("lambda",
-                         "Λ3* must be Hurwitz (every eigenvalue with a negative real part) for "
-                         "the sliding mode to be reached; its eigenvalues are " +
-                             format_complex_list(eig) + ". Use e.g. lambda = [-3.0, -3.0]");
-  }
-  return lambda;
-}
+namespace {
 
 std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant& plant,
                                              const LinearModel& nominal, std::string& origin) {
@@ -152,8 +126,48 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant
 
 const std::vector<std::string>& design_sections() {
   static const std::vector<std::string> sections = {
-      "title", "plant", "surface", "reaching", "smoothing", "reference", "uncertainty"};
+      "title",     "plant",       "surface",    "reaching", "smoothing",
+      "reference", "uncertainty", "simulation", "metrics",  "controller"};
   return sections;
+}
+
+NonlinearOn nonlinear_on(const Section& reaching) {
+  const std::string on = reaching.string_or("nonlinear_on", "state");
+  if (on == "state") return NonlinearOn::kState;
+  if (on == "error") return NonlinearOn::kError;
+  throw reaching.error("nonlinear_on",
+                       "must be \"state\" (the paper's Eq. 21, on the measured state) or "
+                       "\"error\" (on the deviation from the commanded steady state), got '" +
+                           on + "'");
+}
+
+std::function<std::unique_ptr<Smoothing>()> smoothing_factory(const Section& smoothing,
+                                                              std::string& name, double& width) {
+  smoothing.allow_only({"kind", "delta"});
+  name = smoothing.string_or("kind", "unit_vector_delta");
+  const auto& registry = smoothing_registry();
+  const auto it = registry.find(name);
+  if (it == registry.end()) {
+    const auto names = names_of(registry);
+    throw smoothing.error("kind", "unknown smoothing '" + name + "'" + did_you_mean(name, names) +
+                                      "; available: " + join(names));
+  }
+  width = 0.0;
+  if (!it->second.takes_width) {
+    if (smoothing.has("delta")) {
+      throw smoothing.error("delta", "does not apply to kind = \"" + name +
+                                         "\" (the exact discontinuous primitives); remove it");
+    }
+  } else {
+    width = smoothing.number("delta");
+    if (width < 0.0 || (width == 0.0 && !it->second.zero_width_ok)) {
+      throw smoothing.error("delta", std::string("must be ") +
+                                         (it->second.zero_width_ok ? ">= 0 (0 is the exact law)"
+                                                                   : "> 0 (the layer's width)") +
+                                         ", got " + format_number(width));
+    }
+  }
+  return [make = it->second.make, w = width] { return make(w); };
 }
 
 const char* default_design_config() {
@@ -185,38 +199,29 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   const std::unique_ptr<SurfaceDesigner> designer = make_designer(surface, model);
 
   const Section reaching = top.table("reaching");
-  reaching.allow_only({"law", "lambda", "rho"});
   job.reaching_law = reaching.string_or("law", "unit_vector");
-  if (reaching_law_registry().count(job.reaching_law) == 0) {
-    const auto names = names_of(reaching_law_registry());
+  const auto& laws = reaching_law_registry();
+  const auto law = laws.find(job.reaching_law);
+  if (law == laws.end()) {
+    const auto names = names_of(laws);
     throw reaching.error("law", "unknown reaching law '" + job.reaching_law + "'" +
                                     did_you_mean(job.reaching_law, names) +
                                     "; available: " + join(names));
   }
-  job.options.lambda3_star = lambda3_star(reaching, model);
-  job.rho = reaching.number("rho");
-  if (job.rho < 0.0) throw reaching.error("rho", "must be >= 0 (0 keeps the linear part only)");
+  std::vector<std::string> allowed = {"law", "nonlinear_on"};
+  allowed.insert(allowed.end(), law->second.keys.begin(), law->second.keys.end());
+  reaching.allow_only(allowed);
+  job.nonlinear_on = nonlinear_on(reaching);
+  const Eigen::Index m = model.num_inputs();
+  job.options.unit_vector = job.reaching_law == "unit_vector";
+  if (job.options.unit_vector) {
+    job.options.lambda3_star = lambda3_star(reaching, model);
+    job.rho = reaching.number("rho");
+  }
+  job.make_law = law->second.make(reaching, m);
+  if (!job.options.unit_vector) job.options.lambda3_star = job.make_law()->Phi();
 
-  const Section smoothing = top.table("smoothing");
-  smoothing.allow_only({"kind", "delta"});
-  job.smoothing = smoothing.string_or("kind", "unit_vector_delta");
-  if (smoothing_registry().count(job.smoothing) == 0) {
-    const auto names = names_of(smoothing_registry());
-    throw smoothing.error("kind", "unknown smoothing '" + job.smoothing + "'" +
-                                      did_you_mean(job.smoothing, names) +
-                                      "; available: " + join(names));
-  }
-  if (job.smoothing == "none") {
-    if (smoothing.has("delta")) {
-      throw smoothing.error("delta", "does not apply to kind = \"none\" (the exact unit vector)");
-    }
-  } else {
-    job.delta = smoothing.number("delta");
-    if (job.delta < 0.0) {
-      throw smoothing.error(
-          "delta", "must be >= 0 (0 is the discontinuous law), got " + std::to_string(job.delta));
-    }
-  }
+  job.make_smoothing = smoothing_factory(top.table("smoothing"), job.smoothing, job.delta);
 
   const Section reference = top.table("reference");
   reference.allow_only({"output"});

@@ -2,13 +2,19 @@
 /// @file design_config.h
 /// Configuration → a finished design: loads the plant, builds the designer, runs the chain.
 
+#include <smc/controller.h>
 #include <smc/design.h>
 #include <smc/plugin_loader.h>
+#include <smc/reaching_law.h>
+#include <smc/smoothing.h>
 #include <nlohmann/json.hpp>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "compose/config.h"
+#include "compose/registry.h"
 
 namespace smc::compose {
 
@@ -16,10 +22,14 @@ namespace smc::compose {
 struct DesignJob {
   std::string config_source;  ///< File name, or "<embedded default>".
   LoadedPlant plant;
-  std::string reaching_law;  ///< "unit_vector".
-  double rho = 0.0;
-  std::string smoothing;  ///< "unit_vector_delta" or "none".
-  double delta = 0.0;
+  std::string reaching_law;  ///< Registry name, e.g. "unit_vector".
+  double rho = 0.0;          ///< unit_vector only.
+  std::string smoothing;     ///< Registry name, e.g. "unit_vector_delta".
+  double delta = 0.0;        ///< The smoothing's width (δ, φ or ε); 0 for "none".
+  NonlinearOn nonlinear_on = NonlinearOn::kState;
+  /// Fresh instances of the configured law and smoothing (one per simulation run).
+  LawFactory make_law;
+  std::function<std::unique_ptr<Smoothing>()> make_smoothing;
   DesignOptions options;
   Design design;
   std::string uncertainty_origin;  ///< How ΔA, ΔB were declared, if at all.
@@ -33,6 +43,19 @@ const std::vector<std::string>& design_sections();
 /// @throws ConfigError (with location) for bad configuration, PluginError for plugin
 ///         failures, DesignError/CareError when the design is impossible.
 DesignJob run_design(const Config& config, const PluginSearchPath& path);
+
+/// Loads and configures the plant of [plant] (plugin relative to the file's folder if a path).
+/// @throws ConfigError, PluginError with the location of the offending key.
+LoadedPlant load_configured_plant(const Config& config, const Section& plant,
+                                  const PluginSearchPath& path);
+
+/// Reads [smoothing] into (name, width) and a factory, checking the width for the kind.
+/// @throws ConfigError for an unknown kind (listing the available ones) or a bad width.
+std::function<std::unique_ptr<Smoothing>()> smoothing_factory(const Section& smoothing,
+                                                              std::string& name, double& width);
+
+/// "state" or "error" from [reaching] nonlinear_on (default "state").
+NonlinearOn nonlinear_on(const Section& reaching);
 
 /// The TOML text of the embedded default: the paper's example 2 on the aircraft plant.
 const char* default_design_config();

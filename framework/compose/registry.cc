@@ -2,7 +2,10 @@
 
 #include <smc/designers/lqr.h>
 #include <smc/designers/pole_placement.h>
+#include <smc/error.h>
+#include <smc/format.h>
 #include <smc/nearest.h>
+#include <Eigen/Eigenvalues>
 
 namespace smc::compose {
 
@@ -111,18 +114,131 @@ const std::map<std::string, DesignerEntry>& designer_registry() {
   return registry;
 }
 
-const std::map<std::string, std::string>& reaching_law_registry() {
-  static const std::map<std::string, std::string> registry = {
+Eigen::VectorXd per_channel(const Section& section, const std::string& key, Eigen::Index m) {
+  if (section.node(key).is_number()) return Eigen::VectorXd::Constant(m, section.number(key));
+  const Eigen::VectorXd v = section.vector(key);
+  if (v.size() != m) {
+    throw section.error(key, "must be a number or " + std::to_string(m) +
+                                 " numbers, one per sliding variable; got " +
+                                 std::to_string(v.size()));
+  }
+  return v;
+}
+
+namespace {
+
+// Builds the law once to check its values (errors located at `key`), then returns the factory.
+LawFactory checked(const Section& s, const std::string& key, LawFactory make) {
+  try {
+    (void)make();
+  } catch (const InvalidArgument& e) {
+    throw s.error(key, e.what());
+  } catch (const DesignError& e) {
+    throw s.error(key, e.what());
+  }
+  return make;
+}
+
+}  // namespace
+
+Eigen::MatrixXd lambda3_star(const Section& reaching, const LinearModel& model) {
+  const Eigen::Index m = model.num_inputs();
+  const Eigen::MatrixXd given = reaching.matrix("lambda");
+  Eigen::MatrixXd lambda;
+  if (given.cols() == 1) {
+    if (given.rows() != m) {
+      throw reaching.error("lambda",
+                           "must have " + std::to_string(m) + " entries, one per input (" +
+                               join(model.input_names) + "), or be a " + std::to_string(m) + "x" +
+                               std::to_string(m) + " matrix; got " + std::to_string(given.rows()));
+    }
+    lambda = given.col(0).asDiagonal();
+  } else {
+    if (given.rows() != m || given.cols() != m) {
+      throw reaching.error("lambda", "must be " + std::to_string(m) + "x" + std::to_string(m) +
+                                         ", got " + std::to_string(given.rows()) + "x" +
+                                         std::to_string(given.cols()));
+    }
+    lambda = given;
+  }
+  const Eigen::VectorXcd eig = lambda.eigenvalues();
+  if (eig.real().maxCoeff() >= 0.0) {
+    throw reaching.error("lambda",
+                         "Λ3* must be Hurwitz (every eigenvalue with a negative real part) for "
+                         "the sliding mode to be reached; its eigenvalues are " +
+                             format_complex_list(eig) + ". Use e.g. lambda = [-3.0, -3.0]");
+  }
+  return lambda;
+}
+
+const std::map<std::string, ReachingLawEntry>& reaching_law_registry() {
+  static const std::map<std::string, ReachingLawEntry> registry = {
       {"unit_vector",
-       "Ryan-Corless unit vector u = L x + rho N x / (|M x| + delta) (Eqs. 15-20, 23)"},
+       {"Ryan-Corless unit vector, s' = Lambda3* s - rho P1 s / (|P1 s| + delta) (Eqs. 15-23)",
+        {"lambda", "rho"},
+        [](const Section& s, Eigen::Index m) -> LawFactory {
+          const Eigen::MatrixXd lambda = s.matrix("lambda");  // Checked by lambda3_star().
+          const double rho = s.number("rho");
+          if (rho < 0.0) throw s.error("rho", "must be >= 0 (0 keeps the linear part only)");
+          (void)m;
+          const Eigen::MatrixXd l3 =
+              lambda.cols() == 1 ? Eigen::MatrixXd(lambda.col(0).asDiagonal()) : lambda;
+          return checked(s, "lambda", [l3, rho] { return make_unit_vector_reaching(l3, rho); });
+        }}},
+      {"constant_rate",
+       {"s' = -k sgn s",
+        {"k"},
+        [](const Section& s, Eigen::Index m) -> LawFactory {
+          const Eigen::VectorXd k = per_channel(s, "k", m);
+          return checked(s, "k", [k] { return make_constant_rate_reaching(k); });
+        }}},
+      {"exponential",
+       {"s' = -k sgn s - q s",
+        {"k", "q"},
+        [](const Section& s, Eigen::Index m) -> LawFactory {
+          const Eigen::VectorXd k = per_channel(s, "k", m);
+          const Eigen::VectorXd q = per_channel(s, "q", m);
+          if ((q.array() <= 0.0).any()) throw s.error("q", "must be > 0 in every channel");
+          return checked(s, "k", [k, q] { return make_exponential_reaching(k, q); });
+        }}},
+      {"power_rate",
+       {"s' = -k |s|^alpha sgn s, 0 < alpha < 1",
+        {"k", "alpha"},
+        [](const Section& s, Eigen::Index m) -> LawFactory {
+          const Eigen::VectorXd k = per_channel(s, "k", m);
+          const double alpha = s.number("alpha");
+          if (!(alpha > 0.0 && alpha < 1.0)) {
+            throw s.error("alpha", "must lie in (0, 1) for finite-time reaching, e.g. 0.5");
+          }
+          return checked(s, "k", [k, alpha] { return make_power_rate_reaching(k, alpha); });
+        }}},
+      {"super_twisting",
+       {"s' = -k1 |s|^(1/2) sgn s + w, w' = -k2 sgn s (w sampled with the controller)",
+        {"k1", "k2"},
+        [](const Section& s, Eigen::Index m) -> LawFactory {
+          const Eigen::VectorXd k1 = per_channel(s, "k1", m);
+          const Eigen::VectorXd k2 = per_channel(s, "k2", m);
+          if ((k2.array() <= 0.0).any()) throw s.error("k2", "must be > 0 in every channel");
+          return checked(s, "k1", [k1, k2] { return make_super_twisting_reaching(k1, k2); });
+        }}},
   };
   return registry;
 }
 
-const std::map<std::string, std::string>& smoothing_registry() {
-  static const std::map<std::string, std::string> registry = {
-      {"none", "the exact discontinuous unit vector (delta = 0)"},
-      {"unit_vector_delta", "v / (|v| + delta), the paper's Eq. 23"},
+const std::map<std::string, SmoothingEntry>& smoothing_registry() {
+  static const std::map<std::string, SmoothingEntry> registry = {
+      {"none",
+       {"the exact discontinuous primitives v/|v| and sgn v", false, true,
+        [](double) { return make_no_smoothing(); }}},
+      {"unit_vector_delta",
+       {"v / (|v| + delta), the paper's Eq. 23 (delta >= 0)", true, true,
+        [](double w) { return make_unit_vector_delta(w); }}},
+      {"saturation",
+       {"boundary layer: v / max(|v|, delta), sat(v / delta) (delta > 0)", true, false,
+        [](double w) { return make_saturation(w); }}},
+      {"tanh",
+       {"tanh(|v| / delta) v / |v|, tanh(v / delta) (delta > 0)", true, false,
+        [](double w) { return make_tanh(w); }}},
   };
   return registry;
 }

@@ -106,7 +106,7 @@ nlohmann::json design_json(const DesignJob& job) {
   j["L"] = matrix_json(d.law.L);
   j["M"] = matrix_json(d.law.M);
   j["N"] = matrix_json(d.law.N);
-  j["rho"] = job.rho;
+  if (job.options.unit_vector) j["rho"] = job.rho;
   j["smoothing"] = {{"kind", job.smoothing}, {"delta", job.delta}};
   j["closed_loop_poles_linear"] = poles_json(d.closed_loop_poles);
   j["identity_residual"] = d.identity_residual;
@@ -157,14 +157,22 @@ void print_design(std::ostream& out, const DesignJob& job) {
   }
   for (const auto& note : d.surface.notes) out << "  note: " << note << "\n";
 
-  out << "\nReaching   " << job.reaching_law << ": u = L x + rho N x / (|M x| + delta)\n"
-      << "  Lambda3*       eigenvalues " << poles_text(d.law.Lambda3_star.eigenvalues()) << "\n"
-      << "  rho            " << number(job.rho) << "\n"
-      << "  smoothing      " << job.smoothing << ", delta = " << number(job.delta) << "\n";
-  print_matrix(out, "P1", d.law.P1, sl, sl);
-  print_matrix(out, "L", d.law.L, info.input_names, info.state_names);
-  print_matrix(out, "M = P1 G", d.law.M, sl, info.state_names);
-  print_matrix(out, "N = -B2^-1 M", d.law.N, info.input_names, info.state_names);
+  if (job.options.unit_vector) {
+    out << "\nReaching   " << job.reaching_law << ": u = L x + rho N x / (|M x| + delta)\n"
+        << "  Lambda3*       eigenvalues " << poles_text(d.law.Lambda3_star.eigenvalues()) << "\n"
+        << "  rho            " << number(job.rho) << "\n"
+        << "  smoothing      " << job.smoothing << ", delta = " << number(job.delta) << "\n";
+    print_matrix(out, "P1", d.law.P1, sl, sl);
+    print_matrix(out, "L", d.law.L, info.input_names, info.state_names);
+    print_matrix(out, "M = P1 G", d.law.M, sl, info.state_names);
+    print_matrix(out, "N = -B2^-1 M", d.law.N, info.input_names, info.state_names);
+  } else {
+    out << "\nReaching   " << job.reaching_law << ": s' = Phi s + psi(s), u = L x + (G B)^-1 psi(s)\n"
+        << "  law            " << reaching_law_registry().at(job.reaching_law).summary << "\n"
+        << "  Phi            eigenvalues " << poles_text(d.law.Lambda3_star.eigenvalues()) << "\n"
+        << "  smoothing      " << job.smoothing << ", delta = " << number(job.delta) << "\n";
+    print_matrix(out, "L = (G B)^-1 (Phi G - G A)", d.law.L, info.input_names, info.state_names);
+  }
   out << "  closed loop of u = L x   " << poles_text(d.closed_loop_poles) << "\n"
       << "  |G(A+BL) - L3* G| (rel)  " << number(d.identity_residual, 3) << "\n";
 

@@ -233,9 +233,12 @@ TEST(DesignErrors, UnknownDesignerListsTheAvailableOnes) {
 }
 
 TEST(DesignErrors, UnknownLawAndSmoothingListTheAvailableOnes) {
-  EXPECT_THAT(expect_failure("design --set reaching.law=unit").err, HasSubstr("unit_vector"));
-  EXPECT_THAT(expect_failure("design --set smoothing.kind=tan").err,
-              HasSubstr("available: none, unit_vector_delta"));
+  EXPECT_THAT(expect_failure("design --set reaching.law=unit").err,
+              HasSubstr("available: constant_rate, exponential, power_rate, super_twisting, "
+                        "unit_vector"));
+  const auto r = expect_failure("design --set smoothing.kind=tan");
+  EXPECT_THAT(r.err, HasSubstr("available: none, saturation, tanh, unit_vector_delta"));
+  EXPECT_THAT(r.err, HasSubstr("did you mean 'tanh'?"));
 }
 
 // A configuration of the aircraft with the given [surface] body.

@@ -17,7 +17,12 @@ namespace smc {
 
 /// What to design besides the surface.
 struct DesignOptions {
-  Eigen::MatrixXd lambda3_star;                  ///< m×m Hurwitz reaching dynamics.
+  /// m×m linear part Φ of the reaching law ṡ = Φ s + ψ(s): Λ3* (Hurwitz) for the unit-vector
+  /// law, anything (often 0) for the others.
+  Eigen::MatrixXd lambda3_star;
+  /// Synthesize the Ryan-Corless unit-vector law (P1, M, N). When false only the linear part
+  /// L = (G B)⁻¹ (Φ G − G A) is computed and P1, M, N stay empty.
+  bool unit_vector = true;
   std::vector<std::string> tracked_outputs;      ///< State names for F_F; empty for none.
   std::optional<UncertaintyBounds> uncertainty;  ///< For ρ from Eq. 22.
 };

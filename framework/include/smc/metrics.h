@@ -1,0 +1,64 @@
+#pragma once
+/// @file metrics.h
+/// Metrics of a closed-loop run: tracking, reaching, saturation, effort and chatter. The
+/// definitions (with units) are in the README, "Metrics".
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace smc {
+
+/// Options of the metrics.
+struct MetricOptions {
+  /// ‖s‖ ≤ ε defines the sliding mode. If > 0 this absolute ε is used; otherwise
+  /// ε = reaching_tolerance · max_t ‖s(t)‖.
+  double reaching_epsilon = 0.0;
+  double reaching_tolerance = 0.01;  ///< Relative ε when reaching_epsilon is 0; in (0, 1).
+  double chatter_cutoff_hz = 10.0;   ///< Power above this frequency counts as chatter; > 0.
+};
+
+/// Error metrics of one signal, sampled at every integration step.
+struct ErrorMetrics {
+  std::string name;
+  double max_abs = 0.0;  ///< max_k |e(t_k)|.
+  double iae = 0.0;      ///< ∫|e| dt (trapezoid).
+  double ise = 0.0;      ///< ∫e² dt (trapezoid).
+};
+
+/// Metrics of one commanded input.
+struct InputMetrics {
+  std::string name;
+  double saturation_fraction = 0.0;     ///< Share of instants the actual input is at a limit.
+  double effort_l1 = 0.0;               ///< ∫|u| dt.
+  double effort_rms = 0.0;              ///< √(∫u² dt / T).
+  double total_variation_rate = 0.0;    ///< Σ|u_{k+1} − u_k| / T over control samples.
+  double high_frequency_fraction = 0.0; ///< Share of the power of u − mean(u) above the cutoff.
+};
+
+/// Metrics of one sliding variable.
+struct SlidingMetrics {
+  std::string name;
+  double sign_switch_rate = 0.0;  ///< Sign changes of s_i per second.
+  double max_abs = 0.0;
+};
+
+/// All metrics of a run.
+struct Metrics {
+  double duration = 0.0;                 ///< T, the time simulated.
+  std::vector<ErrorMetrics> tracking;    ///< e = x_out − r per tracked output.
+  std::vector<ErrorMetrics> states;      ///< x_i − 0: deviation of each state from the origin.
+  std::vector<InputMetrics> inputs;
+  std::vector<SlidingMetrics> sliding;
+  std::optional<double> reaching_time;   ///< First t with ‖s‖ ≤ ε from then on; none if never.
+  double reaching_epsilon = 0.0;         ///< The ε used.
+  double chatter_cutoff_hz = 0.0;
+};
+
+/// Share of the power of x − mean(x) (sampled every `Ts` seconds) above `cutoff_hz`, from the
+/// periodogram of the zero-padded signal. 0 for a constant signal.
+double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,
+                               double cutoff_hz);
+
+}  // namespace smc

@@ -1,0 +1,67 @@
+#pragma once
+/// @file reaching_law.h
+/// Reaching laws ṡ = Φ s + ψ(s) for the sliding variable s = G x. With the plant's nominal
+/// model the control that enforces them is u = (G B)⁻¹ ((Φ G − G A) x + ψ(s)): the linear part
+/// comes from Φ, the nonlinear part ψ calls its Smoothing for every discontinuity.
+
+#include <smc/smoothing.h>
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+namespace smc {
+
+/// One reaching law. Stateful laws (super-twisting) keep their state between samples; call
+/// reset() before a new run.
+class ReachingLaw {
+ public:
+  virtual ~ReachingLaw() = default;
+
+  /// Registry name ("unit_vector", "constant_rate", ...).
+  virtual std::string name() const = 0;
+
+  /// Number of sliding variables m.
+  virtual Eigen::Index size() const = 0;
+
+  /// The linear part Φ (m×m) of ṡ = Φ s + ψ(s).
+  virtual const Eigen::MatrixXd& Phi() const = 0;
+
+  /// ψ(s) at a sample instant, written to `psi` (size m). Must not allocate.
+  virtual void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+                   Eigen::Ref<Eigen::VectorXd> psi) const = 0;
+
+  /// Advances the law's own state over one control period `Ts` after psi() at `s`.
+  virtual void advance(const Eigen::Ref<const Eigen::VectorXd>& /*s*/,
+                       const Smoothing& /*smoothing*/, double /*Ts*/) {}
+
+  /// Clears the law's own state.
+  virtual void reset() {}
+};
+
+/// Ryan-Corless unit vector (Eqs. 15-20): Φ = Λ3*, ψ = −ρ P1 s / (‖P1 s‖ + δ) with
+/// P1 Λ3* + Λ3*ᵀ P1 + I = 0; the unit vector comes from the Smoothing.
+/// @throws InvalidArgument for a non-square or non-finite Λ3*, ρ < 0.
+/// @throws DesignError if Λ3* is not Hurwitz.
+std::unique_ptr<ReachingLaw> make_unit_vector_reaching(const Eigen::MatrixXd& Lambda3_star,
+                                                       double rho);
+
+/// Constant rate: ṡ = −k sgn s (per component, k > 0).
+/// @throws InvalidArgument unless every k is > 0 and finite.
+std::unique_ptr<ReachingLaw> make_constant_rate_reaching(const Eigen::VectorXd& k);
+
+/// Exponential: ṡ = −k sgn s − q s (k ≥ 0, q > 0 per component).
+/// @throws InvalidArgument for sizes or values out of range.
+std::unique_ptr<ReachingLaw> make_exponential_reaching(const Eigen::VectorXd& k,
+                                                       const Eigen::VectorXd& q);
+
+/// Power rate: ṡ = −k |s|^α sgn s (k > 0, 0 < α < 1).
+/// @throws InvalidArgument for sizes or values out of range.
+std::unique_ptr<ReachingLaw> make_power_rate_reaching(const Eigen::VectorXd& k, double alpha);
+
+/// Super-twisting: ṡ = −k1 |s|^½ sgn s + w, ẇ = −k2 sgn s per component, w integrated by
+/// forward Euler at the control sample times (k1, k2 > 0).
+/// @throws InvalidArgument for sizes or values out of range.
+std::unique_ptr<ReachingLaw> make_super_twisting_reaching(const Eigen::VectorXd& k1,
+                                                          const Eigen::VectorXd& k2);
+
+}  // namespace smc

@@ -1,0 +1,147 @@
+#include <smc/controller.h>
+#include <smc/error.h>
+#include <cmath>
+
+namespace smc {
+
+namespace {
+
+void check(const Eigen::MatrixXd& M, Eigen::Index rows, Eigen::Index cols, const char* name) {
+  if (M.rows() != rows || M.cols() != cols) {
+    throw InvalidArgument(std::string("controller: ") + name + " must be " +
+                          std::to_string(rows) + "x" + std::to_string(cols) + ", got " +
+                          std::to_string(M.rows()) + "x" + std::to_string(M.cols()));
+  }
+  if (!M.allFinite()) {
+    throw InvalidArgument(std::string("controller: ") + name + " has non-finite entries");
+  }
+}
+
+class SlidingModeController final : public Controller {
+ public:
+  SlidingModeController(SlidingModeGains g, std::unique_ptr<ReachingLaw> law,
+                        std::unique_ptr<Smoothing> smoothing, NonlinearOn on)
+      : g_(std::move(g)),
+        law_(std::move(law)),
+        smoothing_(std::move(smoothing)),
+        on_(on),
+        e_(g_.G.cols()),
+        psi_(g_.G.rows()) {}
+
+  Eigen::Index num_states() const override { return g_.G.cols(); }
+  Eigen::Index num_inputs() const override { return g_.L.rows(); }
+  Eigen::Index num_commands() const override { return g_.F.cols(); }
+  Eigen::Index num_sliding() const override { return g_.G.rows(); }
+  std::string describe() const override {
+    return law_->name() + " reaching law, " + smoothing_->name() + " smoothing, nonlinear term on " +
+           (on_ == NonlinearOn::kState ? "the state" : "the error");
+  }
+
+  void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
+              const Eigen::Ref<const Eigen::VectorXd>& r, double Ts,
+              Eigen::Ref<Eigen::VectorXd> u, Eigen::Ref<Eigen::VectorXd> s) override {
+    if (on_ == NonlinearOn::kError && r.size() > 0) {
+      e_.noalias() = x - g_.X_ss * r;
+      s.noalias() = g_.G * e_;
+    } else {
+      s.noalias() = g_.G * x;
+    }
+    law_->psi(s, *smoothing_, psi_);
+    u.noalias() = g_.L * x;
+    if (r.size() > 0) u.noalias() += g_.F * r;
+    u.noalias() += g_.W * psi_;
+    law_->advance(s, *smoothing_, Ts);
+  }
+
+  void reset() override { law_->reset(); }
+
+ private:
+  SlidingModeGains g_;
+  std::unique_ptr<ReachingLaw> law_;
+  std::unique_ptr<Smoothing> smoothing_;
+  NonlinearOn on_;
+  Eigen::VectorXd e_;
+  Eigen::VectorXd psi_;
+};
+
+class FixedGainController final : public Controller {
+ public:
+  FixedGainController(FixedGains g, std::unique_ptr<Smoothing> smoothing, NonlinearOn on)
+      : g_(std::move(g)), smoothing_(std::move(smoothing)), on_(on), e_(g_.L.cols()) {}
+
+  Eigen::Index num_states() const override { return g_.L.cols(); }
+  Eigen::Index num_inputs() const override { return g_.L.rows(); }
+  Eigen::Index num_commands() const override { return g_.F.cols(); }
+  Eigen::Index num_sliding() const override { return g_.M.rows(); }
+  std::string describe() const override {
+    return "fixed gains u = L x + F r + rho N e / |M e|, " + smoothing_->name() +
+           " smoothing, nonlinear term on " +
+           (on_ == NonlinearOn::kState ? "the state" : "the error");
+  }
+
+  void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
+              const Eigen::Ref<const Eigen::VectorXd>& r, double /*Ts*/,
+              Eigen::Ref<Eigen::VectorXd> u, Eigen::Ref<Eigen::VectorXd> s) override {
+    if (on_ == NonlinearOn::kError && r.size() > 0) {
+      e_.noalias() = x - g_.X_ss * r;
+    } else {
+      e_ = x;
+    }
+    s.noalias() = g_.M * e_;
+    u.noalias() = g_.L * x;
+    if (r.size() > 0) u.noalias() += g_.F * r;
+    u.noalias() += (g_.rho * smoothing_->unit_gain(s.norm())) * (g_.N * e_);
+  }
+
+  void reset() override {}
+
+ private:
+  FixedGains g_;
+  std::unique_ptr<Smoothing> smoothing_;
+  NonlinearOn on_;
+  Eigen::VectorXd e_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> make_sliding_mode_controller(SlidingModeGains gains,
+                                                         std::unique_ptr<ReachingLaw> law,
+                                                         std::unique_ptr<Smoothing> smoothing,
+                                                         NonlinearOn on) {
+  if (!law || !smoothing) throw InvalidArgument("controller: missing reaching law or smoothing");
+  const Eigen::Index m = gains.G.rows();
+  const Eigen::Index n = gains.G.cols();
+  const Eigen::Index p = gains.F.cols();
+  check(gains.G, m, n, "G");
+  check(gains.L, m, n, "L");
+  check(gains.F, m, p, "F");
+  check(gains.W, m, m, "W = (G B)^-1");
+  if (on == NonlinearOn::kError && p > 0) check(gains.X_ss, n, p, "X_ss");
+  if (law->size() != m) {
+    throw InvalidArgument("controller: the reaching law has " + std::to_string(law->size()) +
+                          " channels for " + std::to_string(m) + " sliding variables");
+  }
+  return std::make_unique<SlidingModeController>(std::move(gains), std::move(law),
+                                                 std::move(smoothing), on);
+}
+
+std::unique_ptr<Controller> make_fixed_gain_controller(FixedGains gains,
+                                                       std::unique_ptr<Smoothing> smoothing,
+                                                       NonlinearOn on) {
+  if (!smoothing) throw InvalidArgument("controller: missing smoothing");
+  const Eigen::Index m = gains.L.rows();
+  const Eigen::Index n = gains.L.cols();
+  check(gains.L, m, n, "L");
+  check(gains.M, gains.M.rows(), n, "M");
+  check(gains.N, m, n, "N");
+  check(gains.F, m, gains.F.cols(), "F");
+  if (on == NonlinearOn::kError && gains.F.cols() > 0) {
+    check(gains.X_ss, n, gains.F.cols(), "X_ss");
+  }
+  if (!std::isfinite(gains.rho) || gains.rho < 0.0) {
+    throw InvalidArgument("controller: rho must be >= 0 and finite");
+  }
+  return std::make_unique<FixedGainController>(std::move(gains), std::move(smoothing), on);
+}
+
+}  // namespace smc

@@ -1,0 +1,32 @@
+#include <smc/metrics.h>
+#include <complex>
+#include <unsupported/Eigen/FFT>
+#include <vector>
+
+namespace smc {
+
+double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,
+                               double cutoff_hz) {
+  const Eigen::Index n = x.size();
+  if (n < 2) return 0.0;
+  std::size_t padded = 1;
+  while (padded < static_cast<std::size_t>(n)) padded *= 2;
+  std::vector<double> signal(padded, 0.0);
+  const double mean = x.mean();
+  for (Eigen::Index i = 0; i < n; ++i) signal[static_cast<std::size_t>(i)] = x(i) - mean;
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> spectrum;
+  fft.fwd(spectrum, signal);
+  // One-sided periodogram: bins 1..padded/2 at f_k = k / (padded Ts).
+  double total = 0.0;
+  double high = 0.0;
+  for (std::size_t k = 1; k <= padded / 2; ++k) {
+    const double weight = (k == padded / 2) ? 1.0 : 2.0;
+    const double power = weight * std::norm(spectrum[k]);
+    total += power;
+    if (static_cast<double>(k) / (static_cast<double>(padded) * Ts) > cutoff_hz) high += power;
+  }
+  return total > 0.0 ? high / total : 0.0;
+}
+
+}  // namespace smc

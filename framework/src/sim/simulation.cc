@@ -1,0 +1,367 @@
+#include <smc/error.h>
+#include <smc/simulation.h>
+#include <cmath>
+#include <sstream>
+
+#include "sim/integrator.h"
+
+namespace smc {
+
+namespace {
+
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+// n such that n·step = span to 1e-9 relative, or -1.
+long long multiple_of(double span, double step) {
+  const double ratio = span / step;
+  const double n = std::round(ratio);
+  if (n < 1.0 || std::abs(ratio - n) > 1e-9 * std::max(1.0, n)) return -1;
+  return static_cast<long long>(n);
+}
+
+}  // namespace
+
+void validate(const SimulationOptions& o, Eigen::Index num_states) {
+  const auto positive = [](double v, const std::string& what, const std::string& fix) {
+    if (!std::isfinite(v) || v <= 0.0) {
+      throw InvalidArgument(what + " must be > 0 and finite, got " + number(v) + "; " + fix);
+    }
+  };
+  positive(o.dt, "simulation.dt", "e.g. dt = 0.001");
+  positive(o.t_final, "simulation.t_final", "e.g. t_final = 15");
+  if (multiple_of(o.t_final, o.dt) < 0) {
+    throw InvalidArgument("simulation.t_final = " + number(o.t_final) +
+                          " is not a whole number of steps dt = " + number(o.dt) +
+                          "; make t_final a multiple of dt");
+  }
+  if (o.control_period != 0.0) {
+    if (!std::isfinite(o.control_period) || o.control_period < o.dt * (1.0 - 1e-9)) {
+      throw InvalidArgument("simulation.control_period = " + number(o.control_period) +
+                            " is smaller than dt = " + number(o.dt) +
+                            "; the controller is sampled at most once per step: give "
+                            "control_period >= dt, a multiple of it");
+    }
+    if (multiple_of(o.control_period, o.dt) < 0) {
+      throw InvalidArgument("simulation.control_period = " + number(o.control_period) +
+                            " is not a multiple of dt = " + number(o.dt) +
+                            "; give e.g. control_period = " + number(2.0 * o.dt));
+    }
+  }
+  positive(o.rtol, "simulation.rtol", "e.g. rtol = 1e-8");
+  positive(o.atol, "simulation.atol", "e.g. atol = 1e-10");
+  positive(o.divergence_limit, "simulation.divergence_limit", "e.g. divergence_limit = 1e6");
+  if (o.output_every < 1) {
+    throw InvalidArgument("simulation.output_every must be >= 1 (1 logs every step), got " +
+                          std::to_string(o.output_every));
+  }
+  if (o.x0.size() != 0 && o.x0.size() != num_states) {
+    throw InvalidArgument("the initial state has " + std::to_string(o.x0.size()) +
+                          " entries for a plant of " + std::to_string(num_states) + " states");
+  }
+  if (!o.x0.allFinite()) throw InvalidArgument("the initial state has non-finite entries");
+}
+
+struct Simulation::State {
+  const Plant& plant;
+  Controller& controller;
+  std::vector<TrackedReference> refs;
+  SimulationOptions opt;
+  MetricOptions metric_opt;
+  PlantInfo info;
+  std::unique_ptr<detail::Integrator> integrator;
+
+  Eigen::Index n, m, p, ns;
+  long long steps = 0;          // N: t_final = N dt.
+  long long control_every = 1;  // Control period in steps.
+  long long k = 0;              // Index of the current instant t_k = k dt.
+  bool finished = false;
+
+  Eigen::VectorXd x, u, s, r, actual, lower, upper;
+  SimulationResult result;
+
+  // Per control sample: t, u, s (for the chatter and reaching metrics).
+  long long control_samples = 0;
+  Eigen::VectorXd control_t;
+  Eigen::MatrixXd control_u, control_s;
+  long long logged = 0;
+  // Running sums of the per-step metrics.
+  Eigen::VectorXd track_max, track_iae, track_ise, state_max, state_iae, state_ise;
+  Eigen::VectorXd sat_count, effort_l1, effort_sq;
+  long long metric_samples = 0;
+
+  State(const Plant& pl, Controller& c, std::vector<TrackedReference> rs,
+        const SimulationOptions& o, const MetricOptions& mo)
+      : plant(pl), controller(c), refs(std::move(rs)), opt(o), metric_opt(mo) {}
+
+  double time(long long i) const { return static_cast<double>(i) * opt.dt; }
+
+  void sample_controller() {
+    controller.sample(x, r, control_every * opt.dt, u, s);
+    integrator->input_changed();
+    control_t(control_samples) = time(k);
+    control_u.col(control_samples) = u;
+    control_s.col(control_samples) = s;
+    ++control_samples;
+  }
+
+  void sample_metrics() {
+    const double w = (k == 0 || k == steps) ? 0.5 * opt.dt : opt.dt;  // Trapezoid weights.
+    for (Eigen::Index i = 0; i < p; ++i) {
+      const double e = x(refs[static_cast<std::size_t>(i)].state) - r(i);
+      track_max(i) = std::max(track_max(i), std::abs(e));
+      track_iae(i) += w * std::abs(e);
+      track_ise(i) += w * e * e;
+    }
+    state_max = state_max.cwiseMax(x.cwiseAbs());
+    state_iae += w * x.cwiseAbs();
+    state_ise += w * x.cwiseAbs2();
+    plant.actual_inputs(x, u, actual);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (actual(j) <= lower(j) || actual(j) >= upper(j)) sat_count(j) += 1.0;
+    }
+    effort_l1 += w * u.cwiseAbs();
+    effort_sq += w * u.cwiseAbs2();
+    ++metric_samples;
+  }
+
+  void log_row() {
+    auto row = result.trajectory.data.row(logged++);
+    Eigen::Index c = 0;
+    row(c++) = time(k);
+    row.segment(c, n) = x.transpose();
+    c += n;
+    row.segment(c, m) = u.transpose();
+    c += m;
+    row.segment(c, ns) = s.transpose();
+    c += ns;
+    row.segment(c, p) = r.transpose();
+    c += p;
+    row.segment(c, m) = actual.transpose();
+  }
+
+  void evaluate_references() {
+    const double t = time(k);
+    for (Eigen::Index i = 0; i < p; ++i) r(i) = refs[static_cast<std::size_t>(i)].signal->value(t);
+  }
+
+  // Metrics and log at t_k; the controller first when a control instant is due.
+  void visit_instant() {
+    evaluate_references();
+    if (k % control_every == 0 && k < steps) sample_controller();
+    sample_metrics();
+    if (k % opt.output_every == 0 || k == steps) log_row();
+  }
+
+  void stop(Outcome outcome, const std::string& message) {
+    result.outcome = outcome;
+    result.message = message;
+    result.t_end = time(k);
+    finished = true;
+  }
+};
+
+Simulation::Simulation(const Plant& plant, Controller& controller,
+                       std::vector<TrackedReference> references, const SimulationOptions& options,
+                       const MetricOptions& metric_options)
+    : state_(std::make_unique<State>(plant, controller, std::move(references), options,
+                                     metric_options)) {
+  State& st = *state_;
+  if (!plant.configured()) throw InvalidArgument("simulate: the plant is not configured");
+  st.info = plant.info();
+  st.n = plant.num_states();
+  st.m = plant.num_inputs();
+  st.p = static_cast<Eigen::Index>(st.refs.size());
+  st.ns = controller.num_sliding();
+  validate(options, st.n);
+  if (!(metric_options.chatter_cutoff_hz > 0.0) || !std::isfinite(metric_options.chatter_cutoff_hz)) {
+    throw InvalidArgument("metrics.chatter_cutoff_hz must be > 0 and finite");
+  }
+  if (!(metric_options.reaching_epsilon >= 0.0) || !std::isfinite(metric_options.reaching_epsilon)) {
+    throw InvalidArgument("metrics.reaching_epsilon must be >= 0 and finite (0: relative)");
+  }
+  if (!(metric_options.reaching_tolerance > 0.0 && metric_options.reaching_tolerance < 1.0)) {
+    throw InvalidArgument("metrics.reaching_tolerance must lie in (0, 1), e.g. 0.01");
+  }
+  if (controller.num_states() != st.n || controller.num_inputs() != st.m ||
+      controller.num_commands() != st.p) {
+    throw InvalidArgument("simulate: the controller is for " +
+                          std::to_string(controller.num_states()) + " states, " +
+                          std::to_string(controller.num_inputs()) + " inputs and " +
+                          std::to_string(controller.num_commands()) + " commands, the plant has " +
+                          std::to_string(st.n) + " states and " + std::to_string(st.m) +
+                          " inputs and there are " + std::to_string(st.p) + " references");
+  }
+  for (const TrackedReference& ref : st.refs) {
+    if (ref.state < 0 || ref.state >= st.n || !ref.signal) {
+      throw InvalidArgument("simulate: a reference tracks state index " +
+                            std::to_string(ref.state) + " of a plant with " +
+                            std::to_string(st.n) + " states");
+    }
+  }
+  st.steps = multiple_of(options.t_final, options.dt);
+  st.control_every =
+      options.control_period == 0.0 ? 1 : multiple_of(options.control_period, options.dt);
+  st.integrator = options.integrator == IntegratorKind::kRk4
+                      ? detail::make_rk4(st.n)
+                      : detail::make_dopri5(st.n, options.rtol, options.atol, options.dt);
+
+  st.x = options.x0.size() == 0 ? Eigen::VectorXd::Zero(st.n) : options.x0;
+  st.u = Eigen::VectorXd::Zero(st.m);
+  st.s = Eigen::VectorXd::Zero(st.ns);
+  st.r = Eigen::VectorXd::Zero(st.p);
+  st.actual = Eigen::VectorXd::Zero(st.m);
+  const double inf = std::numeric_limits<double>::infinity();
+  st.lower = Eigen::VectorXd::Constant(st.m, -inf);
+  st.upper = Eigen::VectorXd::Constant(st.m, inf);
+  for (Eigen::Index j = 0; j < st.m; ++j) {
+    if (!st.info.input_min.empty()) st.lower(j) = st.info.input_min[static_cast<std::size_t>(j)];
+    if (!st.info.input_max.empty()) st.upper(j) = st.info.input_max[static_cast<std::size_t>(j)];
+  }
+
+  const long long control_count = (st.steps + st.control_every - 1) / st.control_every;
+  st.control_t.resize(control_count);
+  st.control_u.resize(st.m, control_count);
+  st.control_s.resize(st.ns, control_count);
+  for (auto* v : {&st.track_max, &st.track_iae, &st.track_ise}) *v = Eigen::VectorXd::Zero(st.p);
+  for (auto* v : {&st.state_max, &st.state_iae, &st.state_ise}) *v = Eigen::VectorXd::Zero(st.n);
+  for (auto* v : {&st.sat_count, &st.effort_l1, &st.effort_sq}) *v = Eigen::VectorXd::Zero(st.m);
+
+  Trajectory& traj = st.result.trajectory;
+  traj.columns.push_back("t");
+  for (const auto& name : st.info.state_names) traj.columns.push_back(name);
+  for (const auto& name : st.info.input_names) traj.columns.push_back(name);
+  for (Eigen::Index i = 0; i < st.ns; ++i) traj.columns.push_back("s" + std::to_string(i + 1));
+  for (const TrackedReference& ref : st.refs) {
+    traj.columns.push_back("ref_" + st.info.state_names[static_cast<std::size_t>(ref.state)]);
+  }
+  for (const auto& name : st.info.input_names) traj.columns.push_back("actual_" + name);
+  const long long rows = st.steps / options.output_every + 2;
+  traj.data.resize(rows, static_cast<Eigen::Index>(traj.columns.size()));
+
+  controller.reset();
+  try {
+    st.visit_instant();
+  } catch (const std::exception& e) {
+    st.stop(Outcome::kPlantError, "at t = 0: " + std::string(e.what()));
+  }
+}
+
+Simulation::~Simulation() = default;
+
+bool Simulation::done() const { return state_->finished; }
+
+void Simulation::step() {
+  State& st = *state_;
+  if (st.finished) return;
+  try {
+    if (!st.u.allFinite()) {
+      st.stop(Outcome::kDiverged, "the controller produced a non-finite input at t = " +
+                                      number(st.time(st.k)));
+      return;
+    }
+    st.integrator->advance(st.plant, st.time(st.k), st.time(st.k + 1), st.u, st.x);
+    ++st.k;
+    if (!st.x.allFinite() || st.x.cwiseAbs().maxCoeff() > st.opt.divergence_limit) {
+      Eigen::Index worst = 0;
+      const bool finite = st.x.allFinite();
+      if (finite) st.x.cwiseAbs().maxCoeff(&worst);
+      else
+        for (worst = 0; worst < st.n && std::isfinite(st.x(worst)); ++worst) {
+        }
+      st.stop(Outcome::kDiverged,
+              "state '" + st.info.state_names[static_cast<std::size_t>(worst)] + "' " +
+                  (finite ? "left +-" + number(st.opt.divergence_limit) : "became non-finite") +
+                  " at t = " + number(st.time(st.k)));
+      return;
+    }
+    st.visit_instant();
+    if (st.k == st.steps) {
+      st.result.t_end = st.time(st.k);
+      st.finished = true;
+    }
+  } catch (const std::exception& e) {
+    st.stop(Outcome::kPlantError,
+            "plant '" + st.info.name + "' failed at t = " + number(st.time(st.k)) + ": " +
+                e.what());
+  }
+}
+
+SimulationResult Simulation::finish() {
+  State& st = *state_;
+  SimulationResult& res = st.result;
+  res.trajectory.data.conservativeResize(st.logged, Eigen::NoChange);
+  Metrics& mt = res.metrics;
+  mt.duration = res.t_end;
+  const double T = std::max(res.t_end, st.opt.dt);
+  for (Eigen::Index i = 0; i < st.p; ++i) {
+    mt.tracking.push_back({st.info.state_names[static_cast<std::size_t>(st.refs[static_cast<std::size_t>(i)].state)],
+                           st.track_max(i), st.track_iae(i), st.track_ise(i)});
+  }
+  for (Eigen::Index i = 0; i < st.n; ++i) {
+    mt.states.push_back({st.info.state_names[static_cast<std::size_t>(i)], st.state_max(i),
+                         st.state_iae(i), st.state_ise(i)});
+  }
+  const long long cs = st.control_samples;
+  const double Ts = st.control_every * st.opt.dt;
+  for (Eigen::Index j = 0; j < st.m; ++j) {
+    InputMetrics im;
+    im.name = st.info.input_names[static_cast<std::size_t>(j)];
+    im.saturation_fraction =
+        st.metric_samples > 0 ? st.sat_count(j) / static_cast<double>(st.metric_samples) : 0.0;
+    im.effort_l1 = st.effort_l1(j);
+    im.effort_rms = std::sqrt(st.effort_sq(j) / T);
+    if (cs > 1) {
+      const auto row = st.control_u.row(j).head(cs);
+      im.total_variation_rate =
+          (row.tail(cs - 1) - row.head(cs - 1)).cwiseAbs().sum() / T;
+      im.high_frequency_fraction =
+          high_frequency_fraction(row.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
+    }
+    mt.inputs.push_back(im);
+  }
+  for (Eigen::Index i = 0; i < st.ns; ++i) {
+    SlidingMetrics sm;
+    sm.name = "s" + std::to_string(i + 1);
+    double previous = 0.0;
+    long long switches = 0;
+    for (long long c = 0; c < cs; ++c) {
+      const double v = st.control_s(i, c);
+      sm.max_abs = std::max(sm.max_abs, std::abs(v));
+      if (v != 0.0) {
+        if (previous != 0.0 && (v > 0.0) != (previous > 0.0)) ++switches;
+        previous = v;
+      }
+    }
+    sm.sign_switch_rate = static_cast<double>(switches) / T;
+    mt.sliding.push_back(sm);
+  }
+  // Reaching: the first control instant after the last one with ‖s‖ > ε.
+  double max_norm = 0.0;
+  for (long long c = 0; c < cs; ++c) max_norm = std::max(max_norm, st.control_s.col(c).norm());
+  mt.reaching_epsilon = st.metric_opt.reaching_epsilon > 0.0
+                            ? st.metric_opt.reaching_epsilon
+                            : st.metric_opt.reaching_tolerance * max_norm;
+  mt.chatter_cutoff_hz = st.metric_opt.chatter_cutoff_hz;
+  if (res.outcome == Outcome::kCompleted && cs > 0) {
+    long long last_out = -1;
+    for (long long c = 0; c < cs; ++c) {
+      if (st.control_s.col(c).norm() > mt.reaching_epsilon) last_out = c;
+    }
+    if (last_out + 1 < cs) mt.reaching_time = st.control_t(last_out + 1);
+  }
+  return std::move(res);
+}
+
+SimulationResult simulate(const Plant& plant, Controller& controller,
+                          std::vector<TrackedReference> references,
+                          const SimulationOptions& options, const MetricOptions& metric_options) {
+  Simulation sim(plant, controller, std::move(references), options, metric_options);
+  while (!sim.done()) sim.step();
+  return sim.finish();
+}
+
+}  // namespace smc
