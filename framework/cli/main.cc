@@ -9,6 +9,8 @@
 #include "compose/config.h"
 #include "compose/design_config.h"
 #include "compose/report.h"
+#include "compose/run_output.h"
+#include "compose/simulate_config.h"
 
 namespace {
 
@@ -47,6 +49,45 @@ int run_design(const DesignArgs& args) {
   return 0;
 }
 
+struct SimulateArgs {
+  std::string config;
+  std::string out;
+  bool force = false;
+  bool json = false;
+  std::vector<std::string> sets;
+};
+
+// Exit status of a run that did not complete (diverged or plant error): a result, not an error.
+constexpr int kUnstable = 4;
+
+int run_simulate(const SimulateArgs& args) {
+  const compose::Config config = load_config(args.config, args.sets);
+  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
+  const compose::SimulationJob job =
+      compose::prepare_simulation(config, PluginSearchPath::from_environment());
+  const SimulationResult result = compose::run_simulation(job);
+  if (!args.out.empty()) {
+    const std::filesystem::path stage = compose::make_stage(args.out);
+    std::string note;
+    try {
+      compose::write_run(stage, job, result, note);
+    } catch (...) {
+      std::error_code ec;
+      std::filesystem::remove_all(stage, ec);
+      throw;
+    }
+    compose::commit_stage(stage, args.out);
+    if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
+  }
+  if (args.json) {
+    std::cout << compose::summary_json(job, result).dump(2) << "\n";
+  } else {
+    compose::print_run(std::cout, job, result);
+    if (!args.out.empty()) std::cout << "  written to   " << args.out << "\n";
+  }
+  return result.stable() ? 0 : kUnstable;
+}
+
 int run_plugins(bool json) {
   const PluginSearchPath path = PluginSearchPath::from_environment();
   const auto listing = list_plugins(path);
@@ -82,6 +123,20 @@ int main(int argc, char** argv) {
                    "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")
       ->allow_extra_args(false);
 
+  SimulateArgs simulate_args;
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "Fly the configured controller against the plant's truth model");
+  simulate->add_option("config", simulate_args.config,
+                       "TOML configuration file (omit for the embedded aircraft example 2)");
+  simulate->add_option("--out", simulate_args.out,
+                       "Write trajectory.csv, summary.json and figures into this folder");
+  simulate->add_flag("--force", simulate_args.force, "Replace a non-empty --out folder");
+  simulate->add_flag("--json", simulate_args.json, "Print summary.json instead of the summary");
+  simulate
+      ->add_option("--set", simulate_args.sets,
+                   "Override a configuration key, e.g. --set smoothing.delta=0 (repeatable)")
+      ->allow_extra_args(false);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,6 +147,7 @@ int main(int argc, char** argv) {
   try {
     if (*plugins) return run_plugins(plugins_json);
     if (*design) return run_design(design_args);
+    if (*simulate) return run_simulate(simulate_args);
   } catch (const smc::Error& e) {
     std::cerr << "smc: error: " << e.what() << "\n";
     return 1;

@@ -3,8 +3,11 @@ add_library(smc_compose STATIC
   atomic_write.cc
   config.cc
   design_config.cc
+  simulate_config.cc
   registry.cc
-  report.cc)
+  plots.cc
+  report.cc
+  run_output.cc)
 add_library(smc::compose ALIAS smc_compose)
 target_include_directories(smc_compose PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(smc_compose

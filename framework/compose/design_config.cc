@@ -184,6 +184,13 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   }
   if (top.has("title")) (void)top.string("title");
 
+  const Section controller = top.table("controller");
+  if (controller.string_or("kind", "designed") == "fixed") {
+    throw controller.error("kind",
+                           "is \"fixed\": the gains are given, there is nothing to "
+                           "design; fly them with `smc simulate`");
+  }
+
   DesignJob job;
   job.config_source = config.source();
   job.config = to_json(config.root());
@@ -224,7 +231,9 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   job.make_smoothing = smoothing_factory(top.table("smoothing"), job.smoothing, job.delta);
 
   const Section reference = top.table("reference");
-  reference.allow_only({"output"});
+  // The command signal's keys are checked by prepare_simulation(); the design needs `output`.
+  reference.allow_only({"output", "kind", "value", "start", "rate", "hold_after", "amplitude",
+                        "frequency_hz", "phase_deg", "offset", "times", "values"});
   if (reference.has("output")) {
     job.options.tracked_outputs = reference.strings("output");
     for (const std::string& name : job.options.tracked_outputs) {

@@ -7,9 +7,9 @@
 #include <smc/plugin_loader.h>
 #include <smc/reaching_law.h>
 #include <smc/smoothing.h>
-#include <nlohmann/json.hpp>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 

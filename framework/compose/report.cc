@@ -167,7 +167,8 @@ void print_design(std::ostream& out, const DesignJob& job) {
     print_matrix(out, "M = P1 G", d.law.M, sl, info.state_names);
     print_matrix(out, "N = -B2^-1 M", d.law.N, info.input_names, info.state_names);
   } else {
-    out << "\nReaching   " << job.reaching_law << ": s' = Phi s + psi(s), u = L x + (G B)^-1 psi(s)\n"
+    out << "\nReaching   " << job.reaching_law
+        << ": s' = Phi s + psi(s), u = L x + (G B)^-1 psi(s)\n"
         << "  law            " << reaching_law_registry().at(job.reaching_law).summary << "\n"
         << "  Phi            eigenvalues " << poles_text(d.law.Lambda3_star.eigenvalues()) << "\n"
         << "  smoothing      " << job.smoothing << ", delta = " << number(job.delta) << "\n";

@@ -30,11 +30,11 @@ struct ErrorMetrics {
 /// Metrics of one commanded input.
 struct InputMetrics {
   std::string name;
-  double saturation_fraction = 0.0;     ///< Share of instants the actual input is at a limit.
-  double effort_l1 = 0.0;               ///< ∫|u| dt.
-  double effort_rms = 0.0;              ///< √(∫u² dt / T).
-  double total_variation_rate = 0.0;    ///< Σ|u_{k+1} − u_k| / T over control samples.
-  double high_frequency_fraction = 0.0; ///< Share of the power of u − mean(u) above the cutoff.
+  double saturation_fraction = 0.0;      ///< Share of instants the actual input is at a limit.
+  double effort_l1 = 0.0;                ///< ∫|u| dt.
+  double effort_rms = 0.0;               ///< √(∫u² dt / T).
+  double total_variation_rate = 0.0;     ///< Σ|u_{k+1} − u_k| / T over control samples.
+  double high_frequency_fraction = 0.0;  ///< Share of the power of u − mean(u) above the cutoff.
 };
 
 /// Metrics of one sliding variable.
@@ -46,13 +46,13 @@ struct SlidingMetrics {
 
 /// All metrics of a run.
 struct Metrics {
-  double duration = 0.0;                 ///< T, the time simulated.
-  std::vector<ErrorMetrics> tracking;    ///< e = x_out − r per tracked output.
-  std::vector<ErrorMetrics> states;      ///< x_i − 0: deviation of each state from the origin.
+  double duration = 0.0;               ///< T, the time simulated.
+  std::vector<ErrorMetrics> tracking;  ///< e = x_out − r per tracked output.
+  std::vector<ErrorMetrics> states;    ///< x_i − 0: deviation of each state from the origin.
   std::vector<InputMetrics> inputs;
   std::vector<SlidingMetrics> sliding;
-  std::optional<double> reaching_time;   ///< First t with ‖s‖ ≤ ε from then on; none if never.
-  double reaching_epsilon = 0.0;         ///< The ε used.
+  std::optional<double> reaching_time;  ///< First t with ‖s‖ ≤ ε from then on; none if never.
+  double reaching_epsilon = 0.0;        ///< The ε used.
   double chatter_cutoff_hz = 0.0;
 };
 

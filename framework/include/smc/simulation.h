@@ -19,15 +19,15 @@ enum class IntegratorKind { kRk4, kDopri5 };
 
 /// How a run is integrated and logged.
 struct SimulationOptions {
-  double t_final = 10.0;         ///< > 0, a multiple of dt.
-  double dt = 1e-3;              ///< Integration step (RK4) or metric/log grid (dopri5), > 0.
-  double control_period = 0.0;   ///< ZOH period, a multiple of dt; 0 means dt.
+  double t_final = 10.0;        ///< > 0, a multiple of dt.
+  double dt = 1e-3;             ///< Integration step (RK4) or metric/log grid (dopri5), > 0.
+  double control_period = 0.0;  ///< ZOH period, a multiple of dt; 0 means dt.
   IntegratorKind integrator = IntegratorKind::kRk4;
-  double rtol = 1e-8;            ///< dopri5 relative tolerance, > 0.
-  double atol = 1e-10;           ///< dopri5 absolute tolerance, > 0.
-  Eigen::VectorXd x0;            ///< Initial state (size n); empty means 0.
-  int output_every = 1;          ///< Log every k-th step (≥ 1); the last instant is always logged.
-  double divergence_limit = 1e6; ///< A state beyond ±limit ends the run as unstable.
+  double rtol = 1e-8;    ///< dopri5 relative tolerance, > 0.
+  double atol = 1e-10;   ///< dopri5 absolute tolerance, > 0.
+  Eigen::VectorXd x0;    ///< Initial state (size n); empty means 0.
+  int output_every = 1;  ///< Log every k-th step (≥ 1); the last instant is always logged.
+  double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as unstable.
 };
 
 /// One command signal driving one state of the plant.
@@ -94,6 +94,7 @@ class Simulation {
 /// Runs a whole simulation: Simulation(...), step() until done(), finish().
 SimulationResult simulate(const Plant& plant, Controller& controller,
                           std::vector<TrackedReference> references,
-                          const SimulationOptions& options, const MetricOptions& metric_options = {});
+                          const SimulationOptions& options,
+                          const MetricOptions& metric_options = {});
 
 }  // namespace smc

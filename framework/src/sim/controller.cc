@@ -8,9 +8,9 @@ namespace {
 
 void check(const Eigen::MatrixXd& M, Eigen::Index rows, Eigen::Index cols, const char* name) {
   if (M.rows() != rows || M.cols() != cols) {
-    throw InvalidArgument(std::string("controller: ") + name + " must be " +
-                          std::to_string(rows) + "x" + std::to_string(cols) + ", got " +
-                          std::to_string(M.rows()) + "x" + std::to_string(M.cols()));
+    throw InvalidArgument(std::string("controller: ") + name + " must be " + std::to_string(rows) +
+                          "x" + std::to_string(cols) + ", got " + std::to_string(M.rows()) + "x" +
+                          std::to_string(M.cols()));
   }
   if (!M.allFinite()) {
     throw InvalidArgument(std::string("controller: ") + name + " has non-finite entries");
@@ -33,13 +33,14 @@ class SlidingModeController final : public Controller {
   Eigen::Index num_commands() const override { return g_.F.cols(); }
   Eigen::Index num_sliding() const override { return g_.G.rows(); }
   std::string describe() const override {
-    return law_->name() + " reaching law, " + smoothing_->name() + " smoothing, nonlinear term on " +
+    return law_->name() + " reaching law, " + smoothing_->name() +
+           " smoothing, nonlinear term on " +
            (on_ == NonlinearOn::kState ? "the state" : "the error");
   }
 
   void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
-              const Eigen::Ref<const Eigen::VectorXd>& r, double Ts,
-              Eigen::Ref<Eigen::VectorXd> u, Eigen::Ref<Eigen::VectorXd> s) override {
+              const Eigen::Ref<const Eigen::VectorXd>& r, double Ts, Eigen::Ref<Eigen::VectorXd> u,
+              Eigen::Ref<Eigen::VectorXd> s) override {
     if (on_ == NonlinearOn::kError && r.size() > 0) {
       e_.noalias() = x - g_.X_ss * r;
       s.noalias() = g_.G * e_;

@@ -34,9 +34,10 @@ class DiagonalLaw : public ReachingLaw {
 class UnitVectorReaching final : public ReachingLaw {
  public:
   UnitVectorReaching(const Eigen::MatrixXd& lambda, double rho)
-      : lambda_(lambda), rho_(rho), P1_(linalg::lyap(lambda.transpose(),
-                                                     Eigen::MatrixXd::Identity(
-                                                         lambda.rows(), lambda.rows()))),
+      : lambda_(lambda),
+        rho_(rho),
+        P1_(linalg::lyap(lambda.transpose(),
+                         Eigen::MatrixXd::Identity(lambda.rows(), lambda.rows()))),
         v_(lambda.rows()) {}
   std::string name() const override { return "unit_vector"; }
   Eigen::Index size() const override { return lambda_.rows(); }

@@ -37,7 +37,9 @@ class RampHold final : public Reference {
 class Sine final : public Reference {
  public:
   Sine(double amplitude, double frequency, double phase, double offset)
-      : amplitude_(amplitude), omega_(2.0 * std::numbers::pi * frequency), phase_(phase),
+      : amplitude_(amplitude),
+        omega_(2.0 * std::numbers::pi * frequency),
+        phase_(phase),
         offset_(offset) {}
   std::string name() const override { return "sine"; }
   double value(double t) const override {

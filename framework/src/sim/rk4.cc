@@ -27,6 +27,8 @@ class Rk4 final : public Integrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> make_rk4(Eigen::Index n) { return std::make_unique<Rk4>(n); }
+std::unique_ptr<Integrator> make_rk4(Eigen::Index n) {
+  return std::make_unique<Rk4>(n);
+}
 
 }  // namespace smc::detail

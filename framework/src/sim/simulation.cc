@@ -177,10 +177,12 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   st.p = static_cast<Eigen::Index>(st.refs.size());
   st.ns = controller.num_sliding();
   validate(options, st.n);
-  if (!(metric_options.chatter_cutoff_hz > 0.0) || !std::isfinite(metric_options.chatter_cutoff_hz)) {
+  if (!(metric_options.chatter_cutoff_hz > 0.0) ||
+      !std::isfinite(metric_options.chatter_cutoff_hz)) {
     throw InvalidArgument("metrics.chatter_cutoff_hz must be > 0 and finite");
   }
-  if (!(metric_options.reaching_epsilon >= 0.0) || !std::isfinite(metric_options.reaching_epsilon)) {
+  if (!(metric_options.reaching_epsilon >= 0.0) ||
+      !std::isfinite(metric_options.reaching_epsilon)) {
     throw InvalidArgument("metrics.reaching_epsilon must be >= 0 and finite (0: relative)");
   }
   if (!(metric_options.reaching_tolerance > 0.0 && metric_options.reaching_tolerance < 1.0)) {
@@ -198,8 +200,8 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   for (const TrackedReference& ref : st.refs) {
     if (ref.state < 0 || ref.state >= st.n || !ref.signal) {
       throw InvalidArgument("simulate: a reference tracks state index " +
-                            std::to_string(ref.state) + " of a plant with " +
-                            std::to_string(st.n) + " states");
+                            std::to_string(ref.state) + " of a plant with " + std::to_string(st.n) +
+                            " states");
     }
   }
   st.steps = multiple_of(options.t_final, options.dt);
@@ -252,15 +254,17 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
 
 Simulation::~Simulation() = default;
 
-bool Simulation::done() const { return state_->finished; }
+bool Simulation::done() const {
+  return state_->finished;
+}
 
 void Simulation::step() {
   State& st = *state_;
   if (st.finished) return;
   try {
     if (!st.u.allFinite()) {
-      st.stop(Outcome::kDiverged, "the controller produced a non-finite input at t = " +
-                                      number(st.time(st.k)));
+      st.stop(Outcome::kDiverged,
+              "the controller produced a non-finite input at t = " + number(st.time(st.k)));
       return;
     }
     st.integrator->advance(st.plant, st.time(st.k), st.time(st.k + 1), st.u, st.x);
@@ -268,7 +272,8 @@ void Simulation::step() {
     if (!st.x.allFinite() || st.x.cwiseAbs().maxCoeff() > st.opt.divergence_limit) {
       Eigen::Index worst = 0;
       const bool finite = st.x.allFinite();
-      if (finite) st.x.cwiseAbs().maxCoeff(&worst);
+      if (finite)
+        st.x.cwiseAbs().maxCoeff(&worst);
       else
         for (worst = 0; worst < st.n && std::isfinite(st.x(worst)); ++worst) {
         }
@@ -284,9 +289,8 @@ void Simulation::step() {
       st.finished = true;
     }
   } catch (const std::exception& e) {
-    st.stop(Outcome::kPlantError,
-            "plant '" + st.info.name + "' failed at t = " + number(st.time(st.k)) + ": " +
-                e.what());
+    st.stop(Outcome::kPlantError, "plant '" + st.info.name +
+                                      "' failed at t = " + number(st.time(st.k)) + ": " + e.what());
   }
 }
 
@@ -298,8 +302,9 @@ SimulationResult Simulation::finish() {
   mt.duration = res.t_end;
   const double T = std::max(res.t_end, st.opt.dt);
   for (Eigen::Index i = 0; i < st.p; ++i) {
-    mt.tracking.push_back({st.info.state_names[static_cast<std::size_t>(st.refs[static_cast<std::size_t>(i)].state)],
-                           st.track_max(i), st.track_iae(i), st.track_ise(i)});
+    mt.tracking.push_back(
+        {st.info.state_names[static_cast<std::size_t>(st.refs[static_cast<std::size_t>(i)].state)],
+         st.track_max(i), st.track_iae(i), st.track_ise(i)});
   }
   for (Eigen::Index i = 0; i < st.n; ++i) {
     mt.states.push_back({st.info.state_names[static_cast<std::size_t>(i)], st.state_max(i),
@@ -316,8 +321,7 @@ SimulationResult Simulation::finish() {
     im.effort_rms = std::sqrt(st.effort_sq(j) / T);
     if (cs > 1) {
       const auto row = st.control_u.row(j).head(cs);
-      im.total_variation_rate =
-          (row.tail(cs - 1) - row.head(cs - 1)).cwiseAbs().sum() / T;
+      im.total_variation_rate = (row.tail(cs - 1) - row.head(cs - 1)).cwiseAbs().sum() / T;
       im.high_frequency_fraction =
           high_frequency_fraction(row.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
     }

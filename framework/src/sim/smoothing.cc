@@ -7,7 +7,9 @@ namespace smc {
 
 namespace {
 
-double sgn(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+double sgn(double v) {
+  return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+}
 
 void check_width(double w, const char* what, bool zero_ok) {
   if (!std::isfinite(w) || w < 0.0 || (!zero_ok && w == 0.0)) {
@@ -73,7 +75,9 @@ class Tanh final : public Smoothing {
 
 }  // namespace
 
-std::unique_ptr<Smoothing> make_no_smoothing() { return std::make_unique<NoSmoothing>(); }
+std::unique_ptr<Smoothing> make_no_smoothing() {
+  return std::make_unique<NoSmoothing>();
+}
 
 std::unique_ptr<Smoothing> make_unit_vector_delta(double delta) {
   check_width(delta, "unit_vector_delta: delta", true);
