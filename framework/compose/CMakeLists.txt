@@ -7,6 +7,7 @@ add_library(smc_compose STATIC
   registry.cc
   plots.cc
   report.cc
+  reproduce.cc
   run_output.cc)
 add_library(smc::compose ALIAS smc_compose)
 target_include_directories(smc_compose PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -22,3 +23,16 @@ file(READ ${SMC_DEFAULT_CONFIG_FILE} SMC_DEFAULT_CONFIG)
 configure_file(default_config.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/compose/default_config.h
                @ONLY)
 target_include_directories(smc_compose PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# Every shipped aircraft example, compiled in for `smc reproduce` (no files needed at run time).
+file(GLOB SMC_PAPER_EXAMPLES ${PROJECT_SOURCE_DIR}/plants/aircraft_longitudinal/examples/*.toml)
+list(SORT SMC_PAPER_EXAMPLES)
+set(SMC_EXAMPLE_ENTRIES "")
+foreach(example ${SMC_PAPER_EXAMPLES})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${example})
+  get_filename_component(stem ${example} NAME_WE)
+  file(READ ${example} text)
+  string(APPEND SMC_EXAMPLE_ENTRIES "    {\"${stem}\", R\"smc(${text})smc\"},\n")
+endforeach()
+configure_file(paper_examples.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/compose/paper_examples.h
+               @ONLY)

@@ -263,8 +263,14 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
     if (smoothing.has("delta")) {
       throw smoothing.error("delta", "in fixed mode the width is controller.delta; remove it");
     }
-    double unused = 0.0;
-    smoothing_factory(smoothing, job.fixed_smoothing, unused);
+    smoothing.allow_only({"kind"});
+    job.fixed_smoothing = smoothing.string_or("kind", "unit_vector_delta");
+    if (smoothing_registry().count(job.fixed_smoothing) == 0) {
+      const auto names = names_of(smoothing_registry());
+      throw smoothing.error("kind", "unknown smoothing '" + job.fixed_smoothing + "'" +
+                                        did_you_mean(job.fixed_smoothing, names) +
+                                        "; available: " + join(names));
+    }
     const SmoothingEntry& entry = smoothing_registry().at(job.fixed_smoothing);
     job.fixed_delta = entry.takes_width ? controller.number("delta") : 0.0;
     if (!entry.takes_width && controller.has("delta")) {

@@ -90,6 +90,8 @@ struct Simulation::State {
   long long logged = 0;
   // Running sums of the per-step metrics.
   Eigen::VectorXd track_max, track_iae, track_ise, state_max, state_iae, state_ise;
+  Eigen::VectorXd track_final, state_final;  // max |e| over t >= 0.8 t_final.
+  long long final_from = 0;
   Eigen::VectorXd sat_count, effort_l1, effort_sq;
   long long metric_samples = 0;
 
@@ -115,7 +117,9 @@ struct Simulation::State {
       track_max(i) = std::max(track_max(i), std::abs(e));
       track_iae(i) += w * std::abs(e);
       track_ise(i) += w * e * e;
+      if (k >= final_from) track_final(i) = std::max(track_final(i), std::abs(e));
     }
+    if (k >= final_from) state_final = state_final.cwiseMax(x.cwiseAbs());
     state_max = state_max.cwiseMax(x.cwiseAbs());
     state_iae += w * x.cwiseAbs();
     state_ise += w * x.cwiseAbs2();
@@ -228,8 +232,13 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   st.control_t.resize(control_count);
   st.control_u.resize(st.m, control_count);
   st.control_s.resize(st.ns, control_count);
-  for (auto* v : {&st.track_max, &st.track_iae, &st.track_ise}) *v = Eigen::VectorXd::Zero(st.p);
-  for (auto* v : {&st.state_max, &st.state_iae, &st.state_ise}) *v = Eigen::VectorXd::Zero(st.n);
+  for (auto* v : {&st.track_max, &st.track_iae, &st.track_ise, &st.track_final}) {
+    *v = Eigen::VectorXd::Zero(st.p);
+  }
+  for (auto* v : {&st.state_max, &st.state_iae, &st.state_ise, &st.state_final}) {
+    *v = Eigen::VectorXd::Zero(st.n);
+  }
+  st.final_from = static_cast<long long>(std::ceil(0.8 * static_cast<double>(st.steps)));
   for (auto* v : {&st.sat_count, &st.effort_l1, &st.effort_sq}) *v = Eigen::VectorXd::Zero(st.m);
 
   Trajectory& traj = st.result.trajectory;
@@ -304,11 +313,11 @@ SimulationResult Simulation::finish() {
   for (Eigen::Index i = 0; i < st.p; ++i) {
     mt.tracking.push_back(
         {st.info.state_names[static_cast<std::size_t>(st.refs[static_cast<std::size_t>(i)].state)],
-         st.track_max(i), st.track_iae(i), st.track_ise(i)});
+         st.track_max(i), st.track_iae(i), st.track_ise(i), st.track_final(i)});
   }
   for (Eigen::Index i = 0; i < st.n; ++i) {
     mt.states.push_back({st.info.state_names[static_cast<std::size_t>(i)], st.state_max(i),
-                         st.state_iae(i), st.state_ise(i)});
+                         st.state_iae(i), st.state_ise(i), st.state_final(i)});
   }
   const long long cs = st.control_samples;
   const double Ts = st.control_every * st.opt.dt;
