@@ -1,2 +1,3 @@
 add_subdirectory(aircraft_longitudinal)
 add_subdirectory(linear)
+add_subdirectory(inverted_pendulum)

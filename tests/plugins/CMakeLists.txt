@@ -38,8 +38,10 @@ smc_add_test(smc_plugin_tests
     plugin_loader_test.cc
     aircraft_longitudinal_test.cc
     linear_test.cc
+    inverted_pendulum_test.cc
   LIBS smc::plugins ${CMAKE_DL_LIBS})
-add_dependencies(smc_plugin_tests ${smc_fixture_targets} aircraft_longitudinal linear)
+add_dependencies(smc_plugin_tests ${smc_fixture_targets} aircraft_longitudinal linear
+  inverted_pendulum)
 target_compile_definitions(smc_plugin_tests PRIVATE
   SMC_FIXTURE_PLUGIN_DIR="${SMC_FIXTURE_PLUGIN_DIR}"
   SMC_SHADOW_PLUGIN_DIR="${SMC_SHADOW_PLUGIN_DIR}"

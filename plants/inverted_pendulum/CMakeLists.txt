@@ -1,0 +1,1 @@
+smc_add_plant_plugin(inverted_pendulum inverted_pendulum.cc)
