@@ -9,6 +9,7 @@
 #include "compose/config.h"
 #include "compose/design_config.h"
 #include "compose/report.h"
+#include "compose/reproduce.h"
 #include "compose/run_output.h"
 #include "compose/simulate_config.h"
 
@@ -88,6 +89,49 @@ int run_simulate(const SimulateArgs& args) {
   return result.stable() ? 0 : kUnstable;
 }
 
+struct ReproduceArgs {
+  std::string out;
+  bool force = false;
+  bool json = false;
+};
+
+int run_reproduce(const ReproduceArgs& args) {
+  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
+  const compose::Reproduction r = compose::reproduce(PluginSearchPath::from_environment());
+  if (!args.out.empty()) {
+    const std::filesystem::path stage = compose::make_stage(args.out);
+    std::string note;
+    try {
+      for (const compose::ReproductionCase& c : r.cases) {
+        const std::filesystem::path dir = stage / c.id;
+        std::filesystem::create_directory(dir);
+        compose::write_run(dir, c.job, c.result, note);
+      }
+      std::ostringstream text;
+      compose::print_claims(text, r);
+      compose::atomic_write(stage / "claims.txt", text.str());
+      compose::atomic_write(stage / "claims.md", compose::claims_markdown(r));
+      compose::atomic_write(stage / "claims.json", compose::reproduction_json(r).dump(2) + "\n");
+    } catch (...) {
+      std::error_code ec;
+      std::filesystem::remove_all(stage, ec);
+      throw;
+    }
+    compose::commit_stage(stage, args.out);
+    if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
+  }
+  if (args.json) {
+    std::cout << compose::reproduction_json(r).dump(2) << "\n";
+  } else {
+    compose::print_claims(std::cout, r);
+    if (!args.out.empty()) {
+      std::cout << "Figures, trajectories and summaries of every case are in " << args.out
+                << "/<case>/; the table is in " << args.out << "/claims.md\n";
+    }
+  }
+  return 0;
+}
+
 int run_plugins(bool json) {
   const PluginSearchPath path = PluginSearchPath::from_environment();
   const auto listing = list_plugins(path);
@@ -137,6 +181,14 @@ int main(int argc, char** argv) {
                    "Override a configuration key, e.g. --set smoothing.delta=0 (repeatable)")
       ->allow_extra_args(false);
 
+  ReproduceArgs reproduce_args;
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce", "Fly every example of the paper and print its claims against our measurements");
+  reproduce->add_option("--out", reproduce_args.out,
+                        "Write every case's trajectory, summary and figures into this folder");
+  reproduce->add_flag("--force", reproduce_args.force, "Replace a non-empty --out folder");
+  reproduce->add_flag("--json", reproduce_args.json, "Print claims.json instead of the table");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -148,6 +200,7 @@ int main(int argc, char** argv) {
     if (*plugins) return run_plugins(plugins_json);
     if (*design) return run_design(design_args);
     if (*simulate) return run_simulate(simulate_args);
+    if (*reproduce) return run_reproduce(reproduce_args);
   } catch (const smc::Error& e) {
     std::cerr << "smc: error: " << e.what() << "\n";
     return 1;

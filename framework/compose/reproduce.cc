@@ -133,7 +133,9 @@ bool elevator_saturated_within(const ReproductionCase& c, double t0, double t1) 
 
 // "handled": completed and the error left in the final 20% is within 5% of the 200 ft climb.
 constexpr double kSettled = 10.0;
-bool settles(const ReproductionCase& c) { return c.result.stable() && residual(c) <= kSettled; }
+bool settles(const ReproductionCase& c) {
+  return c.result.stable() && residual(c) <= kSettled;
+}
 
 std::string verdict(const ReproductionCase& c) {
   if (!c.result.stable()) return "diverged (" + c.result.message + ")";
@@ -149,11 +151,14 @@ std::vector<ClaimRow> evaluate(const Reproduction& r) {
   const auto& ex1_lin = find(r, "ex1_linear");
   {
     const double t = ex1.result.metrics.reaching_time.value_or(INFINITY);
+    const double t0 = ex1_d0.result.metrics.reaching_time.value_or(INFINITY);
     rows.push_back({"Ex. 1", "sliding mode reached at about t = 0.75 s",
-                    "t = " + fmt(t) + " s (|s| <= 1% of its peak from then on)",
+                    "t = " + fmt(t) + " s with delta = 0.5, " + fmt(t0) +
+                        " s with delta = 0 (|s| <= 1% of its peak from then on)",
                     std::abs(t - 0.75) <= 0.25,
-                    "our surface G = [K I] T is larger than the paper's (its printed M differs "
-                    "by 2-35%): s(0) = G x(0) is larger, so reaching takes longer at rho = 1"});
+                    "cannot hold at rho = 1: s(0) = G x(0) has |s| near 10 (the printed M gives "
+                    "the same size), and s' = -s - rho sgn s from 9.5 needs ln(1 + 9.5) = 2.35 s "
+                    "to reach 0 in the elevator channel"});
   }
   {
     const double d0 = ex1_d0.result.metrics.sliding.at(0).sign_switch_rate;
@@ -162,17 +167,20 @@ std::vector<ClaimRow> evaluate(const Reproduction& r) {
     const double tv5 = input(ex1, 1).total_variation_rate;
     rows.push_back({"Ex. 1", "the discontinuous law chatters; smoothing (delta = 0.5) removes it",
                     "s1 sign switches " + fmt(d0) + "/s -> " + fmt(d5) +
-                        "/s; throttle command total variation " + fmt(tv0) + "/s -> " +
-                        fmt(tv5) + "/s",
+                        "/s; throttle command total variation " + fmt(tv0) + "/s -> " + fmt(tv5) +
+                        "/s",
                     d0 > 10.0 && d5 < 0.1 * d0 && tv5 < 0.1 * tv0, ""});
   }
   {
     const double nl = reaching_at(ex1_d0, 1e-3) - reaching_at(ex1_d0, 1e-2);
     const double lin = reaching_at(ex1_lin, 1e-3) - reaching_at(ex1_lin, 1e-2);
+    const auto delay = [](double d) {
+      return std::isfinite(d) ? fmt(d) + " s" : std::string("more than the whole run");
+    };
     rows.push_back({"Ex. 1", "with the linear part alone the state converges only asymptotically",
                     "shrinking the reaching band from 1% to 0.1% of |s|max delays reaching by " +
-                        fmt(lin) + " s with rho = 0 (exponential), by " + fmt(nl) +
-                        " s with the discontinuous law (finite time)",
+                        delay(lin) + " with rho = 0 (exponential), by " + delay(nl) +
+                        " with the discontinuous law (finite time)",
                     lin > 1.0 && nl < 0.2 * lin, ""});
   }
   const auto& ex2 = find(r, "ex2");
@@ -188,12 +196,12 @@ std::vector<ClaimRow> evaluate(const Reproduction& r) {
                   "max |u| " + fmt(state_max(ex2, "u")) + " ft/s; printed gains " +
                       fmt(state_max(ex2p, "u")) + " ft/s",
                   state_max(ex2, "u") <= 10.0, ""});
-  rows.push_back({"Ex. 2", "throttle under 30% of full power",
-                  "max |dTH| " + fmt(state_max(ex2, "dTH")) + "; printed gains " +
-                      fmt(state_max(ex2p, "dTH")),
-                  state_max(ex2, "dTH") <= 0.3,
-                  "the paper does not give the throttle's scale; dTH is read as a fraction of "
-                  "full power, and both designs exceed 0.3 at the start of the climb"});
+  rows.push_back(
+      {"Ex. 2", "throttle under 30% of full power",
+       "max |dTH| " + fmt(state_max(ex2, "dTH")) + "; printed gains " + fmt(state_max(ex2p, "dTH")),
+       state_max(ex2, "dTH") <= 0.3,
+       "the paper does not give the throttle's scale; dTH is read as a fraction of "
+       "full power, and both designs exceed 0.3 at the start of the climb"});
   {
     const bool start = elevator_saturated_within(ex2, 0.0, 1.0);
     const bool hold = elevator_saturated_within(ex2, 4.0, 5.0);
@@ -205,13 +213,13 @@ std::vector<ClaimRow> evaluate(const Reproduction& r) {
   }
   const auto& dA = find(r, "ex3_dA");
   const auto& dAp = find(r, "ex3_dA_printed");
-  rows.push_back({"Ex. 3", "A_LO +50%, Lambda3* = diag(-5, -5): maximum error about 70 ft",
-                  "max |e| " + fmt(tracking_max(dA)) + " ft; printed gains " +
-                      fmt(tracking_max(dAp)) + " ft",
-                  std::abs(tracking_max(dA) - 70.0) <= 0.2 * 70.0,
-                  "the perturbation is unmatched (it acts on the airframe, the inputs on the "
-                  "actuators), so the unit-vector term cannot cancel it; the elevator saturates "
-                  "most of the run"});
+  rows.push_back(
+      {"Ex. 3", "A_LO +50%, Lambda3* = diag(-5, -5): maximum error about 70 ft",
+       "max |e| " + fmt(tracking_max(dA)) + " ft; printed gains " + fmt(tracking_max(dAp)) + " ft",
+       std::abs(tracking_max(dA) - 70.0) <= 0.2 * 70.0,
+       "the perturbation is unmatched (it acts on the airframe, the inputs on the "
+       "actuators), so the unit-vector term cannot cancel it; the elevator saturates "
+       "most of the run"});
   const auto& b25 = find(r, "ex3_dB25");
   const auto& b25p = find(r, "ex3_dB25_printed");
   rows.push_back({"Ex. 3", "B_LO -25% is handled",
@@ -297,12 +305,10 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   }
   j["cases"] = nlohmann::json::object();
   for (const ReproductionCase& c : r.cases) {
-    j["cases"][c.id] = {{"description", c.description},
-                        {"example", c.example},
-                        {"overrides", c.overrides},
-                        {"stable", c.result.stable()},
-                        {"message", c.result.message},
-                        {"metrics", metrics_json(c.result.metrics)}};
+    j["cases"][c.id] = {
+        {"description", c.description}, {"example", c.example},
+        {"overrides", c.overrides},     {"stable", c.result.stable()},
+        {"message", c.result.message},  {"metrics", metrics_json(c.result.metrics)}};
   }
   return j;
 }

@@ -24,10 +24,8 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
 }
 
 nlohmann::json error_json(const ErrorMetrics& e) {
-  return {{"max_abs", e.max_abs},
-          {"iae", e.iae},
-          {"ise", e.ise},
-          {"max_abs_final", e.max_abs_final}};
+  return {
+      {"max_abs", e.max_abs}, {"iae", e.iae}, {"ise", e.ise}, {"max_abs_final", e.max_abs_final}};
 }
 
 nlohmann::json parameter_json(const ParameterValue& value) {

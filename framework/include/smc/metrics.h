@@ -22,9 +22,9 @@ struct MetricOptions {
 /// Error metrics of one signal, sampled at every integration step.
 struct ErrorMetrics {
   std::string name;
-  double max_abs = 0.0;  ///< max_k |e(t_k)|.
-  double iae = 0.0;      ///< ∫|e| dt (trapezoid).
-  double ise = 0.0;      ///< ∫e² dt (trapezoid).
+  double max_abs = 0.0;        ///< max_k |e(t_k)|.
+  double iae = 0.0;            ///< ∫|e| dt (trapezoid).
+  double ise = 0.0;            ///< ∫e² dt (trapezoid).
   double max_abs_final = 0.0;  ///< max |e| over the final 20% of the run: what is left.
 };
 
