@@ -1,0 +1,251 @@
+// The simulator against closed forms: RK4 order, zero-order hold against the exact
+// discretization, the reaching time of an ideal sliding mode, divergence and plant failures.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <smc/controller.h>
+#include <smc/design.h>
+#include <smc/designers/pole_placement.h>
+#include <smc/error.h>
+#include <smc/simulation.h>
+#include <Eigen/LU>
+#include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "../../support/expect.h"
+#include "test_plants.h"
+
+namespace smc {
+namespace {
+
+using test::LinearTestPlant;
+using ::testing::HasSubstr;
+
+// u = K x (a fixed-gain controller with no nonlinear term).
+std::unique_ptr<Controller> state_feedback(const Eigen::MatrixXd& K) {
+  FixedGains g;
+  g.L = K;
+  g.M = Eigen::MatrixXd::Zero(1, K.cols());
+  g.N = Eigen::MatrixXd::Zero(K.rows(), K.cols());
+  g.F = Eigen::MatrixXd::Zero(K.rows(), 0);
+  return make_fixed_gain_controller(g, make_no_smoothing(), NonlinearOn::kState);
+}
+
+Eigen::VectorXd final_state(const SimulationResult& r, Eigen::Index n) {
+  return r.trajectory.data.row(r.trajectory.data.rows() - 1).segment(1, n).transpose();
+}
+
+TEST(Simulation, Rk4GlobalErrorDropsSixteenfoldWhenTheStepIsHalved) {
+  // Harmonic oscillator x1' = x2, x2' = -x1: x(t) = (cos t, -sin t) from (1, 0).
+  Eigen::Matrix2d A;
+  A << 0, 1, -1, 0;
+  LinearTestPlant plant(A, Eigen::Vector2d::Zero());
+  plant.configure({});
+  const auto error_with = [&](double dt) {
+    auto controller = state_feedback(Eigen::RowVector2d::Zero());
+    SimulationOptions o;
+    o.t_final = 2.0;
+    o.dt = dt;
+    o.x0 = Eigen::Vector2d(1.0, 0.0);
+    const SimulationResult r = simulate(plant, *controller, {}, o);
+    EXPECT_TRUE(r.stable());
+    return (final_state(r, 2) - Eigen::Vector2d(std::cos(2.0), -std::sin(2.0))).norm();
+  };
+  const double e1 = error_with(0.1);
+  const double e2 = error_with(0.05);
+  const double e3 = error_with(0.025);
+  EXPECT_NEAR(e1 / e2, 16.0, 1.0);
+  EXPECT_NEAR(e2 / e3, 16.0, 1.0);
+}
+
+TEST(Simulation, ZeroOrderHoldMatchesTheExactDiscretization) {
+  // A lightly damped 3-state plant under u_k = K x_k held for Ts; exact: x_{k+1} = (Φ + Γ K) x_k
+  // with [Φ Γ; 0 I] = exp([A B; 0 0] Ts).
+  Eigen::Matrix3d A;
+  A << 0, 1, 0, -2, -0.3, 1, 0, 0, -4;
+  const Eigen::Vector3d B(0, 0, 4);
+  const Eigen::RowVector3d K(-1.0, -0.5, -0.2);
+  const double Ts = 0.05;
+  Eigen::Matrix4d Z = Eigen::Matrix4d::Zero();
+  Z.topLeftCorner<3, 3>() = A * Ts;
+  Z.topRightCorner<3, 1>() = B * Ts;
+  const Eigen::Matrix4d E = Z.exp();
+  const Eigen::Matrix3d step = E.topLeftCorner<3, 3>() + E.topRightCorner<3, 1>() * K;
+  const Eigen::Vector3d x0(1.0, -0.5, 0.25);
+  Eigen::Vector3d exact = x0;
+  const int samples = 40;
+  for (int k = 0; k < samples; ++k) exact = step * exact;
+
+  LinearTestPlant plant(A, B);
+  plant.configure({});
+  auto controller = state_feedback(K);
+  SimulationOptions o;
+  o.dt = Ts / 50.0;
+  o.control_period = Ts;
+  o.t_final = samples * Ts;
+  o.x0 = x0;
+  const SimulationResult r = simulate(plant, *controller, {}, o);
+  ASSERT_TRUE(r.stable());
+  EXPECT_LT((final_state(r, 3) - exact).cwiseAbs().maxCoeff(), 1e-10);
+  // The held input is piecewise constant: within one period it does not change.
+  const auto& data = r.trajectory.data;
+  EXPECT_EQ(data(1, 4), data(49, 4));
+  EXPECT_NE(data(49, 4), data(50, 4));
+}
+
+TEST(Simulation, ReachingTimeOfAnIdealSlidingModeOnADoubleIntegratorMatchesTheClosedForm) {
+  // x1' = x2, x2' = u. With s = G x and the constant-rate law s' = -k sgn s the sliding
+  // variable falls linearly: |s(t)| = |s(0)| - k t, so |s| <= ε from t = (|s(0)| - ε) / k.
+  Eigen::Matrix2d A;
+  A << 0, 1, 0, 0;
+  const Eigen::Vector2d B(0, 1);
+  LinearModel model;
+  model.A = A;
+  model.B = B;
+  model.state_names = {"x1", "x2"};
+  model.input_names = {"u"};
+  DesignOptions options;
+  options.unit_vector = false;
+  options.lambda3_star = Eigen::MatrixXd::Zero(1, 1);
+  const PolePlacementDesigner designer(Eigen::VectorXcd::Constant(1, -2.0));
+  const Design d = design_controller(model, designer, options);
+  SlidingModeGains g;
+  g.L = d.law.L;
+  g.G = d.surface.G;
+  g.W = (g.G * B).inverse();
+  g.F = Eigen::MatrixXd::Zero(1, 0);
+  const double k = 1.5;
+  auto controller =
+      make_sliding_mode_controller(g, make_constant_rate_reaching(Eigen::VectorXd::Constant(1, k)),
+                                   make_no_smoothing(), NonlinearOn::kState);
+  LinearTestPlant plant(A, B);
+  plant.configure({});
+  SimulationOptions o;
+  o.dt = 1e-4;
+  o.t_final = 4.0;
+  o.x0 = Eigen::Vector2d(1.0, 0.5);
+  const double s0 = std::abs((g.G * o.x0)(0));
+  MetricOptions mo;
+  mo.reaching_epsilon = 0.01 * s0;
+  const SimulationResult r = simulate(plant, *controller, {}, o, mo);
+  ASSERT_TRUE(r.stable());
+  ASSERT_TRUE(r.metrics.reaching_time.has_value());
+  EXPECT_NEAR(*r.metrics.reaching_time, (s0 - mo.reaching_epsilon) / k, 2 * o.dt);
+  // On the surface the state decays with the sliding pole: x1(4) ≈ x1(t_r) e^{-2 (4 - t_r)}.
+  EXPECT_LT(std::abs(final_state(r, 2)(0)), 5e-2);
+}
+
+TEST(Simulation, DivergenceIsAResultWithItsTime) {
+  // x' = x from 1: crosses 1e6 at t = ln 1e6 = 13.8 s.
+  LinearTestPlant plant(Eigen::MatrixXd::Identity(1, 1), Eigen::MatrixXd::Zero(1, 1));
+  plant.configure({});
+  auto controller = state_feedback(Eigen::MatrixXd::Zero(1, 1));
+  SimulationOptions o;
+  o.t_final = 20.0;
+  o.dt = 1e-3;
+  o.x0 = Eigen::VectorXd::Ones(1);
+  const SimulationResult r = simulate(plant, *controller, {}, o);
+  EXPECT_FALSE(r.stable());
+  EXPECT_EQ(r.outcome, Outcome::kDiverged);
+  EXPECT_NEAR(r.t_end, std::log(1e6), 2e-3);
+  EXPECT_THAT(r.message, HasSubstr("state 'x1' left +-1e+06"));
+  // Every logged row is finite.
+  EXPECT_TRUE(r.trajectory.data.allFinite());
+}
+
+TEST(Simulation, APlantThatThrowsEndsTheRunWithItsMessageAndTime) {
+  test::FailingPlant plant(0.5);
+  plant.configure({});
+  auto controller = state_feedback(Eigen::MatrixXd::Constant(1, 1, -1.0));
+  SimulationOptions o;
+  o.t_final = 1.0;
+  o.dt = 0.01;
+  o.x0 = Eigen::VectorXd::Ones(1);
+  const SimulationResult r = simulate(plant, *controller, {}, o);
+  EXPECT_EQ(r.outcome, Outcome::kPlantError);
+  EXPECT_NEAR(r.t_end, 0.5, 0.011);
+  EXPECT_THAT(r.message, HasSubstr("the model left its table at x = 3.5"));
+  EXPECT_THAT(r.message, HasSubstr("plant 'failing' failed at t = 0.5"));
+}
+
+TEST(Simulation, Dopri5LandsOnTheSampleInstantsAndMatchesTheExactSolution) {
+  Eigen::Matrix2d A;
+  A << 0, 1, -1, 0;
+  LinearTestPlant plant(A, Eigen::Vector2d::Zero());
+  plant.configure({});
+  auto controller = state_feedback(Eigen::RowVector2d::Zero());
+  SimulationOptions o;
+  o.t_final = 3.0;
+  o.dt = 0.1;
+  o.integrator = IntegratorKind::kDopri5;
+  o.rtol = 1e-10;
+  o.atol = 1e-12;
+  o.x0 = Eigen::Vector2d(1.0, 0.0);
+  const SimulationResult r = simulate(plant, *controller, {}, o);
+  ASSERT_TRUE(r.stable());
+  const auto& data = r.trajectory.data;
+  ASSERT_EQ(data.rows(), 31);
+  for (Eigen::Index i = 0; i < data.rows(); ++i) {
+    const double t = data(i, 0);
+    EXPECT_DOUBLE_EQ(t, 0.1 * static_cast<double>(i));
+    EXPECT_NEAR(data(i, 1), std::cos(t), 1e-8);
+    EXPECT_NEAR(data(i, 2), -std::sin(t), 1e-8);
+  }
+}
+
+TEST(Simulation, TrackingMetricsOfAKnownSignal) {
+  // x' = 0 from x = 0 tracking r = t: e = -t, max 2, IAE = 2, ISE = 8/3 over [0, 2].
+  LinearTestPlant plant(Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1));
+  plant.configure({});
+  FixedGains g;
+  g.L = g.N = Eigen::MatrixXd::Zero(1, 1);
+  g.M = Eigen::MatrixXd::Zero(1, 1);
+  g.F = Eigen::MatrixXd::Zero(1, 1);
+  auto controller = make_fixed_gain_controller(g, make_no_smoothing(), NonlinearOn::kState);
+  SimulationOptions o;
+  o.t_final = 2.0;
+  o.dt = 1e-3;
+  const SimulationResult r =
+      simulate(plant, *controller, {{0, make_ramp_hold_reference(1.0, 10.0)}}, o);
+  ASSERT_EQ(r.metrics.tracking.size(), 1u);
+  EXPECT_NEAR(r.metrics.tracking[0].max_abs, 2.0, 1e-12);
+  EXPECT_NEAR(r.metrics.tracking[0].iae, 2.0, 1e-9);
+  EXPECT_NEAR(r.metrics.tracking[0].ise, 8.0 / 3.0, 1e-6);  // Trapezoid error dt²/3 · ... ≈ 7e-7.
+  EXPECT_NEAR(r.metrics.tracking[0].max_abs_final, 2.0, 1e-12);
+  EXPECT_EQ(r.trajectory.columns.back(), "actual_u1");
+  EXPECT_EQ(r.trajectory.columns[3], "ref_x1");
+}
+
+TEST(Simulation, BadOptionsAreRefusedNamingTheOption) {
+  LinearTestPlant plant(Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1));
+  plant.configure({});
+  auto controller = state_feedback(Eigen::MatrixXd::Zero(1, 1));
+  const auto refused = [&](const SimulationOptions& o) {
+    return test::message_of([&] { Simulation sim(plant, *controller, {}, o); });
+  };
+  SimulationOptions o;
+  o.dt = 0.0;
+  EXPECT_THAT(refused(o), HasSubstr("simulation.dt must be > 0"));
+  o = {};
+  o.dt = -1e-3;
+  EXPECT_THAT(refused(o), HasSubstr("simulation.dt must be > 0"));
+  o = {};
+  o.control_period = 5e-4;
+  EXPECT_THAT(refused(o), HasSubstr("control_period = 0.0005 is smaller than dt = 0.001"));
+  o = {};
+  o.control_period = 2.5e-3;
+  EXPECT_THAT(refused(o), HasSubstr("is not a multiple of dt"));
+  o = {};
+  o.t_final = 1.0005;
+  EXPECT_THAT(refused(o), HasSubstr("make t_final a multiple of dt"));
+  o = {};
+  o.x0 = Eigen::Vector2d::Zero();
+  EXPECT_THAT(refused(o), HasSubstr("2 entries for a plant of 1 states"));
+  o = {};
+  o.output_every = 0;
+  EXPECT_THAT(refused(o), HasSubstr("output_every must be >= 1"));
+}
+
+}  // namespace
+}  // namespace smc

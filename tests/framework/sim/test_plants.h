@@ -1,0 +1,70 @@
+#pragma once
+// Small plants with known solutions for the simulator's analytic tests.
+
+#include <smc/plant.h>
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace smc::test {
+
+// ẋ = A x + B u, no limits, names x1.., u1...
+class LinearTestPlant final : public Plant {
+ public:
+  LinearTestPlant(Eigen::MatrixXd A, Eigen::MatrixXd B) : A_(std::move(A)), B_(std::move(B)) {}
+
+ protected:
+  PlantInfo do_info() const override {
+    PlantInfo info;
+    info.name = "linear_test";
+    info.version = "1";
+    for (Eigen::Index i = 0; i < A_.rows(); ++i)
+      info.state_names.push_back("x" + std::to_string(i + 1));
+    for (Eigen::Index j = 0; j < B_.cols(); ++j)
+      info.input_names.push_back("u" + std::to_string(j + 1));
+    return info;
+  }
+  LinearModel do_linear_model() const override {
+    LinearModel m;
+    m.A = A_;
+    m.B = B_;
+    return m;
+  }
+  void do_derivatives(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                      Eigen::Ref<Eigen::VectorXd> dx) const override {
+    dx.noalias() = A_ * x;
+    dx.noalias() += B_ * u;
+  }
+
+ private:
+  Eigen::MatrixXd A_;
+  Eigen::MatrixXd B_;
+};
+
+// A plant whose derivatives throw once t passes `fail_after`.
+class FailingPlant final : public Plant {
+ public:
+  explicit FailingPlant(double fail_after) : fail_after_(fail_after) {}
+
+ protected:
+  PlantInfo do_info() const override {
+    PlantInfo info;
+    info.name = "failing";
+    info.version = "1";
+    info.state_names = {"x"};
+    info.input_names = {"u"};
+    return info;
+  }
+  void do_derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                      Eigen::Ref<Eigen::VectorXd> dx) const override {
+    if (t > fail_after_) throw std::runtime_error("the model left its table at x = 3.5");
+    dx(0) = -x(0) + u(0);
+  }
+
+ private:
+  double fail_after_;
+};
+
+}  // namespace smc::test

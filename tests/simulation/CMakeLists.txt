@@ -1,0 +1,11 @@
+# Closed-loop tests on the real plant plugins, through the configuration layer.
+smc_add_test(smc_simulation_tests
+  SOURCES
+    aircraft_cases_test.cc
+    composition_test.cc
+    pendulum_test.cc
+  LIBS smc::compose)
+add_dependencies(smc_simulation_tests aircraft_longitudinal linear inverted_pendulum)
+target_compile_definitions(smc_simulation_tests PRIVATE
+  SMC_REAL_PLUGIN_DIR="${SMC_PLUGIN_OUTPUT_DIR}"
+  SMC_PROJECT_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,41 @@
+#pragma once
+// Helpers of the closed-loop tests: load a shipped example with overrides and fly it.
+
+#include <smc/plugin_loader.h>
+
+#include <string>
+#include <vector>
+
+#include "compose/config.h"
+#include "compose/simulate_config.h"
+
+namespace smc::test {
+
+inline PluginSearchPath real_plugins() {
+  PluginSearchPath path;
+  path.folders = {SMC_REAL_PLUGIN_DIR};
+  return path;
+}
+
+// plants/<relative> with `overrides` applied.
+inline compose::SimulationJob example_job(const std::string& relative,
+                                          const std::vector<std::string>& overrides = {}) {
+  compose::Config config =
+      compose::Config::from_file(std::string(SMC_PROJECT_DIR) + "/plants/" + relative);
+  for (const auto& o : overrides) config.apply_override(o);
+  return compose::prepare_simulation(config, real_plugins());
+}
+
+inline SimulationResult fly(const std::string& relative,
+                            const std::vector<std::string>& overrides = {}) {
+  return compose::run_simulation(example_job(relative, overrides));
+}
+
+inline double state_max(const SimulationResult& r, const std::string& name) {
+  for (const auto& e : r.metrics.states) {
+    if (e.name == name) return e.max_abs;
+  }
+  throw std::runtime_error("no state " + name);
+}
+
+}  // namespace smc::test
