@@ -1,0 +1,167 @@
+// `smc simulate` and `smc reproduce` end to end: the output folder, its atomicity, the exit
+// codes, and bad input that must write nothing.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <support/json_matrix.h>
+#include <support/run_command.h>
+#include <fstream>
+
+namespace smc {
+namespace {
+
+using test::run_smc;
+using test::TempDir;
+using ::testing::HasSubstr;
+
+const std::string kExamples = SMC_EXAMPLES_DIR;
+
+std::string sh(const std::filesystem::path& p) {
+  return "'" + p.string() + "'";
+}
+
+bool is_png(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, 8);
+  return in && std::string(magic + 1, 3) == "PNG";
+}
+
+// Entries of a folder (names), to check that nothing was left behind.
+std::vector<std::string> entries(const std::filesystem::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    out.push_back(e.path().filename().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Simulate, WritesTrajectorySummaryAndFigures) {
+  TempDir tmp;
+  const auto out = tmp.path() / "ex2";
+  const auto r = run_smc("simulate " + sh(kExamples + "/example2.toml") + " --out " + sh(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("completed, stable"));
+  // trajectory.csv: t, states, commanded inputs, s1..sm, ref_<output>, then actual inputs.
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header,
+            "t,u,alpha,q,theta,h,dE,dTH,dTH_dot,dE_cmd,dTH_cmd,s1,s2,ref_h,actual_dE_cmd,"
+            "actual_dTH_cmd");
+  std::size_t rows = 0;
+  std::string line;
+  std::string last;
+  while (std::getline(csv, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_EQ(rows, 15001u);  // 15 s at 1 ms, both ends.
+  EXPECT_EQ(last.substr(0, 3), "15,");
+  // summary.json
+  const nlohmann::json s = nlohmann::json::parse(test::read_file(out / "summary.json"));
+  EXPECT_TRUE(s["stable"].get<bool>());
+  EXPECT_LT(s["max_abs_error"]["h"].get<double>(), 50.0);
+  EXPECT_TRUE(s.contains("reaching_time"));
+  EXPECT_TRUE(s["chatter"]["inputs"].contains("dE_cmd"));
+  EXPECT_TRUE(s["chatter"]["sliding"].contains("s2"));
+  EXPECT_GT(s["saturation_fraction"]["dE_cmd"].get<double>(), 0.0);
+  EXPECT_EQ(s["saturation_fraction"]["dTH_cmd"].get<double>(), 0.0);
+  EXPECT_EQ(s["plant"]["name"], "aircraft_longitudinal");
+  EXPECT_EQ(s["plant"]["parameters"]["elevator_max_deg"].get<double>(), 15.0);
+  EXPECT_EQ(s["config"]["reaching"]["rho"].get<double>(), 10.0);
+  EXPECT_EQ(s["controller"]["kind"], "designed");
+  for (const char* png :
+       {"commanded_inputs.png", "actual_inputs.png", "tracking.png", "states.png", "sliding.png"}) {
+    EXPECT_TRUE(is_png(out / png)) << png;
+  }
+  // Nothing else was left beside the output folder (no staging folder).
+  EXPECT_EQ(entries(tmp.path()), std::vector<std::string>{"ex2"});
+}
+
+TEST(Simulate, RefusesANonEmptyFolderWithoutForceAndLeavesItAlone) {
+  TempDir tmp;
+  const auto out = tmp.path() / "run";
+  std::filesystem::create_directories(out);
+  std::ofstream(out / "keep.txt") << "mine";
+  const std::string args = "simulate " + sh(kExamples + "/example1.toml") + " --out " + sh(out);
+  const auto refused = run_smc(args);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_THAT(refused.err, HasSubstr("is not empty; give --force"));
+  EXPECT_EQ(entries(out), std::vector<std::string>{"keep.txt"});
+  const auto forced = run_smc(args + " --force");
+  ASSERT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "keep.txt"));
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+  EXPECT_EQ(entries(tmp.path()), std::vector<std::string>{"run"});
+}
+
+TEST(Simulate, BadInputGetsAClearErrorAndWritesNothing) {
+  struct Case {
+    std::string set;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"reaching.law=unit_vectr", "did you mean 'unit_vector'?"},
+      {"smoothing.kind=tanhh", "available: none, saturation, tanh, unit_vector_delta"},
+      {"'reaching.lambda=[-3.0, 0.5]'", "must be Hurwitz"},
+      {"smoothing.delta=-1", "smoothing.delta: must be >= 0"},
+      {"simulation.dt=0", "simulation.dt: must be > 0"},
+      {"simulation.control_period=0.0005", "is smaller than dt"},
+      {"reference.output=speed", "no state named 'speed'"},
+  };
+  for (const Case& c : cases) {
+    TempDir tmp;
+    const auto out = tmp.path() / "run";
+    const auto r = run_smc("simulate " + sh(kExamples + "/example2.toml") + " --out " + sh(out) +
+                           " --set " + c.set);
+    EXPECT_EQ(r.exit_code, 1) << c.set;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.set;
+    EXPECT_TRUE(r.out.empty()) << c.set;
+    EXPECT_TRUE(entries(tmp.path()).empty()) << c.set << " left output behind";
+  }
+}
+
+TEST(Simulate, AnUnstableRunIsAResultWithItsOwnExitCode) {
+  TempDir tmp;
+  const auto out = tmp.path() / "run";
+  const auto r = run_smc("simulate --out " + sh(out) + " --set simulation.divergence_limit=150");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("UNSTABLE: state 'h' left +-150 at t = "));
+  const nlohmann::json s = nlohmann::json::parse(test::read_file(out / "summary.json"));
+  EXPECT_FALSE(s["stable"].get<bool>());
+  EXPECT_EQ(s["outcome"], "diverged");
+  EXPECT_GT(s["t_end"].get<double>(), 2.0);
+  EXPECT_LT(s["t_end"].get<double>(), 4.0);
+}
+
+TEST(Simulate, FixedGainsNeedEverySize) {
+  const auto r = run_smc("simulate " + sh(kExamples + "/example2_printed.toml") +
+                         " --set 'controller.F=[[1.0]]'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("controller.F: must be 2x1"));
+}
+
+TEST(Reproduce, PrintsEveryClaimAndWritesEveryCase) {
+  TempDir tmp;
+  const auto out = tmp.path() / "paper";
+  const auto r = run_smc("reproduce --out " + sh(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* claim :
+       {"sliding mode reached at about t = 0.75 s", "altitude error within 50 ft",
+        "speed within +-10 ft/s", "B_LO -25% is handled", "B_LO -50% goes unstable",
+        "elevator actuator 75% slower"}) {
+    EXPECT_THAT(r.out, HasSubstr(claim));
+  }
+  EXPECT_THAT(r.out, HasSubstr("printed gains 55.02 ft"));
+  const nlohmann::json j = nlohmann::json::parse(test::read_file(out / "claims.json"));
+  EXPECT_EQ(j["claims"].size(), 12u);
+  EXPECT_EQ(j["cases"].size(), 16u);
+  EXPECT_TRUE(std::filesystem::exists(out / "ex2_printed" / "tracking.png"));
+  EXPECT_THAT(test::read_file(out / "claims.md"), HasSubstr("| Ex. 2 | altitude error within"));
+}
+
+}  // namespace
+}  // namespace smc
