@@ -283,12 +283,20 @@ void print_claims(std::ostream& out, const Reproduction& r) {
 }
 
 std::string claims_markdown(const Reproduction& r) {
+  const auto cell = [](const std::string& text) {
+    std::string out;
+    for (char c : text) {
+      if (c == '|') out += '\\';
+      out += c;
+    }
+    return out;
+  };
   std::ostringstream out;
   out << "| Example | Paper claims | smc measures | Holds | Why it differs |\n"
       << "|---|---|---|---|---|\n";
   for (const ClaimRow& row : r.claims) {
-    out << "| " << row.example << " | " << row.claim << " | " << row.measured << " | "
-        << (row.holds ? "yes" : "no") << " | " << (row.holds ? "" : row.note) << " |\n";
+    out << "| " << row.example << " | " << cell(row.claim) << " | " << cell(row.measured) << " | "
+        << (row.holds ? "yes" : "no") << " | " << (row.holds ? "" : cell(row.note)) << " |\n";
   }
   return out.str();
 }
