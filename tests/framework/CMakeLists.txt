@@ -17,4 +17,5 @@ smc_add_test(smc_framework_tests
     parameters_test.cc
     uncertainty_test.cc
     unit_vector_law_test.cc
+    sim/simulation_test.cc
   LIBS smc::framework smc::designers)

@@ -214,7 +214,49 @@ TEST(Simulation, TrackingMetricsOfAKnownSignal) {
   EXPECT_NEAR(r.metrics.tracking[0].ise, 8.0 / 3.0, 1e-6);  // Trapezoid error dt²/3 · ... ≈ 7e-7.
   EXPECT_NEAR(r.metrics.tracking[0].max_abs_final, 2.0, 1e-12);
   EXPECT_EQ(r.trajectory.columns.back(), "actual_u1");
-  EXPECT_EQ(r.trajectory.columns[3], "ref_x1");
+  EXPECT_EQ(r.trajectory.columns[4], "ref_x1");
+}
+
+TEST(Simulation, OutputEveryDecimatesTheLogButNotTheMetrics) {
+  LinearTestPlant plant(Eigen::MatrixXd::Zero(1, 1), Eigen::MatrixXd::Zero(1, 1));
+  plant.configure({});
+  SimulationOptions o;
+  o.t_final = 1.0;
+  o.dt = 1e-3;
+  o.output_every = 300;  // 0, 0.3, 0.6, 0.9 and the last instant 1.0.
+  FixedGains g;
+  g.L = g.M = g.N = g.F = Eigen::MatrixXd::Zero(1, 1);
+  auto tracking = make_fixed_gain_controller(g, make_no_smoothing(), NonlinearOn::kState);
+  const SimulationResult r =
+      simulate(plant, *tracking, {{0, make_ramp_hold_reference(1.0, 10.0)}}, o);
+  ASSERT_EQ(r.trajectory.data.rows(), 5);
+  EXPECT_DOUBLE_EQ(r.trajectory.data(3, 0), 0.9);
+  EXPECT_DOUBLE_EQ(r.trajectory.data(4, 0), 1.0);
+  EXPECT_NEAR(r.metrics.tracking[0].iae, 0.5, 1e-12);  // Still every step: ∫ t dt over [0, 1].
+}
+
+TEST(References, ValuesMatchTheirDefinitions) {
+  const auto step = make_step_reference(2.0, 1.0);
+  EXPECT_EQ(step->value(0.999), 0.0);
+  EXPECT_EQ(step->value(1.0), 2.0);
+  const auto ramp = make_ramp_hold_reference(50.0, 4.0);
+  EXPECT_DOUBLE_EQ(ramp->value(2.0), 100.0);
+  EXPECT_DOUBLE_EQ(ramp->value(9.0), 200.0);
+  const auto sine = make_sine_reference(3.0, 0.5, 0.25, 1.0);
+  EXPECT_NEAR(sine->value(0.7), 1.0 + 3.0 * std::sin(M_PI * 0.7 + 0.25), 1e-15);
+  const auto table = make_table_reference({0.0, 2.0, 5.0}, {0.0, 100.0, 40.0});
+  EXPECT_DOUBLE_EQ(table->value(-1.0), 0.0);
+  EXPECT_DOUBLE_EQ(table->value(1.0), 50.0);
+  EXPECT_DOUBLE_EQ(table->value(3.5), 70.0);
+  EXPECT_DOUBLE_EQ(table->value(9.0), 40.0);
+  EXPECT_THAT(test::message_of([] {
+                make_table_reference({0.0, 2.0, 2.0}, {1, 2, 3});
+              }),
+              HasSubstr("times must increase strictly"));
+  EXPECT_THAT(test::message_of([] {
+                make_table_reference({0.0, 1.0}, {1.0});
+              }),
+              HasSubstr("2 times but 1 values"));
 }
 
 TEST(Simulation, BadOptionsAreRefusedNamingTheOption) {
