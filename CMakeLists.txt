@@ -62,3 +62,30 @@ endif()
 if(SMC_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
+
+# Install: headers, libraries, the smc tool, the shipped plugins and the CMake package.
+include(CMakePackageConfigHelpers)
+set(SMC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/smc)
+set_target_properties(smc_plant PROPERTIES EXPORT_NAME plant)
+set_target_properties(smc_plugin_api PROPERTIES EXPORT_NAME plugin_api)
+set_target_properties(smc_plugins PROPERTIES EXPORT_NAME plugins)
+set_target_properties(smc_linalg PROPERTIES EXPORT_NAME linalg)
+set_target_properties(smc_framework PROPERTIES EXPORT_NAME framework)
+set_target_properties(smc_designers PROPERTIES EXPORT_NAME designers)
+set_target_properties(smc PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS smc_plant smc_plugin_api smc_plugins smc_linalg smc_framework smc_designers
+        EXPORT smcTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS smc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY framework/include/ designers/include/ plugins/include/
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT smcTargets NAMESPACE smc:: DESTINATION ${SMC_CMAKE_DIR})
+configure_package_config_file(cmake/smcConfig.cmake.in ${PROJECT_BINARY_DIR}/smcConfig.cmake
+                              INSTALL_DESTINATION ${SMC_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/smcConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/smcConfig.cmake ${PROJECT_BINARY_DIR}/smcConfigVersion.cmake
+              cmake/SmcPlugin.cmake
+        DESTINATION ${SMC_CMAKE_DIR})

@@ -10,7 +10,7 @@ add_library(smc::plant ALIAS smc_plant)
 target_include_directories(smc_plant PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(smc_plant PUBLIC Eigen3::Eigen PRIVATE smc_warnings)
+target_link_libraries(smc_plant PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:smc_warnings>)
 set_target_properties(smc_plant PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 # Floor 1: pure numerical linear algebra.
@@ -27,7 +27,7 @@ add_library(smc::linalg ALIAS smc_linalg)
 target_include_directories(smc_linalg PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(smc_linalg PUBLIC Eigen3::Eigen PRIVATE smc_warnings)
+target_link_libraries(smc_linalg PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:smc_warnings>)
 set_target_properties(smc_linalg PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Floor 2: the design core (surfaces, laws, feedforward, uncertainty).
@@ -48,5 +48,5 @@ add_library(smc_framework STATIC
   src/sim/smoothing.cc)
 add_library(smc::framework ALIAS smc_framework)
 target_include_directories(smc_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(smc_framework PUBLIC smc::linalg smc::plant PRIVATE Boost::boost smc_warnings)
+target_link_libraries(smc_framework PUBLIC smc::linalg smc::plant PRIVATE Boost::boost $<BUILD_INTERFACE:smc_warnings>)
 set_target_properties(smc_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)

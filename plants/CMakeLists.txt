@@ -1,3 +1,9 @@
 add_subdirectory(aircraft_longitudinal)
 add_subdirectory(linear)
 add_subdirectory(inverted_pendulum)
+
+# The shipped plants go to the installed plugin folder the loader searches.
+install(TARGETS aircraft_longitudinal linear inverted_pendulum
+        LIBRARY DESTINATION ${SMC_INSTALL_PLUGIN_DIR})
+set_target_properties(aircraft_longitudinal linear inverted_pendulum PROPERTIES
+  INSTALL_RPATH "$ORIGIN/../..")

@@ -1,7 +1,9 @@
 // The `smc` command-line tool: parses arguments, calls compose, prints and writes.
 
 #include <smc/error.h>
+#include <smc/plant_check.h>
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <iostream>
 #include <sstream>
 
@@ -132,6 +134,42 @@ int run_reproduce(const ReproduceArgs& args) {
   return 0;
 }
 
+// `smc plugins --check REF...`: a name on the search path or a path to a library.
+int run_check(const std::vector<std::string>& refs, bool json) {
+  const PluginSearchPath path = PluginSearchPath::from_environment();
+  bool all = true;
+  nlohmann::json reports = nlohmann::json::array();
+  for (const std::string& ref : refs) {
+    PlantCheckReport report;
+    try {
+      report = check_plugin(resolve_plugin(ref, path));
+    } catch (const PluginError& e) {
+      report.path = ref;
+      report.items.push_back({PlantCheckItem::Level::kFailure, "load", e.what()});
+    }
+    all = all && report.passed();
+    if (json) {
+      nlohmann::json items = nlohmann::json::array();
+      for (const auto& item : report.items) {
+        items.push_back({{"level", item.level == PlantCheckItem::Level::kPass
+                                       ? "pass"
+                                       : (item.level == PlantCheckItem::Level::kWarning ? "warning"
+                                                                                        : "failure")},
+                         {"check", item.check},
+                         {"detail", item.detail}});
+      }
+      reports.push_back({{"path", report.path.string()},
+                         {"plant", report.plant},
+                         {"passed", report.passed()},
+                         {"items", items}});
+    } else {
+      std::cout << format_report(report);
+    }
+  }
+  if (json) std::cout << reports.dump(2) << "\n";
+  return all ? 0 : 1;
+}
+
 int run_plugins(bool json) {
   const PluginSearchPath path = PluginSearchPath::from_environment();
   const auto listing = list_plugins(path);
@@ -153,6 +191,10 @@ int main(int argc, char** argv) {
   bool plugins_json = false;
   CLI::App* plugins = app.add_subcommand("plugins", "List the plant plugins on the search path");
   plugins->add_flag("--json", plugins_json, "Print the listing as JSON");
+  std::vector<std::string> check_refs;
+  plugins->add_option("--check", check_refs,
+                      "Check these plugins (paths or names): load, metadata, linear model "
+                      "against derivatives, finiteness; exit 1 if any fails");
 
   DesignArgs design_args;
   CLI::App* design = app.add_subcommand(
@@ -197,7 +239,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*plugins) return run_plugins(plugins_json);
+    if (*plugins) {
+      return check_refs.empty() ? run_plugins(plugins_json) : run_check(check_refs, plugins_json);
+    }
     if (*design) return run_design(design_args);
     if (*simulate) return run_simulate(simulate_args);
     if (*reproduce) return run_reproduce(reproduce_args);

@@ -1,0 +1,253 @@
+#include <smc/error.h>
+#include <smc/linearize.h>
+#include <smc/plant_check.h>
+#include <smc/plugin_loader.h>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace smc {
+
+namespace {
+
+using Level = PlantCheckItem::Level;
+
+std::string num(double v) {
+  std::ostringstream out;
+  out.precision(3);
+  out << v;
+  return out.str();
+}
+
+const char* kind_name(PluginError::Kind kind) {
+  switch (kind) {
+    case PluginError::Kind::kNotFound:
+      return "not found";
+    case PluginError::Kind::kLoadFailed:
+      return "load failed";
+    case PluginError::Kind::kNotAPlugin:
+      return "not an smc plugin";
+    case PluginError::Kind::kAbiMismatch:
+      return "ABI mismatch";
+    default:
+      return "invalid plant";
+  }
+}
+
+class Checker {
+ public:
+  explicit Checker(PlantCheckReport& report) : report_(report) {}
+  void pass(const std::string& check, const std::string& detail) {
+    report_.items.push_back({Level::kPass, check, detail});
+  }
+  void warn(const std::string& check, const std::string& detail) {
+    report_.items.push_back({Level::kWarning, check, detail});
+  }
+  void fail(const std::string& check, const std::string& detail) {
+    report_.items.push_back({Level::kFailure, check, detail});
+  }
+
+ private:
+  PlantCheckReport& report_;
+};
+
+// Largest |M1 − M2| entry, named by row and column labels.
+std::string worst_entry(const Eigen::MatrixXd& D, const std::vector<std::string>& rows,
+                        const std::vector<std::string>& cols, double& value) {
+  Eigen::Index i = 0;
+  Eigen::Index j = 0;
+  value = D.cwiseAbs().maxCoeff(&i, &j);
+  return "(" + rows[static_cast<std::size_t>(i)] + ", " + cols[static_cast<std::size_t>(j)] + ")";
+}
+
+}  // namespace
+
+bool PlantCheckReport::passed() const {
+  for (const auto& item : items) {
+    if (item.level == Level::kFailure) return false;
+  }
+  return true;
+}
+
+PlantCheckReport check_plant(const Plant& plant) {
+  PlantCheckReport report;
+  Checker c(report);
+  if (!plant.configured()) {
+    c.fail("configure", "the plant is not configured: call configure() first");
+    return report;
+  }
+  PlantInfo info;
+  try {
+    info = plant.info();
+    report.plant = info.name;
+    c.pass("metadata", std::to_string(info.state_names.size()) + " states, " +
+                           std::to_string(info.input_names.size()) +
+                           " inputs, names unique and non-empty");
+  } catch (const std::exception& e) {
+    c.fail("metadata", e.what());
+    return report;
+  }
+  const Eigen::Index n = plant.num_states();
+  const Eigen::Index m = plant.num_inputs();
+  LinearModel model;
+  try {
+    model = plant.linear_model();
+    if (!model.A.allFinite() || !model.B.allFinite()) {
+      c.fail("linear model", "A or B has non-finite entries; return finite matrices");
+      return report;
+    }
+    c.pass("linear model", "A " + std::to_string(n) + "x" + std::to_string(n) + ", B " +
+                               std::to_string(n) + "x" + std::to_string(m) + ", finite");
+  } catch (const std::exception& e) {
+    c.fail("linear model", e.what());
+    return report;
+  }
+  OperatingPoint op;
+  try {
+    op = plant.operating_point();
+  } catch (const std::exception& e) {
+    c.fail("operating point", e.what());
+    return report;
+  }
+  Eigen::VectorXd f(n);
+  try {
+    plant.derivatives(0.0, op.x, op.u, f);
+  } catch (const std::exception& e) {
+    c.fail("derivatives", std::string("throws at the operating point: ") + e.what());
+    return report;
+  }
+  if (!f.allFinite()) {
+    c.fail("derivatives", "non-finite at the operating point; derivatives must return finite "
+                          "values for finite arguments");
+    return report;
+  }
+  const double scale = 1.0 + model.A.cwiseAbs().maxCoeff() * op.x.cwiseAbs().maxCoeff() +
+                       model.B.cwiseAbs().maxCoeff() * op.u.cwiseAbs().maxCoeff();
+  if (f.cwiseAbs().maxCoeff() > 1e-8 * scale) {
+    c.warn("operating point", "f(x0, u0) is not zero (max |f| = " + num(f.cwiseAbs().maxCoeff()) +
+                                  "): the operating point is not an equilibrium, so the linear "
+                                  "model describes a moving point; override do_operating_point "
+                                  "with a trim point");
+  } else {
+    c.pass("operating point", "an equilibrium: f(x0, u0) = 0");
+  }
+  // Near the operating point: finite, and the same result for the same arguments.
+  std::mt19937 rng(12345);
+  std::normal_distribution<double> normal;
+  Eigen::VectorXd x(n), u(m), f1(n), f2(n);
+  bool finite = true;
+  bool deterministic = true;
+  std::string where;
+  for (int k = 0; k < 32 && finite && deterministic; ++k) {
+    for (Eigen::Index i = 0; i < n; ++i) x(i) = op.x(i) + 0.01 * std::max(1.0, std::abs(op.x(i))) * normal(rng);
+    for (Eigen::Index j = 0; j < m; ++j) u(j) = op.u(j) + 0.01 * std::max(1.0, std::abs(op.u(j))) * normal(rng);
+    try {
+      plant.derivatives(0.1 * k, x, u, f1);
+      plant.derivatives(0.1 * k, x, u, f2);
+    } catch (const std::exception& e) {
+      c.fail("derivatives", std::string("throws near the operating point: ") + e.what());
+      return report;
+    }
+    finite = f1.allFinite();
+    deterministic = (f1.array() == f2.array()).all();
+  }
+  if (!finite) {
+    c.fail("derivatives", "non-finite near the operating point; return finite values");
+    return report;
+  }
+  if (!deterministic) {
+    c.fail("derivatives", "two calls with the same arguments differ: derivatives must depend "
+                          "on (t, x, u) only and keep no state");
+    return report;
+  }
+  c.pass("derivatives", "finite and deterministic at 32 points near the operating point");
+  // The linear model against the linearized derivatives.
+  try {
+    const LinearModel numeric = linearize(plant, op.x, op.u);
+    const double tol_a = 1e-5 * std::max(1.0, model.A.cwiseAbs().maxCoeff());
+    const double tol_b = 1e-5 * std::max(1.0, model.B.cwiseAbs().maxCoeff());
+    double da = 0.0;
+    double db = 0.0;
+    const std::string wa =
+        worst_entry(model.A - numeric.A, info.state_names, info.state_names, da);
+    const std::string wb =
+        worst_entry(model.B - numeric.B, info.state_names, info.input_names, db);
+    if (da > tol_a || db > tol_b) {
+      c.fail("linear model vs derivatives",
+             da > tol_a ? "A" + wa + " is off by " + num(da) +
+                              " from the linearized derivatives; make the linear model the "
+                              "Jacobian of derivatives at the operating point"
+                        : "B" + wb + " is off by " + num(db) +
+                              " from the linearized derivatives; make the linear model the "
+                              "Jacobian of derivatives at the operating point");
+    } else {
+      c.pass("linear model vs derivatives",
+             "A and B agree with the central-difference Jacobian (max differences " + num(da) +
+                 ", " + num(db) + ")");
+    }
+  } catch (const std::exception& e) {
+    c.fail("linear model vs derivatives", e.what());
+  }
+  // Actual inputs.
+  try {
+    Eigen::VectorXd actual(m);
+    plant.actual_inputs(op.x, op.u, actual);
+    bool within = actual.allFinite();
+    for (Eigen::Index j = 0; j < m && within; ++j) {
+      if (!info.input_min.empty() && actual(j) < info.input_min[static_cast<std::size_t>(j)]) within = false;
+      if (!info.input_max.empty() && actual(j) > info.input_max[static_cast<std::size_t>(j)]) within = false;
+    }
+    if (within) {
+      c.pass("actual inputs", "finite and within the declared limits");
+    } else {
+      c.fail("actual inputs", "non-finite or outside the declared input limits at the "
+                              "operating point");
+    }
+  } catch (const std::exception& e) {
+    c.fail("actual inputs", e.what());
+  }
+  return report;
+}
+
+PlantCheckReport check_plugin(const std::filesystem::path& library, const ParameterSet& params) {
+  PlantCheckReport report;
+  report.path = library;
+  LoadedPlant loaded;
+  try {
+    loaded = load_plant_library(library, params);
+  } catch (const PluginError& e) {
+    report.items.push_back({Level::kFailure, "load", std::string(kind_name(e.kind())) + ": " + e.what()});
+    return report;
+  } catch (const InvalidArgument& e) {
+    // The library is sound but needs parameters to be configured (e.g. `linear`).
+    report.items.push_back({Level::kWarning, "load",
+                            std::string("loaded, but not configurable with the parameters "
+                                        "given, so not checked further: ") +
+                                e.what()});
+    return report;
+  } catch (const std::exception& e) {
+    report.items.push_back({Level::kFailure, "load", e.what()});
+    return report;
+  }
+  report.items.push_back({Level::kPass, "load",
+                          "ABI record matches, factory made '" + loaded.info.name +
+                              "', configured with " +
+                              (params.values().empty() ? "its defaults" : "the given parameters")});
+  PlantCheckReport plant = check_plant(*loaded.plant);
+  report.plant = plant.plant;
+  report.items.insert(report.items.end(), plant.items.begin(), plant.items.end());
+  return report;
+}
+
+std::string format_report(const PlantCheckReport& report) {
+  std::ostringstream out;
+  out << (report.path.empty() ? report.plant : report.path.string()) << "\n";
+  for (const auto& item : report.items) {
+    const char* tag = item.level == Level::kPass ? "PASS" : (item.level == Level::kWarning ? "WARN" : "FAIL");
+    out << "  " << tag << "  " << item.check << ": " << item.detail << "\n";
+  }
+  out << (report.passed() ? "  passed\n" : "  FAILED\n");
+  return out.str();
+}
+
+}  // namespace smc

@@ -1,0 +1,63 @@
+// A mass on a spring with a damper, pushed by a force: the smc plant-plugin template.
+//   m x'' = -k x - c x' + F,  F limited to +-force_max.
+// Copy this project (or run `smc new-plant NAME`) and change the model.
+
+#include <smc/plugin_api.h>
+
+#include <algorithm>
+
+namespace {
+
+class MassSpringDamper final : public smc::Plant {
+ protected:
+  // Names, units and input limits. Names must be unique; the name must equal the file stem.
+  smc::PlantInfo do_info() const override {
+    smc::PlantInfo info;
+    info.name = "mass_spring_damper";
+    info.version = "1.0.0";
+    info.description = "mass-spring-damper driven by a limited force";
+    info.state_names = {"x", "v"};
+    info.state_units = {"m", "m/s"};
+    info.input_names = {"F"};
+    info.input_units = {"N"};
+    info.input_min = {-force_max_};
+    info.input_max = {force_max_};
+    return info;
+  }
+
+  // Parameters with defaults; `smc plugins` lists them, configs set them under [plant.params].
+  std::vector<smc::ParameterSpec> do_parameters() const override {
+    using smc::ParameterKind;
+    return {{"m", ParameterKind::kScalar, "mass, > 0", "kg", 1.0},
+            {"k", ParameterKind::kScalar, "spring stiffness, >= 0", "N/m", 4.0},
+            {"c", ParameterKind::kScalar, "damping, >= 0", "N s/m", 0.4},
+            {"force_max", ParameterKind::kScalar, "force limit, > 0", "N", 20.0}};
+  }
+
+  // Check everything first, then commit: a refused value leaves the plant as it was.
+  void do_configure(const smc::ParameterSet& p) override {
+    const double m = p.scalar("m"), k = p.scalar("k"), c = p.scalar("c");
+    const double force_max = p.scalar("force_max");
+    if (!(m > 0.0)) throw smc::InvalidArgument("m must be > 0 kg; give e.g. m = 1");
+    if (k < 0.0 || c < 0.0) throw smc::InvalidArgument("k and c must be >= 0");
+    if (!(force_max > 0.0)) throw smc::InvalidArgument("force_max must be > 0 N");
+    m_ = m, k_ = k, c_ = c, force_max_ = force_max;
+  }
+
+  // The truth model. No linear model is given: smc linearizes this one about x = 0, F = 0.
+  // It must not allocate or change the plant, and may be called from several threads.
+  void do_derivatives(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                      Eigen::Ref<Eigen::VectorXd> dx) const override {
+    const double force = std::clamp(u(0), -force_max_, force_max_);
+    dx(0) = x(1);
+    dx(1) = (-k_ * x(0) - c_ * x(1) + force) / m_;
+  }
+
+ private:
+  double m_ = 1.0, k_ = 4.0, c_ = 0.4, force_max_ = 20.0;
+};
+
+}  // namespace
+
+SMC_REGISTER_PLANT(MassSpringDamper)
