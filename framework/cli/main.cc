@@ -10,6 +10,7 @@
 #include "compose/atomic_write.h"
 #include "compose/config.h"
 #include "compose/design_config.h"
+#include "compose/new_plant.h"
 #include "compose/report.h"
 #include "compose/reproduce.h"
 #include "compose/run_output.h"
@@ -231,6 +232,13 @@ int main(int argc, char** argv) {
   reproduce->add_flag("--force", reproduce_args.force, "Replace a non-empty --out folder");
   reproduce->add_flag("--json", reproduce_args.json, "Print claims.json instead of the table");
 
+  std::string new_name;
+  std::string new_dir;
+  CLI::App* new_plant = app.add_subcommand(
+      "new-plant", "Start a plant plugin project: a renamed copy of the template");
+  new_plant->add_option("name", new_name, "Plant name, a lower-case identifier")->required();
+  new_plant->add_option("dir", new_dir, "Folder to create (default ./NAME); must not exist or be empty");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -245,6 +253,16 @@ int main(int argc, char** argv) {
     if (*design) return run_design(design_args);
     if (*simulate) return run_simulate(simulate_args);
     if (*reproduce) return run_reproduce(reproduce_args);
+    if (*new_plant) {
+      const std::string dir = new_dir.empty() ? new_name : new_dir;
+      for (const std::string& file : compose::new_plant(new_name, dir)) {
+        std::cout << "  " << (std::filesystem::path(dir) / file).string() << "\n";
+      }
+      std::cout << "Build it against an installed smc:\n"
+                << "  cmake -S " << dir << " -B " << dir << "/build -DCMAKE_PREFIX_PATH=<prefix>\n"
+                << "  cmake --build " << dir << "/build && ctest --test-dir " << dir << "/build\n";
+      return 0;
+    }
   } catch (const smc::Error& e) {
     std::cerr << "smc: error: " << e.what() << "\n";
     return 1;

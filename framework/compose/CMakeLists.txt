@@ -3,6 +3,7 @@ add_library(smc_compose STATIC
   atomic_write.cc
   config.cc
   design_config.cc
+  new_plant.cc
   simulate_config.cc
   registry.cc
   plots.cc
@@ -35,4 +36,16 @@ foreach(example ${SMC_PAPER_EXAMPLES})
   string(APPEND SMC_EXAMPLE_ENTRIES "    {\"${stem}\", R\"smc(${text})smc\"},\n")
 endforeach()
 configure_file(paper_examples.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/compose/paper_examples.h
+               @ONLY)
+
+# The plant-plugin template, compiled in for `smc new-plant`.
+set(SMC_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/plugins/template)
+set(SMC_TEMPLATE_ENTRIES "")
+foreach(file CMakeLists.txt mass_spring_damper.cc test/mass_spring_damper_test.cc example.toml
+             README.md)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SMC_TEMPLATE_DIR}/${file})
+  file(READ ${SMC_TEMPLATE_DIR}/${file} text)
+  string(APPEND SMC_TEMPLATE_ENTRIES "    {\"${file}\", R\"smc_tpl(${text})smc_tpl\"},\n")
+endforeach()
+configure_file(plant_template.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/compose/plant_template.h
                @ONLY)
