@@ -3,8 +3,8 @@
 #include <smc/error.h>
 #include <smc/plant_check.h>
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "compose/atomic_write.h"
@@ -54,7 +54,7 @@ int run_design(const DesignArgs& args) {
 }
 
 struct SimulateArgs {
-  std::string config;
+  std::vector<std::string> configs;
   std::string out;
   bool force = false;
   bool json = false;
@@ -65,31 +65,60 @@ struct SimulateArgs {
 constexpr int kUnstable = 4;
 
 int run_simulate(const SimulateArgs& args) {
-  const compose::Config config = load_config(args.config, args.sets);
-  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
-  const compose::SimulationJob job =
-      compose::prepare_simulation(config, PluginSearchPath::from_environment());
-  const SimulationResult result = compose::run_simulation(job);
-  if (!args.out.empty()) {
-    const std::filesystem::path stage = compose::make_stage(args.out);
-    std::string note;
-    try {
-      compose::write_run(stage, job, result, note);
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove_all(stage, ec);
-      throw;
+  // Every configuration is checked (and designed) before anything is flown or written.
+  std::vector<std::string> files = args.configs;
+  if (files.empty()) files.push_back("");
+  std::vector<compose::SimulationJob> jobs;
+  std::vector<std::string> names;
+  for (const std::string& file : files) {
+    jobs.push_back(compose::prepare_simulation(load_config(file, args.sets),
+                                               PluginSearchPath::from_environment()));
+    names.push_back(file.empty() ? "example2" : std::filesystem::path(file).stem().string());
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t k = 0; k < i; ++k) {
+      if (names[k] == names[i]) {
+        throw Error("two configurations are named '" + names[i] +
+                    "': their run folders would collide; rename one");
+      }
     }
-    compose::commit_stage(stage, args.out);
-    if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
   }
+  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
+  // A batch of several runs writes DIR/<config stem>/; a failed run does not stop the others.
+  const bool batch = jobs.size() > 1;
+  const std::filesystem::path stage =
+      args.out.empty() ? std::filesystem::path() : compose::make_stage(args.out);
+  bool all_stable = true;
+  nlohmann::json summaries = nlohmann::json::array();
+  try {
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const SimulationResult result = compose::run_simulation(jobs[i]);
+      all_stable = all_stable && result.stable();
+      if (!stage.empty()) {
+        const std::filesystem::path dir = batch ? stage / names[i] : stage;
+        std::filesystem::create_directories(dir);
+        std::string note;
+        compose::write_run(dir, jobs[i], result, note);
+        if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
+      }
+      if (args.json) {
+        summaries.push_back(compose::summary_json(jobs[i], result));
+      } else {
+        compose::print_run(std::cout, jobs[i], result);
+      }
+    }
+  } catch (...) {
+    std::error_code ec;
+    if (!stage.empty()) std::filesystem::remove_all(stage, ec);
+    throw;
+  }
+  if (!stage.empty()) compose::commit_stage(stage, args.out);
   if (args.json) {
-    std::cout << compose::summary_json(job, result).dump(2) << "\n";
-  } else {
-    compose::print_run(std::cout, job, result);
-    if (!args.out.empty()) std::cout << "  written to   " << args.out << "\n";
+    std::cout << (batch ? summaries : summaries[0]).dump(2) << "\n";
+  } else if (!args.out.empty()) {
+    std::cout << "written to " << args.out << "\n";
   }
-  return result.stable() ? 0 : kUnstable;
+  return all_stable ? 0 : kUnstable;
 }
 
 struct ReproduceArgs {
@@ -152,12 +181,13 @@ int run_check(const std::vector<std::string>& refs, bool json) {
     if (json) {
       nlohmann::json items = nlohmann::json::array();
       for (const auto& item : report.items) {
-        items.push_back({{"level", item.level == PlantCheckItem::Level::kPass
-                                       ? "pass"
-                                       : (item.level == PlantCheckItem::Level::kWarning ? "warning"
-                                                                                        : "failure")},
-                         {"check", item.check},
-                         {"detail", item.detail}});
+        items.push_back(
+            {{"level",
+              item.level == PlantCheckItem::Level::kPass
+                  ? "pass"
+                  : (item.level == PlantCheckItem::Level::kWarning ? "warning" : "failure")},
+             {"check", item.check},
+             {"detail", item.detail}});
       }
       reports.push_back({{"path", report.path.string()},
                          {"plant", report.plant},
@@ -213,8 +243,9 @@ int main(int argc, char** argv) {
   SimulateArgs simulate_args;
   CLI::App* simulate = app.add_subcommand(
       "simulate", "Fly the configured controller against the plant's truth model");
-  simulate->add_option("config", simulate_args.config,
-                       "TOML configuration file (omit for the embedded aircraft example 2)");
+  simulate->add_option("config", simulate_args.configs,
+                       "TOML configuration file(s) (omit for the embedded aircraft example 2); "
+                       "several make a batch, each run in DIR/<file stem>/");
   simulate->add_option("--out", simulate_args.out,
                        "Write trajectory.csv, summary.json and figures into this folder");
   simulate->add_flag("--force", simulate_args.force, "Replace a non-empty --out folder");
@@ -237,7 +268,8 @@ int main(int argc, char** argv) {
   CLI::App* new_plant = app.add_subcommand(
       "new-plant", "Start a plant plugin project: a renamed copy of the template");
   new_plant->add_option("name", new_name, "Plant name, a lower-case identifier")->required();
-  new_plant->add_option("dir", new_dir, "Folder to create (default ./NAME); must not exist or be empty");
+  new_plant->add_option("dir", new_dir,
+                        "Folder to create (default ./NAME); must not exist or be empty");
 
   try {
     app.parse(argc, argv);

@@ -117,8 +117,9 @@ PlantCheckReport check_plant(const Plant& plant) {
     return report;
   }
   if (!f.allFinite()) {
-    c.fail("derivatives", "non-finite at the operating point; derivatives must return finite "
-                          "values for finite arguments");
+    c.fail("derivatives",
+           "non-finite at the operating point; derivatives must return finite "
+           "values for finite arguments");
     return report;
   }
   const double scale = 1.0 + model.A.cwiseAbs().maxCoeff() * op.x.cwiseAbs().maxCoeff() +
@@ -139,8 +140,10 @@ PlantCheckReport check_plant(const Plant& plant) {
   bool deterministic = true;
   std::string where;
   for (int k = 0; k < 32 && finite && deterministic; ++k) {
-    for (Eigen::Index i = 0; i < n; ++i) x(i) = op.x(i) + 0.01 * std::max(1.0, std::abs(op.x(i))) * normal(rng);
-    for (Eigen::Index j = 0; j < m; ++j) u(j) = op.u(j) + 0.01 * std::max(1.0, std::abs(op.u(j))) * normal(rng);
+    for (Eigen::Index i = 0; i < n; ++i)
+      x(i) = op.x(i) + 0.01 * std::max(1.0, std::abs(op.x(i))) * normal(rng);
+    for (Eigen::Index j = 0; j < m; ++j)
+      u(j) = op.u(j) + 0.01 * std::max(1.0, std::abs(op.u(j))) * normal(rng);
     try {
       plant.derivatives(0.1 * k, x, u, f1);
       plant.derivatives(0.1 * k, x, u, f2);
@@ -156,8 +159,9 @@ PlantCheckReport check_plant(const Plant& plant) {
     return report;
   }
   if (!deterministic) {
-    c.fail("derivatives", "two calls with the same arguments differ: derivatives must depend "
-                          "on (t, x, u) only and keep no state");
+    c.fail("derivatives",
+           "two calls with the same arguments differ: derivatives must depend "
+           "on (t, x, u) only and keep no state");
     return report;
   }
   c.pass("derivatives", "finite and deterministic at 32 points near the operating point");
@@ -168,10 +172,8 @@ PlantCheckReport check_plant(const Plant& plant) {
     const double tol_b = 1e-5 * std::max(1.0, model.B.cwiseAbs().maxCoeff());
     double da = 0.0;
     double db = 0.0;
-    const std::string wa =
-        worst_entry(model.A - numeric.A, info.state_names, info.state_names, da);
-    const std::string wb =
-        worst_entry(model.B - numeric.B, info.state_names, info.input_names, db);
+    const std::string wa = worst_entry(model.A - numeric.A, info.state_names, info.state_names, da);
+    const std::string wb = worst_entry(model.B - numeric.B, info.state_names, info.input_names, db);
     if (da > tol_a || db > tol_b) {
       c.fail("linear model vs derivatives",
              da > tol_a ? "A" + wa + " is off by " + num(da) +
@@ -194,14 +196,17 @@ PlantCheckReport check_plant(const Plant& plant) {
     plant.actual_inputs(op.x, op.u, actual);
     bool within = actual.allFinite();
     for (Eigen::Index j = 0; j < m && within; ++j) {
-      if (!info.input_min.empty() && actual(j) < info.input_min[static_cast<std::size_t>(j)]) within = false;
-      if (!info.input_max.empty() && actual(j) > info.input_max[static_cast<std::size_t>(j)]) within = false;
+      if (!info.input_min.empty() && actual(j) < info.input_min[static_cast<std::size_t>(j)])
+        within = false;
+      if (!info.input_max.empty() && actual(j) > info.input_max[static_cast<std::size_t>(j)])
+        within = false;
     }
     if (within) {
       c.pass("actual inputs", "finite and within the declared limits");
     } else {
-      c.fail("actual inputs", "non-finite or outside the declared input limits at the "
-                              "operating point");
+      c.fail("actual inputs",
+             "non-finite or outside the declared input limits at the "
+             "operating point");
     }
   } catch (const std::exception& e) {
     c.fail("actual inputs", e.what());
@@ -216,7 +221,8 @@ PlantCheckReport check_plugin(const std::filesystem::path& library, const Parame
   try {
     loaded = load_plant_library(library, params);
   } catch (const PluginError& e) {
-    report.items.push_back({Level::kFailure, "load", std::string(kind_name(e.kind())) + ": " + e.what()});
+    report.items.push_back(
+        {Level::kFailure, "load", std::string(kind_name(e.kind())) + ": " + e.what()});
     return report;
   } catch (const InvalidArgument& e) {
     // The library is sound but needs parameters to be configured (e.g. `linear`).
@@ -243,7 +249,8 @@ std::string format_report(const PlantCheckReport& report) {
   std::ostringstream out;
   out << (report.path.empty() ? report.plant : report.path.string()) << "\n";
   for (const auto& item : report.items) {
-    const char* tag = item.level == Level::kPass ? "PASS" : (item.level == Level::kWarning ? "WARN" : "FAIL");
+    const char* tag =
+        item.level == Level::kPass ? "PASS" : (item.level == Level::kWarning ? "WARN" : "FAIL");
     out << "  " << tag << "  " << item.check << ": " << item.detail << "\n";
   }
   out << (report.passed() ? "  passed\n" : "  FAILED\n");

@@ -9,10 +9,14 @@ set(smc_fixture_plugins
   bad_param_spec
   duplicate_names
   good_plant
+  inconsistent_model
   missing_symbol
+  nan_derivatives
   nan_model
   no_factory
   no_states
+  stateful_derivatives
+  throwing_derivatives
   throwing_factory
   wrong_dims
   wrong_name)
@@ -39,6 +43,7 @@ smc_add_test(smc_plugin_tests
     aircraft_longitudinal_test.cc
     linear_test.cc
     inverted_pendulum_test.cc
+    plant_check_test.cc
   LIBS smc::plugins ${CMAKE_DL_LIBS})
 add_dependencies(smc_plugin_tests ${smc_fixture_targets} aircraft_longitudinal linear
   inverted_pendulum)
