@@ -21,8 +21,11 @@ add_library(smc_linalg STATIC
   src/linalg/lyap.cc
   src/linalg/pinv.cc
   src/linalg/place.cc
+  src/linalg/real_schur.cc
   src/linalg/regular_form.cc
-  src/linalg/schur.cc)
+  src/linalg/schur.cc
+  src/linalg/schur_reorder.cc
+  src/linalg/small_dense.cc)
 add_library(smc::linalg ALIAS smc_linalg)
 target_include_directories(smc_linalg PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

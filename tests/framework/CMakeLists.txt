@@ -5,7 +5,9 @@ smc_add_test(smc_linalg_tests
     linalg/lyap_test.cc
     linalg/pinv_test.cc
     linalg/place_test.cc
+    linalg/real_schur_test.cc
     linalg/regular_form_test.cc
+    linalg/schur_reorder_test.cc
     linalg/schur_test.cc
   LIBS smc::linalg)
 
