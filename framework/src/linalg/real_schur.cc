@@ -2,8 +2,10 @@
 #include <smc/linalg/real_schur.h>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "small_dense.h"
 
@@ -19,15 +21,16 @@ constexpr double kSafeMin = std::numeric_limits<double>::min();
 constexpr int kExceptionalEvery = 10;  // iterations without deflation before an ad hoc shift
 
 // M(:, c0:c0+k) ← M(:, c0:c0+k) (I − τ v vᵀ) for rows [r0, r1), using w as workspace.
-void reflect_cols(Eigen::MatrixXd& M, Index c0, Index k, const double* v, double tau, Index r0,
-                  Index r1, double* w) {
+void reflect_cols(Eigen::MatrixXd& M, Index c0, Index k, const double* __restrict v, double tau,
+                  Index r0, Index r1, double* __restrict w) {
   std::fill(w + r0, w + r1, 0.0);
   for (Index j = 0; j < k; ++j) {
-    const double* col = M.col(c0 + j).data();
-    for (Index i = r0; i < r1; ++i) w[i] += col[i] * v[j];
+    const double* __restrict col = M.col(c0 + j).data();
+    const double vj = v[j];
+    for (Index i = r0; i < r1; ++i) w[i] += col[i] * vj;
   }
   for (Index j = 0; j < k; ++j) {
-    double* col = M.col(c0 + j).data();
+    double* __restrict col = M.col(c0 + j).data();
     const double f = tau * v[j];
     for (Index i = r0; i < r1; ++i) col[i] -= f * w[i];
   }
@@ -37,30 +40,70 @@ void reflect_cols(Eigen::MatrixXd& M, Index c0, Index k, const double* v, double
 // null (it must hold the identity on entry). Entries below the subdiagonal are set to zero.
 void hessenberg(Eigen::MatrixXd& H, Eigen::MatrixXd* Q) {
   const Index n = H.rows();
-  Eigen::VectorXd v(n), w(n);
+  // Workspace: on the stack for the small matrices this is written for.
+  constexpr Index kStack = 64;
+  double stack[2 * kStack];
+  std::vector<double> heap(n > kStack ? 2 * n : 0);
+  double* v = n > kStack ? heap.data() : stack;
+  double* w = v + (n > kStack ? n : kStack);
   for (Index k = 0; k + 2 < n; ++k) {
     const Index len = n - k - 1;
     double* x = &H(k + 1, k);
     const double tau = make_reflector(x, len);
     if (tau == 0.0) continue;
-    v(0) = 1.0;
+    v[0] = 1.0;
     for (Index i = 1; i < len; ++i) {
-      v(i) = x[i];
+      v[i] = x[i];
       x[i] = 0.0;
     }
     // From the left on rows k+1.., columns k+1.. (column k is done: β e₀).
     for (Index j = k + 1; j < n; ++j) {
       double* col = &H(k + 1, j);
       double s = 0.0;
-      for (Index i = 0; i < len; ++i) s += v(i) * col[i];
+      for (Index i = 0; i < len; ++i) s += v[i] * col[i];
       s *= tau;
-      for (Index i = 0; i < len; ++i) col[i] -= s * v(i);
+      for (Index i = 0; i < len; ++i) col[i] -= s * v[i];
     }
     // From the right on every row, columns k+1..
-    reflect_cols(H, k + 1, len, v.data(), tau, 0, n, w.data());
-    if (Q != nullptr) reflect_cols(*Q, k + 1, len, v.data(), tau, 1, n, w.data());
+    reflect_cols(H, k + 1, len, v, tau, 0, n, w);
+    if (Q != nullptr) reflect_cols(*Q, k + 1, len, v, tau, 1, n, w);
   }
 }
+
+// The reflector I − τ v vᵀ with v = (1, v2, v3) of a bulge-chasing step (v3 = 0 for the last,
+// 2-long one), applied to triples (a, b, c) of entries: one row triple at a time, or whole
+// columns (disjoint arrays, so the compiler may vectorize the loops).
+struct Reflector3 {
+  double v2, v3, tau;
+
+  void apply(double* a, double* b, double* c) const {
+    const double s = tau * (*a + v2 * *b + v3 * *c);
+    *a -= s;
+    *b -= s * v2;
+    *c -= s * v3;
+  }
+  void apply2(double* a, double* b) const {
+    const double s = tau * (*a + v2 * *b);
+    *a -= s;
+    *b -= s * v2;
+  }
+  void apply_cols(double* __restrict a, double* __restrict b, double* __restrict c, Index r0,
+                  Index r1) const {
+    for (Index r = r0; r < r1; ++r) {
+      const double s = tau * (a[r] + v2 * b[r] + v3 * c[r]);
+      a[r] -= s;
+      b[r] -= s * v2;
+      c[r] -= s * v3;
+    }
+  }
+  void apply_cols2(double* __restrict a, double* __restrict b, Index r0, Index r1) const {
+    for (Index r = r0; r < r1; ++r) {
+      const double s = tau * (a[r] + v2 * b[r]);
+      a[r] -= s;
+      b[r] -= s * v2;
+    }
+  }
+};
 
 // Shifts of one double-shift QR step: the pair (r1, ±i1) or the real pair (r1, r2).
 struct Shifts {
@@ -95,8 +138,9 @@ Shifts shifts_of(double h11, double h12, double h21, double h22) {
 // Francis double-shift QR on the upper Hessenberg H until it is quasi-triangular in standard
 // form. With `full` the whole of H is updated (Schur form T) and Z (if not null) accumulates the
 // transformations; without it only the active window is (eigenvalues only). The eigenvalues are
-// written to wr, wi. Returns false when an eigenvalue needs more than 30·max(10, n) iterations.
-bool francis_qr(Eigen::MatrixXd& H, Eigen::MatrixXd* Z, bool full, double* wr, double* wi) {
+// written to `values` when it is not null. Returns false when an eigenvalue needs more than
+// 30·max(10, n) iterations.
+bool francis_qr(Eigen::MatrixXd& H, Eigen::MatrixXd* Z, bool full, std::complex<double>* values) {
   const Index n = H.rows();
   if (n == 0) return true;
   for (Index j = 0; j + 2 < n; ++j) {
@@ -199,68 +243,28 @@ bool francis_qr(Eigen::MatrixXd& H, Eigen::MatrixXd* Z, bool full, double* wr, d
           // when v(1..) underflows.
           H(kk, kk - 1) *= 1.0 - t1;
         }
-        const double v2 = v[1];
-        const double t2 = t1 * v2;
         if (nr == 3) {
-          const double v3 = v[2];
-          const double t3 = t1 * v3;
-          for (Index j = kk; j <= col_last; ++j) {
-            const double sum = H(kk, j) + v2 * H(kk + 1, j) + v3 * H(kk + 2, j);
-            H(kk, j) -= sum * t1;
-            H(kk + 1, j) -= sum * t2;
-            H(kk + 2, j) -= sum * t3;
-          }
-          const Index last_row = std::min(kk + 3, i);
-          double* c0 = H.col(kk).data();
-          double* c1 = H.col(kk + 1).data();
-          double* c2 = H.col(kk + 2).data();
-          for (Index r = row_begin; r <= last_row; ++r) {
-            const double sum = c0[r] + v2 * c1[r] + v3 * c2[r];
-            c0[r] -= sum * t1;
-            c1[r] -= sum * t2;
-            c2[r] -= sum * t3;
-          }
+          const Reflector3 p{v[1], v[2], t1};
+          double* h = &H(kk, kk);
+          for (Index j = kk; j <= col_last; ++j, h += n) p.apply(h, h + 1, h + 2);
+          p.apply_cols(H.col(kk).data(), H.col(kk + 1).data(), H.col(kk + 2).data(), row_begin,
+                       std::min(kk + 3, i) + 1);
           if (Z != nullptr) {
-            double* z0 = Z->col(kk).data();
-            double* z1 = Z->col(kk + 1).data();
-            double* z2 = Z->col(kk + 2).data();
-            for (Index r = 0; r < n; ++r) {
-              const double sum = z0[r] + v2 * z1[r] + v3 * z2[r];
-              z0[r] -= sum * t1;
-              z1[r] -= sum * t2;
-              z2[r] -= sum * t3;
-            }
+            p.apply_cols(Z->col(kk).data(), Z->col(kk + 1).data(), Z->col(kk + 2).data(), 0, n);
           }
         } else if (nr == 2) {
-          for (Index j = kk; j <= col_last; ++j) {
-            const double sum = H(kk, j) + v2 * H(kk + 1, j);
-            H(kk, j) -= sum * t1;
-            H(kk + 1, j) -= sum * t2;
-          }
-          double* c0 = H.col(kk).data();
-          double* c1 = H.col(kk + 1).data();
-          for (Index r = row_begin; r <= i; ++r) {
-            const double sum = c0[r] + v2 * c1[r];
-            c0[r] -= sum * t1;
-            c1[r] -= sum * t2;
-          }
-          if (Z != nullptr) {
-            double* z0 = Z->col(kk).data();
-            double* z1 = Z->col(kk + 1).data();
-            for (Index r = 0; r < n; ++r) {
-              const double sum = z0[r] + v2 * z1[r];
-              z0[r] -= sum * t1;
-              z1[r] -= sum * t2;
-            }
-          }
+          const Reflector3 p{v[1], 0.0, t1};
+          double* h = &H(kk, kk);
+          for (Index j = kk; j <= col_last; ++j, h += n) p.apply2(h, h + 1);
+          p.apply_cols2(H.col(kk).data(), H.col(kk + 1).data(), row_begin, i + 1);
+          if (Z != nullptr) p.apply_cols2(Z->col(kk).data(), Z->col(kk + 1).data(), 0, n);
         }
       }
     }
     if (!deflated) return false;
 
     if (l == i) {
-      wr[i] = H(i, i);
-      wi[i] = 0.0;
+      if (values != nullptr) values[i] = H(i, i);
     } else {
       // A 2×2 block at i−1: standard form, and its rotation applied to the rest.
       if (full) {
@@ -268,13 +272,12 @@ bool francis_qr(Eigen::MatrixXd& H, Eigen::MatrixXd* Z, bool full, double* wr, d
       } else {
         detail::standardize_2x2(H(i - 1, i - 1), H(i - 1, i), H(i, i - 1), H(i, i));
       }
-      wr[i - 1] = H(i - 1, i - 1);
-      wr[i] = H(i, i);
-      if (H(i, i - 1) == 0.0) {
-        wi[i - 1] = wi[i] = 0.0;
-      } else {
-        wi[i - 1] = std::sqrt(std::abs(H(i - 1, i))) * std::sqrt(std::abs(H(i, i - 1)));
-        wi[i] = -wi[i - 1];
+      if (values != nullptr) {
+        const double im = H(i, i - 1) == 0.0
+                              ? 0.0
+                              : std::sqrt(std::abs(H(i - 1, i))) * std::sqrt(std::abs(H(i, i - 1)));
+        values[i - 1] = std::complex<double>(H(i - 1, i - 1), im);
+        values[i] = std::complex<double>(H(i, i), -im);
       }
     }
     since_deflation = 0;
@@ -298,8 +301,7 @@ RealSchurForm real_schur(const Eigen::MatrixXd& M) {
   s.T = M;
   s.Q = Eigen::MatrixXd::Identity(n, n);
   hessenberg(s.T, &s.Q);
-  Eigen::VectorXd wr(n), wi(n);
-  if (!francis_qr(s.T, &s.Q, true, wr.data(), wi.data())) throw_not_converged("real_schur", n);
+  if (!francis_qr(s.T, &s.Q, true, nullptr)) throw_not_converged("real_schur", n);
   return s;
 }
 
@@ -312,10 +314,8 @@ Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M) {
   }
   Eigen::MatrixXd H = M;
   hessenberg(H, nullptr);
-  Eigen::VectorXd wr(n), wi(n);
-  if (!francis_qr(H, nullptr, false, wr.data(), wi.data())) throw_not_converged("eigenvalues", n);
   Eigen::VectorXcd values(n);
-  for (Index k = 0; k < n; ++k) values(k) = std::complex<double>(wr(k), wi(k));
+  if (!francis_qr(H, nullptr, false, values.data())) throw_not_converged("eigenvalues", n);
   return values;
 }
 

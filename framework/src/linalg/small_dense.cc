@@ -10,38 +10,19 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// Sums of squares within (kSmallSquares, kLargeSquares) are accurate unscaled.
-constexpr double kSmallSquares = std::numeric_limits<double>::min() / kEps;
-constexpr double kLargeSquares = std::numeric_limits<double>::max() * kEps;
-
 double sign_of(double x) {
   return std::copysign(1.0, x);
 }
 
 }  // namespace
 
-double make_reflector(double* x, Eigen::Index k) {
-  if (k <= 1) return 0.0;
-  double squares = 0.0;
-  for (Eigen::Index i = 1; i < k; ++i) squares += x[i] * x[i];
-  double tail_norm;
-  if (squares > kSmallSquares && squares < kLargeSquares) {
-    tail_norm = std::sqrt(squares);
-  } else {
-    double biggest = 0.0;
-    for (Eigen::Index i = 1; i < k; ++i) biggest = std::max(biggest, std::abs(x[i]));
-    if (biggest == 0.0) return 0.0;
-    double scaled = 0.0;
-    for (Eigen::Index i = 1; i < k; ++i) scaled += (x[i] / biggest) * (x[i] / biggest);
-    tail_norm = biggest * std::sqrt(scaled);
-  }
-  const double alpha = x[0];
-  const double beta = -std::copysign(std::hypot(alpha, tail_norm), alpha);
-  const double tau = (beta - alpha) / beta;
-  const double scale = 1.0 / (alpha - beta);  // |alpha − beta| = |alpha| + |beta| > 0
-  for (Eigen::Index i = 1; i < k; ++i) x[i] *= scale;
-  x[0] = beta;
-  return tau;
+double reflector_norm_scaled(const double* x, Eigen::Index k) {
+  double biggest = 0.0;
+  for (Eigen::Index i = 1; i < k; ++i) biggest = std::max(biggest, std::abs(x[i]));
+  if (biggest == 0.0) return 0.0;
+  double scaled = 0.0;
+  for (Eigen::Index i = 1; i < k; ++i) scaled += (x[i] / biggest) * (x[i] / biggest);
+  return std::hypot(x[0], biggest * std::sqrt(scaled));
 }
 
 void rotate_rows(Eigen::MatrixXd& M, Eigen::Index r, Eigen::Index c0, Eigen::Index c1, Rotation g) {

@@ -4,6 +4,8 @@
 // blocks of a real Schur form. Not installed; the public API is real_schur.h.
 
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 
 namespace smc::linalg::detail {
 
@@ -14,10 +16,38 @@ struct Rotation {
   double s = 0.0;
 };
 
+/// ‖x[0..k)‖ with scaling, for make_reflector() when the plain sum of squares could over- or
+/// underflow; 0 when x[1..k) is zero (whatever x[0]).
+double reflector_norm_scaled(const double* x, Eigen::Index k);
+
 /// Reflector P = I − τ v vᵀ with v(0) = 1 and P x = β e₀ for the k entries x[0..k).
 /// On return x[0] = β and x[1..k) holds v(1..k). Returns τ ∈ [1, 2], or 0 when x(1..k) is
-/// zero (P = I, x unchanged). Safe against overflow and underflow of the norm.
-double make_reflector(double* x, Eigen::Index k);
+/// zero (P = I, x unchanged). Safe against overflow and underflow of the norm. Inline: the
+/// QR sweeps call it for every 3-vector of the bulge.
+inline double make_reflector(double* x, Eigen::Index k) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  // Sums of squares within (kSmall, kLarge) are accurate without scaling.
+  constexpr double kSmall = std::numeric_limits<double>::min() / kEps;
+  constexpr double kLarge = std::numeric_limits<double>::max() * kEps;
+  if (k <= 1) return 0.0;
+  const double alpha = x[0];
+  double squares = 0.0;
+  for (Eigen::Index i = 1; i < k; ++i) squares += x[i] * x[i];
+  const double total = squares + alpha * alpha;
+  double norm;
+  if (squares > kSmall && total < kLarge) {
+    norm = std::sqrt(total);
+  } else {
+    norm = reflector_norm_scaled(x, k);
+    if (norm == 0.0) return 0.0;
+  }
+  const double beta = -std::copysign(norm, alpha);
+  const double tau = (beta - alpha) / beta;
+  const double scale = 1.0 / (alpha - beta);  // |alpha − beta| = |alpha| + |beta| > 0
+  for (Eigen::Index i = 1; i < k; ++i) x[i] *= scale;
+  x[0] = beta;
+  return tau;
+}
 
 /// Rows r and r+1 of M, columns [c0, c1): (row r, row r+1) ← (c·row r + s·row r+1,
 /// c·row r+1 − s·row r).
