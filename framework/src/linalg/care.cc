@@ -3,11 +3,14 @@
 #include <smc/linalg/care.h>
 #include <smc/linalg/ctrb.h>
 #include <smc/linalg/lyap.h>
+#include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
+#include <smc/linalg/schur_reorder.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace smc::linalg {
@@ -108,19 +111,8 @@ void throw_if_unstabilizable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B)
   throw CareError(CareError::Kind::kUnstabilizable, msg.str());
 }
 
-CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                         const Eigen::MatrixXd& Q, const Eigen::LLT<Eigen::MatrixXd>& rllt,
-                         const CareOptions& options) {
-  const Eigen::Index n = A.rows();
-  const Eigen::MatrixXd G = B * rllt.solve(B.transpose());
-  Eigen::MatrixXd H(2 * n, 2 * n);
-  H << A, -G, -Q, -A.transpose();
-
-  const OrderedSchur schur =
-      ordered_schur(H, [](std::complex<double> lambda) { return lambda.real() < 0.0; });
-  const double axis_tol = 1e3 * kEps * std::max(1.0, H.norm());
-  for (Eigen::Index i = 0; i < 2 * n; ++i) {
-    const std::complex<double> lambda = schur.S(i, i);
+void throw_if_on_axis(const Eigen::VectorXcd& eigenvalues, double axis_tol) {
+  for (const std::complex<double>& lambda : eigenvalues) {
     if (std::abs(lambda.real()) <= axis_tol) {
       std::ostringstream msg;
       msg << "care: the Hamiltonian has an eigenvalue on the imaginary axis (" << lambda
@@ -129,15 +121,20 @@ CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
       throw CareError(CareError::Kind::kImaginaryAxis, msg.str());
     }
   }
-  if (schur.selected != n) {
+}
+
+void throw_unless_n_stable(Eigen::Index selected, Eigen::Index n) {
+  if (selected != n) {
     throw CareError(CareError::Kind::kImaginaryAxis,
-                    "care: the Hamiltonian has " + std::to_string(schur.selected) +
+                    "care: the Hamiltonian has " + std::to_string(selected) +
                         " stable eigenvalues, expected " + std::to_string(n));
   }
+}
 
-  const Eigen::MatrixXcd U11 = schur.U.topLeftCorner(n, n);
-  const Eigen::MatrixXcd U21 = schur.U.bottomLeftCorner(n, n);
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U11.transpose());
+// X = U21 U11⁻¹ (real part) from a basis [U11; U21] of the stable invariant subspace.
+template <typename Matrix>
+Eigen::MatrixXd graph_of(const Matrix& U11, const Matrix& U21) {
+  const Eigen::PartialPivLU<Matrix> lu(U11.transpose());
   const double rcond = lu.rcond();
   if (!(rcond > 1e3 * kEps)) {
     throw CareError(CareError::Kind::kSingularU11,
@@ -147,7 +144,36 @@ CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                         "); the problem is not stabilizable-detectable or is badly scaled");
   }
   Eigen::MatrixXd X = lu.solve(U21.transpose()).transpose().real();
-  X = 0.5 * (X + X.transpose()).eval();
+  return 0.5 * (X + X.transpose());
+}
+
+// Laub's Schur method: the stable invariant subspace of H from a real Schur form ordered by
+// block swaps in real arithmetic, X = U21 U11⁻¹.
+Eigen::MatrixXd schur_solution(const Eigen::MatrixXd& H, Eigen::Index n) {
+  const auto stable = [](std::complex<double> lambda) { return lambda.real() < 0.0; };
+  RealSchurForm schur = real_schur(H);
+  throw_if_on_axis(schur_eigenvalues(schur.T), 1e3 * kEps * std::max(1.0, H.norm()));
+  if (const std::optional<Eigen::Index> selected = reorder_real_schur(schur.T, schur.Q, stable)) {
+    throw_unless_n_stable(*selected, n);
+    return graph_of(Eigen::MatrixXd(schur.Q.topLeftCorner(n, n)),
+                    Eigen::MatrixXd(schur.Q.bottomLeftCorner(n, n)));
+  }
+  // A block swap was rejected as ill-conditioned (not observed in practice): the complex
+  // ordering by Givens swaps always proceeds, and the Newton steps below refine its result.
+  const OrderedSchur complex = ordered_schur(H, stable);
+  throw_unless_n_stable(complex.selected, n);
+  return graph_of(Eigen::MatrixXcd(complex.U.topLeftCorner(n, n)),
+                  Eigen::MatrixXcd(complex.U.bottomLeftCorner(n, n)));
+}
+
+CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                         const Eigen::MatrixXd& Q, const Eigen::LLT<Eigen::MatrixXd>& rllt,
+                         const CareOptions& options) {
+  const Eigen::Index n = A.rows();
+  const Eigen::MatrixXd G = B * rllt.solve(B.transpose());
+  Eigen::MatrixXd H(2 * n, 2 * n);
+  H << A, -G, -Q, -A.transpose();
+  Eigen::MatrixXd X = schur_solution(H, n);
 
   CareSolution sol;
   Eigen::MatrixXd res = riccati_operator(A, G, Q, X);
@@ -176,7 +202,7 @@ CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   sol.K = rllt.solve(B.transpose() * X);
   sol.residual = r;
   const Eigen::MatrixXd closed = A - B * sol.K;
-  sol.closed_loop_poles = sorted_by_real_part(closed.eigenvalues());
+  sol.closed_loop_poles = sorted_by_real_part(eigenvalues(closed));
   if (sol.closed_loop_poles.real().maxCoeff() >= 0.0) {
     throw CareError(CareError::Kind::kNotConverged,
                     "care: the computed solution does not stabilize A − B K (residual " +

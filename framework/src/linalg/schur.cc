@@ -1,7 +1,9 @@
 #include <smc/error.h>
+#include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <complex>
+#include <vector>
 
 namespace smc::linalg {
 
@@ -61,12 +63,9 @@ OrderedSchur ordered_schur(const Eigen::MatrixXd& M,
   const Eigen::Index n = M.rows();
   OrderedSchur result;
   if (n == 0) return result;
-  const Eigen::RealSchur<Eigen::MatrixXd> schur(M);
-  if (schur.info() != Eigen::Success) {
-    throw InvalidArgument("ordered_schur: the QR iteration did not converge");
-  }
-  result.U = schur.matrixU().cast<Complex>();
-  result.S = schur.matrixT().cast<Complex>();
+  const RealSchurForm schur = real_schur(M);
+  result.U = schur.Q.cast<Complex>();
+  result.S = schur.T.cast<Complex>();
   real_to_complex_schur(result.S, result.U);
   Eigen::Index placed = 0;
   for (Eigen::Index j = 0; j < n; ++j) {
