@@ -47,7 +47,8 @@ Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
   // Eqs. 12-13.
   const linalg::CareSolution sol = linalg::care(Astar, rf.A12, Qstar, Q22);
   const Eigen::MatrixXd K = q22.solve(Q21 + rf.A12.transpose() * sol.X);
-  Surface surface = make_surface(name(), rf, K);
+  // eig(A* − A12 Q22⁻¹ A12ᵀ P) = eig(A11 − A12 K): care() already computed the sliding poles.
+  Surface surface = make_surface(name(), rf, K, sol.closed_loop_poles);
   surface.diagnostics.emplace_back("riccati_residual", sol.residual);
   surface.diagnostics.emplace_back("newton_steps", sol.newton_steps);
   surface.diagnostics.emplace_back("q_min_eigenvalue", q_min_eigenvalue_);

@@ -1,7 +1,7 @@
 #include <smc/design.h>
 #include <smc/error.h>
+#include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 namespace smc {
@@ -16,7 +16,7 @@ Design design_controller(const LinearModel& model, const SurfaceDesigner& design
   d.law = unit_vector_law(d.regular_form, d.surface.K, options.lambda3_star);
   d.G_unit = (d.surface.G * model.B).partialPivLu().solve(d.surface.G);
   const Eigen::MatrixXd closed = model.A + model.B * d.law.L;
-  d.closed_loop_poles = linalg::sorted_by_real_part(closed.eigenvalues());
+  d.closed_loop_poles = linalg::sorted_by_real_part(linalg::eigenvalues(closed));
   d.identity_residual =
       reaching_identity_residual(model.A, model.B, d.surface.G, d.law.L, options.lambda3_star);
   if (!options.tracked_outputs.empty()) {

@@ -17,6 +17,7 @@ smc_add_test(smc_framework_tests
     feedforward_test.cc
     linearize_test.cc
     parameters_test.cc
+    surface_designer_test.cc
     uncertainty_test.cc
     unit_vector_law_test.cc
   LIBS smc::framework smc::designers)

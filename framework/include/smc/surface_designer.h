@@ -41,4 +41,11 @@ class SurfaceDesigner {
 Surface make_surface(const std::string& designer, const linalg::RegularForm& rf,
                      const Eigen::MatrixXd& K);
 
+/// As make_surface(designer, rf, K) for a designer that already has eig(A11 − A12 K), e.g. the
+/// LQR design, whose Riccati closed loop A* − A12 Q22⁻¹ A12ᵀ P is A11 − A12 K: `sliding_poles`
+/// (n − m of them, any order) are stored sorted by real part instead of being recomputed.
+/// @throws InvalidArgument when `sliding_poles` does not have n − m entries.
+Surface make_surface(const std::string& designer, const linalg::RegularForm& rf,
+                     const Eigen::MatrixXd& K, const Eigen::VectorXcd& sliding_poles);
+
 }  // namespace smc
