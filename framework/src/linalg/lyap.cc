@@ -52,6 +52,39 @@ Eigen::MatrixXd solve_sylvester(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   return (sa.matrixU() * Y * sb.matrixU().adjoint()).real();
 }
 
+// Lyapunov by Bartels-Stewart on one Schur form: A real, so Aᵀ = Aᴴ = U Sᴴ Uᴴ, and
+// A X + X Aᵀ = C becomes S Y + Y Sᴴ = Uᴴ C U with Y = Uᴴ X U. Column k of Y Sᴴ involves the
+// columns j ≥ k of Y (Sᴴ is lower triangular), so the columns are solved last to first.
+Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C) {
+  const Eigen::Index n = A.rows();
+  if (n == 0) return Eigen::MatrixXd::Zero(0, 0);
+  const Eigen::ComplexSchur<Eigen::MatrixXcd> sa(A.cast<Complex>());
+  const Eigen::MatrixXcd& S = sa.matrixT();
+  const Eigen::MatrixXcd& U = sa.matrixU();
+  const Eigen::MatrixXcd F = U.adjoint() * C.cast<Complex>() * U;
+  const double scale = S.cwiseAbs().maxCoeff();
+  const double tiny = std::max(scale, 1.0) * 1e3 * std::numeric_limits<double>::epsilon();
+  Eigen::MatrixXcd Y(n, n);
+  Eigen::MatrixXcd shifted = S;
+  for (Eigen::Index k = n - 1; k >= 0; --k) {
+    Eigen::VectorXcd rhs = F.col(k);
+    const Eigen::Index later = n - 1 - k;
+    if (later > 0) rhs.noalias() -= Y.rightCols(later) * S.row(k).tail(later).adjoint();
+    const Complex mu = std::conj(S(k, k));  // an eigenvalue of Aᵀ
+    shifted.diagonal() = S.diagonal().array() + mu;
+    if (shifted.diagonal().cwiseAbs().minCoeff() <= tiny) {
+      std::ostringstream msg;
+      msg << "lyap: the equation is singular (eigenvalues λ of the left and μ of the right "
+          << "matrix with λ + μ = 0, e.g. μ = " << mu
+          << "); no unique solution exists. For lyap, A must have no eigenvalue pair summing to "
+             "zero (a Hurwitz A is always fine)";
+      throw DesignError(msg.str());
+    }
+    Y.col(k) = shifted.triangularView<Eigen::Upper>().solve(rhs);
+  }
+  return (U * Y * U.adjoint()).real();
+}
+
 }  // namespace
 
 Eigen::MatrixXd sylvester(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
@@ -73,7 +106,7 @@ Eigen::MatrixXd lyap(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q) {
                           std::to_string(A.rows()) + " like A, got " + std::to_string(Q.rows()) +
                           "x" + std::to_string(Q.cols()));
   }
-  Eigen::MatrixXd X = solve_sylvester(A, A.transpose(), -Q, "lyap");
+  Eigen::MatrixXd X = solve_lyapunov(A, -Q);
   if ((Q - Q.transpose()).norm() <= 1e-14 * std::max(1.0, Q.norm())) {
     X = 0.5 * (X + X.transpose()).eval();
   }
