@@ -2,6 +2,8 @@
 #include <smc/feedforward.h>
 #include <Eigen/LU>
 #include <Eigen/QR>
+#include <limits>
+#include <utility>
 
 namespace smc {
 
@@ -37,7 +39,26 @@ Feedforward command_generator_feedforward(const Eigen::MatrixXd& A, const Eigen:
       ff.square = stacked.allFinite();  // an exactly singular S fools rcond()
     }
   }
-  if (!ff.square) {
+  bool solved = ff.square;
+  if (!solved && p < m) {
+    // Wide S: with Sᵀ = Q R, z = Q R⁻ᵀ target lies in range(Sᵀ), so if it solves S z = target it
+    // is the minimum-norm solution S⁺ target. That holds when S has full row rank; otherwise
+    // (R singular or the residual not at rounding level) the decomposition below decides.
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(S.transpose());
+    const auto R = qr.matrixQR().topRows(n + p).triangularView<Eigen::Upper>();
+    if (qr.matrixQR().diagonal().cwiseAbs().minCoeff() > 0.0) {
+      Eigen::MatrixXd z = Eigen::MatrixXd::Zero(n + m, p);
+      z.topRows(n + p) = R.transpose().solve(target);
+      z.applyOnTheLeft(qr.householderQ());
+      const double tol = 100.0 * static_cast<double>(n + m) *
+                         std::numeric_limits<double>::epsilon() * S.norm() * z.norm();
+      if (z.allFinite() && (S * z - target).norm() <= tol) {
+        stacked = std::move(z);
+        solved = true;
+      }
+    }
+  }
+  if (!solved) {
     // Minimum-norm least-squares solution, i.e. the Moore-Penrose pseudo-inverse applied to the
     // target, by a rank-revealing complete orthogonal decomposition (cheaper than an SVD).
     const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(S);
