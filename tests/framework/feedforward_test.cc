@@ -113,6 +113,32 @@ TEST(Feedforward, FewerOutputsThanInputsUsesMinimumNorm) {
   }
 }
 
+TEST(Feedforward, RankDeficientWideSystemStillGivesTheMinimumNorm) {
+  // ẋ1 = 0 whatever the inputs: the first row of S = [A B; H 0] is zero, so S (4×5) has rank 3
+  // and R of Sᵀ = Q R is singular; the target is still in the range of S (its first entry is 0).
+  // The steady state must be the minimum-norm one, S⁺ [0; 1], computed here by an SVD.
+  Eigen::MatrixXd A(3, 3);
+  A << 0.0, 0.0, 0.0, 0.5, -1.0, 1.0, 0.0, 2.0, -2.0;
+  Eigen::MatrixXd B(3, 2);
+  B << 0.0, 0.0, 1.0, 0.0, 0.5, 1.0;
+  Eigen::MatrixXd H(1, 3);
+  H << 0.0, 1.0, 0.0;
+  Eigen::MatrixXd L(2, 3);
+  L << 0.1, -0.2, 0.3, 0.0, 0.4, -0.5;
+  const Feedforward ff = command_generator_feedforward(A, B, H, L);
+  EXPECT_FALSE(ff.square);
+  EXPECT_LE(ff.residual, 1e-14);
+  const Eigen::MatrixXd S = stacked_S(A, B, H);
+  Eigen::VectorXd target = Eigen::VectorXd::Zero(4);
+  target(3) = 1.0;
+  const Eigen::VectorXd expected =
+      Eigen::JacobiSVD<Eigen::MatrixXd>(S, Eigen::ComputeFullU | Eigen::ComputeFullV).solve(target);
+  Eigen::VectorXd z(5);
+  z << ff.x_ss, ff.u_ss;
+  EXPECT_LE((z - expected).norm(), 1e-13 * expected.norm()) << z.transpose();
+  EXPECT_LE((ff.F - (ff.u_ss - L * ff.x_ss)).norm(), 1e-15);
+}
+
 TEST(Feedforward, AircraftAltitudeClosedForm) {
   // Altitude does not enter the dynamics, so x = e_h, u = 0 holds h = 1 and is the minimum-norm
   // steady state (every null vector of [A B; H 0] has x_h = 0): F = −L e_h for any L.
