@@ -44,7 +44,9 @@ UnitVectorGains unit_vector_law(const linalg::RegularForm& rf, const Eigen::Matr
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(m, m);
   g.P1 = linalg::lyap(Lambda3_star.transpose(), I);
   g.lyapunov_residual = linalg::lyap_residual(Lambda3_star.transpose(), I, g.P1);
-  const Eigen::MatrixXd T2T = g.T2 * rf.T;
+  // T2 T = [I 0; K I] T without the products by the identity and zero blocks.
+  Eigen::MatrixXd T2T = rf.T;
+  T2T.bottomRows(m).noalias() += K * rf.T.topRows(r);
   g.L = -g.Theta * T2T;
   g.M = g.P1 * T2T.bottomRows(m);
   g.N = -b2.solve(g.M);
