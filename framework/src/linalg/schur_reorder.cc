@@ -118,26 +118,32 @@ Eigen::Matrix4d swapping_basis(const Eigen::Matrix4d& D, int n1, int n2, double 
   return U;
 }
 
-// Rows [j, j+p) of T right of the block, columns [j, j+p) above it, and the columns of Q.
-void apply_basis(Eigen::MatrixXd& T, Eigen::MatrixXd& Q, Index j, int p, const Eigen::Matrix4d& U) {
+// Rows [j, j+P) of T right of the block ← Uᵀ × them; columns [j, j+P) of T above the block and
+// of Q ← them × U. P (3 or 4) is a template parameter so the P×P products unroll.
+template <int P>
+void apply_basis(Eigen::MatrixXd& T, Eigen::MatrixXd& Q, Index j, const Eigen::Matrix4d& U) {
   const Index n = T.rows();
-  double y[4];
-  for (Index c = j + p; c < n; ++c) {
-    for (int a = 0; a < p; ++a) {
+  double y[P];
+  for (Index c = j + P; c < n; ++c) {
+    double* x = &T(j, c);
+    for (int a = 0; a < P; ++a) {
       double s = 0.0;
-      for (int b = 0; b < p; ++b) s += U(b, a) * T(j + b, c);
+      for (int b = 0; b < P; ++b) s += U(b, a) * x[b];
       y[a] = s;
     }
-    for (int a = 0; a < p; ++a) T(j + a, c) = y[a];
+    for (int a = 0; a < P; ++a) x[a] = y[a];
   }
   const auto right = [&](Eigen::MatrixXd& M, Index rows) {
+    double* col[P];
+    for (int a = 0; a < P; ++a) col[a] = M.col(j + a).data();
     for (Index r = 0; r < rows; ++r) {
-      for (int a = 0; a < p; ++a) {
+      double x[P];
+      for (int b = 0; b < P; ++b) x[b] = col[b][r];
+      for (int a = 0; a < P; ++a) {
         double s = 0.0;
-        for (int b = 0; b < p; ++b) s += M(r, j + b) * U(b, a);
-        y[a] = s;
+        for (int b = 0; b < P; ++b) s += x[b] * U(b, a);
+        col[a][r] = s;
       }
-      for (int a = 0; a < p; ++a) M(r, j + a) = y[a];
     }
   };
   right(T, j);
@@ -179,7 +185,11 @@ bool swap_schur_blocks(Eigen::MatrixXd& T, Eigen::MatrixXd& Q, Index j, int n1, 
   if (n2 == 1) swapped(0, 0) = D(n1, n1);
   if (n1 == 1) swapped(p - 1, p - 1) = D(0, 0);
 
-  apply_basis(T, Q, j, p, U);
+  if (p == 3) {
+    apply_basis<3>(T, Q, j, U);
+  } else {
+    apply_basis<4>(T, Q, j, U);
+  }
   T.block(j, j, p, p) = swapped.topLeftCorner(p, p);
   if (n2 == 2) detail::standardize_block(T, &Q, j, 0, n);
   if (n1 == 2) detail::standardize_block(T, &Q, j + n2, 0, n);
