@@ -24,7 +24,7 @@ RealSchurForm real_schur(const Eigen::MatrixXd& M);
 
 /// Eigenvalues of M in no particular order, complex pairs adjacent with the positive imaginary
 /// part first. The same iteration as real_schur() restricted to the unreduced window, without Q.
-/// A non-finite M gives NaN eigenvalues (as Eigen's EigenSolver does).
+/// A non-finite M gives a vector of NaN rather than an exception.
 /// @throws InvalidArgument for a non-square M, or when the QR iteration does not converge.
 Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M);
 
