@@ -5,7 +5,9 @@ smc_add_test(smc_linalg_tests
     linalg/lyap_test.cc
     linalg/pinv_test.cc
     linalg/place_test.cc
+    linalg/real_schur_test.cc
     linalg/regular_form_test.cc
+    linalg/schur_reorder_test.cc
     linalg/schur_test.cc
   LIBS smc::linalg)
 
@@ -15,6 +17,7 @@ smc_add_test(smc_framework_tests
     feedforward_test.cc
     linearize_test.cc
     parameters_test.cc
+    surface_designer_test.cc
     uncertainty_test.cc
     unit_vector_law_test.cc
     sim/simulation_test.cc
