@@ -1,6 +1,6 @@
 find_package(benchmark 1.7 REQUIRED)
 
-add_executable(smc_benchmarks bm_design.cc)
+add_executable(smc_benchmarks bm_design.cc bm_simulate.cc)
 target_link_libraries(smc_benchmarks PRIVATE smc::designers smc::plugins benchmark::benchmark
                       smc_warnings)
 target_compile_definitions(smc_benchmarks PRIVATE SMC_PLUGIN_DIR="${SMC_PLUGIN_OUTPUT_DIR}")

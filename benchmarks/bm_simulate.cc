@@ -1,0 +1,259 @@
+// Closed-loop simulation benchmarks: paper example 2 (altitude ramp tracking of the aircraft)
+// through the public simulation API, against the same arithmetic hand-written with fixed-size
+// Eigen types. Quote BM_SimulateAircraftTracking / BM_Baseline_HandWrittenAircraftLoop from one
+// run; the machines are shared and noisy.
+
+#include <benchmark/benchmark.h>
+
+#include <smc/design.h>
+#include <smc/designers/lqr.h>
+#include <smc/plugin_loader.h>
+#include <smc/simulation.h>
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <string>
+
+namespace {
+
+constexpr double kDt = 1e-3;
+constexpr double kFinal = 15.0;
+constexpr long long kSteps = 15000;  // kFinal / kDt.
+constexpr double kRho = 10.0;
+constexpr double kDelta = 0.5;
+constexpr double kRampRate = 50.0;
+constexpr double kHoldAfter = 4.0;
+constexpr Eigen::Index kH = 4;  // Index of the altitude h in the state.
+
+using Vector8 = Eigen::Matrix<double, 8, 1>;
+using Matrix8 = Eigen::Matrix<double, 8, 8>;
+using Matrix82 = Eigen::Matrix<double, 8, 2>;
+using Matrix28 = Eigen::Matrix<double, 2, 8>;
+using Matrix5 = Eigen::Matrix<double, 5, 5>;
+using Matrix52 = Eigen::Matrix<double, 5, 2>;
+using Vector5 = Eigen::Matrix<double, 5, 1>;
+using Vector2 = Eigen::Vector2d;
+
+// Columns of the hand-written log: t, x (8), u (2), s (2).
+constexpr int kLogColumns = 13;
+using Log = Eigen::Matrix<double, Eigen::Dynamic, kLogColumns, Eigen::RowMajor>;
+
+// The loaded plant and the example-2 design, computed once.
+struct Example2 {
+  std::shared_ptr<smc::Plant> plant;
+  smc::LinearModel model;
+  smc::Design design;
+  smc::SlidingModeGains gains;
+  Eigen::MatrixXd lambda3_star;
+  double elevator_min = 0.0;
+  double elevator_max = 0.0;
+};
+
+const Example2& example2() {
+  static const Example2 ex = [] {
+    Example2 e;
+    smc::PluginSearchPath path;
+    path.folders = {SMC_PLUGIN_DIR};
+    e.plant = smc::load_plant("aircraft_longitudinal", {}, path).plant;
+    e.model = e.plant->linear_model();
+    smc::DesignOptions options;
+    e.lambda3_star = Eigen::Vector2d(-3.0, -3.0).asDiagonal();
+    options.lambda3_star = e.lambda3_star;
+    options.tracked_outputs = {"h"};
+    const smc::LqrDesigner designer(Eigen::MatrixXd::Identity(8, 8));
+    e.design = smc::design_controller(e.model, designer, options);
+    e.gains.L = e.design.law.L;
+    e.gains.G = e.design.surface.G;
+    e.gains.W = (e.gains.G * e.model.B).inverse();
+    e.gains.F = e.design.feedforward->F;
+    e.gains.X_ss = e.design.feedforward->x_ss;
+    const smc::PlantInfo info = e.plant->info();
+    e.elevator_min = info.input_min.at(0);
+    e.elevator_max = info.input_max.at(0);
+    return e;
+  }();
+  return ex;
+}
+
+std::unique_ptr<smc::Controller> make_controller(const Example2& e) {
+  return smc::make_sliding_mode_controller(
+      e.gains, smc::make_unit_vector_reaching(e.lambda3_star, kRho),
+      smc::make_unit_vector_delta(kDelta), smc::NonlinearOn::kState);
+}
+
+std::vector<smc::TrackedReference> references() {
+  return {{kH, std::shared_ptr<const smc::Reference>(
+                   smc::make_ramp_hold_reference(kRampRate, kHoldAfter))}};
+}
+
+smc::SimulationOptions options() {
+  smc::SimulationOptions o;
+  o.integrator = smc::IntegratorKind::kRk4;
+  o.dt = kDt;
+  o.t_final = kFinal;
+  o.control_period = kDt;
+  o.output_every = 1;
+  return o;
+}
+
+// The hand-written loop: the plugin's truth model (airframe A_LO, B_LO fed the clamped elevator
+// deflection, elevator actuator, engine lag), classic RK4 at dt with the input held, and the
+// unit-vector law u = L x + F r + rho N x / (|M x| + delta), s = G x, sampled every step.
+class HandWrittenLoop {
+ public:
+  explicit HandWrittenLoop(const Example2& e)
+      : a_lo_(e.model.A.topLeftCorner<5, 5>()),
+        // B_LO C_ACT with C_ACT = [I2 0]: its first two columns are B_LO.
+        b_lo_(e.model.A.block<5, 2>(0, 5)),
+        bandwidth_(e.model.B(5, 0)),
+        engine_a_(e.model.A(7, 6), e.model.A(7, 7)),
+        engine_b_(e.model.B(7, 1)),
+        elevator_min_(e.elevator_min),
+        elevator_max_(e.elevator_max),
+        L_(e.design.law.L),
+        M_(e.design.law.M),
+        N_(e.design.law.N),
+        G_(e.gains.G),
+        F_(e.gains.F.col(0)) {}
+
+  // Runs the whole example into `log` (kSteps + 1 rows, preallocated).
+  void run(Log& log) const {
+    Vector8 x = Vector8::Zero();
+    Vector2 u = Vector2::Zero();
+    Vector2 s = Vector2::Zero();
+    Vector8 k1, k2, k3, k4, tmp;
+    const double h = kDt;
+    for (long long k = 0; k <= kSteps; ++k) {
+      const double t = static_cast<double>(k) * kDt;
+      if (k < kSteps) {
+        const double r = kRampRate * std::clamp(t, 0.0, kHoldAfter);
+        s.noalias() = G_ * x;
+        const Vector2 mx = M_ * x;
+        u.noalias() = L_ * x;
+        u += F_ * r;
+        u.noalias() += (kRho / (mx.norm() + kDelta)) * (N_ * x);
+      }
+      auto row = log.row(k);
+      row(0) = t;
+      row.segment<8>(1) = x.transpose();
+      row.segment<2>(9) = u.transpose();
+      row.segment<2>(11) = s.transpose();
+      if (k == kSteps) break;
+      derivatives(x, u, k1);
+      tmp = x + (0.5 * h) * k1;
+      derivatives(tmp, u, k2);
+      tmp = x + (0.5 * h) * k2;
+      derivatives(tmp, u, k3);
+      tmp = x + h * k3;
+      derivatives(tmp, u, k4);
+      x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    }
+  }
+
+ private:
+  void derivatives(const Vector8& x, const Vector2& u, Vector8& dx) const {
+    const Vector5 airframe = x.head<5>();
+    const double elevator = x(5);
+    const Vector2 effectors(std::clamp(elevator, elevator_min_, elevator_max_), x(6));
+    dx.head<5>() = a_lo_ * airframe + b_lo_ * effectors;
+    dx(5) = bandwidth_ * (u(0) - elevator);
+    dx(6) = x(7);
+    dx(7) = engine_a_(0) * x(6) + engine_a_(1) * x(7) + engine_b_ * u(1);
+  }
+
+  Matrix5 a_lo_;
+  Matrix52 b_lo_;
+  double bandwidth_;
+  Vector2 engine_a_;
+  double engine_b_;
+  double elevator_min_, elevator_max_;
+  Matrix28 L_, M_, N_, G_;
+  Vector2 F_;
+};
+
+// Runs both once and compares them. Cached.
+struct Agreement {
+  std::string error;  ///< Empty when they agree, otherwise why not.
+  double max_dh = 0.0;
+};
+
+const Agreement& agreement() {
+  static const Agreement verdict = []() -> Agreement {
+    try {
+      const Example2& e = example2();
+      const auto controller = make_controller(e);
+      const smc::SimulationResult result =
+          smc::simulate(*e.plant, *controller, references(), options());
+      if (!result.stable()) return {"the framework run did not complete: " + result.message};
+      Log log(kSteps + 1, kLogColumns);
+      HandWrittenLoop(e).run(log);
+      const auto& data = result.trajectory.data;
+      if (data.rows() != log.rows()) {
+        return {"the framework logged " + std::to_string(data.rows()) + " rows, the baseline " +
+                std::to_string(log.rows())};
+      }
+      // Framework columns: t, 8 states, 2 inputs, s1, s2, ref_h, 2 actual inputs.
+      const double dh = (data.col(1 + kH) - log.col(1 + kH)).cwiseAbs().maxCoeff();
+      const double dx = (data.middleCols(1, 8) - log.middleCols(1, 8)).cwiseAbs().maxCoeff();
+      const double du = (data.middleCols(9, 2) - log.middleCols(9, 2)).cwiseAbs().maxCoeff();
+      const double ds = (data.middleCols(11, 2) - log.middleCols(11, 2)).cwiseAbs().maxCoeff();
+      if (!(dh < 1e-9) || !(dx < 1e-9) || !(du < 1e-9) || !(ds < 1e-9)) {
+        std::ostringstream out;
+        out << "framework and baseline disagree: max |dh| = " << dh << ", max |dx| = " << dx
+            << ", max |du| = " << du << ", max |ds| = " << ds;
+        return {out.str(), dh};
+      }
+      return {"", dh};
+    } catch (const std::exception& ex) {
+      return {std::string("setup failed: ") + ex.what()};
+    }
+  }();
+  return verdict;
+}
+
+// Paper example 2 through smc::simulate: RK4 at 1 ms for 15 s, ZOH every step, every step
+// logged, metrics computed. The design is done once; simulate() resets the controller each run.
+void BM_SimulateAircraftTracking(benchmark::State& state) {
+  if (!agreement().error.empty()) {
+    state.SkipWithError(agreement().error.c_str());
+    return;
+  }
+  const Example2& e = example2();
+  const std::vector<smc::TrackedReference> refs = references();
+  const smc::SimulationOptions opt = options();
+  const auto controller = make_controller(e);
+  for (auto _ : state) {
+    smc::SimulationResult result = smc::simulate(*e.plant, *controller, refs, opt);
+    benchmark::DoNotOptimize(result.trajectory.data.data());
+  }
+  // The setup check: max |h_framework - h_hand_written| over the run, in ft.
+  state.counters["max_abs_dh_ft"] = agreement().max_dh;
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(kSteps),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SimulateAircraftTracking)->Unit(benchmark::kMillisecond);
+
+// Baseline: the same run hand-written with fixed-size Eigen types into a preallocated log.
+void BM_Baseline_HandWrittenAircraftLoop(benchmark::State& state) {
+  if (!agreement().error.empty()) {
+    state.SkipWithError(agreement().error.c_str());
+    return;
+  }
+  const HandWrittenLoop loop(example2());
+  Log log(kSteps + 1, kLogColumns);
+  for (auto _ : state) {
+    loop.run(log);
+    benchmark::DoNotOptimize(log.data());
+    benchmark::ClobberMemory();
+  }
+  // The setup check: max |h_framework - h_hand_written| over the run, in ft.
+  state.counters["max_abs_dh_ft"] = agreement().max_dh;
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(kSteps),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Baseline_HandWrittenAircraftLoop)->Unit(benchmark::kMillisecond);
+
+}  // namespace
