@@ -2,6 +2,8 @@
 #include <smc/error.h>
 #include <cmath>
 
+#include "sim/small_product.h"
+
 namespace smc {
 
 namespace {
@@ -25,8 +27,14 @@ class SlidingModeController final : public Controller {
         law_(std::move(law)),
         smoothing_(std::move(smoothing)),
         on_(on),
+        L_(g_.L),
+        F_(g_.F),
+        G_(g_.G),
+        W_(g_.W),
+        X_ss_(g_.X_ss),
         e_(g_.G.cols()),
-        psi_(g_.G.rows()) {}
+        psi_(g_.G.rows()),
+        psi_view_(psi_) {}
 
   Eigen::Index num_states() const override { return g_.G.cols(); }
   Eigen::Index num_inputs() const override { return g_.L.rows(); }
@@ -41,16 +49,18 @@ class SlidingModeController final : public Controller {
   void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
               const Eigen::Ref<const Eigen::VectorXd>& r, double Ts, Eigen::Ref<Eigen::VectorXd> u,
               Eigen::Ref<Eigen::VectorXd> s) override {
-    if (on_ == NonlinearOn::kError && r.size() > 0) {
-      e_.noalias() = x - g_.X_ss * r;
-      s.noalias() = g_.G * e_;
+    const bool track = r.size() > 0;
+    if (on_ == NonlinearOn::kError && track) {
+      detail::multiply(X_ss_, r.data(), e_.data());  // e = x − X_ss r
+      for (Eigen::Index i = 0; i < e_.size(); ++i) e_(i) = x(i) - e_(i);
+      detail::multiply(G_, e_.data(), s.data());
     } else {
-      s.noalias() = g_.G * x;
+      detail::multiply(G_, x.data(), s.data());
     }
-    law_->psi(s, *smoothing_, psi_);
-    u.noalias() = g_.L * x;
-    if (r.size() > 0) u.noalias() += g_.F * r;
-    u.noalias() += g_.W * psi_;
+    law_->psi(s, *smoothing_, psi_view_);
+    detail::multiply(L_, x.data(), u.data());
+    if (track) detail::multiply(F_, r.data(), u.data(), true);
+    detail::multiply(W_, psi_.data(), u.data(), true);
     law_->advance(s, *smoothing_, Ts);
   }
 
@@ -61,14 +71,25 @@ class SlidingModeController final : public Controller {
   std::unique_ptr<ReachingLaw> law_;
   std::unique_ptr<Smoothing> smoothing_;
   NonlinearOn on_;
+  detail::RowMatrix L_, F_, G_, W_, X_ss_;  // Row-major copies of the gains, for sample().
   Eigen::VectorXd e_;
   Eigen::VectorXd psi_;
+  Eigen::Ref<Eigen::VectorXd> psi_view_;  // Bound once: a Ref built per call stalls the callee.
 };
 
 class FixedGainController final : public Controller {
  public:
   FixedGainController(FixedGains g, std::unique_ptr<Smoothing> smoothing, NonlinearOn on)
-      : g_(std::move(g)), smoothing_(std::move(smoothing)), on_(on), e_(g_.L.cols()) {}
+      : g_(std::move(g)),
+        smoothing_(std::move(smoothing)),
+        on_(on),
+        L_(g_.L),
+        M_(g_.M),
+        N_(g_.N),
+        F_(g_.F),
+        X_ss_(g_.X_ss),
+        e_(g_.L.cols()),
+        ne_(g_.L.rows()) {}
 
   Eigen::Index num_states() const override { return g_.L.cols(); }
   Eigen::Index num_inputs() const override { return g_.L.rows(); }
@@ -83,15 +104,19 @@ class FixedGainController final : public Controller {
   void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
               const Eigen::Ref<const Eigen::VectorXd>& r, double /*Ts*/,
               Eigen::Ref<Eigen::VectorXd> u, Eigen::Ref<Eigen::VectorXd> s) override {
-    if (on_ == NonlinearOn::kError && r.size() > 0) {
-      e_.noalias() = x - g_.X_ss * r;
+    const bool track = r.size() > 0;
+    if (on_ == NonlinearOn::kError && track) {
+      detail::multiply(X_ss_, r.data(), e_.data());  // e = x − X_ss r
+      for (Eigen::Index i = 0; i < e_.size(); ++i) e_(i) = x(i) - e_(i);
     } else {
       e_ = x;
     }
-    s.noalias() = g_.M * e_;
-    u.noalias() = g_.L * x;
-    if (r.size() > 0) u.noalias() += g_.F * r;
-    u.noalias() += (g_.rho * smoothing_->unit_gain(s.norm())) * (g_.N * e_);
+    detail::multiply(M_, e_.data(), s.data());
+    detail::multiply(L_, x.data(), u.data());
+    if (track) detail::multiply(F_, r.data(), u.data(), true);
+    detail::multiply(N_, e_.data(), ne_.data());
+    const double gain = g_.rho * smoothing_->unit_gain(s.norm());
+    for (Eigen::Index i = 0; i < u.size(); ++i) u(i) += gain * ne_(i);
   }
 
   void reset() override {}
@@ -100,7 +125,9 @@ class FixedGainController final : public Controller {
   FixedGains g_;
   std::unique_ptr<Smoothing> smoothing_;
   NonlinearOn on_;
+  detail::RowMatrix L_, M_, N_, F_, X_ss_;  // Row-major copies of the gains, for sample().
   Eigen::VectorXd e_;
+  Eigen::VectorXd ne_;  // N e.
 };
 
 }  // namespace

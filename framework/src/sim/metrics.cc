@@ -14,7 +14,10 @@ double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, doubl
   std::vector<double> signal(padded, 0.0);
   const double mean = x.mean();
   for (Eigen::Index i = 0; i < n; ++i) signal[static_cast<std::size_t>(i)] = x(i) - mean;
-  Eigen::FFT<double> fft;
+  // One transform object per thread: it caches its plans (twiddle factors) per length, so
+  // the inputs of a run, and later runs, do not recompute them. Only bins 0..padded/2 are used.
+  thread_local Eigen::FFT<double> fft(Eigen::FFT<double>::impl_type(),
+                                      Eigen::FFT<double>::HalfSpectrum);
   std::vector<std::complex<double>> spectrum;
   fft.fwd(spectrum, signal);
   // One-sided periodogram: bins 1..padded/2 at f_k = k / (padded Ts).

@@ -5,6 +5,8 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "sim/small_product.h"
+
 namespace smc {
 
 namespace {
@@ -31,6 +33,15 @@ class DiagonalLaw : public ReachingLaw {
   Eigen::MatrixXd phi_;
 };
 
+// v.norm(), read entry by entry for up to three entries, where Eigen sums the squares in order
+// too: a packet load of entries just stored one by one would stall on store forwarding.
+double euclidean_norm(const Eigen::VectorXd& v) {
+  if (v.size() > 3) return v.norm();
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) sum += v(i) * v(i);
+  return std::sqrt(sum);
+}
+
 class UnitVectorReaching final : public ReachingLaw {
  public:
   UnitVectorReaching(const Eigen::MatrixXd& lambda, double rho)
@@ -44,14 +55,14 @@ class UnitVectorReaching final : public ReachingLaw {
   const Eigen::MatrixXd& Phi() const override { return lambda_; }
   void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
            Eigen::Ref<Eigen::VectorXd> psi) const override {
-    v_.noalias() = P1_ * s;
-    psi = (-rho_ * smoothing.unit_gain(v_.norm())) * v_;
+    detail::multiply(P1_, s.data(), v_.data());
+    psi = (-rho_ * smoothing.unit_gain(euclidean_norm(v_))) * v_;
   }
 
  private:
   Eigen::MatrixXd lambda_;
   double rho_;
-  Eigen::MatrixXd P1_;
+  detail::RowMatrix P1_;
   mutable Eigen::VectorXd v_;  // Work space: no allocation per sample.
 };
 

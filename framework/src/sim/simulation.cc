@@ -1,6 +1,7 @@
 #include <smc/error.h>
 #include <smc/simulation.h>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "sim/integrator.h"
@@ -21,6 +22,13 @@ long long multiple_of(double span, double step) {
   const double n = std::round(ratio);
   if (n < 1.0 || std::abs(ratio - n) > 1e-9 * std::max(1.0, n)) return -1;
   return static_cast<long long>(n);
+}
+
+// Every entry finite and within ±limit (NaN fails the comparison).
+bool within(const Eigen::VectorXd& x, double limit) {
+  bool ok = true;
+  for (Eigen::Index i = 0; i < x.size(); ++i) ok &= std::abs(x(i)) <= limit;
+  return ok;
 }
 
 }  // namespace
@@ -81,6 +89,13 @@ struct Simulation::State {
   bool finished = false;
 
   Eigen::VectorXd x, u, s, r, actual, lower, upper;
+  // Views of x, u, s, r, actual bound once they are sized (bind()): binding a Ref per call costs
+  // a construction and destruction, and a freshly built one passed by value stalls the callee.
+  struct Views {
+    Eigen::Ref<const Eigen::VectorXd> x, u, r;
+    Eigen::Ref<Eigen::VectorXd> u_out, s_out, actual_out;
+  };
+  std::optional<Views> views;
   SimulationResult result;
 
   // Per control sample: t, u, s (for the chatter and reaching metrics).
@@ -101,8 +116,10 @@ struct Simulation::State {
 
   double time(long long i) const { return static_cast<double>(i) * opt.dt; }
 
+  void bind() { views.emplace(Views{x, u, r, u, s, actual}); }
+
   void sample_controller() {
-    controller.sample(x, r, control_every * opt.dt, u, s);
+    controller.sample(views->x, views->r, control_every * opt.dt, views->u_out, views->s_out);
     integrator->input_changed();
     control_t(control_samples) = time(k);
     control_u.col(control_samples) = u;
@@ -112,39 +129,41 @@ struct Simulation::State {
 
   void sample_metrics() {
     const double w = (k == 0 || k == steps) ? 0.5 * opt.dt : opt.dt;  // Trapezoid weights.
+    const bool in_final = k >= final_from;
     for (Eigen::Index i = 0; i < p; ++i) {
       const double e = x(refs[static_cast<std::size_t>(i)].state) - r(i);
       track_max(i) = std::max(track_max(i), std::abs(e));
       track_iae(i) += w * std::abs(e);
       track_ise(i) += w * e * e;
-      if (k >= final_from) track_final(i) = std::max(track_final(i), std::abs(e));
+      if (in_final) track_final(i) = std::max(track_final(i), std::abs(e));
     }
-    if (k >= final_from) state_final = state_final.cwiseMax(x.cwiseAbs());
-    state_max = state_max.cwiseMax(x.cwiseAbs());
-    state_iae += w * x.cwiseAbs();
-    state_ise += w * x.cwiseAbs2();
-    plant.actual_inputs(x, u, actual);
+    // One pass over the states (the same operations, per entry, as the vector forms).
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double xi = x(i);
+      const double a = std::abs(xi);
+      if (in_final) state_final(i) = std::max(state_final(i), a);
+      state_max(i) = std::max(state_max(i), a);
+      state_iae(i) += w * a;
+      state_ise(i) += w * (xi * xi);
+    }
+    plant.actual_inputs(views->x, views->u, views->actual_out);
     for (Eigen::Index j = 0; j < m; ++j) {
+      const double uj = u(j);
       if (actual(j) <= lower(j) || actual(j) >= upper(j)) sat_count(j) += 1.0;
+      effort_l1(j) += w * std::abs(uj);
+      effort_sq(j) += w * (uj * uj);
     }
-    effort_l1 += w * u.cwiseAbs();
-    effort_sq += w * u.cwiseAbs2();
     ++metric_samples;
   }
 
   void log_row() {
-    auto row = result.trajectory.data.row(logged++);
-    Eigen::Index c = 0;
-    row(c++) = time(k);
-    row.segment(c, n) = x.transpose();
-    c += n;
-    row.segment(c, m) = u.transpose();
-    c += m;
-    row.segment(c, ns) = s.transpose();
-    c += ns;
-    row.segment(c, p) = r.transpose();
-    c += p;
-    row.segment(c, m) = actual.transpose();
+    double* row = result.trajectory.data.row(logged++).data();  // Row-major: contiguous.
+    *row++ = time(k);
+    for (Eigen::Index i = 0; i < n; ++i) *row++ = x(i);
+    for (Eigen::Index j = 0; j < m; ++j) *row++ = u(j);
+    for (Eigen::Index i = 0; i < ns; ++i) *row++ = s(i);
+    for (Eigen::Index i = 0; i < p; ++i) *row++ = r(i);
+    for (Eigen::Index j = 0; j < m; ++j) *row++ = actual(j);
   }
 
   void evaluate_references() {
@@ -220,6 +239,7 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   st.s = Eigen::VectorXd::Zero(st.ns);
   st.r = Eigen::VectorXd::Zero(st.p);
   st.actual = Eigen::VectorXd::Zero(st.m);
+  st.bind();
   const double inf = std::numeric_limits<double>::infinity();
   st.lower = Eigen::VectorXd::Constant(st.m, -inf);
   st.upper = Eigen::VectorXd::Constant(st.m, inf);
@@ -250,7 +270,9 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
     traj.columns.push_back("ref_" + st.info.state_names[static_cast<std::size_t>(ref.state)]);
   }
   for (const auto& name : st.info.input_names) traj.columns.push_back("actual_" + name);
-  const long long rows = st.steps / options.output_every + 2;
+  // Instants k = 0, e, 2e, ... <= steps, and the last one when it is not on that grid.
+  const long long rows =
+      st.steps / options.output_every + 1 + (st.steps % options.output_every != 0 ? 1 : 0);
   traj.data.resize(rows, static_cast<Eigen::Index>(traj.columns.size()));
 
   controller.reset();
@@ -278,7 +300,7 @@ void Simulation::step() {
     }
     st.integrator->advance(st.plant, st.time(st.k), st.time(st.k + 1), st.u, st.x);
     ++st.k;
-    if (!st.x.allFinite() || st.x.cwiseAbs().maxCoeff() > st.opt.divergence_limit) {
+    if (!within(st.x, st.opt.divergence_limit)) {
       Eigen::Index worst = 0;
       const bool finite = st.x.allFinite();
       if (finite)
@@ -306,7 +328,9 @@ void Simulation::step() {
 SimulationResult Simulation::finish() {
   State& st = *state_;
   SimulationResult& res = st.result;
-  res.trajectory.data.conservativeResize(st.logged, Eigen::NoChange);
+  if (st.logged != res.trajectory.data.rows()) {  // Stopped early: drop the unused rows.
+    res.trajectory.data.conservativeResize(st.logged, Eigen::NoChange);
+  }
   Metrics& mt = res.metrics;
   mt.duration = res.t_end;
   const double T = std::max(res.t_end, st.opt.dt);
@@ -353,8 +377,12 @@ SimulationResult Simulation::finish() {
     mt.sliding.push_back(sm);
   }
   // Reaching: the first control instant after the last one with ‖s‖ > ε.
+  std::vector<double> norms(static_cast<std::size_t>(cs));  // ‖s‖ per control sample.
   double max_norm = 0.0;
-  for (long long c = 0; c < cs; ++c) max_norm = std::max(max_norm, st.control_s.col(c).norm());
+  for (long long c = 0; c < cs; ++c) {
+    norms[static_cast<std::size_t>(c)] = st.control_s.col(c).norm();
+    max_norm = std::max(max_norm, norms[static_cast<std::size_t>(c)]);
+  }
   mt.reaching_epsilon = st.metric_opt.reaching_epsilon > 0.0
                             ? st.metric_opt.reaching_epsilon
                             : st.metric_opt.reaching_tolerance * max_norm;
@@ -362,7 +390,7 @@ SimulationResult Simulation::finish() {
   if (res.outcome == Outcome::kCompleted && cs > 0) {
     long long last_out = -1;
     for (long long c = 0; c < cs; ++c) {
-      if (st.control_s.col(c).norm() > mt.reaching_epsilon) last_out = c;
+      if (norms[static_cast<std::size_t>(c)] > mt.reaching_epsilon) last_out = c;
     }
     if (last_out + 1 < cs) mt.reaching_time = st.control_t(last_out + 1);
   }
