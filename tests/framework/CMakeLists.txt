@@ -18,3 +18,8 @@ smc_add_test(smc_framework_tests
     uncertainty_test.cc
     unit_vector_law_test.cc
   LIBS smc::framework smc::designers)
+
+# Its own executable: it replaces the global operator new/delete (and interposes malloc).
+smc_add_test(smc_simulation_allocation_tests
+  SOURCES simulation_allocation_test.cc
+  LIBS smc::framework)

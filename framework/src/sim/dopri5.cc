@@ -14,15 +14,43 @@ namespace odeint = boost::numeric::odeint;
 
 using Stepper = odeint::runge_kutta_dopri5<Eigen::VectorXd, double, Eigen::VectorXd, double,
                                            odeint::vector_space_algebra>;
-using Controlled = odeint::controlled_runge_kutta<Stepper>;
+
+// odeint's default_error_checker, without its allocations: with vector_space_algebra its
+// rel_error operation takes each Eigen vector through get_unit_value(), which returns a copy, so
+// every try_step allocated three vectors. This computes the same scaled error entry by entry,
+// with the same operations in the same order, and reduces it with the same algebra.norm_inf.
+class ErrorChecker {
+ public:
+  using value_type = double;
+  using algebra_type = odeint::vector_space_algebra;
+  using operations_type = odeint::default_operations;
+
+  ErrorChecker(double eps_abs = 1e-6, double eps_rel = 1e-6, double a_x = 1.0, double a_dxdt = 1.0)
+      : eps_abs_(eps_abs), eps_rel_(eps_rel), a_x_(a_x), a_dxdt_(a_dxdt) {}
+
+  /// Overwrites x_err with |x_err| / (eps_abs + eps_rel (a_x |x_old| + a_dxdt |dt| |dxdt_old|))
+  /// and returns its largest entry.
+  double error(algebra_type& algebra, const Eigen::VectorXd& x_old, const Eigen::VectorXd& dxdt_old,
+               Eigen::VectorXd& x_err, double dt) const {
+    const double a_dxdt = a_dxdt_ * std::abs(dt);
+    for (Eigen::Index i = 0; i < x_err.size(); ++i) {
+      x_err(i) =
+          std::abs(x_err(i)) /
+          (eps_abs_ + eps_rel_ * (a_x_ * std::abs(x_old(i)) + a_dxdt * std::abs(dxdt_old(i))));
+    }
+    return algebra.norm_inf(x_err);
+  }
+
+ private:
+  double eps_abs_, eps_rel_, a_x_, a_dxdt_;
+};
+
+using Controlled = odeint::controlled_runge_kutta<Stepper, ErrorChecker>;
 
 class Dopri5 final : public Integrator {
  public:
   Dopri5(Eigen::Index n, double rtol, double atol, double dt)
-      : stepper_(odeint::default_error_checker<double, odeint::vector_space_algebra,
-                                               odeint::default_operations>(atol, rtol)),
-        x_(Eigen::VectorXd::Zero(n)),
-        h_(dt) {
+      : stepper_(ErrorChecker(atol, rtol)), x_(Eigen::VectorXd::Zero(n)), h_(dt) {
     // Size every internal buffer now, on a trivial system, so that no step allocates.
     auto still = [](const Eigen::VectorXd&, Eigen::VectorXd& dx, double) { dx.setZero(); };
     double t = 0.0;

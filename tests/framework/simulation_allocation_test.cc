@@ -1,0 +1,455 @@
+// Simulation::step() must not allocate (simulation.h): every buffer is sized by the
+// constructor. This executable replaces the global operator new/delete (every overload) and, on
+// glibc, interposes malloc and friends too, since Eigen's dynamic matrices (and so any Eigen
+// temporary) allocate through std::malloc, not operator new. It then counts the allocations of
+// this thread across 2000 steps of every reaching law, smoothing, integrator and control period.
+
+#include <gtest/gtest.h>
+
+#include <smc/controller.h>
+#include <smc/plant.h>
+#include <smc/reaching_law.h>
+#include <smc/reference.h>
+#include <smc/simulation.h>
+#include <smc/smoothing.h>
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cerrno>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+namespace {
+
+// Per thread, so that nothing else running in the process can make a test fail.
+thread_local std::size_t t_allocations = 0;    // operator new, malloc, calloc, realloc, ...
+thread_local std::size_t t_deallocations = 0;  // operator delete and free of a non-null pointer.
+
+}  // namespace
+
+// --- malloc and friends (glibc): count, then forward to glibc's own implementation. -----------
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#define SMC_COUNTS_MALLOC 1
+extern "C" {
+void* __libc_malloc(std::size_t size) noexcept;
+void* __libc_calloc(std::size_t count, std::size_t size) noexcept;
+void* __libc_realloc(void* p, std::size_t size) noexcept;
+void* __libc_memalign(std::size_t alignment, std::size_t size) noexcept;
+void* __libc_valloc(std::size_t size) noexcept;
+void* __libc_pvalloc(std::size_t size) noexcept;
+void __libc_free(void* p) noexcept;
+
+void* malloc(std::size_t size) noexcept {
+  ++t_allocations;
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  ++t_allocations;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  ++t_allocations;
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  ++t_allocations;
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  ++t_allocations;
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  ++t_allocations;
+  if (alignment % sizeof(void*) != 0 || (alignment & (alignment - 1)) != 0) return EINVAL;
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void* valloc(std::size_t size) noexcept {
+  ++t_allocations;
+  return __libc_valloc(size);
+}
+void* pvalloc(std::size_t size) noexcept {
+  ++t_allocations;
+  return __libc_pvalloc(size);
+}
+void free(void* p) noexcept {
+  if (p != nullptr) ++t_deallocations;
+  __libc_free(p);
+}
+}  // extern "C"
+#else
+#define SMC_COUNTS_MALLOC 0
+#endif
+
+namespace {
+
+void counted_free(void* p) noexcept {
+#if !SMC_COUNTS_MALLOC
+  if (p != nullptr) ++t_deallocations;
+#endif
+  std::free(p);  // Counted by free() itself when malloc is interposed.
+}
+
+void* counted_new(std::size_t size) {
+  ++t_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+
+void* counted_new(std::size_t size, std::align_val_t alignment) {
+  ++t_allocations;
+  const auto a = static_cast<std::size_t>(alignment);
+  const std::size_t rounded = (std::max<std::size_t>(size, 1) + a - 1) / a * a;
+  if (void* p = std::aligned_alloc(a, rounded)) return p;
+  throw std::bad_alloc();
+}
+
+}  // namespace
+
+// --- Every replaceable global allocation and deallocation function. ------------------------
+void* operator new(std::size_t size) {
+  return counted_new(size);
+}
+void* operator new[](std::size_t size) {
+  return counted_new(size);
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return counted_new(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return counted_new(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new(std::size_t size, std::align_val_t alignment) {
+  return counted_new(size, alignment);
+}
+void* operator new[](std::size_t size, std::align_val_t alignment) {
+  return counted_new(size, alignment);
+}
+void* operator new(std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
+  try {
+    return counted_new(size, alignment);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, std::align_val_t alignment, const std::nothrow_t&) noexcept {
+  try {
+    return counted_new(size, alignment);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void operator delete(void* p) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  counted_free(p);
+}
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  counted_free(p);
+}
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
+  counted_free(p);
+}
+
+namespace {
+
+struct Counts {
+  std::size_t allocations;
+  std::size_t deallocations;
+};
+
+Counts counts() {
+  return {t_allocations, t_deallocations};
+}
+
+// Keeps the allocations of the counter checks from being optimized away.
+void* volatile g_sink = nullptr;
+
+struct alignas(64) OverAligned {
+  double v[8];
+};
+
+// --- The counter counts. ---------------------------------------------------------------------
+
+TEST(AllocationCounter, CountsOperatorNewAndDelete) {
+  Counts before = counts();
+  int* p = new int(7);
+  g_sink = p;
+  delete p;
+  EXPECT_GE(counts().allocations - before.allocations, 1u);
+  EXPECT_GE(counts().deallocations - before.deallocations, 1u);
+
+  before = counts();
+  double* a = new double[16];
+  g_sink = a;
+  delete[] a;
+  EXPECT_GE(counts().allocations - before.allocations, 1u);
+  EXPECT_GE(counts().deallocations - before.deallocations, 1u);
+
+  before = counts();
+  auto* o = new OverAligned;  // The aligned overloads.
+  g_sink = o;
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(o) % alignof(OverAligned), 0u);
+  delete o;
+  EXPECT_GE(counts().allocations - before.allocations, 1u);
+  EXPECT_GE(counts().deallocations - before.deallocations, 1u);
+
+  before = counts();
+  int* q = new (std::nothrow) int(3);
+  g_sink = q;
+  delete q;
+  EXPECT_GE(counts().allocations - before.allocations, 1u);
+
+  before = counts();
+  std::vector<double> v(32, 1.0);
+  g_sink = v.data();
+  EXPECT_GE(counts().allocations - before.allocations, 1u);
+}
+
+TEST(AllocationCounter, CountsEigenHeapStorage) {
+#if SMC_COUNTS_MALLOC
+  const Counts before = counts();
+  {
+    Eigen::VectorXd v = Eigen::VectorXd::Ones(100);  // Through Eigen's aligned_malloc.
+    g_sink = v.data();
+    Eigen::MatrixXd m = v * v.transpose();
+    g_sink = m.data();
+  }
+  EXPECT_GE(counts().allocations - before.allocations, 2u);
+  EXPECT_GE(counts().deallocations - before.deallocations, 2u);
+#else
+  GTEST_SKIP() << "malloc is not interposed on this platform; only operator new is counted";
+#endif
+}
+
+TEST(AllocationCounter, NothingCountedWithoutAllocation) {
+  Eigen::VectorXd a = Eigen::VectorXd::Ones(8);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(8);
+  const Counts before = counts();
+  for (int i = 0; i < 100; ++i) b = a + 0.5 * b;  // Fused, no temporary.
+  g_sink = b.data();
+  EXPECT_EQ(counts().allocations - before.allocations, 0u);
+  EXPECT_EQ(counts().deallocations - before.deallocations, 0u);
+}
+
+// --- The plant and the controllers. ----------------------------------------------------------
+
+// p'' = sat(f): a double integrator whose force is limited to ±2.
+class DoubleIntegrator final : public smc::Plant {
+ protected:
+  smc::PlantInfo do_info() const override {
+    smc::PlantInfo info;
+    info.name = "double_integrator";
+    info.version = "1.0.0";
+    info.description = "p'' = f, |f| <= 2";
+    info.state_names = {"p", "v"};
+    info.input_names = {"f"};
+    info.input_min = {-kLimit};
+    info.input_max = {kLimit};
+    return info;
+  }
+  smc::LinearModel do_linear_model() const override {
+    smc::LinearModel model;
+    model.A = (Eigen::MatrixXd(2, 2) << 0.0, 1.0, 0.0, 0.0).finished();
+    model.B = (Eigen::MatrixXd(2, 1) << 0.0, 1.0).finished();
+    return model;
+  }
+  void do_derivatives(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                      Eigen::Ref<Eigen::VectorXd> dx) const override {
+    dx(0) = x(1);
+    dx(1) = std::clamp(u(0), -kLimit, kLimit);
+  }
+
+ private:
+  static constexpr double kLimit = 2.0;
+};
+
+const smc::Plant& plant() {
+  static const auto p = [] {
+    auto d = std::make_unique<DoubleIntegrator>();
+    d->configure({});
+    return d;
+  }();
+  return *p;
+}
+
+using LawFactory = std::function<std::unique_ptr<smc::ReachingLaw>()>;
+using SmoothingFactory = std::function<std::unique_ptr<smc::Smoothing>()>;
+
+const std::vector<std::pair<std::string, LawFactory>>& laws() {
+  static const std::vector<std::pair<std::string, LawFactory>> all = {
+      {"unit_vector",
+       [] { return smc::make_unit_vector_reaching(Eigen::MatrixXd::Constant(1, 1, -3.0), 1.5); }},
+      {"constant_rate", [] { return smc::make_constant_rate_reaching(Eigen::VectorXd::Ones(1)); }},
+      {"exponential",
+       [] {
+         return smc::make_exponential_reaching(Eigen::VectorXd::Ones(1),
+                                               Eigen::VectorXd::Constant(1, 2.0));
+       }},
+      {"power_rate", [] { return smc::make_power_rate_reaching(Eigen::VectorXd::Ones(1), 0.5); }},
+      {"super_twisting",
+       [] {
+         return smc::make_super_twisting_reaching(Eigen::VectorXd::Constant(1, 1.5),
+                                                  Eigen::VectorXd::Constant(1, 1.1));
+       }},
+  };
+  return all;
+}
+
+const std::vector<std::pair<std::string, SmoothingFactory>>& smoothings() {
+  static const std::vector<std::pair<std::string, SmoothingFactory>> all = {
+      {"none", [] { return smc::make_no_smoothing(); }},
+      {"unit_vector_delta", [] { return smc::make_unit_vector_delta(0.1); }},
+      {"saturation", [] { return smc::make_saturation(0.1); }},
+      {"tanh", [] { return smc::make_tanh(0.1); }},
+  };
+  return all;
+}
+
+// s = 2 p + v; u = W (Φ G − G A) x + F r + W ψ(s) with W = (G B)⁻¹ = 1, F = −L X_ss.
+std::unique_ptr<smc::Controller> sliding_mode(const LawFactory& make_law,
+                                              const SmoothingFactory& make_smoothing,
+                                              smc::NonlinearOn on) {
+  std::unique_ptr<smc::ReachingLaw> law = make_law();
+  const smc::LinearModel model = plant().linear_model();
+  smc::SlidingModeGains g;
+  g.G = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
+  g.W = (g.G * model.B).inverse();
+  g.L = g.W * (law->Phi() * g.G - g.G * model.A);
+  g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
+  g.F = -g.L * g.X_ss;
+  return smc::make_sliding_mode_controller(g, std::move(law), make_smoothing(), on);
+}
+
+// The paper's form with the gains as given: u = L x + F r + ρ g(|M e|) N e.
+std::unique_ptr<smc::Controller> fixed_gain(const SmoothingFactory& make_smoothing,
+                                            smc::NonlinearOn on) {
+  smc::FixedGains g;
+  g.L = (Eigen::MatrixXd(1, 2) << -6.0, -5.0).finished();
+  g.M = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
+  g.N = -g.M;
+  g.rho = 1.5;
+  g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
+  g.F = -g.L * g.X_ss;
+  return smc::make_fixed_gain_controller(g, make_smoothing(), on);
+}
+
+struct Case {
+  std::string name;
+  std::function<std::unique_ptr<smc::Controller>()> make;
+};
+
+std::vector<Case> cases() {
+  std::vector<Case> all;
+  for (const smc::NonlinearOn on : {smc::NonlinearOn::kState, smc::NonlinearOn::kError}) {
+    const std::string where = on == smc::NonlinearOn::kState ? "state" : "error";
+    for (const auto& [smoothing_name, make_smoothing] : smoothings()) {
+      for (const auto& [law_name, make_law] : laws()) {
+        all.push_back({law_name + " + " + smoothing_name + " on the " + where,
+                       [make_law, make_smoothing, on] {
+                         return sliding_mode(make_law, make_smoothing, on);
+                       }});
+      }
+      all.push_back({"fixed gains + " + smoothing_name + " on the " + where,
+                     [make_smoothing, on] { return fixed_gain(make_smoothing, on); }});
+    }
+  }
+  return all;
+}
+
+constexpr int kCountedSteps = 2000;
+
+// Builds each case's Simulation (2500 steps), then counts over kCountedSteps step() calls.
+void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_every) {
+  smc::SimulationOptions options;
+  options.integrator = integrator;
+  options.dt = 1e-3;
+  options.t_final = 2.5;
+  options.control_period = control_every * options.dt;
+  options.x0 = Eigen::Vector2d(1.0, 0.0);
+  const std::vector<smc::TrackedReference> references = {
+      {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
+  const std::vector<Case> all = cases();
+  ASSERT_EQ(all.size(), 2u * 4u * (5u + 1u));
+  for (const Case& c : all) {
+    SCOPED_TRACE(c.name);
+    const std::unique_ptr<smc::Controller> controller = c.make();
+    smc::Simulation sim(plant(), *controller, references, options);
+    ASSERT_FALSE(sim.done());
+    const Counts before = counts();
+    for (int i = 0; i < kCountedSteps; ++i) sim.step();
+    const Counts after = counts();
+    // Every counted call was a real step: the run neither ended nor stopped.
+    ASSERT_FALSE(sim.done()) << "the run ended within the counted steps";
+    EXPECT_EQ(after.allocations - before.allocations, 0u)
+        << "allocations in " << kCountedSteps << " steps";
+    EXPECT_EQ(after.deallocations - before.deallocations, 0u)
+        << "deallocations in " << kCountedSteps << " steps";
+    const smc::SimulationResult result = [&] {
+      while (!sim.done()) sim.step();
+      return sim.finish();
+    }();
+    EXPECT_TRUE(result.stable()) << result.message;
+  }
+}
+
+TEST(SimulationStepAllocation, Rk4EveryStep) {
+  expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 1);
+}
+
+TEST(SimulationStepAllocation, Dopri5EveryStep) {
+  expect_steps_do_not_allocate(smc::IntegratorKind::kDopri5, 1);
+}
+
+TEST(SimulationStepAllocation, Rk4ControlEveryFifthStep) {
+  expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 5);
+}
+
+TEST(SimulationStepAllocation, Dopri5ControlEveryFifthStep) {
+  expect_steps_do_not_allocate(smc::IntegratorKind::kDopri5, 5);
+}
+
+}  // namespace
