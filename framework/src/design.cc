@@ -24,8 +24,7 @@ Design design_controller(const LinearModel& model, const SurfaceDesigner& design
                             std::to_string(m) + "x" + std::to_string(m) + " matrix");
     }
     d.law.Lambda3_star = options.lambda3_star;
-    d.law.L = GB.partialPivLu().solve(options.lambda3_star * d.surface.G -
-                                      d.surface.G * model.A);
+    d.law.L = GB.partialPivLu().solve(options.lambda3_star * d.surface.G - d.surface.G * model.A);
   }
   d.G_unit = GB.partialPivLu().solve(d.surface.G);
   const Eigen::MatrixXd closed = model.A + model.B * d.law.L;
