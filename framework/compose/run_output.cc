@@ -8,20 +8,11 @@
 
 #include "compose/atomic_write.h"
 #include "compose/plots.h"
+#include "compose/report.h"
 
 namespace smc::compose {
 
 namespace {
-
-nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(M(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 nlohmann::json error_json(const ErrorMetrics& e) {
   return {
