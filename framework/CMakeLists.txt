@@ -47,6 +47,11 @@ add_library(smc_framework STATIC
   src/sim/simulation.cc
   src/sim/smoothing.cc)
 add_library(smc::framework ALIAS smc_framework)
+# The gain products of sim/small_product.h read vectors the caller has just written entry by
+# entry; GCC vectorizes their in-order sums into packet loads of those entries, which stall on
+# store forwarding (about 5% of a simulation). Eigen's own SIMD code is explicit, unaffected.
+set_source_files_properties(src/sim/controller.cc src/sim/reaching_law.cc PROPERTIES
+  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize>)
 target_include_directories(smc_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(smc_framework PUBLIC smc::linalg smc::plant PRIVATE Boost::boost smc_warnings)
 set_target_properties(smc_framework PROPERTIES POSITION_INDEPENDENT_CODE ON)

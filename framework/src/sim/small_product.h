@@ -11,6 +11,7 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::R
 /// y = A v, or y += A v when `accumulate`. Each entry is summed over the columns in order,
 /// starting from zero, the order (and so the rounding) of Eigen's matrix-vector kernel; for the
 /// few rows and columns of a gain matrix this loop is several times faster than that kernel.
+/// Its callers are compiled without auto-vectorization (framework/CMakeLists.txt).
 inline void multiply(const RowMatrix& A, const double* v, double* y, bool accumulate = false) {
   const Eigen::Index rows = A.rows();
   const Eigen::Index cols = A.cols();
