@@ -16,6 +16,7 @@ set_target_properties(smc_plant PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 
 # Floor 1: pure numerical linear algebra.
 add_library(smc_linalg STATIC
   src/format.cc
+  src/linalg/balance.cc
   src/linalg/care.cc
   src/linalg/ctrb.cc
   src/linalg/lyap.cc

@@ -1,5 +1,6 @@
 smc_add_test(smc_linalg_tests
   SOURCES
+    linalg/balance_test.cc
     linalg/care_test.cc
     linalg/ctrb_test.cc
     linalg/lyap_test.cc
