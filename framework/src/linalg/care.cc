@@ -1,5 +1,6 @@
 #include <smc/error.h>
 #include <smc/format.h>
+#include <smc/linalg/balance.h>
 #include <smc/linalg/care.h>
 #include <smc/linalg/ctrb.h>
 #include <smc/linalg/lyap.h>
@@ -131,7 +132,7 @@ void throw_unless_n_stable(Eigen::Index selected, Eigen::Index n) {
   }
 }
 
-// X = U21 U11⁻¹ (real part) from a basis [U11; U21] of the stable invariant subspace.
+// U21 U11⁻¹ (real part) from a basis [U11; U21] of the stable invariant subspace.
 template <typename Matrix>
 Eigen::MatrixXd graph_of(const Matrix& U11, const Matrix& U21) {
   const Eigen::PartialPivLU<Matrix> lu(U11.transpose());
@@ -143,27 +144,35 @@ Eigen::MatrixXd graph_of(const Matrix& U11, const Matrix& U21) {
                         std::to_string(rcond) +
                         "); the problem is not stabilizable-detectable or is badly scaled");
   }
-  Eigen::MatrixXd X = lu.solve(U21.transpose()).transpose().real();
-  return 0.5 * (X + X.transpose());
+  return lu.solve(U21.transpose()).transpose().real();
 }
 
 // Laub's Schur method: the stable invariant subspace of H from a real Schur form ordered by
-// block swaps in real arithmetic, X = U21 U11⁻¹.
+// block swaps in real arithmetic, X = U21 U11⁻¹. H is balanced first, Hb = D⁻¹ H D (exact,
+// D = diag(D1, D2) of powers of 2): with [V11; V21] an orthonormal basis for Hb, [D1 V11; D2 V21]
+// spans the subspace for H, so X = D2 (V21 V11⁻¹) D1⁻¹. On a badly scaled H (entries of very
+// different sizes, as Hamiltonians of physical models have) this is much more accurate.
 Eigen::MatrixXd schur_solution(const Eigen::MatrixXd& H, Eigen::Index n) {
   const auto stable = [](std::complex<double> lambda) { return lambda.real() < 0.0; };
-  RealSchurForm schur = real_schur(H);
+  Eigen::MatrixXd Hb = H;
+  const Eigen::VectorXd d = balance(Hb);
+  RealSchurForm schur = real_schur(Hb);
   throw_if_on_axis(schur_eigenvalues(schur.T), 1e3 * kEps * std::max(1.0, H.norm()));
+  Eigen::MatrixXd Y;
   if (const std::optional<Eigen::Index> selected = reorder_real_schur(schur.T, schur.Q, stable)) {
     throw_unless_n_stable(*selected, n);
-    return graph_of(Eigen::MatrixXd(schur.Q.topLeftCorner(n, n)),
-                    Eigen::MatrixXd(schur.Q.bottomLeftCorner(n, n)));
+    Y = graph_of(Eigen::MatrixXd(schur.Q.topLeftCorner(n, n)),
+                 Eigen::MatrixXd(schur.Q.bottomLeftCorner(n, n)));
+  } else {
+    // A block swap was rejected as ill-conditioned (not observed in practice): the complex
+    // ordering by Givens swaps always proceeds, and the Newton steps below refine its result.
+    const OrderedSchur complex = ordered_schur(Hb, stable);
+    throw_unless_n_stable(complex.selected, n);
+    Y = graph_of(Eigen::MatrixXcd(complex.U.topLeftCorner(n, n)),
+                 Eigen::MatrixXcd(complex.U.bottomLeftCorner(n, n)));
   }
-  // A block swap was rejected as ill-conditioned (not observed in practice): the complex
-  // ordering by Givens swaps always proceeds, and the Newton steps below refine its result.
-  const OrderedSchur complex = ordered_schur(H, stable);
-  throw_unless_n_stable(complex.selected, n);
-  return graph_of(Eigen::MatrixXcd(complex.U.topLeftCorner(n, n)),
-                  Eigen::MatrixXcd(complex.U.bottomLeftCorner(n, n)));
+  const Eigen::MatrixXd X = d.tail(n).asDiagonal() * Y * d.head(n).cwiseInverse().asDiagonal();
+  return 0.5 * (X + X.transpose());
 }
 
 CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,

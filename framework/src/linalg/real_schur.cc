@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/linalg/balance.h>
 #include <smc/linalg/real_schur.h>
 #include <algorithm>
 #include <cmath>
@@ -313,6 +314,7 @@ Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M) {
     return Eigen::VectorXcd::Constant(n, std::complex<double>(nan, nan));
   }
   Eigen::MatrixXd H = M;
+  balance(H);
   hessenberg(H, nullptr);
   Eigen::VectorXcd values(n);
   if (!francis_qr(H, nullptr, false, values.data())) throw_not_converged("eigenvalues", n);

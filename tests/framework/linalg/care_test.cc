@@ -18,6 +18,7 @@
 #include <support/expect.h>
 #include <support/json_matrix.h>
 #include <support/random.h>
+#include <support/schur_checks.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -294,6 +295,80 @@ TEST(Care, EdwardsSpurgeonPlantsWithIdentityWeights) {
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sol.X).eigenvalues().minCoeff(), 0.0);
   }
   RecordProperty("worst_residual_over_n_eps", std::to_string(worst));
+}
+
+// The stabilizing solution refined by Newton-Kleinman in long double, each Lyapunov step solved
+// through the Kronecker form: an oracle independent of care()'s Schur method (X0 only has to
+// be stabilizing and close).
+Eigen::MatrixXd long_double_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                     const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                                     const Eigen::MatrixXd& X0) {
+  using MatL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  using VecL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  const Eigen::Index n = A.rows();
+  const MatL AL = A.cast<long double>();
+  const MatL BL = B.cast<long double>();
+  const MatL G = BL * R.cast<long double>().inverse() * BL.transpose();
+  const MatL QL = Q.cast<long double>();
+  const MatL I = MatL::Identity(n, n);
+  MatL X = X0.cast<long double>();
+  for (int step = 0; step < 4; ++step) {
+    // (A − G X)ᵀ Xn + Xn (A − G X) = −(Q + X G X).
+    const MatL Ac = AL - G * X;
+    const MatL rhs = -(QL + X * G * X);
+    MatL kron(n * n, n * n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = 0; j < n; ++j) {
+        kron.block(i * n, j * n, n, n) = Ac(j, i) * I;
+        if (i == j) kron.block(i * n, j * n, n, n) += Ac.transpose();
+      }
+    }
+    const VecL v = kron.fullPivLu().solve(Eigen::Map<const VecL>(rhs.data(), n * n));
+    X = Eigen::Map<const MatL>(v.data(), n, n);
+    X = (0.5L * (X + X.transpose())).eval();
+  }
+  return X.cast<double>();
+}
+
+TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
+  // The same problems in state units scaled by powers of 2 up to 2^±16 (x' = S x): the
+  // solution is S⁻¹ X S⁻¹. Balancing the Hamiltonian (and the closed loop for its poles) keeps
+  // the forward error, against the long-double oracle, within 30 times that of the unscaled
+  // problem plus 1e-12 (worst observed factor 8; without balancing the errors of such scaled
+  // problems were typically 10⁵ times larger, and some solves failed).
+  std::mt19937 gen(31);
+  std::uniform_int_distribution<int> exponent(-16, 16);
+  double worst = 0.0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 3 + trial % 5;
+    const int m = 1 + trial % 2;
+    SCOPED_TRACE("trial=" + std::to_string(trial) + " n=" + std::to_string(n));
+    const System s = random_system(n, m, true, 0.0, 100 + static_cast<unsigned>(trial));
+    const Eigen::MatrixXd X0 = care(s.A, s.B, s.Q, s.R).X;
+    const Eigen::MatrixXd X = long_double_solution(s.A, s.B, s.Q, s.R, X0);
+    const double unscaled_error = (X0 - X).norm() / X.norm();
+    Eigen::VectorXd d(n);
+    for (int i = 0; i < n; ++i) d(i) = std::ldexp(1.0, exponent(gen));
+    d(0) = std::ldexp(1.0, -16);
+    d(n - 1) = std::ldexp(1.0, 16);
+    const Eigen::MatrixXd A = d.asDiagonal() * s.A * d.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd B = d.asDiagonal() * s.B;
+    const Eigen::MatrixXd Q = d.cwiseInverse().asDiagonal() * s.Q * d.cwiseInverse().asDiagonal();
+    const CareSolution sol = care(A, B, Q, s.R);
+    const Eigen::MatrixXd expected =
+        d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
+    const double error = (sol.X - expected).norm() / expected.norm();
+    EXPECT_LE(error, 1e-12 + 30.0 * unscaled_error) << "unscaled error " << unscaled_error;
+    worst = std::max(worst, error / (1e-12 + unscaled_error));
+    EXPECT_LE(residual_of(A, B, Q, s.R, sol.X), std::max(kDefaultTolerance, kResidualC * n * kEps));
+    // The closed loop S (A − B K) S⁻¹ in the well-scaled units, with Eigen's (unbalanced)
+    // solver: Hurwitz, with the reported poles.
+    const Eigen::MatrixXd closed = d.cwiseInverse().asDiagonal() * (A - B * sol.K) * d.asDiagonal();
+    const Eigen::VectorXcd poles = closed.eigenvalues();
+    EXPECT_LT(max_real(poles), 0.0);
+    EXPECT_LE(smc::test::eigenvalue_distance(poles, sol.closed_loop_poles), 1e-8 * closed.norm());
+  }
+  RecordProperty("worst_error_over_unscaled_error", std::to_string(worst));
 }
 
 TEST(Care, OptimalCostIsBelowThatOfAnotherStabilizingGain) {

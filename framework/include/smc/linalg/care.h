@@ -21,10 +21,10 @@ struct CareSolution {
   int newton_steps = 0;                ///< Refinements applied.
 };
 
-/// Laub's Schur method on the Hamiltonian H = [A −B R⁻¹ Bᵀ; −Q −Aᵀ] with a real Schur form
-/// ordered by block swaps in real arithmetic (stable eigenvalues first; see schur_reorder.h),
-/// X = U21 U11⁻¹, then Newton-Kleinman refinement while the residual is above
-/// CareOptions::residual_tolerance.
+/// Laub's Schur method on the Hamiltonian H = [A −B R⁻¹ Bᵀ; −Q −Aᵀ], balanced first (see
+/// balance.h), with a real Schur form ordered by block swaps in real arithmetic (stable
+/// eigenvalues first; see schur_reorder.h), X = U21 U11⁻¹, then Newton-Kleinman refinement while
+/// the residual is above CareOptions::residual_tolerance.
 /// Q must be symmetric positive semidefinite, R symmetric positive definite.
 /// @throws InvalidArgument for sizes, non-finite entries, asymmetric Q/R, or R not definite.
 /// @throws CareError kUnstabilizable when (A, B) has an unstable mode B cannot reach,

@@ -23,7 +23,8 @@ struct RealSchurForm {
 RealSchurForm real_schur(const Eigen::MatrixXd& M);
 
 /// Eigenvalues of M in no particular order, complex pairs adjacent with the positive imaginary
-/// part first. The same iteration as real_schur() restricted to the unreduced window, without Q.
+/// part first. M is balanced first (balance.h; as LAPACK's xGEEV and MATLAB's eig do), then the
+/// same iteration as real_schur() runs restricted to the unreduced window, without Q.
 /// A non-finite M gives a vector of NaN rather than an exception.
 /// @throws InvalidArgument for a non-square M, or when the QR iteration does not converge.
 Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M);
