@@ -86,11 +86,10 @@ int run_simulate(const SimulateArgs& args) {
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
   // A batch of several runs writes DIR/<config stem>/; a failed run does not stop the others.
   const bool batch = jobs.size() > 1;
-  const std::filesystem::path stage =
-      args.out.empty() ? std::filesystem::path() : compose::make_stage(args.out);
   bool all_stable = true;
   nlohmann::json summaries = nlohmann::json::array();
-  try {
+  // Flies every job; with a stage, writes each run into it.
+  const auto fly = [&](const std::filesystem::path& stage) {
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       const SimulationResult result = compose::run_simulation(jobs[i]);
       all_stable = all_stable && result.stable();
@@ -107,12 +106,12 @@ int run_simulate(const SimulateArgs& args) {
         compose::print_run(std::cout, jobs[i], result);
       }
     }
-  } catch (...) {
-    std::error_code ec;
-    if (!stage.empty()) std::filesystem::remove_all(stage, ec);
-    throw;
+  };
+  if (args.out.empty()) {
+    fly({});
+  } else {
+    compose::write_staged(args.out, fly);
   }
-  if (!stage.empty()) compose::commit_stage(stage, args.out);
   if (args.json) {
     std::cout << (batch ? summaries : summaries[0]).dump(2) << "\n";
   } else if (!args.out.empty()) {
@@ -131,9 +130,8 @@ int run_reproduce(const ReproduceArgs& args) {
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
   const compose::Reproduction r = compose::reproduce(PluginSearchPath::from_environment());
   if (!args.out.empty()) {
-    const std::filesystem::path stage = compose::make_stage(args.out);
     std::string note;
-    try {
+    compose::write_staged(args.out, [&](const std::filesystem::path& stage) {
       for (const compose::ReproductionCase& c : r.cases) {
         const std::filesystem::path dir = stage / c.id;
         std::filesystem::create_directory(dir);
@@ -144,12 +142,7 @@ int run_reproduce(const ReproduceArgs& args) {
       compose::atomic_write(stage / "claims.txt", text.str());
       compose::atomic_write(stage / "claims.md", compose::claims_markdown(r));
       compose::atomic_write(stage / "claims.json", compose::reproduction_json(r).dump(2) + "\n");
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove_all(stage, ec);
-      throw;
-    }
-    compose::commit_stage(stage, args.out);
+    });
     if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
   }
   if (args.json) {

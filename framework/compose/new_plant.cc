@@ -54,9 +54,8 @@ std::vector<std::string> new_plant(const std::string& name, const std::filesyste
   }
   const std::filesystem::path target = dir.empty() ? std::filesystem::path(name) : dir;
   check_output_dir(target, false);
-  const std::filesystem::path stage = make_stage(target);
   std::vector<std::string> written;
-  try {
+  write_staged(target, [&](const std::filesystem::path& stage) {
     for (const auto& [relative, content] : generated::plant_template()) {
       std::string path = relative;
       std::string text = content;
@@ -69,12 +68,7 @@ std::vector<std::string> new_plant(const std::string& name, const std::filesyste
       atomic_write(file, text);
       written.push_back(path);
     }
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove_all(stage, ec);
-    throw;
-  }
-  commit_stage(stage, target);
+  });
   return written;
 }
 

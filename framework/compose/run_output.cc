@@ -232,6 +232,19 @@ void commit_stage(const std::filesystem::path& stage, const std::filesystem::pat
   }
 }
 
+void write_staged(const std::filesystem::path& dir,
+                  const std::function<void(const std::filesystem::path& stage)>& fill) {
+  const std::filesystem::path stage = make_stage(dir);
+  try {
+    fill(stage);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove_all(stage, ec);
+    throw;
+  }
+  commit_stage(stage, dir);
+}
+
 std::vector<std::string> write_run(const std::filesystem::path& stage, const SimulationJob& job,
                                    const SimulationResult& result, std::string& plot_note) {
   atomic_write(stage / "trajectory.csv", trajectory_csv(result.trajectory));

@@ -5,6 +5,7 @@
 
 #include <smc/simulation.h>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
@@ -38,6 +39,11 @@ std::vector<std::string> write_run(const std::filesystem::path& stage, const Sim
 
 /// Creates a fresh staging folder beside `dir`.
 std::filesystem::path make_stage(const std::filesystem::path& dir);
+
+/// Creates a staging folder beside `dir`, lets `fill` write into it, and renames it into place;
+/// if `fill` throws, the stage is removed, `dir` is untouched and the exception propagates.
+void write_staged(const std::filesystem::path& dir,
+                  const std::function<void(const std::filesystem::path& stage)>& fill);
 
 /// Replaces `dir` by `stage` (removing an old `dir` first, which check_output_dir allowed).
 /// @throws Error naming the paths on failure; the stage is removed.
