@@ -1,4 +1,5 @@
 #include <smc/designers/lqr.h>
+#include <smc/format.h>
 #include <smc/error.h>
 #include <smc/linalg/care.h>
 #include <Eigen/Cholesky>
@@ -18,7 +19,7 @@ LqrDesigner::LqrDesigner(Eigen::MatrixXd Q) : Q_(std::move(Q)) {
   q_min_eigenvalue_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q_).eigenvalues()(0);
   if (!(q_min_eigenvalue_ > 0.0) || Q_.llt().info() != Eigen::Success) {
     throw InvalidArgument("surface.Q must be positive definite, but its smallest eigenvalue is " +
-                          std::to_string(q_min_eigenvalue_) +
+                          format_number(q_min_eigenvalue_) +
                           "; add a positive multiple of the identity");
   }
 }
@@ -32,8 +33,11 @@ Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
                           std::to_string(Q_.cols()) + " but the plant has " + std::to_string(n) +
                           " states");
   }
+  // The surface does not change when Q is scaled (P scales with it, K = Q22⁻¹(Q21 + A12ᵀP)
+  // does not): solve with Q / max|Q_ij| so that 1e-300·I and 1e300·I work as well as I.
+  const double scale = Q_.cwiseAbs().maxCoeff();
   // Eq. 11: weights in regular-form coordinates, cross term removed.
-  const Eigen::MatrixXd Qt = rf.T * Q_ * rf.T.transpose();
+  const Eigen::MatrixXd Qt = rf.T * (Q_ / scale) * rf.T.transpose();
   const Eigen::MatrixXd Q11 = Qt.topLeftCorner(r, r);
   const Eigen::MatrixXd Q12 = Qt.topRightCorner(r, m);
   const Eigen::MatrixXd Q21 = Qt.bottomLeftCorner(m, r);
@@ -52,7 +56,7 @@ Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
   surface.diagnostics.emplace_back("riccati_residual", sol.residual);
   surface.diagnostics.emplace_back("newton_steps", sol.newton_steps);
   surface.diagnostics.emplace_back("q_min_eigenvalue", q_min_eigenvalue_);
-  surface.riccati_P = sol.X;
+  surface.riccati_P = scale * sol.X;
   return surface;
 }
 

@@ -3,12 +3,14 @@ add_library(smc_compose STATIC
   atomic_write.cc
   config.cc
   design_config.cc
+  gnuplot.cc
   new_plant.cc
   simulate_config.cc
   registry.cc
   plots.cc
   report.cc
   reproduce.cc
+  run_options.cc
   run_output.cc)
 add_library(smc::compose ALIAS smc_compose)
 target_include_directories(smc_compose PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -1,5 +1,6 @@
 #include "compose/config.h"
 
+#include <smc/format.h>
 #include <smc/nearest.h>
 #include <fstream>
 #include <sstream>
@@ -56,16 +57,36 @@ ConfigError error_at(const toml::node& node, const std::string& where, const std
 }  // namespace
 
 Config Config::from_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) {
-    throw ConfigError("cannot read configuration file '" + file.string() +
-                      "': check the path (it is resolved against the working directory)");
+  namespace fs = std::filesystem;
+  const std::string name = "configuration file '" + file.string() + "'";
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (ec || !fs::exists(status)) {
+    throw ConfigError("cannot read " + name +
+                      ": no such file (the path is resolved against the working directory)");
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  if (!fs::is_regular_file(status)) {
+    throw ConfigError(name + " is not a regular file (a folder, device or pipe); give the path "
+                             "of a .toml file");
+  }
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (!ec && size > kMaxConfigBytes) {
+    throw ConfigError(name + " is " + std::to_string(size) + " bytes; a configuration may be at "
+                      "most " + std::to_string(kMaxConfigBytes) + " bytes (" +
+                      std::to_string(kMaxConfigBytes >> 20) + " MiB): is it the right file?");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError("cannot read " + name + ": permission denied or unreadable");
+  // Read at most one byte past the limit, whatever the size said (the file may grow).
+  std::string text(static_cast<std::size_t>(kMaxConfigBytes) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes) {
+    throw ConfigError(name + " is larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+  }
   std::filesystem::path base = file.parent_path();
   if (base.empty()) base = ".";
-  return from_string(buffer.str(), file.string(), base);
+  return from_string(text, file.string(), base);
 }
 
 Config Config::from_string(std::string_view text, const std::string& source_name,
@@ -162,6 +183,21 @@ const toml::node& Section::node(const std::string& key) const {
     throw ConfigError(source_ + ": missing key '" + dotted(key) + "': add it to " + where);
   }
   return *n;
+}
+
+void Section::check_magnitude(const std::string& key, const Eigen::MatrixXd& value,
+                              double limit) const {
+  if (value.size() == 0) return;
+  const double largest = value.cwiseAbs().maxCoeff();
+  if (!(largest <= limit)) {
+    throw error(key, "has an entry of magnitude " + format_number(largest) + ", above the " +
+                         format_number(limit) + " that a design can use without overflow; " +
+                         "give a smaller value");
+  }
+}
+
+void Section::check_magnitude(const std::string& key, double value, double limit) const {
+  check_magnitude(key, Eigen::MatrixXd::Constant(1, 1, value), limit);
 }
 
 double Section::number(const std::string& key) const {

@@ -6,6 +6,7 @@
 #include <smc/parameters.h>
 #include <toml++/toml.h>
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -26,10 +27,19 @@ struct Location {
 /// Location of a parsed node (its own source, so `--set` values point at the override).
 Location location_of(const toml::node& node, const std::string& fallback_source);
 
+/// The largest configuration file read (16 MiB): anything larger is refused unread.
+inline constexpr std::uintmax_t kMaxConfigBytes = 16u << 20;
+
+/// The largest magnitude of a controller gain, width or uncertainty bound (1e15).
+inline constexpr double kMaxGain = 1e15;
+
 /// A parsed configuration document.
 class Config {
  public:
-  /// @throws ConfigError with file:line:column on a syntax error or an unreadable file.
+  /// Reads a regular file of at most kMaxConfigBytes (a folder, device or pipe is refused
+  /// without reading from it) and parses it.
+  /// @throws ConfigError with file:line:column on a syntax error, or naming the file when it is
+  ///         missing, not a regular file, too large or unreadable.
   static Config from_file(const std::filesystem::path& file);
   /// @throws ConfigError with source:line:column on a syntax error.
   static Config from_string(std::string_view text, const std::string& source_name,
@@ -86,6 +96,13 @@ class Section {
   std::vector<std::string> strings(const std::string& key) const;
   /// A nested table. Returns a Section over it (absent when missing).
   Section table(const std::string& key) const;
+
+  /// Refuses a value whose magnitude exceeds `limit` (gains, widths and bounds: their squares
+  /// and products in a design must stay finite).
+  /// @throws ConfigError at `key`, with the largest entry and the limit.
+  void check_magnitude(const std::string& key, const Eigen::MatrixXd& value,
+                       double limit = kMaxGain) const;
+  void check_magnitude(const std::string& key, double value, double limit = kMaxGain) const;
 
   Location location(const std::string& key) const;
   /// "source:line:col: section.key: message".

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "compose/registry.h"
+#include "compose/run_options.h"
 
 namespace smc::compose {
 
@@ -58,6 +59,7 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
     return load_plant(resolved_reference, given, path);
   } catch (const PluginError& e) {
     if (e.kind() == PluginError::Kind::kNotFound || e.kind() == PluginError::Kind::kLoadFailed ||
+        e.kind() == PluginError::Kind::kNotALibrary ||
         e.kind() == PluginError::Kind::kNotAPlugin || e.kind() == PluginError::Kind::kAbiMismatch) {
       throw PluginError(e.kind(), plant.location("plugin").str() + ": plant.plugin: " + e.what());
     }
@@ -101,6 +103,7 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant
   } else {
     const auto sized = [&](const std::string& key, Eigen::Index rows, Eigen::Index cols) {
       const Eigen::MatrixXd M = u.matrix(key);
+      u.check_magnitude(key, M);
       if (M.rows() != rows || (cols > 0 && M.cols() != cols)) {
         throw u.error(key, "must be " + std::to_string(rows) + "x" +
                                (cols > 0 ? std::to_string(cols) : std::string("l")) + ", got " +
@@ -112,14 +115,74 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant
     if (u.has("delta_B")) b.delta_B = sized("delta_B", n, m);
     origin = "declared delta_A/delta_B";
   }
-  if (u.has("C")) b.C = u.matrix("C");
+  if (u.has("C")) {
+    b.C = u.matrix("C");
+    u.check_magnitude("C", *b.C);
+  }
   if (b.C && b.C->rows() != n) throw u.error("C", "must have " + std::to_string(n) + " rows");
   b.v_max = u.number_or("v_max", 0.0);
   b.w_max = u.number_or("w_max", 0.0);
+  u.check_magnitude("v_max", b.v_max);
+  u.check_magnitude("w_max", b.w_max);
   if (b.v_max < 0.0) throw u.error("v_max", "must be >= 0");
   if (b.w_max < 0.0) throw u.error("w_max", "must be >= 0");
   if (b.v_max > 0.0 && !b.C) throw u.error("v_max", "needs the disturbance input matrix C");
   return b;
+}
+
+// A failure of the design chain, located at the configuration that fed the failing step: the
+// plant's model, the tracked output, or the reaching law.
+ConfigError design_input_error(const std::string& what, const Section& top) {
+  const Section plant = top.table("plant");
+  const Section params = plant.table("params");
+  const auto starts = [&](const char* prefix) { return what.rfind(prefix, 0) == 0; };
+  if (starts("command_generator_feedforward")) {
+    return top.table("reference").error("output", "the feedforward for this output fails: " +
+                                                      what);
+  }
+  if (starts("design: the reaching law") || starts("controller")) {
+    return top.table("reaching").error("the reaching law's gains make the design fail: " + what);
+  }
+  const std::string model = "the nominal linear model of plant '" + plant.string("plugin") +
+                            "' cannot be designed for: " + what;
+  if (params.present()) {
+    return params.error(model + "; check its parameters");
+  }
+  return plant.error("plugin", model);
+}
+
+bool finite(const Eigen::MatrixXd& m) {
+  return m.allFinite();
+}
+
+// A design whose numbers overflowed is refused at the section whose values did it.
+void check_design_finite(const DesignJob& job, const Section& top) {
+  const Design& d = job.design;
+  const std::string advice = "; the values are too large (or too far from normal) to design with";
+  if (!finite(d.surface.G) || !finite(d.surface.K)) {
+    throw top.table("surface").error("the sliding surface G has non-finite entries" + advice);
+  }
+  if (job.options.unit_vector && (!finite(d.law.P1) || !finite(d.law.M) || !finite(d.law.N))) {
+    throw top.table("reaching").error(
+        "lambda", "P1 (P1 Λ3* + Λ3*ᵀ P1 + I = 0) overflows for this Λ3*" + advice);
+  }
+  if (!finite(d.law.L) || !finite(d.G_unit)) {
+    const Section reaching = top.table("reaching");
+    for (const char* key : {"lambda", "q", "k", "k1", "k2"}) {
+      if (reaching.has(key)) {
+        throw reaching.error(key, "the linear part L = (GB)⁻¹(ΦG − GA) overflows" + advice);
+      }
+    }
+    throw reaching.error("the linear part L = (GB)⁻¹(ΦG − GA) overflows" + advice);
+  }
+  if (d.feedforward && (!finite(d.feedforward->F) || !finite(d.feedforward->x_ss))) {
+    throw top.table("reference").error("output", "the feedforward F_F overflows" + advice);
+  }
+  if (d.rho_bound && !(std::isfinite(d.rho_bound->alpha) && std::isfinite(d.rho_bound->beta) &&
+                       std::isfinite(d.rho_bound->alpha_tight) &&
+                       std::isfinite(d.rho_bound->beta_tight))) {
+    throw top.table("uncertainty").error("the bound on rho (Eq. 22) overflows" + advice);
+  }
 }
 
 }  // namespace
@@ -160,6 +223,7 @@ std::function<std::unique_ptr<Smoothing>()> smoothing_factory(const Section& smo
     }
   } else {
     width = smoothing.number("delta");
+    smoothing.check_magnitude("delta", width);
     if (width < 0.0 || (width == 0.0 && !it->second.zero_width_ok)) {
       throw smoothing.error("delta", std::string("must be ") +
                                          (it->second.zero_width_ok ? ">= 0 (0 is the exact law)"
@@ -200,7 +264,12 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
   }
   job.plant = load_configured_plant(config, plant, path);
-  const LinearModel model = job.plant.plant->linear_model();
+  LinearModel model;
+  try {
+    model = job.plant.plant->linear_model();
+  } catch (const InvalidArgument& e) {
+    throw design_input_error(e.what(), top);
+  }
 
   const Section surface = top.table("surface");
   const std::unique_ptr<SurfaceDesigner> designer = make_designer(surface, model);
@@ -246,9 +315,31 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     }
   }
 
+  // One validation for one configuration, whichever command reads it: the run-time sections
+  // are checked here too, although a design does not fly them.
+  if (reference.present() && reference.has("kind")) {
+    (void)reference_signal(reference, reference.string("kind"));
+  }
+  SimulationOptions simulation;
+  read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
+                  simulation);
+  MetricOptions metrics;
+  read_metrics(top.table("metrics"), metrics);
+
   job.options.uncertainty =
       uncertainty(top.table("uncertainty"), job.plant, model, job.uncertainty_origin);
-  job.design = design_controller(model, *designer, job.options);
+  try {
+    job.design = design_controller(model, *designer, job.options);
+  } catch (const InvalidArgument& e) {
+    throw design_input_error(e.what(), top);
+  } catch (const DesignError& e) {
+    // Control-theoretic refusals keep their type, located at the section that asked for it.
+    const std::string what = e.what();
+    const Section at = what.find("tracked output") != std::string::npos ? top.table("reference")
+                                                                        : top.table("surface");
+    throw DesignError(at.error(at.name() == "reference" ? "output" : "designer", what).what());
+  }
+  check_design_finite(job, top);
   return job;
 }
 

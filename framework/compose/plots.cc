@@ -2,48 +2,43 @@
 
 #include <smc/error.h>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <sstream>
+
+#include "compose/gnuplot.h"
 
 namespace smc::compose {
 
 namespace {
 
-// A gnuplot single-quoted string.
-std::string quoted(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) {
-    if (c == '\'')
-      out += "''";
-    else
-      out += c;
-  }
-  return out + "'";
+using Text = std::string;
+
+Text str(const std::string& text) {
+  return gnuplot_string(text);
 }
 
-std::string shell_quoted(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) {
-    if (c == '\'')
-      out += "'\\''";
-    else
-      out += c;
-  }
-  return out + "'";
+Text label(const PlotSeries& s) {
+  return str(s.unit.empty() ? s.name : s.name + " [" + s.unit + "]");
 }
 
-// One PNG with a panel per series; `series` draws each panel's plot command.
-void figure(std::ostream& g, const std::string& file, const std::string& title, std::size_t panels,
-            const std::function<void(std::size_t)>& series) {
+// The script of one PNG with a panel per series; `panel` writes each panel's commands.
+std::string figure(const std::string& file, const std::string& title, std::size_t panels,
+                   const std::function<void(std::ostream&, std::size_t)>& panel) {
+  std::ostringstream g;
   const std::size_t cols = panels > 4 ? 2 : 1;
   const std::size_t rows = (panels + cols - 1) / cols;
-  g << "set output " << quoted(file) << "\n"
-    << "set terminal pngcairo size " << 640 * cols << "," << std::max<std::size_t>(260 * rows, 360)
-    << " font 'Sans,9'\n"
-    << "set multiplot layout " << rows << "," << cols << " title " << quoted(title) << "\n";
-  for (std::size_t i = 0; i < panels; ++i) series(i);
+  // noenhanced: names are printed literally (no subscripts from '_', no '@' or '{}' markup).
+  g << "set terminal pngcairo noenhanced size " << 640 * cols << ","
+    << std::max<std::size_t>(260 * rows, 360) << " font 'Sans,9'\n"
+    << "set output " << str(file) << "\n"
+    << "set datafile separator ','\nset datafile columnheaders\nset key top right\nset grid\n"
+    << "set autoscale xfixmin\nset autoscale xfixmax\nset xlabel 't [s]'\n"
+    << "set multiplot layout " << rows << "," << cols << " title " << str(title) << "\n";
+  for (std::size_t i = 0; i < panels; ++i) panel(g, i);
   g << "unset multiplot\nset output\n";
+  return g.str();
 }
 
 }  // namespace
@@ -52,43 +47,39 @@ PlotLayout plot_layout(const Trajectory& t, const PlantInfo& info, std::size_t r
                        const std::string& title) {
   PlotLayout l;
   l.title = title;
+  const auto unit = [](const std::vector<std::string>& units, std::size_t i) {
+    return i < units.size() ? units[i] : std::string();
+  };
   int c = 1;
-  for (const auto& name : info.state_names) l.states.emplace_back(name, c++);
-  for (const auto& name : info.input_names) l.inputs.emplace_back(name, c++);
+  for (std::size_t i = 0; i < info.state_names.size(); ++i) {
+    l.states.push_back({info.state_names[i], unit(info.state_units, i), c++});
+  }
+  for (std::size_t j = 0; j < info.input_names.size(); ++j) {
+    l.inputs.push_back({info.input_names[j], unit(info.input_units, j), c++});
+  }
   const int sliding = static_cast<int>(t.columns.size()) - c - static_cast<int>(refs) -
                       static_cast<int>(info.input_names.size());
-  for (int i = 0; i < sliding; ++i)
-    l.sliding.emplace_back(t.columns[static_cast<std::size_t>(c)], c), ++c;
+  for (int i = 0; i < sliding; ++i) {
+    l.sliding.push_back({t.columns[static_cast<std::size_t>(c)], "", c});
+    ++c;
+  }
   for (std::size_t r = 0; r < refs; ++r) {
-    const std::string ref = t.columns[static_cast<std::size_t>(c)];
-    const std::string out = ref.substr(4);
-    for (const auto& [name, col] : l.states) {
-      if (name == out) l.tracking.emplace_back(col, c);
+    const std::string out = t.columns[static_cast<std::size_t>(c)].substr(4);  // "ref_<state>".
+    for (const PlotSeries& s : l.states) {
+      if (s.name == out) {
+        l.tracking.emplace_back(s.column, c);
+        l.tracking_outputs.push_back(s);
+      }
     }
-    l.tracking_names.push_back(out);
     ++c;
   }
   const double inf = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < info.input_names.size(); ++j) {
-    l.actual.emplace_back(info.input_names[j], c++);
+    l.actual.push_back({info.input_names[j], unit(info.input_units, j), c++});
     l.limits.emplace_back(info.input_min.empty() ? -inf : info.input_min[j],
                           info.input_max.empty() ? inf : info.input_max[j]);
   }
   return l;
-}
-
-std::filesystem::path find_gnuplot() {
-  const char* path = std::getenv("PATH");
-  if (path == nullptr) return {};
-  std::stringstream folders(path);
-  std::string folder;
-  while (std::getline(folders, folder, ':')) {
-    if (folder.empty()) continue;
-    const std::filesystem::path candidate = std::filesystem::path(folder) / "gnuplot";
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
-  }
-  return {};
 }
 
 std::vector<std::string> render_plots(const std::filesystem::path& dir, const std::string& csv_name,
@@ -98,72 +89,83 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir, const st
     note = "gnuplot is not on PATH: no figures were drawn (scripts/setup.sh installs it)";
     return {};
   }
-  std::vector<std::string> files;
-  std::ostringstream g;
-  g << "set datafile separator ','\nset datafile columnheaders\nset key top right\nset grid\nset "
-       "autoscale xfixmin\nset autoscale xfixmax\nset offsets 0, 0, graph 0.05, graph 0.05\nset "
-       "xlabel 't [s]'\n";
-  const std::string data = quoted(csv_name);
-  const auto line = [&](int col, const std::string& title) {
-    return data + " using 1:" + std::to_string(col + 1) + " with lines title " + quoted(title);
+  const Text data = str(csv_name);
+  const auto line = [&](int col, const Text& title) {
+    return data + " using 1:" + std::to_string(col + 1) + " with lines title " + title;
   };
+  std::vector<std::pair<std::string, std::string>> figures;  // file, script.
   const auto simple = [&](const std::string& file, const std::string& title,
-                          const std::vector<std::pair<std::string, int>>& series) {
+                          const std::vector<PlotSeries>& series) {
     if (series.empty()) return;
-    figure(g, file, title, series.size(),
-           [&](std::size_t i) { g << "plot " << line(series[i].second, series[i].first) << "\n"; });
-    files.push_back(file);
+    figures.emplace_back(file, figure(file, title, series.size(), [&](std::ostream& g, auto i) {
+                           g << "set ylabel " << label(series[i]) << "\n"
+                             << "plot " << line(series[i].column, str(series[i].name)) << "\n";
+                         }));
   };
   simple("commanded_inputs.png", l.title + ": commanded inputs", l.inputs);
-  figure(g, "actual_inputs.png", l.title + ": inputs acting on the plant", l.actual.size(),
-         [&](std::size_t i) {
-           g << "plot " << line(l.actual[i].second, l.actual[i].first);
-           for (double limit : {l.limits[i].first, l.limits[i].second}) {
-             if (std::isfinite(limit)) g << ", " << limit << " with lines dt 2 lc 'gray' notitle";
-           }
-           g << "\n";
-         });
-  files.push_back("actual_inputs.png");
+  if (!l.actual.empty()) {
+    figures.emplace_back(
+        "actual_inputs.png",
+        figure("actual_inputs.png", l.title + ": inputs acting on the plant", l.actual.size(),
+               [&](std::ostream& g, std::size_t i) {
+                 g << "set ylabel " << label(l.actual[i]) << "\n"
+                   << "plot " << line(l.actual[i].column, str(l.actual[i].name));
+                 for (double limit : {l.limits[i].first, l.limits[i].second}) {
+                   if (std::isfinite(limit)) {
+                     g << ", " << limit << " with lines dt 2 lc 'gray' notitle";
+                   }
+                 }
+                 g << "\n";
+               }));
+  }
   simple("states.png", l.title + ": states", l.states);
   simple("sliding.png", l.title + ": sliding variables", l.sliding);
   if (!l.tracking.empty()) {
-    figure(g, "tracking.png", l.title + ": tracking", 2 * l.tracking.size(), [&](std::size_t i) {
-      const auto [out, ref] = l.tracking[i / 2];
-      const std::string& name = l.tracking_names[i / 2];
-      if (i % 2 == 0) {
-        g << "plot " << line(out, name) << ", " << line(ref, "command") << "\n";
-      } else {
-        g << "plot " << data << " using 1:($" << out + 1 << "-$" << ref + 1 << ") with lines title "
-          << quoted(name + " - command") << "\n";
-      }
-    });
-    files.push_back("tracking.png");
+    figures.emplace_back(
+        "tracking.png",
+        figure("tracking.png", l.title + ": tracking", 2 * l.tracking.size(),
+               [&](std::ostream& g, std::size_t i) {
+                 const auto [out, ref] = l.tracking[i / 2];
+                 const PlotSeries& s = l.tracking_outputs[i / 2];
+                 g << "set ylabel " << label(s) << "\n";
+                 if (i % 2 == 0) {
+                   g << "plot " << line(out, str(s.name)) << ", " << line(ref, str("command"))
+                     << "\n";
+                 } else {
+                   g << "plot " << data << " using 1:($" << out + 1 << "-$" << ref + 1
+                     << ") with lines title " << str(s.name + " - command") << "\n";
+                 }
+               }));
   }
-  const std::filesystem::path script = dir / "plots.gp";
-  {
-    std::ofstream out(script);
-    out << g.str();
-    if (!out) throw Error("cannot write the gnuplot script '" + script.string() + "'");
+
+  std::vector<GnuplotJob> jobs;
+  for (const auto& [file, script] : figures) {
+    const std::string name = "." + file + ".gp";
+    std::ofstream out(dir / name);
+    out << script;
+    if (!out) throw Error("cannot write the gnuplot script '" + (dir / name).string() + "'");
+    jobs.push_back({name, file});
   }
-  const std::filesystem::path log = dir / "plots.log";
-  const std::string command = "cd " + shell_quoted(dir.string()) + " && " +
-                              shell_quoted(gnuplot.string()) + " plots.gp > plots.log 2>&1";
-  const int status = std::system(command.c_str());
-  std::string message;
-  {
-    std::ifstream in(log);
-    std::ostringstream text;
-    text << in.rdbuf();
-    message = text.str();
+  const std::vector<GnuplotOutcome> outcomes =
+      run_gnuplot(gnuplot, dir, jobs, std::chrono::seconds(60));
+  std::vector<std::string> written;
+  std::vector<std::string> problems;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    std::error_code ec;
+    std::filesystem::remove(dir / jobs[i].script, ec);
+    if (outcomes[i].ok) {
+      written.push_back(jobs[i].output);
+    } else {
+      std::filesystem::remove(dir / jobs[i].output, ec);  // No half-drawn figure.
+      problems.push_back(jobs[i].output + " was not drawn: " + outcomes[i].message);
+    }
   }
-  std::error_code ec;
-  std::filesystem::remove(script, ec);
-  std::filesystem::remove(log, ec);
-  if (status != 0) {
-    throw Error("gnuplot failed drawing the figures (exit status " + std::to_string(status) +
-                "): " + message);
+  if (!problems.empty()) {
+    note.clear();
+    for (const std::string& p : problems) note += (note.empty() ? "" : "; ") + p;
+    note += " (the data in " + csv_name + " and summary.json are complete)";
   }
-  return files;
+  return written;
 }
 
 }  // namespace smc::compose

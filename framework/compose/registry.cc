@@ -115,8 +115,10 @@ const std::map<std::string, DesignerEntry>& designer_registry() {
 }
 
 Eigen::VectorXd per_channel(const Section& section, const std::string& key, Eigen::Index m) {
-  if (section.node(key).is_number()) return Eigen::VectorXd::Constant(m, section.number(key));
-  const Eigen::VectorXd v = section.vector(key);
+  const Eigen::VectorXd v = section.node(key).is_number()
+                                ? Eigen::VectorXd::Constant(m, section.number(key))
+                                : section.vector(key);
+  section.check_magnitude(key, v);
   if (v.size() != m) {
     throw section.error(key, "must be a number or " + std::to_string(m) +
                                  " numbers, one per sliding variable; got " +
@@ -161,6 +163,7 @@ Eigen::MatrixXd lambda3_star(const Section& reaching, const LinearModel& model) 
     }
     lambda = given;
   }
+  reaching.check_magnitude("lambda", lambda);
   const Eigen::VectorXcd eig = lambda.eigenvalues();
   if (eig.real().maxCoeff() >= 0.0) {
     throw reaching.error("lambda",
@@ -207,6 +210,7 @@ const std::map<std::string, ReachingLawEntry>& reaching_law_registry() {
         [](const Section& s, Eigen::Index m) -> LawFactory {
           const Eigen::VectorXd k = per_channel(s, "k", m);
           const double alpha = s.number("alpha");
+          s.check_magnitude("alpha", alpha);
           if (!(alpha > 0.0 && alpha < 1.0)) {
             throw s.error("alpha", "must lie in (0, 1) for finite-time reaching, e.g. 0.5");
           }

@@ -45,7 +45,15 @@ std::string outcome_name(Outcome o) {
 std::string trajectory_csv(const Trajectory& t) {
   std::string out;
   for (std::size_t c = 0; c < t.columns.size(); ++c) {
-    out += (c ? "," : "") + t.columns[c];
+    const std::string& name = t.columns[c];
+    if (c) out += ',';
+    if (name.find_first_of(",\"") == std::string::npos) {
+      out += name;
+    } else {  // RFC 4180 quoting.
+      out += '"';
+      for (char ch : name) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+      out += '"';
+    }
   }
   out += "\n";
   char buffer[32];

@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/feedforward.h>
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -72,7 +73,7 @@ Feedforward command_generator_feedforward(const Eigen::MatrixXd& A, const Eigen:
     throw DesignError(
         "the tracked output(s) cannot be held at a constant command: [A B; H 0] "
         "has no right inverse (residual " +
-        std::to_string(ff.residual) +
+        format_number(ff.residual) +
         "), i.e. the plant has a transmission zero at s = 0 from the inputs to "
         "these outputs. Track other states, or fewer outputs than inputs");
   }

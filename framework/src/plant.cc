@@ -11,11 +11,24 @@ Plant::~Plant() = default;
 
 namespace {
 
+// Names and units are one line of text: they head CSV columns and label figures.
+void check_one_line(const std::string& text, const std::string& what) {
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7F) {
+      throw InvalidArgument(what + " '" + text.substr(0, 40) +
+                            "...' contains a control character (a newline, tab, ...); names "
+                            "and units must be one line of printable text");
+    }
+  }
+}
+
 void check_names(const std::vector<std::string>& names, const std::string& what) {
   std::set<std::string> seen;
   for (const auto& name : names) {
     if (name.empty())
       throw InvalidArgument(what + " name is empty; give every " + what + " a name");
+    check_one_line(name, what + " name");
     if (!seen.insert(name).second) {
       throw InvalidArgument(what + " name '" + name + "' appears twice; names must be unique");
     }
@@ -29,6 +42,7 @@ void check_units(const std::vector<std::string>& units, std::size_t count,
                           std::to_string(units.size()) + " " + what + " units; give one unit per " +
                           what + " or none");
   }
+  for (const auto& unit : units) check_one_line(unit, what + " unit");
 }
 
 }  // namespace

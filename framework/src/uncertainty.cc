@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/linalg/pinv.h>
 #include <smc/uncertainty.h>
 #include <Eigen/SVD>
@@ -85,7 +86,7 @@ RhoBound rho_from_bounds(const Eigen::MatrixXd& B, const Eigen::MatrixXd& L,
   const double nEL = r.E.X.size() ? norm2(r.E.X * L) : 0.0;
   if (nE >= 1.0) {
     throw DesignError(
-        "the input uncertainty is too large: ‖E‖₂ = ‖B⁺ ΔB‖₂ = " + std::to_string(nE) +
+        "the input uncertainty is too large: ‖E‖₂ = ‖B⁺ ΔB‖₂ = " + format_number(nE) +
         " >= 1, so ΔB can cancel the control and no ρ suffices (Eq. 22 needs "
         "1 − max‖E‖ > 0)");
   }

@@ -23,6 +23,8 @@ const char* kind_name(PluginError::Kind kind) {
   switch (kind) {
     case PluginError::Kind::kNotFound:
       return "not found";
+    case PluginError::Kind::kNotALibrary:
+      return "not a shared library";
     case PluginError::Kind::kLoadFailed:
       return "load failed";
     case PluginError::Kind::kNotAPlugin:

@@ -11,6 +11,7 @@
 #include <system_error>
 #include <utility>
 
+#include <smc/elf_check.h>
 #include <smc/error.h>
 #include <smc/nearest.h>
 #include <smc/plugin_api.h>
@@ -133,6 +134,8 @@ fs::path canonical_or_throw(const fs::path& library) {
 }
 
 std::shared_ptr<Library> open_library(const fs::path& library) {
+  // dlopen() of a truncated or corrupt file can kill the process: check its structure first.
+  check_shared_object_file(library);
   auto handle = std::make_shared<Library>();
   boost::dll::fs::error_code ec;
   // rtld_now: undefined symbols are reported here rather than as a crash on first call.

@@ -1,12 +1,13 @@
 smc_add_test(smc_cli_tests
   SOURCES
     design_command_test.cc
+    hostile_input_test.cc
     plugins_command_test.cc
     sdk_command_test.cc
     simulate_command_test.cc
   LIBS Eigen3::Eigen)
 add_dependencies(smc_cli_tests smc aircraft_longitudinal linear inverted_pendulum
-  smc_fixture_good_plant smc_fixture_throwing_derivatives smc_fixture_inconsistent_model)
+  smc_fixture_good_plant smc_fixture_hostile_names smc_fixture_truncated smc_fixture_throwing_derivatives smc_fixture_inconsistent_model)
 target_compile_definitions(smc_cli_tests PRIVATE
   SMC_EXE="$<TARGET_FILE:smc>"
   SMC_PROJECT_VERSION="${PROJECT_VERSION}"

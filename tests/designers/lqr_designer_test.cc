@@ -239,14 +239,15 @@ TEST(LqrDesigner, ScalarMultipleOfQGivesTheSameSurface) {
     const Eigen::MatrixXd C = randn(gen, n, n);
     const Eigen::MatrixXd Q = C.transpose() * C + Eigen::MatrixXd::Identity(n, n);
     const Surface s1 = LqrDesigner(Q).design(rf);
-    for (const double c : {1e-3, 7.0, 250.0}) {
+    // Extreme scales too: the designer normalizes Q, so 1e-300·Q and 1e300·Q are no harder.
+    for (const double c : {1e-300, 1e-3, 7.0, 250.0, 1e300}) {
       const Surface sc = LqrDesigner(c * Q).design(rf);
       // (G B)⁻¹ G, free of the regular form's sign choices.
       const Eigen::MatrixXd U1 = (s1.G * B).fullPivLu().solve(s1.G);
       const Eigen::MatrixXd Uc = (sc.G * B).fullPivLu().solve(sc.G);
       EXPECT_LE((U1 - Uc).norm(), 1e-9 * U1.norm()) << "c = " << c;
       // The Riccati solution scales with Q.
-      EXPECT_LE((sc.riccati_P - c * s1.riccati_P).norm(), 1e-9 * c * s1.riccati_P.norm());
+      EXPECT_LE((sc.riccati_P / c - s1.riccati_P).norm(), 1e-9 * s1.riccati_P.norm());
     }
   }
 }

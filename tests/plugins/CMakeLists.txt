@@ -9,6 +9,7 @@ set(smc_fixture_plugins
   bad_param_spec
   duplicate_names
   good_plant
+  hostile_names
   inconsistent_model
   missing_symbol
   nan_derivatives
@@ -30,6 +31,14 @@ foreach(fixture IN LISTS smc_fixture_plugins)
   list(APPEND smc_fixture_targets smc_fixture_${fixture})
 endforeach()
 
+# The first 3000 bytes of a good library: dlopen() of it dies of SIGBUS without the ELF check.
+add_custom_command(OUTPUT ${SMC_FIXTURE_PLUGIN_DIR}/truncated.so
+  COMMAND sh -c "head -c 3000 \"$1\" > \"$2\"" sh $<TARGET_FILE:smc_fixture_good_plant>
+          ${SMC_FIXTURE_PLUGIN_DIR}/truncated.so
+  DEPENDS smc_fixture_good_plant VERBATIM)
+add_custom_target(smc_fixture_truncated DEPENDS ${SMC_FIXTURE_PLUGIN_DIR}/truncated.so)
+list(APPEND smc_fixture_targets smc_fixture_truncated)
+
 # A plant named "linear" in its own folder, to test that SMC_PLUGIN_PATH comes first.
 smc_add_plant_plugin(smc_fixture_shadow_linear fixtures/shadow_linear.cc)
 set_target_properties(smc_fixture_shadow_linear PROPERTIES
@@ -39,6 +48,7 @@ list(APPEND smc_fixture_targets smc_fixture_shadow_linear)
 
 smc_add_test(smc_plugin_tests
   SOURCES
+    elf_check_test.cc
     plugin_loader_test.cc
     aircraft_longitudinal_test.cc
     linear_test.cc

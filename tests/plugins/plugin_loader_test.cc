@@ -127,12 +127,12 @@ TEST(PluginLoaderTest, MissingFileIsNotFound) {
                       {"'/nonexistent/smc/gone.so'"});
 }
 
-TEST(PluginLoaderTest, LoaderRefusalCarriesItsMessage) {
+TEST(PluginLoaderTest, NonElfFileIsRefusedBeforeTheLoader) {
   TempDir dir;
   const fs::path file = dir.path() / "garbage.so";
   std::ofstream(file) << std::string(256, '#') << "\nthis is not an ELF file\n";
-  expect_plugin_error([&] { load_plant_library(file, {}); }, Kind::kLoadFailed,
-                      {"the dynamic loader refused", file.string(), "invalid ELF header"});
+  expect_plugin_error([&] { load_plant_library(file, {}); }, Kind::kNotALibrary,
+                      {file.string(), "not an ELF file"});
 }
 
 TEST(PluginLoaderTest, MissingAbiSymbolIsNotAPlugin) {

@@ -39,6 +39,12 @@ TEST(Smoothing, PrimitivesMatchTheirDefinitions) {
   EXPECT_DOUBLE_EQ(sat->sign(0.25), 0.5);
   EXPECT_DOUBLE_EQ(sat->sign(-7.0), -1.0);
   EXPECT_DOUBLE_EQ(th->sign(0.25), std::tanh(0.5));
+  // At v = 0 every scheme gives g = 0, even with the smallest width: ρ g v stays 0, not NaN.
+  for (const auto& tiny : {make_unit_vector_delta(1e-308), make_saturation(1e-308),
+                           make_tanh(1e-308), make_no_smoothing()}) {
+    EXPECT_EQ(tiny->unit_gain(0.0), 0.0) << tiny->name();
+    EXPECT_TRUE(std::isfinite(10.0 * tiny->unit_gain(1e-300) * 1e-300)) << tiny->name();
+  }
   // Widths are checked.
   EXPECT_THROW(make_unit_vector_delta(-0.1), InvalidArgument);
   EXPECT_THROW(make_saturation(0.0), InvalidArgument);

@@ -55,6 +55,7 @@ class PluginError : public Error {
  public:
   enum class Kind {
     kNotFound,      ///< No plugin of that name on the search path.
+    kNotALibrary,   ///< Not a regular file, or not a complete shared object of this machine.
     kLoadFailed,    ///< The dynamic loader refused the file.
     kNotAPlugin,    ///< The library exports no smc ABI record or factory.
     kAbiMismatch,   ///< The ABI record differs from the host's.

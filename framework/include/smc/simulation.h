@@ -27,8 +27,23 @@ struct SimulationOptions {
   double atol = 1e-10;   ///< dopri5 absolute tolerance, > 0.
   Eigen::VectorXd x0;    ///< Initial state (size n); empty means 0.
   int output_every = 1;  ///< Log every k-th step (≥ 1); the last instant is always logged.
-  double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as unstable.
+  double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as unstable; ≤ 1e100.
+  /// Refuse runs of more than this many steps (t_final / dt), before anything is allocated.
+  double max_steps = 1e7;
+  /// Refuse runs whose buffers (the trajectory log and the per-control-sample metric record)
+  /// would take more than this many MiB.
+  double max_memory_mb = 1024.0;
 };
+
+/// Largest magnitude a signal (state, input, sliding variable, command) may reach in a run:
+/// beyond it, squares and sums of the metrics could overflow, so the run ends as diverged.
+inline constexpr double kSignalLimit = 1e100;
+
+/// Bytes a run allocates for its trajectory log and metric record (the figures that
+/// max_memory_mb bounds), for `sliding` sliding variables and `commands` tracked outputs.
+double simulation_memory_bytes(const SimulationOptions& options, Eigen::Index num_states,
+                               Eigen::Index num_inputs, Eigen::Index sliding,
+                               Eigen::Index commands);
 
 /// One command signal driving one state of the plant.
 struct TrackedReference {
@@ -36,15 +51,20 @@ struct TrackedReference {
   std::shared_ptr<const Reference> signal;
 };
 
-/// Checks options against the plant's size.
+/// Checks options against the plant's size, and the run's size against max_steps and
+/// max_memory_mb (with `num_inputs` sliding variables, as a sliding-mode controller has)
+/// without allocating anything.
 /// @throws InvalidArgument naming the option and the fix (dt ≤ 0, control_period < dt or not a
-///         multiple of it, t_final not a multiple of dt, x0 of the wrong size, ...).
-void validate(const SimulationOptions& options, Eigen::Index num_states);
+///         multiple of it, t_final not a multiple of dt, x0 of the wrong size, too many steps
+///         or too much memory, ...).
+void validate(const SimulationOptions& options, Eigen::Index num_states,
+              Eigen::Index num_inputs = 1, Eigen::Index commands = 0);
 
 /// How a run ended.
 enum class Outcome {
   kCompleted,   ///< Reached t_final with every state finite and within divergence_limit.
-  kDiverged,    ///< A state became non-finite or left ±divergence_limit.
+  kDiverged,    ///< A state left ±divergence_limit or a signal ±kSignalLimit, or one became
+                ///< non-finite.
   kPlantError,  ///< The plant's derivatives threw; the message is the plant's.
 };
 

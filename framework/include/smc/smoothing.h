@@ -19,7 +19,8 @@ class Smoothing {
   /// The width parameter (δ, φ or ε); 0 for "none".
   virtual double width() const = 0;
 
-  /// The scalar g(‖v‖) with smoothed unit vector = g(‖v‖) v. For "none" g = 1/‖v‖ (0 at 0).
+  /// The scalar g(‖v‖) with smoothed unit vector = g(‖v‖) v. For "none" g = 1/‖v‖. Every
+  /// scheme returns 0 at ‖v‖ = 0, where g v = 0 whatever g is (so no 0·(1/δ) overflow).
   /// @param norm ‖v‖ ≥ 0.
   virtual double unit_gain(double norm) const = 0;
 

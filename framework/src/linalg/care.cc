@@ -83,7 +83,7 @@ CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   if (rllt.info() != Eigen::Success) {
     throw InvalidArgument(
         "care: R must be positive definite; its smallest eigenvalue is " +
-        std::to_string(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R).eigenvalues().minCoeff()));
+        format_number(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R).eigenvalues().minCoeff()));
   }
 
   try {
@@ -141,7 +141,7 @@ Eigen::MatrixXd graph_of(const Matrix& U11, const Matrix& U21) {
     throw CareError(CareError::Kind::kSingularU11,
                     "care: the stable invariant subspace is not the graph of a matrix (U11 has "
                     "reciprocal condition " +
-                        std::to_string(rcond) +
+                        format_number(rcond) +
                         "); the problem is not stabilizable-detectable or is badly scaled");
   }
   return lu.solve(U21.transpose()).transpose().real();

@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/linalg/ctrb.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -45,7 +46,7 @@ std::vector<Complex> uncontrollable_modes(const Eigen::MatrixXd& A, const Eigen:
   check_pair(A, B, "uncontrollable_modes");
   if (!(tol >= 0.0) || !std::isfinite(tol)) {
     throw InvalidArgument("uncontrollable_modes: tol must be finite and >= 0, got " +
-                          std::to_string(tol));
+                          format_number(tol));
   }
   const Eigen::Index n = A.rows();
   const Eigen::Index m = B.cols();

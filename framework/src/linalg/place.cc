@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/linalg/ctrb.h>
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/place.h>
@@ -197,7 +198,7 @@ void check_inputs(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   }
   if (!(options.rtol >= 0.0) || !std::isfinite(options.rtol)) {
     throw InvalidArgument("place: rtol must be finite and >= 0, got " +
-                          std::to_string(options.rtol));
+                          format_number(options.rtol));
   }
 }
 

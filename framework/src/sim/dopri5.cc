@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <boost/numeric/odeint.hpp>
 #include <boost/numeric/odeint/external/eigen/eigen.hpp>
 #include <cmath>
@@ -84,8 +85,8 @@ class Dopri5 final : public Integrator {
       } else {
         h_ = h;
         if (++rejections > 500 || !(h_ > 1e-14 * std::max(1.0, std::abs(t1)))) {
-          throw InvalidArgument("dopri5: the step size collapsed to " + std::to_string(h_) +
-                                " s at t = " + std::to_string(t) +
+          throw InvalidArgument("dopri5: the step size collapsed to " + format_number(h_) +
+                                " s at t = " + format_number(t) +
                                 "; the dynamics are stiff or non-finite: try rk4 or looser "
                                 "tolerances");
         }

@@ -16,7 +16,7 @@ void check_positive(const Eigen::VectorXd& v, const std::string& what, bool zero
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v(i)) || v(i) < 0.0 || (!zero_ok && v(i) == 0.0)) {
       throw InvalidArgument(what + " must be " + (zero_ok ? ">= 0" : "> 0") +
-                            " and finite in every channel, got " + std::to_string(v(i)) +
+                            " and finite in every channel, got " + format_number(v(i)) +
                             " in channel " + std::to_string(i + 1));
     }
   }
@@ -145,7 +145,7 @@ std::unique_ptr<ReachingLaw> make_unit_vector_reaching(const Eigen::MatrixXd& La
     throw InvalidArgument("unit_vector: Λ3* must be a finite, non-empty square matrix");
   }
   if (!std::isfinite(rho) || rho < 0.0) {
-    throw InvalidArgument("unit_vector: rho must be >= 0 and finite, got " + std::to_string(rho));
+    throw InvalidArgument("unit_vector: rho must be >= 0 and finite, got " + format_number(rho));
   }
   const Eigen::VectorXcd eig = Lambda3_star.eigenvalues();
   if (eig.real().maxCoeff() >= 0.0) {
@@ -172,7 +172,7 @@ std::unique_ptr<ReachingLaw> make_power_rate_reaching(const Eigen::VectorXd& k, 
   check_positive(k, "power_rate: k");
   if (!(alpha > 0.0 && alpha < 1.0)) {
     throw InvalidArgument("power_rate: alpha must lie in (0, 1) for finite-time reaching, got " +
-                          std::to_string(alpha));
+                          format_number(alpha));
   }
   return std::make_unique<PowerRate>(k, alpha);
 }

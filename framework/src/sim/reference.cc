@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/reference.h>
 #include <algorithm>
 #include <cmath>
@@ -110,7 +111,7 @@ std::unique_ptr<Reference> make_table_reference(std::vector<double> times,
     finite(values[i], "table: every value");
     if (i > 0 && !(times[i] > times[i - 1])) {
       throw InvalidArgument("table: times must increase strictly; time " + std::to_string(i + 1) +
-                            " (" + std::to_string(times[i]) + ") is not after time " +
+                            " (" + format_number(times[i]) + ") is not after time " +
                             std::to_string(i) + " (" + std::to_string(times[i - 1]) + ")");
     }
   }

@@ -12,8 +12,13 @@ namespace {
 
 std::string number(double v) {
   std::ostringstream out;
+  out.precision(6);
   out << v;
   return out.str();
+}
+
+long long logged_rows(long long steps, int every) {
+  return steps / every + 1 + (steps % every != 0 ? 1 : 0);
 }
 
 // n such that n·step = span to 1e-9 relative, or -1.
@@ -33,7 +38,20 @@ bool within(const Eigen::VectorXd& x, double limit) {
 
 }  // namespace
 
-void validate(const SimulationOptions& o, Eigen::Index num_states) {
+double simulation_memory_bytes(const SimulationOptions& o, Eigen::Index n, Eigen::Index m,
+                               Eigen::Index ns, Eigen::Index p) {
+  const double steps = std::round(o.t_final / o.dt);
+  const double every = o.control_period > 0.0 ? std::round(o.control_period / o.dt) : 1.0;
+  const double samples = std::ceil(steps / std::max(every, 1.0));
+  const double rows = std::floor(steps / std::max(o.output_every, 1)) + 2.0;
+  const double columns = static_cast<double>(1 + n + m + ns + p + m);
+  // The record of t, u and s per control sample, and the zero-padded spectrum of one input.
+  const double padded = std::exp2(std::ceil(std::log2(std::max(samples, 1.0))));
+  return 8.0 * (rows * columns + samples * static_cast<double>(1 + m + ns)) + 24.0 * padded;
+}
+
+void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index num_inputs,
+              Eigen::Index commands) {
   const auto positive = [](double v, const std::string& what, const std::string& fix) {
     if (!std::isfinite(v) || v <= 0.0) {
       throw InvalidArgument(what + " must be > 0 and finite, got " + number(v) + "; " + fix);
@@ -41,6 +59,17 @@ void validate(const SimulationOptions& o, Eigen::Index num_states) {
   };
   positive(o.dt, "simulation.dt", "e.g. dt = 0.001");
   positive(o.t_final, "simulation.t_final", "e.g. t_final = 15");
+  if (!(o.max_steps >= 1.0) || !std::isfinite(o.max_steps)) {
+    throw InvalidArgument("simulation.max_steps must be >= 1 and finite, got " +
+                          number(o.max_steps));
+  }
+  const double steps = o.t_final / o.dt;
+  if (steps > o.max_steps * (1.0 + 1e-9)) {
+    throw InvalidArgument("simulation.t_final is " + number(steps) + " steps of dt = " +
+                          number(o.dt) + ", more than simulation.max_steps = " +
+                          number(o.max_steps) +
+                          "; use a larger dt or a shorter t_final, or raise simulation.max_steps");
+  }
   if (multiple_of(o.t_final, o.dt) < 0) {
     throw InvalidArgument("simulation.t_final = " + number(o.t_final) +
                           " is not a whole number of steps dt = " + number(o.dt) +
@@ -62,6 +91,11 @@ void validate(const SimulationOptions& o, Eigen::Index num_states) {
   positive(o.rtol, "simulation.rtol", "e.g. rtol = 1e-8");
   positive(o.atol, "simulation.atol", "e.g. atol = 1e-10");
   positive(o.divergence_limit, "simulation.divergence_limit", "e.g. divergence_limit = 1e6");
+  if (o.divergence_limit > kSignalLimit) {
+    throw InvalidArgument("simulation.divergence_limit = " + number(o.divergence_limit) +
+                          " is above " + number(kSignalLimit) +
+                          ", where the metrics would overflow; give e.g. 1e6");
+  }
   if (o.output_every < 1) {
     throw InvalidArgument("simulation.output_every must be >= 1 (1 logs every step), got " +
                           std::to_string(o.output_every));
@@ -71,6 +105,26 @@ void validate(const SimulationOptions& o, Eigen::Index num_states) {
                           " entries for a plant of " + std::to_string(num_states) + " states");
   }
   if (!o.x0.allFinite()) throw InvalidArgument("the initial state has non-finite entries");
+  if (o.x0.size() != 0 && o.x0.cwiseAbs().maxCoeff() > o.divergence_limit) {
+    throw InvalidArgument("simulation.initial_state has an entry beyond divergence_limit = " +
+                          number(o.divergence_limit) + "; give a smaller initial state");
+  }
+  if (!(o.max_memory_mb > 0.0) || !std::isfinite(o.max_memory_mb)) {
+    throw InvalidArgument("simulation.max_memory_mb must be > 0 and finite, got " +
+                          number(o.max_memory_mb));
+  }
+  const double bytes = simulation_memory_bytes(o, num_states, num_inputs, num_inputs, commands);
+  const double mib = bytes / (1024.0 * 1024.0);
+  if (mib > o.max_memory_mb) {
+    const double log_rows = std::round(o.t_final / o.dt) / o.output_every;
+    const double every = std::ceil(o.output_every * mib / (0.5 * o.max_memory_mb));
+    throw InvalidArgument(
+        "simulation.max_memory_mb: the run would need " + number(mib) + " MiB (" +
+        number(log_rows) + " logged rows with output_every = " + std::to_string(o.output_every) +
+        ", and the metric record of every control sample), more than max_memory_mb = " +
+        number(o.max_memory_mb) + "; set simulation.output_every = " + number(every) +
+        " to log less often, use a larger dt or control_period, or raise max_memory_mb");
+  }
 }
 
 struct Simulation::State {
@@ -171,10 +225,47 @@ struct Simulation::State {
     for (Eigen::Index i = 0; i < p; ++i) r(i) = refs[static_cast<std::size_t>(i)].signal->value(t);
   }
 
+  // The first signal beyond ±kSignalLimit (or non-finite), described, or empty: checked
+  // before the metrics take squares and sums of it.
+  bool signals_bounded() const {
+    bool ok = true;
+    for (Eigen::Index j = 0; j < m; ++j) ok &= std::abs(u(j)) <= kSignalLimit;
+    for (Eigen::Index i = 0; i < ns; ++i) ok &= std::abs(s(i)) <= kSignalLimit;
+    for (Eigen::Index i = 0; i < p; ++i) ok &= std::abs(r(i)) <= kSignalLimit;
+    return ok;
+  }
+  std::string unbounded_signal() const {
+    const auto describe = [&](const std::string& what, double v) {
+      return what + (std::isfinite(v) ? " reached " + number(v) : " became non-finite") +
+             " at t = " + number(time(k)) + (std::isfinite(v) ? " (beyond +-" +
+                                             number(kSignalLimit) + ")" : std::string());
+    };
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (!(std::abs(u(j)) <= kSignalLimit)) {
+        return describe("input '" + info.input_names[static_cast<std::size_t>(j)] + "'", u(j));
+      }
+    }
+    for (Eigen::Index i = 0; i < ns; ++i) {
+      if (!(std::abs(s(i)) <= kSignalLimit)) {
+        return describe("sliding variable s" + std::to_string(i + 1), s(i));
+      }
+    }
+    for (Eigen::Index i = 0; i < p; ++i) {
+      if (!(std::abs(r(i)) <= kSignalLimit)) return describe("the command", r(i));
+    }
+    return {};
+  }
+
   // Metrics and log at t_k; the controller first when a control instant is due.
   void visit_instant() {
     evaluate_references();
-    if (k % control_every == 0 && k < steps) sample_controller();
+    const bool sampled = k % control_every == 0 && k < steps;
+    if (sampled) sample_controller();
+    if (!signals_bounded()) {
+      if (sampled) --control_samples;  // Keep the record (and so the metrics) finite.
+      stop(Outcome::kDiverged, unbounded_signal());
+      return;
+    }
     sample_metrics();
     if (k % opt.output_every == 0 || k == steps) log_row();
   }
@@ -199,7 +290,13 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   st.m = plant.num_inputs();
   st.p = static_cast<Eigen::Index>(st.refs.size());
   st.ns = controller.num_sliding();
-  validate(options, st.n);
+  validate(options, st.n, st.m, st.p);
+  if (simulation_memory_bytes(options, st.n, st.m, st.ns, st.p) / (1024.0 * 1024.0) >
+      options.max_memory_mb) {
+    throw InvalidArgument("simulation.max_memory_mb: this controller's " + std::to_string(st.ns) +
+                          " sliding variables need more than max_memory_mb = " +
+                          number(options.max_memory_mb) + " MiB; raise it or log less often");
+  }
   if (!(metric_options.chatter_cutoff_hz > 0.0) ||
       !std::isfinite(metric_options.chatter_cutoff_hz)) {
     throw InvalidArgument("metrics.chatter_cutoff_hz must be > 0 and finite");
@@ -271,8 +368,7 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   }
   for (const auto& name : st.info.input_names) traj.columns.push_back("actual_" + name);
   // Instants k = 0, e, 2e, ... <= steps, and the last one when it is not on that grid.
-  const long long rows =
-      st.steps / options.output_every + 1 + (st.steps % options.output_every != 0 ? 1 : 0);
+  const long long rows = logged_rows(st.steps, options.output_every);
   traj.data.resize(rows, static_cast<Eigen::Index>(traj.columns.size()));
 
   controller.reset();

@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/smoothing.h>
 #include <algorithm>
 #include <cmath>
@@ -14,7 +15,7 @@ double sgn(double v) {
 void check_width(double w, const char* what, bool zero_ok) {
   if (!std::isfinite(w) || w < 0.0 || (!zero_ok && w == 0.0)) {
     throw InvalidArgument(std::string(what) + " must be " + (zero_ok ? ">= 0" : "> 0") +
-                          " and finite, got " + std::to_string(w));
+                          " and finite, got " + format_number(w));
   }
 }
 
@@ -31,10 +32,8 @@ class UnitVectorDelta final : public Smoothing {
   explicit UnitVectorDelta(double delta) : delta_(delta) {}
   std::string name() const override { return "unit_vector_delta"; }
   double width() const override { return delta_; }
-  double unit_gain(double norm) const override {
-    const double d = norm + delta_;
-    return d > 0.0 ? 1.0 / d : 0.0;
-  }
+  // 0 at norm 0: the vector it scales is then 0, and 0·(1/δ) must not become 0·inf.
+  double unit_gain(double norm) const override { return norm > 0.0 ? 1.0 / (norm + delta_) : 0.0; }
   double sign(double v) const override {
     const double d = std::abs(v) + delta_;
     return d > 0.0 ? v / d : 0.0;
@@ -49,7 +48,9 @@ class Saturation final : public Smoothing {
   explicit Saturation(double phi) : phi_(phi) {}
   std::string name() const override { return "saturation"; }
   double width() const override { return phi_; }
-  double unit_gain(double norm) const override { return 1.0 / std::max(norm, phi_); }
+  double unit_gain(double norm) const override {
+    return norm > 0.0 ? 1.0 / std::max(norm, phi_) : 0.0;
+  }
   double sign(double v) const override { return std::clamp(v / phi_, -1.0, 1.0); }
 
  private:
@@ -63,6 +64,7 @@ class Tanh final : public Smoothing {
   double width() const override { return epsilon_; }
   double unit_gain(double norm) const override {
     // tanh(r/ε)/r → 1/ε as r → 0; use the series below 1e-4 ε to avoid 0/0.
+    if (!(norm > 0.0)) return 0.0;
     const double r = norm / epsilon_;
     if (r < 1e-4) return (1.0 - r * r / 3.0) / epsilon_;
     return std::tanh(r) / norm;

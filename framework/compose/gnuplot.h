@@ -1,0 +1,47 @@
+#pragma once
+/// @file gnuplot.h
+/// Driving gnuplot safely: every piece of text enters a script as data, and gnuplot runs
+/// without a shell.
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace smc::compose {
+
+/// A gnuplot double-quoted string literal whose value is `text`, for labels and titles.
+/// Only letters, digits, space and `,.:;_+-=/()[]%<>|*` appear in the literal; every other byte
+/// (quotes, backslash, `@`, `$`, backquote, `#`, newline, non-ASCII) is written as an octal
+/// escape `\ooo`, which gnuplot turns back into that byte inside the string value. So no text
+/// can end the string, start a command, expand a macro (`@x`) or run a shell command
+/// (backquotes, `system`). Control characters are shown as spaces, and text longer than
+/// `max_bytes` is cut at a character boundary and ends with "...".
+std::string gnuplot_string(std::string_view text, std::size_t max_bytes = 200);
+
+/// Full path of gnuplot on PATH, or empty.
+std::filesystem::path find_gnuplot();
+
+/// One gnuplot job: a script file run in a folder.
+struct GnuplotJob {
+  std::filesystem::path script;  ///< Relative to `dir` or absolute.
+  std::string output;            ///< The file the script should create, relative to `dir`.
+};
+
+/// What became of one job.
+struct GnuplotOutcome {
+  bool ok = false;      ///< gnuplot exited 0 and the output file exists.
+  std::string message;  ///< gnuplot's own words (its warnings when ok), or why it failed.
+};
+
+/// Runs `gnuplot <script>` for every job at once, each with `dir` as its working directory,
+/// without a shell (fork and exec with an argument vector), with standard input closed and
+/// its output captured. A job succeeds when gnuplot exits 0 and the output file exists. A job
+/// still running after `timeout` is killed and fails.
+std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
+                                        const std::filesystem::path& dir,
+                                        const std::vector<GnuplotJob>& jobs,
+                                        std::chrono::milliseconds timeout);
+
+}  // namespace smc::compose
