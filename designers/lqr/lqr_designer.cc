@@ -1,6 +1,6 @@
 #include <smc/designers/lqr.h>
-#include <smc/format.h>
 #include <smc/error.h>
+#include <smc/format.h>
 #include <smc/linalg/care.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>

@@ -66,13 +66,16 @@ Config Config::from_file(const std::filesystem::path& file) {
                       ": no such file (the path is resolved against the working directory)");
   }
   if (!fs::is_regular_file(status)) {
-    throw ConfigError(name + " is not a regular file (a folder, device or pipe); give the path "
-                             "of a .toml file");
+    throw ConfigError(name +
+                      " is not a regular file (a folder, device or pipe); give the path "
+                      "of a .toml file");
   }
   const std::uintmax_t size = fs::file_size(file, ec);
   if (!ec && size > kMaxConfigBytes) {
-    throw ConfigError(name + " is " + std::to_string(size) + " bytes; a configuration may be at "
-                      "most " + std::to_string(kMaxConfigBytes) + " bytes (" +
+    throw ConfigError(name + " is " + std::to_string(size) +
+                      " bytes; a configuration may be at "
+                      "most " +
+                      std::to_string(kMaxConfigBytes) + " bytes (" +
                       std::to_string(kMaxConfigBytes >> 20) + " MiB): is it the right file?");
   }
   std::ifstream in(file, std::ios::binary);
@@ -188,6 +191,7 @@ const toml::node& Section::node(const std::string& key) const {
 void Section::check_magnitude(const std::string& key, const Eigen::MatrixXd& value,
                               double limit) const {
   if (value.size() == 0) return;
+  if (!value.allFinite()) throw error(key, "has a non-finite entry (nan or inf); give a number");
   const double largest = value.cwiseAbs().maxCoeff();
   if (!(largest <= limit)) {
     throw error(key, "has an entry of magnitude " + format_number(largest) + ", above the " +

@@ -59,8 +59,8 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
     return load_plant(resolved_reference, given, path);
   } catch (const PluginError& e) {
     if (e.kind() == PluginError::Kind::kNotFound || e.kind() == PluginError::Kind::kLoadFailed ||
-        e.kind() == PluginError::Kind::kNotALibrary ||
-        e.kind() == PluginError::Kind::kNotAPlugin || e.kind() == PluginError::Kind::kAbiMismatch) {
+        e.kind() == PluginError::Kind::kNotALibrary || e.kind() == PluginError::Kind::kNotAPlugin ||
+        e.kind() == PluginError::Kind::kAbiMismatch) {
       throw PluginError(e.kind(), plant.location("plugin").str() + ": plant.plugin: " + e.what());
     }
     throw;
@@ -137,8 +137,7 @@ ConfigError design_input_error(const std::string& what, const Section& top) {
   const Section params = plant.table("params");
   const auto starts = [&](const char* prefix) { return what.rfind(prefix, 0) == 0; };
   if (starts("command_generator_feedforward")) {
-    return top.table("reference").error("output", "the feedforward for this output fails: " +
-                                                      what);
+    return top.table("reference").error("output", "the feedforward for this output fails: " + what);
   }
   if (starts("design: the reaching law") || starts("controller")) {
     return top.table("reaching").error("the reaching law's gains make the design fail: " + what);
@@ -163,8 +162,8 @@ void check_design_finite(const DesignJob& job, const Section& top) {
     throw top.table("surface").error("the sliding surface G has non-finite entries" + advice);
   }
   if (job.options.unit_vector && (!finite(d.law.P1) || !finite(d.law.M) || !finite(d.law.N))) {
-    throw top.table("reaching").error(
-        "lambda", "P1 (P1 Λ3* + Λ3*ᵀ P1 + I = 0) overflows for this Λ3*" + advice);
+    throw top.table("reaching")
+        .error("lambda", "P1 (P1 Λ3* + Λ3*ᵀ P1 + I = 0) overflows for this Λ3*" + advice);
   }
   if (!finite(d.law.L) || !finite(d.G_unit)) {
     const Section reaching = top.table("reaching");
@@ -178,9 +177,9 @@ void check_design_finite(const DesignJob& job, const Section& top) {
   if (d.feedforward && (!finite(d.feedforward->F) || !finite(d.feedforward->x_ss))) {
     throw top.table("reference").error("output", "the feedforward F_F overflows" + advice);
   }
-  if (d.rho_bound && !(std::isfinite(d.rho_bound->alpha) && std::isfinite(d.rho_bound->beta) &&
-                       std::isfinite(d.rho_bound->alpha_tight) &&
-                       std::isfinite(d.rho_bound->beta_tight))) {
+  if (d.rho_bound &&
+      !(std::isfinite(d.rho_bound->alpha) && std::isfinite(d.rho_bound->beta) &&
+        std::isfinite(d.rho_bound->alpha_tight) && std::isfinite(d.rho_bound->beta_tight))) {
     throw top.table("uncertainty").error("the bound on rho (Eq. 22) overflows" + advice);
   }
 }
@@ -321,8 +320,7 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     (void)reference_signal(reference, reference.string("kind"));
   }
   SimulationOptions simulation;
-  read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
-                  simulation);
+  read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0, simulation);
   MetricOptions metrics;
   read_metrics(top.table("metrics"), metrics);
 

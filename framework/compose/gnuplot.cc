@@ -156,8 +156,8 @@ std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
     } else if (!exited) {
       outcomes[i].message = "gnuplot was killed by a signal";
     } else {
-      outcomes[i].message = "gnuplot exited with status " + std::to_string(code) +
-                            (made ? "" : " and drew nothing");
+      outcomes[i].message =
+          "gnuplot exited with status " + std::to_string(code) + (made ? "" : " and drew nothing");
     }
   }
   return outcomes;

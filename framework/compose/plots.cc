@@ -104,38 +104,37 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir, const st
   };
   simple("commanded_inputs.png", l.title + ": commanded inputs", l.inputs);
   if (!l.actual.empty()) {
-    figures.emplace_back(
-        "actual_inputs.png",
-        figure("actual_inputs.png", l.title + ": inputs acting on the plant", l.actual.size(),
-               [&](std::ostream& g, std::size_t i) {
-                 g << "set ylabel " << label(l.actual[i]) << "\n"
-                   << "plot " << line(l.actual[i].column, str(l.actual[i].name));
-                 for (double limit : {l.limits[i].first, l.limits[i].second}) {
-                   if (std::isfinite(limit)) {
-                     g << ", " << limit << " with lines dt 2 lc 'gray' notitle";
-                   }
-                 }
-                 g << "\n";
-               }));
+    figures.emplace_back("actual_inputs.png",
+                         figure("actual_inputs.png", l.title + ": inputs acting on the plant",
+                                l.actual.size(), [&](std::ostream& g, std::size_t i) {
+                                  g << "set ylabel " << label(l.actual[i]) << "\n"
+                                    << "plot " << line(l.actual[i].column, str(l.actual[i].name));
+                                  for (double limit : {l.limits[i].first, l.limits[i].second}) {
+                                    if (std::isfinite(limit)) {
+                                      g << ", " << limit << " with lines dt 2 lc 'gray' notitle";
+                                    }
+                                  }
+                                  g << "\n";
+                                }));
   }
   simple("states.png", l.title + ": states", l.states);
   simple("sliding.png", l.title + ": sliding variables", l.sliding);
   if (!l.tracking.empty()) {
-    figures.emplace_back(
-        "tracking.png",
-        figure("tracking.png", l.title + ": tracking", 2 * l.tracking.size(),
-               [&](std::ostream& g, std::size_t i) {
-                 const auto [out, ref] = l.tracking[i / 2];
-                 const PlotSeries& s = l.tracking_outputs[i / 2];
-                 g << "set ylabel " << label(s) << "\n";
-                 if (i % 2 == 0) {
-                   g << "plot " << line(out, str(s.name)) << ", " << line(ref, str("command"))
-                     << "\n";
-                 } else {
-                   g << "plot " << data << " using 1:($" << out + 1 << "-$" << ref + 1
-                     << ") with lines title " << str(s.name + " - command") << "\n";
-                 }
-               }));
+    figures.emplace_back("tracking.png",
+                         figure("tracking.png", l.title + ": tracking", 2 * l.tracking.size(),
+                                [&](std::ostream& g, std::size_t i) {
+                                  const auto [out, ref] = l.tracking[i / 2];
+                                  const PlotSeries& s = l.tracking_outputs[i / 2];
+                                  g << "set ylabel " << label(s) << "\n";
+                                  if (i % 2 == 0) {
+                                    g << "plot " << line(out, str(s.name)) << ", "
+                                      << line(ref, str("command")) << "\n";
+                                  } else {
+                                    g << "plot " << data << " using 1:($" << out + 1 << "-$"
+                                      << ref + 1 << ") with lines title "
+                                      << str(s.name + " - command") << "\n";
+                                  }
+                                }));
   }
 
   std::vector<GnuplotJob> jobs;

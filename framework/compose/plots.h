@@ -22,12 +22,12 @@ struct PlotSeries {
 struct PlotLayout {
   std::string title;
   std::vector<PlotSeries> states;
-  std::vector<PlotSeries> inputs;                ///< Commanded inputs.
-  std::vector<PlotSeries> actual;                ///< Inputs acting on the plant.
+  std::vector<PlotSeries> inputs;                 ///< Commanded inputs.
+  std::vector<PlotSeries> actual;                 ///< Inputs acting on the plant.
   std::vector<std::pair<double, double>> limits;  ///< Per actual input (±inf: none).
   std::vector<PlotSeries> sliding;
   std::vector<std::pair<int, int>> tracking;  ///< (output column, ref column).
-  std::vector<PlotSeries> tracking_outputs;    ///< The tracked outputs, as series.
+  std::vector<PlotSeries> tracking_outputs;   ///< The tracked outputs, as series.
 };
 
 /// The layout of a trajectory whose columns follow Simulation's order.

@@ -118,10 +118,16 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
     g.L = sized(controller, "L", m, n);
     g.M = sized(controller, "M", -1, n);
     g.N = sized(controller, "N", m, n);
+    for (const auto& [key, matrix] :
+         {std::pair{"L", &g.L}, std::pair{"M", &g.M}, std::pair{"N", &g.N}}) {
+      controller.check_magnitude(key, *matrix);
+    }
     g.rho = controller.number("rho");
+    controller.check_magnitude("rho", g.rho, 1e300);
     if (g.rho < 0.0) throw controller.error("rho", "must be >= 0");
     if (p > 0) {
       g.F = controller.matrix("F");
+      controller.check_magnitude("F", g.F);
       if (g.F.rows() != m || g.F.cols() != p) {
         throw controller.error("F", "must be " + std::to_string(m) + "x" + std::to_string(p) +
                                         " (inputs x tracked outputs), got " +

@@ -1,6 +1,6 @@
 #include <smc/error.h>
-#include <smc/format.h>
 #include <smc/feedforward.h>
+#include <smc/format.h>
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <limits>

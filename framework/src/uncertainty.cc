@@ -85,10 +85,9 @@ RhoBound rho_from_bounds(const Eigen::MatrixXd& B, const Eigen::MatrixXd& L,
   const double nL = norm2(L);
   const double nEL = r.E.X.size() ? norm2(r.E.X * L) : 0.0;
   if (nE >= 1.0) {
-    throw DesignError(
-        "the input uncertainty is too large: ‖E‖₂ = ‖B⁺ ΔB‖₂ = " + format_number(nE) +
-        " >= 1, so ΔB can cancel the control and no ρ suffices (Eq. 22 needs "
-        "1 − max‖E‖ > 0)");
+    throw DesignError("the input uncertainty is too large: ‖E‖₂ = ‖B⁺ ΔB‖₂ = " + format_number(nE) +
+                      " >= 1, so ΔB can cancel the control and no ρ suffices (Eq. 22 needs "
+                      "1 − max‖E‖ > 0)");
   }
   const double gain = 1.0 / (1.0 - nE);
   const double rho_w = bounds.w_max;

@@ -92,7 +92,8 @@ std::vector<fs::path> plugin_files(const fs::path& folder) {
   std::error_code ec;
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
     const fs::path& file = it->path();
-    if (file.extension() == ".so" && file_exists(file)) files.push_back(file);
+    // Not only regular files: a pipe or device named *.so is listed, and refused, as broken.
+    if (file.extension() == ".so" && !folder_exists(file)) files.push_back(file);
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -129,7 +130,8 @@ PluginError missing_file(const fs::path& library) {
 fs::path canonical_or_throw(const fs::path& library) {
   std::error_code ec;
   fs::path canonical = fs::canonical(library, ec);
-  if (ec || !file_exists(canonical)) throw missing_file(library);
+  // Anything that exists goes on to check_shared_object_file(), which names what it is.
+  if (ec || !fs::exists(canonical, ec)) throw missing_file(library);
   return canonical;
 }
 
@@ -382,7 +384,8 @@ fs::path resolve_plugin(const std::string& reference, const PluginSearchPath& pa
                                            join(available_names(path)) + ") or " + kFixHint);
   }
   if (is_explicit_path(reference)) {
-    if (!file_exists(reference)) throw missing_file(reference);
+    std::error_code ec;
+    if (!fs::exists(reference, ec)) throw missing_file(reference);
     return fs::path(reference);
   }
   for (const auto& folder : path.folders) {

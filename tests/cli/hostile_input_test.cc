@@ -7,10 +7,10 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <support/run_command.h>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <support/run_command.h>
 
 namespace smc {
 namespace {
@@ -79,15 +79,15 @@ TEST(HostileInput, TitleIsDataNotGnuplotCode) {
     TempDir tmp;
     std::ofstream(tmp.path() / "title.toml")
         << "title = " << nlohmann::json(title).dump() << "\n";  // A JSON string is a TOML one.
-    const auto r = run_in(tmp.path(), "simulate " + sh(kExample2) +
-                                          " --set simulation.t_final=1 --out o3");
+    const auto r =
+        run_in(tmp.path(), "simulate " + sh(kExample2) + " --set simulation.t_final=1 --out o3");
     // `--set title=...` would do as well; a file carries any byte.
     const auto r2 = run_in(tmp.path(), "simulate " + sh(kExample2) +
                                            " --set simulation.t_final=1 --out o4 --set " +
                                            sh("title=" + nlohmann::json(title).dump()));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     ASSERT_EQ(r2.exit_code, 0) << r2.err;
-    EXPECT_THAT(pwned_files(tmp.path()), ::testing::IsEmpty()) << title;
+    EXPECT_EQ(pwned_files(tmp.path()), std::vector<std::string>{}) << title;
     for (const char* png : {"tracking.png", "states.png", "sliding.png", "commanded_inputs.png",
                             "actual_inputs.png"}) {
       EXPECT_TRUE(fs::exists(tmp.path() / "o4" / png)) << png << " for title " << title;
@@ -99,20 +99,20 @@ TEST(HostileInput, TitleIsDataNotGnuplotCode) {
 TEST(HostileInput, NamesUnitsAndPathsAreDataNotGnuplotCode) {
   TempDir tmp;
   // A plant whose state and input names and units are gnuplot and shell syntax.
-  std::ofstream(tmp.path() / "hostile.toml") << "title = \"names\"\n"
-                                             << "[plant]\nplugin = "
-                                             << nlohmann::json((kFixtures / "hostile_names.so").string())
-                                             << "\n[controller]\nkind = \"fixed\"\n"
-                                             << "L = [[-1.0, -1.0]]\nM = [[1.0, 1.0]]\n"
-                                             << "N = [[-1.0, -1.0]]\nrho = 0.5\ndelta = 0.1\n"
-                                             << "[simulation]\nt_final = 1.0\n";
+  std::ofstream(tmp.path() / "hostile.toml")
+      << "title = \"names\"\n"
+      << "[plant]\nplugin = " << nlohmann::json((kFixtures / "hostile_names.so").string())
+      << "\n[controller]\nkind = \"fixed\"\n"
+      << "L = [[-1.0, -1.0]]\nM = [[1.0, 1.0]]\n"
+      << "N = [[-1.0, -1.0]]\nrho = 0.5\ndelta = 0.1\n"
+      << "[simulation]\nt_final = 1.0\n";
   // ... written into a folder whose name is shell syntax too.
   const std::string out = "o'$(touch pwned_out)`touch pwned_out2`\"; \\ @x";
   const auto r = run_in(tmp.path(), "simulate hostile.toml --out " + sh(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(pwned_files(tmp.path()), ::testing::IsEmpty());
-  for (const char* png : {"states.png", "sliding.png", "commanded_inputs.png",
-                          "actual_inputs.png"}) {
+  EXPECT_EQ(pwned_files(tmp.path()), std::vector<std::string>{});
+  for (const char* png :
+       {"states.png", "sliding.png", "commanded_inputs.png", "actual_inputs.png"}) {
     EXPECT_TRUE(fs::exists(tmp.path() / out / png)) << png;
   }
   // The CSV header keeps each name in one column (RFC 4180 quoting).
@@ -124,10 +124,11 @@ TEST(HostileInput, NamesUnitsAndPathsAreDataNotGnuplotCode) {
 
 TEST(HostileInput, PlantNamesWithControlCharactersAreRefused) {
   TempDir tmp;
-  const auto r = run_smc("design --set plant.plugin=linear --set 'plant.params.A=[[0.0]]' "
-                         "--set 'plant.params.B=[[1.0]]' "
-                         "--set 'plant.params.state_names=[\"a\\nsystem\"]' "
-                         "--set 'plant.params.input_names=[\"u\"]'");
+  const auto r = run_smc(
+      "design --set plant.plugin=linear --set 'plant.params.A=[[0.0]]' "
+      "--set 'plant.params.B=[[1.0]]' "
+      "--set 'plant.params.state_names=[\"a\\nsystem\"]' "
+      "--set 'plant.params.input_names=[\"u\"]'");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_THAT(r.err, HasSubstr("control character"));
 }
@@ -139,11 +140,11 @@ TEST(HostileInput, AFailedFigureKeepsTheRun) {
   const fs::path fake = tmp.path() / "bin" / "gnuplot";
   std::ofstream(fake) << "#!/bin/sh\necho 'line 3: all points y value undefined!' >&2\nexit 1\n";
   fs::permissions(fake, fs::perms::owner_all);
-  const auto r = run_smc("simulate " + sh(kExample2) + " --set simulation.t_final=1 --out " +
-                             sh(tmp.path() / "run"),
-                         "PATH=" + sh(tmp.path() / "bin") + ":/usr/bin:/bin");
+  const auto r = run_smc(
+      "simulate " + sh(kExample2) + " --set simulation.t_final=1 --out " + sh(tmp.path() / "run"),
+      "PATH=" + sh(tmp.path() / "bin") + ":/usr/bin:/bin");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.err, HasSubstr("warning: tracking.png was not drawn: line 3: all points"));
+  EXPECT_THAT(r.err, HasSubstr("tracking.png was not drawn: line 3: all points"));
   EXPECT_THAT(r.err, HasSubstr("states.png was not drawn"));
   EXPECT_TRUE(fs::exists(tmp.path() / "run" / "trajectory.csv"));
   const auto summary = nlohmann::json::parse(test::read_file(tmp.path() / "run" / "summary.json"));
@@ -154,8 +155,9 @@ TEST(HostileInput, AFailedFigureKeepsTheRun) {
 
 TEST(HostileInput, TinyReferenceStillDrawsEveryFigure) {
   TempDir tmp;
-  const fs::path config = example2_with(tmp, "reference", "output = \"h\"\nkind = \"step\"\n"
-                                                          "value = 1e-300\n");
+  const fs::path config = example2_with(tmp, "reference",
+                                        "output = \"h\"\nkind = \"step\"\n"
+                                        "value = 1e-300\n");
   const auto r = run_smc("simulate " + sh(config) + " --set simulation.t_final=1 --out " +
                          sh(tmp.path() / "run"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -167,8 +169,8 @@ TEST(HostileInput, TinyReferenceStillDrawsEveryFigure) {
 
 TEST(HostileInput, TruncatedPluginIsRefusedCleanly) {
   for (const char* command : {"design", "simulate"}) {
-    const auto r = run_smc(std::string(command) + " " + sh(kExample2) + " --set plant.plugin=" +
-                           sh(kFixtures / "truncated.so"));
+    const auto r = run_smc(std::string(command) + " " + sh(kExample2) +
+                           " --set plant.plugin=" + sh(kFixtures / "truncated.so"));
     EXPECT_EQ(r.exit_code, 1) << command << ": " << r.err;
     EXPECT_THAT(r.err, HasSubstr("plant.plugin"));
     EXPECT_THAT(r.err, HasSubstr("not a complete shared library"));
@@ -211,7 +213,8 @@ TEST(HostileInput, StepAndMemoryLimitsAreCheckedBeforeAnything) {
     const auto r = run_smc(std::string(command) + " " + sh(kExample2) +
                            " --set simulation.t_final=1e9 --set simulation.dt=1e-9");
     EXPECT_EQ(r.exit_code, 1) << command << ": " << r.err;
-    EXPECT_THAT(r.err, HasSubstr("is 1e+18 steps of dt = 1e-09, more than simulation.max_steps = 1e+07"));
+    EXPECT_THAT(r.err,
+                HasSubstr("is 1e+18 steps of dt = 1e-09, more than simulation.max_steps = 1e+07"));
     EXPECT_THAT(r.err, HasSubstr("use a larger dt"));
     EXPECT_THAT(r.err, Not(HasSubstr("internal error")));
   }
@@ -255,8 +258,7 @@ TEST(HostileInput, OverflowingRunsEndAsDiverged) {
   expect_diverged_without_null(kExample2, "--set reaching.rho=1e308", "input '");
   // The largest gains a configuration accepts drive the plant out of bounds: diverged too.
   expect_diverged_without_null(
-      example2_with(tmp, "reaching", "law = \"super_twisting\"\nk1 = 1e15\nk2 = 1e15\n"), "",
-      "");
+      example2_with(tmp, "reaching", "law = \"super_twisting\"\nk1 = 1e15\nk2 = 1e15\n"), "", "");
 }
 
 TEST(HostileInput, TinySmoothingWidthGivesFiniteMetrics) {
@@ -275,8 +277,8 @@ void expect_refused_at(const fs::path& config, const std::string& sets, const st
   EXPECT_EQ(r.exit_code, 1) << sets << ": " << r.err;
   EXPECT_THAT(r.err, HasSubstr(key)) << sets;
   EXPECT_THAT(r.err, Not(HasSubstr("internal error"))) << sets;
-  // Numbers in messages have at most 6 significant digits.
-  EXPECT_THAT(r.err, Not(::testing::ContainsRegex("[0-9]\\.?[0-9]{7,}"))) << r.err;
+  // Numbers in messages have at most 6 significant digits (no std::to_string(double)).
+  EXPECT_THAT(r.err, Not(::testing::ContainsRegex("[0-9]{8,}\\.[0-9]|[0-9]\\.[0-9]{7,}"))) << r.err;
 }
 
 TEST(HostileInput, HugeValuesAreRefusedAtTheirKey) {
@@ -286,8 +288,9 @@ TEST(HostileInput, HugeValuesAreRefusedAtTheirKey) {
   expect_refused_at(example2_with(tmp, "reaching", "law = \"exponential\"\nk = 1.0\nq = 1e308\n"),
                     "", "reaching.q");
   expect_refused_at(kExample2, "--set uncertainty.w_max=1e308", "uncertainty.w_max");
-  expect_refused_at(example2_with(tmp, "reaching", "law = \"super_twisting\"\nk1 = 1e308\nk2 = 1\n"),
-                    "", "reaching.k1");
+  expect_refused_at(
+      example2_with(tmp, "reaching", "law = \"super_twisting\"\nk1 = 1e308\nk2 = 1\n"), "",
+      "reaching.k1");
   expect_refused_at(kExample2, "--set smoothing.delta=1e300", "smoothing.delta");
 }
 

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <smc/controller.h>
+#include <smc/error.h>
 #include <smc/plant.h>
 #include <smc/reaching_law.h>
 #include <smc/reference.h>
@@ -30,6 +33,13 @@ namespace {
 // Per thread, so that nothing else running in the process can make a test fail.
 thread_local std::size_t t_allocations = 0;    // operator new, malloc, calloc, realloc, ...
 thread_local std::size_t t_deallocations = 0;  // operator delete and free of a non-null pointer.
+thread_local std::size_t t_largest = 0;        // The largest single request.
+
+std::size_t noted(std::size_t size) {
+  ++t_allocations;
+  if (size > t_largest) t_largest = size;
+  return size;
+}
 
 }  // namespace
 
@@ -46,16 +56,14 @@ void* __libc_pvalloc(std::size_t size) noexcept;
 void __libc_free(void* p) noexcept;
 
 void* malloc(std::size_t size) noexcept {
-  ++t_allocations;
-  return __libc_malloc(size);
+  return __libc_malloc(noted(size));
 }
 void* calloc(std::size_t count, std::size_t size) noexcept {
-  ++t_allocations;
+  noted(count * size);
   return __libc_calloc(count, size);
 }
 void* realloc(void* p, std::size_t size) noexcept {
-  ++t_allocations;
-  return __libc_realloc(p, size);
+  return __libc_realloc(p, noted(size));
 }
 void* memalign(std::size_t alignment, std::size_t size) noexcept {
   ++t_allocations;
@@ -100,13 +108,17 @@ void counted_free(void* p) noexcept {
 }
 
 void* counted_new(std::size_t size) {
-  ++t_allocations;
+#if !SMC_COUNTS_MALLOC
+  noted(size);
+#endif
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
 
 void* counted_new(std::size_t size, std::align_val_t alignment) {
-  ++t_allocations;
+#if !SMC_COUNTS_MALLOC
+  noted(size);
+#endif
   const auto a = static_cast<std::size_t>(alignment);
   const std::size_t rounded = (std::max<std::size_t>(size, 1) + a - 1) / a * a;
   if (void* p = std::aligned_alloc(a, rounded)) return p;
@@ -450,6 +462,46 @@ TEST(SimulationStepAllocation, Rk4ControlEveryFifthStep) {
 
 TEST(SimulationStepAllocation, Dopri5ControlEveryFifthStep) {
   expect_steps_do_not_allocate(smc::IntegratorKind::kDopri5, 5);
+}
+
+// A run beyond the step or memory limit is refused at once, before any large buffer exists.
+TEST(SimulationResourceLimits, HugeRunsAreRefusedFastWithoutLargeAllocations) {
+  struct Huge {
+    double t_final, dt;
+    int output_every;
+    const char* expected;
+  };
+  for (const Huge& h : {Huge{1e9, 1e-9, 1, "max_steps"}, Huge{15.0, 1e-7, 1, "max_steps"},
+                        Huge{1e4, 1e-3, 1, "max_memory_mb"}}) {
+    SCOPED_TRACE(h.expected);
+    smc::SimulationOptions options;
+    options.t_final = h.t_final;
+    options.dt = h.dt;
+    options.output_every = h.output_every;
+    options.max_memory_mb = 64.0;
+    const std::unique_ptr<smc::Controller> controller = cases().front().make();
+    t_largest = 0;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      smc::Simulation sim(plant(), *controller, {}, options);
+      ADD_FAILURE() << "not refused";
+    } catch (const smc::InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find(h.expected), std::string::npos) << e.what();
+    }
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(100));
+    EXPECT_LT(t_largest, std::size_t{1} << 20) << "a request of " << t_largest << " bytes";
+  }
+  // The log's share follows output_every: logging every 1000th of 1e7 steps saves (almost) the
+  // whole log of 1e7 rows of 6 columns (t, 2 states, 1 input, s, actual input).
+  smc::SimulationOptions fits;
+  fits.t_final = 1e4;
+  fits.dt = 1e-3;
+  fits.output_every = 1000;
+  const double thinned = smc::simulation_memory_bytes(fits, 2, 1, 1, 0);
+  fits.output_every = 1;
+  const double full = smc::simulation_memory_bytes(fits, 2, 1, 1, 0);
+  EXPECT_GE(full - thinned, 0.999 * 1e7 * 6 * 8);
+  EXPECT_LE(full - thinned, 1e7 * 6 * 8);
 }
 
 }  // namespace

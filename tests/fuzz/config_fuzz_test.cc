@@ -61,8 +61,9 @@ std::vector<Seed> corpus() {
       {"rho_overflow", "[reaching]\nlaw = \"unit_vector\"\nlambda = [-3.0, -3.0]\nrho = 1e308\n"},
       {"delta_tiny", "[smoothing]\nkind = \"unit_vector_delta\"\ndelta = 1e-308\n"},
       {"st_overflow", "[reaching]\nlaw = \"super_twisting\"\nk1 = 1e308\nk2 = 1e308\n"},
-      {"lambda_huge", "[reaching]\nlaw = \"unit_vector\"\nlambda = [[-1.0, 1e300], [0.0, -1.0]]\n"
-                      "rho = 10.0\n"},
+      {"lambda_huge",
+       "[reaching]\nlaw = \"unit_vector\"\nlambda = [[-1.0, 1e300], [0.0, -1.0]]\n"
+       "rho = 10.0\n"},
       {"q_huge", "[reaching]\nlaw = \"exponential\"\nk = 1.0\nq = 1e308\n"},
       {"w_max_huge", "[uncertainty]\nw_max = 1e308\n"},
       {"Q_tiny", "[surface]\ndesigner = \"lqr\"\nQ = 1e-300\n"},
@@ -89,17 +90,29 @@ std::vector<Seed> corpus() {
 
 const std::vector<std::string>& hostile_numbers() {
   static const std::vector<std::string> v = {
-      "0",       "-0.0",  "1e308", "-1e308", "1e-308", "nan",  "inf",    "-inf", "-1",
-      "1e15",    "1e16",  "3.5",   "2",      "1e-12",  "1e9",  "-1e-9",  "0.001",
-      "99999999999999999999", "[]", "[[]]", "[1.0, [2.0]]", "\"x\"", "true", "{}"};
+      "0",   "-0.0",  "1e308",        "-1e308", "1e-308", "nan",
+      "inf", "-inf",  "-1",           "1e15",   "1e16",   "3.5",
+      "2",   "1e-12", "1e9",          "-1e-9",  "0.001",  "99999999999999999999",
+      "[]",  "[[]]",  "[1.0, [2.0]]", "\"x\"",  "true",   "{}"};
   return v;
 }
 
 const std::vector<std::string>& hostile_strings() {
-  static const std::vector<std::string> v = {
-      "\"\"", "\"x\\n#\"", "\"../../etc/passwd\"", "\"/dev/zero\"", "\"@x $y `z`\"",
-      "\"" + std::string(3000, 'a') + "\"", "\"identity\"", "\"rk4\"", "\"dopri5\"",
-      "\"super_twisting\"", "\"tanh\"", "\"none\"", "\"error\"", "\"fixed\"", "\"table\""};
+  static const std::vector<std::string> v = {"\"\"",
+                                             "\"x\\n#\"",
+                                             "\"../../etc/passwd\"",
+                                             "\"/dev/zero\"",
+                                             "\"@x $y `z`\"",
+                                             "\"" + std::string(3000, 'a') + "\"",
+                                             "\"identity\"",
+                                             "\"rk4\"",
+                                             "\"dopri5\"",
+                                             "\"super_twisting\"",
+                                             "\"tanh\"",
+                                             "\"none\"",
+                                             "\"error\"",
+                                             "\"fixed\"",
+                                             "\"table\""};
   return v;
 }
 
@@ -176,10 +189,28 @@ class Mutator {
       case 5:  // Truncate.
         return text.substr(0, pick(text.size()));
       default: {  // Add a key to a random section.
-        static const char* keys[] = {"rho", "delta", "k", "q", "k1", "k2", "alpha", "lambda",
-                                     "t_final", "dt", "output_every", "control_period",
-                                     "integrator", "value", "start", "initial_state",
-                                     "nonlinear_on", "kind", "Q", "diag", "poles", "w_max"};
+        static const char* keys[] = {"rho",
+                                     "delta",
+                                     "k",
+                                     "q",
+                                     "k1",
+                                     "k2",
+                                     "alpha",
+                                     "lambda",
+                                     "t_final",
+                                     "dt",
+                                     "output_every",
+                                     "control_period",
+                                     "integrator",
+                                     "value",
+                                     "start",
+                                     "initial_state",
+                                     "nonlinear_on",
+                                     "kind",
+                                     "Q",
+                                     "diag",
+                                     "poles",
+                                     "w_max"};
         const std::size_t to = text.find('\n', pick(text.size()));
         const auto& n = hostile_numbers();
         const std::string line =
@@ -219,8 +250,8 @@ unsigned env_unsigned(const char* name, unsigned fallback) {
 TEST(ConfigFuzz, MutatedConfigurationsFailCleanlyOrFlyFinite) {
   const unsigned seed = env_unsigned("SMC_FUZZ_SEED", std::random_device{}());
   const unsigned seconds = env_unsigned("SMC_FUZZ_SECONDS", 20);
-  std::cout << "config fuzz: seed " << seed << " (SMC_FUZZ_SEED=" << seed
-            << " replays it), " << seconds << " s" << std::endl;
+  std::cout << "config fuzz: seed " << seed << " (SMC_FUZZ_SEED=" << seed << " replays it), "
+            << seconds << " s" << std::endl;
   PluginSearchPath path;
   path.folders = {SMC_REAL_PLUGIN_DIR};
   const std::vector<Seed> seeds = corpus();
@@ -251,13 +282,15 @@ TEST(ConfigFuzz, MutatedConfigurationsFailCleanlyOrFlyFinite) {
       std::string where;
       const nlohmann::json metrics = compose::metrics_json(result.metrics);
       EXPECT_TRUE(all_finite(metrics, where))
-          << source << ": metric " << where << " is not finite\n" << text;
+          << source << ": metric " << where << " is not finite\n"
+          << text;
       (void)compose::summary_json(job, result);
     } catch (const ConfigError& e) {
       ++refused;
       const std::string what = e.what();
       EXPECT_TRUE(what.rfind(source, 0) == 0 || what.rfind("--set ", 0) == 0)
-          << "a configuration error without its location: " << what << "\n" << text;
+          << "a configuration error without its location: " << what << "\n"
+          << text;
     } catch (const Error& e) {
       ++refused;
       EXPECT_GT(std::string(e.what()).size(), 10u) << text;

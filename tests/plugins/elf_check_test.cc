@@ -39,7 +39,8 @@ fs::path write_bytes(const TempDir& dir, const std::string& name,
                      const std::vector<unsigned char>& bytes) {
   const fs::path file = dir.path() / name;
   std::ofstream(file, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
   return file;
 }
 

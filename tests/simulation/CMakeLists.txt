@@ -3,6 +3,7 @@ smc_add_test(smc_simulation_tests
   SOURCES
     aircraft_cases_test.cc
     composition_test.cc
+    gnuplot_test.cc
     pendulum_test.cc
   LIBS smc::compose)
 add_dependencies(smc_simulation_tests aircraft_longitudinal linear inverted_pendulum)

@@ -51,6 +51,7 @@ inline std::string read_file(const std::filesystem::path& file) {
   return s.str();
 }
 
+#ifdef SMC_EXE
 // Runs `SMC_EXE args` through the shell with SMC_PLUGIN_PATH cleared; `args` is shell text.
 inline CommandResult run_smc(const std::string& args, const std::string& env = "") {
   TempDir tmp;
@@ -68,5 +69,6 @@ inline CommandResult run_smc(const std::string& args, const std::string& env = "
   result.err = read_file(err_file);
   return result;
 }
+#endif  // SMC_EXE
 
 }  // namespace smc::test

@@ -65,9 +65,9 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
   }
   const double steps = o.t_final / o.dt;
   if (steps > o.max_steps * (1.0 + 1e-9)) {
-    throw InvalidArgument("simulation.t_final is " + number(steps) + " steps of dt = " +
-                          number(o.dt) + ", more than simulation.max_steps = " +
-                          number(o.max_steps) +
+    throw InvalidArgument("simulation.t_final is " + number(steps) +
+                          " steps of dt = " + number(o.dt) +
+                          ", more than simulation.max_steps = " + number(o.max_steps) +
                           "; use a larger dt or a shorter t_final, or raise simulation.max_steps");
   }
   if (multiple_of(o.t_final, o.dt) < 0) {
@@ -237,8 +237,8 @@ struct Simulation::State {
   std::string unbounded_signal() const {
     const auto describe = [&](const std::string& what, double v) {
       return what + (std::isfinite(v) ? " reached " + number(v) : " became non-finite") +
-             " at t = " + number(time(k)) + (std::isfinite(v) ? " (beyond +-" +
-                                             number(kSignalLimit) + ")" : std::string());
+             " at t = " + number(time(k)) +
+             (std::isfinite(v) ? " (beyond +-" + number(kSignalLimit) + ")" : std::string());
     };
     for (Eigen::Index j = 0; j < m; ++j) {
       if (!(std::abs(u(j)) <= kSignalLimit)) {
