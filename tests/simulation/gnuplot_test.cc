@@ -84,9 +84,8 @@ TEST(GnuplotString, GnuplotReadsBackExactlyTheTextAndRunsNothing) {
   for (std::size_t i = 0; i < texts.size(); ++i) {
     const std::string script = "print_" + std::to_string(i) + ".gp";
     const std::string out = "out_" + std::to_string(i) + ".txt";
-    std::ofstream(dir.path() / script)
-        << "set print " << gnuplot_string(out) << "\nprint " << gnuplot_string(texts[i])
-        << "\nset print\n";
+    std::ofstream(dir.path() / script) << "set print " << gnuplot_string(out) << "\nprint "
+                                       << gnuplot_string(texts[i]) << "\nset print\n";
     jobs.push_back({script, out});
   }
   const auto outcomes = compose::run_gnuplot(gnuplot, dir.path(), jobs, std::chrono::seconds(60));
@@ -108,9 +107,9 @@ TEST(RunGnuplot, FailuresAndHangsAreReportedNotThrown) {
   test::TempDir dir;
   std::ofstream(dir.path() / "bad.gp") << "plot 'no_such_file.csv' using 1:2\n";
   std::ofstream(dir.path() / "hang.gp") << "pause 30\n";
-  const auto outcomes = compose::run_gnuplot(
-      gnuplot, dir.path(), {{"bad.gp", "bad.png"}, {"hang.gp", "hang.png"}},
-      std::chrono::milliseconds(1500));
+  const auto outcomes =
+      compose::run_gnuplot(gnuplot, dir.path(), {{"bad.gp", "bad.png"}, {"hang.gp", "hang.png"}},
+                           std::chrono::milliseconds(1500));
   EXPECT_FALSE(outcomes[0].ok);
   EXPECT_NE(outcomes[0].message.find("no_such_file"), std::string::npos) << outcomes[0].message;
   EXPECT_FALSE(outcomes[1].ok);
