@@ -26,7 +26,8 @@ add_library(smc_linalg STATIC
   src/linalg/regular_form.cc
   src/linalg/schur.cc
   src/linalg/schur_reorder.cc
-  src/linalg/small_dense.cc)
+  src/linalg/small_dense.cc
+  src/linalg/svd.cc)
 add_library(smc::linalg ALIAS smc_linalg)
 target_include_directories(smc_linalg PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

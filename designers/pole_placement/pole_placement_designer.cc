@@ -2,7 +2,7 @@
 #include <smc/error.h>
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/place.h>
-#include <Eigen/SVD>
+#include <smc/linalg/svd.h>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -125,11 +125,10 @@ Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
     placed = linalg::place(rf.A11, rf.A12, poles_);
     K = placed.K;
   } else {
-    const Eigen::BDCSVD<Eigen::MatrixXd> svd(rf.A12, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::MatrixXd A12q =
-        svd.matrixU().leftCols(q) * svd.singularValues().head(q).asDiagonal();
+    const linalg::Svd d = linalg::svd(rf.A12);
+    const Eigen::MatrixXd A12q = d.U.leftCols(q) * d.S.head(q).asDiagonal();
     placed = linalg::place(rf.A11, A12q, poles_);
-    K = svd.matrixV().leftCols(q) * placed.K;
+    K = d.V.leftCols(q) * placed.K;
   }
 
   Surface surface = make_surface(name(), rf, K);

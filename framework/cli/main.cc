@@ -165,7 +165,7 @@ int run_check(const std::vector<std::string>& refs, bool json) {
   for (const std::string& ref : refs) {
     PlantCheckReport report;
     try {
-      report = check_plugin(resolve_plugin(ref, path));
+      report = check_plugin_isolated(resolve_plugin(ref, path));
     } catch (const PluginError& e) {
       report.path = ref;
       report.items.push_back({PlantCheckItem::Level::kFailure, "load", e.what()});

@@ -1,8 +1,8 @@
 #include <smc/error.h>
 #include <smc/format.h>
 #include <smc/linalg/pinv.h>
+#include <smc/linalg/svd.h>
 #include <smc/uncertainty.h>
-#include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
 
@@ -12,7 +12,7 @@ namespace {
 
 double norm2(const Eigen::MatrixXd& M) {
   if (M.size() == 0) return 0.0;
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues()(0);
+  return linalg::singular_values(M)(0);
 }
 
 std::string describe(const char* name, const MatchedSplit& s) {

@@ -1,4 +1,5 @@
 #include <smc/error.h>
+#include <smc/isolated.h>
 #include <smc/linearize.h>
 #include <smc/plant_check.h>
 #include <smc/plugin_loader.h>
@@ -244,6 +245,75 @@ PlantCheckReport check_plugin(const std::filesystem::path& library, const Parame
   PlantCheckReport plant = check_plant(*loaded.plant);
   report.plant = plant.plant;
   report.items.insert(report.items.end(), plant.items.begin(), plant.items.end());
+  return report;
+}
+
+namespace {
+
+// One line per field; backslash, newline and tab escaped.
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '\\')
+      out += "\\\\";
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else
+      out += c;
+  }
+  return out;
+}
+
+std::string unescaped(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\\' || i + 1 == text.size()) {
+      out += text[i];
+      continue;
+    }
+    const char c = text[++i];
+    out += c == 'n' ? '\n' : (c == 't' ? '\t' : c);
+  }
+  return out;
+}
+
+}  // namespace
+
+PlantCheckReport check_plugin_isolated(const std::filesystem::path& library,
+                                       const ParameterSet& params) {
+  const IsolatedResult r = run_isolated([&] {
+    const PlantCheckReport report = check_plugin(library, params);
+    std::string text = escaped(report.plant) + "\n";
+    for (const auto& item : report.items) {
+      text += std::to_string(static_cast<int>(item.level)) + "\t" + escaped(item.check) + "\t" +
+              escaped(item.detail) + "\n";
+    }
+    return text;
+  });
+  PlantCheckReport report;
+  report.path = library;
+  if (!r.completed || r.threw) {
+    report.items.push_back(
+        {Level::kFailure, "load",
+         "the library " + (r.completed ? "threw: " + r.output : r.failure) +
+             " while it was loaded and checked in a child process; fix its static "
+             "initializers, factory and derivatives (smc itself was not affected)"});
+    return report;
+  }
+  std::istringstream lines(r.output);
+  std::string line;
+  std::getline(lines, line);
+  report.plant = unescaped(line);
+  while (std::getline(lines, line)) {
+    const std::size_t a = line.find('\t');
+    const std::size_t b = line.find('\t', a + 1);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    report.items.push_back({static_cast<Level>(std::stoi(line.substr(0, a))),
+                            unescaped(line.substr(a + 1, b - a - 1)),
+                            unescaped(line.substr(b + 1))});
+  }
   return report;
 }
 

@@ -13,6 +13,7 @@
 
 #include <smc/elf_check.h>
 #include <smc/error.h>
+#include <smc/isolated.h>
 #include <smc/nearest.h>
 #include <smc/plugin_api.h>
 #include <boost/dll/runtime_symbol_info.hpp>
@@ -421,21 +422,40 @@ LoadedPlant load_plant(const std::string& reference, const ParameterSet& params,
 std::vector<PluginListing> list_plugins(const PluginSearchPath& path) {
   std::vector<PluginListing> listings;
   std::set<std::string> seen;
+  // Loads a library and reads its unconfigured metadata; throws on any failure.
+  const auto describe = [](PluginListing& entry) {
+    entry.path = canonical_or_throw(entry.path);
+    const std::shared_ptr<Library> handle = open_library(entry.path);
+    check_abi(*handle, entry.path);
+    const std::shared_ptr<Plant> plant = create_plant(handle, entry.path);
+    PlantInfo info = checked_info(*plant, entry.path, "before configuration");
+    entry.version = info.version;
+    if (!info.state_names.empty()) entry.states = static_cast<long>(info.state_names.size());
+    if (!info.input_names.empty()) entry.inputs = static_cast<long>(info.input_names.size());
+    entry.info = std::move(info);
+  };
   for (const auto& folder : path.folders) {
     for (const auto& file : plugin_files(folder)) {
       if (!seen.insert(file.stem().string()).second) continue;
       PluginListing entry;
       entry.path = file;
+      // First in a child process: a library that crashes or hangs when loaded is listed as
+      // broken, and the listing goes on.
+      const IsolatedResult probe = run_isolated([&] {
+        PluginListing trial;
+        trial.path = file;
+        describe(trial);
+        return std::string();
+      });
+      if (!probe.completed) {
+        entry.error = quoted(file.filename()) + " " + probe.failure +
+                      " while it was loaded in a child process; fix its static initializers "
+                      "and factory (smc itself was not affected)";
+        listings.push_back(std::move(entry));
+        continue;
+      }
       try {
-        entry.path = canonical_or_throw(file);
-        const std::shared_ptr<Library> handle = open_library(entry.path);
-        check_abi(*handle, entry.path);
-        const std::shared_ptr<Plant> plant = create_plant(handle, entry.path);
-        PlantInfo info = checked_info(*plant, entry.path, "before configuration");
-        entry.version = info.version;
-        if (!info.state_names.empty()) entry.states = static_cast<long>(info.state_names.size());
-        if (!info.input_names.empty()) entry.inputs = static_cast<long>(info.input_names.size());
-        entry.info = std::move(info);
+        describe(entry);
       } catch (const std::exception& e) {
         // Host-owned: every exception from plugin code was already copied into a PluginError.
         entry.error = e.what();

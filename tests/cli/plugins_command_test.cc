@@ -57,6 +57,35 @@ TEST(PluginsCommand, PluginPathFolderIsSearchedFirst) {
 namespace smc {
 namespace {
 
+// A library that aborts in a static initializer used to kill `smc plugins` (SIGABRT) before
+// anything was printed; now it is one broken entry, probed in a child process.
+TEST(PluginsCommand, AnAbortingLibraryDoesNotTakeTheListingDown) {
+  const std::string path = std::string("SMC_PLUGIN_PATH=") + SMC_CRASHING_PLUGIN_DIR;
+  const test::CommandResult r = test::run_smc("plugins --json", path);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  bool aborting = false;
+  bool aircraft = false;
+  for (const auto& p : j["plugins"]) {
+    const std::string file = p["path"].get<std::string>();
+    if (file.find("aborting_initializer.so") != std::string::npos) {
+      aborting = true;
+      EXPECT_THAT(p.dump(), HasSubstr("SIGABRT"));
+    }
+    if (p.value("name", "") == "aircraft_longitudinal") aircraft = true;
+  }
+  EXPECT_TRUE(aborting) << r.out;
+  EXPECT_TRUE(aircraft) << r.out;
+  const test::CommandResult table = test::run_smc("plugins", path);
+  EXPECT_EQ(table.exit_code, 0);
+  EXPECT_THAT(table.out, HasSubstr("SIGABRT"));
+  const test::CommandResult check = test::run_smc(
+      std::string("plugins --check ") + SMC_CRASHING_PLUGIN_DIR + "/aborting_initializer.so");
+  EXPECT_EQ(check.exit_code, 1);
+  EXPECT_THAT(check.out, HasSubstr("SIGABRT"));
+  EXPECT_THAT(check.out, HasSubstr("FAILED"));
+}
+
 TEST(Cli, VersionIsTheProjectVersion) {
   const test::CommandResult r = test::run_smc("--version");
   EXPECT_EQ(r.exit_code, 0);

@@ -10,6 +10,7 @@ smc_add_test(smc_linalg_tests
     linalg/regular_form_test.cc
     linalg/schur_reorder_test.cc
     linalg/schur_test.cc
+    linalg/svd_test.cc
   LIBS smc::linalg)
 
 smc_add_test(smc_framework_tests

@@ -39,6 +39,15 @@ add_custom_command(OUTPUT ${SMC_FIXTURE_PLUGIN_DIR}/truncated.so
 add_custom_target(smc_fixture_truncated DEPENDS ${SMC_FIXTURE_PLUGIN_DIR}/truncated.so)
 list(APPEND smc_fixture_targets smc_fixture_truncated)
 
+# A library that aborts while it is loaded, in its own folder: only the isolated listing and
+# check may touch it.
+set(SMC_CRASHING_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/crashing)
+smc_add_plant_plugin(smc_fixture_aborting_initializer fixtures/aborting_initializer.cc)
+set_target_properties(smc_fixture_aborting_initializer PROPERTIES
+  OUTPUT_NAME aborting_initializer
+  LIBRARY_OUTPUT_DIRECTORY ${SMC_CRASHING_PLUGIN_DIR})
+list(APPEND smc_fixture_targets smc_fixture_aborting_initializer)
+
 # A plant named "linear" in its own folder, to test that SMC_PLUGIN_PATH comes first.
 smc_add_plant_plugin(smc_fixture_shadow_linear fixtures/shadow_linear.cc)
 set_target_properties(smc_fixture_shadow_linear PROPERTIES
@@ -49,6 +58,7 @@ list(APPEND smc_fixture_targets smc_fixture_shadow_linear)
 smc_add_test(smc_plugin_tests
   SOURCES
     elf_check_test.cc
+    isolated_test.cc
     plugin_loader_test.cc
     aircraft_longitudinal_test.cc
     linear_test.cc
@@ -60,4 +70,5 @@ add_dependencies(smc_plugin_tests ${smc_fixture_targets} aircraft_longitudinal l
 target_compile_definitions(smc_plugin_tests PRIVATE
   SMC_FIXTURE_PLUGIN_DIR="${SMC_FIXTURE_PLUGIN_DIR}"
   SMC_SHADOW_PLUGIN_DIR="${SMC_SHADOW_PLUGIN_DIR}"
+  SMC_CRASHING_PLUGIN_DIR="${SMC_CRASHING_PLUGIN_DIR}"
   SMC_REAL_PLUGIN_DIR="${SMC_PLUGIN_OUTPUT_DIR}")

@@ -1,8 +1,8 @@
 #include <smc/error.h>
 #include <smc/format.h>
 #include <smc/linalg/ctrb.h>
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
+#include <smc/linalg/real_schur.h>
+#include <smc/linalg/svd.h>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -55,13 +55,13 @@ std::vector<Complex> uncontrollable_modes(const Eigen::MatrixXd& A, const Eigen:
 
   Eigen::MatrixXcd AB(n, n + m);
   AB << A.cast<Complex>(), B.cast<Complex>();
-  const double scale = Eigen::BDCSVD<Eigen::MatrixXd>(AB.real()).singularValues()(0);
+  const double scale = singular_values(Eigen::MatrixXd(AB.real()))(0);
   const double threshold = tol * scale;
   // Computed copies of one semisimple eigenvalue agree to roundoff; report such a mode once.
   const double same = 1e-8 * std::max(1.0, scale);
 
   // Eigenvalues of a real A come in exact conjugate pairs: test the upper one of each.
-  const Eigen::VectorXcd eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
+  const Eigen::VectorXcd eigenvalues = linalg::eigenvalues(A);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Complex lambda = eigenvalues(i);
     if (lambda.imag() < 0.0) continue;
@@ -70,11 +70,11 @@ std::vector<Complex> uncontrollable_modes(const Eigen::MatrixXd& A, const Eigen:
     if (lambda.imag() == 0.0) {
       Eigen::MatrixXd M = AB.real();
       M.leftCols(n).diagonal().array() -= lambda.real();
-      sigma_min = Eigen::BDCSVD<Eigen::MatrixXd>(M).singularValues()(n - 1);
+      sigma_min = singular_values(M)(n - 1);
     } else {
       Eigen::MatrixXcd M = AB;
       M.leftCols(n).diagonal().array() -= lambda;
-      sigma_min = Eigen::BDCSVD<Eigen::MatrixXcd>(M).singularValues()(n - 1);
+      sigma_min = singular_values(M)(n - 1);
     }
     if (sigma_min > threshold) continue;
     for (const Complex mode : {lambda, std::conj(lambda)}) {

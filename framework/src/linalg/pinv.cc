@@ -1,6 +1,6 @@
 #include <smc/error.h>
 #include <smc/linalg/pinv.h>
-#include <Eigen/SVD>
+#include <smc/linalg/svd.h>
 #include <algorithm>
 #include <limits>
 #include <string>
@@ -8,8 +8,6 @@
 namespace smc::linalg {
 
 namespace {
-
-using Svd = Eigen::BDCSVD<Eigen::MatrixXd>;
 
 void check_finite(const Eigen::MatrixXd& M, const char* caller) {
   if (!M.allFinite()) {
@@ -38,19 +36,16 @@ Eigen::Index count_above(const Eigen::VectorXd& sv, double tol) {
 Eigen::MatrixXd pinv(const Eigen::MatrixXd& M, double rtol) {
   check_finite(M, "pinv");
   if (M.size() == 0) return Eigen::MatrixXd::Zero(M.cols(), M.rows());
-  const Svd svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const Eigen::VectorXd& sv = svd.singularValues();
-  const Eigen::Index r = count_above(sv, threshold(M, sv, rtol));
+  const Svd d = svd(M);
+  const Eigen::Index r = count_above(d.S, threshold(M, d.S, rtol));
   // M⁺ = V_r Σ_r⁻¹ U_rᵀ.
-  return svd.matrixV().leftCols(r) * sv.head(r).cwiseInverse().asDiagonal() *
-         svd.matrixU().leftCols(r).transpose();
+  return d.V.leftCols(r) * d.S.head(r).cwiseInverse().asDiagonal() * d.U.leftCols(r).transpose();
 }
 
 Eigen::Index rank(const Eigen::MatrixXd& M, double rtol) {
   check_finite(M, "rank");
   if (M.size() == 0) return 0;
-  const Svd svd(M);
-  const Eigen::VectorXd& sv = svd.singularValues();
+  const Eigen::VectorXd sv = singular_values(M);
   return count_above(sv, threshold(M, sv, rtol));
 }
 

@@ -3,11 +3,11 @@
 #include <smc/linalg/ctrb.h>
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/place.h>
+#include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
-#include <Eigen/Eigenvalues>
+#include <smc/linalg/svd.h>
 #include <Eigen/LU>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -130,8 +130,7 @@ Eigen::VectorXcd best_real_direction(const Eigen::MatrixXcd& S, const Eigen::Vec
   const Eigen::VectorXcd g = S.adjoint() * y;
   Eigen::MatrixXd G(g.size(), 2);
   G << g.real(), g.imag();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(G, Eigen::ComputeThinU);
-  return S * svd.matrixU().col(0).cast<Complex>();
+  return S * svd(G).U.col(0).cast<Complex>();
 }
 
 // Deterministic, platform-independent uniform numbers in [−1, 1].
@@ -232,9 +231,9 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   Eigen::MatrixXd Br = B;
   Eigen::MatrixXd Vr;
   if (r < m) {
-    const Eigen::BDCSVD<Eigen::MatrixXd> svd(B, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    Br = svd.matrixU().leftCols(r) * svd.singularValues().head(r).asDiagonal();
-    Vr = svd.matrixV().leftCols(r);
+    const Svd d = svd(B);
+    Br = d.U.leftCols(r) * d.S.head(r).asDiagonal();
+    Vr = d.V.leftCols(r);
   }
 
   // B_r = [U0 U1] [Z; 0].
@@ -351,7 +350,7 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
     X = best_X;
   }
 
-  const Eigen::VectorXd sv = Eigen::BDCSVD<Eigen::MatrixXcd>(X).singularValues();
+  const Eigen::VectorXd sv = singular_values(X);
   result.eigenvector_condition = sv(0) / sv(n - 1);
   if (!(sv(n - 1) > 0.0) || !std::isfinite(result.eigenvector_condition)) {
     throw DesignError("place: no independent closed-loop eigenvectors exist for the poles " +
@@ -370,9 +369,13 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   result.max_pole_error = std::numeric_limits<double>::infinity();
   result.achieved_poles = Eigen::VectorXcd::Constant(n, std::numeric_limits<double>::quiet_NaN());
   if (closed.allFinite()) {
-    const Eigen::EigenSolver<Eigen::MatrixXd> eig(closed, false);
-    if (eig.info() == Eigen::Success) {
-      result.achieved_poles = match(lambda, eig.eigenvalues());
+    Eigen::VectorXcd achieved;
+    try {
+      achieved = linalg::eigenvalues(closed);
+    } catch (const InvalidArgument&) {  // The QR iteration did not converge: NaN poles.
+    }
+    if (achieved.size() == n && achieved.allFinite()) {
+      result.achieved_poles = match(lambda, achieved);
       result.max_pole_error = 0.0;
       for (Index i = 0; i < n; ++i) {
         result.max_pole_error =

@@ -1,7 +1,7 @@
 #include <smc/error.h>
 #include <smc/linalg/regular_form.h>
+#include <smc/linalg/svd.h>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 #include <limits>
 #include <sstream>
 
@@ -26,8 +26,7 @@ RegularForm regular_form(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, dou
                           ", n = " + std::to_string(n) +
                           "); with m >= n there is no sliding motion to design");
   }
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(B);
-  const Eigen::VectorXd sv = svd.singularValues();
+  const Eigen::VectorXd sv = singular_values(B);
   const double tol = rank_tol > 0
                          ? rank_tol
                          : 100.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon();

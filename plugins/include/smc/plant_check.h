@@ -41,6 +41,12 @@ PlantCheckReport check_plant(const Plant& plant);
 PlantCheckReport check_plugin(const std::filesystem::path& library,
                               const ParameterSet& params = {});
 
+/// check_plugin() in a child process (run_isolated): a library that crashes or hangs while it
+/// is loaded or checked is one failed item naming the signal (or the hang), and the caller
+/// lives on. Call it while the process has one thread.
+PlantCheckReport check_plugin_isolated(const std::filesystem::path& library,
+                                       const ParameterSet& params = {});
+
 /// The report as text: one line per item, "PASS", "WARN" or "FAIL", then the detail.
 std::string format_report(const PlantCheckReport& report);
 

@@ -62,7 +62,10 @@ struct PluginListing {
 };
 
 /// Every `*.so` in the search folders (first occurrence of a name wins), loaded and described.
-/// A broken library is listed with its error rather than thrown.
+/// A broken library is listed with its error rather than thrown. Each library is first loaded
+/// in a child process (run_isolated): one that crashes (e.g. abort() in a static initializer)
+/// or hangs is listed as broken with the signal's name, and the others are still listed.
+/// Call it while the process has one thread.
 std::vector<PluginListing> list_plugins(const PluginSearchPath& path);
 
 }  // namespace smc

@@ -92,7 +92,9 @@ void expect_placed(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   ASSERT_EQ(result.requested_poles.size(), n);
   ASSERT_EQ(result.achieved_poles.size(), n);
   EXPECT_LE(pole_error(result.requested_poles, poles), 1e-12);  // a permutation of the input
-  EXPECT_LE(pole_error(result.achieved_poles, eig), 1e-12);
+  // Two eigenvalue solvers (place's own and Eigen's here) agree to the eigenvalues'
+  // conditioning, which is what tol allows for.
+  EXPECT_LE(pole_error(result.achieved_poles, eig), std::max(1e-12, tol));
   for (Index i = 0; i < n; ++i) {
     EXPECT_LE(std::abs(result.achieved_poles(i) - result.requested_poles(i)),
               tol * std::max(1.0, std::abs(result.requested_poles(i))));
