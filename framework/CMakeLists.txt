@@ -27,7 +27,8 @@ add_library(smc_linalg STATIC
   src/linalg/schur.cc
   src/linalg/schur_reorder.cc
   src/linalg/small_dense.cc
-  src/linalg/svd.cc)
+  src/linalg/svd.cc
+  src/linalg/svd_complex.cc)
 add_library(smc::linalg ALIAS smc_linalg)
 target_include_directories(smc_linalg PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,43 +1,12 @@
-#include <smc/error.h>
 #include <smc/linalg/svd.h>
-#include <Eigen/QR>
-#include <Eigen/SVD>
+
+#include "svd_detail.h"
 
 namespace smc::linalg {
 
-namespace {
-
-// Eigen's JacobiSVD without its QR preconditioner instantiates about a tenth of what the
-// preconditioned JacobiSVD or BDCSVD do (a build-time choice); the reduction to a square
-// factor that the preconditioner would make is done here explicitly.
-template <typename Matrix>
-using SquareSvd = Eigen::JacobiSVD<Matrix, Eigen::NoQRPreconditioner>;
-
-template <typename Matrix>
-void check_finite(const Matrix& M, const char* caller) {
-  if (!M.allFinite()) {
-    throw InvalidArgument(std::string(caller) + ": the matrix has NaN or infinite entries");
-  }
-}
-
-// The square factor R (k×k) of M or Mᴴ with the same singular values.
-template <typename Matrix>
-Matrix square_factor(const Matrix& M) {
-  if (M.rows() == M.cols()) return M;
-  const Matrix tall = M.rows() > M.cols() ? M : Matrix(M.adjoint());
-  const Eigen::HouseholderQR<Matrix> qr(tall);
-  const Eigen::Index k = tall.cols();
-  return qr.matrixQR().topRows(k).template triangularView<Eigen::Upper>();
-}
-
-template <typename Matrix>
-Eigen::VectorXd values(const Matrix& M, const char* caller) {
-  check_finite(M, caller);
-  if (M.size() == 0) return Eigen::VectorXd();
-  return SquareSvd<Matrix>(square_factor(M)).singularValues();
-}
-
-}  // namespace
+using detail::check_finite;
+using detail::kJacobiUpTo;
+using detail::SquareSvd;
 
 Svd svd(const Eigen::MatrixXd& M) {
   check_finite(M, "svd");
@@ -49,6 +18,10 @@ Svd svd(const Eigen::MatrixXd& M) {
     out.U = Eigen::MatrixXd::Zero(r, 0);
     out.V = Eigen::MatrixXd::Zero(c, 0);
     return out;
+  }
+  if (k > kJacobiUpTo) {
+    const Eigen::BDCSVD<Eigen::MatrixXd> s(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    return {s.matrixU(), s.singularValues(), s.matrixV()};
   }
   if (r == c) {
     const SquareSvd<Eigen::MatrixXd> s(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -69,11 +42,7 @@ Svd svd(const Eigen::MatrixXd& M) {
 }
 
 Eigen::VectorXd singular_values(const Eigen::MatrixXd& M) {
-  return values(M, "singular_values");
-}
-
-Eigen::VectorXd singular_values(const Eigen::MatrixXcd& M) {
-  return values(M, "singular_values");
+  return detail::values(M, "singular_values");
 }
 
 }  // namespace smc::linalg

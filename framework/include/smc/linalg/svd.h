@@ -1,9 +1,10 @@
 #pragma once
 /// @file svd.h
-/// Singular value decomposition of small dense matrices: the one place that instantiates an
-/// Eigen SVD. One-sided Jacobi (Eigen's JacobiSVD, accurate to a few ε·σmax) on a square
-/// matrix: a tall or wide input is first reduced to its square triangular factor by a
-/// Householder QR, which keeps the singular values and rotates the singular vectors.
+/// Singular value decomposition of dense matrices: the one place that instantiates an Eigen
+/// SVD (they are the costliest templates to compile). A tall or wide input is first reduced to
+/// its square triangular factor by a Householder QR (same singular values); up to order 16 the
+/// factor goes to one-sided Jacobi, above it to divide and conquer. Both are backward stable:
+/// singular values accurate to a small multiple of ε·σmax.
 
 #include <Eigen/Core>
 
