@@ -3,12 +3,18 @@ include(GoogleTest)
 
 set(SMC_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+# Eigen's eigen- and singular-value solvers as independent references, compiled once for all
+# tests (support/reference.h).
+add_library(smc_test_reference STATIC support/reference.cc)
+target_include_directories(smc_test_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smc_test_reference PUBLIC Eigen3::Eigen PRIVATE smc_warnings)
+
 # smc_add_test(<name> SOURCES <src>... LIBS <lib>...)
 # One GoogleTest executable; every TEST becomes a CTest test.
 function(smc_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} smc_test_reference GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json smc_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE SMC_TEST_DATA_DIR="${SMC_TEST_DATA_DIR}")

@@ -6,8 +6,8 @@
 
 #include <support/json_matrix.h>
 #include <support/run_command.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -155,7 +155,7 @@ TEST(DesignCommand, UnmatchedUncertaintyIsReportedWithItsNorm) {
   // ΔA = 0.5 A_LO lives in the airframe rows, orthogonal to the range of B (actuator rows):
   // all of it is unmatched.
   const Eigen::MatrixXd A_LO = to_matrix(data["A"]).topLeftCorner(5, 5);
-  const double expected = 0.5 * Eigen::JacobiSVD<Eigen::MatrixXd>(A_LO).singularValues()(0);
+  const double expected = 0.5 * smc::test::ref::singular_values(A_LO)(0);
   EXPECT_NEAR(got["uncertainty"]["D"]["unmatched_norm"].get<double>(), expected, 1e-6 * expected);
   EXPECT_NEAR(got["uncertainty"]["D"]["relative_unmatched"].get<double>(), 1.0, 1e-9);
   const test::CommandResult human = run_smc("design '" + kExamples + "/example3_dA.toml'");
@@ -176,7 +176,7 @@ TEST(DesignCommand, MatchedUncertaintyGivesRhoBound) {
   EXPECT_TRUE(u["matched"].get<bool>());
   EXPECT_NEAR(u["D"]["norm"].get<double>(), 0.1, 1e-12);
   EXPECT_NEAR(u["E"]["norm"].get<double>(), 0.2, 1e-12);
-  const double nL = Eigen::JacobiSVD<Eigen::MatrixXd>(to_matrix(got["L"])).singularValues()(0);
+  const double nL = smc::test::ref::singular_values(to_matrix(got["L"]))(0);
   EXPECT_NEAR(u["rho_beta"].get<double>(), (0.1 + nL) / 0.8, 1e-9);
   EXPECT_NEAR(u["rho_beta_tight"].get<double>(), (0.1 + 0.2 * nL) / 0.8, 1e-9);
 }

@@ -21,7 +21,6 @@
 #include <support/expect.h>
 #include <support/json_matrix.h>
 #include <support/random.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -30,6 +29,7 @@
 #include <random>
 #include <string>
 #include <vector>
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -50,13 +50,11 @@ double diagnostic(const Surface& s, const std::string& name) {
 }
 
 double max_real(const Eigen::MatrixXd& M) {
-  return M.eigenvalues().real().maxCoeff();
+  return smc::test::ref::eigenvalues(M).real().maxCoeff();
 }
 
 double min_eig(const Eigen::MatrixXd& S) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (S + S.transpose()))
-      .eigenvalues()
-      .minCoeff();
+  return smc::test::ref::symmetric_eigenvalues(0.5 * (S + S.transpose())).minCoeff();
 }
 
 // Weights of the reduced problem in regular-form coordinates.
@@ -118,7 +116,7 @@ double check_design(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Ei
 
   // Sliding poles eig(A11 − A12 K) computed here: stable, and those reported.
   const Eigen::MatrixXd Lambda1 = rf.A11 - rf.A12 * s.K;
-  const Eigen::VectorXcd poles = Lambda1.eigenvalues();
+  const Eigen::VectorXcd poles = smc::test::ref::eigenvalues(Lambda1);
   EXPECT_LT(poles.real().maxCoeff(), 0.0);
   EXPECT_LE(multiset_distance(poles, s.sliding_poles), 1e-8 * (1.0 + Lambda1.norm()));
 
@@ -206,13 +204,13 @@ TEST(LqrDesigner, EdwardsSpurgeonPlants) {
     const Eigen::Index n = A.rows();
     // Stabilizability by the PBH rank test, computed here.
     bool stabilizable = true;
-    const Eigen::VectorXcd eig = A.eigenvalues();
+    const Eigen::VectorXcd eig = smc::test::ref::eigenvalues(A);
     for (Eigen::Index i = 0; i < n; ++i) {
       if (eig(i).real() < 0) continue;
       Eigen::MatrixXcd pbh(n, n + B.cols());
       pbh << A.cast<std::complex<double>>() - eig(i) * Eigen::MatrixXcd::Identity(n, n),
           B.cast<std::complex<double>>();
-      const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(pbh).singularValues();
+      const Eigen::VectorXd sv = smc::test::ref::singular_values(pbh);
       if (sv(n - 1) < 1e-10 * sv(0)) stabilizable = false;
     }
     if (!stabilizable) {

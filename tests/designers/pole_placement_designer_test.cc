@@ -8,7 +8,6 @@
 #include <support/expect.h>
 #include <support/poles.h>
 #include <support/random.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
 #include <complex>
@@ -18,6 +17,7 @@
 #include <random>
 #include <string>
 #include <vector>
+#include "support/reference.h"
 
 namespace {
 
@@ -67,7 +67,7 @@ void expect_surface(const RegularForm& rf, const Eigen::VectorXcd& poles, const 
   ASSERT_EQ(s.K.rows(), m);
   ASSERT_EQ(s.K.cols(), n - m);
   const Eigen::MatrixXd closed = rf.A11 - rf.A12 * s.K;
-  EXPECT_LE(pole_error(poles, Eigen::EigenSolver<Eigen::MatrixXd>(closed).eigenvalues()), 1e-8);
+  EXPECT_LE(pole_error(poles, smc::test::ref::eigenvalues(closed)), 1e-8);
   EXPECT_LE(pole_error(poles, s.sliding_poles), 1e-8);
   Eigen::MatrixXd KI(m, n);
   KI << s.K, Eigen::MatrixXd::Identity(m, m);

@@ -7,7 +7,7 @@
 #include <smc/designers/lqr.h>
 #include <smc/linalg/schur.h>
 #include <support/json_matrix.h>
-#include <Eigen/Eigenvalues>
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -97,9 +97,8 @@ TEST_P(AircraftReference, RiccatiSolutionMatchesReference) {
   const Design d = run();
   // P of the reduced problem is sign-dependent through T; its eigenvalues are not.
   const Eigen::MatrixXd ref = to_matrix(example()["riccati_P"]);
-  const Eigen::VectorXd ours_eig =
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(d.surface.riccati_P).eigenvalues();
-  const Eigen::VectorXd ref_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ref).eigenvalues();
+  const Eigen::VectorXd ours_eig = smc::test::ref::symmetric_eigenvalues(d.surface.riccati_P);
+  const Eigen::VectorXd ref_eig = smc::test::ref::symmetric_eigenvalues(ref);
   EXPECT_LT(rel_error(ours_eig, ref_eig), kTol);
   double residual = 1.0;
   for (const auto& [name, value] : d.surface.diagnostics) {

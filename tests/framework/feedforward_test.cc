@@ -10,7 +10,6 @@
 #include <smc/linalg/care.h>
 #include <support/json_matrix.h>
 #include <support/random.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -18,6 +17,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -46,7 +46,7 @@ void check_closed_loop_tracking(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   ASSERT_EQ(ff.F.rows(), m);
   ASSERT_EQ(ff.F.cols(), p);
   const Eigen::MatrixXd Acl = A + B * L;
-  ASSERT_LT(Acl.eigenvalues().real().maxCoeff(), 0.0);
+  ASSERT_LT(smc::test::ref::eigenvalues(Acl).real().maxCoeff(), 0.0);
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd r = randn(gen, p, 1);
     const Eigen::VectorXd x_ss = -Acl.fullPivLu().solve(B * ff.F * r);

@@ -12,6 +12,7 @@
 #include <Eigen/Eigenvalues>
 #include <limits>
 #include <random>
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -51,8 +52,7 @@ TEST(MakeSurface, GainsAndSlidingPoles) {
     KI << c.K, Eigen::MatrixXd::Identity(m, m);
     EXPECT_LE((s.G - KI * c.rf.T).norm(), 10 * n * kEps * KI.norm());
     const Eigen::MatrixXd Lambda1 = c.rf.A11 - c.rf.A12 * c.K;
-    const Eigen::VectorXcd reference =
-        Eigen::EigenSolver<Eigen::MatrixXd>(Lambda1, false).eigenvalues();
+    const Eigen::VectorXcd reference = smc::test::ref::eigenvalues(Lambda1);
     EXPECT_LE(pole_error(reference, s.sliding_poles), 1e-10 * (1.0 + Lambda1.norm()));
     expect_sorted(s.sliding_poles);
   }

@@ -9,12 +9,12 @@
 #include <smc/uncertainty.h>
 #include <support/expect.h>
 #include <support/random.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -26,8 +26,7 @@ using smc::test::randn;
 double norm2(const Eigen::MatrixXd& M) {
   if (M.size() == 0) return 0.0;
   const Eigen::MatrixXd G = M.transpose() * M;
-  return std::sqrt(
-      std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues()(G.rows() - 1)));
+  return std::sqrt(std::max(0.0, smc::test::ref::symmetric_eigenvalues(G)(G.rows() - 1)));
 }
 
 // Orthogonal projector onto the complement of range B.

@@ -14,7 +14,6 @@
 #include <smc/unit_vector_law.h>
 #include <support/expect.h>
 #include <support/random.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
@@ -23,6 +22,7 @@
 #include <random>
 #include <string>
 #include <vector>
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -71,7 +71,7 @@ Eigen::MatrixXd surface_G(const linalg::RegularForm& rf, const Eigen::MatrixXd& 
 // Random m×m Hurwitz matrix, not diagonal, not normal.
 Eigen::MatrixXd random_hurwitz(std::mt19937& gen, int m) {
   Eigen::MatrixXd L = randn(gen, m, m);
-  const double shift = L.eigenvalues().real().maxCoeff() + 0.5;
+  const double shift = smc::test::ref::eigenvalues(L).real().maxCoeff() + 0.5;
   return L - shift * Eigen::MatrixXd::Identity(m, m);
 }
 
@@ -89,7 +89,7 @@ double multiset_distance(std::vector<std::complex<double>> a, std::vector<std::c
 }
 
 std::vector<std::complex<double>> eig(const Eigen::MatrixXd& M) {
-  const Eigen::VectorXcd e = M.eigenvalues();
+  const Eigen::VectorXcd e = smc::test::ref::eigenvalues(M);
   return std::vector<std::complex<double>>(e.data(), e.data() + e.size());
 }
 
@@ -141,7 +141,7 @@ void check_law(const Built& b, const Eigen::MatrixXd& Lambda3_star, Worst& worst
   EXPECT_LE(lres, kC * nd * kEps);
   worst.lyapunov = std::max(worst.lyapunov, lres / (nd * kEps));
   EXPECT_LE((g.P1 - g.P1.transpose()).norm(), nd * kEps * g.P1.norm());
-  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(g.P1).eigenvalues().minCoeff(), 0.0);
+  EXPECT_GT(smc::test::ref::symmetric_eigenvalues(g.P1).minCoeff(), 0.0);
   EXPECT_LE(g.lyapunov_residual, kC * nd * kEps);
 
   // Documented intermediate quantities.

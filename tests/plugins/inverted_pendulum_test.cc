@@ -3,7 +3,6 @@
 // the plugin's code or earlier output.
 #include <gtest/gtest.h>
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -12,6 +11,7 @@
 #include <smc/plugin_loader.h>
 
 #include "plugins/plugin_test_util.h"
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -194,14 +194,13 @@ TEST(InvertedPendulumTest, LinearModelFollowsTheParameters) {
 
 TEST(InvertedPendulumTest, UprightIsUnstableAndHangingIsStable) {
   const LoadedPlant loaded = load();
-  const Eigen::VectorXcd upright =
-      Eigen::EigenSolver<Eigen::MatrixXd>(loaded.plant->linear_model().A).eigenvalues();
+  const Eigen::VectorXcd upright = smc::test::ref::eigenvalues(loaded.plant->linear_model().A);
   EXPECT_GT(upright.real().maxCoeff(), 1.0);  // The pole falls over.
 
   const Eigen::VectorXd hanging = state(0.0, 0.0, kPi, 0.0);
   EXPECT_LT(derivatives(*loaded.plant, hanging, 0.0).cwiseAbs().maxCoeff(), 1e-14);
   const LinearModel model = linearize(*loaded.plant, hanging, Eigen::VectorXd::Zero(1));
-  const Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(model.A).eigenvalues();
+  const Eigen::VectorXcd eig = smc::test::ref::eigenvalues(model.A);
   EXPECT_LE(eig.real().maxCoeff(), 1e-9) << eig.transpose();
   // The pole swings about the bottom: a lightly damped oscillatory pair.
   EXPECT_GT(eig.imag().maxCoeff(), 1.0) << eig.transpose();

@@ -35,11 +35,13 @@ TEST(RunIsolated, ReportsAnExceptionASignalAndAHang) {
   const IsolatedResult aborted = run_isolated([]() -> std::string { std::abort(); });
   EXPECT_FALSE(aborted.completed);
   EXPECT_NE(aborted.failure.find("SIGABRT"), std::string::npos) << aborted.failure;
-  const IsolatedResult segv = run_isolated([]() -> std::string {
-    std::raise(SIGSEGV);
+  // SIGTERM, not SIGSEGV: a sanitizer build turns a segmentation fault into its report and
+  // an abort.
+  const IsolatedResult term = run_isolated([]() -> std::string {
+    std::raise(SIGTERM);
     return "";
   });
-  EXPECT_NE(segv.failure.find("SIGSEGV"), std::string::npos) << segv.failure;
+  EXPECT_NE(term.failure.find("SIGTERM"), std::string::npos) << term.failure;
   const IsolatedResult hang = run_isolated(
       []() -> std::string {
         std::this_thread::sleep_for(std::chrono::seconds(30));

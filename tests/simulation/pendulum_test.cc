@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <smc/linearize.h>
-#include <Eigen/Eigenvalues>
 #include <cmath>
 
 #include "sim_test_util.h"
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -36,7 +36,7 @@ TEST(Pendulum, TheDesignModelIsTheLinearizationAboutUpright) {
       linearize(*job.plant.plant, Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(1));
   EXPECT_LT((job.design->design.model.A - direct.A).norm(), 1e-12);
   // Upright is unstable in open loop: one eigenvalue in the right half plane.
-  EXPECT_GT(direct.A.eigenvalues().real().maxCoeff(), 1.0);
+  EXPECT_GT(smc::test::ref::eigenvalues(direct.A).real().maxCoeff(), 1.0);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include "support/reference.h"
 
 namespace smc::linalg {
 namespace {
@@ -55,8 +56,8 @@ void check_balanced(const Eigen::MatrixXd& M) {
   EXPECT_LE(worst_imbalance(B), 4.0);
   // Same eigenvalues; those of the unbalanced M carry errors of order ε ‖M‖ (times their
   // condition numbers), hence the tolerance.
-  const Eigen::VectorXcd before = Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
-  const Eigen::VectorXcd after = Eigen::EigenSolver<Eigen::MatrixXd>(B, false).eigenvalues();
+  const Eigen::VectorXcd before = smc::test::ref::eigenvalues(M);
+  const Eigen::VectorXcd after = smc::test::ref::eigenvalues(B);
   EXPECT_LE(eigenvalue_distance(before, after), 1e-10 * std::max(1.0, M.norm()));
 }
 

@@ -20,13 +20,13 @@
 #include <support/random.h>
 #include <support/schur_checks.h>
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
+#include "support/reference.h"
 
 namespace smc::linalg {
 namespace {
@@ -74,14 +74,14 @@ double check_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const 
   EXPECT_NEAR(care_residual(A, B, Q, R, sol.X), res, 10.0 * nd * kEps);
   // Symmetric and positive semidefinite.
   EXPECT_LE((sol.X - sol.X.transpose()).norm(), nd * kEps * sol.X.norm());
-  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sol.X).eigenvalues();
+  const Eigen::VectorXd ev = smc::test::ref::symmetric_eigenvalues(sol.X);
   EXPECT_GE(ev.minCoeff(), -100.0 * nd * kEps * sol.X.norm());
   // K = R⁻¹ Bᵀ X.
   EXPECT_LE((R * sol.K - B.transpose() * sol.X).norm(),
             100.0 * nd * kEps * (R.norm() * sol.K.norm() + B.norm() * sol.X.norm()));
   // A − B K Hurwitz (eigenvalues computed here, independently of closed_loop_poles).
   const Eigen::MatrixXd closed = A - B * sol.K;
-  const Eigen::VectorXcd poles = closed.eigenvalues();
+  const Eigen::VectorXcd poles = smc::test::ref::eigenvalues(closed);
   EXPECT_LT(max_real(poles), 0.0);
   EXPECT_EQ(sol.closed_loop_poles.size(), n);
   EXPECT_NEAR(max_real(sol.closed_loop_poles), max_real(poles),
@@ -133,12 +133,12 @@ TEST_P(CareRandom, StabilizingSolutionWithSmallResidual) {
   const RandomCase c = GetParam();
   const System s = random_system(c.n, c.m, c.q_definite, c.shift, c.seed);
   const double nd = static_cast<double>(c.n);
-  ASSERT_GT(max_real(s.A.eigenvalues()), 0.0) << "the case should have an unstable mode";
+  ASSERT_GT(max_real(smc::test::ref::eigenvalues(s.A)), 0.0)
+      << "the case should have an unstable mode";
   if (c.q_definite) {
-    ASSERT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s.Q).eigenvalues().minCoeff(), 0.0);
+    ASSERT_GT(smc::test::ref::symmetric_eigenvalues(s.Q).minCoeff(), 0.0);
   } else {
-    ASSERT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s.Q).eigenvalues().minCoeff(),
-              1e-10 * s.Q.norm())
+    ASSERT_LT(smc::test::ref::symmetric_eigenvalues(s.Q).minCoeff(), 1e-10 * s.Q.norm())
         << "the case should have a singular Q";
   }
 
@@ -148,8 +148,7 @@ TEST_P(CareRandom, StabilizingSolutionWithSmallResidual) {
   EXPECT_LE(refined.newton_steps, CareOptions{}.max_newton_steps);
   if (c.q_definite) {
     // Q ≻ 0 makes X ≻ 0.
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(refined.X).eigenvalues().minCoeff(),
-              0.0);
+    EXPECT_GT(smc::test::ref::symmetric_eigenvalues(refined.X).minCoeff(), 0.0);
   }
 
   const CareSolution plain = care(s.A, s.B, s.Q, s.R);
@@ -268,13 +267,13 @@ TEST(Care, EdwardsSpurgeonPlantsWithIdentityWeights) {
     const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(m, m);
     // Stabilizability by the PBH rank test, computed here.
     bool stabilizable = true;
-    const Eigen::VectorXcd eig = A.eigenvalues();
+    const Eigen::VectorXcd eig = smc::test::ref::eigenvalues(A);
     for (Eigen::Index i = 0; i < n; ++i) {
       if (eig(i).real() < 0) continue;
       Eigen::MatrixXcd pbh(n, n + m);
       pbh << A.cast<std::complex<double>>() - eig(i) * Eigen::MatrixXcd::Identity(n, n),
           B.cast<std::complex<double>>();
-      const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(pbh).singularValues();
+      const Eigen::VectorXd sv = smc::test::ref::singular_values(pbh);
       if (sv(n - 1) < 1e-10 * sv(0)) stabilizable = false;
     }
     if (!stabilizable) {
@@ -292,7 +291,7 @@ TEST(Care, EdwardsSpurgeonPlantsWithIdentityWeights) {
     check_solution(A, B, Q, R, care(A, B, Q, R),
                    std::max(kDefaultTolerance, kResidualC * nd * kEps));
     // Q = I ≻ 0: X ≻ 0.
-    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(sol.X).eigenvalues().minCoeff(), 0.0);
+    EXPECT_GT(smc::test::ref::symmetric_eigenvalues(sol.X).minCoeff(), 0.0);
   }
   RecordProperty("worst_residual_over_n_eps", std::to_string(worst));
 }
@@ -364,7 +363,7 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
     // The closed loop S (A − B K) S⁻¹ in the well-scaled units, with Eigen's (unbalanced)
     // solver: Hurwitz, with the reported poles.
     const Eigen::MatrixXd closed = d.cwiseInverse().asDiagonal() * (A - B * sol.K) * d.asDiagonal();
-    const Eigen::VectorXcd poles = closed.eigenvalues();
+    const Eigen::VectorXcd poles = smc::test::ref::eigenvalues(closed);
     EXPECT_LT(max_real(poles), 0.0);
     EXPECT_LE(smc::test::eigenvalue_distance(poles, sol.closed_loop_poles), 1e-8 * closed.norm());
   }
@@ -386,7 +385,7 @@ TEST(Care, OptimalCostIsBelowThatOfAnotherStabilizingGain) {
   for (int trial = 0; trial < 20; ++trial) {
     const Eigen::MatrixXd Kp = sol.K + 0.3 * randn(gen, m, n);
     const Eigen::MatrixXd Ac = A - B * Kp;
-    if (max_real(Ac.eigenvalues()) >= 0) continue;
+    if (max_real(smc::test::ref::eigenvalues(Ac)) >= 0) continue;
     ++tried;
     const Eigen::MatrixXd rhs = -(Q + Kp.transpose() * R * Kp);
     Eigen::MatrixXd kron(n * n, n * n);
@@ -401,8 +400,7 @@ TEST(Care, OptimalCostIsBelowThatOfAnotherStabilizingGain) {
         kron.fullPivLu().solve(Eigen::Map<const Eigen::VectorXd>(rhs.data(), n * n));
     const Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(vecP.data(), n, n);
     const Eigen::MatrixXd diff = 0.5 * (P + P.transpose()) - sol.X;
-    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(diff).eigenvalues().minCoeff(),
-              -1e-10 * sol.X.norm());
+    EXPECT_GE(smc::test::ref::symmetric_eigenvalues(diff).minCoeff(), -1e-10 * sol.X.norm());
     EXPECT_GT(diff.trace(), 0.0);
   }
   EXPECT_GT(tried, 5);

@@ -14,13 +14,13 @@
 #include <smc/linalg/lyap.h>
 #include <support/expect.h>
 #include <support/random.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
+#include "support/reference.h"
 
 namespace smc::linalg {
 namespace {
@@ -34,7 +34,7 @@ constexpr double kResidualC = 1.0;
 // Random Hurwitz matrix: a non-normal random matrix shifted so max Re λ = −margin.
 Eigen::MatrixXd random_hurwitz(std::mt19937& gen, Eigen::Index n, double margin = 0.5) {
   Eigen::MatrixXd A = randn(gen, n, n) / std::sqrt(static_cast<double>(n));
-  const double shift = A.eigenvalues().real().maxCoeff() + margin;
+  const double shift = smc::test::ref::eigenvalues(A).real().maxCoeff() + margin;
   A -= shift * Eigen::MatrixXd::Identity(n, n);
   return A;
 }
@@ -83,7 +83,7 @@ double sylvester_res(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
 }
 
 double min_eig(const Eigen::MatrixXd& S) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S).eigenvalues().minCoeff();
+  return smc::test::ref::symmetric_eigenvalues(S).minCoeff();
 }
 
 TEST(Lyap, RandomHurwitzResidualSymmetryAndDefiniteness) {

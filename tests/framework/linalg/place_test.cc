@@ -19,7 +19,6 @@
 #include <support/expect.h>
 #include <support/poles.h>
 #include <support/random.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -34,6 +33,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "support/reference.h"
 
 namespace {
 
@@ -75,7 +75,7 @@ Eigen::VectorXcd random_poles(std::mt19937& gen, Index n, double box, double sep
 
 Eigen::VectorXcd closed_loop_eigenvalues(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                          const Eigen::MatrixXd& K) {
-  return Eigen::EigenSolver<Eigen::MatrixXd>(A - B * K, false).eigenvalues();
+  return smc::test::ref::eigenvalues(A - B * K);
 }
 
 // The checks every successful placement must pass.
@@ -185,8 +185,8 @@ TEST(PlaceTest, SingleInputMatchesAckermann) {
     const Eigen::RowVectorXd last = Eigen::RowVectorXd::Unit(n, n - 1);
     const Eigen::RowVectorXd ackermann = last * C.inverse() * pA.real();
     const PlaceResult result = place(A, b, poles);
-    const double cond_c = Eigen::JacobiSVD<Eigen::MatrixXd>(C).singularValues()(0) /
-                          Eigen::JacobiSVD<Eigen::MatrixXd>(C).singularValues()(n - 1);
+    const double cond_c =
+        smc::test::ref::singular_values(C)(0) / smc::test::ref::singular_values(C)(n - 1);
     EXPECT_LE((result.K - ackermann).norm(), 1e-12 * cond_c * std::max(1.0, ackermann.norm()))
         << "n = " << n << ", cond(C) = " << cond_c;
   }
@@ -221,7 +221,7 @@ TEST(PlaceTest, RepeatedPolesUpToRankBAreSemisimple) {
     const Eigen::MatrixXcd closed = (A - B * result.K).cast<Complex>();
     for (const auto& [p, count] : test.poles) {
       const Eigen::MatrixXcd shifted = closed - p * Eigen::MatrixXcd::Identity(test.n, test.n);
-      const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXcd>(shifted).singularValues();
+      const Eigen::VectorXd sv = smc::test::ref::singular_values(shifted);
       const Index kept = test.n - count;  // number of nonzero singular values
       EXPECT_LE(sv(kept), 1e-8 * sv(0)) << "pole " << p << " is not semisimple";
       EXPECT_GE(sv(kept - 1), 1e-4 * sv(0)) << "pole " << p << " has extra multiplicity";

@@ -22,6 +22,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include "support/reference.h"
 
 namespace smc::linalg {
 namespace {
@@ -37,7 +38,7 @@ constexpr double kC = 10.0;
 constexpr double kEigTol = 1e-9;
 
 Eigen::VectorXcd eigen_reference(const Eigen::MatrixXd& M) {
-  return Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
+  return smc::test::ref::eigenvalues(M);
 }
 
 Eigen::MatrixXd random_orthogonal(std::mt19937& gen, int n) {

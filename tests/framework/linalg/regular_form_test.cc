@@ -22,6 +22,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include "support/reference.h"
 
 namespace smc::linalg {
 namespace {
@@ -72,8 +73,8 @@ void check_regular_form(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Wors
   for (Eigen::Index j = 0; j < m; ++j) {
     for (Eigen::Index i = j + 1; i < m; ++i) EXPECT_EQ(rf.B2(i, j), 0.0) << i << "," << j;
   }
-  const Eigen::VectorXd svB = Eigen::JacobiSVD<Eigen::MatrixXd>(B).singularValues();
-  const Eigen::VectorXd svB2 = Eigen::JacobiSVD<Eigen::MatrixXd>(rf.B2).singularValues();
+  const Eigen::VectorXd svB = smc::test::ref::singular_values(B);
+  const Eigen::VectorXd svB2 = smc::test::ref::singular_values(rf.B2);
   EXPECT_LE((svB - svB2).norm(), kC * nd * kEps * svB(0));
   EXPECT_GT(svB2(m - 1), 0.0);
 

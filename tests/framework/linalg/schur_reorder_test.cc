@@ -12,7 +12,6 @@
 #include <smc/linalg/schur_reorder.h>
 #include <support/random.h>
 #include <support/schur_checks.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
@@ -21,6 +20,7 @@
 #include <random>
 #include <string>
 #include <vector>
+#include "support/reference.h"
 
 namespace smc::linalg {
 namespace {
@@ -179,7 +179,7 @@ Eigen::Index check_reorder(const Eigen::MatrixXd& M, const Predicate& select) {
     EXPECT_EQ(select(values(i)), i < *selected) << "position " << i << ": " << values(i);
   }
   // Same count as Eigen's eigenvalues and the complex reordering.
-  const Eigen::VectorXcd reference = Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
+  const Eigen::VectorXcd reference = smc::test::ref::eigenvalues(M);
   EXPECT_EQ(*selected, std::count_if(reference.begin(), reference.end(), select));
   EXPECT_LE(eigenvalue_distance(reference, values), 1e-9 * std::max(1.0, M.norm()));
   const OrderedSchur complex = ordered_schur(M, select);
