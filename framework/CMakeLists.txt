@@ -51,6 +51,7 @@ add_library(smc_framework STATIC
   src/sim/reference.cc
   src/sim/rk4.cc
   src/sim/simulation.cc
+  src/sim/simulation_options.cc
   src/sim/smoothing.cc)
 add_library(smc::framework ALIAS smc_framework)
 # The gain products of sim/small_product.h read vectors the caller has just written entry by
