@@ -349,36 +349,6 @@ void check_model(const Plant& plant, const std::string& name, const fs::path& pa
 
 }  // namespace
 
-PluginSearchPath PluginSearchPath::from_environment() {
-  PluginSearchPath path;
-  auto add = [&](fs::path folder) {
-    folder = folder.lexically_normal();
-    if (std::find(path.folders.begin(), path.folders.end(), folder) == path.folders.end()) {
-      path.folders.push_back(std::move(folder));
-    }
-  };
-  if (const char* env = std::getenv("SMC_PLUGIN_PATH")) {
-    std::stringstream entries(env);
-    std::string entry;
-    // An empty entry would mean the working directory in PATH-like variables: skip it.
-    while (std::getline(entries, entry, ':')) {
-      if (entry.empty()) continue;
-      std::error_code ec;
-      const fs::path absolute = fs::absolute(entry, ec);
-      add(ec ? fs::path(entry) : absolute);
-    }
-  }
-  boost::dll::fs::error_code ec;
-  const boost::dll::fs::path program = boost::dll::program_location(ec);
-  if (!ec && !program.empty()) {
-    add(fs::path(program.string()).parent_path() / ".." / "lib" / "smc" / "plugins");
-  }
-#ifdef SMC_INSTALLED_PLUGIN_DIR
-  add(fs::path(SMC_INSTALLED_PLUGIN_DIR));
-#endif
-  return path;
-}
-
 fs::path resolve_plugin(const std::string& reference, const PluginSearchPath& path) {
   if (reference.empty()) {
     throw PluginError(Kind::kNotFound, "empty plant name; name a plant (available: " +
