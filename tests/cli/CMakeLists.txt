@@ -1,6 +1,7 @@
 smc_add_test(smc_cli_tests
   SOURCES
     design_command_test.cc
+    golden_outputs_test.cc
     hostile_input_test.cc
     plugins_command_test.cc
     sdk_command_test.cc
@@ -13,4 +14,5 @@ target_compile_definitions(smc_cli_tests PRIVATE
   SMC_PROJECT_VERSION="${PROJECT_VERSION}"
   SMC_FIXTURE_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins/fixtures"
   SMC_CRASHING_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins/crashing"
-  SMC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/plants/aircraft_longitudinal/examples")
+  SMC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/plants/aircraft_longitudinal/examples"
+  SMC_PLANTS_DIR="${PROJECT_SOURCE_DIR}/plants")
