@@ -47,10 +47,12 @@ if(SMC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 include(cmake/SmcPlugin.cmake)
+include(cmake/SmcComponents.cmake)
 
 add_subdirectory(framework)
 add_subdirectory(designers)
 add_subdirectory(plugins)
+add_subdirectory(framework/study)
 add_subdirectory(framework/compose)
 add_subdirectory(framework/cli)
 add_subdirectory(plants)
@@ -72,14 +74,15 @@ set_target_properties(smc_plugins PROPERTIES EXPORT_NAME plugins)
 set_target_properties(smc_linalg PROPERTIES EXPORT_NAME linalg)
 set_target_properties(smc_framework PROPERTIES EXPORT_NAME framework)
 set_target_properties(smc_designers PROPERTIES EXPORT_NAME designers)
+set_target_properties(smc_study PROPERTIES EXPORT_NAME study)
 set_target_properties(smc PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(TARGETS smc_plant smc_plugin_api smc_plugins smc_linalg smc_framework smc_designers
+install(TARGETS smc_plant smc_plugin_api smc_plugins smc_linalg smc_framework smc_designers smc_study
         EXPORT smcTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS smc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY framework/include/ designers/include/ plugins/include/
+install(DIRECTORY framework/include/ framework/study/include/ designers/include/ plugins/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT smcTargets NAMESPACE smc:: DESTINATION ${SMC_CMAKE_DIR})
 configure_package_config_file(cmake/smcConfig.cmake.in ${PROJECT_BINARY_DIR}/smcConfig.cmake

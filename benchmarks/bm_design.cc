@@ -9,6 +9,7 @@
 #include <smc/linalg/care.h>
 #include <smc/linalg/place.h>
 #include <smc/plugin_loader.h>
+#include <smc/reaching_law.h>
 #include <Eigen/Eigenvalues>
 #include <random>
 
@@ -23,9 +24,14 @@ smc::LinearModel aircraft_model() {
   return model;
 }
 
+const smc::ReachingLaw& example2_law() {
+  static const std::unique_ptr<smc::ReachingLaw> law =
+      smc::make_unit_vector_reaching(Eigen::Vector2d(-3.0, -3.0).asDiagonal(), 10.0);
+  return *law;
+}
+
 smc::DesignOptions example2_options() {
   smc::DesignOptions options;
-  options.lambda3_star = Eigen::Vector2d(-3.0, -3.0).asDiagonal();
   options.tracked_outputs = {"h"};
   return options;
 }
@@ -36,8 +42,8 @@ void BM_DesignAircraftLqr(benchmark::State& state) {
   const smc::DesignOptions options = example2_options();
   const smc::LqrDesigner designer(Eigen::MatrixXd::Identity(8, 8));
   for (auto _ : state) {
-    smc::Design d = smc::design_controller(model, designer, options);
-    benchmark::DoNotOptimize(d.law.L.data());
+    smc::Design d = smc::design_controller(model, designer, example2_law(), options);
+    benchmark::DoNotOptimize(d.L.data());
   }
 }
 BENCHMARK(BM_DesignAircraftLqr);
@@ -47,11 +53,12 @@ void BM_DesignAircraftPolePlacement(benchmark::State& state) {
   const smc::LinearModel model = aircraft_model();
   const smc::DesignOptions options = example2_options();
   const smc::LqrDesigner lqr(Eigen::MatrixXd::Identity(8, 8));
-  const Eigen::VectorXcd poles = smc::design_controller(model, lqr, options).surface.sliding_poles;
+  const Eigen::VectorXcd poles =
+      smc::design_controller(model, lqr, example2_law(), options).surface.sliding_poles;
   const smc::PolePlacementDesigner designer(poles);
   for (auto _ : state) {
-    smc::Design d = smc::design_controller(model, designer, options);
-    benchmark::DoNotOptimize(d.law.L.data());
+    smc::Design d = smc::design_controller(model, designer, example2_law(), options);
+    benchmark::DoNotOptimize(d.L.data());
   }
 }
 BENCHMARK(BM_DesignAircraftPolePlacement);

@@ -8,6 +8,7 @@
 #include <smc/design.h>
 #include <smc/designers/lqr.h>
 #include <smc/plugin_loader.h>
+#include <smc/reaching_law.h>
 #include <smc/simulation.h>
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -61,11 +62,11 @@ const Example2& example2() {
     e.model = e.plant->linear_model();
     smc::DesignOptions options;
     e.lambda3_star = Eigen::Vector2d(-3.0, -3.0).asDiagonal();
-    options.lambda3_star = e.lambda3_star;
     options.tracked_outputs = {"h"};
     const smc::LqrDesigner designer(Eigen::MatrixXd::Identity(8, 8));
-    e.design = smc::design_controller(e.model, designer, options);
-    e.gains.L = e.design.law.L;
+    e.design = smc::design_controller(
+        e.model, designer, *smc::make_unit_vector_reaching(e.lambda3_star, kRho), options);
+    e.gains.L = e.design.L;
     e.gains.G = e.design.surface.G;
     e.gains.W = (e.gains.G * e.model.B).inverse();
     e.gains.F = e.design.feedforward->F;
@@ -113,9 +114,9 @@ class HandWrittenLoop {
         engine_b_(e.model.B(7, 1)),
         elevator_min_(e.elevator_min),
         elevator_max_(e.elevator_max),
-        L_(e.design.law.L),
-        M_(e.design.law.M),
-        N_(e.design.law.N),
+        L_(e.design.L),
+        M_(e.design.law.matrix("M")),
+        N_(e.design.law.matrix("N")),
         G_(e.gains.G),
         F_(e.gains.F.col(0)) {}
 

@@ -1,6 +1,8 @@
-add_library(smc_designers STATIC
-  lqr/lqr_designer.cc
-  pole_placement/pole_placement_designer.cc)
+# One folder per designer; each defines smc::designer::<folder>_component().
+add_library(smc_designers STATIC)
+smc_component_family(smc_designers NAMESPACE designer TYPE DesignerComponent
+  ACCESSOR surface_designers HEADER smc/designers/designers.h
+  GLOB ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cc NAME_FROM_DIRECTORY)
 add_library(smc::designers ALIAS smc_designers)
 target_include_directories(smc_designers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

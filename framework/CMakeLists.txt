@@ -38,26 +38,36 @@ set_target_properties(smc_linalg PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Floor 2: the design core (surfaces, laws, feedforward, uncertainty).
 add_library(smc_framework STATIC
+  src/component.cc
   src/design.cc
   src/feedforward.cc
+  src/law_design.cc
+  src/reaching_law.cc
   src/surface_designer.cc
   src/uncertainty.cc
   src/unit_vector_law.cc
-  # Closed-loop simulation: laws, smoothing, controllers, references, integrators, metrics.
+  # Closed-loop simulation: controllers, the simulator and its metrics.
   src/sim/controller.cc
-  src/sim/dopri5.cc
+  src/sim/metric_paths.cc
   src/sim/metrics.cc
-  src/sim/reaching_law.cc
-  src/sim/reference.cc
-  src/sim/rk4.cc
   src/sim/simulation.cc
-  src/sim/simulation_options.cc
-  src/sim/smoothing.cc)
+  src/sim/simulation_options.cc)
 add_library(smc::framework ALIAS smc_framework)
+# The component families: one file per member, each listed by a generated registry.
+smc_component_family(smc_framework NAMESPACE reaching_law TYPE ReachingLawComponent
+  ACCESSOR reaching_laws HEADER smc/reaching_law.h GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc)
+smc_component_family(smc_framework NAMESPACE smoothing TYPE SmoothingComponent
+  ACCESSOR smoothings HEADER smc/smoothing.h GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/smoothings/*.cc)
+smc_component_family(smc_framework NAMESPACE reference TYPE ReferenceComponent
+  ACCESSOR references HEADER smc/reference.h GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/references/*.cc)
+smc_component_family(smc_framework NAMESPACE integrator TYPE IntegratorComponent
+  ACCESSOR integrators HEADER smc/simulation.h
+  GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/integrators/*.cc)
 # The gain products of sim/small_product.h read vectors the caller has just written entry by
 # entry; GCC vectorizes their in-order sums into packet loads of those entries, which stall on
 # store forwarding (about 5% of a simulation). Eigen's own SIMD code is explicit, unaffected.
-set_source_files_properties(src/sim/controller.cc src/sim/reaching_law.cc PROPERTIES
+file(GLOB SMC_LAW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc)
+set_source_files_properties(src/sim/controller.cc ${SMC_LAW_SOURCES} PROPERTIES
   COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize>)
 target_include_directories(smc_framework PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(smc_framework PUBLIC smc::linalg smc::plant PRIVATE Boost::boost $<BUILD_INTERFACE:smc_warnings>)

@@ -1,7 +1,9 @@
+#include <smc/designers/designers.h>
 #include <smc/designers/lqr.h>
 #include <smc/error.h>
 #include <smc/format.h>
 #include <smc/linalg/care.h>
+#include <smc/nearest.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
@@ -9,18 +11,20 @@ namespace smc {
 
 LqrDesigner::LqrDesigner(Eigen::MatrixXd Q) : Q_(std::move(Q)) {
   if (Q_.rows() != Q_.cols() || Q_.rows() == 0) {
-    throw InvalidArgument("surface.Q must be a square matrix, got " + std::to_string(Q_.rows()) +
-                          "x" + std::to_string(Q_.cols()));
+    throw ParameterError("lqr", "Q",
+                         "must be a square matrix, got " + std::to_string(Q_.rows()) + "x" +
+                             std::to_string(Q_.cols()));
   }
-  if (!Q_.allFinite()) throw InvalidArgument("surface.Q has NaN or infinite entries");
+  if (!Q_.allFinite()) throw ParameterError("lqr", "Q", "has NaN or infinite entries");
   if ((Q_ - Q_.transpose()).norm() > 1e-12 * std::max(1.0, Q_.norm())) {
-    throw InvalidArgument("surface.Q must be symmetric; use (Q + Qᵀ)/2");
+    throw ParameterError("lqr", "Q", "must be symmetric; use (Q + Qᵀ)/2");
   }
   q_min_eigenvalue_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q_).eigenvalues()(0);
   if (!(q_min_eigenvalue_ > 0.0) || Q_.llt().info() != Eigen::Success) {
-    throw InvalidArgument("surface.Q must be positive definite, but its smallest eigenvalue is " +
-                          format_number(q_min_eigenvalue_) +
-                          "; add a positive multiple of the identity");
+    throw ParameterError("lqr", "Q",
+                         "must be positive definite, but its smallest eigenvalue is " +
+                             format_number(q_min_eigenvalue_) +
+                             "; add a positive multiple of the identity");
   }
 }
 
@@ -29,9 +33,9 @@ Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
   const Eigen::Index m = rf.m();
   const Eigen::Index r = n - m;
   if (Q_.rows() != n) {
-    throw InvalidArgument("surface.Q is " + std::to_string(Q_.rows()) + "x" +
-                          std::to_string(Q_.cols()) + " but the plant has " + std::to_string(n) +
-                          " states");
+    throw ParameterError("lqr", "Q",
+                         "is " + std::to_string(Q_.rows()) + "x" + std::to_string(Q_.cols()) +
+                             " but the plant has " + std::to_string(n) + " states");
   }
   // The surface does not change when Q is scaled (P scales with it, K = Q22⁻¹(Q21 + A12ᵀP)
   // does not): solve with Q / max|Q_ij| so that 1e-300·I and 1e300·I work as well as I.
@@ -59,5 +63,87 @@ Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
   surface.riccati_P = scale * sol.X;
   return surface;
 }
+
+namespace {
+
+// Q = "identity", a number q (q I), an n×n matrix, or diag = [..]; identity when neither.
+Eigen::MatrixXd lqr_weight(const ParameterSet& p, const LinearModel& model) {
+  const Eigen::Index n = model.num_states();
+  if (p.has("Q") && p.has("diag")) {
+    throw ParameterError("lqr", "diag", "give either Q or diag, not both");
+  }
+  if (p.has("diag")) {
+    const ParameterValue& value = p.at("diag");
+    const Eigen::VectorXd d = std::holds_alternative<double>(value)
+                                  ? Eigen::VectorXd::Constant(1, std::get<double>(value))
+                                  : p.vector("diag");
+    if (d.size() != n) {
+      throw ParameterError("lqr", "diag",
+                           "must have " + std::to_string(n) + " entries (one per state: " +
+                               join(model.state_names) + "), got " + std::to_string(d.size()));
+    }
+    return d.asDiagonal();
+  }
+  if (!p.has("Q")) return Eigen::MatrixXd::Identity(n, n);
+  const ParameterValue& q = p.at("Q");
+  if (const auto* words = std::get_if<std::vector<std::string>>(&q)) {
+    if (words->size() != 1 || words->front() != "identity") {
+      throw ParameterError("lqr", "Q",
+                           "the only named weight is \"identity\"; give a matrix, a number or "
+                           "diag = [..]");
+    }
+    return Eigen::MatrixXd::Identity(n, n);
+  }
+  if (const double* scalar = std::get_if<double>(&q)) {
+    return *scalar * Eigen::MatrixXd::Identity(n, n);
+  }
+  const Eigen::MatrixXd& Q = p.matrix("Q");
+  if (Q.rows() != n || Q.cols() != n) {
+    throw ParameterError("lqr", "Q",
+                         "must be " + std::to_string(n) + "x" + std::to_string(n) +
+                             " (the plant has " + std::to_string(n) + " states), got " +
+                             std::to_string(Q.rows()) + "x" + std::to_string(Q.cols()));
+  }
+  return Q;
+}
+
+}  // namespace
+
+namespace designer {
+
+const DesignerComponent& lqr_component() {
+  static const DesignerComponent c{
+      {"lqr",
+       "LQR sliding surface of the paper's Eqs. 10'-14 (Q = identity, a number, a matrix or "
+       "diag)",
+       {{"Q",
+         ParameterKind::kMatrix,
+         "state weight: \"identity\", a number q (q I) or an n×n symmetric positive definite "
+         "matrix; identity when neither Q nor diag is given",
+         "",
+         std::nullopt,
+         {ParameterKind::kScalar, ParameterKind::kStrings},
+         true},
+        {"diag",
+         ParameterKind::kVector,
+         "diagonal of Q, one entry per state",
+         "",
+         std::nullopt,
+         {ParameterKind::kScalar},
+         true}}},
+      [](const ParameterSet& p, const LinearModel& model) -> std::unique_ptr<SurfaceDesigner> {
+        const bool from_diag = p.has("diag");
+        const Eigen::MatrixXd Q = lqr_weight(p, model);
+        try {
+          return std::make_unique<LqrDesigner>(Q);
+        } catch (const ParameterError& e) {
+          if (!from_diag) throw;
+          throw ParameterError("lqr", "diag", e.detail());
+        }
+      }};
+  return c;
+}
+
+}  // namespace designer
 
 }  // namespace smc

@@ -1,3 +1,4 @@
+#include <smc/designers/designers.h>
 #include <smc/designers/pole_placement.h>
 #include <smc/error.h>
 #include <smc/linalg/pinv.h>
@@ -47,9 +48,10 @@ void check_conjugate_pairs(const Eigen::VectorXcd& poles) {
       if (best < 0 || std::abs(poles(j) - target) < std::abs(poles(best) - target)) best = j;
     }
     if (best < 0 || std::abs(poles(best) - target) > kSameTol * scale_of(target)) {
-      throw InvalidArgument("surface.poles: pole " + format(poles(i)) +
-                            " has no conjugate partner " + format(target) +
-                            "; complex sliding poles must come in conjugate pairs");
+      throw ParameterError("pole_placement", "poles",
+                           "pole " + format(poles(i)) + " has no conjugate partner " +
+                               format(target) +
+                               "; complex sliding poles must come in conjugate pairs");
     }
     used[static_cast<std::size_t>(i)] = used[static_cast<std::size_t>(best)] = true;
   }
@@ -73,13 +75,15 @@ Index max_multiplicity(const Eigen::VectorXcd& poles, Complex* which) {
 }  // namespace
 
 PolePlacementDesigner::PolePlacementDesigner(Eigen::VectorXcd poles) : poles_(std::move(poles)) {
-  if (!poles_.allFinite()) throw InvalidArgument("surface.poles has NaN or infinite entries");
+  if (!poles_.allFinite())
+    throw ParameterError("pole_placement", "poles", "has NaN or infinite entries");
   check_conjugate_pairs(poles_);
   for (const Complex& p : poles_) {
     if (!(p.real() < 0.0)) {
-      throw InvalidArgument("surface.poles: pole " + format(p) +
-                            " is not in the open left half plane; the sliding motion must be "
-                            "stable, so every sliding pole needs a negative real part");
+      throw ParameterError("pole_placement", "poles",
+                           "pole " + format(p) +
+                               " is not in the open left half plane; the sliding motion must be "
+                               "stable, so every sliding pole needs a negative real part");
     }
   }
 }
@@ -96,10 +100,10 @@ Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
                           ", m = " + std::to_string(m));
   }
   if (poles_.size() != r) {
-    throw InvalidArgument("surface.poles: the plant has n - m = " + std::to_string(r) +
-                          " sliding poles (n = " + std::to_string(n) +
-                          ", m = " + std::to_string(m) + "), but " + std::to_string(poles_.size()) +
-                          " were given");
+    throw ParameterError("pole_placement", "poles",
+                         "the plant has n - m = " + std::to_string(r) + " sliding poles (n = " +
+                             std::to_string(n) + ", m = " + std::to_string(m) + "), but " +
+                             std::to_string(poles_.size()) + " were given");
   }
   if (r == 0) {
     Surface surface = make_surface(name(), rf, Eigen::MatrixXd::Zero(m, 0));
@@ -114,10 +118,11 @@ Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
   Complex repeated(0.0, 0.0);
   const Index multiplicity = max_multiplicity(poles_, &repeated);
   if (q > 0 && multiplicity > q) {  // q = 0: place() reports the uncontrollable modes.
-    throw InvalidArgument("surface.poles: pole " + format(repeated) + " is requested " +
-                          std::to_string(multiplicity) +
-                          " times but rank A12 = " + std::to_string(q) +
-                          "; a sliding pole may repeat at most rank A12 times, so spread them");
+    throw ParameterError("pole_placement", "poles",
+                         "pole " + format(repeated) + " is requested " +
+                             std::to_string(multiplicity) +
+                             " times but rank A12 = " + std::to_string(q) +
+                             "; a sliding pole may repeat at most rank A12 times, so spread them");
   }
   Eigen::MatrixXd K;
   linalg::PlaceResult placed;
@@ -142,5 +147,40 @@ Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
   }
   return surface;
 }
+
+namespace designer {
+
+const DesignerComponent& pole_placement_component() {
+  static const DesignerComponent c{
+      {"pole_placement",
+       "Places the n - m sliding poles (poles = [real, [re, im], ...])",
+       {{"poles",
+         ParameterKind::kComplexVector,
+         "the n - m sliding poles, each with a negative real part: a real number, or "
+         "[re, im] for the pair re ± j·im",
+         "1/s",
+         std::nullopt,
+         {}}}},
+      [](const ParameterSet& p, const LinearModel& model) -> std::unique_ptr<SurfaceDesigner> {
+        const Eigen::VectorXcd& given = p.complex_vector("poles");
+        std::vector<std::complex<double>> poles;
+        for (const std::complex<double>& z : given) {
+          poles.push_back(z);
+          if (z.imag() != 0.0) poles.push_back(std::conj(z));
+        }
+        const Eigen::Index want = model.num_states() - model.num_inputs();
+        if (static_cast<Eigen::Index>(poles.size()) != want) {
+          throw ParameterError("pole_placement", "poles",
+                               "must give n - m = " + std::to_string(want) +
+                                   " sliding poles (a [re, im] entry counts as two), got " +
+                                   std::to_string(poles.size()));
+        }
+        return std::make_unique<PolePlacementDesigner>(
+            Eigen::Map<const Eigen::VectorXcd>(poles.data(), want));
+      }};
+  return c;
+}
+
+}  // namespace designer
 
 }  // namespace smc

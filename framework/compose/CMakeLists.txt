@@ -1,12 +1,12 @@
 # The only room that knows every other: configuration -> objects.
 add_library(smc_compose STATIC
   atomic_write.cc
+  component_config.cc
   config.cc
   design_config.cc
   gnuplot.cc
   new_plant.cc
   simulate_config.cc
-  registry.cc
   plots.cc
   report.cc
   reproduce.cc
@@ -15,7 +15,7 @@ add_library(smc_compose STATIC
 add_library(smc::compose ALIAS smc_compose)
 target_include_directories(smc_compose PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(smc_compose
-  PUBLIC smc::framework smc::designers smc::plugins tomlplusplus::tomlplusplus
+  PUBLIC smc::study smc::framework smc::designers smc::plugins tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json
   PRIVATE smc_warnings)
 

@@ -329,6 +329,10 @@ ParameterValue to_parameter(const toml::node& node, const std::string& where,
     if (!std::isfinite(v)) throw error_at(node, where, source, "must be finite");
     return v;
   }
+  if (const std::optional<std::string_view> word = node.value<std::string_view>();
+      node.is_string() && word) {
+    return std::vector<std::string>{std::string(*word)};
+  }
   if (const toml::array* a = node.as_array(); a != nullptr && !a->empty()) {
     if ((*a)[0].is_string()) {
       std::vector<std::string> out;
@@ -345,8 +349,8 @@ ParameterValue to_parameter(const toml::node& node, const std::string& where,
     return m;
   }
   throw error_at(node, where, source,
-                 "a plant parameter must be a number, an array of numbers, an array of rows or "
-                 "an array of strings; got " +
+                 "a parameter must be a number, an array of numbers, an array of rows, a string "
+                 "or an array of strings; got " +
                      describe_type(node));
 }
 

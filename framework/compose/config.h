@@ -109,8 +109,10 @@ class Section {
   ConfigError error(const std::string& key, const std::string& message) const;
   ConfigError error(const std::string& message) const;
 
- private:
+  /// "section.key", the name of `key` in messages.
   std::string dotted(const std::string& key) const;
+
+ private:
   const toml::table* table_;
   const std::map<std::string, std::string>* overrides_;
   std::string name_;

@@ -1,13 +1,15 @@
 #include "compose/design_config.h"
 
 #include <compose/default_config.h>
+#include <smc/designers/designers.h>
 #include <smc/format.h>
 #include <smc/linearize.h>
 #include <smc/nearest.h>
+#include <smc/study/evaluate.h>
 #include <Eigen/Eigenvalues>
 #include <sstream>
 
-#include "compose/registry.h"
+#include "compose/component_config.h"
 #include "compose/run_options.h"
 
 namespace smc::compose {
@@ -29,7 +31,16 @@ ParameterSet plant_parameters(const Section& params) {
   return set;
 }
 
-// Attaches the location of the parameter a plant's message names, if any.
+// Locates a plant's refusal of its parameters at the key it names.
+[[noreturn]] void rethrow_located(const ParameterError& e, const Section& plant,
+                                  const Section& params) {
+  if (params.has(e.parameter())) throw params.error(e.parameter(), e.detail());
+  const std::string where = params.present() ? "" : "; add [plant.params]";
+  throw plant.error("params",
+                    e.detail() + "; set it under [plant.params]" + (params.present() ? "" : where));
+}
+
+// Any other refusal: one that quotes a parameter's name is located there.
 [[noreturn]] void rethrow_with_location(const std::exception& e, const Section& plant,
                                         const Section& params) {
   for (const std::string& key : params.keys()) {
@@ -47,10 +58,7 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
   plant.allow_only({"plugin", "params"});
   const std::string reference = plant.string("plugin");
   std::string resolved_reference = reference;
-  const bool explicit_path =
-      reference.find('/') != std::string::npos ||
-      (reference.size() > 3 && reference.compare(reference.size() - 3, 3, ".so") == 0);
-  if (explicit_path && std::filesystem::path(reference).is_relative()) {
+  if (is_explicit_path(reference) && std::filesystem::path(reference).is_relative()) {
     resolved_reference = (config.base_dir() / reference).string();  // relative to the file.
   }
   const Section params = plant.table("params");
@@ -64,6 +72,8 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
       throw PluginError(e.kind(), plant.location("plugin").str() + ": plant.plugin: " + e.what());
     }
     throw;
+  } catch (const ParameterError& e) {
+    rethrow_located(e, plant, params);
   } catch (const InvalidArgument& e) {
     rethrow_with_location(e, plant, params);
   }
@@ -161,15 +171,17 @@ void check_design_finite(const DesignJob& job, const Section& top) {
   if (!finite(d.surface.G) || !finite(d.surface.K)) {
     throw top.table("surface").error("the sliding surface G has non-finite entries" + advice);
   }
-  if (job.options.unit_vector && (!finite(d.law.P1) || !finite(d.law.M) || !finite(d.law.N))) {
-    throw top.table("reaching")
-        .error("lambda", "P1 (P1 Λ3* + Λ3*ᵀ P1 + I = 0) overflows for this Λ3*" + advice);
+  for (const LawMatrix& term : d.law.matrices) {
+    if (!finite(term.value)) {
+      throw top.table("reaching").error("the law's " + term.title + " overflows" + advice);
+    }
   }
-  if (!finite(d.law.L) || !finite(d.G_unit)) {
+  if (!finite(d.L) || !finite(d.G_unit)) {
     const Section reaching = top.table("reaching");
-    for (const char* key : {"lambda", "q", "k", "k1", "k2"}) {
-      if (reaching.has(key)) {
-        throw reaching.error(key, "the linear part L = (GB)⁻¹(ΦG − GA) overflows" + advice);
+    for (const ParameterSpec& spec :
+         find_component(reaching_laws(), job.problem.law.name, "reaching law").info.parameters) {
+      if (reaching.has(spec.name)) {
+        throw reaching.error(spec.name, "the linear part L = (GB)⁻¹(ΦG − GA) overflows" + advice);
       }
     }
     throw reaching.error("the linear part L = (GB)⁻¹(ΦG − GA) overflows" + advice);
@@ -177,9 +189,10 @@ void check_design_finite(const DesignJob& job, const Section& top) {
   if (d.feedforward && (!finite(d.feedforward->F) || !finite(d.feedforward->x_ss))) {
     throw top.table("reference").error("output", "the feedforward F_F overflows" + advice);
   }
-  if (d.rho_bound &&
-      !(std::isfinite(d.rho_bound->alpha) && std::isfinite(d.rho_bound->beta) &&
-        std::isfinite(d.rho_bound->alpha_tight) && std::isfinite(d.rho_bound->beta_tight))) {
+  if (d.law.rho_bound &&
+      !(std::isfinite(d.law.rho_bound->alpha) && std::isfinite(d.law.rho_bound->beta) &&
+        std::isfinite(d.law.rho_bound->alpha_tight) &&
+        std::isfinite(d.law.rho_bound->beta_tight))) {
     throw top.table("uncertainty").error("the bound on rho (Eq. 22) overflows" + advice);
   }
 }
@@ -203,34 +216,12 @@ NonlinearOn nonlinear_on(const Section& reaching) {
                            on + "'");
 }
 
-std::function<std::unique_ptr<Smoothing>()> smoothing_factory(const Section& smoothing,
-                                                              std::string& name, double& width) {
-  smoothing.allow_only({"kind", "delta"});
-  name = smoothing.string_or("kind", "unit_vector_delta");
-  const auto& registry = smoothing_registry();
-  const auto it = registry.find(name);
-  if (it == registry.end()) {
-    const auto names = names_of(registry);
-    throw smoothing.error("kind", "unknown smoothing '" + name + "'" + did_you_mean(name, names) +
-                                      "; available: " + join(names));
-  }
-  width = 0.0;
-  if (!it->second.takes_width) {
-    if (smoothing.has("delta")) {
-      throw smoothing.error("delta", "does not apply to kind = \"" + name +
-                                         "\" (the exact discontinuous primitives); remove it");
-    }
-  } else {
-    width = smoothing.number("delta");
-    smoothing.check_magnitude("delta", width);
-    if (width < 0.0 || (width == 0.0 && !it->second.zero_width_ok)) {
-      throw smoothing.error("delta", std::string("must be ") +
-                                         (it->second.zero_width_ok ? ">= 0 (0 is the exact law)"
-                                                                   : "> 0 (the layer's width)") +
-                                         ", got " + format_number(width));
-    }
-  }
-  return [make = it->second.make, w = width] { return make(w); };
+study::Choice read_smoothing(const Section& smoothing) {
+  const SmoothingComponent& kind =
+      find_configured(smoothing, "kind", "unit_vector_delta", smoothings(), "smoothing");
+  study::Choice choice{kind.info.name, read_parameters(smoothing, kind.info, {"kind"})};
+  (void)build_configured(smoothing, kind, {"kind"});  // Every value checked here.
+  return choice;
 }
 
 const char* default_design_config() {
@@ -270,41 +261,36 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     throw design_input_error(e.what(), top);
   }
 
+  // Each component is read and built once here, so that its errors carry their location.
   const Section surface = top.table("surface");
-  const std::unique_ptr<SurfaceDesigner> designer = make_designer(surface, model);
+  const DesignerComponent& designer =
+      find_configured(surface, "designer", "lqr", surface_designers(), "designer");
+  job.problem.designer = {designer.info.name,
+                          read_parameters(surface, designer.info, {"designer"})};
+  (void)build_configured(surface, designer, {"designer"}, model);
 
   const Section reaching = top.table("reaching");
-  job.reaching_law = reaching.string_or("law", "unit_vector");
-  const auto& laws = reaching_law_registry();
-  const auto law = laws.find(job.reaching_law);
-  if (law == laws.end()) {
-    const auto names = names_of(laws);
-    throw reaching.error("law", "unknown reaching law '" + job.reaching_law + "'" +
-                                    did_you_mean(job.reaching_law, names) +
-                                    "; available: " + join(names));
-  }
-  std::vector<std::string> allowed = {"law", "nonlinear_on"};
-  allowed.insert(allowed.end(), law->second.keys.begin(), law->second.keys.end());
-  reaching.allow_only(allowed);
-  job.nonlinear_on = nonlinear_on(reaching);
-  const Eigen::Index m = model.num_inputs();
-  job.options.unit_vector = job.reaching_law == "unit_vector";
-  if (job.options.unit_vector) {
-    job.options.lambda3_star = lambda3_star(reaching, model);
-    job.rho = reaching.number("rho");
-  }
-  job.make_law = law->second.make(reaching, m);
-  if (!job.options.unit_vector) job.options.lambda3_star = job.make_law()->Phi();
+  const ReachingLawComponent& law =
+      find_configured(reaching, "law", "unit_vector", reaching_laws(), "reaching law");
+  const std::vector<std::string> law_keys = {"law", "nonlinear_on"};
+  job.problem.law = {law.info.name, read_parameters(reaching, law.info, law_keys)};
+  (void)build_configured(reaching, law, law_keys, model.num_inputs());
+  job.problem.nonlinear_on = nonlinear_on(reaching);
 
-  job.make_smoothing = smoothing_factory(top.table("smoothing"), job.smoothing, job.delta);
+  const Section smoothing = top.table("smoothing");
+  job.problem.smoothing = read_smoothing(smoothing);
+  job.delta = build_configured(
+                  smoothing, find_component(smoothings(), job.problem.smoothing.name, "smoothing"),
+                  {"kind"})
+                  ->width();
 
   const Section reference = top.table("reference");
   // The command signal's keys are checked by prepare_simulation(); the design needs `output`.
-  reference.allow_only({"output", "kind", "value", "start", "rate", "hold_after", "amplitude",
-                        "frequency_hz", "phase_deg", "offset", "times", "values"});
+  // With a kind, read_reference() below checks the signal's keys.
+  if (!reference.has("kind")) reference.allow_only({"output", "kind"});
   if (reference.has("output")) {
-    job.options.tracked_outputs = reference.strings("output");
-    for (const std::string& name : job.options.tracked_outputs) {
+    job.problem.tracked_outputs = reference.strings("output");
+    for (const std::string& name : job.problem.tracked_outputs) {
       if (std::find(model.state_names.begin(), model.state_names.end(), name) ==
           model.state_names.end()) {
         throw reference.error("output", "no state named '" + name + "'" +
@@ -316,18 +302,19 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
 
   // One validation for one configuration, whichever command reads it: the run-time sections
   // are checked here too, although a design does not fly them.
-  if (reference.present() && reference.has("kind")) {
-    (void)reference_signal(reference, reference.string("kind"));
-  }
-  SimulationOptions simulation;
-  read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0, simulation);
-  MetricOptions metrics;
-  read_metrics(top.table("metrics"), metrics);
+  if (reference.present() && reference.has("kind"))
+    job.problem.reference = read_reference(reference);
+  read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
+                  job.problem.simulation);
+  read_metrics(top.table("metrics"), job.problem.metrics);
 
-  job.options.uncertainty =
+  job.problem.uncertainty =
       uncertainty(top.table("uncertainty"), job.plant, model, job.uncertainty_origin);
   try {
-    job.design = design_controller(model, *designer, job.options);
+    job.design = study::design_problem(job.problem, model);
+  } catch (const ParameterError& e) {
+    // Refusals at design time, e.g. a weight Q of the wrong size for this plant.
+    throw located(e.component() == job.problem.law.name ? reaching : surface, e);
   } catch (const InvalidArgument& e) {
     throw design_input_error(e.what(), top);
   } catch (const DesignError& e) {

@@ -7,6 +7,7 @@
 #include <smc/plugin_loader.h>
 #include <smc/reaching_law.h>
 #include <smc/smoothing.h>
+#include <smc/study/problem.h>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -14,7 +15,6 @@
 #include <string>
 
 #include "compose/config.h"
-#include "compose/registry.h"
 
 namespace smc::compose {
 
@@ -22,15 +22,8 @@ namespace smc::compose {
 struct DesignJob {
   std::string config_source;  ///< File name, or "<embedded default>".
   LoadedPlant plant;
-  std::string reaching_law;  ///< Registry name, e.g. "unit_vector".
-  double rho = 0.0;          ///< unit_vector only.
-  std::string smoothing;     ///< Registry name, e.g. "unit_vector_delta".
-  double delta = 0.0;        ///< The smoothing's width (δ, φ or ε); 0 for "none".
-  NonlinearOn nonlinear_on = NonlinearOn::kState;
-  /// Fresh instances of the configured law and smoothing (one per simulation run).
-  LawFactory make_law;
-  std::function<std::unique_ptr<Smoothing>()> make_smoothing;
-  DesignOptions options;
+  study::Problem problem;  ///< The configuration as a problem: components and their values.
+  double delta = 0.0;      ///< The smoothing's width (δ, φ or ε); 0 for "none".
   Design design;
   std::string uncertainty_origin;  ///< How ΔA, ΔB were declared, if at all.
   nlohmann::json config;           ///< The full configuration used, overrides applied.
@@ -49,10 +42,9 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path);
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path);
 
-/// Reads [smoothing] into (name, width) and a factory, checking the width for the kind.
+/// Reads [smoothing] (default kind "unit_vector_delta") as a component choice, checked.
 /// @throws ConfigError for an unknown kind (listing the available ones) or a bad width.
-std::function<std::unique_ptr<Smoothing>()> smoothing_factory(const Section& smoothing,
-                                                              std::string& name, double& width);
+study::Choice read_smoothing(const Section& smoothing);
 
 /// "state" or "error" from [reaching] nonlinear_on (default "state").
 NonlinearOn nonlinear_on(const Section& reaching);

@@ -1,8 +1,9 @@
 #include "compose/report.h"
 
 #include <smc/format.h>
+#include <smc/linalg/real_schur.h>
 #include <smc/nearest.h>
-#include <Eigen/Eigenvalues>
+#include <smc/reaching_law.h>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -100,25 +101,22 @@ nlohmann::json design_json(const DesignJob& job) {
   j["G"] = matrix_json(d.surface.G);
   j["G_unit"] = matrix_json(d.G_unit);
   j["sliding_poles"] = poles_json(d.surface.sliding_poles);
-  j["reaching_law"] = job.reaching_law;
-  j["lambda3_star"] = matrix_json(d.law.Lambda3_star);
-  j["P1"] = matrix_json(d.law.P1);
-  j["L"] = matrix_json(d.law.L);
-  j["M"] = matrix_json(d.law.M);
-  j["N"] = matrix_json(d.law.N);
-  if (job.options.unit_vector) j["rho"] = job.rho;
-  j["smoothing"] = {{"kind", job.smoothing}, {"delta", job.delta}};
+  j["reaching_law"] = d.reaching_law;
+  j["L"] = matrix_json(d.L);
+  // The law's own terms, by their names (the unit vector's lambda3_star, P1, M, N, rho).
+  for (const LawMatrix& term : d.law.matrices) j[term.name] = matrix_json(term.value);
+  for (const auto& [name, value] : d.law.scalars) j[name] = value;
+  j["smoothing"] = {{"kind", job.problem.smoothing.name}, {"delta", job.delta}};
   j["closed_loop_poles_linear"] = poles_json(d.closed_loop_poles);
   j["identity_residual"] = d.identity_residual;
-  j["lyapunov_residual"] = d.law.lyapunov_residual;
   if (d.feedforward) {
     j["feedforward"] = {
-        {"outputs", job.options.tracked_outputs},   {"F", matrix_json(d.feedforward->F)},
+        {"outputs", job.problem.tracked_outputs},   {"F", matrix_json(d.feedforward->F)},
         {"x_ss", matrix_json(d.feedforward->x_ss)}, {"u_ss", matrix_json(d.feedforward->u_ss)},
         {"square", d.feedforward->square},          {"residual", d.feedforward->residual}};
   }
-  if (d.rho_bound) {
-    const RhoBound& r = *d.rho_bound;
+  if (d.law.rho_bound) {
+    const RhoBound& r = *d.law.rho_bound;
     j["uncertainty"] = {{"origin", job.uncertainty_origin},
                         {"matched", r.matched},
                         {"D", split_json(r.D)},
@@ -157,22 +155,25 @@ void print_design(std::ostream& out, const DesignJob& job) {
   }
   for (const auto& note : d.surface.notes) out << "  note: " << note << "\n";
 
-  if (job.options.unit_vector) {
-    out << "\nReaching   " << job.reaching_law << ": u = L x + rho N x / (|M x| + delta)\n"
-        << "  Lambda3*       eigenvalues " << poles_text(d.law.Lambda3_star.eigenvalues()) << "\n"
-        << "  rho            " << number(job.rho) << "\n"
-        << "  smoothing      " << job.smoothing << ", delta = " << number(job.delta) << "\n";
-    print_matrix(out, "P1", d.law.P1, sl, sl);
-    print_matrix(out, "L", d.law.L, info.input_names, info.state_names);
-    print_matrix(out, "M = P1 G", d.law.M, sl, info.state_names);
-    print_matrix(out, "N = -B2^-1 M", d.law.N, info.input_names, info.state_names);
-  } else {
-    out << "\nReaching   " << job.reaching_law
-        << ": s' = Phi s + psi(s), u = L x + (G B)^-1 psi(s)\n"
-        << "  law            " << reaching_law_registry().at(job.reaching_law).summary << "\n"
-        << "  Phi            eigenvalues " << poles_text(d.law.Lambda3_star.eigenvalues()) << "\n"
-        << "  smoothing      " << job.smoothing << ", delta = " << number(job.delta) << "\n";
-    print_matrix(out, "L = (G B)^-1 (Phi G - G A)", d.law.L, info.input_names, info.state_names);
+  const auto labels = [&](TermAxis axis) {
+    return axis == TermAxis::kSliding  ? sl
+           : axis == TermAxis::kInputs ? info.input_names
+                                       : info.state_names;
+  };
+  out << "\nReaching   " << d.reaching_law << ": " << d.law.formula << "\n"
+      << "  law            "
+      << find_component(reaching_laws(), d.reaching_law, "reaching law").info.summary << "\n"
+      << "  Phi            eigenvalues " << poles_text(linalg::eigenvalues(d.Phi)) << "\n";
+  for (const auto& [name, value] : d.law.scalars) {
+    out << "  " << std::left << std::setw(15) << name << std::right << number(value) << "\n";
+  }
+  out << "  smoothing      " << job.problem.smoothing.name << ", delta = " << number(job.delta)
+      << "\n";
+  print_matrix(out, "L", d.L, info.input_names, info.state_names);
+  for (const LawMatrix& term : d.law.matrices) {
+    if (term.in_report) {
+      print_matrix(out, term.title, term.value, labels(term.rows), labels(term.cols));
+    }
   }
   out << "  closed loop of u = L x   " << poles_text(d.closed_loop_poles) << "\n"
       << "  |G(A+BL) - L3* G| (rel)  " << number(d.identity_residual, 3) << "\n";
@@ -180,10 +181,10 @@ void print_design(std::ostream& out, const DesignJob& job) {
   if (d.feedforward) {
     out << "\nTracking   command-generator feedforward F_F (Eq. 27)"
         << (d.feedforward->square ? "" : ", pseudo-inverse") << "\n";
-    print_matrix(out, "F_F", d.feedforward->F, info.input_names, job.options.tracked_outputs);
+    print_matrix(out, "F_F", d.feedforward->F, info.input_names, job.problem.tracked_outputs);
   }
-  if (d.rho_bound) {
-    const RhoBound& r = *d.rho_bound;
+  if (d.law.rho_bound) {
+    const RhoBound& r = *d.law.rho_bound;
     out << "\nUncertainty  " << job.uncertainty_origin << "\n"
         << "  |D| = " << number(r.D.norm) << ", |E| = " << number(r.E.norm)
         << ", |F| = " << number(r.F.norm) << "\n"

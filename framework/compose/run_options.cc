@@ -1,31 +1,15 @@
 #include "compose/run_options.h"
 
+#include "compose/component_config.h"
+
 #include <smc/error.h>
 #include <smc/format.h>
 #include <smc/nearest.h>
+#include <smc/reference.h>
 #include <cmath>
 #include <numbers>
 
 namespace smc::compose {
-
-namespace {
-
-// Runs a factory, turning its InvalidArgument into a ConfigError located at `key`.
-template <typename Make>
-auto located(const Section& s, const std::string& key, Make make) {
-  try {
-    return make();
-  } catch (const InvalidArgument& e) {
-    throw s.error(key, e.what());
-  }
-}
-
-std::vector<double> numbers(const Section& s, const std::string& key) {
-  const Eigen::VectorXd v = s.vector(key);
-  return {v.data(), v.data() + v.size()};
-}
-
-}  // namespace
 
 Eigen::Index state_of(const Section& s, const std::string& key, const std::string& name,
                       const PlantInfo& info) {
@@ -36,61 +20,32 @@ Eigen::Index state_of(const Section& s, const std::string& key, const std::strin
                          "; the states are: " + join(info.state_names));
 }
 
-std::shared_ptr<const Reference> reference_signal(const Section& r, const std::string& kind) {
-  if (kind == "step") {
-    r.allow_only({"output", "kind", "value", "start"});
-    const double value = r.number("value");
-    const double start = r.number_or("start", 0.0);
-    return located(r, "start", [&] { return make_step_reference(value, start); });
-  }
-  if (kind == "ramp_hold") {
-    r.allow_only({"output", "kind", "rate", "hold_after"});
-    const double rate = r.number("rate");
-    const double hold = r.number("hold_after");
-    return located(r, "hold_after", [&] { return make_ramp_hold_reference(rate, hold); });
-  }
-  if (kind == "sine") {
-    r.allow_only({"output", "kind", "amplitude", "frequency_hz", "phase_deg", "offset"});
-    const double a = r.number("amplitude");
-    const double f = r.number("frequency_hz");
-    const double phase = r.number_or("phase_deg", 0.0) * std::numbers::pi / 180.0;
-    const double offset = r.number_or("offset", 0.0);
-    return located(r, "frequency_hz", [&] { return make_sine_reference(a, f, phase, offset); });
-  }
-  if (kind == "table") {
-    r.allow_only({"output", "kind", "times", "values"});
-    std::vector<double> times = numbers(r, "times");
-    std::vector<double> values = numbers(r, "values");
-    return located(r, "times", [&] { return make_table_reference(times, values); });
-  }
-  const std::vector<std::string> kinds = {"ramp_hold", "sine", "step", "table"};
-  throw r.error("kind", "unknown reference kind '" + kind + "'" + did_you_mean(kind, kinds) +
-                            "; available: " + join(kinds));
+study::Choice read_reference(const Section& r) {
+  const ReferenceComponent& kind = find_configured(r, "kind", "", references(), "reference kind");
+  const std::vector<std::string> reserved = {"output", "kind"};
+  study::Choice choice{kind.info.name, read_parameters(r, kind.info, reserved)};
+  (void)build_configured(r, kind, reserved);  // Every value checked here.
+  return choice;
 }
 
 void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
                      SimulationOptions& o) {
-  s.allow_only({"t_final", "dt", "control_period", "integrator", "rtol", "atol", "initial_state",
-                "output_every", "divergence_limit", "max_steps", "max_memory_mb"});
   o.t_final = s.number_or("t_final", 10.0);
   o.dt = s.number_or("dt", 1e-3);
   o.control_period = s.number_or("control_period", 0.0);
-  o.rtol = s.number_or("rtol", o.rtol);
-  o.atol = s.number_or("atol", o.atol);
   o.divergence_limit = s.number_or("divergence_limit", o.divergence_limit);
   o.max_steps = s.number_or("max_steps", o.max_steps);
   o.max_memory_mb = s.number_or("max_memory_mb", o.max_memory_mb);
-  const std::string integrator = s.string_or("integrator", "rk4");
-  if (integrator == "rk4") {
-    o.integrator = IntegratorKind::kRk4;
-  } else if (integrator == "dopri5") {
-    o.integrator = IntegratorKind::kDopri5;
-  } else {
-    throw s.error("integrator",
-                  "must be \"rk4\" (fixed step dt) or \"dopri5\" (adaptive, "
-                  "Boost.Odeint), got '" +
-                      integrator + "'");
-  }
+  const IntegratorComponent& integrator =
+      find_configured(s, "integrator", "rk4", integrators(), "integrator");
+  // The integrator reads its own keys (rtol, atol for dopri5) from [simulation].
+  std::vector<std::string> reserved = {"t_final",          "dt",           "control_period",
+                                       "integrator",       "output_every", "initial_state",
+                                       "divergence_limit", "max_steps",    "max_memory_mb"};
+  const IntegratorSettings settings = build_configured(s, integrator, reserved);
+  o.integrator = settings.kind;
+  o.rtol = settings.rtol;
+  o.atol = settings.atol;
   if (s.has("output_every")) {
     const double every = s.number("output_every");
     if (every < 1.0 || every != std::floor(every) || every > 1e9) {

@@ -12,6 +12,8 @@
 
 #include "compose/config.h"
 
+#include <smc/study/problem.h>
+
 namespace smc::compose {
 
 /// The index of the state `name`, for the key `key` of section `s`.
@@ -19,10 +21,9 @@ namespace smc::compose {
 Eigen::Index state_of(const Section& s, const std::string& key, const std::string& name,
                       const PlantInfo& info);
 
-/// The command signal of [reference] (`kind` and its keys).
+/// The command signal of [reference] (`kind` and its keys) as a component choice, checked.
 /// @throws ConfigError at the offending key.
-std::shared_ptr<const Reference> reference_signal(const Section& reference,
-                                                  const std::string& kind);
+study::Choice read_reference(const Section& reference);
 
 /// [simulation] into `options`, validated against the plant (sizes, step and memory limits).
 /// @throws ConfigError at the offending key.

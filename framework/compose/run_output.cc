@@ -122,14 +122,16 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
                                {"description", job.make_controller()->describe()}};
   if (job.design) {
     const Design& d = job.design->design;
-    controller["reaching_law"] = job.design->reaching_law;
-    controller["smoothing"] = {{"kind", job.design->smoothing}, {"delta", job.design->delta}};
-    controller["L"] = matrix_json(d.law.L);
+    controller["reaching_law"] = d.reaching_law;
+    controller["smoothing"] = {{"kind", job.design->problem.smoothing.name},
+                               {"delta", job.design->delta}};
+    controller["L"] = matrix_json(d.L);
     controller["G"] = matrix_json(d.surface.G);
-    if (job.design->options.unit_vector) {
-      controller["rho"] = job.design->rho;
-      controller["M"] = matrix_json(d.law.M);
-      controller["N"] = matrix_json(d.law.N);
+    for (const LawMatrix& term : d.law.matrices) {
+      if (term.in_report) controller[term.name] = matrix_json(term.value);
+    }
+    for (const auto& [name, value] : d.law.scalars) {
+      if (name == "rho") controller[name] = value;
     }
     if (d.feedforward) controller["F"] = matrix_json(d.feedforward->F);
   } else {

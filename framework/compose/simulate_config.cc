@@ -5,11 +5,14 @@
 #include <smc/format.h>
 #include <smc/nearest.h>
 #include <smc/reference.h>
+#include <smc/smoothing.h>
+#include <smc/study/evaluate.h>
 #include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
+#include "compose/component_config.h"
 #include "compose/run_options.h"
 
 namespace smc::compose {
@@ -92,7 +95,8 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
                             "has no command signal: add kind = \"step\", "
                             "\"ramp_hold\", \"sine\" or \"table\" with its keys");
     }
-    signal = reference_signal(reference, reference.string("kind"));
+    const study::Choice choice = read_reference(reference);
+    signal = find_component(references(), choice.name, "reference kind").build(choice.parameters);
     job.references.push_back({state, signal});
     job.reference = to_json(*config.root()["reference"].as_table());
   }
@@ -104,14 +108,8 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
   const NonlinearOn on = nonlinear_on(reaching);
   if (job.design) {
     const DesignJob& d = *job.design;
-    SlidingModeGains g;
-    g.L = d.design.law.L;
-    g.G = d.design.surface.G;
-    g.W = (g.G * d.design.model.B).inverse();
-    g.F = d.design.feedforward ? d.design.feedforward->F : Eigen::MatrixXd::Zero(m, 0);
-    g.X_ss = d.design.feedforward ? d.design.feedforward->x_ss : Eigen::MatrixXd::Zero(n, 0);
-    job.make_controller = [g, make_law = d.make_law, make_smoothing = d.make_smoothing, on] {
-      return make_sliding_mode_controller(g, make_law(), make_smoothing(), on);
+    job.make_controller = [problem = d.problem, design = d.design] {
+      return study::make_controller(problem, design);
     };
   } else {
     FixedGains& g = job.fixed;
@@ -146,21 +144,24 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
     if (smoothing.has("delta")) {
       throw smoothing.error("delta", "in fixed mode the width is controller.delta; remove it");
     }
-    smoothing.allow_only({"kind"});
-    job.fixed_smoothing = smoothing.string_or("kind", "unit_vector_delta");
-    if (smoothing_registry().count(job.fixed_smoothing) == 0) {
-      const auto names = names_of(smoothing_registry());
-      throw smoothing.error("kind", "unknown smoothing '" + job.fixed_smoothing + "'" +
-                                        did_you_mean(job.fixed_smoothing, names) +
-                                        "; available: " + join(names));
+    // The smoothing's width is controller.delta here: read [smoothing] kind and the width
+    // from [controller] as one parameter set.
+    const SmoothingComponent& kind =
+        find_configured(smoothing, "kind", "unit_vector_delta", smoothings(), "smoothing");
+    (void)read_parameters(smoothing, kind.info, {"kind"});
+    job.fixed_smoothing = kind.info.name;
+    ParameterSet width;
+    if (controller.has("delta")) {
+      if (kind.info.parameters.empty()) {
+        throw controller.error(
+            "delta", "does not apply to smoothing kind \"" + kind.info.name + "\"; remove it");
+      }
+      width.set("delta", controller.number("delta"));
     }
-    const SmoothingEntry& entry = smoothing_registry().at(job.fixed_smoothing);
-    job.fixed_delta = entry.takes_width ? controller.number("delta") : 0.0;
-    if (!entry.takes_width && controller.has("delta")) {
-      throw controller.error("delta", "does not apply to smoothing kind \"none\"; remove it");
-    }
-    if (job.fixed_delta < 0.0 || (job.fixed_delta == 0.0 && !entry.zero_width_ok)) {
-      throw controller.error("delta", "must be >= 0 (> 0 for saturation and tanh)");
+    try {
+      job.fixed_delta = kind.build(width)->width();
+    } catch (const ParameterError& e) {
+      throw controller.error("delta", e.detail());
     }
     if (on == NonlinearOn::kError && p > 0) {
       const LinearModel model = job.plant.plant->linear_model();
@@ -168,8 +169,8 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
       H(0, job.references.front().state) = 1.0;
       g.X_ss = command_generator_feedforward(model.A, model.B, H, g.L).x_ss;
     }
-    job.make_controller = [g, make = entry.make, w = job.fixed_delta, on] {
-      return make_fixed_gain_controller(g, make(w), on);
+    job.make_controller = [g, kind = &kind, width, on] {
+      return make_fixed_gain_controller(g, kind->build(width), on);
     };
   }
   (void)job.make_controller();  // Every size is checked before the run.

@@ -2,45 +2,45 @@
 #include <smc/error.h>
 #include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
+#include <smc/unit_vector_law.h>
 #include <Eigen/LU>
 
 namespace smc {
 
 Design design_controller(const LinearModel& model, const SurfaceDesigner& designer,
-                         const DesignOptions& options) {
+                         const ReachingLaw& law, const DesignOptions& options) {
   validate(model);
+  const Eigen::Index m = model.num_inputs();
+  const Eigen::MatrixXd& Phi = law.Phi();
+  if (law.size() != m || Phi.rows() != m || Phi.cols() != m || !Phi.allFinite()) {
+    throw InvalidArgument("design: the reaching law '" + law.name() + "' has " +
+                          std::to_string(law.size()) + " sliding variables and a " +
+                          std::to_string(Phi.rows()) + "x" + std::to_string(Phi.cols()) +
+                          " linear part; the plant needs a finite " + std::to_string(m) + "x" +
+                          std::to_string(m) + " one");
+  }
   Design d;
   d.model = model;
   d.regular_form = linalg::regular_form(model.A, model.B);
   d.surface = designer.design(d.regular_form);
+  d.reaching_law = law.name();
+  d.Phi = Phi;
+  d.law = law.design(LawDesignContext{model, d.regular_form, d.surface, options.uncertainty});
   const Eigen::MatrixXd GB = d.surface.G * model.B;
-  if (options.unit_vector) {
-    d.law = unit_vector_law(d.regular_form, d.surface.K, options.lambda3_star);
-  } else {
-    const Eigen::Index m = model.num_inputs();
-    if (options.lambda3_star.rows() != m || options.lambda3_star.cols() != m ||
-        !options.lambda3_star.allFinite()) {
-      throw InvalidArgument("design: the reaching law's linear part must be a finite " +
-                            std::to_string(m) + "x" + std::to_string(m) + " matrix");
-    }
-    d.law.Lambda3_star = options.lambda3_star;
-    d.law.L = GB.partialPivLu().solve(options.lambda3_star * d.surface.G - d.surface.G * model.A);
-  }
+  d.L = d.law.L
+            ? *d.law.L
+            : Eigen::MatrixXd(GB.partialPivLu().solve(Phi * d.surface.G - d.surface.G * model.A));
   d.G_unit = GB.partialPivLu().solve(d.surface.G);
-  const Eigen::MatrixXd closed = model.A + model.B * d.law.L;
+  const Eigen::MatrixXd closed = model.A + model.B * d.L;
   d.closed_loop_poles = linalg::sorted_by_real_part(linalg::eigenvalues(closed));
-  d.identity_residual =
-      reaching_identity_residual(model.A, model.B, d.surface.G, d.law.L, options.lambda3_star);
+  d.identity_residual = reaching_identity_residual(model.A, model.B, d.surface.G, d.L, Phi);
   if (!options.tracked_outputs.empty()) {
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(
         static_cast<Eigen::Index>(options.tracked_outputs.size()), model.num_states());
     for (std::size_t i = 0; i < options.tracked_outputs.size(); ++i) {
       H(static_cast<Eigen::Index>(i), state_index(model, options.tracked_outputs[i])) = 1.0;
     }
-    d.feedforward = command_generator_feedforward(model.A, model.B, H, d.law.L);
-  }
-  if (options.uncertainty && options.unit_vector) {
-    d.rho_bound = rho_from_bounds(model.B, d.law.L, *options.uncertainty);
+    d.feedforward = command_generator_feedforward(model.A, model.B, H, d.L);
   }
   return d;
 }

@@ -1,12 +1,29 @@
 #include <smc/error.h>
 #include <smc/format.h>
 #include <smc/linalg/lyap.h>
+#include <smc/linalg/real_schur.h>
 #include <smc/unit_vector_law.h>
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <sstream>
 
 namespace smc {
+
+void check_reaching_dynamics(const Eigen::MatrixXd& Lambda3_star) {
+  if (Lambda3_star.rows() == 0 || Lambda3_star.rows() != Lambda3_star.cols() ||
+      !Lambda3_star.allFinite()) {
+    throw ParameterError("unit_vector", "lambda",
+                         "Λ3* must be a finite, non-empty square matrix, got " +
+                             std::to_string(Lambda3_star.rows()) + "x" +
+                             std::to_string(Lambda3_star.cols()));
+  }
+  const Eigen::VectorXcd eig = linalg::eigenvalues(Lambda3_star);
+  if (eig.real().maxCoeff() >= 0.0) {
+    throw ParameterError("unit_vector", "lambda",
+                         "Λ3* must be Hurwitz (every eigenvalue with a negative real part) for "
+                         "the sliding mode to be reached; its eigenvalues are " +
+                             format_complex_list(eig) + ". Use e.g. lambda = [-3.0, -3.0]");
+  }
+}
 
 UnitVectorGains unit_vector_law(const linalg::RegularForm& rf, const Eigen::MatrixXd& K,
                                 const Eigen::MatrixXd& Lambda3_star) {
@@ -17,18 +34,13 @@ UnitVectorGains unit_vector_law(const linalg::RegularForm& rf, const Eigen::Matr
     throw InvalidArgument("unit_vector_law: K must be finite and " + std::to_string(m) + "x" +
                           std::to_string(r));
   }
-  if (Lambda3_star.rows() != m || Lambda3_star.cols() != m || !Lambda3_star.allFinite()) {
-    throw InvalidArgument("unit_vector_law: Λ3* (reaching.lambda) must be finite and " +
-                          std::to_string(m) + "x" + std::to_string(m) + " (one per input), got " +
-                          std::to_string(Lambda3_star.rows()) + "x" +
-                          std::to_string(Lambda3_star.cols()));
+  if (Lambda3_star.rows() != m) {
+    throw ParameterError("unit_vector", "lambda",
+                         "Λ3* must be " + std::to_string(m) + "x" + std::to_string(m) +
+                             " (one row per input), got " + std::to_string(Lambda3_star.rows()) +
+                             "x" + std::to_string(Lambda3_star.cols()));
   }
-  const Eigen::VectorXcd eig = Lambda3_star.eigenvalues();
-  if (eig.real().maxCoeff() >= 0.0) {
-    throw DesignError("Λ3* (reaching.lambda) must be Hurwitz, but its eigenvalues are " +
-                      format_complex_list(eig) +
-                      "; choose every eigenvalue with a negative real part, e.g. [-3.0, -3.0]");
-  }
+  check_reaching_dynamics(Lambda3_star);
 
   UnitVectorGains g;
   g.Lambda3_star = Lambda3_star;

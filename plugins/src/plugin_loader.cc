@@ -21,6 +21,11 @@
 
 namespace smc {
 
+bool is_explicit_path(const std::string& reference) {
+  return reference.find('/') != std::string::npos ||
+         (reference.size() >= 3 && reference.compare(reference.size() - 3, 3, ".so") == 0);
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -70,11 +75,6 @@ auto guarded(Kind kind, const std::string& context, Call&& call) -> decltype(cal
 struct RawModel : Plant {
   static LinearModel of(const Plant& plant) { return (plant.*&RawModel::do_linear_model)(); }
 };
-
-bool is_explicit_path(const std::string& reference) {
-  return reference.find('/') != std::string::npos ||
-         (reference.size() >= 3 && reference.compare(reference.size() - 3, 3, ".so") == 0);
-}
 
 bool folder_exists(const fs::path& folder) {
   std::error_code ec;
@@ -381,6 +381,11 @@ LoadedPlant load_plant_library(const fs::path& library, const ParameterSet& para
   configure_plant(*loaded.plant, params, before.name, path);
   loaded.info = checked_info(*loaded.plant, path, "after configuration");
   check_model(*loaded.plant, loaded.info.name, path);
+  loaded.make_instance = [handle, path, params, name = before.name] {
+    std::shared_ptr<Plant> plant = create_plant(handle, path);
+    configure_plant(*plant, params, name, path);
+    return plant;
+  };
   return loaded;
 }
 

@@ -223,7 +223,7 @@ TEST(DesignErrors, NonHurwitzLambdaNamesItsEigenvalues) {
 
 TEST(DesignErrors, WrongLambdaSizeNamesTheInputs) {
   const auto r = expect_failure("design --set 'reaching.lambda=[-1.0, -2.0, -3.0]'");
-  EXPECT_THAT(r.err, HasSubstr("one per input (dE_cmd, dTH_cmd)"));
+  EXPECT_THAT(r.err, HasSubstr("must have 2 entries (one per sliding variable)"));
 }
 
 TEST(DesignErrors, UnknownDesignerListsTheAvailableOnes) {
@@ -234,8 +234,9 @@ TEST(DesignErrors, UnknownDesignerListsTheAvailableOnes) {
 
 TEST(DesignErrors, UnknownLawAndSmoothingListTheAvailableOnes) {
   EXPECT_THAT(expect_failure("design --set reaching.law=unit").err,
-              HasSubstr("available: constant_rate, exponential, power_rate, super_twisting, "
-                        "unit_vector"));
+              // Every law, sorted (others may be added in between).
+              ::testing::ContainsRegex("available: constant_rate, (.*, )?exponential, (.*, )?"
+                                       "power_rate, (.*, )?super_twisting, (.*, )?unit_vector"));
   const auto r = expect_failure("design --set smoothing.kind=tan");
   EXPECT_THAT(r.err, HasSubstr("available: none, saturation, tanh, unit_vector_delta"));
   EXPECT_THAT(r.err, HasSubstr("did you mean 'tanh'?"));

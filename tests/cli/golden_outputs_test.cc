@@ -80,9 +80,9 @@ TEST(GoldenOutputs, DesignJsonOfEveryShippedExampleIsUnchanged) {
     ASSERT_TRUE(fs::exists(config)) << "no example for " << file.path();
     const test::CommandResult r = test::run_smc("design --json '" + config.string() + "'");
     ASSERT_EQ(r.exit_code, 0) << config << ": " << r.err;
-    EXPECT_EQ(first_difference(portable(read_json(file.path())),
-                               portable(nlohmann::json::parse(r.out))),
-              "")
+    EXPECT_EQ(
+        first_difference(portable(read_json(file.path())), portable(nlohmann::json::parse(r.out))),
+        "")
         << config;
     ++compared;
   }

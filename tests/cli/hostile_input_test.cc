@@ -255,7 +255,8 @@ void expect_diverged_without_null(const fs::path& config, const std::string& set
 
 TEST(HostileInput, OverflowingRunsEndAsDiverged) {
   TempDir tmp;
-  expect_diverged_without_null(kExample2, "--set reaching.rho=1e308", "input '");
+  // ρ = 1e15 is the largest gain a configuration accepts (larger ones are refused at the key).
+  expect_diverged_without_null(kExample2, "--set reaching.rho=1e15", "");
   // The largest gains a configuration accepts drive the plant out of bounds: diverged too.
   expect_diverged_without_null(
       example2_with(tmp, "reaching", "law = \"super_twisting\"\nk1 = 1e15\nk2 = 1e15\n"), "", "");

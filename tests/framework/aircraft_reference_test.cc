@@ -40,9 +40,9 @@ class AircraftReference : public ::testing::TestWithParam<std::string> {
     const LinearModel m = model();
     DesignOptions options;
     const Eigen::MatrixXd lambda = to_matrix(example()["lambda3_star"]);
-    options.lambda3_star = lambda.col(0).asDiagonal();
     options.tracked_outputs = {"h"};
-    return design_controller(m, LqrDesigner(Eigen::MatrixXd::Identity(8, 8)), options);
+    return design_controller(m, LqrDesigner(Eigen::MatrixXd::Identity(8, 8)),
+                             *make_unit_vector_reaching(lambda.col(0).asDiagonal(), 1.0), options);
   }
 
   static nlohmann::json* data_;
@@ -63,11 +63,11 @@ TEST_P(AircraftReference, SurfaceInvariantsMatchReference) {
 
 TEST_P(AircraftReference, GainsMatchReference) {
   const Design d = run();
-  EXPECT_LT(rel_error(d.law.L, to_matrix(example()["L"])), kTol);
-  EXPECT_LT(rel_error(d.law.N, to_matrix(example()["N"])), kTol) << d.law.N;
+  EXPECT_LT(rel_error(d.L, to_matrix(example()["L"])), kTol);
+  EXPECT_LT(rel_error(d.law.matrix("N"), to_matrix(example()["N"])), kTol) << d.law.matrix("N");
   // Rows of M carry the sign of the Householder reflection: compare magnitudes.
-  EXPECT_LT(rel_error(d.law.M.cwiseAbs(), to_matrix(example()["M"]).cwiseAbs()), kTol);
-  EXPECT_LT(rel_error(d.law.P1, to_matrix(example()["P1"])), kTol);
+  EXPECT_LT(rel_error(d.law.matrix("M").cwiseAbs(), to_matrix(example()["M"]).cwiseAbs()), kTol);
+  EXPECT_LT(rel_error(d.law.matrix("P1"), to_matrix(example()["P1"])), kTol);
   ASSERT_TRUE(d.feedforward.has_value());
   EXPECT_LT(rel_error(d.feedforward->F, to_matrix(example()["feedforward_h"])), kTol);
 }
@@ -85,10 +85,10 @@ TEST_P(AircraftReference, ReachingIdentityHolds) {
   const Design d = run();
   const LinearModel m = model();
   // G (A + B L) = Λ3* G, and M = P1 G.
-  const Eigen::MatrixXd lhs = d.surface.G * (m.A + m.B * d.law.L);
-  EXPECT_LT(rel_error(lhs, d.law.Lambda3_star * d.surface.G), 1e-10);
+  const Eigen::MatrixXd lhs = d.surface.G * (m.A + m.B * d.L);
+  EXPECT_LT(rel_error(lhs, d.Phi * d.surface.G), 1e-10);
   EXPECT_LT(d.identity_residual, 1e-12);
-  EXPECT_LT(rel_error(d.law.M, d.law.P1 * d.surface.G), 1e-14);
+  EXPECT_LT(rel_error(d.law.matrix("M"), d.law.matrix("P1") * d.surface.G), 1e-14);
   // N = −B2⁻¹ M in regular-form sign convention, and G B = B2.
   EXPECT_LT(rel_error(d.surface.G * m.B, d.regular_form.B2), 1e-14);
 }
@@ -121,15 +121,16 @@ TEST(AircraftPaperAppendix, DominantGainsAgreeInSignAndMagnitude) {
   m.state_names = data["state_names"].get<std::vector<std::string>>();
   m.input_names = data["input_names"].get<std::vector<std::string>>();
   DesignOptions options;
-  options.lambda3_star = Eigen::Vector2d(-3.0, -3.0).asDiagonal();
   options.tracked_outputs = {"h"};
-  const Design d = design_controller(m, LqrDesigner(Eigen::MatrixXd::Identity(8, 8)), options);
+  const Design d = design_controller(
+      m, LqrDesigner(Eigen::MatrixXd::Identity(8, 8)),
+      *make_unit_vector_reaching(Eigen::Vector2d(-3.0, -3.0).asDiagonal(), 1.0), options);
   const Eigen::MatrixXd printed_L = to_matrix(data["paper_appendix"]["example2"]["L"]);
   const Eigen::MatrixXd printed_F = to_matrix(data["paper_appendix"]["example2"]["F_F"]);
   // The dominant entries of L (alpha and theta columns) agree in sign and within a factor 2.
   for (int row = 0; row < 2; ++row) {
     for (int col : {1, 3}) {
-      const double ours = d.law.L(row, col);
+      const double ours = d.L(row, col);
       const double paper = printed_L(row, col);
       EXPECT_GT(ours * paper, 0.0) << "L(" << row << "," << col << ")";
       EXPECT_LT(std::abs(ours / paper), 2.0) << "L(" << row << "," << col << ")";
@@ -139,7 +140,7 @@ TEST(AircraftPaperAppendix, DominantGainsAgreeInSignAndMagnitude) {
   // F_F = −L e_h holds for the printed numbers to three digits, and for ours exactly.
   EXPECT_NEAR(printed_F(0, 0), -printed_L(0, 4), 1e-3);
   EXPECT_NEAR(printed_F(1, 0), -printed_L(1, 4), 1e-3);
-  EXPECT_LT(rel_error(d.feedforward->F, -d.law.L.col(4)), 1e-10);
+  EXPECT_LT(rel_error(d.feedforward->F, -d.L.col(4)), 1e-10);
   // Our elevator-channel F_F has the printed sign and order of magnitude.
   EXPECT_GT(d.feedforward->F(0, 0) * printed_F(0, 0), 0.0);
   EXPECT_LT(std::abs(d.feedforward->F(0, 0) / printed_F(0, 0)), 2.0);

@@ -64,7 +64,7 @@ TEST(ResolveParameters, UnknownNameSuggestsTheNearest) {
   const std::string msg = message_of([&] { resolve_parameters(specs(), given, "cart"); });
   EXPECT_TRUE(contains(msg, "'mas'")) << msg;
   EXPECT_TRUE(contains(msg, "did you mean 'mass'")) << msg;
-  EXPECT_TRUE(contains(msg, "plant 'cart'")) << msg;
+  EXPECT_TRUE(contains(msg, "'cart' has no parameter")) << msg;
   // The known names are listed.
   EXPECT_TRUE(contains(msg, "stiffness")) << msg;
   EXPECT_TRUE(contains(msg, "labels")) << msg;

@@ -229,7 +229,7 @@ TEST(UnitVectorLaw, NonHurwitzLambda3StarThrowsWithEigenvalues) {
   std::mt19937 gen(1);
   const Built b = build(gen, 4, 2);
   const Eigen::MatrixXd unstable = Eigen::Vector2d(-1.0, 0.75).asDiagonal();
-  EXPECT_THROW(unit_vector_law(b.rf, b.K, unstable), DesignError);
+  EXPECT_THROW(unit_vector_law(b.rf, b.K, unstable), ParameterError);
   const std::string msg = message_of([&] { unit_vector_law(b.rf, b.K, unstable); });
   EXPECT_NE(msg.find("Hurwitz"), std::string::npos) << msg;
   EXPECT_NE(msg.find("0.75"), std::string::npos) << msg;
@@ -237,17 +237,17 @@ TEST(UnitVectorLaw, NonHurwitzLambda3StarThrowsWithEigenvalues) {
   // Negative diagonal but eigenvalues −1 ± 1.25 = 0.25, −2.25.
   Eigen::MatrixXd full(2, 2);
   full << -1.0, 1.25, 1.25, -1.0;
-  EXPECT_THROW(unit_vector_law(b.rf, b.K, full), DesignError);
+  EXPECT_THROW(unit_vector_law(b.rf, b.K, full), ParameterError);
   const std::string fmsg = message_of([&] { unit_vector_law(b.rf, b.K, full); });
   EXPECT_NE(fmsg.find("0.25"), std::string::npos) << fmsg;
   EXPECT_NE(fmsg.find("-2.25"), std::string::npos) << fmsg;
 
   // On the axis: a zero eigenvalue and a pure oscillation.
   EXPECT_THROW(unit_vector_law(b.rf, b.K, Eigen::Vector2d(-1.0, 0.0).asDiagonal().toDenseMatrix()),
-               DesignError);
+               ParameterError);
   Eigen::MatrixXd osc(2, 2);
   osc << 0.0, 1.0, -1.0, 0.0;
-  EXPECT_THROW(unit_vector_law(b.rf, b.K, osc), DesignError);
+  EXPECT_THROW(unit_vector_law(b.rf, b.K, osc), ParameterError);
 }
 
 TEST(UnitVectorLaw, WrongSizesAndNonFinite) {

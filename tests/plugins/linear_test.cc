@@ -100,7 +100,7 @@ TEST(LinearPlantTest, UnconfiguredPlantReportsNoDimensions) {
 }
 
 TEST(LinearPlantTest, MissingMatricesAreNamed) {
-  expect_invalid_argument([] { load({}); }, {"plant 'linear' needs parameter 'A'"});
+  expect_invalid_argument([] { load({}); }, {"'linear' needs parameter 'A'"});
   ParameterSet only_a;
   only_a.set("A", Eigen::MatrixXd(Eigen::MatrixXd::Identity(2, 2)));
   expect_invalid_argument([&] { load(only_a); }, {"needs parameter 'B'"});

@@ -64,7 +64,8 @@ TEST(AircraftExample2, DesignedUnitVectorLawIsThePapersFormula) {
     const Eigen::VectorXd u = data.row(i).segment(9, 2).transpose();
     const double hc = data(i, 13);
     const Eigen::VectorXd expected =
-        d.law.L * x + d.feedforward->F * hc + 10.0 * d.law.N * x / ((d.law.M * x).norm() + 0.5);
+        d.L * x + d.feedforward->F * hc +
+        10.0 * d.law.matrix("N") * x / ((d.law.matrix("M") * x).norm() + 0.5);
     worst = std::max(worst, (u - expected).cwiseAbs().maxCoeff() / (1.0 + expected.norm()));
   }
   EXPECT_LT(worst, 1e-12);

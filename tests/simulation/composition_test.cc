@@ -10,7 +10,7 @@
 #include <Eigen/LU>
 #include <cmath>
 
-#include "compose/registry.h"
+#include "compose/simulate_config.h"
 #include "sim_test_util.h"
 #include "support/expect.h"
 
@@ -105,8 +105,8 @@ TEST(ReachingLaws, EveryLawsLinearPartSatisfiesTheReachingIdentity) {
     for (const auto& k : law_keys) config.apply_override(k);
     const compose::SimulationJob job = compose::prepare_simulation(config, test::real_plugins());
     const Design& d = job.design->design;
-    const Eigen::MatrixXd lhs = d.surface.G * (d.model.A + d.model.B * d.law.L);
-    const Eigen::MatrixXd rhs = d.law.Lambda3_star * d.surface.G;
+    const Eigen::MatrixXd lhs = d.surface.G * (d.model.A + d.model.B * d.L);
+    const Eigen::MatrixXd rhs = d.Phi * d.surface.G;
     EXPECT_LT((lhs - rhs).norm() / (1.0 + rhs.norm() + d.surface.G.norm() * d.model.A.norm()),
               1e-13)
         << law;
@@ -143,7 +143,7 @@ TEST(CompositionErrors, NameTheProblemAndTheFix) {
   EXPECT_THAT(config_error({"reaching.lambda=[-3.0, 1.0]"}), HasSubstr("must be Hurwitz"));
   EXPECT_THAT(config_error({"smoothing.delta=-0.5"}), HasSubstr("smoothing.delta: must be >= 0"));
   EXPECT_THAT(config_error({"smoothing.kind=tanh", "smoothing.delta=0"}),
-              HasSubstr("must be > 0 (the layer's width)"));
+              HasSubstr("smoothing.delta: must be > 0 (the width)"));
   EXPECT_THAT(config_error({"simulation.dt=0"}), HasSubstr("simulation.dt: must be > 0"));
   EXPECT_THAT(config_error({"simulation.dt=-0.001"}), HasSubstr("simulation.dt: must be > 0"));
   EXPECT_THAT(config_error({"simulation.control_period=0.0001"}),
@@ -153,7 +153,8 @@ TEST(CompositionErrors, NameTheProblemAndTheFix) {
   EXPECT_THAT(config_error({"simulation.initial_state.alfa=0.1"}),
               HasSubstr("no state named 'alfa' (did you mean 'alpha'?)"));
   EXPECT_THAT(config_error({"reference.kind=ramp"}), HasSubstr("unknown reference kind 'ramp'"));
-  EXPECT_THAT(config_error({"simulation.integrator=euler"}), HasSubstr("must be \"rk4\""));
+  EXPECT_THAT(config_error({"simulation.integrator=euler"}),
+              HasSubstr("unknown integrator 'euler'; available: dopri5, rk4"));
   EXPECT_THAT(config_error({"reaching.nonlinear_on=output"}), HasSubstr("must be \"state\""));
   EXPECT_THAT(config_error({"reaching.k=2.0"}), HasSubstr("unknown key 'k' in [reaching]"));
   EXPECT_THAT(config_error({"reference.times=[0.0, 1.0]"}),

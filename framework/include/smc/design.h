@@ -1,13 +1,15 @@
 #pragma once
 /// @file design.h
-/// The paper's whole design chain: regular form → surface → unit-vector law → feedforward → ρ.
+/// The design chain: regular form → surface → the reaching law's linear part and its own
+/// design-time terms → feedforward. The chain does not know which law it serves.
 
 #include <smc/feedforward.h>
+#include <smc/law_design.h>
 #include <smc/linalg/regular_form.h>
 #include <smc/linear_model.h>
+#include <smc/reaching_law.h>
 #include <smc/surface_designer.h>
 #include <smc/uncertainty.h>
-#include <smc/unit_vector_law.h>
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -15,16 +17,10 @@
 
 namespace smc {
 
-/// What to design besides the surface.
+/// What to design besides the surface and the law.
 struct DesignOptions {
-  /// m×m linear part Φ of the reaching law ṡ = Φ s + ψ(s): Λ3* (Hurwitz) for the unit-vector
-  /// law, anything (often 0) for the others.
-  Eigen::MatrixXd lambda3_star;
-  /// Synthesize the Ryan-Corless unit-vector law (P1, M, N). When false only the linear part
-  /// L = (G B)⁻¹ (Φ G − G A) is computed and P1, M, N stay empty.
-  bool unit_vector = true;
   std::vector<std::string> tracked_outputs;      ///< State names for F_F; empty for none.
-  std::optional<UncertaintyBounds> uncertainty;  ///< For ρ from Eq. 22.
+  std::optional<UncertaintyBounds> uncertainty;  ///< Handed to the law (ρ from Eq. 22).
 };
 
 /// Everything the chain computes.
@@ -32,17 +28,19 @@ struct Design {
   LinearModel model;
   linalg::RegularForm regular_form;
   Surface surface;
-  UnitVectorGains law;
+  std::string reaching_law;            ///< The law's name.
+  Eigen::MatrixXd Phi;                 ///< m×m linear part of ṡ = Φ s + ψ(s).
+  Eigen::MatrixXd L;                   ///< m×n linear part of u: G (A + B L) = Φ G.
+  LawDesign law;                       ///< The law's own terms (P1, M, N, ρ for the unit vector).
   Eigen::MatrixXd G_unit;              ///< (G B)⁻¹ G: sign-free invariant of the surface.
   Eigen::VectorXcd closed_loop_poles;  ///< eig(A + B L), sorted by real part.
   double identity_residual = 0.0;      ///< reaching_identity_residual of L.
   std::optional<Feedforward> feedforward;
-  std::optional<RhoBound> rho_bound;
 };
 
-/// Runs the chain on a validated model.
+/// Runs the chain on a validated model for the law `law` (whose size must be m).
 /// @throws InvalidArgument, DesignError or CareError from the steps, with their messages.
 Design design_controller(const LinearModel& model, const SurfaceDesigner& designer,
-                         const DesignOptions& options);
+                         const ReachingLaw& law, const DesignOptions& options);
 
 }  // namespace smc

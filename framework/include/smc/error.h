@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace smc {
 
@@ -18,6 +19,26 @@ class Error : public std::runtime_error {
 class InvalidArgument : public Error {
  public:
   using Error::Error;
+};
+
+/// A named parameter of a component (or plant) is missing, of the wrong kind or out of range.
+/// `component()` and `parameter()` name it; `detail()` is the message without the names, so a
+/// configuration reader can put the file location of that parameter in front of it.
+class ParameterError : public InvalidArgument {
+ public:
+  ParameterError(std::string component, std::string parameter, const std::string& detail)
+      : InvalidArgument(component + "." + parameter + ": " + detail),
+        component_(std::move(component)),
+        parameter_(std::move(parameter)),
+        detail_(detail) {}
+  const std::string& component() const noexcept { return component_; }
+  const std::string& parameter() const noexcept { return parameter_; }
+  const std::string& detail() const noexcept { return detail_; }
+
+ private:
+  std::string component_;
+  std::string parameter_;
+  std::string detail_;
 };
 
 /// A configuration file or `--set` override is invalid. The message carries

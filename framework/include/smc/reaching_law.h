@@ -3,13 +3,22 @@
 /// Reaching laws ṡ = Φ s + ψ(s) for the sliding variable s = G x. With the plant's nominal
 /// model the control that enforces them is u = (G B)⁻¹ ((Φ G − G A) x + ψ(s)): the linear part
 /// comes from Φ, the nonlinear part ψ calls its Smoothing for every discontinuity.
+///
+/// Every law is a component (component.h): reaching_laws() lists them with their parameters,
+/// and each is built from a ParameterSet for m sliding variables. A law is one file in
+/// framework/src/laws/ that defines `smc::reaching_law::<name>_component()`.
 
+#include <smc/component.h>
 #include <smc/smoothing.h>
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace smc {
+
+struct LawDesign;
+struct LawDesignContext;
 
 /// One reaching law. Stateful laws (super-twisting) keep their state between samples; call
 /// reset() before a new run.
@@ -36,31 +45,42 @@ class ReachingLaw {
 
   /// Clears the law's own state.
   virtual void reset() {}
+
+  /// What the law computes at design time once the surface is known. The default reports Φ
+  /// as "Phi" and leaves L to the chain; the unit-vector law adds P1, M, N, ρ and its bound.
+  /// @throws InvalidArgument or DesignError when the law cannot serve this surface.
+  virtual LawDesign design(const LawDesignContext& context) const;
 };
+
+/// A reaching law as a component: built from its parameters for m sliding variables.
+using ReachingLawComponent = Component<std::unique_ptr<ReachingLaw>, Eigen::Index>;
+
+/// Every reaching law, sorted by name.
+const std::vector<ReachingLawComponent>& reaching_laws();
 
 /// Ryan-Corless unit vector (Eqs. 15-20): Φ = Λ3*, ψ = −ρ P1 s / (‖P1 s‖ + δ) with
 /// P1 Λ3* + Λ3*ᵀ P1 + I = 0; the unit vector comes from the Smoothing.
-/// @throws InvalidArgument for a non-square or non-finite Λ3*, ρ < 0.
-/// @throws DesignError if Λ3* is not Hurwitz.
+/// @throws ParameterError for a non-square, non-finite or non-Hurwitz Λ3* ("lambda") or
+///         ρ < 0 ("rho").
 std::unique_ptr<ReachingLaw> make_unit_vector_reaching(const Eigen::MatrixXd& Lambda3_star,
                                                        double rho);
 
 /// Constant rate: ṡ = −k sgn s (per component, k > 0).
-/// @throws InvalidArgument unless every k is > 0 and finite.
+/// @throws ParameterError unless every k is > 0 and finite.
 std::unique_ptr<ReachingLaw> make_constant_rate_reaching(const Eigen::VectorXd& k);
 
 /// Exponential: ṡ = −k sgn s − q s (k ≥ 0, q > 0 per component).
-/// @throws InvalidArgument for sizes or values out of range.
+/// @throws ParameterError for sizes or values out of range.
 std::unique_ptr<ReachingLaw> make_exponential_reaching(const Eigen::VectorXd& k,
                                                        const Eigen::VectorXd& q);
 
 /// Power rate: ṡ = −k |s|^α sgn s (k > 0, 0 < α < 1).
-/// @throws InvalidArgument for sizes or values out of range.
+/// @throws ParameterError for sizes or values out of range.
 std::unique_ptr<ReachingLaw> make_power_rate_reaching(const Eigen::VectorXd& k, double alpha);
 
 /// Super-twisting: ṡ = −k1 |s|^½ sgn s + w, ẇ = −k2 sgn s per component, w integrated by
 /// forward Euler at the control sample times (k1, k2 > 0).
-/// @throws InvalidArgument for sizes or values out of range.
+/// @throws ParameterError for sizes or values out of range.
 std::unique_ptr<ReachingLaw> make_super_twisting_reaching(const Eigen::VectorXd& k1,
                                                           const Eigen::VectorXd& k2);
 

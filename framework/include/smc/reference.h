@@ -2,6 +2,7 @@
 /// @file reference.h
 /// Command signals r(t) for one tracked output.
 
+#include <smc/component.h>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,22 +19,28 @@ class Reference {
   virtual double value(double t) const = 0;
 };
 
+/// A command signal as a component (one file in framework/src/references/).
+using ReferenceComponent = Component<std::unique_ptr<Reference>>;
+
+/// Every command signal, sorted by name.
+const std::vector<ReferenceComponent>& references();
+
 /// r = 0 before `start`, `amplitude` from then on.
-/// @throws InvalidArgument for non-finite values or start < 0.
+/// @throws ParameterError for non-finite values or start < 0.
 std::unique_ptr<Reference> make_step_reference(double amplitude, double start = 0.0);
 
 /// r = rate · min(t, hold_after): a ramp that holds its value from `hold_after` on.
-/// @throws InvalidArgument for non-finite values or hold_after < 0.
+/// @throws ParameterError for non-finite values or hold_after < 0.
 std::unique_ptr<Reference> make_ramp_hold_reference(double rate, double hold_after);
 
 /// r = offset + amplitude · sin(2π f t + phase).
-/// @throws InvalidArgument for non-finite values or f < 0.
+/// @throws ParameterError for non-finite values or f < 0.
 std::unique_ptr<Reference> make_sine_reference(double amplitude, double frequency_hz,
                                                double phase_rad = 0.0, double offset = 0.0);
 
 /// Piecewise linear through (times[i], values[i]); held constant before the first and after the
 /// last point.
-/// @throws InvalidArgument unless there is at least one point, the sizes agree, the times are
+/// @throws ParameterError unless there is at least one point, the sizes agree, the times are
 ///         finite and strictly increasing and the values finite.
 std::unique_ptr<Reference> make_table_reference(std::vector<double> times,
                                                 std::vector<double> values);

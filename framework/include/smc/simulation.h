@@ -3,6 +3,7 @@
 /// Closed-loop simulation of a plant's truth model under a sampled controller (zero-order
 /// hold), with logging and the metrics of tracking, reaching and chatter.
 
+#include <smc/component.h>
 #include <smc/controller.h>
 #include <smc/metrics.h>
 #include <smc/plant.h>
@@ -17,16 +18,30 @@ namespace smc {
 /// Fixed-step classic Runge-Kutta, or Dormand-Prince 5(4) with error control (Boost.Odeint).
 enum class IntegratorKind { kRk4, kDopri5 };
 
+/// An integrator and its tolerances, as an integrator component makes them.
+struct IntegratorSettings {
+  IntegratorKind kind = IntegratorKind::kRk4;
+  double rtol = 1e-8;   ///< dopri5 only.
+  double atol = 1e-10;  ///< dopri5 only.
+};
+
+/// An integrator as a component (one file in framework/src/integrators/).
+using IntegratorComponent = Component<IntegratorSettings>;
+
+/// Every integrator, sorted by name ("dopri5", "rk4").
+const std::vector<IntegratorComponent>& integrators();
+
 /// How a run is integrated and logged.
 struct SimulationOptions {
   double t_final = 10.0;        ///< > 0, a multiple of dt.
   double dt = 1e-3;             ///< Integration step (RK4) or metric/log grid (dopri5), > 0.
   double control_period = 0.0;  ///< ZOH period, a multiple of dt; 0 means dt.
   IntegratorKind integrator = IntegratorKind::kRk4;
-  double rtol = 1e-8;    ///< dopri5 relative tolerance, > 0.
-  double atol = 1e-10;   ///< dopri5 absolute tolerance, > 0.
-  Eigen::VectorXd x0;    ///< Initial state (size n); empty means 0.
-  int output_every = 1;  ///< Log every k-th step (≥ 1); the last instant is always logged.
+  double rtol = 1e-8;          ///< dopri5 relative tolerance, > 0.
+  double atol = 1e-10;         ///< dopri5 absolute tolerance, > 0.
+  Eigen::VectorXd x0;          ///< Initial state (size n); empty means 0.
+  int output_every = 1;        ///< Log every k-th step (≥ 1); the last instant is always logged.
+  bool log_trajectory = true;  ///< False: metrics only, the trajectory keeps no rows.
   double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as unstable; ≤ 1e100.
   /// Refuse runs of more than this many steps (t_final / dt), before anything is allocated.
   double max_steps = 1e7;

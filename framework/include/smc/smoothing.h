@@ -3,8 +3,10 @@
 /// Smoothing of the discontinuous primitives of a sliding-mode law: the unit vector v / ‖v‖
 /// and the componentwise sign. A reaching law calls these through the interface only.
 
+#include <smc/component.h>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace smc {
 
@@ -28,19 +30,25 @@ class Smoothing {
   virtual double sign(double v) const = 0;
 };
 
+/// A smoothing scheme as a component (one file in framework/src/smoothings/).
+using SmoothingComponent = Component<std::unique_ptr<Smoothing>>;
+
+/// Every smoothing scheme, sorted by name.
+const std::vector<SmoothingComponent>& smoothings();
+
 /// Exact primitives: v / ‖v‖ (0 at v = 0) and sgn v (0 at 0).
 std::unique_ptr<Smoothing> make_no_smoothing();
 
 /// The paper's Eq. 23: v / (‖v‖ + δ), and v / (|v| + δ) per component.
-/// @throws InvalidArgument unless δ ≥ 0 and finite.
+/// @throws ParameterError ("delta") unless δ ≥ 0 and finite.
 std::unique_ptr<Smoothing> make_unit_vector_delta(double delta);
 
 /// Boundary layer of width φ: v / max(‖v‖, φ), and sat(v / φ) per component.
-/// @throws InvalidArgument unless φ > 0 and finite.
+/// @throws ParameterError ("delta") unless φ > 0 and finite.
 std::unique_ptr<Smoothing> make_saturation(double phi);
 
 /// Hyperbolic tangent of width ε: tanh(‖v‖ / ε) v / ‖v‖, and tanh(v / ε) per component.
-/// @throws InvalidArgument unless ε > 0 and finite.
+/// @throws ParameterError ("delta") unless ε > 0 and finite.
 std::unique_ptr<Smoothing> make_tanh(double epsilon);
 
 }  // namespace smc

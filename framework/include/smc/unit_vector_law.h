@@ -22,10 +22,14 @@ struct UnitVectorGains {
   double lyapunov_residual = 0;  ///< lyap_residual of P1.
 };
 
+/// The one check of Λ3*: square, finite and Hurwitz.
+/// @throws ParameterError ("unit_vector", "lambda") naming its eigenvalues otherwise.
+void check_reaching_dynamics(const Eigen::MatrixXd& Lambda3_star);
+
 /// Synthesizes the unit-vector law for the surface q2 = −K q1 of `rf`.
 /// @param Lambda3_star m×m Hurwitz matrix (diagonal per sliding variable or full).
-/// @throws InvalidArgument for sizes or non-finite entries.
-/// @throws DesignError if Λ3* is not Hurwitz (naming its eigenvalues).
+/// @throws InvalidArgument for a K of the wrong size or non-finite.
+/// @throws ParameterError for a Λ3* that is not m×m, finite and Hurwitz.
 UnitVectorGains unit_vector_law(const linalg::RegularForm& rf, const Eigen::MatrixXd& K,
                                 const Eigen::MatrixXd& Lambda3_star);
 

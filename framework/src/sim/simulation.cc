@@ -171,7 +171,7 @@ struct Simulation::State {
       return;
     }
     sample_metrics();
-    if (k % opt.output_every == 0 || k == steps) log_row();
+    if (opt.log_trajectory && (k % opt.output_every == 0 || k == steps)) log_row();
   }
 
   void stop(Outcome outcome, const std::string& message) {
@@ -272,7 +272,7 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   }
   for (const auto& name : st.info.input_names) traj.columns.push_back("actual_" + name);
   // Instants k = 0, e, 2e, ... <= steps, and the last one when it is not on that grid.
-  const long long rows = logged_rows(st.steps, options.output_every);
+  const long long rows = options.log_trajectory ? logged_rows(st.steps, options.output_every) : 0;
   traj.data.resize(rows, static_cast<Eigen::Index>(traj.columns.size()));
 
   controller.reset();

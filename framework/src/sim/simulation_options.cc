@@ -23,7 +23,8 @@ double simulation_memory_bytes(const SimulationOptions& o, Eigen::Index n, Eigen
   const double steps = std::round(o.t_final / o.dt);
   const double every = o.control_period > 0.0 ? std::round(o.control_period / o.dt) : 1.0;
   const double samples = std::ceil(steps / std::max(every, 1.0));
-  const double rows = std::floor(steps / std::max(o.output_every, 1)) + 2.0;
+  const double rows =
+      o.log_trajectory ? std::floor(steps / std::max(o.output_every, 1)) + 2.0 : 0.0;
   const double columns = static_cast<double>(1 + n + m + ns + p + m);
   // The record of t, u and s per control sample, and the zero-padded spectrum of one input.
   const double padded = std::exp2(std::ceil(std::log2(std::max(samples, 1.0))));

@@ -11,6 +11,7 @@
 #include <smc/parameters.h>
 #include <smc/plant.h>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,7 +33,15 @@ struct LoadedPlant {
   std::shared_ptr<Plant> plant;
   std::filesystem::path path;  ///< Canonical path of the library.
   PlantInfo info;              ///< info() after configuration.
+  /// A fresh plant from the library already loaded, configured with the same parameters
+  /// (nothing is reloaded or re-checked): one per thread for concurrent studies.
+  /// @throws PluginError kFactoryThrew if the plugin's factory or configure throws.
+  std::function<std::shared_ptr<Plant>()> make_instance;
 };
+
+/// True when `reference` is a path to a library (it contains '/' or ends in ".so"), false
+/// when it is a plant name to look up on the search path. The one rule for both.
+bool is_explicit_path(const std::string& reference);
 
 /// Turns a reference (name or path) into a library path.
 /// @throws PluginError kNotFound listing the folders searched and the plants available there.

@@ -105,13 +105,11 @@ TEST(Simulation, ReachingTimeOfAnIdealSlidingModeOnADoubleIntegratorMatchesTheCl
   model.B = B;
   model.state_names = {"x1", "x2"};
   model.input_names = {"u"};
-  DesignOptions options;
-  options.unit_vector = false;
-  options.lambda3_star = Eigen::MatrixXd::Zero(1, 1);
   const PolePlacementDesigner designer(Eigen::VectorXcd::Constant(1, -2.0));
-  const Design d = design_controller(model, designer, options);
+  const Design d = design_controller(
+      model, designer, *make_constant_rate_reaching(Eigen::VectorXd::Constant(1, 1.0)), {});
   SlidingModeGains g;
-  g.L = d.law.L;
+  g.L = d.L;
   g.G = d.surface.G;
   g.W = (g.G * B).inverse();
   g.F = Eigen::MatrixXd::Zero(1, 0);
@@ -252,7 +250,7 @@ TEST(References, ValuesMatchTheirDefinitions) {
   EXPECT_THAT(test::message_of([] {
                 make_table_reference({0.0, 2.0, 2.0}, {1, 2, 3});
               }),
-              HasSubstr("times must increase strictly"));
+              HasSubstr("table.times: must increase strictly"));
   EXPECT_THAT(test::message_of([] {
                 make_table_reference({0.0, 1.0}, {1.0});
               }),

@@ -1,3 +1,5 @@
+#include <smc/simulation.h>
+
 #include "sim/integrator.h"
 
 namespace smc::detail {
@@ -61,3 +63,14 @@ std::unique_ptr<Integrator> make_rk4(Eigen::Index n) {
 }
 
 }  // namespace smc::detail
+
+namespace smc::integrator {
+
+const IntegratorComponent& rk4_component() {
+  static const IntegratorComponent c{
+      {"rk4", "classic fixed-step Runge-Kutta 4, one step per dt", {}},
+      [](const ParameterSet&) { return IntegratorSettings{}; }};
+  return c;
+}
+
+}  // namespace smc::integrator

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include <smc/simulation.h>
+
 #include "sim/integrator.h"
 
 namespace smc::detail {
@@ -107,3 +109,27 @@ std::unique_ptr<Integrator> make_dopri5(Eigen::Index n, double rtol, double atol
 }
 
 }  // namespace smc::detail
+
+namespace smc::integrator {
+
+const IntegratorComponent& dopri5_component() {
+  static const IntegratorComponent c{
+      {"dopri5",
+       "Dormand-Prince 5(4) with error control (Boost.Odeint), landing on every dt",
+       {{"rtol", ParameterKind::kScalar, "relative tolerance > 0", "", 1e-8, {}},
+        {"atol", ParameterKind::kScalar, "absolute tolerance > 0", "", 1e-10, {}}}},
+      [](const ParameterSet& p) {
+        for (const char* name : {"rtol", "atol"}) {
+          const double v = p.scalar(name);
+          if (!(v > 0.0) || !std::isfinite(v)) {
+            throw ParameterError("dopri5", name,
+                                 std::string("must be > 0 and finite, e.g. ") +
+                                     (name[0] == 'r' ? "rtol = 1e-8" : "atol = 1e-10"));
+          }
+        }
+        return IntegratorSettings{IntegratorKind::kDopri5, p.scalar("rtol"), p.scalar("atol")};
+      }};
+  return c;
+}
+
+}  // namespace smc::integrator

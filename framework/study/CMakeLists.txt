@@ -1,0 +1,12 @@
+# The study floor: design and fly problems many times without files (tuner, comparisons,
+# Monte Carlo, MPI and Python stand on it).
+add_library(smc_study STATIC
+  src/evaluate.cc
+  src/problem.cc)
+add_library(smc::study ALIAS smc_study)
+target_include_directories(smc_study PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(smc_study PUBLIC smc::framework smc::designers smc::plugins
+                      PRIVATE $<BUILD_INTERFACE:smc_warnings>)
+set_target_properties(smc_study PROPERTIES POSITION_INDEPENDENT_CODE ON)

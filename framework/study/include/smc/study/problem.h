@@ -1,0 +1,50 @@
+#pragma once
+/// @file problem.h
+/// A control problem described without files: which designer, reaching law, smoothing and
+/// command signal, with their parameters, and how to fly it. The tuner, comparisons, Monte
+/// Carlo, MPI sweeps and the Python bindings all start from a Problem.
+
+#include <smc/controller.h>
+#include <smc/metrics.h>
+#include <smc/parameters.h>
+#include <smc/simulation.h>
+#include <smc/uncertainty.h>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace smc::study {
+
+/// A component chosen by name, with the parameters it is given (the rest take defaults).
+struct Choice {
+  std::string name;
+  ParameterSet parameters;
+};
+
+/// One design and flight of a plant.
+struct Problem {
+  Choice designer{"lqr", {}};                 ///< From surface_designers().
+  Choice law{"unit_vector", {}};              ///< From reaching_laws().
+  Choice smoothing{"unit_vector_delta", {}};  ///< From smoothings().
+  NonlinearOn nonlinear_on = NonlinearOn::kState;
+  /// States the command-generator feedforward F_F tracks (Eq. 27); empty for none.
+  std::vector<std::string> tracked_outputs;
+  /// The command signal (from references()) of the first tracked output, if it is flown.
+  std::optional<Choice> reference;
+  std::optional<UncertaintyBounds> uncertainty;  ///< For the law's bound on its gain.
+  SimulationOptions simulation;
+  MetricOptions metrics;
+};
+
+/// Changes to a Problem, each "<group>.<parameter>" with group designer (or surface),
+/// reaching (or law), smoothing or reference: {"reaching.rho", 5.0}.
+using Overrides = std::vector<std::pair<std::string, ParameterValue>>;
+
+/// `problem` with `overrides` applied.
+/// @throws InvalidArgument for a key without a known group, or a reference override on a
+///         problem without a reference. Parameter names and values are checked by the
+///         component when it is built (ParameterError).
+Problem with_overrides(Problem problem, const Overrides& overrides);
+
+}  // namespace smc::study
