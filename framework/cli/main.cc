@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "compose/atomic_write.h"
+#include "compose/components_report.h"
 #include "compose/config.h"
 #include "compose/design_config.h"
 #include "compose/new_plant.h"
@@ -220,6 +221,11 @@ int main(int argc, char** argv) {
                       "Check these plugins (paths or names): load, metadata, linear model "
                       "against derivatives, finiteness; exit 1 if any fails");
 
+  bool components_json = false;
+  CLI::App* components = app.add_subcommand(
+      "components", "List the designers, reaching laws, smoothings, references and integrators");
+  components->add_flag("--json", components_json, "Print the listing as JSON");
+
   DesignArgs design_args;
   CLI::App* design = app.add_subcommand(
       "design", "Design the sliding surface and unit-vector law (default: paper example 2)");
@@ -274,6 +280,14 @@ int main(int argc, char** argv) {
   try {
     if (*plugins) {
       return check_refs.empty() ? run_plugins(plugins_json) : run_check(check_refs, plugins_json);
+    }
+    if (*components) {
+      if (components_json) {
+        std::cout << compose::components_json().dump(2) << "\n";
+      } else {
+        compose::print_components(std::cout);
+      }
+      return 0;
     }
     if (*design) return run_design(design_args);
     if (*simulate) return run_simulate(simulate_args);

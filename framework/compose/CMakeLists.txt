@@ -2,6 +2,7 @@
 add_library(smc_compose STATIC
   atomic_write.cc
   component_config.cc
+  components_report.cc
   config.cc
   design_config.cc
   gnuplot.cc

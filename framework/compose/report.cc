@@ -83,6 +83,16 @@ nlohmann::json poles_json(const Eigen::VectorXcd& poles) {
   return rows;
 }
 
+nlohmann::json parameter_json(const ParameterValue& value) {
+  if (const double* d = std::get_if<double>(&value)) return *d;
+  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) {
+    return std::vector<double>(v->data(), v->data() + v->size());
+  }
+  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) return matrix_json(*m);
+  if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) return poles_json(*c);
+  return std::get<std::vector<std::string>>(value);
+}
+
 nlohmann::json design_json(const DesignJob& job) {
   const Design& d = job.design;
   nlohmann::json j;

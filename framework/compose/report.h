@@ -17,6 +17,9 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& M);
 /// Complex values as rows [re, im].
 nlohmann::json poles_json(const Eigen::VectorXcd& poles);
 
+/// A parameter value: number, array, array of rows, [re, im] pairs or strings.
+nlohmann::json parameter_json(const ParameterValue& value);
+
 /// The design as one JSON object (see README, "smc design --json").
 /// @throws Error if any computed number is not finite (never passes a NaN on).
 nlohmann::json design_json(const DesignJob& job);

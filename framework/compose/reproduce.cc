@@ -100,21 +100,16 @@ Eigen::Index column(const Trajectory& t, const std::string& name) {
   throw Error("reproduce: no column '" + name + "'");
 }
 
-// First logged t after which ‖s‖ ≤ fraction · max ‖s‖ holds to the end.
+// First logged t after which ‖s‖ ≤ fraction · max ‖s‖ holds to the end (reaching_index).
 double reaching_at(const ReproductionCase& c, double fraction) {
   const Trajectory& t = c.result.trajectory;
   const Eigen::Index s1 = column(t, "s1");
   const Eigen::Index ns = c.job.make_controller()->num_sliding();
-  double peak = 0.0;
-  for (Eigen::Index r = 0; r < t.data.rows(); ++r) {
-    peak = std::max(peak, t.data.row(r).segment(s1, ns).norm());
-  }
-  Eigen::Index last_out = -1;
-  for (Eigen::Index r = 0; r < t.data.rows(); ++r) {
-    if (t.data.row(r).segment(s1, ns).norm() > fraction * peak) last_out = r;
-  }
-  return last_out + 1 < t.data.rows() ? t.data(last_out + 1, 0)
-                                      : std::numeric_limits<double>::infinity();
+  Eigen::VectorXd norms(t.data.rows());
+  for (Eigen::Index r = 0; r < t.data.rows(); ++r) norms(r) = t.data.row(r).segment(s1, ns).norm();
+  const std::optional<Eigen::Index> reached =
+      reaching_index(norms, fraction * (norms.size() > 0 ? norms.maxCoeff() : 0.0));
+  return reached ? t.data(*reached, 0) : std::numeric_limits<double>::infinity();
 }
 
 // Whether the elevator (input 0) is at a limit at some logged instant within [t0, t1].

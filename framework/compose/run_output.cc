@@ -1,6 +1,7 @@
 #include "compose/run_output.h"
 
 #include <smc/error.h>
+#include <smc/metric_paths.h>
 #include <unistd.h>
 #include <cstdio>
 #include <random>
@@ -13,20 +14,6 @@
 namespace smc::compose {
 
 namespace {
-
-nlohmann::json error_json(const ErrorMetrics& e) {
-  return {
-      {"max_abs", e.max_abs}, {"iae", e.iae}, {"ise", e.ise}, {"max_abs_final", e.max_abs_final}};
-}
-
-nlohmann::json parameter_json(const ParameterValue& value) {
-  if (const double* d = std::get_if<double>(&value)) return *d;
-  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) {
-    return std::vector<double>(v->data(), v->data() + v->size());
-  }
-  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) return matrix_json(*m);
-  return std::get<std::vector<std::string>>(value);
-}
 
 std::string outcome_name(Outcome o) {
   switch (o) {
@@ -69,33 +56,18 @@ std::string trajectory_csv(const Trajectory& t) {
 }
 
 nlohmann::json metrics_json(const Metrics& m) {
-  nlohmann::json j;
-  j["duration"] = m.duration;
-  j["max_abs_error"] = nlohmann::json::object();
-  j["tracking"] = nlohmann::json::object();
-  for (const ErrorMetrics& e : m.tracking) {
-    j["max_abs_error"][e.name] = e.max_abs;
-    j["tracking"][e.name] = error_json(e);
-  }
-  j["state_deviation"] = nlohmann::json::object();
-  for (const ErrorMetrics& e : m.states) j["state_deviation"][e.name] = error_json(e);
-  j["reaching_time"] = m.reaching_time ? nlohmann::json(*m.reaching_time) : nlohmann::json();
-  j["reaching_epsilon"] = m.reaching_epsilon;
-  j["saturation_fraction"] = nlohmann::json::object();
-  j["effort"] = nlohmann::json::object();
-  nlohmann::json chatter = {{"cutoff_hz", m.chatter_cutoff_hz},
-                            {"inputs", nlohmann::json::object()},
-                            {"sliding", nlohmann::json::object()}};
-  for (const InputMetrics& in : m.inputs) {
-    j["saturation_fraction"][in.name] = in.saturation_fraction;
-    j["effort"][in.name] = {{"l1", in.effort_l1}, {"rms", in.effort_rms}};
-    chatter["inputs"][in.name] = {{"total_variation_rate", in.total_variation_rate},
-                                  {"high_frequency_fraction", in.high_frequency_fraction}};
-  }
-  for (const SlidingMetrics& s : m.sliding) {
-    chatter["sliding"][s.name] = {{"sign_switch_rate", s.sign_switch_rate}, {"max_abs", s.max_abs}};
-  }
-  j["chatter"] = chatter;
+  // The groups exist even when empty (no tracked output, say); the values come from the one
+  // list of metric paths.
+  const nlohmann::json empty = nlohmann::json::object();
+  nlohmann::json j = {
+      {"max_abs_error", empty},   {"tracking", empty},
+      {"state_deviation", empty}, {"saturation_fraction", empty},
+      {"effort", empty},          {"chatter", {{"inputs", empty}, {"sliding", empty}}}};
+  visit_metrics(m, [&](const std::vector<std::string>& path, std::optional<double> value) {
+    nlohmann::json* node = &j;
+    for (const std::string& segment : path) node = &(*node)[segment];
+    *node = value ? nlohmann::json(*value) : nlohmann::json();
+  });
   return j;
 }
 

@@ -57,6 +57,11 @@ struct Metrics {
   double chatter_cutoff_hz = 0.0;
 };
 
+/// The one definition of reaching: the index of the first sample after the last one with
+/// norms(k) > epsilon, or none when the last sample is still outside (or there is none).
+std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorXd>& norms,
+                                           double epsilon);
+
 /// Share of the power of x − mean(x) (sampled every `Ts` seconds) above `cutoff_hz`, from the
 /// periodogram of the zero-padded signal. 0 for a constant signal.
 double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,

@@ -5,6 +5,16 @@
 
 namespace smc {
 
+std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorXd>& norms,
+                                           double epsilon) {
+  Eigen::Index last_out = -1;
+  for (Eigen::Index k = 0; k < norms.size(); ++k) {
+    if (norms(k) > epsilon) last_out = k;
+  }
+  if (last_out + 1 >= norms.size()) return std::nullopt;
+  return last_out + 1;
+}
+
 double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,
                                double cutoff_hz) {
   const Eigen::Index n = x.size();

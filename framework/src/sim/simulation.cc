@@ -388,11 +388,9 @@ SimulationResult Simulation::finish() {
                             : st.metric_opt.reaching_tolerance * max_norm;
   mt.chatter_cutoff_hz = st.metric_opt.chatter_cutoff_hz;
   if (res.outcome == Outcome::kCompleted && cs > 0) {
-    long long last_out = -1;
-    for (long long c = 0; c < cs; ++c) {
-      if (norms[static_cast<std::size_t>(c)] > mt.reaching_epsilon) last_out = c;
-    }
-    if (last_out + 1 < cs) mt.reaching_time = st.control_t(last_out + 1);
+    const std::optional<Eigen::Index> reached =
+        reaching_index(Eigen::Map<const Eigen::VectorXd>(norms.data(), cs), mt.reaching_epsilon);
+    if (reached) mt.reaching_time = st.control_t(*reached);
   }
   return std::move(res);
 }

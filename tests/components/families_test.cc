@@ -1,0 +1,138 @@
+// Every component of every family: described, found by name, and refusing what its
+// description does not allow with a ParameterError that names it.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <smc/designers/designers.h>
+#include <smc/reaching_law.h>
+#include <smc/reference.h>
+#include <smc/simulation.h>
+#include <smc/smoothing.h>
+#include <algorithm>
+#include <set>
+
+namespace smc {
+namespace {
+
+using ::testing::HasSubstr;
+
+template <typename Entry>
+void expect_well_described(const std::vector<Entry>& family, const std::string& what) {
+  ASSERT_FALSE(family.empty()) << what;
+  const std::vector<std::string> names = component_names(family);
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end())) << what;
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size()) << what;
+  for (const Entry& e : family) {
+    EXPECT_FALSE(e.info.summary.empty()) << e.info.name;
+    EXPECT_TRUE(e.make) << e.info.name;
+    std::set<std::string> params;
+    for (const ParameterSpec& p : e.info.parameters) {
+      EXPECT_FALSE(p.description.empty()) << e.info.name << "." << p.name;
+      EXPECT_TRUE(params.insert(p.name).second) << e.info.name << "." << p.name << " twice";
+    }
+    EXPECT_EQ(&find_component(family, e.info.name, what), &e);
+  }
+}
+
+TEST(Families, EveryMemberIsDescribedAndFoundByName) {
+  expect_well_described(surface_designers(), "designer");
+  expect_well_described(reaching_laws(), "reaching law");
+  expect_well_described(smoothings(), "smoothing");
+  expect_well_described(references(), "reference signal");
+  expect_well_described(integrators(), "integrator");
+}
+
+TEST(Families, AnUnknownNameListsTheMembersAndTheNearest) {
+  try {
+    (void)find_component(reaching_laws(), "unit_vectr", "reaching law");
+    FAIL() << "no throw";
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown reaching law 'unit_vectr'"));
+    EXPECT_THAT(e.what(), HasSubstr("did you mean 'unit_vector'?"));
+    EXPECT_THAT(e.what(), HasSubstr("super_twisting"));
+  }
+}
+
+// Every parameter a law declares is needed or defaulted; leaving out a required one, or
+// giving one the law does not have, is a ParameterError naming law and parameter.
+TEST(Families, LawsNameTheirMissingAndUnknownParameters) {
+  for (const ReachingLawComponent& law : reaching_laws()) {
+    for (const ParameterSpec& p : law.info.parameters) {
+      if (p.default_value || p.optional) continue;
+      try {
+        (void)law.build(ParameterSet{}, 2);
+        ADD_FAILURE() << law.info.name << " built without " << p.name;
+      } catch (const ParameterError& e) {
+        EXPECT_EQ(e.component(), law.info.name);
+        EXPECT_THAT(e.what(), HasSubstr("needs parameter"));
+      }
+    }
+    ParameterSet typo;
+    typo.set("rhoo", 1.0);
+    try {
+      (void)law.build(typo, 2);
+      ADD_FAILURE() << law.info.name << " accepted 'rhoo'";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.parameter(), "rhoo");
+      EXPECT_THAT(e.detail(), HasSubstr("has no parameter 'rhoo'"));
+    }
+  }
+}
+
+TEST(Families, APerChannelValueIsOneNumberOrOnePerChannel) {
+  const ReachingLawComponent& law = find_component(reaching_laws(), "constant_rate", "law");
+  ParameterSet one;
+  one.set("k", 2.0);
+  EXPECT_EQ(law.build(one, 3)->size(), 3);
+  ParameterSet three;
+  three.set("k", Eigen::VectorXd(Eigen::Vector3d(1.0, 2.0, 3.0)));
+  EXPECT_EQ(law.build(three, 3)->size(), 3);
+  try {
+    (void)law.build(three, 2);
+    FAIL() << "3 gains accepted for 2 channels";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "k");
+    EXPECT_THAT(e.detail(), HasSubstr("one per sliding variable; got 3 numbers"));
+  }
+  ParameterSet negative;
+  negative.set("k", Eigen::VectorXd(Eigen::Vector2d(1.0, -2.0)));
+  try {
+    (void)law.build(negative, 2);
+    FAIL() << "a negative gain accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_THAT(e.detail(), HasSubstr("got -2 in channel 2"));
+  }
+}
+
+TEST(Families, TheUnitVectorLawChecksLambdaOnce) {
+  const ReachingLawComponent& law = find_component(reaching_laws(), "unit_vector", "law");
+  ParameterSet p;
+  p.set("rho", 1.0);
+  p.set("lambda", Eigen::VectorXd(Eigen::Vector2d(-3.0, 1.0)));
+  try {
+    (void)law.build(p, 2);
+    FAIL() << "a non-Hurwitz lambda accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "lambda");
+    EXPECT_THAT(e.detail(), HasSubstr("must be Hurwitz"));
+    EXPECT_THAT(e.detail(), HasSubstr("-3, 1"));
+  }
+  p.set("lambda", -3.0);  // One number for m = 1.
+  EXPECT_EQ(law.build(p, 1)->Phi()(0, 0), -3.0);
+}
+
+TEST(Families, IntegratorsGiveTheirSettings) {
+  const IntegratorComponent& dopri5 = find_component(integrators(), "dopri5", "integrator");
+  ParameterSet p;
+  p.set("rtol", 1e-6);
+  const IntegratorSettings s = dopri5.build(p);
+  EXPECT_EQ(s.kind, IntegratorKind::kDopri5);
+  EXPECT_EQ(s.rtol, 1e-6);
+  EXPECT_EQ(s.atol, 1e-10);  // Its declared default.
+  p.set("atol", 0.0);
+  EXPECT_THROW((void)dopri5.build(p), ParameterError);
+}
+
+}  // namespace
+}  // namespace smc

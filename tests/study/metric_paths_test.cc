@@ -1,0 +1,57 @@
+// Every metric by one dotted path: the paths a plant's run will have are known before it flies,
+// each resolves to the metric it names, and a typo gets the nearest path.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <smc/error.h>
+#include <smc/metric_paths.h>
+
+namespace smc {
+namespace {
+
+using ::testing::HasSubstr;
+
+Metrics sample() {
+  Metrics m = metric_layout({"x1", "x2"}, {"u"}, 1, {"x1"});
+  m.duration = 5.0;
+  m.tracking[0].max_abs = 0.25;
+  m.states[1].iae = 1.5;
+  m.inputs[0].total_variation_rate = 7.0;
+  m.sliding[0].sign_switch_rate = 3.0;
+  m.reaching_time = 0.75;
+  return m;
+}
+
+TEST(MetricPaths, EachPathNamesItsMetric) {
+  const Metrics m = sample();
+  EXPECT_EQ(metric_value(m, "duration"), 5.0);
+  EXPECT_EQ(metric_value(m, "max_abs_error.x1"), 0.25);
+  EXPECT_EQ(metric_value(m, "tracking.x1.max_abs"), 0.25);
+  EXPECT_EQ(metric_value(m, "state_deviation.x2.iae"), 1.5);
+  EXPECT_EQ(metric_value(m, "chatter.inputs.u.total_variation_rate"), 7.0);
+  EXPECT_EQ(metric_value(m, "metrics.chatter.sliding.s1.sign_switch_rate"), 3.0);
+  EXPECT_EQ(metric_value(m, "reaching_time"), 0.75);
+  Metrics never = m;
+  never.reaching_time.reset();
+  EXPECT_FALSE(metric_value(never, "reaching_time").has_value());
+}
+
+TEST(MetricPaths, TheLayoutListsThePathsOfARun) {
+  const std::vector<std::string> paths = metric_paths(sample());
+  EXPECT_EQ(paths, metric_paths(metric_layout({"x1", "x2"}, {"u"}, 1, {"x1"})));
+  EXPECT_EQ(paths.size(), 1u + 1u + 4u + 8u + 2u + 1u + 2u + 1u + 2u + 2u);
+  for (const std::string& p : paths) EXPECT_NO_THROW((void)metric_value(sample(), p)) << p;
+}
+
+TEST(MetricPaths, ATypoGetsTheNearestPath) {
+  try {
+    (void)metric_value(sample(), "chatter.inputs.u.total_variaton_rate");
+    FAIL() << "no throw";
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("did you mean 'chatter.inputs.u.total_variation_rate'?"));
+  }
+}
+
+}  // namespace
+}  // namespace smc
