@@ -38,8 +38,10 @@ find_package(nlohmann_json 3 REQUIRED)
 # Warnings as errors for our own targets only.
 add_library(smc_warnings INTERFACE)
 target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Werror
-  # GCC 12 reports false -Wrestrict on std::string concatenation (GCC bug 105651).
-  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
+  # GCC 12 reports false -Wrestrict, -Wstringop-overflow and -Warray-bounds inside std::string (GCC bugs
+  # 105651, 105329), depending on what is inlined (precompiled headers change that).
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict
+  -Wno-stringop-overflow -Wno-array-bounds>)
 if(SMC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # Sanitizer instrumentation makes GCC's flow analysis report false "may be used
   # uninitialized" on std::variant and Eigen storage; the sanitizers check that for real.
@@ -48,6 +50,7 @@ endif()
 
 include(cmake/SmcPlugin.cmake)
 include(cmake/SmcComponents.cmake)
+include(cmake/SmcPch.cmake)
 
 add_subdirectory(framework)
 add_subdirectory(designers)

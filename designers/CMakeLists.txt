@@ -4,6 +4,7 @@ smc_component_family(smc_designers NAMESPACE designer TYPE DesignerComponent
   ACCESSOR surface_designers HEADER smc/designers/designers.h
   GLOB ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cc NAME_FROM_DIRECTORY)
 add_library(smc::designers ALIAS smc_designers)
+smc_precompile(smc_designers)
 target_include_directories(smc_designers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -30,6 +30,7 @@ add_library(smc_linalg STATIC
   src/linalg/svd.cc
   src/linalg/svd_complex.cc)
 add_library(smc::linalg ALIAS smc_linalg)
+smc_precompile(smc_linalg)
 target_include_directories(smc_linalg PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -53,6 +54,7 @@ add_library(smc_framework STATIC
   src/sim/simulation.cc
   src/sim/simulation_options.cc)
 add_library(smc::framework ALIAS smc_framework)
+smc_precompile(smc_framework)
 # The component families: one file per member, each listed by a generated registry.
 smc_component_family(smc_framework NAMESPACE reaching_law TYPE ReachingLawComponent
   ACCESSOR reaching_laws HEADER smc/reaching_law.h GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc)

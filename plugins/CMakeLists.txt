@@ -10,6 +10,7 @@ target_link_libraries(smc_plugin_api INTERFACE smc::plant Boost::headers)
 add_library(smc_plugins STATIC src/elf_check.cc src/isolated.cc src/plugin_loader.cc src/plugin_search_path.cc
             src/plant_check.cc)
 add_library(smc::plugins ALIAS smc_plugins)
+smc_precompile(smc_plugins)
 target_link_libraries(smc_plugins PUBLIC smc::plugin_api PRIVATE Boost::filesystem ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:smc_warnings>)
 target_compile_definitions(smc_plugins PRIVATE
   SMC_INSTALLED_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${SMC_INSTALL_PLUGIN_DIR}")

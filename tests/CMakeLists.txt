@@ -9,11 +9,29 @@ add_library(smc_test_reference STATIC support/reference.cc)
 target_include_directories(smc_test_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smc_test_reference PUBLIC Eigen3::Eigen PRIVATE smc_warnings)
 
+# One precompiled header for every test executable (they share their compile options).
+add_library(smc_test_pch STATIC support/pch.cc)
+target_link_libraries(smc_test_pch PRIVATE Eigen3::Eigen GTest::gtest nlohmann_json::nlohmann_json
+                      smc_warnings)
+if(SMC_PCH)
+  target_precompile_headers(smc_test_pch PRIVATE ${SMC_PCH_HEADERS} <gtest/gtest.h>
+                            <gmock/gmock.h> <nlohmann/json.hpp>)
+endif()
+
 # smc_add_test(<name> SOURCES <src>... LIBS <lib>...)
 # One GoogleTest executable; every TEST becomes a CTest test.
 function(smc_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  # One translation unit per batch of test files: they instantiate the same Eigen and GoogleTest
+  # templates, which a unity build compiles once per batch instead of once per file.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+  if(SMC_PCH)
+    target_precompile_headers(${name} REUSE_FROM smc_test_pch)
+  endif()
+  # The test code itself need not be fast: -O1 compiles it a quarter faster than -O3 (the
+  # libraries under test keep the build type's flags).
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} smc_test_reference GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json smc_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -3,9 +3,9 @@
 #include <smc/error.h>
 #include <smc/format.h>
 #include <smc/linalg/care.h>
+#include <smc/linalg/real_schur.h>
 #include <smc/nearest.h>
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 namespace smc {
 
@@ -19,7 +19,9 @@ LqrDesigner::LqrDesigner(Eigen::MatrixXd Q) : Q_(std::move(Q)) {
   if ((Q_ - Q_.transpose()).norm() > 1e-12 * std::max(1.0, Q_.norm())) {
     throw ParameterError("lqr", "Q", "must be symmetric; use (Q + Qᵀ)/2");
   }
-  q_min_eigenvalue_ = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q_).eigenvalues()(0);
+  // Q is symmetric: its eigenvalues are real (smc's own Schur form; the rounding of a
+  // symmetric input leaves imaginary parts at the 1e-16 level, ignored here).
+  q_min_eigenvalue_ = linalg::eigenvalues(Q_).real().minCoeff();
   if (!(q_min_eigenvalue_ > 0.0) || Q_.llt().info() != Eigen::Success) {
     throw ParameterError("lqr", "Q",
                          "must be positive definite, but its smallest eigenvalue is " +

@@ -14,6 +14,7 @@ add_library(smc_compose STATIC
   run_options.cc
   run_output.cc)
 add_library(smc::compose ALIAS smc_compose)
+smc_precompile(smc_compose)
 target_include_directories(smc_compose PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(smc_compose
   PUBLIC smc::study smc::framework smc::designers smc::plugins tomlplusplus::tomlplusplus

@@ -4,6 +4,7 @@ add_library(smc_study STATIC
   src/evaluate.cc
   src/problem.cc)
 add_library(smc::study ALIAS smc_study)
+smc_precompile(smc_study)
 target_include_directories(smc_study PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

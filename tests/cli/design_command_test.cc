@@ -11,6 +11,7 @@
 
 namespace smc {
 namespace {
+namespace design_command_test {
 
 using test::rel_error;
 using test::run_smc;
@@ -323,5 +324,6 @@ TEST(DesignErrors, MalformedSetIsRefused) {
   EXPECT_THAT(expect_failure("design --set reaching.rho.x=1").err, HasSubstr("is not a table"));
 }
 
+}  // namespace design_command_test
 }  // namespace
 }  // namespace smc

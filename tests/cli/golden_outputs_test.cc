@@ -13,6 +13,7 @@
 
 namespace smc {
 namespace {
+namespace golden_outputs_test {
 
 namespace fs = std::filesystem;
 
@@ -89,5 +90,6 @@ TEST(GoldenOutputs, DesignJsonOfEveryShippedExampleIsUnchanged) {
   EXPECT_EQ(compared, 7);  // Every shipped example the design command accepts.
 }
 
+}  // namespace golden_outputs_test
 }  // namespace
 }  // namespace smc

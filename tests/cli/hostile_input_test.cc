@@ -14,6 +14,7 @@
 
 namespace smc {
 namespace {
+namespace hostile_input_test {
 
 namespace fs = std::filesystem;
 using test::run_smc;
@@ -295,5 +296,6 @@ TEST(HostileInput, HugeValuesAreRefusedAtTheirKey) {
   expect_refused_at(kExample2, "--set smoothing.delta=1e300", "smoothing.delta");
 }
 
+}  // namespace hostile_input_test
 }  // namespace
 }  // namespace smc

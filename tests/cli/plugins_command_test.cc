@@ -8,6 +8,7 @@
 
 namespace smc {
 namespace {
+namespace plugins_command_test {
 
 using ::testing::HasSubstr;
 
@@ -51,11 +52,13 @@ TEST(PluginsCommand, PluginPathFolderIsSearchedFirst) {
   EXPECT_EQ(j["search_path"][0], dir.path().string());
 }
 
+}  // namespace plugins_command_test
 }  // namespace
 }  // namespace smc
 
 namespace smc {
 namespace {
+namespace plugins_command_test {
 
 // A library that aborts in a static initializer used to kill `smc plugins` (SIGABRT) before
 // anything was printed; now it is one broken entry, probed in a child process.
@@ -92,5 +95,6 @@ TEST(Cli, VersionIsTheProjectVersion) {
   EXPECT_EQ(r.out, std::string("smc ") + SMC_PROJECT_VERSION + "\n");
 }
 
+}  // namespace plugins_command_test
 }  // namespace
 }  // namespace smc

@@ -9,6 +9,7 @@
 
 namespace smc {
 namespace {
+namespace sdk_command_test {
 
 using test::run_smc;
 using test::TempDir;
@@ -89,5 +90,6 @@ TEST(Simulate, APluginThatThrowsEndsTheRunWithItsMessageAndTheTime) {
   EXPECT_EQ(flown["t_end"].get<double>(), 10.0);
 }
 
+}  // namespace sdk_command_test
 }  // namespace
 }  // namespace smc

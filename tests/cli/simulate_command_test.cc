@@ -10,6 +10,7 @@
 
 namespace smc {
 namespace {
+namespace simulate_command_test {
 
 using test::run_smc;
 using test::TempDir;
@@ -163,5 +164,6 @@ TEST(Reproduce, PrintsEveryClaimAndWritesEveryCase) {
   EXPECT_THAT(test::read_file(out / "claims.md"), HasSubstr("| Ex. 2 | altitude error within"));
 }
 
+}  // namespace simulate_command_test
 }  // namespace
 }  // namespace smc

@@ -14,6 +14,7 @@
 
 namespace smc {
 namespace {
+namespace families_test {
 
 using ::testing::HasSubstr;
 
@@ -134,5 +135,6 @@ TEST(Families, IntegratorsGiveTheirSettings) {
   EXPECT_THROW((void)dopri5.build(p), ParameterError);
 }
 
+}  // namespace families_test
 }  // namespace
 }  // namespace smc

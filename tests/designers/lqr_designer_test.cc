@@ -33,6 +33,7 @@
 
 namespace smc {
 namespace {
+namespace lqr_designer_test {
 
 using smc::test::message_of;
 using smc::test::randn;
@@ -327,5 +328,6 @@ TEST(LqrDesigner, BadWeightsAreRefused) {
   EXPECT_NE(wm.find("4 states"), std::string::npos) << wm;
 }
 
+}  // namespace lqr_designer_test
 }  // namespace
 }  // namespace smc

@@ -20,6 +20,7 @@
 #include "support/reference.h"
 
 namespace {
+namespace pole_placement_designer_test {
 
 using smc::test::message_of;
 using smc::test::pole_error;
@@ -199,4 +200,5 @@ TEST(PolePlacementDesignerTest, ZeroA12ThrowsDesignError) {
   EXPECT_THROW(PolePlacementDesigner(poles).design(rf), DesignError);
 }
 
+}  // namespace pole_placement_designer_test
 }  // namespace

@@ -11,6 +11,7 @@
 
 namespace smc {
 namespace {
+namespace aircraft_reference_test {
 
 using test::rel_error;
 using test::to_matrix;
@@ -146,5 +147,6 @@ TEST(AircraftPaperAppendix, DominantGainsAgreeInSignAndMagnitude) {
   EXPECT_LT(std::abs(d.feedforward->F(0, 0) / printed_F(0, 0)), 2.0);
 }
 
+}  // namespace aircraft_reference_test
 }  // namespace
 }  // namespace smc

@@ -21,6 +21,7 @@
 
 namespace smc {
 namespace {
+namespace feedforward_test {
 
 using smc::test::randn;
 
@@ -246,5 +247,6 @@ TEST(Feedforward, SizesAndNonFinite) {
   EXPECT_THROW(command_generator_feedforward(A, B, H, Ln), InvalidArgument);
 }
 
+}  // namespace feedforward_test
 }  // namespace
 }  // namespace smc

@@ -9,6 +9,7 @@
 
 namespace smc {
 namespace {
+namespace linearize_test {
 
 // ẋ1 = x2, ẋ2 = −sin x1 − 0.1 x2 + u² + u: a pendulum with a nonlinear input.
 class Pendulum final : public Plant {
@@ -108,5 +109,6 @@ TEST(Plant, DefaultActualInputsClampToTheDeclaredLimits) {
                InvalidArgument);
 }
 
+}  // namespace linearize_test
 }  // namespace
 }  // namespace smc

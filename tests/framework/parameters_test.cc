@@ -16,6 +16,7 @@
 
 namespace smc {
 namespace {
+namespace parameters_test {
 
 using smc::test::message_of;
 
@@ -241,5 +242,6 @@ TEST(Nearest, SuggestionsAndJoin) {
   EXPECT_EQ(join({}), "");
 }
 
+}  // namespace parameters_test
 }  // namespace
 }  // namespace smc

@@ -16,6 +16,7 @@
 
 namespace smc {
 namespace {
+namespace surface_designer_test {
 
 using smc::test::pole_error;
 using smc::test::randn;
@@ -74,5 +75,6 @@ TEST(MakeSurface, GivenSlidingPolesAreStoredSorted) {
   EXPECT_THROW(make_surface("test", c.rf, c.K, Eigen::VectorXcd::Zero(5)), InvalidArgument);
 }
 
+}  // namespace surface_designer_test
 }  // namespace
 }  // namespace smc

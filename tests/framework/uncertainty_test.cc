@@ -18,6 +18,7 @@
 
 namespace smc {
 namespace {
+namespace uncertainty_test {
 
 using smc::test::message_of;
 using smc::test::randn;
@@ -255,5 +256,6 @@ TEST(RhoFromBounds, BadBoundsAndSizes) {
   EXPECT_THROW(rho_from_bounds(s.B, s.L, wrong_rows), InvalidArgument);
 }
 
+}  // namespace uncertainty_test
 }  // namespace
 }  // namespace smc

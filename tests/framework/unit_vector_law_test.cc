@@ -26,6 +26,7 @@
 
 namespace smc {
 namespace {
+namespace unit_vector_law_test {
 
 using smc::test::message_of;
 using smc::test::randn;
@@ -274,5 +275,6 @@ TEST(UnitVectorLaw, WrongSizesAndNonFinite) {
   EXPECT_THROW(unit_vector_law(b.rf, b.K, L3n), InvalidArgument);
 }
 
+}  // namespace unit_vector_law_test
 }  // namespace
 }  // namespace smc

@@ -28,6 +28,7 @@
 
 namespace smc {
 namespace {
+namespace config_fuzz_test {
 
 namespace fs = std::filesystem;
 
@@ -305,5 +306,6 @@ TEST(ConfigFuzz, MutatedConfigurationsFailCleanlyOrFlyFinite) {
   EXPECT_GT(cases, static_cast<long>(seeds.size()));
 }
 
+}  // namespace config_fuzz_test
 }  // namespace
 }  // namespace smc

@@ -12,6 +12,7 @@
 
 namespace smc {
 namespace {
+namespace aircraft_longitudinal_test {
 
 using Kind = PluginError::Kind;
 using test::expect_invalid_argument;
@@ -202,5 +203,6 @@ TEST_F(AircraftTest, BadParameterValuesAreRefused) {
   expect_invalid_argument([] { load(with("dB", -0.25)); }, {"has no parameter 'dB'", "dB_LO"});
 }
 
+}  // namespace aircraft_longitudinal_test
 }  // namespace
 }  // namespace smc

@@ -18,6 +18,7 @@
 
 namespace smc {
 namespace {
+namespace elf_check_test {
 
 namespace fs = std::filesystem;
 using Kind = PluginError::Kind;
@@ -143,5 +144,6 @@ TEST(ElfCheckTest, ListingShowsTheTruncatedLibraryAsBroken) {
   EXPECT_TRUE(found);
 }
 
+}  // namespace elf_check_test
 }  // namespace
 }  // namespace smc

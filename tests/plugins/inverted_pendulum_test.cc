@@ -15,6 +15,7 @@
 
 namespace smc {
 namespace {
+namespace inverted_pendulum_test {
 
 using Kind = PluginError::Kind;
 using test::expect_invalid_argument;
@@ -325,5 +326,6 @@ TEST(InvertedPendulumTest, RefusedConfigurationChangesNothing) {
   EXPECT_EQ(loaded.plant->info().input_max, (std::vector<double>{4.0}));
 }
 
+}  // namespace inverted_pendulum_test
 }  // namespace
 }  // namespace smc

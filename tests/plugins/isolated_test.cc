@@ -14,6 +14,7 @@
 
 namespace smc {
 namespace {
+namespace isolated_test {
 
 namespace fs = std::filesystem;
 
@@ -92,5 +93,6 @@ TEST(IsolatedCheck, AnAbortingLibraryFailsTheCheckWithTheSignal) {
   }
 }
 
+}  // namespace isolated_test
 }  // namespace
 }  // namespace smc

@@ -9,6 +9,7 @@
 
 namespace smc {
 namespace {
+namespace linear_test {
 
 using Kind = PluginError::Kind;
 using test::expect_invalid_argument;
@@ -142,5 +143,6 @@ TEST(LinearPlantTest, SizeErrorsAreClear) {
                       {"input 'u2' has input_min 2", "above input_max 1"});
 }
 
+}  // namespace linear_test
 }  // namespace
 }  // namespace smc

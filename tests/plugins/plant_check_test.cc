@@ -11,6 +11,7 @@
 
 namespace smc {
 namespace {
+namespace plant_check_test {
 
 using Level = PlantCheckItem::Level;
 using test::fixture;
@@ -82,5 +83,6 @@ TEST(PlantCheck, FlagsANominalModelThatIsNotTheTruthsJacobian) {
   EXPECT_THAT(first_failure(r), ::testing::HasSubstr("linear model vs derivatives: A("));
 }
 
+}  // namespace plant_check_test
 }  // namespace
 }  // namespace smc

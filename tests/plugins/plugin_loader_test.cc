@@ -10,11 +10,14 @@
 #include <smc/plugin_api.h>
 
 #include "plugins/plugin_test_util.h"
+#include "support/run_command.h"
 
 namespace smc {
 namespace {
+namespace plugin_loader_test {
 
 namespace fs = std::filesystem;
+using test::TempDir;
 using Kind = PluginError::Kind;
 using test::expect_invalid_argument;
 using test::expect_plugin_error;
@@ -24,25 +27,6 @@ using test::library_loaded;
 using test::real_plugin;
 using test::real_plugin_dir;
 using test::shadow_dir;
-
-// A fresh, empty temporary folder, removed at the end of the scope.
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("smc_plugin_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
 
 LoadedPlant load_fixture(const std::string& name, const ParameterSet& params = {}) {
   return load_plant_library(fixture(name), params);
@@ -342,5 +326,6 @@ TEST(PluginLoaderTest, ListingFirstOccurrenceOfANameWins) {
   EXPECT_EQ(linear->version, "0.0.0-shadow");
 }
 
+}  // namespace plugin_loader_test
 }  // namespace
 }  // namespace smc

@@ -13,6 +13,7 @@
 
 namespace smc {
 namespace {
+namespace aircraft_cases_test {
 
 constexpr const char* kAircraft = "aircraft_longitudinal/examples/";
 
@@ -143,5 +144,6 @@ TEST(AircraftExample3, SlowerElevatorActuatorVerdicts) {
   EXPECT_GT(quarter.metrics.inputs.at(0).saturation_fraction, 0.5);
 }
 
+}  // namespace aircraft_cases_test
 }  // namespace
 }  // namespace smc

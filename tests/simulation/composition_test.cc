@@ -16,6 +16,7 @@
 
 namespace smc {
 namespace {
+namespace composition_test {
 
 using ::testing::HasSubstr;
 
@@ -169,5 +170,6 @@ TEST(CompositionErrors, NameTheProblemAndTheFix) {
               HasSubstr("controller.L: must be 2x8"));
 }
 
+}  // namespace composition_test
 }  // namespace
 }  // namespace smc

@@ -13,6 +13,7 @@
 
 namespace smc {
 namespace {
+namespace gnuplot_test {
 
 namespace fs = std::filesystem;
 using compose::gnuplot_string;
@@ -116,5 +117,6 @@ TEST(RunGnuplot, FailuresAndHangsAreReportedNotThrown) {
   EXPECT_NE(outcomes[1].message.find("did not finish"), std::string::npos) << outcomes[1].message;
 }
 
+}  // namespace gnuplot_test
 }  // namespace
 }  // namespace smc

@@ -11,6 +11,7 @@
 
 namespace smc {
 namespace {
+namespace pendulum_test {
 
 TEST(Pendulum, StabilizesFromAVisibleInitialAngle) {
   for (double theta0 : {0.3, 0.6}) {
@@ -39,5 +40,6 @@ TEST(Pendulum, TheDesignModelIsTheLinearizationAboutUpright) {
   EXPECT_GT(smc::test::ref::eigenvalues(direct.A).real().maxCoeff(), 1.0);
 }
 
+}  // namespace pendulum_test
 }  // namespace
 }  // namespace smc

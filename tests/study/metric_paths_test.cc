@@ -9,6 +9,7 @@
 
 namespace smc {
 namespace {
+namespace metric_paths_test {
 
 using ::testing::HasSubstr;
 
@@ -53,5 +54,6 @@ TEST(MetricPaths, ATypoGetsTheNearestPath) {
   }
 }
 
+}  // namespace metric_paths_test
 }  // namespace
 }  // namespace smc

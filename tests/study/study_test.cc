@@ -13,6 +13,7 @@
 
 namespace smc {
 namespace {
+namespace study_test {
 
 using ::testing::HasSubstr;
 
@@ -136,5 +137,6 @@ TEST(Study, PreparationRefusesWhatCannotFly) {
                ParameterError);
 }
 
+}  // namespace study_test
 }  // namespace
 }  // namespace smc

@@ -18,6 +18,7 @@
 
 namespace smc::linalg {
 namespace {
+namespace balance_test {
 
 using smc::test::eigenvalue_distance;
 using smc::test::randn;
@@ -137,5 +138,6 @@ TEST(Balance, RejectsBadInput) {
   EXPECT_THROW(balance(N), InvalidArgument);
 }
 
+}  // namespace balance_test
 }  // namespace
 }  // namespace smc::linalg

@@ -30,6 +30,7 @@
 
 namespace smc::linalg {
 namespace {
+namespace care_test {
 
 using smc::test::message_of;
 using smc::test::randn;
@@ -576,5 +577,6 @@ TEST(CareErrors, NonFiniteEntries) {
   EXPECT_NE(msg.find("NaN"), std::string::npos) << msg;
 }
 
+}  // namespace care_test
 }  // namespace
 }  // namespace smc::linalg

@@ -18,6 +18,7 @@
 #include <vector>
 
 namespace {
+namespace ctrb_test {
 
 using smc::test::message_of;
 using smc::test::randn;
@@ -156,4 +157,5 @@ TEST(CtrbTest, RejectsMalformedArguments) {
   EXPECT_THAT(message_of([&] { uncontrollable_modes(A, B, -1.0); }), HasSubstr("tol"));
 }
 
+}  // namespace ctrb_test
 }  // namespace

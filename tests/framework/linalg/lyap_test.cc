@@ -24,6 +24,7 @@
 
 namespace smc::linalg {
 namespace {
+namespace lyap_test {
 
 using smc::test::message_of;
 using smc::test::randn;
@@ -328,5 +329,6 @@ TEST(Sylvester, SizeAndFiniteness) {
   EXPECT_THROW(sylvester(A, Bn, C), InvalidArgument);
 }
 
+}  // namespace lyap_test
 }  // namespace
 }  // namespace smc::linalg

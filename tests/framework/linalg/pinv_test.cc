@@ -14,6 +14,7 @@
 #include <string>
 
 namespace {
+namespace pinv_test {
 
 using smc::test::randn;
 
@@ -124,4 +125,5 @@ TEST(PinvTest, RejectsNonFinite) {
   }
 }
 
+}  // namespace pinv_test
 }  // namespace

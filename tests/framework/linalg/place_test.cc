@@ -36,6 +36,7 @@
 #include "support/reference.h"
 
 namespace {
+namespace place_test {
 
 using smc::test::message_of;
 using smc::test::pole_error;
@@ -400,4 +401,5 @@ TEST(PlaceTest, InaccuratePlacementThrowsDesignError) {
   EXPECT_THAT(message, HasSubstr("achieved ["));
 }
 
+}  // namespace place_test
 }  // namespace

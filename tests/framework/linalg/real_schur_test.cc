@@ -26,6 +26,7 @@
 
 namespace smc::linalg {
 namespace {
+namespace real_schur_test {
 
 using smc::test::eigenvalue_distance;
 using smc::test::expect_standard_quasi_triangular;
@@ -300,5 +301,6 @@ TEST(RealSchur, EmptyAndBadInput) {
   EXPECT_THROW(real_schur(M), InvalidArgument);
 }
 
+}  // namespace real_schur_test
 }  // namespace
 }  // namespace smc::linalg

@@ -26,6 +26,7 @@
 
 namespace smc::linalg {
 namespace {
+namespace regular_form_test {
 
 using smc::test::message_of;
 using smc::test::randn;
@@ -199,5 +200,6 @@ TEST(RegularForm, SizesAndNonFiniteRefused) {
   EXPECT_NE(msg.find("NaN"), std::string::npos) << msg;
 }
 
+}  // namespace regular_form_test
 }  // namespace
 }  // namespace smc::linalg

@@ -24,6 +24,7 @@
 
 namespace smc::linalg {
 namespace {
+namespace schur_reorder_test {
 
 using smc::test::eigenvalue_distance;
 using smc::test::expect_standard_quasi_triangular;
@@ -255,5 +256,6 @@ TEST(ReorderRealSchur, RejectsPredicatesThatSplitConjugatePairs) {
   EXPECT_THROW(reorder_real_schur(Tbad, Q, [](Complex) { return true; }), InvalidArgument);
 }
 
+}  // namespace schur_reorder_test
 }  // namespace
 }  // namespace smc::linalg

@@ -22,6 +22,7 @@
 
 namespace smc::linalg {
 namespace {
+namespace schur_test {
 
 using smc::test::randn;
 
@@ -248,5 +249,6 @@ TEST(SortedByRealPart, OrdersAndPreservesTheMultiset) {
   EXPECT_EQ(sorted_by_real_part(Eigen::VectorXcd()).size(), 0);
 }
 
+}  // namespace schur_test
 }  // namespace
 }  // namespace smc::linalg

@@ -12,6 +12,7 @@
 
 namespace smc::linalg {
 namespace {
+namespace svd_test {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
@@ -80,5 +81,6 @@ TEST(Svd, RankDeficientAndEmptyAndNonFinite) {
   EXPECT_THROW(singular_values(bad), InvalidArgument);
 }
 
+}  // namespace svd_test
 }  // namespace
 }  // namespace smc::linalg

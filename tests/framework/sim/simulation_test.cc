@@ -18,6 +18,7 @@
 
 namespace smc {
 namespace {
+namespace simulation_test {
 
 using test::LinearTestPlant;
 using ::testing::HasSubstr;
@@ -287,5 +288,6 @@ TEST(Simulation, BadOptionsAreRefusedNamingTheOption) {
   EXPECT_THAT(refused(o), HasSubstr("output_every must be >= 1"));
 }
 
+}  // namespace simulation_test
 }  // namespace
 }  // namespace smc
