@@ -52,11 +52,15 @@ include(cmake/SmcPlugin.cmake)
 include(cmake/SmcComponents.cmake)
 include(cmake/SmcPch.cmake)
 
-add_subdirectory(framework)
+# The floors, bottom up: each may use only those below it.
+add_subdirectory(framework/base)
+add_subdirectory(framework/linalg)
+add_subdirectory(framework/core)
 add_subdirectory(designers)
 add_subdirectory(plugins)
 add_subdirectory(framework/study)
 add_subdirectory(framework/compose)
+add_subdirectory(plants/aircraft_longitudinal/paper)
 add_subdirectory(framework/cli)
 add_subdirectory(plants)
 
@@ -71,23 +75,29 @@ endif()
 # Install: headers, libraries, the smc tool, the shipped plugins and the CMake package.
 include(CMakePackageConfigHelpers)
 set(SMC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/smc)
-set_target_properties(smc_plant PROPERTIES EXPORT_NAME plant)
-set_target_properties(smc_plugin_api PROPERTIES EXPORT_NAME plugin_api)
-set_target_properties(smc_plugins PROPERTIES EXPORT_NAME plugins)
-set_target_properties(smc_linalg PROPERTIES EXPORT_NAME linalg)
-set_target_properties(smc_framework PROPERTIES EXPORT_NAME framework)
-set_target_properties(smc_designers PROPERTIES EXPORT_NAME designers)
-set_target_properties(smc_study PROPERTIES EXPORT_NAME study)
+foreach(target base plant plugin_api plugins linalg core designers study compose)
+  set_target_properties(smc_${target} PROPERTIES EXPORT_NAME ${target})
+endforeach()
 set_target_properties(smc PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-install(TARGETS smc_plant smc_plugin_api smc_plugins smc_linalg smc_framework smc_designers smc_study
+# What a plant plugin needs (smcTargets), and the study and configuration floors on request
+# (find_package(smc COMPONENTS study compose): smcStudyTargets), so that a plugin author pays
+# for neither toml++ nor nlohmann-json.
+install(TARGETS smc_base smc_plant smc_plugin_api smc_plugins smc_linalg smc_core smc_designers
         EXPORT smcTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS smc_study smc_compose
+        EXPORT smcStudyTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS smc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY framework/include/ framework/study/include/ designers/include/ plugins/include/
+install(DIRECTORY framework/base/include/ framework/linalg/include/ framework/core/include/
+                  framework/study/include/ framework/compose/include/ designers/include/
+                  plugins/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT smcTargets NAMESPACE smc:: DESTINATION ${SMC_CMAKE_DIR})
+install(EXPORT smcStudyTargets NAMESPACE smc:: DESTINATION ${SMC_CMAKE_DIR})
 configure_package_config_file(cmake/smcConfig.cmake.in ${PROJECT_BINARY_DIR}/smcConfig.cmake
                               INSTALL_DESTINATION ${SMC_CMAKE_DIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/smcConfigVersion.cmake

@@ -3,13 +3,13 @@
 
 #include <benchmark/benchmark.h>
 
-#include <smc/design.h>
+#include <smc/core/design.h>
+#include <smc/core/reaching_law.h>
 #include <smc/designers/lqr.h>
 #include <smc/designers/pole_placement.h>
 #include <smc/linalg/care.h>
 #include <smc/linalg/place.h>
 #include <smc/plugin_loader.h>
-#include <smc/reaching_law.h>
 #include <Eigen/Eigenvalues>
 #include <random>
 

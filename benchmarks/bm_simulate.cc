@@ -5,11 +5,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include <smc/design.h>
+#include <smc/core/design.h>
+#include <smc/core/reaching_law.h>
+#include <smc/core/simulation.h>
 #include <smc/designers/lqr.h>
 #include <smc/plugin_loader.h>
-#include <smc/reaching_law.h>
-#include <smc/simulation.h>
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>

@@ -1,10 +1,10 @@
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
 #include <smc/designers/designers.h>
 #include <smc/designers/lqr.h>
-#include <smc/error.h>
-#include <smc/format.h>
 #include <smc/linalg/care.h>
 #include <smc/linalg/real_schur.h>
-#include <smc/nearest.h>
 #include <Eigen/Cholesky>
 
 namespace smc {

@@ -1,6 +1,6 @@
+#include <smc/base/error.h>
 #include <smc/designers/designers.h>
 #include <smc/designers/pole_placement.h>
-#include <smc/error.h>
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/place.h>
 #include <smc/linalg/svd.h>

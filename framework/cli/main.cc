@@ -1,21 +1,21 @@
 // The `smc` command-line tool: parses arguments, calls compose, prints and writes.
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/plant_check.h>
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "compose/atomic_write.h"
-#include "compose/components_report.h"
-#include "compose/config.h"
-#include "compose/design_config.h"
-#include "compose/new_plant.h"
-#include "compose/report.h"
-#include "compose/reproduce.h"
-#include "compose/run_output.h"
-#include "compose/simulate_config.h"
+#include <smc/compose/atomic_write.h>
+#include <smc/compose/components_report.h>
+#include <smc/compose/config.h>
+#include <smc/compose/design_config.h>
+#include <smc/compose/new_plant.h>
+#include <smc/compose/report.h>
+#include <smc/compose/run_output.h>
+#include <smc/compose/simulate_config.h>
+#include <smc/paper/reproduce.h>
 
 namespace {
 
@@ -129,27 +129,27 @@ struct ReproduceArgs {
 
 int run_reproduce(const ReproduceArgs& args) {
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
-  const compose::Reproduction r = compose::reproduce(PluginSearchPath::from_environment());
+  const paper::Reproduction r = paper::reproduce(PluginSearchPath::from_environment());
   if (!args.out.empty()) {
     std::string note;
     compose::write_staged(args.out, [&](const std::filesystem::path& stage) {
-      for (const compose::ReproductionCase& c : r.cases) {
+      for (const paper::ReproductionCase& c : r.cases) {
         const std::filesystem::path dir = stage / c.id;
         std::filesystem::create_directory(dir);
         compose::write_run(dir, c.job, c.result, note);
       }
       std::ostringstream text;
-      compose::print_claims(text, r);
+      paper::print_claims(text, r);
       compose::atomic_write(stage / "claims.txt", text.str());
-      compose::atomic_write(stage / "claims.md", compose::claims_markdown(r));
-      compose::atomic_write(stage / "claims.json", compose::reproduction_json(r).dump(2) + "\n");
+      compose::atomic_write(stage / "claims.md", paper::claims_markdown(r));
+      compose::atomic_write(stage / "claims.json", paper::reproduction_json(r).dump(2) + "\n");
     });
     if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
   }
   if (args.json) {
-    std::cout << compose::reproduction_json(r).dump(2) << "\n";
+    std::cout << paper::reproduction_json(r).dump(2) << "\n";
   } else {
-    compose::print_claims(std::cout, r);
+    paper::print_claims(std::cout, r);
     if (!args.out.empty()) {
       std::cout << "Figures, trajectories and summaries of every case are in " << args.out
                 << "/<case>/; the table is in " << args.out << "/claims.md\n";

@@ -9,7 +9,7 @@
 #include <optional>
 #include <system_error>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 
 namespace smc {
 

@@ -8,7 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 
 namespace smc {
 

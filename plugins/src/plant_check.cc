@@ -1,6 +1,6 @@
-#include <smc/error.h>
+#include <smc/base/error.h>
+#include <smc/core/linearize.h>
 #include <smc/isolated.h>
-#include <smc/linearize.h>
 #include <smc/plant_check.h>
 #include <smc/plugin_loader.h>
 #include <cmath>

@@ -11,10 +11,10 @@
 #include <system_error>
 #include <utility>
 
+#include <smc/base/error.h>
+#include <smc/base/nearest.h>
 #include <smc/elf_check.h>
-#include <smc/error.h>
 #include <smc/isolated.h>
-#include <smc/nearest.h>
 #include <smc/plugin_api.h>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>

@@ -4,11 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <smc/core/reaching_law.h>
+#include <smc/core/reference.h>
+#include <smc/core/simulation.h>
+#include <smc/core/smoothing.h>
 #include <smc/designers/designers.h>
-#include <smc/reaching_law.h>
-#include <smc/reference.h>
-#include <smc/simulation.h>
-#include <smc/smoothing.h>
 #include <algorithm>
 #include <set>
 

@@ -14,8 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <smc/base/error.h>
 #include <smc/designers/lqr.h>
-#include <smc/error.h>
 #include <smc/linalg/lyap.h>
 #include <smc/linalg/regular_form.h>
 #include <support/expect.h>

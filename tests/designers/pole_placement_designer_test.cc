@@ -3,8 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <smc/base/error.h>
 #include <smc/designers/pole_placement.h>
-#include <smc/error.h>
 #include <support/expect.h>
 #include <support/poles.h>
 #include <support/random.h>

@@ -23,9 +23,9 @@ smc_add_test(smc_framework_tests
     uncertainty_test.cc
     unit_vector_law_test.cc
     sim/simulation_test.cc
-  LIBS smc::framework smc::designers)
+  LIBS smc::core smc::designers)
 
 # Its own executable: it replaces the global operator new/delete (and interposes malloc).
 smc_add_test(smc_simulation_allocation_tests
   SOURCES simulation_allocation_test.cc
-  LIBS smc::framework)
+  LIBS smc::core)

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/design.h>
+#include <smc/core/design.h>
 #include <smc/designers/lqr.h>
 #include <smc/linalg/schur.h>
 #include <support/json_matrix.h>

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
-#include <smc/feedforward.h>
+#include <smc/base/error.h>
+#include <smc/core/feedforward.h>
 #include <smc/linalg/care.h>
 #include <support/json_matrix.h>
 #include <support/random.h>

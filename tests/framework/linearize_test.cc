@@ -3,8 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
-#include <smc/linearize.h>
+#include <smc/base/error.h>
+#include <smc/core/linearize.h>
 #include <cmath>
 
 namespace smc {

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
-#include <smc/nearest.h>
-#include <smc/parameters.h>
+#include <smc/base/error.h>
+#include <smc/base/nearest.h>
+#include <smc/core/parameters.h>
 #include <support/expect.h>
 #include <cmath>
 #include <functional>

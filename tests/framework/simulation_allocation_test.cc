@@ -8,13 +8,13 @@
 
 #include <chrono>
 
-#include <smc/controller.h>
-#include <smc/error.h>
-#include <smc/plant.h>
-#include <smc/reaching_law.h>
-#include <smc/reference.h>
-#include <smc/simulation.h>
-#include <smc/smoothing.h>
+#include <smc/base/error.h>
+#include <smc/core/controller.h>
+#include <smc/core/plant.h>
+#include <smc/core/reaching_law.h>
+#include <smc/core/reference.h>
+#include <smc/core/simulation.h>
+#include <smc/core/smoothing.h>
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>

@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
+#include <smc/core/surface_designer.h>
 #include <smc/linalg/regular_form.h>
-#include <smc/surface_designer.h>
 #include <support/poles.h>
 #include <support/random.h>
 #include <Eigen/Eigenvalues>

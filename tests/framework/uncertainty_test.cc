@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
-#include <smc/uncertainty.h>
+#include <smc/base/error.h>
+#include <smc/core/uncertainty.h>
 #include <support/expect.h>
 #include <support/random.h>
 #include <Eigen/QR>

@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
+#include <smc/core/unit_vector_law.h>
 #include <smc/linalg/regular_form.h>
-#include <smc/unit_vector_law.h>
 #include <support/expect.h>
 #include <support/random.h>
 #include <Eigen/LU>

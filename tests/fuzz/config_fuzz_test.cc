@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "compose/config.h"
-#include "compose/run_output.h"
-#include "compose/simulate_config.h"
+#include <smc/compose/config.h>
+#include <smc/compose/run_output.h>
+#include <smc/compose/simulate_config.h>
 
 namespace smc {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include <smc/linearize.h>
+#include <smc/core/linearize.h>
 #include <smc/plugin_loader.h>
 
 #include "plugins/plugin_test_util.h"

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <fstream>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/plugin_api.h>
 
 #include "plugins/plugin_test_util.h"

@@ -13,7 +13,7 @@
 #include <optional>
 #include <string>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/plugin_loader.h>
 
 namespace smc::test {

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/controller.h>
-#include <smc/simulation.h>
+#include <smc/core/controller.h>
+#include <smc/core/simulation.h>
 #include <cmath>
 
 #include "sim_test_util.h"

@@ -4,13 +4,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
-#include <smc/reaching_law.h>
-#include <smc/smoothing.h>
+#include <smc/base/error.h>
+#include <smc/core/reaching_law.h>
+#include <smc/core/smoothing.h>
 #include <Eigen/LU>
 #include <cmath>
 
-#include "compose/simulate_config.h"
+#include <smc/compose/simulate_config.h>
 #include "sim_test_util.h"
 #include "support/expect.h"
 

@@ -8,7 +8,7 @@
 #include <random>
 #include <string>
 
-#include "compose/gnuplot.h"
+#include <smc/compose/gnuplot.h>
 #include "support/run_command.h"
 
 namespace smc {

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/linearize.h>
+#include <smc/core/linearize.h>
 #include <cmath>
 
 #include "sim_test_util.h"

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "compose/config.h"
-#include "compose/simulate_config.h"
+#include <smc/compose/config.h>
+#include <smc/compose/simulate_config.h>
 
 namespace smc::test {
 

@@ -4,8 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
-#include <smc/metric_paths.h>
+#include <smc/base/error.h>
+#include <smc/core/metric_paths.h>
 
 namespace smc {
 namespace {

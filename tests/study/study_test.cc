@@ -4,12 +4,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <smc/metric_paths.h>
-#include <smc/nearest.h>
+#include <smc/base/nearest.h>
+#include <smc/core/metric_paths.h>
 #include <smc/study/evaluate.h>
 
-#include "compose/config.h"
-#include "compose/simulate_config.h"
+#include <smc/compose/config.h>
+#include <smc/compose/simulate_config.h>
 
 namespace smc {
 namespace {

@@ -1,9 +1,9 @@
+#include <smc/base/error.h>
+#include <smc/base/nearest.h>
+#include <smc/core/reaching_law.h>
+#include <smc/core/reference.h>
+#include <smc/core/smoothing.h>
 #include <smc/designers/designers.h>
-#include <smc/error.h>
-#include <smc/nearest.h>
-#include <smc/reaching_law.h>
-#include <smc/reference.h>
-#include <smc/smoothing.h>
 #include <smc/study/evaluate.h>
 #include <Eigen/LU>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/study/problem.h>
 
 namespace smc::study {

@@ -3,8 +3,8 @@
 /// The consistency check of a plant plugin, shared by `smc plugins --check PATH` and the test
 /// helper plant authors use in their own GoogleTest suites (`smc/testing/plant_test.h`).
 
-#include <smc/parameters.h>
-#include <smc/plant.h>
+#include <smc/core/parameters.h>
+#include <smc/core/plant.h>
 #include <filesystem>
 #include <string>
 #include <vector>

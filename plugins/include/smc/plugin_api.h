@@ -13,8 +13,8 @@
 /// The macro exports an ABI record `smc_plugin_abi` that the loader checks before it calls
 /// anything, and a factory `smc_create_plant`.
 
-#include <smc/error.h>  // smc::InvalidArgument, for plants refusing a parameter value.
-#include <smc/plant.h>
+#include <smc/base/error.h>  // smc::InvalidArgument, for plants refusing a parameter value.
+#include <smc/core/plant.h>
 #include <Eigen/Core>
 #include <boost/config.hpp>
 #include <boost/dll/alias.hpp>

@@ -8,8 +8,8 @@
 /// program (`<exe>/../lib/smc/plugins`), then the installed plugin folder. The working
 /// directory is never searched implicitly.
 
-#include <smc/parameters.h>
-#include <smc/plant.h>
+#include <smc/core/parameters.h>
+#include <smc/core/plant.h>
 #include <filesystem>
 #include <functional>
 #include <memory>

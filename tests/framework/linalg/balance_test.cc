@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/linalg/balance.h>
 #include <support/random.h>
 #include <support/schur_checks.h>

@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/linalg/care.h>
 #include <support/expect.h>
 #include <support/json_matrix.h>

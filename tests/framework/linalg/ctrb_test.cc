@@ -3,7 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/linalg/ctrb.h>
 #include <smc/linalg/pinv.h>
 #include <support/expect.h>

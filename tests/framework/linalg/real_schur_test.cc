@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/linalg/real_schur.h>
 #include <support/random.h>
 #include <support/schur_checks.h>

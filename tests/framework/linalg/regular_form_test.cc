@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/linalg/regular_form.h>
 #include <support/expect.h>
 #include <support/json_matrix.h>

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
 #include <smc/linalg/schur_reorder.h>

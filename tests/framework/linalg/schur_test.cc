@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/linalg/schur.h>
 #include <support/random.h>
 #include <Eigen/LU>

@@ -1,7 +1,7 @@
 // The thin SVD against its definition and against an independent route to the singular
 // values: the eigenvalues of the Gram matrix MᵀM (or MᴴM), by a symmetric eigensolver.
 
-#include <smc/error.h>
+#include <smc/base/error.h>
 #include <smc/linalg/svd.h>
 
 #include <gtest/gtest.h>

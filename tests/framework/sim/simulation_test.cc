@@ -4,11 +4,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <smc/controller.h>
-#include <smc/design.h>
+#include <smc/base/error.h>
+#include <smc/core/controller.h>
+#include <smc/core/design.h>
+#include <smc/core/simulation.h>
 #include <smc/designers/pole_placement.h>
-#include <smc/error.h>
-#include <smc/simulation.h>
 #include <Eigen/LU>
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>

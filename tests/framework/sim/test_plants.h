@@ -1,7 +1,7 @@
 #pragma once
 // Small plants with known solutions for the simulator's analytic tests.
 
-#include <smc/plant.h>
+#include <smc/core/plant.h>
 #include <Eigen/Core>
 #include <string>
 #include <vector>

@@ -4,9 +4,9 @@
 /// plant's linear model. A designer is one folder of designers/ whose source defines
 /// `smc::designer::<folder>_component()`; the list is generated from the folders.
 
-#include <smc/component.h>
-#include <smc/linear_model.h>
-#include <smc/surface_designer.h>
+#include <smc/core/component.h>
+#include <smc/core/linear_model.h>
+#include <smc/core/surface_designer.h>
 #include <memory>
 #include <vector>
 

@@ -2,7 +2,7 @@
 /// @file lqr.h
 /// The paper's LQR sliding surface (Eqs. 10'-14).
 
-#include <smc/surface_designer.h>
+#include <smc/core/surface_designer.h>
 #include <Eigen/Core>
 
 namespace smc {

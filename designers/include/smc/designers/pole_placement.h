@@ -2,7 +2,7 @@
 /// @file pole_placement.h
 /// Sliding surface by placing the n − m sliding poles, eig(A11 − A12 K).
 
-#include <smc/surface_designer.h>
+#include <smc/core/surface_designer.h>
 #include <Eigen/Core>
 
 namespace smc {

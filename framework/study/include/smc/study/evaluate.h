@@ -3,10 +3,10 @@
 /// Design and fly a Problem many times with a few values changed, without reloading the plant:
 /// the study API under `smc tune`, `smc compare`, `smc montecarlo`, MPI and Python.
 
-#include <smc/controller.h>
-#include <smc/design.h>
+#include <smc/core/controller.h>
+#include <smc/core/design.h>
+#include <smc/core/simulation.h>
 #include <smc/plugin_loader.h>
-#include <smc/simulation.h>
 #include <smc/study/problem.h>
 #include <memory>
 #include <string>

@@ -4,11 +4,11 @@
 /// command signal, with their parameters, and how to fly it. The tuner, comparisons, Monte
 /// Carlo, MPI sweeps and the Python bindings all start from a Problem.
 
-#include <smc/controller.h>
-#include <smc/metrics.h>
-#include <smc/parameters.h>
-#include <smc/simulation.h>
-#include <smc/uncertainty.h>
+#include <smc/core/controller.h>
+#include <smc/core/metrics.h>
+#include <smc/core/parameters.h>
+#include <smc/core/simulation.h>
+#include <smc/core/uncertainty.h>
 #include <optional>
 #include <string>
 #include <utility>

@@ -1,0 +1,28 @@
+#include <smc/base/format.h>
+#include <cmath>
+#include <cstdio>
+
+namespace smc {
+
+std::string format_number(double value, int precision) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", precision, value == 0.0 ? 0.0 : value);
+  return buf;
+}
+
+std::string format_complex(std::complex<double> value, int precision) {
+  if (value.imag() == 0.0) return format_number(value.real(), precision);
+  return format_number(value.real(), precision) + (value.imag() > 0 ? " + " : " - ") +
+         format_number(std::abs(value.imag()), precision) + "j";
+}
+
+std::string format_complex_list(const Eigen::VectorXcd& values, int precision) {
+  std::string out;
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    if (i != 0) out += ", ";
+    out += format_complex(values(i), precision);
+  }
+  return out;
+}
+
+}  // namespace smc

@@ -1,0 +1,131 @@
+#pragma once
+/// @file config.h
+/// TOML configuration with source locations, `--set` overrides, and a checked section reader.
+
+#include <smc/base/error.h>
+#include <smc/core/parameters.h>
+#include <toml++/toml.h>
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace smc::compose {
+
+/// Where a value came from: "file:line:column", or "--set key=value".
+struct Location {
+  std::string source;
+  int line = 0;
+  int column = 0;
+  std::string str() const;
+};
+
+/// Location of a parsed node (its own source, so `--set` values point at the override).
+Location location_of(const toml::node& node, const std::string& fallback_source);
+
+/// The largest configuration file read (16 MiB): anything larger is refused unread.
+inline constexpr std::uintmax_t kMaxConfigBytes = 16u << 20;
+
+/// The largest magnitude of a controller gain, width or uncertainty bound (1e15).
+inline constexpr double kMaxGain = 1e15;
+
+/// A parsed configuration document.
+class Config {
+ public:
+  /// Reads a regular file of at most kMaxConfigBytes (a folder, device or pipe is refused
+  /// without reading from it) and parses it.
+  /// @throws ConfigError with file:line:column on a syntax error, or naming the file when it is
+  ///         missing, not a regular file, too large or unreadable.
+  static Config from_file(const std::filesystem::path& file);
+  /// @throws ConfigError with source:line:column on a syntax error.
+  static Config from_string(std::string_view text, const std::string& source_name,
+                            const std::filesystem::path& base_dir);
+
+  /// Applies "dotted.key=value". The value is read as TOML (numbers, arrays, booleans,
+  /// quoted strings); anything that is not valid TOML is taken as a bare string.
+  /// @throws ConfigError for a malformed assignment or a path through a non-table.
+  void apply_override(const std::string& assignment);
+
+  const toml::table& root() const { return root_; }
+  /// Dotted keys set by apply_override(), with the `--set` text that set them.
+  const std::map<std::string, std::string>& overrides() const { return overrides_; }
+  /// A Section over the whole document (name ""), aware of the overrides.
+  class Section top() const;
+  const std::string& source() const { return source_; }
+  /// Folder that relative paths in the file are resolved against.
+  const std::filesystem::path& base_dir() const { return base_dir_; }
+
+ private:
+  toml::table root_;
+  std::map<std::string, std::string> overrides_;
+  std::string source_;
+  std::filesystem::path base_dir_;
+};
+
+/// Reader of one table of the configuration, e.g. [reaching]. Every error carries the location
+/// of the offending value and the dotted key.
+class Section {
+ public:
+  /// @param table may be null (section absent: every key is missing).
+  /// @param overrides dotted keys set on the command line (for error locations), may be null.
+  Section(const toml::table* table, std::string name, std::string source,
+          const std::map<std::string, std::string>* overrides = nullptr);
+
+  const std::string& name() const { return name_; }
+  bool present() const { return table_ != nullptr; }
+  bool has(const std::string& key) const;
+  std::vector<std::string> keys() const;
+
+  /// @throws ConfigError for the first key not in `allowed`, with the nearest allowed key.
+  void allow_only(const std::vector<std::string>& allowed) const;
+
+  /// The value of a key. @throws ConfigError if it is absent.
+  const toml::node& node(const std::string& key) const;
+  double number(const std::string& key) const;
+  double number_or(const std::string& key, double fallback) const;
+  std::string string(const std::string& key) const;
+  std::string string_or(const std::string& key, const std::string& fallback) const;
+  /// Array of rows → matrix. @throws ConfigError for ragged rows or non-numbers.
+  Eigen::MatrixXd matrix(const std::string& key) const;
+  Eigen::VectorXd vector(const std::string& key) const;
+  /// A string or an array of strings.
+  std::vector<std::string> strings(const std::string& key) const;
+  /// A nested table. Returns a Section over it (absent when missing).
+  Section table(const std::string& key) const;
+
+  /// Refuses a value whose magnitude exceeds `limit` (gains, widths and bounds: their squares
+  /// and products in a design must stay finite).
+  /// @throws ConfigError at `key`, with the largest entry and the limit.
+  void check_magnitude(const std::string& key, const Eigen::MatrixXd& value,
+                       double limit = kMaxGain) const;
+  void check_magnitude(const std::string& key, double value, double limit = kMaxGain) const;
+
+  Location location(const std::string& key) const;
+  /// "source:line:col: section.key: message".
+  ConfigError error(const std::string& key, const std::string& message) const;
+  ConfigError error(const std::string& message) const;
+
+  /// "section.key", the name of `key` in messages.
+  std::string dotted(const std::string& key) const;
+
+ private:
+  const toml::table* table_;
+  const std::map<std::string, std::string>* overrides_;
+  std::string name_;
+  std::string source_;
+};
+
+/// Converts a TOML value to a plant parameter (number, array, array of rows, strings).
+/// @throws ConfigError naming `where` for anything else.
+ParameterValue to_parameter(const toml::node& node, const std::string& where,
+                            const std::string& source);
+
+/// A numeric matrix from a TOML array of rows (or a flat array, as a column).
+Eigen::MatrixXd to_matrix(const toml::node& node, const std::string& where,
+                          const std::string& source);
+
+}  // namespace smc::compose

@@ -1,0 +1,55 @@
+#pragma once
+/// @file design_config.h
+/// Configuration → a finished design: loads the plant, builds the designer, runs the chain.
+
+#include <smc/core/controller.h>
+#include <smc/core/design.h>
+#include <smc/core/reaching_law.h>
+#include <smc/core/smoothing.h>
+#include <smc/plugin_loader.h>
+#include <smc/study/problem.h>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include <smc/compose/config.h>
+
+namespace smc::compose {
+
+/// A design as configured and computed.
+struct DesignJob {
+  std::string config_source;  ///< File name, or "<embedded default>".
+  LoadedPlant plant;
+  study::Problem problem;  ///< The configuration as a problem: components and their values.
+  double delta = 0.0;      ///< The smoothing's width (δ, φ or ε); 0 for "none".
+  Design design;
+  std::string uncertainty_origin;  ///< How ΔA, ΔB were declared, if at all.
+  nlohmann::json config;           ///< The full configuration used, overrides applied.
+};
+
+/// The top-level sections a design configuration may have.
+const std::vector<std::string>& design_sections();
+
+/// Validates `config`, loads and configures the plant, and runs the design chain.
+/// @throws ConfigError (with location) for bad configuration, PluginError for plugin
+///         failures, DesignError/CareError when the design is impossible.
+DesignJob run_design(const Config& config, const PluginSearchPath& path);
+
+/// Loads and configures the plant of [plant] (plugin relative to the file's folder if a path).
+/// @throws ConfigError, PluginError with the location of the offending key.
+LoadedPlant load_configured_plant(const Config& config, const Section& plant,
+                                  const PluginSearchPath& path);
+
+/// Reads [smoothing] (default kind "unit_vector_delta") as a component choice, checked.
+/// @throws ConfigError for an unknown kind (listing the available ones) or a bad width.
+study::Choice read_smoothing(const Section& smoothing);
+
+/// "state" or "error" from [reaching] nonlinear_on (default "state").
+NonlinearOn nonlinear_on(const Section& reaching);
+
+/// The TOML text of the embedded default: the paper's example 2 on the aircraft plant.
+const char* default_design_config();
+
+}  // namespace smc::compose

@@ -1,0 +1,36 @@
+#pragma once
+/// @file run_options.h
+/// The run-time sections of a configuration: [simulation], [metrics] and the command signal
+/// of [reference]. `smc design` and `smc simulate` validate them alike.
+
+#include <smc/core/metrics.h>
+#include <smc/core/plant.h>
+#include <smc/core/reference.h>
+#include <smc/core/simulation.h>
+#include <memory>
+#include <string>
+
+#include <smc/compose/config.h>
+
+#include <smc/study/problem.h>
+
+namespace smc::compose {
+
+/// The index of the state `name`, for the key `key` of section `s`.
+/// @throws ConfigError naming the nearest state and listing them all.
+Eigen::Index state_of(const Section& s, const std::string& key, const std::string& name,
+                      const PlantInfo& info);
+
+/// The command signal of [reference] (`kind` and its keys) as a component choice, checked.
+/// @throws ConfigError at the offending key.
+study::Choice read_reference(const Section& reference);
+
+/// [simulation] into `options`, validated against the plant (sizes, step and memory limits).
+/// @throws ConfigError at the offending key.
+void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
+                     SimulationOptions& options);
+
+/// [metrics] into `metrics`. @throws ConfigError at the offending key.
+void read_metrics(const Section& s, MetricOptions& metrics);
+
+}  // namespace smc::compose

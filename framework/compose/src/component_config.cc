@@ -1,0 +1,69 @@
+#include <smc/compose/component_config.h>
+
+#include <smc/base/format.h>
+#include <algorithm>
+#include <complex>
+
+namespace smc::compose {
+
+namespace {
+
+// [re, im] pairs and real numbers: [-2.0, [-1.0, 1.0]].
+Eigen::VectorXcd complex_list(const Section& s, const std::string& key) {
+  const toml::array* list = s.node(key).as_array();
+  if (list == nullptr || list->empty()) {
+    throw s.error(key, "must be a non-empty array of real numbers and [re, im] pairs");
+  }
+  Eigen::VectorXcd out(static_cast<Eigen::Index>(list->size()));
+  Eigen::Index i = 0;
+  for (const toml::node& item : *list) {
+    if (item.is_number()) {
+      out(i++) = {*item.value<double>(), 0.0};
+      continue;
+    }
+    const toml::array* pair = item.as_array();
+    if (pair == nullptr || pair->size() != 2 || !(*pair)[0].is_number() ||
+        !(*pair)[1].is_number()) {
+      throw ConfigError(location_of(item, s.location(key).source).str() + ": " + s.dotted(key) +
+                        ": each entry is a number (a real value) or [re, im] (re ± j·im)");
+    }
+    out(i++) = {*(*pair)[0].value<double>(), *(*pair)[1].value<double>()};
+  }
+  return out;
+}
+
+void check_numbers(const Section& s, const std::string& key, const ParameterValue& value) {
+  if (const double* d = std::get_if<double>(&value)) s.check_magnitude(key, *d);
+  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) s.check_magnitude(key, *v);
+  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) s.check_magnitude(key, *m);
+  if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) {
+    s.check_magnitude(key, Eigen::MatrixXd(c->real()));
+    s.check_magnitude(key, Eigen::MatrixXd(c->imag()));
+  }
+}
+
+}  // namespace
+
+ParameterSet read_parameters(const Section& section, const ComponentInfo& info,
+                             const std::vector<std::string>& reserved) {
+  std::vector<std::string> allowed = reserved;
+  for (const ParameterSpec& spec : info.parameters) allowed.push_back(spec.name);
+  section.allow_only(allowed);
+  ParameterSet set;
+  for (const ParameterSpec& spec : info.parameters) {
+    if (!section.has(spec.name)) continue;
+    ParameterValue value = spec.kind == ParameterKind::kComplexVector
+                               ? ParameterValue(complex_list(section, spec.name))
+                               : to_parameter(section.node(spec.name), section.dotted(spec.name),
+                                              section.location(spec.name).source);
+    check_numbers(section, spec.name, value);
+    set.set(spec.name, std::move(value));
+  }
+  return set;
+}
+
+ConfigError located(const Section& section, const ParameterError& error) {
+  return section.error(error.parameter(), error.detail());
+}
+
+}  // namespace smc::compose

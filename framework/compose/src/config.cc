@@ -1,0 +1,357 @@
+#include <smc/compose/config.h>
+
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <fstream>
+#include <sstream>
+
+namespace smc::compose {
+
+std::string Location::str() const {
+  if (line <= 0) return source;
+  return source + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+Location location_of(const toml::node& node, const std::string& fallback_source) {
+  const toml::source_region& src = node.source();
+  Location loc;
+  loc.source = src.path ? *src.path : fallback_source;
+  loc.line = static_cast<int>(src.begin.line);
+  loc.column = static_cast<int>(src.begin.column);
+  return loc;
+}
+
+namespace {
+
+ConfigError parse_failure(const toml::parse_error& e, const std::string& source) {
+  const auto& begin = e.source().begin;
+  std::ostringstream msg;
+  msg << (e.source().path ? *e.source().path : source) << ":" << begin.line << ":" << begin.column
+      << ": TOML syntax error: " << e.description();
+  return ConfigError(msg.str());
+}
+
+std::string describe_type(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date or time";
+  }
+}
+
+ConfigError error_at(const toml::node& node, const std::string& where, const std::string& source,
+                     const std::string& message) {
+  return ConfigError(location_of(node, source).str() + ": " + where + ": " + message);
+}
+
+}  // namespace
+
+Config Config::from_file(const std::filesystem::path& file) {
+  namespace fs = std::filesystem;
+  const std::string name = "configuration file '" + file.string() + "'";
+  std::error_code ec;
+  const fs::file_status status = fs::status(file, ec);
+  if (ec || !fs::exists(status)) {
+    throw ConfigError("cannot read " + name +
+                      ": no such file (the path is resolved against the working directory)");
+  }
+  if (!fs::is_regular_file(status)) {
+    throw ConfigError(name +
+                      " is not a regular file (a folder, device or pipe); give the path "
+                      "of a .toml file");
+  }
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (!ec && size > kMaxConfigBytes) {
+    throw ConfigError(name + " is " + std::to_string(size) +
+                      " bytes; a configuration may be at "
+                      "most " +
+                      std::to_string(kMaxConfigBytes) + " bytes (" +
+                      std::to_string(kMaxConfigBytes >> 20) + " MiB): is it the right file?");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError("cannot read " + name + ": permission denied or unreadable");
+  // Read at most one byte past the limit, whatever the size said (the file may grow).
+  std::string text(static_cast<std::size_t>(kMaxConfigBytes) + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigBytes) {
+    throw ConfigError(name + " is larger than " + std::to_string(kMaxConfigBytes) + " bytes");
+  }
+  std::filesystem::path base = file.parent_path();
+  if (base.empty()) base = ".";
+  return from_string(text, file.string(), base);
+}
+
+Config Config::from_string(std::string_view text, const std::string& source_name,
+                           const std::filesystem::path& base_dir) {
+  Config config;
+  config.source_ = source_name;
+  config.base_dir_ = base_dir;
+  try {
+    config.root_ = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw parse_failure(e, source_name);
+  }
+  return config;
+}
+
+void Config::apply_override(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw ConfigError("--set '" + assignment + "': expected key=value, e.g. --set reaching.rho=5");
+  }
+  std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  while (!key.empty() && key.back() == ' ') key.pop_back();
+  const std::string source = "--set " + assignment;
+  std::vector<std::string> parts;
+  std::stringstream ks(key);
+  for (std::string part; std::getline(ks, part, '.');) {
+    if (part.empty()) throw ConfigError(source + ": empty component in key '" + key + "'");
+    parts.push_back(part);
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, source);
+  } catch (const toml::parse_error&) {
+    // Not TOML: a bare word such as `--set plant.plugin=linear` is a string.
+    parsed = toml::table{{"v", value}};
+  }
+  toml::table* table = &root_;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* child = table->get(parts[i]);
+    if (child == nullptr) {
+      table->insert(parts[i], toml::table{});
+      child = table->get(parts[i]);
+    }
+    if (!child->is_table()) {
+      throw ConfigError(source + ": '" + parts[i] + "' is not a table, so '" + key +
+                        "' cannot be set");
+    }
+    table = child->as_table();
+  }
+  table->insert_or_assign(parts.back(), *parsed.get("v"));
+  overrides_[key] = source;
+}
+
+Section Config::top() const {
+  return Section(&root_, "", source_, &overrides_);
+}
+
+Section::Section(const toml::table* table, std::string name, std::string source,
+                 const std::map<std::string, std::string>* overrides)
+    : table_(table), overrides_(overrides), name_(std::move(name)), source_(std::move(source)) {}
+
+bool Section::has(const std::string& key) const {
+  return table_ != nullptr && table_->contains(key);
+}
+
+std::vector<std::string> Section::keys() const {
+  std::vector<std::string> out;
+  if (table_ == nullptr) return out;
+  for (const auto& [k, v] : *table_) out.emplace_back(k.str());
+  return out;
+}
+
+std::string Section::dotted(const std::string& key) const {
+  return name_.empty() ? key : name_ + "." + key;
+}
+
+void Section::allow_only(const std::vector<std::string>& allowed) const {
+  if (table_ == nullptr) return;
+  for (const auto& [k, v] : *table_) {
+    const std::string key(k.str());
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    const Location loc = location(key);
+    std::string where = name_.empty() ? "top level" : "[" + name_ + "]";
+    throw ConfigError(loc.str() + ": unknown key '" + key + "' in " + where +
+                      did_you_mean(key, allowed) + "; valid keys: " + join(allowed));
+  }
+}
+
+const toml::node& Section::node(const std::string& key) const {
+  const toml::node* n = table_ ? table_->get(key) : nullptr;
+  if (n == nullptr) {
+    const std::string where = name_.empty() ? "the top level" : "[" + name_ + "]";
+    throw ConfigError(source_ + ": missing key '" + dotted(key) + "': add it to " + where);
+  }
+  return *n;
+}
+
+void Section::check_magnitude(const std::string& key, const Eigen::MatrixXd& value,
+                              double limit) const {
+  if (value.size() == 0) return;
+  if (!value.allFinite()) throw error(key, "has a non-finite entry (nan or inf); give a number");
+  const double largest = value.cwiseAbs().maxCoeff();
+  if (!(largest <= limit)) {
+    throw error(key, "has an entry of magnitude " + format_number(largest) + ", above the " +
+                         format_number(limit) + " that a design can use without overflow; " +
+                         "give a smaller value");
+  }
+}
+
+void Section::check_magnitude(const std::string& key, double value, double limit) const {
+  check_magnitude(key, Eigen::MatrixXd::Constant(1, 1, value), limit);
+}
+
+double Section::number(const std::string& key) const {
+  const toml::node& n = node(key);
+  const std::optional<double> v = n.value<double>();
+  if (!n.is_number() || !v) {
+    throw error(key, "must be a number, got " + describe_type(n));
+  }
+  if (!std::isfinite(*v)) throw error(key, "must be finite");
+  return *v;
+}
+
+double Section::number_or(const std::string& key, double fallback) const {
+  return has(key) ? number(key) : fallback;
+}
+
+std::string Section::string(const std::string& key) const {
+  const toml::node& n = node(key);
+  if (!n.is_string()) {
+    throw error(key, "must be a string, got " + describe_type(n));
+  }
+  return std::string(*n.value<std::string_view>());
+}
+
+std::string Section::string_or(const std::string& key, const std::string& fallback) const {
+  return has(key) ? string(key) : fallback;
+}
+
+Eigen::MatrixXd Section::matrix(const std::string& key) const {
+  return to_matrix(node(key), dotted(key), source_);
+}
+
+Eigen::VectorXd Section::vector(const std::string& key) const {
+  const toml::node& n = node(key);
+  const Eigen::MatrixXd m = to_matrix(n, dotted(key), source_);
+  if (m.cols() != 1) {
+    throw error(key, "must be a flat array of numbers, e.g. [1.0, 2.0]");
+  }
+  return m.col(0);
+}
+
+std::vector<std::string> Section::strings(const std::string& key) const {
+  const toml::node& n = node(key);
+  if (n.is_string()) return {std::string(*n.value<std::string_view>())};
+  std::vector<std::string> out;
+  if (const toml::array* a = n.as_array()) {
+    for (const toml::node& item : *a) {
+      if (!item.is_string()) break;
+      out.emplace_back(*item.value<std::string_view>());
+    }
+    if (out.size() == a->size() && !out.empty()) return out;
+  }
+  throw error(key, "must be a string or a non-empty array of strings, got " + describe_type(n));
+}
+
+Section Section::table(const std::string& key) const {
+  if (!has(key)) return Section(nullptr, dotted(key), source_, overrides_);
+  const toml::node& n = node(key);
+  if (!n.is_table()) throw error(key, "must be a table, got " + describe_type(n));
+  return Section(n.as_table(), dotted(key), source_, overrides_);
+}
+
+Location Section::location(const std::string& key) const {
+  if (overrides_ != nullptr) {
+    const auto it = overrides_->find(dotted(key));
+    if (it != overrides_->end()) return Location{it->second, 0, 0};
+  }
+  if (has(key)) return location_of(node(key), source_);
+  if (table_ != nullptr) return location_of(*table_, source_);
+  return Location{source_, 0, 0};
+}
+
+ConfigError Section::error(const std::string& key, const std::string& message) const {
+  return ConfigError(location(key).str() + ": " + dotted(key) + ": " + message);
+}
+
+ConfigError Section::error(const std::string& message) const {
+  const Location loc = table_ ? location_of(*table_, source_) : Location{source_, 0, 0};
+  return ConfigError(loc.str() + ": [" + name_ + "]: " + message);
+}
+
+Eigen::MatrixXd to_matrix(const toml::node& node, const std::string& where,
+                          const std::string& source) {
+  const toml::array* rows = node.as_array();
+  if (rows == nullptr || rows->empty()) {
+    throw error_at(
+        node, where, source,
+        "must be a non-empty array of numbers or an array of rows, got " + describe_type(node));
+  }
+  const auto number_at = [&](const toml::node& item) {
+    const std::optional<double> v = item.value<double>();
+    if (!item.is_number() || !v) {
+      throw error_at(item, where, source, "entries must be numbers, got " + describe_type(item));
+    }
+    if (!std::isfinite(*v)) throw error_at(item, where, source, "entries must be finite");
+    return *v;
+  };
+  if (!(*rows)[0].is_array()) {
+    Eigen::MatrixXd v(static_cast<Eigen::Index>(rows->size()), 1);
+    for (std::size_t i = 0; i < rows->size(); ++i) {
+      v(static_cast<Eigen::Index>(i), 0) = number_at((*rows)[i]);
+    }
+    return v;
+  }
+  const std::size_t cols = (*rows)[0].as_array()->size();
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows->size()), static_cast<Eigen::Index>(cols));
+  for (std::size_t i = 0; i < rows->size(); ++i) {
+    const toml::array* row = (*rows)[i].as_array();
+    if (row == nullptr || row->size() != cols || cols == 0) {
+      throw error_at((*rows)[i], where, source,
+                     "row " + std::to_string(i + 1) + " must be an array of " +
+                         std::to_string(cols) + " numbers like the first row");
+    }
+    for (std::size_t j = 0; j < cols; ++j) {
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = number_at((*row)[j]);
+    }
+  }
+  return m;
+}
+
+ParameterValue to_parameter(const toml::node& node, const std::string& where,
+                            const std::string& source) {
+  if (node.is_number()) {
+    const double v = *node.value<double>();
+    if (!std::isfinite(v)) throw error_at(node, where, source, "must be finite");
+    return v;
+  }
+  if (const std::optional<std::string_view> word = node.value<std::string_view>();
+      node.is_string() && word) {
+    return std::vector<std::string>{std::string(*word)};
+  }
+  if (const toml::array* a = node.as_array(); a != nullptr && !a->empty()) {
+    if ((*a)[0].is_string()) {
+      std::vector<std::string> out;
+      for (const toml::node& item : *a) {
+        if (!item.is_string()) {
+          throw error_at(item, where, source, "a list of names must hold only strings");
+        }
+        out.emplace_back(*item.value<std::string_view>());
+      }
+      return out;
+    }
+    const Eigen::MatrixXd m = to_matrix(node, where, source);
+    if (!(*a)[0].is_array()) return Eigen::VectorXd(m.col(0));
+    return m;
+  }
+  throw error_at(node, where, source,
+                 "a parameter must be a number, an array of numbers, an array of rows, a string "
+                 "or an array of strings; got " +
+                     describe_type(node));
+}
+
+}  // namespace smc::compose

@@ -1,0 +1,331 @@
+#include <smc/compose/design_config.h>
+
+#include <compose/default_config.h>
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <smc/core/linearize.h>
+#include <smc/designers/designers.h>
+#include <smc/study/evaluate.h>
+#include <Eigen/Eigenvalues>
+#include <sstream>
+
+#include <smc/compose/component_config.h>
+#include <smc/compose/run_options.h>
+
+namespace smc::compose {
+
+namespace {
+
+nlohmann::json to_json(const toml::table& table) {
+  std::ostringstream out;
+  out << toml::json_formatter{table};
+  return nlohmann::json::parse(out.str());
+}
+
+ParameterSet plant_parameters(const Section& params) {
+  ParameterSet set;
+  for (const std::string& key : params.keys()) {
+    set.set(key,
+            to_parameter(params.node(key), params.name() + "." + key, params.location(key).source));
+  }
+  return set;
+}
+
+// Locates a plant's refusal of its parameters at the key it names.
+[[noreturn]] void rethrow_located(const ParameterError& e, const Section& plant,
+                                  const Section& params) {
+  if (params.has(e.parameter())) throw params.error(e.parameter(), e.detail());
+  const std::string where = params.present() ? "" : "; add [plant.params]";
+  throw plant.error("params",
+                    e.detail() + "; set it under [plant.params]" + (params.present() ? "" : where));
+}
+
+// Any other refusal: one that quotes a parameter's name is located there.
+[[noreturn]] void rethrow_with_location(const std::exception& e, const Section& plant,
+                                        const Section& params) {
+  for (const std::string& key : params.keys()) {
+    if (std::string(e.what()).find("'" + key + "'") != std::string::npos) {
+      throw params.error(key, e.what());
+    }
+  }
+  throw plant.error("plugin", e.what());
+}
+
+}  // namespace
+
+LoadedPlant load_configured_plant(const Config& config, const Section& plant,
+                                  const PluginSearchPath& path) {
+  plant.allow_only({"plugin", "params"});
+  const std::string reference = plant.string("plugin");
+  std::string resolved_reference = reference;
+  if (is_explicit_path(reference) && std::filesystem::path(reference).is_relative()) {
+    resolved_reference = (config.base_dir() / reference).string();  // relative to the file.
+  }
+  const Section params = plant.table("params");
+  const ParameterSet given = plant_parameters(params);
+  try {
+    return load_plant(resolved_reference, given, path);
+  } catch (const PluginError& e) {
+    if (e.kind() == PluginError::Kind::kNotFound || e.kind() == PluginError::Kind::kLoadFailed ||
+        e.kind() == PluginError::Kind::kNotALibrary || e.kind() == PluginError::Kind::kNotAPlugin ||
+        e.kind() == PluginError::Kind::kAbiMismatch) {
+      throw PluginError(e.kind(), plant.location("plugin").str() + ": plant.plugin: " + e.what());
+    }
+    throw;
+  } catch (const ParameterError& e) {
+    rethrow_located(e, plant, params);
+  } catch (const InvalidArgument& e) {
+    rethrow_with_location(e, plant, params);
+  }
+}
+
+namespace {
+
+std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant& plant,
+                                             const LinearModel& nominal, std::string& origin) {
+  if (!u.present()) return std::nullopt;
+  u.allow_only({"from_truth", "delta_A", "delta_B", "C", "v_max", "w_max"});
+  UncertaintyBounds b;
+  const Eigen::Index n = nominal.num_states();
+  const Eigen::Index m = nominal.num_inputs();
+  bool from_truth = false;
+  if (u.has("from_truth")) {
+    const std::optional<bool> flag = u.node("from_truth").value<bool>();
+    if (!u.node("from_truth").is_boolean() || !flag) {
+      throw u.error("from_truth", "must be true or false");
+    }
+    from_truth = *flag;
+  }
+  if (from_truth && (u.has("delta_A") || u.has("delta_B"))) {
+    throw u.error("from_truth", "give either from_truth = true or delta_A/delta_B, not both");
+  }
+  if (from_truth) {
+    const LinearModel truth =
+        linearize(*plant.plant, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(m));
+    b.delta_A = truth.A - nominal.A;
+    b.delta_B = truth.B - nominal.B;
+    // Central differences of a linear model are exact up to rounding: drop that noise.
+    const double tol_a = 1e-8 * std::max(1.0, nominal.A.cwiseAbs().maxCoeff());
+    const double tol_b = 1e-8 * std::max(1.0, nominal.B.cwiseAbs().maxCoeff());
+    *b.delta_A = b.delta_A->unaryExpr([&](double v) { return std::abs(v) < tol_a ? 0.0 : v; });
+    *b.delta_B = b.delta_B->unaryExpr([&](double v) { return std::abs(v) < tol_b ? 0.0 : v; });
+    origin = "from_truth: linearized truth model at x = 0, u = 0 minus the nominal model";
+  } else {
+    const auto sized = [&](const std::string& key, Eigen::Index rows, Eigen::Index cols) {
+      const Eigen::MatrixXd M = u.matrix(key);
+      u.check_magnitude(key, M);
+      if (M.rows() != rows || (cols > 0 && M.cols() != cols)) {
+        throw u.error(key, "must be " + std::to_string(rows) + "x" +
+                               (cols > 0 ? std::to_string(cols) : std::string("l")) + ", got " +
+                               std::to_string(M.rows()) + "x" + std::to_string(M.cols()));
+      }
+      return M;
+    };
+    if (u.has("delta_A")) b.delta_A = sized("delta_A", n, n);
+    if (u.has("delta_B")) b.delta_B = sized("delta_B", n, m);
+    origin = "declared delta_A/delta_B";
+  }
+  if (u.has("C")) {
+    b.C = u.matrix("C");
+    u.check_magnitude("C", *b.C);
+  }
+  if (b.C && b.C->rows() != n) throw u.error("C", "must have " + std::to_string(n) + " rows");
+  b.v_max = u.number_or("v_max", 0.0);
+  b.w_max = u.number_or("w_max", 0.0);
+  u.check_magnitude("v_max", b.v_max);
+  u.check_magnitude("w_max", b.w_max);
+  if (b.v_max < 0.0) throw u.error("v_max", "must be >= 0");
+  if (b.w_max < 0.0) throw u.error("w_max", "must be >= 0");
+  if (b.v_max > 0.0 && !b.C) throw u.error("v_max", "needs the disturbance input matrix C");
+  return b;
+}
+
+// A failure of the design chain, located at the configuration that fed the failing step: the
+// plant's model, the tracked output, or the reaching law.
+ConfigError design_input_error(const std::string& what, const Section& top) {
+  const Section plant = top.table("plant");
+  const Section params = plant.table("params");
+  const auto starts = [&](const char* prefix) { return what.rfind(prefix, 0) == 0; };
+  if (starts("command_generator_feedforward")) {
+    return top.table("reference").error("output", "the feedforward for this output fails: " + what);
+  }
+  if (starts("design: the reaching law") || starts("controller")) {
+    return top.table("reaching").error("the reaching law's gains make the design fail: " + what);
+  }
+  const std::string model = "the nominal linear model of plant '" + plant.string("plugin") +
+                            "' cannot be designed for: " + what;
+  if (params.present()) {
+    return params.error(model + "; check its parameters");
+  }
+  return plant.error("plugin", model);
+}
+
+bool finite(const Eigen::MatrixXd& m) {
+  return m.allFinite();
+}
+
+// A design whose numbers overflowed is refused at the section whose values did it.
+void check_design_finite(const DesignJob& job, const Section& top) {
+  const Design& d = job.design;
+  const std::string advice = "; the values are too large (or too far from normal) to design with";
+  if (!finite(d.surface.G) || !finite(d.surface.K)) {
+    throw top.table("surface").error("the sliding surface G has non-finite entries" + advice);
+  }
+  for (const LawMatrix& term : d.law.matrices) {
+    if (!finite(term.value)) {
+      throw top.table("reaching").error("the law's " + term.title + " overflows" + advice);
+    }
+  }
+  if (!finite(d.L) || !finite(d.G_unit)) {
+    const Section reaching = top.table("reaching");
+    for (const ParameterSpec& spec :
+         find_component(reaching_laws(), job.problem.law.name, "reaching law").info.parameters) {
+      if (reaching.has(spec.name)) {
+        throw reaching.error(spec.name, "the linear part L = (GB)⁻¹(ΦG − GA) overflows" + advice);
+      }
+    }
+    throw reaching.error("the linear part L = (GB)⁻¹(ΦG − GA) overflows" + advice);
+  }
+  if (d.feedforward && (!finite(d.feedforward->F) || !finite(d.feedforward->x_ss))) {
+    throw top.table("reference").error("output", "the feedforward F_F overflows" + advice);
+  }
+  if (d.law.rho_bound &&
+      !(std::isfinite(d.law.rho_bound->alpha) && std::isfinite(d.law.rho_bound->beta) &&
+        std::isfinite(d.law.rho_bound->alpha_tight) &&
+        std::isfinite(d.law.rho_bound->beta_tight))) {
+    throw top.table("uncertainty").error("the bound on rho (Eq. 22) overflows" + advice);
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& design_sections() {
+  static const std::vector<std::string> sections = {
+      "title",     "plant",       "surface",    "reaching", "smoothing",
+      "reference", "uncertainty", "simulation", "metrics",  "controller"};
+  return sections;
+}
+
+NonlinearOn nonlinear_on(const Section& reaching) {
+  const std::string on = reaching.string_or("nonlinear_on", "state");
+  if (on == "state") return NonlinearOn::kState;
+  if (on == "error") return NonlinearOn::kError;
+  throw reaching.error("nonlinear_on",
+                       "must be \"state\" (the paper's Eq. 21, on the measured state) or "
+                       "\"error\" (on the deviation from the commanded steady state), got '" +
+                           on + "'");
+}
+
+study::Choice read_smoothing(const Section& smoothing) {
+  const SmoothingComponent& kind =
+      find_configured(smoothing, "kind", "unit_vector_delta", smoothings(), "smoothing");
+  study::Choice choice{kind.info.name, read_parameters(smoothing, kind.info, {"kind"})};
+  (void)build_configured(smoothing, kind, {"kind"});  // Every value checked here.
+  return choice;
+}
+
+const char* default_design_config() {
+  return generated::kDefaultDesignConfig;
+}
+
+DesignJob run_design(const Config& config, const PluginSearchPath& path) {
+  const Section top = config.top();
+  top.allow_only(design_sections());
+  for (const std::string& key : top.keys()) {
+    if (key != "title" && !top.node(key).is_table()) {
+      throw top.error(key, "must be a table: write [" + key + "]");
+    }
+  }
+  if (top.has("title")) (void)top.string("title");
+
+  const Section controller = top.table("controller");
+  if (controller.string_or("kind", "designed") == "fixed") {
+    throw controller.error("kind",
+                           "is \"fixed\": the gains are given, there is nothing to "
+                           "design; fly them with `smc simulate`");
+  }
+
+  DesignJob job;
+  job.config_source = config.source();
+  job.config = to_json(config.root());
+
+  const Section plant = top.table("plant");
+  if (!plant.present()) {
+    throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
+  }
+  job.plant = load_configured_plant(config, plant, path);
+  LinearModel model;
+  try {
+    model = job.plant.plant->linear_model();
+  } catch (const InvalidArgument& e) {
+    throw design_input_error(e.what(), top);
+  }
+
+  // Each component is read and built once here, so that its errors carry their location.
+  const Section surface = top.table("surface");
+  const DesignerComponent& designer =
+      find_configured(surface, "designer", "lqr", surface_designers(), "designer");
+  job.problem.designer = {designer.info.name,
+                          read_parameters(surface, designer.info, {"designer"})};
+  (void)build_configured(surface, designer, {"designer"}, model);
+
+  const Section reaching = top.table("reaching");
+  const ReachingLawComponent& law =
+      find_configured(reaching, "law", "unit_vector", reaching_laws(), "reaching law");
+  const std::vector<std::string> law_keys = {"law", "nonlinear_on"};
+  job.problem.law = {law.info.name, read_parameters(reaching, law.info, law_keys)};
+  (void)build_configured(reaching, law, law_keys, model.num_inputs());
+  job.problem.nonlinear_on = nonlinear_on(reaching);
+
+  const Section smoothing = top.table("smoothing");
+  job.problem.smoothing = read_smoothing(smoothing);
+  job.delta = build_configured(
+                  smoothing, find_component(smoothings(), job.problem.smoothing.name, "smoothing"),
+                  {"kind"})
+                  ->width();
+
+  const Section reference = top.table("reference");
+  // The command signal's keys are checked by prepare_simulation(); the design needs `output`.
+  // With a kind, read_reference() below checks the signal's keys.
+  if (!reference.has("kind")) reference.allow_only({"output", "kind"});
+  if (reference.has("output")) {
+    job.problem.tracked_outputs = reference.strings("output");
+    for (const std::string& name : job.problem.tracked_outputs) {
+      if (std::find(model.state_names.begin(), model.state_names.end(), name) ==
+          model.state_names.end()) {
+        throw reference.error("output", "no state named '" + name + "'" +
+                                            did_you_mean(name, model.state_names) +
+                                            "; the states are: " + join(model.state_names));
+      }
+    }
+  }
+
+  // One validation for one configuration, whichever command reads it: the run-time sections
+  // are checked here too, although a design does not fly them.
+  if (reference.present() && reference.has("kind"))
+    job.problem.reference = read_reference(reference);
+  read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
+                  job.problem.simulation);
+  read_metrics(top.table("metrics"), job.problem.metrics);
+
+  job.problem.uncertainty =
+      uncertainty(top.table("uncertainty"), job.plant, model, job.uncertainty_origin);
+  try {
+    job.design = study::design_problem(job.problem, model);
+  } catch (const ParameterError& e) {
+    // Refusals at design time, e.g. a weight Q of the wrong size for this plant.
+    throw located(e.component() == job.problem.law.name ? reaching : surface, e);
+  } catch (const InvalidArgument& e) {
+    throw design_input_error(e.what(), top);
+  } catch (const DesignError& e) {
+    // Control-theoretic refusals keep their type, located at the section that asked for it.
+    const std::string what = e.what();
+    const Section at = what.find("tracked output") != std::string::npos ? top.table("reference")
+                                                                        : top.table("surface");
+    throw DesignError(at.error(at.name() == "reference" ? "output" : "designer", what).what());
+  }
+  check_design_finite(job, top);
+  return job;
+}
+
+}  // namespace smc::compose

@@ -1,0 +1,166 @@
+#include <smc/compose/gnuplot.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace smc::compose {
+
+namespace {
+
+bool plain(unsigned char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+         std::strchr(" ,.:;_+-=/()[]%<>|*", c) != nullptr;
+}
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+std::string gnuplot_string(std::string_view text, std::size_t max_bytes) {
+  std::string_view shown = text;
+  bool cut = false;
+  if (shown.size() > max_bytes) {
+    std::size_t end = max_bytes;
+    // Do not split a UTF-8 sequence: back off over continuation bytes.
+    while (end > 0 && (static_cast<unsigned char>(shown[end]) & 0xC0) == 0x80) --end;
+    shown = shown.substr(0, end);
+    cut = true;
+  }
+  std::string out = "\"";
+  char escape[8];
+  for (char ch : shown) {
+    unsigned char c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7F) c = ' ';
+    if (plain(c)) {
+      out += static_cast<char>(c);
+    } else {
+      std::snprintf(escape, sizeof escape, "\\%03o", c);
+      out += escape;
+    }
+  }
+  if (cut) out += "...";
+  return out + "\"";
+}
+
+std::filesystem::path find_gnuplot() {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return {};
+  std::stringstream folders(path);
+  std::string folder;
+  while (std::getline(folders, folder, ':')) {
+    if (folder.empty()) continue;
+    const std::filesystem::path candidate = std::filesystem::path(folder) / "gnuplot";
+    if (::access(candidate.c_str(), X_OK) == 0) {
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
+    }
+  }
+  return {};
+}
+
+std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
+                                        const std::filesystem::path& dir,
+                                        const std::vector<GnuplotJob>& jobs,
+                                        std::chrono::milliseconds timeout) {
+  std::vector<GnuplotOutcome> outcomes(jobs.size());
+  std::vector<pid_t> pids(jobs.size(), -1);
+  std::vector<std::filesystem::path> logs(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    logs[i] = dir / (".gnuplot-" + std::to_string(i) + ".log");
+    // Everything the child needs is prepared here: after fork() it only calls
+    // async-signal-safe functions.
+    const std::string program = gnuplot.string();
+    const std::string script = jobs[i].script.string();
+    const std::string folder = dir.string();
+    const std::string log = logs[i].string();
+    char* const argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()),
+                          nullptr};
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const int null_in = ::open("/dev/null", O_RDONLY);
+      const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+      if (null_in < 0 || out < 0 || ::chdir(folder.c_str()) != 0) ::_exit(126);
+      ::dup2(null_in, STDIN_FILENO);
+      ::dup2(out, STDOUT_FILENO);
+      ::dup2(out, STDERR_FILENO);
+      ::execv(program.c_str(), argv);
+      ::_exit(127);
+    }
+    if (pid < 0) {
+      outcomes[i].message = std::string("cannot start gnuplot: ") + std::strerror(errno);
+    }
+    pids[i] = pid;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::vector<int> status(jobs.size(), -1);
+  std::size_t running = 0;
+  for (pid_t pid : pids) running += pid > 0 ? 1 : 0;
+  while (running > 0) {
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (pids[i] <= 0) continue;
+      int st = 0;
+      const pid_t done = ::waitpid(pids[i], &st, WNOHANG);
+      if (done == pids[i] || (done < 0 && errno != EINTR)) {
+        status[i] = done == pids[i] ? st : -1;
+        pids[i] = 0;
+        --running;
+      }
+    }
+    if (running == 0) break;
+    if (std::chrono::steady_clock::now() > deadline) {
+      for (std::size_t i = 0; i < jobs.size(); ++i) {
+        if (pids[i] <= 0) continue;
+        ::kill(pids[i], SIGKILL);
+        int st = 0;
+        ::waitpid(pids[i], &st, 0);
+        pids[i] = 0;
+        outcomes[i].message = "gnuplot did not finish within " +
+                              std::to_string(timeout.count() / 1000) + " s and was stopped";
+      }
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const std::string said = read_text(logs[i]);
+    std::error_code ec;
+    std::filesystem::remove(logs[i], ec);
+    if (!outcomes[i].message.empty()) continue;  // Not started or stopped.
+    const bool exited = status[i] >= 0 && WIFEXITED(status[i]);
+    const int code = exited ? WEXITSTATUS(status[i]) : -1;
+    const bool made = std::filesystem::exists(dir / jobs[i].output, ec);
+    if (exited && code == 0 && made) {
+      outcomes[i].ok = true;
+      outcomes[i].message = said;  // Warnings, if any.
+      continue;
+    }
+    if (exited && code == 127) {
+      outcomes[i].message = "cannot run '" + gnuplot.string() + "'";
+    } else if (!said.empty()) {
+      outcomes[i].message = said;
+    } else if (!exited) {
+      outcomes[i].message = "gnuplot was killed by a signal";
+    } else {
+      outcomes[i].message =
+          "gnuplot exited with status " + std::to_string(code) + (made ? "" : " and drew nothing");
+    }
+  }
+  return outcomes;
+}
+
+}  // namespace smc::compose

@@ -1,0 +1,259 @@
+#include <smc/compose/report.h>
+
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <smc/core/reaching_law.h>
+#include <smc/linalg/real_schur.h>
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+namespace smc::compose {
+
+namespace {
+
+std::string number(double v, int precision = 6) {
+  return format_number(v, precision);
+}
+
+std::string poles_text(const Eigen::VectorXcd& poles) {
+  return format_complex_list(poles);
+}
+
+// A labelled matrix: one row per label in `rows`, one column per label in `cols`.
+void print_matrix(std::ostream& out, const std::string& title, const Eigen::MatrixXd& M,
+                  const std::vector<std::string>& rows, const std::vector<std::string>& cols) {
+  constexpr int kWidth = 12;
+  out << "  " << title << ":\n      " << std::setw(10) << "";
+  for (Eigen::Index j = 0; j < M.cols(); ++j) {
+    out << std::setw(kWidth) << (static_cast<std::size_t>(j) < cols.size() ? cols[j] : "");
+  }
+  out << "\n";
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    out << "      " << std::setw(10) << std::left
+        << (static_cast<std::size_t>(i) < rows.size() ? rows[i] : "") << std::right;
+    for (Eigen::Index j = 0; j < M.cols(); ++j) out << std::setw(kWidth) << number(M(i, j), 5);
+    out << "\n";
+  }
+}
+
+std::vector<std::string> sliding_names(Eigen::Index m) {
+  std::vector<std::string> names;
+  for (Eigen::Index i = 0; i < m; ++i) names.push_back("s" + std::to_string(i + 1));
+  return names;
+}
+
+void check_finite(const nlohmann::json& j, const std::string& path) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    throw Error("internal error: the design produced a non-finite value at '" + path +
+                "'; refusing to output it. Please report this with your configuration");
+  }
+  if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i)
+      check_finite(j[i], path + "[" + std::to_string(i) + "]");
+  } else if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) check_finite(it.value(), path + "." + it.key());
+  }
+}
+
+nlohmann::json split_json(const MatchedSplit& s) {
+  return {{"norm", s.norm},
+          {"unmatched_norm", s.unmatched_norm},
+          {"relative_unmatched", s.relative_unmatched},
+          {"matched", s.matched}};
+}
+
+}  // namespace
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(M(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json poles_json(const Eigen::VectorXcd& poles) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < poles.size(); ++i) {
+    rows.push_back({poles(i).real(), poles(i).imag()});
+  }
+  return rows;
+}
+
+nlohmann::json parameter_json(const ParameterValue& value) {
+  if (const double* d = std::get_if<double>(&value)) return *d;
+  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) {
+    return std::vector<double>(v->data(), v->data() + v->size());
+  }
+  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) return matrix_json(*m);
+  if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) return poles_json(*c);
+  return std::get<std::vector<std::string>>(value);
+}
+
+nlohmann::json design_json(const DesignJob& job) {
+  const Design& d = job.design;
+  nlohmann::json j;
+  j["plant"] = {{"name", job.plant.info.name},
+                {"version", job.plant.info.version},
+                {"path", job.plant.path.string()},
+                {"states", job.plant.info.state_names},
+                {"inputs", job.plant.info.input_names}};
+  nlohmann::json diagnostics = nlohmann::json::object();
+  for (const auto& [name, value] : d.surface.diagnostics) diagnostics[name] = value;
+  j["surface"] = {
+      {"designer", d.surface.designer}, {"diagnostics", diagnostics}, {"notes", d.surface.notes}};
+  j["T"] = matrix_json(d.regular_form.T);
+  j["B2"] = matrix_json(d.regular_form.B2);
+  j["K"] = matrix_json(d.surface.K);
+  j["G"] = matrix_json(d.surface.G);
+  j["G_unit"] = matrix_json(d.G_unit);
+  j["sliding_poles"] = poles_json(d.surface.sliding_poles);
+  j["reaching_law"] = d.reaching_law;
+  j["L"] = matrix_json(d.L);
+  // The law's own terms, by their names (the unit vector's lambda3_star, P1, M, N, rho).
+  for (const LawMatrix& term : d.law.matrices) j[term.name] = matrix_json(term.value);
+  for (const auto& [name, value] : d.law.scalars) j[name] = value;
+  j["smoothing"] = {{"kind", job.problem.smoothing.name}, {"delta", job.delta}};
+  j["closed_loop_poles_linear"] = poles_json(d.closed_loop_poles);
+  j["identity_residual"] = d.identity_residual;
+  if (d.feedforward) {
+    j["feedforward"] = {
+        {"outputs", job.problem.tracked_outputs},   {"F", matrix_json(d.feedforward->F)},
+        {"x_ss", matrix_json(d.feedforward->x_ss)}, {"u_ss", matrix_json(d.feedforward->u_ss)},
+        {"square", d.feedforward->square},          {"residual", d.feedforward->residual}};
+  }
+  if (d.law.rho_bound) {
+    const RhoBound& r = *d.law.rho_bound;
+    j["uncertainty"] = {{"origin", job.uncertainty_origin},
+                        {"matched", r.matched},
+                        {"D", split_json(r.D)},
+                        {"E", split_json(r.E)},
+                        {"F", split_json(r.F)},
+                        {"rho_alpha", r.alpha},
+                        {"rho_beta", r.beta},
+                        {"rho_alpha_tight", r.alpha_tight},
+                        {"rho_beta_tight", r.beta_tight},
+                        {"notes", r.notes}};
+  }
+  j["config"] = job.config;
+  j["config_source"] = job.config_source;
+  check_finite(j, "");
+  return j;
+}
+
+void print_design(std::ostream& out, const DesignJob& job) {
+  const Design& d = job.design;
+  const PlantInfo& info = job.plant.info;
+  const Eigen::Index m = d.model.num_inputs();
+  const auto sl = sliding_names(m);
+  out << "smc design: " << job.config_source << "\n";
+  if (job.config.contains("title")) out << "  " << job.config["title"].get<std::string>() << "\n";
+  out << "\nPlant      " << info.name << " " << info.version << "  (" << job.plant.path.string()
+      << ")\n"
+      << "           " << d.model.num_states() << " states [" << join(info.state_names) << "], "
+      << m << " inputs [" << join(info.input_names) << "]\n";
+
+  out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
+  out << "  sliding poles  " << poles_text(d.surface.sliding_poles) << "\n";
+  print_matrix(out, "G", d.surface.G, sl, info.state_names);
+  print_matrix(out, "(G B)^-1 G (sign-free)", d.G_unit, sl, info.state_names);
+  for (const auto& [name, value] : d.surface.diagnostics) {
+    out << "  " << std::left << std::setw(22) << name << std::right << number(value, 3) << "\n";
+  }
+  for (const auto& note : d.surface.notes) out << "  note: " << note << "\n";
+
+  const auto labels = [&](TermAxis axis) {
+    return axis == TermAxis::kSliding  ? sl
+           : axis == TermAxis::kInputs ? info.input_names
+                                       : info.state_names;
+  };
+  out << "\nReaching   " << d.reaching_law << ": " << d.law.formula << "\n"
+      << "  law            "
+      << find_component(reaching_laws(), d.reaching_law, "reaching law").info.summary << "\n"
+      << "  Phi            eigenvalues " << poles_text(linalg::eigenvalues(d.Phi)) << "\n";
+  for (const auto& [name, value] : d.law.scalars) {
+    out << "  " << std::left << std::setw(15) << name << std::right << number(value) << "\n";
+  }
+  out << "  smoothing      " << job.problem.smoothing.name << ", delta = " << number(job.delta)
+      << "\n";
+  print_matrix(out, "L", d.L, info.input_names, info.state_names);
+  for (const LawMatrix& term : d.law.matrices) {
+    if (term.in_report) {
+      print_matrix(out, term.title, term.value, labels(term.rows), labels(term.cols));
+    }
+  }
+  out << "  closed loop of u = L x   " << poles_text(d.closed_loop_poles) << "\n"
+      << "  |G(A+BL) - L3* G| (rel)  " << number(d.identity_residual, 3) << "\n";
+
+  if (d.feedforward) {
+    out << "\nTracking   command-generator feedforward F_F (Eq. 27)"
+        << (d.feedforward->square ? "" : ", pseudo-inverse") << "\n";
+    print_matrix(out, "F_F", d.feedforward->F, info.input_names, job.problem.tracked_outputs);
+  }
+  if (d.law.rho_bound) {
+    const RhoBound& r = *d.law.rho_bound;
+    out << "\nUncertainty  " << job.uncertainty_origin << "\n"
+        << "  |D| = " << number(r.D.norm) << ", |E| = " << number(r.E.norm)
+        << ", |F| = " << number(r.F.norm) << "\n"
+        << "  rho >= " << number(r.alpha) << " + " << number(r.beta)
+        << " |y|   (Eq. 22 as printed)\n"
+        << "  rho >= " << number(r.alpha_tight) << " + " << number(r.beta_tight)
+        << " |y|   (re-derived, tighter)\n";
+    if (r.matched) {
+      out << "  every declared perturbation is matched (in the range of B)\n";
+    }
+    for (const auto& note : r.notes) out << "  WARNING: " << note << "\n";
+  }
+}
+
+nlohmann::json plugins_json(const std::vector<PluginListing>& listing,
+                            const PluginSearchPath& path) {
+  nlohmann::json j;
+  nlohmann::json folders = nlohmann::json::array();
+  for (const auto& f : path.folders) folders.push_back(f.string());
+  j["search_path"] = folders;
+  j["plugins"] = nlohmann::json::array();
+  for (const auto& p : listing) {
+    nlohmann::json e = {{"path", p.path.string()}};
+    if (p.info) {
+      e["name"] = p.info->name;
+      e["version"] = p.info->version;
+      e["description"] = p.info->description;
+      e["states"] = p.states;
+      e["inputs"] = p.inputs;
+    } else {
+      e["error"] = p.error;
+    }
+    j["plugins"].push_back(e);
+  }
+  return j;
+}
+
+void print_plugins(std::ostream& out, const std::vector<PluginListing>& listing,
+                   const PluginSearchPath& path) {
+  out << "Plugin search path (first match wins):\n";
+  for (const auto& f : path.folders) out << "  " << f.string() << "\n";
+  out << "\n";
+  if (listing.empty()) {
+    out << "No plant plugins found. Put <name>.so in a folder above or set SMC_PLUGIN_PATH.\n";
+    return;
+  }
+  out << std::left << std::setw(24) << "NAME" << std::setw(10) << "VERSION" << std::setw(8)
+      << "STATES" << std::setw(8) << "INPUTS"
+      << "PATH\n";
+  for (const auto& p : listing) {
+    if (p.info) {
+      const auto dim = [](long v) { return v < 0 ? std::string("param") : std::to_string(v); };
+      out << std::setw(24) << p.info->name << std::setw(10) << p.info->version << std::setw(8)
+          << dim(p.states) << std::setw(8) << dim(p.inputs) << p.path.string() << "\n";
+    } else {
+      out << std::setw(24) << p.path.stem().string() << "BROKEN: " << p.error << "\n";
+    }
+  }
+  out << std::right;
+}
+
+}  // namespace smc::compose

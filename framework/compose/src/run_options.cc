@@ -1,0 +1,99 @@
+#include <smc/compose/run_options.h>
+
+#include <smc/compose/component_config.h>
+
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <smc/core/reference.h>
+#include <cmath>
+#include <numbers>
+
+namespace smc::compose {
+
+Eigen::Index state_of(const Section& s, const std::string& key, const std::string& name,
+                      const PlantInfo& info) {
+  for (std::size_t i = 0; i < info.state_names.size(); ++i) {
+    if (info.state_names[i] == name) return static_cast<Eigen::Index>(i);
+  }
+  throw s.error(key, "no state named '" + name + "'" + did_you_mean(name, info.state_names) +
+                         "; the states are: " + join(info.state_names));
+}
+
+study::Choice read_reference(const Section& r) {
+  const ReferenceComponent& kind = find_configured(r, "kind", "", references(), "reference kind");
+  const std::vector<std::string> reserved = {"output", "kind"};
+  study::Choice choice{kind.info.name, read_parameters(r, kind.info, reserved)};
+  (void)build_configured(r, kind, reserved);  // Every value checked here.
+  return choice;
+}
+
+void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
+                     SimulationOptions& o) {
+  o.t_final = s.number_or("t_final", 10.0);
+  o.dt = s.number_or("dt", 1e-3);
+  o.control_period = s.number_or("control_period", 0.0);
+  o.divergence_limit = s.number_or("divergence_limit", o.divergence_limit);
+  o.max_steps = s.number_or("max_steps", o.max_steps);
+  o.max_memory_mb = s.number_or("max_memory_mb", o.max_memory_mb);
+  const IntegratorComponent& integrator =
+      find_configured(s, "integrator", "rk4", integrators(), "integrator");
+  // The integrator reads its own keys (rtol, atol for dopri5) from [simulation].
+  std::vector<std::string> reserved = {"t_final",          "dt",           "control_period",
+                                       "integrator",       "output_every", "initial_state",
+                                       "divergence_limit", "max_steps",    "max_memory_mb"};
+  const IntegratorSettings settings = build_configured(s, integrator, reserved);
+  o.integrator = settings.kind;
+  o.rtol = settings.rtol;
+  o.atol = settings.atol;
+  if (s.has("output_every")) {
+    const double every = s.number("output_every");
+    if (every < 1.0 || every != std::floor(every) || every > 1e9) {
+      throw s.error("output_every", "must be a whole number >= 1 (1 logs every step)");
+    }
+    o.output_every = static_cast<int>(every);
+  }
+  o.x0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(info.state_names.size()));
+  const Section x0 = s.table("initial_state");
+  if (s.has("initial_state") && !x0.present()) {
+    throw s.error("initial_state", "must be a table by state name, e.g. initial_state = { " +
+                                       info.state_names.back() + " = 10.0 }");
+  }
+  for (const std::string& name : x0.keys()) {
+    o.x0(state_of(x0, name, name, info)) = x0.number(name);
+  }
+  // Report each bad option at its key.
+  const auto key_of = [](const std::string& message) {
+    for (const char* key : {"control_period", "t_final", "dt", "rtol", "atol", "output_every",
+                            "divergence_limit", "max_steps", "max_memory_mb", "initial_state"}) {
+      if (message.find(std::string("simulation.") + key) != std::string::npos) return key;
+    }
+    return "dt";
+  };
+  try {
+    validate(o, static_cast<Eigen::Index>(info.state_names.size()),
+             static_cast<Eigen::Index>(info.input_names.size()), commands);
+  } catch (const InvalidArgument& e) {
+    const std::string key = key_of(e.what());
+    std::string message = e.what();
+    const std::string prefix = "simulation." + key + " ";
+    if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+    throw s.has(key) ? s.error(key, message) : s.error(e.what());
+  }
+}
+
+void read_metrics(const Section& s, MetricOptions& m) {
+  s.allow_only({"reaching_epsilon", "reaching_tolerance", "chatter_cutoff_hz"});
+  m.reaching_epsilon = s.number_or("reaching_epsilon", 0.0);
+  m.reaching_tolerance = s.number_or("reaching_tolerance", m.reaching_tolerance);
+  m.chatter_cutoff_hz = s.number_or("chatter_cutoff_hz", m.chatter_cutoff_hz);
+  if (m.reaching_epsilon < 0.0) {
+    throw s.error("reaching_epsilon", "must be >= 0 (0: relative, see reaching_tolerance)");
+  }
+  if (!(m.reaching_tolerance > 0.0 && m.reaching_tolerance < 1.0)) {
+    throw s.error("reaching_tolerance", "must lie in (0, 1), e.g. 0.01");
+  }
+  if (!(m.chatter_cutoff_hz > 0.0)) throw s.error("chatter_cutoff_hz", "must be > 0, e.g. 10");
+}
+
+}  // namespace smc::compose

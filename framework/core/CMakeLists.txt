@@ -1,0 +1,57 @@
+# Floor 2, the core: plants, the design chain, the component families, the simulator and its
+# metrics.
+
+# The plant runtime every plugin links against (shared, so host and plugins agree on one Plant
+# vtable and typeinfo).
+add_library(smc_plant SHARED
+  src/linear_model.cc
+  src/linearize.cc
+  src/parameters.cc
+  src/plant.cc)
+add_library(smc::plant ALIAS smc_plant)
+target_include_directories(smc_plant PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(smc_plant PUBLIC smc::base Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:smc_warnings>)
+set_target_properties(smc_plant PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_library(smc_core STATIC
+  src/component.cc
+  src/design.cc
+  src/feedforward.cc
+  src/law_design.cc
+  src/reaching_law.cc
+  src/surface_designer.cc
+  src/uncertainty.cc
+  src/unit_vector_law.cc
+  # Closed-loop simulation: controllers, the simulator and its metrics.
+  src/sim/controller.cc
+  src/sim/metric_paths.cc
+  src/sim/metrics.cc
+  src/sim/simulation.cc
+  src/sim/simulation_options.cc)
+add_library(smc::core ALIAS smc_core)
+smc_precompile(smc_core)
+# The component families: one file per member, each listed by a generated registry.
+smc_component_family(smc_core NAMESPACE reaching_law TYPE ReachingLawComponent
+  ACCESSOR reaching_laws HEADER smc/core/reaching_law.h
+  GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc)
+smc_component_family(smc_core NAMESPACE smoothing TYPE SmoothingComponent
+  ACCESSOR smoothings HEADER smc/core/smoothing.h
+  GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/smoothings/*.cc)
+smc_component_family(smc_core NAMESPACE reference TYPE ReferenceComponent
+  ACCESSOR references HEADER smc/core/reference.h
+  GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/references/*.cc)
+smc_component_family(smc_core NAMESPACE integrator TYPE IntegratorComponent
+  ACCESSOR integrators HEADER smc/core/simulation.h
+  GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/integrators/*.cc)
+# The gain products of sim/small_product.h read vectors the caller has just written entry by
+# entry; GCC vectorizes their in-order sums into packet loads of those entries, which stall on
+# store forwarding (about 5% of a simulation). Eigen's own SIMD code is explicit, unaffected.
+file(GLOB SMC_LAW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc)
+set_source_files_properties(src/sim/controller.cc ${SMC_LAW_SOURCES} PROPERTIES
+  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize>)
+target_include_directories(smc_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(smc_core PUBLIC smc::linalg smc::plant
+                      PRIVATE Boost::boost $<BUILD_INTERFACE:smc_warnings>)
+set_target_properties(smc_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

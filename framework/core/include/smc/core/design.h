@@ -1,0 +1,46 @@
+#pragma once
+/// @file design.h
+/// The design chain: regular form → surface → the reaching law's linear part and its own
+/// design-time terms → feedforward. The chain does not know which law it serves.
+
+#include <smc/core/feedforward.h>
+#include <smc/core/law_design.h>
+#include <smc/core/linear_model.h>
+#include <smc/core/reaching_law.h>
+#include <smc/core/surface_designer.h>
+#include <smc/core/uncertainty.h>
+#include <smc/linalg/regular_form.h>
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace smc {
+
+/// What to design besides the surface and the law.
+struct DesignOptions {
+  std::vector<std::string> tracked_outputs;      ///< State names for F_F; empty for none.
+  std::optional<UncertaintyBounds> uncertainty;  ///< Handed to the law (ρ from Eq. 22).
+};
+
+/// Everything the chain computes.
+struct Design {
+  LinearModel model;
+  linalg::RegularForm regular_form;
+  Surface surface;
+  std::string reaching_law;            ///< The law's name.
+  Eigen::MatrixXd Phi;                 ///< m×m linear part of ṡ = Φ s + ψ(s).
+  Eigen::MatrixXd L;                   ///< m×n linear part of u: G (A + B L) = Φ G.
+  LawDesign law;                       ///< The law's own terms (P1, M, N, ρ for the unit vector).
+  Eigen::MatrixXd G_unit;              ///< (G B)⁻¹ G: sign-free invariant of the surface.
+  Eigen::VectorXcd closed_loop_poles;  ///< eig(A + B L), sorted by real part.
+  double identity_residual = 0.0;      ///< reaching_identity_residual of L.
+  std::optional<Feedforward> feedforward;
+};
+
+/// Runs the chain on a validated model for the law `law` (whose size must be m).
+/// @throws InvalidArgument, DesignError or CareError from the steps, with their messages.
+Design design_controller(const LinearModel& model, const SurfaceDesigner& designer,
+                         const ReachingLaw& law, const DesignOptions& options);
+
+}  // namespace smc

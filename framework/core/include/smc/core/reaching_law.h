@@ -1,0 +1,87 @@
+#pragma once
+/// @file reaching_law.h
+/// Reaching laws ṡ = Φ s + ψ(s) for the sliding variable s = G x. With the plant's nominal
+/// model the control that enforces them is u = (G B)⁻¹ ((Φ G − G A) x + ψ(s)): the linear part
+/// comes from Φ, the nonlinear part ψ calls its Smoothing for every discontinuity.
+///
+/// Every law is a component (component.h): reaching_laws() lists them with their parameters,
+/// and each is built from a ParameterSet for m sliding variables. A law is one file in
+/// framework/src/laws/ that defines `smc::reaching_law::<name>_component()`.
+
+#include <smc/core/component.h>
+#include <smc/core/smoothing.h>
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace smc {
+
+struct LawDesign;
+struct LawDesignContext;
+
+/// One reaching law. Stateful laws (super-twisting) keep their state between samples; call
+/// reset() before a new run.
+class ReachingLaw {
+ public:
+  virtual ~ReachingLaw() = default;
+
+  /// Registry name ("unit_vector", "constant_rate", ...).
+  virtual std::string name() const = 0;
+
+  /// Number of sliding variables m.
+  virtual Eigen::Index size() const = 0;
+
+  /// The linear part Φ (m×m) of ṡ = Φ s + ψ(s).
+  virtual const Eigen::MatrixXd& Phi() const = 0;
+
+  /// ψ(s) at a sample instant, written to `psi` (size m). Must not allocate.
+  virtual void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+                   Eigen::Ref<Eigen::VectorXd> psi) const = 0;
+
+  /// Advances the law's own state over one control period `Ts` after psi() at `s`.
+  virtual void advance(const Eigen::Ref<const Eigen::VectorXd>& /*s*/,
+                       const Smoothing& /*smoothing*/, double /*Ts*/) {}
+
+  /// Clears the law's own state.
+  virtual void reset() {}
+
+  /// What the law computes at design time once the surface is known. The default reports Φ
+  /// as "Phi" and leaves L to the chain; the unit-vector law adds P1, M, N, ρ and its bound.
+  /// @throws InvalidArgument or DesignError when the law cannot serve this surface.
+  virtual LawDesign design(const LawDesignContext& context) const;
+};
+
+/// A reaching law as a component: built from its parameters for m sliding variables.
+using ReachingLawComponent = Component<std::unique_ptr<ReachingLaw>, Eigen::Index>;
+
+/// Every reaching law, sorted by name.
+const std::vector<ReachingLawComponent>& reaching_laws();
+
+/// Ryan-Corless unit vector (Eqs. 15-20): Φ = Λ3*, ψ = −ρ P1 s / (‖P1 s‖ + δ) with
+/// P1 Λ3* + Λ3*ᵀ P1 + I = 0; the unit vector comes from the Smoothing.
+/// @throws ParameterError for a non-square, non-finite or non-Hurwitz Λ3* ("lambda") or
+///         ρ < 0 ("rho").
+std::unique_ptr<ReachingLaw> make_unit_vector_reaching(const Eigen::MatrixXd& Lambda3_star,
+                                                       double rho);
+
+/// Constant rate: ṡ = −k sgn s (per component, k > 0).
+/// @throws ParameterError unless every k is > 0 and finite.
+std::unique_ptr<ReachingLaw> make_constant_rate_reaching(const Eigen::VectorXd& k);
+
+/// Exponential: ṡ = −k sgn s − q s (k ≥ 0, q > 0 per component).
+/// @throws ParameterError for sizes or values out of range.
+std::unique_ptr<ReachingLaw> make_exponential_reaching(const Eigen::VectorXd& k,
+                                                       const Eigen::VectorXd& q);
+
+/// Power rate: ṡ = −k |s|^α sgn s (k > 0, 0 < α < 1).
+/// @throws ParameterError for sizes or values out of range.
+std::unique_ptr<ReachingLaw> make_power_rate_reaching(const Eigen::VectorXd& k, double alpha);
+
+/// Super-twisting: ṡ = −k1 |s|^½ sgn s + w, ẇ = −k2 sgn s per component, w integrated by
+/// forward Euler at the control sample times (k1, k2 > 0).
+/// @throws ParameterError for sizes or values out of range.
+std::unique_ptr<ReachingLaw> make_super_twisting_reaching(const Eigen::VectorXd& k1,
+                                                          const Eigen::VectorXd& k2);
+
+}  // namespace smc

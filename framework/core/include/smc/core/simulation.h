@@ -1,0 +1,135 @@
+#pragma once
+/// @file simulation.h
+/// Closed-loop simulation of a plant's truth model under a sampled controller (zero-order
+/// hold), with logging and the metrics of tracking, reaching and chatter.
+
+#include <smc/core/component.h>
+#include <smc/core/controller.h>
+#include <smc/core/metrics.h>
+#include <smc/core/plant.h>
+#include <smc/core/reference.h>
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace smc {
+
+/// Fixed-step classic Runge-Kutta, or Dormand-Prince 5(4) with error control (Boost.Odeint).
+enum class IntegratorKind { kRk4, kDopri5 };
+
+/// An integrator and its tolerances, as an integrator component makes them.
+struct IntegratorSettings {
+  IntegratorKind kind = IntegratorKind::kRk4;
+  double rtol = 1e-8;   ///< dopri5 only.
+  double atol = 1e-10;  ///< dopri5 only.
+};
+
+/// An integrator as a component (one file in framework/src/integrators/).
+using IntegratorComponent = Component<IntegratorSettings>;
+
+/// Every integrator, sorted by name ("dopri5", "rk4").
+const std::vector<IntegratorComponent>& integrators();
+
+/// How a run is integrated and logged.
+struct SimulationOptions {
+  double t_final = 10.0;        ///< > 0, a multiple of dt.
+  double dt = 1e-3;             ///< Integration step (RK4) or metric/log grid (dopri5), > 0.
+  double control_period = 0.0;  ///< ZOH period, a multiple of dt; 0 means dt.
+  IntegratorKind integrator = IntegratorKind::kRk4;
+  double rtol = 1e-8;          ///< dopri5 relative tolerance, > 0.
+  double atol = 1e-10;         ///< dopri5 absolute tolerance, > 0.
+  Eigen::VectorXd x0;          ///< Initial state (size n); empty means 0.
+  int output_every = 1;        ///< Log every k-th step (≥ 1); the last instant is always logged.
+  bool log_trajectory = true;  ///< False: metrics only, the trajectory keeps no rows.
+  double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as unstable; ≤ 1e100.
+  /// Refuse runs of more than this many steps (t_final / dt), before anything is allocated.
+  double max_steps = 1e7;
+  /// Refuse runs whose buffers (the trajectory log and the per-control-sample metric record)
+  /// would take more than this many MiB.
+  double max_memory_mb = 1024.0;
+};
+
+/// Largest magnitude a signal (state, input, sliding variable, command) may reach in a run:
+/// beyond it, squares and sums of the metrics could overflow, so the run ends as diverged.
+inline constexpr double kSignalLimit = 1e100;
+
+/// Bytes a run allocates for its trajectory log and metric record (the figures that
+/// max_memory_mb bounds), for `sliding` sliding variables and `commands` tracked outputs.
+double simulation_memory_bytes(const SimulationOptions& options, Eigen::Index num_states,
+                               Eigen::Index num_inputs, Eigen::Index sliding,
+                               Eigen::Index commands);
+
+/// One command signal driving one state of the plant.
+struct TrackedReference {
+  Eigen::Index state = 0;  ///< Index of the tracked state.
+  std::shared_ptr<const Reference> signal;
+};
+
+/// Checks options against the plant's size, and the run's size against max_steps and
+/// max_memory_mb (with `num_inputs` sliding variables, as a sliding-mode controller has)
+/// without allocating anything.
+/// @throws InvalidArgument naming the option and the fix (dt ≤ 0, control_period < dt or not a
+///         multiple of it, t_final not a multiple of dt, x0 of the wrong size, too many steps
+///         or too much memory, ...).
+void validate(const SimulationOptions& options, Eigen::Index num_states,
+              Eigen::Index num_inputs = 1, Eigen::Index commands = 0);
+
+/// How a run ended.
+enum class Outcome {
+  kCompleted,   ///< Reached t_final with every state finite and within divergence_limit.
+  kDiverged,    ///< A state left ±divergence_limit or a signal ±kSignalLimit, or one became
+                ///< non-finite.
+  kPlantError,  ///< The plant's derivatives threw; the message is the plant's.
+};
+
+/// The decimated trajectory: one row per logged instant.
+struct Trajectory {
+  std::vector<std::string> columns;  ///< t, states, inputs, s1..sm, ref_<output>, actual_<input>.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> data;
+};
+
+/// Everything a run produces.
+struct SimulationResult {
+  Outcome outcome = Outcome::kCompleted;
+  double t_end = 0.0;   ///< Time reached: t_final, or when the run stopped.
+  std::string message;  ///< Why the run stopped early; empty when completed.
+  Trajectory trajectory;
+  Metrics metrics;
+  bool stable() const { return outcome == Outcome::kCompleted; }
+};
+
+/// A run in progress. Construct, call step() until done(), then finish(). step() does not
+/// allocate; every buffer is sized by the constructor.
+class Simulation {
+ public:
+  /// @throws InvalidArgument for invalid options, sizes that disagree between plant, controller
+  ///         and references, or an unconfigured plant.
+  Simulation(const Plant& plant, Controller& controller, std::vector<TrackedReference> references,
+             const SimulationOptions& options, const MetricOptions& metric_options = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// True once t_final is reached or the run stopped.
+  bool done() const;
+
+  /// Advances one step of dt (samples the controller when a control instant is due).
+  /// Exceptions of the plant end the run as Outcome::kPlantError instead of propagating.
+  void step();
+
+  /// Computes the metrics and hands over the result. Call once.
+  SimulationResult finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+/// Runs a whole simulation: Simulation(...), step() until done(), finish().
+SimulationResult simulate(const Plant& plant, Controller& controller,
+                          std::vector<TrackedReference> references,
+                          const SimulationOptions& options,
+                          const MetricOptions& metric_options = {});
+
+}  // namespace smc

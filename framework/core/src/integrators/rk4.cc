@@ -1,0 +1,76 @@
+#include <smc/core/simulation.h>
+
+#include "sim/integrator.h"
+
+namespace smc::detail {
+
+namespace {
+
+class Rk4 final : public Integrator {
+ public:
+  explicit Rk4(Eigen::Index n)
+      : k1_(n),
+        k2_(n),
+        k3_(n),
+        k4_(n),
+        tmp_(n),
+        r1_(k1_),
+        r2_(k2_),
+        r3_(k3_),
+        r4_(k4_),
+        rt_(tmp_) {}
+  Rk4(const Rk4&) = delete;  // The views must not cross to another's buffers.
+  Rk4& operator=(const Rk4&) = delete;
+
+  void advance(const Plant& plant, double t0, double t1, const Eigen::VectorXd& u,
+               Eigen::VectorXd& x) override {
+    const double h = t1 - t0;
+    const double hh = 0.5 * h;
+    const Eigen::Ref<const Eigen::VectorXd> xr(x), ur(u);
+    const Eigen::Index n = x.size();
+    double* xp = x.data();
+    double* tp = tmp_.data();
+    const double* k1 = k1_.data();
+    const double* k2 = k2_.data();
+    const double* k3 = k3_.data();
+    const double* k4 = k4_.data();
+    // The same operations per entry as x + (h/2) k1, ..., x + (h/6) (k1 + 2 k2 + 2 k3 + k4).
+    plant.derivatives(t0, xr, ur, r1_);
+    for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + hh * k1[i];
+    plant.derivatives(t0 + hh, rt_, ur, r2_);
+    for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + hh * k2[i];
+    plant.derivatives(t0 + hh, rt_, ur, r3_);
+    for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + h * k3[i];
+    plant.derivatives(t1, rt_, ur, r4_);
+    const double h6 = h / 6.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      xp[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+  }
+
+ private:
+  Eigen::VectorXd k1_, k2_, k3_, k4_, tmp_;
+  // Views bound once to the buffers above (which never reallocate): binding a Ref per call
+  // costs a construction, and passing a freshly built one stalls the callee's loads.
+  Eigen::Ref<Eigen::VectorXd> r1_, r2_, r3_, r4_;
+  Eigen::Ref<const Eigen::VectorXd> rt_;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> make_rk4(Eigen::Index n) {
+  return std::make_unique<Rk4>(n);
+}
+
+}  // namespace smc::detail
+
+namespace smc::integrator {
+
+const IntegratorComponent& rk4_component() {
+  static const IntegratorComponent c{
+      {"rk4", "classic fixed-step Runge-Kutta 4, one step per dt", {}},
+      [](const ParameterSet&) { return IntegratorSettings{}; }};
+  return c;
+}
+
+}  // namespace smc::integrator

@@ -1,0 +1,54 @@
+// Constant-rate reaching: s' = -k sgn s.
+#include <smc/core/component.h>
+#include <smc/core/reaching_law.h>
+
+#include "laws/diagonal_law.h"
+
+namespace smc {
+
+namespace {
+
+constexpr const char* kName = "constant_rate";
+
+class ConstantRate final : public detail::DiagonalLaw {
+ public:
+  explicit ConstantRate(const Eigen::VectorXd& k)
+      : DiagonalLaw(Eigen::VectorXd::Zero(k.size())), k_(k) {}
+  std::string name() const override { return kName; }
+  void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+           Eigen::Ref<Eigen::VectorXd> psi) const override {
+    for (Eigen::Index i = 0; i < s.size(); ++i) psi(i) = -k_(i) * smoothing.sign(s(i));
+  }
+
+ private:
+  Eigen::VectorXd k_;
+};
+
+}  // namespace
+
+std::unique_ptr<ReachingLaw> make_constant_rate_reaching(const Eigen::VectorXd& k) {
+  check_positive(k, kName, "k");
+  return std::make_unique<ConstantRate>(k);
+}
+
+namespace reaching_law {
+
+const ReachingLawComponent& constant_rate_component() {
+  static const ReachingLawComponent c{
+      {kName,
+       "s' = -k sgn s",
+       {{"k",
+         ParameterKind::kVector,
+         "rate k > 0: one number, or one per sliding variable",
+         "",
+         std::nullopt,
+         {ParameterKind::kScalar}}}},
+      [](const ParameterSet& p, Eigen::Index m) {
+        return make_constant_rate_reaching(per_channel(p, kName, "k", m));
+      }};
+  return c;
+}
+
+}  // namespace reaching_law
+
+}  // namespace smc

@@ -1,0 +1,79 @@
+// Super-twisting: s' = -k1 |s|^(1/2) sgn s + w, w' = -k2 sgn s.
+#include <smc/core/component.h>
+#include <smc/core/reaching_law.h>
+#include <cmath>
+
+#include "laws/diagonal_law.h"
+
+namespace smc {
+
+namespace {
+
+constexpr const char* kName = "super_twisting";
+
+class SuperTwisting final : public detail::DiagonalLaw {
+ public:
+  SuperTwisting(const Eigen::VectorXd& k1, const Eigen::VectorXd& k2)
+      : DiagonalLaw(Eigen::VectorXd::Zero(k1.size())),
+        k1_(k1),
+        k2_(k2),
+        w_(Eigen::VectorXd::Zero(k1.size())) {}
+  std::string name() const override { return kName; }
+  void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+           Eigen::Ref<Eigen::VectorXd> psi) const override {
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      psi(i) = -k1_(i) * std::sqrt(std::abs(s(i))) * smoothing.sign(s(i)) + w_(i);
+    }
+  }
+  void advance(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+               double Ts) override {
+    for (Eigen::Index i = 0; i < s.size(); ++i) w_(i) -= Ts * k2_(i) * smoothing.sign(s(i));
+  }
+  void reset() override { w_.setZero(); }
+
+ private:
+  Eigen::VectorXd k1_;
+  Eigen::VectorXd k2_;
+  Eigen::VectorXd w_;
+};
+
+}  // namespace
+
+std::unique_ptr<ReachingLaw> make_super_twisting_reaching(const Eigen::VectorXd& k1,
+                                                          const Eigen::VectorXd& k2) {
+  check_positive(k1, kName, "k1");
+  check_positive(k2, kName, "k2");
+  if (k1.size() != k2.size()) {
+    throw ParameterError(kName, "k2", "must have as many entries as k1");
+  }
+  return std::make_unique<SuperTwisting>(k1, k2);
+}
+
+namespace reaching_law {
+
+const ReachingLawComponent& super_twisting_component() {
+  static const ReachingLawComponent c{
+      {kName,
+       "s' = -k1 |s|^(1/2) sgn s + w, w' = -k2 sgn s (w sampled with the controller)",
+       {{"k1",
+         ParameterKind::kVector,
+         "gain k1 > 0 of the |s|^1/2 term, one or one per channel",
+         "",
+         std::nullopt,
+         {ParameterKind::kScalar}},
+        {"k2",
+         ParameterKind::kVector,
+         "gain k2 > 0 of the integral term, one or one per channel",
+         "",
+         std::nullopt,
+         {ParameterKind::kScalar}}}},
+      [](const ParameterSet& p, Eigen::Index m) {
+        return make_super_twisting_reaching(per_channel(p, kName, "k1", m),
+                                            per_channel(p, kName, "k2", m));
+      }};
+  return c;
+}
+
+}  // namespace reaching_law
+
+}  // namespace smc

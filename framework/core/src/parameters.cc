@@ -1,0 +1,143 @@
+#include <smc/base/error.h>
+#include <smc/base/nearest.h>
+#include <smc/core/parameters.h>
+#include <algorithm>
+#include <cmath>
+
+namespace smc {
+
+const char* to_string(ParameterKind kind) {
+  switch (kind) {
+    case ParameterKind::kScalar:
+      return "scalar";
+    case ParameterKind::kVector:
+      return "vector";
+    case ParameterKind::kMatrix:
+      return "matrix";
+    case ParameterKind::kStrings:
+      return "string list";
+    case ParameterKind::kComplexVector:
+      return "complex vector";
+  }
+  return "?";
+}
+
+ParameterKind kind_of(const ParameterValue& value) {
+  return static_cast<ParameterKind>(value.index());
+}
+
+namespace {
+
+template <typename T>
+const T& get_as(const ParameterSet& set, const std::string& name, ParameterKind kind) {
+  const ParameterValue& value = set.at(name);
+  if (const T* p = std::get_if<T>(&value)) return *p;
+  throw InvalidArgument("parameter '" + name + "' is a " + to_string(kind_of(value)) + ", but a " +
+                        to_string(kind) + " was asked for");
+}
+
+bool all_finite(const ParameterValue& value) {
+  if (const double* d = std::get_if<double>(&value)) return std::isfinite(*d);
+  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) return v->allFinite();
+  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) return m->allFinite();
+  if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) return c->allFinite();
+  return true;
+}
+
+}  // namespace
+
+const ParameterValue& ParameterSet::at(const std::string& name) const {
+  auto it = values_.find(name);
+  if (it == values_.end()) {
+    std::vector<std::string> names;
+    for (const auto& [key, _] : values_) names.push_back(key);
+    throw InvalidArgument("no parameter '" + name + "'" + did_you_mean(name, names) +
+                          "; known: " + join(names));
+  }
+  return it->second;
+}
+
+double ParameterSet::scalar(const std::string& name) const {
+  return get_as<double>(*this, name, ParameterKind::kScalar);
+}
+const Eigen::VectorXd& ParameterSet::vector(const std::string& name) const {
+  return get_as<Eigen::VectorXd>(*this, name, ParameterKind::kVector);
+}
+const Eigen::MatrixXd& ParameterSet::matrix(const std::string& name) const {
+  return get_as<Eigen::MatrixXd>(*this, name, ParameterKind::kMatrix);
+}
+const std::vector<std::string>& ParameterSet::strings(const std::string& name) const {
+  return get_as<std::vector<std::string>>(*this, name, ParameterKind::kStrings);
+}
+const Eigen::VectorXcd& ParameterSet::complex_vector(const std::string& name) const {
+  return get_as<Eigen::VectorXcd>(*this, name, ParameterKind::kComplexVector);
+}
+
+ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs, const ParameterSet& given,
+                                const std::string& owner) {
+  std::vector<std::string> names;
+  for (const auto& spec : specs) names.push_back(spec.name);
+
+  for (const auto& [name, value] : given.values()) {
+    auto it = std::find_if(specs.begin(), specs.end(),
+                           [&](const ParameterSpec& s) { return s.name == name; });
+    if (it == specs.end()) {
+      throw ParameterError(
+          owner, name,
+          "'" + owner + "' has no parameter '" + name + "'" + did_you_mean(name, names) +
+              "; its parameters are: " + (names.empty() ? std::string("(none)") : join(names)));
+    }
+    const ParameterKind kind = kind_of(value);
+    // A single row given for a vector parameter, or a vector for a one-column matrix, is fine.
+    const bool ok = kind == it->kind ||
+                    std::find(it->also_accepts.begin(), it->also_accepts.end(), kind) !=
+                        it->also_accepts.end() ||
+                    (it->kind == ParameterKind::kMatrix && kind == ParameterKind::kVector) ||
+                    (it->kind == ParameterKind::kMatrix && kind == ParameterKind::kScalar) ||
+                    (it->kind == ParameterKind::kComplexVector && kind == ParameterKind::kVector);
+    if (!ok) {
+      std::string kinds = to_string(it->kind);
+      for (ParameterKind k : it->also_accepts) kinds += std::string(" or a ") + to_string(k);
+      throw ParameterError(owner, name,
+                           "parameter '" + name + "' of '" + owner + "' must be a " + kinds +
+                               ", got a " + to_string(kind));
+    }
+    if (!all_finite(value)) {
+      throw ParameterError(owner, name,
+                           "parameter '" + name + "' of '" + owner +
+                               "' has a NaN or infinite entry; give finite numbers");
+    }
+  }
+
+  ParameterSet resolved;
+  for (const auto& spec : specs) {
+    if (given.has(spec.name)) {
+      ParameterValue value = given.at(spec.name);
+      const ParameterKind kind = kind_of(value);
+      const bool kept = std::find(spec.also_accepts.begin(), spec.also_accepts.end(), kind) !=
+                        spec.also_accepts.end();
+      if (spec.kind == ParameterKind::kMatrix && !kept) {
+        if (auto* v = std::get_if<Eigen::VectorXd>(&value)) {
+          value = Eigen::MatrixXd(*v);
+        } else if (auto* d = std::get_if<double>(&value)) {
+          value = Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, *d));
+        }
+      } else if (spec.kind == ParameterKind::kComplexVector) {
+        if (auto* v = std::get_if<Eigen::VectorXd>(&value)) {
+          value = Eigen::VectorXcd(v->cast<std::complex<double>>());
+        }
+      }
+      resolved.set(spec.name, std::move(value));
+    } else if (spec.default_value) {
+      resolved.set(spec.name, *spec.default_value);
+    } else if (!spec.optional) {
+      throw ParameterError(owner, spec.name,
+                           "'" + owner + "' needs parameter '" + spec.name + "' (" +
+                               to_string(spec.kind) + (spec.description.empty() ? "" : ": ") +
+                               spec.description + ")");
+    }
+  }
+  return resolved;
+}
+
+}  // namespace smc

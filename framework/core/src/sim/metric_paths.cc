@@ -1,0 +1,77 @@
+#include <smc/base/error.h>
+#include <smc/base/nearest.h>
+#include <smc/core/metric_paths.h>
+
+namespace smc {
+
+void visit_metrics(
+    const Metrics& m,
+    const std::function<void(const std::vector<std::string>&, std::optional<double>)>& visit) {
+  visit({"duration"}, m.duration);
+  for (const ErrorMetrics& e : m.tracking) visit({"max_abs_error", e.name}, e.max_abs);
+  const auto errors = [&](const char* group, const ErrorMetrics& e) {
+    visit({group, e.name, "max_abs"}, e.max_abs);
+    visit({group, e.name, "iae"}, e.iae);
+    visit({group, e.name, "ise"}, e.ise);
+    visit({group, e.name, "max_abs_final"}, e.max_abs_final);
+  };
+  for (const ErrorMetrics& e : m.tracking) errors("tracking", e);
+  for (const ErrorMetrics& e : m.states) errors("state_deviation", e);
+  visit({"reaching_time"}, m.reaching_time);
+  visit({"reaching_epsilon"}, m.reaching_epsilon);
+  for (const InputMetrics& in : m.inputs) {
+    visit({"saturation_fraction", in.name}, in.saturation_fraction);
+  }
+  for (const InputMetrics& in : m.inputs) {
+    visit({"effort", in.name, "l1"}, in.effort_l1);
+    visit({"effort", in.name, "rms"}, in.effort_rms);
+  }
+  visit({"chatter", "cutoff_hz"}, m.chatter_cutoff_hz);
+  for (const InputMetrics& in : m.inputs) {
+    visit({"chatter", "inputs", in.name, "total_variation_rate"}, in.total_variation_rate);
+    visit({"chatter", "inputs", in.name, "high_frequency_fraction"}, in.high_frequency_fraction);
+  }
+  for (const SlidingMetrics& s : m.sliding) {
+    visit({"chatter", "sliding", s.name, "sign_switch_rate"}, s.sign_switch_rate);
+    visit({"chatter", "sliding", s.name, "max_abs"}, s.max_abs);
+  }
+}
+
+std::vector<std::string> metric_paths(const Metrics& m) {
+  std::vector<std::string> paths;
+  visit_metrics(m, [&](const std::vector<std::string>& path, std::optional<double>) {
+    paths.push_back(join(path, "."));
+  });
+  return paths;
+}
+
+std::optional<double> metric_value(const Metrics& m, const std::string& path) {
+  const std::string key = path.rfind("metrics.", 0) == 0 ? path.substr(8) : path;
+  bool found = false;
+  std::optional<double> value;
+  visit_metrics(m, [&](const std::vector<std::string>& p, std::optional<double> v) {
+    if (!found && join(p, ".") == key) {
+      found = true;
+      value = v;
+    }
+  });
+  if (!found) {
+    const std::vector<std::string> paths = metric_paths(m);
+    throw InvalidArgument("no metric '" + path + "'" + did_you_mean(key, paths) +
+                          "; the metrics of this run are: " + join(paths));
+  }
+  return value;
+}
+
+Metrics metric_layout(const std::vector<std::string>& states,
+                      const std::vector<std::string>& inputs, Eigen::Index sliding,
+                      const std::vector<std::string>& tracked) {
+  Metrics m;
+  for (const std::string& name : tracked) m.tracking.push_back({name});
+  for (const std::string& name : states) m.states.push_back({name});
+  for (const std::string& name : inputs) m.inputs.push_back({name});
+  for (Eigen::Index i = 0; i < sliding; ++i) m.sliding.push_back({"s" + std::to_string(i + 1)});
+  return m;
+}
+
+}  // namespace smc

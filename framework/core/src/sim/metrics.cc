@@ -1,0 +1,45 @@
+#include <smc/core/metrics.h>
+#include <complex>
+#include <unsupported/Eigen/FFT>
+#include <vector>
+
+namespace smc {
+
+std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorXd>& norms,
+                                           double epsilon) {
+  Eigen::Index last_out = -1;
+  for (Eigen::Index k = 0; k < norms.size(); ++k) {
+    if (norms(k) > epsilon) last_out = k;
+  }
+  if (last_out + 1 >= norms.size()) return std::nullopt;
+  return last_out + 1;
+}
+
+double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,
+                               double cutoff_hz) {
+  const Eigen::Index n = x.size();
+  if (n < 2) return 0.0;
+  std::size_t padded = 1;
+  while (padded < static_cast<std::size_t>(n)) padded *= 2;
+  std::vector<double> signal(padded, 0.0);
+  const double mean = x.mean();
+  for (Eigen::Index i = 0; i < n; ++i) signal[static_cast<std::size_t>(i)] = x(i) - mean;
+  // One transform object per thread: it caches its plans (twiddle factors) per length, so
+  // the inputs of a run, and later runs, do not recompute them. Only bins 0..padded/2 are used.
+  thread_local Eigen::FFT<double> fft(Eigen::FFT<double>::impl_type(),
+                                      Eigen::FFT<double>::HalfSpectrum);
+  std::vector<std::complex<double>> spectrum;
+  fft.fwd(spectrum, signal);
+  // One-sided periodogram: bins 1..padded/2 at f_k = k / (padded Ts).
+  double total = 0.0;
+  double high = 0.0;
+  for (std::size_t k = 1; k <= padded / 2; ++k) {
+    const double weight = (k == padded / 2) ? 1.0 : 2.0;
+    const double power = weight * std::norm(spectrum[k]);
+    total += power;
+    if (static_cast<double>(k) / (static_cast<double>(padded) * Ts) > cutoff_hz) high += power;
+  }
+  return total > 0.0 ? high / total : 0.0;
+}
+
+}  // namespace smc

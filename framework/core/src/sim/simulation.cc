@@ -1,0 +1,406 @@
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/core/simulation.h>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "sim/integrator.h"
+#include "sim/steps.h"
+
+namespace smc {
+
+namespace {
+
+std::string number(double v) {
+  return format_number(v);
+}
+
+using detail::multiple_of;
+
+long long logged_rows(long long steps, int every) {
+  return steps / every + 1 + (steps % every != 0 ? 1 : 0);
+}
+
+// Every entry finite and within ±limit (NaN fails the comparison).
+bool within(const Eigen::VectorXd& x, double limit) {
+  bool ok = true;
+  for (Eigen::Index i = 0; i < x.size(); ++i) ok &= std::abs(x(i)) <= limit;
+  return ok;
+}
+
+}  // namespace
+
+struct Simulation::State {
+  const Plant& plant;
+  Controller& controller;
+  std::vector<TrackedReference> refs;
+  SimulationOptions opt;
+  MetricOptions metric_opt;
+  PlantInfo info;
+  std::unique_ptr<detail::Integrator> integrator;
+
+  Eigen::Index n, m, p, ns;
+  long long steps = 0;          // N: t_final = N dt.
+  long long control_every = 1;  // Control period in steps.
+  long long k = 0;              // Index of the current instant t_k = k dt.
+  bool finished = false;
+
+  Eigen::VectorXd x, u, s, r, actual, lower, upper;
+  // Views of x, u, s, r, actual bound once they are sized (bind()): binding a Ref per call costs
+  // a construction and destruction, and a freshly built one passed by value stalls the callee.
+  struct Views {
+    Eigen::Ref<const Eigen::VectorXd> x, u, r;
+    Eigen::Ref<Eigen::VectorXd> u_out, s_out, actual_out;
+  };
+  std::optional<Views> views;
+  SimulationResult result;
+
+  // Per control sample: t, u, s (for the chatter and reaching metrics).
+  long long control_samples = 0;
+  Eigen::VectorXd control_t;
+  Eigen::MatrixXd control_u, control_s;
+  long long logged = 0;
+  // Running sums of the per-step metrics.
+  Eigen::VectorXd track_max, track_iae, track_ise, state_max, state_iae, state_ise;
+  Eigen::VectorXd track_final, state_final;  // max |e| over t >= 0.8 t_final.
+  long long final_from = 0;
+  Eigen::VectorXd sat_count, effort_l1, effort_sq;
+  long long metric_samples = 0;
+
+  State(const Plant& pl, Controller& c, std::vector<TrackedReference> rs,
+        const SimulationOptions& o, const MetricOptions& mo)
+      : plant(pl), controller(c), refs(std::move(rs)), opt(o), metric_opt(mo) {}
+
+  double time(long long i) const { return static_cast<double>(i) * opt.dt; }
+
+  void bind() { views.emplace(Views{x, u, r, u, s, actual}); }
+
+  void sample_controller() {
+    controller.sample(views->x, views->r, control_every * opt.dt, views->u_out, views->s_out);
+    integrator->input_changed();
+    control_t(control_samples) = time(k);
+    control_u.col(control_samples) = u;
+    control_s.col(control_samples) = s;
+    ++control_samples;
+  }
+
+  void sample_metrics() {
+    const double w = (k == 0 || k == steps) ? 0.5 * opt.dt : opt.dt;  // Trapezoid weights.
+    const bool in_final = k >= final_from;
+    for (Eigen::Index i = 0; i < p; ++i) {
+      const double e = x(refs[static_cast<std::size_t>(i)].state) - r(i);
+      track_max(i) = std::max(track_max(i), std::abs(e));
+      track_iae(i) += w * std::abs(e);
+      track_ise(i) += w * e * e;
+      if (in_final) track_final(i) = std::max(track_final(i), std::abs(e));
+    }
+    // One pass over the states (the same operations, per entry, as the vector forms).
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double xi = x(i);
+      const double a = std::abs(xi);
+      if (in_final) state_final(i) = std::max(state_final(i), a);
+      state_max(i) = std::max(state_max(i), a);
+      state_iae(i) += w * a;
+      state_ise(i) += w * (xi * xi);
+    }
+    plant.actual_inputs(views->x, views->u, views->actual_out);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const double uj = u(j);
+      if (actual(j) <= lower(j) || actual(j) >= upper(j)) sat_count(j) += 1.0;
+      effort_l1(j) += w * std::abs(uj);
+      effort_sq(j) += w * (uj * uj);
+    }
+    ++metric_samples;
+  }
+
+  void log_row() {
+    double* row = result.trajectory.data.row(logged++).data();  // Row-major: contiguous.
+    *row++ = time(k);
+    for (Eigen::Index i = 0; i < n; ++i) *row++ = x(i);
+    for (Eigen::Index j = 0; j < m; ++j) *row++ = u(j);
+    for (Eigen::Index i = 0; i < ns; ++i) *row++ = s(i);
+    for (Eigen::Index i = 0; i < p; ++i) *row++ = r(i);
+    for (Eigen::Index j = 0; j < m; ++j) *row++ = actual(j);
+  }
+
+  void evaluate_references() {
+    const double t = time(k);
+    for (Eigen::Index i = 0; i < p; ++i) r(i) = refs[static_cast<std::size_t>(i)].signal->value(t);
+  }
+
+  // The first signal beyond ±kSignalLimit (or non-finite), described, or empty: checked
+  // before the metrics take squares and sums of it.
+  bool signals_bounded() const {
+    bool ok = true;
+    for (Eigen::Index j = 0; j < m; ++j) ok &= std::abs(u(j)) <= kSignalLimit;
+    for (Eigen::Index i = 0; i < ns; ++i) ok &= std::abs(s(i)) <= kSignalLimit;
+    for (Eigen::Index i = 0; i < p; ++i) ok &= std::abs(r(i)) <= kSignalLimit;
+    return ok;
+  }
+  std::string unbounded_signal() const {
+    const auto describe = [&](const std::string& what, double v) {
+      return what + (std::isfinite(v) ? " reached " + number(v) : " became non-finite") +
+             " at t = " + number(time(k)) +
+             (std::isfinite(v) ? " (beyond +-" + number(kSignalLimit) + ")" : std::string());
+    };
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (!(std::abs(u(j)) <= kSignalLimit)) {
+        return describe("input '" + info.input_names[static_cast<std::size_t>(j)] + "'", u(j));
+      }
+    }
+    for (Eigen::Index i = 0; i < ns; ++i) {
+      if (!(std::abs(s(i)) <= kSignalLimit)) {
+        return describe("sliding variable s" + std::to_string(i + 1), s(i));
+      }
+    }
+    for (Eigen::Index i = 0; i < p; ++i) {
+      if (!(std::abs(r(i)) <= kSignalLimit)) return describe("the command", r(i));
+    }
+    return {};
+  }
+
+  // Metrics and log at t_k; the controller first when a control instant is due.
+  void visit_instant() {
+    evaluate_references();
+    const bool sampled = k % control_every == 0 && k < steps;
+    if (sampled) sample_controller();
+    if (!signals_bounded()) {
+      if (sampled) --control_samples;  // Keep the record (and so the metrics) finite.
+      stop(Outcome::kDiverged, unbounded_signal());
+      return;
+    }
+    sample_metrics();
+    if (opt.log_trajectory && (k % opt.output_every == 0 || k == steps)) log_row();
+  }
+
+  void stop(Outcome outcome, const std::string& message) {
+    result.outcome = outcome;
+    result.message = message;
+    result.t_end = time(k);
+    finished = true;
+  }
+};
+
+Simulation::Simulation(const Plant& plant, Controller& controller,
+                       std::vector<TrackedReference> references, const SimulationOptions& options,
+                       const MetricOptions& metric_options)
+    : state_(std::make_unique<State>(plant, controller, std::move(references), options,
+                                     metric_options)) {
+  State& st = *state_;
+  if (!plant.configured()) throw InvalidArgument("simulate: the plant is not configured");
+  st.info = plant.info();
+  st.n = plant.num_states();
+  st.m = plant.num_inputs();
+  st.p = static_cast<Eigen::Index>(st.refs.size());
+  st.ns = controller.num_sliding();
+  validate(options, st.n, st.m, st.p);
+  if (simulation_memory_bytes(options, st.n, st.m, st.ns, st.p) / (1024.0 * 1024.0) >
+      options.max_memory_mb) {
+    throw InvalidArgument("simulation.max_memory_mb: this controller's " + std::to_string(st.ns) +
+                          " sliding variables need more than max_memory_mb = " +
+                          number(options.max_memory_mb) + " MiB; raise it or log less often");
+  }
+  if (!(metric_options.chatter_cutoff_hz > 0.0) ||
+      !std::isfinite(metric_options.chatter_cutoff_hz)) {
+    throw InvalidArgument("metrics.chatter_cutoff_hz must be > 0 and finite");
+  }
+  if (!(metric_options.reaching_epsilon >= 0.0) ||
+      !std::isfinite(metric_options.reaching_epsilon)) {
+    throw InvalidArgument("metrics.reaching_epsilon must be >= 0 and finite (0: relative)");
+  }
+  if (!(metric_options.reaching_tolerance > 0.0 && metric_options.reaching_tolerance < 1.0)) {
+    throw InvalidArgument("metrics.reaching_tolerance must lie in (0, 1), e.g. 0.01");
+  }
+  if (controller.num_states() != st.n || controller.num_inputs() != st.m ||
+      controller.num_commands() != st.p) {
+    throw InvalidArgument("simulate: the controller is for " +
+                          std::to_string(controller.num_states()) + " states, " +
+                          std::to_string(controller.num_inputs()) + " inputs and " +
+                          std::to_string(controller.num_commands()) + " commands, the plant has " +
+                          std::to_string(st.n) + " states and " + std::to_string(st.m) +
+                          " inputs and there are " + std::to_string(st.p) + " references");
+  }
+  for (const TrackedReference& ref : st.refs) {
+    if (ref.state < 0 || ref.state >= st.n || !ref.signal) {
+      throw InvalidArgument("simulate: a reference tracks state index " +
+                            std::to_string(ref.state) + " of a plant with " + std::to_string(st.n) +
+                            " states");
+    }
+  }
+  st.steps = multiple_of(options.t_final, options.dt);
+  st.control_every =
+      options.control_period == 0.0 ? 1 : multiple_of(options.control_period, options.dt);
+  st.integrator = options.integrator == IntegratorKind::kRk4
+                      ? detail::make_rk4(st.n)
+                      : detail::make_dopri5(st.n, options.rtol, options.atol, options.dt);
+
+  st.x = options.x0.size() == 0 ? Eigen::VectorXd::Zero(st.n) : options.x0;
+  st.u = Eigen::VectorXd::Zero(st.m);
+  st.s = Eigen::VectorXd::Zero(st.ns);
+  st.r = Eigen::VectorXd::Zero(st.p);
+  st.actual = Eigen::VectorXd::Zero(st.m);
+  st.bind();
+  const double inf = std::numeric_limits<double>::infinity();
+  st.lower = Eigen::VectorXd::Constant(st.m, -inf);
+  st.upper = Eigen::VectorXd::Constant(st.m, inf);
+  for (Eigen::Index j = 0; j < st.m; ++j) {
+    if (!st.info.input_min.empty()) st.lower(j) = st.info.input_min[static_cast<std::size_t>(j)];
+    if (!st.info.input_max.empty()) st.upper(j) = st.info.input_max[static_cast<std::size_t>(j)];
+  }
+
+  const long long control_count = (st.steps + st.control_every - 1) / st.control_every;
+  st.control_t.resize(control_count);
+  st.control_u.resize(st.m, control_count);
+  st.control_s.resize(st.ns, control_count);
+  for (auto* v : {&st.track_max, &st.track_iae, &st.track_ise, &st.track_final}) {
+    *v = Eigen::VectorXd::Zero(st.p);
+  }
+  for (auto* v : {&st.state_max, &st.state_iae, &st.state_ise, &st.state_final}) {
+    *v = Eigen::VectorXd::Zero(st.n);
+  }
+  st.final_from = static_cast<long long>(std::ceil(0.8 * static_cast<double>(st.steps)));
+  for (auto* v : {&st.sat_count, &st.effort_l1, &st.effort_sq}) *v = Eigen::VectorXd::Zero(st.m);
+
+  Trajectory& traj = st.result.trajectory;
+  traj.columns.push_back("t");
+  for (const auto& name : st.info.state_names) traj.columns.push_back(name);
+  for (const auto& name : st.info.input_names) traj.columns.push_back(name);
+  for (Eigen::Index i = 0; i < st.ns; ++i) traj.columns.push_back("s" + std::to_string(i + 1));
+  for (const TrackedReference& ref : st.refs) {
+    traj.columns.push_back("ref_" + st.info.state_names[static_cast<std::size_t>(ref.state)]);
+  }
+  for (const auto& name : st.info.input_names) traj.columns.push_back("actual_" + name);
+  // Instants k = 0, e, 2e, ... <= steps, and the last one when it is not on that grid.
+  const long long rows = options.log_trajectory ? logged_rows(st.steps, options.output_every) : 0;
+  traj.data.resize(rows, static_cast<Eigen::Index>(traj.columns.size()));
+
+  controller.reset();
+  try {
+    st.visit_instant();
+  } catch (const std::exception& e) {
+    st.stop(Outcome::kPlantError, "at t = 0: " + std::string(e.what()));
+  }
+}
+
+Simulation::~Simulation() = default;
+
+bool Simulation::done() const {
+  return state_->finished;
+}
+
+void Simulation::step() {
+  State& st = *state_;
+  if (st.finished) return;
+  try {
+    if (!st.u.allFinite()) {
+      st.stop(Outcome::kDiverged,
+              "the controller produced a non-finite input at t = " + number(st.time(st.k)));
+      return;
+    }
+    st.integrator->advance(st.plant, st.time(st.k), st.time(st.k + 1), st.u, st.x);
+    ++st.k;
+    if (!within(st.x, st.opt.divergence_limit)) {
+      Eigen::Index worst = 0;
+      const bool finite = st.x.allFinite();
+      if (finite)
+        st.x.cwiseAbs().maxCoeff(&worst);
+      else
+        for (worst = 0; worst < st.n && std::isfinite(st.x(worst)); ++worst) {
+        }
+      st.stop(Outcome::kDiverged,
+              "state '" + st.info.state_names[static_cast<std::size_t>(worst)] + "' " +
+                  (finite ? "left +-" + number(st.opt.divergence_limit) : "became non-finite") +
+                  " at t = " + number(st.time(st.k)));
+      return;
+    }
+    st.visit_instant();
+    if (st.k == st.steps) {
+      st.result.t_end = st.time(st.k);
+      st.finished = true;
+    }
+  } catch (const std::exception& e) {
+    st.stop(Outcome::kPlantError, "plant '" + st.info.name +
+                                      "' failed at t = " + number(st.time(st.k)) + ": " + e.what());
+  }
+}
+
+SimulationResult Simulation::finish() {
+  State& st = *state_;
+  SimulationResult& res = st.result;
+  if (st.logged != res.trajectory.data.rows()) {  // Stopped early: drop the unused rows.
+    res.trajectory.data.conservativeResize(st.logged, Eigen::NoChange);
+  }
+  Metrics& mt = res.metrics;
+  mt.duration = res.t_end;
+  const double T = std::max(res.t_end, st.opt.dt);
+  for (Eigen::Index i = 0; i < st.p; ++i) {
+    mt.tracking.push_back(
+        {st.info.state_names[static_cast<std::size_t>(st.refs[static_cast<std::size_t>(i)].state)],
+         st.track_max(i), st.track_iae(i), st.track_ise(i), st.track_final(i)});
+  }
+  for (Eigen::Index i = 0; i < st.n; ++i) {
+    mt.states.push_back({st.info.state_names[static_cast<std::size_t>(i)], st.state_max(i),
+                         st.state_iae(i), st.state_ise(i), st.state_final(i)});
+  }
+  const long long cs = st.control_samples;
+  const double Ts = st.control_every * st.opt.dt;
+  for (Eigen::Index j = 0; j < st.m; ++j) {
+    InputMetrics im;
+    im.name = st.info.input_names[static_cast<std::size_t>(j)];
+    im.saturation_fraction =
+        st.metric_samples > 0 ? st.sat_count(j) / static_cast<double>(st.metric_samples) : 0.0;
+    im.effort_l1 = st.effort_l1(j);
+    im.effort_rms = std::sqrt(st.effort_sq(j) / T);
+    if (cs > 1) {
+      const auto row = st.control_u.row(j).head(cs);
+      im.total_variation_rate = (row.tail(cs - 1) - row.head(cs - 1)).cwiseAbs().sum() / T;
+      im.high_frequency_fraction =
+          high_frequency_fraction(row.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
+    }
+    mt.inputs.push_back(im);
+  }
+  for (Eigen::Index i = 0; i < st.ns; ++i) {
+    SlidingMetrics sm;
+    sm.name = "s" + std::to_string(i + 1);
+    double previous = 0.0;
+    long long switches = 0;
+    for (long long c = 0; c < cs; ++c) {
+      const double v = st.control_s(i, c);
+      sm.max_abs = std::max(sm.max_abs, std::abs(v));
+      if (v != 0.0) {
+        if (previous != 0.0 && (v > 0.0) != (previous > 0.0)) ++switches;
+        previous = v;
+      }
+    }
+    sm.sign_switch_rate = static_cast<double>(switches) / T;
+    mt.sliding.push_back(sm);
+  }
+  // Reaching: the first control instant after the last one with ‖s‖ > ε.
+  std::vector<double> norms(static_cast<std::size_t>(cs));  // ‖s‖ per control sample.
+  double max_norm = 0.0;
+  for (long long c = 0; c < cs; ++c) {
+    norms[static_cast<std::size_t>(c)] = st.control_s.col(c).norm();
+    max_norm = std::max(max_norm, norms[static_cast<std::size_t>(c)]);
+  }
+  mt.reaching_epsilon = st.metric_opt.reaching_epsilon > 0.0
+                            ? st.metric_opt.reaching_epsilon
+                            : st.metric_opt.reaching_tolerance * max_norm;
+  mt.chatter_cutoff_hz = st.metric_opt.chatter_cutoff_hz;
+  if (res.outcome == Outcome::kCompleted && cs > 0) {
+    const std::optional<Eigen::Index> reached =
+        reaching_index(Eigen::Map<const Eigen::VectorXd>(norms.data(), cs), mt.reaching_epsilon);
+    if (reached) mt.reaching_time = st.control_t(*reached);
+  }
+  return std::move(res);
+}
+
+SimulationResult simulate(const Plant& plant, Controller& controller,
+                          std::vector<TrackedReference> references,
+                          const SimulationOptions& options, const MetricOptions& metric_options) {
+  Simulation sim(plant, controller, std::move(references), options, metric_options);
+  while (!sim.done()) sim.step();
+  return sim.finish();
+}
+
+}  // namespace smc

@@ -1,0 +1,111 @@
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/core/simulation.h>
+#include <cmath>
+#include <string>
+
+#include "sim/steps.h"
+
+namespace smc {
+
+namespace {
+
+std::string number(double v) {
+  return format_number(v);
+}
+
+using detail::multiple_of;
+
+}  // namespace
+
+double simulation_memory_bytes(const SimulationOptions& o, Eigen::Index n, Eigen::Index m,
+                               Eigen::Index ns, Eigen::Index p) {
+  const double steps = std::round(o.t_final / o.dt);
+  const double every = o.control_period > 0.0 ? std::round(o.control_period / o.dt) : 1.0;
+  const double samples = std::ceil(steps / std::max(every, 1.0));
+  const double rows =
+      o.log_trajectory ? std::floor(steps / std::max(o.output_every, 1)) + 2.0 : 0.0;
+  const double columns = static_cast<double>(1 + n + m + ns + p + m);
+  // The record of t, u and s per control sample, and the zero-padded spectrum of one input.
+  const double padded = std::exp2(std::ceil(std::log2(std::max(samples, 1.0))));
+  return 8.0 * (rows * columns + samples * static_cast<double>(1 + m + ns)) + 24.0 * padded;
+}
+
+void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index num_inputs,
+              Eigen::Index commands) {
+  const auto positive = [](double v, const std::string& what, const std::string& fix) {
+    if (!std::isfinite(v) || v <= 0.0) {
+      throw InvalidArgument(what + " must be > 0 and finite, got " + number(v) + "; " + fix);
+    }
+  };
+  positive(o.dt, "simulation.dt", "e.g. dt = 0.001");
+  positive(o.t_final, "simulation.t_final", "e.g. t_final = 15");
+  if (!(o.max_steps >= 1.0) || !std::isfinite(o.max_steps)) {
+    throw InvalidArgument("simulation.max_steps must be >= 1 and finite, got " +
+                          number(o.max_steps));
+  }
+  const double steps = o.t_final / o.dt;
+  if (steps > o.max_steps * (1.0 + 1e-9)) {
+    throw InvalidArgument("simulation.t_final is " + number(steps) +
+                          " steps of dt = " + number(o.dt) +
+                          ", more than simulation.max_steps = " + number(o.max_steps) +
+                          "; use a larger dt or a shorter t_final, or raise simulation.max_steps");
+  }
+  if (multiple_of(o.t_final, o.dt) < 0) {
+    throw InvalidArgument("simulation.t_final = " + number(o.t_final) +
+                          " is not a whole number of steps dt = " + number(o.dt) +
+                          "; make t_final a multiple of dt");
+  }
+  if (o.control_period != 0.0) {
+    if (!std::isfinite(o.control_period) || o.control_period < o.dt * (1.0 - 1e-9)) {
+      throw InvalidArgument("simulation.control_period = " + number(o.control_period) +
+                            " is smaller than dt = " + number(o.dt) +
+                            "; the controller is sampled at most once per step: give "
+                            "control_period >= dt, a multiple of it");
+    }
+    if (multiple_of(o.control_period, o.dt) < 0) {
+      throw InvalidArgument("simulation.control_period = " + number(o.control_period) +
+                            " is not a multiple of dt = " + number(o.dt) +
+                            "; give e.g. control_period = " + number(2.0 * o.dt));
+    }
+  }
+  positive(o.rtol, "simulation.rtol", "e.g. rtol = 1e-8");
+  positive(o.atol, "simulation.atol", "e.g. atol = 1e-10");
+  positive(o.divergence_limit, "simulation.divergence_limit", "e.g. divergence_limit = 1e6");
+  if (o.divergence_limit > kSignalLimit) {
+    throw InvalidArgument("simulation.divergence_limit = " + number(o.divergence_limit) +
+                          " is above " + number(kSignalLimit) +
+                          ", where the metrics would overflow; give e.g. 1e6");
+  }
+  if (o.output_every < 1) {
+    throw InvalidArgument("simulation.output_every must be >= 1 (1 logs every step), got " +
+                          std::to_string(o.output_every));
+  }
+  if (o.x0.size() != 0 && o.x0.size() != num_states) {
+    throw InvalidArgument("the initial state has " + std::to_string(o.x0.size()) +
+                          " entries for a plant of " + std::to_string(num_states) + " states");
+  }
+  if (!o.x0.allFinite()) throw InvalidArgument("the initial state has non-finite entries");
+  if (o.x0.size() != 0 && o.x0.cwiseAbs().maxCoeff() > o.divergence_limit) {
+    throw InvalidArgument("simulation.initial_state has an entry beyond divergence_limit = " +
+                          number(o.divergence_limit) + "; give a smaller initial state");
+  }
+  if (!(o.max_memory_mb > 0.0) || !std::isfinite(o.max_memory_mb)) {
+    throw InvalidArgument("simulation.max_memory_mb must be > 0 and finite, got " +
+                          number(o.max_memory_mb));
+  }
+  const double bytes = simulation_memory_bytes(o, num_states, num_inputs, num_inputs, commands);
+  const double mib = bytes / (1024.0 * 1024.0);
+  if (mib > o.max_memory_mb) {
+    const double log_rows = std::round(o.t_final / o.dt) / o.output_every;
+    const double every = std::ceil(o.output_every * mib / (0.5 * o.max_memory_mb));
+    throw InvalidArgument(
+        "simulation.max_memory_mb: the run would need " + number(mib) + " MiB (" +
+        number(log_rows) + " logged rows with output_every = " + std::to_string(o.output_every) +
+        ", and the metric record of every control sample), more than max_memory_mb = " +
+        number(o.max_memory_mb) + "; set simulation.output_every = " + number(every) +
+        " to log less often, use a larger dt or control_period, or raise max_memory_mb");
+  }
+}
+
+}  // namespace smc
