@@ -35,9 +35,7 @@ ParameterSet plant_parameters(const Section& params) {
 [[noreturn]] void rethrow_located(const ParameterError& e, const Section& plant,
                                   const Section& params) {
   if (params.has(e.parameter())) throw params.error(e.parameter(), e.detail());
-  const std::string where = params.present() ? "" : "; add [plant.params]";
-  throw plant.error("params",
-                    e.detail() + "; set it under [plant.params]" + (params.present() ? "" : where));
+  throw plant.error("params", e.detail() + "; set it under [plant.params]");
 }
 
 // Any other refusal: one that quotes a parameter's name is located there.
@@ -216,11 +214,13 @@ NonlinearOn nonlinear_on(const Section& reaching) {
                            on + "'");
 }
 
-study::Choice read_smoothing(const Section& smoothing) {
+study::Choice read_smoothing(const Section& smoothing, double* width) {
   const SmoothingComponent& kind =
       find_configured(smoothing, "kind", "unit_vector_delta", smoothings(), "smoothing");
   study::Choice choice{kind.info.name, read_parameters(smoothing, kind.info, {"kind"})};
-  (void)build_configured(smoothing, kind, {"kind"});  // Every value checked here.
+  // Built once here: every value is checked, and the width read back.
+  const double w = build_configured(smoothing, kind, {"kind"})->width();
+  if (width != nullptr) *width = w;
   return choice;
 }
 
@@ -278,11 +278,7 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   job.problem.nonlinear_on = nonlinear_on(reaching);
 
   const Section smoothing = top.table("smoothing");
-  job.problem.smoothing = read_smoothing(smoothing);
-  job.delta = build_configured(
-                  smoothing, find_component(smoothings(), job.problem.smoothing.name, "smoothing"),
-                  {"kind"})
-                  ->width();
+  job.problem.smoothing = read_smoothing(smoothing, &job.delta);
 
   const Section reference = top.table("reference");
   // The command signal's keys are checked by prepare_simulation(); the design needs `output`.

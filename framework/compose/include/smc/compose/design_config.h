@@ -42,9 +42,10 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path);
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path);
 
-/// Reads [smoothing] (default kind "unit_vector_delta") as a component choice, checked.
+/// Reads [smoothing] (default kind "unit_vector_delta") as a component choice, checked; its
+/// width (δ, φ or ε; 0 for "none") goes to `width` when given.
 /// @throws ConfigError for an unknown kind (listing the available ones) or a bad width.
-study::Choice read_smoothing(const Section& smoothing);
+study::Choice read_smoothing(const Section& smoothing, double* width = nullptr);
 
 /// "state" or "error" from [reaching] nonlinear_on (default "state").
 NonlinearOn nonlinear_on(const Section& reaching);
