@@ -7,9 +7,10 @@ set(SMC_PCH_HEADERS
   <Eigen/Dense> <algorithm> <cmath> <complex> <functional> <map> <memory> <optional> <string>
   <vector>)
 
-# smc_precompile(<target>): the library's own precompiled header of SMC_PCH_HEADERS.
+# smc_precompile(<target> [<header>...]): the target's own precompiled header of
+# SMC_PCH_HEADERS and the heavy headers it adds (toml++, nlohmann-json, CLI11).
 function(smc_precompile target)
   if(SMC_PCH)
-    target_precompile_headers(${target} PRIVATE ${SMC_PCH_HEADERS})
+    target_precompile_headers(${target} PRIVATE ${SMC_PCH_HEADERS} ${ARGN})
   endif()
 endfunction()

@@ -1,4 +1,5 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/designers/designers.h>
 #include <smc/designers/pole_placement.h>
 #include <smc/linalg/pinv.h>
@@ -22,11 +23,7 @@ using Eigen::Index;
 constexpr double kSameTol = 1e-10;  // As in linalg::place: relative tolerance for equal poles.
 
 std::string format(Complex z) {
-  std::ostringstream out;
-  out.precision(6);
-  out << z.real();
-  if (z.imag() != 0.0) out << (z.imag() < 0 ? "-" : "+") << std::abs(z.imag()) << "i";
-  return out.str();
+  return format_complex(z);
 }
 
 double scale_of(Complex z) {

@@ -2,19 +2,24 @@
 # summaries, trajectories, figures).
 add_library(smc_compose STATIC
   src/atomic_write.cc
+  src/batch.cc
   src/component_config.cc
   src/components_report.cc
   src/config.cc
   src/design_config.cc
+  src/design_report.cc
   src/gnuplot.cc
+  src/json_values.cc
   src/new_plant.cc
-  src/simulate_config.cc
+  src/output_dir.cc
   src/plots.cc
-  src/report.cc
+  src/plugins_report.cc
+  src/run_files.cc
   src/run_options.cc
-  src/run_output.cc)
+  src/run_report.cc
+  src/simulate_config.cc)
 add_library(smc::compose ALIAS smc_compose)
-smc_precompile(smc_compose)
+smc_precompile(smc_compose <nlohmann/json.hpp> <toml++/toml.h>)
 target_include_directories(smc_compose PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -1,4 +1,5 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/linearize.h>
 #include <smc/isolated.h>
 #include <smc/plant_check.h>
@@ -14,10 +15,7 @@ namespace {
 using Level = PlantCheckItem::Level;
 
 std::string num(double v) {
-  std::ostringstream out;
-  out.precision(3);
-  out << v;
-  return out.str();
+  return format_number(v, 3);
 }
 
 const char* kind_name(PluginError::Kind kind) {

@@ -95,6 +95,19 @@ TEST(Cli, VersionIsTheProjectVersion) {
   EXPECT_EQ(r.out, std::string("smc ") + SMC_PROJECT_VERSION + "\n");
 }
 
+TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
+  const test::CommandResult r = test::run_smc("simulat");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("no command named 'simulat' (did you mean 'simulate'?)"));
+  EXPECT_THAT(r.err, HasSubstr("components, design, new-plant, plugins, reproduce, simulate"));
+  const test::CommandResult help = test::run_smc("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* command :
+       {"components", "design", "new-plant", "plugins", "reproduce", "simulate"}) {
+    EXPECT_THAT(help.out, HasSubstr(command));
+  }
+}
+
 }  // namespace plugins_command_test
 }  // namespace
 }  // namespace smc

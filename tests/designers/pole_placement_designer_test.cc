@@ -159,7 +159,7 @@ TEST(PolePlacementDesignerTest, ConstructorRejectsBadPoles) {
   EXPECT_THAT(message_of([&] { PolePlacementDesigner{poles}; }), HasSubstr("NaN or infinite"));
   poles << Complex(-1, 1), Complex(-1, 2);
   EXPECT_THAT(message_of([&] { PolePlacementDesigner{poles}; }),
-              HasSubstr("pole -1+1i has no conjugate partner -1-1i"));
+              HasSubstr("pole -1 + 1j has no conjugate partner -1 - 1j"));
   poles << -1.0, 0.0;
   EXPECT_THAT(message_of([&] { PolePlacementDesigner{poles}; }),
               HasSubstr("pole 0 is not in the open left half plane"));

@@ -23,7 +23,7 @@
 #include <vector>
 
 #include <smc/compose/config.h>
-#include <smc/compose/run_output.h>
+#include <smc/compose/run_report.h>
 #include <smc/compose/simulate_config.h>
 
 namespace smc {

@@ -4,10 +4,16 @@
 
 namespace smc {
 
-std::string format_number(double value, int precision) {
+void append_number(std::string& out, double value, int precision) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", precision, value == 0.0 ? 0.0 : value);
-  return buf;
+  const int n = std::snprintf(buf, sizeof buf, "%.*g", precision, value == 0.0 ? 0.0 : value);
+  out.append(buf, static_cast<std::size_t>(n));
+}
+
+std::string format_number(double value, int precision) {
+  std::string out;
+  append_number(out, value, precision);
+  return out;
 }
 
 std::string format_complex(std::complex<double> value, int precision) {
@@ -23,6 +29,12 @@ std::string format_complex_list(const Eigen::VectorXcd& values, int precision) {
     out += format_complex(values(i), precision);
   }
   return out;
+}
+
+std::string format_complex_list(const std::vector<std::complex<double>>& values, int precision) {
+  return format_complex_list(
+      Eigen::Map<const Eigen::VectorXcd>(values.data(), static_cast<Eigen::Index>(values.size())),
+      precision);
 }
 
 }  // namespace smc

@@ -1,4 +1,6 @@
 #include <smc/base/nearest.h>
+
+#include <smc/base/error.h>
 #include <algorithm>
 #include <numeric>
 
@@ -45,6 +47,25 @@ std::string join(const std::vector<std::string>& items, const std::string& separ
     out += items[i];
   }
   return out;
+}
+
+std::optional<std::size_t> position_of(const std::vector<std::string>& names,
+                                       const std::string& name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) return std::nullopt;
+  return static_cast<std::size_t>(it - names.begin());
+}
+
+std::string no_such_name(const std::string& kind, const std::string& name,
+                         const std::vector<std::string>& names) {
+  return "no " + kind + " named '" + name + "'" + did_you_mean(name, names) + "; the " + kind +
+         "s are: " + join(names);
+}
+
+std::size_t index_of(const std::string& kind, const std::string& name,
+                     const std::vector<std::string>& names) {
+  if (const auto i = position_of(names, name)) return *i;
+  throw InvalidArgument(no_such_name(kind, name, names));
 }
 
 }  // namespace smc

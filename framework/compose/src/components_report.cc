@@ -8,7 +8,7 @@
 #include <smc/designers/designers.h>
 #include <iomanip>
 
-#include <smc/compose/report.h>
+#include <smc/compose/json_values.h>
 
 namespace smc::compose {
 

@@ -287,11 +287,8 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   if (reference.has("output")) {
     job.problem.tracked_outputs = reference.strings("output");
     for (const std::string& name : job.problem.tracked_outputs) {
-      if (std::find(model.state_names.begin(), model.state_names.end(), name) ==
-          model.state_names.end()) {
-        throw reference.error("output", "no state named '" + name + "'" +
-                                            did_you_mean(name, model.state_names) +
-                                            "; the states are: " + join(model.state_names));
+      if (!position_of(model.state_names, name)) {
+        throw reference.error("output", no_such_name("state", name, model.state_names));
       }
     }
   }
@@ -322,6 +319,14 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   }
   check_design_finite(job, top);
   return job;
+}
+
+Config load_config(const std::string& file, const std::vector<std::string>& overrides) {
+  Config config = file.empty() ? Config::from_string(default_design_config(),
+                                                     "<embedded default: paper example 2>", ".")
+                               : Config::from_file(file);
+  for (const auto& assignment : overrides) config.apply_override(assignment);
+  return config;
 }
 
 }  // namespace smc::compose

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include <smc/compose/atomic_write.h>
-#include <smc/compose/run_output.h>
+#include <smc/compose/output_dir.h>
 
 namespace smc::compose {
 

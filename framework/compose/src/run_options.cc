@@ -13,11 +13,8 @@ namespace smc::compose {
 
 Eigen::Index state_of(const Section& s, const std::string& key, const std::string& name,
                       const PlantInfo& info) {
-  for (std::size_t i = 0; i < info.state_names.size(); ++i) {
-    if (info.state_names[i] == name) return static_cast<Eigen::Index>(i);
-  }
-  throw s.error(key, "no state named '" + name + "'" + did_you_mean(name, info.state_names) +
-                         "; the states are: " + join(info.state_names));
+  if (const auto i = position_of(info.state_names, name)) return static_cast<Eigen::Index>(*i);
+  throw s.error(key, no_such_name("state", name, info.state_names));
 }
 
 study::Choice read_reference(const Section& r) {

@@ -30,11 +30,7 @@ void validate(const LinearModel& model) {
 }
 
 Eigen::Index state_index(const LinearModel& model, const std::string& name) {
-  for (std::size_t i = 0; i < model.state_names.size(); ++i) {
-    if (model.state_names[i] == name) return static_cast<Eigen::Index>(i);
-  }
-  throw InvalidArgument("no state named '" + name + "'" + did_you_mean(name, model.state_names) +
-                        "; the states are: " + join(model.state_names));
+  return static_cast<Eigen::Index>(index_of("state", name, model.state_names));
 }
 
 }  // namespace smc

@@ -35,18 +35,12 @@ bool is_real(Complex z) {
 }
 
 std::string format(Complex z) {
-  std::ostringstream out;
-  out.precision(6);
-  out << z.real();
-  if (!is_real(z)) out << (z.imag() < 0 ? "-" : "+") << std::abs(z.imag()) << "i";
-  return out.str();
+  return format_complex(z);
 }
 
 template <typename Range>
 std::string format_list(const Range& values) {
-  std::string out = "[";
-  for (const Complex& z : values) out += (out.size() > 1 ? ", " : "") + format(z);
-  return out + "]";
+  return "[" + format_complex_list(values) + "]";
 }
 
 // Snaps nearly real poles to the real axis and makes every pair exactly conjugate.

@@ -60,9 +60,8 @@ PreparedProblem::PreparedProblem(LoadedPlant plant, Problem problem)
   model_ = plant_.plant->linear_model();
   const std::vector<std::string>& states = plant_.info.state_names;
   for (const std::string& name : problem_.tracked_outputs) {
-    if (std::find(states.begin(), states.end(), name) == states.end()) {
-      throw InvalidArgument("study: no state named '" + name + "'" + did_you_mean(name, states) +
-                            "; the states are: " + join(states));
+    if (!position_of(states, name)) {
+      throw InvalidArgument("study: tracked output: " + no_such_name("state", name, states));
     }
   }
   if (problem_.reference) {
@@ -71,8 +70,8 @@ PreparedProblem::PreparedProblem(LoadedPlant plant, Problem problem)
           "study: a reference signal drives one tracked output; give "
           "exactly one in tracked_outputs");
     }
-    reference_state_ = static_cast<Eigen::Index>(
-        std::find(states.begin(), states.end(), problem_.tracked_outputs.front()) - states.begin());
+    reference_state_ =
+        static_cast<Eigen::Index>(index_of("state", problem_.tracked_outputs.front(), states));
   }
   // Every component and option is checked once, here.
   (void)build_smoothing(problem_);

@@ -351,7 +351,7 @@ TEST(PlaceTest, RejectsUnpairedComplexPole) {
   poles << Complex(-1, 2), Complex(-1, -2.5), -3.0;
   EXPECT_THROW(place(A, B, poles), InvalidArgument);
   EXPECT_THAT(message_of([&] { place(A, B, poles); }),
-              HasSubstr("pole -1+2i has no conjugate partner -1-2i"));
+              HasSubstr("pole -1 + 2j has no conjugate partner -1 - 2j"));
   poles << Complex(-1, 2), Complex(-1, 2), -3.0;
   EXPECT_THAT(message_of([&] { place(A, B, poles); }), HasSubstr("no conjugate partner"));
 }

@@ -12,10 +12,6 @@ namespace smc {
 
 namespace {
 
-std::string number(double v) {
-  return format_number(v);
-}
-
 using detail::multiple_of;
 
 long long logged_rows(long long steps, int every) {
@@ -140,9 +136,9 @@ struct Simulation::State {
   }
   std::string unbounded_signal() const {
     const auto describe = [&](const std::string& what, double v) {
-      return what + (std::isfinite(v) ? " reached " + number(v) : " became non-finite") +
-             " at t = " + number(time(k)) +
-             (std::isfinite(v) ? " (beyond +-" + number(kSignalLimit) + ")" : std::string());
+      return what + (std::isfinite(v) ? " reached " + format_number(v) : " became non-finite") +
+             " at t = " + format_number(time(k)) +
+             (std::isfinite(v) ? " (beyond +-" + format_number(kSignalLimit) + ")" : std::string());
     };
     for (Eigen::Index j = 0; j < m; ++j) {
       if (!(std::abs(u(j)) <= kSignalLimit)) {
@@ -199,7 +195,8 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
       options.max_memory_mb) {
     throw InvalidArgument("simulation.max_memory_mb: this controller's " + std::to_string(st.ns) +
                           " sliding variables need more than max_memory_mb = " +
-                          number(options.max_memory_mb) + " MiB; raise it or log less often");
+                          format_number(options.max_memory_mb) +
+                          " MiB; raise it or log less often");
   }
   if (!(metric_options.chatter_cutoff_hz > 0.0) ||
       !std::isfinite(metric_options.chatter_cutoff_hz)) {
@@ -295,7 +292,7 @@ void Simulation::step() {
   try {
     if (!st.u.allFinite()) {
       st.stop(Outcome::kDiverged,
-              "the controller produced a non-finite input at t = " + number(st.time(st.k)));
+              "the controller produced a non-finite input at t = " + format_number(st.time(st.k)));
       return;
     }
     st.integrator->advance(st.plant, st.time(st.k), st.time(st.k + 1), st.u, st.x);
@@ -308,10 +305,11 @@ void Simulation::step() {
       else
         for (worst = 0; worst < st.n && std::isfinite(st.x(worst)); ++worst) {
         }
-      st.stop(Outcome::kDiverged,
-              "state '" + st.info.state_names[static_cast<std::size_t>(worst)] + "' " +
-                  (finite ? "left +-" + number(st.opt.divergence_limit) : "became non-finite") +
-                  " at t = " + number(st.time(st.k)));
+      st.stop(
+          Outcome::kDiverged,
+          "state '" + st.info.state_names[static_cast<std::size_t>(worst)] + "' " +
+              (finite ? "left +-" + format_number(st.opt.divergence_limit) : "became non-finite") +
+              " at t = " + format_number(st.time(st.k)));
       return;
     }
     st.visit_instant();
@@ -320,8 +318,8 @@ void Simulation::step() {
       st.finished = true;
     }
   } catch (const std::exception& e) {
-    st.stop(Outcome::kPlantError, "plant '" + st.info.name +
-                                      "' failed at t = " + number(st.time(st.k)) + ": " + e.what());
+    st.stop(Outcome::kPlantError, "plant '" + st.info.name + "' failed at t = " +
+                                      format_number(st.time(st.k)) + ": " + e.what());
   }
 }
 

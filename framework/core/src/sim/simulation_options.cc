@@ -10,10 +10,6 @@ namespace smc {
 
 namespace {
 
-std::string number(double v) {
-  return format_number(v);
-}
-
 using detail::multiple_of;
 
 }  // namespace
@@ -35,46 +31,46 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
               Eigen::Index commands) {
   const auto positive = [](double v, const std::string& what, const std::string& fix) {
     if (!std::isfinite(v) || v <= 0.0) {
-      throw InvalidArgument(what + " must be > 0 and finite, got " + number(v) + "; " + fix);
+      throw InvalidArgument(what + " must be > 0 and finite, got " + format_number(v) + "; " + fix);
     }
   };
   positive(o.dt, "simulation.dt", "e.g. dt = 0.001");
   positive(o.t_final, "simulation.t_final", "e.g. t_final = 15");
   if (!(o.max_steps >= 1.0) || !std::isfinite(o.max_steps)) {
     throw InvalidArgument("simulation.max_steps must be >= 1 and finite, got " +
-                          number(o.max_steps));
+                          format_number(o.max_steps));
   }
   const double steps = o.t_final / o.dt;
   if (steps > o.max_steps * (1.0 + 1e-9)) {
-    throw InvalidArgument("simulation.t_final is " + number(steps) +
-                          " steps of dt = " + number(o.dt) +
-                          ", more than simulation.max_steps = " + number(o.max_steps) +
+    throw InvalidArgument("simulation.t_final is " + format_number(steps) +
+                          " steps of dt = " + format_number(o.dt) +
+                          ", more than simulation.max_steps = " + format_number(o.max_steps) +
                           "; use a larger dt or a shorter t_final, or raise simulation.max_steps");
   }
   if (multiple_of(o.t_final, o.dt) < 0) {
-    throw InvalidArgument("simulation.t_final = " + number(o.t_final) +
-                          " is not a whole number of steps dt = " + number(o.dt) +
+    throw InvalidArgument("simulation.t_final = " + format_number(o.t_final) +
+                          " is not a whole number of steps dt = " + format_number(o.dt) +
                           "; make t_final a multiple of dt");
   }
   if (o.control_period != 0.0) {
     if (!std::isfinite(o.control_period) || o.control_period < o.dt * (1.0 - 1e-9)) {
-      throw InvalidArgument("simulation.control_period = " + number(o.control_period) +
-                            " is smaller than dt = " + number(o.dt) +
+      throw InvalidArgument("simulation.control_period = " + format_number(o.control_period) +
+                            " is smaller than dt = " + format_number(o.dt) +
                             "; the controller is sampled at most once per step: give "
                             "control_period >= dt, a multiple of it");
     }
     if (multiple_of(o.control_period, o.dt) < 0) {
-      throw InvalidArgument("simulation.control_period = " + number(o.control_period) +
-                            " is not a multiple of dt = " + number(o.dt) +
-                            "; give e.g. control_period = " + number(2.0 * o.dt));
+      throw InvalidArgument("simulation.control_period = " + format_number(o.control_period) +
+                            " is not a multiple of dt = " + format_number(o.dt) +
+                            "; give e.g. control_period = " + format_number(2.0 * o.dt));
     }
   }
   positive(o.rtol, "simulation.rtol", "e.g. rtol = 1e-8");
   positive(o.atol, "simulation.atol", "e.g. atol = 1e-10");
   positive(o.divergence_limit, "simulation.divergence_limit", "e.g. divergence_limit = 1e6");
   if (o.divergence_limit > kSignalLimit) {
-    throw InvalidArgument("simulation.divergence_limit = " + number(o.divergence_limit) +
-                          " is above " + number(kSignalLimit) +
+    throw InvalidArgument("simulation.divergence_limit = " + format_number(o.divergence_limit) +
+                          " is above " + format_number(kSignalLimit) +
                           ", where the metrics would overflow; give e.g. 1e6");
   }
   if (o.output_every < 1) {
@@ -88,11 +84,11 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
   if (!o.x0.allFinite()) throw InvalidArgument("the initial state has non-finite entries");
   if (o.x0.size() != 0 && o.x0.cwiseAbs().maxCoeff() > o.divergence_limit) {
     throw InvalidArgument("simulation.initial_state has an entry beyond divergence_limit = " +
-                          number(o.divergence_limit) + "; give a smaller initial state");
+                          format_number(o.divergence_limit) + "; give a smaller initial state");
   }
   if (!(o.max_memory_mb > 0.0) || !std::isfinite(o.max_memory_mb)) {
     throw InvalidArgument("simulation.max_memory_mb must be > 0 and finite, got " +
-                          number(o.max_memory_mb));
+                          format_number(o.max_memory_mb));
   }
   const double bytes = simulation_memory_bytes(o, num_states, num_inputs, num_inputs, commands);
   const double mib = bytes / (1024.0 * 1024.0);
@@ -100,10 +96,11 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
     const double log_rows = std::round(o.t_final / o.dt) / o.output_every;
     const double every = std::ceil(o.output_every * mib / (0.5 * o.max_memory_mb));
     throw InvalidArgument(
-        "simulation.max_memory_mb: the run would need " + number(mib) + " MiB (" +
-        number(log_rows) + " logged rows with output_every = " + std::to_string(o.output_every) +
+        "simulation.max_memory_mb: the run would need " + format_number(mib) + " MiB (" +
+        format_number(log_rows) +
+        " logged rows with output_every = " + std::to_string(o.output_every) +
         ", and the metric record of every control sample), more than max_memory_mb = " +
-        number(o.max_memory_mb) + "; set simulation.output_every = " + number(every) +
+        format_number(o.max_memory_mb) + "; set simulation.output_every = " + format_number(every) +
         " to log less often, use a larger dt or control_period, or raise max_memory_mb");
   }
 }

@@ -2,13 +2,14 @@
 
 #include <paper/paper_examples.h>
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 
-#include <smc/compose/run_output.h>
+#include <smc/compose/run_report.h>
 
 namespace smc::paper {
 
@@ -17,9 +18,7 @@ using namespace compose;  // The paper's cases are configurations flown by compo
 namespace {
 
 std::string fmt(double v, int digits = 3) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
-  return buffer;
+  return format_number(v, digits);
 }
 
 struct CaseSpec {

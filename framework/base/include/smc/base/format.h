@@ -5,16 +5,24 @@
 #include <Eigen/Core>
 #include <complex>
 #include <string>
+#include <vector>
 
 namespace smc {
 
-/// "%.6g" (precision digits), with −0 printed as 0.
+/// "%.6g" (precision digits), with −0 printed as 0. The one number formatter of smc: messages,
+/// reports, tables and CSV files all print through it.
 std::string format_number(double value, int precision = 6);
+
+/// Appends format_number(value, precision) to `out` without a temporary string (for CSV rows).
+void append_number(std::string& out, double value, int precision = 6);
 
 /// "-1.5", "-2 + 3j".
 std::string format_complex(std::complex<double> value, int precision = 6);
 
 /// "-1, -2 + 3j, -2 - 3j".
 std::string format_complex_list(const Eigen::VectorXcd& values, int precision = 6);
+
+/// The same for a std::vector.
+std::string format_complex_list(const std::vector<std::complex<double>>& values, int precision = 6);
 
 }  // namespace smc

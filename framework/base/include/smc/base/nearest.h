@@ -3,6 +3,7 @@
 /// Suggestions for misspelt names.
 
 #include <smc/base/export.h>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,5 +22,19 @@ SMC_API std::string did_you_mean(const std::string& name,
 /// "a, b, c".
 SMC_API std::string join(const std::vector<std::string>& items,
                          const std::string& separator = ", ");
+
+/// Position of `name` in `names`, or nullopt. The one name lookup of smc (states, inputs,
+/// outputs).
+SMC_API std::optional<std::size_t> position_of(const std::vector<std::string>& names,
+                                               const std::string& name);
+
+/// "no state named 'hh' (did you mean 'h'?); the states are: u, w, q, h" for kind "state".
+SMC_API std::string no_such_name(const std::string& kind, const std::string& name,
+                                 const std::vector<std::string>& names);
+
+/// position_of(), or the no_such_name() message.
+/// @throws InvalidArgument when `name` is not in `names`.
+SMC_API std::size_t index_of(const std::string& kind, const std::string& name,
+                             const std::vector<std::string>& names);
 
 }  // namespace smc

@@ -1,15 +1,9 @@
-#include <smc/compose/run_output.h>
+#include <smc/compose/run_report.h>
 
-#include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/metric_paths.h>
-#include <unistd.h>
-#include <cstdio>
-#include <random>
-#include <sstream>
 
-#include <smc/compose/atomic_write.h>
-#include <smc/compose/plots.h>
-#include <smc/compose/report.h>
+#include <smc/compose/json_values.h>
 
 namespace smc::compose {
 
@@ -28,32 +22,6 @@ std::string outcome_name(Outcome o) {
 }
 
 }  // namespace
-
-std::string trajectory_csv(const Trajectory& t) {
-  std::string out;
-  for (std::size_t c = 0; c < t.columns.size(); ++c) {
-    const std::string& name = t.columns[c];
-    if (c) out += ',';
-    if (name.find_first_of(",\"") == std::string::npos) {
-      out += name;
-    } else {  // RFC 4180 quoting.
-      out += '"';
-      for (char ch : name) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-      out += '"';
-    }
-  }
-  out += "\n";
-  char buffer[32];
-  for (Eigen::Index r = 0; r < t.data.rows(); ++r) {
-    for (Eigen::Index c = 0; c < t.data.cols(); ++c) {
-      const int n = std::snprintf(buffer, sizeof buffer, "%.17g", t.data(r, c));
-      if (c) out += ',';
-      out.append(buffer, static_cast<std::size_t>(n));
-    }
-    out += '\n';
-  }
-  return out;
-}
 
 nlohmann::json metrics_json(const Metrics& m) {
   // The groups exist even when empty (no tracked output, say); the values come from the one
@@ -123,11 +91,7 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
 
 void print_run(std::ostream& out, const SimulationJob& job, const SimulationResult& result) {
   const Metrics& m = result.metrics;
-  const auto num = [](double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%.6g", v);
-    return std::string(buffer);
-  };
+  const auto num = [](double v) { return format_number(v); };
   out << (job.title.empty() ? job.config_source : job.title) << "\n"
       << "  plant        " << job.plant.info.name << " (" << job.plant.path.string() << ")\n"
       << "  controller   " << job.controller_kind << ": " << job.make_controller()->describe()
@@ -155,95 +119,6 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
     out << "  " << s.name << "           sign switches " << num(s.sign_switch_rate)
         << "/s, max |s| " << num(s.max_abs) << "\n";
   }
-}
-
-void check_output_dir(const std::filesystem::path& dir, bool force) {
-  std::error_code ec;
-  if (!std::filesystem::exists(dir, ec)) return;
-  if (!std::filesystem::is_directory(dir, ec)) {
-    throw Error("--out '" + dir.string() + "' exists and is not a folder; choose another path");
-  }
-  if (!std::filesystem::is_empty(dir, ec) && !force) {
-    throw Error("--out '" + dir.string() +
-                "' is not empty; give --force to replace it, or choose another folder");
-  }
-}
-
-std::filesystem::path make_stage(const std::filesystem::path& dir) {
-  const std::filesystem::path target = std::filesystem::absolute(dir);
-  const std::filesystem::path parent = target.parent_path();
-  std::error_code ec;
-  std::filesystem::create_directories(parent, ec);
-  if (ec) throw Error("cannot create '" + parent.string() + "': " + ec.message());
-  std::random_device random;
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    const std::filesystem::path stage =
-        parent / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                  std::to_string(random() % 1000000));
-    if (std::filesystem::create_directory(stage, ec)) return stage;
-  }
-  throw Error("cannot create a staging folder in '" + parent.string() + "': " + ec.message());
-}
-
-void commit_stage(const std::filesystem::path& stage, const std::filesystem::path& dir) {
-  std::error_code ec;
-  const std::filesystem::path target = std::filesystem::absolute(dir);
-  if (std::filesystem::exists(target, ec)) {
-    // Move the old folder aside first so that a failure leaves it intact.
-    const std::filesystem::path old = stage.string() + ".old";
-    std::filesystem::rename(target, old, ec);
-    if (ec) {
-      std::filesystem::remove_all(stage, ec);
-      throw Error("cannot replace '" + target.string() + "': " + ec.message());
-    }
-    std::filesystem::rename(stage, target, ec);
-    if (ec) {
-      std::error_code ignored;
-      std::filesystem::rename(old, target, ignored);
-      std::filesystem::remove_all(stage, ignored);
-      throw Error("cannot move the results into '" + target.string() + "': " + ec.message());
-    }
-    std::filesystem::remove_all(old, ec);
-    return;
-  }
-  std::filesystem::rename(stage, target, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove_all(stage, ignored);
-    throw Error("cannot move the results into '" + target.string() + "': " + ec.message());
-  }
-}
-
-void write_staged(const std::filesystem::path& dir,
-                  const std::function<void(const std::filesystem::path& stage)>& fill) {
-  const std::filesystem::path stage = make_stage(dir);
-  try {
-    fill(stage);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove_all(stage, ec);
-    throw;
-  }
-  commit_stage(stage, dir);
-}
-
-std::vector<std::string> write_run(const std::filesystem::path& stage, const SimulationJob& job,
-                                   const SimulationResult& result, std::string& plot_note) {
-  atomic_write(stage / "trajectory.csv", trajectory_csv(result.trajectory));
-  std::vector<std::string> figures;
-  if (result.trajectory.data.rows() > 1) {
-    const std::string title = job.title.empty() ? job.plant.info.name : job.title;
-    figures = render_plots(
-        stage, "trajectory.csv",
-        plot_layout(result.trajectory, job.plant.info, job.references.size(), title), plot_note);
-  } else {
-    plot_note = "the run stopped before a second instant was logged: no figures";
-  }
-  nlohmann::json summary = summary_json(job, result);
-  summary["figures"] = figures;
-  summary["figures_note"] = plot_note.empty() ? nlohmann::json() : nlohmann::json(plot_note);
-  atomic_write(stage / "summary.json", summary.dump(2) + "\n");
-  return figures;
 }
 
 }  // namespace smc::compose

@@ -1,24 +1,18 @@
-#include <smc/compose/report.h>
+#include <smc/compose/design_report.h>
 
+#include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <smc/core/reaching_law.h>
 #include <smc/linalg/real_schur.h>
-#include <cstdio>
+#include <cmath>
 #include <iomanip>
-#include <sstream>
+
+#include <smc/compose/json_values.h>
 
 namespace smc::compose {
 
 namespace {
-
-std::string number(double v, int precision = 6) {
-  return format_number(v, precision);
-}
-
-std::string poles_text(const Eigen::VectorXcd& poles) {
-  return format_complex_list(poles);
-}
 
 // A labelled matrix: one row per label in `rows`, one column per label in `cols`.
 void print_matrix(std::ostream& out, const std::string& title, const Eigen::MatrixXd& M,
@@ -32,7 +26,8 @@ void print_matrix(std::ostream& out, const std::string& title, const Eigen::Matr
   for (Eigen::Index i = 0; i < M.rows(); ++i) {
     out << "      " << std::setw(10) << std::left
         << (static_cast<std::size_t>(i) < rows.size() ? rows[i] : "") << std::right;
-    for (Eigen::Index j = 0; j < M.cols(); ++j) out << std::setw(kWidth) << number(M(i, j), 5);
+    for (Eigen::Index j = 0; j < M.cols(); ++j)
+      out << std::setw(kWidth) << format_number(M(i, j), 5);
     out << "\n";
   }
 }
@@ -64,34 +59,6 @@ nlohmann::json split_json(const MatchedSplit& s) {
 }
 
 }  // namespace
-
-nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < M.cols(); ++j) row.push_back(M(i, j));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-nlohmann::json poles_json(const Eigen::VectorXcd& poles) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < poles.size(); ++i) {
-    rows.push_back({poles(i).real(), poles(i).imag()});
-  }
-  return rows;
-}
-
-nlohmann::json parameter_json(const ParameterValue& value) {
-  if (const double* d = std::get_if<double>(&value)) return *d;
-  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) {
-    return std::vector<double>(v->data(), v->data() + v->size());
-  }
-  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) return matrix_json(*m);
-  if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) return poles_json(*c);
-  return std::get<std::vector<std::string>>(value);
-}
 
 nlohmann::json design_json(const DesignJob& job) {
   const Design& d = job.design;
@@ -157,11 +124,12 @@ void print_design(std::ostream& out, const DesignJob& job) {
       << m << " inputs [" << join(info.input_names) << "]\n";
 
   out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
-  out << "  sliding poles  " << poles_text(d.surface.sliding_poles) << "\n";
+  out << "  sliding poles  " << format_complex_list(d.surface.sliding_poles) << "\n";
   print_matrix(out, "G", d.surface.G, sl, info.state_names);
   print_matrix(out, "(G B)^-1 G (sign-free)", d.G_unit, sl, info.state_names);
   for (const auto& [name, value] : d.surface.diagnostics) {
-    out << "  " << std::left << std::setw(22) << name << std::right << number(value, 3) << "\n";
+    out << "  " << std::left << std::setw(22) << name << std::right << format_number(value, 3)
+        << "\n";
   }
   for (const auto& note : d.surface.notes) out << "  note: " << note << "\n";
 
@@ -173,20 +141,20 @@ void print_design(std::ostream& out, const DesignJob& job) {
   out << "\nReaching   " << d.reaching_law << ": " << d.law.formula << "\n"
       << "  law            "
       << find_component(reaching_laws(), d.reaching_law, "reaching law").info.summary << "\n"
-      << "  Phi            eigenvalues " << poles_text(linalg::eigenvalues(d.Phi)) << "\n";
+      << "  Phi            eigenvalues " << format_complex_list(linalg::eigenvalues(d.Phi)) << "\n";
   for (const auto& [name, value] : d.law.scalars) {
-    out << "  " << std::left << std::setw(15) << name << std::right << number(value) << "\n";
+    out << "  " << std::left << std::setw(15) << name << std::right << format_number(value) << "\n";
   }
-  out << "  smoothing      " << job.problem.smoothing.name << ", delta = " << number(job.delta)
-      << "\n";
+  out << "  smoothing      " << job.problem.smoothing.name
+      << ", delta = " << format_number(job.delta) << "\n";
   print_matrix(out, "L", d.L, info.input_names, info.state_names);
   for (const LawMatrix& term : d.law.matrices) {
     if (term.in_report) {
       print_matrix(out, term.title, term.value, labels(term.rows), labels(term.cols));
     }
   }
-  out << "  closed loop of u = L x   " << poles_text(d.closed_loop_poles) << "\n"
-      << "  |G(A+BL) - L3* G| (rel)  " << number(d.identity_residual, 3) << "\n";
+  out << "  closed loop of u = L x   " << format_complex_list(d.closed_loop_poles) << "\n"
+      << "  |G(A+BL) - L3* G| (rel)  " << format_number(d.identity_residual, 3) << "\n";
 
   if (d.feedforward) {
     out << "\nTracking   command-generator feedforward F_F (Eq. 27)"
@@ -196,64 +164,17 @@ void print_design(std::ostream& out, const DesignJob& job) {
   if (d.law.rho_bound) {
     const RhoBound& r = *d.law.rho_bound;
     out << "\nUncertainty  " << job.uncertainty_origin << "\n"
-        << "  |D| = " << number(r.D.norm) << ", |E| = " << number(r.E.norm)
-        << ", |F| = " << number(r.F.norm) << "\n"
-        << "  rho >= " << number(r.alpha) << " + " << number(r.beta)
+        << "  |D| = " << format_number(r.D.norm) << ", |E| = " << format_number(r.E.norm)
+        << ", |F| = " << format_number(r.F.norm) << "\n"
+        << "  rho >= " << format_number(r.alpha) << " + " << format_number(r.beta)
         << " |y|   (Eq. 22 as printed)\n"
-        << "  rho >= " << number(r.alpha_tight) << " + " << number(r.beta_tight)
+        << "  rho >= " << format_number(r.alpha_tight) << " + " << format_number(r.beta_tight)
         << " |y|   (re-derived, tighter)\n";
     if (r.matched) {
       out << "  every declared perturbation is matched (in the range of B)\n";
     }
     for (const auto& note : r.notes) out << "  WARNING: " << note << "\n";
   }
-}
-
-nlohmann::json plugins_json(const std::vector<PluginListing>& listing,
-                            const PluginSearchPath& path) {
-  nlohmann::json j;
-  nlohmann::json folders = nlohmann::json::array();
-  for (const auto& f : path.folders) folders.push_back(f.string());
-  j["search_path"] = folders;
-  j["plugins"] = nlohmann::json::array();
-  for (const auto& p : listing) {
-    nlohmann::json e = {{"path", p.path.string()}};
-    if (p.info) {
-      e["name"] = p.info->name;
-      e["version"] = p.info->version;
-      e["description"] = p.info->description;
-      e["states"] = p.states;
-      e["inputs"] = p.inputs;
-    } else {
-      e["error"] = p.error;
-    }
-    j["plugins"].push_back(e);
-  }
-  return j;
-}
-
-void print_plugins(std::ostream& out, const std::vector<PluginListing>& listing,
-                   const PluginSearchPath& path) {
-  out << "Plugin search path (first match wins):\n";
-  for (const auto& f : path.folders) out << "  " << f.string() << "\n";
-  out << "\n";
-  if (listing.empty()) {
-    out << "No plant plugins found. Put <name>.so in a folder above or set SMC_PLUGIN_PATH.\n";
-    return;
-  }
-  out << std::left << std::setw(24) << "NAME" << std::setw(10) << "VERSION" << std::setw(8)
-      << "STATES" << std::setw(8) << "INPUTS"
-      << "PATH\n";
-  for (const auto& p : listing) {
-    if (p.info) {
-      const auto dim = [](long v) { return v < 0 ? std::string("param") : std::to_string(v); };
-      out << std::setw(24) << p.info->name << std::setw(10) << p.info->version << std::setw(8)
-          << dim(p.states) << std::setw(8) << dim(p.inputs) << p.path.string() << "\n";
-    } else {
-      out << std::setw(24) << p.path.stem().string() << "BROKEN: " << p.error << "\n";
-    }
-  }
-  out << std::right;
 }
 
 }  // namespace smc::compose

@@ -1,0 +1,60 @@
+// `smc design [CONFIG] [--json] [-o FILE] [--set key=value]...`
+
+#include <smc/cli/command.h>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <smc/compose/atomic_write.h>
+#include <smc/compose/design_config.h>
+#include <smc/compose/design_report.h>
+
+namespace smc::cli::command {
+
+namespace {
+
+struct Args {
+  std::string config;
+  bool json = false;
+  std::string output;
+  std::vector<std::string> sets;
+};
+
+int run(const Args& args) {
+  const compose::DesignJob job = compose::run_design(compose::load_config(args.config, args.sets),
+                                                     PluginSearchPath::from_environment());
+  std::ostringstream text;
+  if (args.json) {
+    text << compose::design_json(job).dump(2) << "\n";
+  } else {
+    compose::print_design(text, job);
+  }
+  if (args.output.empty()) {
+    std::cout << text.str();
+  } else {
+    compose::atomic_write(args.output, text.str());
+  }
+  return kOk;
+}
+
+}  // namespace
+
+const Command& design_command() {
+  static const Command command{
+      "design", "Design the sliding surface and the reaching law (default: paper example 2)",
+      [](CLI::App& app) {
+        auto args = std::make_shared<Args>();
+        app.add_option("config", args->config,
+                       "TOML configuration file (omit for the embedded aircraft example 2)");
+        app.add_flag("--json", args->json, "Print one JSON object instead of the summary");
+        app.add_option("-o,--output", args->output,
+                       "Write to this file (atomically) instead of standard output");
+        app.add_option("--set", args->sets,
+                       "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")
+            ->allow_extra_args(false);
+        return std::function<int()>([args] { return run(*args); });
+      }};
+  return command;
+}
+
+}  // namespace smc::cli::command

@@ -1,0 +1,45 @@
+// `smc new-plant NAME [DIR]`: a plant plugin project, a renamed copy of the template.
+
+#include <smc/cli/command.h>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <smc/compose/new_plant.h>
+
+namespace smc::cli::command {
+
+namespace {
+
+struct Args {
+  std::string name;
+  std::string dir;
+};
+
+int run(const Args& args) {
+  const std::string dir = args.dir.empty() ? args.name : args.dir;
+  for (const std::string& file : compose::new_plant(args.name, dir)) {
+    std::cout << "  " << (std::filesystem::path(dir) / file).string() << "\n";
+  }
+  std::cout << "Build it against an installed smc:\n"
+            << "  cmake -S " << dir << " -B " << dir << "/build -DCMAKE_PREFIX_PATH=<prefix>\n"
+            << "  cmake --build " << dir << "/build && ctest --test-dir " << dir << "/build\n";
+  return kOk;
+}
+
+}  // namespace
+
+const Command& new_plant_command() {
+  static const Command command{
+      "new-plant", "Start a plant plugin project: a renamed copy of the template",
+      [](CLI::App& app) {
+        auto args = std::make_shared<Args>();
+        app.add_option("name", args->name, "Plant name, a lower-case identifier")->required();
+        app.add_option("dir", args->dir,
+                       "Folder to create (default ./NAME); must not exist or be empty");
+        return std::function<int()>([args] { return run(*args); });
+      }};
+  return command;
+}
+
+}  // namespace smc::cli::command

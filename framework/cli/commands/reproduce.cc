@@ -1,0 +1,70 @@
+// `smc reproduce [--out DIR] [--force] [--json]`: the paper's examples against its claims.
+
+#include <smc/cli/command.h>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <smc/compose/atomic_write.h>
+#include <smc/compose/output_dir.h>
+#include <smc/compose/run_files.h>
+#include <smc/paper/reproduce.h>
+
+namespace smc::cli::command {
+
+namespace {
+
+struct Args {
+  std::string out;
+  bool force = false;
+  bool json = false;
+};
+
+int run(const Args& args) {
+  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
+  const paper::Reproduction r = paper::reproduce(PluginSearchPath::from_environment());
+  if (!args.out.empty()) {
+    std::string note;
+    compose::write_staged(args.out, [&](const std::filesystem::path& stage) {
+      for (const paper::ReproductionCase& c : r.cases) {
+        const std::filesystem::path dir = stage / c.id;
+        std::filesystem::create_directory(dir);
+        compose::write_run(dir, c.job, c.result, note);
+      }
+      std::ostringstream text;
+      paper::print_claims(text, r);
+      compose::atomic_write(stage / "claims.txt", text.str());
+      compose::atomic_write(stage / "claims.md", paper::claims_markdown(r));
+      compose::atomic_write(stage / "claims.json", paper::reproduction_json(r).dump(2) + "\n");
+    });
+    if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
+  }
+  if (args.json) {
+    std::cout << paper::reproduction_json(r).dump(2) << "\n";
+  } else {
+    paper::print_claims(std::cout, r);
+    if (!args.out.empty()) {
+      std::cout << "Figures, trajectories and summaries of every case are in " << args.out
+                << "/<case>/; the table is in " << args.out << "/claims.md\n";
+    }
+  }
+  return kOk;
+}
+
+}  // namespace
+
+const Command& reproduce_command() {
+  static const Command command{
+      "reproduce", "Fly every example of the paper and print its claims against our measurements",
+      [](CLI::App& app) {
+        auto args = std::make_shared<Args>();
+        app.add_option("--out", args->out,
+                       "Write every case's trajectory, summary and figures into this folder");
+        app.add_flag("--force", args->force, "Replace a non-empty --out folder");
+        app.add_flag("--json", args->json, "Print claims.json instead of the table");
+        return std::function<int()>([args] { return run(*args); });
+      }};
+  return command;
+}
+
+}  // namespace smc::cli::command

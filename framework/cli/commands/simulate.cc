@@ -1,0 +1,69 @@
+// `smc simulate [CONFIG...] [--out DIR] [--force] [--json] [--set key=value]...`
+// The batch policy (check all first, one folder per run, failures do not stop the others) is
+// compose's (compose/batch.h).
+
+#include <smc/cli/command.h>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include <smc/compose/batch.h>
+#include <smc/compose/run_report.h>
+
+namespace smc::cli::command {
+
+namespace {
+
+struct Args {
+  std::vector<std::string> configs;
+  std::string out;
+  bool force = false;
+  bool json = false;
+  std::vector<std::string> sets;
+};
+
+int run(const Args& args) {
+  const std::vector<compose::BatchRun> runs =
+      compose::prepare_batch(args.configs, args.sets, PluginSearchPath::from_environment());
+  nlohmann::json summaries = nlohmann::json::array();
+  const bool stable = compose::fly_batch(
+      runs, {args.out, args.force},
+      [&](const compose::BatchRun& run, const SimulationResult& result) {
+        if (args.json) {
+          summaries.push_back(compose::summary_json(run.job, result));
+        } else {
+          compose::print_run(std::cout, run.job, result);
+        }
+      },
+      [](const std::string& note) { std::cerr << "smc: warning: " << note << "\n"; });
+  if (args.json) {
+    std::cout << (runs.size() > 1 ? summaries : summaries[0]).dump(2) << "\n";
+  } else if (!args.out.empty()) {
+    std::cout << "written to " << args.out << "\n";
+  }
+  return stable ? kOk : kUnstable;
+}
+
+}  // namespace
+
+const Command& simulate_command() {
+  static const Command command{
+      "simulate", "Fly the configured controller against the plant's truth model",
+      [](CLI::App& app) {
+        auto args = std::make_shared<Args>();
+        app.add_option("config", args->configs,
+                       "TOML configuration file(s) (omit for the embedded aircraft example 2); "
+                       "several make a batch, each run in DIR/<file stem>/");
+        app.add_option("--out", args->out,
+                       "Write trajectory.csv, summary.json and figures into this folder");
+        app.add_flag("--force", args->force, "Replace a non-empty --out folder");
+        app.add_flag("--json", args->json, "Print summary.json instead of the summary");
+        app.add_option("--set", args->sets,
+                       "Override a configuration key, e.g. --set smoothing.delta=0 (repeatable)")
+            ->allow_extra_args(false);
+        return std::function<int()>([args] { return run(*args); });
+      }};
+  return command;
+}
+
+}  // namespace smc::cli::command

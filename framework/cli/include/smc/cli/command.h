@@ -1,0 +1,34 @@
+#pragma once
+/// @file command.h
+/// The `smc` tool is a table of commands: each file of framework/cli/commands/ defines one,
+/// and CMake lists them (cmake/SmcComponents.cmake), so adding a command is adding its file.
+/// A command parses its options and calls compose; it holds no policy of its own.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace smc::cli {
+
+/// What `run` returns when the command did its work.
+inline constexpr int kOk = 0;
+/// What `run` returns when a command's verdict is negative (a plugin check failed).
+inline constexpr int kFailed = 1;
+/// Exit status of a simulation that did not complete or was not stable: a result, not an error.
+inline constexpr int kUnstable = 4;
+
+/// One subcommand of `smc`.
+struct Command {
+  std::string name;     ///< As typed: `smc <name>`.
+  std::string summary;  ///< One line for `smc --help`.
+  /// Adds the command's arguments and options to its subcommand `app`, and returns what runs
+  /// the command once the line is parsed. The runner returns the exit status and may throw
+  /// smc::Error, which `main` prints as "smc: error: ..." with status 1.
+  std::function<std::function<int()>(CLI::App& app)> attach;
+};
+
+/// Every command, in the order of their file names.
+const std::vector<Command>& commands();
+
+}  // namespace smc::cli

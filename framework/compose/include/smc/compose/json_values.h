@@ -1,0 +1,20 @@
+#pragma once
+/// @file json_values.h
+/// The JSON shapes of smc's values: matrices, complex lists and plant parameters.
+
+#include <smc/core/plant.h>
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace smc::compose {
+
+/// Matrix as an array of rows.
+nlohmann::json matrix_json(const Eigen::MatrixXd& M);
+
+/// Complex values as rows [re, im].
+nlohmann::json poles_json(const Eigen::VectorXcd& poles);
+
+/// A parameter value: number, array, array of rows, [re, im] pairs or strings.
+nlohmann::json parameter_json(const ParameterValue& value);
+
+}  // namespace smc::compose

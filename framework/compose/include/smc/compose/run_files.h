@@ -1,0 +1,24 @@
+#pragma once
+/// @file run_files.h
+/// The files of one run: trajectory.csv, summary.json and the gnuplot figures.
+
+#include <smc/core/simulation.h>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <smc/compose/simulate_config.h>
+
+namespace smc::compose {
+
+/// The trajectory as CSV: a header of column names, then one row per logged instant, every
+/// number with 17 significant digits.
+std::string trajectory_csv(const Trajectory& trajectory);
+
+/// Writes `trajectory.csv`, `summary.json` and the figures of one run into `stage`.
+/// @returns the figure file names written (empty when gnuplot is missing); `plot_note` says
+/// why figures are missing.
+std::vector<std::string> write_run(const std::filesystem::path& stage, const SimulationJob& job,
+                                   const SimulationResult& result, std::string& plot_note);
+
+}  // namespace smc::compose

@@ -1,0 +1,22 @@
+#pragma once
+/// @file run_report.h
+/// What a simulation reports: summary.json and the readable summary on the console.
+
+#include <smc/core/simulation.h>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include <smc/compose/simulate_config.h>
+
+namespace smc::compose {
+
+/// summary.json: stable, outcome, metrics, the resolved plant, the controller and the config.
+nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& result);
+
+/// Metrics alone as JSON (part of summary_json), by the paths of core/metric_paths.h.
+nlohmann::json metrics_json(const Metrics& metrics);
+
+/// A readable summary of a run: outcome, tracking, reaching, saturation and chatter.
+void print_run(std::ostream& out, const SimulationJob& job, const SimulationResult& result);
+
+}  // namespace smc::compose

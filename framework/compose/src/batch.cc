@@ -1,0 +1,58 @@
+#include <smc/compose/batch.h>
+
+#include <smc/base/error.h>
+
+#include <smc/compose/design_config.h>
+#include <smc/compose/output_dir.h>
+#include <smc/compose/run_files.h>
+
+namespace smc::compose {
+
+std::vector<BatchRun> prepare_batch(const std::vector<std::string>& files,
+                                    const std::vector<std::string>& overrides,
+                                    const PluginSearchPath& path) {
+  std::vector<std::string> sources = files;
+  if (sources.empty()) sources.push_back("");
+  std::vector<BatchRun> runs;
+  for (const std::string& file : sources) {
+    std::string name = file.empty() ? "example2" : std::filesystem::path(file).stem().string();
+    for (const BatchRun& run : runs) {
+      if (run.name == name) {
+        throw Error("two configurations are named '" + name +
+                    "': their run folders would collide; rename one");
+      }
+    }
+    runs.push_back({std::move(name), prepare_simulation(load_config(file, overrides), path)});
+  }
+  return runs;
+}
+
+bool fly_batch(const std::vector<BatchRun>& runs, const BatchOutput& output,
+               const std::function<void(const BatchRun&, const SimulationResult&)>& on_result,
+               const std::function<void(const std::string&)>& on_warning) {
+  if (!output.dir.empty()) check_output_dir(output.dir, output.force);
+  const bool several = runs.size() > 1;
+  bool all_stable = true;
+  const auto fly = [&](const std::filesystem::path& stage) {
+    for (const BatchRun& run : runs) {
+      const SimulationResult result = run_simulation(run.job);
+      all_stable = all_stable && result.stable();
+      if (!stage.empty()) {
+        const std::filesystem::path dir = several ? stage / run.name : stage;
+        std::filesystem::create_directories(dir);
+        std::string note;
+        write_run(dir, run.job, result, note);
+        if (!note.empty()) on_warning(note);
+      }
+      on_result(run, result);
+    }
+  };
+  if (output.dir.empty()) {
+    fly({});
+  } else {
+    write_staged(output.dir, fly);
+  }
+  return all_stable;
+}
+
+}  // namespace smc::compose

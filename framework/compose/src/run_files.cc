@@ -1,0 +1,54 @@
+#include <smc/compose/run_files.h>
+
+#include <smc/base/format.h>
+
+#include <smc/compose/atomic_write.h>
+#include <smc/compose/plots.h>
+#include <smc/compose/run_report.h>
+
+namespace smc::compose {
+
+std::string trajectory_csv(const Trajectory& t) {
+  std::string out;
+  for (std::size_t c = 0; c < t.columns.size(); ++c) {
+    const std::string& name = t.columns[c];
+    if (c) out += ',';
+    if (name.find_first_of(",\"") == std::string::npos) {
+      out += name;
+    } else {  // RFC 4180 quoting.
+      out += '"';
+      for (char ch : name) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+      out += '"';
+    }
+  }
+  out += "\n";
+  for (Eigen::Index r = 0; r < t.data.rows(); ++r) {
+    for (Eigen::Index c = 0; c < t.data.cols(); ++c) {
+      if (c) out += ',';
+      append_number(out, t.data(r, c), 17);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::vector<std::string> write_run(const std::filesystem::path& stage, const SimulationJob& job,
+                                   const SimulationResult& result, std::string& plot_note) {
+  atomic_write(stage / "trajectory.csv", trajectory_csv(result.trajectory));
+  std::vector<std::string> figures;
+  if (result.trajectory.data.rows() > 1) {
+    const std::string title = job.title.empty() ? job.plant.info.name : job.title;
+    figures = render_plots(
+        stage, "trajectory.csv",
+        plot_layout(result.trajectory, job.plant.info, job.references.size(), title), plot_note);
+  } else {
+    plot_note = "the run stopped before a second instant was logged: no figures";
+  }
+  nlohmann::json summary = summary_json(job, result);
+  summary["figures"] = figures;
+  summary["figures_note"] = plot_note.empty() ? nlohmann::json() : nlohmann::json(plot_note);
+  atomic_write(stage / "summary.json", summary.dump(2) + "\n");
+  return figures;
+}
+
+}  // namespace smc::compose
