@@ -11,8 +11,7 @@ add_library(smc_linalg STATIC
   src/schur.cc
   src/schur_reorder.cc
   src/small_dense.cc
-  src/svd.cc
-  src/svd_complex.cc)
+  src/svd.cc)
 add_library(smc::linalg ALIAS smc_linalg)
 smc_precompile(smc_linalg)
 target_include_directories(smc_linalg PUBLIC

@@ -3,6 +3,10 @@
 // parameters (issue 9), to the last digit. This is not a correctness check (the design and
 // reproduction tests compare with the independent reference data); it proves that moving code
 // changed no number. Machine-dependent fields (absolute paths) are left out of the comparison.
+// One recorded number was changed on purpose since: the pole-placement diagnostic
+// `eigenvector_condition` of linear_es_aircraft (3.2262523623919077 → 3.22625236239191, one
+// unit in the 15th digit), when complex singular values came to be computed through the real
+// embedding [Re −Im; Im Re] instead of a complex Jacobi SVD (a build-time measure).
 
 #include <gtest/gtest.h>
 

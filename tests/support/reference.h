@@ -14,6 +14,18 @@ Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M);
 /// the lower triangle is read).
 Eigen::VectorXd symmetric_eigenvalues(const Eigen::MatrixXd& S);
 
+/// Eigenvalues of a Hermitian matrix in increasing order (Eigen::SelfAdjointEigenSolver).
+Eigen::VectorXd hermitian_eigenvalues(const Eigen::MatrixXcd& H);
+
+/// x with A x = b by Eigen's full-pivoting LU (for Kronecker-form oracles).
+Eigen::VectorXd solve(const Eigen::MatrixXd& A, const Eigen::VectorXd& b);
+
+using MatrixXld = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+using VectorXld = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+
+/// The same in long double.
+VectorXld solve(const MatrixXld& A, const VectorXld& b);
+
 /// Singular values in decreasing order (Eigen::JacobiSVD with its column-pivoting QR
 /// preconditioner).
 Eigen::VectorXd singular_values(const Eigen::MatrixXd& M);

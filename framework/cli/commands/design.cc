@@ -12,6 +12,7 @@
 namespace smc::cli::command {
 
 namespace {
+namespace design_cmd {
 
 struct Args {
   std::string config;
@@ -37,13 +38,14 @@ int run(const Args& args) {
   return kOk;
 }
 
+}  // namespace design_cmd
 }  // namespace
 
 const Command& design_command() {
   static const Command command{
       "design", "Design the sliding surface and the reaching law (default: paper example 2)",
       [](CLI::App& app) {
-        auto args = std::make_shared<Args>();
+        auto args = std::make_shared<design_cmd::Args>();
         app.add_option("config", args->config,
                        "TOML configuration file (omit for the embedded aircraft example 2)");
         app.add_flag("--json", args->json, "Print one JSON object instead of the summary");
@@ -52,7 +54,7 @@ const Command& design_command() {
         app.add_option("--set", args->sets,
                        "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")
             ->allow_extra_args(false);
-        return std::function<int()>([args] { return run(*args); });
+        return std::function<int()>([args] { return design_cmd::run(*args); });
       }};
   return command;
 }

@@ -10,6 +10,7 @@
 namespace smc::cli::command {
 
 namespace {
+namespace new_plant_cmd {
 
 struct Args {
   std::string name;
@@ -27,17 +28,18 @@ int run(const Args& args) {
   return kOk;
 }
 
+}  // namespace new_plant_cmd
 }  // namespace
 
 const Command& new_plant_command() {
   static const Command command{
       "new-plant", "Start a plant plugin project: a renamed copy of the template",
       [](CLI::App& app) {
-        auto args = std::make_shared<Args>();
+        auto args = std::make_shared<new_plant_cmd::Args>();
         app.add_option("name", args->name, "Plant name, a lower-case identifier")->required();
         app.add_option("dir", args->dir,
                        "Folder to create (default ./NAME); must not exist or be empty");
-        return std::function<int()>([args] { return run(*args); });
+        return std::function<int()>([args] { return new_plant_cmd::run(*args); });
       }};
   return command;
 }

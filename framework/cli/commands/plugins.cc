@@ -10,6 +10,7 @@
 namespace smc::cli::command {
 
 namespace {
+namespace plugins_cmd {
 
 struct Args {
   bool json = false;
@@ -44,18 +45,20 @@ int check(const Args& args) {
   return all ? kOk : kFailed;
 }
 
+}  // namespace plugins_cmd
 }  // namespace
 
 const Command& plugins_command() {
   static const Command command{
       "plugins", "List the plant plugins on the search path", [](CLI::App& app) {
-        auto args = std::make_shared<Args>();
+        auto args = std::make_shared<plugins_cmd::Args>();
         app.add_flag("--json", args->json, "Print the listing as JSON");
         app.add_option("--check", args->check,
                        "Check these plugins (paths or names): load, metadata, linear model "
                        "against derivatives, finiteness; exit 1 if any fails");
-        return std::function<int()>(
-            [args] { return args->check.empty() ? list(*args) : check(*args); });
+        return std::function<int()>([args] {
+          return args->check.empty() ? plugins_cmd::list(*args) : plugins_cmd::check(*args);
+        });
       }};
   return command;
 }

@@ -13,6 +13,7 @@
 namespace smc::cli::command {
 
 namespace {
+namespace reproduce_cmd {
 
 struct Args {
   std::string out;
@@ -51,18 +52,19 @@ int run(const Args& args) {
   return kOk;
 }
 
+}  // namespace reproduce_cmd
 }  // namespace
 
 const Command& reproduce_command() {
   static const Command command{
       "reproduce", "Fly every example of the paper and print its claims against our measurements",
       [](CLI::App& app) {
-        auto args = std::make_shared<Args>();
+        auto args = std::make_shared<reproduce_cmd::Args>();
         app.add_option("--out", args->out,
                        "Write every case's trajectory, summary and figures into this folder");
         app.add_flag("--force", args->force, "Replace a non-empty --out folder");
         app.add_flag("--json", args->json, "Print claims.json instead of the table");
-        return std::function<int()>([args] { return run(*args); });
+        return std::function<int()>([args] { return reproduce_cmd::run(*args); });
       }};
   return command;
 }

@@ -13,6 +13,7 @@
 namespace smc::cli::command {
 
 namespace {
+namespace simulate_cmd {
 
 struct Args {
   std::vector<std::string> configs;
@@ -44,13 +45,14 @@ int run(const Args& args) {
   return stable ? kOk : kUnstable;
 }
 
+}  // namespace simulate_cmd
 }  // namespace
 
 const Command& simulate_command() {
   static const Command command{
       "simulate", "Fly the configured controller against the plant's truth model",
       [](CLI::App& app) {
-        auto args = std::make_shared<Args>();
+        auto args = std::make_shared<simulate_cmd::Args>();
         app.add_option("config", args->configs,
                        "TOML configuration file(s) (omit for the embedded aircraft example 2); "
                        "several make a batch, each run in DIR/<file stem>/");
@@ -61,7 +63,7 @@ const Command& simulate_command() {
         app.add_option("--set", args->sets,
                        "Override a configuration key, e.g. --set smoothing.delta=0 (repeatable)")
             ->allow_extra_args(false);
-        return std::function<int()>([args] { return run(*args); });
+        return std::function<int()>([args] { return simulate_cmd::run(*args); });
       }};
   return command;
 }

@@ -8,7 +8,7 @@
 #include <smc/linalg/schur.h>
 #include <smc/linalg/schur_reorder.h>
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
+
 #include <Eigen/LU>
 #include <limits>
 #include <optional>
@@ -81,9 +81,8 @@ CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   check_inputs(A, B, Q, R);
   const Eigen::LLT<Eigen::MatrixXd> rllt(R);
   if (rllt.info() != Eigen::Success) {
-    throw InvalidArgument(
-        "care: R must be positive definite; its smallest eigenvalue is " +
-        format_number(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R).eigenvalues().minCoeff()));
+    throw InvalidArgument("care: R must be positive definite; its smallest eigenvalue is " +
+                          format_number(eigenvalues(R).real().minCoeff()));
   }
 
   try {
@@ -116,7 +115,8 @@ void throw_if_on_axis(const Eigen::VectorXcd& eigenvalues, double axis_tol) {
   for (const std::complex<double>& lambda : eigenvalues) {
     if (std::abs(lambda.real()) <= axis_tol) {
       std::ostringstream msg;
-      msg << "care: the Hamiltonian has an eigenvalue on the imaginary axis (" << lambda
+      msg << "care: the Hamiltonian has an eigenvalue on the imaginary axis ("
+          << format_complex(lambda)
           << "): a mode on the axis is unobservable through Q, so no stabilizing solution "
              "exists. Make Q weight that mode (e.g. Q positive definite)";
       throw CareError(CareError::Kind::kImaginaryAxis, msg.str());

@@ -1,6 +1,7 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/linalg/lyap.h>
-#include <Eigen/Eigenvalues>
+#include <smc/linalg/schur.h>
 #include <limits>
 #include <sstream>
 
@@ -20,17 +21,23 @@ void check_square(const Eigen::MatrixXd& M, const char* name, const char* who) {
   }
 }
 
+// The complex Schur form from smc's own real Schur form (schur.h): Eigen's ComplexSchur would
+// be one more costly template to compile, and a slower iteration.
+OrderedSchur complex_schur(const Eigen::MatrixXd& M) {
+  return ordered_schur(M, [](Complex) { return false; });
+}
+
 // Bartels-Stewart: A = U S Uᴴ, B = V R Vᴴ, then S Y + Y R = Uᴴ C V column by column.
 Eigen::MatrixXd solve_sylvester(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                 const Eigen::MatrixXd& C, const char* who) {
   const Eigen::Index n = A.rows();
   const Eigen::Index p = B.rows();
   if (n == 0 || p == 0) return Eigen::MatrixXd::Zero(n, p);
-  const Eigen::ComplexSchur<Eigen::MatrixXcd> sa(A.cast<Complex>());
-  const Eigen::ComplexSchur<Eigen::MatrixXcd> sb(B.cast<Complex>());
-  const Eigen::MatrixXcd& S = sa.matrixT();
-  const Eigen::MatrixXcd& R = sb.matrixT();
-  const Eigen::MatrixXcd F = sa.matrixU().adjoint() * C.cast<Complex>() * sb.matrixU();
+  const OrderedSchur sa = complex_schur(A);
+  const OrderedSchur sb = complex_schur(B);
+  const Eigen::MatrixXcd& S = sa.S;
+  const Eigen::MatrixXcd& R = sb.S;
+  const Eigen::MatrixXcd F = sa.U.adjoint() * C.cast<Complex>() * sb.U;
   const double scale = std::max(S.cwiseAbs().maxCoeff(), R.cwiseAbs().maxCoeff());
   const double tiny = std::max(scale, 1.0) * 1e3 * std::numeric_limits<double>::epsilon();
   Eigen::MatrixXcd Y(n, p);
@@ -42,14 +49,14 @@ Eigen::MatrixXd solve_sylvester(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
     if (shifted.diagonal().cwiseAbs().minCoeff() <= tiny) {
       std::ostringstream msg;
       msg << who << ": the equation is singular (eigenvalues λ of the left and μ of the right "
-          << "matrix with λ + μ = 0, e.g. μ = " << R(k, k)
+          << "matrix with λ + μ = 0, e.g. μ = " << format_complex(R(k, k))
           << "); no unique solution exists. For lyap, A must have no eigenvalue pair summing to "
              "zero (a Hurwitz A is always fine)";
       throw DesignError(msg.str());
     }
     Y.col(k) = shifted.triangularView<Eigen::Upper>().solve(rhs);
   }
-  return (sa.matrixU() * Y * sb.matrixU().adjoint()).real();
+  return (sa.U * Y * sb.U.adjoint()).real();
 }
 
 // Lyapunov by Bartels-Stewart on one Schur form: A real, so Aᵀ = Aᴴ = U Sᴴ Uᴴ, and
@@ -58,9 +65,9 @@ Eigen::MatrixXd solve_sylvester(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
 Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C) {
   const Eigen::Index n = A.rows();
   if (n == 0) return Eigen::MatrixXd::Zero(0, 0);
-  const Eigen::ComplexSchur<Eigen::MatrixXcd> sa(A.cast<Complex>());
-  const Eigen::MatrixXcd& S = sa.matrixT();
-  const Eigen::MatrixXcd& U = sa.matrixU();
+  const OrderedSchur sa = complex_schur(A);
+  const Eigen::MatrixXcd& S = sa.S;
+  const Eigen::MatrixXcd& U = sa.U;
   const Eigen::MatrixXcd F = U.adjoint() * C.cast<Complex>() * U;
   const double scale = S.cwiseAbs().maxCoeff();
   const double tiny = std::max(scale, 1.0) * 1e3 * std::numeric_limits<double>::epsilon();
@@ -75,7 +82,7 @@ Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& 
     if (shifted.diagonal().cwiseAbs().minCoeff() <= tiny) {
       std::ostringstream msg;
       msg << "lyap: the equation is singular (eigenvalues λ of the left and μ of the right "
-          << "matrix with λ + μ = 0, e.g. μ = " << mu
+          << "matrix with λ + μ = 0, e.g. μ = " << format_complex(mu)
           << "); no unique solution exists. For lyap, A must have no eigenvalue pair summing to "
              "zero (a Hurwitz A is always fine)";
       throw DesignError(msg.str());

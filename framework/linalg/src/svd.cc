@@ -1,12 +1,51 @@
 #include <smc/linalg/svd.h>
 
-#include "svd_detail.h"
+#include <smc/base/error.h>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <string>
 
 namespace smc::linalg {
 
-using detail::check_finite;
-using detail::kJacobiUpTo;
-using detail::SquareSvd;
+namespace {
+
+// Square matrices up to this order go to one-sided Jacobi without a QR preconditioner; larger
+// ones to Eigen's divide and conquer (BDCSVD), several times faster there. Both are
+// instantiated here only, for real matrices only: BDCSVD costs about 25 s of compile time per
+// instantiation.
+constexpr Eigen::Index kJacobiUpTo = 16;
+
+template <typename Matrix>
+using SquareSvd = Eigen::JacobiSVD<Matrix, Eigen::NoQRPreconditioner>;
+
+template <typename Matrix>
+void check_finite(const Matrix& M, const char* caller) {
+  if (!M.allFinite()) {
+    throw InvalidArgument(std::string(caller) + ": the matrix has NaN or infinite entries");
+  }
+}
+
+// The square factor R (k×k) of M or Mᴴ with the same singular values.
+template <typename Matrix>
+Matrix square_factor(const Matrix& M) {
+  if (M.rows() == M.cols()) return M;
+  const Matrix tall = M.rows() > M.cols() ? M : Matrix(M.adjoint());
+  const Eigen::HouseholderQR<Matrix> qr(tall);
+  const Eigen::Index k = tall.cols();
+  return qr.matrixQR().topRows(k).template triangularView<Eigen::Upper>();
+}
+
+template <typename Matrix>
+Eigen::VectorXd values(const Matrix& M, const char* caller) {
+  check_finite(M, caller);
+  if (M.size() == 0) return Eigen::VectorXd();
+  const Matrix R = square_factor(M);
+  if (R.rows() > kJacobiUpTo) return Eigen::BDCSVD<Matrix>(R).singularValues();
+  return SquareSvd<Matrix>(R).singularValues();
+}
+
+}  // namespace
 
 Svd svd(const Eigen::MatrixXd& M) {
   check_finite(M, "svd");
@@ -42,7 +81,22 @@ Svd svd(const Eigen::MatrixXd& M) {
 }
 
 Eigen::VectorXd singular_values(const Eigen::MatrixXd& M) {
-  return detail::values(M, "singular_values");
+  return values(M, "singular_values");
+}
+
+Eigen::VectorXd singular_values(const Eigen::MatrixXcd& M) {
+  check_finite(M, "singular_values");
+  // The real embedding [Re −Im; Im Re] has the singular values of M, each twice (M = U S Vᴴ
+  // gives it the real SVD [Ur −Ui; Ui Ur] (S ⊕ S) [Vr −Vi; Vi Vr]ᵀ), so one real SVD serves
+  // both: a complex instantiation of Eigen's SVDs would add about 50 s to every build.
+  const Eigen::Index r = M.rows();
+  const Eigen::Index c = M.cols();
+  Eigen::MatrixXd embedding(2 * r, 2 * c);
+  embedding << M.real(), -M.imag(), M.imag(), M.real();
+  const Eigen::VectorXd doubled = values(embedding, "singular_values");
+  Eigen::VectorXd out(std::min(r, c));
+  for (Eigen::Index i = 0; i < out.size(); ++i) out(i) = doubled(2 * i);
+  return out;
 }
 
 }  // namespace smc::linalg

@@ -303,8 +303,8 @@ TEST(Care, EdwardsSpurgeonPlantsWithIdentityWeights) {
 Eigen::MatrixXd long_double_solution(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                      const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
                                      const Eigen::MatrixXd& X0) {
-  using MatL = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
-  using VecL = Eigen::Matrix<long double, Eigen::Dynamic, 1>;
+  using MatL = test::ref::MatrixXld;
+  using VecL = test::ref::VectorXld;
   const Eigen::Index n = A.rows();
   const MatL AL = A.cast<long double>();
   const MatL BL = B.cast<long double>();
@@ -323,7 +323,7 @@ Eigen::MatrixXd long_double_solution(const Eigen::MatrixXd& A, const Eigen::Matr
         if (i == j) kron.block(i * n, j * n, n, n) += Ac.transpose();
       }
     }
-    const VecL v = kron.fullPivLu().solve(Eigen::Map<const VecL>(rhs.data(), n * n));
+    const VecL v = test::ref::solve(kron, Eigen::Map<const VecL>(rhs.data(), n * n));
     X = Eigen::Map<const MatL>(v.data(), n, n);
     X = (0.5L * (X + X.transpose())).eval();
   }
@@ -398,7 +398,7 @@ TEST(Care, OptimalCostIsBelowThatOfAnotherStabilizingGain) {
       }
     }
     const Eigen::VectorXd vecP =
-        kron.fullPivLu().solve(Eigen::Map<const Eigen::VectorXd>(rhs.data(), n * n));
+        test::ref::solve(kron, Eigen::Map<const Eigen::VectorXd>(rhs.data(), n * n));
     const Eigen::MatrixXd P = Eigen::Map<const Eigen::MatrixXd>(vecP.data(), n, n);
     const Eigen::MatrixXd diff = 0.5 * (P + P.transpose()) - sol.X;
     EXPECT_GE(smc::test::ref::symmetric_eigenvalues(diff).minCoeff(), -1e-10 * sol.X.norm());

@@ -63,7 +63,7 @@ Eigen::MatrixXd lyap_by_kronecker(const Eigen::MatrixXd& A, const Eigen::MatrixX
   const Eigen::Index n = A.rows();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
   const Eigen::MatrixXd op = kron(I, A) + kron(A, I);
-  return unvec(op.fullPivLu().solve(-vec(Q)), n, n);
+  return unvec(test::ref::solve(op, -vec(Q)), n, n);
 }
 
 // Oracle: (I ⊗ A + Bᵀ ⊗ I) vec X = vec C.
@@ -71,7 +71,7 @@ Eigen::MatrixXd sylvester_by_kronecker(const Eigen::MatrixXd& A, const Eigen::Ma
                                        const Eigen::MatrixXd& C) {
   const Eigen::MatrixXd op = kron(Eigen::MatrixXd::Identity(B.rows(), B.rows()), A) +
                              kron(B.transpose(), Eigen::MatrixXd::Identity(A.rows(), A.rows()));
-  return unvec(op.fullPivLu().solve(vec(C)), A.rows(), B.rows());
+  return unvec(test::ref::solve(op, vec(C)), A.rows(), B.rows());
 }
 
 double lyap_res(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& X) {
@@ -129,8 +129,9 @@ TEST(Lyap, MatchesKroneckerOracleForSmallSizes) {
       const Eigen::MatrixXd oracle = lyap_by_kronecker(A, Q);
       // The oracle's own accuracy is limited by the conditioning of the Kronecker operator.
       const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-      const Eigen::JacobiSVD<Eigen::MatrixXd> svd(kron(I, A) + kron(A, I));
-      const double cond = svd.singularValues()(0) / svd.singularValues().tail(1)(0);
+      const Eigen::VectorXd sv =
+          test::ref::singular_values(Eigen::MatrixXd(kron(I, A) + kron(A, I)));
+      const double cond = sv(0) / sv.tail(1)(0);
       EXPECT_LE((X - oracle).norm(), 100.0 * cond * kEps * oracle.norm());
     }
   }
@@ -267,8 +268,8 @@ TEST(Sylvester, MatchesKroneckerOracle) {
     const Eigen::MatrixXd X = sylvester(A, B, C);
     const Eigen::MatrixXd op = kron(Eigen::MatrixXd::Identity(p, p), A) +
                                kron(B.transpose(), Eigen::MatrixXd::Identity(n, n));
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(op);
-    const double cond = svd.singularValues()(0) / svd.singularValues().tail(1)(0);
+    const Eigen::VectorXd sv = test::ref::singular_values(op);
+    const double cond = sv(0) / sv.tail(1)(0);
     const Eigen::MatrixXd oracle = sylvester_by_kronecker(A, B, C);
     EXPECT_LE((X - oracle).norm(), 100.0 * cond * kEps * oracle.norm());
   }

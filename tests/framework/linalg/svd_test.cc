@@ -5,6 +5,9 @@
 #include <smc/linalg/svd.h>
 
 #include <gtest/gtest.h>
+#include <type_traits>
+
+#include "support/reference.h"
 
 #include <Eigen/Eigenvalues>
 #include <limits>
@@ -20,7 +23,12 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 template <typename Matrix>
 Eigen::VectorXd gram_singular_values(const Matrix& M) {
   const Matrix G = M.rows() >= M.cols() ? Matrix(M.adjoint() * M) : Matrix(M * M.adjoint());
-  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Matrix>(G).eigenvalues();
+  Eigen::VectorXd ev;
+  if constexpr (std::is_same_v<typename Matrix::Scalar, double>) {
+    ev = test::ref::symmetric_eigenvalues(G);
+  } else {
+    ev = test::ref::hermitian_eigenvalues(G);
+  }
   Eigen::VectorXd sv = ev.reverse().cwiseMax(0.0).cwiseSqrt();
   return sv;
 }
