@@ -1,4 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
+# Release is -O2 (see README, "Build time"). Set in the cache before project() so that CMake's
+# -O3 default does not replace it; a user's -DCMAKE_CXX_FLAGS_RELEASE=... wins.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags used by the compiler for Release")
 project(smc VERSION 0.1.0 DESCRIPTION "Sliding-mode controller design, simulation and tuning"
         LANGUAGES CXX)
 

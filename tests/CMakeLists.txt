@@ -9,8 +9,15 @@ add_library(smc_test_reference STATIC support/reference.cc)
 target_include_directories(smc_test_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smc_test_reference PUBLIC Eigen3::Eigen PRIVATE smc_warnings)
 
-# One precompiled header for every test executable (they share their compile options).
+# The test code itself need not be fast: -O1 in Release compiles it a quarter faster than the
+# libraries' flags, and -O0 in the sanitizer (Debug) build a third faster than -O1; the
+# libraries under test keep the build type's flags, and so do the references above.
+set(SMC_TEST_OPTIONS $<$<CONFIG:Release>:-O1> $<$<CONFIG:Debug>:-O0>)
+
+# One precompiled header for every test executable (they share their compile options, which a
+# precompiled header must match).
 add_library(smc_test_pch STATIC support/pch.cc)
+target_compile_options(smc_test_pch PRIVATE ${SMC_TEST_OPTIONS})
 target_link_libraries(smc_test_pch PRIVATE Eigen3::Eigen GTest::gtest nlohmann_json::nlohmann_json
                       smc_warnings)
 if(SMC_PCH)
@@ -29,9 +36,7 @@ function(smc_add_test name)
   if(SMC_PCH)
     target_precompile_headers(${name} REUSE_FROM smc_test_pch)
   endif()
-  # The test code itself need not be fast: -O1 compiles it a quarter faster than -O3 (the
-  # libraries under test keep the build type's flags).
-  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  target_compile_options(${name} PRIVATE ${SMC_TEST_OPTIONS})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} smc_test_reference GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json smc_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -8,7 +8,7 @@
 #include <vector>
 
 int main(int argc, char** argv) {
-  CLI::App app{"smc: design, simulate and tune sliding-mode controllers"};
+  CLI::App app{"smc: design and simulate sliding-mode controllers"};
   app.set_version_flag("--version", std::string("smc ") + SMC_VERSION);
   app.require_subcommand(1);
 
@@ -19,8 +19,13 @@ int main(int argc, char** argv) {
     table.emplace_back(sub, command.attach(*sub));
     names.push_back(command.name);
   }
-  // CLI11 would say only "A subcommand is required" for a misspelt one.
-  if (argc > 1 && argv[1][0] != '-' && !smc::position_of(names, argv[1])) {
+  // CLI11 would say only "A subcommand is required" for a missing or misspelt one.
+  if (argc == 1) {
+    std::cerr << "smc: error: give a command; the commands are: " << smc::join(names)
+              << "\nRun 'smc --help' for what each does.\n";
+    return 2;
+  }
+  if (argv[1][0] != '-' && !smc::position_of(names, argv[1])) {
     std::cerr << "smc: error: " << smc::no_such_name("command", argv[1], names)
               << "\nRun 'smc --help' for what each does.\n";
     return 2;

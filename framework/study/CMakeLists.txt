@@ -8,6 +8,8 @@ smc_precompile(smc_study)
 target_include_directories(smc_study PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# NLopt is the study floor's own (the tuner): private, so that no plugin and no caller of the
+# lower floors links it.
 target_link_libraries(smc_study PUBLIC smc::core smc::designers smc::plugins
-                      PRIVATE $<BUILD_INTERFACE:smc_warnings>)
+                      PRIVATE NLopt::nlopt $<BUILD_INTERFACE:smc_warnings>)
 set_target_properties(smc_study PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -100,6 +100,9 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("no command named 'simulat' (did you mean 'simulate'?)"));
   EXPECT_THAT(r.err, HasSubstr("components, design, new-plant, plugins, reproduce, simulate"));
+  const test::CommandResult bare = test::run_smc("");
+  EXPECT_EQ(bare.exit_code, 2);
+  EXPECT_THAT(bare.err, HasSubstr("give a command; the commands are: components, design"));
   const test::CommandResult help = test::run_smc("--help");
   EXPECT_EQ(help.exit_code, 0);
   for (const char* command :
