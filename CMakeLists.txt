@@ -1,7 +1,4 @@
 cmake_minimum_required(VERSION 3.25)
-# Release is -O2 (see README, "Build time"). Set in the cache before project() so that CMake's
-# -O3 default does not replace it; a user's -DCMAKE_CXX_FLAGS_RELEASE=... wins.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags used by the compiler for Release")
 project(smc VERSION 0.1.0 DESCRIPTION "Sliding-mode controller design, simulation and tuning"
         LANGUAGES CXX)
 
@@ -41,10 +38,11 @@ find_package(nlohmann_json 3 REQUIRED)
 # Warnings as errors for our own targets only.
 add_library(smc_warnings INTERFACE)
 target_compile_options(smc_warnings INTERFACE -Wall -Wextra -Werror
-  # GCC 12 reports false -Wrestrict, -Wstringop-overflow and -Warray-bounds inside std::string (GCC bugs
-  # 105651, 105329), depending on what is inlined (precompiled headers change that).
+  # GCC 12 reports false -Wrestrict, -Wstringop-overflow/-overread and -Warray-bounds inside
+  # std::string (GCC bugs 105651, 105329), depending on what is inlined (precompiled headers and
+  # the optimization level change that).
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict
-  -Wno-stringop-overflow -Wno-array-bounds>)
+  -Wno-stringop-overflow -Wno-stringop-overread -Wno-array-bounds>)
 if(SMC_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # Sanitizer instrumentation makes GCC's flow analysis report false "may be used
   # uninitialized" on std::variant and Eigen storage; the sanitizers check that for real.
