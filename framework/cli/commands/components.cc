@@ -2,27 +2,38 @@
 
 #include <smc/cli/command.h>
 #include <iostream>
-#include <memory>
 
 #include <smc/compose/components_report.h>
 
 namespace smc::cli::command {
 
+namespace {
+namespace components_cmd {
+
+struct Args {
+  bool json = false;
+};
+
+int run(const Args& args) {
+  if (args.json) {
+    std::cout << compose::components_json().dump(2) << "\n";
+  } else {
+    compose::print_components(std::cout);
+  }
+  return kOk;
+}
+
+void options(CLI::App& app, Args& args) {
+  app.add_flag("--json", args.json, "Print the listing as JSON");
+}
+
+}  // namespace components_cmd
+}  // namespace
+
 const Command& components_command() {
-  static const Command command{
+  static const Command command = make_command<components_cmd::Args>(
       "components", "List the designers, reaching laws, smoothings, references and integrators",
-      [](CLI::App& app) {
-        auto json = std::make_shared<bool>(false);
-        app.add_flag("--json", *json, "Print the listing as JSON");
-        return std::function<int()>([json] {
-          if (*json) {
-            std::cout << compose::components_json().dump(2) << "\n";
-          } else {
-            compose::print_components(std::cout);
-          }
-          return kOk;
-        });
-      }};
+      components_cmd::options, components_cmd::run);
   return command;
 }
 

@@ -2,7 +2,6 @@
 
 #include <smc/cli/command.h>
 #include <iostream>
-#include <memory>
 #include <sstream>
 
 #include <smc/compose/atomic_write.h>
@@ -38,24 +37,24 @@ int run(const Args& args) {
   return kOk;
 }
 
+void options(CLI::App& app, Args& args) {
+  app.add_option("config", args.config,
+                 "TOML configuration file (omit for the embedded aircraft example 2)");
+  app.add_flag("--json", args.json, "Print one JSON object instead of the summary");
+  app.add_option("-o,--output", args.output,
+                 "Write to this file (atomically) instead of standard output");
+  app.add_option("--set", args.sets,
+                 "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")
+      ->allow_extra_args(false);
+}
+
 }  // namespace design_cmd
 }  // namespace
 
 const Command& design_command() {
-  static const Command command{
+  static const Command command = make_command<design_cmd::Args>(
       "design", "Design the sliding surface and the reaching law (default: paper example 2)",
-      [](CLI::App& app) {
-        auto args = std::make_shared<design_cmd::Args>();
-        app.add_option("config", args->config,
-                       "TOML configuration file (omit for the embedded aircraft example 2)");
-        app.add_flag("--json", args->json, "Print one JSON object instead of the summary");
-        app.add_option("-o,--output", args->output,
-                       "Write to this file (atomically) instead of standard output");
-        app.add_option("--set", args->sets,
-                       "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")
-            ->allow_extra_args(false);
-        return std::function<int()>([args] { return design_cmd::run(*args); });
-      }};
+      design_cmd::options, design_cmd::run);
   return command;
 }
 

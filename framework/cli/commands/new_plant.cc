@@ -3,7 +3,6 @@
 #include <smc/cli/command.h>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 
 #include <smc/compose/new_plant.h>
 
@@ -28,19 +27,18 @@ int run(const Args& args) {
   return kOk;
 }
 
+void options(CLI::App& app, Args& args) {
+  app.add_option("name", args.name, "Plant name, a lower-case identifier")->required();
+  app.add_option("dir", args.dir, "Folder to create (default ./NAME); must not exist or be empty");
+}
+
 }  // namespace new_plant_cmd
 }  // namespace
 
 const Command& new_plant_command() {
-  static const Command command{
+  static const Command command = make_command<new_plant_cmd::Args>(
       "new-plant", "Start a plant plugin project: a renamed copy of the template",
-      [](CLI::App& app) {
-        auto args = std::make_shared<new_plant_cmd::Args>();
-        app.add_option("name", args->name, "Plant name, a lower-case identifier")->required();
-        app.add_option("dir", args->dir,
-                       "Folder to create (default ./NAME); must not exist or be empty");
-        return std::function<int()>([args] { return new_plant_cmd::run(*args); });
-      }};
+      new_plant_cmd::options, new_plant_cmd::run);
   return command;
 }
 

@@ -2,7 +2,6 @@
 
 #include <smc/cli/command.h>
 #include <iostream>
-#include <memory>
 #include <nlohmann/json.hpp>
 
 #include <smc/compose/plugins_report.h>
@@ -45,21 +44,24 @@ int check(const Args& args) {
   return all ? kOk : kFailed;
 }
 
+int run(const Args& args) {
+  return args.check.empty() ? list(args) : check(args);
+}
+
+void options(CLI::App& app, Args& args) {
+  app.add_flag("--json", args.json, "Print the listing as JSON");
+  app.add_option("--check", args.check,
+                 "Check these plugins (paths or names): load, metadata, linear model against "
+                 "derivatives, finiteness; exit 1 if any fails");
+}
+
 }  // namespace plugins_cmd
 }  // namespace
 
 const Command& plugins_command() {
-  static const Command command{
-      "plugins", "List the plant plugins on the search path", [](CLI::App& app) {
-        auto args = std::make_shared<plugins_cmd::Args>();
-        app.add_flag("--json", args->json, "Print the listing as JSON");
-        app.add_option("--check", args->check,
-                       "Check these plugins (paths or names): load, metadata, linear model "
-                       "against derivatives, finiteness; exit 1 if any fails");
-        return std::function<int()>([args] {
-          return args->check.empty() ? plugins_cmd::list(*args) : plugins_cmd::check(*args);
-        });
-      }};
+  static const Command command = make_command<plugins_cmd::Args>(
+      "plugins", "List the plant plugins on the search path, or check some", plugins_cmd::options,
+      plugins_cmd::run);
   return command;
 }
 

@@ -2,7 +2,6 @@
 
 #include <smc/cli/command.h>
 #include <iostream>
-#include <memory>
 #include <sstream>
 
 #include <smc/compose/atomic_write.h>
@@ -52,20 +51,20 @@ int run(const Args& args) {
   return kOk;
 }
 
+void options(CLI::App& app, Args& args) {
+  app.add_option("--out", args.out,
+                 "Write every case's trajectory, summary and figures into this folder");
+  app.add_flag("--force", args.force, "Replace a non-empty --out folder");
+  app.add_flag("--json", args.json, "Print claims.json instead of the table");
+}
+
 }  // namespace reproduce_cmd
 }  // namespace
 
 const Command& reproduce_command() {
-  static const Command command{
+  static const Command command = make_command<reproduce_cmd::Args>(
       "reproduce", "Fly every example of the paper and print its claims against our measurements",
-      [](CLI::App& app) {
-        auto args = std::make_shared<reproduce_cmd::Args>();
-        app.add_option("--out", args->out,
-                       "Write every case's trajectory, summary and figures into this folder");
-        app.add_flag("--force", args->force, "Replace a non-empty --out folder");
-        app.add_flag("--json", args->json, "Print claims.json instead of the table");
-        return std::function<int()>([args] { return reproduce_cmd::run(*args); });
-      }};
+      reproduce_cmd::options, reproduce_cmd::run);
   return command;
 }
 

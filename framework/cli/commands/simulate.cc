@@ -4,7 +4,6 @@
 
 #include <smc/cli/command.h>
 #include <iostream>
-#include <memory>
 #include <nlohmann/json.hpp>
 
 #include <smc/compose/batch.h>
@@ -45,26 +44,26 @@ int run(const Args& args) {
   return stable ? kOk : kUnstable;
 }
 
+void options(CLI::App& app, Args& args) {
+  app.add_option("config", args.configs,
+                 "TOML configuration file(s) (omit for the embedded aircraft example 2); "
+                 "several make a batch, each run in DIR/<file stem>/");
+  app.add_option("--out", args.out,
+                 "Write trajectory.csv, summary.json and figures into this folder");
+  app.add_flag("--force", args.force, "Replace a non-empty --out folder");
+  app.add_flag("--json", args.json, "Print summary.json instead of the summary");
+  app.add_option("--set", args.sets,
+                 "Override a configuration key, e.g. --set smoothing.delta=0 (repeatable)")
+      ->allow_extra_args(false);
+}
+
 }  // namespace simulate_cmd
 }  // namespace
 
 const Command& simulate_command() {
-  static const Command command{
+  static const Command command = make_command<simulate_cmd::Args>(
       "simulate", "Fly the configured controller against the plant's truth model",
-      [](CLI::App& app) {
-        auto args = std::make_shared<simulate_cmd::Args>();
-        app.add_option("config", args->configs,
-                       "TOML configuration file(s) (omit for the embedded aircraft example 2); "
-                       "several make a batch, each run in DIR/<file stem>/");
-        app.add_option("--out", args->out,
-                       "Write trajectory.csv, summary.json and figures into this folder");
-        app.add_flag("--force", args->force, "Replace a non-empty --out folder");
-        app.add_flag("--json", args->json, "Print summary.json instead of the summary");
-        app.add_option("--set", args->sets,
-                       "Override a configuration key, e.g. --set smoothing.delta=0 (repeatable)")
-            ->allow_extra_args(false);
-        return std::function<int()>([args] { return simulate_cmd::run(*args); });
-      }};
+      simulate_cmd::options, simulate_cmd::run);
   return command;
 }
 

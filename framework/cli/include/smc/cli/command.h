@@ -6,7 +6,9 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace smc::cli {
@@ -27,6 +29,18 @@ struct Command {
   /// smc::Error, which `main` prints as "smc: error: ..." with status 1.
   std::function<std::function<int()>(CLI::App& app)> attach;
 };
+
+/// The usual command: its arguments are one `Args` value, which `options` binds to the
+/// subcommand's options and `run` reads once the line is parsed.
+template <typename Args>
+Command make_command(std::string name, std::string summary, void (*options)(CLI::App&, Args&),
+                     int (*run)(const Args&)) {
+  return {std::move(name), std::move(summary), [options, run](CLI::App& app) {
+            auto args = std::make_shared<Args>();
+            options(app, *args);
+            return std::function<int()>([args, run] { return run(*args); });
+          }};
+}
 
 /// Every command, in the order of their file names.
 const std::vector<Command>& commands();
