@@ -10,17 +10,12 @@
 #include <sstream>
 
 #include <smc/compose/component_config.h>
+#include <smc/compose/json_values.h>
 #include <smc/compose/run_options.h>
 
 namespace smc::compose {
 
 namespace {
-
-nlohmann::json to_json(const toml::table& table) {
-  std::ostringstream out;
-  out << toml::json_formatter{table};
-  return nlohmann::json::parse(out.str());
-}
 
 ParameterSet plant_parameters(const Section& params) {
   ParameterSet set;
@@ -247,7 +242,7 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
 
   DesignJob job;
   job.config_source = config.source();
-  job.config = to_json(config.root());
+  job.config = table_json(config.root());
 
   const Section plant = top.table("plant");
   if (!plant.present()) {

@@ -1,5 +1,7 @@
 #include <smc/compose/json_values.h>
 
+#include <sstream>
+
 namespace smc::compose {
 
 nlohmann::json matrix_json(const Eigen::MatrixXd& M) {
@@ -28,6 +30,12 @@ nlohmann::json parameter_json(const ParameterValue& value) {
   if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) return matrix_json(*m);
   if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) return poles_json(*c);
   return std::get<std::vector<std::string>>(value);
+}
+
+nlohmann::json table_json(const toml::table& table) {
+  std::ostringstream out;
+  out << toml::json_formatter{table};
+  return nlohmann::json::parse(out.str());
 }
 
 }  // namespace smc::compose

@@ -13,17 +13,12 @@
 #include <sstream>
 
 #include <smc/compose/component_config.h>
+#include <smc/compose/json_values.h>
 #include <smc/compose/run_options.h>
 
 namespace smc::compose {
 
 namespace {
-
-nlohmann::json to_json(const toml::table& table) {
-  std::ostringstream out;
-  out << toml::json_formatter{table};
-  return nlohmann::json::parse(out.str());
-}
 
 Eigen::MatrixXd sized(const Section& s, const std::string& key, Eigen::Index rows,
                       Eigen::Index cols) {
@@ -43,7 +38,7 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
   top.allow_only(design_sections());
   SimulationJob job;
   job.config_source = config.source();
-  job.config = to_json(config.root());
+  job.config = table_json(config.root());
   if (top.has("title")) job.title = top.string("title");
 
   const Section controller = top.table("controller");
@@ -98,7 +93,7 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
     const study::Choice choice = read_reference(reference);
     signal = find_component(references(), choice.name, "reference kind").build(choice.parameters);
     job.references.push_back({state, signal});
-    job.reference = to_json(*config.root()["reference"].as_table());
+    job.reference = table_json(*config.root()["reference"].as_table());
   }
   const Eigen::Index p = static_cast<Eigen::Index>(job.references.size());
 

@@ -1,8 +1,10 @@
 #pragma once
 /// @file json_values.h
-/// The JSON shapes of smc's values: matrices, complex lists and plant parameters.
+/// The JSON shapes of smc's values: matrices, complex lists, plant parameters and
+/// configuration tables.
 
 #include <smc/core/plant.h>
+#include <toml++/toml.h>
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
@@ -16,5 +18,8 @@ nlohmann::json poles_json(const Eigen::VectorXcd& poles);
 
 /// A parameter value: number, array, array of rows, [re, im] pairs or strings.
 nlohmann::json parameter_json(const ParameterValue& value);
+
+/// A TOML table as JSON (the `config` and `reference` of summary.json and of design --json).
+nlohmann::json table_json(const toml::table& table);
 
 }  // namespace smc::compose
