@@ -10,25 +10,11 @@ namespace {
 
 constexpr const char* kName = "constant_rate";
 
-class ConstantRate final : public detail::DiagonalLaw {
- public:
-  explicit ConstantRate(const Eigen::VectorXd& k)
-      : DiagonalLaw(Eigen::VectorXd::Zero(k.size())), k_(k) {}
-  std::string name() const override { return kName; }
-  void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
-           Eigen::Ref<Eigen::VectorXd> psi) const override {
-    for (Eigen::Index i = 0; i < s.size(); ++i) psi(i) = -k_(i) * smoothing.sign(s(i));
-  }
-
- private:
-  Eigen::VectorXd k_;
-};
-
 }  // namespace
 
 std::unique_ptr<ReachingLaw> make_constant_rate_reaching(const Eigen::VectorXd& k) {
   check_positive(k, kName, "k");
-  return std::make_unique<ConstantRate>(k);
+  return std::make_unique<detail::SwitchingRateLaw>(kName, k, Eigen::VectorXd::Zero(k.size()));
 }
 
 namespace reaching_law {

@@ -2,7 +2,10 @@
 // Base for the reaching laws whose linear part Φ is diagonal (often zero).
 
 #include <smc/core/reaching_law.h>
+#include <smc/core/smoothing.h>
 #include <Eigen/Core>
+#include <string>
+#include <utility>
 
 namespace smc::detail {
 
@@ -14,6 +17,23 @@ class DiagonalLaw : public ReachingLaw {
 
  private:
   Eigen::MatrixXd phi_;
+};
+
+// ψ = −k sgn s with a diagonal Φ: the constant-rate law (Φ = 0) and the exponential law
+// (Φ = −q) differ only in Φ and their name.
+class SwitchingRateLaw final : public DiagonalLaw {
+ public:
+  SwitchingRateLaw(std::string name, const Eigen::VectorXd& k, const Eigen::VectorXd& phi)
+      : DiagonalLaw(phi), name_(std::move(name)), k_(k) {}
+  std::string name() const override { return name_; }
+  void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+           Eigen::Ref<Eigen::VectorXd> psi) const override {
+    for (Eigen::Index i = 0; i < s.size(); ++i) psi(i) = -k_(i) * smoothing.sign(s(i));
+  }
+
+ private:
+  std::string name_;
+  Eigen::VectorXd k_;
 };
 
 }  // namespace smc::detail

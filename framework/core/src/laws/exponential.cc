@@ -10,19 +10,6 @@ namespace {
 
 constexpr const char* kName = "exponential";
 
-class Exponential final : public detail::DiagonalLaw {
- public:
-  Exponential(const Eigen::VectorXd& k, const Eigen::VectorXd& q) : DiagonalLaw(-q), k_(k) {}
-  std::string name() const override { return kName; }
-  void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
-           Eigen::Ref<Eigen::VectorXd> psi) const override {
-    for (Eigen::Index i = 0; i < s.size(); ++i) psi(i) = -k_(i) * smoothing.sign(s(i));
-  }
-
- private:
-  Eigen::VectorXd k_;
-};
-
 }  // namespace
 
 std::unique_ptr<ReachingLaw> make_exponential_reaching(const Eigen::VectorXd& k,
@@ -30,7 +17,7 @@ std::unique_ptr<ReachingLaw> make_exponential_reaching(const Eigen::VectorXd& k,
   check_positive(k, kName, "k", true);
   check_positive(q, kName, "q");
   if (k.size() != q.size()) throw ParameterError(kName, "q", "must have as many entries as k");
-  return std::make_unique<Exponential>(k, q);
+  return std::make_unique<detail::SwitchingRateLaw>(kName, k, -q);
 }
 
 namespace reaching_law {
