@@ -148,7 +148,7 @@ TEST(CompositionErrors, NameTheProblemAndTheFix) {
   EXPECT_THAT(config_error({"simulation.dt=0"}), HasSubstr("simulation.dt: must be > 0"));
   EXPECT_THAT(config_error({"simulation.dt=-0.001"}), HasSubstr("simulation.dt: must be > 0"));
   EXPECT_THAT(config_error({"simulation.control_period=0.0001"}),
-              HasSubstr("simulation.control_period: = 0.0001 is smaller than dt = 0.001"));
+              HasSubstr("simulation.control_period: 0.0001 is smaller than dt = 0.001"));
   EXPECT_THAT(config_error({"reference.output=\"hh\""}),
               HasSubstr("no state named 'hh' (did you mean 'h'?)"));
   EXPECT_THAT(config_error({"simulation.initial_state.alfa=0.1"}),

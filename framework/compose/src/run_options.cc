@@ -75,6 +75,7 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
     std::string message = e.what();
     const std::string prefix = "simulation." + key + " ";
     if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
+    if (message.rfind("= ", 0) == 0) message = message.substr(2);  // "key: 5 is ...".
     throw s.has(key) ? s.error(key, message) : s.error(e.what());
   }
 }

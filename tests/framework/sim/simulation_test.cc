@@ -281,6 +281,10 @@ TEST(Simulation, BadOptionsAreRefusedNamingTheOption) {
   o.t_final = 1.0005;
   EXPECT_THAT(refused(o), HasSubstr("make t_final a multiple of dt"));
   o = {};
+  o.t_final = 1e308;  // One step of 1e308 s: the error integrals would overflow.
+  o.dt = 1e308;
+  EXPECT_THAT(refused(o), HasSubstr("simulation.t_final = 1e+308 is above 1e+100"));
+  o = {};
   o.x0 = Eigen::Vector2d::Zero();
   EXPECT_THAT(refused(o), HasSubstr("2 entries for a plant of 1 states"));
   o = {};

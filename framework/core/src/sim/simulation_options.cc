@@ -36,6 +36,12 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
   };
   positive(o.dt, "simulation.dt", "e.g. dt = 0.001");
   positive(o.t_final, "simulation.t_final", "e.g. t_final = 15");
+  if (o.t_final > kTimeLimit) {
+    throw InvalidArgument("simulation.t_final = " + format_number(o.t_final) + " is above " +
+                          format_number(kTimeLimit) +
+                          ", where the integral metrics (IAE, ISE, effort) would overflow; give "
+                          "a shorter run, e.g. t_final = 15");
+  }
   if (!(o.max_steps >= 1.0) || !std::isfinite(o.max_steps)) {
     throw InvalidArgument("simulation.max_steps must be >= 1 and finite, got " +
                           format_number(o.max_steps));

@@ -54,6 +54,10 @@ struct SimulationOptions {
 /// beyond it, squares and sums of the metrics could overflow, so the run ends as diverged.
 inline constexpr double kSignalLimit = 1e100;
 
+/// Longest run (t_final, in the plant's time unit) the simulator accepts: integrals of squared
+/// signals up to kSignalLimit over it stay finite.
+inline constexpr double kTimeLimit = 1e100;
+
 /// Bytes a run allocates for its trajectory log and metric record (the figures that
 /// max_memory_mb bounds), for `sliding` sliding variables and `commands` tracked outputs.
 double simulation_memory_bytes(const SimulationOptions& options, Eigen::Index num_states,
