@@ -188,7 +188,7 @@ const Agreement& agreement() {
       const auto controller = make_controller(e);
       const smc::SimulationResult result =
           smc::simulate(*e.plant, *controller, references(), options());
-      if (!result.stable()) return {"the framework run did not complete: " + result.message};
+      if (!result.completed()) return {"the framework run did not complete: " + result.message};
       Log log(kSteps + 1, kLogColumns);
       HandWrittenLoop(e).run(log);
       const auto& data = result.trajectory.data;

@@ -36,7 +36,7 @@ void BM_StudyEvaluation(benchmark::State& state) {
     rho = rho == 10.0 ? 9.5 : 10.0;  // A changed rho every evaluation.
     const smc::study::Evaluation e =
         smc::study::evaluate(prepared, {{"reaching.rho", rho}}, *plant);
-    if (!e.result.stable()) state.SkipWithError(e.result.message.c_str());
+    if (!e.result.completed()) state.SkipWithError(e.result.message.c_str());
     benchmark::DoNotOptimize(e.result.metrics.duration);
   }
 }

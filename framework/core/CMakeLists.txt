@@ -29,7 +29,10 @@ add_library(smc_core STATIC
   src/sim/metric_paths.cc
   src/sim/metrics.cc
   src/sim/simulation.cc
-  src/sim/simulation_options.cc)
+  src/sim/simulation_options.cc
+  # The verdict on a run: settled, and the user's requirements.
+  src/verdict/requirements.cc
+  src/verdict/settling.cc)
 add_library(smc::core ALIAS smc_core)
 smc_precompile(smc_core)
 # The component families: one file per member, each listed by a generated registry.

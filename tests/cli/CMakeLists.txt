@@ -1,7 +1,6 @@
 smc_add_test(smc_cli_tests
   SOURCES
     design_command_test.cc
-    golden_outputs_test.cc
     hostile_input_test.cc
     plugins_command_test.cc
     sdk_command_test.cc

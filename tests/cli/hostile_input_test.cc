@@ -86,8 +86,9 @@ TEST(HostileInput, TitleIsDataNotGnuplotCode) {
     const auto r2 = run_in(tmp.path(), "simulate " + sh(kExample2) +
                                            " --set simulation.t_final=1 --out o4 --set " +
                                            sh("title=" + nlohmann::json(title).dump()));
-    EXPECT_EQ(r.exit_code, 0) << r.err;
-    ASSERT_EQ(r2.exit_code, 0) << r2.err;
+    // A 1 s run of the 15 s climb completes without settling: exit status 5.
+    EXPECT_EQ(r.exit_code, 5) << r.err;
+    ASSERT_EQ(r2.exit_code, 5) << r2.err;
     EXPECT_EQ(pwned_files(tmp.path()), std::vector<std::string>{}) << title;
     for (const char* png : {"tracking.png", "states.png", "sliding.png", "commanded_inputs.png",
                             "actual_inputs.png"}) {
@@ -144,7 +145,7 @@ TEST(HostileInput, AFailedFigureKeepsTheRun) {
   const auto r = run_smc(
       "simulate " + sh(kExample2) + " --set simulation.t_final=1 --out " + sh(tmp.path() / "run"),
       "PATH=" + sh(tmp.path() / "bin") + ":/usr/bin:/bin");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 5) << r.err;  // Completed, not settled after 1 s.
   EXPECT_THAT(r.err, HasSubstr("tracking.png was not drawn: line 3: all points"));
   EXPECT_THAT(r.err, HasSubstr("states.png was not drawn"));
   EXPECT_TRUE(fs::exists(tmp.path() / "run" / "trajectory.csv"));
@@ -161,7 +162,7 @@ TEST(HostileInput, TinyReferenceStillDrawsEveryFigure) {
                                         "value = 1e-300\n");
   const auto r = run_smc("simulate " + sh(config) + " --set simulation.t_final=1 --out " +
                          sh(tmp.path() / "run"));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 5) << r.err;  // Completed, not settled after 1 s.
   EXPECT_THAT(r.err, Not(HasSubstr("not drawn"))) << r.err;
   EXPECT_TRUE(fs::exists(tmp.path() / "run" / "tracking.png")) << r.err;
 }
@@ -266,7 +267,7 @@ TEST(HostileInput, OverflowingRunsEndAsDiverged) {
 TEST(HostileInput, TinySmoothingWidthGivesFiniteMetrics) {
   const auto r = run_smc("simulate " + sh(kExample2) +
                          " --set simulation.t_final=2 --json --set smoothing.delta=1e-308");
-  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 4) << r.err;
+  ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 4 || r.exit_code == 5) << r.err;
   auto j = nlohmann::json::parse(r.out);
   j["metrics"].erase("reaching_time");
   EXPECT_THAT(j["metrics"].dump(), Not(HasSubstr("null")));

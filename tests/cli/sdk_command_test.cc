@@ -86,7 +86,7 @@ TEST(Simulate, APluginThatThrowsEndsTheRunWithItsMessageAndTheTime) {
   const nlohmann::json flown =
       nlohmann::json::parse(test::read_file(batch / "example1" / "summary.json"));
   EXPECT_EQ(failed["outcome"], "plant_error");
-  EXPECT_TRUE(flown["stable"].get<bool>());
+  EXPECT_TRUE(flown["settled"].get<bool>());
   EXPECT_EQ(flown["t_end"].get<double>(), 10.0);
 }
 

@@ -44,7 +44,7 @@ TEST(Simulate, WritesTrajectorySummaryAndFigures) {
   const auto out = tmp.path() / "ex2";
   const auto r = run_smc("simulate " + sh(kExamples + "/example2.toml") + " --out " + sh(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("completed, stable"));
+  EXPECT_THAT(r.out, HasSubstr("completed, settled"));
   // trajectory.csv: t, states, commanded inputs, s1..sm, ref_<output>, then actual inputs.
   std::ifstream csv(out / "trajectory.csv");
   std::string header;
@@ -63,7 +63,10 @@ TEST(Simulate, WritesTrajectorySummaryAndFigures) {
   EXPECT_EQ(last.substr(0, 3), "15,");
   // summary.json
   const nlohmann::json s = nlohmann::json::parse(test::read_file(out / "summary.json"));
-  EXPECT_TRUE(s["stable"].get<bool>());
+  EXPECT_TRUE(s["settled"].get<bool>());
+  EXPECT_TRUE(s["verdict"]["passed"].get<bool>());
+  EXPECT_EQ(s["units"]["states"]["h"], "ft");
+  EXPECT_EQ(s["trajectory_columns"][0]["unit"], "s");
   EXPECT_LT(s["max_abs_error"]["h"].get<double>(), 50.0);
   EXPECT_TRUE(s.contains("reaching_time"));
   EXPECT_TRUE(s["chatter"]["inputs"].contains("dE_cmd"));
@@ -130,9 +133,10 @@ TEST(Simulate, AnUnstableRunIsAResultWithItsOwnExitCode) {
   const auto out = tmp.path() / "run";
   const auto r = run_smc("simulate --out " + sh(out) + " --set simulation.divergence_limit=150");
   EXPECT_EQ(r.exit_code, 4) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("UNSTABLE: state 'h' left +-150 at t = "));
+  EXPECT_THAT(r.out, HasSubstr("DID NOT COMPLETE (diverged): state 'h' left +-150 at t = "));
   const nlohmann::json s = nlohmann::json::parse(test::read_file(out / "summary.json"));
-  EXPECT_FALSE(s["stable"].get<bool>());
+  EXPECT_FALSE(s["settled"].get<bool>());
+  EXPECT_FALSE(s["verdict"]["completed"].get<bool>());
   EXPECT_EQ(s["outcome"], "diverged");
   EXPECT_GT(s["t_end"].get<double>(), 2.0);
   EXPECT_LT(s["t_end"].get<double>(), 4.0);

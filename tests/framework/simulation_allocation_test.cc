@@ -444,7 +444,7 @@ void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_ev
       while (!sim.done()) sim.step();
       return sim.finish();
     }();
-    EXPECT_TRUE(result.stable()) << result.message;
+    EXPECT_TRUE(result.completed()) << result.message;
   }
 }
 

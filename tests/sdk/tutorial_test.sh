@@ -21,7 +21,7 @@ echo "--- running the README tutorial:"; cat tutorial.sh
 bash -euo pipefail tutorial.sh
 
 # What the tutorial promised.
-grep -q '"stable": true' my_plant/run/summary.json
+grep -q '"settled": true' my_plant/run/summary.json
 SMC_PLUGIN_PATH=$PWD/my_plant/build "$PWD/smc-prefix/bin/smc" plugins | grep -q '^my_plant '
 
 # The template itself, out of tree, against the same prefix.
@@ -31,5 +31,5 @@ cmake --build template/build > /dev/null
 ctest --test-dir template/build --output-on-failure
 SMC_PLUGIN_PATH=$PWD/template/build "$PWD/smc-prefix/bin/smc" simulate template/example.toml \
   --out template/run > /dev/null
-grep -q '"stable": true' template/run/summary.json
+grep -q '"settled": true' template/run/summary.json
 echo "tutorial and template: OK"

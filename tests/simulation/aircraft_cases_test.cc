@@ -41,7 +41,7 @@ TEST(AircraftExample2, PrintedGainsReproduceTheReferenceSimulation) {
   o.dt = 1e-3;
   const SimulationResult r =
       simulate(*plant.plant, *controller, {{4, make_ramp_hold_reference(50.0, 4.0)}}, o);
-  ASSERT_TRUE(r.stable()) << r.message;
+  ASSERT_TRUE(r.completed()) << r.message;
   const double altitude = reference["max_abs_altitude_error_ft"];
   const double speed = reference["max_abs_speed_deviation_ft_s"];
   EXPECT_NEAR(r.metrics.tracking.at(0).max_abs, altitude, 0.01 * altitude);
@@ -56,7 +56,7 @@ TEST(AircraftExample2, DesignedUnitVectorLawIsThePapersFormula) {
   // u = L x + F_F h_c + rho N x / (|M x| + delta) with the design's own L, M, N, F_F.
   const compose::SimulationJob job = test::example_job(example("example2"));
   const SimulationResult r = compose::run_simulation(job);
-  ASSERT_TRUE(r.stable());
+  ASSERT_TRUE(r.completed());
   const Design& d = job.design->design;
   const auto& data = r.trajectory.data;
   double worst = 0.0;
@@ -81,7 +81,7 @@ TEST(AircraftExample1, ReachesTheSlidingModeInFiniteTimeOnlyWithTheNonlinearTerm
     std::vector<std::string> all = overrides;
     all.push_back("metrics.reaching_tolerance=" + std::to_string(fraction));
     const SimulationResult r = test::fly(example("example1"), all);
-    EXPECT_TRUE(r.stable());
+    EXPECT_TRUE(r.completed());
     return r.metrics.reaching_time.value_or(INFINITY);
   };
   const double nl_coarse = reaching({"smoothing.delta=0"}, 1e-2);
@@ -97,11 +97,11 @@ TEST(AircraftExample1, ReachesTheSlidingModeInFiniteTimeOnlyWithTheNonlinearTerm
 
 TEST(AircraftExample1, SmoothingLowersEveryChatterMetric) {
   const SimulationResult sharp = test::fly(example("example1"), {"smoothing.delta=0"});
-  ASSERT_TRUE(sharp.stable());
+  ASSERT_TRUE(sharp.completed());
   for (const std::string kind : {"unit_vector_delta", "saturation", "tanh"}) {
     const SimulationResult smooth =
         test::fly(example("example1"), {"smoothing.kind=" + kind, "smoothing.delta=0.5"});
-    ASSERT_TRUE(smooth.stable()) << kind;
+    ASSERT_TRUE(smooth.completed()) << kind;
     for (std::size_t j = 0; j < sharp.metrics.inputs.size(); ++j) {
       const auto& a = sharp.metrics.inputs[j];
       const auto& b = smooth.metrics.inputs[j];
@@ -120,7 +120,7 @@ TEST(AircraftExample1, SmoothingLowersEveryChatterMetric) {
 
 // Settled: the error left over the final 20% of the run is within 5% of the 200 ft climb.
 bool settles(const SimulationResult& r) {
-  return r.stable() && r.metrics.tracking.at(0).max_abs_final <= 10.0;
+  return r.completed() && r.metrics.tracking.at(0).max_abs_final <= 10.0;
 }
 
 TEST(AircraftExample3, LossOfControlEffectivenessVerdicts) {

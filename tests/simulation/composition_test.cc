@@ -112,7 +112,7 @@ TEST(ReachingLaws, EveryLawsLinearPartSatisfiesTheReachingIdentity) {
               1e-13)
         << law;
     const SimulationResult r = compose::run_simulation(job);
-    EXPECT_TRUE(r.stable()) << law << ": " << r.message;
+    EXPECT_TRUE(r.completed()) << law << ": " << r.message;
   }
 }
 
@@ -124,8 +124,8 @@ TEST(ReachingLaws, NonlinearTermOnTheErrorVanishesAtTheCommandedSteadyState) {
   const SimulationResult on_state = test::fly(ex2, {"reaching.rho=1", "simulation.t_final=25"});
   const SimulationResult on_error =
       test::fly(ex2, {"reaching.rho=1", "reaching.nonlinear_on=error", "simulation.t_final=25"});
-  ASSERT_TRUE(on_state.stable());
-  ASSERT_TRUE(on_error.stable());
+  ASSERT_TRUE(on_state.completed());
+  ASSERT_TRUE(on_error.completed());
   EXPECT_GT(on_state.metrics.tracking[0].max_abs_final, 0.1);
   EXPECT_LT(on_error.metrics.tracking[0].max_abs_final, 1e-6);
 }

@@ -18,6 +18,8 @@ Metrics sample() {
   m.duration = 5.0;
   m.tracking[0].max_abs = 0.25;
   m.states[1].iae = 1.5;
+  m.tracking[0].final = -0.125;
+  m.states[1].max_rate_final = 0.5;
   m.inputs[0].total_variation_rate = 7.0;
   m.sliding[0].sign_switch_rate = 3.0;
   m.reaching_time = 0.75;
@@ -33,6 +35,8 @@ TEST(MetricPaths, EachPathNamesItsMetric) {
   EXPECT_EQ(metric_value(m, "chatter.inputs.u.total_variation_rate"), 7.0);
   EXPECT_EQ(metric_value(m, "metrics.chatter.sliding.s1.sign_switch_rate"), 3.0);
   EXPECT_EQ(metric_value(m, "reaching_time"), 0.75);
+  EXPECT_EQ(metric_value(m, "tracking.x1.final"), -0.125);
+  EXPECT_EQ(metric_value(m, "state_deviation.x2.max_rate_final"), 0.5);
   Metrics never = m;
   never.reaching_time.reset();
   EXPECT_FALSE(metric_value(never, "reaching_time").has_value());
@@ -41,7 +45,9 @@ TEST(MetricPaths, EachPathNamesItsMetric) {
 TEST(MetricPaths, TheLayoutListsThePathsOfARun) {
   const std::vector<std::string> paths = metric_paths(sample());
   EXPECT_EQ(paths, metric_paths(metric_layout({"x1", "x2"}, {"u"}, 1, {"x1"})));
-  EXPECT_EQ(paths.size(), 1u + 1u + 4u + 8u + 2u + 1u + 2u + 1u + 2u + 2u);
+  // duration, max_abs_error, 7 per tracked output, 7 per state, final_window_start, reaching
+  // time and ε, saturation, 2 of effort, the cutoff, 2 of chatter per input and per s_i.
+  EXPECT_EQ(paths.size(), 1u + 1u + 7u + 2u * 7u + 1u + 2u + 1u + 2u + 1u + 2u + 2u);
   for (const std::string& p : paths) EXPECT_NO_THROW((void)metric_value(sample(), p)) << p;
 }
 

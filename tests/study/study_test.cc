@@ -32,6 +32,7 @@ study::Problem example2() {
   p.law.parameters.set("rho", 10.0);
   p.smoothing = {"unit_vector_delta", {}};
   p.smoothing.parameters.set("delta", 0.5);
+  p.nonlinear_on = NonlinearOn::kState;  // The paper's Eq. 21.
   p.tracked_outputs = {"h"};
   p.reference = study::Choice{"ramp_hold", {}};
   p.reference->parameters.set("rate", 50.0);
@@ -61,7 +62,7 @@ TEST(Study, AProblemInCodeFliesLikeTheSameProblemFromToml) {
   const compose::SimulationJob job = compose::prepare_simulation(config, plugins());
   const SimulationResult from_toml = compose::run_simulation(job);
   const study::Evaluation e = study::evaluate(prepared(), {}, study::Log::kTrajectory);
-  ASSERT_TRUE(e.result.stable()) << e.result.message;
+  ASSERT_TRUE(e.result.completed()) << e.result.message;
   EXPECT_EQ(e.design.L, job.design->design.L);
   EXPECT_EQ(values(e.result.metrics), values(from_toml.metrics));
   EXPECT_EQ(e.result.trajectory.data, from_toml.trajectory.data);

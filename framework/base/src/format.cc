@@ -1,4 +1,5 @@
 #include <smc/base/format.h>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -8,6 +9,12 @@ void append_number(std::string& out, double value, int precision) {
   char buf[64];
   const int n = std::snprintf(buf, sizeof buf, "%.*g", precision, value == 0.0 ? 0.0 : value);
   out.append(buf, static_cast<std::size_t>(n));
+}
+
+void append_round_trip(std::string& out, double value) {
+  char buf[64];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, value == 0.0 ? 0.0 : value);
+  out.append(buf, r.ptr);
 }
 
 std::string format_number(double value, int precision) {

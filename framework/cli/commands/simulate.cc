@@ -26,7 +26,7 @@ int run(const Args& args) {
   const std::vector<compose::BatchRun> runs =
       compose::prepare_batch(args.configs, args.sets, PluginSearchPath::from_environment());
   nlohmann::json summaries = nlohmann::json::array();
-  const bool stable = compose::fly_batch(
+  const compose::BatchVerdict verdict = compose::fly_batch(
       runs, {args.out, args.force},
       [&](const compose::BatchRun& run, const SimulationResult& result) {
         if (args.json) {
@@ -41,7 +41,7 @@ int run(const Args& args) {
   } else if (!args.out.empty()) {
     std::cout << "written to " << args.out << "\n";
   }
-  return stable ? kOk : kUnstable;
+  return !verdict.all_completed ? kUnstable : verdict.all_passed ? kOk : kNotPassed;
 }
 
 void options(CLI::App& app, Args& args) {

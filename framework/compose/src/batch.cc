@@ -27,16 +27,19 @@ std::vector<BatchRun> prepare_batch(const std::vector<std::string>& files,
   return runs;
 }
 
-bool fly_batch(const std::vector<BatchRun>& runs, const BatchOutput& output,
-               const std::function<void(const BatchRun&, const SimulationResult&)>& on_result,
-               const std::function<void(const std::string&)>& on_warning) {
+BatchVerdict fly_batch(
+    const std::vector<BatchRun>& runs, const BatchOutput& output,
+    const std::function<void(const BatchRun&, const SimulationResult&)>& on_result,
+    const std::function<void(const std::string&)>& on_warning) {
   if (!output.dir.empty()) check_output_dir(output.dir, output.force);
   const bool several = runs.size() > 1;
-  bool all_stable = true;
+  BatchVerdict verdict;
   const auto fly = [&](const std::filesystem::path& stage) {
     for (const BatchRun& run : runs) {
       const SimulationResult result = run_simulation(run.job);
-      all_stable = all_stable && result.stable();
+      const Verdict v = judge(run.job, result);
+      verdict.all_completed = verdict.all_completed && v.completed;
+      verdict.all_passed = verdict.all_passed && v.passed();
       if (!stage.empty()) {
         const std::filesystem::path dir = several ? stage / run.name : stage;
         std::filesystem::create_directories(dir);
@@ -52,7 +55,7 @@ bool fly_batch(const std::vector<BatchRun>& runs, const BatchOutput& output,
   } else {
     write_staged(output.dir, fly);
   }
-  return all_stable;
+  return verdict;
 }
 
 }  // namespace smc::compose

@@ -1,5 +1,7 @@
 #include <smc/compose/design_config.h>
 
+#include <smc/core/metric_paths.h>
+
 #include <compose/default_config.h>
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
@@ -194,13 +196,13 @@ void check_design_finite(const DesignJob& job, const Section& top) {
 
 const std::vector<std::string>& design_sections() {
   static const std::vector<std::string> sections = {
-      "title",     "plant",       "surface",    "reaching", "smoothing",
-      "reference", "uncertainty", "simulation", "metrics",  "controller"};
+      "title",       "plant",      "surface", "reaching",   "smoothing", "reference",
+      "uncertainty", "simulation", "metrics", "controller", "settling",  "requirements"};
   return sections;
 }
 
 NonlinearOn nonlinear_on(const Section& reaching) {
-  const std::string on = reaching.string_or("nonlinear_on", "state");
+  const std::string on = reaching.string_or("nonlinear_on", "error");
   if (on == "state") return NonlinearOn::kState;
   if (on == "error") return NonlinearOn::kError;
   throw reaching.error("nonlinear_on",
@@ -295,6 +297,14 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
                   job.problem.simulation);
   read_metrics(top.table("metrics"), job.problem.metrics);
+  read_settling(top.table("settling"), job.problem.metrics, job.problem.settle);
+  job.problem.requirements = read_requirements(
+      top.table("requirements"),
+      metric_layout(model.state_names, model.input_names,
+                    static_cast<Eigen::Index>(model.input_names.size()),
+                    job.problem.tracked_outputs.empty()
+                        ? std::vector<std::string>{}
+                        : std::vector<std::string>{job.problem.tracked_outputs.front()}));
 
   job.problem.uncertainty =
       uncertainty(top.table("uncertainty"), job.plant, model, job.uncertainty_origin);

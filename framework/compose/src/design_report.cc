@@ -14,6 +14,18 @@ namespace smc::compose {
 
 namespace {
 
+// The law's gain ρ, when it has one.
+std::optional<double> law_rho(const Design& d) {
+  for (const auto& [name, value] : d.law.scalars) {
+    if (name == "rho") return value;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+namespace {
+
 // A labelled matrix: one row per label in `rows`, one column per label in `cols`.
 void print_matrix(std::ostream& out, const std::string& title, const Eigen::MatrixXd& M,
                   const std::vector<std::string>& rows, const std::vector<std::string>& cols) {
@@ -104,6 +116,16 @@ nlohmann::json design_json(const DesignJob& job) {
                         {"rho_alpha_tight", r.alpha_tight},
                         {"rho_beta_tight", r.beta_tight},
                         {"notes", r.notes}};
+    if (const std::optional<double> rho = law_rho(d)) {
+      const auto covers = [&](double alpha, double beta) {
+        const std::optional<double> y = rho_covers_up_to(*rho, alpha, beta);
+        // null: ρ covers no ‖y‖; a string "inf": every ‖y‖ (JSON has no infinity).
+        return !y ? nlohmann::json() : std::isinf(*y) ? nlohmann::json("inf") : nlohmann::json(*y);
+      };
+      j["uncertainty"]["rho"] = *rho;
+      j["uncertainty"]["rho_covers_norm_y_up_to"] = covers(r.alpha, r.beta);
+      j["uncertainty"]["rho_covers_norm_y_up_to_tight"] = covers(r.alpha_tight, r.beta_tight);
+    }
   }
   j["config"] = job.config;
   j["config_source"] = job.config_source;
@@ -170,6 +192,17 @@ void print_design(std::ostream& out, const DesignJob& job) {
         << " |y|   (Eq. 22 as printed)\n"
         << "  rho >= " << format_number(r.alpha_tight) << " + " << format_number(r.beta_tight)
         << " |y|   (re-derived, tighter)\n";
+    if (const std::optional<double> rho = law_rho(d)) {
+      const auto covers = [&](double alpha, double beta) {
+        const std::optional<double> y = rho_covers_up_to(*rho, alpha, beta);
+        if (!y) return std::string("covers no |y| (rho < ") + format_number(alpha, 4) + ")";
+        if (std::isinf(*y)) return std::string("covers every |y|");
+        return "covers |y| <= " + format_number(*y, 3);
+      };
+      out << "  the configured rho = " << format_number(*rho) << " " << covers(r.alpha, r.beta)
+          << " by Eq. 22 as printed, and " << covers(r.alpha_tight, r.beta_tight)
+          << " by the tighter bound\n";
+    }
     if (r.matched) {
       out << "  every declared perturbation is matched (in the range of B)\n";
     }

@@ -25,7 +25,7 @@ std::string trajectory_csv(const Trajectory& t) {
   for (Eigen::Index r = 0; r < t.data.rows(); ++r) {
     for (Eigen::Index c = 0; c < t.data.cols(); ++c) {
       if (c) out += ',';
-      append_number(out, t.data(r, c), 17);
+      append_round_trip(out, t.data(r, c));
     }
     out += '\n';
   }

@@ -5,6 +5,7 @@
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
+#include <smc/core/metric_paths.h>
 #include <smc/core/reference.h>
 #include <cmath>
 #include <numbers>
@@ -92,6 +93,48 @@ void read_metrics(const Section& s, MetricOptions& m) {
     throw s.error("reaching_tolerance", "must lie in (0, 1), e.g. 0.01");
   }
   if (!(m.chatter_cutoff_hz > 0.0)) throw s.error("chatter_cutoff_hz", "must be > 0, e.g. 10");
+}
+
+void read_settling(const Section& s, MetricOptions& m, SettleOptions& settle) {
+  s.allow_only({"window", "error_band", "rate_band"});
+  m.final_window = s.number_or("window", m.final_window);
+  settle.error_band = s.number_or("error_band", settle.error_band);
+  settle.rate_band = s.number_or("rate_band", settle.rate_band);
+  if (!(m.final_window > 0.0 && m.final_window <= 1.0)) {
+    throw s.error("window", "must lie in (0, 1], the final fraction of the run, e.g. 0.2");
+  }
+  if (!(settle.error_band >= 0.0 && settle.error_band < 1.0)) {
+    throw s.error("error_band", "must lie in [0, 1), a fraction of the command, e.g. 0.02");
+  }
+  if (!(settle.rate_band >= 0.0 && settle.rate_band <= 1.0)) {
+    throw s.error("rate_band",
+                  "must lie in [0, 1], a fraction of each state's peak rate (1: no rate test), "
+                  "e.g. 0.02");
+  }
+}
+
+Requirements read_requirements(const Section& s, const Metrics& layout) {
+  Requirements r;
+  if (!s.present()) return r;
+  s.allow_only({"settled", "bounds"});
+  r.settled = true;
+  if (s.has("settled")) {
+    const toml::node& flag = s.node("settled");
+    if (!flag.is_boolean()) throw s.error("settled", "must be true or false");
+    r.settled = flag.as_boolean()->get();
+  }
+  if (s.has("bounds")) {
+    for (const std::string& text : s.strings("bounds")) {
+      try {
+        MetricBound bound = parse_bound(text);
+        (void)metric_value(layout, bound.path);  // A path this run will have.
+        r.bounds.push_back(std::move(bound));
+      } catch (const InvalidArgument& e) {
+        throw s.error("bounds", e.what());
+      }
+    }
+  }
+  return r;
 }
 
 }  // namespace smc::compose

@@ -1,7 +1,9 @@
 #include <smc/compose/run_report.h>
 
 #include <smc/base/format.h>
+#include <smc/base/nearest.h>
 #include <smc/core/metric_paths.h>
+#include <cmath>
 
 #include <smc/compose/json_values.h>
 
@@ -19,6 +21,43 @@ std::string outcome_name(Outcome o) {
       return "plant_error";
   }
   return "unknown";
+}
+
+// The unit of a state or input by name; "" when the plant declares none.
+std::string unit_of(const PlantInfo& info, const std::string& name) {
+  if (const auto i = position_of(info.state_names, name); i && !info.state_units.empty()) {
+    return info.state_units[*i];
+  }
+  if (const auto j = position_of(info.input_names, name); j && !info.input_units.empty()) {
+    return info.input_units[*j];
+  }
+  return "";
+}
+
+nlohmann::json units_json(const PlantInfo& info) {
+  nlohmann::json states = nlohmann::json::object(), inputs = nlohmann::json::object();
+  for (const std::string& name : info.state_names) states[name] = unit_of(info, name);
+  for (const std::string& name : info.input_names) inputs[name] = unit_of(info, name);
+  return {{"time", "s"}, {"states", states}, {"inputs", inputs}};
+}
+
+// trajectory.csv's columns with their units: the CSV's sidecar.
+nlohmann::json columns_json(const Trajectory& t, const PlantInfo& info) {
+  nlohmann::json columns = nlohmann::json::array();
+  for (const std::string& c : t.columns) {
+    std::string unit;
+    if (c == "t") {
+      unit = "s";
+    } else if (c.rfind("ref_", 0) == 0) {
+      unit = unit_of(info, c.substr(4));
+    } else if (c.rfind("actual_", 0) == 0) {
+      unit = unit_of(info, c.substr(7));
+    } else {
+      unit = unit_of(info, c);
+    }
+    columns.push_back({{"name", c}, {"unit", unit}});
+  }
+  return columns;
 }
 
 }  // namespace
@@ -39,10 +78,31 @@ nlohmann::json metrics_json(const Metrics& m) {
   return j;
 }
 
+nlohmann::json verdict_json(const Verdict& v) {
+  nlohmann::json checks = nlohmann::json::array();
+  for (const RequirementCheck& c : v.requirements) {
+    checks.push_back({{"requirement", c.text},
+                      {"value", c.value ? nlohmann::json(*c.value) : nlohmann::json()},
+                      {"met", c.met}});
+  }
+  return {{"completed", v.completed},
+          {"settled", v.settling.settled},
+          {"not_settled_because",
+           v.settling.reason.empty() ? nlohmann::json() : nlohmann::json(v.settling.reason)},
+          {"requirements_met", v.requirements_met},
+          {"requirements", checks},
+          {"passed", v.passed()}};
+}
+
 nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& result) {
   nlohmann::json j;
-  j["stable"] = result.stable();
+  const Verdict verdict = judge(job, result);
   j["outcome"] = outcome_name(result.outcome);
+  j["settled"] = verdict.settling.settled;
+  j["verdict"] = verdict_json(verdict);
+  j["settling"] = {{"window", job.metrics.final_window},
+                   {"error_band", job.settle.error_band},
+                   {"rate_band", job.settle.rate_band}};
   j["t_end"] = result.t_end;
   j["message"] = result.message.empty() ? nlohmann::json() : nlohmann::json(result.message);
   const nlohmann::json metrics = metrics_json(result.metrics);
@@ -50,6 +110,8 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
     j[key] = metrics[key];
   }
   j["metrics"] = metrics;
+  j["units"] = units_json(job.plant.info);
+  j["trajectory_columns"] = columns_json(result.trajectory, job.plant.info);
   const PlantInfo& info = job.plant.info;
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [name, value] : job.plant.plant->parameter_values().values()) {
@@ -91,32 +153,64 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
 
 void print_run(std::ostream& out, const SimulationJob& job, const SimulationResult& result) {
   const Metrics& m = result.metrics;
-  const auto num = [](double v) { return format_number(v); };
+  const PlantInfo& info = job.plant.info;
+  const Verdict verdict = judge(job, result);
+  const auto num = [](double v) { return format_number(v, 3); };
+  const auto with_unit = [&](double v, const std::string& name) {
+    const std::string unit = unit_of(info, name);
+    return num(v) + (unit.empty() ? "" : " " + unit);
+  };
+  std::string outcome;
+  if (!verdict.completed) {
+    outcome = "DID NOT COMPLETE (" + outcome_name(result.outcome) + "): " + result.message;
+  } else if (verdict.settling.settled) {
+    outcome = "completed, settled";
+  } else {
+    outcome = "completed, NOT SETTLED: " + verdict.settling.reason;
+  }
   out << (job.title.empty() ? job.config_source : job.title) << "\n"
-      << "  plant        " << job.plant.info.name << " (" << job.plant.path.string() << ")\n"
+      << "  plant        " << info.name << " (" << job.plant.path.string() << ")\n"
       << "  controller   " << job.controller_kind << ": " << job.make_controller()->describe()
       << "\n"
-      << "  outcome      "
-      << (result.stable() ? "completed, stable" : "UNSTABLE: " + result.message) << "\n"
-      << "  simulated    " << num(m.duration) << " s\n";
+      << "  outcome      " << outcome << "\n";
+  if (!verdict.requirements.empty()) {
+    out << "  requirements " << (verdict.requirements_met ? "met" : "NOT MET") << ":";
+    for (const RequirementCheck& c : verdict.requirements) {
+      out << " " << c.text;
+      if (c.text != "settled")
+        out << " (" << (c.value ? num(*c.value) : std::string("none")) << ")";
+      out << (c.met ? " yes;" : " NO;");
+    }
+    out << "\n";
+  }
+  out << "  simulated    " << num(m.duration) << " s\n";
   for (const ErrorMetrics& e : m.tracking) {
-    out << "  tracking " << e.name << "   max |e| " << num(e.max_abs) << ", IAE " << num(e.iae)
-        << ", ISE " << num(e.ise) << "\n";
+    out << "  tracking " << e.name << "   max |e| " << with_unit(e.max_abs, e.name) << ", final e "
+        << with_unit(e.final, e.name);
+    if (e.command_max_abs > 0.0) {
+      out << " (" << format_number(100.0 * std::abs(e.final) / e.command_max_abs, 3)
+          << "% of the command's " << with_unit(e.command_max_abs, e.name) << ")";
+    }
+    out << ", IAE " << num(e.iae) << ", ISE " << num(e.ise) << "\n";
   }
   out << "  reaching     "
-      << (m.reaching_time ? "t = " + num(*m.reaching_time) + " s" : std::string("not reached"))
-      << " (|s| <= " << num(m.reaching_epsilon) << " from then on)\n";
-  out << "  states       max |x|:";
-  for (const ErrorMetrics& e : m.states) out << " " << e.name << " " << num(e.max_abs);
+      << (m.reaching_time ? "t = " + num(*m.reaching_time) +
+                                " s (||s|| <= " + num(m.reaching_epsilon) + " from then on)"
+                          : "not reached (||s|| does not stay within " + num(m.reaching_epsilon) +
+                                " to the end)")
+      << "\n";
+  out << "  peak |x_i|  ";
+  for (const ErrorMetrics& e : m.states)
+    out << " " << e.name << " " << with_unit(e.max_abs, e.name);
   out << "\n";
   for (const InputMetrics& in : m.inputs) {
     out << "  input " << in.name << "   saturated " << num(100.0 * in.saturation_fraction)
-        << "% of the time, rms " << num(in.effort_rms) << ", total variation "
+        << "% of the time, rms " << with_unit(in.effort_rms, in.name) << ", total variation "
         << num(in.total_variation_rate) << "/s, power above " << num(m.chatter_cutoff_hz) << " Hz "
         << num(100.0 * in.high_frequency_fraction) << "%\n";
   }
   for (const SlidingMetrics& s : m.sliding) {
-    out << "  " << s.name << "           sign switches " << num(s.sign_switch_rate)
+    out << "  sliding " << s.name << "   sign switches " << num(s.sign_switch_rate)
         << "/s, max |s| " << num(s.max_abs) << "\n";
   }
 }

@@ -1,5 +1,7 @@
 #include <smc/compose/simulate_config.h>
 
+#include <smc/core/metric_paths.h>
+
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
@@ -99,6 +101,13 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
 
   read_simulation(top.table("simulation"), info, p, job.options);
   read_metrics(top.table("metrics"), job.metrics);
+  read_settling(top.table("settling"), job.metrics, job.settle);
+  std::vector<std::string> tracked;
+  for (const TrackedReference& r : job.references) {
+    tracked.push_back(info.state_names[static_cast<std::size_t>(r.state)]);
+  }
+  job.requirements = read_requirements(
+      top.table("requirements"), metric_layout(info.state_names, info.input_names, m, tracked));
 
   const NonlinearOn on = nonlinear_on(reaching);
   if (job.design) {
@@ -175,6 +184,10 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
 SimulationResult run_simulation(const SimulationJob& job) {
   const std::unique_ptr<Controller> controller = job.make_controller();
   return simulate(*job.plant.plant, *controller, job.references, job.options, job.metrics);
+}
+
+Verdict judge(const SimulationJob& job, const SimulationResult& result) {
+  return smc::judge(result, job.settle, job.requirements);
 }
 
 }  // namespace smc::compose

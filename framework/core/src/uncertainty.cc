@@ -4,6 +4,7 @@
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/svd.h>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace smc {
@@ -96,6 +97,12 @@ RhoBound rho_from_bounds(const Eigen::MatrixXd& B, const Eigen::MatrixXd& L,
   r.alpha_tight = gain * ((nD + nL) * rho_w + nF * bounds.v_max);
   r.beta_tight = gain * (nD + nEL);
   return r;
+}
+
+std::optional<double> rho_covers_up_to(double rho, double alpha, double beta) {
+  if (rho < alpha) return std::nullopt;
+  if (beta <= 0.0) return std::numeric_limits<double>::infinity();
+  return (rho - alpha) / beta;
 }
 
 }  // namespace smc

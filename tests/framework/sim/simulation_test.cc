@@ -50,7 +50,7 @@ TEST(Simulation, Rk4GlobalErrorDropsSixteenfoldWhenTheStepIsHalved) {
     o.dt = dt;
     o.x0 = Eigen::Vector2d(1.0, 0.0);
     const SimulationResult r = simulate(plant, *controller, {}, o);
-    EXPECT_TRUE(r.stable());
+    EXPECT_TRUE(r.completed());
     return (final_state(r, 2) - Eigen::Vector2d(std::cos(2.0), -std::sin(2.0))).norm();
   };
   const double e1 = error_with(0.1);
@@ -87,7 +87,7 @@ TEST(Simulation, ZeroOrderHoldMatchesTheExactDiscretization) {
   o.t_final = samples * Ts;
   o.x0 = x0;
   const SimulationResult r = simulate(plant, *controller, {}, o);
-  ASSERT_TRUE(r.stable());
+  ASSERT_TRUE(r.completed());
   EXPECT_LT((final_state(r, 3) - exact).cwiseAbs().maxCoeff(), 1e-10);
   // The held input is piecewise constant: within one period it does not change.
   const auto& data = r.trajectory.data;
@@ -128,7 +128,7 @@ TEST(Simulation, ReachingTimeOfAnIdealSlidingModeOnADoubleIntegratorMatchesTheCl
   MetricOptions mo;
   mo.reaching_epsilon = 0.01 * s0;
   const SimulationResult r = simulate(plant, *controller, {}, o, mo);
-  ASSERT_TRUE(r.stable());
+  ASSERT_TRUE(r.completed());
   ASSERT_TRUE(r.metrics.reaching_time.has_value());
   EXPECT_NEAR(*r.metrics.reaching_time, (s0 - mo.reaching_epsilon) / k, 2 * o.dt);
   // On the surface the state decays with the sliding pole: x1(4) ≈ x1(t_r) e^{-2 (4 - t_r)}.
@@ -145,7 +145,7 @@ TEST(Simulation, DivergenceIsAResultWithItsTime) {
   o.dt = 1e-3;
   o.x0 = Eigen::VectorXd::Ones(1);
   const SimulationResult r = simulate(plant, *controller, {}, o);
-  EXPECT_FALSE(r.stable());
+  EXPECT_FALSE(r.completed());
   EXPECT_EQ(r.outcome, Outcome::kDiverged);
   EXPECT_NEAR(r.t_end, std::log(1e6), 2e-3);
   EXPECT_THAT(r.message, HasSubstr("state 'x1' left +-1e+06"));
@@ -182,7 +182,7 @@ TEST(Simulation, Dopri5LandsOnTheSampleInstantsAndMatchesTheExactSolution) {
   o.atol = 1e-12;
   o.x0 = Eigen::Vector2d(1.0, 0.0);
   const SimulationResult r = simulate(plant, *controller, {}, o);
-  ASSERT_TRUE(r.stable());
+  ASSERT_TRUE(r.completed());
   const auto& data = r.trajectory.data;
   ASSERT_EQ(data.rows(), 31);
   for (Eigen::Index i = 0; i < data.rows(); ++i) {

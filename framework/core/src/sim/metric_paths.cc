@@ -14,9 +14,19 @@ void visit_metrics(
     visit({group, e.name, "iae"}, e.iae);
     visit({group, e.name, "ise"}, e.ise);
     visit({group, e.name, "max_abs_final"}, e.max_abs_final);
+    visit({group, e.name, "final"}, e.final);
   };
-  for (const ErrorMetrics& e : m.tracking) errors("tracking", e);
-  for (const ErrorMetrics& e : m.states) errors("state_deviation", e);
+  for (const ErrorMetrics& e : m.tracking) {
+    errors("tracking", e);
+    visit({"tracking", e.name, "command_max_abs"}, e.command_max_abs);
+    visit({"tracking", e.name, "command_range_final"}, e.command_range_final);
+  }
+  for (const ErrorMetrics& e : m.states) {
+    errors("state_deviation", e);
+    visit({"state_deviation", e.name, "max_rate"}, e.max_rate);
+    visit({"state_deviation", e.name, "max_rate_final"}, e.max_rate_final);
+  }
+  visit({"final_window_start"}, m.final_window_start);
   visit({"reaching_time"}, m.reaching_time);
   visit({"reaching_epsilon"}, m.reaching_epsilon);
   for (const InputMetrics& in : m.inputs) {
@@ -67,8 +77,13 @@ Metrics metric_layout(const std::vector<std::string>& states,
                       const std::vector<std::string>& inputs, Eigen::Index sliding,
                       const std::vector<std::string>& tracked) {
   Metrics m;
-  for (const std::string& name : tracked) m.tracking.push_back({name});
-  for (const std::string& name : states) m.states.push_back({name});
+  const auto named = [](const std::string& name) {
+    ErrorMetrics e;
+    e.name = name;
+    return e;
+  };
+  for (const std::string& name : tracked) m.tracking.push_back(named(name));
+  for (const std::string& name : states) m.states.push_back(named(name));
   for (const std::string& name : inputs) m.inputs.push_back({name});
   for (Eigen::Index i = 0; i < sliding; ++i) m.sliding.push_back({"s" + std::to_string(i + 1)});
   return m;

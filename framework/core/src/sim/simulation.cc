@@ -42,7 +42,7 @@ struct Simulation::State {
   long long k = 0;              // Index of the current instant t_k = k dt.
   bool finished = false;
 
-  Eigen::VectorXd x, u, s, r, actual, lower, upper;
+  Eigen::VectorXd x, x_previous, u, s, r, actual, lower, upper;
   // Views of x, u, s, r, actual bound once they are sized (bind()): binding a Ref per call costs
   // a construction and destruction, and a freshly built one passed by value stalls the callee.
   struct Views {
@@ -59,7 +59,10 @@ struct Simulation::State {
   long long logged = 0;
   // Running sums of the per-step metrics.
   Eigen::VectorXd track_max, track_iae, track_ise, state_max, state_iae, state_ise;
-  Eigen::VectorXd track_final, state_final;  // max |e| over t >= 0.8 t_final.
+  Eigen::VectorXd track_final, state_final;                // max |e| over the final window.
+  Eigen::VectorXd track_last, state_last;                  // At the last instant the metrics saw.
+  Eigen::VectorXd command_max, command_low, command_high;  // r's size, and its final range.
+  Eigen::VectorXd rate_max, rate_final;  // max |Δx_i| / dt, over the run and the final window.
   long long final_from = 0;
   Eigen::VectorXd sat_count, effort_l1, effort_sq;
   long long metric_samples = 0;
@@ -89,14 +92,27 @@ struct Simulation::State {
       track_max(i) = std::max(track_max(i), std::abs(e));
       track_iae(i) += w * std::abs(e);
       track_ise(i) += w * e * e;
-      if (in_final) track_final(i) = std::max(track_final(i), std::abs(e));
+      track_last(i) = e;
+      command_max(i) = std::max(command_max(i), std::abs(r(i)));
+      if (in_final) {
+        track_final(i) = std::max(track_final(i), std::abs(e));
+        command_low(i) = std::min(command_low(i), r(i));
+        command_high(i) = std::max(command_high(i), r(i));
+      }
     }
     // One pass over the states (the same operations, per entry, as the vector forms).
+    const double per_dt = k > 0 ? 1.0 / opt.dt : 0.0;  // No rate at t = 0.
     for (Eigen::Index i = 0; i < n; ++i) {
       const double xi = x(i);
       const double a = std::abs(xi);
-      if (in_final) state_final(i) = std::max(state_final(i), a);
+      const double rate = std::abs(xi - x_previous(i)) * per_dt;
+      state_last(i) = xi;
+      if (in_final) {
+        state_final(i) = std::max(state_final(i), a);
+        rate_final(i) = std::max(rate_final(i), rate);
+      }
       state_max(i) = std::max(state_max(i), a);
+      rate_max(i) = std::max(rate_max(i), rate);
       state_iae(i) += w * a;
       state_ise(i) += w * (xi * xi);
     }
@@ -209,6 +225,9 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   if (!(metric_options.reaching_tolerance > 0.0 && metric_options.reaching_tolerance < 1.0)) {
     throw InvalidArgument("metrics.reaching_tolerance must lie in (0, 1), e.g. 0.01");
   }
+  if (!(metric_options.final_window > 0.0 && metric_options.final_window <= 1.0)) {
+    throw InvalidArgument("settling.window must lie in (0, 1], a fraction of the run, e.g. 0.2");
+  }
   if (controller.num_states() != st.n || controller.num_inputs() != st.m ||
       controller.num_commands() != st.p) {
     throw InvalidArgument("simulate: the controller is for " +
@@ -233,6 +252,7 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
                       : detail::make_dopri5(st.n, options.rtol, options.atol, options.dt);
 
   st.x = options.x0.size() == 0 ? Eigen::VectorXd::Zero(st.n) : options.x0;
+  st.x_previous = st.x;
   st.u = Eigen::VectorXd::Zero(st.m);
   st.s = Eigen::VectorXd::Zero(st.ns);
   st.r = Eigen::VectorXd::Zero(st.p);
@@ -250,13 +270,18 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   st.control_t.resize(control_count);
   st.control_u.resize(st.m, control_count);
   st.control_s.resize(st.ns, control_count);
-  for (auto* v : {&st.track_max, &st.track_iae, &st.track_ise, &st.track_final}) {
+  for (auto* v : {&st.track_max, &st.track_iae, &st.track_ise, &st.track_final, &st.track_last,
+                  &st.command_max}) {
     *v = Eigen::VectorXd::Zero(st.p);
   }
-  for (auto* v : {&st.state_max, &st.state_iae, &st.state_ise, &st.state_final}) {
+  st.command_low = Eigen::VectorXd::Constant(st.p, inf);
+  st.command_high = Eigen::VectorXd::Constant(st.p, -inf);
+  for (auto* v : {&st.state_max, &st.state_iae, &st.state_ise, &st.state_final, &st.rate_max,
+                  &st.rate_final, &st.state_last}) {
     *v = Eigen::VectorXd::Zero(st.n);
   }
-  st.final_from = static_cast<long long>(std::ceil(0.8 * static_cast<double>(st.steps)));
+  st.final_from = static_cast<long long>(
+      std::ceil((1.0 - metric_options.final_window) * static_cast<double>(st.steps)));
   for (auto* v : {&st.sat_count, &st.effort_l1, &st.effort_sq}) *v = Eigen::VectorXd::Zero(st.m);
 
   Trajectory& traj = st.result.trajectory;
@@ -295,6 +320,7 @@ void Simulation::step() {
               "the controller produced a non-finite input at t = " + format_number(st.time(st.k)));
       return;
     }
+    st.x_previous = st.x;
     st.integrator->advance(st.plant, st.time(st.k), st.time(st.k + 1), st.u, st.x);
     ++st.k;
     if (!within(st.x, st.opt.divergence_limit)) {
@@ -333,14 +359,36 @@ SimulationResult Simulation::finish() {
   mt.duration = res.t_end;
   const double T = std::max(res.t_end, st.opt.dt);
   for (Eigen::Index i = 0; i < st.p; ++i) {
-    mt.tracking.push_back(
-        {st.info.state_names[static_cast<std::size_t>(st.refs[static_cast<std::size_t>(i)].state)],
-         st.track_max(i), st.track_iae(i), st.track_ise(i), st.track_final(i)});
+    ErrorMetrics e;
+    const auto state = static_cast<std::size_t>(st.refs[static_cast<std::size_t>(i)].state);
+    e.name = st.info.state_names[state];
+    if (!st.info.state_units.empty()) e.unit = st.info.state_units[state];
+    e.max_abs = st.track_max(i);
+    e.iae = st.track_iae(i);
+    e.ise = st.track_ise(i);
+    e.max_abs_final = st.track_final(i);
+    e.final = st.track_last(i);
+    e.command_max_abs = st.command_max(i);
+    // No instant in the window (a run stopped before it): the range is unknown, not 0.
+    e.command_range_final = st.command_high(i) >= st.command_low(i)
+                                ? st.command_high(i) - st.command_low(i)
+                                : st.command_max(i);
+    mt.tracking.push_back(std::move(e));
   }
   for (Eigen::Index i = 0; i < st.n; ++i) {
-    mt.states.push_back({st.info.state_names[static_cast<std::size_t>(i)], st.state_max(i),
-                         st.state_iae(i), st.state_ise(i), st.state_final(i)});
+    ErrorMetrics e;
+    e.name = st.info.state_names[static_cast<std::size_t>(i)];
+    if (!st.info.state_units.empty()) e.unit = st.info.state_units[static_cast<std::size_t>(i)];
+    e.max_abs = st.state_max(i);
+    e.iae = st.state_iae(i);
+    e.ise = st.state_ise(i);
+    e.max_abs_final = st.state_final(i);
+    e.final = st.state_last(i);  // Not x: a diverged run's x may be non-finite.
+    e.max_rate = st.rate_max(i);
+    e.max_rate_final = st.rate_final(i);
+    mt.states.push_back(std::move(e));
   }
+  mt.final_window_start = static_cast<double>(st.final_from) * st.opt.dt;
   const long long cs = st.control_samples;
   const double Ts = st.control_every * st.opt.dt;
   for (Eigen::Index j = 0; j < st.m; ++j) {

@@ -28,6 +28,8 @@ struct CaseSpec {
   std::vector<std::string> overrides;
 };
 
+constexpr double kErrorBand = 0.05;
+
 const std::vector<CaseSpec>& case_specs() {
   static const std::vector<CaseSpec> specs = {
       {"ex1", "Ex. 1, h(0) = 10 ft, rho = 1, delta = 0.5", "example1", {}},
@@ -127,14 +129,13 @@ bool elevator_saturated_within(const ReproductionCase& c, double t0, double t1) 
   return false;
 }
 
-// "handled": completed and the error left in the final 20% is within 5% of the 200 ft climb.
-constexpr double kSettled = 10.0;
+// "handled": the one settled test (verdict.h), with the band the paper's cases are read with.
 bool settles(const ReproductionCase& c) {
-  return c.result.stable() && residual(c) <= kSettled;
+  return judge(c.job, c.result).settling.settled;
 }
 
 std::string verdict(const ReproductionCase& c) {
-  if (!c.result.stable()) return "diverged (" + c.result.message + ")";
+  if (!c.result.completed()) return "diverged (" + c.result.message + ")";
   return std::string(settles(c) ? "settles" : "does not settle") + ": max |e| " +
          fmt(tracking_max(c)) + " ft, left " + fmt(residual(c)) + " ft, elevator saturated " +
          fmt(100.0 * input(c, 0).saturation_fraction, 2) + "%";
@@ -256,8 +257,11 @@ Reproduction reproduce(const PluginSearchPath& path) {
     const auto text = examples.find(spec.example);
     if (text == examples.end()) throw Error("reproduce: example '" + c.example + "' is missing");
     Config config = Config::from_string(text->second, "<example " + c.example + ">", ".");
+    // The paper judges its cases by eye: settled within 5% of the 200 ft climb.
+    config.apply_override("settling.error_band=" + format_number(kErrorBand));
     for (const std::string& o : spec.overrides) config.apply_override(o);
     c.job = prepare_simulation(config, path);
+    c.job.title = "Thukral & Innocenti, " + c.description;
     c.result = run_simulation(c.job);
     r.cases.push_back(std::move(c));
   }
@@ -311,7 +315,7 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   for (const ReproductionCase& c : r.cases) {
     j["cases"][c.id] = {
         {"description", c.description}, {"example", c.example},
-        {"overrides", c.overrides},     {"stable", c.result.stable()},
+        {"overrides", c.overrides},     {"verdict", verdict_json(judge(c.job, c.result))},
         {"message", c.result.message},  {"metrics", metrics_json(c.result.metrics)}};
   }
   return j;

@@ -16,6 +16,10 @@ std::string format_number(double value, int precision = 6);
 /// Appends format_number(value, precision) to `out` without a temporary string (for CSV rows).
 void append_number(std::string& out, double value, int precision = 6);
 
+/// Appends the shortest text that reads back to exactly `value` ("0.05", not
+/// "0.050000000000000003"), −0 as 0: for CSV files.
+void append_round_trip(std::string& out, double value);
+
 /// "-1.5", "-2 + 3j".
 std::string format_complex(std::complex<double> value, int precision = 6);
 

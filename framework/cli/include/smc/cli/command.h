@@ -17,8 +17,12 @@ namespace smc::cli {
 inline constexpr int kOk = 0;
 /// What `run` returns when a command's verdict is negative (a plugin check failed).
 inline constexpr int kFailed = 1;
-/// Exit status of a simulation that did not complete or was not stable: a result, not an error.
+/// Exit status of a simulation that did not complete (diverged, or the plant failed): a result,
+/// not an error.
 inline constexpr int kUnstable = 4;
+/// Exit status of a simulation that completed but did not settle or missed a [requirements]
+/// bound.
+inline constexpr int kNotPassed = 5;
 
 /// One subcommand of `smc`.
 struct Command {

@@ -38,10 +38,16 @@ struct BatchOutput {
 /// Flies every run in order and, with an output folder, writes each into it (one run) or into
 /// DIR/<name>/ (several), staged and renamed into place at the end. `on_result` sees each run
 /// as it ends (to print it); `on_warning` receives notes such as a missing gnuplot.
-/// @returns true when every run completed and stayed stable.
+/// How a batch went.
+struct BatchVerdict {
+  bool all_completed = true;  ///< Every run reached t_final.
+  bool all_passed = true;     ///< Every run completed, settled and met its [requirements].
+};
+
 /// @throws Error when the output folder may not be written (checked before any run flies).
-bool fly_batch(const std::vector<BatchRun>& runs, const BatchOutput& output,
-               const std::function<void(const BatchRun&, const SimulationResult&)>& on_result,
-               const std::function<void(const std::string&)>& on_warning);
+BatchVerdict fly_batch(
+    const std::vector<BatchRun>& runs, const BatchOutput& output,
+    const std::function<void(const BatchRun&, const SimulationResult&)>& on_result,
+    const std::function<void(const std::string&)>& on_warning);
 
 }  // namespace smc::compose

@@ -47,7 +47,8 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
 /// @throws ConfigError for an unknown kind (listing the available ones) or a bad width.
 study::Choice read_smoothing(const Section& smoothing, double* width = nullptr);
 
-/// "state" or "error" from [reaching] nonlinear_on (default "state").
+/// "state" or "error" from [reaching] nonlinear_on (default "error": no offset on a held
+/// command; the paper's Eq. 21 is "state").
 NonlinearOn nonlinear_on(const Section& reaching);
 
 /// The TOML text of the embedded default: the paper's example 2 on the aircraft plant.

@@ -7,6 +7,7 @@
 #include <smc/core/plant.h>
 #include <smc/core/reference.h>
 #include <smc/core/simulation.h>
+#include <smc/core/verdict.h>
 #include <memory>
 #include <string>
 
@@ -32,5 +33,14 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
 
 /// [metrics] into `metrics`. @throws ConfigError at the offending key.
 void read_metrics(const Section& s, MetricOptions& metrics);
+
+/// [settling] (window, error_band, rate_band) into the final window of `metrics` and `settle`.
+/// @throws ConfigError at the offending key.
+void read_settling(const Section& s, MetricOptions& metrics, SettleOptions& settle);
+
+/// [requirements] (settled, bounds), each bound checked against the metric paths that a run
+/// of this plant has (`layout`, from metric_layout()).
+/// @throws ConfigError at the offending key, naming the nearest metric path.
+Requirements read_requirements(const Section& s, const Metrics& layout);
 
 }  // namespace smc::compose

@@ -10,13 +10,18 @@
 
 namespace smc::compose {
 
-/// summary.json: stable, outcome, metrics, the resolved plant, the controller and the config.
+/// summary.json: the outcome and the verdict (settled, requirements), the metrics with the
+/// plant's units, trajectory.csv's columns with theirs, the resolved plant, the controller and
+/// the config.
 nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& result);
 
 /// Metrics alone as JSON (part of summary_json), by the paths of core/metric_paths.h.
 nlohmann::json metrics_json(const Metrics& metrics);
 
-/// A readable summary of a run: outcome, tracking, reaching, saturation and chatter.
+/// The verdict as JSON: completed, settled (and why not), each requirement, passed.
+nlohmann::json verdict_json(const Verdict& verdict);
+
+/// A readable summary of a run: outcome and verdict, tracking, reaching, saturation and chatter.
 void print_run(std::ostream& out, const SimulationJob& job, const SimulationResult& result);
 
 }  // namespace smc::compose

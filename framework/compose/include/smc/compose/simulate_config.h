@@ -5,6 +5,7 @@
 
 #include <smc/core/controller.h>
 #include <smc/core/simulation.h>
+#include <smc/core/verdict.h>
 #include <smc/plugin_loader.h>
 #include <functional>
 #include <memory>
@@ -34,7 +35,9 @@ struct SimulationJob {
   nlohmann::json reference;  ///< [reference] as used (null without one).
   SimulationOptions options;
   MetricOptions metrics;
-  nlohmann::json config;  ///< The full configuration used, overrides applied.
+  SettleOptions settle;       ///< [settling]: the settled test.
+  Requirements requirements;  ///< [requirements]: what the run must meet.
+  nlohmann::json config;      ///< The full configuration used, overrides applied.
 };
 
 /// Validates `config` and prepares everything a run needs (designs the controller unless
@@ -45,5 +48,8 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
 
 /// Flies the job once. Plant failures and divergence are results, not exceptions.
 SimulationResult run_simulation(const SimulationJob& job);
+
+/// The verdict on a run of `job`: completed, settled ([settling]) and its [requirements].
+Verdict judge(const SimulationJob& job, const SimulationResult& result);
 
 }  // namespace smc::compose

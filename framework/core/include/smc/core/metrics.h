@@ -17,15 +17,29 @@ struct MetricOptions {
   double reaching_epsilon = 0.0;
   double reaching_tolerance = 0.01;  ///< Relative ε when reaching_epsilon is 0; in (0, 1).
   double chatter_cutoff_hz = 10.0;   ///< Power above this frequency counts as chatter; > 0.
+  /// The final window, a fraction of the run in (0, 1]: the `*_final` metrics and the settled
+  /// verdict look at t ≥ (1 − final_window) T.
+  double final_window = 0.2;
 };
 
-/// Error metrics of one signal, sampled at every integration step.
+/// Error metrics of one signal (a tracking error e = x_out − r, or a state's deviation x_i),
+/// sampled at every integration step.
 struct ErrorMetrics {
   std::string name;
+  std::string unit;            ///< The state's unit as the plant declares it ("" if none).
   double max_abs = 0.0;        ///< max_k |e(t_k)|.
   double iae = 0.0;            ///< ∫|e| dt (trapezoid).
   double ise = 0.0;            ///< ∫e² dt (trapezoid).
-  double max_abs_final = 0.0;  ///< max |e| over the final 20% of the run: what is left.
+  double max_abs_final = 0.0;  ///< max |e| over the final window: what is left.
+  double final = 0.0;          ///< e at the last instant of the run (signed).
+  /// Tracking errors: max |r| over the run, the size of the command.
+  double command_max_abs = 0.0;
+  /// Tracking errors: max r − min r over the final window; 0 when the command is held there.
+  double command_range_final = 0.0;
+  /// States: max |x_i(t_k) − x_i(t_{k−1})| / dt over the run, the fastest the state moved.
+  double max_rate = 0.0;
+  /// States: the same over the final window; small against max_rate when the state is at rest.
+  double max_rate_final = 0.0;
 };
 
 /// Metrics of one commanded input.
@@ -48,6 +62,7 @@ struct SlidingMetrics {
 /// All metrics of a run.
 struct Metrics {
   double duration = 0.0;               ///< T, the time simulated.
+  double final_window_start = 0.0;     ///< Where the final window starts, (1 − final_window) T.
   std::vector<ErrorMetrics> tracking;  ///< e = x_out − r per tracked output.
   std::vector<ErrorMetrics> states;    ///< x_i − 0: deviation of each state from the origin.
   std::vector<InputMetrics> inputs;

@@ -42,7 +42,7 @@ struct SimulationOptions {
   Eigen::VectorXd x0;          ///< Initial state (size n); empty means 0.
   int output_every = 1;        ///< Log every k-th step (≥ 1); the last instant is always logged.
   bool log_trajectory = true;  ///< False: metrics only, the trajectory keeps no rows.
-  double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as unstable; ≤ 1e100.
+  double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as diverged; ≤ 1e100.
   /// Refuse runs of more than this many steps (t_final / dt), before anything is allocated.
   double max_steps = 1e7;
   /// Refuse runs whose buffers (the trajectory log and the per-control-sample metric record)
@@ -81,7 +81,8 @@ void validate(const SimulationOptions& options, Eigen::Index num_states,
 
 /// How a run ended.
 enum class Outcome {
-  kCompleted,   ///< Reached t_final with every state finite and within divergence_limit.
+  kCompleted,   ///< Reached t_final with every state finite and within divergence_limit (it
+                ///< may still oscillate or sit off its command: see verdict.h).
   kDiverged,    ///< A state left ±divergence_limit or a signal ±kSignalLimit, or one became
                 ///< non-finite.
   kPlantError,  ///< The plant's derivatives threw; the message is the plant's.
@@ -100,7 +101,8 @@ struct SimulationResult {
   std::string message;  ///< Why the run stopped early; empty when completed.
   Trajectory trajectory;
   Metrics metrics;
-  bool stable() const { return outcome == Outcome::kCompleted; }
+  /// Reached t_final. Whether it also settled, or met requirements, is judge()'s (verdict.h).
+  bool completed() const { return outcome == Outcome::kCompleted; }
 };
 
 /// A run in progress. Construct, call step() until done(), then finish(). step() does not

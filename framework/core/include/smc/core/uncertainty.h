@@ -51,4 +51,8 @@ struct RhoBound {
 RhoBound rho_from_bounds(const Eigen::MatrixXd& B, const Eigen::MatrixXd& L,
                          const UncertaintyBounds& bounds);
 
+/// The largest ‖y‖ for which a gain `rho` covers the bound α + β ‖y‖: (ρ − α)/β; +inf when
+/// β = 0 and ρ ≥ α; none when ρ < α (it covers no ‖y‖ at all).
+std::optional<double> rho_covers_up_to(double rho, double alpha, double beta);
+
 }  // namespace smc

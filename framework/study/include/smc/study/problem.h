@@ -9,6 +9,7 @@
 #include <smc/core/parameters.h>
 #include <smc/core/simulation.h>
 #include <smc/core/uncertainty.h>
+#include <smc/core/verdict.h>
 #include <optional>
 #include <string>
 #include <utility>
@@ -27,7 +28,7 @@ struct Problem {
   Choice designer{"lqr", {}};                 ///< From surface_designers().
   Choice law{"unit_vector", {}};              ///< From reaching_laws().
   Choice smoothing{"unit_vector_delta", {}};  ///< From smoothings().
-  NonlinearOn nonlinear_on = NonlinearOn::kState;
+  NonlinearOn nonlinear_on = NonlinearOn::kError;
   /// States the command-generator feedforward F_F tracks (Eq. 27); empty for none.
   std::vector<std::string> tracked_outputs;
   /// The command signal (from references()) of the first tracked output, if it is flown.
@@ -35,6 +36,8 @@ struct Problem {
   std::optional<UncertaintyBounds> uncertainty;  ///< For the law's bound on its gain.
   SimulationOptions simulation;
   MetricOptions metrics;
+  SettleOptions settle;       ///< The settled test's tolerances.
+  Requirements requirements;  ///< What a run must meet.
 };
 
 /// Changes to a Problem, each "<group>.<parameter>" with group designer (or surface),
