@@ -6,6 +6,7 @@
 
 #include <support/json_matrix.h>
 #include <support/run_command.h>
+#include <cmath>
 #include <fstream>
 
 namespace smc {
@@ -15,6 +16,7 @@ namespace simulate_command_test {
 using test::run_smc;
 using test::TempDir;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kExamples = SMC_EXAMPLES_DIR;
 
@@ -166,6 +168,44 @@ TEST(Reproduce, PrintsEveryClaimAndWritesEveryCase) {
   EXPECT_EQ(j["cases"].size(), 16u);
   EXPECT_TRUE(std::filesystem::exists(out / "ex2_printed" / "tracking.png"));
   EXPECT_THAT(test::read_file(out / "claims.md"), HasSubstr("| Ex. 2 | altitude error within"));
+}
+
+// The percentage a title must state for a parameter's change from its nominal value.
+std::string percent(double change) {
+  return std::to_string(static_cast<int>(std::lround(100.0 * std::abs(change)))) + "%";
+}
+
+TEST(Reproduce, EveryTitleMatchesItsParameters) {
+  const auto r = run_smc("reproduce --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json cases = nlohmann::json::parse(r.out)["cases"];
+  ASSERT_EQ(cases.size(), 16u);
+  for (const auto& [id, c] : cases.items()) {
+    const std::string title = c["title"].get<std::string>();
+    const nlohmann::json& p = c["parameters"];
+    const double dA = p["dA_LO"].get<double>();
+    const double dB = p["dB_LO"].get<double>();
+    const double bandwidth = p["elevator_bandwidth"].get<double>();  // Nominal: 20 rad/s.
+    EXPECT_EQ(title.find("Thukral & Innocenti, Ex. "), 0u) << id << ": " << title;
+    if (dA != 0.0) {
+      EXPECT_THAT(title, HasSubstr("A_LO +" + percent(dA))) << id;
+    } else {
+      EXPECT_THAT(title, Not(HasSubstr("A_LO"))) << id;
+    }
+    if (dB != 0.0) {
+      EXPECT_THAT(title, HasSubstr("B_LO -" + percent(dB))) << id;
+    } else {
+      EXPECT_THAT(title, Not(HasSubstr("B_LO"))) << id;
+    }
+    if (bandwidth != 20.0) {
+      EXPECT_THAT(title, HasSubstr(percent(1.0 - bandwidth / 20.0) + " slower")) << id;
+    } else {
+      EXPECT_THAT(title, Not(HasSubstr("slower"))) << id << ": " << title;
+    }
+    EXPECT_EQ(title.find("printed") != std::string::npos,
+              c["example"].get<std::string>().find("printed") != std::string::npos)
+        << id << ": " << title;
+  }
 }
 
 }  // namespace simulate_command_test

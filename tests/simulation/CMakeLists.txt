@@ -5,6 +5,7 @@ smc_add_test(smc_simulation_tests
     composition_test.cc
     gnuplot_test.cc
     pendulum_test.cc
+    verdict_test.cc
   LIBS smc::compose)
 add_dependencies(smc_simulation_tests aircraft_longitudinal linear inverted_pendulum)
 target_compile_definitions(smc_simulation_tests PRIVATE

@@ -26,6 +26,13 @@ inline compose::SimulationJob example_job(const std::string& relative,
   return compose::prepare_simulation(config, real_plugins());
 }
 
+// A configuration given as TOML text (plugins relative to plants/).
+inline compose::SimulationJob job_from_text(const std::string& text) {
+  return compose::prepare_simulation(
+      compose::Config::from_string(text, "<test>", std::string(SMC_PROJECT_DIR) + "/plants"),
+      real_plugins());
+}
+
 inline SimulationResult fly(const std::string& relative,
                             const std::vector<std::string>& overrides = {}) {
   return compose::run_simulation(example_job(relative, overrides));

@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 
+#include <smc/compose/json_values.h>
 #include <smc/compose/run_report.h>
 
 namespace smc::paper {
@@ -313,8 +314,13 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   }
   j["cases"] = nlohmann::json::object();
   for (const ReproductionCase& c : r.cases) {
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& [name, value] : c.job.plant.plant->parameter_values().values()) {
+      params[name] = parameter_json(value);
+    }
     j["cases"][c.id] = {
-        {"description", c.description}, {"example", c.example},
+        {"description", c.description}, {"title", c.job.title},
+        {"parameters", params},         {"example", c.example},
         {"overrides", c.overrides},     {"verdict", verdict_json(judge(c.job, c.result))},
         {"message", c.result.message},  {"metrics", metrics_json(c.result.metrics)}};
   }
