@@ -48,7 +48,10 @@ TEST(NewPlant, WritesARenamedTemplateAndRefusesBadNamesAndFolders) {
   EXPECT_THAT(test::read_file(dir / "example.toml"), HasSubstr("plugin = \"quad_tank\""));
   const auto again = run_smc("new-plant quad_tank '" + dir.string() + "'");
   EXPECT_EQ(again.exit_code, 1);
-  EXPECT_THAT(again.err, HasSubstr("is not empty"));
+  EXPECT_THAT(again.err, HasSubstr("is not empty; give --force to replace it"));
+  const auto forced = run_smc("new-plant quad_tank '" + dir.string() + "' --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.err;  // The message's advice works.
+  EXPECT_TRUE(std::filesystem::exists(dir / "quad_tank.cc"));
   const auto bad = run_smc("new-plant Quad-Tank '" + (tmp.path() / "x").string() + "'");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_THAT(bad.err, HasSubstr("must be a lower-case identifier"));

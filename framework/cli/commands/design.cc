@@ -41,7 +41,7 @@ void options(CLI::App& app, Args& args) {
   app.add_option("config", args.config,
                  "TOML configuration file (omit for the embedded aircraft example 2)");
   app.add_flag("--json", args.json, "Print one JSON object instead of the summary");
-  app.add_option("-o,--output", args.output,
+  app.add_option("-o,--out", args.output,
                  "Write to this file (atomically) instead of standard output");
   app.add_option("--set", args.sets,
                  "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")

@@ -1,4 +1,4 @@
-// `smc new-plant NAME [DIR]`: a plant plugin project, a renamed copy of the template.
+// `smc new-plant NAME [DIR] [--force]`: a plant plugin project, a renamed copy of the template.
 
 #include <smc/cli/command.h>
 #include <filesystem>
@@ -14,11 +14,12 @@ namespace new_plant_cmd {
 struct Args {
   std::string name;
   std::string dir;
+  bool force = false;
 };
 
 int run(const Args& args) {
   const std::string dir = args.dir.empty() ? args.name : args.dir;
-  for (const std::string& file : compose::new_plant(args.name, dir)) {
+  for (const std::string& file : compose::new_plant(args.name, dir, args.force)) {
     std::cout << "  " << (std::filesystem::path(dir) / file).string() << "\n";
   }
   std::cout << "Build it against an installed smc:\n"
@@ -30,6 +31,7 @@ int run(const Args& args) {
 void options(CLI::App& app, Args& args) {
   app.add_option("name", args.name, "Plant name, a lower-case identifier")->required();
   app.add_option("dir", args.dir, "Folder to create (default ./NAME); must not exist or be empty");
+  app.add_flag("--force", args.force, "Replace a non-empty DIR");
 }
 
 }  // namespace new_plant_cmd

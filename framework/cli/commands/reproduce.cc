@@ -8,6 +8,10 @@
 #include <smc/compose/output_dir.h>
 #include <smc/compose/run_files.h>
 #include <smc/paper/reproduce.h>
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 
 namespace smc::cli::command {
 
@@ -24,12 +28,27 @@ int run(const Args& args) {
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
   const paper::Reproduction r = paper::reproduce(PluginSearchPath::from_environment());
   if (!args.out.empty()) {
-    std::string note;
+    std::vector<std::string> notes(r.cases.size());
     compose::write_staged(args.out, [&](const std::filesystem::path& stage) {
-      for (const paper::ReproductionCase& c : r.cases) {
-        const std::filesystem::path dir = stage / c.id;
-        std::filesystem::create_directory(dir);
-        compose::write_run(dir, c.job, c.result, note);
+      // The cases' folders are written in parallel: drawing figures is most of the time.
+      std::atomic<std::size_t> next{0};
+      std::vector<std::exception_ptr> failures(r.cases.size());
+      const auto writer = [&] {
+        for (std::size_t i = next++; i < r.cases.size(); i = next++) {
+          try {
+            const std::filesystem::path dir = stage / r.cases[i].id;
+            std::filesystem::create_directory(dir);
+            compose::write_run(dir, r.cases[i].job, r.cases[i].result, notes[i]);
+          } catch (...) {
+            failures[i] = std::current_exception();
+          }
+        }
+      };
+      std::vector<std::thread> threads(std::max(2u, std::thread::hardware_concurrency()));
+      for (std::thread& t : threads) t = std::thread(writer);
+      for (std::thread& t : threads) t.join();
+      for (const std::exception_ptr& failure : failures) {
+        if (failure) std::rethrow_exception(failure);
       }
       std::ostringstream text;
       paper::print_claims(text, r);
@@ -37,7 +56,10 @@ int run(const Args& args) {
       compose::atomic_write(stage / "claims.md", paper::claims_markdown(r));
       compose::atomic_write(stage / "claims.json", paper::reproduction_json(r).dump(2) + "\n");
     });
-    if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
+    for (std::size_t i = 0; i < notes.size(); ++i) {
+      if (!notes[i].empty())
+        std::cerr << "smc: warning: " << r.cases[i].id << ": " << notes[i] << "\n";
+    }
   }
   if (args.json) {
     std::cout << paper::reproduction_json(r).dump(2) << "\n";
@@ -52,7 +74,7 @@ int run(const Args& args) {
 }
 
 void options(CLI::App& app, Args& args) {
-  app.add_option("--out", args.out,
+  app.add_option("-o,--out", args.out,
                  "Write every case's trajectory, summary and figures into this folder");
   app.add_flag("--force", args.force, "Replace a non-empty --out folder");
   app.add_flag("--json", args.json, "Print claims.json instead of the table");

@@ -48,7 +48,7 @@ void options(CLI::App& app, Args& args) {
   app.add_option("config", args.configs,
                  "TOML configuration file(s) (omit for the embedded aircraft example 2); "
                  "several make a batch, each run in DIR/<file stem>/");
-  app.add_option("--out", args.out,
+  app.add_option("-o,--out", args.out,
                  "Write trajectory.csv, summary.json and figures into this folder");
   app.add_flag("--force", args.force, "Replace a non-empty --out folder");
   app.add_flag("--json", args.json, "Print summary.json instead of the summary");

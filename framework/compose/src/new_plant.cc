@@ -41,7 +41,8 @@ std::string upper(const std::string& name) {
 
 }  // namespace
 
-std::vector<std::string> new_plant(const std::string& name, const std::filesystem::path& dir) {
+std::vector<std::string> new_plant(const std::string& name, const std::filesystem::path& dir,
+                                   bool force) {
   bool valid = !name.empty() && std::islower(static_cast<unsigned char>(name.front()));
   for (char c : name) {
     valid = valid && (std::islower(static_cast<unsigned char>(c)) ||
@@ -53,7 +54,7 @@ std::vector<std::string> new_plant(const std::string& name, const std::filesyste
                 "the library, the plant and the C++ class");
   }
   const std::filesystem::path target = dir.empty() ? std::filesystem::path(name) : dir;
-  check_output_dir(target, false);
+  check_output_dir(target, force);
   std::vector<std::string> written;
   write_staged(target, [&](const std::filesystem::path& stage) {
     for (const auto& [relative, content] : generated::plant_template()) {

@@ -11,10 +11,11 @@ void check_output_dir(const std::filesystem::path& dir, bool force) {
   std::error_code ec;
   if (!std::filesystem::exists(dir, ec)) return;
   if (!std::filesystem::is_directory(dir, ec)) {
-    throw Error("--out '" + dir.string() + "' exists and is not a folder; choose another path");
+    throw Error("the output folder '" + dir.string() +
+                "' exists and is not a folder; choose another path");
   }
   if (!std::filesystem::is_empty(dir, ec) && !force) {
-    throw Error("--out '" + dir.string() +
+    throw Error("the output folder '" + dir.string() +
                 "' is not empty; give --force to replace it, or choose another folder");
   }
 }

@@ -1,6 +1,8 @@
 #include <smc/compose/plots.h>
 
 #include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -19,8 +21,13 @@ Text str(const std::string& text) {
   return gnuplot_string(text);
 }
 
-Text label(const PlotSeries& s) {
-  return str(s.unit.empty() ? s.name : s.name + " [" + s.unit + "]");
+// A unit worth printing: none for the dimensionless "-" and "1".
+bool has_unit(const std::string& unit) {
+  return !unit.empty() && unit != "-" && unit != "1";
+}
+
+Text label(const PlotSeries& s, const std::string& prefix = "") {
+  return str(prefix + (has_unit(s.unit) ? s.name + " [" + s.unit + "]" : s.name));
 }
 
 // The script of one PNG with a panel per series; `panel` writes each panel's commands.
@@ -33,7 +40,9 @@ std::string figure(const std::string& file, const std::string& title, std::size_
   g << "set terminal pngcairo noenhanced size " << 640 * cols << ","
     << std::max<std::size_t>(260 * rows, 360) << " font 'Sans,9'\n"
     << "set output " << str(file) << "\n"
-    << "set datafile separator ','\nset datafile columnheaders\nset key top right\nset grid\n"
+    << "set datafile separator ','\nset datafile columnheaders\n"
+    // The legend sits in the top margin, off the data.
+    << "set key tmargin right horizontal\nset grid\n"
     << "set autoscale xfixmin\nset autoscale xfixmax\nset xlabel 't [s]'\n"
     << "set multiplot layout " << rows << "," << cols << " title " << str(title) << "\n";
   for (std::size_t i = 0; i < panels; ++i) panel(g, i);
@@ -47,6 +56,8 @@ PlotLayout plot_layout(const Trajectory& t, const PlantInfo& info, std::size_t r
                        const std::string& title) {
   PlotLayout l;
   l.title = title;
+  // About 2500 points per curve: more than the pixels of a panel, a fraction of the cost.
+  l.every = std::max<long long>(1, static_cast<long long>(t.data.rows()) / 2500);
   const auto unit = [](const std::vector<std::string>& units, std::size_t i) {
     return i < units.size() ? units[i] : std::string();
   };
@@ -90,8 +101,9 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir, const st
     return {};
   }
   const Text data = str(csv_name);
+  const std::string every = l.every > 1 ? " every " + std::to_string(l.every) : "";
   const auto line = [&](int col, const Text& title) {
-    return data + " using 1:" + std::to_string(col + 1) + " with lines title " + title;
+    return data + every + " using 1:" + std::to_string(col + 1) + " with lines title " + title;
   };
   std::vector<std::pair<std::string, std::string>> figures;  // file, script.
   const auto simple = [&](const std::string& file, const std::string& title,
@@ -104,21 +116,37 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir, const st
   };
   simple("commanded_inputs.png", l.title + ": commanded inputs", l.inputs);
   if (!l.actual.empty()) {
-    figures.emplace_back("actual_inputs.png",
-                         figure("actual_inputs.png", l.title + ": inputs acting on the plant",
-                                l.actual.size(), [&](std::ostream& g, std::size_t i) {
-                                  g << "set ylabel " << label(l.actual[i]) << "\n"
-                                    << "plot " << line(l.actual[i].column, str(l.actual[i].name));
-                                  for (double limit : {l.limits[i].first, l.limits[i].second}) {
-                                    if (std::isfinite(limit)) {
-                                      g << ", " << limit << " with lines dt 2 lc 'gray' notitle";
-                                    }
-                                  }
-                                  g << "\n";
-                                }));
+    figures.emplace_back(
+        "actual_inputs.png",
+        figure("actual_inputs.png", l.title + ": inputs acting on the plant", l.actual.size(),
+               [&](std::ostream& g, std::size_t i) {
+                 // What the plant's actual_inputs() returns (saturated, say),
+                 // named as the trajectory's column is.
+                 const PlotSeries& a = l.actual[i];
+                 g << "set ylabel " << label(a, "actual_") << "\n"
+                   << "plot " << line(a.column, str("actual_" + a.name));
+                 const char* names[] = {"lower limit", "upper limit"};
+                 int k = 0;
+                 for (double limit : {l.limits[i].first, l.limits[i].second}) {
+                   if (std::isfinite(limit)) {
+                     g << ", " << limit << " with lines dt 2 lc 'gray' title "
+                       << str(std::string(names[k]) + " " + format_number(limit, 4));
+                   }
+                   ++k;
+                 }
+                 g << "\n";
+               }));
   }
   simple("states.png", l.title + ": states", l.states);
-  simple("sliding.png", l.title + ": sliding variables", l.sliding);
+  if (!l.sliding.empty()) {
+    figures.emplace_back("sliding.png",
+                         figure("sliding.png", l.title + ": sliding variables", l.sliding.size(),
+                                [&](std::ostream& g, std::size_t i) {
+                                  g << "set ylabel " << label(l.sliding[i]) << "\n"
+                                    << "plot " << line(l.sliding[i].column, str(l.sliding[i].name))
+                                    << ", 0 with lines dt 3 lc 'black' title 's = 0'\n";
+                                }));
+  }
   if (!l.tracking.empty()) {
     figures.emplace_back("tracking.png",
                          figure("tracking.png", l.title + ": tracking", 2 * l.tracking.size(),
@@ -130,24 +158,45 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir, const st
                                     g << "plot " << line(out, str(s.name)) << ", "
                                       << line(ref, str("command")) << "\n";
                                   } else {
-                                    g << "plot " << data << " using 1:($" << out + 1 << "-$"
-                                      << ref + 1 << ") with lines title "
+                                    g << "plot " << data << every << " using 1:($" << out + 1
+                                      << "-$" << ref + 1 << ") with lines title "
                                       << str(s.name + " - command") << "\n";
                                   }
                                 }));
   }
 
+  const auto write_script = [&](const std::string& name, const std::string& text) {
+    std::ofstream out(dir / name);
+    out << text;
+    if (!out) throw Error("cannot write the gnuplot script '" + (dir / name).string() + "'");
+  };
+  // One gnuplot for every figure first: a gnuplot start costs as much as a figure. Only when
+  // it fails is each figure drawn on its own, so that the warning names every figure lost.
+  std::string all;
+  for (const auto& [file, script] : figures) all += script;
+  write_script(".figures.gp", all);
+  const GnuplotOutcome together =
+      run_gnuplot(gnuplot, dir, {{".figures.gp", figures.back().first}}, std::chrono::seconds(60))
+          .front();
+  std::error_code removed;
+  std::filesystem::remove(dir / ".figures.gp", removed);
+  bool every_figure = together.ok;
+  for (const auto& figure_file : figures) {
+    every_figure = every_figure && std::filesystem::exists(dir / figure_file.first, removed);
+  }
+  std::vector<std::string> written;
+  if (every_figure) {
+    for (const auto& figure_file : figures) written.push_back(figure_file.first);
+    return written;
+  }
   std::vector<GnuplotJob> jobs;
   for (const auto& [file, script] : figures) {
     const std::string name = "." + file + ".gp";
-    std::ofstream out(dir / name);
-    out << script;
-    if (!out) throw Error("cannot write the gnuplot script '" + (dir / name).string() + "'");
+    write_script(name, script);
     jobs.push_back({name, file});
   }
   const std::vector<GnuplotOutcome> outcomes =
       run_gnuplot(gnuplot, dir, jobs, std::chrono::seconds(60));
-  std::vector<std::string> written;
   std::vector<std::string> problems;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     std::error_code ec;

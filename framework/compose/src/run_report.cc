@@ -158,7 +158,8 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
   const auto num = [](double v) { return format_number(v, 3); };
   const auto with_unit = [&](double v, const std::string& name) {
     const std::string unit = unit_of(info, name);
-    return num(v) + (unit.empty() ? "" : " " + unit);
+    const bool dimensionless = unit.empty() || unit == "-" || unit == "1";
+    return num(v) + (dimensionless ? "" : " " + unit);
   };
   std::string outcome;
   if (!verdict.completed) {

@@ -12,8 +12,9 @@ namespace smc::compose {
 /// (file names, the plant name, the class name MassSpringDamper → CamelCase, the CMake option).
 /// The folder is staged and renamed into place.
 /// @throws Error if `name` is not a lower-case identifier ([a-z][a-z0-9_]*), or `dir` exists
-///         and is not empty.
+///         and is not empty (unless `force`, which replaces it).
 /// @returns the files written, relative to `dir`.
-std::vector<std::string> new_plant(const std::string& name, const std::filesystem::path& dir);
+std::vector<std::string> new_plant(const std::string& name, const std::filesystem::path& dir,
+                                   bool force = false);
 
 }  // namespace smc::compose

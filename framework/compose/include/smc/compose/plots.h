@@ -28,6 +28,7 @@ struct PlotLayout {
   std::vector<PlotSeries> sliding;
   std::vector<std::pair<int, int>> tracking;  ///< (output column, ref column).
   std::vector<PlotSeries> tracking_outputs;   ///< The tracked outputs, as series.
+  long long every = 1;  ///< Plot every k-th logged row (the CSV keeps them all).
 };
 
 /// The layout of a trajectory whose columns follow Simulation's order.
@@ -35,9 +36,10 @@ PlotLayout plot_layout(const Trajectory& trajectory, const PlantInfo& info, std:
                        const std::string& title);
 
 /// Renders commanded_inputs.png, actual_inputs.png, states.png, sliding.png and (with a
-/// reference) tracking.png into `dir` from `dir/csv_name`, one gnuplot process per figure, all
-/// at once. Figures are secondary: a figure gnuplot cannot draw is left out and named in
-/// `note` with gnuplot's reason; nothing is thrown for it.
+/// reference) tracking.png into `dir` from `dir/csv_name`, all in one gnuplot process; if that
+/// fails, again one process per figure, all at once, to find which. Figures are secondary: a figure
+/// gnuplot cannot draw is left out and named in `note` with gnuplot's reason; nothing is thrown for
+/// it.
 /// @returns the files written. Without gnuplot, returns none and says so in `note`.
 std::vector<std::string> render_plots(const std::filesystem::path& dir, const std::string& csv_name,
                                       const PlotLayout& layout, std::string& note);
