@@ -14,6 +14,7 @@ add_library(smc_compose STATIC
   src/output_dir.cc
   src/plots.cc
   src/plugins_report.cc
+  src/plugin_card.cc
   src/run_files.cc
   src/run_options.cc
   src/run_report.cc

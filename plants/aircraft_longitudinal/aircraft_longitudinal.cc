@@ -98,6 +98,8 @@ class AircraftLongitudinal final : public smc::Plant {
     constexpr double kInf = std::numeric_limits<double>::infinity();
     info.input_min = {elevator_min_, -kInf};
     info.input_max = {elevator_max_, kInf};
+    // The nominal model is the truth's Jacobian only while no truth-only parameter perturbs it.
+    info.linear_model_is_jacobian = nominal_truth_;
     return info;
   }
 
@@ -168,6 +170,7 @@ class AircraftLongitudinal final : public smc::Plant {
                                  "] deg go beyond +-90 deg; give limits in degrees, not radians "
                                  "or percent");
     }
+    nominal_truth_ = d_a == 0.0 && d_b == 0.0 && bandwidth == 20.0;
     a_truth_ = (1.0 + d_a) * a_lo();
     b_truth_ = (1.0 + d_b) * b_lo();
     bandwidth_ = bandwidth;
@@ -214,6 +217,7 @@ class AircraftLongitudinal final : public smc::Plant {
   Matrix5 a_truth_ = a_lo();
   Matrix52 b_truth_ = b_lo();
   double bandwidth_ = 20.0;
+  bool nominal_truth_ = true;
   double elevator_min_ = -25.0 * kDegToRad;
   double elevator_max_ = 15.0 * kDegToRad;
 };

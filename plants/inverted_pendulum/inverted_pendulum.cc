@@ -81,6 +81,7 @@ class InvertedPendulum final : public smc::Plant {
     info.input_units = {"N"};
     info.input_min = {-force_max_};
     info.input_max = {force_max_};
+    info.linear_model_is_jacobian = true;  // Its model is the linearization about upright.
     return info;
   }
 

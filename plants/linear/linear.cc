@@ -68,6 +68,7 @@ class Linear final : public smc::Plant {
     info.input_names = input_names_;
     info.input_min.assign(lower_.data(), lower_.data() + lower_.size());
     info.input_max.assign(upper_.data(), upper_.data() + upper_.size());
+    info.linear_model_is_jacobian = true;  // A and B are the model.
     return info;
   }
 

@@ -81,9 +81,9 @@ PlantCheckReport check_plant(const Plant& plant) {
   try {
     info = plant.info();
     report.plant = info.name;
-    c.pass("metadata", std::to_string(info.state_names.size()) + " states, " +
-                           std::to_string(info.input_names.size()) +
-                           " inputs, names unique and non-empty");
+    c.pass("metadata", plural(static_cast<long long>(info.state_names.size()), "state") + ", " +
+                           plural(static_cast<long long>(info.input_names.size()), "input") +
+                           ", names unique and non-empty");
   } catch (const std::exception& e) {
     c.fail("metadata", e.what());
     return report;
@@ -175,14 +175,20 @@ PlantCheckReport check_plant(const Plant& plant) {
     double db = 0.0;
     const std::string wa = worst_entry(model.A - numeric.A, info.state_names, info.state_names, da);
     const std::string wb = worst_entry(model.B - numeric.B, info.state_names, info.input_names, db);
-    if (da > tol_a || db > tol_b) {
-      c.fail("linear model vs derivatives",
-             da > tol_a ? "A" + wa + " is off by " + num(da) +
-                              " from the linearized derivatives; make the linear model the "
-                              "Jacobian of derivatives at the operating point"
-                        : "B" + wb + " is off by " + num(db) +
-                              " from the linearized derivatives; make the linear model the "
-                              "Jacobian of derivatives at the operating point");
+    if ((da > tol_a || db > tol_b) && info.linear_model_is_jacobian) {
+      c.fail(
+          "linear model vs derivatives",
+          (da > tol_a ? "A" + wa + " is off by " + num(da) : "B" + wb + " is off by " + num(db)) +
+              " from the linearized derivatives, and the plant says its linear model is the "
+              "exact Jacobian (PlantInfo::linear_model_is_jacobian); make it the Jacobian of "
+              "derivatives at the operating point, or set that flag false for a nominal model");
+    } else if (da > tol_a || db > tol_b) {
+      c.warn("linear model vs derivatives",
+             "the nominal model differs from the linearized derivatives by up to " + num(da) +
+                 " in A" + (da > tol_a ? wa : std::string()) + " and " + num(db) + " in B" +
+                 (db > tol_b ? wb : std::string()) +
+                 ": normal for a nominal model that leaves effects out on purpose; the design "
+                 "uses the nominal model, the simulation the derivatives");
     } else {
       c.pass("linear model vs derivatives",
              "A and B agree with the central-difference Jacobian (max differences " + num(da) +

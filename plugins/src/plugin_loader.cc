@@ -389,6 +389,19 @@ LoadedPlant load_plant_library(const fs::path& library, const ParameterSet& para
   return loaded;
 }
 
+std::vector<ParameterSpec> plugin_parameters(const fs::path& library) {
+  const fs::path path = canonical_or_throw(library);
+  const std::shared_ptr<Library> handle = open_library(path);
+  check_abi(*handle, path);
+  const std::shared_ptr<Plant> plant = create_plant(handle, path);
+  const PlantInfo info = checked_info(*plant, path, "before configuration");
+  std::vector<ParameterSpec> specs = guarded(
+      Kind::kFactoryThrew,
+      "parameters() of plant '" + info.name + "' threw: ", [&] { return plant->parameters(); });
+  check_specs(specs, info.name, path);
+  return specs;
+}
+
 LoadedPlant load_plant(const std::string& reference, const ParameterSet& params,
                        const PluginSearchPath& path) {
   return load_plant_library(resolve_plugin(reference, path), params);

@@ -22,6 +22,10 @@ class MassSpringDamper final : public smc::Plant {
     info.input_units = {"N"};
     info.input_min = {-force_max_};
     info.input_max = {force_max_};
+    // The linear model below is the exact Jacobian of derivatives(): `smc plugins --check` then
+    // fails on any mismatch. A nominal model that leaves effects out (friction) says false, and
+    // the mismatch is a warning.
+    info.linear_model_is_jacobian = true;
     return info;
   }
 

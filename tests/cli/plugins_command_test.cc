@@ -11,6 +11,7 @@ namespace {
 namespace plugins_command_test {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 TEST(PluginsCommand, ListsTheShippedPlantsWithVersionAndDimensions) {
   const test::CommandResult r = test::run_smc("plugins --json");
@@ -50,6 +51,58 @@ TEST(PluginsCommand, PluginPathFolderIsSearchedFirst) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["search_path"][0], dir.path().string());
+}
+
+TEST(Plugins, OnePluginIsShownWithItsParametersStatesInputsAndOperatingPoint) {
+  const test::CommandResult r = test::run_smc("plugins aircraft_longitudinal");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* part :
+       {"aircraft_longitudinal 1.0.0", "Parameters", "dB_LO", "default 0", "elevator_bandwidth",
+        "rad/s", "States (operating point)", "ft/s", "Inputs (limits, operating point)", "dE_cmd",
+        "[-0.436332, 0.261799]", "the exact Jacobian"}) {
+    EXPECT_THAT(r.out, HasSubstr(part)) << r.out;
+  }
+  const test::CommandResult j = test::run_smc("plugins aircraft_longitudinal --json");
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const nlohmann::json card = nlohmann::json::parse(j.out);
+  EXPECT_EQ(card["states"].size(), 8u);
+  EXPECT_EQ(card["inputs"][0]["unit"], "rad");
+  EXPECT_TRUE(card["inputs"][1]["min"].is_null());  // The throttle has no limit.
+  // `linear` takes its states from A and B: its parameters are still shown.
+  const test::CommandResult linear = test::run_smc("plugins linear");
+  ASSERT_EQ(linear.exit_code, 0) << linear.err;
+  EXPECT_THAT(linear.out, HasSubstr("required"));
+  EXPECT_THAT(linear.out, HasSubstr("Its states and inputs come from its parameters"));
+  const test::CommandResult typo = test::run_smc("plugins aircraft_longitudinl");
+  EXPECT_EQ(typo.exit_code, 1);
+  EXPECT_THAT(typo.err, HasSubstr("did you mean 'aircraft_longitudinal'?"));
+}
+
+TEST(Config, ShowPrintsTheEffectiveConfigurationAndUnsetDropsAKey) {
+  const test::CommandResult shown =
+      test::run_smc("config show --set reaching.rho=3 --unset smoothing.delta");
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_THAT(shown.out, HasSubstr("rho = 3"));
+  EXPECT_THAT(shown.out, Not(HasSubstr("delta =")));
+  EXPECT_THAT(shown.out, HasSubstr("plugin = 'aircraft_longitudinal'"));
+  // A changed law leaves the old law's keys: the error says how to drop them, and --unset does.
+  const test::CommandResult stale = test::run_smc(
+      "design --set reaching.law=super_twisting "
+      "--set reaching.k1=2 --set reaching.k2=1");
+  EXPECT_EQ(stale.exit_code, 1);
+  EXPECT_THAT(stale.err, HasSubstr("unknown key 'lambda' in [reaching]"));
+  EXPECT_THAT(stale.err, HasSubstr("drop the key with --unset reaching.lambda"));
+  const test::CommandResult fixed = test::run_smc(
+      "design --set reaching.law=super_twisting --set reaching.k1=2 "
+      "--set reaching.k2=1 --unset reaching.lambda --unset reaching.rho");
+  EXPECT_EQ(fixed.exit_code, 0) << fixed.err;
+  const test::CommandResult missing = test::run_smc("config show --unset reaching.lamda");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("--unset reaching.lamda: the configuration"));
+  EXPECT_THAT(missing.err, HasSubstr("did you mean 'reaching.lambda'?"));
+  const test::CommandResult action = test::run_smc("config shwo");
+  EXPECT_EQ(action.exit_code, 1);
+  EXPECT_THAT(action.err, HasSubstr("unknown action 'shwo'"));
 }
 
 }  // namespace plugins_command_test
@@ -99,14 +152,15 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
   const test::CommandResult r = test::run_smc("simulat");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("no command named 'simulat' (did you mean 'simulate'?)"));
-  EXPECT_THAT(r.err, HasSubstr("components, design, new-plant, plugins, reproduce, simulate"));
+  EXPECT_THAT(r.err,
+              HasSubstr("components, config, design, new-plant, plugins, reproduce, simulate"));
   const test::CommandResult bare = test::run_smc("");
   EXPECT_EQ(bare.exit_code, 2);
-  EXPECT_THAT(bare.err, HasSubstr("give a command; the commands are: components, design"));
+  EXPECT_THAT(bare.err, HasSubstr("give a command; the commands are: components, config, design"));
   const test::CommandResult help = test::run_smc("--help");
   EXPECT_EQ(help.exit_code, 0);
   for (const char* command :
-       {"components", "design", "new-plant", "plugins", "reproduce", "simulate"}) {
+       {"components", "config", "design", "new-plant", "plugins", "reproduce", "simulate"}) {
     EXPECT_THAT(help.out, HasSubstr(command));
   }
 }

@@ -55,7 +55,7 @@ TEST(Linearize, RefusesAnUnconfiguredPlantAndWrongSizes) {
     linearize(p, Eigen::Vector3d::Zero(), Eigen::VectorXd::Zero(1));
     FAIL() << "expected InvalidArgument";
   } catch (const InvalidArgument& e) {
-    EXPECT_THAT(e.what(), ::testing::HasSubstr("2 states and 1 inputs"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("2 states and 1 input"));
   }
 }
 

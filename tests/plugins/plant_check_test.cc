@@ -74,13 +74,24 @@ TEST(PlantCheck, PassesTheGoodAndTheShippedPlants) {
   EXPECT_GT(configured.items.size(), 5u);
 }
 
-TEST(PlantCheck, FlagsANominalModelThatIsNotTheTruthsJacobian) {
-  // The aircraft with a perturbed truth: its nominal model no longer matches derivatives.
+TEST(PlantCheck, ANominalModelThatIsNotTheTruthsJacobianIsAWarningWithItsSize) {
+  // The aircraft with a perturbed truth: its nominal model, on purpose, no longer matches the
+  // derivatives, and the plant no longer claims it does.
   ParameterSet p;
   p.set("dA_LO", 0.5);
   const PlantCheckReport r = check_plugin(real_plugin("aircraft_longitudinal"), p);
-  EXPECT_FALSE(r.passed());
-  EXPECT_THAT(first_failure(r), ::testing::HasSubstr("linear model vs derivatives: A("));
+  EXPECT_TRUE(r.passed()) << format_report(r);
+  bool warned = false;
+  for (const auto& item : r.items) {
+    if (item.check == "linear model vs derivatives") {
+      EXPECT_EQ(item.level, Level::kWarning);
+      EXPECT_THAT(item.detail,
+                  ::testing::HasSubstr("differs from the linearized derivatives by up to"));
+      warned = true;
+    }
+  }
+  EXPECT_TRUE(warned);
+  // inconsistent_model claims an exact Jacobian: its mismatch stays a failure (see above).
 }
 
 }  // namespace plant_check_test

@@ -176,7 +176,7 @@ TEST(PluginLoaderTest, NonFiniteModelIsNonFinite) {
 
 TEST(PluginLoaderTest, ModelDimensionsDifferentFromNamesAreBadMetadata) {
   expect_plugin_error([] { load_fixture("wrong_dims"); }, Kind::kBadMetadata,
-                      {"plant 'wrong_dims'", "declares 2 states and 1 inputs", "A 3x3"});
+                      {"plant 'wrong_dims'", "declares 2 states and 1 input,", "A 3x3"});
 }
 
 TEST(PluginLoaderTest, DuplicateStateNamesAreBadMetadata) {

@@ -23,6 +23,10 @@ std::string format_number(double value, int precision) {
   return out;
 }
 
+std::string plural(long long n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
 std::string format_complex(std::complex<double> value, int precision) {
   if (value.imag() == 0.0) return format_number(value.real(), precision);
   return format_number(value.real(), precision) + (value.imag() > 0 ? " + " : " - ") +

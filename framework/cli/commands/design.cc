@@ -18,11 +18,13 @@ struct Args {
   bool json = false;
   std::string output;
   std::vector<std::string> sets;
+  std::vector<std::string> unsets;
 };
 
 int run(const Args& args) {
-  const compose::DesignJob job = compose::run_design(compose::load_config(args.config, args.sets),
-                                                     PluginSearchPath::from_environment());
+  const compose::DesignJob job =
+      compose::run_design(compose::load_config(args.config, args.sets, args.unsets),
+                          PluginSearchPath::from_environment());
   std::ostringstream text;
   if (args.json) {
     text << compose::design_json(job).dump(2) << "\n";
@@ -43,9 +45,7 @@ void options(CLI::App& app, Args& args) {
   app.add_flag("--json", args.json, "Print one JSON object instead of the summary");
   app.add_option("-o,--out", args.output,
                  "Write to this file (atomically) instead of standard output");
-  app.add_option("--set", args.sets,
-                 "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")
-      ->allow_extra_args(false);
+  add_config_edits(app, args.sets, args.unsets);
 }
 
 }  // namespace design_cmd

@@ -1,9 +1,12 @@
-// `smc plugins [--json] [--check REF...]`: the plugins on the search path, or checks of some.
+// `smc plugins [NAME] [--json] [--check REF...]`: the plugins on the search path, one described, or
+// checks.
 
+#include <smc/base/error.h>
 #include <smc/cli/command.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include <smc/compose/plugin_card.h>
 #include <smc/compose/plugins_report.h>
 
 namespace smc::cli::command {
@@ -14,7 +17,19 @@ namespace plugins_cmd {
 struct Args {
   bool json = false;
   std::vector<std::string> check;
+  std::string name;
 };
+
+int card(const Args& args) {
+  const nlohmann::json c =
+      compose::plugin_card_json(args.name, PluginSearchPath::from_environment());
+  if (args.json) {
+    std::cout << c.dump(2) << "\n";
+  } else {
+    compose::print_plugin_card(std::cout, c);
+  }
+  return kOk;
+}
 
 int list(const Args& args) {
   const PluginSearchPath path = PluginSearchPath::from_environment();
@@ -45,11 +60,17 @@ int check(const Args& args) {
 }
 
 int run(const Args& args) {
-  return args.check.empty() ? list(args) : check(args);
+  if (!args.name.empty() && !args.check.empty()) {
+    throw Error("smc plugins NAME shows one plugin and --check checks some: give one or the other");
+  }
+  return !args.name.empty() ? card(args) : args.check.empty() ? list(args) : check(args);
 }
 
 void options(CLI::App& app, Args& args) {
-  app.add_flag("--json", args.json, "Print the listing as JSON");
+  app.add_option("name", args.name,
+                 "Show one plugin (a name or a library path): its parameters, states, inputs, "
+                 "limits and operating point");
+  app.add_flag("--json", args.json, "Print the listing (or the plugin) as JSON");
   app.add_option("--check", args.check,
                  "Check these plugins (paths or names): load, metadata, linear model against "
                  "derivatives, finiteness; exit 1 if any fails");

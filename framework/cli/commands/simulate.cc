@@ -20,11 +20,12 @@ struct Args {
   bool force = false;
   bool json = false;
   std::vector<std::string> sets;
+  std::vector<std::string> unsets;
 };
 
 int run(const Args& args) {
-  const std::vector<compose::BatchRun> runs =
-      compose::prepare_batch(args.configs, args.sets, PluginSearchPath::from_environment());
+  const std::vector<compose::BatchRun> runs = compose::prepare_batch(
+      args.configs, args.sets, PluginSearchPath::from_environment(), args.unsets);
   nlohmann::json summaries = nlohmann::json::array();
   const compose::BatchVerdict verdict = compose::fly_batch(
       runs, {args.out, args.force},
@@ -52,9 +53,7 @@ void options(CLI::App& app, Args& args) {
                  "Write trajectory.csv, summary.json and figures into this folder");
   app.add_flag("--force", args.force, "Replace a non-empty --out folder");
   app.add_flag("--json", args.json, "Print summary.json instead of the summary");
-  app.add_option("--set", args.sets,
-                 "Override a configuration key, e.g. --set smoothing.delta=0 (repeatable)")
-      ->allow_extra_args(false);
+  add_config_edits(app, args.sets, args.unsets);
 }
 
 }  // namespace simulate_cmd

@@ -10,7 +10,8 @@ namespace smc::compose {
 
 std::vector<BatchRun> prepare_batch(const std::vector<std::string>& files,
                                     const std::vector<std::string>& overrides,
-                                    const PluginSearchPath& path) {
+                                    const PluginSearchPath& path,
+                                    const std::vector<std::string>& unsets) {
   std::vector<std::string> sources = files;
   if (sources.empty()) sources.push_back("");
   std::vector<BatchRun> runs;
@@ -22,7 +23,8 @@ std::vector<BatchRun> prepare_batch(const std::vector<std::string>& files,
                     "': their run folders would collide; rename one");
       }
     }
-    runs.push_back({std::move(name), prepare_simulation(load_config(file, overrides), path)});
+    runs.push_back(
+        {std::move(name), prepare_simulation(load_config(file, overrides, unsets), path)});
   }
   return runs;
 }

@@ -60,18 +60,7 @@ nlohmann::json components_json() {
     nlohmann::json members = nlohmann::json::array();
     for (const ComponentInfo* info : f.members) {
       nlohmann::json params = nlohmann::json::array();
-      for (const ParameterSpec& p : info->parameters) {
-        nlohmann::json accepts = nlohmann::json::array({to_string(p.kind)});
-        for (ParameterKind k : p.also_accepts) accepts.push_back(to_string(k));
-        params.push_back(
-            {{"name", p.name},
-             {"kind", to_string(p.kind)},
-             {"accepts", accepts},
-             {"unit", p.unit},
-             {"description", p.description},
-             {"default", p.default_value ? parameter_json(*p.default_value) : nlohmann::json()},
-             {"required", !p.default_value && !p.optional}});
-      }
+      for (const ParameterSpec& p : info->parameters) params.push_back(parameter_spec_json(p));
       members.push_back({{"name", info->name}, {"summary", info->summary}, {"parameters", params}});
     }
     out["families"].push_back({{"family", f.title},

@@ -144,6 +144,48 @@ void Config::apply_override(const std::string& assignment) {
   overrides_[key] = source;
 }
 
+namespace {
+
+// Every dotted key of a table, tables included.
+void dotted_keys(const toml::table& table, const std::string& prefix,
+                 std::vector<std::string>& out) {
+  for (const auto& [k, v] : table) {
+    const std::string key = prefix + std::string(k.str());
+    out.push_back(key);
+    if (v.is_table()) dotted_keys(*v.as_table(), key + ".", out);
+  }
+}
+
+}  // namespace
+
+void Config::remove_key(const std::string& key) {
+  const std::string source = "--unset " + key;
+  toml::table* table = &root_;
+  std::stringstream ks(key);
+  std::vector<std::string> parts;
+  for (std::string part; std::getline(ks, part, '.');) parts.push_back(part);
+  toml::node* node = nullptr;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    node = table == nullptr ? nullptr : table->get(parts[i]);
+    if (node == nullptr) break;
+    if (i + 1 < parts.size()) table = node->as_table();
+  }
+  if (parts.empty() || node == nullptr) {
+    std::vector<std::string> keys;
+    dotted_keys(root_, "", keys);
+    throw ConfigError(source + ": the configuration (" + source_ + ") has no key '" + key + "'" +
+                      did_you_mean(key, keys));
+  }
+  table->erase(parts.back());
+  overrides_[key] = source;
+}
+
+std::string Config::toml_text() const {
+  std::ostringstream out;
+  out << root_ << "\n";
+  return out.str();
+}
+
 Section Config::top() const {
   return Section(&root_, "", source_, &overrides_);
 }
@@ -174,8 +216,19 @@ void Section::allow_only(const std::vector<std::string>& allowed) const {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     const Location loc = location(key);
     std::string where = name_.empty() ? "top level" : "[" + name_ + "]";
+    // A key the file keeps while --set changed what reads it (a law, a kind): say how to drop it.
+    std::string hint;
+    if (overrides_ != nullptr && !overrides_->contains(dotted(key))) {
+      for (const auto& [set, text] : *overrides_) {
+        if (set.rfind(name_.empty() ? "" : name_ + ".", 0) == 0) {
+          hint =
+              " (" + text + " changed this section; drop the key with --unset " + dotted(key) + ")";
+          break;
+        }
+      }
+    }
     throw ConfigError(loc.str() + ": unknown key '" + key + "' in " + where +
-                      did_you_mean(key, allowed) + "; valid keys: " + join(allowed));
+                      did_you_mean(key, allowed) + "; valid keys: " + join(allowed) + hint);
   }
 }
 

@@ -326,10 +326,12 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   return job;
 }
 
-Config load_config(const std::string& file, const std::vector<std::string>& overrides) {
+Config load_config(const std::string& file, const std::vector<std::string>& overrides,
+                   const std::vector<std::string>& unsets) {
   Config config = file.empty() ? Config::from_string(default_design_config(),
                                                      "<embedded default: paper example 2>", ".")
                                : Config::from_file(file);
+  for (const auto& key : unsets) config.remove_key(key);
   for (const auto& assignment : overrides) config.apply_override(assignment);
   return config;
 }

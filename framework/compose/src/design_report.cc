@@ -4,6 +4,7 @@
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <smc/core/reaching_law.h>
+#include <smc/core/smoothing.h>
 #include <smc/linalg/real_schur.h>
 #include <cmath>
 #include <iomanip>
@@ -142,8 +143,8 @@ void print_design(std::ostream& out, const DesignJob& job) {
   if (job.config.contains("title")) out << "  " << job.config["title"].get<std::string>() << "\n";
   out << "\nPlant      " << info.name << " " << info.version << "  (" << job.plant.path.string()
       << ")\n"
-      << "           " << d.model.num_states() << " states [" << join(info.state_names) << "], "
-      << m << " inputs [" << join(info.input_names) << "]\n";
+      << "           " << plural(d.model.num_states(), "state") << " [" << join(info.state_names)
+      << "], " << plural(m, "input") << " [" << join(info.input_names) << "]\n";
 
   out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
   out << "  sliding poles  " << format_complex_list(d.surface.sliding_poles) << "\n";
@@ -167,8 +168,9 @@ void print_design(std::ostream& out, const DesignJob& job) {
   for (const auto& [name, value] : d.law.scalars) {
     out << "  " << std::left << std::setw(15) << name << std::right << format_number(value) << "\n";
   }
-  out << "  smoothing      " << job.problem.smoothing.name
-      << ", delta = " << format_number(job.delta) << "\n";
+  out << "  smoothing      " << job.problem.smoothing.name << ": "
+      << find_component(smoothings(), job.problem.smoothing.name, "smoothing").info.summary
+      << (job.delta > 0.0 ? ", delta = " + format_number(job.delta) : std::string()) << "\n";
   print_matrix(out, "L", d.L, info.input_names, info.state_names);
   for (const LawMatrix& term : d.law.matrices) {
     if (term.in_report) {

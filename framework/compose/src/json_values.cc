@@ -38,4 +38,16 @@ nlohmann::json table_json(const toml::table& table) {
   return nlohmann::json::parse(out.str());
 }
 
+nlohmann::json parameter_spec_json(const ParameterSpec& p) {
+  nlohmann::json accepts = nlohmann::json::array({to_string(p.kind)});
+  for (ParameterKind k : p.also_accepts) accepts.push_back(to_string(k));
+  return {{"name", p.name},
+          {"kind", to_string(p.kind)},
+          {"accepts", accepts},
+          {"unit", p.unit},
+          {"description", p.description},
+          {"default", p.default_value ? parameter_json(*p.default_value) : nlohmann::json()},
+          {"required", !p.default_value && !p.optional}};
+}
+
 }  // namespace smc::compose

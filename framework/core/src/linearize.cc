@@ -1,4 +1,5 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/linearize.h>
 #include <cmath>
 #include <limits>
@@ -11,8 +12,8 @@ LinearModel linearize(const Plant& plant, const Eigen::VectorXd& x0, const Eigen
   const Eigen::Index m = plant.num_inputs();
   if (!plant.configured()) throw InvalidArgument("linearize: the plant is not configured");
   if (x0.size() != n || u0.size() != m) {
-    throw InvalidArgument("linearize: the operating point must have " + std::to_string(n) +
-                          " states and " + std::to_string(m) + " inputs");
+    throw InvalidArgument("linearize: the operating point must have " + plural(n, "state") +
+                          " and " + plural(m, "input"));
   }
   const double scale = std::cbrt(std::numeric_limits<double>::epsilon());
   LinearModel model;

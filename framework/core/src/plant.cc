@@ -1,4 +1,5 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/linearize.h>
 #include <smc/core/plant.h>
 #include <cmath>
@@ -114,8 +115,8 @@ OperatingPoint Plant::operating_point() const {
   if (op.x.size() != n_ || op.u.size() != m_ || !op.x.allFinite() || !op.u.allFinite()) {
     throw InvalidArgument("plant '" + do_info().name + "' gives an operating point of sizes " +
                           std::to_string(op.x.size()) + " and " + std::to_string(op.u.size()) +
-                          " (or non-finite); it must have " + std::to_string(n_) + " states and " +
-                          std::to_string(m_) + " inputs");
+                          " (or non-finite); it must have " + plural(n_, "state") + " and " +
+                          plural(m_, "input"));
   }
   return op;
 }
@@ -151,11 +152,11 @@ LinearModel Plant::linear_model() const {
   if (model.state_names.empty()) model.state_names = meta.state_names;
   if (model.input_names.empty()) model.input_names = meta.input_names;
   if (model.A.rows() != n_ || model.B.cols() != m_) {
-    throw InvalidArgument("plant '" + meta.name + "' declares " + std::to_string(n_) +
-                          " states and " + std::to_string(m_) + " inputs, but its linear model " +
-                          "has A " + std::to_string(model.A.rows()) + "x" +
-                          std::to_string(model.A.cols()) + " and B " +
-                          std::to_string(model.B.rows()) + "x" + std::to_string(model.B.cols()));
+    throw InvalidArgument("plant '" + meta.name + "' declares " + plural(n_, "state") + " and " +
+                          plural(m_, "input") + ", but its linear model " + "has A " +
+                          std::to_string(model.A.rows()) + "x" + std::to_string(model.A.cols()) +
+                          " and B " + std::to_string(model.B.rows()) + "x" +
+                          std::to_string(model.B.cols()));
   }
   if (model.state_names != meta.state_names || model.input_names != meta.input_names) {
     throw InvalidArgument("plant '" + meta.name +

@@ -25,7 +25,7 @@
 namespace smc::plugin {
 
 /// Bumped whenever Plant, PlantInfo, ParameterSpec or the factory signature change.
-inline constexpr std::uint32_t kAbiVersion = 3;
+inline constexpr std::uint32_t kAbiVersion = 4;
 
 /// Plain-data record a plugin exports; compared field by field with the host's.
 struct AbiRecord {

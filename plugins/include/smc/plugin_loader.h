@@ -56,6 +56,11 @@ std::filesystem::path resolve_plugin(const std::string& reference, const PluginS
 ///         mistyped, non-finite or missing parameter): the user's mistake, named precisely.
 LoadedPlant load_plant_library(const std::filesystem::path& library, const ParameterSet& params);
 
+/// The parameters a plant plugin accepts, read from its unconfigured plant (a plant whose
+/// states come from required parameters, like `linear`, cannot be configured without them).
+/// @throws PluginError as load_plant_library() does for a library that does not load.
+std::vector<ParameterSpec> plugin_parameters(const std::filesystem::path& library);
+
 /// resolve_plugin() then load_plant_library().
 LoadedPlant load_plant(const std::string& reference, const ParameterSet& params,
                        const PluginSearchPath& path = PluginSearchPath::from_environment());

@@ -47,7 +47,8 @@ class UnitVectorReaching final : public ReachingLaw {
   LawDesign design(const LawDesignContext& c) const override {
     const UnitVectorGains g = unit_vector_law(c.regular_form, c.surface.K, lambda_);
     LawDesign d;
-    d.formula = "u = L x + rho N x / (|M x| + delta)";
+    // The unit vector M x / |M x| as the configured smoothing makes it (Eq. 23: / (|M x| + delta)).
+    d.formula = "u = L x + rho N x / |M x|, smoothed";
     d.matrices = {
         {"lambda3_star", "Lambda3*", g.Lambda3_star, TermAxis::kSliding, TermAxis::kSliding, false},
         {"P1", "P1", g.P1, TermAxis::kSliding, TermAxis::kSliding, true},
@@ -108,7 +109,7 @@ namespace reaching_law {
 const ReachingLawComponent& unit_vector_component() {
   static const ReachingLawComponent c{
       {kName,
-       "Ryan-Corless unit vector, s' = Lambda3* s - rho P1 s / (|P1 s| + delta) (Eqs. 15-23)",
+       "Ryan-Corless unit vector, s' = Lambda3* s - rho P1 s / |P1 s| (Eqs. 15-23)",
        {{"lambda",
          ParameterKind::kMatrix,
          "Λ3*, the Hurwitz reaching dynamics: m diagonal entries or an m×m matrix",

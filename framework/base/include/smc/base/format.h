@@ -20,6 +20,9 @@ void append_number(std::string& out, double value, int precision = 6);
 /// "0.050000000000000003"), −0 as 0: for CSV files.
 void append_round_trip(std::string& out, double value);
 
+/// "1 input", "2 inputs": a count with its noun, singular or plural (the noun takes an "s").
+std::string plural(long long n, const std::string& noun);
+
 /// "-1.5", "-2 + 3j".
 std::string format_complex(std::complex<double> value, int precision = 6);
 

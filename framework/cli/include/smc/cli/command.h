@@ -46,6 +46,18 @@ Command make_command(std::string name, std::string summary, void (*options)(CLI:
           }};
 }
 
+/// The configuration edits of every command that reads a configuration: `--set KEY=VALUE` and
+/// `--unset KEY`, repeatable (the unsets are applied first).
+inline void add_config_edits(CLI::App& app, std::vector<std::string>& sets,
+                             std::vector<std::string>& unsets) {
+  app.add_option("--set", sets,
+                 "Override a configuration key, e.g. --set reaching.rho=5 (repeatable)")
+      ->allow_extra_args(false);
+  app.add_option("--unset", unsets,
+                 "Remove a configuration key, e.g. --unset reaching.lambda (repeatable)")
+      ->allow_extra_args(false);
+}
+
 /// Every command, in the order of their file names.
 const std::vector<Command>& commands();
 

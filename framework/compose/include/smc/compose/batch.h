@@ -27,7 +27,8 @@ struct BatchRun {
 /// Error when two files share a stem (their run folders would collide).
 std::vector<BatchRun> prepare_batch(const std::vector<std::string>& files,
                                     const std::vector<std::string>& overrides,
-                                    const PluginSearchPath& path);
+                                    const PluginSearchPath& path,
+                                    const std::vector<std::string>& unsets = {});
 
 /// Where and how a batch writes; an empty `dir` writes nothing.
 struct BatchOutput {

@@ -50,6 +50,14 @@ class Config {
   /// @throws ConfigError for a malformed assignment or a path through a non-table.
   void apply_override(const std::string& assignment);
 
+  /// Removes "dotted.key" (`--unset`), so that a changed law or kind can drop the keys of the
+  /// old one: `--set reaching.law=super_twisting --unset reaching.lambda`.
+  /// @throws ConfigError naming the nearest existing key when there is no such key.
+  void remove_key(const std::string& key);
+
+  /// The document as TOML text (`smc config show`).
+  std::string toml_text() const;
+
   const toml::table& root() const { return root_; }
   /// Dotted keys set by apply_override(), with the `--set` text that set them.
   const std::map<std::string, std::string>& overrides() const { return overrides_; }

@@ -54,9 +54,10 @@ NonlinearOn nonlinear_on(const Section& reaching);
 /// The TOML text of the embedded default: the paper's example 2 on the aircraft plant.
 const char* default_design_config();
 
-/// Reads `file` ("" is the embedded default, paper example 2) and applies each `key=value` of
-/// `overrides` as `--set` does.
+/// Reads `file` ("" is the embedded default, paper example 2), removes each key of `unsets` as
+/// `--unset` does, then applies each `key=value` of `overrides` as `--set` does.
 /// @throws ConfigError naming the file, or the override, that is wrong.
-Config load_config(const std::string& file, const std::vector<std::string>& overrides);
+Config load_config(const std::string& file, const std::vector<std::string>& overrides,
+                   const std::vector<std::string>& unsets = {});
 
 }  // namespace smc::compose

@@ -42,6 +42,11 @@ struct PlantInfo {
   std::vector<std::string> input_units;  ///< Empty, or one per input.
   std::vector<double> input_min;         ///< Empty, or one lower limit per input (-inf: none).
   std::vector<double> input_max;         ///< Empty, or one upper limit per input (+inf: none).
+  /// True when linear_model() is the exact Jacobian of derivatives() at the operating point, as
+  /// configured: `smc plugins --check` then fails on a mismatch. False (the default) for a
+  /// nominal model that leaves things out on purpose (friction, a perturbation): a mismatch is
+  /// then a warning with its size.
+  bool linear_model_is_jacobian = false;
 };
 
 /// An equilibrium (or trim) point of the truth model: f(t, x, u) ≈ 0.
