@@ -15,6 +15,7 @@ add_library(smc_compose STATIC
   src/plots.cc
   src/plugins_report.cc
   src/plugin_card.cc
+  src/progress.cc
   src/run_files.cc
   src/run_options.cc
   src/run_report.cc

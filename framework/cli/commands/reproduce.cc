@@ -6,6 +6,7 @@
 
 #include <smc/compose/atomic_write.h>
 #include <smc/compose/output_dir.h>
+#include <smc/compose/progress.h>
 #include <smc/compose/run_files.h>
 #include <smc/paper/reproduce.h>
 #include <algorithm>
@@ -26,12 +27,14 @@ struct Args {
 
 int run(const Args& args) {
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
-  const paper::Reproduction r = paper::reproduce(PluginSearchPath::from_environment());
+  compose::Progress progress("reproduce", 2 * paper::case_count());
+  const paper::Reproduction r = paper::reproduce(PluginSearchPath::from_environment(), &progress);
   if (!args.out.empty()) {
     std::vector<std::string> notes(r.cases.size());
     compose::write_staged(args.out, [&](const std::filesystem::path& stage) {
       // The cases' folders are written in parallel: drawing figures is most of the time.
       std::atomic<std::size_t> next{0};
+      std::atomic<std::size_t> written{0};
       std::vector<std::exception_ptr> failures(r.cases.size());
       const auto writer = [&] {
         for (std::size_t i = next++; i < r.cases.size(); i = next++) {
@@ -39,6 +42,7 @@ int run(const Args& args) {
             const std::filesystem::path dir = stage / r.cases[i].id;
             std::filesystem::create_directory(dir);
             compose::write_run(dir, r.cases[i].job, r.cases[i].result, notes[i]);
+            progress.update(r.cases.size() + ++written, 0.0, "figures");
           } catch (...) {
             failures[i] = std::current_exception();
           }
@@ -47,6 +51,7 @@ int run(const Args& args) {
       std::vector<std::thread> threads(std::max(2u, std::thread::hardware_concurrency()));
       for (std::thread& t : threads) t = std::thread(writer);
       for (std::thread& t : threads) t.join();
+      progress.finish();
       for (const std::exception_ptr& failure : failures) {
         if (failure) std::rethrow_exception(failure);
       }

@@ -4,6 +4,7 @@
 
 #include <smc/compose/design_config.h>
 #include <smc/compose/output_dir.h>
+#include <smc/compose/progress.h>
 #include <smc/compose/run_files.h>
 
 namespace smc::compose {
@@ -36,9 +37,13 @@ BatchVerdict fly_batch(
   if (!output.dir.empty()) check_output_dir(output.dir, output.force);
   const bool several = runs.size() > 1;
   BatchVerdict verdict;
+  Progress progress("simulate", runs.size());
   const auto fly = [&](const std::filesystem::path& stage) {
-    for (const BatchRun& run : runs) {
-      const SimulationResult result = run_simulation(run.job);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const BatchRun& run = runs[i];
+      const SimulationResult result =
+          run_simulation(run.job, [&](double fraction) { progress.update(i, fraction, run.name); });
+      progress.finish();  // The line is clean for what on_result prints.
       const Verdict v = judge(run.job, result);
       verdict.all_completed = verdict.all_completed && v.completed;
       verdict.all_passed = verdict.all_passed && v.passed();

@@ -43,6 +43,8 @@ std::string figure(const std::string& file, const std::string& title, std::size_
     << "set datafile separator ','\nset datafile columnheaders\n"
     // The legend sits in the top margin, off the data.
     << "set key tmargin right horizontal\nset grid\n"
+    // 5% headroom, so that a curve at its extreme is not hidden by the border.
+    << "set offsets graph 0, 0, 0.05, 0.05\n"
     << "set autoscale xfixmin\nset autoscale xfixmax\nset xlabel 't [s]'\n"
     << "set multiplot layout " << rows << "," << cols << " title " << str(title) << "\n";
   for (std::size_t i = 0; i < panels; ++i) panel(g, i);
@@ -148,21 +150,22 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir, const st
                                 }));
   }
   if (!l.tracking.empty()) {
-    figures.emplace_back("tracking.png",
-                         figure("tracking.png", l.title + ": tracking", 2 * l.tracking.size(),
-                                [&](std::ostream& g, std::size_t i) {
-                                  const auto [out, ref] = l.tracking[i / 2];
-                                  const PlotSeries& s = l.tracking_outputs[i / 2];
-                                  g << "set ylabel " << label(s) << "\n";
-                                  if (i % 2 == 0) {
-                                    g << "plot " << line(out, str(s.name)) << ", "
-                                      << line(ref, str("command")) << "\n";
-                                  } else {
-                                    g << "plot " << data << every << " using 1:($" << out + 1
-                                      << "-$" << ref + 1 << ") with lines title "
-                                      << str(s.name + " - command") << "\n";
-                                  }
-                                }));
+    figures.emplace_back(
+        "tracking.png",
+        figure("tracking.png", l.title + ": output and command", 2 * l.tracking.size(),
+               [&](std::ostream& g, std::size_t i) {
+                 const auto [out, ref] = l.tracking[i / 2];
+                 const PlotSeries& s = l.tracking_outputs[i / 2];
+                 g << "set ylabel "
+                   << label(i % 2 == 0 ? s : PlotSeries{"error " + s.name, s.unit, 0}) << "\n";
+                 if (i % 2 == 0) {
+                   g << "plot " << line(out, str(s.name)) << ", " << line(ref, str("command"))
+                     << "\n";
+                 } else {
+                   g << "plot " << data << every << " using 1:($" << out + 1 << "-$" << ref + 1
+                     << ") with lines title " << str(s.name + " - command") << "\n";
+                 }
+               }));
   }
 
   const auto write_script = [&](const std::string& name, const std::string& text) {

@@ -186,6 +186,17 @@ SimulationResult run_simulation(const SimulationJob& job) {
   return simulate(*job.plant.plant, *controller, job.references, job.options, job.metrics);
 }
 
+SimulationResult run_simulation(const SimulationJob& job,
+                                const std::function<void(double)>& on_progress) {
+  const std::unique_ptr<Controller> controller = job.make_controller();
+  Simulation sim(*job.plant.plant, *controller, job.references, job.options, job.metrics);
+  for (long long k = 1; !sim.done(); ++k) {
+    sim.step();
+    if (k % 4096 == 0) on_progress(sim.progress());
+  }
+  return sim.finish();
+}
+
 Verdict judge(const SimulationJob& job, const SimulationResult& result) {
   return smc::judge(result, job.settle, job.requirements);
 }

@@ -311,6 +311,11 @@ bool Simulation::done() const {
   return state_->finished;
 }
 
+double Simulation::progress() const {
+  const State& st = *state_;
+  return st.steps > 0 ? static_cast<double>(st.k) / static_cast<double>(st.steps) : 1.0;
+}
+
 void Simulation::step() {
   State& st = *state_;
   if (st.finished) return;

@@ -246,10 +246,15 @@ std::vector<ClaimRow> evaluate(const Reproduction& r) {
 
 }  // namespace
 
-Reproduction reproduce(const PluginSearchPath& path) {
+std::size_t case_count() {
+  return case_specs().size();
+}
+
+Reproduction reproduce(const PluginSearchPath& path, Progress* progress) {
   Reproduction r;
   const auto& examples = generated::paper_examples();
   for (const CaseSpec& spec : case_specs()) {
+    if (progress != nullptr) progress->update(r.cases.size(), 0.0, spec.id);
     ReproductionCase c;
     c.id = spec.id;
     c.description = spec.description;

@@ -49,6 +49,10 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
 /// Flies the job once. Plant failures and divergence are results, not exceptions.
 SimulationResult run_simulation(const SimulationJob& job);
 
+/// The same, calling `on_progress` with the share of t_final simulated every 4096 steps.
+SimulationResult run_simulation(const SimulationJob& job,
+                                const std::function<void(double)>& on_progress);
+
 /// The verdict on a run of `job`: completed, settled ([settling]) and its [requirements].
 Verdict judge(const SimulationJob& job, const SimulationResult& result);
 

@@ -120,6 +120,9 @@ class Simulation {
   /// True once t_final is reached or the run stopped.
   bool done() const;
 
+  /// The share of t_final simulated so far, in [0, 1].
+  double progress() const;
+
   /// Advances one step of dt (samples the controller when a control instant is due).
   /// Exceptions of the plant end the run as Outcome::kPlantError instead of propagating.
   void step();

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <smc/compose/progress.h>
 #include <smc/compose/simulate_config.h>
 
 namespace smc::paper {
@@ -39,9 +40,13 @@ struct Reproduction {
   std::vector<ClaimRow> claims;
 };
 
-/// Runs every case (from the compiled-in examples) and evaluates every claim.
+/// Runs every case (from the compiled-in examples) and evaluates every claim; `progress`, when
+/// given, hears of each case as it starts.
 /// @throws what prepare_simulation throws (never for the shipped examples).
-Reproduction reproduce(const PluginSearchPath& path);
+Reproduction reproduce(const PluginSearchPath& path, compose::Progress* progress = nullptr);
+
+/// How many cases reproduce() flies.
+std::size_t case_count();
 
 /// The claims table as aligned text.
 void print_claims(std::ostream& out, const Reproduction& r);
