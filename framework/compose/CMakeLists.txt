@@ -17,6 +17,7 @@ add_library(smc_compose STATIC
   src/plugin_card.cc
   src/progress.cc
   src/run_files.cc
+  src/run_plot.cc
   src/run_options.cc
   src/run_report.cc
   src/simulate_config.cc)

@@ -2,6 +2,7 @@ smc_add_test(smc_cli_tests
   SOURCES
     design_command_test.cc
     hostile_input_test.cc
+    plot_command_test.cc
     plugins_command_test.cc
     sdk_command_test.cc
     simulate_command_test.cc

@@ -152,15 +152,16 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
   const test::CommandResult r = test::run_smc("simulat");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("no command named 'simulat' (did you mean 'simulate'?)"));
-  EXPECT_THAT(r.err,
-              HasSubstr("components, config, design, new-plant, plugins, reproduce, simulate"));
+  EXPECT_THAT(
+      r.err,
+      HasSubstr("components, config, design, new-plant, plot, plugins, reproduce, simulate"));
   const test::CommandResult bare = test::run_smc("");
   EXPECT_EQ(bare.exit_code, 2);
   EXPECT_THAT(bare.err, HasSubstr("give a command; the commands are: components, config, design"));
   const test::CommandResult help = test::run_smc("--help");
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* command :
-       {"components", "config", "design", "new-plant", "plugins", "reproduce", "simulate"}) {
+  for (const char* command : {"components", "config", "design", "new-plant", "plot", "plugins",
+                              "reproduce", "simulate"}) {
     EXPECT_THAT(help.out, HasSubstr(command));
   }
 }

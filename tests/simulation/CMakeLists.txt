@@ -3,6 +3,7 @@ smc_add_test(smc_simulation_tests
   SOURCES
     aircraft_cases_test.cc
     composition_test.cc
+    figures_test.cc
     gnuplot_test.cc
     pendulum_test.cc
     verdict_test.cc

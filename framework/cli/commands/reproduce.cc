@@ -8,16 +8,39 @@
 #include <smc/compose/output_dir.h>
 #include <smc/compose/progress.h>
 #include <smc/compose/run_files.h>
+#include <smc/compose/run_plot.h>
 #include <smc/paper/reproduce.h>
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <functional>
 #include <thread>
 
 namespace smc::cli::command {
 
 namespace {
 namespace reproduce_cmd {
+
+// Runs task(0..n-1) on a few threads; the first exception is rethrown once all are done.
+void parallel_for(std::size_t n, const std::function<void(std::size_t)>& task) {
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> failures(n);
+  const auto worker = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        task(i);
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> threads(std::max(2u, std::thread::hardware_concurrency()));
+  for (std::thread& t : threads) t = std::thread(worker);
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
+}
 
 struct Args {
   std::string out;
@@ -30,31 +53,39 @@ int run(const Args& args) {
   compose::Progress progress("reproduce", 2 * paper::case_count());
   const paper::Reproduction r = paper::reproduce(PluginSearchPath::from_environment(), &progress);
   if (!args.out.empty()) {
-    std::vector<std::string> notes(r.cases.size());
-    compose::write_staged(args.out, [&](const std::filesystem::path& stage) {
-      // The cases' folders are written in parallel: drawing figures is most of the time.
-      std::atomic<std::size_t> next{0};
-      std::atomic<std::size_t> written{0};
-      std::vector<std::exception_ptr> failures(r.cases.size());
-      const auto writer = [&] {
-        for (std::size_t i = next++; i < r.cases.size(); i = next++) {
-          try {
-            const std::filesystem::path dir = stage / r.cases[i].id;
-            std::filesystem::create_directory(dir);
-            compose::write_run(dir, r.cases[i].job, r.cases[i].result, notes[i]);
-            progress.update(r.cases.size() + ++written, 0.0, "figures");
-          } catch (...) {
-            failures[i] = std::current_exception();
-          }
-        }
-      };
-      std::vector<std::thread> threads(std::max(2u, std::thread::hardware_concurrency()));
-      for (std::thread& t : threads) t = std::thread(writer);
-      for (std::thread& t : threads) t.join();
-      progress.finish();
-      for (const std::exception_ptr& failure : failures) {
-        if (failure) std::rethrow_exception(failure);
+    // Each case's folder, then each case flown with the printed gains beside our design (in
+    // degrees, as the paper plots): drawn in parallel, drawing being most of the time.
+    std::vector<std::pair<std::string, std::string>> pairs;  // ours, printed.
+    for (const paper::ReproductionCase& c : r.cases) {
+      const std::string suffix = "_printed";
+      if (c.id.size() > suffix.size() && c.id.ends_with(suffix)) {
+        pairs.emplace_back(c.id.substr(0, c.id.size() - suffix.size()), c.id);
       }
+    }
+    const std::size_t cases = r.cases.size();
+    std::vector<std::string> notes(cases + pairs.size());
+    compose::write_staged(args.out, [&](const std::filesystem::path& stage) {
+      std::filesystem::create_directory(stage / "pairs");
+      std::atomic<std::size_t> written{0};
+      const auto task = [&](std::size_t i) {
+        if (i < cases) {
+          const std::filesystem::path dir = stage / r.cases[i].id;
+          std::filesystem::create_directory(dir);
+          compose::write_run(dir, r.cases[i].job, r.cases[i].result, notes[i]);
+          progress.update(cases + ++written, 0.0, "figures");
+          return;
+        }
+        const auto& [ours, printed] = pairs[i - cases];
+        compose::PlotRequest pair;
+        pair.runs = {stage / ours, stage / printed};
+        pair.labels = {"our design", "printed gains"};
+        pair.out = stage / "pairs" / (ours + "_vs_printed");
+        pair.degrees = true;
+        (void)compose::plot_runs(pair, notes[i]);
+      };
+      parallel_for(cases, task);
+      parallel_for(pairs.size(), [&](std::size_t k) { task(cases + k); });
+      progress.finish();
       std::ostringstream text;
       paper::print_claims(text, r);
       compose::atomic_write(stage / "claims.txt", text.str());
@@ -62,8 +93,9 @@ int run(const Args& args) {
       compose::atomic_write(stage / "claims.json", paper::reproduction_json(r).dump(2) + "\n");
     });
     for (std::size_t i = 0; i < notes.size(); ++i) {
-      if (!notes[i].empty())
-        std::cerr << "smc: warning: " << r.cases[i].id << ": " << notes[i] << "\n";
+      const std::string who =
+          (i < cases ? r.cases[i].id : pairs[i - cases].first + "_vs_printed") + ": ";
+      if (!notes[i].empty()) std::cerr << "smc: warning: " << who << notes[i] << "\n";
     }
   }
   if (args.json) {
@@ -72,7 +104,8 @@ int run(const Args& args) {
     paper::print_claims(std::cout, r);
     if (!args.out.empty()) {
       std::cout << "Figures, trajectories and summaries of every case are in " << args.out
-                << "/<case>/; the table is in " << args.out << "/claims.md\n";
+                << "/<case>/, our design beside the printed gains in " << args.out
+                << "/pairs/; the table is in " << args.out << "/claims.md\n";
     }
   }
   return kOk;

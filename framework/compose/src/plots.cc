@@ -2,11 +2,14 @@
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>
+#include <smc/base/nearest.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <numbers>
+#include <optional>
 #include <sstream>
 
 #include <smc/compose/gnuplot.h>
@@ -30,16 +33,30 @@ Text label(const PlotSeries& s, const std::string& prefix = "") {
   return str(prefix + (has_unit(s.unit) ? s.name + " [" + s.unit + "]" : s.name));
 }
 
-// The script of one PNG with a panel per series; `panel` writes each panel's commands.
-std::string figure(const std::string& file, const std::string& title, std::size_t panels,
+// The terminal line of a figure of `cols` × `rows` panels in `format`.
+std::string terminal(const std::string& format, std::size_t cols, std::size_t rows) {
+  const std::size_t w = 640 * cols, h = std::max<std::size_t>(260 * rows, 360);
+  std::ostringstream t;
+  // noenhanced: names are printed literally (no subscripts from '_', no '@' or '{}' markup).
+  if (format == "svg") {
+    t << "set terminal svg noenhanced size " << w << "," << h << " font 'Sans,9'\n";
+  } else if (format == "pdf") {
+    t << "set terminal pdfcairo noenhanced size " << format_number(w / 96.0, 4) << "in,"
+      << format_number(h / 96.0, 4) << "in font 'Sans,7'\n";
+  } else {
+    t << "set terminal pngcairo noenhanced size " << w << "," << h << " font 'Sans,9'\n";
+  }
+  return t.str();
+}
+
+// The script of one figure with a panel per series; `panel` writes each panel's commands.
+std::string figure(const std::string& file, const std::string& format, const std::string& title,
+                   std::size_t panels,
                    const std::function<void(std::ostream&, std::size_t)>& panel) {
   std::ostringstream g;
   const std::size_t cols = panels > 4 ? 2 : 1;
   const std::size_t rows = (panels + cols - 1) / cols;
-  // noenhanced: names are printed literally (no subscripts from '_', no '@' or '{}' markup).
-  g << "set terminal pngcairo noenhanced size " << 640 * cols << ","
-    << std::max<std::size_t>(260 * rows, 360) << " font 'Sans,9'\n"
-    << "set output " << str(file) << "\n"
+  g << terminal(format, cols, rows) << "set output " << str(file) << "\n"
     << "set datafile separator ','\nset datafile columnheaders\n"
     // The legend sits in the top margin, off the data.
     << "set key tmargin right horizontal\nset grid\n"
@@ -52,122 +69,11 @@ std::string figure(const std::string& file, const std::string& title, std::size_
   return g.str();
 }
 
-}  // namespace
-
-PlotLayout plot_layout(const Trajectory& t, const PlantInfo& info, std::size_t refs,
-                       const std::string& title) {
-  PlotLayout l;
-  l.title = title;
-  // About 2500 points per curve: more than the pixels of a panel, a fraction of the cost.
-  l.every = std::max<long long>(1, static_cast<long long>(t.data.rows()) / 2500);
-  const auto unit = [](const std::vector<std::string>& units, std::size_t i) {
-    return i < units.size() ? units[i] : std::string();
-  };
-  int c = 1;
-  for (std::size_t i = 0; i < info.state_names.size(); ++i) {
-    l.states.push_back({info.state_names[i], unit(info.state_units, i), c++});
-  }
-  for (std::size_t j = 0; j < info.input_names.size(); ++j) {
-    l.inputs.push_back({info.input_names[j], unit(info.input_units, j), c++});
-  }
-  const int sliding = static_cast<int>(t.columns.size()) - c - static_cast<int>(refs) -
-                      static_cast<int>(info.input_names.size());
-  for (int i = 0; i < sliding; ++i) {
-    l.sliding.push_back({t.columns[static_cast<std::size_t>(c)], "", c});
-    ++c;
-  }
-  for (std::size_t r = 0; r < refs; ++r) {
-    const std::string out = t.columns[static_cast<std::size_t>(c)].substr(4);  // "ref_<state>".
-    for (const PlotSeries& s : l.states) {
-      if (s.name == out) {
-        l.tracking.emplace_back(s.column, c);
-        l.tracking_outputs.push_back(s);
-      }
-    }
-    ++c;
-  }
-  const double inf = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j < info.input_names.size(); ++j) {
-    l.actual.push_back({info.input_names[j], unit(info.input_units, j), c++});
-    l.limits.emplace_back(info.input_min.empty() ? -inf : info.input_min[j],
-                          info.input_max.empty() ? inf : info.input_max[j]);
-  }
-  return l;
-}
-
-std::vector<std::string> render_plots(const std::filesystem::path& dir, const std::string& csv_name,
-                                      const PlotLayout& l, std::string& note) {
-  const std::filesystem::path gnuplot = find_gnuplot();
-  if (gnuplot.empty()) {
-    note = "gnuplot is not on PATH: no figures were drawn (scripts/setup.sh installs it)";
-    return {};
-  }
-  const Text data = str(csv_name);
-  const std::string every = l.every > 1 ? " every " + std::to_string(l.every) : "";
-  const auto line = [&](int col, const Text& title) {
-    return data + every + " using 1:" + std::to_string(col + 1) + " with lines title " + title;
-  };
-  std::vector<std::pair<std::string, std::string>> figures;  // file, script.
-  const auto simple = [&](const std::string& file, const std::string& title,
-                          const std::vector<PlotSeries>& series) {
-    if (series.empty()) return;
-    figures.emplace_back(file, figure(file, title, series.size(), [&](std::ostream& g, auto i) {
-                           g << "set ylabel " << label(series[i]) << "\n"
-                             << "plot " << line(series[i].column, str(series[i].name)) << "\n";
-                         }));
-  };
-  simple("commanded_inputs.png", l.title + ": commanded inputs", l.inputs);
-  if (!l.actual.empty()) {
-    figures.emplace_back(
-        "actual_inputs.png",
-        figure("actual_inputs.png", l.title + ": inputs acting on the plant", l.actual.size(),
-               [&](std::ostream& g, std::size_t i) {
-                 // What the plant's actual_inputs() returns (saturated, say),
-                 // named as the trajectory's column is.
-                 const PlotSeries& a = l.actual[i];
-                 g << "set ylabel " << label(a, "actual_") << "\n"
-                   << "plot " << line(a.column, str("actual_" + a.name));
-                 const char* names[] = {"lower limit", "upper limit"};
-                 int k = 0;
-                 for (double limit : {l.limits[i].first, l.limits[i].second}) {
-                   if (std::isfinite(limit)) {
-                     g << ", " << limit << " with lines dt 2 lc 'gray' title "
-                       << str(std::string(names[k]) + " " + format_number(limit, 4));
-                   }
-                   ++k;
-                 }
-                 g << "\n";
-               }));
-  }
-  simple("states.png", l.title + ": states", l.states);
-  if (!l.sliding.empty()) {
-    figures.emplace_back("sliding.png",
-                         figure("sliding.png", l.title + ": sliding variables", l.sliding.size(),
-                                [&](std::ostream& g, std::size_t i) {
-                                  g << "set ylabel " << label(l.sliding[i]) << "\n"
-                                    << "plot " << line(l.sliding[i].column, str(l.sliding[i].name))
-                                    << ", 0 with lines dt 3 lc 'black' title 's = 0'\n";
-                                }));
-  }
-  if (!l.tracking.empty()) {
-    figures.emplace_back(
-        "tracking.png",
-        figure("tracking.png", l.title + ": output and command", 2 * l.tracking.size(),
-               [&](std::ostream& g, std::size_t i) {
-                 const auto [out, ref] = l.tracking[i / 2];
-                 const PlotSeries& s = l.tracking_outputs[i / 2];
-                 g << "set ylabel "
-                   << label(i % 2 == 0 ? s : PlotSeries{"error " + s.name, s.unit, 0}) << "\n";
-                 if (i % 2 == 0) {
-                   g << "plot " << line(out, str(s.name)) << ", " << line(ref, str("command"))
-                     << "\n";
-                 } else {
-                   g << "plot " << data << every << " using 1:($" << out + 1 << "-$" << ref + 1
-                     << ") with lines title " << str(s.name + " - command") << "\n";
-                 }
-               }));
-  }
-
+// Draws `figures` (file, script) in `dir`: all in one gnuplot, else one per figure.
+std::vector<std::string> draw(const std::filesystem::path& gnuplot,
+                              const std::filesystem::path& dir,
+                              const std::vector<FigureScript>& figures, std::string& note) {
+  if (figures.empty()) return {};
   const auto write_script = [&](const std::string& name, const std::string& text) {
     std::ofstream out(dir / name);
     out << text;
@@ -214,9 +120,221 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir, const st
   if (!problems.empty()) {
     note.clear();
     for (const std::string& p : problems) note += (note.empty() ? "" : "; ") + p;
-    note += " (the data in " + csv_name + " and summary.json are complete)";
+    note += " (the data in trajectory.csv and summary.json are complete)";
   }
   return written;
+}
+
+}  // namespace
+
+PlotLayout plot_layout(const std::vector<std::string>& columns, long long rows,
+                       const PlantInfo& info, std::size_t refs, const std::string& title) {
+  PlotLayout l;
+  l.title = title;
+  // About 2500 points per curve: more than the pixels of a panel, a fraction of the cost.
+  l.every = std::max<long long>(1, rows / 2500);
+  const auto unit = [](const std::vector<std::string>& units, std::size_t i) {
+    return i < units.size() ? units[i] : std::string();
+  };
+  int c = 1;
+  for (std::size_t i = 0; i < info.state_names.size(); ++i) {
+    l.states.push_back({info.state_names[i], unit(info.state_units, i), c++});
+  }
+  for (std::size_t j = 0; j < info.input_names.size(); ++j) {
+    l.inputs.push_back({info.input_names[j], unit(info.input_units, j), c++});
+  }
+  const int sliding = static_cast<int>(columns.size()) - c - static_cast<int>(refs) -
+                      static_cast<int>(info.input_names.size());
+  for (int i = 0; i < sliding; ++i) {
+    l.sliding.push_back({columns[static_cast<std::size_t>(c)], "", c});
+    ++c;
+  }
+  for (std::size_t r = 0; r < refs; ++r) {
+    const std::string out = columns[static_cast<std::size_t>(c)].substr(4);  // "ref_<state>".
+    for (const PlotSeries& s : l.states) {
+      if (s.name == out) {
+        l.tracking.emplace_back(s.column, c);
+        l.tracking_outputs.push_back(s);
+      }
+    }
+    ++c;
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < info.input_names.size(); ++j) {
+    l.actual.push_back({info.input_names[j], unit(info.input_units, j), c++});
+    l.limits.emplace_back(info.input_min.empty() ? -inf : info.input_min[j],
+                          info.input_max.empty() ? inf : info.input_max[j]);
+  }
+  return l;
+}
+
+PlotLayout plot_layout(const Trajectory& t, const PlantInfo& info, std::size_t refs,
+                       const std::string& title) {
+  return plot_layout(t.columns, static_cast<long long>(t.data.rows()), info, refs, title);
+}
+
+void show_degrees(PlotLayout& l) {
+  const double deg = 180.0 / std::numbers::pi;
+  const auto convert = [&](PlotSeries& s) {
+    if (s.unit == "rad")
+      s.unit = "deg";
+    else if (s.unit == "rad/s")
+      s.unit = "deg/s";
+    else
+      return false;
+    s.scale *= deg;
+    return true;
+  };
+  for (auto* group : {&l.states, &l.inputs, &l.tracking_outputs, &l.signals}) {
+    for (PlotSeries& s : *group) convert(s);
+  }
+  for (std::size_t j = 0; j < l.actual.size(); ++j) {
+    if (convert(l.actual[j])) l.limits[j] = {l.limits[j].first * deg, l.limits[j].second * deg};
+  }
+}
+
+void select_signals(PlotLayout& l, const std::vector<std::string>& columns,
+                    const std::vector<std::string>& names, const PlantInfo& info) {
+  l.signals.clear();
+  for (const std::string& name : names) {
+    const std::optional<std::size_t> c = position_of(columns, name);
+    if (!c || *c == 0) {
+      std::vector<std::string> signals(columns.begin() + 1, columns.end());
+      throw Error("--signals: no signal '" + name + "' in trajectory.csv" +
+                  did_you_mean(name, signals) + "; the signals are: " + join(signals));
+    }
+    std::string unit;
+    const std::string base = name.rfind("ref_", 0) == 0      ? name.substr(4)
+                             : name.rfind("actual_", 0) == 0 ? name.substr(7)
+                                                             : name;
+    if (const auto i = position_of(info.state_names, base); i && *i < info.state_units.size()) {
+      unit = info.state_units[*i];
+    } else if (const auto j = position_of(info.input_names, base);
+               j && *j < info.input_units.size()) {
+      unit = info.input_units[*j];
+    }
+    l.signals.push_back({name, unit, static_cast<int>(*c)});
+  }
+}
+
+void check_plot_format(const std::string& format) {
+  if (format != "png" && format != "svg" && format != "pdf") {
+    throw Error("--format '" + format + "': give png, svg or pdf");
+  }
+}
+
+std::vector<std::string> render_plots(const std::filesystem::path& dir, const std::string& csv_name,
+                                      const PlotLayout& layout, std::string& note) {
+  return render_plots(dir, {{csv_name, ""}}, layout, "png", note);
+}
+
+std::vector<std::string> render_plots(const std::filesystem::path& dir,
+                                      const std::vector<PlotSource>& sources, const PlotLayout& l,
+                                      const std::string& format, std::string& note) {
+  check_plot_format(format);
+  const std::filesystem::path gnuplot = find_gnuplot();
+  if (gnuplot.empty()) {
+    note = "gnuplot is not on PATH: no figures were drawn (scripts/setup.sh installs it)";
+    return {};
+  }
+  return draw(gnuplot, dir, figure_scripts(sources, l, format), note);
+}
+
+std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
+                                         const PlotLayout& l, const std::string& format) {
+  check_plot_format(format);
+  const std::string every = l.every > 1 ? " every " + std::to_string(l.every) : "";
+  // One curve per source; `expr` is the plotted expression of a row ("$3", "($3-$5)").
+  const auto curves = [&](const std::string& expr, const std::string& title, bool first_only) {
+    std::string out;
+    for (const PlotSource& src : sources) {
+      if (!out.empty()) out += ", ";
+      out += str(src.csv) + every + " using 1:" + expr + " with lines title " +
+             str(src.label.empty() || first_only ? title : src.label + ": " + title);
+      if (first_only) break;
+    }
+    return out;
+  };
+  const auto column = [](const PlotSeries& s) {
+    const std::string c = "$" + std::to_string(s.column + 1);
+    return s.scale == 1.0 ? "(" + c + ")" : "(" + format_number(s.scale, 17) + "*" + c + ")";
+  };
+  const auto line = [&](const PlotSeries& s, const std::string& title) {
+    return curves(column(s), title, false);
+  };
+  const auto file = [&](const std::string& stem) { return stem + "." + format; };
+  std::vector<FigureScript> figures;
+  const auto simple = [&](const std::string& stem, const std::string& title,
+                          const std::vector<PlotSeries>& series) {
+    if (series.empty()) return;
+    figures.emplace_back(
+        file(stem), figure(file(stem), format, title, series.size(), [&](std::ostream& g, auto i) {
+          g << "set ylabel " << label(series[i]) << "\n"
+            << "plot " << line(series[i], series[i].name) << "\n";
+        }));
+  };
+  if (!l.signals.empty()) {
+    simple("signals", l.title + ": " + std::to_string(l.signals.size()) + " signals", l.signals);
+    return figures;
+  }
+  simple("commanded_inputs", l.title + ": commanded inputs", l.inputs);
+  if (!l.actual.empty()) {
+    figures.emplace_back(
+        file("actual_inputs"),
+        figure(file("actual_inputs"), format, l.title + ": inputs acting on the plant",
+               l.actual.size(), [&](std::ostream& g, std::size_t i) {
+                 // What the plant's actual_inputs() returns (saturated, say),
+                 // named as the trajectory's column is.
+                 const PlotSeries& a = l.actual[i];
+                 g << "set ylabel " << label(a, "actual_") << "\n"
+                   << "plot " << line(a, "actual_" + a.name);
+                 const char* names[] = {"lower limit", "upper limit"};
+                 int k = 0;
+                 for (double limit : {l.limits[i].first, l.limits[i].second}) {
+                   if (std::isfinite(limit)) {
+                     g << ", " << limit << " with lines dt 2 lc 'gray' title "
+                       << str(std::string(names[k]) + " " + format_number(limit, 4));
+                   }
+                   ++k;
+                 }
+                 g << "\n";
+               }));
+  }
+  simple("states", l.title + ": states", l.states);
+  if (!l.sliding.empty()) {
+    figures.emplace_back(file("sliding"),
+                         figure(file("sliding"), format, l.title + ": sliding variables",
+                                l.sliding.size(), [&](std::ostream& g, std::size_t i) {
+                                  g << "set ylabel " << label(l.sliding[i]) << "\n"
+                                    << "plot " << line(l.sliding[i], l.sliding[i].name)
+                                    << ", 0 with lines dt 3 lc 'black' title " << str("s = 0")
+                                    << "\n";
+                                }));
+  }
+  if (!l.tracking.empty()) {
+    figures.emplace_back(
+        file("tracking"),
+        figure(file("tracking"), format, l.title + ": output and command", 2 * l.tracking.size(),
+               [&](std::ostream& g, std::size_t i) {
+                 const int ref = l.tracking[i / 2].second;
+                 const PlotSeries& s = l.tracking_outputs[i / 2];
+                 PlotSeries command = s;
+                 command.column = ref;
+                 g << "set ylabel "
+                   << label(i % 2 == 0 ? s : PlotSeries{"error " + s.name, s.unit, 0}) << "\n";
+                 if (i % 2 == 0) {
+                   // The command once: every run of an overlay follows the same one.
+                   g << "plot " << line(s, s.name) << ", "
+                     << curves(column(command), "command", true) << "\n";
+                 } else {
+                   g << "plot "
+                     << curves("(" + column(s) + "-" + column(command) + ")", s.name + " - command",
+                               false)
+                     << "\n";
+                 }
+               }));
+  }
+  return figures;
 }
 
 }  // namespace smc::compose

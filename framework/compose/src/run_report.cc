@@ -117,9 +117,19 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
   for (const auto& [name, value] : job.plant.plant->parameter_values().values()) {
     params[name] = parameter_json(value);
   }
+  nlohmann::json lower = nlohmann::json::array(), upper = nlohmann::json::array();
+  for (std::size_t k = 0; k < info.input_names.size(); ++k) {
+    const auto limit = [&](const std::vector<double>& v) {
+      return k < v.size() && std::isfinite(v[k]) ? nlohmann::json(v[k]) : nlohmann::json();
+    };
+    lower.push_back(limit(info.input_min));
+    upper.push_back(limit(info.input_max));
+  }
+  j["title"] = job.title.empty() ? info.name : job.title;
   j["plant"] = {
       {"name", info.name},          {"version", info.version},    {"path", job.plant.path.string()},
-      {"states", info.state_names}, {"inputs", info.input_names}, {"parameters", params}};
+      {"states", info.state_names}, {"inputs", info.input_names}, {"input_min", lower},
+      {"input_max", upper},         {"parameters", params}};
   nlohmann::json controller = {{"kind", job.controller_kind},
                                {"description", job.make_controller()->describe()}};
   if (job.design) {

@@ -1,8 +1,8 @@
 #pragma once
 /// @file plots.h
-/// Figures of a run rendered with gnuplot (pngcairo) from its trajectory.csv. Every name,
-/// unit and title reaches gnuplot as a string literal built by gnuplot_string(), never as
-/// script text; gnuplot runs without a shell.
+/// Figures of a run (or of several runs overlaid) rendered with gnuplot from trajectory.csv.
+/// Every name, unit and title reaches gnuplot as a string literal built by gnuplot_string(),
+/// never as script text; gnuplot runs without a shell.
 
 #include <smc/core/simulation.h>
 #include <filesystem>
@@ -11,11 +11,13 @@
 
 namespace smc::compose {
 
-/// One plotted signal: its label, unit (may be empty) and trajectory column (0-based).
+/// One plotted signal: its label, unit (may be empty), trajectory column (0-based) and the
+/// factor it is plotted with (180/π for an angle shown in degrees).
 struct PlotSeries {
   std::string name;
   std::string unit;
   int column = 0;
+  double scale = 1.0;
 };
 
 /// What the figures show, by trajectory column index (0-based).
@@ -24,23 +26,62 @@ struct PlotLayout {
   std::vector<PlotSeries> states;
   std::vector<PlotSeries> inputs;                 ///< Commanded inputs.
   std::vector<PlotSeries> actual;                 ///< Inputs acting on the plant.
-  std::vector<std::pair<double, double>> limits;  ///< Per actual input (±inf: none).
+  std::vector<std::pair<double, double>> limits;  ///< Per actual input (±inf: none), scaled.
   std::vector<PlotSeries> sliding;
   std::vector<std::pair<int, int>> tracking;  ///< (output column, ref column).
   std::vector<PlotSeries> tracking_outputs;   ///< The tracked outputs, as series.
+  /// When not empty, the only figure: signals.<format>, one panel per series.
+  std::vector<PlotSeries> signals;
   long long every = 1;  ///< Plot every k-th logged row (the CSV keeps them all).
 };
 
-/// The layout of a trajectory whose columns follow Simulation's order.
+/// The layout of a trajectory whose columns follow Simulation's order: `columns` and `rows`
+/// of the trajectory, the plant's names, units and limits, `refs` tracked outputs.
+PlotLayout plot_layout(const std::vector<std::string>& columns, long long rows,
+                       const PlantInfo& info, std::size_t refs, const std::string& title);
+
+/// The same from a trajectory.
 PlotLayout plot_layout(const Trajectory& trajectory, const PlantInfo& info, std::size_t refs,
                        const std::string& title);
 
-/// Renders commanded_inputs.png, actual_inputs.png, states.png, sliding.png and (with a
-/// reference) tracking.png into `dir` from `dir/csv_name`, all in one gnuplot process; if that
-/// fails, again one process per figure, all at once, to find which. Figures are secondary: a figure
-/// gnuplot cannot draw is left out and named in `note` with gnuplot's reason; nothing is thrown for
-/// it.
+/// Shows every series in rad (or rad/s) in deg (deg/s), input limits included.
+void show_degrees(PlotLayout& layout);
+
+/// Keeps only the figure of the named trajectory columns (`--signals`).
+/// @throws Error naming the nearest column for a name that is not one.
+void select_signals(PlotLayout& layout, const std::vector<std::string>& columns,
+                    const std::vector<std::string>& names, const PlantInfo& info);
+
+/// One run's data in an overlay: its trajectory.csv and the label of its curves ("" alone).
+struct PlotSource {
+  std::string csv;  ///< Relative to the figures' folder, or absolute.
+  std::string label;
+};
+
+/// The file format of the figures: "png" (pngcairo), "svg" or "pdf" (pdfcairo).
+/// @throws Error for any other name.
+void check_plot_format(const std::string& format);
+
+/// One figure: its file name and the gnuplot script that draws it.
+using FigureScript = std::pair<std::string, std::string>;
+
+/// The scripts render_plots() runs, for the figures of `layout` from `sources` in `format`.
+/// @throws Error for a bad format.
+std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
+                                         const PlotLayout& layout, const std::string& format);
+
+/// Renders commanded_inputs, actual_inputs, states, sliding and (with a reference) tracking
+/// figures into `dir`, each curve drawn from every source, all in one gnuplot process; if
+/// that fails, again one process per figure, all at once, to find which. Figures are
+/// secondary: a figure gnuplot cannot draw is left out and named in `note` with gnuplot's
+/// reason; nothing is thrown for it.
 /// @returns the files written. Without gnuplot, returns none and says so in `note`.
+std::vector<std::string> render_plots(const std::filesystem::path& dir,
+                                      const std::vector<PlotSource>& sources,
+                                      const PlotLayout& layout, const std::string& format,
+                                      std::string& note);
+
+/// One run's figures as PNG from `dir/csv_name`.
 std::vector<std::string> render_plots(const std::filesystem::path& dir, const std::string& csv_name,
                                       const PlotLayout& layout, std::string& note);
 

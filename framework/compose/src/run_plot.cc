@@ -1,0 +1,173 @@
+#include <smc/compose/run_plot.h>
+
+#include <smc/base/error.h>
+#include <smc/base/nearest.h>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include <smc/compose/output_dir.h>
+#include <smc/compose/plots.h>
+
+namespace smc::compose {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// One run folder as `smc simulate --out` wrote it.
+struct Run {
+  fs::path dir;
+  nlohmann::json summary;
+  std::vector<std::string> columns;
+  long long rows = 0;
+};
+
+std::vector<std::string> csv_header(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(cell);
+      cell.clear();
+    } else if (c != '\r') {
+      cell += c;
+    }
+  }
+  out.push_back(cell);
+  return out;
+}
+
+Run read_run(const fs::path& dir) {
+  Run run;
+  run.dir = fs::absolute(dir);
+  const std::string what = "'" + dir.string() + "' is not a run folder of smc simulate --out";
+  std::ifstream summary(run.dir / "summary.json");
+  std::ifstream csv(run.dir / "trajectory.csv");
+  if (!fs::is_directory(run.dir)) throw Error(what + ": no such folder");
+  if (!summary) throw Error(what + ": it has no summary.json");
+  if (!csv) throw Error(what + ": it has no trajectory.csv");
+  try {
+    run.summary = nlohmann::json::parse(summary);
+    (void)run.summary.at("plant").at("states").get<std::vector<std::string>>();
+    (void)run.summary.at("plant").at("inputs").get<std::vector<std::string>>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(what + ": its summary.json is not smc's (" + e.what() + ")");
+  }
+  std::string line;
+  if (!std::getline(csv, line)) throw Error(what + ": its trajectory.csv is empty");
+  run.columns = csv_header(line);
+  while (std::getline(csv, line)) ++run.rows;
+  if (run.rows < 2) throw Error(what + ": its trajectory.csv has fewer than two rows to draw");
+  return run;
+}
+
+// The plant as the summary describes it: names, units, limits.
+PlantInfo plant_of(const nlohmann::json& s) {
+  PlantInfo info;
+  const nlohmann::json& plant = s["plant"];
+  info.name = plant.value("name", "");
+  info.state_names = plant["states"].get<std::vector<std::string>>();
+  info.input_names = plant["inputs"].get<std::vector<std::string>>();
+  const auto units = [&](const char* group, const std::vector<std::string>& names) {
+    std::vector<std::string> out;
+    if (!s.contains("units") || !s["units"].contains(group)) return out;
+    for (const std::string& name : names) out.push_back(s["units"][group].value(name, ""));
+    return out;
+  };
+  info.state_units = units("states", info.state_names);
+  info.input_units = units("inputs", info.input_names);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < info.input_names.size(); ++j) {
+    const auto limit = [&](const char* key, double none) {
+      if (!plant.contains(key) || j >= plant[key].size() || plant[key][j].is_null()) return none;
+      return plant[key][j].get<double>();
+    };
+    info.input_min.push_back(limit("input_min", -inf));
+    info.input_max.push_back(limit("input_max", inf));
+  }
+  return info;
+}
+
+}  // namespace
+
+std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note) {
+  if (request.runs.empty()) throw Error("smc plot: name a run folder (written by --out)");
+  if (request.runs.size() > 1 && request.out.empty()) {
+    throw Error("smc plot: an overlay of " + std::to_string(request.runs.size()) +
+                " runs needs an output folder: give --out DIR");
+  }
+  if (!request.labels.empty() && request.labels.size() != request.runs.size()) {
+    throw Error("smc plot: " + std::to_string(request.labels.size()) + " labels for " +
+                std::to_string(request.runs.size()) + " runs; give one per run");
+  }
+  check_plot_format(request.format);
+  std::vector<Run> runs;
+  for (const fs::path& dir : request.runs) runs.push_back(read_run(dir));
+  for (const Run& run : runs) {
+    if (run.columns != runs.front().columns) {
+      throw Error("smc plot: '" + run.dir.string() + "' has the columns " + join(run.columns) +
+                  ", '" + runs.front().dir.string() + "' has " + join(runs.front().columns) +
+                  "; overlay runs of the same plant, outputs and controller size");
+    }
+  }
+  const Run& first = runs.front();
+  const PlantInfo info = plant_of(first.summary);
+  std::size_t refs = 0;
+  for (const std::string& c : first.columns) refs += c.rfind("ref_", 0) == 0 ? 1 : 0;
+  std::vector<PlotSource> sources;
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string label = !request.labels.empty() ? request.labels[i]
+                              : runs.size() > 1       ? runs[i].dir.filename().string()
+                                                      : std::string();
+    sources.push_back({(runs[i].dir / "trajectory.csv").string(), label});
+    labels.push_back(label);
+  }
+  const std::string title =
+      runs.size() > 1 ? join(labels, " vs ") : first.summary.value("title", info.name);
+  long long rows = 0;
+  for (const Run& run : runs) rows = std::max(rows, run.rows);
+  PlotLayout layout = plot_layout(first.columns, rows, info, refs, title);
+  if (!request.signals.empty()) select_signals(layout, first.columns, request.signals, info);
+  if (request.degrees) show_degrees(layout);
+
+  std::vector<std::string> written;
+  if (!request.out.empty()) {
+    check_output_dir(request.out, request.force);
+    write_staged(request.out, [&](const fs::path& stage) {
+      written = render_plots(stage, sources, layout, request.format, note);
+    });
+    return written;
+  }
+  // Into the run's own folder: drawn aside, then each figure renamed over the old one.
+  const fs::path stage = first.dir / ".smc-plot";
+  fs::remove_all(stage);
+  fs::create_directory(stage);
+  try {
+    written = render_plots(stage, sources, layout, request.format, note);
+    for (const std::string& file : written) fs::rename(stage / file, first.dir / file);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(stage, ec);
+    throw;
+  }
+  fs::remove_all(stage);
+  return written;
+}
+
+}  // namespace smc::compose
