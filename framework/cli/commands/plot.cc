@@ -19,6 +19,7 @@ struct Args {
   bool degrees = false;
   std::vector<std::string> signals;
   std::vector<std::string> labels;
+  std::string title;
 };
 
 int run(const Args& args) {
@@ -30,6 +31,7 @@ int run(const Args& args) {
   request.degrees = args.degrees;
   request.signals = args.signals;
   request.labels = args.labels;
+  request.title = args.title;
   std::string note;
   const std::vector<std::string> written = compose::plot_runs(request, note);
   if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
@@ -52,6 +54,7 @@ void options(CLI::App& app, Args& args) {
                  "Only these trajectory columns, one panel each, e.g. --signals h,alpha,dE_cmd")
       ->allow_extra_args(false)
       ->delimiter(',');
+  app.add_option("--title", args.title, "The figures' title (default: the run's)");
   app.add_option("--labels", args.labels, "Curve labels, one per run (default: folder names)")
       ->delimiter(',');
 }

@@ -81,6 +81,10 @@ int run(const Args& args) {
         pair.labels = {"our design", "printed gains"};
         pair.out = stage / "pairs" / (ours + "_vs_printed");
         pair.degrees = true;
+        pair.figures = {"tracking", "states", "actual_inputs"};  // The paper's figures.
+        for (const paper::ReproductionCase& c : r.cases) {
+          if (c.id == ours) pair.title = c.job.title + " and with the printed gains";
+        }
         (void)compose::plot_runs(pair, notes[i]);
       };
       parallel_for(cases, task);

@@ -18,6 +18,7 @@ struct Args {
   std::vector<std::string> configs;
   std::string out;
   bool force = false;
+  bool degrees = false;
   bool json = false;
   std::vector<std::string> sets;
   std::vector<std::string> unsets;
@@ -28,7 +29,7 @@ int run(const Args& args) {
       args.configs, args.sets, PluginSearchPath::from_environment(), args.unsets);
   nlohmann::json summaries = nlohmann::json::array();
   const compose::BatchVerdict verdict = compose::fly_batch(
-      runs, {args.out, args.force},
+      runs, {args.out, args.force, args.degrees},
       [&](const compose::BatchRun& run, const SimulationResult& result) {
         if (args.json) {
           summaries.push_back(compose::summary_json(run.job, result));
@@ -52,6 +53,7 @@ void options(CLI::App& app, Args& args) {
   app.add_option("-o,--out", args.out,
                  "Write trajectory.csv, summary.json and figures into this folder");
   app.add_flag("--force", args.force, "Replace a non-empty --out folder");
+  app.add_flag("--degrees", args.degrees, "Figures with angles (rad, rad/s) in degrees");
   app.add_flag("--json", args.json, "Print summary.json instead of the summary");
   add_config_edits(app, args.sets, args.unsets);
 }

@@ -51,7 +51,7 @@ BatchVerdict fly_batch(
         const std::filesystem::path dir = several ? stage / run.name : stage;
         std::filesystem::create_directories(dir);
         std::string note;
-        write_run(dir, run.job, result, note);
+        write_run(dir, run.job, result, note, output.degrees);
         if (!note.empty()) on_warning(note);
       }
       on_result(run, result);

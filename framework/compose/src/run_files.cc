@@ -33,14 +33,16 @@ std::string trajectory_csv(const Trajectory& t) {
 }
 
 std::vector<std::string> write_run(const std::filesystem::path& stage, const SimulationJob& job,
-                                   const SimulationResult& result, std::string& plot_note) {
+                                   const SimulationResult& result, std::string& plot_note,
+                                   bool degrees) {
   atomic_write(stage / "trajectory.csv", trajectory_csv(result.trajectory));
   std::vector<std::string> figures;
   if (result.trajectory.data.rows() > 1) {
     const std::string title = job.title.empty() ? job.plant.info.name : job.title;
-    figures = render_plots(
-        stage, "trajectory.csv",
-        plot_layout(result.trajectory, job.plant.info, job.references.size(), title), plot_note);
+    PlotLayout layout =
+        plot_layout(result.trajectory, job.plant.info, job.references.size(), title);
+    if (degrees) show_degrees(layout);
+    figures = render_plots(stage, "trajectory.csv", layout, plot_note);
   } else {
     plot_note = "the run stopped before a second instant was logged: no figures";
   }

@@ -138,12 +138,21 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
     sources.push_back({(runs[i].dir / "trajectory.csv").string(), label});
     labels.push_back(label);
   }
-  const std::string title =
-      runs.size() > 1 ? join(labels, " vs ") : first.summary.value("title", info.name);
+  const std::string title = !request.title.empty() ? request.title
+                            : runs.size() > 1      ? join(labels, " vs ")
+                                                   : first.summary.value("title", info.name);
   long long rows = 0;
   for (const Run& run : runs) rows = std::max(rows, run.rows);
   PlotLayout layout = plot_layout(first.columns, rows, info, refs, title);
   if (!request.signals.empty()) select_signals(layout, first.columns, request.signals, info);
+  if (!request.figures.empty()) {
+    const auto wanted = [&](const char* stem) { return position_of(request.figures, stem); };
+    if (!wanted("commanded_inputs")) layout.inputs.clear();
+    if (!wanted("sliding")) layout.sliding.clear();
+    if (!wanted("states")) layout.states.clear();
+    if (!wanted("actual_inputs")) layout.actual.clear();
+    if (!wanted("tracking")) layout.tracking.clear();
+  }
   if (request.degrees) show_degrees(layout);
 
   std::vector<std::string> written;

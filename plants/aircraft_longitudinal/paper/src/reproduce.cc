@@ -34,8 +34,15 @@ constexpr double kErrorBand = 0.05;
 const std::vector<CaseSpec>& case_specs() {
   static const std::vector<CaseSpec> specs = {
       {"ex1", "Ex. 1, h(0) = 10 ft, rho = 1, delta = 0.5", "example1", {}},
-      {"ex1_delta0", "Ex. 1, discontinuous law (delta = 0)", "example1", {"smoothing.delta=0"}},
-      {"ex1_linear", "Ex. 1, linear part alone (rho = 0)", "example1", {"reaching.rho=0"}},
+      // The reaching claims read these two logs at every step.
+      {"ex1_delta0",
+       "Ex. 1, discontinuous law (delta = 0)",
+       "example1",
+       {"smoothing.delta=0", "simulation.output_every=1"}},
+      {"ex1_linear",
+       "Ex. 1, linear part alone (rho = 0)",
+       "example1",
+       {"reaching.rho=0", "simulation.output_every=1"}},
       {"ex2", "Ex. 2, 50 ft/s ramp for 4 s, our design", "example2", {}},
       {"ex2_printed", "Ex. 2, printed gains", "example2_printed", {}},
       {"ex3_dA", "Ex. 3, A_LO +50%, our design", "example3_dA", {}},
@@ -265,6 +272,8 @@ Reproduction reproduce(const PluginSearchPath& path, Progress* progress) {
     Config config = Config::from_string(text->second, "<example " + c.example + ">", ".");
     // The paper judges its cases by eye: settled within 5% of the 200 ft climb.
     config.apply_override("settling.error_band=" + format_number(kErrorBand));
+    // The metrics see every 1 ms step; the log, which only the figures read, every 5 ms.
+    config.apply_override("simulation.output_every=5");
     for (const std::string& o : spec.overrides) config.apply_override(o);
     c.job = prepare_simulation(config, path);
     c.job.title = "Thukral & Innocenti, " + c.description;

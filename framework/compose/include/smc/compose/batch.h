@@ -33,7 +33,8 @@ std::vector<BatchRun> prepare_batch(const std::vector<std::string>& files,
 /// Where and how a batch writes; an empty `dir` writes nothing.
 struct BatchOutput {
   std::filesystem::path dir;
-  bool force = false;  ///< Replace a non-empty `dir`.
+  bool force = false;    ///< Replace a non-empty `dir`.
+  bool degrees = false;  ///< Figures with angles in degrees.
 };
 
 /// Flies every run in order and, with an output folder, writes each into it (one run) or into

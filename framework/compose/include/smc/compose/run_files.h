@@ -12,13 +12,15 @@
 namespace smc::compose {
 
 /// The trajectory as CSV: a header of column names, then one row per logged instant, every
-/// number with 17 significant digits.
+/// number the shortest text that reads back to the same double.
 std::string trajectory_csv(const Trajectory& trajectory);
 
-/// Writes `trajectory.csv`, `summary.json` and the figures of one run into `stage`.
+/// Writes `trajectory.csv`, `summary.json` and the figures of one run into `stage` (angles in
+/// degrees when `degrees`).
 /// @returns the figure file names written (empty when gnuplot is missing); `plot_note` says
 /// why figures are missing.
 std::vector<std::string> write_run(const std::filesystem::path& stage, const SimulationJob& job,
-                                   const SimulationResult& result, std::string& plot_note);
+                                   const SimulationResult& result, std::string& plot_note,
+                                   bool degrees = false);
 
 }  // namespace smc::compose

@@ -18,6 +18,10 @@ struct PlotRequest {
   bool degrees = false;                     ///< Angles (rad, rad/s) in degrees.
   std::vector<std::string> signals;         ///< Only these trajectory columns, in one figure.
   std::vector<std::string> labels;          ///< Curve labels per run (default: the folder names).
+  /// Only these of the standard figures (by stem: tracking, states, commanded_inputs,
+  /// actual_inputs, sliding); empty for all.
+  std::vector<std::string> figures;
+  std::string title;  ///< The figures' title (default: the run's, or "A vs B" for an overlay).
 };
 
 /// Draws the figures of `request`, each written whole or not at all (staged, then renamed).
