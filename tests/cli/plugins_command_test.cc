@@ -100,6 +100,14 @@ TEST(Config, ShowPrintsTheEffectiveConfigurationAndUnsetDropsAKey) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_THAT(missing.err, HasSubstr("--unset reaching.lamda: the configuration"));
   EXPECT_THAT(missing.err, HasSubstr("did you mean 'reaching.lambda'?"));
+  // An error a --set caused names that --set, not the file.
+  const test::CommandResult set = test::run_smc("design --set reaching.rho=-1");
+  EXPECT_EQ(set.exit_code, 1);
+  EXPECT_THAT(set.err, HasSubstr("--set reaching.rho=-1: reaching.rho: must be >= 0"));
+  // One spelling for an output: -o and --out, for a file (design) as for a folder.
+  test::TempDir tmp;
+  EXPECT_EQ(test::run_smc("design --out '" + (tmp.path() / "d.txt").string() + "'").exit_code, 0);
+  EXPECT_THAT(test::read_file(tmp.path() / "d.txt"), HasSubstr("Surface    lqr"));
   const test::CommandResult action = test::run_smc("config shwo");
   EXPECT_EQ(action.exit_code, 1);
   EXPECT_THAT(action.err, HasSubstr("unknown action 'shwo'"));
@@ -160,6 +168,7 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
   EXPECT_THAT(bare.err, HasSubstr("give a command; the commands are: components, config, design"));
   const test::CommandResult help = test::run_smc("--help");
   EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, Not(HasSubstr("tun")));  // No promise of a tuner that is not there.
   for (const char* command : {"components", "config", "design", "new-plant", "plot", "plugins",
                               "reproduce", "simulate"}) {
     EXPECT_THAT(help.out, HasSubstr(command));

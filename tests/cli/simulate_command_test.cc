@@ -163,6 +163,8 @@ TEST(Reproduce, PrintsEveryClaimAndWritesEveryCase) {
     EXPECT_THAT(r.out, HasSubstr(claim));
   }
   EXPECT_THAT(r.out, HasSubstr("printed gains 55.02 ft"));
+  EXPECT_THAT(r.err, Not(HasSubstr("reproduce ["))) << "a progress bar when not on a terminal";
+  EXPECT_TRUE(std::filesystem::exists(out / "pairs" / "ex2_vs_printed" / "tracking.png"));
   const nlohmann::json j = nlohmann::json::parse(test::read_file(out / "claims.json"));
   EXPECT_EQ(j["claims"].size(), 12u);
   EXPECT_EQ(j["cases"].size(), 16u);
