@@ -1,5 +1,7 @@
 #include <smc/plugin_loader.h>
 
+#include "loader_detail.h"
+
 #include <dlfcn.h>
 
 #include <algorithm>
@@ -347,7 +349,42 @@ void check_model(const Plant& plant, const std::string& name, const fs::path& pa
           [&] { return plant.linear_model(); });
 }
 
+// A library opened and checked, its plant created but not configured.
+struct Unconfigured {
+  fs::path path;  // Canonical.
+  std::shared_ptr<Library> handle;
+  std::shared_ptr<Plant> plant;
+  PlantInfo info;
+};
+
+Unconfigured open_unconfigured(const fs::path& library) {
+  Unconfigured u;
+  u.path = canonical_or_throw(library);
+  u.handle = open_library(u.path);
+  check_abi(*u.handle, u.path);
+  u.plant = create_plant(u.handle, u.path);
+  u.info = checked_info(*u.plant, u.path, "before configuration");
+  return u;
+}
+
 }  // namespace
+
+namespace detail {
+
+std::string quoted_path(const fs::path& path) {
+  return quoted(path);
+}
+
+std::vector<fs::path> plugin_files_of(const fs::path& folder) {
+  return plugin_files(folder);
+}
+
+UnconfiguredPlant open_unconfigured_plant(const fs::path& library) {
+  Unconfigured u = open_unconfigured(library);
+  return {u.path, u.plant, std::move(u.info)};
+}
+
+}  // namespace detail
 
 fs::path resolve_plugin(const std::string& reference, const PluginSearchPath& path) {
   if (reference.empty()) {
@@ -371,13 +408,13 @@ fs::path resolve_plugin(const std::string& reference, const PluginSearchPath& pa
 }
 
 LoadedPlant load_plant_library(const fs::path& library, const ParameterSet& params) {
-  const fs::path path = canonical_or_throw(library);
-  const std::shared_ptr<Library> handle = open_library(path);
-  check_abi(*handle, path);
+  const Unconfigured u = open_unconfigured(library);
+  const fs::path& path = u.path;
+  const std::shared_ptr<Library>& handle = u.handle;
+  const PlantInfo& before = u.info;
   LoadedPlant loaded;
   loaded.path = path;
-  loaded.plant = create_plant(handle, path);
-  const PlantInfo before = checked_info(*loaded.plant, path, "before configuration");
+  loaded.plant = u.plant;
   configure_plant(*loaded.plant, params, before.name, path);
   loaded.info = checked_info(*loaded.plant, path, "after configuration");
   check_model(*loaded.plant, loaded.info.name, path);
@@ -390,68 +427,17 @@ LoadedPlant load_plant_library(const fs::path& library, const ParameterSet& para
 }
 
 std::vector<ParameterSpec> plugin_parameters(const fs::path& library) {
-  const fs::path path = canonical_or_throw(library);
-  const std::shared_ptr<Library> handle = open_library(path);
-  check_abi(*handle, path);
-  const std::shared_ptr<Plant> plant = create_plant(handle, path);
-  const PlantInfo info = checked_info(*plant, path, "before configuration");
+  const Unconfigured u = open_unconfigured(library);
   std::vector<ParameterSpec> specs = guarded(
       Kind::kFactoryThrew,
-      "parameters() of plant '" + info.name + "' threw: ", [&] { return plant->parameters(); });
-  check_specs(specs, info.name, path);
+      "parameters() of plant '" + u.info.name + "' threw: ", [&] { return u.plant->parameters(); });
+  check_specs(specs, u.info.name, u.path);
   return specs;
 }
 
 LoadedPlant load_plant(const std::string& reference, const ParameterSet& params,
                        const PluginSearchPath& path) {
   return load_plant_library(resolve_plugin(reference, path), params);
-}
-
-std::vector<PluginListing> list_plugins(const PluginSearchPath& path) {
-  std::vector<PluginListing> listings;
-  std::set<std::string> seen;
-  // Loads a library and reads its unconfigured metadata; throws on any failure.
-  const auto describe = [](PluginListing& entry) {
-    entry.path = canonical_or_throw(entry.path);
-    const std::shared_ptr<Library> handle = open_library(entry.path);
-    check_abi(*handle, entry.path);
-    const std::shared_ptr<Plant> plant = create_plant(handle, entry.path);
-    PlantInfo info = checked_info(*plant, entry.path, "before configuration");
-    entry.version = info.version;
-    if (!info.state_names.empty()) entry.states = static_cast<long>(info.state_names.size());
-    if (!info.input_names.empty()) entry.inputs = static_cast<long>(info.input_names.size());
-    entry.info = std::move(info);
-  };
-  for (const auto& folder : path.folders) {
-    for (const auto& file : plugin_files(folder)) {
-      if (!seen.insert(file.stem().string()).second) continue;
-      PluginListing entry;
-      entry.path = file;
-      // First in a child process: a library that crashes or hangs when loaded is listed as
-      // broken, and the listing goes on.
-      const IsolatedResult probe = run_isolated([&] {
-        PluginListing trial;
-        trial.path = file;
-        describe(trial);
-        return std::string();
-      });
-      if (!probe.completed) {
-        entry.error = quoted(file.filename()) + " " + probe.failure +
-                      " while it was loaded in a child process; fix its static initializers "
-                      "and factory (smc itself was not affected)";
-        listings.push_back(std::move(entry));
-        continue;
-      }
-      try {
-        describe(entry);
-      } catch (const std::exception& e) {
-        // Host-owned: every exception from plugin code was already copied into a PluginError.
-        entry.error = e.what();
-      }
-      listings.push_back(std::move(entry));
-    }
-  }
-  return listings;
 }
 
 }  // namespace smc

@@ -7,10 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <smc/base/error.h>
+#include <smc/compose/run_report.h>
 #include <smc/core/metric_paths.h>
 #include <smc/core/verdict.h>
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include <simulation/sim_test_util.h>
 #include <support/expect.h>
@@ -173,6 +175,15 @@ TEST(Verdicts, AHeldStepIsTrackedByDefaultAndMissedByEq21) {
   EXPECT_TRUE(v.completed);
   EXPECT_FALSE(v.settling.settled);
   EXPECT_THAT(v.settling.reason, HasSubstr("x1 is up to"));
+  // The console says so beside the numbers; the default run has nothing to warn about.
+  std::ostringstream missed, held;
+  compose::print_run(missed, on_state, offset);
+  compose::print_run(held, on_error, tracked);
+  EXPECT_THAT(missed.str(), HasSubstr("final e "));
+  EXPECT_THAT(missed.str(), HasSubstr("WARNING      x1 ends "));
+  EXPECT_THAT(missed.str(), HasSubstr("from its held command"));
+  EXPECT_THAT(missed.str(), HasSubstr("(Eq. 21) leaves such an offset"));
+  EXPECT_THAT(held.str(), ::testing::Not(HasSubstr("WARNING")));
 }
 
 TEST(ShippedExamples, EachDesignsAndSimulates) {

@@ -127,12 +127,10 @@ std::vector<std::string> draw(const std::filesystem::path& gnuplot,
 
 }  // namespace
 
-PlotLayout plot_layout(const std::vector<std::string>& columns, long long rows,
-                       const PlantInfo& info, std::size_t refs, const std::string& title) {
+PlotLayout plot_layout(const std::vector<std::string>& columns, const PlantInfo& info,
+                       std::size_t refs, const std::string& title) {
   PlotLayout l;
   l.title = title;
-  // About 2500 points per curve: more than the pixels of a panel, a fraction of the cost.
-  l.every = std::max<long long>(1, rows / 2500);
   const auto unit = [](const std::vector<std::string>& units, std::size_t i) {
     return i < units.size() ? units[i] : std::string();
   };
@@ -170,7 +168,7 @@ PlotLayout plot_layout(const std::vector<std::string>& columns, long long rows,
 
 PlotLayout plot_layout(const Trajectory& t, const PlantInfo& info, std::size_t refs,
                        const std::string& title) {
-  return plot_layout(t.columns, static_cast<long long>(t.data.rows()), info, refs, title);
+  return plot_layout(t.columns, info, refs, title);
 }
 
 void show_degrees(PlotLayout& l) {
@@ -243,13 +241,14 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir,
 std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
                                          const PlotLayout& l, const std::string& format) {
   check_plot_format(format);
-  const std::string every = l.every > 1 ? " every " + std::to_string(l.every) : "";
   // One curve per source; `expr` is the plotted expression of a row ("$3", "($3-$5)").
   const auto curves = [&](const std::string& expr, const std::string& title, bool first_only) {
     std::string out;
     for (const PlotSource& src : sources) {
       if (!out.empty()) out += ", ";
-      out += str(src.csv) + every + " using 1:" + expr + " with lines title " +
+      // Every row is drawn: thinning (`every k`) would alias a chattering input into a smooth
+      // curve, a switch at every step seen at every k-th one.
+      out += str(src.csv) + " using 1:" + expr + " with lines title " +
              str(src.label.empty() || first_only ? title : src.label + ": " + title);
       if (first_only) break;
     }

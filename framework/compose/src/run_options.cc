@@ -100,16 +100,17 @@ void read_settling(const Section& s, MetricOptions& m, SettleOptions& settle) {
   m.final_window = s.number_or("window", m.final_window);
   settle.error_band = s.number_or("error_band", settle.error_band);
   settle.rate_band = s.number_or("rate_band", settle.rate_band);
-  if (!(m.final_window > 0.0 && m.final_window <= 1.0)) {
-    throw s.error("window", "must lie in (0, 1], the final fraction of the run, e.g. 0.2");
-  }
-  if (!(settle.error_band >= 0.0 && settle.error_band < 1.0)) {
-    throw s.error("error_band", "must lie in [0, 1), a fraction of the command, e.g. 0.02");
-  }
-  if (!(settle.rate_band >= 0.0 && settle.rate_band <= 1.0)) {
-    throw s.error("rate_band",
-                  "must lie in [0, 1], a fraction of each state's peak rate (1: no rate test), "
-                  "e.g. 0.02");
+  // The core checks each value once; the message names "settling.<key>", located here.
+  try {
+    validate(m);
+    validate(settle);
+  } catch (const InvalidArgument& e) {
+    const std::string what = e.what();
+    for (const char* key : {"window", "error_band", "rate_band"}) {
+      const std::string name = std::string("settling.") + key + " ";
+      if (what.rfind(name, 0) == 0 && s.has(key)) throw s.error(key, what.substr(name.size()));
+    }
+    throw s.error(what);
   }
 }
 

@@ -141,9 +141,7 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
   const std::string title = !request.title.empty() ? request.title
                             : runs.size() > 1      ? join(labels, " vs ")
                                                    : first.summary.value("title", info.name);
-  long long rows = 0;
-  for (const Run& run : runs) rows = std::max(rows, run.rows);
-  PlotLayout layout = plot_layout(first.columns, rows, info, refs, title);
+  PlotLayout layout = plot_layout(first.columns, info, refs, title);
   if (!request.signals.empty()) select_signals(layout, first.columns, request.signals, info);
   if (!request.figures.empty()) {
     const auto wanted = [&](const char* stem) { return position_of(request.figures, stem); };

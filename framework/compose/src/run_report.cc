@@ -3,6 +3,7 @@
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <smc/core/metric_paths.h>
+#include <algorithm>
 #include <cmath>
 
 #include <smc/compose/json_values.h>
@@ -203,6 +204,22 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
           << "% of the command's " << with_unit(e.command_max_abs, e.name) << ")";
     }
     out << ", IAE " << num(e.iae) << ", ISE " << num(e.ise) << "\n";
+    // A command held to the end and missed beyond the settling band: said in so many words.
+    const double band = job.settle.error_band * std::max(e.command_max_abs, e.max_abs);
+    if (verdict.completed && e.command_range_final == 0.0 && std::abs(e.final) > band) {
+      out << "  WARNING      " << e.name << " ends " << with_unit(std::abs(e.final), e.name)
+          << " from its held command "
+          << (e.command_max_abs > 0.0
+                  ? "(" + format_number(100.0 * std::abs(e.final) / e.command_max_abs, 3) + "%) "
+                  : std::string())
+          << "beyond the " << format_number(100.0 * job.settle.error_band)
+          << "% band (settling.error_band)"
+          << (job.design && job.design->problem.nonlinear_on == NonlinearOn::kState
+                  ? "; nonlinear_on = \"state\" (Eq. 21) leaves such an offset, \"error\" does "
+                    "not"
+                  : std::string())
+          << "\n";
+    }
   }
   out << "  reaching     "
       << (m.reaching_time ? "t = " + num(*m.reaching_time) +

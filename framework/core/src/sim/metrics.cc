@@ -1,9 +1,26 @@
+#include <smc/base/error.h>
 #include <smc/core/metrics.h>
+#include <cmath>
 #include <complex>
 #include <unsupported/Eigen/FFT>
 #include <vector>
 
 namespace smc {
+
+void validate(const MetricOptions& o) {
+  if (!(o.chatter_cutoff_hz > 0.0) || !std::isfinite(o.chatter_cutoff_hz)) {
+    throw InvalidArgument("metrics.chatter_cutoff_hz must be > 0 and finite");
+  }
+  if (!(o.reaching_epsilon >= 0.0) || !std::isfinite(o.reaching_epsilon)) {
+    throw InvalidArgument("metrics.reaching_epsilon must be >= 0 and finite (0: relative)");
+  }
+  if (!(o.reaching_tolerance > 0.0 && o.reaching_tolerance < 1.0)) {
+    throw InvalidArgument("metrics.reaching_tolerance must lie in (0, 1), e.g. 0.01");
+  }
+  if (!(o.final_window > 0.0 && o.final_window <= 1.0)) {
+    throw InvalidArgument("settling.window must lie in (0, 1], a fraction of the run, e.g. 0.2");
+  }
+}
 
 std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorXd>& norms,
                                            double epsilon) {

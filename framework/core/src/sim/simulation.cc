@@ -214,20 +214,7 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
                           format_number(options.max_memory_mb) +
                           " MiB; raise it or log less often");
   }
-  if (!(metric_options.chatter_cutoff_hz > 0.0) ||
-      !std::isfinite(metric_options.chatter_cutoff_hz)) {
-    throw InvalidArgument("metrics.chatter_cutoff_hz must be > 0 and finite");
-  }
-  if (!(metric_options.reaching_epsilon >= 0.0) ||
-      !std::isfinite(metric_options.reaching_epsilon)) {
-    throw InvalidArgument("metrics.reaching_epsilon must be >= 0 and finite (0: relative)");
-  }
-  if (!(metric_options.reaching_tolerance > 0.0 && metric_options.reaching_tolerance < 1.0)) {
-    throw InvalidArgument("metrics.reaching_tolerance must lie in (0, 1), e.g. 0.01");
-  }
-  if (!(metric_options.final_window > 0.0 && metric_options.final_window <= 1.0)) {
-    throw InvalidArgument("settling.window must lie in (0, 1], a fraction of the run, e.g. 0.2");
-  }
+  validate(metric_options);
   if (controller.num_states() != st.n || controller.num_inputs() != st.m ||
       controller.num_commands() != st.p) {
     throw InvalidArgument("simulate: the controller is for " +

@@ -46,6 +46,7 @@ MetricBound parse_bound(const std::string& text) {
 
 Verdict judge(const SimulationResult& result, const SettleOptions& settle,
               const Requirements& requirements) {
+  validate(settle);
   Verdict v;
   v.completed = result.outcome == Outcome::kCompleted;
   v.settling = settling(result, settle);

@@ -32,13 +32,12 @@ struct PlotLayout {
   std::vector<PlotSeries> tracking_outputs;   ///< The tracked outputs, as series.
   /// When not empty, the only figure: signals.<format>, one panel per series.
   std::vector<PlotSeries> signals;
-  long long every = 1;  ///< Plot every k-th logged row (the CSV keeps them all).
 };
 
-/// The layout of a trajectory whose columns follow Simulation's order: `columns` and `rows`
-/// of the trajectory, the plant's names, units and limits, `refs` tracked outputs.
-PlotLayout plot_layout(const std::vector<std::string>& columns, long long rows,
-                       const PlantInfo& info, std::size_t refs, const std::string& title);
+/// The layout of a trajectory whose columns follow Simulation's order: its `columns`, the
+/// plant's names, units and limits, `refs` tracked outputs.
+PlotLayout plot_layout(const std::vector<std::string>& columns, const PlantInfo& info,
+                       std::size_t refs, const std::string& title);
 
 /// The same from a trajectory.
 PlotLayout plot_layout(const Trajectory& trajectory, const PlantInfo& info, std::size_t refs,

@@ -22,6 +22,10 @@ struct MetricOptions {
   double final_window = 0.2;
 };
 
+/// @throws InvalidArgument naming the option (metrics.chatter_cutoff_hz, reaching_epsilon,
+///         reaching_tolerance, settling.window) that is out of range.
+void validate(const MetricOptions& options);
+
 /// Error metrics of one signal (a tracking error e = x_out − r, or a state's deviation x_i),
 /// sampled at every integration step.
 struct ErrorMetrics {
