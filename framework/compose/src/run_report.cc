@@ -187,11 +187,13 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
       << "  outcome      " << outcome << "\n";
   if (!verdict.requirements.empty()) {
     out << "  requirements " << (verdict.requirements_met ? "met" : "NOT MET") << ":";
+    const char* separator = " ";
     for (const RequirementCheck& c : verdict.requirements) {
-      out << " " << c.text;
+      out << separator << c.text;
       if (c.text != "settled")
         out << " (" << (c.value ? num(*c.value) : std::string("none")) << ")";
-      out << (c.met ? " yes;" : " NO;");
+      out << (c.met ? " yes" : " NO");
+      separator = "; ";
     }
     out << "\n";
   }

@@ -67,8 +67,16 @@ std::optional<double> metric_value(const Metrics& m, const std::string& path) {
   });
   if (!found) {
     const std::vector<std::string> paths = metric_paths(m);
+    // The groups, each once, rather than every path of every state.
+    std::vector<std::string> groups;
+    for (const std::string& p : paths) {
+      const std::string group = p.substr(0, p.find('.'));
+      if (groups.empty() || groups.back() != group) groups.push_back(group);
+    }
     throw InvalidArgument("no metric '" + path + "'" + did_you_mean(key, paths) +
-                          "; the metrics of this run are: " + join(paths));
+                          "; this run has " + std::to_string(paths.size()) +
+                          " metric paths in the groups " + join(groups) +
+                          " (README, \"Metrics\"; `smc simulate --json` shows them)");
   }
   return value;
 }
