@@ -18,6 +18,7 @@ namespace hostile_input_test {
 
 namespace fs = std::filesystem;
 using test::run_smc;
+using test::sh;
 using test::TempDir;
 using ::testing::HasSubstr;
 using ::testing::Not;
@@ -25,12 +26,6 @@ using ::testing::Not;
 const std::string kExamples = SMC_EXAMPLES_DIR;
 const std::string kExample2 = kExamples + "/example2.toml";
 const fs::path kFixtures = SMC_FIXTURE_PLUGIN_DIR;
-
-std::string sh(const fs::path& p) {
-  std::string out = "'";
-  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 // Every file whose name starts with "pwned", anywhere below `dir`.
 std::vector<std::string> pwned_files(const fs::path& dir) {

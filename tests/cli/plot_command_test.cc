@@ -14,12 +14,9 @@ namespace plot_command_test {
 
 namespace fs = std::filesystem;
 using test::run_smc;
+using test::sh;
 using test::TempDir;
 using ::testing::HasSubstr;
-
-std::string sh(const fs::path& p) {
-  return "'" + p.string() + "'";
-}
 
 TEST(Plot, RedrawsOverlaysAndRefusesWhatItCannotDraw) {
   TempDir tmp;

@@ -14,15 +14,12 @@ namespace {
 namespace simulate_command_test {
 
 using test::run_smc;
+using test::sh;
 using test::TempDir;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
 const std::string kExamples = SMC_EXAMPLES_DIR;
-
-std::string sh(const std::filesystem::path& p) {
-  return "'" + p.string() + "'";
-}
 
 bool is_png(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -19,6 +19,13 @@ struct CommandResult {
   std::string err;
 };
 
+// `p` as one shell word: single-quoted, a quote inside written as '\''.
+inline std::string sh(const std::filesystem::path& p) {
+  std::string out = "'";
+  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 // A fresh empty folder under the system temp folder, removed on destruction.
 class TempDir {
  public:
