@@ -12,6 +12,7 @@ add_library(smc_compose STATIC
   src/json_values.cc
   src/new_plant.cc
   src/output_dir.cc
+  src/plot_data.cc
   src/plots.cc
   src/plugins_report.cc
   src/plugin_card.cc

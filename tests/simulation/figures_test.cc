@@ -6,13 +6,16 @@
 #include <gtest/gtest.h>
 
 #include <smc/compose/gnuplot.h>
+#include <smc/compose/plot_data.h>
 #include <smc/compose/plots.h>
 #include <smc/compose/run_files.h>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include <simulation/sim_test_util.h>
+#include <support/expect.h>
 #include <support/run_command.h>
 
 namespace smc {
@@ -100,8 +103,9 @@ TEST(Figures, GnuplotRendersEveryScriptWithoutAWarning) {
   if (gnuplot.empty()) GTEST_SKIP() << "gnuplot is not installed (scripts/setup.sh installs it)";
   test::TempDir dir;
   {
+    const Trajectory& t = example2().result.trajectory;
     std::ofstream(dir.path() / "trajectory.csv")
-        << compose::trajectory_csv(example2().result.trajectory);
+        << compose::plot_csv({t.columns, t.data}, layout().tracking);
   }
   compose::PlotLayout l = layout();
   for (const bool degrees : {false, true}) {
@@ -118,6 +122,56 @@ TEST(Figures, GnuplotRendersEveryScriptWithoutAWarning) {
       EXPECT_EQ(outcomes[i].message, "") << jobs[i].output << " warned";
     }
   }
+}
+
+TEST(PlotData, TheReducedTrajectoryKeepsTheEnvelopeOfAChatteringSignal) {
+  // 10000 rows: t, u switching +-1 every row (a discontinuous law), r = 0.5 t, x = t.
+  compose::PlotData d;
+  d.columns = {"t", "u", "r", "x"};
+  d.data.resize(10000, 4);
+  for (Eigen::Index k = 0; k < d.data.rows(); ++k) {
+    const double t = 1e-3 * static_cast<double>(k);
+    d.data.row(k) << t, (k % 2 == 0 ? 1.0 : -1.0), 0.5 * t, t;
+  }
+  const std::string csv = compose::plot_csv(d, {{3, 2}});  // error = x - r = 0.5 t.
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "c0,c1,c2,c3,e0");
+  long long rows = 0;
+  double low = 0.0, high = 0.0;
+  while (std::getline(in, line)) {
+    ++rows;
+    double t, u, r, x, e;
+    char comma;
+    std::istringstream cells(line);
+    cells >> t >> comma >> u >> comma >> r >> comma >> x >> comma >> e;
+    low = std::min(low, u);
+    high = std::max(high, u);
+    EXPECT_LE(std::abs(u), 1.0);
+    EXPECT_NEAR(e, 0.5 * x, 1e-2) << line;  // Within a bucket of the reduced error.
+  }
+  EXPECT_EQ(rows, 2 * 1000 + 1);  // Two rows per bucket and the last instant.
+  EXPECT_EQ(low, -1.0);           // The chatter's whole amplitude survives.
+  EXPECT_EQ(high, 1.0);
+  // Short trajectories pass through whole, error column added.
+  compose::PlotData small = d;
+  small.data.conservativeResize(10, Eigen::NoChange);
+  std::istringstream whole(compose::plot_csv(small, {{3, 2}}));
+  rows = -1;
+  while (std::getline(whole, line)) ++rows;
+  EXPECT_EQ(rows, 10);
+}
+
+TEST(PlotData, ATrajectoryThatIsNotNumbersIsRefusedWithItsLine) {
+  test::TempDir dir;
+  std::ofstream(dir.path() / "t.csv") << "t,x\n0,1\n0.1,oops\n";
+  EXPECT_THAT(test::message_of([&] { compose::read_trajectory_csv(dir.path() / "t.csv"); }),
+              HasSubstr("line 3: column 2 is not a number"));
+  std::ofstream(dir.path() / "ok.csv") << "t,x\n0,1\n0.1,2\n";
+  const compose::PlotData ok = compose::read_trajectory_csv(dir.path() / "ok.csv");
+  ASSERT_EQ(ok.data.rows(), 2);
+  EXPECT_EQ(ok.data(1, 1), 2.0);
 }
 
 }  // namespace figures_test

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include <smc/compose/gnuplot.h>
+#include <smc/compose/plot_data.h>
 
 namespace smc::compose {
 
@@ -157,6 +158,9 @@ PlotLayout plot_layout(const std::vector<std::string>& columns, const PlantInfo&
     }
     ++c;
   }
+  for (std::size_t k = 0; k < l.tracking.size(); ++k) {
+    l.error_columns.push_back(static_cast<int>(columns.size() + k));
+  }
   const double inf = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < info.input_names.size(); ++j) {
     l.actual.push_back({info.input_names[j], unit(info.input_units, j), c++});
@@ -221,9 +225,19 @@ void check_plot_format(const std::string& format) {
   }
 }
 
-std::vector<std::string> render_plots(const std::filesystem::path& dir, const std::string& csv_name,
-                                      const PlotLayout& layout, std::string& note) {
-  return render_plots(dir, {{csv_name, ""}}, layout, "png", note);
+std::vector<std::string> render_plots(const std::filesystem::path& dir,
+                                      const Trajectory& trajectory, const PlotLayout& layout,
+                                      std::string& note) {
+  const std::string file = ".figures.csv";
+  {
+    std::ofstream out(dir / file);
+    out << plot_csv({trajectory.columns, trajectory.data}, layout.tracking);
+    if (!out) throw Error("cannot write '" + (dir / file).string() + "'");
+  }
+  std::vector<std::string> written = render_plots(dir, {{file, ""}}, layout, "png", note);
+  std::error_code ec;
+  std::filesystem::remove(dir / file, ec);
+  return written;
 }
 
 std::vector<std::string> render_plots(const std::filesystem::path& dir,
@@ -315,10 +329,10 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
         file("tracking"),
         figure(file("tracking"), format, l.title + ": output and command", 2 * l.tracking.size(),
                [&](std::ostream& g, std::size_t i) {
-                 const int ref = l.tracking[i / 2].second;
                  const PlotSeries& s = l.tracking_outputs[i / 2];
-                 PlotSeries command = s;
-                 command.column = ref;
+                 PlotSeries command = s, error = s;
+                 command.column = l.tracking[i / 2].second;
+                 error.column = l.error_columns[i / 2];
                  g << "set ylabel "
                    << label(i % 2 == 0 ? s : PlotSeries{"error " + s.name, s.unit, 0}) << "\n";
                  if (i % 2 == 0) {
@@ -326,10 +340,7 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
                    g << "plot " << line(s, s.name) << ", "
                      << curves(column(command), "command", true) << "\n";
                  } else {
-                   g << "plot "
-                     << curves("(" + column(s) + "-" + column(command) + ")", s.name + " - command",
-                               false)
-                     << "\n";
+                   g << "plot " << curves(column(error), s.name + " - command", false) << "\n";
                  }
                }));
   }

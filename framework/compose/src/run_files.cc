@@ -42,7 +42,7 @@ std::vector<std::string> write_run(const std::filesystem::path& stage, const Sim
     PlotLayout layout =
         plot_layout(result.trajectory, job.plant.info, job.references.size(), title);
     if (degrees) show_degrees(layout);
-    figures = render_plots(stage, "trajectory.csv", layout, plot_note);
+    figures = render_plots(stage, result.trajectory, layout, plot_note);
   } else {
     plot_note = "the run stopped before a second instant was logged: no figures";
   }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <smc/compose/output_dir.h>
+#include <smc/compose/plot_data.h>
 #include <smc/compose/plots.h>
 
 namespace smc::compose {
@@ -129,14 +130,11 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
   const PlantInfo info = plant_of(first.summary);
   std::size_t refs = 0;
   for (const std::string& c : first.columns) refs += c.rfind("ref_", 0) == 0 ? 1 : 0;
-  std::vector<PlotSource> sources;
   std::vector<std::string> labels;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const std::string label = !request.labels.empty() ? request.labels[i]
-                              : runs.size() > 1       ? runs[i].dir.filename().string()
-                                                      : std::string();
-    sources.push_back({(runs[i].dir / "trajectory.csv").string(), label});
-    labels.push_back(label);
+    labels.push_back(!request.labels.empty() ? request.labels[i]
+                     : runs.size() > 1       ? runs[i].dir.filename().string()
+                                             : std::string());
   }
   const std::string title = !request.title.empty() ? request.title
                             : runs.size() > 1      ? join(labels, " vs ")
@@ -153,12 +151,24 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
   }
   if (request.degrees) show_degrees(layout);
 
+  // Each run's plot file (plot_csv()) beside the figures, removed once they are drawn.
+  const auto draw = [&](const fs::path& stage) {
+    std::vector<PlotSource> sources;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const std::string file = ".figures-" + std::to_string(i) + ".csv";
+      std::ofstream out(stage / file);
+      out << plot_csv(read_trajectory_csv(runs[i].dir / "trajectory.csv"), layout.tracking);
+      if (!out) throw Error("cannot write '" + (stage / file).string() + "'");
+      sources.push_back({file, labels[i]});
+    }
+    std::vector<std::string> drawn = render_plots(stage, sources, layout, request.format, note);
+    for (const PlotSource& source : sources) fs::remove(stage / source.csv);
+    return drawn;
+  };
   std::vector<std::string> written;
   if (!request.out.empty()) {
     check_output_dir(request.out, request.force);
-    write_staged(request.out, [&](const fs::path& stage) {
-      written = render_plots(stage, sources, layout, request.format, note);
-    });
+    write_staged(request.out, [&](const fs::path& stage) { written = draw(stage); });
     return written;
   }
   // Into the run's own folder: drawn aside, then each figure renamed over the old one.
@@ -166,7 +176,7 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
   fs::remove_all(stage);
   fs::create_directory(stage);
   try {
-    written = render_plots(stage, sources, layout, request.format, note);
+    written = draw(stage);
     for (const std::string& file : written) fs::rename(stage / file, first.dir / file);
   } catch (...) {
     std::error_code ec;

@@ -30,6 +30,8 @@ struct PlotLayout {
   std::vector<PlotSeries> sliding;
   std::vector<std::pair<int, int>> tracking;  ///< (output column, ref column).
   std::vector<PlotSeries> tracking_outputs;   ///< The tracked outputs, as series.
+  /// The column of each tracking error in the file the figures read (plot_csv() appends them).
+  std::vector<int> error_columns;
   /// When not empty, the only figure: signals.<format>, one panel per series.
   std::vector<PlotSeries> signals;
 };
@@ -51,7 +53,8 @@ void show_degrees(PlotLayout& layout);
 void select_signals(PlotLayout& layout, const std::vector<std::string>& columns,
                     const std::vector<std::string>& names, const PlantInfo& info);
 
-/// One run's data in an overlay: its trajectory.csv and the label of its curves ("" alone).
+/// One run's data in an overlay: the file its figures read (plot_csv()) and the label of its
+/// curves ("" alone).
 struct PlotSource {
   std::string csv;  ///< Relative to the figures' folder, or absolute.
   std::string label;
@@ -80,8 +83,9 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir,
                                       const PlotLayout& layout, const std::string& format,
                                       std::string& note);
 
-/// One run's figures as PNG from `dir/csv_name`.
-std::vector<std::string> render_plots(const std::filesystem::path& dir, const std::string& csv_name,
-                                      const PlotLayout& layout, std::string& note);
+/// One run's figures as PNG from its trajectory, through a temporary plot_csv() file in `dir`.
+std::vector<std::string> render_plots(const std::filesystem::path& dir,
+                                      const Trajectory& trajectory, const PlotLayout& layout,
+                                      std::string& note);
 
 }  // namespace smc::compose
