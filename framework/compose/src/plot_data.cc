@@ -7,9 +7,7 @@
 
 namespace smc::compose {
 
-namespace {
-
-std::vector<std::string> split(const std::string& line) {
+std::vector<std::string> csv_fields(const std::string& line) {
   std::vector<std::string> out;
   std::string cell;
   bool quoted = false;
@@ -31,14 +29,12 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-}  // namespace
-
 PlotData read_trajectory_csv(const std::filesystem::path& file) {
   std::ifstream in(file);
   PlotData d;
   std::string line;
   if (!in || !std::getline(in, line)) throw Error("'" + file.string() + "' is empty or unreadable");
-  d.columns = split(line);
+  d.columns = csv_fields(line);
   const Eigen::Index n = static_cast<Eigen::Index>(d.columns.size());
   std::vector<double> values;
   long long row = 0;

@@ -25,34 +25,6 @@ struct Run {
   long long rows = 0;
 };
 
-std::vector<std::string> csv_header(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cell += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cell += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(cell);
-      cell.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  out.push_back(cell);
-  return out;
-}
-
 Run read_run(const fs::path& dir) {
   Run run;
   run.dir = fs::absolute(dir);
@@ -71,7 +43,7 @@ Run read_run(const fs::path& dir) {
   }
   std::string line;
   if (!std::getline(csv, line)) throw Error(what + ": its trajectory.csv is empty");
-  run.columns = csv_header(line);
+  run.columns = csv_fields(line);
   while (std::getline(csv, line)) ++run.rows;
   if (run.rows < 2) throw Error(what + ": its trajectory.csv has fewer than two rows to draw");
   return run;

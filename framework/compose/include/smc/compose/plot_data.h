@@ -24,6 +24,9 @@ struct PlotData {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> data;
 };
 
+/// The fields of one CSV line (RFC 4180 quoting, as trajectory_csv() writes names).
+std::vector<std::string> csv_fields(const std::string& line);
+
 /// Reads a trajectory.csv (a header of names, then rows of numbers).
 /// @throws Error naming the file and line of anything that is not a number.
 PlotData read_trajectory_csv(const std::filesystem::path& file);
