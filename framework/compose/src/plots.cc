@@ -260,8 +260,8 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
     std::string out;
     for (const PlotSource& src : sources) {
       if (!out.empty()) out += ", ";
-      // Every row is drawn: thinning (`every k`) would alias a chattering input into a smooth
-      // curve, a switch at every step seen at every k-th one.
+      // Every row of the plot file is drawn: plot_csv() already reduced it to a min/max
+      // envelope (gnuplot's `every k` would alias a chattering input into a smooth curve).
       out += str(src.csv) + " using 1:" + expr + " with lines title " +
              str(src.label.empty() || first_only ? title : src.label + ": " + title);
       if (first_only) break;
