@@ -60,7 +60,7 @@ std::vector<std::string> ylabels(const std::string& script) {
 }
 
 TEST(Figures, EveryPanelIsLabelledWithItsUnitAndNamesAreLiteral) {
-  const auto scripts = compose::figure_scripts({{"trajectory.csv", ""}}, layout(), "png");
+  const auto scripts = compose::figure_scripts({{"plot.bin", "", 20}}, layout(), "png");
   ASSERT_EQ(scripts.size(), 5u);
   std::map<std::string, std::string> by_file(scripts.begin(), scripts.end());
   for (const auto& [file, script] : scripts) {
@@ -87,7 +87,7 @@ TEST(Figures, EveryPanelIsLabelledWithItsUnitAndNamesAreLiteral) {
 TEST(Figures, AnglesInDegreesOnRequest) {
   compose::PlotLayout l = layout();
   compose::show_degrees(l);
-  const auto scripts = compose::figure_scripts({{"trajectory.csv", ""}}, l, "svg");
+  const auto scripts = compose::figure_scripts({{"plot.bin", "", 20}}, l, "svg");
   std::map<std::string, std::string> by_file(scripts.begin(), scripts.end());
   const std::vector<std::string> states = ylabels(by_file["states.svg"]);
   EXPECT_EQ(states[1], compose::gnuplot_string("alpha [deg]"));
@@ -102,16 +102,14 @@ TEST(Figures, GnuplotRendersEveryScriptWithoutAWarning) {
   const fs::path gnuplot = compose::find_gnuplot();
   if (gnuplot.empty()) GTEST_SKIP() << "gnuplot is not installed (scripts/setup.sh installs it)";
   test::TempDir dir;
-  {
-    const Trajectory& t = example2().result.trajectory;
-    std::ofstream(dir.path() / "trajectory.csv")
-        << compose::plot_csv({t.columns, t.data}, layout().tracking);
-  }
+  const Trajectory& t = example2().result.trajectory;
+  const compose::PlotData rows = compose::plot_rows({t.columns, t.data}, layout().tracking);
+  compose::write_plot_file(dir.path() / "plot.bin", rows);
   compose::PlotLayout l = layout();
   for (const bool degrees : {false, true}) {
     if (degrees) compose::show_degrees(l);
     std::vector<compose::GnuplotJob> jobs;
-    const auto scripts = compose::figure_scripts({{"trajectory.csv", ""}}, l, "png");
+    const auto scripts = compose::figure_scripts({{"plot.bin", "", rows.columns.size()}}, l, "png");
     for (const auto& [file, script] : scripts) {
       std::ofstream(dir.path() / (file + ".gp")) << script;
       jobs.push_back({file + ".gp", file});
@@ -133,34 +131,36 @@ TEST(PlotData, TheReducedTrajectoryKeepsTheEnvelopeOfAChatteringSignal) {
     const double t = 1e-3 * static_cast<double>(k);
     d.data.row(k) << t, (k % 2 == 0 ? 1.0 : -1.0), 0.5 * t, t;
   }
-  const std::string csv = compose::plot_csv(d, {{3, 2}});  // error = x - r = 0.5 t.
-  std::istringstream in(csv);
-  std::string line;
-  std::getline(in, line);
-  EXPECT_EQ(line, "c0,c1,c2,c3,e0");
-  long long rows = 0;
-  double low = 0.0, high = 0.0;
-  while (std::getline(in, line)) {
-    ++rows;
-    double t, u, r, x, e;
-    char comma;
-    std::istringstream cells(line);
-    cells >> t >> comma >> u >> comma >> r >> comma >> x >> comma >> e;
-    low = std::min(low, u);
-    high = std::max(high, u);
-    EXPECT_LE(std::abs(u), 1.0);
-    EXPECT_NEAR(e, 0.5 * x, 1e-2) << line;  // Within a bucket of the reduced error.
+  const compose::PlotData rows = compose::plot_rows(d, {{3, 2}});  // error = x - r = 0.5 t.
+  EXPECT_EQ(rows.columns, (std::vector<std::string>{"t", "u", "r", "x", "e0"}));
+  ASSERT_EQ(rows.data.rows(), 2 * compose::kPlotBuckets + 1);  // Two per bucket, the last.
+  for (Eigen::Index k = 0; k < rows.data.rows(); ++k) {
+    EXPECT_LE(std::abs(rows.data(k, 1)), 1.0);
+    EXPECT_NEAR(rows.data(k, 4), 0.5 * rows.data(k, 3), 1e-2);  // Within a bucket.
   }
-  EXPECT_EQ(rows, 2 * 1000 + 1);  // Two rows per bucket and the last instant.
-  EXPECT_EQ(low, -1.0);           // The chatter's whole amplitude survives.
-  EXPECT_EQ(high, 1.0);
+  EXPECT_EQ(rows.data.col(1).minCoeff(), -1.0);  // The chatter's whole amplitude survives.
+  EXPECT_EQ(rows.data.col(1).maxCoeff(), 1.0);
+  EXPECT_EQ(rows.data(rows.data.rows() - 1, 0), d.data(d.data.rows() - 1, 0));  // Last instant.
   // Short trajectories pass through whole, error column added.
   compose::PlotData small = d;
   small.data.conservativeResize(10, Eigen::NoChange);
-  std::istringstream whole(compose::plot_csv(small, {{3, 2}}));
-  rows = -1;
-  while (std::getline(whole, line)) ++rows;
-  EXPECT_EQ(rows, 10);
+  const compose::PlotData whole = compose::plot_rows(small, {{3, 2}});
+  EXPECT_EQ(whole.data.leftCols(4), small.data);
+  EXPECT_EQ(whole.data.col(4), small.data.col(3) - small.data.col(2));
+}
+
+TEST(PlotData, ThePlotFileIsTheRowsAsDoubles) {
+  test::TempDir dir;
+  compose::PlotData d;
+  d.columns = {"t", "x"};
+  d.data.resize(2, 2);
+  d.data << 0.0, 1.5, 0.1, -2.25;
+  compose::write_plot_file(dir.path() / "p.bin", d);
+  std::ifstream in(dir.path() / "p.bin", std::ios::binary);
+  std::vector<double> back(4);
+  in.read(reinterpret_cast<char*>(back.data()), 4 * sizeof(double));
+  EXPECT_EQ(back, (std::vector<double>{0.0, 1.5, 0.1, -2.25}));
+  EXPECT_EQ(compose::plot_file_format(2), "binary format=\"%2double\"");
 }
 
 TEST(PlotData, ATrajectoryThatIsNotNumbersIsRefusedWithItsLine) {

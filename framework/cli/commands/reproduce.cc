@@ -1,5 +1,6 @@
 // `smc reproduce [--out DIR] [--force] [--json]`: the paper's examples against its claims.
 
+#include <smc/base/nearest.h>
 #include <smc/cli/command.h>
 #include <iostream>
 #include <sstream>
@@ -96,10 +97,19 @@ int run(const Args& args) {
       compose::atomic_write(stage / "claims.md", paper::claims_markdown(r));
       compose::atomic_write(stage / "claims.json", paper::reproduction_json(r).dump(2) + "\n");
     });
+    // Each distinct note once, with the cases it concerns (one line for gnuplot missing).
+    std::vector<std::pair<std::string, std::vector<std::string>>> distinct;
     for (std::size_t i = 0; i < notes.size(); ++i) {
-      const std::string who =
-          (i < cases ? r.cases[i].id : pairs[i - cases].first + "_vs_printed") + ": ";
-      if (!notes[i].empty()) std::cerr << "smc: warning: " << who << notes[i] << "\n";
+      if (notes[i].empty()) continue;
+      const std::string who = i < cases ? r.cases[i].id : pairs[i - cases].first + "_vs_printed";
+      auto same = std::find_if(distinct.begin(), distinct.end(),
+                               [&](const auto& d) { return d.first == notes[i]; });
+      if (same == distinct.end()) same = distinct.insert(distinct.end(), {notes[i], {}});
+      same->second.push_back(who);
+    }
+    for (const auto& [note, who] : distinct) {
+      std::cerr << "smc: warning: " << (who.size() == notes.size() ? "every case" : join(who))
+                << ": " << note << "\n";
     }
   }
   if (args.json) {

@@ -58,14 +58,13 @@ PlotData read_trajectory_csv(const std::filesystem::path& file) {
   return d;
 }
 
-std::string plot_csv(const PlotData& d, const std::vector<std::pair<int, int>>& tracking) {
+PlotData plot_rows(const PlotData& d, const std::vector<std::pair<int, int>>& tracking) {
   const Eigen::Index rows = d.data.rows();
   const Eigen::Index cols = d.data.cols();
   const Eigen::Index width = cols + static_cast<Eigen::Index>(tracking.size());
-  std::string out;
-  for (std::size_t c = 0; c < d.columns.size(); ++c) out += (c ? ",c" : "c") + std::to_string(c);
-  for (std::size_t k = 0; k < tracking.size(); ++k) out += ",e" + std::to_string(k);
-  out += '\n';
+  PlotData out;
+  out.columns = d.columns;
+  for (std::size_t k = 0; k < tracking.size(); ++k) out.columns.push_back("e" + std::to_string(k));
   Eigen::VectorXd row(width);
   const auto full = [&](Eigen::Index r) {
     row.head(cols) = d.data.row(r).transpose();
@@ -74,14 +73,10 @@ std::string plot_csv(const PlotData& d, const std::vector<std::pair<int, int>>& 
           d.data(r, tracking[k].first) - d.data(r, tracking[k].second);
     }
   };
-  const auto write = [&](const Eigen::VectorXd& v) {
-    for (Eigen::Index c = 0; c < width; ++c) {
-      if (c) out += ',';
-      append_round_trip(out, v(c));
-    }
-    out += '\n';
-  };
+  Eigen::Index written = 0;
+  const auto write = [&](const Eigen::VectorXd& v) { out.data.row(written++) = v.transpose(); };
   if (rows <= 2 * kPlotBuckets) {
+    out.data.resize(rows, width);
     for (Eigen::Index r = 0; r < rows; ++r) {
       full(r);
       write(row);
@@ -89,6 +84,7 @@ std::string plot_csv(const PlotData& d, const std::vector<std::pair<int, int>>& 
     return out;
   }
   const Eigen::Index bucket = (rows + kPlotBuckets - 1) / kPlotBuckets;
+  out.data.resize(2 * ((rows + bucket - 1) / bucket) + 1, width);
   Eigen::VectorXd low(width), high(width);
   for (Eigen::Index start = 0; start < rows; start += bucket) {
     const Eigen::Index stop = std::min(rows, start + bucket);
@@ -109,6 +105,17 @@ std::string plot_csv(const PlotData& d, const std::vector<std::pair<int, int>>& 
   full(rows - 1);  // The last instant exactly.
   write(row);
   return out;
+}
+
+void write_plot_file(const std::filesystem::path& file, const PlotData& rows) {
+  std::ofstream out(file, std::ios::binary);
+  out.write(reinterpret_cast<const char*>(rows.data.data()),
+            static_cast<std::streamsize>(rows.data.size() * sizeof(double)));
+  if (!out) throw Error("cannot write the plot data '" + file.string() + "'");
+}
+
+std::string plot_file_format(std::size_t columns) {
+  return "binary format=\"%" + std::to_string(columns) + "double\"";
 }
 
 }  // namespace smc::compose

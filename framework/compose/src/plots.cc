@@ -34,6 +34,15 @@ Text label(const PlotSeries& s, const std::string& prefix = "") {
   return str(prefix + (has_unit(s.unit) ? s.name + " [" + s.unit + "]" : s.name));
 }
 
+// A figure's title on one line, or on two (broken after its last ": ") when it is wider than
+// `cols` panels of 640 px at 9 pt, about 95 characters each.
+Text title_text(const std::string& title, std::size_t cols) {
+  const std::size_t colon = title.rfind(": ");
+  if (title.size() <= 95 * cols || colon == std::string::npos) return str(title);
+  const Text first = str(title.substr(0, colon + 1));
+  return first.substr(0, first.size() - 1) + "\\n" + str(title.substr(colon + 2)).substr(1);
+}
+
 // The terminal line of a figure of `cols` × `rows` panels in `format`.
 std::string terminal(const std::string& format, std::size_t cols, std::size_t rows) {
   const std::size_t w = 640 * cols, h = std::max<std::size_t>(260 * rows, 360);
@@ -57,14 +66,15 @@ std::string figure(const std::string& file, const std::string& format, const std
   std::ostringstream g;
   const std::size_t cols = panels > 4 ? 2 : 1;
   const std::size_t rows = (panels + cols - 1) / cols;
-  g << terminal(format, cols, rows) << "set output " << str(file) << "\n"
-    << "set datafile separator ','\nset datafile columnheaders\n"
+  g << terminal(format, cols, rows) << "set output " << str(file)
+    << "\n"
     // The legend sits in the top margin, off the data.
     << "set key tmargin right horizontal\nset grid\n"
     // 5% headroom, so that a curve at its extreme is not hidden by the border.
     << "set offsets graph 0, 0, 0.05, 0.05\n"
     << "set autoscale xfixmin\nset autoscale xfixmax\nset xlabel 't [s]'\n"
-    << "set multiplot layout " << rows << "," << cols << " title " << str(title) << "\n";
+    << "set multiplot layout " << rows << "," << cols << " title " << title_text(title, cols)
+    << "\n";
   for (std::size_t i = 0; i < panels; ++i) panel(g, i);
   g << "unset multiplot\nset output\n";
   return g.str();
@@ -228,13 +238,11 @@ void check_plot_format(const std::string& format) {
 std::vector<std::string> render_plots(const std::filesystem::path& dir,
                                       const Trajectory& trajectory, const PlotLayout& layout,
                                       std::string& note) {
-  const std::string file = ".figures.csv";
-  {
-    std::ofstream out(dir / file);
-    out << plot_csv({trajectory.columns, trajectory.data}, layout.tracking);
-    if (!out) throw Error("cannot write '" + (dir / file).string() + "'");
-  }
-  std::vector<std::string> written = render_plots(dir, {{file, ""}}, layout, "png", note);
+  const std::string file = ".figures.bin";
+  const PlotData rows = plot_rows({trajectory.columns, trajectory.data}, layout.tracking);
+  write_plot_file(dir / file, rows);
+  std::vector<std::string> written =
+      render_plots(dir, {{file, "", rows.columns.size()}}, layout, "png", note);
   std::error_code ec;
   std::filesystem::remove(dir / file, ec);
   return written;
@@ -260,9 +268,10 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
     std::string out;
     for (const PlotSource& src : sources) {
       if (!out.empty()) out += ", ";
-      // Every row of the plot file is drawn: plot_csv() already reduced it to a min/max
+      // Every row of the plot file is drawn: plot_rows() already reduced it to a min/max
       // envelope (gnuplot's `every k` would alias a chattering input into a smooth curve).
-      out += str(src.csv) + " using 1:" + expr + " with lines title " +
+      out += str(src.file) + " " + plot_file_format(src.columns) + " using 1:" + expr +
+             " with lines title " +
              str(src.label.empty() || first_only ? title : src.label + ": " + title);
       if (first_only) break;
     }

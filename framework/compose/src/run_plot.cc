@@ -123,18 +123,18 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
   }
   if (request.degrees) show_degrees(layout);
 
-  // Each run's plot file (plot_csv()) beside the figures, removed once they are drawn.
+  // Each run's plot file (plot_rows()) beside the figures, removed once they are drawn.
   const auto draw = [&](const fs::path& stage) {
     std::vector<PlotSource> sources;
     for (std::size_t i = 0; i < runs.size(); ++i) {
-      const std::string file = ".figures-" + std::to_string(i) + ".csv";
-      std::ofstream out(stage / file);
-      out << plot_csv(read_trajectory_csv(runs[i].dir / "trajectory.csv"), layout.tracking);
-      if (!out) throw Error("cannot write '" + (stage / file).string() + "'");
-      sources.push_back({file, labels[i]});
+      const std::string file = ".figures-" + std::to_string(i) + ".bin";
+      const PlotData rows =
+          plot_rows(read_trajectory_csv(runs[i].dir / "trajectory.csv"), layout.tracking);
+      write_plot_file(stage / file, rows);
+      sources.push_back({file, labels[i], rows.columns.size()});
     }
     std::vector<std::string> drawn = render_plots(stage, sources, layout, request.format, note);
-    for (const PlotSource& source : sources) fs::remove(stage / source.csv);
+    for (const PlotSource& source : sources) fs::remove(stage / source.file);
     return drawn;
   };
   std::vector<std::string> written;

@@ -15,8 +15,9 @@
 
 namespace smc::compose {
 
-/// Buckets of a reduced trajectory: about two per pixel column of a 640 px panel.
-inline constexpr long long kPlotBuckets = 1000;
+/// Buckets of a reduced trajectory: about one per pixel column of a 640 px panel (a min/max
+/// pair each, so the envelope is exact at pixel scale).
+inline constexpr long long kPlotBuckets = 500;
 
 /// A trajectory as rows of numbers under named columns.
 struct PlotData {
@@ -31,8 +32,16 @@ std::vector<std::string> csv_fields(const std::string& line);
 /// @throws Error naming the file and line of anything that is not a number.
 PlotData read_trajectory_csv(const std::filesystem::path& file);
 
-/// The CSV text the figures read: `data`'s columns followed by one column per (output, ref)
-/// pair of `tracking` holding output − ref, reduced to min/max buckets above kPlotBuckets rows.
-std::string plot_csv(const PlotData& data, const std::vector<std::pair<int, int>>& tracking);
+/// What the figures read: `data`'s columns followed by one column per (output, ref) pair of
+/// `tracking` holding output − ref ("e0", "e1", ...), reduced to min/max buckets above
+/// 2 kPlotBuckets rows (two rows per bucket, then the last instant exactly).
+PlotData plot_rows(const PlotData& data, const std::vector<std::pair<int, int>>& tracking);
+
+/// Writes `rows` as gnuplot reads them fastest: native doubles, row after row, no header
+/// (the columns are read with plot_file_format()). @throws Error when it cannot be written.
+void write_plot_file(const std::filesystem::path& file, const PlotData& rows);
+
+/// The gnuplot `binary format=...` clause of a plot file of `columns` columns.
+std::string plot_file_format(std::size_t columns);
 
 }  // namespace smc::compose

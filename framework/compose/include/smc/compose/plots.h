@@ -53,11 +53,12 @@ void show_degrees(PlotLayout& layout);
 void select_signals(PlotLayout& layout, const std::vector<std::string>& columns,
                     const std::vector<std::string>& names, const PlantInfo& info);
 
-/// One run's data in an overlay: the file its figures read (plot_csv()) and the label of its
-/// curves ("" alone).
+/// One run's data in an overlay: the file its figures read (write_plot_file() of plot_rows()),
+/// its column count, and the label of its curves ("" alone).
 struct PlotSource {
-  std::string csv;  ///< Relative to the figures' folder, or absolute.
+  std::string file;  ///< Relative to the figures' folder, or absolute.
   std::string label;
+  std::size_t columns = 0;
 };
 
 /// The file format of the figures: "png" (pngcairo), "svg" or "pdf" (pdfcairo).
@@ -83,7 +84,7 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir,
                                       const PlotLayout& layout, const std::string& format,
                                       std::string& note);
 
-/// One run's figures as PNG from its trajectory, through a temporary plot_csv() file in `dir`.
+/// One run's figures as PNG from its trajectory, through a temporary plot file in `dir`.
 std::vector<std::string> render_plots(const std::filesystem::path& dir,
                                       const Trajectory& trajectory, const PlotLayout& layout,
                                       std::string& note);
