@@ -2,11 +2,13 @@
 # floor above (linalg included). Shared, so that the host and every plant plugin share one copy.
 add_library(smc_base SHARED
   src/format.cc
-  src/nearest.cc)
+  src/nearest.cc
+  src/parallel.cc)
 add_library(smc::base ALIAS smc_base)
 smc_precompile(smc_base)
 target_include_directories(smc_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(smc_base PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:smc_warnings>)
+find_package(Threads REQUIRED)
+target_link_libraries(smc_base PUBLIC Eigen3::Eigen PRIVATE Threads::Threads $<BUILD_INTERFACE:smc_warnings>)
 set_target_properties(smc_base PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

@@ -2,7 +2,9 @@
 # Monte Carlo, MPI and Python stand on it).
 add_library(smc_study STATIC
   src/evaluate.cc
-  src/problem.cc)
+  src/optimize.cc
+  src/problem.cc
+  src/tune.cc)
 add_library(smc::study ALIAS smc_study)
 smc_precompile(smc_study)
 target_include_directories(smc_study PUBLIC

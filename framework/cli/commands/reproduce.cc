@@ -1,6 +1,7 @@
 // `smc reproduce [--out DIR] [--force] [--json]`: the paper's examples against its claims.
 
 #include <smc/base/nearest.h>
+#include <smc/base/parallel.h>
 #include <smc/cli/command.h>
 #include <iostream>
 #include <sstream>
@@ -21,27 +22,6 @@ namespace smc::cli::command {
 
 namespace {
 namespace reproduce_cmd {
-
-// Runs task(0..n-1) on a few threads; the first exception is rethrown once all are done.
-void parallel_for(std::size_t n, const std::function<void(std::size_t)>& task) {
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> failures(n);
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < n; i = next++) {
-      try {
-        task(i);
-      } catch (...) {
-        failures[i] = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> threads(std::max(2u, std::thread::hardware_concurrency()));
-  for (std::thread& t : threads) t = std::thread(worker);
-  for (std::thread& t : threads) t.join();
-  for (const std::exception_ptr& failure : failures) {
-    if (failure) std::rethrow_exception(failure);
-  }
-}
 
 struct Args {
   std::string out;

@@ -33,6 +33,11 @@ struct Settling {
   /// Why not, in words with the numbers ("h is 90.8 off its command over the final window (band
   /// 4)"); empty when settled.
   std::string reason;
+  /// How far from settled: the largest ratio of a window value to its band (the error's, and
+  /// the rates' when every command is held); settled when ≤ 1. Finite: a run that did not
+  /// complete has 1e6, as has any excess over a band of zero. The tuner
+  /// grades the settled constraint by it.
+  double excess = 0.0;
 };
 
 /// Settles only a completed run; a run that stopped early is "did not complete".
