@@ -21,7 +21,12 @@ add_library(smc_compose STATIC
   src/run_plot.cc
   src/run_options.cc
   src/run_report.cc
-  src/simulate_config.cc)
+  src/simulate_config.cc
+  src/tune_config.cc
+  src/tune_files.cc
+  src/tune_report.cc
+  src/tune_run.cc
+  src/tune_scenarios.cc)
 add_library(smc::compose ALIAS smc_compose)
 smc_precompile(smc_compose <nlohmann/json.hpp> <toml++/toml.h>)
 target_include_directories(smc_compose PUBLIC

@@ -114,12 +114,6 @@ void Config::apply_override(const std::string& assignment) {
   const std::string value = assignment.substr(eq + 1);
   while (!key.empty() && key.back() == ' ') key.pop_back();
   const std::string source = "--set " + assignment;
-  std::vector<std::string> parts;
-  std::stringstream ks(key);
-  for (std::string part; std::getline(ks, part, '.');) {
-    if (part.empty()) throw ConfigError(source + ": empty component in key '" + key + "'");
-    parts.push_back(part);
-  }
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value, source);
@@ -127,6 +121,17 @@ void Config::apply_override(const std::string& assignment) {
     // Not TOML: a bare word such as `--set plant.plugin=linear` is a string.
     parsed = toml::table{{"v", value}};
   }
+  set(key, *parsed.get("v"), source);
+}
+
+void Config::set(const std::string& key, const toml::node& value, const std::string& source) {
+  std::vector<std::string> parts;
+  std::stringstream ks(key);
+  for (std::string part; std::getline(ks, part, '.');) {
+    if (part.empty()) throw ConfigError(source + ": empty component in key '" + key + "'");
+    parts.push_back(part);
+  }
+  if (parts.empty()) throw ConfigError(source + ": give a key");
   toml::table* table = &root_;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* child = table->get(parts[i]);
@@ -140,7 +145,54 @@ void Config::apply_override(const std::string& assignment) {
     }
     table = child->as_table();
   }
-  table->insert_or_assign(parts.back(), *parsed.get("v"));
+  // An element of an array: name[i] or name[i][j] (a row of a matrix, then its entry).
+  std::string last = parts.back();
+  std::vector<std::size_t> index;
+  while (!last.empty() && last.back() == ']') {
+    const std::size_t open = last.rfind('[');
+    const std::string digits =
+        open == std::string::npos ? "" : last.substr(open + 1, last.size() - open - 2);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+        digits.size() > 9) {
+      throw ConfigError(source + ": '" + parts.back() +
+                        "' is not name[index]; an element is written like reaching.lambda[0] "
+                        "or surface.Q[1][1]");
+    }
+    index.insert(index.begin(), static_cast<std::size_t>(std::stoul(digits)));
+    last.erase(open);
+  }
+  if (index.empty()) {
+    table->insert_or_assign(parts.back(), value);
+    overrides_[key] = source;
+    return;
+  }
+  const std::string whole = key.substr(0, key.size() - (parts.back().size() - last.size()));
+  toml::node* node = last.empty() ? nullptr : table->get(last);
+  for (std::size_t level = 0; level < index.size(); ++level) {
+    toml::array* array = node == nullptr ? nullptr : node->as_array();
+    if (array == nullptr) {
+      throw ConfigError(source + ": '" + whole + "' is " +
+                        (node == nullptr ? "not in the configuration"
+                                         : "not an array" + std::string(level ? " of rows" : "")) +
+                        ", so an element of it cannot be set; give the whole " + whole);
+    }
+    if (index[level] >= array->size()) {
+      throw ConfigError(source + ": index " + std::to_string(index[level]) +
+                        " is past the end of " + whole + " (" + std::to_string(array->size()) +
+                        " entries, from 0)");
+    }
+    node = array->get(index[level]);
+  }
+  if (node->is_array() || node->is_table()) {
+    throw ConfigError(source + ": " + key + " is itself an array; index down to one number");
+  }
+  // Replace the element in its array (a node cannot be assigned across types in place).
+  toml::node* parent = table->get(last);
+  for (std::size_t level = 0; level + 1 < index.size(); ++level) {
+    parent = parent->as_array()->get(index[level]);
+  }
+  toml::array& row = *parent->as_array();
+  row.replace(row.begin() + static_cast<std::ptrdiff_t>(index.back()), value);
   overrides_[key] = source;
 }
 

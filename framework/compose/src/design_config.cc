@@ -196,8 +196,8 @@ void check_design_finite(const DesignJob& job, const Section& top) {
 
 const std::vector<std::string>& design_sections() {
   static const std::vector<std::string> sections = {
-      "title",       "plant",      "surface", "reaching",   "smoothing", "reference",
-      "uncertainty", "simulation", "metrics", "controller", "settling",  "requirements"};
+      "title",      "plant",   "surface",    "reaching", "smoothing",    "reference", "uncertainty",
+      "simulation", "metrics", "controller", "settling", "requirements", "tune"};
   return sections;
 }
 

@@ -28,7 +28,7 @@ ScenarioScore score_flight(const TuneSpec& spec, const std::string& name, const 
   ScenarioScore s;
   s.name = name;
   s.settling = flight.settling;
-  const std::size_t m = spec.constraints.size() + (spec.settled ? 1 : 0);
+  const std::size_t m = 1 + spec.constraints.size() + (spec.settled ? 1 : 0);
   const SimulationResult& r = flight.result;
   if (!flight.failure.empty() || !r.completed()) {
     s.failure = !flight.failure.empty()
@@ -43,6 +43,7 @@ ScenarioScore score_flight(const TuneSpec& spec, const std::string& name, const 
     s.margins.assign(m, 1e3 * (2.0 - reached));
     return s;
   }
+  s.margins.push_back(-1.0);  // Completed.
   for (const ObjectiveTerm& t : spec.objective) {
     const std::optional<double> v = metric_value(r.metrics, t.metric);
     s.terms.push_back(v);
@@ -118,7 +119,7 @@ void validate(const TuneSpec& spec) {
 }
 
 std::vector<std::string> constraint_names(const TuneSpec& spec) {
-  std::vector<std::string> names;
+  std::vector<std::string> names{"completed"};
   for (const MetricBound& b : spec.constraints) names.push_back(b.text());
   if (spec.settled) names.emplace_back("settled");
   return names;
@@ -137,7 +138,7 @@ PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
       },
       spec.threads);
   double sum = 0.0, worst = -kPenalty;
-  p.constraints.assign(spec.constraints.size() + (spec.settled ? 1 : 0), -kPenalty);
+  p.constraints.assign(1 + spec.constraints.size() + (spec.settled ? 1 : 0), -kPenalty);
   for (const ScenarioScore& s : p.scenarios) {
     sum += s.objective;
     worst = std::max(worst, s.objective);
@@ -202,6 +203,20 @@ TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObse
   }
   out.seconds = seconds_since(t0);
   return out;
+}
+
+Binding binding(const PointScore& p) {
+  Binding b;
+  for (std::size_t c = 1; c < p.constraints.size(); ++c) {
+    if (p.constraints[c] > p.constraints[b.constraint]) b.constraint = c;
+  }
+  for (std::size_t s = 1; s < p.scenarios.size(); ++s) {
+    if (p.scenarios[s].margins[b.constraint] > p.scenarios[b.scenario].margins[b.constraint]) {
+      b.scenario = s;
+    }
+  }
+  b.margin = p.constraints.empty() ? 0.0 : p.constraints[b.constraint];
+  return b;
 }
 
 }  // namespace smc::study

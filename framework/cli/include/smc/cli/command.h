@@ -23,6 +23,9 @@ inline constexpr int kUnstable = 4;
 /// Exit status of a simulation that completed but did not settle or missed a [requirements]
 /// bound.
 inline constexpr int kNotPassed = 5;
+/// Exit status of a command stopped by SIGINT (Ctrl-C) that wrote what it had, marked
+/// incomplete (128 + SIGINT, as shells report it).
+inline constexpr int kInterrupted = 130;
 
 /// One subcommand of `smc`.
 struct Command {

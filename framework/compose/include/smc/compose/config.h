@@ -50,6 +50,11 @@ class Config {
   /// @throws ConfigError for a malformed assignment or a path through a non-table.
   void apply_override(const std::string& assignment);
 
+  /// Sets "dotted.key" (or an element, "key[i]", "key[i][j]", of an array already there) to
+  /// `value`; `source` names the origin in later errors ("--set ...", "tune.scenarios[1]").
+  /// @throws ConfigError for a path through a non-table, or an element that does not exist.
+  void set(const std::string& key, const toml::node& value, const std::string& source);
+
   /// Removes "dotted.key" (`--unset`), so that a changed law or kind can drop the keys of the
   /// old one: `--set reaching.law=super_twisting --unset reaching.lambda`.
   /// @throws ConfigError naming the nearest existing key when there is no such key.

@@ -89,7 +89,7 @@ struct ScenarioScore {
   double objective = 0.0;
   std::vector<std::optional<double>> terms;   ///< Each objective metric (none if undefined).
   std::vector<std::optional<double>> values;  ///< Each constraint's metric.
-  std::vector<double> margins;  ///< Each constraint (bounds, then settled), ≤ 0 when met.
+  std::vector<double> margins;  ///< Each constraint (completed, bounds, settled), ≤ 0 when met.
   Settling settling;
 };
 
@@ -103,11 +103,13 @@ struct PointScore {
   std::vector<ScenarioScore> scenarios;
 };
 
-/// The names of the constraints in the order of PointScore::constraints: each bound's text,
-/// then "settled" when the spec requires it.
+/// The names of the constraints in the order of PointScore::constraints: "completed" (every
+/// scenario designed and flew to t_final), each bound's text, then "settled" when the spec
+/// requires it.
 std::vector<std::string> constraint_names(const TuneSpec& spec);
 
-/// Scores `values` on every scenario (in parallel, spec.threads). The margin of a bound
+/// Scores `values` on every scenario (in parallel, spec.threads). The margin of completed is
+/// −1 for a flight that completed; that of a bound
 /// `m <= b` is (m − b)/|b| (or m − b when b = 0), that of settled is excess − 1; a bound on an
 /// undefined metric has margin 1. A scenario that failed or did not complete scores
 /// 1e6 · (2 − t_end/t_final) on the objective and 1e3 · (2 − t_end/t_final) on every
@@ -115,6 +117,15 @@ std::vector<std::string> constraint_names(const TuneSpec& spec);
 /// @throws InvalidArgument for a metric path that names no metric (checked on every flight).
 PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
                  const std::vector<double>& values);
+
+/// The constraint that binds at a point: the largest margin (violated most, or the closest
+/// to active) and the scenario where it is largest.
+struct Binding {
+  std::size_t constraint = 0;  ///< Index into constraint_names().
+  std::size_t scenario = 0;
+  double margin = 0.0;
+};
+Binding binding(const PointScore& point);
 
 /// How the objective and each constraint move when one variable changes by 10% at the
 /// optimum (by 10% of its range when it is 0; downwards at its upper bound).

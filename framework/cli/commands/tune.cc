@@ -1,0 +1,134 @@
+// `smc tune [CONFIG] [--out DIR] [--force] [--json] [--threads N] [--seed S] [--set k=v]...`
+// A thin layer over compose::prepare_tune / run_tune / write_tuning (compose/tune_run.h).
+
+#include <smc/base/format.h>
+#include <smc/cli/command.h>
+#include <unistd.h>
+#include <atomic>
+#include <csignal>
+#include <iostream>
+
+#include <smc/compose/design_config.h>
+#include <smc/compose/output_dir.h>
+#include <smc/compose/progress.h>
+#include <smc/compose/tune_run.h>
+
+namespace smc::cli::command {
+
+namespace {
+namespace tune_cmd {
+
+struct Args {
+  std::string config;
+  std::string out;
+  bool force = false;
+  bool json = false;
+  std::size_t threads = 0;
+  long long seed = -1;
+  std::vector<std::string> sets;
+  std::vector<std::string> unsets;
+};
+
+std::atomic<bool> interrupted{false};
+
+// The first Ctrl-C stops the search (the best point so far is written); a second one ends the
+// process at once.
+void on_interrupt(int) {
+  if (interrupted.exchange(true)) std::_Exit(kInterrupted);
+}
+
+int run(const Args& args) {
+  const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
+  const compose::TuneJob job = compose::prepare_tune(
+      config, PluginSearchPath::from_environment(),
+      args.seed >= 0 ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(args.seed))
+                     : std::nullopt,
+      args.threads);
+  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
+
+  const study::OptimizerOptions& o = job.setup.spec.optimizer;
+  const std::size_t budget =
+      static_cast<std::size_t>(1 + (o.global == "none" ? 0 : o.global_evaluations) +
+                               (o.local == "none" ? 0 : o.local_evaluations));
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  compose::Progress progress("tune", budget);
+  int last_best = 0;
+  const study::TuneObserver observer = [&](const study::HistoryEntry& e,
+                                           const study::HistoryEntry& best) {
+    const std::string label = "best " + format_number(best.value.objective, 4) +
+                              (best.feasible ? " feasible" : " infeasible");
+    progress.update(static_cast<std::size_t>(e.evaluation), 0.0, label);
+    if (!terminal && best.evaluation != last_best) {
+      last_best = best.evaluation;
+      std::cerr << "smc tune: evaluation " << e.evaluation << " (" << study::to_string(e.stage)
+                << "): " << label << "\n";
+    }
+  };
+  interrupted = false;
+  const auto previous = std::signal(SIGINT, on_interrupt);
+  study::TuneResult result;
+  try {
+    result = compose::run_tune(job, observer, &interrupted);
+  } catch (...) {
+    std::signal(SIGINT, previous);
+    throw;
+  }
+  std::signal(SIGINT, previous);
+  progress.finish();
+
+  std::vector<std::string> notes;
+  if (!args.out.empty()) notes = compose::write_tuning(args.out, true, job, result);
+  for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
+  if (args.json) {
+    std::cout << compose::tuning_json(job, result).dump(2) << "\n";
+  } else {
+    std::cout << compose::tuning_report(job, result);
+    if (!args.out.empty()) {
+      std::cout << "\nWritten to " << args.out << ": tuned.toml (fly it with `smc simulate "
+                << args.out << "/tuned.toml`), tuning.json, report.md, convergence.png, "
+                << "scenarios/\n";
+    }
+  }
+  if (interrupted) {
+    std::cerr << "smc: interrupted: the best point after " << result.evaluations
+              << " evaluations is written, marked incomplete\n";
+    return kInterrupted;
+  }
+  if (!result.best.feasible) {
+    std::cerr << "smc: " << compose::tuning_verdict(job, result) << "\n";
+    return kNotPassed;
+  }
+  return kOk;
+}
+
+void options(CLI::App& app, Args& args) {
+  app.add_option("config", args.config,
+                 "TOML configuration with a [tune] section (omit for the embedded aircraft "
+                 "example 2, which has none)");
+  app.add_option("-o,--out", args.out,
+                 "Write tuned.toml, tuning.json, report.md, convergence.png and scenarios/ "
+                 "into this folder");
+  app.add_flag("--force", args.force, "Replace a non-empty --out folder");
+  app.add_flag("--json", args.json, "Print tuning.json instead of the report");
+  app.add_option("--threads", args.threads,
+                 "Scenarios flown at once (default: the machine's threads); the result is the "
+                 "same for any count")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--seed", args.seed, "NLopt's seed (default: [tune] seed, or 1)")
+      ->check(CLI::Range(0LL, 4294967295LL));
+  add_config_edits(app, args.sets, args.unsets);
+}
+
+}  // namespace tune_cmd
+}  // namespace
+
+const Command& tune_command() {
+  static const Command command = make_command<tune_cmd::Args>(
+      "tune",
+      "Tune gains (rho, delta, any numeric key) with NLopt against chatter, subject to "
+      "[requirements] on every scenario",
+      tune_cmd::options, tune_cmd::run);
+  return command;
+}
+
+}  // namespace smc::cli::command

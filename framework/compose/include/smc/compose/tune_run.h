@@ -1,0 +1,65 @@
+#pragma once
+/// @file tune_run.h
+/// `smc tune` as a library call: a configuration with [tune] → the tuned point, its report
+/// and its files. The CLI and the coming comparison and Python bindings call these.
+
+#include <smc/study/tune.h>
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <smc/compose/config.h>
+#include <smc/compose/tune_config.h>
+#include <smc/compose/tune_scenarios.h>
+
+namespace smc::compose {
+
+/// A tuning as configured, every name checked and every scenario prepared.
+struct TuneJob {
+  std::string config_source;
+  std::string title;
+  TuneSetup setup;
+  std::shared_ptr<const ConfigScenarios> scenarios;
+  std::vector<std::string> constraint_names;  ///< study::constraint_names(setup.spec).
+};
+
+/// Validates [tune] of `config` and prepares its scenarios. `seed` and `threads`, when given,
+/// replace [tune] seed and the machine's thread count.
+/// @throws ConfigError (located), PluginError, DesignError as prepare_simulation() does.
+TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
+                     std::optional<std::uint64_t> seed = std::nullopt, std::size_t threads = 0);
+
+/// Runs the search. Stopped by `stop` (or [tune] max_time), it returns the best point so far
+/// with `complete` false.
+study::TuneResult run_tune(const TuneJob& job, const study::TuneObserver& observer = {},
+                           const std::atomic<bool>* stop = nullptr);
+
+/// tuning.json: the variables and their values, the objective and every constraint per
+/// scenario at the start and at the optimum, the evaluations, NLopt's result codes, the seed,
+/// the sensitivity table and the full history.
+nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& result);
+
+/// report.md: the verdict, start against optimum per scenario and requirement, the
+/// sensitivity table and how the time was spent.
+std::string tuning_report(const TuneJob& job, const study::TuneResult& result);
+
+/// The tuned configuration as TOML: the base configuration with the tuned values written in,
+/// after a comment block saying where each value came from. `smc simulate` flies it as is.
+std::string tuned_toml(const TuneJob& job, const study::TuneResult& result);
+
+/// One line on the result: "feasible: objective 0.0123 (start 0.0456) at reaching.rho = 3.2,
+/// ..." or "no feasible point found: ... binds".
+std::string tuning_verdict(const TuneJob& job, const study::TuneResult& result);
+
+/// Writes tuned.toml, tuning.json, report.md, convergence.png and, per scenario,
+/// scenarios/<name>/ (trajectory.csv, summary.json and figures of the tuned controller) into
+/// `dir`, all at once (staged, then renamed). `force` replaces a non-empty folder.
+/// @returns notes on figures that could not be drawn.
+std::vector<std::string> write_tuning(const std::filesystem::path& dir, bool force,
+                                      const TuneJob& job, const study::TuneResult& result);
+
+}  // namespace smc::compose

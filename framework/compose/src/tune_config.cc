@@ -1,0 +1,259 @@
+#include <smc/compose/tune_config.h>
+
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <smc/core/metric_paths.h>
+#include <cmath>
+#include <set>
+
+#include <smc/compose/run_options.h>
+
+namespace smc::compose {
+
+namespace {
+
+// Each table of the array of tables `key` of `tune` as a Section named "tune.key[i]".
+std::vector<Section> table_list(const Config& config, const Section& tune, const std::string& key) {
+  std::vector<Section> out;
+  if (!tune.has(key)) return out;
+  const toml::array* list = tune.node(key).as_array();
+  if (list == nullptr) {
+    throw tune.error(key, "must be a list of tables: write [[tune." + key + "]] blocks");
+  }
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const toml::table* t = list->get(i)->as_table();
+    if (t == nullptr) {
+      throw tune.error(
+          key, "entry " + std::to_string(i) + " is not a table: write [[tune." + key + "]] blocks");
+    }
+    out.emplace_back(t, "tune." + key + "[" + std::to_string(i) + "]", config.source(),
+                     &config.overrides());
+  }
+  return out;
+}
+
+bool flag(const Section& s, const std::string& key, bool fallback) {
+  if (!s.has(key)) return fallback;
+  const toml::node& n = s.node(key);
+  if (!n.is_boolean()) throw s.error(key, "must be true or false");
+  return n.as_boolean()->get();
+}
+
+int whole(const Section& s, const std::string& key, int fallback, int lowest) {
+  if (!s.has(key)) return fallback;
+  const double v = s.number(key);
+  if (!(v >= lowest && v <= 1e9) || v != std::floor(v)) {
+    throw s.error(
+        key, "must be a whole number >= " + std::to_string(lowest) + ", got " + format_number(v));
+  }
+  return static_cast<int>(v);
+}
+
+void check_metric(const Section& s, const std::string& key, const std::string& path,
+                  const Metrics& layout) {
+  try {
+    (void)metric_value(layout, path);
+  } catch (const InvalidArgument& e) {
+    throw s.error(key, e.what());
+  }
+}
+
+study::TuneVariable read_variable(const Section& v) {
+  v.allow_only({"key", "min", "max", "start", "log"});
+  study::TuneVariable out;
+  out.key = v.string("key");
+  out.lower = v.number("min");
+  out.upper = v.number("max");
+  if (v.has("start")) out.start = v.number("start");
+  out.log = flag(v, "log", false);
+  try {
+    study::TuneSpec one;
+    one.variables = {out};
+    one.objective = {{"duration", 1.0, 1.0}};
+    study::validate(one);
+  } catch (const InvalidArgument& e) {
+    throw v.error(e.what());
+  }
+  return out;
+}
+
+study::ObjectiveTerm read_term(const Section& t, const Metrics& layout) {
+  t.allow_only({"metric", "weight", "scale"});
+  study::ObjectiveTerm out{t.string("metric"), t.number_or("weight", 1.0),
+                           t.number_or("scale", 1.0)};
+  check_metric(t, "metric", out.metric, layout);
+  if (!(out.scale > 0.0) || !std::isfinite(out.scale)) {
+    throw t.error("scale", "must be > 0 (the metric's typical size, in its unit)");
+  }
+  if (!(out.weight >= 0.0) || !std::isfinite(out.weight)) {
+    throw t.error("weight", "must be >= 0");
+  }
+  return out;
+}
+
+TuneScenario read_scenario(const Section& s, const std::set<std::string>& taken) {
+  s.allow_only({"name", "set"});
+  TuneScenario out;
+  out.where = s.name();
+  out.name = s.string("name");
+  if (out.name.empty() ||
+      out.name.find_first_not_of(
+          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
+          std::string::npos ||
+      out.name.front() == '.') {
+    throw s.error("name",
+                  "'" + out.name + "' cannot name a folder: use letters, digits, '_', '-' and '.'");
+  }
+  if (taken.count(out.name)) throw s.error("name", "'" + out.name + "' is used twice");
+  if (s.has("set")) {
+    const toml::table* set = s.node("set").as_table();
+    if (set == nullptr) {
+      throw s.error("set", "must be a table of overrides: set = { \"plant.params.x\" = 1.5 }");
+    }
+    out.set = *set;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<study::ObjectiveTerm> default_objective(const PlantInfo& info) {
+  std::vector<study::ObjectiveTerm> terms;
+  for (std::size_t j = 0; j < info.input_names.size(); ++j) {
+    double range = 1.0;
+    if (j < info.input_min.size() && j < info.input_max.size()) {
+      const double r = info.input_max[j] - info.input_min[j];
+      if (std::isfinite(r) && r > 0.0) range = r;
+    }
+    terms.push_back(
+        {"chatter.inputs." + info.input_names[j] + ".total_variation_rate", 1.0, range});
+  }
+  return terms;
+}
+
+TuneSetup read_tune(const Config& config, const SimulationJob& base) {
+  const Section tune = config.top().table("tune");
+  if (!tune.present()) {
+    throw ConfigError(config.source() +
+                      ": no [tune] section: add [[tune.variables]] with key, min and max (see "
+                      "the README, \"Tuning\")");
+  }
+  tune.allow_only({"variables", "objective", "aggregate", "max_weight", "constraints", "settled",
+                   "scenarios", "global", "local", "global_evaluations", "local_evaluations",
+                   "starts", "population", "max_time", "seed", "tolerance", "sensitivity"});
+  const PlantInfo& info = base.plant.info;
+  std::vector<std::string> tracked;
+  for (const TrackedReference& r : base.references) {
+    tracked.push_back(info.state_names[static_cast<std::size_t>(r.state)]);
+  }
+  const Metrics layout = metric_layout(info.state_names, info.input_names,
+                                       static_cast<Eigen::Index>(info.input_names.size()), tracked);
+  TuneSetup out;
+  study::TuneSpec& spec = out.spec;
+
+  const std::vector<Section> variables = table_list(config, tune, "variables");
+  if (variables.empty()) {
+    throw tune.error("variables",
+                     "give at least one: [[tune.variables]] key = \"reaching.rho\", min = 0, "
+                     "max = 20");
+  }
+  std::set<std::string> keys;
+  for (const Section& v : variables) {
+    spec.variables.push_back(read_variable(v));
+    if (!keys.insert(spec.variables.back().key).second) {
+      throw v.error("key", "'" + spec.variables.back().key + "' is tuned twice");
+    }
+  }
+
+  if (tune.has("objective")) {
+    for (const Section& t : table_list(config, tune, "objective")) {
+      spec.objective.push_back(read_term(t, layout));
+    }
+    if (spec.objective.empty()) throw tune.error("objective", "give at least one term");
+    out.objective_origin = "[tune] objective";
+  } else {
+    spec.objective = default_objective(info);
+    out.objective_origin = "the default: the total variation rate of each input over its range";
+  }
+  const std::string aggregate = tune.string_or("aggregate", "max");
+  if (aggregate == "max") {
+    spec.aggregate = study::Aggregate::kMax;
+  } else if (aggregate == "mean") {
+    spec.aggregate = study::Aggregate::kMean;
+  } else if (aggregate == "mean+max") {
+    spec.aggregate = study::Aggregate::kMeanPlusMax;
+  } else {
+    throw tune.error("aggregate",
+                     "must be \"max\" (the worst scenario), \"mean\" or \"mean+max\" "
+                     "(mean + max_weight * max), got '" +
+                         aggregate + "'");
+  }
+  spec.max_weight = tune.number_or("max_weight", 1.0);
+  if (!(spec.max_weight >= 0.0)) throw tune.error("max_weight", "must be >= 0");
+
+  if (tune.has("constraints")) {
+    for (const std::string& text : tune.strings("constraints")) {
+      try {
+        MetricBound bound = parse_bound(text);
+        (void)metric_value(layout, bound.path);
+        spec.constraints.push_back(std::move(bound));
+      } catch (const InvalidArgument& e) {
+        throw tune.error("constraints", e.what());
+      }
+    }
+    out.constraints_origin = "[tune] constraints";
+  } else {
+    spec.constraints = base.requirements.bounds;
+    out.constraints_origin = "[requirements]";
+  }
+  spec.settled = flag(tune, "settled", base.requirements.settled);
+
+  study::OptimizerOptions& o = spec.optimizer;
+  o.global = tune.string_or("global", o.global);
+  o.local = tune.string_or("local", o.local);
+  o.global_evaluations = whole(tune, "global_evaluations", o.global_evaluations, 1);
+  o.local_evaluations = whole(tune, "local_evaluations", o.local_evaluations, 1);
+  o.starts = whole(tune, "starts", o.starts, 1);
+  o.population = static_cast<unsigned>(whole(tune, "population", 0, 0));
+  o.max_time = tune.number_or("max_time", 0.0);
+  o.seed = static_cast<std::uint64_t>(whole(tune, "seed", 1, 0));
+  o.tolerance = tune.number_or("tolerance", o.tolerance);
+  spec.sensitivity = flag(tune, "sensitivity", true);
+  // Each key checked alone (the others at their defaults), so that its error names it.
+  const auto check = [&](const char* key, const auto& change) {
+    study::OptimizerOptions alone;
+    change(alone);
+    try {
+      study::validate(alone);
+    } catch (const InvalidArgument& e) {
+      throw tune.error(key, e.what());
+    }
+  };
+  check("global", [&](auto& d) { d.global = o.global; });
+  check("local", [&](auto& d) { d.local = o.local; });
+  check("max_time", [&](auto& d) { d.max_time = o.max_time; });
+  check("tolerance", [&](auto& d) { d.tolerance = o.tolerance; });
+  check("starts", [&](auto& d) {
+    d.starts = o.starts;
+    d.global_evaluations = o.global_evaluations;
+  });
+
+  if (tune.has("scenarios")) {
+    std::set<std::string> names;
+    for (const Section& s : table_list(config, tune, "scenarios")) {
+      out.scenarios.push_back(read_scenario(s, names));
+      names.insert(out.scenarios.back().name);
+    }
+    if (out.scenarios.empty()) {
+      throw tune.error("scenarios",
+                       "is empty: give [[tune.scenarios]] blocks, or leave the key out to tune "
+                       "on the configuration as it is");
+    }
+  } else {
+    out.scenarios.push_back({"nominal", "tune", {}});
+  }
+  return out;
+}
+
+}  // namespace smc::compose

@@ -1,0 +1,108 @@
+#include <smc/compose/tune_run.h>
+
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/study/optimize.h>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include <smc/compose/atomic_write.h>
+#include <smc/compose/gnuplot.h>
+#include <smc/compose/output_dir.h>
+#include <smc/compose/run_files.h>
+
+namespace smc::compose {
+
+namespace {
+
+// convergence.csv and the script of convergence.png: every evaluation's objective, feasible
+// ones apart from infeasible ones, and the best feasible objective so far as a step line.
+// Penalized points (a scenario that failed) are left off the scale.
+std::string convergence(const std::filesystem::path& stage, const TuneJob& job,
+                        const study::TuneResult& r) {
+  std::string csv = "evaluation,objective,feasible,best_feasible\n";
+  double best = std::numeric_limits<double>::infinity();
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (const study::HistoryEntry& e : r.optimizer.history) {
+    const double f = e.value.objective;
+    if (e.feasible) best = std::min(best, f);
+    csv += std::to_string(e.evaluation) + ",";
+    append_round_trip(csv, f);
+    csv += e.feasible ? ",1," : ",0,";
+    if (std::isfinite(best)) {
+      append_round_trip(csv, best);
+    } else {
+      csv += "NaN";
+    }
+    csv += "\n";
+    if (f < 1e5) {  // Below the failure penalty (1e6).
+      low = std::min(low, f);
+      high = std::max(high, f);
+    }
+  }
+  atomic_write(stage / "convergence.csv", csv);
+  std::string g =
+      "set terminal pngcairo noenhanced size 800,480 font 'Sans,9'\n"
+      "set output 'convergence.png'\nset datafile separator ','\n"
+      "set datafile columnheaders\nset key tmargin right horizontal\nset grid\n"
+      "set xlabel 'evaluation'\nset ylabel 'objective'\n";
+  if (std::isfinite(low)) {
+    const bool log = low > 0.0 && high / low > 100.0;
+    if (log) g += "set logscale y\n";
+    const double pad = log ? 1.0 : 0.05 * std::max(high - low, 1e-12);
+    g += "set yrange [" + format_number(log ? low / 1.5 : low - pad, 6) + ":" +
+         format_number(log ? high * 1.5 : high + pad, 6) + "]\n";
+  }
+  g += "set title " +
+       gnuplot_string("smc tune: " + (job.title.empty() ? job.config_source : job.title)) +
+       "\nplot 'convergence.csv' using 1:($3 == 1 ? $2 : NaN) with points pt 7 ps 0.6 "
+       "lc rgb '#1f77b4' title 'feasible', "
+       "'' using 1:($3 == 0 ? $2 : NaN) with points pt 1 ps 0.6 lc rgb '#aaaaaa' title "
+       "'infeasible', '' using 1:4 with steps lw 2 lc rgb '#d62728' title 'best feasible'\n";
+  return g;
+}
+
+}  // namespace
+
+std::vector<std::string> write_tuning(const std::filesystem::path& dir, bool force,
+                                      const TuneJob& job, const study::TuneResult& r) {
+  check_output_dir(dir, force);
+  std::vector<std::string> notes;
+  write_staged(dir, [&](const std::filesystem::path& stage) {
+    atomic_write(stage / "tuned.toml", tuned_toml(job, r));
+    atomic_write(stage / "tuning.json", tuning_json(job, r).dump(2) + "\n");
+    atomic_write(stage / "report.md", tuning_report(job, r));
+    const std::string script = convergence(stage, job, r);
+    const std::filesystem::path gnuplot = find_gnuplot();
+    if (gnuplot.empty()) {
+      notes.push_back(
+          "gnuplot is not on PATH: no figures were drawn (scripts/setup.sh installs it)");
+    } else {
+      atomic_write(stage / ".convergence.gp", script);
+      const GnuplotOutcome drawn =
+          run_gnuplot(gnuplot, stage, {{".convergence.gp", "convergence.png"}},
+                      std::chrono::seconds(60))
+              .front();
+      std::filesystem::remove(stage / ".convergence.gp");
+      if (!drawn.ok) notes.push_back("convergence.png was not drawn: " + drawn.message);
+    }
+    // The tuned controller on every scenario, flown as `smc simulate` flies tuned.toml.
+    for (std::size_t k = 0; k < job.scenarios->size(); ++k) {
+      const std::filesystem::path folder = stage / "scenarios" / job.scenarios->name(k);
+      std::filesystem::create_directories(folder);
+      std::string note;
+      try {
+        const SimulationJob flown = job.scenarios->job_at(k, r.best.values);
+        (void)write_run(folder, flown, run_simulation(flown), note);
+      } catch (const Error& e) {
+        note = std::string("the tuned point could not be flown: ") + e.what();
+      }
+      if (!note.empty()) notes.push_back(job.scenarios->name(k) + ": " + note);
+    }
+  });
+  return notes;
+}
+
+}  // namespace smc::compose

@@ -1,0 +1,210 @@
+#include <smc/compose/tune_run.h>
+
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <cmath>
+#include <sstream>
+
+namespace smc::compose {
+
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json point_json(const TuneJob& job, const study::PointScore& p) {
+  const study::TuneSpec& spec = job.setup.spec;
+  nlohmann::json values = nlohmann::json::object();
+  for (std::size_t i = 0; i < p.values.size(); ++i) values[spec.variables[i].key] = p.values[i];
+  nlohmann::json constraints = nlohmann::json::object();
+  for (std::size_t j = 0; j < p.constraints.size(); ++j) {
+    constraints[job.constraint_names[j]] = p.constraints[j];
+  }
+  nlohmann::json scenarios = nlohmann::json::array();
+  for (const study::ScenarioScore& s : p.scenarios) {
+    nlohmann::json terms = nlohmann::json::object();
+    for (std::size_t t = 0; t < s.terms.size(); ++t) {
+      terms[spec.objective[t].metric] = optional_number(s.terms[t]);
+    }
+    nlohmann::json checks = nlohmann::json::object();
+    for (std::size_t j = 0; j < s.margins.size(); ++j) {
+      nlohmann::json c = {{"margin", s.margins[j]},
+                          {"met", s.margins[j] <= spec.optimizer.tolerance}};
+      if (j >= 1 && j - 1 < s.values.size()) c["value"] = optional_number(s.values[j - 1]);
+      checks[job.constraint_names[j]] = c;
+    }
+    scenarios.push_back({{"name", s.name},
+                         {"failure", s.failure},
+                         {"objective", s.objective},
+                         {"terms", terms},
+                         {"constraints", checks},
+                         {"settled", s.settling.settled},
+                         {"settle_reason", s.settling.reason}});
+  }
+  return {{"values", values},       {"objective", p.objective},   {"violation", p.violation},
+          {"feasible", p.feasible}, {"constraints", constraints}, {"scenarios", scenarios}};
+}
+
+const char* aggregate_name(study::Aggregate a) {
+  return a == study::Aggregate::kMax ? "max" : a == study::Aggregate::kMean ? "mean" : "mean+max";
+}
+
+std::string cell(double v) {
+  return std::isfinite(v) ? format_number(v, 4) : "-";
+}
+
+std::string cell(const std::optional<double>& v) {
+  return v ? cell(*v) : "never";
+}
+
+}  // namespace
+
+nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r) {
+  const study::TuneSpec& spec = job.setup.spec;
+  nlohmann::json j;
+  j["config"] = job.config_source;
+  j["complete"] = r.complete;
+  j["feasible"] = r.best.feasible;
+  j["verdict"] = tuning_verdict(job, r);
+  j["route"] = job.scenarios->direct() ? "direct" : "configuration";
+  nlohmann::json variables = nlohmann::json::array();
+  for (std::size_t i = 0; i < spec.variables.size(); ++i) {
+    const study::TuneVariable& v = spec.variables[i];
+    variables.push_back({{"key", v.key},
+                         {"min", v.lower},
+                         {"max", v.upper},
+                         {"log", v.log},
+                         {"start", r.start.values[i]},
+                         {"value", r.best.values[i]}});
+  }
+  j["variables"] = variables;
+  nlohmann::json terms = nlohmann::json::array();
+  for (const study::ObjectiveTerm& t : spec.objective) {
+    terms.push_back({{"metric", t.metric}, {"weight", t.weight}, {"scale", t.scale}});
+  }
+  j["objective"] = {{"terms", terms},
+                    {"aggregate", aggregate_name(spec.aggregate)},
+                    {"max_weight", spec.max_weight},
+                    {"origin", job.setup.objective_origin}};
+  j["constraints"] = {{"names", job.constraint_names}, {"origin", job.setup.constraints_origin}};
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < job.scenarios->size(); ++k) names.push_back(job.scenarios->name(k));
+  j["scenarios"] = names;
+  j["start"] = point_json(job, r.start);
+  j["best"] = point_json(job, r.best);
+  const study::Binding b = study::binding(r.best);
+  j["binding"] = {{"constraint", job.constraint_names[b.constraint]},
+                  {"scenario", r.best.scenarios[b.scenario].name},
+                  {"margin", b.margin}};
+  const study::OptimizerOptions& o = spec.optimizer;
+  j["optimizer"] = {{"global", o.global},
+                    {"local", o.local},
+                    {"global_evaluations", o.global_evaluations},
+                    {"local_evaluations", o.local_evaluations},
+                    {"starts", o.starts},
+                    {"seed", o.seed},
+                    {"tolerance", o.tolerance},
+                    {"global_result", r.optimizer.global_result},
+                    {"local_result", r.optimizer.local_result},
+                    {"reported_x", r.optimizer.reported_x},
+                    {"reported_objective", r.optimizer.reported_objective}};
+  j["evaluations"] = r.evaluations;
+  j["seconds"] = r.seconds;
+  j["flight_seconds"] = r.flight_seconds;
+  nlohmann::json sensitivity = nlohmann::json::array();
+  for (const study::Sensitivity& s : r.sensitivity) {
+    nlohmann::json c = nlohmann::json::object();
+    for (std::size_t k = 0; k < s.constraints.size(); ++k)
+      c[job.constraint_names[k]] = s.constraints[k];
+    sensitivity.push_back({{"variable", s.variable},
+                           {"from", s.from},
+                           {"to", s.to},
+                           {"objective", s.objective},
+                           {"constraints", c}});
+  }
+  j["sensitivity"] = sensitivity;
+  nlohmann::json history = nlohmann::json::array();
+  for (const study::HistoryEntry& e : r.optimizer.history) {
+    std::vector<double> values;
+    for (std::size_t i = 0; i < e.x.size(); ++i)
+      values.push_back(spec.variables[i].from_unit(e.x[i]));
+    history.push_back({{"evaluation", e.evaluation},
+                       {"stage", study::to_string(e.stage)},
+                       {"values", values},
+                       {"objective", e.value.objective},
+                       {"violation", e.violation},
+                       {"feasible", e.feasible}});
+  }
+  j["history"] = history;
+  return j;
+}
+
+std::string tuning_report(const TuneJob& job, const study::TuneResult& r) {
+  const study::TuneSpec& spec = job.setup.spec;
+  std::ostringstream md;
+  md << "# Tuning of " << (job.title.empty() ? job.config_source : job.title) << "\n\n"
+     << tuning_verdict(job, r) << ".\n\n";
+  md << "Objective: " << job.setup.objective_origin << " (" << aggregate_name(spec.aggregate)
+     << " over the scenarios); constraints from " << job.setup.constraints_origin
+     << ", on every scenario.\n\n";
+  md << "| variable | start | tuned | range |\n|---|---|---|---|\n";
+  for (std::size_t i = 0; i < spec.variables.size(); ++i) {
+    const study::TuneVariable& v = spec.variables[i];
+    md << "| `" << v.key << "` | " << cell(r.start.values[i]) << " | " << cell(r.best.values[i])
+       << " | [" << format_number(v.lower) << ", " << format_number(v.upper) << "]"
+       << (v.log ? " log" : "") << " |\n";
+  }
+  md << "\n## Start against tuned, per scenario\n\n"
+     << "| scenario | quantity | start | tuned | met (start / tuned) |\n|---|---|---|---|---|\n";
+  const auto met = [&](double margin) {
+    return margin <= spec.optimizer.tolerance ? "yes" : "**no**";
+  };
+  for (std::size_t k = 0; k < r.best.scenarios.size(); ++k) {
+    const study::ScenarioScore& a = r.start.scenarios[k];
+    const study::ScenarioScore& b = r.best.scenarios[k];
+    md << "| " << b.name << " | objective | " << cell(a.objective) << " | " << cell(b.objective)
+       << " | |\n";
+    for (std::size_t t = 0; t < spec.objective.size(); ++t) {
+      md << "| | `" << spec.objective[t].metric << "` | " << cell(a.terms[t]) << " | "
+         << cell(b.terms[t]) << " | |\n";
+    }
+    for (std::size_t j = 0; j < job.constraint_names.size(); ++j) {
+      const bool bound = j >= 1 && j - 1 < spec.constraints.size();
+      md << "| | " << job.constraint_names[j] << " | "
+         << (bound ? cell(a.values[j - 1]) : std::string()) << " | "
+         << (bound ? cell(b.values[j - 1]) : std::string()) << " | " << met(a.margins[j]) << " / "
+         << met(b.margins[j]) << " |\n";
+    }
+    if (!b.failure.empty()) md << "| | failure | | " << b.failure << " | |\n";
+  }
+  if (!r.sensitivity.empty()) {
+    md << "\n## Sensitivity at the tuned point\n\nChange of the objective and of each "
+          "constraint's margin (relative to its bound) when one variable moves by 10%.\n\n"
+       << "| variable | from | to | objective |";
+    for (const std::string& name : job.constraint_names) md << " " << name << " |";
+    md << "\n|---|---|---|---|";
+    for (std::size_t j = 0; j < job.constraint_names.size(); ++j) md << "---|";
+    md << "\n";
+    for (const study::Sensitivity& s : r.sensitivity) {
+      md << "| `" << s.variable << "` | " << cell(s.from) << " | " << cell(s.to) << " | "
+         << cell(s.objective) << " |";
+      for (double c : s.constraints) md << " " << cell(c) << " |";
+      md << "\n";
+    }
+  }
+  const study::OptimizerOptions& o = spec.optimizer;
+  md << "\n## Search\n\n"
+     << o.global << " ("
+     << (r.optimizer.global_result.empty() ? "not run" : r.optimizer.global_result) << ") then "
+     << o.local << " (" << (r.optimizer.local_result.empty() ? "not run" : r.optimizer.local_result)
+     << "), seed " << o.seed << ": " << r.evaluations << " evaluations of " << job.scenarios->size()
+     << " scenario(s) in " << format_number(r.seconds, 3) << " s, "
+     << format_number(r.flight_seconds, 3) << " s of it flying the scenarios ("
+     << (job.scenarios->direct() ? "redesigned on the loaded plants"
+                                 : "configuration re-read per point")
+     << ").\n";
+  return md.str();
+}
+
+}  // namespace smc::compose

@@ -1,0 +1,84 @@
+#include <smc/compose/tune_run.h>
+
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <algorithm>
+#include <sstream>
+
+namespace smc::compose {
+
+namespace {
+
+std::string values_text(const TuneJob& job, const std::vector<double>& values) {
+  std::vector<std::string> parts;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    parts.push_back(job.setup.spec.variables[i].key + " = " + format_number(values[i], 4));
+  }
+  return join(parts, ", ");
+}
+
+}  // namespace
+
+TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
+                     std::optional<std::uint64_t> seed, std::size_t threads) {
+  TuneJob job;
+  job.config_source = config.source();
+  const SimulationJob base = prepare_simulation(config, path);
+  job.title = base.title;
+  job.setup = read_tune(config, base);
+  if (seed) job.setup.spec.optimizer.seed = *seed;
+  job.setup.spec.threads = threads;
+  job.scenarios = std::make_shared<const ConfigScenarios>(config, job.setup, path);
+  job.constraint_names = study::constraint_names(job.setup.spec);
+  return job;
+}
+
+study::TuneResult run_tune(const TuneJob& job, const study::TuneObserver& observer,
+                           const std::atomic<bool>* stop) {
+  try {
+    return study::tune(job.setup.spec, *job.scenarios, observer, stop);
+  } catch (const InvalidArgument& e) {
+    // Names were checked by read_tune(); what is left is a metric this run lacks.
+    throw ConfigError(job.config_source + ": tune: " + e.what());
+  }
+}
+
+std::string tuning_verdict(const TuneJob& job, const study::TuneResult& r) {
+  std::ostringstream out;
+  const study::PointScore& b = r.best;
+  if (!r.complete) out << "INCOMPLETE (stopped after " << r.evaluations << " evaluations): ";
+  if (b.feasible) {
+    out << "feasible on every scenario: objective " << format_number(b.objective, 4) << " (start "
+        << format_number(r.start.objective, 4) << (r.start.feasible ? ", feasible" : ", infeasible")
+        << ") at " << values_text(job, b.values);
+  } else {
+    const study::Binding bind = study::binding(b);
+    const std::size_t j = bind.constraint, k = bind.scenario;
+    out << "no feasible point found: the least-violating point " << values_text(job, b.values)
+        << " misses '" << job.constraint_names[j] << "' on scenario '" << b.scenarios[k].name
+        << "' by " << format_number(100.0 * b.constraints[j], 3) << "% of its bound";
+    if (!b.scenarios[k].failure.empty()) out << " (" << b.scenarios[k].failure << ")";
+  }
+  return out.str();
+}
+
+std::string tuned_toml(const TuneJob& job, const study::TuneResult& r) {
+  std::ostringstream out;
+  const study::OptimizerOptions& o = job.setup.spec.optimizer;
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < job.scenarios->size(); ++k) names.push_back(job.scenarios->name(k));
+  out << "# Tuned by `smc tune " << job.config_source << "` over the scenarios " << join(names)
+      << "\n# with " << o.global << " + " << o.local << ", " << r.evaluations
+      << " evaluations, seed " << o.seed << ".\n# " << tuning_verdict(job, r) << "\n";
+  for (std::size_t i = 0; i < r.best.values.size(); ++i) {
+    const study::TuneVariable& v = job.setup.spec.variables[i];
+    out << "# " << v.key << " = " << format_number(r.best.values[i], 17) << ": tuned in ["
+        << format_number(v.lower) << ", " << format_number(v.upper) << "]"
+        << (v.log ? " (log scale)" : "") << " from " << format_number(r.start.values[i], 6) << "\n";
+  }
+  out << "\n" << job.scenarios->tuned(r.best.values).toml_text();
+  return out.str();
+}
+
+}  // namespace smc::compose

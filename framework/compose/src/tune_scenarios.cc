@@ -1,0 +1,184 @@
+#include <smc/compose/tune_scenarios.h>
+
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/core/metric_paths.h>
+#include <smc/study/evaluate.h>
+
+namespace smc::compose {
+
+namespace {
+
+// "reaching.lambda[1]" → {"reaching", "lambda", {1}}; empty group when not of that form.
+std::tuple<std::string, std::string, std::vector<std::size_t>> split_key(const std::string& key) {
+  const std::size_t dot = key.find('.');
+  if (dot == std::string::npos || key.find('.', dot + 1) != std::string::npos) return {};
+  std::string name = key.substr(dot + 1);
+  std::vector<std::size_t> index;
+  while (!name.empty() && name.back() == ']') {
+    const std::size_t open = name.rfind('[');
+    if (open == std::string::npos) return {};
+    index.insert(index.begin(), std::stoul(name.substr(open + 1, name.size() - open - 2)));
+    name.erase(open);
+  }
+  return {key.substr(0, dot), name, index};
+}
+
+toml::value<double> number(double v) {
+  return toml::value<double>(v);
+}
+
+// Every metric of a run with its value, in order: what two routes must agree on.
+std::vector<std::optional<double>> metric_list(const Metrics& m) {
+  std::vector<std::optional<double>> out;
+  visit_metrics(
+      m, [&](const std::vector<std::string>&, std::optional<double> v) { out.push_back(v); });
+  return out;
+}
+
+bool same(const study::Flight& a, const study::Flight& b) {
+  return a.failure == b.failure && a.result.outcome == b.result.outcome &&
+         a.result.t_end == b.result.t_end &&
+         metric_list(a.result.metrics) == metric_list(b.result.metrics);
+}
+
+}  // namespace
+
+ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
+                                 const PluginSearchPath& path)
+    : base_(config), path_(path) {
+  for (const study::TuneVariable& v : setup.spec.variables) keys_.push_back(v.key);
+  for (const TuneScenario& s : setup.scenarios) {
+    Scenario scenario{s.name, config, {}};
+    const std::string where = s.where + " ('" + s.name + "')";
+    for (const auto& [key, value] : s.set) {
+      scenario.config.set(std::string(key.str()), value, where + " set");
+    }
+    try {
+      scenario.job = prepare_simulation(scenario.config, path);
+    } catch (const ConfigError& e) {
+      throw ConfigError(where + ": " + e.what());
+    }
+    scenarios_.push_back(std::move(scenario));
+  }
+  // Each variable alone at its start, on every scenario: the key must be a number the
+  // configuration accepts.
+  for (std::size_t i = 0; i < keys_.size(); ++i) {
+    const study::TuneVariable& var = setup.spec.variables[i];
+    const std::string where =
+        "tune.variables[" + std::to_string(i) + "] (key = \"" + var.key + "\")";
+    for (const Scenario& s : scenarios_) {
+      const toml::node* existing = toml::at_path(s.config.root(), var.key).node();
+      if (existing != nullptr && !existing->is_number()) {
+        throw ConfigError(where + ": the configuration gives " + var.key + " as " +
+                          (existing->is_array()
+                               ? "an array; tune one element, e.g. " + var.key + "[0]"
+                           : existing->is_table() ? std::string("a table, not a number")
+                                                  : std::string("a string, not a number")));
+      }
+      Config c = s.config;
+      try {
+        c.set(var.key, number(var.initial()), where);
+        (void)prepare_simulation(c, path);
+      } catch (const Error& e) {
+        throw ConfigError(where + (scenarios_.size() > 1 ? " in scenario '" + s.name + "'" : "") +
+                          ": " + e.what());
+      }
+    }
+  }
+  // The direct route when every key is a component parameter of a designed controller.
+  direct_ = true;
+  for (const std::string& key : keys_) {
+    auto [group, parameter, index] = split_key(key);
+    const bool component = group == "surface" || group == "reaching" || group == "smoothing";
+    const bool reserved = parameter == "designer" || parameter == "law" ||
+                          parameter == "nonlinear_on" || parameter == "kind";
+    direct_ = direct_ && component && !reserved;
+    parsed_.push_back({group, parameter, index});
+  }
+  for (const Scenario& s : scenarios_) direct_ = direct_ && s.job.design.has_value();
+  if (direct_) {
+    // Both routes at the start must agree to the last bit, or the configuration route is used.
+    std::vector<double> start;
+    for (const study::TuneVariable& v : setup.spec.variables) start.push_back(v.initial());
+    direct_ = same(fly_direct(scenarios_.front(), start), fly_config(scenarios_.front(), start));
+  }
+}
+
+Config ConfigScenarios::config_at(std::size_t k, const std::vector<double>& values) const {
+  Config c = scenarios_.at(k).config;
+  for (std::size_t i = 0; i < keys_.size(); ++i) c.set(keys_[i], number(values[i]), "smc tune");
+  return c;
+}
+
+SimulationJob ConfigScenarios::job_at(std::size_t k, const std::vector<double>& values) const {
+  return prepare_simulation(config_at(k, values), path_);
+}
+
+Config ConfigScenarios::tuned(const std::vector<double>& values) const {
+  Config c = base_;
+  for (std::size_t i = 0; i < keys_.size(); ++i) c.set(keys_[i], number(values[i]), "smc tune");
+  return c;
+}
+
+study::Flight ConfigScenarios::fly(std::size_t k, const std::vector<double>& values) const {
+  return direct_ ? fly_direct(scenarios_.at(k), values) : fly_config(scenarios_.at(k), values);
+}
+
+study::Flight ConfigScenarios::fly_direct(const Scenario& s,
+                                          const std::vector<double>& values) const {
+  study::Flight f;
+  try {
+    const DesignJob& d = *s.job.design;
+    study::Problem p = d.problem;
+    for (std::size_t i = 0; i < parsed_.size(); ++i) {
+      const Key& key = parsed_[i];
+      ParameterSet& set = key.group == "surface"    ? p.designer.parameters
+                          : key.group == "reaching" ? p.law.parameters
+                                                    : p.smoothing.parameters;
+      if (key.index.empty()) {
+        set.set(key.parameter, values[i]);
+        continue;
+      }
+      ParameterValue v = set.at(key.parameter);
+      if (auto* vec = std::get_if<Eigen::VectorXd>(&v); vec && key.index.size() == 1) {
+        (*vec)(static_cast<Eigen::Index>(key.index[0])) = values[i];
+      } else if (auto* mat = std::get_if<Eigen::MatrixXd>(&v); mat && key.index.size() == 2) {
+        (*mat)(static_cast<Eigen::Index>(key.index[0]), static_cast<Eigen::Index>(key.index[1])) =
+            values[i];
+      } else if (mat && key.index.size() == 1 && mat->cols() == 1) {
+        (*mat)(static_cast<Eigen::Index>(key.index[0]), 0) = values[i];
+      } else {
+        return fly_config(s, values);  // A shape this route does not know.
+      }
+      set.set(key.parameter, std::move(v));
+    }
+    const Design design = study::design_problem(p, d.design.model);
+    const std::unique_ptr<Controller> controller = study::make_controller(p, design);
+    SimulationOptions options = s.job.options;
+    options.log_trajectory = false;
+    f.result = simulate(*s.job.plant.plant, *controller, s.job.references, options, s.job.metrics);
+    f.settling = settling(f.result, s.job.settle);
+  } catch (const std::exception& e) {
+    f.failure = e.what();
+  }
+  return f;
+}
+
+study::Flight ConfigScenarios::fly_config(const Scenario& s,
+                                          const std::vector<double>& values) const {
+  study::Flight f;
+  try {
+    Config c = s.config;
+    for (std::size_t i = 0; i < keys_.size(); ++i) c.set(keys_[i], number(values[i]), "smc tune");
+    SimulationJob job = prepare_simulation(c, path_);
+    job.options.log_trajectory = false;
+    f.result = run_simulation(job);
+    f.settling = settling(f.result, job.settle);
+  } catch (const std::exception& e) {
+    f.failure = e.what();
+  }
+  return f;
+}
+
+}  // namespace smc::compose
