@@ -6,6 +6,7 @@ smc_add_test(smc_cli_tests
     plugins_command_test.cc
     sdk_command_test.cc
     simulate_command_test.cc
+    tune_command_test.cc
   LIBS Eigen3::Eigen)
 add_dependencies(smc_cli_tests smc aircraft_longitudinal linear inverted_pendulum
   smc_fixture_good_plant smc_fixture_hostile_names smc_fixture_truncated smc_fixture_aborting_initializer smc_fixture_throwing_derivatives smc_fixture_inconsistent_model)

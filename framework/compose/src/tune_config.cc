@@ -161,6 +161,13 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   std::set<std::string> keys;
   for (const Section& v : variables) {
     spec.variables.push_back(read_variable(v));
+    // Without a start, the search starts from the configured value when it is in the box.
+    study::TuneVariable& var = spec.variables.back();
+    const toml::node* given = toml::at_path(config.root(), var.key).node();
+    if (!var.start && given != nullptr && given->is_number()) {
+      const double value = given->value<double>().value_or(var.lower - 1.0);
+      if (value >= var.lower && value <= var.upper) var.start = value;
+    }
     if (!keys.insert(spec.variables.back().key).second) {
       throw v.error("key", "'" + spec.variables.back().key + "' is tuned twice");
     }

@@ -3,6 +3,7 @@
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/study/optimize.h>
+#include <smc/study/tune.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -37,7 +38,7 @@ std::string convergence(const std::filesystem::path& stage, const TuneJob& job,
       csv += "NaN";
     }
     csv += "\n";
-    if (f < 1e5) {  // Below the failure penalty (1e6).
+    if (f < 0.1 * study::kFailedObjective) {  // Failed points are off the scale.
       low = std::min(low, f);
       high = std::max(high, f);
     }

@@ -55,10 +55,17 @@ std::string tuning_verdict(const TuneJob& job, const study::TuneResult& r) {
   } else {
     const study::Binding bind = study::binding(b);
     const std::size_t j = bind.constraint, k = bind.scenario;
+    const study::ScenarioScore& s = b.scenarios[k];
     out << "no feasible point found: the least-violating point " << values_text(job, b.values)
-        << " misses '" << job.constraint_names[j] << "' on scenario '" << b.scenarios[k].name
-        << "' by " << format_number(100.0 * b.constraints[j], 3) << "% of its bound";
-    if (!b.scenarios[k].failure.empty()) out << " (" << b.scenarios[k].failure << ")";
+        << " misses '" << job.constraint_names[j] << "' on scenario '" << s.name << "'";
+    const std::size_t bounds = job.setup.spec.constraints.size();
+    if (!s.failure.empty()) {
+      out << ": " << s.failure;
+    } else if (j >= 1 && j <= bounds && s.values[j - 1]) {
+      out << " (" << format_number(*s.values[j - 1], 4) << ")";
+    } else if (j == bounds + 1) {
+      out << ": " << s.settling.reason;
+    }
   }
   return out.str();
 }

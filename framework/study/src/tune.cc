@@ -37,10 +37,10 @@ ScenarioScore score_flight(const TuneSpec& spec, const std::string& name, const 
     const double t_final = r.metrics.duration > 0.0 ? r.metrics.duration : 0.0;
     const double reached =
         flight.failure.empty() && t_final > 0.0 ? std::clamp(r.t_end / t_final, 0.0, 1.0) : 0.0;
-    s.objective = 1e6 * (2.0 - reached);
+    s.objective = kFailedObjective * (2.0 - reached);
     s.terms.assign(spec.objective.size(), std::nullopt);
     s.values.assign(spec.constraints.size(), std::nullopt);
-    s.margins.assign(m, 1e3 * (2.0 - reached));
+    s.margins.assign(m, kFailedMargin * (2.0 - reached));
     return s;
   }
   s.margins.push_back(-1.0);  // Completed.
@@ -48,14 +48,14 @@ ScenarioScore score_flight(const TuneSpec& spec, const std::string& name, const 
     const std::optional<double> v = metric_value(r.metrics, t.metric);
     s.terms.push_back(v);
     // An undefined objective metric counts as a failed run's score.
-    s.objective += v ? t.weight * *v / t.scale : 1e6;
+    s.objective += v ? t.weight * *v / t.scale : kFailedObjective;
   }
   for (const MetricBound& b : spec.constraints) {
     const std::optional<double> v = metric_value(r.metrics, b.path);
     s.values.push_back(v);
-    s.margins.push_back(v ? std::clamp(margin(b, *v), -1e3, 1e3) : 1.0);
+    s.margins.push_back(v ? std::clamp(margin(b, *v), -kMarginLimit, kMarginLimit) : 1.0);
   }
-  if (spec.settled) s.margins.push_back(std::min(flight.settling.excess, 1e3) - 1.0);
+  if (spec.settled) s.margins.push_back(std::min(flight.settling.excess, kMarginLimit) - 1.0);
   return s;
 }
 

@@ -31,7 +31,9 @@ struct TuneSetup {
 /// by the input's range (input_max − input_min), or by 1 where the range is not finite.
 std::vector<study::ObjectiveTerm> default_objective(const PlantInfo& info);
 
-/// Reads [tune] of `config`, whose run without tuning is `base` (prepared from it). Metric
+/// Reads [tune] of `config`, whose run without tuning is `base` (prepared from it). A variable
+/// without `start` starts from its configured value when that lies within its bounds (else
+/// from the middle of its range). Metric
 /// paths are checked against the metrics this plant's runs have, the optimizer's options
 /// against NLopt. Variables and scenarios are checked by ConfigScenarios (tune_scenarios.h),
 /// which flies them.

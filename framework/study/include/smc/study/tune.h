@@ -108,12 +108,20 @@ struct PointScore {
 /// requires it.
 std::vector<std::string> constraint_names(const TuneSpec& spec);
 
+/// The objective of a scenario that failed or did not complete, times (2 − t_end/t_final).
+inline constexpr double kFailedObjective = 1e9;
+/// Its margin on every constraint, times (2 − t_end/t_final).
+inline constexpr double kFailedMargin = 1e7;
+/// The largest margin a bound or the settled test is given (beyond, all count the same).
+inline constexpr double kMarginLimit = 1e6;
+
 /// Scores `values` on every scenario (in parallel, spec.threads). The margin of completed is
 /// −1 for a flight that completed; that of a bound
 /// `m <= b` is (m − b)/|b| (or m − b when b = 0), that of settled is excess − 1; a bound on an
-/// undefined metric has margin 1. A scenario that failed or did not complete scores
-/// 1e6 · (2 − t_end/t_final) on the objective and 1e3 · (2 − t_end/t_final) on every
-/// constraint: finite, and better the later it stopped.
+/// undefined metric has margin 1; margins are clamped to ±kMarginLimit. A scenario that failed
+/// or did not complete scores kFailedObjective · (2 − t_end/t_final) on the objective and
+/// kFailedMargin · (2 − t_end/t_final) on every constraint: finite, and better the later it
+/// stopped.
 /// @throws InvalidArgument for a metric path that names no metric (checked on every flight).
 PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
                  const std::vector<double>& values);

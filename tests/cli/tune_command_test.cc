@@ -1,0 +1,148 @@
+// `smc tune` end to end: the folder it writes and what it says, a tuned.toml that
+// `smc simulate` flies to the tuner's numbers, an infeasible specification, Ctrl-C.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <support/run_command.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace smc {
+namespace {
+namespace tune_command_test {
+
+using test::run_smc;
+using test::sh;
+using test::TempDir;
+using ::testing::HasSubstr;
+
+// Example 2 with the paper's requirements, tuned over (rho, delta) on two scenarios.
+std::string tuning(const std::string& extra = "", int global = 40, int local = 20) {
+  return R"(title = "tune test"
+[plant]
+plugin = "aircraft_longitudinal"
+[reaching]
+lambda = [-3.0, -3.0]
+rho = 10.0
+nonlinear_on = "state"
+[smoothing]
+delta = 0.5
+[reference]
+output = "h"
+kind = "ramp_hold"
+rate = 50.0
+hold_after = 4.0
+[simulation]
+t_final = 15.0
+[requirements]
+bounds = ["max_abs_error.h <= 50", "state_deviation.u.max_abs <= 10"]
+[tune]
+)" + extra +
+         "global_evaluations = " + std::to_string(global) +
+         "\nlocal_evaluations = " + std::to_string(local) + R"(
+[[tune.variables]]
+key = "reaching.rho"
+min = 0
+max = 20
+[[tune.variables]]
+key = "smoothing.delta"
+min = 0.05
+max = 2
+log = true
+[[tune.scenarios]]
+name = "nominal"
+[[tune.scenarios]]
+name = "dB25"
+set = { "plant.params.dB_LO" = -0.25 }
+)";
+}
+
+nlohmann::json read_json(const std::filesystem::path& file) {
+  return nlohmann::json::parse(test::read_file(file));
+}
+
+TEST(TuneCommand, WritesATunedConfigurationThatSimulateFliesToTheTunersNumbers) {
+  TempDir dir;
+  const auto config = dir.write("tune.toml", tuning());
+  const auto out = dir.path() / "out";
+  const test::CommandResult r = run_smc("tune " + sh(config) + " --out " + sh(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("feasible on every scenario"));
+  for (const char* file : {"tuned.toml", "tuning.json", "report.md", "convergence.png",
+                           "scenarios/nominal/summary.json", "scenarios/dB25/tracking.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
+  }
+  const nlohmann::json tuning = read_json(out / "tuning.json");
+  EXPECT_TRUE(tuning["complete"].get<bool>());
+  EXPECT_TRUE(tuning["feasible"].get<bool>());
+  EXPECT_EQ(tuning["history"].size(), tuning["evaluations"].get<std::size_t>());
+  // tuned.toml is the nominal scenario: simulate flies it to the tuner's own metrics.
+  const test::CommandResult sim = run_smc("simulate " + sh(out / "tuned.toml") + " --json");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const nlohmann::json summary = nlohmann::json::parse(sim.out);
+  const nlohmann::json& nominal = tuning["best"]["scenarios"][0];
+  ASSERT_EQ(nominal["name"], "nominal");
+  EXPECT_EQ(summary["metrics"]["chatter"]["inputs"]["dE_cmd"]["total_variation_rate"].get<double>(),
+            nominal["terms"]["chatter.inputs.dE_cmd.total_variation_rate"].get<double>());
+  EXPECT_EQ(summary["metrics"]["max_abs_error"]["h"].get<double>(),
+            nominal["constraints"]["max_abs_error.h <= 50"]["value"].get<double>());
+  EXPECT_TRUE(summary["verdict"]["passed"].get<bool>());
+  // The scenario folder holds the same flight.
+  const nlohmann::json flown = read_json(out / "scenarios/nominal/summary.json");
+  EXPECT_EQ(flown["metrics"]["max_abs_error"]["h"], summary["metrics"]["max_abs_error"]["h"]);
+}
+
+TEST(TuneCommand, AnInfeasibleSpecificationReportsWhatBindsAndExitsNonZero) {
+  TempDir dir;
+  const auto config =
+      dir.write("tune.toml", tuning("constraints = [\"max_abs_error.h <= 0.001\"]\n", 20, 10));
+  const auto out = dir.path() / "out";
+  const test::CommandResult r = run_smc("tune " + sh(config) + " --out " + sh(out));
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("no feasible point found"));
+  EXPECT_THAT(r.err, HasSubstr("max_abs_error.h <= 0.001"));
+  const nlohmann::json tuning = read_json(out / "tuning.json");
+  EXPECT_FALSE(tuning["feasible"].get<bool>());
+  EXPECT_EQ(tuning["binding"]["constraint"], "max_abs_error.h <= 0.001");
+  EXPECT_THAT(test::read_file(out / "report.md"), HasSubstr("no feasible point found"));
+}
+
+TEST(TuneCommand, CtrlCStopsWithinASecondAndWritesTheBestSoFarMarkedIncomplete) {
+  TempDir dir;
+  const auto config = dir.write("tune.toml", tuning("", 100000, 100));
+  const auto out = dir.path() / "out";
+  // The shell starts smc in the background, interrupts it after 1.5 s and reports its status
+  // and how long it took to stop.
+  const std::string script =
+      "'" + std::string(SMC_EXE) + "' tune " + sh(config) + " --out " + sh(out) + " >/dev/null 2>" +
+      sh(dir.path() / "err") +
+      " & pid=$!; sleep 1.5; kill -INT $pid; t0=$(date +%s%N); wait $pid; status=$?; "
+      "t1=$(date +%s%N); echo $status $(( (t1 - t0) / 1000000 ))";
+  FILE* pipe = ::popen(("sh -c " + sh(script)).c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  int status = -1;
+  long ms = -1;
+  ASSERT_EQ(std::fscanf(pipe, "%d %ld", &status, &ms), 2);
+  ::pclose(pipe);
+  EXPECT_EQ(status, 130) << test::read_file(dir.path() / "err");
+  EXPECT_LT(ms, 1000);
+  EXPECT_THAT(test::read_file(dir.path() / "err"), HasSubstr("interrupted"));
+  const nlohmann::json tuning = read_json(out / "tuning.json");
+  EXPECT_FALSE(tuning["complete"].get<bool>());
+  EXPECT_GT(tuning["evaluations"].get<int>(), 1);
+  EXPECT_EQ(tuning["history"].size(), tuning["evaluations"].get<std::size_t>());
+  EXPECT_THAT(test::read_file(out / "tuned.toml"), HasSubstr("INCOMPLETE"));
+  EXPECT_TRUE(std::filesystem::exists(out / "report.md"));
+}
+
+TEST(TuneCommand, AConfigurationWithoutTuneSaysWhatToAdd) {
+  TempDir dir;
+  const test::CommandResult r = run_smc("tune");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("no [tune] section: add [[tune.variables]]"));
+}
+
+}  // namespace tune_command_test
+}  // namespace
+}  // namespace smc
