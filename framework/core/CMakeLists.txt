@@ -29,6 +29,7 @@ add_library(smc_core STATIC
   src/sim/metric_paths.cc
   src/sim/metrics.cc
   src/sim/simulation.cc
+  src/sim/perturbation.cc
   src/sim/simulation_options.cc
   # The verdict on a run: settled, and the user's requirements.
   src/verdict/requirements.cc

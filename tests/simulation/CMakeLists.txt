@@ -6,6 +6,7 @@ smc_add_test(smc_simulation_tests
     figures_test.cc
     gnuplot_test.cc
     pendulum_test.cc
+    perturbation_test.cc
     verdict_test.cc
   LIBS smc::compose)
 add_dependencies(smc_simulation_tests aircraft_longitudinal linear inverted_pendulum)

@@ -26,6 +26,80 @@ study::Choice read_reference(const Section& r) {
   return choice;
 }
 
+namespace {
+
+// A per-state value: a table by state name (others 0), or one number per state.
+Eigen::VectorXd per_state(const Section& s, const std::string& key, const PlantInfo& info) {
+  const Eigen::Index n = static_cast<Eigen::Index>(info.state_names.size());
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(n);
+  if (s.node(key).is_table()) {
+    const Section by_name = s.table(key);
+    for (const std::string& name : by_name.keys())
+      v(state_of(by_name, name, name, info)) = by_name.number(name);
+  } else {
+    v = s.vector(key);
+    if (v.size() != n) {
+      throw s.error(key, "has " + std::to_string(v.size()) + " entries for " + std::to_string(n) +
+                             " states; give one per state, or a table by name, e.g. { " +
+                             info.state_names.front() + " = 0.01 }");
+    }
+  }
+  if (!v.allFinite()) throw s.error(key, "must be finite");
+  return v;
+}
+
+}  // namespace
+
+MeasurementNoise read_noise(const Section& simulation, const PlantInfo& info) {
+  MeasurementNoise noise;
+  const Section s = simulation.table("noise");
+  if (!s.present()) return noise;
+  s.allow_only({"std", "bias", "bandwidth_hz", "seed"});
+  if (s.has("std")) {
+    noise.std = per_state(s, "std", info);
+    if (noise.std.minCoeff() < 0.0) throw s.error("std", "a standard deviation must be >= 0");
+  }
+  if (s.has("bias")) noise.bias = per_state(s, "bias", info);
+  noise.bandwidth_hz = s.number_or("bandwidth_hz", 0.0);
+  if (!(noise.bandwidth_hz >= 0.0) || !std::isfinite(noise.bandwidth_hz)) {
+    throw s.error("bandwidth_hz", "must be >= 0 (0: white at the control rate)");
+  }
+  const double seed = s.number_or("seed", 1.0);
+  if (!(seed >= 0.0 && seed <= 18446744073709549568.0) || seed != std::floor(seed)) {
+    throw s.error("seed", "must be a whole number >= 0");
+  }
+  noise.seed = static_cast<std::uint64_t>(seed);
+  return noise;
+}
+
+Disturbance read_disturbance(const Section& simulation, const PlantInfo& info) {
+  Disturbance d;
+  const Section s = simulation.table("disturbance");
+  if (!s.present()) return d;
+  const ReferenceComponent& kind = find_configured(s, "kind", "", references(), "disturbance kind");
+  const std::vector<std::string> reserved = {"kind", "input", "C"};
+  d.signal = build_configured(s, kind, reserved);
+  if (s.has("input") == s.has("C")) {
+    throw s.error(std::string(s.has("C") ? "gives both input and C: keep one; " : "") +
+                  "give input = \"<name>\" (v adds to that input) or C = [one entry per state] "
+                  "(x' = f + C v)");
+  }
+  if (s.has("input")) {
+    const std::string name = s.string("input");
+    const auto j = position_of(info.input_names, name);
+    if (!j) throw s.error("input", no_such_name("input", name, info.input_names));
+    d.input = static_cast<Eigen::Index>(*j);
+  } else {
+    d.C = s.vector("C");
+    if (d.C.size() != static_cast<Eigen::Index>(info.state_names.size())) {
+      throw s.error("C", "has " + std::to_string(d.C.size()) + " entries for " +
+                             std::to_string(info.state_names.size()) + " states");
+    }
+    s.check_magnitude("C", d.C);
+  }
+  return d;
+}
+
 void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
                      SimulationOptions& o) {
   o.t_final = s.number_or("t_final", 10.0);
@@ -37,9 +111,12 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
   const IntegratorComponent& integrator =
       find_configured(s, "integrator", "rk4", integrators(), "integrator");
   // The integrator reads its own keys (rtol, atol for dopri5) from [simulation].
-  std::vector<std::string> reserved = {"t_final",          "dt",           "control_period",
-                                       "integrator",       "output_every", "initial_state",
-                                       "divergence_limit", "max_steps",    "max_memory_mb"};
+  std::vector<std::string> reserved = {"t_final",          "dt",
+                                       "control_period",   "integrator",
+                                       "output_every",     "initial_state",
+                                       "divergence_limit", "max_steps",
+                                       "max_memory_mb",    "noise",
+                                       "disturbance"};
   const IntegratorSettings settings = build_configured(s, integrator, reserved);
   o.integrator = settings.kind;
   o.rtol = settings.rtol;
@@ -60,6 +137,8 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
   for (const std::string& name : x0.keys()) {
     o.x0(state_of(x0, name, name, info)) = x0.number(name);
   }
+  o.noise = read_noise(s, info);
+  o.disturbance = read_disturbance(s, info);
   // Report each bad option at its key.
   const auto key_of = [](const std::string& message) {
     for (const char* key : {"control_period", "t_final", "dt", "rtol", "atol", "output_every",

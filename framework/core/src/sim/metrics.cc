@@ -32,6 +32,24 @@ std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorX
   return last_out + 1;
 }
 
+SlidingMetrics sliding_metrics(std::string name, const Eigen::Ref<const Eigen::RowVectorXd>& s,
+                               double T) {
+  SlidingMetrics sm;
+  sm.name = std::move(name);
+  double previous = 0.0;
+  long long switches = 0;
+  for (Eigen::Index c = 0; c < s.size(); ++c) {
+    const double v = s(c);
+    sm.max_abs = std::max(sm.max_abs, std::abs(v));
+    if (v != 0.0) {
+      if (previous != 0.0 && (v > 0.0) != (previous > 0.0)) ++switches;
+      previous = v;
+    }
+  }
+  sm.sign_switch_rate = static_cast<double>(switches) / T;
+  return sm;
+}
+
 double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,
                                double cutoff_hz) {
   const Eigen::Index n = x.size();

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sim/integrator.h"
+#include "sim/perturbed.h"
 #include "sim/steps.h"
 
 namespace smc {
@@ -35,6 +36,8 @@ struct Simulation::State {
   MetricOptions metric_opt;
   PlantInfo info;
   std::unique_ptr<detail::Integrator> integrator;
+  std::optional<detail::NoiseGenerator> noise;        // w, when the options have it.
+  std::unique_ptr<detail::DisturbedPlant> disturbed;  // The plant with v, when given.
 
   Eigen::Index n, m, p, ns;
   long long steps = 0;          // N: t_final = N dt.
@@ -42,11 +45,11 @@ struct Simulation::State {
   long long k = 0;              // Index of the current instant t_k = k dt.
   bool finished = false;
 
-  Eigen::VectorXd x, x_previous, u, s, r, actual, lower, upper;
+  Eigen::VectorXd x, x_previous, measured, u, s, r, actual, lower, upper;
   // Views of x, u, s, r, actual bound once they are sized (bind()): binding a Ref per call costs
   // a construction and destruction, and a freshly built one passed by value stalls the callee.
   struct Views {
-    Eigen::Ref<const Eigen::VectorXd> x, u, r;
+    Eigen::Ref<const Eigen::VectorXd> x, seen, u, r;  // seen: x as the controller measures it.
     Eigen::Ref<Eigen::VectorXd> u_out, s_out, actual_out;
   };
   std::optional<Views> views;
@@ -73,10 +76,11 @@ struct Simulation::State {
 
   double time(long long i) const { return static_cast<double>(i) * opt.dt; }
 
-  void bind() { views.emplace(Views{x, u, r, u, s, actual}); }
+  void bind() { views.emplace(Views{x, noise ? measured : x, u, r, u, s, actual}); }
 
   void sample_controller() {
-    controller.sample(views->x, views->r, control_every * opt.dt, views->u_out, views->s_out);
+    if (noise) noise->measure(x, measured);
+    controller.sample(views->seen, views->r, control_every * opt.dt, views->u_out, views->s_out);
     integrator->input_changed();
     control_t(control_samples) = time(k);
     control_u.col(control_samples) = u;
@@ -240,6 +244,11 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
 
   st.x = options.x0.size() == 0 ? Eigen::VectorXd::Zero(st.n) : options.x0;
   st.x_previous = st.x;
+  st.measured = st.x;
+  if (options.noise.active()) st.noise.emplace(options.noise, st.n, st.control_every * options.dt);
+  if (options.disturbance.active()) {
+    st.disturbed = std::make_unique<detail::DisturbedPlant>(plant, options.disturbance);
+  }
   st.u = Eigen::VectorXd::Zero(st.m);
   st.s = Eigen::VectorXd::Zero(st.ns);
   st.r = Eigen::VectorXd::Zero(st.p);
@@ -313,7 +322,8 @@ void Simulation::step() {
       return;
     }
     st.x_previous = st.x;
-    st.integrator->advance(st.plant, st.time(st.k), st.time(st.k + 1), st.u, st.x);
+    const Plant& truth = st.disturbed ? *st.disturbed : st.plant;
+    st.integrator->advance(truth, st.time(st.k), st.time(st.k + 1), st.u, st.x);
     ++st.k;
     if (!within(st.x, st.opt.divergence_limit)) {
       Eigen::Index worst = 0;
@@ -399,20 +409,8 @@ SimulationResult Simulation::finish() {
     mt.inputs.push_back(im);
   }
   for (Eigen::Index i = 0; i < st.ns; ++i) {
-    SlidingMetrics sm;
-    sm.name = "s" + std::to_string(i + 1);
-    double previous = 0.0;
-    long long switches = 0;
-    for (long long c = 0; c < cs; ++c) {
-      const double v = st.control_s(i, c);
-      sm.max_abs = std::max(sm.max_abs, std::abs(v));
-      if (v != 0.0) {
-        if (previous != 0.0 && (v > 0.0) != (previous > 0.0)) ++switches;
-        previous = v;
-      }
-    }
-    sm.sign_switch_rate = static_cast<double>(switches) / T;
-    mt.sliding.push_back(sm);
+    mt.sliding.push_back(
+        sliding_metrics("s" + std::to_string(i + 1), st.control_s.row(i).head(cs), T));
   }
   // Reaching: the first control instant after the last one with ‖s‖ > ε.
   std::vector<double> norms(static_cast<std::size_t>(cs));  // ‖s‖ per control sample.

@@ -88,6 +88,8 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
                           " entries for a plant of " + std::to_string(num_states) + " states");
   }
   if (!o.x0.allFinite()) throw InvalidArgument("the initial state has non-finite entries");
+  validate(o.noise, num_states);
+  validate(o.disturbance, num_states, num_inputs);
   if (o.x0.size() != 0 && o.x0.cwiseAbs().maxCoeff() > o.divergence_limit) {
     throw InvalidArgument("simulation.initial_state has an entry beyond divergence_limit = " +
                           format_number(o.divergence_limit) + "; give a smaller initial state");

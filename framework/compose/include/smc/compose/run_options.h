@@ -31,6 +31,15 @@ study::Choice read_reference(const Section& reference);
 void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
                      SimulationOptions& options);
 
+/// [simulation.noise] (std and bias per state, by name or one per state; bandwidth_hz; seed):
+/// the measurement error w. Empty when absent. @throws ConfigError at the offending key.
+MeasurementNoise read_noise(const Section& simulation, const PlantInfo& info);
+
+/// [simulation.disturbance] (input = "<name>" or C = [...], and a signal kind with its keys,
+/// as [reference] takes them): the disturbance v. Empty when absent.
+/// @throws ConfigError at the offending key.
+Disturbance read_disturbance(const Section& simulation, const PlantInfo& info);
+
 /// [metrics] into `metrics`. @throws ConfigError at the offending key.
 void read_metrics(const Section& s, MetricOptions& metrics);
 

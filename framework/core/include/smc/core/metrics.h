@@ -81,6 +81,11 @@ struct Metrics {
 std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorXd>& norms,
                                            double epsilon);
 
+/// The metrics of one sliding variable from its control samples `s` over a run of T seconds:
+/// max |s| and the rate of sign changes (zeros skipped).
+SlidingMetrics sliding_metrics(std::string name, const Eigen::Ref<const Eigen::RowVectorXd>& s,
+                               double T);
+
 /// Share of the power of x − mean(x) (sampled every `Ts` seconds) above `cutoff_hz`, from the
 /// periodogram of the zero-padded signal. 0 for a constant signal.
 double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,

@@ -6,6 +6,7 @@
 #include <smc/core/component.h>
 #include <smc/core/controller.h>
 #include <smc/core/metrics.h>
+#include <smc/core/perturbation.h>
 #include <smc/core/plant.h>
 #include <smc/core/reference.h>
 #include <Eigen/Core>
@@ -48,6 +49,8 @@ struct SimulationOptions {
   /// Refuse runs whose buffers (the trajectory log and the per-control-sample metric record)
   /// would take more than this many MiB.
   double max_memory_mb = 1024.0;
+  MeasurementNoise noise;   ///< w: what the controller's measurement adds to the state.
+  Disturbance disturbance;  ///< v: what acts on the plant besides the controller.
 };
 
 /// Largest magnitude a signal (state, input, sliding variable, command) may reach in a run:
