@@ -415,8 +415,22 @@ std::vector<Case> cases() {
 constexpr int kCountedSteps = 2000;
 
 // Builds each case's Simulation (2500 steps), then counts over kCountedSteps step() calls.
-void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_every) {
+enum class Perturbed { kNo, kNoiseAndInputDisturbance, kNoiseAndDisturbanceThroughC };
+
+void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_every,
+                                  Perturbed perturbed = Perturbed::kNo) {
   smc::SimulationOptions options;
+  if (perturbed != Perturbed::kNo) {
+    options.noise.std = Eigen::Vector2d(0.01, 0.02);
+    options.noise.bias = Eigen::Vector2d(0.001, 0.0);
+    options.noise.bandwidth_hz = 5.0;
+    options.disturbance.signal = smc::make_sine_reference(0.1, 2.0);
+    if (perturbed == Perturbed::kNoiseAndInputDisturbance) {
+      options.disturbance.input = 0;
+    } else {
+      options.disturbance.C = Eigen::Vector2d(0.0, 1.0);
+    }
+  }
   options.integrator = integrator;
   options.dt = 1e-3;
   options.t_final = 2.5;
@@ -462,6 +476,15 @@ TEST(SimulationStepAllocation, Rk4ControlEveryFifthStep) {
 
 TEST(SimulationStepAllocation, Dopri5ControlEveryFifthStep) {
   expect_steps_do_not_allocate(smc::IntegratorKind::kDopri5, 5);
+}
+
+TEST(SimulationStepAllocation, Rk4WithNoiseAndAnInputDisturbance) {
+  expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 1, Perturbed::kNoiseAndInputDisturbance);
+}
+
+TEST(SimulationStepAllocation, Dopri5WithNoiseAndADisturbanceThroughC) {
+  expect_steps_do_not_allocate(smc::IntegratorKind::kDopri5, 5,
+                               Perturbed::kNoiseAndDisturbanceThroughC);
 }
 
 // A run beyond the step or memory limit is refused at once, before any large buffer exists.

@@ -56,6 +56,16 @@ std::string convergence(const std::filesystem::path& stage, const TuneJob& job,
     g += "set yrange [" + format_number(log ? low / 1.5 : low - pad, 6) + ":" +
          format_number(log ? high * 1.5 : high + pad, 6) + "]\n";
   }
+  // Where the local polish starts, dashed.
+  for (const study::HistoryEntry& e : r.optimizer.history) {
+    if (e.stage == study::Stage::kLocal) {
+      g += "set arrow from " + std::to_string(e.evaluation) + ", graph 0 to " +
+           std::to_string(e.evaluation) + ", graph 1 nohead dt 2 lc rgb '#555555'\n" +
+           "set label " + gnuplot_string("local polish") + " at " + std::to_string(e.evaluation) +
+           ", graph 0.95 offset 0.5, 0\n";
+      break;
+    }
+  }
   g += "set title " +
        gnuplot_string("smc tune: " + (job.title.empty() ? job.config_source : job.title)) +
        "\nplot 'convergence.csv' using 1:($3 == 1 ? $2 : NaN) with points pt 7 ps 0.6 "
@@ -95,7 +105,9 @@ std::vector<std::string> write_tuning(const std::filesystem::path& dir, bool for
       std::filesystem::create_directories(folder);
       std::string note;
       try {
-        const SimulationJob flown = job.scenarios->job_at(k, r.best.values);
+        SimulationJob flown = job.scenarios->job_at(k, r.best.values);
+        flown.title = (job.title.empty() ? job.config_source : job.title) + ", tuned, scenario " +
+                      job.scenarios->name(k);
         (void)write_run(folder, flown, run_simulation(flown), note);
       } catch (const Error& e) {
         note = std::string("the tuned point could not be flown: ") + e.what();

@@ -137,7 +137,11 @@ Opt stage_optimizer(Run& run, const std::string& name, unsigned n, int budget, b
   const bool native = run.m == 0 || a == NLOPT_GN_ISRES || a == NLOPT_LN_COBYLA;
   const auto configure = [&](nlopt_opt o, int evaluations) {
     nlopt_set_maxeval(o, evaluations);
-    if (run.options.population > 0) nlopt_set_population(o, run.options.population);
+    // ISRES and CRS2 default to 20 (n + 1) and 10 (n + 1) points a generation, too many for a
+    // budget of a few hundred: then about ten generations are run.
+    const unsigned fit = static_cast<unsigned>(
+        std::clamp(evaluations / 10, static_cast<int>(n) + 2, 20 * (static_cast<int>(n) + 1)));
+    nlopt_set_population(o, run.options.population > 0 ? run.options.population : fit);
     if (local) {
       nlopt_set_initial_step1(o, run.options.local_step);
       nlopt_set_xtol_abs1(o, run.options.xtol);
