@@ -162,15 +162,18 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
   EXPECT_THAT(r.err, HasSubstr("no command named 'simulat' (did you mean 'simulate'?)"));
   EXPECT_THAT(
       r.err,
-      HasSubstr("components, config, design, new-plant, plot, plugins, reproduce, simulate"));
+      HasSubstr("components, config, design, new-plant, plot, plugins, reproduce, simulate, tune"));
   const test::CommandResult bare = test::run_smc("");
   EXPECT_EQ(bare.exit_code, 2);
   EXPECT_THAT(bare.err, HasSubstr("give a command; the commands are: components, config, design"));
   const test::CommandResult help = test::run_smc("--help");
   EXPECT_EQ(help.exit_code, 0);
-  EXPECT_THAT(help.out, Not(HasSubstr("tun")));  // No promise of a tuner that is not there.
+  // Help promises only commands that exist: none of the studies to come.
+  for (const char* missing : {"compare", "montecarlo", "trim"}) {
+    EXPECT_THAT(help.out, Not(HasSubstr(missing)));
+  }
   for (const char* command : {"components", "config", "design", "new-plant", "plot", "plugins",
-                              "reproduce", "simulate"}) {
+                              "reproduce", "simulate", "tune"}) {
     EXPECT_THAT(help.out, HasSubstr(command));
   }
 }
