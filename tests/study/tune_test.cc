@@ -157,7 +157,8 @@ TEST(Tune, TheDirectRouteFliesWhatTheConfigurationSays) {
   const std::vector<double> values{3.7, 0.21};
   for (std::size_t k = 0; k < j.scenarios->size(); ++k) {
     const study::Flight direct = j.scenarios->fly(k, values);
-    const compose::SimulationJob configured = j.scenarios->job_at(k, values);
+    compose::SimulationJob configured = j.scenarios->job_at(k, values);
+    configured.metrics.spectral = false;  // As the tuner flies it: nothing here reads it.
     const SimulationResult r = compose::run_simulation(configured);
     EXPECT_EQ(metric_paths(direct.result.metrics), metric_paths(r.metrics));
     for (const std::string& path : metric_paths(r.metrics)) {

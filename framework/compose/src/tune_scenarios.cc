@@ -48,6 +48,13 @@ ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
                                  const PluginSearchPath& path)
     : base_(config), path_(path) {
   for (const study::TuneVariable& v : setup.spec.variables) keys_.push_back(v.key);
+  // The spectral chatter metric (an FFT per input and flight) only when something reads it.
+  for (const study::ObjectiveTerm& t : setup.spec.objective) {
+    spectral_ = spectral_ || t.metric.find("high_frequency_fraction") != std::string::npos;
+  }
+  for (const MetricBound& b : setup.spec.constraints) {
+    spectral_ = spectral_ || b.path.find("high_frequency_fraction") != std::string::npos;
+  }
   for (const TuneScenario& s : setup.scenarios) {
     Scenario scenario{s.name, config, {}};
     const std::string where = s.where + " ('" + s.name + "')";
@@ -157,7 +164,9 @@ study::Flight ConfigScenarios::fly_direct(const Scenario& s,
     const std::unique_ptr<Controller> controller = study::make_controller(p, design);
     SimulationOptions options = s.job.options;
     options.log_trajectory = false;
-    f.result = simulate(*s.job.plant.plant, *controller, s.job.references, options, s.job.metrics);
+    MetricOptions metrics = s.job.metrics;
+    metrics.spectral = spectral_;
+    f.result = simulate(*s.job.plant.plant, *controller, s.job.references, options, metrics);
     f.settling = settling(f.result, s.job.settle);
   } catch (const std::exception& e) {
     f.failure = e.what();
@@ -173,6 +182,7 @@ study::Flight ConfigScenarios::fly_config(const Scenario& s,
     for (std::size_t i = 0; i < keys_.size(); ++i) c.set(keys_[i], number(values[i]), "smc tune");
     SimulationJob job = prepare_simulation(c, path_);
     job.options.log_trajectory = false;
+    job.metrics.spectral = spectral_;
     f.result = run_simulation(job);
     f.settling = settling(f.result, job.settle);
   } catch (const std::exception& e) {

@@ -136,7 +136,9 @@ PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
       [&](std::size_t k) {
         p.scenarios[k] = score_flight(spec, scenarios.name(k), scenarios.fly(k, values));
       },
-      spec.threads);
+      // One thread per scenario by default, up to four per core: scenarios take about equally
+      // long, so three on two cores finish in 1.5 flight times rather than 2.
+      spec.threads != 0 ? spec.threads : std::min(n, 4 * default_threads()));
   double sum = 0.0, worst = -kPenalty;
   p.constraints.assign(1 + spec.constraints.size() + (spec.settled ? 1 : 0), -kPenalty);
   for (const ScenarioScore& s : p.scenarios) {

@@ -69,14 +69,18 @@ double NoiseGenerator::normal() {
     spare_ready_ = false;
     return spare_;
   }
-  // Box-Muller on two uniforms in (0, 1] and [0, 1), 53 bits each: the same numbers on every
-  // standard library (std::normal_distribution is implementation-defined).
-  const double u1 = (static_cast<double>(rng_() >> 11) + 1.0) * 0x1.0p-53;
-  const double u2 = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
-  const double r = std::sqrt(-2.0 * std::log(u1));
-  spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
+  // Marsaglia's polar method on 53-bit uniforms in (−1, 1): the same numbers on every standard
+  // library (std::normal_distribution is implementation-defined), without sin and cos.
+  double u, v, q;
+  do {
+    u = static_cast<double>(rng_() >> 11) * 0x1.0p-52 - 1.0;
+    v = static_cast<double>(rng_() >> 11) * 0x1.0p-52 - 1.0;
+    q = u * u + v * v;
+  } while (q >= 1.0 || q == 0.0);
+  const double f = std::sqrt(-2.0 * std::log(q) / q);
+  spare_ = v * f;
   spare_ready_ = true;
-  return r * std::cos(2.0 * std::numbers::pi * u2);
+  return u * f;
 }
 
 void NoiseGenerator::measure(const Eigen::VectorXd& x, Eigen::VectorXd& measured) {

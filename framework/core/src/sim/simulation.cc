@@ -403,8 +403,10 @@ SimulationResult Simulation::finish() {
     if (cs > 1) {
       const auto row = st.control_u.row(j).head(cs);
       im.total_variation_rate = (row.tail(cs - 1) - row.head(cs - 1)).cwiseAbs().sum() / T;
-      im.high_frequency_fraction =
-          high_frequency_fraction(row.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
+      if (st.metric_opt.spectral) {
+        im.high_frequency_fraction =
+            high_frequency_fraction(row.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
+      }
     }
     mt.inputs.push_back(im);
   }

@@ -5,7 +5,8 @@
 /// keys; when every key is a parameter of the surface designer, the reaching law or the
 /// smoothing, the flight redesigns and flies on the prepared plant directly, otherwise it
 /// re-reads the configuration with the keys set. Both routes are checked to agree bit for bit
-/// before the search starts.
+/// before the search starts. A flight computes the spectral chatter metric only when the
+/// objective or a constraint reads it.
 
 #include <smc/study/tune.h>
 #include <string>
@@ -64,6 +65,7 @@ class ConfigScenarios : public study::Scenarios {
   std::vector<Key> parsed_;
   std::vector<Scenario> scenarios_;
   bool direct_ = false;
+  bool spectral_ = false;  // Some objective or constraint reads high_frequency_fraction.
   PluginSearchPath path_;
 };
 

@@ -20,6 +20,9 @@ struct MetricOptions {
   /// The final window, a fraction of the run in (0, 1]: the `*_final` metrics and the settled
   /// verdict look at t ≥ (1 − final_window) T.
   double final_window = 0.2;
+  /// Compute chatter.inputs.*.high_frequency_fraction (an FFT of every input's record). A
+  /// study whose objective and constraints do not read it turns it off; it is then 0.
+  bool spectral = true;
 };
 
 /// @throws InvalidArgument naming the option (metrics.chatter_cutoff_hz, reaching_epsilon,

@@ -15,7 +15,8 @@ namespace smc {
 /// Gauss-Markov process at the control rate, w_{k+1} = a w_k + std_i √(1 − a²) ξ_k with
 /// a = exp(−2π bandwidth_hz T_s), started in its stationary law: its standard deviation is
 /// std_i and its spectrum falls off above bandwidth_hz (bandwidth_hz = 0: white at the control
-/// rate, a = 0). ξ is standard normal from std::mt19937_64 seeded with `seed` (Box-Muller), so
+/// rate, a = 0). ξ is standard normal from std::mt19937_64 seeded with `seed` (Marsaglia's
+/// polar method), so
 /// a seed gives the same noise on every machine and thread. The metrics see the true state.
 struct MeasurementNoise {
   Eigen::VectorXd std;   ///< Per state, ≥ 0, in the state's unit; empty for no random part.

@@ -53,7 +53,9 @@ struct TuneSpec {
   Aggregate aggregate = Aggregate::kMax;
   double max_weight = 1.0;  ///< w of kMeanPlusMax, ≥ 0.
   OptimizerOptions optimizer;
-  std::size_t threads = 0;  ///< Scenarios flown at once; 0 for the machine's threads.
+  /// Scenarios flown at once; 0 for one thread per scenario (at most four per hardware
+  /// thread). The result does not depend on it.
+  std::size_t threads = 0;
   bool sensitivity = true;  ///< Measure the sensitivity table at the optimum.
 };
 

@@ -1,0 +1,35 @@
+// The shipped tuning (plants/aircraft_longitudinal/examples/tune_example2.toml: three scenarios,
+// four variables, its default budget), from the prepared job to the tuned point. Quote it
+// against BM_Baseline_HandWrittenAircraftLoop (bm_simulate.cc) from the same run: one
+// hand-written simulation of the same aircraft.
+
+#include <benchmark/benchmark.h>
+
+#include <smc/compose/config.h>
+#include <smc/compose/tune_run.h>
+
+namespace {
+
+void BM_TuneAircraft(benchmark::State& state) {
+  smc::PluginSearchPath path;
+  path.folders = {SMC_PLUGIN_DIR};
+  const smc::compose::Config config = smc::compose::Config::from_file(
+      std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/tune_example2.toml");
+  const smc::compose::TuneJob job = smc::compose::prepare_tune(config, path);
+  double flights = 0.0, flying = 0.0, total = 0.0, evaluations = 0.0;
+  for (auto _ : state) {
+    const smc::study::TuneResult r = smc::compose::run_tune(job);
+    if (!r.best.feasible) state.SkipWithError("the shipped tuning found no feasible point");
+    evaluations = r.evaluations;
+    flights =
+        static_cast<double>((r.evaluations + 1 + r.sensitivity.size()) * job.scenarios->size());
+    flying += r.flight_seconds;
+    total += r.seconds;
+  }
+  state.counters["evaluations"] = evaluations;
+  state.counters["flights"] = flights;
+  state.counters["flying_share"] = total > 0.0 ? flying / total : 0.0;
+}
+BENCHMARK(BM_TuneAircraft)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+
+}  // namespace
