@@ -24,6 +24,7 @@ add_library(smc_compose STATIC
   src/simulate_config.cc
   src/tune_config.cc
   src/tune_files.cc
+  src/tune_pareto.cc
   src/tune_report.cc
   src/tune_run.cc
   src/tune_scenarios.cc)

@@ -11,6 +11,7 @@
 #include <smc/compose/design_config.h>
 #include <smc/compose/output_dir.h>
 #include <smc/compose/progress.h>
+#include <smc/compose/tune_pareto.h>
 #include <smc/compose/tune_run.h>
 
 namespace smc::cli::command {
@@ -25,6 +26,7 @@ struct Args {
   bool json = false;
   std::size_t threads = 0;
   long long seed = -1;
+  int pareto = 0;
   std::vector<std::string> sets;
   std::vector<std::string> unsets;
 };
@@ -37,6 +39,18 @@ void on_interrupt(int) {
   if (interrupted.exchange(true)) std::_Exit(kInterrupted);
 }
 
+// Ctrl-C stops the search while the guard lives; the previous handler comes back after.
+class InterruptGuard {
+ public:
+  InterruptGuard() : previous_(std::signal(SIGINT, on_interrupt)) { interrupted = false; }
+  ~InterruptGuard() { std::signal(SIGINT, previous_); }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  void (*previous_)(int);
+};
+
 int run(const Args& args) {
   const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
   const compose::TuneJob job = compose::prepare_tune(
@@ -45,6 +59,7 @@ int run(const Args& args) {
                      : std::nullopt,
       args.threads);
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
+  if (args.pareto > 0) (void)compose::pareto_constraint(job);  // Before the long search.
 
   const study::OptimizerOptions& o = job.setup.spec.optimizer;
   const std::size_t budget =
@@ -64,29 +79,30 @@ int run(const Args& args) {
                 << "): " << label << "\n";
     }
   };
-  interrupted = false;
-  const auto previous = std::signal(SIGINT, on_interrupt);
   study::TuneResult result;
-  try {
+  std::optional<compose::ParetoSweep> sweep;
+  {
+    const InterruptGuard guard;
     result = compose::run_tune(job, observer, &interrupted);
-  } catch (...) {
-    std::signal(SIGINT, previous);
-    throw;
+    progress.finish();
+    if (args.pareto > 0 && !interrupted) {
+      std::cerr << "smc tune: tracing the trade-off with " << args.pareto << " more tunings\n";
+      sweep = compose::pareto_sweep(job, result, args.pareto, &interrupted);
+    }
   }
-  std::signal(SIGINT, previous);
-  progress.finish();
+  const compose::ParetoSweep* front = sweep ? &*sweep : nullptr;
 
   std::vector<std::string> notes;
-  if (!args.out.empty()) notes = compose::write_tuning(args.out, true, job, result);
+  if (!args.out.empty()) notes = compose::write_tuning(args.out, true, job, result, front);
   for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
   if (args.json) {
-    std::cout << compose::tuning_json(job, result).dump(2) << "\n";
+    std::cout << compose::tuning_json(job, result, front).dump(2) << "\n";
   } else {
-    std::cout << compose::tuning_report(job, result);
+    std::cout << compose::tuning_report(job, result, front);
     if (!args.out.empty()) {
       std::cout << "\nWritten to " << args.out << ": tuned.toml (fly it with `smc simulate "
                 << args.out << "/tuned.toml`), tuning.json, report.md, convergence.png, "
-                << "scenarios/\n";
+                << (front != nullptr ? "pareto.csv, pareto.png, " : "") << "scenarios/\n";
     }
   }
   if (interrupted) {
@@ -114,6 +130,11 @@ void options(CLI::App& app, Args& args) {
                  "Scenarios flown at once (default: the machine's threads); the result is the "
                  "same for any count")
       ->check(CLI::Range(1, 1024));
+  app.add_option("--pareto", args.pareto,
+                 "Then trace the trade-off between the objective and the tracking-error bound: "
+                 "K more tunings with the bound from 0.5 to 1.5 times its value (pareto.csv, "
+                 "pareto.png)")
+      ->check(CLI::Range(2, 100));
   app.add_option("--seed", args.seed, "NLopt's seed (default: [tune] seed, or 1)")
       ->check(CLI::Range(0LL, 4294967295LL));
   add_config_edits(app, args.sets, args.unsets);

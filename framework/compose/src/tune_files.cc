@@ -13,6 +13,7 @@
 #include <smc/compose/gnuplot.h>
 #include <smc/compose/output_dir.h>
 #include <smc/compose/run_files.h>
+#include <smc/compose/tune_pareto.h>
 
 namespace smc::compose {
 
@@ -78,26 +79,35 @@ std::string convergence(const std::filesystem::path& stage, const TuneJob& job,
 }  // namespace
 
 std::vector<std::string> write_tuning(const std::filesystem::path& dir, bool force,
-                                      const TuneJob& job, const study::TuneResult& r) {
+                                      const TuneJob& job, const study::TuneResult& r,
+                                      const ParetoSweep* pareto) {
   check_output_dir(dir, force);
   std::vector<std::string> notes;
   write_staged(dir, [&](const std::filesystem::path& stage) {
     atomic_write(stage / "tuned.toml", tuned_toml(job, r));
-    atomic_write(stage / "tuning.json", tuning_json(job, r).dump(2) + "\n");
-    atomic_write(stage / "report.md", tuning_report(job, r));
-    const std::string script = convergence(stage, job, r);
+    atomic_write(stage / "tuning.json", tuning_json(job, r, pareto).dump(2) + "\n");
+    atomic_write(stage / "report.md", tuning_report(job, r, pareto));
+    std::vector<std::pair<std::string, std::string>> figures{
+        {"convergence.png", convergence(stage, job, r)}};
+    if (pareto != nullptr) {
+      figures.emplace_back("pareto.png", write_pareto_data(stage, job, r, *pareto));
+    }
     const std::filesystem::path gnuplot = find_gnuplot();
     if (gnuplot.empty()) {
       notes.push_back(
           "gnuplot is not on PATH: no figures were drawn (scripts/setup.sh installs it)");
     } else {
-      atomic_write(stage / ".convergence.gp", script);
-      const GnuplotOutcome drawn =
-          run_gnuplot(gnuplot, stage, {{".convergence.gp", "convergence.png"}},
-                      std::chrono::seconds(60))
-              .front();
-      std::filesystem::remove(stage / ".convergence.gp");
-      if (!drawn.ok) notes.push_back("convergence.png was not drawn: " + drawn.message);
+      std::vector<GnuplotJob> jobs;
+      for (const auto& [file, script] : figures) {
+        atomic_write(stage / ("." + file + ".gp"), script);
+        jobs.push_back({"." + file + ".gp", file});
+      }
+      const std::vector<GnuplotOutcome> drawn =
+          run_gnuplot(gnuplot, stage, jobs, std::chrono::seconds(60));
+      for (std::size_t i = 0; i < jobs.size(); ++i) {
+        std::filesystem::remove(stage / jobs[i].script);
+        if (!drawn[i].ok) notes.push_back(jobs[i].output + " was not drawn: " + drawn[i].message);
+      }
     }
     // The tuned controller on every scenario, flown as `smc simulate` flies tuned.toml.
     for (std::size_t k = 0; k < job.scenarios->size(); ++k) {

@@ -1,3 +1,4 @@
+#include <smc/compose/tune_pareto.h>
 #include <smc/compose/tune_run.h>
 
 #include <smc/base/format.h>
@@ -60,7 +61,8 @@ std::string cell(const std::optional<double>& v) {
 
 }  // namespace
 
-nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r) {
+nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
+                           const ParetoSweep* pareto) {
   const study::TuneSpec& spec = job.setup.spec;
   nlohmann::json j;
   j["config"] = job.config_source;
@@ -137,10 +139,24 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r) {
                        {"feasible", e.feasible}});
   }
   j["history"] = history;
+  if (pareto != nullptr) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const ParetoPoint& p : pareto->points) {
+      points.push_back({{"bound", p.bound},
+                        {"achieved", std::isfinite(p.achieved) ? nlohmann::json(p.achieved)
+                                                               : nlohmann::json(nullptr)},
+                        {"objective", p.best.objective},
+                        {"feasible", p.best.feasible},
+                        {"evaluations", p.evaluations},
+                        {"values", p.best.values}});
+    }
+    j["pareto"] = {{"metric", pareto->metric}, {"complete", pareto->complete}, {"points", points}};
+  }
   return j;
 }
 
-std::string tuning_report(const TuneJob& job, const study::TuneResult& r) {
+std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
+                          const ParetoSweep* pareto) {
   const study::TuneSpec& spec = job.setup.spec;
   std::ostringstream md;
   md << "# Tuning of " << (job.title.empty() ? job.config_source : job.title) << "\n\n"
@@ -190,6 +206,21 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r) {
       md << "| `" << s.variable << "` | " << cell(s.from) << " | " << cell(s.to) << " | "
          << cell(s.objective) << " |";
       for (double c : s.constraints) md << " " << cell(c) << " |";
+      md << "\n";
+    }
+  }
+  if (pareto != nullptr) {
+    md << "\n## Trade-off: the objective against `" << pareto->metric << "`\n\n"
+       << "Tuned again with the bound at each value (pareto.csv, pareto.png).\n\n| bound | worst "
+       << pareto->metric << " | objective | feasible |";
+    for (const study::TuneVariable& v : spec.variables) md << " `" << v.key << "` |";
+    md << "\n|---|---|---|---|";
+    for (std::size_t i = 0; i < spec.variables.size(); ++i) md << "---|";
+    md << "\n";
+    for (const ParetoPoint& p : pareto->points) {
+      md << "| " << cell(p.bound) << " | " << cell(p.achieved) << " | " << cell(p.best.objective)
+         << " | " << (p.best.feasible ? "yes" : "**no**") << " |";
+      for (double v : p.best.values) md << " " << cell(v) << " |";
       md << "\n";
     }
   }

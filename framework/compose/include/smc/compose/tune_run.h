@@ -18,6 +18,8 @@
 
 namespace smc::compose {
 
+struct ParetoSweep;
+
 /// A tuning as configured, every name checked and every scenario prepared.
 struct TuneJob {
   std::string config_source;
@@ -41,11 +43,13 @@ study::TuneResult run_tune(const TuneJob& job, const study::TuneObserver& observ
 /// tuning.json: the variables and their values, the objective and every constraint per
 /// scenario at the start and at the optimum, the evaluations, NLopt's result codes, the seed,
 /// the sensitivity table and the full history.
-nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& result);
+nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& result,
+                           const ParetoSweep* pareto = nullptr);
 
 /// report.md: the verdict, start against optimum per scenario and requirement, the
 /// sensitivity table and how the time was spent.
-std::string tuning_report(const TuneJob& job, const study::TuneResult& result);
+std::string tuning_report(const TuneJob& job, const study::TuneResult& result,
+                          const ParetoSweep* pareto = nullptr);
 
 /// The tuned configuration as TOML: the base configuration with the tuned values written in,
 /// after a comment block saying where each value came from. `smc simulate` flies it as is.
@@ -57,9 +61,11 @@ std::string tuning_verdict(const TuneJob& job, const study::TuneResult& result);
 
 /// Writes tuned.toml, tuning.json, report.md, convergence.png and, per scenario,
 /// scenarios/<name>/ (trajectory.csv, summary.json and figures of the tuned controller) into
-/// `dir`, all at once (staged, then renamed). `force` replaces a non-empty folder.
+/// `dir`, all at once (staged, then renamed); with a sweep, pareto.csv and pareto.png too.
+/// `force` replaces a non-empty folder.
 /// @returns notes on figures that could not be drawn.
 std::vector<std::string> write_tuning(const std::filesystem::path& dir, bool force,
-                                      const TuneJob& job, const study::TuneResult& result);
+                                      const TuneJob& job, const study::TuneResult& result,
+                                      const ParetoSweep* pareto = nullptr);
 
 }  // namespace smc::compose
