@@ -27,7 +27,8 @@ add_library(smc_compose STATIC
   src/tune_pareto.cc
   src/tune_report.cc
   src/tune_run.cc
-  src/tune_scenarios.cc)
+  src/tune_scenarios.cc
+  src/tune_worst.cc)
 add_library(smc::compose ALIAS smc_compose)
 smc_precompile(smc_compose <nlohmann/json.hpp> <toml++/toml.h>)
 target_include_directories(smc_compose PUBLIC

@@ -13,6 +13,7 @@
 #include <smc/compose/config.h>
 #include <smc/compose/simulate_config.h>
 #include <smc/compose/tune_run.h>
+#include <smc/compose/tune_worst.h>
 
 #include "support/expect.h"
 
@@ -182,6 +183,56 @@ TEST(Tune, AnImpossibleBoundEndsWithTheLeastViolatingPointAndWhatBinds) {
     EXPECT_GE(e.violation, r.optimizer.best.violation);
 }
 
+TEST(Tune, TheBoxSearchFindsAtLeastTheWorstOfAGridOfSingleSimulations) {
+  std::string tune = kTune;
+  tune.insert(
+      tune.find("[[tune.variables]]"),
+      "[tune.worst_case]\nbox = { \"plant.params.dB_LO\" = [-0.4, 0.0] }\nevaluations = 30\n");
+  const compose::TuneJob j = job(tune);
+  ASSERT_EQ(j.setup.worst_case.box.size(), 1u);
+  // The paper's gains, which miss the speed bound as control effectiveness falls.
+  const compose::WorstCaseRound found = compose::search_box(j, {10.0, 0.5});
+  double grid = 0.0;
+  for (int i = 0; i <= 8; ++i) {
+    compose::Config c = config(std::string(kBase));
+    c.apply_override("plant.params.dB_LO=" + exact(-0.4 * i / 8.0));
+    const compose::SimulationJob sim = compose::prepare_simulation(c, plugins());
+    const SimulationResult r = compose::run_simulation(sim);
+    const double u = *metric_value(r.metrics, "state_deviation.u.max_abs");
+    const double h = *metric_value(r.metrics, "max_abs_error.h");
+    grid = std::max(
+        {grid, (u - 10.0) / 10.0, (h - 50.0) / 50.0, settling(r, sim.settle).excess - 1.0});
+  }
+  ASSERT_GT(grid, 0.0) << "the paper's gains meet the bounds over the whole box";
+  EXPECT_GE(found.violation, 0.95 * grid);
+  EXPECT_LE(found.evaluations, 30);
+  EXPECT_GE(found.parameters[0], -0.4);
+  EXPECT_LE(found.parameters[0], 0.0);
+}
+
+TEST(Tune, TheWorstCaseLoopEndsFeasibleOnWhatItAddedOrSaysWhy) {
+  std::string tune = kTune;
+  tune.insert(tune.find("[[tune.variables]]"),
+              "[tune.worst_case]\nbox = { \"plant.params.dB_LO\" = [-0.3, 0.0] }\n"
+              "evaluations = 20\nrounds = 2\n");
+  compose::TuneJob j = job(tune);
+  const std::size_t given = j.scenarios->size();
+  compose::WorstCaseSearch search;
+  const study::TuneResult r = compose::tune_worst_case(j, search);
+  ASSERT_FALSE(search.rounds.empty());
+  std::size_t added = 0;
+  for (const compose::WorstCaseRound& round : search.rounds) added += round.added.empty() ? 0 : 1;
+  EXPECT_EQ(j.scenarios->size(), given + added);
+  EXPECT_EQ(r.best.scenarios.size(), j.scenarios->size());  // The last tuning flew them all.
+  if (search.stopped_because == "no violating point") {
+    EXPECT_TRUE(r.best.feasible);
+    EXPECT_LE(search.rounds.back().violation, j.setup.spec.optimizer.tolerance);
+  } else {
+    EXPECT_THAT(search.stopped_because,
+                AnyOf(HasSubstr("rounds used up"), HasSubstr("no feasible point")));
+  }
+}
+
 TEST(Tune, EveryBadSpecificationIsRefusedByName) {
   const auto refused = [&](const std::string& tune) {
     return test::message_of(
@@ -212,6 +263,10 @@ TEST(Tune, EveryBadSpecificationIsRefusedByName) {
       AllOf(HasSubstr("tune.objective[0].metric"), HasSubstr("dE_cmd")));
   EXPECT_THAT(refused("[tune]\nseed = 1\n"), HasSubstr("give at least one"));
   EXPECT_THAT(refused("[tune]\nrhoo = 1\n" + rho), HasSubstr("unknown key 'rhoo' in [tune]"));
+  EXPECT_THAT(refused("[tune.worst_case]\nbox = { \"plant.params.dB_LO\" = [0.0, -0.3] }\n" + rho),
+              HasSubstr("must be [low, high] with low < high"));
+  EXPECT_THAT(refused("[tune.worst_case]\nevaluations = 5\n" + rho),
+              HasSubstr("tune.worst_case.box: give the uncertain parameters"));
 }
 
 }  // namespace tune_test

@@ -13,6 +13,7 @@
 #include <smc/compose/progress.h>
 #include <smc/compose/tune_pareto.h>
 #include <smc/compose/tune_run.h>
+#include <smc/compose/tune_worst.h>
 
 namespace smc::cli::command {
 
@@ -53,7 +54,7 @@ class InterruptGuard {
 
 int run(const Args& args) {
   const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
-  const compose::TuneJob job = compose::prepare_tune(
+  compose::TuneJob job = compose::prepare_tune(
       config, PluginSearchPath::from_environment(),
       args.seed >= 0 ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(args.seed))
                      : std::nullopt,
@@ -81,9 +82,12 @@ int run(const Args& args) {
   };
   study::TuneResult result;
   std::optional<compose::ParetoSweep> sweep;
+  compose::WorstCaseSearch worst;
+  const bool worst_case = !job.setup.worst_case.box.empty();
   {
     const InterruptGuard guard;
-    result = compose::run_tune(job, observer, &interrupted);
+    result = worst_case ? compose::tune_worst_case(job, worst, observer, &interrupted)
+                        : compose::run_tune(job, observer, &interrupted);
     progress.finish();
     if (args.pareto > 0 && !interrupted) {
       std::cerr << "smc tune: tracing the trade-off with " << args.pareto << " more tunings\n";
@@ -91,14 +95,15 @@ int run(const Args& args) {
     }
   }
   const compose::ParetoSweep* front = sweep ? &*sweep : nullptr;
+  const compose::TuneExtras extras{front, worst_case ? &worst : nullptr};
 
   std::vector<std::string> notes;
-  if (!args.out.empty()) notes = compose::write_tuning(args.out, true, job, result, front);
+  if (!args.out.empty()) notes = compose::write_tuning(args.out, true, job, result, extras);
   for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
   if (args.json) {
-    std::cout << compose::tuning_json(job, result, front).dump(2) << "\n";
+    std::cout << compose::tuning_json(job, result, extras).dump(2) << "\n";
   } else {
-    std::cout << compose::tuning_report(job, result, front);
+    std::cout << compose::tuning_report(job, result, extras);
     if (!args.out.empty()) {
       std::cout << "\nWritten to " << args.out << ": tuned.toml (fly it with `smc simulate "
                 << args.out << "/tuned.toml`), tuning.json, report.md, convergence.png, "

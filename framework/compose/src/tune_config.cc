@@ -141,7 +141,8 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   }
   tune.allow_only({"variables", "objective", "aggregate", "max_weight", "constraints", "settled",
                    "scenarios", "global", "local", "global_evaluations", "local_evaluations",
-                   "starts", "population", "max_time", "seed", "tolerance", "sensitivity"});
+                   "starts", "population", "max_time", "seed", "tolerance", "sensitivity",
+                   "worst_case"});
   const PlantInfo& info = base.plant.info;
   std::vector<std::string> tracked;
   for (const TrackedReference& r : base.references) {
@@ -246,6 +247,25 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
     d.global_evaluations = o.global_evaluations;
   });
 
+  const Section worst = tune.table("worst_case");
+  if (worst.present()) {
+    worst.allow_only({"box", "evaluations", "rounds"});
+    const Section box = worst.table("box");
+    if (!box.present() || box.keys().empty()) {
+      throw worst.error("box",
+                        "give the uncertain parameters and their ranges: box = { "
+                        "\"plant.params.dB_LO\" = [-0.3, 0.0] }");
+    }
+    for (const std::string& key : box.keys()) {
+      const Eigen::VectorXd range = box.vector(key);
+      if (range.size() != 2 || !range.allFinite() || !(range(0) < range(1))) {
+        throw box.error(key, "must be [low, high] with low < high, finite");
+      }
+      out.worst_case.box.push_back({key, range(0), range(1)});
+    }
+    out.worst_case.evaluations = whole(worst, "evaluations", 60, 2);
+    out.worst_case.rounds = whole(worst, "rounds", 3, 1);
+  }
   if (tune.has("scenarios")) {
     std::set<std::string> names;
     for (const Section& s : table_list(config, tune, "scenarios")) {

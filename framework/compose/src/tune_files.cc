@@ -80,13 +80,14 @@ std::string convergence(const std::filesystem::path& stage, const TuneJob& job,
 
 std::vector<std::string> write_tuning(const std::filesystem::path& dir, bool force,
                                       const TuneJob& job, const study::TuneResult& r,
-                                      const ParetoSweep* pareto) {
+                                      const TuneExtras& extras) {
+  const ParetoSweep* pareto = extras.pareto;
   check_output_dir(dir, force);
   std::vector<std::string> notes;
   write_staged(dir, [&](const std::filesystem::path& stage) {
     atomic_write(stage / "tuned.toml", tuned_toml(job, r));
-    atomic_write(stage / "tuning.json", tuning_json(job, r, pareto).dump(2) + "\n");
-    atomic_write(stage / "report.md", tuning_report(job, r, pareto));
+    atomic_write(stage / "tuning.json", tuning_json(job, r, extras).dump(2) + "\n");
+    atomic_write(stage / "report.md", tuning_report(job, r, extras));
     std::vector<std::pair<std::string, std::string>> figures{
         {"convergence.png", convergence(stage, job, r)}};
     if (pareto != nullptr) {

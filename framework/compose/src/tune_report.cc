@@ -1,5 +1,6 @@
 #include <smc/compose/tune_pareto.h>
 #include <smc/compose/tune_run.h>
+#include <smc/compose/tune_worst.h>
 
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
@@ -62,7 +63,8 @@ std::string cell(const std::optional<double>& v) {
 }  // namespace
 
 nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
-                           const ParetoSweep* pareto) {
+                           const TuneExtras& extras) {
+  const ParetoSweep* pareto = extras.pareto;
   const study::TuneSpec& spec = job.setup.spec;
   nlohmann::json j;
   j["config"] = job.config_source;
@@ -152,11 +154,27 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
     }
     j["pareto"] = {{"metric", pareto->metric}, {"complete", pareto->complete}, {"points", points}};
   }
+  if (const WorstCaseSearch* w = extras.worst_case) {
+    nlohmann::json rounds = nlohmann::json::array();
+    nlohmann::json keys = nlohmann::json::array();
+    for (const UncertainParameter& p : job.setup.worst_case.box) {
+      keys.push_back({{"key", p.key}, {"min", p.lower}, {"max", p.upper}});
+    }
+    for (const WorstCaseRound& round : w->rounds) {
+      rounds.push_back({{"values", round.values},
+                        {"parameters", round.parameters},
+                        {"violation", round.violation},
+                        {"evaluations", round.evaluations},
+                        {"added", round.added}});
+    }
+    j["worst_case"] = {{"box", keys}, {"rounds", rounds}, {"stopped_because", w->stopped_because}};
+  }
   return j;
 }
 
 std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
-                          const ParetoSweep* pareto) {
+                          const TuneExtras& extras) {
+  const ParetoSweep* pareto = extras.pareto;
   const study::TuneSpec& spec = job.setup.spec;
   std::ostringstream md;
   md << "# Tuning of " << (job.title.empty() ? job.config_source : job.title) << "\n\n"
@@ -222,6 +240,23 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
          << " | " << (p.best.feasible ? "yes" : "**no**") << " |";
       for (double v : p.best.values) md << " " << cell(v) << " |";
       md << "\n";
+    }
+  }
+  if (const WorstCaseSearch* w = extras.worst_case) {
+    md << "\n## Worst case over the box\n\nEach round searched the box";
+    for (const UncertainParameter& p : job.setup.worst_case.box) {
+      md << " `" << p.key << "` in [" << format_number(p.lower) << ", " << format_number(p.upper)
+         << "]";
+    }
+    md << " for the parameters the tuned controller violates most; the search stopped: "
+       << w->stopped_because << ".\n\n| round | worst parameters | violation | scenario added |\n"
+       << "|---|---|---|---|\n";
+    for (std::size_t k = 0; k < w->rounds.size(); ++k) {
+      const WorstCaseRound& round = w->rounds[k];
+      std::vector<std::string> p;
+      for (double v : round.parameters) p.push_back(cell(v));
+      md << "| " << k + 1 << " | " << join(p, ", ") << " | " << cell(round.violation) << " | "
+         << (round.added.empty() ? "none" : round.added) << " |\n";
     }
   }
   const study::OptimizerOptions& o = spec.optimizer;

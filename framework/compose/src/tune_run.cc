@@ -24,6 +24,8 @@ TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
                      std::optional<std::uint64_t> seed, std::size_t threads) {
   TuneJob job;
   job.config_source = config.source();
+  job.config = std::make_shared<const Config>(config);
+  job.path = path;
   const SimulationJob base = prepare_simulation(config, path);
   job.title = base.title;
   job.setup = read_tune(config, base);

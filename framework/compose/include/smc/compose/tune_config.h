@@ -19,12 +19,27 @@ struct TuneScenario {
   toml::table set;    ///< Dotted key (one TOML key, quoted) → value.
 };
 
+/// One uncertain parameter of [tune.worst_case]: a key and its range.
+struct UncertainParameter {
+  std::string key;
+  double lower = 0.0;
+  double upper = 0.0;
+};
+
+/// [tune.worst_case]: the box the worst-case search explores, and its budgets.
+struct WorstCaseSpec {
+  std::vector<UncertainParameter> box;  ///< Empty: no worst-case search.
+  int evaluations = 60;                 ///< Flights of each search of the box.
+  int rounds = 3;                       ///< At most this many scenarios added.
+};
+
 /// [tune] as read.
 struct TuneSetup {
   study::TuneSpec spec;
   std::vector<TuneScenario> scenarios;  ///< One "nominal" without overrides when none given.
   std::string objective_origin;         ///< How the objective was chosen, in words.
   std::string constraints_origin;       ///< "[tune] constraints" or "[requirements]".
+  WorstCaseSpec worst_case;
 };
 
 /// The default objective: Σ over the inputs of chatter.inputs.<u>.total_variation_rate divided

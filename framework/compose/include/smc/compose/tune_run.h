@@ -19,11 +19,21 @@
 namespace smc::compose {
 
 struct ParetoSweep;
+struct WorstCaseSearch;
+
+/// What `smc tune` adds to a tuning when asked: the trade-off sweep (--pareto) and the
+/// worst-case rounds ([tune.worst_case]). Either may be null.
+struct TuneExtras {
+  const ParetoSweep* pareto = nullptr;
+  const WorstCaseSearch* worst_case = nullptr;
+};
 
 /// A tuning as configured, every name checked and every scenario prepared.
 struct TuneJob {
   std::string config_source;
   std::string title;
+  std::shared_ptr<const Config> config;  ///< The configuration as read.
+  PluginSearchPath path;
   TuneSetup setup;
   std::shared_ptr<const ConfigScenarios> scenarios;
   std::vector<std::string> constraint_names;  ///< study::constraint_names(setup.spec).
@@ -44,12 +54,12 @@ study::TuneResult run_tune(const TuneJob& job, const study::TuneObserver& observ
 /// scenario at the start and at the optimum, the evaluations, NLopt's result codes, the seed,
 /// the sensitivity table and the full history.
 nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& result,
-                           const ParetoSweep* pareto = nullptr);
+                           const TuneExtras& extras = {});
 
 /// report.md: the verdict, start against optimum per scenario and requirement, the
 /// sensitivity table and how the time was spent.
 std::string tuning_report(const TuneJob& job, const study::TuneResult& result,
-                          const ParetoSweep* pareto = nullptr);
+                          const TuneExtras& extras = {});
 
 /// The tuned configuration as TOML: the base configuration with the tuned values written in,
 /// after a comment block saying where each value came from. `smc simulate` flies it as is.
@@ -66,6 +76,6 @@ std::string tuning_verdict(const TuneJob& job, const study::TuneResult& result);
 /// @returns notes on figures that could not be drawn.
 std::vector<std::string> write_tuning(const std::filesystem::path& dir, bool force,
                                       const TuneJob& job, const study::TuneResult& result,
-                                      const ParetoSweep* pareto = nullptr);
+                                      const TuneExtras& extras = {});
 
 }  // namespace smc::compose
