@@ -152,6 +152,35 @@ TEST(Tune, TheSameSeedGivesTheSameBitsWithOneAndTwoThreads) {
   EXPECT_EQ(compose::tuned_toml(one, a), compose::tuned_toml(two, b));
 }
 
+TEST(Tune, NoiseFollowsTheTuningSeedAndTheScenarioWhateverTheThreads) {
+  const std::string noisy = std::string(kBase) +
+                            "[simulation.noise]\nstd = { q = 0.0005, alpha = 0.0005 }\n"
+                            "bandwidth_hz = 25.0\n";
+  std::string short_tune = kTune;
+  short_tune.replace(short_tune.find("global_evaluations = 50"), 23, "global_evaluations = 20");
+  const auto run = [&](std::size_t threads, std::uint64_t seed) {
+    const compose::TuneJob j =
+        compose::prepare_tune(config(noisy + short_tune), plugins(), seed, threads);
+    return std::make_pair(compose::run_tune(j), j.scenarios);
+  };
+  const auto [one, scenarios] = run(1, 5);
+  const auto [three, unused] = run(3, 5);
+  ASSERT_EQ(one.optimizer.history.size(), three.optimizer.history.size());
+  for (std::size_t i = 0; i < one.optimizer.history.size(); ++i) {
+    EXPECT_EQ(one.optimizer.history[i].value.objective, three.optimizer.history[i].value.objective);
+  }
+  // Each scenario flies the seed derived from the tuning's seed and its index.
+  for (std::size_t k = 0; k < scenarios->size(); ++k) {
+    EXPECT_EQ(scenarios->job(k).options.noise.seed,
+              static_cast<std::uint64_t>(compose::noise_seed(5, k)));
+  }
+  EXPECT_NE(compose::noise_seed(5, 0), compose::noise_seed(5, 1));
+  EXPECT_NE(compose::noise_seed(5, 0), compose::noise_seed(6, 0));
+  // Another seed is other noise: the start point scores differently.
+  const auto [other, unused2] = run(1, 6);
+  EXPECT_NE(one.start.objective, other.start.objective);
+}
+
 TEST(Tune, TheDirectRouteFliesWhatTheConfigurationSays) {
   const compose::TuneJob j = job();
   ASSERT_TRUE(j.scenarios->direct());

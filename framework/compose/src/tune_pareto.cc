@@ -50,6 +50,11 @@ ParetoSweep pareto_sweep(const TuneJob& job, const study::TuneResult& tuned, int
   sweep.metric = job.setup.spec.constraints[sweep.constraint].path;
   study::TuneSpec spec = job.setup.spec;
   spec.sensitivity = false;
+  // Bounds rise, so a point feasible for one is feasible for the next: each tuning starts from
+  // the best feasible point so far (the tuned point once the bound reaches its own), and the
+  // front never gets worse as the bound loosens.
+  sweep.points.reserve(static_cast<std::size_t>(k));  // `best` points into it.
+  const study::PointScore* best = nullptr;
   std::vector<double> start = tuned.best.values;
   for (int i = 0; i < k; ++i) {
     if (stop != nullptr && stop->load()) {
@@ -57,13 +62,22 @@ ParetoSweep pareto_sweep(const TuneJob& job, const study::TuneResult& tuned, int
       break;
     }
     const double bound = b * (0.5 + static_cast<double>(i) / static_cast<double>(k - 1));
+    if (bound >= b && tuned.best.feasible &&
+        (best == nullptr || tuned.best.objective < best->objective)) {
+      best = &tuned.best;
+    }
+    if (best != nullptr) start = best->values;
     spec.constraints[sweep.constraint].value = bound;
     for (std::size_t v = 0; v < spec.variables.size(); ++v) spec.variables[v].start = start[v];
     const study::TuneResult r = study::tune(spec, *job.scenarios, {}, stop);
     ParetoPoint p{bound, r.best, worst_value(r.best, sweep.constraint), r.evaluations};
     sweep.complete = sweep.complete && r.complete;
-    start = r.best.values;
+    if (best == nullptr) start = r.best.values;
     sweep.points.push_back(std::move(p));
+    if (sweep.points.back().best.feasible &&
+        (best == nullptr || sweep.points.back().best.objective <= best->objective)) {
+      best = &sweep.points.back().best;
+    }
   }
   return sweep;
 }

@@ -86,7 +86,13 @@ std::string tuned_toml(const TuneJob& job, const study::TuneResult& r) {
         << format_number(v.lower) << ", " << format_number(v.upper) << "]"
         << (v.log ? " (log scale)" : "") << " from " << format_number(r.start.values[i], 6) << "\n";
   }
-  out << "\n" << job.scenarios->tuned(r.best.values).toml_text();
+  const Config tuned = job.scenarios->tuned(r.best.values);
+  if (const toml::node* seed = toml::at_path(tuned.root(), "simulation.noise.seed").node()) {
+    out << "# simulation.noise.seed = " << seed->value<std::int64_t>().value_or(0)
+        << ": the noise of scenario '" << job.scenarios->name(0)
+        << "' (each scenario's is derived from tune.seed)\n";
+  }
+  out << "\n" << tuned.toml_text();
   return out.str();
 }
 

@@ -44,6 +44,15 @@ bool same(const study::Flight& a, const study::Flight& b) {
 
 }  // namespace
 
+std::int64_t noise_seed(std::uint64_t seed, std::size_t scenario) {
+  // splitmix64 of the pair, kept below 2^53 so that it reads back exactly from TOML.
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(scenario) + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return static_cast<std::int64_t>(z & ((std::uint64_t{1} << 53) - 1));
+}
+
 ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
                                  const PluginSearchPath& path)
     : base_(config), path_(path) {
@@ -55,11 +64,20 @@ ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
   for (const MetricBound& b : setup.spec.constraints) {
     spectral_ = spectral_ || b.path.find("high_frequency_fraction") != std::string::npos;
   }
-  for (const TuneScenario& s : setup.scenarios) {
+  for (std::size_t k = 0; k < setup.scenarios.size(); ++k) {
+    const TuneScenario& s = setup.scenarios[k];
     Scenario scenario{s.name, config, {}};
     const std::string where = s.where + " ('" + s.name + "')";
     for (const auto& [key, value] : s.set) {
       scenario.config.set(std::string(key.str()), value, where + " set");
+    }
+    // Noise differs between scenarios and follows the tuning's seed, unless a scenario sets
+    // its own: the seed is derived from [tune] seed and the scenario's index.
+    if (toml::at_path(scenario.config.root(), "simulation.noise").is_table() &&
+        !s.set.contains("simulation.noise.seed")) {
+      scenario.config.set("simulation.noise.seed",
+                          toml::value<std::int64_t>(noise_seed(setup.spec.optimizer.seed, k)),
+                          where + " (derived from tune.seed)");
     }
     try {
       scenario.job = prepare_simulation(scenario.config, path);
@@ -125,6 +143,12 @@ SimulationJob ConfigScenarios::job_at(std::size_t k, const std::vector<double>& 
 Config ConfigScenarios::tuned(const std::vector<double>& values) const {
   Config c = base_;
   for (std::size_t i = 0; i < keys_.size(); ++i) c.set(keys_[i], number(values[i]), "smc tune");
+  // The first scenario's noise, so that the base flies as that scenario (when it overrides
+  // nothing else).
+  if (const toml::node* seed =
+          toml::at_path(scenarios_.front().config.root(), "simulation.noise.seed").node()) {
+    c.set("simulation.noise.seed", *seed, "smc tune");
+  }
   return c;
 }
 

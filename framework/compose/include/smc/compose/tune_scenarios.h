@@ -9,6 +9,7 @@
 /// objective or a constraint reads it.
 
 #include <smc/study/tune.h>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,11 @@
 #include <smc/compose/tune_config.h>
 
 namespace smc::compose {
+
+/// The noise seed of scenario `scenario` of a tuning seeded with `seed` (below 2^53): every
+/// scenario with [simulation.noise] and no seed of its own flies this one, so scenarios see
+/// different noise, and the same noise for a seed whatever the thread count.
+std::int64_t noise_seed(std::uint64_t seed, std::size_t scenario);
 
 /// The scenarios of a TuneSetup.
 class ConfigScenarios : public study::Scenarios {
@@ -39,7 +45,8 @@ class ConfigScenarios : public study::Scenarios {
   /// Scenario k prepared with the variables at `values`, to fly with its trajectory.
   /// @throws as prepare_simulation() does.
   SimulationJob job_at(std::size_t k, const std::vector<double>& values) const;
-  /// The base configuration (no scenario's overrides) with the variables at `values`.
+  /// The base configuration (no scenario's overrides) with the variables at `values`, and the
+  /// noise seed of the first scenario: it flies as that scenario when it overrides nothing else.
   Config tuned(const std::vector<double>& values) const;
   /// Scenario k as prepared.
   const SimulationJob& job(std::size_t k) const { return scenarios_[k].job; }
