@@ -6,6 +6,7 @@ add_library(smc_compose STATIC
   src/component_config.cc
   src/components_report.cc
   src/config.cc
+  src/config_edit.cc
   src/design_config.cc
   src/design_report.cc
   src/gnuplot.cc
