@@ -19,7 +19,8 @@ using test::TempDir;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-// Example 2 with the paper's requirements, tuned over (rho, delta) on two scenarios.
+// Example 2 with the paper's requirements, tuned over (rho, delta) on two scenarios (at a 4 ms
+// step: cheaper flights, the same questions).
 std::string tuning(const std::string& extra = "", int global = 40, int local = 20) {
   return R"(title = "tune test"
 [plant]
@@ -37,6 +38,7 @@ rate = 50.0
 hold_after = 4.0
 [simulation]
 t_final = 15.0
+dt = 0.004
 [requirements]
 bounds = ["max_abs_error.h <= 50", "state_deviation.u.max_abs <= 10"]
 [tune]

@@ -5,6 +5,7 @@
 
 #include <smc/base/error.h>
 #include <smc/study/optimize.h>
+#include <chrono>
 #include <cmath>
 
 #include "support/expect.h"
@@ -144,6 +145,23 @@ TEST(Minimize, AStopFlagEndsTheRunWithTheBestSoFar) {
   EXPECT_TRUE(r.stopped);
   EXPECT_EQ(r.history.size(), 30u);
   EXPECT_EQ(calls, 30);
+}
+
+TEST(Minimize, ATimeLimitIsABudgetNotAStop) {
+  const study::PointFunction slow = [](const std::vector<double>& x) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+    return quadratic(x);
+  };
+  study::OptimizerOptions o;
+  o.global_evaluations = 100000;
+  o.max_time = 0.05;
+  const study::OptimizerResult r = study::minimize({0.1, 0.1}, 1, slow, o);
+  EXPECT_TRUE(r.timed_out);
+  EXPECT_FALSE(r.stopped);
+  EXPECT_EQ(r.global_result, "MAXTIME_REACHED");
+  EXPECT_LT(r.history.size(), 1000u);
 }
 
 TEST(Minimize, BadOptionsAreRefusedByName) {

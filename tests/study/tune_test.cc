@@ -29,7 +29,9 @@ PluginSearchPath plugins() {
   return path;
 }
 
-// Example 2 (examples/example2.toml) with the paper's requirements, on two scenarios.
+// Example 2 (examples/example2.toml) with the paper's requirements, on two scenarios, at a
+// 4 ms step (a quarter of the flights' cost, which matters under the sanitizers): the tuner and
+// every independent check below fly this same configuration.
 const char* kBase = R"(
 [plant]
 plugin = "aircraft_longitudinal"
@@ -48,7 +50,7 @@ rate = 50.0
 hold_after = 4.0
 [simulation]
 t_final = 15.0
-dt = 0.001
+dt = 0.004
 [requirements]
 bounds = ["max_abs_error.h <= 50", "state_deviation.u.max_abs <= 10"]
 )";

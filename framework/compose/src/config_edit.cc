@@ -36,12 +36,44 @@ void Config::set(const std::string& key, const toml::node& value, const std::str
     parts.push_back(part);
   }
   if (parts.empty()) throw ConfigError(source + ": give a key");
+  // "name[i][j]" → name and its indices.
+  const auto split = [&](const std::string& part) {
+    std::string name = part;
+    std::vector<std::size_t> index;
+    while (!name.empty() && name.back() == ']') {
+      const std::size_t open = name.rfind('[');
+      const std::string digits =
+          open == std::string::npos ? "" : name.substr(open + 1, name.size() - open - 2);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+          digits.size() > 9) {
+        throw ConfigError(source + ": '" + part +
+                          "' is not name[index]; an element is written like reaching.lambda[0] "
+                          "or surface.Q[1][1]");
+      }
+      index.insert(index.begin(), static_cast<std::size_t>(std::stoul(digits)));
+      name.erase(open);
+    }
+    return std::make_pair(name, index);
+  };
   toml::table* table = &root_;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    toml::node* child = table->get(parts[i]);
-    if (child == nullptr) {
-      table->insert(parts[i], toml::table{});
-      child = table->get(parts[i]);
+    const auto [name, index] = split(parts[i]);
+    toml::node* child = table->get(name);
+    if (child == nullptr && index.empty()) {
+      table->insert(name, toml::table{});
+      child = table->get(name);
+    }
+    // A table inside an array of tables: tune.variables[1].max.
+    for (const std::size_t at : index) {
+      toml::array* array = child == nullptr ? nullptr : child->as_array();
+      if (array == nullptr || at >= array->size()) {
+        throw ConfigError(source + ": '" + parts[i] + "' does not exist" +
+                          (array != nullptr
+                               ? " (" + std::to_string(array->size()) + " entries, from 0)"
+                               : std::string()) +
+                          ", so '" + key + "' cannot be set");
+      }
+      child = array->get(at);
     }
     if (!child->is_table()) {
       throw ConfigError(source + ": '" + parts[i] + "' is not a table, so '" + key +
@@ -50,21 +82,7 @@ void Config::set(const std::string& key, const toml::node& value, const std::str
     table = child->as_table();
   }
   // An element of an array: name[i] or name[i][j] (a row of a matrix, then its entry).
-  std::string last = parts.back();
-  std::vector<std::size_t> index;
-  while (!last.empty() && last.back() == ']') {
-    const std::size_t open = last.rfind('[');
-    const std::string digits =
-        open == std::string::npos ? "" : last.substr(open + 1, last.size() - open - 2);
-    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
-        digits.size() > 9) {
-      throw ConfigError(source + ": '" + parts.back() +
-                        "' is not name[index]; an element is written like reaching.lambda[0] "
-                        "or surface.Q[1][1]");
-    }
-    index.insert(index.begin(), static_cast<std::size_t>(std::stoul(digits)));
-    last.erase(open);
-  }
+  auto [last, index] = split(parts.back());
   if (index.empty()) {
     table->insert_or_assign(parts.back(), value);
     overrides_[key] = source;

@@ -3,7 +3,6 @@
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <cmath>
-#include <iomanip>
 
 #include <smc/compose/json_values.h>
 
@@ -76,39 +75,40 @@ void print_plugin_card(std::ostream& out, const nlohmann::json& c) {
   if (c.contains("description")) out << "  " << c["description"].get<std::string>() << "\n";
   out << "\nParameters ([plant.params] in a configuration)\n";
   if (c["parameters"].empty()) out << "  none\n";
-  out << std::left;
+  // A column `width` wide, and at least one space after a longer text.
+  const auto col = [](const std::string& t, std::size_t width) {
+    return t + std::string(t.size() < width ? width - t.size() : 1, ' ');
+  };
+  const auto unit = [&](const nlohmann::json& j) {
+    return text(j["unit"].get<std::string>().empty() ? nlohmann::json() : j["unit"]);
+  };
   for (const auto& p : c["parameters"]) {
     const std::string fallback =
         p["required"].get<bool>() ? "required" : "default " + text(p["default"]);
-    out << "  " << std::setw(20) << p["name"].get<std::string>() << std::setw(8)
-        << p["kind"].get<std::string>() << std::setw(22) << fallback << std::setw(8)
-        << text(p["unit"].get<std::string>().empty() ? nlohmann::json() : p["unit"])
-        << p["description"].get<std::string>() << "\n";
+    out << "  " << col(p["name"].get<std::string>(), 20) << col(p["kind"].get<std::string>(), 15)
+        << col(fallback, 22) << col(unit(p), 8) << p["description"].get<std::string>() << "\n";
   }
   if (!c["configured"].get<bool>()) {
     out << "\nIts states and inputs come from its parameters: " << c["needs"].get<std::string>()
-        << "\n"
-        << std::right;
+        << "\n";
     return;
   }
   out << "\nStates (operating point)\n";
   for (const auto& s : c["states"]) {
-    out << "  " << std::setw(20) << s["name"].get<std::string>() << std::setw(10)
-        << text(s["unit"].get<std::string>().empty() ? nlohmann::json() : s["unit"])
+    out << "  " << col(s["name"].get<std::string>(), 20) << col(unit(s), 10)
         << text(s["operating_point"]) << "\n";
   }
   out << "\nInputs (limits, operating point)\n";
   for (const auto& u : c["inputs"]) {
-    out << "  " << std::setw(20) << u["name"].get<std::string>() << std::setw(10)
-        << text(u["unit"].get<std::string>().empty() ? nlohmann::json() : u["unit"])
-        << std::setw(26)
-        << (u["min"].is_null() && u["max"].is_null()
-                ? std::string("no limits")
-                : "[" + (u["min"].is_null() ? std::string("-inf") : text(u["min"])) + ", " +
-                      (u["max"].is_null() ? std::string("inf") : text(u["max"])) + "]")
+    const std::string limits =
+        u["min"].is_null() && u["max"].is_null()
+            ? std::string("no limits")
+            : "[" + (u["min"].is_null() ? std::string("-inf") : text(u["min"])) + ", " +
+                  (u["max"].is_null() ? std::string("inf") : text(u["max"])) + "]";
+    out << "  " << col(u["name"].get<std::string>(), 20) << col(unit(u), 10) << col(limits, 26)
         << text(u["operating_point"]) << "\n";
   }
-  out << std::right << "\nLinear model: "
+  out << "\nLinear model: "
       << (c["linear_model_is_jacobian"].get<bool>()
               ? "the exact Jacobian of the derivatives at the operating point"
               : "nominal (it may leave effects of the derivatives out on purpose)")

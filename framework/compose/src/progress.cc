@@ -36,6 +36,10 @@ void Progress::update(std::size_t done, double fraction, const std::string& labe
   std::string line = "\r" + what_ + " [" + bar + "] " +
                      std::to_string(static_cast<int>(std::lround(100.0 * share))) + "%";
   if (items_ > 1) line += " " + std::to_string(done) + "/" + std::to_string(items_);
+  line +=
+      " " +
+      std::to_string(static_cast<long long>(std::chrono::duration<double>(now - start_).count())) +
+      " s";
   if (!label.empty()) line += " " + label.substr(0, 30);
   line += "\033[K";  // Clear what a longer line left.
   std::fputs(line.c_str(), stderr);

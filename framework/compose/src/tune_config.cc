@@ -44,8 +44,8 @@ int whole(const Section& s, const std::string& key, int fallback, int lowest) {
   if (!s.has(key)) return fallback;
   const double v = s.number(key);
   if (!(v >= lowest && v <= 1e9) || v != std::floor(v)) {
-    throw s.error(
-        key, "must be a whole number >= " + std::to_string(lowest) + ", got " + format_number(v));
+    throw s.error(key, "must be a whole number in [" + std::to_string(lowest) + ", 1e9], got " +
+                           format_number(v));
   }
   return static_cast<int>(v);
 }
@@ -137,7 +137,8 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   if (!tune.present()) {
     throw ConfigError(config.source() +
                       ": no [tune] section: add [[tune.variables]] with key, min and max (see "
-                      "the README, \"Tuning\")");
+                      "the README, \"Tuning\", and plants/aircraft_longitudinal/examples/"
+                      "tune_example2.toml)");
   }
   tune.allow_only({"variables", "objective", "aggregate", "max_weight", "constraints", "settled",
                    "scenarios", "global", "local", "global_evaluations", "local_evaluations",

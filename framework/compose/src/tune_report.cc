@@ -214,7 +214,8 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
   }
   if (!r.sensitivity.empty()) {
     md << "\n## Sensitivity at the tuned point\n\nChange of the objective and of each "
-          "constraint's margin (relative to its bound) when one variable moves by 10%.\n\n"
+          "constraint's margin (relative to its bound) when one variable moves by 10% (or by 1% of "
+          "its range, when that is more).\n\n"
        << "| variable | from | to | objective |";
     for (const std::string& name : job.constraint_names) md << " " << name << " |";
     md << "\n|---|---|---|---|";

@@ -42,11 +42,9 @@ struct Run {
   PointValue cached;
 
   bool must_stop() {
-    if ((stop != nullptr && stop->load()) || (has_deadline && Clock::now() >= deadline)) {
-      result.stopped = true;
-      return true;
-    }
-    return false;
+    if (stop != nullptr && stop->load()) result.stopped = true;
+    if (has_deadline && Clock::now() >= deadline) result.timed_out = true;
+    return result.stopped || result.timed_out;
   }
 
   // The value of x, evaluated at most once in a row; a penalty (not logged) once the stage is
@@ -188,8 +186,9 @@ std::string run_stage(Run& run, const std::string& name, Stage stage, int budget
   run.current = nullptr;
   run.result.reported_x = x;
   run.result.reported_objective = f;
-  if (code == NLOPT_FORCED_STOP && run.out_of_budget && !run.result.stopped) {
-    return nlopt_result_to_string(NLOPT_MAXEVAL_REACHED);
+  if (code == NLOPT_FORCED_STOP && !run.result.stopped) {
+    if (run.result.timed_out) return nlopt_result_to_string(NLOPT_MAXTIME_REACHED);
+    if (run.out_of_budget) return nlopt_result_to_string(NLOPT_MAXEVAL_REACHED);
   }
   return nlopt_result_to_string(code);
 }
@@ -263,14 +262,14 @@ OptimizerResult minimize(const std::vector<double>& start, std::size_t constrain
   run.stage_budget = 1;
   (void)run.value_at(x0.data(), static_cast<unsigned>(x0.size()));
   if (options.global != "none") {
-    for (int k = 0; k < options.starts && !run.result.stopped; ++k) {
+    for (int k = 0; k < options.starts && !run.result.stopped && !run.result.timed_out; ++k) {
       const int share = options.global_evaluations / options.starts +
                         (k < options.global_evaluations % options.starts ? 1 : 0);
       run.result.global_result = run_stage(run, options.global, Stage::kGlobal, share,
                                            k == 0 ? x0 : run.result.best.x, options.seed + k);
     }
   }
-  if (options.local != "none" && !run.result.stopped) {
+  if (options.local != "none" && !run.result.stopped && !run.result.timed_out) {
     run.result.local_result = run_stage(run, options.local, Stage::kLocal,
                                         options.local_evaluations, run.result.best.x, options.seed);
   }

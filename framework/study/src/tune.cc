@@ -190,9 +190,10 @@ TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObse
     for (std::size_t i = 0; i < spec.variables.size(); ++i) {
       const TuneVariable& var = spec.variables[i];
       const double v = out.best.values[i];
-      double to = v != 0.0 ? 1.1 * v : v + 0.1 * (var.upper - var.lower);
-      if (to > var.upper || to < var.lower)
-        to = v != 0.0 ? 0.9 * v : v - 0.1 * (var.upper - var.lower);
+      // 10% of the value, but at least 1% of the range (a value at 0 still moves); downwards
+      // at the upper bound.
+      const double step = std::max(0.1 * std::abs(v), 0.01 * (var.upper - var.lower));
+      const double to = v + step <= var.upper ? v + step : v - step;
       std::vector<double> changed = out.best.values;
       changed[i] = to;
       const PointScore p = flown(changed);

@@ -1,8 +1,8 @@
 #pragma once
 /// @file progress.h
 /// Progress of a long command on a terminal: a bar for a batch, the share of simulated time for
-/// one long run. Nothing is drawn when standard error is not a terminal, nor during the first
-/// two seconds, so short commands and pipelines stay silent.
+/// one long run, with the seconds elapsed. Nothing is drawn when standard error is not a
+/// terminal, nor during the first two seconds, so short commands and pipelines stay silent.
 
 #include <chrono>
 #include <mutex>

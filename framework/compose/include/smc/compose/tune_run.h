@@ -45,8 +45,8 @@ struct TuneJob {
 TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
                      std::optional<std::uint64_t> seed = std::nullopt, std::size_t threads = 0);
 
-/// Runs the search. Stopped by `stop` (or [tune] max_time), it returns the best point so far
-/// with `complete` false.
+/// Runs the search. Stopped by `stop`, it returns the best point so far with `complete` false
+/// ([tune] max_time ends it as a budget does, complete).
 study::TuneResult run_tune(const TuneJob& job, const study::TuneObserver& observer = {},
                            const std::atomic<bool>* stop = nullptr);
 

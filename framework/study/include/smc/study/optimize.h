@@ -81,7 +81,8 @@ struct OptimizerResult {
   std::string local_result;
   std::vector<double> reported_x;  ///< The point NLopt's last stage returned (may not be best).
   double reported_objective = 0.0;
-  bool stopped = false;  ///< Stopped by the caller's flag or the time limit.
+  bool stopped = false;    ///< Stopped by the caller's flag: the search is incomplete.
+  bool timed_out = false;  ///< Ended by max_time: a budget like the evaluation counts.
 };
 
 /// Called after every evaluation with the entry and the best so far.
@@ -92,7 +93,8 @@ using OptimizerObserver = std::function<void(const HistoryEntry& entry, const Hi
 /// from the best point. Every callback into NLopt returns finite values and never throws.
 /// Deterministic for a given seed.
 /// @param stop checked before every evaluation; when set, both stages end and the best point so
-///        far is returned with `stopped`.
+///        far is returned with `stopped`. options.max_time ends them the same way, with
+///        `timed_out`.
 /// @throws InvalidArgument for invalid options or a start of the wrong size.
 OptimizerResult minimize(const std::vector<double>& start, std::size_t constraints,
                          const PointFunction& f, const OptimizerOptions& options,

@@ -138,7 +138,8 @@ struct Binding {
 Binding binding(const PointScore& point);
 
 /// How the objective and each constraint move when one variable changes by 10% at the
-/// optimum (by 10% of its range when it is 0; downwards at its upper bound).
+/// optimum (by 1% of its range when that is more, so that a value at 0 moves too; downwards
+/// when upwards would leave the range).
 struct Sensitivity {
   std::string variable;
   double from = 0.0;
@@ -153,7 +154,7 @@ struct TuneResult {
   PointScore best;   ///< The best point, flown again after the search.
   OptimizerResult optimizer;
   int evaluations = 0;   ///< Points scored by the search (the start included).
-  bool complete = true;  ///< False when stopped by the caller's flag or the time limit.
+  bool complete = true;  ///< False when stopped by the caller's flag (max_time is a budget).
   std::vector<Sensitivity> sensitivity;
   double seconds = 0.0;         ///< Wall time of the whole tuning.
   double flight_seconds = 0.0;  ///< Of it, wall time spent flying scenarios.
