@@ -84,6 +84,33 @@ TEST(Figures, EveryPanelIsLabelledWithItsUnitAndNamesAreLiteral) {
   EXPECT_THAT(tracking, Not(HasSubstr("tracking: tracking")));
 }
 
+TEST(Figures, ALongTitleIsWrappedAtSpacesWithWhatTheFigureShowsOnItsOwnLine) {
+  compose::PlotLayout l = layout();
+  l.title =
+      "Paper example 2 tuned over nominal, 25% loss of B_LO and a 50% slower elevator, "
+      "tuned, scenario dB25 with a few more words to need a third line of text here";
+  for (const auto& [file, script] : compose::figure_scripts({{"plot.bin", "", 20}}, l, "png")) {
+    const std::string set = "set multiplot layout ";
+    const std::size_t at = script.find(set);
+    ASSERT_NE(at, std::string::npos);
+    const std::string line = script.substr(at, script.find('\n', at) - at);
+    const std::string title = line.substr(line.find(" title ") + 7);
+    const std::size_t cols = file == "states.png" ? 2 : 1;
+    std::size_t from = 1, lines = 0;
+    for (std::size_t nl = title.find("\\n");; nl = title.find("\\n", from)) {
+      const std::size_t end = nl == std::string::npos ? title.size() - 1 : nl;
+      EXPECT_LE(end - from, 95 * cols) << file << ": " << title;
+      ++lines;
+      if (nl == std::string::npos) break;
+      from = nl + 2;
+    }
+    if (cols == 1) EXPECT_GE(lines, 3u) << file << ": " << title;  // Two 640 px columns fit it.
+    if (file == "commanded_inputs.png") {  // What it shows, whole, on the last line.
+      EXPECT_TRUE(title.ends_with("\\ncommanded inputs\"")) << title;
+    }
+  }
+}
+
 TEST(Figures, AnglesInDegreesOnRequest) {
   compose::PlotLayout l = layout();
   compose::show_degrees(l);

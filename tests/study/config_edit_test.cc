@@ -53,11 +53,14 @@ TEST(ConfigEdit, AnElementThatIsNotThereIsRefusedByName) {
     compose::Config c = sample();
     return test::message_of([&] { c.apply_override(assignment); });
   };
-  EXPECT_THAT(refused("reaching.lambda[2]=1"), HasSubstr("index 2 is past the end of reaching.lambda"));
-  EXPECT_THAT(refused("reaching.rho[0]=1"), HasSubstr("'reaching.rho' is not in the configuration"));
+  EXPECT_THAT(refused("reaching.lambda[2]=1"),
+              HasSubstr("index 2 is past the end of reaching.lambda"));
+  EXPECT_THAT(refused("reaching.rho[0]=1"),
+              HasSubstr("'reaching.rho' is not in the configuration"));
   EXPECT_THAT(refused("surface.Q[0][0][0]=1"), HasSubstr("not an array"));
   EXPECT_THAT(refused("surface.Q[0]=1"), HasSubstr("is itself an array"));
-  EXPECT_THAT(refused("tune.variables[2].max=1"), HasSubstr("'variables[2]' does not exist (2 entries, from 0)"));
+  EXPECT_THAT(refused("tune.variables[2].max=1"),
+              HasSubstr("'variables[2]' does not exist (2 entries, from 0)"));
   EXPECT_THAT(refused("reaching.lambda[x]=1"), HasSubstr("is not name[index]"));
   EXPECT_THAT(refused("reaching.lambda[0].x=1"), HasSubstr("is not a table"));
 }

@@ -71,8 +71,10 @@ int run(const Args& args) {
   int last_best = 0;
   const study::TuneObserver observer = [&](const study::HistoryEntry& e,
                                            const study::HistoryEntry& best) {
-    const std::string label = "best " + format_number(best.value.objective, 4) +
-                              (best.feasible ? " feasible" : " infeasible");
+    // Until a feasible point is found the best is the least violating, whatever its objective.
+    const std::string label =
+        "best " + format_number(best.value.objective, 4) +
+        (best.feasible ? " feasible" : " infeasible by " + format_number(best.violation, 3));
     progress.update(static_cast<std::size_t>(e.evaluation), 0.0, label);
     if (!terminal && best.evaluation != last_best) {
       last_best = best.evaluation;

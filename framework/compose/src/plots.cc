@@ -34,13 +34,29 @@ Text label(const PlotSeries& s, const std::string& prefix = "") {
   return str(prefix + (has_unit(s.unit) ? s.name + " [" + s.unit + "]" : s.name));
 }
 
-// A figure's title on one line, or on two (broken after its last ": ") when it is wider than
-// `cols` panels of 640 px at 9 pt, about 95 characters each.
+// A figure's title in lines of at most about 95 characters per 640 px column at 9 pt: broken
+// after its last ": " (what the figure shows goes on its own line), then at spaces.
 Text title_text(const std::string& title, std::size_t cols) {
+  const std::size_t width = 95 * cols;
+  if (title.size() <= width) return str(title);
+  std::vector<std::string> lines;
   const std::size_t colon = title.rfind(": ");
-  if (title.size() <= 95 * cols || colon == std::string::npos) return str(title);
-  const Text first = str(title.substr(0, colon + 1));
-  return first.substr(0, first.size() - 1) + "\\n" + str(title.substr(colon + 2)).substr(1);
+  std::string head = colon == std::string::npos ? title : title.substr(0, colon + 1);
+  while (head.size() > width) {
+    std::size_t cut = head.rfind(' ', width);
+    if (cut == std::string::npos || cut == 0) cut = width;
+    lines.push_back(head.substr(0, cut));
+    head = head.substr(cut + (head[cut] == ' ' ? 1 : 0));
+  }
+  lines.push_back(head);
+  if (colon != std::string::npos) lines.push_back(title.substr(colon + 2));
+  // One gnuplot string, lines joined by "\n" inside it.
+  Text out = "\"";
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const Text line = str(lines[i]);
+    out += (i ? "\\n" : "") + line.substr(1, line.size() - 2);
+  }
+  return out + "\"";
 }
 
 // The terminal line of a figure of `cols` × `rows` panels in `format`.
