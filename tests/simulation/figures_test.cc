@@ -104,7 +104,9 @@ TEST(Figures, ALongTitleIsWrappedAtSpacesWithWhatTheFigureShowsOnItsOwnLine) {
       if (nl == std::string::npos) break;
       from = nl + 2;
     }
-    if (cols == 1) EXPECT_GE(lines, 3u) << file << ": " << title;  // Two 640 px columns fit it.
+    if (cols == 1) {  // Two 640 px columns fit it on one line.
+      EXPECT_GE(lines, 3u) << file << ": " << title;
+    }
     if (file == "commanded_inputs.png") {  // What it shows, whole, on the last line.
       EXPECT_TRUE(title.ends_with("\\ncommanded inputs\"")) << title;
     }
