@@ -198,21 +198,28 @@ study::Flight ConfigScenarios::fly_direct(const Scenario& s,
   return f;
 }
 
-study::Flight ConfigScenarios::fly_config(const Scenario& s,
-                                          const std::vector<double>& values) const {
+study::Flight fly_configuration(Config config,
+                                const std::vector<std::pair<std::string, double>>& settings,
+                                const PluginSearchPath& path, bool spectral) {
   study::Flight f;
   try {
-    Config c = s.config;
-    for (std::size_t i = 0; i < keys_.size(); ++i) c.set(keys_[i], number(values[i]), "smc tune");
-    SimulationJob job = prepare_simulation(c, path_);
+    for (const auto& [key, value] : settings) config.set(key, number(value), "smc tune");
+    SimulationJob job = prepare_simulation(config, path);
     job.options.log_trajectory = false;
-    job.metrics.spectral = spectral_;
+    job.metrics.spectral = spectral;
     f.result = run_simulation(job);
     f.settling = settling(f.result, job.settle);
   } catch (const std::exception& e) {
     f.failure = e.what();
   }
   return f;
+}
+
+study::Flight ConfigScenarios::fly_config(const Scenario& s,
+                                          const std::vector<double>& values) const {
+  std::vector<std::pair<std::string, double>> settings;
+  for (std::size_t i = 0; i < keys_.size(); ++i) settings.emplace_back(keys_[i], values[i]);
+  return fly_configuration(s.config, settings, path_, spectral_);
 }
 
 }  // namespace smc::compose

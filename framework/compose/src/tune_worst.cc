@@ -18,21 +18,10 @@ class BoxFlight : public study::Scenarios {
   std::size_t size() const override { return 1; }
   std::string name(std::size_t) const override { return "box"; }
   study::Flight fly(std::size_t, const std::vector<double>& p) const override {
-    study::Flight f;
-    try {
-      Config c = tuned_;
-      const std::vector<UncertainParameter>& box = job_.setup.worst_case.box;
-      for (std::size_t i = 0; i < box.size(); ++i) {
-        c.set(box[i].key, toml::value<double>(p[i]), "tune.worst_case.box");
-      }
-      SimulationJob run = prepare_simulation(c, job_.path);
-      run.options.log_trajectory = false;
-      f.result = run_simulation(run);
-      f.settling = settling(f.result, run.settle);
-    } catch (const std::exception& e) {
-      f.failure = e.what();
-    }
-    return f;
+    std::vector<std::pair<std::string, double>> settings;
+    const std::vector<UncertainParameter>& box = job_.setup.worst_case.box;
+    for (std::size_t i = 0; i < box.size(); ++i) settings.emplace_back(box[i].key, p[i]);
+    return fly_configuration(tuned_, settings, job_.path, true);
   }
 
  private:

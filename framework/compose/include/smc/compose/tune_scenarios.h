@@ -11,6 +11,7 @@
 #include <smc/study/tune.h>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <smc/compose/config.h>
@@ -23,6 +24,12 @@ namespace smc::compose {
 /// scenario with [simulation.noise] and no seed of its own flies this one, so scenarios see
 /// different noise, and the same noise for a seed whatever the thread count.
 std::int64_t noise_seed(std::uint64_t seed, std::size_t scenario);
+
+/// `config` with each (key, value) of `settings` set, prepared and flown metrics only (the
+/// spectral chatter metric when `spectral`). Any failure is the flight's `failure`.
+study::Flight fly_configuration(Config config,
+                                const std::vector<std::pair<std::string, double>>& settings,
+                                const PluginSearchPath& path, bool spectral);
 
 /// The scenarios of a TuneSetup.
 class ConfigScenarios : public study::Scenarios {
