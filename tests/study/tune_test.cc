@@ -293,6 +293,9 @@ TEST(Tune, EveryBadSpecificationIsRefusedByName) {
       refused(rho + "[[tune.objective]]\nmetric = \"chatter.inputs.dE.total_variation_rate\"\n"),
       AllOf(HasSubstr("tune.objective[0].metric"), HasSubstr("dE_cmd")));
   EXPECT_THAT(refused("[tune]\nseed = 1\n"), HasSubstr("give at least one"));
+  EXPECT_THAT(refused(rho + "[[tune.objective]]\nmetric = "
+                            "\"chatter.inputs.dE_cmd.total_variation_rate\"\nscale = 0\n"),
+              AllOf(HasSubstr("tune.objective[0]"), HasSubstr("the scale must be > 0")));
   EXPECT_THAT(refused("[tune]\nrhoo = 1\n" + rho), HasSubstr("unknown key 'rhoo' in [tune]"));
   EXPECT_THAT(refused("[tune.worst_case]\nbox = { \"plant.params.dB_LO\" = [0.0, -0.3] }\n" + rho),
               HasSubstr("must be [low, high] with low < high"));

@@ -68,10 +68,7 @@ study::TuneVariable read_variable(const Section& v) {
   if (v.has("start")) out.start = v.number("start");
   out.log = flag(v, "log", false);
   try {
-    study::TuneSpec one;
-    one.variables = {out};
-    one.objective = {{"duration", 1.0, 1.0}};
-    study::validate(one);
+    study::validate(out);
   } catch (const InvalidArgument& e) {
     throw v.error(e.what());
   }
@@ -83,11 +80,10 @@ study::ObjectiveTerm read_term(const Section& t, const Metrics& layout) {
   study::ObjectiveTerm out{t.string("metric"), t.number_or("weight", 1.0),
                            t.number_or("scale", 1.0)};
   check_metric(t, "metric", out.metric, layout);
-  if (!(out.scale > 0.0) || !std::isfinite(out.scale)) {
-    throw t.error("scale", "must be > 0 (the metric's typical size, in its unit)");
-  }
-  if (!(out.weight >= 0.0) || !std::isfinite(out.weight)) {
-    throw t.error("weight", "must be >= 0");
+  try {
+    study::validate(out);
+  } catch (const InvalidArgument& e) {
+    throw t.error(e.what());
   }
   return out;
 }

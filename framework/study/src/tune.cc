@@ -79,39 +79,48 @@ double TuneVariable::initial() const {
   return start ? *start : from_unit(0.5);
 }
 
+void validate(const TuneVariable& v) {
+  const std::string who = "variable '" + v.key + "'";
+  if (!std::isfinite(v.lower) || !std::isfinite(v.upper)) {
+    throw InvalidArgument(who + ": the bounds must be finite numbers");
+  }
+  if (!(v.lower < v.upper)) {
+    throw InvalidArgument(who + ": the lower bound " + format_number(v.lower) +
+                          " must be below the upper bound " + format_number(v.upper));
+  }
+  if (v.log && v.lower <= 0.0) {
+    throw InvalidArgument(who + ": a log scale needs bounds > 0, got min = " +
+                          format_number(v.lower) + "; give min > 0 or log = false");
+  }
+  if (v.start && !(*v.start >= v.lower && *v.start <= v.upper)) {
+    throw InvalidArgument(who + ": the start " + format_number(*v.start) + " lies outside [" +
+                          format_number(v.lower) + ", " + format_number(v.upper) + "]");
+  }
+}
+
+void validate(const ObjectiveTerm& t) {
+  if (!(t.scale > 0.0) || !std::isfinite(t.scale)) {
+    throw InvalidArgument("objective term '" + t.metric +
+                          "': the scale must be > 0 (the metric's typical size, in its unit), "
+                          "got " +
+                          format_number(t.scale));
+  }
+  if (!(t.weight >= 0.0) || !std::isfinite(t.weight)) {
+    throw InvalidArgument("objective term '" + t.metric + "': the weight must be >= 0, got " +
+                          format_number(t.weight));
+  }
+}
+
 void validate(const TuneSpec& spec) {
   if (spec.variables.empty()) throw InvalidArgument("give at least one variable to tune");
   std::set<std::string> keys;
   for (const TuneVariable& v : spec.variables) {
-    const std::string who = "variable '" + v.key + "'";
-    if (!keys.insert(v.key).second) throw InvalidArgument(who + " is given twice");
-    if (!std::isfinite(v.lower) || !std::isfinite(v.upper)) {
-      throw InvalidArgument(who + ": the bounds must be finite numbers");
-    }
-    if (!(v.lower < v.upper)) {
-      throw InvalidArgument(who + ": the lower bound " + format_number(v.lower) +
-                            " must be below the upper bound " + format_number(v.upper));
-    }
-    if (v.log && v.lower <= 0.0) {
-      throw InvalidArgument(who + ": a log scale needs bounds > 0, got min = " +
-                            format_number(v.lower) + "; give min > 0 or log = false");
-    }
-    if (v.start && !(*v.start >= v.lower && *v.start <= v.upper)) {
-      throw InvalidArgument(who + ": the start " + format_number(*v.start) + " lies outside [" +
-                            format_number(v.lower) + ", " + format_number(v.upper) + "]");
-    }
+    if (!keys.insert(v.key).second)
+      throw InvalidArgument("variable '" + v.key + "' is given twice");
+    validate(v);
   }
   if (spec.objective.empty()) throw InvalidArgument("give at least one objective term");
-  for (const ObjectiveTerm& t : spec.objective) {
-    if (!(t.scale > 0.0) || !std::isfinite(t.scale)) {
-      throw InvalidArgument("objective term '" + t.metric + "': the scale must be > 0, got " +
-                            format_number(t.scale));
-    }
-    if (!(t.weight >= 0.0) || !std::isfinite(t.weight)) {
-      throw InvalidArgument("objective term '" + t.metric + "': the weight must be >= 0, got " +
-                            format_number(t.weight));
-    }
-  }
+  for (const ObjectiveTerm& t : spec.objective) validate(t);
   if (!(spec.max_weight >= 0.0) || !std::isfinite(spec.max_weight)) {
     throw InvalidArgument("the weight of the worst scenario must be >= 0");
   }

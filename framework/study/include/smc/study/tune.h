@@ -59,6 +59,15 @@ struct TuneSpec {
   bool sensitivity = true;  ///< Measure the sensitivity table at the optimum.
 };
 
+/// @throws InvalidArgument naming the variable: a non-finite bound, lower ≥ upper, a log scale
+///         with a bound ≤ 0, a start outside its bounds.
+void validate(const TuneVariable& variable);
+
+/// @throws InvalidArgument naming the term's metric: a scale ≤ 0 or a weight < 0.
+void validate(const ObjectiveTerm& term);
+
+/// Every variable and term as above, and: no variable, a key given twice, no objective term,
+/// max_weight < 0, invalid optimizer options.
 /// @throws InvalidArgument naming the variable or term: no variable, a key given twice,
 ///         lower ≥ upper, a non-finite bound, a log scale with a bound ≤ 0, a start outside its
 ///         bounds, no objective term, a scale ≤ 0, a weight < 0, max_weight < 0, or invalid
