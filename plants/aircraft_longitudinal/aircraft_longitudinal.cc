@@ -8,9 +8,12 @@
 /// The nominal model (linear_model()) is always the paper's design model, Eq. 26. The truth
 /// model (derivatives()) adds what the paper simulates: elevator saturation (+15/-25 deg on the
 /// deflection entering the airframe) and the perturbations of example 3 (fractional changes of
-/// A_LO and B_LO, a slower elevator actuator).
+/// A_LO and B_LO, a slower elevator actuator), plus a fractional change of each nonzero
+/// stability and control derivative for element-wise Monte Carlo studies.
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -72,6 +75,37 @@ Matrix23 c_act() {
   return c;
 }
 
+// The nonzero derivatives of the force and moment rows (u', alpha', q') of A_LO and B_LO, each
+// with its own truth-only fractional change; the kinematic rows (theta', h') are not varied.
+struct Derivative {
+  const char* name;     // Parameter name.
+  const char* symbol;   // The derivative it scales.
+  const char* meaning;  // What the entry is, with its unit.
+  int row;              // Row of A_LO or B_LO.
+  int col;              // Column of A_LO, or of B_LO when control.
+  bool control;         // B_LO entry (scaled by dB_LO too), else A_LO (scaled by dA_LO).
+};
+
+constexpr std::array<Derivative, 13> kDerivatives{{
+    {"d_Xu", "X_u", "dot-u/u, speed damping, 1/s", 0, 0, false},
+    {"d_Xalpha", "X_alpha", "dot-u/alpha, ft/s^2/rad", 0, 1, false},
+    {"d_Xtheta", "X_theta", "dot-u/theta, the gravity term, ft/s^2/rad", 0, 3, false},
+    {"d_Zu", "Z_u", "dot-alpha/u, rad/ft", 1, 0, false},
+    {"d_Zalpha", "Z_alpha", "dot-alpha/alpha, lift slope, 1/s", 1, 1, false},
+    {"d_Zq", "Z_q", "dot-alpha/q, dimensionless", 1, 2, false},
+    {"d_Ztheta", "Z_theta", "dot-alpha/theta, 1/s", 1, 3, false},
+    {"d_Malpha", "M_alpha", "dot-q/alpha, static stability, 1/s^2", 2, 1, false},
+    {"d_Mq", "M_q", "dot-q/q, pitch damping, 1/s", 2, 2, false},
+    {"d_XdTH", "X_dTH", "dot-u/dTH, thrust, ft/s^2", 0, 1, true},
+    {"d_ZdE", "Z_dE", "dot-alpha/dE, 1/s", 1, 0, true},
+    {"d_MdE", "M_dE", "dot-q/dE, elevator effectiveness, 1/s^2", 2, 0, true},
+    {"d_MdTH", "M_dTH", "dot-q/dTH, rad/s^2", 2, 1, true},
+}};
+
+double nominal_value(const Derivative& d) {
+  return d.control ? b_lo()(d.row, d.col) : a_lo()(d.row, d.col);
+}
+
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // Shortest readable form of a value for messages ("-25", "0.5", "1e-07").
@@ -107,7 +141,7 @@ class AircraftLongitudinal final : public smc::Plant {
     using smc::ParameterKind;
     const std::string truth_only =
         " Truth model only: the nominal design model (Eq. 26) does not change.";
-    return {
+    std::vector<smc::ParameterSpec> specs = {
         {"dA_LO", ParameterKind::kScalar,
          "Fractional change of the airframe matrix A_LO: the truth uses A_LO (1 + dA_LO); 0.5 "
          "is the paper's 50% perturbation." +
@@ -134,6 +168,17 @@ class AircraftLongitudinal final : public smc::Plant {
              truth_only,
          "deg", 15.0},
     };
+    for (const Derivative& d : kDerivatives) {
+      const std::string symbol = d.symbol;
+      const std::string whole = d.control ? "dB_LO" : "dA_LO";
+      specs.push_back({d.name, ParameterKind::kScalar,
+                       "Fractional change of " + symbol + " = " + d.meaning + " (nominal " +
+                           number(nominal_value(d)) + "): the truth uses " + symbol + " (1 + " +
+                           whole + ") (1 + " + d.name + ")." +
+                           (d.control ? " Must be > -1." : " Must be in [-1, 10].") + truth_only,
+                       "-", 0.0});
+    }
+    return specs;
   }
 
   void do_configure(const smc::ParameterSet& p) override {
@@ -170,9 +215,32 @@ class AircraftLongitudinal final : public smc::Plant {
                                  "] deg go beyond +-90 deg; give limits in degrees, not radians "
                                  "or percent");
     }
-    nominal_truth_ = d_a == 0.0 && d_b == 0.0 && bandwidth == 20.0;
-    a_truth_ = (1.0 + d_a) * a_lo();
-    b_truth_ = (1.0 + d_b) * b_lo();
+    Matrix5 a_truth = (1.0 + d_a) * a_lo();
+    Matrix52 b_truth = (1.0 + d_b) * b_lo();
+    bool derivatives_nominal = true;
+    for (const Derivative& d : kDerivatives) {
+      const double change = p.scalar(d.name);
+      const std::string what = std::string(d.name) + " = " + number(change);
+      const std::string entry = std::string(d.symbol) + " = " + number(nominal_value(d));
+      if (d.control && !(change > -1.0)) {
+        throw smc::InvalidArgument(what + " removes (or reverses) the control effectiveness " +
+                                   entry + "; give " + d.name + " > -1, e.g. -0.25 for a 25% loss");
+      }
+      if (!d.control && !(change >= -1.0)) {
+        throw smc::InvalidArgument(what + " reverses the sign of " + entry + "; give " + d.name +
+                                   " >= -1 (-1 removes the term)");
+      }
+      if (!d.control && std::abs(change) > 10.0) {
+        throw smc::InvalidArgument(what + " changes " + entry +
+                                   " by more than 1000%, likely a percentage; give a fraction, "
+                                   "e.g. 0.1 for +10%");
+      }
+      (d.control ? b_truth(d.row, d.col) : a_truth(d.row, d.col)) *= 1.0 + change;
+      derivatives_nominal = derivatives_nominal && change == 0.0;
+    }
+    nominal_truth_ = d_a == 0.0 && d_b == 0.0 && bandwidth == 20.0 && derivatives_nominal;
+    a_truth_ = a_truth;
+    b_truth_ = b_truth;
     bandwidth_ = bandwidth;
     elevator_min_ = min_deg * kDegToRad;
     elevator_max_ = max_deg * kDegToRad;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <tuple>
 
 #include <smc/plugin_loader.h>
 #include <nlohmann/json.hpp>
@@ -97,6 +98,10 @@ TEST_F(AircraftTest, ParametersHaveDefaultsAndUnits) {
   EXPECT_EQ(values.scalar("elevator_bandwidth"), 20.0);
   EXPECT_EQ(values.scalar("elevator_min_deg"), -25.0);
   EXPECT_EQ(values.scalar("elevator_max_deg"), 15.0);
+  for (const char* name : {"d_Xu", "d_Xalpha", "d_Xtheta", "d_Zu", "d_Zalpha", "d_Zq", "d_Ztheta",
+                           "d_Malpha", "d_Mq", "d_XdTH", "d_ZdE", "d_MdE", "d_MdTH"}) {
+    EXPECT_EQ(values.scalar(name), 0.0) << name;
+  }
   for (const auto& spec : loaded.plant->parameters()) {
     EXPECT_EQ(spec.kind, ParameterKind::kScalar) << spec.name;
     EXPECT_FALSE(spec.unit.empty()) << spec.name;
@@ -201,6 +206,136 @@ TEST_F(AircraftTest, BadParameterValuesAreRefused) {
   expect_plugin_error([] { load(with("elevator_max_deg", 200.0)); }, Kind::kFactoryThrew,
                       {"+-90 deg"});
   expect_invalid_argument([] { load(with("dB", -0.25)); }, {"has no parameter 'dB'", "dB_LO"});
+}
+
+// One derivative parameter: the entry of the 8-state A of Eq. 26 it scales (B_LO entries sit in
+// the B_LO C_ACT block, columns dE = 5 and dTH = 6) and the paper's value of that entry.
+struct DerivativeCase {
+  const char* name;
+  Eigen::Index row;
+  Eigen::Index col;
+  double paper_value;
+};
+
+const DerivativeCase kDerivativeCases[] = {
+    {"d_Xu", 0, 0, -0.0149},     {"d_Xalpha", 0, 1, -41.8},  {"d_Xtheta", 0, 3, -32.17},
+    {"d_Zu", 1, 0, -0.0001},     {"d_Zalpha", 1, 1, -0.523}, {"d_Zq", 1, 2, 0.9985},
+    {"d_Ztheta", 1, 3, -0.0018}, {"d_Malpha", 2, 1, -3.79},  {"d_Mq", 2, 2, -0.422},
+    {"d_XdTH", 0, 6, 13.71},     {"d_ZdE", 1, 5, -0.045},    {"d_MdE", 2, 5, -4.712},
+    {"d_MdTH", 2, 6, -0.0019},
+};
+
+// The truth Jacobian from the exact linearity of derivatives() inside the limits: column j is
+// f(h e_j, 0) / h (h keeps the elevator deflection inside its limits); B from f(0, h e_k) / h.
+void truth_jacobian(const Plant& plant, Eigen::MatrixXd& a, Eigen::MatrixXd& b) {
+  constexpr double h = 0.01;
+  a.resize(8, 8);
+  b.resize(8, 2);
+  Eigen::VectorXd dx(8);
+  for (Eigen::Index j = 0; j < 8; ++j) {
+    plant.derivatives(0.0, h * Eigen::VectorXd::Unit(8, j), Eigen::Vector2d::Zero(), dx);
+    a.col(j) = dx / h;
+  }
+  for (Eigen::Index k = 0; k < 2; ++k) {
+    plant.derivatives(0.0, Eigen::VectorXd::Zero(8), h * Eigen::Vector2d::Unit(k), dx);
+    b.col(k) = dx / h;
+  }
+}
+
+void expect_matrix_near(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected,
+                        const std::string& what) {
+  ASSERT_EQ(actual.rows(), expected.rows());
+  ASSERT_EQ(actual.cols(), expected.cols());
+  for (Eigen::Index i = 0; i < actual.rows(); ++i) {
+    for (Eigen::Index j = 0; j < actual.cols(); ++j) {
+      EXPECT_NEAR(actual(i, j), expected(i, j), 1e-12 * (1.0 + std::abs(expected(i, j))))
+          << what << " (" << i << ", " << j << ")";
+    }
+  }
+}
+
+TEST_F(AircraftTest, EachDerivativeParameterScalesOnlyItsOwnEntry) {
+  for (const DerivativeCase& c : kDerivativeCases) {
+    SCOPED_TRACE(c.name);
+    // The reference data hold the paper's value where the parameter acts.
+    ASSERT_EQ(a_(c.row, c.col), c.paper_value);
+    const LoadedPlant loaded = load(with(c.name, 0.3));
+    Eigen::MatrixXd a;
+    Eigen::MatrixXd b;
+    truth_jacobian(*loaded.plant, a, b);
+    EXPECT_NEAR(a(c.row, c.col), 1.3 * c.paper_value, 1e-12 * std::abs(c.paper_value));
+    Eigen::MatrixXd expected = a_;
+    expected(c.row, c.col) = 1.3 * c.paper_value;
+    expect_matrix_near(a, expected, std::string(c.name) + ": A");
+    expect_matrix_near(b, b_, std::string(c.name) + ": B");
+    EXPECT_FALSE(loaded.info.linear_model_is_jacobian);
+  }
+}
+
+TEST_F(AircraftTest, DerivativeParametersAtTheirLimitsAreAccepted) {
+  // -1 removes an A_LO term, 10 is +1000%; B_LO entries accept any change > -1.
+  for (const auto& [name, value, row, col] :
+       {std::tuple{"d_Zq", -1.0, 1, 2}, std::tuple{"d_Mq", 10.0, 2, 2},
+        std::tuple{"d_MdE", -0.99, 2, 5}, std::tuple{"d_XdTH", 20.0, 0, 6}}) {
+    SCOPED_TRACE(name);
+    Eigen::MatrixXd a;
+    Eigen::MatrixXd b;
+    truth_jacobian(*load(with(name, value)).plant, a, b);
+    Eigen::MatrixXd expected = a_;
+    expected(row, col) *= 1.0 + value;
+    expect_matrix_near(a, expected, name);
+  }
+}
+
+TEST_F(AircraftTest, DerivativeParametersComposeWithTheWholeMatrixChanges) {
+  ParameterSet params;
+  params.set("dA_LO", 0.5);
+  params.set("d_Xtheta", 0.2);
+  params.set("dB_LO", -0.25);
+  params.set("d_MdE", 0.1);
+  Eigen::MatrixXd a;
+  Eigen::MatrixXd b;
+  truth_jacobian(*load(params).plant, a, b);
+  Eigen::MatrixXd expected = a_;
+  expected.topLeftCorner(5, 5) *= 1.5;
+  expected.block(0, 5, 5, 2) *= 0.75;
+  expected(0, 3) = -32.17 * 1.5 * 1.2;
+  expected(2, 5) = -4.712 * 0.75 * 1.1;
+  expect_matrix_near(a, expected, "A");
+  expect_matrix_near(b, b_, "B");
+}
+
+TEST_F(AircraftTest, DerivativeParametersLeaveTheNominalModel) {
+  ParameterSet params;
+  for (const DerivativeCase& c : kDerivativeCases) params.set(c.name, 0.2);
+  const LoadedPlant loaded = load(params);
+  const LinearModel model = loaded.plant->linear_model();
+  EXPECT_EQ(model.A, a_);
+  EXPECT_EQ(model.B, b_);
+  EXPECT_FALSE(loaded.info.linear_model_is_jacobian);
+  // Unperturbed, the nominal model is the truth's Jacobian and says so.
+  const LoadedPlant nominal = load();
+  EXPECT_TRUE(nominal.info.linear_model_is_jacobian);
+  Eigen::MatrixXd a;
+  Eigen::MatrixXd b;
+  truth_jacobian(*nominal.plant, a, b);
+  expect_matrix_near(a, a_, "A");
+  expect_matrix_near(b, b_, "B");
+}
+
+TEST_F(AircraftTest, BadDerivativeParametersAreRefused) {
+  expect_plugin_error([] { load(with("d_Xu", -1.5)); }, Kind::kFactoryThrew,
+                      {"d_Xu = -1.5", "X_u = -0.0149", "d_Xu >= -1"});
+  expect_plugin_error([] { load(with("d_Malpha", 11.0)); }, Kind::kFactoryThrew,
+                      {"d_Malpha = 11", "M_alpha = -3.79", "give a fraction, e.g. 0.1 for +10%"});
+  expect_plugin_error([] { load(with("d_Xtheta", 50.0)); }, Kind::kFactoryThrew,
+                      {"d_Xtheta = 50", "give a fraction"});
+  expect_plugin_error([] { load(with("d_MdE", -1.0)); }, Kind::kFactoryThrew,
+                      {"d_MdE = -1", "M_dE = -4.712", "d_MdE > -1"});
+  expect_plugin_error([] { load(with("d_ZdE", -2.0)); }, Kind::kFactoryThrew,
+                      {"d_ZdE = -2", "d_ZdE > -1"});
+  // The kinematic rows are not derivatives and have no parameter.
+  expect_invalid_argument([] { load(with("d_Htheta", 0.1)); }, {"has no parameter 'd_Htheta'"});
 }
 
 }  // namespace aircraft_longitudinal_test
