@@ -3,6 +3,10 @@
 add_library(smc_compose STATIC
   src/atomic_write.cc
   src/batch.cc
+  src/compare_config.cc
+  src/compare_files.cc
+  src/compare_report.cc
+  src/compare_run.cc
   src/component_config.cc
   src/components_report.cc
   src/config.cc

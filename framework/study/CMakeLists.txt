@@ -4,6 +4,8 @@ add_library(smc_study STATIC
   src/evaluate.cc
   src/optimize.cc
   src/problem.cc
+  src/sampling.cc
+  src/statistics.cc
   src/tune.cc)
 add_library(smc::study ALIAS smc_study)
 smc_precompile(smc_study)

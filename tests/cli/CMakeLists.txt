@@ -5,6 +5,7 @@ smc_add_test(smc_cli_tests
     plot_command_test.cc
     plugins_command_test.cc
     sdk_command_test.cc
+    compare_command_test.cc
     simulate_command_test.cc
     tune_command_test.cc
   LIBS Eigen3::Eigen)

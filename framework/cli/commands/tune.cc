@@ -3,9 +3,8 @@
 
 #include <smc/base/format.h>
 #include <smc/cli/command.h>
+#include <smc/cli/interrupt.h>
 #include <unistd.h>
-#include <atomic>
-#include <csignal>
 #include <iostream>
 
 #include <smc/compose/design_config.h>
@@ -30,26 +29,6 @@ struct Args {
   int pareto = 0;
   std::vector<std::string> sets;
   std::vector<std::string> unsets;
-};
-
-std::atomic<bool> interrupted{false};
-
-// The first Ctrl-C stops the search (the best point so far is written); a second one ends the
-// process at once.
-void on_interrupt(int) {
-  if (interrupted.exchange(true)) std::_Exit(kInterrupted);
-}
-
-// Ctrl-C stops the search while the guard lives; the previous handler comes back after.
-class InterruptGuard {
- public:
-  InterruptGuard() : previous_(std::signal(SIGINT, on_interrupt)) { interrupted = false; }
-  ~InterruptGuard() { std::signal(SIGINT, previous_); }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  void (*previous_)(int);
 };
 
 int run(const Args& args) {

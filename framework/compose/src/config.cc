@@ -152,8 +152,8 @@ void Section::allow_only(const std::vector<std::string>& allowed) const {
         }
       }
     }
-    throw ConfigError(loc.str() + ": unknown key '" + key + "' in " + where +
-                      did_you_mean(key, allowed) + "; valid keys: " + join(allowed) + hint);
+    throw UnknownKeyError(loc.str() + ": unknown key '" + key + "' in " + where +
+                          did_you_mean(key, allowed) + "; valid keys: " + join(allowed) + hint);
   }
 }
 
@@ -240,6 +240,44 @@ Section Section::table(const std::string& key) const {
   const toml::node& n = node(key);
   if (!n.is_table()) throw error(key, "must be a table, got " + describe_type(n));
   return Section(n.as_table(), dotted(key), source_, overrides_);
+}
+
+std::vector<Section> Section::tables(const std::string& key) const {
+  std::vector<Section> out;
+  if (!has(key)) return out;
+  const toml::array* list = node(key).as_array();
+  const std::string blocks = "write [[" + dotted(key) + "]] blocks";
+  if (list == nullptr) throw error(key, "must be a list of tables: " + blocks);
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const toml::table* t = list->get(i)->as_table();
+    if (t == nullptr) {
+      throw error(key, "entry " + std::to_string(i) + " is not a table: " + blocks);
+    }
+    out.emplace_back(t, dotted(key) + "[" + std::to_string(i) + "]", source_, overrides_);
+  }
+  return out;
+}
+
+bool Section::flag_or(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  const toml::node& n = node(key);
+  if (!n.is_boolean()) throw error(key, "must be true or false");
+  return n.as_boolean()->get();
+}
+
+std::string Section::folder_name(const std::string& key,
+                                 const std::vector<std::string>& taken) const {
+  const std::string name = string(key);
+  if (name.empty() ||
+      name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
+          std::string::npos ||
+      name.front() == '.') {
+    throw error(key, "'" + name + "' cannot name a folder: use letters, digits, '_', '-' and '.'");
+  }
+  if (std::find(taken.begin(), taken.end(), name) != taken.end()) {
+    throw error(key, "'" + name + "' is used twice");
+  }
+  return name;
 }
 
 Location Section::location(const std::string& key) const {

@@ -147,8 +147,8 @@ void Config::remove_key(const std::string& key) {
   if (parts.empty() || node == nullptr) {
     std::vector<std::string> keys;
     dotted_keys(root_, "", keys);
-    throw ConfigError(source + ": the configuration (" + source_ + ") has no key '" + key + "'" +
-                      did_you_mean(key, keys));
+    throw UnknownKeyError(source + ": the configuration (" + source_ + ") has no key '" + key +
+                          "'" + did_you_mean(key, keys));
   }
   table->erase(parts.back());
   overrides_[key] = source;

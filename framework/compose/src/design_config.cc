@@ -31,6 +31,9 @@ ParameterSet plant_parameters(const Section& params) {
 // Locates a plant's refusal of its parameters at the key it names.
 [[noreturn]] void rethrow_located(const ParameterError& e, const Section& plant,
                                   const Section& params) {
+  if (dynamic_cast<const UnknownParameterError*>(&e) != nullptr) {
+    throw UnknownKeyError(params.error(e.parameter(), e.detail()).what());
+  }
   if (params.has(e.parameter())) throw params.error(e.parameter(), e.detail());
   throw plant.error("params", e.detail() + "; set it under [plant.params]");
 }
@@ -196,8 +199,9 @@ void check_design_finite(const DesignJob& job, const Section& top) {
 
 const std::vector<std::string>& design_sections() {
   static const std::vector<std::string> sections = {
-      "title",      "plant",   "surface",    "reaching", "smoothing",    "reference", "uncertainty",
-      "simulation", "metrics", "controller", "settling", "requirements", "tune"};
+      "title",     "plant",        "surface",    "reaching", "smoothing",
+      "reference", "uncertainty",  "simulation", "metrics",  "controller",
+      "settling",  "requirements", "tune",       "compare",  "montecarlo"};
   return sections;
 }
 

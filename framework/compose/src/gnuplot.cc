@@ -1,5 +1,7 @@
 #include <smc/compose/gnuplot.h>
 
+#include <smc/compose/atomic_write.h>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -161,6 +163,32 @@ std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
     }
   }
   return outcomes;
+}
+
+std::vector<std::string> draw_figures(
+    const std::filesystem::path& dir,
+    const std::vector<std::pair<std::string, std::string>>& figures) {
+  std::vector<std::string> notes;
+  if (figures.empty()) return notes;
+  const std::filesystem::path gnuplot = find_gnuplot();
+  if (gnuplot.empty()) {
+    notes.push_back("gnuplot is not on PATH: no figures were drawn (scripts/setup.sh installs it)");
+    return notes;
+  }
+  std::vector<GnuplotJob> jobs;
+  for (const auto& [file, script] : figures) {
+    const std::filesystem::path path = dir / file;
+    const std::filesystem::path gp = path.parent_path() / ("." + path.filename().string() + ".gp");
+    atomic_write(gp, script);
+    jobs.push_back({std::filesystem::relative(gp, dir), file});
+  }
+  const std::vector<GnuplotOutcome> drawn =
+      run_gnuplot(gnuplot, dir, jobs, std::chrono::seconds(60));
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    std::filesystem::remove(dir / jobs[i].script);
+    if (!drawn[i].ok) notes.push_back(jobs[i].output + " was not drawn: " + drawn[i].message);
+  }
+  return notes;
 }
 
 }  // namespace smc::compose

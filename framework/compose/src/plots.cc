@@ -60,8 +60,12 @@ Text title_text(const std::string& title, std::size_t cols) {
 }
 
 // The terminal line of a figure of `cols` × `rows` panels in `format`.
-std::string terminal(const std::string& format, std::size_t cols, std::size_t rows) {
-  const std::size_t w = 640 * cols, h = std::max<std::size_t>(260 * rows, 360);
+std::string terminal(const std::string& format, std::size_t cols, std::size_t rows,
+                     std::size_t legend = 0, std::size_t legend_rows = 0) {
+  // A legend column of `legend_rows` entries (about 11 px each) beside the first panel sets
+  // the least height of a panel.
+  const std::size_t w = 640 * cols + legend,
+                    h = std::max<std::size_t>({260 * rows, 360, (11 * legend_rows + 80) * rows});
   std::ostringstream t;
   // noenhanced: names are printed literally (no subscripts from '_', no '@' or '{}' markup).
   if (format == "svg") {
@@ -76,22 +80,40 @@ std::string terminal(const std::string& format, std::size_t cols, std::size_t ro
 }
 
 // The script of one figure with a panel per series; `panel` writes each panel's commands.
+// Width of the legend column of an overlay of many runs, in pixels.
+constexpr std::size_t kLegendWidth = 380;
+
 std::string figure(const std::string& file, const std::string& format, const std::string& title,
-                   std::size_t panels,
-                   const std::function<void(std::ostream&, std::size_t)>& panel) {
+                   std::size_t panels, const std::function<void(std::ostream&, std::size_t)>& panel,
+                   std::size_t legend_rows = 0) {
   std::ostringstream g;
   const std::size_t cols = panels > 4 ? 2 : 1;
   const std::size_t rows = (panels + cols - 1) / cols;
-  g << terminal(format, cols, rows) << "set output " << str(file)
-    << "\n"
+  // legend_rows > 0: an overlay of many runs, with one legend column of that many entries.
+  const bool many = legend_rows > 0;
+  const std::size_t legend = many ? kLegendWidth : 0;
+  g << terminal(format, cols, rows, legend, legend_rows) << "set output " << str(file) << "\n";
+  if (many) {
+    // One legend for the figure, in a column right of the panels, which keep one width.
+    const double edge = static_cast<double>(640 * cols) / static_cast<double>(640 * cols + legend);
+    g << "set rmargin at screen " << format_number(edge - 0.01, 4) << "\nset key at screen "
+      << format_number(edge + 0.01, 4)
+      << ", screen 0.92 left top vertical Left reverse font ',7' samplen 2 spacing 0.85 maxrows "
+         "200\n";
+  } else {
     // The legend sits in the top margin, off the data.
-    << "set key tmargin right horizontal\nset grid\n"
+    g << "set key tmargin right horizontal\n";
+  }
+  g << "set grid\n"
     // 5% headroom, so that a curve at its extreme is not hidden by the border.
     << "set offsets graph 0, 0, 0.05, 0.05\n"
     << "set autoscale xfixmin\nset autoscale xfixmax\nset xlabel 't [s]'\n"
     << "set multiplot layout " << rows << "," << cols << " title " << title_text(title, cols)
     << "\n";
-  for (std::size_t i = 0; i < panels; ++i) panel(g, i);
+  for (std::size_t i = 0; i < panels; ++i) {
+    if (many && i == 1) g << "unset key\n";
+    panel(g, i);
+  }
   g << "unset multiplot\nset output\n";
   return g.str();
 }
@@ -279,16 +301,28 @@ std::vector<std::string> render_plots(const std::filesystem::path& dir,
 std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
                                          const PlotLayout& l, const std::string& format) {
   check_plot_format(format);
+  // Many runs share one legend beside the panels, each curve named by its run alone.
+  const bool many = sources.size() > 4;
+  const std::size_t legend_rows = many ? sources.size() + 1 : 0;
   // One curve per source; `expr` is the plotted expression of a row ("$3", "($3-$5)").
   const auto curves = [&](const std::string& expr, const std::string& title, bool first_only) {
     std::string out;
-    for (const PlotSource& src : sources) {
+    for (std::size_t k = 0; k < sources.size(); ++k) {
+      const PlotSource& src = sources[k];
       if (!out.empty()) out += ", ";
       // Every row of the plot file is drawn: plot_rows() already reduced it to a min/max
       // envelope (gnuplot's `every k` would alias a chattering input into a smooth curve).
       out += str(src.file) + " " + plot_file_format(src.columns) + " using 1:" + expr +
              " with lines title " +
-             str(src.label.empty() || first_only ? title : src.label + ": " + title);
+             str(src.label.empty() || first_only ? title
+                 : many                          ? src.label
+                                                 : src.label + ": " + title);
+      // Eight colours, then the same with dashes: many curves stay apart.
+      if (many) {
+        out += first_only
+                   ? std::string(" lc rgb 'black' lw 2")
+                   : " lc " + std::to_string(k % 8 + 1) + " dt " + std::to_string(k / 8 % 5 + 1);
+      }
       if (first_only) break;
     }
     return out;
@@ -305,11 +339,13 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
   const auto simple = [&](const std::string& stem, const std::string& title,
                           const std::vector<PlotSeries>& series) {
     if (series.empty()) return;
-    figures.emplace_back(
-        file(stem), figure(file(stem), format, title, series.size(), [&](std::ostream& g, auto i) {
-          g << "set ylabel " << label(series[i]) << "\n"
-            << "plot " << line(series[i], series[i].name) << "\n";
-        }));
+    figures.emplace_back(file(stem), figure(
+                                         file(stem), format, title, series.size(),
+                                         [&](std::ostream& g, auto i) {
+                                           g << "set ylabel " << label(series[i]) << "\n"
+                                             << "plot " << line(series[i], series[i].name) << "\n";
+                                         },
+                                         legend_rows));
   };
   if (!l.signals.empty()) {
     simple("signals", l.title + ": " + std::to_string(l.signals.size()) + " signals", l.signals);
@@ -317,57 +353,64 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
   }
   simple("commanded_inputs", l.title + ": commanded inputs", l.inputs);
   if (!l.actual.empty()) {
-    figures.emplace_back(
-        file("actual_inputs"),
-        figure(file("actual_inputs"), format, l.title + ": inputs acting on the plant",
-               l.actual.size(), [&](std::ostream& g, std::size_t i) {
-                 // What the plant's actual_inputs() returns (saturated, say),
-                 // named as the trajectory's column is.
-                 const PlotSeries& a = l.actual[i];
-                 g << "set ylabel " << label(a, "actual_") << "\n"
-                   << "plot " << line(a, "actual_" + a.name);
-                 const char* names[] = {"lower limit", "upper limit"};
-                 int k = 0;
-                 for (double limit : {l.limits[i].first, l.limits[i].second}) {
-                   if (std::isfinite(limit)) {
-                     g << ", " << limit << " with lines dt 2 lc 'gray' title "
-                       << str(std::string(names[k]) + " " + format_number(limit, 4));
-                   }
-                   ++k;
-                 }
-                 g << "\n";
-               }));
+    figures.emplace_back(file("actual_inputs"),
+                         figure(
+                             file("actual_inputs"), format,
+                             l.title + ": inputs acting on the plant", l.actual.size(),
+                             [&](std::ostream& g, std::size_t i) {
+                               // What the plant's actual_inputs() returns (saturated, say),
+                               // named as the trajectory's column is.
+                               const PlotSeries& a = l.actual[i];
+                               g << "set ylabel " << label(a, "actual_") << "\n"
+                                 << "plot " << line(a, "actual_" + a.name);
+                               const char* names[] = {"lower limit", "upper limit"};
+                               int k = 0;
+                               for (double limit : {l.limits[i].first, l.limits[i].second}) {
+                                 if (std::isfinite(limit)) {
+                                   g << ", " << limit << " with lines dt 2 lc 'gray' title "
+                                     << str(std::string(names[k]) + " " + format_number(limit, 4));
+                                 }
+                                 ++k;
+                               }
+                               g << "\n";
+                             },
+                             legend_rows));
   }
   simple("states", l.title + ": states", l.states);
   if (!l.sliding.empty()) {
-    figures.emplace_back(file("sliding"),
-                         figure(file("sliding"), format, l.title + ": sliding variables",
-                                l.sliding.size(), [&](std::ostream& g, std::size_t i) {
-                                  g << "set ylabel " << label(l.sliding[i]) << "\n"
-                                    << "plot " << line(l.sliding[i], l.sliding[i].name)
-                                    << ", 0 with lines dt 3 lc 'black' title " << str("s = 0")
-                                    << "\n";
-                                }));
+    figures.emplace_back(file("sliding"), figure(
+                                              file("sliding"), format,
+                                              l.title + ": sliding variables", l.sliding.size(),
+                                              [&](std::ostream& g, std::size_t i) {
+                                                g << "set ylabel " << label(l.sliding[i]) << "\n"
+                                                  << "plot "
+                                                  << line(l.sliding[i], l.sliding[i].name)
+                                                  << ", 0 with lines dt 3 lc 'black' title "
+                                                  << str("s = 0") << "\n";
+                                              },
+                                              legend_rows));
   }
   if (!l.tracking.empty()) {
     figures.emplace_back(
         file("tracking"),
-        figure(file("tracking"), format, l.title + ": output and command", 2 * l.tracking.size(),
-               [&](std::ostream& g, std::size_t i) {
-                 const PlotSeries& s = l.tracking_outputs[i / 2];
-                 PlotSeries command = s, error = s;
-                 command.column = l.tracking[i / 2].second;
-                 error.column = l.error_columns[i / 2];
-                 g << "set ylabel "
-                   << label(i % 2 == 0 ? s : PlotSeries{"error " + s.name, s.unit, 0}) << "\n";
-                 if (i % 2 == 0) {
-                   // The command once: every run of an overlay follows the same one.
-                   g << "plot " << line(s, s.name) << ", "
-                     << curves(column(command), "command", true) << "\n";
-                 } else {
-                   g << "plot " << curves(column(error), s.name + " - command", false) << "\n";
-                 }
-               }));
+        figure(
+            file("tracking"), format, l.title + ": output and command", 2 * l.tracking.size(),
+            [&](std::ostream& g, std::size_t i) {
+              const PlotSeries& s = l.tracking_outputs[i / 2];
+              PlotSeries command = s, error = s;
+              command.column = l.tracking[i / 2].second;
+              error.column = l.error_columns[i / 2];
+              g << "set ylabel " << label(i % 2 == 0 ? s : PlotSeries{"error " + s.name, s.unit, 0})
+                << "\n";
+              if (i % 2 == 0) {
+                // The command once: every run of an overlay follows the same one.
+                g << "plot " << line(s, s.name) << ", " << curves(column(command), "command", true)
+                  << "\n";
+              } else {
+                g << "plot " << curves(column(error), s.name + " - command", false) << "\n";
+              }
+            },
+            legend_rows));
   }
   return figures;
 }

@@ -10,8 +10,6 @@
 
 namespace smc::compose {
 
-namespace {
-
 std::string outcome_name(Outcome o) {
   switch (o) {
     case Outcome::kCompleted:
@@ -23,6 +21,8 @@ std::string outcome_name(Outcome o) {
   }
   return "unknown";
 }
+
+namespace {
 
 // The unit of a state or input by name; "" when the plant declares none.
 std::string unit_of(const PlantInfo& info, const std::string& name) {

@@ -13,33 +13,6 @@ namespace smc::compose {
 
 namespace {
 
-// Each table of the array of tables `key` of `tune` as a Section named "tune.key[i]".
-std::vector<Section> table_list(const Config& config, const Section& tune, const std::string& key) {
-  std::vector<Section> out;
-  if (!tune.has(key)) return out;
-  const toml::array* list = tune.node(key).as_array();
-  if (list == nullptr) {
-    throw tune.error(key, "must be a list of tables: write [[tune." + key + "]] blocks");
-  }
-  for (std::size_t i = 0; i < list->size(); ++i) {
-    const toml::table* t = list->get(i)->as_table();
-    if (t == nullptr) {
-      throw tune.error(
-          key, "entry " + std::to_string(i) + " is not a table: write [[tune." + key + "]] blocks");
-    }
-    out.emplace_back(t, "tune." + key + "[" + std::to_string(i) + "]", config.source(),
-                     &config.overrides());
-  }
-  return out;
-}
-
-bool flag(const Section& s, const std::string& key, bool fallback) {
-  if (!s.has(key)) return fallback;
-  const toml::node& n = s.node(key);
-  if (!n.is_boolean()) throw s.error(key, "must be true or false");
-  return n.as_boolean()->get();
-}
-
 int whole(const Section& s, const std::string& key, int fallback, int lowest) {
   if (!s.has(key)) return fallback;
   const double v = s.number(key);
@@ -66,7 +39,7 @@ study::TuneVariable read_variable(const Section& v) {
   out.lower = v.number("min");
   out.upper = v.number("max");
   if (v.has("start")) out.start = v.number("start");
-  out.log = flag(v, "log", false);
+  out.log = v.flag_or("log", false);
   try {
     study::validate(out);
   } catch (const InvalidArgument& e) {
@@ -88,20 +61,11 @@ study::ObjectiveTerm read_term(const Section& t, const Metrics& layout) {
   return out;
 }
 
-TuneScenario read_scenario(const Section& s, const std::set<std::string>& taken) {
+TuneScenario read_scenario(const Section& s, const std::vector<std::string>& taken) {
   s.allow_only({"name", "set"});
   TuneScenario out;
   out.where = s.name();
-  out.name = s.string("name");
-  if (out.name.empty() ||
-      out.name.find_first_not_of(
-          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
-          std::string::npos ||
-      out.name.front() == '.') {
-    throw s.error("name",
-                  "'" + out.name + "' cannot name a folder: use letters, digits, '_', '-' and '.'");
-  }
-  if (taken.count(out.name)) throw s.error("name", "'" + out.name + "' is used twice");
+  out.name = s.folder_name("name", taken);
   if (s.has("set")) {
     const toml::table* set = s.node("set").as_table();
     if (set == nullptr) {
@@ -150,7 +114,7 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   TuneSetup out;
   study::TuneSpec& spec = out.spec;
 
-  const std::vector<Section> variables = table_list(config, tune, "variables");
+  const std::vector<Section> variables = tune.tables("variables");
   if (variables.empty()) {
     throw tune.error("variables",
                      "give at least one: [[tune.variables]] key = \"reaching.rho\", min = 0, "
@@ -172,7 +136,7 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   }
 
   if (tune.has("objective")) {
-    for (const Section& t : table_list(config, tune, "objective")) {
+    for (const Section& t : tune.tables("objective")) {
       spec.objective.push_back(read_term(t, layout));
     }
     if (spec.objective.empty()) throw tune.error("objective", "give at least one term");
@@ -212,7 +176,7 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
     spec.constraints = base.requirements.bounds;
     out.constraints_origin = "[requirements]";
   }
-  spec.settled = flag(tune, "settled", base.requirements.settled);
+  spec.settled = tune.flag_or("settled", base.requirements.settled);
 
   study::OptimizerOptions& o = spec.optimizer;
   o.global = tune.string_or("global", o.global);
@@ -224,7 +188,7 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   o.max_time = tune.number_or("max_time", 0.0);
   o.seed = static_cast<std::uint64_t>(whole(tune, "seed", 1, 0));
   o.tolerance = tune.number_or("tolerance", o.tolerance);
-  spec.sensitivity = flag(tune, "sensitivity", true);
+  spec.sensitivity = tune.flag_or("sensitivity", true);
   // Each key checked alone (the others at their defaults), so that its error names it.
   const auto check = [&](const char* key, const auto& change) {
     study::OptimizerOptions alone;
@@ -264,10 +228,10 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
     out.worst_case.rounds = whole(worst, "rounds", 3, 1);
   }
   if (tune.has("scenarios")) {
-    std::set<std::string> names;
-    for (const Section& s : table_list(config, tune, "scenarios")) {
+    std::vector<std::string> names;
+    for (const Section& s : tune.tables("scenarios")) {
       out.scenarios.push_back(read_scenario(s, names));
-      names.insert(out.scenarios.back().name);
+      names.push_back(out.scenarios.back().name);
     }
     if (out.scenarios.empty()) {
       throw tune.error("scenarios",

@@ -93,23 +93,7 @@ std::vector<std::string> write_tuning(const std::filesystem::path& dir, bool for
     if (pareto != nullptr) {
       figures.emplace_back("pareto.png", write_pareto_data(stage, job, r, *pareto));
     }
-    const std::filesystem::path gnuplot = find_gnuplot();
-    if (gnuplot.empty()) {
-      notes.push_back(
-          "gnuplot is not on PATH: no figures were drawn (scripts/setup.sh installs it)");
-    } else {
-      std::vector<GnuplotJob> jobs;
-      for (const auto& [file, script] : figures) {
-        atomic_write(stage / ("." + file + ".gp"), script);
-        jobs.push_back({"." + file + ".gp", file});
-      }
-      const std::vector<GnuplotOutcome> drawn =
-          run_gnuplot(gnuplot, stage, jobs, std::chrono::seconds(60));
-      for (std::size_t i = 0; i < jobs.size(); ++i) {
-        std::filesystem::remove(stage / jobs[i].script);
-        if (!drawn[i].ok) notes.push_back(jobs[i].output + " was not drawn: " + drawn[i].message);
-      }
-    }
+    for (std::string& note : draw_figures(stage, figures)) notes.push_back(std::move(note));
     // The tuned controller on every scenario, flown as `smc simulate` flies tuned.toml.
     for (std::size_t k = 0; k < job.scenarios->size(); ++k) {
       const std::filesystem::path folder = stage / "scenarios" / job.scenarios->name(k);

@@ -82,7 +82,7 @@ ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs, const P
     auto it = std::find_if(specs.begin(), specs.end(),
                            [&](const ParameterSpec& s) { return s.name == name; });
     if (it == specs.end()) {
-      throw ParameterError(
+      throw UnknownParameterError(
           owner, name,
           "'" + owner + "' has no parameter '" + name + "'" + did_you_mean(name, names) +
               "; its parameters are: " + (names.empty() ? std::string("(none)") : join(names)));

@@ -41,11 +41,25 @@ class ParameterError : public InvalidArgument {
   std::string detail_;
 };
 
+/// A parameter name the component (or plant) does not have: a typo or a key of another
+/// component, not a bad value.
+class UnknownParameterError : public ParameterError {
+ public:
+  using ParameterError::ParameterError;
+};
+
 /// A configuration file or `--set` override is invalid. The message carries
 /// `file:line:column` where the value came from.
 class ConfigError : public Error {
  public:
   using Error::Error;
+};
+
+/// A configuration key that nothing reads (a typo, or a key of another law or kind), or an
+/// `--unset` of a key that is not there. Studies stop on it rather than report a failed run.
+class UnknownKeyError : public ConfigError {
+ public:
+  using ConfigError::ConfigError;
 };
 
 /// A design step failed for a reason of control theory (uncontrollable pair, non-Hurwitz

@@ -109,6 +109,16 @@ class Section {
   std::vector<std::string> strings(const std::string& key) const;
   /// A nested table. Returns a Section over it (absent when missing).
   Section table(const std::string& key) const;
+  /// Each table of the array of tables `key` (`[[section.key]]` blocks) as a Section named
+  /// "section.key[i]"; empty when the key is absent.
+  /// @throws ConfigError when the key is not an array of tables.
+  std::vector<Section> tables(const std::string& key) const;
+  /// A boolean key, or `fallback` when absent. @throws ConfigError for anything but true/false.
+  bool flag_or(const std::string& key, bool fallback) const;
+  /// The string `key` checked as a folder name of an output (letters, digits, '_', '-', '.',
+  /// not starting with '.') and not in `taken`.
+  /// @throws ConfigError otherwise, naming the rule or the duplicate.
+  std::string folder_name(const std::string& key, const std::vector<std::string>& taken) const;
 
   /// Refuses a value whose magnitude exceeds `limit` (gains, widths and bounds: their squares
   /// and products in a design must stay finite).

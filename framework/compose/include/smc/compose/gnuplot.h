@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace smc::compose {
@@ -43,5 +44,14 @@ std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
                                         const std::filesystem::path& dir,
                                         const std::vector<GnuplotJob>& jobs,
                                         std::chrono::milliseconds timeout);
+
+/// Draws figures of a study in `dir`: each (output file, gnuplot script) is written as a hidden
+/// script beside its output, run (all at once, 60 s each) and removed. Figures are secondary:
+/// nothing is thrown for one that is not drawn.
+/// @returns a note per figure not drawn, with gnuplot's reason, or one note when gnuplot is
+///          not on PATH.
+std::vector<std::string> draw_figures(
+    const std::filesystem::path& dir,
+    const std::vector<std::pair<std::string, std::string>>& figures);
 
 }  // namespace smc::compose

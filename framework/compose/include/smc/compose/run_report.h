@@ -15,6 +15,9 @@ namespace smc::compose {
 /// the config.
 nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& result);
 
+/// "completed", "diverged" or "plant_error", as summary.json names an outcome.
+std::string outcome_name(Outcome outcome);
+
 /// Metrics alone as JSON (part of summary_json), by the paths of core/metric_paths.h.
 nlohmann::json metrics_json(const Metrics& metrics);
 

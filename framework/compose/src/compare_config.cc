@@ -1,0 +1,221 @@
+#include <smc/compose/compare_config.h>
+
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/core/metric_paths.h>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace smc::compose {
+
+namespace {
+
+constexpr const char* kScenarioAxis = "scenario";
+
+// The leaves of `table` under `prefix`, in the table's order: nested tables are walked down.
+void leaves(const toml::table& table, const std::string& prefix, CompareChoice& out) {
+  for (const auto& [k, v] : table) {
+    const std::string key = prefix + std::string(k.str());
+    if (const toml::table* t = v.as_table(); t != nullptr && !t->empty()) {
+      leaves(*t, key + ".", out);
+      continue;
+    }
+    out.keys.push_back(key);
+    out.values.push_back(v);
+  }
+}
+
+CompareChoice read_choice(const Section& s, const std::vector<std::string>& taken) {
+  s.allow_only({"name", "set", "unset", "tuned"});
+  CompareChoice out;
+  out.where = s.name();
+  out.name = s.folder_name("name", taken);
+  if (s.has("set")) {
+    const toml::table* set = s.node("set").as_table();
+    if (set == nullptr) {
+      throw s.error("set", "must be a table of overrides: set = { \"reaching.rho\" = 5.0 }");
+    }
+    leaves(*set, "", out);
+  }
+  if (s.has("unset")) out.unset = s.strings("unset");
+  out.tuned = s.flag_or("tuned", false);
+  return out;
+}
+
+bool has_key(const toml::table& root, const std::string& key) {
+  return toml::at_path(root, key).node() != nullptr;
+}
+
+// Sets a choice's keys on `config`; a failure names the choice.
+void apply_sets(Config& config, const CompareChoice& c) {
+  for (std::size_t i = 0; i < c.keys.size(); ++i) {
+    config.set(c.keys[i], *c.values.get(i), c.where + " ('" + c.name + "') set");
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> default_compare_metrics(const PlantInfo& info,
+                                                 const std::vector<std::string>& tracked) {
+  std::vector<std::string> out;
+  for (const std::string& y : tracked) out.push_back("max_abs_error." + y);
+  out.push_back("reaching_time");
+  for (const std::string& u : info.input_names) {
+    out.push_back("chatter.inputs." + u + ".total_variation_rate");
+  }
+  for (const std::string& u : info.input_names) {
+    out.push_back("chatter.inputs." + u + ".high_frequency_fraction");
+  }
+  for (const std::string& u : info.input_names) out.push_back("saturation_fraction." + u);
+  for (const std::string& u : info.input_names) out.push_back("effort." + u + ".rms");
+  return out;
+}
+
+CompareSetup read_compare(const Config& config) {
+  const Section compare = config.top().table("compare");
+  if (!compare.present()) {
+    throw ConfigError(config.source() +
+                      ": no [compare] section: add axes of variants, e.g. [[compare.reaching]] "
+                      "blocks with name and set (see the README, \"Comparing variants\")");
+  }
+  CompareSetup out;
+  if (compare.has("rank_by")) out.rank_by = compare.string("rank_by");
+  if (compare.has("metrics")) out.metrics = compare.strings("metrics");
+  // Axes in the order of the file (a TOML table does not keep it).
+  std::vector<std::pair<int, std::string>> axes;
+  for (const std::string& key : compare.keys()) {
+    if (key == "rank_by" || key == "metrics") continue;
+    const toml::node& n = compare.node(key);
+    if (!n.is_array_of_tables() && !(n.is_array() && n.as_array()->empty())) {
+      throw compare.error(key,
+                          "is not a setting of [compare] (rank_by, metrics) nor an axis: write "
+                          "an axis as [[compare." +
+                              key + "]] blocks with name and set");
+    }
+    axes.emplace_back(n.source().begin.line, key);
+  }
+  std::sort(axes.begin(), axes.end());
+  std::vector<std::string> unsettable;  // Every key some choice sets.
+  for (const auto& [line, key] : axes) {
+    CompareAxis axis{key, {}};
+    std::vector<std::string> names;
+    for (const Section& s : compare.tables(key)) {
+      axis.choices.push_back(read_choice(s, names));
+      names.push_back(axis.choices.back().name);
+      for (const std::string& k : axis.choices.back().keys) unsettable.push_back(k);
+    }
+    if (axis.choices.empty()) {
+      throw compare.error(key, "is an empty axis: give it at least one variant, or remove it");
+    }
+    if (key == kScenarioAxis) {
+      for (const CompareChoice& c : axis.choices) {
+        if (c.tuned) {
+          throw ConfigError(c.where +
+                            ": a scenario cannot be tuned; mark a design variant "
+                            "tuned = true instead");
+        }
+      }
+      out.scenarios = std::move(axis.choices);
+    } else {
+      out.axes.push_back(std::move(axis));
+    }
+  }
+  if (out.axes.empty()) {
+    throw compare.error(
+        "give at least one design axis, e.g. [[compare.reaching]] blocks with "
+        "name and set; [[compare.scenario]] alone compares nothing");
+  }
+  if (out.scenarios.empty()) out.scenarios.push_back({"nominal", "compare", {}, {}, {}, false});
+  // An unset key must exist somewhere, or it is a typo.
+  const auto check_unsets = [&](const CompareChoice& c) {
+    for (const std::string& key : c.unset) {
+      if (!has_key(config.root(), key) &&
+          std::find(unsettable.begin(), unsettable.end(), key) == unsettable.end()) {
+        throw UnknownKeyError(c.where + " ('" + c.name +
+                              "') unset: the configuration has no key '" + key +
+                              "' and no variant sets it");
+      }
+    }
+  };
+  for (const CompareAxis& axis : out.axes) {
+    for (const CompareChoice& c : axis.choices) check_unsets(c);
+  }
+  for (const CompareChoice& c : out.scenarios) check_unsets(c);
+  return out;
+}
+
+void check_compare_metrics(CompareSetup& setup, const Config& config, const Metrics& layout,
+                           const PlantInfo& info, const std::vector<std::string>& tracked) {
+  const Section compare = config.top().table("compare");
+  if (setup.metrics.empty()) setup.metrics = default_compare_metrics(info, tracked);
+  if (setup.rank_by.empty()) setup.rank_by = setup.metrics.front();
+  for (const std::string& path : setup.metrics) {
+    try {
+      (void)metric_value(layout, path);
+    } catch (const InvalidArgument& e) {
+      throw compare.error("metrics", e.what());
+    }
+  }
+  try {
+    (void)metric_value(layout, setup.rank_by);
+  } catch (const InvalidArgument& e) {
+    throw compare.error("rank_by", e.what());
+  }
+  if (std::find(setup.metrics.begin(), setup.metrics.end(), setup.rank_by) == setup.metrics.end()) {
+    setup.metrics.insert(setup.metrics.begin(), setup.rank_by);
+  }
+}
+
+Config cell_config(const Config& base, const CompareSetup& setup,
+                   const std::vector<std::size_t>& choice, std::optional<std::size_t> scenario) {
+  Config config = base;
+  std::vector<const CompareChoice*> chosen;
+  for (std::size_t a = 0; a < setup.axes.size(); ++a) {
+    chosen.push_back(&setup.axes[a].choices.at(choice.at(a)));
+  }
+  if (scenario) chosen.push_back(&setup.scenarios.at(*scenario));
+  for (const CompareChoice* c : chosen) {
+    for (const std::string& key : c->unset) {
+      if (has_key(config.root(), key)) config.remove_key(key);
+    }
+  }
+  for (const CompareChoice* c : chosen) apply_sets(config, *c);
+  return config;
+}
+
+std::string toml_value_text(const toml::node& node) {
+  if (const auto* d = node.as_floating_point()) {
+    const double v = d->get();
+    if (std::isnan(v)) return "nan";
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    std::string out;
+    append_round_trip(out, v);
+    // A float stays a float: "2" would read back as an integer.
+    if (out.find_first_of(".eE") == std::string::npos) out += ".0";
+    return out;
+  }
+  if (const auto* a = node.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      out += (i ? ", " : "") + toml_value_text(*a->get(i));
+    }
+    return out + "]";
+  }
+  if (const auto* t = node.as_table()) {
+    std::string out = "{";
+    bool first = true;
+    for (const auto& [k, v] : *t) {
+      std::ostringstream key;
+      key << toml::value<std::string>(std::string(k.str()));
+      out += (first ? " " : ", ") + key.str() + " = " + toml_value_text(v);
+      first = false;
+    }
+    return out + (first ? "}" : " }");
+  }
+  std::ostringstream text;
+  node.visit([&](const auto& v) { text << v; });
+  return text.str();
+}
+
+}  // namespace smc::compose

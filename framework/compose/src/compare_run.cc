@@ -1,0 +1,281 @@
+#include <smc/compose/compare_run.h>
+
+#include <smc/base/error.h>
+#include <smc/base/nearest.h>
+#include <smc/base/parallel.h>
+#include <smc/core/metric_paths.h>
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+
+#include <smc/compose/tune_run.h>
+
+namespace smc::compose {
+
+namespace {
+
+std::vector<std::string> tracked_names(const SimulationJob& job) {
+  std::vector<std::string> out;
+  for (const TrackedReference& r : job.references) {
+    out.push_back(job.plant.info.state_names.at(static_cast<std::size_t>(r.state)));
+  }
+  return out;
+}
+
+std::string cell_name(const CompareJob& job, std::size_t v, std::size_t k) {
+  return "variant '" + job.variants[v].name + "' on scenario '" + job.setup.scenarios[k].name + "'";
+}
+
+// The base configuration with the design choices of `v` (no scenario), tuned values set.
+Config variant_config(const CompareJob& job, std::size_t v) {
+  return cell_config(*job.config, job.setup, job.variants[v].choice, std::nullopt);
+}
+
+// The variant's tuning: [tune] of its configuration, on the grid's scenarios when it names
+// none of its own.
+CompareTuning tune_variant(const CompareJob& job, std::size_t v) {
+  CompareTuning out;
+  try {
+    Config config = variant_config(job, v);
+    if (!toml::at_path(config.root(), "tune").is_table()) {
+      throw ConfigError(job.config_source + ": variant '" + job.variants[v].name +
+                        "' is marked tuned = true but the grid has no [tune] section");
+    }
+    if (!toml::at_path(config.root(), "tune.scenarios")) {
+      toml::array scenarios;
+      for (const CompareChoice& s : job.setup.scenarios) {
+        if (!s.unset.empty()) {
+          throw ConfigError(s.where +
+                            ": a scenario with unset keys cannot be a tuning scenario; "
+                            "give [[tune.scenarios]] of the grid's own");
+        }
+        toml::table set;
+        for (std::size_t i = 0; i < s.keys.size(); ++i) set.insert(s.keys[i], *s.values.get(i));
+        scenarios.push_back(toml::table{{"name", s.name}, {"set", std::move(set)}});
+      }
+      config.set("tune.scenarios", scenarios, "smc compare (the grid's scenarios)");
+    }
+    const TuneJob tune = prepare_tune(config, job.path, std::nullopt, 1);
+    const study::TuneResult r = run_tune(tune);
+    for (std::size_t i = 0; i < r.best.values.size(); ++i) {
+      out.values.emplace_back(tune.setup.spec.variables[i].key, r.best.values[i]);
+    }
+    out.feasible = r.best.feasible;
+    out.objective = r.best.objective;
+    out.evaluations = r.evaluations;
+  } catch (const std::exception& e) {
+    out.failure = std::string("the tuning failed: ") + e.what();
+  }
+  return out;
+}
+
+// The (key, TOML text) assignments and unset keys of a cell, as `smc simulate` takes them.
+void describe(const CompareJob& job, const CompareTuning& tuning, CompareRow& row) {
+  std::vector<const CompareChoice*> chosen;
+  for (std::size_t a = 0; a < job.setup.axes.size(); ++a) {
+    chosen.push_back(&job.setup.axes[a].choices[job.variants[row.variant].choice[a]]);
+  }
+  chosen.push_back(&job.setup.scenarios[row.scenario]);
+  Config config = *job.config;
+  for (const CompareChoice* c : chosen) {
+    for (const std::string& key : c->unset) {
+      if (toml::at_path(config.root(), key)) {
+        config.remove_key(key);
+        row.unset.push_back(key);
+      }
+    }
+  }
+  for (const CompareChoice* c : chosen) {
+    for (std::size_t i = 0; i < c->keys.size(); ++i) {
+      row.set.push_back(c->keys[i] + "=" + toml_value_text(*c->values.get(i)));
+    }
+  }
+  for (const auto& [key, value] : tuning.values) {
+    row.set.push_back(key + "=" + toml_value_text(toml::value<double>(value)));
+  }
+}
+
+}  // namespace
+
+CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
+                           std::size_t threads) {
+  CompareJob job;
+  job.config_source = config.source();
+  job.config = std::make_shared<const Config>(config);
+  job.path = path;
+  job.threads = threads;
+  job.setup = read_compare(config);
+  if (const auto title = config.root()["title"].value<std::string>()) job.title = *title;
+  // The Cartesian product, the first axis slowest.
+  std::vector<std::size_t> choice(job.setup.axes.size(), 0);
+  for (bool more = true; more;) {
+    CompareVariant v;
+    v.choice = choice;
+    std::vector<std::string> names;
+    for (std::size_t a = 0; a < choice.size(); ++a) {
+      const CompareChoice& c = job.setup.axes[a].choices[choice[a]];
+      names.push_back(c.name);
+      v.tuned = v.tuned || c.tuned;
+    }
+    v.name = join(names, " / ");
+    job.variants.push_back(std::move(v));
+    more = false;
+    for (std::size_t a = choice.size(); a-- > 0;) {
+      if (++choice[a] < job.setup.axes[a].choices.size()) {
+        more = true;
+        break;
+      }
+      choice[a] = 0;
+    }
+  }
+  // Every cell once: the grid's own mistakes stop it here, before anything flies.
+  const std::size_t scenarios = job.setup.scenarios.size();
+  const std::size_t cells = job.variants.size() * scenarios;
+  std::vector<std::optional<SimulationJob>> prepared(cells);
+  std::vector<std::string> grid_errors(cells);
+  parallel_for(
+      cells,
+      [&](std::size_t i) {
+        const std::size_t v = i / scenarios, k = i % scenarios;
+        try {
+          prepared[i] =
+              prepare_simulation(cell_config(config, job.setup, job.variants[v].choice, k), path);
+        } catch (const UnknownKeyError& e) {
+          grid_errors[i] = cell_name(job, v, k) + ": " + e.what();
+        } catch (const std::exception&) {
+          // Not the grid's mistake: the row says why when it is flown.
+        }
+      },
+      threads);
+  for (const std::string& e : grid_errors) {
+    if (!e.empty()) throw UnknownKeyError(e);
+  }
+  const auto first =
+      std::find_if(prepared.begin(), prepared.end(), [](const auto& p) { return p.has_value(); });
+  if (first == prepared.end()) {
+    std::string why;
+    try {
+      (void)prepare_simulation(cell_config(config, job.setup, job.variants[0].choice, 0), path);
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    throw ConfigError(job.config_source + ": no cell of the grid can be prepared; the first (" +
+                      cell_name(job, 0, 0) + "): " + why);
+  }
+  // A variant to tune needs [tune] (its own gains as variables): a mistake of the grid.
+  for (const CompareVariant& v : job.variants) {
+    if (v.tuned &&
+        !toml::at_path(cell_config(config, job.setup, v.choice, std::nullopt).root(), "tune")
+             .is_table()) {
+      throw ConfigError(job.config_source + ": variant '" + v.name +
+                        "' is marked tuned = true, but neither the grid nor the variant has a "
+                        "[tune] section; add [tune] with [[tune.variables]]");
+    }
+  }
+  job.info = (*first)->plant.info;
+  job.tracked = tracked_names(**first);
+  if (job.title.empty()) job.title = (*first)->title;
+  const Metrics layout =
+      metric_layout(job.info.state_names, job.info.input_names,
+                    static_cast<Eigen::Index>(job.info.input_names.size()), job.tracked);
+  check_compare_metrics(job.setup, config, layout, job.info, job.tracked);
+  return job;
+}
+
+Config cell_config(const CompareJob& job, const CompareResult& result, const CompareRow& row) {
+  Config config = cell_config(*job.config, job.setup, job.variants[row.variant].choice,
+                              std::optional<std::size_t>(row.scenario));
+  if (row.variant < result.tunings.size()) {
+    for (const auto& [key, value] : result.tunings[row.variant].values) {
+      config.set(key, toml::value<double>(value), "smc compare (tuned)");
+    }
+  }
+  return config;
+}
+
+CompareResult run_compare(const CompareJob& job, CompareLog log,
+                          const std::function<void(std::size_t, std::size_t)>& progress,
+                          const std::atomic<bool>* stop) {
+  const auto start = std::chrono::steady_clock::now();
+  CompareResult out;
+  const std::size_t scenarios = job.setup.scenarios.size();
+  const std::size_t cells = job.variants.size() * scenarios;
+  const auto stopped = [&] { return stop != nullptr && stop->load(); };
+  out.tunings.resize(job.variants.size());
+  std::vector<std::size_t> tuned;
+  for (std::size_t v = 0; v < job.variants.size(); ++v) {
+    if (job.variants[v].tuned) tuned.push_back(v);
+  }
+  // Tunings in parallel, one thread each: a tuning's answer does not depend on its threads.
+  parallel_for(
+      tuned.size(),
+      [&](std::size_t i) {
+        if (!stopped()) out.tunings[tuned[i]] = tune_variant(job, tuned[i]);
+      },
+      job.threads);
+  out.rows.resize(cells);
+  std::mutex mutex;
+  std::size_t done = 0;
+  parallel_for(
+      cells,
+      [&](std::size_t i) {
+        CompareRow& row = out.rows[i];
+        row.variant = i / scenarios;
+        row.scenario = i % scenarios;
+        const CompareTuning& tuning = out.tunings[row.variant];
+        describe(job, tuning, row);
+        if (stopped()) {
+          row.failure = "not flown: the comparison was stopped";
+        } else if (!tuning.failure.empty()) {
+          row.failure = tuning.failure;
+        } else {
+          try {
+            SimulationJob flight = prepare_simulation(cell_config(job, out, row), job.path);
+            flight.options.log_trajectory = log == CompareLog::kTrajectory;
+            row.result = run_simulation(flight);
+            row.verdict = judge(flight, row.result);
+          } catch (const std::exception& e) {
+            row.failure = e.what();
+          }
+        }
+        if (progress) {
+          const std::lock_guard<std::mutex> lock(mutex);
+          progress(++done, cells);
+        }
+      },
+      job.threads);
+  out.complete = !stopped();
+  // The ranking: variants that pass everywhere first, then by the worst scenario's value,
+  // lower first; variants without a value (a failed or unfinished flight) last.
+  for (std::size_t v = 0; v < job.variants.size(); ++v) {
+    CompareRank r{v, 0.0, 0, true, true};
+    for (std::size_t k = 0; k < scenarios; ++k) {
+      const CompareRow& row = out.rows[v * scenarios + k];
+      r.stable_everywhere = r.stable_everywhere && row.stable();
+      r.passes_everywhere = r.passes_everywhere && row.verdict && row.verdict->passed();
+      std::optional<double> value;
+      if (row.verdict && row.verdict->completed) {
+        value = metric_value(row.result.metrics, job.setup.rank_by);
+      }
+      if (!value || !r.worst) {
+        r.worst.reset();
+        continue;
+      }
+      if (k == 0 || *value > *r.worst) {
+        r.worst = value;
+        r.worst_scenario = k;
+      }
+    }
+    out.ranking.push_back(r);
+  }
+  std::stable_sort(out.ranking.begin(), out.ranking.end(),
+                   [](const CompareRank& a, const CompareRank& b) {
+                     if (a.passes_everywhere != b.passes_everywhere) return a.passes_everywhere;
+                     if (a.worst.has_value() != b.worst.has_value()) return a.worst.has_value();
+                     return a.worst && *a.worst < *b.worst;
+                   });
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace smc::compose

@@ -1,0 +1,247 @@
+// The comparison grid: every row of the shipped aircraft grid flies to the last bit as the same
+// overrides flown alone, the pole-placement variant is the LQR sliding poles moved 30% faster,
+// the answer does not depend on the thread count, failures are rows, and a bad grid is refused
+// by name.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <smc/base/error.h>
+#include <smc/core/metric_paths.h>
+#include <algorithm>
+#include <complex>
+
+#include <smc/compose/compare_run.h>
+#include <smc/compose/design_config.h>
+#include <smc/compose/simulate_config.h>
+
+namespace smc {
+namespace {
+namespace compare_test {
+
+using ::testing::HasSubstr;
+
+PluginSearchPath plugins() {
+  PluginSearchPath path;
+  path.folders = {SMC_REAL_PLUGIN_DIR};
+  return path;
+}
+
+const std::string kGrid =
+    std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/compare_aircraft.toml";
+
+// The shipped grid at a 4 ms step with small tuning budgets: the same rows and questions at a
+// fraction of the cost (which matters under the sanitizers).
+const std::vector<std::string> kCheaper = {"simulation.dt=0.004", "tune.global_evaluations=10",
+                                           "tune.local_evaluations=4"};
+
+std::vector<std::pair<std::vector<std::string>, std::optional<double>>> metric_list(
+    const Metrics& m) {
+  std::vector<std::pair<std::vector<std::string>, std::optional<double>>> out;
+  visit_metrics(m, [&](const std::vector<std::string>& path, std::optional<double> v) {
+    out.emplace_back(path, v);
+  });
+  return out;
+}
+
+TEST(Compare, EveryRowOfTheShippedGridFliesAsItsOverridesFlownAlone) {
+  const compose::Config grid = compose::load_config(kGrid, kCheaper);
+  const compose::CompareJob job = compose::prepare_compare(grid, plugins());
+  ASSERT_EQ(job.variants.size(), 2u * 7u * 2u);
+  ASSERT_EQ(job.setup.scenarios.size(), 3u);
+  const compose::CompareResult r = compose::run_compare(job);
+  ASSERT_EQ(r.rows.size(), job.variants.size() * 3);
+  std::size_t flown = 0;
+  for (const compose::CompareRow& row : r.rows) {
+    SCOPED_TRACE(job.variants[row.variant].name + " on " + job.setup.scenarios[row.scenario].name);
+    ASSERT_TRUE(row.failure.empty()) << row.failure;
+    // What `smc simulate GRID --unset ... --set ...` reads: the row's own words, as text.
+    std::vector<std::string> sets = kCheaper;
+    sets.insert(sets.end(), row.set.begin(), row.set.end());
+    const compose::SimulationJob alone =
+        compose::prepare_simulation(compose::load_config(kGrid, sets, row.unset), plugins());
+    const SimulationResult result = compose::run_simulation(alone);
+    EXPECT_EQ(result.outcome, row.result.outcome);
+    EXPECT_EQ(result.t_end, row.result.t_end);
+    EXPECT_EQ(metric_list(result.metrics), metric_list(row.result.metrics));
+    EXPECT_EQ(compose::judge(alone, result).passed(), row.verdict->passed());
+    ++flown;
+  }
+  EXPECT_EQ(flown, r.rows.size());
+  // Each tuned variant carries its tuned gains in its rows' overrides.
+  for (std::size_t v = 0; v < job.variants.size(); ++v) {
+    if (!job.variants[v].tuned) continue;
+    ASSERT_TRUE(r.tunings[v].failure.empty()) << r.tunings[v].failure;
+    ASSERT_FALSE(r.tunings[v].values.empty());
+    const std::string key = r.tunings[v].values.front().first + "=";
+    const std::vector<std::string>& set = r.rows[v * 3].set;
+    EXPECT_TRUE(std::any_of(set.begin(), set.end(), [&](const std::string& s) {
+      return s.rfind(key, 0) == 0;
+    })) << job.variants[v].name;
+  }
+}
+
+TEST(Compare, ThePolePlacementVariantIsTheLqrSlidingPolesThirtyPercentFaster) {
+  const compose::Config grid = compose::load_config(kGrid, {});
+  const compose::CompareJob job = compose::prepare_compare(grid, plugins());
+  // Design the base (LQR) and the placed surface, and compare their sliding poles.
+  const auto poles = [&](std::size_t surface) {
+    std::vector<std::size_t> choice(job.setup.axes.size(), 0);
+    choice[0] = surface;
+    const compose::DesignJob d =
+        compose::run_design(compose::cell_config(grid, job.setup, choice, 0), plugins());
+    std::vector<std::complex<double>> p(
+        d.design.surface.sliding_poles.data(),
+        d.design.surface.sliding_poles.data() + d.design.surface.sliding_poles.size());
+    std::sort(p.begin(), p.end(), [](auto a, auto b) {
+      return a.real() != b.real() ? a.real() < b.real() : a.imag() < b.imag();
+    });
+    return p;
+  };
+  ASSERT_EQ(job.setup.axes[0].name, "surface");
+  ASSERT_EQ(job.setup.axes[0].choices[1].name, "place_lqr_x1.3");
+  const auto lqr = poles(0), placed = poles(1);
+  ASSERT_EQ(lqr.size(), 6u);
+  ASSERT_EQ(placed.size(), 6u);
+  for (std::size_t i = 0; i < lqr.size(); ++i) {
+    // The file gives them to 7 digits.
+    EXPECT_LT(std::abs(placed[i] - 1.3 * lqr[i]), 1e-6 * std::abs(lqr[i])) << i;
+  }
+}
+
+// A small grid on the aircraft: two laws, two scenarios, 4 ms step.
+std::string small_grid(const std::string& axes) {
+  return R"(
+[plant]
+plugin = "aircraft_longitudinal"
+[surface]
+Q = "identity"
+[smoothing]
+delta = 0.5
+[reaching]
+lambda = [-3.0, -3.0]
+rho = 10.0
+nonlinear_on = "state"
+[reference]
+output = "h"
+kind = "ramp_hold"
+rate = 50.0
+hold_after = 4.0
+[simulation]
+t_final = 15.0
+dt = 0.004
+[requirements]
+bounds = ["max_abs_error.h <= 50"]
+)" + axes;
+}
+
+compose::Config config_of(const std::string& text) {
+  return compose::Config::from_string(text, "grid.toml", ".");
+}
+
+const char* kTwoLaws = R"(
+[compare]
+[[compare.reaching]]
+name = "paper"
+[[compare.reaching]]
+name = "exponential"
+unset = ["reaching"]
+set = { reaching = { law = "exponential", k = 5.0, q = 3.0 } }
+[[compare.scenario]]
+name = "nominal"
+[[compare.scenario]]
+name = "dB25"
+set = { "plant.params.dB_LO" = -0.25 }
+)";
+
+TEST(Compare, TheAnswerIsTheSameForAnyThreadCount) {
+  const compose::Config grid = config_of(small_grid(kTwoLaws));
+  const nlohmann::json one =
+      compose::compare_json(compose::prepare_compare(grid, plugins(), 1),
+                            compose::run_compare(compose::prepare_compare(grid, plugins(), 1)));
+  const compose::CompareJob job = compose::prepare_compare(grid, plugins(), 2);
+  const nlohmann::json two = compose::compare_json(job, compose::run_compare(job));
+  EXPECT_EQ(one.dump(), two.dump());
+  EXPECT_EQ(one["rows"].size(), 4u);
+  // Ranked by the first column, max_abs_error.h, on the worst scenario.
+  EXPECT_EQ(one["rank_by"], "max_abs_error.h");
+}
+
+TEST(Compare, AVariantThatDoesNotDesignOrDivergesIsARowWithItsReason) {
+  const compose::Config grid = config_of(small_grid(R"(
+[compare]
+[[compare.surface]]
+name = "lqr"
+# Six equal sliding poles: more than rank A12 = 2 allows, so the surface cannot be placed.
+[[compare.surface]]
+name = "impossible"
+unset = ["surface"]
+set = { surface = { designer = "pole_placement", poles = [-2.0, -2.0, -2.0, -2.0, -2.0, -2.0] } }
+[[compare.scenario]]
+name = "nominal"
+# Any state beyond 10 (h climbs to 200 ft) counts as divergence: this scenario does not fly.
+[[compare.scenario]]
+name = "tight"
+set = { "simulation.divergence_limit" = 10.0 }
+)"));
+  const compose::CompareJob job = compose::prepare_compare(grid, plugins());
+  const compose::CompareResult r = compose::run_compare(job);
+  ASSERT_EQ(r.rows.size(), 4u);
+  EXPECT_TRUE(r.rows[0].failure.empty()) << r.rows[0].failure;
+  EXPECT_TRUE(r.rows[0].stable());
+  EXPECT_TRUE(r.rows[1].failure.empty()) << r.rows[1].failure;
+  EXPECT_EQ(r.rows[1].result.outcome, Outcome::kDiverged);
+  EXPECT_LT(r.rows[1].result.t_end, 15.0);
+  EXPECT_FALSE(r.rows[1].stable());
+  for (std::size_t i : {2u, 3u}) {
+    EXPECT_THAT(r.rows[i].failure, HasSubstr("poles")) << i;
+    EXPECT_FALSE(r.rows[i].stable());
+  }
+  // Neither variant flies everywhere: both have no value; the grid order stays.
+  EXPECT_FALSE(r.ranking.front().worst.has_value());
+  EXPECT_EQ(r.ranking.front().variant, 0u);
+  const std::string table = compose::compare_markdown(job, r);
+  EXPECT_THAT(table, HasSubstr("failed: "));
+  EXPECT_THAT(table, HasSubstr("diverged at "));
+}
+
+void expect_refused(const std::string& axes, const std::string& words) {
+  try {
+    (void)compose::prepare_compare(config_of(small_grid(axes)), plugins());
+    ADD_FAILURE() << "accepted a grid that should be refused for " << words;
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(words));
+  }
+}
+
+TEST(Compare, BadGridsAreRefusedByName) {
+  expect_refused("", "no [compare] section");
+  expect_refused("[compare]\nreaching = []\n", "compare.reaching: is an empty axis");
+  expect_refused("[compare]\n[[compare.scenario]]\nname = \"a\"\n",
+                 "give at least one design axis");
+  expect_refused(
+      "[compare]\n[[compare.reaching]]\nname = \"a\"\n[[compare.reaching]]\nname = \"a\"\n",
+      "'a' is used twice");
+  // An override of a key nothing reads: the grid stops, naming the cell and the nearest key.
+  expect_refused(
+      "[compare]\n[[compare.reaching]]\nname = \"typo\"\nset = { \"reaching.rhoo\" = 5.0 "
+      "}\n",
+      "unknown key 'rhoo'");
+  expect_refused(
+      "[compare]\n[[compare.reaching]]\nname = \"typo\"\nset = { "
+      "\"plant.params.dB_L0\" = -0.2 }\n",
+      "dB_L0");
+  expect_refused("[compare]\n[[compare.reaching]]\nname = \"x\"\nunset = [\"reaching.nope\"]\n",
+                 "no key 'reaching.nope'");
+  expect_refused("[compare]\nrank_by = \"max_abs_error.q\"\n[[compare.reaching]]\nname = \"x\"\n",
+                 "compare.rank_by");
+  expect_refused("[compare]\n[[compare.reaching]]\nname = \"x/y\"\n", "cannot name a folder");
+  expect_refused("[compare]\nrank = 1\n[[compare.reaching]]\nname = \"x\"\n",
+                 "compare.rank: is not a setting");
+  expect_refused("[compare]\n[[compare.reaching]]\nname = \"x\"\ntuned = true\n",
+                 "has a [tune] section");
+}
+
+}  // namespace compare_test
+}  // namespace
+}  // namespace smc
