@@ -1,12 +1,10 @@
 #pragma once
 /// @file tune_scenarios.h
 /// The scenarios of [tune], flown from the configuration: each is the base configuration with
-/// its overrides, prepared once (the plugin loaded and checked once). A point sets the tuned
-/// keys; when every key is a parameter of the surface designer, the reaching law or the
-/// smoothing, the flight redesigns and flies on the prepared plant directly, otherwise it
-/// re-reads the configuration with the keys set. Both routes are checked to agree bit for bit
-/// before the search starts. A flight computes the spectral chatter metric only when the
-/// objective or a constraint reads it.
+/// its overrides, prepared once and flown at the tuned keys' values by ConfigFlights
+/// (config_flights.h), which takes the short route for component and plant parameters. A
+/// flight computes the spectral chatter metric only when the objective or a constraint reads
+/// it.
 
 #include <smc/study/tune.h>
 #include <cstdint>
@@ -15,6 +13,7 @@
 #include <vector>
 
 #include <smc/compose/config.h>
+#include <smc/compose/config_flights.h>
 #include <smc/compose/simulate_config.h>
 #include <smc/compose/tune_config.h>
 
@@ -24,12 +23,6 @@ namespace smc::compose {
 /// scenario with [simulation.noise] and no seed of its own flies this one, so scenarios see
 /// different noise, and the same noise for a seed whatever the thread count.
 std::int64_t noise_seed(std::uint64_t seed, std::size_t scenario);
-
-/// `config` with each (key, value) of `settings` set, prepared and flown metrics only (the
-/// spectral chatter metric when `spectral`). Any failure is the flight's `failure`.
-study::Flight fly_configuration(Config config,
-                                const std::vector<std::pair<std::string, double>>& settings,
-                                const PluginSearchPath& path, bool spectral);
 
 /// The scenarios of a TuneSetup.
 class ConfigScenarios : public study::Scenarios {
@@ -56,30 +49,19 @@ class ConfigScenarios : public study::Scenarios {
   /// noise seed of the first scenario: it flies as that scenario when it overrides nothing else.
   Config tuned(const std::vector<double>& values) const;
   /// Scenario k as prepared.
-  const SimulationJob& job(std::size_t k) const { return scenarios_[k].job; }
-  /// True when points are flown directly on the prepared plants.
-  bool direct() const { return direct_; }
+  const SimulationJob& job(std::size_t k) const { return scenarios_[k].flights.job(); }
+  /// True when points are flown by the short route on every scenario.
+  bool direct() const;
 
  private:
   struct Scenario {
     std::string name;
-    Config config;
-    SimulationJob job;
+    ConfigFlights flights;
   };
-  struct Key {
-    std::string group;      // "surface", "reaching" or "smoothing" (direct route only)
-    std::string parameter;  // "lambda"
-    std::vector<std::size_t> index;
-  };
-  study::Flight fly_direct(const Scenario& s, const std::vector<double>& values) const;
-  study::Flight fly_config(const Scenario& s, const std::vector<double>& values) const;
 
   Config base_;
   std::vector<std::string> keys_;
-  std::vector<Key> parsed_;
   std::vector<Scenario> scenarios_;
-  bool direct_ = false;
-  bool spectral_ = false;  // Some objective or constraint reads high_frequency_fraction.
   PluginSearchPath path_;
 };
 

@@ -1,0 +1,79 @@
+#pragma once
+/// @file config_flights.h
+/// One configuration flown many times with a few numeric keys changed: what a tuner's
+/// scenario and a Monte Carlo sample are. The configuration is prepared once. A flight is, to
+/// the last bit, what `smc simulate CONFIG --set key=value ...` flies; it takes a shorter route
+/// when it can:
+/// - a parameter of the surface designer, the reaching law or the smoothing
+///   (`reaching.rho`, `reaching.lambda[1]`) redesigns on the prepared plant's model;
+/// - a plant parameter (`plant.params.d_Mq`, `plant.params.A[0][0]`) configures a new plant
+///   from the library already loaded; when its nominal model is the prepared one, the prepared
+///   design is flown on it (a truth-only parameter), otherwise the flight re-reads the
+///   configuration;
+/// - any other key re-reads the configuration.
+/// Both routes are compared at the first point before the short one is trusted.
+
+#include <smc/study/tune.h>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <smc/compose/config.h>
+#include <smc/compose/simulate_config.h>
+
+namespace smc::compose {
+
+/// `config` with each (key, value) of `settings` set, prepared and flown metrics only (the
+/// spectral chatter metric when `spectral`). Any failure is the flight's `failure`.
+study::Flight fly_configuration(Config config,
+                                const std::vector<std::pair<std::string, double>>& settings,
+                                const PluginSearchPath& path, bool spectral);
+
+/// A configuration prepared once and flown at many values of `keys`.
+class ConfigFlights {
+ public:
+  /// Prepares `config` (its keys at their configured values) and chooses the route.
+  /// `start` (one value per key) is where both routes are compared.
+  /// @throws as prepare_simulation() does.
+  ConfigFlights(Config config, std::vector<std::string> keys, const std::vector<double>& start,
+                const PluginSearchPath& path, bool spectral);
+
+  /// Flies with the keys at `values` (metrics only), with the measurement noise seeded by
+  /// `noise_seed` when given (and the configuration has [simulation.noise]). Safe to call from
+  /// several threads at once. Any failure is the flight's `failure`.
+  study::Flight fly(const std::vector<double>& values,
+                    std::optional<std::int64_t> noise_seed = std::nullopt) const;
+
+  /// The configuration with the keys at `values` (and the noise seed, when given).
+  Config config_at(const std::vector<double>& values,
+                   std::optional<std::int64_t> noise_seed = std::nullopt) const;
+  /// The configuration as prepared.
+  const Config& config() const { return config_; }
+  /// The prepared job (keys at their configured values).
+  const SimulationJob& job() const { return job_; }
+  /// True when the keys fly by the short route.
+  bool direct() const { return direct_; }
+
+ private:
+  struct Key {
+    std::string group;      // "surface", "reaching", "smoothing" or "plant"
+    std::string parameter;  // "lambda", "d_Mq"
+    std::vector<std::size_t> index;
+  };
+  study::Flight fly_direct(const std::vector<double>& values,
+                           std::optional<std::int64_t> noise_seed) const;
+  study::Flight fly_config(const std::vector<double>& values,
+                           std::optional<std::int64_t> noise_seed) const;
+
+  Config config_;
+  std::vector<std::string> keys_;
+  std::vector<Key> parsed_;
+  SimulationJob job_;
+  PluginSearchPath path_;
+  bool spectral_ = false;
+  bool direct_ = false;
+  bool noise_ = false;  // The configuration has [simulation.noise].
+};
+
+}  // namespace smc::compose

@@ -1,0 +1,215 @@
+#include <smc/compose/config_flights.h>
+
+#include <smc/base/error.h>
+#include <smc/core/metric_paths.h>
+#include <smc/study/evaluate.h>
+#include <tuple>
+
+namespace smc::compose {
+
+namespace {
+
+// "reaching.lambda[1]" → {"reaching", "lambda", {1}}, "plant.params.A[0][0]" → {"plant", "A",
+// {0, 0}}; an empty group when the key is of neither form.
+std::tuple<std::string, std::string, std::vector<std::size_t>> split_key(std::string key) {
+  std::string group;
+  if (key.rfind("plant.params.", 0) == 0) {
+    group = "plant";
+    key.erase(0, 13);
+  } else {
+    const std::size_t dot = key.find('.');
+    if (dot == std::string::npos) return {};
+    group = key.substr(0, dot);
+    key.erase(0, dot + 1);
+  }
+  if (key.find('.') != std::string::npos) return {};
+  std::vector<std::size_t> index;
+  while (!key.empty() && key.back() == ']') {
+    const std::size_t open = key.rfind('[');
+    if (open == std::string::npos) return {};
+    index.insert(index.begin(), std::stoul(key.substr(open + 1, key.size() - open - 2)));
+    key.erase(open);
+  }
+  return {group, key, index};
+}
+
+// Sets element `index` of `value` (the whole of a scalar); false for a shape it does not fit.
+bool set_element(ParameterValue& value, const std::vector<std::size_t>& index, double x) {
+  if (index.empty()) {
+    value = x;
+    return true;
+  }
+  const auto at = [](std::size_t i) { return static_cast<Eigen::Index>(i); };
+  if (auto* v = std::get_if<Eigen::VectorXd>(&value); v && index.size() == 1) {
+    if (at(index[0]) >= v->size()) return false;
+    (*v)(at(index[0])) = x;
+    return true;
+  }
+  auto* m = std::get_if<Eigen::MatrixXd>(&value);
+  if (m == nullptr) return false;
+  const std::size_t row = index.size() == 2 ? index[0] : index[0];
+  const std::size_t col = index.size() == 2 ? index[1] : 0;
+  if (index.size() > 2 || (index.size() == 1 && m->cols() != 1) || at(row) >= m->rows() ||
+      at(col) >= m->cols()) {
+    return false;
+  }
+  (*m)(at(row), at(col)) = x;
+  return true;
+}
+
+toml::value<double> number(double v) {
+  return toml::value<double>(v);
+}
+
+// Every metric of a run with its value, in order: what two routes must agree on.
+std::vector<std::optional<double>> metric_list(const Metrics& m) {
+  std::vector<std::optional<double>> out;
+  visit_metrics(
+      m, [&](const std::vector<std::string>&, std::optional<double> v) { out.push_back(v); });
+  return out;
+}
+
+bool same(const study::Flight& a, const study::Flight& b) {
+  return a.failure == b.failure && a.result.outcome == b.result.outcome &&
+         a.result.t_end == b.result.t_end &&
+         metric_list(a.result.metrics) == metric_list(b.result.metrics);
+}
+
+bool same_model(const LinearModel& a, const LinearModel& b) {
+  return a.A.rows() == b.A.rows() && a.A.cols() == b.A.cols() && a.B.rows() == b.B.rows() &&
+         a.B.cols() == b.B.cols() && a.A == b.A && a.B == b.B;
+}
+
+// A failure of the short route that the configuration route might word or decide otherwise.
+struct Detour {};
+
+}  // namespace
+
+study::Flight fly_configuration(Config config,
+                                const std::vector<std::pair<std::string, double>>& settings,
+                                const PluginSearchPath& path, bool spectral) {
+  study::Flight f;
+  try {
+    for (const auto& [key, value] : settings) config.set(key, number(value), "smc");
+    SimulationJob job = prepare_simulation(config, path);
+    job.options.log_trajectory = false;
+    job.metrics.spectral = spectral;
+    f.result = run_simulation(job);
+    f.settling = settling(f.result, job.settle);
+  } catch (const std::exception& e) {
+    f.failure = e.what();
+  }
+  return f;
+}
+
+ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
+                             const std::vector<double>& start, const PluginSearchPath& path,
+                             bool spectral)
+    : config_(std::move(config)),
+      keys_(std::move(keys)),
+      job_(prepare_simulation(config_, path)),
+      path_(path),
+      spectral_(spectral) {
+  noise_ = toml::at_path(config_.root(), "simulation.noise").is_table();
+  direct_ = true;
+  for (const std::string& key : keys_) {
+    auto [group, parameter, index] = split_key(key);
+    const bool component = group == "surface" || group == "reaching" || group == "smoothing";
+    const bool reserved = parameter == "designer" || parameter == "law" ||
+                          parameter == "nonlinear_on" || parameter == "kind";
+    direct_ = direct_ && ((component && !reserved && job_.design.has_value()) || group == "plant");
+    parsed_.push_back({group, parameter, index});
+  }
+  // Both routes at the start must agree to the last bit, or the configuration route is used.
+  if (direct_ && !keys_.empty()) {
+    direct_ = same(fly_direct(start, std::nullopt), fly_config(start, std::nullopt));
+  }
+}
+
+Config ConfigFlights::config_at(const std::vector<double>& values,
+                                std::optional<std::int64_t> noise_seed) const {
+  Config c = config_;
+  for (std::size_t i = 0; i < keys_.size(); ++i) c.set(keys_[i], number(values.at(i)), "smc");
+  if (noise_seed && noise_) {
+    c.set("simulation.noise.seed", toml::value<std::int64_t>(*noise_seed), "smc (noise seed)");
+  }
+  return c;
+}
+
+study::Flight ConfigFlights::fly(const std::vector<double>& values,
+                                 std::optional<std::int64_t> noise_seed) const {
+  if (!direct_) return fly_config(values, noise_seed);
+  try {
+    return fly_direct(values, noise_seed);
+  } catch (const Detour&) {
+    return fly_config(values, noise_seed);
+  }
+}
+
+study::Flight ConfigFlights::fly_config(const std::vector<double>& values,
+                                        std::optional<std::int64_t> noise_seed) const {
+  study::Flight f;
+  try {
+    SimulationJob job = prepare_simulation(config_at(values, noise_seed), path_);
+    job.options.log_trajectory = false;
+    job.metrics.spectral = spectral_;
+    f.result = run_simulation(job);
+    f.settling = settling(f.result, job.settle);
+  } catch (const std::exception& e) {
+    f.failure = e.what();
+  }
+  return f;
+}
+
+study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
+                                        std::optional<std::int64_t> noise_seed) const {
+  // The plant: a new one from the loaded library when a plant parameter changes.
+  ParameterSet plant_params = job_.plant.plant->parameter_values();
+  bool plant_changed = false;
+  study::Problem p = job_.design ? job_.design->problem : study::Problem{};
+  bool redesign = false;
+  for (std::size_t i = 0; i < parsed_.size(); ++i) {
+    const Key& key = parsed_[i];
+    ParameterSet& set = key.group == "plant"      ? plant_params
+                        : key.group == "surface"  ? p.designer.parameters
+                        : key.group == "reaching" ? p.law.parameters
+                                                  : p.smoothing.parameters;
+    ParameterValue v = set.has(key.parameter) ? set.at(key.parameter) : ParameterValue(0.0);
+    if (!set_element(v, key.index, values.at(i))) throw Detour{};
+    set.set(key.parameter, std::move(v));
+    (key.group == "plant" ? plant_changed : redesign) = true;
+  }
+  study::Flight f;
+  std::shared_ptr<Plant> plant;
+  try {
+    plant = plant_changed ? load_plant_library(job_.plant.path, plant_params).plant
+                          : job_.plant.make_instance();
+  } catch (const std::exception&) {
+    throw Detour{};  // The configuration route words the plant's refusal at its key.
+  }
+  if (plant_changed && !same_model(plant->linear_model(), job_.design ? job_.design->design.model
+                                                                      : plant->linear_model())) {
+    throw Detour{};  // The design follows the model: the configuration route redesigns.
+  }
+  try {
+    std::unique_ptr<Controller> controller;
+    if (redesign) {
+      const Design design = study::design_problem(p, job_.design->design.model);
+      controller = study::make_controller(p, design);
+    } else {
+      controller = job_.make_controller();
+    }
+    SimulationOptions options = job_.options;
+    options.log_trajectory = false;
+    if (noise_seed && noise_) options.noise.seed = static_cast<std::uint64_t>(*noise_seed);
+    MetricOptions metrics = job_.metrics;
+    metrics.spectral = spectral_;
+    f.result = simulate(*plant, *controller, job_.references, options, metrics);
+    f.settling = settling(f.result, job_.settle);
+  } catch (const std::exception& e) {
+    f.failure = e.what();
+  }
+  return f;
+}
+
+}  // namespace smc::compose
