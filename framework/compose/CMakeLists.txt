@@ -16,6 +16,10 @@ add_library(smc_compose STATIC
   src/design_report.cc
   src/gnuplot.cc
   src/json_values.cc
+  src/montecarlo_config.cc
+  src/montecarlo_files.cc
+  src/montecarlo_report.cc
+  src/montecarlo_run.cc
   src/new_plant.cc
   src/output_dir.cc
   src/plot_data.cc

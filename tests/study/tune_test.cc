@@ -275,7 +275,7 @@ TEST(Tune, EveryBadSpecificationIsRefusedByName) {
   EXPECT_THAT(refused("[[tune.variables]]\nkey = \"reaching.nonlinear_on\"\nmin = 0\nmax = 1\n"),
               HasSubstr("a string, not a number"));
   EXPECT_THAT(refused("[[tune.variables]]\nkey = \"reaching.lambda\"\nmin = -9\nmax = -1\n"),
-              HasSubstr("tune one element, e.g. reaching.lambda[0]"));
+              HasSubstr("name one element, e.g. reaching.lambda[0]"));
   EXPECT_THAT(refused("[[tune.variables]]\nkey = \"reaching.rho\"\nmin = 5\nmax = 5\n"),
               AllOf(HasSubstr("tune.variables[0]"), HasSubstr("must be below the upper bound")));
   EXPECT_THAT(

@@ -145,25 +145,25 @@ CompareSetup read_compare(const Config& config) {
   return out;
 }
 
-void check_compare_metrics(CompareSetup& setup, const Config& config, const Metrics& layout,
-                           const PlantInfo& info, const std::vector<std::string>& tracked) {
-  const Section compare = config.top().table("compare");
-  if (setup.metrics.empty()) setup.metrics = default_compare_metrics(info, tracked);
-  if (setup.rank_by.empty()) setup.rank_by = setup.metrics.front();
-  for (const std::string& path : setup.metrics) {
+void check_metric_columns(const Section& section, std::vector<std::string>& metrics,
+                          std::string& rank_by, const Metrics& layout, const PlantInfo& info,
+                          const std::vector<std::string>& tracked) {
+  if (metrics.empty()) metrics = default_compare_metrics(info, tracked);
+  if (rank_by.empty()) rank_by = metrics.front();
+  for (const std::string& path : metrics) {
     try {
       (void)metric_value(layout, path);
     } catch (const InvalidArgument& e) {
-      throw compare.error("metrics", e.what());
+      throw section.error("metrics", e.what());
     }
   }
   try {
-    (void)metric_value(layout, setup.rank_by);
+    (void)metric_value(layout, rank_by);
   } catch (const InvalidArgument& e) {
-    throw compare.error("rank_by", e.what());
+    throw section.error("rank_by", e.what());
   }
-  if (std::find(setup.metrics.begin(), setup.metrics.end(), setup.rank_by) == setup.metrics.end()) {
-    setup.metrics.insert(setup.metrics.begin(), setup.rank_by);
+  if (std::find(metrics.begin(), metrics.end(), rank_by) == metrics.end()) {
+    metrics.insert(metrics.begin(), rank_by);
   }
 }
 

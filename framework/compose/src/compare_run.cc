@@ -178,7 +178,8 @@ CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
   const Metrics layout =
       metric_layout(job.info.state_names, job.info.input_names,
                     static_cast<Eigen::Index>(job.info.input_names.size()), job.tracked);
-  check_compare_metrics(job.setup, config, layout, job.info, job.tracked);
+  check_metric_columns(config.top().table("compare"), job.setup.metrics, job.setup.rank_by, layout,
+                       job.info, job.tracked);
   return job;
 }
 

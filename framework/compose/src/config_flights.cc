@@ -102,6 +102,15 @@ study::Flight fly_configuration(Config config,
   return f;
 }
 
+void check_numeric_key(const Config& config, const std::string& key, const std::string& where) {
+  const toml::node* existing = toml::at_path(config.root(), key).node();
+  if (existing == nullptr || existing->is_number()) return;
+  throw ConfigError(where + ": the configuration gives " + key + " as " +
+                    (existing->is_array()   ? "an array; name one element, e.g. " + key + "[0]"
+                     : existing->is_table() ? std::string("a table, not a number")
+                                            : std::string("a string, not a number")));
+}
+
 ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
                              const std::vector<double>& start, const PluginSearchPath& path,
                              bool spectral)

@@ -57,14 +57,7 @@ ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
         "tune.variables[" + std::to_string(i) + "] (key = \"" + var.key + "\")";
     for (std::size_t k = 0; k < scenarios_.size(); ++k) {
       const Config& config_k = scenarios_[k].flights.config();
-      const toml::node* existing = toml::at_path(config_k.root(), var.key).node();
-      if (existing != nullptr && !existing->is_number()) {
-        throw ConfigError(where + ": the configuration gives " + var.key + " as " +
-                          (existing->is_array()
-                               ? "an array; tune one element, e.g. " + var.key + "[0]"
-                           : existing->is_table() ? std::string("a table, not a number")
-                                                  : std::string("a string, not a number")));
-      }
+      check_numeric_key(config_k, var.key, where);
       Config c = config_k;
       try {
         c.set(var.key, toml::value<double>(var.initial()), where);

@@ -71,12 +71,14 @@ std::vector<std::string> default_compare_metrics(const PlantInfo& info,
 ///         a variant.
 CompareSetup read_compare(const Config& config);
 
-/// Fills in the default columns and ranking metric (the first column) where none were given,
-/// and checks every path against `layout`, the metrics of this grid's runs (metric_layout()).
-/// @throws ConfigError at compare.rank_by or compare.metrics for an unknown path, with the
-///         nearest one.
-void check_compare_metrics(CompareSetup& setup, const Config& config, const Metrics& layout,
-                           const PlantInfo& info, const std::vector<std::string>& tracked);
+/// Fills in the default columns (default_compare_metrics()) and ranking metric (the first
+/// column) where none were given, and checks every path against `layout`, the metrics of the
+/// study's runs (metric_layout()); `rank_by` joins the columns when it is not one. [compare]
+/// and [montecarlo] share it.
+/// @throws ConfigError at `section`.rank_by or .metrics for an unknown path, with the nearest.
+void check_metric_columns(const Section& section, std::vector<std::string>& metrics,
+                          std::string& rank_by, const Metrics& layout, const PlantInfo& info,
+                          const std::vector<std::string>& tracked);
 
 /// The configuration of one cell: `base` with, for the design choice `choice` (an index per
 /// axis) and then scenario `scenario` (none: the variant alone), every `unset` key removed (when

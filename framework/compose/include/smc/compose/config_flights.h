@@ -30,6 +30,12 @@ study::Flight fly_configuration(Config config,
                                 const std::vector<std::pair<std::string, double>>& settings,
                                 const PluginSearchPath& path, bool spectral);
 
+/// Refuses a key that `config` gives as something other than a number (an array: name an
+/// element; a table; a string). An absent key passes: whether the configuration takes it is
+/// for prepare_simulation() to say.
+/// @throws ConfigError starting with `where`.
+void check_numeric_key(const Config& config, const std::string& key, const std::string& where);
+
 /// A configuration prepared once and flown at many values of `keys`.
 class ConfigFlights {
  public:

@@ -1,0 +1,121 @@
+// `smc montecarlo CONFIG [--samples N] [--seed S] [--out DIR] [--threads N] [--resume] ...`
+// A thin layer over compose::prepare_montecarlo / run_montecarlo (compose/montecarlo_run.h).
+
+#include <smc/cli/command.h>
+#include <smc/cli/interrupt.h>
+#include <iostream>
+
+#include <smc/compose/design_config.h>
+#include <smc/compose/montecarlo_run.h>
+#include <smc/compose/output_dir.h>
+#include <smc/compose/progress.h>
+
+namespace smc::cli::command {
+
+namespace {
+namespace montecarlo_cmd {
+
+struct Args {
+  std::string config;
+  std::string out;
+  bool force = false;
+  bool resume = false;
+  bool json = false;
+  long long samples = -1;
+  long long seed = -1;
+  std::size_t threads = 0;
+  std::vector<std::string> sets;
+  std::vector<std::string> unsets;
+};
+
+int run(const Args& args) {
+  if (args.resume && args.out.empty()) {
+    throw Error("--resume continues the run in an --out folder: give --out DIR");
+  }
+  if (args.resume && args.force) {
+    throw Error("--resume keeps the folder's samples and --force would replace them: give one");
+  }
+  const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
+  const compose::MonteCarloJob job = compose::prepare_montecarlo(
+      config, PluginSearchPath::from_environment(),
+      args.samples >= 0 ? std::optional<std::size_t>(static_cast<std::size_t>(args.samples))
+                        : std::nullopt,
+      args.seed >= 0 ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(args.seed))
+                     : std::nullopt,
+      args.threads);
+  compose::Progress progress("montecarlo", job.sampler->size());
+  const auto on_progress = [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); };
+  std::vector<compose::SampleRecord> records;
+  std::vector<std::string> notes;
+  bool complete = false;
+  {
+    const InterruptGuard guard;
+    if (args.out.empty()) {
+      complete = compose::run_samples(job, records, {}, on_progress, &interrupted);
+    } else {
+      records = compose::run_montecarlo(job, args.out, args.force, args.resume, notes, on_progress,
+                                        &interrupted);
+      complete = records.size() == job.sampler->size();
+    }
+    progress.finish();
+  }
+  for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
+  const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
+  if (args.json) {
+    std::cout << compose::montecarlo_json(job, records, report).dump(2) << "\n";
+  } else {
+    std::cout << compose::montecarlo_markdown(job, records, report);
+    if (!args.out.empty() && complete) {
+      std::cout << "\nWritten to " << args.out
+                << ": samples.csv, report.md, montecarlo.json, histograms.png, scatter.png, "
+                   "run.json\n";
+    }
+  }
+  if (!complete) {
+    std::cerr << "smc: interrupted after " << records.size() << " of " << job.sampler->size()
+              << " samples"
+              << (args.out.empty() ? std::string()
+                                   : "; samples.csv keeps them: continue with the same command "
+                                     "and --resume")
+              << "\n";
+    return kInterrupted;
+  }
+  return kOk;
+}
+
+void options(CLI::App& app, Args& args) {
+  app.add_option("config", args.config,
+                 "TOML configuration with a [montecarlo] section: distributions over numeric "
+                 "keys")
+      ->required();
+  app.add_option("-n,--samples", args.samples, "Samples to fly (default: [montecarlo] samples)")
+      ->check(CLI::Range(1LL, 1000000000LL));
+  app.add_option("--seed", args.seed, "The seed of every draw (default: [montecarlo] seed, or 1)")
+      ->check(CLI::Range(0LL, 9007199254740992LL));
+  app.add_option("-o,--out", args.out,
+                 "Stream samples.csv into this folder, then write report.md, montecarlo.json "
+                 "and the figures");
+  app.add_flag("--force", args.force, "Replace a non-empty --out folder");
+  app.add_flag("--resume", args.resume,
+               "Continue an interrupted run in --out (the same configuration and options)");
+  app.add_flag("--json", args.json, "Print montecarlo.json instead of the report");
+  app.add_option("--threads", args.threads,
+                 "Samples flown at once (default: the machine's threads); the result is the "
+                 "same for any count")
+      ->check(CLI::Range(1, 1024));
+  add_config_edits(app, args.sets, args.unsets);
+}
+
+}  // namespace montecarlo_cmd
+}  // namespace
+
+const Command& montecarlo_command() {
+  static const Command command = make_command<montecarlo_cmd::Args>(
+      "montecarlo",
+      "Fly the configured controller on many sampled plants or gains and report how robust it "
+      "is",
+      montecarlo_cmd::options, montecarlo_cmd::run);
+  return command;
+}
+
+}  // namespace smc::cli::command

@@ -1,0 +1,231 @@
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <smc/compose/montecarlo_run.h>
+
+namespace smc::compose {
+
+namespace {
+
+using Fraction = MonteCarloReport::Fraction;
+
+Fraction fraction(const std::string& what, std::size_t count, std::size_t n) {
+  return {what, count, n == 0 ? 0.0 : static_cast<double>(count) / static_cast<double>(n),
+          study::wilson_interval(count, n)};
+}
+
+std::string percent(double f) {
+  return format_number(100.0 * f, 4) + "%";
+}
+
+std::string md(std::string text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '|') text.replace(i++, 1, "\\|");
+  }
+  return text;
+}
+
+// The ranking metric of a sample for "worst": a sample that did not fly or complete is worse
+// than any that did; among those, the larger value is worse.
+double badness(const SampleRecord& s, std::size_t metric) {
+  if (s.outcome != "completed") return std::numeric_limits<double>::infinity();
+  const std::optional<double>& v = s.metrics[metric];
+  return v ? *v : -std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+const std::vector<double>& report_quantiles() {
+  static const std::vector<double> p = {0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0};
+  return p;
+}
+
+MonteCarloReport montecarlo_report(const MonteCarloJob& job,
+                                   const std::vector<SampleRecord>& records) {
+  MonteCarloReport r;
+  r.samples = records.size();
+  r.planned = job.sampler->size();
+  const std::size_t n = records.size();
+  std::size_t completed = 0, stable = 0, passed = 0;
+  std::vector<std::size_t> met(job.requirements.size(), 0);
+  for (const SampleRecord& s : records) {
+    completed += s.outcome == "completed" ? 1 : 0;
+    stable += s.outcome == "completed" && s.settled ? 1 : 0;
+    passed += s.passed ? 1 : 0;
+    for (std::size_t j = 0; j < met.size(); ++j) met[j] += s.met[j] ? 1 : 0;
+  }
+  r.fractions.push_back(fraction("completed", completed, n));
+  r.fractions.push_back(fraction("stable (completed and settled)", stable, n));
+  for (std::size_t j = 0; j < met.size(); ++j) {
+    r.fractions.push_back(fraction(job.requirements[j], met[j], n));
+  }
+  r.fractions.push_back(fraction("passed (every requirement)", passed, n));
+  const std::size_t d = job.setup.parameters.size();
+  r.correlation.assign(d, std::vector<double>(job.setup.metrics.size(), 0.0));
+  for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
+    MonteCarloReport::Quantiles q{job.setup.metrics[m], 0, {}, {}, 0.0};
+    std::vector<double> values;
+    std::vector<std::vector<double>> keys(d);
+    for (const SampleRecord& s : records) {
+      if (s.outcome != "completed" || !s.metrics[m]) continue;
+      values.push_back(*s.metrics[m]);
+      for (std::size_t j = 0; j < d; ++j) keys[j].push_back(s.values[j]);
+    }
+    q.defined = values.size();
+    if (!values.empty()) q.values = study::sample_quantiles(values, report_quantiles());
+    if (values.size() >= 3) {
+      for (std::size_t j = 0; j < d; ++j) {
+        const double rho = study::spearman(keys[j], values);
+        r.correlation[j][m] = rho;
+        if (std::abs(rho) > std::abs(q.driver_rho)) {
+          q.driver = job.setup.parameters[j].key;
+          q.driver_rho = rho;
+        }
+      }
+    }
+    r.quantiles.push_back(std::move(q));
+  }
+  // The worst samples by the ranking metric (first among the metrics, or added to them).
+  const std::size_t rank = static_cast<std::size_t>(
+      std::find(job.setup.metrics.begin(), job.setup.metrics.end(), job.setup.rank_by) -
+      job.setup.metrics.begin());
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  const std::size_t k = std::min(job.setup.worst, n);
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
+                    [&](std::size_t a, std::size_t b) {
+                      const double x = badness(records[a], rank), y = badness(records[b], rank);
+                      return x != y ? x > y : a < b;
+                    });
+  r.worst.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k));
+  return r;
+}
+
+std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
+                                const MonteCarloReport& r) {
+  std::ostringstream out;
+  out << "# smc montecarlo: " << md(job.title.empty() ? job.config_source : job.title) << "\n\n"
+      << r.samples << " of " << r.planned << " samples"
+      << (r.samples < r.planned ? " (INCOMPLETE)" : "") << ", seed " << job.setup.plan.seed << ", "
+      << (job.setup.plan.latin_hypercube ? "Latin hypercube" : "independent random") << " sampling"
+      << (job.setup.plan.correlation.size() > 0 ? " with correlation" : "") << ", over "
+      << job.setup.parameters.size() << " keys:\n\n";
+  for (const UncertainKey& k : job.setup.parameters) {
+    const study::Distribution& d = k.distribution;
+    out << "- `" << k.key << "`: " << to_string(d.kind);
+    if (d.kind == study::DistributionKind::kNormal ||
+        d.kind == study::DistributionKind::kTruncatedNormal) {
+      out << " mean " << format_number(d.mean, 6) << " std " << format_number(d.std, 6);
+    }
+    if (d.kind != study::DistributionKind::kNormal) {
+      out << " [" << format_number(d.min, 6) << ", " << format_number(d.max, 6) << "]";
+    }
+    out << "\n";
+  }
+  out << "\n## Fractions (95% Wilson intervals)\n\n| | samples | fraction | 95% interval |\n"
+      << "|---|---|---|---|\n";
+  for (const Fraction& f : r.fractions) {
+    out << "| " << md(f.what) << " | " << f.count << " | " << percent(f.fraction) << " | "
+        << percent(f.ci.lower) << " – " << percent(f.ci.upper) << " |\n";
+  }
+  out << "\n## Quantiles of the completed samples\n\n| metric | defined |";
+  for (double p : report_quantiles()) out << " " << format_number(100 * p, 3) << "% |";
+  out << " driven most by (Spearman) |\n|---|---|";
+  for (std::size_t i = 0; i < report_quantiles().size(); ++i) out << "---|";
+  out << "---|\n";
+  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+    out << "| " << md(q.metric) << " | " << q.defined << " |";
+    for (std::size_t i = 0; i < report_quantiles().size(); ++i) {
+      out << " " << (q.values.empty() ? std::string("-") : format_number(q.values[i], 4)) << " |";
+    }
+    out << " "
+        << (q.driver.empty() ? std::string("-")
+                             : md(q.driver) + " (" + format_number(q.driver_rho, 3) + ")")
+        << " |\n";
+  }
+  out << "\n## Rank correlation of each key with each metric\n\n| key |";
+  for (const std::string& m : job.setup.metrics) out << " " << md(m) << " |";
+  out << "\n|---|";
+  for (std::size_t i = 0; i < job.setup.metrics.size(); ++i) out << "---|";
+  out << "\n";
+  for (std::size_t j = 0; j < job.setup.parameters.size(); ++j) {
+    out << "| " << md(job.setup.parameters[j].key) << " |";
+    for (double rho : r.correlation[j]) out << " " << format_number(rho, 3) << " |";
+    out << "\n";
+  }
+  out << "\n## The " << r.worst.size() << " worst samples by " << md(job.setup.rank_by)
+      << "\n\n| sample | outcome | " << md(job.setup.rank_by) << " |";
+  for (const UncertainKey& k : job.setup.parameters) out << " " << md(k.key) << " |";
+  out << "\n|---|---|---|";
+  for (std::size_t i = 0; i < job.setup.parameters.size(); ++i) out << "---|";
+  out << "\n";
+  const std::size_t rank = static_cast<std::size_t>(
+      std::find(job.setup.metrics.begin(), job.setup.metrics.end(), job.setup.rank_by) -
+      job.setup.metrics.begin());
+  for (std::size_t i : r.worst) {
+    const SampleRecord& s = records[i];
+    out << "| " << s.index << " | " << s.outcome << " | "
+        << (s.metrics[rank] ? format_number(*s.metrics[rank], 4) : std::string("-")) << " |";
+    for (double v : s.values) out << " " << format_number(v, 6) << " |";
+    out << "\n";
+  }
+  out << "\nEach sample is `smc simulate` of the configuration with its keys set (samples.csv "
+         "has them to the last digit).\n";
+  return out.str();
+}
+
+nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
+                               const MonteCarloReport& r) {
+  nlohmann::json fractions = nlohmann::json::array();
+  for (const Fraction& f : r.fractions) {
+    fractions.push_back({{"what", f.what},
+                         {"count", f.count},
+                         {"fraction", f.fraction},
+                         {"ci95", {f.ci.lower, f.ci.upper}}});
+  }
+  nlohmann::json quantiles = nlohmann::json::object();
+  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+    nlohmann::json at = nlohmann::json::object();
+    for (std::size_t i = 0; i < q.values.size(); ++i) {
+      at[format_number(100 * report_quantiles()[i], 3)] = q.values[i];
+    }
+    quantiles[q.metric] = {
+        {"defined", q.defined},
+        {"quantiles", at},
+        {"driver", q.driver.empty() ? nlohmann::json() : nlohmann::json(q.driver)},
+        {"driver_spearman", q.driver_rho}};
+  }
+  nlohmann::json correlation = nlohmann::json::object();
+  for (std::size_t j = 0; j < job.setup.parameters.size(); ++j) {
+    nlohmann::json row = nlohmann::json::object();
+    for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
+      row[job.setup.metrics[m]] = r.correlation[j][m];
+    }
+    correlation[job.setup.parameters[j].key] = row;
+  }
+  nlohmann::json worst = nlohmann::json::array();
+  for (std::size_t i : r.worst) {
+    nlohmann::json values = nlohmann::json::object();
+    for (std::size_t j = 0; j < job.setup.parameters.size(); ++j) {
+      values[job.setup.parameters[j].key] = records[i].values[j];
+    }
+    worst.push_back(
+        {{"sample", records[i].index}, {"outcome", records[i].outcome}, {"values", values}});
+  }
+  return {{"config_source", job.config_source},
+          {"title", job.title},
+          {"samples", r.samples},
+          {"planned", r.planned},
+          {"seed", job.setup.plan.seed},
+          {"rank_by", job.setup.rank_by},
+          {"fractions", fractions},
+          {"quantiles", quantiles},
+          {"spearman", correlation},
+          {"worst", worst}};
+}
+
+}  // namespace smc::compose

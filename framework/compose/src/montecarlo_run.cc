@@ -1,0 +1,303 @@
+#include <smc/compose/montecarlo_run.h>
+
+#include <smc/base/error.h>
+#include <smc/base/format.h>
+#include <smc/base/parallel.h>
+#include <smc/core/metric_paths.h>
+#include <algorithm>
+#include <charconv>
+#include <fstream>
+
+#include <smc/compose/atomic_write.h>
+#include <smc/compose/compare_config.h>
+#include <smc/compose/output_dir.h>
+#include <smc/compose/plot_data.h>
+#include <smc/compose/run_report.h>
+#include <smc/compose/tune_scenarios.h>
+
+namespace smc::compose {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+double parse_double(const std::string& text, const std::string& where) {
+  double v = 0.0;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+    throw Error(where + ": '" + text + "' is not a number");
+  }
+  return v;
+}
+
+bool parse_flag(const std::string& text, const std::string& where) {
+  if (text != "0" && text != "1") throw Error(where + ": '" + text + "' is not 0 or 1");
+  return text == "1";
+}
+
+SampleRecord parse_line(const MonteCarloJob& job, const std::string& line,
+                        const std::string& where) {
+  const std::vector<std::string> f = csv_fields(line);
+  const std::size_t d = job.setup.parameters.size(), r = job.requirements.size(),
+                    m = job.setup.metrics.size();
+  if (f.size() != 1 + d + 2 + r + 1 + m) {
+    throw Error(where + ": " + std::to_string(f.size()) + " fields, the header has " +
+                std::to_string(1 + d + 2 + r + 1 + m));
+  }
+  SampleRecord s;
+  s.index = static_cast<std::size_t>(parse_double(f[0], where));
+  std::size_t k = 1;
+  for (std::size_t j = 0; j < d; ++j) s.values.push_back(parse_double(f[k++], where));
+  s.outcome = f[k++];
+  s.settled = parse_flag(f[k++], where);
+  for (std::size_t j = 0; j < r; ++j) s.met.push_back(parse_flag(f[k++], where));
+  s.passed = parse_flag(f[k++], where);
+  for (std::size_t j = 0; j < m; ++j, ++k) {
+    s.metrics.push_back(f[k].empty() ? std::nullopt
+                                     : std::optional<double>(parse_double(f[k], where)));
+  }
+  return s;
+}
+
+// The plan as run.json keeps it: what a resumed run must agree with.
+nlohmann::json plan_json(const MonteCarloJob& job) {
+  nlohmann::json keys = nlohmann::json::array();
+  for (const UncertainKey& k : job.setup.parameters) {
+    keys.push_back({{"key", k.key},
+                    {"distribution", to_string(k.distribution.kind)},
+                    {"min", k.distribution.min},
+                    {"max", k.distribution.max},
+                    {"mean", k.distribution.mean},
+                    {"std", k.distribution.std}});
+  }
+  // FNV-1a of the configuration's text: the same file with the same --set.
+  std::uint64_t hash = 1469598103934665603ULL;
+  for (unsigned char c : job.config->toml_text()) hash = (hash ^ c) * 1099511628211ULL;
+  nlohmann::json correlation = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < job.setup.plan.correlation.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index j = 0; j < job.setup.plan.correlation.cols(); ++j) {
+      row.push_back(job.setup.plan.correlation(i, j));
+    }
+    correlation.push_back(row);
+  }
+  return {{"samples", job.setup.plan.samples},
+          {"seed", job.setup.plan.seed},
+          {"sampling", job.setup.plan.latin_hypercube ? "latin_hypercube" : "random"},
+          {"correlation", correlation},
+          {"parameters", keys},
+          {"metrics", job.setup.metrics},
+          {"requirements", job.requirements},
+          {"configuration_hash", hash}};
+}
+
+}  // namespace
+
+MonteCarloJob prepare_montecarlo(const Config& config, const PluginSearchPath& path,
+                                 std::optional<std::size_t> samples,
+                                 std::optional<std::uint64_t> seed, std::size_t threads) {
+  MonteCarloJob job;
+  job.config_source = config.source();
+  job.config = std::make_shared<const Config>(config);
+  job.path = path;
+  job.threads = threads;
+  job.setup = read_montecarlo(config, samples, seed);
+  job.sampler = std::make_shared<const study::Sampler>(job.setup.plan);
+  std::vector<std::string> keys;
+  for (const UncertainKey& k : job.setup.parameters) {
+    check_numeric_key(config, k.key, k.where + " (key = \"" + k.key + "\")");
+    keys.push_back(k.key);
+  }
+  std::vector<double> first;
+  job.sampler->draw(0, first);
+  const SimulationJob base = prepare_simulation(config, path);
+  job.title = base.title;
+  std::vector<std::string> tracked;
+  for (const TrackedReference& r : base.references) {
+    tracked.push_back(base.plant.info.state_names.at(static_cast<std::size_t>(r.state)));
+  }
+  const PlantInfo& info = base.plant.info;
+  const Metrics layout = metric_layout(info.state_names, info.input_names,
+                                       static_cast<Eigen::Index>(info.input_names.size()), tracked);
+  check_metric_columns(config.top().table("montecarlo"), job.setup.metrics, job.setup.rank_by,
+                       layout, info, tracked);
+  bool spectral = false;
+  for (const std::string& m : job.setup.metrics) {
+    spectral = spectral || m.find("high_frequency_fraction") != std::string::npos;
+  }
+  if (base.requirements.settled) job.requirements.push_back("settled");
+  for (const MetricBound& b : base.requirements.bounds) job.requirements.push_back(b.text());
+  auto flights = std::make_shared<ConfigFlights>(config, keys, first, path, spectral);
+  // The first sample's configuration must be one the reader takes (a key of the wrong kind,
+  // a key nothing reads); a plant or design that fails at its values is a sample's result.
+  try {
+    (void)prepare_simulation(flights->config_at(first), path);
+  } catch (const ConfigError& e) {
+    throw ConfigError("montecarlo: sample 0: " + std::string(e.what()));
+  } catch (const Error&) {
+  }
+  job.flights = std::move(flights);
+  return job;
+}
+
+SampleRecord fly_sample(const MonteCarloJob& job, std::size_t index) {
+  SampleRecord s;
+  s.index = index;
+  job.sampler->draw(index, s.values);
+  const study::Flight f = job.flights->fly(s.values, noise_seed(job.setup.plan.seed, index));
+  const SimulationJob& base = job.flights->job();
+  if (!f.failure.empty()) {
+    s.outcome = "failed";
+    s.met.assign(job.requirements.size(), false);
+    s.metrics.assign(job.setup.metrics.size(), std::nullopt);
+    return s;
+  }
+  s.outcome = outcome_name(f.result.outcome);
+  const Verdict v = smc::judge(f.result, base.settle, base.requirements);
+  s.settled = v.settling.settled;
+  for (const RequirementCheck& c : v.requirements) s.met.push_back(c.met);
+  s.met.resize(job.requirements.size(), false);
+  s.passed = v.passed();
+  for (const std::string& m : job.setup.metrics) {
+    s.metrics.push_back(f.result.completed() ? metric_value(f.result.metrics, m) : std::nullopt);
+  }
+  return s;
+}
+
+std::string samples_header(const MonteCarloJob& job) {
+  std::string out = "index";
+  for (const UncertainKey& k : job.setup.parameters) out += "," + csv_field(k.key);
+  out += ",outcome,settled";
+  for (const std::string& r : job.requirements) out += "," + csv_field("met: " + r);
+  out += ",passed";
+  for (const std::string& m : job.setup.metrics) out += "," + csv_field(m);
+  return out + "\n";
+}
+
+std::string sample_line(const SampleRecord& s) {
+  std::string out = std::to_string(s.index);
+  for (double v : s.values) {
+    out += ",";
+    append_round_trip(out, v);
+  }
+  out += "," + s.outcome + (s.settled ? ",1" : ",0");
+  for (bool m : s.met) out += m ? ",1" : ",0";
+  out += s.passed ? ",1" : ",0";
+  for (const std::optional<double>& m : s.metrics) {
+    out += ",";
+    if (m) append_round_trip(out, *m);
+  }
+  return out + "\n";
+}
+
+std::vector<SampleRecord> read_samples(const MonteCarloJob& job, const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error("cannot read '" + file.string() + "' to resume");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = samples_header(job);
+  if (text.compare(0, header.size(), header) != 0) {
+    throw Error("'" + file.string() +
+                "' is not this run's: its header differs (other keys, metrics or requirements); "
+                "start a new run in another folder");
+  }
+  std::vector<SampleRecord> out;
+  std::vector<double> drawn;
+  for (std::size_t at = header.size(); at < text.size();) {
+    const std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) break;  // A line torn by the interruption.
+    const std::string where = file.filename().string() + " line " + std::to_string(out.size() + 2);
+    SampleRecord s = parse_line(job, text.substr(at, end - at), where);
+    job.sampler->draw(out.size(), drawn);
+    if (s.index != out.size() || s.values != drawn) {
+      throw Error(where + ": sample " + std::to_string(s.index) + " is not this plan's sample " +
+                  std::to_string(out.size()) + "; start a new run in another folder");
+    }
+    out.push_back(std::move(s));
+    at = end + 1;
+  }
+  return out;
+}
+
+bool run_samples(const MonteCarloJob& job, std::vector<SampleRecord>& records, const fs::path& csv,
+                 const std::function<void(std::size_t, std::size_t)>& progress,
+                 const std::atomic<bool>* stop) {
+  const std::size_t total = job.sampler->size();
+  const std::size_t threads = job.threads == 0 ? default_threads() : job.threads;
+  const std::size_t chunk = std::max<std::size_t>(64, 32 * threads);
+  std::ofstream out;
+  if (!csv.empty()) {
+    out.open(csv, std::ios::binary | std::ios::app);
+    if (!out) throw Error("cannot append to '" + csv.string() + "'");
+  }
+  std::vector<std::string> lines;
+  while (records.size() < total) {
+    if (stop != nullptr && stop->load()) return false;
+    const std::size_t first = records.size();
+    const std::size_t n = std::min(chunk, total - first);
+    lines.assign(n, {});
+    parallel_for(
+        n, [&](std::size_t i) { lines[i] = sample_line(fly_sample(job, first + i)); }, threads);
+    for (std::size_t i = 0; i < n; ++i) {
+      // Kept as the file has it, so that a resumed run computes from the same numbers.
+      records.push_back(parse_line(job, lines[i].substr(0, lines[i].size() - 1), "sample"));
+      if (out.is_open()) out << lines[i];
+    }
+    if (out.is_open()) {
+      out.flush();
+      if (!out) throw Error("cannot append to '" + csv.string() + "' (disk full?)");
+    }
+    if (progress) progress(records.size(), total);
+  }
+  return true;
+}
+
+std::vector<SampleRecord> run_montecarlo(
+    const MonteCarloJob& job, const fs::path& dir, bool force, bool resume,
+    std::vector<std::string>& notes, const std::function<void(std::size_t, std::size_t)>& progress,
+    const std::atomic<bool>* stop) {
+  const fs::path csv = dir / "samples.csv", plan = dir / "run.json";
+  std::vector<SampleRecord> records;
+  if (resume) {
+    if (!fs::is_regular_file(plan) || !fs::is_regular_file(csv)) {
+      throw Error("--resume: '" + dir.string() +
+                  "' holds no interrupted run (run.json and samples.csv); run without --resume");
+    }
+    std::ifstream in(plan);
+    nlohmann::json given;
+    try {
+      given = nlohmann::json::parse(in);
+    } catch (const std::exception&) {
+      throw Error("--resume: '" + plan.string() + "' is not JSON; start a new run");
+    }
+    if (given != plan_json(job)) {
+      throw Error("--resume: '" + dir.string() +
+                  "' holds another run (its run.json differs: configuration, seed, samples, "
+                  "keys or metrics); resume with the same configuration and options, or start "
+                  "a new run in another folder");
+    }
+    records = read_samples(job, csv);
+  } else {
+    check_output_dir(dir, force);
+    if (fs::exists(dir)) fs::remove_all(dir);
+    fs::create_directories(dir);
+    atomic_write(plan, plan_json(job).dump(2) + "\n");
+    atomic_write(csv, samples_header(job));
+  }
+  if (!run_samples(job, records, csv, progress, stop)) return records;
+  const MonteCarloReport report = montecarlo_report(job, records);
+  atomic_write(dir / "report.md", montecarlo_markdown(job, records, report));
+  atomic_write(dir / "montecarlo.json", montecarlo_json(job, records, report).dump(2) + "\n");
+  for (std::string& n : write_montecarlo_figures(dir, job, records, report)) {
+    notes.push_back(std::move(n));
+  }
+  return records;
+}
+
+}  // namespace smc::compose
