@@ -6,6 +6,7 @@ smc_add_test(smc_cli_tests
     plugins_command_test.cc
     sdk_command_test.cc
     compare_command_test.cc
+    montecarlo_command_test.cc
     simulate_command_test.cc
     tune_command_test.cc
   LIBS Eigen3::Eigen)

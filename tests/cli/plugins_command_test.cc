@@ -160,20 +160,19 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
   const test::CommandResult r = test::run_smc("simulat");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("no command named 'simulat' (did you mean 'simulate'?)"));
-  EXPECT_THAT(r.err,
-              HasSubstr("compare, components, config, design, new-plant, plot, plugins, reproduce, "
-                        "simulate, tune"));
+  EXPECT_THAT(r.err, HasSubstr("compare, components, config, design, montecarlo, new-plant, plot, "
+                               "plugins, reproduce, simulate, tune"));
   const test::CommandResult bare = test::run_smc("");
   EXPECT_EQ(bare.exit_code, 2);
   EXPECT_THAT(bare.err, HasSubstr("give a command; the commands are: compare, components, config"));
   const test::CommandResult help = test::run_smc("--help");
   EXPECT_EQ(help.exit_code, 0);
   // Help promises only commands that exist: none of the studies to come.
-  for (const char* missing : {"montecarlo", "trim"}) {
+  for (const char* missing : {"trim", "schedule"}) {
     EXPECT_THAT(help.out, Not(HasSubstr(missing)));
   }
-  for (const char* command : {"compare", "components", "config", "design", "new-plant", "plot",
-                              "plugins", "reproduce", "simulate", "tune"}) {
+  for (const char* command : {"compare", "components", "config", "design", "montecarlo",
+                              "new-plant", "plot", "plugins", "reproduce", "simulate", "tune"}) {
     EXPECT_THAT(help.out, HasSubstr(command));
   }
 }

@@ -131,7 +131,11 @@ ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
   }
   // Both routes at the start must agree to the last bit, or the configuration route is used.
   if (direct_ && !keys_.empty()) {
-    direct_ = same(fly_direct(start, std::nullopt), fly_config(start, std::nullopt));
+    try {
+      direct_ = same(fly_direct(start, std::nullopt), fly_config(start, std::nullopt));
+    } catch (const Detour&) {
+      direct_ = false;
+    }
   }
 }
 

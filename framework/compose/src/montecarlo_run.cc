@@ -283,6 +283,10 @@ std::vector<SampleRecord> run_montecarlo(
                   "a new run in another folder");
     }
     records = read_samples(job, csv);
+    // Cut a line torn by the interruption: the samples are appended after the last whole one.
+    std::uintmax_t whole = samples_header(job).size();
+    for (const SampleRecord& r : records) whole += sample_line(r).size();
+    fs::resize_file(csv, whole);
   } else {
     check_output_dir(dir, force);
     if (fs::exists(dir)) fs::remove_all(dir);

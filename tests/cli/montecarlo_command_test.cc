@@ -1,0 +1,81 @@
+// `smc montecarlo` end to end: the folder it writes, Ctrl-C then --resume to the same file as
+// an uninterrupted run, and bad options refused with the fix.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <support/run_command.h>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+namespace smc {
+namespace {
+namespace montecarlo_command_test {
+
+using test::run_smc;
+using test::sh;
+using test::TempDir;
+using ::testing::HasSubstr;
+
+const std::string kExample =
+    std::string(SMC_EXAMPLES_DIR) + "/montecarlo_example2.toml --set simulation.dt=0.004";
+
+TEST(MonteCarloCommand, WritesTheReportAndTheSamplesAndResumesToTheSameFile) {
+  TempDir dir;
+  const auto whole = dir.path() / "whole";
+  const test::CommandResult r =
+      run_smc("montecarlo " + kExample + " --samples 300 --out " + sh(whole));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("300 of 300 samples"));
+  EXPECT_THAT(r.out, HasSubstr("| max_abs_error.h <= 50 |"));
+  for (const char* file : {"samples.csv", "report.md", "montecarlo.json", "run.json",
+                           "histograms.png", "scatter.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(whole / file)) << file;
+  }
+  const nlohmann::json j = nlohmann::json::parse(test::read_file(whole / "montecarlo.json"));
+  EXPECT_EQ(j["samples"], 300);
+  // Interrupted after a moment, then resumed with the same command.
+  const auto parts = dir.path() / "parts";
+  const std::string command = "'" + std::string(SMC_EXE) + "' montecarlo " + kExample +
+                              " --samples 300 --threads 1 --out " + sh(parts);
+  const std::string script = command + " >/dev/null 2>" + sh(dir.path() / "err") +
+                             " & pid=$!; sleep 0.6; kill -INT $pid; wait $pid; echo $?";
+  FILE* pipe = ::popen(("sh -c " + sh(script)).c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  int status = -1;
+  ASSERT_EQ(std::fscanf(pipe, "%d", &status), 1);
+  ::pclose(pipe);
+  if (status == 130) {
+    EXPECT_THAT(test::read_file(dir.path() / "err"), HasSubstr("--resume"));
+    EXPECT_FALSE(std::filesystem::exists(parts / "report.md"));
+  } else {
+    ASSERT_EQ(status, 0);  // A fast machine finished first: the resume has nothing to do.
+  }
+  const test::CommandResult resumed =
+      run_smc("montecarlo " + kExample + " --samples 300 --out " + sh(parts) + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_TRUE(test::read_file(whole / "samples.csv") == test::read_file(parts / "samples.csv"));
+  EXPECT_TRUE(test::read_file(whole / "report.md") == test::read_file(parts / "report.md"));
+}
+
+TEST(MonteCarloCommand, BadOptionsAreRefusedWithTheFix) {
+  TempDir dir;
+  const test::CommandResult zero = run_smc("montecarlo " + kExample + " --samples 0");
+  EXPECT_NE(zero.exit_code, 0);
+  EXPECT_THAT(zero.err, HasSubstr("samples"));
+  const test::CommandResult resume = run_smc("montecarlo " + kExample + " --resume");
+  EXPECT_EQ(resume.exit_code, 1);
+  EXPECT_THAT(resume.err, HasSubstr("give --out DIR"));
+  const test::CommandResult nothing =
+      run_smc("montecarlo " + kExample + " --samples 5 --resume --out " + sh(dir.path() / "x"));
+  EXPECT_EQ(nothing.exit_code, 1);
+  EXPECT_THAT(nothing.err, HasSubstr("holds no interrupted run"));
+  const test::CommandResult none =
+      run_smc("montecarlo " + std::string(SMC_EXAMPLES_DIR) + "/example2.toml");
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_THAT(none.err, HasSubstr("no [montecarlo] section"));
+}
+
+}  // namespace montecarlo_command_test
+}  // namespace
+}  // namespace smc
