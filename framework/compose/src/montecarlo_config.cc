@@ -49,7 +49,7 @@ study::Distribution read_distribution(const Section& s) {
   try {
     study::validate(d);
   } catch (const InvalidArgument& e) {
-    throw s.error(std::string(to_string(d.kind)) + ": " + e.what());
+    throw s.error(e.what());
   }
   return d;
 }

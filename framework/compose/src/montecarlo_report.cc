@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <smc/compose/montecarlo_run.h>
+#include <smc/compose/tune_scenarios.h>
 
 namespace smc::compose {
 
@@ -102,6 +103,15 @@ MonteCarloReport montecarlo_report(const MonteCarloJob& job,
                       return x != y ? x > y : a < b;
                     });
   r.worst.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k));
+  // samples.csv keeps no messages: the first failed sample is flown again for its reason.
+  for (const SampleRecord& s : records) {
+    if (s.outcome != "failed") continue;
+    if (r.failed++ == 0) {
+      r.first_failure =
+          "sample " + std::to_string(s.index) + ": " +
+          job.flights->fly(s.values, noise_seed(job.setup.plan.seed, s.index)).failure;
+    }
+  }
   return r;
 }
 
@@ -131,6 +141,10 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
   for (const Fraction& f : r.fractions) {
     out << "| " << md(f.what) << " | " << f.count << " | " << percent(f.fraction) << " | "
         << percent(f.ci.lower) << " – " << percent(f.ci.upper) << " |\n";
+  }
+  if (r.failed > 0) {
+    out << "\n"
+        << r.failed << " samples could not be flown; the first, " << md(r.first_failure) << "\n";
   }
   out << "\n## Quantiles of the completed samples\n\n| metric | defined |";
   for (double p : report_quantiles()) out << " " << format_number(100 * p, 3) << "% |";
@@ -225,7 +239,9 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
           {"fractions", fractions},
           {"quantiles", quantiles},
           {"spearman", correlation},
-          {"worst", worst}};
+          {"worst", worst},
+          {"failed", r.failed},
+          {"first_failure", r.first_failure}};
 }
 
 }  // namespace smc::compose

@@ -101,6 +101,9 @@ struct MonteCarloReport {
   /// completed samples where the metric is defined; 0 with fewer than 3.
   std::vector<std::vector<double>> correlation;
   std::vector<std::size_t> worst;  ///< Indices into the records, worst first.
+  std::size_t failed = 0;          ///< Samples that could not be flown (outcome "failed").
+  /// Why the first failed sample failed (flown again for its message); empty when none did.
+  std::string first_failure;
 };
 
 /// The quantile levels of the report: 0, 5, 25, 50, 75, 95 and 100%.
