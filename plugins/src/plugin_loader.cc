@@ -423,6 +423,13 @@ LoadedPlant load_plant_library(const fs::path& library, const ParameterSet& para
     configure_plant(*plant, params, name, path);
     return plant;
   };
+  loaded.make_configured = [handle, path, name = before.name](const ParameterSet& given) {
+    std::shared_ptr<Plant> plant = create_plant(handle, path);
+    configure_plant(*plant, given, name, path);
+    (void)checked_info(*plant, path, "after configuration");
+    check_model(*plant, name, path);
+    return plant;
+  };
   return loaded;
 }
 

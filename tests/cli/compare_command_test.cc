@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <support/example2.h>
 #include <support/run_command.h>
 #include <algorithm>
 #include <nlohmann/json.hpp>
@@ -18,27 +19,8 @@ using test::TempDir;
 using ::testing::HasSubstr;
 
 // Two laws on two scenarios of the aircraft at a 4 ms step.
-const char* kGrid = R"(title = "compare test"
-[plant]
-plugin = "aircraft_longitudinal"
-[surface]
-Q = "identity"
-[reaching]
-lambda = [-3.0, -3.0]
-rho = 10.0
-nonlinear_on = "state"
-[smoothing]
-delta = 0.5
-[reference]
-output = "h"
-kind = "ramp_hold"
-rate = 50.0
-hold_after = 4.0
-[simulation]
-t_final = 15.0
-dt = 0.004
-[requirements]
-bounds = ["max_abs_error.h <= 50"]
+const std::string kGrid =
+    "title = \"compare test\"\n" + test::example2_at_4ms(R"(["max_abs_error.h <= 50"])") + R"(
 [compare]
 rank_by = "chatter.inputs.dE_cmd.total_variation_rate"
 [[compare.reaching]]

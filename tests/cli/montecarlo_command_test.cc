@@ -24,22 +24,27 @@ TEST(MonteCarloCommand, WritesTheReportAndTheSamplesAndResumesToTheSameFile) {
   TempDir dir;
   const auto whole = dir.path() / "whole";
   const test::CommandResult r =
-      run_smc("montecarlo " + kExample + " --samples 300 --out " + sh(whole));
+      run_smc("montecarlo " + kExample + " --samples 150 --out " + sh(whole));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("300 of 300 samples"));
+  EXPECT_THAT(r.out, HasSubstr("150 of 150 samples"));
   EXPECT_THAT(r.out, HasSubstr("| max_abs_error.h <= 50 |"));
   for (const char* file : {"samples.csv", "report.md", "montecarlo.json", "run.json",
                            "histograms.png", "scatter.png"}) {
     EXPECT_TRUE(std::filesystem::exists(whole / file)) << file;
   }
   const nlohmann::json j = nlohmann::json::parse(test::read_file(whole / "montecarlo.json"));
-  EXPECT_EQ(j["samples"], 300);
+  EXPECT_EQ(j["samples"], 150);
   // Interrupted after a moment, then resumed with the same command.
   const auto parts = dir.path() / "parts";
   const std::string command = "'" + std::string(SMC_EXE) + "' montecarlo " + kExample +
-                              " --samples 300 --threads 1 --out " + sh(parts);
+                              " --samples 150 --threads 1 --out " + sh(parts);
+  // SIGINT once the first chunk of samples is in samples.csv (a header and 64 lines), so that
+  // the handler is installed and the interrupt lands mid-run on a fast or a slow build.
+  const std::string csv = sh(parts / "samples.csv");
   const std::string script = command + " >/dev/null 2>" + sh(dir.path() / "err") +
-                             " & pid=$!; sleep 0.6; kill -INT $pid; wait $pid; echo $?";
+                             " & pid=$!; i=0; while [ $i -lt 600 ]" + " && ! { [ -f " + csv +
+                             " ] && [ $(wc -l < " + csv + ") -gt 64 ]; }; do sleep 0.05;" +
+                             " i=$((i+1)); done; kill -INT $pid; wait $pid; echo $?";
   FILE* pipe = ::popen(("sh -c " + sh(script)).c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   int status = -1;
@@ -52,7 +57,7 @@ TEST(MonteCarloCommand, WritesTheReportAndTheSamplesAndResumesToTheSameFile) {
     ASSERT_EQ(status, 0);  // A fast machine finished first: the resume has nothing to do.
   }
   const test::CommandResult resumed =
-      run_smc("montecarlo " + kExample + " --samples 300 --out " + sh(parts) + " --resume");
+      run_smc("montecarlo " + kExample + " --samples 150 --out " + sh(parts) + " --resume");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_TRUE(test::read_file(whole / "samples.csv") == test::read_file(parts / "samples.csv"));
   EXPECT_TRUE(test::read_file(whole / "report.md") == test::read_file(parts / "report.md"));

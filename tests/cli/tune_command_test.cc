@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <support/example2.h>
 #include <support/run_command.h>
 #include <algorithm>
 #include <fstream>
@@ -22,25 +23,7 @@ using ::testing::Not;
 // Example 2 with the paper's requirements, tuned over (rho, delta) on two scenarios (at a 4 ms
 // step: cheaper flights, the same questions).
 std::string tuning(const std::string& extra = "", int global = 40, int local = 20) {
-  return R"(title = "tune test"
-[plant]
-plugin = "aircraft_longitudinal"
-[reaching]
-lambda = [-3.0, -3.0]
-rho = 10.0
-nonlinear_on = "state"
-[smoothing]
-delta = 0.5
-[reference]
-output = "h"
-kind = "ramp_hold"
-rate = 50.0
-hold_after = 4.0
-[simulation]
-t_final = 15.0
-dt = 0.004
-[requirements]
-bounds = ["max_abs_error.h <= 50", "state_deviation.u.max_abs <= 10"]
+  return "title = \"tune test\"\n" + test::example2_at_4ms() + R"(
 [tune]
 )" + extra +
          "global_evaluations = " + std::to_string(global) +

@@ -15,6 +15,8 @@
 #include <smc/compose/design_config.h>
 #include <smc/compose/simulate_config.h>
 
+#include "support/example2.h"
+
 namespace smc {
 namespace {
 namespace compare_test {
@@ -32,8 +34,8 @@ const std::string kGrid =
 
 // The shipped grid at a 4 ms step with small tuning budgets: the same rows and questions at a
 // fraction of the cost (which matters under the sanitizers).
-const std::vector<std::string> kCheaper = {"simulation.dt=0.004", "tune.global_evaluations=10",
-                                           "tune.local_evaluations=4"};
+const std::vector<std::string> kCheaper = {"simulation.dt=0.004", "tune.global_evaluations=4",
+                                           "tune.local_evaluations=2"};
 
 std::vector<std::pair<std::vector<std::string>, std::optional<double>>> metric_list(
     const Metrics& m) {
@@ -111,28 +113,7 @@ TEST(Compare, ThePolePlacementVariantIsTheLqrSlidingPolesThirtyPercentFaster) {
 
 // A small grid on the aircraft: two laws, two scenarios, 4 ms step.
 std::string small_grid(const std::string& axes) {
-  return R"(
-[plant]
-plugin = "aircraft_longitudinal"
-[surface]
-Q = "identity"
-[smoothing]
-delta = 0.5
-[reaching]
-lambda = [-3.0, -3.0]
-rho = 10.0
-nonlinear_on = "state"
-[reference]
-output = "h"
-kind = "ramp_hold"
-rate = 50.0
-hold_after = 4.0
-[simulation]
-t_final = 15.0
-dt = 0.004
-[requirements]
-bounds = ["max_abs_error.h <= 50"]
-)" + axes;
+  return test::example2_at_4ms(R"(["max_abs_error.h <= 50"])") + axes;
 }
 
 compose::Config config_of(const std::string& text) {

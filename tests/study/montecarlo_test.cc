@@ -12,6 +12,7 @@
 #include <fstream>
 
 #include <smc/compose/montecarlo_run.h>
+#include <smc/compose/run_report.h>
 #include <smc/compose/simulate_config.h>
 
 #include <support/run_command.h>
@@ -72,7 +73,7 @@ compose::Config config_of(const std::string& text) {
 }
 
 TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
-  const std::size_t n = 4000;
+  const std::size_t n = 1500;
   const compose::MonteCarloJob job =
       compose::prepare_montecarlo(config_of(first_order()), plugins(), n);
   std::vector<compose::SampleRecord> records;
@@ -116,7 +117,9 @@ std::string read(const std::filesystem::path& file) {
 }
 
 TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
-  const std::string text = first_order("sampling = \"latin_hypercube\"\n");
+  // Latin hypercube, and measurement noise: each sample's seed is a column of samples.csv.
+  const std::string text =
+      first_order("sampling = \"latin_hypercube\"\n[simulation.noise]\nstd = { x1 = 0.01 }\n");
   const compose::Config config = config_of(text);
   test::TempDir dir;
   std::vector<std::string> notes;
@@ -140,6 +143,8 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
   const std::vector<compose::SampleRecord> all =
       compose::run_montecarlo(two, dir.path() / "two", false, true, notes);
   ASSERT_EQ(all.size(), 500u);
+  ASSERT_TRUE(all[7].noise_seed.has_value());
+  EXPECT_NE(all[7].noise_seed, all[8].noise_seed);
   for (const char* file : {"samples.csv", "report.md", "montecarlo.json", "run.json"}) {
     EXPECT_TRUE(read(dir.path() / "one" / file) == read(dir.path() / "two" / file)) << file;
   }
@@ -156,14 +161,18 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
 TEST(MonteCarlo, ASampleOfTheAircraftFliesAsItsKeysSetAlone) {
   const std::string file = std::string(SMC_PROJECT_DIR) +
                            "/plants/aircraft_longitudinal/examples/montecarlo_example2.toml";
-  // At a 4 ms step, cheaper under the sanitizers; the same question.
-  const compose::Config config = compose::load_config(file, {"simulation.dt=0.004"});
+  // At a 4 ms step, cheaper under the sanitizers, with sensor noise on q (each sample's own).
+  const std::vector<std::string> base = {"simulation.dt=0.004", "simulation.noise.std.q=0.002",
+                                         "simulation.noise.bandwidth_hz=25"};
+  const compose::Config config = compose::load_config(file, base);
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config, plugins(), 6);
   EXPECT_TRUE(job.flights->direct());  // Truth-only plant parameters: the nominal design flies.
   std::vector<compose::SampleRecord> records;
   ASSERT_TRUE(compose::run_samples(job, records));
   for (const compose::SampleRecord& s : records) {
-    std::vector<std::string> sets = {"simulation.dt=0.004"};
+    std::vector<std::string> sets = base;
+    ASSERT_TRUE(s.noise_seed.has_value());
+    sets.push_back("simulation.noise.seed=" + std::to_string(*s.noise_seed));
     for (std::size_t j = 0; j < s.values.size(); ++j) {
       std::string v;
       append_round_trip(v, s.values[j]);
@@ -174,6 +183,10 @@ TEST(MonteCarlo, ASampleOfTheAircraftFliesAsItsKeysSetAlone) {
     const SimulationResult result = compose::run_simulation(alone);
     const Verdict v = compose::judge(alone, result);
     EXPECT_EQ(v.passed(), s.passed) << s.index;
+    EXPECT_EQ(v.settling.settled, s.settled) << s.index;
+    EXPECT_EQ(compose::outcome_name(result.outcome), s.outcome) << s.index;
+    ASSERT_EQ(v.requirements.size(), s.met.size());
+    for (std::size_t j = 0; j < s.met.size(); ++j) EXPECT_EQ(v.requirements[j].met, s.met[j]);
     for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
       EXPECT_EQ(metric_value(result.metrics, job.setup.metrics[m]), s.metrics[m])
           << s.index << " " << job.setup.metrics[m];

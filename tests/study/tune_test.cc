@@ -15,6 +15,7 @@
 #include <smc/compose/tune_run.h>
 #include <smc/compose/tune_worst.h>
 
+#include "support/example2.h"
 #include "support/expect.h"
 
 namespace smc {
@@ -32,28 +33,7 @@ PluginSearchPath plugins() {
 // Example 2 (examples/example2.toml) with the paper's requirements, on two scenarios, at a
 // 4 ms step (a quarter of the flights' cost, which matters under the sanitizers): the tuner and
 // every independent check below fly this same configuration.
-const char* kBase = R"(
-[plant]
-plugin = "aircraft_longitudinal"
-[surface]
-Q = "identity"
-[reaching]
-lambda = [-3.0, -3.0]
-rho = 10.0
-nonlinear_on = "state"
-[smoothing]
-delta = 0.5
-[reference]
-output = "h"
-kind = "ramp_hold"
-rate = 50.0
-hold_after = 4.0
-[simulation]
-t_final = 15.0
-dt = 0.004
-[requirements]
-bounds = ["max_abs_error.h <= 50", "state_deviation.u.max_abs <= 10"]
-)";
+const std::string kBase = test::example2_at_4ms();
 
 const char* kTune = R"(
 [tune]

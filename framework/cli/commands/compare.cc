@@ -55,7 +55,7 @@ int run(const Args& args) {
     }
   }
   std::cerr << "smc compare: " << cells << " flights in " << result.seconds << " s\n";
-  if (interrupted) {
+  if (!result.complete) {
     std::cerr << "smc: interrupted: the cells flown so far are written; the others are marked "
                  "not flown\n";
     return kInterrupted;

@@ -69,7 +69,7 @@ std::string heat_figure(const fs::path& stage, const CompareJob& job, const Comp
   for (const CompareRow& row : r.rows) {
     std::optional<double> v;
     if (row.failure.empty() && row.result.completed()) {
-      v = metric_value(row.result.metrics, job.setup.rank_by);
+      v = row_metric(row, job.setup.rank_by);
     }
     if (v) {
       low = std::min(low, *v);

@@ -48,8 +48,7 @@ std::string status(const CompareRow& row) {
 }
 
 std::optional<double> value(const CompareRow& row, const std::string& path) {
-  if (!row.failure.empty()) return std::nullopt;
-  return metric_value(row.result.metrics, path);
+  return row_metric(row, path);
 }
 
 // Markdown table text: '|' would split a cell, a newline would end the row.

@@ -33,7 +33,7 @@ Config variant_config(const CompareJob& job, std::size_t v) {
 
 // The variant's tuning: [tune] of its configuration, on the grid's scenarios when it names
 // none of its own.
-CompareTuning tune_variant(const CompareJob& job, std::size_t v) {
+CompareTuning tune_variant(const CompareJob& job, std::size_t v, const std::atomic<bool>* stop) {
   CompareTuning out;
   try {
     Config config = variant_config(job, v);
@@ -56,7 +56,8 @@ CompareTuning tune_variant(const CompareJob& job, std::size_t v) {
       config.set("tune.scenarios", scenarios, "smc compare (the grid's scenarios)");
     }
     const TuneJob tune = prepare_tune(config, job.path, std::nullopt, 1);
-    const study::TuneResult r = run_tune(tune);
+    const study::TuneResult r = run_tune(tune, {}, stop);
+    if (!r.complete) out.failure = "the tuning was stopped before its budget";
     for (std::size_t i = 0; i < r.best.values.size(); ++i) {
       out.values.emplace_back(tune.setup.spec.variables[i].key, r.best.values[i]);
     }
@@ -96,6 +97,15 @@ void describe(const CompareJob& job, const CompareTuning& tuning, CompareRow& ro
 }
 
 }  // namespace
+
+std::optional<double> row_metric(const CompareRow& row, const std::string& path) {
+  if (!row.failure.empty()) return std::nullopt;
+  try {
+    return metric_value(row.result.metrics, path);
+  } catch (const InvalidArgument&) {
+    return std::nullopt;
+  }
+}
 
 CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
                            std::size_t threads) {
@@ -137,9 +147,15 @@ CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
       cells,
       [&](std::size_t i) {
         const std::size_t v = i / scenarios, k = i % scenarios;
+        std::optional<Config> cell;
         try {
-          prepared[i] =
-              prepare_simulation(cell_config(config, job.setup, job.variants[v].choice, k), path);
+          cell = cell_config(config, job.setup, job.variants[v].choice, k);
+        } catch (const ConfigError& e) {  // A key that cannot be set: the grid's mistake.
+          grid_errors[i] = cell_name(job, v, k) + ": " + e.what();
+          return;
+        }
+        try {
+          prepared[i] = prepare_simulation(*cell, path);
         } catch (const UnknownKeyError& e) {
           grid_errors[i] = cell_name(job, v, k) + ": " + e.what();
         } catch (const std::exception&) {
@@ -211,7 +227,7 @@ CompareResult run_compare(const CompareJob& job, CompareLog log,
   parallel_for(
       tuned.size(),
       [&](std::size_t i) {
-        if (!stopped()) out.tunings[tuned[i]] = tune_variant(job, tuned[i]);
+        if (!stopped()) out.tunings[tuned[i]] = tune_variant(job, tuned[i], stop);
       },
       job.threads);
   out.rows.resize(cells);
@@ -255,9 +271,7 @@ CompareResult run_compare(const CompareJob& job, CompareLog log,
       r.stable_everywhere = r.stable_everywhere && row.stable();
       r.passes_everywhere = r.passes_everywhere && row.verdict && row.verdict->passed();
       std::optional<double> value;
-      if (row.verdict && row.verdict->completed) {
-        value = metric_value(row.result.metrics, job.setup.rank_by);
-      }
+      if (row.verdict && row.verdict->completed) value = row_metric(row, job.setup.rank_by);
       if (!value || !r.worst) {
         r.worst.reset();
         continue;

@@ -1,8 +1,10 @@
 #include <smc/compose/config_flights.h>
 
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/metric_paths.h>
 #include <smc/study/evaluate.h>
+#include <cmath>
 #include <tuple>
 
 namespace smc::compose {
@@ -27,7 +29,13 @@ std::tuple<std::string, std::string, std::vector<std::size_t>> split_key(std::st
   while (!key.empty() && key.back() == ']') {
     const std::size_t open = key.rfind('[');
     if (open == std::string::npos) return {};
-    index.insert(index.begin(), std::stoul(key.substr(open + 1, key.size() - open - 2)));
+    const std::string digits = key.substr(open + 1, key.size() - open - 2);
+    // Config::set() words a malformed index; this route only takes plain ones.
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      return {};
+    }
+    index.insert(index.begin(), std::stoul(digits));
     key.erase(open);
   }
   return {group, key, index};
@@ -90,7 +98,8 @@ study::Flight fly_configuration(Config config,
                                 const PluginSearchPath& path, bool spectral) {
   study::Flight f;
   try {
-    for (const auto& [key, value] : settings) config.set(key, number(value), "smc");
+    for (const auto& [key, value] : settings)
+      config.set(key, number(value), key + " = " + format_number(value, 17));
     SimulationJob job = prepare_simulation(config, path);
     job.options.log_trajectory = false;
     job.metrics.spectral = spectral;
@@ -106,9 +115,11 @@ void check_numeric_key(const Config& config, const std::string& key, const std::
   const toml::node* existing = toml::at_path(config.root(), key).node();
   if (existing == nullptr || existing->is_number()) return;
   throw ConfigError(where + ": the configuration gives " + key + " as " +
-                    (existing->is_array()   ? "an array; name one element, e.g. " + key + "[0]"
-                     : existing->is_table() ? std::string("a table, not a number")
-                                            : std::string("a string, not a number")));
+                    (existing->is_array() ? "an array; name one element, e.g. " + key + "[0]"
+                     : existing->is_table()
+                         ? std::string("a table, not a number")
+                         : (existing->is_string() ? std::string("a string, not a number")
+                                                  : std::string("not a number"))));
 }
 
 ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
@@ -120,13 +131,16 @@ ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
       path_(path),
       spectral_(spectral) {
   noise_ = toml::at_path(config_.root(), "simulation.noise").is_table();
+  // A design from the truth's own uncertainty follows the plant's parameters.
+  const bool from_truth = toml::at_path(config_.root(), "uncertainty.from_truth").value_or(false);
   direct_ = true;
   for (const std::string& key : keys_) {
     auto [group, parameter, index] = split_key(key);
     const bool component = group == "surface" || group == "reaching" || group == "smoothing";
     const bool reserved = parameter == "designer" || parameter == "law" ||
                           parameter == "nonlinear_on" || parameter == "kind";
-    direct_ = direct_ && ((component && !reserved && job_.design.has_value()) || group == "plant");
+    direct_ = direct_ && ((component && !reserved && job_.design.has_value()) ||
+                          (group == "plant" && !from_truth));
     parsed_.push_back({group, parameter, index});
   }
   // Both routes at the start must agree to the last bit, or the configuration route is used.
@@ -142,7 +156,8 @@ ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
 Config ConfigFlights::config_at(const std::vector<double>& values,
                                 std::optional<std::int64_t> noise_seed) const {
   Config c = config_;
-  for (std::size_t i = 0; i < keys_.size(); ++i) c.set(keys_[i], number(values.at(i)), "smc");
+  for (std::size_t i = 0; i < keys_.size(); ++i)
+    c.set(keys_[i], number(values.at(i)), keys_[i] + " = " + format_number(values.at(i), 17));
   if (noise_seed && noise_) {
     c.set("simulation.noise.seed", toml::value<std::int64_t>(*noise_seed), "smc (noise seed)");
   }
@@ -161,17 +176,13 @@ study::Flight ConfigFlights::fly(const std::vector<double>& values,
 
 study::Flight ConfigFlights::fly_config(const std::vector<double>& values,
                                         std::optional<std::int64_t> noise_seed) const {
-  study::Flight f;
-  try {
-    SimulationJob job = prepare_simulation(config_at(values, noise_seed), path_);
-    job.options.log_trajectory = false;
-    job.metrics.spectral = spectral_;
-    f.result = run_simulation(job);
-    f.settling = settling(f.result, job.settle);
-  } catch (const std::exception& e) {
-    f.failure = e.what();
+  std::vector<std::pair<std::string, double>> settings;
+  for (std::size_t i = 0; i < keys_.size(); ++i) settings.emplace_back(keys_[i], values.at(i));
+  Config c = config_;
+  if (noise_seed && noise_) {
+    c.set("simulation.noise.seed", toml::value<std::int64_t>(*noise_seed), "smc (noise seed)");
   }
-  return f;
+  return fly_configuration(std::move(c), settings, path_, spectral_);
 }
 
 study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
@@ -187,6 +198,8 @@ study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
                         : key.group == "surface"  ? p.designer.parameters
                         : key.group == "reaching" ? p.law.parameters
                                                   : p.smoothing.parameters;
+    // The configuration refuses gains beyond kMaxGain at their key: let it say so.
+    if (key.group != "plant" && !(std::abs(values.at(i)) <= kMaxGain)) throw Detour{};
     ParameterValue v = set.has(key.parameter) ? set.at(key.parameter) : ParameterValue(0.0);
     if (!set_element(v, key.index, values.at(i))) throw Detour{};
     set.set(key.parameter, std::move(v));
@@ -195,14 +208,15 @@ study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
   study::Flight f;
   std::shared_ptr<Plant> plant;
   try {
-    plant = plant_changed ? load_plant_library(job_.plant.path, plant_params).plant
-                          : job_.plant.make_instance();
+    plant = plant_changed ? job_.plant.make_configured(plant_params) : job_.plant.make_instance();
+    // The design (and fixed gains' steady state) follow the nominal model: while it is the
+    // prepared plant's, the prepared controller flies; otherwise the configuration route
+    // designs again. A plant without a model of its own is linearized there too.
+    if (plant_changed && !same_model(plant->linear_model(), job_.plant.plant->linear_model())) {
+      throw Detour{};
+    }
   } catch (const std::exception&) {
     throw Detour{};  // The configuration route words the plant's refusal at its key.
-  }
-  if (plant_changed && !same_model(plant->linear_model(), job_.design ? job_.design->design.model
-                                                                      : plant->linear_model())) {
-    throw Detour{};  // The design follows the model: the configuration route redesigns.
   }
   try {
     std::unique_ptr<Controller> controller;

@@ -1,6 +1,7 @@
 #include <smc/compose/montecarlo_config.h>
 
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <algorithm>
 #include <cmath>
@@ -93,8 +94,7 @@ MonteCarloSetup read_montecarlo(const Config& config, std::optional<std::size_t>
   for (const UncertainKey& k : out.parameters) out.plan.parameters.push_back(k.distribution);
   const double count = samples ? static_cast<double>(*samples) : mc.number_or("samples", 1000.0);
   if (!(count >= 1.0) || count != std::floor(count) || count > static_cast<double>(kMaxSamples)) {
-    const std::string text = std::isfinite(count) ? std::to_string(static_cast<long long>(count))
-                                                  : std::string("not finite");
+    const std::string text = format_number(count, 6);
     const std::string why = "the sample count must be a whole number from 1 to 10^9, got " + text;
     if (samples) throw ConfigError("--samples: " + why);
     throw mc.error("samples", why);

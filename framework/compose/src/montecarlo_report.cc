@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include <smc/compose/montecarlo_run.h>
-#include <smc/compose/tune_scenarios.h>
 
 namespace smc::compose {
 
@@ -72,7 +71,7 @@ MonteCarloReport montecarlo_report(const MonteCarloJob& job,
     std::vector<double> values;
     std::vector<std::vector<double>> keys(d);
     for (const SampleRecord& s : records) {
-      if (s.outcome != "completed" || !s.metrics[m]) continue;
+      if (s.outcome != "completed" || !s.metrics[m] || !std::isfinite(*s.metrics[m])) continue;
       values.push_back(*s.metrics[m]);
       for (std::size_t j = 0; j < d; ++j) keys[j].push_back(s.values[j]);
     }
@@ -107,9 +106,8 @@ MonteCarloReport montecarlo_report(const MonteCarloJob& job,
   for (const SampleRecord& s : records) {
     if (s.outcome != "failed") continue;
     if (r.failed++ == 0) {
-      r.first_failure =
-          "sample " + std::to_string(s.index) + ": " +
-          job.flights->fly(s.values, noise_seed(job.setup.plan.seed, s.index)).failure;
+      r.first_failure = "sample " + std::to_string(s.index) + ": " +
+                        job.flights->fly(s.values, s.noise_seed).failure;
     }
   }
   return r;

@@ -47,13 +47,23 @@ SampleRecord parse_line(const MonteCarloJob& job, const std::string& line,
   const std::vector<std::string> f = csv_fields(line);
   const std::size_t d = job.setup.parameters.size(), r = job.requirements.size(),
                     m = job.setup.metrics.size();
-  if (f.size() != 1 + d + 2 + r + 1 + m) {
+  const std::size_t noise = job.flights->noisy() ? 1 : 0;
+  if (f.size() != 1 + noise + d + 2 + r + 1 + m) {
     throw Error(where + ": " + std::to_string(f.size()) + " fields, the header has " +
-                std::to_string(1 + d + 2 + r + 1 + m));
+                std::to_string(1 + noise + d + 2 + r + 1 + m));
   }
   SampleRecord s;
   s.index = static_cast<std::size_t>(parse_double(f[0], where));
   std::size_t k = 1;
+  if (noise) {
+    std::int64_t seed = 0;
+    const std::string& text = f[k++];
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), seed);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+      throw Error(where + ": '" + text + "' is not a noise seed");
+    }
+    s.noise_seed = seed;
+  }
   for (std::size_t j = 0; j < d; ++j) s.values.push_back(parse_double(f[k++], where));
   s.outcome = f[k++];
   s.settled = parse_flag(f[k++], where);
@@ -128,19 +138,24 @@ MonteCarloJob prepare_montecarlo(const Config& config, const PluginSearchPath& p
                                        static_cast<Eigen::Index>(info.input_names.size()), tracked);
   check_metric_columns(config.top().table("montecarlo"), job.setup.metrics, job.setup.rank_by,
                        layout, info, tracked);
+  // The chatter FFT only when a reported metric or a requirement reads it.
   bool spectral = false;
   for (const std::string& m : job.setup.metrics) {
     spectral = spectral || m.find("high_frequency_fraction") != std::string::npos;
   }
+  for (const MetricBound& b : base.requirements.bounds) {
+    spectral = spectral || b.path.find("high_frequency_fraction") != std::string::npos;
+  }
   if (base.requirements.settled) job.requirements.push_back("settled");
   for (const MetricBound& b : base.requirements.bounds) job.requirements.push_back(b.text());
   auto flights = std::make_shared<ConfigFlights>(config, keys, first, path, spectral);
-  // The first sample's configuration must be one the reader takes (a key of the wrong kind,
-  // a key nothing reads); a plant or design that fails at its values is a sample's result.
+  // A key that cannot be set (an element past the end) or that nothing reads stops the run
+  // here; a value that a plant or component refuses is a sample's result, wherever it falls.
+  const Config first_config = flights->config_at(first);
   try {
-    (void)prepare_simulation(flights->config_at(first), path);
-  } catch (const ConfigError& e) {
-    throw ConfigError("montecarlo: sample 0: " + std::string(e.what()));
+    (void)prepare_simulation(first_config, path);
+  } catch (const UnknownKeyError& e) {
+    throw UnknownKeyError("montecarlo: sample 0: " + std::string(e.what()));
   } catch (const Error&) {
   }
   job.flights = std::move(flights);
@@ -150,8 +165,9 @@ MonteCarloJob prepare_montecarlo(const Config& config, const PluginSearchPath& p
 SampleRecord fly_sample(const MonteCarloJob& job, std::size_t index) {
   SampleRecord s;
   s.index = index;
+  if (job.flights->noisy()) s.noise_seed = noise_seed(job.setup.plan.seed, index);
   job.sampler->draw(index, s.values);
-  const study::Flight f = job.flights->fly(s.values, noise_seed(job.setup.plan.seed, index));
+  const study::Flight f = job.flights->fly(s.values, s.noise_seed);
   const SimulationJob& base = job.flights->job();
   if (!f.failure.empty()) {
     s.outcome = "failed";
@@ -160,11 +176,17 @@ SampleRecord fly_sample(const MonteCarloJob& job, std::size_t index) {
     return s;
   }
   s.outcome = outcome_name(f.result.outcome);
+  // Settled by the flight's own test (a sampled settling key changes it), each bound as
+  // [requirements] gives it (no numeric key of it can be sampled).
   const Verdict v = smc::judge(f.result, base.settle, base.requirements);
-  s.settled = v.settling.settled;
-  for (const RequirementCheck& c : v.requirements) s.met.push_back(c.met);
+  s.settled = f.settling.settled;
+  bool met_all = true;
+  for (const RequirementCheck& c : v.requirements) {
+    s.met.push_back(c.text == "settled" ? s.settled : c.met);
+    met_all = met_all && s.met.back();
+  }
   s.met.resize(job.requirements.size(), false);
-  s.passed = v.passed();
+  s.passed = f.result.completed() && s.settled && met_all;
   for (const std::string& m : job.setup.metrics) {
     s.metrics.push_back(f.result.completed() ? metric_value(f.result.metrics, m) : std::nullopt);
   }
@@ -173,6 +195,7 @@ SampleRecord fly_sample(const MonteCarloJob& job, std::size_t index) {
 
 std::string samples_header(const MonteCarloJob& job) {
   std::string out = "index";
+  if (job.flights->noisy()) out += ",simulation.noise.seed";
   for (const UncertainKey& k : job.setup.parameters) out += "," + csv_field(k.key);
   out += ",outcome,settled";
   for (const std::string& r : job.requirements) out += "," + csv_field("met: " + r);
@@ -183,6 +206,7 @@ std::string samples_header(const MonteCarloJob& job) {
 
 std::string sample_line(const SampleRecord& s) {
   std::string out = std::to_string(s.index);
+  if (s.noise_seed) out += "," + std::to_string(*s.noise_seed);
   for (double v : s.values) {
     out += ",";
     append_round_trip(out, v);
@@ -242,9 +266,14 @@ bool run_samples(const MonteCarloJob& job, std::vector<SampleRecord>& records, c
     const std::size_t first = records.size();
     const std::size_t n = std::min(chunk, total - first);
     lines.assign(n, {});
+    // A stop skips the samples not yet started; the finished prefix is kept.
     parallel_for(
-        n, [&](std::size_t i) { lines[i] = sample_line(fly_sample(job, first + i)); }, threads);
-    for (std::size_t i = 0; i < n; ++i) {
+        n,
+        [&](std::size_t i) {
+          if (stop == nullptr || !stop->load()) lines[i] = sample_line(fly_sample(job, first + i));
+        },
+        threads);
+    for (std::size_t i = 0; i < n && !lines[i].empty(); ++i) {
       // Kept as the file has it, so that a resumed run computes from the same numbers.
       records.push_back(parse_line(job, lines[i].substr(0, lines[i].size() - 1), "sample"));
       if (out.is_open()) out << lines[i];
@@ -254,6 +283,7 @@ bool run_samples(const MonteCarloJob& job, std::vector<SampleRecord>& records, c
       if (!out) throw Error("cannot append to '" + csv.string() + "' (disk full?)");
     }
     if (progress) progress(records.size(), total);
+    if (records.size() < first + n) return false;
   }
   return true;
 }
@@ -289,6 +319,18 @@ std::vector<SampleRecord> run_montecarlo(
     fs::resize_file(csv, whole);
   } else {
     check_output_dir(dir, force);
+    // --force replaces the folder before the first sample streams into it: never the working
+    // folder or one that holds it.
+    std::error_code ec;
+    const fs::path here = fs::weakly_canonical(fs::current_path(), ec);
+    const fs::path target = fs::weakly_canonical(fs::absolute(dir), ec);
+    if (fs::exists(dir) &&
+        std::mismatch(target.begin(), target.end(), here.begin(), here.end()).first ==
+            target.end()) {
+      throw Error("--out '" + dir.string() +
+                  "' is the working folder or holds it, and --force would delete it; give a "
+                  "folder of its own, e.g. --out mc");
+    }
     if (fs::exists(dir)) fs::remove_all(dir);
     fs::create_directories(dir);
     atomic_write(plan, plan_json(job).dump(2) + "\n");

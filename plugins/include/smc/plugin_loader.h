@@ -37,6 +37,13 @@ struct LoadedPlant {
   /// (nothing is reloaded or re-checked): one per thread for concurrent studies.
   /// @throws PluginError kFactoryThrew if the plugin's factory or configure throws.
   std::function<std::shared_ptr<Plant>()> make_instance;
+  /// A fresh plant from the library already loaded (nothing is re-read or reloaded),
+  /// configured with `params` and checked as load_plant_library() checks one: a Monte Carlo
+  /// sample of plant parameters.
+  /// @throws InvalidArgument for parameters that do not fit the plant's list; PluginError as
+  ///         load_plant_library() does for a plant that refuses them or whose metadata or
+  ///         nominal model is then inconsistent.
+  std::function<std::shared_ptr<Plant>(const ParameterSet& params)> make_configured;
 };
 
 /// True when `reference` is a path to a library (it contains '/' or ends in ".so"), false

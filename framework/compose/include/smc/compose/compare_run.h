@@ -74,6 +74,16 @@ struct CompareRow {
   bool stable() const { return verdict && verdict->completed && verdict->settling.settled; }
 };
 
+/// The metric at `path` of a flown row; empty when the row failed, when the metric is
+/// undefined in its run, or when its run has no such metric (a cell whose plant or outputs
+/// differ from the first one's).
+std::optional<double> row_metric(const CompareRow& row, const std::string& path);
+
+/// The metric at `path` of a flown row; empty when the row failed, when the metric is
+/// undefined in its run, or when its run has no such metric (a cell whose plant or outputs
+/// differ from the first one's).
+std::optional<double> row_metric(const CompareRow& row, const std::string& path);
+
 /// A variant's place in the ranking.
 struct CompareRank {
   std::size_t variant = 0;

@@ -60,6 +60,8 @@ class ConfigFlights {
   const SimulationJob& job() const { return job_; }
   /// True when the keys fly by the short route.
   bool direct() const { return direct_; }
+  /// True when the configuration has [simulation.noise] (a noise seed changes the flight).
+  bool noisy() const { return noise_; }
 
  private:
   struct Key {

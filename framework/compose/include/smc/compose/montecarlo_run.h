@@ -49,6 +49,9 @@ MonteCarloJob prepare_montecarlo(const Config& config, const PluginSearchPath& p
 /// One sample as samples.csv holds it.
 struct SampleRecord {
   std::size_t index = 0;
+  /// The measurement noise's seed, noise_seed(seed, index), when the configuration has
+  /// [simulation.noise] (it replaces simulation.noise.seed, so samples see different noise).
+  std::optional<std::int64_t> noise_seed;
   std::vector<double> values;  ///< Per sampled key.
   std::string outcome;         ///< "completed", "diverged", "plant_error" or "failed".
   bool settled = false;
