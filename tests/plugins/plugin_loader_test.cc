@@ -326,6 +326,52 @@ TEST(PluginLoaderTest, ListingFirstOccurrenceOfANameWins) {
   EXPECT_EQ(linear->version, "0.0.0-shadow");
 }
 
+// load_plant_shared() reads and checks a library once per process: a same-size garbage file
+// with the old modification time still gives plants (from the loaded library), which
+// load_plant_library() refuses; a changed size is read again and refused.
+TEST(PluginLoaderTest, ASharedLoadReadsTheLibraryOnceAndConfiguresEachPlant) {
+  TempDir dir;
+  const fs::path copy = dir.path() / "aircraft_longitudinal.so";
+  std::filesystem::copy_file(real_plugin_dir() / "aircraft_longitudinal.so", copy);
+  ParameterSet weak;
+  weak.set("dB_LO", -0.25);
+  const LoadedPlant first = load_plant_shared(copy, {});
+  const LoadedPlant second = load_plant_shared(copy, weak);
+  EXPECT_EQ(second.path, first.path);
+  EXPECT_EQ(std::get<double>(second.plant->parameter_values().at("dB_LO")), -0.25);
+  EXPECT_EQ(std::get<double>(first.plant->parameter_values().at("dB_LO")), 0.0);
+  // Each plant its own: the truth differs, the nominal model does not.
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(8), u = Eigen::VectorXd::Zero(2), d1(8), d2(8);
+  x(6) = 1.0;  // The throttle: u' = X_dTH (1 + dB_LO) dTH.
+  first.plant->derivatives(0.0, x, u, d1);
+  second.plant->derivatives(0.0, x, u, d2);
+  EXPECT_EQ(d2(0), 0.75 * d1(0));
+  EXPECT_NE(d1(0), 0.0);
+  EXPECT_EQ(second.make_instance()->parameter_values().at("dB_LO"),
+            second.plant->parameter_values().at("dB_LO"));
+  // A refused value is refused as load_plant_library() refuses it.
+  ParameterSet bad;
+  bad.set("dB_LO", -2.0);
+  EXPECT_THROW((void)load_plant_shared(copy, bad), PluginError);
+  // Garbage of the same size and time: still served from the loaded library.
+  const auto when = std::filesystem::last_write_time(copy);
+  const auto size = std::filesystem::file_size(copy);
+  std::filesystem::remove(copy);
+  {
+    std::ofstream garbage(copy, std::ios::binary);
+    garbage << std::string(size, 'x');
+  }
+  std::filesystem::last_write_time(copy, when);
+  EXPECT_NO_THROW((void)load_plant_shared(copy, weak));
+  EXPECT_THROW((void)load_plant_library(copy, weak), PluginError);
+  // Another size: read again, and refused.
+  {
+    std::ofstream more(copy, std::ios::binary | std::ios::app);
+    more << "x";
+  }
+  EXPECT_THROW((void)load_plant_shared(copy, weak), PluginError);
+}
+
 }  // namespace plugin_loader_test
 }  // namespace
 }  // namespace smc

@@ -62,7 +62,8 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
   const Section params = plant.table("params");
   const ParameterSet given = plant_parameters(params);
   try {
-    return load_plant(resolved_reference, given, path);
+    // Loaded and checked once per process: a study prepares one plugin many times.
+    return load_plant_shared(resolve_plugin(resolved_reference, path), given);
   } catch (const PluginError& e) {
     if (e.kind() == PluginError::Kind::kNotFound || e.kind() == PluginError::Kind::kLoadFailed ||
         e.kind() == PluginError::Kind::kNotALibrary || e.kind() == PluginError::Kind::kNotAPlugin ||

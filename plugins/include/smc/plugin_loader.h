@@ -68,6 +68,14 @@ LoadedPlant load_plant_library(const std::filesystem::path& library, const Param
 /// @throws PluginError as load_plant_library() does for a library that does not load.
 std::vector<ParameterSpec> plugin_parameters(const std::filesystem::path& library);
 
+/// As load_plant_library(), but a library this process has already loaded and checked (the
+/// same canonical path, size and modification time) is neither read nor checked again: the
+/// plant comes from its make_configured(), configured with `params` and checked. For studies
+/// that prepare one configuration many times. Such a library stays loaded for the life of the
+/// process. Thread-safe.
+/// @throws as load_plant_library() does.
+LoadedPlant load_plant_shared(const std::filesystem::path& library, const ParameterSet& params);
+
 /// resolve_plugin() then load_plant_library().
 LoadedPlant load_plant(const std::string& reference, const ParameterSet& params,
                        const PluginSearchPath& path = PluginSearchPath::from_environment());
