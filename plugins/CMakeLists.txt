@@ -7,7 +7,7 @@ target_include_directories(smc_plugin_api INTERFACE
 target_link_libraries(smc_plugin_api INTERFACE smc::plant Boost::headers)
 
 # The loader (host side).
-add_library(smc_plugins STATIC src/elf_check.cc src/isolated.cc src/plugin_listing.cc src/plugin_loader.cc src/plugin_search_path.cc
+add_library(smc_plugins STATIC src/elf_check.cc src/isolated.cc src/plugin_listing.cc src/plugin_loader.cc src/plugin_search_path.cc src/shared_load.cc
             src/plant_check.cc)
 add_library(smc::plugins ALIAS smc_plugins)
 smc_precompile(smc_plugins)
