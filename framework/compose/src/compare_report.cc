@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include <smc/compose/compare_run.h>
+#include <smc/compose/plot_data.h>
 #include <smc/compose/run_report.h>
 
 namespace smc::compose {
@@ -58,13 +59,6 @@ std::string md(std::string text) {
     if (text[i] == '\n') text[i] = ' ';
   }
   return text;
-}
-
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 }  // namespace

@@ -7,6 +7,13 @@
 
 namespace smc::compose {
 
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 std::vector<std::string> csv_fields(const std::string& line) {
   std::vector<std::string> out;
   std::string cell;

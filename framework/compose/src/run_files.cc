@@ -1,5 +1,7 @@
 #include <smc/compose/run_files.h>
 
+#include <smc/compose/plot_data.h>
+
 #include <smc/base/format.h>
 
 #include <smc/compose/atomic_write.h>
@@ -11,15 +13,8 @@ namespace smc::compose {
 std::string trajectory_csv(const Trajectory& t) {
   std::string out;
   for (std::size_t c = 0; c < t.columns.size(); ++c) {
-    const std::string& name = t.columns[c];
     if (c) out += ',';
-    if (name.find_first_of(",\"") == std::string::npos) {
-      out += name;
-    } else {  // RFC 4180 quoting.
-      out += '"';
-      for (char ch : name) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
-      out += '"';
-    }
+    out += csv_field(t.columns[c]);
   }
   out += "\n";
   for (Eigen::Index r = 0; r < t.data.rows(); ++r) {

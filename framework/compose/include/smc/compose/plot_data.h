@@ -25,7 +25,11 @@ struct PlotData {
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> data;
 };
 
-/// The fields of one CSV line (RFC 4180 quoting, as trajectory_csv() writes names).
+/// One CSV field as written: `text` itself, or quoted (RFC 4180, quotes doubled) when it holds
+/// a comma, a quote or a newline. trajectory.csv, compare.csv and samples.csv write with it.
+std::string csv_field(const std::string& text);
+
+/// The fields of one CSV line (RFC 4180 quoting, as csv_field() writes them).
 std::vector<std::string> csv_fields(const std::string& line);
 
 /// Reads a trajectory.csv (a header of names, then rows of numbers).
