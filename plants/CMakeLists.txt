@@ -1,9 +1,10 @@
 add_subdirectory(aircraft_longitudinal)
 add_subdirectory(linear)
 add_subdirectory(inverted_pendulum)
+add_subdirectory(maglev)
 
 # The shipped plants go to the installed plugin folder the loader searches.
-install(TARGETS aircraft_longitudinal linear inverted_pendulum
+install(TARGETS aircraft_longitudinal linear inverted_pendulum maglev
         LIBRARY DESTINATION ${SMC_INSTALL_PLUGIN_DIR})
-set_target_properties(aircraft_longitudinal linear inverted_pendulum PROPERTIES
+set_target_properties(aircraft_longitudinal linear inverted_pendulum maglev PROPERTIES
   INSTALL_RPATH "$ORIGIN/../..")

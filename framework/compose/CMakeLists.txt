@@ -13,6 +13,8 @@ add_library(smc_compose STATIC
   src/config_edit.cc
   src/config_flights.cc
   src/design_config.cc
+  src/operating_config.cc
+  src/operating_report.cc
   src/design_report.cc
   src/gnuplot.cc
   src/json_values.cc

@@ -18,14 +18,18 @@ set_target_properties(smc_plant PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 
 add_library(smc_core STATIC
   src/component.cc
   src/design.cc
+  src/gain_schedule.cc
+  src/operating_model.cc
   src/feedforward.cc
   src/law_design.cc
   src/reaching_law.cc
   src/surface_designer.cc
   src/uncertainty.cc
+  src/trim.cc
   src/unit_vector_law.cc
   # Closed-loop simulation: controllers, the simulator and its metrics.
   src/sim/controller.cc
+  src/sim/sliding_mode_controller.cc
   src/sim/metric_paths.cc
   src/sim/metrics.cc
   src/sim/simulation.cc
@@ -53,7 +57,7 @@ smc_component_family(smc_core NAMESPACE integrator TYPE IntegratorComponent
 # entry; GCC vectorizes their in-order sums into packet loads of those entries, which stall on
 # store forwarding (about 5% of a simulation). Eigen's own SIMD code is explicit, unaffected.
 file(GLOB SMC_LAW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc)
-set_source_files_properties(src/sim/controller.cc ${SMC_LAW_SOURCES} PROPERTIES
+set_source_files_properties(src/sim/controller.cc src/sim/sliding_mode_controller.cc ${SMC_LAW_SOURCES} PROPERTIES
   COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize>)
 target_include_directories(smc_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(smc_core PUBLIC smc::linalg smc::plant

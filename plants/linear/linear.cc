@@ -1,12 +1,17 @@
 /// @file linear.cc
-/// Any linear time-invariant plant ẋ = A x + B sat(u), given by its matrices.
+/// Any linear time-invariant plant ẋ = A (x − x_op) + B (sat(u) − u_op), given by its matrices.
 ///
 /// Parameters: `A` (n×n) and `B` (n×m) are required; `state_names` and `input_names` default
 /// to x1..xn and u1..um; `input_min` and `input_max` (m entries each) saturate the inputs in
-/// the truth model and default to unbounded. The nominal model is (A, B) without saturation.
-/// Before configuration the plant reports no states or inputs: its dimensions come from A, B.
+/// the truth model and default to unbounded. `x_op` (n entries) and `u_op` (m entries) are the
+/// operating point, an equilibrium by construction (u_op must lie within the input limits), and
+/// default to zeros; then the truth is ẋ = A x + B sat(u), computed exactly as before they
+/// existed. The nominal model is (A, B) without saturation, the exact Jacobian at the operating
+/// point. Before configuration the plant reports no states or inputs: its dimensions come from
+/// A, B.
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <set>
 #include <string>
@@ -57,13 +62,33 @@ Eigen::VectorXd input_limit(const Eigen::VectorXd& given, Eigen::Index m,
   return given;
 }
 
+// An operating-point vector: empty means zeros, else `count` entries.
+Eigen::VectorXd operating_vector(const Eigen::VectorXd& given, Eigen::Index count,
+                                 const std::string& parameter, const std::string& what) {
+  if (given.size() == 0) return Eigen::VectorXd::Zero(count);
+  if (given.size() != count) {
+    throw smc::InvalidArgument(parameter + " has " + std::to_string(given.size()) +
+                               " entries but the plant has " + std::to_string(count) + " " + what +
+                               "s; give one entry per " + what + " or leave " + parameter +
+                               " out (zeros)");
+  }
+  for (Eigen::Index i = 0; i < count; ++i) {
+    if (!std::isfinite(given(i))) {
+      throw smc::InvalidArgument(parameter + " entry " + std::to_string(i + 1) +
+                                 " is not finite; give finite numbers");
+    }
+  }
+  return given;
+}
+
 class Linear final : public smc::Plant {
  protected:
   smc::PlantInfo do_info() const override {
     smc::PlantInfo info;
     info.name = "linear";
     info.version = "1.0.0";
-    info.description = "Linear time-invariant plant dx/dt = A x + B sat(u) from parameters";
+    info.description =
+        "Linear time-invariant plant dx/dt = A (x - x_op) + B (sat(u) - u_op) from parameters";
     info.state_names = state_names_;
     info.input_names = input_names_;
     info.input_min.assign(lower_.data(), lower_.data() + lower_.size());
@@ -87,6 +112,13 @@ class Linear final : public smc::Plant {
          smc::ParameterValue{Eigen::VectorXd()}},
         {"input_max", ParameterKind::kVector,
          "Upper input limits (m entries) applied in the truth model only; default unbounded", "",
+         smc::ParameterValue{Eigen::VectorXd()}},
+        {"x_op", ParameterKind::kVector,
+         "Operating state (n entries): the truth is dx/dt = A (x - x_op) + B (sat(u) - u_op); "
+         "default zeros",
+         "", smc::ParameterValue{Eigen::VectorXd()}},
+        {"u_op", ParameterKind::kVector,
+         "Operating input (m entries), within the input limits; default zeros", "",
          smc::ParameterValue{Eigen::VectorXd()}},
     };
   }
@@ -121,6 +153,19 @@ class Linear final : public smc::Plant {
                                    std::to_string(upper(j)) + "; swap or fix the limits");
       }
     }
+    Eigen::VectorXd x_op = operating_vector(p.vector("x_op"), n, "x_op", "state");
+    Eigen::VectorXd u_op = operating_vector(p.vector("u_op"), m, "u_op", "input");
+    for (Eigen::Index j = 0; j < m; ++j) {
+      if (!(lower(j) <= u_op(j) && u_op(j) <= upper(j))) {
+        throw smc::InvalidArgument(
+            "u_op entry " + std::to_string(j + 1) + " (input '" + inputs[j] + "') is " +
+            std::to_string(u_op(j)) + ", outside its limits [" + std::to_string(lower(j)) + ", " +
+            std::to_string(upper(j)) +
+            "], so the operating point is no equilibrium; give u_op within input_min and "
+            "input_max");
+      }
+    }
+    const bool offset = (x_op.array() != 0.0).any() || (u_op.array() != 0.0).any();
     // Commit only once everything is valid.
     a_ = a;
     b_ = b;
@@ -128,7 +173,12 @@ class Linear final : public smc::Plant {
     input_names_ = std::move(inputs);
     lower_ = std::move(lower);
     upper_ = std::move(upper);
+    x_op_ = std::move(x_op);
+    u_op_ = std::move(u_op);
+    offset_ = offset;
   }
+
+  smc::OperatingPoint do_operating_point() const override { return {x_op_, u_op_}; }
 
   smc::LinearModel do_linear_model() const override {
     smc::LinearModel model;
@@ -140,9 +190,18 @@ class Linear final : public smc::Plant {
   void do_derivatives(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,
                       const Eigen::Ref<const Eigen::VectorXd>& u,
                       Eigen::Ref<Eigen::VectorXd> dx) const override {
-    dx.noalias() = a_ * x;
+    if (!offset_) {  // No operating point: exactly the arithmetic of A x + B sat(u).
+      dx.noalias() = a_ * x;
+      for (Eigen::Index j = 0; j < b_.cols(); ++j) {
+        dx.noalias() += b_.col(j) * std::clamp(u(j), lower_(j), upper_(j));
+      }
+      return;
+    }
+    // Column by column, without a temporary: at (x_op, u_op) every term is exactly zero.
+    dx.setZero();
+    for (Eigen::Index i = 0; i < a_.cols(); ++i) dx.noalias() += a_.col(i) * (x(i) - x_op_(i));
     for (Eigen::Index j = 0; j < b_.cols(); ++j) {
-      dx.noalias() += b_.col(j) * std::clamp(u(j), lower_(j), upper_(j));
+      dx.noalias() += b_.col(j) * (std::clamp(u(j), lower_(j), upper_(j)) - u_op_(j));
     }
   }
 
@@ -153,6 +212,9 @@ class Linear final : public smc::Plant {
   std::vector<std::string> input_names_;
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
+  Eigen::VectorXd x_op_;
+  Eigen::VectorXd u_op_;
+  bool offset_ = false;  // x_op or u_op has a nonzero entry.
 };
 
 }  // namespace

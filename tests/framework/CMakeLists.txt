@@ -20,6 +20,7 @@ smc_add_test(smc_framework_tests
     linearize_test.cc
     parameters_test.cc
     surface_designer_test.cc
+    trim_test.cc
     uncertainty_test.cc
     unit_vector_law_test.cc
     sim/simulation_test.cc

@@ -63,10 +63,11 @@ smc_add_test(smc_plugin_tests
     aircraft_longitudinal_test.cc
     linear_test.cc
     inverted_pendulum_test.cc
+    maglev_test.cc
     plant_check_test.cc
   LIBS smc::plugins ${CMAKE_DL_LIBS})
 add_dependencies(smc_plugin_tests ${smc_fixture_targets} aircraft_longitudinal linear
-  inverted_pendulum)
+  inverted_pendulum maglev)
 target_compile_definitions(smc_plugin_tests PRIVATE
   SMC_FIXTURE_PLUGIN_DIR="${SMC_FIXTURE_PLUGIN_DIR}"
   SMC_SHADOW_PLUGIN_DIR="${SMC_SHADOW_PLUGIN_DIR}"

@@ -54,9 +54,9 @@ TEST(PlantCheck, FlagsEachBrokenFixtureWithItsReason) {
 }
 
 TEST(PlantCheck, PassesTheGoodAndTheShippedPlants) {
-  for (const auto& path :
-       {fixture("good_plant"), fixture("throwing_derivatives"),
-        real_plugin("aircraft_longitudinal"), real_plugin("inverted_pendulum")}) {
+  for (const auto& path : {fixture("good_plant"), fixture("throwing_derivatives"),
+                           real_plugin("aircraft_longitudinal"), real_plugin("inverted_pendulum"),
+                           real_plugin("maglev")}) {
     EXPECT_TRUE(testing::plugin_is_consistent(path)) << path;
   }
   // `linear` needs A and B: loaded, not checkable without them, a warning and not a failure.

@@ -88,6 +88,10 @@ bool same_model(const LinearModel& a, const LinearModel& b) {
          a.B.cols() == b.B.cols() && a.A == b.A && a.B == b.B;
 }
 
+bool same_point(const OperatingPoint& a, const OperatingPoint& b) {
+  return a.x.size() == b.x.size() && a.u.size() == b.u.size() && a.x == b.x && a.u == b.u;
+}
+
 // A failure of the short route that the configuration route might word or decide otherwise.
 struct Detour {};
 
@@ -215,14 +219,23 @@ study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
     if (plant_changed && !same_model(plant->linear_model(), job_.plant.plant->linear_model())) {
       throw Detour{};
     }
+    // A trim (and so the operating point) follows the truth: trimmed again there.
+    const bool trimmed =
+        job_.operating.trim.has_value() || (job_.design && job_.design->problem.schedule);
+    if (plant_changed && (trimmed || !same_point(plant->operating_point(), job_.operating.point))) {
+      throw Detour{};
+    }
   } catch (const std::exception&) {
     throw Detour{};  // The configuration route words the plant's refusal at its key.
   }
   try {
     std::unique_ptr<Controller> controller;
     if (redesign) {
-      const Design design = study::design_problem(p, job_.design->design.model);
-      controller = study::make_controller(p, design);
+      const Design design =
+          study::design_problem(p, job_.design->design.model, job_.operating.point);
+      std::vector<ScheduledDesign> schedule = job_.design->schedule;
+      study::design_schedule(p, schedule);
+      controller = study::make_controller(p, design, schedule);
     } else {
       controller = job_.make_controller();
     }

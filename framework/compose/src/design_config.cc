@@ -12,7 +12,9 @@
 #include <sstream>
 
 #include <smc/compose/component_config.h>
+#include <smc/compose/design_report.h>
 #include <smc/compose/json_values.h>
+#include <smc/compose/operating_config.h>
 #include <smc/compose/run_options.h>
 
 namespace smc::compose {
@@ -53,7 +55,7 @@ ParameterSet plant_parameters(const Section& params) {
 
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path) {
-  plant.allow_only({"plugin", "params"});
+  plant.allow_only({"plugin", "params", "trim"});
   const std::string reference = plant.string("plugin");
   std::string resolved_reference = reference;
   if (is_explicit_path(reference) && std::filesystem::path(reference).is_relative()) {
@@ -81,7 +83,8 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
 namespace {
 
 std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant& plant,
-                                             const LinearModel& nominal, std::string& origin) {
+                                             const OperatingModel& operating, std::string& origin) {
+  const LinearModel& nominal = operating.model;
   if (!u.present()) return std::nullopt;
   u.allow_only({"from_truth", "delta_A", "delta_B", "C", "v_max", "w_max"});
   UncertaintyBounds b;
@@ -99,8 +102,7 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant
     throw u.error("from_truth", "give either from_truth = true or delta_A/delta_B, not both");
   }
   if (from_truth) {
-    const LinearModel truth =
-        linearize(*plant.plant, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(m));
+    const LinearModel truth = linearize(*plant.plant, operating.point.x, operating.point.u);
     b.delta_A = truth.A - nominal.A;
     b.delta_B = truth.B - nominal.B;
     // Central differences of a linear model are exact up to rounding: drop that noise.
@@ -108,7 +110,7 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant
     const double tol_b = 1e-8 * std::max(1.0, nominal.B.cwiseAbs().maxCoeff());
     *b.delta_A = b.delta_A->unaryExpr([&](double v) { return std::abs(v) < tol_a ? 0.0 : v; });
     *b.delta_B = b.delta_B->unaryExpr([&](double v) { return std::abs(v) < tol_b ? 0.0 : v; });
-    origin = "from_truth: linearized truth model at x = 0, u = 0 minus the nominal model";
+    origin = "from_truth: linearized truth model at the operating point minus the nominal model";
   } else {
     const auto sized = [&](const std::string& key, Eigen::Index rows, Eigen::Index cols) {
       const Eigen::MatrixXd M = u.matrix(key);
@@ -200,9 +202,9 @@ void check_design_finite(const DesignJob& job, const Section& top) {
 
 const std::vector<std::string>& design_sections() {
   static const std::vector<std::string> sections = {
-      "title",     "plant",        "surface",    "reaching", "smoothing",
-      "reference", "uncertainty",  "simulation", "metrics",  "controller",
-      "settling",  "requirements", "tune",       "compare",  "montecarlo"};
+      "title",       "plant",      "surface",    "reaching",   "smoothing", "reference",
+      "uncertainty", "simulation", "metrics",    "controller", "settling",  "requirements",
+      "tune",        "compare",    "montecarlo", "schedule"};
   return sections;
 }
 
@@ -256,12 +258,14 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
   }
   job.plant = load_configured_plant(config, plant, path);
-  LinearModel model;
+  const Section trim = plant.table("trim");
+  job.problem.trim = read_trim(trim, job.plant.info);
   try {
-    model = job.plant.plant->linear_model();
+    job.operating = configured_operating_model(trim, *job.plant.plant, job.problem.trim);
   } catch (const InvalidArgument& e) {
     throw design_input_error(e.what(), top);
   }
+  const LinearModel& model = job.operating.model;
 
   // Each component is read and built once here, so that its errors carry their location.
   const Section surface = top.table("surface");
@@ -300,7 +304,9 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   if (reference.present() && reference.has("kind"))
     job.problem.reference = read_reference(reference);
   read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
-                  job.problem.simulation);
+                  job.problem.simulation, job.operating.point.x);
+  const Section schedule = top.table("schedule");
+  job.problem.schedule = read_schedule(schedule, trim, job.plant.info, job.problem.tracked_outputs);
   read_metrics(top.table("metrics"), job.problem.metrics);
   read_settling(top.table("settling"), job.problem.metrics, job.problem.settle);
   job.problem.requirements = read_requirements(
@@ -312,9 +318,11 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
                         : std::vector<std::string>{job.problem.tracked_outputs.front()}));
 
   job.problem.uncertainty =
-      uncertainty(top.table("uncertainty"), job.plant, model, job.uncertainty_origin);
+      uncertainty(top.table("uncertainty"), job.plant, job.operating, job.uncertainty_origin);
+  job.schedule = configured_schedule_points(schedule, job.problem, *job.plant.plant);
   try {
-    job.design = study::design_problem(job.problem, model);
+    job.design = study::design_problem(job.problem, model, job.operating.point);
+    study::design_schedule(job.problem, job.schedule);
   } catch (const ParameterError& e) {
     // Refusals at design time, e.g. a weight Q of the wrong size for this plant.
     throw located(e.component() == job.problem.law.name ? reaching : surface, e);
@@ -328,6 +336,9 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     throw DesignError(at.error(at.name() == "reference" ? "output" : "designer", what).what());
   }
   check_design_finite(job, top);
+  if (job.problem.schedule) {
+    job.schedule_warnings = schedule_warnings(job.schedule, schedule_variable(job));
+  }
   return job;
 }
 

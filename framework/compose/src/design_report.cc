@@ -10,6 +10,7 @@
 #include <iomanip>
 
 #include <smc/compose/json_values.h>
+#include <smc/compose/operating_report.h>
 
 namespace smc::compose {
 
@@ -28,23 +29,6 @@ std::optional<double> law_rho(const Design& d) {
 namespace {
 
 // A labelled matrix: one row per label in `rows`, one column per label in `cols`.
-void print_matrix(std::ostream& out, const std::string& title, const Eigen::MatrixXd& M,
-                  const std::vector<std::string>& rows, const std::vector<std::string>& cols) {
-  constexpr int kWidth = 12;
-  out << "  " << title << ":\n      " << std::setw(10) << "";
-  for (Eigen::Index j = 0; j < M.cols(); ++j) {
-    out << std::setw(kWidth) << (static_cast<std::size_t>(j) < cols.size() ? cols[j] : "");
-  }
-  out << "\n";
-  for (Eigen::Index i = 0; i < M.rows(); ++i) {
-    out << "      " << std::setw(10) << std::left
-        << (static_cast<std::size_t>(i) < rows.size() ? rows[i] : "") << std::right;
-    for (Eigen::Index j = 0; j < M.cols(); ++j)
-      out << std::setw(kWidth) << format_number(M(i, j), 5);
-    out << "\n";
-  }
-}
-
 std::vector<std::string> sliding_names(Eigen::Index m) {
   std::vector<std::string> names;
   for (Eigen::Index i = 0; i < m; ++i) names.push_back("s" + std::to_string(i + 1));
@@ -72,6 +56,23 @@ nlohmann::json split_json(const MatchedSplit& s) {
 }
 
 }  // namespace
+
+void print_matrix(std::ostream& out, const std::string& title, const Eigen::MatrixXd& M,
+                  const std::vector<std::string>& rows, const std::vector<std::string>& cols) {
+  constexpr int kWidth = 12;
+  out << "  " << title << ":\n      " << std::setw(10) << "";
+  for (Eigen::Index j = 0; j < M.cols(); ++j) {
+    out << std::setw(kWidth) << (static_cast<std::size_t>(j) < cols.size() ? cols[j] : "");
+  }
+  out << "\n";
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    out << "      " << std::setw(10) << std::left
+        << (static_cast<std::size_t>(i) < rows.size() ? rows[i] : "") << std::right;
+    for (Eigen::Index j = 0; j < M.cols(); ++j)
+      out << std::setw(kWidth) << format_number(M(i, j), 5);
+    out << "\n";
+  }
+}
 
 nlohmann::json design_json(const DesignJob& job) {
   const Design& d = job.design;
@@ -128,6 +129,11 @@ nlohmann::json design_json(const DesignJob& job) {
       j["uncertainty"]["rho_covers_norm_y_up_to_tight"] = covers(r.alpha_tight, r.beta_tight);
     }
   }
+  j["operating_point"] = operating_point_json(job.operating, job.plant.info);
+  if (job.problem.schedule) {
+    j["schedule"] =
+        schedule_json(job.schedule, job.schedule_warnings, schedule_variable(job), job.plant.info);
+  }
   j["config"] = job.config;
   j["config_source"] = job.config_source;
   check_finite(j, "");
@@ -146,6 +152,13 @@ void print_design(std::ostream& out, const DesignJob& job) {
       << "           " << plural(d.model.num_states(), "state") << " [" << join(info.state_names)
       << "], " << plural(m, "input") << " [" << join(info.input_names) << "]\n";
 
+  const bool at_origin = !(job.operating.point.x.array() != 0.0).any() &&
+                         !(job.operating.point.u.array() != 0.0).any();
+  if (job.operating.trim || !at_origin) {
+    out << "\nOperating point" << (job.operating.trim ? " (trimmed by [plant.trim])" : "")
+        << ": the design is on x~ = x - x_op, u~ = u - u_op\n";
+    print_operating_point(out, job.operating, info);
+  }
   out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
   out << "  sliding poles  " << format_complex_list(d.surface.sliding_poles) << "\n";
   print_matrix(out, "G", d.surface.G, sl, info.state_names);
@@ -210,6 +223,16 @@ void print_design(std::ostream& out, const DesignJob& job) {
     }
     for (const auto& note : r.notes) out << "  WARNING: " << note << "\n";
   }
+  if (job.problem.schedule) {
+    print_schedule(out, job.schedule, job.schedule_warnings, schedule_variable(job), info);
+  }
+}
+
+std::string schedule_variable(const DesignJob& job) {
+  if (!job.problem.schedule) return "";
+  return job.problem.schedule->on == ScheduleOn::kReference
+             ? "the command of " + job.problem.tracked_outputs.front()
+             : job.problem.schedule->state;
 }
 
 }  // namespace smc::compose

@@ -101,7 +101,7 @@ Disturbance read_disturbance(const Section& simulation, const PlantInfo& info) {
 }
 
 void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
-                     SimulationOptions& o) {
+                     SimulationOptions& o, const Eigen::VectorXd& x_op) {
   o.t_final = s.number_or("t_final", 10.0);
   o.dt = s.number_or("dt", 1e-3);
   o.control_period = s.number_or("control_period", 0.0);
@@ -128,7 +128,9 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
     }
     o.output_every = static_cast<int>(every);
   }
-  o.x0 = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(info.state_names.size()));
+  const auto n = static_cast<Eigen::Index>(info.state_names.size());
+  o.x_op = x_op.size() == n ? x_op : Eigen::VectorXd::Zero(n);
+  o.x0 = o.x_op;
   const Section x0 = s.table("initial_state");
   if (s.has("initial_state") && !x0.present()) {
     throw s.error("initial_state", "must be a table by state name, e.g. initial_state = { " +

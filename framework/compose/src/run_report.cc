@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include <smc/compose/json_values.h>
+#include <smc/compose/operating_report.h>
 
 namespace smc::compose {
 
@@ -131,6 +132,7 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
       {"name", info.name},          {"version", info.version},    {"path", job.plant.path.string()},
       {"states", info.state_names}, {"inputs", info.input_names}, {"input_min", lower},
       {"input_max", upper},         {"parameters", params}};
+  j["operating_point"] = operating_point_json(job.operating, info);
   nlohmann::json controller = {{"kind", job.controller_kind},
                                {"description", job.make_controller()->describe()}};
   if (job.design) {

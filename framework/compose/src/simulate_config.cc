@@ -16,6 +16,7 @@
 
 #include <smc/compose/component_config.h>
 #include <smc/compose/json_values.h>
+#include <smc/compose/operating_config.h>
 #include <smc/compose/run_options.h>
 
 namespace smc::compose {
@@ -56,6 +57,7 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
     controller.allow_only({"kind"});
     job.design = run_design(config, path);
     job.plant = job.design->plant;
+    job.operating = job.design->operating;
   } else {
     controller.allow_only({"kind", "L", "M", "N", "F", "rho", "delta"});
     for (const char* section : {"surface", "uncertainty"}) {
@@ -71,6 +73,18 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
       throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
     }
     job.plant = load_configured_plant(config, plant, path);
+    const Section trim = plant.table("trim");
+    try {
+      job.operating =
+          configured_operating_model(trim, *job.plant.plant, read_trim(trim, job.plant.info));
+    } catch (const InvalidArgument& e) {
+      throw plant.error("plugin", e.what());
+    }
+    if (top.has("schedule")) {
+      throw top.error("schedule",
+                      "schedules designs; controller.kind = \"fixed\" flies one "
+                      "set of gains: remove [schedule] or use kind = \"designed\"");
+    }
   }
   const PlantInfo& info = job.plant.info;
   const Eigen::Index n = static_cast<Eigen::Index>(info.state_names.size());
@@ -99,7 +113,7 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
   }
   const Eigen::Index p = static_cast<Eigen::Index>(job.references.size());
 
-  read_simulation(top.table("simulation"), info, p, job.options);
+  read_simulation(top.table("simulation"), info, p, job.options, job.operating.point.x);
   read_metrics(top.table("metrics"), job.metrics);
   read_settling(top.table("settling"), job.metrics, job.settle);
   std::vector<std::string> tracked;
@@ -112,8 +126,8 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
   const NonlinearOn on = nonlinear_on(reaching);
   if (job.design) {
     const DesignJob& d = *job.design;
-    job.make_controller = [problem = d.problem, design = d.design] {
-      return study::make_controller(problem, design);
+    job.make_controller = [problem = d.problem, design = d.design, schedule = d.schedule] {
+      return study::make_controller(problem, design, schedule);
     };
   } else {
     FixedGains& g = job.fixed;
@@ -167,8 +181,15 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
     } catch (const ParameterError& e) {
       throw controller.error("delta", e.detail());
     }
+    // Fixed gains act on deviations from the operating point, as designed ones do.
+    const OperatingPoint& op = job.operating.point;
+    if ((op.x.array() != 0.0).any()) {
+      g.x_op = op.x;
+      if (p > 0) g.r_op = Eigen::VectorXd::Constant(1, op.x(job.references.front().state));
+    }
+    if ((op.u.array() != 0.0).any()) g.u_op = op.u;
     if (on == NonlinearOn::kError && p > 0) {
-      const LinearModel model = job.plant.plant->linear_model();
+      const LinearModel& model = job.operating.model;
       Eigen::MatrixXd H = Eigen::MatrixXd::Zero(p, n);
       H(0, job.references.front().state) = 1.0;
       g.X_ss = command_generator_feedforward(model.A, model.B, H, g.L).x_ss;

@@ -21,6 +21,15 @@ Design design_controller(const LinearModel& model, const SurfaceDesigner& design
   }
   Design d;
   d.model = model;
+  const OperatingPoint& op = options.operating_point;
+  d.operating_point.x = op.x.size() == 0 ? Eigen::VectorXd::Zero(model.num_states()) : op.x;
+  d.operating_point.u = op.u.size() == 0 ? Eigen::VectorXd::Zero(m) : op.u;
+  if (d.operating_point.x.size() != model.num_states() || d.operating_point.u.size() != m ||
+      !d.operating_point.x.allFinite() || !d.operating_point.u.allFinite()) {
+    throw InvalidArgument("design: the operating point must have " +
+                          std::to_string(model.num_states()) + " finite states and " +
+                          std::to_string(m) + " finite inputs");
+  }
   d.regular_form = linalg::regular_form(model.A, model.B);
   d.surface = designer.design(d.regular_form);
   d.reaching_law = law.name();
@@ -43,6 +52,25 @@ Design design_controller(const LinearModel& model, const SurfaceDesigner& design
     d.feedforward = command_generator_feedforward(model.A, model.B, H, d.L);
   }
   return d;
+}
+
+SlidingModeGains sliding_mode_gains(const Design& design) {
+  const Eigen::Index n = design.model.num_states();
+  const Eigen::Index m = design.model.num_inputs();
+  SlidingModeGains g;
+  g.L = design.L;
+  g.G = design.surface.G;
+  g.W = (g.G * design.model.B).inverse();
+  g.F = design.feedforward ? design.feedforward->F : Eigen::MatrixXd::Zero(m, 0);
+  g.X_ss = design.feedforward ? design.feedforward->x_ss : Eigen::MatrixXd::Zero(n, 0);
+  const OperatingPoint& op = design.operating_point;
+  const auto nonzero = [](const Eigen::VectorXd& v) { return (v.array() != 0.0).any(); };
+  if (op.x.size() == n && nonzero(op.x)) {
+    g.x_op = op.x;
+    if (design.feedforward) g.r_op = design.feedforward->H * op.x;
+  }
+  if (op.u.size() == m && nonzero(op.u)) g.u_op = op.u;
+  return g;
 }
 
 }  // namespace smc

@@ -1,4 +1,5 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
@@ -22,7 +23,8 @@ std::unique_ptr<Smoothing> build_smoothing(const Problem& p) {
 
 }  // namespace
 
-Design design_problem(const Problem& problem, const LinearModel& model) {
+Design design_problem(const Problem& problem, const LinearModel& model,
+                      const OperatingPoint& point) {
   const std::unique_ptr<SurfaceDesigner> designer =
       find_component(surface_designers(), problem.designer.name, "designer")
           .build(problem.designer.parameters, model);
@@ -30,20 +32,69 @@ Design design_problem(const Problem& problem, const LinearModel& model) {
   DesignOptions options;
   options.tracked_outputs = problem.tracked_outputs;
   options.uncertainty = problem.uncertainty;
+  options.operating_point = point;
   return design_controller(model, *designer, *law, options);
 }
 
-std::unique_ptr<Controller> make_controller(const Problem& problem, const Design& design) {
-  const Eigen::Index n = design.model.num_states();
+std::vector<ScheduledDesign> schedule_points(const Problem& problem, const Plant& plant) {
+  std::vector<ScheduledDesign> points;
+  if (!problem.schedule) return points;
+  const ScheduleSpec& spec = *problem.schedule;
+  const std::vector<std::string>& states = plant.info().state_names;
+  std::string name = spec.state;
+  if (spec.on == ScheduleOn::kReference) {
+    if (problem.tracked_outputs.empty()) {
+      throw InvalidArgument("study: a schedule on the reference needs a tracked output");
+    }
+    name = problem.tracked_outputs.front();
+  }
+  if (!position_of(states, name)) {
+    throw InvalidArgument("study: schedule: " + no_such_name("state", name, states));
+  }
+  const auto state = static_cast<Eigen::Index>(index_of("state", name, states));
+  for (std::size_t k = 0; k < spec.points.size(); ++k) {
+    ScheduledDesign p;
+    p.point = operating_model(plant, spec.points[k]);
+    p.sigma = p.point.point.x(state);
+    if (!points.empty() && !(p.sigma > points.back().sigma)) {
+      throw InvalidArgument("study: schedule point " + std::to_string(k + 1) + " trims " + name +
+                            " to " + format_number(p.sigma) + ", not above point " +
+                            std::to_string(k) + "'s " + format_number(points.back().sigma) +
+                            ": sort the points by " + name + ", each once");
+    }
+    points.push_back(std::move(p));
+  }
+  return points;
+}
+
+void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& points) {
+  for (ScheduledDesign& p : points) {
+    p.design = design_problem(problem, p.point.model, p.point.point);
+    (void)normalize_surface_signs(p.design);
+  }
+}
+
+std::unique_ptr<Controller> make_controller(const Problem& problem, const Design& design,
+                                            const std::vector<ScheduledDesign>& schedule) {
   const Eigen::Index m = design.model.num_inputs();
-  SlidingModeGains g;
-  g.L = design.L;
-  g.G = design.surface.G;
-  g.W = (g.G * design.model.B).inverse();
-  g.F = design.feedforward ? design.feedforward->F : Eigen::MatrixXd::Zero(m, 0);
-  g.X_ss = design.feedforward ? design.feedforward->x_ss : Eigen::MatrixXd::Zero(n, 0);
-  return make_sliding_mode_controller(std::move(g), build_law(problem, m), build_smoothing(problem),
-                                      problem.nonlinear_on);
+  if (schedule.empty()) {
+    return make_sliding_mode_controller(sliding_mode_gains(design), build_law(problem, m),
+                                        build_smoothing(problem), problem.nonlinear_on);
+  }
+  GainSchedule s;
+  if (problem.schedule && problem.schedule->on == ScheduleOn::kReference) {
+    s.on = ScheduleOn::kReference;
+  } else {
+    s.on = ScheduleOn::kState;
+    const std::string name = problem.schedule ? problem.schedule->state : std::string();
+    s.state = state_index(design.model, name);
+  }
+  for (const ScheduledDesign& p : schedule) {
+    s.sigma.push_back(p.sigma);
+    s.gains.push_back(sliding_mode_gains(p.design));
+  }
+  return make_scheduled_controller(std::move(s), build_law(problem, m), build_smoothing(problem),
+                                   problem.nonlinear_on);
 }
 
 std::vector<TrackedReference> make_references(const Problem& problem, Eigen::Index state) {
@@ -57,7 +108,8 @@ std::vector<TrackedReference> make_references(const Problem& problem, Eigen::Ind
 PreparedProblem::PreparedProblem(LoadedPlant plant, Problem problem)
     : plant_(std::move(plant)), problem_(std::move(problem)) {
   if (!plant_.plant) throw InvalidArgument("study: the plant was not loaded");
-  model_ = plant_.plant->linear_model();
+  operating_ = operating_model(*plant_.plant, problem_.trim);
+  problem_.simulation.x_op = operating_.point.x;
   const std::vector<std::string>& states = plant_.info.state_names;
   for (const std::string& name : problem_.tracked_outputs) {
     if (!position_of(states, name)) {
@@ -73,21 +125,26 @@ PreparedProblem::PreparedProblem(LoadedPlant plant, Problem problem)
     reference_state_ =
         static_cast<Eigen::Index>(index_of("state", problem_.tracked_outputs.front(), states));
   }
+  schedule_ = schedule_points(problem_, *plant_.plant);
   // Every component and option is checked once, here.
   (void)build_smoothing(problem_);
   (void)make_references(problem_, reference_state_);
-  validate(problem_.simulation, model_.num_states(), model_.num_inputs(),
+  validate(problem_.simulation, model().num_states(), model().num_inputs(),
            problem_.reference ? 1 : 0);
-  const Design design = design_problem(problem_, model_);
-  (void)make_controller(problem_, design);
+  const Design design = design_problem(problem_, model(), operating_.point);
+  std::vector<ScheduledDesign> schedule = schedule_;
+  design_schedule(problem_, schedule);
+  (void)make_controller(problem_, design, schedule);
 }
 
 Evaluation evaluate(const PreparedProblem& prepared, const Overrides& overrides, const Plant& plant,
                     Log log) {
   const Problem problem = with_overrides(prepared.problem(), overrides);
   Evaluation e;
-  e.design = design_problem(problem, prepared.model());
-  const std::unique_ptr<Controller> controller = make_controller(problem, e.design);
+  e.design = design_problem(problem, prepared.model(), prepared.operating().point);
+  e.schedule = prepared.schedule();
+  design_schedule(problem, e.schedule);
+  const std::unique_ptr<Controller> controller = make_controller(problem, e.design, e.schedule);
   SimulationOptions options = problem.simulation;
   options.log_trajectory = log == Log::kTrajectory;
   e.result = simulate(plant, *controller, make_references(problem, prepared.reference_state()),

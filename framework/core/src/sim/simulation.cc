@@ -46,6 +46,7 @@ struct Simulation::State {
   bool finished = false;
 
   Eigen::VectorXd x, x_previous, measured, u, s, r, actual, lower, upper;
+  Eigen::VectorXd x_op;  // The operating state the state metrics measure from.
   // Views of x, u, s, r, actual bound once they are sized (bind()): binding a Ref per call costs
   // a construction and destruction, and a freshly built one passed by value stalls the callee.
   struct Views {
@@ -107,9 +108,9 @@ struct Simulation::State {
     // One pass over the states (the same operations, per entry, as the vector forms).
     const double per_dt = k > 0 ? 1.0 / opt.dt : 0.0;  // No rate at t = 0.
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double xi = x(i);
+      const double xi = x(i) - x_op(i);  // The deviation from the operating point.
       const double a = std::abs(xi);
-      const double rate = std::abs(xi - x_previous(i)) * per_dt;
+      const double rate = std::abs(x(i) - x_previous(i)) * per_dt;
       state_last(i) = xi;
       if (in_final) {
         state_final(i) = std::max(state_final(i), a);
@@ -242,7 +243,8 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
                       ? detail::make_rk4(st.n)
                       : detail::make_dopri5(st.n, options.rtol, options.atol, options.dt);
 
-  st.x = options.x0.size() == 0 ? Eigen::VectorXd::Zero(st.n) : options.x0;
+  st.x_op = options.x_op.size() == 0 ? Eigen::VectorXd::Zero(st.n) : options.x_op;
+  st.x = options.x0.size() == 0 ? st.x_op : options.x0;
   st.x_previous = st.x;
   st.measured = st.x;
   if (options.noise.active()) st.noise.emplace(options.noise, st.n, st.control_every * options.dt);

@@ -88,6 +88,11 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
                           " entries for a plant of " + std::to_string(num_states) + " states");
   }
   if (!o.x0.allFinite()) throw InvalidArgument("the initial state has non-finite entries");
+  if ((o.x_op.size() != 0 && o.x_op.size() != num_states) || !o.x_op.allFinite()) {
+    throw InvalidArgument("the operating state has " + std::to_string(o.x_op.size()) +
+                          " entries (or non-finite ones) for a plant of " +
+                          std::to_string(num_states) + " states");
+  }
   validate(o.noise, num_states);
   validate(o.disturbance, num_states, num_inputs);
   if (o.x0.size() != 0 && o.x0.cwiseAbs().maxCoeff() > o.divergence_limit) {

@@ -4,6 +4,8 @@
 
 #include <smc/core/controller.h>
 #include <smc/core/design.h>
+#include <smc/core/gain_schedule.h>
+#include <smc/core/operating_model.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/smoothing.h>
 #include <smc/plugin_loader.h>
@@ -22,11 +24,14 @@ namespace smc::compose {
 struct DesignJob {
   std::string config_source;  ///< File name, or "<embedded default>".
   LoadedPlant plant;
-  study::Problem problem;  ///< The configuration as a problem: components and their values.
-  double delta = 0.0;      ///< The smoothing's width (δ, φ or ε); 0 for "none".
-  Design design;
-  std::string uncertainty_origin;  ///< How ΔA, ΔB were declared, if at all.
-  nlohmann::json config;           ///< The full configuration used, overrides applied.
+  study::Problem problem;    ///< The configuration as a problem: components and their values.
+  double delta = 0.0;        ///< The smoothing's width (δ, φ or ε); 0 for "none".
+  Design design;             ///< About the operating point (the plant's, or [plant.trim]'s).
+  OperatingModel operating;  ///< That point, the model there, and the trim that found it.
+  std::vector<ScheduledDesign> schedule;       ///< [schedule]: the design at every point.
+  std::vector<std::string> schedule_warnings;  ///< Where interpolating them is suspect.
+  std::string uncertainty_origin;              ///< How ΔA, ΔB were declared, if at all.
+  nlohmann::json config;                       ///< The full configuration used, overrides applied.
 };
 
 /// The top-level sections a design configuration may have.
@@ -37,7 +42,8 @@ const std::vector<std::string>& design_sections();
 ///         failures, DesignError/CareError when the design is impossible.
 DesignJob run_design(const Config& config, const PluginSearchPath& path);
 
-/// Loads and configures the plant of [plant] (plugin relative to the file's folder if a path).
+/// Loads and configures the plant of [plant] (plugin relative to the file's folder if a path);
+/// [plant.trim] is allowed and read by the caller (operating_config.h).
 /// @throws ConfigError, PluginError with the location of the offending key.
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path);

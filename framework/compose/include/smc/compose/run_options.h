@@ -27,9 +27,11 @@ Eigen::Index state_of(const Section& s, const std::string& key, const std::strin
 study::Choice read_reference(const Section& reference);
 
 /// [simulation] into `options`, validated against the plant (sizes, step and memory limits).
+/// `x_op` is the operating state: states that initial_state leaves out start there, and the
+/// state metrics measure from it (empty: the origin).
 /// @throws ConfigError at the offending key.
 void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
-                     SimulationOptions& options);
+                     SimulationOptions& options, const Eigen::VectorXd& x_op = {});
 
 /// [simulation.noise] (std and bias per state, by name or one per state; bandwidth_hz; seed):
 /// the measurement error w. Empty when absent. @throws ConfigError at the offending key.

@@ -25,10 +25,13 @@ struct SimulationJob {
   std::string title;
   LoadedPlant plant;
   std::optional<DesignJob> design;  ///< The design flown (absent for fixed gains).
-  std::string controller_kind;      ///< "designed" or "fixed".
-  FixedGains fixed;                 ///< The gains of a fixed controller.
-  std::string fixed_smoothing;      ///< Its smoothing kind.
-  double fixed_delta = 0.0;         ///< Its smoothing width.
+  /// The operating point the gains act about (the design's, or for fixed gains the plant's or
+  /// [plant.trim]'s), and the model there.
+  OperatingModel operating;
+  std::string controller_kind;  ///< "designed" or "fixed".
+  FixedGains fixed;             ///< The gains of a fixed controller.
+  std::string fixed_smoothing;  ///< Its smoothing kind.
+  double fixed_delta = 0.0;     ///< Its smoothing width.
   /// A fresh controller per run.
   std::function<std::unique_ptr<Controller>()> make_controller;
   std::vector<TrackedReference> references;

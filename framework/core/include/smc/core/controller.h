@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace smc {
 
@@ -40,13 +41,36 @@ class Controller {
   virtual void reset() = 0;
 };
 
-/// Gains of a designed sliding-mode controller u = L x + F r + W ψ(s), s = G e.
+/// Gains of a designed sliding-mode controller, acting on deviations from an operating point:
+/// u = u_op + L x̃ + F r̃ + W ψ(s), x̃ = x − x_op, r̃ = r − r_op, s = G e with e = x̃ or
+/// x̃ − X_ss r̃. An empty offset is zero (and costs nothing).
 struct SlidingModeGains {
   Eigen::MatrixXd L;     ///< m×n linear part, (G B)⁻¹ (Φ G − G A).
   Eigen::MatrixXd F;     ///< m×p feedforward (Eq. 27); m×0 without a command.
   Eigen::MatrixXd G;     ///< m×n surface.
   Eigen::MatrixXd W;     ///< m×m, (G B)⁻¹.
   Eigen::MatrixXd X_ss;  ///< n×p steady state per unit command (for NonlinearOn::kError).
+  Eigen::VectorXd x_op;  ///< n: the operating state; empty for 0.
+  Eigen::VectorXd u_op;  ///< m: the operating input; empty for 0.
+  Eigen::VectorXd r_op;  ///< p: the command at the operating point (x_op of the tracked
+                         ///< states); empty for 0.
+};
+
+/// What a gain schedule is indexed by.
+enum class ScheduleOn {
+  kState,      ///< The measured value of one state.
+  kReference,  ///< The command r of the first tracked output.
+};
+
+/// Sliding-mode gains designed at several values of a scheduling variable σ. Between two
+/// design points every gain and offset is interpolated linearly in σ, (1 − w) P_k + w P_k+1;
+/// outside the range the nearest point's gains are held. One point is the unscheduled
+/// controller.
+struct GainSchedule {
+  ScheduleOn on = ScheduleOn::kState;
+  Eigen::Index state = 0;               ///< The state σ is (ScheduleOn::kState).
+  std::vector<double> sigma;            ///< Strictly increasing, finite; one per point.
+  std::vector<SlidingModeGains> gains;  ///< One per point, all of the same sizes.
 };
 
 /// Composes gains, a reaching law and a smoothing into a controller.
@@ -56,8 +80,20 @@ std::unique_ptr<Controller> make_sliding_mode_controller(SlidingModeGains gains,
                                                          std::unique_ptr<Smoothing> smoothing,
                                                          NonlinearOn on);
 
-/// Gains flown exactly as given: u = L x + F r + ρ g(‖M e‖) N e, e = x or x − X_ss r, with
-/// g the smoothing's unit gain (1 / (‖·‖ + δ) for the paper's Eq. 23). s = M e.
+/// Composes a gain schedule, a reaching law and a smoothing into a controller that
+/// interpolates its gains at every sample. With one point it is make_sliding_mode_controller.
+/// @throws InvalidArgument for no points, σ not strictly increasing or non-finite, gains of
+///         different sizes, a scheduling state out of range, or ScheduleOn::kReference
+///         without a command.
+std::unique_ptr<Controller> make_scheduled_controller(GainSchedule schedule,
+                                                      std::unique_ptr<ReachingLaw> law,
+                                                      std::unique_ptr<Smoothing> smoothing,
+                                                      NonlinearOn on);
+
+/// Gains flown exactly as given, on deviations from an operating point:
+/// u = u_op + L x̃ + F r̃ + ρ g(‖M e‖) N e, x̃ = x − x_op, r̃ = r − r_op, e = x̃ or
+/// x̃ − X_ss r̃, with g the smoothing's unit gain (1 / (‖·‖ + δ) for the paper's Eq. 23).
+/// s = M e.
 struct FixedGains {
   Eigen::MatrixXd L;     ///< m×n.
   Eigen::MatrixXd M;     ///< k×n.
@@ -65,6 +101,9 @@ struct FixedGains {
   Eigen::MatrixXd F;     ///< m×p.
   double rho = 0.0;      ///< ≥ 0.
   Eigen::MatrixXd X_ss;  ///< n×p, for NonlinearOn::kError; may be empty otherwise.
+  Eigen::VectorXd x_op;  ///< n; empty for 0.
+  Eigen::VectorXd u_op;  ///< m; empty for 0.
+  Eigen::VectorXd r_op;  ///< p; empty for 0.
 };
 
 /// @throws InvalidArgument for inconsistent sizes, non-finite gains or ρ < 0.

@@ -3,9 +3,11 @@
 /// The design chain: regular form → surface → the reaching law's linear part and its own
 /// design-time terms → feedforward. The chain does not know which law it serves.
 
+#include <smc/core/controller.h>
 #include <smc/core/feedforward.h>
 #include <smc/core/law_design.h>
 #include <smc/core/linear_model.h>
+#include <smc/core/plant.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/surface_designer.h>
 #include <smc/core/uncertainty.h>
@@ -21,6 +23,9 @@ namespace smc {
 struct DesignOptions {
   std::vector<std::string> tracked_outputs;      ///< State names for F_F; empty for none.
   std::optional<UncertaintyBounds> uncertainty;  ///< Handed to the law (ρ from Eq. 22).
+  /// The point the model is linearized about (the plant's operating point, or its trim); the
+  /// design is on the deviations x̃ = x − x_op, ũ = u − u_op. Empty vectors: the origin.
+  OperatingPoint operating_point;
 };
 
 /// Everything the chain computes.
@@ -36,11 +41,19 @@ struct Design {
   Eigen::VectorXcd closed_loop_poles;  ///< eig(A + B L), sorted by real part.
   double identity_residual = 0.0;      ///< reaching_identity_residual of L.
   std::optional<Feedforward> feedforward;
+  OperatingPoint operating_point;  ///< x_op (n), u_op (m): what the gains act about.
 };
 
 /// Runs the chain on a validated model for the law `law` (whose size must be m).
-/// @throws InvalidArgument, DesignError or CareError from the steps, with their messages.
+/// @throws InvalidArgument, DesignError or CareError from the steps, with their messages;
+///         InvalidArgument for an operating point of the wrong sizes or non-finite.
 Design design_controller(const LinearModel& model, const SurfaceDesigner& designer,
                          const ReachingLaw& law, const DesignOptions& options);
+
+/// The gains that fly `design`: L, G, W = (G B)⁻¹, the feedforward's F and X_ss (none without
+/// tracked outputs), and the offsets x_op, u_op and r_op = H x_op, the command that holds the
+/// operating point. Zero offsets are left empty. (A singular G B gives a non-finite W, which
+/// make_sliding_mode_controller() refuses.)
+SlidingModeGains sliding_mode_gains(const Design& design);
 
 }  // namespace smc

@@ -29,7 +29,8 @@ struct MetricOptions {
 ///         reaching_tolerance, settling.window) that is out of range.
 void validate(const MetricOptions& options);
 
-/// Error metrics of one signal (a tracking error e = x_out − r, or a state's deviation x_i),
+/// Error metrics of one signal (a tracking error e = x_out − r, or a state's deviation
+/// x_i − x_op,i from the operating point),
 /// sampled at every integration step.
 struct ErrorMetrics {
   std::string name;
@@ -71,7 +72,7 @@ struct Metrics {
   double duration = 0.0;               ///< T, the time simulated.
   double final_window_start = 0.0;     ///< Where the final window starts, (1 − final_window) T.
   std::vector<ErrorMetrics> tracking;  ///< e = x_out − r per tracked output.
-  std::vector<ErrorMetrics> states;    ///< x_i − 0: deviation of each state from the origin.
+  std::vector<ErrorMetrics> states;    ///< x_i − x_op,i: deviation from the operating point.
   std::vector<InputMetrics> inputs;
   std::vector<SlidingMetrics> sliding;
   std::optional<double> reaching_time;  ///< First t with ‖s‖ ≤ ε from then on; none if never.

@@ -38,9 +38,11 @@ struct SimulationOptions {
   double dt = 1e-3;             ///< Integration step (RK4) or metric/log grid (dopri5), > 0.
   double control_period = 0.0;  ///< ZOH period, a multiple of dt; 0 means dt.
   IntegratorKind integrator = IntegratorKind::kRk4;
-  double rtol = 1e-8;          ///< dopri5 relative tolerance, > 0.
-  double atol = 1e-10;         ///< dopri5 absolute tolerance, > 0.
-  Eigen::VectorXd x0;          ///< Initial state (size n); empty means 0.
+  double rtol = 1e-8;   ///< dopri5 relative tolerance, > 0.
+  double atol = 1e-10;  ///< dopri5 absolute tolerance, > 0.
+  Eigen::VectorXd x0;   ///< Initial state (size n); empty means x_op.
+  /// The plant's operating state (size n, empty for 0): the `states` metrics measure x − x_op.
+  Eigen::VectorXd x_op;
   int output_every = 1;        ///< Log every k-th step (≥ 1); the last instant is always logged.
   bool log_trajectory = true;  ///< False: metrics only, the trajectory keeps no rows.
   double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as diverged; ≤ 1e100.

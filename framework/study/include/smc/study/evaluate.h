@@ -5,6 +5,8 @@
 
 #include <smc/core/controller.h>
 #include <smc/core/design.h>
+#include <smc/core/gain_schedule.h>
+#include <smc/core/operating_model.h>
 #include <smc/core/simulation.h>
 #include <smc/plugin_loader.h>
 #include <smc/study/problem.h>
@@ -19,13 +21,21 @@ namespace smc::study {
 /// flies its own plant instance (make_plant()).
 class PreparedProblem {
  public:
+  /// Trims the plant when the problem says so (at its trim and at every schedule point), and
+  /// sets problem().simulation.x_op to the operating state.
   /// @throws ParameterError for a component parameter, InvalidArgument for unknown component
-  ///         names, options that do not fit the plant or a tracked state it lacks.
+  ///         names, options that do not fit the plant, a tracked or scheduling state it lacks,
+  ///         or schedule points not sorted by σ; DesignError from a trim that fails.
   PreparedProblem(LoadedPlant plant, Problem problem);
 
   const Problem& problem() const { return problem_; }
   const LoadedPlant& plant() const { return plant_; }
-  const LinearModel& model() const { return model_; }
+  /// The linear model about the operating point (the plant's own, or the trim's).
+  const LinearModel& model() const { return operating_.model; }
+  /// The operating point the design is about, its model and trim.
+  const OperatingModel& operating() const { return operating_; }
+  /// With a schedule: each design point's σ and operating model (designs not yet made).
+  const std::vector<ScheduledDesign>& schedule() const { return schedule_; }
   /// Index of the state the reference drives (when the problem has a reference).
   Eigen::Index reference_state() const { return reference_state_; }
 
@@ -35,17 +45,35 @@ class PreparedProblem {
  private:
   LoadedPlant plant_;
   Problem problem_;
-  LinearModel model_;
+  OperatingModel operating_;
+  std::vector<ScheduledDesign> schedule_;
   Eigen::Index reference_state_ = -1;
 };
 
-/// Runs the design chain of `problem` on `model`: builds its designer and law.
+/// Runs the design chain of `problem` on `model`, the linear model about `point`: builds its
+/// designer and law.
 /// @throws ParameterError (component parameters), InvalidArgument, DesignError, CareError.
-Design design_problem(const Problem& problem, const LinearModel& model);
+Design design_problem(const Problem& problem, const LinearModel& model,
+                      const OperatingPoint& point = {});
 
-/// The controller that flies `design` with the problem's law and smoothing.
+/// The operating model at every point of `problem.schedule` (none without one) on `plant`,
+/// with σ at each: the scheduling state's trimmed value, or the tracked output's.
+/// @throws InvalidArgument for a scheduling state the plant lacks, a schedule on the reference
+///         without a tracked output, or points whose σ are not strictly increasing (naming
+///         them); DesignError from a trim.
+std::vector<ScheduledDesign> schedule_points(const Problem& problem, const Plant& plant);
+
+/// Designs `problem` at each of `points` (from schedule_points(); their `design` is replaced),
+/// with the signs of each surface made canonical (normalize_surface_signs()).
+/// @throws as design_problem().
+void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& points);
+
+/// The controller that flies `design` with the problem's law and smoothing, about the design's
+/// operating point; with a `schedule` (designed points), the gain-scheduled controller over
+/// them instead.
 /// @throws ParameterError, InvalidArgument.
-std::unique_ptr<Controller> make_controller(const Problem& problem, const Design& design);
+std::unique_ptr<Controller> make_controller(const Problem& problem, const Design& design,
+                                            const std::vector<ScheduledDesign>& schedule = {});
 
 /// The command signals of `problem` for a plant whose tracked state is `state` (none without
 /// a reference). @throws ParameterError for the signal's parameters.
@@ -59,7 +87,8 @@ enum class Log {
 
 /// One design and flight.
 struct Evaluation {
-  Design design;
+  Design design;                          ///< About the problem's operating point.
+  std::vector<ScheduledDesign> schedule;  ///< With a schedule: the design at every point.
   SimulationResult result;
 };
 

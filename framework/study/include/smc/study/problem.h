@@ -8,6 +8,7 @@
 #include <smc/core/metrics.h>
 #include <smc/core/parameters.h>
 #include <smc/core/simulation.h>
+#include <smc/core/trim.h>
 #include <smc/core/uncertainty.h>
 #include <smc/core/verdict.h>
 #include <optional>
@@ -23,6 +24,15 @@ struct Choice {
   ParameterSet parameters;
 };
 
+/// Gain scheduling: a design at each of several trim conditions, interpolated in flight.
+struct ScheduleSpec {
+  ScheduleOn on = ScheduleOn::kState;  ///< σ is a measured state, or the command.
+  std::string state;                   ///< The scheduling state's name (ScheduleOn::kState).
+  /// One complete trim condition per design point, sorted by the σ each gives (the scheduling
+  /// state's trimmed value, or the tracked output's for ScheduleOn::kReference).
+  std::vector<TrimSpec> points;
+};
+
 /// One design and flight of a plant.
 struct Problem {
   Choice designer{"lqr", {}};                 ///< From surface_designers().
@@ -34,6 +44,9 @@ struct Problem {
   /// The command signal (from references()) of the first tracked output, if it is flown.
   std::optional<Choice> reference;
   std::optional<UncertaintyBounds> uncertainty;  ///< For the law's bound on its gain.
+  /// Design about this trim of the plant instead of its own operating point.
+  std::optional<TrimSpec> trim;
+  std::optional<ScheduleSpec> schedule;  ///< Gain scheduling, when given.
   SimulationOptions simulation;
   MetricOptions metrics;
   SettleOptions settle;       ///< The settled test's tolerances.

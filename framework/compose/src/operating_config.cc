@@ -1,0 +1,148 @@
+#include <smc/compose/operating_config.h>
+
+#include <smc/base/error.h>
+#include <smc/base/nearest.h>
+#include <smc/study/evaluate.h>
+#include <cmath>
+
+namespace smc::compose {
+
+namespace {
+
+std::vector<std::string> channel_names(const PlantInfo& info) {
+  std::vector<std::string> names = info.state_names;
+  names.insert(names.end(), info.input_names.begin(), info.input_names.end());
+  return names;
+}
+
+// The keys of `table` but `start`, as (name, value); `start` as the guesses.
+void read_condition(const Section& table, const PlantInfo& info, TrimSpec& spec) {
+  std::vector<std::string> allowed = channel_names(info);
+  allowed.push_back("start");
+  table.allow_only(allowed);
+  const auto put = [](std::vector<std::pair<std::string, double>>& list, const std::string& name,
+                      double value) {
+    for (auto& [key, v] : list) {
+      if (key == name) {
+        v = value;
+        return;
+      }
+    }
+    list.emplace_back(name, value);
+  };
+  for (const std::string& key : table.keys()) {
+    if (key == "start") continue;
+    const double value = table.number(key);
+    table.check_magnitude(key, value, 1e100);
+    put(spec.fixed, key, value);
+  }
+  if (!table.has("start")) return;
+  const Section start = table.table("start");
+  if (!start.present()) {
+    throw table.error("start",
+                      "must be a table of initial guesses by state or input name, "
+                      "e.g. start = { " +
+                          info.state_names.front() + " = 1.0 }");
+  }
+  start.allow_only(channel_names(info));
+  for (const std::string& key : start.keys()) {
+    const double value = start.number(key);
+    start.check_magnitude(key, value, 1e100);
+    put(spec.start, key, value);
+  }
+}
+
+// A trim's refusal located at the table that asked for it.
+[[noreturn]] void rethrow_trim(const std::exception& e, const Section& at) {
+  if (dynamic_cast<const DesignError*>(&e) != nullptr) throw DesignError(at.error(e.what()).what());
+  throw at.error(e.what());
+}
+
+}  // namespace
+
+std::optional<TrimSpec> read_trim(const Section& trim, const PlantInfo& info) {
+  if (!trim.present()) return std::nullopt;
+  TrimSpec spec;
+  read_condition(trim, info, spec);
+  return spec;
+}
+
+OperatingModel configured_operating_model(const Section& trim, const Plant& plant,
+                                          const std::optional<TrimSpec>& spec) {
+  if (!spec) return operating_model(plant, spec);
+  try {
+    return operating_model(plant, spec);
+  } catch (const InvalidArgument& e) {
+    rethrow_trim(e, trim);
+  } catch (const DesignError& e) {
+    rethrow_trim(e, trim);
+  }
+}
+
+std::optional<study::ScheduleSpec> read_schedule(const Section& schedule, const Section& trim,
+                                                 const PlantInfo& info,
+                                                 const std::vector<std::string>& tracked) {
+  if (!schedule.present()) return std::nullopt;
+  schedule.allow_only({"variable", "points"});
+  study::ScheduleSpec spec;
+  const std::string variable = schedule.string("variable");
+  if (variable == "reference") {
+    if (tracked.empty()) {
+      throw schedule.error("variable",
+                           "\"reference\" schedules on the command of the tracked "
+                           "output, and there is none: add [reference] output, or "
+                           "schedule on a state");
+    }
+    spec.on = ScheduleOn::kReference;
+  } else {
+    if (!position_of(info.state_names, variable)) {
+      throw schedule.error(
+          "variable", no_such_name("state", variable, info.state_names) + ", or \"reference\"");
+    }
+    spec.on = ScheduleOn::kState;
+    spec.state = variable;
+  }
+  if (!schedule.has("points")) {
+    throw schedule.error("variable",
+                         "a schedule needs points = [ {...}, {...} ], the trim "
+                         "conditions to design at");
+  }
+  const std::vector<Section> points = schedule.tables("points");
+  if (points.size() < 2) {
+    throw schedule.error("points", "has " + std::to_string(points.size()) +
+                                       " point; a schedule interpolates between at least two "
+                                       "(without one, use [plant.trim] alone)");
+  }
+  TrimSpec base;
+  if (trim.present()) read_condition(trim, info, base);
+  for (const Section& point : points) {
+    TrimSpec spec_k = base;
+    read_condition(point, info, spec_k);
+    spec.points.push_back(std::move(spec_k));
+  }
+  return spec;
+}
+
+std::vector<ScheduledDesign> configured_schedule_points(const Section& schedule,
+                                                        const study::Problem& problem,
+                                                        const Plant& plant) {
+  if (!problem.schedule) return {};
+  const std::vector<Section> points = schedule.tables("points");
+  // Trim each point on its own first, so that a failure names the point.
+  for (std::size_t k = 0; k < problem.schedule->points.size(); ++k) {
+    try {
+      (void)trim(plant, problem.schedule->points[k]);
+    } catch (const InvalidArgument& e) {
+      rethrow_trim(e, points.at(k));
+    } catch (const DesignError& e) {
+      rethrow_trim(e, points.at(k));
+    }
+  }
+  try {
+    return study::schedule_points(problem, plant);
+  } catch (const InvalidArgument& e) {
+    throw schedule.error("points", e.what());
+  }
+}
+
+}  // namespace smc::compose
