@@ -105,8 +105,9 @@ std::string figure(const std::string& file, const std::string& format, const std
     g << "set key tmargin right horizontal\n";
   }
   g << "set grid\n"
-    // 5% headroom, so that a curve at its extreme is not hidden by the border.
-    << "set offsets graph 0, 0, 0.05, 0.05\n"
+    // 5% headroom, so that a curve at its extreme is not hidden by the border. Each value
+    // needs its own `graph`: gnuplot 5.4 reads bare ones in first-axis units.
+    << "set offsets graph 0, graph 0, graph 0.05, graph 0.05\n"
     << "set autoscale xfixmin\nset autoscale xfixmax\nset xlabel 't [s]'\n"
     << "set multiplot layout " << rows << "," << cols << " title " << title_text(title, cols)
     << "\n";

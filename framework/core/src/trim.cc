@@ -254,12 +254,17 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
   Eigen::VectorXd w(n);
   for (Eigen::Index i = 0; i < n; ++i) w(i) = z(free[static_cast<std::size_t>(i)]);
   TrimFunctor functor(evaluate, z, free);
-  Eigen::LevenbergMarquardt<TrimFunctor> solver(functor);
-  solver.setXtol(1e-15);
-  solver.setFtol(1e-15);
-  solver.setGtol(0.0);
-  solver.setMaxfev(kMaxEvaluations);
-  solver.minimize(w);
+  const Eigen::VectorXd w0 = w;
+  const auto solve = [&](double factor) {
+    w = w0;
+    Eigen::LevenbergMarquardt<TrimFunctor> solver(functor);
+    solver.setXtol(1e-15);
+    solver.setFtol(1e-15);
+    solver.setGtol(0.0);
+    solver.setMaxfev(kMaxEvaluations);
+    solver.setFactor(factor);  // The bound on the first step, relative to the scaled start.
+    solver.minimize(w);
+  };
 
   // Acceptance: every |f_i| within 1e-9 (1 + Σ_j |J_ij| |z_j|) over all of z.
   const auto accept = [&](Eigen::VectorXd point) -> bool {
@@ -280,9 +285,17 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
     result.tolerance = bound.maxCoeff();
     return true;
   };
-  const Eigen::VectorXd final_z = functor.full(w);
-  const std::optional<Eigen::VectorXd> best = evaluate.best_z;
-  if (!accept(final_z) && !(best && *best != final_z && accept(*best))) {
+  // MINPACK's first step (factor 100) can land where an input saturates and f is flat: then
+  // start again with shorter first steps.
+  bool found = false;
+  for (const double factor : {100.0, 1.0, 0.01}) {
+    solve(factor);
+    const Eigen::VectorXd final_z = functor.full(w);
+    const std::optional<Eigen::VectorXd> best = evaluate.best_z;
+    found = accept(final_z) || (best && *best != final_z && accept(*best));
+    if (found) break;
+  }
+  if (!found) {
     std::string message = where +
                           ": no equilibrium was found: the smallest residual reached is "
                           "max |f_i| = " +

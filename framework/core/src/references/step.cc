@@ -1,4 +1,4 @@
-// r = 0 before `start`, `value` from then on.
+// r = `initial` before `start`, `value` from then on.
 #include <smc/core/component.h>
 #include <smc/core/reference.h>
 
@@ -12,22 +12,25 @@ constexpr const char* kName = "step";
 
 class Step final : public Reference {
  public:
-  Step(double amplitude, double start) : amplitude_(amplitude), start_(start) {}
+  Step(double amplitude, double start, double initial)
+      : amplitude_(amplitude), start_(start), initial_(initial) {}
   std::string name() const override { return kName; }
-  double value(double t) const override { return t >= start_ ? amplitude_ : 0.0; }
+  double value(double t) const override { return t >= start_ ? amplitude_ : initial_; }
 
  private:
   double amplitude_;
   double start_;
+  double initial_;
 };
 
 }  // namespace
 
-std::unique_ptr<Reference> make_step_reference(double amplitude, double start) {
+std::unique_ptr<Reference> make_step_reference(double amplitude, double start, double initial) {
   detail::check_finite(amplitude, kName, "value");
   detail::check_finite(start, kName, "start");
+  detail::check_finite(initial, kName, "initial");
   if (start < 0.0) throw ParameterError(kName, "start", "must be >= 0");
-  return std::make_unique<Step>(amplitude, start);
+  return std::make_unique<Step>(amplitude, start, initial);
 }
 
 namespace reference {
@@ -35,11 +38,17 @@ namespace reference {
 const ReferenceComponent& step_component() {
   static const ReferenceComponent c{
       {kName,
-       "r = value from t = start on, 0 before",
+       "r = value from t = start on, initial before",
        {{"value", ParameterKind::kScalar, "the commanded value", "output unit", std::nullopt, {}},
-        {"start", ParameterKind::kScalar, "when the step happens, >= 0", "s", 0.0, {}}}},
+        {"start", ParameterKind::kScalar, "when the step happens, >= 0", "s", 0.0, {}},
+        {"initial",
+         ParameterKind::kScalar,
+         "the command before the step",
+         "output unit",
+         0.0,
+         {}}}},
       [](const ParameterSet& p) {
-        return make_step_reference(p.scalar("value"), p.scalar("start"));
+        return make_step_reference(p.scalar("value"), p.scalar("start"), p.scalar("initial"));
       }};
   return c;
 }

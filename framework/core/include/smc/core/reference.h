@@ -25,9 +25,10 @@ using ReferenceComponent = Component<std::unique_ptr<Reference>>;
 /// Every command signal, sorted by name.
 const std::vector<ReferenceComponent>& references();
 
-/// r = 0 before `start`, `amplitude` from then on.
+/// r = `initial` before `start`, `amplitude` from then on.
 /// @throws ParameterError for non-finite values or start < 0.
-std::unique_ptr<Reference> make_step_reference(double amplitude, double start = 0.0);
+std::unique_ptr<Reference> make_step_reference(double amplitude, double start = 0.0,
+                                               double initial = 0.0);
 
 /// r = rate · min(t, hold_after): a ramp that holds its value from `hold_after` on.
 /// @throws ParameterError for non-finite values or hold_after < 0.
