@@ -8,9 +8,10 @@ smc_add_test(smc_cli_tests
     compare_command_test.cc
     montecarlo_command_test.cc
     simulate_command_test.cc
+    trim_command_test.cc
     tune_command_test.cc
   LIBS Eigen3::Eigen)
-add_dependencies(smc_cli_tests smc aircraft_longitudinal linear inverted_pendulum
+add_dependencies(smc_cli_tests smc aircraft_longitudinal linear inverted_pendulum maglev
   smc_fixture_good_plant smc_fixture_hostile_names smc_fixture_truncated smc_fixture_aborting_initializer smc_fixture_throwing_derivatives smc_fixture_inconsistent_model)
 target_compile_definitions(smc_cli_tests PRIVATE
   SMC_EXE="$<TARGET_FILE:smc>"

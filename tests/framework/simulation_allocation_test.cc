@@ -389,6 +389,48 @@ std::unique_ptr<smc::Controller> fixed_gain(const SmoothingFactory& make_smoothi
   return smc::make_fixed_gain_controller(g, make_smoothing(), on);
 }
 
+// The same gains scheduled over three points on the first state (scaled per point), with
+// nonzero operating points, so that samples interpolate gains and offsets.
+std::unique_ptr<smc::Controller> scheduled(const LawFactory& make_law,
+                                           const SmoothingFactory& make_smoothing,
+                                           smc::NonlinearOn on) {
+  std::unique_ptr<smc::ReachingLaw> law = make_law();
+  const smc::LinearModel model = plant().linear_model();
+  smc::GainSchedule schedule;
+  schedule.on = smc::ScheduleOn::kState;
+  schedule.state = 0;
+  for (const double sigma : {-0.5, 0.0, 0.5}) {
+    smc::SlidingModeGains g;
+    g.G = (Eigen::MatrixXd(1, 2) << 2.0 + sigma, 1.0).finished();
+    g.W = (g.G * model.B).inverse();
+    g.L = g.W * (law->Phi() * g.G - g.G * model.A);
+    g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
+    g.F = -g.L * g.X_ss;
+    g.x_op = (Eigen::VectorXd(2) << 0.1 * sigma, 0.0).finished();
+    g.u_op = Eigen::VectorXd::Constant(1, 0.2 * sigma);
+    g.r_op = Eigen::VectorXd::Constant(1, 0.1 * sigma);
+    schedule.sigma.push_back(sigma);
+    schedule.gains.push_back(g);
+  }
+  return smc::make_scheduled_controller(schedule, std::move(law), make_smoothing(), on);
+}
+
+// Fixed gains about a nonzero operating point.
+std::unique_ptr<smc::Controller> fixed_gain_offset(const SmoothingFactory& make_smoothing,
+                                                   smc::NonlinearOn on) {
+  smc::FixedGains g;
+  g.L = (Eigen::MatrixXd(1, 2) << -6.0, -5.0).finished();
+  g.M = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
+  g.N = -g.M;
+  g.rho = 1.5;
+  g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
+  g.F = -g.L * g.X_ss;
+  g.x_op = (Eigen::VectorXd(2) << 0.3, 0.0).finished();
+  g.u_op = Eigen::VectorXd::Constant(1, -0.4);
+  g.r_op = Eigen::VectorXd::Constant(1, 0.3);
+  return smc::make_fixed_gain_controller(g, make_smoothing(), on);
+}
+
 struct Case {
   std::string name;
   std::function<std::unique_ptr<smc::Controller>()> make;
@@ -407,6 +449,13 @@ std::vector<Case> cases() {
       }
       all.push_back({"fixed gains + " + smoothing_name + " on the " + where,
                      [make_smoothing, on] { return fixed_gain(make_smoothing, on); }});
+      all.push_back(
+          {"fixed gains about an operating point + " + smoothing_name + " on the " + where,
+           [make_smoothing, on] { return fixed_gain_offset(make_smoothing, on); }});
+      const auto& [law_name, make_law] = laws().back();
+      all.push_back(
+          {"scheduled " + law_name + " + " + smoothing_name + " on the " + where,
+           [make_law, make_smoothing, on] { return scheduled(make_law, make_smoothing, on); }});
     }
   }
   return all;
@@ -439,7 +488,8 @@ void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_ev
   const std::vector<smc::TrackedReference> references = {
       {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
   const std::vector<Case> all = cases();
-  ASSERT_EQ(all.size(), 2u * 4u * (5u + 1u));
+  // Per placement and smoothing: each law, fixed gains with and without offsets, a schedule.
+  ASSERT_EQ(all.size(), 2u * 4u * (5u + 3u));
   for (const Case& c : all) {
     SCOPED_TRACE(c.name);
     const std::unique_ptr<smc::Controller> controller = c.make();

@@ -5,11 +5,12 @@ smc_add_test(smc_simulation_tests
     composition_test.cc
     figures_test.cc
     gnuplot_test.cc
+    operating_point_test.cc
     pendulum_test.cc
     perturbation_test.cc
     verdict_test.cc
   LIBS smc::compose)
-add_dependencies(smc_simulation_tests aircraft_longitudinal linear inverted_pendulum)
+add_dependencies(smc_simulation_tests aircraft_longitudinal linear inverted_pendulum maglev)
 target_compile_definitions(smc_simulation_tests PRIVATE
   SMC_REAL_PLUGIN_DIR="${SMC_PLUGIN_OUTPUT_DIR}"
   SMC_PROJECT_DIR="${PROJECT_SOURCE_DIR}")

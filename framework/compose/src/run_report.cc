@@ -231,7 +231,8 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
                           : "not reached (||s|| does not stay within " + num(m.reaching_epsilon) +
                                 " to the end)")
       << "\n";
-  out << "  peak |x_i|  ";
+  const bool at_origin = !(job.operating.point.x.array() != 0.0).any();
+  out << (at_origin ? "  peak |x_i|  " : "  peak |x_i - x_op,i|");
   for (const ErrorMetrics& e : m.states)
     out << " " << e.name << " " << with_unit(e.max_abs, e.name);
   out << "\n";

@@ -303,6 +303,18 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
                           info.state_names[static_cast<std::size_t>(evaluate.best_row)] + "') at " +
                           describe(names, *evaluate.best_z) + ", after " +
                           plural(evaluate.count, "evaluation") + " of the plant";
+    // A free input at or past a limit, where the plant clamps it, leaves f flat in it: the
+    // equilibrium then most likely needs more than the actuator gives.
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double u = (*evaluate.best_z)(n + i);
+      if (role[static_cast<std::size_t>(n + i)] != 1 && (u <= lower(i) || u >= upper(i))) {
+        message += "; input '" + info.input_names[static_cast<std::size_t>(i)] +
+                   "' = " + format_number(u) + " is at or beyond its limits " +
+                   limits_text(lower(i), upper(i)) +
+                   " there, where the plant clamps it: the equilibrium likely needs more than "
+                   "the actuator can give";
+      }
+    }
     if (evaluate.failures > 0) {
       message += "; the plant's derivatives failed at " + plural(evaluate.failures, "trial point") +
                  " (first: " + evaluate.first_failure + " at " +

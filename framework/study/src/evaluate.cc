@@ -70,7 +70,8 @@ std::vector<ScheduledDesign> schedule_points(const Problem& problem, const Plant
 void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& points) {
   for (ScheduledDesign& p : points) {
     p.design = design_problem(problem, p.point.model, p.point.point);
-    (void)normalize_surface_signs(p.design);
+    // Signs only matter between neighbours: one point stays the unscheduled design.
+    if (points.size() > 1) (void)normalize_surface_signs(p.design);
   }
 }
 

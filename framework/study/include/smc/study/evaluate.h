@@ -64,7 +64,8 @@ Design design_problem(const Problem& problem, const LinearModel& model,
 std::vector<ScheduledDesign> schedule_points(const Problem& problem, const Plant& plant);
 
 /// Designs `problem` at each of `points` (from schedule_points(); their `design` is replaced),
-/// with the signs of each surface made canonical (normalize_surface_signs()).
+/// with the signs of each surface made canonical (normalize_surface_signs()) when there are
+/// several (one point stays exactly the unscheduled design).
 /// @throws as design_problem().
 void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& points);
 
