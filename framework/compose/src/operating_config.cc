@@ -96,8 +96,11 @@ std::optional<study::ScheduleSpec> read_schedule(const Section& schedule, const 
     spec.on = ScheduleOn::kReference;
   } else {
     if (!position_of(info.state_names, variable)) {
-      throw schedule.error(
-          "variable", no_such_name("state", variable, info.state_names) + ", or \"reference\"");
+      std::vector<std::string> choices = info.state_names;
+      choices.push_back("reference");
+      throw schedule.error("variable", "'" + variable + "' is neither a state nor \"reference\"" +
+                                           did_you_mean(variable, choices) +
+                                           "; the states are: " + join(info.state_names));
     }
     spec.on = ScheduleOn::kState;
     spec.state = variable;
@@ -113,11 +116,16 @@ std::optional<study::ScheduleSpec> read_schedule(const Section& schedule, const 
                                        " point; a schedule interpolates between at least two "
                                        "(without one, use [plant.trim] alone)");
   }
+  // Each point fixes its own values; it inherits only the guesses of [plant.trim.start].
   TrimSpec base;
   if (trim.present()) read_condition(trim, info, base);
+  base.fixed.clear();
   for (const Section& point : points) {
     TrimSpec spec_k = base;
     read_condition(point, info, spec_k);
+    for (const auto& [name, value] : spec_k.fixed) {
+      std::erase_if(spec_k.start, [&](const auto& guess) { return guess.first == name; });
+    }
     spec.points.push_back(std::move(spec_k));
   }
   return spec;

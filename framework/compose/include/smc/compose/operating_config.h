@@ -30,7 +30,8 @@ OperatingModel configured_operating_model(const Section& trim, const Plant& plan
                                           const std::optional<TrimSpec>& spec);
 
 /// [schedule]: `variable` (a state name, or "reference" for the tracked output's command) and
-/// `points`, an array of trim conditions each merged over [plant.trim]. None when absent.
+/// `points`, an array of complete trim conditions (their fixed values are their own; their
+/// guesses default to [plant.trim.start]'s). None when absent.
 /// @throws ConfigError naming the key: an unknown variable, fewer than two points, a point
 ///         whose keys are not states or inputs, "reference" without a tracked output.
 std::optional<study::ScheduleSpec> read_schedule(const Section& schedule, const Section& trim,
