@@ -376,9 +376,10 @@ std::unique_ptr<smc::Controller> sliding_mode(const LawFactory& make_law,
   return smc::make_sliding_mode_controller(g, std::move(law), make_smoothing(), on);
 }
 
-// The paper's form with the gains as given: u = L x + F r + ρ g(|M e|) N e.
+// The paper's form with the gains as given: u = L x + F r + ρ g(|M e|) N e, about the origin
+// or (`offsets`) about a nonzero operating point.
 std::unique_ptr<smc::Controller> fixed_gain(const SmoothingFactory& make_smoothing,
-                                            smc::NonlinearOn on) {
+                                            smc::NonlinearOn on, bool offsets = false) {
   smc::FixedGains g;
   g.L = (Eigen::MatrixXd(1, 2) << -6.0, -5.0).finished();
   g.M = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
@@ -386,6 +387,11 @@ std::unique_ptr<smc::Controller> fixed_gain(const SmoothingFactory& make_smoothi
   g.rho = 1.5;
   g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
   g.F = -g.L * g.X_ss;
+  if (offsets) {
+    g.x_op = (Eigen::VectorXd(2) << 0.3, 0.0).finished();
+    g.u_op = Eigen::VectorXd::Constant(1, -0.4);
+    g.r_op = Eigen::VectorXd::Constant(1, 0.3);
+  }
   return smc::make_fixed_gain_controller(g, make_smoothing(), on);
 }
 
@@ -415,22 +421,6 @@ std::unique_ptr<smc::Controller> scheduled(const LawFactory& make_law,
   return smc::make_scheduled_controller(schedule, std::move(law), make_smoothing(), on);
 }
 
-// Fixed gains about a nonzero operating point.
-std::unique_ptr<smc::Controller> fixed_gain_offset(const SmoothingFactory& make_smoothing,
-                                                   smc::NonlinearOn on) {
-  smc::FixedGains g;
-  g.L = (Eigen::MatrixXd(1, 2) << -6.0, -5.0).finished();
-  g.M = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
-  g.N = -g.M;
-  g.rho = 1.5;
-  g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
-  g.F = -g.L * g.X_ss;
-  g.x_op = (Eigen::VectorXd(2) << 0.3, 0.0).finished();
-  g.u_op = Eigen::VectorXd::Constant(1, -0.4);
-  g.r_op = Eigen::VectorXd::Constant(1, 0.3);
-  return smc::make_fixed_gain_controller(g, make_smoothing(), on);
-}
-
 struct Case {
   std::string name;
   std::function<std::unique_ptr<smc::Controller>()> make;
@@ -451,7 +441,7 @@ std::vector<Case> cases() {
                      [make_smoothing, on] { return fixed_gain(make_smoothing, on); }});
       all.push_back(
           {"fixed gains about an operating point + " + smoothing_name + " on the " + where,
-           [make_smoothing, on] { return fixed_gain_offset(make_smoothing, on); }});
+           [make_smoothing, on] { return fixed_gain(make_smoothing, on, true); }});
       const auto& [law_name, make_law] = laws().back();
       all.push_back(
           {"scheduled " + law_name + " + " + smoothing_name + " on the " + where,

@@ -137,12 +137,7 @@ TEST(InvertedPendulumTest, ParametersHaveDefaultsUnitsAndDescriptions) {
   EXPECT_EQ(values.scalar("force_max"), 10.0);
   const std::vector<ParameterSpec> specs = loaded.plant->parameters();
   EXPECT_EQ(specs.size(), 7u);
-  for (const auto& spec : specs) {
-    EXPECT_EQ(spec.kind, ParameterKind::kScalar) << spec.name;
-    EXPECT_FALSE(spec.unit.empty()) << spec.name;
-    EXPECT_FALSE(spec.description.empty()) << spec.name;
-    EXPECT_TRUE(spec.default_value.has_value()) << spec.name;
-  }
+  test::expect_documented_scalars(specs);
 }
 
 TEST(InvertedPendulumTest, ListedWithItsDimensions) {

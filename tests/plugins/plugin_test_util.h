@@ -12,11 +12,23 @@
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <smc/base/error.h>
+#include <smc/core/parameters.h>
 #include <smc/plugin_loader.h>
 
 namespace smc::test {
+
+/// Every parameter a scalar with a unit, a description and a default.
+inline void expect_documented_scalars(const std::vector<ParameterSpec>& specs) {
+  for (const auto& spec : specs) {
+    EXPECT_EQ(spec.kind, ParameterKind::kScalar) << spec.name;
+    EXPECT_FALSE(spec.unit.empty()) << spec.name;
+    EXPECT_FALSE(spec.description.empty()) << spec.name;
+    EXPECT_TRUE(spec.default_value.has_value()) << spec.name;
+  }
+}
 
 inline std::filesystem::path fixture_dir() {
   return SMC_FIXTURE_PLUGIN_DIR;

@@ -1,10 +1,8 @@
 // `smc design [CONFIG] [--json] [-o FILE] [--set key=value]...`
 
 #include <smc/cli/command.h>
-#include <iostream>
 #include <sstream>
 
-#include <smc/compose/atomic_write.h>
 #include <smc/compose/design_config.h>
 #include <smc/compose/design_report.h>
 
@@ -31,11 +29,7 @@ int run(const Args& args) {
   } else {
     compose::print_design(text, job);
   }
-  if (args.output.empty()) {
-    std::cout << text.str();
-  } else {
-    compose::atomic_write(args.output, text.str());
-  }
+  print_or_write(text.str(), args.output);
   return kOk;
 }
 

@@ -1,10 +1,8 @@
 // `smc trim [CONFIG] [--json] [-o FILE] [--set key=value]...`
 
 #include <smc/cli/command.h>
-#include <iostream>
 #include <sstream>
 
-#include <smc/compose/atomic_write.h>
 #include <smc/compose/design_config.h>
 #include <smc/compose/operating_config.h>
 #include <smc/compose/operating_report.h>
@@ -76,11 +74,7 @@ int run(const Args& args) {
       compose::print_trim(text, points[k], info);
     }
   }
-  if (args.output.empty()) {
-    std::cout << text.str();
-  } else {
-    compose::atomic_write(args.output, text.str());
-  }
+  print_or_write(text.str(), args.output);
   return kOk;
 }
 

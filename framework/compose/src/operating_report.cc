@@ -108,7 +108,9 @@ void print_schedule(std::ostream& out, const std::vector<ScheduledDesign>& point
     out << "  " << variable << " = " << format_number(p.sigma) << ": " << inputs(p)
         << ", sliding poles " << format_complex_list(p.design.surface.sliding_poles, 4) << ", G = ["
         << numbers(p.design.surface.G.row(0).transpose())
-        << (p.design.surface.G.rows() > 1 ? "; ..." : "") << "]\n";
+        << (p.design.surface.G.rows() > 1 ? "; ..." : "") << "], L = ["
+        << numbers(p.design.L.row(0).transpose()) << (p.design.L.rows() > 1 ? "; ..." : "")
+        << "]\n";
   }
   for (const std::string& w : warnings) out << "  WARNING: " << w << "\n";
 }

@@ -6,10 +6,13 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iostream>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <smc/compose/atomic_write.h>
 
 namespace smc::cli {
 
@@ -59,6 +62,16 @@ inline void add_config_edits(CLI::App& app, std::vector<std::string>& sets,
   app.add_option("--unset", unsets,
                  "Remove a configuration key, e.g. --unset reaching.lambda (repeatable)")
       ->allow_extra_args(false);
+}
+
+/// Prints `text` on standard output, or writes it atomically to `output` (`-o FILE`) when given.
+/// @throws Error when the file cannot be written (nothing is left half-written).
+inline void print_or_write(const std::string& text, const std::string& output) {
+  if (output.empty()) {
+    std::cout << text;
+  } else {
+    compose::atomic_write(output, text);
+  }
 }
 
 /// Every command, in the order of their file names.
