@@ -14,8 +14,29 @@ Eigen::VectorXd symmetric_eigenvalues(const Eigen::MatrixXd& S) {
   return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues();
 }
 
+namespace {
+
+// The real form [Re −Im; Im Re] of a complex matrix: its eigenvalues (Hermitian H) and singular
+// values are those of the complex matrix, each twice. The real solvers serve both, and the
+// complex ones are not compiled (tens of seconds a build).
+Eigen::MatrixXd real_form(const Eigen::MatrixXcd& M) {
+  const Eigen::Index r = M.rows(), c = M.cols();
+  Eigen::MatrixXd R(2 * r, 2 * c);
+  R << M.real(), -M.imag(), M.imag(), M.real();
+  return R;
+}
+
+// Every other entry of a sorted vector whose entries come in equal pairs.
+Eigen::VectorXd one_of_each_pair(const Eigen::VectorXd& v) {
+  Eigen::VectorXd out(v.size() / 2);
+  for (Eigen::Index i = 0; i < out.size(); ++i) out(i) = v(2 * i);
+  return out;
+}
+
+}  // namespace
+
 Eigen::VectorXd hermitian_eigenvalues(const Eigen::MatrixXcd& H) {
-  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd>(H, Eigen::EigenvaluesOnly).eigenvalues();
+  return one_of_each_pair(symmetric_eigenvalues(real_form(H)));
 }
 
 Eigen::VectorXd solve(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
@@ -31,7 +52,8 @@ Eigen::VectorXd singular_values(const Eigen::MatrixXd& M) {
 }
 
 Eigen::VectorXd singular_values(const Eigen::MatrixXcd& M) {
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues();
+  // min(2r, 2c) values of the real form: each of the min(r, c) complex ones twice.
+  return one_of_each_pair(singular_values(real_form(M)));
 }
 
 }  // namespace smc::test::ref

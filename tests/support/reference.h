@@ -14,7 +14,8 @@ Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M);
 /// the lower triangle is read).
 Eigen::VectorXd symmetric_eigenvalues(const Eigen::MatrixXd& S);
 
-/// Eigenvalues of a Hermitian matrix in increasing order (Eigen::SelfAdjointEigenSolver).
+/// Eigenvalues of a Hermitian matrix in increasing order (Eigen::SelfAdjointEigenSolver on the
+/// real form [Re −Im; Im Re], whose eigenvalues are H's, each twice).
 Eigen::VectorXd hermitian_eigenvalues(const Eigen::MatrixXcd& H);
 
 /// x with A x = b by Eigen's full-pivoting LU (for Kronecker-form oracles).
@@ -29,6 +30,7 @@ VectorXld solve(const MatrixXld& A, const VectorXld& b);
 /// Singular values in decreasing order (Eigen::JacobiSVD with its column-pivoting QR
 /// preconditioner).
 Eigen::VectorXd singular_values(const Eigen::MatrixXd& M);
+/// The same of a complex matrix, from the real form [Re −Im; Im Re] (each value twice there).
 Eigen::VectorXd singular_values(const Eigen::MatrixXcd& M);
 
 }  // namespace smc::test::ref
