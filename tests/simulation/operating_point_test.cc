@@ -237,6 +237,80 @@ TEST(OperatingPoint, ALinearPlantAboutANonzeroPointFliesAsTheShiftedOne) {
   EXPECT_LE(relative_gap(rs.metrics.tracking[0].max_abs, rz.metrics.tracking[0].max_abs), 1e-12);
 }
 
+// The same linear plant flown with fixed gains u = u_op + L x̃ + F r̃ + ρ N e / (|M e| + δ), the
+// nonlinear term on the error: about `operating`, or about the origin when it is empty.
+std::string fixed_linear_config(const std::string& operating, const std::string& initial_state,
+                                double step_value, double step_initial) {
+  return R"(
+[plant]
+plugin = "linear"
+[plant.params]
+A = [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, -2.0, -1.0]]
+B = [[0.0], [0.0], [1.0]]
+)" + operating +
+         R"(
+
+[controller]
+kind = "fixed"
+L = [[-3.0, -4.0, -2.0]]
+M = [[1.0, 2.0, 1.0]]
+N = [[-1.0, -2.0, -1.0]]
+F = [[2.0]]
+rho = 0.5
+delta = 0.1
+
+[reaching]
+nonlinear_on = "error"
+
+[reference]
+output = "x1"
+kind = "step"
+value = )" +
+         exact(step_value) + "\ninitial = " + exact(step_initial) + R"(
+
+[simulation]
+t_final = 3.0
+dt = 1e-3
+initial_state = )" +
+         initial_state + "\n";
+}
+
+TEST(OperatingPoint, FixedGainsActOnTheDeviationsToo) {
+  const Eigen::Vector3d x0(0.5, -0.25, 0.75);
+  const Eigen::Vector3d x0p(5.0, -2.0, 3.0);
+  const double u0p = 7.0;
+  const auto state_table = [](const Eigen::Vector3d& x) {
+    return "{ x1 = " + exact(x(0)) + ", x2 = " + exact(x(1)) + ", x3 = " + exact(x(2)) + " }";
+  };
+  const compose::SimulationJob z =
+      test::job_from_text(fixed_linear_config("", state_table(x0), 1.5, 0.0));
+  const compose::SimulationJob s = test::job_from_text(fixed_linear_config(
+      "x_op = [5.0, -2.0, 3.0]\nu_op = [7.0]", state_table(x0 + x0p), 1.5 + x0p(0), x0p(0)));
+  ASSERT_EQ(s.controller_kind, "fixed");
+  EXPECT_EQ(s.fixed.x_op, x0p);
+  ASSERT_EQ(s.fixed.u_op.size(), 1);
+  EXPECT_EQ(s.fixed.u_op(0), u0p);
+  EXPECT_EQ(z.fixed.x_op.size(), 0);
+  const SimulationResult rz = compose::run_simulation(z);
+  const SimulationResult rs = compose::run_simulation(s);
+  ASSERT_TRUE(rz.completed()) << rz.message;
+  ASSERT_TRUE(rs.completed()) << rs.message;
+  const Trajectory& tz = rz.trajectory;
+  const Trajectory& ts = rs.trajectory;
+  ASSERT_EQ(tz.data.rows(), ts.data.rows());
+  const Eigen::Index u = column(tz, "u1");
+  double worst = 0.0;
+  for (Eigen::Index k = 0; k < tz.data.rows(); ++k) {
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      worst = std::max(worst, relative_gap(ts.data(k, 1 + i) - x0p(i), tz.data(k, 1 + i)));
+    }
+    worst = std::max(worst, relative_gap(ts.data(k, u) - u0p, tz.data(k, u)));
+  }
+  EXPECT_LE(worst, 1e-12);
+  // The flight moved: x1 left its start for the command.
+  EXPECT_GT(std::abs(tz.data(tz.data.rows() - 1, 1) - x0(0)), 0.1);
+}
+
 TEST(OperatingPoint, ThePendulumIsUnaffected) {
   const compose::SimulationJob job = test::example_job("inverted_pendulum/examples/stabilize.toml");
   ASSERT_TRUE(job.design);

@@ -136,18 +136,13 @@ std::vector<ScheduledDesign> configured_schedule_points(const Section& schedule,
                                                         const Plant& plant) {
   if (!problem.schedule) return {};
   const std::vector<Section> points = schedule.tables("points");
-  // Trim each point on its own first, so that a failure names the point.
+  // Each point trimmed once, a failure located at its table.
+  std::vector<OperatingModel> trimmed;
   for (std::size_t k = 0; k < problem.schedule->points.size(); ++k) {
-    try {
-      (void)trim(plant, problem.schedule->points[k]);
-    } catch (const InvalidArgument& e) {
-      rethrow_trim(e, points.at(k));
-    } catch (const DesignError& e) {
-      rethrow_trim(e, points.at(k));
-    }
+    trimmed.push_back(configured_operating_model(points.at(k), plant, problem.schedule->points[k]));
   }
   try {
-    return study::schedule_points(problem, plant);
+    return study::schedule_points(problem, plant.info().state_names, std::move(trimmed));
   } catch (const InvalidArgument& e) {
     throw schedule.error("points", e.what());
   }

@@ -2,7 +2,7 @@
 #include <smc/core/gain_schedule.h>
 #include <smc/linalg/real_schur.h>
 #include <algorithm>
-#include <numeric>
+#include <limits>
 
 namespace smc {
 

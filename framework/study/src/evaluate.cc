@@ -37,10 +37,21 @@ Design design_problem(const Problem& problem, const LinearModel& model,
 }
 
 std::vector<ScheduledDesign> schedule_points(const Problem& problem, const Plant& plant) {
+  std::vector<OperatingModel> trimmed;
+  if (problem.schedule) {
+    for (const TrimSpec& point : problem.schedule->points) {
+      trimmed.push_back(operating_model(plant, point));
+    }
+  }
+  return schedule_points(problem, plant.info().state_names, std::move(trimmed));
+}
+
+std::vector<ScheduledDesign> schedule_points(const Problem& problem,
+                                             const std::vector<std::string>& states,
+                                             std::vector<OperatingModel> trimmed) {
   std::vector<ScheduledDesign> points;
   if (!problem.schedule) return points;
   const ScheduleSpec& spec = *problem.schedule;
-  const std::vector<std::string>& states = plant.info().state_names;
   std::string name = spec.state;
   if (spec.on == ScheduleOn::kReference) {
     if (problem.tracked_outputs.empty()) {
@@ -52,9 +63,9 @@ std::vector<ScheduledDesign> schedule_points(const Problem& problem, const Plant
     throw InvalidArgument("study: schedule: " + no_such_name("state", name, states));
   }
   const auto state = static_cast<Eigen::Index>(index_of("state", name, states));
-  for (std::size_t k = 0; k < spec.points.size(); ++k) {
+  for (std::size_t k = 0; k < trimmed.size(); ++k) {
     ScheduledDesign p;
-    p.point = operating_model(plant, spec.points[k]);
+    p.point = std::move(trimmed[k]);
     p.sigma = p.point.point.x(state);
     if (!points.empty() && !(p.sigma > points.back().sigma)) {
       throw InvalidArgument("study: schedule point " + std::to_string(k + 1) + " trims " + name +

@@ -380,6 +380,28 @@ TEST(ScheduleWarnings, SlidingPolesThatCrossAreNamed) {
   }
 }
 
+TEST(ScheduleWarnings, GainsHalfwayThatStabilizeNeitherNeighbourAreNamed) {
+  // A double integrator whose input changes sign between the points: each design is stable on
+  // its own model (s^2 + s + 1), but the mean of the two gains is zero.
+  const Eigen::VectorXcd poles = Eigen::VectorXcd::Constant(1, -1.0);
+  ScheduledDesign a = point(1.0, Eigen::MatrixXd{{1.0, 1.0}}, poles);
+  ScheduledDesign b = point(2.0, Eigen::MatrixXd{{1.0, 1.0}}, poles);
+  for (ScheduledDesign* p : {&a, &b}) p->design.model.A = Eigen::MatrixXd{{0.0, 1.0}, {0.0, 0.0}};
+  a.design.model.B = Eigen::MatrixXd{{0.0}, {1.0}};
+  b.design.model.B = Eigen::MatrixXd{{0.0}, {-1.0}};
+  a.design.L = Eigen::MatrixXd{{-1.0, -1.0}};
+  b.design.L = Eigen::MatrixXd{{1.0, 1.0}};
+  const std::vector<std::string> w = schedule_warnings({a, b}, "v");
+  ASSERT_EQ(w.size(), 2u) << ::testing::PrintToString(w);  // One per neighbour's model.
+  EXPECT_THAT(w[0], HasSubstr("halfway do not stabilize the model at v = 1"));
+  EXPECT_THAT(w[1], HasSubstr("at v = 2"));
+  // Gains that agree halfway: nothing to say.
+  b.design.model.B = a.design.model.B;
+  b.design.L = a.design.L;
+  EXPECT_TRUE(schedule_warnings({a, b}, "v").empty())
+      << ::testing::PrintToString(schedule_warnings({a, b}, "v"));
+}
+
 }  // namespace gain_schedule_test
 }  // namespace
 }  // namespace smc

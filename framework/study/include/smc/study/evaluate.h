@@ -63,6 +63,13 @@ Design design_problem(const Problem& problem, const LinearModel& model,
 ///         them); DesignError from a trim.
 std::vector<ScheduledDesign> schedule_points(const Problem& problem, const Plant& plant);
 
+/// The same from the points already trimmed (one per `problem.schedule` point, in order) on a
+/// plant with these state names: σ of each, and the order checked.
+/// @throws InvalidArgument as above.
+std::vector<ScheduledDesign> schedule_points(const Problem& problem,
+                                             const std::vector<std::string>& states,
+                                             std::vector<OperatingModel> trimmed);
+
 /// Designs `problem` at each of `points` (from schedule_points(); their `design` is replaced),
 /// with the signs of each surface made canonical (normalize_surface_signs()) when there are
 /// several (one point stays exactly the unscheduled design).
