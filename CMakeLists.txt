@@ -55,6 +55,7 @@ include(cmake/SmcPch.cmake)
 
 # The floors, bottom up: each may use only those below it.
 add_subdirectory(framework/base)
+add_subdirectory(framework/cluster)
 add_subdirectory(framework/linalg)
 add_subdirectory(framework/core)
 add_subdirectory(designers)

@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev libboost-dev libboost-filesystem-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev clang-format gnuplot-nox
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

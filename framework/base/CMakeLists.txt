@@ -1,9 +1,11 @@
 # Floor 0, the ground: errors, number formatting and nearest-name suggestions, used by every
 # floor above (linalg included). Shared, so that the host and every plant plugin share one copy.
 add_library(smc_base SHARED
+  src/bytes.cc
   src/format.cc
   src/nearest.cc
-  src/parallel.cc)
+  src/parallel.cc
+  src/runner.cc)
 add_library(smc::base ALIAS smc_base)
 smc_precompile(smc_base)
 target_include_directories(smc_base PUBLIC

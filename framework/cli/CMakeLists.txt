@@ -9,3 +9,7 @@ target_link_libraries(smc PRIVATE smc::paper smc::compose CLI11::CLI11 smc_warni
 # it compiles its App and validators again (about 12 s a file).
 set_target_properties(smc PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_compile_definitions(smc PRIVATE SMC_VERSION="${PROJECT_VERSION}")
+if(TARGET smc_cluster)
+  target_link_libraries(smc PRIVATE smc::cluster)
+  target_compile_definitions(smc PRIVATE SMC_HAVE_MPI=1)
+endif()

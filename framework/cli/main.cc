@@ -3,6 +3,7 @@
 #include <smc/base/error.h>
 #include <smc/base/nearest.h>
 #include <smc/cli/command.h>
+#include <smc/cli/distributed.h>
 #include <iostream>
 #include <utility>
 #include <vector>
@@ -42,6 +43,10 @@ int main(int argc, char** argv) {
     for (const auto& [sub, run] : table) {
       if (*sub) return run();
     }
+  } catch (const smc::cli::QuietExit&) {
+    // A rank other than 0 stopped with rank 0, which reports and exits non-zero: exiting
+    // non-zero here first would make mpirun end rank 0 before it prints.
+    return 0;
   } catch (const smc::Error& e) {
     std::cerr << "smc: error: " << e.what() << "\n";
     return 1;

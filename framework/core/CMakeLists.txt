@@ -37,7 +37,9 @@ add_library(smc_core STATIC
   src/sim/simulation_options.cc
   # The verdict on a run: settled, and the user's requirements.
   src/verdict/requirements.cc
-  src/verdict/settling.cc)
+  src/verdict/settling.cc
+  # Bitwise encoding of results and verdicts, to send them between processes.
+  src/result_codec.cc)
 add_library(smc::core ALIAS smc_core)
 smc_precompile(smc_core)
 # The component families: one file per member, each listed by a generated registry.

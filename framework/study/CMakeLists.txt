@@ -5,6 +5,7 @@ add_library(smc_study STATIC
   src/optimize.cc
   src/problem.cc
   src/sampling.cc
+  src/score_codec.cc
   src/statistics.cc
   src/tune.cc)
 add_library(smc::study ALIAS smc_study)

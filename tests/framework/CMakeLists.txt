@@ -16,9 +16,12 @@ smc_add_test(smc_linalg_tests
 smc_add_test(smc_framework_tests
   SOURCES
     aircraft_reference_test.cc
+    bytes_test.cc
+    runner_test.cc
     feedforward_test.cc
     linearize_test.cc
     parameters_test.cc
+    result_codec_test.cc
     surface_designer_test.cc
     trim_test.cc
     uncertainty_test.cc

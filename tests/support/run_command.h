@@ -58,15 +58,12 @@ inline std::string read_file(const std::filesystem::path& file) {
   return s.str();
 }
 
-#ifdef SMC_EXE
-// Runs `SMC_EXE args` through the shell with SMC_PLUGIN_PATH cleared; `args` is shell text.
-inline CommandResult run_smc(const std::string& args, const std::string& env = "") {
+// Runs `command` through the shell: its stdout, its stderr and its exit code.
+inline CommandResult run_shell(const std::string& command) {
   TempDir tmp;
   const auto err_file = tmp.path() / "stderr";
-  const std::string command = "env -u SMC_PLUGIN_PATH " + env + " '" + std::string(SMC_EXE) + "' " +
-                              args + " 2>'" + err_file.string() + "'";
   CommandResult result;
-  FILE* pipe = ::popen(command.c_str(), "r");
+  FILE* pipe = ::popen((command + " 2>'" + err_file.string() + "'").c_str(), "r");
   if (pipe == nullptr) return result;
   std::array<char, 4096> buf{};
   std::size_t n = 0;
@@ -75,6 +72,12 @@ inline CommandResult run_smc(const std::string& args, const std::string& env = "
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.err = read_file(err_file);
   return result;
+}
+
+#ifdef SMC_EXE
+// Runs `SMC_EXE args` through the shell with SMC_PLUGIN_PATH cleared; `args` is shell text.
+inline CommandResult run_smc(const std::string& args, const std::string& env = "") {
+  return run_shell("env -u SMC_PLUGIN_PATH " + env + " '" + std::string(SMC_EXE) + "' " + args);
 }
 #endif  // SMC_EXE
 

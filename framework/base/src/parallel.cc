@@ -1,6 +1,9 @@
 #include <smc/base/parallel.h>
 
 #include <algorithm>
+#ifdef __linux__
+#include <sched.h>
+#endif
 #include <atomic>
 #include <exception>
 #include <thread>
@@ -9,6 +12,14 @@
 namespace smc {
 
 std::size_t default_threads() {
+#ifdef __linux__
+  // The CPUs this process may run on: fewer than the machine's under taskset, a batch
+  // scheduler, or an MPI launcher that binds each rank.
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    return std::max(1, CPU_COUNT(&set));
+  }
+#endif
   return std::max(1u, std::thread::hardware_concurrency());
 }
 

@@ -2,6 +2,7 @@
 // A thin layer over compose::prepare_compare / run_compare / write_compare (compose/compare_run.h).
 
 #include <smc/cli/command.h>
+#include <smc/cli/distributed.h>
 #include <smc/cli/interrupt.h>
 #include <iostream>
 
@@ -26,9 +27,17 @@ struct Args {
 };
 
 int run(const Args& args) {
-  const compose::Config config = compose::load_config(args.grid, args.sets, args.unsets);
-  const compose::CompareJob job =
-      compose::prepare_compare(config, PluginSearchPath::from_environment(), args.threads);
+  Distributed cluster(args.threads);
+  const compose::CompareJob job = cluster.prepare<compose::CompareJob>(
+      [&] {
+        const compose::Config config = compose::load_config(args.grid, args.sets, args.unsets);
+        return compose::prepare_compare(config, PluginSearchPath::from_environment(), args.threads);
+      },
+      [](const compose::CompareJob& j) { return j.plugins; });
+  if (!cluster.leader()) {
+    cluster.serve(compose::compare_task(job));
+    return kOk;
+  }
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
   const std::size_t cells = job.variants.size() * job.setup.scenarios.size();
   compose::Progress progress("compare", cells);
@@ -38,7 +47,8 @@ int run(const Args& args) {
     result = compose::run_compare(
         job,
         args.out.empty() ? compose::CompareLog::kMetricsOnly : compose::CompareLog::kTrajectory,
-        [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); }, &interrupted);
+        [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); }, &interrupted,
+        &cluster.runner());
     progress.finish();
   }
   std::vector<std::string> notes;

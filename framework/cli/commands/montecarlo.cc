@@ -2,6 +2,7 @@
 // A thin layer over compose::prepare_montecarlo / run_montecarlo (compose/montecarlo_run.h).
 
 #include <smc/cli/command.h>
+#include <smc/cli/distributed.h>
 #include <smc/cli/interrupt.h>
 #include <iostream>
 
@@ -35,14 +36,34 @@ int run(const Args& args) {
   if (args.resume && args.force) {
     throw Error("--resume keeps the folder's samples and --force would replace them: give one");
   }
-  const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
-  const compose::MonteCarloJob job = compose::prepare_montecarlo(
-      config, PluginSearchPath::from_environment(),
-      args.samples >= 0 ? std::optional<std::size_t>(static_cast<std::size_t>(args.samples))
-                        : std::nullopt,
-      args.seed >= 0 ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(args.seed))
-                     : std::nullopt,
-      args.threads);
+  Distributed cluster(args.threads);
+  const compose::MonteCarloJob job = cluster.prepare<compose::MonteCarloJob>(
+      [&] {
+        const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
+        return compose::prepare_montecarlo(
+            config, PluginSearchPath::from_environment(),
+            args.samples >= 0 ? std::optional<std::size_t>(static_cast<std::size_t>(args.samples))
+                              : std::nullopt,
+            args.seed >= 0 ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(args.seed))
+                           : std::nullopt,
+            args.threads);
+      },
+      compose::plugin_files);
+  if (!cluster.leader()) {
+    cluster.serve(compose::sample_task(job));
+    return kOk;
+  }
+  if (args.resume) {
+    try {
+      const std::size_t held =
+          compose::read_samples(job, std::filesystem::path(args.out) / "samples.csv").size();
+      std::cerr << "smc: resuming " << args.out << ": samples.csv holds " << held << " of "
+                << job.sampler->size() << " samples; flying the " << job.sampler->size() - held
+                << " missing\n";
+    } catch (const Error&) {
+      // run_montecarlo() says what is wrong with the folder.
+    }
+  }
   compose::Progress progress("montecarlo", job.sampler->size());
   const auto on_progress = [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); };
   std::vector<compose::SampleRecord> records;
@@ -51,10 +72,11 @@ int run(const Args& args) {
   {
     const InterruptGuard guard;
     if (args.out.empty()) {
-      complete = compose::run_samples(job, records, {}, on_progress, &interrupted);
+      complete =
+          compose::run_samples(job, records, {}, on_progress, &interrupted, &cluster.runner());
     } else {
       records = compose::run_montecarlo(job, args.out, args.force, args.resume, notes, on_progress,
-                                        &interrupted);
+                                        &interrupted, &cluster.runner());
       complete = records.size() == job.sampler->size();
     }
     progress.finish();

@@ -3,6 +3,7 @@
 
 #include <smc/base/format.h>
 #include <smc/cli/command.h>
+#include <smc/cli/distributed.h>
 #include <smc/cli/interrupt.h>
 #include <unistd.h>
 #include <iostream>
@@ -32,12 +33,21 @@ struct Args {
 };
 
 int run(const Args& args) {
-  const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
-  compose::TuneJob job = compose::prepare_tune(
-      config, PluginSearchPath::from_environment(),
-      args.seed >= 0 ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(args.seed))
-                     : std::nullopt,
-      args.threads);
+  Distributed cluster(args.threads);
+  compose::TuneJob job = cluster.prepare<compose::TuneJob>(
+      [&] {
+        const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
+        return compose::prepare_tune(
+            config, PluginSearchPath::from_environment(),
+            args.seed >= 0 ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(args.seed))
+                           : std::nullopt,
+            args.threads);
+      },
+      [](const compose::TuneJob& j) { return j.plugins; });
+  if (!cluster.leader()) {
+    cluster.serve(compose::tune_task(job));
+    return kOk;
+  }
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
   if (args.pareto > 0) (void)compose::pareto_constraint(job);  // Before the long search.
 
@@ -68,7 +78,7 @@ int run(const Args& args) {
   {
     const InterruptGuard guard;
     result = worst_case ? compose::tune_worst_case(job, worst, observer, &interrupted)
-                        : compose::run_tune(job, observer, &interrupted);
+                        : compose::run_tune(job, observer, &interrupted, &cluster.runner());
     progress.finish();
     if (args.pareto > 0 && !interrupted) {
       std::cerr << "smc tune: tracing the trade-off with " << args.pareto << " more tunings\n";

@@ -1,12 +1,13 @@
 #include <smc/compose/compare_run.h>
 
+#include <smc/base/bytes.h>
 #include <smc/base/error.h>
 #include <smc/base/nearest.h>
 #include <smc/base/parallel.h>
 #include <smc/core/metric_paths.h>
+#include <smc/core/result_codec.h>
 #include <algorithm>
 #include <chrono>
-#include <mutex>
 
 #include <smc/compose/tune_run.h>
 
@@ -96,6 +97,61 @@ void describe(const CompareJob& job, const CompareTuning& tuning, CompareRow& ro
   }
 }
 
+Config tuned_cell_config(const CompareJob& job, const CompareTuning* tuning,
+                         const CompareRow& row) {
+  Config config = cell_config(*job.config, job.setup, job.variants[row.variant].choice,
+                              std::optional<std::size_t>(row.scenario));
+  if (tuning != nullptr) {
+    for (const auto& [key, value] : tuning->values) {
+      config.set(key, toml::value<double>(value), "smc compare (tuned)");
+    }
+  }
+  return config;
+}
+
+// Flies a cell whose tuning (if any) is done: the row's result and verdict, or its failure.
+void fly_cell(const CompareJob& job, const CompareTuning& tuning, CompareLog log, CompareRow& row) {
+  if (!tuning.failure.empty()) {
+    row.failure = tuning.failure;
+    return;
+  }
+  try {
+    SimulationJob flight = prepare_simulation(tuned_cell_config(job, &tuning, row), job.path);
+    flight.options.log_trajectory = log == CompareLog::kTrajectory;
+    row.result = run_simulation(flight);
+    row.verdict = judge(flight, row.result);
+  } catch (const std::exception& e) {
+    row.failure = e.what();
+  }
+}
+
+// The tasks of compare_task(), by the first number of their input.
+constexpr std::uint64_t kTuneTask = 1, kCellTask = 2;
+
+void encode(ByteWriter& out, const CompareTuning& t) {
+  out.put_size(t.values.size());
+  for (const auto& [key, value] : t.values) {
+    out.put_string(key);
+    out.put_double(value);
+  }
+  out.put_bool(t.feasible);
+  out.put_double(t.objective);
+  out.put_size(static_cast<std::uint64_t>(t.evaluations));
+  out.put_string(t.failure);
+}
+
+CompareTuning decode_tuning(ByteReader& in) {
+  CompareTuning t;
+  for (std::uint64_t i = 0, n = in.get_count(16); i < n; ++i) {
+    std::string key = in.get_string();
+    t.values.emplace_back(std::move(key), in.get_double());
+  }
+  t.feasible = in.get_bool();
+  t.objective = in.get_double();
+  t.evaluations = static_cast<int>(in.get_size());
+  t.failure = in.get_string();
+  return t;
+}
 }  // namespace
 
 std::optional<double> row_metric(const CompareRow& row, const std::string& path) {
@@ -188,6 +244,12 @@ CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
                         "[tune] section; add [tune] with [[tune.variables]]");
     }
   }
+  for (const std::optional<SimulationJob>& p : prepared) {
+    if (p &&
+        std::find(job.plugins.begin(), job.plugins.end(), p->plant.path) == job.plugins.end()) {
+      job.plugins.push_back(p->plant.path);
+    }
+  }
   job.info = (*first)->plant.info;
   job.tracked = tracked_names(**first);
   if (job.title.empty()) job.title = (*first)->title;
@@ -200,19 +262,39 @@ CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
 }
 
 Config cell_config(const CompareJob& job, const CompareResult& result, const CompareRow& row) {
-  Config config = cell_config(*job.config, job.setup, job.variants[row.variant].choice,
-                              std::optional<std::size_t>(row.scenario));
-  if (row.variant < result.tunings.size()) {
-    for (const auto& [key, value] : result.tunings[row.variant].values) {
-      config.set(key, toml::value<double>(value), "smc compare (tuned)");
+  return tuned_cell_config(
+      job, row.variant < result.tunings.size() ? &result.tunings[row.variant] : nullptr, row);
+}
+
+Runner::Task compare_task(const CompareJob& job) {
+  return [&job](std::size_t index, const std::string& input) {
+    ByteReader in(input);
+    ByteWriter out;
+    if (in.get_size() == kTuneTask) {
+      const auto v = static_cast<std::size_t>(in.get_size());
+      in.expect_done();
+      encode(out, tune_variant(job, v, nullptr));
+    } else {
+      const CompareLog log = in.get_bool() ? CompareLog::kTrajectory : CompareLog::kMetricsOnly;
+      const CompareTuning tuning = decode_tuning(in);
+      in.expect_done();
+      CompareRow row;
+      row.variant = index / job.setup.scenarios.size();
+      row.scenario = index % job.setup.scenarios.size();
+      fly_cell(job, tuning, log, row);
+      out.put_string(row.failure);
+      if (row.failure.empty()) {
+        encode(out, row.result);
+        encode(out, *row.verdict);
+      }
     }
-  }
-  return config;
+    return out.take();
+  };
 }
 
 CompareResult run_compare(const CompareJob& job, CompareLog log,
                           const std::function<void(std::size_t, std::size_t)>& progress,
-                          const std::atomic<bool>* stop) {
+                          const std::atomic<bool>* stop, const Runner* runner) {
   const auto start = std::chrono::steady_clock::now();
   CompareResult out;
   const std::size_t scenarios = job.setup.scenarios.size();
@@ -223,45 +305,56 @@ CompareResult run_compare(const CompareJob& job, CompareLog log,
   for (std::size_t v = 0; v < job.variants.size(); ++v) {
     if (job.variants[v].tuned) tuned.push_back(v);
   }
+  const ThreadRunner local(job.threads);
+  const Runner& on = runner != nullptr ? *runner : local;
+  const Runner::Task task = compare_task(job);
   // Tunings in parallel, one thread each: a tuning's answer does not depend on its threads.
-  parallel_for(
-      tuned.size(),
+  bool complete = on.map(
+      0, tuned.size(), task,
       [&](std::size_t i) {
-        if (!stopped()) out.tunings[tuned[i]] = tune_variant(job, tuned[i], stop);
+        ByteWriter w;
+        w.put_size(kTuneTask);
+        w.put_size(tuned[i]);
+        return w.take();
       },
-      job.threads);
+      [&](std::size_t i, std::string&& bytes) {
+        ByteReader in(bytes);
+        out.tunings[tuned[i]] = decode_tuning(in);
+        in.expect_done();
+      },
+      stop);
   out.rows.resize(cells);
-  std::mutex mutex;
   std::size_t done = 0;
-  parallel_for(
-      cells,
-      [&](std::size_t i) {
-        CompareRow& row = out.rows[i];
-        row.variant = i / scenarios;
-        row.scenario = i % scenarios;
-        const CompareTuning& tuning = out.tunings[row.variant];
-        describe(job, tuning, row);
-        if (stopped()) {
-          row.failure = "not flown: the comparison was stopped";
-        } else if (!tuning.failure.empty()) {
-          row.failure = tuning.failure;
-        } else {
-          try {
-            SimulationJob flight = prepare_simulation(cell_config(job, out, row), job.path);
-            flight.options.log_trajectory = log == CompareLog::kTrajectory;
-            row.result = run_simulation(flight);
-            row.verdict = judge(flight, row.result);
-          } catch (const std::exception& e) {
-            row.failure = e.what();
+  for (std::size_t i = 0; i < cells; ++i) {
+    out.rows[i].variant = i / scenarios;
+    out.rows[i].scenario = i % scenarios;
+    describe(job, out.tunings[out.rows[i].variant], out.rows[i]);
+    out.rows[i].failure = "not flown: the comparison was stopped";
+  }
+  if (complete) {
+    complete = on.map(
+        0, cells, task,
+        [&](std::size_t i) {
+          ByteWriter w;
+          w.put_size(kCellTask);
+          w.put_bool(log == CompareLog::kTrajectory);
+          encode(w, out.tunings[i / scenarios]);
+          return w.take();
+        },
+        [&](std::size_t i, std::string&& bytes) {
+          CompareRow& row = out.rows[i];
+          ByteReader in(bytes);
+          row.failure = in.get_string();
+          if (row.failure.empty()) {
+            row.result = decode_result(in);
+            row.verdict = decode_verdict(in);
           }
-        }
-        if (progress) {
-          const std::lock_guard<std::mutex> lock(mutex);
-          progress(++done, cells);
-        }
-      },
-      job.threads);
-  out.complete = !stopped();
+          in.expect_done();
+          if (progress) progress(++done, cells);
+        },
+        stop);
+  }
+  out.complete = complete && !stopped();
   // The ranking: variants that pass everywhere first, then by the worst scenario's value,
   // lower first; variants without a value (a failed or unfinished flight) last.
   for (std::size_t v = 0; v < job.variants.size(); ++v) {

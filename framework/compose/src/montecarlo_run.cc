@@ -2,7 +2,6 @@
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>
-#include <smc/base/parallel.h>
 #include <smc/core/metric_paths.h>
 #include <algorithm>
 #include <charconv>
@@ -242,49 +241,57 @@ std::vector<SampleRecord> read_samples(const MonteCarloJob& job, const fs::path&
   return out;
 }
 
+Runner::Task sample_task(const MonteCarloJob& job) {
+  return
+      [&job](std::size_t index, const std::string&) { return sample_line(fly_sample(job, index)); };
+}
+
+std::vector<fs::path> plugin_files(const MonteCarloJob& job) {
+  return {job.flights->job().plant.path};
+}
+
 bool run_samples(const MonteCarloJob& job, std::vector<SampleRecord>& records, const fs::path& csv,
                  const std::function<void(std::size_t, std::size_t)>& progress,
-                 const std::atomic<bool>* stop) {
+                 const std::atomic<bool>* stop, const Runner* runner) {
   const std::size_t total = job.sampler->size();
-  const std::size_t threads = job.threads == 0 ? default_threads() : job.threads;
-  const std::size_t chunk = std::max<std::size_t>(64, 32 * threads);
+  const ThreadRunner local(job.threads);
+  const Runner& on = runner != nullptr ? *runner : local;
+  const std::size_t batch = std::max<std::size_t>(64, 32 * on.concurrency());
   std::ofstream out;
   if (!csv.empty()) {
     out.open(csv, std::ios::binary | std::ios::app);
     if (!out) throw Error("cannot append to '" + csv.string() + "'");
   }
-  std::vector<std::string> lines;
-  while (records.size() < total) {
-    if (stop != nullptr && stop->load()) return false;
-    const std::size_t first = records.size();
-    const std::size_t n = std::min(chunk, total - first);
-    lines.assign(n, {});
-    // A stop skips the samples not yet started; the finished prefix is kept.
-    parallel_for(
-        n,
-        [&](std::size_t i) {
-          if (stop == nullptr || !stop->load()) lines[i] = sample_line(fly_sample(job, first + i));
-        },
-        threads);
-    for (std::size_t i = 0; i < n && !lines[i].empty(); ++i) {
-      // Kept as the file has it, so that a resumed run computes from the same numbers.
-      records.push_back(parse_line(job, lines[i].substr(0, lines[i].size() - 1), "sample"));
-      if (out.is_open()) out << lines[i];
-    }
-    if (out.is_open()) {
+  // Whole lines only, a batch at a time: an interrupted run leaves a file to resume.
+  std::string pending;
+  std::size_t lines = 0;
+  const auto flush = [&] {
+    if (out.is_open() && !pending.empty()) {
+      out << pending;
       out.flush();
       if (!out) throw Error("cannot append to '" + csv.string() + "' (disk full?)");
     }
+    pending.clear();
+    lines = 0;
     if (progress) progress(records.size(), total);
-    if (records.size() < first + n) return false;
-  }
-  return true;
+  };
+  const bool complete = on.map(
+      records.size(), total, sample_task(job), {},
+      [&](std::size_t index, std::string&& line) {
+        // Kept as the file has it, so that a resumed run computes from the same numbers.
+        records.push_back(parse_line(job, line.substr(0, line.size() - 1), "sample"));
+        pending += line;
+        if (++lines == batch || index + 1 == total) flush();
+      },
+      stop);
+  flush();
+  return complete;
 }
 
 std::vector<SampleRecord> run_montecarlo(
     const MonteCarloJob& job, const fs::path& dir, bool force, bool resume,
     std::vector<std::string>& notes, const std::function<void(std::size_t, std::size_t)>& progress,
-    const std::atomic<bool>* stop) {
+    const std::atomic<bool>* stop, const Runner* runner) {
   const fs::path csv = dir / "samples.csv", plan = dir / "run.json";
   std::vector<SampleRecord> records;
   if (resume) {
@@ -329,7 +336,22 @@ std::vector<SampleRecord> run_montecarlo(
     atomic_write(plan, plan_json(job).dump(2) + "\n");
     atomic_write(csv, samples_header(job));
   }
-  if (!run_samples(job, records, csv, progress, stop)) return records;
+  fs::remove(dir / "interrupted.txt");
+  if (!run_samples(job, records, csv, progress, stop, runner)) {
+    // Where a user finds it when the interruption took the console too (mpirun stops
+    // forwarding output when it ends a job after losing a rank).
+    const std::size_t n = records.size(), total = job.sampler->size();
+    atomic_write(dir / "interrupted.txt",
+                 "smc montecarlo was interrupted (SIGINT, or SIGTERM: under mpirun, a lost rank) "
+                 "after " +
+                     std::to_string(n) + " of " + std::to_string(total) + " samples.\n" +
+                     (n == 0 ? std::string("samples.csv holds none yet")
+                             : "samples.csv keeps samples 0 to " + std::to_string(n - 1)) +
+                     "; samples " + std::to_string(n) + " to " + std::to_string(total - 1) +
+                     " are missing.\nContinue with the same command and --resume, on any "
+                     "number of ranks.\n");
+    return records;
+  }
   const MonteCarloReport report = montecarlo_report(job, records);
   atomic_write(dir / "report.md", montecarlo_markdown(job, records, report));
   atomic_write(dir / "montecarlo.json", montecarlo_json(job, records, report).dump(2) + "\n");

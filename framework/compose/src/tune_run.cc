@@ -33,13 +33,18 @@ TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
   job.setup.spec.threads = threads;
   job.scenarios = std::make_shared<const ConfigScenarios>(config, job.setup, path);
   job.constraint_names = study::constraint_names(job.setup.spec);
+  job.plugins = {base.plant.path};
   return job;
 }
 
+Runner::Task tune_task(const TuneJob& job) {
+  return study::score_task(job.setup.spec, *job.scenarios);
+}
+
 study::TuneResult run_tune(const TuneJob& job, const study::TuneObserver& observer,
-                           const std::atomic<bool>* stop) {
+                           const std::atomic<bool>* stop, const Runner* runner) {
   try {
-    return study::tune(job.setup.spec, *job.scenarios, observer, stop);
+    return study::tune(job.setup.spec, *job.scenarios, observer, stop, runner);
   } catch (const InvalidArgument& e) {
     // Names were checked by read_tune(); what is left is a metric this run lacks.
     throw ConfigError(job.config_source + ": tune: " + e.what());

@@ -1,7 +1,9 @@
+#include <smc/base/bytes.h>
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/base/parallel.h>
 #include <smc/core/metric_paths.h>
+#include <smc/study/score_codec.h>
 #include <smc/study/tune.h>
 #include <algorithm>
 #include <chrono>
@@ -134,20 +136,36 @@ std::vector<std::string> constraint_names(const TuneSpec& spec) {
   return names;
 }
 
+Runner::Task score_task(const TuneSpec& spec, const Scenarios& scenarios) {
+  return [&spec, &scenarios](std::size_t k, const std::string& input) {
+    ByteReader in(input);
+    const std::vector<double> values = in.get_doubles();
+    in.expect_done();
+    ByteWriter out;
+    encode(out, score_flight(spec, scenarios.name(k), scenarios.fly(k, values)));
+    return out.take();
+  };
+}
+
 PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
-                 const std::vector<double>& values) {
+                 const std::vector<double>& values, const Runner* runner) {
   const std::size_t n = scenarios.size();
   PointScore p;
   p.values = values;
   p.scenarios.resize(n);
-  parallel_for(
-      n,
-      [&](std::size_t k) {
-        p.scenarios[k] = score_flight(spec, scenarios.name(k), scenarios.fly(k, values));
-      },
-      // One thread per scenario by default, up to four per core: scenarios take about equally
-      // long, so three on two cores finish in 1.5 flight times rather than 2.
-      spec.threads != 0 ? spec.threads : std::min(n, 4 * default_threads()));
+  // One thread per scenario by default, up to four per core: scenarios take about equally
+  // long, so three on two cores finish in 1.5 flight times rather than 2.
+  const ThreadRunner local(spec.threads != 0 ? spec.threads : std::min(n, 4 * default_threads()));
+  ByteWriter input;
+  input.put_doubles(values);
+  (void)(runner != nullptr ? *runner : local)
+      .map(
+          0, n, score_task(spec, scenarios), [&](std::size_t) { return input.bytes(); },
+          [&](std::size_t k, std::string&& bytes) {
+            ByteReader in(bytes);
+            p.scenarios[k] = decode_score(in);
+            in.expect_done();
+          });
   double sum = 0.0, worst = -kPenalty;
   p.constraints.assign(1 + spec.constraints.size() + (spec.settled ? 1 : 0), -kPenalty);
   for (const ScenarioScore& s : p.scenarios) {
@@ -167,7 +185,7 @@ PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
 }
 
 TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObserver& observer,
-                const std::atomic<bool>* stop) {
+                const std::atomic<bool>* stop, const Runner* runner) {
   validate(spec);
   if (scenarios.size() == 0) throw InvalidArgument("give at least one scenario");
   const Clock::time_point t0 = Clock::now();
@@ -179,7 +197,7 @@ TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObse
   };
   const auto flown = [&](const std::vector<double>& values) {
     const Clock::time_point t = Clock::now();
-    PointScore p = score(spec, scenarios, values);
+    PointScore p = score(spec, scenarios, values, runner);
     out.flight_seconds += seconds_since(t);
     return p;
   };

@@ -9,8 +9,8 @@
 
 namespace smc {
 
-/// The threads a study uses when the caller gives 0: the machine's hardware threads (at
-/// least 1).
+/// The threads a study uses when the caller gives 0: the CPUs this process may run on (its
+/// affinity: an MPI rank bound to one core gets 1), at least 1.
 SMC_API std::size_t default_threads();
 
 /// Runs task(0), ..., task(n − 1) on at most `threads` threads (0: default_threads()), each

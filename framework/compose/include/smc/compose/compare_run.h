@@ -4,6 +4,7 @@
 /// grid flown on every scenario, tuned first where asked, ranked by one metric. The CLI, the
 /// MPI sweeps and the Python bindings call these.
 
+#include <smc/base/runner.h>
 #include <smc/core/simulation.h>
 #include <smc/core/verdict.h>
 #include <atomic>
@@ -36,10 +37,11 @@ struct CompareJob {
   std::shared_ptr<const Config> config;  ///< The grid file as read.
   PluginSearchPath path;
   CompareSetup setup;
-  std::vector<CompareVariant> variants;  ///< The Cartesian product of the axes, row-major.
-  PlantInfo info;                        ///< The plant of the first cell that prepared.
-  std::vector<std::string> tracked;      ///< Its tracked outputs.
-  std::size_t threads = 0;               ///< 0: the machine's.
+  std::vector<CompareVariant> variants;        ///< The Cartesian product of the axes, row-major.
+  PlantInfo info;                              ///< The plant of the first cell that prepared.
+  std::vector<std::string> tracked;            ///< Its tracked outputs.
+  std::size_t threads = 0;                     ///< 0: the machine's.
+  std::vector<std::filesystem::path> plugins;  ///< The plugin libraries its cells load.
 };
 
 /// Reads [compare], builds every cell's configuration and prepares each once, so that a
@@ -79,11 +81,6 @@ struct CompareRow {
 /// differ from the first one's).
 std::optional<double> row_metric(const CompareRow& row, const std::string& path);
 
-/// The metric at `path` of a flown row; empty when the row failed, when the metric is
-/// undefined in its run, or when its run has no such metric (a cell whose plant or outputs
-/// differ from the first one's).
-std::optional<double> row_metric(const CompareRow& row, const std::string& path);
-
 /// A variant's place in the ranking.
 struct CompareRank {
   std::size_t variant = 0;
@@ -111,11 +108,16 @@ enum class CompareLog { kMetricsOnly, kTrajectory };
 
 /// Tunes the variants marked tuned (each with [tune] of its own configuration; the grid's
 /// scenarios are its scenarios when [tune] names none), then flies every cell, in parallel on
-/// job.threads; the result does not depend on the thread count. `progress` is called with
-/// (cells done, cells) from any thread. A set `stop` ends the run early (complete false).
+/// `runner` (default: job.threads threads of this process); the result does not depend on
+/// where or on how many threads. `progress` is called with (cells done, cells) on the calling
+/// thread. A set `stop` ends the run early (complete false; the cells not flown say so).
 CompareResult run_compare(const CompareJob& job, CompareLog log = CompareLog::kMetricsOnly,
                           const std::function<void(std::size_t, std::size_t)>& progress = {},
-                          const std::atomic<bool>* stop = nullptr);
+                          const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
+
+/// The task of run_compare()'s runner: a variant's tuning, or a cell's flight, as its input
+/// says. The job must outlive it.
+Runner::Task compare_task(const CompareJob& job);
 
 /// The configuration of a cell as the comparison flew it (tuned values set).
 Config cell_config(const CompareJob& job, const CompareResult& result, const CompareRow& row);

@@ -6,6 +6,7 @@
 /// interrupted and resumed: every sample's values and noise come from (seed, index) alone,
 /// and the report is computed from the samples as samples.csv holds them.
 
+#include <smc/base/runner.h>
 #include <smc/study/sampling.h>
 #include <smc/study/statistics.h>
 #include <atomic>
@@ -63,6 +64,13 @@ struct SampleRecord {
 /// Flies sample `index`.
 SampleRecord fly_sample(const MonteCarloJob& job, std::size_t index);
 
+/// The task of a Runner that flies sample `index` (the input is unused) and returns its
+/// samples.csv line. The job must outlive it.
+Runner::Task sample_task(const MonteCarloJob& job);
+
+/// The plugin libraries the job loads (canonical paths): what every rank must have alike.
+std::vector<std::filesystem::path> plugin_files(const MonteCarloJob& job);
+
 /// The header line of samples.csv (with its newline).
 std::string samples_header(const MonteCarloJob& job);
 /// One line of samples.csv (with its newline); doubles round-trip exactly.
@@ -75,11 +83,13 @@ std::vector<SampleRecord> read_samples(const MonteCarloJob& job, const std::file
 /// Flies samples `records.size()` … size()−1 in parallel and appends them to `records` in
 /// sample order, each appended to `csv` (when not empty) as soon as it and all before it are
 /// done. `progress` gets (done, total). A set `stop` ends the run after the samples in flight.
+/// The samples fly on `runner` (default: job.threads threads of this process); the records
+/// are the same wherever they flew.
 /// @returns true when every sample is done.
 bool run_samples(const MonteCarloJob& job, std::vector<SampleRecord>& records,
                  const std::filesystem::path& csv = {},
                  const std::function<void(std::size_t, std::size_t)>& progress = {},
-                 const std::atomic<bool>* stop = nullptr);
+                 const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
 
 /// What the samples say.
 struct MonteCarloReport {
@@ -138,6 +148,6 @@ std::vector<SampleRecord> run_montecarlo(
     const MonteCarloJob& job, const std::filesystem::path& dir, bool force, bool resume,
     std::vector<std::string>& notes,
     const std::function<void(std::size_t, std::size_t)>& progress = {},
-    const std::atomic<bool>* stop = nullptr);
+    const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
 
 }  // namespace smc::compose

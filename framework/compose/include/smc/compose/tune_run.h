@@ -36,7 +36,8 @@ struct TuneJob {
   PluginSearchPath path;
   TuneSetup setup;
   std::shared_ptr<const ConfigScenarios> scenarios;
-  std::vector<std::string> constraint_names;  ///< study::constraint_names(setup.spec).
+  std::vector<std::string> constraint_names;   ///< study::constraint_names(setup.spec).
+  std::vector<std::filesystem::path> plugins;  ///< The plugin libraries it loads (canonical).
 };
 
 /// Validates [tune] of `config` and prepares its scenarios. `seed` and `threads`, when given,
@@ -47,8 +48,14 @@ TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
 
 /// Runs the search. Stopped by `stop`, it returns the best point so far with `complete` false
 /// ([tune] max_time ends it as a budget does, complete).
+/// The scenarios of each point fly on `runner` (default: the job's threads); the result is
+/// the same wherever they flew.
 study::TuneResult run_tune(const TuneJob& job, const study::TuneObserver& observer = {},
-                           const std::atomic<bool>* stop = nullptr);
+                           const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
+
+/// The task that run_tune()'s runner evaluates: study::score_task() of the job's spec and
+/// scenarios. The job must outlive it.
+Runner::Task tune_task(const TuneJob& job);
 
 /// tuning.json: the variables and their values, the objective and every constraint per
 /// scenario at the start and at the optimum, the evaluations, NLopt's result codes, the seed,

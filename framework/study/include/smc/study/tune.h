@@ -5,6 +5,7 @@
 /// every scenario. NLopt does the search (optimize.h); a flight is whatever the Scenarios
 /// give (the configuration layer flies a plant plugin; tests fly functions).
 
+#include <smc/base/runner.h>
 #include <smc/core/simulation.h>
 #include <smc/core/verdict.h>
 #include <smc/study/optimize.h>
@@ -133,9 +134,16 @@ inline constexpr double kMarginLimit = 1e6;
 /// or did not complete scores kFailedObjective · (2 − t_end/t_final) on the objective and
 /// kFailedMargin · (2 − t_end/t_final) on every constraint: finite, and better the later it
 /// stopped.
+/// The scenarios fly on `runner` (default: spec.threads threads of this process), each
+/// scored where it flew by score_task(); the scores are the same wherever they flew.
 /// @throws InvalidArgument for a metric path that names no metric (checked on every flight).
 PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
-                 const std::vector<double>& values);
+                 const std::vector<double>& values, const Runner* runner = nullptr);
+
+/// The task of a Runner that scores scenario `index` at the values its input encodes (a
+/// ByteWriter's put_doubles()) and returns the encoded ScenarioScore (score_codec.h). The
+/// spec and scenarios must outlive it.
+Runner::Task score_task(const TuneSpec& spec, const Scenarios& scenarios);
 
 /// The constraint that binds at a point: the largest margin (violated most, or the closest
 /// to active) and the scenario where it is largest.
@@ -174,9 +182,10 @@ using TuneObserver = std::function<void(const HistoryEntry& entry, const History
 
 /// Minimizes the objective subject to the constraints over the variables' box. The start is
 /// scored first (a bad metric path throws there); the best point is re-flown at the end.
-/// Deterministic for a seed, whatever spec.threads.
+/// Deterministic for a seed, whatever spec.threads and wherever `runner` flies the scenarios
+/// (every point is scored through score()).
 /// @throws InvalidArgument for an invalid spec or metric path, or no scenario.
 TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObserver& observer = {},
-                const std::atomic<bool>* stop = nullptr);
+                const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
 
 }  // namespace smc::study

@@ -1,0 +1,339 @@
+#include <smc/cluster/mpi_runner.h>
+
+#include <mpi.h>
+#include <smc/base/bytes.h>
+#include <smc/base/parallel.h>
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <deque>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+namespace smc::cluster {
+
+namespace {
+
+enum Tag : int { kAssign = 1, kResult = 2, kReady = 3 };
+// How often an idle rank looks for messages: short against a chunk, cheap against a core.
+constexpr auto kPoll = std::chrono::microseconds(200);
+constexpr int kChunksInHand = 2;
+
+void send(const std::string& bytes, int to, Tag tag) {
+  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+}
+
+// A waiting message from `from` (MPI_ANY_SOURCE for any), received whole; none if none waits.
+std::optional<std::string> try_receive(int from, int& source, int& tag) {
+  int flag = 0;
+  MPI_Status status;
+  MPI_Iprobe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+  if (!flag) return std::nullopt;
+  int count = 0;
+  MPI_Get_count(&status, MPI_BYTE, &count);
+  std::string bytes(static_cast<std::size_t>(count), '\0');
+  MPI_Recv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  source = status.MPI_SOURCE;
+  tag = status.MPI_TAG;
+  return bytes;
+}
+
+// The results of a chunk: done tasks first..first+results.size(), then (maybe) a failure.
+struct Done {
+  std::size_t first = 0;
+  std::vector<std::string> results;
+  std::exception_ptr error;  // The task at first + results.size() threw.
+  bool skipped = false;      // A stop skipped the task at first + results.size().
+};
+
+// Evaluates tasks [first, first + count) on `threads` threads; results up to the first that
+// threw or was skipped.
+Done evaluate(const Runner::Task& task, std::size_t first, const std::vector<std::string>& inputs,
+              std::size_t threads, const std::atomic<bool>* stop) {
+  const std::size_t n = inputs.size();
+  std::vector<std::string> results(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::vector<char> ran(n, 0);
+  parallel_for(
+      n,
+      [&](std::size_t i) {
+        if (stop != nullptr && stop->load()) return;
+        try {
+          results[i] = task(first + i, inputs[i]);
+        } catch (...) {
+          errors[i] = std::current_exception();
+        }
+        ran[i] = 1;
+      },
+      threads);
+  Done d;
+  d.first = first;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (errors[i]) {
+      d.error = errors[i];
+      break;
+    }
+    if (!ran[i]) {
+      d.skipped = true;
+      break;
+    }
+    d.results.push_back(std::move(results[i]));
+  }
+  return d;
+}
+
+std::string message_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const std::exception& x) {
+    return x.what();
+  } catch (...) {
+    return "an exception that is not a std::exception";
+  }
+}
+
+}  // namespace
+
+// What rank 0 keeps between maps: the others' threads and their chunks in flight.
+struct MpiRunner::Leader {
+  std::vector<std::size_t> threads;  // By rank; rank 0's own at 0.
+  std::vector<int> in_flight;        // Chunks handed out and not answered, by rank.
+  std::uint64_t map_id = 0;
+  bool released = false;
+};
+
+MpiRunner::MpiRunner(const Session& session, std::size_t threads)
+    : session_(session), threads_(threads == 0 ? default_threads() : threads) {
+  if (session_.leader()) {
+    leader_ = std::make_unique<Leader>();
+    leader_->threads.assign(static_cast<std::size_t>(session_.size()), threads_);
+    leader_->in_flight.assign(static_cast<std::size_t>(session_.size()), 0);
+  }
+}
+
+MpiRunner::~MpiRunner() {
+  try {
+    release();
+  } catch (...) {
+  }
+}
+
+std::size_t MpiRunner::concurrency() const {
+  if (!leader_) return threads_;
+  std::size_t n = 0;
+  for (std::size_t t : leader_->threads) n += t;
+  return n;
+}
+
+bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const Input& input,
+                    const Deliver& deliver, const std::atomic<bool>* stop) const {
+  if (!leader_) throw Error("MpiRunner::map() runs on rank 0; the other ranks call serve()");
+  if (leader_->released) throw Error("MpiRunner::map() after release()");
+  if (session_.size() == 1)
+    return ThreadRunner(threads_).map(first, last, task, input, deliver, stop);
+  Leader& L = *leader_;
+  const std::uint64_t id = ++L.map_id;
+  const auto stopped = [stop] { return stop != nullptr && stop->load(); };
+  const auto inputs_of = [&](std::size_t begin, std::size_t count) {
+    std::vector<std::string> out(count);
+    if (input) {
+      for (std::size_t i = 0; i < count; ++i) out[i] = input(begin + i);
+    }
+    return out;
+  };
+  // Chunks of `grain` tasks per thread: several per rank, so that the quick take more.
+  const std::size_t total = last - first;
+  const std::size_t grain = std::clamp<std::size_t>(total / (8 * concurrency()), 1, 16);
+
+  // Rank 0's own share, on a thread of its own: this thread only communicates.
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::deque<std::pair<std::size_t, std::vector<std::string>>> local_queue;
+  std::deque<Done> local_done;
+  int local_in_flight = 0;
+  bool quit = false;
+  std::thread local([&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      wake.wait(lock, [&] { return quit || !local_queue.empty(); });
+      if (local_queue.empty()) return;
+      auto [begin, inputs] = std::move(local_queue.front());
+      local_queue.pop_front();
+      lock.unlock();
+      Done d = evaluate(task, begin, inputs, threads_, stop);
+      lock.lock();
+      local_done.push_back(std::move(d));
+      wake.notify_all();
+    }
+  });
+  const auto finish_local = [&] {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      quit = true;
+      local_queue.clear();
+    }
+    wake.notify_all();
+    local.join();
+  };
+
+  std::map<std::size_t, Done> ready;  // By first index, until delivered.
+  std::size_t next = first, delivered = first;
+  bool failed = false;
+  try {
+    while (delivered < last) {
+      bool busy = false;
+      if (!stopped() && !failed) {
+        for (std::size_t r = 1; r < L.threads.size(); ++r) {
+          while (L.in_flight[r] < kChunksInHand && next < last) {
+            const std::size_t n = std::min(grain * L.threads[r], last - next);
+            ByteWriter w;
+            w.put_size(id);
+            w.put_size(next);
+            w.put_strings(inputs_of(next, n));
+            send(w.bytes(), static_cast<int>(r), kAssign);
+            ++L.in_flight[r];
+            next += n;
+            busy = true;
+          }
+        }
+        const std::lock_guard<std::mutex> lock(mutex);
+        while (local_in_flight < kChunksInHand && next < last) {
+          const std::size_t n = std::min(grain * threads_, last - next);
+          local_queue.emplace_back(next, inputs_of(next, n));
+          ++local_in_flight;
+          next += n;
+          busy = true;
+        }
+        wake.notify_all();
+      }
+      int source = 0, tag = 0;
+      while (const std::optional<std::string> bytes = try_receive(MPI_ANY_SOURCE, source, tag)) {
+        busy = true;
+        ByteReader in(*bytes);
+        const auto r = static_cast<std::size_t>(source);
+        if (tag == kReady) {
+          L.threads[r] = static_cast<std::size_t>(in.get_size());
+          continue;
+        }
+        --L.in_flight[r];
+        if (in.get_size() != id) continue;  // A chunk of a map that stopped: dropped.
+        Done d;
+        d.first = static_cast<std::size_t>(in.get_size());
+        d.results = in.get_strings();
+        if (in.get_bool()) {
+          const std::string what = in.get_string();
+          d.error = std::make_exception_ptr(
+              Error("rank " + std::to_string(r) + " (" + in.get_string() + "): " + what));
+          failed = true;
+        }
+        ready.emplace(d.first, std::move(d));
+      }
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        while (!local_done.empty()) {
+          Done& d = local_done.front();
+          failed = failed || d.error != nullptr;
+          --local_in_flight;
+          ready.emplace(d.first, std::move(d));
+          local_done.pop_front();
+          busy = true;
+        }
+        if (!busy && !(stopped() && local_in_flight == 0)) {
+          wake.wait_for(lock, kPoll, [&] { return !local_done.empty(); });
+        }
+      }
+      // Deliver in order; a chunk cut short by an error or a stop ends the map there.
+      for (auto it = ready.begin(); it != ready.end() && it->first == delivered;) {
+        Done& d = it->second;
+        for (std::string& result : d.results) deliver(delivered++, std::move(result));
+        if (d.error) std::rethrow_exception(d.error);
+        if (d.skipped) break;
+        it = ready.erase(it);
+      }
+      if (stopped() && local_in_flight == 0) {
+        finish_local();
+        return delivered == last;
+      }
+    }
+  } catch (...) {
+    finish_local();
+    throw;
+  }
+  finish_local();
+  return true;
+}
+
+void MpiRunner::serve(const Task& task) const {
+  if (leader_) throw Error("MpiRunner::serve() runs on ranks other than 0");
+  std::optional<long long> exit_after;
+  if (const char* spec = std::getenv("SMC_TEST_RANK_EXIT")) {
+    const std::string s = spec;
+    const std::size_t colon = s.find(':');
+    if (colon != std::string::npos && std::stoi(s.substr(0, colon)) == session_.rank()) {
+      exit_after = std::stoll(s.substr(colon + 1));
+    }
+  }
+  {
+    ByteWriter w;
+    w.put_size(threads_);
+    send(w.bytes(), 0, kReady);
+  }
+  long long evaluated = 0;
+  for (;;) {
+    int source = 0, tag = 0;
+    std::optional<std::string> bytes;
+    while (!(bytes = try_receive(0, source, tag))) std::this_thread::sleep_for(kPoll);
+    ByteReader in(*bytes);
+    const std::uint64_t id = in.get_size();
+    const std::uint64_t first = in.get_size();
+    const std::vector<std::string> inputs = in.get_strings();
+    if (inputs.empty()) return;  // Released.
+    Done d = evaluate(task, static_cast<std::size_t>(first), inputs, threads_, nullptr);
+    evaluated += static_cast<long long>(d.results.size());
+    if (exit_after && evaluated >= *exit_after) std::_Exit(1);
+    ByteWriter w;
+    w.put_size(id);
+    w.put_size(first);
+    w.put_strings(d.results);
+    w.put_bool(d.error != nullptr);
+    if (d.error) {
+      w.put_string(message_of(d.error));
+      w.put_string(session_.host());
+    }
+    send(w.bytes(), 0, kResult);
+  }
+}
+
+void MpiRunner::release() const {
+  if (!leader_ || leader_->released) return;
+  leader_->released = true;
+  if (session_.size() == 1) return;
+  for (int r = 1; r < session_.size(); ++r) {
+    ByteWriter w;
+    w.put_size(0);
+    w.put_size(0);
+    w.put_strings({});
+    send(w.bytes(), r, kAssign);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (;;) {
+    int waiting = 0;
+    for (int n : leader_->in_flight) waiting += n;
+    if (waiting == 0) return;
+    int source = 0, tag = 0;
+    if (try_receive(MPI_ANY_SOURCE, source, tag)) {
+      if (tag == kResult) --leader_->in_flight[static_cast<std::size_t>(source)];
+      continue;
+    }
+    if (std::chrono::steady_clock::now() > deadline) session_.abort(1);
+    std::this_thread::sleep_for(kPoll);
+  }
+}
+
+}  // namespace smc::cluster
