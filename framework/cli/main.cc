@@ -32,6 +32,19 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Under mpirun or srun with several ranks, only the studies spread; any other command
+  // would run once per rank, writing the same files.
+  const std::string ranks = smc::cli::launcher_ranks();
+  if (!ranks.empty() && ranks != "1" && argv[1][0] != '-' &&
+      !smc::position_of(std::vector<std::string>{"montecarlo", "compare", "tune"}, argv[1])) {
+    if (smc::cli::launcher_rank() == "0") {
+      std::cerr << "smc: error: smc " << argv[1] << " runs in one process, not on " << ranks
+                << " ranks: run it without mpirun or srun (montecarlo, compare and tune "
+                   "spread over ranks)\n";
+    }
+    return 2;
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -21,9 +21,8 @@ using test::TempDir;
 using ::testing::HasSubstr;
 
 const std::string kExe = "'" + std::string(SMC_EXE) + "'";
-const std::string kMonteCarlo = std::string(SMC_EXAMPLES_DIR) +
-                                "/montecarlo_example2.toml --set simulation.dt=0.004 "
-                                "--samples 240 --seed 7";
+const std::string kMonteCarlo =
+    std::string(SMC_EXAMPLES_DIR) + "/montecarlo_example2.toml --set simulation.dt=0.004 --seed 7";
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;
@@ -35,14 +34,12 @@ std::vector<std::string> lines(const std::string& text) {
 TEST(MpiCommand, MonteCarloOnThreeRanksIsTheSingleProcessRunToTheByte) {
   TempDir dir;
   const auto one = dir.path() / "one", three = dir.path() / "three", hybrid = dir.path() / "hybrid";
-  const test::CommandResult a =
-      run_smc("montecarlo " + kMonteCarlo + " --threads 2 --out " + sh(one));
+  const std::string montecarlo = " montecarlo " + kMonteCarlo + " --samples 240";
+  const test::CommandResult a = run_smc(montecarlo + " --threads 2 --out " + sh(one));
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  const test::CommandResult b =
-      run_mpi(3, kExe + " montecarlo " + kMonteCarlo + " --threads 1 --out " + sh(three));
+  const test::CommandResult b = run_mpi(3, kExe + montecarlo + " --threads 1 --out " + sh(three));
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  const test::CommandResult c =
-      run_mpi(3, kExe + " montecarlo " + kMonteCarlo + " --threads 2 --out " + sh(hybrid));
+  const test::CommandResult c = run_mpi(3, kExe + montecarlo + " --threads 2 --out " + sh(hybrid));
   ASSERT_EQ(c.exit_code, 0) << c.err;
   for (const char* file : {"samples.csv", "report.md", "montecarlo.json", "run.json"}) {
     const std::string reference = read_file(one / file);
@@ -56,7 +53,8 @@ TEST(MpiCommand, MonteCarloOnThreeRanksIsTheSingleProcessRunToTheByte) {
 TEST(MpiCommand, ALostRankLeavesWholeSamplesAndResumeFinishesTheSameFile) {
   TempDir dir;
   const auto whole = dir.path() / "whole", parts = dir.path() / "parts";
-  const std::string args = " montecarlo " + kMonteCarlo + " --threads 1 --out ";
+  // Enough samples that the others cannot finish them before mpirun ends the job.
+  const std::string args = " montecarlo " + kMonteCarlo + " --samples 600 --threads 1 --out ";
   const test::CommandResult a = run_smc(args + sh(whole));
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const std::string reference = read_file(whole / "samples.csv");
@@ -65,7 +63,7 @@ TEST(MpiCommand, ALostRankLeavesWholeSamplesAndResumeFinishesTheSameFile) {
       run_mpi(3, kExe + args + sh(parts), "-x SMC_TEST_RANK_EXIT=1:40");
   EXPECT_NE(lost.exit_code, 0);
   EXPECT_THAT(lost.err, HasSubstr("exited"));  // mpirun names the lost process ...
-  EXPECT_THAT(lost.err, HasSubstr(",1]"));     // ... by its rank, 1.
+  EXPECT_THAT(lost.err, HasSubstr("],1]"));    // ... by its rank, 1 ([[job,1],1]).
   const std::string kept = read_file(parts / "samples.csv");
   ASSERT_FALSE(kept.empty());
   EXPECT_EQ(kept.back(), '\n');                               // Whole lines only,
@@ -125,7 +123,7 @@ TEST(MpiCommand, APluginMissingOrDifferentOnOneRankIsNamedWithTheRank) {
       std::filesystem::path(SMC_PLUGIN_DIR) / "aircraft_longitudinal.so");
   const std::filesystem::path root = dir.path() / "node2";
   std::filesystem::create_directories(root);
-  const std::string args = " montecarlo " + kMonteCarlo + " --threads 1";
+  const std::string args = " montecarlo " + kMonteCarlo + " --samples 20 --threads 1";
   const std::string command =
       kExe + args + " : -n 1 -x SMC_TEST_FILE_ROOT=" + sh(root) + " " + kExe + args;
   const test::CommandResult missing = run_mpi(2, command);
@@ -144,6 +142,14 @@ TEST(MpiCommand, APluginMissingOrDifferentOnOneRankIsNamedWithTheRank) {
   EXPECT_THAT(differs.err, HasSubstr("differs from rank 0's"));
   EXPECT_THAT(differs.err, HasSubstr(std::to_string(std::filesystem::file_size(copy)) + " bytes"));
   EXPECT_EQ(differs.out.find("samples"), std::string::npos);  // Nothing flew.
+}
+
+TEST(MpiCommand, ACommandThatDoesNotSpreadIsRefusedOnSeveralRanks) {
+  const test::CommandResult r =
+      run_mpi(2, kExe + " design " + std::string(SMC_EXAMPLES_DIR) + "/example2.toml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("smc design runs in one process, not on 2 ranks"));
+  EXPECT_EQ(r.out.find("sliding"), std::string::npos);  // Nothing designed.
 }
 
 }  // namespace mpi_command_test

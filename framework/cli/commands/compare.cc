@@ -83,7 +83,8 @@ void options(CLI::App& app, Args& args) {
   app.add_flag("--force", args.force, "Replace a non-empty --out folder");
   app.add_flag("--json", args.json, "Print compare.json instead of the table");
   app.add_option("--threads", args.threads,
-                 "Cells flown at once (default: the machine's threads); the result is the same "
+                 "Cells flown at once (per rank under mpirun; default: the CPUs this process may "
+                 "use); the result is the same "
                  "for any count")
       ->check(CLI::Range(1, 1024));
   add_config_edits(app, args.sets, args.unsets);

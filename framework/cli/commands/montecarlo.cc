@@ -122,7 +122,8 @@ void options(CLI::App& app, Args& args) {
                "Continue an interrupted run in --out (the same configuration and options)");
   app.add_flag("--json", args.json, "Print montecarlo.json instead of the report");
   app.add_option("--threads", args.threads,
-                 "Samples flown at once (default: the machine's threads); the result is the "
+                 "Samples flown at once (per rank under mpirun; default: the CPUs this process may "
+                 "use); the result is the "
                  "same for any count")
       ->check(CLI::Range(1, 1024));
   add_config_edits(app, args.sets, args.unsets);

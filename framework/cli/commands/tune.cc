@@ -123,7 +123,8 @@ void options(CLI::App& app, Args& args) {
   app.add_flag("--force", args.force, "Replace a non-empty --out folder");
   app.add_flag("--json", args.json, "Print tuning.json instead of the report");
   app.add_option("--threads", args.threads,
-                 "Scenarios flown at once (default: the machine's threads); the result is the "
+                 "Scenarios flown at once (per rank under mpirun; default: the CPUs this process "
+                 "may use); the result is the "
                  "same for any count")
       ->check(CLI::Range(1, 1024));
   app.add_option("--pareto", args.pareto,

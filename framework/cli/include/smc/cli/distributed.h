@@ -6,11 +6,13 @@
 /// same file on every rank, runs the study over a Runner and writes; the others serve tasks.
 
 #include <smc/base/error.h>
+#include <smc/base/parallel.h>
 #include <smc/base/runner.h>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <functional>
+#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,6 +34,21 @@ class QuietExit : public Error {
   using Error::Error;
 };
 
+/// The ranks and this process's rank as an MPI launcher announces them in the environment
+/// (OpenMPI's mpirun, Slurm's srun with PMI); empty when not launched so.
+inline std::string launcher_ranks() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    if (const char* v = std::getenv(name)) return v;
+  }
+  return "";
+}
+inline std::string launcher_rank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK"}) {
+    if (const char* v = std::getenv(name)) return v;
+  }
+  return "0";
+}
+
 class Distributed {
  public:
   /// Starts MPI when an MPI launcher started this process.
@@ -41,11 +58,21 @@ class Distributed {
     if (cluster::launched_by_mpi()) {
       session_ = std::make_unique<cluster::Session>();
       mpi_ = std::make_unique<cluster::MpiRunner>(*session_, threads);
+      if (threads > default_threads()) {
+        // A launcher that binds each rank to a core puts all its threads on that core.
+        std::cerr << ("smc: warning: rank " + std::to_string(session_->rank()) + " may run on " +
+                      std::to_string(default_threads()) + " CPU(s) but flies " +
+                      std::to_string(threads) +
+                      " tasks at once: start it with `mpirun --bind-to none` or `--map-by "
+                      "slot:PE=" +
+                      std::to_string(threads) +
+                      "` (Slurm: --cpus-per-task=" + std::to_string(threads) + ")\n");
+      }
       return;
     }
 #else
-    const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
-    if (size != nullptr && std::string(size) != "1") {
+    const std::string size = launcher_ranks();
+    if (!size.empty() && size != "1") {
       throw Error(
           "this smc was built without MPI, so its ranks would each run the whole study: "
           "install libopenmpi-dev, rebuild (scripts/build.sh), or run without mpirun");
