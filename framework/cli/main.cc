@@ -37,11 +37,12 @@ int main(int argc, char** argv) {
   const std::string ranks = smc::cli::launcher_ranks();
   if (!ranks.empty() && ranks != "1" && argv[1][0] != '-' &&
       !smc::position_of(std::vector<std::string>{"montecarlo", "compare", "tune"}, argv[1])) {
-    if (smc::cli::launcher_rank() == "0") {
-      std::cerr << "smc: error: smc " << argv[1] << " runs in one process, not on " << ranks
-                << " ranks: run it without mpirun or srun (montecarlo, compare and tune "
-                   "spread over ranks)\n";
-    }
+    // Rank 0 reports and fails the job; the others leave first, quietly, with 0 (one that
+    // exited non-zero first would make mpirun end rank 0 before it prints).
+    if (smc::cli::launcher_rank() != "0") return 0;
+    std::cerr << "smc: error: smc " << argv[1] << " runs in one process, not on " << ranks
+              << " ranks: run it without mpirun or srun (montecarlo, compare and tune "
+                 "spread over ranks)\n";
     return 2;
   }
 

@@ -144,6 +144,28 @@ TEST(MpiCommand, APluginMissingOrDifferentOnOneRankIsNamedWithTheRank) {
   EXPECT_EQ(differs.out.find("samples"), std::string::npos);  // Nothing flew.
 }
 
+// Rank 2 given another plant (MPMD): its preparation fails, and every rank stops with its
+// message, printed once by rank 0.
+TEST(MpiCommand, APluginThatFailsToLoadOnOneRankStopsTheRunWithThatRanksMessage) {
+  const std::string args = " montecarlo " + kMonteCarlo + " --samples 20 --threads 1";
+  const test::CommandResult r = run_mpi(
+      2, kExe + args + " : -n 1 " + kExe + args + " --set 'plant.plugin=\"no_such_plant\"'");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_THAT(r.err, HasSubstr("rank 2 ("));
+  EXPECT_THAT(r.err, HasSubstr("no_such_plant"));
+  EXPECT_EQ(r.out.find("samples"), std::string::npos);  // Nothing flew.
+}
+
+// Rank 2 started with another seed (MPMD): the ranks would fly another plan; refused.
+TEST(MpiCommand, ARankThatPreparedAnotherJobStopsTheRun) {
+  const std::string args = " montecarlo " + std::string(SMC_EXAMPLES_DIR) +
+                           "/montecarlo_example2.toml --samples 20 --threads 1 --seed ";
+  const test::CommandResult r = run_mpi(2, kExe + args + "7 : -n 1 " + kExe + args + "8");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_THAT(r.err, HasSubstr("rank 2 prepared another job than rank 0"));
+  EXPECT_EQ(r.out.find("samples"), std::string::npos);  // Nothing flew.
+}
+
 TEST(MpiCommand, ACommandThatDoesNotSpreadIsRefusedOnSeveralRanks) {
   const test::CommandResult r =
       run_mpi(2, kExe + " design " + std::string(SMC_EXAMPLES_DIR) + "/example2.toml");

@@ -19,12 +19,15 @@
 #include <string>
 #include <vector>
 
+#include "support/codec_checks.h"
 #include "support/expect.h"
 
 namespace smc {
 namespace {
 namespace result_codec_test {
 
+using test::encoded;
+using test::expect_every_truncation_throws;
 using test::message_of;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
@@ -212,26 +215,6 @@ void expect_same(const Verdict& a, const Verdict& b) {
     EXPECT_EQ(met, b.requirements[i].met);
   }
   EXPECT_EQ(requirements_met, b.requirements_met);
-}
-
-template <typename T>
-std::string encoded(const T& value) {
-  ByteWriter out;
-  encode(out, value);
-  return out.take();
-}
-
-// Decodes every proper prefix of `bytes` from an exact-size copy (ASan catches an over-read):
-// each must throw a corrupt-message Error.
-template <typename Decode>
-void expect_every_truncation_throws(const std::string& bytes, Decode decode) {
-  for (std::size_t cut = 0; cut < bytes.size(); ++cut) {
-    auto copy = std::make_unique<char[]>(cut == 0 ? 1 : cut);
-    std::memcpy(copy.get(), bytes.data(), cut);
-    ByteReader in(std::string_view(copy.get(), cut));
-    EXPECT_THAT(message_of([&] { decode(in); }), StartsWith("corrupt message: "))
-        << "cut at " << cut << " of " << bytes.size();
-  }
 }
 
 TEST(ResultCodec, EveryFieldOfAFullResultRoundTripsBitExact) {

@@ -20,12 +20,15 @@
 #include <string>
 #include <vector>
 
+#include "support/codec_checks.h"
 #include "support/expect.h"
 
 namespace smc::study {
 namespace {
 namespace score_codec_test {
 
+using test::encoded;
+using test::expect_every_truncation_throws;
 using test::message_of;
 using ::testing::StartsWith;
 
@@ -116,25 +119,6 @@ void expect_same(const Flight& a, const Flight& b) {
   EXPECT_EQ(result.outcome, b.result.outcome);
   EXPECT_EQ(result.trajectory.data.rows(), b.result.trajectory.data.rows());
   expect_same(settling, b.settling);
-}
-
-template <typename T>
-std::string encoded(const T& value) {
-  ByteWriter out;
-  encode(out, value);
-  return out.take();
-}
-
-// Decodes every proper prefix of `bytes` from an exact-size copy (ASan catches an over-read).
-template <typename Decode>
-void expect_every_truncation_throws(const std::string& bytes, Decode decode) {
-  for (std::size_t cut = 0; cut < bytes.size(); ++cut) {
-    auto copy = std::make_unique<char[]>(cut == 0 ? 1 : cut);
-    std::memcpy(copy.get(), bytes.data(), cut);
-    ByteReader in(std::string_view(copy.get(), cut));
-    EXPECT_THAT(message_of([&] { decode(in); }), StartsWith("corrupt message: "))
-        << "cut at " << cut << " of " << bytes.size();
-  }
 }
 
 TEST(ScoreCodec, EveryFieldOfAScenarioScoreRoundTripsBitExact) {

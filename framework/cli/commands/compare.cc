@@ -33,9 +33,10 @@ int run(const Args& args) {
         const compose::Config config = compose::load_config(args.grid, args.sets, args.unsets);
         return compose::prepare_compare(config, PluginSearchPath::from_environment(), args.threads);
       },
-      [](const compose::CompareJob& j) { return j.plugins; });
+      [](const compose::CompareJob& j) { return j.plugins; },
+      [](const compose::CompareJob& j) { return j.config->toml_text(); });
   if (!cluster.leader()) {
-    cluster.serve(compose::compare_task(job));
+    cluster.serve(compose::compare_task(job, nullptr));
     return kOk;
   }
   if (!args.out.empty()) compose::check_output_dir(args.out, args.force);

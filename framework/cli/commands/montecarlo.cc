@@ -48,7 +48,11 @@ int run(const Args& args) {
                            : std::nullopt,
             args.threads);
       },
-      compose::plugin_files);
+      compose::plugin_files,
+      [](const compose::MonteCarloJob& j) {
+        return j.config->toml_text() + "\n" + std::to_string(j.setup.plan.samples) + " " +
+               std::to_string(j.setup.plan.seed);
+      });
   if (!cluster.leader()) {
     cluster.serve(compose::sample_task(job));
     return kOk;

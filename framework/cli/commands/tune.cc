@@ -43,7 +43,10 @@ int run(const Args& args) {
                            : std::nullopt,
             args.threads);
       },
-      [](const compose::TuneJob& j) { return j.plugins; });
+      [](const compose::TuneJob& j) { return j.plugins; },
+      [](const compose::TuneJob& j) {
+        return j.config->toml_text() + "\n" + std::to_string(j.setup.spec.optimizer.seed);
+      });
   if (!cluster.leader()) {
     cluster.serve(compose::tune_task(job));
     return kOk;

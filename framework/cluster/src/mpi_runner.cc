@@ -5,10 +5,14 @@
 #include <smc/base/parallel.h>
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <condition_variable>
+#include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <exception>
+#include <limits>
+#include <list>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -24,8 +28,49 @@ enum Tag : int { kAssign = 1, kResult = 2, kReady = 3 };
 constexpr auto kPoll = std::chrono::microseconds(200);
 constexpr int kChunksInHand = 2;
 
+// One MPI message holds at most INT_MAX bytes.
+int message_size(const std::string& bytes) {
+  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw Error("a message of " + std::to_string(bytes.size()) +
+                " bytes is more than one MPI message holds (2 GiB): fly fewer tasks at once "
+                "per rank (--threads), or keep no trajectories");
+  }
+  return static_cast<int>(bytes.size());
+}
+
+// A blocking send: only the ranks other than 0 use it (rank 0 receives whatever comes).
 void send(const std::string& bytes, int to, Tag tag) {
-  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+  MPI_Send(bytes.data(), message_size(bytes), MPI_BYTE, to, tag, MPI_COMM_WORLD);
+}
+
+// The kind of a task's exception, so that rank 0 rethrows the same type.
+enum Kind : std::uint64_t { kError, kInvalidArgument, kConfigError, kOther };
+
+Kind kind_of(const std::exception_ptr& e) {
+  try {
+    std::rethrow_exception(e);
+  } catch (const InvalidArgument&) {
+    return kInvalidArgument;
+  } catch (const ConfigError&) {
+    return kConfigError;
+  } catch (const Error&) {
+    return kError;
+  } catch (...) {
+    return kOther;
+  }
+}
+
+std::exception_ptr remote_error(std::uint64_t kind, const std::string& what) {
+  switch (kind) {
+    case kInvalidArgument:
+      return std::make_exception_ptr(InvalidArgument(what));
+    case kConfigError:
+      return std::make_exception_ptr(ConfigError(what));
+    case kError:
+      return std::make_exception_ptr(Error(what));
+    default:
+      return std::make_exception_ptr(std::runtime_error(what));
+  }
 }
 
 // A waiting message from `from` (MPI_ANY_SOURCE for any), received whole; none if none waits.
@@ -106,6 +151,23 @@ struct MpiRunner::Leader {
   std::vector<int> in_flight;        // Chunks handed out and not answered, by rank.
   std::uint64_t map_id = 0;
   bool released = false;
+  // Rank 0 never blocks in a send (a rank blocked sending its results to it would wait
+  // forever): its messages go out with MPI_Isend and are kept until done.
+  std::list<std::pair<MPI_Request, std::string>> sending;
+
+  void post(std::string bytes, int to, Tag tag) {
+    reap();
+    sending.emplace_back(MPI_REQUEST_NULL, std::move(bytes));
+    auto& [request, data] = sending.back();
+    MPI_Isend(data.data(), message_size(data), MPI_BYTE, to, tag, MPI_COMM_WORLD, &request);
+  }
+  void reap() {
+    for (auto it = sending.begin(); it != sending.end();) {
+      int done = 0;
+      MPI_Test(&it->first, &done, MPI_STATUS_IGNORE);
+      it = done ? sending.erase(it) : std::next(it);
+    }
+  }
 };
 
 MpiRunner::MpiRunner(const Session& session, std::size_t threads)
@@ -166,7 +228,12 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
       auto [begin, inputs] = std::move(local_queue.front());
       local_queue.pop_front();
       lock.unlock();
-      Done d = evaluate(task, begin, inputs, threads_, stop);
+      Done d;
+      try {
+        d = evaluate(task, begin, inputs, threads_, stop);
+      } catch (...) {  // Not a task's: the evaluation itself (no thread, no memory).
+        d = Done{begin, {}, std::current_exception(), false};
+      }
       lock.lock();
       local_done.push_back(std::move(d));
       wake.notify_all();
@@ -196,7 +263,7 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
             w.put_size(id);
             w.put_size(next);
             w.put_strings(inputs_of(next, n));
-            send(w.bytes(), static_cast<int>(r), kAssign);
+            L.post(w.take(), static_cast<int>(r), kAssign);
             ++L.in_flight[r];
             next += n;
             busy = true;
@@ -212,6 +279,7 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
         }
         wake.notify_all();
       }
+      L.reap();
       int source = 0, tag = 0;
       while (const std::optional<std::string> bytes = try_receive(MPI_ANY_SOURCE, source, tag)) {
         busy = true;
@@ -227,9 +295,10 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
         d.first = static_cast<std::size_t>(in.get_size());
         d.results = in.get_strings();
         if (in.get_bool()) {
+          const std::uint64_t kind = in.get_size();
           const std::string what = in.get_string();
-          d.error = std::make_exception_ptr(
-              Error("rank " + std::to_string(r) + " (" + in.get_string() + "): " + what));
+          d.error = remote_error(
+              kind, "rank " + std::to_string(r) + " (" + in.get_string() + "): " + what);
           failed = true;
         }
         ready.emplace(d.first, std::move(d));
@@ -271,6 +340,17 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
 
 void MpiRunner::serve(const Task& task) const {
   if (leader_) throw Error("MpiRunner::serve() runs on ranks other than 0");
+  // Anything that escapes would leave rank 0 waiting for this rank's chunks: end the job.
+  try {
+    serve_chunks(task);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "smc: error: rank %d (%s): %s\n", session_.rank(), session_.host().c_str(),
+                 e.what());
+    session_.abort(1);
+  }
+}
+
+void MpiRunner::serve_chunks(const Task& task) const {
   std::optional<long long> exit_after;
   if (const char* spec = std::getenv("SMC_TEST_RANK_EXIT")) {
     const std::string s = spec;
@@ -294,44 +374,70 @@ void MpiRunner::serve(const Task& task) const {
     const std::uint64_t first = in.get_size();
     const std::vector<std::string> inputs = in.get_strings();
     if (inputs.empty()) return;  // Released.
-    Done d = evaluate(task, static_cast<std::size_t>(first), inputs, threads_, nullptr);
+    Done d;
+    try {
+      d = evaluate(task, static_cast<std::size_t>(first), inputs, threads_, nullptr);
+    } catch (...) {
+      d = Done{static_cast<std::size_t>(first), {}, std::current_exception(), false};
+    }
     evaluated += static_cast<long long>(d.results.size());
     if (exit_after && evaluated >= *exit_after) std::_Exit(1);
-    ByteWriter w;
-    w.put_size(id);
-    w.put_size(first);
-    w.put_strings(d.results);
-    w.put_bool(d.error != nullptr);
-    if (d.error) {
-      w.put_string(message_of(d.error));
-      w.put_string(session_.host());
+    const auto encoded = [&] {
+      ByteWriter w;
+      w.put_size(id);
+      w.put_size(first);
+      w.put_strings(d.results);
+      w.put_bool(d.error != nullptr);
+      if (d.error) {
+        w.put_size(kind_of(d.error));
+        w.put_string(message_of(d.error));
+        w.put_string(session_.host());
+      }
+      return w.take();
+    };
+    std::string message = encoded();
+    if (message.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+      d.results.clear();
+      d.error = std::make_exception_ptr(Error(
+          "the results of tasks " + std::to_string(first) + " to " +
+          std::to_string(first + inputs.size() - 1) + " take " + std::to_string(message.size()) +
+          " bytes, more than one MPI message holds (2 GiB): fly fewer tasks at once per rank "
+          "(--threads), or keep no trajectories"));
+      message = encoded();
     }
-    send(w.bytes(), 0, kResult);
+    send(message, 0, kResult);
   }
 }
 
 void MpiRunner::release() const {
   if (!leader_ || leader_->released) return;
-  leader_->released = true;
+  Leader& L = *leader_;
+  L.released = true;
   if (session_.size() == 1) return;
   for (int r = 1; r < session_.size(); ++r) {
     ByteWriter w;
     w.put_size(0);
     w.put_size(0);
     w.put_strings({});
-    send(w.bytes(), r, kAssign);
+    L.post(w.take(), r, kAssign);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  // The chunks in flight (after a stop or an error) are received and dropped, so that no
+  // rank stays blocked sending them.
+  auto said = std::chrono::steady_clock::now();
   for (;;) {
     int waiting = 0;
-    for (int n : leader_->in_flight) waiting += n;
-    if (waiting == 0) return;
+    for (int n : L.in_flight) waiting += n;
+    L.reap();
+    if (waiting == 0 && L.sending.empty()) return;
     int source = 0, tag = 0;
     if (try_receive(MPI_ANY_SOURCE, source, tag)) {
-      if (tag == kResult) --leader_->in_flight[static_cast<std::size_t>(source)];
+      if (tag == kResult) --L.in_flight[static_cast<std::size_t>(source)];
       continue;
     }
-    if (std::chrono::steady_clock::now() > deadline) session_.abort(1);
+    if (std::chrono::steady_clock::now() - said > std::chrono::seconds(30)) {
+      said = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "smc: waiting for %d chunk(s) in flight on the other ranks\n", waiting);
+    }
     std::this_thread::sleep_for(kPoll);
   }
 }

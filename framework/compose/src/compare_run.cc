@@ -266,14 +266,14 @@ Config cell_config(const CompareJob& job, const CompareResult& result, const Com
       job, row.variant < result.tunings.size() ? &result.tunings[row.variant] : nullptr, row);
 }
 
-Runner::Task compare_task(const CompareJob& job) {
-  return [&job](std::size_t index, const std::string& input) {
+Runner::Task compare_task(const CompareJob& job, const std::atomic<bool>* stop) {
+  return [&job, stop](std::size_t index, const std::string& input) {
     ByteReader in(input);
     ByteWriter out;
     if (in.get_size() == kTuneTask) {
       const auto v = static_cast<std::size_t>(in.get_size());
       in.expect_done();
-      encode(out, tune_variant(job, v, nullptr));
+      encode(out, tune_variant(job, v, stop));
     } else {
       const CompareLog log = in.get_bool() ? CompareLog::kTrajectory : CompareLog::kMetricsOnly;
       const CompareTuning tuning = decode_tuning(in);
@@ -307,7 +307,7 @@ CompareResult run_compare(const CompareJob& job, CompareLog log,
   }
   const ThreadRunner local(job.threads);
   const Runner& on = runner != nullptr ? *runner : local;
-  const Runner::Task task = compare_task(job);
+  const Runner::Task task = compare_task(job, stop);
   // Tunings in parallel, one thread each: a tuning's answer does not depend on its threads.
   bool complete = on.map(
       0, tuned.size(), task,

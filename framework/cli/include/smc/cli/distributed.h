@@ -108,9 +108,12 @@ class Distributed {
   /// Prepares the job on every rank: rank 0 first, then, once the `plugins` it resolved are
   /// the same files everywhere, the others. An error on any rank stops every rank: rank 0
   /// throws (its own exception, or one naming the ranks that failed), the others QuietExit.
+  /// `fingerprint` is what must be the same on every rank for the job to be the same (the
+  /// configuration's text and the options that change the result).
   template <class Job>
   Job prepare(const std::function<Job()>& make,
-              const std::function<std::vector<std::filesystem::path>(const Job&)>& plugins) {
+              const std::function<std::vector<std::filesystem::path>(const Job&)>& plugins,
+              const std::function<std::string(const Job&)>& fingerprint) {
 #ifdef SMC_HAVE_MPI
     if (session_) {
       std::optional<Job> job;
@@ -139,13 +142,18 @@ class Distributed {
         agree(nullptr);
       }
       const std::vector<std::string> loaded = session_->gather(lines(plugins(*job)));
+      const std::vector<std::string> prints = session_->gather(fingerprint(*job));
       std::string differ;
-      for (std::size_t r = 1; r < loaded.size(); ++r) {
+      for (std::size_t r = 1; r < loaded.size() && differ.empty(); ++r) {
         if (loaded[r] != leader_files) {
           differ = "rank " + std::to_string(r) + " loads the plugins\n" + loaded[r] +
                    "where rank 0 loads\n" + leader_files +
                    "give the plant by the same path on every rank (plant.plugin)";
-          break;
+        } else if (prints[r] != prints[0]) {
+          differ = "rank " + std::to_string(r) +
+                   " prepared another job than rank 0 (its configuration text, samples or "
+                   "seed differ): start every rank with the same command line and the same "
+                   "configuration files";
         }
       }
       guard([&] { session_->agree(differ); });
@@ -190,8 +198,9 @@ class Distributed {
         std::rethrow_exception(mine);
       } catch (const std::exception& e) {
         text = e.what();
-        if (text.empty()) text = "an error without a message";
+      } catch (...) {
       }
+      if (text.empty()) text = "an error without a message";
     }
     guard([&] { session_->agree(text); }, mine);
   }

@@ -34,15 +34,17 @@ class MpiRunner final : public Runner {
   /// Ranks other than 0: evaluates the chunks rank 0 hands out, `threads` at a time, until
   /// rank 0 calls release(). For tests only, SMC_TEST_RANK_EXIT="R:K" makes rank R end at
   /// once (std::_Exit(1), without MPI_Finalize) when it has evaluated K tasks: a node lost
-  /// mid-run.
+  /// mid-run. An error outside the tasks (a corrupt message) ends the job (MPI_Abort) with
+  /// this rank's message rather than leave rank 0 waiting.
   void serve(const Task& task) const;
 
   /// Rank 0: lets every other rank leave serve(), after their chunks in flight (which are
-  /// dropped). Ends the job (MPI_Abort) when a rank does not answer within 60 s.
+  /// received and dropped; a note every 30 s says how many are still awaited).
   void release() const;
 
  private:
   struct Leader;
+  void serve_chunks(const Task& task) const;
   const Session& session_;
   std::size_t threads_;
   std::unique_ptr<Leader> leader_;

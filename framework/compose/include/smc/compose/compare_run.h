@@ -116,8 +116,8 @@ CompareResult run_compare(const CompareJob& job, CompareLog log = CompareLog::kM
                           const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
 
 /// The task of run_compare()'s runner: a variant's tuning, or a cell's flight, as its input
-/// says. The job must outlive it.
-Runner::Task compare_task(const CompareJob& job);
+/// says. A set `stop` ends a tuning early (its row then says so). The job must outlive it.
+Runner::Task compare_task(const CompareJob& job, const std::atomic<bool>* stop);
 
 /// The configuration of a cell as the comparison flew it (tuned values set).
 Config cell_config(const CompareJob& job, const CompareResult& result, const CompareRow& row);
