@@ -17,7 +17,9 @@ if(NOT MPI_CXX_FOUND)
   return()
 endif()
 add_library(smc_cluster STATIC
+  src/messages.cc
   src/mpi_runner.cc
+  src/mpi_serve.cc
   src/same_files.cc
   src/session.cc)
 add_library(smc::cluster ALIAS smc_cluster)

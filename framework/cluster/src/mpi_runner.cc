@@ -4,145 +4,22 @@
 #include <smc/base/bytes.h>
 #include <smc/base/parallel.h>
 #include <algorithm>
-#include <chrono>
-#include <climits>
 #include <condition_variable>
 #include <cstdio>
-#include <cstdlib>
 #include <deque>
-#include <exception>
-#include <limits>
 #include <list>
 #include <map>
 #include <mutex>
-#include <optional>
 #include <thread>
-#include <vector>
+
+#include "messages.h"
 
 namespace smc::cluster {
 
+using namespace detail;
+
 namespace {
-
-enum Tag : int { kAssign = 1, kResult = 2, kReady = 3 };
-// How often an idle rank looks for messages: short against a chunk, cheap against a core.
-constexpr auto kPoll = std::chrono::microseconds(200);
 constexpr int kChunksInHand = 2;
-
-// One MPI message holds at most INT_MAX bytes.
-int message_size(const std::string& bytes) {
-  if (bytes.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    throw Error("a message of " + std::to_string(bytes.size()) +
-                " bytes is more than one MPI message holds (2 GiB): fly fewer tasks at once "
-                "per rank (--threads), or keep no trajectories");
-  }
-  return static_cast<int>(bytes.size());
-}
-
-// A blocking send: only the ranks other than 0 use it (rank 0 receives whatever comes).
-void send(const std::string& bytes, int to, Tag tag) {
-  MPI_Send(bytes.data(), message_size(bytes), MPI_BYTE, to, tag, MPI_COMM_WORLD);
-}
-
-// The kind of a task's exception, so that rank 0 rethrows the same type.
-enum Kind : std::uint64_t { kError, kInvalidArgument, kConfigError, kOther };
-
-Kind kind_of(const std::exception_ptr& e) {
-  try {
-    std::rethrow_exception(e);
-  } catch (const InvalidArgument&) {
-    return kInvalidArgument;
-  } catch (const ConfigError&) {
-    return kConfigError;
-  } catch (const Error&) {
-    return kError;
-  } catch (...) {
-    return kOther;
-  }
-}
-
-std::exception_ptr remote_error(std::uint64_t kind, const std::string& what) {
-  switch (kind) {
-    case kInvalidArgument:
-      return std::make_exception_ptr(InvalidArgument(what));
-    case kConfigError:
-      return std::make_exception_ptr(ConfigError(what));
-    case kError:
-      return std::make_exception_ptr(Error(what));
-    default:
-      return std::make_exception_ptr(std::runtime_error(what));
-  }
-}
-
-// A waiting message from `from` (MPI_ANY_SOURCE for any), received whole; none if none waits.
-std::optional<std::string> try_receive(int from, int& source, int& tag) {
-  int flag = 0;
-  MPI_Status status;
-  MPI_Iprobe(from, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
-  if (!flag) return std::nullopt;
-  int count = 0;
-  MPI_Get_count(&status, MPI_BYTE, &count);
-  std::string bytes(static_cast<std::size_t>(count), '\0');
-  MPI_Recv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
-           MPI_STATUS_IGNORE);
-  source = status.MPI_SOURCE;
-  tag = status.MPI_TAG;
-  return bytes;
-}
-
-// The results of a chunk: done tasks first..first+results.size(), then (maybe) a failure.
-struct Done {
-  std::size_t first = 0;
-  std::vector<std::string> results;
-  std::exception_ptr error;  // The task at first + results.size() threw.
-  bool skipped = false;      // A stop skipped the task at first + results.size().
-};
-
-// Evaluates tasks [first, first + count) on `threads` threads; results up to the first that
-// threw or was skipped.
-Done evaluate(const Runner::Task& task, std::size_t first, const std::vector<std::string>& inputs,
-              std::size_t threads, const std::atomic<bool>* stop) {
-  const std::size_t n = inputs.size();
-  std::vector<std::string> results(n);
-  std::vector<std::exception_ptr> errors(n);
-  std::vector<char> ran(n, 0);
-  parallel_for(
-      n,
-      [&](std::size_t i) {
-        if (stop != nullptr && stop->load()) return;
-        try {
-          results[i] = task(first + i, inputs[i]);
-        } catch (...) {
-          errors[i] = std::current_exception();
-        }
-        ran[i] = 1;
-      },
-      threads);
-  Done d;
-  d.first = first;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (errors[i]) {
-      d.error = errors[i];
-      break;
-    }
-    if (!ran[i]) {
-      d.skipped = true;
-      break;
-    }
-    d.results.push_back(std::move(results[i]));
-  }
-  return d;
-}
-
-std::string message_of(const std::exception_ptr& e) {
-  try {
-    std::rethrow_exception(e);
-  } catch (const std::exception& x) {
-    return x.what();
-  } catch (...) {
-    return "an exception that is not a std::exception";
-  }
-}
-
 }  // namespace
 
 // What rank 0 keeps between maps: the others' threads and their chunks in flight.
@@ -336,77 +213,6 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
   }
   finish_local();
   return true;
-}
-
-void MpiRunner::serve(const Task& task) const {
-  if (leader_) throw Error("MpiRunner::serve() runs on ranks other than 0");
-  // Anything that escapes would leave rank 0 waiting for this rank's chunks: end the job.
-  try {
-    serve_chunks(task);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "smc: error: rank %d (%s): %s\n", session_.rank(), session_.host().c_str(),
-                 e.what());
-    session_.abort(1);
-  }
-}
-
-void MpiRunner::serve_chunks(const Task& task) const {
-  std::optional<long long> exit_after;
-  if (const char* spec = std::getenv("SMC_TEST_RANK_EXIT")) {
-    const std::string s = spec;
-    const std::size_t colon = s.find(':');
-    if (colon != std::string::npos && std::stoi(s.substr(0, colon)) == session_.rank()) {
-      exit_after = std::stoll(s.substr(colon + 1));
-    }
-  }
-  {
-    ByteWriter w;
-    w.put_size(threads_);
-    send(w.bytes(), 0, kReady);
-  }
-  long long evaluated = 0;
-  for (;;) {
-    int source = 0, tag = 0;
-    std::optional<std::string> bytes;
-    while (!(bytes = try_receive(0, source, tag))) std::this_thread::sleep_for(kPoll);
-    ByteReader in(*bytes);
-    const std::uint64_t id = in.get_size();
-    const std::uint64_t first = in.get_size();
-    const std::vector<std::string> inputs = in.get_strings();
-    if (inputs.empty()) return;  // Released.
-    Done d;
-    try {
-      d = evaluate(task, static_cast<std::size_t>(first), inputs, threads_, nullptr);
-    } catch (...) {
-      d = Done{static_cast<std::size_t>(first), {}, std::current_exception(), false};
-    }
-    evaluated += static_cast<long long>(d.results.size());
-    if (exit_after && evaluated >= *exit_after) std::_Exit(1);
-    const auto encoded = [&] {
-      ByteWriter w;
-      w.put_size(id);
-      w.put_size(first);
-      w.put_strings(d.results);
-      w.put_bool(d.error != nullptr);
-      if (d.error) {
-        w.put_size(kind_of(d.error));
-        w.put_string(message_of(d.error));
-        w.put_string(session_.host());
-      }
-      return w.take();
-    };
-    std::string message = encoded();
-    if (message.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-      d.results.clear();
-      d.error = std::make_exception_ptr(Error(
-          "the results of tasks " + std::to_string(first) + " to " +
-          std::to_string(first + inputs.size() - 1) + " take " + std::to_string(message.size()) +
-          " bytes, more than one MPI message holds (2 GiB): fly fewer tasks at once per rank "
-          "(--threads), or keep no trajectories"));
-      message = encoded();
-    }
-    send(message, 0, kResult);
-  }
 }
 
 void MpiRunner::release() const {
