@@ -2,10 +2,14 @@
 // `smc montecarlo` (the shipped aircraft Monte Carlo, metrics only) as a user runs it, whole,
 // process start, plugin load and preparation included. Arguments: ranks (0: no mpirun),
 // threads per rank, samples. The MPI overhead per sample is the difference of the marginal
-// costs, (T(4000) - T(1000)) / 3000, of a 2-rank and a 2-thread run: benchmarks/mpi_scaling.py
-// computes it, and the efficiency of 1, 2 and 4 ranks, from this benchmark's JSON.
+// costs, (T(4000) - T(1000)) / 3000, of a 2-rank and a 2-thread run, in wall and in CPU time
+// (cpu_s: every process it started): benchmarks/mpi_scaling.py computes them, and the
+// efficiency of 1, 2 and 4 ranks, from this benchmark's JSON. Run it with repetitions,
+// randomly interleaved (the README's command), so that the machine's load falls alike on all.
 
 #include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
 
 #include <cstdlib>
 #include <string>
@@ -29,9 +33,21 @@ void BM_MonteCarloProcess(benchmark::State& state) {
              "/plants/aircraft_longitudinal/examples/montecarlo_example2.toml' --samples " +
              std::to_string(samples) + " --threads " + std::to_string(threads) +
              " > /dev/null 2>&1";
+  // The CPU time of the processes it starts (every rank, mpirun too): less at the mercy of
+  // the other jobs on a shared machine than the wall time.
+  const auto children_cpu = [] {
+    rusage u{};
+    getrusage(RUSAGE_CHILDREN, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  };
+  double cpu = 0.0;
   for (auto _ : state) {
+    const double before = children_cpu();
     if (std::system(command.c_str()) != 0) state.SkipWithError(("failed: " + command).c_str());
+    cpu += children_cpu() - before;
   }
+  state.counters["cpu_s"] = benchmark::Counter(cpu, benchmark::Counter::kAvgIterations);
   state.counters["samples_per_s"] = benchmark::Counter(
       static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -41,7 +57,7 @@ BENCHMARK(BM_MonteCarloProcess)
     ->ArgsProduct({{1}, {2}, {1000, 4000}})
     ->ArgsProduct({{2}, {1}, {1000, 4000}})
     ->ArgsProduct({{4}, {1}, {1000, 4000}})
-    ->Iterations(3)
+    ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 

@@ -18,7 +18,22 @@ int message_size(const std::string& bytes) {
   return static_cast<int>(bytes.size());
 }
 
-// A blocking send: only the ranks other than 0 use it (rank 0 receives whatever comes).
+void Outbox::post(std::string bytes, int to, Tag tag) {
+  reap();
+  sending_.emplace_back(MPI_REQUEST_NULL, std::move(bytes));
+  auto& [request, data] = sending_.back();
+  MPI_Isend(data.data(), message_size(data), MPI_BYTE, to, tag, MPI_COMM_WORLD, &request);
+}
+
+bool Outbox::reap() {
+  for (auto it = sending_.begin(); it != sending_.end();) {
+    int done = 0;
+    MPI_Test(&it->first, &done, MPI_STATUS_IGNORE);
+    it = done ? sending_.erase(it) : std::next(it);
+  }
+  return sending_.empty();
+}
+
 void send(const std::string& bytes, int to, Tag tag) {
   MPI_Send(bytes.data(), message_size(bytes), MPI_BYTE, to, tag, MPI_COMM_WORLD);
 }

@@ -2,11 +2,13 @@
 // The messages of MpiRunner between rank 0 and the others, and the evaluation of a chunk:
 // shared by the leader's side (mpi_runner.cc) and the others' (mpi_serve.cc).
 
+#include <mpi.h>
 #include <smc/base/runner.h>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <exception>
+#include <list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,15 +16,31 @@
 namespace smc::cluster::detail {
 
 enum Tag : int { kAssign = 1, kResult = 2, kReady = 3 };
-// How often an idle rank looks for messages: short against a chunk, cheap against a core.
+// How often a rank with nothing to do looks for messages: short against a chunk (tens of
+// ms), cheap against a core. Rank 0's main thread, whose own share runs beside it, wakes
+// at once for its results and otherwise every kLeaderPoll: the others hold a chunk in hand,
+// so a late refill costs them nothing, and each wake-up takes a core from a task.
 constexpr auto kPoll = std::chrono::microseconds(200);
+constexpr auto kLeaderPoll = std::chrono::milliseconds(1);
 
 /// The size of `bytes` as an MPI count. @throws Error above INT_MAX, with the fix.
 int message_size(const std::string& bytes);
-/// A blocking send: only the ranks other than 0 use it (rank 0 receives whatever comes).
+/// A blocking send, for messages below the eager limit (kReady).
 void send(const std::string& bytes, int to, Tag tag);
 /// A waiting message from `from` (MPI_ANY_SOURCE for any), received whole; none if none waits.
 std::optional<std::string> try_receive(int from, int& source, int& tag);
+
+/// Messages on their way (MPI_Isend), kept until sent: a rank that sends this way never
+/// blocks, nor spins, waiting for the other side to take a message above the eager limit.
+class Outbox {
+ public:
+  void post(std::string bytes, int to, Tag tag);
+  /// Forgets the messages that are sent; true when none is left.
+  bool reap();
+
+ private:
+  std::list<std::pair<MPI_Request, std::string>> sending_;
+};
 
 /// The kind of a task's exception, so that rank 0 rethrows the same type.
 enum Kind : std::uint64_t { kError, kInvalidArgument, kConfigError, kOther };

@@ -29,22 +29,8 @@ struct MpiRunner::Leader {
   std::uint64_t map_id = 0;
   bool released = false;
   // Rank 0 never blocks in a send (a rank blocked sending its results to it would wait
-  // forever): its messages go out with MPI_Isend and are kept until done.
-  std::list<std::pair<MPI_Request, std::string>> sending;
-
-  void post(std::string bytes, int to, Tag tag) {
-    reap();
-    sending.emplace_back(MPI_REQUEST_NULL, std::move(bytes));
-    auto& [request, data] = sending.back();
-    MPI_Isend(data.data(), message_size(data), MPI_BYTE, to, tag, MPI_COMM_WORLD, &request);
-  }
-  void reap() {
-    for (auto it = sending.begin(); it != sending.end();) {
-      int done = 0;
-      MPI_Test(&it->first, &done, MPI_STATUS_IGNORE);
-      it = done ? sending.erase(it) : std::next(it);
-    }
-  }
+  // forever).
+  Outbox outbox;
 };
 
 MpiRunner::MpiRunner(const Session& session, std::size_t threads)
@@ -140,7 +126,7 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
             w.put_size(id);
             w.put_size(next);
             w.put_strings(inputs_of(next, n));
-            L.post(w.take(), static_cast<int>(r), kAssign);
+            L.outbox.post(w.take(), static_cast<int>(r), kAssign);
             ++L.in_flight[r];
             next += n;
             busy = true;
@@ -156,7 +142,7 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
         }
         wake.notify_all();
       }
-      L.reap();
+      L.outbox.reap();
       int source = 0, tag = 0;
       while (const std::optional<std::string> bytes = try_receive(MPI_ANY_SOURCE, source, tag)) {
         busy = true;
@@ -191,7 +177,7 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
           busy = true;
         }
         if (!busy && !(stopped() && local_in_flight == 0)) {
-          wake.wait_for(lock, kPoll, [&] { return !local_done.empty(); });
+          wake.wait_for(lock, kLeaderPoll, [&] { return !local_done.empty(); });
         }
       }
       // Deliver in order; a chunk cut short by an error or a stop ends the map there.
@@ -225,7 +211,7 @@ void MpiRunner::release() const {
     w.put_size(0);
     w.put_size(0);
     w.put_strings({});
-    L.post(w.take(), r, kAssign);
+    L.outbox.post(w.take(), r, kAssign);
   }
   // The chunks in flight (after a stop or an error) are received and dropped, so that no
   // rank stays blocked sending them.
@@ -233,8 +219,8 @@ void MpiRunner::release() const {
   for (;;) {
     int waiting = 0;
     for (int n : L.in_flight) waiting += n;
-    L.reap();
-    if (waiting == 0 && L.sending.empty()) return;
+    const bool sent = L.outbox.reap();
+    if (waiting == 0 && sent) return;
     int source = 0, tag = 0;
     if (try_receive(MPI_ANY_SOURCE, source, tag)) {
       if (tag == kResult) --L.in_flight[static_cast<std::size_t>(source)];

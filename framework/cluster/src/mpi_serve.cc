@@ -3,9 +3,12 @@
 #include <mpi.h>
 #include <smc/base/bytes.h>
 #include <smc/base/parallel.h>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <limits>
+#include <mutex>
 #include <thread>
 
 #include "messages.h"
@@ -26,6 +29,32 @@ void MpiRunner::serve(const Task& task) const {
   }
 }
 
+namespace {
+
+// One chunk as rank 0 assigned it.
+struct Assignment {
+  std::uint64_t id = 0;
+  std::uint64_t first = 0;
+  std::vector<std::string> inputs;
+};
+
+std::string encode_results(std::uint64_t id, std::uint64_t first, const Done& d,
+                           const std::string& host) {
+  ByteWriter w;
+  w.put_size(id);
+  w.put_size(first);
+  w.put_strings(d.results);
+  w.put_bool(d.error != nullptr);
+  if (d.error) {
+    w.put_size(kind_of(d.error));
+    w.put_string(message_of(d.error));
+    w.put_string(host);
+  }
+  return w.take();
+}
+
+}  // namespace
+
 void MpiRunner::serve_chunks(const Task& task) const {
   std::optional<long long> exit_after;
   if (const char* spec = std::getenv("SMC_TEST_RANK_EXIT")) {
@@ -40,49 +69,96 @@ void MpiRunner::serve_chunks(const Task& task) const {
     w.put_size(threads_);
     send(w.bytes(), 0, kReady);
   }
-  long long evaluated = 0;
-  for (;;) {
-    int source = 0, tag = 0;
-    std::optional<std::string> bytes;
-    while (!(bytes = try_receive(0, source, tag))) std::this_thread::sleep_for(kPoll);
-    ByteReader in(*bytes);
-    const std::uint64_t id = in.get_size();
-    const std::uint64_t first = in.get_size();
-    const std::vector<std::string> inputs = in.get_strings();
-    if (inputs.empty()) return;  // Released.
-    Done d;
-    try {
-      d = evaluate(task, static_cast<std::size_t>(first), inputs, threads_, nullptr);
-    } catch (...) {
-      d = Done{static_cast<std::size_t>(first), {}, std::current_exception(), false};
-    }
-    evaluated += static_cast<long long>(d.results.size());
-    if (exit_after && evaluated >= *exit_after) std::_Exit(1);
-    const auto encoded = [&] {
-      ByteWriter w;
-      w.put_size(id);
-      w.put_size(first);
-      w.put_strings(d.results);
-      w.put_bool(d.error != nullptr);
-      if (d.error) {
-        w.put_size(kind_of(d.error));
-        w.put_string(message_of(d.error));
-        w.put_string(session_.host());
+  // The tasks run on a thread of their own, and the results go out with MPI_Isend: the tasks
+  // never wait for rank 0 to take a message (above the eager limit, a send waits for the
+  // receiver, and OpenMPI spins while it waits). This thread only communicates, as rank 0's
+  // main thread does, waking for a finished chunk or every kLeaderPoll.
+  Outbox outbox;
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::deque<Assignment> queue;
+  std::deque<std::pair<Assignment, Done>> done;
+  bool released = false;
+  std::thread worker([&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      wake.wait(lock, [&] { return released || !queue.empty(); });
+      if (queue.empty()) return;
+      Assignment a = std::move(queue.front());
+      queue.pop_front();
+      lock.unlock();
+      Done d;
+      try {
+        d = evaluate(task, static_cast<std::size_t>(a.first), a.inputs, threads_, nullptr);
+      } catch (...) {  // Not a task's: the evaluation itself (no thread, no memory).
+        d = Done{static_cast<std::size_t>(a.first), {}, std::current_exception(), false};
       }
-      return w.take();
-    };
-    std::string message = encoded();
-    if (message.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-      d.results.clear();
-      d.error = std::make_exception_ptr(Error(
-          "the results of tasks " + std::to_string(first) + " to " +
-          std::to_string(first + inputs.size() - 1) + " take " + std::to_string(message.size()) +
-          " bytes, more than one MPI message holds (2 GiB): fly fewer tasks at once per rank "
-          "(--threads), or keep no trajectories"));
-      message = encoded();
+      lock.lock();
+      done.emplace_back(std::move(a), std::move(d));
+      wake.notify_all();
     }
-    send(message, 0, kResult);
+  });
+  const auto stop_worker = [&] {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      released = true;
+      queue.clear();
+    }
+    wake.notify_all();
+    worker.join();
+  };
+  try {
+    long long evaluated = 0;
+    std::size_t in_hand = 0;  // Assigned and not yet answered.
+    bool release_seen = false;
+    while (!release_seen || in_hand > 0) {
+      int source = 0, tag = 0;
+      while (std::optional<std::string> bytes = try_receive(0, source, tag)) {
+        ByteReader in(*bytes);
+        Assignment a;
+        a.id = in.get_size();
+        a.first = in.get_size();
+        a.inputs = in.get_strings();
+        if (a.inputs.empty()) {
+          release_seen = true;  // The chunks in hand are still answered (rank 0 drains them).
+          continue;
+        }
+        ++in_hand;
+        const std::lock_guard<std::mutex> lock(mutex);
+        queue.push_back(std::move(a));
+        wake.notify_all();
+      }
+      std::unique_lock<std::mutex> lock(mutex);
+      outbox.reap();
+      wake.wait_for(lock, kLeaderPoll, [&] { return !done.empty(); });
+      while (!done.empty()) {
+        auto [a, d] = std::move(done.front());
+        done.pop_front();
+        lock.unlock();
+        evaluated += static_cast<long long>(d.results.size());
+        if (exit_after && evaluated >= *exit_after) std::_Exit(1);
+        std::string message = encode_results(a.id, a.first, d, session_.host());
+        if (message.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+          d.results.clear();
+          d.error = std::make_exception_ptr(
+              Error("the results of tasks " + std::to_string(a.first) + " to " +
+                    std::to_string(a.first + a.inputs.size() - 1) + " take " +
+                    std::to_string(message.size()) +
+                    " bytes, more than one MPI message holds (2 GiB): fly fewer tasks at once per "
+                    "rank (--threads), or keep no trajectories"));
+          message = encode_results(a.id, a.first, d, session_.host());
+        }
+        outbox.post(std::move(message), 0, kResult);
+        --in_hand;
+        lock.lock();
+      }
+    }
+    while (!outbox.reap()) std::this_thread::sleep_for(kPoll);  // Before MPI_Finalize.
+  } catch (...) {
+    stop_worker();
+    throw;
   }
+  stop_worker();
 }
 
 }  // namespace smc::cluster
