@@ -161,6 +161,7 @@ class Distributed {
     }
 #else
     (void)plugins;
+    (void)fingerprint;
 #endif
     return make();
   }
