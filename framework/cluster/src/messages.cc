@@ -127,4 +127,55 @@ std::string message_of(const std::exception_ptr& e) {
   }
 }
 
+ChunkThread::ChunkThread(const Runner::Task& task, std::size_t threads,
+                         const std::atomic<bool>* stop)
+    : task_(task), threads_(threads), stop_(stop), thread_([this] { run(); }) {}
+
+ChunkThread::~ChunkThread() {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    quit_ = true;
+    queue_.clear();
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void ChunkThread::push(Chunk chunk) {
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    queue_.push_back(std::move(chunk));
+  }
+  wake_.notify_all();
+}
+
+std::vector<std::pair<ChunkThread::Chunk, Done>> ChunkThread::take(
+    std::chrono::microseconds timeout) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (timeout.count() > 0) wake_.wait_for(lock, timeout, [&] { return !done_.empty(); });
+  std::vector<std::pair<Chunk, Done>> out;
+  out.swap(done_);
+  return out;
+}
+
+void ChunkThread::run() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [&] { return quit_ || !queue_.empty(); });
+    if (queue_.empty()) return;
+    Chunk chunk = std::move(queue_.front());
+    queue_.pop_front();
+    lock.unlock();
+    Done d;
+    try {
+      d = evaluate(task_, chunk.first, chunk.inputs, threads_, stop_);
+    } catch (...) {  // Not a task's: the evaluation itself (no thread, no memory).
+      d = Done{chunk.first, {}, std::current_exception(), false};
+    }
+    lock.lock();
+    done_.emplace_back(std::move(chunk), std::move(d));
+    wake_.notify_all();
+  }
+}
+
 }  // namespace smc::cluster::detail

@@ -6,11 +6,16 @@
 #include <smc/base/runner.h>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <exception>
 #include <list>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
+#include <utility>
 #include <vector>
 
 namespace smc::cluster::detail {
@@ -60,5 +65,36 @@ struct Done {
 /// first that threw or was skipped.
 Done evaluate(const Runner::Task& task, std::size_t first, const std::vector<std::string>& inputs,
               std::size_t threads, const std::atomic<bool>* stop);
+
+/// A thread of its own that evaluates the chunks handed to it, in order, `threads` tasks at
+/// a time, while the thread that made it communicates.
+class ChunkThread {
+ public:
+  struct Chunk {
+    std::uint64_t id = 0;  ///< The map it belongs to (rank 0's count).
+    std::size_t first = 0;
+    std::vector<std::string> inputs;
+  };
+  ChunkThread(const Runner::Task& task, std::size_t threads, const std::atomic<bool>* stop);
+  ~ChunkThread();  ///< Drops the chunks not started and waits for the one running.
+  ChunkThread(const ChunkThread&) = delete;
+  ChunkThread& operator=(const ChunkThread&) = delete;
+
+  void push(Chunk chunk);
+  /// Every chunk finished so far with its results, waiting up to `timeout` when none is.
+  std::vector<std::pair<Chunk, Done>> take(std::chrono::microseconds timeout);
+
+ private:
+  void run();
+  const Runner::Task& task_;
+  std::size_t threads_;
+  const std::atomic<bool>* stop_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<Chunk> queue_;
+  std::vector<std::pair<Chunk, Done>> done_;
+  bool quit_ = false;
+  std::thread thread_;  // Last: it starts once everything above is made.
+};
 
 }  // namespace smc::cluster::detail

@@ -4,12 +4,9 @@
 #include <smc/base/bytes.h>
 #include <smc/base/parallel.h>
 #include <algorithm>
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
 #include <list>
 #include <map>
-#include <mutex>
 #include <thread>
 
 #include "messages.h"
@@ -77,45 +74,13 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
   const std::size_t grain = std::clamp<std::size_t>(total / (8 * concurrency()), 1, 16);
 
   // Rank 0's own share, on a thread of its own: this thread only communicates.
-  std::mutex mutex;
-  std::condition_variable wake;
-  std::deque<std::pair<std::size_t, std::vector<std::string>>> local_queue;
-  std::deque<Done> local_done;
+  ChunkThread local(task, threads_, stop);
   int local_in_flight = 0;
-  bool quit = false;
-  std::thread local([&] {
-    std::unique_lock<std::mutex> lock(mutex);
-    for (;;) {
-      wake.wait(lock, [&] { return quit || !local_queue.empty(); });
-      if (local_queue.empty()) return;
-      auto [begin, inputs] = std::move(local_queue.front());
-      local_queue.pop_front();
-      lock.unlock();
-      Done d;
-      try {
-        d = evaluate(task, begin, inputs, threads_, stop);
-      } catch (...) {  // Not a task's: the evaluation itself (no thread, no memory).
-        d = Done{begin, {}, std::current_exception(), false};
-      }
-      lock.lock();
-      local_done.push_back(std::move(d));
-      wake.notify_all();
-    }
-  });
-  const auto finish_local = [&] {
-    {
-      const std::lock_guard<std::mutex> lock(mutex);
-      quit = true;
-      local_queue.clear();
-    }
-    wake.notify_all();
-    local.join();
-  };
 
   std::map<std::size_t, Done> ready;  // By first index, until delivered.
   std::size_t next = first, delivered = first;
   bool failed = false;
-  try {
+  {
     while (delivered < last) {
       bool busy = false;
       if (!stopped() && !failed) {
@@ -132,15 +97,13 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
             busy = true;
           }
         }
-        const std::lock_guard<std::mutex> lock(mutex);
         while (local_in_flight < kChunksInHand && next < last) {
           const std::size_t n = std::min(grain * threads_, last - next);
-          local_queue.emplace_back(next, inputs_of(next, n));
+          local.push({id, next, inputs_of(next, n)});
           ++local_in_flight;
           next += n;
           busy = true;
         }
-        wake.notify_all();
       }
       L.outbox.reap();
       int source = 0, tag = 0;
@@ -166,19 +129,12 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
         }
         ready.emplace(d.first, std::move(d));
       }
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        while (!local_done.empty()) {
-          Done& d = local_done.front();
-          failed = failed || d.error != nullptr;
-          --local_in_flight;
-          ready.emplace(d.first, std::move(d));
-          local_done.pop_front();
-          busy = true;
-        }
-        if (!busy && !(stopped() && local_in_flight == 0)) {
-          wake.wait_for(lock, kLeaderPoll, [&] { return !local_done.empty(); });
-        }
+      // This thread waits only when nothing happened: for rank 0's own results, or a while.
+      const bool idle = !busy && !(stopped() && local_in_flight == 0);
+      for (auto& [chunk, d] : local.take(idle ? kLeaderPoll : std::chrono::microseconds(0))) {
+        failed = failed || d.error != nullptr;
+        --local_in_flight;
+        ready.emplace(d.first, std::move(d));
       }
       // Deliver in order; a chunk cut short by an error or a stop ends the map there.
       for (auto it = ready.begin(); it != ready.end() && it->first == delivered;) {
@@ -189,15 +145,10 @@ bool MpiRunner::map(std::size_t first, std::size_t last, const Task& task, const
         it = ready.erase(it);
       }
       if (stopped() && local_in_flight == 0) {
-        finish_local();
         return delivered == last;
       }
     }
-  } catch (...) {
-    finish_local();
-    throw;
   }
-  finish_local();
   return true;
 }
 

@@ -3,12 +3,9 @@
 #include <mpi.h>
 #include <smc/base/bytes.h>
 #include <smc/base/parallel.h>
-#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
-#include <deque>
 #include <limits>
-#include <mutex>
 #include <thread>
 
 #include "messages.h"
@@ -30,13 +27,6 @@ void MpiRunner::serve(const Task& task) const {
 }
 
 namespace {
-
-// One chunk as rank 0 assigned it.
-struct Assignment {
-  std::uint64_t id = 0;
-  std::uint64_t first = 0;
-  std::vector<std::string> inputs;
-};
 
 std::string encode_results(std::uint64_t id, std::uint64_t first, const Done& d,
                            const std::string& host) {
@@ -74,40 +64,8 @@ void MpiRunner::serve_chunks(const Task& task) const {
   // receiver, and OpenMPI spins while it waits). This thread only communicates, as rank 0's
   // main thread does, waking for a finished chunk or every kLeaderPoll.
   Outbox outbox;
-  std::mutex mutex;
-  std::condition_variable wake;
-  std::deque<Assignment> queue;
-  std::deque<std::pair<Assignment, Done>> done;
-  bool released = false;
-  std::thread worker([&] {
-    std::unique_lock<std::mutex> lock(mutex);
-    for (;;) {
-      wake.wait(lock, [&] { return released || !queue.empty(); });
-      if (queue.empty()) return;
-      Assignment a = std::move(queue.front());
-      queue.pop_front();
-      lock.unlock();
-      Done d;
-      try {
-        d = evaluate(task, static_cast<std::size_t>(a.first), a.inputs, threads_, nullptr);
-      } catch (...) {  // Not a task's: the evaluation itself (no thread, no memory).
-        d = Done{static_cast<std::size_t>(a.first), {}, std::current_exception(), false};
-      }
-      lock.lock();
-      done.emplace_back(std::move(a), std::move(d));
-      wake.notify_all();
-    }
-  });
-  const auto stop_worker = [&] {
-    {
-      const std::lock_guard<std::mutex> lock(mutex);
-      released = true;
-      queue.clear();
-    }
-    wake.notify_all();
-    worker.join();
-  };
-  try {
+  ChunkThread tasks(task, threads_, nullptr);
+  {
     long long evaluated = 0;
     std::size_t in_hand = 0;  // Assigned and not yet answered.
     bool release_seen = false;
@@ -115,26 +73,19 @@ void MpiRunner::serve_chunks(const Task& task) const {
       int source = 0, tag = 0;
       while (std::optional<std::string> bytes = try_receive(0, source, tag)) {
         ByteReader in(*bytes);
-        Assignment a;
+        ChunkThread::Chunk a;
         a.id = in.get_size();
-        a.first = in.get_size();
+        a.first = static_cast<std::size_t>(in.get_size());
         a.inputs = in.get_strings();
         if (a.inputs.empty()) {
           release_seen = true;  // The chunks in hand are still answered (rank 0 drains them).
           continue;
         }
         ++in_hand;
-        const std::lock_guard<std::mutex> lock(mutex);
-        queue.push_back(std::move(a));
-        wake.notify_all();
+        tasks.push(std::move(a));
       }
-      std::unique_lock<std::mutex> lock(mutex);
       outbox.reap();
-      wake.wait_for(lock, kLeaderPoll, [&] { return !done.empty(); });
-      while (!done.empty()) {
-        auto [a, d] = std::move(done.front());
-        done.pop_front();
-        lock.unlock();
+      for (auto& [a, d] : tasks.take(kLeaderPoll)) {
         evaluated += static_cast<long long>(d.results.size());
         if (exit_after && evaluated >= *exit_after) std::_Exit(1);
         std::string message = encode_results(a.id, a.first, d, session_.host());
@@ -150,15 +101,10 @@ void MpiRunner::serve_chunks(const Task& task) const {
         }
         outbox.post(std::move(message), 0, kResult);
         --in_hand;
-        lock.lock();
       }
     }
     while (!outbox.reap()) std::this_thread::sleep_for(kPoll);  // Before MPI_Finalize.
-  } catch (...) {
-    stop_worker();
-    throw;
   }
-  stop_worker();
 }
 
 }  // namespace smc::cluster
