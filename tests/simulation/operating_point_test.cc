@@ -134,6 +134,12 @@ TEST(OperatingPoint, EveryShippedExampleRestsAtItsOperatingPoint) {
 }
 
 // The same unstable 3-state plant, once about the origin (Z) and once about x_op, u_op (S).
+
+// A 3-state initial_state table, every value to the last digit.
+std::string state_table(const Eigen::Vector3d& x) {
+  return "{ x1 = " + exact(x(0)) + ", x2 = " + exact(x(1)) + ", x3 = " + exact(x(2)) + " }";
+}
+
 std::string linear_config(const std::string& operating, const std::string& initial_state,
                           double step_value, double step_initial) {
   return R"(
@@ -176,9 +182,6 @@ TEST(OperatingPoint, ALinearPlantAboutANonzeroPointFliesAsTheShiftedOne) {
   const Eigen::Vector3d x0p(5.0, -2.0, 3.0);
   const double u0p = 7.0;
   const double r = 1.5;
-  const auto state_table = [](const Eigen::Vector3d& x) {
-    return "{ x1 = " + exact(x(0)) + ", x2 = " + exact(x(1)) + ", x3 = " + exact(x(2)) + " }";
-  };
   const compose::SimulationJob z = test::job_from_text(linear_config("", state_table(x0), r, 0.0));
   const compose::SimulationJob s = test::job_from_text(linear_config(
       "x_op = [5.0, -2.0, 3.0]\nu_op = [7.0]", state_table(x0 + x0p), r + x0p(0), x0p(0)));
@@ -279,9 +282,6 @@ TEST(OperatingPoint, FixedGainsActOnTheDeviationsToo) {
   const Eigen::Vector3d x0(0.5, -0.25, 0.75);
   const Eigen::Vector3d x0p(5.0, -2.0, 3.0);
   const double u0p = 7.0;
-  const auto state_table = [](const Eigen::Vector3d& x) {
-    return "{ x1 = " + exact(x(0)) + ", x2 = " + exact(x(1)) + ", x3 = " + exact(x(2)) + " }";
-  };
   const compose::SimulationJob z =
       test::job_from_text(fixed_linear_config("", state_table(x0), 1.5, 0.0));
   const compose::SimulationJob s = test::job_from_text(fixed_linear_config(
