@@ -64,6 +64,7 @@ add_subdirectory(framework/study)
 add_subdirectory(framework/compose)
 add_subdirectory(plants/aircraft_longitudinal/paper)
 add_subdirectory(framework/cli)
+add_subdirectory(framework/python)
 add_subdirectory(plants)
 
 if(SMC_BUILD_TESTS)

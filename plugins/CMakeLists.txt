@@ -8,7 +8,7 @@ target_link_libraries(smc_plugin_api INTERFACE smc::plant Boost::headers)
 
 # The loader (host side).
 add_library(smc_plugins STATIC src/elf_check.cc src/isolated.cc src/plugin_listing.cc src/plugin_loader.cc src/plugin_search_path.cc src/shared_load.cc
-            src/plant_check.cc)
+            src/plant_check.cc src/plant_setup.cc src/process_plants.cc)
 add_library(smc::plugins ALIAS smc_plugins)
 smc_precompile(smc_plugins)
 target_link_libraries(smc_plugins PUBLIC smc::plugin_api PRIVATE Boost::filesystem ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:smc_warnings>)

@@ -11,7 +11,7 @@ namespace smc {
 
 namespace fs = std::filesystem;
 
-PluginSearchPath PluginSearchPath::from_environment() {
+PluginSearchPath PluginSearchPath::from_environment(const fs::path& own_folder) {
   PluginSearchPath path;
   auto add = [&](fs::path folder) {
     folder = folder.lexically_normal();
@@ -32,7 +32,9 @@ PluginSearchPath PluginSearchPath::from_environment() {
   }
   boost::dll::fs::error_code ec;
   const boost::dll::fs::path program = boost::dll::program_location(ec);
-  if (!ec && !program.empty()) {
+  if (!own_folder.empty()) {
+    add(own_folder);
+  } else if (!ec && !program.empty()) {
     add(fs::path(program.string()).parent_path() / ".." / "lib" / "smc" / "plugins");
   }
 #ifdef SMC_INSTALLED_PLUGIN_DIR

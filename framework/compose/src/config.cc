@@ -105,6 +105,15 @@ Config Config::from_string(std::string_view text, const std::string& source_name
   return config;
 }
 
+Config Config::from_table(toml::table table, const std::string& source_name,
+                          const std::filesystem::path& base_dir) {
+  Config config;
+  config.source_ = source_name;
+  config.base_dir_ = base_dir;
+  config.root_ = std::move(table);
+  return config;
+}
+
 std::string Config::toml_text() const {
   std::ostringstream out;
   out << root_ << "\n";

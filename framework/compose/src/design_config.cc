@@ -1,5 +1,7 @@
 #include <smc/compose/design_config.h>
 
+#include <smc/process_plants.h>
+
 #include <smc/core/metric_paths.h>
 
 #include <compose/default_config.h>
@@ -58,12 +60,14 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
   plant.allow_only({"plugin", "params", "trim"});
   const std::string reference = plant.string("plugin");
   std::string resolved_reference = reference;
-  if (is_explicit_path(reference) && std::filesystem::path(reference).is_relative()) {
+  if (!is_process_reference(reference) && is_explicit_path(reference) &&
+      std::filesystem::path(reference).is_relative()) {
     resolved_reference = (config.base_dir() / reference).string();  // relative to the file.
   }
   const Section params = plant.table("params");
   const ParameterSet given = plant_parameters(params);
   try {
+    if (is_process_reference(reference)) return load_process_plant(reference, given);
     // Loaded and checked once per process: a study prepares one plugin many times.
     return load_plant_shared(resolve_plugin(resolved_reference, path), given);
   } catch (const PluginError& e) {

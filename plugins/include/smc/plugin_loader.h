@@ -23,9 +23,11 @@ namespace smc {
 struct PluginSearchPath {
   std::vector<std::filesystem::path> folders;
 
-  /// SMC_PLUGIN_PATH, then `<exe>/../lib/smc/plugins`, then the installed plugin folder;
-  /// folders that do not exist are kept (they are listed in not-found errors) but skipped.
-  static PluginSearchPath from_environment();
+  /// SMC_PLUGIN_PATH, then `<exe>/../lib/smc/plugins` (or `own_folder` when given: the
+  /// Python module's plugin folder, whose program is the interpreter), then the installed
+  /// plugin folder; folders that do not exist are kept (they are listed in not-found errors)
+  /// but skipped.
+  static PluginSearchPath from_environment(const std::filesystem::path& own_folder = {});
 };
 
 /// A configured plant and where it came from. The plant keeps its library loaded.

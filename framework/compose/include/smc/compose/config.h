@@ -45,6 +45,10 @@ class Config {
   static Config from_string(std::string_view text, const std::string& source_name,
                             const std::filesystem::path& base_dir);
 
+  /// A document built in memory (a Python dict); errors name `source_name` without a line.
+  static Config from_table(toml::table table, const std::string& source_name,
+                           const std::filesystem::path& base_dir);
+
   /// Applies "dotted.key=value". The value is read as TOML (numbers, arrays, booleans,
   /// quoted strings); anything that is not valid TOML is taken as a bare string.
   /// @throws ConfigError for a malformed assignment or a path through a non-table.

@@ -1,0 +1,85 @@
+"""smc: design, simulate, tune and compare sliding-mode controllers from Python.
+
+The module binds smc's C++ core: the same design chain, simulator and studies as the `smc`
+command, with NumPy arrays in and out. A configuration is a path, TOML text or a dict with the
+TOML's keys (None: the embedded paper example 2), and keyword arguments override its dotted
+keys, as `--set` does:
+
+    import smc
+    design = smc.design()                                  # paper example 2
+    run = smc.simulate("my.toml", **{"reaching.rho": 5.0})  # or reaching__rho=5.0
+    run.trajectory["h"], run.metric("tracking.h.max_abs_error")
+"""
+import os
+
+from . import _smc
+from ._smc import (CareError, ConfigError, DesignError, Error, InvalidArgument, PluginError,
+                   UnknownKeyError)
+from . import linalg
+from ._config import resolve as _resolve
+from ._location import PLUGIN_FOLDER as _PLUGIN_FOLDER
+from ._plant import (CheckReport, LinearModel, OperatingPoint, Parameter, Plant, PlantInfo,
+                     PythonPlant, check_plant, load_plant, register_plant)
+from ._results import Comparison, Design, MonteCarlo, Simulation, Tuning
+
+__version__ = "0.1.0"
+
+_smc._set_plugin_folder(_PLUGIN_FOLDER)
+
+
+def _out(out):
+    return "" if out is None else os.fspath(out)
+
+
+def design(config=None, /, **overrides):
+    """Designs the controller of `config`: the surface, the reaching law and the feedforward.
+
+    Returns a Design (matrices as NumPy arrays; .json is `smc design --json`'s document).
+    Raises ConfigError, PluginError or DesignError (CareError) with the CLI's messages.
+    """
+    return Design(_smc._design(*_resolve(config, overrides)))
+
+
+def simulate(config=None, /, *, out=None, force=False, degrees=False, trajectory=True,
+             **overrides):
+    """Designs and flies `config` once. A run that diverges or whose plant fails is a result
+    (outcome "diverged" or "plant_error"), not an exception.
+
+    out: a folder to write trajectory.csv, summary.json and the figures into, as
+    `smc simulate --out` does (force: replace a non-empty one; degrees: angles in degrees).
+    trajectory=False keeps no trajectory (metrics only, faster). Returns a Simulation.
+    """
+    kind, payload, keys = _resolve(config, overrides)
+    return Simulation(_smc._simulate(kind, payload, keys, _out(out), force, degrees, trajectory))
+
+
+def tune(config, /, *, seed=None, threads=0, out=None, force=False, **overrides):
+    """Tunes the variables of `config`'s [tune] section (NLopt) against its objective and
+    constraints over its scenarios, as `smc tune` does. threads=0: the machine's. Ctrl-C stops
+    it (KeyboardInterrupt). Returns a Tuning; with `out`, writes the CLI's files there too."""
+    kind, payload, keys = _resolve(config, overrides)
+    return Tuning(_smc._tune(kind, payload, keys, seed, threads, _out(out), force))
+
+
+def compare(grid, /, *, threads=0, out=None, force=False, **overrides):
+    """Flies every variant of the [compare] grid on every scenario, as `smc compare` does.
+    Returns a Comparison; with `out`, writes compare.md/.csv/.json and the figures there."""
+    kind, payload, keys = _resolve(grid, overrides)
+    return Comparison(_smc._compare(kind, payload, keys, threads, _out(out), force))
+
+
+def montecarlo(config, /, *, samples=None, seed=None, threads=0, out=None, force=False,
+               resume=False, **overrides):
+    """Flies `samples` plants drawn from [montecarlo]'s distributions, as `smc montecarlo`
+    does (the same bits for a seed, whatever `threads`). Returns a MonteCarlo; with `out`,
+    streams samples.csv and writes the report there (resume: continue an interrupted run)."""
+    kind, payload, keys = _resolve(config, overrides)
+    return MonteCarlo(_smc._montecarlo(kind, payload, keys, samples, seed, threads, _out(out),
+                                       force, resume))
+
+
+__all__ = ["design", "simulate", "tune", "compare", "montecarlo", "load_plant", "check_plant",
+           "register_plant", "PythonPlant", "PlantInfo", "Parameter", "Plant", "LinearModel",
+           "OperatingPoint", "CheckReport", "Design", "Simulation", "Tuning", "Comparison",
+           "MonteCarlo", "Error", "ConfigError", "UnknownKeyError", "PluginError", "DesignError",
+           "CareError", "InvalidArgument", "linalg"]

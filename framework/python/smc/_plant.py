@@ -1,0 +1,277 @@
+"""Plants from Python: plugins loaded with load_plant(), and plants written in Python."""
+import os
+import warnings
+from dataclasses import dataclass, field
+from typing import List, NamedTuple, Optional
+
+import numpy as np
+
+from . import _smc
+
+
+@dataclass
+class PlantInfo:
+    """What a plant is: its name, states and inputs (unique names), units and input limits."""
+    name: str
+    states: List[str]
+    inputs: List[str]
+    version: str = "1.0.0"
+    description: str = ""
+    state_units: List[str] = field(default_factory=list)
+    input_units: List[str] = field(default_factory=list)
+    input_min: List[float] = field(default_factory=list)
+    input_max: List[float] = field(default_factory=list)
+    #: True when linear_model() is the exact Jacobian of derivatives() (the check then fails
+    #: on a mismatch; otherwise a mismatch is a warning).
+    linear_model_is_jacobian: bool = False
+
+
+@dataclass
+class Parameter:
+    """A plant parameter. `kind` follows from `default` when not given: a number is a
+    "scalar", a 1-D sequence a "vector", a 2-D one a "matrix", strings "strings". A parameter
+    without a default is required. `value` is the configured value (in listings)."""
+    name: str
+    default: object = None
+    unit: str = ""
+    description: str = ""
+    kind: Optional[str] = None
+    value: object = None
+
+
+class LinearModel(NamedTuple):
+    A: np.ndarray
+    B: np.ndarray
+    states: List[str]
+    inputs: List[str]
+
+
+class OperatingPoint(NamedTuple):
+    x: np.ndarray
+    u: np.ndarray
+
+
+class PythonPlant:
+    """Base of a plant written in Python, for prototyping before a C++ plugin.
+
+    Implement info() (a PlantInfo) and derivatives(t, x, u) (dx/dt as len(states) numbers);
+    optionally parameters() (a list of Parameter), configure(params) (a dict of resolved
+    values; raise to refuse one), linear_model() ((A, B); default: central differences of
+    derivatives about the operating point), operating_point() ((x, u); default: zeros) and
+    actual_inputs(x, u) (the inputs after actuators and limits; default: u clamped).
+
+    smc makes a fresh instance (with no arguments) for every plant it needs, and runs the
+    checks of `smc plugins --check` on it when it is registered. Every call takes the GIL, so
+    a Python plant is much slower than a C++ one and runs one call at a time.
+    """
+
+    def info(self):
+        raise NotImplementedError(f"{type(self).__name__} must define info()")
+
+    def parameters(self):
+        return []
+
+    def configure(self, params):
+        pass
+
+    def linear_model(self):
+        return None
+
+    def operating_point(self):
+        return None
+
+    def actual_inputs(self, x, u):
+        return None
+
+    def derivatives(self, t, x, u):
+        raise NotImplementedError(f"{type(self).__name__} must define derivatives(t, x, u)")
+
+
+def _kind_of(value):
+    if isinstance(value, str):
+        return "strings"
+    if isinstance(value, (list, tuple)) and value and all(isinstance(v, str) for v in value):
+        return "strings"
+    array = np.asarray(value)
+    if np.iscomplexobj(array) and array.ndim == 1:
+        return "complex_vector"
+    return {0: "scalar", 1: "vector", 2: "matrix"}.get(array.ndim, "matrix")
+
+
+# The helpers the C++ adapter calls: they turn what a plant returns into plain values.
+
+def _info(plant):
+    info = plant.info()
+    if isinstance(info, dict):
+        info = PlantInfo(**info)
+    if not isinstance(info, PlantInfo):
+        raise TypeError(f"{type(plant).__name__}.info() must return a PlantInfo, not "
+                        f"{type(info).__name__}")
+    return {"name": str(info.name), "version": str(info.version),
+            "description": str(info.description), "states": [str(s) for s in info.states],
+            "state_units": [str(s) for s in info.state_units],
+            "inputs": [str(s) for s in info.inputs],
+            "input_units": [str(s) for s in info.input_units],
+            "input_min": [float(v) for v in info.input_min],
+            "input_max": [float(v) for v in info.input_max],
+            "linear_model_is_jacobian": bool(info.linear_model_is_jacobian)}
+
+
+def _parameters(plant):
+    from ._config import normalize
+    out = []
+    for p in plant.parameters():
+        if not isinstance(p, Parameter):
+            raise TypeError(f"{type(plant).__name__}.parameters() must list Parameter objects, "
+                            f"not {type(p).__name__}")
+        kind = p.kind or (_kind_of(p.default) if p.default is not None else "scalar")
+        default = None if p.default is None else normalize(p.default, p.name)
+        if kind == "complex_vector" and default is not None:
+            default = [normalize(complex(v), p.name) for v in np.asarray(p.default).ravel()]
+        out.append((p.name, kind, p.description, p.unit, default))
+    return out
+
+
+def _configure(plant, params):
+    plant.configure(params)
+
+
+def _linear_model(plant):
+    model = plant.linear_model()
+    if model is None:
+        return None
+    A = np.atleast_2d(np.asarray(model[0], dtype=float))
+    B = np.asarray(model[1], dtype=float)
+    return (A, B.reshape(-1, 1) if B.ndim == 1 else B)
+
+
+def _operating_point(plant):
+    point = plant.operating_point()
+    if point is None:
+        return None
+    x, u = point
+    return (np.asarray(x, dtype=float).ravel(), np.asarray(u, dtype=float).ravel())
+
+
+def _actual_inputs(plant, x, u):
+    if type(plant).actual_inputs is PythonPlant.actual_inputs:
+        return None
+    return plant.actual_inputs(x, u)
+
+
+# Registration and loading.
+
+_registered = {}  # class -> reference
+
+
+def register_plant(cls, name=None):
+    """Registers the PythonPlant subclass `cls` and returns its reference, "python:<name>"
+    (name: its info().name), which a configuration names as `[plant] plugin = ...` (a class
+    given in a dict configuration is registered by itself). The checks of
+    `smc plugins --check` run on it with its default parameters when it has no required one;
+    failures raise PluginError, warnings are issued as Python warnings."""
+    if not (isinstance(cls, type) and issubclass(cls, PythonPlant)):
+        raise TypeError(f"register_plant() takes a subclass of smc.PythonPlant, not {cls!r}")
+    known = _registered.get(cls)
+    if known is not None and (name is None or known == "python:" + name):
+        return known
+    if name is None:
+        name = _info(cls())["name"]
+    reference = "python:" + name
+    _smc._register_python_plant(reference, cls)
+    _registered[cls] = reference
+    if all(p.default is not None for p in cls().parameters()):
+        _report(load_plant(reference).check(), reference)
+    return reference
+
+
+def _report(report, reference):
+    for item in report.items:
+        if item["level"] == "warning":
+            warnings.warn(f"plant {reference}: {item['check']}: {item['detail']}", stacklevel=3)
+    if not report.passed:
+        error = _smc.PluginError(f"plant {reference} fails its checks:\n{report.text}")
+        error.kind = "check_failed"
+        raise error
+
+
+class CheckReport(NamedTuple):
+    """The findings of `smc plugins --check`: passed, items (level, check, detail), text."""
+    passed: bool
+    items: list
+    text: str
+
+
+class Plant:
+    """A configured plant: a plugin loaded by load_plant(), or a registered Python plant."""
+
+    def __init__(self, handle):
+        self._handle = handle
+        d = handle.info
+        self.info = PlantInfo(**d)
+
+    @property
+    def path(self):
+        """The library's canonical path (or a Python plant's reference)."""
+        return self._handle.path
+
+    @property
+    def parameters(self):
+        """The parameters it takes, each with its default and configured value."""
+        return [Parameter(name, default, unit, description, kind, value)
+                for name, kind, description, unit, default, value in self._handle.parameters()]
+
+    def linear_model(self):
+        """The nominal model (A, B) about the operating point."""
+        A, B = self._handle.linear_model()
+        return LinearModel(A, B, list(self.info.states), list(self.info.inputs))
+
+    def operating_point(self):
+        """The point (x, u) the nominal model is linearized about."""
+        return OperatingPoint(*self._handle.operating_point())
+
+    def derivatives(self, t, x, u):
+        """dx/dt = f(t, x, u) of the truth model."""
+        return self._handle.derivatives(float(t), np.asarray(x, dtype=float),
+                                        np.asarray(u, dtype=float))
+
+    def actual_inputs(self, x, u):
+        """The inputs as they act on the plant, after actuators and limits."""
+        return self._handle.actual_inputs(np.asarray(x, dtype=float), np.asarray(u, dtype=float))
+
+    def check(self):
+        """The consistency checks of `smc plugins --check` on this plant, as configured."""
+        d = self._handle.check()
+        return CheckReport(d["passed"], d["items"], d["text"])
+
+    def __repr__(self):
+        return (f"<smc.Plant {self.info.name} {self.info.version}: {len(self.info.states)} "
+                f"states, {len(self.info.inputs)} inputs>")
+
+
+def load_plant(plant, **params):
+    """A plant, configured with `params` (its defaults for the rest).
+
+    plant: a plugin's name (looked up on SMC_PLUGIN_PATH and the shipped plugins), a path to
+    a .so, a PythonPlant subclass (registered first), or a reference "python:<name>".
+    Raises PluginError when it cannot be found, loaded or trusted, InvalidArgument for a
+    parameter it does not take or a bad value.
+    """
+    if isinstance(plant, type):
+        plant = register_plant(plant)
+    elif isinstance(plant, os.PathLike):
+        plant = os.fspath(plant)
+    if not isinstance(plant, str):
+        raise TypeError(f"load_plant() takes a name, a path or a PythonPlant subclass, not "
+                        f"{type(plant).__name__}")
+    from ._config import normalize
+    return Plant(_smc._load_plant(plant, {k: normalize(v, k) for k, v in params.items()}))
+
+
+def check_plant(plant, **params):
+    """load_plant(plant, **params).check(): the findings of `smc plugins --check`."""
+    return load_plant(plant, **params).check()
+
+
+__all__ = ["PlantInfo", "Parameter", "LinearModel", "OperatingPoint", "PythonPlant", "Plant",
+           "CheckReport", "load_plant", "check_plant", "register_plant"]

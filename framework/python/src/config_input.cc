@@ -1,0 +1,71 @@
+#include "config_input.h"
+
+#include <mutex>
+
+#include <smc/base/error.h>
+
+#include "convert.h"
+
+#include <smc/compose/design_config.h>
+
+namespace smc::python {
+
+namespace {
+
+std::mutex& folder_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+std::filesystem::path& plugin_folder() {
+  static std::filesystem::path folder;
+  return folder;
+}
+
+std::filesystem::path working_directory() {
+  std::error_code ec;
+  const std::filesystem::path cwd = std::filesystem::current_path(ec);
+  return ec ? std::filesystem::path(".") : cwd;
+}
+
+}  // namespace
+
+compose::Config read_config(const std::string& kind, py::handle payload, py::handle overrides) {
+  compose::Config config = [&] {
+    if (kind == "default") return compose::load_config("", {});
+    if (kind == "file") return compose::load_config(payload.cast<std::string>(), {});
+    if (kind == "text") {
+      return compose::Config::from_string(payload.cast<std::string>(), "<TOML string>",
+                                          working_directory());
+    }
+    if (kind == "dict") {
+      return compose::Config::from_table(to_toml_table(payload, ""), "<dict>", working_directory());
+    }
+    throw InvalidArgument("unknown configuration kind '" + kind + "'");
+  }();
+  if (overrides.is_none()) return config;
+  // As the command line: every key given None is removed (--unset) before any is set (--set).
+  const py::dict items = py::reinterpret_borrow<py::dict>(overrides);
+  for (const auto& [key, value] : items) {
+    if (value.is_none()) config.remove_key(key.cast<std::string>());
+  }
+  for (const auto& [key, value] : items) {
+    if (value.is_none()) continue;
+    const std::string name = key.cast<std::string>();
+    const toml::array one = to_toml_value(value, name);
+    config.set(name, *one.begin(), "keyword argument " + name);
+  }
+  return config;
+}
+
+PluginSearchPath search_path() {
+  const std::lock_guard<std::mutex> lock(folder_mutex());
+  return PluginSearchPath::from_environment(plugin_folder());
+}
+
+void set_plugin_folder(const std::filesystem::path& folder) {
+  const std::lock_guard<std::mutex> lock(folder_mutex());
+  plugin_folder() = folder;
+}
+
+}  // namespace smc::python

@@ -1,0 +1,29 @@
+#pragma once
+// What the Python functions take as a configuration, as compose reads it, and the plugin
+// search path of the module.
+
+#include <pybind11/pybind11.h>
+
+#include <smc/plugin_loader.h>
+#include <filesystem>
+#include <string>
+
+#include <smc/compose/config.h>
+
+namespace smc::python {
+
+/// The configuration `kind` says `payload` is: "default" (the embedded paper example 2),
+/// "file" (a path), "text" (TOML) or "dict" (a dict of the TOML's keys), with every item of
+/// `overrides` (dotted key → value) set as `--set` sets it. Call with the GIL held.
+/// @throws ConfigError for a bad file, text, dict or override, naming it.
+compose::Config read_config(const std::string& kind, pybind11::handle payload,
+                            pybind11::handle overrides);
+
+/// SMC_PLUGIN_PATH, then the package's plugin folder (set_plugin_folder()), then the installed
+/// one.
+PluginSearchPath search_path();
+
+/// The shipped plugins' folder, as the package found it beside itself.
+void set_plugin_folder(const std::filesystem::path& folder);
+
+}  // namespace smc::python

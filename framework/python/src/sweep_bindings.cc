@@ -1,0 +1,150 @@
+// smc.tune(), smc.compare() and smc.montecarlo(): the studies, on this process's threads, with
+// Ctrl-C stopping them between evaluations. Each returns its JSON document as dicts and its
+// tables as CSV text for the package to turn into columns.
+
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <optional>
+
+#include "bindings.h"
+#include "config_input.h"
+#include "convert.h"
+
+#include <smc/compose/compare_run.h>
+#include <smc/compose/montecarlo_run.h>
+#include <smc/compose/tune_run.h>
+
+namespace smc::python {
+
+namespace {
+
+// A stop flag raised by Ctrl-C: polled (with the GIL) from the studies' progress callbacks,
+// which run on the calling thread.
+class Interrupt {
+ public:
+  void poll() {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Clear();
+      stop_ = true;
+    }
+  }
+  const std::atomic<bool>* flag() const { return &stop_; }
+  /// Raises KeyboardInterrupt (call with the GIL held) when Ctrl-C stopped the study.
+  void raise_if_stopped() const {
+    if (stop_) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      throw py::error_already_set();
+    }
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+};
+
+std::optional<std::uint64_t> seed_of(py::handle seed) {
+  if (seed.is_none()) return std::nullopt;
+  return seed.cast<std::uint64_t>();
+}
+
+}  // namespace
+
+void bind_sweeps(py::module_& m) {
+  m.def(
+      "_tune",
+      [](const std::string& kind, py::handle payload, py::handle overrides, py::handle seed,
+         std::size_t threads, const std::string& out, bool force) {
+        const compose::Config config = read_config(kind, payload, overrides);
+        const std::optional<std::uint64_t> chosen = seed_of(seed);
+        Interrupt interrupt;
+        nlohmann::json json;
+        std::string verdict, tuned;
+        {
+          py::gil_scoped_release unlocked;
+          const compose::TuneJob job =
+              compose::prepare_tune(config, search_path(), chosen, threads);
+          const study::TuneResult result = compose::run_tune(
+              job,
+              [&](const study::HistoryEntry&, const study::HistoryEntry&) { interrupt.poll(); },
+              interrupt.flag());
+          json = compose::tuning_json(job, result);
+          verdict = compose::tuning_verdict(job, result);
+          tuned = compose::tuned_toml(job, result);
+          if (!out.empty() && result.complete) (void)compose::write_tuning(out, force, job, result);
+        }
+        interrupt.raise_if_stopped();
+        return py::dict(py::arg("json") = to_python(json), py::arg("verdict") = verdict,
+                        py::arg("tuned_toml") = tuned);
+      },
+      py::arg("kind"), py::arg("payload"), py::arg("overrides"), py::arg("seed"),
+      py::arg("threads"), py::arg("out"), py::arg("force"));
+
+  m.def(
+      "_compare",
+      [](const std::string& kind, py::handle payload, py::handle overrides, std::size_t threads,
+         const std::string& out, bool force) {
+        const compose::Config config = read_config(kind, payload, overrides);
+        Interrupt interrupt;
+        nlohmann::json json;
+        std::string markdown, csv;
+        {
+          py::gil_scoped_release unlocked;
+          const compose::CompareJob job = compose::prepare_compare(config, search_path(), threads);
+          const compose::CompareResult result = compose::run_compare(
+              job,
+              out.empty() ? compose::CompareLog::kMetricsOnly : compose::CompareLog::kTrajectory,
+              [&](std::size_t, std::size_t) { interrupt.poll(); }, interrupt.flag());
+          json = compose::compare_json(job, result);
+          markdown = compose::compare_markdown(job, result);
+          csv = compose::compare_csv(job, result);
+          if (!out.empty() && result.complete)
+            (void)compose::write_compare(out, force, job, result);
+        }
+        interrupt.raise_if_stopped();
+        return py::dict(py::arg("json") = to_python(json), py::arg("markdown") = markdown,
+                        py::arg("csv") = csv);
+      },
+      py::arg("kind"), py::arg("payload"), py::arg("overrides"), py::arg("threads"), py::arg("out"),
+      py::arg("force"));
+
+  m.def(
+      "_montecarlo",
+      [](const std::string& kind, py::handle payload, py::handle overrides, py::handle samples,
+         py::handle seed, std::size_t threads, const std::string& out, bool force, bool resume) {
+        const compose::Config config = read_config(kind, payload, overrides);
+        const std::optional<std::size_t> count =
+            samples.is_none() ? std::nullopt : std::optional(samples.cast<std::size_t>());
+        const std::optional<std::uint64_t> chosen = seed_of(seed);
+        Interrupt interrupt;
+        nlohmann::json json;
+        std::string markdown, csv;
+        {
+          py::gil_scoped_release unlocked;
+          const compose::MonteCarloJob job =
+              compose::prepare_montecarlo(config, search_path(), count, chosen, threads);
+          const auto progress = [&](std::size_t, std::size_t) { interrupt.poll(); };
+          std::vector<compose::SampleRecord> records;
+          if (out.empty()) {
+            (void)compose::run_samples(job, records, {}, progress, interrupt.flag());
+          } else {
+            std::vector<std::string> notes;
+            records =
+                compose::run_montecarlo(job, out, force, resume, notes, progress, interrupt.flag());
+          }
+          const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
+          json = compose::montecarlo_json(job, records, report);
+          markdown = compose::montecarlo_markdown(job, records, report);
+          csv = compose::samples_header(job);
+          for (const compose::SampleRecord& record : records) csv += compose::sample_line(record);
+        }
+        interrupt.raise_if_stopped();
+        return py::dict(py::arg("json") = to_python(json), py::arg("markdown") = markdown,
+                        py::arg("csv") = csv);
+      },
+      py::arg("kind"), py::arg("payload"), py::arg("overrides"), py::arg("samples"),
+      py::arg("seed"), py::arg("threads"), py::arg("out"), py::arg("force"), py::arg("resume"));
+}
+
+}  // namespace smc::python

@@ -1,0 +1,42 @@
+# The Python suite (pytest), when the module is built and pytest is installed: one CTest test
+# per file, with the build tree's package on PYTHONPATH. The plugin template is built as a
+# plugin here, for the Python plant to fly against.
+if(NOT TARGET smc_python)
+  return()
+endif()
+execute_process(COMMAND ${SMC_PYTHON_EXECUTABLE} -c "import pytest" RESULT_VARIABLE smc_no_pytest
+                OUTPUT_QUIET ERROR_QUIET)
+if(smc_no_pytest)
+  message(STATUS "smc: Python tests not run (needs python3-pytest; scripts/setup.sh installs it)")
+  return()
+endif()
+
+set(SMC_TEMPLATE_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+smc_add_plant_plugin(smc_python_test_template ${PROJECT_SOURCE_DIR}/plugins/template/mass_spring_damper.cc)
+set_target_properties(smc_python_test_template PROPERTIES
+  OUTPUT_NAME mass_spring_damper LIBRARY_OUTPUT_DIRECTORY ${SMC_TEMPLATE_PLUGIN_DIR})
+
+set(smc_python_env
+  PYTHONPATH=${PROJECT_BINARY_DIR}/python
+  SMC_BIN=$<TARGET_FILE:smc>
+  SMC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  SMC_TEMPLATE_PLUGIN_DIR=${SMC_TEMPLATE_PLUGIN_DIR}
+  SMC_PLUGIN_PATH=
+  PYTHONDONTWRITEBYTECODE=1)
+file(GLOB smc_python_tests ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+foreach(file ${smc_python_tests})
+  get_filename_component(stem ${file} NAME_WE)
+  add_test(NAME Python.${stem}
+           COMMAND ${SMC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(Python.${stem} PROPERTIES ENVIRONMENT "${smc_python_env}" TIMEOUT 600)
+endforeach()
+# A timing ratio: alone on the machine.
+set_tests_properties(Python.test_gil PROPERTIES RUN_SERIAL ON)
+
+# The install test: cmake --install into a fresh prefix, then `import smc` from a clean
+# interpreter with only that prefix's site-packages on PYTHONPATH.
+add_test(NAME Python.InstallAndImportFromAPrefix
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+                 ${SMC_PYTHON_EXECUTABLE} ${SMC_PYTHON_INSTALL_DIR})
+set_tests_properties(Python.InstallAndImportFromAPrefix PROPERTIES TIMEOUT 600)

@@ -1,0 +1,78 @@
+"""Each error class of smc is raised by its bad input, with the CLI's message."""
+import numpy as np
+import pytest
+
+import smc
+from conftest import EXAMPLES
+
+EXAMPLE2 = EXAMPLES / "example2.toml"
+
+
+def test_the_hierarchy_mirrors_the_cpp_one():
+    for cls in (smc.ConfigError, smc.PluginError, smc.DesignError, smc.InvalidArgument):
+        assert issubclass(cls, smc.Error) and issubclass(cls, RuntimeError)
+    assert issubclass(smc.UnknownKeyError, smc.ConfigError)
+    assert issubclass(smc.CareError, smc.DesignError)
+    assert issubclass(smc.InvalidArgument, ValueError)
+
+
+def test_config_errors_name_the_key_as_the_cli_does(run_cli):
+    with pytest.raises(smc.ConfigError) as e:
+        smc.design(EXAMPLE2, **{"reaching.rho": -1.0})
+    cli = run_cli("design", EXAMPLE2, "--set", "reaching.rho=-1", check=False)
+    assert cli.returncode != 0
+    # The same message after the origin of the value (keyword argument or --set).
+    assert str(e.value).split(": ", 1)[1] in cli.stderr
+    with pytest.raises(smc.ConfigError, match=r"<TOML string>:2:\d+"):
+        smc.design("title = 'x'\n[plant\nplugin = 'aircraft_longitudinal'\n")
+    with pytest.raises(smc.ConfigError, match="leave the key out"):
+        smc.design({"title": None})
+    with pytest.raises(smc.ConfigError, match="is not a configuration value"):
+        smc.design(EXAMPLE2, **{"reaching.rho": object()})
+    with pytest.raises(smc.ConfigError, match="no_such.toml"):
+        smc.design("no_such.toml")
+
+
+def test_an_unknown_key_suggests_the_nearest():
+    with pytest.raises(smc.UnknownKeyError, match="did you mean 'rho'"):
+        smc.simulate(EXAMPLE2, **{"reaching.rhoo": 1.0})
+
+
+def test_plugin_errors_carry_their_kind(tmp_path):
+    with pytest.raises(smc.PluginError, match="available: .*aircraft_longitudinal") as e:
+        smc.load_plant("aircraft_longitudinall")
+    assert e.value.kind == "not_found"
+    fake = tmp_path / "fake.so"
+    fake.write_text("not a library")
+    with pytest.raises(smc.PluginError) as e:
+        smc.load_plant(fake)
+    assert e.value.kind == "not_a_library"
+    with pytest.raises(smc.PluginError, match="plant.plugin"):
+        smc.design(EXAMPLE2, **{"plant.plugin": "nope"})
+
+
+def test_design_errors():
+    # A plant with two modes the input cannot reach: no surface places them, none stabilizes.
+    uncontrollable = {"plant": {"plugin": "linear", "params": {
+        "A": [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]], "B": [[0.0], [0.0], [1.0]]}},
+        "reaching": {"law": "unit_vector", "lambda": [-2.0], "rho": 1.0},
+        "smoothing": {"kind": "unit_vector_delta", "delta": 0.1}}
+    with pytest.raises(smc.DesignError, match="controllable"):
+        smc.design(uncontrollable, surface={"designer": "pole_placement", "poles": [-1.0, -2.0]})
+    with pytest.raises(smc.CareError):
+        smc.design(uncontrollable, surface={"designer": "lqr", "Q": "identity"})
+    with pytest.raises(smc.DesignError):
+        smc.linalg.place(np.diag([1.0, 2.0]), np.array([[1.0], [0.0]]), np.array([-1.0, -2.0]))
+    with pytest.raises(smc.CareError):  # An unstable mode B cannot reach.
+        smc.linalg.care(np.diag([1.0, -1.0]), np.array([[0.0], [1.0]]), np.eye(2), np.eye(1))
+    with pytest.raises(smc.DesignError, match="singular"):
+        smc.linalg.lyap(np.diag([1.0, -1.0]), np.eye(2))
+
+
+def test_invalid_arguments():
+    with pytest.raises(smc.InvalidArgument, match="d_Xu"):
+        smc.load_plant("aircraft_longitudinal", d_Xuu=0.1)
+    with pytest.raises(smc.InvalidArgument):
+        smc.load_plant("aircraft_longitudinal").derivatives(0.0, np.zeros(3), np.zeros(2))
+    with pytest.raises(TypeError, match="config must be"):
+        smc.design(42)

@@ -1,0 +1,148 @@
+"""smc.PythonPlant: a plant written in Python flies as the same plant in C++ does, and the
+checks of `smc plugins --check` catch a broken one."""
+import numpy as np
+import pytest
+
+import smc
+from conftest import TEMPLATE
+
+
+class MassSpringDamper(smc.PythonPlant):
+    """plugins/template/mass_spring_damper.cc, line by line."""
+
+    def __init__(self):
+        self.m, self.k, self.c, self.force_max = 1.0, 4.0, 0.4, 20.0
+
+    def info(self):
+        return smc.PlantInfo(name="mass_spring_damper", version="1.0.0",
+                             description="mass-spring-damper driven by a limited force",
+                             states=["x", "v"], state_units=["m", "m/s"], inputs=["F"],
+                             input_units=["N"], input_min=[-self.force_max],
+                             input_max=[self.force_max], linear_model_is_jacobian=True)
+
+    def parameters(self):
+        return [smc.Parameter("m", 1.0, "kg", "mass, > 0"),
+                smc.Parameter("k", 4.0, "N/m", "spring stiffness, >= 0"),
+                smc.Parameter("c", 0.4, "N s/m", "damping, >= 0"),
+                smc.Parameter("force_max", 20.0, "N", "force limit, > 0")]
+
+    def configure(self, p):
+        if not p["m"] > 0.0:
+            raise ValueError("m must be > 0 kg; give e.g. m = 1")
+        if p["k"] < 0.0 or p["c"] < 0.0:
+            raise ValueError("k and c must be >= 0")
+        self.m, self.k, self.c, self.force_max = p["m"], p["k"], p["c"], p["force_max"]
+
+    def derivatives(self, t, x, u):
+        force = min(max(u[0], -self.force_max), self.force_max)
+        return np.array([x[1], (-self.k * x[0] - self.c * x[1] + force) / self.m])
+
+
+EXAMPLE = (TEMPLATE / "example.toml").read_text()
+
+
+@pytest.fixture
+def template_path(monkeypatch, template_plugins):
+    monkeypatch.setenv("SMC_PLUGIN_PATH", str(template_plugins))
+
+
+def test_the_python_plant_flies_as_the_cpp_template_does(template_path):
+    for params in ({}, {"m": 2.0, "c": 1.5}):
+        cpp = smc.simulate(EXAMPLE, **{"plant.params": params})
+        py = smc.simulate(EXAMPLE, plant={"plugin": MassSpringDamper, "params": params})
+        assert py.completed and cpp.completed
+        assert py.column_names == cpp.column_names
+        np.testing.assert_allclose(py.data, cpp.data, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(py.design.K, cpp.design.K, rtol=1e-9)
+        assert py.metric("max_abs_error.x") == pytest.approx(cpp.metric("max_abs_error.x"),
+                                                             abs=1e-9)
+
+
+def test_a_python_plant_is_a_plant_like_a_plugin(template_path):
+    py = smc.load_plant(MassSpringDamper, m=2.0)
+    cpp = smc.load_plant("mass_spring_damper", m=2.0)
+    assert py.info == cpp.info
+    assert [(p.name, p.value) for p in py.parameters] == [(p.name, p.value) for p in cpp.parameters]
+    np.testing.assert_allclose(py.linear_model().A, cpp.linear_model().A, rtol=1e-7, atol=1e-9)
+    x, u = np.array([0.1, -0.2]), np.array([3.0])
+    assert np.array_equal(py.derivatives(0.0, x, u), cpp.derivatives(0.0, x, u))
+    assert py.check().passed and cpp.check().passed
+    assert py.path == "python:mass_spring_damper"
+
+
+def test_a_python_plant_runs_in_the_threaded_studies(template_path):
+    config = EXAMPLE + """
+[montecarlo]
+samples = 6
+seed = 3
+[[montecarlo.parameters]]
+key = "plant.params.k"
+distribution = "uniform"
+min = 2.0
+max = 6.0
+"""
+    py = smc.montecarlo(config, threads=2, plant={"plugin": MassSpringDamper})
+    cpp = smc.montecarlo(config, threads=2)
+    np.testing.assert_allclose(py.columns["plant.params.k"], cpp.columns["plant.params.k"])
+    assert py.json["fractions"] == cpp.json["fractions"]
+
+
+class WrongSize(MassSpringDamper):
+    def info(self):
+        i = super().info()
+        i.name = "wrong_size"
+        return i
+
+    def derivatives(self, t, x, u):
+        return np.zeros(3)
+
+
+class WrongModel(MassSpringDamper):
+    def info(self):
+        i = super().info()
+        i.name = "wrong_model"
+        return i
+
+    def linear_model(self):
+        return np.array([[0.0, 1.0], [-40.0, -0.4]]), np.array([[0.0], [1.0]])
+
+
+class Failing(MassSpringDamper):
+    def info(self):
+        i = super().info()
+        i.name = "failing"
+        return i
+
+    def derivatives(self, t, x, u):
+        if x[0] > 0.3:
+            raise RuntimeError("the model broke past x = 0.3")
+        return super().derivatives(t, x, u)
+
+
+def test_the_plugin_check_refuses_a_broken_python_plant():
+    with pytest.raises(smc.PluginError, match="derivatives"):
+        smc.register_plant(WrongSize)
+    with pytest.raises(smc.PluginError, match="linear model") as e:
+        smc.register_plant(WrongModel)
+    assert "FAIL" in str(e.value)
+
+
+def test_a_refused_parameter_is_a_plugin_error_with_the_plants_message():
+    with pytest.raises(smc.PluginError, match="m must be > 0 kg") as e:
+        smc.load_plant(MassSpringDamper, m=-1.0)
+    assert e.value.kind == "factory_threw"
+    with pytest.raises(smc.InvalidArgument, match="mass"):
+        smc.load_plant(MassSpringDamper, mass=1.0)  # Unknown: the nearest name is suggested.
+
+
+def test_a_python_exception_in_flight_is_a_plant_error_result():
+    r = smc.simulate(EXAMPLE, plant={"plugin": Failing})
+    assert r.outcome == "plant_error"
+    assert "the model broke past x = 0.3" in r.message
+    assert 0.0 < r.t_end < 5.0
+
+
+def test_an_unregistered_reference_names_the_fix():
+    with pytest.raises(smc.PluginError, match="register_plant") as e:
+        smc.simulate(EXAMPLE, **{"plant.plugin": "python:nothing_here"})
+    assert e.value.kind == "not_found"
