@@ -113,3 +113,18 @@ def test_bad_studies_are_config_errors(tmp_path):
         smc.compare(EXAMPLE)
     with pytest.raises(smc.ConfigError, match="tune"):
         smc.tune(EXAMPLE)
+
+
+def test_ctrl_c_stops_a_study_with_keyboard_interrupt():
+    import os
+    import signal
+    import threading
+    import time
+    many = MONTECARLO.replace("samples = 12", "samples = 200000")
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        smc.montecarlo(many, threads=2)
+    timer.join()
+    assert time.perf_counter() - start < 30.0  # Stopped, not run to the end.
