@@ -89,3 +89,12 @@ def test_the_numpy_matrices_are_the_json_numbers():
 @pytest.mark.parametrize("config", [None, str(EXAMPLE2)])
 def test_a_design_repr_names_its_parts(config):
     assert "lqr" in repr(smc.design(config))
+
+
+def test_complex_poles_are_given_as_python_complex_numbers(run_cli):
+    poles = [-1 + 1j, -1 - 1j, -2.0, -3.0, -4.0, -5.0]
+    d = smc.design(EXAMPLE2, surface={"designer": "pole_placement", "poles": np.array(poles)})
+    cli = cli_design(run_cli, EXAMPLE2, "--unset", "surface", "--set",
+                     "surface={designer = 'pole_placement', poles = [[-1.0, 1.0], -2, -3, -4, -5]}")
+    assert_json_matrix(d.K, cli["K"])
+    np.testing.assert_allclose(np.sort_complex(d.sliding_poles), np.sort_complex(poles), rtol=1e-9)

@@ -76,3 +76,20 @@ def test_invalid_arguments():
         smc.load_plant("aircraft_longitudinal").derivatives(0.0, np.zeros(3), np.zeros(2))
     with pytest.raises(TypeError, match="config must be"):
         smc.design(42)
+
+
+def test_bad_arguments_name_themselves(tmp_path):
+    mc = EXAMPLES / "montecarlo_example2.toml"
+    for kwargs, message in (({"samples": -1}, "samples must be a whole number >= 1"),
+                            ({"samples": 2.5}, "samples must be"),
+                            ({"threads": -2}, "threads must be a whole number >= 0"),
+                            ({"seed": "x"}, "seed must be"),
+                            ({"out": ""}, "out must name a folder")):
+        with pytest.raises(smc.InvalidArgument, match=message):
+            smc.montecarlo(mc, **kwargs)
+    with pytest.raises(smc.ConfigError, match="give the class PythonPlant, not an instance"):
+        smc.design(plant={"plugin": smc.PythonPlant()})
+    with pytest.raises(smc.ConfigError, match="has no conjugate"):
+        smc.design(surface={"designer": "pole_placement", "poles": [-1 + 1j, -2, -3, -4, -5, -6]})
+    with pytest.raises(smc.UnknownKeyError, match="trajectroy"):
+        smc.simulate(trajectroy=False)  # A misspelt option is an unknown key, not ignored.

@@ -10,13 +10,13 @@ keys, as `--set` does:
     run = smc.simulate("my.toml", **{"reaching.rho": 5.0})  # or reaching__rho=5.0
     run.trajectory["h"], run.metric("tracking.h.max_abs_error")
 """
-import os
-
 from . import _smc
 from ._smc import (CareError, ConfigError, DesignError, Error, InvalidArgument, PluginError,
                    UnknownKeyError)
 from . import linalg
+from ._config import folder as _out
 from ._config import resolve as _resolve
+from ._config import whole as _whole
 from ._location import PLUGIN_FOLDER as _PLUGIN_FOLDER
 from ._plant import (CheckReport, LinearModel, OperatingPoint, Parameter, Plant, PlantInfo,
                      PythonPlant, check_plant, load_plant, register_plant)
@@ -27,8 +27,8 @@ __version__ = "0.1.0"
 _smc._set_plugin_folder(_PLUGIN_FOLDER)
 
 
-def _out(out):
-    return "" if out is None else os.fspath(out)
+def _threads(threads):
+    return _whole("threads", threads, 0, hint=" (0: the machine's)")
 
 
 def design(config=None, /, **overrides):
@@ -58,14 +58,15 @@ def tune(config, /, *, seed=None, threads=0, out=None, force=False, **overrides)
     constraints over its scenarios, as `smc tune` does. threads=0: the machine's. Ctrl-C stops
     it (KeyboardInterrupt). Returns a Tuning; with `out`, writes the CLI's files there too."""
     kind, payload, keys = _resolve(config, overrides)
-    return Tuning(_smc._tune(kind, payload, keys, seed, threads, _out(out), force))
+    return Tuning(_smc._tune(kind, payload, keys, _whole("seed", seed, 0, optional=True),
+                             _threads(threads), _out(out), force))
 
 
 def compare(grid, /, *, threads=0, out=None, force=False, **overrides):
     """Flies every variant of the [compare] grid on every scenario, as `smc compare` does.
     Returns a Comparison; with `out`, writes compare.md/.csv/.json and the figures there."""
     kind, payload, keys = _resolve(grid, overrides)
-    return Comparison(_smc._compare(kind, payload, keys, threads, _out(out), force))
+    return Comparison(_smc._compare(kind, payload, keys, _threads(threads), _out(out), force))
 
 
 def montecarlo(config, /, *, samples=None, seed=None, threads=0, out=None, force=False,
@@ -74,8 +75,10 @@ def montecarlo(config, /, *, samples=None, seed=None, threads=0, out=None, force
     does (the same bits for a seed, whatever `threads`). Returns a MonteCarlo; with `out`,
     streams samples.csv and writes the report there (resume: continue an interrupted run)."""
     kind, payload, keys = _resolve(config, overrides)
-    return MonteCarlo(_smc._montecarlo(kind, payload, keys, samples, seed, threads, _out(out),
-                                       force, resume))
+    return MonteCarlo(_smc._montecarlo(kind, payload, keys,
+                                       _whole("samples", samples, 1, optional=True),
+                                       _whole("seed", seed, 0, optional=True), _threads(threads),
+                                       _out(out), force, resume))
 
 
 __all__ = ["design", "simulate", "tune", "compare", "montecarlo", "load_plant", "check_plant",

@@ -4,6 +4,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from . import _smc
+
 
 def _is_plant_class(value):
     from ._plant import PythonPlant
@@ -22,6 +24,10 @@ def normalize(value, where):
         return normalize(value.item(), where)
     if isinstance(value, complex):
         return [value.real, value.imag]
+    from ._plant import PythonPlant
+    if isinstance(value, PythonPlant):
+        raise _smc.ConfigError(f"{where}: give the class {type(value).__name__}, not an "
+                               "instance: smc makes a fresh instance for every plant it needs")
     if isinstance(value, os.PathLike):
         return os.fspath(value)
     if _is_plant_class(value):
@@ -30,8 +36,33 @@ def normalize(value, where):
     if isinstance(value, Mapping):
         return {str(k): normalize(v, f"{where}.{k}" if where else str(k)) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
+        if any(isinstance(v, (complex, np.complexfloating)) for v in value):
+            return _poles(value, where)
         return [normalize(v, f"{where}[{i}]") for i, v in enumerate(value)]
     return value
+
+
+def _poles(values, where):
+    """A pole set with complex numbers as the configuration writes it: reals as numbers, each
+    conjugate pair once as [re, |im|] (it counts as two poles)."""
+    values = [complex(v) for v in values]
+    out, pending = [], []
+    for v in values:
+        if v.imag == 0.0:
+            out.append(v.real)
+        elif v.imag > 0.0:
+            out.append([v.real, v.imag])
+            pending.append(v.conjugate())
+    for v in values:
+        if v.imag < 0.0:
+            if v not in pending:
+                raise _smc.ConfigError(f"{where}: the complex pole {v} has no conjugate "
+                                       f"{v.conjugate()}; complex poles come in pairs")
+            pending.remove(v)
+    if pending:
+        raise _smc.ConfigError(f"{where}: the complex pole {pending[0].conjugate()} has no "
+                               f"conjugate {pending[0]}; complex poles come in pairs")
+    return out
 
 
 def resolve(config, overrides):
@@ -55,3 +86,23 @@ def resolve(config, overrides):
                         f"{type(config).__name__}")
     keys = {key.replace("__", "."): normalize(value, key) for key, value in overrides.items()}
     return kind, payload, keys
+
+
+def whole(name, value, minimum, optional=False, hint=""):
+    """`value` checked as a whole number >= minimum (None passes when optional)."""
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        raise _smc.InvalidArgument(f"{name} must be a whole number >= {minimum}{hint}, got "
+                                   f"{value!r}")
+    return int(value)
+
+
+def folder(out):
+    """The output folder argument as a string ("" for none)."""
+    if out is None:
+        return ""
+    path = os.fspath(out)
+    if not path:
+        raise _smc.InvalidArgument("out must name a folder; leave it out (None) to write nothing")
+    return path
