@@ -7,11 +7,6 @@ import numpy as np
 from . import _smc
 
 
-def _is_plant_class(value):
-    from ._plant import PythonPlant
-    return isinstance(value, type) and issubclass(value, PythonPlant)
-
-
 def normalize(value, where):
     """A Python value as the core's configuration values: bool, int, float, str, lists, dicts.
 
@@ -24,15 +19,14 @@ def normalize(value, where):
         return normalize(value.item(), where)
     if isinstance(value, complex):
         return [value.real, value.imag]
-    from ._plant import PythonPlant
-    if isinstance(value, PythonPlant):
+    # A PythonPlant (smc._plant, which stands on this module) says so by _smc_plant.
+    if getattr(value, "_smc_plant", False) and not isinstance(value, type):
         raise _smc.ConfigError(f"{where}: give the class {type(value).__name__}, not an "
                                "instance: smc makes a fresh instance for every plant it needs")
     if isinstance(value, os.PathLike):
         return os.fspath(value)
-    if _is_plant_class(value):
-        from ._plant import register_plant
-        return register_plant(value)
+    if isinstance(value, type) and getattr(value, "_smc_plant", False):
+        return value._smc_reference()
     if isinstance(value, Mapping):
         return {str(k): normalize(v, f"{where}.{k}" if where else str(k)) for k, v in value.items()}
     if isinstance(value, (list, tuple)):

@@ -7,6 +7,7 @@ from typing import List, NamedTuple, Optional
 import numpy as np
 
 from . import _smc
+from ._config import normalize
 
 
 @dataclass
@@ -65,6 +66,12 @@ class PythonPlant:
     a Python plant is much slower than a C++ one and runs one call at a time.
     """
 
+    _smc_plant = True  # For smc._config, which turns the class into its reference.
+
+    @classmethod
+    def _smc_reference(cls):
+        return register_plant(cls)
+
     def info(self):
         raise NotImplementedError(f"{type(self).__name__} must define info()")
 
@@ -118,7 +125,6 @@ def _info(plant):
 
 
 def _parameters(plant):
-    from ._config import normalize
     out = []
     for p in plant.parameters():
         if not isinstance(p, Parameter):
@@ -264,7 +270,6 @@ def load_plant(plant, **params):
     if not isinstance(plant, str):
         raise TypeError(f"load_plant() takes a name, a path or a PythonPlant subclass, not "
                         f"{type(plant).__name__}")
-    from ._config import normalize
     return Plant(_smc._load_plant(plant, {k: normalize(v, k) for k, v in params.items()}))
 
 
