@@ -146,3 +146,33 @@ def test_an_unregistered_reference_names_the_fix():
     with pytest.raises(smc.PluginError, match="register_plant") as e:
         smc.simulate(EXAMPLE, **{"plant.plugin": "python:nothing_here"})
     assert e.value.kind == "not_found"
+
+
+class Kinds(MassSpringDamper):
+    """Parameters of every kind but complex, for the conversions both ways."""
+
+    def info(self):
+        i = super().info()
+        i.name = "kinds"
+        return i
+
+    def parameters(self):
+        return super().parameters() + [smc.Parameter("gains", [1.0, 2.0]),
+                                       smc.Parameter("weights", np.eye(2)),
+                                       smc.Parameter("modes", ["fast", "slow"])]
+
+    def configure(self, p):
+        super().configure(p)
+        self.seen = p
+
+
+def test_parameters_of_every_kind_cross_both_ways():
+    plant = smc.load_plant(Kinds, gains=np.array([3.0, 4.0]), weights=[[1.0, 0.5], [0.5, 2.0]])
+    by_name = {p.name: p for p in plant.parameters}
+    assert by_name["gains"].kind == "vector" and by_name["weights"].kind == "matrix"
+    assert by_name["modes"].kind == "string_list" and by_name["modes"].value == ["fast", "slow"]
+    assert np.array_equal(by_name["gains"].value, [3.0, 4.0])
+    assert np.array_equal(by_name["weights"].value, [[1.0, 0.5], [0.5, 2.0]])
+    assert np.array_equal(by_name["gains"].default, [1.0, 2.0])
+    with pytest.raises(smc.InvalidArgument, match="gains"):
+        smc.load_plant(Kinds, gains="fast")  # A string for a vector: the kind is named.

@@ -30,7 +30,8 @@ class PlantInfo:
 @dataclass
 class Parameter:
     """A plant parameter. `kind` follows from `default` when not given: a number is a
-    "scalar", a 1-D sequence a "vector", a 2-D one a "matrix", strings "strings". A parameter
+    "scalar", a 1-D sequence a "vector", a 2-D one a "matrix", strings a "string_list" (also
+    "complex_vector"). A parameter
     without a default is required. `value` is the configured value (in listings)."""
     name: str
     default: object = None
@@ -96,9 +97,9 @@ class PythonPlant:
 
 def _kind_of(value):
     if isinstance(value, str):
-        return "strings"
+        return "string_list"
     if isinstance(value, (list, tuple)) and value and all(isinstance(v, str) for v in value):
-        return "strings"
+        return "string_list"
     array = np.asarray(value)
     if np.iscomplexobj(array) and array.ndim == 1:
         return "complex_vector"

@@ -4,6 +4,8 @@
 #include <pybind11/stl.h>
 
 #include <smc/base/error.h>
+#include <smc/base/nearest.h>
+#include <algorithm>
 #include <limits>
 
 #include <smc/compose/config.h>
@@ -118,6 +120,29 @@ toml::array to_toml_value(py::handle value, const std::string& where) {
   toml::array one;
   push(one, value, where);
   return one;
+}
+
+namespace {
+
+constexpr ParameterKind kKinds[] = {ParameterKind::kScalar, ParameterKind::kVector,
+                                    ParameterKind::kMatrix, ParameterKind::kStrings,
+                                    ParameterKind::kComplexVector};
+
+}  // namespace
+
+std::string kind_name(ParameterKind kind) {
+  std::string name = to_string(kind);
+  std::replace(name.begin(), name.end(), ' ', '_');
+  return name;
+}
+
+ParameterKind kind_from_name(const std::string& name, const std::string& where) {
+  std::vector<std::string> names;
+  for (const ParameterKind kind : kKinds) {
+    if (kind_name(kind) == name) return kind;
+    names.push_back(kind_name(kind));
+  }
+  throw InvalidArgument(where + ": unknown parameter kind '" + name + "'; use " + join(names));
 }
 
 ParameterSet to_parameters(py::handle kwargs, const std::string& source) {

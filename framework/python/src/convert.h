@@ -30,6 +30,13 @@ toml::table to_toml_table(py::handle dict, const std::string& where);
 /// @throws ConfigError naming `where` for a value TOML cannot hold.
 toml::array to_toml_value(py::handle value, const std::string& where);
 
+/// A parameter kind as Python names it: to_string(kind) with '_' for spaces ("scalar",
+/// "vector", "matrix", "string_list", "complex_vector").
+std::string kind_name(ParameterKind kind);
+
+/// The kind named `name` (kind_name()). @throws InvalidArgument listing them, naming `where`.
+ParameterKind kind_from_name(const std::string& name, const std::string& where);
+
 /// Python keyword arguments (name → value) as plant parameters, read as [plant.params] is.
 /// @throws ConfigError naming the parameter whose value is not a parameter.
 ParameterSet to_parameters(py::handle kwargs, const std::string& source);

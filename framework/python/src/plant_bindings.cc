@@ -22,22 +22,6 @@ struct PlantHandle {
   LoadedPlant loaded;
 };
 
-const char* kind_text(ParameterKind kind) {
-  switch (kind) {
-    case ParameterKind::kScalar:
-      return "scalar";
-    case ParameterKind::kVector:
-      return "vector";
-    case ParameterKind::kMatrix:
-      return "matrix";
-    case ParameterKind::kStrings:
-      return "strings";
-    case ParameterKind::kComplexVector:
-      return "complex_vector";
-  }
-  return "scalar";
-}
-
 py::dict info_dict(const PlantInfo& info) {
   py::dict d;
   d["name"] = info.name;
@@ -100,7 +84,7 @@ void bind_plants(py::module_& m) {
                    spec.default_value ? to_python(*spec.default_value) : py::none();
                const py::object value =
                    values.has(spec.name) ? to_python(values.at(spec.name)) : py::none();
-               out.append(py::make_tuple(spec.name, kind_text(spec.kind), spec.description,
+               out.append(py::make_tuple(spec.name, kind_name(spec.kind), spec.description,
                                          spec.unit, fallback, value));
              }
              return out;

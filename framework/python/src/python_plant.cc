@@ -32,16 +32,6 @@ auto with_python(const std::string& what, Call&& call) -> decltype(call()) {
   throw Error(what + ": " + message);
 }
 
-ParameterKind kind_of_text(const std::string& text, const std::string& where) {
-  if (text == "scalar") return ParameterKind::kScalar;
-  if (text == "vector") return ParameterKind::kVector;
-  if (text == "matrix") return ParameterKind::kMatrix;
-  if (text == "strings") return ParameterKind::kStrings;
-  if (text == "complex_vector") return ParameterKind::kComplexVector;
-  throw InvalidArgument(where + ": unknown parameter kind '" + text +
-                        "'; use scalar, vector, matrix, strings or complex_vector");
-}
-
 Eigen::VectorXd vector_of(py::handle value, Eigen::Index size, const std::string& what) {
   const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
   if (!a || a.ndim() != 1 || a.size() != size) {
@@ -98,7 +88,7 @@ std::vector<ParameterSpec> PythonPlant::do_parameters() const {
       ParameterSpec spec;
       spec.name = t[0].cast<std::string>();
       const std::string where = name_ + " parameter '" + spec.name + "'";
-      spec.kind = kind_of_text(t[1].cast<std::string>(), where);
+      spec.kind = kind_from_name(t[1].cast<std::string>(), where);
       spec.description = t[2].cast<std::string>();
       spec.unit = t[3].cast<std::string>();
       if (!t[4].is_none()) {
