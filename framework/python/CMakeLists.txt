@@ -64,7 +64,11 @@ if(SMC_PCH)
                             <nlohmann/json.hpp> <toml++/toml.h>)
 endif()
 target_link_libraries(smc_python PRIVATE smc::compose smc_warnings)
+# Two translation units (one per core) instead of nine: each instantiates the same pybind11,
+# Eigen and NumPy casters.
 set_target_properties(smc_python PROPERTIES
+  UNITY_BUILD ON
+  UNITY_BUILD_BATCH_SIZE 5
   OUTPUT_NAME _smc
   LIBRARY_OUTPUT_DIRECTORY ${SMC_PYTHON_PACKAGE_DIR}
   CXX_VISIBILITY_PRESET hidden
