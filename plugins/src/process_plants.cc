@@ -80,6 +80,11 @@ void register_process_plant(const std::string& reference, PlantFactory factory) 
   registry()[reference] = std::move(factory);
 }
 
+void unregister_process_plant(const std::string& reference) {
+  const std::lock_guard<std::mutex> lock(registry_mutex());
+  registry().erase(reference);
+}
+
 std::vector<std::string> process_plants() {
   const std::lock_guard<std::mutex> lock(registry_mutex());
   std::vector<std::string> names;

@@ -34,12 +34,13 @@ endforeach()
 # A timing ratio: alone on the machine.
 set_tests_properties(Python.test_gil PROPERTIES RUN_SERIAL ON)
 
-# The example of the README, run as a user runs it (the figure only with matplotlib).
+# The example of the README, run as a user runs it (the figure only with matplotlib). Its last
+# line, printed only once everything before has succeeded, is the pass condition.
 add_test(NAME Python.PaperExample2
          COMMAND ${SMC_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_example2.py
                  -o ${CMAKE_CURRENT_BINARY_DIR}/paper_example2.png)
 set_tests_properties(Python.PaperExample2 PROPERTIES ENVIRONMENT "${smc_python_env}"
-                     PASS_REGULAR_EXPRESSION "feasible on every scenario" TIMEOUT 600)
+                     PASS_REGULAR_EXPRESSION "figure written to|: no figure" TIMEOUT 600)
 
 # The install test: cmake --install into a fresh prefix, then `import smc` from a clean
 # interpreter with only that prefix's site-packages on PYTHONPATH.

@@ -80,10 +80,13 @@ def test_invalid_arguments():
 
 def test_bad_arguments_name_themselves(tmp_path):
     mc = EXAMPLES / "montecarlo_example2.toml"
-    for kwargs, message in (({"samples": -1}, "samples must be a whole number >= 1"),
+    for kwargs, message in (({"samples": -1}, "samples must be a whole number from 1 to"),
                             ({"samples": 2.5}, "samples must be"),
-                            ({"threads": -2}, "threads must be a whole number >= 0"),
+                            ({"samples": 2**64}, "samples must be"),
+                            ({"threads": -2}, "threads must be a whole number from 0 to 4096"),
                             ({"seed": "x"}, "seed must be"),
+                            ({"seed": 2**64}, "seed must be"),
+                            ({"force": "yes"}, "force must be True or False"),
                             ({"out": ""}, "out must name a folder")):
         with pytest.raises(smc.InvalidArgument, match=message):
             smc.montecarlo(mc, **kwargs)
@@ -91,5 +94,15 @@ def test_bad_arguments_name_themselves(tmp_path):
         smc.design(plant={"plugin": smc.PythonPlant()})
     with pytest.raises(smc.ConfigError, match="has no conjugate"):
         smc.design(surface={"designer": "pole_placement", "poles": [-1 + 1j, -2, -3, -4, -5, -6]})
+    with pytest.raises(smc.ConfigError, match="empty string"):
+        smc.design("")
+    with pytest.raises(smc.InvalidArgument, match="trajectory must be True or False"):
+        smc.simulate(trajectory="no")
+    with pytest.raises(smc.InvalidArgument, match="1-D"):
+        smc.load_plant("aircraft_longitudinal").derivatives(0.0, [[0.0] * 8], [0.0, 0.0])
+    with pytest.raises(smc.InvalidArgument, match="d_Xu"):
+        smc.load_plant("aircraft_longitudinal", d_Xu="x")  # A plant parameter: InvalidArgument.
+    with pytest.raises(smc.InvalidArgument, match="d_Xu"):
+        smc.load_plant("aircraft_longitudinal", d_Xu=True)
     with pytest.raises(smc.UnknownKeyError, match="trajectroy"):
         smc.simulate(trajectroy=False)  # A misspelt option is an unknown key, not ignored.

@@ -158,3 +158,12 @@ def test_bad_matrices_raise_invalid_argument():
         smc.linalg.regular_form(np.eye(3), np.zeros((3, 1)))
     with pytest.raises(smc.InvalidArgument, match="conjugate|pair"):
         smc.linalg.place(np.eye(2), np.eye(2), np.array([-1 + 1j, -2.0]))
+
+
+def test_the_residuals_check_their_sizes():
+    with pytest.raises(smc.InvalidArgument, match="X must be 2x2"):
+        smc.linalg.lyap_residual(np.eye(2), np.eye(2), np.eye(3))
+    with pytest.raises(smc.InvalidArgument, match="B must have 1 rows"):
+        smc.linalg.care_residual(np.eye(1), np.ones((20000, 1)), np.eye(1), np.eye(1), np.eye(1))
+    with pytest.raises(smc.InvalidArgument, match="X must be 2x2"):
+        smc.linalg.care_residual(np.eye(2), np.eye(2), np.eye(2), np.eye(2), np.eye(1))

@@ -1,5 +1,7 @@
 """smc.PythonPlant: a plant written in Python flies as the same plant in C++ does, and the
 checks of `smc plugins --check` catch a broken one."""
+import threading
+
 import numpy as np
 import pytest
 
@@ -70,7 +72,8 @@ def test_a_python_plant_is_a_plant_like_a_plugin(template_path):
     assert py.path == "python:mass_spring_damper"
 
 
-def test_a_python_plant_runs_in_the_threaded_studies(template_path):
+def test_a_python_plant_in_a_study_gives_the_cpp_plants_samples(template_path):
+    # threads=2 asked: a study of a Python plant runs on one thread (the GIL serializes it).
     config = EXAMPLE + """
 [montecarlo]
 samples = 6
@@ -83,8 +86,14 @@ max = 6.0
 """
     py = smc.montecarlo(config, threads=2, plant={"plugin": MassSpringDamper})
     cpp = smc.montecarlo(config, threads=2)
-    np.testing.assert_allclose(py.columns["plant.params.k"], cpp.columns["plant.params.k"])
-    assert py.json["fractions"] == cpp.json["fractions"]
+    assert py.columns.keys() == cpp.columns.keys()
+    for name, column in cpp.columns.items():  # The sampled k, and every metric it drives.
+        if isinstance(column, np.ndarray):
+            np.testing.assert_allclose(py.columns[name], column, rtol=1e-9, atol=1e-12,
+                                       err_msg=name)
+        else:
+            assert py.columns[name] == column, name
+    assert np.ptp(cpp.columns["effort.F.rms"]) > 0.1  # The samples differ: k reaches the plant.
 
 
 class WrongSize(MassSpringDamper):
@@ -176,3 +185,114 @@ def test_parameters_of_every_kind_cross_both_ways():
     assert np.array_equal(by_name["gains"].default, [1.0, 2.0])
     with pytest.raises(smc.InvalidArgument, match="gains"):
         smc.load_plant(Kinds, gains="fast")  # A string for a vector: the kind is named.
+
+
+class Stiff(MassSpringDamper):
+    """Inherits info(): the same name as MassSpringDamper, another model."""
+
+    def derivatives(self, t, x, u):
+        return np.array([x[1], (-40.0 * x[0] - self.c * x[1] + u[0]) / self.m])
+
+
+def test_a_second_class_may_not_take_a_registered_name():
+    smc.register_plant(MassSpringDamper)
+    with pytest.raises(smc.PluginError, match="already the plant of class MassSpringDamper") as e:
+        smc.register_plant(Stiff)
+    assert e.value.kind == "name_taken"
+    assert smc.load_plant(MassSpringDamper).linear_model().A[1, 0] == pytest.approx(-4.0)
+    assert smc.register_plant(Stiff, name="stiff") == "python:stiff"
+    assert smc.load_plant(Stiff).linear_model().A[1, 0] == pytest.approx(-40.0)
+
+
+def test_a_plant_that_fails_its_checks_stays_unregistered():
+    for _ in range(2):  # Refused every time: nothing of the first attempt is kept.
+        with pytest.raises(smc.PluginError, match="linear model"):
+            smc.register_plant(WrongModel)
+    with pytest.raises(smc.PluginError, match="no plant 'python:wrong_model' is registered"):
+        smc.load_plant("python:wrong_model")
+
+
+class ComplexParameter(MassSpringDamper):
+    def info(self):
+        i = super().info()
+        i.name = "complex_parameter"
+        return i
+
+    def parameters(self):
+        return super().parameters() + [smc.Parameter("poles", [-1 + 1j, -1 - 1j])]
+
+
+class StringStates(MassSpringDamper):
+    def info(self):
+        i = super().info()
+        i.name, i.states = "string_states", "xv"
+        return i
+
+
+def test_malformed_declarations_are_refused_with_the_fix():
+    with pytest.raises(TypeError, match="no complex parameters"):
+        smc.register_plant(ComplexParameter)
+    with pytest.raises(TypeError, match="states must be a list"):
+        smc.register_plant(StringStates)
+    with pytest.raises(TypeError, match="subclass of smc.PythonPlant"):
+        smc.register_plant(object)
+
+
+def test_a_scalar_input_is_taken_for_a_one_input_plant():
+    plant = smc.load_plant(MassSpringDamper)
+    assert np.array_equal(plant.derivatives(0.0, [0.5, 0.0], 1.0),
+                          plant.derivatives(0.0, [0.5, 0.0], [1.0]))
+
+
+class Recording(MassSpringDamper):
+    """Notes the threads that call it."""
+    threads = set()
+
+    def derivatives(self, t, x, u):
+        Recording.threads.add(threading.current_thread().name)
+        return super().derivatives(t, x, u)
+
+
+def test_a_python_plant_flies_on_the_studies_worker_threads(template_path):
+    # The base plant is the C++ one, so the grid runs on two threads, and the variant that
+    # swaps in the Python plant is flown by C++ worker threads that take the GIL.
+    reference = smc.register_plant(Recording, name="recording")
+    Recording.threads.clear()
+    grid = EXAMPLE + f"""
+[compare]
+rank_by = "max_abs_error.x"
+[[compare.plant]]
+name = "cpp"
+[[compare.plant]]
+name = "python"
+set = {{ "plant.plugin" = "{reference}" }}
+[[compare.scenario]]
+name = "nominal"
+[[compare.scenario]]
+name = "soft"
+set = {{ "plant.params.k" = 2.0 }}
+[[compare.scenario]]
+name = "stiff"
+set = {{ "plant.params.k" = 6.0 }}
+"""
+    c = smc.compare(grid, threads=2)
+    rows = {(r["variant"], r["scenario"]): r for r in c.json["rows"]}
+    for scenario in ("nominal", "soft", "stiff"):
+        cpp, py = rows[("cpp", scenario)], rows[("python", scenario)]
+        assert cpp["status"] == py["status"] == "ok" and py["outcome"] == "completed"
+        close(py["metrics"], cpp["metrics"])
+    assert rows[("cpp", "soft")]["metrics"] != rows[("cpp", "stiff")]["metrics"]
+    # Called from threads Python did not start (threading names them Dummy-n).
+    assert any(name.startswith("Dummy") for name in Recording.threads), Recording.threads
+
+
+def close(a, b):
+    """Nested metric dicts equal, numbers to 1e-9 relative."""
+    if isinstance(a, dict):
+        assert a.keys() == b.keys()
+        for k in a:
+            close(a[k], b[k])
+    elif isinstance(a, float) and isinstance(b, float):
+        assert a == pytest.approx(b, rel=1e-9, abs=1e-12)
+    else:
+        assert a == b

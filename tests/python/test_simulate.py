@@ -73,3 +73,20 @@ def test_a_diverged_run_is_a_result_not_an_exception():
     assert r.outcome == "diverged" and not r.completed and not r.passed
     assert "h" in r.message
     assert r.t_end < 15.0
+
+
+def test_a_completed_run_has_an_empty_message():
+    assert smc.simulate(**{"simulation.t_final": 1.0}).message == ""
+
+
+def test_out_never_replaces_the_working_folder(tmp_path, monkeypatch, run_cli):
+    work = tmp_path / "project" / "work"
+    work.mkdir(parents=True)
+    (tmp_path / "project" / "keep.txt").write_text("mine")
+    monkeypatch.chdir(work)
+    for out in (tmp_path / "project", work, "."):
+        with pytest.raises(smc.Error, match="working folder or holds it"):
+            smc.simulate(out=out, force=True, **{"simulation.t_final": 1.0})
+    cli = run_cli("simulate", "--out", "..", "--force", check=False)
+    assert cli.returncode != 0 and "working folder or holds it" in cli.stderr
+    assert (tmp_path / "project" / "keep.txt").read_text() == "mine" and work.is_dir()

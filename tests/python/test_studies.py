@@ -107,7 +107,7 @@ def test_montecarlo_is_the_same_bits_as_the_cli_whatever_the_threads(tmp_path, r
 def test_bad_studies_are_config_errors(tmp_path):
     with pytest.raises(smc.ConfigError, match="no \\[montecarlo\\]"):
         smc.montecarlo(EXAMPLE)
-    with pytest.raises(smc.InvalidArgument, match="samples must be a whole number >= 1"):
+    with pytest.raises(smc.InvalidArgument, match="samples must be a whole number from 1"):
         smc.montecarlo(MONTECARLO, samples=0)
     with pytest.raises(smc.ConfigError, match="compare"):
         smc.compare(EXAMPLE)

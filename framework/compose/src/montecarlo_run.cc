@@ -318,19 +318,7 @@ std::vector<SampleRecord> run_montecarlo(
     for (const SampleRecord& r : records) whole += sample_line(r).size();
     fs::resize_file(csv, whole);
   } else {
-    check_output_dir(dir, force);
-    // --force replaces the folder before the first sample streams into it: never the working
-    // folder or one that holds it.
-    std::error_code ec;
-    const fs::path here = fs::weakly_canonical(fs::current_path(), ec);
-    const fs::path target = fs::weakly_canonical(fs::absolute(dir), ec);
-    if (fs::exists(dir) &&
-        std::mismatch(target.begin(), target.end(), here.begin(), here.end()).first ==
-            target.end()) {
-      throw Error("--out '" + dir.string() +
-                  "' is the working folder or holds it, and --force would delete it; give a "
-                  "folder of its own, e.g. --out mc");
-    }
+    check_output_dir(dir, force);  // Never the working folder or one that holds it.
     if (fs::exists(dir)) fs::remove_all(dir);
     fs::create_directories(dir);
     atomic_write(plan, plan_json(job).dump(2) + "\n");

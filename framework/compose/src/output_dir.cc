@@ -2,6 +2,7 @@
 
 #include <smc/base/error.h>
 #include <unistd.h>
+#include <algorithm>
 #include <random>
 #include <string>
 
@@ -17,6 +18,17 @@ void check_output_dir(const std::filesystem::path& dir, bool force) {
   if (!std::filesystem::is_empty(dir, ec) && !force) {
     throw Error("the output folder '" + dir.string() +
                 "' is not empty; give --force to replace it, or choose another folder");
+  }
+  // Replacing it would delete the working folder with it.
+  const std::filesystem::path here =
+      std::filesystem::weakly_canonical(std::filesystem::current_path(ec), ec);
+  const std::filesystem::path target =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(dir, ec), ec);
+  if (!ec &&
+      std::mismatch(target.begin(), target.end(), here.begin(), here.end()).first == target.end()) {
+    throw Error("the output folder '" + dir.string() +
+                "' is the working folder or holds it, and replacing it would delete it; give "
+                "a folder of its own, e.g. --out run");
   }
 }
 

@@ -72,6 +72,12 @@ CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
 
 double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                      const Eigen::MatrixXd& R, const Eigen::MatrixXd& X) {
+  check_inputs(A, B, Q, R);
+  if (X.rows() != A.rows() || X.cols() != A.rows()) {
+    throw InvalidArgument("care_residual: X must be " + std::to_string(A.rows()) + "x" +
+                          std::to_string(A.rows()) + ", got " + std::to_string(X.rows()) + "x" +
+                          std::to_string(X.cols()));
+  }
   const Eigen::MatrixXd G = B * R.llt().solve(B.transpose());
   return normalized(A, G, Q, X, riccati_operator(A, G, Q, X));
 }

@@ -4,6 +4,8 @@
 #include <smc/linalg/schur.h>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <utility>
 
 namespace smc::linalg {
 
@@ -121,6 +123,13 @@ Eigen::MatrixXd lyap(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q) {
 }
 
 double lyap_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& X) {
+  check_square(A, "A", "lyap_residual");
+  for (const auto& [M, name] : {std::pair{&Q, "Q"}, std::pair{&X, "X"}}) {
+    if (M->rows() != A.rows() || M->cols() != A.rows()) {
+      throw InvalidArgument("lyap_residual: " + std::string(name) + " must be " +
+                            std::to_string(A.rows()) + "x" + std::to_string(A.rows()) + ", like A");
+    }
+  }
   const double denom = 2.0 * A.norm() * X.norm() + Q.norm();
   const double num = (A * X + X * A.transpose() + Q).norm();
   return denom > 0 ? num / denom : num;

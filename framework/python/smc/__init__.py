@@ -14,6 +14,7 @@ from . import _smc
 from ._smc import (CareError, ConfigError, DesignError, Error, InvalidArgument, PluginError,
                    UnknownKeyError)
 from . import linalg
+from ._config import flag as _flag
 from ._config import folder as _out
 from ._config import resolve as _resolve
 from ._config import whole as _whole
@@ -28,7 +29,11 @@ _smc._set_plugin_folder(_PLUGIN_FOLDER)
 
 
 def _threads(threads):
-    return _whole("threads", threads, 0, hint=" (0: the machine's)")
+    return _whole("threads", threads, 0, 4096, hint=" (0: the machine's)")
+
+
+def _seed(seed):
+    return _whole("seed", seed, 0, 2**64 - 1, optional=True)
 
 
 def design(config=None, /, **overrides):
@@ -50,7 +55,8 @@ def simulate(config=None, /, *, out=None, force=False, degrees=False, trajectory
     trajectory=False keeps no trajectory (metrics only, faster). Returns a Simulation.
     """
     kind, payload, keys = _resolve(config, overrides)
-    return Simulation(_smc._simulate(kind, payload, keys, _out(out), force, degrees, trajectory))
+    return Simulation(_smc._simulate(kind, payload, keys, _out(out), _flag("force", force),
+                                     _flag("degrees", degrees), _flag("trajectory", trajectory)))
 
 
 def tune(config, /, *, seed=None, threads=0, out=None, force=False, **overrides):
@@ -58,15 +64,16 @@ def tune(config, /, *, seed=None, threads=0, out=None, force=False, **overrides)
     constraints over its scenarios, as `smc tune` does. threads=0: the machine's. Ctrl-C stops
     it (KeyboardInterrupt). Returns a Tuning; with `out`, writes the CLI's files there too."""
     kind, payload, keys = _resolve(config, overrides)
-    return Tuning(_smc._tune(kind, payload, keys, _whole("seed", seed, 0, optional=True),
-                             _threads(threads), _out(out), force))
+    return Tuning(_smc._tune(kind, payload, keys, _seed(seed), _threads(threads), _out(out),
+                             _flag("force", force)))
 
 
 def compare(grid, /, *, threads=0, out=None, force=False, **overrides):
     """Flies every variant of the [compare] grid on every scenario, as `smc compare` does.
     Returns a Comparison; with `out`, writes compare.md/.csv/.json and the figures there."""
     kind, payload, keys = _resolve(grid, overrides)
-    return Comparison(_smc._compare(kind, payload, keys, _threads(threads), _out(out), force))
+    return Comparison(_smc._compare(kind, payload, keys, _threads(threads), _out(out),
+                                    _flag("force", force)))
 
 
 def montecarlo(config, /, *, samples=None, seed=None, threads=0, out=None, force=False,
@@ -76,9 +83,9 @@ def montecarlo(config, /, *, samples=None, seed=None, threads=0, out=None, force
     streams samples.csv and writes the report there (resume: continue an interrupted run)."""
     kind, payload, keys = _resolve(config, overrides)
     return MonteCarlo(_smc._montecarlo(kind, payload, keys,
-                                       _whole("samples", samples, 1, optional=True),
-                                       _whole("seed", seed, 0, optional=True), _threads(threads),
-                                       _out(out), force, resume))
+                                       _whole("samples", samples, 1, 10**9, optional=True),
+                                       _seed(seed), _threads(threads), _out(out),
+                                       _flag("force", force), _flag("resume", resume)))
 
 
 __all__ = ["design", "simulate", "tune", "compare", "montecarlo", "load_plant", "check_plant",

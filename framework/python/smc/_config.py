@@ -71,6 +71,9 @@ def resolve(config, overrides):
     elif isinstance(config, os.PathLike):
         kind, payload = "file", os.fspath(config)
     elif isinstance(config, str):
+        if not config.strip():
+            raise _smc.ConfigError("the configuration is an empty string; give a path, TOML "
+                                   "text, a dict, or None for the embedded paper example 2")
         text = "\n" in config or "=" in config
         kind, payload = ("text", config) if text else ("file", config)
     elif isinstance(config, Mapping):
@@ -82,14 +85,22 @@ def resolve(config, overrides):
     return kind, payload, keys
 
 
-def whole(name, value, minimum, optional=False, hint=""):
-    """`value` checked as a whole number >= minimum (None passes when optional)."""
+def whole(name, value, minimum, maximum, optional=False, hint=""):
+    """`value` checked as a whole number from minimum to maximum (None passes when optional)."""
     if value is None and optional:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
-        raise _smc.InvalidArgument(f"{name} must be a whole number >= {minimum}{hint}, got "
-                                   f"{value!r}")
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or \
+            not minimum <= value <= maximum:
+        raise _smc.InvalidArgument(f"{name} must be a whole number from {minimum} to {maximum}"
+                                   f"{hint}, got {value!r}")
     return int(value)
+
+
+def flag(name, value):
+    """`value` checked as True or False."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise _smc.InvalidArgument(f"{name} must be True or False, got {value!r}")
+    return bool(value)
 
 
 def folder(out):

@@ -30,8 +30,7 @@ class PlantInfo:
 @dataclass
 class Parameter:
     """A plant parameter. `kind` follows from `default` when not given: a number is a
-    "scalar", a 1-D sequence a "vector", a 2-D one a "matrix", strings a "string_list" (also
-    "complex_vector"). A parameter
+    "scalar", a 1-D sequence a "vector", a 2-D one a "matrix", strings a "string_list". A parameter
     without a default is required. `value` is the configured value (in listings)."""
     name: str
     default: object = None
@@ -101,8 +100,6 @@ def _kind_of(value):
     if isinstance(value, (list, tuple)) and value and all(isinstance(v, str) for v in value):
         return "string_list"
     array = np.asarray(value)
-    if np.iscomplexobj(array) and array.ndim == 1:
-        return "complex_vector"
     return {0: "scalar", 1: "vector", 2: "matrix"}.get(array.ndim, "matrix")
 
 
@@ -115,6 +112,11 @@ def _info(plant):
     if not isinstance(info, PlantInfo):
         raise TypeError(f"{type(plant).__name__}.info() must return a PlantInfo, not "
                         f"{type(info).__name__}")
+    for field_name in ("states", "inputs", "state_units", "input_units", "input_min",
+                       "input_max"):
+        if isinstance(getattr(info, field_name), (str, bytes)):
+            raise TypeError(f"{type(plant).__name__}.info().{field_name} must be a list, not the "
+                            f"string {getattr(info, field_name)!r}")
     return {"name": str(info.name), "version": str(info.version),
             "description": str(info.description), "states": [str(s) for s in info.states],
             "state_units": [str(s) for s in info.state_units],
@@ -131,10 +133,13 @@ def _parameters(plant):
         if not isinstance(p, Parameter):
             raise TypeError(f"{type(plant).__name__}.parameters() must list Parameter objects, "
                             f"not {type(p).__name__}")
+        if p.default is not None and np.iscomplexobj(np.asarray(p.default)) or \
+                p.kind == "complex_vector":
+            raise TypeError(f"{type(plant).__name__} parameter '{p.name}': a plant takes no "
+                            "complex parameters (configurations cannot give them); use a matrix "
+                            "of [re, im] rows")
         kind = p.kind or (_kind_of(p.default) if p.default is not None else "scalar")
         default = None if p.default is None else normalize(p.default, p.name)
-        if kind == "complex_vector" and default is not None:
-            default = [normalize(complex(v), p.name) for v in np.asarray(p.default).ravel()]
         out.append((p.name, kind, p.description, p.unit, default))
     return out
 
@@ -149,15 +154,22 @@ def _linear_model(plant):
         return None
     A = np.atleast_2d(np.asarray(model[0], dtype=float))
     B = np.asarray(model[1], dtype=float)
-    return (A, B.reshape(-1, 1) if B.ndim == 1 else B)
+    B = B.reshape(-1, 1) if B.ndim == 1 else B
+    if A.ndim != 2 or B.ndim != 2:
+        raise TypeError(f"{type(plant).__name__}.linear_model() must return (A, B) as 2-D arrays, "
+                        f"got {A.ndim}-D and {B.ndim}-D")
+    return (A, B)
 
 
 def _operating_point(plant):
     point = plant.operating_point()
     if point is None:
         return None
-    x, u = point
-    return (np.asarray(x, dtype=float).ravel(), np.asarray(u, dtype=float).ravel())
+    x, u = (np.atleast_1d(np.asarray(v, dtype=float)) for v in point)
+    if x.ndim != 1 or u.ndim != 1:
+        raise TypeError(f"{type(plant).__name__}.operating_point() must return (x, u) as 1-D "
+                        "arrays")
+    return (x, u)
 
 
 def _actual_inputs(plant, x, u):
@@ -169,6 +181,7 @@ def _actual_inputs(plant, x, u):
 # Registration and loading.
 
 _registered = {}  # class -> reference
+_owners = {}  # reference -> class
 
 
 def register_plant(cls, name=None):
@@ -176,19 +189,42 @@ def register_plant(cls, name=None):
     (name: its info().name), which a configuration names as `[plant] plugin = ...` (a class
     given in a dict configuration is registered by itself). The checks of
     `smc plugins --check` run on it with its default parameters when it has no required one;
-    failures raise PluginError, warnings are issued as Python warnings."""
+    a failure raises PluginError and leaves nothing registered, warnings are issued as Python
+    warnings. A name already taken by another class is refused (PluginError, kind
+    "name_taken"), unless that class has the same module and qualified name (a notebook cell
+    run again): the new definition then replaces it."""
     if not (isinstance(cls, type) and issubclass(cls, PythonPlant)):
         raise TypeError(f"register_plant() takes a subclass of smc.PythonPlant, not {cls!r}")
     known = _registered.get(cls)
     if known is not None and (name is None or known == "python:" + name):
         return known
+    instance = cls()
     if name is None:
-        name = _info(cls())["name"]
+        name = _info(instance)["name"]
+    specs = _parameters(instance)  # Refuses a malformed list before anything is registered.
     reference = "python:" + name
+    owner = _owners.get(reference)
+    if owner is not None and owner is not cls and \
+            (owner.__module__, owner.__qualname__) != (cls.__module__, cls.__qualname__):
+        error = _smc.PluginError(
+            f"plant {reference} is already the plant of class {owner.__qualname__}; give "
+            f"{cls.__qualname__} a name of its own in info(), or register it as "
+            f"smc.register_plant({cls.__qualname__}, name=\"...\")")
+        error.kind = "name_taken"
+        raise error
     _smc._register_python_plant(reference, cls)
+    try:
+        if all(default is not None for _, _, _, _, default in specs):
+            _report(load_plant(reference).check(), reference)
+    except BaseException:
+        if owner is not None:
+            _smc._register_python_plant(reference, owner)
+        else:
+            _smc._unregister_python_plant(reference)
+        raise
+    _registered.pop(owner, None)
     _registered[cls] = reference
-    if all(p.default is not None for p in cls().parameters()):
-        _report(load_plant(reference).check(), reference)
+    _owners[reference] = cls
     return reference
 
 
@@ -207,6 +243,13 @@ class CheckReport(NamedTuple):
     passed: bool
     items: list
     text: str
+
+
+def _vector(name, value):
+    array = np.atleast_1d(np.asarray(value, dtype=float))
+    if array.ndim != 1:
+        raise _smc.InvalidArgument(f"{name} must be a 1-D array, got shape {array.shape}")
+    return array
 
 
 class Plant:
@@ -238,13 +281,12 @@ class Plant:
         return OperatingPoint(*self._handle.operating_point())
 
     def derivatives(self, t, x, u):
-        """dx/dt = f(t, x, u) of the truth model."""
-        return self._handle.derivatives(float(t), np.asarray(x, dtype=float),
-                                        np.asarray(u, dtype=float))
+        """dx/dt = f(t, x, u) of the truth model (x and u 1-D; a number for one input)."""
+        return self._handle.derivatives(float(t), _vector("x", x), _vector("u", u))
 
     def actual_inputs(self, x, u):
         """The inputs as they act on the plant, after actuators and limits."""
-        return self._handle.actual_inputs(np.asarray(x, dtype=float), np.asarray(u, dtype=float))
+        return self._handle.actual_inputs(_vector("x", x), _vector("u", u))
 
     def check(self):
         """The consistency checks of `smc plugins --check` on this plant, as configured."""

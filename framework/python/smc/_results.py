@@ -81,7 +81,7 @@ class Simulation:
         self.verdict = self.summary.get("verdict")
         self.outcome = self.summary["outcome"]
         self.t_end = self.summary.get("t_end")
-        self.message = self.summary.get("message", "")
+        self.message = self.summary.get("message") or ""
         self.column_names = list(d["columns"])
         #: Rows x columns, as trajectory.csv holds them.
         self.data = d["data"]

@@ -3,6 +3,8 @@
 #include <mutex>
 
 #include <smc/base/error.h>
+#include <smc/process_plants.h>
+#include <optional>
 
 #include "convert.h"
 
@@ -56,6 +58,13 @@ compose::Config read_config(const std::string& kind, py::handle payload, py::han
     config.set(name, *one.begin(), "keyword argument " + name);
   }
   return config;
+}
+
+std::size_t study_threads(const compose::Config& config, std::size_t threads) {
+  const toml::node* plugin = config.root().at_path("plant.plugin").node();
+  const std::optional<std::string> reference =
+      plugin != nullptr ? plugin->value<std::string>() : std::nullopt;
+  return reference && is_process_reference(*reference) ? 1 : threads;
 }
 
 PluginSearchPath search_path() {

@@ -19,6 +19,10 @@ namespace smc::python {
 compose::Config read_config(const std::string& kind, pybind11::handle payload,
                             pybind11::handle overrides);
 
+/// The threads a study of `config` runs on: `threads`, or 1 when its plant is a Python plant
+/// (the GIL runs its calls one at a time; two threads handing it over were 6x slower).
+std::size_t study_threads(const compose::Config& config, std::size_t threads);
+
 /// SMC_PLUGIN_PATH, then the package's plugin folder (set_plugin_folder()), then the installed
 /// one.
 PluginSearchPath search_path();

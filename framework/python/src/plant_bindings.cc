@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <smc/base/error.h>
 #include <smc/plant_check.h>
 #include <smc/plugin_loader.h>
 #include <smc/process_plants.h>
@@ -122,7 +123,12 @@ void bind_plants(py::module_& m) {
   m.def(
       "_load_plant",
       [](const std::string& reference, const py::dict& params) {
-        const ParameterSet given = to_parameters(params, "smc.load_plant");
+        ParameterSet given;
+        try {
+          given = to_parameters(params, "smc.load_plant");
+        } catch (const ConfigError& e) {
+          throw InvalidArgument(e.what());  // A plant parameter, not a configuration key.
+        }
         py::gil_scoped_release unlocked;
         return load(reference, given);
       },

@@ -16,18 +16,49 @@ namespace smc::python {
 
 namespace {
 
+// A study's worker thread (made by C++, unknown to Python) keeps the Python thread state it
+// was given on its first call until it ends: creating one per call costs ~25 us.
+struct KeptThreadState {
+  bool kept = false;
+  ~KeptThreadState() {
+    if (kept && Py_IsInitialized() != 0) {
+      py::gil_scoped_acquire gil;
+      gil.dec_ref();  // The state goes with this scope.
+    }
+  }
+};
+
+// "TypeError: text" of a Python exception, without pybind11's traceback lines.
+std::string describe(py::error_already_set& e) {
+  std::string text;
+  try {
+    text = py::str(e.value());
+  } catch (const py::error_already_set&) {
+    text = "(its message could not be read)";
+  }
+  return std::string(py::str(e.type().attr("__name__"))) + (text.empty() ? "" : ": " + text);
+}
+
 // Runs `call` with the GIL held; a Python exception becomes an smc::Error with its text, so
-// that no Python object travels through the C++ that called the plant.
+// that no Python object travels through the C++ that called the plant. Ctrl-C inside the
+// plant ends the call, and is raised again once Python runs (PyErr_SetInterrupt).
 template <typename Call>
 auto with_python(const std::string& what, Call&& call) -> decltype(call()) {
+  thread_local KeptThreadState kept;
+  const bool foreign = !kept.kept && PyGILState_GetThisThreadState() == nullptr;
   py::gil_scoped_acquire gil;
+  if (foreign) {
+    gil.inc_ref();
+    kept.kept = true;
+  }
   std::string message;
   try {
     return call();
   } catch (py::error_already_set& e) {
-    // The exception's type and text, without pybind11's traceback lines.
-    message =
-        std::string(py::str(e.type().attr("__name__"))) + ": " + std::string(py::str(e.value()));
+    if (e.matches(PyExc_KeyboardInterrupt)) PyErr_SetInterrupt();
+    message = describe(e);
+  } catch (const py::cast_error& e) {
+    message = std::string("returned a value of the wrong type (") + e.what() + ")";
   }
   throw Error(what + ": " + message);
 }
@@ -175,6 +206,7 @@ void bind_python_plants(py::module_& m) {
         });
       },
       py::arg("reference"), py::arg("cls"));
+  m.def("_unregister_python_plant", &unregister_process_plant, py::arg("reference"));
 }
 
 }  // namespace smc::python

@@ -1,9 +1,11 @@
 // smc.tune(), smc.compare() and smc.montecarlo(): the studies, on this process's threads, with
-// Ctrl-C stopping them between evaluations. Each returns its JSON document as dicts and its
-// tables as CSV text for the package to turn into columns.
+// Ctrl-C stopping them after the evaluations in flight. Each returns its JSON document as dicts and
+// its tables as CSV text for the package to turn into columns.
 
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+
+#include <signal.h>
 
 #include <atomic>
 #include <optional>
@@ -20,17 +22,33 @@ namespace smc::python {
 
 namespace {
 
-// A stop flag raised by Ctrl-C: polled (with the GIL) from the studies' progress callbacks,
-// which run on the calling thread.
+// Ctrl-C as `smc` takes it: while a study runs on the main thread with Python's own SIGINT
+// handler in place, SIGINT sets the study's stop flag (the study ends after the evaluations
+// in flight), and KeyboardInterrupt is raised once it has returned. On other threads, or with
+// a handler of the user's, SIGINT is left alone.
 class Interrupt {
  public:
-  void poll() {
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      PyErr_Clear();
-      stop_ = true;
+  /// Call with the GIL held.
+  Interrupt() {
+    const py::module_ threading = py::module_::import("threading");
+    const py::module_ signal = py::module_::import("signal");
+    if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return;
+    if (!signal.attr("getsignal")(signal.attr("SIGINT")).is(signal.attr("default_int_handler"))) {
+      return;
     }
+    struct sigaction action = {};
+    action.sa_handler = &Interrupt::on_signal;
+    sigemptyset(&action.sa_mask);
+    active().store(&stop_);
+    installed_ = sigaction(SIGINT, &action, &previous_) == 0;
   }
+  ~Interrupt() {
+    if (installed_) sigaction(SIGINT, &previous_, nullptr);
+    active().store(nullptr);
+  }
+  Interrupt(const Interrupt&) = delete;
+  Interrupt& operator=(const Interrupt&) = delete;
+
   const std::atomic<bool>* flag() const { return &stop_; }
   /// Raises KeyboardInterrupt (call with the GIL held) when Ctrl-C stopped the study.
   void raise_if_stopped() const {
@@ -41,7 +59,17 @@ class Interrupt {
   }
 
  private:
+  static std::atomic<std::atomic<bool>*>& active() {
+    static std::atomic<std::atomic<bool>*> flag{nullptr};
+    return flag;
+  }
+  static void on_signal(int) {
+    if (std::atomic<bool>* stop = active().load()) stop->store(true);
+  }
+
   std::atomic<bool> stop_{false};
+  bool installed_ = false;
+  struct sigaction previous_ = {};
 };
 
 std::optional<std::uint64_t> seed_of(py::handle seed) {
@@ -64,11 +92,8 @@ void bind_sweeps(py::module_& m) {
         {
           py::gil_scoped_release unlocked;
           const compose::TuneJob job =
-              compose::prepare_tune(config, search_path(), chosen, threads);
-          const study::TuneResult result = compose::run_tune(
-              job,
-              [&](const study::HistoryEntry&, const study::HistoryEntry&) { interrupt.poll(); },
-              interrupt.flag());
+              compose::prepare_tune(config, search_path(), chosen, study_threads(config, threads));
+          const study::TuneResult result = compose::run_tune(job, {}, interrupt.flag());
           json = compose::tuning_json(job, result);
           verdict = compose::tuning_verdict(job, result);
           tuned = compose::tuned_toml(job, result);
@@ -91,11 +116,12 @@ void bind_sweeps(py::module_& m) {
         std::string markdown, csv;
         {
           py::gil_scoped_release unlocked;
-          const compose::CompareJob job = compose::prepare_compare(config, search_path(), threads);
+          const compose::CompareJob job =
+              compose::prepare_compare(config, search_path(), study_threads(config, threads));
           const compose::CompareResult result = compose::run_compare(
               job,
               out.empty() ? compose::CompareLog::kMetricsOnly : compose::CompareLog::kTrajectory,
-              [&](std::size_t, std::size_t) { interrupt.poll(); }, interrupt.flag());
+              {}, interrupt.flag());
           json = compose::compare_json(job, result);
           markdown = compose::compare_markdown(job, result);
           csv = compose::compare_csv(job, result);
@@ -122,16 +148,14 @@ void bind_sweeps(py::module_& m) {
         std::string markdown, csv;
         {
           py::gil_scoped_release unlocked;
-          const compose::MonteCarloJob job =
-              compose::prepare_montecarlo(config, search_path(), count, chosen, threads);
-          const auto progress = [&](std::size_t, std::size_t) { interrupt.poll(); };
+          const compose::MonteCarloJob job = compose::prepare_montecarlo(
+              config, search_path(), count, chosen, study_threads(config, threads));
           std::vector<compose::SampleRecord> records;
           if (out.empty()) {
-            (void)compose::run_samples(job, records, {}, progress, interrupt.flag());
+            (void)compose::run_samples(job, records, {}, {}, interrupt.flag());
           } else {
             std::vector<std::string> notes;
-            records =
-                compose::run_montecarlo(job, out, force, resume, notes, progress, interrupt.flag());
+            records = compose::run_montecarlo(job, out, force, resume, notes, {}, interrupt.flag());
           }
           const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
           json = compose::montecarlo_json(job, records, report);

@@ -27,6 +27,9 @@ bool is_process_reference(const std::string& reference);
 /// @throws InvalidArgument when `reference` is not of the in-process form or `factory` is empty.
 void register_process_plant(const std::string& reference, PlantFactory factory);
 
+/// Removes the plant registered as `reference` (nothing when there is none). Thread-safe.
+void unregister_process_plant(const std::string& reference);
+
 /// The references registered, sorted.
 std::vector<std::string> process_plants();
 

@@ -8,8 +8,9 @@
 
 namespace smc::compose {
 
-/// Checks that `dir` may be written: absent, empty, or `force`.
-/// @throws Error naming the folder and the fix (--force) otherwise.
+/// Checks that `dir` may be written: absent, or empty or `force`, and never the working folder
+/// or one that holds it (replacing it would delete the working folder).
+/// @throws Error naming the folder and the fix (--force, another folder) otherwise.
 void check_output_dir(const std::filesystem::path& dir, bool force);
 
 /// Creates a fresh staging folder beside `dir`.

@@ -19,6 +19,7 @@ Eigen::MatrixXd sylvester(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                           const Eigen::MatrixXd& C);
 
 /// ‖A X + X Aᵀ + Q‖_F / (2‖A‖_F‖X‖_F + ‖Q‖_F).
+/// @throws InvalidArgument unless A is square and finite and Q and X are of its size.
 double lyap_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& X);
 
 }  // namespace smc::linalg
