@@ -127,6 +127,21 @@ TEST(Simulate, BadInputGetsAClearErrorAndWritesNothing) {
   }
 }
 
+TEST(Simulate, ForceNeverReplacesTheWorkingFolderOrOneThatHoldsIt) {
+  TempDir tmp;
+  const auto work = tmp.path() / "project" / "work";
+  std::filesystem::create_directories(work);
+  std::ofstream(tmp.path() / "project" / "keep.txt") << "mine";
+  for (const std::string& out : {std::string(".."), std::string("."), sh(work)}) {
+    const auto r = test::run_shell("cd " + sh(work) + " && '" + std::string(SMC_EXE) +
+                                   "' simulate --out " + out + " --force");
+    EXPECT_EQ(r.exit_code, 1) << out;
+    EXPECT_THAT(r.err, HasSubstr("is the working folder or holds it")) << out;
+  }
+  EXPECT_TRUE(std::filesystem::is_directory(work));
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "project" / "keep.txt"));
+}
+
 TEST(Simulate, AnUnstableRunIsAResultWithItsOwnExitCode) {
   TempDir tmp;
   const auto out = tmp.path() / "run";

@@ -535,6 +535,17 @@ TEST(CareErrors, RNotPositiveDefinite) {
   EXPECT_THROW(care(A, B, Q, Eigen::MatrixXd::Zero(2, 2)), InvalidArgument);
 }
 
+TEST(Care, ResidualRefusesMismatchedSizes) {
+  const Eigen::MatrixXd I1 = Eigen::MatrixXd::Identity(1, 1);
+  const Eigen::MatrixXd I2 = Eigen::MatrixXd::Identity(2, 2);
+  EXPECT_THROW((void)care_residual(I1, Eigen::MatrixXd::Ones(20000, 1), I1, I1, I1),
+               InvalidArgument);
+  EXPECT_THROW((void)care_residual(I2, I2, I2, I2, I1), InvalidArgument);
+  EXPECT_THROW((void)care_residual(I2, I2, I2, I1, I2), InvalidArgument);
+  // A^T X + X A - X G X + Q = 0 at A = 0, B = R = Q = I, X = I.
+  EXPECT_EQ(care_residual(Eigen::MatrixXd::Zero(2, 2), I2, I2, I2, I2), 0.0);
+}
+
 TEST(CareErrors, SizeMismatch) {
   const Eigen::MatrixXd A = -Eigen::MatrixXd::Identity(3, 3);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(3, 1);

@@ -148,6 +148,14 @@ TEST(Lyap, TwoByTwoWithComplexEigenvalues) {
   EXPECT_LE(lyap_res(A, Q, X), 2.0 * kEps);
 }
 
+TEST(Lyap, ResidualRefusesMismatchedSizes) {
+  const Eigen::MatrixXd I2 = Eigen::MatrixXd::Identity(2, 2);
+  EXPECT_THROW((void)lyap_residual(I2, I2, Eigen::MatrixXd::Identity(3, 3)), InvalidArgument);
+  EXPECT_THROW((void)lyap_residual(I2, Eigen::MatrixXd::Identity(3, 3), I2), InvalidArgument);
+  EXPECT_THROW((void)lyap_residual(Eigen::MatrixXd::Ones(2, 3), I2, I2), InvalidArgument);
+  EXPECT_EQ(lyap_residual(-I2, 2.0 * I2, I2), 0.0);  // -X - X + 2I = 0 at X = I.
+}
+
 TEST(Lyap, DiagonalClosedForm) {
   // A = diag(λ): X_ij = −Q_ij / (λ_i + λ_j), also for an anti-stable A.
   std::mt19937 gen(3);
