@@ -296,3 +296,43 @@ def close(a, b):
         assert a == pytest.approx(b, rel=1e-9, abs=1e-12)
     else:
         assert a == b
+
+
+class Interrupted(MassSpringDamper):
+    """Ctrl-C arrives while its code runs, past x = 0.3."""
+
+    def info(self):
+        i = super().info()
+        i.name = "interrupted"
+        return i
+
+    def derivatives(self, t, x, u):
+        if x[0] > 0.3:
+            raise KeyboardInterrupt
+        return super().derivatives(t, x, u)
+
+
+def test_ctrl_c_inside_a_python_plant_ends_the_flight_and_reaches_python():
+    with pytest.raises(KeyboardInterrupt):
+        smc.simulate(EXAMPLE, plant={"plugin": Interrupted})
+        for _ in range(1000):  # The re-armed interrupt is raised at Python's next check.
+            pass
+
+
+def test_classes_made_by_a_factory_are_distinct_plants():
+    def make(k):
+        class Made(MassSpringDamper):
+            def info(self):
+                i = super().info()
+                i.name = "made"
+                return i
+
+            def configure(self, p):
+                super().configure(p)
+                self.k = k
+        return Made
+
+    smc.register_plant(make(4.0))
+    with pytest.raises(smc.PluginError) as e:
+        smc.register_plant(make(9.0))
+    assert e.value.kind == "name_taken"

@@ -128,3 +128,29 @@ def test_ctrl_c_stops_a_study_with_keyboard_interrupt():
         smc.montecarlo(many, threads=2)
     timer.join()
     assert time.perf_counter() - start < 30.0  # Stopped, not run to the end.
+
+
+def test_ctrl_c_reaches_the_main_threads_study_while_another_thread_runs_one():
+    import os
+    import signal
+    import threading
+    import time
+    many = MONTECARLO.replace("samples = 12", "samples = 200000")
+    side = threading.Thread(target=smc.montecarlo, args=(MONTECARLO,), kwargs={"threads": 1})
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.perf_counter()
+    side.start()  # Ends well before the signal, while the main study runs.
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        smc.montecarlo(many, threads=1)
+    side.join()
+    timer.join()
+    assert time.perf_counter() - start < 30.0
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # Given back.
+
+
+def test_an_output_folder_may_end_with_a_slash(tmp_path, run_cli):
+    r = smc.montecarlo(MONTECARLO, out=str(tmp_path / "py") + "/")
+    assert (tmp_path / "py" / "samples.csv").read_text() == r.csv
+    run_cli("simulate", TEMPLATE / "example.toml", "--out", str(tmp_path / "cli") + "/")
+    assert (tmp_path / "cli" / "trajectory.csv").is_file()

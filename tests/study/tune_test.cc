@@ -7,6 +7,7 @@
 #include <smc/base/format.h>
 #include <smc/core/metric_paths.h>
 #include <smc/core/verdict.h>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -161,6 +162,17 @@ TEST(Tune, NoiseFollowsTheTuningSeedAndTheScenarioWhateverTheThreads) {
   // Another seed is other noise: the start point scores differently.
   const auto [other, unused2] = run(1, 6);
   EXPECT_NE(one.start.objective, other.start.objective);
+}
+
+TEST(Tune, StoppedBeforeTheSearchScoresAnythingTheBestPointIsTheStart) {
+  // A Ctrl-C while the job is prepared: the flag is set before run_tune() begins.
+  const compose::TuneJob tuning = job(kTune, 1);
+  const std::atomic<bool> stop{true};
+  const study::TuneResult r = compose::run_tune(tuning, {}, &stop);
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.best.values, r.start.values);
+  EXPECT_EQ(r.best.objective, r.start.objective);
+  EXPECT_LE(r.evaluations, 1);
 }
 
 TEST(Tune, TheDirectRouteFliesWhatTheConfigurationSays) {

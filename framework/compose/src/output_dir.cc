@@ -8,6 +8,17 @@
 
 namespace smc::compose {
 
+namespace {
+
+// The folder `dir` names, absolute, without a trailing separator ("run/" is "run").
+std::filesystem::path folder_of(const std::filesystem::path& dir) {
+  std::filesystem::path target = std::filesystem::absolute(dir).lexically_normal();
+  if (target.filename().empty() && target.has_parent_path()) target = target.parent_path();
+  return target;
+}
+
+}  // namespace
+
 void check_output_dir(const std::filesystem::path& dir, bool force) {
   std::error_code ec;
   if (!std::filesystem::exists(dir, ec)) return;
@@ -15,25 +26,24 @@ void check_output_dir(const std::filesystem::path& dir, bool force) {
     throw Error("the output folder '" + dir.string() +
                 "' exists and is not a folder; choose another path");
   }
+  // Replacing it would delete the working folder with it.
+  const std::filesystem::path here =
+      std::filesystem::weakly_canonical(std::filesystem::current_path(ec), ec);
+  const std::filesystem::path target = std::filesystem::weakly_canonical(folder_of(dir), ec);
+  if (!ec &&
+      std::mismatch(target.begin(), target.end(), here.begin(), here.end()).first == target.end()) {
+    throw Error("the output folder '" + dir.string() +
+                "' is the working folder or holds it, and replacing it would delete it; "
+                "choose a folder of its own");
+  }
   if (!std::filesystem::is_empty(dir, ec) && !force) {
     throw Error("the output folder '" + dir.string() +
                 "' is not empty; give --force to replace it, or choose another folder");
   }
-  // Replacing it would delete the working folder with it.
-  const std::filesystem::path here =
-      std::filesystem::weakly_canonical(std::filesystem::current_path(ec), ec);
-  const std::filesystem::path target =
-      std::filesystem::weakly_canonical(std::filesystem::absolute(dir, ec), ec);
-  if (!ec &&
-      std::mismatch(target.begin(), target.end(), here.begin(), here.end()).first == target.end()) {
-    throw Error("the output folder '" + dir.string() +
-                "' is the working folder or holds it, and replacing it would delete it; give "
-                "a folder of its own, e.g. --out run");
-  }
 }
 
 std::filesystem::path make_stage(const std::filesystem::path& dir) {
-  const std::filesystem::path target = std::filesystem::absolute(dir);
+  const std::filesystem::path target = folder_of(dir);
   const std::filesystem::path parent = target.parent_path();
   std::error_code ec;
   std::filesystem::create_directories(parent, ec);
@@ -50,7 +60,7 @@ std::filesystem::path make_stage(const std::filesystem::path& dir) {
 
 void commit_stage(const std::filesystem::path& stage, const std::filesystem::path& dir) {
   std::error_code ec;
-  const std::filesystem::path target = std::filesystem::absolute(dir);
+  const std::filesystem::path target = folder_of(dir);
   if (std::filesystem::exists(target, ec)) {
     // Move the old folder aside first so that a failure leaves it intact.
     const std::filesystem::path old = stage.string() + ".old";

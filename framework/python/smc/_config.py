@@ -10,15 +10,16 @@ from . import _smc
 def normalize(value, where):
     """A Python value as the core's configuration values: bool, int, float, str, lists, dicts.
 
-    NumPy arrays become (nested) lists, complex numbers [re, im] pairs, paths strings, and a
+    NumPy arrays become (nested) lists, complex pole sets [re, |im|] pairs, paths strings, and a
     PythonPlant subclass the reference ("python:<name>") it is registered under.
     """
     if isinstance(value, np.ndarray):
         return normalize(value.tolist(), where)
     if isinstance(value, np.generic):
         return normalize(value.item(), where)
-    if isinstance(value, complex):
-        return [value.real, value.imag]
+    if isinstance(value, (complex, np.complexfloating)):
+        raise _smc.ConfigError(f"{where}: a complex number is not a configuration value; give "
+                               "complex poles in a list (a pole set)")
     # A PythonPlant (smc._plant, which stands on this module) says so by _smc_plant.
     if getattr(value, "_smc_plant", False) and not isinstance(value, type):
         raise _smc.ConfigError(f"{where}: give the class {type(value).__name__}, not an "

@@ -204,8 +204,11 @@ def register_plant(cls, name=None):
     specs = _parameters(instance)  # Refuses a malformed list before anything is registered.
     reference = "python:" + name
     owner = _owners.get(reference)
-    if owner is not None and owner is not cls and \
-            (owner.__module__, owner.__qualname__) != (cls.__module__, cls.__qualname__):
+    # The same module and qualified name is a redefinition (a notebook cell run again); a
+    # class made inside a function (<locals>) never is: each call makes another plant.
+    redefined = (owner is not None and "<locals>" not in cls.__qualname__ and
+                 (owner.__module__, owner.__qualname__) == (cls.__module__, cls.__qualname__))
+    if owner is not None and owner is not cls and not redefined:
         error = _smc.PluginError(
             f"plant {reference} is already the plant of class {owner.__qualname__}; give "
             f"{cls.__qualname__} a name of its own in info(), or register it as "
@@ -313,7 +316,11 @@ def load_plant(plant, **params):
     if not isinstance(plant, str):
         raise TypeError(f"load_plant() takes a name, a path or a PythonPlant subclass, not "
                         f"{type(plant).__name__}")
-    return Plant(_smc._load_plant(plant, {k: normalize(v, k) for k, v in params.items()}))
+    try:
+        values = {k: normalize(v, k) for k, v in params.items()}
+    except _smc.ConfigError as e:  # A plant parameter's value, not a configuration key.
+        raise _smc.InvalidArgument(str(e)) from None
+    return Plant(_smc._load_plant(plant, values))
 
 
 def check_plant(plant, **params):

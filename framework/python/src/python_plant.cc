@@ -55,8 +55,8 @@ auto with_python(const std::string& what, Call&& call) -> decltype(call()) {
   try {
     return call();
   } catch (py::error_already_set& e) {
+    message = describe(e);  // First: re-arming Ctrl-C makes the next Python call raise.
     if (e.matches(PyExc_KeyboardInterrupt)) PyErr_SetInterrupt();
-    message = describe(e);
   } catch (const py::cast_error& e) {
     message = std::string("returned a value of the wrong type (") + e.what() + ")";
   }

@@ -39,17 +39,20 @@ class Interrupt {
     struct sigaction action = {};
     action.sa_handler = &Interrupt::on_signal;
     sigemptyset(&action.sa_mask);
-    active().store(&stop_);
+    outer_ = active().exchange(&stop_);  // A study within a study: the inner one's flag.
     installed_ = sigaction(SIGINT, &action, &previous_) == 0;
+    if (!installed_) active().store(outer_);
   }
   ~Interrupt() {
-    if (installed_) sigaction(SIGINT, &previous_, nullptr);
-    active().store(nullptr);
+    if (!installed_) return;  // Only the call that took SIGINT gives it back.
+    sigaction(SIGINT, &previous_, nullptr);
+    active().store(outer_);
   }
   Interrupt(const Interrupt&) = delete;
   Interrupt& operator=(const Interrupt&) = delete;
 
   const std::atomic<bool>* flag() const { return &stop_; }
+  bool stopped() const { return stop_; }
   /// Raises KeyboardInterrupt (call with the GIL held) when Ctrl-C stopped the study.
   void raise_if_stopped() const {
     if (stop_) {
@@ -68,6 +71,7 @@ class Interrupt {
   }
 
   std::atomic<bool> stop_{false};
+  std::atomic<bool>* outer_ = nullptr;
   bool installed_ = false;
   struct sigaction previous_ = {};
 };
@@ -94,10 +98,12 @@ void bind_sweeps(py::module_& m) {
           const compose::TuneJob job =
               compose::prepare_tune(config, search_path(), chosen, study_threads(config, threads));
           const study::TuneResult result = compose::run_tune(job, {}, interrupt.flag());
-          json = compose::tuning_json(job, result);
-          verdict = compose::tuning_verdict(job, result);
-          tuned = compose::tuned_toml(job, result);
-          if (!out.empty() && result.complete) (void)compose::write_tuning(out, force, job, result);
+          if (!interrupt.stopped()) {  // Stopped: KeyboardInterrupt, nothing to report.
+            json = compose::tuning_json(job, result);
+            verdict = compose::tuning_verdict(job, result);
+            tuned = compose::tuned_toml(job, result);
+            if (!out.empty()) (void)compose::write_tuning(out, force, job, result);
+          }
         }
         interrupt.raise_if_stopped();
         return py::dict(py::arg("json") = to_python(json), py::arg("verdict") = verdict,
@@ -122,11 +128,12 @@ void bind_sweeps(py::module_& m) {
               job,
               out.empty() ? compose::CompareLog::kMetricsOnly : compose::CompareLog::kTrajectory,
               {}, interrupt.flag());
-          json = compose::compare_json(job, result);
-          markdown = compose::compare_markdown(job, result);
-          csv = compose::compare_csv(job, result);
-          if (!out.empty() && result.complete)
-            (void)compose::write_compare(out, force, job, result);
+          if (!interrupt.stopped()) {
+            json = compose::compare_json(job, result);
+            markdown = compose::compare_markdown(job, result);
+            csv = compose::compare_csv(job, result);
+            if (!out.empty()) (void)compose::write_compare(out, force, job, result);
+          }
         }
         interrupt.raise_if_stopped();
         return py::dict(py::arg("json") = to_python(json), py::arg("markdown") = markdown,

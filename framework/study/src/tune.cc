@@ -211,8 +211,9 @@ TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObse
   out.optimizer = minimize(x0, out.start.constraints.size(), f, spec.optimizer, observer, stop);
   out.evaluations = static_cast<int>(out.optimizer.history.size());
   out.complete = !out.optimizer.stopped;
-  // Re-fly the best point: its scores are the ones reported, not a cached value.
-  out.best = flown(to_values(out.optimizer.best.x));
+  // Re-fly the best point: its scores are the ones reported, not a cached value. Stopped
+  // before the search scored anything, the best point is the start.
+  out.best = out.optimizer.history.empty() ? out.start : flown(to_values(out.optimizer.best.x));
   if (spec.sensitivity && out.complete) {
     for (std::size_t i = 0; i < spec.variables.size(); ++i) {
       const TuneVariable& var = spec.variables[i];

@@ -34,7 +34,8 @@ CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
                   const Eigen::MatrixXd& R, const CareOptions& options = {});
 
 /// ‖AᵀX + XA − XGX + Q‖_F / (‖Q‖_F + 2‖A‖_F‖X‖_F + ‖G‖_F‖X‖_F²) with G = B R⁻¹ Bᵀ.
-/// @throws InvalidArgument as care() does for A, B, Q and R, and for an X that is not n×n.
+/// @throws InvalidArgument as care() does for the sizes, non-finite entries and asymmetric Q or
+///         R, and for an X that is not n×n (R is not checked for definiteness).
 double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                      const Eigen::MatrixXd& R, const Eigen::MatrixXd& X);
 
