@@ -20,6 +20,14 @@ using ::testing::HasSubstr;
 const std::string kExample =
     std::string(SMC_EXAMPLES_DIR) + "/montecarlo_example2.toml --set simulation.dt=0.004";
 
+TEST(MonteCarloCommand, AnOutputFolderThatCannotBeMadeIsAnErrorNamingIt) {
+  // /proc takes no new folder, not even from root.
+  const test::CommandResult r = run_smc("montecarlo " + kExample + " --samples 3 --out /proc/x");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("cannot create the output folder '/proc/x'"));
+  EXPECT_THAT(r.err, ::testing::Not(HasSubstr("internal error")));
+}
+
 TEST(MonteCarloCommand, WritesTheReportAndTheSamplesAndResumesToTheSameFile) {
   TempDir dir;
   const auto whole = dir.path() / "whole";

@@ -316,15 +316,23 @@ std::vector<SampleRecord> run_montecarlo(
     // Cut a line torn by the interruption: the samples are appended after the last whole one.
     std::uintmax_t whole = samples_header(job).size();
     for (const SampleRecord& r : records) whole += sample_line(r).size();
-    fs::resize_file(csv, whole);
+    std::error_code ec;
+    fs::resize_file(csv, whole, ec);
+    if (ec) throw Error("--resume: cannot cut '" + csv.string() + "': " + ec.message());
   } else {
     check_output_dir(dir, force);  // Never the working folder or one that holds it.
-    if (fs::exists(dir)) fs::remove_all(dir);
-    fs::create_directories(dir);
+    std::error_code ec;
+    if (fs::exists(dir, ec)) fs::remove_all(dir, ec);
+    if (!ec) fs::create_directories(dir, ec);
+    if (ec) {
+      throw Error("cannot create the output folder '" + dir.string() + "': " + ec.message() +
+                  "; choose a folder you may write");
+    }
     atomic_write(plan, plan_json(job).dump(2) + "\n");
     atomic_write(csv, samples_header(job));
   }
-  fs::remove(dir / "interrupted.txt");
+  std::error_code ignored;
+  fs::remove(dir / "interrupted.txt", ignored);
   if (!run_samples(job, records, csv, progress, stop, runner)) {
     // Where a user finds it when the interruption took the console too (mpirun stops
     // forwarding output when it ends a job after losing a rank).
