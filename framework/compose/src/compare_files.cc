@@ -96,8 +96,9 @@ std::string heat_figure(const fs::path& stage, const CompareJob& job, const Comp
       "-0.5] reverse\nset palette defined (0 '#ffffcc', 0.5 '#fd8d3c', 1 '#800026')\n"
       "set cblabel " +
       gnuplot_string(job.setup.rank_by) + "\nset title " +
-      gnuplot_string("smc compare: " + (job.title.empty() ? job.config_source : job.title) +
-                     ", variant x scenario (blank: failed or did not complete)") +
+      // Two lines: a long title on one was cut off at the figure's edges.
+      gnuplot_string("smc compare: " + (job.title.empty() ? job.config_source : job.title)) +
+      " . \"\\n\" . " + gnuplot_string("variant x scenario (blank: failed or did not complete)") +
       "\n";
   if (log) g += "set logscale cb\n";
   g += "plot '.heatmap.csv' using 1:2:3 with image, '' using 1:2:(sprintf('%.3g', $3)) with "
