@@ -13,6 +13,12 @@ TEMPLATE = SOURCE / "plugins" / "template"
 REFERENCE = SOURCE / "tests" / "data"
 
 
+def montecarlo_section(key, low, high, samples, seed):
+    """A [montecarlo] section drawing `key` uniformly from [low, high]."""
+    return (f"\n[montecarlo]\nsamples = {samples}\nseed = {seed}\n[[montecarlo.parameters]]\n"
+            f"key = \"{key}\"\ndistribution = \"uniform\"\nmin = {low}\nmax = {high}\n")
+
+
 @pytest.fixture(scope="session")
 def smc_bin():
     path = os.environ.get("SMC_BIN")

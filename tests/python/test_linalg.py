@@ -13,26 +13,25 @@ except ImportError:  # SciPy is optional: the residual and reference checks stil
 needs_scipy = pytest.mark.skipif(scipy is None, reason="SciPy is not installed")
 
 
-def system(plant):
-    A = np.array(plant["A"], float)
-    return A, np.array(plant["B"], float).reshape(len(A), -1)  # One input: a flat list.
-
-
-def controllable(A, B):
-    n = A.shape[0]
-    blocks = [B]
-    for _ in range(n - 1):
-        blocks.append(A @ blocks[-1])
-    return np.linalg.matrix_rank(np.hstack(blocks)) == n
+def controllable(es_plants, full_rank_B=False):
+    """(name, A, B) of each plant of the corpus whose (A, B) is controllable (and B of full
+    column rank when asked): the systems every solver must handle."""
+    for name, plant in es_plants.items():
+        A = np.array(plant["A"], float)
+        B = np.array(plant["B"], float).reshape(len(A), -1)  # One input: a flat list.
+        n = len(A)
+        reach = np.hstack([np.linalg.matrix_power(A, k) @ B for k in range(n)])
+        if np.linalg.matrix_rank(reach) < n:
+            continue
+        if full_rank_B and np.linalg.matrix_rank(B) < B.shape[1]:
+            continue
+        yield name, A, B
 
 
 def test_care_solves_its_equation_on_every_es_plant(es_plants):
     solved = 0
-    for name, plant in es_plants.items():
-        A, B = system(plant)
+    for name, A, B in controllable(es_plants):
         n, m = B.shape
-        if not controllable(A, B):
-            continue
         Q, R = np.eye(n), np.eye(m)
         s = smc.linalg.care(A, B, Q, R)
         residual = A.T @ s.X + s.X @ A - s.X @ B @ np.linalg.solve(R, B.T) @ s.X + Q
@@ -49,10 +48,7 @@ def test_care_solves_its_equation_on_every_es_plant(es_plants):
 
 @needs_scipy
 def test_care_matches_scipy_on_every_es_plant(es_plants):
-    for name, plant in es_plants.items():
-        A, B = system(plant)
-        if not controllable(A, B):
-            continue
+    for name, A, B in controllable(es_plants):
         Q, R = np.eye(A.shape[0]), 2.0 * np.eye(B.shape[1])
         X = smc.linalg.care(A, B, Q, R).X
         reference = scipy.linalg.solve_continuous_are(A, B, Q, R)
@@ -98,11 +94,8 @@ def test_lyap_of_the_papers_lambda3_matches_octave(aircraft_reference):
 
 def test_place_reaches_the_requested_poles_on_every_es_plant(es_plants):
     placed = 0
-    for name, plant in es_plants.items():
-        A, B = system(plant)
+    for name, A, B in controllable(es_plants, full_rank_B=True):
         n, m = B.shape
-        if not controllable(A, B) or np.linalg.matrix_rank(B) < m:
-            continue
         poles = -np.arange(1.0, n + 1.0)
         r = smc.linalg.place(A, B, poles)
         achieved = np.sort_complex(np.linalg.eigvals(A - B @ r.K))
@@ -115,11 +108,8 @@ def test_place_reaches_the_requested_poles_on_every_es_plant(es_plants):
 
 @needs_scipy
 def test_place_matches_scipy(es_plants):
-    for name, plant in es_plants.items():
-        A, B = system(plant)
+    for name, A, B in controllable(es_plants, full_rank_B=True):
         n, m = B.shape
-        if not controllable(A, B) or np.linalg.matrix_rank(B) < m:
-            continue
         poles = np.array([-1.0 - 1.0j, -1.0 + 1.0j] + [-2.0 - k for k in range(n - 2)])
         K = smc.linalg.place(A, B, poles).K
         theirs = scipy.signal.place_poles(A, B, poles).gain_matrix

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import smc
-from conftest import TEMPLATE
+from conftest import TEMPLATE, montecarlo_section
 
 
 class MassSpringDamper(smc.PythonPlant):
@@ -74,16 +74,7 @@ def test_a_python_plant_is_a_plant_like_a_plugin(template_path):
 
 def test_a_python_plant_in_a_study_gives_the_cpp_plants_samples(template_path):
     # threads=2 asked: a study of a Python plant runs on one thread (the GIL serializes it).
-    config = EXAMPLE + """
-[montecarlo]
-samples = 6
-seed = 3
-[[montecarlo.parameters]]
-key = "plant.params.k"
-distribution = "uniform"
-min = 2.0
-max = 6.0
-"""
+    config = EXAMPLE + montecarlo_section("plant.params.k", 2.0, 6.0, samples=6, seed=3)
     py = smc.montecarlo(config, threads=2, plant={"plugin": MassSpringDamper})
     cpp = smc.montecarlo(config, threads=2)
     assert py.columns.keys() == cpp.columns.keys()

@@ -1,12 +1,11 @@
 """smc.tune(), smc.compare() and smc.montecarlo(): the CLI's results, as Python objects."""
-import csv
 import json
 
 import numpy as np
 import pytest
 
 import smc
-from conftest import TEMPLATE
+from conftest import TEMPLATE, montecarlo_section
 
 EXAMPLE = (TEMPLATE / "example.toml").read_text()
 
@@ -44,16 +43,7 @@ name = "heavy"
 set = { "plant.params.m" = 1.6 }
 """
 
-MONTECARLO = EXAMPLE + """
-[montecarlo]
-samples = 12
-seed = 9
-[[montecarlo.parameters]]
-key = "plant.params.c"
-distribution = "uniform"
-min = 0.1
-max = 1.0
-"""
+MONTECARLO = EXAMPLE + montecarlo_section("plant.params.c", 0.1, 1.0, samples=12, seed=9)
 
 
 @pytest.fixture(autouse=True)

@@ -32,7 +32,7 @@ py::handle single(py::handle base) {
   return py::tuple(py::make_tuple(base)).release();
 }
 
-const char* kind_name(PluginError::Kind kind) {
+const char* plugin_kind_name(PluginError::Kind kind) {
   switch (kind) {
     case PluginError::Kind::kNotFound:
       return "not_found";
@@ -86,7 +86,7 @@ void bind_errors(py::module_& module) {
       if (thrown) std::rethrow_exception(thrown);
     } catch (const PluginError& e) {
       py::object error = py::reinterpret_borrow<py::object>(k.plugin)(e.what());
-      error.attr("kind") = kind_name(e.kind());
+      error.attr("kind") = plugin_kind_name(e.kind());
       PyErr_SetObject(k.plugin.ptr(), error.ptr());
     } catch (const UnknownKeyError& e) {
       raise(k.unknown_key, e.what());
