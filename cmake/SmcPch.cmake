@@ -14,3 +14,15 @@ function(smc_precompile target)
     target_precompile_headers(${target} PRIVATE ${SMC_PCH_HEADERS} ${ARGN})
   endif()
 endfunction()
+
+# Unity builds of the libraries made of many light files (configuration, reports, the loader,
+# the core's small components): each of their files parses and instantiates the same Eigen,
+# toml++ and nlohmann-json code, which a batch compiles once.
+option(SMC_UNITY "Compile the many-file libraries in batches" ON)
+
+# smc_unity(<target> <batch size>)
+function(smc_unity target batch)
+  if(SMC_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+  endif()
+endfunction()

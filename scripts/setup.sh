@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian packages smc needs, if any is missing. Idempotent; needs root or sudo.
+# Installs the Debian packages smc needs, if any is missing, and any packages named as
+# arguments (e.g. clang libclang-rt-14-dev for the sanitizer build). Idempotent; needs root or
+# sudo.
 set -euo pipefail
 
 packages=(
@@ -9,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev clang-format gnuplot-nox
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pytest
+  "$@"
 )
 
 missing=()

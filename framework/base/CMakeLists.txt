@@ -8,6 +8,7 @@ add_library(smc_base SHARED
   src/runner.cc)
 add_library(smc::base ALIAS smc_base)
 smc_precompile(smc_base)
+smc_unity(smc_base 6)
 target_include_directories(smc_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

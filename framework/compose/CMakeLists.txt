@@ -43,6 +43,7 @@ add_library(smc_compose STATIC
   src/tune_worst.cc)
 add_library(smc::compose ALIAS smc_compose)
 smc_precompile(smc_compose <nlohmann/json.hpp> <toml++/toml.h>)
+smc_unity(smc_compose 8)
 target_include_directories(smc_compose PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -42,6 +42,7 @@ add_library(smc_core STATIC
   src/result_codec.cc)
 add_library(smc::core ALIAS smc_core)
 smc_precompile(smc_core)
+smc_unity(smc_core 8)
 # The component families: one file per member, each listed by a generated registry.
 smc_component_family(smc_core NAMESPACE reaching_law TYPE ReachingLawComponent
   ACCESSOR reaching_laws HEADER smc/core/reaching_law.h
@@ -55,12 +56,17 @@ smc_component_family(smc_core NAMESPACE reference TYPE ReferenceComponent
 smc_component_family(smc_core NAMESPACE integrator TYPE IntegratorComponent
   ACCESSOR integrators HEADER smc/core/simulation.h
   GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/integrators/*.cc)
+# Each member names itself kName in its own file: members are compiled one by one.
+file(GLOB SMC_MEMBER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/smoothings/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/src/references/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/integrators/*.cc)
+set_source_files_properties(${SMC_MEMBER_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # The gain products of sim/small_product.h read vectors the caller has just written entry by
 # entry; GCC vectorizes their in-order sums into packet loads of those entries, which stall on
 # store forwarding (about 5% of a simulation). Eigen's own SIMD code is explicit, unaffected.
 file(GLOB SMC_LAW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc)
 set_source_files_properties(src/sim/controller.cc src/sim/sliding_mode_controller.cc ${SMC_LAW_SOURCES} PROPERTIES
-  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize>)
+  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize> SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(smc_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(smc_core PUBLIC smc::linalg smc::plant
                       PRIVATE Boost::boost $<BUILD_INTERFACE:smc_warnings>)

@@ -86,7 +86,8 @@ TEST(MpiCommand, CompareOnThreeRanksIsTheSingleProcessTable) {
   TempDir dir;
   const std::string grid = std::string(SMC_EXAMPLES_DIR) +
                            "/compare_aircraft.toml --set simulation.dt=0.004 "
-                           "--set tune.global_evaluations=6 --set tune.local_evaluations=3";
+                           "--set simulation.t_final=6 --set tune.global_evaluations=6 "
+                           "--set tune.local_evaluations=3";
   const auto one = dir.path() / "one", three = dir.path() / "three";
   const test::CommandResult a = run_smc("compare " + grid + " --threads 2 --out " + sh(one));
   ASSERT_EQ(a.exit_code, 0) << a.err;

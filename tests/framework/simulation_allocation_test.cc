@@ -28,6 +28,16 @@
 #include <string>
 #include <vector>
 
+// GCC says __SANITIZE_ADDRESS__; clang 14 says it only through __has_feature.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SMC_SANITIZED_ALLOCATOR 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SMC_SANITIZED_ALLOCATOR 1
+#endif
+
 namespace {
 
 // Per thread, so that nothing else running in the process can make a test fail.
@@ -44,7 +54,7 @@ std::size_t noted(std::size_t size) {
 }  // namespace
 
 // --- malloc and friends (glibc): count, then forward to glibc's own implementation. -----------
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#if defined(__GLIBC__) && !defined(SMC_SANITIZED_ALLOCATOR)
 #define SMC_COUNTS_MALLOC 1
 extern "C" {
 void* __libc_malloc(std::size_t size) noexcept;
@@ -433,19 +443,21 @@ std::vector<Case> cases() {
     for (const auto& [smoothing_name, make_smoothing] : smoothings()) {
       for (const auto& [law_name, make_law] : laws()) {
         all.push_back({law_name + " + " + smoothing_name + " on the " + where,
-                       [make_law, make_smoothing, on] {
+                       [make_law = make_law, make_smoothing = make_smoothing, on] {
                          return sliding_mode(make_law, make_smoothing, on);
                        }});
       }
-      all.push_back({"fixed gains + " + smoothing_name + " on the " + where,
-                     [make_smoothing, on] { return fixed_gain(make_smoothing, on); }});
+      all.push_back(
+          {"fixed gains + " + smoothing_name + " on the " + where,
+           [make_smoothing = make_smoothing, on] { return fixed_gain(make_smoothing, on); }});
       all.push_back(
           {"fixed gains about an operating point + " + smoothing_name + " on the " + where,
-           [make_smoothing, on] { return fixed_gain(make_smoothing, on, true); }});
+           [make_smoothing = make_smoothing, on] { return fixed_gain(make_smoothing, on, true); }});
       const auto& [law_name, make_law] = laws().back();
-      all.push_back(
-          {"scheduled " + law_name + " + " + smoothing_name + " on the " + where,
-           [make_law, make_smoothing, on] { return scheduled(make_law, make_smoothing, on); }});
+      all.push_back({"scheduled " + law_name + " + " + smoothing_name + " on the " + where,
+                     [make_law = make_law, make_smoothing = make_smoothing, on] {
+                       return scheduled(make_law, make_smoothing, on);
+                     }});
     }
   }
   return all;

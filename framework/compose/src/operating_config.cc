@@ -124,7 +124,8 @@ std::optional<study::ScheduleSpec> read_schedule(const Section& schedule, const 
     TrimSpec spec_k = base;
     read_condition(point, info, spec_k);
     for (const auto& [name, value] : spec_k.fixed) {
-      std::erase_if(spec_k.start, [&](const auto& guess) { return guess.first == name; });
+      std::erase_if(spec_k.start,
+                    [&name = name](const auto& guess) { return guess.first == name; });
     }
     spec.points.push_back(std::move(spec_k));
   }

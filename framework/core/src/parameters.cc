@@ -80,7 +80,7 @@ ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs, const P
 
   for (const auto& [name, value] : given.values()) {
     auto it = std::find_if(specs.begin(), specs.end(),
-                           [&](const ParameterSpec& s) { return s.name == name; });
+                           [&name = name](const ParameterSpec& s) { return s.name == name; });
     if (it == specs.end()) {
       throw UnknownParameterError(
           owner, name,

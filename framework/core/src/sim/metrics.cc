@@ -1,5 +1,6 @@
 #include <smc/base/error.h>
 #include <smc/core/metrics.h>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <unsupported/Eigen/FFT>
@@ -56,14 +57,17 @@ double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, doubl
   if (n < 2) return 0.0;
   std::size_t padded = 1;
   while (padded < static_cast<std::size_t>(n)) padded *= 2;
-  std::vector<double> signal(padded, 0.0);
-  const double mean = x.mean();
-  for (Eigen::Index i = 0; i < n; ++i) signal[static_cast<std::size_t>(i)] = x(i) - mean;
-  // One transform object per thread: it caches its plans (twiddle factors) per length, so
-  // the inputs of a run, and later runs, do not recompute them. Only bins 0..padded/2 are used.
+  // One transform object and one pair of buffers per thread: the transform caches its plans
+  // (twiddle factors) per length, and reused buffers spare each run fresh pages. Only bins
+  // 0..padded/2 are used.
   thread_local Eigen::FFT<double> fft(Eigen::FFT<double>::impl_type(),
                                       Eigen::FFT<double>::HalfSpectrum);
-  std::vector<std::complex<double>> spectrum;
+  thread_local std::vector<double> signal;
+  thread_local std::vector<std::complex<double>> spectrum;
+  signal.resize(padded);
+  const double mean = x.mean();
+  for (Eigen::Index i = 0; i < n; ++i) signal[static_cast<std::size_t>(i)] = x(i) - mean;
+  std::fill(signal.begin() + n, signal.end(), 0.0);
   fft.fwd(spectrum, signal);
   // One-sided periodogram: bins 1..padded/2 at f_k = k / (padded Ts).
   double total = 0.0;

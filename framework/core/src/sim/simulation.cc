@@ -28,6 +28,53 @@ bool within(const Eigen::VectorXd& x, double limit) {
 
 }  // namespace
 
+namespace detail {
+
+// The per-control-sample record of a run (u, s, ‖s‖): kept by each thread between runs, so that
+// a study's thousands of runs reuse one buffer instead of faulting in fresh pages every run
+// (a run of the paper's example 2 records 600 KB; fresh pages cost it a sixth of its time).
+class RecordBuffer {
+ public:
+  RecordBuffer() { data_.swap(spare()); }
+  ~RecordBuffer() {
+    if (data_.capacity() > spare().capacity()) data_.swap(spare());
+  }
+  RecordBuffer(const RecordBuffer&) = delete;
+  RecordBuffer& operator=(const RecordBuffer&) = delete;
+  /// Room for `size` values (uninitialized where new, stale where reused).
+  double* reserve(std::size_t size) {
+    if (data_.capacity() < size) {
+      data_ = {};  // Release before allocating the larger block.
+      data_.reserve(size);
+    }
+    return data_.data();
+  }
+
+ private:
+  // Capacity only: the values are written before they are read, so nothing is zeroed.
+  struct Storage {
+    std::unique_ptr<double[]> block;
+    std::size_t size = 0;
+    std::size_t capacity() const { return size; }
+    void reserve(std::size_t n) {
+      block.reset(new double[n]);
+      size = n;
+    }
+    double* data() { return block.get(); }
+    void swap(Storage& o) noexcept {
+      block.swap(o.block);
+      std::swap(size, o.size);
+    }
+  };
+  static Storage& spare() {
+    thread_local Storage kept;
+    return kept;
+  }
+  Storage data_;
+};
+
+}  // namespace detail
+
 struct Simulation::State {
   const Plant& plant;
   Controller& controller;
@@ -56,10 +103,13 @@ struct Simulation::State {
   std::optional<Views> views;
   SimulationResult result;
 
-  // Per control sample: t, u, s (for the chatter and reaching metrics).
+  // Per control sample k·control_every: u, s (for the chatter and reaching metrics), and room
+  // for ‖s‖.
   long long control_samples = 0;
-  Eigen::VectorXd control_t;
-  Eigen::MatrixXd control_u, control_s;
+  detail::RecordBuffer records;
+  double* record_norm = nullptr;  // control_count values, filled by finish().
+  double* record_u = nullptr;     // m × control_count, column-major.
+  double* record_s = nullptr;     // ns × control_count, column-major.
   long long logged = 0;
   // Running sums of the per-step metrics.
   Eigen::VectorXd track_max, track_iae, track_ise, state_max, state_iae, state_ise;
@@ -83,9 +133,10 @@ struct Simulation::State {
     if (noise) noise->measure(x, measured);
     controller.sample(views->seen, views->r, control_every * opt.dt, views->u_out, views->s_out);
     integrator->input_changed();
-    control_t(control_samples) = time(k);
-    control_u.col(control_samples) = u;
-    control_s.col(control_samples) = s;
+    double* uc = record_u + control_samples * m;
+    for (Eigen::Index j = 0; j < m; ++j) uc[j] = u(j);
+    double* sc = record_s + control_samples * ns;
+    for (Eigen::Index i = 0; i < ns; ++i) sc[i] = s(i);
     ++control_samples;
   }
 
@@ -265,9 +316,9 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   }
 
   const long long control_count = (st.steps + st.control_every - 1) / st.control_every;
-  st.control_t.resize(control_count);
-  st.control_u.resize(st.m, control_count);
-  st.control_s.resize(st.ns, control_count);
+  st.record_norm = st.records.reserve(static_cast<std::size_t>(control_count * (1 + st.m + st.ns)));
+  st.record_u = st.record_norm + control_count;
+  st.record_s = st.record_u + control_count * st.m;
   for (auto* v : {&st.track_max, &st.track_iae, &st.track_ise, &st.track_final, &st.track_last,
                   &st.command_max}) {
     *v = Eigen::VectorXd::Zero(st.p);
@@ -394,6 +445,8 @@ SimulationResult Simulation::finish() {
   }
   mt.final_window_start = static_cast<double>(st.final_from) * st.opt.dt;
   const long long cs = st.control_samples;
+  const Eigen::Map<const Eigen::MatrixXd> control_u(st.record_u, st.m, cs);
+  const Eigen::Map<const Eigen::MatrixXd> control_s(st.record_s, st.ns, cs);
   const double Ts = st.control_every * st.opt.dt;
   for (Eigen::Index j = 0; j < st.m; ++j) {
     InputMetrics im;
@@ -403,7 +456,7 @@ SimulationResult Simulation::finish() {
     im.effort_l1 = st.effort_l1(j);
     im.effort_rms = std::sqrt(st.effort_sq(j) / T);
     if (cs > 1) {
-      const auto row = st.control_u.row(j).head(cs);
+      const auto row = control_u.row(j);
       im.total_variation_rate = (row.tail(cs - 1) - row.head(cs - 1)).cwiseAbs().sum() / T;
       if (st.metric_opt.spectral) {
         im.high_frequency_fraction =
@@ -413,15 +466,14 @@ SimulationResult Simulation::finish() {
     mt.inputs.push_back(im);
   }
   for (Eigen::Index i = 0; i < st.ns; ++i) {
-    mt.sliding.push_back(
-        sliding_metrics("s" + std::to_string(i + 1), st.control_s.row(i).head(cs), T));
+    mt.sliding.push_back(sliding_metrics("s" + std::to_string(i + 1), control_s.row(i), T));
   }
   // Reaching: the first control instant after the last one with ‖s‖ > ε.
-  std::vector<double> norms(static_cast<std::size_t>(cs));  // ‖s‖ per control sample.
   double max_norm = 0.0;
+  double* norms = st.record_norm;
   for (long long c = 0; c < cs; ++c) {
-    norms[static_cast<std::size_t>(c)] = st.control_s.col(c).norm();
-    max_norm = std::max(max_norm, norms[static_cast<std::size_t>(c)]);
+    norms[c] = control_s.col(c).norm();
+    max_norm = std::max(max_norm, norms[c]);
   }
   mt.reaching_epsilon = st.metric_opt.reaching_epsilon > 0.0
                             ? st.metric_opt.reaching_epsilon
@@ -429,8 +481,8 @@ SimulationResult Simulation::finish() {
   mt.chatter_cutoff_hz = st.metric_opt.chatter_cutoff_hz;
   if (res.outcome == Outcome::kCompleted && cs > 0) {
     const std::optional<Eigen::Index> reached =
-        reaching_index(Eigen::Map<const Eigen::VectorXd>(norms.data(), cs), mt.reaching_epsilon);
-    if (reached) mt.reaching_time = st.control_t(*reached);
+        reaching_index(Eigen::Map<const Eigen::VectorXd>(norms, cs), mt.reaching_epsilon);
+    if (reached) mt.reaching_time = st.time(*reached * st.control_every);
   }
   return std::move(res);
 }
