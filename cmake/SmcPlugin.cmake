@@ -16,6 +16,9 @@ function(smc_add_plant_plugin name)
     CXX_STANDARD_REQUIRED ON
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
+  if(TARGET smc_plugin_pch)  # In smc's own tree only.
+    target_precompile_headers(${name} REUSE_FROM smc_plugin_pch)
+  endif()
   if(DEFINED SMC_PLUGIN_OUTPUT_DIR)
     set_target_properties(${name} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SMC_PLUGIN_OUTPUT_DIR})
   endif()

@@ -6,6 +6,18 @@ target_include_directories(smc_plugin_api INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(smc_plugin_api INTERFACE smc::plant Boost::headers)
 
+# One precompiled header (Eigen, the plugin API) for the in-tree plant plugins and test
+# fixtures, built with their flags (smc_add_plant_plugin reuses it when it exists).
+if(SMC_PCH)
+  add_library(smc_plugin_pch STATIC src/plugin_pch.cc)
+  target_link_libraries(smc_plugin_pch PRIVATE smc::plugin_api smc_warnings)
+  set_target_properties(smc_plugin_pch PROPERTIES
+    POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  target_precompile_headers(smc_plugin_pch PRIVATE ${SMC_PCH_HEADERS} <smc/plugin_api.h>)
+endif()
+
 # The loader (host side).
 add_library(smc_plugins STATIC src/elf_check.cc src/isolated.cc src/plugin_listing.cc src/plugin_loader.cc src/plugin_search_path.cc src/shared_load.cc
             src/plant_check.cc src/plant_setup.cc src/process_plants.cc)
