@@ -11,6 +11,11 @@ case "${SMC_CXX:-}" in
   *) scripts/setup.sh; compiler=(-DCMAKE_CXX_COMPILER="$SMC_CXX") ;;
 esac
 build_dir="${SMC_BUILD_DIR:-build}"
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE="${SMC_BUILD_TYPE:-Release}" "${compiler[@]}" "$@" \
-  >/dev/null
+# Ninja: a library's files start compiling while the libraries it links are still being built,
+# which keeps both cores busy (make waits for each library). A folder configured earlier keeps
+# its generator.
+generator=()
+[ -f "$build_dir/CMakeCache.txt" ] || generator=(-G Ninja)
+cmake -S . -B "$build_dir" "${generator[@]}" -DCMAKE_BUILD_TYPE="${SMC_BUILD_TYPE:-Release}" \
+  "${compiler[@]}" "$@" >/dev/null
 cmake --build "$build_dir" -j"$(nproc)"

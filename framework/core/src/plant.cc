@@ -132,17 +132,6 @@ void Plant::do_actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
   actual = u.cwiseMax(input_min_).cwiseMin(input_max_);
 }
 
-void Plant::actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& x,
-                          const Eigen::Ref<const Eigen::VectorXd>& u,
-                          Eigen::Ref<Eigen::VectorXd> actual) const {
-  if (!configured_) throw InvalidArgument("plant is not configured: call configure() first");
-  if (x.size() != n_ || u.size() != m_ || actual.size() != m_) {
-    throw InvalidArgument("actual_inputs() wants x of size " + std::to_string(n_) +
-                          " and u, actual of size " + std::to_string(m_));
-  }
-  do_actual_inputs(x, u, actual);
-}
-
 LinearModel Plant::linear_model() const {
   if (!configured_) {
     throw InvalidArgument("plant is not configured: call configure() before linear_model()");
@@ -166,17 +155,14 @@ LinearModel Plant::linear_model() const {
   return model;
 }
 
-void Plant::derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
-                        const Eigen::Ref<const Eigen::VectorXd>& u,
-                        Eigen::Ref<Eigen::VectorXd> dx) const {
+void Plant::refuse_call(const char* what, Eigen::Index x, Eigen::Index u, Eigen::Index out) const {
   if (!configured_) throw InvalidArgument("plant is not configured: call configure() first");
-  if (x.size() != n_ || u.size() != m_ || dx.size() != n_) {
-    throw InvalidArgument("derivatives() wants x and dx of size " + std::to_string(n_) +
-                          " and u of size " + std::to_string(m_) + ", got " +
-                          std::to_string(x.size()) + ", " + std::to_string(dx.size()) + ", " +
-                          std::to_string(u.size()));
-  }
-  do_derivatives(t, x, u, dx);
+  const std::string out_name = std::string(what) == "derivatives" ? "dx" : "actual";
+  const std::string out_size = std::to_string(out_name == "dx" ? n_ : m_);
+  throw InvalidArgument(std::string(what) + "() wants x of size " + std::to_string(n_) +
+                        ", u of size " + std::to_string(m_) + " and " + out_name + " of size " +
+                        out_size + "; got " + std::to_string(x) + ", " + std::to_string(u) +
+                        " and " + std::to_string(out));
 }
 
 }  // namespace smc

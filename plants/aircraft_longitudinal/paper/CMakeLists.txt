@@ -7,7 +7,8 @@ target_include_directories(smc_paper PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(smc_paper PUBLIC smc::compose PRIVATE smc_warnings)
 
 # Every shipped aircraft example, compiled in for `smc reproduce` (no files needed at run time).
-file(GLOB SMC_PAPER_EXAMPLES ${CMAKE_CURRENT_SOURCE_DIR}/../examples/*.toml)
+cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH SMC_AIRCRAFT_DIR)
+file(GLOB SMC_PAPER_EXAMPLES ${SMC_AIRCRAFT_DIR}/examples/*.toml)
 list(SORT SMC_PAPER_EXAMPLES)
 set(SMC_EXAMPLE_ENTRIES "")
 foreach(example ${SMC_PAPER_EXAMPLES})

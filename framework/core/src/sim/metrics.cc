@@ -2,9 +2,9 @@
 #include <smc/core/metrics.h>
 #include <algorithm>
 #include <cmath>
-#include <complex>
-#include <unsupported/Eigen/FFT>
 #include <vector>
+
+#include "sim/power_spectrum.h"
 
 namespace smc {
 
@@ -57,26 +57,23 @@ double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, doubl
   if (n < 2) return 0.0;
   std::size_t padded = 1;
   while (padded < static_cast<std::size_t>(n)) padded *= 2;
-  // One transform object and one pair of buffers per thread: the transform caches its plans
-  // (twiddle factors) per length, and reused buffers spare each run fresh pages. Only bins
-  // 0..padded/2 are used.
-  thread_local Eigen::FFT<double> fft(Eigen::FFT<double>::impl_type(),
-                                      Eigen::FFT<double>::HalfSpectrum);
+  // Buffers kept per thread: the runs of a study reuse them instead of faulting in fresh pages.
   thread_local std::vector<double> signal;
-  thread_local std::vector<std::complex<double>> spectrum;
+  thread_local std::vector<double> power;
   signal.resize(padded);
+  power.resize(padded / 2 + 1);
   const double mean = x.mean();
   for (Eigen::Index i = 0; i < n; ++i) signal[static_cast<std::size_t>(i)] = x(i) - mean;
   std::fill(signal.begin() + n, signal.end(), 0.0);
-  fft.fwd(spectrum, signal);
+  detail::power_spectrum(signal.data(), padded, power.data());
   // One-sided periodogram: bins 1..padded/2 at f_k = k / (padded Ts).
   double total = 0.0;
   double high = 0.0;
   for (std::size_t k = 1; k <= padded / 2; ++k) {
     const double weight = (k == padded / 2) ? 1.0 : 2.0;
-    const double power = weight * std::norm(spectrum[k]);
-    total += power;
-    if (static_cast<double>(k) / (static_cast<double>(padded) * Ts) > cutoff_hz) high += power;
+    const double p = weight * power[k];
+    total += p;
+    if (static_cast<double>(k) / (static_cast<double>(padded) * Ts) > cutoff_hz) high += p;
   }
   return total > 0.0 ? high / total : 0.0;
 }

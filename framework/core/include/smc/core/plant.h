@@ -97,14 +97,27 @@ class SMC_API Plant {
 
   /// The inputs as they act on the plant (after actuators and limits), written to `actual`.
   /// Sizes are checked (InvalidArgument); values are not.
+  /// Inline, like derivatives(): a simulation calls it at every step.
   void actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& x,
                      const Eigen::Ref<const Eigen::VectorXd>& u,
-                     Eigen::Ref<Eigen::VectorXd> actual) const;
+                     Eigen::Ref<Eigen::VectorXd> actual) const {
+    if (!configured_ || x.size() != n_ || u.size() != m_ || actual.size() != m_) [[unlikely]] {
+      refuse_call("actual_inputs", x.size(), u.size(), actual.size());
+    }
+    do_actual_inputs(x, u, actual);
+  }
 
-  /// ẋ = f(t, x, u). Sizes are checked (InvalidArgument); values are not, for speed.
+  /// ẋ = f(t, x, u). Sizes are checked (InvalidArgument); values are not, for speed. Inline: an
+  /// integrator calls it several times a step, and a call into the shared library for the
+  /// checks cost 4% of a simulation.
   void derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                    const Eigen::Ref<const Eigen::VectorXd>& u,
-                   Eigen::Ref<Eigen::VectorXd> dx) const;
+                   Eigen::Ref<Eigen::VectorXd> dx) const {
+    if (!configured_ || x.size() != n_ || u.size() != m_ || dx.size() != n_) [[unlikely]] {
+      refuse_call("derivatives", x.size(), u.size(), dx.size());
+    }
+    do_derivatives(t, x, u, dx);
+  }
 
  protected:
   virtual PlantInfo do_info() const = 0;
@@ -120,6 +133,10 @@ class SMC_API Plant {
                               Eigen::Ref<Eigen::VectorXd> dx) const = 0;
 
  private:
+  // Throws the InvalidArgument of a call on an unconfigured plant or with wrong sizes.
+  [[noreturn]] void refuse_call(const char* what, Eigen::Index x, Eigen::Index u,
+                                Eigen::Index out) const;
+
   bool configured_ = false;
   ParameterSet resolved_;
   Eigen::Index n_ = 0;
