@@ -3,10 +3,10 @@
 #include <smc/core/simulation.h>
 #include <cmath>
 #include <optional>
-#include <sstream>
 
 #include "sim/integrator.h"
 #include "sim/perturbed.h"
+#include "sim/record_buffer.h"
 #include "sim/steps.h"
 
 namespace smc {
@@ -27,53 +27,6 @@ bool within(const Eigen::VectorXd& x, double limit) {
 }
 
 }  // namespace
-
-namespace detail {
-
-// The per-control-sample record of a run (u, s, ‖s‖): kept by each thread between runs, so that
-// a study's thousands of runs reuse one buffer instead of faulting in fresh pages every run
-// (a run of the paper's example 2 records 600 KB; fresh pages cost it a sixth of its time).
-class RecordBuffer {
- public:
-  RecordBuffer() { data_.swap(spare()); }
-  ~RecordBuffer() {
-    if (data_.capacity() > spare().capacity()) data_.swap(spare());
-  }
-  RecordBuffer(const RecordBuffer&) = delete;
-  RecordBuffer& operator=(const RecordBuffer&) = delete;
-  /// Room for `size` values (uninitialized where new, stale where reused).
-  double* reserve(std::size_t size) {
-    if (data_.capacity() < size) {
-      data_ = {};  // Release before allocating the larger block.
-      data_.reserve(size);
-    }
-    return data_.data();
-  }
-
- private:
-  // Capacity only: the values are written before they are read, so nothing is zeroed.
-  struct Storage {
-    std::unique_ptr<double[]> block;
-    std::size_t size = 0;
-    std::size_t capacity() const { return size; }
-    void reserve(std::size_t n) {
-      block.reset(new double[n]);
-      size = n;
-    }
-    double* data() { return block.get(); }
-    void swap(Storage& o) noexcept {
-      block.swap(o.block);
-      std::swap(size, o.size);
-    }
-  };
-  static Storage& spare() {
-    thread_local Storage kept;
-    return kept;
-  }
-  Storage data_;
-};
-
-}  // namespace detail
 
 struct Simulation::State {
   const Plant& plant;
@@ -103,8 +56,7 @@ struct Simulation::State {
   std::optional<Views> views;
   SimulationResult result;
 
-  // Per control sample k·control_every: u, s (for the chatter and reaching metrics), and room
-  // for ‖s‖.
+  // Per control sample k·control_every: u, s (chatter, reaching metrics) and room for ‖s‖.
   long long control_samples = 0;
   detail::RecordBuffer records;
   double* record_norm = nullptr;  // control_count values, filled by finish().
