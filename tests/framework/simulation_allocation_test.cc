@@ -539,6 +539,37 @@ TEST(SimulationStepAllocation, Dopri5WithNoiseAndADisturbanceThroughC) {
                                Perturbed::kNoiseAndDisturbanceThroughC);
 }
 
+// A run's control record (240 KB here) and the chatter FFT's buffers (128 KB) are kept by the
+// thread: a second run of the same length allocates neither again.
+TEST(SimulationRecordReuse, ASecondRunOnTheSameThreadAllocatesNoLargeBuffer) {
+  smc::SimulationOptions options;
+  options.dt = 1e-3;
+  options.t_final = 10.0;
+  options.log_trajectory = false;
+  options.x0 = Eigen::Vector2d(1.0, 0.0);
+  const std::vector<smc::TrackedReference> references = {
+      {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
+  const auto run = [&] {
+    const std::unique_ptr<smc::Controller> controller = cases().front().make();
+    return smc::simulate(plant(), *controller, references, options);
+  };
+  t_largest = 0;
+  const smc::SimulationResult first = run();
+  ASSERT_TRUE(first.completed()) << first.message;
+  EXPECT_GE(t_largest, std::size_t{128} << 10) << "the first run should allocate its buffers";
+  t_largest = 0;
+  const smc::SimulationResult again = run();
+  ASSERT_TRUE(again.completed()) << again.message;
+  EXPECT_LT(t_largest, std::size_t{64} << 10) << "a request of " << t_largest << " bytes";
+  // The reused (stale) buffers change nothing: the same metrics to the bit.
+  const smc::InputMetrics &a = first.metrics.inputs.at(0), &b = again.metrics.inputs.at(0);
+  EXPECT_EQ(a.high_frequency_fraction, b.high_frequency_fraction);
+  EXPECT_GT(a.high_frequency_fraction, 0.0);
+  EXPECT_EQ(a.total_variation_rate, b.total_variation_rate);
+  EXPECT_EQ(first.metrics.reaching_time, again.metrics.reaching_time);
+  EXPECT_EQ(first.metrics.sliding.at(0).max_abs, again.metrics.sliding.at(0).max_abs);
+}
+
 // A run beyond the step or memory limit is refused at once, before any large buffer exists.
 TEST(SimulationResourceLimits, HugeRunsAreRefusedFastWithoutLargeAllocations) {
   struct Huge {

@@ -155,14 +155,13 @@ LinearModel Plant::linear_model() const {
   return model;
 }
 
-void Plant::refuse_call(const char* what, Eigen::Index x, Eigen::Index u, Eigen::Index out) const {
+void Plant::refuse_call(const char* what, const char* out, Eigen::Index out_size, Eigen::Index x,
+                        Eigen::Index u, Eigen::Index got_out) const {
   if (!configured_) throw InvalidArgument("plant is not configured: call configure() first");
-  const std::string out_name = std::string(what) == "derivatives" ? "dx" : "actual";
-  const std::string out_size = std::to_string(out_name == "dx" ? n_ : m_);
   throw InvalidArgument(std::string(what) + "() wants x of size " + std::to_string(n_) +
-                        ", u of size " + std::to_string(m_) + " and " + out_name + " of size " +
-                        out_size + "; got " + std::to_string(x) + ", " + std::to_string(u) +
-                        " and " + std::to_string(out));
+                        ", u of size " + std::to_string(m_) + " and " + out + " of size " +
+                        std::to_string(out_size) + "; got " + std::to_string(x) + ", " +
+                        std::to_string(u) + " and " + std::to_string(got_out));
 }
 
 }  // namespace smc

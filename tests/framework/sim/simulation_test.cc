@@ -23,6 +23,22 @@ namespace simulation_test {
 using test::LinearTestPlant;
 using ::testing::HasSubstr;
 
+// The inline size checks of the per-step plant calls name the call, the sizes it wants and
+// the sizes it got.
+TEST(PlantCalls, WrongSizesAndAnUnconfiguredPlantAreRefusedByName) {
+  LinearTestPlant plant(Eigen::Matrix2d::Identity(), Eigen::Vector2d(0.0, 1.0));
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(2), u = Eigen::VectorXd::Zero(1);
+  Eigen::VectorXd dx(2), actual(1), wrong(3);
+  EXPECT_THAT(test::message_of([&] { plant.derivatives(0.0, x, u, dx); }),
+              HasSubstr("not configured"));
+  plant.configure({});
+  EXPECT_EQ(test::message_of([&] { plant.derivatives(0.0, x, u, dx); }), "(no exception)");
+  EXPECT_EQ(test::message_of([&] { plant.derivatives(0.0, x, u, wrong); }),
+            "derivatives() wants x of size 2, u of size 1 and dx of size 2; got 2, 1 and 3");
+  EXPECT_EQ(test::message_of([&] { plant.actual_inputs(wrong, u, actual); }),
+            "actual_inputs() wants x of size 2, u of size 1 and actual of size 1; got 3, 1 and 1");
+}
+
 // u = K x (a fixed-gain controller with no nonlinear term).
 std::unique_ptr<Controller> state_feedback(const Eigen::MatrixXd& K) {
   FixedGains g;

@@ -14,7 +14,6 @@ namespace smc {
 namespace {
 
 using detail::multiple_of;
-
 long long logged_rows(long long steps, int every) {
   return steps / every + 1 + (steps % every != 0 ? 1 : 0);
 }
@@ -56,12 +55,12 @@ struct Simulation::State {
   std::optional<Views> views;
   SimulationResult result;
 
-  // Per control sample k·control_every: u, s (chatter, reaching metrics) and room for ‖s‖.
   long long control_samples = 0;
   detail::RecordBuffer records;
-  double* record_norm = nullptr;  // control_count values, filled by finish().
-  double* record_u = nullptr;     // m × control_count, column-major.
-  double* record_s = nullptr;     // ns × control_count, column-major.
+  long long record_count = 0;     // Room per channel: the run's control instants.
+  double* record_norm = nullptr;  // filled by finish().
+  double* record_u = nullptr;     // m series, one per input (contiguous: read without copies).
+  double* record_s = nullptr;     // ns series, one per sliding variable.
   long long logged = 0;
   // Running sums of the per-step metrics.
   Eigen::VectorXd track_max, track_iae, track_ise, state_max, state_iae, state_ise;
@@ -85,10 +84,8 @@ struct Simulation::State {
     if (noise) noise->measure(x, measured);
     controller.sample(views->seen, views->r, control_every * opt.dt, views->u_out, views->s_out);
     integrator->input_changed();
-    double* uc = record_u + control_samples * m;
-    for (Eigen::Index j = 0; j < m; ++j) uc[j] = u(j);
-    double* sc = record_s + control_samples * ns;
-    for (Eigen::Index i = 0; i < ns; ++i) sc[i] = s(i);
+    for (Eigen::Index j = 0; j < m; ++j) record_u[j * record_count + control_samples] = u(j);
+    for (Eigen::Index i = 0; i < ns; ++i) record_s[i * record_count + control_samples] = s(i);
     ++control_samples;
   }
 
@@ -268,6 +265,7 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   }
 
   const long long control_count = (st.steps + st.control_every - 1) / st.control_every;
+  st.record_count = control_count;
   st.record_norm = st.records.reserve(static_cast<std::size_t>(control_count * (1 + st.m + st.ns)));
   st.record_u = st.record_norm + control_count;
   st.record_s = st.record_u + control_count * st.m;
@@ -397,8 +395,10 @@ SimulationResult Simulation::finish() {
   }
   mt.final_window_start = static_cast<double>(st.final_from) * st.opt.dt;
   const long long cs = st.control_samples;
-  const Eigen::Map<const Eigen::MatrixXd> control_u(st.record_u, st.m, cs);
-  const Eigen::Map<const Eigen::MatrixXd> control_s(st.record_s, st.ns, cs);
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  using Series = Eigen::Map<const Rows, 0, Eigen::OuterStride<>>;
+  const Series control_u(st.record_u, st.m, cs, Eigen::OuterStride<>(st.record_count));
+  const Series control_s(st.record_s, st.ns, cs, Eigen::OuterStride<>(st.record_count));
   const double Ts = st.control_every * st.opt.dt;
   for (Eigen::Index j = 0; j < st.m; ++j) {
     InputMetrics im;

@@ -102,7 +102,7 @@ class SMC_API Plant {
                      const Eigen::Ref<const Eigen::VectorXd>& u,
                      Eigen::Ref<Eigen::VectorXd> actual) const {
     if (!configured_ || x.size() != n_ || u.size() != m_ || actual.size() != m_) [[unlikely]] {
-      refuse_call("actual_inputs", x.size(), u.size(), actual.size());
+      refuse_call("actual_inputs", "actual", m_, x.size(), u.size(), actual.size());
     }
     do_actual_inputs(x, u, actual);
   }
@@ -114,7 +114,7 @@ class SMC_API Plant {
                    const Eigen::Ref<const Eigen::VectorXd>& u,
                    Eigen::Ref<Eigen::VectorXd> dx) const {
     if (!configured_ || x.size() != n_ || u.size() != m_ || dx.size() != n_) [[unlikely]] {
-      refuse_call("derivatives", x.size(), u.size(), dx.size());
+      refuse_call("derivatives", "dx", n_, x.size(), u.size(), dx.size());
     }
     do_derivatives(t, x, u, dx);
   }
@@ -133,9 +133,10 @@ class SMC_API Plant {
                               Eigen::Ref<Eigen::VectorXd> dx) const = 0;
 
  private:
-  // Throws the InvalidArgument of a call on an unconfigured plant or with wrong sizes.
-  [[noreturn]] void refuse_call(const char* what, Eigen::Index x, Eigen::Index u,
-                                Eigen::Index out) const;
+  // Throws the InvalidArgument of a call `what` on an unconfigured plant or with wrong sizes
+  // (`out` is the output argument, which should have `out_size` entries).
+  [[noreturn]] void refuse_call(const char* what, const char* out, Eigen::Index out_size,
+                                Eigen::Index x, Eigen::Index u, Eigen::Index got_out) const;
 
   bool configured_ = false;
   ParameterSet resolved_;
