@@ -6,7 +6,6 @@
 
 #include <support/json_matrix.h>
 #include <support/run_command.h>
-#include <Eigen/SVD>
 #include "support/reference.h"
 
 namespace smc {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cluster/mpi_run.h>
+#include <support/sanitized.h>
 #include <fstream>
 #include <sstream>
 
@@ -34,7 +35,8 @@ std::vector<std::string> lines(const std::string& text) {
 TEST(MpiCommand, MonteCarloOnThreeRanksIsTheSingleProcessRunToTheByte) {
   TempDir dir;
   const auto one = dir.path() / "one", three = dir.path() / "three", hybrid = dir.path() / "hybrid";
-  const std::string montecarlo = " montecarlo " + kMonteCarlo + " --samples 240";
+  const std::string samples = test::kSanitized ? "120" : "240";
+  const std::string montecarlo = " montecarlo " + kMonteCarlo + " --samples " + samples;
   const test::CommandResult a = run_smc(montecarlo + " --threads 2 --out " + sh(one));
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const test::CommandResult b = run_mpi(3, kExe + montecarlo + " --threads 1 --out " + sh(three));
@@ -47,14 +49,17 @@ TEST(MpiCommand, MonteCarloOnThreeRanksIsTheSingleProcessRunToTheByte) {
     EXPECT_TRUE(read_file(three / file) == reference) << file << " differs on 3 ranks";
     EXPECT_TRUE(read_file(hybrid / file) == reference) << file << " differs on 3 ranks x 2";
   }
-  EXPECT_EQ(lines(read_file(one / "samples.csv")).size(), 241u);
+  EXPECT_EQ(lines(read_file(one / "samples.csv")).size(), std::stoul(samples) + 1);
 }
 
 TEST(MpiCommand, ALostRankLeavesWholeSamplesAndResumeFinishesTheSameFile) {
   TempDir dir;
   const auto whole = dir.path() / "whole", parts = dir.path() / "parts";
-  // Enough samples that the others cannot finish them before mpirun ends the job.
-  const std::string args = " montecarlo " + kMonteCarlo + " --samples 600 --threads 1 --out ";
+  // Enough samples that the others cannot finish them before mpirun ends the job (each costs
+  // ten times more under the sanitizers, and so does the rest of the job: half as many will do).
+  const std::string samples = test::kSanitized ? "300" : "600";
+  const std::string args =
+      " montecarlo " + kMonteCarlo + " --samples " + samples + " --threads 1 --out ";
   const test::CommandResult a = run_smc(args + sh(whole));
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const std::string reference = read_file(whole / "samples.csv");
@@ -86,8 +91,9 @@ TEST(MpiCommand, CompareOnThreeRanksIsTheSingleProcessTable) {
   TempDir dir;
   const std::string grid = std::string(SMC_EXAMPLES_DIR) +
                            "/compare_aircraft.toml --set simulation.dt=0.004 "
-                           "--set simulation.t_final=6 --set tune.global_evaluations=6 "
-                           "--set tune.local_evaluations=3";
+                           "--set simulation.t_final=" +
+                           std::string(test::kSanitized ? "3" : "6") +
+                           " --set tune.global_evaluations=6 --set tune.local_evaluations=3";
   const auto one = dir.path() / "one", three = dir.path() / "three";
   const test::CommandResult a = run_smc("compare " + grid + " --threads 2 --out " + sh(one));
   ASSERT_EQ(a.exit_code, 0) << a.err;

@@ -21,8 +21,6 @@
 #include <support/expect.h>
 #include <support/json_matrix.h>
 #include <support/random.h>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <complex>
 #include <limits>
@@ -242,8 +240,8 @@ TEST(LqrDesigner, ScalarMultipleOfQGivesTheSameSurface) {
     for (const double c : {1e-300, 1e-3, 7.0, 250.0, 1e300}) {
       const Surface sc = LqrDesigner(c * Q).design(rf);
       // (G B)⁻¹ G, free of the regular form's sign choices.
-      const Eigen::MatrixXd U1 = (s1.G * B).fullPivLu().solve(s1.G);
-      const Eigen::MatrixXd Uc = (sc.G * B).fullPivLu().solve(sc.G);
+      const Eigen::MatrixXd U1 = smc::test::ref::solve_columns(s1.G * B, s1.G);
+      const Eigen::MatrixXd Uc = smc::test::ref::solve_columns(sc.G * B, sc.G);
       EXPECT_LE((U1 - Uc).norm(), 1e-9 * U1.norm()) << "c = " << c;
       // The Riccati solution scales with Q.
       EXPECT_LE((sc.riccati_P / c - s1.riccati_P).norm(), 1e-9 * s1.riccati_P.norm());
@@ -270,8 +268,8 @@ TEST(LqrDesigner, SurfaceDoesNotDependOnTheRegularFormSigns) {
   const LqrDesigner designer(Eigen::MatrixXd::Identity(6, 6));
   const Surface s1 = designer.design(rf);
   const Surface s2 = designer.design(flipped);
-  const Eigen::MatrixXd U1 = (s1.G * B).fullPivLu().solve(s1.G);
-  const Eigen::MatrixXd U2 = (s2.G * B).fullPivLu().solve(s2.G);
+  const Eigen::MatrixXd U1 = smc::test::ref::solve_columns(s1.G * B, s1.G);
+  const Eigen::MatrixXd U2 = smc::test::ref::solve_columns(s2.G * B, s2.G);
   EXPECT_LE((U1 - U2).norm(), 1e-10 * U1.norm());
   EXPECT_LE(multiset_distance(s1.sliding_poles, s2.sliding_poles), 1e-10);
 }

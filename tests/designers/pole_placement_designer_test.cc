@@ -8,7 +8,6 @@
 #include <support/expect.h>
 #include <support/poles.h>
 #include <support/random.h>
-#include <Eigen/QR>
 #include <algorithm>
 #include <complex>
 #include <functional>
@@ -111,8 +110,7 @@ TEST(PolePlacementDesignerTest, RotatedCoordinatesKeepGBEqualB2) {
     std::mt19937 gen(++seed);
     const Index n = size.n;
     const Index m = size.m;
-    const Eigen::MatrixXd T =
-        Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, n, n)).householderQ();
+    const Eigen::MatrixXd T = smc::test::ref::orthogonal_factor(randn(gen, n, n));
     const RegularForm rf = make_form(gen, n, m, T);
     Eigen::VectorXcd poles(n - m);
     for (Index k = 0; k < n - m; ++k) poles(k) = -1.0 - 0.7 * static_cast<double>(k);

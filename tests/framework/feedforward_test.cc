@@ -10,8 +10,6 @@
 #include <smc/linalg/care.h>
 #include <support/json_matrix.h>
 #include <support/random.h>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -50,7 +48,7 @@ void check_closed_loop_tracking(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   ASSERT_LT(smc::test::ref::eigenvalues(Acl).real().maxCoeff(), 0.0);
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd r = randn(gen, p, 1);
-    const Eigen::VectorXd x_ss = -Acl.fullPivLu().solve(B * ff.F * r);
+    const Eigen::VectorXd x_ss = -smc::test::ref::solve(Acl, Eigen::VectorXd(B * ff.F * r));
     EXPECT_LE((H * x_ss - r).norm(), 1e-10 * r.norm())
         << "H x_ss = " << (H * x_ss).transpose() << ", r = " << r.transpose();
     // It is the steady state the design reports, with the steady input u_ss r.
@@ -79,7 +77,7 @@ TEST(Feedforward, SquareCaseReproducesConstantCommands) {
     const Eigen::MatrixXd S = stacked_S(A, B, H);
     Eigen::MatrixXd target = Eigen::MatrixXd::Zero(n + m, m);
     target.bottomRows(m).setIdentity();
-    const Eigen::MatrixXd z = S.fullPivLu().solve(target);
+    const Eigen::MatrixXd z = smc::test::ref::solve_columns(S, target);
     EXPECT_LE((z.topRows(n) - ff.x_ss).norm(), 1e-10 * z.norm());
     EXPECT_LE((z.bottomRows(m) - ff.u_ss).norm(), 1e-10 * z.norm());
     EXPECT_LE((ff.F - (ff.u_ss - L * ff.x_ss)).norm(), 1e-12 * (1.0 + ff.F.norm()));
@@ -107,8 +105,8 @@ TEST(Feedforward, FewerOutputsThanInputsUsesMinimumNorm) {
     Eigen::MatrixXd target = Eigen::MatrixXd::Zero(n + p, p);
     target.bottomRows(p).setIdentity();
     EXPECT_LE((S * z - target).norm(), 1e-12 * (1.0 + S.norm() * z.norm()));
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(S, Eigen::ComputeFullV);
-    const Eigen::MatrixXd null_space = svd.matrixV().rightCols(m - p);  // S has full row rank
+    const Eigen::MatrixXd null_space =
+        smc::test::ref::right_singular_vectors(S).rightCols(m - p);  // S has full row rank
     EXPECT_LE((null_space.transpose() * z).norm(), 1e-12 * z.norm());
     EXPECT_NEAR(ff.residual, (S * z - target).norm(), 1e-12);
   }
@@ -132,8 +130,7 @@ TEST(Feedforward, RankDeficientWideSystemStillGivesTheMinimumNorm) {
   const Eigen::MatrixXd S = stacked_S(A, B, H);
   Eigen::VectorXd target = Eigen::VectorXd::Zero(4);
   target(3) = 1.0;
-  const Eigen::VectorXd expected =
-      Eigen::JacobiSVD<Eigen::MatrixXd>(S, Eigen::ComputeFullU | Eigen::ComputeFullV).solve(target);
+  const Eigen::VectorXd expected = smc::test::ref::least_squares(S, target);
   Eigen::VectorXd z(5);
   z << ff.x_ss, ff.u_ss;
   EXPECT_LE((z - expected).norm(), 1e-13 * expected.norm()) << z.transpose();

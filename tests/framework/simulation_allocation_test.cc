@@ -16,7 +16,6 @@
 #include <smc/core/simulation.h>
 #include <smc/core/smoothing.h>
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cerrno>
 #include <cstddef>
@@ -27,6 +26,7 @@
 #include <new>
 #include <string>
 #include <vector>
+#include "support/reference.h"
 
 // GCC says __SANITIZE_ADDRESS__; clang 14 says it only through __has_feature.
 #if defined(__has_feature)
@@ -379,7 +379,7 @@ std::unique_ptr<smc::Controller> sliding_mode(const LawFactory& make_law,
   const smc::LinearModel model = plant().linear_model();
   smc::SlidingModeGains g;
   g.G = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
-  g.W = (g.G * model.B).inverse();
+  g.W = smc::test::ref::inverse(Eigen::MatrixXd(g.G * model.B));
   g.L = g.W * (law->Phi() * g.G - g.G * model.A);
   g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
   g.F = -g.L * g.X_ss;
@@ -418,7 +418,7 @@ std::unique_ptr<smc::Controller> scheduled(const LawFactory& make_law,
   for (const double sigma : {-0.5, 0.0, 0.5}) {
     smc::SlidingModeGains g;
     g.G = (Eigen::MatrixXd(1, 2) << 2.0 + sigma, 1.0).finished();
-    g.W = (g.G * model.B).inverse();
+    g.W = smc::test::ref::inverse(Eigen::MatrixXd(g.G * model.B));
     g.L = g.W * (law->Phi() * g.G - g.G * model.A);
     g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
     g.F = -g.L * g.X_ss;

@@ -9,7 +9,6 @@
 #include <smc/core/uncertainty.h>
 #include <support/expect.h>
 #include <support/random.h>
-#include <Eigen/QR>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -33,8 +32,7 @@ double norm2(const Eigen::MatrixXd& M) {
 // Orthogonal projector onto the complement of range B.
 Eigen::MatrixXd complement_projector(const Eigen::MatrixXd& B) {
   const Eigen::Index n = B.rows();
-  const Eigen::MatrixXd Q =
-      Eigen::HouseholderQR<Eigen::MatrixXd>(B).householderQ() * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd Q = smc::test::ref::orthogonal_factor(B);
   const Eigen::MatrixXd Q1 = Q.leftCols(B.cols());
   return Eigen::MatrixXd::Identity(n, n) - Q1 * Q1.transpose();
 }

@@ -14,8 +14,6 @@
 #include <smc/linalg/regular_form.h>
 #include <support/expect.h>
 #include <support/random.h>
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <algorithm>
 #include <complex>
 #include <limits>
@@ -45,7 +43,7 @@ Built build(std::mt19937& gen, int n, int m) {
   const int r = n - m;
   Built b;
   linalg::RegularForm& rf = b.rf;
-  rf.T = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, n, n)).householderQ();
+  rf.T = smc::test::ref::orthogonal_factor(randn(gen, n, n));
   rf.A11 = randn(gen, r, r);
   rf.A12 = randn(gen, r, m);
   rf.A21 = randn(gen, m, r);

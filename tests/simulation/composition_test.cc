@@ -7,7 +7,6 @@
 #include <smc/base/error.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/smoothing.h>
-#include <Eigen/LU>
 #include <cmath>
 
 #include <smc/compose/simulate_config.h>

@@ -16,6 +16,7 @@
 #include <smc/compose/simulate_config.h>
 
 #include "support/example2.h"
+#include "support/sanitized.h"
 
 namespace smc {
 namespace {
@@ -32,10 +33,14 @@ PluginSearchPath plugins() {
 const std::string kGrid =
     std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/compare_aircraft.toml";
 
-// The shipped grid at a 4 ms step with small tuning budgets: the same rows and questions at a
-// fraction of the cost (which matters under the sanitizers).
-const std::vector<std::string> kCheaper = {"simulation.dt=0.004", "tune.global_evaluations=4",
-                                           "tune.local_evaluations=2"};
+// The shipped grid at a 4 ms step with small tuning budgets, and under the sanitizers 5 s
+// flights: the same rows and questions at a fraction of the cost.
+const std::vector<std::string> kCheaper = [] {
+  std::vector<std::string> sets = {"simulation.dt=0.004", "tune.global_evaluations=4",
+                                   "tune.local_evaluations=2"};
+  if (test::kSanitized) sets.push_back("simulation.t_final=5");
+  return sets;
+}();
 
 std::vector<std::pair<std::vector<std::string>, std::optional<double>>> metric_list(
     const Metrics& m) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 namespace smc::test::ref {
@@ -54,6 +55,41 @@ Eigen::VectorXd singular_values(const Eigen::MatrixXd& M) {
 Eigen::VectorXd singular_values(const Eigen::MatrixXcd& M) {
   // min(2r, 2c) values of the real form: each of the min(r, c) complex ones twice.
   return one_of_each_pair(singular_values(real_form(M)));
+}
+
+Eigen::MatrixXd orthogonal_factor(const Eigen::MatrixXd& M) {
+  return Eigen::HouseholderQR<Eigen::MatrixXd>(M).householderQ();
+}
+
+Eigen::MatrixXd range_basis(const Eigen::MatrixXd& M) {
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
+  const Eigen::Index n = M.rows();
+  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
+  return Q.leftCols(qr.rank());
+}
+
+Eigen::MatrixXd inverse(const Eigen::MatrixXd& M) {
+  return M.partialPivLu().inverse();
+}
+
+MatrixXld inverse(const MatrixXld& M) {
+  return M.partialPivLu().inverse();
+}
+
+double determinant(const Eigen::MatrixXd& M) {
+  return M.partialPivLu().determinant();
+}
+
+Eigen::MatrixXd solve_columns(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  return A.fullPivLu().solve(B);
+}
+
+Eigen::MatrixXd right_singular_vectors(const Eigen::MatrixXd& M) {
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(M, Eigen::ComputeFullV).matrixV();
+}
+
+Eigen::VectorXd least_squares(const Eigen::MatrixXd& M, const Eigen::VectorXd& b) {
+  return Eigen::JacobiSVD<Eigen::MatrixXd>(M, Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b);
 }
 
 }  // namespace smc::test::ref

@@ -1,7 +1,8 @@
 #pragma once
-// Independent references for the tests: Eigen's own eigen- and singular-value solvers, which
-// share no code with smc's linalg (its real Schur, its SVD path). They are compiled once here
-// instead of in every test file: each is among the costliest templates of the build.
+// Independent references for the tests: Eigen's own eigen- and singular-value solvers, QR and
+// LU factorizations, which share no code with smc's linalg (its real Schur, its SVD path). They
+// are compiled once here instead of in every test file: each is among the costliest templates
+// of the build.
 
 #include <Eigen/Core>
 
@@ -32,5 +33,28 @@ VectorXld solve(const MatrixXld& A, const VectorXld& b);
 Eigen::VectorXd singular_values(const Eigen::MatrixXd& M);
 /// The same of a complex matrix, from the real form [Re −Im; Im Re] (each value twice there).
 Eigen::VectorXd singular_values(const Eigen::MatrixXcd& M);
+
+/// The square orthogonal factor Q of M = Q R (Eigen::HouseholderQR), M.rows() × M.rows().
+Eigen::MatrixXd orthogonal_factor(const Eigen::MatrixXd& M);
+
+/// An orthonormal basis of range(M), M.rows() × rank(M) (Eigen::ColPivHouseholderQR).
+Eigen::MatrixXd range_basis(const Eigen::MatrixXd& M);
+
+/// M⁻¹ by Eigen's partial-pivoting LU.
+Eigen::MatrixXd inverse(const Eigen::MatrixXd& M);
+/// The same in long double.
+MatrixXld inverse(const MatrixXld& M);
+
+/// det M by Eigen's partial-pivoting LU.
+double determinant(const Eigen::MatrixXd& M);
+
+/// X with A X = B by Eigen's full-pivoting LU, every column of B at once.
+Eigen::MatrixXd solve_columns(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
+
+/// Every right singular vector of M, V (M.cols() × M.cols(), Eigen::JacobiSVD).
+Eigen::MatrixXd right_singular_vectors(const Eigen::MatrixXd& M);
+
+/// The minimum-norm least-squares solution of M x = b (Eigen::JacobiSVD).
+Eigen::VectorXd least_squares(const Eigen::MatrixXd& M, const Eigen::VectorXd& b);
 
 }  // namespace smc::test::ref

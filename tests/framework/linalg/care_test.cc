@@ -20,8 +20,6 @@
 #include <support/random.h>
 #include <support/schur_checks.h>
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -48,7 +46,7 @@ CareOptions refine_to_floor() {
 // Recomputed from the definition in care.h, without calling care_residual().
 double residual_of(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                    const Eigen::MatrixXd& R, const Eigen::MatrixXd& X) {
-  const Eigen::MatrixXd G = B * R.inverse() * B.transpose();
+  const Eigen::MatrixXd G = B * smc::test::ref::inverse(R) * B.transpose();
   const Eigen::MatrixXd res = A.transpose() * X + X * A - X * G * X + Q;
   const double denom = Q.norm() + 2.0 * A.norm() * X.norm() + G.norm() * X.squaredNorm();
   return res.norm() / denom;
@@ -308,7 +306,7 @@ Eigen::MatrixXd long_double_solution(const Eigen::MatrixXd& A, const Eigen::Matr
   const Eigen::Index n = A.rows();
   const MatL AL = A.cast<long double>();
   const MatL BL = B.cast<long double>();
-  const MatL G = BL * R.cast<long double>().inverse() * BL.transpose();
+  const MatL G = BL * test::ref::inverse(MatL(R.cast<long double>())) * BL.transpose();
   const MatL QL = Q.cast<long double>();
   const MatL I = MatL::Identity(n, n);
   MatL X = X0.cast<long double>();
@@ -432,7 +430,7 @@ TEST(CareErrors, UnstabilizablePairInOtherCoordinates) {
   std::mt19937 gen(17);
   const Eigen::MatrixXd V = randn(gen, 4, 4) + 4.0 * Eigen::MatrixXd::Identity(4, 4);
   const Eigen::Vector4d d(1.5, -1.0, -2.0, -3.0);
-  const Eigen::MatrixXd A = V * d.asDiagonal() * V.inverse();
+  const Eigen::MatrixXd A = V * d.asDiagonal() * smc::test::ref::inverse(V);
   Eigen::MatrixXd b = randn(gen, 4, 2);
   b.row(0).setZero();
   const Eigen::MatrixXd B = V * b;

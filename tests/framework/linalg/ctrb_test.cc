@@ -8,7 +8,6 @@
 #include <smc/linalg/pinv.h>
 #include <support/expect.h>
 #include <support/random.h>
-#include <Eigen/QR>
 #include <algorithm>
 #include <complex>
 #include <functional>
@@ -16,6 +15,7 @@
 #include <random>
 #include <string>
 #include <vector>
+#include "support/reference.h"
 
 namespace {
 namespace ctrb_test {
@@ -33,7 +33,7 @@ using smc::linalg::uncontrollable_modes;
 using ::testing::HasSubstr;
 
 Eigen::MatrixXd random_orthogonal(std::mt19937& gen, Index n) {
-  return Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, n, n)).householderQ();
+  return smc::test::ref::orthogonal_factor(randn(gen, n, n));
 }
 
 // (A, B) = Q (blockdiag(A1, A2), [B1; 0]) Qᵀ: the modes of A2 are uncontrollable.

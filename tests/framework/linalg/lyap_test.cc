@@ -14,8 +14,6 @@
 #include <smc/linalg/lyap.h>
 #include <support/expect.h>
 #include <support/random.h>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <random>

@@ -6,12 +6,12 @@
 #include <smc/base/error.h>
 #include <smc/linalg/pinv.h>
 #include <support/random.h>
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
+#include "support/reference.h"
 
 namespace {
 namespace pinv_test {
@@ -98,8 +98,8 @@ TEST(PinvTest, ZeroAndEmptyMatrices) {
 
 TEST(PinvTest, ThresholdDecidesTheRank) {
   std::mt19937 gen(3);
-  const Eigen::MatrixXd U = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, 4, 4)).householderQ();
-  const Eigen::MatrixXd V = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, 3, 3)).householderQ();
+  const Eigen::MatrixXd U = smc::test::ref::orthogonal_factor(randn(gen, 4, 4));
+  const Eigen::MatrixXd V = smc::test::ref::orthogonal_factor(randn(gen, 3, 3));
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(4, 3);
   S.diagonal() << 2.0, 1.0, 1e-9;
   const Eigen::MatrixXd M = U * S * V.transpose();

@@ -19,8 +19,6 @@
 #include <support/expect.h>
 #include <support/poles.h>
 #include <support/random.h>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -34,6 +32,7 @@
 #include <string>
 #include <vector>
 #include "support/reference.h"
+#include "support/sanitized.h"
 
 namespace {
 namespace place_test {
@@ -142,7 +141,9 @@ TEST(PlaceTest, RandomMultiInputModerateSizes) {
 
 TEST(PlaceTest, RandomSixtyStatesSixInputs) {
   double worst = 0.0;
-  for (unsigned seed = 1; seed <= 3; ++seed) {
+  // One placement takes about 15 s under the sanitizers (Eigen's bounds checks at -O1).
+  const unsigned seeds = smc::test::kSanitized ? 1 : 3;
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
     SCOPED_TRACE("seed = " + std::to_string(seed));
     std::mt19937 gen(seed);
     const Eigen::MatrixXd A = randn(gen, 60, 60);
@@ -184,7 +185,7 @@ TEST(PlaceTest, SingleInputMatchesAckermann) {
     for (const Complex& p : poles)
       pA = pA * (A.cast<Complex>() - p * Eigen::MatrixXcd::Identity(n, n));
     const Eigen::RowVectorXd last = Eigen::RowVectorXd::Unit(n, n - 1);
-    const Eigen::RowVectorXd ackermann = last * C.inverse() * pA.real();
+    const Eigen::RowVectorXd ackermann = last * smc::test::ref::inverse(C) * pA.real();
     const PlaceResult result = place(A, b, poles);
     const double cond_c =
         smc::test::ref::singular_values(C)(0) / smc::test::ref::singular_values(C)(n - 1);
@@ -375,7 +376,7 @@ TEST(PlaceTest, UncontrollablePairThrowsDesignErrorNamingTheMode) {
   A(3, 3) = 7.25;
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(4, 2);
   B.topRows(3) = randn(gen, 3, 2);
-  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, 4, 4)).householderQ();
+  const Eigen::MatrixXd Q = smc::test::ref::orthogonal_factor(randn(gen, 4, 4));
   const Eigen::MatrixXd At = Q * A * Q.transpose();
   const Eigen::MatrixXd Bt = Q * B;
   Eigen::VectorXcd poles(4);

@@ -15,8 +15,6 @@
 #include <support/random.h>
 #include <support/schur_checks.h>
 #include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -43,7 +41,7 @@ Eigen::VectorXcd eigen_reference(const Eigen::MatrixXd& M) {
 }
 
 Eigen::MatrixXd random_orthogonal(std::mt19937& gen, int n) {
-  return Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, n, n)).householderQ();
+  return smc::test::ref::orthogonal_factor(randn(gen, n, n));
 }
 
 // Every check of a decomposition; returns the larger of residual and orthogonality over n ε.
@@ -114,7 +112,7 @@ TEST(RealSchur, KnownSpectrum) {
     const Eigen::MatrixXd V =
         random_orthogonal(gen, n) *
         (Eigen::MatrixXd::Identity(n, n) + 0.2 * randn(gen, n, n) / std::sqrt(double(n)));
-    const Eigen::MatrixXd M = V * D * V.inverse();
+    const Eigen::MatrixXd M = V * D * smc::test::ref::inverse(V);
     check_schur(M, real_schur(M));
     EXPECT_LE(eigenvalue_distance(expected, schur_eigenvalues(real_schur(M).T)), 1e-10 * M.norm());
     EXPECT_LE(eigenvalue_distance(expected, eigenvalues(M)), 1e-10 * M.norm());

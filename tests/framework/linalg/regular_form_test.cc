@@ -15,9 +15,6 @@
 #include <support/expect.h>
 #include <support/json_matrix.h>
 #include <support/random.h>
-#include <Eigen/LU>
-#include <Eigen/QR>
-#include <Eigen/SVD>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -81,8 +78,8 @@ void check_regular_form(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Wors
 
   // The last m rows of T span range(B): their projector is B B⁺ = Q1 Q1ᵀ, built here from an
   // independent (column-pivoting) QR of B.
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(B);
-  const Eigen::MatrixXd Q1 = (qr.householderQ() * Eigen::MatrixXd::Identity(n, n)).leftCols(m);
+  const Eigen::MatrixXd Q1 = smc::test::ref::range_basis(B);
+  ASSERT_EQ(Q1.cols(), m);
   const Eigen::MatrixXd T2 = rf.T.bottomRows(m);
   EXPECT_LE((T2.transpose() * T2 - Q1 * Q1.transpose()).norm(), kC * nd * kEps);
 
@@ -144,7 +141,7 @@ TEST(RegularForm, AlreadyInRegularFormStaysBlockwise) {
   const RegularForm rf = regular_form(A, B);
   EXPECT_LE(rf.T.topRightCorner(3, 2).norm(), 10 * kEps);
   EXPECT_LE(rf.T.bottomLeftCorner(2, 3).norm(), 10 * kEps);
-  EXPECT_NEAR(std::abs(rf.B2.determinant()), 6.0, 1e-14);
+  EXPECT_NEAR(std::abs(smc::test::ref::determinant(rf.B2)), 6.0, 1e-14);
 }
 
 TEST(RegularForm, RankDeficientBIsRefusedWithSingularValues) {

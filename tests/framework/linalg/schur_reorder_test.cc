@@ -12,7 +12,6 @@
 #include <smc/linalg/schur_reorder.h>
 #include <support/random.h>
 #include <support/schur_checks.h>
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -38,7 +37,7 @@ constexpr double kC = 10.0;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 Eigen::MatrixXd random_orthogonal(std::mt19937& gen, int n) {
-  return Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, n, n)).householderQ();
+  return smc::test::ref::orthogonal_factor(randn(gen, n, n));
 }
 
 void expect_schur_of(const Eigen::MatrixXd& M, const Eigen::MatrixXd& Q, const Eigen::MatrixXd& T) {

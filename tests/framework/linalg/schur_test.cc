@@ -11,14 +11,13 @@
 #include <smc/base/error.h>
 #include <smc/linalg/schur.h>
 #include <support/random.h>
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <algorithm>
 #include <complex>
 #include <limits>
 #include <random>
 #include <string>
 #include <vector>
+#include "support/reference.h"
 
 namespace smc::linalg {
 namespace {
@@ -62,13 +61,13 @@ Known known_spectrum(std::mt19937& gen, int n) {
     }
   }
   // Well-conditioned but non-orthogonal V: orthogonal times a mild diagonal scaling.
-  const Eigen::MatrixXd Qo = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, n, n)).householderQ();
+  const Eigen::MatrixXd Qo = smc::test::ref::orthogonal_factor(randn(gen, n, n));
   Eigen::VectorXd scale(n);
   for (int j = 0; j < n; ++j) scale(j) = 1.0 + 0.5 * j / std::max(1, n - 1);
   const Eigen::MatrixXd V =
       Qo * scale.asDiagonal() *
       (Eigen::MatrixXd::Identity(n, n) + 0.1 * randn(gen, n, n) / std::sqrt(n));
-  k.M = V * D * V.inverse();
+  k.M = V * D * smc::test::ref::inverse(V);
   return k;
 }
 
@@ -176,7 +175,7 @@ TEST(OrderedSchur, RepeatedAndDefectiveEigenvalues) {
   std::mt19937 gen(8);
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(4, 4);
   J << 2.0, 1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, -3.0, 1.0, 0.0, 0.0, 0.0, -3.0;
-  const Eigen::MatrixXd Qo = Eigen::HouseholderQR<Eigen::MatrixXd>(randn(gen, 4, 4)).householderQ();
+  const Eigen::MatrixXd Qo = smc::test::ref::orthogonal_factor(randn(gen, 4, 4));
   const Eigen::MatrixXd M = Qo * J * Qo.transpose();
   const OrderedSchur sj = ordered_schur(M, stable);
   check_decomposition(M, sj);

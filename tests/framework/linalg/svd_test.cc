@@ -10,6 +10,7 @@
 #include "support/reference.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <limits>
 #include <random>
 

@@ -14,7 +14,6 @@
 #include <smc/core/reaching_law.h>
 #include <smc/core/smoothing.h>
 #include <smc/designers/pole_placement.h>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <random>

@@ -9,11 +9,11 @@
 #include <smc/core/design.h>
 #include <smc/core/simulation.h>
 #include <smc/designers/pole_placement.h>
-#include <Eigen/LU>
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "../../support/expect.h"
+#include "support/reference.h"
 #include "test_plants.h"
 
 namespace smc {
@@ -128,7 +128,7 @@ TEST(Simulation, ReachingTimeOfAnIdealSlidingModeOnADoubleIntegratorMatchesTheCl
   SlidingModeGains g;
   g.L = d.L;
   g.G = d.surface.G;
-  g.W = (g.G * B).inverse();
+  g.W = smc::test::ref::inverse(Eigen::MatrixXd(g.G * B));
   g.F = Eigen::MatrixXd::Zero(1, 0);
   const double k = 1.5;
   auto controller =
