@@ -8,3 +8,9 @@ target_compile_definitions(smc_benchmarks PRIVATE SMC_PLUGIN_DIR="${SMC_PLUGIN_O
                            SMC_PROJECT_DIR="${PROJECT_SOURCE_DIR}" SMC_EXE="$<TARGET_FILE:smc>"
                            SMC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 add_dependencies(smc_benchmarks smc aircraft_longitudinal maglev)
+# One precompiled header and one unity batch for the benchmark files, which parse the same
+# Eigen, Google Benchmark and smc headers. bm_simulate.cc keeps a unit of its own: its
+# hand-written loop is the baseline the simulation ratios are quoted against.
+smc_precompile(smc_benchmarks <benchmark/benchmark.h>)
+smc_unity(smc_benchmarks 8)
+set_source_files_properties(bm_simulate.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
