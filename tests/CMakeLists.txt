@@ -40,8 +40,10 @@ function(smc_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} smc_test_reference GTest::gtest GTest::gtest_main
                         nlohmann_json::nlohmann_json smc_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-  target_compile_definitions(${name} PRIVATE SMC_TEST_DATA_DIR="${SMC_TEST_DATA_DIR}"
-                             $<$<BOOL:${SMC_SANITIZE}>:SMC_TEST_SANITIZED>)
+  target_compile_definitions(${name} PRIVATE SMC_TEST_DATA_DIR="${SMC_TEST_DATA_DIR}")
+  if(SMC_SANITIZE)
+    target_compile_definitions(${name} PRIVATE SMC_TEST_SANITIZED)  # support/sanitized.h
+  endif()
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 300)
 endfunction()

@@ -52,37 +52,59 @@ struct Plan {
   }
 };
 
+// The butterflies of one stage within one block: a ± w b for the `half` pairs (a_j, b_j). The
+// two halves never overlap, so the loop vectorizes without run-time alias checks.
+void butterflies(double* __restrict ar, double* __restrict ai, double* __restrict br,
+                 double* __restrict bi, const double* __restrict wr, const double* __restrict wi,
+                 std::size_t half) {
+  for (std::size_t j = 0; j < half; ++j) {
+    const double c = wr[j];
+    const double s = wi[j];
+    const double tr = c * br[j] - s * bi[j];
+    const double ti = c * bi[j] + s * br[j];
+    br[j] = ar[j] - tr;
+    bi[j] = ai[j] - ti;
+    ar[j] += tr;
+    ai[j] += ti;
+  }
+}
+
 // In-place radix-2 decimation in time on (re, im), input already in bit-reversed order.
 void transform(Plan& p) {
   const std::size_t M = p.re.size();
   double* re = p.re.data();
   double* im = p.im.data();
-  // Butterflies one apart: the twiddle is 1.
-  for (std::size_t start = 0; start + 1 < M; start += 2) {
-    const double tr = re[start + 1], ti = im[start + 1];
-    re[start + 1] = re[start] - tr;
-    im[start + 1] = im[start] - ti;
-    re[start] += tr;
-    im[start] += ti;
+  std::size_t half = 1;
+  if (M >= 4) {
+    // The stages of butterflies one and two apart in one pass over blocks of four: their
+    // twiddles are 1 and −i, which need no products.
+    for (std::size_t q = 0; q < M; q += 4) {
+      const double a0r = re[q] + re[q + 1], a0i = im[q] + im[q + 1];
+      const double a1r = re[q] - re[q + 1], a1i = im[q] - im[q + 1];
+      const double a2r = re[q + 2] + re[q + 3], a2i = im[q + 2] + im[q + 3];
+      const double a3r = re[q + 2] - re[q + 3], a3i = im[q + 2] - im[q + 3];
+      re[q] = a0r + a2r;
+      im[q] = a0i + a2i;
+      re[q + 2] = a0r - a2r;
+      im[q + 2] = a0i - a2i;
+      re[q + 1] = a1r + a3i;  // a1 + (−i) a3
+      im[q + 1] = a1i - a3r;
+      re[q + 3] = a1r - a3i;
+      im[q + 3] = a1i + a3r;
+    }
+    half = 4;
+  } else if (M == 2) {
+    const double tr = re[1], ti = im[1];
+    re[1] = re[0] - tr;
+    im[1] = im[0] - ti;
+    re[0] += tr;
+    im[0] += ti;
+    half = 2;
   }
-  for (std::size_t half = 2; half < M; half *= 2) {
-    const double* wr = p.wr.data() + half;
-    const double* wi = p.wi.data() + half;
+  for (; half < M; half *= 2) {
     for (std::size_t start = 0; start < M; start += 2 * half) {
-      double* ar = re + start;
-      double* ai = im + start;
-      double* br = ar + half;
-      double* bi = ai + half;
-      for (std::size_t j = 0; j < half; ++j) {
-        const double c = wr[j];
-        const double s = wi[j];
-        const double tr = c * br[j] - s * bi[j];
-        const double ti = c * bi[j] + s * br[j];
-        br[j] = ar[j] - tr;
-        bi[j] = ai[j] - ti;
-        ar[j] += tr;
-        ai[j] += ti;
-      }
+      butterflies(re + start, im + start, re + start + half, im + start + half, p.wr.data() + half,
+                  p.wi.data() + half, half);
     }
   }
 }
@@ -102,9 +124,8 @@ void power_spectrum(const double* x, std::size_t N, double* power) {
   // With Z the transform of z_j = x_{2j} + i x_{2j+1}: E_k = (Z_k + conj Z_{M−k}) / 2 and
   // O_k = (Z_k − conj Z_{M−k}) / 2i are the transforms of the even and odd samples, and
   // X_k = E_k + e^{−2πik/N} O_k.
-  for (std::size_t k = 0; k <= M; ++k) {
-    const std::size_t a = k % M;
-    const std::size_t b = (M - k) % M;
+  // Bin k pairs Z_a, a = k mod M, with Z_b, b = (M − k) mod M.
+  const auto bin = [&](std::size_t k, std::size_t a, std::size_t b) {
     const double zr = plan.re[a], zi = plan.im[a];
     const double cr = plan.re[b], ci = -plan.im[b];  // conj Z_{M−k}
     const double er = 0.5 * (zr + cr), ei = 0.5 * (zi + ci);
@@ -113,7 +134,10 @@ void power_spectrum(const double* x, std::size_t N, double* power) {
     const double xr = er + plan.sr[k] * orr - plan.si[k] * oi;
     const double xi = ei + plan.sr[k] * oi + plan.si[k] * orr;
     power[k] = xr * xr + xi * xi;
-  }
+  };
+  bin(0, 0, 0);
+  for (std::size_t k = 1; k < M; ++k) bin(k, k, M - k);
+  bin(M, 0, 0);
 }
 
 }  // namespace smc::detail

@@ -14,15 +14,9 @@ namespace smc {
 namespace {
 
 using detail::multiple_of;
+using detail::within;
 long long logged_rows(long long steps, int every) {
   return steps / every + 1 + (steps % every != 0 ? 1 : 0);
-}
-
-// Every entry finite and within ±limit (NaN fails the comparison).
-bool within(const Eigen::VectorXd& x, double limit) {
-  bool ok = true;
-  for (Eigen::Index i = 0; i < x.size(); ++i) ok &= std::abs(x(i)) <= limit;
-  return ok;
 }
 
 }  // namespace
@@ -42,6 +36,8 @@ struct Simulation::State {
   long long steps = 0;          // N: t_final = N dt.
   long long control_every = 1;  // Control period in steps.
   long long k = 0;              // Index of the current instant t_k = k dt.
+  long long next_sample = 0;    // The next control instant, and the next logged one: counted,
+  long long next_log = 0;       // not k % every, a division at every step.
   bool finished = false;
 
   Eigen::VectorXd x, x_previous, measured, u, s, r, actual, lower, upper;
@@ -87,6 +83,7 @@ struct Simulation::State {
     for (Eigen::Index j = 0; j < m; ++j) record_u[j * record_count + control_samples] = u(j);
     for (Eigen::Index i = 0; i < ns; ++i) record_s[i * record_count + control_samples] = s(i);
     ++control_samples;
+    next_sample += control_every;
   }
 
   void sample_metrics() {
@@ -132,6 +129,7 @@ struct Simulation::State {
   }
 
   void log_row() {
+    if (k == next_log) next_log += opt.output_every;
     double* row = result.trajectory.data.row(logged++).data();  // Row-major: contiguous.
     *row++ = time(k);
     for (Eigen::Index i = 0; i < n; ++i) *row++ = x(i);
@@ -180,7 +178,7 @@ struct Simulation::State {
   // Metrics and log at t_k; the controller first when a control instant is due.
   void visit_instant() {
     evaluate_references();
-    const bool sampled = k % control_every == 0 && k < steps;
+    const bool sampled = k == next_sample && k < steps;
     if (sampled) sample_controller();
     if (!signals_bounded()) {
       if (sampled) --control_samples;  // Keep the record (and so the metrics) finite.
@@ -188,7 +186,7 @@ struct Simulation::State {
       return;
     }
     sample_metrics();
-    if (opt.log_trajectory && (k % opt.output_every == 0 || k == steps)) log_row();
+    if (opt.log_trajectory && (k == next_log || k == steps)) log_row();
   }
 
   void stop(Outcome outcome, const std::string& message) {

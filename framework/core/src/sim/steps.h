@@ -1,6 +1,7 @@
 #pragma once
-// Step arithmetic shared by the simulation loop and its option checks.
+// Step arithmetic shared by the simulation loop and its option checks, and the loop's bound.
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 
@@ -12,6 +13,13 @@ inline long long multiple_of(double span, double step) {
   const double n = std::round(ratio);
   if (n < 1.0 || std::abs(ratio - n) > 1e-9 * std::max(1.0, n)) return -1;
   return static_cast<long long>(n);
+}
+
+// Every entry finite and within ±limit (NaN fails the comparison).
+inline bool within(const Eigen::VectorXd& x, double limit) {
+  bool ok = true;
+  for (Eigen::Index i = 0; i < x.size(); ++i) ok &= std::abs(x(i)) <= limit;
+  return ok;
 }
 
 }  // namespace smc::detail
