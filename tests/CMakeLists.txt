@@ -3,15 +3,22 @@ include(GoogleTest)
 
 set(SMC_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
-# Eigen's eigen- and singular-value solvers as independent references, compiled once for all
-# tests (support/reference.h).
+# Eigen's eigen- and singular-value solvers and factorizations as independent references,
+# compiled once for all tests (support/reference.h).
 add_library(smc_test_reference STATIC support/reference.cc)
 target_include_directories(smc_test_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smc_test_reference PUBLIC Eigen3::Eigen PRIVATE smc_warnings)
+# They are Eigen's algorithms, not smc's: -O1 is fast enough for the tests' sizes (a third less
+# compile time than -O3), and in a sanitizer build they are not instrumented, which would check
+# Eigen rather than smc (half of this file's instrumented compile time).
+target_compile_options(smc_test_reference PRIVATE $<$<CONFIG:Release>:-O1>)
+if(SMC_SANITIZE)
+  target_compile_options(smc_test_reference PRIVATE -fno-sanitize=all)
+endif()
 
 # The test code itself need not be fast: -O1 in Release compiles it a quarter faster than the
 # libraries' flags, and -O0 in the sanitizer (Debug) build a third faster than -O1; the
-# libraries under test keep the build type's flags, and so do the references above.
+# libraries under test keep the build type's flags.
 set(SMC_TEST_OPTIONS $<$<CONFIG:Release>:-O1> $<$<CONFIG:Debug>:-O0>)
 
 # One precompiled header for every test executable (they share their compile options, which a
