@@ -23,7 +23,7 @@ add_library(smc_plugins STATIC src/elf_check.cc src/isolated.cc src/plugin_listi
             src/plant_check.cc src/plant_setup.cc src/process_plants.cc)
 add_library(smc::plugins ALIAS smc_plugins)
 smc_precompile(smc_plugins)
-smc_unity(smc_plugins 5)
+smc_unity(smc_plugins 10)
 target_link_libraries(smc_plugins PUBLIC smc::plugin_api PRIVATE Boost::filesystem ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:smc_warnings>)
 target_compile_definitions(smc_plugins PRIVATE
   SMC_INSTALLED_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${SMC_INSTALL_PLUGIN_DIR}")

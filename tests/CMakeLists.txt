@@ -39,7 +39,7 @@ function(smc_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   # One translation unit per batch of test files: they instantiate the same Eigen and GoogleTest
   # templates, which a unity build compiles once per batch instead of once per file.
-  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 12)
   if(SMC_PCH)
     target_precompile_headers(${name} REUSE_FROM smc_test_pch)
   endif()

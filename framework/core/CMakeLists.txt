@@ -43,7 +43,7 @@ add_library(smc_core STATIC
   src/result_codec.cc)
 add_library(smc::core ALIAS smc_core)
 smc_precompile(smc_core)
-smc_unity(smc_core 8)
+smc_unity(smc_core 12)
 # The component families: one file per member, each listed by a generated registry.
 smc_component_family(smc_core NAMESPACE reaching_law TYPE ReachingLawComponent
   ACCESSOR reaching_laws HEADER smc/core/reaching_law.h

@@ -10,7 +10,7 @@ add_library(smc_study STATIC
   src/tune.cc)
 add_library(smc::study ALIAS smc_study)
 smc_precompile(smc_study)
-smc_unity(smc_study 4)
+smc_unity(smc_study 8)
 target_include_directories(smc_study PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

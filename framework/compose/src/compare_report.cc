@@ -6,8 +6,11 @@
 #include <smc/compose/compare_run.h>
 #include <smc/compose/plot_data.h>
 #include <smc/compose/run_report.h>
+#include "markdown.h"
 
 namespace smc::compose {
+
+using detail::markdown_cell;
 
 namespace {
 
@@ -52,21 +55,13 @@ std::optional<double> value(const CompareRow& row, const std::string& path) {
   return row_metric(row, path);
 }
 
-// Markdown table text: '|' would split a cell, a newline would end the row.
-std::string md(std::string text) {
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '|') text.replace(i++, 1, "\\|");
-    if (text[i] == '\n') text[i] = ' ';
-  }
-  return text;
-}
-
 }  // namespace
 
 std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
   std::ostringstream out;
   const std::vector<std::string>& metrics = job.setup.metrics;
-  out << "# smc compare: " << md(job.title.empty() ? job.config_source : job.title) << "\n\n"
+  out << "# smc compare: " << markdown_cell(job.title.empty() ? job.config_source : job.title)
+      << "\n\n"
       << job.variants.size() << " variants × " << job.setup.scenarios.size() << " scenarios ("
       << r.rows.size() << " flights";
   std::size_t tuned = 0;
@@ -74,33 +69,34 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
   if (tuned > 0) out << ", " << tuned << " variants tuned first";
   out << ")" << (r.complete ? "" : "; INCOMPLETE: stopped before every cell flew") << ".\n\n";
   out << "| variant | scenario | stable | passed |";
-  for (const std::string& m : metrics) out << " " << md(header(m)) << " |";
+  for (const std::string& m : metrics) out << " " << markdown_cell(header(m)) << " |";
   out << " status |\n|---|---|---|---|";
   for (std::size_t i = 0; i < metrics.size(); ++i) out << "---|";
   out << "---|\n";
   for (const CompareRow& row : r.rows) {
-    out << "| " << md(job.variants[row.variant].name) << " | "
-        << md(job.setup.scenarios[row.scenario].name) << " | " << (row.stable() ? "yes" : "no")
-        << " | " << (row.verdict && row.verdict->passed() ? "yes" : "no") << " |";
+    out << "| " << markdown_cell(job.variants[row.variant].name) << " | "
+        << markdown_cell(job.setup.scenarios[row.scenario].name) << " | "
+        << (row.stable() ? "yes" : "no") << " | "
+        << (row.verdict && row.verdict->passed() ? "yes" : "no") << " |";
     for (const std::string& m : metrics) out << " " << cell(value(row, m)) << " |";
-    out << " " << md(status(row)) << " |\n";
+    out << " " << markdown_cell(status(row)) << " |\n";
   }
   out << "\nColumns: ";
   std::vector<std::string> legend;
   for (const std::string& m : metrics) legend.push_back(header(m) + " = " + m);
-  out << md(join(legend, "; ")) << ". stable: completed and settled; passed: also every "
-      << "requirement of [requirements].\n\n## Ranking by " << md(job.setup.rank_by)
+  out << markdown_cell(join(legend, "; ")) << ". stable: completed and settled; passed: also every "
+      << "requirement of [requirements].\n\n## Ranking by " << markdown_cell(job.setup.rank_by)
       << (job.setup.scenarios.size() > 1 ? " on the worst scenario" : "")
       << " (lower first; the variants that pass everywhere rank first)\n\n"
-      << "| rank | variant | " << md(header(job.setup.rank_by)) << " | worst scenario | "
+      << "| rank | variant | " << markdown_cell(header(job.setup.rank_by)) << " | worst scenario | "
       << "stable everywhere | passes everywhere |\n|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < r.ranking.size(); ++i) {
     const CompareRank& k = r.ranking[i];
     out << "| " << (k.worst ? std::to_string(i + 1) : std::string("-")) << " | "
-        << md(job.variants[k.variant].name) << " | " << cell(k.worst) << " | "
-        << (k.worst ? md(job.setup.scenarios[k.worst_scenario].name) : std::string("-")) << " | "
-        << (k.stable_everywhere ? "yes" : "no") << " | " << (k.passes_everywhere ? "yes" : "no")
-        << " |\n";
+        << markdown_cell(job.variants[k.variant].name) << " | " << cell(k.worst) << " | "
+        << (k.worst ? markdown_cell(job.setup.scenarios[k.worst_scenario].name) : std::string("-"))
+        << " | " << (k.stable_everywhere ? "yes" : "no") << " | "
+        << (k.passes_everywhere ? "yes" : "no") << " |\n";
   }
   std::vector<std::string> passing;
   for (const CompareRank& k : r.ranking) {
@@ -114,14 +110,14 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
   for (std::size_t v = 0; v < r.tunings.size(); ++v) {
     const CompareTuning& t = r.tunings[v];
     if (!job.variants[v].tuned) continue;
-    out << "\nTuned '" << md(job.variants[v].name) << "': ";
+    out << "\nTuned '" << markdown_cell(job.variants[v].name) << "': ";
     if (!t.failure.empty()) {
-      out << md(t.failure) << "\n";
+      out << markdown_cell(t.failure) << "\n";
       continue;
     }
     std::vector<std::string> values;
     for (const auto& [key, x] : t.values) values.push_back(key + " = " + format_number(x, 6));
-    out << md(join(values, ", ")) << " (" << (t.feasible ? "feasible" : "infeasible")
+    out << markdown_cell(join(values, ", ")) << " (" << (t.feasible ? "feasible" : "infeasible")
         << ", objective " << format_number(t.objective, 4) << ", " << t.evaluations
         << " evaluations)\n";
   }

@@ -6,8 +6,11 @@
 #include <sstream>
 
 #include <smc/compose/montecarlo_run.h>
+#include "markdown.h"
 
 namespace smc::compose {
+
+using detail::markdown_cell;
 
 namespace {
 
@@ -20,13 +23,6 @@ Fraction fraction(const std::string& what, std::size_t count, std::size_t n) {
 
 std::string percent(double f) {
   return format_number(100.0 * f, 4) + "%";
-}
-
-std::string md(std::string text) {
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '|') text.replace(i++, 1, "\\|");
-  }
-  return text;
 }
 
 // The ranking metric of a sample for "worst": a sample that did not fly or complete is worse
@@ -116,7 +112,8 @@ MonteCarloReport montecarlo_report(const MonteCarloJob& job,
 std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
                                 const MonteCarloReport& r) {
   std::ostringstream out;
-  out << "# smc montecarlo: " << md(job.title.empty() ? job.config_source : job.title) << "\n\n"
+  out << "# smc montecarlo: " << markdown_cell(job.title.empty() ? job.config_source : job.title)
+      << "\n\n"
       << r.samples << " of " << r.planned << " samples"
       << (r.samples < r.planned ? " (INCOMPLETE)" : "") << ", seed " << job.setup.plan.seed << ", "
       << (job.setup.plan.latin_hypercube ? "Latin hypercube" : "independent random") << " sampling"
@@ -137,12 +134,13 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
   out << "\n## Fractions (95% Wilson intervals)\n\n| | samples | fraction | 95% interval |\n"
       << "|---|---|---|---|\n";
   for (const Fraction& f : r.fractions) {
-    out << "| " << md(f.what) << " | " << f.count << " | " << percent(f.fraction) << " | "
-        << percent(f.ci.lower) << " – " << percent(f.ci.upper) << " |\n";
+    out << "| " << markdown_cell(f.what) << " | " << f.count << " | " << percent(f.fraction)
+        << " | " << percent(f.ci.lower) << " – " << percent(f.ci.upper) << " |\n";
   }
   if (r.failed > 0) {
     out << "\n"
-        << r.failed << " samples could not be flown; the first, " << md(r.first_failure) << "\n";
+        << r.failed << " samples could not be flown; the first, " << markdown_cell(r.first_failure)
+        << "\n";
   }
   out << "\n## Quantiles of the completed samples\n\n| metric | defined |";
   for (double p : report_quantiles()) out << " " << format_number(100 * p, 3) << "% |";
@@ -150,28 +148,29 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
   for (std::size_t i = 0; i < report_quantiles().size(); ++i) out << "---|";
   out << "---|\n";
   for (const MonteCarloReport::Quantiles& q : r.quantiles) {
-    out << "| " << md(q.metric) << " | " << q.defined << " |";
+    out << "| " << markdown_cell(q.metric) << " | " << q.defined << " |";
     for (std::size_t i = 0; i < report_quantiles().size(); ++i) {
       out << " " << (q.values.empty() ? std::string("-") : format_number(q.values[i], 4)) << " |";
     }
     out << " "
-        << (q.driver.empty() ? std::string("-")
-                             : md(q.driver) + " (" + format_number(q.driver_rho, 3) + ")")
+        << (q.driver.empty()
+                ? std::string("-")
+                : markdown_cell(q.driver) + " (" + format_number(q.driver_rho, 3) + ")")
         << " |\n";
   }
   out << "\n## Rank correlation of each key with each metric\n\n| key |";
-  for (const std::string& m : job.setup.metrics) out << " " << md(m) << " |";
+  for (const std::string& m : job.setup.metrics) out << " " << markdown_cell(m) << " |";
   out << "\n|---|";
   for (std::size_t i = 0; i < job.setup.metrics.size(); ++i) out << "---|";
   out << "\n";
   for (std::size_t j = 0; j < job.setup.parameters.size(); ++j) {
-    out << "| " << md(job.setup.parameters[j].key) << " |";
+    out << "| " << markdown_cell(job.setup.parameters[j].key) << " |";
     for (double rho : r.correlation[j]) out << " " << format_number(rho, 3) << " |";
     out << "\n";
   }
-  out << "\n## The " << r.worst.size() << " worst samples by " << md(job.setup.rank_by)
-      << "\n\n| sample | outcome | " << md(job.setup.rank_by) << " |";
-  for (const UncertainKey& k : job.setup.parameters) out << " " << md(k.key) << " |";
+  out << "\n## The " << r.worst.size() << " worst samples by " << markdown_cell(job.setup.rank_by)
+      << "\n\n| sample | outcome | " << markdown_cell(job.setup.rank_by) << " |";
+  for (const UncertainKey& k : job.setup.parameters) out << " " << markdown_cell(k.key) << " |";
   out << "\n|---|---|---|";
   for (std::size_t i = 0; i < job.setup.parameters.size(); ++i) out << "---|";
   out << "\n";
