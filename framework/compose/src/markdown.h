@@ -9,8 +9,10 @@ namespace smc::compose::detail {
 /// made a space (it would end the row or the heading).
 inline std::string markdown_cell(std::string text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '|') text.replace(i++, 1, "\\|");
-    if (i < text.size() && text[i] == '\n') text[i] = ' ';
+    if (text[i] == '|')
+      text.replace(i++, 1, "\\|");
+    else if (text[i] == '\n')
+      text[i] = ' ';
   }
   return text;
 }

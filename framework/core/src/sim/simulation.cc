@@ -15,6 +15,7 @@ namespace {
 
 using detail::multiple_of;
 using detail::within;
+
 long long logged_rows(long long steps, int every) {
   return steps / every + 1 + (steps % every != 0 ? 1 : 0);
 }
