@@ -62,12 +62,10 @@ file(GLOB SMC_MEMBER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/l
      ${CMAKE_CURRENT_SOURCE_DIR}/src/smoothings/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/src/references/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/src/integrators/*.cc)
 set_source_files_properties(${SMC_MEMBER_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# The gain products of sim/small_product.h read vectors the caller has just written entry by
-# entry; GCC vectorizes their in-order sums into packet loads of those entries, which stall on
-# store forwarding (about 5% of a simulation). Eigen's own SIMD code is explicit, unaffected.
+# The controllers and the laws stay out of the unity batches (each law names itself kName).
 file(GLOB SMC_LAW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc)
-set_source_files_properties(src/sim/controller.cc src/sim/sliding_mode_controller.cc ${SMC_LAW_SOURCES} PROPERTIES
-  COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-vectorize> SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(src/sim/controller.cc src/sim/sliding_mode_controller.cc
+                            ${SMC_LAW_SOURCES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(smc_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(smc_core PUBLIC smc::linalg smc::plant
                       PRIVATE Boost::boost $<BUILD_INTERFACE:smc_warnings>)

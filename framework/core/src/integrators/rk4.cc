@@ -1,15 +1,27 @@
 #include <smc/core/simulation.h>
 
+#include <utility>
+
 #include "sim/integrator.h"
 
 namespace smc::detail {
 
 namespace {
 
+// States up to this count get an RK4 of fixed size.
+constexpr int kFixedRk4Up = 12;
+
+// One RK4 step per call. N > 0 fixes the state count at compile time: the loops unroll and
+// the stage vectors live inside the object (a study's runs are dominated by these loops at the
+// plant sizes of sliding-mode designs). N = Eigen::Dynamic serves every other size.
+template <int N>
 class Rk4 final : public Integrator {
+  using Vector = Eigen::Matrix<double, N, 1>;
+
  public:
   explicit Rk4(Eigen::Index n)
-      : k1_(n),
+      : n_(n),
+        k1_(n),
         k2_(n),
         k3_(n),
         k4_(n),
@@ -27,13 +39,13 @@ class Rk4 final : public Integrator {
     const double h = t1 - t0;
     const double hh = 0.5 * h;
     const Eigen::Ref<const Eigen::VectorXd> xr(x), ur(u);
-    const Eigen::Index n = x.size();
-    double* xp = x.data();
-    double* tp = tmp_.data();
-    const double* k1 = k1_.data();
-    const double* k2 = k2_.data();
-    const double* k3 = k3_.data();
-    const double* k4 = k4_.data();
+    const Eigen::Index n = N == Eigen::Dynamic ? n_ : N;
+    double* __restrict xp = x.data();
+    double* __restrict tp = tmp_.data();
+    const double* __restrict k1 = k1_.data();
+    const double* __restrict k2 = k2_.data();
+    const double* __restrict k3 = k3_.data();
+    const double* __restrict k4 = k4_.data();
     // The same operations per entry as x + (h/2) k1, ..., x + (h/6) (k1 + 2 k2 + 2 k3 + k4).
     plant.derivatives(t0, xr, ur, r1_);
     for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + hh * k1[i];
@@ -49,17 +61,25 @@ class Rk4 final : public Integrator {
   }
 
  private:
-  Eigen::VectorXd k1_, k2_, k3_, k4_, tmp_;
-  // Views bound once to the buffers above (which never reallocate): binding a Ref per call
-  // costs a construction, and passing a freshly built one stalls the callee's loads.
+  Eigen::Index n_;
+  Vector k1_, k2_, k3_, k4_, tmp_;
+  // Views bound once to the buffers above (which never move): binding a Ref per call costs a
+  // construction, and passing a freshly built one stalls the callee's loads.
   Eigen::Ref<Eigen::VectorXd> r1_, r2_, r3_, r4_;
   Eigen::Ref<const Eigen::VectorXd> rt_;
 };
 
+template <int... Sizes>
+std::unique_ptr<Integrator> make_rk4_for(Eigen::Index n, std::integer_sequence<int, Sizes...>) {
+  std::unique_ptr<Integrator> made;
+  ((n == Sizes + 1 ? (made = std::make_unique<Rk4<Sizes + 1>>(n), 0) : 0), ...);
+  return made ? std::move(made) : std::make_unique<Rk4<Eigen::Dynamic>>(n);
+}
+
 }  // namespace
 
 std::unique_ptr<Integrator> make_rk4(Eigen::Index n) {
-  return std::make_unique<Rk4>(n);
+  return make_rk4_for(n, std::make_integer_sequence<int, kFixedRk4Up>());
 }
 
 }  // namespace smc::detail

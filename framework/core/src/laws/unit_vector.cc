@@ -40,7 +40,8 @@ class UnitVectorReaching final : public ReachingLaw {
   void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
            Eigen::Ref<Eigen::VectorXd> psi) const override {
     detail::multiply(P1_, s.data(), v_.data());
-    psi = (-rho_ * smoothing.unit_gain(euclidean_norm(v_))) * v_;
+    const double gain = -rho_ * smoothing.unit_gain(euclidean_norm(v_));
+    for (Eigen::Index i = 0; i < v_.size(); ++i) psi(i) = gain * v_(i);
   }
 
   // u = L x + ρ N x / (‖M x‖ + δ) with the paper's own L = −Θ T2 T, and ρ from Eq. 22.
@@ -64,7 +65,7 @@ class UnitVectorReaching final : public ReachingLaw {
  private:
   Eigen::MatrixXd lambda_;
   double rho_;
-  detail::RowMatrix P1_;
+  Eigen::MatrixXd P1_;
   mutable Eigen::VectorXd v_;  // Work space: no allocation per sample.
 };
 

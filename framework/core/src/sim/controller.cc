@@ -73,9 +73,9 @@ class FixedGainController final : public Controller {
   FixedGains g_;
   std::unique_ptr<Smoothing> smoothing_;
   NonlinearOn on_;
-  detail::RowMatrix L_, M_, N_, F_, X_ss_;  // Row-major copies of the gains, for sample().
-  Eigen::VectorXd x_op_, u_op_, r_op_;      // Empty when zero.
-  Eigen::VectorXd xt_, rt_;                 // x̃, r̃.
+  Eigen::MatrixXd L_, M_, N_, F_, X_ss_;  // The gains, for sample().
+  Eigen::VectorXd x_op_, u_op_, r_op_;    // Empty when zero.
+  Eigen::VectorXd xt_, rt_;               // x̃, r̃.
   Eigen::VectorXd e_;
   Eigen::VectorXd ne_;  // N e.
 };

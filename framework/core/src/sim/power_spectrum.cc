@@ -69,6 +69,46 @@ void butterflies(double* __restrict ar, double* __restrict ai, double* __restric
   }
 }
 
+// Two stages in one pass within one block of 4h: the butterflies h apart with twiddles w1 (h
+// entries), then those 2h apart with w2 (2h entries). The same operations, in the same order per
+// value, as the two stages run one after the other, with half the loads and stores.
+void butterflies_twice(double* __restrict r0, double* __restrict i0, double* __restrict r1,
+                       double* __restrict i1, double* __restrict r2, double* __restrict i2,
+                       double* __restrict r3, double* __restrict i3, const double* __restrict w1r,
+                       const double* __restrict w1i, const double* __restrict w2r,
+                       const double* __restrict w2i, std::size_t h) {
+  for (std::size_t j = 0; j < h; ++j) {
+    double ar = r0[j], ai = i0[j], br = r1[j], bi = i1[j];
+    double cr = r2[j], ci = i2[j], dr = r3[j], di = i3[j];
+    const double c = w1r[j], s = w1i[j];
+    double tr = c * br - s * bi, ti = c * bi + s * br;
+    br = ar - tr;
+    bi = ai - ti;
+    ar += tr;
+    ai += ti;
+    tr = c * dr - s * di;
+    ti = c * di + s * dr;
+    dr = cr - tr;
+    di = ci - ti;
+    cr += tr;
+    ci += ti;
+    const double c2 = w2r[j], s2 = w2i[j];
+    tr = c2 * cr - s2 * ci;
+    ti = c2 * ci + s2 * cr;
+    r2[j] = ar - tr;
+    i2[j] = ai - ti;
+    r0[j] = ar + tr;
+    i0[j] = ai + ti;
+    const double c3 = w2r[j + h], s3 = w2i[j + h];
+    tr = c3 * dr - s3 * di;
+    ti = c3 * di + s3 * dr;
+    r3[j] = br - tr;
+    i3[j] = bi - ti;
+    r1[j] = br + tr;
+    i1[j] = bi + ti;
+  }
+}
+
 // In-place radix-2 decimation in time on (re, im), input already in bit-reversed order.
 void transform(Plan& p) {
   const std::size_t M = p.re.size();
@@ -101,10 +141,19 @@ void transform(Plan& p) {
     im[0] += ti;
     half = 2;
   }
-  for (; half < M; half *= 2) {
+  const double* wr = p.wr.data();
+  const double* wi = p.wi.data();
+  for (; 4 * half <= M; half *= 4) {  // Stages in pairs while two remain.
+    const std::size_t h = half;
+    for (std::size_t q = 0; q < M; q += 4 * h) {
+      butterflies_twice(re + q, im + q, re + q + h, im + q + h, re + q + 2 * h, im + q + 2 * h,
+                        re + q + 3 * h, im + q + 3 * h, wr + h, wi + h, wr + 2 * h, wi + 2 * h, h);
+    }
+  }
+  if (half < M) {  // The last stage alone.
     for (std::size_t start = 0; start < M; start += 2 * half) {
-      butterflies(re + start, im + start, re + start + half, im + start + half, p.wr.data() + half,
-                  p.wi.data() + half, half);
+      butterflies(re + start, im + start, re + start + half, im + start + half, wr + half,
+                  wi + half, half);
     }
   }
 }

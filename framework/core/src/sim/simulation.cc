@@ -7,6 +7,7 @@
 #include "sim/integrator.h"
 #include "sim/perturbed.h"
 #include "sim/record_buffer.h"
+#include "sim/running_metrics.h"
 #include "sim/steps.h"
 
 namespace smc {
@@ -59,15 +60,9 @@ struct Simulation::State {
   double* record_u = nullptr;     // m series, one per input (contiguous: read without copies).
   double* record_s = nullptr;     // ns series, one per sliding variable.
   long long logged = 0;
-  // Running sums of the per-step metrics.
-  Eigen::VectorXd track_max, track_iae, track_ise, state_max, state_iae, state_ise;
-  Eigen::VectorXd track_final, state_final;                // max |e| over the final window.
-  Eigen::VectorXd track_last, state_last;                  // At the last instant the metrics saw.
-  Eigen::VectorXd command_max, command_low, command_high;  // r's size, and its final range.
-  Eigen::VectorXd rate_max, rate_final;  // max |Δx_i| / dt, over the run and the final window.
-  long long final_from = 0;
-  Eigen::VectorXd sat_count, effort_l1, effort_sq;
-  long long metric_samples = 0;
+  detail::RunningMetrics sums;        // The per-instant metrics.
+  std::vector<Eigen::Index> tracked;  // The state each reference tracks.
+  long long final_from = 0;           // The first instant of the final window.
 
   State(const Plant& pl, Controller& c, std::vector<TrackedReference> rs,
         const SimulationOptions& o, const MetricOptions& mo)
@@ -90,43 +85,11 @@ struct Simulation::State {
   void sample_metrics() {
     const double w = (k == 0 || k == steps) ? 0.5 * opt.dt : opt.dt;  // Trapezoid weights.
     const bool in_final = k >= final_from;
-    for (Eigen::Index i = 0; i < p; ++i) {
-      const double e = x(refs[static_cast<std::size_t>(i)].state) - r(i);
-      track_max(i) = std::max(track_max(i), std::abs(e));
-      track_iae(i) += w * std::abs(e);
-      track_ise(i) += w * e * e;
-      track_last(i) = e;
-      command_max(i) = std::max(command_max(i), std::abs(r(i)));
-      if (in_final) {
-        track_final(i) = std::max(track_final(i), std::abs(e));
-        command_low(i) = std::min(command_low(i), r(i));
-        command_high(i) = std::max(command_high(i), r(i));
-      }
-    }
-    // One pass over the states (the same operations, per entry, as the vector forms).
+    sums.add_tracking(w, in_final, x.data(), tracked.data(), r.data());
     const double per_dt = k > 0 ? 1.0 / opt.dt : 0.0;  // No rate at t = 0.
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double xi = x(i) - x_op(i);  // The deviation from the operating point.
-      const double a = std::abs(xi);
-      const double rate = std::abs(x(i) - x_previous(i)) * per_dt;
-      state_last(i) = xi;
-      if (in_final) {
-        state_final(i) = std::max(state_final(i), a);
-        rate_final(i) = std::max(rate_final(i), rate);
-      }
-      state_max(i) = std::max(state_max(i), a);
-      rate_max(i) = std::max(rate_max(i), rate);
-      state_iae(i) += w * a;
-      state_ise(i) += w * (xi * xi);
-    }
+    sums.add_states(w, in_final, per_dt, x.data(), x_previous.data(), x_op.data());
     plant.actual_inputs(views->x, views->u, views->actual_out);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      const double uj = u(j);
-      if (actual(j) <= lower(j) || actual(j) >= upper(j)) sat_count(j) += 1.0;
-      effort_l1(j) += w * std::abs(uj);
-      effort_sq(j) += w * (uj * uj);
-    }
-    ++metric_samples;
+    sums.add_inputs(w, u.data(), actual.data(), lower.data(), upper.data());
   }
 
   void log_row() {
@@ -234,6 +197,7 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
                             std::to_string(ref.state) + " of a plant with " + std::to_string(st.n) +
                             " states");
     }
+    st.tracked.push_back(ref.state);
   }
   st.steps = multiple_of(options.t_final, options.dt);
   st.control_every =
@@ -268,19 +232,9 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   st.record_norm = st.records.reserve(static_cast<std::size_t>(control_count * (1 + st.m + st.ns)));
   st.record_u = st.record_norm + control_count;
   st.record_s = st.record_u + control_count * st.m;
-  for (auto* v : {&st.track_max, &st.track_iae, &st.track_ise, &st.track_final, &st.track_last,
-                  &st.command_max}) {
-    *v = Eigen::VectorXd::Zero(st.p);
-  }
-  st.command_low = Eigen::VectorXd::Constant(st.p, inf);
-  st.command_high = Eigen::VectorXd::Constant(st.p, -inf);
-  for (auto* v : {&st.state_max, &st.state_iae, &st.state_ise, &st.state_final, &st.rate_max,
-                  &st.rate_final, &st.state_last}) {
-    *v = Eigen::VectorXd::Zero(st.n);
-  }
+  st.sums.reset(st.n, st.m, st.p);
   st.final_from = static_cast<long long>(
       std::ceil((1.0 - metric_options.final_window) * static_cast<double>(st.steps)));
-  for (auto* v : {&st.sat_count, &st.effort_l1, &st.effort_sq}) *v = Eigen::VectorXd::Zero(st.m);
 
   Trajectory& traj = st.result.trajectory;
   traj.columns.push_back("t");
@@ -318,12 +272,8 @@ void Simulation::step() {
   State& st = *state_;
   if (st.finished) return;
   try {
-    if (!st.u.allFinite()) {
-      st.stop(Outcome::kDiverged,
-              "the controller produced a non-finite input at t = " + format_number(st.time(st.k)));
-      return;
-    }
-    st.x_previous = st.x;
+    // u is finite here: visit_instant() stops the run on an unbounded or non-finite input.
+    std::copy_n(st.x.data(), st.n, st.x_previous.data());
     const Plant& truth = st.disturbed ? *st.disturbed : st.plant;
     st.integrator->advance(truth, st.time(st.k), st.time(st.k + 1), st.u, st.x);
     ++st.k;
@@ -367,29 +317,29 @@ SimulationResult Simulation::finish() {
     const auto state = static_cast<std::size_t>(st.refs[static_cast<std::size_t>(i)].state);
     e.name = st.info.state_names[state];
     if (!st.info.state_units.empty()) e.unit = st.info.state_units[state];
-    e.max_abs = st.track_max(i);
-    e.iae = st.track_iae(i);
-    e.ise = st.track_ise(i);
-    e.max_abs_final = st.track_final(i);
-    e.final = st.track_last(i);
-    e.command_max_abs = st.command_max(i);
+    e.max_abs = st.sums.track_max(i);
+    e.iae = st.sums.track_iae(i);
+    e.ise = st.sums.track_ise(i);
+    e.max_abs_final = st.sums.track_final(i);
+    e.final = st.sums.track_last(i);
+    e.command_max_abs = st.sums.command_max(i);
     // No instant in the window (a run stopped before it): the range is unknown, not 0.
-    e.command_range_final = st.command_high(i) >= st.command_low(i)
-                                ? st.command_high(i) - st.command_low(i)
-                                : st.command_max(i);
+    e.command_range_final = st.sums.command_high(i) >= st.sums.command_low(i)
+                                ? st.sums.command_high(i) - st.sums.command_low(i)
+                                : st.sums.command_max(i);
     mt.tracking.push_back(std::move(e));
   }
   for (Eigen::Index i = 0; i < st.n; ++i) {
     ErrorMetrics e;
     e.name = st.info.state_names[static_cast<std::size_t>(i)];
     if (!st.info.state_units.empty()) e.unit = st.info.state_units[static_cast<std::size_t>(i)];
-    e.max_abs = st.state_max(i);
-    e.iae = st.state_iae(i);
-    e.ise = st.state_ise(i);
-    e.max_abs_final = st.state_final(i);
-    e.final = st.state_last(i);  // Not x: a diverged run's x may be non-finite.
-    e.max_rate = st.rate_max(i);
-    e.max_rate_final = st.rate_final(i);
+    e.max_abs = st.sums.state_max(i);
+    e.iae = st.sums.state_iae(i);
+    e.ise = st.sums.state_ise(i);
+    e.max_abs_final = st.sums.state_final(i);
+    e.final = st.sums.state_last(i);  // Not x: a diverged run's x may be non-finite.
+    e.max_rate = st.sums.rate_max(i);
+    e.max_rate_final = st.sums.rate_final(i);
     mt.states.push_back(std::move(e));
   }
   mt.final_window_start = static_cast<double>(st.final_from) * st.opt.dt;
@@ -403,9 +353,9 @@ SimulationResult Simulation::finish() {
     InputMetrics im;
     im.name = st.info.input_names[static_cast<std::size_t>(j)];
     im.saturation_fraction =
-        st.metric_samples > 0 ? st.sat_count(j) / static_cast<double>(st.metric_samples) : 0.0;
-    im.effort_l1 = st.effort_l1(j);
-    im.effort_rms = std::sqrt(st.effort_sq(j) / T);
+        st.sums.samples > 0 ? st.sums.sat_count(j) / static_cast<double>(st.sums.samples) : 0.0;
+    im.effort_l1 = st.sums.effort_l1(j);
+    im.effort_rms = std::sqrt(st.sums.effort_sq(j) / T);
     if (cs > 1) {
       const auto row = control_u.row(j);
       im.total_variation_rate = (row.tail(cs - 1) - row.head(cs - 1)).cwiseAbs().sum() / T;

@@ -11,13 +11,29 @@ namespace smc {
 
 namespace {
 
-using detail::RowMatrix;
-
-// One design point's gains and offsets, row-major for sample(). Offsets are full vectors.
+// One design point's gains and offsets. Offsets are full vectors.
 struct Point {
-  RowMatrix L, F, G, W, X_ss;
+  Eigen::MatrixXd L, F, G, W, X_ss;
   Eigen::VectorXd x_op, u_op, r_op;
 };
+
+// The linear maps of a sample stacked into one: [s; L x̃ + F r̃] = K [x̃; r̃], with
+// K = [G, −G X_ss; L, F] when the nonlinear term acts on the error e = x̃ − X_ss r̃ and
+// K = [G, 0; L, F] when it acts on the state. One pass over x̃ and r̃ then serves both.
+// K must have its size already; nothing is allocated (a schedule restacks at every sample).
+void stack(const Point& g, bool on_error, Eigen::MatrixXd& K) {
+  const Eigen::Index ns = g.G.rows(), m = g.L.rows(), n = g.G.cols(), p = g.F.cols();
+  K.topLeftCorner(ns, n) = g.G;
+  auto coupling = K.topRightCorner(ns, p);
+  if (on_error && p > 0) {
+    coupling.noalias() = g.G.lazyProduct(g.X_ss);
+    coupling = -coupling;
+  } else {
+    coupling.setZero();
+  }
+  K.bottomLeftCorner(m, n) = g.L;
+  K.bottomRightCorner(m, p) = g.F;
+}
 
 Eigen::VectorXd full(const Eigen::VectorXd& v, Eigen::Index size) {
   return v.size() == 0 ? Eigen::VectorXd::Zero(size) : v;
@@ -56,9 +72,12 @@ class SlidingModeController final : public Controller {
       has_r_op_ = has_r_op_ || detail::nonzero_or_empty(g.r_op).size() > 0;
     }
     gains_ = points_.front();
+    K_.resize(ns_ + m_, n_ + p_);
+    stack(gains_, on_ == NonlinearOn::kError, K_);
     xt_.resize(n_);
     rt_.resize(p_);
-    e_.resize(n_);
+    y_.resize(ns_ + m_);
+    wpsi_.resize(m_);
   }
 
   Eigen::Index num_states() const override { return n_; }
@@ -91,17 +110,14 @@ class SlidingModeController final : public Controller {
       detail::subtract(r.data(), g.r_op, rt_.data());
       rt = rt_.data();
     }
-    if (on_ == NonlinearOn::kError && track) {
-      detail::multiply(g.X_ss, rt, e_.data());  // e = x̃ − X_ss r̃
-      for (Eigen::Index i = 0; i < n_; ++i) e_(i) = xt[i] - e_(i);
-      detail::multiply(g.G, e_.data(), s.data());
-    } else {
-      detail::multiply(g.G, xt, s.data());
-    }
+    // y = [s; L x̃ + F r̃], with s = G x̃ or G e, e = x̃ − X_ss r̃.
+    double* y = y_.data();
+    detail::multiply(K_, xt, n_, rt, track ? p_ : 0, y);
+    for (Eigen::Index i = 0; i < ns_; ++i) s(i) = y[i];
     law_->psi(s, *smoothing_, psi_view_);
-    detail::multiply(g.L, xt, u.data());
-    if (track) detail::multiply(g.F, rt, u.data(), true);
-    detail::multiply(g.W, psi_.data(), u.data(), true);
+    double* wpsi = wpsi_.data();
+    detail::multiply(g.W, psi_.data(), wpsi);
+    for (Eigen::Index j = 0; j < m_; ++j) u(j) = y[ns_ + j] + wpsi[j];
     if (has_u_op_) u += g.u_op;
     law_->advance(s, *smoothing_, Ts);
   }
@@ -109,6 +125,7 @@ class SlidingModeController final : public Controller {
   void reset() override {
     law_->reset();
     gains_ = points_.front();
+    stack(gains_, on_ == NonlinearOn::kError, K_);
   }
 
  private:
@@ -127,6 +144,7 @@ class SlidingModeController final : public Controller {
     const Point& a = points_[k];
     if (w == 0.0) {
       copy(a);
+      stack(gains_, on_ == NonlinearOn::kError, K_);
       return;
     }
     const Point& b = points_[k + 1];
@@ -138,6 +156,7 @@ class SlidingModeController final : public Controller {
     blend(a.x_op, b.x_op, w, gains_.x_op);
     blend(a.u_op, b.u_op, w, gains_.u_op);
     blend(a.r_op, b.r_op, w, gains_.r_op);
+    stack(gains_, on_ == NonlinearOn::kError, K_);
   }
 
   // gains_ = a without reallocating (same sizes).
@@ -162,7 +181,8 @@ class SlidingModeController final : public Controller {
   std::unique_ptr<Smoothing> smoothing_;
   Eigen::Index n_ = 0, m_ = 0, p_ = 0, ns_ = 0;
   bool has_x_op_ = false, has_u_op_ = false, has_r_op_ = false;
-  Eigen::VectorXd xt_, rt_, e_;
+  Eigen::MatrixXd K_;  // stack(gains_).
+  Eigen::VectorXd xt_, rt_, y_, wpsi_;
   Eigen::VectorXd psi_;                         // Sized before psi_view_ binds to it.
   Eigen::Ref<Eigen::VectorXd> psi_view_{psi_};  // Bound once: a Ref built per call stalls.
 };
