@@ -3,6 +3,7 @@ add_library(smc_linalg STATIC
   src/balance.cc
   src/care.cc
   src/ctrb.cc
+  src/factor.cc
   src/lyap.cc
   src/pinv.cc
   src/place.cc

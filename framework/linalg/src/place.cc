@@ -6,8 +6,6 @@
 #include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
 #include <smc/linalg/svd.h>
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -15,6 +13,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "factor.h"
 
 namespace smc::linalg {
 
@@ -97,16 +97,12 @@ template <typename Matrix>
 Matrix null_of_adjoint(const Matrix& M) {
   const Index n = M.rows();
   if (M.cols() == 0) return Matrix::Identity(n, n);
-  const Eigen::ColPivHouseholderQR<Matrix> qr(M);
-  const Matrix Q = qr.householderQ();
-  return Q.rightCols(n - M.cols());
+  return detail::householder_qr<typename Matrix::Scalar>(M).Q.rightCols(n - M.cols());
 }
 
 // log |det X|, −∞ for a singular X.
 double log_abs_det(const Eigen::MatrixXcd& X) {
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(X);
-  double sum = 0.0;
-  for (Index i = 0; i < X.rows(); ++i) sum += std::log(std::abs(lu.matrixLU()(i, i)));
+  const double sum = detail::Lu<Complex>(X).log_abs_det();
   return std::isnan(sum) ? -std::numeric_limits<double>::infinity() : sum;
 }
 
@@ -115,8 +111,7 @@ Eigen::VectorXcd orthogonal_to_others(const Eigen::MatrixXcd& X, Index i) {
   const Index n = X.rows();
   Eigen::MatrixXcd others(n, n - 1);
   others << X.leftCols(i), X.rightCols(n - 1 - i);
-  const Eigen::HouseholderQR<Eigen::MatrixXcd> qr(others);
-  return qr.householderQ() * Eigen::VectorXcd::Unit(n, n - 1);
+  return detail::householder_qr<Complex>(others).Q.col(n - 1);
 }
 
 // The real unit x in span(S) (S real-valued, orthonormal) that maximizes |yᴴ x|.
@@ -231,11 +226,10 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   }
 
   // B_r = [U0 U1] [Z; 0].
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Br);
-  const Eigen::MatrixXd Q = qr.householderQ();
-  const Eigen::MatrixXd U0 = Q.leftCols(r);
-  const Eigen::MatrixXd U1 = Q.rightCols(n - r);
-  const Eigen::MatrixXd Z = qr.matrixQR().topRows(r).triangularView<Eigen::Upper>();
+  const detail::Qr<double> qr = detail::householder_qr<double>(Br);
+  const Eigen::MatrixXd U0 = qr.Q.leftCols(r);
+  const Eigen::MatrixXd U1 = qr.Q.rightCols(n - r);
+  const Eigen::MatrixXd Z = qr.R.topRows(r);
 
   // partner[i]: index of the conjugate of a complex pole; free: the poles whose eigenvector is
   // chosen (real ones and the upper member of each pair).
@@ -303,7 +297,7 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
     for (int sweep = 1; sweep <= options.max_iterations; ++sweep) {
       bool have_inverse = std::isfinite(log_det);
       Eigen::MatrixXcd Xinv;
-      if (have_inverse) Xinv = X.partialPivLu().inverse();
+      if (have_inverse) Xinv = detail::Lu<Complex>(X).inverse();
       const auto replace_column = [&](Index j, const Eigen::VectorXcd& x) {
         if (have_inverse) {
           // Sherman-Morrison for X + (x − x_j) e_jᵀ; the denominator is det X' / det X.
@@ -352,7 +346,7 @@ PlaceResult place(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   }
 
   // Closed loop M = X Λ X⁻¹ (real up to roundoff), then B_r K_r = A − M.
-  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(X.transpose());
+  const detail::Lu<Complex> lu(X.transpose());
   const Eigen::MatrixXcd XL = X * lambda.asDiagonal();
   const Eigen::MatrixXd M = lu.solve(XL.transpose()).transpose().real();
   const Eigen::MatrixXd Kr = Z.triangularView<Eigen::Upper>().solve(U0.transpose() * (A - M));

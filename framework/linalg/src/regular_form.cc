@@ -1,9 +1,10 @@
 #include <smc/base/error.h>
 #include <smc/linalg/regular_form.h>
 #include <smc/linalg/svd.h>
-#include <Eigen/QR>
 #include <limits>
 #include <sstream>
+
+#include "factor.h"
 
 namespace smc::linalg {
 
@@ -36,13 +37,13 @@ RegularForm regular_form(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, dou
         << sv.transpose() << "]; remove or combine the dependent inputs";
     throw InvalidArgument(msg.str());
   }
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(B);
-  const Eigen::MatrixXd Q = qr.householderQ();
+  const detail::Qr<double> qr = detail::householder_qr<double>(B);
+  const Eigen::MatrixXd& Q = qr.Q;
   RegularForm rf;
   rf.T.resize(n, n);
   rf.T.topRows(n - m) = Q.rightCols(n - m).transpose();
   rf.T.bottomRows(m) = Q.leftCols(m).transpose();
-  rf.B2 = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
+  rf.B2 = qr.R.topRows(m);
   const Eigen::MatrixXd TA = rf.T * A * rf.T.transpose();
   const Eigen::Index r = n - m;
   rf.A11 = TA.topLeftCorner(r, r);

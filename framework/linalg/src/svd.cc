@@ -1,10 +1,11 @@
 #include <smc/linalg/svd.h>
 
 #include <smc/base/error.h>
-#include <Eigen/QR>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <string>
+
+#include "factor.h"
 
 namespace smc::linalg {
 
@@ -31,9 +32,7 @@ template <typename Matrix>
 Matrix square_factor(const Matrix& M) {
   if (M.rows() == M.cols()) return M;
   const Matrix tall = M.rows() > M.cols() ? M : Matrix(M.adjoint());
-  const Eigen::HouseholderQR<Matrix> qr(tall);
-  const Eigen::Index k = tall.cols();
-  return qr.matrixQR().topRows(k).template triangularView<Eigen::Upper>();
+  return detail::householder_qr<typename Matrix::Scalar>(tall).R.topRows(tall.cols());
 }
 
 template <typename Matrix>
@@ -69,11 +68,10 @@ Svd svd(const Eigen::MatrixXd& M) {
   // Tall T = Q R (T = M, or Mᵀ when M is wide), R = Ur S Vrᵀ: T = (Q Ur) S Vrᵀ.
   const bool tall = r > c;
   const Eigen::MatrixXd T = tall ? M : Eigen::MatrixXd(M.transpose());
-  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(T);
-  const Eigen::MatrixXd R = qr.matrixQR().topRows(k).triangularView<Eigen::Upper>();
+  const detail::Qr<double> qr = detail::householder_qr<double>(T);
+  const Eigen::MatrixXd R = qr.R.topRows(k);
   const SquareSvd<Eigen::MatrixXd> s(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(T.rows(), k);
-  const Eigen::MatrixXd left = Q * s.matrixU();
+  const Eigen::MatrixXd left = qr.Q.leftCols(k) * s.matrixU();
   out.S = s.singularValues();
   out.U = tall ? left : Eigen::MatrixXd(s.matrixV());
   out.V = tall ? Eigen::MatrixXd(s.matrixV()) : left;

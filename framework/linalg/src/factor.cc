@@ -1,0 +1,133 @@
+#include "factor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace smc::linalg::detail {
+
+namespace {
+
+// |x|² of one entry.
+double abs2(double x) {
+  return x * x;
+}
+double abs2(const std::complex<double>& x) {
+  return std::norm(x);
+}
+
+// x / |x|, 1 for x = 0: the phase a reflector gives its pivot.
+double phase(double x) {
+  return x < 0.0 ? -1.0 : 1.0;
+}
+std::complex<double> phase(const std::complex<double>& x) {
+  const double a = std::abs(x);
+  return a == 0.0 ? std::complex<double>(1.0) : x / a;
+}
+
+}  // namespace
+
+template <typename Scalar>
+Qr<Scalar> householder_qr(const DenseMatrix<Scalar>& M) {
+  using Matrix = DenseMatrix<Scalar>;
+  using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  const Eigen::Index n = M.rows();
+  const Eigen::Index k = M.cols();
+  Qr<Scalar> out{Matrix::Identity(n, n), M};
+  Matrix& R = out.R;
+  // Column j: H = I − 2 u uᴴ / (uᴴ u), u = x + phase(x₀) ‖x‖ e₀, maps x = R(j:n, j) to
+  // −phase(x₀) ‖x‖ e₀. The reflectors are kept to build Q = H₀ H₁ … afterwards.
+  const Eigen::Index steps = std::min(n - 1, k);
+  std::vector<Vector> reflectors;
+  std::vector<double> scales;  // 2 / (uᴴ u), 0 for H = I.
+  reflectors.reserve(static_cast<std::size_t>(std::max<Eigen::Index>(steps, 0)));
+  for (Eigen::Index j = 0; j < steps; ++j) {
+    Vector u = R.col(j).tail(n - j);
+    const double norm = u.norm();
+    if (norm == 0.0) {
+      reflectors.emplace_back();
+      scales.push_back(0.0);
+      continue;
+    }
+    u(0) += phase(u(0)) * norm;
+    const double scale = 2.0 / u.squaredNorm();
+    auto block = R.bottomRightCorner(n - j, k - j);
+    const Eigen::Matrix<Scalar, 1, Eigen::Dynamic> w = scale * (u.adjoint() * block);
+    block.noalias() -= u * w;
+    for (Eigen::Index i = j + 1; i < n; ++i) R(i, j) = Scalar(0);  // Exact zeros below.
+    reflectors.push_back(std::move(u));
+    scales.push_back(scale);
+  }
+  // Q = H₀ H₁ … H_{s−1}, applied to I from the last reflector back.
+  Matrix& Q = out.Q;
+  for (Eigen::Index j = steps - 1; j >= 0; --j) {
+    const double scale = scales[static_cast<std::size_t>(j)];
+    if (scale == 0.0) continue;
+    const Vector& u = reflectors[static_cast<std::size_t>(j)];
+    auto block = Q.bottomRightCorner(n - j, n - j);
+    const Eigen::Matrix<Scalar, 1, Eigen::Dynamic> w = scale * (u.adjoint() * block);
+    block.noalias() -= u * w;
+  }
+  return out;
+}
+
+template <typename Scalar>
+Lu<Scalar>::Lu(const DenseMatrix<Scalar>& A) : lu_(A), perm_(A.rows()) {
+  const Eigen::Index n = A.rows();
+  for (Eigen::Index i = 0; i < n; ++i) perm_(i) = i;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Eigen::Index pivot = j;
+    double largest = abs2(lu_(j, j));
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      if (abs2(lu_(i, j)) > largest) {
+        largest = abs2(lu_(i, j));
+        pivot = i;
+      }
+    }
+    if (pivot != j) {
+      lu_.row(j).swap(lu_.row(pivot));
+      std::swap(perm_(j), perm_(pivot));
+    }
+    const Scalar d = lu_(j, j);
+    if (d == Scalar(0)) continue;  // A zero column below: nothing to eliminate.
+    for (Eigen::Index i = j + 1; i < n; ++i) lu_(i, j) /= d;
+    lu_.bottomRightCorner(n - j - 1, n - j - 1).noalias() -=
+        lu_.col(j).tail(n - j - 1) * lu_.row(j).tail(n - j - 1);
+  }
+}
+
+template <typename Scalar>
+double Lu<Scalar>::log_abs_det() const {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < lu_.rows(); ++i) sum += std::log(std::abs(lu_(i, i)));
+  return sum;
+}
+
+template <typename Scalar>
+DenseMatrix<Scalar> Lu<Scalar>::solve(const DenseMatrix<Scalar>& B) const {
+  const Eigen::Index n = lu_.rows();
+  DenseMatrix<Scalar> X(n, B.cols());
+  for (Eigen::Index i = 0; i < n; ++i) X.row(i) = B.row(perm_(i));
+  // L y = P B (unit lower), then U X = y.
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index k = 0; k < i; ++k) X.row(i) -= lu_(i, k) * X.row(k);
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    for (Eigen::Index k = i + 1; k < n; ++k) X.row(i) -= lu_(i, k) * X.row(k);
+    X.row(i) /= lu_(i, i);
+  }
+  return X;
+}
+
+template <typename Scalar>
+DenseMatrix<Scalar> Lu<Scalar>::inverse() const {
+  return solve(DenseMatrix<Scalar>::Identity(lu_.rows(), lu_.rows()));
+}
+
+template Qr<double> householder_qr(const DenseMatrix<double>&);
+template Qr<std::complex<double>> householder_qr(const DenseMatrix<std::complex<double>>&);
+template class Lu<double>;
+template class Lu<std::complex<double>>;
+
+}  // namespace smc::linalg::detail

@@ -1,0 +1,50 @@
+#pragma once
+// Dense factorizations of the small matrices of a design: Householder QR with the complete Q,
+// and LU with partial pivoting, for real and complex matrices. Internal to linalg (place.cc,
+// regular_form.cc, svd.cc, care.cc); Eigen's own decompositions cost tens of seconds of compile
+// time for every scalar type and every file that instantiates them, these are compiled once.
+
+#include <Eigen/Core>
+#include <complex>
+
+namespace smc::linalg::detail {
+
+template <typename Scalar>
+using DenseMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+/// M = Q R for an n×k M: Q is n×n unitary (the product of k Householder reflections), R is
+/// n×k with zeros below its diagonal. The last n − k columns of Q span the null space of Mᴴ
+/// when M has full column rank.
+template <typename Scalar>
+struct Qr {
+  DenseMatrix<Scalar> Q, R;
+};
+
+/// The complete QR of M (any shape; an empty M gives Q = I).
+template <typename Scalar>
+Qr<Scalar> householder_qr(const DenseMatrix<Scalar>& M);
+
+/// P A = L U with partial pivoting (the largest |entry| of the column) for a square A.
+template <typename Scalar>
+class Lu {
+ public:
+  explicit Lu(const DenseMatrix<Scalar>& A);
+
+  /// log |det A|: −∞ for an exactly singular A, NaN when A has NaN entries.
+  double log_abs_det() const;
+  /// X with A X = B (B has A's rows). For a singular A the entries are not finite.
+  DenseMatrix<Scalar> solve(const DenseMatrix<Scalar>& B) const;
+  /// A⁻¹.
+  DenseMatrix<Scalar> inverse() const;
+
+ private:
+  DenseMatrix<Scalar> lu_;                 // L below the diagonal (unit diagonal), U on and above.
+  Eigen::Matrix<Eigen::Index, -1, 1> perm_;  // Row i of P A is row perm_(i) of A.
+};
+
+extern template Qr<double> householder_qr(const DenseMatrix<double>&);
+extern template Qr<std::complex<double>> householder_qr(const DenseMatrix<std::complex<double>>&);
+extern template class Lu<double>;
+extern template class Lu<std::complex<double>>;
+
+}  // namespace smc::linalg::detail
