@@ -7,12 +7,11 @@
 #include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
 #include <smc/linalg/schur_reorder.h>
-#include <Eigen/Cholesky>
-
-#include <Eigen/LU>
 #include <limits>
 #include <optional>
 #include <sstream>
+
+#include "factor.h"
 
 namespace smc::linalg {
 
@@ -65,7 +64,7 @@ double normalized(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eige
 
 void throw_if_unstabilizable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
 CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                         const Eigen::MatrixXd& Q, const Eigen::LLT<Eigen::MatrixXd>& rllt,
+                         const Eigen::MatrixXd& Q, const detail::Cholesky& rllt,
                          const CareOptions& options);
 
 }  // namespace
@@ -78,15 +77,15 @@ double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
                           std::to_string(A.rows()) + ", got " + std::to_string(X.rows()) + "x" +
                           std::to_string(X.cols()));
   }
-  const Eigen::MatrixXd G = B * R.llt().solve(B.transpose());
+  const Eigen::MatrixXd G = B * detail::Cholesky(R).solve(B.transpose());
   return normalized(A, G, Q, X, riccati_operator(A, G, Q, X));
 }
 
 CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                   const Eigen::MatrixXd& R, const CareOptions& options) {
   check_inputs(A, B, Q, R);
-  const Eigen::LLT<Eigen::MatrixXd> rllt(R);
-  if (rllt.info() != Eigen::Success) {
+  const detail::Cholesky rllt(R);
+  if (!rllt.positive_definite()) {
     throw InvalidArgument("care: R must be positive definite; its smallest eigenvalue is " +
                           format_number(eigenvalues(R).real().minCoeff()));
   }
@@ -141,7 +140,7 @@ void throw_unless_n_stable(Eigen::Index selected, Eigen::Index n) {
 // U21 U11⁻¹ (real part) from a basis [U11; U21] of the stable invariant subspace.
 template <typename Matrix>
 Eigen::MatrixXd graph_of(const Matrix& U11, const Matrix& U21) {
-  const Eigen::PartialPivLU<Matrix> lu(U11.transpose());
+  const detail::Lu<typename Matrix::Scalar> lu(U11.transpose());
   const double rcond = lu.rcond();
   if (!(rcond > 1e3 * kEps)) {
     throw CareError(CareError::Kind::kSingularU11,
@@ -182,7 +181,7 @@ Eigen::MatrixXd schur_solution(const Eigen::MatrixXd& H, Eigen::Index n) {
 }
 
 CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                         const Eigen::MatrixXd& Q, const Eigen::LLT<Eigen::MatrixXd>& rllt,
+                         const Eigen::MatrixXd& Q, const detail::Cholesky& rllt,
                          const CareOptions& options) {
   const Eigen::Index n = A.rows();
   const Eigen::MatrixXd G = B * rllt.solve(B.transpose());

@@ -75,6 +75,7 @@ Qr<Scalar> householder_qr(const DenseMatrix<Scalar>& M) {
 template <typename Scalar>
 Lu<Scalar>::Lu(const DenseMatrix<Scalar>& A) : lu_(A), perm_(A.rows()) {
   const Eigen::Index n = A.rows();
+  for (Eigen::Index j = 0; j < n; ++j) norm1_ = std::max(norm1_, A.col(j).cwiseAbs().sum());
   for (Eigen::Index i = 0; i < n; ++i) perm_(i) = i;
   for (Eigen::Index j = 0; j < n; ++j) {
     Eigen::Index pivot = j;
@@ -123,6 +124,51 @@ DenseMatrix<Scalar> Lu<Scalar>::solve(const DenseMatrix<Scalar>& B) const {
 template <typename Scalar>
 DenseMatrix<Scalar> Lu<Scalar>::inverse() const {
   return solve(DenseMatrix<Scalar>::Identity(lu_.rows(), lu_.rows()));
+}
+
+template <typename Scalar>
+double Lu<Scalar>::rcond() const {
+  if (lu_.rows() == 0) return 1.0;
+  const DenseMatrix<Scalar> inv = inverse();
+  if (!inv.allFinite() || !(norm1_ > 0.0)) return 0.0;
+  double inv_norm1 = 0.0;
+  for (Eigen::Index j = 0; j < inv.cols(); ++j) {
+    inv_norm1 = std::max(inv_norm1, inv.col(j).cwiseAbs().sum());
+  }
+  return 1.0 / (norm1_ * inv_norm1);
+}
+
+Cholesky::Cholesky(const Eigen::MatrixXd& A) : L_(Eigen::MatrixXd::Zero(A.rows(), A.cols())) {
+  const Eigen::Index n = A.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double d = A(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) d -= L_(j, k) * L_(j, k);
+    if (!(d > 0.0)) {
+      ok_ = false;
+      return;
+    }
+    const double ljj = std::sqrt(d);
+    L_(j, j) = ljj;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double v = A(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) v -= L_(i, k) * L_(j, k);
+      L_(i, j) = v / ljj;
+    }
+  }
+}
+
+Eigen::MatrixXd Cholesky::solve(const Eigen::MatrixXd& B) const {
+  const Eigen::Index n = L_.rows();
+  Eigen::MatrixXd X = B;
+  for (Eigen::Index i = 0; i < n; ++i) {  // L Y = B
+    for (Eigen::Index k = 0; k < i; ++k) X.row(i) -= L_(i, k) * X.row(k);
+    X.row(i) /= L_(i, i);
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {  // Lᵀ X = Y
+    for (Eigen::Index k = i + 1; k < n; ++k) X.row(i) -= L_(k, i) * X.row(k);
+    X.row(i) /= L_(i, i);
+  }
+  return X;
 }
 
 template Qr<double> householder_qr(const DenseMatrix<double>&);

@@ -1,6 +1,6 @@
 #pragma once
 // Dense factorizations of the small matrices of a design: Householder QR with the complete Q,
-// and LU with partial pivoting, for real and complex matrices. Internal to linalg (place.cc,
+// LU with partial pivoting, for real and complex matrices, and Cholesky for real ones. Internal to linalg (place.cc,
 // regular_form.cc, svd.cc, care.cc); Eigen's own decompositions cost tens of seconds of compile
 // time for every scalar type and every file that instantiates them, these are compiled once.
 
@@ -36,10 +36,28 @@ class Lu {
   DenseMatrix<Scalar> solve(const DenseMatrix<Scalar>& B) const;
   /// A⁻¹.
   DenseMatrix<Scalar> inverse() const;
+  /// The reciprocal condition 1 / (‖A‖₁ ‖A⁻¹‖₁), computed from A⁻¹ (exact, not estimated);
+  /// 0 for a singular A.
+  double rcond() const;
 
  private:
   DenseMatrix<Scalar> lu_;                 // L below the diagonal (unit diagonal), U on and above.
+  double norm1_ = 0.0;                     // ‖A‖₁.
   Eigen::Matrix<Eigen::Index, -1, 1> perm_;  // Row i of P A is row perm_(i) of A.
+};
+
+/// A = L Lᵀ for a symmetric positive definite A (its lower triangle is read).
+class Cholesky {
+ public:
+  explicit Cholesky(const Eigen::MatrixXd& A);
+  /// False when A is not (numerically) positive definite; solve() is then meaningless.
+  bool positive_definite() const { return ok_; }
+  /// X with A X = B.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
+
+ private:
+  Eigen::MatrixXd L_;
+  bool ok_ = true;
 };
 
 extern template Qr<double> householder_qr(const DenseMatrix<double>&);
