@@ -3,6 +3,7 @@ smc_add_test(smc_linalg_tests
     linalg/balance_test.cc
     linalg/care_test.cc
     linalg/ctrb_test.cc
+    linalg/factor_test.cc
     linalg/lyap_test.cc
     linalg/pinv_test.cc
     linalg/place_test.cc
@@ -12,6 +13,8 @@ smc_add_test(smc_linalg_tests
     linalg/schur_test.cc
     linalg/svd_test.cc
   LIBS smc::linalg)
+# factor_test.cc tests linalg's internal factorizations (framework/linalg/src/factor.h).
+target_include_directories(smc_linalg_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/linalg/src)
 
 smc_add_test(smc_framework_tests
   SOURCES

@@ -1,8 +1,9 @@
 #pragma once
 // Dense factorizations of the small matrices of a design: Householder QR with the complete Q,
-// LU with partial pivoting, for real and complex matrices, and Cholesky for real ones. Internal to linalg (place.cc,
-// regular_form.cc, svd.cc, care.cc); Eigen's own decompositions cost tens of seconds of compile
-// time for every scalar type and every file that instantiates them, these are compiled once.
+// LU with partial pivoting, for real and complex matrices, and Cholesky for real ones. Internal to
+// linalg (place.cc, regular_form.cc, svd.cc, care.cc); Eigen's own decompositions cost tens of
+// seconds of compile time for every scalar type and every file that instantiates them, these are
+// compiled once.
 
 #include <Eigen/Core>
 #include <complex>
@@ -41,8 +42,8 @@ class Lu {
   double rcond() const;
 
  private:
-  DenseMatrix<Scalar> lu_;                 // L below the diagonal (unit diagonal), U on and above.
-  double norm1_ = 0.0;                     // ‖A‖₁.
+  DenseMatrix<Scalar> lu_;  // L below the diagonal (unit diagonal), U on and above.
+  double norm1_ = 0.0;      // ‖A‖₁.
   Eigen::Matrix<Eigen::Index, -1, 1> perm_;  // Row i of P A is row perm_(i) of A.
 };
 
