@@ -1,38 +1,37 @@
-"""The GIL is released while C++ designs and flies: two threads at once take less than 1.5x
-one (run alone by CTest: RUN_SERIAL)."""
+"""The GIL is released while C++ flies: Python runs in another thread during the call.
+
+No timing: with the switch interval raised out of reach, a thread gives up the GIL only where
+it blocks or where C++ releases it. The main thread then runs Python between the worker's
+entry into smc.simulate and its return if and only if the call releases the GIL."""
+import sys
 import threading
-import time
 
 import smc
 
 RUN = {"simulation.t_final": 60.0}
 
 
-def fly():
-    for _ in range(4):  # About 0.1 s of C++ per call of fly() on a 2020s core.
+def test_python_runs_in_another_thread_while_a_simulation_flies():
+    smc.simulate(trajectory=False, **RUN)  # Warm: the plugin is loaded once per process.
+    entered = threading.Event()
+    returned = threading.Event()
+
+    def fly():
+        entered.set()
         smc.simulate(trajectory=False, **RUN)
+        returned.set()
 
-
-def one_then_two():
-    start = time.perf_counter()
-    fly()
-    one = time.perf_counter() - start
-    threads = [threading.Thread(target=fly) for _ in range(2)]
-    start = time.perf_counter()
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    return one, time.perf_counter() - start
-
-
-def test_two_threads_simulating_take_less_than_one_and_a_half_times_one():
-    fly()  # Warm: the plugin is loaded once per process.
-    # Best of three rounds: the machine is shared. With the GIL held the ratio would be 2.
-    ratios = []
-    for _ in range(3):
-        one, two = one_then_two()
-        ratios.append(two / one)
-        if ratios[-1] < 1.5:
-            break
-    assert min(ratios) < 1.5, f"two threads took {ratios} times one"
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1000.0)
+    try:
+        worker = threading.Thread(target=fly)
+        worker.start()
+        entered.wait()
+        turns = 0
+        while not returned.is_set():
+            turns += 1
+            returned.wait(0.001)  # Blocks without the GIL, so the worker can take it back.
+        worker.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert turns > 0, "the main thread never ran while smc.simulate flew: the GIL was held"
