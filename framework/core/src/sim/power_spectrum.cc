@@ -52,21 +52,22 @@ struct Plan {
   }
 };
 
+// (a, b) ← (a + w b, a − w b) for the twiddle w = c + i s.
+inline void butterfly(double& ar, double& ai, double& br, double& bi, double c, double s) {
+  const double tr = c * br - s * bi;
+  const double ti = c * bi + s * br;
+  br = ar - tr;
+  bi = ai - ti;
+  ar += tr;
+  ai += ti;
+}
+
 // The butterflies of one stage within one block: a ± w b for the `half` pairs (a_j, b_j). The
 // two halves never overlap, so the loop vectorizes without run-time alias checks.
 void butterflies(double* __restrict ar, double* __restrict ai, double* __restrict br,
                  double* __restrict bi, const double* __restrict wr, const double* __restrict wi,
                  std::size_t half) {
-  for (std::size_t j = 0; j < half; ++j) {
-    const double c = wr[j];
-    const double s = wi[j];
-    const double tr = c * br[j] - s * bi[j];
-    const double ti = c * bi[j] + s * br[j];
-    br[j] = ar[j] - tr;
-    bi[j] = ai[j] - ti;
-    ar[j] += tr;
-    ai[j] += ti;
-  }
+  for (std::size_t j = 0; j < half; ++j) butterfly(ar[j], ai[j], br[j], bi[j], wr[j], wi[j]);
 }
 
 // Two stages in one pass within one block of 4h: the butterflies h apart with twiddles w1 (h
@@ -80,32 +81,18 @@ void butterflies_twice(double* __restrict r0, double* __restrict i0, double* __r
   for (std::size_t j = 0; j < h; ++j) {
     double ar = r0[j], ai = i0[j], br = r1[j], bi = i1[j];
     double cr = r2[j], ci = i2[j], dr = r3[j], di = i3[j];
-    const double c = w1r[j], s = w1i[j];
-    double tr = c * br - s * bi, ti = c * bi + s * br;
-    br = ar - tr;
-    bi = ai - ti;
-    ar += tr;
-    ai += ti;
-    tr = c * dr - s * di;
-    ti = c * di + s * dr;
-    dr = cr - tr;
-    di = ci - ti;
-    cr += tr;
-    ci += ti;
-    const double c2 = w2r[j], s2 = w2i[j];
-    tr = c2 * cr - s2 * ci;
-    ti = c2 * ci + s2 * cr;
-    r2[j] = ar - tr;
-    i2[j] = ai - ti;
-    r0[j] = ar + tr;
-    i0[j] = ai + ti;
-    const double c3 = w2r[j + h], s3 = w2i[j + h];
-    tr = c3 * dr - s3 * di;
-    ti = c3 * di + s3 * dr;
-    r3[j] = br - tr;
-    i3[j] = bi - ti;
-    r1[j] = br + tr;
-    i1[j] = bi + ti;
+    butterfly(ar, ai, br, bi, w1r[j], w1i[j]);
+    butterfly(cr, ci, dr, di, w1r[j], w1i[j]);
+    butterfly(ar, ai, cr, ci, w2r[j], w2i[j]);
+    butterfly(br, bi, dr, di, w2r[j + h], w2i[j + h]);
+    r0[j] = ar;
+    i0[j] = ai;
+    r1[j] = br;
+    i1[j] = bi;
+    r2[j] = cr;
+    i2[j] = ci;
+    r3[j] = dr;
+    i3[j] = di;
   }
 }
 
