@@ -116,15 +116,15 @@ std::string read(const std::filesystem::path& file) {
   return test::read_file(file);
 }
 
-// A title is data in report.md: a newline would end its heading and a '|' split a table cell.
+// A title is data in report.md: a line break would end its heading and a '|' split a table cell.
 TEST(MonteCarlo, TheReportTitleIsOneMarkdownLine) {
   const compose::MonteCarloJob job = compose::prepare_montecarlo(
-      config_of("title = \"climb\\nsecond | line\"\n" + first_order()), plugins(), 20);
+      config_of("title = \"climb\\rand\\nsecond | line\"\n" + first_order()), plugins(), 20);
   std::vector<compose::SampleRecord> records;
   ASSERT_TRUE(compose::run_samples(job, records));
   const std::string md =
       compose::montecarlo_markdown(job, records, compose::montecarlo_report(job, records));
-  EXPECT_EQ(md.substr(0, md.find('\n')), "# smc montecarlo: climb second \\| line");
+  EXPECT_EQ(md.substr(0, md.find('\n')), "# smc montecarlo: climb and second \\| line");
 }
 
 TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
