@@ -63,6 +63,17 @@ double normalized(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eige
 }
 
 void throw_if_unstabilizable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B);
+
+// R = L Lᵀ. @throws InvalidArgument, naming `caller`, unless R is positive definite.
+detail::Cholesky cholesky_of_r(const Eigen::MatrixXd& R, const char* caller) {
+  detail::Cholesky factor(R);
+  if (!factor.positive_definite()) {
+    throw InvalidArgument(std::string(caller) +
+                          ": R must be positive definite; its smallest eigenvalue is " +
+                          format_number(eigenvalues(R).real().minCoeff()));
+  }
+  return factor;
+}
 CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                          const Eigen::MatrixXd& Q, const detail::Cholesky& rllt,
                          const CareOptions& options);
@@ -77,18 +88,14 @@ double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
                           std::to_string(A.rows()) + ", got " + std::to_string(X.rows()) + "x" +
                           std::to_string(X.cols()));
   }
-  const Eigen::MatrixXd G = B * detail::Cholesky(R).solve(B.transpose());
+  const Eigen::MatrixXd G = B * cholesky_of_r(R, "care_residual").solve(B.transpose());
   return normalized(A, G, Q, X, riccati_operator(A, G, Q, X));
 }
 
 CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                   const Eigen::MatrixXd& R, const CareOptions& options) {
   check_inputs(A, B, Q, R);
-  const detail::Cholesky rllt(R);
-  if (!rllt.positive_definite()) {
-    throw InvalidArgument("care: R must be positive definite; its smallest eigenvalue is " +
-                          format_number(eigenvalues(R).real().minCoeff()));
-  }
+  const detail::Cholesky rllt = cholesky_of_r(R, "care");
 
   try {
     return solve_schur(A, B, Q, rllt, options);

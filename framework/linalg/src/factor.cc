@@ -29,12 +29,13 @@ std::complex<double> phase(const std::complex<double>& x) {
 }  // namespace
 
 template <typename Scalar>
-Qr<Scalar> householder_qr(const DenseMatrix<Scalar>& M) {
+Qr<Scalar> householder_qr(const DenseMatrix<Scalar>& M, Eigen::Index q_columns) {
   using Matrix = DenseMatrix<Scalar>;
   using Vector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   const Eigen::Index n = M.rows();
   const Eigen::Index k = M.cols();
-  Qr<Scalar> out{Matrix::Identity(n, n), M};
+  const Eigen::Index c = q_columns < 0 ? n : std::min(q_columns, n);
+  Qr<Scalar> out{Matrix::Identity(n, c), M};
   Matrix& R = out.R;
   // Column j: H = I − 2 u uᴴ / (uᴴ u), u = x + phase(x₀) ‖x‖ e₀, maps x = R(j:n, j) to
   // −phase(x₀) ‖x‖ e₀. The reflectors are kept to build Q = H₀ H₁ … afterwards.
@@ -59,13 +60,14 @@ Qr<Scalar> householder_qr(const DenseMatrix<Scalar>& M) {
     reflectors.push_back(std::move(u));
     scales.push_back(scale);
   }
-  // Q = H₀ H₁ … H_{s−1}, applied to I from the last reflector back.
+  // The first c columns of Q = H₀ H₁ … H_{s−1}, applied to I from the last reflector back:
+  // H_j leaves alone the columns before j of the product so far, which are those of I.
   Matrix& Q = out.Q;
-  for (Eigen::Index j = steps - 1; j >= 0; --j) {
+  for (Eigen::Index j = std::min(steps, c) - 1; j >= 0; --j) {
     const double scale = scales[static_cast<std::size_t>(j)];
     if (scale == 0.0) continue;
     const Vector& u = reflectors[static_cast<std::size_t>(j)];
-    auto block = Q.bottomRightCorner(n - j, n - j);
+    auto block = Q.bottomRightCorner(n - j, c - j);
     const Eigen::Matrix<Scalar, 1, Eigen::Dynamic> w = scale * (u.adjoint() * block);
     block.noalias() -= u * w;
   }
@@ -171,8 +173,9 @@ Eigen::MatrixXd Cholesky::solve(const Eigen::MatrixXd& B) const {
   return X;
 }
 
-template Qr<double> householder_qr(const DenseMatrix<double>&);
-template Qr<std::complex<double>> householder_qr(const DenseMatrix<std::complex<double>>&);
+template Qr<double> householder_qr(const DenseMatrix<double>&, Eigen::Index);
+template Qr<std::complex<double>> householder_qr(const DenseMatrix<std::complex<double>>&,
+                                                 Eigen::Index);
 template class Lu<double>;
 template class Lu<std::complex<double>>;
 

@@ -15,15 +15,17 @@ using DenseMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 
 /// M = Q R for an n×k M: Q is n×n unitary (the product of k Householder reflections), R is
 /// n×k with zeros below its diagonal. The last n − k columns of Q span the null space of Mᴴ
-/// when M has full column rank.
+/// when M has full column rank. With fewer columns asked for, Q holds only the first ones
+/// (the thin factor for min(n, k), none for 0).
 template <typename Scalar>
 struct Qr {
   DenseMatrix<Scalar> Q, R;
 };
 
-/// The complete QR of M (any shape; an empty M gives Q = I).
+/// The QR of M (any shape; an empty M gives Q = I) with the first `q_columns` columns of Q,
+/// all n when negative. @throws nothing; q_columns above n counts as n.
 template <typename Scalar>
-Qr<Scalar> householder_qr(const DenseMatrix<Scalar>& M);
+Qr<Scalar> householder_qr(const DenseMatrix<Scalar>& M, Eigen::Index q_columns = -1);
 
 /// P A = L U with partial pivoting (the largest |entry| of the column) for a square A.
 template <typename Scalar>
@@ -61,8 +63,9 @@ class Cholesky {
   bool ok_ = true;
 };
 
-extern template Qr<double> householder_qr(const DenseMatrix<double>&);
-extern template Qr<std::complex<double>> householder_qr(const DenseMatrix<std::complex<double>>&);
+extern template Qr<double> householder_qr(const DenseMatrix<double>&, Eigen::Index);
+extern template Qr<std::complex<double>> householder_qr(const DenseMatrix<std::complex<double>>&,
+                                                        Eigen::Index);
 extern template class Lu<double>;
 extern template class Lu<std::complex<double>>;
 

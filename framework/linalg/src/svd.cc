@@ -32,7 +32,7 @@ template <typename Matrix>
 Matrix square_factor(const Matrix& M) {
   if (M.rows() == M.cols()) return M;
   const Matrix tall = M.rows() > M.cols() ? M : Matrix(M.adjoint());
-  return detail::householder_qr<typename Matrix::Scalar>(tall).R.topRows(tall.cols());
+  return detail::householder_qr<typename Matrix::Scalar>(tall, 0).R.topRows(tall.cols());
 }
 
 template <typename Matrix>
@@ -68,10 +68,10 @@ Svd svd(const Eigen::MatrixXd& M) {
   // Tall T = Q R (T = M, or Mᵀ when M is wide), R = Ur S Vrᵀ: T = (Q Ur) S Vrᵀ.
   const bool tall = r > c;
   const Eigen::MatrixXd T = tall ? M : Eigen::MatrixXd(M.transpose());
-  const detail::Qr<double> qr = detail::householder_qr<double>(T);
+  const detail::Qr<double> qr = detail::householder_qr<double>(T, k);
   const Eigen::MatrixXd R = qr.R.topRows(k);
   const SquareSvd<Eigen::MatrixXd> s(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::MatrixXd left = qr.Q.leftCols(k) * s.matrixU();
+  const Eigen::MatrixXd left = qr.Q * s.matrixU();
   out.S = s.singularValues();
   out.U = tall ? left : Eigen::MatrixXd(s.matrixV());
   out.V = tall ? Eigen::MatrixXd(s.matrixV()) : left;

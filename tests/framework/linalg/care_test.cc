@@ -544,6 +544,20 @@ TEST(Care, ResidualRefusesMismatchedSizes) {
   EXPECT_EQ(care_residual(Eigen::MatrixXd::Zero(2, 2), I2, I2, I2, I2), 0.0);
 }
 
+TEST(Care, ResidualRefusesAnRThatIsNotPositiveDefinite) {
+  const Eigen::MatrixXd I2 = Eigen::MatrixXd::Identity(2, 2);
+  const Eigen::MatrixXd R = Eigen::Vector2d(1.0, -2.0).asDiagonal();
+  try {
+    (void)care_residual(Eigen::MatrixXd::Zero(2, 2), I2, I2, R, I2);
+    ADD_FAILURE() << "not refused";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("care_residual: R must be positive definite; its "
+                                         "smallest eigenvalue is -2"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CareErrors, SizeMismatch) {
   const Eigen::MatrixXd A = -Eigen::MatrixXd::Identity(3, 3);
   const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(3, 1);

@@ -58,6 +58,21 @@ TEST(HouseholderQr, EveryShapeIsUnitaryTimesUpperTrapezoid) {
   expect_qr<double>(Eigen::MatrixXd::Zero(4, 2));  // No reflection needed: Q = I.
 }
 
+TEST(HouseholderQr, AThinOrNoQIsTheCompleteOnesLeadingColumns) {
+  std::mt19937 gen(13);
+  for (const auto& [rows, cols] : {std::pair<Eigen::Index, Eigen::Index>{7, 3}, {3, 7}, {5, 5}}) {
+    const Eigen::MatrixXcd M = crandn(gen, rows, cols);
+    const Qr<Complex> full = householder_qr<Complex>(M);
+    for (const Eigen::Index c : {Eigen::Index{0}, std::min(rows, cols), rows, rows + 4}) {
+      const Qr<Complex> part = householder_qr<Complex>(M, c);
+      const Eigen::Index kept = std::min(c, rows);
+      ASSERT_EQ(part.Q.cols(), kept) << c;
+      EXPECT_EQ(part.R, full.R) << c;
+      EXPECT_EQ(part.Q, full.Q.leftCols(kept)) << c;
+    }
+  }
+}
+
 TEST(HouseholderQr, TrailingColumnsAreTheNullSpaceOfTheAdjoint) {
   std::mt19937 gen(11);
   // Full column rank, and rank 2 of 3 columns: the trailing n − k columns of Q are orthogonal

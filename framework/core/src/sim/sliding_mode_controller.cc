@@ -73,7 +73,7 @@ class SlidingModeController final : public Controller {
     }
     gains_ = points_.front();
     K_.resize(ns_ + m_, n_ + p_);
-    stack(gains_, on_ == NonlinearOn::kError, K_);
+    restack();
     xt_.resize(n_);
     rt_.resize(p_);
     y_.resize(ns_ + m_);
@@ -125,7 +125,7 @@ class SlidingModeController final : public Controller {
   void reset() override {
     law_->reset();
     gains_ = points_.front();
-    stack(gains_, on_ == NonlinearOn::kError, K_);
+    restack();
   }
 
  private:
@@ -144,7 +144,7 @@ class SlidingModeController final : public Controller {
     const Point& a = points_[k];
     if (w == 0.0) {
       copy(a);
-      stack(gains_, on_ == NonlinearOn::kError, K_);
+      restack();
       return;
     }
     const Point& b = points_[k + 1];
@@ -156,8 +156,10 @@ class SlidingModeController final : public Controller {
     blend(a.x_op, b.x_op, w, gains_.x_op);
     blend(a.u_op, b.u_op, w, gains_.u_op);
     blend(a.r_op, b.r_op, w, gains_.r_op);
-    stack(gains_, on_ == NonlinearOn::kError, K_);
+    restack();
   }
+
+  void restack() { stack(gains_, on_ == NonlinearOn::kError, K_); }
 
   // gains_ = a without reallocating (same sizes).
   void copy(const Point& a) {
