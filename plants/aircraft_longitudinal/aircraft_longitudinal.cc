@@ -279,6 +279,8 @@ class AircraftLongitudinal final : public smc::Plant {
     dx(7) = engine_(2, 1) * x(6) + engine_(2, 2) * x(7) + engine_input_(2, 1) * u(1);
   }
 
+  SMC_PLANT_RK4_STEP(AircraftLongitudinal, 8, 2)
+
  private:
   Matrix3 engine_ = a_act();  // Throttle rows of A_ACT, B_ACT are not perturbed.
   Matrix32 engine_input_ = b_act();

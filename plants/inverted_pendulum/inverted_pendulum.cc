@@ -153,6 +153,8 @@ class InvertedPendulum final : public smc::Plant {
     dx(3) = (total_mass_ * r2 - mlc * r1) / det;
   }
 
+  SMC_PLANT_RK4_STEP(InvertedPendulum, 4, 1)
+
  private:
   static constexpr double kCartMass = 1.0;
   static constexpr double kPoleMass = 0.1;

@@ -195,6 +195,8 @@ class Maglev final : public smc::Plant {
     dx(1) = gravity_ - force / mass_ - damping_ / mass_ * x(1);
   }
 
+  SMC_PLANT_RK4_STEP(Maglev, 2, 1)
+
  private:
   static constexpr double kMass = 0.068;
   static constexpr double kForce = 3.27e-5;

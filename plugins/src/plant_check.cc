@@ -61,6 +61,67 @@ std::string worst_entry(const Eigen::MatrixXd& D, const std::vector<std::string>
   return "(" + rows[static_cast<std::size_t>(i)] + ", " + cols[static_cast<std::size_t>(j)] + ")";
 }
 
+// One RK4 step through derivatives(), the simulator's operations in its order.
+Eigen::VectorXd rk4_through_derivatives(const Plant& plant, double t0, double t1,
+                                        const Eigen::VectorXd& u, Eigen::VectorXd x) {
+  const Eigen::Index n = x.size();
+  const double h = t1 - t0;
+  const double hh = 0.5 * h;
+  Eigen::VectorXd k1(n), k2(n), k3(n), k4(n), tmp(n);
+  plant.derivatives(t0, x, u, k1);
+  for (Eigen::Index i = 0; i < n; ++i) tmp(i) = x(i) + hh * k1(i);
+  plant.derivatives(t0 + hh, tmp, u, k2);
+  for (Eigen::Index i = 0; i < n; ++i) tmp(i) = x(i) + hh * k2(i);
+  plant.derivatives(t0 + hh, tmp, u, k3);
+  for (Eigen::Index i = 0; i < n; ++i) tmp(i) = x(i) + h * k3(i);
+  plant.derivatives(t1, tmp, u, k4);
+  const double h6 = h / 6.0;
+  for (Eigen::Index i = 0; i < n; ++i) x(i) += h6 * (k1(i) + 2.0 * k2(i) + 2.0 * k3(i) + k4(i));
+  return x;
+}
+
+// A plant's own RK4 step (do_rk4_step) against the step through its derivatives, at points
+// near the operating point and steps from 1e-4 to 0.1: agreement to rounding (1e-12 relative)
+// passes, anything more fails.
+void check_rk4_step(const Plant& plant, const OperatingPoint& op, Checker& c) {
+  std::mt19937 rng(54321);
+  std::normal_distribution<double> normal;
+  const Eigen::Index n = plant.num_states();
+  const Eigen::Index m = plant.num_inputs();
+  Eigen::VectorXd x(n), u(m), own(n);
+  double worst = 0.0;
+  try {
+    for (int k = 0; k < 16; ++k) {
+      for (Eigen::Index i = 0; i < n; ++i)
+        x(i) = op.x(i) + 0.01 * std::max(1.0, std::abs(op.x(i))) * normal(rng);
+      for (Eigen::Index j = 0; j < m; ++j)
+        u(j) = op.u(j) + 0.01 * std::max(1.0, std::abs(op.u(j))) * normal(rng);
+      const double t0 = 0.1 * k;
+      const double t1 = t0 + std::pow(10.0, -1.0 - (k % 4));
+      own = x;
+      if (!plant.rk4_step(t0, t1, u, own)) {
+        c.pass("rk4 step", "none of its own: the simulator steps through derivatives");
+        return;
+      }
+      const Eigen::VectorXd via = rk4_through_derivatives(plant, t0, t1, u, x);
+      const double scale = 1.0 + via.cwiseAbs().maxCoeff();
+      worst = std::max(worst, (own - via).cwiseAbs().maxCoeff() / scale);
+      if (!own.allFinite() || !(worst <= 1e-12)) {
+        c.fail("rk4 step", "the plant's own RK4 step differs from RK4 through its derivatives by " +
+                               num(worst) +
+                               " (relative); it must compute the classic RK4 step of "
+                               "do_derivatives (use SMC_PLANT_RK4_STEP)");
+        return;
+      }
+    }
+  } catch (const std::exception& e) {
+    c.fail("rk4 step", e.what());
+    return;
+  }
+  c.pass("rk4 step", "its own RK4 step agrees with RK4 through derivatives at 16 points (max " +
+                         num(worst) + " relative)");
+}
+
 }  // namespace
 
 bool PlantCheckReport::passed() const {
@@ -166,6 +227,7 @@ PlantCheckReport check_plant(const Plant& plant) {
     return report;
   }
   c.pass("derivatives", "finite and deterministic at 32 points near the operating point");
+  check_rk4_step(plant, op, c);
   // The linear model against the linearized derivatives.
   try {
     const LinearModel numeric = linearize(plant, op.x, op.u);

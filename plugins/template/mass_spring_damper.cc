@@ -58,6 +58,10 @@ class MassSpringDamper final : public smc::Plant {
     dx(1) = (-k_ * x(0) - c_ * x(1) + force) / m_;
   }
 
+  // Optional: RK4 steps with do_derivatives inlined (2 states, 1 input), the simulator's RK4
+  // over derivatives() to rounding, with one call into the plugin per step instead of four.
+  SMC_PLANT_RK4_STEP(MassSpringDamper, 2, 1)
+
  private:
   double m_ = 1.0, k_ = 4.0, c_ = 0.4, force_max_ = 20.0;
 };

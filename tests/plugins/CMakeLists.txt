@@ -20,7 +20,8 @@ set(smc_fixture_plugins
   throwing_derivatives
   throwing_factory
   wrong_dims
-  wrong_name)
+  wrong_name
+  wrong_rk4_step)
 
 set(smc_fixture_targets)
 foreach(fixture IN LISTS smc_fixture_plugins)

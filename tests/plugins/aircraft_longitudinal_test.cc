@@ -151,6 +151,48 @@ TEST_F(AircraftTest, SaturationClampsTheElevatorEffectOnly) {
   }
 }
 
+// The plugin's own RK4 step (SMC_PLANT_RK4_STEP) against RK4 written here over its
+// derivatives: the same to rounding (inlined, Eigen may take other vector paths through the
+// same sums), inside the elevator limits and beyond them, perturbed or not.
+TEST_F(AircraftTest, ItsOwnRk4StepIsRk4OfItsDerivatives) {
+  for (const ParameterSet& params : {ParameterSet{}, with("dA_LO", 0.5), with("dB_LO", -0.25)}) {
+    const LoadedPlant loaded = load(params);
+    const Plant& plant = *loaded.plant;
+    for (const double elevator_deg : {2.0, -40.0, 30.0}) {
+      Eigen::VectorXd x = small_state();
+      x(5) = elevator_deg * kDeg;
+      const Eigen::VectorXd u = small_input();
+      for (const double h : {1e-3, 0.02, 0.5}) {
+        const double t0 = 1.25;
+        const double t1 = t0 + h;
+        // Entry by entry, in the order the simulator documents.
+        const double hh = 0.5 * h;
+        Eigen::VectorXd k1(8), k2(8), k3(8), k4(8), tmp(8), expected(8);
+        plant.derivatives(t0, x, u, k1);
+        for (int i = 0; i < 8; ++i) tmp(i) = x(i) + hh * k1(i);
+        plant.derivatives(t0 + hh, tmp, u, k2);
+        for (int i = 0; i < 8; ++i) tmp(i) = x(i) + hh * k2(i);
+        plant.derivatives(t0 + hh, tmp, u, k3);
+        for (int i = 0; i < 8; ++i) tmp(i) = x(i) + h * k3(i);
+        plant.derivatives(t1, tmp, u, k4);
+        const double h6 = h / 6.0;
+        for (int i = 0; i < 8; ++i) {
+          expected(i) = x(i) + h6 * (k1(i) + 2.0 * k2(i) + 2.0 * k3(i) + k4(i));
+        }
+        Eigen::VectorXd own = x;
+        ASSERT_TRUE(plant.rk4_step(t0, t1, u, own));
+        for (Eigen::Index i = 0; i < 8; ++i) {
+          EXPECT_NEAR(own(i), expected(i), 1e-14 * (1.0 + std::abs(expected(i))))
+              << "state " << i << ", elevator " << elevator_deg << " deg, h = " << h;
+        }
+        EXPECT_NE(own, x);  // It moved.
+      }
+    }
+  }
+  Eigen::VectorXd wrong(7);
+  EXPECT_THROW((void)load().plant->rk4_step(0.0, 0.1, small_input(), wrong), InvalidArgument);
+}
+
 TEST_F(AircraftTest, ElevatorLimitsAreParameters) {
   ParameterSet params;
   params.set("elevator_min_deg", -5.0);

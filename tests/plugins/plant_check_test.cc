@@ -44,6 +44,7 @@ TEST(PlantCheck, FlagsEachBrokenFixtureWithItsReason) {
        "linear model vs derivatives: A(x2, x1) is off by 3 from the linearized derivatives"},
       {"nan_derivatives", "derivatives: non-finite near the operating point"},
       {"stateful_derivatives", "derivatives: two calls with the same arguments differ"},
+      {"wrong_rk4_step", "rk4 step: the plant's own RK4 step differs from RK4 through its"},
   };
   for (const auto& [stem, reason] : broken) {
     const PlantCheckReport r = check_plugin(fixture(stem));
@@ -59,6 +60,19 @@ TEST(PlantCheck, PassesTheGoodAndTheShippedPlants) {
                            real_plugin("maglev")}) {
     EXPECT_TRUE(testing::plugin_is_consistent(path)) << path;
   }
+  // The aircraft steps itself (SMC_PLANT_RK4_STEP), the good fixture through its derivatives.
+  const auto rk4_item = [](const PlantCheckReport& r) {
+    for (const PlantCheckItem& item : r.items) {
+      if (item.check == "rk4 step") return item;
+    }
+    return PlantCheckItem{Level::kFailure, "rk4 step", "missing"};
+  };
+  const PlantCheckItem own = rk4_item(check_plugin(real_plugin("aircraft_longitudinal")));
+  EXPECT_EQ(own.level, Level::kPass);
+  EXPECT_THAT(own.detail, ::testing::HasSubstr("agrees with RK4 through derivatives"));
+  const PlantCheckItem none = rk4_item(check_plugin(fixture("good_plant")));
+  EXPECT_EQ(none.level, Level::kPass);
+  EXPECT_THAT(none.detail, ::testing::HasSubstr("none of its own"));
   // `linear` needs A and B: loaded, not checkable without them, a warning and not a failure.
   const PlantCheckReport linear = check_plugin(real_plugin("linear"));
   EXPECT_TRUE(linear.passed());

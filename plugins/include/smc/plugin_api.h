@@ -1,7 +1,7 @@
 #pragma once
 /// @file plugin_api.h
-/// Everything a plant plugin needs: the Plant base class, the smc exceptions and the
-/// registration macro.
+/// Everything a plant plugin needs: the Plant base class, the smc exceptions, the registration
+/// macro and the optional fused RK4 step (SMC_PLANT_RK4_STEP, rk4_step.h).
 ///
 /// A plugin is one C++ file:
 /// @code
@@ -15,6 +15,7 @@
 
 #include <smc/base/error.h>  // smc::InvalidArgument, for plants refusing a parameter value.
 #include <smc/core/plant.h>
+#include <smc/core/rk4_step.h>
 #include <Eigen/Core>
 #include <boost/config.hpp>
 #include <boost/dll/alias.hpp>
@@ -25,7 +26,7 @@
 namespace smc::plugin {
 
 /// Bumped whenever Plant, PlantInfo, ParameterSpec or the factory signature change.
-inline constexpr std::uint32_t kAbiVersion = 4;
+inline constexpr std::uint32_t kAbiVersion = 5;
 
 /// Plain-data record a plugin exports; compared field by field with the host's.
 struct AbiRecord {

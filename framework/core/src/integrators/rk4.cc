@@ -36,6 +36,7 @@ class Rk4 final : public Integrator {
 
   void advance(const Plant& plant, double t0, double t1, const Eigen::VectorXd& u,
                Eigen::VectorXd& x) override {
+    if (plant.rk4_step(t0, t1, u, x)) return;  // The plant's own (the same RK4, to rounding).
     const double h = t1 - t0;
     const double hh = 0.5 * h;
     const Eigen::Ref<const Eigen::VectorXd> xr(x), ur(u);

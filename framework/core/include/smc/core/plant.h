@@ -119,6 +119,18 @@ class SMC_API Plant {
     do_derivatives(t, x, u, dx);
   }
 
+  /// One classic RK4 step of the truth model from t0 to t1 with u held, done by the plant
+  /// itself (see rk4_step.h): x ← x + (h/6)(k1 + 2 k2 + 2 k3 + k4), h = t1 − t0, with the
+  /// stages at t0, t0 + h/2, t0 + h/2 and t1. Returns false, with x untouched, when the plant
+  /// has no step of its own; the caller then integrates through derivatives(). A plant's own
+  /// step agrees with that to rounding. Sizes are checked (InvalidArgument).
+  bool rk4_step(double t0, double t1, const Eigen::VectorXd& u, Eigen::VectorXd& x) const {
+    if (!configured_ || x.size() != n_ || u.size() != m_) [[unlikely]] {
+      refuse_call("rk4_step", "x", n_, x.size(), u.size(), x.size());
+    }
+    return do_rk4_step(t0, t1, u.data(), x.data());
+  }
+
  protected:
   virtual PlantInfo do_info() const = 0;
   virtual std::vector<ParameterSpec> do_parameters() const { return {}; }
@@ -131,6 +143,12 @@ class SMC_API Plant {
   virtual void do_derivatives(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                               const Eigen::Ref<const Eigen::VectorXd>& u,
                               Eigen::Ref<Eigen::VectorXd> dx) const = 0;
+  /// Optional: one RK4 step of do_derivatives with u (num_inputs() entries) held, x
+  /// (num_states() entries) advanced in place; false (the default) when not provided. Override
+  /// it with SMC_PLANT_RK4_STEP (rk4_step.h), which inlines do_derivatives into the step.
+  virtual bool do_rk4_step(double /*t0*/, double /*t1*/, const double* /*u*/, double* /*x*/) const {
+    return false;
+  }
 
  private:
   // Throws the InvalidArgument of a call `what` on an unconfigured plant or with wrong sizes
