@@ -44,11 +44,12 @@ struct Simulation::State {
 
   Eigen::VectorXd x, x_previous, measured, u, s, r, actual, lower, upper;
   Eigen::VectorXd x_op;  // The operating state the state metrics measure from.
-  // Views of x, u, s, r, actual bound once they are sized (bind()): binding a Ref per call costs
-  // a construction and destruction, and a freshly built one passed by value stalls the callee.
+  // Views of x, u, s, r bound once they are sized (bind()) for the controller: binding a Ref
+  // per call costs a construction and destruction. (The plant's `actual` gets a fresh Map: see
+  // sample_metrics().)
   struct Views {
     Eigen::Ref<const Eigen::VectorXd> x, seen, u, r;  // seen: x as the controller measures it.
-    Eigen::Ref<Eigen::VectorXd> u_out, s_out, actual_out;
+    Eigen::Ref<Eigen::VectorXd> u_out, s_out;
   };
   std::optional<Views> views;
   SimulationResult result;
@@ -70,7 +71,7 @@ struct Simulation::State {
 
   double time(long long i) const { return static_cast<double>(i) * opt.dt; }
 
-  void bind() { views.emplace(Views{x, noise ? measured : x, u, r, u, s, actual}); }
+  void bind() { views.emplace(Views{x, noise ? measured : x, u, r, u, s}); }
 
   void sample_controller() {
     if (noise) noise->measure(x, measured);
@@ -88,7 +89,9 @@ struct Simulation::State {
     sums.add_tracking(w, in_final, x.data(), tracked.data(), r.data());
     const double per_dt = k > 0 ? 1.0 / opt.dt : 0.0;  // No rate at t = 0.
     sums.add_states(w, in_final, per_dt, x.data(), x_previous.data(), x_op.data());
-    plant.actual_inputs(views->x, views->u, views->actual_out);
+    // A fresh view: GCC copies a stored one through a 16-byte load of two 8-byte stores, which
+    // misses store forwarding (a third of this function's time).
+    plant.actual_inputs(views->x, views->u, Eigen::Map<Eigen::VectorXd>(actual.data(), m));
     sums.add_inputs(w, u.data(), actual.data(), lower.data(), upper.data());
   }
 
