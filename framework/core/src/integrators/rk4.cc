@@ -19,18 +19,7 @@ class Rk4 final : public Integrator {
   using Vector = Eigen::Matrix<double, N, 1>;
 
  public:
-  explicit Rk4(Eigen::Index n)
-      : n_(n),
-        k1_(n),
-        k2_(n),
-        k3_(n),
-        k4_(n),
-        tmp_(n),
-        r1_(k1_),
-        r2_(k2_),
-        r3_(k3_),
-        r4_(k4_),
-        rt_(tmp_) {}
+  explicit Rk4(Eigen::Index n) : n_(n), k1_(n), k2_(n), k3_(n), k4_(n), tmp_(n), rt_(tmp_) {}
   Rk4(const Rk4&) = delete;  // The views must not cross to another's buffers.
   Rk4& operator=(const Rk4&) = delete;
 
@@ -48,13 +37,16 @@ class Rk4 final : public Integrator {
     const double* __restrict k3 = k3_.data();
     const double* __restrict k4 = k4_.data();
     // The same operations per entry as x + (h/2) k1, ..., x + (h/6) (k1 + 2 k2 + 2 k3 + k4).
-    plant.derivatives(t0, xr, ur, r1_);
+    // Outputs as fresh Maps: a stored Ref copied by value goes through a 16-byte load of two
+    // 8-byte stores, which misses store forwarding.
+    using Out = Eigen::Map<Eigen::VectorXd>;
+    plant.derivatives(t0, xr, ur, Out(k1_.data(), n));
     for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + hh * k1[i];
-    plant.derivatives(t0 + hh, rt_, ur, r2_);
+    plant.derivatives(t0 + hh, rt_, ur, Out(k2_.data(), n));
     for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + hh * k2[i];
-    plant.derivatives(t0 + hh, rt_, ur, r3_);
+    plant.derivatives(t0 + hh, rt_, ur, Out(k3_.data(), n));
     for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + h * k3[i];
-    plant.derivatives(t1, rt_, ur, r4_);
+    plant.derivatives(t1, rt_, ur, Out(k4_.data(), n));
     const double h6 = h / 6.0;
     for (Eigen::Index i = 0; i < n; ++i) {
       xp[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
@@ -64,9 +56,7 @@ class Rk4 final : public Integrator {
  private:
   Eigen::Index n_;
   Vector k1_, k2_, k3_, k4_, tmp_;
-  // Views bound once to the buffers above (which never move): binding a Ref per call costs a
-  // construction, and passing a freshly built one stalls the callee's loads.
-  Eigen::Ref<Eigen::VectorXd> r1_, r2_, r3_, r4_;
+  // A view of tmp_ (which never moves) bound once: binding a Ref per call costs a construction.
   Eigen::Ref<const Eigen::VectorXd> rt_;
 };
 
