@@ -10,19 +10,22 @@ namespace smc::detail {
 /// block whose columns are `lda` apart: v's nv entries multiply its first columns, w's nw entries
 /// the next. Each entry is summed over the columns in order from zero (the rounding of a
 /// row-by-row sum); the B rows of a column are updated together, in packets.
+/// The column is an Eigen packet: with plain arrays GCC vectorized over pairs of columns
+/// instead, and its 16-byte loads of v, whose entries the caller has just stored one by one,
+/// missed store forwarding.
 template <int B>
 inline void multiply_rows(const double* a, Eigen::Index lda, const double* v, Eigen::Index nv,
                           const double* w, Eigen::Index nw, double* y, bool accumulate) {
-  double c[B] = {};
-  for (Eigen::Index j = 0; j < nv; ++j, a += lda) {
-    const double vj = v[j];
-    for (int i = 0; i < B; ++i) c[i] += a[i] * vj;
+  using Column = Eigen::Matrix<double, B, 1>;
+  Column c = Column::Zero();
+  for (Eigen::Index j = 0; j < nv; ++j, a += lda) c += Eigen::Map<const Column>(a) * v[j];
+  for (Eigen::Index j = 0; j < nw; ++j, a += lda) c += Eigen::Map<const Column>(a) * w[j];
+  Eigen::Map<Column> out(y);
+  if (accumulate) {
+    out += c;
+  } else {
+    out = c;
   }
-  for (Eigen::Index j = 0; j < nw; ++j, a += lda) {
-    const double wj = w[j];
-    for (int i = 0; i < B; ++i) c[i] += a[i] * wj;
-  }
-  for (int i = 0; i < B; ++i) y[i] = accumulate ? y[i] + c[i] : c[i];
 }
 
 /// y = A [v; w], or y += that when `accumulate`, for a column-major A of nv + nw columns; v, w
