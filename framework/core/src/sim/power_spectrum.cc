@@ -151,10 +151,12 @@ void power_spectrum(const double* x, std::size_t N, double* power) {
   thread_local Plan plan;
   if (plan.N != N) plan.make(N);
   const std::size_t M = N / 2;
+  // Gathered (bit reversal is its own inverse): loads from scattered places overlap, where
+  // stores to them queued up behind each other (this loop took half the transform's time).
   for (std::size_t j = 0; j < M; ++j) {
     const std::size_t r = plan.reversed[j];
-    plan.re[r] = x[2 * j];
-    plan.im[r] = x[2 * j + 1];
+    plan.re[j] = x[2 * r];
+    plan.im[j] = x[2 * r + 1];
   }
   transform(plan);
   // With Z the transform of z_j = x_{2j} + i x_{2j+1}: E_k = (Z_k + conj Z_{M−k}) / 2 and
