@@ -15,6 +15,7 @@
 
 #include <smc/core/plant.h>
 #include <Eigen/Core>
+#include <type_traits>
 
 namespace smc {
 
@@ -52,11 +53,14 @@ rk4_step(double t0, double t1, const double* u, double* x, const F& f) {
 
 }  // namespace smc
 
-/// Inside a plant class `Class` with `n` states and `m` inputs: its own RK4 step, with its
-/// do_derivatives inlined (smc::rk4_step). When the plant is configured to other sizes, it
-/// declines (returns false) and the simulator steps through derivatives().
+/// Inside a `final` plant class `Class` with `n` states and `m` inputs: its own RK4 step, with
+/// its do_derivatives inlined (smc::rk4_step). A class that is not final does not compile (a
+/// derived class's own do_derivatives would not be the one stepped). When the plant is
+/// configured to other sizes, it declines (returns false) and the simulator steps through
+/// derivatives().
 #define SMC_PLANT_RK4_STEP(Class, n, m)                                                          \
   bool do_rk4_step(double t0, double t1, const double* u, double* x) const override {            \
+    static_assert(std::is_final_v<Class>, "SMC_PLANT_RK4_STEP: declare " #Class " final");       \
     if (this->num_states() != (n) || this->num_inputs() != (m)) return false;                    \
     return ::smc::rk4_step<n, m>(                                                                \
         t0, t1, u, x,                                                                            \
