@@ -118,8 +118,14 @@ void check_rk4_step(const Plant& plant, const OperatingPoint& op, Checker& c) {
     c.fail("rk4 step", e.what());
     return;
   }
-  c.pass("rk4 step", "its own RK4 step agrees with RK4 through derivatives at 16 points (max " +
-                         num(worst) + " relative)");
+  if (worst == 0.0) {
+    c.pass("rk4 step", "its own RK4 step gives the bits of RK4 through derivatives at 16 points");
+  } else {
+    c.pass("rk4 step",
+           "its own RK4 step agrees with RK4 through derivatives at 16 points "
+           "(largest relative difference " +
+               num(worst) + ")");
+  }
 }
 
 }  // namespace

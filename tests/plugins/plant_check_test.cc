@@ -69,7 +69,7 @@ TEST(PlantCheck, PassesTheGoodAndTheShippedPlants) {
   };
   const PlantCheckItem own = rk4_item(check_plugin(real_plugin("aircraft_longitudinal")));
   EXPECT_EQ(own.level, Level::kPass);
-  EXPECT_THAT(own.detail, ::testing::HasSubstr("agrees with RK4 through derivatives"));
+  EXPECT_THAT(own.detail, ::testing::HasSubstr("RK4 through derivatives at 16 points"));
   const PlantCheckItem none = rk4_item(check_plugin(fixture("good_plant")));
   EXPECT_EQ(none.level, Level::kPass);
   EXPECT_THAT(none.detail, ::testing::HasSubstr("none of its own"));
