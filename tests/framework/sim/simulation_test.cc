@@ -76,6 +76,33 @@ TEST(Simulation, Rk4GlobalErrorDropsSixteenfoldWhenTheStepIsHalved) {
   EXPECT_NEAR(e2 / e3, 16.0, 1.0);
 }
 
+// A plant's own RK4 step is taken at every RK4 step and nowhere else: the same run as through
+// its derivatives (to rounding), none under Dopri5 or when the plant declines.
+TEST(Simulation, TheRk4IntegratorTakesThePlantsOwnStepWhenOffered) {
+  const auto fly = [](const Plant& plant, IntegratorKind integrator) {
+    auto controller = state_feedback(Eigen::RowVector2d(-1.0, -2.0));
+    SimulationOptions o;
+    o.t_final = 2.0;
+    o.dt = 0.01;
+    o.integrator = integrator;
+    o.x0 = Eigen::Vector2d(1.0, -0.5);
+    const SimulationResult r = simulate(plant, *controller, {}, o);
+    EXPECT_TRUE(r.completed()) << r.message;
+    return r.trajectory.data;
+  };
+  test::SelfSteppingPlant own, declining(true), under_dopri;
+  for (Plant* p : std::initializer_list<Plant*>{&own, &declining, &under_dopri}) p->configure({});
+  const Eigen::MatrixXd stepped = fly(own, IntegratorKind::kRk4);
+  EXPECT_EQ(own.own_steps(), 200);
+  const Eigen::MatrixXd through = fly(declining, IntegratorKind::kRk4);
+  EXPECT_EQ(declining.own_steps(), 0);
+  ASSERT_EQ(stepped.rows(), through.rows());
+  EXPECT_LE((stepped - through).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_GT(stepped.col(1).cwiseAbs().maxCoeff(), 0.5);  // It flew.
+  (void)fly(under_dopri, IntegratorKind::kDopri5);
+  EXPECT_EQ(under_dopri.own_steps(), 0);
+}
+
 TEST(Simulation, ZeroOrderHoldMatchesTheExactDiscretization) {
   // A lightly damped 3-state plant under u_k = K x_k held for Ts; exact: x_{k+1} = (Φ + Γ K) x_k
   // with [Φ Γ; 0 I] = exp([A B; 0 0] Ts).

@@ -2,7 +2,9 @@
 // Small plants with known solutions for the simulator's analytic tests.
 
 #include <smc/core/plant.h>
+#include <smc/core/rk4_step.h>
 #include <Eigen/Core>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,43 @@ class LinearTestPlant final : public Plant {
  private:
   Eigen::MatrixXd A_;
   Eigen::MatrixXd B_;
+};
+
+// x1' = x2, x2' = -x1 - 0.5 x2 + u, stepping itself (smc::rk4_step, as SMC_PLANT_RK4_STEP
+// does) and counting its own steps; with `decline`, it offers none (returns false).
+class SelfSteppingPlant final : public Plant {
+ public:
+  explicit SelfSteppingPlant(bool decline = false) : decline_(decline) {}
+  long long own_steps() const { return own_steps_.load(); }
+
+ protected:
+  PlantInfo do_info() const override {
+    PlantInfo info;
+    info.name = "self_stepping";
+    info.version = "1";
+    info.state_names = {"x1", "x2"};
+    info.input_names = {"u"};
+    return info;
+  }
+  void do_derivatives(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                      Eigen::Ref<Eigen::VectorXd> dx) const override {
+    dx(0) = x(1);
+    dx(1) = -x(0) - 0.5 * x(1) + u(0);
+  }
+  bool do_rk4_step(double t0, double t1, const double* u, double* x) const override {
+    if (decline_) return false;
+    ++own_steps_;
+    return ::smc::rk4_step<2, 1>(
+        t0, t1, u, x,
+        [this](double t, const Eigen::Ref<const Eigen::VectorXd>& xs,
+               const Eigen::Ref<const Eigen::VectorXd>& us,
+               Eigen::Ref<Eigen::VectorXd> dx) { do_derivatives(t, xs, us, dx); });
+  }
+
+ private:
+  bool decline_;
+  mutable std::atomic<long long> own_steps_{0};
 };
 
 // A plant whose derivatives throw once t passes `fail_after`.
