@@ -6,10 +6,23 @@ set_property(CACHE SMC_PYTHON PROPERTY STRINGS AUTO ON OFF)
 if(SMC_PYTHON STREQUAL "OFF")
   return()
 endif()
-if(SMC_SANITIZE AND SMC_PYTHON STREQUAL "AUTO")
-  # An instrumented extension needs the sanitizer runtime preloaded into the interpreter.
-  message(STATUS "smc: Python module not built in a sanitizer build (-DSMC_PYTHON=ON forces it)")
-  return()
+# In a sanitizer build the instrumented extension needs the sanitizer runtime preloaded into the
+# (uninstrumented) interpreter: clang's shared ASan runtime, which carries UBSan's handlers too.
+# The Python tests preload it (SMC_PYTHON_SANITIZER_RUNTIME); without it, no module.
+set(SMC_PYTHON_SANITIZER_RUNTIME "" CACHE INTERNAL "The runtime the Python tests preload")
+if(SMC_SANITIZE)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND SMC_SANITIZE MATCHES "address")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libclang_rt.asan-x86_64.so
+                    OUTPUT_VARIABLE smc_asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endif()
+  if(smc_asan_runtime AND EXISTS "${smc_asan_runtime}")
+    set(SMC_PYTHON_SANITIZER_RUNTIME "${smc_asan_runtime}" CACHE INTERNAL
+        "The runtime the Python tests preload")
+  elseif(SMC_PYTHON STREQUAL "AUTO")
+    message(STATUS "smc: Python module not built in this sanitizer build (it needs clang's "
+                   "shared ASan runtime to preload; -DSMC_PYTHON=ON forces it)")
+    return()
+  endif()
 endif()
 
 # Debian's interpreter is the one apt's NumPy, pytest and pybind11 serve; another (a pyenv or

@@ -23,6 +23,16 @@ set(smc_python_env
   SMC_TEMPLATE_PLUGIN_DIR=${SMC_TEMPLATE_PLUGIN_DIR}
   SMC_PLUGIN_PATH=
   PYTHONDONTWRITEBYTECODE=1)
+if(SMC_PYTHON_SANITIZER_RUNTIME)
+  # The instrumented module in the uninstrumented interpreter: the runtime preloaded, CPython's
+  # own allocations at exit not reported as leaks. SMC_SANITIZER_PRELOAD tells the suite to drop
+  # the preload for the smc tool it starts, which carries its own runtime.
+  list(APPEND smc_python_env
+       LD_PRELOAD=${SMC_PYTHON_SANITIZER_RUNTIME}
+       SMC_SANITIZER_PRELOAD=1
+       ASAN_OPTIONS=detect_leaks=0:abort_on_error=1
+       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1)
+endif()
 file(GLOB smc_python_tests ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(file ${smc_python_tests})
   get_filename_component(stem ${file} NAME_WE)
@@ -31,8 +41,6 @@ foreach(file ${smc_python_tests})
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(Python.${stem} PROPERTIES ENVIRONMENT "${smc_python_env}" TIMEOUT 600)
 endforeach()
-# A timing ratio: alone on the machine.
-set_tests_properties(Python.test_gil PROPERTIES RUN_SERIAL ON)
 
 # The example of the README, run as a user runs it (the figure only with matplotlib). Its last
 # line, printed only once everything before has succeeded, is the pass condition.
@@ -46,5 +54,6 @@ set_tests_properties(Python.PaperExample2 PROPERTIES ENVIRONMENT "${smc_python_e
 # interpreter with only that prefix's site-packages on PYTHONPATH.
 add_test(NAME Python.InstallAndImportFromAPrefix
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
-                 ${SMC_PYTHON_EXECUTABLE} ${SMC_PYTHON_INSTALL_DIR})
+                 ${SMC_PYTHON_EXECUTABLE} ${SMC_PYTHON_INSTALL_DIR}
+                 "${SMC_PYTHON_SANITIZER_RUNTIME}")
 set_tests_properties(Python.InstallAndImportFromAPrefix PROPERTIES TIMEOUT 600)

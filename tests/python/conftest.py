@@ -40,6 +40,8 @@ def run_cli(smc_bin):
     """Runs the smc tool; returns the CompletedProcess (text)."""
     def run(*args, env=None, check=True):
         full_env = dict(os.environ, **(env or {}))
+        if os.environ.get("SMC_SANITIZER_PRELOAD"):
+            full_env.pop("LD_PRELOAD", None)  # The tool links its own sanitizer runtime.
         result = subprocess.run([smc_bin, *map(str, args)], capture_output=True, text=True,
                                 env=full_env)
         if check and result.returncode != 0:

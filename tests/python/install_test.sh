@@ -4,12 +4,18 @@
 # build trees) and design and fly the embedded example on the installed plugins.
 set -euo pipefail
 build_dir=$1 python=$2 site_dir=$3
+# A sanitizer build's module needs the runtime preloaded into the interpreter (4th argument).
+preload=()
+if [[ -n ${4:-} ]]; then
+  preload=(LD_PRELOAD="$4" ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
+fi
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
 cmake --install "$build_dir" --prefix "$prefix" > "$prefix/install.log"
 site="$prefix/$site_dir"
 cd "$prefix"
-env -i PATH=/usr/bin:/bin PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 "$python" - "$prefix" <<'PY'
+env -i PATH=/usr/bin:/bin PYTHONPATH="$site" PYTHONDONTWRITEBYTECODE=1 "${preload[@]}" \
+  "$python" - "$prefix" <<'PY'
 import os, sys
 prefix = os.path.realpath(sys.argv[1])
 import smc
