@@ -103,6 +103,23 @@ TEST(Simulation, TheRk4IntegratorTakesThePlantsOwnStepWhenOffered) {
   EXPECT_EQ(under_dopri.own_steps(), 0);
 }
 
+// SMC_PLANT_RK4_STEP steps a plant of the sizes it names and declines, leaving x alone, when
+// the plant is configured to others.
+TEST(Simulation, APlantsOwnStepDeclinesForOtherSizes) {
+  test::ResizablePlant two, three;
+  two.configure({});
+  ParameterSet p;
+  p.set("states", 3.0);
+  three.configure(p);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.5);
+  Eigen::VectorXd x2 = Eigen::Vector2d(1.0, -1.0);
+  EXPECT_TRUE(two.rk4_step(0.0, 0.1, u, x2));
+  EXPECT_NE(x2, Eigen::Vector2d(1.0, -1.0));
+  Eigen::VectorXd x3 = Eigen::Vector3d(1.0, -1.0, 2.0);
+  EXPECT_FALSE(three.rk4_step(0.0, 0.1, u, x3));
+  EXPECT_EQ(x3, Eigen::Vector3d(1.0, -1.0, 2.0));
+}
+
 TEST(Simulation, ZeroOrderHoldMatchesTheExactDiscretization) {
   // A lightly damped 3-state plant under u_k = K x_k held for Ts; exact: x_{k+1} = (Φ + Γ K) x_k
   // with [Φ Γ; 0 I] = exp([A B; 0 0] Ts).

@@ -81,6 +81,35 @@ class SelfSteppingPlant final : public Plant {
   mutable std::atomic<long long> own_steps_{0};
 };
 
+// ẋ_i = −x_i + u for `states` states (a parameter, default 2), with SMC_PLANT_RK4_STEP written
+// for 2: configured to another size its own step declines.
+class ResizablePlant final : public Plant {
+ protected:
+  PlantInfo do_info() const override {
+    PlantInfo info;
+    info.name = "resizable";
+    info.version = "1";
+    for (int i = 0; i < states_; ++i) info.state_names.push_back("x" + std::to_string(i + 1));
+    info.input_names = {"u"};
+    return info;
+  }
+  std::vector<ParameterSpec> do_parameters() const override {
+    return {{"states", ParameterKind::kScalar, "number of states", "", 2.0, {}}};
+  }
+  void do_configure(const ParameterSet& p) override {
+    states_ = static_cast<int>(p.scalar("states"));
+  }
+  void do_derivatives(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const Eigen::Ref<const Eigen::VectorXd>& u,
+                      Eigen::Ref<Eigen::VectorXd> dx) const override {
+    for (Eigen::Index i = 0; i < x.size(); ++i) dx(i) = -x(i) + u(0);
+  }
+  SMC_PLANT_RK4_STEP(ResizablePlant, 2, 1)
+
+ private:
+  int states_ = 2;
+};
+
 // A plant whose derivatives throw once t passes `fail_after`.
 class FailingPlant final : public Plant {
  public:
