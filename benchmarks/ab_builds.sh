@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Compares two builds of smc_benchmarks on the step's benchmarks, launch by launch, alternating
 # them so that both see the same minutes of a shared machine. Address randomization is off
-# (setarch -R) and the environment is the same for both: with it on, one binary lands in a fast
-# or a 30% slower mode from launch to launch (README, Benchmarks: "Two modes"). Each line is one
-# launch: medians of interleaved repetitions, as ratios to the hand-written loop of that launch.
+# (setarch -R) and the environment is the same for both, so that both see the same memory
+# layout (builds before 2026-12-24 landed in a fast or a 30% slower mode from launch to launch
+# with it on). Each line is one launch: medians of interleaved repetitions, as ratios to the
+# hand-written loop of that launch.
 #
 #   benchmarks/ab_builds.sh OLD/bin/smc_benchmarks NEW/bin/smc_benchmarks [rounds]
 set -euo pipefail

@@ -110,8 +110,8 @@ else
   run_peer "$python" "$peers/example2_scipy.py"
 fi
 
-# The table: ratios to smc's design, to smc::simulate and to the hand-written loop (which has no
-# fast and slow modes, see README "Benchmarks").
+# The table: ratios to smc's design, to smc::simulate and to the hand-written loop, each within
+# this run.
 echo
 awk -F '\t' '
   function show(s) {

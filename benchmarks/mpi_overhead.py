@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The MPI overhead per Monte Carlo sample, from the CPU time of every thread.
 
-Wall times on a shared 2-core machine move by 10-30% between launches (other jobs, and the
-address-layout "two modes" of the README), far more than the overhead to be measured. The CPU
+Wall times on a shared 2-core machine move by 10-30% between launches (other jobs; before
+2026-12-24 also the address-layout "two modes" of the step), far more than the overhead to be
+measured. The CPU
 time of each thread, read from /proc while the run goes, does not depend on who else runs:
   - 1 process x 2 threads: the calling thread delivers (parses and writes the samples), the
     two workers fly them;

@@ -13,6 +13,7 @@
 #include <smc/core/plant.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
+#include <smc/core/rk4_step.h>
 #include <smc/core/simulation.h>
 #include <smc/core/smoothing.h>
 #include <Eigen/Core>
@@ -298,7 +299,9 @@ TEST(AllocationCounter, NothingCountedWithoutAllocation) {
 
 // --- The plant and the controllers. ----------------------------------------------------------
 
-// p'' = sat(f): a double integrator whose force is limited to ±2.
+// p'' = sat(f): a double integrator whose force is limited to ±2; with OwnStep, it steps itself
+// (SMC_PLANT_RK4_STEP), the RK4 path of the shipped plants.
+template <bool OwnStep>
 class DoubleIntegrator final : public smc::Plant {
  protected:
   smc::PlantInfo do_info() const override {
@@ -324,14 +327,26 @@ class DoubleIntegrator final : public smc::Plant {
     dx(0) = x(1);
     dx(1) = std::clamp(u(0), -kLimit, kLimit);
   }
+  bool do_rk4_step(double t0, double t1, const double* u, double* x) const override {
+    if constexpr (OwnStep) {
+      return smc::rk4_step<2, 1>(
+          t0, t1, u, x,
+          [this](double t, const Eigen::Ref<const Eigen::VectorXd>& xs,
+                 const Eigen::Ref<const Eigen::VectorXd>& us,
+                 Eigen::Ref<Eigen::VectorXd> dx) { do_derivatives(t, xs, us, dx); });
+    } else {
+      return false;
+    }
+  }
 
  private:
   static constexpr double kLimit = 2.0;
 };
 
+template <bool OwnStep = false>
 const smc::Plant& plant() {
   static const auto p = [] {
-    auto d = std::make_unique<DoubleIntegrator>();
+    auto d = std::make_unique<DoubleIntegrator<OwnStep>>();
     d->configure({});
     return d;
   }();
@@ -469,7 +484,7 @@ constexpr int kCountedSteps = 2000;
 enum class Perturbed { kNo, kNoiseAndInputDisturbance, kNoiseAndDisturbanceThroughC };
 
 void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_every,
-                                  Perturbed perturbed = Perturbed::kNo) {
+                                  Perturbed perturbed = Perturbed::kNo, bool own_step = false) {
   smc::SimulationOptions options;
   if (perturbed != Perturbed::kNo) {
     options.noise.std = Eigen::Vector2d(0.01, 0.02);
@@ -495,7 +510,12 @@ void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_ev
   for (const Case& c : all) {
     SCOPED_TRACE(c.name);
     const std::unique_ptr<smc::Controller> controller = c.make();
-    smc::Simulation sim(plant(), *controller, references, options);
+    const smc::Plant& flown = own_step ? plant<true>() : plant<false>();
+    if (own_step) {  // The counted steps must take the plant's own step.
+      Eigen::VectorXd x = Eigen::Vector2d(1.0, 0.0);
+      ASSERT_TRUE(flown.rk4_step(0.0, options.dt, Eigen::VectorXd::Zero(1), x));
+    }
+    smc::Simulation sim(flown, *controller, references, options);
     ASSERT_FALSE(sim.done());
     const Counts before = counts();
     for (int i = 0; i < kCountedSteps; ++i) sim.step();
@@ -516,6 +536,10 @@ void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_ev
 
 TEST(SimulationStepAllocation, Rk4EveryStep) {
   expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 1);
+}
+
+TEST(SimulationStepAllocation, Rk4ThroughThePlantsOwnStep) {
+  expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 1, Perturbed::kNo, true);
 }
 
 TEST(SimulationStepAllocation, Dopri5EveryStep) {
