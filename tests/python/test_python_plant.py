@@ -13,7 +13,7 @@ class MassSpringDamper(smc.PythonPlant):
     """plugins/template/mass_spring_damper.cc, line by line."""
 
     def __init__(self):
-        self.m, self.k, self.c, self.force_max = 1.0, 4.0, 0.4, 20.0
+        self.m, self.k, self.c, self.friction, self.force_max = 1.0, 4.0, 0.4, 0.0, 20.0
 
     def info(self):
         return smc.PlantInfo(name="mass_spring_damper", version="1.0.0",
@@ -26,6 +26,9 @@ class MassSpringDamper(smc.PythonPlant):
         return [smc.Parameter("m", 1.0, "kg", "mass, > 0"),
                 smc.Parameter("k", 4.0, "N/m", "spring stiffness, >= 0"),
                 smc.Parameter("c", 0.4, "N s/m", "damping, >= 0"),
+                smc.Parameter("friction", 0.0, "N",
+                              "dry friction force, >= 0 (smoothed over 0.01 m/s); 0 in the "
+                              "nominal model, set it under [plant.truth]"),
                 smc.Parameter("force_max", 20.0, "N", "force limit, > 0")]
 
     def configure(self, p):
@@ -33,11 +36,15 @@ class MassSpringDamper(smc.PythonPlant):
             raise ValueError("m must be > 0 kg; give e.g. m = 1")
         if p["k"] < 0.0 or p["c"] < 0.0:
             raise ValueError("k and c must be >= 0")
-        self.m, self.k, self.c, self.force_max = p["m"], p["k"], p["c"], p["force_max"]
+        if not p["friction"] >= 0.0:
+            raise ValueError("friction must be >= 0 N")
+        self.m, self.k, self.c = p["m"], p["k"], p["c"]
+        self.friction, self.force_max = p["friction"], p["force_max"]
 
     def derivatives(self, t, x, u):
         force = min(max(u[0], -self.force_max), self.force_max)
-        return np.array([x[1], (-self.k * x[0] - self.c * x[1] + force) / self.m])
+        drag = self.friction * np.tanh(x[1] / 0.01)
+        return np.array([x[1], (-self.k * x[0] - self.c * x[1] - drag + force) / self.m])
 
 
 EXAMPLE = (TEMPLATE / "example.toml").read_text()
@@ -58,6 +65,28 @@ def test_the_python_plant_flies_as_the_cpp_template_does(template_path):
         np.testing.assert_allclose(py.design.K, cpp.design.K, rtol=1e-9)
         assert py.metric("max_abs_error.x") == pytest.approx(cpp.metric("max_abs_error.x"),
                                                              abs=1e-9)
+
+
+def test_a_python_plant_without_a_linear_model_designs_on_the_nominal_only(template_path):
+    # Its Jacobian is taken on the plant configured with [plant.params] alone: a truth that
+    # differs, or a study that varies it, leaves the design as it is, bit for bit.
+    nominal = smc.simulate(EXAMPLE, plant={"plugin": MassSpringDamper})
+    truth = smc.simulate(EXAMPLE, plant={"plugin": MassSpringDamper,
+                                         "truth": {"m": 2.0, "friction": 0.5}})
+    assert np.array_equal(truth.design.K, nominal.design.K)
+    assert np.array_equal(truth.design.L, nominal.design.L)
+    assert not np.array_equal(truth.data, nominal.data)
+    # Designing on the heavier plant gives another surface: the check above can fail.
+    heavier = smc.simulate(EXAMPLE, plant={"plugin": MassSpringDamper, "params": {"m": 2.0}})
+    assert not np.array_equal(heavier.design.L, nominal.design.L)
+    config = EXAMPLE + montecarlo_section("plant.params.m", 0.5, 2.0, samples=5, seed=3)
+    mc = smc.montecarlo(config, plant={"plugin": MassSpringDamper})
+    assert "plant.truth.m" in mc.columns
+    assert list(mc.columns["design"]) == ["nominal"] * 5
+    assert len(set(mc.columns["design_fingerprint"])) == 1
+    redesigned = smc.montecarlo(config.replace("[montecarlo]\n", "[montecarlo]\nredesign = true\n"),
+                                plant={"plugin": MassSpringDamper})
+    assert len(set(redesigned.columns["design_fingerprint"])) == 5
 
 
 def test_a_python_plant_is_a_plant_like_a_plugin(template_path):
@@ -270,7 +299,9 @@ set = {{ "plant.params.k" = 6.0 }}
     rows = {(r["variant"], r["scenario"]): r for r in c.json["rows"]}
     for scenario in ("nominal", "soft", "stiff"):
         cpp, py = rows[("cpp", scenario)], rows[("python", scenario)]
-        assert cpp["status"] == py["status"] == "ok" and py["outcome"] == "completed"
+        # The scenarios vary the truth under the nominal design: the twins agree on the verdict.
+        assert cpp["status"] == py["status"] and py["outcome"] == "completed"
+        assert cpp["design_fingerprint"] == rows[("cpp", "nominal")]["design_fingerprint"]
         close(py["metrics"], cpp["metrics"])
     assert rows[("cpp", "soft")]["metrics"] != rows[("cpp", "stiff")]["metrics"]
     # Called from threads Python did not start (threading names them Dummy-n).

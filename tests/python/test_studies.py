@@ -88,7 +88,7 @@ def test_montecarlo_is_the_same_bits_as_the_cli_whatever_the_threads(tmp_path, r
     assert one.csv == two.csv == (tmp_path / "py" / "samples.csv").read_text()
     run_cli("montecarlo", config, "--out", tmp_path / "cli", "--threads", "2")
     assert one.csv == (tmp_path / "cli" / "samples.csv").read_text()
-    c = one.columns["plant.params.c"]
+    c = one.columns["plant.truth.c"]  # A sampled plant parameter is the truth's.
     assert len(c) == 12 and np.all((c >= 0.1) & (c <= 1.0))
     fewer = smc.montecarlo(config, samples=5, seed=9)
     assert fewer.csv.splitlines() == one.csv.splitlines()[:6]  # Sample i depends on (seed, i).

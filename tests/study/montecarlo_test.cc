@@ -104,7 +104,8 @@ TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
     EXPECT_LE(q.values[i], closed(level + spread) * (1 + 1e-6)) << level;
   }
   // x(T) increases with a: Spearman is 1 to rounding (RK4 keeps the order), and a drives it.
-  EXPECT_EQ(q.driver, "plant.params.A[0][0]");
+  // The sampled plant.params key is the truth's.
+  EXPECT_EQ(q.driver, "plant.truth.A[0][0]");
   EXPECT_GT(q.driver_rho, 0.999999);
   // The worst sample has the largest a.
   double largest = -1e9;

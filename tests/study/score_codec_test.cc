@@ -83,8 +83,9 @@ void expect_same(const ScenarioScore& a, const ScenarioScore& b) {
 
 Flight full_flight() {
   Flight f;
-  auto& [failure, result, settling] = f;
+  auto& [failure, result, settling, design] = f;
   failure = "trim failed: no equilibrium near V = 250";
+  design = "0123456789abcdef";
   result.outcome = Outcome::kPlantError;
   result.t_end = 1.5;
   result.message = "plant threw";
@@ -113,8 +114,9 @@ std::string encoded_result(const SimulationResult& r) {
 }
 
 void expect_same(const Flight& a, const Flight& b) {
-  const auto& [failure, result, settling] = a;
+  const auto& [failure, result, settling, design] = a;
   EXPECT_EQ(failure, b.failure);
+  EXPECT_EQ(design, b.design);
   EXPECT_EQ(encoded_result(result), encoded_result(b.result));  // Bitwise, every field.
   EXPECT_EQ(result.outcome, b.result.outcome);
   EXPECT_EQ(result.trajectory.data.rows(), b.result.trajectory.data.rows());

@@ -1,5 +1,7 @@
 #include <smc/compose/compare_config.h>
 
+#include <optional>
+
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/core/metric_paths.h>
@@ -26,17 +28,35 @@ void leaves(const toml::table& table, const std::string& prefix, CompareChoice& 
   }
 }
 
-CompareChoice read_choice(const Section& s, const std::vector<std::string>& taken) {
-  s.allow_only({"name", "set", "unset", "tuned"});
+CompareChoice read_choice(const Section& s, const std::vector<std::string>& taken,
+                          std::optional<bool> redesign) {
+  std::vector<std::string> allowed = {"name", "set", "unset", "tuned"};
+  if (redesign) allowed.push_back("redesign");  // A scenario's.
+  s.allow_only(allowed);
   CompareChoice out;
   out.where = s.name();
   out.name = s.folder_name("name", taken);
+  if (redesign) {
+    out.design =
+        s.flag_or("redesign", *redesign) ? StudyDesign::kRedesigned : StudyDesign::kNominal;
+  }
   if (s.has("set")) {
     const toml::table* set = s.node("set").as_table();
     if (set == nullptr) {
       throw s.error("set", "must be a table of overrides: set = { \"reaching.rho\" = 5.0 }");
     }
     leaves(*set, "", out);
+  }
+  if (redesign) {
+    // A scenario's plant parameter perturbs the truth only, unless it redesigns.
+    for (std::string& key : out.keys) key = study_key(key, out.design);
+    for (std::size_t i = 0; i < out.keys.size(); ++i) {
+      for (std::size_t j = 0; j < i; ++j) {
+        if (out.keys[i] == out.keys[j]) {
+          throw s.error("set", "sets " + out.keys[i] + " twice (as plant.params and plant.truth)");
+        }
+      }
+    }
   }
   if (s.has("unset")) out.unset = s.strings("unset");
   out.tuned = s.flag_or("tuned", false);
@@ -82,14 +102,16 @@ CompareSetup read_compare(const Config& config) {
   CompareSetup out;
   if (compare.has("rank_by")) out.rank_by = compare.string("rank_by");
   if (compare.has("metrics")) out.metrics = compare.strings("metrics");
+  const bool redesign = compare.flag_or("redesign", false);
   // Axes in the order of the file (a TOML table does not keep it).
   std::vector<std::pair<int, std::string>> axes;
   for (const std::string& key : compare.keys()) {
-    if (key == "rank_by" || key == "metrics") continue;
+    if (key == "rank_by" || key == "metrics" || key == "redesign") continue;
     const toml::node& n = compare.node(key);
     if (!n.is_array_of_tables() && !(n.is_array() && n.as_array()->empty())) {
       throw compare.error(key,
-                          "is not a setting of [compare] (rank_by, metrics) nor an axis: write "
+                          "is not a setting of [compare] (rank_by, metrics, redesign) nor an axis: "
+                          "write "
                           "an axis as [[compare." +
                               key + "]] blocks with name and set");
     }
@@ -101,7 +123,8 @@ CompareSetup read_compare(const Config& config) {
     CompareAxis axis{key, {}};
     std::vector<std::string> names;
     for (const Section& s : compare.tables(key)) {
-      axis.choices.push_back(read_choice(s, names));
+      axis.choices.push_back(read_choice(
+          s, names, key == kScenarioAxis ? std::optional<bool>(redesign) : std::nullopt));
       names.push_back(axis.choices.back().name);
       for (const std::string& k : axis.choices.back().keys) unsettable.push_back(k);
     }
@@ -126,7 +149,15 @@ CompareSetup read_compare(const Config& config) {
         "give at least one design axis, e.g. [[compare.reaching]] blocks with "
         "name and set; [[compare.scenario]] alone compares nothing");
   }
-  if (out.scenarios.empty()) out.scenarios.push_back({"nominal", "compare", {}, {}, {}, false});
+  if (out.scenarios.empty()) {
+    out.scenarios.push_back({"nominal",
+                             "compare",
+                             {},
+                             {},
+                             {},
+                             false,
+                             redesign ? StudyDesign::kRedesigned : StudyDesign::kNominal});
+  }
   // An unset key must exist somewhere, or it is a typo.
   const auto check_unsets = [&](const CompareChoice& c) {
     for (const std::string& key : c.unset) {

@@ -68,6 +68,21 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
   for (const CompareVariant& v : job.variants) tuned += v.tuned ? 1 : 0;
   if (tuned > 0) out << ", " << tuned << " variants tuned first";
   out << ")" << (r.complete ? "" : "; INCOMPLETE: stopped before every cell flew") << ".\n\n";
+  // Which controller each scenario's rows flew: the nominal design, or one that knew the truth.
+  std::vector<std::string> redesigned;
+  for (const CompareChoice& c : job.setup.scenarios) {
+    if (c.design == StudyDesign::kRedesigned) redesigned.push_back(c.name);
+  }
+  if (redesigned.empty()) {
+    out << "Every variant is " << describe(StudyDesign::kNominal) << " by the scenarios.\n\n";
+  } else if (redesigned.size() == job.setup.scenarios.size()) {
+    out << "Every variant is " << describe(StudyDesign::kRedesigned)
+        << " (redesign = true): its design knows each scenario's plant.\n\n";
+  } else {
+    out << "Each variant is " << describe(StudyDesign::kNominal) << ", except on "
+        << join(redesigned, ", ") << " (redesign = true), where it is redesigned on the "
+        << "scenario's plant.\n\n";
+  }
   out << "| variant | scenario | stable | passed |";
   for (const std::string& m : metrics) out << " " << markdown_cell(header(m)) << " |";
   out << " status |\n|---|---|---|---|";
@@ -152,7 +167,11 @@ nlohmann::json compare_json(const CompareJob& job, const CompareResult& r) {
     axes.push_back({{"name", a.name}, {"variants", names}});
   }
   nlohmann::json scenarios = nlohmann::json::array();
-  for (const CompareChoice& c : job.setup.scenarios) scenarios.push_back(c.name);
+  nlohmann::json designs = nlohmann::json::object();
+  for (const CompareChoice& c : job.setup.scenarios) {
+    scenarios.push_back(c.name);
+    designs[c.name] = describe(c.design);
+  }
   nlohmann::json rows = nlohmann::json::array();
   for (const CompareRow& row : r.rows) {
     nlohmann::json j = {{"variant", job.variants[row.variant].name},
@@ -160,7 +179,9 @@ nlohmann::json compare_json(const CompareJob& job, const CompareResult& r) {
                         {"unset", row.unset},
                         {"set", row.set},
                         {"stable", row.stable()},
-                        {"status", status(row)}};
+                        {"status", status(row)},
+                        {"design", row_word(job.setup.scenarios[row.scenario].design)},
+                        {"design_fingerprint", row.design}};
     if (row.failure.empty()) {
       j["outcome"] = outcome_name(row.result.outcome);
       j["t_end"] = row.result.t_end;
@@ -198,6 +219,7 @@ nlohmann::json compare_json(const CompareJob& job, const CompareResult& r) {
           {"title", job.title},
           {"axes", axes},
           {"scenarios", scenarios},
+          {"scenario_designs", designs},
           {"rank_by", job.setup.rank_by},
           {"metrics", job.setup.metrics},
           {"complete", r.complete},

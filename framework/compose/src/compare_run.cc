@@ -52,7 +52,9 @@ CompareTuning tune_variant(const CompareJob& job, std::size_t v, const std::atom
         }
         toml::table set;
         for (std::size_t i = 0; i < s.keys.size(); ++i) set.insert(s.keys[i], *s.values.get(i));
-        scenarios.push_back(toml::table{{"name", s.name}, {"set", std::move(set)}});
+        scenarios.push_back(toml::table{{"name", s.name},
+                                        {"set", std::move(set)},
+                                        {"redesign", s.design == StudyDesign::kRedesigned}});
       }
       config.set("tune.scenarios", scenarios, "smc compare (the grid's scenarios)");
     }
@@ -118,6 +120,7 @@ void fly_cell(const CompareJob& job, const CompareTuning& tuning, CompareLog log
   try {
     SimulationJob flight = prepare_simulation(tuned_cell_config(job, &tuning, row), job.path);
     flight.options.log_trajectory = log == CompareLog::kTrajectory;
+    row.design = design_fingerprint(flight);
     row.result = run_simulation(flight);
     row.verdict = judge(flight, row.result);
   } catch (const std::exception& e) {
@@ -193,6 +196,10 @@ CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
       }
       choice[a] = 0;
     }
+  }
+  // A design that reads the truth cannot stay nominal while a scenario varies it.
+  for (const CompareChoice& s : job.setup.scenarios) {
+    check_nominal_study(config, s.keys, s.design, s.where + " ('" + s.name + "')");
   }
   // Every cell once: the grid's own mistakes stop it here, before anything flies.
   const std::size_t scenarios = job.setup.scenarios.size();
@@ -283,6 +290,7 @@ Runner::Task compare_task(const CompareJob& job, const std::atomic<bool>* stop) 
       row.scenario = index % job.setup.scenarios.size();
       fly_cell(job, tuning, log, row);
       out.put_string(row.failure);
+      out.put_string(row.design);
       if (row.failure.empty()) {
         encode(out, row.result);
         encode(out, *row.verdict);
@@ -345,6 +353,7 @@ CompareResult run_compare(const CompareJob& job, CompareLog log,
           CompareRow& row = out.rows[i];
           ByteReader in(bytes);
           row.failure = in.get_string();
+          row.design = in.get_string();
           if (row.failure.empty()) {
             row.result = decode_result(in);
             row.verdict = decode_verdict(in);

@@ -90,6 +90,14 @@ void Config::set(const std::string& key, const toml::node& value, const std::str
   }
   const std::string whole = key.substr(0, key.size() - (parts.back().size() - last.size()));
   toml::node* node = last.empty() ? nullptr : table->get(last);
+  // An element of a truth parameter starts from the nominal's value: plant.truth.A[0][0] with
+  // no plant.truth.A copies plant.params.A first.
+  if (node == nullptr && parts.size() == 3 && parts[0] == "plant" && parts[1] == "truth") {
+    if (const toml::node* nominal = toml::at_path(root_, "plant.params." + last).node()) {
+      table->insert(last, *nominal);
+      node = table->get(last);
+    }
+  }
   for (std::size_t level = 0; level < index.size(); ++level) {
     toml::array* array = node == nullptr ? nullptr : node->as_array();
     if (array == nullptr) {

@@ -18,6 +18,9 @@ std::tuple<std::string, std::string, std::vector<std::size_t>> split_key(std::st
   if (key.rfind("plant.params.", 0) == 0) {
     group = "plant";
     key.erase(0, 13);
+  } else if (key.rfind("plant.truth.", 0) == 0) {
+    group = "truth";
+    key.erase(0, 12);
   } else {
     const std::size_t dot = key.find('.');
     if (dot == std::string::npos) return {};
@@ -78,7 +81,7 @@ std::vector<std::optional<double>> metric_list(const Metrics& m) {
 }
 
 bool same(const study::Flight& a, const study::Flight& b) {
-  return a.failure == b.failure && a.result.outcome == b.result.outcome &&
+  return a.failure == b.failure && a.design == b.design && a.result.outcome == b.result.outcome &&
          a.result.t_end == b.result.t_end &&
          metric_list(a.result.metrics) == metric_list(b.result.metrics);
 }
@@ -107,6 +110,7 @@ study::Flight fly_configuration(Config config,
     SimulationJob job = prepare_simulation(config, path);
     job.options.log_trajectory = false;
     job.metrics.spectral = spectral;
+    f.design = design_fingerprint(job);
     f.result = run_simulation(job);
     f.settling = settling(f.result, job.settle);
   } catch (const std::exception& e) {
@@ -133,7 +137,8 @@ ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
       keys_(std::move(keys)),
       job_(prepare_simulation(config_, path)),
       path_(path),
-      spectral_(spectral) {
+      spectral_(spectral),
+      fingerprint_(design_fingerprint(job_)) {
   noise_ = toml::at_path(config_.root(), "simulation.noise").is_table();
   // A design from the truth's own uncertainty follows the plant's parameters.
   const bool from_truth = toml::at_path(config_.root(), "uncertainty.from_truth").value_or(false);
@@ -143,8 +148,11 @@ ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
     const bool component = group == "surface" || group == "reaching" || group == "smoothing";
     const bool reserved = parameter == "designer" || parameter == "law" ||
                           parameter == "nonlinear_on" || parameter == "kind";
+    // A key of the nominal model with a truth of its own: the configuration route combines them.
+    const bool own_truth = !job_.truth.overrides.values().empty();
     direct_ = direct_ && ((component && !reserved && job_.design.has_value()) ||
-                          (group == "plant" && !from_truth));
+                          (group == "plant" && !from_truth && !own_truth) ||
+                          (group == "truth" && !from_truth));
     parsed_.push_back({group, parameter, index});
   }
   // Both routes at the start must agree to the last bit, or the configuration route is used.
@@ -191,28 +199,43 @@ study::Flight ConfigFlights::fly_config(const std::vector<double>& values,
 
 study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
                                         std::optional<std::int64_t> noise_seed) const {
-  // The plant: a new one from the loaded library when a plant parameter changes.
+  // The plant: a new one from the loaded library when a plant parameter changes (the nominal's,
+  // which a redesigning study varies, or the truth's, which only the flight sees).
   ParameterSet plant_params = job_.plant.plant->parameter_values();
+  ParameterSet truth_params = job_.truth.plant->parameter_values();
   bool plant_changed = false;
+  bool truth_changed = false;
   study::Problem p = job_.design ? job_.design->problem : study::Problem{};
   bool redesign = false;
   for (std::size_t i = 0; i < parsed_.size(); ++i) {
     const Key& key = parsed_[i];
     ParameterSet& set = key.group == "plant"      ? plant_params
+                        : key.group == "truth"    ? truth_params
                         : key.group == "surface"  ? p.designer.parameters
                         : key.group == "reaching" ? p.law.parameters
                                                   : p.smoothing.parameters;
     // The configuration refuses gains beyond kMaxGain at their key: let it say so.
-    if (key.group != "plant" && !(std::abs(values.at(i)) <= kMaxGain)) throw Detour{};
+    const bool of_plant = key.group == "plant" || key.group == "truth";
+    if (!of_plant && !(std::abs(values.at(i)) <= kMaxGain)) throw Detour{};
     ParameterValue v = set.has(key.parameter) ? set.at(key.parameter) : ParameterValue(0.0);
     if (!set_element(v, key.index, values.at(i))) throw Detour{};
     set.set(key.parameter, std::move(v));
-    (key.group == "plant" ? plant_changed : redesign) = true;
+    (key.group == "plant" ? plant_changed : key.group == "truth" ? truth_changed : redesign) = true;
   }
+  if (plant_changed && truth_changed) throw Detour{};
   study::Flight f;
   std::shared_ptr<Plant> plant;
   try {
-    plant = plant_changed ? job_.plant.make_configured(plant_params) : job_.plant.make_instance();
+    plant = plant_changed                           ? job_.plant.make_configured(plant_params)
+            : truth_changed                         ? job_.plant.make_configured(truth_params)
+            : job_.truth.overrides.values().empty() ? job_.plant.make_instance()
+                                                    : job_.plant.make_configured(truth_params);
+    // The truth must keep the nominal model's states and inputs: the configuration route
+    // words that refusal.
+    if (truth_changed && (plant->info().state_names != job_.plant.info.state_names ||
+                          plant->info().input_names != job_.plant.info.input_names)) {
+      throw Detour{};
+    }
     // The design (and fixed gains' steady state) follow the nominal model: while it is the
     // prepared plant's, the prepared controller flies; otherwise the configuration route
     // designs again. A plant without a model of its own is linearized there too.
@@ -235,8 +258,10 @@ study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
           study::design_problem(p, job_.design->design.model, job_.operating.point);
       std::vector<ScheduledDesign> schedule = job_.design->schedule;
       study::design_schedule(p, schedule);
+      f.design = design_fingerprint(p, design, schedule);
       controller = study::make_controller(p, design, schedule);
     } else {
+      f.design = fingerprint_;
       controller = job_.make_controller();
     }
     SimulationOptions options = job_.options;

@@ -57,7 +57,7 @@ ParameterSet plant_parameters(const Section& params) {
 
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path) {
-  plant.allow_only({"plugin", "params", "trim"});
+  plant.allow_only({"plugin", "params", "trim", "truth"});
   const std::string reference = plant.string("plugin");
   std::string resolved_reference = reference;
   if (!is_process_reference(reference) && is_explicit_path(reference) &&
@@ -86,7 +86,7 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
 
 namespace {
 
-std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant& plant,
+std::optional<UncertaintyBounds> uncertainty(const Section& u, const Plant& truth_plant,
                                              const OperatingModel& operating, std::string& origin) {
   const LinearModel& nominal = operating.model;
   if (!u.present()) return std::nullopt;
@@ -106,7 +106,7 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant
     throw u.error("from_truth", "give either from_truth = true or delta_A/delta_B, not both");
   }
   if (from_truth) {
-    const LinearModel truth = linearize(*plant.plant, operating.point.x, operating.point.u);
+    const LinearModel truth = linearize(truth_plant, operating.point.x, operating.point.u);
     b.delta_A = truth.A - nominal.A;
     b.delta_B = truth.B - nominal.B;
     // Central differences of a linear model are exact up to rounding: drop that noise.
@@ -114,7 +114,9 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const LoadedPlant
     const double tol_b = 1e-8 * std::max(1.0, nominal.B.cwiseAbs().maxCoeff());
     *b.delta_A = b.delta_A->unaryExpr([&](double v) { return std::abs(v) < tol_a ? 0.0 : v; });
     *b.delta_B = b.delta_B->unaryExpr([&](double v) { return std::abs(v) < tol_b ? 0.0 : v; });
-    origin = "from_truth: linearized truth model at the operating point minus the nominal model";
+    origin =
+        "from_truth: the truth ([plant.params], then [plant.truth]) linearized at the operating "
+        "point minus the nominal model";
   } else {
     const auto sized = [&](const std::string& key, Eigen::Index rows, Eigen::Index cols) {
       const Eigen::MatrixXd M = u.matrix(key);
@@ -262,6 +264,7 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
   }
   job.plant = load_configured_plant(config, plant, path);
+  job.truth = load_truth_plant(plant, job.plant);
   const Section trim = plant.table("trim");
   job.problem.trim = read_trim(trim, job.plant.info);
   try {
@@ -321,8 +324,8 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
                         ? std::vector<std::string>{}
                         : std::vector<std::string>{job.problem.tracked_outputs.front()}));
 
-  job.problem.uncertainty =
-      uncertainty(top.table("uncertainty"), job.plant, job.operating, job.uncertainty_origin);
+  job.problem.uncertainty = uncertainty(top.table("uncertainty"), *job.truth.plant, job.operating,
+                                        job.uncertainty_origin);
   job.schedule = configured_schedule_points(schedule, job.problem, *job.plant.plant);
   try {
     job.design = study::design_problem(job.problem, model, job.operating.point);

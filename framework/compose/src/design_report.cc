@@ -151,6 +151,12 @@ void print_design(std::ostream& out, const DesignJob& job) {
       << ")\n"
       << "           " << plural(d.model.num_states(), "state") << " [" << join(info.state_names)
       << "], " << plural(m, "input") << " [" << join(info.input_names) << "]\n";
+  if (!job.truth.overrides.values().empty()) {
+    std::vector<std::string> names;
+    for (const auto& [name, value] : job.truth.overrides.values()) names.push_back(name);
+    out << "           designed on [plant.params]; the truth `smc simulate` flies differs in "
+        << join(names) << " ([plant.truth])\n";
+  }
 
   const bool at_origin = !(job.operating.point.x.array() != 0.0).any() &&
                          !(job.operating.point.u.array() != 0.0).any();

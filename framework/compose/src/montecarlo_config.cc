@@ -65,9 +65,10 @@ MonteCarloSetup read_montecarlo(const Config& config, std::optional<std::size_t>
                       ": no [montecarlo] section: add [[montecarlo.parameters]] with key, "
                       "distribution and its bounds (see the README, \"Monte Carlo\")");
   }
-  mc.allow_only(
-      {"samples", "seed", "sampling", "correlation", "parameters", "metrics", "rank_by", "worst"});
+  mc.allow_only({"samples", "seed", "sampling", "correlation", "parameters", "metrics", "rank_by",
+                 "worst", "redesign"});
   MonteCarloSetup out;
+  out.design = mc.flag_or("redesign", false) ? StudyDesign::kRedesigned : StudyDesign::kNominal;
   for (const Section& p : mc.tables("parameters")) {
     const study::Distribution d = read_distribution(p);
     if (p.has("key") == p.has("keys")) {
@@ -75,8 +76,9 @@ MonteCarloSetup read_montecarlo(const Config& config, std::optional<std::size_t>
           "give the sampled key as key = \"plant.params.x\", or several drawn each on "
           "its own as keys = [...]");
     }
-    for (const std::string& key :
+    for (const std::string& given :
          p.has("key") ? std::vector<std::string>{p.string("key")} : p.strings("keys")) {
+      const std::string key = study_key(given, out.design);
       for (const UncertainKey& k : out.parameters) {
         if (k.key == key) {
           throw p.error(p.has("key") ? "key" : "keys",

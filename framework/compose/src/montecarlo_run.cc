@@ -40,9 +40,9 @@ SampleRecord parse_line(const MonteCarloJob& job, const std::string& line,
   const std::size_t d = job.setup.parameters.size(), r = job.requirements.size(),
                     m = job.setup.metrics.size();
   const std::size_t noise = job.flights->noisy() ? 1 : 0;
-  if (f.size() != 1 + noise + d + 2 + r + 1 + m) {
+  if (f.size() != 1 + noise + d + 2 + 2 + r + 1 + m) {
     throw Error(where + ": " + std::to_string(f.size()) + " fields, the header has " +
-                std::to_string(1 + noise + d + 2 + r + 1 + m));
+                std::to_string(1 + noise + d + 2 + 2 + r + 1 + m));
   }
   SampleRecord s;
   s.index = static_cast<std::size_t>(parse_double(f[0], where));
@@ -57,6 +57,13 @@ SampleRecord parse_line(const MonteCarloJob& job, const std::string& line,
     s.noise_seed = seed;
   }
   for (std::size_t j = 0; j < d; ++j) s.values.push_back(parse_double(f[k++], where));
+  if (f[k] != row_word(job.setup.design)) {
+    throw Error(where + ": design '" + f[k] + "' is not this run's '" + row_word(job.setup.design) +
+                "'");
+  }
+  ++k;
+  s.design_kind = job.setup.design;
+  s.design = f[k++];
   s.outcome = f[k++];
   s.settled = parse_flag(f[k++], where);
   for (std::size_t j = 0; j < r; ++j) s.met.push_back(parse_flag(f[k++], where));
@@ -117,6 +124,7 @@ MonteCarloJob prepare_montecarlo(const Config& config, const PluginSearchPath& p
     check_numeric_key(config, k.key, k.where + " (key = \"" + k.key + "\")");
     keys.push_back(k.key);
   }
+  check_nominal_study(config, keys, job.setup.design, "montecarlo");
   std::vector<double> first;
   job.sampler->draw(0, first);
   const SimulationJob base = prepare_simulation(config, path);
@@ -161,6 +169,8 @@ SampleRecord fly_sample(const MonteCarloJob& job, std::size_t index) {
   job.sampler->draw(index, s.values);
   const study::Flight f = job.flights->fly(s.values, s.noise_seed);
   const SimulationJob& base = job.flights->job();
+  s.design = f.design;
+  s.design_kind = job.setup.design;
   if (!f.failure.empty()) {
     s.outcome = "failed";
     s.met.assign(job.requirements.size(), false);
@@ -189,7 +199,7 @@ std::string samples_header(const MonteCarloJob& job) {
   std::string out = "index";
   if (job.flights->noisy()) out += ",simulation.noise.seed";
   for (const UncertainKey& k : job.setup.parameters) out += "," + csv_field(k.key);
-  out += ",outcome,settled";
+  out += ",design,design_fingerprint,outcome,settled";
   for (const std::string& r : job.requirements) out += "," + csv_field("met: " + r);
   out += ",passed";
   for (const std::string& m : job.setup.metrics) out += "," + csv_field(m);
@@ -203,7 +213,8 @@ std::string sample_line(const SampleRecord& s) {
     out += ",";
     append_round_trip(out, v);
   }
-  out += "," + s.outcome + (s.settled ? ",1" : ",0");
+  out +=
+      "," + row_word(s.design_kind) + "," + s.design + "," + s.outcome + (s.settled ? ",1" : ",0");
   for (bool m : s.met) out += m ? ",1" : ",0";
   out += s.passed ? ",1" : ",0";
   for (const std::optional<double>& m : s.metrics) {

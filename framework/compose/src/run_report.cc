@@ -132,6 +132,12 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
       {"name", info.name},          {"version", info.version},    {"path", job.plant.path.string()},
       {"states", info.state_names}, {"inputs", info.input_names}, {"input_min", lower},
       {"input_max", upper},         {"parameters", params}};
+  // The truth flown, where it differs from the nominal model the gains were designed on.
+  nlohmann::json truth = nlohmann::json::object();
+  for (const auto& [name, value] : job.truth.overrides.values())
+    truth[name] = parameter_json(value);
+  j["plant"]["truth"] = truth;
+  j["design_fingerprint"] = design_fingerprint(job);
   j["operating_point"] = operating_point_json(job.operating, info);
   nlohmann::json controller = {{"kind", job.controller_kind},
                                {"description", job.make_controller()->describe()}};
@@ -183,8 +189,21 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
     outcome = "completed, NOT SETTLED: " + verdict.settling.reason;
   }
   out << (job.title.empty() ? job.config_source : job.title) << "\n"
-      << "  plant        " << info.name << " (" << job.plant.path.string() << ")\n"
-      << "  controller   " << job.controller_kind << ": " << job.make_controller()->describe()
+      << "  plant        " << info.name << " (" << job.plant.path.string() << ")\n";
+  if (!job.truth.overrides.values().empty()) {
+    std::vector<std::string> differs;
+    for (const auto& [name, value] : job.truth.overrides.values()) {
+      const ParameterValue& nominal = job.plant.plant->parameter_values().at(name);
+      const auto text = [](const ParameterValue& v) {
+        const double* x = std::get_if<double>(&v);
+        return x != nullptr ? format_number(*x, 6) : std::string("(given)");
+      };
+      differs.push_back(name + " = " + text(value) + " (nominal " + text(nominal) + ")");
+    }
+    out << "  truth        " << join(differs, ", ")
+        << "; the gains are designed on the nominal model\n";
+  }
+  out << "  controller   " << job.controller_kind << ": " << job.make_controller()->describe()
       << "\n"
       << "  outcome      " << outcome << "\n";
   if (!verdict.requirements.empty()) {

@@ -61,17 +61,25 @@ study::ObjectiveTerm read_term(const Section& t, const Metrics& layout) {
   return out;
 }
 
-TuneScenario read_scenario(const Section& s, const std::vector<std::string>& taken) {
-  s.allow_only({"name", "set"});
+TuneScenario read_scenario(const Section& s, const std::vector<std::string>& taken, bool redesign) {
+  s.allow_only({"name", "set", "redesign"});
   TuneScenario out;
   out.where = s.name();
   out.name = s.folder_name("name", taken);
+  out.design = s.flag_or("redesign", redesign) ? StudyDesign::kRedesigned : StudyDesign::kNominal;
   if (s.has("set")) {
     const toml::table* set = s.node("set").as_table();
     if (set == nullptr) {
       throw s.error("set", "must be a table of overrides: set = { \"plant.params.x\" = 1.5 }");
     }
-    out.set = *set;
+    // A plant parameter perturbs the truth only, unless the scenario redesigns.
+    for (const auto& [key, value] : *set) {
+      const std::string k = study_key(std::string(key.str()), out.design);
+      if (out.set.contains(k)) {
+        throw s.error("set", "sets " + k + " twice (as plant.params and as plant.truth)");
+      }
+      out.set.insert(k, value);
+    }
   }
   return out;
 }
@@ -103,7 +111,8 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   tune.allow_only({"variables", "objective", "aggregate", "max_weight", "constraints", "settled",
                    "scenarios", "global", "local", "global_evaluations", "local_evaluations",
                    "starts", "population", "max_time", "seed", "tolerance", "sensitivity",
-                   "worst_case"});
+                   "worst_case", "redesign"});
+  const bool redesign = tune.flag_or("redesign", false);
   const PlantInfo& info = base.plant.info;
   std::vector<std::string> tracked;
   for (const TrackedReference& r : base.references) {
@@ -222,7 +231,8 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
       if (range.size() != 2 || !range.allFinite() || !(range(0) < range(1))) {
         throw box.error(key, "must be [low, high] with low < high, finite");
       }
-      out.worst_case.box.push_back({key, range(0), range(1)});
+      const StudyDesign design = redesign ? StudyDesign::kRedesigned : StudyDesign::kNominal;
+      out.worst_case.box.push_back({study_key(key, design), range(0), range(1), design});
     }
     out.worst_case.evaluations = whole(worst, "evaluations", 60, 2);
     out.worst_case.rounds = whole(worst, "rounds", 3, 1);
@@ -230,7 +240,7 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   if (tune.has("scenarios")) {
     std::vector<std::string> names;
     for (const Section& s : tune.tables("scenarios")) {
-      out.scenarios.push_back(read_scenario(s, names));
+      out.scenarios.push_back(read_scenario(s, names, redesign));
       names.push_back(out.scenarios.back().name);
     }
     if (out.scenarios.empty()) {
@@ -239,7 +249,8 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
                        "on the configuration as it is");
     }
   } else {
-    out.scenarios.push_back({"nominal", "tune", {}});
+    out.scenarios.push_back(
+        {"nominal", "tune", {}, redesign ? StudyDesign::kRedesigned : StudyDesign::kNominal});
   }
   return out;
 }

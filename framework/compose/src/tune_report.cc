@@ -95,6 +95,10 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
   std::vector<std::string> names;
   for (std::size_t k = 0; k < job.scenarios->size(); ++k) names.push_back(job.scenarios->name(k));
   j["scenarios"] = names;
+  // What each scenario's flights fly: the nominal design on a varied truth, or a redesign.
+  nlohmann::json designs = nlohmann::json::object();
+  for (const TuneScenario& s : job.setup.scenarios) designs[s.name] = describe(s.design);
+  j["scenario_designs"] = designs;
   j["start"] = point_json(job, r.start);
   j["best"] = point_json(job, r.best);
   const study::Binding b = study::binding(r.best);
@@ -182,6 +186,16 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
   md << "Objective: " << job.setup.objective_origin << " (" << aggregate_name(spec.aggregate)
      << " over the scenarios); constraints from " << job.setup.constraints_origin
      << ", on every scenario.\n\n";
+  {
+    std::vector<std::string> redesigned;
+    for (const TuneScenario& s : job.setup.scenarios) {
+      if (s.design == StudyDesign::kRedesigned) redesigned.push_back(s.name);
+    }
+    md << (redesigned.empty()
+               ? "Every scenario is " + describe(StudyDesign::kNominal) + ".\n\n"
+               : "Redesigned on the scenario's plant (redesign = true): " + join(redesigned, ", ") +
+                     "; every other scenario is " + describe(StudyDesign::kNominal) + ".\n\n");
+  }
   md << "| variable | start | tuned | range |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < spec.variables.size(); ++i) {
     const study::TuneVariable& v = spec.variables[i];

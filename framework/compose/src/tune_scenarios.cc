@@ -34,7 +34,12 @@ ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
     const TuneScenario& s = setup.scenarios[k];
     Config c = config;
     const std::string where = s.where + " ('" + s.name + "')";
-    for (const auto& [key, value] : s.set) c.set(std::string(key.str()), value, where + " set");
+    std::vector<std::string> set_keys;
+    for (const auto& [key, value] : s.set) {
+      c.set(std::string(key.str()), value, where + " set");
+      set_keys.push_back(std::string(key.str()));
+    }
+    check_nominal_study(config, set_keys, s.design, where);
     // Noise differs between scenarios and follows the tuning's seed, unless a scenario sets
     // its own: the seed is derived from [tune] seed and the scenario's index.
     if (toml::at_path(c.root(), "simulation.noise").is_table() &&

@@ -71,9 +71,12 @@ study::TuneResult tune_worst_case(TuneJob& job, WorstCaseSearch& search,
   // Every key of the box must fit the configuration: checked at the middle of its range.
   {
     Config c = *job.config;
+    std::vector<std::string> keys;
     for (const UncertainParameter& p : w.box) {
       c.set(p.key, toml::value<double>(0.5 * (p.lower + p.upper)), "tune.worst_case.box");
+      keys.push_back(p.key);
     }
+    check_nominal_study(*job.config, keys, w.box.front().design, "tune.worst_case.box");
     try {
       (void)prepare_simulation(c, job.path);
     } catch (const Error& e) {
@@ -94,7 +97,7 @@ study::TuneResult tune_worst_case(TuneJob& job, WorstCaseSearch& search,
     const bool violated = round.violation > job.setup.spec.optimizer.tolerance;
     if (violated && k <= w.rounds) {
       round.added = "worst_" + std::to_string(k);
-      TuneScenario s{round.added, "tune.worst_case", {}};
+      TuneScenario s{round.added, "tune.worst_case", {}, w.box.front().design};
       for (std::size_t i = 0; i < w.box.size(); ++i) {
         s.set.insert_or_assign(w.box[i].key, round.parameters[i]);
       }

@@ -18,7 +18,8 @@ def _frame_or_columns(columns):
 
 
 def _csv_columns(text):
-    """CSV text as a dict of columns: numbers as float arrays (empty cells NaN), others str."""
+    """CSV text as a dict of columns: numbers as float arrays (empty cells NaN), others str
+    (the design columns always str: a fingerprint of hex digits may read as a number)."""
     rows = list(csv.reader(io.StringIO(text)))
     if not rows:
         return {}
@@ -26,6 +27,9 @@ def _csv_columns(text):
     columns = {}
     for j, name in enumerate(header):
         cells = [row[j] if j < len(row) else "" for row in body]
+        if name in ("design", "design_fingerprint"):  # Words and hex digits, never numbers.
+            columns[name] = cells
+            continue
         try:
             columns[name] = np.array([float(c) if c != "" else np.nan for c in cells])
         except ValueError:

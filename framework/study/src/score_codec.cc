@@ -52,18 +52,20 @@ ScenarioScore decode_score(ByteReader& in) {
 }
 
 void encode(ByteWriter& out, const Flight& flight) {
-  const auto& [failure, result, settling] = flight;
+  const auto& [failure, result, settling, design] = flight;
   out.put_string(failure);
   smc::encode(out, result);
   smc::encode(out, settling);
+  out.put_string(design);
 }
 
 Flight decode_flight(ByteReader& in) {
   Flight flight;
-  auto& [failure, result, settling] = flight;
+  auto& [failure, result, settling, design] = flight;
   failure = in.get_string();
   result = smc::decode_result(in);
   settling = smc::decode_settling(in);
+  design = in.get_string();
   return flight;
 }
 

@@ -27,6 +27,8 @@
 
 #include <smc/compose/config.h>
 
+#include <smc/compose/truth_config.h>
+
 namespace smc::compose {
 
 /// One choice on an axis: keys removed, then keys set, on the base configuration.
@@ -40,6 +42,9 @@ struct CompareChoice {
   toml::array values;
   std::vector<std::string> unset;  ///< Keys removed before anything is set (when present).
   bool tuned = false;              ///< Variants with this choice are tuned first ([tune]).
+  /// A scenario's `redesign` (or [compare] redesign): kNominal sets its plant.params.* keys as
+  /// plant.truth.*, so that every variant flies its nominal design on the scenario's truth.
+  StudyDesign design = StudyDesign::kNominal;
 };
 
 /// One axis of the grid.

@@ -70,6 +70,8 @@ struct CompareRow {
   std::vector<std::string> set;    ///< `--set key=value` assignments, in order.
   /// Why the cell was not flown (its design, plant or tuning failed); empty when flown.
   std::string failure;
+  /// The fingerprint of the gains the cell flew (design_fingerprint()); empty when not flown.
+  std::string design;
   SimulationResult result;
   std::optional<Verdict> verdict;  ///< When flown.
   /// Completed and settled.

@@ -6,10 +6,11 @@
 /// when it can:
 /// - a parameter of the surface designer, the reaching law or the smoothing
 ///   (`reaching.rho`, `reaching.lambda[1]`) redesigns on the prepared plant's model;
-/// - a plant parameter (`plant.params.d_Mq`, `plant.params.A[0][0]`) configures a new plant
-///   from the library already loaded; when its nominal model is the prepared one, the prepared
-///   design is flown on it (a truth-only parameter), otherwise the flight re-reads the
-///   configuration;
+/// - a parameter of the truth (`plant.truth.d_Mq`, `plant.truth.A[0][0]`) configures a new
+///   truth from the library already loaded, and the prepared design flies it;
+/// - a parameter of the nominal model (`plant.params.m`, which only a study that redesigns
+///   sets) configures a new plant from the library; when its nominal model is the prepared one,
+///   the prepared design is flown on it, otherwise the flight re-reads the configuration;
 /// - any other key re-reads the configuration.
 /// Both routes are compared at the first point before the short one is trusted.
 
@@ -65,7 +66,7 @@ class ConfigFlights {
 
  private:
   struct Key {
-    std::string group;      // "surface", "reaching", "smoothing" or "plant"
+    std::string group;      // "surface", "reaching", "smoothing", "plant" or "truth"
     std::string parameter;  // "lambda", "d_Mq"
     std::vector<std::size_t> index;
   };
@@ -81,7 +82,8 @@ class ConfigFlights {
   PluginSearchPath path_;
   bool spectral_ = false;
   bool direct_ = false;
-  bool noise_ = false;  // The configuration has [simulation.noise].
+  bool noise_ = false;       // The configuration has [simulation.noise].
+  std::string fingerprint_;  // The prepared design's.
 };
 
 }  // namespace smc::compose

@@ -17,13 +17,15 @@
 #include <string>
 
 #include <smc/compose/config.h>
+#include <smc/compose/truth_config.h>
 
 namespace smc::compose {
 
 /// A design as configured and computed.
 struct DesignJob {
   std::string config_source;  ///< File name, or "<embedded default>".
-  LoadedPlant plant;
+  LoadedPlant plant;  ///< The nominal plant ([plant.params]): trimmed, linearized, designed on.
+  TruthPlant truth;   ///< The plant flown ([plant.params], then [plant.truth]).
   study::Problem problem;    ///< The configuration as a problem: components and their values.
   double delta = 0.0;        ///< The smoothing's width (δ, φ or ε); 0 for "none".
   Design design;             ///< About the operating point (the plant's, or [plant.trim]'s).
@@ -42,8 +44,9 @@ const std::vector<std::string>& design_sections();
 ///         failures, DesignError/CareError when the design is impossible.
 DesignJob run_design(const Config& config, const PluginSearchPath& path);
 
-/// Loads and configures the plant of [plant] (plugin relative to the file's folder if a path);
-/// [plant.trim] is allowed and read by the caller (operating_config.h).
+/// Loads and configures the nominal plant of [plant] (plugin relative to the file's folder if a
+/// path); [plant.trim] and [plant.truth] are allowed and read by the caller
+/// (operating_config.h, truth_config.h).
 /// @throws ConfigError, PluginError with the location of the offending key.
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path);

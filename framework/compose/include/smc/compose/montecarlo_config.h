@@ -21,6 +21,8 @@
 
 #include <smc/compose/config.h>
 
+#include <smc/compose/truth_config.h>
+
 namespace smc::compose {
 
 /// One sampled key.
@@ -39,6 +41,9 @@ struct MonteCarloSetup {
   std::vector<std::string> metrics;  ///< Reported metrics (default: compare's columns).
   std::string rank_by;               ///< The metric whose largest values are the worst samples.
   std::size_t worst = 10;            ///< How many worst samples the report lists.
+  /// [montecarlo] redesign: kNominal (the default) samples plant.params.* as plant.truth.*,
+  /// so that every sample flies the nominal design.
+  StudyDesign design = StudyDesign::kNominal;
 };
 
 /// The largest sample count of one run (10^9).

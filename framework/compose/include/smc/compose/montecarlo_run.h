@@ -54,7 +54,11 @@ struct SampleRecord {
   /// [simulation.noise] (it replaces simulation.noise.seed, so samples see different noise).
   std::optional<std::int64_t> noise_seed;
   std::vector<double> values;  ///< Per sampled key.
-  std::string outcome;         ///< "completed", "diverged", "plant_error" or "failed".
+  /// The fingerprint of the design the sample flew (design_fingerprint()); empty when it
+  /// failed before it had one.
+  std::string design;
+  StudyDesign design_kind = StudyDesign::kNominal;  ///< The run's [montecarlo] redesign.
+  std::string outcome;  ///< "completed", "diverged", "plant_error" or "failed".
   bool settled = false;
   std::vector<bool> met;                       ///< Per job.requirements.
   bool passed = false;                         ///< Completed, settled and every requirement.

@@ -23,7 +23,8 @@ namespace smc::compose {
 struct SimulationJob {
   std::string config_source;
   std::string title;
-  LoadedPlant plant;
+  LoadedPlant plant;                ///< The nominal plant: what the gains were designed on.
+  TruthPlant truth;                 ///< The plant flown: [plant.params], then [plant.truth].
   std::optional<DesignJob> design;  ///< The design flown (absent for fixed gains).
   /// The operating point the gains act about (the design's, or for fixed gains the plant's or
   /// [plant.trim]'s), and the model there.
@@ -49,7 +50,16 @@ struct SimulationJob {
 ///         CareError as run_design does.
 SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& path);
 
-/// Flies the job once. Plant failures and divergence are results, not exceptions.
+/// A fingerprint of the gains the job flies: 16 hex digits of a hash of every entry of every
+/// gain (the surface, the linear part, the law's matrices and scalars, the feedforward, the
+/// offsets, each scheduled design) and of the smoothing. Equal designs give equal prints, bit
+/// for bit; a study row carries it to show which design it flew.
+std::string design_fingerprint(const SimulationJob& job);
+/// The same for designed gains given as a problem, its design and its schedule.
+std::string design_fingerprint(const study::Problem& problem, const Design& design,
+                               const std::vector<ScheduledDesign>& schedule);
+
+/// Flies the job (its truth) once. Plant failures and divergence are results, not exceptions.
 SimulationResult run_simulation(const SimulationJob& job);
 
 /// The same, calling `on_progress` with the share of t_final simulated every 4096 steps.

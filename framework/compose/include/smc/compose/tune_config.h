@@ -9,6 +9,7 @@
 
 #include <smc/compose/config.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/compose/truth_config.h>
 
 namespace smc::compose {
 
@@ -16,7 +17,9 @@ namespace smc::compose {
 struct TuneScenario {
   std::string name;
   std::string where;  ///< "tune.scenarios[2]", for messages.
-  toml::table set;    ///< Dotted key (one TOML key, quoted) → value.
+  toml::table set;    ///< Dotted key (one TOML key, quoted) → value; plant.params.* keys are
+                      ///< plant.truth.* unless the scenario redesigns.
+  StudyDesign design = StudyDesign::kNominal;  ///< Its `redesign`, or [tune] redesign.
 };
 
 /// One uncertain parameter of [tune.worst_case]: a key and its range.
@@ -24,6 +27,7 @@ struct UncertainParameter {
   std::string key;
   double lower = 0.0;
   double upper = 0.0;
+  StudyDesign design = StudyDesign::kNominal;  ///< [tune] redesign: the key's meaning.
 };
 
 /// [tune.worst_case]: the box the worst-case search explores, and its budgets.

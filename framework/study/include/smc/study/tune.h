@@ -80,6 +80,9 @@ struct Flight {
   std::string failure;  ///< Why the scenario could not be built or designed; empty when flown.
   SimulationResult result;
   Settling settling;
+  /// A fingerprint of the gains flown (16 hex digits), equal for equal designs; empty when the
+  /// flight has none to give (it failed before its controller was made).
+  std::string design;
 };
 
 /// The scenarios a point is flown on.
