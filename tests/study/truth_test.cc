@@ -17,6 +17,8 @@
 #include <smc/compose/compare_run.h>
 #include <smc/compose/montecarlo_run.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/compose/tune_run.h>
+#include <smc/compose/tune_scenarios.h>
 
 namespace smc {
 namespace {
@@ -305,6 +307,44 @@ set = { "plant.params.mass" = 0.024 }
   const compose::CompareResult r2 = compose::run_compare(again);
   EXPECT_NE(r2.rows[0].design, r2.rows[1].design);
   EXPECT_EQ(compose::compare_json(again, r2)["rows"][1]["design"], "redesigned");
+}
+
+TEST(Truth, ATuningScenarioPerturbsTheTruthUnderTheTunedDesign) {
+  const auto tune = [](const std::string& redesign) {
+    return kMaglev + "[tune]\n" + redesign + R"(
+global_evaluations = 4
+local_evaluations = 2
+[[tune.variables]]
+key = "reaching.q[0]"
+min = 5.0
+max = 40.0
+[[tune.scenarios]]
+name = "nominal"
+[[tune.scenarios]]
+name = "heavy"
+set = { "plant.params.mass" = 0.08 }
+)";
+  };
+  const compose::TuneJob job = compose::prepare_tune(config_of(tune("")), plugins(), 1, 1);
+  ASSERT_EQ(job.setup.scenarios.size(), 2u);
+  EXPECT_TRUE(job.setup.scenarios[1].set.contains("plant.truth.mass"));
+  EXPECT_FALSE(job.setup.scenarios[1].set.contains("plant.params.mass"));
+  EXPECT_EQ(job.setup.scenarios[1].design, compose::StudyDesign::kNominal);
+  // At any point, both scenarios fly the same gains; the heavy one on a heavier truth.
+  for (double q : {7.0, 25.0}) {
+    const study::Flight a = job.scenarios->fly(0, {q});
+    const study::Flight b = job.scenarios->fly(1, {q});
+    ASSERT_TRUE(a.failure.empty() && b.failure.empty()) << a.failure << b.failure;
+    EXPECT_EQ(a.design, b.design) << q;
+    EXPECT_NE(a.result.metrics.states.at(0).final, b.result.metrics.states.at(0).final);
+  }
+  // A scenario that redesigns flies gains of its own, and says so.
+  std::string text = tune("");
+  text.insert(text.find("set = { \"plant.params.mass\""), "redesign = true\n");
+  const compose::TuneJob redesigned = compose::prepare_tune(config_of(text), plugins(), 1, 1);
+  EXPECT_TRUE(redesigned.setup.scenarios[1].set.contains("plant.params.mass"));
+  EXPECT_EQ(redesigned.setup.scenarios[1].design, compose::StudyDesign::kRedesigned);
+  EXPECT_NE(redesigned.scenarios->fly(0, {7.0}).design, redesigned.scenarios->fly(1, {7.0}).design);
 }
 
 }  // namespace truth_test
