@@ -125,7 +125,7 @@ bool settles(const SimulationResult& r) {
 
 TEST(AircraftExample3, LossOfControlEffectivenessVerdicts) {
   const SimulationResult quarter = test::fly(example("example3_dB"));
-  const SimulationResult half = test::fly(example("example3_dB"), {"plant.params.dB_LO=-0.5"});
+  const SimulationResult half = test::fly(example("example3_dB"), {"plant.truth.dB_LO=-0.5"});
   EXPECT_TRUE(settles(quarter)) << quarter.metrics.tracking.at(0).max_abs_final;
   EXPECT_FALSE(settles(half)) << half.metrics.tracking.at(0).max_abs_final;
   EXPECT_GT(half.metrics.inputs.at(0).saturation_fraction, 0.5);
@@ -133,10 +133,10 @@ TEST(AircraftExample3, LossOfControlEffectivenessVerdicts) {
 
 TEST(AircraftExample3, SlowerElevatorActuatorVerdicts) {
   const SimulationResult nominal =
-      test::fly(example("example3_actuator"), {"plant.params.elevator_bandwidth=20"});
+      test::fly(example("example3_actuator"), {"plant.truth.elevator_bandwidth=20"});
   const SimulationResult half = test::fly(example("example3_actuator"));
   const SimulationResult quarter =
-      test::fly(example("example3_actuator"), {"plant.params.elevator_bandwidth=5"});
+      test::fly(example("example3_actuator"), {"plant.truth.elevator_bandwidth=5"});
   ASSERT_TRUE(settles(nominal));
   EXPECT_TRUE(settles(half));
   EXPECT_LE(half.metrics.tracking.at(0).max_abs, 1.1 * nominal.metrics.tracking.at(0).max_abs);

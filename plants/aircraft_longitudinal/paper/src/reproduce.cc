@@ -49,28 +49,28 @@ const std::vector<CaseSpec>& case_specs() {
       {"ex3_dA_printed", "Ex. 3, A_LO +50%, printed gains", "example3_dA_printed", {}},
       {"ex3_dB25", "Ex. 3, B_LO -25%, our design", "example3_dB", {}},
       {"ex3_dB25_printed", "Ex. 3, B_LO -25%, printed gains", "example3_dB_printed", {}},
-      {"ex3_dB50", "Ex. 3, B_LO -50%, our design", "example3_dB", {"plant.params.dB_LO=-0.5"}},
+      {"ex3_dB50", "Ex. 3, B_LO -50%, our design", "example3_dB", {"plant.truth.dB_LO=-0.5"}},
       {"ex3_dB50_printed",
        "Ex. 3, B_LO -50%, printed gains",
        "example3_dB_printed",
-       {"plant.params.dB_LO=-0.5"}},
+       {"plant.truth.dB_LO=-0.5"}},
       {"ex3_act_nominal",
        "Ex. 3 design, nominal 20 rad/s elevator (baseline)",
        "example3_actuator",
-       {"plant.params.elevator_bandwidth=20"}},
+       {"plant.truth.elevator_bandwidth=20"}},
       {"ex3_act50", "Ex. 3, elevator actuator 50% slower (10 rad/s)", "example3_actuator", {}},
       {"ex3_act75",
        "Ex. 3, elevator actuator 75% slower (5 rad/s)",
        "example3_actuator",
-       {"plant.params.elevator_bandwidth=5"}},
+       {"plant.truth.elevator_bandwidth=5"}},
       {"ex3_act50_printed",
        "Ex. 3, actuator 50% slower, printed dB-case gains (same Lambda3*)",
        "example3_dB_printed",
-       {"plant.params.dB_LO=0", "plant.params.elevator_bandwidth=10"}},
+       {"plant.truth.dB_LO=0", "plant.truth.elevator_bandwidth=10"}},
       {"ex3_act75_printed",
        "Ex. 3, actuator 75% slower, printed dB-case gains (same Lambda3*)",
        "example3_dB_printed",
-       {"plant.params.dB_LO=0", "plant.params.elevator_bandwidth=5"}},
+       {"plant.truth.dB_LO=0", "plant.truth.elevator_bandwidth=5"}},
   };
   return specs;
 }
@@ -328,8 +328,9 @@ nlohmann::json reproduction_json(const Reproduction& r) {
   }
   j["cases"] = nlohmann::json::object();
   for (const ReproductionCase& c : r.cases) {
+    // The parameters of the truth flown (the design is always on the nominal model).
     nlohmann::json params = nlohmann::json::object();
-    for (const auto& [name, value] : c.job.plant.plant->parameter_values().values()) {
+    for (const auto& [name, value] : c.job.truth.plant->parameter_values().values()) {
       params[name] = parameter_json(value);
     }
     j["cases"][c.id] = {
