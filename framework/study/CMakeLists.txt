@@ -5,6 +5,7 @@ add_library(smc_study STATIC
   src/optimize.cc
   src/problem.cc
   src/sampling.cc
+  src/special_functions.cc
   src/score_codec.cc
   src/statistics.cc
   src/tune.cc)

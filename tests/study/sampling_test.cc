@@ -246,7 +246,7 @@ TEST(SamplingLatinHypercube, EachStratumOfEachDimensionIsHitOnce) {
     if (n == 1000) {
       std::vector<double> a(n), b(n);
       for (std::size_t i = 0; i < n; ++i) a[i] = x[i][0], b[i] = x[i][1];
-      EXPECT_LT(std::abs(spearman(a, b)), 0.1);
+      EXPECT_LT(std::abs(spearman(a, b).value()), 0.1);
     }
   }
 }
@@ -292,7 +292,7 @@ TEST(SamplingCorrelation, NormalScoresHaveTheTargetCorrelation) {
     // Rank correlation of a Gaussian copula: (6/π) asin(ρ/2).
     std::vector<double> a(x.size()), b(x.size());
     for (std::size_t i = 0; i < x.size(); ++i) a[i] = x[i][0], b[i] = x[i][1];
-    EXPECT_NEAR(spearman(a, b), 6.0 / std::numbers::pi * std::asin(0.35), 0.02);
+    EXPECT_NEAR(spearman(a, b).value(), 6.0 / std::numbers::pi * std::asin(0.35), 0.02);
     // The marginals are unchanged: the uniform's mean and the truncated normal's bounds.
     double mean = 0.0;
     for (const auto& xi : x) {

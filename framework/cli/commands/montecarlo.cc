@@ -4,6 +4,7 @@
 #include <smc/cli/command.h>
 #include <smc/cli/distributed.h>
 #include <smc/cli/interrupt.h>
+#include <filesystem>
 #include <iostream>
 
 #include <smc/compose/design_config.h>
@@ -92,9 +93,13 @@ int run(const Args& args) {
   } else {
     std::cout << compose::montecarlo_markdown(job, records, report);
     if (!args.out.empty() && complete) {
-      std::cout << "\nWritten to " << args.out
-                << ": samples.csv, report.md, montecarlo.json, histograms.png, scatter.png, "
-                   "run.json\n";
+      std::string written;
+      for (const char* file : {"samples.csv", "report.md", "montecarlo.json", "histograms.png",
+                               "scatter.png", "run.json"}) {
+        if (!std::filesystem::exists(std::filesystem::path(args.out) / file)) continue;
+        written += (written.empty() ? "" : ", ") + std::string(file);
+      }
+      std::cout << "\nWritten to " << args.out << ": " << written << "\n";
     }
   }
   if (!complete) {

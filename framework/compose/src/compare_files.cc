@@ -55,8 +55,11 @@ std::string ranking_figure(const fs::path& stage, const CompareJob& job, const C
          gnuplot_string(job.setup.rank_by +
                         (job.setup.scenarios.size() > 1 ? " (worst scenario)" : "")) +
          "\nset xrange [0:*]\nset title " +
-         gnuplot_string("smc compare: " + (job.title.empty() ? job.config_source : job.title) +
-                        ", ranking (lower is better)") +
+         gnuplot_string("smc compare: " + (job.title.empty() ? job.config_source : job.title)) +
+         " . \"\\n\" . " +
+         gnuplot_string("ranking (lower is better), the worst of " +
+                        plural(static_cast<long long>(job.setup.scenarios.size()), "scenario") +
+                        ", one flight each") +
          "\nplot '.ranking.csv' using (0.5*$2):1:(0.5*$2):(0.35) with boxxyerror lc rgb "
          "'#1f77b4'\n";
 }
@@ -98,7 +101,10 @@ std::string heat_figure(const fs::path& stage, const CompareJob& job, const Comp
       gnuplot_string(job.setup.rank_by) + "\nset title " +
       // Two lines: a long title on one was cut off at the figure's edges.
       gnuplot_string("smc compare: " + (job.title.empty() ? job.config_source : job.title)) +
-      " . \"\\n\" . " + gnuplot_string("variant x scenario (blank: failed or did not complete)") +
+      " . \"\\n\" . " +
+      gnuplot_string(
+          "variant x scenario, one flight per cell (blank: failed or did not "
+          "complete)") +
       "\n";
   if (log) g += "set logscale cb\n";
   g += "plot '.heatmap.csv' using 1:2:3 with image, '' using 1:2:(sprintf('%.3g', $3)) with "

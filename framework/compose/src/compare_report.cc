@@ -37,7 +37,7 @@ std::string header(const std::string& path) {
 }
 
 std::string cell(const std::optional<double>& v) {
-  return v ? format_number(*v, 4) : std::string("-");
+  return v ? format_number(*v, 4) : std::string("–");
 }
 
 // "ok", "diverged at 3.2 s: ...", or the failure, for a row.
@@ -55,6 +55,18 @@ std::optional<double> value(const CompareRow& row, const std::string& path) {
   return row_metric(row, path);
 }
 
+// Whether some flown cell requires a bound: otherwise passing is, by definition, being stable
+// (completed and settled), and the two are one column.
+bool any_bound(const CompareResult& r) {
+  for (const CompareRow& row : r.rows) {
+    if (!row.verdict) continue;
+    for (const RequirementCheck& c : row.verdict->requirements) {
+      if (c.text != "settled") return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
@@ -67,36 +79,49 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
   std::size_t tuned = 0;
   for (const CompareVariant& v : job.variants) tuned += v.tuned ? 1 : 0;
   if (tuned > 0) out << ", " << tuned << " variants tuned first";
-  out << ")" << (r.complete ? "" : "; INCOMPLETE: stopped before every cell flew") << ".\n\n";
-  out << "| variant | scenario | stable | passed |";
+  const std::size_t scenarios = job.setup.scenarios.size();
+  out << ")" << (r.complete ? "" : "; INCOMPLETE: stopped before every cell flew")
+      << ". Each cell is one flight (n = 1: one run on the configured noise, no spread); each "
+         "variant's ranking rests on its "
+      << plural(static_cast<long long>(scenarios), "scenario") << ".\n\n";
+  // Passing is being stable when no cell requires a bound: one column, said once.
+  const bool bounded = any_bound(r);
+  out << "| variant | scenario | " << (bounded ? "stable | passed |" : "stable = passed |");
   for (const std::string& m : metrics) out << " " << markdown_cell(header(m)) << " |";
-  out << " status |\n|---|---|---|---|";
+  out << " status |\n|---|---|---|" << (bounded ? "---|" : "");
   for (std::size_t i = 0; i < metrics.size(); ++i) out << "---|";
   out << "---|\n";
   for (const CompareRow& row : r.rows) {
     out << "| " << markdown_cell(job.variants[row.variant].name) << " | "
         << markdown_cell(job.setup.scenarios[row.scenario].name) << " | "
-        << (row.stable() ? "yes" : "no") << " | "
-        << (row.verdict && row.verdict->passed() ? "yes" : "no") << " |";
+        << (row.stable() ? "yes" : "no") << " |";
+    if (bounded) out << " " << (row.verdict && row.verdict->passed() ? "yes" : "no") << " |";
     for (const std::string& m : metrics) out << " " << cell(value(row, m)) << " |";
     out << " " << markdown_cell(status(row)) << " |\n";
   }
   out << "\nColumns: ";
   std::vector<std::string> legend;
   for (const std::string& m : metrics) legend.push_back(header(m) + " = " + m);
-  out << markdown_cell(join(legend, "; ")) << ". stable: completed and settled; passed: also every "
-      << "requirement of [requirements].\n\n## Ranking by " << markdown_cell(job.setup.rank_by)
-      << (job.setup.scenarios.size() > 1 ? " on the worst scenario" : "")
+  out << markdown_cell(join(legend, "; ")) << ". stable: completed and settled; "
+      << (bounded ? "passed: also every requirement of [requirements]."
+                  : "passed is the same by definition, as no cell requires a bound.")
+      << " " << cell(std::nullopt) << ": no value.\n\n## Ranking by "
+      << markdown_cell(job.setup.rank_by)
+      << (scenarios > 1 ? " on the worst of the " + std::to_string(scenarios) + " scenarios"
+                        : std::string())
       << " (lower first; the variants that pass everywhere rank first)\n\n"
       << "| rank | variant | " << markdown_cell(header(job.setup.rank_by)) << " | worst scenario | "
-      << "stable everywhere | passes everywhere |\n|---|---|---|---|---|---|\n";
+      << (bounded ? "stable everywhere | passes everywhere |\n|---|---|---|---|---|---|\n"
+                  : "stable = passed everywhere |\n|---|---|---|---|---|\n");
   for (std::size_t i = 0; i < r.ranking.size(); ++i) {
     const CompareRank& k = r.ranking[i];
-    out << "| " << (k.worst ? std::to_string(i + 1) : std::string("-")) << " | "
+    out << "| " << (k.worst ? std::to_string(i + 1) : cell(std::nullopt)) << " | "
         << markdown_cell(job.variants[k.variant].name) << " | " << cell(k.worst) << " | "
-        << (k.worst ? markdown_cell(job.setup.scenarios[k.worst_scenario].name) : std::string("-"))
-        << " | " << (k.stable_everywhere ? "yes" : "no") << " | "
-        << (k.passes_everywhere ? "yes" : "no") << " |\n";
+        << (k.worst ? markdown_cell(job.setup.scenarios[k.worst_scenario].name)
+                    : cell(std::nullopt))
+        << " | " << (k.stable_everywhere ? "yes" : "no") << " |";
+    if (bounded) out << " " << (k.passes_everywhere ? "yes" : "no") << " |";
+    out << "\n";
   }
   std::vector<std::string> passing;
   for (const CompareRank& k : r.ranking) {
@@ -201,6 +226,8 @@ nlohmann::json compare_json(const CompareJob& job, const CompareResult& r) {
           {"rank_by", job.setup.rank_by},
           {"metrics", job.setup.metrics},
           {"complete", r.complete},
+          {"flights_per_cell", 1},
+          {"passed_is_stable", !any_bound(r)},
           {"rows", rows},
           {"ranking", ranking},
           {"tunings", tunings}};

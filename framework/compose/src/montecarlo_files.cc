@@ -74,40 +74,54 @@ std::vector<std::string> write_montecarlo_figures(const fs::path& dir, const Mon
     const std::string file = ".hist" + std::to_string(m) + ".csv";
     atomic_write(dir / file, histogram(records, m));
     data.push_back(file);
-    h += "set xlabel " + gnuplot_string(job.setup.metrics[m], 80) +
+    h += "set title " +
+         gnuplot_string("n = " + std::to_string(report.quantiles[m].defined) + " of " +
+                        std::to_string(report.samples)) +
+         "\nset xlabel " + gnuplot_string(job.setup.metrics[m], 80) +
          "\nset ylabel 'samples'\nplot " + gnuplot_string(file) +
          " using 1:2:3 with boxes lc rgb '#1f77b4'\n";
   }
   h += "unset multiplot\nset output\n";
   std::vector<std::pair<std::string, std::string>> figures{{"histograms.png", h}};
-  // The key that drives the ranking metric most, against it.
+  // The key that drives the ranking metric, against it: only a significant one (a scatter of
+  // a null relation would show noise as a finding).
   const auto q = std::find_if(report.quantiles.begin(), report.quantiles.end(),
                               [&](const auto& x) { return x.metric == job.setup.rank_by; });
-  if (q != report.quantiles.end() && !q->driver.empty()) {
+  std::vector<std::string> skipped;
+  if (q != report.quantiles.end() && q->driver_test) {
     std::size_t j = 0;
     while (job.setup.parameters[j].key != q->driver) ++j;
     const std::size_t m = static_cast<std::size_t>(q - report.quantiles.begin());
     std::string csv = "x,y\n";
     for (const SampleRecord& s : records) {
-      if (s.outcome == "completed" && s.metrics[m]) {
+      if (s.outcome == "completed" && s.metrics[m] && std::isfinite(*s.metrics[m])) {
         csv += num(s.values[j]) + "," + num(*s.metrics[m]) + "\n";
       }
     }
     atomic_write(dir / ".scatter.csv", csv);
     data.push_back(".scatter.csv");
+    const study::RankCorrelation& c = *q->driver_test;
     figures.emplace_back(
         "scatter.png",
         "set terminal pngcairo noenhanced size 800,560 font 'Sans,9'\nset output "
         "'scatter.png'\nset datafile separator ','\nset datafile columnheaders\nset key off\n"
         "set grid\nset xlabel " +
             gnuplot_string(q->driver) + "\nset ylabel " + gnuplot_string(job.setup.rank_by) +
-            "\nset title " +
-            gnuplot_string("smc montecarlo: " + title + ": the most influential key (Spearman " +
-                           format_number(q->driver_rho, 3) + ")") +
+            "\nset title " + gnuplot_string("smc montecarlo: " + title) + " . \"\\n\" . " +
+            gnuplot_string(
+                "the key that drives it: Spearman " + format_number(c.rho, 2) + " [" +
+                format_number(c.interval.lower, 2) + ", " + format_number(c.interval.upper, 2) +
+                "], p = " + format_number(c.p_value, 2) + ", n = " + std::to_string(c.n)) +
             "\nplot '.scatter.csv' using 1:2 with points pt 7 ps 0.4 lc rgb '#1f77b4'\n");
+  } else if (q != report.quantiles.end()) {
+    skipped.push_back("scatter.png was not drawn: " +
+                      std::string(q->tested ? "no key is significantly correlated with "
+                                            : "the correlation of every key is undefined for ") +
+                      job.setup.rank_by + " (5%, Bonferroni over the keys)");
   }
   std::vector<std::string> notes = draw_figures(dir, figures);
   for (const std::string& f : data) fs::remove(dir / f);
+  notes.insert(notes.end(), skipped.begin(), skipped.end());
   return notes;
 }
 

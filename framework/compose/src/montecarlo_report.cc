@@ -17,12 +17,39 @@ namespace {
 using Fraction = MonteCarloReport::Fraction;
 
 Fraction fraction(const std::string& what, std::size_t count, std::size_t n) {
-  return {what, count, n == 0 ? 0.0 : static_cast<double>(count) / static_cast<double>(n),
+  return {what,
+          {},
+          count,
+          n,
+          n == 0 ? 0.0 : static_cast<double>(count) / static_cast<double>(n),
           study::wilson_interval(count, n)};
 }
 
 std::string percent(double f) {
   return format_number(100.0 * f, 4) + "%";
+}
+
+// "–": what a table shows for a figure that is undefined.
+const std::string kUndefined = "–";
+
+std::string p_text(double p) {
+  return p > 0.0 ? "p = " + format_number(p, 2) : std::string("p < 1e-300");
+}
+
+// "0.59 [0.55, 0.63], p = 1.2e-14".
+std::string correlation_text(const study::RankCorrelation& c) {
+  return format_number(c.rho, 2) + " [" + format_number(c.interval.lower, 2) + ", " +
+         format_number(c.interval.upper, 2) + "], " + p_text(c.p_value);
+}
+
+nlohmann::json correlation_json(const std::optional<study::RankCorrelation>& c, std::size_t keys) {
+  if (!c) return nullptr;
+  return {
+      {"rho", c->rho},
+      {"n", c->n},
+      {"p_value", c->p_value},
+      {"ci95", {c->interval.lower, c->interval.upper}},
+      {"significant", study::bonferroni_significant(c->p_value, keys, MonteCarloReport::kAlpha)}};
 }
 
 // The ranking metric of a sample for "worst": a sample that did not fly or complete is worse
@@ -54,16 +81,29 @@ MonteCarloReport montecarlo_report(const MonteCarloJob& job,
     passed += s.passed ? 1 : 0;
     for (std::size_t j = 0; j < met.size(); ++j) met[j] += s.met[j] ? 1 : 0;
   }
+  // A run settles only once it has completed: the requirement "settled" is the stable row.
+  // With no bound required, passing is being stable.
   r.fractions.push_back(fraction("completed", completed, n));
   r.fractions.push_back(fraction("stable (completed and settled)", stable, n));
+  bool bounded = false;
   for (std::size_t j = 0; j < met.size(); ++j) {
-    r.fractions.push_back(fraction(job.requirements[j], met[j], n));
+    if (job.requirements[j] == "settled") {
+      r.fractions[1].same_as.push_back("settled (required)");
+    } else {
+      r.fractions.push_back(fraction(job.requirements[j], met[j], n));
+      bounded = true;
+    }
   }
-  r.fractions.push_back(fraction("passed (every requirement)", passed, n));
+  if (bounded) {
+    r.fractions.push_back(fraction("passed (every requirement)", passed, n));
+  } else {
+    r.fractions[1].same_as.push_back("passed (every requirement)");
+  }
   const std::size_t d = job.setup.parameters.size();
-  r.correlation.assign(d, std::vector<double>(job.setup.metrics.size(), 0.0));
+  r.correlation.assign(d, std::vector<std::optional<study::RankCorrelation>>(
+                              job.setup.metrics.size(), std::nullopt));
   for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
-    MonteCarloReport::Quantiles q{job.setup.metrics[m], 0, {}, {}, 0.0};
+    MonteCarloReport::Quantiles q{job.setup.metrics[m], 0, {}, {}, std::nullopt, false};
     std::vector<double> values;
     std::vector<std::vector<double>> keys(d);
     for (const SampleRecord& s : records) {
@@ -73,14 +113,17 @@ MonteCarloReport montecarlo_report(const MonteCarloJob& job,
     }
     q.defined = values.size();
     if (!values.empty()) q.values = study::sample_quantiles(values, report_quantiles());
-    if (values.size() >= 3) {
-      for (std::size_t j = 0; j < d; ++j) {
-        const double rho = study::spearman(keys[j], values);
-        r.correlation[j][m] = rho;
-        if (std::abs(rho) > std::abs(q.driver_rho)) {
-          q.driver = job.setup.parameters[j].key;
-          q.driver_rho = rho;
-        }
+    // The driver: the key with the smallest p-value (the largest |ρ|: every key's n is the
+    // metric's), named only when significant after the Bonferroni correction over the d keys.
+    for (std::size_t j = 0; j < d; ++j) {
+      const std::optional<study::RankCorrelation> c = study::spearman_test(keys[j], values);
+      r.correlation[j][m] = c;
+      if (!c) continue;
+      q.tested = true;
+      if (study::bonferroni_significant(c->p_value, d, MonteCarloReport::kAlpha) &&
+          (!q.driver_test || std::abs(c->rho) > std::abs(q.driver_test->rho))) {
+        q.driver = job.setup.parameters[j].key;
+        q.driver_test = c;
       }
     }
     r.quantiles.push_back(std::move(q));
@@ -131,41 +174,74 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
     }
     out << "\n";
   }
-  out << "\n## Fractions (95% Wilson intervals)\n\n| | samples | fraction | 95% interval |\n"
-      << "|---|---|---|---|\n";
+  out << "\n## Fractions of the " << r.samples
+      << " samples flown (95% Wilson intervals)\n\n| | samples | of | fraction | 95% interval "
+         "|\n|---|---|---|---|---|\n";
+  bool merged = false;
   for (const Fraction& f : r.fractions) {
-    out << "| " << markdown_cell(f.what) << " | " << f.count << " | " << percent(f.fraction)
-        << " | " << percent(f.ci.lower) << " – " << percent(f.ci.upper) << " |\n";
+    std::string what = f.what;
+    for (const std::string& same : f.same_as) what += " = " + same;
+    merged = merged || !f.same_as.empty();
+    out << "| " << markdown_cell(what) << " | " << f.count << " | " << f.n << " | "
+        << percent(f.fraction) << " | " << percent(f.ci.lower) << " – " << percent(f.ci.upper)
+        << " |\n";
+  }
+  if (merged) {
+    out << "\nVerdicts that are the same by definition share a row: a run settles only once it "
+           "has completed, so the requirement `settled` is the stable row, and with no bound "
+           "required, passing is being stable.\n";
   }
   if (r.failed > 0) {
     out << "\n"
         << r.failed << " samples could not be flown; the first, " << markdown_cell(r.first_failure)
         << "\n";
   }
-  out << "\n## Quantiles of the completed samples\n\n| metric | defined |";
+  const std::size_t keys = job.setup.parameters.size();
+  const std::string significance =
+      "significant: p × " + std::to_string(keys) + " < " + format_number(MonteCarloReport::kAlpha) +
+      " (5%, Bonferroni over the " + plural(static_cast<long long>(keys), "key") + ")";
+  out << "\n## Quantiles of the completed samples\n\nn: the completed samples where the metric "
+         "has a value, which every figure of its row rests on. Driven most by: the key whose "
+         "Spearman ρ with the metric is largest in size, named only when it is "
+      << significance
+      << "; ρ with its 95% interval (Fisher's z, variance 1.06/(n − 3)) and "
+         "two-sided p (Student's t with n − 2 degrees of freedom).\n\n| metric | n |";
   for (double p : report_quantiles()) out << " " << format_number(100 * p, 3) << "% |";
-  out << " driven most by (Spearman) |\n|---|---|";
+  out << " driven most by (Spearman ρ [95%], p) |\n|---|---|";
   for (std::size_t i = 0; i < report_quantiles().size(); ++i) out << "---|";
   out << "---|\n";
   for (const MonteCarloReport::Quantiles& q : r.quantiles) {
     out << "| " << markdown_cell(q.metric) << " | " << q.defined << " |";
     for (std::size_t i = 0; i < report_quantiles().size(); ++i) {
-      out << " " << (q.values.empty() ? std::string("-") : format_number(q.values[i], 4)) << " |";
+      out << " " << (q.values.empty() ? kUndefined : format_number(q.values[i], 4)) << " |";
     }
     out << " "
-        << (q.driver.empty()
-                ? std::string("-")
-                : markdown_cell(q.driver) + " (" + format_number(q.driver_rho, 3) + ")")
+        << (q.driver_test ? markdown_cell(q.driver) + " (" + correlation_text(*q.driver_test) + ")"
+            : q.tested    ? std::string("no key is significant")
+                          : kUndefined)
         << " |\n";
   }
-  out << "\n## Rank correlation of each key with each metric\n\n| key |";
-  for (const std::string& m : job.setup.metrics) out << " " << markdown_cell(m) << " |";
+  out << "\n## Rank correlation of each key with each metric\n\nSpearman ρ [95% interval], "
+         "two-sided p, over the n samples of the metric (in its column); bold: "
+      << significance << "; " << kUndefined
+      << ": undefined (fewer than 3 samples, or the key or the metric is constant).\n\n| key |";
+  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+    out << " " << markdown_cell(q.metric) << " (n = " << q.defined << ") |";
+  }
   out << "\n|---|";
   for (std::size_t i = 0; i < job.setup.metrics.size(); ++i) out << "---|";
   out << "\n";
-  for (std::size_t j = 0; j < job.setup.parameters.size(); ++j) {
+  for (std::size_t j = 0; j < keys; ++j) {
     out << "| " << markdown_cell(job.setup.parameters[j].key) << " |";
-    for (double rho : r.correlation[j]) out << " " << format_number(rho, 3) << " |";
+    for (const std::optional<study::RankCorrelation>& c : r.correlation[j]) {
+      if (!c) {
+        out << " " << kUndefined << " |";
+      } else if (study::bonferroni_significant(c->p_value, keys, MonteCarloReport::kAlpha)) {
+        out << " **" << correlation_text(*c) << "** |";
+      } else {
+        out << " " << correlation_text(*c) << " |";
+      }
+    }
     out << "\n";
   }
   out << "\n## The " << r.worst.size() << " worst samples by " << markdown_cell(job.setup.rank_by)
@@ -180,7 +256,7 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
   for (std::size_t i : r.worst) {
     const SampleRecord& s = records[i];
     out << "| " << s.index << " | " << s.outcome << " | "
-        << (s.metrics[rank] ? format_number(*s.metrics[rank], 4) : std::string("-")) << " |";
+        << (s.metrics[rank] ? format_number(*s.metrics[rank], 4) : kUndefined) << " |";
     for (double v : s.values) out << " " << format_number(v, 6) << " |";
     out << "\n";
   }
@@ -194,10 +270,13 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
   nlohmann::json fractions = nlohmann::json::array();
   for (const Fraction& f : r.fractions) {
     fractions.push_back({{"what", f.what},
+                         {"same_as", f.same_as},
                          {"count", f.count},
+                         {"n", f.n},
                          {"fraction", f.fraction},
                          {"ci95", {f.ci.lower, f.ci.upper}}});
   }
+  const std::size_t keys = job.setup.parameters.size();
   nlohmann::json quantiles = nlohmann::json::object();
   for (const MonteCarloReport::Quantiles& q : r.quantiles) {
     nlohmann::json at = nlohmann::json::object();
@@ -208,13 +287,16 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
         {"defined", q.defined},
         {"quantiles", at},
         {"driver", q.driver.empty() ? nlohmann::json() : nlohmann::json(q.driver)},
-        {"driver_spearman", q.driver_rho}};
+        {"driver_spearman", correlation_json(q.driver_test, keys)},
+        {"driver_verdict", q.driver_test ? "significant"
+                           : q.tested    ? "no key is significant"
+                                         : "undefined"}};
   }
   nlohmann::json correlation = nlohmann::json::object();
-  for (std::size_t j = 0; j < job.setup.parameters.size(); ++j) {
+  for (std::size_t j = 0; j < keys; ++j) {
     nlohmann::json row = nlohmann::json::object();
     for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
-      row[job.setup.metrics[m]] = r.correlation[j][m];
+      row[job.setup.metrics[m]] = correlation_json(r.correlation[j][m], keys);
     }
     correlation[job.setup.parameters[j].key] = row;
   }
@@ -236,6 +318,13 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
           {"fractions", fractions},
           {"quantiles", quantiles},
           {"spearman", correlation},
+          {"significance",
+           {{"alpha", MonteCarloReport::kAlpha},
+            {"correction", "bonferroni"},
+            {"tests", keys},
+            {"p_value",
+             "two-sided, Student's t with n - 2 degrees of freedom (as scipy.stats.spearmanr)"},
+            {"ci95", "Fisher's z, tanh(atanh(rho) +- 1.96 sqrt(1.06 / (n - 3)))"}}},
           {"worst", worst},
           {"failed", r.failed},
           {"first_failure", r.first_failure}};

@@ -1,6 +1,7 @@
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/study/sampling.h>
+#include <smc/study/special_functions.h>
 #include <smc/study/statistics.h>
 #include <algorithm>
 #include <cmath>
@@ -98,7 +99,7 @@ std::vector<double> ranks(const std::vector<double>& x) {
   return r;
 }
 
-double spearman(const std::vector<double>& x, const std::vector<double>& y) {
+std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size()) {
     throw InvalidArgument("spearman: x has " + std::to_string(x.size()) + " values but y has " +
                           std::to_string(y.size()) + "; give paired values");
@@ -117,8 +118,49 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
     sxx += dx * dx;
     syy += dy * dy;
   }
-  if (sxx == 0.0 || syy == 0.0) return 0.0;
+  if (sxx == 0.0 || syy == 0.0) return std::nullopt;
   return std::clamp(sxy / std::sqrt(sxx * syy), -1.0, 1.0);
+}
+
+std::optional<RankCorrelation> spearman_test(const std::vector<double>& x,
+                                             const std::vector<double>& y, double confidence) {
+  if (!(confidence > 0.0 && confidence < 1.0)) {
+    throw InvalidArgument("spearman_test: confidence = " + format_number(confidence) +
+                          " must lie in (0, 1), e.g. 0.95");
+  }
+  if (x.size() != y.size()) {
+    throw InvalidArgument("spearman_test: x has " + std::to_string(x.size()) +
+                          " values but y has " + std::to_string(y.size()) + "; give paired values");
+  }
+  require_no_nan(x, "spearman_test");
+  require_no_nan(y, "spearman_test");
+  if (x.size() < 3) return std::nullopt;
+  const std::optional<double> rho = spearman(x, y);
+  if (!rho) return std::nullopt;
+  RankCorrelation c;
+  c.rho = *rho;
+  c.n = x.size();
+  const double n = static_cast<double>(c.n);
+  // 1 − ρ² as (1 − ρ)(1 + ρ): no cancellation near |ρ| = 1.
+  const double one_minus = (1.0 - c.rho) * (1.0 + c.rho);
+  c.p_value = one_minus <= 0.0
+                  ? 0.0
+                  : regularized_incomplete_beta(0.5 * (n - 2.0), 0.5, std::min(1.0, one_minus));
+  if (c.n <= 3) {
+    c.interval = {-1.0, 1.0};
+  } else if (one_minus <= 0.0) {
+    c.interval = {c.rho, c.rho};
+  } else {
+    const double z = -normal_inverse_cdf(0.5 * (1.0 - confidence));
+    const double half = z * std::sqrt(1.06 / (n - 3.0));
+    const double centre = std::atanh(c.rho);
+    c.interval = {std::tanh(centre - half), std::tanh(centre + half)};
+  }
+  return c;
+}
+
+bool bonferroni_significant(double p_value, std::size_t tests, double alpha) {
+  return tests > 0 && p_value * static_cast<double>(tests) < alpha;
 }
 
 }  // namespace smc::study

@@ -91,28 +91,44 @@ bool run_samples(const MonteCarloJob& job, std::vector<SampleRecord>& records,
                  const std::function<void(std::size_t, std::size_t)>& progress = {},
                  const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
 
-/// What the samples say.
+/// What the samples say. Every figure carries the sample count it rests on.
 struct MonteCarloReport {
   std::size_t samples = 0;  ///< Flown.
   std::size_t planned = 0;
+  /// One verdict's share of the flown samples. Verdicts that coincide by definition are one
+  /// row: a run settles only once it has completed, so the requirement "settled" is the
+  /// stable row; with no bound required, "passed" is the stable row too.
   struct Fraction {
-    std::string what;  ///< "completed", "stable", "passed", or a requirement's text.
+    std::string what;  ///< "completed", "stable (completed and settled)", a bound's text, "passed".
+    /// The other verdicts this row is by definition ("settled (required)", "passed (every
+    /// requirement)"); empty when none.
+    std::vector<std::string> same_as;
     std::size_t count = 0;
+    std::size_t n = 0;  ///< The samples it rests on (every flown sample).
     double fraction = 0.0;
     study::Interval ci;  ///< 95% Wilson interval.
   };
   std::vector<Fraction> fractions;
+  /// The rank correlation of each key with a metric is significant when its two-sided p-value
+  /// times the number of sampled keys (Bonferroni) is below this.
+  static constexpr double kAlpha = 0.05;
   struct Quantiles {
     std::string metric;
-    std::size_t defined = 0;     ///< Samples where it has a value.
-    std::vector<double> values;  ///< At kQuantiles.
-    std::string driver;          ///< The key with the largest |Spearman|; empty if none.
-    double driver_rho = 0.0;
+    std::size_t defined = 0;     ///< Completed samples where it has a finite value: the n.
+    std::vector<double> values;  ///< At report_quantiles(); empty when defined == 0.
+    /// The key with the smallest p-value, when it is significant at kAlpha after the
+    /// Bonferroni correction over the keys; empty when no key is (or none is defined).
+    std::string driver;
+    std::optional<study::RankCorrelation> driver_test;  ///< The driver's correlation.
+    /// Some key has a defined correlation with the metric (so an empty driver means "no key
+    /// is significant", not "undefined").
+    bool tested = false;
   };
   std::vector<Quantiles> quantiles;
   /// Spearman rank correlation of each key (rows) with each metric (columns), over the
-  /// completed samples where the metric is defined; 0 with fewer than 3.
-  std::vector<std::vector<double>> correlation;
+  /// completed samples where the metric is defined, with its p-value and 95% interval; empty
+  /// (undefined) with fewer than 3 such samples or when the key or the metric is constant.
+  std::vector<std::vector<std::optional<study::RankCorrelation>>> correlation;
   std::vector<std::size_t> worst;  ///< Indices into the records, worst first.
   std::size_t failed = 0;          ///< Samples that could not be flown (outcome "failed").
   /// Why the first failed sample failed (flown again for its message); empty when none did.
@@ -132,8 +148,9 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
 nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
                                const MonteCarloReport& report);
 
-/// histograms.png (a panel per metric) and scatter.png (the key that drives the ranking metric
-/// most against it) in `dir`. @returns notes on figures not drawn.
+/// histograms.png (a panel per metric, each with its n) and scatter.png (the ranking metric
+/// against its driver, drawn only when a key is significant) in `dir`.
+/// @returns notes on figures not drawn.
 std::vector<std::string> write_montecarlo_figures(const std::filesystem::path& dir,
                                                   const MonteCarloJob& job,
                                                   const std::vector<SampleRecord>& records,
@@ -141,7 +158,7 @@ std::vector<std::string> write_montecarlo_figures(const std::filesystem::path& d
 
 /// The whole command on a folder: checks it (absent or empty, or `force`; with `resume` it
 /// must hold this run's run.json and samples.csv), streams samples.csv, then writes report.md,
-/// montecarlo.json, histograms.png and scatter.png atomically.
+/// montecarlo.json, histograms.png and (for a significant driver) scatter.png atomically.
 /// @returns the records (all when not stopped) and notes on figures not drawn.
 /// @throws Error for a folder that cannot be used, naming it and the fix.
 std::vector<SampleRecord> run_montecarlo(

@@ -4,6 +4,7 @@
 /// and rank correlation.
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 namespace smc::study {
@@ -32,9 +33,36 @@ double sample_quantile(std::vector<double> values, double p);
 std::vector<double> sample_quantiles(std::vector<double> values, const std::vector<double>& p);
 
 /// Spearman's rank correlation: the Pearson correlation of ranks() of x and of y (ties get
-/// their average rank), in [-1, 1]; 0 when x or y is constant.
+/// their average rank), in [-1, 1]. Empty (undefined, not 0) when x or y is constant.
 /// @throws InvalidArgument when the sizes differ, are below 2, or a value is NaN.
-double spearman(const std::vector<double>& x, const std::vector<double>& y);
+std::optional<double> spearman(const std::vector<double>& x, const std::vector<double>& y);
+
+/// A rank correlation with what it rests on: how many pairs, its two-sided p-value and an
+/// interval.
+struct RankCorrelation {
+  double rho = 0.0;    ///< Spearman's ρ, in [-1, 1].
+  std::size_t n = 0;   ///< The pairs it rests on.
+  double p_value = 1;  ///< Two-sided, against ρ = 0 (see spearman_test()).
+  Interval interval;   ///< The interval of ρ at the confidence asked (Fisher's z).
+};
+
+/// Spearman's ρ of x and y with its two-sided p-value and confidence interval.
+///
+/// The p-value is SciPy's (`scipy.stats.spearmanr`): t = ρ √((n − 2) / (1 − ρ²)) referred to
+/// Student's t with n − 2 degrees of freedom, i.e. p = I_{1−ρ²}((n − 2)/2, 1/2); 0 when
+/// |ρ| = 1. The interval is Fisher's: tanh(atanh ρ ± z √(1.06 / (n − 3))), with z the normal
+/// quantile of the confidence and 1.06 the variance correction of Fieller, Hartley and
+/// Pearson (1957) for Spearman's ρ; [-1, 1] at n = 3, the point ρ when |ρ| = 1.
+/// @returns empty (undefined) when there are fewer than 3 pairs or x or y is constant.
+/// @throws InvalidArgument when the sizes differ, a value is NaN, or confidence is not in
+///         (0, 1).
+std::optional<RankCorrelation> spearman_test(const std::vector<double>& x,
+                                             const std::vector<double>& y,
+                                             double confidence = 0.95);
+
+/// Whether a p-value is significant at `alpha` after a Bonferroni correction over `tests`
+/// hypotheses: p · tests < alpha. False when tests is 0.
+bool bonferroni_significant(double p_value, std::size_t tests, double alpha = 0.05);
 
 /// The 1-based ranks of x, ties sharing the average of their ranks ({10, 20, 10} → {1.5, 3, 1.5}).
 /// @throws InvalidArgument when a value is NaN.
