@@ -1,6 +1,8 @@
 // Monte Carlo: fractions and quantiles right on a plant whose answer is known in closed form,
 // the same bits for any thread count and after an interrupt and a resume, a sample that flies
-// as `smc simulate` with its keys set, and bad distributions refused by name.
+// as `smc simulate` with its keys set, and bad distributions refused by name. The report
+// separates findings from noise: no driver (and no scatter) for a key that does not matter,
+// the key that does named, undefined correlations null and "–", one row per verdict.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,7 +12,9 @@
 #include <smc/core/metric_paths.h>
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
+#include <smc/compose/gnuplot.h>
 #include <smc/compose/montecarlo_run.h>
 #include <smc/compose/run_report.h>
 #include <smc/compose/simulate_config.h>
@@ -105,7 +109,10 @@ TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
   }
   // x(T) increases with a: Spearman is 1 to rounding (RK4 keeps the order), and a drives it.
   EXPECT_EQ(q.driver, "plant.params.A[0][0]");
-  EXPECT_GT(q.driver_rho, 0.999999);
+  ASSERT_TRUE(q.driver_test.has_value());
+  EXPECT_GT(q.driver_test->rho, 0.999999);
+  EXPECT_EQ(q.driver_test->n, n);
+  EXPECT_LT(q.driver_test->p_value, 1e-100);
   // The worst sample has the largest a.
   double largest = -1e9;
   for (const compose::SampleRecord& s : records) largest = std::max(largest, s.values[0]);
@@ -203,6 +210,268 @@ TEST(MonteCarlo, ASampleOfTheAircraftFliesAsItsKeysSetAlone) {
           << s.index << " " << job.setup.metrics[m];
     }
   }
+}
+
+// x' = a x + u with u = −(x + w), w the sensor noise (std 0.2, each sample's own seed): the
+// state's IAE varies from sample to sample with the noise. plant.params.input_max[0], a limit
+// of the truth that |u| (about 1) never reaches, is a key the dynamics ignore; with
+// `a_key`, A[0][0] is sampled too, and it matters.
+std::string noisy_loop(std::uint64_t seed, bool a_key) {
+  std::string text = R"(
+[plant]
+plugin = "linear"
+[plant.params]
+A = [[-0.5]]
+B = [[1.0]]
+input_max = [1000.0]
+[controller]
+kind = "fixed"
+L = [[-1.0]]
+M = [[1.0]]
+N = [[0.0]]
+rho = 0.0
+delta = 1.0
+[simulation]
+t_final = 4.0
+dt = 0.01
+[simulation.initial_state]
+x1 = 1.0
+[simulation.noise]
+std = { x1 = 0.2 }
+[requirements]
+settled = false
+bounds = ["state_deviation.x1.iae <= 100"]
+[montecarlo]
+samples = 150
+rank_by = "state_deviation.x1.iae"
+metrics = ["state_deviation.x1.iae"]
+seed = )" + std::to_string(seed) +
+                     R"(
+[[montecarlo.parameters]]
+key = "plant.params.input_max[0]"
+distribution = "uniform"
+min = 50.0
+max = 100.0
+)";
+  if (a_key) {
+    text += R"(
+[[montecarlo.parameters]]
+key = "plant.params.A[0][0]"
+distribution = "uniform"
+min = -1.5
+max = 0.5
+)";
+  }
+  return text;
+}
+
+TEST(MonteCarloReport, AKeyTheDynamicsIgnoreIsNoDriver) {
+  // Twenty studies of the ignored key: its p-value is uniform, so about 1 in 20 falls below
+  // 0.05 by chance (5 or more of 20 has probability 0.003), and none of it is a finding. The
+  // old report named the key in every study.
+  int named = 0;
+  double sum_p = 0.0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const compose::MonteCarloJob job =
+        compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
+    std::vector<compose::SampleRecord> records;
+    ASSERT_TRUE(compose::run_samples(job, records));
+    const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
+    const compose::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
+    ASSERT_EQ(q.defined, 150u);
+    ASSERT_TRUE(q.tested);
+    const std::optional<study::RankCorrelation>& c = r.correlation.at(0).at(0);
+    ASSERT_TRUE(c.has_value()) << "the noise makes the metric vary: " << seed;
+    sum_p += c->p_value;
+    // Named exactly when its p-value (one key: no correction) is below 5%.
+    EXPECT_EQ(!q.driver.empty(), c->p_value < 0.05) << seed;
+    if (q.driver.empty()) {
+      const std::string md = compose::montecarlo_markdown(job, records, r);
+      EXPECT_THAT(md, HasSubstr("| no key is significant |")) << seed;
+      const nlohmann::json j = compose::montecarlo_json(job, records, r);
+      const nlohmann::json& m = j["quantiles"]["state_deviation.x1.iae"];
+      EXPECT_TRUE(m["driver"].is_null());
+      EXPECT_EQ(m["driver_verdict"], "no key is significant");
+      EXPECT_FALSE(
+          j["spearman"]["plant.params.input_max[0]"]["state_deviation.x1.iae"]["significant"]
+              .get<bool>());
+    } else {
+      ++named;
+    }
+  }
+  EXPECT_LE(named, 4);
+  EXPECT_NEAR(sum_p / 20.0, 0.5, 0.2);  // Uniform: mean 1/2, its sd over 20 is 0.065.
+}
+
+TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
+  test::TempDir dir;
+  std::vector<std::string> notes;
+  // With A sampled beside the ignored key, A is the driver, whatever the ignored key's p-value.
+  const compose::MonteCarloJob both =
+      compose::prepare_montecarlo(config_of(noisy_loop(1, true)), plugins());
+  const std::vector<compose::SampleRecord> records =
+      compose::run_montecarlo(both, dir.path() / "both", false, false, notes);
+  const compose::MonteCarloReport r = compose::montecarlo_report(both, records);
+  const compose::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
+  EXPECT_EQ(q.driver, "plant.params.A[0][0]");
+  ASSERT_TRUE(q.driver_test.has_value());
+  // The IAE of e^{(a−1)t}, 1/(1 − a) without the noise, grows with a.
+  EXPECT_GT(q.driver_test->rho, 0.8);
+  EXPECT_TRUE(study::bonferroni_significant(q.driver_test->p_value, 2));
+  EXPECT_EQ(q.driver_test->n, 150u);
+  const std::string md = read(dir.path() / "both" / "report.md");
+  EXPECT_THAT(md, HasSubstr("| plant.params.A[0][0] (0."));
+  EXPECT_THAT(md, HasSubstr("p × 2 < 0.05"));
+  EXPECT_THAT(md, HasSubstr("state_deviation.x1.iae (n = 150)"));
+  const nlohmann::json j = nlohmann::json::parse(read(dir.path() / "both" / "montecarlo.json"));
+  EXPECT_EQ(j["quantiles"]["state_deviation.x1.iae"]["driver"], "plant.params.A[0][0]");
+  EXPECT_EQ(j["significance"]["tests"], 2);
+  const bool drawn = !compose::find_gnuplot().empty();
+  EXPECT_EQ(std::filesystem::exists(dir.path() / "both" / "scatter.png"), drawn);
+  // The ignored key alone, on a seed where it is not significant: no scatter, and a note.
+  std::uint64_t seed = 1;
+  for (;; ++seed) {
+    const compose::MonteCarloJob job =
+        compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
+    std::vector<compose::SampleRecord> rows;
+    ASSERT_TRUE(compose::run_samples(job, rows));
+    if (compose::montecarlo_report(job, rows).quantiles.at(0).driver.empty()) break;
+    ASSERT_LT(seed, 20u) << "the ignored key is significant on 20 seeds in a row";
+  }
+  notes.clear();
+  const compose::MonteCarloJob alone =
+      compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
+  (void)compose::run_montecarlo(alone, dir.path() / "alone", false, false, notes);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "alone" / "scatter.png"));
+  EXPECT_EQ(std::filesystem::exists(dir.path() / "alone" / "histograms.png"), drawn);
+  bool said = false;
+  for (const std::string& n : notes) {
+    said = said || n.find(
+                       "scatter.png was not drawn: no key is significantly correlated with "
+                       "state_deviation.x1.iae") != std::string::npos;
+  }
+  EXPECT_TRUE(said);
+}
+
+TEST(MonteCarloReport, AnUndefinedCorrelationIsNullAndADashNeverZero) {
+  // x' = a x, a in [0.1, 1]: x grows from 1 and never reaches the surface, so reaching_time is
+  // never defined; x1.final is, and a drives it.
+  std::string text = first_order();
+  text.replace(text.find("min = -2.0"), 10, "min = 0.1");
+  text.replace(text.find("metrics = [\"state_deviation.x1.final\"]"),
+               std::string("metrics = [\"state_deviation.x1.final\"]").size(),
+               "metrics = [\"state_deviation.x1.final\", \"reaching_time\"]");
+  // A second key that nothing the metrics see reads: the settled test's band (settled is
+  // not required here).
+  text +=
+      "\n[[montecarlo.parameters]]\nkey = \"settling.error_band\"\ndistribution = "
+      "\"uniform\"\nmin = 0.01\nmax = 0.2\n";
+  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 60);
+  std::vector<compose::SampleRecord> records;
+  ASSERT_TRUE(compose::run_samples(job, records));
+  std::size_t reached = 0;
+  for (const compose::SampleRecord& s : records) reached += s.metrics.at(1).has_value() ? 1 : 0;
+  ASSERT_EQ(reached, 0u) << "the test needs a metric no sample defines";
+  const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
+  const compose::MonteCarloReport::Quantiles& never = r.quantiles.at(1);
+  EXPECT_EQ(never.defined, 0u);
+  EXPECT_FALSE(never.tested);
+  EXPECT_TRUE(never.driver.empty());
+  for (std::size_t key = 0; key < 2; ++key) EXPECT_FALSE(r.correlation[key][1].has_value());
+  const nlohmann::json j = compose::montecarlo_json(job, records, r);
+  EXPECT_TRUE(j["spearman"]["plant.params.A[0][0]"]["reaching_time"].is_null());
+  EXPECT_TRUE(j["spearman"]["settling.error_band"]["reaching_time"].is_null());
+  EXPECT_EQ(j["quantiles"]["reaching_time"]["driver_verdict"], "undefined");
+  EXPECT_TRUE(j["quantiles"]["reaching_time"]["driver_spearman"].is_null());
+  // The defined metric: a correlation object with its n, p-value and interval.
+  const nlohmann::json& defined = j["spearman"]["plant.params.A[0][0]"]["state_deviation.x1.final"];
+  ASSERT_TRUE(defined.is_object());
+  EXPECT_EQ(defined["n"], 60);
+  EXPECT_EQ(j["quantiles"]["state_deviation.x1.final"]["driver"], "plant.params.A[0][0]");
+  // In report.md: the never-defined metric's row of quantiles and its correlation column are
+  // dashes, with n = 0; no 0.0 stands for it.
+  const std::string md = compose::montecarlo_markdown(job, records, r);
+  EXPECT_THAT(md, HasSubstr("| reaching_time | 0 | – | – | – | – | – | – | – | – |"));
+  EXPECT_THAT(md, HasSubstr("reaching_time (n = 0) |"));
+  const std::size_t table = md.find("## Rank correlation");
+  ASSERT_NE(table, std::string::npos);
+  const std::size_t row = md.find("| settling.error_band |", table);
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = md.substr(row, md.find('\n', row) - row);
+  EXPECT_EQ(line.substr(line.size() - 4), "– |") << line;
+  const std::size_t end = md.find("## The ", table);
+  EXPECT_THAT(md.substr(table, end - table), ::testing::Not(HasSubstr(" 0 |")));
+}
+
+TEST(MonteCarloReport, AConstantMetricHasNoCorrelation) {
+  // Only the settled test's band is sampled: x1.final is the same in every sample.
+  std::string text = first_order();
+  text.replace(text.find("plant.params.A[0][0]"), std::string("plant.params.A[0][0]").size(),
+               "settling.error_band");
+  text.replace(text.find("min = -2.0\nmax = 1.0"), std::string("min = -2.0\nmax = 1.0").size(),
+               "min = 0.01\nmax = 0.2");
+  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 30);
+  std::vector<compose::SampleRecord> records;
+  ASSERT_TRUE(compose::run_samples(job, records));
+  ASSERT_EQ(records.front().metrics[0], records.back().metrics[0]);
+  const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
+  EXPECT_EQ(r.quantiles[0].defined, 30u);
+  EXPECT_FALSE(r.correlation[0][0].has_value());
+  EXPECT_EQ(r.quantiles[0].values.front(), r.quantiles[0].values.back());
+  const nlohmann::json j = compose::montecarlo_json(job, records, r);
+  EXPECT_TRUE(j["spearman"]["settling.error_band"]["state_deviation.x1.final"].is_null());
+  EXPECT_THAT(compose::montecarlo_markdown(job, records, r),
+              HasSubstr("| settling.error_band | – |"));
+}
+
+TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
+  // settled required, no bound: completed, and stable = settled = passed, once.
+  std::string text = first_order();
+  text.replace(text.find("settled = false\nbounds = [\"state_deviation.x1.final <= 1\"]"),
+               std::string("settled = false\nbounds = [\"state_deviation.x1.final <= 1\"]").size(),
+               "settled = true");
+  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 90);
+  ASSERT_EQ(job.requirements, std::vector<std::string>{"settled"});
+  std::vector<compose::SampleRecord> records;
+  ASSERT_TRUE(compose::run_samples(job, records));
+  std::size_t stable = 0, completed = 0;
+  for (const compose::SampleRecord& s : records) {
+    completed += s.outcome == "completed" ? 1 : 0;
+    stable += s.outcome == "completed" && s.settled ? 1 : 0;
+  }
+  ASSERT_GT(stable, 0u);
+  ASSERT_LT(stable, 90u) << "the test needs samples that settle and samples that do not";
+  const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
+  ASSERT_EQ(r.fractions.size(), 2u);
+  EXPECT_EQ(r.fractions[0].what, "completed");
+  EXPECT_EQ(r.fractions[0].count, completed);
+  EXPECT_EQ(r.fractions[1].what, "stable (completed and settled)");
+  EXPECT_EQ(r.fractions[1].count, stable);
+  EXPECT_EQ(r.fractions[1].n, 90u);
+  EXPECT_EQ(r.fractions[1].same_as,
+            (std::vector<std::string>{"settled (required)", "passed (every requirement)"}));
+  const std::string md = compose::montecarlo_markdown(job, records, r);
+  EXPECT_THAT(md, HasSubstr("| stable (completed and settled) = settled (required) = passed "
+                            "(every requirement) | " +
+                            std::to_string(stable) + " | 90 |"));
+  // One row of that count in the table: no "| settled |" and no "| passed" row of its own.
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("| settled |")));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("\n| passed")));
+  const nlohmann::json j = compose::montecarlo_json(job, records, r);
+  EXPECT_EQ(j["fractions"].size(), 2u);
+  // With a bound too, passed is its own row again, and settled still is the stable row.
+  std::string bounded = text;
+  bounded.replace(bounded.find("settled = true"), 14,
+                  "settled = true\nbounds = [\"state_deviation.x1.final <= 1\"]");
+  const compose::MonteCarloJob job2 =
+      compose::prepare_montecarlo(config_of(bounded), plugins(), 90);
+  std::vector<compose::SampleRecord> records2;
+  ASSERT_TRUE(compose::run_samples(job2, records2));
+  const compose::MonteCarloReport r2 = compose::montecarlo_report(job2, records2);
+  ASSERT_EQ(r2.fractions.size(), 4u);
+  EXPECT_EQ(r2.fractions[1].same_as, std::vector<std::string>{"settled (required)"});
+  EXPECT_EQ(r2.fractions[2].what, "state_deviation.x1.final <= 1");
+  EXPECT_EQ(r2.fractions[3].what, "passed (every requirement)");
 }
 
 void expect_refused(const std::string& text, const std::string& words,

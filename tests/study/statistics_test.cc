@@ -1,5 +1,7 @@
 // Monte Carlo summaries: the Wilson interval against textbook values and its exact coverage,
-// type-7 quantiles against values worked by hand, ranks and Spearman's correlation with ties.
+// type-7 quantiles against values worked by hand, ranks and Spearman's correlation with ties,
+// its p-value against SciPy's spearmanr (tests/data/spearman_scipy.json, made by the script
+// beside it) and its Fisher interval's coverage.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,7 +10,11 @@
 #include <smc/study/statistics.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
 #include <vector>
 
 #include "support/expect.h"
@@ -123,7 +129,7 @@ TEST(StatisticsRanks, TiesShareTheirAverageRank) {
 TEST(StatisticsSpearman, MatchesAHandExampleWithTies) {
   // x ranks 1..5, y = {2, 1, 4, 4, 5} ranks {2, 1, 3.5, 3.5, 5}. Deviations from 3:
   // dx = -2 -1 0 1 2, dy = -1 -2 .5 .5 2; Σdxdy = 8.5, Σdx² = 10, Σdy² = 9.5 → 8.5/√95.
-  EXPECT_NEAR(spearman({1, 2, 3, 4, 5}, {2, 1, 4, 4, 5}), 8.5 / std::sqrt(95.0), 1e-15);
+  EXPECT_NEAR(spearman({1, 2, 3, 4, 5}, {2, 1, 4, 4, 5}).value(), 8.5 / std::sqrt(95.0), 1e-15);
   // Monotone maps.
   std::vector<double> x, up, down;
   for (int i = 0; i < 50; ++i) {
@@ -131,12 +137,13 @@ TEST(StatisticsSpearman, MatchesAHandExampleWithTies) {
     up.push_back(std::exp(x.back() / 3.0));
     down.push_back(-x.back() * x.back() * x.back());
   }
-  EXPECT_DOUBLE_EQ(spearman(x, up), 1.0);
-  EXPECT_DOUBLE_EQ(spearman(x, down), -1.0);
-  EXPECT_EQ(spearman(x, std::vector<double>(50, 2.0)), 0.0);
-  EXPECT_EQ(spearman(std::vector<double>(50, 2.0), x), 0.0);
+  EXPECT_DOUBLE_EQ(spearman(x, up).value(), 1.0);
+  EXPECT_DOUBLE_EQ(spearman(x, down).value(), -1.0);
+  // A constant side has no correlation: undefined, not 0.
+  EXPECT_FALSE(spearman(x, std::vector<double>(50, 2.0)).has_value());
+  EXPECT_FALSE(spearman(std::vector<double>(50, 2.0), x).has_value());
   // Symmetric in its arguments.
-  EXPECT_DOUBLE_EQ(spearman({2, 1, 4, 4, 5}, {1, 2, 3, 4, 5}), 8.5 / std::sqrt(95.0));
+  EXPECT_DOUBLE_EQ(spearman({2, 1, 4, 4, 5}, {1, 2, 3, 4, 5}).value(), 8.5 / std::sqrt(95.0));
 }
 
 TEST(StatisticsSpearman, RefusesBadArguments) {
@@ -146,6 +153,108 @@ TEST(StatisticsSpearman, RefusesBadArguments) {
               HasSubstr("x has 2 values but y has 3"));
   EXPECT_THAT(test::message_of([] { spearman({1}, {1}); }), HasSubstr("1 pair; give at least 2"));
   EXPECT_THAT(test::message_of([] { spearman({1, std::nan("")}, {1, 2}); }), HasSubstr("NaN"));
+}
+
+TEST(StatisticsSpearman, PValuesMatchSciPy) {
+  std::ifstream in(std::string(SMC_TEST_DATA_DIR) + "/spearman_scipy.json");
+  ASSERT_TRUE(in) << "cannot open spearman_scipy.json in " << SMC_TEST_DATA_DIR;
+  const nlohmann::json data = nlohmann::json::parse(in);
+  ASSERT_GE(data.at("spearman").size(), 10u);
+  for (const nlohmann::json& c : data.at("spearman")) {
+    const std::vector<double> x = c.at("x"), y = c.at("y");
+    const std::optional<RankCorrelation> r = spearman_test(x, y);
+    ASSERT_TRUE(r.has_value()) << c.at("name");
+    EXPECT_EQ(r->n, x.size());
+    EXPECT_NEAR(r->rho, c.at("rho").get<double>(), 1e-14) << c.at("name");
+    // p = I_{1−ρ²}((n−2)/2, 1/2) inherits the rounding of 1 − ρ² times (n − 2)/2 in its
+    // exponent: 1e-9 relative far in the tail (p ~ 1e-228), 1e-12 elsewhere. SciPy's 0 is an
+    // underflow.
+    const double p = c.at("p");
+    EXPECT_LE(std::abs(r->p_value - p), (p < 1e-100 ? 1e-9 : 1e-12) * p + 1e-300)
+        << c.at("name") << ": " << r->p_value << " against SciPy's " << p;
+    // The interval holds ρ, within [-1, 1].
+    EXPECT_LE(r->interval.lower, r->rho);
+    EXPECT_GE(r->interval.upper, r->rho);
+    EXPECT_GE(r->interval.lower, -1.0);
+    EXPECT_LE(r->interval.upper, 1.0);
+  }
+}
+
+TEST(StatisticsSpearman, TheFisherIntervalIsAtanhPlusMinusZTimesTheCorrectedError) {
+  // n = 28: se = √(1.06 / 25); z = 1.959963984540054.
+  std::vector<double> x, y;
+  for (int i = 0; i < 28; ++i) {
+    x.push_back(i);
+    y.push_back(i + 9.0 * std::sin(1.3 * i));
+  }
+  const RankCorrelation r = spearman_test(x, y).value();
+  const double half = 1.959963984540054 * std::sqrt(1.06 / 25.0);
+  EXPECT_NEAR(std::atanh(r.interval.lower), std::atanh(r.rho) - half, 1e-12);
+  EXPECT_NEAR(std::atanh(r.interval.upper), std::atanh(r.rho) + half, 1e-12);
+  // A 99% interval is wider.
+  const RankCorrelation wide = spearman_test(x, y, 0.99).value();
+  EXPECT_LT(wide.interval.lower, r.interval.lower);
+  EXPECT_GT(wide.interval.upper, r.interval.upper);
+}
+
+TEST(StatisticsSpearman, ThePValueIsUniformAndTheIntervalCoversUnderIndependence) {
+  // 2000 independent pairs of samples of 40: P(p < 0.05) = 5% (binomial sd 0.5%), and the
+  // 95% interval holds the true ρ = 0 in 95% of them.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  int small = 0, covered = 0;
+  const int trials = 2000;
+  for (int k = 0; k < trials; ++k) {
+    std::vector<double> x(40), y(40);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i] = normal(rng);
+      y[i] = normal(rng);
+    }
+    const RankCorrelation r = spearman_test(x, y).value();
+    small += r.p_value < 0.05 ? 1 : 0;
+    covered += r.interval.lower <= 0.0 && 0.0 <= r.interval.upper ? 1 : 0;
+  }
+  EXPECT_NEAR(small / double(trials), 0.05, 0.02);
+  EXPECT_NEAR(covered / double(trials), 0.95, 0.02);
+}
+
+TEST(StatisticsSpearman, UndefinedCasesAreEmptyAndTheEndsAreExact) {
+  // Fewer than 3 pairs, or a constant side: no test.
+  EXPECT_FALSE(spearman_test({1, 2}, {2, 1}).has_value());
+  EXPECT_FALSE(spearman_test({}, {}).has_value());
+  EXPECT_FALSE(spearman_test({1, 2, 3, 4}, {5, 5, 5, 5}).has_value());
+  EXPECT_FALSE(spearman_test({7, 7, 7}, {1, 2, 3}).has_value());
+  // A perfect relation: p = 0 and the interval is the point.
+  const RankCorrelation perfect = spearman_test({1, 2, 3, 4, 5}, {10, 20, 30, 40, 50}).value();
+  EXPECT_EQ(perfect.rho, 1.0);
+  EXPECT_EQ(perfect.p_value, 0.0);
+  EXPECT_EQ(perfect.interval.lower, 1.0);
+  // n = 3: one degree of freedom (Cauchy: p = 1 − (2/π) atan |t|), and nothing known of the
+  // interval. ρ = 0.5: t = 0.5 √(1 / 0.75).
+  const RankCorrelation three = spearman_test({1, 2, 3}, {1, 3, 2}).value();
+  EXPECT_DOUBLE_EQ(three.rho, 0.5);
+  EXPECT_NEAR(three.p_value, 1.0 - 2.0 / std::numbers::pi * std::atan(0.5 / std::sqrt(0.75)),
+              1e-14);
+  EXPECT_EQ(three.interval.lower, -1.0);
+  EXPECT_EQ(three.interval.upper, 1.0);
+  EXPECT_THAT(test::message_of([] {
+                spearman_test({1, 2}, {1, 2, 3});
+              }),
+              HasSubstr("x has 2 values but y has 3"));
+  EXPECT_THAT(test::message_of([] {
+                spearman_test({1, 2, 3}, {1, 2, 3}, 1.0);
+              }),
+              HasSubstr("confidence"));
+  EXPECT_THROW(spearman_test({1, 2, std::nan("")}, {1, 2, 3}), InvalidArgument);
+}
+
+TEST(StatisticsBonferroni, MultipliesByTheTests) {
+  EXPECT_TRUE(bonferroni_significant(0.009, 5));   // 0.045 < 0.05
+  EXPECT_FALSE(bonferroni_significant(0.011, 5));  // 0.055
+  EXPECT_TRUE(bonferroni_significant(0.011, 1));
+  EXPECT_FALSE(bonferroni_significant(0.01, 5));  // 0.05 is not below 0.05
+  EXPECT_FALSE(bonferroni_significant(0.0, 0));   // no test, nothing significant
+  EXPECT_TRUE(bonferroni_significant(0.004, 2, 0.01));
 }
 
 }  // namespace statistics_test

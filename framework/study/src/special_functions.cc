@@ -50,9 +50,23 @@ double beta_continued_fraction(double a, double b, double x) {
               " (an internal error: please report it)");
 }
 
-// log B(a, b). std::lgamma of a positive argument: its sign is positive.
+// Stirling's correction ln Γ(x) − ((x − 1/2) ln x − x + ln √(2π)), for x ≥ 1000 (the next
+// term is below 1e-24 there).
+double stirling_correction(double x) {
+  const double r = 1.0 / x, r2 = r * r;
+  return r * (1.0 / 12.0 - r2 * (1.0 / 360.0 - r2 / 1260.0));
+}
+
+// log B(a, b). std::lgamma of a positive argument: its sign is positive. When one argument
+// is large, ln Γ(big) − ln Γ(big + small) by Stirling's series in a form without cancellation
+// (lgamma's own values are then large, and their difference would lose digits: 1e-6
+// relative at 10⁹).
 double log_beta(double a, double b) {
-  return std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b);
+  const double big = std::max(a, b), small = std::min(a, b);
+  if (big < 1000.0) return std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b);
+  const double sum = big + small;
+  return std::lgamma(small) - (big - 0.5) * std::log1p(small / big) - small * std::log(sum) +
+         small + stirling_correction(big) - stirling_correction(sum);
 }
 
 // I_x(a, b) with y = 1 − x given as well (without the rounding of 1 − x when x is near 1).
