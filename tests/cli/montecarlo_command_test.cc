@@ -1,11 +1,13 @@
 // `smc montecarlo` end to end: the folder it writes, Ctrl-C then --resume to the same file as
-// an uninterrupted run, and bad options refused with the fix.
+// an uninterrupted run, no scatter for a key that does not matter, and bad options refused
+// with the fix.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <support/run_command.h>
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 namespace smc {
@@ -69,6 +71,73 @@ TEST(MonteCarloCommand, WritesTheReportAndTheSamplesAndResumesToTheSameFile) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_TRUE(test::read_file(whole / "samples.csv") == test::read_file(parts / "samples.csv"));
   EXPECT_TRUE(test::read_file(whole / "report.md") == test::read_file(parts / "report.md"));
+}
+
+// x' = −0.5 x + u, u = −(x + w) with sensor noise w; the sampled key, a truth input limit
+// that |u| never reaches, does not matter.
+const char* kIgnoredKey = R"(
+[plant]
+plugin = "linear"
+[plant.params]
+A = [[-0.5]]
+B = [[1.0]]
+input_max = [1000.0]
+[controller]
+kind = "fixed"
+L = [[-1.0]]
+M = [[1.0]]
+N = [[0.0]]
+rho = 0.0
+delta = 1.0
+[simulation]
+t_final = 4.0
+dt = 0.01
+[simulation.initial_state]
+x1 = 1.0
+[simulation.noise]
+std = { x1 = 0.2 }
+[montecarlo]
+samples = 100
+rank_by = "state_deviation.x1.iae"
+metrics = ["state_deviation.x1.iae"]
+[[montecarlo.parameters]]
+key = "plant.params.input_max[0]"
+distribution = "uniform"
+min = 50.0
+max = 100.0
+)";
+
+TEST(MonteCarloCommand, AKeyThatDoesNotMatterGetsNoDriverAndNoScatter) {
+  TempDir dir;
+  const auto config = dir.path() / "mc.toml";
+  { std::ofstream(config) << kIgnoredKey; }
+  // Its p-value is uniform: about 1 seed in 20 finds it significant by chance. The first seed
+  // that does not is the case under test.
+  for (int seed = 1; seed <= 10; ++seed) {
+    const auto out = dir.path() / ("s" + std::to_string(seed));
+    const test::CommandResult r = run_smc("montecarlo " + sh(config) + " --seed " +
+                                          std::to_string(seed) + " --out " + sh(out));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(test::read_file(out / "montecarlo.json"));
+    const nlohmann::json& q = j["quantiles"]["state_deviation.x1.iae"];
+    ASSERT_EQ(q["defined"], 100);
+    if (!q["driver"].is_null()) {
+      EXPECT_LT(q["driver_spearman"]["p_value"].get<double>(), 0.05);
+      continue;
+    }
+    EXPECT_EQ(q["driver_verdict"], "no key is significant");
+    EXPECT_THAT(r.out, HasSubstr("| no key is significant |"));
+    EXPECT_FALSE(std::filesystem::exists(out / "scatter.png"));
+    // The console names what was written, and says why the scatter was not.
+    const std::size_t at = r.out.find("Written to");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const std::string written = r.out.substr(at);
+    EXPECT_THAT(written, ::testing::Not(HasSubstr("scatter.png")));
+    EXPECT_THAT(written, HasSubstr("report.md"));
+    EXPECT_THAT(r.err, HasSubstr("scatter.png was not drawn: no key is significantly correlated"));
+    return;
+  }
+  FAIL() << "the key that does not matter was significant on 10 seeds in a row";
 }
 
 TEST(MonteCarloCommand, BadOptionsAreRefusedWithTheFix) {

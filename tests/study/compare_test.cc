@@ -191,6 +191,83 @@ set = { "simulation.divergence_limit" = 10.0 }
   EXPECT_THAT(table, HasSubstr("diverged at "));
 }
 
+// x' = a x + u, u = L x: two gains on a stable and an unstable plant, settled required; with
+// `bound`, a bound on the IAE too.
+std::string gains_grid(const std::string& bound) {
+  return R"(
+[plant]
+plugin = "linear"
+[plant.params]
+A = [[-1.0]]
+B = [[1.0]]
+[controller]
+kind = "fixed"
+L = [[-1.0]]
+M = [[1.0]]
+N = [[0.0]]
+rho = 0.0
+delta = 1.0
+[simulation]
+t_final = 4.0
+dt = 0.01
+[simulation.initial_state]
+x1 = 1.0
+[requirements]
+settled = true
+)" + bound +
+         R"(
+[compare]
+rank_by = "state_deviation.x1.iae"
+metrics = ["state_deviation.x1.iae"]
+[[compare.gain]]
+name = "soft"
+[[compare.gain]]
+name = "firm"
+set = { "controller.L" = [[-3.0]] }
+[[compare.scenario]]
+name = "nominal"
+[[compare.scenario]]
+name = "unstable"
+set = { "plant.params.A" = [[2.0]] }
+)";
+}
+
+TEST(CompareReport, PassedIsOneColumnWithStableWhenNoBoundIsRequired) {
+  const compose::CompareJob job = compose::prepare_compare(config_of(gains_grid("")), plugins());
+  const compose::CompareResult r = compose::run_compare(job);
+  ASSERT_EQ(r.rows.size(), 4u);
+  // They coincide row by row, by definition: and the grid has both answers.
+  std::size_t stable = 0;
+  for (const compose::CompareRow& row : r.rows) {
+    ASSERT_TRUE(row.verdict.has_value());
+    EXPECT_EQ(row.stable(), row.verdict->passed());
+    stable += row.stable() ? 1 : 0;
+  }
+  ASSERT_EQ(stable, 3u) << "soft on the unstable plant (a − 1 = 1) grows; the others settle";
+  const std::string md = compose::compare_markdown(job, r);
+  EXPECT_THAT(md, HasSubstr("| variant | scenario | stable = passed | "));
+  EXPECT_THAT(md, HasSubstr("| stable = passed everywhere |"));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("| passed |")));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("passes everywhere")));
+  EXPECT_THAT(md, HasSubstr("n = 1"));
+  EXPECT_THAT(md, HasSubstr("on the worst of the 2 scenarios"));
+  EXPECT_TRUE(compose::compare_json(job, r)["passed_is_stable"].get<bool>());
+  // One cell per row: the row "soft / unstable" says "no" once, not twice.
+  EXPECT_THAT(md, HasSubstr("| soft | unstable | no | "));
+  EXPECT_THAT(md, ::testing::Not(HasSubstr("| soft | unstable | no | no |")));
+  // A bound makes them two verdicts again.
+  const compose::CompareJob bounded = compose::prepare_compare(
+      config_of(gains_grid("bounds = [\"state_deviation.x1.iae <= 0.4\"]\n")), plugins());
+  const compose::CompareResult b = compose::run_compare(bounded);
+  const std::string md2 = compose::compare_markdown(bounded, b);
+  EXPECT_THAT(md2, HasSubstr("| variant | scenario | stable | passed | "));
+  EXPECT_THAT(md2, HasSubstr("| stable everywhere | passes everywhere |"));
+  EXPECT_FALSE(compose::compare_json(bounded, b)["passed_is_stable"].get<bool>());
+  // IAE of e^{−2t} is 0.5 > 0.4 and of e^{−4t} 0.25: soft fails the bound where it settles.
+  EXPECT_TRUE(b.rows[0].stable());
+  EXPECT_FALSE(b.rows[0].verdict->passed());
+}
+
 void expect_refused(const std::string& axes, const std::string& words) {
   try {
     (void)compose::prepare_compare(config_of(small_grid(axes)), plugins());
