@@ -208,7 +208,7 @@ N = [[0.0]]
 rho = 0.0
 delta = 1.0
 [simulation]
-t_final = 4.0
+t_final = 8.0
 dt = 0.01
 [simulation.initial_state]
 x1 = 1.0

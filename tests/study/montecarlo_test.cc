@@ -398,7 +398,8 @@ TEST(MonteCarloReport, AnUndefinedCorrelationIsNullAndADashNeverZero) {
   const std::size_t row = md.find("| settling.error_band |", table);
   ASSERT_NE(row, std::string::npos);
   const std::string line = md.substr(row, md.find('\n', row) - row);
-  EXPECT_EQ(line.substr(line.size() - 4), "– |") << line;
+  const std::string dash = "– |";
+  EXPECT_EQ(line.substr(line.size() - dash.size()), dash) << line;
   const std::size_t end = md.find("## The ", table);
   EXPECT_THAT(md.substr(table, end - table), ::testing::Not(HasSubstr(" 0 |")));
 }

@@ -34,21 +34,28 @@ void expect_relative(double got, double want, double rel, const std::string& wha
 
 TEST(IncompleteBeta, MatchesItsClosedForms) {
   constexpr double pi = std::numbers::pi;
-  for (const double x : {1e-12, 1e-4, 0.03, 0.2, 0.5, 0.77, 0.999, 1.0 - 1e-9}) {
+  // Dyadic x, so that 1 − x is exact and the symmetry compares like with like.
+  for (const double x : {std::ldexp(1.0, -40), 1.0 / 1024.0, 0.03125, 0.1875, 0.5, 0.765625,
+                         0.9990234375, 1.0 - std::ldexp(1.0, -30)}) {
+    const double y = 1.0 - x;
     for (const double a : {0.3, 1.0, 2.5, 17.0, 400.0}) {
-      expect_relative(regularized_incomplete_beta(a, 1.0, x), std::pow(x, a), 1e-13, "x^a");
+      // The rounding of a ln x in the exponent grows with a.
+      const double rel = 1e-13 + 1e-15 * a;
+      expect_relative(regularized_incomplete_beta(a, 1.0, x), std::pow(x, a), rel, "x^a");
       // 1 − (1 − x)^a = −expm1(a log1p(−x)), without cancellation.
-      expect_relative(regularized_incomplete_beta(1.0, a, x), -std::expm1(a * std::log1p(-x)),
-                      1e-13, "1 - (1-x)^b");
+      expect_relative(regularized_incomplete_beta(1.0, a, x), -std::expm1(a * std::log1p(-x)), rel,
+                      "1 - (1-x)^b");
       for (const double b : {0.5, 3.0, 60.0}) {
-        EXPECT_NEAR(regularized_incomplete_beta(a, b, x) + regularized_incomplete_beta(b, a, 1 - x),
+        EXPECT_NEAR(regularized_incomplete_beta(a, b, x) + regularized_incomplete_beta(b, a, y),
                     1.0, 1e-13)
             << a << " " << b << " " << x;
       }
     }
-    // The arcsine law: I_x(1/2, 1/2) = (2/π) asin √x; I_x(2, 2) = 3x² − 2x³.
-    expect_relative(regularized_incomplete_beta(0.5, 0.5, x), 2.0 / pi * std::asin(std::sqrt(x)),
-                    1e-13, "arcsine");
+    // The arcsine law: I_x(1/2, 1/2) = (2/π) asin √x, written on the smaller of x and 1 − x
+    // (asin is ill-conditioned near 1); I_x(2, 2) = 3x² − 2x³.
+    const double arcsine =
+        x <= 0.5 ? 2.0 / pi * std::asin(std::sqrt(x)) : 1.0 - 2.0 / pi * std::asin(std::sqrt(y));
+    expect_relative(regularized_incomplete_beta(0.5, 0.5, x), arcsine, 1e-13, "arcsine");
     expect_relative(regularized_incomplete_beta(2.0, 2.0, x), x * x * (3.0 - 2.0 * x), 1e-13,
                     "3x^2 - 2x^3");
   }

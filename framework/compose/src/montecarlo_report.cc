@@ -177,19 +177,22 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
   out << "\n## Fractions of the " << r.samples
       << " samples flown (95% Wilson intervals)\n\n| | samples | of | fraction | 95% interval "
          "|\n|---|---|---|---|---|\n";
-  bool merged = false;
+  std::vector<std::string> why;
   for (const Fraction& f : r.fractions) {
     std::string what = f.what;
-    for (const std::string& same : f.same_as) what += " = " + same;
-    merged = merged || !f.same_as.empty();
+    for (const std::string& same : f.same_as) {
+      what += " = " + same;
+      why.push_back(same.rfind("settled", 0) == 0
+                        ? "a run settles only once it has completed, so the requirement "
+                          "`settled` is the stable row"
+                        : "no bound is required, so passing is being stable");
+    }
     out << "| " << markdown_cell(what) << " | " << f.count << " | " << f.n << " | "
         << percent(f.fraction) << " | " << percent(f.ci.lower) << " – " << percent(f.ci.upper)
         << " |\n";
   }
-  if (merged) {
-    out << "\nVerdicts that are the same by definition share a row: a run settles only once it "
-           "has completed, so the requirement `settled` is the stable row, and with no bound "
-           "required, passing is being stable.\n";
+  if (!why.empty()) {
+    out << "\nVerdicts that are the same by definition share a row: " << join(why, "; ") << ".\n";
   }
   if (r.failed > 0) {
     out << "\n"

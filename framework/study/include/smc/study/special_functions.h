@@ -9,8 +9,9 @@ namespace smc::study {
 /// The regularized incomplete beta function I_x(a, b) = B(x; a, b) / B(a, b), for a, b > 0
 /// and x in [0, 1]: 0 at x = 0, 1 at x = 1, increasing in x. Evaluated by its continued
 /// fraction (modified Lentz), on x or, by I_x(a, b) = 1 − I_{1−x}(b, a), on 1 − x, whichever
-/// converges fast; relative accuracy about 1e-14 for moderate a and b, and the tails (values
-/// down to about 1e-300) keep their relative accuracy.
+/// converges fast. Relative accuracy about 1e-13 for a and b up to a few hundred, and the tails
+/// (values down to about 1e-300) keep it; it degrades as a ln x + b ln(1 − x) − ln B(a, b)
+/// grows, since its rounding is in an exponent (about 1e-10 at a = b = 10⁶).
 /// @throws InvalidArgument when a or b is not a positive finite number or x is not in [0, 1]
 ///         (NaN included).
 double regularized_incomplete_beta(double a, double b, double x);
