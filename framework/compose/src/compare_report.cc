@@ -81,8 +81,8 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
   if (tuned > 0) out << ", " << tuned << " variants tuned first";
   const std::size_t scenarios = job.setup.scenarios.size();
   out << ")" << (r.complete ? "" : "; INCOMPLETE: stopped before every cell flew")
-      << ". Each cell is one flight (n = 1: one run on the configured noise, no spread); each "
-         "variant's ranking rests on its "
+      << ". Each cell is one flight (n = 1: one realization of any configured noise, no "
+         "spread); each variant's ranking rests on its "
       << plural(static_cast<long long>(scenarios), "scenario") << ".\n\n";
   // Passing is being stable when no cell requires a bound: one column, said once.
   const bool bounded = any_bound(r);
