@@ -47,10 +47,15 @@ def main():
         for t in (-40.0, -3.0, -1.0, -0.1, 0.0, 0.5, 2.0, 6.0, 25.0):
             student_t.append({"t": t, "dof": dof, "cdf": float(stats.t.cdf(t, dof)),
                               "two_sided": float(2.0 * stats.t.sf(abs(t), dof))})
-    json.dump({"source": f"scipy.stats.spearmanr and scipy.stats.t of SciPy {scipy.__version__} "
-                         "(tests/data/spearman_scipy.py)",
-               "spearman": cases, "student_t": student_t}, sys.stdout, indent=1)
-    sys.stdout.write("\n")
+    # One case per line.
+    out = sys.stdout
+    source = (f"scipy.stats.spearmanr and scipy.stats.t of SciPy {scipy.__version__} "
+              "(tests/data/spearman_scipy.py)")
+    out.write("{\n\"source\": " + json.dumps(source) + ",\n\"spearman\": [\n")
+    out.write(",\n".join(json.dumps(c) for c in cases))
+    out.write("\n],\n\"student_t\": [\n")
+    out.write(",\n".join(json.dumps(c) for c in student_t))
+    out.write("\n]\n}\n")
 
 
 if __name__ == "__main__":
