@@ -161,7 +161,11 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
       << (r.samples < r.planned ? " (INCOMPLETE)" : "") << ", seed " << job.setup.plan.seed << ", "
       << (job.setup.plan.latin_hypercube ? "Latin hypercube" : "independent random") << " sampling"
       << (job.setup.plan.correlation.size() > 0 ? " with correlation" : "") << ", over "
-      << job.setup.parameters.size() << " keys:\n\n";
+      << job.setup.parameters.size() << " keys, " << describe(job.setup.design)
+      << (job.setup.design == StudyDesign::kNominal
+              ? " (every sample flies one design: the `design_fingerprint` of samples.csv)"
+              : " ([montecarlo] redesign = true: each sample's design knows its plant)")
+      << ":\n\n";
   for (const UncertainKey& k : job.setup.parameters) {
     const study::Distribution& d = k.distribution;
     out << "- `" << k.key << "`: " << to_string(d.kind);
@@ -313,6 +317,8 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
         {{"sample", records[i].index}, {"outcome", records[i].outcome}, {"values", values}});
   }
   return {{"config_source", job.config_source},
+          {"design", describe(job.setup.design)},
+          {"redesign", job.setup.design == StudyDesign::kRedesigned},
           {"title", job.title},
           {"samples", r.samples},
           {"planned", r.planned},
