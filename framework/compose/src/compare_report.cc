@@ -92,8 +92,7 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
   if (redesigned.empty()) {
     out << "Every variant is " << describe(StudyDesign::kNominal) << " by the scenarios.\n\n";
   } else if (redesigned.size() == job.setup.scenarios.size()) {
-    out << "Every variant is " << describe(StudyDesign::kRedesigned)
-        << " (redesign = true): its design knows each scenario's plant.\n\n";
+    out << "Every variant is " << describe(StudyDesign::kRedesigned) << ", by redesign = true.\n\n";
   } else {
     out << "Each variant is " << describe(StudyDesign::kNominal) << ", except on "
         << join(redesigned, ", ") << " (redesign = true), where it is redesigned on the "

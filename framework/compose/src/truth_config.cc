@@ -75,8 +75,9 @@ TruthPlant load_truth_plant(const Section& plant, const LoadedPlant& nominal) {
 }
 
 std::string describe(StudyDesign design) {
-  return design == StudyDesign::kNominal ? "designed once on the nominal model; the truth varies"
-                                         : "redesigned per scenario on the perturbed model";
+  return design == StudyDesign::kNominal
+             ? "designed once on the nominal model; the truth varies"
+             : "redesigned on each perturbed model (the design knows the perturbation)";
 }
 
 std::string row_word(StudyDesign design) {

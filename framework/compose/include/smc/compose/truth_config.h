@@ -38,7 +38,8 @@ enum class StudyDesign {
   kRedesigned,  ///< Redesigned per scenario or sample on the perturbed model.
 };
 
-/// "designed once on the nominal model; the truth varies" or "redesigned per scenario".
+/// "designed once on the nominal model; the truth varies" or "redesigned on each perturbed
+/// model (the design knows the perturbation)".
 std::string describe(StudyDesign design);
 /// "nominal" or "redesigned": the per-row word of samples.csv and compare.json.
 std::string row_word(StudyDesign design);
