@@ -29,6 +29,7 @@ smc_add_test(smc_framework_tests
     trim_test.cc
     uncertainty_test.cc
     unit_vector_law_test.cc
+    sim/band_crossings_test.cc
     sim/chatter_spectrum_test.cc
     sim/gain_schedule_test.cc
     sim/simulation_test.cc

@@ -47,19 +47,22 @@ struct Counter {
 ErrorMetrics error_metrics(const std::string& name, Counter& c) {
   ErrorMetrics e;
   auto& [n, unit, max_abs, iae, ise, max_abs_final, final, command_max_abs, command_range_final,
-         max_rate, max_rate_final] = e;
+         max_rate, max_rate_final, overshoot, settling_time] = e;
   n = name;
   unit = "unit_" + name;
   for (double* v : {&max_abs, &iae, &ise, &max_abs_final, &final, &command_max_abs,
                     &command_range_final, &max_rate, &max_rate_final}) {
     *v = c.next();
   }
+  // Present and absent alike: "h" has both, "V" a settling time only, the states neither.
+  if (name == "h") overshoot = c.next();
+  if (name == "h" || name == "V") settling_time = c.next();
   return e;
 }
 
 void expect_same(const ErrorMetrics& a, const ErrorMetrics& b) {
   const auto& [n, unit, max_abs, iae, ise, max_abs_final, final, command_max_abs,
-               command_range_final, max_rate, max_rate_final] = a;
+               command_range_final, max_rate, max_rate_final, overshoot, settling_time] = a;
   EXPECT_EQ(n, b.name);
   EXPECT_EQ(unit, b.unit);
   EXPECT_EQ(bits(max_abs), bits(b.max_abs));
@@ -71,23 +74,35 @@ void expect_same(const ErrorMetrics& a, const ErrorMetrics& b) {
   EXPECT_EQ(bits(command_range_final), bits(b.command_range_final));
   EXPECT_EQ(bits(max_rate), bits(b.max_rate));
   EXPECT_EQ(bits(max_rate_final), bits(b.max_rate_final));
+  ASSERT_EQ(overshoot.has_value(), b.overshoot.has_value());
+  if (overshoot) {
+    EXPECT_EQ(bits(*overshoot), bits(*b.overshoot));
+  }
+  ASSERT_EQ(settling_time.has_value(), b.settling_time.has_value());
+  if (settling_time) {
+    EXPECT_EQ(bits(*settling_time), bits(*b.settling_time));
+  }
 }
 
 void expect_same(const InputMetrics& a, const InputMetrics& b) {
   const auto& [n, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
-               high_frequency_fraction] = a;
+               high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] =
+      a;
   EXPECT_EQ(n, b.name);
   EXPECT_EQ(bits(saturation_fraction), bits(b.saturation_fraction));
   EXPECT_EQ(bits(effort_l1), bits(b.effort_l1));
   EXPECT_EQ(bits(effort_rms), bits(b.effort_rms));
   EXPECT_EQ(bits(total_variation_rate), bits(b.total_variation_rate));
   EXPECT_EQ(bits(high_frequency_fraction), bits(b.high_frequency_fraction));
+  EXPECT_EQ(bits(total_variation_rate_run), bits(b.total_variation_rate_run));
+  EXPECT_EQ(bits(high_frequency_fraction_run), bits(b.high_frequency_fraction_run));
 }
 
 void expect_same(const SlidingMetrics& a, const SlidingMetrics& b) {
-  const auto& [n, sign_switch_rate, max_abs] = a;
+  const auto& [n, sign_switch_rate, sign_switch_rate_run, max_abs] = a;
   EXPECT_EQ(n, b.name);
   EXPECT_EQ(bits(sign_switch_rate), bits(b.sign_switch_rate));
+  EXPECT_EQ(bits(sign_switch_rate_run), bits(b.sign_switch_rate_run));
   EXPECT_EQ(bits(max_abs), bits(b.max_abs));
 }
 
@@ -114,7 +129,7 @@ SimulationResult full_result() {
   data(2, 3) = -kInf;
   data(2, 0) = std::numeric_limits<double>::denorm_min();
   auto& [duration, final_window_start, tracking, states, inputs, sliding, reaching_time,
-         reaching_epsilon, chatter_cutoff_hz] = metrics;
+         reaching_epsilon, chatter_cutoff_hz, chatter_window_start, switch_band] = metrics;
   duration = c.next();
   final_window_start = c.next();
   tracking = {error_metrics("h", c), error_metrics("V", c)};
@@ -124,25 +139,29 @@ SimulationResult full_result() {
   for (const char* name : {"elevator", "throttle"}) {
     InputMetrics m;
     auto& [n, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
-           high_frequency_fraction] = m;
+           high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = m;
     n = name;
     for (double* v : {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
-                      &high_frequency_fraction}) {
+                      &high_frequency_fraction, &total_variation_rate_run,
+                      &high_frequency_fraction_run}) {
       *v = c.next();
     }
     inputs.push_back(m);
   }
   for (const char* name : {"s1", "s2"}) {
     SlidingMetrics m;
-    auto& [n, sign_switch_rate, max_abs] = m;
+    auto& [n, sign_switch_rate, sign_switch_rate_run, max_abs] = m;
     n = name;
     sign_switch_rate = c.next();
+    sign_switch_rate_run = c.next();
     max_abs = c.next();
     sliding.push_back(m);
   }
   reaching_time = c.next();
   reaching_epsilon = c.next();
   chatter_cutoff_hz = kInf;
+  chatter_window_start = c.next();
+  switch_band = c.next();
   return r;
 }
 
@@ -161,7 +180,7 @@ void expect_same(const SimulationResult& a, const SimulationResult& b) {
     }
   }
   const auto& [duration, final_window_start, tracking, states, inputs, sliding, reaching_time,
-               reaching_epsilon, chatter_cutoff_hz] = metrics;
+               reaching_epsilon, chatter_cutoff_hz, chatter_window_start, switch_band] = metrics;
   const Metrics& m = b.metrics;
   EXPECT_EQ(bits(duration), bits(m.duration));
   EXPECT_EQ(bits(final_window_start), bits(m.final_window_start));
@@ -175,6 +194,8 @@ void expect_same(const SimulationResult& a, const SimulationResult& b) {
   }
   EXPECT_EQ(bits(reaching_epsilon), bits(m.reaching_epsilon));
   EXPECT_EQ(bits(chatter_cutoff_hz), bits(m.chatter_cutoff_hz));
+  EXPECT_EQ(bits(chatter_window_start), bits(m.chatter_window_start));
+  EXPECT_EQ(bits(switch_band), bits(m.switch_band));
 }
 
 Verdict full_verdict() {

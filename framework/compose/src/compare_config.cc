@@ -58,15 +58,19 @@ void apply_sets(Config& config, const CompareChoice& c) {
 
 std::vector<std::string> default_compare_metrics(const PlantInfo& info,
                                                  const std::vector<std::string>& tracked) {
+  // The response first: what a step leaves constant (max_abs_error, its initial error) is not
+  // among them.
   std::vector<std::string> out;
-  for (const std::string& y : tracked) out.push_back("max_abs_error." + y);
-  out.push_back("reaching_time");
+  for (const char* metric : {"iae", "max_abs_final", "overshoot", "settling_time"}) {
+    for (const std::string& y : tracked) out.push_back("tracking." + y + "." + metric);
+  }
   for (const std::string& u : info.input_names) {
     out.push_back("chatter.inputs." + u + ".total_variation_rate");
   }
   for (const std::string& u : info.input_names) {
     out.push_back("chatter.inputs." + u + ".high_frequency_fraction");
   }
+  out.push_back("reaching_time");
   for (const std::string& u : info.input_names) out.push_back("saturation_fraction." + u);
   for (const std::string& u : info.input_names) out.push_back("effort." + u + ".rms");
   return out;

@@ -24,6 +24,10 @@ std::string header(const std::string& path) {
     return path.substr(head, path.size() - head - tail);
   };
   if (starts("max_abs_error.")) return "max abs e " + path.substr(14);
+  if (starts("tracking.") && ends(".iae")) return "IAE " + middle(9, 4);
+  if (starts("tracking.") && ends(".max_abs_final")) return "final abs e " + middle(9, 14);
+  if (starts("tracking.") && ends(".overshoot")) return "overshoot " + middle(9, 10);
+  if (starts("tracking.") && ends(".settling_time")) return "t settle " + middle(9, 14);
   if (path == "reaching_time") return "t reach";
   if (starts("chatter.inputs.") && ends(".total_variation_rate")) {
     return "TV " + middle(15, 21);

@@ -163,10 +163,11 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
 }
 
 void read_metrics(const Section& s, MetricOptions& m) {
-  s.allow_only({"reaching_epsilon", "reaching_tolerance", "chatter_cutoff_hz"});
+  s.allow_only({"reaching_epsilon", "reaching_tolerance", "chatter_cutoff_hz", "switch_band"});
   m.reaching_epsilon = s.number_or("reaching_epsilon", 0.0);
   m.reaching_tolerance = s.number_or("reaching_tolerance", m.reaching_tolerance);
   m.chatter_cutoff_hz = s.number_or("chatter_cutoff_hz", m.chatter_cutoff_hz);
+  m.switch_band = s.number_or("switch_band", m.switch_band);
   if (m.reaching_epsilon < 0.0) {
     throw s.error("reaching_epsilon", "must be >= 0 (0: relative, see reaching_tolerance)");
   }
@@ -174,6 +175,11 @@ void read_metrics(const Section& s, MetricOptions& m) {
     throw s.error("reaching_tolerance", "must lie in (0, 1), e.g. 0.01");
   }
   if (!(m.chatter_cutoff_hz > 0.0)) throw s.error("chatter_cutoff_hz", "must be > 0, e.g. 10");
+  if (!(m.switch_band >= 0.0 && m.switch_band < 1.0)) {
+    throw s.error("switch_band",
+                  "must lie in [0, 1), a fraction of max ||s||, e.g. 1e-9 (0 counts every change "
+                  "of sign)");
+  }
 }
 
 void read_settling(const Section& s, MetricOptions& m, SettleOptions& settle) {
@@ -181,6 +187,7 @@ void read_settling(const Section& s, MetricOptions& m, SettleOptions& settle) {
   m.final_window = s.number_or("window", m.final_window);
   settle.error_band = s.number_or("error_band", settle.error_band);
   settle.rate_band = s.number_or("rate_band", settle.rate_band);
+  m.settling_band = settle.error_band;  // The settling_time metric's band is the verdict's.
   // The core checks each value once; the message names "settling.<key>", located here.
   try {
     validate(m);

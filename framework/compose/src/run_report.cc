@@ -207,7 +207,13 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
       out << " (" << format_number(100.0 * std::abs(e.final) / e.command_max_abs, 3)
           << "% of the command's " << with_unit(e.command_max_abs, e.name) << ")";
     }
-    out << ", IAE " << num(e.iae) << ", ISE " << num(e.ise) << "\n";
+    out << ", IAE " << num(e.iae) << ", ISE " << num(e.ise);
+    if (e.overshoot) out << ", overshoot " << num(100.0 * *e.overshoot) << "%";
+    if (verdict.completed) {
+      out << ", settles "
+          << (e.settling_time ? "at t = " + num(*e.settling_time) + " s" : std::string("never"));
+    }
+    out << "\n";
     // A command held to the end and missed beyond the settling band: said in so many words.
     const double band = job.settle.error_band * std::max(e.command_max_abs, e.max_abs);
     if (verdict.completed && e.command_range_final == 0.0 && std::abs(e.final) > band) {
@@ -236,15 +242,21 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
   for (const ErrorMetrics& e : m.states)
     out << " " << e.name << " " << with_unit(e.max_abs, e.name);
   out << "\n";
+  // The chatter figures are over the sliding phase (or the final window), the whole run's after.
+  const std::string window = (m.reaching_time ? "after reaching" : "over the final window") +
+                             std::string(" (t >= ") + num(m.chatter_window_start) + " s)";
   for (const InputMetrics& in : m.inputs) {
     out << "  input " << in.name << "   saturated " << num(100.0 * in.saturation_fraction)
-        << "% of the time, rms " << with_unit(in.effort_rms, in.name) << ", total variation "
-        << num(in.total_variation_rate) << "/s, power above " << num(m.chatter_cutoff_hz) << " Hz "
-        << num(100.0 * in.high_frequency_fraction) << "%\n";
+        << "% of the time, rms " << with_unit(in.effort_rms, in.name) << "; " << window
+        << ": total variation " << num(in.total_variation_rate) << "/s, power above "
+        << num(m.chatter_cutoff_hz) << " Hz " << num(100.0 * in.high_frequency_fraction)
+        << "% (whole run " << num(in.total_variation_rate_run) << "/s, "
+        << num(100.0 * in.high_frequency_fraction_run) << "%)\n";
   }
   for (const SlidingMetrics& s : m.sliding) {
-    out << "  sliding " << s.name << "   sign switches " << num(s.sign_switch_rate)
-        << "/s, max |s| " << num(s.max_abs) << "\n";
+    out << "  sliding " << s.name << "   sign switches through +-" << num(m.switch_band) << " "
+        << num(s.sign_switch_rate) << "/s " << window << " (whole run "
+        << num(s.sign_switch_rate_run) << "/s), max |s| " << num(s.max_abs) << "\n";
   }
 }
 

@@ -19,34 +19,40 @@ constexpr std::size_t kMinItemBytes = 8;
 
 void put_metrics(ByteWriter& out, const ErrorMetrics& e) {
   const auto& [name, unit, max_abs, iae, ise, max_abs_final, final, command_max_abs,
-               command_range_final, max_rate, max_rate_final] = e;
+               command_range_final, max_rate, max_rate_final, overshoot, settling_time] = e;
   out.put_string(name);
   out.put_string(unit);
   for (double v : {max_abs, iae, ise, max_abs_final, final, command_max_abs, command_range_final,
                    max_rate, max_rate_final}) {
     out.put_double(v);
   }
+  out.put_optional(overshoot);
+  out.put_optional(settling_time);
 }
 
 ErrorMetrics get_error_metrics(ByteReader& in) {
   ErrorMetrics e;
   auto& [name, unit, max_abs, iae, ise, max_abs_final, final, command_max_abs, command_range_final,
-         max_rate, max_rate_final] = e;
+         max_rate, max_rate_final, overshoot, settling_time] = e;
   name = in.get_string();
   unit = in.get_string();
   for (double* v : {&max_abs, &iae, &ise, &max_abs_final, &final, &command_max_abs,
                     &command_range_final, &max_rate, &max_rate_final}) {
     *v = in.get_double();
   }
+  overshoot = in.get_optional();
+  settling_time = in.get_optional();
   return e;
 }
 
 void put_metrics(ByteWriter& out, const InputMetrics& m) {
   const auto& [name, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
-               high_frequency_fraction] = m;
+               high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] =
+      m;
   out.put_string(name);
   for (double v : {saturation_fraction, effort_l1, effort_rms, total_variation_rate,
-                   high_frequency_fraction}) {
+                   high_frequency_fraction, total_variation_rate_run,
+                   high_frequency_fraction_run}) {
     out.put_double(v);
   }
 }
@@ -54,27 +60,30 @@ void put_metrics(ByteWriter& out, const InputMetrics& m) {
 InputMetrics get_input_metrics(ByteReader& in) {
   InputMetrics m;
   auto& [name, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
-         high_frequency_fraction] = m;
+         high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = m;
   name = in.get_string();
   for (double* v : {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
-                    &high_frequency_fraction}) {
+                    &high_frequency_fraction, &total_variation_rate_run,
+                    &high_frequency_fraction_run}) {
     *v = in.get_double();
   }
   return m;
 }
 
 void put_metrics(ByteWriter& out, const SlidingMetrics& m) {
-  const auto& [name, sign_switch_rate, max_abs] = m;
+  const auto& [name, sign_switch_rate, sign_switch_rate_run, max_abs] = m;
   out.put_string(name);
   out.put_double(sign_switch_rate);
+  out.put_double(sign_switch_rate_run);
   out.put_double(max_abs);
 }
 
 SlidingMetrics get_sliding_metrics(ByteReader& in) {
   SlidingMetrics m;
-  auto& [name, sign_switch_rate, max_abs] = m;
+  auto& [name, sign_switch_rate, sign_switch_rate_run, max_abs] = m;
   name = in.get_string();
   sign_switch_rate = in.get_double();
+  sign_switch_rate_run = in.get_double();
   max_abs = in.get_double();
   return m;
 }
@@ -96,7 +105,7 @@ std::vector<T> get_all(ByteReader& in, T (*get)(ByteReader&)) {
 
 void put_metrics(ByteWriter& out, const Metrics& m) {
   const auto& [duration, final_window_start, tracking, states, inputs, sliding, reaching_time,
-               reaching_epsilon, chatter_cutoff_hz] = m;
+               reaching_epsilon, chatter_cutoff_hz, chatter_window_start, switch_band] = m;
   out.put_double(duration);
   out.put_double(final_window_start);
   put_all(out, tracking);
@@ -106,12 +115,14 @@ void put_metrics(ByteWriter& out, const Metrics& m) {
   out.put_optional(reaching_time);
   out.put_double(reaching_epsilon);
   out.put_double(chatter_cutoff_hz);
+  out.put_double(chatter_window_start);
+  out.put_double(switch_band);
 }
 
 Metrics get_metrics(ByteReader& in) {
   Metrics m;
   auto& [duration, final_window_start, tracking, states, inputs, sliding, reaching_time,
-         reaching_epsilon, chatter_cutoff_hz] = m;
+         reaching_epsilon, chatter_cutoff_hz, chatter_window_start, switch_band] = m;
   duration = in.get_double();
   final_window_start = in.get_double();
   tracking = get_all(in, get_error_metrics);
@@ -121,6 +132,8 @@ Metrics get_metrics(ByteReader& in) {
   reaching_time = in.get_optional();
   reaching_epsilon = in.get_double();
   chatter_cutoff_hz = in.get_double();
+  chatter_window_start = in.get_double();
+  switch_band = in.get_double();
   return m;
 }
 

@@ -20,6 +20,8 @@ void visit_metrics(
     errors("tracking", e);
     visit({"tracking", e.name, "command_max_abs"}, e.command_max_abs);
     visit({"tracking", e.name, "command_range_final"}, e.command_range_final);
+    visit({"tracking", e.name, "overshoot"}, e.overshoot);
+    visit({"tracking", e.name, "settling_time"}, e.settling_time);
   }
   for (const ErrorMetrics& e : m.states) {
     errors("state_deviation", e);
@@ -37,12 +39,18 @@ void visit_metrics(
     visit({"effort", in.name, "rms"}, in.effort_rms);
   }
   visit({"chatter", "cutoff_hz"}, m.chatter_cutoff_hz);
+  visit({"chatter", "window_start"}, m.chatter_window_start);
+  visit({"chatter", "switch_band"}, m.switch_band);
   for (const InputMetrics& in : m.inputs) {
     visit({"chatter", "inputs", in.name, "total_variation_rate"}, in.total_variation_rate);
     visit({"chatter", "inputs", in.name, "high_frequency_fraction"}, in.high_frequency_fraction);
+    visit({"chatter", "inputs", in.name, "total_variation_rate_run"}, in.total_variation_rate_run);
+    visit({"chatter", "inputs", in.name, "high_frequency_fraction_run"},
+          in.high_frequency_fraction_run);
   }
   for (const SlidingMetrics& s : m.sliding) {
     visit({"chatter", "sliding", s.name, "sign_switch_rate"}, s.sign_switch_rate);
+    visit({"chatter", "sliding", s.name, "sign_switch_rate_run"}, s.sign_switch_rate_run);
     visit({"chatter", "sliding", s.name, "max_abs"}, s.max_abs);
   }
 }

@@ -1,4 +1,5 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/metrics.h>
 #include <algorithm>
 #include <cmath>
@@ -18,8 +19,18 @@ void validate(const MetricOptions& o) {
   if (!(o.reaching_tolerance > 0.0 && o.reaching_tolerance < 1.0)) {
     throw InvalidArgument("metrics.reaching_tolerance must lie in (0, 1), e.g. 0.01");
   }
+  if (!(o.switch_band >= 0.0 && o.switch_band < 1.0)) {
+    throw InvalidArgument(
+        "metrics.switch_band must lie in [0, 1), a fraction of max ||s||, got " +
+        format_number(o.switch_band) + "; e.g. 1e-9 (0 counts every change of sign)");
+  }
   if (!(o.final_window > 0.0 && o.final_window <= 1.0)) {
     throw InvalidArgument("settling.window must lie in (0, 1], a fraction of the run, e.g. 0.2");
+  }
+  if (!(o.settling_band >= 0.0 && o.settling_band < 1.0)) {
+    throw InvalidArgument(
+        "settling.error_band must lie in [0, 1), a fraction of the command, got " +
+        format_number(o.settling_band) + "; e.g. 0.02");
   }
 }
 
@@ -33,22 +44,17 @@ std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorX
   return last_out + 1;
 }
 
-SlidingMetrics sliding_metrics(std::string name, const Eigen::Ref<const Eigen::RowVectorXd>& s,
-                               double T) {
-  SlidingMetrics sm;
-  sm.name = std::move(name);
-  double previous = 0.0;
+long long band_crossings(const Eigen::Ref<const Eigen::RowVectorXd>& s, double band) {
+  int side = 0;  // +1 last seen above +band, -1 below -band, 0 not yet out of the band.
   long long switches = 0;
   for (Eigen::Index c = 0; c < s.size(); ++c) {
     const double v = s(c);
-    sm.max_abs = std::max(sm.max_abs, std::abs(v));
-    if (v != 0.0) {
-      if (previous != 0.0 && (v > 0.0) != (previous > 0.0)) ++switches;
-      previous = v;
-    }
+    const int now = v > band ? 1 : (v < -band ? -1 : 0);
+    if (now == 0) continue;
+    if (side != 0 && now != side) ++switches;
+    side = now;
   }
-  sm.sign_switch_rate = static_cast<double>(switches) / T;
-  return sm;
+  return switches;
 }
 
 double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,

@@ -16,6 +16,13 @@ class RunningMetrics {
   // Tracking errors e = x(state) − r, one per reference, and the commands' own range.
   Eigen::VectorXd track_max, track_iae, track_ise, track_final, track_last;
   Eigen::VectorXd command_max, command_low, command_high;
+  // The outputs y = x(state): their extremes, first and last values with the last command (for
+  // the overshoot), and the last instant outside the settling band (for the settling time).
+  Eigen::VectorXd output_max, output_min, output_first, command_last, last_outside;
+  // The settling band's inputs: its fraction, and each command's max |r| over the whole run,
+  // known before the run (set_command_peaks()).
+  double settle_fraction = 0.0;
+  Eigen::VectorXd command_peak;
   // The states' deviations from the operating point, and their rates |Δx_i| / dt.
   Eigen::VectorXd state_max, state_iae, state_ise, state_final, state_last;
   Eigen::VectorXd rate_max, rate_final;
@@ -31,6 +38,12 @@ class RunningMetrics {
     }
     command_low = Eigen::VectorXd::Constant(p, inf);
     command_high = Eigen::VectorXd::Constant(p, -inf);
+    output_max = Eigen::VectorXd::Constant(p, -inf);
+    output_min = Eigen::VectorXd::Constant(p, inf);
+    output_first = Eigen::VectorXd::Zero(p);
+    command_last = Eigen::VectorXd::Zero(p);
+    last_outside = Eigen::VectorXd::Constant(p, -1.0);
+    command_peak = Eigen::VectorXd::Zero(p);
     for (auto* v :
          {&state_max, &state_iae, &state_ise, &state_final, &state_last, &rate_max, &rate_final}) {
       *v = Eigen::VectorXd::Zero(n);
@@ -39,12 +52,30 @@ class RunningMetrics {
     samples = 0;
   }
 
-  /// The tracking error e_i = x(state_i) − r_i of each reference, with trapezoid weight w.
-  void add_tracking(double w, bool in_final, const double* x, const Eigen::Index* state,
-                    const double* r) {
+  /// The settling band: `fraction` of max(peaks_i, max |e_i|), peaks_i the max |r_i| of the
+  /// whole run. With the command's peak known in advance the band only grows with max |e|, and
+  /// the last instant outside the band as the run goes is the last one outside the final band
+  /// (the instant the error peak grows is outside it whenever that peak sets the band).
+  void set_settling_band(double fraction, const Eigen::VectorXd& peaks) {
+    settle_fraction = fraction;
+    command_peak = peaks;
+  }
+
+  /// The tracking error e_i = x(state_i) − r_i of each reference at instant k, with trapezoid
+  /// weight w.
+  void add_tracking(double w, bool in_final, long long k, const double* x,
+                    const Eigen::Index* state, const double* r) {
     for (Eigen::Index i = 0; i < track_max.size(); ++i) {
-      const double e = x[state[i]] - r[i];
+      const double y = x[state[i]];
+      const double e = y - r[i];
+      if (k == 0) output_first(i) = y;
+      output_max(i) = std::max(output_max(i), y);
+      output_min(i) = std::min(output_min(i), y);
+      command_last(i) = r[i];
       track_max(i) = std::max(track_max(i), std::abs(e));
+      if (std::abs(e) > settle_fraction * std::max(command_peak(i), track_max(i))) {
+        last_outside(i) = static_cast<double>(k);
+      }
       track_iae(i) += w * std::abs(e);
       track_ise(i) += w * e * e;
       track_last(i) = e;

@@ -86,7 +86,7 @@ struct Simulation::State {
   void sample_metrics() {
     const double w = (k == 0 || k == steps) ? 0.5 * opt.dt : opt.dt;  // Trapezoid weights.
     const bool in_final = k >= final_from;
-    sums.add_tracking(w, in_final, x.data(), tracked.data(), r.data());
+    sums.add_tracking(w, in_final, k, x.data(), tracked.data(), r.data());
     const double per_dt = k > 0 ? 1.0 / opt.dt : 0.0;  // No rate at t = 0.
     sums.add_states(w, in_final, per_dt, x.data(), x_previous.data(), x_op.data());
     // A fresh view: GCC copies a stored one through a 16-byte load of two 8-byte stores, which
@@ -236,6 +236,16 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   st.record_u = st.record_norm + control_count;
   st.record_s = st.record_u + control_count * st.m;
   st.sums.reset(st.n, st.m, st.p);
+  // Each command's max |r| over the run, for the settling band: the signals are pure functions
+  // of t, evaluated at the same instants as the run's.
+  Eigen::VectorXd peaks = Eigen::VectorXd::Zero(st.p);
+  for (Eigen::Index i = 0; i < st.p; ++i) {
+    const Reference& signal = *st.refs[static_cast<std::size_t>(i)].signal;
+    for (long long k = 0; k <= st.steps; ++k) {
+      peaks(i) = std::max(peaks(i), std::abs(signal.value(st.time(k))));
+    }
+  }
+  st.sums.set_settling_band(metric_options.settling_band, peaks);
   st.final_from = static_cast<long long>(
       std::ceil((1.0 - metric_options.final_window) * static_cast<double>(st.steps)));
 
@@ -330,6 +340,19 @@ SimulationResult Simulation::finish() {
     e.command_range_final = st.sums.command_high(i) >= st.sums.command_low(i)
                                 ? st.sums.command_high(i) - st.sums.command_low(i)
                                 : st.sums.command_max(i);
+    if (res.outcome == Outcome::kCompleted) {
+      // Held: the settled verdict's test (verdict/settling.cc).
+      const bool held = e.command_range_final <= 1e-12 * std::max(1.0, e.command_max_abs);
+      const double held_at = st.sums.command_last(i);
+      const double travel = held_at - st.sums.output_first(i);
+      if (held && travel != 0.0) {
+        const double past = travel > 0.0 ? st.sums.output_max(i) - held_at
+                                         : held_at - st.sums.output_min(i);
+        e.overshoot = std::max(0.0, past) / std::abs(travel);
+      }
+      const auto last_outside = static_cast<long long>(st.sums.last_outside(i));
+      if (last_outside < st.steps) e.settling_time = st.time(last_outside + 1);
+    }
     mt.tracking.push_back(std::move(e));
   }
   for (Eigen::Index i = 0; i < st.n; ++i) {
@@ -352,26 +375,6 @@ SimulationResult Simulation::finish() {
   const Series control_u(st.record_u, st.m, cs, Eigen::OuterStride<>(st.record_count));
   const Series control_s(st.record_s, st.ns, cs, Eigen::OuterStride<>(st.record_count));
   const double Ts = st.control_every * st.opt.dt;
-  for (Eigen::Index j = 0; j < st.m; ++j) {
-    InputMetrics im;
-    im.name = st.info.input_names[static_cast<std::size_t>(j)];
-    im.saturation_fraction =
-        st.sums.samples > 0 ? st.sums.sat_count(j) / static_cast<double>(st.sums.samples) : 0.0;
-    im.effort_l1 = st.sums.effort_l1(j);
-    im.effort_rms = std::sqrt(st.sums.effort_sq(j) / T);
-    if (cs > 1) {
-      const auto row = control_u.row(j);
-      im.total_variation_rate = (row.tail(cs - 1) - row.head(cs - 1)).cwiseAbs().sum() / T;
-      if (st.metric_opt.spectral) {
-        im.high_frequency_fraction =
-            high_frequency_fraction(row.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
-      }
-    }
-    mt.inputs.push_back(im);
-  }
-  for (Eigen::Index i = 0; i < st.ns; ++i) {
-    mt.sliding.push_back(sliding_metrics("s" + std::to_string(i + 1), control_s.row(i), T));
-  }
   // Reaching: the first control instant after the last one with ‖s‖ > ε.
   double max_norm = 0.0;
   double* norms = st.record_norm;
@@ -383,10 +386,64 @@ SimulationResult Simulation::finish() {
                             ? st.metric_opt.reaching_epsilon
                             : st.metric_opt.reaching_tolerance * max_norm;
   mt.chatter_cutoff_hz = st.metric_opt.chatter_cutoff_hz;
-  if (res.outcome == Outcome::kCompleted && cs > 0) {
-    const std::optional<Eigen::Index> reached =
-        reaching_index(Eigen::Map<const Eigen::VectorXd>(norms, cs), mt.reaching_epsilon);
+  const bool completed = res.outcome == Outcome::kCompleted;
+  std::optional<Eigen::Index> reached;
+  if (completed && cs > 0) {
+    reached = reaching_index(Eigen::Map<const Eigen::VectorXd>(norms, cs), mt.reaching_epsilon);
     if (reached) mt.reaching_time = st.time(*reached * st.control_every);
+  }
+  // The chatter window: the control samples from the reaching instant on, or else from the
+  // start of the final window of what flew (the whole final window of a completed run).
+  long long window_from = 0;  // The first control sample in it.
+  if (reached) {
+    window_from = *reached;
+  } else {
+    const long long flown = completed ? st.steps : st.k;
+    const auto first = static_cast<long long>(
+        std::ceil((1.0 - st.metric_opt.final_window) * static_cast<double>(flown)));
+    window_from = std::min(cs, (first + st.control_every - 1) / st.control_every);
+  }
+  mt.chatter_window_start = st.time(window_from * st.control_every);
+  const long long window_count = cs - window_from;
+  const double window_seconds = res.t_end - mt.chatter_window_start;
+  const auto per_window_second = [&](double amount) {
+    return window_seconds > 0.0 ? amount / window_seconds : 0.0;
+  };
+  for (Eigen::Index j = 0; j < st.m; ++j) {
+    InputMetrics im;
+    im.name = st.info.input_names[static_cast<std::size_t>(j)];
+    im.saturation_fraction =
+        st.sums.samples > 0 ? st.sums.sat_count(j) / static_cast<double>(st.sums.samples) : 0.0;
+    im.effort_l1 = st.sums.effort_l1(j);
+    im.effort_rms = std::sqrt(st.sums.effort_sq(j) / T);
+    const auto row = control_u.row(j);
+    const auto variation = [&](long long from, long long count) {
+      return count > 1
+                 ? (row.segment(from + 1, count - 1) - row.segment(from, count - 1)).cwiseAbs().sum()
+                 : 0.0;
+    };
+    im.total_variation_rate_run = variation(0, cs) / T;
+    im.total_variation_rate = per_window_second(variation(window_from, window_count));
+    if (st.metric_opt.spectral) {
+      const double cutoff = st.metric_opt.chatter_cutoff_hz;
+      if (cs > 1) im.high_frequency_fraction_run = high_frequency_fraction(row.transpose(), Ts, cutoff);
+      if (window_count > 1) {
+        im.high_frequency_fraction = high_frequency_fraction(
+            row.segment(window_from, window_count).transpose(), Ts, cutoff);
+      }
+    }
+    mt.inputs.push_back(im);
+  }
+  mt.switch_band = st.metric_opt.switch_band * max_norm;
+  for (Eigen::Index i = 0; i < st.ns; ++i) {
+    SlidingMetrics sm;
+    sm.name = "s" + std::to_string(i + 1);
+    const auto row = control_s.row(i);
+    sm.max_abs = cs > 0 ? row.cwiseAbs().maxCoeff() : 0.0;
+    sm.sign_switch_rate_run = static_cast<double>(band_crossings(row, mt.switch_band)) / T;
+    sm.sign_switch_rate = per_window_second(static_cast<double>(
+        band_crossings(row.segment(window_from, window_count), mt.switch_band)));
+    mt.sliding.push_back(std::move(sm));
   }
   return std::move(res);
 }

@@ -57,9 +57,10 @@ struct CompareSetup {
   std::vector<std::string> metrics;  ///< The metric columns of the table.
 };
 
-/// The default columns: for every tracked output its max_abs_error, reaching_time, and for
-/// every input its total_variation_rate, high_frequency_fraction, saturation_fraction and
-/// rms effort.
+/// The default columns: the response (every tracked output's IAE, then its max_abs_final,
+/// overshoot and settling_time), the chatter (every input's total_variation_rate, then its
+/// high_frequency_fraction, both over the sliding phase), reaching_time, and every input's
+/// saturation_fraction and rms effort. The first is the default ranking.
 std::vector<std::string> default_compare_metrics(const PlantInfo& info,
                                                  const std::vector<std::string>& tracked);
 

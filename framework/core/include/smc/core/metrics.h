@@ -20,13 +20,26 @@ struct MetricOptions {
   /// The final window, a fraction of the run in (0, 1]: the `*_final` metrics and the settled
   /// verdict look at t ≥ (1 − final_window) T.
   double final_window = 0.2;
-  /// Compute chatter.inputs.*.high_frequency_fraction (an FFT of every input's record). A
-  /// study whose objective and constraints do not read it turns it off; it is then 0.
+  /// Compute chatter.inputs.*.high_frequency_fraction and high_frequency_fraction_run (FFTs
+  /// of every input's record). A study whose objective and constraints do not read them turns
+  /// it off; they are then 0.
   bool spectral = true;
+  /// The band of the sign-switch count, relative to the run's scale of s: a switch of s_i is
+  /// counted when it goes from above +b to below −b or back, b = switch_band · max_t ‖s(t)‖.
+  /// In [0, 1); 0 counts every change of sign (zeros skipped). The default sits between the
+  /// rounding noise of s (seen up to 1e-12 · max ‖s‖ on the shipped plants) and the smallest
+  /// real chatter seen (2e-8 · max ‖s‖, the aircraft's example 1 at δ = 0); an exact
+  /// discontinuous law's own channel chatters at about T_s ρ ‖G B‖, far above it (README,
+  /// "Metrics").
+  double switch_band = 1e-9;
+  /// The error band of tracking.<out>.settling_time: |e| ≤ settling_band · max(max |r|, max |e|),
+  /// the settled verdict's band ([settling] error_band sets both); in [0, 1).
+  double settling_band = 0.02;
 };
 
 /// @throws InvalidArgument naming the option (metrics.chatter_cutoff_hz, reaching_epsilon,
-///         reaching_tolerance, settling.window) that is out of range.
+///         reaching_tolerance, switch_band, settling.window, settling.error_band) that is out
+///         of range.
 void validate(const MetricOptions& options);
 
 /// Error metrics of one signal (a tracking error e = x_out − r, or a state's deviation
@@ -48,23 +61,43 @@ struct ErrorMetrics {
   double max_rate = 0.0;
   /// States: the same over the final window; small against max_rate when the state is at rest.
   double max_rate_final = 0.0;
+  /// Tracking errors of a completed run whose command is held over the final window: how far
+  /// the output passed the held command r_T, max(0, max_t σ (y(t) − r_T)) / |r_T − y(0)| with
+  /// σ = sign(r_T − y(0)), a fraction of the distance it had to travel. None otherwise (a
+  /// moving command, r_T = y(0), a run that did not complete, and every state deviation).
+  std::optional<double> overshoot;
+  /// Tracking errors of a completed run: the first instant from which |e| stays within the
+  /// settling band (MetricOptions::settling_band · max(max |r|, max |e|)) to the end; 0 if it
+  /// never leaves it. None when the last instant is outside, for a run that did not complete
+  /// and for every state deviation.
+  std::optional<double> settling_time;
 };
 
 /// Metrics of one commanded input.
+/// The chatter figures are measured over the chatter window (Metrics::chatter_window_start to
+/// the end: the sliding phase, or the final window when s never reaches); the `_run` ones over
+/// the whole run.
 struct InputMetrics {
   std::string name;
-  double saturation_fraction = 0.0;      ///< Share of instants the actual input is at a limit.
-  double effort_l1 = 0.0;                ///< ∫|u| dt.
-  double effort_rms = 0.0;               ///< √(∫u² dt / T).
-  double total_variation_rate = 0.0;     ///< Σ|u_{k+1} − u_k| / T over control samples.
-  double high_frequency_fraction = 0.0;  ///< Share of the power of u − mean(u) above the cutoff.
+  double saturation_fraction = 0.0;  ///< Share of instants the actual input is at a limit.
+  double effort_l1 = 0.0;            ///< ∫|u| dt.
+  double effort_rms = 0.0;           ///< √(∫u² dt / T).
+  /// Σ|u_{c+1} − u_c| over the control samples of the chatter window / its length.
+  double total_variation_rate = 0.0;
+  /// Share of the power of u − mean(u) above the cutoff, over the chatter window's samples.
+  double high_frequency_fraction = 0.0;
+  double total_variation_rate_run = 0.0;     ///< Σ|u_{c+1} − u_c| / T over the whole run.
+  double high_frequency_fraction_run = 0.0;  ///< The share over the whole run's samples.
 };
 
 /// Metrics of one sliding variable.
 struct SlidingMetrics {
   std::string name;
-  double sign_switch_rate = 0.0;  ///< Sign changes of s_i per second.
-  double max_abs = 0.0;
+  /// Crossings of the band ±Metrics::switch_band (band_crossings()) per second of the chatter
+  /// window.
+  double sign_switch_rate = 0.0;
+  double sign_switch_rate_run = 0.0;  ///< The same over the whole run, per second of T.
+  double max_abs = 0.0;               ///< max_t |s_i(t)| over the control samples.
 };
 
 /// All metrics of a run.
@@ -78,6 +111,10 @@ struct Metrics {
   std::optional<double> reaching_time;  ///< First t with ‖s‖ ≤ ε from then on; none if never.
   double reaching_epsilon = 0.0;        ///< The ε used.
   double chatter_cutoff_hz = 0.0;
+  /// Where the chatter window starts: the reaching time; the final window's start when s never
+  /// reaches (or the run did not complete: the final window of what flew).
+  double chatter_window_start = 0.0;
+  double switch_band = 0.0;  ///< b = MetricOptions::switch_band · max_t ‖s(t)‖, the band used.
 };
 
 /// The one definition of reaching: the index of the first sample after the last one with
@@ -85,10 +122,11 @@ struct Metrics {
 std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorXd>& norms,
                                            double epsilon);
 
-/// The metrics of one sliding variable from its control samples `s` over a run of T seconds:
-/// max |s| and the rate of sign changes (zeros skipped).
-SlidingMetrics sliding_metrics(std::string name, const Eigen::Ref<const Eigen::RowVectorXd>& s,
-                               double T);
+/// The sign switches of the samples `s` through the band ±`band` (band ≥ 0), with hysteresis:
+/// one is counted each time s goes from above +band to below −band or back; samples within
+/// the band, and the first excursion out of it, count nothing. band = 0 counts the changes of
+/// sign, zeros skipped.
+long long band_crossings(const Eigen::Ref<const Eigen::RowVectorXd>& s, double band);
 
 /// Share of the power of x − mean(x) (sampled every `Ts` seconds) above `cutoff_hz`, from the
 /// periodogram of the zero-padded signal. 0 for a constant signal.
