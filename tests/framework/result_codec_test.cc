@@ -86,8 +86,7 @@ void expect_same(const ErrorMetrics& a, const ErrorMetrics& b) {
 
 void expect_same(const InputMetrics& a, const InputMetrics& b) {
   const auto& [n, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
-               high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] =
-      a;
+               high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = a;
   EXPECT_EQ(n, b.name);
   EXPECT_EQ(bits(saturation_fraction), bits(b.saturation_fraction));
   EXPECT_EQ(bits(effort_l1), bits(b.effort_l1));
@@ -141,9 +140,9 @@ SimulationResult full_result() {
     auto& [n, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
            high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = m;
     n = name;
-    for (double* v : {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
-                      &high_frequency_fraction, &total_variation_rate_run,
-                      &high_frequency_fraction_run}) {
+    for (double* v :
+         {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
+          &high_frequency_fraction, &total_variation_rate_run, &high_frequency_fraction_run}) {
       *v = c.next();
     }
     inputs.push_back(m);

@@ -2,6 +2,7 @@
 smc_add_test(smc_simulation_tests
   SOURCES
     aircraft_cases_test.cc
+    chatter_metrics_test.cc
     composition_test.cc
     figures_test.cc
     gnuplot_test.cc

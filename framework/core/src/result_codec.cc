@@ -47,12 +47,11 @@ ErrorMetrics get_error_metrics(ByteReader& in) {
 
 void put_metrics(ByteWriter& out, const InputMetrics& m) {
   const auto& [name, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
-               high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] =
-      m;
+               high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = m;
   out.put_string(name);
-  for (double v : {saturation_fraction, effort_l1, effort_rms, total_variation_rate,
-                   high_frequency_fraction, total_variation_rate_run,
-                   high_frequency_fraction_run}) {
+  for (double v :
+       {saturation_fraction, effort_l1, effort_rms, total_variation_rate, high_frequency_fraction,
+        total_variation_rate_run, high_frequency_fraction_run}) {
     out.put_double(v);
   }
 }
@@ -62,9 +61,9 @@ InputMetrics get_input_metrics(ByteReader& in) {
   auto& [name, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
          high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = m;
   name = in.get_string();
-  for (double* v : {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
-                    &high_frequency_fraction, &total_variation_rate_run,
-                    &high_frequency_fraction_run}) {
+  for (double* v :
+       {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
+        &high_frequency_fraction, &total_variation_rate_run, &high_frequency_fraction_run}) {
     *v = in.get_double();
   }
   return m;

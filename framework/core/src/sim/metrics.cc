@@ -20,9 +20,9 @@ void validate(const MetricOptions& o) {
     throw InvalidArgument("metrics.reaching_tolerance must lie in (0, 1), e.g. 0.01");
   }
   if (!(o.switch_band >= 0.0 && o.switch_band < 1.0)) {
-    throw InvalidArgument(
-        "metrics.switch_band must lie in [0, 1), a fraction of max ||s||, got " +
-        format_number(o.switch_band) + "; e.g. 1e-9 (0 counts every change of sign)");
+    throw InvalidArgument("metrics.switch_band must lie in [0, 1), a fraction of max ||s||, got " +
+                          format_number(o.switch_band) +
+                          "; e.g. 1e-9 (0 counts every change of sign)");
   }
   if (!(o.final_window > 0.0 && o.final_window <= 1.0)) {
     throw InvalidArgument("settling.window must lie in (0, 1], a fraction of the run, e.g. 0.2");

@@ -346,8 +346,8 @@ SimulationResult Simulation::finish() {
       const double held_at = st.sums.command_last(i);
       const double travel = held_at - st.sums.output_first(i);
       if (held && travel != 0.0) {
-        const double past = travel > 0.0 ? st.sums.output_max(i) - held_at
-                                         : held_at - st.sums.output_min(i);
+        const double past =
+            travel > 0.0 ? st.sums.output_max(i) - held_at : held_at - st.sums.output_min(i);
         e.overshoot = std::max(0.0, past) / std::abs(travel);
       }
       const auto last_outside = static_cast<long long>(st.sums.last_outside(i));
@@ -418,18 +418,20 @@ SimulationResult Simulation::finish() {
     im.effort_rms = std::sqrt(st.sums.effort_sq(j) / T);
     const auto row = control_u.row(j);
     const auto variation = [&](long long from, long long count) {
-      return count > 1
-                 ? (row.segment(from + 1, count - 1) - row.segment(from, count - 1)).cwiseAbs().sum()
-                 : 0.0;
+      return count > 1 ? (row.segment(from + 1, count - 1) - row.segment(from, count - 1))
+                             .cwiseAbs()
+                             .sum()
+                       : 0.0;
     };
     im.total_variation_rate_run = variation(0, cs) / T;
     im.total_variation_rate = per_window_second(variation(window_from, window_count));
     if (st.metric_opt.spectral) {
       const double cutoff = st.metric_opt.chatter_cutoff_hz;
-      if (cs > 1) im.high_frequency_fraction_run = high_frequency_fraction(row.transpose(), Ts, cutoff);
+      if (cs > 1)
+        im.high_frequency_fraction_run = high_frequency_fraction(row.transpose(), Ts, cutoff);
       if (window_count > 1) {
-        im.high_frequency_fraction = high_frequency_fraction(
-            row.segment(window_from, window_count).transpose(), Ts, cutoff);
+        im.high_frequency_fraction =
+            high_frequency_fraction(row.segment(window_from, window_count).transpose(), Ts, cutoff);
       }
     }
     mt.inputs.push_back(im);
