@@ -235,6 +235,22 @@ TEST(HostileInput, StepAndMemoryLimitsAreCheckedBeforeAnything) {
 
 // --- Overflow is divergence, not null ----------------------------------------------------------
 
+// The metrics without those that are null by definition when undefined: reaching_time (never
+// reached), and each tracked output's overshoot and settling_time, which a run that did not
+// complete has none of (`completed` false: they must be null, and are removed).
+nlohmann::json without_undefined(nlohmann::json metrics, bool completed) {
+  metrics.erase("reaching_time");
+  for (auto& [name, e] : metrics["tracking"].items()) {
+    for (const char* key : {"overshoot", "settling_time"}) {
+      if (!completed) {
+        EXPECT_TRUE(e[key].is_null()) << name << "." << key;
+      }
+      if (e[key].is_null()) e.erase(key);
+    }
+  }
+  return metrics;
+}
+
 void expect_diverged_without_null(const fs::path& config, const std::string& sets,
                                   const std::string& quantity) {
   const auto r = run_smc("simulate " + sh(config) + " --set simulation.t_final=2 --json " + sets);
@@ -244,9 +260,8 @@ void expect_diverged_without_null(const fs::path& config, const std::string& set
   EXPECT_EQ(j["outcome"], "diverged") << sets;
   EXPECT_THAT(j["message"].get<std::string>(), HasSubstr(quantity)) << sets;
   EXPECT_THAT(j["message"].get<std::string>(), HasSubstr("at t = ")) << sets;
-  // No metric is null (reaching_time is absent-by-null when never reached, by definition).
-  nlohmann::json metrics = j["metrics"];
-  metrics.erase("reaching_time");
+  // No metric is null but those undefined by definition.
+  const nlohmann::json metrics = without_undefined(j["metrics"], false);
   EXPECT_THAT(metrics.dump(), Not(HasSubstr("null"))) << sets << ": " << metrics.dump();
 }
 
@@ -263,9 +278,9 @@ TEST(HostileInput, TinySmoothingWidthGivesFiniteMetrics) {
   const auto r = run_smc("simulate " + sh(kExample2) +
                          " --set simulation.t_final=2 --json --set smoothing.delta=1e-308");
   ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 4 || r.exit_code == 5) << r.err;
-  auto j = nlohmann::json::parse(r.out);
-  j["metrics"].erase("reaching_time");
-  EXPECT_THAT(j["metrics"].dump(), Not(HasSubstr("null")));
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_THAT(without_undefined(j["metrics"], j["outcome"] == "completed").dump(),
+              Not(HasSubstr("null")));
 }
 
 // --- Bad values are refused at their key -------------------------------------------------------

@@ -230,6 +230,10 @@ bool all_finite(const nlohmann::json& j, std::string& where, const std::string& 
   if (j.is_object()) {
     for (const auto& [key, value] : j.items()) {
       if (path.empty() && key == "reaching_time") continue;  // null = never reached.
+      // null = undefined: no held command to overshoot, never settled, or did not complete.
+      if (path.rfind(".tracking.", 0) == 0 && (key == "overshoot" || key == "settling_time")) {
+        if (value.is_null()) continue;
+      }
       if (!all_finite(value, where, path + "." + key)) return false;
     }
   } else if (j.is_array()) {

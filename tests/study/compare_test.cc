@@ -149,8 +149,71 @@ TEST(Compare, TheAnswerIsTheSameForAnyThreadCount) {
   const nlohmann::json two = compose::compare_json(job, compose::run_compare(job));
   EXPECT_EQ(one.dump(), two.dump());
   EXPECT_EQ(one["rows"].size(), 4u);
-  // Ranked by the first column, max_abs_error.h, on the worst scenario.
-  EXPECT_EQ(one["rank_by"], "max_abs_error.h");
+  // Ranked by the first column, the altitude's IAE, on the worst scenario.
+  EXPECT_EQ(one["rank_by"], "tracking.h.iae");
+}
+
+// A unit step on the double integrator under two laws: the default columns describe the
+// response, and none is the step's initial error, which every row shares.
+TEST(Compare, TheDefaultColumnsDescribeTheResponseNotTheStep) {
+  const std::string text = R"(
+[plant]
+plugin = "linear"
+[plant.params]
+A = [[0.0, 1.0], [0.0, 0.0]]
+B = [[0.0], [1.0]]
+[surface]
+designer = "lqr"
+[reaching]
+law = "unit_vector"
+lambda = [-2.0]
+rho = 1.0
+[smoothing]
+kind = "unit_vector_delta"
+delta = 0.05
+[reference]
+output = "x1"
+kind = "step"
+value = 1.0
+[simulation]
+dt = 0.001
+t_final = 8.0
+[compare]
+[[compare.reaching]]
+name = "slow"
+[[compare.reaching]]
+name = "fast"
+set = { "reaching.rho" = 4.0, "reaching.lambda" = [-6.0] }
+)";
+  const compose::CompareJob job = compose::prepare_compare(
+      compose::Config::from_string(text, "grid.toml", std::string(SMC_PROJECT_DIR) + "/plants"),
+      plugins());
+  const std::vector<std::string> expected = {"tracking.x1.iae",
+                                             "tracking.x1.max_abs_final",
+                                             "tracking.x1.overshoot",
+                                             "tracking.x1.settling_time",
+                                             "chatter.inputs.u1.total_variation_rate",
+                                             "chatter.inputs.u1.high_frequency_fraction",
+                                             "reaching_time",
+                                             "saturation_fraction.u1",
+                                             "effort.u1.rms"};
+  EXPECT_EQ(job.setup.metrics, expected);
+  EXPECT_EQ(job.setup.rank_by, "tracking.x1.iae");
+  const compose::CompareResult r = compose::run_compare(job);
+  ASSERT_EQ(r.rows.size(), 2u);
+  // What was dropped: max |e| is the step itself, 1 in every row.
+  for (const compose::CompareRow& row : r.rows) {
+    ASSERT_TRUE(row.result.completed());
+    EXPECT_EQ(*metric_value(row.result.metrics, "max_abs_error.x1"), 1.0);
+  }
+  // The response columns tell the two laws apart.
+  for (const char* path : {"tracking.x1.iae", "tracking.x1.settling_time"}) {
+    EXPECT_NE(*metric_value(r.rows[0].result.metrics, path),
+              *metric_value(r.rows[1].result.metrics, path))
+        << path;
+  }
+  const std::string table = compose::compare_markdown(job, r);
+  EXPECT_THAT(table, HasSubstr("| IAE x1 | final abs e x1 | overshoot x1 | t settle x1 | TV u1 |"));
 }
 
 TEST(Compare, AVariantThatDoesNotDesignOrDivergesIsARowWithItsReason) {

@@ -23,6 +23,12 @@ Metrics sample() {
   m.inputs[0].total_variation_rate = 7.0;
   m.sliding[0].sign_switch_rate = 3.0;
   m.reaching_time = 0.75;
+  m.inputs[0].total_variation_rate_run = 9.0;
+  m.inputs[0].high_frequency_fraction_run = 0.375;
+  m.sliding[0].sign_switch_rate_run = 2.5;
+  m.tracking[0].overshoot = 0.0625;
+  m.chatter_window_start = 0.75;
+  m.switch_band = 1e-9;
   return m;
 }
 
@@ -37,17 +43,26 @@ TEST(MetricPaths, EachPathNamesItsMetric) {
   EXPECT_EQ(metric_value(m, "reaching_time"), 0.75);
   EXPECT_EQ(metric_value(m, "tracking.x1.final"), -0.125);
   EXPECT_EQ(metric_value(m, "state_deviation.x2.max_rate_final"), 0.5);
+  EXPECT_EQ(metric_value(m, "chatter.inputs.u.total_variation_rate_run"), 9.0);
+  EXPECT_EQ(metric_value(m, "chatter.inputs.u.high_frequency_fraction_run"), 0.375);
+  EXPECT_EQ(metric_value(m, "chatter.sliding.s1.sign_switch_rate_run"), 2.5);
+  EXPECT_EQ(metric_value(m, "chatter.window_start"), 0.75);
+  EXPECT_EQ(metric_value(m, "chatter.switch_band"), 1e-9);
+  EXPECT_EQ(metric_value(m, "tracking.x1.overshoot"), 0.0625);
   Metrics never = m;
   never.reaching_time.reset();
   EXPECT_FALSE(metric_value(never, "reaching_time").has_value());
+  // Undefined: no settling time in this sample.
+  EXPECT_FALSE(metric_value(m, "tracking.x1.settling_time").has_value());
 }
 
 TEST(MetricPaths, TheLayoutListsThePathsOfARun) {
   const std::vector<std::string> paths = metric_paths(sample());
   EXPECT_EQ(paths, metric_paths(metric_layout({"x1", "x2"}, {"u"}, 1, {"x1"})));
-  // duration, max_abs_error, 7 per tracked output, 7 per state, final_window_start, reaching
-  // time and ε, saturation, 2 of effort, the cutoff, 2 of chatter per input and per s_i.
-  EXPECT_EQ(paths.size(), 1u + 1u + 7u + 2u * 7u + 1u + 2u + 1u + 2u + 1u + 2u + 2u);
+  // duration, max_abs_error, 9 per tracked output (7 + overshoot, settling_time), 7 per state,
+  // final_window_start, reaching time and ε, saturation, 2 of effort, the cutoff, the chatter
+  // window's start and the switch band, 4 of chatter per input and 3 per s_i.
+  EXPECT_EQ(paths.size(), 1u + 1u + 9u + 2u * 7u + 1u + 2u + 1u + 2u + 3u + 4u + 3u);
   for (const std::string& p : paths) EXPECT_NO_THROW((void)metric_value(sample(), p)) << p;
 }
 
