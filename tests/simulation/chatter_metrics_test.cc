@@ -136,6 +136,8 @@ struct Flown {
   Recount count;
   double window_seconds = 0.0;
   std::vector<std::vector<double>> window_u;  // Each input's samples in the window.
+  std::vector<double> peak_u;                 // Each input's max |u| over the run.
+  double switch_band = 0.0;                   // The relative band and floor.
 };
 
 Flown fly(const compose::SimulationJob& job, const std::vector<std::string>& inputs) {
@@ -148,7 +150,13 @@ Flown fly(const compose::SimulationJob& job, const std::vector<std::string>& inp
   f.count = recount(log, T, job.metrics.reaching_tolerance, job.metrics.switch_band,
                     job.metrics.final_window);
   f.window_seconds = T - log.t[f.count.from];
-  for (const auto& uj : log.u) f.window_u.emplace_back(uj.begin() + f.count.from, uj.end());
+  for (const auto& uj : log.u) {
+    f.window_u.emplace_back(uj.begin() + f.count.from, uj.end());
+    double peak = 0.0;
+    for (double v : uj) peak = std::max(peak, std::abs(v));
+    f.peak_u.push_back(peak);
+  }
+  f.switch_band = job.metrics.switch_band;
   return f;
 }
 
@@ -172,11 +180,12 @@ void expect_recounted(const Flown& f) {
                 1e-9 * (1.0 + c.variation[j]))
         << m.inputs[j].name;
     // The spectrum itself is checked against a direct transform (chatter_spectrum_test); here,
-    // that it is taken over the window's samples.
+    // that it is taken over the window's samples, and is 0 where u is still to rounding.
     const Eigen::Map<const Eigen::VectorXd> window(f.window_u[j].data(),
                                                    static_cast<Eigen::Index>(f.window_u[j].size()));
+    const bool still = window.maxCoeff() - window.minCoeff() <= f.switch_band * f.peak_u[j];
     EXPECT_NEAR(m.inputs[j].high_frequency_fraction,
-                high_frequency_fraction(window, 1e-3, m.chatter_cutoff_hz), 1e-12)
+                still ? 0.0 : high_frequency_fraction(window, 1e-3, m.chatter_cutoff_hz), 1e-12)
         << m.inputs[j].name;
   }
 }
@@ -259,6 +268,26 @@ TEST(ChatterMetrics, AircraftExactRunReportsItsSwitchingFrequency) {
   }
   // The throttle channel carries the chatter: most of its power is above the cutoff.
   EXPECT_GT(f.result.metrics.inputs.at(1).high_frequency_fraction, 0.5);
+}
+
+TEST(ChatterMetrics, AnInputStillToRoundingHasNoHighFrequencyShare) {
+  // Example 2 flown for 60 s: s never stays within 1% of its peak (Eq. 21 leaves an offset),
+  // so the window is the final one, t >= 48 s, where the inputs have long converged and move
+  // only by rounding. The spectrum of that noise is mostly high-frequency; it is not chatter.
+  const Flown f = fly(
+      test::example_job("aircraft_longitudinal/examples/example2.toml", {"simulation.t_final=60"}),
+      {"dE_cmd", "dTH_cmd"});
+  expect_recounted(f);
+  ASSERT_FALSE(f.count.reached.has_value());
+  EXPECT_DOUBLE_EQ(f.result.metrics.chatter_window_start, 48.0);
+  const auto& elevator = f.window_u.at(0);
+  const Eigen::Map<const Eigen::VectorXd> window(elevator.data(),
+                                                 static_cast<Eigen::Index>(elevator.size()));
+  EXPECT_LE(window.maxCoeff() - window.minCoeff(), 1e-12 * f.peak_u[0]);
+  EXPECT_GT(high_frequency_fraction(window, 1e-3, 10.0), 0.5);
+  EXPECT_EQ(f.result.metrics.inputs.at(0).high_frequency_fraction, 0.0);
+  // Over the whole run the same input moved: its share there is measured.
+  EXPECT_GT(f.result.metrics.inputs.at(0).high_frequency_fraction_run, 0.0);
 }
 
 // The tracking metrics from the log: the output y = x(state) and the command r at every

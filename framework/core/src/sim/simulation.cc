@@ -425,14 +425,18 @@ SimulationResult Simulation::finish() {
     };
     im.total_variation_rate_run = variation(0, cs) / T;
     im.total_variation_rate = per_window_second(variation(window_from, window_count));
-    if (st.metric_opt.spectral) {
-      const double cutoff = st.metric_opt.chatter_cutoff_hz;
-      if (cs > 1)
-        im.high_frequency_fraction_run = high_frequency_fraction(row.transpose(), Ts, cutoff);
-      if (window_count > 1) {
-        im.high_frequency_fraction =
-            high_frequency_fraction(row.segment(window_from, window_count).transpose(), Ts, cutoff);
-      }
+    if (st.metric_opt.spectral && cs > 1) {
+      // An input that moves by less than the floor (switch_band of its peak) is still to
+      // rounding: the share of its power is the share of rounding noise, not chatter.
+      const double floor = st.metric_opt.switch_band * row.cwiseAbs().maxCoeff();
+      const auto share = [&](long long from, long long count) {
+        if (count < 2) return 0.0;
+        const auto part = row.segment(from, count);
+        if (part.maxCoeff() - part.minCoeff() <= floor) return 0.0;
+        return high_frequency_fraction(part.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
+      };
+      im.high_frequency_fraction_run = share(0, cs);
+      im.high_frequency_fraction = share(window_from, window_count);
     }
     mt.inputs.push_back(im);
   }

@@ -26,7 +26,10 @@ struct MetricOptions {
   bool spectral = true;
   /// The band of the sign-switch count, relative to the run's scale of s: a switch of s_i is
   /// counted when it goes from above +b to below −b or back, b = switch_band · max_t ‖s(t)‖.
-  /// In [0, 1); 0 counts every change of sign (zeros skipped). The default sits between the
+  /// In [0, 1); 0 counts every change of sign (zeros skipped). The same fraction of an input's
+  /// peak max_t |u_j| is the floor of its high-frequency shares: over a stretch where u_j moves
+  /// (max − min) by no more than that, it is still to rounding and the share is 0. The default
+  /// sits between the
   /// rounding noise of s (seen up to 1e-12 · max ‖s‖ on the shipped plants) and the smallest
   /// real chatter seen (2e-8 · max ‖s‖, the aircraft's example 1 at δ = 0); an exact
   /// discontinuous law's own channel chatters at about T_s ρ ‖G B‖, far above it (README,
@@ -84,7 +87,8 @@ struct InputMetrics {
   double effort_rms = 0.0;           ///< √(∫u² dt / T).
   /// Σ|u_{c+1} − u_c| over the control samples of the chatter window / its length.
   double total_variation_rate = 0.0;
-  /// Share of the power of u − mean(u) above the cutoff, over the chatter window's samples.
+  /// Share of the power of u − mean(u) above the cutoff, over the chatter window's samples; 0
+  /// when u moves there by no more than MetricOptions::switch_band of its peak.
   double high_frequency_fraction = 0.0;
   double total_variation_rate_run = 0.0;     ///< Σ|u_{c+1} − u_c| / T over the whole run.
   double high_frequency_fraction_run = 0.0;  ///< The share over the whole run's samples.
