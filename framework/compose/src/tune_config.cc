@@ -143,7 +143,9 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
     out.objective_origin = "[tune] objective";
   } else {
     spec.objective = default_objective(info);
-    out.objective_origin = "the default: the total variation rate of each input over its range";
+    out.objective_origin =
+        "the default: the total variation rate of each input over its range, after reaching "
+        "(or over the final window)";
   }
   const std::string aggregate = tune.string_or("aggregate", "max");
   if (aggregate == "max") {

@@ -171,7 +171,7 @@ std::vector<ClaimRow> evaluate(const Reproduction& r) {
     const double tv0 = input(ex1_d0, 1).total_variation_rate;
     const double tv5 = input(ex1, 1).total_variation_rate;
     rows.push_back({"Ex. 1", "the discontinuous law chatters; smoothing (delta = 0.5) removes it",
-                    "s1 sign switches " + fmt(d0) + "/s -> " + fmt(d5) +
+                    "after reaching, s1 sign switches " + fmt(d0) + "/s -> " + fmt(d5) +
                         "/s; throttle command total variation " + fmt(tv0) + "/s -> " + fmt(tv5) +
                         "/s",
                     d0 > 10.0 && d5 < 0.1 * d0 && tv5 < 0.1 * tv0, ""});

@@ -43,7 +43,9 @@ struct TuneSetup {
 };
 
 /// The default objective: Σ over the inputs of chatter.inputs.<u>.total_variation_rate divided
-/// by the input's range (input_max − input_min), or by 1 where the range is not finite.
+/// by the input's range (input_max − input_min), or by 1 where the range is not finite. The
+/// rate is the sliding phase's (from the reaching time on), or the final window's for a point
+/// whose s never reaches (metrics.h).
 std::vector<study::ObjectiveTerm> default_objective(const PlantInfo& info);
 
 /// Reads [tune] of `config`, whose run without tuning is `base` (prepared from it). A variable
