@@ -1,5 +1,6 @@
 // The shipped tuning (plants/aircraft_longitudinal/examples/tune_example2.toml: three scenarios,
-// four variables, its default budget), from the prepared job to the tuned point. Quote it
+// four variables, its default budget), from the prepared job to the tuned point, its validation
+// on fresh noise and its cliff check. Quote it
 // against BM_Baseline_HandWrittenAircraftLoop (bm_simulate.cc) from the same run: one
 // hand-written simulation of the same aircraft.
 
@@ -21,8 +22,16 @@ void BM_TuneAircraft(benchmark::State& state) {
     const smc::study::TuneResult r = smc::compose::run_tune(job);
     if (!r.best.feasible) state.SkipWithError("the shipped tuning found no feasible point");
     evaluations = r.evaluations;
-    flights =
-        static_cast<double>((r.evaluations + 1 + r.sensitivity.size()) * job.scenarios->size());
+    // Every point flies each scenario on its realizations; then the validation flights.
+    std::size_t per_point = 0, validation = 0;
+    for (const auto& f : r.best.flights) per_point += f.size();
+    if (r.validation) {
+      for (const auto& s : r.validation->scenarios) validation += s.flights;
+    }
+    flights = static_cast<double>(
+        (static_cast<std::size_t>(r.evaluations) + 1 + r.sensitivity.size() + r.moves.size()) *
+            per_point +
+        validation);
     flying += r.flight_seconds;
     total += r.seconds;
   }

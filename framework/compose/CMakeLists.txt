@@ -34,6 +34,7 @@ add_library(smc_compose STATIC
   src/run_options.cc
   src/run_report.cc
   src/simulate_config.cc
+  src/tune_checks.cc
   src/tune_config.cc
   src/tune_files.cc
   src/tune_pareto.cc

@@ -180,7 +180,7 @@ TEST(Tune, TheDirectRouteFliesWhatTheConfigurationSays) {
   ASSERT_TRUE(j.scenarios->direct());
   const std::vector<double> values{3.7, 0.21};
   for (std::size_t k = 0; k < j.scenarios->size(); ++k) {
-    const study::Flight direct = j.scenarios->fly(k, values);
+    const study::Flight direct = j.scenarios->fly(k, values, 0);
     compose::SimulationJob configured = j.scenarios->job_at(k, values);
     configured.metrics.spectral = false;  // As the tuner flies it: nothing here reads it.
     const SimulationResult r = compose::run_simulation(configured);

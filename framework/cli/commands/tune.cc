@@ -11,6 +11,7 @@
 #include <smc/compose/design_config.h>
 #include <smc/compose/output_dir.h>
 #include <smc/compose/progress.h>
+#include <smc/compose/tune_checks.h>
 #include <smc/compose/tune_pareto.h>
 #include <smc/compose/tune_run.h>
 #include <smc/compose/tune_worst.h>
@@ -103,6 +104,10 @@ int run(const Args& args) {
                 << args.out << "/tuned.toml`), tuning.json, report.md, convergence.png, "
                 << (front != nullptr ? "pareto.csv, pareto.png, " : "") << "scenarios/\n";
     }
+  }
+  // The findings the report holds that must not be missed, on stderr too.
+  for (const std::string& w : compose::tuning_warnings(job, result)) {
+    std::cerr << "smc: warning: " << w << "\n";
   }
   if (interrupted) {
     std::cerr << "smc: interrupted: the best point after " << result.evaluations

@@ -56,7 +56,10 @@ CompareTuning tune_variant(const CompareJob& job, std::size_t v, const std::atom
       }
       config.set("tune.scenarios", scenarios, "smc compare (the grid's scenarios)");
     }
-    const TuneJob tune = prepare_tune(config, job.path, std::nullopt, 1);
+    TuneJob tune = prepare_tune(config, job.path, std::nullopt, 1);
+    // Only the tuned values are used here: no validation or cliff flights.
+    tune.setup.spec.validation = 0;
+    tune.setup.spec.cliffs = false;
     const study::TuneResult r = run_tune(tune, {}, stop);
     if (!r.complete) out.failure = "the tuning was stopped before its budget";
     for (std::size_t i = 0; i < r.best.values.size(); ++i) {

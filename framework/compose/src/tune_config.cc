@@ -103,7 +103,7 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   tune.allow_only({"variables", "objective", "aggregate", "max_weight", "constraints", "settled",
                    "scenarios", "global", "local", "global_evaluations", "local_evaluations",
                    "starts", "population", "max_time", "seed", "tolerance", "sensitivity",
-                   "worst_case"});
+                   "worst_case", "noise_realizations", "validation_realizations"});
   const PlantInfo& info = base.plant.info;
   std::vector<std::string> tracked;
   for (const TrackedReference& r : base.references) {
@@ -189,6 +189,18 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   o.seed = static_cast<std::uint64_t>(whole(tune, "seed", 1, 0));
   o.tolerance = tune.number_or("tolerance", o.tolerance);
   spec.sensitivity = tune.flag_or("sensitivity", true);
+  // Each realization is a flight of every noisy scenario at every point: a few to a few
+  // dozen is the useful range.
+  const auto realizations = [&](const char* key, int fallback, int lowest) {
+    const int n = whole(tune, key, fallback, lowest);
+    if (n > 10000) {
+      throw tune.error(key, "must be at most 10000 (flights per scenario and point), got " +
+                                std::to_string(n));
+    }
+    return static_cast<std::size_t>(n);
+  };
+  spec.realizations = realizations("noise_realizations", 1, 1);
+  spec.validation = realizations("validation_realizations", 20, 0);
   // Each key checked alone (the others at their defaults), so that its error names it.
   const auto check = [&](const char* key, const auto& change) {
     study::OptimizerOptions alone;

@@ -50,6 +50,8 @@ ParetoSweep pareto_sweep(const TuneJob& job, const study::TuneResult& tuned, int
   sweep.metric = job.setup.spec.constraints[sweep.constraint].path;
   study::TuneSpec spec = job.setup.spec;
   spec.sensitivity = false;
+  spec.validation = 0;  // Each point of the front is a search; the tuned point is validated.
+  spec.cliffs = false;
   // Bounds rise, so a point feasible for one is feasible for the next: each tuning starts from
   // the best feasible point so far (the tuned point once the bound reaches its own), and the
   // front never gets worse as the bound loosens.

@@ -1,3 +1,4 @@
+#include <smc/compose/tune_checks.h>
 #include <smc/compose/tune_pareto.h>
 #include <smc/compose/tune_run.h>
 #include <smc/compose/tune_worst.h>
@@ -43,6 +44,19 @@ nlohmann::json point_json(const TuneJob& job, const study::PointScore& p) {
                          {"constraints", checks},
                          {"settled", s.settling.settled},
                          {"settle_reason", s.settling.reason}});
+    // Each realization's objective and margins, when there are several.
+    const std::size_t k = scenarios.size() - 1;
+    if (k < p.flights.size() && p.flights[k].size() > 1) {
+      nlohmann::json flights = nlohmann::json::array();
+      for (const study::ScenarioScore& f : p.flights[k]) {
+        nlohmann::json margins = nlohmann::json::object();
+        for (std::size_t j = 0; j < f.margins.size(); ++j) {
+          margins[job.constraint_names[j]] = f.margins[j];
+        }
+        flights.push_back({{"objective", f.objective}, {"margins", margins}, {"failure", f.failure}});
+      }
+      scenarios.back()["realizations"] = flights;
+    }
   }
   return {{"values", values},       {"objective", p.objective},   {"violation", p.violation},
           {"feasible", p.feasible}, {"constraints", constraints}, {"scenarios", scenarios}};
@@ -97,10 +111,19 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
   j["scenarios"] = names;
   j["start"] = point_json(job, r.start);
   j["best"] = point_json(job, r.best);
-  const study::Binding b = study::binding(r.best);
-  j["binding"] = {{"constraint", job.constraint_names[b.constraint]},
-                  {"scenario", r.best.scenarios[b.scenario].name},
-                  {"margin", b.margin}};
+  j["binding"] = binding_json(job, r);
+  nlohmann::json seeds = nlohmann::json::object();
+  for (std::size_t k = 0; k < job.scenarios->size(); ++k) {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t i = 0; job.scenarios->noisy(k) && i < spec.realizations; ++i) {
+      list.push_back(job.scenarios->seed(k, i).value_or(0));
+    }
+    seeds[job.scenarios->name(k)] = job.scenarios->noisy(k) ? list : nlohmann::json(nullptr);
+  }
+  j["noise"] = {{"realizations", spec.realizations}, {"seeds", seeds}};
+  j["validation"] = validation_json(job, r);
+  j["cliffs"] = cliffs_json(job, r);
+  j["warnings"] = tuning_warnings(job, r);
   const study::OptimizerOptions& o = spec.optimizer;
   j["optimizer"] = {{"global", o.global},
                     {"local", o.local},
@@ -182,6 +205,15 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
   md << "Objective: " << job.setup.objective_origin << " (" << aggregate_name(spec.aggregate)
      << " over the scenarios); constraints from " << job.setup.constraints_origin
      << ", on every scenario.\n\n";
+  if (spec.realizations > 1) {
+    md << "Each scenario with noise is flown on the same " << spec.realizations
+       << " noise realizations at every point (common random numbers): each constraint must "
+          "hold on every one, and the objective takes the "
+       << aggregate_name(spec.aggregate)
+       << " over them as over the scenarios; a scenario's row below is its worst realization "
+          "(its objective terms the mean over them).\n\n";
+  }
+  md << binding_markdown(job, r);
   md << "| variable | start | tuned | range |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < spec.variables.size(); ++i) {
     const study::TuneVariable& v = spec.variables[i];
@@ -212,6 +244,7 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
     }
     if (!b.failure.empty()) md << "| | failure | | " << b.failure << " | |\n";
   }
+  md << validation_markdown(job, r) << cliffs_markdown(job, r);
   if (!r.sensitivity.empty()) {
     md << "\n## Sensitivity at the tuned point\n\nChange of the objective and of each "
           "constraint's margin (relative to its bound) when one variable moves by 10% (or by 1% of "

@@ -32,6 +32,17 @@ TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
   if (seed) job.setup.spec.optimizer.seed = *seed;
   job.setup.spec.threads = threads;
   job.scenarios = std::make_shared<const ConfigScenarios>(config, job.setup, path);
+  // Realizations differ only in their noise: without any, K flights would be one flight K
+  // times, and a tuning that asked for robustness to noise would get none and not know it.
+  bool noisy = false;
+  for (std::size_t k = 0; k < job.scenarios->size(); ++k) noisy = noisy || job.scenarios->noisy(k);
+  if (job.setup.spec.realizations > 1 && !noisy) {
+    throw ConfigError(config.source() + ": tune.noise_realizations = " +
+                      std::to_string(job.setup.spec.realizations) +
+                      ": no scenario has [simulation.noise], so every realization would be the "
+                      "same flight; add [simulation.noise] (std, bandwidth_hz, seed) or set "
+                      "noise_realizations = 1");
+  }
   job.constraint_names = study::constraint_names(job.setup.spec);
   job.plugins = {base.plant.path};
   return job;
@@ -60,7 +71,8 @@ std::string tuning_verdict(const TuneJob& job, const study::TuneResult& r) {
         << format_number(r.start.objective, 4) << (r.start.feasible ? ", feasible" : ", infeasible")
         << ") at " << values_text(job, b.values);
   } else {
-    const study::Binding bind = study::binding(b);
+    // Infeasible: the largest margin is a violation, so something binds.
+    const study::Binding bind = study::binding(b, study::kPenalty).value_or(study::Binding{});
     const std::size_t j = bind.constraint, k = bind.scenario;
     const study::ScenarioScore& s = b.scenarios[k];
     out << "no feasible point found: the least-violating point " << values_text(job, b.values)
@@ -95,7 +107,12 @@ std::string tuned_toml(const TuneJob& job, const study::TuneResult& r) {
   if (const toml::node* seed = toml::at_path(tuned.root(), "simulation.noise.seed").node()) {
     out << "# simulation.noise.seed = " << seed->value<std::int64_t>().value_or(0)
         << ": the noise of scenario '" << job.scenarios->name(0)
-        << "' (each scenario's is derived from tune.seed)\n";
+        << "' (each scenario's is derived from tune.seed)"
+        << (job.setup.spec.realizations > 1
+                ? ", its realization 0 of the " + std::to_string(job.setup.spec.realizations) +
+                      " tuned on"
+                : std::string())
+        << "\n";
   }
   out << "\n" << tuned.toml_text();
   return out.str();

@@ -16,6 +16,15 @@ std::int64_t noise_seed(std::uint64_t seed, std::size_t scenario) {
   return static_cast<std::int64_t>(z & ((std::uint64_t{1} << 53) - 1));
 }
 
+std::int64_t realization_seed(std::int64_t seed, std::size_t realization) {
+  // An odd multiplier is invertible modulo 2^53: distinct realizations, distinct seeds.
+  constexpr std::uint64_t kMask = (std::uint64_t{1} << 53) - 1;
+  constexpr std::uint64_t kOdd = 0x9E3779B97F4A7C15ULL & kMask;
+  if (realization == 0) return seed;
+  const std::uint64_t s = static_cast<std::uint64_t>(seed) + kOdd * realization;
+  return static_cast<std::int64_t>(s & kMask);
+}
+
 ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
                                  const PluginSearchPath& path)
     : base_(config), path_(path) {
@@ -44,7 +53,14 @@ ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
             where + " (derived from tune.seed)");
     }
     try {
-      scenarios_.push_back({s.name, ConfigFlights(std::move(c), keys_, start, path, spectral)});
+      std::optional<std::int64_t> seed;
+      if (toml::at_path(c.root(), "simulation.noise").is_table()) {
+        // A whole number >= 0 (prepared above), perhaps beyond 2^63: its bits.
+        seed = static_cast<std::int64_t>(static_cast<std::uint64_t>(
+            toml::at_path(c.root(), "simulation.noise.seed").value_or(1.0)));
+      }
+      scenarios_.push_back(
+          {s.name, ConfigFlights(std::move(c), keys_, start, path, spectral), seed});
     } catch (const ConfigError& e) {
       throw ConfigError(where + ": " + e.what());
     }
@@ -101,8 +117,18 @@ Config ConfigScenarios::tuned(const std::vector<double>& values) const {
   return c;
 }
 
-study::Flight ConfigScenarios::fly(std::size_t k, const std::vector<double>& values) const {
-  return scenarios_.at(k).flights.fly(values);
+std::optional<std::int64_t> ConfigScenarios::seed(std::size_t k, std::size_t realization) const {
+  const std::optional<std::int64_t>& s = scenarios_.at(k).seed;
+  if (!s) return std::nullopt;
+  return realization_seed(*s, realization);
+}
+
+study::Flight ConfigScenarios::fly(std::size_t k, const std::vector<double>& values,
+                                   std::size_t realization) const {
+  // Realization 0 flies the configured seed as it is (no override: the flight `smc simulate`
+  // of the scenario flies).
+  if (realization == 0 || !noisy(k)) return scenarios_.at(k).flights.fly(values);
+  return scenarios_.at(k).flights.fly(values, seed(k, realization));
 }
 
 }  // namespace smc::compose

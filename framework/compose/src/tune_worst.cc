@@ -17,7 +17,8 @@ class BoxFlight : public study::Scenarios {
       : job_(job), tuned_(job.scenarios->tuned(values)) {}
   std::size_t size() const override { return 1; }
   std::string name(std::size_t) const override { return "box"; }
-  study::Flight fly(std::size_t, const std::vector<double>& p) const override {
+  // The tuned configuration's noise (the first scenario's seed): one realization.
+  study::Flight fly(std::size_t, const std::vector<double>& p, std::size_t) const override {
     std::vector<std::pair<std::string, double>> settings;
     const std::vector<UncertainParameter>& box = job_.setup.worst_case.box;
     for (std::size_t i = 0; i < box.size(); ++i) settings.emplace_back(box[i].key, p[i]);

@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <set>
+#include <utility>
 
 namespace smc::study {
 
@@ -127,6 +130,9 @@ void validate(const TuneSpec& spec) {
     throw InvalidArgument("the weight of the worst scenario must be >= 0");
   }
   validate(spec.optimizer);
+  if (spec.realizations < 1) {
+    throw InvalidArgument("noise_realizations must be at least 1 (1: the configured noise alone)");
+  }
 }
 
 std::vector<std::string> constraint_names(const TuneSpec& spec) {
@@ -137,43 +143,144 @@ std::vector<std::string> constraint_names(const TuneSpec& spec) {
 }
 
 Runner::Task score_task(const TuneSpec& spec, const Scenarios& scenarios) {
-  return [&spec, &scenarios](std::size_t k, const std::string& input) {
+  return [&spec, &scenarios](std::size_t, const std::string& input) {
     ByteReader in(input);
     const std::vector<double> values = in.get_doubles();
+    const std::uint64_t k = in.get_size();
+    const std::uint64_t realization = in.get_size();
     in.expect_done();
+    if (k >= scenarios.size()) {
+      throw InvalidArgument("score_task: scenario " + std::to_string(k) + " of " +
+                            std::to_string(scenarios.size()));
+    }
     ByteWriter out;
-    encode(out, score_flight(spec, scenarios.name(k), scenarios.fly(k, values)));
+    encode(out, score_flight(spec, scenarios.name(k),
+                             scenarios.fly(k, values, static_cast<std::size_t>(realization))));
     return out.take();
   };
 }
 
+namespace {
+
+// Scenario k over its flights, as PointScore::scenarios describes.
+ScenarioScore combine(const TuneSpec& spec, const std::vector<ScenarioScore>& flights) {
+  if (flights.size() == 1) return flights.front();
+  ScenarioScore s;
+  s.name = flights.front().name;
+  double sum = 0.0, worst = -kPenalty;
+  for (const ScenarioScore& f : flights) {
+    sum += f.objective;
+    worst = std::max(worst, f.objective);
+  }
+  const double n = static_cast<double>(flights.size());
+  s.objective = spec.aggregate == Aggregate::kMax    ? worst
+                : spec.aggregate == Aggregate::kMean ? sum / n
+                                                     : sum / n + spec.max_weight * worst;
+  for (std::size_t t = 0; t < flights.front().terms.size(); ++t) {
+    std::optional<double> mean = 0.0;
+    for (const ScenarioScore& f : flights) {
+      if (!mean || !f.terms[t]) {
+        mean.reset();
+      } else {
+        *mean += *f.terms[t] / n;
+      }
+    }
+    s.terms.push_back(mean);
+  }
+  s.margins = flights.front().margins;
+  s.values = flights.front().values;
+  s.settling = flights.front().settling;
+  for (std::size_t r = 0; r < flights.size(); ++r) {
+    const ScenarioScore& f = flights[r];
+    if (s.failure.empty() && !f.failure.empty()) {
+      s.failure = "realization " + std::to_string(r) + ": " + f.failure;
+    }
+    for (std::size_t j = 0; j < f.margins.size(); ++j) {
+      if (f.margins[j] <= s.margins[j]) continue;
+      s.margins[j] = f.margins[j];
+      if (j >= 1 && j - 1 < s.values.size()) s.values[j - 1] = f.values[j - 1];
+    }
+    if (f.settling.excess > s.settling.excess) s.settling = f.settling;
+  }
+  return s;
+}
+
+std::vector<std::vector<std::size_t>> tuning_realizations(const TuneSpec& spec,
+                                                          const Scenarios& scenarios) {
+  std::vector<std::vector<std::size_t>> out(scenarios.size());
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    const std::size_t n = scenarios.noisy(k) ? spec.realizations : 1;
+    for (std::size_t r = 0; r < n; ++r) out[k].push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
 PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
                  const std::vector<double>& values, const Runner* runner) {
+  return score_on(spec, scenarios, values, tuning_realizations(spec, scenarios), runner);
+}
+
+PointScore score_on(const TuneSpec& spec, const Scenarios& scenarios,
+                    const std::vector<double>& values,
+                    const std::vector<std::vector<std::size_t>>& realizations,
+                    const Runner* runner) {
   const std::size_t n = scenarios.size();
+  if (realizations.size() != n) {
+    throw InvalidArgument("score_on: " + std::to_string(realizations.size()) +
+                          " lists of realizations for " + std::to_string(n) + " scenarios");
+  }
+  // Flight i is scenario which[i].first on realization which[i].second.
+  std::vector<std::pair<std::size_t, std::size_t>> which;
   PointScore p;
   p.values = values;
-  p.scenarios.resize(n);
-  // One thread per scenario by default, up to four per core: scenarios take about equally
-  // long, so three on two cores finish in 1.5 flight times rather than 2.
-  const ThreadRunner local(spec.threads != 0 ? spec.threads : std::min(n, 4 * default_threads()));
-  ByteWriter input;
-  input.put_doubles(values);
+  p.flights.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (realizations[k].empty()) {
+      throw InvalidArgument("score_on: no realization for scenario '" + scenarios.name(k) + "'");
+    }
+    for (std::size_t r : realizations[k]) which.emplace_back(k, r);
+    p.flights[k].resize(realizations[k].size());
+  }
+  std::vector<std::size_t> first(n, 0);  // Index of scenario k's first flight.
+  for (std::size_t i = which.size(); i-- > 0;) first[which[i].first] = i;
+  // One thread per flight by default, up to four per core: flights take about equally long,
+  // so three on two cores finish in 1.5 flight times rather than 2.
+  const ThreadRunner local(spec.threads != 0 ? spec.threads
+                                             : std::min(which.size(), 4 * default_threads()));
   (void)(runner != nullptr ? *runner : local)
       .map(
-          0, n, score_task(spec, scenarios), [&](std::size_t) { return input.bytes(); },
-          [&](std::size_t k, std::string&& bytes) {
+          0, which.size(), score_task(spec, scenarios),
+          [&](std::size_t i) {
+            ByteWriter input;
+            input.put_doubles(values);
+            input.put_size(which[i].first);
+            input.put_size(which[i].second);
+            return input.take();
+          },
+          [&](std::size_t i, std::string&& bytes) {
             ByteReader in(bytes);
-            p.scenarios[k] = decode_score(in);
+            const std::size_t k = which[i].first;
+            p.flights[k][i - first[k]] = decode_score(in);
             in.expect_done();
           });
+  p.scenarios.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) p.scenarios.push_back(combine(spec, p.flights[k]));
+  // The objective over every flight as over scenarios: the worst flight, the mean over
+  // scenarios of each one's mean over its flights.
   double sum = 0.0, worst = -kPenalty;
   p.constraints.assign(1 + spec.constraints.size() + (spec.settled ? 1 : 0), -kPenalty);
-  for (const ScenarioScore& s : p.scenarios) {
-    sum += s.objective;
-    worst = std::max(worst, s.objective);
-    for (std::size_t j = 0; j < p.constraints.size(); ++j) {
-      p.constraints[j] = std::max(p.constraints[j], s.margins[j]);
+  for (const std::vector<ScenarioScore>& flights : p.flights) {
+    double mean = 0.0;
+    for (const ScenarioScore& s : flights) {
+      mean += s.objective / static_cast<double>(flights.size());
+      worst = std::max(worst, s.objective);
+      for (std::size_t j = 0; j < p.constraints.size(); ++j) {
+        p.constraints[j] = std::max(p.constraints[j], s.margins[j]);
+      }
     }
+    sum += flights.size() == 1 ? flights.front().objective : mean;
   }
   const double mean = sum / static_cast<double>(n);
   p.objective = spec.aggregate == Aggregate::kMax    ? worst
@@ -182,6 +289,67 @@ PointScore score(const TuneSpec& spec, const Scenarios& scenarios,
   for (double c : p.constraints) p.violation = std::max(p.violation, c);
   p.feasible = p.violation <= spec.optimizer.tolerance;
   return p;
+}
+
+Validation validate_point(const TuneSpec& spec, const Scenarios& scenarios,
+                          const std::vector<double>& values, std::size_t validation,
+                          const Runner* runner) {
+  Validation v;
+  v.tuned_on = spec.realizations;
+  v.realizations = validation;
+  v.first = spec.realizations;
+  if (validation == 0) return v;
+  std::vector<std::vector<std::size_t>> fresh(scenarios.size());
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    if (!scenarios.noisy(k)) {
+      fresh[k] = {0};
+      continue;
+    }
+    for (std::size_t r = 0; r < validation; ++r) fresh[k].push_back(spec.realizations + r);
+  }
+  const PointScore p = score_on(spec, scenarios, values, fresh, runner);
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    ScenarioValidation s;
+    s.name = scenarios.name(k);
+    s.noisy = scenarios.noisy(k);
+    s.flights = p.flights[k].size();
+    s.constraint_passed.assign(p.constraints.size(), 0);
+    for (const ScenarioScore& f : p.flights[k]) {
+      bool all = true;
+      for (std::size_t j = 0; j < f.margins.size(); ++j) {
+        const bool met = f.margins[j] <= spec.optimizer.tolerance;
+        s.constraint_passed[j] += met ? 1 : 0;
+        all = all && met;
+      }
+      s.passed += all ? 1 : 0;
+    }
+    v.scenarios.push_back(std::move(s));
+  }
+  return v;
+}
+
+std::vector<CliffMove> cliff_moves(const TuneSpec& spec, const std::vector<double>& values) {
+  std::vector<CliffMove> moves;
+  for (std::size_t i = 0; i < spec.variables.size() && i < values.size(); ++i) {
+    const TuneVariable& var = spec.variables[i];
+    const double v = values[i];
+    const double range = var.upper - var.lower;
+    const std::vector<std::pair<std::string, double>> steps{
+        {"+5% of value", 0.05 * std::abs(v)},
+        {"-5% of value", -0.05 * std::abs(v)},
+        {"+1% of range", 0.01 * range},
+        {"-1% of range", -0.01 * range}};
+    const std::size_t before = moves.size();
+    for (const auto& [how, step] : steps) {
+      if (step == 0.0) continue;  // A value at 0 has no value-relative move.
+      const double to = std::clamp(v + step, var.lower, var.upper);
+      if (to == v) continue;
+      bool seen = false;
+      for (std::size_t m = before; m < moves.size(); ++m) seen = seen || moves[m].to == to;
+      if (!seen) moves.push_back({i, how, v, to});
+    }
+  }
+  return moves;
 }
 
 TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObserver& observer,
@@ -232,11 +400,33 @@ TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObse
       out.sensitivity.push_back(std::move(s));
     }
   }
+  if (spec.validation > 0 && out.complete) {
+    const Clock::time_point t = Clock::now();
+    out.validation = validate_point(spec, scenarios, out.best.values, spec.validation, runner);
+    out.flight_seconds += seconds_since(t);
+  }
+  if (spec.cliffs && out.complete) {
+    out.moves = cliff_moves(spec, out.best.values);
+    for (const CliffMove& move : out.moves) {
+      std::vector<double> changed = out.best.values;
+      changed[move.variable] = move.to;
+      const PointScore p = flown(changed);
+      for (std::size_t k = 0; k < p.scenarios.size(); ++k) {
+        for (std::size_t j = 0; j < p.constraints.size(); ++j) {
+          const double at = out.best.scenarios[k].margins[j];
+          const double there = p.scenarios[k].margins[j];
+          const double tolerance = spec.optimizer.tolerance;
+          if (at <= tolerance && there > tolerance) out.cliffs.push_back({move, k, j, at, there});
+        }
+      }
+    }
+  }
   out.seconds = seconds_since(t0);
   return out;
 }
 
-Binding binding(const PointScore& p) {
+std::optional<Binding> binding(const PointScore& p, double slack) {
+  if (p.constraints.empty() || p.scenarios.empty()) return std::nullopt;
   Binding b;
   for (std::size_t c = 1; c < p.constraints.size(); ++c) {
     if (p.constraints[c] > p.constraints[b.constraint]) b.constraint = c;
@@ -246,7 +436,8 @@ Binding binding(const PointScore& p) {
       b.scenario = s;
     }
   }
-  b.margin = p.constraints.empty() ? 0.0 : p.constraints[b.constraint];
+  b.margin = p.scenarios[b.scenario].margins[b.constraint];
+  if (b.margin < -slack) return std::nullopt;  // Every constraint has more slack: none binds.
   return b;
 }
 

@@ -8,6 +8,7 @@
 
 #include <smc/study/tune.h>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,6 +25,11 @@ namespace smc::compose {
 /// different noise, and the same noise for a seed whatever the thread count.
 std::int64_t noise_seed(std::uint64_t seed, std::size_t scenario);
 
+/// The noise seed of realization `realization` of a scenario whose own seed is `seed` (below
+/// 2^53): `seed` itself for realization 0, then seed + r · an odd constant, modulo 2^53, so
+/// that no two realizations of a scenario (r < 2^53) share a seed.
+std::int64_t realization_seed(std::int64_t seed, std::size_t realization);
+
 /// The scenarios of a TuneSetup.
 class ConfigScenarios : public study::Scenarios {
  public:
@@ -38,7 +44,13 @@ class ConfigScenarios : public study::Scenarios {
 
   std::size_t size() const override { return scenarios_.size(); }
   std::string name(std::size_t k) const override { return scenarios_[k].name; }
-  study::Flight fly(std::size_t k, const std::vector<double>& values) const override;
+  /// True when scenario k has [simulation.noise].
+  bool noisy(std::size_t k) const override { return scenarios_.at(k).flights.noisy(); }
+  /// Flies scenario k on its noise seed's realization (realization_seed()).
+  study::Flight fly(std::size_t k, const std::vector<double>& values,
+                    std::size_t realization) const override;
+  /// Scenario k's noise seed on `realization` (none without noise).
+  std::optional<std::int64_t> seed(std::size_t k, std::size_t realization) const;
 
   /// Scenario k's configuration with the variables at `values`.
   Config config_at(std::size_t k, const std::vector<double>& values) const;
@@ -57,6 +69,7 @@ class ConfigScenarios : public study::Scenarios {
   struct Scenario {
     std::string name;
     ConfigFlights flights;
+    std::optional<std::int64_t> seed;  // Of realization 0, when noisy.
   };
 
   Config base_;

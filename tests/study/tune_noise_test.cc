@@ -1,0 +1,252 @@
+// The tuner under measurement noise, on the linear plant plugin (a double integrator with a
+// noisy position sensor and a disturbance to reject): a tuning on several realizations holds
+// up on fresh noise where a tuning on one overfits it, the validation table counts what plain
+// simulations of its seeds give, and what binds is what the margins say.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <smc/base/error.h>
+#include <smc/core/metric_paths.h>
+#include <smc/core/verdict.h>
+#include <cmath>
+#include <iostream>
+#include <set>
+
+#include <smc/compose/config.h>
+#include <smc/compose/simulate_config.h>
+#include <smc/compose/tune_checks.h>
+#include <smc/compose/tune_run.h>
+
+namespace smc {
+namespace {
+namespace tune_noise_test {
+
+using ::testing::HasSubstr;
+
+PluginSearchPath plugins() {
+  PluginSearchPath path;
+  path.folders = {SMC_REAL_PLUGIN_DIR};
+  return path;
+}
+
+// x'' = u + d: a position x held at 1 against a 0.5 Hz disturbance d, with a position sensor
+// whose slow noise (1 Hz) the loop follows. A faster reaching law rejects d better and passes
+// more of the noise into u: the least-chattering gain meets the bound on the final error with
+// no margin, on the noise it was tuned on.
+const char* kPlant = R"(
+title = "noisy double integrator"
+[plant]
+plugin = "linear"
+[plant.params]
+A = [[0.0, 1.0], [0.0, 0.0]]
+B = [[0.0], [1.0]]
+state_names = ["x", "v"]
+input_names = ["u"]
+[surface]
+designer = "pole_placement"
+poles = [-2.0]
+[reaching]
+law = "unit_vector"
+lambda = [-4.0]
+rho = 0.0
+[smoothing]
+kind = "unit_vector_delta"
+delta = 0.1
+[reference]
+output = "x"
+kind = "step"
+value = 1.0
+[simulation]
+t_final = 5.0
+dt = 0.01
+[simulation.disturbance]
+input = "u"
+kind = "sine"
+amplitude = 1.0
+frequency_hz = 0.5
+)";
+
+const char* kNoise = R"(
+[simulation.noise]
+std = { x = 0.02 }
+bandwidth_hz = 1.0
+seed = 1
+)";
+
+const char* kBound = "tracking.x.max_abs_final <= 0.05";
+
+std::string tuning(std::size_t realizations, std::size_t validation, bool noise = true) {
+  return std::string(kPlant) + (noise ? kNoise : "") + R"(
+[tune]
+settled = false
+constraints = [")" + kBound + R"("]
+global = "none"
+local = "LN_COBYLA"
+local_evaluations = 40
+sensitivity = false
+noise_realizations = )" +
+         std::to_string(realizations) + "\nvalidation_realizations = " +
+         std::to_string(validation) + R"(
+[[tune.variables]]
+key = "reaching.lambda[0]"
+min = -40.0
+max = -0.5
+[[tune.objective]]
+metric = "chatter.inputs.u.total_variation_rate"
+)";
+}
+
+compose::TuneJob job(const std::string& text) {
+  return compose::prepare_tune(compose::Config::from_string(text, "<test>", SMC_PROJECT_DIR),
+                               plugins());
+}
+
+double pass_rate(const study::TuneResult& r) {
+  const study::ScenarioValidation& v = r.validation->scenarios.at(0);
+  return static_cast<double>(v.passed) / static_cast<double>(v.flights);
+}
+
+TEST(TuneNoise, EightRealizationsPassMoreFreshSeedsThanOne) {
+  const compose::TuneJob one = job(tuning(1, 50));
+  const compose::TuneJob eight = job(tuning(8, 50));
+  const study::TuneResult r1 = compose::run_tune(one);
+  const study::TuneResult r8 = compose::run_tune(eight);
+  ASSERT_TRUE(r1.best.feasible);
+  ASSERT_TRUE(r8.best.feasible);
+  ASSERT_TRUE(r1.validation && r8.validation);
+  ASSERT_EQ(r1.validation->scenarios.at(0).flights, 50U);
+  ASSERT_EQ(r8.validation->scenarios.at(0).flights, 50U);
+  const double p1 = pass_rate(r1), p8 = pass_rate(r8);
+  std::cout << "fresh seeds passed: tuned on 1 realization " << p1 * 50 << " of 50 (lambda "
+            << r1.best.values[0] << "), on 8: " << p8 * 50 << " of 50 (lambda "
+            << r8.best.values[0] << ")\n";
+  ::testing::Test::RecordProperty("pass_rate_1", std::to_string(p1));
+  ::testing::Test::RecordProperty("pass_rate_8", std::to_string(p8));
+  EXPECT_LT(p1, compose::kValidationPassRate);  // The problem overfits one realization...
+  EXPECT_GT(p8, p1);                            // ...and eight do better.
+  // The warning says so, in the words of the README.
+  bool warned = false;
+  for (const std::string& w : compose::tuning_warnings(one, r1)) {
+    warned = warned || w.find("tuned on 1 realization, passes 'nominal' on " +
+                              std::to_string(r1.validation->scenarios[0].passed) +
+                              " of 50 fresh ones: overfit; raise noise_realizations") !=
+                           std::string::npos;
+  }
+  EXPECT_TRUE(warned);
+}
+
+// The 95% Wilson score interval, from its formula.
+std::pair<double, double> wilson(double k, double n) {
+  const double z = 1.959963984540054, p = k / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z / (1 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+TEST(TuneNoise, TheValidationTableCountsWhatPlainSimulationsOfItsSeedsGive) {
+  const compose::TuneJob j = job(tuning(2, 12));
+  const study::TuneResult r = compose::run_tune(j);
+  ASSERT_TRUE(r.best.feasible);
+  const nlohmann::json json = compose::tuning_json(j, r);
+  const MetricBound bound = parse_bound(kBound);
+  // The scenario's configuration with the tuned gain and a seed, flown as smc simulate would.
+  const auto fly = [&](std::int64_t seed) {
+    compose::Config c = j.scenarios->config_at(0, r.best.values);
+    c.set("simulation.noise.seed", toml::value<std::int64_t>(seed), "test");
+    const compose::SimulationJob s = compose::prepare_simulation(c, plugins());
+    return *metric_value(compose::run_simulation(s).metrics, bound.path);
+  };
+  // Tuned on the two seeds the JSON lists: each realization's margin, bit for bit.
+  const nlohmann::json& tuned_seeds = json["noise"]["seeds"]["nominal"];
+  ASSERT_EQ(tuned_seeds.size(), 2U);
+  EXPECT_EQ(tuned_seeds[0].get<std::int64_t>(), 1);  // Realization 0: the configured seed.
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double m = (fly(tuned_seeds[i].get<std::int64_t>()) - bound.value) / bound.value;
+    EXPECT_EQ(json["best"]["scenarios"][0]["realizations"][i]["margins"][kBound].get<double>(), m)
+        << i;
+  }
+  // Validated on twelve others: the passes counted here, and their interval.
+  const nlohmann::json& v = json["validation"]["scenarios"][0];
+  ASSERT_EQ(v["noise_seeds"].size(), 12U);
+  std::set<std::int64_t> seeds;
+  std::size_t passed = 0;
+  for (const nlohmann::json& s : v["noise_seeds"]) {
+    seeds.insert(s.get<std::int64_t>());
+    passed += fly(s.get<std::int64_t>()) <= bound.value ? 1 : 0;
+  }
+  EXPECT_EQ(seeds.size(), 12U);
+  for (const nlohmann::json& s : tuned_seeds) EXPECT_EQ(seeds.count(s.get<std::int64_t>()), 0U);
+  EXPECT_EQ(v["passed"].get<std::size_t>(), passed);
+  EXPECT_EQ(v["constraints"][kBound]["passed"].get<std::size_t>(), passed);
+  EXPECT_EQ(v["constraints"]["completed"]["passed"].get<std::size_t>(), 12U);
+  const auto [low, high] = wilson(static_cast<double>(passed), 12.0);
+  EXPECT_NEAR(v["wilson_95"][0].get<double>(), low, 1e-12);
+  EXPECT_NEAR(v["wilson_95"][1].get<double>(), high, 1e-12);
+  const std::string report = compose::tuning_report(j, r);
+  EXPECT_THAT(report, HasSubstr("## Validation on fresh noise"));
+  EXPECT_THAT(report, HasSubstr("| nominal | 12 fresh | " + std::to_string(passed) + "/12 = "));
+  EXPECT_EQ(report.find("overfit") != std::string::npos, passed < 0.95 * 12) << report;
+}
+
+TEST(TuneNoise, WhatBindsIsTheLeastMarginComputedFromTheValues) {
+  const compose::TuneJob j = job(tuning(3, 0));
+  const study::TuneResult r = compose::run_tune(j);
+  ASSERT_TRUE(r.best.feasible);
+  EXPECT_FALSE(r.validation.has_value());  // validation_realizations = 0.
+  const nlohmann::json json = compose::tuning_json(j, r);
+  EXPECT_TRUE(json["validation"].is_null());
+  // The worst realization's final error, from the three realizations' margins.
+  double worst = -1.0;
+  for (const nlohmann::json& f : json["best"]["scenarios"][0]["realizations"]) {
+    worst = std::max(worst, f["margins"][kBound].get<double>());
+  }
+  const double value = json["best"]["scenarios"][0]["constraints"][kBound]["value"].get<double>();
+  EXPECT_EQ((value - 0.05) / 0.05, worst);
+  if (worst < -0.01) {
+    EXPECT_TRUE(json["binding"].is_null()) << json["binding"].dump();
+  } else {
+    EXPECT_EQ(json["binding"]["constraint"], kBound);
+    EXPECT_EQ(json["binding"]["scenario"], "nominal");
+    EXPECT_EQ(json["binding"]["margin"].get<double>(), worst);
+  }
+  // The same tuning with a bound five times looser: the gain goes to its bound with slack.
+  std::string loose = tuning(1, 0);
+  loose.replace(loose.find("<= 0.05"), 7, "<= 0.25");
+  const compose::TuneJob jl = job(loose);
+  const study::TuneResult rl = compose::run_tune(jl);
+  ASSERT_TRUE(rl.best.feasible);
+  const nlohmann::json jsonl = compose::tuning_json(jl, rl);
+  const double m =
+      (jsonl["best"]["scenarios"][0]["constraints"]["tracking.x.max_abs_final <= 0.25"]["value"]
+           .get<double>() -
+       0.25) /
+      0.25;
+  ASSERT_LT(m, -0.01);
+  EXPECT_TRUE(jsonl["binding"].is_null()) << jsonl["binding"].dump();
+  EXPECT_THAT(compose::tuning_report(jl, rl), HasSubstr("Nothing binds"));
+}
+
+TEST(TuneNoise, WithoutNoiseRealizationsAreRefusedAndValidationIsOneDeterministicFlight) {
+  try {
+    (void)job(tuning(4, 20, false));
+    ADD_FAILURE() << "noise_realizations = 4 without noise was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("noise_realizations = 4"));
+    EXPECT_THAT(e.what(), HasSubstr("[simulation.noise]"));
+  }
+  const compose::TuneJob j = job(tuning(1, 20, false));
+  const study::TuneResult r = compose::run_tune(j);
+  ASSERT_TRUE(r.validation);
+  const study::ScenarioValidation& v = r.validation->scenarios.at(0);
+  EXPECT_FALSE(v.noisy);
+  EXPECT_EQ(v.flights, 1U);
+  const nlohmann::json json = compose::tuning_json(j, r);
+  EXPECT_FALSE(json["validation"]["scenarios"][0]["noise"].get<bool>());
+  EXPECT_TRUE(json["noise"]["seeds"]["nominal"].is_null());
+  EXPECT_THAT(compose::tuning_report(j, r), HasSubstr("| nominal | 1, no noise | "));
+}
+
+}  // namespace tune_noise_test
+}  // namespace
+}  // namespace smc
