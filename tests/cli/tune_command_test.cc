@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <support/example2.h>
+#include <support/noisy_double_integrator.h>
 #include <support/run_command.h>
 #include <algorithm>
 #include <fstream>
@@ -158,6 +159,39 @@ TEST(TuneCommand, ParetoTracesTheTradeOffOverTheErrorBound) {
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_THAT(none.err, HasSubstr("--pareto sweeps a bound on a tracking error"));
   EXPECT_THAT(none.err, Not(HasSubstr("evaluation")));
+}
+
+TEST(TuneCommand, TheValidationAndTheCliffsAreInTheConsoleTheReportAndTheJson) {
+  TempDir dir;
+  const auto config = dir.write("tune.toml", test::tuning(1, 20));
+  const auto out = dir.path() / "out";
+  const test::CommandResult r = run_smc("tune " + sh(config) + " --out " + sh(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = read_json(out / "tuning.json");
+  const nlohmann::json& v = j["validation"]["scenarios"][0];
+  const std::size_t passed = v["passed"].get<std::size_t>();
+  ASSERT_EQ(v["flights"].get<std::size_t>(), 20U);
+  const std::string row = "| nominal | 20 fresh | " + std::to_string(passed) + "/20 = ";
+  const std::string report = test::read_file(out / "report.md");
+  for (const std::string* text : {&r.out, &report}) {
+    EXPECT_THAT(*text, HasSubstr("## Validation on fresh noise"));
+    EXPECT_THAT(*text, HasSubstr(row));
+    EXPECT_THAT(*text, HasSubstr("## Cliffs next to the optimum"));
+  }
+  // Tuned on one realization, this problem overfits it (TuneNoise): said on stderr, in the
+  // report and in the JSON.
+  ASSERT_LT(passed, 19U);
+  const std::string warning = "tuned on 1 realization, passes 'nominal' on " +
+                              std::to_string(passed) +
+                              " of 20 fresh ones: overfit; raise noise_realizations";
+  EXPECT_THAT(r.err, HasSubstr("smc: warning: " + warning));
+  EXPECT_THAT(report, HasSubstr("**Warning**: " + warning));
+  EXPECT_THAT(j["warnings"].dump(), HasSubstr(warning));
+  // Every flip is flagged on the console: the bound is active at the optimum.
+  ASSERT_FALSE(j["cliffs"]["flips"].empty());
+  EXPECT_THAT(r.err, HasSubstr("smc: warning: no margin: '" + std::string(test::kBound) +
+                               "' on 'nominal'"));
+  EXPECT_FALSE(j["binding"].is_null());
 }
 
 TEST(TuneCommand, AConfigurationWithoutTuneSaysWhatToAdd) {

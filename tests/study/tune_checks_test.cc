@@ -42,7 +42,8 @@ using FlightFunction =
 // Scenarios given by a function; it records every (scenario, realization) flown.
 class Functions : public study::Scenarios {
  public:
-  Functions(std::vector<bool> noisy, FlightFunction f) : noisy_(std::move(noisy)), f_(std::move(f)) {}
+  Functions(std::vector<bool> noisy, FlightFunction f)
+      : noisy_(std::move(noisy)), f_(std::move(f)) {}
   std::size_t size() const override { return noisy_.size(); }
   std::string name(std::size_t k) const override { return "s" + std::to_string(k); }
   bool noisy(std::size_t k) const override { return noisy_[k]; }
@@ -148,10 +149,10 @@ TEST(TuneChecks, CliffMovesAreFivePercentOfTheValueAndOnePercentOfTheRangeClampe
   std::vector<std::pair<std::size_t, double>> got;
   for (const study::CliffMove& m : moves) got.emplace_back(m.variable, m.to);
   const std::vector<std::pair<std::size_t, double>> expected{
-      {0, 5.0 + 0.25},  {0, 5.0 - 0.25}, {0, 5.0 + 0.1}, {0, 5.0 - 0.1},
-      {1, 0.02},        {1, -0.02},  // At 0: no move relative to the value.
-      {2, 2.0 - 0.1},   {2, 2.0 - 0.01},  // At the upper bound: the upward moves clamp away.
-      {3, 100.0},       {3, 99.5 - 4.975}, {3, 99.5 - 1.0},  // +5% and +1% both clamp to 100.
+      {0, 5.0 + 0.25}, {0, 5.0 - 0.25},   {0, 5.0 + 0.1},
+      {0, 5.0 - 0.1},  {1, 0.02},         {1, -0.02},  // At 0: no move relative to the value.
+      {2, 2.0 - 0.1},  {2, 2.0 - 0.01},  // At the upper bound: the upward moves clamp away.
+      {3, 100.0},      {3, 99.5 - 4.975}, {3, 99.5 - 1.0},  // +5% and +1% both clamp to 100.
   };
   ASSERT_EQ(got.size(), expected.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -161,9 +162,9 @@ TEST(TuneChecks, CliffMovesAreFivePercentOfTheValueAndOnePercentOfTheRangeClampe
 }
 
 TEST(TuneChecks, EveryConstraintThatHoldsAtTheOptimumAndFailsAtANeighbourIsFlagged) {
-  // s0: the max error jumps from 0.5 to 5 below v = 4; s1: the IAE jumps from 1 to 3 above
+  // s0: the max error jumps from 0.5 to 5 below v = 3.95; s1: the IAE jumps from 1 to 3 above
   // v = 4.3; s2 never fails. The search is off: the optimum is the start, v = 4.1.
-  const auto error = [](double v) { return v >= 4.0 ? 0.5 : 5.0; };
+  const auto error = [](double v) { return v >= 3.95 ? 0.5 : 5.0; };
   const auto iae = [](double v) { return v <= 4.3 ? 1.0 : 3.0; };
   const Functions scenarios({false, false, false},
                             [&](std::size_t k, const std::vector<double>& x, std::size_t) {
@@ -205,7 +206,8 @@ double noisy_error(std::size_t r) {
 
 TEST(TuneChecks, ValidationFliesOnlyFreshRealizationsAndCountsEachConstraint) {
   Functions scenarios({true, false}, [](std::size_t k, const std::vector<double>&, std::size_t r) {
-    return k == 0 ? flight(noisy_error(r), 1.0 + 0.1 * static_cast<double>(r % 2)) : flight(0.5, 1.0);
+    return k == 0 ? flight(noisy_error(r), 1.0 + 0.1 * static_cast<double>(r % 2))
+                  : flight(0.5, 1.0);
   });
   study::TuneSpec s = spec();
   s.realizations = 3;
@@ -216,12 +218,18 @@ TEST(TuneChecks, ValidationFliesOnlyFreshRealizationsAndCountsEachConstraint) {
   EXPECT_EQ(scenarios.realizations(0), fresh);
   EXPECT_EQ(scenarios.flights(1), 1U);
   std::size_t error_passed = 0;
-  for (std::size_t r : fresh) error_passed += noisy_error(r) <= 1.0 ? 1 : 0;
+  double worst = -1e300;
+  for (std::size_t r : fresh) {
+    error_passed += noisy_error(r) <= 1.0 ? 1 : 0;
+    worst = std::max(worst, margin(noisy_error(r), 1.0));
+  }
   ASSERT_EQ(v.scenarios.size(), 2U);
   EXPECT_TRUE(v.scenarios[0].noisy);
   EXPECT_EQ(v.scenarios[0].flights, 20U);
   EXPECT_EQ(v.scenarios[0].passed, error_passed);  // The IAE holds on every one.
   EXPECT_EQ(v.scenarios[0].constraint_passed, (std::vector<std::size_t>{20, error_passed, 20}));
+  ASSERT_EQ(v.scenarios[0].worst.size(), 3U);
+  EXPECT_DOUBLE_EQ(v.scenarios[0].worst[1], worst);
   EXPECT_FALSE(v.scenarios[1].noisy);
   EXPECT_EQ(v.scenarios[1].flights, 1U);
   EXPECT_EQ(v.scenarios[1].passed, 1U);

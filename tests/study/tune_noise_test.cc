@@ -17,84 +17,22 @@
 #include <smc/compose/simulate_config.h>
 #include <smc/compose/tune_checks.h>
 #include <smc/compose/tune_run.h>
+#include <smc/compose/tune_scenarios.h>
+
+#include "support/noisy_double_integrator.h"
 
 namespace smc {
 namespace {
 namespace tune_noise_test {
 
+using test::kBound;
+using test::tuning;
 using ::testing::HasSubstr;
 
 PluginSearchPath plugins() {
   PluginSearchPath path;
   path.folders = {SMC_REAL_PLUGIN_DIR};
   return path;
-}
-
-// x'' = u + d: a position x held at 1 against a 0.5 Hz disturbance d, with a position sensor
-// whose slow noise (1 Hz) the loop follows. A faster reaching law rejects d better and passes
-// more of the noise into u: the least-chattering gain meets the bound on the final error with
-// no margin, on the noise it was tuned on.
-const char* kPlant = R"(
-title = "noisy double integrator"
-[plant]
-plugin = "linear"
-[plant.params]
-A = [[0.0, 1.0], [0.0, 0.0]]
-B = [[0.0], [1.0]]
-state_names = ["x", "v"]
-input_names = ["u"]
-[surface]
-designer = "pole_placement"
-poles = [-2.0]
-[reaching]
-law = "unit_vector"
-lambda = [-4.0]
-rho = 0.0
-[smoothing]
-kind = "unit_vector_delta"
-delta = 0.1
-[reference]
-output = "x"
-kind = "step"
-value = 1.0
-[simulation]
-t_final = 5.0
-dt = 0.01
-[simulation.disturbance]
-input = "u"
-kind = "sine"
-amplitude = 1.0
-frequency_hz = 0.5
-)";
-
-const char* kNoise = R"(
-[simulation.noise]
-std = { x = 0.02 }
-bandwidth_hz = 1.0
-seed = 1
-)";
-
-const char* kBound = "tracking.x.max_abs_final <= 0.05";
-
-std::string tuning(std::size_t realizations, std::size_t validation, bool noise = true) {
-  return std::string(kPlant) + (noise ? kNoise : "") + R"(
-[tune]
-settled = false
-constraints = [")" + kBound + R"("]
-global = "none"
-local = "LN_COBYLA"
-local_evaluations = 40
-sensitivity = false
-noise_realizations = )" +
-         std::to_string(realizations) + "\nvalidation_realizations = " +
-         std::to_string(validation) + R"(
-[[tune.variables]]
-key = "reaching.lambda[0]"
-min = -40.0
-max = -0.5
-[[tune.objective]]
-metric = "chatter.inputs.u.total_variation_rate"
-)";
 }
 
 compose::TuneJob job(const std::string& text) {
@@ -119,8 +57,8 @@ TEST(TuneNoise, EightRealizationsPassMoreFreshSeedsThanOne) {
   ASSERT_EQ(r8.validation->scenarios.at(0).flights, 50U);
   const double p1 = pass_rate(r1), p8 = pass_rate(r8);
   std::cout << "fresh seeds passed: tuned on 1 realization " << p1 * 50 << " of 50 (lambda "
-            << r1.best.values[0] << "), on 8: " << p8 * 50 << " of 50 (lambda "
-            << r8.best.values[0] << ")\n";
+            << r1.best.values[0] << "), on 8: " << p8 * 50 << " of 50 (lambda " << r8.best.values[0]
+            << ")\n";
   ::testing::Test::RecordProperty("pass_rate_1", std::to_string(p1));
   ::testing::Test::RecordProperty("pass_rate_8", std::to_string(p8));
   EXPECT_LT(p1, compose::kValidationPassRate);  // The problem overfits one realization...
@@ -128,10 +66,10 @@ TEST(TuneNoise, EightRealizationsPassMoreFreshSeedsThanOne) {
   // The warning says so, in the words of the README.
   bool warned = false;
   for (const std::string& w : compose::tuning_warnings(one, r1)) {
-    warned = warned || w.find("tuned on 1 realization, passes 'nominal' on " +
-                              std::to_string(r1.validation->scenarios[0].passed) +
-                              " of 50 fresh ones: overfit; raise noise_realizations") !=
-                           std::string::npos;
+    warned = warned ||
+             w.find("tuned on 1 realization, passes 'nominal' on " +
+                    std::to_string(r1.validation->scenarios[0].passed) +
+                    " of 50 fresh ones: overfit; raise noise_realizations") != std::string::npos;
   }
   EXPECT_TRUE(warned);
 }
@@ -160,7 +98,8 @@ TEST(TuneNoise, TheValidationTableCountsWhatPlainSimulationsOfItsSeedsGive) {
   // Tuned on the two seeds the JSON lists: each realization's margin, bit for bit.
   const nlohmann::json& tuned_seeds = json["noise"]["seeds"]["nominal"];
   ASSERT_EQ(tuned_seeds.size(), 2U);
-  EXPECT_EQ(tuned_seeds[0].get<std::int64_t>(), 1);  // Realization 0: the configured seed.
+  // Realization 0: the scenario's seed as before realizations, derived from tune.seed (1).
+  EXPECT_EQ(tuned_seeds[0].get<std::int64_t>(), compose::noise_seed(1, 0));
   for (std::size_t i = 0; i < 2; ++i) {
     const double m = (fly(tuned_seeds[i].get<std::int64_t>()) - bound.value) / bound.value;
     EXPECT_EQ(json["best"]["scenarios"][0]["realizations"][i]["margins"][kBound].get<double>(), m)
@@ -225,6 +164,49 @@ TEST(TuneNoise, WhatBindsIsTheLeastMarginComputedFromTheValues) {
   ASSERT_LT(m, -0.01);
   EXPECT_TRUE(jsonl["binding"].is_null()) << jsonl["binding"].dump();
   EXPECT_THAT(compose::tuning_report(jl, rl), HasSubstr("Nothing binds"));
+}
+
+TEST(TuneNoise, TheCliffFlagsAreTheFlipsOfIndependentFlightsAtEachNeighbour) {
+  const compose::TuneJob j = job(tuning(2, 0));
+  const study::TuneResult r = compose::run_tune(j);
+  ASSERT_TRUE(r.best.feasible);
+  const nlohmann::json json = compose::tuning_json(j, r);
+  const MetricBound bound = parse_bound(kBound);
+  const nlohmann::json& seeds = json["noise"]["seeds"]["nominal"];
+  // The worst margin over the two realizations tuned on, at lambda = `value`.
+  const auto worst_margin = [&](double value) {
+    double worst = -1e300;
+    for (const nlohmann::json& seed : seeds) {
+      compose::Config c = j.scenarios->config_at(0, {value});
+      c.set("simulation.noise.seed", toml::value<std::int64_t>(seed.get<std::int64_t>()), "test");
+      const compose::SimulationJob s = compose::prepare_simulation(c, plugins());
+      const double m = *metric_value(compose::run_simulation(s).metrics, bound.path);
+      worst = std::max(worst, (m - bound.value) / bound.value);
+    }
+    return worst;
+  };
+  const double lambda = r.best.values[0];
+  const double at = worst_margin(lambda);
+  ASSERT_LE(at, 1e-6);
+  // The neighbours of the README's rule: ±5% of the value, ±1% of the range [-40, -0.5].
+  const std::vector<double> expected{lambda + 0.05 * std::abs(lambda),
+                                     lambda - 0.05 * std::abs(lambda), lambda + 0.395,
+                                     lambda - 0.395};
+  const nlohmann::json& cliffs = json["cliffs"];
+  ASSERT_EQ(cliffs["neighbours"].size(), expected.size());
+  std::vector<double> flips;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_NEAR(cliffs["neighbours"][i]["to"].get<double>(), expected[i], 1e-12) << i;
+    const double there = worst_margin(cliffs["neighbours"][i]["to"].get<double>());
+    if (there > 1e-6) flips.push_back(cliffs["neighbours"][i]["to"].get<double>());
+  }
+  ASSERT_EQ(cliffs["flips"].size(), flips.size());
+  for (std::size_t i = 0; i < flips.size(); ++i) {
+    EXPECT_EQ(cliffs["flips"][i]["to"].get<double>(), flips[i]);
+    EXPECT_EQ(cliffs["flips"][i]["constraint"], kBound);
+  }
+  // The bound is active at the optimum: a slower gain misses it, so something flips.
+  EXPECT_FALSE(flips.empty());
 }
 
 TEST(TuneNoise, WithoutNoiseRealizationsAreRefusedAndValidationIsOneDeterministicFlight) {

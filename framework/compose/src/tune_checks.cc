@@ -3,6 +3,7 @@
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <smc/study/statistics.h>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -30,8 +31,7 @@ nlohmann::json count_json(std::size_t passed, std::size_t flights) {
 std::string count_cell(std::size_t passed, std::size_t flights) {
   const study::Interval ci = study::wilson_interval(passed, flights);
   return std::to_string(passed) + "/" + std::to_string(flights) + " = " +
-         percent(rate(passed, flights)) + " (" + percent(ci.lower) + "–" + percent(ci.upper) +
-         ")";
+         percent(rate(passed, flights)) + " (" + percent(ci.lower) + "–" + percent(ci.upper) + ")";
 }
 
 std::string realizations_text(std::size_t n) {
@@ -66,11 +66,25 @@ std::vector<std::string> validation_warnings(const study::TuneResult& r) {
 
 std::vector<std::string> tuning_warnings(const TuneJob& job, const study::TuneResult& r) {
   std::vector<std::string> out = validation_warnings(r);
+  std::vector<std::string> gentle;  // "'bound' on 'scenario'", once each.
+  double most = 0.0;
   for (const study::Cliff& c : r.cliffs) {
-    out.push_back("cliff: '" + job.constraint_names[c.constraint] + "' holds on '" +
-                  r.best.scenarios[c.scenario].name + "' at the optimum and fails when " +
-                  move_text(job, c.move) + ": margin " + format_number(c.margin, 3) + " → " +
-                  format_number(c.neighbour, 3));
+    const std::string what = "'" + job.constraint_names[c.constraint] + "' on '" +
+                             r.best.scenarios[c.scenario].name + "'";
+    if (c.neighbour > kSteepMiss) {
+      out.push_back("cliff: " + what + " holds at the optimum (margin " +
+                    format_number(c.margin, 3) + ") and misses by " + percent(c.neighbour) +
+                    " of its bound when " + move_text(job, c.move));
+      continue;
+    }
+    most = std::max(most, c.neighbour);
+    if (std::find(gentle.begin(), gentle.end(), what) == gentle.end()) gentle.push_back(what);
+  }
+  if (!gentle.empty()) {
+    out.push_back("no margin: " + join(gentle, ", ") +
+                  " hold at the optimum and fail one step from it (±5% of a value or ±1% of a "
+                  "range), by at most " +
+                  percent(most) + " of the bound (report.md, \"Cliffs\")");
   }
   return out;
 }
@@ -83,7 +97,9 @@ nlohmann::json validation_json(const TuneJob& job, const study::TuneResult& r) {
     const study::ScenarioValidation& s = v.scenarios[k];
     nlohmann::json constraints = nlohmann::json::object();
     for (std::size_t j = 0; j < s.constraint_passed.size(); ++j) {
-      constraints[job.constraint_names[j]] = count_json(s.constraint_passed[j], s.flights);
+      nlohmann::json c = count_json(s.constraint_passed[j], s.flights);
+      c["worst_margin"] = s.worst[j];
+      constraints[job.constraint_names[j]] = c;
     }
     nlohmann::json seeds = nlohmann::json::array();
     for (std::size_t i = 0; s.noisy && i < s.flights; ++i) {
@@ -98,12 +114,9 @@ nlohmann::json validation_json(const TuneJob& job, const study::TuneResult& r) {
     row["constraints"] = constraints;
     scenarios.push_back(row);
   }
-  return {{"tuned_on", v.tuned_on},
-          {"realizations", v.realizations},
-          {"first_realization", v.first},
-          {"threshold", kValidationPassRate},
-          {"scenarios", scenarios},
-          {"warnings", validation_warnings(r)}};
+  return {{"tuned_on", v.tuned_on},       {"realizations", v.realizations},
+          {"first_realization", v.first}, {"threshold", kValidationPassRate},
+          {"scenarios", scenarios},       {"warnings", validation_warnings(r)}};
 }
 
 nlohmann::json cliffs_json(const TuneJob& job, const study::TuneResult& r) {
@@ -123,9 +136,10 @@ nlohmann::json cliffs_json(const TuneJob& job, const study::TuneResult& r) {
     f["constraint"] = job.constraint_names[c.constraint];
     f["margin"] = c.margin;
     f["neighbour_margin"] = c.neighbour;
+    f["steep"] = c.neighbour > kSteepMiss;
     flips.push_back(f);
   }
-  return {{"neighbours", moves}, {"flips", flips}};
+  return {{"neighbours", moves}, {"flips", flips}, {"steep_miss", kSteepMiss}};
 }
 
 nlohmann::json binding_json(const TuneJob& job, const study::TuneResult& r) {
@@ -160,10 +174,13 @@ std::string validation_markdown(const TuneJob& job, const study::TuneResult& r) 
   std::ostringstream md;
   md << "\n## Validation on fresh noise\n\nThe tuned point flown on " << v.realizations
      << " fresh noise realizations per scenario (realizations " << v.first << " to "
-     << v.first + v.realizations - 1 << ", none of the " << realizations_text(v.tuned_on)
-     << " tuned on); a scenario without noise is one deterministic flight, the one it was "
+     << v.first + v.realizations - 1 << "; tuned on "
+     << (v.tuned_on == 1 ? std::string("realization 0")
+                         : "realizations 0 to " + std::to_string(v.tuned_on - 1))
+     << "); a scenario without noise is one deterministic flight, the one it was "
         "tuned on. Flights that met each constraint, with the 95% Wilson score interval of the "
-        "pass rate.\n\n| scenario | flown | every constraint |";
+        "pass rate, and the worst margin over the flights (> 0: missed by that fraction of the "
+        "bound).\n\n| scenario | flown | every constraint |";
   for (const std::string& name : job.constraint_names) md << " " << name << " |";
   md << "\n|---|---|---|";
   for (std::size_t j = 0; j < job.constraint_names.size(); ++j) md << "---|";
@@ -172,11 +189,13 @@ std::string validation_markdown(const TuneJob& job, const study::TuneResult& r) 
     md << "| " << s.name << " | "
        << (s.noisy ? std::to_string(s.flights) + " fresh" : std::string("1, no noise")) << " | "
        << count_cell(s.passed, s.flights) << " |";
-    for (std::size_t passed : s.constraint_passed) md << " " << count_cell(passed, s.flights) << " |";
+    for (std::size_t passed : s.constraint_passed)
+      md << " " << count_cell(passed, s.flights) << " |";
+    md << "\n| | worst margin | |";
+    for (double m : s.worst) md << " " << format_number(m, 3) << " |";
     md << "\n";
   }
-  const std::vector<std::string> warnings =
-      validation_warnings(r);
+  const std::vector<std::string> warnings = validation_warnings(r);
   md << "\n";
   if (warnings.empty()) {
     md << "Every scenario passes at least " << percent(kValidationPassRate) << " of its flights.\n";
@@ -196,12 +215,16 @@ std::string cliffs_markdown(const TuneJob& job, const study::TuneResult& r) {
     return md.str();
   }
   md << "Constraints that hold at the optimum and fail at a neighbour (margin: > 0 is missed, "
-        "relative to the bound):\n\n| move | scenario | constraint | margin at the optimum | "
-        "at the neighbour |\n|---|---|---|---|---|\n";
+        "relative to the bound). A constraint active at the optimum fails a step past it by a "
+        "little (it has no margin); a miss of more than "
+     << percent(kSteepMiss)
+     << " of the bound is steep: a cliff.\n\n| move | scenario | constraint | margin at the "
+        "optimum | at the neighbour | |\n|---|---|---|---|---|---|\n";
   for (const study::Cliff& c : r.cliffs) {
     md << "| " << move_text(job, c.move) << " | " << r.best.scenarios[c.scenario].name << " | "
        << job.constraint_names[c.constraint] << " | " << format_number(c.margin, 4) << " | "
-       << format_number(c.neighbour, 4) << " |\n";
+       << format_number(c.neighbour, 4) << " | " << (c.neighbour > kSteepMiss ? "**cliff**" : "")
+       << " |\n";
   }
   return md.str();
 }

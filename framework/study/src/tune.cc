@@ -314,6 +314,7 @@ Validation validate_point(const TuneSpec& spec, const Scenarios& scenarios,
     s.noisy = scenarios.noisy(k);
     s.flights = p.flights[k].size();
     s.constraint_passed.assign(p.constraints.size(), 0);
+    s.worst = p.scenarios[k].margins;
     for (const ScenarioScore& f : p.flights[k]) {
       bool all = true;
       for (std::size_t j = 0; j < f.margins.size(); ++j) {
@@ -334,11 +335,10 @@ std::vector<CliffMove> cliff_moves(const TuneSpec& spec, const std::vector<doubl
     const TuneVariable& var = spec.variables[i];
     const double v = values[i];
     const double range = var.upper - var.lower;
-    const std::vector<std::pair<std::string, double>> steps{
-        {"+5% of value", 0.05 * std::abs(v)},
-        {"-5% of value", -0.05 * std::abs(v)},
-        {"+1% of range", 0.01 * range},
-        {"-1% of range", -0.01 * range}};
+    const std::vector<std::pair<std::string, double>> steps{{"+5% of value", 0.05 * std::abs(v)},
+                                                            {"-5% of value", -0.05 * std::abs(v)},
+                                                            {"+1% of range", 0.01 * range},
+                                                            {"-1% of range", -0.01 * range}};
     const std::size_t before = moves.size();
     for (const auto& [how, step] : steps) {
       if (step == 0.0) continue;  // A value at 0 has no value-relative move.

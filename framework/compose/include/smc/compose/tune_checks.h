@@ -16,6 +16,10 @@ namespace smc::compose {
 /// The pass rate of `passed` of `flights` at or above which a validation is not flagged.
 inline constexpr double kValidationPassRate = 0.95;
 
+/// A flip whose neighbour misses the bound by more than this (relative to it) is steep: a
+/// cliff, not just an active constraint crossed a step past the optimum.
+inline constexpr double kSteepMiss = 0.1;
+
 /// tuning.json "validation": per scenario the flights, whether they are fresh noise or the one
 /// deterministic flight of a scenario without noise, the flights that met every constraint
 /// and each constraint, each with its rate and 95% Wilson interval, and the warnings; null
@@ -37,7 +41,8 @@ std::string binding_markdown(const TuneJob& job, const study::TuneResult& result
 
 /// One line per finding the user must not miss: a scenario that passes fewer than 95% of its
 /// fresh realizations ("tuned on 1 realization, passes 'dB25' on 13 of 20 fresh ones: overfit;
-/// raise noise_realizations"), a constraint that flips at a neighbour.
+/// raise noise_realizations"), each steep flip (kSteepMiss), and one line naming every
+/// constraint that flips by less (it has no margin at the optimum).
 std::vector<std::string> tuning_warnings(const TuneJob& job, const study::TuneResult& result);
 
 }  // namespace smc::compose

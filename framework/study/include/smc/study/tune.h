@@ -211,17 +211,18 @@ struct Sensitivity {
 /// How the tuned point fared on fresh noise (TuneSpec::validation) on one scenario.
 struct ScenarioValidation {
   std::string name;
-  bool noisy = false;        ///< False: one deterministic flight, the one tuned on.
-  std::size_t flights = 0;   ///< Flown: the fresh realizations, or 1 without noise.
-  std::size_t passed = 0;    ///< Flights that met every constraint.
+  bool noisy = false;       ///< False: one deterministic flight, the one tuned on.
+  std::size_t flights = 0;  ///< Flown: the fresh realizations, or 1 without noise.
+  std::size_t passed = 0;   ///< Flights that met every constraint.
   std::vector<std::size_t> constraint_passed;  ///< Per constraint: flights that met it.
+  std::vector<double> worst;  ///< Per constraint: its largest margin over the flights.
 };
 
 /// The validation of the tuned point.
 struct Validation {
-  std::size_t tuned_on = 1;       ///< The realizations tuned on (TuneSpec::realizations).
-  std::size_t realizations = 0;   ///< Fresh realizations asked per noisy scenario.
-  std::size_t first = 0;          ///< The first fresh realization's index (= tuned_on).
+  std::size_t tuned_on = 1;      ///< The realizations tuned on (TuneSpec::realizations).
+  std::size_t realizations = 0;  ///< Fresh realizations asked per noisy scenario.
+  std::size_t first = 0;         ///< The first fresh realization's index (= tuned_on).
   std::vector<ScenarioValidation> scenarios;
 };
 
@@ -266,8 +267,8 @@ struct TuneResult {
   std::optional<Validation> validation;
   std::vector<CliffMove> moves;  ///< The neighbours flown by the cliff check (none: not run).
   std::vector<Cliff> cliffs;     ///< Every constraint that flips at one of them.
-  double seconds = 0.0;         ///< Wall time of the whole tuning.
-  double flight_seconds = 0.0;  ///< Of it, wall time spent flying scenarios.
+  double seconds = 0.0;          ///< Wall time of the whole tuning.
+  double flight_seconds = 0.0;   ///< Of it, wall time spent flying scenarios.
 };
 
 /// Called after every evaluation of the search.
