@@ -1,6 +1,7 @@
-// The shipped tuning (plants/aircraft_longitudinal/examples/tune_example2.toml: three scenarios,
-// four variables, its default budget), from the prepared job to the tuned point, its validation
-// on fresh noise and its cliff check. Quote it
+// The search of the shipped tuning (plants/aircraft_longitudinal/examples/tune_example2.toml:
+// three scenarios, four variables, its default budget) on one noise realization, without the
+// validation and cliff check that follow it (the file asks for 32 realizations: 32 times the
+// flights), from the prepared job to the tuned point, so that it stays comparable. Quote it
 // against BM_Baseline_HandWrittenAircraftLoop (bm_simulate.cc) from the same run: one
 // hand-written simulation of the same aircraft.
 
@@ -16,7 +17,10 @@ void BM_TuneAircraft(benchmark::State& state) {
   path.folders = {SMC_PLUGIN_DIR};
   const smc::compose::Config config = smc::compose::Config::from_file(
       std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/tune_example2.toml");
-  const smc::compose::TuneJob job = smc::compose::prepare_tune(config, path);
+  smc::compose::TuneJob job = smc::compose::prepare_tune(config, path);
+  job.setup.spec.realizations = 1;
+  job.setup.spec.validation = 0;
+  job.setup.spec.cliffs = false;
   double flights = 0.0, flying = 0.0, total = 0.0, evaluations = 0.0;
   for (auto _ : state) {
     const smc::study::TuneResult r = smc::compose::run_tune(job);

@@ -190,7 +190,7 @@ TEST(TuneCommand, TheValidationAndTheCliffsAreInTheConsoleTheReportAndTheJson) {
   // Every flip is flagged on the console: the bound is active at the optimum.
   ASSERT_FALSE(j["cliffs"]["flips"].empty());
   EXPECT_THAT(r.err, HasSubstr("smc: warning: no margin: '" + std::string(test::kBound) +
-                               "' on 'nominal'"));
+                               "' (on nominal)"));
   EXPECT_FALSE(j["binding"].is_null());
 }
 

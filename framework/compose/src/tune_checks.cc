@@ -66,24 +66,35 @@ std::vector<std::string> validation_warnings(const study::TuneResult& r) {
 
 std::vector<std::string> tuning_warnings(const TuneJob& job, const study::TuneResult& r) {
   std::vector<std::string> out = validation_warnings(r);
-  std::vector<std::string> gentle;  // "'bound' on 'scenario'", once each.
+  // The gentle flips by constraint, each with its scenarios (once each, in order met).
+  std::vector<std::pair<std::size_t, std::vector<std::string>>> gentle;
   double most = 0.0;
   for (const study::Cliff& c : r.cliffs) {
-    const std::string what = "'" + job.constraint_names[c.constraint] + "' on '" +
-                             r.best.scenarios[c.scenario].name + "'";
+    const std::string& scenario = r.best.scenarios[c.scenario].name;
     if (c.neighbour > kSteepMiss) {
-      out.push_back("cliff: " + what + " holds at the optimum (margin " +
-                    format_number(c.margin, 3) + ") and misses by " + percent(c.neighbour) +
-                    " of its bound when " + move_text(job, c.move));
+      out.push_back("cliff: '" + job.constraint_names[c.constraint] + "' on '" + scenario +
+                    "' holds at the optimum (margin " + format_number(c.margin, 3) +
+                    ") and misses by " + percent(c.neighbour) + " of its bound when " +
+                    move_text(job, c.move));
       continue;
     }
     most = std::max(most, c.neighbour);
-    if (std::find(gentle.begin(), gentle.end(), what) == gentle.end()) gentle.push_back(what);
+    auto it = std::find_if(gentle.begin(), gentle.end(),
+                           [&](const auto& g) { return g.first == c.constraint; });
+    if (it == gentle.end()) it = gentle.insert(gentle.end(), {c.constraint, {}});
+    if (std::find(it->second.begin(), it->second.end(), scenario) == it->second.end()) {
+      it->second.push_back(scenario);
+    }
   }
   if (!gentle.empty()) {
-    out.push_back("no margin: " + join(gentle, ", ") +
-                  " hold at the optimum and fail one step from it (±5% of a value or ±1% of a "
-                  "range), by at most " +
+    std::vector<std::string> parts;
+    for (const auto& [constraint, scenarios] : gentle) {
+      parts.push_back("'" + job.constraint_names[constraint] + "' (on " + join(scenarios) + ")");
+    }
+    out.push_back("no margin: " + join(parts, ", ") +
+                  (parts.size() == 1 && gentle.front().second.size() == 1 ? " holds" : " hold") +
+                  " at the optimum and fail one step from it (±5% of a value or ±1% of a range) "
+                  "by at most " +
                   percent(most) + " of the bound (report.md, \"Cliffs\")");
   }
   return out;

@@ -42,7 +42,8 @@ struct TuneJob {
 
 /// Validates [tune] of `config` and prepares its scenarios. `seed` and `threads`, when given,
 /// replace [tune] seed and the machine's thread count.
-/// @throws ConfigError (located), PluginError, DesignError as prepare_simulation() does.
+/// @throws ConfigError (located), PluginError, DesignError as prepare_simulation() does;
+///         ConfigError for noise_realizations > 1 when no scenario has [simulation.noise].
 TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
                      std::optional<std::uint64_t> seed = std::nullopt, std::size_t threads = 0);
 
@@ -58,12 +59,15 @@ study::TuneResult run_tune(const TuneJob& job, const study::TuneObserver& observ
 Runner::Task tune_task(const TuneJob& job);
 
 /// tuning.json: the variables and their values, the objective and every constraint per
-/// scenario at the start and at the optimum, the evaluations, NLopt's result codes, the seed,
-/// the sensitivity table and the full history.
+/// scenario at the start and at the optimum (each realization's margins when there are
+/// several), the noise seeds tuned on, what binds, the validation on fresh noise, the cliffs,
+/// the warnings, the evaluations, NLopt's result codes, the seed, the sensitivity table and the
+/// full history.
 nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& result,
                            const TuneExtras& extras = {});
 
-/// report.md: the verdict, start against optimum per scenario and requirement, the
+/// report.md: the verdict, what binds, start against optimum per scenario and requirement, the
+/// validation table (pass rates with 95% Wilson intervals) and its warnings, the cliffs, the
 /// sensitivity table and how the time was spent.
 std::string tuning_report(const TuneJob& job, const study::TuneResult& result,
                           const TuneExtras& extras = {});

@@ -4,7 +4,8 @@
 /// its overrides, prepared once and flown at the tuned keys' values by ConfigFlights
 /// (config_flights.h), which takes the short route for component and plant parameters. A
 /// flight computes the spectral chatter metric only when the objective or a constraint reads
-/// it.
+/// it. A scenario with [simulation.noise] is flown on noise realizations: realization 0 on its
+/// own seed, realization r on realization_seed(its seed, r).
 
 #include <smc/study/tune.h>
 #include <cstdint>
