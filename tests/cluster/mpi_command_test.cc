@@ -111,7 +111,8 @@ TEST(MpiCommand, TuningOnTwoRanksWritesTheSameTunedFile) {
   TempDir dir;
   const std::string config = std::string(SMC_EXAMPLES_DIR) +
                              "/tune_example2.toml --set simulation.dt=0.004 "
-                             "--set tune.global_evaluations=12 --set tune.local_evaluations=6";
+                             "--set tune.global_evaluations=12 --set tune.local_evaluations=6 "
+                             "--set tune.noise_realizations=3 --set tune.validation_realizations=4";
   const auto one = dir.path() / "one", two = dir.path() / "two";
   const test::CommandResult a = run_smc("tune " + config + " --out " + sh(one));
   const test::CommandResult b =

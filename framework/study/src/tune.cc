@@ -400,14 +400,18 @@ TuneResult tune(const TuneSpec& spec, const Scenarios& scenarios, const TuneObse
       out.sensitivity.push_back(std::move(s));
     }
   }
-  if (spec.validation > 0 && out.complete) {
+  // Stopped after the search, the checks not yet run are left out.
+  const auto stopped = [&] { return stop != nullptr && stop->load(); };
+  if (spec.validation > 0 && out.complete && !stopped()) {
     const Clock::time_point t = Clock::now();
     out.validation = validate_point(spec, scenarios, out.best.values, spec.validation, runner);
     out.flight_seconds += seconds_since(t);
   }
-  if (spec.cliffs && out.complete) {
-    out.moves = cliff_moves(spec, out.best.values);
-    for (const CliffMove& move : out.moves) {
+  if (spec.cliffs && out.complete && !stopped()) {
+    const std::vector<CliffMove> moves = cliff_moves(spec, out.best.values);
+    for (const CliffMove& move : moves) {
+      if (stopped()) break;
+      out.moves.push_back(move);
       std::vector<double> changed = out.best.values;
       changed[move.variable] = move.to;
       const PointScore p = flown(changed);

@@ -263,12 +263,14 @@ struct TuneResult {
   int evaluations = 0;   ///< Points scored by the search (the start included).
   bool complete = true;  ///< False when stopped by the caller's flag (max_time is a budget).
   std::vector<Sensitivity> sensitivity;
-  /// The tuned point on fresh noise; none when spec.validation = 0 or the search stopped.
+  /// The tuned point on fresh noise; none when spec.validation = 0 or the run was stopped.
   std::optional<Validation> validation;
-  std::vector<CliffMove> moves;  ///< The neighbours flown by the cliff check (none: not run).
-  std::vector<Cliff> cliffs;     ///< Every constraint that flips at one of them.
-  double seconds = 0.0;          ///< Wall time of the whole tuning.
-  double flight_seconds = 0.0;   ///< Of it, wall time spent flying scenarios.
+  /// The neighbours flown by the cliff check (none: not run; fewer when `stop` was set during
+  /// it).
+  std::vector<CliffMove> moves;
+  std::vector<Cliff> cliffs;    ///< Every constraint that flips at one of them.
+  double seconds = 0.0;         ///< Wall time of the whole tuning.
+  double flight_seconds = 0.0;  ///< Of it, wall time spent flying scenarios.
 };
 
 /// Called after every evaluation of the search.
