@@ -109,6 +109,10 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
   std::vector<std::string> names;
   for (std::size_t k = 0; k < job.scenarios->size(); ++k) names.push_back(job.scenarios->name(k));
   j["scenarios"] = names;
+  // What each scenario's flights fly: the nominal design on a varied truth, or a redesign.
+  nlohmann::json designs = nlohmann::json::object();
+  for (const TuneScenario& s : job.setup.scenarios) designs[s.name] = describe(s.design);
+  j["scenario_designs"] = designs;
   j["start"] = point_json(job, r.start);
   j["best"] = point_json(job, r.best);
   j["binding"] = binding_json(job, r);
@@ -205,6 +209,16 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
   md << "Objective: " << job.setup.objective_origin << " (" << aggregate_name(spec.aggregate)
      << " over the scenarios); constraints from " << job.setup.constraints_origin
      << ", on every scenario.\n\n";
+  {
+    std::vector<std::string> redesigned;
+    for (const TuneScenario& s : job.setup.scenarios) {
+      if (s.design == StudyDesign::kRedesigned) redesigned.push_back(s.name);
+    }
+    md << (redesigned.empty()
+               ? "Every scenario is " + describe(StudyDesign::kNominal) + ".\n\n"
+               : "Redesigned on the scenario's plant (redesign = true): " + join(redesigned, ", ") +
+                     "; every other scenario is " + describe(StudyDesign::kNominal) + ".\n\n");
+  }
   if (spec.realizations > 1) {
     md << "Each scenario with noise is flown on the same " << spec.realizations
        << " noise realizations at every point (common random numbers): each constraint must "
