@@ -50,6 +50,10 @@ class ConfigScenarios : public study::Scenarios {
   /// Flies scenario k on its noise seed's realization (realization_seed()).
   study::Flight fly(std::size_t k, const std::vector<double>& values,
                     std::size_t realization) const override;
+  /// Realization 0: scenario k on its own noise seed, as `smc simulate` flies it.
+  study::Flight fly(std::size_t k, const std::vector<double>& values) const {
+    return fly(k, values, 0);
+  }
   /// Scenario k's noise seed on `realization` (none without noise).
   std::optional<std::int64_t> seed(std::size_t k, std::size_t realization) const;
 
