@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Thukral & Innocenti's example 2 from Python: design, fly, tune, fly again, and plot.
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/python/paper_example2.py [-o FIGURE.png]
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/paper_example2.py [-o FIGURE.png] [--quick]
 
 The design is the paper's (LQR surface with Q = I_8, unit-vector law, rho = 10, delta = 0.5):
 the 200 ft climb of a 50 ft/s ramp. The tuning is the shipped tune_example2.toml ([tune]: rho,
@@ -23,6 +23,9 @@ EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "plants" / "aircraft_lo
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--out", default="paper_example2.png", help="figure to write")
+    parser.add_argument("--quick", action="store_true",
+                        help="tune on 2 noise realizations and validate on 4 fresh seeds (the "
+                             "file's 32 and 20 take about a minute)")
     args = parser.parse_args()
 
     design = smc.design()  # The embedded default: paper example 2.
@@ -38,7 +41,8 @@ def main():
     # paper's gains and the tuned ones on that same run.
     config = EXAMPLES / "tune_example2.toml"
     paper = smc.simulate(config)
-    tuning = smc.tune(config)
+    quick = {"tune.noise_realizations": 2, "tune.validation_realizations": 4} if args.quick else {}
+    tuning = smc.tune(config, **quick)
     print(tuning.verdict)
     tuned = smc.simulate(tuning.tuned_toml)
     for label, run in (("paper's gains", paper), ("tuned gains  ", tuned)):

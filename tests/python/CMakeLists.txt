@@ -46,7 +46,7 @@ endforeach()
 # line, printed only once everything before has succeeded, is the pass condition.
 add_test(NAME Python.PaperExample2
          COMMAND ${SMC_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_example2.py
-                 -o ${CMAKE_CURRENT_BINARY_DIR}/paper_example2.png)
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/paper_example2.png --quick)
 set_tests_properties(Python.PaperExample2 PROPERTIES ENVIRONMENT "${smc_python_env}"
                      PASS_REGULAR_EXPRESSION "figure written to|: no figure" TIMEOUT 600)
 
