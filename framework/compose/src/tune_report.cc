@@ -53,7 +53,8 @@ nlohmann::json point_json(const TuneJob& job, const study::PointScore& p) {
         for (std::size_t j = 0; j < f.margins.size(); ++j) {
           margins[job.constraint_names[j]] = f.margins[j];
         }
-        flights.push_back({{"objective", f.objective}, {"margins", margins}, {"failure", f.failure}});
+        flights.push_back(
+            {{"objective", f.objective}, {"margins", margins}, {"failure", f.failure}});
       }
       scenarios.back()["realizations"] = flights;
     }
@@ -315,7 +316,7 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
      << "), seed " << o.seed << ": " << r.evaluations << " evaluations of " << job.scenarios->size()
      << " scenario(s) in " << format_number(r.seconds, 3) << " s, "
      << format_number(r.flight_seconds, 3) << " s of it flying the scenarios ("
-     << (job.scenarios->direct() ? "redesigned on the loaded plants"
+     << (job.scenarios->direct() ? "each point designed on the prepared nominal model"
                                  : "configuration re-read per point")
      << ").\n";
   return md.str();
