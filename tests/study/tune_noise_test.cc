@@ -209,6 +209,26 @@ TEST(TuneNoise, TheCliffFlagsAreTheFlipsOfIndependentFlightsAtEachNeighbour) {
   EXPECT_FALSE(flips.empty());
 }
 
+TEST(TuneNoise, ABadRealizationCountIsRefusedWithItsRange) {
+  const std::string base = test::tuning(2, 5);
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, std::string>>{{"noise_realizations", "0"},
+                                                        {"noise_realizations", "2.5"},
+                                                        {"noise_realizations", "20000"},
+                                                        {"validation_realizations", "-1"},
+                                                        {"validation_realizations", "1e9"}}) {
+    compose::Config c = compose::Config::from_string(base, "tune.toml", SMC_PROJECT_DIR);
+    c.apply_override("tune." + key + "=" + value);
+    try {
+      (void)compose::prepare_tune(c, plugins(), std::nullopt, 1);
+      ADD_FAILURE() << key << " = " << value << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("tune." + key));
+      EXPECT_THAT(e.what(), HasSubstr(key == "noise_realizations" ? "[1, 10000]" : "[0, 10000]"));
+    }
+  }
+}
+
 TEST(TuneNoise, WithoutNoiseRealizationsAreRefusedAndValidationIsOneDeterministicFlight) {
   try {
     (void)job(tuning(4, 20, false));

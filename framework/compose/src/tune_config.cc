@@ -108,10 +108,27 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
                       "the README, \"Tuning\", and plants/aircraft_longitudinal/examples/"
                       "tune_example2.toml)");
   }
-  tune.allow_only({"variables", "objective", "aggregate", "max_weight", "constraints", "settled",
-                   "scenarios", "global", "local", "global_evaluations", "local_evaluations",
-                   "starts", "population", "max_time", "seed", "tolerance", "sensitivity",
-                   "worst_case", "redesign", "noise_realizations", "validation_realizations"});
+  tune.allow_only({"variables",
+                   "objective",
+                   "aggregate",
+                   "max_weight",
+                   "constraints",
+                   "settled",
+                   "scenarios",
+                   "global",
+                   "local",
+                   "global_evaluations",
+                   "local_evaluations",
+                   "starts",
+                   "population",
+                   "max_time",
+                   "seed",
+                   "tolerance",
+                   "sensitivity",
+                   "worst_case",
+                   "redesign",
+                   "noise_realizations",
+                   "validation_realizations"});
   const bool redesign = tune.flag_or("redesign", false);
   const PlantInfo& info = base.plant.info;
   std::vector<std::string> tracked;
@@ -203,12 +220,14 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   // Each realization is a flight of every noisy scenario at every point: a few to a few
   // dozen is the useful range.
   const auto realizations = [&](const char* key, int fallback, int lowest) {
-    const int n = whole(tune, key, fallback, lowest);
-    if (n > 10000) {
-      throw tune.error(key, "must be at most 10000 (flights per scenario and point), got " +
-                                std::to_string(n));
+    if (!tune.has(key)) return static_cast<std::size_t>(fallback);
+    const double v = tune.number(key);
+    if (!(v >= lowest && v <= 10000) || v != std::floor(v)) {
+      throw tune.error(key, "must be a whole number of realizations in [" + std::to_string(lowest) +
+                                ", 10000] (each is a flight per scenario and point), got " +
+                                format_number(v));
     }
-    return static_cast<std::size_t>(n);
+    return static_cast<std::size_t>(v);
   };
   spec.realizations = realizations("noise_realizations", 1, 1);
   spec.validation = realizations("validation_realizations", 20, 0);
