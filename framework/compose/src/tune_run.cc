@@ -37,8 +37,8 @@ TuneJob prepare_tune(const Config& config, const PluginSearchPath& path,
   bool noisy = false;
   for (std::size_t k = 0; k < job.scenarios->size(); ++k) noisy = noisy || job.scenarios->noisy(k);
   if (job.setup.spec.realizations > 1 && !noisy) {
-    throw ConfigError(config.source() + ": tune.noise_realizations = " +
-                      std::to_string(job.setup.spec.realizations) +
+    throw ConfigError(config.source() +
+                      ": tune.noise_realizations = " + std::to_string(job.setup.spec.realizations) +
                       ": no scenario has [simulation.noise], so every realization would be the "
                       "same flight; add [simulation.noise] (std, bandwidth_hz, seed) or set "
                       "noise_realizations = 1");
