@@ -1,6 +1,8 @@
 #include "sim/power_spectrum.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -148,7 +150,11 @@ void transform(Plan& p) {
 }  // namespace
 
 void power_spectrum(const double* x, std::size_t N, double* power) {
-  thread_local Plan plan;
+  // One plan per length (N is a power of two): a run's whole record and its chatter window
+  // alternate two lengths, and one cached plan recomputed its tables at every call (sincos
+  // was a sixth of a study's time).
+  thread_local std::array<Plan, 64> plans;
+  Plan& plan = plans[static_cast<std::size_t>(std::countr_zero(N))];
   if (plan.N != N) plan.make(N);
   const std::size_t M = N / 2;
   // Gathered (bit reversal is its own inverse): loads from scattered places overlap, where

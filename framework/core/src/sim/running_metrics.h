@@ -17,12 +17,11 @@ class RunningMetrics {
   Eigen::VectorXd track_max, track_iae, track_ise, track_final, track_last;
   Eigen::VectorXd command_max, command_low, command_high;
   // The outputs y = x(state): their extremes, first and last values with the last command (for
-  // the overshoot), and the last instant outside the settling band (for the settling time).
-  Eigen::VectorXd output_max, output_min, output_first, command_last, last_outside;
-  // The settling band's inputs: its fraction, and each command's max |r| over the whole run,
-  // known before the run (set_command_peaks()).
-  double settle_fraction = 0.0;
-  Eigen::VectorXd command_peak;
+  // the overshoot). The settling time comes from the record of |e| (record_error()).
+  Eigen::VectorXd output_max, output_min, output_first, command_last;
+  // |e_i| at every instant k, at error_record[i * error_stride + k] (set_error_record()).
+  double* error_record = nullptr;
+  long long error_stride = 0;
   // The states' deviations from the operating point, and their rates |Δx_i| / dt.
   Eigen::VectorXd state_max, state_iae, state_ise, state_final, state_last;
   Eigen::VectorXd rate_max, rate_final;
@@ -42,8 +41,6 @@ class RunningMetrics {
     output_min = Eigen::VectorXd::Constant(p, inf);
     output_first = Eigen::VectorXd::Zero(p);
     command_last = Eigen::VectorXd::Zero(p);
-    last_outside = Eigen::VectorXd::Constant(p, -1.0);
-    command_peak = Eigen::VectorXd::Zero(p);
     for (auto* v :
          {&state_max, &state_iae, &state_ise, &state_final, &state_last, &rate_max, &rate_final}) {
       *v = Eigen::VectorXd::Zero(n);
@@ -52,13 +49,21 @@ class RunningMetrics {
     samples = 0;
   }
 
-  /// The settling band: `fraction` of max(peaks_i, max |e_i|), peaks_i the max |r_i| of the
-  /// whole run. With the command's peak known in advance the band only grows with max |e|, and
-  /// the last instant outside the band as the run goes is the last one outside the final band
-  /// (the instant the error peak grows is outside it whenever that peak sets the band).
-  void set_settling_band(double fraction, const Eigen::VectorXd& peaks) {
-    settle_fraction = fraction;
-    command_peak = peaks;
+  /// Where |e_i| of instant k goes: record[i * stride + k] (room for every instant of the run).
+  /// The settling time is read from it at the end, against the final band, which depends on the
+  /// whole run's max |r| and max |e|.
+  void set_error_record(double* record, long long stride) {
+    error_record = record;
+    error_stride = stride;
+  }
+
+  /// The last instant k < count with |e_i| > band, or −1 when there is none.
+  long long last_outside(Eigen::Index i, long long count, double band) const {
+    const double* e = error_record + i * error_stride;
+    for (long long k = count; k-- > 0;) {
+      if (e[k] > band) return k;
+    }
+    return -1;
   }
 
   /// The tracking error e_i = x(state_i) − r_i of each reference at instant k, with trapezoid
@@ -73,9 +78,7 @@ class RunningMetrics {
       output_min(i) = std::min(output_min(i), y);
       command_last(i) = r[i];
       track_max(i) = std::max(track_max(i), std::abs(e));
-      if (std::abs(e) > settle_fraction * std::max(command_peak(i), track_max(i))) {
-        last_outside(i) = static_cast<double>(k);
-      }
+      error_record[i * error_stride + k] = std::abs(e);
       track_iae(i) += w * std::abs(e);
       track_ise(i) += w * e * e;
       track_last(i) = e;

@@ -232,20 +232,13 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
 
   const long long control_count = (st.steps + st.control_every - 1) / st.control_every;
   st.record_count = control_count;
-  st.record_norm = st.records.reserve(static_cast<std::size_t>(control_count * (1 + st.m + st.ns)));
+  // The control records, then |e| of every tracked output at every instant (the settling time).
+  st.record_norm = st.records.reserve(
+      static_cast<std::size_t>(control_count * (1 + st.m + st.ns) + (st.steps + 1) * st.p));
   st.record_u = st.record_norm + control_count;
   st.record_s = st.record_u + control_count * st.m;
   st.sums.reset(st.n, st.m, st.p);
-  // Each command's max |r| over the run, for the settling band: the signals are pure functions
-  // of t, evaluated at the same instants as the run's.
-  Eigen::VectorXd peaks = Eigen::VectorXd::Zero(st.p);
-  for (Eigen::Index i = 0; i < st.p; ++i) {
-    const Reference& signal = *st.refs[static_cast<std::size_t>(i)].signal;
-    for (long long k = 0; k <= st.steps; ++k) {
-      peaks(i) = std::max(peaks(i), std::abs(signal.value(st.time(k))));
-    }
-  }
-  st.sums.set_settling_band(metric_options.settling_band, peaks);
+  st.sums.set_error_record(st.record_s + control_count * st.ns, st.steps + 1);
   st.final_from = static_cast<long long>(
       std::ceil((1.0 - metric_options.final_window) * static_cast<double>(st.steps)));
 
@@ -350,7 +343,10 @@ SimulationResult Simulation::finish() {
             travel > 0.0 ? st.sums.output_max(i) - held_at : held_at - st.sums.output_min(i);
         e.overshoot = std::max(0.0, past) / std::abs(travel);
       }
-      const auto last_outside = static_cast<long long>(st.sums.last_outside(i));
+      // The settled verdict's band: a fraction of the larger of max |r| and max |e|.
+      const double band =
+          st.metric_opt.settling_band * std::max(st.sums.command_max(i), st.sums.track_max(i));
+      const long long last_outside = st.sums.last_outside(i, st.steps + 1, band);
       if (last_outside < st.steps) e.settling_time = st.time(last_outside + 1);
     }
     mt.tracking.push_back(std::move(e));
