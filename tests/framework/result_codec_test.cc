@@ -94,7 +94,10 @@ void expect_same(const InputMetrics& a, const InputMetrics& b) {
   EXPECT_EQ(bits(total_variation_rate), bits(b.total_variation_rate));
   EXPECT_EQ(bits(high_frequency_fraction), bits(b.high_frequency_fraction));
   EXPECT_EQ(bits(total_variation_rate_run), bits(b.total_variation_rate_run));
-  EXPECT_EQ(bits(high_frequency_fraction_run), bits(b.high_frequency_fraction_run));
+  ASSERT_EQ(high_frequency_fraction_run.has_value(), b.high_frequency_fraction_run.has_value());
+  if (high_frequency_fraction_run) {
+    EXPECT_EQ(bits(*high_frequency_fraction_run), bits(*b.high_frequency_fraction_run));
+  }
 }
 
 void expect_same(const SlidingMetrics& a, const SlidingMetrics& b) {
@@ -140,11 +143,12 @@ SimulationResult full_result() {
     auto& [n, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
            high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = m;
     n = name;
-    for (double* v :
-         {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
-          &high_frequency_fraction, &total_variation_rate_run, &high_frequency_fraction_run}) {
+    for (double* v : {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
+                      &high_frequency_fraction, &total_variation_rate_run}) {
       *v = c.next();
     }
+    // One input with the whole run's share, one without (not computed).
+    if (std::string(name) == "elevator") high_frequency_fraction_run = c.next();
     inputs.push_back(m);
   }
   for (const char* name : {"s1", "s2"}) {

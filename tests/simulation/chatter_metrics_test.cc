@@ -229,7 +229,8 @@ TEST(ChatterMetrics, RoundingNoiseCrossesZeroButNotTheBand) {
 }
 
 TEST(ChatterMetrics, TheWholeRunFiguresKeepTheReachingPhase) {
-  const Flown f = fly(test::job_from_text(double_integrator(0.05)), {"u1"});
+  compose::SimulationJob job = test::job_from_text(double_integrator(0.05));
+  const Flown f = fly(job, {"u1"});
   const Metrics& m = f.result.metrics;
   const Logged log(f.result, {"u1"});
   double variation = 0.0;
@@ -237,8 +238,16 @@ TEST(ChatterMetrics, TheWholeRunFiguresKeepTheReachingPhase) {
   EXPECT_NEAR(m.inputs[0].total_variation_rate_run, variation / f.result.t_end, 1e-12);
   const Eigen::Map<const Eigen::VectorXd> all(log.u[0].data(),
                                               static_cast<Eigen::Index>(log.size()));
-  EXPECT_NEAR(m.inputs[0].high_frequency_fraction_run,
+  ASSERT_TRUE(m.inputs[0].high_frequency_fraction_run.has_value());  // A configured run's.
+  EXPECT_NEAR(*m.inputs[0].high_frequency_fraction_run,
               high_frequency_fraction(all, 1e-3, m.chatter_cutoff_hz), 1e-12);
+  // Without spectral_run (the API's default, a study that does not read it) the second FFT is
+  // not taken, and the share is undefined rather than 0.
+  job.metrics.spectral_run = false;
+  const SimulationResult without = compose::run_simulation(job);
+  EXPECT_FALSE(without.metrics.inputs[0].high_frequency_fraction_run.has_value());
+  EXPECT_EQ(without.metrics.inputs[0].high_frequency_fraction, m.inputs[0].high_frequency_fraction);
+  EXPECT_FALSE(MetricOptions{}.spectral_run);
   // The step transient is most of the run's variation: the sliding phase has little of it.
   EXPECT_LT(m.inputs[0].total_variation_rate, 0.5 * m.inputs[0].total_variation_rate_run);
 }
@@ -287,7 +296,7 @@ TEST(ChatterMetrics, AnInputStillToRoundingHasNoHighFrequencyShare) {
   EXPECT_GT(high_frequency_fraction(window, 1e-3, 10.0), 0.5);
   EXPECT_EQ(f.result.metrics.inputs.at(0).high_frequency_fraction, 0.0);
   // Over the whole run the same input moved: its share there is measured.
-  EXPECT_GT(f.result.metrics.inputs.at(0).high_frequency_fraction_run, 0.0);
+  EXPECT_GT(f.result.metrics.inputs.at(0).high_frequency_fraction_run.value(), 0.0);
 }
 
 // The tracking metrics from the log: the output y = x(state) and the command r at every

@@ -99,7 +99,7 @@ Flight full_flight() {
   e.max_rate_final = -0.0;
   result.metrics.tracking = {e};
   result.metrics.states = {e, e};
-  result.metrics.inputs = {InputMetrics{"elevator", 0.25, 1.0, 2.0, 3.0, 0.5}};
+  result.metrics.inputs = {InputMetrics{"elevator", 0.25, 1.0, 2.0, 3.0, 0.5, 4.0, 0.125}};
   result.metrics.sliding = {SlidingMetrics{"s1", 12.0, 0.75}};
   result.metrics.reaching_time = 0.125;
   result.metrics.duration = 1.5;

@@ -59,7 +59,11 @@ std::vector<std::pair<std::string, std::optional<double>>> values(const Metrics&
 TEST(Study, AProblemInCodeFliesLikeTheSameProblemFromToml) {
   const compose::Config config = compose::Config::from_file(
       std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/example2.toml");
-  const compose::SimulationJob job = compose::prepare_simulation(config, plugins());
+  compose::SimulationJob job = compose::prepare_simulation(config, plugins());
+  // `smc simulate` also takes the whole run's spectrum (a second FFT), which the study API's
+  // MetricOptions leave out unless asked: compare like with like.
+  ASSERT_TRUE(job.metrics.spectral_run);
+  job.metrics.spectral_run = false;
   const SimulationResult from_toml = compose::run_simulation(job);
   const study::Evaluation e = study::evaluate(prepared(), {}, study::Log::kTrajectory);
   ASSERT_TRUE(e.result.completed()) << e.result.message;

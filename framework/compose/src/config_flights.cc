@@ -110,6 +110,7 @@ study::Flight fly_configuration(Config config,
     SimulationJob job = prepare_simulation(config, path);
     job.options.log_trajectory = false;
     job.metrics.spectral = spectral;
+    job.metrics.spectral_run = spectral;
     f.design = design_fingerprint(job);
     f.result = run_simulation(job);
     f.settling = settling(f.result, job.settle);
@@ -269,6 +270,7 @@ study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
     if (noise_seed && noise_) options.noise.seed = static_cast<std::uint64_t>(*noise_seed);
     MetricOptions metrics = job_.metrics;
     metrics.spectral = spectral_;
+    metrics.spectral_run = spectral_;
     f.result = simulate(*plant, *controller, job_.references, options, metrics);
     f.settling = settling(f.result, job_.settle);
   } catch (const std::exception& e) {

@@ -270,7 +270,9 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
         << ": total variation " << num(in.total_variation_rate) << "/s, power above "
         << num(m.chatter_cutoff_hz) << " Hz " << num(100.0 * in.high_frequency_fraction)
         << "% (whole run " << num(in.total_variation_rate_run) << "/s, "
-        << num(100.0 * in.high_frequency_fraction_run) << "%)\n";
+        << (in.high_frequency_fraction_run ? num(100.0 * *in.high_frequency_fraction_run) + "%"
+                                           : std::string("-"))
+        << ")\n";
   }
   for (const SlidingMetrics& s : m.sliding) {
     out << "  sliding " << s.name << "   sign switches through +-" << num(m.switch_band) << " "

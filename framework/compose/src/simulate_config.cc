@@ -121,6 +121,8 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
 
   read_simulation(top.table("simulation"), info, p, job.options, job.operating.point.x);
   read_metrics(top.table("metrics"), job.metrics);
+  job.metrics.spectral_run = true;  // One run reports every metric; a study turns off what it
+                                    // does not read.
   read_settling(top.table("settling"), job.metrics, job.settle);
   std::vector<std::string> tracked;
   for (const TrackedReference& r : job.references) {

@@ -49,11 +49,11 @@ void put_metrics(ByteWriter& out, const InputMetrics& m) {
   const auto& [name, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
                high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = m;
   out.put_string(name);
-  for (double v :
-       {saturation_fraction, effort_l1, effort_rms, total_variation_rate, high_frequency_fraction,
-        total_variation_rate_run, high_frequency_fraction_run}) {
+  for (double v : {saturation_fraction, effort_l1, effort_rms, total_variation_rate,
+                   high_frequency_fraction, total_variation_rate_run}) {
     out.put_double(v);
   }
+  out.put_optional(high_frequency_fraction_run);
 }
 
 InputMetrics get_input_metrics(ByteReader& in) {
@@ -61,11 +61,11 @@ InputMetrics get_input_metrics(ByteReader& in) {
   auto& [name, saturation_fraction, effort_l1, effort_rms, total_variation_rate,
          high_frequency_fraction, total_variation_rate_run, high_frequency_fraction_run] = m;
   name = in.get_string();
-  for (double* v :
-       {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
-        &high_frequency_fraction, &total_variation_rate_run, &high_frequency_fraction_run}) {
+  for (double* v : {&saturation_fraction, &effort_l1, &effort_rms, &total_variation_rate,
+                    &high_frequency_fraction, &total_variation_rate_run}) {
     *v = in.get_double();
   }
+  high_frequency_fraction_run = in.get_optional();
   return m;
 }
 

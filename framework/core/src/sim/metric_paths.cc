@@ -100,7 +100,12 @@ Metrics metric_layout(const std::vector<std::string>& states,
   };
   for (const std::string& name : tracked) m.tracking.push_back(named(name));
   for (const std::string& name : states) m.states.push_back(named(name));
-  for (const std::string& name : inputs) m.inputs.push_back({name});
+  for (const std::string& name : inputs) {
+    InputMetrics in;
+    in.name = name;
+    in.high_frequency_fraction_run = 0.0;  // The layout has every path, this one included.
+    m.inputs.push_back(std::move(in));
+  }
   for (Eigen::Index i = 0; i < sliding; ++i) m.sliding.push_back({"s" + std::to_string(i + 1)});
   return m;
 }

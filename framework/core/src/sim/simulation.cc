@@ -421,6 +421,7 @@ SimulationResult Simulation::finish() {
     };
     im.total_variation_rate_run = variation(0, cs) / T;
     im.total_variation_rate = per_window_second(variation(window_from, window_count));
+    if (st.metric_opt.spectral && st.metric_opt.spectral_run) im.high_frequency_fraction_run = 0.0;
     if (st.metric_opt.spectral && cs > 1) {
       // An input that moves by less than the floor (switch_band of its peak) is still to
       // rounding: the share of its power is the share of rounding noise, not chatter.
@@ -431,7 +432,7 @@ SimulationResult Simulation::finish() {
         if (part.maxCoeff() - part.minCoeff() <= floor) return 0.0;
         return high_frequency_fraction(part.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
       };
-      im.high_frequency_fraction_run = share(0, cs);
+      if (st.metric_opt.spectral_run) im.high_frequency_fraction_run = share(0, cs);
       im.high_frequency_fraction = share(window_from, window_count);
     }
     mt.inputs.push_back(im);

@@ -20,10 +20,14 @@ struct MetricOptions {
   /// The final window, a fraction of the run in (0, 1]: the `*_final` metrics and the settled
   /// verdict look at t ≥ (1 − final_window) T.
   double final_window = 0.2;
-  /// Compute chatter.inputs.*.high_frequency_fraction and high_frequency_fraction_run (FFTs
-  /// of every input's record). A study whose objective and constraints do not read them turns
-  /// it off; they are then 0.
+  /// Compute chatter.inputs.*.high_frequency_fraction (an FFT of every input's record over the
+  /// chatter window). A study whose objective and constraints do not read it turns it off; it
+  /// is then 0.
   bool spectral = true;
+  /// Also compute chatter.inputs.*.high_frequency_fraction_run, the whole run's share (a second,
+  /// longer FFT; with `spectral` only). Off by default: it is then undefined (empty). A single
+  /// run of `smc simulate` and a study that reads it turn it on.
+  bool spectral_run = false;
   /// The band of the sign-switch count, relative to the run's scale of s: a switch of s_i is
   /// counted when it goes from above +b to below −b or back, b = switch_band · max_t ‖s(t)‖.
   /// In [0, 1); 0 counts every change of sign (zeros skipped). The same fraction of an input's
@@ -90,8 +94,9 @@ struct InputMetrics {
   /// Share of the power of u − mean(u) above the cutoff, over the chatter window's samples; 0
   /// when u moves there by no more than MetricOptions::switch_band of its peak.
   double high_frequency_fraction = 0.0;
-  double total_variation_rate_run = 0.0;     ///< Σ|u_{c+1} − u_c| / T over the whole run.
-  double high_frequency_fraction_run = 0.0;  ///< The share over the whole run's samples.
+  double total_variation_rate_run = 0.0;  ///< Σ|u_{c+1} − u_c| / T over the whole run.
+  /// The share over the whole run's samples; empty unless MetricOptions::spectral_run.
+  std::optional<double> high_frequency_fraction_run;
 };
 
 /// Metrics of one sliding variable.
