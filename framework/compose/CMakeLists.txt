@@ -13,6 +13,7 @@ add_library(smc_compose STATIC
   src/config_edit.cc
   src/config_flights.cc
   src/design_config.cc
+  src/design_fingerprint.cc
   src/operating_config.cc
   src/operating_report.cc
   src/design_report.cc

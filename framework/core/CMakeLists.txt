@@ -33,6 +33,7 @@ add_library(smc_core STATIC
   src/sim/metric_paths.cc
   src/sim/metrics.cc
   src/sim/power_spectrum.cc
+  src/sim/chatter_window.cc
   src/sim/simulation.cc
   src/sim/perturbation.cc
   src/sim/simulation_options.cc

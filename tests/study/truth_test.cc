@@ -15,6 +15,7 @@
 #include <set>
 
 #include <smc/compose/compare_run.h>
+#include <smc/compose/design_fingerprint.h>
 #include <smc/compose/montecarlo_run.h>
 #include <smc/compose/simulate_config.h>
 #include <smc/compose/tune_run.h>

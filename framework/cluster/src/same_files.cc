@@ -1,5 +1,7 @@
 #include <smc/cluster/same_files.h>
 
+#include <smc/base/hash.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -17,17 +19,15 @@ FileStamp file_stamp(const fs::path& path) {
   std::error_code ec;
   if (!in || !fs::is_regular_file(seen, ec)) return s;
   s.present = true;
-  std::uint64_t hash = 1469598103934665603ULL;
+  ByteHash hash;
   char buffer[1 << 16];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
     const std::streamsize n = in.gcount();
-    for (std::streamsize i = 0; i < n; ++i) {
-      hash = (hash ^ static_cast<unsigned char>(buffer[i])) * 1099511628211ULL;
-    }
+    hash.add(buffer, static_cast<std::size_t>(n));
     s.size += static_cast<std::uintmax_t>(n);
     if (!in) break;
   }
-  s.hash = hash;
+  s.hash = hash.value();
   return s;
 }
 

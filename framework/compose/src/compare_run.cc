@@ -1,4 +1,5 @@
 #include <smc/compose/compare_run.h>
+#include <smc/compose/design_fingerprint.h>
 
 #include <smc/base/bytes.h>
 #include <smc/base/error.h>

@@ -1,4 +1,5 @@
 #include <smc/compose/config_flights.h>
+#include <smc/compose/design_fingerprint.h>
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>

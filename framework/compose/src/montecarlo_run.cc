@@ -2,6 +2,7 @@
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>
+#include <smc/base/hash.h>
 #include <smc/core/metric_paths.h>
 #include <algorithm>
 #include <charconv>
@@ -87,8 +88,9 @@ nlohmann::json plan_json(const MonteCarloJob& job) {
                     {"std", k.distribution.std}});
   }
   // FNV-1a of the configuration's text: the same file with the same --set.
-  std::uint64_t hash = 1469598103934665603ULL;
-  for (unsigned char c : job.config->toml_text()) hash = (hash ^ c) * 1099511628211ULL;
+  ByteHash text;
+  text.add(job.config->toml_text());
+  const std::uint64_t hash = text.value();
   nlohmann::json correlation = nlohmann::json::array();
   for (Eigen::Index i = 0; i < job.setup.plan.correlation.rows(); ++i) {
     nlohmann::json row = nlohmann::json::array();

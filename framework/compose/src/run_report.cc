@@ -1,3 +1,4 @@
+#include <smc/compose/design_fingerprint.h>
 #include <smc/compose/run_report.h>
 
 #include <smc/base/format.h>

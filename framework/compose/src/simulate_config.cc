@@ -11,12 +11,8 @@
 #include <smc/study/evaluate.h>
 #include <Eigen/LU>
 #include <cmath>
-#include <complex>
-#include <cstring>
 #include <numbers>
 #include <sstream>
-#include <type_traits>
-#include <variant>
 
 #include <smc/compose/component_config.h>
 #include <smc/compose/json_values.h>
@@ -208,104 +204,6 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
   }
   (void)job.make_controller();  // Every size is checked before the run.
   return job;
-}
-
-namespace {
-
-// FNV-1a over the bytes of each value, so that equal designs give equal prints, bit for bit.
-class Fingerprint {
- public:
-  void add(double v) {
-    unsigned char bytes[sizeof v];
-    std::memcpy(bytes, &v, sizeof v);
-    for (unsigned char b : bytes) h_ = (h_ ^ b) * 1099511628211ULL;
-  }
-  void add(const Eigen::MatrixXd& m) {
-    add(static_cast<double>(m.rows()));
-    add(static_cast<double>(m.cols()));
-    for (Eigen::Index j = 0; j < m.cols(); ++j)
-      for (Eigen::Index i = 0; i < m.rows(); ++i) add(m(i, j));
-  }
-  void add(const std::string& s) {
-    add(static_cast<double>(s.size()));
-    for (unsigned char c : s) h_ = (h_ ^ c) * 1099511628211ULL;
-  }
-  void add(const ParameterSet& set) {
-    for (const auto& [name, value] : set.values()) {
-      add(name);
-      std::visit(
-          [&](const auto& v) {
-            using T = std::decay_t<decltype(v)>;
-            if constexpr (std::is_same_v<T, double>) {
-              add(v);
-            } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
-              for (const std::string& x : v) add(x);
-            } else if constexpr (std::is_same_v<T, Eigen::VectorXcd>) {
-              for (const std::complex<double>& z : v) {
-                add(z.real());
-                add(z.imag());
-              }
-            } else {
-              add(Eigen::MatrixXd(v));
-            }
-          },
-          value);
-    }
-  }
-  void add(const Design& d) {
-    const SlidingModeGains g = sliding_mode_gains(d);
-    for (const Eigen::MatrixXd* m : {&g.L, &g.F, &g.G, &g.W, &g.X_ss}) add(*m);
-    for (const Eigen::VectorXd* v : {&g.x_op, &g.u_op, &g.r_op}) add(Eigen::MatrixXd(*v));
-    add(d.reaching_law);
-    for (const LawMatrix& term : d.law.matrices) {
-      add(term.title);
-      add(term.value);
-    }
-    for (const auto& [name, value] : d.law.scalars) {
-      add(name);
-      add(value);
-    }
-  }
-  std::string hex() const {
-    static const char digits[] = "0123456789abcdef";
-    std::string out(16, '0');
-    for (int i = 0; i < 16; ++i)
-      out[static_cast<std::size_t>(15 - i)] = digits[(h_ >> (4 * i)) & 15];
-    return out;
-  }
-
- private:
-  std::uint64_t h_ = 14695981039346656037ULL;  // The FNV-1a offset basis.
-};
-
-}  // namespace
-
-std::string design_fingerprint(const study::Problem& problem, const Design& design,
-                               const std::vector<ScheduledDesign>& schedule) {
-  Fingerprint f;
-  f.add(design);
-  for (const ScheduledDesign& s : schedule) {
-    f.add(s.sigma);
-    f.add(s.design);
-  }
-  f.add(problem.law.parameters);
-  f.add(problem.smoothing.name);
-  f.add(problem.smoothing.parameters);
-  f.add(static_cast<double>(problem.nonlinear_on == NonlinearOn::kState));
-  return f.hex();
-}
-
-std::string design_fingerprint(const SimulationJob& job) {
-  if (job.design)
-    return design_fingerprint(job.design->problem, job.design->design, job.design->schedule);
-  Fingerprint f;
-  const FixedGains& g = job.fixed;
-  for (const Eigen::MatrixXd* m : {&g.L, &g.M, &g.N, &g.F, &g.X_ss}) f.add(*m);
-  for (const Eigen::VectorXd* v : {&g.x_op, &g.u_op, &g.r_op}) f.add(Eigen::MatrixXd(*v));
-  f.add(g.rho);
-  f.add(job.fixed_smoothing);
-  f.add(job.fixed_delta);
-  return f.hex();
 }
 
 SimulationResult run_simulation(const SimulationJob& job) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include "sim/chatter_window.h"
 #include "sim/integrator.h"
 #include "sim/perturbed.h"
 #include "sim/record_buffer.h"
@@ -366,10 +367,10 @@ SimulationResult Simulation::finish() {
   }
   mt.final_window_start = static_cast<double>(st.final_from) * st.opt.dt;
   const long long cs = st.control_samples;
-  using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  using Series = Eigen::Map<const Rows, 0, Eigen::OuterStride<>>;
-  const Series control_u(st.record_u, st.m, cs, Eigen::OuterStride<>(st.record_count));
-  const Series control_s(st.record_s, st.ns, cs, Eigen::OuterStride<>(st.record_count));
+  const detail::ControlSeries control_u(st.record_u, st.m, cs,
+                                        Eigen::OuterStride<>(st.record_count));
+  const detail::ControlSeries control_s(st.record_s, st.ns, cs,
+                                        Eigen::OuterStride<>(st.record_count));
   const double Ts = st.control_every * st.opt.dt;
   // Reaching: the first control instant after the last one with ‖s‖ > ε.
   double max_norm = 0.0;
@@ -390,21 +391,17 @@ SimulationResult Simulation::finish() {
   }
   // The chatter window: the control samples from the reaching instant on, or else from the
   // start of the final window of what flew (the whole final window of a completed run).
-  long long window_from = 0;  // The first control sample in it.
+  detail::ChatterWindow window;
   if (reached) {
-    window_from = *reached;
+    window.from = *reached;
   } else {
     const long long flown = completed ? st.steps : st.k;
     const auto first = static_cast<long long>(
         std::ceil((1.0 - st.metric_opt.final_window) * static_cast<double>(flown)));
-    window_from = std::min(cs, (first + st.control_every - 1) / st.control_every);
+    window.from = std::min(cs, (first + st.control_every - 1) / st.control_every);
   }
-  mt.chatter_window_start = st.time(window_from * st.control_every);
-  const long long window_count = cs - window_from;
-  const double window_seconds = res.t_end - mt.chatter_window_start;
-  const auto per_window_second = [&](double amount) {
-    return window_seconds > 0.0 ? amount / window_seconds : 0.0;
-  };
+  mt.chatter_window_start = st.time(window.from * st.control_every);
+  window.seconds = res.t_end - mt.chatter_window_start;
   for (Eigen::Index j = 0; j < st.m; ++j) {
     InputMetrics im;
     im.name = st.info.input_names[static_cast<std::size_t>(j)];
@@ -412,41 +409,12 @@ SimulationResult Simulation::finish() {
         st.sums.samples > 0 ? st.sums.sat_count(j) / static_cast<double>(st.sums.samples) : 0.0;
     im.effort_l1 = st.sums.effort_l1(j);
     im.effort_rms = std::sqrt(st.sums.effort_sq(j) / T);
-    const auto row = control_u.row(j);
-    const auto variation = [&](long long from, long long count) {
-      return count > 1 ? (row.segment(from + 1, count - 1) - row.segment(from, count - 1))
-                             .cwiseAbs()
-                             .sum()
-                       : 0.0;
-    };
-    im.total_variation_rate_run = variation(0, cs) / T;
-    im.total_variation_rate = per_window_second(variation(window_from, window_count));
-    if (st.metric_opt.spectral && st.metric_opt.spectral_run) im.high_frequency_fraction_run = 0.0;
-    if (st.metric_opt.spectral && cs > 1) {
-      // An input that moves by less than the floor (switch_band of its peak) is still to
-      // rounding: the share of its power is the share of rounding noise, not chatter.
-      const double floor = st.metric_opt.switch_band * row.cwiseAbs().maxCoeff();
-      const auto share = [&](long long from, long long count) {
-        if (count < 2) return 0.0;
-        const auto part = row.segment(from, count);
-        if (part.maxCoeff() - part.minCoeff() <= floor) return 0.0;
-        return high_frequency_fraction(part.transpose(), Ts, st.metric_opt.chatter_cutoff_hz);
-      };
-      if (st.metric_opt.spectral_run) im.high_frequency_fraction_run = share(0, cs);
-      im.high_frequency_fraction = share(window_from, window_count);
-    }
-    mt.inputs.push_back(im);
+    detail::input_chatter(control_u, j, window, T, Ts, st.metric_opt, im);
+    mt.inputs.push_back(std::move(im));
   }
   mt.switch_band = st.metric_opt.switch_band * max_norm;
   for (Eigen::Index i = 0; i < st.ns; ++i) {
-    SlidingMetrics sm;
-    sm.name = "s" + std::to_string(i + 1);
-    const auto row = control_s.row(i);
-    sm.max_abs = cs > 0 ? row.cwiseAbs().maxCoeff() : 0.0;
-    sm.sign_switch_rate_run = static_cast<double>(band_crossings(row, mt.switch_band)) / T;
-    sm.sign_switch_rate = per_window_second(static_cast<double>(
-        band_crossings(row.segment(window_from, window_count), mt.switch_band)));
-    mt.sliding.push_back(std::move(sm));
+    mt.sliding.push_back(detail::sliding_chatter(control_s, i, window, T, mt.switch_band));
   }
   return std::move(res);
 }

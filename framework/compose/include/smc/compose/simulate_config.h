@@ -50,15 +50,6 @@ struct SimulationJob {
 ///         CareError as run_design does.
 SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& path);
 
-/// A fingerprint of the gains the job flies: 16 hex digits of a hash of every entry of every
-/// gain (the surface, the linear part, the law's matrices and scalars, the feedforward, the
-/// offsets, each scheduled design) and of the smoothing. Equal designs give equal prints, bit
-/// for bit; a study row carries it to show which design it flew.
-std::string design_fingerprint(const SimulationJob& job);
-/// The same for designed gains given as a problem, its design and its schedule.
-std::string design_fingerprint(const study::Problem& problem, const Design& design,
-                               const std::vector<ScheduledDesign>& schedule);
-
 /// Flies the job (its truth) once. Plant failures and divergence are results, not exceptions.
 SimulationResult run_simulation(const SimulationJob& job);
 
