@@ -348,6 +348,37 @@ set = { "plant.params.mass" = 0.08 }
   EXPECT_NE(redesigned.scenarios->fly(0, {7.0}).design, redesigned.scenarios->fly(1, {7.0}).design);
 }
 
+TEST(Truth, AScenarioThatSetsAParameterBothWaysIsRefused) {
+  const std::string both = R"(set = { "plant.params.mass" = 0.08, "plant.truth.mass" = 0.07 })";
+  try {
+    (void)compose::prepare_tune(config_of(kMaglev + R"(
+[tune]
+[[tune.variables]]
+key = "reaching.q[0]"
+min = 5.0
+max = 40.0
+[[tune.scenarios]]
+name = "heavy"
+)" + both + "\n"),
+                                plugins(), 1, 1);
+    ADD_FAILURE() << "a tune scenario set the mass twice";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("plant.truth.mass twice"));
+  }
+  try {
+    (void)compose::prepare_compare(config_of(kMaglev + R"(
+[[compare.reaching]]
+name = "slow"
+[[compare.scenario]]
+name = "heavy"
+)" + both + "\n"),
+                                   plugins(), 1);
+    ADD_FAILURE() << "a compare scenario set the mass twice";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("plant.truth.mass twice"));
+  }
+}
+
 }  // namespace truth_test
 }  // namespace
 }  // namespace smc
