@@ -2,9 +2,10 @@ add_subdirectory(aircraft_longitudinal)
 add_subdirectory(linear)
 add_subdirectory(inverted_pendulum)
 add_subdirectory(maglev)
+add_subdirectory(flexible_joint)
 
 # The shipped plants go to the installed plugin folder the loader searches.
-install(TARGETS aircraft_longitudinal linear inverted_pendulum maglev
+install(TARGETS aircraft_longitudinal linear inverted_pendulum maglev flexible_joint
         LIBRARY DESTINATION ${SMC_INSTALL_PLUGIN_DIR})
-set_target_properties(aircraft_longitudinal linear inverted_pendulum maglev PROPERTIES
+set_target_properties(aircraft_longitudinal linear inverted_pendulum maglev flexible_joint PROPERTIES
   INSTALL_RPATH "$ORIGIN/../..")

@@ -15,6 +15,7 @@ add_library(smc_compose STATIC
   src/design_config.cc
   src/design_fingerprint.cc
   src/operating_config.cc
+  src/offset_hint.cc
   src/operating_report.cc
   src/design_report.cc
   src/gnuplot.cc

@@ -40,6 +40,7 @@ add_library(smc_core STATIC
   # The verdict on a run: settled, and the user's requirements.
   src/verdict/requirements.cc
   src/verdict/settling.cc
+  src/verdict/unmodelled_term.cc
   # Bitwise encoding of results and verdicts, to send them between processes.
   src/result_codec.cc)
 add_library(smc::core ALIAS smc_core)

@@ -205,10 +205,11 @@ Verdict full_verdict() {
   Verdict v;
   auto& [completed, settling, requirements, requirements_met] = v;
   completed = true;
-  auto& [settled, reason, excess] = settling;
+  auto& [settled, reason, excess, steady_offset] = settling;
   settled = true;  // Not default; the reason is set anyway, to check it travels.
   reason = "h is 90.8 off its command over the final window (band 4)";
   excess = 22.7;
+  steady_offset = true;  // Not default.
   requirements = {{"settled", std::nullopt, false},
                   {"max_abs_error.h <= 50", 42.5, true},
                   {"reaching_time >= 1", kNanPayload, false},
@@ -218,10 +219,11 @@ Verdict full_verdict() {
 }
 
 void expect_same(const Settling& a, const Settling& b) {
-  const auto& [settled, reason, excess] = a;
+  const auto& [settled, reason, excess, steady_offset] = a;
   EXPECT_EQ(settled, b.settled);
   EXPECT_EQ(reason, b.reason);
   EXPECT_EQ(bits(excess), bits(b.excess));
+  EXPECT_EQ(steady_offset, b.steady_offset);
 }
 
 void expect_same(const Verdict& a, const Verdict& b) {

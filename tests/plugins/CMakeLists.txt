@@ -68,7 +68,7 @@ smc_add_test(smc_plugin_tests
     plant_check_test.cc
   LIBS smc::plugins ${CMAKE_DL_LIBS})
 add_dependencies(smc_plugin_tests ${smc_fixture_targets} aircraft_longitudinal linear
-  inverted_pendulum maglev)
+  inverted_pendulum maglev flexible_joint)
 target_compile_definitions(smc_plugin_tests PRIVATE
   SMC_FIXTURE_PLUGIN_DIR="${SMC_FIXTURE_PLUGIN_DIR}"
   SMC_SHADOW_PLUGIN_DIR="${SMC_SHADOW_PLUGIN_DIR}"

@@ -50,7 +50,8 @@ void expect_same(const std::vector<std::optional<double>>& a,
 }
 
 void expect_same(const Settling& a, const Settling& b) {
-  const auto& [settled, reason, excess] = a;
+  const auto& [settled, reason, excess, steady_offset] = a;
+  EXPECT_EQ(steady_offset, b.steady_offset);
   EXPECT_EQ(settled, b.settled);
   EXPECT_EQ(reason, b.reason);
   EXPECT_EQ(bits(excess), bits(b.excess));

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include <smc/compose/json_values.h>
+#include <smc/compose/offset_hint.h>
 #include <smc/compose/operating_report.h>
 
 namespace smc::compose {
@@ -103,6 +104,8 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
   j["outcome"] = outcome_name(result.outcome);
   j["settled"] = verdict.settling.settled;
   j["verdict"] = verdict_json(verdict);
+  const std::optional<OffsetHint> hint = offset_hint(job, result, verdict);
+  j["verdict"]["offset"] = hint ? offset_json(*hint, job.plant.info) : nlohmann::json();
   j["settling"] = {{"window", job.metrics.final_window},
                    {"error_band", job.settle.error_band},
                    {"rate_band", job.settle.rate_band}};
@@ -243,11 +246,13 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
                   ? "(" + format_number(100.0 * std::abs(e.final) / e.command_max_abs, 3) + "%) "
                   : std::string())
           << "beyond the " << format_number(100.0 * job.settle.error_band)
-          << "% band (settling.error_band)"
-          << (job.design && job.design->problem.nonlinear_on == NonlinearOn::kState
-                  ? "; nonlinear_on = \"state\" (Eq. 21) leaves such an offset, \"error\" does "
-                    "not"
-                  : std::string())
+          << "% band (settling.error_band)\n";
+    }
+  }
+  if (const std::optional<OffsetHint> hint = offset_hint(job, result, verdict)) {
+    out << "  likely cause " << hint->cause << "\n";
+    for (std::size_t k = 0; k < hint->remedies.size(); ++k) {
+      out << (k == 0 ? "  remedies     " : "               ") << k + 1 << ". " << hint->remedies[k]
           << "\n";
     }
   }

@@ -207,18 +207,20 @@ SimulationResult decode_result(ByteReader& in) {
 }
 
 void encode(ByteWriter& out, const Settling& settling) {
-  const auto& [settled, reason, excess] = settling;
+  const auto& [settled, reason, excess, steady_offset] = settling;
   out.put_bool(settled);
   out.put_string(reason);
   out.put_double(excess);
+  out.put_bool(steady_offset);
 }
 
 Settling decode_settling(ByteReader& in) {
   Settling settling;
-  auto& [settled, reason, excess] = settling;
+  auto& [settled, reason, excess, steady_offset] = settling;
   settled = in.get_bool();
   reason = in.get_string();
   excess = in.get_double();
+  steady_offset = in.get_bool();
   return settling;
 }
 

@@ -46,11 +46,12 @@ Settling settling(const SimulationResult& result, const SettleOptions& o) {
       out.reason = reason();
     }
   };
-  bool held = true;
+  bool held = true, error_off = false;
   for (const ErrorMetrics& e : m.tracking) {
     const double scale = std::max(e.command_max_abs, e.max_abs);
     const double band = o.error_band * scale;
     const std::string unit = e.unit.empty() ? "" : " " + e.unit;
+    error_off = error_off || ratio(e.max_abs_final, band) > 1.0;
     fail(ratio(e.max_abs_final, band), [&] {
       return e.name + " is up to " + format_number(e.max_abs_final, 3) + unit +
              " off its command " + window + ", outside the band +-" + format_number(band, 3) +
@@ -59,10 +60,15 @@ Settling settling(const SimulationResult& result, const SettleOptions& o) {
     });
     held = held && e.command_range_final <= 1e-12 * std::max(1.0, e.command_max_abs);
   }
-  if (!held || o.rate_band >= 1.0) return out;
+  if (!held) return out;
+  bool at_rest = true;
   for (const ErrorMetrics& x : m.states) {
     // Rounding-level motion is rest, whatever the peak.
     const double floor = 1e-9 * std::max(1.0, x.max_abs) / std::max(m.duration, 1e-300);
+    // The rest test of a steady offset uses the default band when the user turned it off.
+    const double band = o.rate_band >= 1.0 ? SettleOptions{}.rate_band : o.rate_band;
+    at_rest = at_rest && x.max_rate_final <= std::max(band * x.max_rate, floor);
+    if (o.rate_band >= 1.0) continue;
     const double allowed = std::max(o.rate_band * x.max_rate, floor);
     fail(ratio(x.max_rate_final, allowed), [&] {
       const std::string per_s = (x.unit.empty() ? "" : " " + x.unit) + "/s";
@@ -72,6 +78,7 @@ Settling settling(const SimulationResult& result, const SettleOptions& o) {
              " (settling.rate_band): it drifts, oscillates or chatters";
     });
   }
+  out.steady_offset = error_off && at_rest;
   return out;
 }
 

@@ -38,6 +38,10 @@ struct Settling {
   /// complete has 1e6, as has any excess over a band of zero. The tuner
   /// grades the settled constraint by it.
   double excess = 0.0;
+  /// Not settled because a tracked output sits off its held command while every state is at
+  /// rest (the rate test passes): a steady offset, which a larger gain does not remove, rather
+  /// than an oscillation, a drift or a run too short to settle.
+  bool steady_offset = false;
 };
 
 /// Settles only a completed run; a run that stopped early is "did not complete".

@@ -1,0 +1,1 @@
+smc_add_plant_plugin(flexible_joint flexible_joint.cc)
