@@ -11,7 +11,7 @@ smc_add_test(smc_cli_tests
     trim_command_test.cc
     tune_command_test.cc
   LIBS Eigen3::Eigen)
-add_dependencies(smc_cli_tests smc aircraft_longitudinal linear inverted_pendulum maglev
+add_dependencies(smc_cli_tests smc aircraft_longitudinal linear inverted_pendulum maglev flexible_joint
   smc_fixture_good_plant smc_fixture_hostile_names smc_fixture_truncated smc_fixture_aborting_initializer smc_fixture_throwing_derivatives smc_fixture_inconsistent_model)
 target_compile_definitions(smc_cli_tests PRIVATE
   SMC_EXE="$<TARGET_FILE:smc>"

@@ -286,6 +286,33 @@ TEST(DesignErrors, MissingPluginListsFoldersAndPlants) {
   EXPECT_THAT(r.err, HasSubstr("SMC_PLUGIN_PATH"));
 }
 
+// The switching term's worth at the actuator: for one input and the unit-vector law it is
+// rho / |G B|, with B = [0, 0, 0, 1/J] for the flexible joint (J = 0.05 kg m^2 by default).
+TEST(DesignReport, SaysWhatTheSwitchingGainIsWorthAtTheInput) {
+  const std::string file = std::string(SMC_PLANTS_DIR) + "/flexible_joint/examples/step.toml";
+  const nlohmann::json got = design_json("'" + file + "'");
+  const double gb = got["G"][0][3].get<double>() / 0.05;
+  const double peak = got["rho"].get<double>() / std::abs(gb);
+  EXPECT_NEAR(got["switching_peak"]["tau"].get<double>(), peak, 1e-12 * peak);
+  const test::CommandResult r = run_smc("design '" + file + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto g3 = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return std::string(text);
+  };
+  EXPECT_THAT(r.out, HasSubstr("switching term up to " + g3(peak) + " N·m at tau (" +
+                               g3(10.0 * peak) + "% of the limit 10 N·m)"));
+  // Every label stands apart from its value, however long.
+  EXPECT_THAT(r.out, HasSubstr("lyapunov_residual  0\n"));
+  // A law whose term grows with |s| has no such figure.
+  const nlohmann::json st = design_json("'" + file +
+                                        "' --unset reaching.lambda --unset reaching.rho "
+                                        "--set reaching.law=super_twisting --set reaching.k1=1 "
+                                        "--set reaching.k2=1");
+  EXPECT_TRUE(st["switching_peak"].is_null());
+}
+
 TEST(DesignErrors, UnknownPlantParameterSuggestsTheNearest) {
   const auto r = expect_failure("design --set plant.params.dBLO=-0.25");
   EXPECT_THAT(r.err, HasSubstr("did you mean 'dB_LO'?"));

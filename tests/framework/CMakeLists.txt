@@ -26,6 +26,7 @@ smc_add_test(smc_framework_tests
     parameters_test.cc
     result_codec_test.cc
     surface_designer_test.cc
+    switching_peak_test.cc
     trim_test.cc
     uncertainty_test.cc
     unit_vector_law_test.cc

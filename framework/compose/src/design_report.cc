@@ -24,6 +24,33 @@ std::optional<double> law_rho(const Design& d) {
   return std::nullopt;
 }
 
+// `name` padded to `width`, or followed by two spaces when it is longer.
+std::string label(const std::string& name, std::size_t width) {
+  return name.size() < width ? name + std::string(width - name.size(), ' ') : name + "  ";
+}
+
+// What the switching term is worth at each input, against its limit when it has one:
+// "up to 4.2 N·m at tau (42% of the limit 10 N·m)".
+std::string switching_text(const Eigen::VectorXd& peak, const PlantInfo& info) {
+  std::string text;
+  for (Eigen::Index j = 0; j < peak.size(); ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const std::string unit =
+        k < info.input_units.size() && !info.input_units[k].empty() && info.input_units[k] != "-"
+            ? " " + info.input_units[k]
+            : "";
+    text += (j == 0 ? "" : ", ") + format_number(peak(j), 3) + unit + " at " + info.input_names[k];
+    const double lo = k < info.input_min.size() ? info.input_min[k] : -INFINITY;
+    const double hi = k < info.input_max.size() ? info.input_max[k] : INFINITY;
+    const double limit = std::min(std::abs(lo), std::abs(hi));
+    if (std::isfinite(limit) && limit > 0.0) {
+      text += " (" + format_number(100.0 * peak(j) / limit, 3) + "% of the limit " +
+              format_number(limit, 3) + unit + ")";
+    }
+  }
+  return text;
+}
+
 }  // namespace
 
 namespace {
@@ -97,6 +124,15 @@ nlohmann::json design_json(const DesignJob& job) {
   // The law's own terms, by their names (the unit vector's lambda3_star, P1, M, N, rho).
   for (const LawMatrix& term : d.law.matrices) j[term.name] = matrix_json(term.value);
   for (const auto& [name, value] : d.law.scalars) j[name] = value;
+  if (d.law.switching_peak) {
+    nlohmann::json peak = nlohmann::json::object();
+    for (Eigen::Index k = 0; k < d.law.switching_peak->size(); ++k) {
+      peak[job.plant.info.input_names[static_cast<std::size_t>(k)]] = (*d.law.switching_peak)(k);
+    }
+    j["switching_peak"] = peak;
+  } else {
+    j["switching_peak"] = nullptr;
+  }
   j["smoothing"] = {{"kind", job.problem.smoothing.name}, {"delta", job.delta}};
   j["closed_loop_poles_linear"] = poles_json(d.closed_loop_poles);
   j["identity_residual"] = d.identity_residual;
@@ -170,8 +206,7 @@ void print_design(std::ostream& out, const DesignJob& job) {
   print_matrix(out, "G", d.surface.G, sl, info.state_names);
   print_matrix(out, "(G B)^-1 G (sign-free)", d.G_unit, sl, info.state_names);
   for (const auto& [name, value] : d.surface.diagnostics) {
-    out << "  " << std::left << std::setw(22) << name << std::right << format_number(value, 3)
-        << "\n";
+    out << "  " << label(name, 22) << format_number(value, 3) << "\n";
   }
   for (const auto& note : d.surface.notes) out << "  note: " << note << "\n";
 
@@ -185,7 +220,13 @@ void print_design(std::ostream& out, const DesignJob& job) {
       << find_component(reaching_laws(), d.reaching_law, "reaching law").info.summary << "\n"
       << "  Phi            eigenvalues " << format_complex_list(linalg::eigenvalues(d.Phi)) << "\n";
   for (const auto& [name, value] : d.law.scalars) {
-    out << "  " << std::left << std::setw(15) << name << std::right << format_number(value) << "\n";
+    out << "  " << label(name, 15) << format_number(value) << "\n";
+  }
+  if (d.law.switching_peak) {
+    out << "  switching term up to " << switching_text(*d.law.switching_peak, info)
+        << ": the law's gain acts on s, and (G B)^-1 maps it to the inputs\n";
+  } else {
+    out << "  switching term grows with |s| (no fixed peak at the inputs)\n";
   }
   out << "  smoothing      " << job.problem.smoothing.name << ": "
       << find_component(smoothings(), job.problem.smoothing.name, "smoothing").info.summary

@@ -1,6 +1,7 @@
 #pragma once
 // Base for the reaching laws whose linear part Φ is diagonal (often zero).
 
+#include <smc/core/law_design.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/smoothing.h>
 #include <Eigen/Core>
@@ -29,6 +30,12 @@ class SwitchingRateLaw final : public DiagonalLaw {
   void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
            Eigen::Ref<Eigen::VectorXd> psi) const override {
     for (Eigen::Index i = 0; i < s.size(); ++i) psi(i) = -k_(i) * smoothing.sign(s(i));
+  }
+  // Every sign pattern of s occurs: input i peaks at Σ_j |(G B)⁻¹_ij| k_j.
+  LawDesign design(const LawDesignContext& c) const override {
+    LawDesign d = ReachingLaw::design(c);
+    d.switching_peak = (c.surface.G * c.model.B).inverse().cwiseAbs() * k_;
+    return d;
   }
 
  private:

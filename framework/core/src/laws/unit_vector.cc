@@ -58,6 +58,8 @@ class UnitVectorReaching final : public ReachingLaw {
     };
     d.scalars = {{"rho", rho_}, {"lyapunov_residual", g.lyapunov_residual}};
     d.L = g.L;
+    const Eigen::MatrixXd W = (c.surface.G * c.model.B).inverse();
+    d.switching_peak = rho_ * W.rowwise().norm();
     if (c.uncertainty) d.rho_bound = rho_from_bounds(c.model.B, g.L, *c.uncertainty);
     return d;
   }

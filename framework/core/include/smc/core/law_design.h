@@ -46,6 +46,11 @@ struct LawDesign {
   /// otherwise the chain uses L = (G B)⁻¹ (Φ G − G A).
   std::optional<Eigen::MatrixXd> L;
   std::optional<RhoBound> rho_bound;  ///< ρ from the uncertainty bounds, if the law has a ρ.
+  /// Per input (m), the largest |u_i| the switching term (G B)⁻¹ ψ can give, in the input's
+  /// units, with the hard sign (no smoothing): what the law's gain is worth at the actuator.
+  /// ρ ‖row_i (G B)⁻¹‖₂ for the unit-vector law, Σ_j |(G B)⁻¹_ij| k_j for the relay laws; none
+  /// for a law whose switching term grows with |s| (power rate, super-twisting).
+  std::optional<Eigen::VectorXd> switching_peak;
 
   /// The matrix called `name`. @throws InvalidArgument if the law computed none.
   const Eigen::MatrixXd& matrix(const std::string& name) const;
