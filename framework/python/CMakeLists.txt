@@ -64,6 +64,7 @@ pybind11_add_module(smc_python MODULE NO_EXTRAS
   src/module.cc
   src/convert.cc
   src/config_input.cc
+  src/config_overrides.cc
   src/errors.cc
   src/linalg_bindings.cc
   src/plant_bindings.cc
@@ -88,7 +89,7 @@ set_target_properties(smc_python PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 
 # The pure-Python part, copied beside the module (a changed file re-runs CMake).
-set(SMC_PYTHON_SOURCES __init__.py _config.py _plant.py _results.py linalg.py)
+set(SMC_PYTHON_SOURCES __init__.py _config.py _keywords.py _plant.py _results.py linalg.py)
 foreach(file ${SMC_PYTHON_SOURCES})
   configure_file(smc/${file} ${SMC_PYTHON_PACKAGE_DIR}/${file} COPYONLY)
 endforeach()

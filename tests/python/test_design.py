@@ -93,7 +93,8 @@ def test_a_design_repr_names_its_parts(config):
 
 def test_complex_poles_are_given_as_python_complex_numbers(run_cli):
     poles = [-1 + 1j, -1 - 1j, -2.0, -3.0, -4.0, -5.0]
-    d = smc.design(EXAMPLE2, surface={"designer": "pole_placement", "poles": np.array(poles)})
+    d = smc.design(EXAMPLE2,
+                   surface=smc.replace({"designer": "pole_placement", "poles": np.array(poles)}))
     cli = cli_design(run_cli, EXAMPLE2, "--unset", "surface", "--set",
                      "surface={designer = 'pole_placement', poles = [[-1.0, 1.0], -2, -3, -4, -5]}")
     assert_json_matrix(d.K, cli["K"])

@@ -67,6 +67,48 @@ def test_the_python_plant_flies_as_the_cpp_template_does(template_path):
                                                              abs=1e-9)
 
 
+# The template's example with a trim and parameters of its own: the mass held at 0.3 m by the
+# spring's force k x (issue 30: the Python plant lost [plant.trim] and flew 0.026 rad away).
+TRIMMED = EXAMPLE.replace('plugin = "mass_spring_damper"\n', '''plugin = "mass_spring_damper"
+[plant.params]
+k = 5.0
+c = 0.8
+[plant.trim]
+x = 0.3
+''')
+
+
+@pytest.mark.parametrize("spelling", ["class", "dict"])
+def test_a_python_plant_given_for_plant_keeps_the_trim_and_the_params(template_path, spelling):
+    assert "[plant.trim]" in TRIMMED and "[plant.params]" in TRIMMED
+    cpp = smc.simulate(TRIMMED)
+    given = MassSpringDamper if spelling == "class" else {"plugin": MassSpringDamper}
+    py = smc.simulate(TRIMMED, plant=given)
+    assert py.summary["plant"]["path"] == "python:mass_spring_damper"
+    # The trim, from the statics alone: v = 0 and the spring's force k x = 5 * 0.3 N.
+    for run in (cpp, py):
+        np.testing.assert_allclose(run.design.x_op, [0.3, 0.0], atol=1e-12)
+        np.testing.assert_allclose(run.design.u_op, [1.5], rtol=1e-9)
+        assert run.summary["plant"]["parameters"]["c"] == 0.8
+    assert py.completed and cpp.completed
+    np.testing.assert_allclose(py.data, cpp.data, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(py.design.K, cpp.design.K, rtol=1e-9)
+
+
+def test_the_readmes_python_plant_example_runs_as_written(monkeypatch):
+    readme = (TEMPLATE.parents[1] / "README.md").read_text()
+    section = readme[readme.index("### Python plants"):]
+    start = section.index("```python\n") + len("```python\n")
+    block = section[start:section.index("\n```", start)]
+    assert "plant=MassSpringDamper" in block
+    monkeypatch.chdir(TEMPLATE.parents[1])  # Its path is relative to the source tree.
+    scope = {"np": np, "smc": smc, "__name__": "readme"}
+    exec(compile(block, "README.md", "exec"), scope)
+    run = scope["run"]
+    assert run.completed and run.summary["plant"]["path"] == "python:msd"
+    assert run.metric("max_abs_error.x") > 0.4  # The step of 0.5 m from rest, flown.
+
+
 def test_a_python_plant_without_a_linear_model_designs_on_the_nominal_only(template_path):
     # Its Jacobian is taken on the plant configured with [plant.params] alone: a truth that
     # differs, or a study that varies it, leaves the design as it is, bit for bit.

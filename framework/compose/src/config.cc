@@ -155,8 +155,13 @@ void Section::allow_only(const std::vector<std::string>& allowed) const {
     if (overrides_ != nullptr && !overrides_->contains(dotted(key))) {
       for (const auto& [set, text] : *overrides_) {
         if (set.rfind(name_.empty() ? "" : name_ + ".", 0) == 0) {
-          hint =
-              " (" + text + " changed this section; drop the key with --unset " + dotted(key) + ")";
+          // From Python (smc.simulate(..., reaching__law=...)) a key is dropped by giving None.
+          const bool python = text.rfind("keyword argument ", 0) == 0;
+          hint = " (" + text + " changed this section; drop the key with " +
+                 (python ? "**{\"" + dotted(key) +
+                               "\": None}, or give the table whole with smc.replace()"
+                         : "--unset " + dotted(key)) +
+                 ")";
           break;
         }
       }

@@ -60,12 +60,52 @@ def _poles(values, where):
     return out
 
 
+class Replace:
+    """A table that replaces the one at its key whole (smc.replace()), where a dict merges."""
+
+    _smc_replace = True  # For the core (config_overrides.cc), which replaces the table.
+
+    def __init__(self, table, where=""):
+        self.table = normalize(table, where)
+
+    def __repr__(self):
+        return f"smc.replace({self.table!r})"
+
+
+def replace(table):
+    """`table` (a dict) to replace the table of its keyword whole: the keys and sub-tables it
+    does not name are dropped, where a plain dict merges into the table and keeps them.
+
+        smc.design(reaching=smc.replace({"law": "super_twisting", "k1": 2.0, "k2": 1.0}))
+
+    Raises TypeError for anything but a dict (a Mapping), ConfigError for a value a
+    configuration cannot hold (at the call that takes it).
+    """
+    if not isinstance(table, Mapping):
+        raise TypeError(f"smc.replace() takes a dict (the table that replaces the old one), not "
+                        f"{type(table).__name__}")
+    return Replace(table)
+
+
+def _override(key, value):
+    """An override as the core takes it: a Python plant class given for `plant` is the plant's
+    plugin (the rest of [plant] kept), a Replace's table normalized, any other value too."""
+    if key == "plant" and isinstance(value, type) and getattr(value, "_smc_plant", False):
+        return "plant.plugin", normalize(value, key)
+    if isinstance(value, Replace):
+        return key, value
+    return key, normalize(value, key)
+
+
 def resolve(config, overrides):
     """(kind, payload, overrides) for the core.
 
     config: None (the embedded paper example 2), a path (str or os.PathLike), TOML text (a str
     with a newline or an '='), or a dict with the TOML's keys. overrides: dotted keys (or '__'
-    for the dots) to values, set as `smc ... --set key=value` sets them.
+    for the dots) to values, set as `smc ... --set key=value` sets them; a dict merges into the
+    table at its key, smc.replace() replaces it, None removes the key (the core applies them:
+    config_overrides.h). `plant=<PythonPlant subclass>` is `plant.plugin=<it>`. A key given in
+    two spellings (plant.plugin and plant__plugin) is refused (ConfigError).
     """
     if config is None:
         kind, payload = "default", None
@@ -82,7 +122,13 @@ def resolve(config, overrides):
     else:
         raise TypeError("config must be None, a path, TOML text or a dict, not "
                         f"{type(config).__name__}")
-    keys = {key.replace("__", "."): normalize(value, key) for key, value in overrides.items()}
+    keys, spelt = {}, {}
+    for given, value in overrides.items():
+        key, value = _override(given.replace("__", "."), value)
+        if key in keys:
+            raise _smc.ConfigError(f"keyword arguments {spelt[key]} and {given} both set {key}; "
+                                   "give it once")
+        keys[key], spelt[key] = value, given
     return kind, payload, keys
 
 

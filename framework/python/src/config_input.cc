@@ -6,6 +6,7 @@
 #include <smc/process_plants.h>
 #include <optional>
 
+#include "config_overrides.h"
 #include "convert.h"
 
 #include <smc/compose/design_config.h>
@@ -45,18 +46,7 @@ compose::Config read_config(const std::string& kind, py::handle payload, py::han
     }
     throw InvalidArgument("unknown configuration kind '" + kind + "'");
   }();
-  if (overrides.is_none()) return config;
-  // As the command line: every key given None is removed (--unset) before any is set (--set).
-  const py::dict items = py::reinterpret_borrow<py::dict>(overrides);
-  for (const auto& [key, value] : items) {
-    if (value.is_none()) config.remove_key(key.cast<std::string>());
-  }
-  for (const auto& [key, value] : items) {
-    if (value.is_none()) continue;
-    const std::string name = key.cast<std::string>();
-    const toml::array one = to_toml_value(value, name);
-    config.set(name, *one.begin(), "keyword argument " + name);
-  }
+  if (!overrides.is_none()) apply_overrides(config, overrides);
   return config;
 }
 

@@ -13,8 +13,9 @@
 namespace smc::python {
 
 /// The configuration `kind` says `payload` is: "default" (the embedded paper example 2),
-/// "file" (a path), "text" (TOML) or "dict" (a dict of the TOML's keys), with every item of
-/// `overrides` (dotted key → value) set as `--set` sets it. Call with the GIL held.
+/// "file" (a path), "text" (TOML) or "dict" (a dict of the TOML's keys), with `overrides`
+/// (dotted key → value, or None) applied by apply_overrides(): a dict merges into its table.
+/// Call with the GIL held.
 /// @throws ConfigError for a bad file, text, dict or override, naming it.
 compose::Config read_config(const std::string& kind, pybind11::handle payload,
                             pybind11::handle overrides);
