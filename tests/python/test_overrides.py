@@ -147,6 +147,12 @@ def test_a_flag_of_the_output_folder_without_one_is_refused(name, keyword):
         FUNCTIONS[name](MONTECARLO, **{keyword: "yes"})
 
 
+def test_montecarlo_refuses_force_and_resume_together(tmp_path):
+    with pytest.raises(smc.InvalidArgument, match="give one"):
+        smc.montecarlo(MONTECARLO, out=tmp_path / "mc", force=True, resume=True)
+    assert not (tmp_path / "mc").exists()
+
+
 def test_threads_is_taken_by_the_studies_with_the_same_results():
     one = smc.montecarlo(MONTECARLO, samples=4, seed=2, threads=1)
     two = smc.montecarlo(MONTECARLO, samples=4, seed=2, threads=2)

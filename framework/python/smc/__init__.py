@@ -103,10 +103,13 @@ def montecarlo(config, /, *, samples=None, seed=None, threads=0, out=None, force
     """Flies `samples` plants drawn from [montecarlo]'s distributions, as `smc montecarlo`
     does (the same bits for a seed, whatever `threads`). Returns a MonteCarlo; with `out`,
     streams samples.csv and writes the report there (resume: continue an interrupted run).
-    Raises InvalidArgument for force or resume without out, and for degrees or trajectory
-    (with the reason)."""
+    Raises InvalidArgument for force or resume without out, or both, and for degrees or
+    trajectory (with the reason)."""
     _keywords.refuse("montecarlo", overrides)
     _keywords.need_out("montecarlo", out, force=force, resume=resume)
+    if force and resume:
+        raise InvalidArgument("montecarlo(): resume=True keeps the folder's samples and "
+                              "force=True would replace them: give one")
     kind, payload, keys = _resolve(config, overrides)
     return MonteCarlo(_smc._montecarlo(kind, payload, keys,
                                        _whole("samples", samples, 1, 10**9, optional=True),
@@ -115,7 +118,7 @@ def montecarlo(config, /, *, samples=None, seed=None, threads=0, out=None, force
 
 
 __all__ = ["design", "simulate", "tune", "compare", "montecarlo", "replace", "Replace",
-           "load_plant", "check_plant", "register_plant", "PythonPlant", "PlantInfo", "Parameter", "Plant", "LinearModel",
-           "OperatingPoint", "CheckReport", "Design", "Simulation", "Tuning", "Comparison",
-           "MonteCarlo", "Error", "ConfigError", "UnknownKeyError", "PluginError", "DesignError",
-           "CareError", "InvalidArgument", "linalg"]
+           "load_plant", "check_plant", "register_plant", "PythonPlant", "PlantInfo", "Parameter",
+           "Plant", "LinearModel", "OperatingPoint", "CheckReport", "Design", "Simulation",
+           "Tuning", "Comparison", "MonteCarlo", "Error", "ConfigError", "UnknownKeyError",
+           "PluginError", "DesignError", "CareError", "InvalidArgument", "linalg"]
