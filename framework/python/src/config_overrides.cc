@@ -94,8 +94,7 @@ std::string type_name(py::handle value) {
       type_name(value) + " would replace it and drop them; set one of its keys (" + python_key +
       "__" + first + "=...), give a dict to merge into it (" + python_key + "={\"" + first +
       "\": ...}), or smc.replace({...}) to replace it whole" +
-      (table.contains("plugin") ? "; a Python plant class is given as " + python_key + "=MyPlant"
-                                : std::string()));
+      (key == "plant" ? "; a Python plant class is given as plant=MyPlant" : std::string()));
 }
 
 }  // namespace
