@@ -2,6 +2,9 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <set>
+#include <sstream>
 
 #include <support/run_command.h>
 #include <nlohmann/json.hpp>
@@ -76,6 +79,39 @@ TEST(Plugins, OnePluginIsShownWithItsParametersStatesInputsAndOperatingPoint) {
   const test::CommandResult typo = test::run_smc("plugins aircraft_longitudinl");
   EXPECT_EQ(typo.exit_code, 1);
   EXPECT_THAT(typo.err, HasSubstr("did you mean 'aircraft_longitudinal'?"));
+}
+
+// A long unit ("N m^2/A^2") or one with a multi-byte character ("N·m") keeps the columns
+// apart: every description starts in the same character column, two spaces or more after the
+// unit.
+TEST(Plugins, LongUnitsKeepTheColumnsApart) {
+  for (const char* plant : {"maglev", "flexible_joint"}) {
+    const test::CommandResult r = test::run_smc(std::string("plugins ") + plant);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json card =
+        nlohmann::json::parse(test::run_smc(std::string("plugins --json ") + plant).out);
+    std::istringstream lines(r.out);
+    std::set<std::size_t> columns;
+    for (std::string line; std::getline(lines, line);) {
+      for (const auto& p : card["parameters"]) {
+        const std::string unit = p["unit"].get<std::string>();
+        const std::string description = p["description"].get<std::string>();
+        const std::size_t at = line.find(description);
+        if (line.rfind("  " + p["name"].get<std::string>() + " ", 0) != 0 ||
+            at == std::string::npos)
+          continue;
+        // The unit, then at least two spaces, then the description.
+        const std::string before = line.substr(0, at);
+        const std::string trimmed = before.substr(0, before.find_last_not_of(' ') + 1);
+        EXPECT_GE(before.size() - trimmed.size(), 2u) << line;
+        EXPECT_EQ(trimmed.substr(trimmed.size() - unit.size()), unit) << line;
+        // Characters, not bytes, before the description.
+        columns.insert(static_cast<std::size_t>(std::count_if(
+            before.begin(), before.end(), [](char ch) { return (ch & 0xC0) != 0x80; })));
+      }
+    }
+    EXPECT_EQ(columns.size(), 1u) << r.out;
+  }
 }
 
 TEST(Config, ShowPrintsTheEffectiveConfigurationAndUnsetDropsAKey) {

@@ -2,6 +2,7 @@
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>
+#include <algorithm>
 #include <cmath>
 
 #include <smc/compose/json_values.h>
@@ -75,18 +76,43 @@ void print_plugin_card(std::ostream& out, const nlohmann::json& c) {
   if (c.contains("description")) out << "  " << c["description"].get<std::string>() << "\n";
   out << "\nParameters ([plant.params] in a configuration)\n";
   if (c["parameters"].empty()) out << "  none\n";
-  // A column `width` wide, and at least one space after a longer text.
-  const auto col = [](const std::string& t, std::size_t width) {
-    return t + std::string(t.size() < width ? width - t.size() : 1, ' ');
+  // Columns as wide as their widest entry and two spaces, counted in characters (a unit such
+  // as "N·m" has more bytes than characters), at least `least` wide.
+  const auto chars = [](const std::string& t) {
+    return static_cast<std::size_t>(
+        std::count_if(t.begin(), t.end(), [](char ch) { return (ch & 0xC0) != 0x80; }));
+  };
+  const auto col = [&](const std::string& t, std::size_t width) {
+    return t + std::string(width > chars(t) ? width - chars(t) : 1, ' ');
   };
   const auto unit = [&](const nlohmann::json& j) {
     return text(j["unit"].get<std::string>().empty() ? nlohmann::json() : j["unit"]);
   };
+  const auto fallback = [&](const nlohmann::json& p) {
+    return p["required"].get<bool>() ? std::string("required") : "default " + text(p["default"]);
+  };
+  const auto widest = [&](const nlohmann::json& rows, std::size_t least, auto&& field) {
+    std::size_t w = least;
+    for (const auto& r : rows) w = std::max(w, chars(field(r)) + 2);
+    return w;
+  };
+  const auto name_of = [](const nlohmann::json& j) { return j["name"].get<std::string>(); };
+  const nlohmann::json none = nlohmann::json::array();
+  const nlohmann::json& states = c.contains("states") ? c["states"] : none;
+  const nlohmann::json& inputs = c.contains("inputs") ? c["inputs"] : none;
+  // The name and unit columns line up across the three tables.
+  const std::size_t name_width =
+      std::max({widest(c["parameters"], 20, name_of), widest(states, 20, name_of),
+                widest(inputs, 20, name_of)});
+  const std::size_t unit_width = std::max(
+      {widest(c["parameters"], 8, unit), widest(states, 10, unit), widest(inputs, 10, unit)});
+  const std::size_t kind_width = widest(
+      c["parameters"], 15, [](const nlohmann::json& p) { return p["kind"].get<std::string>(); });
+  const std::size_t default_width = widest(c["parameters"], 22, fallback);
   for (const auto& p : c["parameters"]) {
-    const std::string fallback =
-        p["required"].get<bool>() ? "required" : "default " + text(p["default"]);
-    out << "  " << col(p["name"].get<std::string>(), 20) << col(p["kind"].get<std::string>(), 15)
-        << col(fallback, 22) << col(unit(p), 8) << p["description"].get<std::string>() << "\n";
+    out << "  " << col(name_of(p), name_width) << col(p["kind"].get<std::string>(), kind_width)
+        << col(fallback(p), default_width) << col(unit(p), unit_width)
+        << p["description"].get<std::string>() << "\n";
   }
   if (!c["configured"].get<bool>()) {
     out << "\nIts states and inputs come from its parameters: " << c["needs"].get<std::string>()
@@ -95,7 +121,7 @@ void print_plugin_card(std::ostream& out, const nlohmann::json& c) {
   }
   out << "\nStates (operating point)\n";
   for (const auto& s : c["states"]) {
-    out << "  " << col(s["name"].get<std::string>(), 20) << col(unit(s), 10)
+    out << "  " << col(name_of(s), name_width) << col(unit(s), unit_width)
         << text(s["operating_point"]) << "\n";
   }
   out << "\nInputs (limits, operating point)\n";
@@ -105,7 +131,7 @@ void print_plugin_card(std::ostream& out, const nlohmann::json& c) {
             ? std::string("no limits")
             : "[" + (u["min"].is_null() ? std::string("-inf") : text(u["min"])) + ", " +
                   (u["max"].is_null() ? std::string("inf") : text(u["max"])) + "]";
-    out << "  " << col(u["name"].get<std::string>(), 20) << col(unit(u), 10) << col(limits, 26)
+    out << "  " << col(name_of(u), name_width) << col(unit(u), unit_width) << col(limits, 26)
         << text(u["operating_point"]) << "\n";
   }
   out << "\nLinear model: "

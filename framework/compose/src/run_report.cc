@@ -223,6 +223,17 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
     out << "\n";
   }
   out << "  simulated    " << num(m.duration) << " s\n";
+  if (job.references.empty()) {
+    const Eigen::VectorXd& x0 = job.options.x0;
+    const Eigen::VectorXd& x_op = job.operating.point.x;
+    const bool at_op = x0.size() == 0 || (x_op.size() == x0.size() ? x0 == x_op : x0.isZero(0.0));
+    out << "  command      none: regulating to the operating point";
+    if (at_op && !job.options.disturbance.active() && !job.options.noise.active()) {
+      out << "; the run starts there and nothing disturbs it, so nothing moves (give "
+             "[reference], simulation.initial_state or [simulation.disturbance])";
+    }
+    out << "\n";
+  }
   for (const ErrorMetrics& e : m.tracking) {
     out << "  tracking " << e.name << "   max |e| " << with_unit(e.max_abs, e.name) << ", final e "
         << with_unit(e.final, e.name);
@@ -256,11 +267,15 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
           << "\n";
     }
   }
+  const bool s_zero = std::all_of(m.sliding.begin(), m.sliding.end(),
+                                  [](const SlidingMetrics& s) { return s.max_abs == 0.0; });
   out << "  reaching     "
-      << (m.reaching_time ? "t = " + num(*m.reaching_time) +
-                                " s (||s|| <= " + num(m.reaching_epsilon) + " from then on)"
-                          : "not reached (||s|| does not stay within " + num(m.reaching_epsilon) +
-                                " to the end)")
+      << (s_zero && m.reaching_time
+              ? std::string("s = 0 throughout (the run never left the surface)")
+          : m.reaching_time ? "t = " + num(*m.reaching_time) +
+                                  " s (||s|| <= " + num(m.reaching_epsilon) + " from then on)"
+                            : "not reached (||s|| does not stay within " + num(m.reaching_epsilon) +
+                                  " to the end)")
       << "\n";
   const bool at_origin = !(job.operating.point.x.array() != 0.0).any();
   out << (at_origin ? "  peak |x_i|  " : "  peak |x_i - x_op,i|");
@@ -273,9 +288,9 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
   for (const InputMetrics& in : m.inputs) {
     out << "  input " << in.name << "   saturated " << num(100.0 * in.saturation_fraction)
         << "% of the time, rms " << with_unit(in.effort_rms, in.name) << "; " << window
-        << ": total variation " << num(in.total_variation_rate) << "/s, power above "
+        << ": total variation " << with_unit(in.total_variation_rate, in.name) << "/s, power above "
         << num(m.chatter_cutoff_hz) << " Hz " << num(100.0 * in.high_frequency_fraction)
-        << "% (whole run " << num(in.total_variation_rate_run) << "/s, "
+        << "% (whole run " << with_unit(in.total_variation_rate_run, in.name) << "/s, "
         << (in.high_frequency_fraction_run ? num(100.0 * *in.high_frequency_fraction_run) + "%"
                                            : std::string("-"))
         << ")\n";
