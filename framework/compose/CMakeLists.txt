@@ -35,6 +35,8 @@ add_library(smc_compose STATIC
   src/run_options.cc
   src/run_report.cc
   src/simulate_config.cc
+  src/toml_edit.cc
+  src/toml_text.cc
   src/truth_config.cc
   src/tune_checks.cc
   src/tune_config.cc
@@ -43,6 +45,7 @@ add_library(smc_compose STATIC
   src/tune_report.cc
   src/tune_run.cc
   src/tune_scenarios.cc
+  src/tuned_toml.cc
   src/tune_worst.cc)
 add_library(smc::compose ALIAS smc_compose)
 smc_precompile(smc_compose <nlohmann/json.hpp> <toml++/toml.h>)

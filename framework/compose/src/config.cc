@@ -102,6 +102,7 @@ Config Config::from_string(std::string_view text, const std::string& source_name
   } catch (const toml::parse_error& e) {
     throw parse_failure(e, source_name);
   }
+  config.text_ = std::make_shared<const std::string>(text);
   return config;
 }
 

@@ -354,6 +354,9 @@ Config load_config(const std::string& file, const std::vector<std::string>& over
   Config config = file.empty() ? Config::from_string(default_design_config(),
                                                      "<embedded default: paper example 2>", ".")
                                : Config::from_file(file);
+  // The embedded default is not the user's text (Config::text() null): a tuned.toml of it is
+  // the whole configuration, not an edit of a file the user has.
+  if (file.empty()) config = Config::from_table(config.root(), config.source(), ".");
   for (const auto& key : unsets) config.remove_key(key);
   for (const auto& assignment : overrides) config.apply_override(assignment);
   return config;

@@ -89,33 +89,4 @@ std::string tuning_verdict(const TuneJob& job, const study::TuneResult& r) {
   return out.str();
 }
 
-std::string tuned_toml(const TuneJob& job, const study::TuneResult& r) {
-  std::ostringstream out;
-  const study::OptimizerOptions& o = job.setup.spec.optimizer;
-  std::vector<std::string> names;
-  for (std::size_t k = 0; k < job.scenarios->size(); ++k) names.push_back(job.scenarios->name(k));
-  out << "# Tuned by `smc tune " << job.config_source << "` over the scenarios " << join(names)
-      << "\n# with " << o.global << " + " << o.local << ", " << r.evaluations
-      << " evaluations, seed " << o.seed << ".\n# " << tuning_verdict(job, r) << "\n";
-  for (std::size_t i = 0; i < r.best.values.size(); ++i) {
-    const study::TuneVariable& v = job.setup.spec.variables[i];
-    out << "# " << v.key << " = " << format_number(r.best.values[i], 17) << ": tuned in ["
-        << format_number(v.lower) << ", " << format_number(v.upper) << "]"
-        << (v.log ? " (log scale)" : "") << " from " << format_number(r.start.values[i], 6) << "\n";
-  }
-  const Config tuned = job.scenarios->tuned(r.best.values);
-  if (const toml::node* seed = toml::at_path(tuned.root(), "simulation.noise.seed").node()) {
-    out << "# simulation.noise.seed = " << seed->value<std::int64_t>().value_or(0)
-        << ": the noise of scenario '" << job.scenarios->name(0)
-        << "' (each scenario's is derived from tune.seed)"
-        << (job.setup.spec.realizations > 1
-                ? ", its realization 0 of the " + std::to_string(job.setup.spec.realizations) +
-                      " tuned on"
-                : std::string())
-        << "\n";
-  }
-  out << "\n" << tuned.toml_text();
-  return out.str();
-}
-
 }  // namespace smc::compose

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -41,6 +42,7 @@ class Config {
   /// @throws ConfigError with file:line:column on a syntax error, or naming the file when it is
   ///         missing, not a regular file, too large or unreadable.
   static Config from_file(const std::filesystem::path& file);
+  /// Keeps `text`: text() returns it.
   /// @throws ConfigError with source:line:column on a syntax error.
   static Config from_string(std::string_view text, const std::string& source_name,
                             const std::filesystem::path& base_dir);
@@ -67,6 +69,10 @@ class Config {
   /// The document as TOML text (`smc config show`).
   std::string toml_text() const;
 
+  /// The text the document was parsed from (from_file(), from_string()), before any set() or
+  /// remove_key(); null for from_table() and the embedded default, which are not the user's.
+  const std::string* text() const { return text_.get(); }
+
   const toml::table& root() const { return root_; }
   /// Dotted keys set by apply_override(), with the `--set` text that set them.
   const std::map<std::string, std::string>& overrides() const { return overrides_; }
@@ -78,6 +84,7 @@ class Config {
 
  private:
   toml::table root_;
+  std::shared_ptr<const std::string> text_;  // Shared: a Config is copied per flight.
   std::map<std::string, std::string> overrides_;
   std::string source_;
   std::filesystem::path base_dir_;

@@ -72,8 +72,13 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& result,
 std::string tuning_report(const TuneJob& job, const study::TuneResult& result,
                           const TuneExtras& extras = {});
 
-/// The tuned configuration as TOML: the base configuration with the tuned values written in,
-/// after a comment block saying where each value came from. `smc simulate` flies it as is.
+/// The tuned configuration as TOML, after a comment block on the tuning: the configuration's
+/// own text (Config::text()) with each value that differs from it edited in place
+/// (edit_toml()), commented with why (tuned in [min, max], the first scenario's noise seed, or
+/// the `--set` / `--unset` given, which are part of what was tuned). Without a text (the
+/// embedded default, a table), or when it cannot be edited in place, the whole configuration,
+/// re-serialized, and the comment block says so. Either way it parses to the configuration
+/// that ConfigScenarios::tuned() gives, and `smc simulate` flies it as is.
 std::string tuned_toml(const TuneJob& job, const study::TuneResult& result);
 
 /// One line on the result: "feasible: objective 0.0123 (start 0.0456) at reaching.rho = 3.2,
