@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 namespace smc {
 namespace {
@@ -18,8 +19,10 @@ namespace tune_command_test {
 using test::run_smc;
 using test::sh;
 using test::TempDir;
+using ::testing::EndsWith;
 using ::testing::HasSubstr;
 using ::testing::Not;
+using ::testing::StartsWith;
 
 // Example 2 with the paper's requirements, tuned over (rho, delta) on two scenarios (at a 4 ms
 // step: cheaper flights, the same questions).
@@ -79,6 +82,86 @@ TEST(TuneCommand, WritesATunedConfigurationThatSimulateFliesToTheTunersNumbers) 
   // The scenario folder holds the same flight.
   const nlohmann::json flown = read_json(out / "scenarios/nominal/summary.json");
   EXPECT_EQ(flown["metrics"]["max_abs_error"]["h"], summary["metrics"]["max_abs_error"]["h"]);
+}
+
+// What `diff start.toml tuned.toml` prints: hunk headers ("3c8", "0a1,5") and the lines of
+// each side, CRs dropped.
+struct Diff {
+  std::vector<std::string> hunks, removed, added;
+  std::vector<std::string> added_in_first_hunk;
+};
+
+Diff diff(const std::filesystem::path& a, const std::filesystem::path& b) {
+  const test::CommandResult r = test::run_shell("diff " + sh(a) + " " + sh(b));
+  EXPECT_EQ(r.exit_code, 1) << r.err;  // diff's "the files differ".
+  Diff d;
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.rfind("< ", 0) == 0) {
+      d.removed.push_back(line.substr(2));
+    } else if (line.rfind("> ", 0) == 0 || line == ">") {
+      d.added.push_back(line.size() > 2 ? line.substr(2) : "");
+      if (d.hunks.size() == 1) d.added_in_first_hunk.push_back(d.added.back());
+    } else if (line != "---") {
+      d.hunks.push_back(line);
+    }
+  }
+  return d;
+}
+
+TEST(TuneCommand, DiffOfTheStartAndTunedTomlShowsOnlyTheTuningAndSimulateFliesIt) {
+  TempDir dir;
+  // The user's file, with CRLF line endings and comments, tuned with a --set; the starts (the
+  // middles of the ranges) are not the file's values, so the tuned values differ from them.
+  std::string text = "# my tuning\ntitle = \"tune test\"  # shown in reports\n" +
+                     test::example2_at_4ms() +
+                     "[tune]\nglobal_evaluations = 12\nlocal_evaluations = 6\n"
+                     "[[tune.variables]]\nkey = \"reaching.rho\"\nmin = 0\nmax = 16\n"
+                     "[[tune.variables]]\nkey = \"smoothing.delta\"\nmin = 0.05\nmax = 2\n"
+                     "log = true\n";
+  std::string crlf;
+  for (const char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  const auto config = dir.write("start.toml", crlf);
+  const auto out = dir.path() / "out";
+  const test::CommandResult r =
+      run_smc("tune " + sh(config) + " --out " + sh(out) + " --set simulation.t_final=12");
+  ASSERT_NE(r.exit_code, -1) << r.err;
+  ASSERT_TRUE(std::filesystem::exists(out / "tuned.toml")) << r.err;
+  const Diff d = diff(config, out / "tuned.toml");
+  // Removed: the three lines of the values tuned or set, nothing else.
+  std::vector<std::string> removed = d.removed;
+  std::sort(removed.begin(), removed.end());
+  EXPECT_EQ(removed, (std::vector<std::string>{"delta = 0.5", "rho = 10.0", "t_final = 15.0"}));
+  // Added: the header (comments, then a blank line) in the first hunk, at the top, and the
+  // three lines in their places, each with its note.
+  ASSERT_FALSE(d.hunks.empty());
+  EXPECT_THAT(d.hunks.front(), StartsWith("0a1,"));
+  ASSERT_GE(d.added_in_first_hunk.size(), 2u);
+  for (std::size_t i = 0; i + 1 < d.added_in_first_hunk.size(); ++i) {
+    EXPECT_THAT(d.added_in_first_hunk[i], StartsWith("# "));
+  }
+  EXPECT_EQ(d.added_in_first_hunk.back(), "");
+  EXPECT_EQ(d.hunks.size(), 4u);
+  const nlohmann::json tuning = read_json(out / "tuning.json");
+  std::vector<std::string> lines(d.added.begin() + d.added_in_first_hunk.size(), d.added.end());
+  ASSERT_EQ(lines.size(), 3u);
+  std::sort(lines.begin(), lines.end());
+  EXPECT_THAT(lines[0], StartsWith("delta = "));
+  EXPECT_THAT(lines[0], EndsWith("  # smoothing.delta tuned in [0.05, 2] (log scale), was 0.5"));
+  EXPECT_THAT(lines[1], StartsWith("rho = "));
+  EXPECT_THAT(lines[1], EndsWith("  # reaching.rho tuned in [0, 16], was 10.0"));
+  EXPECT_EQ(lines[2], "t_final = 12  # from --set simulation.t_final=12, was 15.0");
+  // The values written are the tuner's, to the last bit.
+  EXPECT_EQ(std::stod(lines[0].substr(8)), tuning["best"]["values"][1].get<double>());
+  EXPECT_EQ(std::stod(lines[1].substr(6)), tuning["best"]["values"][0].get<double>());
+  // And the file flies what the tuner flew (12 s, not the file's 15).
+  const test::CommandResult sim = run_smc("simulate " + sh(out / "tuned.toml") + " --json");
+  ASSERT_TRUE(sim.exit_code == 0 || sim.exit_code == 5) << sim.err;
+  const nlohmann::json summary = nlohmann::json::parse(sim.out);
+  const nlohmann::json& nominal = tuning["best"]["scenarios"][0];
+  EXPECT_EQ(summary["metrics"]["max_abs_error"]["h"].get<double>(),
+            nominal["constraints"]["max_abs_error.h <= 50"]["value"].get<double>());
 }
 
 TEST(TuneCommand, AnInfeasibleSpecificationReportsWhatBindsAndExitsNonZero) {
