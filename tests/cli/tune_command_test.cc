@@ -153,8 +153,9 @@ TEST(TuneCommand, DiffOfTheStartAndTunedTomlShowsOnlyTheTuningAndSimulateFliesIt
   EXPECT_THAT(lines[1], EndsWith("  # reaching.rho tuned in [0, 16], was 10.0"));
   EXPECT_EQ(lines[2], "t_final = 12  # from --set simulation.t_final=12, was 15.0");
   // The values written are the tuner's, to the last bit.
-  EXPECT_EQ(std::stod(lines[0].substr(8)), tuning["best"]["values"][1].get<double>());
-  EXPECT_EQ(std::stod(lines[1].substr(6)), tuning["best"]["values"][0].get<double>());
+  EXPECT_EQ(std::stod(lines[0].substr(8)),
+            tuning["best"]["values"]["smoothing.delta"].get<double>());
+  EXPECT_EQ(std::stod(lines[1].substr(6)), tuning["best"]["values"]["reaching.rho"].get<double>());
   // And the file flies what the tuner flew (12 s, not the file's 15).
   const test::CommandResult sim = run_smc("simulate " + sh(out / "tuned.toml") + " --json");
   ASSERT_TRUE(sim.exit_code == 0 || sim.exit_code == 5) << sim.err;

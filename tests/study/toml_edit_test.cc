@@ -100,9 +100,12 @@ TEST(TomlEdit, AnAbsentKeyGoesAfterTheLastKeyOfItsSectionWithItsIndentation) {
             "# the next one\n[smoothing]\ndelta = 0.5\n");
 }
 
-TEST(TomlEdit, AnAbsentTopLevelKeyGoesBeforeTheFirstHeader) {
+TEST(TomlEdit, AnAbsentTopLevelKeyGoesAfterTheLastTopLevelKeyOrTheOpeningComments) {
   const Edited e = edit("title = \"x\"\n\n[a]\nb = 1\n", "title = \"x\"\nseed = 3\n[a]\nb = 1\n");
   EXPECT_EQ(e.text, "title = \"x\"\nseed = 3  # n; not in the file before\n\n[a]\nb = 1\n");
+  // With none, after the file's opening comments (its title), not above them.
+  EXPECT_EQ(edit("# title\n\n# about a\n[a]\nb = 1\n", "seed = 3\n[a]\nb = 1\n").text,
+            "# title\nseed = 3  # n; not in the file before\n\n# about a\n[a]\nb = 1\n");
 }
 
 TEST(TomlEdit, AnAbsentKeyOfAnInlineTableOrADottedTableJoinsIt) {

@@ -219,38 +219,4 @@ Config cell_config(const Config& base, const CompareSetup& setup,
   return config;
 }
 
-std::string toml_value_text(const toml::node& node) {
-  if (const auto* d = node.as_floating_point()) {
-    const double v = d->get();
-    if (std::isnan(v)) return "nan";
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    std::string out;
-    append_round_trip(out, v);
-    // A float stays a float: "2" would read back as an integer.
-    if (out.find_first_of(".eE") == std::string::npos) out += ".0";
-    return out;
-  }
-  if (const auto* a = node.as_array()) {
-    std::string out = "[";
-    for (std::size_t i = 0; i < a->size(); ++i) {
-      out += (i ? ", " : "") + toml_value_text(*a->get(i));
-    }
-    return out + "]";
-  }
-  if (const auto* t = node.as_table()) {
-    std::string out = "{";
-    bool first = true;
-    for (const auto& [k, v] : *t) {
-      std::ostringstream key;
-      key << toml::value<std::string>(std::string(k.str()));
-      out += (first ? " " : ", ") + key.str() + " = " + toml_value_text(v);
-      first = false;
-    }
-    return out + (first ? "}" : " }");
-  }
-  std::ostringstream text;
-  node.visit([&](const auto& v) { text << v; });
-  return text.str();
-}
-
 }  // namespace smc::compose

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include <smc/compose/toml_text.h>
 #include <smc/compose/tune_run.h>
 
 namespace smc::compose {

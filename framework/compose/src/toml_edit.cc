@@ -262,6 +262,15 @@ std::pair<std::size_t, std::string> Editor::section_end(std::size_t header_line)
       first = begin;
     }
   }
+  // No key at the top level: after the file's opening comments, not above them.
+  for (bool opening = header_line == 0 && last == 0;
+       opening && last + 1 <= lines_.count() && last + 1 < stop;) {
+    const std::string_view line =
+        text().substr(lines_.start(last + 1), lines_.end(last + 1) - lines_.start(last + 1));
+    const std::size_t c = line.find_first_not_of(" \t");
+    opening = c != std::string_view::npos && line[c] == '#';
+    if (opening) ++last;
+  }
   std::string indent;
   if (first > 0) {
     const std::string_view line =

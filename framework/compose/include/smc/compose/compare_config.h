@@ -96,8 +96,4 @@ void check_metric_columns(const Section& section, std::vector<std::string>& metr
 Config cell_config(const Config& base, const CompareSetup& setup,
                    const std::vector<std::size_t>& choice, std::optional<std::size_t> scenario);
 
-/// The TOML text of a value as `--set` reads it back to the same value (doubles to the last
-/// bit).
-std::string toml_value_text(const toml::node& node);
-
 }  // namespace smc::compose

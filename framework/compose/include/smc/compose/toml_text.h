@@ -1,7 +1,8 @@
 #pragma once
 /// @file toml_text.h
 /// TOML text of single values and keys, and exact comparison of parsed values: what
-/// toml_edit.h writes into a document and checks it against.
+/// toml_edit.h writes into a document and checks it against, and what `smc compare` writes
+/// for the `--set` of each row.
 
 #include <toml++/toml.h>
 #include <string>
@@ -9,7 +10,8 @@
 
 namespace smc::compose {
 
-/// `value` as TOML on one line: a float in the shortest text that reads back to the same bits
+/// `value` as TOML on one line, which a document or `--set key=<it>` reads back as the same
+/// value: a float in the shortest text that reads back to the same bits
 /// (always with a '.' or exponent, so it stays a float: "5.0", "0.1", "1e+300", "inf", "nan"),
 /// an integer in decimal, a basic "string" with escapes, an array as "[a, b]", a table as an
 /// inline "{ k = v }", a date or time as toml++ writes it.
