@@ -12,50 +12,11 @@
 
 #include <smc/compose/toml_text.h>
 
+#include "toml_lines.h"
+
 namespace smc::compose {
 
 namespace {
-
-// The document's lines (1-based) and the byte offsets of toml++'s positions.
-class Lines {
- public:
-  explicit Lines(std::string_view text) : text_(text) {
-    starts_.push_back(text.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0);  // A BOM is no column.
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      if (text[i] == '\n') starts_.push_back(i + 1);
-    }
-    const std::size_t nl = text.find('\n');
-    eol_ = nl != std::string_view::npos && nl > 0 && text[nl - 1] == '\r' ? "\r\n" : "\n";
-  }
-  std::string_view text() const { return text_; }
-  const std::string& eol() const { return eol_; }
-  std::size_t count() const { return starts_.size(); }
-  // Line count() + 1 starts at the end of the text.
-  std::size_t start(std::size_t line) const {
-    return line >= 1 && line <= starts_.size() ? starts_[line - 1] : text_.size();
-  }
-  // Before the line's "\n" or "\r\n".
-  std::size_t end(std::size_t line) const {
-    std::size_t e = line < starts_.size() ? starts_[line] - 1 : text_.size();
-    if (e > start(line) && text_[e - 1] == '\r') --e;
-    return e;
-  }
-  std::size_t offset(const toml::source_position& p) const {
-    if (p.line == 0 || p.line > count()) throw TomlEditError("a value has no source position");
-    std::size_t at = start(p.line);
-    const std::size_t stop = end(p.line) + (p.line < count() ? 1 : 0);
-    for (std::size_t column = 1; column < p.column && at < stop; ++column) {
-      ++at;
-      while (at < stop && (static_cast<unsigned char>(text_[at]) & 0xC0) == 0x80) ++at;
-    }
-    return at;
-  }
-
- private:
-  std::string_view text_;
-  std::vector<std::size_t> starts_;
-  std::string eol_;
-};
 
 bool is_table_array(const toml::node& node) {
   const toml::array* a = node.as_array();
@@ -83,7 +44,12 @@ struct Anchor {
 
 class Editor {
  public:
-  Editor(std::string_view text, const TomlNote& note) : lines_(text), note_(note) {}
+  Editor(std::string_view text, const toml::table& original, const TomlNote& note)
+      : lines_(text), note_(note) {
+    layout(original, true);
+    std::sort(headers_.begin(), headers_.end());
+    headers_.erase(std::unique(headers_.begin(), headers_.end()), headers_.end());
+  }
 
   // The lines of the [headers] and the lines each statement's value spans.
   void layout(const toml::node& node, bool root = false) {
@@ -95,11 +61,6 @@ class Editor {
     } else {
       values_.emplace_back(node.source().begin.line, node.source().end.line);
     }
-  }
-
-  void finish_layout() {
-    std::sort(headers_.begin(), headers_.end());
-    headers_.erase(std::unique(headers_.begin(), headers_.end()), headers_.end());
   }
 
   void tables(const toml::table& o, const toml::table& t, const std::string& path,
@@ -183,7 +144,10 @@ class Editor {
     const toml::array* oa = o.as_array();
     const toml::array* ta = t.as_array();
     if (is_table_array(o)) {
-      if (ta == nullptr || ta->size() != oa->size() || !is_table_array(t)) {
+      const bool all_tables =
+          ta != nullptr && ta->size() == oa->size() &&
+          std::all_of(ta->begin(), ta->end(), [](auto& e) { return e.is_table(); });
+      if (!all_tables) {
         throw TomlEditError(key + " is an array of " + std::to_string(oa->size()) +
                             " [[tables]] in the file and something else in the configuration");
       }
@@ -224,7 +188,7 @@ class Editor {
   std::pair<std::size_t, std::string> section_end(std::size_t header_line) const;
   static std::string collapsed(std::string_view old);
 
-  Lines lines_;
+  TomlLines lines_;
   const TomlNote& note_;
   std::vector<std::size_t> headers_;
   std::vector<std::pair<std::size_t, std::size_t>> values_;
@@ -430,9 +394,7 @@ std::string edit_toml(std::string_view text, const toml::table& target, const To
   } catch (const toml::parse_error& e) {
     throw TomlEditError(std::string("the text is not TOML: ") + std::string(e.description()));
   }
-  Editor editor(text, note);
-  editor.layout(original, true);
-  editor.finish_layout();
+  Editor editor(text, original, note);
   editor.tables(original, target, "", std::string(), Anchor{});
   std::string out = editor.apply();
   toml::table again;
