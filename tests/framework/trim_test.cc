@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/trim.h>
+#include <support/flexible_arm.h>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -15,6 +17,7 @@ namespace {
 namespace trim_test {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr double kMass = 0.068;    // kg
 constexpr double kCoil = 3.27e-5;  // N m²/A²
@@ -292,6 +295,81 @@ TEST(Trim, ReportsAStartWhereThePlantIsUndefined) {
   const std::string what = message_of<DesignError>(*plant, {{{"i", 1.0}}, {{"gap", -0.01}}});
   EXPECT_THAT(what, HasSubstr("fail at the start point"));
   EXPECT_THAT(what, HasSubstr("gap <= 0"));
+}
+
+using test::FlexibleArm;
+
+// f at the trimmed point, evaluated here: every |f_i| within the reported tolerance.
+void expect_equilibrium(const Plant& plant, const TrimResult& r) {
+  Eigen::VectorXd f(plant.num_states());
+  plant.derivatives(0.0, r.point.x, r.point.u, f);
+  EXPECT_LE(f.cwiseAbs().maxCoeff(), r.tolerance);
+  EXPECT_EQ(f, r.residual);
+}
+
+// The arm: the equilibrium at q1 = 1 rad needs m g l sin 1 = 2.48 of the 10 N·m. From
+// the default start (everything 0) the first search lands with u clamped, where f is flat in
+// u; the continuation from q1 = 0 finds it. The velocities are exactly 0 (not 1e-17).
+TEST(Trim, FlexibleArmAtOneRadianFromTheDefaultStart) {
+  const auto plant = configured<FlexibleArm>();
+  const TrimResult r = trim(*plant, {{{"q1", 1.0}}, {}});
+  const double u = FlexibleArm::kMgl * std::sin(1.0);
+  EXPECT_EQ(r.point.x(0), 1.0);
+  EXPECT_NEAR(r.point.u(0), u, 1e-12);
+  EXPECT_NEAR(r.point.x(2), 1.0 + u / FlexibleArm::kSpring, 1e-12);
+  EXPECT_EQ(r.point.x(1), 0.0);
+  EXPECT_EQ(r.point.x(3), 0.0);
+  expect_equilibrium(*plant, r);
+  // The same from a start guess, and at 0.5 rad: the direct search.
+  const TrimResult g = trim(*plant, {{{"q1", 1.0}}, {{"u", 2.0}, {"q2", 1.0}}});
+  EXPECT_NEAR(g.point.u(0), u, 1e-12);
+  const TrimResult half = trim(*plant, {{{"q1", 0.5}}, {}});
+  EXPECT_NEAR(half.point.u(0), FlexibleArm::kMgl * std::sin(0.5), 1e-12);
+  // Deterministic, continuation included.
+  const TrimResult again = trim(*plant, {{{"q1", 1.0}}, {}});
+  EXPECT_EQ(again.point.x, r.point.x);
+  EXPECT_EQ(again.point.u, r.point.u);
+  EXPECT_EQ(again.iterations, r.iterations);
+}
+
+// m g l = 12 N·m: q1 = 1.2 needs u = 12 sin 1.2 = 11.18 of the 10 N·m, which the plant clamps.
+// The refusal names the input and its need, and where the equilibrium reaches the limit:
+// sin q1 = 10/12.
+TEST(Trim, RefusesAnArmThatNeedsMoreThanItsLimitNamingTheNeed) {
+  const auto plant = configured<FlexibleArm>(12.0);
+  const std::string what = message_of<DesignError>(*plant, {{{"q1", 1.2}}, {}});
+  EXPECT_THAT(what, HasSubstr("needs input 'u' = " + format_number(12.0 * std::sin(1.2)) +
+                              " N·m, outside its limits [-10, 10]"));
+  EXPECT_THAT(what, HasSubstr("more than the actuator can give"));
+  EXPECT_THAT(what,
+              HasSubstr("reaches 'u' = 10 N·m at q1 = " + format_number(std::asin(10.0 / 12.0))));
+  EXPECT_THAT(what, HasSubstr("max |f| = "));
+  // Below the limit's angle the same arm trims.
+  const TrimResult r = trim(*plant, {{{"q1", 0.9}}, {}});
+  EXPECT_NEAR(r.point.u(0), 12.0 * std::sin(0.9), 1e-12);
+  expect_equilibrium(*plant, r);
+}
+
+// ẋ = 1 + x², u does nothing: at the fixed x = 1 the residual is 2 whatever u. The refusal
+// prints the fixed value as given, not a point of the differences about it (0.999994), and does
+// not blame the actuator.
+class Unreachable final : public Plant {
+ protected:
+  PlantInfo do_info() const override {
+    return {"unreachable", "1", "", {"x"}, {}, {"u"}, {}, {-1.0}, {1.0}};
+  }
+  void do_derivatives(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const Eigen::Ref<const Eigen::VectorXd>&,
+                      Eigen::Ref<Eigen::VectorXd> dx) const override {
+    dx(0) = 1.0 + x(0) * x(0);
+  }
+};
+
+TEST(Trim, ARefusalPrintsTheFixedValueAsGiven) {
+  const auto plant = configured<Unreachable>();
+  const std::string what = message_of<DesignError>(*plant, {{{"x", 1.0}}, {{"u", 0.5}}});
+  EXPECT_THAT(what, HasSubstr("max |f_i| = 2 (the equation of state 'x') at x = 1, u = 0.5,"));
+  EXPECT_THAT(what, Not(HasSubstr("actuator")));
 }
 
 }  // namespace trim_test
