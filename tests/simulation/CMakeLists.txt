@@ -9,6 +9,7 @@ smc_add_test(smc_simulation_tests
     operating_point_test.cc
     pendulum_test.cc
     perturbation_test.cc
+    trim_report_test.cc
     verdict_test.cc
   LIBS smc::compose)
 add_dependencies(smc_simulation_tests aircraft_longitudinal linear inverted_pendulum maglev)

@@ -54,10 +54,18 @@ nlohmann::json operating_point_json(const OperatingModel& operating, const Plant
 
 void print_operating_point(std::ostream& out, const OperatingModel& operating,
                            const PlantInfo& info) {
+  // A value the trim held is printed as given (every digit that reads back to it); a trimmed
+  // one to 10 digits.
   const auto line = [&](const std::string& name, double value, const std::string& u) {
-    out << "  " << std::left << std::setw(14) << name << std::right << std::setw(14)
-        << format_number(value, 10) << u << (is_free(operating, name) ? "   (trimmed)" : "")
-        << "\n";
+    const bool trimmed = is_free(operating, name);
+    std::string text;
+    if (operating.trim && !trimmed) {
+      append_round_trip(text, value);
+    } else {
+      text = format_number(value, 10);
+    }
+    out << "  " << std::left << std::setw(14) << name << std::right << std::setw(14) << text << u
+        << (trimmed ? "   (trimmed)" : "") << "\n";
   };
   for (std::size_t i = 0; i < info.state_names.size(); ++i) {
     line(info.state_names[i], operating.point.x(static_cast<Eigen::Index>(i)),
