@@ -26,6 +26,7 @@ add_library(smc_core STATIC
   src/surface_designer.cc
   src/uncertainty.cc
   src/trim.cc
+  src/trim_path.cc
   src/trim_solve.cc
   src/unit_vector_law.cc
   # Closed-loop simulation: controllers, the simulator and its metrics.

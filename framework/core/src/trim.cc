@@ -2,11 +2,12 @@
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <smc/core/trim.h>
-#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 
+#include "trim_path.h"
 #include "trim_solve.h"
 
 namespace smc {
@@ -14,14 +15,14 @@ namespace {
 
 using trim_detail::accept;
 using trim_detail::Accepted;
+using trim_detail::AtLimit;
+using trim_detail::continue_path;
 using trim_detail::Evaluator;
+using trim_detail::PathOutcome;
 using trim_detail::search;
 using trim_detail::Unknowns;
 
-constexpr int kMaxEvaluations = 5000;          // Of one search from the start.
-constexpr int kStepEvaluations = 500;          // Of one search along the path.
-constexpr double kStep = 0.25;                 // The longest step along the path, of the way.
-constexpr double kSmallestStep = 1.0 / 256.0;  // Continuation stalls below it.
+constexpr int kMaxEvaluations = 5000;  // Of one search from the start.
 
 std::string describe(const std::vector<std::string>& names, const Eigen::VectorXd& z,
                      const std::vector<Eigen::Index>& only = {}) {
@@ -35,99 +36,6 @@ std::string describe(const std::vector<std::string>& names, const Eigen::VectorX
 
 std::string limits_text(double lo, double hi) {
   return "[" + format_number(lo) + ", " + format_number(hi) + "]";
-}
-
-// The furthest equilibrium found along the path, at s of the way.
-struct Walk {
-  double s = 0.0;
-  Accepted last;
-};
-
-// Continuation: from the equilibrium `from` at s, steps toward s = 1 of at most kStep, each
-// search warm-started from the last equilibrium; a failed step is halved, down to kSmallestStep.
-Walk walk(Evaluator& evaluate, Unknowns unknowns, Accepted from, double s) {
-  Walk w{s, std::move(from)};
-  double step = kStep;
-  Eigen::VectorXd z;
-  while (w.s < 1.0 && step >= kSmallestStep) {
-    unknowns.s = std::min(1.0, w.s + step);
-    unknowns.full(search(evaluate, unknowns, unknowns.unknowns(w.last.z), 100.0, kStepEvaluations),
-                  z);
-    if (std::optional<Accepted> a = accept(evaluate, z)) {
-      w.s = unknowns.s;
-      w.last = std::move(*a);
-      step = std::min(kStep, 2.0 * step);
-    } else {
-      step /= 2.0;
-    }
-  }
-  return w;
-}
-
-// An equilibrium on the path with a free input at one of its limits.
-struct AtLimit {
-  Eigen::Index input = 0;  // Of the inputs.
-  double limit = 0.0;
-  bool upper = true;
-  double s = 0.0;
-  Accepted point;
-};
-
-// Where the walk stalled: the free inputs, in order, that the path's tangent drives toward a
-// finite limit; for each, the point of the path where it reaches that limit (s free, the input
-// held there), if it is an accepted equilibrium with s in [0, 1].
-std::optional<AtLimit> limit_reached(Evaluator& evaluate, const Unknowns& path, const Walk& w,
-                                     Eigen::Index n, const Eigen::VectorXd& lo,
-                                     const Eigen::VectorXd& hi) {
-  const Eigen::MatrixXd& jacobian = w.last.jacobian;
-  Eigen::MatrixXd jw(n, n);
-  for (std::size_t i = 0; i < path.free.size(); ++i)
-    jw.col(static_cast<Eigen::Index>(i)) = jacobian.col(path.free[i]);
-  Eigen::VectorXd ds = Eigen::VectorXd::Zero(n);  // ∂f/∂s.
-  for (std::size_t k = 0; k < path.path.size(); ++k) {
-    const auto e = static_cast<Eigen::Index>(k);
-    ds += jacobian.col(path.path[k]) * (path.to(e) - path.from(e));
-  }
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(jw);
-  if (!lu.isInvertible()) return std::nullopt;
-  const Eigen::VectorXd tangent = -lu.solve(ds);  // dw/ds along the equilibria.
-  Eigen::VectorXd z;
-  for (std::size_t i = 0; i < path.free.size(); ++i) {
-    const Eigen::Index j = path.free[i];
-    const double rate = tangent(static_cast<Eigen::Index>(i));
-    if (j < n || rate == 0.0 || !std::isfinite(rate)) continue;
-    AtLimit at{j - n, rate > 0.0 ? hi(j - n) : lo(j - n), rate > 0.0, 0.0, {}};
-    if (!std::isfinite(at.limit)) continue;
-    Unknowns held = path;
-    held.base = w.last.z;
-    held.base(j) = at.limit;
-    held.free.erase(held.free.begin() + static_cast<std::ptrdiff_t>(i));
-    held.s_free = true;
-    held.s = w.s;
-    const Eigen::VectorXd found =
-        search(evaluate, held, held.unknowns(w.last.z), 100.0, kStepEvaluations);
-    at.s = held.s_at(found);
-    if (!(at.s >= 0.0 && at.s <= 1.0)) continue;
-    held.full(found, z);
-    if (std::optional<Accepted> a = accept(evaluate, z)) {
-      at.point = std::move(*a);
-      return at;
-    }
-  }
-  return std::nullopt;
-}
-
-// ∂f/∂u of input `at.input` at the limit point, one-sided from inside the limit.
-std::optional<Eigen::VectorXd> inside_slope(Evaluator& evaluate, const AtLimit& at,
-                                            Eigen::Index n) {
-  const Eigen::Index k = n + at.input;
-  const double h =
-      std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(at.limit));
-  Eigen::VectorXd z = at.point.z;
-  z(k) = at.upper ? at.limit - h : at.limit + h;
-  Eigen::VectorXd f;
-  if (!evaluate(z, f)) return std::nullopt;
-  return Eigen::VectorXd((at.upper ? at.point.residual - f : f - at.point.residual) / h);
 }
 
 // Free values within 1e-9 of zero (relative to the point's largest) set to 0 where the point
@@ -272,70 +180,29 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
     if (found) break;
   }
 
-  // Continuation from the operating point, the fixed values moved toward theirs: the equilibria
-  // along the way warm-start each other. Where it stalls with a free input at its limit, the
-  // equilibrium at the limit is solved for, and the plant continued past it linearly in that
-  // input: an equilibrium within the limits found that way is accepted, one beyond them is
-  // the actuator's shortfall.
-  std::string path_note;
-  std::optional<AtLimit> at_limit;
-  std::optional<Accepted> beyond;
+  // Else the continuation from the operating point to the fixed values (trim_path.h).
   Unknowns path{z, free, {}, {}, {}, 0.0, false};
-  Eigen::VectorXd origin_z(n + m);
-  origin_z << op.x, op.u;
-  if (!found) {
-    std::vector<double> from, to;
-    for (Eigen::Index j = 0; j < n + m; ++j) {
-      if (role[static_cast<std::size_t>(j)] != 1) continue;
-      path.path.push_back(j);
-      from.push_back(origin_z(j));
-      to.push_back(z(j));
-    }
-    path.from =
-        Eigen::Map<const Eigen::VectorXd>(from.data(), static_cast<Eigen::Index>(from.size()));
-    path.to = Eigen::Map<const Eigen::VectorXd>(to.data(), static_cast<Eigen::Index>(to.size()));
-    std::optional<Accepted> origin = accept(evaluate, origin_z);
-    if (!origin) {
-      Eigen::VectorXd zs(n + m);
-      path.full(search(evaluate, path, path.unknowns(origin_z), 100.0, kStepEvaluations), zs);
-      origin = accept(evaluate, zs);
-    }
-    const std::string from_text =
-        "from the operating point (" + describe(names, origin_z, path.path) + ")";
-    if (!origin) {
-      path_note =
-          "; a continuation " + from_text + " could not start: no equilibrium was found there";
-    } else {
-      const Walk w = walk(evaluate, path, std::move(*origin), 0.0);
-      if (w.s == 1.0) {
-        found = w.last;
-      } else {
-        path_note = "; continuing " + from_text +
-                    " toward the fixed values found equilibria only up to " +
-                    describe(names, w.last.z, path.path) + " (" + format_number(100.0 * w.s, 3) +
-                    "% of the way)";
-        at_limit = limit_reached(evaluate, path, w, n, lo, hi);
-      }
-    }
-    if (at_limit) {
-      if (const std::optional<Eigen::VectorXd> slope = inside_slope(evaluate, *at_limit, n)) {
-        evaluate.extend(at_limit->input, at_limit->limit, at_limit->upper, *slope);
-        if (std::optional<Accepted> there = accept(evaluate, at_limit->point.z)) {
-          Walk past = walk(evaluate, path, std::move(*there), at_limit->s);
-          if (past.s == 1.0) beyond = std::move(past.last);
-        }
-        evaluate.unextend();
-      }
-      // Within the limits the continuation is idle: an equilibrium of the plant itself.
-      const double u = beyond ? beyond->z(n + at_limit->input) : 0.0;
-      if (beyond && u >= lo(at_limit->input) && u <= hi(at_limit->input)) {
-        found = accept(evaluate, beyond->z);
-        if (found) at_limit.reset();
-        beyond.reset();
-      }
-    }
+  Eigen::VectorXd origin(n + m);
+  origin << op.x, op.u;
+  std::vector<double> from, to;
+  for (Eigen::Index j = 0; j < n + m; ++j) {
+    if (role[static_cast<std::size_t>(j)] != 1) continue;
+    path.path.push_back(j);
+    from.push_back(origin(j));
+    to.push_back(z(j));
   }
-
+  path.from =
+      Eigen::Map<const Eigen::VectorXd>(from.data(), static_cast<Eigen::Index>(from.size()));
+  path.to = Eigen::Map<const Eigen::VectorXd>(to.data(), static_cast<Eigen::Index>(to.size()));
+  PathOutcome along;
+  if (!found) {
+    along = continue_path(evaluate, path, origin, lo, hi);
+    found = std::move(along.found);
+  }
+  const std::string way = "from the operating point (" + describe(names, origin, path.path) +
+                          ") toward the fixed values (" + describe(names, z, path.path) + ")";
+  const std::optional<AtLimit>& at_limit = along.at_limit;
+  const std::optional<Accepted>& beyond = along.beyond;
   if (!found && at_limit) {
     const auto k = static_cast<std::size_t>(at_limit->input);
     const std::string name = "'" + info.input_names[k] + "'";
@@ -351,8 +218,7 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
                    ": more than the actuator can give"
              : "the equilibrium likely needs input " + name + " past its limit " + limit +
                    ": more than the actuator can give") +
-        ". Continuing from the operating point (" + describe(names, origin_z, path.path) +
-        ") toward the fixed values, the equilibrium reaches " + name + " = " + limit + " at " +
+        ". Continuing " + way + ", the equilibrium reaches " + name + " = " + limit + " at " +
         describe(names, at_limit->point.z, path.path) + " (" +
         format_number(100.0 * at_limit->s, 3) +
         "% of the way; max |f| = " + format_number(at_limit->point.residual_norm, 3) +
@@ -379,7 +245,13 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
                    limits_text(lo(i), hi(i)) + " there (a plant that clamps it is flat in it)";
       }
     }
-    message += path_note;
+    if (!along.started) {
+      message += "; a continuation " + way + " could not start: no equilibrium was found there";
+    } else if (along.reached < 1.0) {
+      message += "; continuing " + way + ", equilibria were found only up to " +
+                 describe(names, along.reached_z, path.path) + " (" +
+                 format_number(100.0 * along.reached, 3) + "% of the way)";
+    }
     if (evaluate.failures > 0) {
       message += "; the plant's derivatives failed at " + plural(evaluate.failures, "trial point") +
                  " (first: " + evaluate.first_failure + " at " +

@@ -1,0 +1,143 @@
+#include "trim_path.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace smc::trim_detail {
+namespace {
+
+constexpr int kStepEvaluations = 500;          // Of one search along the path.
+constexpr double kStep = 0.25;                 // The longest step along the path, of the way.
+constexpr double kSmallestStep = 1.0 / 256.0;  // Continuation stalls below it.
+
+// The furthest equilibrium found along the path, at s of the way.
+struct Walk {
+  double s = 0.0;
+  Accepted last;
+};
+
+// Continuation: from the equilibrium `from` at s, steps toward s = 1 of at most kStep, each
+// search warm-started from the last equilibrium; a failed step is halved, down to kSmallestStep.
+Walk walk(Evaluator& evaluate, Unknowns unknowns, Accepted from, double s) {
+  Walk w{s, std::move(from)};
+  double step = kStep;
+  Eigen::VectorXd z;
+  while (w.s < 1.0 && step >= kSmallestStep) {
+    unknowns.s = std::min(1.0, w.s + step);
+    unknowns.full(search(evaluate, unknowns, unknowns.unknowns(w.last.z), 100.0, kStepEvaluations),
+                  z);
+    if (std::optional<Accepted> a = accept(evaluate, z)) {
+      w.s = unknowns.s;
+      w.last = std::move(*a);
+      step = std::min(kStep, 2.0 * step);
+    } else {
+      step /= 2.0;
+    }
+  }
+  return w;
+}
+
+// Where the walk stalled: the free inputs, in order, that the path's tangent drives toward a
+// finite limit; for each, the point of the path where it reaches that limit (s free, the input
+// held there), if it is an accepted equilibrium with s in [0, 1].
+std::optional<AtLimit> limit_reached(Evaluator& evaluate, const Unknowns& path, const Walk& w,
+                                     Eigen::Index n, const Eigen::VectorXd& lo,
+                                     const Eigen::VectorXd& hi) {
+  const Eigen::MatrixXd& jacobian = w.last.jacobian;
+  Eigen::MatrixXd jw(n, n);
+  for (std::size_t i = 0; i < path.free.size(); ++i)
+    jw.col(static_cast<Eigen::Index>(i)) = jacobian.col(path.free[i]);
+  Eigen::VectorXd ds = Eigen::VectorXd::Zero(n);  // ∂f/∂s.
+  for (std::size_t k = 0; k < path.path.size(); ++k) {
+    const auto e = static_cast<Eigen::Index>(k);
+    ds += jacobian.col(path.path[k]) * (path.to(e) - path.from(e));
+  }
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(jw);
+  if (!lu.isInvertible()) return std::nullopt;
+  const Eigen::VectorXd tangent = -lu.solve(ds);  // dw/ds along the equilibria.
+  Eigen::VectorXd z;
+  for (std::size_t i = 0; i < path.free.size(); ++i) {
+    const Eigen::Index j = path.free[i];
+    const double rate = tangent(static_cast<Eigen::Index>(i));
+    if (j < n || rate == 0.0 || !std::isfinite(rate)) continue;
+    AtLimit at{j - n, rate > 0.0 ? hi(j - n) : lo(j - n), rate > 0.0, 0.0, {}};
+    const double u = w.last.z(j);
+    if (!std::isfinite(at.limit) || u < lo(j - n) || u > hi(j - n)) continue;
+    Unknowns held = path;
+    held.base = w.last.z;
+    held.base(j) = at.limit;
+    held.free.erase(held.free.begin() + static_cast<std::ptrdiff_t>(i));
+    held.s_free = true;
+    held.s = w.s;
+    const Eigen::VectorXd found =
+        search(evaluate, held, held.unknowns(w.last.z), 100.0, kStepEvaluations);
+    at.s = held.s_at(found);
+    // Past the last equilibrium (within rounding), and before the fixed values.
+    if (!(at.s >= w.s - 1e-9 && at.s <= 1.0)) continue;
+    held.full(found, z);
+    if (std::optional<Accepted> a = accept(evaluate, z)) {
+      at.point = std::move(*a);
+      return at;
+    }
+  }
+  return std::nullopt;
+}
+
+// ∂f/∂u of input `at.input` at the limit point, one-sided from inside the limit.
+std::optional<Eigen::VectorXd> inside_slope(Evaluator& evaluate, const AtLimit& at,
+                                            Eigen::Index n) {
+  const Eigen::Index k = n + at.input;
+  const double h =
+      std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(at.limit));
+  Eigen::VectorXd z = at.point.z;
+  z(k) = at.upper ? at.limit - h : at.limit + h;
+  Eigen::VectorXd f;
+  if (!evaluate(z, f)) return std::nullopt;
+  return Eigen::VectorXd((at.upper ? at.point.residual - f : f - at.point.residual) / h);
+}
+
+}  // namespace
+
+PathOutcome continue_path(Evaluator& evaluate, Unknowns path, const Eigen::VectorXd& origin,
+                          const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  PathOutcome out;
+  const Eigen::Index n = static_cast<Eigen::Index>(path.free.size());
+  path.s = 0.0;
+  std::optional<Accepted> start = accept(evaluate, origin);
+  if (!start) {
+    Eigen::VectorXd z(origin.size());
+    path.full(search(evaluate, path, path.unknowns(origin), 100.0, kStepEvaluations), z);
+    start = accept(evaluate, z);
+  }
+  if (!start) return out;
+  out.started = true;
+  const Walk w = walk(evaluate, path, std::move(*start), 0.0);
+  out.reached = w.s;
+  out.reached_z = w.last.z;
+  if (w.s == 1.0) {
+    out.found = w.last;
+    return out;
+  }
+  out.at_limit = limit_reached(evaluate, path, w, n, lo, hi);
+  if (!out.at_limit) return out;
+  if (const std::optional<Eigen::VectorXd> slope = inside_slope(evaluate, *out.at_limit, n)) {
+    evaluate.extend(out.at_limit->input, out.at_limit->limit, out.at_limit->upper, *slope);
+    if (std::optional<Accepted> there = accept(evaluate, out.at_limit->point.z)) {
+      Walk past = walk(evaluate, path, std::move(*there), out.at_limit->s);
+      if (past.s == 1.0) out.beyond = std::move(past.last);
+    }
+    evaluate.unextend();
+  }
+  // Within the limits the continued plant is the plant: its equilibrium is one of the plant's.
+  const Eigen::Index i = out.at_limit->input;
+  if (out.beyond && out.beyond->z(n + i) >= lo(i) && out.beyond->z(n + i) <= hi(i)) {
+    out.found = accept(evaluate, out.beyond->z);
+    if (out.found) out.at_limit.reset();
+    out.beyond.reset();
+  }
+  return out;
+}
+
+}  // namespace smc::trim_detail
