@@ -152,6 +152,13 @@ TEST(TrimCommand, AGapWhoseCurrentExceedsTheLimitNamesTheCurrentAndTheLimit) {
   EXPECT_THAT(err, HasSubstr("current"));
   EXPECT_THAT(err, HasSubstr("limit"));
   EXPECT_THAT(err, HasSubstr("[0, 3]"));  // current_max, as the trim's input-limit message gives it
+  // The plant clamps the current: the need is extrapolated along the equilibria from 8 mm, on
+  // which i* is linear in the gap (exact), and the limit is reached at 3 / sqrt(m g / k).
+  EXPECT_THAT(err, HasSubstr("needs about 'current' = 7.14 A"));
+  const std::size_t at = err.find("reaches 'current' = 3 A at gap = ");
+  ASSERT_NE(at, std::string::npos) << err;
+  const double gap = std::stod(err.substr(at + 33));
+  EXPECT_NEAR(gap, 3.0 / std::sqrt(kMass * kGravity / kForce), 1e-6);  // 6 digits printed
 }
 
 TEST(TrimCommand, ScheduleRefusals) {

@@ -333,17 +333,24 @@ TEST(Trim, FlexibleArmAtOneRadianFromTheDefaultStart) {
 }
 
 // m g l = 12 N·m: q1 = 1.2 needs u = 12 sin 1.2 = 11.18 of the 10 N·m, which the plant clamps.
-// The refusal names the input and its need, and where the equilibrium reaches the limit:
-// sin q1 = 10/12.
+// The refusal names the input, the limit and where the equilibrium reaches it (sin q1 = 10/12),
+// and the need extrapolated along the equilibria (12 sin 1.2 s is not quadratic in s: within
+// 0.5%).
 TEST(Trim, RefusesAnArmThatNeedsMoreThanItsLimitNamingTheNeed) {
   const auto plant = configured<FlexibleArm>(12.0);
   const std::string what = message_of<DesignError>(*plant, {{{"q1", 1.2}}, {}});
-  EXPECT_THAT(what, HasSubstr("needs input 'u' = " + format_number(12.0 * std::sin(1.2)) +
-                              " N·m, outside its limits [-10, 10]"));
-  EXPECT_THAT(what, HasSubstr("more than the actuator can give"));
+  EXPECT_THAT(what, HasSubstr("the equilibrium needs about 'u' = "));
   EXPECT_THAT(what,
-              HasSubstr("reaches 'u' = 10 N·m at q1 = " + format_number(std::asin(10.0 / 12.0))));
+              HasSubstr(" N·m, outside its limits [-10, 10]: more than the actuator can give"));
+  const std::size_t at = what.find("about 'u' = ");
+  ASSERT_NE(at, std::string::npos);
+  const double need = std::stod(what.substr(at + 12));
+  EXPECT_NEAR(need, 12.0 * std::sin(1.2), 0.005 * 12.0 * std::sin(1.2));
+  EXPECT_THAT(
+      what,
+      HasSubstr("reaches 'u' = 10 N·m at q1 = " + format_number(std::asin(10.0 / 12.0)) + " ("));
   EXPECT_THAT(what, HasSubstr("max |f| = "));
+  EXPECT_THAT(what, HasSubstr("where the plant clamps 'u'"));
   // Below the limit's angle the same arm trims.
   const TrimResult r = trim(*plant, {{{"q1", 0.9}}, {}});
   EXPECT_NEAR(r.point.u(0), 12.0 * std::sin(0.9), 1e-12);

@@ -202,7 +202,6 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
   const std::string way = "from the operating point (" + describe(names, origin, path.path) +
                           ") toward the fixed values (" + describe(names, z, path.path) + ")";
   const std::optional<AtLimit>& at_limit = along.at_limit;
-  const std::optional<Accepted>& beyond = along.beyond;
   if (!found && at_limit) {
     const auto k = static_cast<std::size_t>(at_limit->input);
     const std::string name = "'" + info.input_names[k] + "'";
@@ -210,23 +209,19 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
         info.input_units.empty() || info.input_units[k] == "-" ? "" : " " + info.input_units[k];
     const std::string limit = format_number(at_limit->limit) + unit;
     std::string message =
-        where + ": " +
-        (beyond
-             ? "the equilibrium needs input " + name + " = " +
-                   format_number(beyond->z(n + at_limit->input)) + unit + ", outside its limits " +
-                   limits_text(lo(at_limit->input), hi(at_limit->input)) +
-                   ": more than the actuator can give"
-             : "the equilibrium likely needs input " + name + " past its limit " + limit +
-                   ": more than the actuator can give") +
-        ". Continuing " + way + ", the equilibrium reaches " + name + " = " + limit + " at " +
-        describe(names, at_limit->point.z, path.path) + " (" +
+        where + ": the equilibrium needs " +
+        (at_limit->need
+             ? "about " + name + " = " + format_number(*at_limit->need, 3) + unit +
+                   ", outside its limits " + limits_text(lo(at_limit->input), hi(at_limit->input))
+             : "input " + name + " past its limit " + limit) +
+        ": more than the actuator can give. Continuing " + way + ", the equilibrium reaches " +
+        name + " = " + limit + " at " + describe(names, at_limit->point.z, path.path) + " (" +
         format_number(100.0 * at_limit->s, 3) +
         "% of the way; max |f| = " + format_number(at_limit->point.residual_norm, 3) +
-        "), and past it the plant clamps " + name;
-    message +=
-        beyond ? ": the need was solved for with the plant continued linearly in " + name +
-                     " past the limit (max |f| = " + format_number(beyond->residual_norm, 3) + ")"
-               : ", and no equilibrium was found beyond it";
+        "), and none was found past it, where the plant clamps " + name;
+    if (at_limit->need) {
+      message += " (so the need is extrapolated along the equilibria found, to second order)";
+    }
     throw DesignError(message + "; fix other values or widen the limits");
   }
   if (!found) {

@@ -61,15 +61,12 @@ Evaluator::Evaluator(const Plant& plant, double t) : plant_(plant), t_(t), n_(pl
 bool Evaluator::operator()(const Eigen::VectorXd& z, Eigen::VectorXd& f) {
   ++count;
   f.setZero(n_);
-  const Eigen::Index k = n_ + extended_;
-  const bool past = extended_ >= 0 && (upper_ ? z(k) > limit_ : z(k) < limit_);
-  if (past) {
-    clamped_ = z;
-    clamped_(k) = limit_;
-    if (!plant_at(clamped_, f)) return false;
-    f += slope_ * (z(k) - limit_);
-  } else if (!plant_at(z, f)) {
-    return false;
+  try {
+    plant_.derivatives(t_, z.head(n_), z.tail(z.size() - n_), f);
+  } catch (const std::exception& e) {
+    return reject(z, e.what());
+  } catch (...) {
+    return reject(z, "an exception that is not a std::exception");
   }
   if (!f.allFinite()) return reject(z, "a non-finite derivative");
   if (track) {
@@ -82,24 +79,6 @@ bool Evaluator::operator()(const Eigen::VectorXd& z, Eigen::VectorXd& f) {
     }
   }
   return true;
-}
-
-bool Evaluator::plant_at(const Eigen::VectorXd& z, Eigen::VectorXd& f) {
-  try {
-    plant_.derivatives(t_, z.head(n_), z.tail(z.size() - n_), f);
-  } catch (const std::exception& e) {
-    return reject(z, e.what());
-  } catch (...) {
-    return reject(z, "an exception that is not a std::exception");
-  }
-  return true;
-}
-
-void Evaluator::extend(Eigen::Index input, double limit, bool upper, Eigen::VectorXd slope) {
-  extended_ = input;
-  limit_ = limit;
-  upper_ = upper;
-  slope_ = std::move(slope);
 }
 
 bool Evaluator::reject(const Eigen::VectorXd& z, const std::string& what) {

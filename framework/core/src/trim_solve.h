@@ -12,19 +12,13 @@
 namespace smc::trim_detail {
 
 // f(t, z), counting evaluations and catching what the plant throws. While `track`, it keeps
-// the point of the smallest max |f_i| seen. With extend(), one input acts linearly past a limit.
+// the point of the smallest max |f_i| seen.
 class Evaluator {
  public:
   Evaluator(const Plant& plant, double t);
 
   // False when the plant throws or returns a non-finite value; f is then unspecified.
   bool operator()(const Eigen::VectorXd& z, Eigen::VectorXd& f);
-
-  // From now on, input `input` past `limit` (above it when upper, below it otherwise) acts as
-  // f(z with the input at the limit) + slope (u − limit): a plant that clamps the input is
-  // continued linearly, with slope = ∂f/∂u from inside the limit.
-  void extend(Eigen::Index input, double limit, bool upper, Eigen::VectorXd slope);
-  void unextend() { extended_ = -1; }
 
   int count = 0;
   bool track = false;
@@ -36,17 +30,11 @@ class Evaluator {
   Eigen::VectorXd first_failure_z;
 
  private:
-  bool plant_at(const Eigen::VectorXd& z, Eigen::VectorXd& f);
   bool reject(const Eigen::VectorXd& z, const std::string& what);
 
   const Plant& plant_;
   double t_;
   Eigen::Index n_;
-  Eigen::Index extended_ = -1;  // The extended input, or -1.
-  double limit_ = 0.0;
-  bool upper_ = true;
-  Eigen::VectorXd slope_;
-  Eigen::VectorXd clamped_;
 };
 
 // ∂g/∂v at v, g(v) evaluated by at(v, g): central differences with linearize()'s step
