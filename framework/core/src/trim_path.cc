@@ -123,9 +123,10 @@ std::optional<double> extrapolated_need(Evaluator& evaluate, const Unknowns& pat
   const auto k = static_cast<Eigen::Index>(
       std::find(path.free.begin(), path.free.end(), n + at.input) - path.free.begin());
   const double rate = (*tangent)(k);
-  std::pair<double, Eigen::VectorXd> earlier =
-      w.before.empty() ? std::pair{w.s, w.last.z} : w.before.front();
-  for (const auto& p : w.before)
+  std::vector<std::pair<double, Eigen::VectorXd>> points = w.before;
+  points.emplace_back(w.s, w.last.z);
+  std::pair<double, Eigen::VectorXd> earlier = points.front();
+  for (const auto& p : points)
     if (p.first <= at.s - 0.1) earlier = p;
   const double d = earlier.first - at.s;
   if (!(d < 0.0)) return std::nullopt;
