@@ -2,140 +2,33 @@
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <smc/core/trim.h>
+#include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <optional>
-#include <unsupported/Eigen/LevenbergMarquardt>
+
+#include "trim_path.h"
+#include "trim_solve.h"
 
 namespace smc {
 namespace {
 
-constexpr double kRelativeTolerance = 1e-9;  // Of |f_i| against 1 + scale_i.
-constexpr int kMaxEvaluations = 5000;        // Plant evaluations, differences included.
-// The residual of a rejected trial point: finite, so that the solver's norms stay finite, and
-// far above any residual it has accepted, so that it shrinks its step.
-constexpr double kRejected = 1e150;
+using trim_detail::accept;
+using trim_detail::Accepted;
+using trim_detail::AtLimit;
+using trim_detail::continue_path;
+using trim_detail::Evaluator;
+using trim_detail::PathOutcome;
+using trim_detail::search;
+using trim_detail::Unknowns;
 
-// f(t, z) with z = (x, u), counting evaluations, catching what the plant throws and keeping
-// the point of the smallest max |f_i| seen.
-class Evaluator {
- public:
-  Evaluator(const Plant& plant, double t) : plant_(plant), t_(t), n_(plant.num_states()) {}
+constexpr int kMaxEvaluations = 5000;  // Of one search from the start.
 
-  // False when the plant throws or returns a non-finite value; f is then unspecified.
-  bool operator()(const Eigen::VectorXd& z, Eigen::VectorXd& f) {
-    ++count;
-    f.setZero(n_);
-    try {
-      plant_.derivatives(t_, z.head(n_), z.tail(z.size() - n_), f);
-    } catch (const std::exception& e) {
-      return reject(z, e.what());
-    } catch (...) {
-      return reject(z, "an exception that is not a std::exception");
-    }
-    if (!f.allFinite()) return reject(z, "a non-finite derivative");
-    Eigen::Index row = 0;
-    const double norm = f.cwiseAbs().maxCoeff(&row);
-    if (!best_z || norm < best_norm) {
-      best_norm = norm;
-      best_row = row;
-      best_z = z;
-    }
-    return true;
-  }
-
-  // Column j of ∂f/∂z at z: central differences with linearize()'s step, or one-sided from
-  // the side where the plant is defined (then f0 = f(z) is evaluated unless have_f0). False
-  // when neither side is, or the column is not finite.
-  bool column(Eigen::VectorXd& z, Eigen::VectorXd& f0, bool& have_f0, Eigen::Index j,
-              Eigen::Ref<Eigen::VectorXd> out) {
-    const double z0 = z(j);
-    const double h =
-        std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(z0));
-    z(j) = z0 + h;
-    const bool plus = (*this)(z, fp_);
-    z(j) = z0 - h;
-    const bool minus = (*this)(z, fm_);
-    z(j) = z0;
-    if (plus && minus) {
-      out = (fp_ - fm_) / (2.0 * h);
-    } else if (plus || minus) {
-      if (!have_f0 && !(have_f0 = (*this)(z, f0))) return false;
-      out = plus ? Eigen::VectorXd((fp_ - f0) / h) : Eigen::VectorXd((f0 - fm_) / h);
-    } else {
-      return false;
-    }
-    return out.allFinite();
-  }
-
-  int count = 0;
-  double best_norm = 0.0;
-  Eigen::Index best_row = 0;
-  std::optional<Eigen::VectorXd> best_z;
-  int failures = 0;           // Trial points where the plant threw or was not finite.
-  std::string first_failure;  // What went wrong at the first of them, and where.
-  Eigen::VectorXd first_failure_z;
-
- private:
-  bool reject(const Eigen::VectorXd& z, const std::string& what) {
-    if (failures++ == 0) {
-      first_failure = what;
-      first_failure_z = z;
-    }
-    return false;
-  }
-
-  const Plant& plant_;
-  double t_;
-  Eigen::Index n_;
-  Eigen::VectorXd fp_;
-  Eigen::VectorXd fm_;
-};
-
-// The residual of the free unknowns w, the fixed values held in base.
-struct TrimFunctor : Eigen::DenseFunctor<double> {
-  TrimFunctor(Evaluator& evaluate, Eigen::VectorXd base, std::vector<Eigen::Index> free)
-      : DenseFunctor(static_cast<int>(free.size()), static_cast<int>(free.size())),
-        evaluate_(evaluate),
-        z_(std::move(base)),
-        free_(std::move(free)) {}
-
-  const Eigen::VectorXd& full(const InputType& w) {
-    for (std::size_t i = 0; i < free_.size(); ++i) z_(free_[i]) = w(static_cast<Eigen::Index>(i));
-    return z_;
-  }
-
-  int operator()(const InputType& w, ValueType& f) {
-    if (!evaluate_(full(w), f)) f.setConstant(values(), kRejected);
-    return 0;
-  }
-
-  // Returns the plant evaluations made (the solver adds them to its count), or -1 to stop the
-  // search when a column cannot be differenced.
-  int df(const InputType& w, JacobianType& jacobian) {
-    const int before = evaluate_.count;
-    full(w);
-    Eigen::VectorXd f0;
-    bool have_f0 = false;
-    for (std::size_t i = 0; i < free_.size(); ++i) {
-      if (!evaluate_.column(z_, f0, have_f0, free_[i],
-                            jacobian.col(static_cast<Eigen::Index>(i)))) {
-        return -1;
-      }
-    }
-    return std::max(1, evaluate_.count - before);
-  }
-
- private:
-  Evaluator& evaluate_;
-  Eigen::VectorXd z_;
-  std::vector<Eigen::Index> free_;
-};
-
-std::string describe(const std::vector<std::string>& names, const Eigen::VectorXd& z) {
+std::string describe(const std::vector<std::string>& names, const Eigen::VectorXd& z,
+                     const std::vector<Eigen::Index>& only = {}) {
   std::vector<std::string> items;
   for (Eigen::Index j = 0; j < z.size(); ++j) {
+    if (!only.empty() && std::find(only.begin(), only.end(), j) == only.end()) continue;
     items.push_back(names[static_cast<std::size_t>(j)] + " = " + format_number(z(j)));
   }
   return join(items);
@@ -143,6 +36,25 @@ std::string describe(const std::vector<std::string>& names, const Eigen::VectorX
 
 std::string limits_text(double lo, double hi) {
   return "[" + format_number(lo) + ", " + format_number(hi) + "]";
+}
+
+// Free values within 1e-9 of zero (relative to the point's largest) set to 0 where the point
+// stays accepted: a trimmed 0 is printed as 0, not as the solver's last rounding.
+Accepted zeros_snapped(Evaluator& evaluate, Accepted a, const std::vector<Eigen::Index>& free) {
+  const double tiny = 1e-9 * std::max(1.0, a.z.cwiseAbs().maxCoeff());
+  std::vector<Eigen::Index> near;
+  for (const Eigen::Index j : free)
+    if (a.z(j) != 0.0 && std::abs(a.z(j)) <= tiny) near.push_back(j);
+  if (near.empty()) return a;
+  Eigen::VectorXd z = a.z;
+  for (const Eigen::Index j : near) z(j) = 0.0;
+  if (std::optional<Accepted> all = accept(evaluate, z)) return std::move(*all);
+  for (const Eigen::Index j : near) {
+    z = a.z;
+    z(j) = 0.0;
+    if (std::optional<Accepted> one = accept(evaluate, z)) a = std::move(*one);
+  }
+  return a;
 }
 
 }  // namespace
@@ -242,6 +154,7 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
       join(fixed_items) + ") are reachable";
 
   Evaluator evaluate(plant, t);
+  evaluate.track = true;  // The smallest residual of the searches from the start, for a refusal.
   Eigen::VectorXd f(n);
   if (!evaluate(z, f)) {
     throw DesignError(where +
@@ -249,51 +162,67 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
                       "start point (" +
                       describe(names, z) + "): " + evaluate.first_failure + hint);
   }
+  Eigen::VectorXd lo(m), hi(m);
+  for (Eigen::Index i = 0; i < m; ++i) lo(i) = lower(i), hi(i) = upper(i);
 
-  // Levenberg-Marquardt on the free unknowns.
-  Eigen::VectorXd w(n);
-  for (Eigen::Index i = 0; i < n; ++i) w(i) = z(free[static_cast<std::size_t>(i)]);
-  TrimFunctor functor(evaluate, z, free);
-  const Eigen::VectorXd w0 = w;
-  const auto solve = [&](double factor) {
-    w = w0;
-    Eigen::LevenbergMarquardt<TrimFunctor> solver(functor);
-    solver.setXtol(1e-15);
-    solver.setFtol(1e-15);
-    solver.setGtol(0.0);
-    solver.setMaxfev(kMaxEvaluations);
-    solver.setFactor(factor);  // The bound on the first step, relative to the scaled start.
-    solver.minimize(w);
-  };
-
-  // Acceptance: every |f_i| within 1e-9 (1 + Σ_j |J_ij| |z_j|) over all of z.
-  const auto accept = [&](Eigen::VectorXd point) -> bool {
-    Eigen::VectorXd fz(n);
-    if (!evaluate(point, fz)) return false;
-    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(n, n + m);
-    bool have_f = true;
-    for (Eigen::Index j = 0; j < n + m; ++j) {
-      // A column the plant cannot be differenced in counts as zero: a tighter bound.
-      if (!evaluate.column(point, fz, have_f, j, jacobian.col(j))) jacobian.col(j).setZero();
-    }
-    const Eigen::VectorXd bound =
-        kRelativeTolerance * (Eigen::VectorXd::Ones(n) + jacobian.cwiseAbs() * point.cwiseAbs());
-    if ((fz.cwiseAbs().array() > bound.array()).any()) return false;
-    result.point = {point.head(n), point.tail(m)};
-    result.residual = fz;
-    result.residual_norm = fz.cwiseAbs().maxCoeff();
-    result.tolerance = bound.maxCoeff();
-    return true;
-  };
-  // MINPACK's first step (factor 100) can land where an input saturates and f is flat: then
-  // start again with shorter first steps.
-  bool found = false;
+  // Levenberg-Marquardt on the free unknowns from the start. MINPACK's first step (factor 100)
+  // can land where an input saturates and f is flat: then start again with shorter first steps.
+  const Unknowns direct{z, free, {}, {}, {}, 1.0, false};
+  std::optional<Accepted> found;
+  Eigen::VectorXd last(n + m);
   for (const double factor : {100.0, 1.0, 0.01}) {
-    solve(factor);
-    const Eigen::VectorXd final_z = functor.full(w);
+    evaluate.track = true;
+    direct.full(search(evaluate, direct, direct.unknowns(z), factor, kMaxEvaluations), last);
+    evaluate.track = false;  // The acceptance test differences the fixed values too.
     const std::optional<Eigen::VectorXd> best = evaluate.best_z;
-    found = accept(final_z) || (best && *best != final_z && accept(*best));
+    found = accept(evaluate, last);
+    if (!found && best && *best != last) found = accept(evaluate, *best);
     if (found) break;
+  }
+
+  // Else the continuation from the operating point to the fixed values (trim_path.h).
+  Unknowns path{z, free, {}, {}, {}, 0.0, false};
+  Eigen::VectorXd origin(n + m);
+  origin << op.x, op.u;
+  std::vector<double> from, to;
+  for (Eigen::Index j = 0; j < n + m; ++j) {
+    if (role[static_cast<std::size_t>(j)] != 1) continue;
+    path.path.push_back(j);
+    from.push_back(origin(j));
+    to.push_back(z(j));
+  }
+  path.from =
+      Eigen::Map<const Eigen::VectorXd>(from.data(), static_cast<Eigen::Index>(from.size()));
+  path.to = Eigen::Map<const Eigen::VectorXd>(to.data(), static_cast<Eigen::Index>(to.size()));
+  PathOutcome along;
+  if (!found) {
+    along = continue_path(evaluate, path, origin, lo, hi);
+    found = std::move(along.found);
+  }
+  const std::string way = "from the operating point (" + describe(names, origin, path.path) +
+                          ") toward the fixed values (" + describe(names, z, path.path) + ")";
+  const std::optional<AtLimit>& at_limit = along.at_limit;
+  if (!found && at_limit) {
+    const auto k = static_cast<std::size_t>(at_limit->input);
+    const std::string name = "'" + info.input_names[k] + "'";
+    const std::string unit =
+        info.input_units.empty() || info.input_units[k] == "-" ? "" : " " + info.input_units[k];
+    const std::string limit = format_number(at_limit->limit) + unit;
+    std::string message =
+        where + ": the equilibrium needs " +
+        (at_limit->need
+             ? "about " + name + " = " + format_number(*at_limit->need, 3) + unit +
+                   ", outside its limits " + limits_text(lo(at_limit->input), hi(at_limit->input))
+             : "input " + name + " past its limit " + limit) +
+        ": more than the actuator can give. Continuing " + way + ", the equilibrium reaches " +
+        name + " = " + limit + " at " + describe(names, at_limit->point.z, path.path) + " (" +
+        format_number(100.0 * at_limit->s, 3) +
+        "% of the way; max |f| = " + format_number(at_limit->point.residual_norm, 3) +
+        "), and none was found past it, where the plant clamps " + name;
+    if (at_limit->need) {
+      message += " (so the need is extrapolated along the equilibria found, to second order)";
+    }
+    throw DesignError(message + "; fix other values or widen the limits");
   }
   if (!found) {
     std::string message = where +
@@ -303,17 +232,20 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
                           info.state_names[static_cast<std::size_t>(evaluate.best_row)] + "') at " +
                           describe(names, *evaluate.best_z) + ", after " +
                           plural(evaluate.count, "evaluation") + " of the plant";
-    // A free input at or past a limit, where the plant clamps it, leaves f flat in it: the
-    // equilibrium then most likely needs more than the actuator gives.
     for (Eigen::Index i = 0; i < m; ++i) {
       const double u = (*evaluate.best_z)(n + i);
-      if (role[static_cast<std::size_t>(n + i)] != 1 && (u <= lower(i) || u >= upper(i))) {
+      if (role[static_cast<std::size_t>(n + i)] != 1 && (u < lo(i) || u > hi(i))) {
         message += "; input '" + info.input_names[static_cast<std::size_t>(i)] +
-                   "' = " + format_number(u) + " is at or beyond its limits " +
-                   limits_text(lower(i), upper(i)) +
-                   " there, where the plant clamps it: the equilibrium likely needs more than "
-                   "the actuator can give";
+                   "' = " + format_number(u) + " is outside its limits " +
+                   limits_text(lo(i), hi(i)) + " there (a plant that clamps it is flat in it)";
       }
+    }
+    if (!along.started) {
+      message += "; a continuation " + way + " could not start: no equilibrium was found there";
+    } else if (along.reached < 1.0) {
+      message += "; continuing " + way + ", equilibria were found only up to " +
+                 describe(names, along.reached_z, path.path) + " (" +
+                 format_number(100.0 * along.reached, 3) + "% of the way)";
     }
     if (evaluate.failures > 0) {
       message += "; the plant's derivatives failed at " + plural(evaluate.failures, "trial point") +
@@ -322,19 +254,26 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
     }
     throw DesignError(message + hint);
   }
+
+  const Accepted a = zeros_snapped(evaluate, std::move(*found), free);
+  result.point = {a.z.head(n), a.z.tail(m)};
+  result.residual = a.residual;
+  result.residual_norm = a.residual_norm;
+  result.tolerance = a.tolerance;
   result.iterations = evaluate.count;
 
   // Free inputs within the limits.
   for (Eigen::Index i = 0; i < m; ++i) {
     const double u = result.point.u(i);
-    if (u < lower(i) || u > upper(i)) {
+    if (u < lo(i) || u > hi(i)) {
       const auto k = static_cast<std::size_t>(i);
       const std::string unit =
           info.input_units.empty() || info.input_units[k] == "-" ? "" : " " + info.input_units[k];
       throw DesignError(where + ": the equilibrium needs input '" + info.input_names[k] +
                         "' = " + format_number(u) + unit + ", outside its limits " +
-                        limits_text(lower(i), upper(i)) +
-                        ": more than the actuator can give; fix other values or widen the limits");
+                        limits_text(lo(i), hi(i)) +
+                        " (max |f| = " + format_number(result.residual_norm, 3) +
+                        "): more than the actuator can give; fix other values or widen the limits");
     }
   }
   return result;
