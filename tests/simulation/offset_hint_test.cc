@@ -110,8 +110,8 @@ TEST(OffsetHint, GravityOnAFlexibleJointIsUnmatchedAndMatchesItsClosedForm) {
   EXPECT_THAT(console.str(), HasSubstr("likely cause"));
   EXPECT_THAT(console.str(), HasSubstr("remedies     1. [plant.trim] with q1 = 1"));
   const nlohmann::json summary = compose::summary_json(f.job, f.result);
-  EXPECT_EQ(summary["verdict"]["offset"]["output"], "q1");
-  EXPECT_GT(summary["verdict"]["offset"]["unmatched_share"].get<double>(), 0.999);
+  EXPECT_EQ(summary["offset"]["output"], "q1");
+  EXPECT_GT(summary["offset"]["unmatched_share"].get<double>(), 0.999);
 }
 
 TEST(OffsetHint, TheTrimRemedyRemovesTheOffsetAtTheSetPoint) {

@@ -227,6 +227,13 @@ NonlinearOn nonlinear_on(const Section& reaching) {
 study::Choice read_smoothing(const Section& smoothing, double* width) {
   const SmoothingComponent& kind =
       find_configured(smoothing, "kind", "unit_vector_delta", smoothings(), "smoothing");
+  if (!smoothing.present() && kind.info.name == "unit_vector_delta") {
+    throw smoothing.error("delta",
+                          "[smoothing] is missing, and its default kind unit_vector_delta (the "
+                          "paper's Eq. 23) needs the boundary layer delta: add [smoothing] with "
+                          "delta = 0.05, say (in units of ||P1 s||), or kind = \"none\" for the "
+                          "discontinuous law");
+  }
   study::Choice choice{kind.info.name, read_parameters(smoothing, kind.info, {"kind"})};
   // Built once here: every value is checked, and the width read back.
   const double w = build_configured(smoothing, kind, {"kind"})->width();

@@ -64,8 +64,18 @@ std::optional<OffsetHint> offset_hint(const SimulationJob& job, const Simulation
   if (job.options.disturbance.active()) sources.push_back("[simulation.disturbance]");
   const std::string also = sources.empty() ? "" : ", with " + join(sources, " and ");
 
-  const bool unmatched = !hint.term || hint.term->unmatched_share >= 0.5;
-  if (!hint.term) {
+  // A term at rounding level: the plant flies as its linear model, the controller holds it.
+  const bool exact = hint.term && hint.term->relative_size <= 1e-6;
+  const bool unmatched = !exact && (!hint.term || hint.term->unmatched_share >= 0.5);
+  const bool eq21 = job.design && job.design->problem.nonlinear_on == NonlinearOn::kState;
+  if (exact) {
+    hint.cause = "the plant flies as its linear model here (the term it leaves out is " +
+                 format_number(hint.term->relative_size, 2) +
+                 " of the model's own), so the controller itself holds the offset" +
+                 (eq21 ? std::string(": nonlinear_on = \"state\" (Eq. 21) leaves such an "
+                                     "offset, \"error\" does not")
+                       : std::string());
+  } else if (!hint.term) {
     hint.cause =
         "a constant term the design's linear model leaves out: a nonlinearity away from "
         "the operating point (gravity, a preload)" +
@@ -91,7 +101,7 @@ std::optional<OffsetHint> offset_hint(const SimulationJob& job, const Simulation
                  "layer";
   }
 
-  if (!unmatched && job.design) {
+  if (!unmatched && !exact && job.design) {
     hint.remedies.push_back("a larger switching gain of the " + job.design->design.reaching_law +
                             " law, or a thinner boundary layer (smoothing.delta = " +
                             format_number(job.design->delta) + ")");
@@ -103,7 +113,7 @@ std::optional<OffsetHint> offset_hint(const SimulationJob& job, const Simulation
       command && state && job.operating.point.x.size() > static_cast<Eigen::Index>(*state) &&
       std::abs(job.operating.point.x(static_cast<Eigen::Index>(*state)) - *command) <=
           1e-9 * std::max(1.0, std::abs(*command));
-  if (!trimmed_there) {
+  if (!trimmed_there && !exact) {
     hint.remedies.push_back(
         "[plant.trim] with " + off->name + " = " +
         (command ? format_number(*command, 6) : std::string("the held command")) +
@@ -113,8 +123,9 @@ std::optional<OffsetHint> offset_hint(const SimulationJob& job, const Simulation
   hint.remedies.push_back(
       "integral action on the tracking error, which removes a constant offset at every set "
       "point (smc does not have it yet: integral sliding surfaces are the next feature)");
-  if (job.design && job.design->problem.nonlinear_on == NonlinearOn::kState) {
-    hint.remedies.push_back(
+  if (eq21) {
+    hint.remedies.insert(
+        hint.remedies.begin(),
         "reaching.nonlinear_on = \"error\": \"state\" (Eq. 21) leaves an offset of its own");
   }
   return hint;
@@ -134,6 +145,9 @@ nlohmann::json offset_json(const OffsetHint& hint, const PlantInfo& info) {
       input[info.input_names[static_cast<std::size_t>(k)]] = hint.term->input(k);
     }
     j["unmatched_share"] = hint.term->unmatched_share;
+    j["relative_size"] = std::isfinite(hint.term->relative_size)
+                             ? nlohmann::json(hint.term->relative_size)
+                             : nlohmann::json("inf");
     j["unmodelled_rate"] = d;
     j["matched_input"] = input;
   } else {

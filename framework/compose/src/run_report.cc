@@ -105,7 +105,7 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
   j["settled"] = verdict.settling.settled;
   j["verdict"] = verdict_json(verdict);
   const std::optional<OffsetHint> hint = offset_hint(job, result, verdict);
-  j["verdict"]["offset"] = hint ? offset_json(*hint, job.plant.info) : nlohmann::json();
+  j["offset"] = hint ? offset_json(*hint, job.plant.info) : nlohmann::json();
   j["settling"] = {{"window", job.metrics.final_window},
                    {"error_band", job.settle.error_band},
                    {"rate_band", job.settle.rate_band}};

@@ -2,6 +2,9 @@
 #include <smc/base/nearest.h>
 #include <smc/core/unmodelled_term.h>
 #include <smc/linalg/regular_form.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -70,6 +73,18 @@ std::optional<UnmodelledTerm> unmodelled_term(const LinearModel& model,
   UnmodelledTerm out;
   out.window = span;
   out.d = (row_x(last) - row_x(first)) / span - model.A * x_mean - model.B * u_mean;
+  Eigen::VectorXd fastest = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index k = 0; k < last; ++k) {
+    const double h = data(k + 1, 0) - data(k, 0);
+    if (h > 0.0) fastest = fastest.cwiseMax(((row_x(k + 1) - row_x(k)) / h).cwiseAbs());
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (fastest(i) > 0.0) {
+      out.relative_size = std::max(out.relative_size, std::abs(out.d(i)) / fastest(i));
+    } else if (out.d(i) != 0.0) {
+      out.relative_size = std::numeric_limits<double>::infinity();
+    }
+  }
   const linalg::RegularForm rf = linalg::regular_form(model.A, model.B);
   const Eigen::VectorXd z = rf.T * out.d;
   Eigen::VectorXd z1 = z;
