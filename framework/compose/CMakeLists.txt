@@ -17,6 +17,7 @@ add_library(smc_compose STATIC
   src/operating_config.cc
   src/operating_report.cc
   src/design_report.cc
+  src/figure_scripts.cc
   src/gnuplot.cc
   src/json_values.cc
   src/montecarlo_config.cc
@@ -25,6 +26,7 @@ add_library(smc_compose STATIC
   src/montecarlo_run.cc
   src/new_plant.cc
   src/output_dir.cc
+  src/palette.cc
   src/plot_data.cc
   src/plots.cc
   src/plugins_report.cc

@@ -31,6 +31,7 @@ add_library(smc_core STATIC
   src/sim/controller.cc
   src/sim/sliding_mode_controller.cc
   src/sim/metric_paths.cc
+  src/sim/metric_unit.cc
   src/sim/metrics.cc
   src/sim/power_spectrum.cc
   src/sim/chatter_window.cc

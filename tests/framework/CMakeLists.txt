@@ -32,6 +32,7 @@ smc_add_test(smc_framework_tests
     sim/band_crossings_test.cc
     sim/chatter_spectrum_test.cc
     sim/gain_schedule_test.cc
+    sim/metric_unit_test.cc
     sim/simulation_test.cc
   LIBS smc::core smc::designers)
 

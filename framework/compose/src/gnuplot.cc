@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -57,6 +58,79 @@ std::string gnuplot_string(std::string_view text, std::size_t max_bytes) {
   }
   if (cut) out += "...";
   return out + "\"";
+}
+
+std::size_t title_width(std::size_t pixels, double font_pt) {
+  const double chars = static_cast<double>(pixels) * 95.0 / 640.0 * 9.0 / font_pt;
+  return std::max<std::size_t>(20, static_cast<std::size_t>(chars));
+}
+
+std::string gnuplot_title(const std::vector<std::string_view>& parts, std::size_t width,
+                          std::size_t max_lines, std::string_view joiner) {
+  width = std::max<std::size_t>(width, 8);
+  std::vector<std::string_view> kept;
+  std::size_t together = 0;
+  for (std::string_view part : parts) {
+    if (part.empty()) continue;
+    together += (kept.empty() ? 0 : joiner.size()) + part.size();
+    kept.push_back(part);
+  }
+  if (!joiner.empty() && kept.size() > 1 && together <= width) {
+    std::string line;
+    for (std::string_view part : kept)
+      line += std::string(line.empty() ? "" : joiner) + std::string(part);
+    return gnuplot_string(line, line.size());
+  }
+  max_lines = std::max(max_lines, kept.size());
+  // The largest end <= at that does not split a UTF-8 sequence of `text`.
+  const auto boundary = [](std::string_view text, std::size_t at) {
+    while (at > 0 && at < text.size() && (static_cast<unsigned char>(text[at]) & 0xC0) == 0x80) {
+      --at;
+    }
+    return at;
+  };
+  std::vector<std::string> lines;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    // Lines left for this part: the parts after it keep one each.
+    const std::size_t budget = max_lines - lines.size() - (kept.size() - 1 - i);
+    std::string_view rest = kept[i];
+    for (std::size_t n = 1; !rest.empty(); ++n) {
+      if (rest.size() <= width) {
+        lines.emplace_back(rest);
+        break;
+      }
+      if (n == budget) {  // The last line this part may have: cut it.
+        std::string_view head = rest.substr(0, boundary(rest, width - 3));
+        lines.push_back(std::string(head) + "...");
+        break;
+      }
+      // The last space within the line's width (only the window is searched: linear time).
+      std::size_t cut = rest.substr(0, width + 1).rfind(' ');
+      if (cut == std::string_view::npos || cut == 0)
+        cut = std::max<std::size_t>(1, boundary(rest, width));
+      lines.emplace_back(rest.substr(0, cut));
+      rest = rest.substr(cut);
+      while (!rest.empty() && rest.front() == ' ') rest.remove_prefix(1);
+    }
+  }
+  std::string out = "\"";
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string line = gnuplot_string(lines[i], lines[i].size());
+    out += (i ? "\\n" : "") + line.substr(1, line.size() - 2);
+  }
+  return out + "\"";
+}
+
+std::string gnuplot_canvas_title(const std::vector<std::string_view>& parts, std::size_t pixels,
+                                 double font_pt, std::size_t max_lines) {
+  const std::string title = gnuplot_title(parts, title_width(pixels, font_pt), max_lines);
+  std::size_t lines = 1;
+  for (std::size_t at = title.find("\\n"); at != std::string::npos;
+       at = title.find("\\n", at + 2)) {
+    ++lines;
+  }
+  return "set tmargin " + std::to_string(lines + 2) + "\nset label 1000 " + title +
+         " at screen 0.5, screen 1 center front offset 0, -1\n";
 }
 
 std::filesystem::path find_gnuplot() {

@@ -1,4 +1,5 @@
 #include <smc/base/format.h>
+#include <smc/core/metric_unit.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -47,47 +48,52 @@ std::string histogram(const std::vector<SampleRecord>& records, std::size_t m) {
 
 }  // namespace
 
-std::vector<std::string> write_montecarlo_figures(const fs::path& dir, const MonteCarloJob& job,
-                                                  const std::vector<SampleRecord>& records,
-                                                  const MonteCarloReport& report) {
+FigureSet montecarlo_figure_scripts(const fs::path& dir, const MonteCarloJob& job,
+                                    const std::vector<SampleRecord>& records,
+                                    const MonteCarloReport& report) {
+  FigureSet out;
   const std::string title = job.title.empty() ? job.config_source : job.title;
+  const PlantInfo& plant = job.flights->job().plant.info;
   // A panel per metric with a value somewhere (reaching_time may have none).
   std::vector<std::size_t> shown;
   for (std::size_t m = 0; m < report.quantiles.size() && shown.size() < kMaxPanels; ++m) {
     if (report.quantiles[m].defined > 0) shown.push_back(m);
   }
-  if (shown.empty()) return {"no metric has a value in any sample: no histograms were drawn"};
+  if (shown.empty()) {
+    out.notes.push_back("no metric has a value in any sample: no histograms were drawn");
+    return out;
+  }
   const std::size_t panels = shown.size();
   const std::size_t cols = panels > 4 ? 3 : 1;
   const std::size_t rows = (panels + cols - 1) / cols;
-  std::string h = "set terminal pngcairo noenhanced size " + std::to_string(420 * cols + 80) + "," +
+  const std::size_t width = 420 * cols + 80;
+  std::string h = "set terminal pngcairo noenhanced size " + std::to_string(width) + "," +
                   std::to_string(std::max<std::size_t>(260 * rows, 360)) +
                   " font 'Sans,8'\nset output 'histograms.png'\nset datafile separator ','\n"
                   "set datafile columnheaders\nset key off\nset grid\nset style fill solid 0.6\n"
                   "set multiplot layout " +
                   std::to_string(rows) + "," + std::to_string(cols) + " title " +
-                  gnuplot_string("smc montecarlo: " + title + ", " +
-                                 std::to_string(report.samples) + " samples") +
+                  gnuplot_title({"smc montecarlo: " + title,
+                                 std::to_string(report.samples) + " samples, a panel per metric"},
+                                title_width(width, 8)) +
                   "\n";
-  std::vector<std::string> data;
   for (const std::size_t m : shown) {
     const std::string file = ".hist" + std::to_string(m) + ".csv";
     atomic_write(dir / file, histogram(records, m));
-    data.push_back(file);
+    out.data.push_back(file);
     h += "set title " +
          gnuplot_string("n = " + std::to_string(report.quantiles[m].defined) + " of " +
                         std::to_string(report.samples)) +
-         "\nset xlabel " + gnuplot_string(job.setup.metrics[m], 80) +
+         "\nset xlabel " + gnuplot_string(metric_label(job.setup.metrics[m], plant), 80) +
          "\nset ylabel 'samples'\nplot " + gnuplot_string(file) +
          " using 1:2:3 with boxes lc rgb '#1f77b4'\n";
   }
   h += "unset multiplot\nset output\n";
-  std::vector<std::pair<std::string, std::string>> figures{{"histograms.png", h}};
+  out.scripts.emplace_back("histograms.png", h);
   // The key that drives the ranking metric, against it: only a significant one (a scatter of
   // a null relation would show noise as a finding).
   const auto q = std::find_if(report.quantiles.begin(), report.quantiles.end(),
                               [&](const auto& x) { return x.metric == job.setup.rank_by; });
-  std::vector<std::string> skipped;
   if (q != report.quantiles.end() && q->driver_test) {
     std::size_t j = 0;
     while (job.setup.parameters[j].key != q->driver) ++j;
@@ -99,29 +105,38 @@ std::vector<std::string> write_montecarlo_figures(const fs::path& dir, const Mon
       }
     }
     atomic_write(dir / ".scatter.csv", csv);
-    data.push_back(".scatter.csv");
+    out.data.push_back(".scatter.csv");
     const study::RankCorrelation& c = *q->driver_test;
-    figures.emplace_back(
+    out.scripts.emplace_back(
         "scatter.png",
         "set terminal pngcairo noenhanced size 800,560 font 'Sans,9'\nset output "
         "'scatter.png'\nset datafile separator ','\nset datafile columnheaders\nset key off\n"
         "set grid\nset xlabel " +
-            gnuplot_string(q->driver) + "\nset ylabel " + gnuplot_string(job.setup.rank_by) +
-            "\nset title " + gnuplot_string("smc montecarlo: " + title) + " . \"\\n\" . " +
-            gnuplot_string(
-                "the key that drives it: Spearman " + format_number(c.rho, 2) + " [" +
-                format_number(c.interval.lower, 2) + ", " + format_number(c.interval.upper, 2) +
-                "], p = " + format_number(c.p_value, 2) + ", n = " + std::to_string(c.n)) +
+            gnuplot_string(q->driver) + "\nset ylabel " +
+            gnuplot_string(metric_label(job.setup.rank_by, plant)) + "\nset title " +
+            gnuplot_title({"smc montecarlo: " + title,
+                           "the key that drives it: Spearman " + format_number(c.rho, 2) + " [" +
+                               format_number(c.interval.lower, 2) + ", " +
+                               format_number(c.interval.upper, 2) + "], p = " +
+                               format_number(c.p_value, 2) + ", n = " + std::to_string(c.n)},
+                          title_width(800, 9)) +
             "\nplot '.scatter.csv' using 1:2 with points pt 7 ps 0.4 lc rgb '#1f77b4'\n");
   } else if (q != report.quantiles.end()) {
-    skipped.push_back("scatter.png was not drawn: " +
-                      std::string(q->tested ? "no key is significantly correlated with "
-                                            : "the correlation of every key is undefined for ") +
-                      job.setup.rank_by + " (5%, Bonferroni over the keys)");
+    out.notes.push_back("scatter.png was not drawn: " +
+                        std::string(q->tested ? "no key is significantly correlated with "
+                                              : "the correlation of every key is undefined for ") +
+                        job.setup.rank_by + " (5%, Bonferroni over the keys)");
   }
-  std::vector<std::string> notes = draw_figures(dir, figures);
-  for (const std::string& f : data) fs::remove(dir / f);
-  notes.insert(notes.end(), skipped.begin(), skipped.end());
+  return out;
+}
+
+std::vector<std::string> write_montecarlo_figures(const fs::path& dir, const MonteCarloJob& job,
+                                                  const std::vector<SampleRecord>& records,
+                                                  const MonteCarloReport& report) {
+  const FigureSet figures = montecarlo_figure_scripts(dir, job, records, report);
+  std::vector<std::string> notes = draw_figures(dir, figures.scripts);
+  for (const std::string& f : figures.data) fs::remove(dir / f);
+  notes.insert(notes.end(), figures.notes.begin(), figures.notes.end());
   return notes;
 }
 

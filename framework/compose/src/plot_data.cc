@@ -2,6 +2,7 @@
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>
+#include <algorithm>
 #include <charconv>
 #include <fstream>
 
@@ -92,22 +93,39 @@ PlotData plot_rows(const PlotData& d, const std::vector<std::pair<int, int>>& tr
   }
   const Eigen::Index bucket = (rows + kPlotBuckets - 1) / kPlotBuckets;
   out.data.resize(2 * ((rows + bucket - 1) / bucket) + 1, width);
-  Eigen::VectorXd low(width), high(width);
+  Eigen::VectorXd low(width), high(width), first(width), second(width);
+  Eigen::VectorXi low_at(width), high_at(width);
   for (Eigen::Index start = 0; start < rows; start += bucket) {
     const Eigen::Index stop = std::min(rows, start + bucket);
     full(start);
     low = row;
     high = row;
+    low_at.setZero();
+    high_at.setZero();
     for (Eigen::Index r = start + 1; r < stop; ++r) {
       full(r);
-      low = low.cwiseMin(row);
-      high = high.cwiseMax(row);
+      for (Eigen::Index c = 1; c < width; ++c) {
+        if (row(c) < low(c)) {
+          low(c) = row(c);
+          low_at(c) = static_cast<int>(r - start);
+        }
+        if (row(c) > high(c)) {
+          high(c) = row(c);
+          high_at(c) = static_cast<int>(r - start);
+        }
+      }
     }
-    const double t = d.data(start, 0);
-    low(0) = t;
-    high(0) = t;
-    write(low);
-    write(high);
+    // Each column's extremes in the order they came, at the bucket's first and last instants:
+    // a monotone stretch is then drawn along its samples, not as a step per bucket.
+    for (Eigen::Index c = 1; c < width; ++c) {
+      const bool low_first = low_at(c) <= high_at(c);
+      first(c) = low_first ? low(c) : high(c);
+      second(c) = low_first ? high(c) : low(c);
+    }
+    first(0) = d.data(start, 0);
+    second(0) = d.data(stop - 1, 0);
+    write(first);
+    write(second);
   }
   full(rows - 1);  // The last instant exactly.
   write(row);

@@ -36,6 +36,7 @@ std::vector<std::string> write_run(const std::filesystem::path& stage, const Sim
     const std::string title = job.title.empty() ? job.plant.info.name : job.title;
     PlotLayout layout =
         plot_layout(result.trajectory, job.plant.info, job.references.size(), title);
+    layout.final_window_start = result.metrics.final_window_start;
     if (degrees) show_degrees(layout);
     figures = render_plots(stage, result.trajectory, layout, plot_note);
   } else {

@@ -112,6 +112,13 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
                             : runs.size() > 1      ? join(labels, " vs ")
                                                    : first.summary.value("title", info.name);
   PlotLayout layout = plot_layout(first.columns, info, refs, title);
+  // The first run's final window (tracking zooms on its error there), when its summary says.
+  const nlohmann::json& metrics =
+      first.summary.contains("metrics") ? first.summary["metrics"] : nlohmann::json::object();
+  if (metrics.is_object() && metrics.contains("final_window_start") &&
+      metrics["final_window_start"].is_number()) {
+    layout.final_window_start = metrics["final_window_start"].get<double>();
+  }
   if (!request.signals.empty()) select_signals(layout, first.columns, request.signals, info);
   if (!request.figures.empty()) {
     const auto wanted = [&](const char* stem) { return position_of(request.figures, stem); };

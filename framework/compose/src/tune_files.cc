@@ -68,7 +68,8 @@ std::string convergence(const std::filesystem::path& stage, const TuneJob& job,
     }
   }
   g += "set title " +
-       gnuplot_string("smc tune: " + (job.title.empty() ? job.config_source : job.title)) +
+       gnuplot_title({"smc tune: " + (job.title.empty() ? job.config_source : job.title)},
+                     title_width(800, 9)) +
        "\nplot 'convergence.csv' using 1:($3 == 1 ? $2 : NaN) with points pt 7 ps 0.6 "
        "lc rgb '#1f77b4' title 'feasible', "
        "'' using 1:($3 == 0 ? $2 : NaN) with points pt 1 ps 0.6 lc rgb '#aaaaaa' title "

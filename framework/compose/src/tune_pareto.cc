@@ -2,6 +2,7 @@
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>
+#include <smc/core/metric_unit.h>
 #include <cmath>
 #include <limits>
 
@@ -104,10 +105,13 @@ std::string write_pareto_data(const std::filesystem::path& dir, const TuneJob& j
       "set terminal pngcairo noenhanced size 800,520 font 'Sans,9'\n"
       "set output 'pareto.png'\nset datafile separator ','\n"
       "set datafile columnheaders\nset key tmargin right horizontal\nset grid\n";
-  g += "set xlabel " + gnuplot_string("worst " + sweep.metric + " over the scenarios") + "\n";
+  const PlantInfo& plant = job.scenarios->job(0).plant.info;
+  g += "set xlabel " +
+       gnuplot_string("worst " + metric_label(sweep.metric, plant) + " over the scenarios") + "\n";
   g += "set ylabel " + gnuplot_string("objective (chatter)") + "\n";
   g += "set title " +
-       gnuplot_string("smc tune --pareto: " + (job.title.empty() ? job.config_source : job.title)) +
+       gnuplot_title({"smc tune --pareto: " + (job.title.empty() ? job.config_source : job.title)},
+                     title_width(800, 9)) +
        "\n";
   // A header line each: columnheaders applies to datablocks too.
   g += "$start << EOD\nx,y\n" + marked(tuned.start) + "EOD\n$tuned << EOD\nx,y\n" +

@@ -19,6 +19,7 @@
 
 #include <smc/compose/compare_config.h>
 #include <smc/compose/config.h>
+#include <smc/compose/gnuplot.h>
 #include <smc/compose/simulate_config.h>
 
 namespace smc::compose {
@@ -131,6 +132,15 @@ std::string compare_csv(const CompareJob& job, const CompareResult& result);
 /// compare.json: the grid, every row with its overrides, status, verdict and full metrics (as
 /// summary.json has them), the tunings and the ranking.
 nlohmann::json compare_json(const CompareJob& job, const CompareResult& result);
+
+/// The gnuplot scripts of ranking.png (the ranking metric per variant as a bar, the best at
+/// the top as in the table) and heatmap.png (variant × scenario, variants top down in the
+/// grid's order, each cell's value in black or white by the cell's luminance), their axes the
+/// metric with its unit from the plant (metric_label()), with the data files they read
+/// written into `stage`.
+/// @throws Error when a data file cannot be written.
+FigureSet compare_figure_scripts(const std::filesystem::path& stage, const CompareJob& job,
+                                 const CompareResult& result);
 
 /// Writes compare.md, compare.csv, compare.json and the figures (per scenario the tracked
 /// output and the commanded inputs of every variant overlaid, the ranking as a bar chart, the

@@ -21,6 +21,7 @@
 
 #include <smc/compose/config.h>
 #include <smc/compose/config_flights.h>
+#include <smc/compose/gnuplot.h>
 #include <smc/compose/montecarlo_config.h>
 
 namespace smc::compose {
@@ -151,6 +152,16 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
 /// montecarlo.json: the plan, the fractions, quantiles, correlations and worst samples.
 nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
                                const MonteCarloReport& report);
+
+/// The figures of the samples: the gnuplot scripts of histograms.png (a panel per metric,
+/// each with its n, its axis the metric with its unit from the plant, metric_label()) and,
+/// for a significant driver, scatter.png, with the data files they read written into `dir`,
+/// and a note for each figure left out. Titles are wrapped to the figure's width
+/// (gnuplot_title()).
+/// @throws Error when a data file cannot be written.
+FigureSet montecarlo_figure_scripts(const std::filesystem::path& dir, const MonteCarloJob& job,
+                                    const std::vector<SampleRecord>& records,
+                                    const MonteCarloReport& report);
 
 /// histograms.png (a panel per metric, each with its n) and scatter.png (the ranking metric
 /// against its driver, drawn only when a key is significant) in `dir`.

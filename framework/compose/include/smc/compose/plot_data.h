@@ -1,10 +1,12 @@
 #pragma once
 /// @file plot_data.h
 /// What the figures read: a run's trajectory reduced to what a panel can show. Above
-/// kPlotBuckets rows, each bucket of consecutive rows becomes two rows, the minimum and the
-/// maximum of every column over the bucket at the bucket's first time: drawn as lines, that is
-/// the envelope a full-resolution plot shows at pixel scale, so chatter stays visible (thinning
-/// to every k-th row would alias it into a smooth curve) at a fraction of gnuplot's cost. Each
+/// 2 kPlotBuckets rows, each bucket of consecutive rows becomes two rows, at the bucket's first
+/// and last instants, holding the minimum and the maximum of every column over the bucket in
+/// the order they came: drawn as lines, that is the envelope a full-resolution plot shows at
+/// pixel scale, so chatter stays visible (thinning to every k-th row would alias it into a
+/// smooth curve) at a fraction of gnuplot's cost, and a monotone stretch (a transient) runs
+/// along its samples instead of a step per bucket. Each
 /// tracking error is a column of its own, since min(x) − min(r) is not min(x − r).
 
 #include <Eigen/Core>
@@ -37,8 +39,9 @@ std::vector<std::string> csv_fields(const std::string& line);
 PlotData read_trajectory_csv(const std::filesystem::path& file);
 
 /// What the figures read: `data`'s columns followed by one column per (output, ref) pair of
-/// `tracking` holding output − ref ("e0", "e1", ...), reduced to min/max buckets above
-/// 2 kPlotBuckets rows (two rows per bucket, then the last instant exactly).
+/// `tracking` holding output − ref ("e0", "e1", ...), whole up to 2 kPlotBuckets rows (point by
+/// point), reduced to min/max buckets above (two rows per bucket, then the last instant
+/// exactly).
 PlotData plot_rows(const PlotData& data, const std::vector<std::pair<int, int>>& tracking);
 
 /// Writes `rows` as gnuplot reads them fastest: native doubles, row after row, no header

@@ -6,6 +6,7 @@
 
 #include <smc/core/simulation.h>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ struct PlotLayout {
   std::vector<int> error_columns;
   /// When not empty, the only figure: signals.<format>, one panel per series.
   std::vector<PlotSeries> signals;
+  /// Where the run's final window starts (Metrics::final_window_start): tracking.<format>
+  /// zooms on the error from there. NaN (unknown): no zoomed panel.
+  double final_window_start = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The layout of a trajectory whose columns follow Simulation's order: its `columns`, the
@@ -68,7 +72,12 @@ void check_plot_format(const std::string& format);
 /// One figure: its file name and the gnuplot script that draws it.
 using FigureScript = std::pair<std::string, std::string>;
 
-/// The scripts render_plots() runs, for the figures of `layout` from `sources` in `format`.
+/// The scripts render_plots() runs, for the figures of `layout` from `sources` in `format`:
+/// each titled with the layout's title wrapped to the figure's width (gnuplot_title()), what
+/// the figure shows on its last line; every panel's y axis labelled with its unit; each input's
+/// finite limits dashed on commanded_inputs and actual_inputs; tracking with, per output, the
+/// output and its command, the error, and (with a final_window_start) the error over the final
+/// window on its own scale. The scripts' size does not grow with the title's.
 /// @throws Error for a bad format.
 std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
                                          const PlotLayout& layout, const std::string& format);
