@@ -11,6 +11,7 @@
 #include <smc/compose/run_files.h>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <regex>
 #include <sstream>
 
@@ -113,6 +114,85 @@ TEST(Figures, ALongTitleIsWrappedAtSpacesWithWhatTheFigureShowsOnItsOwnLine) {
   }
 }
 
+// Every "plot" line of a script.
+std::vector<std::string> plots(const std::string& script) {
+  std::vector<std::string> out;
+  std::istringstream lines(script);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("plot ", 0) == 0) out.push_back(line);
+  }
+  return out;
+}
+
+TEST(Figures, TheCommandedInputsAreDrawnAgainstTheLimitsTheyAreClippedTo) {
+  const auto scripts = compose::figure_scripts({{"plot.bin", "", 20}}, layout(), "png");
+  std::map<std::string, std::string> by_file(scripts.begin(), scripts.end());
+  // The elevator's limits, -25 and +15 degrees (the plant's input_min, input_max), on its panel
+  // alone: the throttle has none.
+  const std::vector<std::string> lines = plots(by_file["commanded_inputs.png"]);
+  ASSERT_EQ(lines.size(), 2u);
+  for (const char* limit : {"lower limit -0.4363", "upper limit 0.2618"}) {
+    EXPECT_THAT(lines[0], HasSubstr(compose::gnuplot_string(limit)));
+    EXPECT_THAT(lines[1], Not(HasSubstr(compose::gnuplot_string(limit))));
+  }
+  // The line is drawn at the limit itself: -25° in rad to 4 digits.
+  const std::regex at("(-?[0-9.]+) with lines dt 2");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(lines[0], m, at)) << lines[0];
+  EXPECT_NEAR(std::stod(m[1]), -25.0 * std::numbers::pi / 180.0, 1e-12);
+  // The same in degrees, even when actual_inputs is not drawn (smc plot --figures).
+  compose::PlotLayout l = layout();
+  l.actual.clear();
+  compose::show_degrees(l);
+  const auto deg = compose::figure_scripts({{"plot.bin", "", 20}}, l, "png");
+  EXPECT_THAT(deg.front().second, HasSubstr(compose::gnuplot_string("lower limit -25")));
+  EXPECT_THAT(deg.front().second, HasSubstr(compose::gnuplot_string("upper limit 15")));
+}
+
+TEST(Figures, TrackingZoomsOnTheFinalWindowOnAScaleThatHoldsZero) {
+  compose::PlotLayout l = layout();
+  l.final_window_start = 1.6;
+  const auto scripts = compose::figure_scripts({{"plot.bin", "", 20}}, l, "png");
+  std::map<std::string, std::string> by_file(scripts.begin(), scripts.end());
+  const std::string tracking = by_file["tracking.png"];
+  const std::vector<std::string> labels = ylabels(tracking);
+  ASSERT_EQ(labels.size(), 3u);  // Output and command, the error, the error's final window.
+  EXPECT_EQ(labels[2], compose::gnuplot_string("error h [ft]"));
+  // The zoom starts where the final window does and its y range is the window's, 0 included
+  // (the error of the run is scaled by the initial step); the next panel is autoscaled again.
+  const std::size_t zoom = tracking.find("set xrange [1.6:*]\nset yrange [*<0:0<*]\nplot ");
+  ASSERT_NE(zoom, std::string::npos) << tracking;
+  EXPECT_NE(tracking.find("set xrange [*:*]\nset yrange [*:*]", zoom), std::string::npos);
+  EXPECT_THAT(tracking, HasSubstr(compose::gnuplot_string("h - command, final window t >= 1.6 s")));
+  // Both error panels plot the error column: plot_rows() appends it after the trajectory's.
+  const std::string error =
+      "using 1:($" + std::to_string(example2().result.trajectory.columns.size() + 1) + ")";
+  const std::vector<std::string> lines = plots(tracking);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_THAT(lines[1], HasSubstr(error));
+  EXPECT_THAT(lines[2], HasSubstr(error));
+  // Unknown final window (NaN): two panels, as a run without metrics has.
+  EXPECT_EQ(ylabels(compose::figure_scripts({{"plot.bin", "", 20}}, layout(), "png").back().second)
+                .size(),
+            2u);
+}
+
+TEST(Figures, ATenMegabyteTitleGivesScriptsOfBoundedSizeWithItsStartShown) {
+  compose::PlotLayout l = layout();
+  std::string title = "Example 2 ";
+  while (title.size() < 10'000'000) title += "with a very long title ";
+  l.title = title;
+  const auto scripts = compose::figure_scripts({{"plot.bin", "", 20}}, l, "png");
+  ASSERT_EQ(scripts.size(), 5u);
+  for (const auto& [file, script] : scripts) {
+    EXPECT_LT(script.size(), 20'000u) << file;
+    const std::size_t at = script.find("title \"Example 2 with a very");
+    ASSERT_NE(at, std::string::npos) << file;
+    const std::string line = script.substr(at, script.find('\n', at) - at);
+    EXPECT_THAT(line, HasSubstr("...\\n")) << file;  // Cut, then what the figure shows.
+  }
+}
+
 TEST(Figures, AnglesInDegreesOnRequest) {
   compose::PlotLayout l = layout();
   compose::show_degrees(l);
@@ -176,6 +256,29 @@ TEST(PlotData, TheReducedTrajectoryKeepsTheEnvelopeOfAChatteringSignal) {
   const compose::PlotData whole = compose::plot_rows(small, {{3, 2}});
   EXPECT_EQ(whole.data.leftCols(4), small.data);
   EXPECT_EQ(whole.data.col(4), small.data.col(3) - small.data.col(2));
+}
+
+TEST(PlotData, AMonotoneStretchIsDrawnAlongItsSamplesNotAsAStaircase) {
+  // 10000 rows of a transient: x = t² rising, y = -3 t falling, both exact at every instant.
+  compose::PlotData d;
+  d.columns = {"t", "x", "y"};
+  d.data.resize(10000, 3);
+  for (Eigen::Index k = 0; k < d.data.rows(); ++k) {
+    const double t = 1e-3 * static_cast<double>(k);
+    d.data.row(k) << t, t * t, -3.0 * t;
+  }
+  const compose::PlotData rows = compose::plot_rows(d, {});
+  ASSERT_EQ(rows.data.rows(), 2 * compose::kPlotBuckets + 1);
+  // Each reduced row is a point of the curve: the value at its own instant (a min/max pair at
+  // one instant would be a vertical step).
+  for (Eigen::Index k = 0; k < rows.data.rows(); ++k) {
+    const double t = rows.data(k, 0);
+    EXPECT_DOUBLE_EQ(rows.data(k, 1), t * t) << "row " << k;
+    EXPECT_DOUBLE_EQ(rows.data(k, 2), -3.0 * t) << "row " << k;
+  }
+  for (Eigen::Index k = 1; k < rows.data.rows(); ++k) {
+    EXPECT_GE(rows.data(k, 0), rows.data(k - 1, 0));  // Time never runs back.
+  }
 }
 
 TEST(PlotData, ThePlotFileIsTheRowsAsDoubles) {

@@ -7,8 +7,10 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <smc/compose/gnuplot.h>
+#include <smc/compose/palette.h>
 #include "support/run_command.h"
 
 namespace smc {
@@ -100,6 +102,85 @@ TEST(GnuplotString, GnuplotReadsBackExactlyTheTextAndRunsNothing) {
   for (const auto& e : fs::directory_iterator(dir.path())) {
     EXPECT_NE(e.path().filename().string().rfind("pwned", 0), 0u) << e.path();
   }
+}
+
+// The lines of a gnuplot_title() literal, as gnuplot shows them (escapes read back).
+std::vector<std::string> title_lines(const std::string& literal) {
+  std::vector<std::string> lines(1);
+  for (std::size_t i = 1; i + 1 < literal.size(); ++i) {
+    if (literal[i] == '\\' && literal[i + 1] == 'n') {
+      lines.emplace_back();
+      ++i;
+    } else if (literal[i] == '\\') {
+      lines.back() += static_cast<char>(std::stoi(literal.substr(i + 1, 3), nullptr, 8));
+      i += 3;
+    } else {
+      lines.back() += literal[i];
+    }
+  }
+  return lines;
+}
+
+TEST(GnuplotTitle, EachPartStartsALineAndLongOnesBreakAtSpaces) {
+  const std::string text = "smc montecarlo: a title of many words that runs past the width";
+  const std::vector<std::string> lines =
+      title_lines(compose::gnuplot_title({text, "40 samples"}, 24));
+  EXPECT_EQ(lines, (std::vector<std::string>{"smc montecarlo: a title", "of many words that runs",
+                                             "past the width", "40 samples"}));
+  for (const std::string& line : lines) EXPECT_LE(line.size(), 24u);
+  // What fits is one line, joined when a joiner is given, else a line per part.
+  EXPECT_EQ(compose::gnuplot_title({"Example 2", "states"}, 40, 4, ": "),
+            gnuplot_string("Example 2: states"));
+  EXPECT_EQ(title_lines(compose::gnuplot_title({"Example 2", "states"}, 40)),
+            (std::vector<std::string>{"Example 2", "states"}));
+  // A word longer than a line is split; hostile text stays data.
+  EXPECT_EQ(title_lines(compose::gnuplot_title({std::string(30, 'x') + "\" `x`"}, 20)),
+            (std::vector<std::string>{std::string(20, 'x'), std::string(10, 'x') + "\" `x`"}));
+}
+
+TEST(GnuplotTitle, WhatDoesNotFitIsCutAndTheLastPartKeepsItsLine) {
+  std::string huge;
+  while (huge.size() < 10'000'000) huge += "word \xCE\xB1 ";  // α: two bytes.
+  const std::string literal = compose::gnuplot_title({huge, "what the figure shows"}, 88, 4);
+  // Bounded by the lines and the escapes, whatever the title's size.
+  EXPECT_LE(literal.size(), 4u * 88u * 4u + 2u + 2u * 3u);
+  const std::vector<std::string> lines = title_lines(literal);
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines.back(), "what the figure shows");
+  EXPECT_TRUE(lines[2].ends_with("...")) << lines[2];
+  for (const std::string& line : lines) {
+    EXPECT_LE(line.size(), 88u);
+    // No UTF-8 sequence split: every lead byte of α is followed by its continuation.
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (static_cast<unsigned char>(line[i]) == 0xCE) {
+        ASSERT_LT(i + 1, line.size()) << line;
+        EXPECT_EQ(static_cast<unsigned char>(line[i + 1]), 0xB1) << line;
+      }
+    }
+  }
+  EXPECT_EQ(lines[0].substr(0, 5), "word ");
+}
+
+TEST(Palette, ColoursAreTheStopsInterpolatedAndTextReadsOnEach) {
+  const compose::Palette p{{0.0, 0xffffcc}, {0.5, 0xfd8d3c}, {1.0, 0x800026}};
+  EXPECT_EQ(compose::palette_colour(p, 0.0), 0xffffccu);
+  EXPECT_EQ(compose::palette_colour(p, 1.0), 0x800026u);
+  EXPECT_EQ(compose::palette_colour(p, 0.5), 0xfd8d3cu);
+  EXPECT_EQ(compose::palette_colour(p, 2.0), 0x800026u);  // Clamped.
+  // Halfway from #fd8d3c to #800026: (253+128)/2 = 190.5, (141+0)/2 = 70.5, (60+38)/2 = 49.
+  const compose::Rgb mid = compose::palette_colour(p, 0.75);
+  EXPECT_NEAR(static_cast<double>(mid >> 16), 190.5, 0.51);
+  EXPECT_NEAR(static_cast<double>((mid >> 8) & 0xFF), 70.5, 0.51);
+  EXPECT_EQ(mid & 0xFF, 49u);
+  // WCAG luminance: white 1, black 0, mid grey #808080 ((0.5020+0.055)/1.055)^2.4 = 0.2159.
+  EXPECT_DOUBLE_EQ(compose::relative_luminance(0xFFFFFF), 1.0);
+  EXPECT_DOUBLE_EQ(compose::relative_luminance(0x000000), 0.0);
+  EXPECT_NEAR(compose::relative_luminance(0x808080), 0.2159, 1e-4);
+  // #800026: 0.2126 · 0.2159 + 0.0722 · 0.0194 = 0.0473: dark, white text. #ffffcc: black.
+  EXPECT_NEAR(compose::relative_luminance(0x800026), 0.0473, 1e-4);
+  EXPECT_EQ(compose::text_colour_on(0x800026), 0xFFFFFFu);
+  EXPECT_EQ(compose::text_colour_on(0xffffcc), 0x000000u);
+  EXPECT_EQ(compose::text_colour_on(0xfd8d3c), 0x000000u);  // Light orange: 0.40.
 }
 
 TEST(RunGnuplot, FailuresAndHangsAreReportedNotThrown) {

@@ -10,12 +10,15 @@
 #include <smc/core/metric_paths.h>
 #include <algorithm>
 #include <complex>
+#include <fstream>
 
 #include <smc/compose/compare_run.h>
 #include <smc/compose/design_config.h>
+#include <smc/compose/gnuplot.h>
 #include <smc/compose/simulate_config.h>
 
 #include "support/example2.h"
+#include "support/run_command.h"
 #include "support/sanitized.h"
 
 namespace smc {
@@ -151,6 +154,51 @@ TEST(Compare, TheAnswerIsTheSameForAnyThreadCount) {
   EXPECT_EQ(one["rows"].size(), 4u);
   // Ranked by the first column, the altitude's IAE, on the worst scenario.
   EXPECT_EQ(one["rank_by"], "tracking.h.iae");
+}
+
+// The figures of a comparison: the ranking metric with its unit from the plant, the best
+// variant at the top of the bar chart as in the table, and each heat-map value in the colour
+// that reads on its cell.
+TEST(CompareFigures, UnitsRankOrderAndTextColours) {
+  const compose::CompareJob job =
+      compose::prepare_compare(config_of(small_grid(kTwoLaws)), plugins());
+  const compose::CompareResult r = compose::run_compare(job);
+  test::TempDir dir;
+  const compose::FigureSet f = compose::compare_figure_scripts(dir.path(), job, r);
+  ASSERT_EQ(f.scripts.size(), 2u);
+  const std::string& ranking = f.scripts[0].second;
+  const std::string& heat = f.scripts[1].second;
+  // h is in ft: its IAE in ft·s.
+  EXPECT_THAT(ranking,
+              HasSubstr(compose::gnuplot_string("tracking.h.iae [ft·s] (worst scenario)")));
+  EXPECT_THAT(heat, HasSubstr("set cblabel " + compose::gnuplot_string("tracking.h.iae [ft·s]")));
+  // Rank 0 (the best) at the top: an explicit range written top to bottom, from high to low.
+  EXPECT_THAT(ranking, HasSubstr("set yrange [2-0.4:-0.6]"));
+  EXPECT_THAT(
+      ranking,
+      HasSubstr(compose::gnuplot_string(job.variants[r.ranking[0].variant].name, 80) + " 0"));
+  EXPECT_THAT(heat, HasSubstr("set yrange [2-0.5:-0.5]"));
+  // The cells: the largest value sits on the darkest colour (#800026), the smallest on the
+  // lightest (#ffffcc); the text is white on the one and black on the other.
+  std::ifstream csv(dir.path() / ".heatmap.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "scenario,variant,value,text");
+  double low = 1e300, high = -1e300;
+  long low_text = -1, high_text = -1;
+  while (std::getline(csv, line)) {
+    const std::size_t c3 = line.rfind(',');
+    const std::size_t c2 = line.rfind(',', c3 - 1);
+    const double v = std::stod(line.substr(c2 + 1, c3 - c2 - 1));
+    const long text = std::stol(line.substr(c3 + 1));
+    if (v < low) low = v, low_text = text;
+    if (v > high) high = v, high_text = text;
+  }
+  ASSERT_LT(low, high);
+  EXPECT_EQ(low_text, 0x000000);
+  EXPECT_EQ(high_text, 0xFFFFFF);
+  EXPECT_THAT(heat, HasSubstr("tc rgb variable"));
+  EXPECT_EQ(f.data, (std::vector<std::string>{".ranking.csv", ".heatmap.csv"}));
 }
 
 // A unit step on the double integrator under two laws: the default columns describe the

@@ -19,6 +19,7 @@
 #include <smc/compose/run_report.h>
 #include <smc/compose/simulate_config.h>
 
+#include <support/example2.h>
 #include <support/run_command.h>
 
 namespace smc {
@@ -511,6 +512,54 @@ TEST(MonteCarlo, BadDistributionsAndCountsAreRefusedByName) {
   expect_refused(with("seed = 7", "seed = 7\ncorrelation = [[1.0, 0.5], [0.5, 1.0]]"),
                  "must be 1x1");
   expect_refused(with("[montecarlo]", "[montecarl]"), "did you mean 'montecarlo'");
+}
+
+// histograms.png: each metric's axis with its unit from the plant, and a long title wrapped
+// to the figure's width instead of running off its edges.
+TEST(MonteCarloFigures, AxesCarryUnitsAndLongTitlesAreWrapped) {
+  std::string title(300, 'x');
+  for (std::size_t i = 9; i < title.size(); i += 10) title[i] = ' ';
+  const std::string text = "title = \"" + title + "\"\n" + test::example2_at_4ms() + R"(
+[montecarlo]
+samples = 4
+rank_by = "tracking.h.iae"
+metrics = ["tracking.h.iae", "chatter.inputs.dE_cmd.total_variation_rate", "max_abs_error.h"]
+[[montecarlo.parameters]]
+key = "plant.truth.d_Zq"
+distribution = "uniform"
+min = -0.1
+max = 0.1
+)";
+  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins());
+  std::vector<compose::SampleRecord> records;
+  ASSERT_TRUE(compose::run_samples(job, records));
+  const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
+  test::TempDir dir;
+  const compose::FigureSet f = compose::montecarlo_figure_scripts(dir.path(), job, records, report);
+  ASSERT_FALSE(f.scripts.empty());
+  const std::string& h = f.scripts[0].second;
+  // h in ft, the elevator dE_cmd in rad.
+  EXPECT_THAT(h, HasSubstr("set xlabel " + compose::gnuplot_string("tracking.h.iae [ft·s]", 80)));
+  EXPECT_THAT(
+      h, HasSubstr("set xlabel " + compose::gnuplot_string(
+                                       "chatter.inputs.dE_cmd.total_variation_rate [rad/s]", 80)));
+  EXPECT_THAT(h, HasSubstr("set xlabel " + compose::gnuplot_string("max_abs_error.h [ft]", 80)));
+  // Three panels in one 500 px column at 8 pt: title lines of at most 82 characters.
+  const std::size_t at = h.find(" title \"");
+  ASSERT_NE(at, std::string::npos);
+  const std::string literal = h.substr(at + 7, h.find('\n', at) - at - 7);
+  std::size_t from = 1, lines = 0;
+  for (std::size_t nl = literal.find("\\n");; nl = literal.find("\\n", from)) {
+    const std::size_t end = nl == std::string::npos ? literal.size() - 1 : nl;
+    EXPECT_LE(end - from, compose::title_width(500, 8)) << literal;
+    ++lines;
+    if (nl == std::string::npos) break;
+    from = nl + 2;
+  }
+  EXPECT_GE(lines, 4u) << literal;  // 316 characters of title, then the sample count.
+  EXPECT_LE(compose::title_width(500, 8), 82u);
+  EXPECT_TRUE(literal.ends_with("4 samples, a panel per metric\"")) << literal;
+  for (const std::string& file : f.data) EXPECT_TRUE(std::filesystem::exists(dir.path() / file));
 }
 
 }  // namespace montecarlo_test

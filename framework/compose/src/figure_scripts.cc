@@ -19,6 +19,13 @@ Text str(const std::string& text) {
   return gnuplot_string(text);
 }
 
+// A number as the shortest text that reads back to it (a limit, where a panel starts).
+std::string exact(double v) {
+  std::string out;
+  append_round_trip(out, v);
+  return out;
+}
+
 // A unit worth printing: none for the dimensionless "-" and "1".
 bool has_unit(const std::string& unit) {
   return !unit.empty() && unit != "-" && unit != "1";
@@ -144,7 +151,7 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
     int k = 0;
     for (double limit : {l.limits[j].first, l.limits[j].second}) {
       if (std::isfinite(limit)) {
-        out += ", " + format_number(limit, 17) + " with lines dt 2 lc 'gray' title " +
+        out += ", " + exact(limit) + " with lines dt 2 lc 'gray' title " +
                str(std::string(names[k]) + " " + format_number(limit, 4));
       }
       ++k;
@@ -235,7 +242,7 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
                  } else {
                    // The y range is autoscaled over the points inside the x range, and holds 0:
                    // what is left of the error shows against no error at all.
-                   g << "set xrange [" << format_number(l.final_window_start, 17)
+                   g << "set xrange [" << exact(l.final_window_start)
                      << ":*]\nset yrange [*<0:0<*]\nplot "
                      << curves(column(error),
                                s.name + " - command, final window t >= " +

@@ -61,7 +61,7 @@ std::string gnuplot_string(std::string_view text, std::size_t max_bytes) {
 }
 
 std::size_t title_width(std::size_t pixels, double font_pt) {
-  const double chars = static_cast<double>(pixels) * 95.0 / 640.0 * 9.0 / font_pt;
+  const double chars = static_cast<double>(pixels) * 88.0 / 640.0 * 9.0 / font_pt;
   return std::max<std::size_t>(20, static_cast<std::size_t>(chars));
 }
 

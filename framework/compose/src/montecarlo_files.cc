@@ -113,14 +113,14 @@ FigureSet montecarlo_figure_scripts(const fs::path& dir, const MonteCarloJob& jo
         "'scatter.png'\nset datafile separator ','\nset datafile columnheaders\nset key off\n"
         "set grid\nset xlabel " +
             gnuplot_string(q->driver) + "\nset ylabel " +
-            gnuplot_string(metric_label(job.setup.rank_by, plant)) + "\nset title " +
-            gnuplot_title({"smc montecarlo: " + title,
-                           "the key that drives it: Spearman " + format_number(c.rho, 2) + " [" +
-                               format_number(c.interval.lower, 2) + ", " +
-                               format_number(c.interval.upper, 2) + "], p = " +
-                               format_number(c.p_value, 2) + ", n = " + std::to_string(c.n)},
-                          title_width(800, 9)) +
-            "\nplot '.scatter.csv' using 1:2 with points pt 7 ps 0.4 lc rgb '#1f77b4'\n");
+            gnuplot_string(metric_label(job.setup.rank_by, plant)) + "\n" +
+            gnuplot_canvas_title({"smc montecarlo: " + title,
+                                  "the key that drives it: Spearman " + format_number(c.rho, 2) +
+                                      " [" + format_number(c.interval.lower, 2) + ", " +
+                                      format_number(c.interval.upper, 2) + "], p = " +
+                                      format_number(c.p_value, 2) + ", n = " + std::to_string(c.n)},
+                                 800, 9) +
+            "plot '.scatter.csv' using 1:2 with points pt 7 ps 0.4 lc rgb '#1f77b4'\n");
   } else if (q != report.quantiles.end()) {
     out.notes.push_back("scatter.png was not drawn: " +
                         std::string(q->tested ? "no key is significantly correlated with "

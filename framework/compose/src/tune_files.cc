@@ -67,9 +67,10 @@ std::string convergence(const std::filesystem::path& stage, const TuneJob& job,
       break;
     }
   }
+  // Over the plot (whose left margin shifts its centre) and the legend: 700 of the 800 px.
   g += "set title " +
        gnuplot_title({"smc tune: " + (job.title.empty() ? job.config_source : job.title)},
-                     title_width(800, 9)) +
+                     title_width(700, 9)) +
        "\nplot 'convergence.csv' using 1:($3 == 1 ? $2 : NaN) with points pt 7 ps 0.6 "
        "lc rgb '#1f77b4' title 'feasible', "
        "'' using 1:($3 == 0 ? $2 : NaN) with points pt 1 ps 0.6 lc rgb '#aaaaaa' title "

@@ -109,9 +109,10 @@ std::string write_pareto_data(const std::filesystem::path& dir, const TuneJob& j
   g += "set xlabel " +
        gnuplot_string("worst " + metric_label(sweep.metric, plant) + " over the scenarios") + "\n";
   g += "set ylabel " + gnuplot_string("objective (chatter)") + "\n";
+  // Over the plot (whose left margin shifts its centre) and the legend: 700 of the 800 px.
   g += "set title " +
        gnuplot_title({"smc tune --pareto: " + (job.title.empty() ? job.config_source : job.title)},
-                     title_width(800, 9)) +
+                     title_width(700, 9)) +
        "\n";
   // A header line each: columnheaders applies to datablocks too.
   g += "$start << EOD\nx,y\n" + marked(tuned.start) + "EOD\n$tuned << EOD\nx,y\n" +

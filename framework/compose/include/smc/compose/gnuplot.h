@@ -21,8 +21,9 @@ namespace smc::compose {
 /// `max_bytes` is cut at a character boundary and ends with "...".
 std::string gnuplot_string(std::string_view text, std::size_t max_bytes = 200);
 
-/// The characters of a title line in a figure `pixels` wide at `font_pt` (95 at 640 px and
-/// 9 pt, what Sans fits with a margin either side).
+/// The characters of a title line in a figure `pixels` wide at `font_pt`: 88 at 640 px and
+/// 9 pt (Sans averages 6.7 px a character there: a margin of about 20 px either side); at
+/// least 20.
 std::size_t title_width(std::size_t pixels, double font_pt);
 
 /// A figure's title as one gnuplot string literal (escaped as gnuplot_string() does) of at
