@@ -115,8 +115,11 @@ TEST(OffsetHint, GravityOnAFlexibleJointIsUnmatchedAndMatchesItsClosedForm) {
 }
 
 TEST(OffsetHint, TheTrimRemedyRemovesTheOffsetAtTheSetPoint) {
-  const Flown f = fly(kArm + "[plant.trim]\nq1 = 1.0\n[plant.trim.start]\nq2 = 1.02\ntau = 2.5\n");
+  // From hanging down, as step.toml flies, with the design about the set point.
+  const Flown f = fly(kArm + "[plant.trim]\nq1 = 1.0\n",
+                      {"simulation.initial_state.q1=0", "simulation.initial_state.q2=0"});
   ASSERT_TRUE(f.job.operating.trim);
+  EXPECT_GT(f.result.metrics.tracking.at(0).max_abs, 0.99);  // it did fly the whole step
   EXPECT_TRUE(f.verdict.settling.settled) << f.verdict.settling.reason;
   EXPECT_FALSE(f.hint);
   EXPECT_LT(std::abs(f.result.metrics.tracking.at(0).final), 1e-3);
