@@ -73,7 +73,7 @@ target_include_directories(smc_compose PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/gener
 # The plant-plugin template, compiled in for `smc new-plant`.
 set(SMC_TEMPLATE_DIR ${PROJECT_SOURCE_DIR}/plugins/template)
 set(SMC_TEMPLATE_ENTRIES "")
-foreach(file CMakeLists.txt mass_spring_damper.cc test/mass_spring_damper_test.cc example.toml
+foreach(file CMakeLists.txt mass_spring_damper.cc test/mass_spring_damper_test.cc example.toml study.toml
              README.md)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SMC_TEMPLATE_DIR}/${file})
   file(READ ${SMC_TEMPLATE_DIR}/${file} text)

@@ -22,6 +22,31 @@ bash -euo pipefail tutorial.sh
 
 # What the tutorial promised.
 grep -q '"settled": true' my_plant/run/summary.json
+grep -q '"settled": true' my_plant/tuned_run/summary.json
+for f in tuned.toml tuning.json report.md convergence.png; do [ -s "my_plant/tuned/$f" ]; done
+for f in samples.csv montecarlo.json report.md histograms.png; do [ -s "my_plant/samples/$f" ]; done
+[ "$(wc -l < my_plant/samples/samples.csv)" -eq 201 ]   # a header and 200 samples
+python3 - my_plant <<'PY'
+import json, sys
+d = sys.argv[1]
+t = json.load(open(f"{d}/tuned/tuning.json"))
+assert t["feasible"] is True, t["verdict"]
+for s in t["validation"]["scenarios"]:
+    assert s["passed"] == s["flights"] == 20, (s["name"], s["passed"], s["flights"])
+m = json.load(open(f"{d}/samples/montecarlo.json"))
+assert m["samples"] == 200 and m["failed"] == 0, (m["samples"], m["failed"])
+passed = [f for f in m["fractions"] if f["what"].startswith("passed")]
+assert passed and passed[0]["count"] == 200, passed
+assert m["design"].startswith("designed once on the nominal model"), m["design"]
+PY
+# tuned.toml is study.toml with the tuned values edited in: the diff is the header (added
+# comment lines) and one changed line per tuned value, each with its comment.
+diff my_plant/study.toml my_plant/tuned/tuned.toml > tuned.diff || true
+removed=$(grep -c '^<' tuned.diff)
+changed=$(grep '^>' tuned.diff | grep -vc '^> #\|^> $')
+[ "$removed" -eq "$changed" ] || { echo "tuned.toml changed more than the tuned lines:"; cat tuned.diff; exit 1; }
+grep -q '^> rho = .*# reaching.rho tuned in' tuned.diff
+grep -q '^> delta = .*# smoothing.delta tuned in' tuned.diff
 SMC_PLUGIN_PATH=$PWD/my_plant/build "$PWD/smc-prefix/bin/smc" plugins | grep -q '^my_plant '
 
 # The template itself, out of tree, against the same prefix.
