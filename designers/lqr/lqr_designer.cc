@@ -37,7 +37,7 @@ Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
   if (Q_.rows() != n) {
     throw ParameterError("lqr", "Q",
                          "is " + std::to_string(Q_.rows()) + "x" + std::to_string(Q_.cols()) +
-                             " but the plant has " + std::to_string(n) + " states");
+                             " but the plant has " + plural(n, "state"));
   }
   // The surface does not change when Q is scaled (P scales with it, K = Q22⁻¹(Q21 + A12ᵀP)
   // does not): solve with Q / max|Q_ij| so that 1e-300·I and 1e300·I work as well as I.
@@ -81,8 +81,8 @@ Eigen::MatrixXd lqr_weight(const ParameterSet& p, const LinearModel& model) {
                                   : p.vector("diag");
     if (d.size() != n) {
       throw ParameterError("lqr", "diag",
-                           "must have " + std::to_string(n) + " entries (one per state: " +
-                               join(model.state_names) + "), got " + std::to_string(d.size()));
+                           "must have " + plural(n, "entry") + " (one per state: " +
+                               join(model.state_names) + "), got " + plural(d.size(), "entry"));
     }
     return d.asDiagonal();
   }
@@ -103,7 +103,7 @@ Eigen::MatrixXd lqr_weight(const ParameterSet& p, const LinearModel& model) {
   if (Q.rows() != n || Q.cols() != n) {
     throw ParameterError("lqr", "Q",
                          "must be " + std::to_string(n) + "x" + std::to_string(n) +
-                             " (the plant has " + std::to_string(n) + " states), got " +
+                             " (the plant has " + plural(n, "state") + "), got " +
                              std::to_string(Q.rows()) + "x" + std::to_string(Q.cols()));
   }
   return Q;

@@ -36,6 +36,7 @@ add_library(smc_compose STATIC
   src/run_report.cc
   src/simulate_config.cc
   src/truth_config.cc
+  src/value_text.cc
   src/tune_checks.cc
   src/tune_config.cc
   src/tune_files.cc

@@ -21,6 +21,12 @@
 
 namespace {
 
+// "1 state", "2 states" (the plant does not link smc's formatting).
+template <typename Count>
+std::string count_of(Count n, const std::string& one, const std::string& many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
 std::string size_of(const Eigen::MatrixXd& m) {
   return std::to_string(m.rows()) + "x" + std::to_string(m.cols());
 }
@@ -35,9 +41,9 @@ std::vector<std::string> channel_names(const std::vector<std::string>& given, Ei
     return names;
   }
   if (static_cast<Eigen::Index>(given.size()) != count) {
-    throw smc::InvalidArgument(parameter + " has " + std::to_string(given.size()) +
-                               " names but the plant has " + std::to_string(count) + " " + what +
-                               "s; give one name per " + what + " or leave " + parameter + " out");
+    throw smc::InvalidArgument(parameter + " has " + count_of(given.size(), "name", "names") +
+                               " but the plant has " + count_of(count, what, what + "s") +
+                               "; give one name per " + what + " or leave " + parameter + " out");
   }
   std::set<std::string> seen;
   for (const auto& name : given) {
@@ -54,9 +60,9 @@ Eigen::VectorXd input_limit(const Eigen::VectorXd& given, Eigen::Index m,
                             const std::string& parameter, double fill) {
   if (given.size() == 0) return Eigen::VectorXd::Constant(m, fill);
   if (given.size() != m) {
-    throw smc::InvalidArgument(parameter + " has " + std::to_string(given.size()) +
-                               " entries but B has " + std::to_string(m) +
-                               " columns (inputs); give one limit per input or leave " + parameter +
+    throw smc::InvalidArgument(parameter + " has " + count_of(given.size(), "entry", "entries") +
+                               " but B has " + count_of(m, "column", "columns") +
+                               " (inputs); give one limit per input or leave " + parameter +
                                " out");
   }
   return given;
@@ -67,9 +73,9 @@ Eigen::VectorXd operating_vector(const Eigen::VectorXd& given, Eigen::Index coun
                                  const std::string& parameter, const std::string& what) {
   if (given.size() == 0) return Eigen::VectorXd::Zero(count);
   if (given.size() != count) {
-    throw smc::InvalidArgument(parameter + " has " + std::to_string(given.size()) +
-                               " entries but the plant has " + std::to_string(count) + " " + what +
-                               "s; give one entry per " + what + " or leave " + parameter +
+    throw smc::InvalidArgument(parameter + " has " + count_of(given.size(), "entry", "entries") +
+                               " but the plant has " + count_of(count, what, what + "s") +
+                               "; give one entry per " + what + " or leave " + parameter +
                                " out (zeros)");
   }
   for (Eigen::Index i = 0; i < count; ++i) {

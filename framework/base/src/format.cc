@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 
 namespace smc {
 
@@ -24,7 +25,13 @@ std::string format_number(double value, int precision) {
 }
 
 std::string plural(long long n, const std::string& noun) {
-  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+  if (n == 1) return "1 " + noun;
+  // entry → entries (a consonant before the y); key → keys.
+  if (noun.size() >= 2 && noun.back() == 'y' &&
+      std::string_view("aeiou").find(noun[noun.size() - 2]) == std::string_view::npos) {
+    return std::to_string(n) + " " + noun.substr(0, noun.size() - 1) + "ies";
+  }
+  return std::to_string(n) + " " + noun + "s";
 }
 
 std::string format_complex(std::complex<double> value, int precision) {

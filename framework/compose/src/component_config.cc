@@ -54,8 +54,7 @@ ParameterSet read_parameters(const Section& section, const ComponentInfo& info,
     if (!section.has(spec.name)) continue;
     ParameterValue value = spec.kind == ParameterKind::kComplexVector
                                ? ParameterValue(complex_list(section, spec.name))
-                               : to_parameter(section.node(spec.name), section.dotted(spec.name),
-                                              section.location(spec.name).source);
+                               : to_parameter(section, spec.name);
     check_numbers(section, spec.name, value);
     set.set(spec.name, std::move(value));
   }
@@ -63,6 +62,13 @@ ParameterSet read_parameters(const Section& section, const ComponentInfo& info,
 }
 
 ConfigError located(const Section& section, const ParameterError& error) {
+  // A value of the wrong kind: say what the user wrote (a word, nothing, a quoted number), not
+  // the kind it became.
+  const auto* kind = dynamic_cast<const ParameterKindError*>(&error);
+  if (kind != nullptr && section.has(error.parameter())) {
+    return section.error(error.parameter(),
+                         kind->requirement() + ", got " + section.describe(error.parameter()));
+  }
   return section.error(error.parameter(), error.detail());
 }
 

@@ -1,4 +1,5 @@
 #include <smc/compose/config.h>
+#include <smc/compose/value_text.h>
 
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
@@ -31,22 +32,20 @@ ConfigError parse_failure(const toml::parse_error& e, const std::string& source)
   return ConfigError(msg.str());
 }
 
-std::string describe_type(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-    case toml::node_type::floating_point:
-      return "a number";
-    case toml::node_type::boolean:
-      return "a boolean";
-    default:
-      return "a date or time";
+// Where `text` names `word` as a whole word (not inside a longer name: "dt" is named in
+// "steps dt = 0.0007", not in "width"); npos when it does not.
+std::size_t word_position(const std::string& text, const std::string& word) {
+  const auto is_name = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  };
+  if (word.empty()) return std::string::npos;
+  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
+    const std::size_t end = at + word.size();
+    if ((at == 0 || !is_name(text[at - 1])) && (end == text.size() || !is_name(text[end]))) {
+      return at;
+    }
   }
+  return std::string::npos;
 }
 
 ConfigError error_at(const toml::node& node, const std::string& where, const std::string& source,
@@ -121,12 +120,17 @@ std::string Config::toml_text() const {
 }
 
 Section Config::top() const {
-  return Section(&root_, "", source_, &overrides_);
+  return Section(&root_, "", source_, &overrides_, &given_);
 }
 
 Section::Section(const toml::table* table, std::string name, std::string source,
-                 const std::map<std::string, std::string>* overrides)
-    : table_(table), overrides_(overrides), name_(std::move(name)), source_(std::move(source)) {}
+                 const std::map<std::string, std::string>* overrides,
+                 const std::map<std::string, std::string>* given)
+    : table_(table),
+      overrides_(overrides),
+      given_(given),
+      name_(std::move(name)),
+      source_(std::move(source)) {}
 
 bool Section::has(const std::string& key) const {
   return table_ != nullptr && table_->contains(key);
@@ -195,7 +199,7 @@ double Section::number(const std::string& key) const {
   const toml::node& n = node(key);
   const std::optional<double> v = n.value<double>();
   if (!n.is_number() || !v) {
-    throw error(key, "must be a number, got " + describe_type(n));
+    throw error(key, "must be a number, got " + describe(key));
   }
   if (!std::isfinite(*v)) throw error(key, "must be finite");
   return *v;
@@ -208,7 +212,7 @@ double Section::number_or(const std::string& key, double fallback) const {
 std::string Section::string(const std::string& key) const {
   const toml::node& n = node(key);
   if (!n.is_string()) {
-    throw error(key, "must be a string, got " + describe_type(n));
+    throw error(key, "must be a string, got " + describe(key));
   }
   return std::string(*n.value<std::string_view>());
 }
@@ -218,14 +222,18 @@ std::string Section::string_or(const std::string& key, const std::string& fallba
 }
 
 Eigen::MatrixXd Section::matrix(const std::string& key) const {
-  return to_matrix(node(key), dotted(key), source_);
+  const toml::node& n = node(key);
+  if (!n.is_array() || n.as_array()->empty()) {
+    throw error(key,
+                "must be a non-empty array of numbers or an array of rows, got " + describe(key));
+  }
+  return to_matrix(n, dotted(key), location(key).source);
 }
 
 Eigen::VectorXd Section::vector(const std::string& key) const {
-  const toml::node& n = node(key);
-  const Eigen::MatrixXd m = to_matrix(n, dotted(key), source_);
+  const Eigen::MatrixXd m = matrix(key);
   if (m.cols() != 1) {
-    throw error(key, "must be a flat array of numbers, e.g. [1.0, 2.0]");
+    throw error(key, "must be a flat array of numbers, e.g. [1.0, 2.0], got " + describe(key));
   }
   return m.col(0);
 }
@@ -241,14 +249,14 @@ std::vector<std::string> Section::strings(const std::string& key) const {
     }
     if (out.size() == a->size() && !out.empty()) return out;
   }
-  throw error(key, "must be a string or a non-empty array of strings, got " + describe_type(n));
+  throw error(key, "must be a string or a non-empty array of strings, got " + describe(key));
 }
 
 Section Section::table(const std::string& key) const {
-  if (!has(key)) return Section(nullptr, dotted(key), source_, overrides_);
+  if (!has(key)) return Section(nullptr, dotted(key), source_, overrides_, given_);
   const toml::node& n = node(key);
-  if (!n.is_table()) throw error(key, "must be a table, got " + describe_type(n));
-  return Section(n.as_table(), dotted(key), source_, overrides_);
+  if (!n.is_table()) throw error(key, "must be a table, got " + describe(key));
+  return Section(n.as_table(), dotted(key), source_, overrides_, given_);
 }
 
 std::vector<Section> Section::tables(const std::string& key) const {
@@ -262,7 +270,7 @@ std::vector<Section> Section::tables(const std::string& key) const {
     if (t == nullptr) {
       throw error(key, "entry " + std::to_string(i) + " is not a table: " + blocks);
     }
-    out.emplace_back(t, dotted(key) + "[" + std::to_string(i) + "]", source_, overrides_);
+    out.emplace_back(t, dotted(key) + "[" + std::to_string(i) + "]", source_, overrides_, given_);
   }
   return out;
 }
@@ -270,7 +278,7 @@ std::vector<Section> Section::tables(const std::string& key) const {
 bool Section::flag_or(const std::string& key, bool fallback) const {
   if (!has(key)) return fallback;
   const toml::node& n = node(key);
-  if (!n.is_boolean()) throw error(key, "must be true or false");
+  if (!n.is_boolean()) throw error(key, "must be true or false, got " + describe(key));
   return n.as_boolean()->get();
 }
 
@@ -289,22 +297,85 @@ std::string Section::folder_name(const std::string& key,
   return name;
 }
 
-Location Section::location(const std::string& key) const {
-  if (overrides_ != nullptr) {
-    const auto it = overrides_->find(dotted(key));
-    if (it != overrides_->end()) return Location{it->second, 0, 0};
+std::string Section::describe(const std::string& key) const {
+  const toml::node& n = node(key);
+  if (given_ != nullptr) {
+    const auto it = given_->find(dotted(key));
+    if (it != given_->end()) return it->second;
   }
+  return describe_value(n);
+}
+
+namespace {
+
+// The --set of `key` (dotted), or of an element of it (key[i], key[i][j]); null when none.
+const std::string* override_of(const std::map<std::string, std::string>* overrides,
+                               const std::string& key) {
+  if (overrides == nullptr) return nullptr;
+  const auto it = overrides->find(key);
+  if (it != overrides->end()) return &it->second;
+  const std::string element = key + "[";
+  for (auto e = overrides->lower_bound(element);
+       e != overrides->end() && e->first.compare(0, element.size(), element) == 0; ++e) {
+    if (e->first.find('.', element.size()) == std::string::npos) return &e->second;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::optional<std::string> Section::key_named_in(const std::string& text) const {
+  std::optional<std::string> earliest;
+  std::size_t first = std::string::npos;
+  for (const std::string& key : keys()) {
+    const std::size_t at = word_position(text, key);
+    if (at < first) {
+      first = at;
+      earliest = key;
+    }
+  }
+  return earliest;
+}
+
+bool Section::overridden(const std::string& key) const {
+  return override_of(overrides_, dotted(key)) != nullptr;
+}
+
+Location Section::location(const std::string& key) const {
+  if (const std::string* set = override_of(overrides_, dotted(key))) return Location{*set, 0, 0};
   if (has(key)) return location_of(node(key), source_);
   if (table_ != nullptr) return location_of(*table_, source_);
   return Location{source_, 0, 0};
 }
 
 ConfigError Section::error(const std::string& key, const std::string& message) const {
-  return ConfigError(location(key).str() + ": " + dotted(key) + ": " + message);
+  Location loc = location(key);
+  // A check of this key against another that a --set changed names that --set.
+  if (overrides_ != nullptr && loc.line > 0) {
+    const std::string prefix = name_.empty() ? "" : name_ + ".";
+    for (const auto& [set, text] : *overrides_) {
+      if (set.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string other = set.substr(prefix.size(), set.find('[') - prefix.size());
+      if (other != key && other.find('.') == std::string::npos &&
+          word_position(message, other) != std::string::npos) {
+        loc = Location{text, 0, 0};
+        break;
+      }
+    }
+  }
+  return ConfigError(loc.str() + ": " + dotted(key) + ": " + message);
 }
 
 ConfigError Section::error(const std::string& message) const {
-  const Location loc = table_ ? location_of(*table_, source_) : Location{source_, 0, 0};
+  Location loc = table_ ? location_of(*table_, source_) : Location{source_, 0, 0};
+  // A table that only --set made has no line of its own: name the --set that made it.
+  if (loc.line <= 0 && overrides_ != nullptr && !name_.empty()) {
+    const std::string prefix = name_ + ".";
+    const auto it = overrides_->lower_bound(prefix);
+    if (it != overrides_->end() && it->first.compare(0, prefix.size(), prefix) == 0) {
+      loc = Location{it->second, 0, 0};
+    }
+  }
   return ConfigError(loc.str() + ": [" + name_ + "]: " + message);
 }
 
@@ -314,12 +385,13 @@ Eigen::MatrixXd to_matrix(const toml::node& node, const std::string& where,
   if (rows == nullptr || rows->empty()) {
     throw error_at(
         node, where, source,
-        "must be a non-empty array of numbers or an array of rows, got " + describe_type(node));
+        "must be a non-empty array of numbers or an array of rows, got " + describe_value(node));
   }
-  const auto number_at = [&](const toml::node& item) {
+  const auto number_at = [&](const toml::node& item, const std::string& entry) {
     const std::optional<double> v = item.value<double>();
     if (!item.is_number() || !v) {
-      throw error_at(item, where, source, "entries must be numbers, got " + describe_type(item));
+      throw error_at(item, where, source,
+                     entry + " is " + describe_value(item) + "; entries must be numbers");
     }
     if (!std::isfinite(*v)) throw error_at(item, where, source, "entries must be finite");
     return *v;
@@ -327,7 +399,7 @@ Eigen::MatrixXd to_matrix(const toml::node& node, const std::string& where,
   if (!(*rows)[0].is_array()) {
     Eigen::MatrixXd v(static_cast<Eigen::Index>(rows->size()), 1);
     for (std::size_t i = 0; i < rows->size(); ++i) {
-      v(static_cast<Eigen::Index>(i), 0) = number_at((*rows)[i]);
+      v(static_cast<Eigen::Index>(i), 0) = number_at((*rows)[i], "entry " + std::to_string(i + 1));
     }
     return v;
   }
@@ -338,10 +410,11 @@ Eigen::MatrixXd to_matrix(const toml::node& node, const std::string& where,
     if (row == nullptr || row->size() != cols || cols == 0) {
       throw error_at((*rows)[i], where, source,
                      "row " + std::to_string(i + 1) + " must be an array of " +
-                         std::to_string(cols) + " numbers like the first row");
+                         plural(static_cast<long long>(cols), "number") + " like the first row");
     }
     for (std::size_t j = 0; j < cols; ++j) {
-      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = number_at((*row)[j]);
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          number_at((*row)[j], "row " + std::to_string(i + 1) + ", entry " + std::to_string(j + 1));
     }
   }
   return m;
@@ -359,15 +432,24 @@ ParameterValue to_parameter(const toml::node& node, const std::string& where,
     return std::vector<std::string>{std::string(*word)};
   }
   if (const toml::array* a = node.as_array(); a != nullptr && !a->empty()) {
-    if ((*a)[0].is_string()) {
+    // Names when every entry is a string, numbers when none is; in a mix, the odd one out (the
+    // fewer kind, strings on a tie) is reported where it was given.
+    std::size_t strings = 0;
+    for (const toml::node& item : *a) strings += item.is_string() ? 1 : 0;
+    if (strings == a->size()) {
       std::vector<std::string> out;
-      for (const toml::node& item : *a) {
-        if (!item.is_string()) {
-          throw error_at(item, where, source, "a list of names must hold only strings");
-        }
-        out.emplace_back(*item.value<std::string_view>());
-      }
+      for (const toml::node& item : *a) out.emplace_back(*item.value<std::string_view>());
       return out;
+    }
+    if (strings > 0) {
+      const bool odd_string = 2 * strings <= a->size();
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        if ((*a)[i].is_string() != odd_string) continue;
+        throw error_at((*a)[i], where, source,
+                       "entry " + std::to_string(i + 1) + " is " + describe_value((*a)[i]) +
+                           " among " + (odd_string ? "numbers" : "strings") +
+                           "; a list holds only numbers (or rows) or only strings");
+      }
     }
     const Eigen::MatrixXd m = to_matrix(node, where, source);
     if (!(*a)[0].is_array()) return Eigen::VectorXd(m.col(0));
@@ -376,7 +458,19 @@ ParameterValue to_parameter(const toml::node& node, const std::string& where,
   throw error_at(node, where, source,
                  "a parameter must be a number, an array of numbers, an array of rows, a string "
                  "or an array of strings; got " +
-                     describe_type(node));
+                     describe_value(node));
+}
+
+ParameterValue to_parameter(const Section& section, const std::string& key) {
+  const toml::node& node = section.node(key);
+  if (node.is_boolean() || node.is_table() || node.is_date() || node.is_time() ||
+      node.is_date_time()) {
+    throw section.error(key,
+                        "a parameter must be a number, an array of numbers, an array of rows, a "
+                        "string or an array of strings; got " +
+                            section.describe(key));
+  }
+  return to_parameter(node, section.dotted(key), section.location(key).source);
 }
 
 }  // namespace smc::compose

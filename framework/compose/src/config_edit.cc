@@ -2,6 +2,7 @@
 // `--unset` (remove_key).
 
 #include <smc/compose/config.h>
+#include <smc/compose/value_text.h>
 
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
@@ -18,17 +19,13 @@ void Config::apply_override(const std::string& assignment) {
   const std::string value = assignment.substr(eq + 1);
   while (!key.empty() && key.back() == ' ') key.pop_back();
   const std::string source = "--set " + assignment;
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value, source);
-  } catch (const toml::parse_error&) {
-    // Not TOML: a bare word such as `--set plant.plugin=linear` is a string.
-    parsed = toml::table{{"v", value}};
-  }
-  set(key, *parsed.get("v"), source);
+  const OverrideValue parsed = read_override_value(value, source);
+  set(key, parsed.node(), source);
+  if (!parsed.given.empty()) given_[key] = parsed.given;
 }
 
 void Config::set(const std::string& key, const toml::node& value, const std::string& source) {
+  given_.erase(key);
   std::vector<std::string> parts;
   std::stringstream ks(key);
   for (std::string part; std::getline(ks, part, '.');) {
@@ -67,11 +64,12 @@ void Config::set(const std::string& key, const toml::node& value, const std::str
     for (const std::size_t at : index) {
       toml::array* array = child == nullptr ? nullptr : child->as_array();
       if (array == nullptr || at >= array->size()) {
-        throw ConfigError(source + ": '" + parts[i] + "' does not exist" +
-                          (array != nullptr
-                               ? " (" + std::to_string(array->size()) + " entries, from 0)"
-                               : std::string()) +
-                          ", so '" + key + "' cannot be set");
+        throw ConfigError(
+            source + ": '" + parts[i] + "' does not exist" +
+            (array != nullptr
+                 ? " (" + plural(static_cast<long long>(array->size()), "entry") + ", from 0)"
+                 : std::string()) +
+            ", so '" + key + "' cannot be set");
       }
       child = array->get(at);
     }
@@ -108,8 +106,8 @@ void Config::set(const std::string& key, const toml::node& value, const std::str
     }
     if (index[level] >= array->size()) {
       throw ConfigError(source + ": index " + std::to_string(index[level]) +
-                        " is past the end of " + whole + " (" + std::to_string(array->size()) +
-                        " entries, from 0)");
+                        " is past the end of " + whole + " (" +
+                        plural(static_cast<long long>(array->size()), "entry") + ", from 0)");
     }
     node = array->get(index[level]);
   }
@@ -160,6 +158,7 @@ void Config::remove_key(const std::string& key) {
   }
   table->erase(parts.back());
   overrides_[key] = source;
+  given_.erase(key);
 }
 
 }  // namespace smc::compose

@@ -25,11 +25,20 @@ namespace {
 
 ParameterSet plant_parameters(const Section& params) {
   ParameterSet set;
-  for (const std::string& key : params.keys()) {
-    set.set(key,
-            to_parameter(params.node(key), params.name() + "." + key, params.location(key).source));
-  }
+  for (const std::string& key : params.keys()) set.set(key, to_parameter(params, key));
   return set;
+}
+
+// A plant's refusal in its own words, located at the parameter it names, else at the one a
+// --set changed, else at [plant.params] (or plant.plugin when there is none).
+std::string located_refusal(const std::string& what, const Section& plant, const Section& params) {
+  if (const std::optional<std::string> key = params.key_named_in(what)) {
+    return params.error(*key, what).what();
+  }
+  for (const std::string& key : params.keys()) {
+    if (params.overridden(key)) return params.error(key, what).what();
+  }
+  return params.present() ? params.error(what).what() : plant.error("plugin", what).what();
 }
 
 // Locates a plant's refusal of its parameters at the key it names.
@@ -38,19 +47,8 @@ ParameterSet plant_parameters(const Section& params) {
   if (dynamic_cast<const UnknownParameterError*>(&e) != nullptr) {
     throw UnknownKeyError(params.error(e.parameter(), e.detail()).what());
   }
-  if (params.has(e.parameter())) throw params.error(e.parameter(), e.detail());
+  if (params.has(e.parameter())) throw located(params, e);
   throw plant.error("params", e.detail() + "; set it under [plant.params]");
-}
-
-// Any other refusal: one that quotes a parameter's name is located there.
-[[noreturn]] void rethrow_with_location(const std::exception& e, const Section& plant,
-                                        const Section& params) {
-  for (const std::string& key : params.keys()) {
-    if (std::string(e.what()).find("'" + key + "'") != std::string::npos) {
-      throw params.error(key, e.what());
-    }
-  }
-  throw plant.error("plugin", e.what());
 }
 
 }  // namespace
@@ -76,11 +74,15 @@ LoadedPlant load_configured_plant(const Config& config, const Section& plant,
         e.kind() == PluginError::Kind::kAbiMismatch) {
       throw PluginError(e.kind(), plant.location("plugin").str() + ": plant.plugin: " + e.what());
     }
+    // The plant refused a value: the user's to fix, at the key that gave it.
+    if (e.kind() == PluginError::Kind::kFactoryThrew) {
+      throw PluginError(e.kind(), located_refusal(e.what(), plant, params));
+    }
     throw;
   } catch (const ParameterError& e) {
     rethrow_located(e, plant, params);
   } catch (const InvalidArgument& e) {
-    rethrow_with_location(e, plant, params);
+    throw ConfigError(located_refusal(e.what(), plant, params));
   }
 }
 
@@ -124,7 +126,7 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const Plant& trut
       if (M.rows() != rows || (cols > 0 && M.cols() != cols)) {
         throw u.error(key, "must be " + std::to_string(rows) + "x" +
                                (cols > 0 ? std::to_string(cols) : std::string("l")) + ", got " +
-                               std::to_string(M.rows()) + "x" + std::to_string(M.cols()));
+                               u.describe(key));
       }
       return M;
     };
@@ -136,7 +138,10 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const Plant& trut
     b.C = u.matrix("C");
     u.check_magnitude("C", *b.C);
   }
-  if (b.C && b.C->rows() != n) throw u.error("C", "must have " + std::to_string(n) + " rows");
+  if (b.C && b.C->rows() != n) {
+    throw u.error("C",
+                  "must have " + plural(n, "row") + " (one per state), got " + u.describe("C"));
+  }
   b.v_max = u.number_or("v_max", 0.0);
   b.w_max = u.number_or("w_max", 0.0);
   u.check_magnitude("v_max", b.v_max);

@@ -39,8 +39,8 @@ Eigen::VectorXd per_state(const Section& s, const std::string& key, const PlantI
   } else {
     v = s.vector(key);
     if (v.size() != n) {
-      throw s.error(key, "has " + std::to_string(v.size()) + " entries for " + std::to_string(n) +
-                             " states; give one per state, or a table by name, e.g. { " +
+      throw s.error(key, "has " + plural(v.size(), "entry") + " for " + plural(n, "state") +
+                             "; give one per state, or a table by name, e.g. { " +
                              info.state_names.front() + " = 0.01 }");
     }
   }
@@ -92,8 +92,8 @@ Disturbance read_disturbance(const Section& simulation, const PlantInfo& info) {
   } else {
     d.C = s.vector("C");
     if (d.C.size() != static_cast<Eigen::Index>(info.state_names.size())) {
-      throw s.error("C", "has " + std::to_string(d.C.size()) + " entries for " +
-                             std::to_string(info.state_names.size()) + " states");
+      throw s.error("C", "has " + plural(d.C.size(), "entry") + " for " +
+                             plural(static_cast<long long>(info.state_names.size()), "state"));
     }
     s.check_magnitude("C", d.C);
   }

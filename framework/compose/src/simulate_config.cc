@@ -28,8 +28,7 @@ Eigen::MatrixXd sized(const Section& s, const std::string& key, Eigen::Index row
   const Eigen::MatrixXd M = s.matrix(key);
   if ((rows >= 0 && M.rows() != rows) || M.cols() != cols) {
     throw s.error(key, "must be " + (rows >= 0 ? std::to_string(rows) : std::string("k")) + "x" +
-                           std::to_string(cols) + " (inputs x states), got " +
-                           std::to_string(M.rows()) + "x" + std::to_string(M.cols()));
+                           std::to_string(cols) + " (inputs x states), got " + s.describe(key));
   }
   return M;
 }

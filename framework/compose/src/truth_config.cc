@@ -1,5 +1,7 @@
 #include <smc/compose/truth_config.h>
 
+#include <smc/compose/component_config.h>
+
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
@@ -14,13 +16,10 @@ std::vector<std::string> names_of(const std::vector<ParameterSpec>& specs) {
   return out;
 }
 
-// A refusal of the truth's parameters, located at the key it quotes (or the first key).
+// A refusal of the truth's parameters, located at the key it names (or the section).
 [[noreturn]] void rethrow_at_truth(const std::string& what, const Section& truth) {
-  for (const std::string& key : truth.keys()) {
-    if (what.find("'" + key + "'") != std::string::npos ||
-        what.find(key + " =") != std::string::npos) {
-      throw truth.error(key, "the truth refuses it: " + what);
-    }
+  if (const std::optional<std::string> key = truth.key_named_in(what)) {
+    throw truth.error(*key, "the truth refuses it: " + what);
   }
   throw truth.error("the truth refuses these parameters: " + what);
 }
@@ -47,8 +46,7 @@ TruthPlant load_truth_plant(const Section& plant, const LoadedPlant& nominal) {
                                                 "; its parameters are: " + join(names))
                                 .what());
     }
-    ParameterValue value =
-        to_parameter(truth.node(key), truth.dotted(key), truth.location(key).source);
+    ParameterValue value = to_parameter(truth, key);
     given.set(key, value);
     out.overrides.set(key, std::move(value));
   }
@@ -56,7 +54,7 @@ TruthPlant load_truth_plant(const Section& plant, const LoadedPlant& nominal) {
   try {
     out.plant = nominal.make_configured(given);
   } catch (const ParameterError& e) {
-    if (truth.has(e.parameter())) throw truth.error(e.parameter(), e.detail());
+    if (truth.has(e.parameter())) throw located(truth, e);
     rethrow_at_truth(e.what(), truth);
   } catch (const std::exception& e) {
     rethrow_at_truth(e.what(), truth);

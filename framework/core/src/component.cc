@@ -21,10 +21,8 @@ Eigen::VectorXd per_channel(const ParameterSet& p, const std::string& component,
   const Eigen::VectorXd* v = std::get_if<Eigen::VectorXd>(&value);
   if (v == nullptr || v->size() != m) {
     throw ParameterError(component, name,
-                         "must be a number or " + std::to_string(m) +
-                             " numbers, one per sliding variable; got " +
-                             (v == nullptr ? std::string("a ") + to_string(kind_of(value))
-                                           : std::to_string(v->size()) + " numbers"));
+                         "must be a number or " + plural(m, "number") +
+                             " (one per sliding variable); got " + describe(value));
   }
   return *v;
 }

@@ -1,4 +1,5 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/base/nearest.h>
 #include <smc/core/parameters.h>
 #include <algorithm>
@@ -24,6 +25,31 @@ const char* to_string(ParameterKind kind) {
 
 ParameterKind kind_of(const ParameterValue& value) {
   return static_cast<ParameterKind>(value.index());
+}
+
+std::string describe(const ParameterValue& value) {
+  if (const double* d = std::get_if<double>(&value)) return "the number " + format_number(*d);
+  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) {
+    return v->size() == 0 ? "an empty list" : "a list of " + plural(v->size(), "number");
+  }
+  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) {
+    return "a " + std::to_string(m->rows()) + "x" + std::to_string(m->cols()) + " matrix";
+  }
+  if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) {
+    return "a list of " + plural(c->size(), "complex number");
+  }
+  const auto& words = std::get<std::vector<std::string>>(value);
+  if (words.size() == 1) return "the string \"" + words.front() + "\"";
+  return words.empty() ? "an empty list" : "a list of " + plural(words.size(), "string");
+}
+
+bool accepts(const ParameterSpec& spec, ParameterKind kind) {
+  return kind == spec.kind ||
+         std::find(spec.also_accepts.begin(), spec.also_accepts.end(), kind) !=
+             spec.also_accepts.end() ||
+         (spec.kind == ParameterKind::kMatrix &&
+          (kind == ParameterKind::kVector || kind == ParameterKind::kScalar)) ||
+         (spec.kind == ParameterKind::kComplexVector && kind == ParameterKind::kVector);
 }
 
 namespace {
@@ -87,20 +113,12 @@ ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs, const P
           "'" + owner + "' has no parameter '" + name + "'" + did_you_mean(name, names) +
               "; its parameters are: " + (names.empty() ? std::string("(none)") : join(names)));
     }
-    const ParameterKind kind = kind_of(value);
-    // A single row given for a vector parameter, or a vector for a one-column matrix, is fine.
-    const bool ok = kind == it->kind ||
-                    std::find(it->also_accepts.begin(), it->also_accepts.end(), kind) !=
-                        it->also_accepts.end() ||
-                    (it->kind == ParameterKind::kMatrix && kind == ParameterKind::kVector) ||
-                    (it->kind == ParameterKind::kMatrix && kind == ParameterKind::kScalar) ||
-                    (it->kind == ParameterKind::kComplexVector && kind == ParameterKind::kVector);
-    if (!ok) {
+    if (!accepts(*it, kind_of(value))) {
       std::string kinds = to_string(it->kind);
       for (ParameterKind k : it->also_accepts) kinds += std::string(" or a ") + to_string(k);
-      throw ParameterError(owner, name,
-                           "parameter '" + name + "' of '" + owner + "' must be a " + kinds +
-                               ", got a " + to_string(kind));
+      throw ParameterKindError(owner, name,
+                               "parameter '" + name + "' of '" + owner + "' must be a " + kinds,
+                               describe(value));
     }
     if (!all_finite(value)) {
       throw ParameterError(owner, name,

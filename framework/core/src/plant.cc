@@ -57,10 +57,11 @@ void validate(const PlantInfo& info) {
   check_units(info.input_units, info.input_names.size(), "input");
   const auto check_limits = [&](const std::vector<double>& limits, const std::string& what) {
     if (!limits.empty() && limits.size() != info.input_names.size()) {
-      throw InvalidArgument("plant '" + info.name + "' gives " + std::to_string(limits.size()) +
-                            " input " + what + " limits for " +
-                            std::to_string(info.input_names.size()) +
-                            " inputs; give one per input or none");
+      throw InvalidArgument(
+          "plant '" + info.name + "' gives " +
+          plural(static_cast<long long>(limits.size()), "input " + what + " limit") + " for " +
+          plural(static_cast<long long>(info.input_names.size()), "input") +
+          "; give one per input or none");
     }
     for (double v : limits) {
       if (std::isnan(v)) throw InvalidArgument("plant '" + info.name + "' has a NaN input limit");

@@ -83,11 +83,9 @@ Eigen::MatrixXd lambda_matrix(const ParameterSet& p, Eigen::Index m) {
   if (given.cols() == 1 && given.rows() == m) return given.col(0).asDiagonal();
   if (given.rows() != m || given.cols() != m) {
     throw ParameterError(kName, "lambda",
-                         "must have " + std::to_string(m) +
-                             " entries (one per sliding variable) "
-                             "or be a " +
-                             std::to_string(m) + "x" + std::to_string(m) + " matrix; got " +
-                             std::to_string(given.rows()) + "x" + std::to_string(given.cols()));
+                         "must have " + plural(m, "entry") +
+                             " (one per sliding variable) or be a " + std::to_string(m) + "x" +
+                             std::to_string(m) + " matrix; got " + describe(value));
   }
   return given;
 }

@@ -3,6 +3,7 @@
 // sliding_mode_controller.cc. Internal to the simulator.
 
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <Eigen/Core>
 #include <string>
 
@@ -26,7 +27,7 @@ inline void check_offset(const Eigen::VectorXd& v, Eigen::Index size, const char
   if (v.size() == 0) return;
   if (v.size() != size) {
     throw InvalidArgument(std::string("controller: the offset ") + name + " must have " +
-                          std::to_string(size) + " entries, got " + std::to_string(v.size()));
+                          plural(size, "entry") + ", got " + std::to_string(v.size()));
   }
   if (!v.allFinite()) {
     throw InvalidArgument(std::string("controller: the offset ") + name +

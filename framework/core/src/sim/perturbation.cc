@@ -12,8 +12,7 @@ void validate(const MeasurementNoise& noise, Eigen::Index n) {
   const auto sized = [&](const Eigen::VectorXd& v, const char* what) {
     if (v.size() != 0 && v.size() != n) {
       throw InvalidArgument(std::string("measurement noise ") + what + " has " +
-                            std::to_string(v.size()) + " entries for a plant of " +
-                            std::to_string(n) + " states");
+                            plural(v.size(), "entry") + " for a plant of " + plural(n, "state"));
     }
     if (!v.allFinite())
       throw InvalidArgument(std::string("measurement noise ") + what + " must be finite");
@@ -37,16 +36,16 @@ void validate(const Disturbance& d, Eigen::Index n, Eigen::Index m) {
   if (d.input >= 0) {
     if (d.input >= m) {
       throw InvalidArgument("the disturbance's input " + std::to_string(d.input) +
-                            " does not exist: the plant has " + std::to_string(m) + " inputs");
+                            " does not exist: the plant has " + plural(m, "input"));
     }
     if (d.C.size() != 0)
       throw InvalidArgument("a disturbance acts on an input or through C, not both");
     return;
   }
   if (d.C.size() != n) {
-    throw InvalidArgument("the disturbance matrix C has " + std::to_string(d.C.size()) +
-                          " entries for a plant of " + std::to_string(n) +
-                          " states; give one per state, or an input");
+    throw InvalidArgument("the disturbance matrix C has " + plural(d.C.size(), "entry") +
+                          " for a plant of " + plural(n, "state") +
+                          "; give one per state, or an input");
   }
   if (!d.C.allFinite()) throw InvalidArgument("the disturbance matrix C must be finite");
 }

@@ -84,14 +84,13 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
                           std::to_string(o.output_every));
   }
   if (o.x0.size() != 0 && o.x0.size() != num_states) {
-    throw InvalidArgument("the initial state has " + std::to_string(o.x0.size()) +
-                          " entries for a plant of " + std::to_string(num_states) + " states");
+    throw InvalidArgument("the initial state has " + plural(o.x0.size(), "entry") +
+                          " for a plant of " + plural(num_states, "state"));
   }
   if (!o.x0.allFinite()) throw InvalidArgument("the initial state has non-finite entries");
   if ((o.x_op.size() != 0 && o.x_op.size() != num_states) || !o.x_op.allFinite()) {
-    throw InvalidArgument("the operating state has " + std::to_string(o.x_op.size()) +
-                          " entries (or non-finite ones) for a plant of " +
-                          std::to_string(num_states) + " states");
+    throw InvalidArgument("the operating state has " + plural(o.x_op.size(), "entry") +
+                          " (or non-finite ones) for a plant of " + plural(num_states, "state"));
   }
   validate(o.noise, num_states);
   validate(o.disturbance, num_states, num_inputs);

@@ -1,6 +1,7 @@
 // The sliding-mode controller, unscheduled (one design point) or gain-scheduled.
 
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/controller.h>
 #include <cmath>
 
@@ -235,7 +236,7 @@ std::unique_ptr<Controller> make_scheduled_controller(GainSchedule schedule,
     if (schedule.on == ScheduleOn::kState && (schedule.state < 0 || schedule.state >= n)) {
       throw InvalidArgument("controller: the scheduling state index " +
                             std::to_string(schedule.state) + " is not one of the " +
-                            std::to_string(n) + " states");
+                            plural(n, "state"));
     }
     if (schedule.on == ScheduleOn::kReference && p == 0) {
       throw InvalidArgument("controller: a schedule on the reference needs a command");

@@ -48,6 +48,21 @@ class UnknownParameterError : public ParameterError {
   using ParameterError::ParameterError;
 };
 
+/// A parameter given a value of a kind it does not take (a string for a number, a list for a
+/// scalar). `requirement()` is what it takes ("parameter 'rho' of 'unit_vector' must be a
+/// scalar"), so that a configuration reader can end the message with what the user wrote.
+class ParameterKindError : public ParameterError {
+ public:
+  ParameterKindError(std::string component, std::string parameter, std::string requirement,
+                     const std::string& given)
+      : ParameterError(std::move(component), std::move(parameter), requirement + ", got " + given),
+        requirement_(std::move(requirement)) {}
+  const std::string& requirement() const noexcept { return requirement_; }
+
+ private:
+  std::string requirement_;
+};
+
 /// A configuration file or `--set` override is invalid. The message carries
 /// `file:line:column` where the value came from.
 class ConfigError : public Error {

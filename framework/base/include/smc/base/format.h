@@ -20,7 +20,8 @@ void append_number(std::string& out, double value, int precision = 6);
 /// "0.050000000000000003"), −0 as 0: for CSV files.
 void append_round_trip(std::string& out, double value);
 
-/// "1 input", "2 inputs": a count with its noun, singular or plural (the noun takes an "s").
+/// "1 input", "2 inputs", "2 entries": a count with its noun, singular or plural (the noun
+/// takes an "s", or "ies" for its "y" after a consonant).
 std::string plural(long long n, const std::string& noun);
 
 /// "-1.5", "-2 + 3j".

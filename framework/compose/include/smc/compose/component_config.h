@@ -18,7 +18,8 @@ namespace smc::compose {
 ParameterSet read_parameters(const Section& section, const ComponentInfo& info,
                              const std::vector<std::string>& reserved);
 
-/// A component's error, located at the key of the parameter it names.
+/// A component's error, located at the key of the parameter it names; a ParameterKindError
+/// says what that key gave (Section::describe).
 ConfigError located(const Section& section, const ParameterError& error);
 
 /// The member of `family` named by `section.key` (or `fallback` when the key is absent).

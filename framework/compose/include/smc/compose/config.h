@@ -50,7 +50,9 @@ class Config {
                            const std::filesystem::path& base_dir);
 
   /// Applies "dotted.key=value". The value is read as TOML (numbers, arrays, booleans,
-  /// quoted strings); anything that is not valid TOML is taken as a bare string.
+  /// quoted strings); anything that is not valid TOML is taken as a bare string, and what it
+  /// was (nothing, a word, a number that overflows, a malformed list) is kept for the message
+  /// of a key that wanted something else (Section::describe).
   /// @throws ConfigError for a malformed assignment or a path through a non-table.
   void apply_override(const std::string& assignment);
 
@@ -70,6 +72,8 @@ class Config {
   const toml::table& root() const { return root_; }
   /// Dotted keys set by apply_override(), with the `--set` text that set them.
   const std::map<std::string, std::string>& overrides() const { return overrides_; }
+  /// Dotted keys whose `--set` value was not TOML, with what was given (see apply_override).
+  const std::map<std::string, std::string>& given() const { return given_; }
   /// A Section over the whole document (name ""), aware of the overrides.
   class Section top() const;
   const std::string& source() const { return source_; }
@@ -79,6 +83,7 @@ class Config {
  private:
   toml::table root_;
   std::map<std::string, std::string> overrides_;
+  std::map<std::string, std::string> given_;
   std::string source_;
   std::filesystem::path base_dir_;
 };
@@ -89,8 +94,10 @@ class Section {
  public:
   /// @param table may be null (section absent: every key is missing).
   /// @param overrides dotted keys set on the command line (for error locations), may be null.
+  /// @param given what a `--set` gave that was not TOML (Config::given()), may be null.
   Section(const toml::table* table, std::string name, std::string source,
-          const std::map<std::string, std::string>* overrides = nullptr);
+          const std::map<std::string, std::string>* overrides = nullptr,
+          const std::map<std::string, std::string>* given = nullptr);
 
   const std::string& name() const { return name_; }
   bool present() const { return table_ != nullptr; }
@@ -131,10 +138,28 @@ class Section {
                        double limit = kMaxGain) const;
   void check_magnitude(const std::string& key, double value, double limit = kMaxGain) const;
 
+  /// Where the value of `key` came from: the `--set` that set it (or set an element of it,
+  /// key[i]), else its file:line:column, else the section's.
   Location location(const std::string& key) const;
-  /// "source:line:col: section.key: message".
+  /// "source:line:col: section.key: message". When `key` itself comes from the file but the
+  /// message names another key of the section that a `--set` gave (t_final checked against
+  /// dt), the location is that `--set`: the value the user just changed.
   ConfigError error(const std::string& key, const std::string& message) const;
+  /// "source:line:col: [section]: message", at the section's table (or, for a table that only
+  /// `--set` made, at the first `--set` into it).
   ConfigError error(const std::string& message) const;
+
+  /// What the value of `key` is, as a message says what was given: describe_value() of it, or
+  /// for a `--set` that was not TOML what it was ("the word 'abc' ...", "nothing ...").
+  /// @throws ConfigError if the key is absent.
+  std::string describe(const std::string& key) const;
+
+  /// The key of this section that free text (a plant's refusal) names as a whole word, the
+  /// earliest named ("k and c must be >= 0" names k); none when it names no key.
+  std::optional<std::string> key_named_in(const std::string& text) const;
+
+  /// Whether a `--set` (or keyword argument) gave `key`, or an element of it.
+  bool overridden(const std::string& key) const;
 
   /// "section.key", the name of `key` in messages.
   std::string dotted(const std::string& key) const;
@@ -142,14 +167,19 @@ class Section {
  private:
   const toml::table* table_;
   const std::map<std::string, std::string>* overrides_;
+  const std::map<std::string, std::string>* given_;
   std::string name_;
   std::string source_;
 };
 
 /// Converts a TOML value to a plant parameter (number, array, array of rows, strings).
-/// @throws ConfigError naming `where` for anything else.
+/// @throws ConfigError naming `where` for anything else, saying what was given.
 ParameterValue to_parameter(const toml::node& node, const std::string& where,
                             const std::string& source);
+
+/// The same for `section.key`, located at the key and saying what a `--set` gave.
+/// @throws ConfigError as to_parameter() above.
+ParameterValue to_parameter(const Section& section, const std::string& key);
 
 /// A numeric matrix from a TOML array of rows (or a flat array, as a column).
 Eigen::MatrixXd to_matrix(const toml::node& node, const std::string& where,

@@ -26,6 +26,10 @@ using ParameterValue = std::variant<double, Eigen::VectorXd, Eigen::MatrixXd,
 /// Kind of a value.
 SMC_API ParameterKind kind_of(const ParameterValue& value);
 
+/// A value as messages show what was given: "the number 5", "a list of 3 numbers", "a 2x3
+/// matrix", "the string \"abc\"", "a list of 2 strings", "a list of 2 complex numbers".
+SMC_API std::string describe(const ParameterValue& value);
+
 /// One parameter a plant or component accepts. A parameter without a default is required
 /// unless it is `optional`.
 struct ParameterSpec {
@@ -40,6 +44,11 @@ struct ParameterSpec {
   /// May be left out although it has no default (the owner decides what its absence means).
   bool optional = false;
 };
+
+/// Whether `spec` takes a value of `kind`: its own kind, one of `also_accepts`, or one that
+/// resolve_parameters() converts (a vector or scalar for a matrix, a vector for a complex
+/// vector).
+SMC_API bool accepts(const ParameterSpec& spec, ParameterKind kind);
 
 /// A set of named parameter values. Accessors throw InvalidArgument on a missing name or a
 /// kind mismatch, naming both.
@@ -65,8 +74,9 @@ class SMC_API ParameterSet {
 /// Merges `given` over the defaults of `specs`. A vector or scalar given for a matrix becomes
 /// a one-column or 1×1 matrix; kinds in `also_accepts` are kept as given.
 /// @throws ParameterError (an InvalidArgument) with `owner` as its component, for an unknown
-///         name (with the nearest known one), a kind mismatch, a non-finite number, or a
-///         required parameter left out.
+///         name (UnknownParameterError, with the nearest known one), a kind mismatch
+///         (ParameterKindError, saying what was given), a non-finite number, or a required
+///         parameter left out.
 SMC_API ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs,
                                         const ParameterSet& given, const std::string& owner);
 
