@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include <support/run_command.h>
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -305,6 +306,102 @@ TEST(HostileInput, HugeValuesAreRefusedAtTheirKey) {
       example2_with(tmp, "reaching", "law = \"super_twisting\"\nk1 = 1e308\nk2 = 1\n"), "",
       "reaching.k1");
   expect_refused_at(kExample2, "--set smoothing.delta=1e300", "smoothing.delta");
+}
+
+// --- a bad value is named as the user wrote it, where the user wrote it -------------------------
+
+// "file:line:column" of the first `value_start` after `anchor` in `file`, counted here from the
+// text (lines and columns from 1), independently of the TOML parser.
+std::string place_of(const fs::path& file, const std::string& anchor,
+                     const std::string& value_start) {
+  const std::string text = test::read_file(file);
+  const std::size_t at = text.find(value_start, text.find(anchor));
+  const std::size_t line =
+      1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + at, '\n'));
+  const std::size_t line_begin = text.rfind('\n', at) + 1;  // npos + 1 = 0 on the first line.
+  return file.string() + ":" + std::to_string(line) + ":" + std::to_string(at - line_begin + 1);
+}
+
+// The one error line of a refused `smc simulate ARGS`.
+std::string refusal(const std::string& args) {
+  const test::CommandResult r = run_smc("simulate " + args);
+  EXPECT_EQ(r.exit_code, 1) << args << ": " << r.err;
+  EXPECT_THAT(r.err, Not(HasSubstr("string list"))) << args;
+  return r.err;
+}
+
+TEST(HostileInput, AValueOfTheWrongKindIsNamedAsWritten) {
+  // Each value became a string; the message says what it was.
+  EXPECT_THAT(refusal("--set reaching.rho=abc"),
+              HasSubstr("--set reaching.rho=abc: reaching.rho: parameter 'rho' of 'unit_vector' "
+                        "must be a scalar, got the word 'abc'"));
+  EXPECT_THAT(refusal("--set reaching.rho="),
+              HasSubstr("--set reaching.rho=: reaching.rho: parameter 'rho' of 'unit_vector' "
+                        "must be a scalar, got nothing (there is no value after '=')"));
+  EXPECT_THAT(refusal("--set smoothing.delta=1e400"),
+              HasSubstr("--set smoothing.delta=1e400: smoothing.delta: parameter 'delta' of "
+                        "'unit_vector_delta' must be a scalar, got '1e400', a number that "
+                        "overflows a double"));
+  EXPECT_THAT(refusal("--set 'reaching.lambda=[-1.0, -2.0'"),
+              HasSubstr("got '[-1.0, -2.0', a list that is not valid TOML"));
+  EXPECT_THAT(refusal("--set simulation.t_final=abc"),
+              HasSubstr("simulation.t_final: must be a number, got the word 'abc'"));
+  // A quoted number in a file, at its line and column.
+  TempDir tmp;
+  const fs::path quoted = example2_with(tmp, "reaching", "lambda = [-3.0, -3.0]\nrho = \"1.0\"");
+  EXPECT_THAT(refusal(sh(quoted)),
+              HasSubstr(place_of(quoted, "rho =", "\"1.0\"") +
+                        ": reaching.rho: parameter 'rho' of 'unit_vector' must be a scalar, got "
+                        "the quoted string \"1.0\" (a number is written without quotes: 1.0)"));
+  // An element set on its own is blamed on its --set, not on the file's line of the array.
+  EXPECT_THAT(refusal("--set 'reaching.lambda[1]=abc'"),
+              HasSubstr("--set reaching.lambda[1]=abc: reaching.lambda: entry 2 is the string "
+                        "\"abc\" among numbers"));
+}
+
+TEST(HostileInput, APlantsRefusalNamesTheSetOrTheLineThatGaveTheValue) {
+  const std::string step = std::string(SMC_PLANTS_DIR) + "/maglev/examples/step.toml";
+  EXPECT_THAT(refusal(sh(step) + " --set plant.params.mass=-1"),
+              HasSubstr("smc: error: --set plant.params.mass=-1: plant.params.mass: plant "
+                        "'maglev'"));
+  EXPECT_THAT(refusal(sh(step) + " --set plant.params.mass=-1"),
+              HasSubstr("the ball mass must be > 0"));
+  // In the file: the line and column of the value.
+  TempDir tmp;
+  std::string text = test::read_file(step);
+  text.replace(text.find("[plant.trim]"), 0, "[plant.params]\ndamping = 0.0\nmass = -1.0\n");
+  const fs::path file = tmp.path() / "negative_mass.toml";
+  std::ofstream(file) << text;
+  EXPECT_THAT(refusal(sh(file)), HasSubstr("smc: error: " + place_of(file, "mass = -1.0", "-1.0") +
+                                           ": plant.params.mass: plant 'maglev'"));
+  // The truth is located the same way.
+  EXPECT_THAT(refusal(sh(step) + " --set plant.truth.k=-2"),
+              HasSubstr("smc: error: --set plant.truth.k=-2: plant.truth.k: the truth refuses "
+                        "it"));
+}
+
+TEST(HostileInput, ACheckAgainstASetKeyNamesTheSet) {
+  // t_final = 15 is in the file, dt comes from --set: the --set is what to change.
+  EXPECT_THAT(refusal("--set simulation.dt=0.0007"),
+              HasSubstr("smc: error: --set simulation.dt=0.0007: simulation.t_final: 15 is not "
+                        "a whole number of steps dt = 0.0007"));
+  // Set the other way round, the --set of t_final is named.
+  EXPECT_THAT(refusal("--set simulation.t_final=15.00035"),
+              HasSubstr("smc: error: --set simulation.t_final=15.00035: simulation.t_final:"));
+}
+
+TEST(HostileInput, CountsAreSingularOrPluralAndAListIsShownAsAList) {
+  // The maglev has one input, so one sliding variable.
+  const std::string step = std::string(SMC_PLANTS_DIR) + "/maglev/examples/step.toml";
+  const std::string unit_vector =
+      " --set reaching.law=unit_vector --unset reaching.k --unset reaching.q --set reaching.rho=1";
+  EXPECT_THAT(refusal(sh(step) + unit_vector + " --set 'reaching.lambda=[-5.0, -5.0]'"),
+              HasSubstr("reaching.lambda: must have 1 entry (one per sliding variable) or be a "
+                        "1x1 matrix; got a list of 2 numbers"));
+  EXPECT_THAT(refusal(sh(step) + unit_vector + " --set 'reaching.lambda=[[-5.0, 0.0]]'"),
+              HasSubstr("got a 1x2 matrix"));
+  EXPECT_THAT(refusal(sh(step) + " --set 'simulation.noise.std=[0.1]'"),
+              HasSubstr("simulation.noise.std: has 1 entry for 2 states"));
 }
 
 }  // namespace hostile_input_test

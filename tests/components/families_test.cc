@@ -94,7 +94,7 @@ TEST(Families, APerChannelValueIsOneNumberOrOnePerChannel) {
     FAIL() << "3 gains accepted for 2 channels";
   } catch (const ParameterError& e) {
     EXPECT_EQ(e.parameter(), "k");
-    EXPECT_THAT(e.detail(), HasSubstr("one per sliding variable; got 3 numbers"));
+    EXPECT_THAT(e.detail(), HasSubstr("(one per sliding variable); got a list of 3 numbers"));
   }
   ParameterSet negative;
   negative.set("k", Eigen::VectorXd(Eigen::Vector2d(1.0, -2.0)));

@@ -103,14 +103,22 @@ TEST(ResolveParameters, KindMismatchIsRefused) {
   given.set("mass", Eigen::VectorXd(Eigen::Vector2d(1.0, 2.0)));
   const std::string msg = message_of([&] { resolve_parameters(specs(), given, "cart"); });
   EXPECT_TRUE(contains(msg, "'mass'")) << msg;
-  EXPECT_TRUE(contains(msg, "must be a scalar, got a vector")) << msg;
+  EXPECT_TRUE(contains(msg, "must be a scalar, got a list of 2 numbers")) << msg;
   EXPECT_THROW(resolve_parameters(specs(), given, "cart"), InvalidArgument);
+  // Typed: a configuration reader ends the message with what its user wrote.
+  try {
+    resolve_parameters(specs(), given, "cart");
+    ADD_FAILURE() << "a vector for a scalar was not refused";
+  } catch (const ParameterKindError& e) {
+    EXPECT_EQ(e.requirement(), "parameter 'mass' of 'cart' must be a scalar");
+    EXPECT_EQ(e.parameter(), "mass");
+  }
 
   ParameterSet strings_for_vector = with_required();
   strings_for_vector.set("gains", std::vector<std::string>{"1"});
   const std::string smsg =
       message_of([&] { resolve_parameters(specs(), strings_for_vector, "cart"); });
-  EXPECT_TRUE(contains(smsg, "must be a vector, got a string list")) << smsg;
+  EXPECT_TRUE(contains(smsg, "must be a vector, got the string \"1\"")) << smsg;
 
   ParameterSet matrix_for_vector = with_required();
   matrix_for_vector.set("gains", Eigen::MatrixXd(Eigen::MatrixXd::Ones(2, 2)));

@@ -207,7 +207,7 @@ TEST(PluginLoaderTest, UserParameterMistakesAreInvalidArgument) {
   ParameterSet mistyped;
   mistyped.set("gain", Eigen::VectorXd(Eigen::VectorXd::Ones(2)));
   expect_invalid_argument([&] { load_fixture("good_plant", mistyped); },
-                          {"'gain'", "must be a scalar, got a vector"});
+                          {"'gain'", "must be a scalar, got a list of 2 numbers"});
 }
 
 // --- Success and lifetime ----------------------------------------------------------------------

@@ -87,7 +87,7 @@ TEST(MeasurementNoise, BadSpecificationsAreRefusedAtTheirKey) {
   };
   EXPECT_THAT(refused("std = [-1.0]\n"),
               HasSubstr("simulation.noise.std: a standard deviation must be >= 0"));
-  EXPECT_THAT(refused("std = [1.0, 2.0]\n"), HasSubstr("has 2 entries for 1 states"));
+  EXPECT_THAT(refused("std = [1.0, 2.0]\n"), HasSubstr("has 2 entries for 1 state;"));
   EXPECT_THAT(refused("std = { y = 1.0 }\n"), HasSubstr("no state named 'y'"));
   EXPECT_THAT(refused("bandwidth_hz = -2\n"), HasSubstr("simulation.noise.bandwidth_hz"));
   EXPECT_THAT(refused("seed = 1.5\n"), HasSubstr("simulation.noise.seed"));
@@ -148,7 +148,7 @@ TEST(Disturbance, BadSpecificationsAreRefusedAtTheirKey) {
   EXPECT_THAT(refused("input = \"u2\"\nkind = \"step\"\nvalue = 1.0\n"),
               HasSubstr("no input named 'u2'"));
   EXPECT_THAT(refused("C = [1.0]\nkind = \"step\"\nvalue = 1.0\n"),
-              HasSubstr("has 1 entries for 2 states"));
+              HasSubstr("has 1 entry for 2 states"));
   EXPECT_THAT(refused("input = \"u1\"\nkind = \"stepp\"\nvalue = 1.0\n"),
               HasSubstr("did you mean 'step'"));
 }

@@ -319,6 +319,12 @@ const std::string* override_of(const std::map<std::string, std::string>* overrid
        e != overrides->end() && e->first.compare(0, element.size(), element) == 0; ++e) {
     if (e->first.find('.', element.size()) == std::string::npos) return &e->second;
   }
+  // A table set whole (a keyword argument reaching={"rho": 5}, --set 'reaching={rho=5}').
+  for (std::size_t dot = key.rfind('.'); dot != std::string::npos && dot > 0;
+       dot = key.rfind('.', dot - 1)) {
+    const auto whole = overrides->find(key.substr(0, dot));
+    if (whole != overrides->end()) return &whole->second;
+  }
   return nullptr;
 }
 
@@ -372,7 +378,9 @@ ConfigError Section::error(const std::string& message) const {
   if (loc.line <= 0 && overrides_ != nullptr && !name_.empty()) {
     const std::string prefix = name_ + ".";
     const auto it = overrides_->lower_bound(prefix);
-    if (it != overrides_->end() && it->first.compare(0, prefix.size(), prefix) == 0) {
+    if (const std::string* whole = override_of(overrides_, name_)) {
+      loc = Location{*whole, 0, 0};
+    } else if (it != overrides_->end() && it->first.compare(0, prefix.size(), prefix) == 0) {
       loc = Location{it->second, 0, 0};
     }
   }

@@ -346,7 +346,7 @@ TEST(Simulation, BadOptionsAreRefusedNamingTheOption) {
   EXPECT_THAT(refused(o), HasSubstr("simulation.t_final = 1e+308 is above 1e+100"));
   o = {};
   o.x0 = Eigen::Vector2d::Zero();
-  EXPECT_THAT(refused(o), HasSubstr("2 entries for a plant of 1 states"));
+  EXPECT_THAT(refused(o), HasSubstr("2 entries for a plant of 1 state"));
   o = {};
   o.output_every = 0;
   EXPECT_THAT(refused(o), HasSubstr("output_every must be >= 1"));
