@@ -33,6 +33,27 @@ def test_config_errors_name_the_key_as_the_cli_does(run_cli):
         smc.design("no_such.toml")
 
 
+def test_a_value_of_the_wrong_kind_is_named_as_given_and_where():
+    # A Python str is a string, named as such (not the "string list" it becomes), at the
+    # keyword argument that gave it, whether dotted or as a dict of the section.
+    for overrides, origin in (({"reaching.rho": "abc"}, "keyword argument reaching.rho"),
+                              ({"reaching": {"rho": "abc", "lambda": [-3.0, -3.0]}},
+                               "keyword argument reaching")):
+        with pytest.raises(smc.ConfigError) as e:
+            smc.simulate(EXAMPLE2, **overrides)
+        # (A dict may name its section or the key in it: "keyword argument reaching[.rho]".)
+        assert str(e.value).startswith(origin), str(e.value)
+        assert ": reaching.rho: parameter 'rho'" in str(e.value)
+        assert 'must be a scalar, got the string "abc"' in str(e.value)
+        assert "string list" not in str(e.value)
+    with pytest.raises(smc.ConfigError, match=r'the quoted string "1.0" \(a number is written'):
+        smc.simulate(EXAMPLE2, **{"reaching.rho": "1.0"})
+    # A check against a key the keyword argument changed names that argument.
+    with pytest.raises(smc.ConfigError,
+                       match=r"^keyword argument simulation.dt: simulation.t_final: "):
+        smc.simulate(EXAMPLE2, **{"simulation.dt": 0.0007})
+
+
 def test_an_unknown_key_suggests_the_nearest():
     with pytest.raises(smc.UnknownKeyError, match="did you mean 'rho'"):
         smc.simulate(EXAMPLE2, **{"reaching.rhoo": 1.0})
