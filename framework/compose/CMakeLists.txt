@@ -11,6 +11,7 @@ add_library(smc_compose STATIC
   src/components_report.cc
   src/config.cc
   src/config_edit.cc
+  src/config_locations.cc
   src/config_flights.cc
   src/design_config.cc
   src/design_fingerprint.cc

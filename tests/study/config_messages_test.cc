@@ -89,6 +89,9 @@ TEST(ConfigMessages, ACheckAgainstAKeyASetChangedNamesThatSet) {
   c.apply_override("simulation.dt=0.0007");
   EXPECT_THAT(c.top().table("simulation").error("t_final", message).what(),
               StartsWith("--set simulation.dt=0.0007: simulation.t_final: 15 is not"));
+  // The same for a message about the section (t_final left to its default).
+  EXPECT_THAT(c.top().table("simulation").error("t_final = 10 is not whole steps of dt").what(),
+              StartsWith("--set simulation.dt=0.0007: [simulation]: t_final = 10"));
   // Only a whole word names a key: "dt_max" does not name dt.
   EXPECT_THAT(c.top().table("simulation").error("t_final", "above dt_max").what(),
               StartsWith("<test>:5:11: "));

@@ -32,22 +32,6 @@ ConfigError parse_failure(const toml::parse_error& e, const std::string& source)
   return ConfigError(msg.str());
 }
 
-// Where `text` names `word` as a whole word (not inside a longer name: "dt" is named in
-// "steps dt = 0.0007", not in "width"); npos when it does not.
-std::size_t word_position(const std::string& text, const std::string& word) {
-  const auto is_name = [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-  };
-  if (word.empty()) return std::string::npos;
-  for (std::size_t at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
-    const std::size_t end = at + word.size();
-    if ((at == 0 || !is_name(text[at - 1])) && (end == text.size() || !is_name(text[end]))) {
-      return at;
-    }
-  }
-  return std::string::npos;
-}
-
 ConfigError error_at(const toml::node& node, const std::string& where, const std::string& source,
                      const std::string& message) {
   return ConfigError(location_of(node, source).str() + ": " + where + ": " + message);
@@ -295,96 +279,6 @@ std::string Section::folder_name(const std::string& key,
     throw error(key, "'" + name + "' is used twice");
   }
   return name;
-}
-
-std::string Section::describe(const std::string& key) const {
-  const toml::node& n = node(key);
-  if (given_ != nullptr) {
-    const auto it = given_->find(dotted(key));
-    if (it != given_->end()) return it->second;
-  }
-  return describe_value(n);
-}
-
-namespace {
-
-// The --set of `key` (dotted), or of an element of it (key[i], key[i][j]); null when none.
-const std::string* override_of(const std::map<std::string, std::string>* overrides,
-                               const std::string& key) {
-  if (overrides == nullptr) return nullptr;
-  const auto it = overrides->find(key);
-  if (it != overrides->end()) return &it->second;
-  const std::string element = key + "[";
-  for (auto e = overrides->lower_bound(element);
-       e != overrides->end() && e->first.compare(0, element.size(), element) == 0; ++e) {
-    if (e->first.find('.', element.size()) == std::string::npos) return &e->second;
-  }
-  // A table set whole (a keyword argument reaching={"rho": 5}, --set 'reaching={rho=5}').
-  for (std::size_t dot = key.rfind('.'); dot != std::string::npos && dot > 0;
-       dot = key.rfind('.', dot - 1)) {
-    const auto whole = overrides->find(key.substr(0, dot));
-    if (whole != overrides->end()) return &whole->second;
-  }
-  return nullptr;
-}
-
-}  // namespace
-
-std::optional<std::string> Section::key_named_in(const std::string& text) const {
-  std::optional<std::string> earliest;
-  std::size_t first = std::string::npos;
-  for (const std::string& key : keys()) {
-    const std::size_t at = word_position(text, key);
-    if (at < first) {
-      first = at;
-      earliest = key;
-    }
-  }
-  return earliest;
-}
-
-bool Section::overridden(const std::string& key) const {
-  return override_of(overrides_, dotted(key)) != nullptr;
-}
-
-Location Section::location(const std::string& key) const {
-  if (const std::string* set = override_of(overrides_, dotted(key))) return Location{*set, 0, 0};
-  if (has(key)) return location_of(node(key), source_);
-  if (table_ != nullptr) return location_of(*table_, source_);
-  return Location{source_, 0, 0};
-}
-
-ConfigError Section::error(const std::string& key, const std::string& message) const {
-  Location loc = location(key);
-  // A check of this key against another that a --set changed names that --set.
-  if (overrides_ != nullptr && loc.line > 0) {
-    const std::string prefix = name_.empty() ? "" : name_ + ".";
-    for (const auto& [set, text] : *overrides_) {
-      if (set.compare(0, prefix.size(), prefix) != 0) continue;
-      const std::string other = set.substr(prefix.size(), set.find('[') - prefix.size());
-      if (other != key && other.find('.') == std::string::npos &&
-          word_position(message, other) != std::string::npos) {
-        loc = Location{text, 0, 0};
-        break;
-      }
-    }
-  }
-  return ConfigError(loc.str() + ": " + dotted(key) + ": " + message);
-}
-
-ConfigError Section::error(const std::string& message) const {
-  Location loc = table_ ? location_of(*table_, source_) : Location{source_, 0, 0};
-  // A table that only --set made has no line of its own: name the --set that made it.
-  if (loc.line <= 0 && overrides_ != nullptr && !name_.empty()) {
-    const std::string prefix = name_ + ".";
-    const auto it = overrides_->lower_bound(prefix);
-    if (const std::string* whole = override_of(overrides_, name_)) {
-      loc = Location{*whole, 0, 0};
-    } else if (it != overrides_->end() && it->first.compare(0, prefix.size(), prefix) == 0) {
-      loc = Location{it->second, 0, 0};
-    }
-  }
-  return ConfigError(loc.str() + ": [" + name_ + "]: " + message);
 }
 
 Eigen::MatrixXd to_matrix(const toml::node& node, const std::string& where,
