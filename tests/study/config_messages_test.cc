@@ -90,11 +90,23 @@ TEST(ConfigMessages, ACheckAgainstAKeyASetChangedNamesThatSet) {
   EXPECT_THAT(c.top().table("simulation").error("t_final", message).what(),
               StartsWith("--set simulation.dt=0.0007: simulation.t_final: 15 is not"));
   // The same for a message about the section (t_final left to its default).
-  EXPECT_THAT(c.top().table("simulation").error("t_final = 10 is not whole steps of dt").what(),
+  EXPECT_THAT(c.top()
+                  .table("simulation")
+                  .error("t_final = 10 is not a whole number of steps dt = 0.0007")
+                  .what(),
               StartsWith("--set simulation.dt=0.0007: [simulation]: t_final = 10"));
-  // Only a whole word names a key: "dt_max" does not name dt.
-  EXPECT_THAT(c.top().table("simulation").error("t_final", "above dt_max").what(),
-              StartsWith("<test>:5:11: "));
+  // Only a whole word names a key, and a plain word only as a key: "dt_max" and "dt" in prose
+  // do not name dt; "simulation.dt" and "'dt'" do.
+  for (const char* prose : {"above dt_max", "the dt is too coarse"}) {
+    EXPECT_THAT(c.top().table("simulation").error("t_final", prose).what(),
+                StartsWith("<test>:5:11: "))
+        << prose;
+  }
+  for (const char* named : {"above simulation.dt", "see 'dt'"}) {
+    EXPECT_THAT(c.top().table("simulation").error("t_final", named).what(),
+                StartsWith("--set simulation.dt=0.0007: "))
+        << named;
+  }
 }
 
 TEST(ConfigMessages, AnElementOrAWholeTableSetIsBlamedOnItsSet) {

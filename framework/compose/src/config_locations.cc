@@ -44,6 +44,23 @@ const std::string* override_of(const std::map<std::string, std::string>* overrid
   return nullptr;
 }
 
+// Whether `text` refers to the key `key`: a name with '_' or a digit (t_final, k1) as a whole
+// word; a plain word (dt, value) only as "key =", "section.key" or 'key', not as English.
+bool refers_to(const std::string& text, const std::string& key) {
+  const bool identifier = key.find_first_of("_0123456789") != std::string::npos;
+  for (std::size_t from = 0;;) {
+    const std::size_t at = word_position(text.substr(from), key);
+    if (at == std::string::npos) return false;
+    const std::size_t begin = from + at;
+    const std::size_t end = begin + key.size();
+    if (identifier || (begin > 0 && (text[begin - 1] == '.' || text[begin - 1] == '\'')) ||
+        text.compare(end, 2, " =") == 0) {
+      return true;
+    }
+    from = end;
+  }
+}
+
 // The --set of a key of the section `prefix` (other than `except`) that `message` names as a
 // whole word: the value a check of another key was made against.
 const std::string* named_override(const std::map<std::string, std::string>* overrides,
@@ -53,8 +70,7 @@ const std::string* named_override(const std::map<std::string, std::string>* over
   for (const auto& [set, text] : *overrides) {
     if (set.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string other = set.substr(prefix.size(), set.find('[') - prefix.size());
-    if (other != except && other.find('.') == std::string::npos &&
-        word_position(message, other) != std::string::npos) {
+    if (other != except && other.find('.') == std::string::npos && refers_to(message, other)) {
       return &text;
     }
   }

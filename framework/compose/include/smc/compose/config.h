@@ -142,8 +142,9 @@ class Section {
   /// key[i]), else its file:line:column, else the section's.
   Location location(const std::string& key) const;
   /// "source:line:col: section.key: message". When `key` itself comes from the file but the
-  /// message names another key of the section that a `--set` gave (t_final checked against
-  /// dt), the location is that `--set`: the value the user just changed.
+  /// message refers to another key of the section that a `--set` gave ("dt = 0.0007" in a
+  /// check of t_final; a plain word counts only as "key =", "section.key" or 'key'), the
+  /// location is that `--set`: the value the user just changed.
   ConfigError error(const std::string& key, const std::string& message) const;
   /// "source:line:col: [section]: message", at the section's table (or, for a table that only
   /// `--set` made, at the first `--set` into it).
