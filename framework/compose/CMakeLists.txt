@@ -11,6 +11,7 @@ add_library(smc_compose STATIC
   src/components_report.cc
   src/config.cc
   src/config_edit.cc
+  src/config_locations.cc
   src/config_flights.cc
   src/design_config.cc
   src/design_fingerprint.cc
@@ -41,6 +42,7 @@ add_library(smc_compose STATIC
   src/toml_edit.cc
   src/toml_text.cc
   src/truth_config.cc
+  src/value_text.cc
   src/tune_checks.cc
   src/tune_config.cc
   src/tune_files.cc
