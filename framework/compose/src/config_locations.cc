@@ -114,8 +114,9 @@ Location Section::location(const std::string& key) const {
 
 ConfigError Section::error(const std::string& key, const std::string& message) const {
   Location loc = location(key);
-  // A check of this key against another that a --set changed names that --set.
-  if (loc.line > 0) {
+  // A check of this key against another that a --set changed names that --set (a key with no
+  // line of its own, as in the embedded default, too).
+  if (!overridden(key)) {
     const std::string prefix = name_.empty() ? "" : name_ + ".";
     if (const std::string* set = named_override(overrides_, prefix, key, message)) {
       loc = Location{*set, 0, 0};
