@@ -64,8 +64,10 @@ std::string ranking_figure(const fs::path& stage, const CompareJob& job, const C
          gnuplot_string(metric_label(job.setup.rank_by, job.info) +
                         (job.setup.scenarios.size() > 1 ? " (worst scenario)" : "")) +
          "\nset xrange [0:*]\n" +
-         gnuplot_canvas_title({study_title(job), "ranking (lower is better), the worst of " +
-                                                     scenarios + ", one flight each"},
+         gnuplot_canvas_title({study_title(job),
+                               "ranking (lower is better; the variants that pass "
+                               "every scenario first), the worst of " +
+                                   scenarios + ", one flight each"},
                               900, 9) +
          "plot '.ranking.csv' using (0.5*$2):1:(0.5*$2):(0.35) with boxxyerror lc rgb "
          "'#1f77b4'\n";
