@@ -30,7 +30,7 @@ struct UnmodelledTerm {
   /// nothing moves). Near rounding (below 1e-6, say) the plant flies as its linear model, and
   /// an offset is the controller's own.
   double relative_size = 0.0;
-  double window = 0.0;           ///< t1 − t0, the span averaged over.
+  double window = 0.0;  ///< t1 − t0, the span averaged over.
 };
 
 /// The unmodelled term over the rows of `trajectory` with t >= `window_start`.
