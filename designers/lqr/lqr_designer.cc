@@ -100,6 +100,13 @@ Eigen::MatrixXd lqr_weight(const ParameterSet& p, const LinearModel& model) {
     return *scalar * Eigen::MatrixXd::Identity(n, n);
   }
   const Eigen::MatrixXd& Q = p.matrix("Q");
+  if (n > 1 && Q.rows() == n && Q.cols() == 1) {
+    throw ParameterError("lqr", "Q",
+                         "must be " + std::to_string(n) + "x" + std::to_string(n) +
+                             " (the plant has " + plural(n, "state") + "), got a list of " +
+                             plural(n, "number") +
+                             ": for a diagonal weight write diag = [...] instead of Q");
+  }
   if (Q.rows() != n || Q.cols() != n) {
     throw ParameterError("lqr", "Q",
                          "must be " + std::to_string(n) + "x" + std::to_string(n) +

@@ -319,6 +319,17 @@ TEST(DesignErrors, UnknownPlantParameterSuggestsTheNearest) {
   EXPECT_THAT(r.err, HasSubstr("--set plant.params.dBLO=-0.25"));
 }
 
+// A flat list for Q (a diagonal, as MATLAB users think of it) is named, with the key that
+// takes one.
+TEST(DesignErrors, AFlatListForQPointsToDiag) {
+  test::TempDir dir;
+  const auto r = expect_failure("design " + with_surface(dir,
+                                                         "Q = [1.0, 1.0, 1.0, 1.0, 1.0, "
+                                                         "1.0, 1.0, 1.0]"));
+  EXPECT_THAT(r.err, HasSubstr("surface.Q: must be 8x8 (the plant has 8 states), got a list of "
+                               "8 numbers: for a diagonal weight write diag = [...] instead of Q"));
+}
+
 TEST(DesignErrors, PolePlacementNeedsTheRightCount) {
   test::TempDir dir;
   const auto r = expect_failure(

@@ -7,6 +7,7 @@
 #include <smc/designers/lqr.h>
 #include <smc/linalg/schur.h>
 #include <support/json_matrix.h>
+#include "support/aircraft_model.h"
 #include "support/reference.h"
 
 namespace smc {
@@ -27,14 +28,7 @@ class AircraftReference : public ::testing::TestWithParam<std::string> {
     data_ = nullptr;
   }
 
-  LinearModel model() const {
-    LinearModel m;
-    m.A = to_matrix((*data_)["A"]);
-    m.B = to_matrix((*data_)["B"]);
-    m.state_names = (*data_)["state_names"].get<std::vector<std::string>>();
-    m.input_names = (*data_)["input_names"].get<std::vector<std::string>>();
-    return m;
-  }
+  LinearModel model() const { return test::aircraft_model(*data_); }
   const nlohmann::json& example() const { return (*data_)[GetParam()]; }
 
   Design run() const {
@@ -116,11 +110,7 @@ INSTANTIATE_TEST_SUITE_P(Examples, AircraftReference,
 // so only signs and orders of magnitude of the dominant entries agree.
 TEST(AircraftPaperAppendix, DominantGainsAgreeInSignAndMagnitude) {
   const nlohmann::json data = test::load_json("aircraft.json");
-  LinearModel m;
-  m.A = to_matrix(data["A"]);
-  m.B = to_matrix(data["B"]);
-  m.state_names = data["state_names"].get<std::vector<std::string>>();
-  m.input_names = data["input_names"].get<std::vector<std::string>>();
+  const LinearModel m = test::aircraft_model(data);
   DesignOptions options;
   options.tracked_outputs = {"h"};
   const Design d = design_controller(

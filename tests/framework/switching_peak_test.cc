@@ -9,28 +9,15 @@
 #include <smc/core/reaching_law.h>
 #include <smc/core/smoothing.h>
 #include <smc/designers/lqr.h>
-#include <support/json_matrix.h>
 #include <random>
-#include "support/reference.h"
+#include "support/aircraft_model.h"
 
 namespace smc {
 namespace {
 namespace switching_peak_test {
 
-using test::to_matrix;
-
-LinearModel aircraft() {
-  const nlohmann::json data = test::load_json("aircraft.json");
-  LinearModel m;
-  m.A = to_matrix(data["A"]);
-  m.B = to_matrix(data["B"]);
-  m.state_names = data["state_names"].get<std::vector<std::string>>();
-  m.input_names = data["input_names"].get<std::vector<std::string>>();
-  return m;
-}
-
 Design design_with(const ReachingLaw& law) {
-  const LinearModel m = aircraft();
+  const LinearModel m = test::aircraft_model();
   return design_controller(m, LqrDesigner(Eigen::MatrixXd::Identity(8, 8)), law, DesignOptions{});
 }
 

@@ -19,6 +19,7 @@ namespace {
 namespace offset_hint_test {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 PluginSearchPath plugins() {
   PluginSearchPath path;
@@ -109,6 +110,8 @@ TEST(OffsetHint, GravityOnAFlexibleJointIsUnmatchedAndMatchesItsClosedForm) {
   compose::print_run(console, f.job, f.result);
   EXPECT_THAT(console.str(), HasSubstr("likely cause"));
   EXPECT_THAT(console.str(), HasSubstr("remedies     1. [plant.trim] with q1 = 1"));
+  // The chatter figures carry the input's unit per second.
+  EXPECT_THAT(console.str(), ::testing::ContainsRegex("total variation [0-9.e+-]+ N·m/s"));
   const nlohmann::json summary = compose::summary_json(f.job, f.result);
   EXPECT_EQ(summary["offset"]["output"], "q1");
   EXPECT_GT(summary["offset"]["unmatched_share"].get<double>(), 0.999);
@@ -190,6 +193,24 @@ TEST(OffsetHint, NoHintForARunStillMovingOrSettled) {
   const Flown settled = fly(kLinear + "C = [0.0, 1.0]\n", {"smoothing.delta=0.001"});
   EXPECT_TRUE(settled.verdict.settling.settled) << settled.verdict.settling.reason;
   EXPECT_FALSE(settled.hint);
+}
+
+// Without [reference] the run regulates to the operating point, and says so; started there
+// with nothing to disturb it, it says that nothing moves, and why.
+TEST(RunReport, WithoutACommandItSaysItRegulates) {
+  std::string text = kArm;
+  text.erase(text.find("[reference]"), text.find("[simulation]") - text.find("[reference]"));
+  const Flown still = fly(text);
+  std::ostringstream console;
+  compose::print_run(console, still.job, still.result);
+  EXPECT_THAT(console.str(), HasSubstr("command      none: regulating to the operating point; the "
+                                       "run starts there and nothing disturbs it"));
+  EXPECT_THAT(console.str(), HasSubstr("s = 0 throughout"));
+  EXPECT_THAT(console.str(), Not(HasSubstr("||s|| <= 0 from then on")));
+  const Flown moved = fly(text, {"simulation.initial_state.q1=0.2"});
+  std::ostringstream console2;
+  compose::print_run(console2, moved.job, moved.result);
+  EXPECT_THAT(console2.str(), HasSubstr("command      none: regulating to the operating point\n"));
 }
 
 // The identity itself on a made-up trajectory: x moves at a constant rate, u is held.

@@ -6,6 +6,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <algorithm>
+#include <sstream>
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>
@@ -303,6 +305,40 @@ TEST(MonteCarloReport, AKeyTheDynamicsIgnoreIsNoDriver) {
   }
   EXPECT_LE(named, 4);
   EXPECT_NEAR(sum_p / 20.0, 0.5, 0.2);  // Uniform: mean 1/2, its sd over 20 is 0.065.
+}
+
+// The scatter's x axis is a plant parameter: it carries the parameter's unit.
+TEST(MonteCarloReport, TheScatterAxisOfAPlantParameterHasItsUnit) {
+  std::ifstream file(std::string(SMC_PROJECT_DIR) +
+                     "/plants/flexible_joint/examples/step_trim.toml");
+  std::stringstream text;
+  text << file.rdbuf() << R"(
+[montecarlo]
+samples = 60
+seed = 3
+rank_by = "tracking.q1.overshoot"
+[[montecarlo.parameters]]
+key = "plant.params.K"
+distribution = "uniform"
+min = 70.0
+max = 130.0
+)";
+  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text.str()), plugins());
+  std::vector<compose::SampleRecord> records;
+  ASSERT_TRUE(compose::run_samples(job, records));
+  const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
+  const auto overshoot =
+      std::find_if(report.quantiles.begin(), report.quantiles.end(),
+                   [](const auto& q) { return q.metric == "tracking.q1.overshoot"; });
+  ASSERT_NE(overshoot, report.quantiles.end());
+  ASSERT_EQ(overshoot->driver, "plant.truth.K");
+  test::TempDir dir;
+  const compose::FigureSet f = compose::montecarlo_figure_scripts(dir.path(), job, records, report);
+  const auto scatter = std::find_if(f.scripts.begin(), f.scripts.end(),
+                                    [](const auto& s) { return s.first == "scatter.png"; });
+  ASSERT_NE(scatter, f.scripts.end());
+  EXPECT_THAT(scatter->second,
+              HasSubstr("set xlabel " + compose::gnuplot_string("plant.truth.K [N m/rad]")));
 }
 
 TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {

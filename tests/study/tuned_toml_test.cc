@@ -4,11 +4,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <smc/compose/config.h>
+#include <smc/compose/simulate_config.h>
 #include <smc/compose/tune_run.h>
 
 namespace smc {
@@ -186,6 +188,26 @@ TEST(TunedToml, WhatCannotBeEditedInPlaceFallsBackToTheWholeConfigurationAndSays
                                 "(simulation.noise.bandwidth_hz is removed, but the file writes "
                                 "it inside another value)"));
   expect_reads_back(t);
+}
+
+// A plugin given by a path relative to the file's folder: tuned.toml is written elsewhere, so
+// it carries the absolute path, and flies the same plant from any folder.
+TEST(TunedToml, ARelativePluginPathIsMadeAbsolute) {
+  const std::filesystem::path so =
+      std::filesystem::path(SMC_REAL_PLUGIN_DIR) / "aircraft_longitudinal.so";
+  const std::string relative = std::filesystem::relative(so, SMC_PROJECT_DIR).string();
+  ASSERT_TRUE(std::filesystem::path(relative).is_relative()) << relative;
+  std::string text = kStart;
+  const std::string by_name = "plugin = \"aircraft_longitudinal\"";
+  text.replace(text.find(by_name), by_name.size(), "plugin = \"" + relative + "\"");
+  const Tuned t = tune(compose::Config::from_string(text, "start.toml", SMC_PROJECT_DIR));
+  const std::string absolute = std::filesystem::weakly_canonical(so).string();
+  EXPECT_THAT(t.text, HasSubstr("plugin = \"" + absolute + "\"  # made absolute"));
+  // Read from another folder, it loads the same plant.
+  const compose::Config elsewhere =
+      compose::Config::from_string(t.text, "tuned.toml", std::filesystem::temp_directory_path());
+  const compose::SimulationJob job = compose::prepare_simulation(elsewhere, plugins());
+  EXPECT_EQ(std::filesystem::weakly_canonical(job.plant.path), absolute);
 }
 
 }  // namespace tuned_toml_test

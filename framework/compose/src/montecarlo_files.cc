@@ -12,6 +12,22 @@ namespace smc::compose {
 
 namespace {
 
+// A sampled key with the unit of the plant parameter it sets ("plant.truth.K [N m/rad]"); the
+// key alone for any other key, or a parameter without a unit.
+std::string key_label(const std::string& key, const Plant& plant) {
+  for (const char* prefix : {"plant.truth.", "plant.params."}) {
+    const std::string p = prefix;
+    if (key.compare(0, p.size(), p) != 0) continue;
+    const std::string name = key.substr(p.size(), key.find('[') - p.size());
+    for (const ParameterSpec& spec : plant.parameters()) {
+      if (spec.name == name && !spec.unit.empty() && spec.unit != "-") {
+        return key + " [" + spec.unit + "]";
+      }
+    }
+  }
+  return key;
+}
+
 namespace fs = std::filesystem;
 
 constexpr std::size_t kBins = 30;
@@ -112,8 +128,8 @@ FigureSet montecarlo_figure_scripts(const fs::path& dir, const MonteCarloJob& jo
         "set terminal pngcairo noenhanced size 800,560 font 'Sans,9'\nset output "
         "'scatter.png'\nset datafile separator ','\nset datafile columnheaders\nset key off\n"
         "set grid\nset xlabel " +
-            gnuplot_string(q->driver) + "\nset ylabel " +
-            gnuplot_string(metric_label(job.setup.rank_by, plant)) + "\n" +
+            gnuplot_string(key_label(q->driver, *job.flights->job().plant.plant)) +
+            "\nset ylabel " + gnuplot_string(metric_label(job.setup.rank_by, plant)) + "\n" +
             gnuplot_canvas_title({"smc montecarlo: " + title,
                                   "the key that drives it: Spearman " + format_number(c.rho, 2) +
                                       " [" + format_number(c.interval.lower, 2) + ", " +

@@ -3,6 +3,9 @@
 
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
+#include <smc/plugin_loader.h>
+#include <smc/process_plants.h>
+#include <filesystem>
 #include <sstream>
 
 #include <smc/compose/toml_edit.h>
@@ -21,10 +24,32 @@ bool related(const std::string& a, const std::string& b) {
   return a == b || inside(a, b) || inside(b, a);
 }
 
+// A plugin path relative to the configuration's folder, made absolute: tuned.toml is written
+// to another folder, and must load the same plant. The relative path it was; empty if none.
+std::string make_plugin_path_absolute(Config& tuned, const Config& original) {
+  const toml::node* node = original.root().at_path("plant.plugin").node();
+  const auto* reference = node != nullptr ? node->as_string() : nullptr;
+  if (reference == nullptr) return "";
+  const std::string given = reference->get();
+  if (is_process_reference(given) || !is_explicit_path(given) ||
+      std::filesystem::path(given).is_absolute()) {
+    return "";
+  }
+  const std::filesystem::path absolute =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(original.base_dir() / given));
+  tuned.set("plant.plugin", toml::value<std::string>(absolute.string()), "tuned.toml");
+  return given;
+}
+
 // Why `key` differs from the file: tuned, the noise seed, or a --set / --unset given to smc
-// tune (the configuration tuned, so tuned.toml carries them).
-std::string change_note(const TuneJob& job, const std::string& key) {
+// tune (the configuration tuned, so tuned.toml carries them), or the plugin path made absolute.
+std::string change_note(const TuneJob& job, const std::string& key,
+                        const std::string& relative_plugin) {
   std::vector<std::string> notes;
+  if (key == "plant.plugin" && !relative_plugin.empty()) {
+    return "made absolute, as tuned.toml is in another folder (the path was relative to " +
+           job.config->base_dir().string() + ")";
+  }
   for (const study::TuneVariable& v : job.setup.spec.variables) {
     if (related(v.key, key)) {
       notes.push_back(v.key + " tuned in [" + format_number(v.lower) + ", " +
@@ -54,12 +79,14 @@ std::string tuned_toml(const TuneJob& job, const study::TuneResult& r) {
   out << "# Tuned by `smc tune " << job.config_source << "` over the scenarios " << join(names)
       << "\n# with " << o.global << " + " << o.local << ", " << r.evaluations
       << " evaluations, seed " << o.seed << ".\n# " << tuning_verdict(job, r) << "\n";
-  const Config tuned = job.scenarios->tuned(r.best.values);
+  Config tuned = job.scenarios->tuned(r.best.values);
+  const std::string relative_plugin = make_plugin_path_absolute(tuned, *job.config);
   std::string failure;
   if (const std::string* text = job.config->text()) {
     try {
-      const std::string edited = edit_toml(
-          *text, tuned.root(), [&](const std::string& key) { return change_note(job, key); });
+      const std::string edited = edit_toml(*text, tuned.root(), [&](const std::string& key) {
+        return change_note(job, key, relative_plugin);
+      });
       out << "# Below, " << job.config_source
           << " as written, with each value smc tune changed (tuned, or given by --set or "
              "--unset) edited in and commented.\n\n"
