@@ -20,6 +20,8 @@ inline LinearModel aircraft_model(const nlohmann::json& data) {
   return m;
 }
 
-inline LinearModel aircraft_model() { return aircraft_model(load_json("aircraft.json")); }
+inline LinearModel aircraft_model() {
+  return aircraft_model(load_json("aircraft.json"));
+}
 
 }  // namespace smc::test
