@@ -5,7 +5,8 @@
 // costs, (T(4000) - T(1000)) / 3000, of a 2-rank and a 2-thread run, in wall and in CPU time
 // (cpu_s: every process it started): benchmarks/mpi_scaling.py computes them, and the
 // efficiency of 1, 2 and 4 ranks, from this benchmark's JSON. Run it with repetitions,
-// randomly interleaved (the README's command), so that the machine's load falls alike on all.
+// randomly interleaved (the command of docs/benchmarks.md), so that the machine's load falls alike
+// on all.
 
 #include <benchmark/benchmark.h>
 

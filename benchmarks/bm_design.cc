@@ -1,5 +1,5 @@
 // Design-chain benchmarks. Figures are quoted as ratios to BM_Baseline_* measured in the same
-// run (README, "Benchmarks"), because these machines are shared and noisy.
+// run (docs/concepts.md, "Benchmarks"), because these machines are shared and noisy.
 
 #include <benchmark/benchmark.h>
 

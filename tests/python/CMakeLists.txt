@@ -42,7 +42,7 @@ foreach(file ${smc_python_tests})
   set_tests_properties(Python.${stem} PROPERTIES ENVIRONMENT "${smc_python_env}" TIMEOUT 600)
 endforeach()
 
-# The example of the README, run as a user runs it (the figure only with matplotlib). Its last
+# The example of docs/python.md, run as a user runs it (the figure only with matplotlib). Its last
 # line, printed only once everything before has succeeded, is the pass condition.
 add_test(NAME Python.PaperExample2
          COMMAND ${SMC_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_example2.py

@@ -119,7 +119,7 @@ COMMON = ("out", "force", "threads", "seed", "samples", "resume", "degrees", "tr
 
 def test_every_function_takes_or_refuses_each_common_keyword(tmp_path):
     taken = {name: set(inspect.signature(f).parameters) for name, f in FUNCTIONS.items()}
-    # What the commands take (README "The `smc` command"), and simulate's trajectory flag.
+    # What the commands take (docs/commands.md), and simulate's trajectory flag.
     assert taken["simulate"] >= {"out", "force", "degrees", "trajectory"}
     assert taken["tune"] >= {"out", "force", "threads", "seed"}
     assert taken["compare"] >= {"out", "force", "threads"}

@@ -96,14 +96,14 @@ def test_a_python_plant_given_for_plant_keeps_the_trim_and_the_params(template_p
 
 
 def test_the_readmes_python_plant_example_runs_as_written(monkeypatch):
-    readme = (TEMPLATE.parents[1] / "README.md").read_text()
+    readme = (TEMPLATE.parents[1] / "docs" / "python.md").read_text()
     section = readme[readme.index("### Python plants"):]
     start = section.index("```python\n") + len("```python\n")
     block = section[start:section.index("\n```", start)]
     assert "plant=MassSpringDamper" in block
     monkeypatch.chdir(TEMPLATE.parents[1])  # Its path is relative to the source tree.
     scope = {"np": np, "smc": smc, "__name__": "readme"}
-    exec(compile(block, "README.md", "exec"), scope)
+    exec(compile(block, "docs/python.md", "exec"), scope)
     run = scope["run"]
     assert run.completed and run.summary["plant"]["path"] == "python:msd"
     assert run.metric("max_abs_error.x") > 0.4  # The step of 0.5 m from rest, flown.

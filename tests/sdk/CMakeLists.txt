@@ -1,4 +1,4 @@
-# The plugin SDK end to end: install, the README tutorial, the template out of tree.
+# The plugin SDK end to end: install, the tutorial of docs/plugins.md, the template out of tree.
 # Skipped under sanitizers: the installed static libraries are instrumented, and a downstream
 # project built without the sanitizer flags could not link against them.
 if(NOT SMC_SANITIZE)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the README's "Writing a plant plugin" tutorial exactly as written (the shell block between
+# Runs the manual's "Writing a plant plugin" tutorial (docs/plugins.md) exactly as written (the shell block between
 # <!-- tutorial:begin --> and <!-- tutorial:end -->), in a fresh folder, against a fresh install
 # of this build into a temporary prefix. Then builds and tests plugins/template itself out of
 # tree against that prefix. Nothing from the build tree is used but `cmake --install`.
@@ -14,10 +14,10 @@ ln -s "$build" build            # the tutorial says `cmake --install build`
 unset SMC_PLUGIN_PATH
 
 # The tutorial's commands, verbatim.
-sed -n '/<!-- tutorial:begin -->/,/<!-- tutorial:end -->/p' "$src/README.md" |
+sed -n '/<!-- tutorial:begin -->/,/<!-- tutorial:end -->/p' "$src/docs/plugins.md" |
   sed -n '/^```sh$/,/^```$/p' | sed '/^```/d' > tutorial.sh
-[ -s tutorial.sh ] || { echo "no tutorial block found in README.md"; exit 1; }
-echo "--- running the README tutorial:"; cat tutorial.sh
+[ -s tutorial.sh ] || { echo "no tutorial block found in docs/plugins.md"; exit 1; }
+echo "--- running the tutorial of docs/plugins.md:"; cat tutorial.sh
 bash -euo pipefail tutorial.sh
 
 # What the tutorial promised.

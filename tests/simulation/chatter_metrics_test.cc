@@ -78,7 +78,7 @@ struct Logged {
   std::size_t size() const { return t.size(); }
 };
 
-// What the metrics must be, counted here from the log with the definitions of the README.
+// What the metrics must be, counted here from the log with the definitions of the manual.
 struct Recount {
   double max_norm = 0.0;
   std::optional<std::size_t> reached;  // The first sample from which ‖s‖ ≤ ε holds.

@@ -118,7 +118,7 @@ TEST(ReachingLaws, EveryLawsLinearPartSatisfiesTheReachingIdentity) {
 TEST(ReachingLaws, NonlinearTermOnTheErrorVanishesAtTheCommandedSteadyState) {
   // s = G (x − X_ss r): zero at x = X_ss r, so the holding error left by Eq. 21 disappears.
   // (rho = 1: near s = 0 the smoothed term is a gain rho/delta, and rho/delta = 20 drives the
-  // saturated elevator into a limit cycle; README, "Where the nonlinear term acts".)
+  // saturated elevator into a limit cycle; docs/concepts.md, "Where the nonlinear term acts".)
   const std::string ex2 = "aircraft_longitudinal/examples/example2.toml";
   const SimulationResult on_state = test::fly(ex2, {"reaching.rho=1", "simulation.t_final=25"});
   const SimulationResult on_error =

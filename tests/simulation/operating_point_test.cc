@@ -1,7 +1,7 @@
 // Controllers act on deviations from the plant's operating point, u = u_op + L x̃ + F r̃ + W ψ(s):
 // every shipped example rests at its point, a linear plant about a nonzero point flies exactly
 // as the one about the origin, the zero point changes nothing, and the scheduled maglev keeps
-// the README's claims.
+// the manual's claims.
 
 #include <gtest/gtest.h>
 

@@ -92,7 +92,7 @@ study::TuneSpec spec(double start = 5.0) {
   return s;
 }
 
-// (m − b)/|b| for b ≠ 0, as the README defines a bound's margin.
+// (m − b)/|b| for b ≠ 0, as the manual defines a bound's margin.
 double margin(double value, double bound) {
   return (value - bound) / std::abs(bound);
 }
@@ -179,7 +179,7 @@ TEST(TuneChecks, EveryConstraintThatHoldsAtTheOptimumAndFailsAtANeighbourIsFlagg
   const study::TuneResult r = study::tune(s, scenarios);
   ASSERT_TRUE(r.best.feasible);
   ASSERT_EQ(r.best.values[0], 4.1);
-  // Expected: from the moves of the README's rule, the ones that cross a jump.
+  // Expected: from the moves of the manual's rule, the ones that cross a jump.
   const std::vector<double> to{4.1 * 1.05, 4.1 * 0.95, 4.1 + 0.1, 4.1 - 0.1};
   std::vector<std::tuple<double, std::size_t, std::size_t>> expected;  // to, scenario, constraint
   for (double t : to) {

@@ -63,7 +63,7 @@ TEST(TuneNoise, EightRealizationsPassMoreFreshSeedsThanOne) {
   ::testing::Test::RecordProperty("pass_rate_8", std::to_string(p8));
   EXPECT_LT(p1, compose::kValidationPassRate);  // The problem overfits one realization...
   EXPECT_GT(p8, p1);                            // ...and eight do better.
-  // The warning says so, in the words of the README.
+  // The warning says so, in the words of the manual.
   bool warned = false;
   for (const std::string& w : compose::tuning_warnings(one, r1)) {
     warned = warned ||
@@ -188,7 +188,7 @@ TEST(TuneNoise, TheCliffFlagsAreTheFlipsOfIndependentFlightsAtEachNeighbour) {
   const double lambda = r.best.values[0];
   const double at = worst_margin(lambda);
   ASSERT_LE(at, 1e-6);
-  // The neighbours of the README's rule: ±5% of the value, ±1% of the range [-40, -0.5].
+  // The neighbours of the manual's rule: ±5% of the value, ±1% of the range [-40, -0.5].
   const std::vector<double> expected{lambda + 0.05 * std::abs(lambda),
                                      lambda - 0.05 * std::abs(lambda), lambda + 0.395,
                                      lambda - 0.395};

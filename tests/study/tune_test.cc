@@ -70,7 +70,7 @@ compose::TuneJob job(const std::string& tune = kTune, std::size_t threads = 0) {
   return compose::prepare_tune(config(std::string(kBase) + tune), plugins(), std::nullopt, threads);
 }
 
-// One grid point scored as the README defines it, from plain simulations of the
+// One grid point scored as the manual defines it, from plain simulations of the
 // configuration: the worst scenario's Σ TV rate / input range, feasible when every scenario
 // completes, settles and meets both bounds.
 struct GridPoint {

@@ -101,7 +101,7 @@ CompareSetup read_compare(const Config& config) {
   if (!compare.present()) {
     throw ConfigError(config.source() +
                       ": no [compare] section: add axes of variants, e.g. [[compare.reaching]] "
-                      "blocks with name and set (see the README, \"Comparing variants\")");
+                      "blocks with name and set (see docs/compare.md)");
   }
   CompareSetup out;
   if (compare.has("rank_by")) out.rank_by = compare.string("rank_by");

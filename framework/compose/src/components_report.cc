@@ -89,7 +89,7 @@ void print_components(std::ostream& out) {
     }
     out << std::right;
   }
-  out << "\nEach parameter is a key of the member's section; see the README, \"Configuration\".\n";
+  out << "\nEach parameter is a key of the member's section; see docs/configuration.md.\n";
 }
 
 }  // namespace smc::compose

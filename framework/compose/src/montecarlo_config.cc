@@ -63,7 +63,7 @@ MonteCarloSetup read_montecarlo(const Config& config, std::optional<std::size_t>
   if (!mc.present()) {
     throw ConfigError(config.source() +
                       ": no [montecarlo] section: add [[montecarlo.parameters]] with key, "
-                      "distribution and its bounds (see the README, \"Monte Carlo\")");
+                      "distribution and its bounds (see docs/montecarlo.md)");
   }
   mc.allow_only({"samples", "seed", "sampling", "correlation", "parameters", "metrics", "rank_by",
                  "worst", "redesign"});

@@ -105,7 +105,7 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   if (!tune.present()) {
     throw ConfigError(config.source() +
                       ": no [tune] section: add [[tune.variables]] with key, min and max (see "
-                      "the README, \"Tuning\", and plants/aircraft_longitudinal/examples/"
+                      "docs/tuning.md, and plants/aircraft_longitudinal/examples/"
                       "tune_example2.toml)");
   }
   tune.allow_only({"variables",

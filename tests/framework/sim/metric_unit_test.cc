@@ -1,5 +1,5 @@
-// metric_unit(): every metric path of a plant gets the unit the README's "Metrics" table gives
-// it, composed from the plant's own state and input units.
+// metric_unit(): every metric path of a plant gets the unit the the "Metrics" table of
+// docs/concepts.md gives it, composed from the plant's own state and input units.
 
 #include <gtest/gtest.h>
 
@@ -77,7 +77,7 @@ TEST(MetricUnit, ANameWithDotsIsFoundWhole) {
 TEST(MetricUnit, EveryPathOfARunIsKnownAndTheLabelCarriesTheUnit) {
   const PlantInfo p = plant();
   const Metrics m = metric_layout(p.state_names, p.input_names, 2, {"h"});
-  // Each path that the README's table gives a unit gets one: only the fractions, the overshoot,
+  // Each path that the manual's table gives a unit gets one: only the fractions, the overshoot,
   // the sliding variables' own scale and the dimensionless signals are left without.
   for (const std::string& path : metric_paths(m)) {
     const std::string unit = metric_unit(path, p);

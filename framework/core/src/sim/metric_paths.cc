@@ -84,7 +84,7 @@ std::optional<double> metric_value(const Metrics& m, const std::string& path) {
     throw InvalidArgument("no metric '" + path + "'" + did_you_mean(key, paths) +
                           "; this run has " + std::to_string(paths.size()) +
                           " metric paths in the groups " + join(groups) +
-                          " (README, \"Metrics\"; `smc simulate --json` shows them)");
+                          " (docs/concepts.md, \"Metrics\"; `smc simulate --json` shows them)");
   }
   return value;
 }

@@ -11,7 +11,7 @@
 
 namespace smc::compose {
 
-/// The design as one JSON object (see README, "smc design --json").
+/// The design as one JSON object (see docs/commands.md, "smc design --json").
 /// @throws Error if any computed number is not finite (never passes a NaN on).
 nlohmann::json design_json(const DesignJob& job);
 

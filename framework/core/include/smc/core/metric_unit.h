@@ -1,7 +1,8 @@
 #pragma once
 /// @file metric_unit.h
 /// The unit of a metric path (metric_paths.h) from the plant's state and input units, as the
-/// README's "Metrics" table defines it: what a figure's axis or a report's column prints.
+/// the "Metrics" table of docs/concepts.md defines it: what a figure's axis or a report's column
+/// prints.
 
 #include <smc/core/plant.h>
 #include <string>

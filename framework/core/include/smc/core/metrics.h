@@ -1,7 +1,7 @@
 #pragma once
 /// @file metrics.h
 /// Metrics of a closed-loop run: tracking, reaching, saturation, effort and chatter. The
-/// definitions (with units) are in the README, "Metrics".
+/// definitions (with units) are in docs/concepts.md, "Metrics".
 
 #include <Eigen/Core>
 #include <optional>
@@ -36,7 +36,7 @@ struct MetricOptions {
   /// sits between the
   /// rounding noise of s (seen up to 1e-12 · max ‖s‖ on the shipped plants) and the smallest
   /// real chatter seen (2e-8 · max ‖s‖, the aircraft's example 1 at δ = 0); an exact
-  /// discontinuous law's own channel chatters at about T_s ρ ‖G B‖, far above it (README,
+  /// discontinuous law's own channel chatters at about T_s ρ ‖G B‖, far above it (docs/concepts.md,
   /// "Metrics").
   double switch_band = 1e-9;
   /// The error band of tracking.<out>.settling_time: |e| ≤ settling_band · max(max |r|, max |e|),

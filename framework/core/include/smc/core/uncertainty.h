@@ -35,7 +35,7 @@ struct RhoBound {
   MatchedSplit D, E, F;
   double alpha = 0.0;  ///< Eq. 22 as printed.
   double beta = 0.0;
-  double alpha_tight = 0.0;  ///< Re-derived from Eq. 21 (see README): never larger.
+  double alpha_tight = 0.0;  ///< Re-derived from Eq. 21 (see docs/concepts.md): never larger.
   double beta_tight = 0.0;
   bool matched = true;  ///< Every declared perturbation lies in the range of B.
   std::vector<std::string> notes;

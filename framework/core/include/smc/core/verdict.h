@@ -2,7 +2,7 @@
 /// @file verdict.h
 /// The three facts about a run, kept apart: it completed; it settled (a test on the final
 /// window of its metrics); it met the user's requirements (bounds on metrics by their
-/// summary.json paths). The README, "Verdicts", gives the definitions.
+/// summary.json paths). docs/concepts.md, "Verdicts", gives the definitions.
 
 #include <smc/core/metrics.h>
 #include <smc/core/simulation.h>

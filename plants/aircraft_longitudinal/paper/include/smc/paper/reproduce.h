@@ -51,7 +51,7 @@ std::size_t case_count();
 /// The claims table as aligned text.
 void print_claims(std::ostream& out, const Reproduction& r);
 
-/// The claims table as Markdown (for the README).
+/// The claims table as Markdown (for docs/reproduction.md).
 std::string claims_markdown(const Reproduction& r);
 
 /// claims.json: every claim and every case's metrics.

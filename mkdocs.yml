@@ -1,0 +1,24 @@
+# The manual: `mkdocs build --strict` (Debian's mkdocs; .ci/run builds it, so a broken link
+# or a page missing from the navigation fails CI).
+site_name: smc — sliding-mode controller design
+docs_dir: docs
+site_dir: build/site
+strict: true
+theme:
+  name: mkdocs
+nav:
+  - Overview: index.md
+  - Getting started: getting-started.md
+  - Concepts: concepts.md
+  - Commands: commands.md
+  - Configuration reference: configuration.md
+  - Plant plugins: plugins.md
+  - The shipped plants: plants.md
+  - Tuning: tuning.md
+  - Comparing variants: compare.md
+  - Monte Carlo: montecarlo.md
+  - Running on a cluster: cluster.md
+  - Python and the study API: python.md
+  - Paper reproduction: reproduction.md
+  - Benchmarks: benchmarks.md
+  - Contributing: contributing.md
