@@ -9,6 +9,7 @@ smc_add_test(smc_cli_tests
     montecarlo_command_test.cc
     simulate_command_test.cc
     trim_command_test.cc
+    manual_test.cc
     tune_command_test.cc
   LIBS Eigen3::Eigen)
 add_dependencies(smc_cli_tests smc aircraft_longitudinal linear inverted_pendulum maglev flexible_joint
@@ -19,4 +20,5 @@ target_compile_definitions(smc_cli_tests PRIVATE
   SMC_FIXTURE_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins/fixtures"
   SMC_CRASHING_PLUGIN_DIR="${PROJECT_BINARY_DIR}/tests/plugins/crashing"
   SMC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/plants/aircraft_longitudinal/examples"
-  SMC_PLANTS_DIR="${PROJECT_SOURCE_DIR}/plants")
+  SMC_PLANTS_DIR="${PROJECT_SOURCE_DIR}/plants"
+  SMC_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
