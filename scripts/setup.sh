@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev clang-format gnuplot-nox
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
-  mkdocs
+  mkdocs python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel
   "$@"
 )
 

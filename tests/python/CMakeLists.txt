@@ -57,3 +57,19 @@ add_test(NAME Python.InstallAndImportFromAPrefix
                  ${SMC_PYTHON_EXECUTABLE} ${SMC_PYTHON_INSTALL_DIR}
                  "${SMC_PYTHON_SANITIZER_RUNTIME}")
 set_tests_properties(Python.InstallAndImportFromAPrefix PROPERTIES TIMEOUT 600)
+
+# The notebooks of examples/python, executed with nbclient: a failing cell fails the test. Not in
+# the sanitizer pass (the kernel is a second interpreter behind ZeroMQ; the API they call runs
+# there in the pytest files above).
+execute_process(COMMAND ${SMC_PYTHON_EXECUTABLE} -c "import nbclient, nbformat, ipykernel, matplotlib"
+                RESULT_VARIABLE smc_no_nbclient OUTPUT_QUIET ERROR_QUIET)
+if(smc_no_nbclient)
+  message(STATUS "smc: notebooks not run (needs python3-nbclient, python3-ipykernel, "
+                 "python3-matplotlib; scripts/setup.sh installs them)")
+elseif(NOT SMC_PYTHON_SANITIZER_RUNTIME)
+  file(GLOB smc_notebooks ${PROJECT_SOURCE_DIR}/examples/python/*.ipynb)
+  add_test(NAME Python.Notebooks
+           COMMAND ${SMC_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_notebooks.py
+                   ${smc_notebooks})
+  set_tests_properties(Python.Notebooks PROPERTIES ENVIRONMENT "${smc_python_env}" TIMEOUT 900)
+endif()
