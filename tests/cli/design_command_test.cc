@@ -330,6 +330,25 @@ TEST(DesignErrors, AFlatListForQPointsToDiag) {
                                "8 numbers: for a diagonal weight write diag = [...] instead of Q"));
 }
 
+// A section left out whose default component needs a value: the message says the section is
+// missing, as the user never chose the component that asks.
+TEST(DesignErrors, AMissingSectionWhoseDefaultNeedsAValueIsNamed) {
+  test::TempDir dir;
+  const std::string plant = "[plant]\nplugin = \"aircraft_longitudinal\"\n";
+  const auto no_smoothing = expect_failure(
+      "design '" +
+      dir.write("a.toml", plant + "[reaching]\nlambda = [-3.0, -3.0]\nrho = 1.0\n").string() + "'");
+  EXPECT_THAT(no_smoothing.err,
+              HasSubstr("smoothing.delta: [smoothing] is missing, and 'unit_vector_delta' needs "
+                        "parameter 'delta'"));
+  EXPECT_THAT(no_smoothing.err, HasSubstr("add [smoothing] with it"));
+  const auto no_reaching = expect_failure(
+      "design '" + dir.write("b.toml", plant + "[smoothing]\ndelta = 0.5\n").string() + "'");
+  EXPECT_THAT(no_reaching.err,
+              HasSubstr("reaching.lambda: [reaching] is missing, and 'unit_vector' needs "
+                        "parameter 'lambda'"));
+}
+
 TEST(DesignErrors, PolePlacementNeedsTheRightCount) {
   test::TempDir dir;
   const auto r = expect_failure(

@@ -221,7 +221,8 @@ TEST(UnmodelledTerm, IsTheMeanRateLessTheLinearModel) {
   model.state_names = {"a", "b"};
   model.input_names = {"u"};
   const OperatingPoint op{Eigen::Vector2d(0.1, -0.2), Eigen::VectorXd::Constant(1, 0.3)};
-  Trajectory t;
+  SimulationResult run;
+  Trajectory& t = run.trajectory;
   t.columns = {"t", "a", "b", "u", "actual_u"};
   t.data.resize(11, 5);
   const Eigen::Vector2d x0(1.0, 2.0), rate(0.4, -0.6);
@@ -229,7 +230,13 @@ TEST(UnmodelledTerm, IsTheMeanRateLessTheLinearModel) {
     const double time = 0.1 * k;
     t.data.row(k) << time, x0(0) + rate(0) * time, x0(1) + rate(1) * time, 99.0, 0.7;
   }
-  const auto term = unmodelled_term(model, op, t, 0.5);  // rows t = 0.5 ... 1.0
+  run.metrics.final_window_start = 0.5;  // rows t = 0.5 ... 1.0
+  run.metrics.states.resize(2);
+  run.metrics.states[0].name = "a";
+  run.metrics.states[0].max_rate = 0.4;
+  run.metrics.states[1].name = "b";
+  run.metrics.states[1].max_rate = 0.6;
+  const auto term = unmodelled_term(model, op, run);
   ASSERT_TRUE(term);
   const Eigen::Vector2d x_mean = x0 + rate * 0.75 - op.x;
   const Eigen::Vector2d expected = rate - model.A * x_mean - model.B * (0.7 - 0.3);
@@ -239,9 +246,14 @@ TEST(UnmodelledTerm, IsTheMeanRateLessTheLinearModel) {
   EXPECT_NEAR(term->input(0), -matched, 1e-12);
   EXPECT_NEAR((term->unmatched - (expected - Eigen::Vector2d::Constant(matched))).norm(), 0.0,
               1e-12);
-  EXPECT_FALSE(unmodelled_term(model, op, t, 0.95));  // one row only
+  // Against the fastest each state moves: the larger of |d_a| / 0.4 and |d_b| / 0.6.
+  EXPECT_NEAR(term->relative_size,
+              std::max(std::abs(expected(0)) / 0.4, std::abs(expected(1)) / 0.6), 1e-12);
+  run.metrics.final_window_start = 0.95;
+  EXPECT_FALSE(unmodelled_term(model, op, run));  // one row only
+  run.metrics.final_window_start = 0.5;
   t.columns[4] = "u_actual";
-  EXPECT_THROW(unmodelled_term(model, op, t, 0.5), InvalidArgument);
+  EXPECT_THROW(unmodelled_term(model, op, run), InvalidArgument);
 }
 
 }  // namespace offset_hint_test

@@ -69,6 +69,13 @@ ConfigError located(const Section& section, const ParameterError& error) {
     return section.error(error.parameter(),
                          kind->requirement() + ", got " + section.describe(error.parameter()));
   }
+  // A parameter the defaults need, in a section the file does not have: say that the section
+  // is missing, since the user never chose the component that asks.
+  if (!section.present() && !section.name().empty()) {
+    return section.error(error.parameter(), "[" + section.name() + "] is missing, and " +
+                                                error.detail() + "; add [" + section.name() +
+                                                "] with it");
+  }
   return section.error(error.parameter(), error.detail());
 }
 

@@ -53,15 +53,19 @@ std::string located_refusal(const std::string& what, const Section& plant, const
 
 }  // namespace
 
+std::string plugin_reference(const Config& config, const std::string& reference) {
+  if (!is_process_reference(reference) && is_explicit_path(reference) &&
+      std::filesystem::path(reference).is_relative()) {
+    return (config.base_dir() / reference).string();  // relative to the file.
+  }
+  return reference;
+}
+
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path) {
   plant.allow_only({"plugin", "params", "trim", "truth"});
   const std::string reference = plant.string("plugin");
-  std::string resolved_reference = reference;
-  if (!is_process_reference(reference) && is_explicit_path(reference) &&
-      std::filesystem::path(reference).is_relative()) {
-    resolved_reference = (config.base_dir() / reference).string();  // relative to the file.
-  }
+  const std::string resolved_reference = plugin_reference(config, reference);
   const Section params = plant.table("params");
   const ParameterSet given = plant_parameters(params);
   try {
@@ -232,13 +236,6 @@ NonlinearOn nonlinear_on(const Section& reaching) {
 study::Choice read_smoothing(const Section& smoothing, double* width) {
   const SmoothingComponent& kind =
       find_configured(smoothing, "kind", "unit_vector_delta", smoothings(), "smoothing");
-  if (!smoothing.present() && kind.info.name == "unit_vector_delta") {
-    throw smoothing.error("delta",
-                          "[smoothing] is missing, and its default kind unit_vector_delta (the "
-                          "paper's Eq. 23) needs the boundary layer delta: add [smoothing] with "
-                          "delta = 0.05, say (in units of ||P1 s||), or kind = \"none\" for the "
-                          "discontinuous law");
-  }
   study::Choice choice{kind.info.name, read_parameters(smoothing, kind.info, {"kind"})};
   // Built once here: every value is checked, and the width read back.
   const double w = build_configured(smoothing, kind, {"kind"})->width();

@@ -48,8 +48,7 @@ std::optional<OffsetHint> offset_hint(const SimulationJob& job, const Simulation
   hint.output = off->name;
   hint.offset = off->final;
   try {
-    hint.term = unmodelled_term(job.operating.model, job.operating.point, result.trajectory,
-                                metrics.final_window_start);
+    hint.term = unmodelled_term(job.operating.model, job.operating.point, result);
   } catch (const InvalidArgument&) {
     hint.term.reset();  // No regular form (m >= n, B rank-deficient): no split to report.
   }

@@ -3,11 +3,10 @@
 
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
-#include <smc/plugin_loader.h>
-#include <smc/process_plants.h>
 #include <filesystem>
 #include <sstream>
 
+#include <smc/compose/design_config.h>
 #include <smc/compose/toml_edit.h>
 #include <smc/compose/tune_run.h>
 
@@ -27,18 +26,15 @@ bool related(const std::string& a, const std::string& b) {
 // A plugin path relative to the configuration's folder, made absolute: tuned.toml is written
 // to another folder, and must load the same plant. The relative path it was; empty if none.
 std::string make_plugin_path_absolute(Config& tuned, const Config& original) {
-  const toml::node* node = original.root().at_path("plant.plugin").node();
-  const auto* reference = node != nullptr ? node->as_string() : nullptr;
-  if (reference == nullptr) return "";
-  const std::string given = reference->get();
-  if (is_process_reference(given) || !is_explicit_path(given) ||
-      std::filesystem::path(given).is_absolute()) {
-    return "";
-  }
+  const std::optional<std::string> given =
+      original.root().at_path("plant.plugin").value<std::string>();
+  if (!given) return "";
+  const std::string resolved = plugin_reference(original, *given);
+  if (resolved == *given) return "";
   const std::filesystem::path absolute =
-      std::filesystem::weakly_canonical(std::filesystem::absolute(original.base_dir() / given));
+      std::filesystem::weakly_canonical(std::filesystem::absolute(resolved));
   tuned.set("plant.plugin", toml::value<std::string>(absolute.string()), "tuned.toml");
-  return given;
+  return *given;
 }
 
 // Why `key` differs from the file: tuned, the noise seed, or a --set / --unset given to smc

@@ -22,7 +22,9 @@ Eigen::Index column(const Trajectory& t, const std::string& name) {
 
 std::optional<UnmodelledTerm> unmodelled_term(const LinearModel& model,
                                               const OperatingPoint& operating_point,
-                                              const Trajectory& trajectory, double window_start) {
+                                              const SimulationResult& result) {
+  const Trajectory& trajectory = result.trajectory;
+  const double window_start = result.metrics.final_window_start;
   const Eigen::Index n = model.num_states(), m = model.num_inputs();
   const auto sized = [](const Eigen::VectorXd& v, Eigen::Index size) {
     return v.size() == 0 ? Eigen::VectorXd::Zero(size) : v;
@@ -73,14 +75,14 @@ std::optional<UnmodelledTerm> unmodelled_term(const LinearModel& model,
   UnmodelledTerm out;
   out.window = span;
   out.d = (row_x(last) - row_x(first)) / span - model.A * x_mean - model.B * u_mean;
-  Eigen::VectorXd fastest = Eigen::VectorXd::Zero(n);
-  for (Eigen::Index k = 0; k < last; ++k) {
-    const double h = data(k + 1, 0) - data(k, 0);
-    if (h > 0.0) fastest = fastest.cwiseMax(((row_x(k + 1) - row_x(k)) / h).cwiseAbs());
-  }
   for (Eigen::Index i = 0; i < n; ++i) {
-    if (fastest(i) > 0.0) {
-      out.relative_size = std::max(out.relative_size, std::abs(out.d(i)) / fastest(i));
+    const auto& states = result.metrics.states;
+    const auto state = std::find_if(states.begin(), states.end(), [&](const ErrorMetrics& e) {
+      return e.name == model.state_names[i];
+    });
+    const double fastest = state != states.end() ? state->max_rate : 0.0;
+    if (fastest > 0.0) {
+      out.relative_size = std::max(out.relative_size, std::abs(out.d(i)) / fastest);
     } else if (out.d(i) != 0.0) {
       out.relative_size = std::numeric_limits<double>::infinity();
     }

@@ -48,6 +48,11 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path);
 /// path); [plant.trim] and [plant.truth] are allowed and read by the caller
 /// (operating_config.h, truth_config.h).
 /// @throws ConfigError, PluginError with the location of the offending key.
+/// A plant.plugin reference as the loader takes it: a relative path to a library ("./x.so",
+/// "build/x.so") resolved against the configuration's folder; a name, an absolute path or a
+/// Python plant unchanged.
+std::string plugin_reference(const Config& config, const std::string& reference);
+
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path);
 

@@ -25,21 +25,22 @@ struct UnmodelledTerm {
   Eigen::VectorXd input;  ///< m: −B2⁻¹ d2 mapped back to the inputs: the input that cancels
                           ///< the matched part, in the inputs' units.
   double unmatched_share = 0.0;  ///< ‖d1‖ / ‖d‖ in [0, 1]; 0 when d = 0.
-  /// max_i |d_i| / r_i, with r_i the fastest state i moves over the whole logged run (max
-  /// |Δx_i / Δt| between rows): how large the term is against the motion it acts on (0 when
-  /// nothing moves). Near rounding (below 1e-6, say) the plant flies as its linear model, and
+  /// max_i |d_i| / r_i, with r_i the fastest state i moves over the run (its metric
+  /// `state_deviation.<x>.max_rate`): how large the term is against the motion it acts on (0
+  /// when nothing moves). Near rounding (below 1e-6, say) the plant flies as its linear model, and
   /// an offset is the controller's own.
   double relative_size = 0.0;
   double window = 0.0;  ///< t1 − t0, the span averaged over.
 };
 
-/// The unmodelled term over the rows of `trajectory` with t >= `window_start`.
+/// The unmodelled term over the rows of `result`'s trajectory in its final window
+/// (Metrics::final_window_start on).
 /// @returns none when fewer than two logged rows fall in the window (a run logged without its
 ///          trajectory) or the window has no length.
 /// @throws InvalidArgument when the model's sizes disagree with the operating point, or the
 ///         trajectory lacks a state or an actual_<input> column of the model's names.
 std::optional<UnmodelledTerm> unmodelled_term(const LinearModel& model,
                                               const OperatingPoint& operating_point,
-                                              const Trajectory& trajectory, double window_start);
+                                              const SimulationResult& result);
 
 }  // namespace smc
