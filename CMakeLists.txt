@@ -61,7 +61,9 @@ add_subdirectory(framework/core)
 add_subdirectory(designers)
 add_subdirectory(plugins)
 add_subdirectory(framework/study)
+add_subdirectory(framework/output)
 add_subdirectory(framework/compose)
+add_subdirectory(framework/report)
 add_subdirectory(plants/aircraft_longitudinal/paper)
 add_subdirectory(framework/cli)
 add_subdirectory(framework/python)
@@ -78,7 +80,7 @@ endif()
 # Install: headers, libraries, the smc tool, the shipped plugins and the CMake package.
 include(CMakePackageConfigHelpers)
 set(SMC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/smc)
-foreach(target base plant plugin_api plugins linalg core designers study compose)
+foreach(target base plant plugin_api plugins linalg core designers study output compose report)
   set_target_properties(smc_${target} PROPERTIES EXPORT_NAME ${target})
 endforeach()
 set_target_properties(smc PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -90,13 +92,14 @@ install(TARGETS smc_base smc_plant smc_plugin_api smc_plugins smc_linalg smc_cor
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS smc_study smc_compose
+install(TARGETS smc_study smc_output smc_compose smc_report
         EXPORT smcStudyTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS smc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY framework/base/include/ framework/linalg/include/ framework/core/include/
-                  framework/study/include/ framework/compose/include/ designers/include/
+                  framework/study/include/ framework/output/include/ framework/compose/include/
+                  framework/report/include/ designers/include/
                   plugins/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT smcTargets NAMESPACE smc:: DESTINATION ${SMC_CMAKE_DIR})

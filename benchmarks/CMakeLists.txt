@@ -2,7 +2,7 @@ find_package(benchmark 1.7 REQUIRED)
 
 add_executable(smc_benchmarks bm_cluster.cc bm_design.cc bm_montecarlo.cc bm_design_random.cc bm_schedule.cc bm_simulate.cc
                bm_study.cc bm_tune.cc)
-target_link_libraries(smc_benchmarks PRIVATE smc::compose smc::study smc::designers smc::plugins benchmark::benchmark
+target_link_libraries(smc_benchmarks PRIVATE smc::report smc::study smc::designers smc::plugins benchmark::benchmark
                       smc_warnings)
 target_compile_definitions(smc_benchmarks PRIVATE SMC_PLUGIN_DIR="${SMC_PLUGIN_OUTPUT_DIR}"
                            SMC_PROJECT_DIR="${PROJECT_SOURCE_DIR}" SMC_EXE="$<TARGET_FILE:smc>"

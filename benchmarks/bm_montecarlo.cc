@@ -9,6 +9,8 @@
 
 #include <smc/compose/config.h>
 #include <smc/compose/montecarlo_run.h>
+#include <smc/report/montecarlo_files.h>
+#include <smc/report/montecarlo_report.h>
 
 namespace {
 

@@ -9,6 +9,9 @@
 
 #include <smc/compose/config.h>
 #include <smc/compose/tune_run.h>
+#include <smc/report/tune_files.h>
+#include <smc/report/tune_report.h>
+#include <smc/report/tuned_toml.h>
 
 namespace {
 

@@ -77,7 +77,7 @@ if(SMC_PCH)
                             <pybind11/numpy.h> <pybind11/stl.h> ${SMC_PCH_HEADERS}
                             <nlohmann/json.hpp> <toml++/toml.h>)
 endif()
-target_link_libraries(smc_python PRIVATE smc::compose smc_warnings)
+target_link_libraries(smc_python PRIVATE smc::report smc_warnings)
 # Two translation units (one per core) instead of nine: each instantiates the same pybind11,
 # Eigen and NumPy casters.
 set_target_properties(smc_python PROPERTIES

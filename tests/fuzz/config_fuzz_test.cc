@@ -23,8 +23,8 @@
 #include <vector>
 
 #include <smc/compose/config.h>
-#include <smc/compose/run_report.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/report/run_report.h>
 
 namespace smc {
 namespace {
@@ -285,11 +285,11 @@ TEST(ConfigFuzz, MutatedConfigurationsFailCleanlyOrFlyFinite) {
         EXPECT_FALSE(result.message.empty()) << source << "\n" << text;
       }
       std::string where;
-      const nlohmann::json metrics = compose::metrics_json(result.metrics);
+      const nlohmann::json metrics = report::metrics_json(result.metrics);
       EXPECT_TRUE(all_finite(metrics, where))
           << source << ": metric " << where << " is not finite\n"
           << text;
-      (void)compose::summary_json(job, result);
+      (void)report::summary_json(job, result);
     } catch (const ConfigError& e) {
       ++refused;
       const std::string what = e.what();

@@ -12,7 +12,7 @@ smc_add_test(smc_simulation_tests
     perturbation_test.cc
     trim_report_test.cc
     verdict_test.cc
-  LIBS smc::compose)
+  LIBS smc::report)
 add_dependencies(smc_simulation_tests aircraft_longitudinal linear inverted_pendulum maglev
   flexible_joint)
 target_compile_definitions(smc_simulation_tests PRIVATE

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <smc/compose/gnuplot.h>
-#include <smc/compose/palette.h>
+#include <smc/output/gnuplot.h>
+#include <smc/output/palette.h>
 #include "support/run_command.h"
 
 namespace smc {
@@ -18,7 +18,7 @@ namespace {
 namespace gnuplot_test {
 
 namespace fs = std::filesystem;
-using compose::gnuplot_string;
+using output::gnuplot_string;
 
 const std::vector<std::string>& hostile() {
   static const std::vector<std::string> texts = {
@@ -79,10 +79,10 @@ TEST(GnuplotString, LongTextIsCutAtACharacterBoundary) {
 }
 
 TEST(GnuplotString, GnuplotReadsBackExactlyTheTextAndRunsNothing) {
-  const fs::path gnuplot = compose::find_gnuplot();
+  const fs::path gnuplot = output::find_gnuplot();
   if (gnuplot.empty()) GTEST_SKIP() << "gnuplot is not installed";
   test::TempDir dir;
-  std::vector<compose::GnuplotJob> jobs;
+  std::vector<output::GnuplotJob> jobs;
   const std::vector<std::string>& texts = hostile();
   for (std::size_t i = 0; i < texts.size(); ++i) {
     const std::string script = "print_" + std::to_string(i) + ".gp";
@@ -91,7 +91,7 @@ TEST(GnuplotString, GnuplotReadsBackExactlyTheTextAndRunsNothing) {
                                        << gnuplot_string(texts[i]) << "\nset print\n";
     jobs.push_back({script, out});
   }
-  const auto outcomes = compose::run_gnuplot(gnuplot, dir.path(), jobs, std::chrono::seconds(60));
+  const auto outcomes = output::run_gnuplot(gnuplot, dir.path(), jobs, std::chrono::seconds(60));
   for (std::size_t i = 0; i < texts.size(); ++i) {
     ASSERT_TRUE(outcomes[i].ok) << outcomes[i].message;
     std::string printed = test::read_file(dir.path() / jobs[i].output);
@@ -124,24 +124,24 @@ std::vector<std::string> title_lines(const std::string& literal) {
 TEST(GnuplotTitle, EachPartStartsALineAndLongOnesBreakAtSpaces) {
   const std::string text = "smc montecarlo: a title of many words that runs past the width";
   const std::vector<std::string> lines =
-      title_lines(compose::gnuplot_title({text, "40 samples"}, 24));
+      title_lines(output::gnuplot_title({text, "40 samples"}, 24));
   EXPECT_EQ(lines, (std::vector<std::string>{"smc montecarlo: a title", "of many words that runs",
                                              "past the width", "40 samples"}));
   for (const std::string& line : lines) EXPECT_LE(line.size(), 24u);
   // What fits is one line, joined when a joiner is given, else a line per part.
-  EXPECT_EQ(compose::gnuplot_title({"Example 2", "states"}, 40, 4, ": "),
+  EXPECT_EQ(output::gnuplot_title({"Example 2", "states"}, 40, 4, ": "),
             gnuplot_string("Example 2: states"));
-  EXPECT_EQ(title_lines(compose::gnuplot_title({"Example 2", "states"}, 40)),
+  EXPECT_EQ(title_lines(output::gnuplot_title({"Example 2", "states"}, 40)),
             (std::vector<std::string>{"Example 2", "states"}));
   // A word longer than a line is split; hostile text stays data.
-  EXPECT_EQ(title_lines(compose::gnuplot_title({std::string(30, 'x') + "\" `x`"}, 20)),
+  EXPECT_EQ(title_lines(output::gnuplot_title({std::string(30, 'x') + "\" `x`"}, 20)),
             (std::vector<std::string>{std::string(20, 'x'), std::string(10, 'x') + "\" `x`"}));
 }
 
 TEST(GnuplotTitle, WhatDoesNotFitIsCutAndTheLastPartKeepsItsLine) {
   std::string huge;
   while (huge.size() < 10'000'000) huge += "word \xCE\xB1 ";  // α: two bytes.
-  const std::string literal = compose::gnuplot_title({huge, "what the figure shows"}, 88, 4);
+  const std::string literal = output::gnuplot_title({huge, "what the figure shows"}, 88, 4);
   // Bounded by the lines and the escapes, whatever the title's size.
   EXPECT_LE(literal.size(), 4u * 88u * 4u + 2u + 2u * 3u);
   const std::vector<std::string> lines = title_lines(literal);
@@ -162,36 +162,36 @@ TEST(GnuplotTitle, WhatDoesNotFitIsCutAndTheLastPartKeepsItsLine) {
 }
 
 TEST(Palette, ColoursAreTheStopsInterpolatedAndTextReadsOnEach) {
-  const compose::Palette p{{0.0, 0xffffcc}, {0.5, 0xfd8d3c}, {1.0, 0x800026}};
-  EXPECT_EQ(compose::palette_colour(p, 0.0), 0xffffccu);
-  EXPECT_EQ(compose::palette_colour(p, 1.0), 0x800026u);
-  EXPECT_EQ(compose::palette_colour(p, 0.5), 0xfd8d3cu);
-  EXPECT_EQ(compose::palette_colour(p, 2.0), 0x800026u);  // Clamped.
+  const output::Palette p{{0.0, 0xffffcc}, {0.5, 0xfd8d3c}, {1.0, 0x800026}};
+  EXPECT_EQ(output::palette_colour(p, 0.0), 0xffffccu);
+  EXPECT_EQ(output::palette_colour(p, 1.0), 0x800026u);
+  EXPECT_EQ(output::palette_colour(p, 0.5), 0xfd8d3cu);
+  EXPECT_EQ(output::palette_colour(p, 2.0), 0x800026u);  // Clamped.
   // Halfway from #fd8d3c to #800026: (253+128)/2 = 190.5, (141+0)/2 = 70.5, (60+38)/2 = 49.
-  const compose::Rgb mid = compose::palette_colour(p, 0.75);
+  const output::Rgb mid = output::palette_colour(p, 0.75);
   EXPECT_NEAR(static_cast<double>(mid >> 16), 190.5, 0.51);
   EXPECT_NEAR(static_cast<double>((mid >> 8) & 0xFF), 70.5, 0.51);
   EXPECT_EQ(mid & 0xFF, 49u);
   // WCAG luminance: white 1, black 0, mid grey #808080 ((0.5020+0.055)/1.055)^2.4 = 0.2159.
-  EXPECT_DOUBLE_EQ(compose::relative_luminance(0xFFFFFF), 1.0);
-  EXPECT_DOUBLE_EQ(compose::relative_luminance(0x000000), 0.0);
-  EXPECT_NEAR(compose::relative_luminance(0x808080), 0.2159, 1e-4);
+  EXPECT_DOUBLE_EQ(output::relative_luminance(0xFFFFFF), 1.0);
+  EXPECT_DOUBLE_EQ(output::relative_luminance(0x000000), 0.0);
+  EXPECT_NEAR(output::relative_luminance(0x808080), 0.2159, 1e-4);
   // #800026: 0.2126 · 0.2159 + 0.0722 · 0.0194 = 0.0473: dark, white text. #ffffcc: black.
-  EXPECT_NEAR(compose::relative_luminance(0x800026), 0.0473, 1e-4);
-  EXPECT_EQ(compose::text_colour_on(0x800026), 0xFFFFFFu);
-  EXPECT_EQ(compose::text_colour_on(0xffffcc), 0x000000u);
-  EXPECT_EQ(compose::text_colour_on(0xfd8d3c), 0x000000u);  // Light orange: 0.40.
+  EXPECT_NEAR(output::relative_luminance(0x800026), 0.0473, 1e-4);
+  EXPECT_EQ(output::text_colour_on(0x800026), 0xFFFFFFu);
+  EXPECT_EQ(output::text_colour_on(0xffffcc), 0x000000u);
+  EXPECT_EQ(output::text_colour_on(0xfd8d3c), 0x000000u);  // Light orange: 0.40.
 }
 
 TEST(RunGnuplot, FailuresAndHangsAreReportedNotThrown) {
-  const fs::path gnuplot = compose::find_gnuplot();
+  const fs::path gnuplot = output::find_gnuplot();
   if (gnuplot.empty()) GTEST_SKIP() << "gnuplot is not installed";
   test::TempDir dir;
   std::ofstream(dir.path() / "bad.gp") << "plot 'no_such_file.csv' using 1:2\n";
   std::ofstream(dir.path() / "hang.gp") << "pause 30\n";
   const auto outcomes =
-      compose::run_gnuplot(gnuplot, dir.path(), {{"bad.gp", "bad.png"}, {"hang.gp", "hang.png"}},
-                           std::chrono::milliseconds(1500));
+      output::run_gnuplot(gnuplot, dir.path(), {{"bad.gp", "bad.png"}, {"hang.gp", "hang.png"}},
+                          std::chrono::milliseconds(1500));
   EXPECT_FALSE(outcomes[0].ok);
   EXPECT_NE(outcomes[0].message.find("no_such_file"), std::string::npos) << outcomes[0].message;
   EXPECT_FALSE(outcomes[1].ok);

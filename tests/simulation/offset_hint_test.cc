@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include <smc/compose/offset_hint.h>
-#include <smc/compose/run_report.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/report/offset_hint.h>
+#include <smc/report/run_report.h>
 
 namespace smc {
 namespace {
@@ -37,14 +37,14 @@ struct Flown {
   compose::SimulationJob job;
   SimulationResult result;
   Verdict verdict;
-  std::optional<compose::OffsetHint> hint;
+  std::optional<report::OffsetHint> hint;
 };
 
 Flown fly(const std::string& text, const std::vector<std::string>& sets = {}) {
   Flown f{prepare(text, sets), {}, {}, {}};
   f.result = compose::run_simulation(f.job);
   f.verdict = compose::judge(f.job, f.result);
-  f.hint = compose::offset_hint(f.job, f.result, f.verdict);
+  f.hint = report::offset_hint(f.job, f.result, f.verdict);
   return f;
 }
 
@@ -107,12 +107,12 @@ TEST(OffsetHint, GravityOnAFlexibleJointIsUnmatchedAndMatchesItsClosedForm) {
 
   // The console and summary.json say it.
   std::ostringstream console;
-  compose::print_run(console, f.job, f.result);
+  report::print_run(console, f.job, f.result);
   EXPECT_THAT(console.str(), HasSubstr("likely cause"));
   EXPECT_THAT(console.str(), HasSubstr("remedies     1. [plant.trim] with q1 = 1"));
   // The chatter figures carry the input's unit per second.
   EXPECT_THAT(console.str(), ::testing::ContainsRegex("total variation [0-9.e+-]+ N·m/s"));
-  const nlohmann::json summary = compose::summary_json(f.job, f.result);
+  const nlohmann::json summary = report::summary_json(f.job, f.result);
   EXPECT_EQ(summary["offset"]["output"], "q1");
   EXPECT_GT(summary["offset"]["unmatched_share"].get<double>(), 0.999);
 }
@@ -202,14 +202,14 @@ TEST(RunReport, WithoutACommandItSaysItRegulates) {
   text.erase(text.find("[reference]"), text.find("[simulation]") - text.find("[reference]"));
   const Flown still = fly(text);
   std::ostringstream console;
-  compose::print_run(console, still.job, still.result);
+  report::print_run(console, still.job, still.result);
   EXPECT_THAT(console.str(), HasSubstr("command      none: regulating to the operating point; the "
                                        "run starts there and nothing disturbs it"));
   EXPECT_THAT(console.str(), HasSubstr("s = 0 throughout"));
   EXPECT_THAT(console.str(), Not(HasSubstr("||s|| <= 0 from then on")));
   const Flown moved = fly(text, {"simulation.initial_state.q1=0.2"});
   std::ostringstream console2;
-  compose::print_run(console2, moved.job, moved.result);
+  report::print_run(console2, moved.job, moved.result);
   EXPECT_THAT(console2.str(), HasSubstr("command      none: regulating to the operating point\n"));
 }
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <utility>
 
-#include <smc/compose/operating_report.h>
+#include <smc/report/operating_report.h>
 
 namespace smc {
 namespace {
@@ -41,7 +41,7 @@ TEST(TrimReport, FixedValuesAsGivenAndTrimmedZerosAsZero) {
     const OperatingModel op = operating_model(arm, TrimSpec{{{"q1", q1}}, {}});
     ASSERT_TRUE(op.trim.has_value());
     std::ostringstream out;
-    compose::print_operating_point(out, op, arm.info());
+    report::print_operating_point(out, op, arm.info());
     const std::string text = out.str();
     EXPECT_THAT(line_of(text, "q1"), EndsWith(" " + given + " rad"));
     EXPECT_THAT(line_of(text, "q1dot"), EndsWith(" 0 rad/s   (trimmed)"));
@@ -58,7 +58,7 @@ TEST(TrimReport, FixedValuesAsGivenAndTrimmedZerosAsZero) {
     arm.derivatives(0.0, op.point.x, op.point.u, f);
     EXPECT_EQ(f, op.trim->residual);
     EXPECT_LE(f.cwiseAbs().maxCoeff(), op.trim->tolerance);
-    const nlohmann::json j = compose::operating_point_json(op, arm.info());
+    const nlohmann::json j = report::operating_point_json(op, arm.info());
     EXPECT_EQ(j["x"]["q1"].get<double>(), q1);
     EXPECT_EQ(j["x"]["q1dot"].get<double>(), 0.0);
   }

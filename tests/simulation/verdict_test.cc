@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <smc/base/error.h>
-#include <smc/compose/run_report.h>
 #include <smc/core/metric_paths.h>
 #include <smc/core/verdict.h>
+#include <smc/report/run_report.h>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -177,8 +177,8 @@ TEST(Verdicts, AHeldStepIsTrackedByDefaultAndMissedByEq21) {
   EXPECT_THAT(v.settling.reason, HasSubstr("x1 is up to"));
   // The console says so beside the numbers; the default run has nothing to warn about.
   std::ostringstream missed, held;
-  compose::print_run(missed, on_state, offset);
-  compose::print_run(held, on_error, tracked);
+  report::print_run(missed, on_state, offset);
+  report::print_run(held, on_error, tracked);
   EXPECT_THAT(missed.str(), HasSubstr("final e "));
   EXPECT_THAT(missed.str(), HasSubstr("WARNING      x1 ends "));
   EXPECT_THAT(missed.str(), HasSubstr("from its held command"));

@@ -14,8 +14,10 @@
 
 #include <smc/compose/compare_run.h>
 #include <smc/compose/design_config.h>
-#include <smc/compose/gnuplot.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/output/gnuplot.h>
+#include <smc/report/compare_files.h>
+#include <smc/report/compare_report.h>
 
 #include "support/example2.h"
 #include "support/run_command.h"
@@ -146,10 +148,10 @@ set = { "plant.params.dB_LO" = -0.25 }
 TEST(Compare, TheAnswerIsTheSameForAnyThreadCount) {
   const compose::Config grid = config_of(small_grid(kTwoLaws));
   const nlohmann::json one =
-      compose::compare_json(compose::prepare_compare(grid, plugins(), 1),
-                            compose::run_compare(compose::prepare_compare(grid, plugins(), 1)));
+      report::compare_json(compose::prepare_compare(grid, plugins(), 1),
+                           compose::run_compare(compose::prepare_compare(grid, plugins(), 1)));
   const compose::CompareJob job = compose::prepare_compare(grid, plugins(), 2);
-  const nlohmann::json two = compose::compare_json(job, compose::run_compare(job));
+  const nlohmann::json two = report::compare_json(job, compose::run_compare(job));
   EXPECT_EQ(one.dump(), two.dump());
   EXPECT_EQ(one["rows"].size(), 4u);
   // Ranked by the first column, the altitude's IAE, on the worst scenario.
@@ -164,19 +166,18 @@ TEST(CompareFigures, UnitsRankOrderAndTextColours) {
       compose::prepare_compare(config_of(small_grid(kTwoLaws)), plugins());
   const compose::CompareResult r = compose::run_compare(job);
   test::TempDir dir;
-  const compose::FigureSet f = compose::compare_figure_scripts(dir.path(), job, r);
+  const output::FigureSet f = report::compare_figure_scripts(dir.path(), job, r);
   ASSERT_EQ(f.scripts.size(), 2u);
   const std::string& ranking = f.scripts[0].second;
   const std::string& heat = f.scripts[1].second;
   // h is in ft: its IAE in ft·s.
-  EXPECT_THAT(ranking,
-              HasSubstr(compose::gnuplot_string("tracking.h.iae [ft·s] (worst scenario)")));
-  EXPECT_THAT(heat, HasSubstr("set cblabel " + compose::gnuplot_string("tracking.h.iae [ft·s]")));
+  EXPECT_THAT(ranking, HasSubstr(output::gnuplot_string("tracking.h.iae [ft·s] (worst scenario)")));
+  EXPECT_THAT(heat, HasSubstr("set cblabel " + output::gnuplot_string("tracking.h.iae [ft·s]")));
   // Rank 0 (the best) at the top: an explicit range written top to bottom, from high to low.
   EXPECT_THAT(ranking, HasSubstr("set yrange [2-0.4:-0.6]"));
   EXPECT_THAT(
       ranking,
-      HasSubstr(compose::gnuplot_string(job.variants[r.ranking[0].variant].name, 80) + " 0"));
+      HasSubstr(output::gnuplot_string(job.variants[r.ranking[0].variant].name, 80) + " 0"));
   EXPECT_THAT(heat, HasSubstr("set yrange [2-0.5:-0.5]"));
   // The cells: the largest value sits on the darkest colour (#800026), the smallest on the
   // lightest (#ffffcc); the text is white on the one and black on the other.
@@ -260,7 +261,7 @@ set = { "reaching.rho" = 4.0, "reaching.lambda" = [-6.0] }
               *metric_value(r.rows[1].result.metrics, path))
         << path;
   }
-  const std::string table = compose::compare_markdown(job, r);
+  const std::string table = report::compare_markdown(job, r);
   EXPECT_THAT(table, HasSubstr("| IAE x1 | final abs e x1 | overshoot x1 | t settle x1 | TV u1 |"));
 }
 
@@ -297,7 +298,7 @@ set = { "simulation.divergence_limit" = 10.0 }
   // Neither variant flies everywhere: both have no value; the grid order stays.
   EXPECT_FALSE(r.ranking.front().worst.has_value());
   EXPECT_EQ(r.ranking.front().variant, 0u);
-  const std::string table = compose::compare_markdown(job, r);
+  const std::string table = report::compare_markdown(job, r);
   EXPECT_THAT(table, HasSubstr("failed: "));
   EXPECT_THAT(table, HasSubstr("diverged at "));
 }
@@ -355,14 +356,14 @@ TEST(CompareReport, PassedIsOneColumnWithStableWhenNoBoundIsRequired) {
     stable += row.stable() ? 1 : 0;
   }
   ASSERT_EQ(stable, 3u) << "soft on the unstable plant (a − 1 = 1) grows; the others settle";
-  const std::string md = compose::compare_markdown(job, r);
+  const std::string md = report::compare_markdown(job, r);
   EXPECT_THAT(md, HasSubstr("| variant | scenario | stable = passed | "));
   EXPECT_THAT(md, HasSubstr("| stable = passed everywhere |"));
   EXPECT_THAT(md, ::testing::Not(HasSubstr("| passed |")));
   EXPECT_THAT(md, ::testing::Not(HasSubstr("passes everywhere")));
   EXPECT_THAT(md, HasSubstr("n = 1"));
   EXPECT_THAT(md, HasSubstr("on the worst of the 2 scenarios"));
-  EXPECT_TRUE(compose::compare_json(job, r)["passed_is_stable"].get<bool>());
+  EXPECT_TRUE(report::compare_json(job, r)["passed_is_stable"].get<bool>());
   // One cell per row: the row "soft / unstable" says "no" once, not twice.
   EXPECT_THAT(md, HasSubstr("| soft | unstable | no | "));
   EXPECT_THAT(md, ::testing::Not(HasSubstr("| soft | unstable | no | no |")));
@@ -370,10 +371,10 @@ TEST(CompareReport, PassedIsOneColumnWithStableWhenNoBoundIsRequired) {
   const compose::CompareJob bounded = compose::prepare_compare(
       config_of(gains_grid("bounds = [\"state_deviation.x1.iae <= 0.4\"]\n")), plugins());
   const compose::CompareResult b = compose::run_compare(bounded);
-  const std::string md2 = compose::compare_markdown(bounded, b);
+  const std::string md2 = report::compare_markdown(bounded, b);
   EXPECT_THAT(md2, HasSubstr("| variant | scenario | stable | passed | "));
   EXPECT_THAT(md2, HasSubstr("| stable everywhere | passes everywhere |"));
-  EXPECT_FALSE(compose::compare_json(bounded, b)["passed_is_stable"].get<bool>());
+  EXPECT_FALSE(report::compare_json(bounded, b)["passed_is_stable"].get<bool>());
   // IAE of e^{−2t} is 0.5 > 0.4 and of e^{−4t} 0.25: soft fails the bound where it settles.
   EXPECT_TRUE(b.rows[0].stable());
   EXPECT_FALSE(b.rows[0].verdict->passed());

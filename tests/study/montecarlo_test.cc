@@ -16,10 +16,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include <smc/compose/gnuplot.h>
 #include <smc/compose/montecarlo_run.h>
-#include <smc/compose/run_report.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/output/gnuplot.h>
+#include <smc/output/json_values.h>
+#include <smc/report/montecarlo_files.h>
+#include <smc/report/montecarlo_report.h>
+#include <smc/report/run_report.h>
 
 #include <support/example2.h>
 #include <support/run_command.h>
@@ -86,7 +89,7 @@ TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
   std::vector<compose::SampleRecord> records;
   ASSERT_TRUE(compose::run_samples(job, records));
   ASSERT_EQ(records.size(), n);
-  const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
+  const report::MonteCarloReport r = report::montecarlo_report(job, records);
   // The requirement's fraction: its interval holds 2/3, and the estimate is within 4 standard
   // errors of it.
   const auto met = std::find_if(r.fractions.begin(), r.fractions.end(), [](const auto& f) {
@@ -101,10 +104,10 @@ TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
   // Every sample completes (|x| ≤ e^4) and each count is the records' own.
   EXPECT_EQ(r.fractions[0].count, n);
   // Quantiles of x(T) = e^{aT}: the estimate at p lies between the closed form at p ± 4 SE.
-  const compose::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
+  const report::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
   ASSERT_EQ(q.defined, n);
-  for (std::size_t i = 1; i + 1 < compose::report_quantiles().size(); ++i) {
-    const double level = compose::report_quantiles()[i];
+  for (std::size_t i = 1; i + 1 < report::report_quantiles().size(); ++i) {
+    const double level = report::report_quantiles()[i];
     const double spread = 4 * std::sqrt(level * (1 - level) / n);
     const auto closed = [](double u) { return std::exp(kT * (3 * u - 2)); };
     EXPECT_GE(q.values[i], closed(level - spread) * (1 - 1e-6)) << level;
@@ -134,7 +137,7 @@ TEST(MonteCarlo, TheReportTitleIsOneMarkdownLine) {
   std::vector<compose::SampleRecord> records;
   ASSERT_TRUE(compose::run_samples(job, records));
   const std::string md =
-      compose::montecarlo_markdown(job, records, compose::montecarlo_report(job, records));
+      report::montecarlo_markdown(job, records, report::montecarlo_report(job, records));
   EXPECT_EQ(md.substr(0, md.find('\n')), "# smc montecarlo: climb and second \\| line");
 }
 
@@ -147,11 +150,11 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
   std::vector<std::string> notes;
   // Uninterrupted on one thread.
   const compose::MonteCarloJob one = compose::prepare_montecarlo(config, plugins(), 500, {}, 1);
-  (void)compose::run_montecarlo(one, dir.path() / "one", false, false, notes);
+  (void)report::run_montecarlo(one, dir.path() / "one", false, false, notes);
   // Two threads, stopped after the first chunk, a torn line appended, then resumed.
   const compose::MonteCarloJob two = compose::prepare_montecarlo(config, plugins(), 500, {}, 2);
   std::atomic<bool> stop{false};
-  const std::vector<compose::SampleRecord> partial = compose::run_montecarlo(
+  const std::vector<compose::SampleRecord> partial = report::run_montecarlo(
       two, dir.path() / "two", false, false, notes,
       [&](std::size_t done, std::size_t) { stop = done >= 64; }, &stop);
   ASSERT_LT(partial.size(), 500u);
@@ -163,7 +166,7 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
   }
   // The torn line is dropped and flown again.
   const std::vector<compose::SampleRecord> all =
-      compose::run_montecarlo(two, dir.path() / "two", false, true, notes);
+      report::run_montecarlo(two, dir.path() / "two", false, true, notes);
   ASSERT_EQ(all.size(), 500u);
   ASSERT_TRUE(all[7].noise_seed.has_value());
   EXPECT_NE(all[7].noise_seed, all[8].noise_seed);
@@ -173,7 +176,7 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
   // Another seed is another run: resuming it in that folder is refused.
   const compose::MonteCarloJob other = compose::prepare_montecarlo(config, plugins(), 500, 8, 2);
   try {
-    (void)compose::run_montecarlo(other, dir.path() / "two", false, true, notes);
+    (void)report::run_montecarlo(other, dir.path() / "two", false, true, notes);
     ADD_FAILURE() << "resumed another run";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("holds another run"));
@@ -206,7 +209,7 @@ TEST(MonteCarlo, ASampleOfTheAircraftFliesAsItsKeysSetAlone) {
     const Verdict v = compose::judge(alone, result);
     EXPECT_EQ(v.passed(), s.passed) << s.index;
     EXPECT_EQ(v.settling.settled, s.settled) << s.index;
-    EXPECT_EQ(compose::outcome_name(result.outcome), s.outcome) << s.index;
+    EXPECT_EQ(output::outcome_name(result.outcome), s.outcome) << s.index;
     ASSERT_EQ(v.requirements.size(), s.met.size());
     for (std::size_t j = 0; j < s.met.size(); ++j) EXPECT_EQ(v.requirements[j].met, s.met[j]);
     for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
@@ -280,8 +283,8 @@ TEST(MonteCarloReport, AKeyTheDynamicsIgnoreIsNoDriver) {
         compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
     std::vector<compose::SampleRecord> records;
     ASSERT_TRUE(compose::run_samples(job, records));
-    const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
-    const compose::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
+    const report::MonteCarloReport r = report::montecarlo_report(job, records);
+    const report::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
     ASSERT_EQ(q.defined, 150u);
     ASSERT_TRUE(q.tested);
     const std::optional<study::RankCorrelation>& c = r.correlation.at(0).at(0);
@@ -290,9 +293,9 @@ TEST(MonteCarloReport, AKeyTheDynamicsIgnoreIsNoDriver) {
     // Named exactly when its p-value (one key: no correction) is below 5%.
     EXPECT_EQ(!q.driver.empty(), c->p_value < 0.05) << seed;
     if (q.driver.empty()) {
-      const std::string md = compose::montecarlo_markdown(job, records, r);
+      const std::string md = report::montecarlo_markdown(job, records, r);
       EXPECT_THAT(md, HasSubstr("| no key is significant |")) << seed;
-      const nlohmann::json j = compose::montecarlo_json(job, records, r);
+      const nlohmann::json j = report::montecarlo_json(job, records, r);
       const nlohmann::json& m = j["quantiles"]["state_deviation.x1.iae"];
       EXPECT_TRUE(m["driver"].is_null());
       EXPECT_EQ(m["driver_verdict"], "no key is significant");
@@ -326,19 +329,19 @@ max = 130.0
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text.str()), plugins());
   std::vector<compose::SampleRecord> records;
   ASSERT_TRUE(compose::run_samples(job, records));
-  const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
+  const report::MonteCarloReport report = report::montecarlo_report(job, records);
   const auto overshoot =
       std::find_if(report.quantiles.begin(), report.quantiles.end(),
                    [](const auto& q) { return q.metric == "tracking.q1.overshoot"; });
   ASSERT_NE(overshoot, report.quantiles.end());
   ASSERT_EQ(overshoot->driver, "plant.truth.K");
   test::TempDir dir;
-  const compose::FigureSet f = compose::montecarlo_figure_scripts(dir.path(), job, records, report);
+  const output::FigureSet f = report::montecarlo_figure_scripts(dir.path(), job, records, report);
   const auto scatter = std::find_if(f.scripts.begin(), f.scripts.end(),
                                     [](const auto& s) { return s.first == "scatter.png"; });
   ASSERT_NE(scatter, f.scripts.end());
   EXPECT_THAT(scatter->second,
-              HasSubstr("set xlabel " + compose::gnuplot_string("plant.truth.K [N m/rad]")));
+              HasSubstr("set xlabel " + output::gnuplot_string("plant.truth.K [N m/rad]")));
 }
 
 TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
@@ -348,9 +351,9 @@ TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
   const compose::MonteCarloJob both =
       compose::prepare_montecarlo(config_of(noisy_loop(1, true)), plugins());
   const std::vector<compose::SampleRecord> records =
-      compose::run_montecarlo(both, dir.path() / "both", false, false, notes);
-  const compose::MonteCarloReport r = compose::montecarlo_report(both, records);
-  const compose::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
+      report::run_montecarlo(both, dir.path() / "both", false, false, notes);
+  const report::MonteCarloReport r = report::montecarlo_report(both, records);
+  const report::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
   EXPECT_EQ(q.driver, "plant.truth.A[0][0]");
   ASSERT_TRUE(q.driver_test.has_value());
   // The IAE of e^{(a−1)t}, 1/(1 − a) without the noise, grows with a.
@@ -364,7 +367,7 @@ TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
   const nlohmann::json j = nlohmann::json::parse(read(dir.path() / "both" / "montecarlo.json"));
   EXPECT_EQ(j["quantiles"]["state_deviation.x1.iae"]["driver"], "plant.truth.A[0][0]");
   EXPECT_EQ(j["significance"]["tests"], 2);
-  const bool drawn = !compose::find_gnuplot().empty();
+  const bool drawn = !output::find_gnuplot().empty();
   EXPECT_EQ(std::filesystem::exists(dir.path() / "both" / "scatter.png"), drawn);
   // The ignored key alone, on a seed where it is not significant: no scatter, and a note.
   std::uint64_t seed = 1;
@@ -373,13 +376,13 @@ TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
         compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
     std::vector<compose::SampleRecord> rows;
     ASSERT_TRUE(compose::run_samples(job, rows));
-    if (compose::montecarlo_report(job, rows).quantiles.at(0).driver.empty()) break;
+    if (report::montecarlo_report(job, rows).quantiles.at(0).driver.empty()) break;
     ASSERT_LT(seed, 20u) << "the ignored key is significant on 20 seeds in a row";
   }
   notes.clear();
   const compose::MonteCarloJob alone =
       compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
-  (void)compose::run_montecarlo(alone, dir.path() / "alone", false, false, notes);
+  (void)report::run_montecarlo(alone, dir.path() / "alone", false, false, notes);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "alone" / "scatter.png"));
   EXPECT_EQ(std::filesystem::exists(dir.path() / "alone" / "histograms.png"), drawn);
   bool said = false;
@@ -410,13 +413,13 @@ TEST(MonteCarloReport, AnUndefinedCorrelationIsNullAndADashNeverZero) {
   std::size_t reached = 0;
   for (const compose::SampleRecord& s : records) reached += s.metrics.at(1).has_value() ? 1 : 0;
   ASSERT_EQ(reached, 0u) << "the test needs a metric no sample defines";
-  const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
-  const compose::MonteCarloReport::Quantiles& never = r.quantiles.at(1);
+  const report::MonteCarloReport r = report::montecarlo_report(job, records);
+  const report::MonteCarloReport::Quantiles& never = r.quantiles.at(1);
   EXPECT_EQ(never.defined, 0u);
   EXPECT_FALSE(never.tested);
   EXPECT_TRUE(never.driver.empty());
   for (std::size_t key = 0; key < 2; ++key) EXPECT_FALSE(r.correlation[key][1].has_value());
-  const nlohmann::json j = compose::montecarlo_json(job, records, r);
+  const nlohmann::json j = report::montecarlo_json(job, records, r);
   EXPECT_TRUE(j["spearman"]["plant.truth.A[0][0]"]["reaching_time"].is_null());
   EXPECT_TRUE(j["spearman"]["settling.error_band"]["reaching_time"].is_null());
   EXPECT_EQ(j["quantiles"]["reaching_time"]["driver_verdict"], "undefined");
@@ -428,7 +431,7 @@ TEST(MonteCarloReport, AnUndefinedCorrelationIsNullAndADashNeverZero) {
   EXPECT_EQ(j["quantiles"]["state_deviation.x1.final"]["driver"], "plant.truth.A[0][0]");
   // In report.md: the never-defined metric's row of quantiles and its correlation column are
   // dashes, with n = 0; no 0.0 stands for it.
-  const std::string md = compose::montecarlo_markdown(job, records, r);
+  const std::string md = report::montecarlo_markdown(job, records, r);
   EXPECT_THAT(md, HasSubstr("| reaching_time | 0 | – | – | – | – | – | – | – | – |"));
   EXPECT_THAT(md, HasSubstr("reaching_time (n = 0) |"));
   const std::size_t table = md.find("## Rank correlation");
@@ -453,13 +456,13 @@ TEST(MonteCarloReport, AConstantMetricHasNoCorrelation) {
   std::vector<compose::SampleRecord> records;
   ASSERT_TRUE(compose::run_samples(job, records));
   ASSERT_EQ(records.front().metrics[0], records.back().metrics[0]);
-  const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
+  const report::MonteCarloReport r = report::montecarlo_report(job, records);
   EXPECT_EQ(r.quantiles[0].defined, 30u);
   EXPECT_FALSE(r.correlation[0][0].has_value());
   EXPECT_EQ(r.quantiles[0].values.front(), r.quantiles[0].values.back());
-  const nlohmann::json j = compose::montecarlo_json(job, records, r);
+  const nlohmann::json j = report::montecarlo_json(job, records, r);
   EXPECT_TRUE(j["spearman"]["settling.error_band"]["state_deviation.x1.final"].is_null());
-  EXPECT_THAT(compose::montecarlo_markdown(job, records, r),
+  EXPECT_THAT(report::montecarlo_markdown(job, records, r),
               HasSubstr("| settling.error_band | – |"));
 }
 
@@ -480,7 +483,7 @@ TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
   }
   ASSERT_GT(stable, 0u);
   ASSERT_LT(stable, 90u) << "the test needs samples that settle and samples that do not";
-  const compose::MonteCarloReport r = compose::montecarlo_report(job, records);
+  const report::MonteCarloReport r = report::montecarlo_report(job, records);
   ASSERT_EQ(r.fractions.size(), 2u);
   EXPECT_EQ(r.fractions[0].what, "completed");
   EXPECT_EQ(r.fractions[0].count, completed);
@@ -489,14 +492,14 @@ TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
   EXPECT_EQ(r.fractions[1].n, 90u);
   EXPECT_EQ(r.fractions[1].same_as,
             (std::vector<std::string>{"settled (required)", "passed (every requirement)"}));
-  const std::string md = compose::montecarlo_markdown(job, records, r);
+  const std::string md = report::montecarlo_markdown(job, records, r);
   EXPECT_THAT(md, HasSubstr("| stable (completed and settled) = settled (required) = passed "
                             "(every requirement) | " +
                             std::to_string(stable) + " | 90 |"));
   // One row of that count in the table: no "| settled |" and no "| passed" row of its own.
   EXPECT_THAT(md, ::testing::Not(HasSubstr("| settled |")));
   EXPECT_THAT(md, ::testing::Not(HasSubstr("\n| passed")));
-  const nlohmann::json j = compose::montecarlo_json(job, records, r);
+  const nlohmann::json j = report::montecarlo_json(job, records, r);
   EXPECT_EQ(j["fractions"].size(), 2u);
   // With a bound too, passed is its own row again, and settled still is the stable row.
   std::string bounded = text;
@@ -506,7 +509,7 @@ TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
       compose::prepare_montecarlo(config_of(bounded), plugins(), 90);
   std::vector<compose::SampleRecord> records2;
   ASSERT_TRUE(compose::run_samples(job2, records2));
-  const compose::MonteCarloReport r2 = compose::montecarlo_report(job2, records2);
+  const report::MonteCarloReport r2 = report::montecarlo_report(job2, records2);
   ASSERT_EQ(r2.fractions.size(), 4u);
   EXPECT_EQ(r2.fractions[1].same_as, std::vector<std::string>{"settled (required)"});
   EXPECT_EQ(r2.fractions[2].what, "state_deviation.x1.final <= 1");
@@ -569,17 +572,17 @@ max = 0.1
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins());
   std::vector<compose::SampleRecord> records;
   ASSERT_TRUE(compose::run_samples(job, records));
-  const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
+  const report::MonteCarloReport report = report::montecarlo_report(job, records);
   test::TempDir dir;
-  const compose::FigureSet f = compose::montecarlo_figure_scripts(dir.path(), job, records, report);
+  const output::FigureSet f = report::montecarlo_figure_scripts(dir.path(), job, records, report);
   ASSERT_FALSE(f.scripts.empty());
   const std::string& h = f.scripts[0].second;
   // h in ft, the elevator dE_cmd in rad.
-  EXPECT_THAT(h, HasSubstr("set xlabel " + compose::gnuplot_string("tracking.h.iae [ft·s]", 80)));
+  EXPECT_THAT(h, HasSubstr("set xlabel " + output::gnuplot_string("tracking.h.iae [ft·s]", 80)));
   EXPECT_THAT(
-      h, HasSubstr("set xlabel " + compose::gnuplot_string(
+      h, HasSubstr("set xlabel " + output::gnuplot_string(
                                        "chatter.inputs.dE_cmd.total_variation_rate [rad/s]", 80)));
-  EXPECT_THAT(h, HasSubstr("set xlabel " + compose::gnuplot_string("max_abs_error.h [ft]", 80)));
+  EXPECT_THAT(h, HasSubstr("set xlabel " + output::gnuplot_string("max_abs_error.h [ft]", 80)));
   // Three panels in one 500 px column at 8 pt: title lines of at most 82 characters.
   const std::size_t at = h.find(" title \"");
   ASSERT_NE(at, std::string::npos);
@@ -587,13 +590,13 @@ max = 0.1
   std::size_t from = 1, lines = 0;
   for (std::size_t nl = literal.find("\\n");; nl = literal.find("\\n", from)) {
     const std::size_t end = nl == std::string::npos ? literal.size() - 1 : nl;
-    EXPECT_LE(end - from, compose::title_width(500, 8)) << literal;
+    EXPECT_LE(end - from, output::title_width(500, 8)) << literal;
     ++lines;
     if (nl == std::string::npos) break;
     from = nl + 2;
   }
   EXPECT_GE(lines, 4u) << literal;  // 316 characters of title, then the sample count.
-  EXPECT_LE(compose::title_width(500, 8), 82u);
+  EXPECT_LE(output::title_width(500, 8), 82u);
   EXPECT_TRUE(literal.ends_with("4 samples, a panel per metric\"")) << literal;
   for (const std::string& file : f.data) EXPECT_TRUE(std::filesystem::exists(dir.path() / file));
 }

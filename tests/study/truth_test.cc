@@ -20,6 +20,13 @@
 #include <smc/compose/simulate_config.h>
 #include <smc/compose/tune_run.h>
 #include <smc/compose/tune_scenarios.h>
+#include <smc/report/compare_files.h>
+#include <smc/report/compare_report.h>
+#include <smc/report/montecarlo_files.h>
+#include <smc/report/montecarlo_report.h>
+#include <smc/report/tune_files.h>
+#include <smc/report/tune_report.h>
+#include <smc/report/tuned_toml.h>
 
 namespace smc {
 namespace {
@@ -298,16 +305,16 @@ set = { "plant.params.mass" = 0.024 }
   EXPECT_EQ(r.rows[0].design, r.rows[1].design);
   EXPECT_EQ(r.rows[2].design, r.rows[3].design);
   EXPECT_NE(r.rows[0].design, r.rows[2].design);
-  const nlohmann::json j = compose::compare_json(job, r);
+  const nlohmann::json j = report::compare_json(job, r);
   EXPECT_EQ(j["rows"][1]["design"], "nominal");
-  EXPECT_THAT(compose::compare_markdown(job, r), HasSubstr("designed once on the nominal model"));
+  EXPECT_THAT(report::compare_markdown(job, r), HasSubstr("designed once on the nominal model"));
 
   const compose::CompareJob again =
       compose::prepare_compare(config_of(grid("redesign = true\n")), plugins(), 1);
   EXPECT_EQ(again.setup.scenarios[1].keys.at(0), "plant.params.mass");
   const compose::CompareResult r2 = compose::run_compare(again);
   EXPECT_NE(r2.rows[0].design, r2.rows[1].design);
-  EXPECT_EQ(compose::compare_json(again, r2)["rows"][1]["design"], "redesigned");
+  EXPECT_EQ(report::compare_json(again, r2)["rows"][1]["design"], "redesigned");
 }
 
 TEST(Truth, ATuningScenarioPerturbsTheTruthUnderTheTunedDesign) {

@@ -15,9 +15,12 @@
 
 #include <smc/compose/config.h>
 #include <smc/compose/simulate_config.h>
-#include <smc/compose/tune_checks.h>
 #include <smc/compose/tune_run.h>
 #include <smc/compose/tune_scenarios.h>
+#include <smc/report/tune_checks.h>
+#include <smc/report/tune_files.h>
+#include <smc/report/tune_report.h>
+#include <smc/report/tuned_toml.h>
 
 #include "support/noisy_double_integrator.h"
 
@@ -61,11 +64,11 @@ TEST(TuneNoise, EightRealizationsPassMoreFreshSeedsThanOne) {
             << ")\n";
   ::testing::Test::RecordProperty("pass_rate_1", std::to_string(p1));
   ::testing::Test::RecordProperty("pass_rate_8", std::to_string(p8));
-  EXPECT_LT(p1, compose::kValidationPassRate);  // The problem overfits one realization...
-  EXPECT_GT(p8, p1);                            // ...and eight do better.
+  EXPECT_LT(p1, report::kValidationPassRate);  // The problem overfits one realization...
+  EXPECT_GT(p8, p1);                           // ...and eight do better.
   // The warning says so, in the words of the manual.
   bool warned = false;
-  for (const std::string& w : compose::tuning_warnings(one, r1)) {
+  for (const std::string& w : report::tuning_warnings(one, r1)) {
     warned = warned ||
              w.find("tuned on 1 realization, passes 'nominal' on " +
                     std::to_string(r1.validation->scenarios[0].passed) +
@@ -86,7 +89,7 @@ TEST(TuneNoise, TheValidationTableCountsWhatPlainSimulationsOfItsSeedsGive) {
   const compose::TuneJob j = job(tuning(2, 12));
   const study::TuneResult r = compose::run_tune(j);
   ASSERT_TRUE(r.best.feasible);
-  const nlohmann::json json = compose::tuning_json(j, r);
+  const nlohmann::json json = report::tuning_json(j, r);
   const MetricBound bound = parse_bound(kBound);
   // The scenario's configuration with the tuned gain and a seed, flown as smc simulate would.
   const auto fly = [&](std::int64_t seed) {
@@ -122,7 +125,7 @@ TEST(TuneNoise, TheValidationTableCountsWhatPlainSimulationsOfItsSeedsGive) {
   const auto [low, high] = wilson(static_cast<double>(passed), 12.0);
   EXPECT_NEAR(v["wilson_95"][0].get<double>(), low, 1e-12);
   EXPECT_NEAR(v["wilson_95"][1].get<double>(), high, 1e-12);
-  const std::string report = compose::tuning_report(j, r);
+  const std::string report = report::tuning_report(j, r);
   EXPECT_THAT(report, HasSubstr("## Validation on fresh noise"));
   EXPECT_THAT(report, HasSubstr("| nominal | 12 fresh | " + std::to_string(passed) + "/12 = "));
   EXPECT_EQ(report.find("overfit") != std::string::npos, passed < 0.95 * 12) << report;
@@ -133,7 +136,7 @@ TEST(TuneNoise, WhatBindsIsTheLeastMarginComputedFromTheValues) {
   const study::TuneResult r = compose::run_tune(j);
   ASSERT_TRUE(r.best.feasible);
   EXPECT_FALSE(r.validation.has_value());  // validation_realizations = 0.
-  const nlohmann::json json = compose::tuning_json(j, r);
+  const nlohmann::json json = report::tuning_json(j, r);
   EXPECT_TRUE(json["validation"].is_null());
   // The worst realization's final error, from the three realizations' margins.
   double worst = -1.0;
@@ -155,7 +158,7 @@ TEST(TuneNoise, WhatBindsIsTheLeastMarginComputedFromTheValues) {
   const compose::TuneJob jl = job(loose);
   const study::TuneResult rl = compose::run_tune(jl);
   ASSERT_TRUE(rl.best.feasible);
-  const nlohmann::json jsonl = compose::tuning_json(jl, rl);
+  const nlohmann::json jsonl = report::tuning_json(jl, rl);
   const double m =
       (jsonl["best"]["scenarios"][0]["constraints"]["tracking.x.max_abs_final <= 0.25"]["value"]
            .get<double>() -
@@ -163,14 +166,14 @@ TEST(TuneNoise, WhatBindsIsTheLeastMarginComputedFromTheValues) {
       0.25;
   ASSERT_LT(m, -0.01);
   EXPECT_TRUE(jsonl["binding"].is_null()) << jsonl["binding"].dump();
-  EXPECT_THAT(compose::tuning_report(jl, rl), HasSubstr("Nothing binds"));
+  EXPECT_THAT(report::tuning_report(jl, rl), HasSubstr("Nothing binds"));
 }
 
 TEST(TuneNoise, TheCliffFlagsAreTheFlipsOfIndependentFlightsAtEachNeighbour) {
   const compose::TuneJob j = job(tuning(2, 0));
   const study::TuneResult r = compose::run_tune(j);
   ASSERT_TRUE(r.best.feasible);
-  const nlohmann::json json = compose::tuning_json(j, r);
+  const nlohmann::json json = report::tuning_json(j, r);
   const MetricBound bound = parse_bound(kBound);
   const nlohmann::json& seeds = json["noise"]["seeds"]["nominal"];
   // The worst margin over the two realizations tuned on, at lambda = `value`.
@@ -243,10 +246,10 @@ TEST(TuneNoise, WithoutNoiseRealizationsAreRefusedAndValidationIsOneDeterministi
   const study::ScenarioValidation& v = r.validation->scenarios.at(0);
   EXPECT_FALSE(v.noisy);
   EXPECT_EQ(v.flights, 1U);
-  const nlohmann::json json = compose::tuning_json(j, r);
+  const nlohmann::json json = report::tuning_json(j, r);
   EXPECT_FALSE(json["validation"]["scenarios"][0]["noise"].get<bool>());
   EXPECT_TRUE(json["noise"]["seeds"]["nominal"].is_null());
-  EXPECT_THAT(compose::tuning_report(j, r), HasSubstr("| nominal | 1, no noise | "));
+  EXPECT_THAT(report::tuning_report(j, r), HasSubstr("| nominal | 1, no noise | "));
 }
 
 }  // namespace tune_noise_test

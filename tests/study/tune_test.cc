@@ -15,6 +15,9 @@
 #include <smc/compose/simulate_config.h>
 #include <smc/compose/tune_run.h>
 #include <smc/compose/tune_worst.h>
+#include <smc/report/tune_files.h>
+#include <smc/report/tune_report.h>
+#include <smc/report/tuned_toml.h>
 
 #include "support/example2.h"
 #include "support/expect.h"
@@ -132,7 +135,7 @@ TEST(Tune, TheSameSeedGivesTheSameBitsWithOneAndTwoThreads) {
     EXPECT_EQ(a.optimizer.history[i].value.objective, b.optimizer.history[i].value.objective);
   }
   EXPECT_EQ(a.best.values, b.best.values);
-  EXPECT_EQ(compose::tuned_toml(one, a), compose::tuned_toml(two, b));
+  EXPECT_EQ(report::tuned_toml(one, a), report::tuned_toml(two, b));
 }
 
 TEST(Tune, NoiseFollowsTheTuningSeedAndTheScenarioWhateverTheThreads) {

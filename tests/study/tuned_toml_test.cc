@@ -1,4 +1,4 @@
-// tuned.toml (compose::tuned_toml): the user's own text with only what smc tune changed edited
+// tuned.toml (report::tuned_toml): the user's own text with only what smc tune changed edited
 // in, which the project's reader reads back as exactly the configuration the tuner chose.
 
 #include <gmock/gmock.h>
@@ -12,6 +12,9 @@
 #include <smc/compose/config.h>
 #include <smc/compose/simulate_config.h>
 #include <smc/compose/tune_run.h>
+#include <smc/report/tune_files.h>
+#include <smc/report/tune_report.h>
+#include <smc/report/tuned_toml.h>
 
 namespace smc {
 namespace {
@@ -92,7 +95,7 @@ struct Tuned {
 Tuned tune(const compose::Config& config) {
   Tuned t{compose::prepare_tune(config, plugins()), {}, {}};
   t.result = compose::run_tune(t.job);
-  t.text = compose::tuned_toml(t.job, t.result);
+  t.text = report::tuned_toml(t.job, t.result);
   return t;
 }
 

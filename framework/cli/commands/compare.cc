@@ -8,8 +8,10 @@
 
 #include <smc/compose/compare_run.h>
 #include <smc/compose/design_config.h>
-#include <smc/compose/output_dir.h>
-#include <smc/compose/progress.h>
+#include <smc/output/output_dir.h>
+#include <smc/output/progress.h>
+#include <smc/report/compare_files.h>
+#include <smc/report/compare_report.h>
 
 namespace smc::cli::command {
 
@@ -39,9 +41,9 @@ int run(const Args& args) {
     cluster.serve(compose::compare_task(job, nullptr));
     return kOk;
   }
-  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
+  if (!args.out.empty()) output::check_output_dir(args.out, args.force);
   const std::size_t cells = job.variants.size() * job.setup.scenarios.size();
-  compose::Progress progress("compare", cells);
+  output::Progress progress("compare", cells);
   compose::CompareResult result;
   {
     const InterruptGuard guard;
@@ -53,12 +55,12 @@ int run(const Args& args) {
     progress.finish();
   }
   std::vector<std::string> notes;
-  if (!args.out.empty()) notes = compose::write_compare(args.out, true, job, result);
+  if (!args.out.empty()) notes = report::write_compare(args.out, true, job, result);
   for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
   if (args.json) {
-    std::cout << compose::compare_json(job, result).dump(2) << "\n";
+    std::cout << report::compare_json(job, result).dump(2) << "\n";
   } else {
-    std::cout << compose::compare_markdown(job, result);
+    std::cout << report::compare_markdown(job, result);
     if (!args.out.empty()) {
       std::cout << "\nWritten to " << args.out
                 << ": compare.md, compare.csv, compare.json, ranking.png, heatmap.png, "

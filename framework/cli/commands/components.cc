@@ -3,7 +3,7 @@
 #include <smc/cli/command.h>
 #include <iostream>
 
-#include <smc/compose/components_report.h>
+#include <smc/report/components_report.h>
 
 namespace smc::cli::command {
 
@@ -16,9 +16,9 @@ struct Args {
 
 int run(const Args& args) {
   if (args.json) {
-    std::cout << compose::components_json().dump(2) << "\n";
+    std::cout << report::components_json().dump(2) << "\n";
   } else {
-    compose::print_components(std::cout);
+    report::print_components(std::cout);
   }
   return kOk;
 }

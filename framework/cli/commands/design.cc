@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include <smc/compose/design_config.h>
-#include <smc/compose/design_report.h>
+#include <smc/report/design_report.h>
 
 namespace smc::cli::command {
 
@@ -25,9 +25,9 @@ int run(const Args& args) {
                           PluginSearchPath::from_environment());
   std::ostringstream text;
   if (args.json) {
-    text << compose::design_json(job).dump(2) << "\n";
+    text << report::design_json(job).dump(2) << "\n";
   } else {
-    compose::print_design(text, job);
+    report::print_design(text, job);
   }
   print_or_write(text.str(), args.output);
   return kOk;

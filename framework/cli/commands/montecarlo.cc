@@ -9,8 +9,10 @@
 
 #include <smc/compose/design_config.h>
 #include <smc/compose/montecarlo_run.h>
-#include <smc/compose/output_dir.h>
-#include <smc/compose/progress.h>
+#include <smc/output/output_dir.h>
+#include <smc/output/progress.h>
+#include <smc/report/montecarlo_files.h>
+#include <smc/report/montecarlo_report.h>
 
 namespace smc::cli::command {
 
@@ -69,7 +71,7 @@ int run(const Args& args) {
       // run_montecarlo() says what is wrong with the folder.
     }
   }
-  compose::Progress progress("montecarlo", job.sampler->size());
+  output::Progress progress("montecarlo", job.sampler->size());
   const auto on_progress = [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); };
   std::vector<compose::SampleRecord> records;
   std::vector<std::string> notes;
@@ -80,18 +82,18 @@ int run(const Args& args) {
       complete =
           compose::run_samples(job, records, {}, on_progress, &interrupted, &cluster.runner());
     } else {
-      records = compose::run_montecarlo(job, args.out, args.force, args.resume, notes, on_progress,
-                                        &interrupted, &cluster.runner());
+      records = report::run_montecarlo(job, args.out, args.force, args.resume, notes, on_progress,
+                                       &interrupted, &cluster.runner());
       complete = records.size() == job.sampler->size();
     }
     progress.finish();
   }
   for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
-  const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
+  const report::MonteCarloReport report = report::montecarlo_report(job, records);
   if (args.json) {
-    std::cout << compose::montecarlo_json(job, records, report).dump(2) << "\n";
+    std::cout << report::montecarlo_json(job, records, report).dump(2) << "\n";
   } else {
-    std::cout << compose::montecarlo_markdown(job, records, report);
+    std::cout << report::montecarlo_markdown(job, records, report);
     if (!args.out.empty() && complete) {
       std::string written;
       for (const char* file : {"samples.csv", "report.md", "montecarlo.json", "histograms.png",

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include <smc/compose/new_plant.h>
+#include <smc/report/new_plant.h>
 
 namespace smc::cli::command {
 
@@ -19,7 +19,7 @@ struct Args {
 
 int run(const Args& args) {
   const std::string dir = args.dir.empty() ? args.name : args.dir;
-  for (const std::string& file : compose::new_plant(args.name, dir, args.force)) {
+  for (const std::string& file : report::new_plant(args.name, dir, args.force)) {
     std::cout << "  " << (std::filesystem::path(dir) / file).string() << "\n";
   }
   std::cout << "Build it against an installed smc:\n"

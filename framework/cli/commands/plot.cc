@@ -4,7 +4,7 @@
 #include <smc/cli/command.h>
 #include <iostream>
 
-#include <smc/compose/run_plot.h>
+#include <smc/output/run_plot.h>
 
 namespace smc::cli::command {
 
@@ -23,7 +23,7 @@ struct Args {
 };
 
 int run(const Args& args) {
-  compose::PlotRequest request;
+  output::PlotRequest request;
   for (const std::string& r : args.runs) request.runs.emplace_back(r);
   request.out = args.out;
   request.force = args.force;
@@ -33,7 +33,7 @@ int run(const Args& args) {
   request.labels = args.labels;
   request.title = args.title;
   std::string note;
-  const std::vector<std::string> written = compose::plot_runs(request, note);
+  const std::vector<std::string> written = output::plot_runs(request, note);
   if (!note.empty()) std::cerr << "smc: warning: " << note << "\n";
   const std::string where = args.out.empty() ? args.runs.front() : args.out;
   for (const std::string& file : written) std::cout << "  " << where << "/" << file << "\n";

@@ -6,8 +6,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include <smc/compose/plugin_card.h>
-#include <smc/compose/plugins_report.h>
+#include <smc/report/plugin_card.h>
+#include <smc/report/plugins_report.h>
 
 namespace smc::cli::command {
 
@@ -22,11 +22,11 @@ struct Args {
 
 int card(const Args& args) {
   const nlohmann::json c =
-      compose::plugin_card_json(args.name, PluginSearchPath::from_environment());
+      report::plugin_card_json(args.name, PluginSearchPath::from_environment());
   if (args.json) {
     std::cout << c.dump(2) << "\n";
   } else {
-    compose::print_plugin_card(std::cout, c);
+    report::print_plugin_card(std::cout, c);
   }
   return kOk;
 }
@@ -35,9 +35,9 @@ int list(const Args& args) {
   const PluginSearchPath path = PluginSearchPath::from_environment();
   const auto listing = list_plugins(path);
   if (args.json) {
-    std::cout << compose::plugins_json(listing, path).dump(2) << "\n";
+    std::cout << report::plugins_json(listing, path).dump(2) << "\n";
   } else {
-    compose::print_plugins(std::cout, listing, path);
+    report::print_plugins(std::cout, listing, path);
   }
   return kOk;
 }
@@ -47,10 +47,10 @@ int check(const Args& args) {
   bool all = true;
   nlohmann::json reports = nlohmann::json::array();
   for (const std::string& ref : args.check) {
-    const PlantCheckReport report = compose::check_plugin_ref(ref, path);
+    const PlantCheckReport report = report::check_plugin_ref(ref, path);
     all = all && report.passed();
     if (args.json) {
-      reports.push_back(compose::check_report_json(report));
+      reports.push_back(report::check_report_json(report));
     } else {
       std::cout << format_report(report);
     }

@@ -6,12 +6,12 @@
 #include <iostream>
 #include <sstream>
 
-#include <smc/compose/atomic_write.h>
-#include <smc/compose/output_dir.h>
-#include <smc/compose/progress.h>
-#include <smc/compose/run_files.h>
-#include <smc/compose/run_plot.h>
+#include <smc/output/atomic_write.h>
+#include <smc/output/output_dir.h>
+#include <smc/output/progress.h>
+#include <smc/output/run_plot.h>
 #include <smc/paper/reproduce.h>
+#include <smc/report/run_files.h>
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -30,8 +30,8 @@ struct Args {
 };
 
 int run(const Args& args) {
-  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
-  compose::Progress progress("reproduce", 2 * paper::case_count());
+  if (!args.out.empty()) output::check_output_dir(args.out, args.force);
+  output::Progress progress("reproduce", 2 * paper::case_count());
   const paper::Reproduction r = paper::reproduce(PluginSearchPath::from_environment(), &progress);
   if (!args.out.empty()) {
     // Each case's folder, then each case flown with the printed gains beside our design (in
@@ -45,19 +45,19 @@ int run(const Args& args) {
     }
     const std::size_t cases = r.cases.size();
     std::vector<std::string> notes(cases + pairs.size());
-    compose::write_staged(args.out, [&](const std::filesystem::path& stage) {
+    output::write_staged(args.out, [&](const std::filesystem::path& stage) {
       std::filesystem::create_directory(stage / "pairs");
       std::atomic<std::size_t> written{0};
       const auto task = [&](std::size_t i) {
         if (i < cases) {
           const std::filesystem::path dir = stage / r.cases[i].id;
           std::filesystem::create_directory(dir);
-          compose::write_run(dir, r.cases[i].job, r.cases[i].result, notes[i]);
+          report::write_run(dir, r.cases[i].job, r.cases[i].result, notes[i]);
           progress.update(cases + ++written, 0.0, "figures");
           return;
         }
         const auto& [ours, printed] = pairs[i - cases];
-        compose::PlotRequest pair;
+        output::PlotRequest pair;
         pair.runs = {stage / ours, stage / printed};
         pair.labels = {"our design", "printed gains"};
         pair.out = stage / "pairs" / (ours + "_vs_printed");
@@ -66,16 +66,16 @@ int run(const Args& args) {
         for (const paper::ReproductionCase& c : r.cases) {
           if (c.id == ours) pair.title = c.job.title + " and with the printed gains";
         }
-        (void)compose::plot_runs(pair, notes[i]);
+        (void)output::plot_runs(pair, notes[i]);
       };
       parallel_for(cases, task);
       parallel_for(pairs.size(), [&](std::size_t k) { task(cases + k); });
       progress.finish();
       std::ostringstream text;
       paper::print_claims(text, r);
-      compose::atomic_write(stage / "claims.txt", text.str());
-      compose::atomic_write(stage / "claims.md", paper::claims_markdown(r));
-      compose::atomic_write(stage / "claims.json", paper::reproduction_json(r).dump(2) + "\n");
+      output::atomic_write(stage / "claims.txt", text.str());
+      output::atomic_write(stage / "claims.md", paper::claims_markdown(r));
+      output::atomic_write(stage / "claims.json", paper::reproduction_json(r).dump(2) + "\n");
     });
     // Each distinct note once, with the cases it concerns (one line for gnuplot missing).
     std::vector<std::pair<std::string, std::vector<std::string>>> distinct;

@@ -6,8 +6,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include <smc/compose/batch.h>
-#include <smc/compose/run_report.h>
+#include <smc/report/batch.h>
+#include <smc/report/run_report.h>
 
 namespace smc::cli::command {
 
@@ -25,16 +25,16 @@ struct Args {
 };
 
 int run(const Args& args) {
-  const std::vector<compose::BatchRun> runs = compose::prepare_batch(
+  const std::vector<report::BatchRun> runs = report::prepare_batch(
       args.configs, args.sets, PluginSearchPath::from_environment(), args.unsets);
   nlohmann::json summaries = nlohmann::json::array();
-  const compose::BatchVerdict verdict = compose::fly_batch(
+  const report::BatchVerdict verdict = report::fly_batch(
       runs, {args.out, args.force, args.degrees},
-      [&](const compose::BatchRun& run, const SimulationResult& result) {
+      [&](const report::BatchRun& run, const SimulationResult& result) {
         if (args.json) {
-          summaries.push_back(compose::summary_json(run.job, result));
+          summaries.push_back(report::summary_json(run.job, result));
         } else {
-          compose::print_run(std::cout, run.job, result);
+          report::print_run(std::cout, run.job, result);
         }
       },
       [](const std::string& note) { std::cerr << "smc: warning: " << note << "\n"; });

@@ -5,7 +5,7 @@
 
 #include <smc/compose/design_config.h>
 #include <smc/compose/operating_config.h>
-#include <smc/compose/operating_report.h>
+#include <smc/report/operating_report.h>
 
 namespace smc::cli::command {
 
@@ -62,7 +62,7 @@ int run(const Args& args) {
   if (args.json) {
     nlohmann::json list = nlohmann::json::array();
     for (std::size_t k = 0; k < points.size(); ++k) {
-      nlohmann::json j = compose::trim_json(points[k], info);
+      nlohmann::json j = report::trim_json(points[k], info);
       j["condition"] = titles[k];
       list.push_back(std::move(j));
     }
@@ -71,7 +71,7 @@ int run(const Args& args) {
     for (std::size_t k = 0; k < points.size(); ++k) {
       if (k > 0) text << "\n";
       text << titles[k] << ": ";
-      compose::print_trim(text, points[k], info);
+      report::print_trim(text, points[k], info);
     }
   }
   print_or_write(text.str(), args.output);

@@ -9,12 +9,15 @@
 #include <iostream>
 
 #include <smc/compose/design_config.h>
-#include <smc/compose/output_dir.h>
-#include <smc/compose/progress.h>
-#include <smc/compose/tune_checks.h>
-#include <smc/compose/tune_pareto.h>
 #include <smc/compose/tune_run.h>
 #include <smc/compose/tune_worst.h>
+#include <smc/output/output_dir.h>
+#include <smc/output/progress.h>
+#include <smc/report/tune_checks.h>
+#include <smc/report/tune_files.h>
+#include <smc/report/tune_pareto.h>
+#include <smc/report/tune_report.h>
+#include <smc/report/tuned_toml.h>
 
 namespace smc::cli::command {
 
@@ -52,15 +55,15 @@ int run(const Args& args) {
     cluster.serve(compose::tune_task(job));
     return kOk;
   }
-  if (!args.out.empty()) compose::check_output_dir(args.out, args.force);
-  if (args.pareto > 0) (void)compose::pareto_constraint(job);  // Before the long search.
+  if (!args.out.empty()) output::check_output_dir(args.out, args.force);
+  if (args.pareto > 0) (void)report::pareto_constraint(job);  // Before the long search.
 
   const study::OptimizerOptions& o = job.setup.spec.optimizer;
   const std::size_t budget =
       static_cast<std::size_t>(1 + (o.global == "none" ? 0 : o.global_evaluations) +
                                (o.local == "none" ? 0 : o.local_evaluations));
   const bool terminal = ::isatty(STDERR_FILENO) == 1;
-  compose::Progress progress("tune", budget);
+  output::Progress progress("tune", budget);
   int last_best = 0;
   const study::TuneObserver observer = [&](const study::HistoryEntry& e,
                                            const study::HistoryEntry& best) {
@@ -76,7 +79,7 @@ int run(const Args& args) {
     }
   };
   study::TuneResult result;
-  std::optional<compose::ParetoSweep> sweep;
+  std::optional<report::ParetoSweep> sweep;
   compose::WorstCaseSearch worst;
   const bool worst_case = !job.setup.worst_case.box.empty();
   {
@@ -86,19 +89,19 @@ int run(const Args& args) {
     progress.finish();
     if (args.pareto > 0 && !interrupted) {
       std::cerr << "smc tune: tracing the trade-off with " << args.pareto << " more tunings\n";
-      sweep = compose::pareto_sweep(job, result, args.pareto, &interrupted);
+      sweep = report::pareto_sweep(job, result, args.pareto, &interrupted);
     }
   }
-  const compose::ParetoSweep* front = sweep ? &*sweep : nullptr;
-  const compose::TuneExtras extras{front, worst_case ? &worst : nullptr};
+  const report::ParetoSweep* front = sweep ? &*sweep : nullptr;
+  const report::TuneExtras extras{front, worst_case ? &worst : nullptr};
 
   std::vector<std::string> notes;
-  if (!args.out.empty()) notes = compose::write_tuning(args.out, true, job, result, extras);
+  if (!args.out.empty()) notes = report::write_tuning(args.out, true, job, result, extras);
   for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
   if (args.json) {
-    std::cout << compose::tuning_json(job, result, extras).dump(2) << "\n";
+    std::cout << report::tuning_json(job, result, extras).dump(2) << "\n";
   } else {
-    std::cout << compose::tuning_report(job, result, extras);
+    std::cout << report::tuning_report(job, result, extras);
     if (!args.out.empty()) {
       std::cout << "\nWritten to " << args.out << ": tuned.toml (fly it with `smc simulate "
                 << args.out << "/tuned.toml`), tuning.json, report.md, convergence.png, "
@@ -106,7 +109,7 @@ int run(const Args& args) {
     }
   }
   // The findings the report holds that must not be missed, on stderr too.
-  for (const std::string& w : compose::tuning_warnings(job, result)) {
+  for (const std::string& w : report::tuning_warnings(job, result)) {
     std::cerr << "smc: warning: " << w << "\n";
   }
   if (interrupted) {

@@ -14,10 +14,9 @@
 #include <sstream>
 
 #include <smc/compose/component_config.h>
-#include <smc/compose/design_report.h>
-#include <smc/compose/json_values.h>
 #include <smc/compose/operating_config.h>
 #include <smc/compose/run_options.h>
+#include <smc/output/json_values.h>
 
 namespace smc::compose {
 
@@ -266,7 +265,7 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
 
   DesignJob job;
   job.config_source = config.source();
-  job.config = table_json(config.root());
+  job.config = output::table_json(config.root());
 
   const Section plant = top.table("plant");
   if (!plant.present()) {
@@ -369,6 +368,13 @@ Config load_config(const std::string& file, const std::vector<std::string>& over
   for (const auto& key : unsets) config.remove_key(key);
   for (const auto& assignment : overrides) config.apply_override(assignment);
   return config;
+}
+
+std::string schedule_variable(const DesignJob& job) {
+  if (!job.problem.schedule) return "";
+  return job.problem.schedule->on == ScheduleOn::kReference
+             ? "the command of " + job.problem.tracked_outputs.front()
+             : job.problem.schedule->state;
 }
 
 }  // namespace smc::compose

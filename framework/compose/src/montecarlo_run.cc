@@ -8,12 +8,10 @@
 #include <charconv>
 #include <fstream>
 
-#include <smc/compose/atomic_write.h>
 #include <smc/compose/compare_config.h>
-#include <smc/compose/output_dir.h>
-#include <smc/compose/plot_data.h>
-#include <smc/compose/run_report.h>
 #include <smc/compose/tune_scenarios.h>
+#include <smc/output/json_values.h>
+#include <smc/output/plot_data.h>
 
 namespace smc::compose {
 
@@ -37,7 +35,7 @@ bool parse_flag(const std::string& text, const std::string& where) {
 
 SampleRecord parse_line(const MonteCarloJob& job, const std::string& line,
                         const std::string& where) {
-  const std::vector<std::string> f = csv_fields(line);
+  const std::vector<std::string> f = output::csv_fields(line);
   const std::size_t d = job.setup.parameters.size(), r = job.requirements.size(),
                     m = job.setup.metrics.size();
   const std::size_t noise = job.flights->noisy() ? 1 : 0;
@@ -74,39 +72,6 @@ SampleRecord parse_line(const MonteCarloJob& job, const std::string& line,
                                      : std::optional<double>(parse_double(f[k], where)));
   }
   return s;
-}
-
-// The plan as run.json keeps it: what a resumed run must agree with.
-nlohmann::json plan_json(const MonteCarloJob& job) {
-  nlohmann::json keys = nlohmann::json::array();
-  for (const UncertainKey& k : job.setup.parameters) {
-    keys.push_back({{"key", k.key},
-                    {"distribution", to_string(k.distribution.kind)},
-                    {"min", k.distribution.min},
-                    {"max", k.distribution.max},
-                    {"mean", k.distribution.mean},
-                    {"std", k.distribution.std}});
-  }
-  // FNV-1a of the configuration's text: the same file with the same --set.
-  ByteHash text;
-  text.add(job.config->toml_text());
-  const std::uint64_t hash = text.value();
-  nlohmann::json correlation = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < job.setup.plan.correlation.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index j = 0; j < job.setup.plan.correlation.cols(); ++j) {
-      row.push_back(job.setup.plan.correlation(i, j));
-    }
-    correlation.push_back(row);
-  }
-  return {{"samples", job.setup.plan.samples},
-          {"seed", job.setup.plan.seed},
-          {"sampling", job.setup.plan.latin_hypercube ? "latin_hypercube" : "random"},
-          {"correlation", correlation},
-          {"parameters", keys},
-          {"metrics", job.setup.metrics},
-          {"requirements", job.requirements},
-          {"configuration_hash", hash}};
 }
 
 }  // namespace
@@ -179,7 +144,7 @@ SampleRecord fly_sample(const MonteCarloJob& job, std::size_t index) {
     s.metrics.assign(job.setup.metrics.size(), std::nullopt);
     return s;
   }
-  s.outcome = outcome_name(f.result.outcome);
+  s.outcome = output::outcome_name(f.result.outcome);
   // Settled by the flight's own test (a sampled settling key changes it), each bound as
   // [requirements] gives it (no numeric key of it can be sampled).
   const Verdict v = smc::judge(f.result, base.settle, base.requirements);
@@ -200,11 +165,11 @@ SampleRecord fly_sample(const MonteCarloJob& job, std::size_t index) {
 std::string samples_header(const MonteCarloJob& job) {
   std::string out = "index";
   if (job.flights->noisy()) out += ",simulation.noise.seed";
-  for (const UncertainKey& k : job.setup.parameters) out += "," + csv_field(k.key);
+  for (const UncertainKey& k : job.setup.parameters) out += "," + output::csv_field(k.key);
   out += ",design,design_fingerprint,outcome,settled";
-  for (const std::string& r : job.requirements) out += "," + csv_field("met: " + r);
+  for (const std::string& r : job.requirements) out += "," + output::csv_field("met: " + r);
   out += ",passed";
-  for (const std::string& m : job.setup.metrics) out += "," + csv_field(m);
+  for (const std::string& m : job.setup.metrics) out += "," + output::csv_field(m);
   return out + "\n";
 }
 
@@ -299,75 +264,6 @@ bool run_samples(const MonteCarloJob& job, std::vector<SampleRecord>& records, c
       stop);
   flush();
   return complete;
-}
-
-std::vector<SampleRecord> run_montecarlo(
-    const MonteCarloJob& job, const fs::path& dir, bool force, bool resume,
-    std::vector<std::string>& notes, const std::function<void(std::size_t, std::size_t)>& progress,
-    const std::atomic<bool>* stop, const Runner* runner) {
-  const fs::path csv = dir / "samples.csv", plan = dir / "run.json";
-  std::vector<SampleRecord> records;
-  if (resume) {
-    if (!fs::is_regular_file(plan) || !fs::is_regular_file(csv)) {
-      throw Error("--resume: '" + dir.string() +
-                  "' holds no interrupted run (run.json and samples.csv); run without --resume");
-    }
-    std::ifstream in(plan);
-    nlohmann::json given;
-    try {
-      given = nlohmann::json::parse(in);
-    } catch (const std::exception&) {
-      throw Error("--resume: '" + plan.string() + "' is not JSON; start a new run");
-    }
-    if (given != plan_json(job)) {
-      throw Error("--resume: '" + dir.string() +
-                  "' holds another run (its run.json differs: configuration, seed, samples, "
-                  "keys or metrics); resume with the same configuration and options, or start "
-                  "a new run in another folder");
-    }
-    records = read_samples(job, csv);
-    // Cut a line torn by the interruption: the samples are appended after the last whole one.
-    std::uintmax_t whole = samples_header(job).size();
-    for (const SampleRecord& r : records) whole += sample_line(r).size();
-    std::error_code ec;
-    fs::resize_file(csv, whole, ec);
-    if (ec) throw Error("--resume: cannot cut '" + csv.string() + "': " + ec.message());
-  } else {
-    check_output_dir(dir, force);  // Never the working folder or one that holds it.
-    std::error_code ec;
-    if (fs::exists(dir, ec)) fs::remove_all(dir, ec);
-    if (!ec) fs::create_directories(dir, ec);
-    if (ec) {
-      throw Error("cannot create the output folder '" + dir.string() + "': " + ec.message() +
-                  "; choose a folder you may write");
-    }
-    atomic_write(plan, plan_json(job).dump(2) + "\n");
-    atomic_write(csv, samples_header(job));
-  }
-  std::error_code ignored;
-  fs::remove(dir / "interrupted.txt", ignored);
-  if (!run_samples(job, records, csv, progress, stop, runner)) {
-    // Where a user finds it when the interruption took the console too (mpirun stops
-    // forwarding output when it ends a job after losing a rank).
-    const std::size_t n = records.size(), total = job.sampler->size();
-    atomic_write(dir / "interrupted.txt",
-                 "smc montecarlo was interrupted (SIGINT, or SIGTERM: under mpirun, a lost rank) "
-                 "after " +
-                     std::to_string(n) + " of " + std::to_string(total) + " samples.\n" +
-                     (n == 0 ? std::string("samples.csv holds none yet")
-                             : "samples.csv keeps samples 0 to " + std::to_string(n - 1)) +
-                     "; samples " + std::to_string(n) + " to " + std::to_string(total - 1) +
-                     " are missing.\nContinue with the same command and --resume, on any "
-                     "number of ranks.\n");
-    return records;
-  }
-  const MonteCarloReport report = montecarlo_report(job, records);
-  atomic_write(dir / "report.md", montecarlo_markdown(job, records, report));
-  atomic_write(dir / "montecarlo.json", montecarlo_json(job, records, report).dump(2) + "\n");
-  for (std::string& n : write_montecarlo_figures(dir, job, records, report)) {
-    notes.push_back(std::move(n));
-  }
-  return records;
 }
 
 }  // namespace smc::compose

@@ -15,9 +15,9 @@
 #include <sstream>
 
 #include <smc/compose/component_config.h>
-#include <smc/compose/json_values.h>
 #include <smc/compose/operating_config.h>
 #include <smc/compose/run_options.h>
+#include <smc/output/json_values.h>
 
 namespace smc::compose {
 
@@ -40,7 +40,7 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
   top.allow_only(design_sections());
   SimulationJob job;
   job.config_source = config.source();
-  job.config = table_json(config.root());
+  job.config = output::table_json(config.root());
   if (top.has("title")) job.title = top.string("title");
 
   const Section controller = top.table("controller");
@@ -110,7 +110,7 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
     const study::Choice choice = read_reference(reference);
     signal = find_component(references(), choice.name, "reference kind").build(choice.parameters);
     job.references.push_back({state, signal});
-    job.reference = table_json(*config.root()["reference"].as_table());
+    job.reference = output::table_json(*config.root()["reference"].as_table());
   }
   const Eigen::Index p = static_cast<Eigen::Index>(job.references.size());
 

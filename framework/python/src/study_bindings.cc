@@ -13,11 +13,11 @@
 #include "convert.h"
 
 #include <smc/compose/design_config.h>
-#include <smc/compose/design_report.h>
-#include <smc/compose/output_dir.h>
-#include <smc/compose/run_files.h>
-#include <smc/compose/run_report.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/output/output_dir.h>
+#include <smc/report/design_report.h>
+#include <smc/report/run_files.h>
+#include <smc/report/run_report.h>
 
 namespace smc::python {
 
@@ -32,7 +32,7 @@ py::dict named(const std::vector<std::pair<std::string, double>>& values) {
 py::dict design_dict(const compose::DesignJob& job) {
   const Design& d = job.design;
   py::dict out;
-  out["json"] = to_python(compose::design_json(job));
+  out["json"] = to_python(report::design_json(job));
   out["A"] = d.model.A;
   out["B"] = d.model.B;
   out["states"] = d.model.state_names;
@@ -118,14 +118,14 @@ void bind_studies(py::module_& m) {
           py::gil_scoped_release unlocked;
           compose::SimulationJob job = compose::prepare_simulation(config, search_path());
           if (!keep_trajectory && out.empty()) job.options.log_trajectory = false;
-          if (!out.empty()) compose::check_output_dir(out, force);
+          if (!out.empty()) output::check_output_dir(out, force);
           SimulationResult result = compose::run_simulation(job);
-          nlohmann::json summary = compose::summary_json(job, result);
+          nlohmann::json summary = report::summary_json(job, result);
           flight = Flight{std::move(job), std::move(result), std::move(summary), {}, {}};
           if (!out.empty()) {
-            compose::write_staged(out, [&](const std::filesystem::path& stage) {
-              flight->figures = compose::write_run(stage, flight->job, flight->result,
-                                                   flight->plot_note, degrees);
+            output::write_staged(out, [&](const std::filesystem::path& stage) {
+              flight->figures =
+                  report::write_run(stage, flight->job, flight->result, flight->plot_note, degrees);
             });
           }
         }

@@ -17,6 +17,13 @@
 #include <smc/compose/compare_run.h>
 #include <smc/compose/montecarlo_run.h>
 #include <smc/compose/tune_run.h>
+#include <smc/report/compare_files.h>
+#include <smc/report/compare_report.h>
+#include <smc/report/montecarlo_files.h>
+#include <smc/report/montecarlo_report.h>
+#include <smc/report/tune_files.h>
+#include <smc/report/tune_report.h>
+#include <smc/report/tuned_toml.h>
 
 namespace smc::python {
 
@@ -99,10 +106,10 @@ void bind_sweeps(py::module_& m) {
               compose::prepare_tune(config, search_path(), chosen, study_threads(config, threads));
           const study::TuneResult result = compose::run_tune(job, {}, interrupt.flag());
           if (!interrupt.stopped()) {  // Stopped: KeyboardInterrupt, nothing to report.
-            json = compose::tuning_json(job, result);
+            json = report::tuning_json(job, result);
             verdict = compose::tuning_verdict(job, result);
-            tuned = compose::tuned_toml(job, result);
-            if (!out.empty()) (void)compose::write_tuning(out, force, job, result);
+            tuned = report::tuned_toml(job, result);
+            if (!out.empty()) (void)report::write_tuning(out, force, job, result);
           }
         }
         interrupt.raise_if_stopped();
@@ -129,10 +136,10 @@ void bind_sweeps(py::module_& m) {
               out.empty() ? compose::CompareLog::kMetricsOnly : compose::CompareLog::kTrajectory,
               {}, interrupt.flag());
           if (!interrupt.stopped()) {
-            json = compose::compare_json(job, result);
-            markdown = compose::compare_markdown(job, result);
-            csv = compose::compare_csv(job, result);
-            if (!out.empty()) (void)compose::write_compare(out, force, job, result);
+            json = report::compare_json(job, result);
+            markdown = report::compare_markdown(job, result);
+            csv = report::compare_csv(job, result);
+            if (!out.empty()) (void)report::write_compare(out, force, job, result);
           }
         }
         interrupt.raise_if_stopped();
@@ -162,11 +169,11 @@ void bind_sweeps(py::module_& m) {
             (void)compose::run_samples(job, records, {}, {}, interrupt.flag());
           } else {
             std::vector<std::string> notes;
-            records = compose::run_montecarlo(job, out, force, resume, notes, {}, interrupt.flag());
+            records = report::run_montecarlo(job, out, force, resume, notes, {}, interrupt.flag());
           }
-          const compose::MonteCarloReport report = compose::montecarlo_report(job, records);
-          json = compose::montecarlo_json(job, records, report);
-          markdown = compose::montecarlo_markdown(job, records, report);
+          const report::MonteCarloReport report = report::montecarlo_report(job, records);
+          json = report::montecarlo_json(job, records, report);
+          markdown = report::montecarlo_markdown(job, records, report);
           csv = compose::samples_header(job);
           for (const compose::SampleRecord& record : records) csv += compose::sample_line(record);
         }

@@ -4,7 +4,7 @@ add_library(smc_paper STATIC src/reproduce.cc)
 add_library(smc::paper ALIAS smc_paper)
 target_include_directories(smc_paper PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(smc_paper PUBLIC smc::compose PRIVATE smc_warnings)
+target_link_libraries(smc_paper PUBLIC smc::report PRIVATE smc_warnings)
 
 # Every shipped aircraft example, compiled in for `smc reproduce` (no files needed at run time).
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH SMC_AIRCRAFT_DIR)

@@ -9,8 +9,8 @@
 #include <limits>
 #include <sstream>
 
-#include <smc/compose/json_values.h>
-#include <smc/compose/run_report.h>
+#include <smc/output/json_values.h>
+#include <smc/report/run_report.h>
 
 namespace smc::paper {
 
@@ -257,7 +257,7 @@ std::size_t case_count() {
   return case_specs().size();
 }
 
-Reproduction reproduce(const PluginSearchPath& path, Progress* progress) {
+Reproduction reproduce(const PluginSearchPath& path, output::Progress* progress) {
   Reproduction r;
   const auto& examples = generated::paper_examples();
   for (const CaseSpec& spec : case_specs()) {
@@ -331,13 +331,13 @@ nlohmann::json reproduction_json(const Reproduction& r) {
     // The parameters of the truth flown (the design is always on the nominal model).
     nlohmann::json params = nlohmann::json::object();
     for (const auto& [name, value] : c.job.truth.plant->parameter_values().values()) {
-      params[name] = parameter_json(value);
+      params[name] = output::parameter_json(value);
     }
     j["cases"][c.id] = {
         {"description", c.description}, {"title", c.job.title},
         {"parameters", params},         {"example", c.example},
-        {"overrides", c.overrides},     {"verdict", verdict_json(judge(c.job, c.result))},
-        {"message", c.result.message},  {"metrics", metrics_json(c.result.metrics)}};
+        {"overrides", c.overrides},     {"verdict", report::verdict_json(judge(c.job, c.result))},
+        {"message", c.result.message},  {"metrics", report::metrics_json(c.result.metrics)}};
   }
   return j;
 }

@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include <smc/compose/atomic_write.h>
+#include <smc/output/atomic_write.h>
 
 namespace smc::cli {
 
@@ -70,7 +70,7 @@ inline void print_or_write(const std::string& text, const std::string& output) {
   if (output.empty()) {
     std::cout << text;
   } else {
-    compose::atomic_write(output, text);
+    output::atomic_write(output, text);
   }
 }
 

@@ -19,8 +19,8 @@
 
 #include <smc/compose/compare_config.h>
 #include <smc/compose/config.h>
-#include <smc/compose/gnuplot.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/output/gnuplot.h>
 
 namespace smc::compose {
 
@@ -124,31 +124,5 @@ Runner::Task compare_task(const CompareJob& job, const std::atomic<bool>* stop);
 
 /// The configuration of a cell as the comparison flew it (tuned values set).
 Config cell_config(const CompareJob& job, const CompareResult& result, const CompareRow& row);
-
-/// The table as Markdown: one row per variant and scenario, then the ranking.
-std::string compare_markdown(const CompareJob& job, const CompareResult& result);
-/// The table as CSV: one line per variant and scenario, every metric column by its path.
-std::string compare_csv(const CompareJob& job, const CompareResult& result);
-/// compare.json: the grid, every row with its overrides, status, verdict and full metrics (as
-/// summary.json has them), the tunings and the ranking.
-nlohmann::json compare_json(const CompareJob& job, const CompareResult& result);
-
-/// The gnuplot scripts of ranking.png (the ranking metric per variant as a bar, the best at
-/// the top as in the table) and heatmap.png (variant × scenario, variants top down in the
-/// grid's order, each cell's value in black or white by the cell's luminance), their axes the
-/// metric with its unit from the plant (metric_label()), with the data files they read
-/// written into `stage`.
-/// @throws Error when a data file cannot be written.
-FigureSet compare_figure_scripts(const std::filesystem::path& stage, const CompareJob& job,
-                                 const CompareResult& result);
-
-/// Writes compare.md, compare.csv, compare.json and the figures (per scenario the tracked
-/// output and the commanded inputs of every variant overlaid, the ranking as a bar chart, the
-/// variant × scenario heat map of the ranking metric) into `dir`, all at once. `result` must
-/// have been flown with CompareLog::kTrajectory for the overlays. `force` replaces a
-/// non-empty folder.
-/// @returns notes on figures that could not be drawn.
-std::vector<std::string> write_compare(const std::filesystem::path& dir, bool force,
-                                       const CompareJob& job, const CompareResult& result);
 
 }  // namespace smc::compose

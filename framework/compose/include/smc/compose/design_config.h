@@ -36,6 +36,10 @@ struct DesignJob {
   nlohmann::json config;                       ///< The full configuration used, overrides applied.
 };
 
+/// What the schedule of `job` is on: its state's name, or "the command of <output>"; "" without
+/// a schedule.
+std::string schedule_variable(const DesignJob& job);
+
 /// The top-level sections a design configuration may have.
 const std::vector<std::string>& design_sections();
 

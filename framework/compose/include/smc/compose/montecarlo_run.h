@@ -21,8 +21,8 @@
 
 #include <smc/compose/config.h>
 #include <smc/compose/config_flights.h>
-#include <smc/compose/gnuplot.h>
 #include <smc/compose/montecarlo_config.h>
+#include <smc/output/gnuplot.h>
 
 namespace smc::compose {
 
@@ -95,91 +95,5 @@ bool run_samples(const MonteCarloJob& job, std::vector<SampleRecord>& records,
                  const std::filesystem::path& csv = {},
                  const std::function<void(std::size_t, std::size_t)>& progress = {},
                  const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
-
-/// What the samples say. Every figure carries the sample count it rests on.
-struct MonteCarloReport {
-  std::size_t samples = 0;  ///< Flown.
-  std::size_t planned = 0;
-  /// One verdict's share of the flown samples. Verdicts that coincide by definition are one
-  /// row: a run settles only once it has completed, so the requirement "settled" is the
-  /// stable row; with no bound required, "passed" is the stable row too.
-  struct Fraction {
-    std::string what;  ///< "completed", "stable (completed and settled)", a bound's text, "passed".
-    /// The other verdicts this row is by definition ("settled (required)", "passed (every
-    /// requirement)"); empty when none.
-    std::vector<std::string> same_as;
-    std::size_t count = 0;
-    std::size_t n = 0;  ///< The samples it rests on (every flown sample).
-    double fraction = 0.0;
-    study::Interval ci;  ///< 95% Wilson interval.
-  };
-  std::vector<Fraction> fractions;
-  /// The rank correlation of each key with a metric is significant when its two-sided p-value
-  /// times the number of sampled keys (Bonferroni) is below this.
-  static constexpr double kAlpha = 0.05;
-  struct Quantiles {
-    std::string metric;
-    std::size_t defined = 0;     ///< Completed samples where it has a finite value: the n.
-    std::vector<double> values;  ///< At report_quantiles(); empty when defined == 0.
-    /// The key with the smallest p-value, when it is significant at kAlpha after the
-    /// Bonferroni correction over the keys; empty when no key is (or none is defined).
-    std::string driver;
-    std::optional<study::RankCorrelation> driver_test;  ///< The driver's correlation.
-    /// Some key has a defined correlation with the metric (so an empty driver means "no key
-    /// is significant", not "undefined").
-    bool tested = false;
-  };
-  std::vector<Quantiles> quantiles;
-  /// Spearman rank correlation of each key (rows) with each metric (columns), over the
-  /// completed samples where the metric is defined, with its p-value and 95% interval; empty
-  /// (undefined) with fewer than 3 such samples or when the key or the metric is constant.
-  std::vector<std::vector<std::optional<study::RankCorrelation>>> correlation;
-  std::vector<std::size_t> worst;  ///< Indices into the records, worst first.
-  std::size_t failed = 0;          ///< Samples that could not be flown (outcome "failed").
-  /// Why the first failed sample failed (flown again for its message); empty when none did.
-  std::string first_failure;
-};
-
-/// The quantile levels of the report: 0, 5, 25, 50, 75, 95 and 100%.
-const std::vector<double>& report_quantiles();
-
-/// The statistics of `records`.
-MonteCarloReport montecarlo_report(const MonteCarloJob& job,
-                                   const std::vector<SampleRecord>& records);
-/// report.md.
-std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
-                                const MonteCarloReport& report);
-/// montecarlo.json: the plan, the fractions, quantiles, correlations and worst samples.
-nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
-                               const MonteCarloReport& report);
-
-/// The figures of the samples: the gnuplot scripts of histograms.png (a panel per metric,
-/// each with its n, its axis the metric with its unit from the plant, metric_label()) and,
-/// for a significant driver, scatter.png, with the data files they read written into `dir`,
-/// and a note for each figure left out. Titles are wrapped to the figure's width
-/// (gnuplot_title()).
-/// @throws Error when a data file cannot be written.
-FigureSet montecarlo_figure_scripts(const std::filesystem::path& dir, const MonteCarloJob& job,
-                                    const std::vector<SampleRecord>& records,
-                                    const MonteCarloReport& report);
-
-/// histograms.png (a panel per metric, each with its n) and scatter.png (the ranking metric
-/// against its driver, drawn only when a key is significant) in `dir`.
-/// @returns notes on figures not drawn.
-std::vector<std::string> write_montecarlo_figures(const std::filesystem::path& dir,
-                                                  const MonteCarloJob& job,
-                                                  const std::vector<SampleRecord>& records,
-                                                  const MonteCarloReport& report);
-
-/// The whole command on a folder: checks it (absent or empty, or `force`; with `resume` it
-/// must hold this run's run.json and samples.csv), streams samples.csv, then writes report.md,
-/// montecarlo.json, histograms.png and (for a significant driver) scatter.png atomically.
-/// @returns the records (all when not stopped) and notes on figures not drawn.
-/// @throws Error for a folder that cannot be used, naming it and the fix.
-std::vector<SampleRecord> run_montecarlo(
-    const MonteCarloJob& job, const std::filesystem::path& dir, bool force, bool resume,
-    std::vector<std::string>& notes,
-    const std::function<void(std::size_t, std::size_t)>& progress = {},
-    const std::atomic<bool>* stop = nullptr, const Runner* runner = nullptr);
 
 }  // namespace smc::compose

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <smc/compose/progress.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/output/progress.h>
 
 namespace smc::paper {
 
@@ -43,7 +43,7 @@ struct Reproduction {
 /// Runs every case (from the compiled-in examples) and evaluates every claim; `progress`, when
 /// given, hears of each case as it starts.
 /// @throws what prepare_simulation throws (never for the shipped examples).
-Reproduction reproduce(const PluginSearchPath& path, compose::Progress* progress = nullptr);
+Reproduction reproduce(const PluginSearchPath& path, output::Progress* progress = nullptr);
 
 /// How many cases reproduce() flies.
 std::size_t case_count();

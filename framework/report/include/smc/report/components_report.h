@@ -1,0 +1,19 @@
+#pragma once
+/// @file components_report.h
+/// `smc components`: every family of components with its members and their parameters, from
+/// the components' own descriptions.
+
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+namespace smc::report {
+
+/// Every family: {"families": [{"family", "section", "key", "default", "members": [{"name",
+/// "summary", "parameters": [{"name", "kind", "accepts", "unit", "description", "default",
+/// "required"}]}]}]}.
+nlohmann::json components_json();
+
+/// The same as a text listing.
+void print_components(std::ostream& out);
+
+}  // namespace smc::report

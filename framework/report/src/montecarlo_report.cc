@@ -1,0 +1,348 @@
+#include <smc/report/montecarlo_report.h>
+
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <smc/compose/montecarlo_run.h>
+#include <smc/output/markdown.h>
+#include <smc/report/montecarlo_files.h>
+
+namespace smc::report {
+
+using namespace smc::compose;
+using namespace smc::output;
+
+using detail::markdown_cell;
+
+namespace {
+
+using Fraction = MonteCarloReport::Fraction;
+
+Fraction fraction(const std::string& what, std::size_t count, std::size_t n) {
+  return {what,
+          {},
+          count,
+          n,
+          n == 0 ? 0.0 : static_cast<double>(count) / static_cast<double>(n),
+          study::wilson_interval(count, n)};
+}
+
+std::string percent(double f) {
+  return format_number(100.0 * f, 4) + "%";
+}
+
+// "–": what a table shows for a figure that is undefined.
+const std::string kUndefined = "–";
+
+std::string p_text(double p) {
+  return p > 0.0 ? "p = " + format_number(p, 2) : std::string("p < 1e-300");
+}
+
+// "0.59 [0.55, 0.63], p = 1.2e-14".
+std::string correlation_text(const study::RankCorrelation& c) {
+  return format_number(c.rho, 2) + " [" + format_number(c.interval.lower, 2) + ", " +
+         format_number(c.interval.upper, 2) + "], " + p_text(c.p_value);
+}
+
+nlohmann::json correlation_json(const std::optional<study::RankCorrelation>& c, std::size_t keys) {
+  if (!c) return nullptr;
+  return {
+      {"rho", c->rho},
+      {"n", c->n},
+      {"p_value", c->p_value},
+      {"ci95", {c->interval.lower, c->interval.upper}},
+      {"significant", study::bonferroni_significant(c->p_value, keys, MonteCarloReport::kAlpha)}};
+}
+
+// The ranking metric of a sample for "worst": a sample that did not fly or complete is worse
+// than any that did; among those, the larger value is worse.
+double badness(const SampleRecord& s, std::size_t metric) {
+  if (s.outcome != "completed") return std::numeric_limits<double>::infinity();
+  const std::optional<double>& v = s.metrics[metric];
+  return v ? *v : -std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+const std::vector<double>& report_quantiles() {
+  static const std::vector<double> p = {0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0};
+  return p;
+}
+
+MonteCarloReport montecarlo_report(const MonteCarloJob& job,
+                                   const std::vector<SampleRecord>& records) {
+  MonteCarloReport r;
+  r.samples = records.size();
+  r.planned = job.sampler->size();
+  const std::size_t n = records.size();
+  std::size_t completed = 0, stable = 0, passed = 0;
+  std::vector<std::size_t> met(job.requirements.size(), 0);
+  for (const SampleRecord& s : records) {
+    completed += s.outcome == "completed" ? 1 : 0;
+    stable += s.outcome == "completed" && s.settled ? 1 : 0;
+    passed += s.passed ? 1 : 0;
+    for (std::size_t j = 0; j < met.size(); ++j) met[j] += s.met[j] ? 1 : 0;
+  }
+  // A run settles only once it has completed: the requirement "settled" is the stable row.
+  // With no bound required, passing is being stable.
+  r.fractions.push_back(fraction("completed", completed, n));
+  r.fractions.push_back(fraction("stable (completed and settled)", stable, n));
+  bool bounded = false;
+  for (std::size_t j = 0; j < met.size(); ++j) {
+    if (job.requirements[j] == "settled") {
+      r.fractions[1].same_as.push_back("settled (required)");
+    } else {
+      r.fractions.push_back(fraction(job.requirements[j], met[j], n));
+      bounded = true;
+    }
+  }
+  if (bounded) {
+    r.fractions.push_back(fraction("passed (every requirement)", passed, n));
+  } else {
+    r.fractions[1].same_as.push_back("passed (every requirement)");
+  }
+  const std::size_t d = job.setup.parameters.size();
+  r.correlation.assign(d, std::vector<std::optional<study::RankCorrelation>>(
+                              job.setup.metrics.size(), std::nullopt));
+  for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
+    MonteCarloReport::Quantiles q{job.setup.metrics[m], 0, {}, {}, std::nullopt, false};
+    std::vector<double> values;
+    std::vector<std::vector<double>> keys(d);
+    for (const SampleRecord& s : records) {
+      if (s.outcome != "completed" || !s.metrics[m] || !std::isfinite(*s.metrics[m])) continue;
+      values.push_back(*s.metrics[m]);
+      for (std::size_t j = 0; j < d; ++j) keys[j].push_back(s.values[j]);
+    }
+    q.defined = values.size();
+    if (!values.empty()) q.values = study::sample_quantiles(values, report_quantiles());
+    // The driver: the key with the smallest p-value (the largest |ρ|: every key's n is the
+    // metric's), named only when significant after the Bonferroni correction over the d keys.
+    for (std::size_t j = 0; j < d; ++j) {
+      const std::optional<study::RankCorrelation> c = study::spearman_test(keys[j], values);
+      r.correlation[j][m] = c;
+      if (!c) continue;
+      q.tested = true;
+      if (study::bonferroni_significant(c->p_value, d, MonteCarloReport::kAlpha) &&
+          (!q.driver_test || std::abs(c->rho) > std::abs(q.driver_test->rho))) {
+        q.driver = job.setup.parameters[j].key;
+        q.driver_test = c;
+      }
+    }
+    r.quantiles.push_back(std::move(q));
+  }
+  // The worst samples by the ranking metric (first among the metrics, or added to them).
+  const std::size_t rank = static_cast<std::size_t>(
+      std::find(job.setup.metrics.begin(), job.setup.metrics.end(), job.setup.rank_by) -
+      job.setup.metrics.begin());
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  const std::size_t k = std::min(job.setup.worst, n);
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
+                    [&](std::size_t a, std::size_t b) {
+                      const double x = badness(records[a], rank), y = badness(records[b], rank);
+                      return x != y ? x > y : a < b;
+                    });
+  r.worst.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k));
+  // samples.csv keeps no messages: the first failed sample is flown again for its reason.
+  for (const SampleRecord& s : records) {
+    if (s.outcome != "failed") continue;
+    if (r.failed++ == 0) {
+      r.first_failure = "sample " + std::to_string(s.index) + ": " +
+                        job.flights->fly(s.values, s.noise_seed).failure;
+    }
+  }
+  return r;
+}
+
+std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
+                                const MonteCarloReport& r) {
+  std::ostringstream out;
+  out << "# smc montecarlo: " << markdown_cell(job.title.empty() ? job.config_source : job.title)
+      << "\n\n"
+      << r.samples << " of " << r.planned << " samples"
+      << (r.samples < r.planned ? " (INCOMPLETE)" : "") << ", seed " << job.setup.plan.seed << ", "
+      << (job.setup.plan.latin_hypercube ? "Latin hypercube" : "independent random") << " sampling"
+      << (job.setup.plan.correlation.size() > 0 ? " with correlation" : "") << ", over "
+      << job.setup.parameters.size() << " keys, " << describe(job.setup.design)
+      << (job.setup.design == StudyDesign::kNominal
+              ? " (every sample flies one design: the `design_fingerprint` of samples.csv)"
+              : " ([montecarlo] redesign = true: each sample's design knows its plant)")
+      << ":\n\n";
+  for (const UncertainKey& k : job.setup.parameters) {
+    const study::Distribution& d = k.distribution;
+    out << "- `" << k.key << "`: " << to_string(d.kind);
+    if (d.kind == study::DistributionKind::kNormal ||
+        d.kind == study::DistributionKind::kTruncatedNormal) {
+      out << " mean " << format_number(d.mean, 6) << " std " << format_number(d.std, 6);
+    }
+    if (d.kind != study::DistributionKind::kNormal) {
+      out << " [" << format_number(d.min, 6) << ", " << format_number(d.max, 6) << "]";
+    }
+    out << "\n";
+  }
+  out << "\n## Fractions of the " << r.samples
+      << " samples flown (95% Wilson intervals)\n\n| | samples | of | fraction | 95% interval "
+         "|\n|---|---|---|---|---|\n";
+  std::vector<std::string> why;
+  for (const Fraction& f : r.fractions) {
+    std::string what = f.what;
+    for (const std::string& same : f.same_as) {
+      what += " = " + same;
+      why.push_back(same.rfind("settled", 0) == 0
+                        ? "a run settles only once it has completed, so the requirement "
+                          "`settled` is the stable row"
+                        : "no bound is required, so passing is being stable");
+    }
+    out << "| " << markdown_cell(what) << " | " << f.count << " | " << f.n << " | "
+        << percent(f.fraction) << " | " << percent(f.ci.lower) << " – " << percent(f.ci.upper)
+        << " |\n";
+  }
+  if (!why.empty()) {
+    out << "\nVerdicts that are the same by definition share a row: " << join(why, "; ") << ".\n";
+  }
+  if (r.failed > 0) {
+    out << "\n"
+        << r.failed << " samples could not be flown; the first, " << markdown_cell(r.first_failure)
+        << "\n";
+  }
+  const std::size_t keys = job.setup.parameters.size();
+  const std::string significance =
+      "significant: p × " + std::to_string(keys) + " < " + format_number(MonteCarloReport::kAlpha) +
+      " (5%, Bonferroni over the " + plural(static_cast<long long>(keys), "key") + ")";
+  out << "\n## Quantiles of the completed samples\n\nn: the completed samples where the metric "
+         "has a value, which every figure of its row rests on. Driven most by: the key whose "
+         "Spearman ρ with the metric is largest in size, named only when it is "
+      << significance
+      << "; ρ with its 95% interval (Fisher's z, variance 1.06/(n − 3)) and "
+         "two-sided p (Student's t with n − 2 degrees of freedom).\n\n| metric | n |";
+  for (double p : report_quantiles()) out << " " << format_number(100 * p, 3) << "% |";
+  out << " driven most by (Spearman ρ [95%], p) |\n|---|---|";
+  for (std::size_t i = 0; i < report_quantiles().size(); ++i) out << "---|";
+  out << "---|\n";
+  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+    out << "| " << markdown_cell(q.metric) << " | " << q.defined << " |";
+    for (std::size_t i = 0; i < report_quantiles().size(); ++i) {
+      out << " " << (q.values.empty() ? kUndefined : format_number(q.values[i], 4)) << " |";
+    }
+    out << " "
+        << (q.driver_test ? markdown_cell(q.driver) + " (" + correlation_text(*q.driver_test) + ")"
+            : q.tested    ? std::string("no key is significant")
+                          : kUndefined)
+        << " |\n";
+  }
+  out << "\n## Rank correlation of each key with each metric\n\nSpearman ρ [95% interval], "
+         "two-sided p, over the n samples of the metric (in its column); bold: "
+      << significance << "; " << kUndefined
+      << ": undefined (fewer than 3 samples, or the key or the metric is constant).\n\n| key |";
+  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+    out << " " << markdown_cell(q.metric) << " (n = " << q.defined << ") |";
+  }
+  out << "\n|---|";
+  for (std::size_t i = 0; i < job.setup.metrics.size(); ++i) out << "---|";
+  out << "\n";
+  for (std::size_t j = 0; j < keys; ++j) {
+    out << "| " << markdown_cell(job.setup.parameters[j].key) << " |";
+    for (const std::optional<study::RankCorrelation>& c : r.correlation[j]) {
+      if (!c) {
+        out << " " << kUndefined << " |";
+      } else if (study::bonferroni_significant(c->p_value, keys, MonteCarloReport::kAlpha)) {
+        out << " **" << correlation_text(*c) << "** |";
+      } else {
+        out << " " << correlation_text(*c) << " |";
+      }
+    }
+    out << "\n";
+  }
+  out << "\n## The " << r.worst.size() << " worst samples by " << markdown_cell(job.setup.rank_by)
+      << "\n\n| sample | outcome | " << markdown_cell(job.setup.rank_by) << " |";
+  for (const UncertainKey& k : job.setup.parameters) out << " " << markdown_cell(k.key) << " |";
+  out << "\n|---|---|---|";
+  for (std::size_t i = 0; i < job.setup.parameters.size(); ++i) out << "---|";
+  out << "\n";
+  const std::size_t rank = static_cast<std::size_t>(
+      std::find(job.setup.metrics.begin(), job.setup.metrics.end(), job.setup.rank_by) -
+      job.setup.metrics.begin());
+  for (std::size_t i : r.worst) {
+    const SampleRecord& s = records[i];
+    out << "| " << s.index << " | " << s.outcome << " | "
+        << (s.metrics[rank] ? format_number(*s.metrics[rank], 4) : kUndefined) << " |";
+    for (double v : s.values) out << " " << format_number(v, 6) << " |";
+    out << "\n";
+  }
+  out << "\nEach sample is `smc simulate` of the configuration with its keys set (samples.csv "
+         "has them to the last digit).\n";
+  return out.str();
+}
+
+nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
+                               const MonteCarloReport& r) {
+  nlohmann::json fractions = nlohmann::json::array();
+  for (const Fraction& f : r.fractions) {
+    fractions.push_back({{"what", f.what},
+                         {"same_as", f.same_as},
+                         {"count", f.count},
+                         {"n", f.n},
+                         {"fraction", f.fraction},
+                         {"ci95", {f.ci.lower, f.ci.upper}}});
+  }
+  const std::size_t keys = job.setup.parameters.size();
+  nlohmann::json quantiles = nlohmann::json::object();
+  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+    nlohmann::json at = nlohmann::json::object();
+    for (std::size_t i = 0; i < q.values.size(); ++i) {
+      at[format_number(100 * report_quantiles()[i], 3)] = q.values[i];
+    }
+    quantiles[q.metric] = {
+        {"defined", q.defined},
+        {"quantiles", at},
+        {"driver", q.driver.empty() ? nlohmann::json() : nlohmann::json(q.driver)},
+        {"driver_spearman", correlation_json(q.driver_test, keys)},
+        {"driver_verdict", q.driver_test ? "significant"
+                           : q.tested    ? "no key is significant"
+                                         : "undefined"}};
+  }
+  nlohmann::json correlation = nlohmann::json::object();
+  for (std::size_t j = 0; j < keys; ++j) {
+    nlohmann::json row = nlohmann::json::object();
+    for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
+      row[job.setup.metrics[m]] = correlation_json(r.correlation[j][m], keys);
+    }
+    correlation[job.setup.parameters[j].key] = row;
+  }
+  nlohmann::json worst = nlohmann::json::array();
+  for (std::size_t i : r.worst) {
+    nlohmann::json values = nlohmann::json::object();
+    for (std::size_t j = 0; j < job.setup.parameters.size(); ++j) {
+      values[job.setup.parameters[j].key] = records[i].values[j];
+    }
+    worst.push_back(
+        {{"sample", records[i].index}, {"outcome", records[i].outcome}, {"values", values}});
+  }
+  return {{"config_source", job.config_source},
+          {"design", describe(job.setup.design)},
+          {"redesign", job.setup.design == StudyDesign::kRedesigned},
+          {"title", job.title},
+          {"samples", r.samples},
+          {"planned", r.planned},
+          {"seed", job.setup.plan.seed},
+          {"rank_by", job.setup.rank_by},
+          {"fractions", fractions},
+          {"quantiles", quantiles},
+          {"spearman", correlation},
+          {"significance",
+           {{"alpha", MonteCarloReport::kAlpha},
+            {"correction", "bonferroni"},
+            {"tests", keys},
+            {"p_value",
+             "two-sided, Student's t with n - 2 degrees of freedom (as scipy.stats.spearmanr)"},
+            {"ci95", "Fisher's z, tanh(atanh(rho) +- 1.96 sqrt(1.06 / (n - 3)))"}}},
+          {"worst", worst},
+          {"failed", r.failed},
+          {"first_failure", r.first_failure}};
+}
+
+}  // namespace smc::report

@@ -1,0 +1,331 @@
+#include <smc/report/tune_report.h>
+
+#include <smc/compose/tune_run.h>
+#include <smc/compose/tune_worst.h>
+#include <smc/report/tune_checks.h>
+#include <smc/report/tune_files.h>
+#include <smc/report/tune_pareto.h>
+#include <smc/report/tuned_toml.h>
+
+#include <smc/base/format.h>
+#include <smc/base/nearest.h>
+#include <cmath>
+#include <sstream>
+
+namespace smc::report {
+
+using namespace smc::compose;
+
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json point_json(const TuneJob& job, const study::PointScore& p) {
+  const study::TuneSpec& spec = job.setup.spec;
+  nlohmann::json values = nlohmann::json::object();
+  for (std::size_t i = 0; i < p.values.size(); ++i) values[spec.variables[i].key] = p.values[i];
+  nlohmann::json constraints = nlohmann::json::object();
+  for (std::size_t j = 0; j < p.constraints.size(); ++j) {
+    constraints[job.constraint_names[j]] = p.constraints[j];
+  }
+  nlohmann::json scenarios = nlohmann::json::array();
+  for (const study::ScenarioScore& s : p.scenarios) {
+    nlohmann::json terms = nlohmann::json::object();
+    for (std::size_t t = 0; t < s.terms.size(); ++t) {
+      terms[spec.objective[t].metric] = optional_number(s.terms[t]);
+    }
+    nlohmann::json checks = nlohmann::json::object();
+    for (std::size_t j = 0; j < s.margins.size(); ++j) {
+      nlohmann::json c = {{"margin", s.margins[j]},
+                          {"met", s.margins[j] <= spec.optimizer.tolerance}};
+      if (j >= 1 && j - 1 < s.values.size()) c["value"] = optional_number(s.values[j - 1]);
+      checks[job.constraint_names[j]] = c;
+    }
+    scenarios.push_back({{"name", s.name},
+                         {"failure", s.failure},
+                         {"objective", s.objective},
+                         {"terms", terms},
+                         {"constraints", checks},
+                         {"settled", s.settling.settled},
+                         {"settle_reason", s.settling.reason}});
+    // Each realization's objective and margins, when there are several.
+    const std::size_t k = scenarios.size() - 1;
+    if (k < p.flights.size() && p.flights[k].size() > 1) {
+      nlohmann::json flights = nlohmann::json::array();
+      for (const study::ScenarioScore& f : p.flights[k]) {
+        nlohmann::json margins = nlohmann::json::object();
+        for (std::size_t j = 0; j < f.margins.size(); ++j) {
+          margins[job.constraint_names[j]] = f.margins[j];
+        }
+        flights.push_back(
+            {{"objective", f.objective}, {"margins", margins}, {"failure", f.failure}});
+      }
+      scenarios.back()["realizations"] = flights;
+    }
+  }
+  return {{"values", values},       {"objective", p.objective},   {"violation", p.violation},
+          {"feasible", p.feasible}, {"constraints", constraints}, {"scenarios", scenarios}};
+}
+
+const char* aggregate_name(study::Aggregate a) {
+  return a == study::Aggregate::kMax ? "max" : a == study::Aggregate::kMean ? "mean" : "mean+max";
+}
+
+std::string cell(double v) {
+  return std::isfinite(v) ? format_number(v, 4) : "-";
+}
+
+std::string cell(const std::optional<double>& v) {
+  return v ? cell(*v) : "never";
+}
+
+}  // namespace
+
+nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
+                           const TuneExtras& extras) {
+  const ParetoSweep* pareto = extras.pareto;
+  const study::TuneSpec& spec = job.setup.spec;
+  nlohmann::json j;
+  j["config"] = job.config_source;
+  j["complete"] = r.complete;
+  j["feasible"] = r.best.feasible;
+  j["verdict"] = tuning_verdict(job, r);
+  j["route"] = job.scenarios->direct() ? "direct" : "configuration";
+  nlohmann::json variables = nlohmann::json::array();
+  for (std::size_t i = 0; i < spec.variables.size(); ++i) {
+    const study::TuneVariable& v = spec.variables[i];
+    variables.push_back({{"key", v.key},
+                         {"min", v.lower},
+                         {"max", v.upper},
+                         {"log", v.log},
+                         {"start", r.start.values[i]},
+                         {"value", r.best.values[i]}});
+  }
+  j["variables"] = variables;
+  nlohmann::json terms = nlohmann::json::array();
+  for (const study::ObjectiveTerm& t : spec.objective) {
+    terms.push_back({{"metric", t.metric}, {"weight", t.weight}, {"scale", t.scale}});
+  }
+  j["objective"] = {{"terms", terms},
+                    {"aggregate", aggregate_name(spec.aggregate)},
+                    {"max_weight", spec.max_weight},
+                    {"origin", job.setup.objective_origin}};
+  j["constraints"] = {{"names", job.constraint_names}, {"origin", job.setup.constraints_origin}};
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < job.scenarios->size(); ++k) names.push_back(job.scenarios->name(k));
+  j["scenarios"] = names;
+  // What each scenario's flights fly: the nominal design on a varied truth, or a redesign.
+  nlohmann::json designs = nlohmann::json::object();
+  for (const TuneScenario& s : job.setup.scenarios) designs[s.name] = describe(s.design);
+  j["scenario_designs"] = designs;
+  j["start"] = point_json(job, r.start);
+  j["best"] = point_json(job, r.best);
+  j["binding"] = binding_json(job, r);
+  nlohmann::json seeds = nlohmann::json::object();
+  for (std::size_t k = 0; k < job.scenarios->size(); ++k) {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t i = 0; job.scenarios->noisy(k) && i < spec.realizations; ++i) {
+      list.push_back(job.scenarios->seed(k, i).value_or(0));
+    }
+    seeds[job.scenarios->name(k)] = job.scenarios->noisy(k) ? list : nlohmann::json(nullptr);
+  }
+  j["noise"] = {{"realizations", spec.realizations}, {"seeds", seeds}};
+  j["validation"] = validation_json(job, r);
+  j["cliffs"] = cliffs_json(job, r);
+  j["warnings"] = tuning_warnings(job, r);
+  const study::OptimizerOptions& o = spec.optimizer;
+  j["optimizer"] = {{"global", o.global},
+                    {"local", o.local},
+                    {"global_evaluations", o.global_evaluations},
+                    {"local_evaluations", o.local_evaluations},
+                    {"starts", o.starts},
+                    {"seed", o.seed},
+                    {"tolerance", o.tolerance},
+                    {"global_result", r.optimizer.global_result},
+                    {"local_result", r.optimizer.local_result},
+                    {"reported_x", r.optimizer.reported_x},
+                    {"reported_objective", r.optimizer.reported_objective}};
+  j["evaluations"] = r.evaluations;
+  j["seconds"] = r.seconds;
+  j["flight_seconds"] = r.flight_seconds;
+  nlohmann::json sensitivity = nlohmann::json::array();
+  for (const study::Sensitivity& s : r.sensitivity) {
+    nlohmann::json c = nlohmann::json::object();
+    for (std::size_t k = 0; k < s.constraints.size(); ++k)
+      c[job.constraint_names[k]] = s.constraints[k];
+    sensitivity.push_back({{"variable", s.variable},
+                           {"from", s.from},
+                           {"to", s.to},
+                           {"objective", s.objective},
+                           {"constraints", c}});
+  }
+  j["sensitivity"] = sensitivity;
+  nlohmann::json history = nlohmann::json::array();
+  for (const study::HistoryEntry& e : r.optimizer.history) {
+    std::vector<double> values;
+    for (std::size_t i = 0; i < e.x.size(); ++i)
+      values.push_back(spec.variables[i].from_unit(e.x[i]));
+    history.push_back({{"evaluation", e.evaluation},
+                       {"stage", study::to_string(e.stage)},
+                       {"values", values},
+                       {"objective", e.value.objective},
+                       {"violation", e.violation},
+                       {"feasible", e.feasible}});
+  }
+  j["history"] = history;
+  if (pareto != nullptr) {
+    nlohmann::json points = nlohmann::json::array();
+    for (const ParetoPoint& p : pareto->points) {
+      points.push_back({{"bound", p.bound},
+                        {"achieved", std::isfinite(p.achieved) ? nlohmann::json(p.achieved)
+                                                               : nlohmann::json(nullptr)},
+                        {"objective", p.best.objective},
+                        {"feasible", p.best.feasible},
+                        {"evaluations", p.evaluations},
+                        {"values", p.best.values}});
+    }
+    j["pareto"] = {{"metric", pareto->metric}, {"complete", pareto->complete}, {"points", points}};
+  }
+  if (const WorstCaseSearch* w = extras.worst_case) {
+    nlohmann::json rounds = nlohmann::json::array();
+    nlohmann::json keys = nlohmann::json::array();
+    for (const UncertainParameter& p : job.setup.worst_case.box) {
+      keys.push_back({{"key", p.key}, {"min", p.lower}, {"max", p.upper}});
+    }
+    for (const WorstCaseRound& round : w->rounds) {
+      rounds.push_back({{"values", round.values},
+                        {"parameters", round.parameters},
+                        {"violation", round.violation},
+                        {"evaluations", round.evaluations},
+                        {"added", round.added}});
+    }
+    j["worst_case"] = {{"box", keys}, {"rounds", rounds}, {"stopped_because", w->stopped_because}};
+  }
+  return j;
+}
+
+std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
+                          const TuneExtras& extras) {
+  const ParetoSweep* pareto = extras.pareto;
+  const study::TuneSpec& spec = job.setup.spec;
+  std::ostringstream md;
+  md << "# Tuning of " << (job.title.empty() ? job.config_source : job.title) << "\n\n"
+     << tuning_verdict(job, r) << ".\n\n";
+  md << "Objective: " << job.setup.objective_origin << " (" << aggregate_name(spec.aggregate)
+     << " over the scenarios); constraints from " << job.setup.constraints_origin
+     << ", on every scenario.\n\n";
+  {
+    std::vector<std::string> redesigned;
+    for (const TuneScenario& s : job.setup.scenarios) {
+      if (s.design == StudyDesign::kRedesigned) redesigned.push_back(s.name);
+    }
+    md << (redesigned.empty()
+               ? "Every scenario is " + describe(StudyDesign::kNominal) + ".\n\n"
+               : "Redesigned on the scenario's plant (redesign = true): " + join(redesigned, ", ") +
+                     "; every other scenario is " + describe(StudyDesign::kNominal) + ".\n\n");
+  }
+  if (spec.realizations > 1) {
+    md << "Each scenario with noise is flown on the same " << spec.realizations
+       << " noise realizations at every point (common random numbers): each constraint must "
+          "hold on every one, and the objective takes the "
+       << aggregate_name(spec.aggregate)
+       << " over them as over the scenarios; a scenario's row below is its worst realization "
+          "(its objective terms the mean over them).\n\n";
+  }
+  md << binding_markdown(job, r);
+  md << "| variable | start | tuned | range |\n|---|---|---|---|\n";
+  for (std::size_t i = 0; i < spec.variables.size(); ++i) {
+    const study::TuneVariable& v = spec.variables[i];
+    md << "| `" << v.key << "` | " << cell(r.start.values[i]) << " | " << cell(r.best.values[i])
+       << " | [" << format_number(v.lower) << ", " << format_number(v.upper) << "]"
+       << (v.log ? " log" : "") << " |\n";
+  }
+  md << "\n## Start against tuned, per scenario\n\n"
+     << "| scenario | quantity | start | tuned | met (start / tuned) |\n|---|---|---|---|---|\n";
+  const auto met = [&](double margin) {
+    return margin <= spec.optimizer.tolerance ? "yes" : "**no**";
+  };
+  for (std::size_t k = 0; k < r.best.scenarios.size(); ++k) {
+    const study::ScenarioScore& a = r.start.scenarios[k];
+    const study::ScenarioScore& b = r.best.scenarios[k];
+    md << "| " << b.name << " | objective | " << cell(a.objective) << " | " << cell(b.objective)
+       << " | |\n";
+    for (std::size_t t = 0; t < spec.objective.size(); ++t) {
+      md << "| | `" << spec.objective[t].metric << "` | " << cell(a.terms[t]) << " | "
+         << cell(b.terms[t]) << " | |\n";
+    }
+    for (std::size_t j = 0; j < job.constraint_names.size(); ++j) {
+      const bool bound = j >= 1 && j - 1 < spec.constraints.size();
+      md << "| | " << job.constraint_names[j] << " | "
+         << (bound ? cell(a.values[j - 1]) : std::string()) << " | "
+         << (bound ? cell(b.values[j - 1]) : std::string()) << " | " << met(a.margins[j]) << " / "
+         << met(b.margins[j]) << " |\n";
+    }
+    if (!b.failure.empty()) md << "| | failure | | " << b.failure << " | |\n";
+  }
+  md << validation_markdown(job, r) << cliffs_markdown(job, r);
+  if (!r.sensitivity.empty()) {
+    md << "\n## Sensitivity at the tuned point\n\nChange of the objective and of each "
+          "constraint's margin (relative to its bound) when one variable moves by 10% (or by 1% of "
+          "its range, when that is more).\n\n"
+       << "| variable | from | to | objective |";
+    for (const std::string& name : job.constraint_names) md << " " << name << " |";
+    md << "\n|---|---|---|---|";
+    for (std::size_t j = 0; j < job.constraint_names.size(); ++j) md << "---|";
+    md << "\n";
+    for (const study::Sensitivity& s : r.sensitivity) {
+      md << "| `" << s.variable << "` | " << cell(s.from) << " | " << cell(s.to) << " | "
+         << cell(s.objective) << " |";
+      for (double c : s.constraints) md << " " << cell(c) << " |";
+      md << "\n";
+    }
+  }
+  if (pareto != nullptr) {
+    md << "\n## Trade-off: the objective against `" << pareto->metric << "`\n\n"
+       << "Tuned again with the bound at each value (pareto.csv, pareto.png).\n\n| bound | worst "
+       << pareto->metric << " | objective | feasible |";
+    for (const study::TuneVariable& v : spec.variables) md << " `" << v.key << "` |";
+    md << "\n|---|---|---|---|";
+    for (std::size_t i = 0; i < spec.variables.size(); ++i) md << "---|";
+    md << "\n";
+    for (const ParetoPoint& p : pareto->points) {
+      md << "| " << cell(p.bound) << " | " << cell(p.achieved) << " | " << cell(p.best.objective)
+         << " | " << (p.best.feasible ? "yes" : "**no**") << " |";
+      for (double v : p.best.values) md << " " << cell(v) << " |";
+      md << "\n";
+    }
+  }
+  if (const WorstCaseSearch* w = extras.worst_case) {
+    md << "\n## Worst case over the box\n\nEach round searched the box";
+    for (const UncertainParameter& p : job.setup.worst_case.box) {
+      md << " `" << p.key << "` in [" << format_number(p.lower) << ", " << format_number(p.upper)
+         << "]";
+    }
+    md << " for the parameters the tuned controller violates most; the search stopped: "
+       << w->stopped_because << ".\n\n| round | worst parameters | violation | scenario added |\n"
+       << "|---|---|---|---|\n";
+    for (std::size_t k = 0; k < w->rounds.size(); ++k) {
+      const WorstCaseRound& round = w->rounds[k];
+      std::vector<std::string> p;
+      for (double v : round.parameters) p.push_back(cell(v));
+      md << "| " << k + 1 << " | " << join(p, ", ") << " | " << cell(round.violation) << " | "
+         << (round.added.empty() ? "none" : round.added) << " |\n";
+    }
+  }
+  const study::OptimizerOptions& o = spec.optimizer;
+  md << "\n## Search\n\n"
+     << o.global << " ("
+     << (r.optimizer.global_result.empty() ? "not run" : r.optimizer.global_result) << ") then "
+     << o.local << " (" << (r.optimizer.local_result.empty() ? "not run" : r.optimizer.local_result)
+     << "), seed " << o.seed << ": " << r.evaluations << " evaluations of " << job.scenarios->size()
+     << " scenario(s) in " << format_number(r.seconds, 3) << " s, "
+     << format_number(r.flight_seconds, 3) << " s of it flying the scenarios ("
+     << (job.scenarios->direct() ? "each point designed on the prepared nominal model"
+                                 : "configuration re-read per point")
+     << ").\n";
+  return md.str();
+}
+
+}  // namespace smc::report
