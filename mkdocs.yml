@@ -12,6 +12,7 @@ nav:
   - Concepts: concepts.md
   - Commands: commands.md
   - Configuration reference: configuration.md
+  - Component reference: reference/components.md
   - Plant plugins: plugins.md
   - The shipped plants: plants.md
   - Tuning: tuning.md
@@ -19,6 +20,11 @@ nav:
   - Monte Carlo: montecarlo.md
   - Running on a cluster: cluster.md
   - Python and the study API: python.md
+  - Notebooks:
+      - The paper's example 2: notebooks/paper_example2.md
+      - A tuning and its validation: notebooks/tuning.md
+      - Monte Carlo: notebooks/montecarlo.md
+      - A plant in Python: notebooks/python_plant.md
   - Paper reproduction: reproduction.md
   - Benchmarks: benchmarks.md
   - Contributing: contributing.md

@@ -108,8 +108,23 @@ configure_file(smc/_location.py.in ${CMAKE_CURRENT_BINARY_DIR}/install/_location
 file(RELATIVE_PATH smc_relative_libdir
      ${CMAKE_INSTALL_PREFIX}/${SMC_PYTHON_INSTALL_DIR}/smc
      ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR})
-set_target_properties(smc_python PROPERTIES INSTALL_RPATH "$ORIGIN/${smc_relative_libdir}")
+# The second entry is the wheel's layout (below): the libraries beside the module.
+set_target_properties(smc_python PROPERTIES INSTALL_RPATH "$ORIGIN/${smc_relative_libdir};$ORIGIN")
 install(TARGETS smc_python LIBRARY DESTINATION ${SMC_PYTHON_INSTALL_DIR}/smc)
 list(TRANSFORM SMC_PYTHON_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/smc/)
 install(FILES ${SMC_PYTHON_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/install/_location.py
         DESTINATION ${SMC_PYTHON_INSTALL_DIR}/smc)
+
+# The wheel of `pip install .` (pyproject.toml, scripts/wheel_backend.py): `cmake --install
+# BUILD --component smc_wheel --prefix STAGE` lays out one self-contained package, STAGE/smc:
+# the module and its Python files, the shared libraries it links beside it, and the shipped
+# plants in smc/plugins (plants/CMakeLists.txt), where this _location.py points the loader.
+# Not part of a plain `cmake --install`.
+set(SMC_PYTHON_PLUGIN_DIR plugins)
+set(SMC_PYTHON_PLUGIN_DIR_IS_RELATIVE True)
+configure_file(smc/_location.py.in ${CMAKE_CURRENT_BINARY_DIR}/wheel/_location.py @ONLY)
+install(TARGETS smc_python LIBRARY DESTINATION smc COMPONENT smc_wheel EXCLUDE_FROM_ALL)
+install(TARGETS smc_base smc_plant LIBRARY DESTINATION smc NAMELINK_SKIP
+        COMPONENT smc_wheel EXCLUDE_FROM_ALL)
+install(FILES ${SMC_PYTHON_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/wheel/_location.py
+        DESTINATION smc COMPONENT smc_wheel EXCLUDE_FROM_ALL)

@@ -1,16 +1,14 @@
-// The manual keeps up with the code: every component `smc components` lists, and each of its
-// parameters, is documented in the configuration reference or the concepts (a line of
-// docs/configuration.md or docs/concepts.md names the member and the parameter together), so
-// a new law, designer, smoothing, signal or integrator cannot land undocumented.
+// The manual keeps up with the code: its component reference (docs/reference/components.md) is
+// exactly what `smc components --markdown` prints, so a new law, designer, smoothing, signal or
+// integrator, or a changed parameter, needs only the page regenerated, and a stale page fails
+// here with the command that regenerates it. The configuration reference links it.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
-#include <vector>
 
 #include <support/run_command.h>
 
@@ -18,46 +16,66 @@ namespace smc {
 namespace {
 namespace manual_test {
 
-std::vector<std::string> manual_lines() {
-  std::vector<std::string> lines;
-  for (const char* page : {"configuration.md", "concepts.md"}) {
-    std::ifstream in(std::string(SMC_DOCS_DIR) + "/" + page);
-    EXPECT_TRUE(in.good()) << page;
-    for (std::string line; std::getline(in, line);) lines.push_back(line);
+std::string read_page(const std::string& page) {
+  std::ifstream in(std::string(SMC_DOCS_DIR) + "/" + page, std::ios::binary);
+  EXPECT_TRUE(in.good()) << "docs/" << page;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The first line where `a` and `b` differ, for the message.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream in_a(a), in_b(b);
+  std::string line_a, line_b;
+  for (int n = 1;; ++n) {
+    const bool more_a = static_cast<bool>(std::getline(in_a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(in_b, line_b));
+    if (!more_a && !more_b) return "(they differ in line endings only)";
+    if (!more_a || !more_b || line_a != line_b) {
+      return "line " + std::to_string(n) + ":\n  docs:    " + (more_a ? line_a : "(end)") +
+             "\n  command: " + (more_b ? line_b : "(end)");
+    }
   }
-  return lines;
 }
 
-bool names(const std::string& line, const std::string& word) {
-  return std::regex_search(line, std::regex("(^|[^A-Za-z0-9_])" + word + "([^A-Za-z0-9_]|$)"));
-}
-
-TEST(Manual, DocumentsEveryComponentAndItsParameters) {
-  const test::CommandResult r = test::run_smc("components --json");
+TEST(Manual, ComponentReferenceIsGenerated) {
+  const test::CommandResult r = test::run_smc("components --markdown");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json components = nlohmann::json::parse(r.out);
-  const std::vector<std::string> lines = manual_lines();
+  const std::string page = read_page("reference/components.md");
+  EXPECT_TRUE(page == r.out)
+      << "docs/reference/components.md is not the output of `smc components --markdown` ("
+      << first_difference(page, r.out)
+      << ")\nregenerate it from the repository root with\n"
+         "  build/bin/smc components --markdown > docs/reference/components.md\nand commit it";
+}
+
+TEST(Manual, ComponentReferenceNamesEveryComponentAndParameter) {
+  const test::CommandResult json = test::run_smc("components --json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const test::CommandResult markdown = test::run_smc("components --markdown");
+  ASSERT_EQ(markdown.exit_code, 0) << markdown.err;
   std::size_t members = 0;
-  for (const auto& family : components["families"]) {
+  for (const auto& family : nlohmann::json::parse(json.out)["families"]) {
     for (const auto& member : family["members"]) {
       ++members;
       const std::string name = member["name"].get<std::string>();
-      std::vector<std::string> with_name;
-      for (const std::string& line : lines) {
-        if (names(line, name)) with_name.push_back(line);
-      }
-      EXPECT_FALSE(with_name.empty())
-          << family["family"] << " member '" << name << "' is not in the manual";
+      const std::size_t at = markdown.out.find("\n### `" + name + "`\n");
+      ASSERT_NE(at, std::string::npos) << name << " has no section";
+      const std::size_t end = markdown.out.find("\n#", at + 1);
+      const std::string section = markdown.out.substr(at, end - at);
       for (const auto& parameter : member["parameters"]) {
         const std::string p = parameter["name"].get<std::string>();
-        bool found = false;
-        for (const std::string& line : with_name) found = found || names(line, p);
-        EXPECT_TRUE(found) << "parameter '" << p << "' of " << family["family"] << " member '"
-                           << name << "' is on no line of the manual that names '" << name << "'";
+        EXPECT_NE(section.find("\n| `" + p + "` |"), std::string::npos)
+            << "parameter '" << p << "' of '" << name << "' has no row";
       }
     }
   }
   EXPECT_GE(members, 15u);  // designers, laws, smoothings, signals, integrators
+}
+
+TEST(Manual, ConfigurationReferenceLinksTheComponentReference) {
+  EXPECT_THAT(read_page("configuration.md"), testing::HasSubstr("](reference/components.md)"));
 }
 
 }  // namespace manual_test

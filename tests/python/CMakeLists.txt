@@ -58,6 +58,26 @@ add_test(NAME Python.InstallAndImportFromAPrefix
                  "${SMC_PYTHON_SANITIZER_RUNTIME}")
 set_tests_properties(Python.InstallAndImportFromAPrefix PROPERTIES TIMEOUT 600)
 
+# `pip install .` into a fresh virtual environment (pyproject.toml, scripts/wheel_backend.py),
+# packing this build folder's module and plugins (nothing is built again), then `import smc`
+# from it outside the trees: design and fly the default aircraft case. Not in the sanitizer
+# pass (the wheel would carry an instrumented module).
+if(NOT SMC_PYTHON_SANITIZER_RUNTIME)
+  execute_process(COMMAND ${SMC_PYTHON_EXECUTABLE} -c "import venv, ensurepip"
+                  RESULT_VARIABLE smc_no_venv OUTPUT_QUIET ERROR_QUIET)
+  execute_process(COMMAND ${SMC_PYTHON_EXECUTABLE} -m pip --version
+                  RESULT_VARIABLE smc_no_pip OUTPUT_QUIET ERROR_QUIET)
+  if(smc_no_venv OR smc_no_pip)
+    message(STATUS "smc: pip install test not run (needs python3-venv and python3-pip; "
+                   "scripts/setup.sh installs them)")
+  else()
+    add_test(NAME Python.PipInstallIntoAVenv
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${PROJECT_SOURCE_DIR}
+                     ${PROJECT_BINARY_DIR} ${SMC_PYTHON_EXECUTABLE})
+    set_tests_properties(Python.PipInstallIntoAVenv PROPERTIES TIMEOUT 600)
+  endif()
+endif()
+
 # The notebooks of examples/python, executed with nbclient: a failing cell fails the test. Not in
 # the sanitizer pass (the kernel is a second interpreter behind ZeroMQ; the API they call runs
 # there in the pytest files above).

@@ -1,4 +1,5 @@
-// `smc components [--json]`: every designer, reaching law, smoothing, reference and integrator.
+// `smc components [--json | --markdown]`: every designer, reaching law, smoothing, reference
+// and integrator.
 
 #include <smc/cli/command.h>
 #include <iostream>
@@ -12,11 +13,14 @@ namespace components_cmd {
 
 struct Args {
   bool json = false;
+  bool markdown = false;
 };
 
 int run(const Args& args) {
   if (args.json) {
     std::cout << compose::components_json().dump(2) << "\n";
+  } else if (args.markdown) {
+    compose::print_components_markdown(std::cout);
   } else {
     compose::print_components(std::cout);
   }
@@ -24,7 +28,10 @@ int run(const Args& args) {
 }
 
 void options(CLI::App& app, Args& args) {
-  app.add_flag("--json", args.json, "Print the listing as JSON");
+  CLI::Option* json = app.add_flag("--json", args.json, "Print the listing as JSON");
+  app.add_flag("--markdown", args.markdown,
+               "Print the manual's component reference (docs/reference/components.md)")
+      ->excludes(json);
 }
 
 }  // namespace components_cmd

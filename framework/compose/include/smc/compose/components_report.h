@@ -16,4 +16,8 @@ nlohmann::json components_json();
 /// The same as a text listing.
 void print_components(std::ostream& out);
 
+/// The same as the manual's page docs/reference/components.md (Markdown: a section per family,
+/// a table of parameters per member), which a test keeps equal to this output.
+void print_components_markdown(std::ostream& out);
+
 }  // namespace smc::compose
