@@ -55,8 +55,9 @@ TEST(Manual, ComponentReferenceNamesEveryComponentAndParameter) {
   ASSERT_EQ(json.exit_code, 0) << json.err;
   const test::CommandResult markdown = test::run_smc("components --markdown");
   ASSERT_EQ(markdown.exit_code, 0) << markdown.err;
+  const nlohmann::json components = nlohmann::json::parse(json.out);
   std::size_t members = 0;
-  for (const auto& family : nlohmann::json::parse(json.out)["families"]) {
+  for (const auto& family : components["families"]) {
     for (const auto& member : family["members"]) {
       ++members;
       const std::string name = member["name"].get<std::string>();

@@ -10,11 +10,15 @@ source_dir=$1 build_dir=$2 python=$3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 start=$(date +%s%N)
-"$python" -m venv --system-site-packages "$work/venv"
+# Debian's pip drives the environment's interpreter (pip --python) instead of a copy of pip
+# installed into it (venv's ensurepip), which would add 5 s; the build and the install run in
+# the environment all the same.
+"$python" -m venv --without-pip --system-site-packages "$work/venv"
 SMC_WHEEL_BUILD_DIR="$build_dir" PIP_DISABLE_PIP_VERSION_CHECK=1 PIP_NO_CACHE_DIR=1 \
-  "$work/venv/bin/pip" install -q --no-build-isolation --no-index "$source_dir" \
-  > "$work/pip.log" 2>&1 || { cat "$work/pip.log"; exit 1; }
+  "$python" -m pip --python "$work/venv/bin/python" install -q --no-build-isolation --no-index \
+  "$source_dir" > "$work/pip.log" 2>&1 || { cat "$work/pip.log"; exit 1; }
 echo "venv + pip install: $(( ($(date +%s%N) - start) / 1000000 )) ms"
+grep -q "^smc$" <(ls "$work/venv/lib/"python3*/site-packages) || { echo "smc not installed into the venv"; exit 1; }
 cd "$work"
 env -i PATH=/usr/bin:/bin PYTHONDONTWRITEBYTECODE=1 HOME="$work" \
   "$work/venv/bin/python" - "$work/venv" "$source_dir" "$build_dir" <<'PY'
