@@ -25,8 +25,8 @@ void BM_MonteCarloAircraft(benchmark::State& state) {
       smc::compose::prepare_montecarlo(config, path, samples, std::nullopt, 0);
   if (!job.flights->direct()) state.SkipWithError("the samples do not fly by the short route");
   for (auto _ : state) {
-    std::vector<smc::compose::SampleRecord> records;
-    if (!smc::compose::run_samples(job, records)) state.SkipWithError("stopped");
+    std::vector<smc::study::SampleRecord> records;
+    if (!smc::study::run_samples(job.spec, records)) state.SkipWithError("stopped");
     benchmark::DoNotOptimize(records.data());
   }
   state.counters["samples_per_s"] = benchmark::Counter(

@@ -2,6 +2,9 @@
 # Monte Carlo, MPI and Python stand on it).
 add_library(smc_study STATIC
   src/evaluate.cc
+  src/flights.cc
+  src/montecarlo.cc
+  src/montecarlo_statistics.cc
   src/optimize.cc
   src/problem.cc
   src/sampling.cc

@@ -23,6 +23,7 @@
 #include <smc/report/montecarlo_files.h>
 #include <smc/report/montecarlo_report.h>
 #include <smc/report/run_report.h>
+#include <smc/study/montecarlo_statistics.h>
 
 #include <support/example2.h>
 #include <support/run_command.h>
@@ -86,10 +87,10 @@ TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
   const std::size_t n = 1500;
   const compose::MonteCarloJob job =
       compose::prepare_montecarlo(config_of(first_order()), plugins(), n);
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
   ASSERT_EQ(records.size(), n);
-  const report::MonteCarloReport r = report::montecarlo_report(job, records);
+  const study::MonteCarloStatistics r = study::montecarlo_statistics(job.spec, records);
   // The requirement's fraction: its interval holds 2/3, and the estimate is within 4 standard
   // errors of it.
   const auto met = std::find_if(r.fractions.begin(), r.fractions.end(), [](const auto& f) {
@@ -104,10 +105,10 @@ TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
   // Every sample completes (|x| ≤ e^4) and each count is the records' own.
   EXPECT_EQ(r.fractions[0].count, n);
   // Quantiles of x(T) = e^{aT}: the estimate at p lies between the closed form at p ± 4 SE.
-  const report::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
+  const study::MonteCarloStatistics::Quantiles& q = r.quantiles.at(0);
   ASSERT_EQ(q.defined, n);
-  for (std::size_t i = 1; i + 1 < report::report_quantiles().size(); ++i) {
-    const double level = report::report_quantiles()[i];
+  for (std::size_t i = 1; i + 1 < study::statistics_quantiles().size(); ++i) {
+    const double level = study::statistics_quantiles()[i];
     const double spread = 4 * std::sqrt(level * (1 - level) / n);
     const auto closed = [](double u) { return std::exp(kT * (3 * u - 2)); };
     EXPECT_GE(q.values[i], closed(level - spread) * (1 - 1e-6)) << level;
@@ -122,7 +123,7 @@ TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
   EXPECT_LT(q.driver_test->p_value, 1e-100);
   // The worst sample has the largest a.
   double largest = -1e9;
-  for (const compose::SampleRecord& s : records) largest = std::max(largest, s.values[0]);
+  for (const study::SampleRecord& s : records) largest = std::max(largest, s.values[0]);
   EXPECT_EQ(records[r.worst.front()].values[0], largest);
 }
 
@@ -134,10 +135,10 @@ std::string read(const std::filesystem::path& file) {
 TEST(MonteCarlo, TheReportTitleIsOneMarkdownLine) {
   const compose::MonteCarloJob job = compose::prepare_montecarlo(
       config_of("title = \"climb\\rand\\nsecond | line\"\n" + first_order()), plugins(), 20);
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
   const std::string md =
-      report::montecarlo_markdown(job, records, report::montecarlo_report(job, records));
+      report::montecarlo_markdown(job, records, study::montecarlo_statistics(job.spec, records));
   EXPECT_EQ(md.substr(0, md.find('\n')), "# smc montecarlo: climb and second \\| line");
 }
 
@@ -154,7 +155,7 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
   // Two threads, stopped after the first chunk, a torn line appended, then resumed.
   const compose::MonteCarloJob two = compose::prepare_montecarlo(config, plugins(), 500, {}, 2);
   std::atomic<bool> stop{false};
-  const std::vector<compose::SampleRecord> partial = report::run_montecarlo(
+  const std::vector<study::SampleRecord> partial = report::run_montecarlo(
       two, dir.path() / "two", false, false, notes,
       [&](std::size_t done, std::size_t) { stop = done >= 64; }, &stop);
   ASSERT_LT(partial.size(), 500u);
@@ -165,7 +166,7 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
     torn << partial.size() << ",-0.5,compl";
   }
   // The torn line is dropped and flown again.
-  const std::vector<compose::SampleRecord> all =
+  const std::vector<study::SampleRecord> all =
       report::run_montecarlo(two, dir.path() / "two", false, true, notes);
   ASSERT_EQ(all.size(), 500u);
   ASSERT_TRUE(all[7].noise_seed.has_value());
@@ -192,9 +193,9 @@ TEST(MonteCarlo, ASampleOfTheAircraftFliesAsItsKeysSetAlone) {
   const compose::Config config = compose::load_config(file, base);
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config, plugins(), 6);
   EXPECT_TRUE(job.flights->direct());  // Truth-only plant parameters: the nominal design flies.
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
-  for (const compose::SampleRecord& s : records) {
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
+  for (const study::SampleRecord& s : records) {
     std::vector<std::string> sets = base;
     ASSERT_TRUE(s.noise_seed.has_value());
     sets.push_back("simulation.noise.seed=" + std::to_string(*s.noise_seed));
@@ -281,10 +282,10 @@ TEST(MonteCarloReport, AKeyTheDynamicsIgnoreIsNoDriver) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const compose::MonteCarloJob job =
         compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
-    std::vector<compose::SampleRecord> records;
-    ASSERT_TRUE(compose::run_samples(job, records));
-    const report::MonteCarloReport r = report::montecarlo_report(job, records);
-    const report::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
+    std::vector<study::SampleRecord> records;
+    ASSERT_TRUE(study::run_samples(job.spec, records));
+    const study::MonteCarloStatistics r = study::montecarlo_statistics(job.spec, records);
+    const study::MonteCarloStatistics::Quantiles& q = r.quantiles.at(0);
     ASSERT_EQ(q.defined, 150u);
     ASSERT_TRUE(q.tested);
     const std::optional<study::RankCorrelation>& c = r.correlation.at(0).at(0);
@@ -327,9 +328,9 @@ min = 70.0
 max = 130.0
 )";
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text.str()), plugins());
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
-  const report::MonteCarloReport report = report::montecarlo_report(job, records);
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
+  const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);
   const auto overshoot =
       std::find_if(report.quantiles.begin(), report.quantiles.end(),
                    [](const auto& q) { return q.metric == "tracking.q1.overshoot"; });
@@ -350,10 +351,10 @@ TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
   // With A sampled beside the ignored key, A is the driver, whatever the ignored key's p-value.
   const compose::MonteCarloJob both =
       compose::prepare_montecarlo(config_of(noisy_loop(1, true)), plugins());
-  const std::vector<compose::SampleRecord> records =
+  const std::vector<study::SampleRecord> records =
       report::run_montecarlo(both, dir.path() / "both", false, false, notes);
-  const report::MonteCarloReport r = report::montecarlo_report(both, records);
-  const report::MonteCarloReport::Quantiles& q = r.quantiles.at(0);
+  const study::MonteCarloStatistics r = study::montecarlo_statistics(both.spec, records);
+  const study::MonteCarloStatistics::Quantiles& q = r.quantiles.at(0);
   EXPECT_EQ(q.driver, "plant.truth.A[0][0]");
   ASSERT_TRUE(q.driver_test.has_value());
   // The IAE of e^{(a−1)t}, 1/(1 − a) without the noise, grows with a.
@@ -374,9 +375,9 @@ TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
   for (;; ++seed) {
     const compose::MonteCarloJob job =
         compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
-    std::vector<compose::SampleRecord> rows;
-    ASSERT_TRUE(compose::run_samples(job, rows));
-    if (report::montecarlo_report(job, rows).quantiles.at(0).driver.empty()) break;
+    std::vector<study::SampleRecord> rows;
+    ASSERT_TRUE(study::run_samples(job.spec, rows));
+    if (study::montecarlo_statistics(job.spec, rows).quantiles.at(0).driver.empty()) break;
     ASSERT_LT(seed, 20u) << "the ignored key is significant on 20 seeds in a row";
   }
   notes.clear();
@@ -408,13 +409,13 @@ TEST(MonteCarloReport, AnUndefinedCorrelationIsNullAndADashNeverZero) {
       "\n[[montecarlo.parameters]]\nkey = \"settling.error_band\"\ndistribution = "
       "\"uniform\"\nmin = 0.01\nmax = 0.2\n";
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 60);
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
   std::size_t reached = 0;
-  for (const compose::SampleRecord& s : records) reached += s.metrics.at(1).has_value() ? 1 : 0;
+  for (const study::SampleRecord& s : records) reached += s.metrics.at(1).has_value() ? 1 : 0;
   ASSERT_EQ(reached, 0u) << "the test needs a metric no sample defines";
-  const report::MonteCarloReport r = report::montecarlo_report(job, records);
-  const report::MonteCarloReport::Quantiles& never = r.quantiles.at(1);
+  const study::MonteCarloStatistics r = study::montecarlo_statistics(job.spec, records);
+  const study::MonteCarloStatistics::Quantiles& never = r.quantiles.at(1);
   EXPECT_EQ(never.defined, 0u);
   EXPECT_FALSE(never.tested);
   EXPECT_TRUE(never.driver.empty());
@@ -453,10 +454,10 @@ TEST(MonteCarloReport, AConstantMetricHasNoCorrelation) {
   text.replace(text.find("min = -2.0\nmax = 1.0"), std::string("min = -2.0\nmax = 1.0").size(),
                "min = 0.01\nmax = 0.2");
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 30);
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
   ASSERT_EQ(records.front().metrics[0], records.back().metrics[0]);
-  const report::MonteCarloReport r = report::montecarlo_report(job, records);
+  const study::MonteCarloStatistics r = study::montecarlo_statistics(job.spec, records);
   EXPECT_EQ(r.quantiles[0].defined, 30u);
   EXPECT_FALSE(r.correlation[0][0].has_value());
   EXPECT_EQ(r.quantiles[0].values.front(), r.quantiles[0].values.back());
@@ -474,16 +475,16 @@ TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
                "settled = true");
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 90);
   ASSERT_EQ(job.requirements, std::vector<std::string>{"settled"});
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
   std::size_t stable = 0, completed = 0;
-  for (const compose::SampleRecord& s : records) {
+  for (const study::SampleRecord& s : records) {
     completed += s.outcome == "completed" ? 1 : 0;
     stable += s.outcome == "completed" && s.settled ? 1 : 0;
   }
   ASSERT_GT(stable, 0u);
   ASSERT_LT(stable, 90u) << "the test needs samples that settle and samples that do not";
-  const report::MonteCarloReport r = report::montecarlo_report(job, records);
+  const study::MonteCarloStatistics r = study::montecarlo_statistics(job.spec, records);
   ASSERT_EQ(r.fractions.size(), 2u);
   EXPECT_EQ(r.fractions[0].what, "completed");
   EXPECT_EQ(r.fractions[0].count, completed);
@@ -507,9 +508,9 @@ TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
                   "settled = true\nbounds = [\"state_deviation.x1.final <= 1\"]");
   const compose::MonteCarloJob job2 =
       compose::prepare_montecarlo(config_of(bounded), plugins(), 90);
-  std::vector<compose::SampleRecord> records2;
-  ASSERT_TRUE(compose::run_samples(job2, records2));
-  const report::MonteCarloReport r2 = report::montecarlo_report(job2, records2);
+  std::vector<study::SampleRecord> records2;
+  ASSERT_TRUE(study::run_samples(job2.spec, records2));
+  const study::MonteCarloStatistics r2 = study::montecarlo_statistics(job2.spec, records2);
   ASSERT_EQ(r2.fractions.size(), 4u);
   EXPECT_EQ(r2.fractions[1].same_as, std::vector<std::string>{"settled (required)"});
   EXPECT_EQ(r2.fractions[2].what, "state_deviation.x1.final <= 1");
@@ -570,9 +571,9 @@ min = -0.1
 max = 0.1
 )";
   const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins());
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
-  const report::MonteCarloReport report = report::montecarlo_report(job, records);
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
+  const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);
   test::TempDir dir;
   const output::FigureSet f = report::montecarlo_figure_scripts(dir.path(), job, records, report);
   ASSERT_FALSE(f.scripts.empty());

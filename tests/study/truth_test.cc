@@ -24,6 +24,7 @@
 #include <smc/report/compare_report.h>
 #include <smc/report/montecarlo_files.h>
 #include <smc/report/montecarlo_report.h>
+#include <smc/report/samples_csv.h>
 #include <smc/report/tune_files.h>
 #include <smc/report/tune_report.h>
 #include <smc/report/tuned_toml.h>
@@ -147,16 +148,15 @@ TEST(Truth, AMonteCarloOfATrimmedPlantFliesOneDesignOnEverySample) {
   ASSERT_EQ(job.setup.parameters.size(), 1u);
   EXPECT_EQ(job.setup.parameters[0].key, "plant.truth.mass");
   EXPECT_EQ(job.setup.design, compose::StudyDesign::kNominal);
-  EXPECT_THAT(compose::samples_header(job),
-              HasSubstr("plant.truth.mass,design,design_fingerprint"));
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
+  EXPECT_THAT(report::samples_header(job), HasSubstr("plant.truth.mass,design,design_fingerprint"));
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
   const compose::SimulationJob& base = job.flights->job();
   const std::string print = compose::design_fingerprint(base);
   std::vector<double> finals, loop_finals;
-  for (const compose::SampleRecord& s : records) {
+  for (const study::SampleRecord& s : records) {
     EXPECT_EQ(s.design, print) << "sample " << s.index << " flew another design";
-    EXPECT_THAT(compose::sample_line(s), HasSubstr(",nominal," + print + ","));
+    EXPECT_THAT(report::sample_line(s), HasSubstr(",nominal," + print + ","));
     // The independent loop: the base design flown on the sample's truth.
     const SimulationResult r = fly_on_truth(base, "mass", s.values[0]);
     ASSERT_TRUE(s.metrics[0].has_value());
@@ -173,7 +173,7 @@ TEST(Truth, AMonteCarloOfATrimmedPlantFliesOneDesignOnEverySample) {
   EXPECT_GT(spread(finals), 1e-7);
 
   // The same row as one `smc simulate` with its truth key set, to the last bit.
-  const compose::SampleRecord& s = records.at(3);
+  const study::SampleRecord& s = records.at(3);
   std::string v;
   append_round_trip(v, s.values[0]);
   const compose::SimulationJob alone = prepare(monte_carlo(""), {"plant.truth.mass=" + v});
@@ -186,12 +186,12 @@ TEST(Truth, AMonteCarloThatRedesignsSaysSoAndFliesADesignPerSample) {
   const compose::MonteCarloJob job = compose::prepare_montecarlo(
       config_of(monte_carlo("redesign = true\n")), plugins(), std::nullopt, 1);
   EXPECT_EQ(job.setup.parameters[0].key, "plant.params.mass");
-  std::vector<compose::SampleRecord> records;
-  ASSERT_TRUE(compose::run_samples(job, records));
+  std::vector<study::SampleRecord> records;
+  ASSERT_TRUE(study::run_samples(job.spec, records));
   std::set<std::string> prints;
-  for (const compose::SampleRecord& s : records) {
+  for (const study::SampleRecord& s : records) {
     prints.insert(s.design);
-    EXPECT_THAT(compose::sample_line(s), HasSubstr(",redesigned,"));
+    EXPECT_THAT(report::sample_line(s), HasSubstr(",redesigned,"));
   }
   EXPECT_EQ(prints.size(), records.size()) << "a redesigning study flew a shared design";
   EXPECT_EQ(prints.count(compose::design_fingerprint(job.flights->job())), 0u);

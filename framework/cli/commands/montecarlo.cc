@@ -13,6 +13,8 @@
 #include <smc/output/progress.h>
 #include <smc/report/montecarlo_files.h>
 #include <smc/report/montecarlo_report.h>
+#include <smc/report/samples_csv.h>
+#include <smc/study/montecarlo_statistics.h>
 
 namespace smc::cli::command {
 
@@ -57,39 +59,43 @@ int run(const Args& args) {
                std::to_string(j.setup.plan.seed);
       });
   if (!cluster.leader()) {
-    cluster.serve(compose::sample_task(job));
+    cluster.serve(study::sample_task(job.spec));
     return kOk;
   }
   if (args.resume) {
     try {
       const std::size_t held =
-          compose::read_samples(job, std::filesystem::path(args.out) / "samples.csv").size();
+          report::read_samples(job, std::filesystem::path(args.out) / "samples.csv").size();
       std::cerr << "smc: resuming " << args.out << ": samples.csv holds " << held << " of "
-                << job.sampler->size() << " samples; flying the " << job.sampler->size() - held
-                << " missing\n";
+                << job.spec.sampler->size() << " samples; flying the "
+                << job.spec.sampler->size() - held << " missing\n";
     } catch (const Error&) {
       // run_montecarlo() says what is wrong with the folder.
     }
   }
-  output::Progress progress("montecarlo", job.sampler->size());
+  output::Progress progress("montecarlo", job.spec.sampler->size());
   const auto on_progress = [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); };
-  std::vector<compose::SampleRecord> records;
+  std::vector<study::SampleRecord> records;
   std::vector<std::string> notes;
   bool complete = false;
   {
     const InterruptGuard guard;
     if (args.out.empty()) {
-      complete =
-          compose::run_samples(job, records, {}, on_progress, &interrupted, &cluster.runner());
+      complete = study::run_samples(
+          job.spec, records,
+          [&](const std::vector<study::SampleRecord>& done, std::size_t) {
+            on_progress(done.size(), job.spec.sampler->size());
+          },
+          &interrupted, &cluster.runner());
     } else {
       records = report::run_montecarlo(job, args.out, args.force, args.resume, notes, on_progress,
                                        &interrupted, &cluster.runner());
-      complete = records.size() == job.sampler->size();
+      complete = records.size() == job.spec.sampler->size();
     }
     progress.finish();
   }
   for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
-  const report::MonteCarloReport report = report::montecarlo_report(job, records);
+  const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);
   if (args.json) {
     std::cout << report::montecarlo_json(job, records, report).dump(2) << "\n";
   } else {
@@ -105,7 +111,7 @@ int run(const Args& args) {
     }
   }
   if (!complete) {
-    std::cerr << "smc: interrupted after " << records.size() << " of " << job.sampler->size()
+    std::cerr << "smc: interrupted after " << records.size() << " of " << job.spec.sampler->size()
               << " samples"
               << (args.out.empty() ? std::string()
                                    : "; samples.csv keeps them: continue with the same command "

@@ -7,15 +7,6 @@
 
 namespace smc::compose {
 
-std::int64_t noise_seed(std::uint64_t seed, std::size_t scenario) {
-  // splitmix64 of the pair, kept below 2^53 so that it reads back exactly from TOML.
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(scenario) + 1;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return static_cast<std::int64_t>(z & ((std::uint64_t{1} << 53) - 1));
-}
-
 std::int64_t realization_seed(std::int64_t seed, std::size_t realization) {
   // An odd multiplier is invertible modulo 2^53: distinct realizations, distinct seeds.
   constexpr std::uint64_t kMask = (std::uint64_t{1} << 53) - 1;

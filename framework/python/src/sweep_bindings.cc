@@ -21,9 +21,11 @@
 #include <smc/report/compare_report.h>
 #include <smc/report/montecarlo_files.h>
 #include <smc/report/montecarlo_report.h>
+#include <smc/report/samples_csv.h>
 #include <smc/report/tune_files.h>
 #include <smc/report/tune_report.h>
 #include <smc/report/tuned_toml.h>
+#include <smc/study/montecarlo_statistics.h>
 
 namespace smc::python {
 
@@ -164,18 +166,19 @@ void bind_sweeps(py::module_& m) {
           py::gil_scoped_release unlocked;
           const compose::MonteCarloJob job = compose::prepare_montecarlo(
               config, search_path(), count, chosen, study_threads(config, threads));
-          std::vector<compose::SampleRecord> records;
+          std::vector<study::SampleRecord> records;
           if (out.empty()) {
-            (void)compose::run_samples(job, records, {}, {}, interrupt.flag());
+            (void)study::run_samples(job.spec, records, {}, interrupt.flag());
           } else {
             std::vector<std::string> notes;
             records = report::run_montecarlo(job, out, force, resume, notes, {}, interrupt.flag());
           }
-          const report::MonteCarloReport report = report::montecarlo_report(job, records);
+          const study::MonteCarloStatistics report =
+              study::montecarlo_statistics(job.spec, records);
           json = report::montecarlo_json(job, records, report);
           markdown = report::montecarlo_markdown(job, records, report);
-          csv = compose::samples_header(job);
-          for (const compose::SampleRecord& record : records) csv += compose::sample_line(record);
+          csv = report::samples_header(job);
+          for (const study::SampleRecord& record : records) csv += report::sample_line(record);
         }
         interrupt.raise_if_stopped();
         return py::dict(py::arg("json") = to_python(json), py::arg("markdown") = markdown,

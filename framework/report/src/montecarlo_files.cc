@@ -15,10 +15,12 @@
 #include <smc/output/gnuplot.h>
 #include <smc/output/output_dir.h>
 #include <smc/report/montecarlo_report.h>
+#include <smc/report/samples_csv.h>
 
 namespace smc::report {
 
 using namespace smc::compose;
+using study::SampleRecord;
 using namespace smc::output;
 
 namespace {
@@ -110,7 +112,7 @@ std::string histogram(const std::vector<SampleRecord>& records, std::size_t m) {
 
 FigureSet montecarlo_figure_scripts(const fs::path& dir, const MonteCarloJob& job,
                                     const std::vector<SampleRecord>& records,
-                                    const MonteCarloReport& report) {
+                                    const study::MonteCarloStatistics& report) {
   FigureSet out;
   const std::string title = job.title.empty() ? job.config_source : job.title;
   const PlantInfo& plant = job.flights->job().plant.info;
@@ -192,7 +194,7 @@ FigureSet montecarlo_figure_scripts(const fs::path& dir, const MonteCarloJob& jo
 
 std::vector<std::string> write_montecarlo_figures(const fs::path& dir, const MonteCarloJob& job,
                                                   const std::vector<SampleRecord>& records,
-                                                  const MonteCarloReport& report) {
+                                                  const study::MonteCarloStatistics& report) {
   const FigureSet figures = montecarlo_figure_scripts(dir, job, records, report);
   std::vector<std::string> notes = draw_figures(dir, figures.scripts);
   for (const std::string& f : figures.data) fs::remove(dir / f);
@@ -245,10 +247,22 @@ std::vector<SampleRecord> run_montecarlo(
   }
   std::error_code ignored;
   fs::remove(dir / "interrupted.txt", ignored);
-  if (!run_samples(job, records, csv, progress, stop, runner)) {
+  // Whole lines only, a batch at a time: an interrupted run leaves a file to resume.
+  std::ofstream out(csv, std::ios::binary | std::ios::app);
+  if (!out) throw Error("cannot append to '" + csv.string() + "'");
+  const std::size_t total = job.spec.sampler->size();
+  const auto append = [&](const std::vector<SampleRecord>& done, std::size_t first) {
+    std::string lines;
+    for (std::size_t i = first; i < done.size(); ++i) lines += sample_line(done[i]);
+    out << lines;
+    out.flush();
+    if (!out) throw Error("cannot append to '" + csv.string() + "' (disk full?)");
+    if (progress) progress(done.size(), total);
+  };
+  if (!study::run_samples(job.spec, records, append, stop, runner)) {
     // Where a user finds it when the interruption took the console too (mpirun stops
     // forwarding output when it ends a job after losing a rank).
-    const std::size_t n = records.size(), total = job.sampler->size();
+    const std::size_t n = records.size();
     atomic_write(dir / "interrupted.txt",
                  "smc montecarlo was interrupted (SIGINT, or SIGTERM: under mpirun, a lost rank) "
                  "after " +
@@ -260,7 +274,7 @@ std::vector<SampleRecord> run_montecarlo(
                      "number of ranks.\n");
     return records;
   }
-  const MonteCarloReport report = montecarlo_report(job, records);
+  const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);
   atomic_write(dir / "report.md", montecarlo_markdown(job, records, report));
   atomic_write(dir / "montecarlo.json", montecarlo_json(job, records, report).dump(2) + "\n");
   for (std::string& n : write_montecarlo_figures(dir, job, records, report)) {

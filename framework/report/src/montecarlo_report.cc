@@ -14,22 +14,14 @@
 namespace smc::report {
 
 using namespace smc::compose;
+using study::SampleRecord;
 using namespace smc::output;
 
 using detail::markdown_cell;
 
 namespace {
 
-using Fraction = MonteCarloReport::Fraction;
-
-Fraction fraction(const std::string& what, std::size_t count, std::size_t n) {
-  return {what,
-          {},
-          count,
-          n,
-          n == 0 ? 0.0 : static_cast<double>(count) / static_cast<double>(n),
-          study::wilson_interval(count, n)};
-}
+using Fraction = study::MonteCarloStatistics::Fraction;
 
 std::string percent(double f) {
   return format_number(100.0 * f, 4) + "%";
@@ -50,116 +42,18 @@ std::string correlation_text(const study::RankCorrelation& c) {
 
 nlohmann::json correlation_json(const std::optional<study::RankCorrelation>& c, std::size_t keys) {
   if (!c) return nullptr;
-  return {
-      {"rho", c->rho},
-      {"n", c->n},
-      {"p_value", c->p_value},
-      {"ci95", {c->interval.lower, c->interval.upper}},
-      {"significant", study::bonferroni_significant(c->p_value, keys, MonteCarloReport::kAlpha)}};
-}
-
-// The ranking metric of a sample for "worst": a sample that did not fly or complete is worse
-// than any that did; among those, the larger value is worse.
-double badness(const SampleRecord& s, std::size_t metric) {
-  if (s.outcome != "completed") return std::numeric_limits<double>::infinity();
-  const std::optional<double>& v = s.metrics[metric];
-  return v ? *v : -std::numeric_limits<double>::infinity();
+  return {{"rho", c->rho},
+          {"n", c->n},
+          {"p_value", c->p_value},
+          {"ci95", {c->interval.lower, c->interval.upper}},
+          {"significant",
+           study::bonferroni_significant(c->p_value, keys, study::MonteCarloStatistics::kAlpha)}};
 }
 
 }  // namespace
 
-const std::vector<double>& report_quantiles() {
-  static const std::vector<double> p = {0.0, 0.05, 0.25, 0.5, 0.75, 0.95, 1.0};
-  return p;
-}
-
-MonteCarloReport montecarlo_report(const MonteCarloJob& job,
-                                   const std::vector<SampleRecord>& records) {
-  MonteCarloReport r;
-  r.samples = records.size();
-  r.planned = job.sampler->size();
-  const std::size_t n = records.size();
-  std::size_t completed = 0, stable = 0, passed = 0;
-  std::vector<std::size_t> met(job.requirements.size(), 0);
-  for (const SampleRecord& s : records) {
-    completed += s.outcome == "completed" ? 1 : 0;
-    stable += s.outcome == "completed" && s.settled ? 1 : 0;
-    passed += s.passed ? 1 : 0;
-    for (std::size_t j = 0; j < met.size(); ++j) met[j] += s.met[j] ? 1 : 0;
-  }
-  // A run settles only once it has completed: the requirement "settled" is the stable row.
-  // With no bound required, passing is being stable.
-  r.fractions.push_back(fraction("completed", completed, n));
-  r.fractions.push_back(fraction("stable (completed and settled)", stable, n));
-  bool bounded = false;
-  for (std::size_t j = 0; j < met.size(); ++j) {
-    if (job.requirements[j] == "settled") {
-      r.fractions[1].same_as.push_back("settled (required)");
-    } else {
-      r.fractions.push_back(fraction(job.requirements[j], met[j], n));
-      bounded = true;
-    }
-  }
-  if (bounded) {
-    r.fractions.push_back(fraction("passed (every requirement)", passed, n));
-  } else {
-    r.fractions[1].same_as.push_back("passed (every requirement)");
-  }
-  const std::size_t d = job.setup.parameters.size();
-  r.correlation.assign(d, std::vector<std::optional<study::RankCorrelation>>(
-                              job.setup.metrics.size(), std::nullopt));
-  for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {
-    MonteCarloReport::Quantiles q{job.setup.metrics[m], 0, {}, {}, std::nullopt, false};
-    std::vector<double> values;
-    std::vector<std::vector<double>> keys(d);
-    for (const SampleRecord& s : records) {
-      if (s.outcome != "completed" || !s.metrics[m] || !std::isfinite(*s.metrics[m])) continue;
-      values.push_back(*s.metrics[m]);
-      for (std::size_t j = 0; j < d; ++j) keys[j].push_back(s.values[j]);
-    }
-    q.defined = values.size();
-    if (!values.empty()) q.values = study::sample_quantiles(values, report_quantiles());
-    // The driver: the key with the smallest p-value (the largest |ρ|: every key's n is the
-    // metric's), named only when significant after the Bonferroni correction over the d keys.
-    for (std::size_t j = 0; j < d; ++j) {
-      const std::optional<study::RankCorrelation> c = study::spearman_test(keys[j], values);
-      r.correlation[j][m] = c;
-      if (!c) continue;
-      q.tested = true;
-      if (study::bonferroni_significant(c->p_value, d, MonteCarloReport::kAlpha) &&
-          (!q.driver_test || std::abs(c->rho) > std::abs(q.driver_test->rho))) {
-        q.driver = job.setup.parameters[j].key;
-        q.driver_test = c;
-      }
-    }
-    r.quantiles.push_back(std::move(q));
-  }
-  // The worst samples by the ranking metric (first among the metrics, or added to them).
-  const std::size_t rank = static_cast<std::size_t>(
-      std::find(job.setup.metrics.begin(), job.setup.metrics.end(), job.setup.rank_by) -
-      job.setup.metrics.begin());
-  std::vector<std::size_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = i;
-  const std::size_t k = std::min(job.setup.worst, n);
-  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(),
-                    [&](std::size_t a, std::size_t b) {
-                      const double x = badness(records[a], rank), y = badness(records[b], rank);
-                      return x != y ? x > y : a < b;
-                    });
-  r.worst.assign(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k));
-  // samples.csv keeps no messages: the first failed sample is flown again for its reason.
-  for (const SampleRecord& s : records) {
-    if (s.outcome != "failed") continue;
-    if (r.failed++ == 0) {
-      r.first_failure = "sample " + std::to_string(s.index) + ": " +
-                        job.flights->fly(s.values, s.noise_seed).failure;
-    }
-  }
-  return r;
-}
-
 std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
-                                const MonteCarloReport& r) {
+                                const study::MonteCarloStatistics& r) {
   std::ostringstream out;
   out << "# smc montecarlo: " << markdown_cell(job.title.empty() ? job.config_source : job.title)
       << "\n\n"
@@ -210,22 +104,23 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
         << "\n";
   }
   const std::size_t keys = job.setup.parameters.size();
-  const std::string significance =
-      "significant: p × " + std::to_string(keys) + " < " + format_number(MonteCarloReport::kAlpha) +
-      " (5%, Bonferroni over the " + plural(static_cast<long long>(keys), "key") + ")";
+  const std::string significance = "significant: p × " + std::to_string(keys) + " < " +
+                                   format_number(study::MonteCarloStatistics::kAlpha) +
+                                   " (5%, Bonferroni over the " +
+                                   plural(static_cast<long long>(keys), "key") + ")";
   out << "\n## Quantiles of the completed samples\n\nn: the completed samples where the metric "
          "has a value, which every figure of its row rests on. Driven most by: the key whose "
          "Spearman ρ with the metric is largest in size, named only when it is "
       << significance
       << "; ρ with its 95% interval (Fisher's z, variance 1.06/(n − 3)) and "
          "two-sided p (Student's t with n − 2 degrees of freedom).\n\n| metric | n |";
-  for (double p : report_quantiles()) out << " " << format_number(100 * p, 3) << "% |";
+  for (double p : study::statistics_quantiles()) out << " " << format_number(100 * p, 3) << "% |";
   out << " driven most by (Spearman ρ [95%], p) |\n|---|---|";
-  for (std::size_t i = 0; i < report_quantiles().size(); ++i) out << "---|";
+  for (std::size_t i = 0; i < study::statistics_quantiles().size(); ++i) out << "---|";
   out << "---|\n";
-  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+  for (const study::MonteCarloStatistics::Quantiles& q : r.quantiles) {
     out << "| " << markdown_cell(q.metric) << " | " << q.defined << " |";
-    for (std::size_t i = 0; i < report_quantiles().size(); ++i) {
+    for (std::size_t i = 0; i < study::statistics_quantiles().size(); ++i) {
       out << " " << (q.values.empty() ? kUndefined : format_number(q.values[i], 4)) << " |";
     }
     out << " "
@@ -238,7 +133,7 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
          "two-sided p, over the n samples of the metric (in its column); bold: "
       << significance << "; " << kUndefined
       << ": undefined (fewer than 3 samples, or the key or the metric is constant).\n\n| key |";
-  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+  for (const study::MonteCarloStatistics::Quantiles& q : r.quantiles) {
     out << " " << markdown_cell(q.metric) << " (n = " << q.defined << ") |";
   }
   out << "\n|---|";
@@ -249,7 +144,8 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
     for (const std::optional<study::RankCorrelation>& c : r.correlation[j]) {
       if (!c) {
         out << " " << kUndefined << " |";
-      } else if (study::bonferroni_significant(c->p_value, keys, MonteCarloReport::kAlpha)) {
+      } else if (study::bonferroni_significant(c->p_value, keys,
+                                               study::MonteCarloStatistics::kAlpha)) {
         out << " **" << correlation_text(*c) << "** |";
       } else {
         out << " " << correlation_text(*c) << " |";
@@ -279,7 +175,7 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
 }
 
 nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
-                               const MonteCarloReport& r) {
+                               const study::MonteCarloStatistics& r) {
   nlohmann::json fractions = nlohmann::json::array();
   for (const Fraction& f : r.fractions) {
     fractions.push_back({{"what", f.what},
@@ -291,10 +187,10 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
   }
   const std::size_t keys = job.setup.parameters.size();
   nlohmann::json quantiles = nlohmann::json::object();
-  for (const MonteCarloReport::Quantiles& q : r.quantiles) {
+  for (const study::MonteCarloStatistics::Quantiles& q : r.quantiles) {
     nlohmann::json at = nlohmann::json::object();
     for (std::size_t i = 0; i < q.values.size(); ++i) {
-      at[format_number(100 * report_quantiles()[i], 3)] = q.values[i];
+      at[format_number(100 * study::statistics_quantiles()[i], 3)] = q.values[i];
     }
     quantiles[q.metric] = {
         {"defined", q.defined},
@@ -334,7 +230,7 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
           {"quantiles", quantiles},
           {"spearman", correlation},
           {"significance",
-           {{"alpha", MonteCarloReport::kAlpha},
+           {{"alpha", study::MonteCarloStatistics::kAlpha},
             {"correction", "bonferroni"},
             {"tests", keys},
             {"p_value",

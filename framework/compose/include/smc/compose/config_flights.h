@@ -14,6 +14,7 @@
 /// - any other key re-reads the configuration.
 /// Both routes are compared at the first point before the short one is trusted.
 
+#include <smc/study/flights.h>
 #include <smc/study/tune.h>
 #include <cstdint>
 #include <optional>
@@ -38,7 +39,7 @@ study::Flight fly_configuration(Config config,
 void check_numeric_key(const Config& config, const std::string& key, const std::string& where);
 
 /// A configuration prepared once and flown at many values of `keys`.
-class ConfigFlights {
+class ConfigFlights final : public study::Flights {
  public:
   /// Prepares `config` (its keys at their configured values) and chooses the route.
   /// `start` (one value per key) is where both routes are compared.
@@ -50,7 +51,9 @@ class ConfigFlights {
   /// `noise_seed` when given (and the configuration has [simulation.noise]). Safe to call from
   /// several threads at once. Any failure is the flight's `failure`.
   study::Flight fly(const std::vector<double>& values,
-                    std::optional<std::int64_t> noise_seed = std::nullopt) const;
+                    std::optional<std::int64_t> noise_seed = std::nullopt) const override;
+  /// The keys, in the order of the values.
+  const std::vector<std::string>& keys() const override { return keys_; }
 
   /// The configuration with the keys at `values` (and the noise seed, when given).
   Config config_at(const std::vector<double>& values,
@@ -62,7 +65,7 @@ class ConfigFlights {
   /// True when the keys fly by the short route.
   bool direct() const { return direct_; }
   /// True when the configuration has [simulation.noise] (a noise seed changes the flight).
-  bool noisy() const { return noise_; }
+  bool noisy() const override { return noise_; }
 
  private:
   struct Key {

@@ -9,6 +9,7 @@
 #include <smc/core/parameters.h>
 #include <smc/core/plant.h>
 #include <smc/plugin_loader.h>
+#include <smc/study/flights.h>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -32,11 +33,7 @@ struct TruthPlant {
 ///         states or inputs than the nominal model.
 TruthPlant load_truth_plant(const Section& plant, const LoadedPlant& nominal);
 
-/// How a study treats a plant parameter it varies.
-enum class StudyDesign {
-  kNominal,     ///< Designed once on the nominal model; the truth varies.
-  kRedesigned,  ///< Redesigned per scenario or sample on the perturbed model.
-};
+using study::StudyDesign;
 
 /// "designed once on the nominal model; the truth varies" or "redesigned on each perturbed
 /// model (the design knows the perturbation)".

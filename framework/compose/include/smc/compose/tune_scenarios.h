@@ -17,14 +17,13 @@
 #include <smc/compose/config.h>
 #include <smc/compose/config_flights.h>
 #include <smc/compose/simulate_config.h>
+#include <smc/study/flights.h>
+
 #include <smc/compose/tune_config.h>
 
 namespace smc::compose {
 
-/// The noise seed of scenario `scenario` of a tuning seeded with `seed` (below 2^53): every
-/// scenario with [simulation.noise] and no seed of its own flies this one, so scenarios see
-/// different noise, and the same noise for a seed whatever the thread count.
-std::int64_t noise_seed(std::uint64_t seed, std::size_t scenario);
+using study::noise_seed;
 
 /// The noise seed of realization `realization` of a scenario whose own seed is `seed` (below
 /// 2^53): `seed` itself for realization 0, then seed + r · an odd constant, modulo 2^53, so

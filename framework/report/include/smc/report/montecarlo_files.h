@@ -23,23 +23,23 @@ namespace smc::report {
 /// @throws Error when a data file cannot be written.
 output::FigureSet montecarlo_figure_scripts(const std::filesystem::path& dir,
                                             const compose::MonteCarloJob& job,
-                                            const std::vector<compose::SampleRecord>& records,
-                                            const MonteCarloReport& report);
+                                            const std::vector<study::SampleRecord>& records,
+                                            const study::MonteCarloStatistics& report);
 
 /// histograms.png (a panel per metric, each with its n) and scatter.png (the ranking metric
 /// against its driver, drawn only when a key is significant) in `dir`.
 /// @returns notes on figures not drawn.
 std::vector<std::string> write_montecarlo_figures(const std::filesystem::path& dir,
                                                   const compose::MonteCarloJob& job,
-                                                  const std::vector<compose::SampleRecord>& records,
-                                                  const MonteCarloReport& report);
+                                                  const std::vector<study::SampleRecord>& records,
+                                                  const study::MonteCarloStatistics& report);
 
 /// The whole command on a folder: checks it (absent or empty, or `force`; with `resume` it
 /// must hold this run's run.json and samples.csv), streams samples.csv, then writes report.md,
 /// montecarlo.json, histograms.png and (for a significant driver) scatter.png atomically.
 /// @returns the records (all when not stopped) and notes on figures not drawn.
 /// @throws Error for a folder that cannot be used, naming it and the fix.
-std::vector<compose::SampleRecord> run_montecarlo(
+std::vector<study::SampleRecord> run_montecarlo(
     const compose::MonteCarloJob& job, const std::filesystem::path& dir, bool force, bool resume,
     std::vector<std::string>& notes,
     const std::function<void(std::size_t, std::size_t)>& progress = {},
