@@ -6,6 +6,7 @@
 
 #include <support/json_matrix.h>
 #include <support/run_command.h>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -125,6 +126,32 @@ TEST(Simulate, BadInputGetsAClearErrorAndWritesNothing) {
     EXPECT_TRUE(r.out.empty()) << c.set;
     EXPECT_TRUE(entries(tmp.path()).empty()) << c.set << " left output behind";
   }
+}
+
+// A run option the core refuses is located at what gave it: the --set, or file:line:column.
+TEST(Simulate, ARefusedRunOptionIsLocatedAtItsSetOrItsLine) {
+  TempDir tmp;
+  const auto set = run_smc("simulate " + sh(kExamples + "/example2.toml") + " --out " +
+                           sh(tmp.path() / "a") + " --set simulation.dt=-1");
+  EXPECT_EQ(set.exit_code, 1);
+  EXPECT_THAT(set.err, HasSubstr("smc: error: --set simulation.dt=-1: simulation.dt: must be > 0 "
+                                 "and finite, got -1; e.g. dt = 0.001\n"));
+  // The example given a bad divergence_limit on the line after its [simulation].
+  std::ifstream in(kExamples + "/example2.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t table = text.find("\n[simulation]\n");
+  ASSERT_NE(table, std::string::npos);
+  const std::size_t at = table + std::string("\n[simulation]\n").size();
+  text.insert(at, "divergence_limit = -5\n");
+  const int line = static_cast<int>(std::count(text.begin(), text.begin() + at, '\n')) + 1;
+  const auto file = tmp.write("bad.toml", text);
+  const auto bad = run_smc("simulate " + sh(file) + " --out " + sh(tmp.path() / "b"));
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("smc: error: " + file.string() + ":" + std::to_string(line) +
+                                 ":20: simulation.divergence_limit: must be > 0 and finite, got "
+                                 "-5; e.g. divergence_limit = 1e6\n"));
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "a"));
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() / "b"));
 }
 
 TEST(Simulate, ForceNeverReplacesTheWorkingFolderOrOneThatHoldsIt) {

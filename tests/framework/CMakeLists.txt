@@ -20,6 +20,7 @@ smc_add_test(smc_framework_tests
   SOURCES
     aircraft_reference_test.cc
     bytes_test.cc
+    error_fields_test.cc
     runner_test.cc
     feedforward_test.cc
     linearize_test.cc

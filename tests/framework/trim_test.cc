@@ -195,6 +195,18 @@ TEST(Trim, RefusesAnEquilibriumBeyondTheInputLimit) {
               HasSubstr("fixed input 'i' = 5 is outside its limits [-3, 3]"));
 }
 
+// A trim that finds no equilibrium says so by its stage, which a configuration reader uses to
+// locate it at [plant.trim].
+TEST(Trim, NoEquilibriumIsAnErrorOfTheTrimStage) {
+  const auto plant = configured<Maglev>(3.0);  // i* = 7.14 A is beyond the 3 A limit.
+  try {
+    trim(*plant, {{{"gap", 0.05}}, {{"i", 5.0}}});
+    ADD_FAILURE() << "expected a DesignError";
+  } catch (const DesignError& e) {
+    EXPECT_EQ(e.stage(), DesignError::Stage::kTrim) << e.what();
+  }
+}
+
 TEST(Trim, CartPoleFindsTheEquilibriumNearTheGuess) {
   const auto plant = configured<CartPole>();
   const TrimResult down = trim(*plant, {{{"x", 0.0}}, {{"theta", 3.0}}});

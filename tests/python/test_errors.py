@@ -78,12 +78,15 @@ def test_design_errors():
         "A": [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]], "B": [[0.0], [0.0], [1.0]]}},
         "reaching": {"law": "unit_vector", "lambda": [-2.0], "rho": 1.0},
         "smoothing": {"kind": "unit_vector_delta", "delta": 0.1}}
-    with pytest.raises(smc.DesignError, match="controllable"):
+    with pytest.raises(smc.DesignError, match="controllable") as surface:
         smc.design(uncontrollable, surface={"designer": "pole_placement", "poles": [-1.0, -2.0]})
-    with pytest.raises(smc.CareError):
+    assert surface.value.stage == "surface"
+    with pytest.raises(smc.CareError) as care:
         smc.design(uncontrollable, surface={"designer": "lqr", "Q": "identity"})
-    with pytest.raises(smc.DesignError):
+    assert care.value.stage is None
+    with pytest.raises(smc.DesignError) as alone:
         smc.linalg.place(np.diag([1.0, 2.0]), np.array([[1.0], [0.0]]), np.array([-1.0, -2.0]))
+    assert alone.value.stage == "none"
     with pytest.raises(smc.CareError):  # An unstable mode B cannot reach.
         smc.linalg.care(np.diag([1.0, -1.0]), np.array([[0.0], [1.0]]), np.eye(2), np.eye(1))
     with pytest.raises(smc.DesignError, match="singular"):

@@ -7,6 +7,7 @@
 
 #include <smc/base/format.h>
 #include <smc/compose/config.h>
+#include <smc/compose/run_options.h>
 #include <smc/compose/value_text.h>
 
 #include "support/expect.h"
@@ -147,6 +148,54 @@ TEST(ConfigMessages, APlantsRefusalNamesTheKeyItMentions) {
   EXPECT_EQ(p.key_named_in("k and c must be >= 0"), "k");
   EXPECT_EQ(p.key_named_in("mass = -1 kg: the ball mass must be > 0"), "mass");
   EXPECT_EQ(p.key_named_in("the gap in kg, check the masses"), std::nullopt);
+}
+
+// The message of reading [simulation] of `c` for a plant of `states` states and one input.
+std::string simulation_refusal(const compose::Config& c, int states = 1) {
+  PlantInfo info;
+  for (int i = 0; i < states; ++i) info.state_names.push_back("x" + std::to_string(i + 1));
+  info.input_names = {"u"};
+  SimulationOptions o;
+  return test::message_of(
+      [&] { compose::read_simulation(c.top().table("simulation"), info, 0, o); });
+}
+
+// The core names the option it refuses by its fields (ParameterError's component and
+// parameter); the reader puts the location of that key in front: the --set that gave it, or
+// its file:line:column.
+TEST(ConfigMessages, ACoreRefusalOfAnOptionIsLocatedAtItsKey) {
+  compose::Config set = sample();
+  EXPECT_EQ(simulation_refusal(set), "(no exception)");  // The sample itself is valid.
+  set.apply_override("simulation.dt=-1");
+  EXPECT_EQ(simulation_refusal(set),
+            "--set simulation.dt=-1: simulation.dt: must be > 0 and finite, got -1; e.g. "
+            "dt = 0.001");
+  // t_final on line 3, column 11 of the file.
+  const compose::Config file =
+      compose::Config::from_string("[simulation]\ndt = 0.001\nt_final = 15.0005\n", "<file>", ".");
+  EXPECT_EQ(simulation_refusal(file),
+            "<file>:3:11: simulation.t_final: 15.0005 is not a whole number of steps dt = 0.001; "
+            "make t_final a multiple of dt");
+  // error_band on line 2, column 14.
+  const compose::Config settling =
+      compose::Config::from_string("[settling]\nerror_band = 1.5\n", "<file>", ".");
+  MetricOptions metrics;
+  SettleOptions settle;
+  EXPECT_EQ(test::message_of(
+                [&] { compose::read_settling(settling.top().table("settling"), metrics, settle); }),
+            "<file>:2:14: settling.error_band: must lie in [0, 1), a fraction of the command, "
+            "got 1.5; e.g. 0.02");
+}
+
+// An option the file leaves to its default but that a check refuses for the others' sake is
+// named at the section's table, with the fix.
+TEST(ConfigMessages, ARefusedDefaultIsNamedAtItsSection) {
+  // 1e7 steps of a three-state plant need more than the default 1024 MiB.
+  const compose::Config c = compose::Config::from_string(
+      "# run\n[simulation]\nt_final = 100.0\ndt = 1e-5\n", "<file>", ".");
+  const std::string what = simulation_refusal(c, 3);
+  EXPECT_THAT(what, StartsWith("<file>:2:1: simulation.max_memory_mb: the run would need "));
+  EXPECT_THAT(what, HasSubstr("more than max_memory_mb = 1024; set simulation.output_every ="));
 }
 
 TEST(ConfigMessages, CountsTakeTheirPlural) {

@@ -156,24 +156,43 @@ std::optional<UncertaintyBounds> uncertainty(const Section& u, const Plant& trut
   return b;
 }
 
-// A failure of the design chain, located at the configuration that fed the failing step: the
-// plant's model, the tracked output, or the reaching law.
-ConfigError design_input_error(const std::string& what, const Section& top) {
+// A refusal of the plant's linear model (a malformed A or B, an operating point that is not
+// finite), located at the plant's parameters.
+ConfigError model_error(const std::string& what, const Section& top) {
   const Section plant = top.table("plant");
   const Section params = plant.table("params");
-  const auto starts = [&](const char* prefix) { return what.rfind(prefix, 0) == 0; };
-  if (starts("command_generator_feedforward")) {
-    return top.table("reference").error("output", "the feedforward for this output fails: " + what);
-  }
-  if (starts("design: the reaching law") || starts("controller")) {
-    return top.table("reaching").error("the reaching law's gains make the design fail: " + what);
-  }
   const std::string model = "the nominal linear model of plant '" + plant.string("plugin") +
                             "' cannot be designed for: " + what;
   if (params.present()) {
     return params.error(model + "; check its parameters");
   }
   return plant.error("plugin", model);
+}
+
+// A failed design step, located at the section that fed it; it keeps its type and stage.
+DesignError design_step_error(const DesignError& e, const Section& top) {
+  using Stage = DesignError::Stage;
+  const auto at = [&](const Section& s, const std::vector<std::string>& keys) {
+    for (const std::string& key : keys) {
+      if (s.has(key)) return DesignError(e.stage(), s.error(key, e.what()).what());
+    }
+    return DesignError(e.stage(), keys.empty() ? s.error(e.what()).what()
+                                               : s.error(keys.front(), e.what()).what());
+  };
+  switch (e.stage()) {
+    case Stage::kTrim:
+      return at(top.table("plant").table("trim"), {});
+    case Stage::kLaw:
+      return at(top.table("reaching"), {});
+    case Stage::kUncertainty:
+      return at(top.table("uncertainty"), {"delta_B", "from_truth"});
+    case Stage::kFeedforward:
+      return at(top.table("reference"), {"output"});
+    case Stage::kSurface:
+    case Stage::kNone:
+      break;
+  }
+  return at(top.table("surface"), {"designer"});
 }
 
 bool finite(const Eigen::MatrixXd& m) {
@@ -279,7 +298,7 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   try {
     job.operating = configured_operating_model(trim, *job.plant.plant, job.problem.trim);
   } catch (const InvalidArgument& e) {
-    throw design_input_error(e.what(), top);
+    throw model_error(e.what(), top);
   }
   const LinearModel& model = job.operating.model;
 
@@ -340,16 +359,17 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     job.design = study::design_problem(job.problem, model, job.operating.point);
     study::design_schedule(job.problem, job.schedule);
   } catch (const ParameterError& e) {
-    // Refusals at design time, e.g. a weight Q of the wrong size for this plant.
-    throw located(e.component() == job.problem.law.name ? reaching : surface, e);
+    // Refusals at design time, e.g. a weight Q of the wrong size for this plant, or a bound of
+    // [uncertainty] that the law's ρ cannot use.
+    const Section& at = e.component() == job.problem.law.name ? reaching
+                        : e.component() == "uncertainty"      ? top.table("uncertainty")
+                                                              : surface;
+    throw located(at, e);
   } catch (const InvalidArgument& e) {
-    throw design_input_error(e.what(), top);
+    throw model_error(e.what(), top);
   } catch (const DesignError& e) {
-    // Control-theoretic refusals keep their type, located at the section that asked for it.
-    const std::string what = e.what();
-    const Section at = what.find("tracked output") != std::string::npos ? top.table("reference")
-                                                                        : top.table("surface");
-    throw DesignError(at.error(at.name() == "reference" ? "output" : "designer", what).what());
+    // Control-theoretic refusals keep their type, located at the section of the failed step.
+    throw design_step_error(e, top);
   }
   check_design_finite(job, top);
   if (job.problem.schedule) {

@@ -54,7 +54,9 @@ void read_condition(const Section& table, const PlantInfo& info, TrimSpec& spec)
 
 // A trim's refusal located at the table that asked for it.
 [[noreturn]] void rethrow_trim(const std::exception& e, const Section& at) {
-  if (dynamic_cast<const DesignError*>(&e) != nullptr) throw DesignError(at.error(e.what()).what());
+  if (const auto* design = dynamic_cast<const DesignError*>(&e)) {
+    throw DesignError(design->stage(), at.error(e.what()).what());
+  }
   throw at.error(e.what());
 }
 

@@ -28,6 +28,13 @@ study::Choice read_reference(const Section& r) {
 
 namespace {
 
+// A core validator's refusal of an option (component: the section, parameter: the key), located
+// at that key, or at the section when the key has no value there.
+ConfigError option_error(const Section& s, const ParameterError& e) {
+  if (e.component() != s.name()) return s.error(e.what());
+  return s.error(e.parameter(), e.detail());
+}
+
 // A per-state value: a table by state name (others 0), or one number per state.
 Eigen::VectorXd per_state(const Section& s, const std::string& key, const PlantInfo& info) {
   const Eigen::Index n = static_cast<Eigen::Index>(info.state_names.size());
@@ -141,24 +148,13 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
   }
   o.noise = read_noise(s, info);
   o.disturbance = read_disturbance(s, info);
-  // Report each bad option at its key.
-  const auto key_of = [](const std::string& message) {
-    for (const char* key : {"control_period", "t_final", "dt", "rtol", "atol", "output_every",
-                            "divergence_limit", "max_steps", "max_memory_mb", "initial_state"}) {
-      if (message.find(std::string("simulation.") + key) != std::string::npos) return key;
-    }
-    return "dt";
-  };
   try {
     validate(o, static_cast<Eigen::Index>(info.state_names.size()),
              static_cast<Eigen::Index>(info.input_names.size()), commands);
+  } catch (const ParameterError& e) {
+    throw option_error(s, e);
   } catch (const InvalidArgument& e) {
-    const std::string key = key_of(e.what());
-    std::string message = e.what();
-    const std::string prefix = "simulation." + key + " ";
-    if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
-    if (message.rfind("= ", 0) == 0) message = message.substr(2);  // "key: 5 is ...".
-    throw s.has(key) ? s.error(key, message) : s.error(e.what());
+    throw s.error(e.what());  // The noise or the disturbance.
   }
 }
 
@@ -188,17 +184,12 @@ void read_settling(const Section& s, MetricOptions& m, SettleOptions& settle) {
   settle.error_band = s.number_or("error_band", settle.error_band);
   settle.rate_band = s.number_or("rate_band", settle.rate_band);
   m.settling_band = settle.error_band;  // The settling_time metric's band is the verdict's.
-  // The core checks each value once; the message names "settling.<key>", located here.
+  // The core checks each value once and names the option; it is located here.
   try {
     validate(m);
     validate(settle);
-  } catch (const InvalidArgument& e) {
-    const std::string what = e.what();
-    for (const char* key : {"window", "error_band", "rate_band"}) {
-      const std::string name = std::string("settling.") + key + " ";
-      if (what.rfind(name, 0) == 0 && s.has(key)) throw s.error(key, what.substr(name.size()));
-    }
-    throw s.error(what);
+  } catch (const ParameterError& e) {
+    throw option_error(s, e);
   }
 }
 

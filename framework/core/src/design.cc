@@ -7,13 +7,30 @@
 
 namespace smc {
 
+namespace {
+
+// Runs one step of the design: a DesignError that has no stage yet (from a linear-algebra
+// routine) is passed on with the step's.
+template <class Step>
+auto at_stage(DesignError::Stage stage, Step&& step) {
+  try {
+    return step();
+  } catch (const DesignError& e) {
+    if (e.stage() != DesignError::Stage::kNone) throw;
+    throw DesignError(stage, e.what());
+  }
+}
+
+}  // namespace
+
 Design design_controller(const LinearModel& model, const SurfaceDesigner& designer,
                          const ReachingLaw& law, const DesignOptions& options) {
   validate(model);
   const Eigen::Index m = model.num_inputs();
   const Eigen::MatrixXd& Phi = law.Phi();
   if (law.size() != m || Phi.rows() != m || Phi.cols() != m || !Phi.allFinite()) {
-    throw InvalidArgument("design: the reaching law '" + law.name() + "' has " +
+    throw DesignError(DesignError::Stage::kLaw,
+                      "design: the reaching law '" + law.name() + "' has " +
                           std::to_string(law.size()) + " sliding variables and a " +
                           std::to_string(Phi.rows()) + "x" + std::to_string(Phi.cols()) +
                           " linear part; the plant needs a finite " + std::to_string(m) + "x" +
@@ -31,10 +48,13 @@ Design design_controller(const LinearModel& model, const SurfaceDesigner& design
                           std::to_string(m) + " finite inputs");
   }
   d.regular_form = linalg::regular_form(model.A, model.B);
-  d.surface = designer.design(d.regular_form);
+  using Stage = DesignError::Stage;
+  d.surface = at_stage(Stage::kSurface, [&] { return designer.design(d.regular_form); });
   d.reaching_law = law.name();
   d.Phi = Phi;
-  d.law = law.design(LawDesignContext{model, d.regular_form, d.surface, options.uncertainty});
+  d.law = at_stage(Stage::kLaw, [&] {
+    return law.design(LawDesignContext{model, d.regular_form, d.surface, options.uncertainty});
+  });
   const Eigen::MatrixXd GB = d.surface.G * model.B;
   d.L = d.law.L
             ? *d.law.L
@@ -49,7 +69,15 @@ Design design_controller(const LinearModel& model, const SurfaceDesigner& design
     for (std::size_t i = 0; i < options.tracked_outputs.size(); ++i) {
       H(static_cast<Eigen::Index>(i), state_index(model, options.tracked_outputs[i])) = 1.0;
     }
-    d.feedforward = command_generator_feedforward(model.A, model.B, H, d.L);
+    d.feedforward = at_stage(Stage::kFeedforward, [&] {
+      try {
+        return command_generator_feedforward(model.A, model.B, H, d.L);
+      } catch (const InvalidArgument& e) {
+        // Sizes and entries come from the steps above: a failure of this step all the same.
+        throw DesignError(Stage::kFeedforward,
+                          std::string("the feedforward of the tracked outputs fails: ") + e.what());
+      }
+    });
   }
   return d;
 }

@@ -70,12 +70,12 @@ Feedforward command_generator_feedforward(const Eigen::MatrixXd& A, const Eigen:
   ff.F = ff.u_ss - L * ff.x_ss;
   ff.residual = (S * stacked - target).norm();
   if (ff.residual > 1e-8) {
-    throw DesignError(
-        "the tracked output(s) cannot be held at a constant command: [A B; H 0] "
-        "has no right inverse (residual " +
-        format_number(ff.residual) +
-        "), i.e. the plant has a transmission zero at s = 0 from the inputs to "
-        "these outputs. Track other states, or fewer outputs than inputs");
+    throw DesignError(DesignError::Stage::kFeedforward,
+                      "the tracked output(s) cannot be held at a constant command: [A B; H 0] "
+                      "has no right inverse (residual " +
+                          format_number(ff.residual) +
+                          "), i.e. the plant has a transmission zero at s = 0 from the inputs to "
+                          "these outputs. Track other states, or fewer outputs than inputs");
   }
   return ff;
 }

@@ -157,10 +157,11 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
   evaluate.track = true;  // The smallest residual of the searches from the start, for a refusal.
   Eigen::VectorXd f(n);
   if (!evaluate(z, f)) {
-    throw DesignError(where +
-                      ": no equilibrium was found: the plant's derivatives fail at the "
-                      "start point (" +
-                      describe(names, z) + "): " + evaluate.first_failure + hint);
+    throw DesignError(DesignError::Stage::kTrim,
+                      where +
+                          ": no equilibrium was found: the plant's derivatives fail at the "
+                          "start point (" +
+                          describe(names, z) + "): " + evaluate.first_failure + hint);
   }
   Eigen::VectorXd lo(m), hi(m);
   for (Eigen::Index i = 0; i < m; ++i) lo(i) = lower(i), hi(i) = upper(i);
@@ -222,7 +223,8 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
     if (at_limit->need) {
       message += " (so the need is extrapolated along the equilibria found, to second order)";
     }
-    throw DesignError(message + "; fix other values or widen the limits");
+    throw DesignError(DesignError::Stage::kTrim,
+                      message + "; fix other values or widen the limits");
   }
   if (!found) {
     std::string message = where +
@@ -252,7 +254,7 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
                  " (first: " + evaluate.first_failure + " at " +
                  describe(names, evaluate.first_failure_z) + ")";
     }
-    throw DesignError(message + hint);
+    throw DesignError(DesignError::Stage::kTrim, message + hint);
   }
 
   const Accepted a = zeros_snapped(evaluate, std::move(*found), free);
@@ -269,11 +271,12 @@ TrimResult trim(const Plant& plant, const TrimSpec& spec, double t) {
       const auto k = static_cast<std::size_t>(i);
       const std::string unit =
           info.input_units.empty() || info.input_units[k] == "-" ? "" : " " + info.input_units[k];
-      throw DesignError(where + ": the equilibrium needs input '" + info.input_names[k] +
-                        "' = " + format_number(u) + unit + ", outside its limits " +
-                        limits_text(lo(i), hi(i)) +
-                        " (max |f| = " + format_number(result.residual_norm, 3) +
-                        "): more than the actuator can give; fix other values or widen the limits");
+      throw DesignError(
+          DesignError::Stage::kTrim,
+          where + ": the equilibrium needs input '" + info.input_names[k] +
+              "' = " + format_number(u) + unit + ", outside its limits " +
+              limits_text(lo(i), hi(i)) + " (max |f| = " + format_number(result.residual_norm, 3) +
+              "): more than the actuator can give; fix other values or widen the limits");
     }
   }
   return result;

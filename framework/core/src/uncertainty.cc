@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace smc {
 
@@ -54,9 +55,11 @@ RhoBound rho_from_bounds(const Eigen::MatrixXd& B, const Eigen::MatrixXd& L,
     throw InvalidArgument("rho_from_bounds: L must be " + std::to_string(m) + "x" +
                           std::to_string(n));
   }
-  if (!(bounds.v_max >= 0.0) || !(bounds.w_max >= 0.0) || !std::isfinite(bounds.v_max) ||
-      !std::isfinite(bounds.w_max)) {
-    throw InvalidArgument("uncertainty.v_max and uncertainty.w_max must be finite and >= 0");
+  for (const auto& [name, value] : {std::pair{"v_max", bounds.v_max}, {"w_max", bounds.w_max}}) {
+    if (!(value >= 0.0) || !std::isfinite(value)) {
+      throw ParameterError("uncertainty", name,
+                           "must be a finite bound >= 0, got " + format_number(value));
+    }
   }
   RhoBound r;
   const auto split = [&](const std::optional<Eigen::MatrixXd>& delta, Eigen::Index cols,
@@ -66,9 +69,9 @@ RhoBound rho_from_bounds(const Eigen::MatrixXd& B, const Eigen::MatrixXd& L,
       return;
     }
     if (cols >= 0 && delta->cols() != cols) {
-      throw InvalidArgument(std::string("uncertainty.") + name + " must be " + std::to_string(n) +
-                            "x" + std::to_string(cols) + ", got " + std::to_string(delta->rows()) +
-                            "x" + std::to_string(delta->cols()));
+      throw ParameterError("uncertainty", name,
+                           "must be " + std::to_string(n) + "x" + std::to_string(cols) + ", got " +
+                               std::to_string(delta->rows()) + "x" + std::to_string(delta->cols()));
     }
     out = match(B, *delta);
     if (!out.matched) {
@@ -86,9 +89,10 @@ RhoBound rho_from_bounds(const Eigen::MatrixXd& B, const Eigen::MatrixXd& L,
   const double nL = norm2(L);
   const double nEL = r.E.X.size() ? norm2(r.E.X * L) : 0.0;
   if (nE >= 1.0) {
-    throw DesignError("the input uncertainty is too large: ‖E‖₂ = ‖B⁺ ΔB‖₂ = " + format_number(nE) +
-                      " >= 1, so ΔB can cancel the control and no ρ suffices (Eq. 22 needs "
-                      "1 − max‖E‖ > 0)");
+    throw DesignError(DesignError::Stage::kUncertainty,
+                      "the input uncertainty is too large: ‖E‖₂ = ‖B⁺ ΔB‖₂ = " + format_number(nE) +
+                          " >= 1, so ΔB can cancel the control and no ρ suffices (Eq. 22 needs "
+                          "1 − max‖E‖ > 0)");
   }
   const double gain = 1.0 / (1.0 - nE);
   const double rho_w = bounds.w_max;

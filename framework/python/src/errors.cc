@@ -54,6 +54,24 @@ const char* plugin_kind_name(PluginError::Kind kind) {
   return "unknown";
 }
 
+const char* stage_name(DesignError::Stage stage) {
+  switch (stage) {
+    case DesignError::Stage::kNone:
+      return "none";
+    case DesignError::Stage::kTrim:
+      return "trim";
+    case DesignError::Stage::kSurface:
+      return "surface";
+    case DesignError::Stage::kLaw:
+      return "law";
+    case DesignError::Stage::kUncertainty:
+      return "uncertainty";
+    case DesignError::Stage::kFeedforward:
+      return "feedforward";
+  }
+  return "none";
+}
+
 void raise(py::handle type, const char* message) {
   PyErr_SetString(type.ptr(), message);
 }
@@ -73,12 +91,20 @@ void bind_errors(py::module_& module) {
                   "A plant plugin (or Python plant) could not be found, loaded or trusted; "
                   ".kind says which check failed.");
   c.design = make(module, "DesignError", single(c.error),
-                  "The design is impossible (uncontrollable, unreachable poles, ...).");
+                  "The design is impossible (uncontrollable, unreachable poles, ...); .stage "
+                  "names the step that failed: \"trim\", \"surface\", \"law\", "
+                  "\"uncertainty\", \"feedforward\" (\"none\" outside a design, None for a "
+                  "CareError).");
   c.care = make(module, "CareError", single(c.design),
                 "The Riccati equation has no stabilizing solution.");
   c.invalid = make(module, "InvalidArgument",
                    py::make_tuple(c.error, py::handle(PyExc_ValueError)).release(),
-                   "A value handed to smc is invalid (sizes, non-finite entries, parameters).");
+                   "A value handed to smc is invalid (sizes, non-finite entries, parameters); "
+                   ".component and .parameter name a refused parameter (else None).");
+  // Defaults of the attributes the translator sets on instances.
+  py::setattr(c.design, "stage", py::none());
+  py::setattr(c.invalid, "component", py::none());
+  py::setattr(c.invalid, "parameter", py::none());
 
   py::register_exception_translator([](std::exception_ptr thrown) {
     Classes& k = classes();
@@ -95,7 +121,14 @@ void bind_errors(py::module_& module) {
     } catch (const CareError& e) {
       raise(k.care, e.what());
     } catch (const DesignError& e) {
-      raise(k.design, e.what());
+      py::object error = py::reinterpret_borrow<py::object>(k.design)(e.what());
+      error.attr("stage") = stage_name(e.stage());
+      PyErr_SetObject(k.design.ptr(), error.ptr());
+    } catch (const ParameterError& e) {
+      py::object error = py::reinterpret_borrow<py::object>(k.invalid)(e.what());
+      error.attr("component") = e.component();
+      error.attr("parameter") = e.parameter();
+      PyErr_SetObject(k.invalid.ptr(), error.ptr());
     } catch (const InvalidArgument& e) {
       raise(k.invalid, e.what());
     } catch (const Error& e) {

@@ -1,6 +1,7 @@
 #pragma once
 // smc's exceptions as Python's: smc.Error and below it ConfigError (UnknownKeyError),
-// PluginError (with .kind), DesignError (CareError) and InvalidArgument (also a ValueError).
+// PluginError (with .kind), DesignError (with .stage; CareError) and InvalidArgument (also a
+// ValueError; .component and .parameter for a refused parameter).
 
 #include <pybind11/pybind11.h>
 

@@ -77,7 +77,7 @@ TEST(BandCrossings, TheRelativeBandIsValidatedByName) {
       smc::validate(o);
       ADD_FAILURE() << "accepted switch_band = " << bad;
     } catch (const smc::InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find("metrics.switch_band must lie in [0, 1)"),
+      EXPECT_NE(std::string(e.what()).find("metrics.switch_band: must lie in [0, 1)"),
                 std::string::npos)
           << e.what();
     }

@@ -327,13 +327,14 @@ TEST(Simulation, BadOptionsAreRefusedNamingTheOption) {
   };
   SimulationOptions o;
   o.dt = 0.0;
-  EXPECT_THAT(refused(o), HasSubstr("simulation.dt must be > 0"));
+  EXPECT_THAT(refused(o), HasSubstr("simulation.dt: must be > 0"));
   o = {};
   o.dt = -1e-3;
-  EXPECT_THAT(refused(o), HasSubstr("simulation.dt must be > 0"));
+  EXPECT_THAT(refused(o), HasSubstr("simulation.dt: must be > 0"));
   o = {};
   o.control_period = 5e-4;
-  EXPECT_THAT(refused(o), HasSubstr("control_period = 0.0005 is smaller than dt = 0.001"));
+  EXPECT_THAT(refused(o),
+              HasSubstr("simulation.control_period: 0.0005 is smaller than dt = 0.001"));
   o = {};
   o.control_period = 2.5e-3;
   EXPECT_THAT(refused(o), HasSubstr("is not a multiple of dt"));
@@ -343,13 +344,13 @@ TEST(Simulation, BadOptionsAreRefusedNamingTheOption) {
   o = {};
   o.t_final = 1e308;  // One step of 1e308 s: the error integrals would overflow.
   o.dt = 1e308;
-  EXPECT_THAT(refused(o), HasSubstr("simulation.t_final = 1e+308 is above 1e+100"));
+  EXPECT_THAT(refused(o), HasSubstr("simulation.t_final: 1e+308 is above 1e+100"));
   o = {};
   o.x0 = Eigen::Vector2d::Zero();
   EXPECT_THAT(refused(o), HasSubstr("2 entries for a plant of 1 state"));
   o = {};
   o.output_every = 0;
-  EXPECT_THAT(refused(o), HasSubstr("output_every must be >= 1"));
+  EXPECT_THAT(refused(o), HasSubstr("simulation.output_every: must be >= 1"));
 }
 
 }  // namespace simulation_test

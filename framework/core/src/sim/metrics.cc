@@ -11,26 +11,35 @@ namespace smc {
 
 void validate(const MetricOptions& o) {
   if (!(o.chatter_cutoff_hz > 0.0) || !std::isfinite(o.chatter_cutoff_hz)) {
-    throw InvalidArgument("metrics.chatter_cutoff_hz must be > 0 and finite");
+    throw ParameterError(
+        "metrics", "chatter_cutoff_hz",
+        "must be > 0 and finite, got " + format_number(o.chatter_cutoff_hz) + "; e.g. 10");
   }
   if (!(o.reaching_epsilon >= 0.0) || !std::isfinite(o.reaching_epsilon)) {
-    throw InvalidArgument("metrics.reaching_epsilon must be >= 0 and finite (0: relative)");
+    throw ParameterError("metrics", "reaching_epsilon",
+                         "must be >= 0 and finite (0: relative, see reaching_tolerance), got " +
+                             format_number(o.reaching_epsilon));
   }
   if (!(o.reaching_tolerance > 0.0 && o.reaching_tolerance < 1.0)) {
-    throw InvalidArgument("metrics.reaching_tolerance must lie in (0, 1), e.g. 0.01");
+    throw ParameterError(
+        "metrics", "reaching_tolerance",
+        "must lie in (0, 1), got " + format_number(o.reaching_tolerance) + "; e.g. 0.01");
   }
   if (!(o.switch_band >= 0.0 && o.switch_band < 1.0)) {
-    throw InvalidArgument("metrics.switch_band must lie in [0, 1), a fraction of max ||s||, got " +
-                          format_number(o.switch_band) +
-                          "; e.g. 1e-9 (0 counts every change of sign)");
+    throw ParameterError("metrics", "switch_band",
+                         "must lie in [0, 1), a fraction of max ||s||, got " +
+                             format_number(o.switch_band) +
+                             "; e.g. 1e-9 (0 counts every change of sign)");
   }
   if (!(o.final_window > 0.0 && o.final_window <= 1.0)) {
-    throw InvalidArgument("settling.window must lie in (0, 1], a fraction of the run, e.g. 0.2");
+    throw ParameterError("settling", "window",
+                         "must lie in (0, 1], a fraction of the run, got " +
+                             format_number(o.final_window) + "; e.g. 0.2");
   }
   if (!(o.settling_band >= 0.0 && o.settling_band < 1.0)) {
-    throw InvalidArgument(
-        "settling.error_band must lie in [0, 1), a fraction of the command, got " +
-        format_number(o.settling_band) + "; e.g. 0.02");
+    throw ParameterError("settling", "error_band",
+                         "must lie in [0, 1), a fraction of the command, got " +
+                             format_number(o.settling_band) + "; e.g. 0.02");
   }
 }
 

@@ -180,10 +180,11 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   validate(options, st.n, st.m, st.p);
   if (simulation_memory_bytes(options, st.n, st.m, st.ns, st.p) / (1024.0 * 1024.0) >
       options.max_memory_mb) {
-    throw InvalidArgument("simulation.max_memory_mb: this controller's " + std::to_string(st.ns) +
-                          " sliding variables need more than max_memory_mb = " +
-                          format_number(options.max_memory_mb) +
-                          " MiB; raise it or log less often");
+    throw ParameterError("simulation", "max_memory_mb",
+                         "this controller's " + std::to_string(st.ns) +
+                             " sliding variables need more than max_memory_mb = " +
+                             format_number(options.max_memory_mb) +
+                             " MiB; raise it or log less often");
   }
   validate(metric_options);
   if (controller.num_states() != st.n || controller.num_inputs() != st.m ||

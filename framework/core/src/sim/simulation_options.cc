@@ -29,65 +29,68 @@ double simulation_memory_bytes(const SimulationOptions& o, Eigen::Index n, Eigen
 
 void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index num_inputs,
               Eigen::Index commands) {
-  const auto positive = [](double v, const std::string& what, const std::string& fix) {
+  const auto refuse = [](const char* field, const std::string& detail) {
+    return ParameterError("simulation", field, detail);
+  };
+  const auto positive = [&](double v, const char* field, const std::string& fix) {
     if (!std::isfinite(v) || v <= 0.0) {
-      throw InvalidArgument(what + " must be > 0 and finite, got " + format_number(v) + "; " + fix);
+      throw refuse(field, "must be > 0 and finite, got " + format_number(v) + "; " + fix);
     }
   };
-  positive(o.dt, "simulation.dt", "e.g. dt = 0.001");
-  positive(o.t_final, "simulation.t_final", "e.g. t_final = 15");
+  positive(o.dt, "dt", "e.g. dt = 0.001");
+  positive(o.t_final, "t_final", "e.g. t_final = 15");
   if (o.t_final > kTimeLimit) {
-    throw InvalidArgument("simulation.t_final = " + format_number(o.t_final) + " is above " +
-                          format_number(kTimeLimit) +
-                          ", where the integral metrics (IAE, ISE, effort) would overflow; give "
-                          "a shorter run, e.g. t_final = 15");
+    throw refuse("t_final", format_number(o.t_final) + " is above " + format_number(kTimeLimit) +
+                                ", where the integral metrics (IAE, ISE, effort) would overflow; "
+                                "give a shorter run, e.g. t_final = 15");
   }
   if (!(o.max_steps >= 1.0) || !std::isfinite(o.max_steps)) {
-    throw InvalidArgument("simulation.max_steps must be >= 1 and finite, got " +
-                          format_number(o.max_steps));
+    throw refuse("max_steps", "must be >= 1 and finite, got " + format_number(o.max_steps));
   }
   const double steps = o.t_final / o.dt;
   if (steps > o.max_steps * (1.0 + 1e-9)) {
-    throw InvalidArgument("simulation.t_final is " + format_number(steps) +
-                          " steps of dt = " + format_number(o.dt) +
-                          ", more than simulation.max_steps = " + format_number(o.max_steps) +
-                          "; use a larger dt or a shorter t_final, or raise simulation.max_steps");
+    throw refuse("t_final", "is " + format_number(steps) + " steps of dt = " + format_number(o.dt) +
+                                ", more than simulation.max_steps = " + format_number(o.max_steps) +
+                                "; use a larger dt or a shorter t_final, or raise "
+                                "simulation.max_steps");
   }
   if (multiple_of(o.t_final, o.dt) < 0) {
-    throw InvalidArgument("simulation.t_final = " + format_number(o.t_final) +
-                          " is not a whole number of steps dt = " + format_number(o.dt) +
-                          "; make t_final a multiple of dt");
+    throw refuse("t_final", format_number(o.t_final) + " is not a whole number of steps dt = " +
+                                format_number(o.dt) + "; make t_final a multiple of dt");
   }
   if (o.control_period != 0.0) {
     if (!std::isfinite(o.control_period) || o.control_period < o.dt * (1.0 - 1e-9)) {
-      throw InvalidArgument("simulation.control_period = " + format_number(o.control_period) +
-                            " is smaller than dt = " + format_number(o.dt) +
-                            "; the controller is sampled at most once per step: give "
-                            "control_period >= dt, a multiple of it");
+      throw refuse("control_period", format_number(o.control_period) +
+                                         " is smaller than dt = " + format_number(o.dt) +
+                                         "; the controller is sampled at most once per step: "
+                                         "give control_period >= dt, a multiple of it");
     }
     if (multiple_of(o.control_period, o.dt) < 0) {
-      throw InvalidArgument("simulation.control_period = " + format_number(o.control_period) +
-                            " is not a multiple of dt = " + format_number(o.dt) +
-                            "; give e.g. control_period = " + format_number(2.0 * o.dt));
+      throw refuse("control_period",
+                   format_number(o.control_period) +
+                       " is not a multiple of dt = " + format_number(o.dt) +
+                       "; give e.g. control_period = " + format_number(2.0 * o.dt));
     }
   }
-  positive(o.rtol, "simulation.rtol", "e.g. rtol = 1e-8");
-  positive(o.atol, "simulation.atol", "e.g. atol = 1e-10");
-  positive(o.divergence_limit, "simulation.divergence_limit", "e.g. divergence_limit = 1e6");
+  positive(o.rtol, "rtol", "e.g. rtol = 1e-8");
+  positive(o.atol, "atol", "e.g. atol = 1e-10");
+  positive(o.divergence_limit, "divergence_limit", "e.g. divergence_limit = 1e6");
   if (o.divergence_limit > kSignalLimit) {
-    throw InvalidArgument("simulation.divergence_limit = " + format_number(o.divergence_limit) +
-                          " is above " + format_number(kSignalLimit) +
-                          ", where the metrics would overflow; give e.g. 1e6");
+    throw refuse("divergence_limit", format_number(o.divergence_limit) + " is above " +
+                                         format_number(kSignalLimit) +
+                                         ", where the metrics would overflow; give e.g. 1e6");
   }
   if (o.output_every < 1) {
-    throw InvalidArgument("simulation.output_every must be >= 1 (1 logs every step), got " +
-                          std::to_string(o.output_every));
+    throw refuse("output_every",
+                 "must be >= 1 (1 logs every step), got " + std::to_string(o.output_every));
   }
   if (o.x0.size() != 0 && o.x0.size() != num_states) {
-    throw InvalidArgument("the initial state has " + plural(o.x0.size(), "entry") +
-                          " for a plant of " + plural(num_states, "state"));
+    throw refuse("initial_state", "has " + plural(o.x0.size(), "entry") + " for a plant of " +
+                                      plural(num_states, "state") + "; give one per state");
   }
-  if (!o.x0.allFinite()) throw InvalidArgument("the initial state has non-finite entries");
+  if (!o.x0.allFinite()) {
+    throw refuse("initial_state", "has non-finite entries; give finite numbers");
+  }
   if ((o.x_op.size() != 0 && o.x_op.size() != num_states) || !o.x_op.allFinite()) {
     throw InvalidArgument("the operating state has " + plural(o.x_op.size(), "entry") +
                           " (or non-finite ones) for a plant of " + plural(num_states, "state"));
@@ -95,25 +98,28 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
   validate(o.noise, num_states);
   validate(o.disturbance, num_states, num_inputs);
   if (o.x0.size() != 0 && o.x0.cwiseAbs().maxCoeff() > o.divergence_limit) {
-    throw InvalidArgument("simulation.initial_state has an entry beyond divergence_limit = " +
-                          format_number(o.divergence_limit) + "; give a smaller initial state");
+    throw refuse("initial_state",
+                 "has an entry beyond divergence_limit = " + format_number(o.divergence_limit) +
+                     "; give a smaller initial state");
   }
   if (!(o.max_memory_mb > 0.0) || !std::isfinite(o.max_memory_mb)) {
-    throw InvalidArgument("simulation.max_memory_mb must be > 0 and finite, got " +
-                          format_number(o.max_memory_mb));
+    throw refuse("max_memory_mb", "must be > 0 and finite, got " + format_number(o.max_memory_mb) +
+                                      "; e.g. max_memory_mb = 1024");
   }
   const double bytes = simulation_memory_bytes(o, num_states, num_inputs, num_inputs, commands);
   const double mib = bytes / (1024.0 * 1024.0);
   if (mib > o.max_memory_mb) {
     const double log_rows = std::round(o.t_final / o.dt) / o.output_every;
     const double every = std::ceil(o.output_every * mib / (0.5 * o.max_memory_mb));
-    throw InvalidArgument(
-        "simulation.max_memory_mb: the run would need " + format_number(mib) + " MiB (" +
-        format_number(log_rows) +
-        " logged rows with output_every = " + std::to_string(o.output_every) +
-        ", and the metric record of every control sample), more than max_memory_mb = " +
-        format_number(o.max_memory_mb) + "; set simulation.output_every = " + format_number(every) +
-        " to log less often, use a larger dt or control_period, or raise max_memory_mb");
+    throw refuse("max_memory_mb",
+                 "the run would need " + format_number(mib) + " MiB (" + format_number(log_rows) +
+                     " logged rows with output_every = " + std::to_string(o.output_every) +
+                     ", and the metric record of every control sample), more than "
+                     "max_memory_mb = " +
+                     format_number(o.max_memory_mb) +
+                     "; set simulation.output_every = " + format_number(every) +
+                     " to log less often, use a larger dt or control_period, or raise "
+                     "max_memory_mb");
   }
 }
 

@@ -9,16 +9,14 @@ namespace smc {
 
 void validate(const SettleOptions& o) {
   if (!(o.error_band >= 0.0 && o.error_band < 1.0)) {
-    throw InvalidArgument(
-        "settling.error_band must lie in [0, 1), a fraction of the command, "
-        "got " +
-        format_number(o.error_band) + "; e.g. 0.02");
+    throw ParameterError("settling", "error_band",
+                         "must lie in [0, 1), a fraction of the command, got " +
+                             format_number(o.error_band) + "; e.g. 0.02");
   }
   if (!(o.rate_band >= 0.0 && o.rate_band <= 1.0)) {
-    throw InvalidArgument(
-        "settling.rate_band must lie in [0, 1] (1 turns the rate test off), "
-        "got " +
-        format_number(o.rate_band) + "; e.g. 0.02");
+    throw ParameterError("settling", "rate_band",
+                         "must lie in [0, 1] (1 turns the rate test off), got " +
+                             format_number(o.rate_band) + "; e.g. 0.02");
   }
 }
 

@@ -78,10 +78,27 @@ class UnknownKeyError : public ConfigError {
 };
 
 /// A design step failed for a reason of control theory (uncontrollable pair, non-Hurwitz
-/// `Λ3*`, unreachable pole set), not of input syntax.
+/// `Λ3*`, unreachable pole set), not of input syntax. `stage()` says which step failed, so that
+/// a configuration reader can locate the error at the section that feeds that step.
 class DesignError : public Error {
  public:
-  using Error::Error;
+  enum class Stage {
+    kNone,         ///< Not a step of a design: a linear-algebra routine called on its own.
+    kTrim,         ///< No equilibrium at the operating point asked for ([plant.trim]).
+    kSurface,      ///< The sliding surface (the designer: pole placement, LQR, ...).
+    kLaw,          ///< The reaching law's design for that surface (its gains, Φ, L).
+    kUncertainty,  ///< The declared uncertainty (ΔB so large it can cancel the control).
+    kFeedforward,  ///< The command feedforward of the tracked outputs.
+  };
+  /// A failure of step `stage`; `what` is the whole message.
+  DesignError(Stage stage, const std::string& what) : Error(what), stage_(stage) {}
+  /// A failure outside a design (Stage::kNone): the design that called the routine sets the
+  /// stage when it passes the error on.
+  explicit DesignError(const std::string& what) : DesignError(Stage::kNone, what) {}
+  Stage stage() const noexcept { return stage_; }
+
+ private:
+  Stage stage_;
 };
 
 /// The continuous algebraic Riccati equation could not be solved. `kind()` says why.

@@ -45,8 +45,12 @@ struct Design {
 };
 
 /// Runs the chain on a validated model for the law `law` (whose size must be m).
-/// @throws InvalidArgument, DesignError or CareError from the steps, with their messages;
-///         InvalidArgument for an operating point of the wrong sizes or non-finite.
+/// @throws DesignError whose stage() is the step that failed: kSurface (the designer), kLaw
+///         (the law's design, or a law whose Φ is not a finite m×m matrix), kUncertainty (ΔB
+///         too large) or kFeedforward (the tracked outputs cannot be held).
+/// @throws ParameterError from a component refusing a value, CareError from an LQR surface,
+///         InvalidArgument for a malformed model, or an operating point of the wrong sizes or
+///         non-finite.
 Design design_controller(const LinearModel& model, const SurfaceDesigner& designer,
                          const ReachingLaw& law, const DesignOptions& options);
 

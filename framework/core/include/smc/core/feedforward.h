@@ -18,8 +18,9 @@ struct Feedforward {
 
 /// Computes the feedforward of the linear law L for outputs y = H x.
 /// @throws InvalidArgument for sizes or non-finite entries.
-/// @throws DesignError when the outputs cannot be held at a constant value (a transmission zero
-///         at s = 0, residual above 1e-8), naming the outputs' count and the residual.
+/// @throws DesignError (stage kFeedforward) when the outputs cannot be held at a constant value
+///         (a transmission zero at s = 0, residual above 1e-8), naming the outputs' count and
+///         the residual.
 Feedforward command_generator_feedforward(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                           const Eigen::MatrixXd& H, const Eigen::MatrixXd& L);
 

@@ -44,9 +44,9 @@ struct MetricOptions {
   double settling_band = 0.02;
 };
 
-/// @throws InvalidArgument naming the option (metrics.chatter_cutoff_hz, reaching_epsilon,
-///         reaching_tolerance, switch_band, settling.window, settling.error_band) that is out
-///         of range.
+/// @throws ParameterError for the option out of range: component() "metrics" with parameter()
+///         chatter_cutoff_hz, reaching_epsilon, reaching_tolerance or switch_band, or "settling"
+///         with window or error_band (settling_band); the detail gives the range and an example.
 void validate(const MetricOptions& options);
 
 /// Error metrics of one signal (a tracking error e = x_out − r, or a state's deviation

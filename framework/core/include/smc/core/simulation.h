@@ -78,9 +78,12 @@ struct TrackedReference {
 /// Checks options against the plant's size, and the run's size against max_steps and
 /// max_memory_mb (with `num_inputs` sliding variables, as a sliding-mode controller has)
 /// without allocating anything.
-/// @throws InvalidArgument naming the option and the fix (dt ≤ 0, control_period < dt or not a
-///         multiple of it, t_final not a multiple of dt, x0 of the wrong size, too many steps
-///         or too much memory, ...).
+/// @throws ParameterError with component() "simulation" and parameter() the option (dt ≤ 0,
+///         control_period < dt or not a multiple of it, t_final not a multiple of dt or more
+///         than max_steps steps, initial_state of the wrong size, too much memory, ...); the
+///         detail says the fix.
+/// @throws InvalidArgument for an operating state of the wrong size, or bad noise or
+///         disturbance (see perturbation.h).
 void validate(const SimulationOptions& options, Eigen::Index num_states,
               Eigen::Index num_inputs = 1, Eigen::Index commands = 0);
 

@@ -55,15 +55,15 @@ struct TrimResult {
 ///         any, and lists the valid ones); a name is given twice or both fixed and in start; a
 ///         value is not finite; the number fixed is not m (the message says how many to fix or
 ///         free); a fixed input is outside the plant's input limits.
-/// @throws DesignError when no equilibrium was found (the message gives the smallest residual
-///         reached from the start, the state whose equation it is, the point where it was
+/// @throws DesignError (stage kTrim) when no equilibrium was found (the message gives the smallest
+///         residual reached from the start, the state whose equation it is, the point where it was
 ///         reached, how far the continuation got, and a hint), including when the plant's
-///         derivatives fail at the start point; when a free input of the equilibrium is outside
-///         its limits (naming the input, value, limits and residual); or when the continuation
-///         stalls where an equilibrium has a free input at its limit, past which the plant
-///         clamps it (naming the input, the limit, where the equilibrium reaches it with its
-///         residual, and the need at the fixed values extrapolated along the equilibria found).
-///         Only that last case, with an equilibrium at the limit found, blames the actuator.
+///         derivatives fail at the start point; when a free input of the equilibrium is outside its
+///         limits (naming the input, value, limits and residual); or when the continuation stalls
+///         where an equilibrium has a free input at its limit, past which the plant clamps it
+///         (naming the input, the limit, where the equilibrium reaches it with its residual, and
+///         the need at the fixed values extrapolated along the equilibria found). Only that last
+///         case, with an equilibrium at the limit found, blames the actuator.
 TrimResult trim(const Plant& plant, const TrimSpec& spec, double t = 0.0);
 
 }  // namespace smc

@@ -46,8 +46,11 @@ struct RhoBound {
 /// β = (‖D‖ + ‖L‖) / (1 − ‖E‖); re-derived: α = [(‖D‖ + ‖L‖) ρ_w + ‖F‖ v_max] / (1 − ‖E‖),
 /// β = (‖D‖ + ‖EL‖) / (1 − ‖E‖). Unmatched parts are reported in `notes` and `matched`; the
 /// bound then covers only the matched part and does not guarantee sliding.
-/// @throws InvalidArgument for sizes, non-finite entries or negative bounds.
-/// @throws DesignError when ‖E‖ ≥ 1 (the input uncertainty can cancel the control).
+/// @throws ParameterError ("uncertainty", "delta_A"/"delta_B"/"v_max"/"w_max") for a matrix of
+///         the wrong size or a bound that is negative or not finite.
+/// @throws InvalidArgument for other sizes (L) and non-finite entries.
+/// @throws DesignError (stage kUncertainty) when ‖E‖ ≥ 1 (the input uncertainty can cancel
+///         the control).
 RhoBound rho_from_bounds(const Eigen::MatrixXd& B, const Eigen::MatrixXd& L,
                          const UncertaintyBounds& bounds);
 

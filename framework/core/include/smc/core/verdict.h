@@ -24,7 +24,8 @@ struct SettleOptions {
   double rate_band = 0.02;
 };
 
-/// @throws InvalidArgument naming `settling.error_band` or `settling.rate_band` when out of range.
+/// @throws ParameterError ("settling", "error_band" or "rate_band") when out of range; the
+///         detail gives the range and an example.
 void validate(const SettleOptions& options);
 
 /// The settled test on one run's metrics.
