@@ -164,8 +164,9 @@ std::string simulation_refusal(const compose::Config& c, int states = 1) {
 // parameter); the reader puts the location of that key in front: the --set that gave it, or
 // its file:line:column.
 TEST(ConfigMessages, ACoreRefusalOfAnOptionIsLocatedAtItsKey) {
-  compose::Config set = sample();
-  EXPECT_EQ(simulation_refusal(set), "(no exception)");  // The sample itself is valid.
+  compose::Config set =
+      compose::Config::from_string("[simulation]\nt_final = 15.0\ndt = 0.001\n", "<file>", ".");
+  EXPECT_EQ(simulation_refusal(set), "(no exception)");  // Valid but for what is set below.
   set.apply_override("simulation.dt=-1");
   EXPECT_EQ(simulation_refusal(set),
             "--set simulation.dt=-1: simulation.dt: must be > 0 and finite, got -1; e.g. "
