@@ -364,6 +364,29 @@ TEST(DesignErrors, PolePlacementNeedsTheRightCount) {
   EXPECT_THAT(foreign.err, HasSubstr("unknown key 'poles' in [surface]"));
 }
 
+// A design step that fails is located, by the stage of its DesignError, at the section that fed
+// that step.
+TEST(DesignErrors, AFailedStepIsLocatedAtTheSectionThatFedIt) {
+  // The pitch rate q cannot be held at a constant nonzero value: the feedforward fails.
+  EXPECT_THAT(expect_failure("design --set reference.output=q").err,
+              HasSubstr("smc: error: --set reference.output=q: reference.output: the tracked "
+                        "output(s) cannot be held at a constant command"));
+  // ΔB = -1.5 B: the input uncertainty can cancel the control (delta_B on line 12, column 11).
+  test::TempDir dir;
+  const auto f = dir.write("u.toml",
+                           "[plant]\nplugin = \"linear\"\n[plant.params]\n"
+                           "A = [[0.0, 1.0], [0.0, 0.0]]\nB = [[0.0], [1.0]]\n"
+                           "[reaching]\nlambda = [-3.0]\nrho = 1.0\n[smoothing]\ndelta = 0.1\n"
+                           "[uncertainty]\ndelta_B = [[0.0], [-1.5]]\n");
+  EXPECT_THAT(expect_failure("design '" + f.string() + "'").err,
+              HasSubstr("u.toml:12:11: uncertainty.delta_B: the input uncertainty is too large: "
+                        "‖E‖₂ = ‖B⁺ ΔB‖₂ = 1.5 >= 1"));
+  // The same plant with ΔB = -0.5 B designs: the refusal above is ΔB's.
+  EXPECT_EQ(
+      run_smc("design '" + f.string() + "' --set 'uncertainty.delta_B=[[0.0], [-0.5]]'").exit_code,
+      0);
+}
+
 TEST(DesignErrors, MissingFileSaysSo) {
   const auto r = expect_failure("design /nonexistent/config.toml");
   EXPECT_THAT(r.err, HasSubstr("cannot read configuration file"));

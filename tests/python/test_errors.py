@@ -94,8 +94,9 @@ def test_design_errors():
 
 
 def test_invalid_arguments():
-    with pytest.raises(smc.InvalidArgument, match="d_Xu"):
+    with pytest.raises(smc.InvalidArgument, match="d_Xu") as unknown:
         smc.load_plant("aircraft_longitudinal", d_Xuu=0.1)
+    assert (unknown.value.component, unknown.value.parameter) == ("aircraft_longitudinal", "d_Xuu")
     with pytest.raises(smc.InvalidArgument):
         smc.load_plant("aircraft_longitudinal").derivatives(0.0, np.zeros(3), np.zeros(2))
     with pytest.raises(TypeError, match="config must be"):
