@@ -89,7 +89,7 @@ std::vector<BadOption> bad_options() {
          o.t_final = 1e5;
          o.dt = 1e-3;
        }),
-       "raise simulation.max_steps"},
+       "or raise max_steps"},
       {"simulation", "t_final", simulation([](S& o) { o.t_final = 1.0005; }),
        "make t_final a multiple of dt"},
       {"simulation", "max_steps", simulation([](S& o) { o.max_steps = 0.5; }), "must be >= 1"},

@@ -51,8 +51,7 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
   if (steps > o.max_steps * (1.0 + 1e-9)) {
     throw refuse("t_final", "is " + format_number(steps) + " steps of dt = " + format_number(o.dt) +
                                 ", more than simulation.max_steps = " + format_number(o.max_steps) +
-                                "; use a larger dt or a shorter t_final, or raise "
-                                "simulation.max_steps");
+                                "; use a larger dt or a shorter t_final, or raise max_steps");
   }
   if (multiple_of(o.t_final, o.dt) < 0) {
     throw refuse("t_final", format_number(o.t_final) + " is not a whole number of steps dt = " +
