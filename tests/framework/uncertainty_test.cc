@@ -245,7 +245,7 @@ TEST(RhoFromBounds, BadBoundsAndSizes) {
   wrong_a.delta_A = Eigen::MatrixXd::Ones(4, 3);
   EXPECT_THROW(rho_from_bounds(s.B, s.L, wrong_a), InvalidArgument);
   const std::string amsg = message_of([&] { rho_from_bounds(s.B, s.L, wrong_a); });
-  EXPECT_NE(amsg.find("delta_A must be 4x4"), std::string::npos) << amsg;
+  EXPECT_NE(amsg.find("uncertainty.delta_A: must be 4x4"), std::string::npos) << amsg;
   UncertaintyBounds wrong_b = s.bounds;
   wrong_b.delta_B = Eigen::MatrixXd::Ones(4, 3);
   EXPECT_THROW(rho_from_bounds(s.B, s.L, wrong_b), InvalidArgument);
