@@ -78,12 +78,15 @@ def test_design_errors():
         "A": [[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]], "B": [[0.0], [0.0], [1.0]]}},
         "reaching": {"law": "unit_vector", "lambda": [-2.0], "rho": 1.0},
         "smoothing": {"kind": "unit_vector_delta", "delta": 0.1}}
-    with pytest.raises(smc.DesignError, match="controllable"):
+    with pytest.raises(smc.DesignError, match="controllable") as surface:
         smc.design(uncontrollable, surface={"designer": "pole_placement", "poles": [-1.0, -2.0]})
-    with pytest.raises(smc.CareError):
+    assert surface.value.stage == "surface"
+    with pytest.raises(smc.CareError) as care:
         smc.design(uncontrollable, surface={"designer": "lqr", "Q": "identity"})
-    with pytest.raises(smc.DesignError):
+    assert care.value.stage is None
+    with pytest.raises(smc.DesignError) as alone:
         smc.linalg.place(np.diag([1.0, 2.0]), np.array([[1.0], [0.0]]), np.array([-1.0, -2.0]))
+    assert alone.value.stage == "none"
     with pytest.raises(smc.CareError):  # An unstable mode B cannot reach.
         smc.linalg.care(np.diag([1.0, -1.0]), np.array([[0.0], [1.0]]), np.eye(2), np.eye(1))
     with pytest.raises(smc.DesignError, match="singular"):
@@ -91,8 +94,9 @@ def test_design_errors():
 
 
 def test_invalid_arguments():
-    with pytest.raises(smc.InvalidArgument, match="d_Xu"):
+    with pytest.raises(smc.InvalidArgument, match="d_Xu") as unknown:
         smc.load_plant("aircraft_longitudinal", d_Xuu=0.1)
+    assert (unknown.value.component, unknown.value.parameter) == ("aircraft_longitudinal", "d_Xuu")
     with pytest.raises(smc.InvalidArgument):
         smc.load_plant("aircraft_longitudinal").derivatives(0.0, np.zeros(3), np.zeros(2))
     with pytest.raises(TypeError, match="config must be"):
