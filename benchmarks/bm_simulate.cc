@@ -92,7 +92,7 @@ std::vector<smc::TrackedReference> references() {
 
 smc::SimulationOptions options() {
   smc::SimulationOptions o;
-  o.integrator = smc::IntegratorKind::kRk4;
+  o.integrator = "rk4";
   o.dt = kDt;
   o.t_final = kFinal;
   o.control_period = kDt;

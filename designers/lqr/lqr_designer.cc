@@ -139,7 +139,8 @@ const DesignerComponent& lqr_component() {
          "",
          std::nullopt,
          {ParameterKind::kScalar},
-         true}}},
+         true}},
+       ParameterSet{}},
       [](const ParameterSet& p, const LinearModel& model) -> std::unique_ptr<SurfaceDesigner> {
         const bool from_diag = p.has("diag");
         const Eigen::MatrixXd Q = lqr_weight(p, model);

@@ -157,7 +157,8 @@ const DesignerComponent& pole_placement_component() {
          "[re, im] for the pair re ± j·im",
          "1/s",
          std::nullopt,
-         {}}}},
+         {}}},
+       parameter_set({{"poles", Eigen::VectorXd(Eigen::VectorXd::Constant(1, -2.0))}})},
       [](const ParameterSet& p, const LinearModel& model) -> std::unique_ptr<SurfaceDesigner> {
         const Eigen::VectorXcd& given = p.complex_vector("poles");
         std::vector<std::complex<double>> poles;

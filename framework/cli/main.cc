@@ -15,10 +15,12 @@ int main(int argc, char** argv) {
 
   std::vector<std::pair<CLI::App*, std::function<int()>>> table;
   std::vector<std::string> names;
+  std::vector<std::string> spreading;  // The studies, which spread over ranks.
   for (const smc::cli::Command& command : smc::cli::commands()) {
     CLI::App* sub = app.add_subcommand(command.name, command.summary);
     table.emplace_back(sub, command.attach(*sub));
     names.push_back(command.name);
+    if (command.spreads_over_ranks) spreading.push_back(command.name);
   }
   // CLI11 would say only "A subcommand is required" for a missing or misspelt one.
   if (argc == 1) {
@@ -36,13 +38,13 @@ int main(int argc, char** argv) {
   // would run once per rank, writing the same files.
   const std::string ranks = smc::cli::launcher_ranks();
   if (!ranks.empty() && ranks != "1" && argv[1][0] != '-' &&
-      !smc::position_of(std::vector<std::string>{"montecarlo", "compare", "tune"}, argv[1])) {
+      !smc::position_of(spreading, argv[1])) {
     // Rank 0 reports and fails the job; the others leave first, quietly, with 0 (one that
     // exited non-zero first would make mpirun end rank 0 before it prints).
     if (smc::cli::launcher_rank() != "0") return 0;
     std::cerr << "smc: error: smc " << argv[1] << " runs in one process, not on " << ranks
-              << " ranks: run it without mpirun or srun (montecarlo, compare and tune "
-                 "spread over ranks)\n";
+              << " ranks: run it without mpirun or srun (" << smc::join(spreading)
+              << " spread over ranks)\n";
     return 2;
   }
 

@@ -60,7 +60,7 @@ smc_component_family(smc_core NAMESPACE reference TYPE ReferenceComponent
   ACCESSOR references HEADER smc/core/reference.h
   GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/references/*.cc)
 smc_component_family(smc_core NAMESPACE integrator TYPE IntegratorComponent
-  ACCESSOR integrators HEADER smc/core/simulation.h
+  ACCESSOR integrators HEADER smc/core/integrator.h
   GLOB ${CMAKE_CURRENT_SOURCE_DIR}/src/integrators/*.cc)
 # Each member names itself kName in its own file: members are compiled one by one.
 file(GLOB SMC_MEMBER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/laws/*.cc

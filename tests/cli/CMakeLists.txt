@@ -1,16 +1,8 @@
+# Every *_test.cc here is part of the CLI tests: a new command adds its test file and nothing
+# else.
+file(GLOB SMC_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 smc_add_test(smc_cli_tests
-  SOURCES
-    design_command_test.cc
-    hostile_input_test.cc
-    plot_command_test.cc
-    plugins_command_test.cc
-    sdk_command_test.cc
-    compare_command_test.cc
-    montecarlo_command_test.cc
-    simulate_command_test.cc
-    trim_command_test.cc
-    manual_test.cc
-    tune_command_test.cc
+  SOURCES ${SMC_CLI_TESTS}
   LIBS Eigen3::Eigen)
 add_dependencies(smc_cli_tests smc aircraft_longitudinal linear inverted_pendulum maglev flexible_joint
   smc_fixture_good_plant smc_fixture_hostile_names smc_fixture_truncated smc_fixture_aborting_initializer smc_fixture_throwing_derivatives smc_fixture_inconsistent_model)

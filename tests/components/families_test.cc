@@ -1,16 +1,19 @@
-// Every component of every family: described, found by name, and refusing what its
-// description does not allow with a ParameterError that names it.
+// Every component of every family: described, found by name, built from its own example on
+// the example plant, and refusing what its description does not allow with a ParameterError
+// that names it.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <smc/core/integrator.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
-#include <smc/core/simulation.h>
 #include <smc/core/smoothing.h>
 #include <smc/designers/designers.h>
 #include <algorithm>
 #include <set>
+
+#include "support/component_examples.h"
 
 namespace smc {
 namespace {
@@ -42,6 +45,32 @@ TEST(Families, EveryMemberIsDescribedAndFoundByName) {
   expect_well_described(smoothings(), "smoothing");
   expect_well_described(references(), "reference signal");
   expect_well_described(integrators(), "integrator");
+}
+
+// Each member's example builds it on the example plant (component.h): the tests that cover
+// every member (the allocation-free step, the reaching identity, ...) rely on it.
+template <typename Entry, typename... Context>
+void expect_examples_build(const std::vector<Entry>& family, Context&&... context) {
+  for (const Entry& e : family) {
+    SCOPED_TRACE(e.info.name);
+    ASSERT_TRUE(e.info.example.has_value()) << e.info.name << " declares no example";
+    EXPECT_TRUE(e.build(*e.info.example, context...)) << e.info.name;
+  }
+}
+
+TEST(Families, EveryMembersExampleBuildsOnTheExamplePlant) {
+  expect_examples_build(surface_designers(), test::example_model());
+  expect_examples_build(reaching_laws(), Eigen::Index{1});
+  expect_examples_build(smoothings());
+  expect_examples_build(references());
+  expect_examples_build(integrators(), Eigen::Index{2}, test::kExampleDt);
+}
+
+TEST(Families, TheDefaultsAreMembers) {
+  EXPECT_NO_THROW((void)find_component(surface_designers(), kDefaultDesigner, "designer"));
+  EXPECT_NO_THROW((void)find_component(reaching_laws(), kDefaultReachingLaw, "law"));
+  EXPECT_NO_THROW((void)find_component(smoothings(), kDefaultSmoothing, "smoothing"));
+  EXPECT_NO_THROW((void)find_component(integrators(), kDefaultIntegrator, "integrator"));
 }
 
 TEST(Families, AnUnknownNameListsTheMembersAndTheNearest) {
@@ -123,16 +152,20 @@ TEST(Families, TheUnitVectorLawChecksLambdaOnce) {
   EXPECT_EQ(law.build(p, 1)->Phi()(0, 0), -3.0);
 }
 
-TEST(Families, IntegratorsGiveTheirSettings) {
+TEST(Families, IntegratorsCheckTheirTolerances) {
   const IntegratorComponent& dopri5 = find_component(integrators(), "dopri5", "integrator");
   ParameterSet p;
   p.set("rtol", 1e-6);
-  const IntegratorSettings s = dopri5.build(p);
-  EXPECT_EQ(s.kind, IntegratorKind::kDopri5);
-  EXPECT_EQ(s.rtol, 1e-6);
-  EXPECT_EQ(s.atol, 1e-10);  // Its declared default.
+  EXPECT_TRUE(dopri5.build(p, 2, 1e-3));
+  EXPECT_EQ(resolve_component_parameters(dopri5.info, p).scalar("atol"), 1e-10);  // Default.
   p.set("atol", 0.0);
-  EXPECT_THROW((void)dopri5.build(p), ParameterError);
+  try {
+    (void)dopri5.build(p, 2, 1e-3);
+    FAIL() << "atol = 0 accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.component(), "dopri5");
+    EXPECT_EQ(e.parameter(), "atol");
+  }
 }
 
 }  // namespace families_test

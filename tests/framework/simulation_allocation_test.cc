@@ -2,7 +2,8 @@
 // constructor. This executable replaces the global operator new/delete (every overload) and, on
 // glibc, interposes malloc and friends too, since Eigen's dynamic matrices (and so any Eigen
 // temporary) allocate through std::malloc, not operator new. It then counts the allocations of
-// this thread across 2000 steps of every reaching law, smoothing, integrator and control period.
+// this thread across 2000 steps of every reaching law, smoothing and integrator of the
+// registries (each built from its declared example) and of several control periods.
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,7 @@
 #include <new>
 #include <string>
 #include <vector>
+#include "support/component_examples.h"
 #include "support/reference.h"
 
 // GCC says __SANITIZE_ADDRESS__; clang 14 says it only through __has_feature.
@@ -356,33 +358,22 @@ const smc::Plant& plant() {
 using LawFactory = std::function<std::unique_ptr<smc::ReachingLaw>()>;
 using SmoothingFactory = std::function<std::unique_ptr<smc::Smoothing>()>;
 
-const std::vector<std::pair<std::string, LawFactory>>& laws() {
-  static const std::vector<std::pair<std::string, LawFactory>> all = {
-      {"unit_vector",
-       [] { return smc::make_unit_vector_reaching(Eigen::MatrixXd::Constant(1, 1, -3.0), 1.5); }},
-      {"constant_rate", [] { return smc::make_constant_rate_reaching(Eigen::VectorXd::Ones(1)); }},
-      {"exponential",
-       [] {
-         return smc::make_exponential_reaching(Eigen::VectorXd::Ones(1),
-                                               Eigen::VectorXd::Constant(1, 2.0));
-       }},
-      {"power_rate", [] { return smc::make_power_rate_reaching(Eigen::VectorXd::Ones(1), 0.5); }},
-      {"super_twisting",
-       [] {
-         return smc::make_super_twisting_reaching(Eigen::VectorXd::Constant(1, 1.5),
-                                                  Eigen::VectorXd::Constant(1, 1.1));
-       }},
-  };
+// Every reaching law of the registry, built from its example for the one sliding variable.
+std::vector<std::pair<std::string, LawFactory>> laws() {
+  std::vector<std::pair<std::string, LawFactory>> all;
+  for (const smc::ReachingLawComponent& law : smc::reaching_laws()) {
+    all.emplace_back(law.info.name, [&law] { return law.build(smc::test::example_of(law), 1); });
+  }
   return all;
 }
 
-const std::vector<std::pair<std::string, SmoothingFactory>>& smoothings() {
-  static const std::vector<std::pair<std::string, SmoothingFactory>> all = {
-      {"none", [] { return smc::make_no_smoothing(); }},
-      {"unit_vector_delta", [] { return smc::make_unit_vector_delta(0.1); }},
-      {"saturation", [] { return smc::make_saturation(0.1); }},
-      {"tanh", [] { return smc::make_tanh(0.1); }},
-  };
+// Every smoothing of the registry, built from its example.
+std::vector<std::pair<std::string, SmoothingFactory>> smoothings() {
+  std::vector<std::pair<std::string, SmoothingFactory>> all;
+  for (const smc::SmoothingComponent& smoothing : smc::smoothings()) {
+    all.emplace_back(smoothing.info.name,
+                     [&smoothing] { return smoothing.build(smc::test::example_of(smoothing)); });
+  }
   return all;
 }
 
@@ -453,10 +444,11 @@ struct Case {
 
 std::vector<Case> cases() {
   std::vector<Case> all;
+  const std::vector<std::pair<std::string, LawFactory>> every_law = laws();
   for (const smc::NonlinearOn on : {smc::NonlinearOn::kState, smc::NonlinearOn::kError}) {
     const std::string where = on == smc::NonlinearOn::kState ? "state" : "error";
     for (const auto& [smoothing_name, make_smoothing] : smoothings()) {
-      for (const auto& [law_name, make_law] : laws()) {
+      for (const auto& [law_name, make_law] : every_law) {
         all.push_back({law_name + " + " + smoothing_name + " on the " + where,
                        [make_law = make_law, make_smoothing = make_smoothing, on] {
                          return sliding_mode(make_law, make_smoothing, on);
@@ -468,7 +460,7 @@ std::vector<Case> cases() {
       all.push_back(
           {"fixed gains about an operating point + " + smoothing_name + " on the " + where,
            [make_smoothing = make_smoothing, on] { return fixed_gain(make_smoothing, on, true); }});
-      const auto& [law_name, make_law] = laws().back();
+      const auto& [law_name, make_law] = every_law.back();
       all.push_back({"scheduled " + law_name + " + " + smoothing_name + " on the " + where,
                      [make_law = make_law, make_smoothing = make_smoothing, on] {
                        return scheduled(make_law, make_smoothing, on);
@@ -483,7 +475,8 @@ constexpr int kCountedSteps = 2000;
 // Builds each case's Simulation (2500 steps), then counts over kCountedSteps step() calls.
 enum class Perturbed { kNo, kNoiseAndInputDisturbance, kNoiseAndDisturbanceThroughC };
 
-void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_every,
+// `integrator` (a member of smc::integrators()) with its example parameters.
+void expect_steps_do_not_allocate(const std::string& integrator, int control_every,
                                   Perturbed perturbed = Perturbed::kNo, bool own_step = false) {
   smc::SimulationOptions options;
   if (perturbed != Perturbed::kNo) {
@@ -498,6 +491,8 @@ void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_ev
     }
   }
   options.integrator = integrator;
+  options.integrator_parameters =
+      smc::test::example_of(smc::find_component(smc::integrators(), integrator, "integrator"));
   options.dt = 1e-3;
   options.t_final = 2.5;
   options.control_period = control_every * options.dt;
@@ -506,7 +501,7 @@ void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_ev
       {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
   const std::vector<Case> all = cases();
   // Per placement and smoothing: each law, fixed gains with and without offsets, a schedule.
-  ASSERT_EQ(all.size(), 2u * 4u * (5u + 3u));
+  ASSERT_EQ(all.size(), 2u * smc::smoothings().size() * (smc::reaching_laws().size() + 3u));
   for (const Case& c : all) {
     SCOPED_TRACE(c.name);
     const std::unique_ptr<smc::Controller> controller = c.make();
@@ -534,33 +529,30 @@ void expect_steps_do_not_allocate(smc::IntegratorKind integrator, int control_ev
   }
 }
 
-TEST(SimulationStepAllocation, Rk4EveryStep) {
-  expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 1);
+TEST(SimulationStepAllocation, EveryIntegratorEveryStep) {
+  for (const smc::IntegratorComponent& integrator : smc::integrators()) {
+    SCOPED_TRACE(integrator.info.name);
+    expect_steps_do_not_allocate(integrator.info.name, 1);
+  }
+}
+
+TEST(SimulationStepAllocation, EveryIntegratorControlEveryFifthStep) {
+  for (const smc::IntegratorComponent& integrator : smc::integrators()) {
+    SCOPED_TRACE(integrator.info.name);
+    expect_steps_do_not_allocate(integrator.info.name, 5);
+  }
 }
 
 TEST(SimulationStepAllocation, Rk4ThroughThePlantsOwnStep) {
-  expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 1, Perturbed::kNo, true);
-}
-
-TEST(SimulationStepAllocation, Dopri5EveryStep) {
-  expect_steps_do_not_allocate(smc::IntegratorKind::kDopri5, 1);
-}
-
-TEST(SimulationStepAllocation, Rk4ControlEveryFifthStep) {
-  expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 5);
-}
-
-TEST(SimulationStepAllocation, Dopri5ControlEveryFifthStep) {
-  expect_steps_do_not_allocate(smc::IntegratorKind::kDopri5, 5);
+  expect_steps_do_not_allocate("rk4", 1, Perturbed::kNo, true);
 }
 
 TEST(SimulationStepAllocation, Rk4WithNoiseAndAnInputDisturbance) {
-  expect_steps_do_not_allocate(smc::IntegratorKind::kRk4, 1, Perturbed::kNoiseAndInputDisturbance);
+  expect_steps_do_not_allocate("rk4", 1, Perturbed::kNoiseAndInputDisturbance);
 }
 
 TEST(SimulationStepAllocation, Dopri5WithNoiseAndADisturbanceThroughC) {
-  expect_steps_do_not_allocate(smc::IntegratorKind::kDopri5, 5,
-                               Perturbed::kNoiseAndDisturbanceThroughC);
+  expect_steps_do_not_allocate("dopri5", 5, Perturbed::kNoiseAndDisturbanceThroughC);
 }
 
 // A run's control record (240 KB here) and the chatter FFT's buffers (128 KB) are kept by the
@@ -573,8 +565,13 @@ TEST(SimulationRecordReuse, ASecondRunOnTheSameThreadAllocatesNoLargeBuffer) {
   options.x0 = Eigen::Vector2d(1.0, 0.0);
   const std::vector<smc::TrackedReference> references = {
       {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
+  const std::vector<Case> all = cases();
+  const auto unit_vector = std::find_if(all.begin(), all.end(), [](const Case& c) {
+    return c.name == "unit_vector + none on the state";
+  });
+  ASSERT_NE(unit_vector, all.end());
   const auto run = [&] {
-    const std::unique_ptr<smc::Controller> controller = cases().front().make();
+    const std::unique_ptr<smc::Controller> controller = unit_vector->make();
     return smc::simulate(plant(), *controller, references, options);
   };
   t_largest = 0;

@@ -86,6 +86,13 @@ def test_the_numpy_matrices_are_the_json_numbers():
     assert d.reaching_law == d.json["reaching_law"] == "unit_vector"
 
 
+def test_a_configuration_that_names_no_component_takes_the_defaults():
+    assert set(smc.DEFAULTS) == {"designer", "law", "smoothing", "integrator"}
+    d = smc.design(surface={"designer": None}, reaching={"law": None})
+    assert d.reaching_law == d.json["reaching_law"] == smc.DEFAULTS["law"]
+    assert d.designer == smc.DEFAULTS["designer"]
+
+
 @pytest.mark.parametrize("config", [None, str(EXAMPLE2)])
 def test_a_design_repr_names_its_parts(config):
     assert "lqr" in repr(smc.design(config))

@@ -1,5 +1,6 @@
-// Reaching laws, smoothing and controllers composed from configuration: the formulas, the
-// identity every law's linear part satisfies, and the errors of bad configurations.
+// Reaching laws, smoothing and controllers composed from configuration: the formulas and the
+// errors of bad configurations (the identity every law's linear part satisfies is
+// tests/components/reaching_identity_test.cc, over the registry).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -86,33 +87,6 @@ TEST(ReachingLaws, SuperTwistingIntegratesItsStateAtTheControlPeriod) {
   st->reset();
   st->psi(s, *none, psi);
   EXPECT_DOUBLE_EQ(psi(0), -4.0);
-}
-
-TEST(ReachingLaws, EveryLawsLinearPartSatisfiesTheReachingIdentity) {
-  // G (A + B L) = Φ G: the linear part alone gives s' = Φ s.
-  const std::map<std::string, std::vector<std::string>> keys = {
-      {"unit_vector", {"reaching.lambda=[-3.0, -3.0]", "reaching.rho=10.0"}},
-      {"constant_rate", {"reaching.k=2.0"}},
-      {"exponential", {"reaching.k=2.0", "reaching.q=[1.0, 3.0]"}},
-      {"power_rate", {"reaching.k=2.0", "reaching.alpha=0.5"}},
-      {"super_twisting", {"reaching.k1=2.0", "reaching.k2=1.5"}}};
-  for (const auto& [law, law_keys] : keys) {
-    compose::Config config = compose::Config::from_string(
-        "[plant]\nplugin = \"aircraft_longitudinal\"\n[reaching]\nlaw = \"" + law +
-            "\"\n[smoothing]\ndelta = 0.5\n[simulation]\nt_final = 5.0\n"
-            "initial_state = { h = 10.0 }\n",
-        "<test>", ".");
-    for (const auto& k : law_keys) config.apply_override(k);
-    const compose::SimulationJob job = compose::prepare_simulation(config, test::real_plugins());
-    const Design& d = job.design->design;
-    const Eigen::MatrixXd lhs = d.surface.G * (d.model.A + d.model.B * d.L);
-    const Eigen::MatrixXd rhs = d.Phi * d.surface.G;
-    EXPECT_LT((lhs - rhs).norm() / (1.0 + rhs.norm() + d.surface.G.norm() * d.model.A.norm()),
-              1e-13)
-        << law;
-    const SimulationResult r = compose::run_simulation(job);
-    EXPECT_TRUE(r.completed()) << law << ": " << r.message;
-  }
 }
 
 TEST(ReachingLaws, NonlinearTermOnTheErrorVanishesAtTheCommandedSteadyState) {

@@ -99,7 +99,7 @@ const Command& compare_command() {
       "compare",
       "Fly every variant of a grid (designers, reaching laws, smoothings) on every scenario "
       "and rank them",
-      compare_cmd::options, compare_cmd::run);
+      compare_cmd::options, compare_cmd::run, Ranks::kSpread);
   return command;
 }
 

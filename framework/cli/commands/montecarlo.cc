@@ -146,7 +146,7 @@ const Command& montecarlo_command() {
       "montecarlo",
       "Fly the configured controller on many sampled plants or gains and report how robust it "
       "is",
-      montecarlo_cmd::options, montecarlo_cmd::run);
+      montecarlo_cmd::options, montecarlo_cmd::run, Ranks::kSpread);
   return command;
 }
 

@@ -153,7 +153,7 @@ const Command& tune_command() {
       "tune",
       "Tune gains (rho, delta, any numeric key) with NLopt against chatter, subject to "
       "[requirements] on every scenario",
-      tune_cmd::options, tune_cmd::run);
+      tune_cmd::options, tune_cmd::run, Ranks::kSpread);
   return command;
 }
 

@@ -32,11 +32,11 @@ std::vector<const ComponentInfo*> infos(const std::vector<Entry>& family) {
 
 std::vector<Family> families() {
   return {
-      {"Surface designers", "surface", "designer", "lqr", infos(surface_designers())},
-      {"Reaching laws", "reaching", "law", "unit_vector", infos(reaching_laws())},
-      {"Smoothing schemes", "smoothing", "kind", "unit_vector_delta", infos(smoothings())},
+      {"Surface designers", "surface", "designer", kDefaultDesigner, infos(surface_designers())},
+      {"Reaching laws", "reaching", "law", kDefaultReachingLaw, infos(reaching_laws())},
+      {"Smoothing schemes", "smoothing", "kind", kDefaultSmoothing, infos(smoothings())},
       {"Reference signals", "reference", "kind", "", infos(references())},
-      {"Integrators", "simulation", "integrator", "rk4", infos(integrators())},
+      {"Integrators", "simulation", "integrator", kDefaultIntegrator, infos(integrators())},
   };
 }
 

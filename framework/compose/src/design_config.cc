@@ -235,7 +235,7 @@ NonlinearOn nonlinear_on(const Section& reaching) {
 
 study::Choice read_smoothing(const Section& smoothing, double* width) {
   const SmoothingComponent& kind =
-      find_configured(smoothing, "kind", "unit_vector_delta", smoothings(), "smoothing");
+      find_configured(smoothing, "kind", kDefaultSmoothing, smoothings(), "smoothing");
   study::Choice choice{kind.info.name, read_parameters(smoothing, kind.info, {"kind"})};
   // Built once here: every value is checked, and the width read back.
   const double w = build_configured(smoothing, kind, {"kind"})->width();
@@ -286,14 +286,14 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   // Each component is read and built once here, so that its errors carry their location.
   const Section surface = top.table("surface");
   const DesignerComponent& designer =
-      find_configured(surface, "designer", "lqr", surface_designers(), "designer");
+      find_configured(surface, "designer", kDefaultDesigner, surface_designers(), "designer");
   job.problem.designer = {designer.info.name,
                           read_parameters(surface, designer.info, {"designer"})};
   (void)build_configured(surface, designer, {"designer"}, model);
 
   const Section reaching = top.table("reaching");
   const ReachingLawComponent& law =
-      find_configured(reaching, "law", "unit_vector", reaching_laws(), "reaching law");
+      find_configured(reaching, "law", kDefaultReachingLaw, reaching_laws(), "reaching law");
   const std::vector<std::string> law_keys = {"law", "nonlinear_on"};
   job.problem.law = {law.info.name, read_parameters(reaching, law.info, law_keys)};
   (void)build_configured(reaching, law, law_keys, model.num_inputs());

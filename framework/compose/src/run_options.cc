@@ -109,7 +109,7 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
   o.max_steps = s.number_or("max_steps", o.max_steps);
   o.max_memory_mb = s.number_or("max_memory_mb", o.max_memory_mb);
   const IntegratorComponent& integrator =
-      find_configured(s, "integrator", "rk4", integrators(), "integrator");
+      find_configured(s, "integrator", kDefaultIntegrator, integrators(), "integrator");
   // The integrator reads its own keys (rtol, atol for dopri5) from [simulation].
   std::vector<std::string> reserved = {"t_final",          "dt",
                                        "control_period",   "integrator",
@@ -117,10 +117,8 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
                                        "divergence_limit", "max_steps",
                                        "max_memory_mb",    "noise",
                                        "disturbance"};
-  const IntegratorSettings settings = build_configured(s, integrator, reserved);
-  o.integrator = settings.kind;
-  o.rtol = settings.rtol;
-  o.atol = settings.atol;
+  o.integrator = integrator.info.name;
+  o.integrator_parameters = read_parameters(s, integrator.info, reserved);
   if (s.has("output_every")) {
     const double every = s.number("output_every");
     if (every < 1.0 || every != std::floor(every) || every > 1e9) {
@@ -143,8 +141,8 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
   o.disturbance = read_disturbance(s, info);
   // Report each bad option at its key.
   const auto key_of = [](const std::string& message) {
-    for (const char* key : {"control_period", "t_final", "dt", "rtol", "atol", "output_every",
-                            "divergence_limit", "max_steps", "max_memory_mb", "initial_state"}) {
+    for (const char* key : {"control_period", "t_final", "dt", "output_every", "divergence_limit",
+                            "max_steps", "max_memory_mb", "initial_state"}) {
       if (message.find(std::string("simulation.") + key) != std::string::npos) return key;
     }
     return "dt";
@@ -159,6 +157,12 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
     if (message.rfind(prefix, 0) == 0) message = message.substr(prefix.size());
     if (message.rfind("= ", 0) == 0) message = message.substr(2);  // "key: 5 is ...".
     throw s.has(key) ? s.error(key, message) : s.error(e.what());
+  }
+  // The integrator's values (dopri5: rtol, atol > 0), at their keys, as the run builds it.
+  try {
+    (void)integrator.build(o.integrator_parameters, n, o.dt);
+  } catch (const ParameterError& e) {
+    throw located(s, e);
   }
 }
 

@@ -168,7 +168,7 @@ SimulationJob prepare_simulation(const Config& config, const PluginSearchPath& p
     // The smoothing's width is controller.delta here: read [smoothing] kind and the width
     // from [controller] as one parameter set.
     const SmoothingComponent& kind =
-        find_configured(smoothing, "kind", "unit_vector_delta", smoothings(), "smoothing");
+        find_configured(smoothing, "kind", kDefaultSmoothing, smoothings(), "smoothing");
     (void)read_parameters(smoothing, kind.info, {"kind"});
     job.fixed_smoothing = kind.info.name;
     ParameterSet width;

@@ -4,6 +4,12 @@
 
 namespace smc {
 
+ParameterSet parameter_set(std::initializer_list<std::pair<std::string, ParameterValue>> values) {
+  ParameterSet set;
+  for (const auto& [name, value] : values) set.set(name, value);
+  return set;
+}
+
 ParameterSet resolve_component_parameters(const ComponentInfo& info, const ParameterSet& given) {
   return resolve_parameters(info.parameters, given, info.name);
 }

@@ -19,6 +19,7 @@ trajectory: each takes those that mean something for it and refuses the others
 from . import _smc
 from ._smc import (CareError, ConfigError, DesignError, Error, InvalidArgument, PluginError,
                    UnknownKeyError)
+from ._smc import DEFAULTS
 from . import linalg
 from . import _keywords
 from ._config import Replace, replace
@@ -121,4 +122,4 @@ __all__ = ["design", "simulate", "tune", "compare", "montecarlo", "replace", "Re
            "load_plant", "check_plant", "register_plant", "PythonPlant", "PlantInfo", "Parameter",
            "Plant", "LinearModel", "OperatingPoint", "CheckReport", "Design", "Simulation",
            "Tuning", "Comparison", "MonteCarlo", "Error", "ConfigError", "UnknownKeyError",
-           "PluginError", "DesignError", "CareError", "InvalidArgument", "linalg"]
+           "PluginError", "DesignError", "CareError", "InvalidArgument", "linalg", "DEFAULTS"]

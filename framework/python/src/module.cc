@@ -3,6 +3,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <smc/core/integrator.h>
+#include <smc/core/reaching_law.h>
+#include <smc/core/smoothing.h>
+#include <smc/designers/designers.h>
+
 #include "bindings.h"
 #include "config_input.h"
 #include "errors.h"
@@ -17,6 +22,13 @@ PYBIND11_MODULE(_smc, module) {
   smc::python::bind_python_plants(module);
   smc::python::bind_studies(module);
   smc::python::bind_sweeps(module);
+  // The components a configuration that names none uses: the registries' own defaults.
+  py::dict defaults;
+  defaults["designer"] = smc::kDefaultDesigner;
+  defaults["law"] = smc::kDefaultReachingLaw;
+  defaults["smoothing"] = smc::kDefaultSmoothing;
+  defaults["integrator"] = smc::kDefaultIntegrator;
+  module.attr("DEFAULTS") = defaults;
   module.def("_set_plugin_folder", &smc::python::set_plugin_folder, py::arg("folder"),
              "The folder of the shipped plugins (set by the package at import).");
 }

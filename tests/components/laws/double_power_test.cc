@@ -76,6 +76,26 @@ TEST(DoublePower, ReachesInTheClosedFormTimeAndWithinTheFixedBound) {
   }
 }
 
+TEST(DoublePower, TheTypedFactoryBuildsTheSameLaw) {
+  const auto typed =
+      make_double_power_reaching(Eigen::Vector2d(2.0, 1.0), Eigen::Vector2d(3.0, 4.0), 0.4, 1.7);
+  ParameterSet p;
+  p.set("k1", Eigen::VectorXd(Eigen::Vector2d(2.0, 1.0)));
+  p.set("k2", Eigen::VectorXd(Eigen::Vector2d(3.0, 4.0)));
+  p.set("alpha1", 0.4);
+  p.set("alpha2", 1.7);
+  const auto built = find_component(reaching_laws(), "double_power", "reaching law").build(p, 2);
+  const auto exact = make_no_smoothing();
+  Eigen::VectorXd a(2), b(2);
+  typed->psi(Eigen::Vector2d(4.0, -0.25), *exact, a);
+  built->psi(Eigen::Vector2d(4.0, -0.25), *exact, b);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(typed->name(), "double_power");
+  EXPECT_THROW((void)make_double_power_reaching(Eigen::Vector2d(1.0, 1.0), Eigen::VectorXd::Ones(3),
+                                                0.5, 1.5),
+               ParameterError);
+}
+
 TEST(DoublePower, ExponentsOutsideTheirRangesAreNamed) {
   try {
     (void)law(1.0, 1.0, 1.0, 1.5, 1);

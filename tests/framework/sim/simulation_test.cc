@@ -79,7 +79,7 @@ TEST(Simulation, Rk4GlobalErrorDropsSixteenfoldWhenTheStepIsHalved) {
 // A plant's own RK4 step is taken at every RK4 step and nowhere else: the same run as through
 // its derivatives (to rounding), none under Dopri5 or when the plant declines.
 TEST(Simulation, TheRk4IntegratorTakesThePlantsOwnStepWhenOffered) {
-  const auto fly = [](const Plant& plant, IntegratorKind integrator) {
+  const auto fly = [](const Plant& plant, const std::string& integrator) {
     auto controller = state_feedback(Eigen::RowVector2d(-1.0, -2.0));
     SimulationOptions o;
     o.t_final = 2.0;
@@ -92,14 +92,14 @@ TEST(Simulation, TheRk4IntegratorTakesThePlantsOwnStepWhenOffered) {
   };
   test::SelfSteppingPlant own, declining(true), under_dopri;
   for (Plant* p : std::initializer_list<Plant*>{&own, &declining, &under_dopri}) p->configure({});
-  const Eigen::MatrixXd stepped = fly(own, IntegratorKind::kRk4);
+  const Eigen::MatrixXd stepped = fly(own, "rk4");
   EXPECT_EQ(own.own_steps(), 200);
-  const Eigen::MatrixXd through = fly(declining, IntegratorKind::kRk4);
+  const Eigen::MatrixXd through = fly(declining, "rk4");
   EXPECT_EQ(declining.own_steps(), 0);
   ASSERT_EQ(stepped.rows(), through.rows());
   EXPECT_LE((stepped - through).cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_GT(stepped.col(1).cwiseAbs().maxCoeff(), 0.5);  // It flew.
-  (void)fly(under_dopri, IntegratorKind::kDopri5);
+  (void)fly(under_dopri, "dopri5");
   EXPECT_EQ(under_dopri.own_steps(), 0);
 }
 
@@ -237,9 +237,9 @@ TEST(Simulation, Dopri5LandsOnTheSampleInstantsAndMatchesTheExactSolution) {
   SimulationOptions o;
   o.t_final = 3.0;
   o.dt = 0.1;
-  o.integrator = IntegratorKind::kDopri5;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
+  o.integrator = "dopri5";
+  o.integrator_parameters.set("rtol", 1e-10);
+  o.integrator_parameters.set("atol", 1e-12);
   o.x0 = Eigen::Vector2d(1.0, 0.0);
   const SimulationResult r = simulate(plant, *controller, {}, o);
   ASSERT_TRUE(r.completed());

@@ -18,4 +18,7 @@ using DesignerComponent = Component<std::unique_ptr<SurfaceDesigner>, const Line
 /// Every surface designer, sorted by name ("lqr", "pole_placement").
 const std::vector<DesignerComponent>& surface_designers();
 
+/// The designer of a design that names none ([surface] designer, study::Problem, Python).
+inline constexpr const char* kDefaultDesigner = "lqr";
+
 }  // namespace smc

@@ -5,11 +5,9 @@
 #include <cmath>
 #include <string>
 
-#include <smc/core/simulation.h>
+#include <smc/core/integrator.h>
 
-#include "sim/integrator.h"
-
-namespace smc::detail {
+namespace smc {
 
 namespace {
 
@@ -104,21 +102,16 @@ class Dopri5 final : public Integrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> make_dopri5(Eigen::Index n, double rtol, double atol, double dt) {
-  return std::make_unique<Dopri5>(n, rtol, atol, dt);
-}
-
-}  // namespace smc::detail
-
-namespace smc::integrator {
+namespace integrator {
 
 const IntegratorComponent& dopri5_component() {
   static const IntegratorComponent c{
       {"dopri5",
        "Dormand-Prince 5(4) with error control (Boost.Odeint), landing on every dt",
        {{"rtol", ParameterKind::kScalar, "relative tolerance > 0", "", 1e-8, {}},
-        {"atol", ParameterKind::kScalar, "absolute tolerance > 0", "", 1e-10, {}}}},
-      [](const ParameterSet& p) {
+        {"atol", ParameterKind::kScalar, "absolute tolerance > 0", "", 1e-10, {}}},
+       ParameterSet{}},
+      [](const ParameterSet& p, Eigen::Index n, double dt) -> std::unique_ptr<Integrator> {
         for (const char* name : {"rtol", "atol"}) {
           const double v = p.scalar(name);
           if (!(v > 0.0) || !std::isfinite(v)) {
@@ -127,9 +120,11 @@ const IntegratorComponent& dopri5_component() {
                                      (name[0] == 'r' ? "rtol = 1e-8" : "atol = 1e-10"));
           }
         }
-        return IntegratorSettings{IntegratorKind::kDopri5, p.scalar("rtol"), p.scalar("atol")};
+        return std::make_unique<Dopri5>(n, p.scalar("rtol"), p.scalar("atol"), dt);
       }};
   return c;
 }
 
-}  // namespace smc::integrator
+}  // namespace integrator
+
+}  // namespace smc

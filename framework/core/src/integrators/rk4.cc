@@ -1,10 +1,7 @@
-#include <smc/core/simulation.h>
-
+#include <smc/core/integrator.h>
 #include <utility>
 
-#include "sim/integrator.h"
-
-namespace smc::detail {
+namespace smc {
 
 namespace {
 
@@ -69,19 +66,17 @@ std::unique_ptr<Integrator> make_rk4_for(Eigen::Index n, std::integer_sequence<i
 
 }  // namespace
 
-std::unique_ptr<Integrator> make_rk4(Eigen::Index n) {
-  return make_rk4_for(n, std::make_integer_sequence<int, kFixedRk4Up>());
-}
-
-}  // namespace smc::detail
-
-namespace smc::integrator {
+namespace integrator {
 
 const IntegratorComponent& rk4_component() {
   static const IntegratorComponent c{
-      {"rk4", "classic fixed-step Runge-Kutta 4, one step per dt", {}},
-      [](const ParameterSet&) { return IntegratorSettings{}; }};
+      {"rk4", "classic fixed-step Runge-Kutta 4, one step per dt", {}, ParameterSet{}},
+      [](const ParameterSet&, Eigen::Index n, double /*dt*/) {
+        return make_rk4_for(n, std::make_integer_sequence<int, kFixedRk4Up>());
+      }};
   return c;
 }
 
-}  // namespace smc::integrator
+}  // namespace integrator
+
+}  // namespace smc

@@ -28,7 +28,8 @@ const ReachingLawComponent& constant_rate_component() {
          "rate k > 0: one number, or one per sliding variable",
          "",
          std::nullopt,
-         {ParameterKind::kScalar}}}},
+         {ParameterKind::kScalar}}},
+       parameter_set({{"k", 1.0}})},
       [](const ParameterSet& p, Eigen::Index m) {
         return make_constant_rate_reaching(per_channel(p, kName, "k", m));
       }};

@@ -42,6 +42,28 @@ class DoublePower final : public detail::DiagonalLaw {
 
 }  // namespace
 
+std::unique_ptr<ReachingLaw> make_double_power_reaching(const Eigen::VectorXd& k1,
+                                                        const Eigen::VectorXd& k2, double alpha1,
+                                                        double alpha2) {
+  check_positive(k1, kName, "k1");
+  check_positive(k2, kName, "k2");
+  if (k1.size() != k2.size()) {
+    throw ParameterError(kName, "k2",
+                         "must have as many entries as k1 (" + std::to_string(k1.size()) +
+                             "), got " + std::to_string(k2.size()));
+  }
+  if (!(alpha1 > 0.0 && alpha1 < 1.0)) {
+    throw ParameterError(kName, "alpha1",
+                         "must lie in (0, 1), e.g. 0.5; got " + format_number(alpha1));
+  }
+  // Above 10 the far term overflows double precision already at |s| ~ 1e30.
+  if (!(alpha2 > 1.0 && alpha2 <= 10.0)) {
+    throw ParameterError(kName, "alpha2",
+                         "must lie in (1, 10], e.g. 1.5; got " + format_number(alpha2));
+  }
+  return std::make_unique<DoublePower>(k1, k2, alpha1, alpha2);
+}
+
 namespace reaching_law {
 
 const ReachingLawComponent& double_power_component() {
@@ -66,24 +88,12 @@ const ReachingLawComponent& double_power_component() {
          "",
          0.5,
          {}},
-        {"alpha2", ParameterKind::kScalar, "exponent far from it, 1 < alpha2 <= 10", "", 1.5, {}}}},
-      [](const ParameterSet& p, Eigen::Index m) -> std::unique_ptr<ReachingLaw> {
-        const Eigen::VectorXd k1 = per_channel(p, kName, "k1", m);
-        const Eigen::VectorXd k2 = per_channel(p, kName, "k2", m);
-        check_positive(k1, kName, "k1");
-        check_positive(k2, kName, "k2");
-        const double alpha1 = p.scalar("alpha1");
-        const double alpha2 = p.scalar("alpha2");
-        if (!(alpha1 > 0.0 && alpha1 < 1.0)) {
-          throw ParameterError(kName, "alpha1",
-                               "must lie in (0, 1), e.g. 0.5; got " + format_number(alpha1));
-        }
-        // Above 10 the far term overflows double precision already at |s| ~ 1e30.
-        if (!(alpha2 > 1.0 && alpha2 <= 10.0)) {
-          throw ParameterError(kName, "alpha2",
-                               "must lie in (1, 10], e.g. 1.5; got " + format_number(alpha2));
-        }
-        return std::make_unique<DoublePower>(k1, k2, alpha1, alpha2);
+        {"alpha2", ParameterKind::kScalar, "exponent far from it, 1 < alpha2 <= 10", "", 1.5, {}}},
+       parameter_set({{"k1", 1.0}, {"k2", 1.0}})},
+      [](const ParameterSet& p, Eigen::Index m) {
+        return make_double_power_reaching(per_channel(p, kName, "k1", m),
+                                          per_channel(p, kName, "k2", m), p.scalar("alpha1"),
+                                          p.scalar("alpha2"));
       }};
   return c;
 }

@@ -36,7 +36,8 @@ const ReachingLawComponent& exponential_component() {
                                          "exponential rate q > 0: one number, or one per channel",
                                          "1/s",
                                          std::nullopt,
-                                         {ParameterKind::kScalar}}}},
+                                         {ParameterKind::kScalar}}},
+                                       parameter_set({{"k", 1.0}, {"q", 2.0}})},
                                       [](const ParameterSet& p, Eigen::Index m) {
                                         return make_exponential_reaching(
                                             per_channel(p, kName, "k", m),

@@ -53,7 +53,8 @@ const ReachingLawComponent& power_rate_component() {
          "",
          std::nullopt,
          {ParameterKind::kScalar}},
-        {"alpha", ParameterKind::kScalar, "exponent, 0 < alpha < 1", "", std::nullopt, {}}}},
+        {"alpha", ParameterKind::kScalar, "exponent, 0 < alpha < 1", "", std::nullopt, {}}},
+       parameter_set({{"k", 1.0}, {"alpha", 0.5}})},
       [](const ParameterSet& p, Eigen::Index m) {
         return make_power_rate_reaching(per_channel(p, kName, "k", m), p.scalar("alpha"));
       }};

@@ -66,7 +66,8 @@ const ReachingLawComponent& super_twisting_component() {
          "gain k2 > 0 of the integral term, one or one per channel",
          "",
          std::nullopt,
-         {ParameterKind::kScalar}}}},
+         {ParameterKind::kScalar}}},
+       parameter_set({{"k1", 1.5}, {"k2", 1.1}})},
       [](const ParameterSet& p, Eigen::Index m) {
         return make_super_twisting_reaching(per_channel(p, kName, "k1", m),
                                             per_channel(p, kName, "k2", m));

@@ -122,7 +122,8 @@ const ReachingLawComponent& unit_vector_component() {
          "gain ρ of the unit-vector term (0: linear part only)",
          "",
          std::nullopt,
-         {}}}},
+         {}}},
+       parameter_set({{"lambda", -3.0}, {"rho", 1.5}})},
       [](const ParameterSet& p, Eigen::Index m) {
         return make_unit_vector_reaching(lambda_matrix(p, m), p.scalar("rho"));
       }};

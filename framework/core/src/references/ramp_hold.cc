@@ -38,12 +38,8 @@ const ReferenceComponent& ramp_hold_component() {
       {kName,
        "r = rate min(t, hold_after): a ramp, then held",
        {{"rate", ParameterKind::kScalar, "slope of the ramp", "output unit/s", std::nullopt, {}},
-        {"hold_after",
-         ParameterKind::kScalar,
-         "when the ramp stops, >= 0",
-         "s",
-         std::nullopt,
-         {}}}},
+        {"hold_after", ParameterKind::kScalar, "when the ramp stops, >= 0", "s", std::nullopt, {}}},
+       parameter_set({{"rate", 0.5}, {"hold_after", 1.0}})},
       [](const ParameterSet& p) {
         return make_ramp_hold_reference(p.scalar("rate"), p.scalar("hold_after"));
       }};

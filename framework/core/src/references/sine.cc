@@ -52,7 +52,8 @@ const ReferenceComponent& sine_component() {
        {{"amplitude", ParameterKind::kScalar, "amplitude", "output unit", std::nullopt, {}},
         {"frequency_hz", ParameterKind::kScalar, "frequency f >= 0", "Hz", std::nullopt, {}},
         {"phase_deg", ParameterKind::kScalar, "phase at t = 0", "deg", 0.0, {}},
-        {"offset", ParameterKind::kScalar, "constant added", "output unit", 0.0, {}}}},
+        {"offset", ParameterKind::kScalar, "constant added", "output unit", 0.0, {}}},
+       parameter_set({{"amplitude", 0.5}, {"frequency_hz", 0.5}})},
       [](const ParameterSet& p) {
         return make_sine_reference(p.scalar("amplitude"), p.scalar("frequency_hz"),
                                    p.scalar("phase_deg") * std::numbers::pi / 180.0,

@@ -41,12 +41,8 @@ const ReferenceComponent& step_component() {
        "r = value from t = start on, initial before",
        {{"value", ParameterKind::kScalar, "the commanded value", "output unit", std::nullopt, {}},
         {"start", ParameterKind::kScalar, "when the step happens, >= 0", "s", 0.0, {}},
-        {"initial",
-         ParameterKind::kScalar,
-         "the command before the step",
-         "output unit",
-         0.0,
-         {}}}},
+        {"initial", ParameterKind::kScalar, "the command before the step", "output unit", 0.0, {}}},
+       parameter_set({{"value", 1.0}})},
       [](const ParameterSet& p) {
         return make_step_reference(p.scalar("value"), p.scalar("start"), p.scalar("initial"));
       }};

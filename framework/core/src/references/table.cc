@@ -64,24 +64,26 @@ std::unique_ptr<Reference> make_table_reference(std::vector<double> times,
 namespace reference {
 
 const ReferenceComponent& table_component() {
-  static const ReferenceComponent c{{kName,
-                                     "piecewise linear through (times, values), held outside",
-                                     {{"times",
-                                       ParameterKind::kVector,
-                                       "strictly increasing instants",
-                                       "s",
-                                       std::nullopt,
-                                       {ParameterKind::kScalar}},
-                                      {"values",
-                                       ParameterKind::kVector,
-                                       "the command at each instant",
-                                       "output unit",
-                                       std::nullopt,
-                                       {ParameterKind::kScalar}}}},
-                                    [](const ParameterSet& p) {
-                                      return make_table_reference(to_list(p, "times"),
-                                                                  to_list(p, "values"));
-                                    }};
+  static const ReferenceComponent c{
+      {kName,
+       "piecewise linear through (times, values), held outside",
+       {{"times",
+         ParameterKind::kVector,
+         "strictly increasing instants",
+         "s",
+         std::nullopt,
+         {ParameterKind::kScalar}},
+        {"values",
+         ParameterKind::kVector,
+         "the command at each instant",
+         "output unit",
+         std::nullopt,
+         {ParameterKind::kScalar}}},
+       parameter_set({{"times", Eigen::VectorXd(Eigen::Vector2d(0.0, 1.0))},
+                      {"values", Eigen::VectorXd(Eigen::Vector2d(0.0, 1.0))}})},
+      [](const ParameterSet& p) {
+        return make_table_reference(to_list(p, "times"), to_list(p, "values"));
+      }};
   return c;
 }
 

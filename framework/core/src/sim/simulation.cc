@@ -5,7 +5,6 @@
 #include <optional>
 
 #include "sim/chatter_window.h"
-#include "sim/integrator.h"
 #include "sim/perturbed.h"
 #include "sim/record_buffer.h"
 #include "sim/running_metrics.h"
@@ -31,7 +30,7 @@ struct Simulation::State {
   SimulationOptions opt;
   MetricOptions metric_opt;
   PlantInfo info;
-  std::unique_ptr<detail::Integrator> integrator;
+  std::unique_ptr<Integrator> integrator;
   std::optional<detail::NoiseGenerator> noise;        // w, when the options have it.
   std::unique_ptr<detail::DisturbedPlant> disturbed;  // The plant with v, when given.
 
@@ -206,9 +205,8 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
   st.steps = multiple_of(options.t_final, options.dt);
   st.control_every =
       options.control_period == 0.0 ? 1 : multiple_of(options.control_period, options.dt);
-  st.integrator = options.integrator == IntegratorKind::kRk4
-                      ? detail::make_rk4(st.n)
-                      : detail::make_dopri5(st.n, options.rtol, options.atol, options.dt);
+  st.integrator = find_component(integrators(), options.integrator, "integrator")
+                      .build(options.integrator_parameters, st.n, options.dt);
 
   st.x_op = options.x_op.size() == 0 ? Eigen::VectorXd::Zero(st.n) : options.x_op;
   st.x = options.x0.size() == 0 ? st.x_op : options.x0;

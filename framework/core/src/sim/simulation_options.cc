@@ -71,8 +71,9 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
                             "; give e.g. control_period = " + format_number(2.0 * o.dt));
     }
   }
-  positive(o.rtol, "simulation.rtol", "e.g. rtol = 1e-8");
-  positive(o.atol, "simulation.atol", "e.g. atol = 1e-10");
+  // The integrator by name, and its parameters by kind; the values are checked when it is built.
+  (void)resolve_component_parameters(find_component(integrators(), o.integrator, "integrator").info,
+                                     o.integrator_parameters);
   positive(o.divergence_limit, "simulation.divergence_limit", "e.g. divergence_limit = 1e6");
   if (o.divergence_limit > kSignalLimit) {
     throw InvalidArgument("simulation.divergence_limit = " + format_number(o.divergence_limit) +

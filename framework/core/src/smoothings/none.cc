@@ -26,7 +26,7 @@ namespace smoothing {
 
 const SmoothingComponent& none_component() {
   static const SmoothingComponent c{
-      {"none", "the exact discontinuous primitives v/|v| and sgn v", {}},
+      {"none", "the exact discontinuous primitives v/|v| and sgn v", {}, ParameterSet{}},
       [](const ParameterSet&) { return make_no_smoothing(); }};
   return c;
 }

@@ -38,7 +38,8 @@ const SmoothingComponent& saturation_component() {
   static const SmoothingComponent c{
       {kName,
        "boundary layer: v / max(|v|, delta), sat(v / delta) (delta > 0)",
-       {{"delta", ParameterKind::kScalar, "boundary-layer width φ > 0", "", std::nullopt, {}}}},
+       {{"delta", ParameterKind::kScalar, "boundary-layer width φ > 0", "", std::nullopt, {}}},
+       parameter_set({{"delta", 0.1}})},
       [](const ParameterSet& p) { return make_saturation(p.scalar("delta")); }};
   return c;
 }

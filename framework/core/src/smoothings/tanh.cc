@@ -42,7 +42,8 @@ const SmoothingComponent& tanh_component() {
   static const SmoothingComponent c{
       {kName,
        "tanh(|v| / delta) v / |v|, tanh(v / delta) (delta > 0)",
-       {{"delta", ParameterKind::kScalar, "width ε > 0", "", std::nullopt, {}}}},
+       {{"delta", ParameterKind::kScalar, "width ε > 0", "", std::nullopt, {}}},
+       parameter_set({{"delta", 0.1}})},
       [](const ParameterSet& p) { return make_tanh(p.scalar("delta")); }};
   return c;
 }

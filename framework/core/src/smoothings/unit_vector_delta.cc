@@ -44,7 +44,8 @@ const SmoothingComponent& unit_vector_delta_component() {
          "smoothing constant δ >= 0 (0: the exact law)",
          "",
          std::nullopt,
-         {}}}},
+         {}}},
+       parameter_set({{"delta", 0.1}})},
       [](const ParameterSet& p) { return make_unit_vector_delta(p.scalar("delta")); }};
   return c;
 }

@@ -38,18 +38,27 @@ struct Command {
   /// the command once the line is parsed. The runner returns the exit status and may throw
   /// smc::Error, which `main` prints as "smc: error: ..." with status 1.
   std::function<std::function<int()>(CLI::App& app)> attach;
+  /// Spreads its evaluations over the ranks of mpirun or srun (a study: montecarlo, compare,
+  /// tune). `main` refuses to run any other command on several ranks.
+  bool spreads_over_ranks = false;
 };
 
+/// Whether a command spreads over ranks (make_command's last argument).
+enum class Ranks { kOne, kSpread };
+
 /// The usual command: its arguments are one `Args` value, which `options` binds to the
-/// subcommand's options and `run` reads once the line is parsed.
+/// subcommand's options and `run` reads once the line is parsed; `ranks` says whether it
+/// spreads over the ranks of mpirun or srun.
 template <typename Args>
 Command make_command(std::string name, std::string summary, void (*options)(CLI::App&, Args&),
-                     int (*run)(const Args&)) {
-  return {std::move(name), std::move(summary), [options, run](CLI::App& app) {
+                     int (*run)(const Args&), Ranks ranks = Ranks::kOne) {
+  return {std::move(name), std::move(summary),
+          [options, run](CLI::App& app) {
             auto args = std::make_shared<Args>();
             options(app, *args);
             return std::function<int()>([args, run] { return run(*args); });
-          }};
+          },
+          ranks == Ranks::kSpread};
 }
 
 /// The configuration edits of every command that reads a configuration: `--set KEY=VALUE` and

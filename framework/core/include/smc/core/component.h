@@ -2,13 +2,17 @@
 /// @file component.h
 /// Components described by their parameters: a designer, reaching law, smoothing scheme,
 /// reference signal or integrator declares its name, a one-line summary and its parameters
-/// (the ParameterSpec of plants), and a factory from a ParameterSet. Configuration files,
-/// the study API and listings all go through these descriptions.
+/// (the ParameterSpec of plants), an example of them, and a factory from a ParameterSet.
+/// Configuration files, the study API, listings and the tests that cover every member all go
+/// through these descriptions.
 
 #include <smc/base/error.h>
 #include <smc/core/parameters.h>
 #include <functional>
+#include <initializer_list>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace smc {
@@ -18,7 +22,17 @@ struct ComponentInfo {
   std::string name;                       ///< Registry name, e.g. "super_twisting".
   std::string summary;                    ///< One line for listings and help.
   std::vector<ParameterSpec> parameters;  ///< What the factory reads.
+  /// Parameters that build the component on the example plant, the double integrator
+  /// ẋ1 = x2, ẋ2 = u (2 states, 1 input: a law's example builds it for m = 1 sliding variable,
+  /// a designer's for this model, an integrator's for dt = 1e-3). The tests that cover every
+  /// member of a family give each its example, so every member declares one (an empty set
+  /// when its defaults suffice); the families test fails for a member without one, or whose
+  /// example does not build.
+  std::optional<ParameterSet> example;
 };
+
+/// A ParameterSet from name-value pairs, e.g. parameter_set({{"k", 2.0}}).
+ParameterSet parameter_set(std::initializer_list<std::pair<std::string, ParameterValue>> values);
 
 /// Merges `given` over the defaults of `info.parameters` (see resolve_parameters).
 /// @throws ParameterError for an unknown name (with the nearest one), a wrong kind, a

@@ -58,6 +58,9 @@ using ReachingLawComponent = Component<std::unique_ptr<ReachingLaw>, Eigen::Inde
 /// Every reaching law, sorted by name.
 const std::vector<ReachingLawComponent>& reaching_laws();
 
+/// The law of a design that names none ([reaching] law, study::Problem, Python).
+inline constexpr const char* kDefaultReachingLaw = "unit_vector";
+
 /// Ryan-Corless unit vector (Eqs. 15-20): Φ = Λ3*, ψ = −ρ P1 s / (‖P1 s‖ + δ) with
 /// P1 Λ3* + Λ3*ᵀ P1 + I = 0; the unit vector comes from the Smoothing.
 /// @throws ParameterError for a non-square, non-finite or non-Hurwitz Λ3* ("lambda") or
@@ -83,5 +86,12 @@ std::unique_ptr<ReachingLaw> make_power_rate_reaching(const Eigen::VectorXd& k, 
 /// @throws ParameterError for sizes or values out of range.
 std::unique_ptr<ReachingLaw> make_super_twisting_reaching(const Eigen::VectorXd& k1,
                                                           const Eigen::VectorXd& k2);
+
+/// Double power: ṡ = −(k1 |s|^α1 + k2 |s|^α2) sgn s per component (k1, k2 > 0,
+/// 0 < α1 < 1 < α2 ≤ 10): fixed-time reaching.
+/// @throws ParameterError for sizes or values out of range.
+std::unique_ptr<ReachingLaw> make_double_power_reaching(const Eigen::VectorXd& k1,
+                                                        const Eigen::VectorXd& k2, double alpha1,
+                                                        double alpha2);
 
 }  // namespace smc

@@ -5,6 +5,7 @@
 
 #include <smc/core/component.h>
 #include <smc/core/controller.h>
+#include <smc/core/integrator.h>
 #include <smc/core/metrics.h>
 #include <smc/core/perturbation.h>
 #include <smc/core/plant.h>
@@ -16,31 +17,17 @@
 
 namespace smc {
 
-/// Fixed-step classic Runge-Kutta, or Dormand-Prince 5(4) with error control (Boost.Odeint).
-enum class IntegratorKind { kRk4, kDopri5 };
-
-/// An integrator and its tolerances, as an integrator component makes them.
-struct IntegratorSettings {
-  IntegratorKind kind = IntegratorKind::kRk4;
-  double rtol = 1e-8;   ///< dopri5 only.
-  double atol = 1e-10;  ///< dopri5 only.
-};
-
-/// An integrator as a component (one file in framework/src/integrators/).
-using IntegratorComponent = Component<IntegratorSettings>;
-
-/// Every integrator, sorted by name ("dopri5", "rk4").
-const std::vector<IntegratorComponent>& integrators();
-
 /// How a run is integrated and logged.
 struct SimulationOptions {
   double t_final = 10.0;        ///< > 0, a multiple of dt.
   double dt = 1e-3;             ///< Integration step (RK4) or metric/log grid (dopri5), > 0.
   double control_period = 0.0;  ///< ZOH period, a multiple of dt; 0 means dt.
-  IntegratorKind integrator = IntegratorKind::kRk4;
-  double rtol = 1e-8;   ///< dopri5 relative tolerance, > 0.
-  double atol = 1e-10;  ///< dopri5 absolute tolerance, > 0.
-  Eigen::VectorXd x0;   ///< Initial state (size n); empty means x_op.
+  /// The integrator, a member of integrators(): "rk4" (fixed-step classic Runge-Kutta) or
+  /// "dopri5" (Dormand-Prince 5(4) with error control, Boost.Odeint).
+  std::string integrator = kDefaultIntegrator;
+  /// Its parameters (dopri5: rtol, atol); those left out take the member's defaults.
+  ParameterSet integrator_parameters;
+  Eigen::VectorXd x0;  ///< Initial state (size n); empty means x_op.
   /// The plant's operating state (size n, empty for 0): the `states` metrics measure x − x_op.
   Eigen::VectorXd x_op;
   int output_every = 1;        ///< Log every k-th step (≥ 1); the last instant is always logged.
@@ -77,10 +64,12 @@ struct TrackedReference {
 
 /// Checks options against the plant's size, and the run's size against max_steps and
 /// max_memory_mb (with `num_inputs` sliding variables, as a sliding-mode controller has)
-/// without allocating anything.
+/// without allocating the run's buffers. The integrator is checked by name and its parameters
+/// by name and kind; their values are checked when the Simulation builds it.
 /// @throws InvalidArgument naming the option and the fix (dt ≤ 0, control_period < dt or not a
 ///         multiple of it, t_final not a multiple of dt, x0 of the wrong size, too many steps
-///         or too much memory, ...).
+///         or too much memory, an unknown integrator, ...); ParameterError for a parameter the
+///         integrator does not take.
 void validate(const SimulationOptions& options, Eigen::Index num_states,
               Eigen::Index num_inputs = 1, Eigen::Index commands = 0);
 
@@ -115,7 +104,8 @@ struct SimulationResult {
 class Simulation {
  public:
   /// @throws InvalidArgument for invalid options, sizes that disagree between plant, controller
-  ///         and references, or an unconfigured plant.
+  ///         and references, or an unconfigured plant; ParameterError for the integrator's
+  ///         parameters (dopri5: rtol, atol > 0).
   Simulation(const Plant& plant, Controller& controller, std::vector<TrackedReference> references,
              const SimulationOptions& options, const MetricOptions& metric_options = {});
   ~Simulation();

@@ -36,6 +36,9 @@ using SmoothingComponent = Component<std::unique_ptr<Smoothing>>;
 /// Every smoothing scheme, sorted by name.
 const std::vector<SmoothingComponent>& smoothings();
 
+/// The smoothing of a design that names none ([smoothing] kind, study::Problem, Python).
+inline constexpr const char* kDefaultSmoothing = "unit_vector_delta";
+
 /// Exact primitives: v / ‖v‖ (0 at v = 0) and sgn v (0 at 0).
 std::unique_ptr<Smoothing> make_no_smoothing();
 

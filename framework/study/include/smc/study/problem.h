@@ -7,10 +7,13 @@
 #include <smc/core/controller.h>
 #include <smc/core/metrics.h>
 #include <smc/core/parameters.h>
+#include <smc/core/reaching_law.h>
 #include <smc/core/simulation.h>
+#include <smc/core/smoothing.h>
 #include <smc/core/trim.h>
 #include <smc/core/uncertainty.h>
 #include <smc/core/verdict.h>
+#include <smc/designers/designers.h>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,9 +38,9 @@ struct ScheduleSpec {
 
 /// One design and flight of a plant.
 struct Problem {
-  Choice designer{"lqr", {}};                 ///< From surface_designers().
-  Choice law{"unit_vector", {}};              ///< From reaching_laws().
-  Choice smoothing{"unit_vector_delta", {}};  ///< From smoothings().
+  Choice designer{kDefaultDesigner, {}};    ///< From surface_designers().
+  Choice law{kDefaultReachingLaw, {}};      ///< From reaching_laws().
+  Choice smoothing{kDefaultSmoothing, {}};  ///< From smoothings().
   NonlinearOn nonlinear_on = NonlinearOn::kError;
   /// States the command-generator feedforward F_F tracks (Eq. 27); empty for none.
   std::vector<std::string> tracked_outputs;
