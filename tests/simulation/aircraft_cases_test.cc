@@ -6,6 +6,8 @@
 
 #include <smc/core/controller.h>
 #include <smc/core/simulation.h>
+#include <smc/core/smoothing.h>
+#include <algorithm>
 #include <cmath>
 
 #include "sim_test_util.h"
@@ -98,7 +100,16 @@ TEST(AircraftExample1, ReachesTheSlidingModeInFiniteTimeOnlyWithTheNonlinearTerm
 TEST(AircraftExample1, SmoothingLowersEveryChatterMetric) {
   const SimulationResult sharp = test::fly(example("example1"), {"smoothing.delta=0"});
   ASSERT_TRUE(sharp.completed());
-  for (const std::string kind : {"unit_vector_delta", "saturation", "tanh"}) {
+  // Every smoothing of the registry that has a width, at the same width.
+  std::size_t widths = 0;
+  for (const SmoothingComponent& smoothing : smoothings()) {
+    const std::vector<ParameterSpec>& specs = smoothing.info.parameters;
+    if (std::none_of(specs.begin(), specs.end(),
+                     [](const ParameterSpec& p) { return p.name == "delta"; })) {
+      continue;  // "none": the exact primitives.
+    }
+    ++widths;
+    const std::string kind = smoothing.info.name;
     const SimulationResult smooth =
         test::fly(example("example1"), {"smoothing.kind=" + kind, "smoothing.delta=0.5"});
     ASSERT_TRUE(smooth.completed()) << kind;
@@ -114,6 +125,7 @@ TEST(AircraftExample1, SmoothingLowersEveryChatterMetric) {
           << kind << " s" << i + 1;
     }
   }
+  EXPECT_GE(widths, 3u);
   // The discontinuous law really chatters: hundreds of sign switches per second.
   EXPECT_GT(sharp.metrics.sliding.at(0).sign_switch_rate, 100.0);
 }
