@@ -116,7 +116,7 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
   o.max_steps = s.number_or("max_steps", o.max_steps);
   o.max_memory_mb = s.number_or("max_memory_mb", o.max_memory_mb);
   const IntegratorComponent& integrator =
-      find_configured(s, "integrator", "rk4", integrators(), "integrator");
+      find_configured(s, "integrator", kDefaultIntegrator, integrators(), "integrator");
   // The integrator reads its own keys (rtol, atol for dopri5) from [simulation].
   std::vector<std::string> reserved = {"t_final",          "dt",
                                        "control_period",   "integrator",
@@ -124,10 +124,8 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
                                        "divergence_limit", "max_steps",
                                        "max_memory_mb",    "noise",
                                        "disturbance"};
-  const IntegratorSettings settings = build_configured(s, integrator, reserved);
-  o.integrator = settings.kind;
-  o.rtol = settings.rtol;
-  o.atol = settings.atol;
+  o.integrator = integrator.info.name;
+  o.integrator_parameters = read_parameters(s, integrator.info, reserved);
   if (s.has("output_every")) {
     const double every = s.number("output_every");
     if (every < 1.0 || every != std::floor(every) || every > 1e9) {
@@ -155,6 +153,12 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
     throw option_error(s, e);
   } catch (const InvalidArgument& e) {
     throw s.error(e.what());  // The noise or the disturbance.
+  }
+  // The integrator's values (dopri5: rtol, atol > 0), at their keys, as the run builds it.
+  try {
+    (void)integrator.build(o.integrator_parameters, n, o.dt);
+  } catch (const ParameterError& e) {
+    throw located(s, e);
   }
 }
 
