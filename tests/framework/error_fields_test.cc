@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <smc/base/error.h>
+#include <smc/core/component.h>
 #include <smc/core/design.h>
+#include <smc/core/integrator.h>
 #include <smc/core/law_design.h>
 #include <smc/core/metrics.h>
 #include <smc/core/reaching_law.h>
@@ -97,8 +99,6 @@ std::vector<BadOption> bad_options() {
        "give control_period >= dt"},
       {"simulation", "control_period", simulation([](S& o) { o.control_period = 2.5e-3; }),
        "give e.g. control_period = 0.002"},
-      {"simulation", "rtol", simulation([](S& o) { o.rtol = 0.0; }), "e.g. rtol = 1e-8"},
-      {"simulation", "atol", simulation([](S& o) { o.atol = -1.0; }), "e.g. atol = 1e-10"},
       {"simulation", "divergence_limit", simulation([](S& o) { o.divergence_limit = 0.0; }),
        "e.g. divergence_limit = 1e6"},
       {"simulation", "divergence_limit", simulation([](S& o) { o.divergence_limit = 1e200; }),
@@ -278,6 +278,28 @@ TEST(ErrorFields, AnUnholdableOutputIsAnErrorOfTheFeedforwardStage) {
 // A linear-algebra routine called on its own has no stage.
 TEST(ErrorFields, ADesignErrorOutsideADesignHasNoStage) {
   EXPECT_EQ(DesignError("place: (A, B) is not controllable").stage(), DesignError::Stage::kNone);
+}
+
+// The integrator's tolerances are its own parameters: refused by the integrator, by name.
+TEST(ErrorFields, Dopri5RefusesEachToleranceByName) {
+  const IntegratorComponent& dopri5 = find_component(integrators(), "dopri5", "integrator");
+  for (const char* name : {"rtol", "atol"}) {
+    for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+      ParameterSet p = resolve_component_parameters(dopri5.info, {});
+      p.set(name, bad);
+      try {
+        (void)dopri5.build(p, 2, 1e-3);
+        ADD_FAILURE() << name << " = " << bad << " was accepted";
+      } catch (const ParameterError& e) {
+        EXPECT_EQ(e.component(), "dopri5");
+        EXPECT_EQ(e.parameter(), name);
+        // A bound it refuses says what to give; a NaN is refused as the value is set.
+        EXPECT_THAT(e.what(), testing::HasSubstr(std::isfinite(bad) ? "e.g." : "give finite"));
+      }
+    }
+  }
+  ParameterSet good = resolve_component_parameters(dopri5.info, {});
+  EXPECT_NE(dopri5.build(good, 2, 1e-3), nullptr);
 }
 
 }  // namespace error_fields_test
