@@ -69,6 +69,8 @@ pybind11_add_module(smc_python MODULE NO_EXTRAS
   src/linalg_bindings.cc
   src/plant_bindings.cc
   src/python_plant.cc
+  src/problem_input.cc
+  src/study_api.cc
   src/study_bindings.cc
   src/sweep_bindings.cc)
 # Python.h comes before the standard headers (it sets feature macros they read).

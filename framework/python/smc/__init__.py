@@ -20,6 +20,7 @@ from . import _smc
 from ._smc import (CareError, ConfigError, DesignError, Error, InvalidArgument, PluginError,
                    UnknownKeyError)
 from . import linalg
+from ._smc import study
 from . import _keywords
 from ._config import Replace, replace
 from ._config import flag as _flag
@@ -121,4 +122,4 @@ __all__ = ["design", "simulate", "tune", "compare", "montecarlo", "replace", "Re
            "load_plant", "check_plant", "register_plant", "PythonPlant", "PlantInfo", "Parameter",
            "Plant", "LinearModel", "OperatingPoint", "CheckReport", "Design", "Simulation",
            "Tuning", "Comparison", "MonteCarlo", "Error", "ConfigError", "UnknownKeyError",
-           "PluginError", "DesignError", "CareError", "InvalidArgument", "linalg"]
+           "PluginError", "DesignError", "CareError", "InvalidArgument", "linalg", "study"]

@@ -9,6 +9,7 @@
 #include "config_overrides.h"
 #include "convert.h"
 
+#include <smc/compose/config_json.h>
 #include <smc/compose/design_config.h>
 
 namespace smc::python {
@@ -25,13 +26,13 @@ std::filesystem::path& plugin_folder() {
   return folder;
 }
 
+}  // namespace
+
 std::filesystem::path working_directory() {
   std::error_code ec;
   const std::filesystem::path cwd = std::filesystem::current_path(ec);
   return ec ? std::filesystem::path(".") : cwd;
 }
-
-}  // namespace
 
 compose::Config read_config(const std::string& kind, py::handle payload, py::handle overrides) {
   compose::Config config = [&] {
@@ -42,7 +43,7 @@ compose::Config read_config(const std::string& kind, py::handle payload, py::han
                                           working_directory());
     }
     if (kind == "dict") {
-      return compose::Config::from_table(to_toml_table(payload, ""), "<dict>", working_directory());
+      return compose::Config::from_json(to_json(payload, ""), "<dict>", working_directory());
     }
     throw InvalidArgument("unknown configuration kind '" + kind + "'");
   }();
@@ -51,9 +52,7 @@ compose::Config read_config(const std::string& kind, py::handle payload, py::han
 }
 
 std::size_t study_threads(const compose::Config& config, std::size_t threads) {
-  const toml::node* plugin = config.root().at_path("plant.plugin").node();
-  const std::optional<std::string> reference =
-      plugin != nullptr ? plugin->value<std::string>() : std::nullopt;
+  const std::optional<std::string> reference = compose::string_at(config, "plant.plugin");
   return reference && is_process_reference(*reference) ? 1 : threads;
 }
 

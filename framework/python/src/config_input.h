@@ -20,6 +20,9 @@ namespace smc::python {
 compose::Config read_config(const std::string& kind, pybind11::handle payload,
                             pybind11::handle overrides);
 
+/// The folder relative paths of a dict or TOML text are resolved against: the working one.
+std::filesystem::path working_directory();
+
 /// The threads a study of `config` runs on: `threads`, or 1 when its plant is a Python plant
 /// (the GIL runs its calls one at a time; two threads handing it over were 6x slower).
 std::size_t study_threads(const compose::Config& config, std::size_t threads);

@@ -2,10 +2,14 @@
 
 #include <smc/base/error.h>
 #include <smc/base/format.h>
+#include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "convert.h"
+
+#include <smc/compose/config_json.h>
 
 namespace smc::python {
 
@@ -78,16 +82,15 @@ std::string type_name(py::handle value) {
 }
 
 // A value that is not a table would drop the table at `key`, and all it holds.
-[[noreturn]] void refuse_dropping(const std::string& key, const toml::table& table,
+[[noreturn]] void refuse_dropping(const std::string& key, const std::vector<std::string>& keys,
                                   py::handle value) {
-  std::vector<std::string> keys;
-  for (const auto& [name, node] : table) keys.emplace_back(name.str());
   std::string python_key = key;
   for (std::size_t at = python_key.find('.'); at != std::string::npos;
        at = python_key.find('.', at + 2)) {
     python_key.replace(at, 1, "__");
   }
-  const std::string first = table.contains("plugin") || keys.empty() ? "plugin" : keys.front();
+  const bool has_plugin = std::find(keys.begin(), keys.end(), "plugin") != keys.end();
+  const std::string first = has_plugin || keys.empty() ? "plugin" : keys.front();
   throw ConfigError(
       "keyword argument " + key + ": [" + key + "] is a table" +
       (keys.empty() ? std::string() : " (" + join(keys) + ")") + ", and a value of type " +
@@ -111,13 +114,11 @@ void apply_overrides(compose::Config& config, py::handle overrides) {
   }
   for (const Edit& edit : edits) {
     if (edit.kind == Edit::Kind::kRemove) continue;
-    const toml::node* old = config.root().at_path(edit.key).node();
-    if (edit.kind == Edit::Kind::kMakeTable && old != nullptr && old->is_table()) continue;
-    if (edit.kind == Edit::Kind::kSet && old != nullptr && old->is_table()) {
-      refuse_dropping(edit.key, *old->as_table(), edit.value);
-    }
-    const toml::array one = to_toml_value(edit.value, edit.key);
-    config.set(edit.key, *one.begin(), "keyword argument " + edit.key);
+    const std::optional<std::vector<std::string>> table = compose::table_keys(config, edit.key);
+    if (edit.kind == Edit::Kind::kMakeTable && table) continue;
+    if (edit.kind == Edit::Kind::kSet && table) refuse_dropping(edit.key, *table, edit.value);
+    compose::set_json(config, edit.key, to_json(edit.value, edit.key),
+                      "keyword argument " + edit.key);
   }
 }
 

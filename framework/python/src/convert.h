@@ -1,12 +1,12 @@
 #pragma once
-// Values between Python and C++: JSON documents to Python objects, Python values to TOML
-// (configurations, overrides, plant parameters), plant parameters to Python.
+// Values between Python and C++: JSON documents to Python objects, Python values to JSON
+// (configurations, overrides) and to plant parameters, plant parameters to Python.
 
 #include <pybind11/pybind11.h>
 
 #include <smc/core/parameters.h>
-#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 namespace smc::python {
@@ -20,15 +20,25 @@ py::object to_python(const nlohmann::json& value);
 /// array.
 py::object to_python(const ParameterValue& value);
 
-/// A Python dict (str keys) as a TOML table; `where` names it in errors ("config", "plant").
-/// Values: bool, int, float, str, lists and dicts of them (the package turns NumPy values
-/// into these first).
-/// @throws ConfigError naming the dotted key of a value TOML cannot hold (None, an object).
-toml::table to_toml_table(py::handle dict, const std::string& where);
+/// A Python value as a JSON document of configuration values; `where` names it in errors
+/// (a dotted key, "" for the whole configuration). Values: bool, int, float, str, lists and
+/// dicts (str keys) of them (the package turns NumPy values into these first).
+/// @throws ConfigError naming the dotted key of a value a configuration cannot hold (None, an
+///         object, an integer beyond 64 bits, a key that is not a string).
+nlohmann::json to_json(py::handle value, const std::string& where);
 
-/// One Python value as a TOML array of one element (its node is `front()`).
-/// @throws ConfigError naming `where` for a value TOML cannot hold.
-toml::array to_toml_value(py::handle value, const std::string& where);
+/// What `value` is, as messages say what was given: 'the string "abc"', "the number 2.5",
+/// "the boolean True", "a list of 3 entries", "a dict".
+std::string describe_python(py::handle value);
+
+/// A Python value as a plant or component parameter, read as the configuration reads one: a
+/// number (not a bool), a string (a list of one name), a list of numbers (a vector), a list
+/// of rows (a matrix), a list of strings; with `kind` kComplexVector, real numbers and
+/// [re, im] pairs. `where` (the dotted key) and `source` name it in errors.
+/// @throws ConfigError naming `where`, saying what was given.
+ParameterValue to_parameter_value(py::handle value, const std::string& where,
+                                  const std::string& source,
+                                  std::optional<ParameterKind> kind = std::nullopt);
 
 /// A parameter kind as Python names it: to_string(kind) with '_' for spaces ("scalar",
 /// "vector", "matrix", "string_list", "complex_vector").

@@ -17,6 +17,8 @@ PYBIND11_MODULE(_smc, module) {
   smc::python::bind_python_plants(module);
   smc::python::bind_studies(module);
   smc::python::bind_sweeps(module);
+  py::module_ study = module.def_submodule("study", "The study API: problems designed and flown");
+  smc::python::bind_study_api(study);
   module.def("_set_plugin_folder", &smc::python::set_plugin_folder, py::arg("folder"),
              "The folder of the shipped plugins (set by the package at import).");
 }

@@ -19,10 +19,6 @@ namespace smc::python {
 
 namespace {
 
-struct PlantHandle {
-  LoadedPlant loaded;
-};
-
 py::dict info_dict(const PlantInfo& info) {
   py::dict d;
   d["name"] = info.name;

@@ -10,8 +10,6 @@
 #include "bindings.h"
 #include "convert.h"
 
-#include <smc/compose/config.h>
-
 namespace smc::python {
 
 namespace {
@@ -123,8 +121,7 @@ std::vector<ParameterSpec> PythonPlant::do_parameters() const {
       spec.description = t[2].cast<std::string>();
       spec.unit = t[3].cast<std::string>();
       if (!t[4].is_none()) {
-        const toml::array one = to_toml_value(t[4], where);
-        spec.default_value = compose::to_parameter(*one.begin(), where, name_);
+        spec.default_value = to_parameter_value(t[4], where, name_, spec.kind);
       }
       specs.push_back(std::move(spec));
     }

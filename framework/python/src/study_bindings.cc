@@ -11,6 +11,9 @@
 #include "bindings.h"
 #include "config_input.h"
 #include "convert.h"
+#include "problem_input.h"
+
+#include <smc/study/evaluate.h>
 
 #include <smc/compose/design_config.h>
 #include <smc/compose/simulate_config.h>
@@ -80,6 +83,52 @@ struct Flight {
   std::string plot_note;
 };
 
+bool direct(const std::string& kind, py::handle payload, py::handle overrides) {
+  const bool no_overrides = overrides.is_none() || py::len(overrides) == 0;
+  return kind == "dict" && no_overrides && direct_route_takes(payload);
+}
+
+// The design of a dict as compose would report it (design.json), from the study API.
+compose::DesignJob design_job(const DictProblem& input, const study::PreparedProblem& prepared,
+                              Design design) {
+  compose::DesignJob job;
+  job.config_source = "<dict>";
+  job.plant = prepared.plant();
+  job.truth = {prepared.plant().plant, {}};
+  job.problem = prepared.problem();
+  job.delta = input.delta;
+  job.design = std::move(design);
+  job.operating = prepared.operating();
+  if (input.has_uncertainty) job.uncertainty_origin = "declared delta_A/delta_B";
+  job.config = input.config;
+  return job;
+}
+
+// The flight of a dict as compose would report it (summary.json), from the study API.
+compose::SimulationJob simulation_job(const DictProblem& input,
+                                      const study::PreparedProblem& prepared,
+                                      compose::DesignJob design) {
+  compose::SimulationJob job;
+  job.config_source = "<dict>";
+  job.title = input.title;
+  job.plant = prepared.plant();
+  job.truth = {prepared.plant().plant, {}};
+  job.operating = prepared.operating();
+  job.controller_kind = "designed";
+  job.make_controller = [problem = prepared.problem(), d = design.design] {
+    return study::make_controller(problem, d);
+  };
+  job.design = std::move(design);
+  job.references = study::make_references(prepared.problem(), prepared.reference_state());
+  job.reference = input.reference;
+  job.options = prepared.problem().simulation;
+  job.metrics = prepared.problem().metrics;
+  job.settle = prepared.problem().settle;
+  job.requirements = prepared.problem().requirements;
+  job.config = input.config;
+  return job;
+}
+
 }  // namespace
 
 py::dict simulation_dict(const compose::SimulationJob& job, const SimulationResult& result,
@@ -98,6 +147,21 @@ void bind_studies(py::module_& m) {
   m.def(
       "_design",
       [](const std::string& kind, py::handle payload, py::handle overrides) {
+        if (direct(kind, payload, overrides)) {
+          const DictProblem input = read_dict_problem(payload);
+          std::optional<compose::DesignJob> job;
+          {
+            py::gil_scoped_release unlocked;
+            const study::PreparedProblem prepared = prepare_dict_problem(input, false);
+            Design design;
+            locate_study_errors(prepared.problem(), [&] {
+              design = study::design_problem(prepared.problem(), prepared.model(),
+                                             prepared.operating().point);
+            });
+            job = design_job(input, prepared, std::move(design));
+          }
+          return design_dict(*job);
+        }
         const compose::Config config = read_config(kind, payload, overrides);
         std::optional<compose::DesignJob> job;
         {
@@ -109,17 +173,46 @@ void bind_studies(py::module_& m) {
       py::arg("kind"), py::arg("payload"), py::arg("overrides"));
 
   m.def(
+      "_takes_directly", [](py::handle payload) { return direct_route_takes(payload); },
+      py::arg("payload"),
+      "Whether a configuration dict is read straight into a study Problem (no compose).");
+
+  m.def(
       "_simulate",
       [](const std::string& kind, py::handle payload, py::handle overrides, const std::string& out,
          bool force, bool degrees, bool keep_trajectory) {
-        const compose::Config config = read_config(kind, payload, overrides);
+        std::optional<compose::Config> config;
+        std::optional<DictProblem> input;
+        if (direct(kind, payload, overrides)) {
+          input = read_dict_problem(payload);
+        } else {
+          config = read_config(kind, payload, overrides);
+        }
         std::optional<Flight> flight;
         {
           py::gil_scoped_release unlocked;
-          compose::SimulationJob job = compose::prepare_simulation(config, search_path());
-          if (!keep_trajectory && out.empty()) job.options.log_trajectory = false;
-          if (!out.empty()) output::check_output_dir(out, force);
-          SimulationResult result = compose::run_simulation(job);
+          compose::SimulationJob job;
+          SimulationResult result;
+          const bool log = keep_trajectory || !out.empty();
+          if (input) {
+            // The direct route: the study API designs and flies the problem of the dict.
+            const study::PreparedProblem prepared = prepare_dict_problem(*input, true);
+            if (!out.empty()) output::check_output_dir(out, force);
+            study::Evaluation evaluation;
+            locate_study_errors(prepared.problem(), [&] {
+              evaluation = study::evaluate(
+                  prepared, {}, log ? study::Log::kTrajectory : study::Log::kMetricsOnly);
+            });
+            job = simulation_job(*input, prepared,
+                                 design_job(*input, prepared, std::move(evaluation.design)));
+            job.options.log_trajectory = log;
+            result = std::move(evaluation.result);
+          } else {
+            job = compose::prepare_simulation(*config, search_path());
+            if (!log) job.options.log_trajectory = false;
+            if (!out.empty()) output::check_output_dir(out, force);
+            result = compose::run_simulation(job);
+          }
           nlohmann::json summary = report::summary_json(job, result);
           flight = Flight{std::move(job), std::move(result), std::move(summary), {}, {}};
           if (!out.empty()) {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -50,6 +51,14 @@ class Config {
   /// A document built in memory (a Python dict); errors name `source_name` without a line.
   static Config from_table(toml::table table, const std::string& source_name,
                            const std::filesystem::path& base_dir);
+
+  /// A document given as JSON (from Python, or any caller without TOML): objects are tables,
+  /// arrays arrays (of tables when they hold objects), numbers, strings and booleans as
+  /// themselves. Errors name `source_name` without a line, as from_table() does.
+  /// @throws ConfigError naming the dotted key of a value a configuration cannot hold (null,
+  ///         an integer beyond 64 bits) or of a top level that is not an object.
+  static Config from_json(const nlohmann::json& document, const std::string& source_name,
+                          const std::filesystem::path& base_dir);
 
   /// Applies "dotted.key=value". The value is read as TOML (numbers, arrays, booleans,
   /// quoted strings); anything that is not valid TOML is taken as a bare string, and what it
