@@ -1,0 +1,87 @@
+"""The study API from Python, and a dict read straight into a study Problem: the same bits as
+`smc simulate` of the file and as the path route."""
+import json
+import tomllib
+
+import numpy as np
+import pytest
+
+import smc
+from conftest import EXAMPLES, SOURCE
+
+
+def _cli_summary(run_cli, path, tmp_path):
+    out = tmp_path / "cli"
+    run_cli("simulate", path, "--out", out, check=False)  # A run that does not settle exits 5.
+    return json.loads((out / "summary.json").read_text())
+
+
+@pytest.mark.parametrize("path", [EXAMPLES / "example2.toml",
+                                  SOURCE / "plants" / "linear" / "examples" / "es_aircraft.toml",
+                                  SOURCE / "plants" / "flexible_joint" / "examples" / "step.toml"],
+                         ids=["example2", "es_aircraft_mimo", "flexible_joint"])
+def test_a_dict_flies_to_the_bits_of_the_cli_and_of_the_path(run_cli, tmp_path, path):
+    config = tomllib.loads(path.read_text())
+    assert smc._smc._takes_directly(smc._config.normalize(config, ""))  # No compose, no TOML.
+    direct = smc.simulate(config)
+    by_path = smc.simulate(path)
+    cli = _cli_summary(run_cli, path, tmp_path)
+    assert direct.summary["metrics"] == cli["metrics"] == by_path.summary["metrics"]
+    assert direct.summary["verdict"] == cli["verdict"]
+    for name in ("K", "G", "Phi", "L", "sliding_poles", "closed_loop_poles"):
+        assert np.array_equal(getattr(direct.design, name), getattr(by_path.design, name)), name
+    design_json = {k: v for k, v in direct.design.json.items() if k not in ("config", "config_source")}
+    assert design_json == {k: v for k, v in by_path.design.json.items() if k not in ("config", "config_source")}
+    assert np.array_equal(direct.data, by_path.data)
+
+
+def test_the_embedded_default_as_a_dict_is_example2():
+    config = tomllib.loads((EXAMPLES / "example2.toml").read_text())
+    direct, default = smc.design(config).json, smc.design().json
+    for key in ("K", "G", "L", "sliding_poles", "closed_loop_poles_linear", "rho"):
+        assert direct[key] == default[key], key
+
+
+def test_a_bad_value_of_the_direct_route_names_its_dotted_key():
+    config = tomllib.loads((EXAMPLES / "example2.toml").read_text())
+    config["reaching"]["rho"] = "abc"
+    with pytest.raises(smc.ConfigError, match=r'^<dict>: reaching.rho: .*must be a scalar, '
+                                              r'got the string "abc"'):
+        smc.simulate(config)
+    config["reaching"]["rho"] = -1.0
+    with pytest.raises(smc.ConfigError, match=r"^<dict>: reaching.rho: .*>= 0|> 0"):
+        smc.simulate(config)
+    config["reaching"]["rho"] = 10.0
+    config["reaching"]["rhoo"] = 1.0
+    with pytest.raises(smc.UnknownKeyError, match="did you mean 'rho'"):
+        smc.simulate(config)
+    del config["reaching"]["rhoo"]
+    config["simulation"]["t_final"] = "long"
+    with pytest.raises(smc.ConfigError, match="simulation.t_final: must be a number"):
+        smc.simulate(config)
+
+
+def test_the_study_api_designs_and_flies_a_problem():
+    plant = smc.load_plant("aircraft_longitudinal")
+    problem = smc.study.Problem()
+    problem.designer = smc.study.Choice("lqr", {"Q": "identity"})
+    problem.law = smc.study.Choice("unit_vector", {"lambda": [-3.0, -3.0], "rho": 10.0})
+    problem.smoothing = smc.study.Choice("unit_vector_delta", {"delta": 0.5})
+    problem.nonlinear_on = "state"
+    problem.tracked_outputs = ["h"]
+    problem.reference = smc.study.Choice("ramp_hold", {"rate": 50.0, "hold_after": 4.0})
+    problem.simulation.t_final = 15.0
+    problem.simulation.dt = 0.001
+    prepared = smc.study.PreparedProblem(plant, problem)
+    e = smc.study.evaluate(prepared)
+    assert e.outcome == "completed"
+    # The same numbers as the configuration of example 2.
+    run = smc.simulate(EXAMPLES / "example2.toml", trajectory=False)
+    assert np.array_equal(e.design["K"], run.design.K)
+    assert e.metrics["tracking"]["h"] == run.summary["metrics"]["tracking"]["h"]
+    softer = smc.study.evaluate(prepared, {"reaching.rho": 5.0}, trajectory=True)
+    assert softer.columns[0] == "t" and softer.data.shape[1] == len(softer.columns)
+    changed = smc.study.with_overrides(problem, {"reaching.rho": 5.0})
+    assert changed.law.parameters["rho"] == 5.0 and problem.law.parameters["rho"] == 10.0
+    with pytest.raises(smc.InvalidArgument):
+        smc.study.evaluate(prepared, {"nogroup.rho": 1.0})
