@@ -85,3 +85,15 @@ def test_the_study_api_designs_and_flies_a_problem():
     assert changed.law.parameters["rho"] == 5.0 and problem.law.parameters["rho"] == 10.0
     with pytest.raises(smc.InvalidArgument):
         smc.study.evaluate(prepared, {"nogroup.rho": 1.0})
+
+
+def test_the_docs_study_api_example_runs_as_written(capsys):
+    doc = (SOURCE / "docs" / "python.md").read_text()
+    section = doc[doc.index("### The study API from Python"):]
+    start = section.index("```python\n") + len("```python\n")
+    block = section[start:section.index("\n```", start)]
+    assert "smc.study.PreparedProblem" in block
+    scope = {"__name__": "docs"}
+    exec(compile(block, "docs/python.md", "exec"), scope)
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 3 and all(" completed " in line for line in lines)
