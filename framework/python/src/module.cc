@@ -29,6 +29,8 @@ PYBIND11_MODULE(_smc, module) {
   defaults["smoothing"] = smc::kDefaultSmoothing;
   defaults["integrator"] = smc::kDefaultIntegrator;
   module.attr("DEFAULTS") = defaults;
+  py::module_ study = module.def_submodule("study", "The study API: problems designed and flown");
+  smc::python::bind_study_api(study);
   module.def("_set_plugin_folder", &smc::python::set_plugin_folder, py::arg("folder"),
              "The folder of the shipped plugins (set by the package at import).");
 }
