@@ -174,12 +174,14 @@ void read_simulation(const Table& s, DictProblem& out) {
   o.max_steps = s.number_or("max_steps", o.max_steps);
   o.max_memory_mb = s.number_or("max_memory_mb", o.max_memory_mb);
   const IntegratorComponent& integrator =
-      find_named(s, "integrator", "rk4", integrators(), "integrator");
-  const IntegratorSettings settings =
-      build_checked(s, integrator, read_parameters(s, integrator.info, kSimulationKeys));
-  o.integrator = settings.kind;
-  o.rtol = settings.rtol;
-  o.atol = settings.atol;
+      find_named(s, "integrator", kDefaultIntegrator, integrators(), "integrator");
+  o.integrator = integrator.info.name;
+  o.integrator_parameters = read_parameters(s, integrator.info, kSimulationKeys);
+  try {
+    (void)integrator.build(o.integrator_parameters, 1, o.dt);  // Its values, at their keys.
+  } catch (const ParameterError& e) {
+    throw error_at(s.name, e.parameter(), e.detail());
+  }
   if (s.has("output_every")) {
     const double every = s.number("output_every");
     if (every < 1.0 || every != std::floor(every) || every > 1e9) {

@@ -138,18 +138,23 @@ void bind_study_api(py::module_& m) {
       .def_readwrite("dt", &SimulationOptions::dt)
       .def_readwrite("control_period", &SimulationOptions::control_period)
       .def_property(
-          "integrator",
-          [](const SimulationOptions& o) {
-            return o.integrator == IntegratorKind::kRk4 ? "rk4" : "dopri5";
-          },
+          "integrator", [](const SimulationOptions& o) { return o.integrator; },
           [](SimulationOptions& o, const std::string& name) {
-            if (name != "rk4" && name != "dopri5") {
-              throw InvalidArgument("integrator must be \"rk4\" or \"dopri5\", got '" + name + "'");
-            }
-            o.integrator = name == "rk4" ? IntegratorKind::kRk4 : IntegratorKind::kDopri5;
-          })
-      .def_readwrite("rtol", &SimulationOptions::rtol)
-      .def_readwrite("atol", &SimulationOptions::atol)
+            // Checked by name here, its parameters when the problem is prepared.
+            (void)find_component(integrators(), name, "integrator");
+            o.integrator = name;
+            o.integrator_parameters = ParameterSet{};
+          },
+          "A member of integrators(): \"rk4\" (the default) or \"dopri5\"; setting it clears "
+          "integrator_parameters.")
+      .def_property(
+          "integrator_parameters",
+          [](const SimulationOptions& o) { return parameters_dict(o.integrator_parameters); },
+          [](SimulationOptions& o, py::handle d) {
+            o.integrator_parameters = parameters_of(d, o.integrator);
+          },
+          "The integrator's parameters (dopri5: rtol, atol), as a dict (a copy: assign a new "
+          "dict to change them).")
       .def_readwrite("x0", &SimulationOptions::x0, "Initial state (empty: the operating point).")
       .def_readwrite("x_op", &SimulationOptions::x_op)
       .def_readwrite("output_every", &SimulationOptions::output_every)
