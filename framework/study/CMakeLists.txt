@@ -2,6 +2,7 @@
 # Monte Carlo, MPI and Python stand on it).
 add_library(smc_study STATIC
   src/evaluate.cc
+  src/compare.cc
   src/flights.cc
   src/montecarlo.cc
   src/montecarlo_statistics.cc

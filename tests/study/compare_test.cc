@@ -61,10 +61,10 @@ TEST(Compare, EveryRowOfTheShippedGridFliesAsItsOverridesFlownAlone) {
   const compose::CompareJob job = compose::prepare_compare(grid, plugins());
   ASSERT_EQ(job.variants.size(), 2u * 7u * 2u);
   ASSERT_EQ(job.setup.scenarios.size(), 3u);
-  const compose::CompareResult r = compose::run_compare(job);
+  const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), job.variants.size() * 3);
   std::size_t flown = 0;
-  for (const compose::CompareRow& row : r.rows) {
+  for (const study::CompareRow& row : r.rows) {
     SCOPED_TRACE(job.variants[row.variant].name + " on " + job.setup.scenarios[row.scenario].name);
     ASSERT_TRUE(row.failure.empty()) << row.failure;
     // What `smc simulate GRID --unset ... --set ...` reads: the row's own words, as text.
@@ -164,7 +164,7 @@ TEST(Compare, TheAnswerIsTheSameForAnyThreadCount) {
 TEST(CompareFigures, UnitsRankOrderAndTextColours) {
   const compose::CompareJob job =
       compose::prepare_compare(config_of(small_grid(kTwoLaws)), plugins());
-  const compose::CompareResult r = compose::run_compare(job);
+  const study::CompareResult r = compose::run_compare(job);
   test::TempDir dir;
   const output::FigureSet f = report::compare_figure_scripts(dir.path(), job, r);
   ASSERT_EQ(f.scripts.size(), 2u);
@@ -248,10 +248,10 @@ set = { "reaching.rho" = 4.0, "reaching.lambda" = [-6.0] }
                                              "effort.u1.rms"};
   EXPECT_EQ(job.setup.metrics, expected);
   EXPECT_EQ(job.setup.rank_by, "tracking.x1.iae");
-  const compose::CompareResult r = compose::run_compare(job);
+  const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), 2u);
   // What was dropped: max |e| is the step itself, 1 in every row.
-  for (const compose::CompareRow& row : r.rows) {
+  for (const study::CompareRow& row : r.rows) {
     ASSERT_TRUE(row.result.completed());
     EXPECT_EQ(*metric_value(row.result.metrics, "max_abs_error.x1"), 1.0);
   }
@@ -283,7 +283,7 @@ name = "tight"
 set = { "simulation.divergence_limit" = 10.0 }
 )"));
   const compose::CompareJob job = compose::prepare_compare(grid, plugins());
-  const compose::CompareResult r = compose::run_compare(job);
+  const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), 4u);
   EXPECT_TRUE(r.rows[0].failure.empty()) << r.rows[0].failure;
   EXPECT_TRUE(r.rows[0].stable());
@@ -346,11 +346,11 @@ set = { "plant.params.A" = [[2.0]] }
 
 TEST(CompareReport, PassedIsOneColumnWithStableWhenNoBoundIsRequired) {
   const compose::CompareJob job = compose::prepare_compare(config_of(gains_grid("")), plugins());
-  const compose::CompareResult r = compose::run_compare(job);
+  const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), 4u);
   // They coincide row by row, by definition: and the grid has both answers.
   std::size_t stable = 0;
-  for (const compose::CompareRow& row : r.rows) {
+  for (const study::CompareRow& row : r.rows) {
     ASSERT_TRUE(row.verdict.has_value());
     EXPECT_EQ(row.stable(), row.verdict->passed());
     stable += row.stable() ? 1 : 0;
@@ -370,7 +370,7 @@ TEST(CompareReport, PassedIsOneColumnWithStableWhenNoBoundIsRequired) {
   // A bound makes them two verdicts again.
   const compose::CompareJob bounded = compose::prepare_compare(
       config_of(gains_grid("bounds = [\"state_deviation.x1.iae <= 0.4\"]\n")), plugins());
-  const compose::CompareResult b = compose::run_compare(bounded);
+  const study::CompareResult b = compose::run_compare(bounded);
   const std::string md2 = report::compare_markdown(bounded, b);
   EXPECT_THAT(md2, HasSubstr("| variant | scenario | stable | passed | "));
   EXPECT_THAT(md2, HasSubstr("| stable everywhere | passes everywhere |"));

@@ -298,9 +298,9 @@ set = { "plant.params.mass" = 0.024 }
   };
   const compose::CompareJob job = compose::prepare_compare(config_of(grid("")), plugins(), 1);
   EXPECT_EQ(job.setup.scenarios[1].keys.at(0), "plant.truth.mass");
-  const compose::CompareResult r = compose::run_compare(job);
+  const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), 4u);
-  for (const compose::CompareRow& row : r.rows) ASSERT_TRUE(row.failure.empty()) << row.failure;
+  for (const study::CompareRow& row : r.rows) ASSERT_TRUE(row.failure.empty()) << row.failure;
   // Rows are variant-major: each variant flies one design on both scenarios.
   EXPECT_EQ(r.rows[0].design, r.rows[1].design);
   EXPECT_EQ(r.rows[2].design, r.rows[3].design);
@@ -312,7 +312,7 @@ set = { "plant.params.mass" = 0.024 }
   const compose::CompareJob again =
       compose::prepare_compare(config_of(grid("redesign = true\n")), plugins(), 1);
   EXPECT_EQ(again.setup.scenarios[1].keys.at(0), "plant.params.mass");
-  const compose::CompareResult r2 = compose::run_compare(again);
+  const study::CompareResult r2 = compose::run_compare(again);
   EXPECT_NE(r2.rows[0].design, r2.rows[1].design);
   EXPECT_EQ(report::compare_json(again, r2)["rows"][1]["design"], "redesigned");
 }

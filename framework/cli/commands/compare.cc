@@ -44,12 +44,11 @@ int run(const Args& args) {
   if (!args.out.empty()) output::check_output_dir(args.out, args.force);
   const std::size_t cells = job.variants.size() * job.setup.scenarios.size();
   output::Progress progress("compare", cells);
-  compose::CompareResult result;
+  study::CompareResult result;
   {
     const InterruptGuard guard;
     result = compose::run_compare(
-        job,
-        args.out.empty() ? compose::CompareLog::kMetricsOnly : compose::CompareLog::kTrajectory,
+        job, args.out.empty() ? study::CompareLog::kMetricsOnly : study::CompareLog::kTrajectory,
         [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); }, &interrupted,
         &cluster.runner());
     progress.finish();

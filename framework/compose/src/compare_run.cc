@@ -25,19 +25,22 @@ std::vector<std::string> tracked_names(const SimulationJob& job) {
   return out;
 }
 
-std::string cell_name(const CompareJob& job, std::size_t v, std::size_t k) {
+template <typename Job>
+std::string cell_name(const Job& job, std::size_t v, std::size_t k) {
   return "variant '" + job.variants[v].name + "' on scenario '" + job.setup.scenarios[k].name + "'";
 }
 
 // The base configuration with the design choices of `v` (no scenario), tuned values set.
-Config variant_config(const CompareJob& job, std::size_t v) {
+template <typename Job>
+Config variant_config(const Job& job, std::size_t v) {
   return cell_config(*job.config, job.setup, job.variants[v].choice, std::nullopt);
 }
 
 // The variant's tuning: [tune] of its configuration, on the grid's scenarios when it names
 // none of its own.
-CompareTuning tune_variant(const CompareJob& job, std::size_t v, const std::atomic<bool>* stop) {
-  CompareTuning out;
+template <typename Job>
+study::CompareTuning tune_variant(const Job& job, std::size_t v, const std::atomic<bool>* stop) {
+  study::CompareTuning out;
   try {
     Config config = variant_config(job, v);
     if (!toml::at_path(config.root(), "tune").is_table()) {
@@ -79,7 +82,8 @@ CompareTuning tune_variant(const CompareJob& job, std::size_t v, const std::atom
 }
 
 // The (key, TOML text) assignments and unset keys of a cell, as `smc simulate` takes them.
-void describe(const CompareJob& job, const CompareTuning& tuning, CompareRow& row) {
+template <typename Job>
+void describe_cell(const Job& job, const study::CompareTuning& tuning, study::CompareRow& row) {
   std::vector<const CompareChoice*> chosen;
   for (std::size_t a = 0; a < job.setup.axes.size(); ++a) {
     chosen.push_back(&job.setup.axes[a].choices[job.variants[row.variant].choice[a]]);
@@ -104,8 +108,9 @@ void describe(const CompareJob& job, const CompareTuning& tuning, CompareRow& ro
   }
 }
 
-Config tuned_cell_config(const CompareJob& job, const CompareTuning* tuning,
-                         const CompareRow& row) {
+template <typename Job>
+Config tuned_cell_config(const Job& job, const study::CompareTuning* tuning,
+                         const study::CompareRow& row) {
   Config config = cell_config(*job.config, job.setup, job.variants[row.variant].choice,
                               std::optional<std::size_t>(row.scenario));
   if (tuning != nullptr) {
@@ -116,60 +121,48 @@ Config tuned_cell_config(const CompareJob& job, const CompareTuning* tuning,
   return config;
 }
 
-// Flies a cell whose tuning (if any) is done: the row's result and verdict, or its failure.
-void fly_cell(const CompareJob& job, const CompareTuning& tuning, CompareLog log, CompareRow& row) {
-  if (!tuning.failure.empty()) {
-    row.failure = tuning.failure;
-    return;
-  }
-  try {
-    SimulationJob flight = prepare_simulation(tuned_cell_config(job, &tuning, row), job.path);
-    flight.options.log_trajectory = log == CompareLog::kTrajectory;
-    row.design = design_fingerprint(flight);
-    row.result = run_simulation(flight);
-    row.verdict = judge(flight, row.result);
-  } catch (const std::exception& e) {
-    row.failure = e.what();
-  }
-}
+// What a cell's tuning and flight need of the job, under CompareJob's names.
+struct Grid {
+  std::string config_source;
+  std::shared_ptr<const Config> config;
+  PluginSearchPath path;
+  CompareSetup setup;
+  std::vector<CompareVariant> variants;
+};
 
-// The tasks of compare_task(), by the first number of their input.
-constexpr std::uint64_t kTuneTask = 1, kCellTask = 2;
+// The grid's cells as the study flies them.
+class ConfigCells final : public study::CompareCells {
+ public:
+  explicit ConfigCells(const CompareJob& job)
+      : grid_{job.config_source, job.config, job.path, job.setup, job.variants} {}
 
-void encode(ByteWriter& out, const CompareTuning& t) {
-  out.put_size(t.values.size());
-  for (const auto& [key, value] : t.values) {
-    out.put_string(key);
-    out.put_double(value);
+  std::size_t variants() const override { return grid_.variants.size(); }
+  std::size_t scenarios() const override { return grid_.setup.scenarios.size(); }
+  bool tuned(std::size_t v) const override { return grid_.variants.at(v).tuned; }
+  study::CompareTuning tune(std::size_t v, const std::atomic<bool>* stop) const override {
+    return tune_variant(grid_, v, stop);
   }
-  out.put_bool(t.feasible);
-  out.put_double(t.objective);
-  out.put_size(static_cast<std::uint64_t>(t.evaluations));
-  out.put_string(t.failure);
-}
+  void fly(const study::CompareTuning& tuning, study::CompareLog log,
+           study::CompareRow& row) const override {
+    try {
+      SimulationJob flight = prepare_simulation(tuned_cell_config(grid_, &tuning, row), grid_.path);
+      flight.options.log_trajectory = log == study::CompareLog::kTrajectory;
+      row.design = design_fingerprint(flight);
+      row.result = run_simulation(flight);
+      row.verdict = judge(flight, row.result);
+    } catch (const std::exception& e) {
+      row.failure = e.what();
+    }
+  }
+  void describe(const study::CompareTuning& tuning, study::CompareRow& row) const override {
+    describe_cell(grid_, tuning, row);
+  }
 
-CompareTuning decode_tuning(ByteReader& in) {
-  CompareTuning t;
-  for (std::uint64_t i = 0, n = in.get_count(16); i < n; ++i) {
-    std::string key = in.get_string();
-    t.values.emplace_back(std::move(key), in.get_double());
-  }
-  t.feasible = in.get_bool();
-  t.objective = in.get_double();
-  t.evaluations = static_cast<int>(in.get_size());
-  t.failure = in.get_string();
-  return t;
-}
+ private:
+  Grid grid_;
+};
+
 }  // namespace
-
-std::optional<double> row_metric(const CompareRow& row, const std::string& path) {
-  if (!row.failure.empty()) return std::nullopt;
-  try {
-    return metric_value(row.result.metrics, path);
-  } catch (const InvalidArgument&) {
-    return std::nullopt;
-  }
-}
 
 CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
                            std::size_t threads) {
@@ -270,134 +263,25 @@ CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
                     static_cast<Eigen::Index>(job.info.input_names.size()), job.tracked);
   check_metric_columns(config.top().table("compare"), job.setup.metrics, job.setup.rank_by, layout,
                        job.info, job.tracked);
+  job.cells = std::make_shared<const ConfigCells>(job);
   return job;
 }
 
-Config cell_config(const CompareJob& job, const CompareResult& result, const CompareRow& row) {
+Config cell_config(const CompareJob& job, const study::CompareResult& result,
+                   const study::CompareRow& row) {
   return tuned_cell_config(
       job, row.variant < result.tunings.size() ? &result.tunings[row.variant] : nullptr, row);
 }
 
 Runner::Task compare_task(const CompareJob& job, const std::atomic<bool>* stop) {
-  return [&job, stop](std::size_t index, const std::string& input) {
-    ByteReader in(input);
-    ByteWriter out;
-    if (in.get_size() == kTuneTask) {
-      const auto v = static_cast<std::size_t>(in.get_size());
-      in.expect_done();
-      encode(out, tune_variant(job, v, stop));
-    } else {
-      const CompareLog log = in.get_bool() ? CompareLog::kTrajectory : CompareLog::kMetricsOnly;
-      const CompareTuning tuning = decode_tuning(in);
-      in.expect_done();
-      CompareRow row;
-      row.variant = index / job.setup.scenarios.size();
-      row.scenario = index % job.setup.scenarios.size();
-      fly_cell(job, tuning, log, row);
-      out.put_string(row.failure);
-      out.put_string(row.design);
-      if (row.failure.empty()) {
-        encode(out, row.result);
-        encode(out, *row.verdict);
-      }
-    }
-    return out.take();
-  };
+  return study::compare_task(*job.cells, stop);
 }
 
-CompareResult run_compare(const CompareJob& job, CompareLog log,
-                          const std::function<void(std::size_t, std::size_t)>& progress,
-                          const std::atomic<bool>* stop, const Runner* runner) {
-  const auto start = std::chrono::steady_clock::now();
-  CompareResult out;
-  const std::size_t scenarios = job.setup.scenarios.size();
-  const std::size_t cells = job.variants.size() * scenarios;
-  const auto stopped = [&] { return stop != nullptr && stop->load(); };
-  out.tunings.resize(job.variants.size());
-  std::vector<std::size_t> tuned;
-  for (std::size_t v = 0; v < job.variants.size(); ++v) {
-    if (job.variants[v].tuned) tuned.push_back(v);
-  }
-  const ThreadRunner local(job.threads);
-  const Runner& on = runner != nullptr ? *runner : local;
-  const Runner::Task task = compare_task(job, stop);
-  // Tunings in parallel, one thread each: a tuning's answer does not depend on its threads.
-  bool complete = on.map(
-      0, tuned.size(), task,
-      [&](std::size_t i) {
-        ByteWriter w;
-        w.put_size(kTuneTask);
-        w.put_size(tuned[i]);
-        return w.take();
-      },
-      [&](std::size_t i, std::string&& bytes) {
-        ByteReader in(bytes);
-        out.tunings[tuned[i]] = decode_tuning(in);
-        in.expect_done();
-      },
-      stop);
-  out.rows.resize(cells);
-  std::size_t done = 0;
-  for (std::size_t i = 0; i < cells; ++i) {
-    out.rows[i].variant = i / scenarios;
-    out.rows[i].scenario = i % scenarios;
-    describe(job, out.tunings[out.rows[i].variant], out.rows[i]);
-    out.rows[i].failure = "not flown: the comparison was stopped";
-  }
-  if (complete) {
-    complete = on.map(
-        0, cells, task,
-        [&](std::size_t i) {
-          ByteWriter w;
-          w.put_size(kCellTask);
-          w.put_bool(log == CompareLog::kTrajectory);
-          encode(w, out.tunings[i / scenarios]);
-          return w.take();
-        },
-        [&](std::size_t i, std::string&& bytes) {
-          CompareRow& row = out.rows[i];
-          ByteReader in(bytes);
-          row.failure = in.get_string();
-          row.design = in.get_string();
-          if (row.failure.empty()) {
-            row.result = decode_result(in);
-            row.verdict = decode_verdict(in);
-          }
-          in.expect_done();
-          if (progress) progress(++done, cells);
-        },
-        stop);
-  }
-  out.complete = complete && !stopped();
-  // The ranking: variants that pass everywhere first, then by the worst scenario's value,
-  // lower first; variants without a value (a failed or unfinished flight) last.
-  for (std::size_t v = 0; v < job.variants.size(); ++v) {
-    CompareRank r{v, 0.0, 0, true, true};
-    for (std::size_t k = 0; k < scenarios; ++k) {
-      const CompareRow& row = out.rows[v * scenarios + k];
-      r.stable_everywhere = r.stable_everywhere && row.stable();
-      r.passes_everywhere = r.passes_everywhere && row.verdict && row.verdict->passed();
-      std::optional<double> value;
-      if (row.verdict && row.verdict->completed) value = row_metric(row, job.setup.rank_by);
-      if (!value || !r.worst) {
-        r.worst.reset();
-        continue;
-      }
-      if (k == 0 || *value > *r.worst) {
-        r.worst = value;
-        r.worst_scenario = k;
-      }
-    }
-    out.ranking.push_back(r);
-  }
-  std::stable_sort(out.ranking.begin(), out.ranking.end(),
-                   [](const CompareRank& a, const CompareRank& b) {
-                     if (a.passes_everywhere != b.passes_everywhere) return a.passes_everywhere;
-                     if (a.worst.has_value() != b.worst.has_value()) return a.worst.has_value();
-                     return a.worst && *a.worst < *b.worst;
-                   });
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return out;
+study::CompareResult run_compare(const CompareJob& job, study::CompareLog log,
+                                 const std::function<void(std::size_t, std::size_t)>& progress,
+                                 const std::atomic<bool>* stop, const Runner* runner) {
+  return study::run_compare(*job.cells, job.setup.rank_by, log, job.threads, progress, stop,
+                            runner);
 }
 
 }  // namespace smc::compose

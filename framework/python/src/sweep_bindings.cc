@@ -133,9 +133,8 @@ void bind_sweeps(py::module_& m) {
           py::gil_scoped_release unlocked;
           const compose::CompareJob job =
               compose::prepare_compare(config, search_path(), study_threads(config, threads));
-          const compose::CompareResult result = compose::run_compare(
-              job,
-              out.empty() ? compose::CompareLog::kMetricsOnly : compose::CompareLog::kTrajectory,
+          const study::CompareResult result = compose::run_compare(
+              job, out.empty() ? study::CompareLog::kMetricsOnly : study::CompareLog::kTrajectory,
               {}, interrupt.flag());
           if (!interrupt.stopped()) {
             json = report::compare_json(job, result);

@@ -15,6 +15,12 @@
 namespace smc::report {
 
 using namespace smc::compose;
+using study::CompareLog;
+using study::CompareRank;
+using study::CompareResult;
+using study::CompareRow;
+using study::CompareTuning;
+using study::row_metric;
 using namespace smc::output;
 
 using detail::markdown_cell;

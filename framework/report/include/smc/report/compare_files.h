@@ -19,7 +19,7 @@ namespace smc::report {
 /// @throws Error when a data file cannot be written.
 output::FigureSet compare_figure_scripts(const std::filesystem::path& stage,
                                          const compose::CompareJob& job,
-                                         const compose::CompareResult& result);
+                                         const study::CompareResult& result);
 
 /// Writes compare.md, compare.csv, compare.json and the figures (per scenario the tracked
 /// output and the commanded inputs of every variant overlaid, the ranking as a bar chart, the
@@ -29,6 +29,6 @@ output::FigureSet compare_figure_scripts(const std::filesystem::path& stage,
 /// @returns notes on figures that could not be drawn.
 std::vector<std::string> write_compare(const std::filesystem::path& dir, bool force,
                                        const compose::CompareJob& job,
-                                       const compose::CompareResult& result);
+                                       const study::CompareResult& result);
 
 }  // namespace smc::report
