@@ -50,4 +50,11 @@ LinearModel linearize(const Plant& plant, const Eigen::VectorXd& x0, const Eigen
   return model;
 }
 
+// A plant without a model of its own is linearized numerically about its operating point;
+// defined here, beside linearize(), so that the plant does not depend on its linearization.
+LinearModel Plant::do_linear_model() const {
+  const OperatingPoint op = operating_point();
+  return linearize(*this, op.x, op.u);
+}
+
 }  // namespace smc

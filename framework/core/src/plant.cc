@@ -1,6 +1,5 @@
 #include <smc/base/error.h>
 #include <smc/base/format.h>
-#include <smc/core/linearize.h>
 #include <smc/core/plant.h>
 #include <cmath>
 #include <limits>
@@ -120,11 +119,6 @@ OperatingPoint Plant::operating_point() const {
                           plural(m_, "input"));
   }
   return op;
-}
-
-LinearModel Plant::do_linear_model() const {
-  const OperatingPoint op = operating_point();
-  return linearize(*this, op.x, op.u);
 }
 
 void Plant::do_actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
