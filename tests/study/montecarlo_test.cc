@@ -210,7 +210,7 @@ TEST(MonteCarlo, ASampleOfTheAircraftFliesAsItsKeysSetAlone) {
     const Verdict v = compose::judge(alone, result);
     EXPECT_EQ(v.passed(), s.passed) << s.index;
     EXPECT_EQ(v.settling.settled, s.settled) << s.index;
-    EXPECT_EQ(output::outcome_name(result.outcome), s.outcome) << s.index;
+    EXPECT_EQ(std::string(to_string(result.outcome)), s.outcome) << s.index;
     ASSERT_EQ(v.requirements.size(), s.met.size());
     for (std::size_t j = 0; j < s.met.size(); ++j) EXPECT_EQ(v.requirements[j].met, s.met[j]);
     for (std::size_t m = 0; m < job.setup.metrics.size(); ++m) {

@@ -50,16 +50,4 @@ nlohmann::json parameter_spec_json(const ParameterSpec& p) {
           {"required", !p.default_value && !p.optional}};
 }
 
-std::string outcome_name(Outcome o) {
-  switch (o) {
-    case Outcome::kCompleted:
-      return "completed";
-    case Outcome::kDiverged:
-      return "diverged";
-    case Outcome::kPlantError:
-      return "plant_error";
-  }
-  return "unknown";
-}
-
 }  // namespace smc::output

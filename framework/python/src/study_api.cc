@@ -59,18 +59,6 @@ study::Overrides overrides_of(py::handle dict) {
   return out;
 }
 
-const char* outcome_name(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::kCompleted:
-      return "completed";
-    case Outcome::kDiverged:
-      return "diverged";
-    case Outcome::kPlantError:
-      return "plant_error";
-  }
-  return "unknown";
-}
-
 py::dict design_matrices(const Design& d) {
   py::dict out;
   out["A"] = d.model.A;
@@ -244,7 +232,8 @@ void bind_study_api(py::module_& m) {
       .def_property_readonly("design",
                              [](const study::Evaluation& e) { return design_matrices(e.design); })
       .def_property_readonly(
-          "outcome", [](const study::Evaluation& e) { return outcome_name(e.result.outcome); })
+          "outcome",
+          [](const study::Evaluation& e) { return std::string(to_string(e.result.outcome)); })
       .def_property_readonly("t_end", [](const study::Evaluation& e) { return e.result.t_end; })
       .def_property_readonly("message", [](const study::Evaluation& e) { return e.result.message; })
       .def_property_readonly(

@@ -61,8 +61,8 @@ std::string cell(const std::optional<double>& v) {
 std::string status(const CompareRow& row) {
   if (!row.failure.empty()) return "failed: " + row.failure;
   if (!row.result.completed()) {
-    return outcome_name(row.result.outcome) + " at " + format_number(row.result.t_end, 4) +
-           " s: " + row.result.message;
+    return std::string(to_string(row.result.outcome)) + " at " +
+           format_number(row.result.t_end, 4) + " s: " + row.result.message;
   }
   if (!row.verdict->settling.settled) return "not settled: " + row.verdict->settling.reason;
   return "ok";
@@ -188,7 +188,7 @@ std::string compare_csv(const CompareJob& job, const CompareResult& r) {
     out += csv_field(job.variants[row.variant].name) + "," +
            csv_field(job.setup.scenarios[row.scenario].name) + "," + (row.stable() ? "1" : "0") +
            "," + (row.verdict && row.verdict->passed() ? "1" : "0") + "," +
-           (row.failure.empty() ? outcome_name(row.result.outcome) : "failed");
+           (row.failure.empty() ? std::string(to_string(row.result.outcome)) : "failed");
     for (const std::string& m : job.setup.metrics) {
       out += ",";
       if (const std::optional<double> v = value(row, m)) {
@@ -224,7 +224,7 @@ nlohmann::json compare_json(const CompareJob& job, const CompareResult& r) {
                         {"design", row_word(job.setup.scenarios[row.scenario].design)},
                         {"design_fingerprint", row.design}};
     if (row.failure.empty()) {
-      j["outcome"] = outcome_name(row.result.outcome);
+      j["outcome"] = std::string(to_string(row.result.outcome));
       j["t_end"] = row.result.t_end;
       j["verdict"] = verdict_json(*row.verdict);
       j["metrics"] = metrics_json(row.result.metrics);

@@ -92,7 +92,7 @@ nlohmann::json verdict_json(const Verdict& v) {
 nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& result) {
   nlohmann::json j;
   const Verdict verdict = judge(job, result);
-  j["outcome"] = outcome_name(result.outcome);
+  j["outcome"] = std::string(to_string(result.outcome));
   j["settled"] = verdict.settling.settled;
   j["verdict"] = verdict_json(verdict);
   const std::optional<OffsetHint> hint = offset_hint(job, result, verdict);
@@ -177,7 +177,8 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
   };
   std::string outcome;
   if (!verdict.completed) {
-    outcome = "DID NOT COMPLETE (" + outcome_name(result.outcome) + "): " + result.message;
+    outcome =
+        "DID NOT COMPLETE (" + std::string(to_string(result.outcome)) + "): " + result.message;
   } else if (verdict.settling.settled) {
     outcome = "completed, settled";
   } else {

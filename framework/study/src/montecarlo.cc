@@ -7,21 +7,7 @@
 
 namespace smc::study {
 
-namespace {
-
-const char* outcome_word(Outcome o) {
-  switch (o) {
-    case Outcome::kCompleted:
-      return "completed";
-    case Outcome::kDiverged:
-      return "diverged";
-    case Outcome::kPlantError:
-      return "plant_error";
-  }
-  return "unknown";
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<std::string> requirement_names(const Requirements& requirements) {
   std::vector<std::string> names;
@@ -46,7 +32,7 @@ SampleRecord fly_sample(const MonteCarloSpec& spec, std::size_t index) {
     s.metrics.assign(spec.metrics.size(), std::nullopt);
     return s;
   }
-  s.outcome = outcome_word(f.result.outcome);
+  s.outcome = std::string(to_string(f.result.outcome));
   // Settled by the flight's own test (a sampled settling key changes it), each bound as the
   // requirements give it.
   const Verdict v = judge(f.result, spec.settle, spec.requirements);

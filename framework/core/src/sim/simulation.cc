@@ -426,4 +426,16 @@ SimulationResult simulate(const Plant& plant, Controller& controller,
   return sim.finish();
 }
 
+const char* to_string(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kCompleted:
+      return "completed";
+    case Outcome::kDiverged:
+      return "diverged";
+    case Outcome::kPlantError:
+      return "plant_error";
+  }
+  return "unknown";
+}
+
 }  // namespace smc

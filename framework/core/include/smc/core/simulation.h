@@ -85,6 +85,10 @@ enum class Outcome {
   kPlantError,  ///< The plant's derivatives threw; the message is the plant's.
 };
 
+/// "completed", "diverged" or "plant_error": the outcome's name in summary.json, samples.csv
+/// and Python.
+const char* to_string(Outcome outcome);
+
 /// The decimated trajectory: one row per logged instant.
 struct Trajectory {
   std::vector<std::string> columns;  ///< t, states, inputs, s1..sm, ref_<output>, actual_<input>.

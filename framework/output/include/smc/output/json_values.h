@@ -28,7 +28,4 @@ nlohmann::json parameter_spec_json(const ParameterSpec& spec);
 /// A TOML table as JSON (the `config` and `reference` of summary.json and of design --json).
 nlohmann::json table_json(const toml::table& table);
 
-/// "completed", "diverged" or "plant_error", as summary.json names an outcome.
-std::string outcome_name(Outcome outcome);
-
 }  // namespace smc::output
