@@ -70,7 +70,9 @@ TEST(ComposeCompareConfig, TheAxesAreTheFilesInItsOrderWithTheirSets) {
   const compose::CompareChoice& place = s.axes[0].choices[1];
   EXPECT_EQ(place.name, "place");
   EXPECT_EQ(place.where, "compare.surface[1]");
-  ASSERT_THAT(place.keys, ::testing::UnorderedElementsAre("surface.designer", "surface.poles"));
+  std::vector<std::string> keys = place.keys;
+  std::sort(keys.begin(), keys.end());
+  ASSERT_EQ(keys, (std::vector<std::string>{"surface.designer", "surface.poles"}));
   for (std::size_t i = 0; i < place.keys.size(); ++i) {
     if (place.keys[i] == "surface.designer") {
       EXPECT_EQ(place.values.get(i)->value<std::string>(), "pole_placement");

@@ -15,7 +15,6 @@ namespace {
 namespace compose_component_config_test {
 
 using ::testing::HasSubstr;
-using ::testing::UnorderedElementsAre;
 
 ComponentInfo law_info() {
   ComponentInfo info;
@@ -56,7 +55,7 @@ TEST(ComposeComponentConfig, TheKeysAreTheParametersWithTheirKinds) {
   const ParameterSet p = compose::read_parameters(c.top().table("reaching"), law_info(), {"law"});
   std::vector<std::string> names;
   for (const auto& [name, value] : p.values()) names.push_back(name);
-  EXPECT_THAT(names, UnorderedElementsAre("k", "lambda", "Q", "poles"));  // Not "law".
+  EXPECT_EQ(names, (std::vector<std::string>{"Q", "k", "lambda", "poles"}));  // Not "law".
   EXPECT_EQ(p.scalar("k"), 2.5);
   EXPECT_EQ(p.vector("lambda"), Eigen::Vector2d(-3.0, -2.0));
   EXPECT_EQ(p.matrix("Q"), (Eigen::Matrix2d() << 1.0, 0.0, 0.0, 4.0).finished());
