@@ -149,8 +149,9 @@ TEST(ComposeCompareConfig, EachBadInputIsRefusedAtItsKey) {
       "[compare]\n[[compare.surface]]\nname = \"a\"\nunset = [\"surface.QQ\"]\n";
   EXPECT_THAT(refusal(bad_unset), HasSubstr("no key 'surface.QQ'"));
   const std::string unknown = "[compare]\n[[compare.surface]]\nname = \"a\"\nsett = {}\n";
-  EXPECT_THAT(refusal(unknown), HasSubstr("compare.surface[0].sett"));
-  EXPECT_THAT(refusal(unknown), HasSubstr("set"));
+  EXPECT_THAT(refusal(unknown),
+              HasSubstr(test::toml_at(kBase + unknown, "sett", "{}") +
+                        ": unknown key 'sett' in [compare.surface[0]] (did you mean 'set'?)"));
   const std::string tuned_scenario =
       "[compare]\n[[compare.surface]]\nname = \"a\"\n[[compare.scenario]]\nname = \"s\"\n"
       "tuned = true\n";

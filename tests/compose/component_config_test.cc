@@ -78,9 +78,12 @@ TEST(ComposeComponentConfig, AnUnknownKeyIsRefusedWithTheNearestName) {
   const compose::Config c = sample(text);
   const std::string message = test::message_of(
       [&] { (void)compose::read_parameters(c.top().table("reaching"), law_info(), {"law"}); });
-  EXPECT_THAT(message, HasSubstr("reaching.lamda"));
-  EXPECT_THAT(message, HasSubstr("lambda"));
-  EXPECT_THAT(message, HasSubstr("<test>:3:"));
+  EXPECT_THAT(message, HasSubstr(test::toml_at(text, "lamda", "[1.0]") +
+                                 ": unknown key 'lamda' in [reaching] (did you mean 'lambda'?)"));
+  // The reserved keys and the parameters are the valid ones.
+  for (const char* valid : {"law", "k", "lambda", "Q", "poles"}) {
+    EXPECT_THAT(message, HasSubstr(valid));
+  }
 }
 
 TEST(ComposeComponentConfig, AGainBeyondTheLimitIsRefusedAtItsKey) {
@@ -145,12 +148,18 @@ TEST(ComposeComponentConfig, BuildConfiguredBuildsOrLocatesTheRefusal) {
   const Toy toy{law_info()};
   const compose::Config c = sample();
   EXPECT_EQ(compose::build_configured(c.top().table("reaching"), toy, {"law"}, 2.0), 5.0);
-  const std::string text = "[reaching]\nk = -1.0\n";
+  const std::string text = "[reaching]\nk = -1.0\nlambda = [1.0]\nQ = [[1.0]]\npoles = [-1.0]\n";
   const compose::Config bad = sample(text);
   EXPECT_EQ(test::message_of([&] {
               (void)compose::build_configured(bad.top().table("reaching"), toy, {}, 1.0);
             }),
             test::toml_at(text, "k =", "-1.0") + ": reaching.k: must be >= 0");
+  // A required parameter left out is named at the section.
+  const compose::Config missing = sample("[reaching]\nk = 1.0\n");
+  EXPECT_THAT(test::message_of([&] {
+                (void)compose::build_configured(missing.top().table("reaching"), toy, {}, 1.0);
+              }),
+              HasSubstr("reaching.lambda: 'toy' needs parameter 'lambda'"));
 }
 
 }  // namespace compose_component_config_test

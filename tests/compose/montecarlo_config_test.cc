@@ -134,11 +134,15 @@ TEST(ComposeMonteCarloConfig, EachBadInputIsRefusedAtItsKey) {
   EXPECT_THAT(refusal(bad_kind), HasSubstr(test::toml_at(bad_kind, "distribution", "\"uniformm\"") +
                                            ": montecarlo.parameters[0].distribution"));
   const std::string unknown_field = one("", "min = 0.0\nmax = 1.0\nmean = 3.0\n");
-  EXPECT_THAT(refusal(unknown_field), HasSubstr("montecarlo.parameters[0].mean"));
+  EXPECT_THAT(refusal(unknown_field),
+              HasSubstr(test::toml_at(unknown_field, "mean", "3.0") +
+                        ": unknown key 'mean' in [montecarlo.parameters[0]]"));
   EXPECT_THAT(refusal(one("", "min = 2.0\nmax = 1.0\n")), HasSubstr("[montecarlo.parameters[0]]"));
   EXPECT_THAT(refusal(one("", "mean = 0.0\nstd = -1.0\n", "normal")),
               HasSubstr("[montecarlo.parameters[0]]"));
-  EXPECT_THAT(refusal(one("unknown = 1\n")), HasSubstr("montecarlo.unknown"));
+  EXPECT_THAT(refusal(one("unknown = 1\n")),
+              HasSubstr(test::toml_at(one("unknown = 1\n"), "unknown", "1") +
+                        ": unknown key 'unknown' in [montecarlo]"));
   EXPECT_THAT(refusal(one("correlation = [[1.0]]\n") +
                       "[[montecarlo.parameters]]\nkey = \"reaching.rho\"\n"
                       "distribution = \"uniform\"\nmin = 0.0\nmax = 1.0\n"),
