@@ -34,15 +34,8 @@ struct Args {
   std::vector<std::string> unsets;
 };
 
-int run(const Args& args) {
-  if (args.resume && args.out.empty()) {
-    throw Error("--resume continues the run in an --out folder: give --out DIR");
-  }
-  if (args.resume && args.force) {
-    throw Error("--resume keeps the folder's samples and --force would replace them: give one");
-  }
-  Distributed cluster(args.threads);
-  const compose::MonteCarloJob job = cluster.prepare<compose::MonteCarloJob>(
+compose::MonteCarloJob prepare(const Args& args, Distributed& cluster) {
+  return cluster.prepare<compose::MonteCarloJob>(
       [&] {
         const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
         return compose::prepare_montecarlo(
@@ -58,58 +51,83 @@ int run(const Args& args) {
         return j.config->toml_text() + "\n" + std::to_string(j.setup.plan.samples) + " " +
                std::to_string(j.setup.plan.seed);
       });
+}
+
+// How many samples the --out folder holds already, when it can be read.
+void say_resuming(const compose::MonteCarloJob& job, const Args& args) {
+  try {
+    const std::size_t held =
+        report::read_samples(job, std::filesystem::path(args.out) / "samples.csv").size();
+    std::cerr << "smc: resuming " << args.out << ": samples.csv holds " << held << " of "
+              << job.spec.sampler->size() << " samples; flying the "
+              << job.spec.sampler->size() - held << " missing\n";
+  } catch (const Error&) {
+    // run_montecarlo() says what is wrong with the folder.
+  }
+}
+
+// Flies the samples (into --out when given) until done or interrupted; whether all were flown.
+bool fly(const compose::MonteCarloJob& job, const Args& args, Distributed& cluster,
+         std::vector<study::SampleRecord>& records, std::vector<std::string>& notes) {
+  output::Progress progress("montecarlo", job.spec.sampler->size());
+  const auto on_progress = [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); };
+  bool complete = false;
+  const InterruptGuard guard;
+  if (args.out.empty()) {
+    complete = study::run_samples(
+        job.spec, records,
+        [&](const std::vector<study::SampleRecord>& done, std::size_t) {
+          on_progress(done.size(), job.spec.sampler->size());
+        },
+        &interrupted, &cluster.runner());
+  } else {
+    records = report::run_montecarlo(job, args.out, args.force, args.resume, notes, on_progress,
+                                     &interrupted, &cluster.runner());
+    complete = records.size() == job.spec.sampler->size();
+  }
+  progress.finish();
+  return complete;
+}
+
+void print_report(const compose::MonteCarloJob& job,
+                  const std::vector<study::SampleRecord>& records, const Args& args,
+                  bool complete) {
+  const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);
+  if (args.json) {
+    std::cout << report::montecarlo_json(job, records, report).dump(2) << "\n";
+    return;
+  }
+  std::cout << report::montecarlo_markdown(job, records, report);
+  if (!args.out.empty() && complete) {
+    std::string written;
+    for (const char* file : {"samples.csv", "report.md", "montecarlo.json", "histograms.png",
+                             "scatter.png", "run.json"}) {
+      if (!std::filesystem::exists(std::filesystem::path(args.out) / file)) continue;
+      written += (written.empty() ? "" : ", ") + std::string(file);
+    }
+    std::cout << "\nWritten to " << args.out << ": " << written << "\n";
+  }
+}
+
+int run(const Args& args) {
+  if (args.resume && args.out.empty()) {
+    throw Error("--resume continues the run in an --out folder: give --out DIR");
+  }
+  if (args.resume && args.force) {
+    throw Error("--resume keeps the folder's samples and --force would replace them: give one");
+  }
+  Distributed cluster(args.threads);
+  const compose::MonteCarloJob job = prepare(args, cluster);
   if (!cluster.leader()) {
     cluster.serve(study::sample_task(job.spec));
     return kOk;
   }
-  if (args.resume) {
-    try {
-      const std::size_t held =
-          report::read_samples(job, std::filesystem::path(args.out) / "samples.csv").size();
-      std::cerr << "smc: resuming " << args.out << ": samples.csv holds " << held << " of "
-                << job.spec.sampler->size() << " samples; flying the "
-                << job.spec.sampler->size() - held << " missing\n";
-    } catch (const Error&) {
-      // run_montecarlo() says what is wrong with the folder.
-    }
-  }
-  output::Progress progress("montecarlo", job.spec.sampler->size());
-  const auto on_progress = [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); };
+  if (args.resume) say_resuming(job, args);
   std::vector<study::SampleRecord> records;
   std::vector<std::string> notes;
-  bool complete = false;
-  {
-    const InterruptGuard guard;
-    if (args.out.empty()) {
-      complete = study::run_samples(
-          job.spec, records,
-          [&](const std::vector<study::SampleRecord>& done, std::size_t) {
-            on_progress(done.size(), job.spec.sampler->size());
-          },
-          &interrupted, &cluster.runner());
-    } else {
-      records = report::run_montecarlo(job, args.out, args.force, args.resume, notes, on_progress,
-                                       &interrupted, &cluster.runner());
-      complete = records.size() == job.spec.sampler->size();
-    }
-    progress.finish();
-  }
+  const bool complete = fly(job, args, cluster, records, notes);
   for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
-  const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);
-  if (args.json) {
-    std::cout << report::montecarlo_json(job, records, report).dump(2) << "\n";
-  } else {
-    std::cout << report::montecarlo_markdown(job, records, report);
-    if (!args.out.empty() && complete) {
-      std::string written;
-      for (const char* file : {"samples.csv", "report.md", "montecarlo.json", "histograms.png",
-                               "scatter.png", "run.json"}) {
-        if (!std::filesystem::exists(std::filesystem::path(args.out) / file)) continue;
-        written += (written.empty() ? "" : ", ") + std::string(file);
-      }
-      std::cout << "\nWritten to " << args.out << ": " << written << "\n";
-    }
-  }
+  print_report(job, records, args, complete);
   if (!complete) {
     std::cerr << "smc: interrupted after " << records.size() << " of " << job.spec.sampler->size()
               << " samples"

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include <smc/compose/design_config.h>
-#include <smc/compose/operating_config.h>
+#include <smc/compose/trim_config.h>
 #include <smc/report/operating_report.h>
 
 namespace smc::cli::command {
@@ -22,57 +22,12 @@ struct Args {
 
 int run(const Args& args) {
   const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
-  const compose::Section top = config.top();
-  top.allow_only(compose::design_sections());
-  const compose::Section plant = top.table("plant");
-  if (!plant.present()) {
-    throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
-  }
-  const LoadedPlant loaded =
-      compose::load_configured_plant(config, plant, PluginSearchPath::from_environment());
-  const PlantInfo& info = loaded.info;
-  const compose::Section trim = plant.table("trim");
-  const compose::Section schedule = top.table("schedule");
-  if (!trim.present() && !schedule.present()) {
-    throw ConfigError(config.source() + ": nothing to trim: add [plant.trim] fixing " +
-                      std::to_string(info.input_names.size()) + " of the states and inputs, e.g. " +
-                      info.state_names.front() + " = 1.0 (the others are solved for)");
-  }
-  const std::optional<TrimSpec> spec = compose::read_trim(trim, info);
-  std::vector<OperatingModel> points;
-  std::vector<std::string> titles;
-  if (spec || !schedule.present()) {
-    points.push_back(compose::configured_operating_model(trim, *loaded.plant, spec));
-    titles.push_back("[plant.trim]");
-  }
-  if (schedule.present()) {
-    study::Problem problem;
-    if (top.table("reference").has("output")) {
-      problem.tracked_outputs = top.table("reference").strings("output");
-    }
-    problem.schedule = compose::read_schedule(schedule, trim, info, problem.tracked_outputs);
-    int k = 0;
-    for (ScheduledDesign& p :
-         compose::configured_schedule_points(schedule, problem, *loaded.plant)) {
-      titles.push_back("[schedule] point " + std::to_string(++k));
-      points.push_back(std::move(p.point));
-    }
-  }
+  const compose::TrimJob job = compose::prepare_trim(config, PluginSearchPath::from_environment());
   std::ostringstream text;
   if (args.json) {
-    nlohmann::json list = nlohmann::json::array();
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      nlohmann::json j = report::trim_json(points[k], info);
-      j["condition"] = titles[k];
-      list.push_back(std::move(j));
-    }
-    text << (list.size() == 1 ? list.front() : list).dump(2) << "\n";
+    text << report::trim_job_json(job).dump(2) << "\n";
   } else {
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      if (k > 0) text << "\n";
-      text << titles[k] << ": ";
-      report::print_trim(text, points[k], info);
-    }
+    report::print_trim_job(text, job);
   }
   print_or_write(text.str(), args.output);
   return kOk;

@@ -36,9 +36,8 @@ struct Args {
   std::vector<std::string> unsets;
 };
 
-int run(const Args& args) {
-  Distributed cluster(args.threads);
-  compose::TuneJob job = cluster.prepare<compose::TuneJob>(
+compose::TuneJob prepare(const Args& args, Distributed& cluster) {
+  return cluster.prepare<compose::TuneJob>(
       [&] {
         const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
         return compose::prepare_tune(
@@ -51,21 +50,21 @@ int run(const Args& args) {
       [](const compose::TuneJob& j) {
         return j.config->toml_text() + "\n" + std::to_string(j.setup.spec.optimizer.seed);
       });
-  if (!cluster.leader()) {
-    cluster.serve(compose::tune_task(job));
-    return kOk;
-  }
-  if (!args.out.empty()) output::check_output_dir(args.out, args.force);
-  if (args.pareto > 0) (void)report::pareto_constraint(job);  // Before the long search.
+}
 
-  const study::OptimizerOptions& o = job.setup.spec.optimizer;
-  const std::size_t budget =
-      static_cast<std::size_t>(1 + (o.global == "none" ? 0 : o.global_evaluations) +
-                               (o.local == "none" ? 0 : o.local_evaluations));
+// What the search found: the tuning, and the Pareto sweep and worst-case search when asked.
+struct Found {
+  study::TuneResult result;
+  std::optional<report::ParetoSweep> sweep;
+  compose::WorstCaseSearch worst;
+  bool worst_case = false;
+};
+
+// Shows the best so far on the progress line, and each new best on its own line when stderr
+// is not a terminal.
+study::TuneObserver progress_observer(output::Progress& progress, int& last_best) {
   const bool terminal = ::isatty(STDERR_FILENO) == 1;
-  output::Progress progress("tune", budget);
-  int last_best = 0;
-  const study::TuneObserver observer = [&](const study::HistoryEntry& e,
+  return [&progress, &last_best, terminal](const study::HistoryEntry& e,
                                            const study::HistoryEntry& best) {
     // Until a feasible point is found the best is the least violating, whatever its objective.
     const std::string label =
@@ -78,36 +77,63 @@ int run(const Args& args) {
                 << "): " << label << "\n";
     }
   };
-  study::TuneResult result;
-  std::optional<report::ParetoSweep> sweep;
-  compose::WorstCaseSearch worst;
-  const bool worst_case = !job.setup.worst_case.box.empty();
-  {
-    const InterruptGuard guard;
-    result = worst_case ? compose::tune_worst_case(job, worst, observer, &interrupted)
-                        : compose::run_tune(job, observer, &interrupted, &cluster.runner());
-    progress.finish();
-    if (args.pareto > 0 && !interrupted) {
-      std::cerr << "smc tune: tracing the trade-off with " << args.pareto << " more tunings\n";
-      sweep = report::pareto_sweep(job, result, args.pareto, &interrupted);
-    }
+}
+
+// Tunes (against the worst case when [tune.worst_case] is given), then traces the Pareto
+// front when asked, until done or interrupted.
+void search(compose::TuneJob& job, const Args& args, Distributed& cluster, Found& found) {
+  const study::OptimizerOptions& o = job.setup.spec.optimizer;
+  const std::size_t budget =
+      static_cast<std::size_t>(1 + (o.global == "none" ? 0 : o.global_evaluations) +
+                               (o.local == "none" ? 0 : o.local_evaluations));
+  output::Progress progress("tune", budget);
+  int last_best = 0;
+  const study::TuneObserver observer = progress_observer(progress, last_best);
+  found.worst_case = !job.setup.worst_case.box.empty();
+  const InterruptGuard guard;
+  found.result = found.worst_case
+                     ? compose::tune_worst_case(job, found.worst, observer, &interrupted)
+                     : compose::run_tune(job, observer, &interrupted, &cluster.runner());
+  progress.finish();
+  if (args.pareto > 0 && !interrupted) {
+    std::cerr << "smc tune: tracing the trade-off with " << args.pareto << " more tunings\n";
+    found.sweep = report::pareto_sweep(job, found.result, args.pareto, &interrupted);
   }
-  const report::ParetoSweep* front = sweep ? &*sweep : nullptr;
-  const report::TuneExtras extras{front, worst_case ? &worst : nullptr};
+}
+
+void print_tuning(const compose::TuneJob& job, const study::TuneResult& result,
+                  const report::TuneExtras& extras, const Args& args) {
+  if (args.json) {
+    std::cout << report::tuning_json(job, result, extras).dump(2) << "\n";
+    return;
+  }
+  std::cout << report::tuning_report(job, result, extras);
+  if (!args.out.empty()) {
+    std::cout << "\nWritten to " << args.out << ": tuned.toml (fly it with `smc simulate "
+              << args.out << "/tuned.toml`), tuning.json, report.md, convergence.png, "
+              << (extras.pareto != nullptr ? "pareto.csv, pareto.png, " : "") << "scenarios/\n";
+  }
+}
+
+int run(const Args& args) {
+  Distributed cluster(args.threads);
+  compose::TuneJob job = prepare(args, cluster);
+  if (!cluster.leader()) {
+    cluster.serve(compose::tune_task(job));
+    return kOk;
+  }
+  if (!args.out.empty()) output::check_output_dir(args.out, args.force);
+  if (args.pareto > 0) (void)report::pareto_constraint(job);  // Before the long search.
+  Found found;
+  search(job, args, cluster, found);
+  const study::TuneResult& result = found.result;
+  const report::TuneExtras extras{found.sweep ? &*found.sweep : nullptr,
+                                  found.worst_case ? &found.worst : nullptr};
 
   std::vector<std::string> notes;
   if (!args.out.empty()) notes = report::write_tuning(args.out, true, job, result, extras);
   for (const std::string& note : notes) std::cerr << "smc: warning: " << note << "\n";
-  if (args.json) {
-    std::cout << report::tuning_json(job, result, extras).dump(2) << "\n";
-  } else {
-    std::cout << report::tuning_report(job, result, extras);
-    if (!args.out.empty()) {
-      std::cout << "\nWritten to " << args.out << ": tuned.toml (fly it with `smc simulate "
-                << args.out << "/tuned.toml`), tuning.json, report.md, convergence.png, "
-                << (front != nullptr ? "pareto.csv, pareto.png, " : "") << "scenarios/\n";
-    }
-  }
+  print_tuning(job, result, extras, args);
   // The findings the report holds that must not be missed, on stderr too.
   for (const std::string& w : report::tuning_warnings(job, result)) {
     std::cerr << "smc: warning: " << w << "\n";

@@ -96,18 +96,10 @@ std::vector<std::string> default_compare_metrics(const PlantInfo& info,
   return out;
 }
 
-CompareSetup read_compare(const Config& config) {
-  const Section compare = config.top().table("compare");
-  if (!compare.present()) {
-    throw ConfigError(config.source() +
-                      ": no [compare] section: add axes of variants, e.g. [[compare.reaching]] "
-                      "blocks with name and set (see docs/compare.md)");
-  }
-  CompareSetup out;
-  if (compare.has("rank_by")) out.rank_by = compare.string("rank_by");
-  if (compare.has("metrics")) out.metrics = compare.strings("metrics");
-  const bool redesign = compare.flag_or("redesign", false);
-  // Axes in the order of the file (a TOML table does not keep it).
+namespace {
+
+// The axes of [compare], in the order of the file (a TOML table does not keep it).
+std::vector<std::string> axis_keys(const Section& compare) {
   std::vector<std::pair<int, std::string>> axes;
   for (const std::string& key : compare.keys()) {
     if (key == "rank_by" || key == "metrics" || key == "redesign") continue;
@@ -122,32 +114,75 @@ CompareSetup read_compare(const Config& config) {
     axes.emplace_back(n.source().begin.line, key);
   }
   std::sort(axes.begin(), axes.end());
-  std::vector<std::string> unsettable;  // Every key some choice sets.
-  for (const auto& [line, key] : axes) {
-    CompareAxis axis{key, {}};
-    std::vector<std::string> names;
-    for (const Section& s : compare.tables(key)) {
-      axis.choices.push_back(read_choice(
-          s, names, key == kScenarioAxis ? std::optional<bool>(redesign) : std::nullopt));
-      names.push_back(axis.choices.back().name);
-      for (const std::string& k : axis.choices.back().keys) unsettable.push_back(k);
-    }
-    if (axis.choices.empty()) {
-      throw compare.error(key, "is an empty axis: give it at least one variant, or remove it");
-    }
-    if (key == kScenarioAxis) {
-      for (const CompareChoice& c : axis.choices) {
-        if (c.tuned) {
-          throw ConfigError(c.where +
-                            ": a scenario cannot be tuned; mark a design variant "
-                            "tuned = true instead");
-        }
-      }
-      out.scenarios = std::move(axis.choices);
-    } else {
-      out.axes.push_back(std::move(axis));
+  std::vector<std::string> keys;
+  for (const auto& [line, key] : axes) keys.push_back(key);
+  return keys;
+}
+
+// The axis `key` of [compare] into `out` (its scenarios, or a design axis); every key one of
+// its choices sets is added to `unsettable`.
+void read_axis(const Section& compare, const std::string& key, bool redesign,
+               std::vector<std::string>& unsettable, CompareSetup& out) {
+  CompareAxis axis{key, {}};
+  std::vector<std::string> names;
+  for (const Section& s : compare.tables(key)) {
+    axis.choices.push_back(
+        read_choice(s, names, key == kScenarioAxis ? std::optional<bool>(redesign) : std::nullopt));
+    names.push_back(axis.choices.back().name);
+    for (const std::string& k : axis.choices.back().keys) unsettable.push_back(k);
+  }
+  if (axis.choices.empty()) {
+    throw compare.error(key, "is an empty axis: give it at least one variant, or remove it");
+  }
+  if (key != kScenarioAxis) {
+    out.axes.push_back(std::move(axis));
+    return;
+  }
+  for (const CompareChoice& c : axis.choices) {
+    if (c.tuned) {
+      throw ConfigError(c.where +
+                        ": a scenario cannot be tuned; mark a design variant "
+                        "tuned = true instead");
     }
   }
+  out.scenarios = std::move(axis.choices);
+}
+
+// An unset key must exist somewhere, or it is a typo.
+void check_unsets(const Config& config, const CompareSetup& setup,
+                  const std::vector<std::string>& unsettable) {
+  const auto check = [&](const CompareChoice& c) {
+    for (const std::string& key : c.unset) {
+      if (!has_key(config.root(), key) &&
+          std::find(unsettable.begin(), unsettable.end(), key) == unsettable.end()) {
+        throw UnknownKeyError(c.where + " ('" + c.name +
+                              "') unset: the configuration has no key '" + key +
+                              "' and no variant sets it");
+      }
+    }
+  };
+  for (const CompareAxis& axis : setup.axes) {
+    for (const CompareChoice& c : axis.choices) check(c);
+  }
+  for (const CompareChoice& c : setup.scenarios) check(c);
+}
+
+}  // namespace
+
+CompareSetup read_compare(const Config& config) {
+  const Section compare = config.top().table("compare");
+  if (!compare.present()) {
+    throw ConfigError(config.source() +
+                      ": no [compare] section: add axes of variants, e.g. [[compare.reaching]] "
+                      "blocks with name and set (see docs/compare.md)");
+  }
+  CompareSetup out;
+  if (compare.has("rank_by")) out.rank_by = compare.string("rank_by");
+  if (compare.has("metrics")) out.metrics = compare.strings("metrics");
+  const bool redesign = compare.flag_or("redesign", false);
+  std::vector<std::string> unsettable;  // Every key some choice sets.
+  for (const std::string& key : axis_keys(compare))
+    read_axis(compare, key, redesign, unsettable, out);
   if (out.axes.empty()) {
     throw compare.error(
         "give at least one design axis, e.g. [[compare.reaching]] blocks with "
@@ -162,21 +197,7 @@ CompareSetup read_compare(const Config& config) {
                              false,
                              redesign ? StudyDesign::kRedesigned : StudyDesign::kNominal});
   }
-  // An unset key must exist somewhere, or it is a typo.
-  const auto check_unsets = [&](const CompareChoice& c) {
-    for (const std::string& key : c.unset) {
-      if (!has_key(config.root(), key) &&
-          std::find(unsettable.begin(), unsettable.end(), key) == unsettable.end()) {
-        throw UnknownKeyError(c.where + " ('" + c.name +
-                              "') unset: the configuration has no key '" + key +
-                              "' and no variant sets it");
-      }
-    }
-  };
-  for (const CompareAxis& axis : out.axes) {
-    for (const CompareChoice& c : axis.choices) check_unsets(c);
-  }
-  for (const CompareChoice& c : out.scenarios) check_unsets(c);
+  check_unsets(config, out, unsettable);
   return out;
 }
 

@@ -24,8 +24,10 @@ void Config::apply_override(const std::string& assignment) {
   if (!parsed.given.empty()) given_[key] = parsed.given;
 }
 
-void Config::set(const std::string& key, const toml::node& value, const std::string& source) {
-  given_.erase(key);
+namespace {
+
+// The dot-separated parts of `key`, none empty.
+std::vector<std::string> key_parts(const std::string& key, const std::string& source) {
   std::vector<std::string> parts;
   std::stringstream ks(key);
   for (std::string part; std::getline(ks, part, '.');) {
@@ -33,28 +35,36 @@ void Config::set(const std::string& key, const toml::node& value, const std::str
     parts.push_back(part);
   }
   if (parts.empty()) throw ConfigError(source + ": give a key");
-  // "name[i][j]" → name and its indices.
-  const auto split = [&](const std::string& part) {
-    std::string name = part;
-    std::vector<std::size_t> index;
-    while (!name.empty() && name.back() == ']') {
-      const std::size_t open = name.rfind('[');
-      const std::string digits =
-          open == std::string::npos ? "" : name.substr(open + 1, name.size() - open - 2);
-      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
-          digits.size() > 9) {
-        throw ConfigError(source + ": '" + part +
-                          "' is not name[index]; an element is written like reaching.lambda[0] "
-                          "or surface.Q[1][1]");
-      }
-      index.insert(index.begin(), static_cast<std::size_t>(std::stoul(digits)));
-      name.erase(open);
+  return parts;
+}
+
+// "name[i][j]" → name and its indices.
+std::pair<std::string, std::vector<std::size_t>> split_indices(const std::string& part,
+                                                               const std::string& source) {
+  std::string name = part;
+  std::vector<std::size_t> index;
+  while (!name.empty() && name.back() == ']') {
+    const std::size_t open = name.rfind('[');
+    const std::string digits =
+        open == std::string::npos ? "" : name.substr(open + 1, name.size() - open - 2);
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+        digits.size() > 9) {
+      throw ConfigError(source + ": '" + part +
+                        "' is not name[index]; an element is written like reaching.lambda[0] "
+                        "or surface.Q[1][1]");
     }
-    return std::make_pair(name, index);
-  };
-  toml::table* table = &root_;
+    index.insert(index.begin(), static_cast<std::size_t>(std::stoul(digits)));
+    name.erase(open);
+  }
+  return {name, index};
+}
+
+// The table that holds the last part of `key`, missing tables created on the way.
+toml::table* parent_table(toml::table& root, const std::vector<std::string>& parts,
+                          const std::string& key, const std::string& source) {
+  toml::table* table = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    const auto [name, index] = split(parts[i]);
+    const auto [name, index] = split_indices(parts[i], source);
     toml::node* child = table->get(name);
     if (child == nullptr && index.empty()) {
       table->insert(name, toml::table{});
@@ -79,21 +89,23 @@ void Config::set(const std::string& key, const toml::node& value, const std::str
     }
     table = child->as_table();
   }
-  // An element of an array: name[i] or name[i][j] (a row of a matrix, then its entry).
-  auto [last, index] = split(parts.back());
-  if (index.empty()) {
-    table->insert_or_assign(parts.back(), value);
-    overrides_[key] = source;
-    return;
-  }
+  return table;
+}
+
+// Sets the element `index` of the array `last` of `table`: name[i], or name[i][j] (a row of a
+// matrix, then its entry).
+void set_array_element(const toml::table& root, toml::table& table,
+                       const std::vector<std::string>& parts, const std::string& key,
+                       const std::string& last, const std::vector<std::size_t>& index,
+                       const toml::node& value, const std::string& source) {
   const std::string whole = key.substr(0, key.size() - (parts.back().size() - last.size()));
-  toml::node* node = last.empty() ? nullptr : table->get(last);
+  toml::node* node = last.empty() ? nullptr : table.get(last);
   // An element of a truth parameter starts from the nominal's value: plant.truth.A[0][0] with
   // no plant.truth.A copies plant.params.A first.
   if (node == nullptr && parts.size() == 3 && parts[0] == "plant" && parts[1] == "truth") {
-    if (const toml::node* nominal = toml::at_path(root_, "plant.params." + last).node()) {
-      table->insert(last, *nominal);
-      node = table->get(last);
+    if (const toml::node* nominal = toml::at_path(root, "plant.params." + last).node()) {
+      table.insert(last, *nominal);
+      node = table.get(last);
     }
   }
   for (std::size_t level = 0; level < index.size(); ++level) {
@@ -115,12 +127,26 @@ void Config::set(const std::string& key, const toml::node& value, const std::str
     throw ConfigError(source + ": " + key + " is itself an array; index down to one number");
   }
   // Replace the element in its array (a node cannot be assigned across types in place).
-  toml::node* parent = table->get(last);
+  toml::node* parent = table.get(last);
   for (std::size_t level = 0; level + 1 < index.size(); ++level) {
     parent = parent->as_array()->get(index[level]);
   }
   toml::array& row = *parent->as_array();
   row.replace(row.begin() + static_cast<std::ptrdiff_t>(index.back()), value);
+}
+
+}  // namespace
+
+void Config::set(const std::string& key, const toml::node& value, const std::string& source) {
+  given_.erase(key);
+  const std::vector<std::string> parts = key_parts(key, source);
+  toml::table* table = parent_table(root_, parts, key, source);
+  const auto [last, index] = split_indices(parts.back(), source);
+  if (index.empty()) {
+    table->insert_or_assign(parts.back(), value);
+  } else {
+    set_array_element(root_, *table, parts, key, last, index, value, source);
+  }
   overrides_[key] = source;
 }
 

@@ -60,6 +60,14 @@ std::string plugin_reference(const Config& config, const std::string& reference)
   return reference;
 }
 
+Section plant_section(const Config& config) {
+  Section plant = config.top().table("plant");
+  if (!plant.present()) {
+    throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
+  }
+  return plant;
+}
+
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path) {
   plant.allow_only({"plugin", "params", "trim", "truth"});
@@ -265,8 +273,10 @@ const char* default_design_config() {
   return generated::kDefaultDesignConfig;
 }
 
-DesignJob run_design(const Config& config, const PluginSearchPath& path) {
-  const Section top = config.top();
+namespace {
+
+// The top level of a design: known sections, each a table, and a controller to design.
+void check_design_top(const Section& top) {
   top.allow_only(design_sections());
   for (const std::string& key : top.keys()) {
     if (key != "title" && !top.node(key).is_table()) {
@@ -274,22 +284,17 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     }
   }
   if (top.has("title")) (void)top.string("title");
-
   const Section controller = top.table("controller");
   if (controller.string_or("kind", "designed") == "fixed") {
     throw controller.error("kind",
                            "is \"fixed\": the gains are given, there is nothing to "
                            "design; fly them with `smc simulate`");
   }
+}
 
-  DesignJob job;
-  job.config_source = config.source();
-  job.config = output::table_json(config.root());
-
-  const Section plant = top.table("plant");
-  if (!plant.present()) {
-    throw ConfigError(config.source() + ": missing [plant]: add [plant] with plugin = \"name\"");
-  }
+// [plant]: the nominal plant, its truth, and the operating point of [plant.trim].
+void load_design_plant(const Config& config, const PluginSearchPath& path, DesignJob& job) {
+  const Section plant = plant_section(config);
   job.plant = load_configured_plant(config, plant, path);
   job.truth = load_truth_plant(plant, job.plant);
   const Section trim = plant.table("trim");
@@ -297,11 +302,14 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   try {
     job.operating = configured_operating_model(trim, *job.plant.plant, job.problem.trim);
   } catch (const InvalidArgument& e) {
-    throw model_error(e.what(), top);
+    throw model_error(e.what(), config.top());
   }
-  const LinearModel& model = job.operating.model;
+}
 
-  // Each component is read and built once here, so that its errors carry their location.
+// [surface], [reaching] and [smoothing]: each component is read and built once here, so that
+// its errors carry their location.
+void read_design_components(const Section& top, DesignJob& job) {
+  const LinearModel& model = job.operating.model;
   const Section surface = top.table("surface");
   const DesignerComponent& designer =
       find_configured(surface, "designer", kDefaultDesigner, surface_designers(), "designer");
@@ -317,9 +325,13 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
   (void)build_configured(reaching, law, law_keys, model.num_inputs());
   job.problem.nonlinear_on = nonlinear_on(reaching);
 
-  const Section smoothing = top.table("smoothing");
-  job.problem.smoothing = read_smoothing(smoothing, &job.delta);
+  job.problem.smoothing = read_smoothing(top.table("smoothing"), &job.delta);
+}
 
+// [reference] output, and the run-time sections: one validation for one configuration,
+// whichever command reads it, although a design does not fly them.
+void read_design_run_sections(const Section& top, DesignJob& job) {
+  const LinearModel& model = job.operating.model;
   const Section reference = top.table("reference");
   // The command signal's keys are checked by prepare_simulation(); the design needs `output`.
   // With a kind, read_reference() below checks the signal's keys.
@@ -332,15 +344,12 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
       }
     }
   }
-
-  // One validation for one configuration, whichever command reads it: the run-time sections
-  // are checked here too, although a design does not fly them.
   if (reference.present() && reference.has("kind"))
     job.problem.reference = read_reference(reference);
   read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
                   job.problem.simulation, job.operating.point.x);
-  const Section schedule = top.table("schedule");
-  job.problem.schedule = read_schedule(schedule, trim, job.plant.info, job.problem.tracked_outputs);
+  job.problem.schedule = read_schedule(top.table("schedule"), top.table("plant").table("trim"),
+                                       job.plant.info, job.problem.tracked_outputs);
   read_metrics(top.table("metrics"), job.problem.metrics);
   read_settling(top.table("settling"), job.problem.metrics, job.problem.settle);
   job.problem.requirements = read_requirements(
@@ -350,19 +359,22 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
                     job.problem.tracked_outputs.empty()
                         ? std::vector<std::string>{}
                         : std::vector<std::string>{job.problem.tracked_outputs.front()}));
+}
 
+// The design chain at the operating point and at every [schedule] point, its refusals located.
+void design_configured(const Section& top, DesignJob& job) {
   job.problem.uncertainty = uncertainty(top.table("uncertainty"), *job.truth.plant, job.operating,
                                         job.uncertainty_origin);
-  job.schedule = configured_schedule_points(schedule, job.problem, *job.plant.plant);
+  job.schedule = configured_schedule_points(top.table("schedule"), job.problem, *job.plant.plant);
   try {
-    job.design = study::design_problem(job.problem, model, job.operating.point);
+    job.design = study::design_problem(job.problem, job.operating.model, job.operating.point);
     study::design_schedule(job.problem, job.schedule);
   } catch (const ParameterError& e) {
     // Refusals at design time, e.g. a weight Q of the wrong size for this plant, or a bound of
     // [uncertainty] that the law's ρ cannot use.
-    const Section& at = e.component() == job.problem.law.name ? reaching
-                        : e.component() == "uncertainty"      ? top.table("uncertainty")
-                                                              : surface;
+    const Section at = e.component() == job.problem.law.name ? top.table("reaching")
+                       : e.component() == "uncertainty"      ? top.table("uncertainty")
+                                                             : top.table("surface");
     throw located(at, e);
   } catch (const InvalidArgument& e) {
     throw model_error(e.what(), top);
@@ -370,6 +382,20 @@ DesignJob run_design(const Config& config, const PluginSearchPath& path) {
     // Control-theoretic refusals keep their type, located at the section of the failed step.
     throw design_step_error(e, top);
   }
+}
+
+}  // namespace
+
+DesignJob run_design(const Config& config, const PluginSearchPath& path) {
+  const Section top = config.top();
+  check_design_top(top);
+  DesignJob job;
+  job.config_source = config.source();
+  job.config = output::table_json(config.root());
+  load_design_plant(config, path, job);
+  read_design_components(top, job);
+  read_design_run_sections(top, job);
+  design_configured(top, job);
   check_design_finite(job, top);
   if (job.problem.schedule) {
     job.schedule_warnings = schedule_warnings(job.schedule, schedule_variable(job));

@@ -100,8 +100,11 @@ std::vector<study::ObjectiveTerm> default_objective(const PlantInfo& info) {
   return terms;
 }
 
-TuneSetup read_tune(const Config& config, const SimulationJob& base) {
-  const Section tune = config.top().table("tune");
+namespace {
+
+// [tune], checked to exist and to hold only the keys a tuning has.
+Section tune_section(const Config& config) {
+  Section tune = config.top().table("tune");
   if (!tune.present()) {
     throw ConfigError(config.source() +
                       ": no [tune] section: add [[tune.variables]] with key, min and max (see "
@@ -129,17 +132,12 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
                    "redesign",
                    "noise_realizations",
                    "validation_realizations"});
-  const bool redesign = tune.flag_or("redesign", false);
-  const PlantInfo& info = base.plant.info;
-  std::vector<std::string> tracked;
-  for (const TrackedReference& r : base.references) {
-    tracked.push_back(info.state_names[static_cast<std::size_t>(r.state)]);
-  }
-  const Metrics layout = metric_layout(info.state_names, info.input_names,
-                                       static_cast<Eigen::Index>(info.input_names.size()), tracked);
-  TuneSetup out;
-  study::TuneSpec& spec = out.spec;
+  return tune;
+}
 
+// [[tune.variables]]: each key once; without a start, the search starts from the configured
+// value when it is in the box.
+void read_variables(const Config& config, const Section& tune, study::TuneSpec& spec) {
   const std::vector<Section> variables = tune.tables("variables");
   if (variables.empty()) {
     throw tune.error("variables",
@@ -149,7 +147,6 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   std::set<std::string> keys;
   for (const Section& v : variables) {
     spec.variables.push_back(read_variable(v));
-    // Without a start, the search starts from the configured value when it is in the box.
     study::TuneVariable& var = spec.variables.back();
     const toml::node* given = toml::at_path(config.root(), var.key).node();
     if (!var.start && given != nullptr && given->is_number()) {
@@ -160,7 +157,12 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
       throw v.error("key", "'" + spec.variables.back().key + "' is tuned twice");
     }
   }
+}
 
+// [[tune.objective]] (or the default), and how the scenarios' scores are combined.
+void read_objective(const Section& tune, const PlantInfo& info, const Metrics& layout,
+                    TuneSetup& out) {
+  study::TuneSpec& spec = out.spec;
   if (tune.has("objective")) {
     for (const Section& t : tune.tables("objective")) {
       spec.objective.push_back(read_term(t, layout));
@@ -188,7 +190,12 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   }
   spec.max_weight = tune.number_or("max_weight", 1.0);
   if (!(spec.max_weight >= 0.0)) throw tune.error("max_weight", "must be >= 0");
+}
 
+// [tune] constraints (else [requirements]'s bounds) and settled.
+void read_constraints(const Section& tune, const SimulationJob& base, const Metrics& layout,
+                      TuneSetup& out) {
+  study::TuneSpec& spec = out.spec;
   if (tune.has("constraints")) {
     for (const std::string& text : tune.strings("constraints")) {
       try {
@@ -205,7 +212,24 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
     out.constraints_origin = "[requirements]";
   }
   spec.settled = tune.flag_or("settled", base.requirements.settled);
+}
 
+// A count of noise realizations: each is a flight of every noisy scenario at every point, so a
+// few to a few dozen is the useful range.
+std::size_t realization_count(const Section& tune, const char* key, int fallback, int lowest) {
+  if (!tune.has(key)) return static_cast<std::size_t>(fallback);
+  const double v = tune.number(key);
+  if (!(v >= lowest && v <= 10000) || v != std::floor(v)) {
+    throw tune.error(key, "must be a whole number of realizations in [" + std::to_string(lowest) +
+                              ", 10000] (each is a flight per scenario and point), got " +
+                              format_number(v));
+  }
+  return static_cast<std::size_t>(v);
+}
+
+// The optimizer's options, each key checked alone (the others at their defaults) so that its
+// error names it; sensitivity and the noise realizations.
+void read_optimizer(const Section& tune, study::TuneSpec& spec) {
   study::OptimizerOptions& o = spec.optimizer;
   o.global = tune.string_or("global", o.global);
   o.local = tune.string_or("local", o.local);
@@ -217,21 +241,8 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
   o.seed = static_cast<std::uint64_t>(whole(tune, "seed", 1, 0));
   o.tolerance = tune.number_or("tolerance", o.tolerance);
   spec.sensitivity = tune.flag_or("sensitivity", true);
-  // Each realization is a flight of every noisy scenario at every point: a few to a few
-  // dozen is the useful range.
-  const auto realizations = [&](const char* key, int fallback, int lowest) {
-    if (!tune.has(key)) return static_cast<std::size_t>(fallback);
-    const double v = tune.number(key);
-    if (!(v >= lowest && v <= 10000) || v != std::floor(v)) {
-      throw tune.error(key, "must be a whole number of realizations in [" + std::to_string(lowest) +
-                                ", 10000] (each is a flight per scenario and point), got " +
-                                format_number(v));
-    }
-    return static_cast<std::size_t>(v);
-  };
-  spec.realizations = realizations("noise_realizations", 1, 1);
-  spec.validation = realizations("validation_realizations", 20, 0);
-  // Each key checked alone (the others at their defaults), so that its error names it.
+  spec.realizations = realization_count(tune, "noise_realizations", 1, 1);
+  spec.validation = realization_count(tune, "validation_realizations", 20, 0);
   const auto check = [&](const char* key, const auto& change) {
     study::OptimizerOptions alone;
     change(alone);
@@ -249,42 +260,69 @@ TuneSetup read_tune(const Config& config, const SimulationJob& base) {
     d.starts = o.starts;
     d.global_evaluations = o.global_evaluations;
   });
+}
 
+// [tune.worst_case]: the box of uncertain parameters searched for the worst point.
+void read_worst_case(const Section& tune, bool redesign, WorstCaseSpec& out) {
   const Section worst = tune.table("worst_case");
-  if (worst.present()) {
-    worst.allow_only({"box", "evaluations", "rounds"});
-    const Section box = worst.table("box");
-    if (!box.present() || box.keys().empty()) {
-      throw worst.error("box",
-                        "give the uncertain parameters and their ranges: box = { "
-                        "\"plant.params.dB_LO\" = [-0.3, 0.0] }");
-    }
-    for (const std::string& key : box.keys()) {
-      const Eigen::VectorXd range = box.vector(key);
-      if (range.size() != 2 || !range.allFinite() || !(range(0) < range(1))) {
-        throw box.error(key, "must be [low, high] with low < high, finite");
-      }
-      const StudyDesign design = redesign ? StudyDesign::kRedesigned : StudyDesign::kNominal;
-      out.worst_case.box.push_back({study_key(key, design), range(0), range(1), design});
-    }
-    out.worst_case.evaluations = whole(worst, "evaluations", 60, 2);
-    out.worst_case.rounds = whole(worst, "rounds", 3, 1);
+  if (!worst.present()) return;
+  worst.allow_only({"box", "evaluations", "rounds"});
+  const Section box = worst.table("box");
+  if (!box.present() || box.keys().empty()) {
+    throw worst.error("box",
+                      "give the uncertain parameters and their ranges: box = { "
+                      "\"plant.params.dB_LO\" = [-0.3, 0.0] }");
   }
-  if (tune.has("scenarios")) {
-    std::vector<std::string> names;
-    for (const Section& s : tune.tables("scenarios")) {
-      out.scenarios.push_back(read_scenario(s, names, redesign));
-      names.push_back(out.scenarios.back().name);
+  for (const std::string& key : box.keys()) {
+    const Eigen::VectorXd range = box.vector(key);
+    if (range.size() != 2 || !range.allFinite() || !(range(0) < range(1))) {
+      throw box.error(key, "must be [low, high] with low < high, finite");
     }
-    if (out.scenarios.empty()) {
-      throw tune.error("scenarios",
-                       "is empty: give [[tune.scenarios]] blocks, or leave the key out to tune "
-                       "on the configuration as it is");
-    }
-  } else {
-    out.scenarios.push_back(
+    const StudyDesign design = redesign ? StudyDesign::kRedesigned : StudyDesign::kNominal;
+    out.box.push_back({study_key(key, design), range(0), range(1), design});
+  }
+  out.evaluations = whole(worst, "evaluations", 60, 2);
+  out.rounds = whole(worst, "rounds", 3, 1);
+}
+
+// [[tune.scenarios]], or one "nominal" scenario of the configuration as it is.
+void read_scenarios(const Section& tune, bool redesign, std::vector<TuneScenario>& out) {
+  if (!tune.has("scenarios")) {
+    out.push_back(
         {"nominal", "tune", {}, redesign ? StudyDesign::kRedesigned : StudyDesign::kNominal});
+    return;
   }
+  std::vector<std::string> names;
+  for (const Section& s : tune.tables("scenarios")) {
+    out.push_back(read_scenario(s, names, redesign));
+    names.push_back(out.back().name);
+  }
+  if (out.empty()) {
+    throw tune.error("scenarios",
+                     "is empty: give [[tune.scenarios]] blocks, or leave the key out to tune "
+                     "on the configuration as it is");
+  }
+}
+
+}  // namespace
+
+TuneSetup read_tune(const Config& config, const SimulationJob& base) {
+  const Section tune = tune_section(config);
+  const bool redesign = tune.flag_or("redesign", false);
+  const PlantInfo& info = base.plant.info;
+  std::vector<std::string> tracked;
+  for (const TrackedReference& r : base.references) {
+    tracked.push_back(info.state_names[static_cast<std::size_t>(r.state)]);
+  }
+  const Metrics layout = metric_layout(info.state_names, info.input_names,
+                                       static_cast<Eigen::Index>(info.input_names.size()), tracked);
+  TuneSetup out;
+  read_variables(config, tune, out.spec);
+  read_objective(tune, info, layout, out);
+  read_constraints(tune, base, layout, out);
+  read_optimizer(tune, out.spec);
+  read_worst_case(tune, redesign, out.worst_case);
+  read_scenarios(tune, redesign, out.scenarios);
   return out;
 }
 

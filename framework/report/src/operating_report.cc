@@ -148,4 +148,22 @@ nlohmann::json trim_json(const OperatingModel& operating, const PlantInfo& info)
   return j;
 }
 
+void print_trim_job(std::ostream& out, const compose::TrimJob& job) {
+  for (std::size_t k = 0; k < job.conditions.size(); ++k) {
+    if (k > 0) out << "\n";
+    out << job.conditions[k].title << ": ";
+    print_trim(out, job.conditions[k].point, job.plant.info);
+  }
+}
+
+nlohmann::json trim_job_json(const compose::TrimJob& job) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const compose::TrimCondition& c : job.conditions) {
+    nlohmann::json j = trim_json(c.point, job.plant.info);
+    j["condition"] = c.title;
+    list.push_back(std::move(j));
+  }
+  return list.size() == 1 ? list.front() : list;
+}
+
 }  // namespace smc::report

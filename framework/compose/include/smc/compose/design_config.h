@@ -48,15 +48,19 @@ const std::vector<std::string>& design_sections();
 ///         failures, DesignError/CareError when the design is impossible.
 DesignJob run_design(const Config& config, const PluginSearchPath& path);
 
-/// Loads and configures the nominal plant of [plant] (plugin relative to the file's folder if a
-/// path); [plant.trim] and [plant.truth] are allowed and read by the caller
-/// (operating_config.h, truth_config.h).
-/// @throws ConfigError, PluginError with the location of the offending key.
 /// A plant.plugin reference as the loader takes it: a relative path to a library ("./x.so",
 /// "build/x.so") resolved against the configuration's folder; a name, an absolute path or a
 /// Python plant unchanged.
 std::string plugin_reference(const Config& config, const std::string& reference);
 
+/// The [plant] table of `config`, which every command that flies or designs needs.
+/// @throws ConfigError "<source>: missing [plant]: ..." when it is absent.
+Section plant_section(const Config& config);
+
+/// Loads and configures the nominal plant of [plant] (plugin relative to the file's folder if a
+/// path); [plant.trim] and [plant.truth] are allowed and read by the caller
+/// (operating_config.h, truth_config.h).
+/// @throws ConfigError, PluginError with the location of the offending key.
 LoadedPlant load_configured_plant(const Config& config, const Section& plant,
                                   const PluginSearchPath& path);
 

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <smc/compose/trim_config.h>
+
 namespace smc::report {
 
 /// {"x": {state: value}, "u": {input: value}, "trimmed": bool} and, when trimmed, "free",
@@ -38,5 +40,13 @@ void print_trim(std::ostream& out, const OperatingModel& operating, const PlantI
 
 /// `smc trim --json`: operating_point_json() with "A", "B" and "eigenvalues".
 nlohmann::json trim_json(const OperatingModel& operating, const PlantInfo& info);
+
+/// What `smc trim` prints for `job`: each condition's title, then print_trim() of it, a blank
+/// line between conditions.
+void print_trim_job(std::ostream& out, const compose::TrimJob& job);
+
+/// `smc trim --json` for `job`: trim_json() of each condition with its "condition" (title);
+/// that object alone when there is one condition, else the array of them.
+nlohmann::json trim_job_json(const compose::TrimJob& job);
 
 }  // namespace smc::report
