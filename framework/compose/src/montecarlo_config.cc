@@ -55,20 +55,9 @@ study::Distribution read_distribution(const Section& s) {
   return d;
 }
 
-}  // namespace
-
-MonteCarloSetup read_montecarlo(const Config& config, std::optional<std::size_t> samples,
-                                std::optional<std::uint64_t> seed) {
-  const Section mc = config.top().table("montecarlo");
-  if (!mc.present()) {
-    throw ConfigError(config.source() +
-                      ": no [montecarlo] section: add [[montecarlo.parameters]] with key, "
-                      "distribution and its bounds (see docs/montecarlo.md)");
-  }
-  mc.allow_only({"samples", "seed", "sampling", "correlation", "parameters", "metrics", "rank_by",
-                 "worst", "redesign"});
-  MonteCarloSetup out;
-  out.design = mc.flag_or("redesign", false) ? StudyDesign::kRedesigned : StudyDesign::kNominal;
+// [[montecarlo.parameters]]: each a distribution of one key, or of several drawn each on its
+// own; no key sampled twice.
+void read_sampled_keys(const Section& mc, MonteCarloSetup& out) {
   for (const Section& p : mc.tables("parameters")) {
     const study::Distribution d = read_distribution(p);
     if (p.has("key") == p.has("keys")) {
@@ -94,6 +83,12 @@ MonteCarloSetup read_montecarlo(const Config& config, std::optional<std::size_t>
                    "distribution = \"uniform\", min = -0.3, max = 0");
   }
   for (const UncertainKey& k : out.parameters) out.plan.parameters.push_back(k.distribution);
+}
+
+// The plan's sample count, seed (each from the command line when given), sampling and
+// correlation, checked together.
+void read_plan(const Section& mc, std::optional<std::size_t> samples,
+               std::optional<std::uint64_t> seed, MonteCarloSetup& out) {
   const double count = samples ? static_cast<double>(*samples) : mc.number_or("samples", 1000.0);
   if (!(count >= 1.0) || count != std::floor(count) || count > static_cast<double>(kMaxSamples)) {
     const std::string text = format_number(count, 6);
@@ -129,6 +124,24 @@ MonteCarloSetup read_montecarlo(const Config& config, std::optional<std::size_t>
   } catch (const InvalidArgument& e) {
     throw mc.error(e.what());
   }
+}
+
+}  // namespace
+
+MonteCarloSetup read_montecarlo(const Config& config, std::optional<std::size_t> samples,
+                                std::optional<std::uint64_t> seed) {
+  const Section mc = config.top().table("montecarlo");
+  if (!mc.present()) {
+    throw ConfigError(config.source() +
+                      ": no [montecarlo] section: add [[montecarlo.parameters]] with key, "
+                      "distribution and its bounds (see docs/montecarlo.md)");
+  }
+  mc.allow_only({"samples", "seed", "sampling", "correlation", "parameters", "metrics", "rank_by",
+                 "worst", "redesign"});
+  MonteCarloSetup out;
+  out.design = mc.flag_or("redesign", false) ? StudyDesign::kRedesigned : StudyDesign::kNominal;
+  read_sampled_keys(mc, out);
+  read_plan(mc, samples, seed, out);
   if (mc.has("metrics")) out.metrics = mc.strings("metrics");
   if (mc.has("rank_by")) out.rank_by = mc.string("rank_by");
   const double worst = mc.number_or("worst", 10.0);

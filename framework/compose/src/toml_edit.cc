@@ -185,6 +185,10 @@ class Editor {
   void remove(const toml::node& o, const std::string& key);
   void insert(const Anchor& anchor, std::string_view name, const toml::node& value,
               const std::string& key);
+  void insert_inline(const Anchor& anchor, std::string_view name, const toml::node& value,
+                     const std::string& key);
+  void flatten(const toml::node& value, const std::string& dotted, const std::string& path,
+               std::vector<std::string>& statements) const;
   std::pair<std::size_t, std::string> section_end(std::size_t header_line) const;
   static std::string collapsed(std::string_view old);
 
@@ -290,54 +294,62 @@ void Editor::remove(const toml::node& o, const std::string& key) {
   notes_[last].push_back(note(key, "removed"));
 }
 
+constexpr const char* kNewKeySuffix = "; not in the file before";
+
+// A new key of an inline table: one more `key = value` before its closing brace.
+void Editor::insert_inline(const Anchor& anchor, std::string_view name, const toml::node& value,
+                           const std::string& key) {
+  const toml::table& t = *anchor.inline_table;
+  const std::size_t close = lines_.offset(t.source().end) - 1;
+  if (close >= text().size() || text()[close] != '}') {
+    throw TomlEditError(key + ": toml++ gave no usable source region for its inline table");
+  }
+  const std::size_t last = text().substr(0, close).find_last_not_of(" \t");
+  const bool empty = text()[last] == '{';
+  const std::string statement =
+      anchor.prefix + toml_key_text(name) + " = " + toml_value_text(value);
+  edits_.push_back({last + 1, last + 1,
+                    (empty ? " " : ", ") + statement + (empty && close == last + 1 ? " " : "")});
+  notes_[t.source().end.line].push_back(note(key, "added") + kNewKeySuffix);
+}
+
+// Statements, one a line: a table's keys as dotted keys.
+void Editor::flatten(const toml::node& value, const std::string& dotted, const std::string& path,
+                     std::vector<std::string>& statements) const {
+  const toml::table* t = value.as_table();
+  if (t != nullptr && !t->empty()) {
+    for (const auto& [k, c] : *t) {
+      flatten(c, dotted + "." + toml_key_text(k.str()), join_key(path, k.str()), statements);
+    }
+    return;
+  }
+  statements.push_back(dotted + " = " + toml_value_text(value) + "  # " + note(path, "added") +
+                       kNewKeySuffix + lines_.eol());
+}
+
 void Editor::insert(const Anchor& anchor, std::string_view name, const toml::node& value,
                     const std::string& key) {
-  const std::string suffix = "; not in the file before";
   if (anchor.kind == Anchor::Kind::kNone) {
     throw TomlEditError(key +
                         " is new, and its table is created only by a [header] inside an "
                         "array of tables");
   }
   if (anchor.kind == Anchor::Kind::kInline) {
-    const toml::table& t = *anchor.inline_table;
-    const std::size_t close = lines_.offset(t.source().end) - 1;
-    if (close >= text().size() || text()[close] != '}') {
-      throw TomlEditError(key + ": toml++ gave no usable source region for its inline table");
-    }
-    const std::size_t last = text().substr(0, close).find_last_not_of(" \t");
-    const bool empty = text()[last] == '{';
-    const std::string statement =
-        anchor.prefix + toml_key_text(name) + " = " + toml_value_text(value);
-    edits_.push_back({last + 1, last + 1,
-                      (empty ? " " : ", ") + statement + (empty && close == last + 1 ? " " : "")});
-    notes_[t.source().end.line].push_back(note(key, "added") + suffix);
+    insert_inline(anchor, name, value, key);
     return;
   }
-  // Statements, one a line: a table's keys as dotted keys.
   std::vector<std::string> statements;
-  const auto flatten = [&](const auto& self, const toml::node& v, const std::string& dotted,
-                           const std::string& path) -> void {
-    const toml::table* t = v.as_table();
-    if (t != nullptr && !t->empty()) {
-      for (const auto& [k, c] : *t) {
-        self(self, c, dotted + "." + toml_key_text(k.str()), join_key(path, k.str()));
-      }
-      return;
-    }
-    statements.push_back(dotted + " = " + toml_value_text(v) + "  # " + note(path, "added") +
-                         suffix + lines_.eol());
-  };
   if (anchor.kind == Anchor::Kind::kSection && anchor.header_line == 0 && anchor.prefix.empty() &&
       value.is_table()) {
     // A new top-level table: a [header] at the end.
     appended_.emplace_back(toml_key_text(name), std::vector<std::string>{});
     for (const auto& [k, c] : *value.as_table()) {
-      flatten(flatten, c, toml_key_text(k.str()), join_key(key, k.str()));
+      flatten(c, toml_key_text(k.str()), join_key(key, k.str()), statements);
     }
     appended_.back().second = std::move(statements);
     return;
   }
-  flatten(flatten, value, anchor.prefix + toml_key_text(name), key);
+  flatten(value, anchor.prefix + toml_key_text(name), key, statements);
   if (anchor.kind == Anchor::Kind::kAppend) {
     auto block = std::find_if(appended_.begin(), appended_.end(),
                               [&](const auto& b) { return b.first == anchor.header; });

@@ -16,38 +16,72 @@ std::int64_t realization_seed(std::int64_t seed, std::size_t realization) {
   return static_cast<std::int64_t>(s & kMask);
 }
 
+namespace {
+
+// Whether the objective or a constraint reads the spectral chatter metric (an FFT per input
+// and flight), which is computed only then.
+bool reads_spectral(const study::TuneSpec& spec) {
+  bool spectral = false;
+  for (const study::ObjectiveTerm& t : spec.objective) {
+    spectral = spectral || t.metric.find("high_frequency_fraction") != std::string::npos;
+  }
+  for (const MetricBound& b : spec.constraints) {
+    spectral = spectral || b.path.find("high_frequency_fraction") != std::string::npos;
+  }
+  return spectral;
+}
+
+// The configuration of scenario `k` of `setup`, named `where` in its errors: its sets applied,
+// and its noise seed derived from [tune] seed and `k` unless it sets its own.
+Config scenario_config(const Config& config, const TuneSetup& setup, std::size_t k,
+                       const std::string& where) {
+  const TuneScenario& s = setup.scenarios[k];
+  Config c = config;
+  std::vector<std::string> set_keys;
+  for (const auto& [key, value] : s.set) {
+    c.set(std::string(key.str()), value, where + " set");
+    set_keys.push_back(std::string(key.str()));
+  }
+  check_nominal_study(config, set_keys, s.design, where);
+  if (toml::at_path(c.root(), "simulation.noise").is_table() &&
+      !s.set.contains("simulation.noise.seed")) {
+    c.set("simulation.noise.seed",
+          toml::value<std::int64_t>(noise_seed(setup.spec.optimizer.seed, k)),
+          where + " (derived from tune.seed)");
+  }
+  return c;
+}
+
+// The variable `var` (the i-th) alone at its start on a scenario's configuration: the key must
+// be a number the configuration accepts. `scenario` names the scenario when there are several.
+void check_at_start(const study::TuneVariable& var, std::size_t i, const Config& config,
+                    const std::string& scenario, const PluginSearchPath& path) {
+  const std::string where = "tune.variables[" + std::to_string(i) + "] (key = \"" + var.key + "\")";
+  check_numeric_key(config, var.key, where);
+  Config c = config;
+  try {
+    c.set(var.key, toml::value<double>(var.initial()), where);
+    (void)prepare_simulation(c, path);
+  } catch (const Error& e) {
+    throw ConfigError(where +
+                      (scenario.empty() ? std::string() : " in scenario '" + scenario + "'") +
+                      ": " + e.what());
+  }
+}
+
+}  // namespace
+
 ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
                                  const PluginSearchPath& path)
     : base_(config), path_(path) {
   for (const study::TuneVariable& v : setup.spec.variables) keys_.push_back(v.key);
   std::vector<double> start;
   for (const study::TuneVariable& v : setup.spec.variables) start.push_back(v.initial());
-  // The spectral chatter metric (an FFT per input and flight) only when something reads it.
-  bool spectral = false;
-  for (const study::ObjectiveTerm& t : setup.spec.objective) {
-    spectral = spectral || t.metric.find("high_frequency_fraction") != std::string::npos;
-  }
-  for (const MetricBound& b : setup.spec.constraints) {
-    spectral = spectral || b.path.find("high_frequency_fraction") != std::string::npos;
-  }
+  const bool spectral = reads_spectral(setup.spec);
   for (std::size_t k = 0; k < setup.scenarios.size(); ++k) {
     const TuneScenario& s = setup.scenarios[k];
-    Config c = config;
     const std::string where = s.where + " ('" + s.name + "')";
-    std::vector<std::string> set_keys;
-    for (const auto& [key, value] : s.set) {
-      c.set(std::string(key.str()), value, where + " set");
-      set_keys.push_back(std::string(key.str()));
-    }
-    check_nominal_study(config, set_keys, s.design, where);
-    // Noise differs between scenarios and follows the tuning's seed, unless a scenario sets
-    // its own: the seed is derived from [tune] seed and the scenario's index.
-    if (toml::at_path(c.root(), "simulation.noise").is_table() &&
-        !s.set.contains("simulation.noise.seed")) {
-      c.set("simulation.noise.seed",
-            toml::value<std::int64_t>(noise_seed(setup.spec.optimizer.seed, k)),
-            where + " (derived from tune.seed)");
-    }
+    Config c = scenario_config(config, setup, k, where);
     try {
       std::optional<std::int64_t> seed;
       if (toml::at_path(c.root(), "simulation.noise").is_table()) {
@@ -61,25 +95,10 @@ ConfigScenarios::ConfigScenarios(const Config& config, const TuneSetup& setup,
       throw ConfigError(where + ": " + e.what());
     }
   }
-  // Each variable alone at its start, on every scenario: the key must be a number the
-  // configuration accepts.
   for (std::size_t i = 0; i < keys_.size(); ++i) {
-    const study::TuneVariable& var = setup.spec.variables[i];
-    const std::string where =
-        "tune.variables[" + std::to_string(i) + "] (key = \"" + var.key + "\")";
     for (std::size_t k = 0; k < scenarios_.size(); ++k) {
-      const Config& config_k = scenarios_[k].flights.config();
-      check_numeric_key(config_k, var.key, where);
-      Config c = config_k;
-      try {
-        c.set(var.key, toml::value<double>(var.initial()), where);
-        (void)prepare_simulation(c, path);
-      } catch (const Error& e) {
-        throw ConfigError(where +
-                          (scenarios_.size() > 1 ? " in scenario '" + setup.scenarios[k].name + "'"
-                                                 : std::string()) +
-                          ": " + e.what());
-      }
+      check_at_start(setup.spec.variables[i], i, scenarios_[k].flights.config(),
+                     scenarios_.size() > 1 ? setup.scenarios[k].name : std::string(), path);
     }
   }
 }
