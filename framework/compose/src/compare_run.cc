@@ -162,44 +162,38 @@ class ConfigCells final : public study::CompareCells {
   Grid grid_;
 };
 
-}  // namespace
-
-CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
-                           std::size_t threads) {
-  CompareJob job;
-  job.config_source = config.source();
-  job.config = std::make_shared<const Config>(config);
-  job.path = path;
-  job.threads = threads;
-  job.setup = read_compare(config);
-  if (const auto title = config.root()["title"].value<std::string>()) job.title = *title;
-  // The Cartesian product, the first axis slowest.
-  std::vector<std::size_t> choice(job.setup.axes.size(), 0);
+// The Cartesian product of the axes, the first axis slowest.
+std::vector<CompareVariant> grid_variants(const CompareSetup& setup) {
+  std::vector<CompareVariant> variants;
+  std::vector<std::size_t> choice(setup.axes.size(), 0);
   for (bool more = true; more;) {
     CompareVariant v;
     v.choice = choice;
     std::vector<std::string> names;
     for (std::size_t a = 0; a < choice.size(); ++a) {
-      const CompareChoice& c = job.setup.axes[a].choices[choice[a]];
+      const CompareChoice& c = setup.axes[a].choices[choice[a]];
       names.push_back(c.name);
       v.tuned = v.tuned || c.tuned;
     }
     v.name = join(names, " / ");
-    job.variants.push_back(std::move(v));
+    variants.push_back(std::move(v));
     more = false;
     for (std::size_t a = choice.size(); a-- > 0;) {
-      if (++choice[a] < job.setup.axes[a].choices.size()) {
+      if (++choice[a] < setup.axes[a].choices.size()) {
         more = true;
         break;
       }
       choice[a] = 0;
     }
   }
-  // A design that reads the truth cannot stay nominal while a scenario varies it.
-  for (const CompareChoice& s : job.setup.scenarios) {
-    check_nominal_study(config, s.keys, s.design, s.where + " ('" + s.name + "')");
-  }
-  // Every cell once: the grid's own mistakes stop it here, before anything flies.
+  return variants;
+}
+
+// Every cell prepared once (none where it fails): the grid's own mistakes (a key that cannot
+// be set, an unknown key) stop it here, before anything flies; a cell that fails otherwise
+// becomes a row with its reason.
+std::vector<std::optional<SimulationJob>> prepare_cells(const Config& config,
+                                                        const CompareJob& job) {
   const std::size_t scenarios = job.setup.scenarios.size();
   const std::size_t cells = job.variants.size() * scenarios;
   std::vector<std::optional<SimulationJob>> prepared(cells);
@@ -216,30 +210,38 @@ CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
           return;
         }
         try {
-          prepared[i] = prepare_simulation(*cell, path);
+          prepared[i] = prepare_simulation(*cell, job.path);
         } catch (const UnknownKeyError& e) {
           grid_errors[i] = cell_name(job, v, k) + ": " + e.what();
         } catch (const std::exception&) {
           // Not the grid's mistake: the row says why when it is flown.
         }
       },
-      threads);
+      job.threads);
   for (const std::string& e : grid_errors) {
     if (!e.empty()) throw UnknownKeyError(e);
   }
+  return prepared;
+}
+
+// The first cell that prepared; when none did, the first cell's reason.
+const SimulationJob& first_prepared(const Config& config, const CompareJob& job,
+                                    const std::vector<std::optional<SimulationJob>>& prepared) {
   const auto first =
       std::find_if(prepared.begin(), prepared.end(), [](const auto& p) { return p.has_value(); });
-  if (first == prepared.end()) {
-    std::string why;
-    try {
-      (void)prepare_simulation(cell_config(config, job.setup, job.variants[0].choice, 0), path);
-    } catch (const std::exception& e) {
-      why = e.what();
-    }
-    throw ConfigError(job.config_source + ": no cell of the grid can be prepared; the first (" +
-                      cell_name(job, 0, 0) + "): " + why);
+  if (first != prepared.end()) return **first;
+  std::string why;
+  try {
+    (void)prepare_simulation(cell_config(config, job.setup, job.variants[0].choice, 0), job.path);
+  } catch (const std::exception& e) {
+    why = e.what();
   }
-  // A variant to tune needs [tune] (its own gains as variables): a mistake of the grid.
+  throw ConfigError(job.config_source + ": no cell of the grid can be prepared; the first (" +
+                    cell_name(job, 0, 0) + "): " + why);
+}
+
+// A variant to tune needs [tune] (its own gains as variables): a mistake of the grid.
+void check_tuned_variants(const Config& config, const CompareJob& job) {
   for (const CompareVariant& v : job.variants) {
     if (v.tuned &&
         !toml::at_path(cell_config(config, job.setup, v.choice, std::nullopt).root(), "tune")
@@ -249,15 +251,36 @@ CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
                         "[tune] section; add [tune] with [[tune.variables]]");
     }
   }
+}
+
+}  // namespace
+
+CompareJob prepare_compare(const Config& config, const PluginSearchPath& path,
+                           std::size_t threads) {
+  CompareJob job;
+  job.config_source = config.source();
+  job.config = std::make_shared<const Config>(config);
+  job.path = path;
+  job.threads = threads;
+  job.setup = read_compare(config);
+  if (const auto title = config.root()["title"].value<std::string>()) job.title = *title;
+  job.variants = grid_variants(job.setup);
+  // A design that reads the truth cannot stay nominal while a scenario varies it.
+  for (const CompareChoice& s : job.setup.scenarios) {
+    check_nominal_study(config, s.keys, s.design, s.where + " ('" + s.name + "')");
+  }
+  const std::vector<std::optional<SimulationJob>> prepared = prepare_cells(config, job);
+  const SimulationJob& first = first_prepared(config, job, prepared);
+  check_tuned_variants(config, job);
   for (const std::optional<SimulationJob>& p : prepared) {
     if (p &&
         std::find(job.plugins.begin(), job.plugins.end(), p->plant.path) == job.plugins.end()) {
       job.plugins.push_back(p->plant.path);
     }
   }
-  job.info = (*first)->plant.info;
-  job.tracked = tracked_names(**first);
-  if (job.title.empty()) job.title = (*first)->title;
+  job.info = first.plant.info;
+  job.tracked = tracked_names(first);
+  if (job.title.empty()) job.title = first.title;
   const Metrics layout =
       metric_layout(job.info.state_names, job.info.input_names,
                     static_cast<Eigen::Index>(job.info.input_names.size()), job.tracked);

@@ -199,69 +199,78 @@ study::Flight ConfigFlights::fly_config(const std::vector<double>& values,
   return fly_configuration(std::move(c), settings, path_, spectral_);
 }
 
-study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
-                                        std::optional<std::int64_t> noise_seed) const {
+ConfigFlights::Changes ConfigFlights::changes_at(const std::vector<double>& values) const {
   // The plant: a new one from the loaded library when a plant parameter changes (the nominal's,
   // which a redesigning study varies, or the truth's, which only the flight sees).
-  ParameterSet plant_params = job_.plant.plant->parameter_values();
-  ParameterSet truth_params = job_.truth.plant->parameter_values();
-  bool plant_changed = false;
-  bool truth_changed = false;
-  study::Problem p = job_.design ? job_.design->problem : study::Problem{};
-  bool redesign = false;
+  Changes c{job_.plant.plant->parameter_values(), job_.truth.plant->parameter_values(),
+            job_.design ? job_.design->problem : study::Problem{}};
   for (std::size_t i = 0; i < parsed_.size(); ++i) {
     const Key& key = parsed_[i];
-    ParameterSet& set = key.group == "plant"      ? plant_params
-                        : key.group == "truth"    ? truth_params
-                        : key.group == "surface"  ? p.designer.parameters
-                        : key.group == "reaching" ? p.law.parameters
-                                                  : p.smoothing.parameters;
+    ParameterSet& set = key.group == "plant"      ? c.plant
+                        : key.group == "truth"    ? c.truth
+                        : key.group == "surface"  ? c.problem.designer.parameters
+                        : key.group == "reaching" ? c.problem.law.parameters
+                                                  : c.problem.smoothing.parameters;
     // The configuration refuses gains beyond kMaxGain at their key: let it say so.
     const bool of_plant = key.group == "plant" || key.group == "truth";
     if (!of_plant && !(std::abs(values.at(i)) <= kMaxGain)) throw Detour{};
     ParameterValue v = set.has(key.parameter) ? set.at(key.parameter) : ParameterValue(0.0);
     if (!set_element(v, key.index, values.at(i))) throw Detour{};
     set.set(key.parameter, std::move(v));
-    (key.group == "plant" ? plant_changed : key.group == "truth" ? truth_changed : redesign) = true;
+    (key.group == "plant"   ? c.plant_changed
+     : key.group == "truth" ? c.truth_changed
+                            : c.redesign) = true;
   }
-  if (plant_changed && truth_changed) throw Detour{};
-  study::Flight f;
-  std::shared_ptr<Plant> plant;
+  if (c.plant_changed && c.truth_changed) throw Detour{};
+  return c;
+}
+
+std::shared_ptr<Plant> ConfigFlights::plant_for(const Changes& c) const {
   try {
-    plant = plant_changed                           ? job_.plant.make_configured(plant_params)
-            : truth_changed                         ? job_.plant.make_configured(truth_params)
-            : job_.truth.overrides.values().empty() ? job_.plant.make_instance()
-                                                    : job_.plant.make_configured(truth_params);
+    std::shared_ptr<Plant> plant = c.plant_changed   ? job_.plant.make_configured(c.plant)
+                                   : c.truth_changed ? job_.plant.make_configured(c.truth)
+                                   : job_.truth.overrides.values().empty()
+                                       ? job_.plant.make_instance()
+                                       : job_.plant.make_configured(c.truth);
     // The truth must keep the nominal model's states and inputs: the configuration route
     // words that refusal.
-    if (truth_changed && (plant->info().state_names != job_.plant.info.state_names ||
-                          plant->info().input_names != job_.plant.info.input_names)) {
+    if (c.truth_changed && (plant->info().state_names != job_.plant.info.state_names ||
+                            plant->info().input_names != job_.plant.info.input_names)) {
       throw Detour{};
     }
     // The design (and fixed gains' steady state) follow the nominal model: while it is the
     // prepared plant's, the prepared controller flies; otherwise the configuration route
     // designs again. A plant without a model of its own is linearized there too.
-    if (plant_changed && !same_model(plant->linear_model(), job_.plant.plant->linear_model())) {
+    if (c.plant_changed && !same_model(plant->linear_model(), job_.plant.plant->linear_model())) {
       throw Detour{};
     }
     // A trim (and so the operating point) follows the truth: trimmed again there.
     const bool trimmed =
         job_.operating.trim.has_value() || (job_.design && job_.design->problem.schedule);
-    if (plant_changed && (trimmed || !same_point(plant->operating_point(), job_.operating.point))) {
+    if (c.plant_changed &&
+        (trimmed || !same_point(plant->operating_point(), job_.operating.point))) {
       throw Detour{};
     }
+    return plant;
   } catch (const std::exception&) {
     throw Detour{};  // The configuration route words the plant's refusal at its key.
   }
+}
+
+study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
+                                        std::optional<std::int64_t> noise_seed) const {
+  const Changes c = changes_at(values);
+  const std::shared_ptr<Plant> plant = plant_for(c);
+  study::Flight f;
   try {
     std::unique_ptr<Controller> controller;
-    if (redesign) {
+    if (c.redesign) {
       const Design design =
-          study::design_problem(p, job_.design->design.model, job_.operating.point);
+          study::design_problem(c.problem, job_.design->design.model, job_.operating.point);
       std::vector<ScheduledDesign> schedule = job_.design->schedule;
-      study::design_schedule(p, schedule);
-      f.design = design_fingerprint(p, design, schedule);
-      controller = study::make_controller(p, design, schedule);
+      study::design_schedule(c.problem, schedule);
+      f.design = design_fingerprint(c.problem, design, schedule);
+      controller = study::make_controller(c.problem, design, schedule);
     } else {
       f.design = fingerprint_;
       controller = job_.make_controller();

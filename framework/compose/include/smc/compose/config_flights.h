@@ -17,6 +17,7 @@
 #include <smc/study/flights.h>
 #include <smc/study/tune.h>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,6 +74,20 @@ class ConfigFlights final : public study::Flights {
     std::string parameter;  // "lambda", "d_Mq"
     std::vector<std::size_t> index;
   };
+  // What the values change, on the short route: the plant's and the truth's parameters, the
+  // problem's components; which of them changed. Throws Detour when the short route cannot.
+  struct Changes {
+    ParameterSet plant;
+    ParameterSet truth;
+    study::Problem problem;
+    bool plant_changed = false;
+    bool truth_changed = false;
+    bool redesign = false;
+  };
+  Changes changes_at(const std::vector<double>& values) const;
+  // The plant the short route flies for `c`; throws Detour when only the configuration route
+  // can say what it is.
+  std::shared_ptr<Plant> plant_for(const Changes& c) const;
   study::Flight fly_direct(const std::vector<double>& values,
                            std::optional<std::int64_t> noise_seed) const;
   study::Flight fly_config(const std::vector<double>& values,
