@@ -2,6 +2,7 @@
 # floor above (linalg included). Shared, so that the host and every plant plugin share one copy.
 add_library(smc_base SHARED
   src/bytes.cc
+  src/cluster.cc
   src/format.cc
   src/nearest.cc
   src/parallel.cc

@@ -1,9 +1,9 @@
 // The `smc` command-line tool: a table of commands (framework/cli/commands/), one per file.
 
+#include <smc/base/cluster.h>
 #include <smc/base/error.h>
 #include <smc/base/nearest.h>
 #include <smc/cli/command.h>
-#include <smc/cli/distributed.h>
 #include <iostream>
 #include <optional>
 #include <utility>
@@ -33,13 +33,13 @@ std::optional<int> refuse_unknown_command(int argc, char** argv,
 // Under mpirun or srun with several ranks, only the studies spread; any other command
 // would run once per rank, writing the same files. The exit status when refused, or none.
 std::optional<int> refuse_on_ranks(char** argv, const std::vector<std::string>& spreading) {
-  const std::string ranks = smc::cli::launcher_ranks();
+  const std::string ranks = smc::launcher_ranks();
   if (ranks.empty() || ranks == "1" || argv[1][0] == '-' || smc::position_of(spreading, argv[1])) {
     return std::nullopt;
   }
   // Rank 0 reports and fails the job; the others leave first, quietly, with 0 (one that
   // exited non-zero first would make mpirun end rank 0 before it prints).
-  if (smc::cli::launcher_rank() != "0") return 0;
+  if (smc::launcher_rank() != "0") return 0;
   std::cerr << "smc: error: smc " << argv[1] << " runs in one process, not on " << ranks
             << " ranks: run it without mpirun or srun (" << smc::join(spreading)
             << " spread over ranks)\n";
@@ -52,7 +52,7 @@ int run_parsed(const Table& table) {
     for (const auto& [sub, run] : table) {
       if (*sub) return run();
     }
-  } catch (const smc::cli::QuietExit&) {
+  } catch (const smc::FollowerExit&) {
     // A rank other than 0 stopped with rank 0, which reports and exits non-zero: exiting
     // non-zero here first would make mpirun end rank 0 before it prints.
     return 0;

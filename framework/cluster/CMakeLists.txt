@@ -18,6 +18,7 @@ if(NOT MPI_CXX_FOUND)
 endif()
 add_library(smc_cluster STATIC
   src/messages.cc
+  src/mpi_cluster.cc
   src/mpi_runner.cc
   src/mpi_serve.cc
   src/same_files.cc

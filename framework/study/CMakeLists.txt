@@ -1,6 +1,7 @@
 # The study floor: design and fly problems many times without files (tuner, comparisons,
 # Monte Carlo, MPI and Python stand on it).
 add_library(smc_study STATIC
+  src/distributed.cc
   src/evaluate.cc
   src/compare.cc
   src/flights.cc

@@ -29,8 +29,10 @@ struct Args {
 };
 
 int run(const Args& args) {
-  Distributed cluster(args.threads);
-  const compose::CompareJob job = cluster.prepare<compose::CompareJob>(
+  const std::unique_ptr<Cluster> ranks = join_cluster(args.threads);
+  const Cluster& cluster = *ranks;
+  const compose::CompareJob job = study::prepare_on_every_rank<compose::CompareJob>(
+      cluster,
       [&] {
         const compose::Config config = compose::load_config(args.grid, args.sets, args.unsets);
         return compose::prepare_compare(config, PluginSearchPath::from_environment(), args.threads);

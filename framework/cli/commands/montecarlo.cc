@@ -34,8 +34,9 @@ struct Args {
   std::vector<std::string> unsets;
 };
 
-compose::MonteCarloJob prepare(const Args& args, Distributed& cluster) {
-  return cluster.prepare<compose::MonteCarloJob>(
+compose::MonteCarloJob prepare(const Args& args, const Cluster& cluster) {
+  return study::prepare_on_every_rank<compose::MonteCarloJob>(
+      cluster,
       [&] {
         const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
         return compose::prepare_montecarlo(
@@ -67,7 +68,7 @@ void say_resuming(const compose::MonteCarloJob& job, const Args& args) {
 }
 
 // Flies the samples (into --out when given) until done or interrupted; whether all were flown.
-bool fly(const compose::MonteCarloJob& job, const Args& args, Distributed& cluster,
+bool fly(const compose::MonteCarloJob& job, const Args& args, const Cluster& cluster,
          std::vector<study::SampleRecord>& records, std::vector<std::string>& notes) {
   output::Progress progress("montecarlo", job.spec.sampler->size());
   const auto on_progress = [&](std::size_t done, std::size_t) { progress.update(done, 0.0, ""); };
@@ -116,7 +117,8 @@ int run(const Args& args) {
   if (args.resume && args.force) {
     throw Error("--resume keeps the folder's samples and --force would replace them: give one");
   }
-  Distributed cluster(args.threads);
+  const std::unique_ptr<Cluster> ranks = join_cluster(args.threads);
+  const Cluster& cluster = *ranks;
   const compose::MonteCarloJob job = prepare(args, cluster);
   if (!cluster.leader()) {
     cluster.serve(study::sample_task(job.spec));

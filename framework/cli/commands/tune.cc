@@ -36,8 +36,9 @@ struct Args {
   std::vector<std::string> unsets;
 };
 
-compose::TuneJob prepare(const Args& args, Distributed& cluster) {
-  return cluster.prepare<compose::TuneJob>(
+compose::TuneJob prepare(const Args& args, const Cluster& cluster) {
+  return study::prepare_on_every_rank<compose::TuneJob>(
+      cluster,
       [&] {
         const compose::Config config = compose::load_config(args.config, args.sets, args.unsets);
         return compose::prepare_tune(
@@ -81,7 +82,7 @@ study::TuneObserver progress_observer(output::Progress& progress, int& last_best
 
 // Tunes (against the worst case when [tune.worst_case] is given), then traces the Pareto
 // front when asked, until done or interrupted.
-void search(compose::TuneJob& job, const Args& args, Distributed& cluster, Found& found) {
+void search(compose::TuneJob& job, const Args& args, const Cluster& cluster, Found& found) {
   const study::OptimizerOptions& o = job.setup.spec.optimizer;
   const std::size_t budget =
       static_cast<std::size_t>(1 + (o.global == "none" ? 0 : o.global_evaluations) +
@@ -116,7 +117,8 @@ void print_tuning(const compose::TuneJob& job, const study::TuneResult& result,
 }
 
 int run(const Args& args) {
-  Distributed cluster(args.threads);
+  const std::unique_ptr<Cluster> ranks = join_cluster(args.threads);
+  const Cluster& cluster = *ranks;
   compose::TuneJob job = prepare(args, cluster);
   if (!cluster.leader()) {
     cluster.serve(compose::tune_task(job));

@@ -4,6 +4,7 @@
 /// two collective steps every distributed study takes before any work (agree on errors,
 /// broadcast from the leader). Only the thread that made the Session calls MPI.
 
+#include <smc/base/cluster.h>
 #include <smc/base/error.h>
 #include <string>
 #include <vector>
@@ -15,11 +16,8 @@ namespace smc::cluster {
 bool launched_by_mpi();
 
 /// Thrown on a rank other than 0 when the job stops for an error that rank 0 reports: the
-/// rank leaves quietly (rank 0 prints the message once).
-class FollowerExit : public Error {
- public:
-  using Error::Error;
-};
+/// rank leaves quietly (rank 0 prints the message once). The one of smc/base/cluster.h.
+using FollowerExit = smc::FollowerExit;
 
 /// MPI for the life of the object (at most one per process).
 class Session {
