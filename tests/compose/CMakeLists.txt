@@ -4,7 +4,7 @@ file(GLOB SMC_COMPOSE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test
 smc_add_test(smc_compose_tests
   SOURCES ${SMC_COMPOSE_TESTS}
   LIBS smc::report)
-add_dependencies(smc_compose_tests aircraft_longitudinal linear)
+add_dependencies(smc_compose_tests aircraft_longitudinal linear maglev flexible_joint)
 target_compile_definitions(smc_compose_tests PRIVATE
   SMC_REAL_PLUGIN_DIR="${SMC_PLUGIN_OUTPUT_DIR}"
   SMC_PROJECT_DIR="${PROJECT_SOURCE_DIR}")
