@@ -104,16 +104,25 @@ std::string figure(const std::string& file, const std::string& format, const std
   return g.str();
 }
 
-}  // namespace
-
-std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
-                                         const PlotLayout& l, const std::string& format) {
-  check_plot_format(format);
+// The curves of a run's figures, one per source, and the figures they make.
+struct RunFigures {
+  const std::vector<PlotSource>& sources;
+  const PlotLayout& l;
+  const std::string& format;
   // Many runs share one legend beside the panels, each curve named by its run alone.
-  const bool many = sources.size() > 4;
-  const std::size_t legend_rows = many ? sources.size() + 1 : 0;
+  bool many;
+  std::size_t legend_rows;
+  std::vector<FigureScript> figures;
+
+  RunFigures(const std::vector<PlotSource>& sources, const PlotLayout& l, const std::string& format)
+      : sources(sources),
+        l(l),
+        format(format),
+        many(sources.size() > 4),
+        legend_rows(many ? sources.size() + 1 : 0) {}
+
   // One curve per source; `expr` is the plotted expression of a row ("$3", "($3-$5)").
-  const auto curves = [&](const std::string& expr, const std::string& title, bool first_only) {
+  std::string curves(const std::string& expr, const std::string& title, bool first_only) const {
     std::string out;
     for (std::size_t k = 0; k < sources.size(); ++k) {
       const PlotSource& src = sources[k];
@@ -134,17 +143,20 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
       if (first_only) break;
     }
     return out;
-  };
-  const auto column = [](const PlotSeries& s) {
+  }
+
+  static std::string column(const PlotSeries& s) {
     const std::string c = "$" + std::to_string(s.column + 1);
     return s.scale == 1.0 ? "(" + c + ")" : "(" + format_number(s.scale, 17) + "*" + c + ")";
-  };
-  const auto line = [&](const PlotSeries& s, const std::string& title) {
+  }
+
+  std::string line(const PlotSeries& s, const std::string& title) const {
     return curves(column(s), title, false);
-  };
+  }
+
   // Input j's limits, dashed and titled with their values (the commanded input is drawn
   // against the limits it is clipped to).
-  const auto limit_lines = [&](std::size_t j) {
+  std::string limit_lines(std::size_t j) const {
     std::string out;
     if (j >= l.limits.size()) return out;
     const char* names[] = {"lower limit", "upper limit"};
@@ -157,104 +169,112 @@ std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
       ++k;
     }
     return out;
-  };
-  const auto file = [&](const std::string& stem) { return stem + "." + format; };
-  std::vector<FigureScript> figures;
-  const auto simple = [&](const std::string& stem, const std::string& shows,
-                          const std::vector<PlotSeries>& series) {
+  }
+
+  std::string file(const std::string& stem) const { return stem + "." + format; }
+
+  // Adds figure `stem` of `panels` panels, each written by `panel`.
+  void add(const std::string& stem, const std::string& shows, std::size_t panels,
+           const std::function<void(std::ostream&, std::size_t)>& panel, Grid grid = {}) {
+    figures.emplace_back(
+        file(stem), figure(file(stem), format, l.title, shows, panels, panel, legend_rows, grid));
+  }
+
+  // A figure of one panel per series, each its series alone.
+  void simple(const std::string& stem, const std::string& shows,
+              const std::vector<PlotSeries>& series) {
     if (series.empty()) return;
-    figures.emplace_back(file(stem), figure(
-                                         file(stem), format, l.title, shows, series.size(),
-                                         [&](std::ostream& g, auto i) {
-                                           g << "set ylabel " << label(series[i]) << "\n"
-                                             << "plot " << line(series[i], series[i].name) << "\n";
-                                         },
-                                         legend_rows));
-  };
-  if (!l.signals.empty()) {
-    simple("signals", std::to_string(l.signals.size()) + " signals", l.signals);
-    return figures;
+    add(stem, shows, series.size(), [&](std::ostream& g, std::size_t i) {
+      g << "set ylabel " << label(series[i]) << "\n"
+        << "plot " << line(series[i], series[i].name) << "\n";
+    });
   }
-  if (!l.inputs.empty()) {
-    figures.emplace_back(file("commanded_inputs"), figure(
-                                                       file("commanded_inputs"), format, l.title,
-                                                       "commanded inputs", l.inputs.size(),
-                                                       [&](std::ostream& g, std::size_t j) {
-                                                         const PlotSeries& u = l.inputs[j];
-                                                         g << "set ylabel " << label(u) << "\nplot "
-                                                           << line(u, u.name) << limit_lines(j)
-                                                           << "\n";
-                                                       },
-                                                       legend_rows));
+
+  void commanded_inputs() {
+    if (l.inputs.empty()) return;
+    add("commanded_inputs", "commanded inputs", l.inputs.size(),
+        [&](std::ostream& g, std::size_t j) {
+          const PlotSeries& u = l.inputs[j];
+          g << "set ylabel " << label(u) << "\nplot " << line(u, u.name) << limit_lines(j) << "\n";
+        });
   }
-  if (!l.actual.empty()) {
-    figures.emplace_back(file("actual_inputs"), figure(
-                                                    file("actual_inputs"), format, l.title,
-                                                    "inputs acting on the plant", l.actual.size(),
-                                                    [&](std::ostream& g, std::size_t j) {
-                                                      // What the plant's actual_inputs() returns
-                                                      // (saturated, say), named as the trajectory's
-                                                      // column is.
-                                                      const PlotSeries& a = l.actual[j];
-                                                      g << "set ylabel " << label(a, "actual_")
-                                                        << "\nplot " << line(a, "actual_" + a.name)
-                                                        << limit_lines(j) << "\n";
-                                                    },
-                                                    legend_rows));
+
+  void actual_inputs() {
+    if (l.actual.empty()) return;
+    add("actual_inputs", "inputs acting on the plant", l.actual.size(),
+        [&](std::ostream& g, std::size_t j) {
+          // What the plant's actual_inputs() returns (saturated, say), named as the
+          // trajectory's column is.
+          const PlotSeries& a = l.actual[j];
+          g << "set ylabel " << label(a, "actual_") << "\nplot " << line(a, "actual_" + a.name)
+            << limit_lines(j) << "\n";
+        });
   }
-  simple("states", "states", l.states);
-  if (!l.sliding.empty()) {
-    figures.emplace_back(file("sliding"), figure(
-                                              file("sliding"), format, l.title, "sliding variables",
-                                              l.sliding.size(),
-                                              [&](std::ostream& g, std::size_t i) {
-                                                g << "set ylabel " << label(l.sliding[i]) << "\n"
-                                                  << "plot "
-                                                  << line(l.sliding[i], l.sliding[i].name)
-                                                  << ", 0 with lines dt 3 lc 'black' title "
-                                                  << str("s = 0") << "\n";
-                                              },
-                                              legend_rows));
+
+  void sliding() {
+    if (l.sliding.empty()) return;
+    add("sliding", "sliding variables", l.sliding.size(), [&](std::ostream& g, std::size_t i) {
+      g << "set ylabel " << label(l.sliding[i]) << "\n"
+        << "plot " << line(l.sliding[i], l.sliding[i].name)
+        << ", 0 with lines dt 3 lc 'black' title " << str("s = 0") << "\n";
+    });
   }
-  if (!l.tracking.empty()) {
-    // Per output a column: the output with its command, the error over the run, and (when the
-    // final window is known) the error over the final window alone, on its own scale, so that
-    // an offset that is small against the initial error is seen.
+
+  // Panel `p` of output `k` of the tracking figure: 0 the output with its command, 1 the
+  // error, 2 the error over the final window.
+  void tracking_panel(std::ostream& g, std::size_t k, std::size_t p) const {
+    const PlotSeries& s = l.tracking_outputs[k];
+    PlotSeries command = s, error = s;
+    command.column = l.tracking[k].second;
+    error.column = l.error_columns[k];
+    g << "set ylabel " << label(p == 0 ? s : PlotSeries{"error " + s.name, s.unit, 0}) << "\n";
+    if (p == 0) {
+      // The command once: every run of an overlay follows the same one.
+      g << "plot " << line(s, s.name) << ", " << curves(column(command), "command", true) << "\n";
+    } else if (p == 1) {
+      g << "plot " << curves(column(error), s.name + " - command", false) << "\n";
+    } else {
+      // The y range is autoscaled over the points inside the x range, and holds 0: what is
+      // left of the error shows against no error at all.
+      g << "set xrange [" << exact(l.final_window_start) << ":*]\nset yrange [*<0:0<*]\nplot "
+        << curves(column(error),
+                  s.name + " - command, final window t >= " +
+                      format_number(l.final_window_start, 4) + " s",
+                  false)
+        << "\nset xrange [*:*]\nset yrange [*:*]\nset autoscale xfixmin\nset "
+           "autoscale xfixmax\n";
+    }
+  }
+
+  // Per output a column: the output with its command, the error over the run, and (when the
+  // final window is known) the error over the final window alone, on its own scale, so that
+  // an offset that is small against the initial error is seen.
+  void tracking() {
+    if (l.tracking.empty()) return;
     const bool zoom = std::isfinite(l.final_window_start);
     const std::size_t per = zoom ? 3 : 2;
-    figures.emplace_back(
-        file("tracking"),
-        figure(file("tracking"), format, l.title, "output and command", per * l.tracking.size(),
-               [&](std::ostream& g, std::size_t i) {
-                 const std::size_t k = i / per, p = i % per;
-                 const PlotSeries& s = l.tracking_outputs[k];
-                 PlotSeries command = s, error = s;
-                 command.column = l.tracking[k].second;
-                 error.column = l.error_columns[k];
-                 g << "set ylabel " << label(p == 0 ? s : PlotSeries{"error " + s.name, s.unit, 0})
-                   << "\n";
-                 if (p == 0) {
-                   // The command once: every run of an overlay follows the same one.
-                   g << "plot " << line(s, s.name) << ", "
-                     << curves(column(command), "command", true) << "\n";
-                 } else if (p == 1) {
-                   g << "plot " << curves(column(error), s.name + " - command", false) << "\n";
-                 } else {
-                   // The y range is autoscaled over the points inside the x range, and holds 0:
-                   // what is left of the error shows against no error at all.
-                   g << "set xrange [" << exact(l.final_window_start)
-                     << ":*]\nset yrange [*<0:0<*]\nplot "
-                     << curves(column(error),
-                               s.name + " - command, final window t >= " +
-                                   format_number(l.final_window_start, 4) + " s",
-                               false)
-                     << "\nset xrange [*:*]\nset yrange [*:*]\nset autoscale xfixmin\nset "
-                        "autoscale xfixmax\n";
-                 }
-               },
-               legend_rows, {l.tracking.size(), true}));
+    add("tracking", "output and command", per * l.tracking.size(),
+        [&](std::ostream& g, std::size_t i) { tracking_panel(g, i / per, i % per); },
+        {l.tracking.size(), true});
   }
-  return figures;
+};
+
+}  // namespace
+
+std::vector<FigureScript> figure_scripts(const std::vector<PlotSource>& sources,
+                                         const PlotLayout& l, const std::string& format) {
+  check_plot_format(format);
+  RunFigures f(sources, l, format);
+  if (!l.signals.empty()) {
+    f.simple("signals", std::to_string(l.signals.size()) + " signals", l.signals);
+    return f.figures;
+  }
+  f.commanded_inputs();
+  f.actual_inputs();
+  f.simple("states", "states", l.states);
+  f.sliding();
+  f.tracking();
+  return f.figures;
 }
 
 }  // namespace smc::output

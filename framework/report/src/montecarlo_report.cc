@@ -50,11 +50,16 @@ nlohmann::json correlation_json(const std::optional<study::RankCorrelation>& c, 
            study::bonferroni_significant(c->p_value, keys, study::MonteCarloStatistics::kAlpha)}};
 }
 
-}  // namespace
+// The significance test's wording: "significant: p × 3 < 0.05 (5%, Bonferroni over the 3 keys)".
+std::string mc_significance(std::size_t keys) {
+  return "significant: p × " + std::to_string(keys) + " < " +
+         format_number(study::MonteCarloStatistics::kAlpha) + " (5%, Bonferroni over the " +
+         plural(static_cast<long long>(keys), "key") + ")";
+}
 
-std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
-                                const study::MonteCarloStatistics& r) {
-  std::ostringstream out;
+// The title, how the samples were drawn, and each key's distribution.
+void mc_plan_markdown(std::ostream& out, const MonteCarloJob& job,
+                      const study::MonteCarloStatistics& r) {
   out << "# smc montecarlo: " << markdown_cell(job.title.empty() ? job.config_source : job.title)
       << "\n\n"
       << r.samples << " of " << r.planned << " samples"
@@ -78,6 +83,10 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
     }
     out << "\n";
   }
+}
+
+// "Fractions of the samples flown", and the samples that could not be flown.
+void mc_fractions_markdown(std::ostream& out, const study::MonteCarloStatistics& r) {
   out << "\n## Fractions of the " << r.samples
       << " samples flown (95% Wilson intervals)\n\n| | samples | of | fraction | 95% interval "
          "|\n|---|---|---|---|---|\n";
@@ -103,17 +112,17 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
         << r.failed << " samples could not be flown; the first, " << markdown_cell(r.first_failure)
         << "\n";
   }
-  const std::size_t keys = job.setup.parameters.size();
-  const std::string significance = "significant: p × " + std::to_string(keys) + " < " +
-                                   format_number(study::MonteCarloStatistics::kAlpha) +
-                                   " (5%, Bonferroni over the " +
-                                   plural(static_cast<long long>(keys), "key") + ")";
-  out << "\n## Quantiles of the completed samples\n\nn: the completed samples where the metric "
-         "has a value, which every figure of its row rests on. Driven most by: the key whose "
-         "Spearman ρ with the metric is largest in size, named only when it is "
-      << significance
-      << "; ρ with its 95% interval (Fisher's z, variance 1.06/(n − 3)) and "
-         "two-sided p (Student's t with n − 2 degrees of freedom).\n\n| metric | n |";
+}
+
+// "Quantiles of the completed samples", each metric with the key that drives it most.
+void mc_quantiles_markdown(std::ostream& out, std::size_t keys,
+                           const study::MonteCarloStatistics& r) {
+  out << "\n## Quantiles of the completed samples\n\nn: the completed samples where the metric has "
+         "a value, which every figure of its row rests on. Driven most by: the key whose Spearman "
+         "ρ with the metric is largest in size, named only when it is "
+      << mc_significance(keys)
+      << "; ρ with its 95% interval (Fisher's z, variance 1.06/(n − 3)) and two-sided p (Student's "
+         "t with n − 2 degrees of freedom).\n\n| metric | n |";
   for (double p : study::statistics_quantiles()) out << " " << format_number(100 * p, 3) << "% |";
   out << " driven most by (Spearman ρ [95%], p) |\n|---|---|";
   for (std::size_t i = 0; i < study::statistics_quantiles().size(); ++i) out << "---|";
@@ -129,9 +138,15 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
                           : kUndefined)
         << " |\n";
   }
+}
+
+// "Rank correlation of each key with each metric".
+void mc_correlation_markdown(std::ostream& out, const MonteCarloJob& job,
+                             const study::MonteCarloStatistics& r) {
+  const std::size_t keys = job.setup.parameters.size();
   out << "\n## Rank correlation of each key with each metric\n\nSpearman ρ [95% interval], "
          "two-sided p, over the n samples of the metric (in its column); bold: "
-      << significance << "; " << kUndefined
+      << mc_significance(keys) << "; " << kUndefined
       << ": undefined (fewer than 3 samples, or the key or the metric is constant).\n\n| key |";
   for (const study::MonteCarloStatistics::Quantiles& q : r.quantiles) {
     out << " " << markdown_cell(q.metric) << " (n = " << q.defined << ") |";
@@ -153,6 +168,12 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
     }
     out << "\n";
   }
+}
+
+// "The worst samples by" the ranking metric, with their keys.
+void mc_worst_markdown(std::ostream& out, const MonteCarloJob& job,
+                       const std::vector<SampleRecord>& records,
+                       const study::MonteCarloStatistics& r) {
   out << "\n## The " << r.worst.size() << " worst samples by " << markdown_cell(job.setup.rank_by)
       << "\n\n| sample | outcome | " << markdown_cell(job.setup.rank_by) << " |";
   for (const UncertainKey& k : job.setup.parameters) out << " " << markdown_cell(k.key) << " |";
@@ -169,13 +190,9 @@ std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<Samp
     for (double v : s.values) out << " " << format_number(v, 6) << " |";
     out << "\n";
   }
-  out << "\nEach sample is `smc simulate` of the configuration with its keys set (samples.csv "
-         "has them to the last digit).\n";
-  return out.str();
 }
 
-nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
-                               const study::MonteCarloStatistics& r) {
+nlohmann::json mc_fractions_json(const study::MonteCarloStatistics& r) {
   nlohmann::json fractions = nlohmann::json::array();
   for (const Fraction& f : r.fractions) {
     fractions.push_back({{"what", f.what},
@@ -185,7 +202,10 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
                          {"fraction", f.fraction},
                          {"ci95", {f.ci.lower, f.ci.upper}}});
   }
-  const std::size_t keys = job.setup.parameters.size();
+  return fractions;
+}
+
+nlohmann::json mc_quantiles_json(std::size_t keys, const study::MonteCarloStatistics& r) {
   nlohmann::json quantiles = nlohmann::json::object();
   for (const study::MonteCarloStatistics::Quantiles& q : r.quantiles) {
     nlohmann::json at = nlohmann::json::object();
@@ -201,6 +221,11 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
                            : q.tested    ? "no key is significant"
                                          : "undefined"}};
   }
+  return quantiles;
+}
+
+nlohmann::json mc_correlation_json(const MonteCarloJob& job, const study::MonteCarloStatistics& r) {
+  const std::size_t keys = job.setup.parameters.size();
   nlohmann::json correlation = nlohmann::json::object();
   for (std::size_t j = 0; j < keys; ++j) {
     nlohmann::json row = nlohmann::json::object();
@@ -209,6 +234,11 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
     }
     correlation[job.setup.parameters[j].key] = row;
   }
+  return correlation;
+}
+
+nlohmann::json mc_worst_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
+                             const study::MonteCarloStatistics& r) {
   nlohmann::json worst = nlohmann::json::array();
   for (std::size_t i : r.worst) {
     nlohmann::json values = nlohmann::json::object();
@@ -218,6 +248,27 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
     worst.push_back(
         {{"sample", records[i].index}, {"outcome", records[i].outcome}, {"values", values}});
   }
+  return worst;
+}
+
+}  // namespace
+
+std::string montecarlo_markdown(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
+                                const study::MonteCarloStatistics& r) {
+  std::ostringstream out;
+  mc_plan_markdown(out, job, r);
+  mc_fractions_markdown(out, r);
+  mc_quantiles_markdown(out, job.setup.parameters.size(), r);
+  mc_correlation_markdown(out, job, r);
+  mc_worst_markdown(out, job, records, r);
+  out << "\nEach sample is `smc simulate` of the configuration with its keys set (samples.csv "
+         "has them to the last digit).\n";
+  return out.str();
+}
+
+nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<SampleRecord>& records,
+                               const study::MonteCarloStatistics& r) {
+  const std::size_t keys = job.setup.parameters.size();
   return {{"config_source", job.config_source},
           {"design", describe(job.setup.design)},
           {"redesign", job.setup.design == StudyDesign::kRedesigned},
@@ -226,9 +277,9 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
           {"planned", r.planned},
           {"seed", job.setup.plan.seed},
           {"rank_by", job.setup.rank_by},
-          {"fractions", fractions},
-          {"quantiles", quantiles},
-          {"spearman", correlation},
+          {"fractions", mc_fractions_json(r)},
+          {"quantiles", mc_quantiles_json(keys, r)},
+          {"spearman", mc_correlation_json(job, r)},
           {"significance",
            {{"alpha", study::MonteCarloStatistics::kAlpha},
             {"correction", "bonferroni"},
@@ -236,7 +287,7 @@ nlohmann::json montecarlo_json(const MonteCarloJob& job, const std::vector<Sampl
             {"p_value",
              "two-sided, Student's t with n - 2 degrees of freedom (as scipy.stats.spearmanr)"},
             {"ci95", "Fisher's z, tanh(atanh(rho) +- 1.96 sqrt(1.06 / (n - 3)))"}}},
-          {"worst", worst},
+          {"worst", mc_worst_json(job, records, r)},
           {"failed", r.failed},
           {"first_failure", r.first_failure}};
 }

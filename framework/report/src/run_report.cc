@@ -55,6 +55,62 @@ nlohmann::json columns_json(const Trajectory& t, const PlantInfo& info) {
   return columns;
 }
 
+// The plant's block: its name, inputs with their limits, parameters and the truth flown.
+nlohmann::json plant_json(const SimulationJob& job) {
+  const PlantInfo& info = job.plant.info;
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [name, value] : job.plant.plant->parameter_values().values()) {
+    params[name] = parameter_json(value);
+  }
+  nlohmann::json lower = nlohmann::json::array(), upper = nlohmann::json::array();
+  for (std::size_t k = 0; k < info.input_names.size(); ++k) {
+    const auto limit = [&](const std::vector<double>& v) {
+      return k < v.size() && std::isfinite(v[k]) ? nlohmann::json(v[k]) : nlohmann::json();
+    };
+    lower.push_back(limit(info.input_min));
+    upper.push_back(limit(info.input_max));
+  }
+  nlohmann::json plant = {
+      {"name", info.name},          {"version", info.version},    {"path", job.plant.path.string()},
+      {"states", info.state_names}, {"inputs", info.input_names}, {"input_min", lower},
+      {"input_max", upper},         {"parameters", params}};
+  // The truth flown, where it differs from the nominal model the gains were designed on.
+  nlohmann::json truth = nlohmann::json::object();
+  for (const auto& [name, value] : job.truth.overrides.values())
+    truth[name] = parameter_json(value);
+  plant["truth"] = truth;
+  return plant;
+}
+
+// The controller's block: its kind and description, then its gains (designed or fixed).
+nlohmann::json controller_json(const SimulationJob& job) {
+  nlohmann::json controller = {{"kind", job.controller_kind},
+                               {"description", job.make_controller()->describe()}};
+  if (job.design) {
+    const Design& d = job.design->design;
+    controller["reaching_law"] = d.reaching_law;
+    controller["smoothing"] = {{"kind", job.design->problem.smoothing.name},
+                               {"delta", job.design->delta}};
+    controller["L"] = matrix_json(d.L);
+    controller["G"] = matrix_json(d.surface.G);
+    for (const LawMatrix& term : d.law.matrices) {
+      if (term.in_report) controller[term.name] = matrix_json(term.value);
+    }
+    for (const auto& [name, value] : d.law.scalars) {
+      if (name == "rho") controller[name] = value;
+    }
+    if (d.feedforward) controller["F"] = matrix_json(d.feedforward->F);
+  } else {
+    controller["smoothing"] = {{"kind", job.fixed_smoothing}, {"delta", job.fixed_delta}};
+    controller["L"] = matrix_json(job.fixed.L);
+    controller["M"] = matrix_json(job.fixed.M);
+    controller["N"] = matrix_json(job.fixed.N);
+    controller["F"] = matrix_json(job.fixed.F);
+    controller["rho"] = job.fixed.rho;
+  }
+  return controller;
+}
+
 }  // namespace
 
 nlohmann::json metrics_json(const Metrics& m) {
@@ -110,155 +166,124 @@ nlohmann::json summary_json(const SimulationJob& job, const SimulationResult& re
   j["units"] = units_json(job.plant.info);
   j["trajectory_columns"] = columns_json(result.trajectory, job.plant.info);
   const PlantInfo& info = job.plant.info;
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& [name, value] : job.plant.plant->parameter_values().values()) {
-    params[name] = parameter_json(value);
-  }
-  nlohmann::json lower = nlohmann::json::array(), upper = nlohmann::json::array();
-  for (std::size_t k = 0; k < info.input_names.size(); ++k) {
-    const auto limit = [&](const std::vector<double>& v) {
-      return k < v.size() && std::isfinite(v[k]) ? nlohmann::json(v[k]) : nlohmann::json();
-    };
-    lower.push_back(limit(info.input_min));
-    upper.push_back(limit(info.input_max));
-  }
   j["title"] = job.title.empty() ? info.name : job.title;
-  j["plant"] = {
-      {"name", info.name},          {"version", info.version},    {"path", job.plant.path.string()},
-      {"states", info.state_names}, {"inputs", info.input_names}, {"input_min", lower},
-      {"input_max", upper},         {"parameters", params}};
-  // The truth flown, where it differs from the nominal model the gains were designed on.
-  nlohmann::json truth = nlohmann::json::object();
-  for (const auto& [name, value] : job.truth.overrides.values())
-    truth[name] = parameter_json(value);
-  j["plant"]["truth"] = truth;
+  j["plant"] = plant_json(job);
   j["design_fingerprint"] = design_fingerprint(job);
   j["operating_point"] = operating_point_json(job.operating, info);
-  nlohmann::json controller = {{"kind", job.controller_kind},
-                               {"description", job.make_controller()->describe()}};
-  if (job.design) {
-    const Design& d = job.design->design;
-    controller["reaching_law"] = d.reaching_law;
-    controller["smoothing"] = {{"kind", job.design->problem.smoothing.name},
-                               {"delta", job.design->delta}};
-    controller["L"] = matrix_json(d.L);
-    controller["G"] = matrix_json(d.surface.G);
-    for (const LawMatrix& term : d.law.matrices) {
-      if (term.in_report) controller[term.name] = matrix_json(term.value);
-    }
-    for (const auto& [name, value] : d.law.scalars) {
-      if (name == "rho") controller[name] = value;
-    }
-    if (d.feedforward) controller["F"] = matrix_json(d.feedforward->F);
-  } else {
-    controller["smoothing"] = {{"kind", job.fixed_smoothing}, {"delta", job.fixed_delta}};
-    controller["L"] = matrix_json(job.fixed.L);
-    controller["M"] = matrix_json(job.fixed.M);
-    controller["N"] = matrix_json(job.fixed.N);
-    controller["F"] = matrix_json(job.fixed.F);
-    controller["rho"] = job.fixed.rho;
-  }
-  j["controller"] = controller;
+  j["controller"] = controller_json(job);
   j["reference"] = job.reference;
   j["config_source"] = job.config_source;
   j["config"] = job.config;
   return j;
 }
 
-void print_run(std::ostream& out, const SimulationJob& job, const SimulationResult& result) {
-  const Metrics& m = result.metrics;
-  const PlantInfo& info = job.plant.info;
-  const Verdict verdict = judge(job, result);
-  const auto num = [](double v) { return format_number(v, 3); };
-  const auto with_unit = [&](double v, const std::string& name) {
+namespace {
+
+// A value to three digits, with the unit of the state or input `name` when it has one.
+struct RunNumbers {
+  const PlantInfo& info;
+  static std::string num(double v) { return format_number(v, 3); }
+  std::string with_unit(double v, const std::string& name) const {
     const std::string unit = unit_of(info, name);
     const bool dimensionless = unit.empty() || unit == "-" || unit == "1";
     return num(v) + (dimensionless ? "" : " " + unit);
-  };
-  std::string outcome;
+  }
+};
+
+std::string outcome_text(const Verdict& verdict, const SimulationResult& result) {
   if (!verdict.completed) {
-    outcome =
-        "DID NOT COMPLETE (" + std::string(to_string(result.outcome)) + "): " + result.message;
-  } else if (verdict.settling.settled) {
-    outcome = "completed, settled";
-  } else {
-    outcome = "completed, NOT SETTLED: " + verdict.settling.reason;
+    return "DID NOT COMPLETE (" + std::string(to_string(result.outcome)) + "): " + result.message;
   }
-  out << (job.title.empty() ? job.config_source : job.title) << "\n"
-      << "  plant        " << info.name << " (" << job.plant.path.string() << ")\n";
-  if (!job.truth.overrides.values().empty()) {
-    std::vector<std::string> differs;
-    for (const auto& [name, value] : job.truth.overrides.values()) {
-      const ParameterValue& nominal = job.plant.plant->parameter_values().at(name);
-      const auto text = [](const ParameterValue& v) {
-        const double* x = std::get_if<double>(&v);
-        return x != nullptr ? format_number(*x, 6) : std::string("(given)");
-      };
-      differs.push_back(name + " = " + text(value) + " (nominal " + text(nominal) + ")");
-    }
-    out << "  truth        " << join(differs, ", ")
-        << "; the gains are designed on the nominal model\n";
+  if (verdict.settling.settled) return "completed, settled";
+  return "completed, NOT SETTLED: " + verdict.settling.reason;
+}
+
+// The "truth" line: the parameters flown that differ from the nominal model.
+void print_truth(std::ostream& out, const SimulationJob& job) {
+  if (job.truth.overrides.values().empty()) return;
+  std::vector<std::string> differs;
+  for (const auto& [name, value] : job.truth.overrides.values()) {
+    const ParameterValue& nominal = job.plant.plant->parameter_values().at(name);
+    const auto text = [](const ParameterValue& v) {
+      const double* x = std::get_if<double>(&v);
+      return x != nullptr ? format_number(*x, 6) : std::string("(given)");
+    };
+    differs.push_back(name + " = " + text(value) + " (nominal " + text(nominal) + ")");
   }
-  out << "  controller   " << job.controller_kind << ": " << job.make_controller()->describe()
-      << "\n"
-      << "  outcome      " << outcome << "\n";
-  if (!verdict.requirements.empty()) {
-    out << "  requirements " << (verdict.requirements_met ? "met" : "NOT MET") << ":";
-    const char* separator = " ";
-    for (const RequirementCheck& c : verdict.requirements) {
-      out << separator << c.text;
-      if (c.text != "settled")
-        out << " (" << (c.value ? num(*c.value) : std::string("none")) << ")";
-      out << (c.met ? " yes" : " NO");
-      separator = "; ";
-    }
-    out << "\n";
+  out << "  truth        " << join(differs, ", ")
+      << "; the gains are designed on the nominal model\n";
+}
+
+void print_requirements(std::ostream& out, const Verdict& verdict) {
+  if (verdict.requirements.empty()) return;
+  out << "  requirements " << (verdict.requirements_met ? "met" : "NOT MET") << ":";
+  const char* separator = " ";
+  for (const RequirementCheck& c : verdict.requirements) {
+    out << separator << c.text;
+    if (c.text != "settled")
+      out << " (" << (c.value ? RunNumbers::num(*c.value) : std::string("none")) << ")";
+    out << (c.met ? " yes" : " NO");
+    separator = "; ";
   }
-  out << "  simulated    " << num(m.duration) << " s\n";
-  if (job.references.empty()) {
-    const Eigen::VectorXd& x0 = job.options.x0;
-    const Eigen::VectorXd& x_op = job.operating.point.x;
-    const bool at_op = x0.size() == 0 || (x_op.size() == x0.size() ? x0 == x_op : x0.isZero(0.0));
-    out << "  command      none: regulating to the operating point";
-    if (at_op && !job.options.disturbance.active() && !job.options.noise.active()) {
-      out << "; the run starts there and nothing disturbs it, so nothing moves (give "
-             "[reference], simulation.initial_state or [simulation.disturbance])";
-    }
-    out << "\n";
+  out << "\n";
+}
+
+// The "command" line of a run without a reference.
+void print_no_command(std::ostream& out, const SimulationJob& job) {
+  if (!job.references.empty()) return;
+  const Eigen::VectorXd& x0 = job.options.x0;
+  const Eigen::VectorXd& x_op = job.operating.point.x;
+  const bool at_op = x0.size() == 0 || (x_op.size() == x0.size() ? x0 == x_op : x0.isZero(0.0));
+  out << "  command      none: regulating to the operating point";
+  if (at_op && !job.options.disturbance.active() && !job.options.noise.active()) {
+    out << "; the run starts there and nothing disturbs it, so nothing moves (give "
+           "[reference], simulation.initial_state or [simulation.disturbance])";
   }
-  for (const ErrorMetrics& e : m.tracking) {
-    out << "  tracking " << e.name << "   max |e| " << with_unit(e.max_abs, e.name) << ", final e "
-        << with_unit(e.final, e.name);
-    if (e.command_max_abs > 0.0) {
-      out << " (" << format_number(100.0 * std::abs(e.final) / e.command_max_abs, 3)
-          << "% of the command's " << with_unit(e.command_max_abs, e.name) << ")";
-    }
-    out << ", IAE " << num(e.iae) << ", ISE " << num(e.ise);
-    if (e.overshoot) out << ", overshoot " << num(100.0 * *e.overshoot) << "%";
-    if (verdict.completed) {
-      out << ", settles "
-          << (e.settling_time ? "at t = " + num(*e.settling_time) + " s" : std::string("never"));
-    }
-    out << "\n";
-    // A command held to the end and missed beyond the settling band: said in so many words.
-    const double band = job.settle.error_band * std::max(e.command_max_abs, e.max_abs);
-    if (verdict.completed && e.command_range_final == 0.0 && std::abs(e.final) > band) {
-      out << "  WARNING      " << e.name << " ends " << with_unit(std::abs(e.final), e.name)
-          << " from its held command "
-          << (e.command_max_abs > 0.0
-                  ? "(" + format_number(100.0 * std::abs(e.final) / e.command_max_abs, 3) + "%) "
-                  : std::string())
-          << "beyond the " << format_number(100.0 * job.settle.error_band)
-          << "% band (settling.error_band)\n";
-    }
+  out << "\n";
+}
+
+// One tracked output's line, and its warning when a held command is missed.
+void print_tracking(std::ostream& out, const SimulationJob& job, const Verdict& verdict,
+                    const ErrorMetrics& e, const RunNumbers& n) {
+  out << "  tracking " << e.name << "   max |e| " << n.with_unit(e.max_abs, e.name) << ", final e "
+      << n.with_unit(e.final, e.name);
+  if (e.command_max_abs > 0.0) {
+    out << " (" << format_number(100.0 * std::abs(e.final) / e.command_max_abs, 3)
+        << "% of the command's " << n.with_unit(e.command_max_abs, e.name) << ")";
   }
-  if (const std::optional<OffsetHint> hint = offset_hint(job, result, verdict)) {
-    out << "  likely cause " << hint->cause << "\n";
-    for (std::size_t k = 0; k < hint->remedies.size(); ++k) {
-      out << (k == 0 ? "  remedies     " : "               ") << k + 1 << ". " << hint->remedies[k]
-          << "\n";
-    }
+  out << ", IAE " << n.num(e.iae) << ", ISE " << n.num(e.ise);
+  if (e.overshoot) out << ", overshoot " << n.num(100.0 * *e.overshoot) << "%";
+  if (verdict.completed) {
+    out << ", settles "
+        << (e.settling_time ? "at t = " + n.num(*e.settling_time) + " s" : std::string("never"));
   }
+  out << "\n";
+  // A command held to the end and missed beyond the settling band: said in so many words.
+  const double band = job.settle.error_band * std::max(e.command_max_abs, e.max_abs);
+  if (verdict.completed && e.command_range_final == 0.0 && std::abs(e.final) > band) {
+    out << "  WARNING      " << e.name << " ends " << n.with_unit(std::abs(e.final), e.name)
+        << " from its held command "
+        << (e.command_max_abs > 0.0
+                ? "(" + format_number(100.0 * std::abs(e.final) / e.command_max_abs, 3) + "%) "
+                : std::string())
+        << "beyond the " << format_number(100.0 * job.settle.error_band)
+        << "% band (settling.error_band)\n";
+  }
+}
+
+void print_hint(std::ostream& out, const std::optional<OffsetHint>& hint) {
+  if (!hint) return;
+  out << "  likely cause " << hint->cause << "\n";
+  for (std::size_t k = 0; k < hint->remedies.size(); ++k) {
+    out << (k == 0 ? "  remedies     " : "               ") << k + 1 << ". " << hint->remedies[k]
+        << "\n";
+  }
+}
+
+// The "reaching" and peak-state lines.
+void print_reaching(std::ostream& out, const SimulationJob& job, const Metrics& m,
+                    const RunNumbers& n) {
+  const auto num = RunNumbers::num;
   const bool s_zero = std::all_of(m.sliding.begin(), m.sliding.end(),
                                   [](const SlidingMetrics& s) { return s.max_abs == 0.0; });
   out << "  reaching     "
@@ -272,17 +297,23 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
   const bool at_origin = !(job.operating.point.x.array() != 0.0).any();
   out << (at_origin ? "  peak |x_i|  " : "  peak |x_i - x_op,i|");
   for (const ErrorMetrics& e : m.states)
-    out << " " << e.name << " " << with_unit(e.max_abs, e.name);
+    out << " " << e.name << " " << n.with_unit(e.max_abs, e.name);
   out << "\n";
+}
+
+// The inputs' and sliding variables' lines: saturation, effort and chatter.
+void print_chatter(std::ostream& out, const Metrics& m, const RunNumbers& n) {
+  const auto num = RunNumbers::num;
   // The chatter figures are over the sliding phase (or the final window), the whole run's after.
   const std::string window = (m.reaching_time ? "after reaching" : "over the final window") +
                              std::string(" (t >= ") + num(m.chatter_window_start) + " s)";
   for (const InputMetrics& in : m.inputs) {
     out << "  input " << in.name << "   saturated " << num(100.0 * in.saturation_fraction)
-        << "% of the time, rms " << with_unit(in.effort_rms, in.name) << "; " << window
-        << ": total variation " << with_unit(in.total_variation_rate, in.name) << "/s, power above "
-        << num(m.chatter_cutoff_hz) << " Hz " << num(100.0 * in.high_frequency_fraction)
-        << "% (whole run " << with_unit(in.total_variation_rate_run, in.name) << "/s, "
+        << "% of the time, rms " << n.with_unit(in.effort_rms, in.name) << "; " << window
+        << ": total variation " << n.with_unit(in.total_variation_rate, in.name)
+        << "/s, power above " << num(m.chatter_cutoff_hz) << " Hz "
+        << num(100.0 * in.high_frequency_fraction) << "% (whole run "
+        << n.with_unit(in.total_variation_rate_run, in.name) << "/s, "
         << (in.high_frequency_fraction_run ? num(100.0 * *in.high_frequency_fraction_run) + "%"
                                            : std::string("-"))
         << ")\n";
@@ -292,6 +323,28 @@ void print_run(std::ostream& out, const SimulationJob& job, const SimulationResu
         << num(s.sign_switch_rate) << "/s " << window << " (whole run "
         << num(s.sign_switch_rate_run) << "/s), max |s| " << num(s.max_abs) << "\n";
   }
+}
+
+}  // namespace
+
+void print_run(std::ostream& out, const SimulationJob& job, const SimulationResult& result) {
+  const Metrics& m = result.metrics;
+  const PlantInfo& info = job.plant.info;
+  const Verdict verdict = judge(job, result);
+  const RunNumbers n{info};
+  out << (job.title.empty() ? job.config_source : job.title) << "\n"
+      << "  plant        " << info.name << " (" << job.plant.path.string() << ")\n";
+  print_truth(out, job);
+  out << "  controller   " << job.controller_kind << ": " << job.make_controller()->describe()
+      << "\n"
+      << "  outcome      " << outcome_text(verdict, result) << "\n";
+  print_requirements(out, verdict);
+  out << "  simulated    " << n.num(m.duration) << " s\n";
+  print_no_command(out, job);
+  for (const ErrorMetrics& e : m.tracking) print_tracking(out, job, verdict, e, n);
+  print_hint(out, offset_hint(job, result, verdict));
+  print_reaching(out, job, m, n);
+  print_chatter(out, m, n);
 }
 
 }  // namespace smc::report

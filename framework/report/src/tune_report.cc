@@ -81,18 +81,7 @@ std::string cell(const std::optional<double>& v) {
   return v ? cell(*v) : "never";
 }
 
-}  // namespace
-
-nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
-                           const TuneExtras& extras) {
-  const ParetoSweep* pareto = extras.pareto;
-  const study::TuneSpec& spec = job.setup.spec;
-  nlohmann::json j;
-  j["config"] = job.config_source;
-  j["complete"] = r.complete;
-  j["feasible"] = r.best.feasible;
-  j["verdict"] = tuning_verdict(job, r);
-  j["route"] = job.scenarios->direct() ? "direct" : "configuration";
+nlohmann::json tune_variables_json(const study::TuneSpec& spec, const study::TuneResult& r) {
   nlohmann::json variables = nlohmann::json::array();
   for (std::size_t i = 0; i < spec.variables.size(); ++i) {
     const study::TuneVariable& v = spec.variables[i];
@@ -103,26 +92,24 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
                          {"start", r.start.values[i]},
                          {"value", r.best.values[i]}});
   }
-  j["variables"] = variables;
+  return variables;
+}
+
+nlohmann::json tune_objective_json(const TuneJob& job) {
+  const study::TuneSpec& spec = job.setup.spec;
   nlohmann::json terms = nlohmann::json::array();
   for (const study::ObjectiveTerm& t : spec.objective) {
     terms.push_back({{"metric", t.metric}, {"weight", t.weight}, {"scale", t.scale}});
   }
-  j["objective"] = {{"terms", terms},
-                    {"aggregate", aggregate_name(spec.aggregate)},
-                    {"max_weight", spec.max_weight},
-                    {"origin", job.setup.objective_origin}};
-  j["constraints"] = {{"names", job.constraint_names}, {"origin", job.setup.constraints_origin}};
-  std::vector<std::string> names;
-  for (std::size_t k = 0; k < job.scenarios->size(); ++k) names.push_back(job.scenarios->name(k));
-  j["scenarios"] = names;
-  // What each scenario's flights fly: the nominal design on a varied truth, or a redesign.
-  nlohmann::json designs = nlohmann::json::object();
-  for (const TuneScenario& s : job.setup.scenarios) designs[s.name] = describe(s.design);
-  j["scenario_designs"] = designs;
-  j["start"] = point_json(job, r.start);
-  j["best"] = point_json(job, r.best);
-  j["binding"] = binding_json(job, r);
+  return {{"terms", terms},
+          {"aggregate", aggregate_name(spec.aggregate)},
+          {"max_weight", spec.max_weight},
+          {"origin", job.setup.objective_origin}};
+}
+
+// The noise realizations and, per noisy scenario, their seeds.
+nlohmann::json tune_noise_json(const TuneJob& job) {
+  const study::TuneSpec& spec = job.setup.spec;
   nlohmann::json seeds = nlohmann::json::object();
   for (std::size_t k = 0; k < job.scenarios->size(); ++k) {
     nlohmann::json list = nlohmann::json::array();
@@ -131,25 +118,24 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
     }
     seeds[job.scenarios->name(k)] = job.scenarios->noisy(k) ? list : nlohmann::json(nullptr);
   }
-  j["noise"] = {{"realizations", spec.realizations}, {"seeds", seeds}};
-  j["validation"] = validation_json(job, r);
-  j["cliffs"] = cliffs_json(job, r);
-  j["warnings"] = tuning_warnings(job, r);
-  const study::OptimizerOptions& o = spec.optimizer;
-  j["optimizer"] = {{"global", o.global},
-                    {"local", o.local},
-                    {"global_evaluations", o.global_evaluations},
-                    {"local_evaluations", o.local_evaluations},
-                    {"starts", o.starts},
-                    {"seed", o.seed},
-                    {"tolerance", o.tolerance},
-                    {"global_result", r.optimizer.global_result},
-                    {"local_result", r.optimizer.local_result},
-                    {"reported_x", r.optimizer.reported_x},
-                    {"reported_objective", r.optimizer.reported_objective}};
-  j["evaluations"] = r.evaluations;
-  j["seconds"] = r.seconds;
-  j["flight_seconds"] = r.flight_seconds;
+  return {{"realizations", spec.realizations}, {"seeds", seeds}};
+}
+
+nlohmann::json tune_optimizer_json(const study::OptimizerOptions& o, const study::TuneResult& r) {
+  return {{"global", o.global},
+          {"local", o.local},
+          {"global_evaluations", o.global_evaluations},
+          {"local_evaluations", o.local_evaluations},
+          {"starts", o.starts},
+          {"seed", o.seed},
+          {"tolerance", o.tolerance},
+          {"global_result", r.optimizer.global_result},
+          {"local_result", r.optimizer.local_result},
+          {"reported_x", r.optimizer.reported_x},
+          {"reported_objective", r.optimizer.reported_objective}};
+}
+
+nlohmann::json tune_sensitivity_json(const TuneJob& job, const study::TuneResult& r) {
   nlohmann::json sensitivity = nlohmann::json::array();
   for (const study::Sensitivity& s : r.sensitivity) {
     nlohmann::json c = nlohmann::json::object();
@@ -161,7 +147,10 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
                            {"objective", s.objective},
                            {"constraints", c}});
   }
-  j["sensitivity"] = sensitivity;
+  return sensitivity;
+}
+
+nlohmann::json tune_history_json(const study::TuneSpec& spec, const study::TuneResult& r) {
   nlohmann::json history = nlohmann::json::array();
   for (const study::HistoryEntry& e : r.optimizer.history) {
     std::vector<double> values;
@@ -174,58 +163,55 @@ nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
                        {"violation", e.violation},
                        {"feasible", e.feasible}});
   }
-  j["history"] = history;
-  if (pareto != nullptr) {
-    nlohmann::json points = nlohmann::json::array();
-    for (const ParetoPoint& p : pareto->points) {
-      points.push_back({{"bound", p.bound},
-                        {"achieved", std::isfinite(p.achieved) ? nlohmann::json(p.achieved)
-                                                               : nlohmann::json(nullptr)},
-                        {"objective", p.best.objective},
-                        {"feasible", p.best.feasible},
-                        {"evaluations", p.evaluations},
-                        {"values", p.best.values}});
-    }
-    j["pareto"] = {{"metric", pareto->metric}, {"complete", pareto->complete}, {"points", points}};
-  }
-  if (const WorstCaseSearch* w = extras.worst_case) {
-    nlohmann::json rounds = nlohmann::json::array();
-    nlohmann::json keys = nlohmann::json::array();
-    for (const UncertainParameter& p : job.setup.worst_case.box) {
-      keys.push_back({{"key", p.key}, {"min", p.lower}, {"max", p.upper}});
-    }
-    for (const WorstCaseRound& round : w->rounds) {
-      rounds.push_back({{"values", round.values},
-                        {"parameters", round.parameters},
-                        {"violation", round.violation},
-                        {"evaluations", round.evaluations},
-                        {"added", round.added}});
-    }
-    j["worst_case"] = {{"box", keys}, {"rounds", rounds}, {"stopped_because", w->stopped_because}};
-  }
-  return j;
+  return history;
 }
 
-std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
-                          const TuneExtras& extras) {
-  const ParetoSweep* pareto = extras.pareto;
+nlohmann::json tune_pareto_json(const ParetoSweep& pareto) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const ParetoPoint& p : pareto.points) {
+    points.push_back({{"bound", p.bound},
+                      {"achieved", std::isfinite(p.achieved) ? nlohmann::json(p.achieved)
+                                                             : nlohmann::json(nullptr)},
+                      {"objective", p.best.objective},
+                      {"feasible", p.best.feasible},
+                      {"evaluations", p.evaluations},
+                      {"values", p.best.values}});
+  }
+  return {{"metric", pareto.metric}, {"complete", pareto.complete}, {"points", points}};
+}
+
+nlohmann::json tune_worst_case_json(const TuneJob& job, const WorstCaseSearch& w) {
+  nlohmann::json rounds = nlohmann::json::array();
+  nlohmann::json keys = nlohmann::json::array();
+  for (const UncertainParameter& p : job.setup.worst_case.box) {
+    keys.push_back({{"key", p.key}, {"min", p.lower}, {"max", p.upper}});
+  }
+  for (const WorstCaseRound& round : w.rounds) {
+    rounds.push_back({{"values", round.values},
+                      {"parameters", round.parameters},
+                      {"violation", round.violation},
+                      {"evaluations", round.evaluations},
+                      {"added", round.added}});
+  }
+  return {{"box", keys}, {"rounds", rounds}, {"stopped_because", w.stopped_because}};
+}
+
+// The report's opening: what is minimized, under which constraints, on which designs.
+void tune_intro_markdown(std::ostream& md, const TuneJob& job, const study::TuneResult& r) {
   const study::TuneSpec& spec = job.setup.spec;
-  std::ostringstream md;
   md << "# Tuning of " << (job.title.empty() ? job.config_source : job.title) << "\n\n"
      << tuning_verdict(job, r) << ".\n\n";
   md << "Objective: " << job.setup.objective_origin << " (" << aggregate_name(spec.aggregate)
      << " over the scenarios); constraints from " << job.setup.constraints_origin
      << ", on every scenario.\n\n";
-  {
-    std::vector<std::string> redesigned;
-    for (const TuneScenario& s : job.setup.scenarios) {
-      if (s.design == StudyDesign::kRedesigned) redesigned.push_back(s.name);
-    }
-    md << (redesigned.empty()
-               ? "Every scenario is " + describe(StudyDesign::kNominal) + ".\n\n"
-               : "Redesigned on the scenario's plant (redesign = true): " + join(redesigned, ", ") +
-                     "; every other scenario is " + describe(StudyDesign::kNominal) + ".\n\n");
+  std::vector<std::string> redesigned;
+  for (const TuneScenario& s : job.setup.scenarios) {
+    if (s.design == StudyDesign::kRedesigned) redesigned.push_back(s.name);
   }
+  md << (redesigned.empty()
+             ? "Every scenario is " + describe(StudyDesign::kNominal) + ".\n\n"
+             : "Redesigned on the scenario's plant (redesign = true): " + join(redesigned, ", ") +
+                   "; every other scenario is " + describe(StudyDesign::kNominal) + ".\n\n");
   if (spec.realizations > 1) {
     md << "Each scenario with noise is flown on the same " << spec.realizations
        << " noise realizations at every point (common random numbers): each constraint must "
@@ -234,7 +220,10 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
        << " over them as over the scenarios; a scenario's row below is its worst realization "
           "(its objective terms the mean over them).\n\n";
   }
-  md << binding_markdown(job, r);
+}
+
+void tune_variables_markdown(std::ostream& md, const study::TuneSpec& spec,
+                             const study::TuneResult& r) {
   md << "| variable | start | tuned | range |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < spec.variables.size(); ++i) {
     const study::TuneVariable& v = spec.variables[i];
@@ -242,6 +231,11 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
        << " | [" << format_number(v.lower) << ", " << format_number(v.upper) << "]"
        << (v.log ? " log" : "") << " |\n";
   }
+}
+
+// "Start against tuned, per scenario": objective, its terms and each constraint.
+void tune_scenarios_markdown(std::ostream& md, const TuneJob& job, const study::TuneResult& r) {
+  const study::TuneSpec& spec = job.setup.spec;
   md << "\n## Start against tuned, per scenario\n\n"
      << "| scenario | quantity | start | tuned | met (start / tuned) |\n|---|---|---|---|---|\n";
   const auto met = [&](double margin) {
@@ -265,56 +259,63 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
     }
     if (!b.failure.empty()) md << "| | failure | | " << b.failure << " | |\n";
   }
-  md << validation_markdown(job, r) << cliffs_markdown(job, r);
-  if (!r.sensitivity.empty()) {
-    md << "\n## Sensitivity at the tuned point\n\nChange of the objective and of each "
-          "constraint's margin (relative to its bound) when one variable moves by 10% (or by 1% of "
-          "its range, when that is more).\n\n"
-       << "| variable | from | to | objective |";
-    for (const std::string& name : job.constraint_names) md << " " << name << " |";
-    md << "\n|---|---|---|---|";
-    for (std::size_t j = 0; j < job.constraint_names.size(); ++j) md << "---|";
+}
+
+void tune_sensitivity_markdown(std::ostream& md, const TuneJob& job, const study::TuneResult& r) {
+  if (r.sensitivity.empty()) return;
+  md << "\n## Sensitivity at the tuned point\n\nChange of the objective and of each constraint's "
+        "margin (relative to its bound) when one variable moves by 10% (or by 1% of its range, "
+        "when that is more).\n\n"
+     << "| variable | from | to | objective |";
+  for (const std::string& name : job.constraint_names) md << " " << name << " |";
+  md << "\n|---|---|---|---|";
+  for (std::size_t j = 0; j < job.constraint_names.size(); ++j) md << "---|";
+  md << "\n";
+  for (const study::Sensitivity& s : r.sensitivity) {
+    md << "| `" << s.variable << "` | " << cell(s.from) << " | " << cell(s.to) << " | "
+       << cell(s.objective) << " |";
+    for (double c : s.constraints) md << " " << cell(c) << " |";
     md << "\n";
-    for (const study::Sensitivity& s : r.sensitivity) {
-      md << "| `" << s.variable << "` | " << cell(s.from) << " | " << cell(s.to) << " | "
-         << cell(s.objective) << " |";
-      for (double c : s.constraints) md << " " << cell(c) << " |";
-      md << "\n";
-    }
   }
-  if (pareto != nullptr) {
-    md << "\n## Trade-off: the objective against `" << pareto->metric << "`\n\n"
-       << "Tuned again with the bound at each value (pareto.csv, pareto.png).\n\n| bound | worst "
-       << pareto->metric << " | objective | feasible |";
-    for (const study::TuneVariable& v : spec.variables) md << " `" << v.key << "` |";
-    md << "\n|---|---|---|---|";
-    for (std::size_t i = 0; i < spec.variables.size(); ++i) md << "---|";
+}
+
+void tune_pareto_markdown(std::ostream& md, const study::TuneSpec& spec,
+                          const ParetoSweep& pareto) {
+  md << "\n## Trade-off: the objective against `" << pareto.metric << "`\n\n"
+     << "Tuned again with the bound at each value (pareto.csv, pareto.png).\n\n| bound | worst "
+     << pareto.metric << " | objective | feasible |";
+  for (const study::TuneVariable& v : spec.variables) md << " `" << v.key << "` |";
+  md << "\n|---|---|---|---|";
+  for (std::size_t i = 0; i < spec.variables.size(); ++i) md << "---|";
+  md << "\n";
+  for (const ParetoPoint& p : pareto.points) {
+    md << "| " << cell(p.bound) << " | " << cell(p.achieved) << " | " << cell(p.best.objective)
+       << " | " << (p.best.feasible ? "yes" : "**no**") << " |";
+    for (double v : p.best.values) md << " " << cell(v) << " |";
     md << "\n";
-    for (const ParetoPoint& p : pareto->points) {
-      md << "| " << cell(p.bound) << " | " << cell(p.achieved) << " | " << cell(p.best.objective)
-         << " | " << (p.best.feasible ? "yes" : "**no**") << " |";
-      for (double v : p.best.values) md << " " << cell(v) << " |";
-      md << "\n";
-    }
   }
-  if (const WorstCaseSearch* w = extras.worst_case) {
-    md << "\n## Worst case over the box\n\nEach round searched the box";
-    for (const UncertainParameter& p : job.setup.worst_case.box) {
-      md << " `" << p.key << "` in [" << format_number(p.lower) << ", " << format_number(p.upper)
-         << "]";
-    }
-    md << " for the parameters the tuned controller violates most; the search stopped: "
-       << w->stopped_because << ".\n\n| round | worst parameters | violation | scenario added |\n"
-       << "|---|---|---|---|\n";
-    for (std::size_t k = 0; k < w->rounds.size(); ++k) {
-      const WorstCaseRound& round = w->rounds[k];
-      std::vector<std::string> p;
-      for (double v : round.parameters) p.push_back(cell(v));
-      md << "| " << k + 1 << " | " << join(p, ", ") << " | " << cell(round.violation) << " | "
-         << (round.added.empty() ? "none" : round.added) << " |\n";
-    }
+}
+
+void tune_worst_case_markdown(std::ostream& md, const TuneJob& job, const WorstCaseSearch& w) {
+  md << "\n## Worst case over the box\n\nEach round searched the box";
+  for (const UncertainParameter& p : job.setup.worst_case.box) {
+    md << " `" << p.key << "` in [" << format_number(p.lower) << ", " << format_number(p.upper)
+       << "]";
   }
-  const study::OptimizerOptions& o = spec.optimizer;
+  md << " for the parameters the tuned controller violates most; the search stopped: "
+     << w.stopped_because << ".\n\n| round | worst parameters | violation | scenario added |\n"
+     << "|---|---|---|---|\n";
+  for (std::size_t k = 0; k < w.rounds.size(); ++k) {
+    const WorstCaseRound& round = w.rounds[k];
+    std::vector<std::string> p;
+    for (double v : round.parameters) p.push_back(cell(v));
+    md << "| " << k + 1 << " | " << join(p, ", ") << " | " << cell(round.violation) << " | "
+       << (round.added.empty() ? "none" : round.added) << " |\n";
+  }
+}
+
+void tune_search_markdown(std::ostream& md, const TuneJob& job, const study::TuneResult& r) {
+  const study::OptimizerOptions& o = job.setup.spec.optimizer;
   md << "\n## Search\n\n"
      << o.global << " ("
      << (r.optimizer.global_result.empty() ? "not run" : r.optimizer.global_result) << ") then "
@@ -325,6 +326,59 @@ std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
      << (job.scenarios->direct() ? "each point designed on the prepared nominal model"
                                  : "configuration re-read per point")
      << ").\n";
+}
+
+}  // namespace
+
+nlohmann::json tuning_json(const TuneJob& job, const study::TuneResult& r,
+                           const TuneExtras& extras) {
+  const study::TuneSpec& spec = job.setup.spec;
+  nlohmann::json j;
+  j["config"] = job.config_source;
+  j["complete"] = r.complete;
+  j["feasible"] = r.best.feasible;
+  j["verdict"] = tuning_verdict(job, r);
+  j["route"] = job.scenarios->direct() ? "direct" : "configuration";
+  j["variables"] = tune_variables_json(spec, r);
+  j["objective"] = tune_objective_json(job);
+  j["constraints"] = {{"names", job.constraint_names}, {"origin", job.setup.constraints_origin}};
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < job.scenarios->size(); ++k) names.push_back(job.scenarios->name(k));
+  j["scenarios"] = names;
+  // What each scenario's flights fly: the nominal design on a varied truth, or a redesign.
+  nlohmann::json designs = nlohmann::json::object();
+  for (const TuneScenario& s : job.setup.scenarios) designs[s.name] = describe(s.design);
+  j["scenario_designs"] = designs;
+  j["start"] = point_json(job, r.start);
+  j["best"] = point_json(job, r.best);
+  j["binding"] = binding_json(job, r);
+  j["noise"] = tune_noise_json(job);
+  j["validation"] = validation_json(job, r);
+  j["cliffs"] = cliffs_json(job, r);
+  j["warnings"] = tuning_warnings(job, r);
+  j["optimizer"] = tune_optimizer_json(spec.optimizer, r);
+  j["evaluations"] = r.evaluations;
+  j["seconds"] = r.seconds;
+  j["flight_seconds"] = r.flight_seconds;
+  j["sensitivity"] = tune_sensitivity_json(job, r);
+  j["history"] = tune_history_json(spec, r);
+  if (extras.pareto != nullptr) j["pareto"] = tune_pareto_json(*extras.pareto);
+  if (const WorstCaseSearch* w = extras.worst_case) j["worst_case"] = tune_worst_case_json(job, *w);
+  return j;
+}
+
+std::string tuning_report(const TuneJob& job, const study::TuneResult& r,
+                          const TuneExtras& extras) {
+  std::ostringstream md;
+  tune_intro_markdown(md, job, r);
+  md << binding_markdown(job, r);
+  tune_variables_markdown(md, job.setup.spec, r);
+  tune_scenarios_markdown(md, job, r);
+  md << validation_markdown(job, r) << cliffs_markdown(job, r);
+  tune_sensitivity_markdown(md, job, r);
+  if (extras.pareto != nullptr) tune_pareto_markdown(md, job.setup.spec, *extras.pareto);
+  if (const WorstCaseSearch* w = extras.worst_case) tune_worst_case_markdown(md, job, *w);
+  tune_search_markdown(md, job, r);
   return md.str();
 }
 
