@@ -84,11 +84,8 @@ bool any_bound(const CompareResult& r) {
   return false;
 }
 
-}  // namespace
-
-std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
-  std::ostringstream out;
-  const std::vector<std::string>& metrics = job.setup.metrics;
+// The heading: what was flown, and which design each scenario's rows flew.
+void compare_intro_markdown(std::ostream& out, const CompareJob& job, const CompareResult& r) {
   out << "# smc compare: " << markdown_cell(job.title.empty() ? job.config_source : job.title)
       << "\n\n"
       << job.variants.size() << " variants × " << job.setup.scenarios.size() << " scenarios ("
@@ -115,8 +112,12 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
         << join(redesigned, ", ") << " (redesign = true), where it is redesigned on the "
         << "scenario's plant.\n\n";
   }
-  // Passing is being stable when no cell requires a bound: one column, said once.
-  const bool bounded = any_bound(r);
+}
+
+// The table of every flight, one row per variant and scenario, and its legend.
+void compare_rows_markdown(std::ostream& out, const CompareJob& job, const CompareResult& r,
+                           bool bounded) {
+  const std::vector<std::string>& metrics = job.setup.metrics;
   out << "| variant | scenario | " << (bounded ? "stable | passed |" : "stable = passed |");
   for (const std::string& m : metrics) out << " " << markdown_cell(header(m)) << " |";
   out << " status |\n|---|---|---|" << (bounded ? "---|" : "");
@@ -136,8 +137,14 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
   out << markdown_cell(join(legend, "; ")) << ". stable: completed and settled; "
       << (bounded ? "passed: also every requirement of [requirements]."
                   : "passed is the same by definition, as no cell requires a bound.")
-      << " " << cell(std::nullopt) << ": no value.\n\n## Ranking by "
-      << markdown_cell(job.setup.rank_by)
+      << " " << cell(std::nullopt) << ": no value.\n\n";
+}
+
+// "Ranking by" the ranking metric, and the variants that pass everywhere.
+void compare_ranking_markdown(std::ostream& out, const CompareJob& job, const CompareResult& r,
+                              bool bounded) {
+  const std::size_t scenarios = job.setup.scenarios.size();
+  out << "## Ranking by " << markdown_cell(job.setup.rank_by)
       << (scenarios > 1 ? " on the worst of the " + std::to_string(scenarios) + " scenarios"
                         : std::string())
       << " (lower first; the variants that pass everywhere rank first)\n\n"
@@ -163,6 +170,10 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
               ? std::string("No variant meets every requirement on every scenario.")
               : "Meet every requirement on every scenario: " + join(passing, ", ") + ".")
       << "\n";
+}
+
+// What each tuned variant was tuned to.
+void compare_tunings_markdown(std::ostream& out, const CompareJob& job, const CompareResult& r) {
   for (std::size_t v = 0; v < r.tunings.size(); ++v) {
     const CompareTuning& t = r.tunings[v];
     if (!job.variants[v].tuned) continue;
@@ -177,6 +188,69 @@ std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
         << ", objective " << format_number(t.objective, 4) << ", " << t.evaluations
         << " evaluations)\n";
   }
+}
+
+nlohmann::json compare_row_json(const CompareJob& job, const CompareRow& row) {
+  nlohmann::json j = {{"variant", job.variants[row.variant].name},
+                      {"scenario", job.setup.scenarios[row.scenario].name},
+                      {"unset", row.unset},
+                      {"set", row.set},
+                      {"stable", row.stable()},
+                      {"status", status(row)},
+                      {"design", row_word(job.setup.scenarios[row.scenario].design)},
+                      {"design_fingerprint", row.design}};
+  if (row.failure.empty()) {
+    j["outcome"] = std::string(to_string(row.result.outcome));
+    j["t_end"] = row.result.t_end;
+    j["verdict"] = verdict_json(*row.verdict);
+    j["metrics"] = metrics_json(row.result.metrics);
+  } else {
+    j["outcome"] = "failed";
+    j["failure"] = row.failure;
+  }
+  return j;
+}
+
+nlohmann::json compare_ranking_json(const CompareJob& job, const CompareResult& r) {
+  nlohmann::json ranking = nlohmann::json::array();
+  for (const CompareRank& k : r.ranking) {
+    ranking.push_back(
+        {{"variant", job.variants[k.variant].name},
+         {"worst", k.worst ? nlohmann::json(*k.worst) : nlohmann::json()},
+         {"worst_scenario",
+          k.worst ? nlohmann::json(job.setup.scenarios[k.worst_scenario].name) : nlohmann::json()},
+         {"stable_everywhere", k.stable_everywhere},
+         {"passes_everywhere", k.passes_everywhere}});
+  }
+  return ranking;
+}
+
+nlohmann::json compare_tunings_json(const CompareJob& job, const CompareResult& r) {
+  nlohmann::json tunings = nlohmann::json::object();
+  for (std::size_t v = 0; v < r.tunings.size(); ++v) {
+    if (!job.variants[v].tuned) continue;
+    const CompareTuning& t = r.tunings[v];
+    nlohmann::json values = nlohmann::json::object();
+    for (const auto& [key, x] : t.values) values[key] = x;
+    tunings[job.variants[v].name] = {{"values", values},
+                                     {"feasible", t.feasible},
+                                     {"objective", t.objective},
+                                     {"evaluations", t.evaluations},
+                                     {"failure", t.failure}};
+  }
+  return tunings;
+}
+
+}  // namespace
+
+std::string compare_markdown(const CompareJob& job, const CompareResult& r) {
+  std::ostringstream out;
+  compare_intro_markdown(out, job, r);
+  // Passing is being stable when no cell requires a bound: one column, said once.
+  const bool bounded = any_bound(r);
+  compare_rows_markdown(out, job, r, bounded);
+  compare_ranking_markdown(out, job, r, bounded);
+  compare_tunings_markdown(out, job, r);
   return out.str();
 }
 
@@ -214,48 +288,7 @@ nlohmann::json compare_json(const CompareJob& job, const CompareResult& r) {
     designs[c.name] = describe(c.design);
   }
   nlohmann::json rows = nlohmann::json::array();
-  for (const CompareRow& row : r.rows) {
-    nlohmann::json j = {{"variant", job.variants[row.variant].name},
-                        {"scenario", job.setup.scenarios[row.scenario].name},
-                        {"unset", row.unset},
-                        {"set", row.set},
-                        {"stable", row.stable()},
-                        {"status", status(row)},
-                        {"design", row_word(job.setup.scenarios[row.scenario].design)},
-                        {"design_fingerprint", row.design}};
-    if (row.failure.empty()) {
-      j["outcome"] = std::string(to_string(row.result.outcome));
-      j["t_end"] = row.result.t_end;
-      j["verdict"] = verdict_json(*row.verdict);
-      j["metrics"] = metrics_json(row.result.metrics);
-    } else {
-      j["outcome"] = "failed";
-      j["failure"] = row.failure;
-    }
-    rows.push_back(std::move(j));
-  }
-  nlohmann::json ranking = nlohmann::json::array();
-  for (const CompareRank& k : r.ranking) {
-    ranking.push_back(
-        {{"variant", job.variants[k.variant].name},
-         {"worst", k.worst ? nlohmann::json(*k.worst) : nlohmann::json()},
-         {"worst_scenario",
-          k.worst ? nlohmann::json(job.setup.scenarios[k.worst_scenario].name) : nlohmann::json()},
-         {"stable_everywhere", k.stable_everywhere},
-         {"passes_everywhere", k.passes_everywhere}});
-  }
-  nlohmann::json tunings = nlohmann::json::object();
-  for (std::size_t v = 0; v < r.tunings.size(); ++v) {
-    if (!job.variants[v].tuned) continue;
-    const CompareTuning& t = r.tunings[v];
-    nlohmann::json values = nlohmann::json::object();
-    for (const auto& [key, x] : t.values) values[key] = x;
-    tunings[job.variants[v].name] = {{"values", values},
-                                     {"feasible", t.feasible},
-                                     {"objective", t.objective},
-                                     {"evaluations", t.evaluations},
-                                     {"failure", t.failure}};
-  }
+  for (const CompareRow& row : r.rows) rows.push_back(compare_row_json(job, row));
   return {{"config_source", job.config_source},
           {"title", job.title},
           {"axes", axes},
@@ -267,8 +300,8 @@ nlohmann::json compare_json(const CompareJob& job, const CompareResult& r) {
           {"flights_per_cell", 1},
           {"passed_is_stable", !any_bound(r)},
           {"rows", rows},
-          {"ranking", ranking},
-          {"tunings", tunings}};
+          {"ranking", compare_ranking_json(job, r)},
+          {"tunings", compare_tunings_json(job, r)}};
 }
 
 }  // namespace smc::report

@@ -104,92 +104,52 @@ void print_matrix(std::ostream& out, const std::string& title, const Eigen::Matr
   }
 }
 
-nlohmann::json design_json(const DesignJob& job) {
-  const Design& d = job.design;
-  nlohmann::json j;
-  j["plant"] = {{"name", job.plant.info.name},
-                {"version", job.plant.info.version},
-                {"path", job.plant.path.string()},
-                {"states", job.plant.info.state_names},
-                {"inputs", job.plant.info.input_names}};
-  nlohmann::json diagnostics = nlohmann::json::object();
-  for (const auto& [name, value] : d.surface.diagnostics) diagnostics[name] = value;
-  j["surface"] = {
-      {"designer", d.surface.designer}, {"diagnostics", diagnostics}, {"notes", d.surface.notes}};
-  j["T"] = matrix_json(d.regular_form.T);
-  j["B2"] = matrix_json(d.regular_form.B2);
-  j["K"] = matrix_json(d.surface.K);
-  j["G"] = matrix_json(d.surface.G);
-  j["G_unit"] = matrix_json(d.G_unit);
-  j["sliding_poles"] = poles_json(d.surface.sliding_poles);
-  j["reaching_law"] = d.reaching_law;
-  j["L"] = matrix_json(d.L);
-  // The law's own terms, by their names (the unit vector's lambda3_star, P1, M, N, rho).
-  for (const LawMatrix& term : d.law.matrices) j[term.name] = matrix_json(term.value);
-  for (const auto& [name, value] : d.law.scalars) j[name] = value;
-  if (d.law.switching_peak) {
-    nlohmann::json peak = nlohmann::json::object();
-    for (Eigen::Index k = 0; k < d.law.switching_peak->size(); ++k) {
-      peak[job.plant.info.input_names[static_cast<std::size_t>(k)]] = (*d.law.switching_peak)(k);
-    }
-    j["switching_peak"] = peak;
-  } else {
-    j["switching_peak"] = nullptr;
+namespace {
+
+nlohmann::json design_switching_peak_json(const Design& d, const PlantInfo& info) {
+  if (!d.law.switching_peak) return nullptr;
+  nlohmann::json peak = nlohmann::json::object();
+  for (Eigen::Index k = 0; k < d.law.switching_peak->size(); ++k) {
+    peak[info.input_names[static_cast<std::size_t>(k)]] = (*d.law.switching_peak)(k);
   }
-  j["smoothing"] = {{"kind", job.problem.smoothing.name}, {"delta", job.delta}};
-  j["closed_loop_poles_linear"] = poles_json(d.closed_loop_poles);
-  j["identity_residual"] = d.identity_residual;
-  if (d.feedforward) {
-    j["feedforward"] = {
-        {"outputs", job.problem.tracked_outputs},   {"F", matrix_json(d.feedforward->F)},
-        {"x_ss", matrix_json(d.feedforward->x_ss)}, {"u_ss", matrix_json(d.feedforward->u_ss)},
-        {"square", d.feedforward->square},          {"residual", d.feedforward->residual}};
-  }
-  if (d.law.rho_bound) {
-    const RhoBound& r = *d.law.rho_bound;
-    j["uncertainty"] = {{"origin", job.uncertainty_origin},
-                        {"matched", r.matched},
-                        {"D", split_json(r.D)},
-                        {"E", split_json(r.E)},
-                        {"F", split_json(r.F)},
-                        {"rho_alpha", r.alpha},
-                        {"rho_beta", r.beta},
-                        {"rho_alpha_tight", r.alpha_tight},
-                        {"rho_beta_tight", r.beta_tight},
-                        {"notes", r.notes}};
-    if (const std::optional<double> rho = law_rho(d)) {
-      const auto covers = [&](double alpha, double beta) {
-        const std::optional<double> y = rho_covers_up_to(*rho, alpha, beta);
-        // null: ρ covers no ‖y‖; a string "inf": every ‖y‖ (JSON has no infinity).
-        return !y ? nlohmann::json() : std::isinf(*y) ? nlohmann::json("inf") : nlohmann::json(*y);
-      };
-      j["uncertainty"]["rho"] = *rho;
-      j["uncertainty"]["rho_covers_norm_y_up_to"] = covers(r.alpha, r.beta);
-      j["uncertainty"]["rho_covers_norm_y_up_to_tight"] = covers(r.alpha_tight, r.beta_tight);
-    }
-  }
-  j["operating_point"] = operating_point_json(job.operating, job.plant.info);
-  if (job.problem.schedule) {
-    j["schedule"] =
-        schedule_json(job.schedule, job.schedule_warnings, schedule_variable(job), job.plant.info);
-  }
-  j["config"] = job.config;
-  j["config_source"] = job.config_source;
-  check_finite(j, "");
-  return j;
+  return peak;
 }
 
-void print_design(std::ostream& out, const DesignJob& job) {
+// The bound on ρ from the declared uncertainty, and what the configured ρ covers of it.
+nlohmann::json design_uncertainty_json(const DesignJob& job, const RhoBound& r) {
+  nlohmann::json u = {{"origin", job.uncertainty_origin},
+                      {"matched", r.matched},
+                      {"D", split_json(r.D)},
+                      {"E", split_json(r.E)},
+                      {"F", split_json(r.F)},
+                      {"rho_alpha", r.alpha},
+                      {"rho_beta", r.beta},
+                      {"rho_alpha_tight", r.alpha_tight},
+                      {"rho_beta_tight", r.beta_tight},
+                      {"notes", r.notes}};
+  if (const std::optional<double> rho = law_rho(job.design)) {
+    const auto covers = [&](double alpha, double beta) {
+      const std::optional<double> y = rho_covers_up_to(*rho, alpha, beta);
+      // null: ρ covers no ‖y‖; a string "inf": every ‖y‖ (JSON has no infinity).
+      return !y ? nlohmann::json() : std::isinf(*y) ? nlohmann::json("inf") : nlohmann::json(*y);
+    };
+    u["rho"] = *rho;
+    u["rho_covers_norm_y_up_to"] = covers(r.alpha, r.beta);
+    u["rho_covers_norm_y_up_to_tight"] = covers(r.alpha_tight, r.beta_tight);
+  }
+  return u;
+}
+
+// The heading, the plant, and the operating point the design is on.
+void design_print_plant(std::ostream& out, const DesignJob& job) {
   const Design& d = job.design;
   const PlantInfo& info = job.plant.info;
-  const Eigen::Index m = d.model.num_inputs();
-  const auto sl = sliding_names(m);
   out << "smc design: " << job.config_source << "\n";
   if (job.config.contains("title")) out << "  " << job.config["title"].get<std::string>() << "\n";
   out << "\nPlant      " << info.name << " " << info.version << "  (" << job.plant.path.string()
       << ")\n"
       << "           " << plural(d.model.num_states(), "state") << " [" << join(info.state_names)
-      << "], " << plural(m, "input") << " [" << join(info.input_names) << "]\n";
+      << "], " << plural(d.model.num_inputs(), "input") << " [" << join(info.input_names) << "]\n";
   if (!job.truth.overrides.values().empty()) {
     std::vector<std::string> names;
     for (const auto& [name, value] : job.truth.overrides.values()) names.push_back(name);
@@ -204,6 +164,12 @@ void print_design(std::ostream& out, const DesignJob& job) {
         << ": the design is on x~ = x - x_op, u~ = u - u_op\n";
     print_operating_point(out, job.operating, info);
   }
+}
+
+void design_print_surface(std::ostream& out, const DesignJob& job) {
+  const Design& d = job.design;
+  const PlantInfo& info = job.plant.info;
+  const auto sl = sliding_names(d.model.num_inputs());
   out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
   out << "  sliding poles  " << format_complex_list(d.surface.sliding_poles) << "\n";
   print_matrix(out, "G", d.surface.G, sl, info.state_names);
@@ -212,7 +178,12 @@ void print_design(std::ostream& out, const DesignJob& job) {
     out << "  " << label(name, 22) << format_number(value, 3) << "\n";
   }
   for (const auto& note : d.surface.notes) out << "  note: " << note << "\n";
+}
 
+void design_print_reaching(std::ostream& out, const DesignJob& job) {
+  const Design& d = job.design;
+  const PlantInfo& info = job.plant.info;
+  const auto sl = sliding_names(d.model.num_inputs());
   const auto labels = [&](TermAxis axis) {
     return axis == TermAxis::kSliding  ? sl
            : axis == TermAxis::kInputs ? info.input_names
@@ -242,37 +213,93 @@ void print_design(std::ostream& out, const DesignJob& job) {
   }
   out << "  closed loop of u = L x   " << format_complex_list(d.closed_loop_poles) << "\n"
       << "  |G(A+BL) - L3* G| (rel)  " << format_number(d.identity_residual, 3) << "\n";
+}
 
+// The bound on ρ from the declared uncertainty, and what the configured ρ covers of it.
+void design_print_uncertainty(std::ostream& out, const DesignJob& job, const RhoBound& r) {
+  out << "\nUncertainty  " << job.uncertainty_origin << "\n"
+      << "  |D| = " << format_number(r.D.norm) << ", |E| = " << format_number(r.E.norm)
+      << ", |F| = " << format_number(r.F.norm) << "\n"
+      << "  rho >= " << format_number(r.alpha) << " + " << format_number(r.beta)
+      << " |y|   (Eq. 22 as printed)\n"
+      << "  rho >= " << format_number(r.alpha_tight) << " + " << format_number(r.beta_tight)
+      << " |y|   (re-derived, tighter)\n";
+  if (const std::optional<double> rho = law_rho(job.design)) {
+    const auto covers = [&](double alpha, double beta) {
+      const std::optional<double> y = rho_covers_up_to(*rho, alpha, beta);
+      if (!y) return std::string("covers no |y| (rho < ") + format_number(alpha, 4) + ")";
+      if (std::isinf(*y)) return std::string("covers every |y|");
+      return "covers |y| <= " + format_number(*y, 3);
+    };
+    out << "  the configured rho = " << format_number(*rho) << " " << covers(r.alpha, r.beta)
+        << " by Eq. 22 as printed, and " << covers(r.alpha_tight, r.beta_tight)
+        << " by the tighter bound\n";
+  }
+  if (r.matched) {
+    out << "  every declared perturbation is matched (in the range of B)\n";
+  }
+  for (const auto& note : r.notes) out << "  WARNING: " << note << "\n";
+}
+
+}  // namespace
+
+nlohmann::json design_json(const DesignJob& job) {
+  const Design& d = job.design;
+  nlohmann::json j;
+  j["plant"] = {{"name", job.plant.info.name},
+                {"version", job.plant.info.version},
+                {"path", job.plant.path.string()},
+                {"states", job.plant.info.state_names},
+                {"inputs", job.plant.info.input_names}};
+  nlohmann::json diagnostics = nlohmann::json::object();
+  for (const auto& [name, value] : d.surface.diagnostics) diagnostics[name] = value;
+  j["surface"] = {
+      {"designer", d.surface.designer}, {"diagnostics", diagnostics}, {"notes", d.surface.notes}};
+  j["T"] = matrix_json(d.regular_form.T);
+  j["B2"] = matrix_json(d.regular_form.B2);
+  j["K"] = matrix_json(d.surface.K);
+  j["G"] = matrix_json(d.surface.G);
+  j["G_unit"] = matrix_json(d.G_unit);
+  j["sliding_poles"] = poles_json(d.surface.sliding_poles);
+  j["reaching_law"] = d.reaching_law;
+  j["L"] = matrix_json(d.L);
+  // The law's own terms, by their names (the unit vector's lambda3_star, P1, M, N, rho).
+  for (const LawMatrix& term : d.law.matrices) j[term.name] = matrix_json(term.value);
+  for (const auto& [name, value] : d.law.scalars) j[name] = value;
+  j["switching_peak"] = design_switching_peak_json(d, job.plant.info);
+  j["smoothing"] = {{"kind", job.problem.smoothing.name}, {"delta", job.delta}};
+  j["closed_loop_poles_linear"] = poles_json(d.closed_loop_poles);
+  j["identity_residual"] = d.identity_residual;
+  if (d.feedforward) {
+    j["feedforward"] = {
+        {"outputs", job.problem.tracked_outputs},   {"F", matrix_json(d.feedforward->F)},
+        {"x_ss", matrix_json(d.feedforward->x_ss)}, {"u_ss", matrix_json(d.feedforward->u_ss)},
+        {"square", d.feedforward->square},          {"residual", d.feedforward->residual}};
+  }
+  if (d.law.rho_bound) j["uncertainty"] = design_uncertainty_json(job, *d.law.rho_bound);
+  j["operating_point"] = operating_point_json(job.operating, job.plant.info);
+  if (job.problem.schedule) {
+    j["schedule"] =
+        schedule_json(job.schedule, job.schedule_warnings, schedule_variable(job), job.plant.info);
+  }
+  j["config"] = job.config;
+  j["config_source"] = job.config_source;
+  check_finite(j, "");
+  return j;
+}
+
+void print_design(std::ostream& out, const DesignJob& job) {
+  const Design& d = job.design;
+  const PlantInfo& info = job.plant.info;
+  design_print_plant(out, job);
+  design_print_surface(out, job);
+  design_print_reaching(out, job);
   if (d.feedforward) {
     out << "\nTracking   command-generator feedforward F_F (Eq. 27)"
         << (d.feedforward->square ? "" : ", pseudo-inverse") << "\n";
     print_matrix(out, "F_F", d.feedforward->F, info.input_names, job.problem.tracked_outputs);
   }
-  if (d.law.rho_bound) {
-    const RhoBound& r = *d.law.rho_bound;
-    out << "\nUncertainty  " << job.uncertainty_origin << "\n"
-        << "  |D| = " << format_number(r.D.norm) << ", |E| = " << format_number(r.E.norm)
-        << ", |F| = " << format_number(r.F.norm) << "\n"
-        << "  rho >= " << format_number(r.alpha) << " + " << format_number(r.beta)
-        << " |y|   (Eq. 22 as printed)\n"
-        << "  rho >= " << format_number(r.alpha_tight) << " + " << format_number(r.beta_tight)
-        << " |y|   (re-derived, tighter)\n";
-    if (const std::optional<double> rho = law_rho(d)) {
-      const auto covers = [&](double alpha, double beta) {
-        const std::optional<double> y = rho_covers_up_to(*rho, alpha, beta);
-        if (!y) return std::string("covers no |y| (rho < ") + format_number(alpha, 4) + ")";
-        if (std::isinf(*y)) return std::string("covers every |y|");
-        return "covers |y| <= " + format_number(*y, 3);
-      };
-      out << "  the configured rho = " << format_number(*rho) << " " << covers(r.alpha, r.beta)
-          << " by Eq. 22 as printed, and " << covers(r.alpha_tight, r.beta_tight)
-          << " by the tighter bound\n";
-    }
-    if (r.matched) {
-      out << "  every declared perturbation is matched (in the range of B)\n";
-    }
-    for (const auto& note : r.notes) out << "  WARNING: " << note << "\n";
-  }
+  if (d.law.rho_bound) design_print_uncertainty(out, job, *d.law.rho_bound);
   if (job.problem.schedule) {
     print_schedule(out, job.schedule, job.schedule_warnings, schedule_variable(job), info);
   }

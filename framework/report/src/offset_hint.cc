@@ -35,6 +35,96 @@ std::optional<double> last_of(const Trajectory& t, const std::string& column) {
   return t.data(t.data.rows() - 1, static_cast<Eigen::Index>(*c));
 }
 
+// What the design does not see, besides the plant's own nonlinearity: ", with the truth's m
+// ([plant.truth]) and [simulation.disturbance]", or "".
+std::string offset_unseen(const SimulationJob& job) {
+  std::vector<std::string> sources;
+  if (!job.truth.overrides.values().empty()) {
+    std::vector<std::string> names;
+    for (const auto& [name, value] : job.truth.overrides.values()) names.push_back(name);
+    sources.push_back("the truth's " + join(names) + " ([plant.truth])");
+  }
+  if (job.options.disturbance.active()) sources.push_back("[simulation.disturbance]");
+  return sources.empty() ? "" : ", with " + join(sources, " and ");
+}
+
+// How the offset's likely cause reads.
+struct OffsetKind {
+  bool exact;      // A term at rounding level: the plant flies as its linear model.
+  bool unmatched;  // Mostly outside the range of B (or no split known).
+  bool eq21;       // nonlinear_on = "state", which leaves an offset of its own.
+};
+
+std::string offset_cause(const SimulationJob& job, const OffsetHint& hint, const OffsetKind& kind) {
+  const PlantInfo& info = job.plant.info;
+  const std::string also = offset_unseen(job);
+  if (kind.exact) {
+    return "the plant flies as its linear model here (the term it leaves out is " +
+           format_number(hint.term->relative_size, 2) +
+           " of the model's own), so the controller itself holds the offset" +
+           (kind.eq21 ? std::string(": nonlinear_on = \"state\" (Eq. 21) leaves such an "
+                                    "offset, \"error\" does not")
+                      : std::string());
+  }
+  if (!hint.term) {
+    return "a constant term the design's linear model leaves out: a nonlinearity away from "
+           "the operating point (gravity, a preload)" +
+           also + ", or a disturbance the design does not see";
+  }
+  if (kind.unmatched) {
+    return format_number(100.0 * hint.term->unmatched_share, 3) +
+           "% of the term the linear model leaves out is unmatched (outside the range "
+           "of B: the input cannot cancel it) and acts on " +
+           acts_on(hint.term->unmatched, info.state_names) +
+           ": a nonlinearity away from the operating point (gravity, a preload)" + also +
+           ". A sliding mode rejects only matched terms, so a larger switching gain "
+           "shrinks this offset only slowly";
+  }
+  std::vector<std::string> worth;
+  for (Eigen::Index j = 0; j < hint.term->input.size(); ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    worth.push_back(with_unit(hint.term->input(j), info.input_units, k) + " at " +
+                    info.input_names[k]);
+  }
+  return "a matched term (in the range of B) that the linear model leaves out" + also + ", worth " +
+         join(worth) +
+         " to cancel; the smoothed switching term cancels it only within its boundary "
+         "layer";
+}
+
+std::vector<std::string> offset_remedies(const SimulationJob& job, const SimulationResult& result,
+                                         const std::string& output, const OffsetKind& kind) {
+  std::vector<std::string> remedies;
+  if (!kind.unmatched && !kind.exact && job.design) {
+    remedies.push_back("a larger switching gain of the " + job.design->design.reaching_law +
+                       " law, or a thinner boundary layer (smoothing.delta = " +
+                       format_number(job.design->delta) + ")");
+  }
+  // The trim remedy, unless the design is already about the held command.
+  const std::optional<double> command = last_of(result.trajectory, "ref_" + output);
+  const auto state = position_of(job.plant.info.state_names, output);
+  const bool trimmed_there =
+      command && state && job.operating.point.x.size() > static_cast<Eigen::Index>(*state) &&
+      std::abs(job.operating.point.x(static_cast<Eigen::Index>(*state)) - *command) <=
+          1e-9 * std::max(1.0, std::abs(*command));
+  if (!trimmed_there && !kind.exact) {
+    remedies.push_back(
+        "[plant.trim] with " + output + " = " +
+        (command ? format_number(*command, 6) : std::string("the held command")) +
+        ": the design is then made about the set point and feeds its input forward, which "
+        "removes the offset there (and only there)");
+  }
+  remedies.push_back(
+      "integral action on the tracking error, which removes a constant offset at every set "
+      "point (smc does not have it yet: integral sliding surfaces are the next feature)");
+  if (kind.eq21) {
+    remedies.insert(
+        remedies.begin(),
+        "reaching.nonlinear_on = \"error\": \"state\" (Eq. 21) leaves an offset of its own");
+  }
+  return remedies;
+}
+
 }  // namespace
 
 std::optional<OffsetHint> offset_hint(const SimulationJob& job, const SimulationResult& result,
@@ -45,7 +135,6 @@ std::optional<OffsetHint> offset_hint(const SimulationJob& job, const Simulation
     return e.max_abs_final > job.settle.error_band * std::max(e.command_max_abs, e.max_abs);
   });
   if (off == metrics.tracking.end()) return std::nullopt;
-  const PlantInfo& info = job.plant.info;
   OffsetHint hint;
   hint.output = off->name;
   hint.offset = off->final;
@@ -54,81 +143,12 @@ std::optional<OffsetHint> offset_hint(const SimulationJob& job, const Simulation
   } catch (const InvalidArgument&) {
     hint.term.reset();  // No regular form (m >= n, B rank-deficient): no split to report.
   }
-
-  // What the design does not see, besides the plant's own nonlinearity.
-  std::vector<std::string> sources;
-  if (!job.truth.overrides.values().empty()) {
-    std::vector<std::string> names;
-    for (const auto& [name, value] : job.truth.overrides.values()) names.push_back(name);
-    sources.push_back("the truth's " + join(names) + " ([plant.truth])");
-  }
-  if (job.options.disturbance.active()) sources.push_back("[simulation.disturbance]");
-  const std::string also = sources.empty() ? "" : ", with " + join(sources, " and ");
-
-  // A term at rounding level: the plant flies as its linear model, the controller holds it.
-  const bool exact = hint.term && hint.term->relative_size <= 1e-6;
-  const bool unmatched = !exact && (!hint.term || hint.term->unmatched_share >= 0.5);
-  const bool eq21 = job.design && job.design->problem.nonlinear_on == NonlinearOn::kState;
-  if (exact) {
-    hint.cause = "the plant flies as its linear model here (the term it leaves out is " +
-                 format_number(hint.term->relative_size, 2) +
-                 " of the model's own), so the controller itself holds the offset" +
-                 (eq21 ? std::string(": nonlinear_on = \"state\" (Eq. 21) leaves such an "
-                                     "offset, \"error\" does not")
-                       : std::string());
-  } else if (!hint.term) {
-    hint.cause =
-        "a constant term the design's linear model leaves out: a nonlinearity away from "
-        "the operating point (gravity, a preload)" +
-        also + ", or a disturbance the design does not see";
-  } else if (unmatched) {
-    hint.cause = format_number(100.0 * hint.term->unmatched_share, 3) +
-                 "% of the term the linear model leaves out is unmatched (outside the range "
-                 "of B: the input cannot cancel it) and acts on " +
-                 acts_on(hint.term->unmatched, info.state_names) +
-                 ": a nonlinearity away from the operating point (gravity, a preload)" + also +
-                 ". A sliding mode rejects only matched terms, so a larger switching gain "
-                 "shrinks this offset only slowly";
-  } else {
-    std::vector<std::string> worth;
-    for (Eigen::Index j = 0; j < hint.term->input.size(); ++j) {
-      const auto k = static_cast<std::size_t>(j);
-      worth.push_back(with_unit(hint.term->input(j), info.input_units, k) + " at " +
-                      info.input_names[k]);
-    }
-    hint.cause = "a matched term (in the range of B) that the linear model leaves out" + also +
-                 ", worth " + join(worth) +
-                 " to cancel; the smoothed switching term cancels it only within its boundary "
-                 "layer";
-  }
-
-  if (!unmatched && !exact && job.design) {
-    hint.remedies.push_back("a larger switching gain of the " + job.design->design.reaching_law +
-                            " law, or a thinner boundary layer (smoothing.delta = " +
-                            format_number(job.design->delta) + ")");
-  }
-  // The trim remedy, unless the design is already about the held command.
-  const std::optional<double> command = last_of(result.trajectory, "ref_" + off->name);
-  const auto state = position_of(info.state_names, off->name);
-  const bool trimmed_there =
-      command && state && job.operating.point.x.size() > static_cast<Eigen::Index>(*state) &&
-      std::abs(job.operating.point.x(static_cast<Eigen::Index>(*state)) - *command) <=
-          1e-9 * std::max(1.0, std::abs(*command));
-  if (!trimmed_there && !exact) {
-    hint.remedies.push_back(
-        "[plant.trim] with " + off->name + " = " +
-        (command ? format_number(*command, 6) : std::string("the held command")) +
-        ": the design is then made about the set point and feeds its input forward, which "
-        "removes the offset there (and only there)");
-  }
-  hint.remedies.push_back(
-      "integral action on the tracking error, which removes a constant offset at every set "
-      "point (smc does not have it yet: integral sliding surfaces are the next feature)");
-  if (eq21) {
-    hint.remedies.insert(
-        hint.remedies.begin(),
-        "reaching.nonlinear_on = \"error\": \"state\" (Eq. 21) leaves an offset of its own");
-  }
+  OffsetKind kind;
+  kind.exact = hint.term && hint.term->relative_size <= 1e-6;
+  kind.unmatched = !kind.exact && (!hint.term || hint.term->unmatched_share >= 0.5);
+  kind.eq21 = job.design && job.design->problem.nonlinear_on == NonlinearOn::kState;
+  hint.cause = offset_cause(job, hint, kind);
+  hint.remedies = offset_remedies(job, result, off->name, kind);
   return hint;
 }
 
