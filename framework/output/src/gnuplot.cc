@@ -149,45 +149,46 @@ std::filesystem::path find_gnuplot() {
   return {};
 }
 
-std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
-                                        const std::filesystem::path& dir,
-                                        const std::vector<GnuplotJob>& jobs,
-                                        std::chrono::milliseconds timeout) {
-  std::vector<GnuplotOutcome> outcomes(jobs.size());
-  std::vector<pid_t> pids(jobs.size(), -1);
-  std::vector<std::filesystem::path> logs(jobs.size());
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    logs[i] = dir / (".gnuplot-" + std::to_string(i) + ".log");
-    // Everything the child needs is prepared here: after fork() it only calls
-    // async-signal-safe functions.
-    const std::string program = gnuplot.string();
-    const std::string script = jobs[i].script.string();
-    const std::string folder = dir.string();
-    const std::string log = logs[i].string();
-    char* const argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()),
-                          nullptr};
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      const int null_in = ::open("/dev/null", O_RDONLY);
-      const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-      if (null_in < 0 || out < 0 || ::chdir(folder.c_str()) != 0) ::_exit(126);
-      ::dup2(null_in, STDIN_FILENO);
-      ::dup2(out, STDOUT_FILENO);
-      ::dup2(out, STDERR_FILENO);
-      ::execv(program.c_str(), argv);
-      ::_exit(127);
-    }
-    if (pid < 0) {
-      outcomes[i].message = std::string("cannot start gnuplot: ") + std::strerror(errno);
-    }
-    pids[i] = pid;
+namespace {
+
+// Starts gnuplot on `script` in `dir`, its output into `log`: the child's pid, or -1 with
+// `message` saying why not.
+pid_t spawn_gnuplot(const std::filesystem::path& gnuplot, const std::filesystem::path& dir,
+                    const std::filesystem::path& script_path, const std::filesystem::path& log_path,
+                    std::string& message) {
+  // Everything the child needs is prepared here: after fork() it only calls
+  // async-signal-safe functions.
+  const std::string program = gnuplot.string();
+  const std::string script = script_path.string();
+  const std::string folder = dir.string();
+  const std::string log = log_path.string();
+  char* const argv[] = {const_cast<char*>(program.c_str()), const_cast<char*>(script.c_str()),
+                        nullptr};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null_in = ::open("/dev/null", O_RDONLY);
+    const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (null_in < 0 || out < 0 || ::chdir(folder.c_str()) != 0) ::_exit(126);
+    ::dup2(null_in, STDIN_FILENO);
+    ::dup2(out, STDOUT_FILENO);
+    ::dup2(out, STDERR_FILENO);
+    ::execv(program.c_str(), argv);
+    ::_exit(127);
   }
+  if (pid < 0) message = std::string("cannot start gnuplot: ") + std::strerror(errno);
+  return pid;
+}
+
+// Waits for the started processes (pid > 0) until `timeout`, then kills those still running
+// and says so in their outcome. The wait status of each is in `status` (-1: none).
+std::vector<int> await_gnuplots(std::vector<pid_t>& pids, std::vector<GnuplotOutcome>& outcomes,
+                                std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  std::vector<int> status(jobs.size(), -1);
+  std::vector<int> status(pids.size(), -1);
   std::size_t running = 0;
   for (pid_t pid : pids) running += pid > 0 ? 1 : 0;
   while (running > 0) {
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
+    for (std::size_t i = 0; i < pids.size(); ++i) {
       if (pids[i] <= 0) continue;
       int st = 0;
       const pid_t done = ::waitpid(pids[i], &st, WNOHANG);
@@ -199,7 +200,7 @@ std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
     }
     if (running == 0) break;
     if (std::chrono::steady_clock::now() > deadline) {
-      for (std::size_t i = 0; i < jobs.size(); ++i) {
+      for (std::size_t i = 0; i < pids.size(); ++i) {
         if (pids[i] <= 0) continue;
         ::kill(pids[i], SIGKILL);
         int st = 0;
@@ -212,29 +213,53 @@ std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  return status;
+}
+
+// What became of a finished gnuplot, from its wait `status`, what it `said` and whether it
+// made its output.
+void gnuplot_verdict(GnuplotOutcome& outcome, const std::filesystem::path& gnuplot, int status,
+                     const std::string& said, bool made) {
+  const bool exited = status >= 0 && WIFEXITED(status);
+  const int code = exited ? WEXITSTATUS(status) : -1;
+  if (exited && code == 0 && made) {
+    outcome.ok = true;
+    outcome.message = said;  // Warnings, if any.
+    return;
+  }
+  if (exited && code == 127) {
+    outcome.message = "cannot run '" + gnuplot.string() + "'";
+  } else if (!said.empty()) {
+    outcome.message = said;
+  } else if (!exited) {
+    outcome.message = "gnuplot was killed by a signal";
+  } else {
+    outcome.message =
+        "gnuplot exited with status " + std::to_string(code) + (made ? "" : " and drew nothing");
+  }
+}
+
+}  // namespace
+
+std::vector<GnuplotOutcome> run_gnuplot(const std::filesystem::path& gnuplot,
+                                        const std::filesystem::path& dir,
+                                        const std::vector<GnuplotJob>& jobs,
+                                        std::chrono::milliseconds timeout) {
+  std::vector<GnuplotOutcome> outcomes(jobs.size());
+  std::vector<pid_t> pids(jobs.size(), -1);
+  std::vector<std::filesystem::path> logs(jobs.size());
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    logs[i] = dir / (".gnuplot-" + std::to_string(i) + ".log");
+    pids[i] = spawn_gnuplot(gnuplot, dir, jobs[i].script, logs[i], outcomes[i].message);
+  }
+  const std::vector<int> status = await_gnuplots(pids, outcomes, timeout);
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const std::string said = read_text(logs[i]);
     std::error_code ec;
     std::filesystem::remove(logs[i], ec);
     if (!outcomes[i].message.empty()) continue;  // Not started or stopped.
-    const bool exited = status[i] >= 0 && WIFEXITED(status[i]);
-    const int code = exited ? WEXITSTATUS(status[i]) : -1;
     const bool made = std::filesystem::exists(dir / jobs[i].output, ec);
-    if (exited && code == 0 && made) {
-      outcomes[i].ok = true;
-      outcomes[i].message = said;  // Warnings, if any.
-      continue;
-    }
-    if (exited && code == 127) {
-      outcomes[i].message = "cannot run '" + gnuplot.string() + "'";
-    } else if (!said.empty()) {
-      outcomes[i].message = said;
-    } else if (!exited) {
-      outcomes[i].message = "gnuplot was killed by a signal";
-    } else {
-      outcomes[i].message =
-          "gnuplot exited with status " + std::to_string(code) + (made ? "" : " and drew nothing");
-    }
+    gnuplot_verdict(outcomes[i], gnuplot, status[i], said, made);
   }
   return outcomes;
 }

@@ -3,6 +3,7 @@
 #include <smc/base/error.h>
 #include <smc/base/nearest.h>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -76,9 +77,8 @@ PlantInfo plant_of(const nlohmann::json& s) {
   return info;
 }
 
-}  // namespace
-
-std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note) {
+// The runs a request names, read and checked to overlay.
+std::vector<Run> read_runs(const PlotRequest& request) {
   if (request.runs.empty()) throw Error("smc plot: name a run folder (written by --out)");
   if (request.runs.size() > 1 && request.out.empty()) {
     throw Error("smc plot: an overlay of " + std::to_string(request.runs.size()) +
@@ -98,19 +98,14 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
                   "; overlay runs of the same plant, outputs and controller size");
     }
   }
-  const Run& first = runs.front();
+  return runs;
+}
+
+// What the figures of the runs show: the first run's layout, narrowed as the request asks.
+PlotLayout run_layout(const PlotRequest& request, const Run& first, const std::string& title) {
   const PlantInfo info = plant_of(first.summary);
   std::size_t refs = 0;
   for (const std::string& c : first.columns) refs += c.rfind("ref_", 0) == 0 ? 1 : 0;
-  std::vector<std::string> labels;
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    labels.push_back(!request.labels.empty() ? request.labels[i]
-                     : runs.size() > 1       ? runs[i].dir.filename().string()
-                                             : std::string());
-  }
-  const std::string title = !request.title.empty() ? request.title
-                            : runs.size() > 1      ? join(labels, " vs ")
-                                                   : first.summary.value("title", info.name);
   PlotLayout layout = plot_layout(first.columns, info, refs, title);
   // The first run's final window (tracking zooms on its error there), when its summary says.
   const nlohmann::json& metrics =
@@ -129,40 +124,69 @@ std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note
     if (!wanted("tracking")) layout.tracking.clear();
   }
   if (request.degrees) show_degrees(layout);
+  return layout;
+}
 
-  // Each run's plot file (plot_rows()) beside the figures, removed once they are drawn.
-  const auto draw = [&](const fs::path& stage) {
-    std::vector<PlotSource> sources;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const std::string file = ".figures-" + std::to_string(i) + ".bin";
-      const PlotData rows =
-          plot_rows(read_trajectory_csv(runs[i].dir / "trajectory.csv"), layout.tracking);
-      write_plot_file(stage / file, rows);
-      sources.push_back({file, labels[i], rows.columns.size()});
-    }
-    std::vector<std::string> drawn = render_plots(stage, sources, layout, request.format, note);
-    for (const PlotSource& source : sources) fs::remove(stage / source.file);
-    return drawn;
-  };
-  std::vector<std::string> written;
-  if (!request.out.empty()) {
-    check_output_dir(request.out, request.force);
-    write_staged(request.out, [&](const fs::path& stage) { written = draw(stage); });
-    return written;
+// Draws the runs' figures into `stage`: each run's plot file (plot_rows()) beside the figures,
+// removed once they are drawn.
+std::vector<std::string> draw_runs(const fs::path& stage, const std::vector<Run>& runs,
+                                   const std::vector<std::string>& labels, const PlotLayout& layout,
+                                   const std::string& format, std::string& note) {
+  std::vector<PlotSource> sources;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string file = ".figures-" + std::to_string(i) + ".bin";
+    const PlotData rows =
+        plot_rows(read_trajectory_csv(runs[i].dir / "trajectory.csv"), layout.tracking);
+    write_plot_file(stage / file, rows);
+    sources.push_back({file, labels[i], rows.columns.size()});
   }
-  // Into the run's own folder: drawn aside, then each figure renamed over the old one.
-  const fs::path stage = first.dir / ".smc-plot";
+  std::vector<std::string> drawn = render_plots(stage, sources, layout, format, note);
+  for (const PlotSource& source : sources) fs::remove(stage / source.file);
+  return drawn;
+}
+
+// Draws into the run's own folder: aside, then each figure renamed over the old one.
+std::vector<std::string> draw_in_place(
+    const fs::path& dir, const std::function<std::vector<std::string>(const fs::path&)>& draw) {
+  std::vector<std::string> written;
+  const fs::path stage = dir / ".smc-plot";
   fs::remove_all(stage);
   fs::create_directory(stage);
   try {
     written = draw(stage);
-    for (const std::string& file : written) fs::rename(stage / file, first.dir / file);
+    for (const std::string& file : written) fs::rename(stage / file, dir / file);
   } catch (...) {
     std::error_code ec;
     fs::remove_all(stage, ec);
     throw;
   }
   fs::remove_all(stage);
+  return written;
+}
+
+}  // namespace
+
+std::vector<std::string> plot_runs(const PlotRequest& request, std::string& note) {
+  const std::vector<Run> runs = read_runs(request);
+  const Run& first = runs.front();
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    labels.push_back(!request.labels.empty() ? request.labels[i]
+                     : runs.size() > 1       ? runs[i].dir.filename().string()
+                                             : std::string());
+  }
+  const std::string title = !request.title.empty() ? request.title
+                            : runs.size() > 1
+                                ? join(labels, " vs ")
+                                : first.summary.value("title", plant_of(first.summary).name);
+  const PlotLayout layout = run_layout(request, first, title);
+  const auto draw = [&](const fs::path& stage) {
+    return draw_runs(stage, runs, labels, layout, request.format, note);
+  };
+  if (request.out.empty()) return draw_in_place(first.dir, draw);
+  std::vector<std::string> written;
+  check_output_dir(request.out, request.force);
+  write_staged(request.out, [&](const fs::path& stage) { written = draw(stage); });
   return written;
 }
 
