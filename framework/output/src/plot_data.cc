@@ -66,69 +66,95 @@ PlotData read_trajectory_csv(const std::filesystem::path& file) {
   return d;
 }
 
-PlotData plot_rows(const PlotData& d, const std::vector<std::pair<int, int>>& tracking) {
-  const Eigen::Index rows = d.data.rows();
-  const Eigen::Index cols = d.data.cols();
-  const Eigen::Index width = cols + static_cast<Eigen::Index>(tracking.size());
-  PlotData out;
-  out.columns = d.columns;
-  for (std::size_t k = 0; k < tracking.size(); ++k) out.columns.push_back("e" + std::to_string(k));
-  Eigen::VectorXd row(width);
-  const auto full = [&](Eigen::Index r) {
+namespace {
+
+// The rows of a trajectory with each tracking error appended, one at a time into `row`.
+struct ErrorRows {
+  const PlotData& d;
+  const std::vector<std::pair<int, int>>& tracking;
+  Eigen::Index cols;
+  Eigen::VectorXd row;
+
+  ErrorRows(const PlotData& d, const std::vector<std::pair<int, int>>& tracking)
+      : d(d),
+        tracking(tracking),
+        cols(d.data.cols()),
+        row(cols + static_cast<Eigen::Index>(tracking.size())) {}
+
+  void full(Eigen::Index r) {
     row.head(cols) = d.data.row(r).transpose();
     for (std::size_t k = 0; k < tracking.size(); ++k) {
       row(cols + static_cast<Eigen::Index>(k)) =
           d.data(r, tracking[k].first) - d.data(r, tracking[k].second);
     }
-  };
+  }
+};
+
+// The min/max envelope of rows [start, stop): each column's extremes in the order they came,
+// at the bucket's first and last instants, into `first` and `second`.
+void bucket_envelope(ErrorRows& rows, Eigen::Index start, Eigen::Index stop, Eigen::VectorXd& first,
+                     Eigen::VectorXd& second) {
+  const Eigen::Index width = rows.row.size();
+  Eigen::VectorXd low(width), high(width);
+  Eigen::VectorXi low_at(width), high_at(width);
+  const Eigen::VectorXd& row = rows.row;
+  rows.full(start);
+  low = row;
+  high = row;
+  low_at.setZero();
+  high_at.setZero();
+  for (Eigen::Index r = start + 1; r < stop; ++r) {
+    rows.full(r);
+    for (Eigen::Index c = 1; c < width; ++c) {
+      if (row(c) < low(c)) {
+        low(c) = row(c);
+        low_at(c) = static_cast<int>(r - start);
+      }
+      if (row(c) > high(c)) {
+        high(c) = row(c);
+        high_at(c) = static_cast<int>(r - start);
+      }
+    }
+  }
+  // A monotone stretch is then drawn along its samples, not as a step per bucket.
+  for (Eigen::Index c = 1; c < width; ++c) {
+    const bool low_first = low_at(c) <= high_at(c);
+    first(c) = low_first ? low(c) : high(c);
+    second(c) = low_first ? high(c) : low(c);
+  }
+  first(0) = rows.d.data(start, 0);
+  second(0) = rows.d.data(stop - 1, 0);
+}
+
+}  // namespace
+
+PlotData plot_rows(const PlotData& d, const std::vector<std::pair<int, int>>& tracking) {
+  const Eigen::Index rows = d.data.rows();
+  const Eigen::Index width = d.data.cols() + static_cast<Eigen::Index>(tracking.size());
+  PlotData out;
+  out.columns = d.columns;
+  for (std::size_t k = 0; k < tracking.size(); ++k) out.columns.push_back("e" + std::to_string(k));
+  ErrorRows all(d, tracking);
   Eigen::Index written = 0;
   const auto write = [&](const Eigen::VectorXd& v) { out.data.row(written++) = v.transpose(); };
   if (rows <= 2 * kPlotBuckets) {
     out.data.resize(rows, width);
     for (Eigen::Index r = 0; r < rows; ++r) {
-      full(r);
-      write(row);
+      all.full(r);
+      write(all.row);
     }
     return out;
   }
   const Eigen::Index bucket = (rows + kPlotBuckets - 1) / kPlotBuckets;
   out.data.resize(2 * ((rows + bucket - 1) / bucket) + 1, width);
-  Eigen::VectorXd low(width), high(width), first(width), second(width);
-  Eigen::VectorXi low_at(width), high_at(width);
+  Eigen::VectorXd first(width), second(width);
   for (Eigen::Index start = 0; start < rows; start += bucket) {
-    const Eigen::Index stop = std::min(rows, start + bucket);
-    full(start);
-    low = row;
-    high = row;
-    low_at.setZero();
-    high_at.setZero();
-    for (Eigen::Index r = start + 1; r < stop; ++r) {
-      full(r);
-      for (Eigen::Index c = 1; c < width; ++c) {
-        if (row(c) < low(c)) {
-          low(c) = row(c);
-          low_at(c) = static_cast<int>(r - start);
-        }
-        if (row(c) > high(c)) {
-          high(c) = row(c);
-          high_at(c) = static_cast<int>(r - start);
-        }
-      }
-    }
-    // Each column's extremes in the order they came, at the bucket's first and last instants:
-    // a monotone stretch is then drawn along its samples, not as a step per bucket.
-    for (Eigen::Index c = 1; c < width; ++c) {
-      const bool low_first = low_at(c) <= high_at(c);
-      first(c) = low_first ? low(c) : high(c);
-      second(c) = low_first ? high(c) : low(c);
-    }
-    first(0) = d.data(start, 0);
-    second(0) = d.data(stop - 1, 0);
+    bucket_envelope(all, start, std::min(rows, start + bucket), first, second);
     write(first);
     write(second);
   }
-  full(rows - 1);  // The last instant exactly.
-  write(row);
+  all.full(rows - 1);  // The last instant exactly.
+  write(all.row);
   return out;
 }
 

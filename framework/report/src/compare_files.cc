@@ -85,11 +85,17 @@ std::string ranking_figure(const fs::path& stage, const CompareJob& job, const C
          "'#1f77b4'\n";
 }
 
-// heatmap.csv and the variant × scenario map of the ranking metric, variants top down in
-// the order of the grid, each value printed in black or white, whichever reads on its cell.
-std::string heat_figure(const fs::path& stage, const CompareJob& job, const CompareResult& r) {
-  const std::size_t scenarios = job.setup.scenarios.size();
+// Each row's value of the ranking metric (none where it failed or did not complete), and the
+// colour range of the heat map.
+struct HeatScale {
   std::vector<std::optional<double>> values;
+  bool any = false;  // Some row has a value.
+  bool log = false;  // The range spans more than a factor 100: a log colour scale.
+  double from = 0.0, to = 0.0;
+};
+
+HeatScale heat_scale(const CompareJob& job, const CompareResult& r) {
+  HeatScale h;
   double low = std::numeric_limits<double>::infinity(), high = -low;
   for (const CompareRow& row : r.rows) {
     std::optional<double> v;
@@ -101,31 +107,47 @@ std::string heat_figure(const fs::path& stage, const CompareJob& job, const Comp
       low = std::min(low, *v);
       high = std::max(high, *v);
     }
-    values.push_back(v);
+    h.values.push_back(v);
   }
-  const bool any = std::isfinite(low);
-  const bool log = any && low > 0.0 && high / low > 100.0;
+  h.any = std::isfinite(low);
+  h.log = h.any && low > 0.0 && high / low > 100.0;
   // The colour range, set rather than autoscaled (gnuplot would round it out to tics), so
   // that each cell's colour, and its text's, is known here.
-  double from = low, to = high;
-  if (any && !(high > low)) {
+  h.from = low;
+  h.to = high;
+  if (h.any && !(high > low)) {
     const double pad = low != 0.0 ? 0.05 * std::abs(low) : 1.0;
-    from = low - pad;
-    to = high + pad;
+    h.from = low - pad;
+    h.to = high + pad;
   }
+  return h;
+}
+
+// heatmap.csv: per row its cell, value and the colour of its text.
+std::string heat_csv(const CompareResult& r, const HeatScale& h) {
+  const double from = h.from, to = h.to;
   const Palette palette{{0.0, 0xffffcc}, {0.5, 0xfd8d3c}, {1.0, 0x800026}};
   std::string csv = "scenario,variant,value,text\n";
   for (std::size_t i = 0; i < r.rows.size(); ++i) {
-    const std::optional<double>& v = values[i];
+    const std::optional<double>& v = h.values[i];
     Rgb text = 0x000000;
     if (v) {
-      const double f = log ? std::log(*v / from) / std::log(to / from) : (*v - from) / (to - from);
+      const double f =
+          h.log ? std::log(*v / from) / std::log(to / from) : (*v - from) / (to - from);
       text = text_colour_on(palette_colour(palette, f));
     }
     csv += std::to_string(r.rows[i].scenario) + "," + std::to_string(r.rows[i].variant) + "," +
            number_text(v ? *v : NAN) + "," + std::to_string(text) + "\n";
   }
-  atomic_write(stage / ".heatmap.csv", csv);
+  return csv;
+}
+
+// heatmap.csv and the variant × scenario map of the ranking metric, variants top down in
+// the order of the grid, each value printed in black or white, whichever reads on its cell.
+std::string heat_figure(const fs::path& stage, const CompareJob& job, const CompareResult& r) {
+  const std::size_t scenarios = job.setup.scenarios.size();
+  const HeatScale h = heat_scale(job, r);
+  atomic_write(stage / ".heatmap.csv", heat_csv(r, h));
   std::vector<std::string> variants, names;
   for (const CompareVariant& v : job.variants) variants.push_back(v.name);
   for (const CompareChoice& s : job.setup.scenarios) names.push_back(s.name);
@@ -145,8 +167,8 @@ std::string heat_figure(const fs::path& stage, const CompareJob& job, const Comp
                                         "variant x scenario, one flight per cell (blank: "
                                         "failed or did not complete)"},
                                        width, 9);
-  if (log) g += "set logscale cb\n";
-  if (any) g += "set cbrange [" + number_text(from) + ":" + number_text(to) + "]\n";
+  if (h.log) g += "set logscale cb\n";
+  if (h.any) g += "set cbrange [" + number_text(h.from) + ":" + number_text(h.to) + "]\n";
   g += "plot '.heatmap.csv' using 1:2:3 with image, '' using 1:2:(sprintf('%.3g', $3)):4 with "
        "labels tc rgb variable font 'Sans,8'\n";
   return g;

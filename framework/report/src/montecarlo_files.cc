@@ -108,23 +108,13 @@ std::string histogram(const std::vector<SampleRecord>& records, std::size_t m) {
   return csv;
 }
 
-}  // namespace
-
-FigureSet montecarlo_figure_scripts(const fs::path& dir, const MonteCarloJob& job,
-                                    const std::vector<SampleRecord>& records,
-                                    const study::MonteCarloStatistics& report) {
-  FigureSet out;
+// histograms.png: a panel per metric in `shown`, each drawn from its own data file in `dir`.
+void mc_histograms(FigureSet& out, const fs::path& dir, const MonteCarloJob& job,
+                   const std::vector<SampleRecord>& records,
+                   const study::MonteCarloStatistics& report,
+                   const std::vector<std::size_t>& shown) {
   const std::string title = job.title.empty() ? job.config_source : job.title;
   const PlantInfo& plant = job.flights->job().plant.info;
-  // A panel per metric with a value somewhere (reaching_time may have none).
-  std::vector<std::size_t> shown;
-  for (std::size_t m = 0; m < report.quantiles.size() && shown.size() < kMaxPanels; ++m) {
-    if (report.quantiles[m].defined > 0) shown.push_back(m);
-  }
-  if (shown.empty()) {
-    out.notes.push_back("no metric has a value in any sample: no histograms were drawn");
-    return out;
-  }
   const std::size_t panels = shown.size();
   const std::size_t cols = panels > 4 ? 3 : 1;
   const std::size_t rows = (panels + cols - 1) / cols;
@@ -152,37 +142,124 @@ FigureSet montecarlo_figure_scripts(const fs::path& dir, const MonteCarloJob& jo
   }
   h += "unset multiplot\nset output\n";
   out.scripts.emplace_back("histograms.png", h);
+}
+
+// scatter.png: the ranking metric `q` against the key that drives it, `q->driver`.
+void mc_scatter(FigureSet& out, const fs::path& dir, const MonteCarloJob& job,
+                const std::vector<SampleRecord>& records, const study::MonteCarloStatistics& report,
+                std::vector<study::MonteCarloStatistics::Quantiles>::const_iterator q) {
+  const std::string title = job.title.empty() ? job.config_source : job.title;
+  const PlantInfo& plant = job.flights->job().plant.info;
+  std::size_t j = 0;
+  while (job.setup.parameters[j].key != q->driver) ++j;
+  const std::size_t m = static_cast<std::size_t>(q - report.quantiles.begin());
+  std::string csv = "x,y\n";
+  for (const SampleRecord& s : records) {
+    if (s.outcome == "completed" && s.metrics[m] && std::isfinite(*s.metrics[m])) {
+      csv += num(s.values[j]) + "," + num(*s.metrics[m]) + "\n";
+    }
+  }
+  atomic_write(dir / ".scatter.csv", csv);
+  out.data.push_back(".scatter.csv");
+  const study::RankCorrelation& c = *q->driver_test;
+  out.scripts.emplace_back(
+      "scatter.png",
+      "set terminal pngcairo noenhanced size 800,560 font 'Sans,9'\nset output "
+      "'scatter.png'\nset datafile separator ','\nset datafile columnheaders\nset key off\n"
+      "set grid\nset xlabel " +
+          gnuplot_string(key_label(q->driver, *job.flights->job().plant.plant)) + "\nset ylabel " +
+          gnuplot_string(metric_label(job.setup.rank_by, plant)) + "\n" +
+          gnuplot_canvas_title(
+              {"smc montecarlo: " + title,
+               "the key that drives it: Spearman " + format_number(c.rho, 2) + " [" +
+                   format_number(c.interval.lower, 2) + ", " + format_number(c.interval.upper, 2) +
+                   "], p = " + format_number(c.p_value, 2) + ", n = " + std::to_string(c.n)},
+              800, 9) +
+          "plot '.scatter.csv' using 1:2 with points pt 7 ps 0.4 lc rgb '#1f77b4'\n");
+}
+
+// Checks a run to --resume in `dir` and reads its samples, cutting a line torn by the
+// interruption.
+std::vector<SampleRecord> mc_resume(const MonteCarloJob& job, const fs::path& dir,
+                                    const fs::path& csv, const fs::path& plan) {
+  if (!fs::is_regular_file(plan) || !fs::is_regular_file(csv)) {
+    throw Error("--resume: '" + dir.string() +
+                "' holds no interrupted run (run.json and samples.csv); run without --resume");
+  }
+  std::ifstream in(plan);
+  nlohmann::json given;
+  try {
+    given = nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    throw Error("--resume: '" + plan.string() + "' is not JSON; start a new run");
+  }
+  if (given != plan_json(job)) {
+    throw Error("--resume: '" + dir.string() +
+                "' holds another run (its run.json differs: configuration, seed, samples, "
+                "keys or metrics); resume with the same configuration and options, or start "
+                "a new run in another folder");
+  }
+  std::vector<SampleRecord> records = read_samples(job, csv);
+  // Cut a line torn by the interruption: the samples are appended after the last whole one.
+  std::uintmax_t whole = samples_header(job).size();
+  for (const SampleRecord& r : records) whole += sample_line(r).size();
+  std::error_code ec;
+  fs::resize_file(csv, whole, ec);
+  if (ec) throw Error("--resume: cannot cut '" + csv.string() + "': " + ec.message());
+  return records;
+}
+
+// A new run's folder: emptied, with run.json and the header of samples.csv.
+void mc_start(const MonteCarloJob& job, const fs::path& dir, bool force, const fs::path& csv,
+              const fs::path& plan) {
+  check_output_dir(dir, force);  // Never the working folder or one that holds it.
+  std::error_code ec;
+  if (fs::exists(dir, ec)) fs::remove_all(dir, ec);
+  if (!ec) fs::create_directories(dir, ec);
+  if (ec) {
+    throw Error("cannot create the output folder '" + dir.string() + "': " + ec.message() +
+                "; choose a folder you may write");
+  }
+  atomic_write(plan, plan_json(job).dump(2) + "\n");
+  atomic_write(csv, samples_header(job));
+}
+
+// interrupted.txt, where a user finds it when the interruption took the console too (mpirun
+// stops forwarding output when it ends a job after losing a rank).
+void mc_interrupted(const fs::path& dir, std::size_t n, std::size_t total) {
+  atomic_write(dir / "interrupted.txt",
+               "smc montecarlo was interrupted (SIGINT, or SIGTERM: under mpirun, a lost rank) "
+               "after " +
+                   std::to_string(n) + " of " + std::to_string(total) + " samples.\n" +
+                   (n == 0 ? std::string("samples.csv holds none yet")
+                           : "samples.csv keeps samples 0 to " + std::to_string(n - 1)) +
+                   "; samples " + std::to_string(n) + " to " + std::to_string(total - 1) +
+                   " are missing.\nContinue with the same command and --resume, on any "
+                   "number of ranks.\n");
+}
+
+}  // namespace
+
+FigureSet montecarlo_figure_scripts(const fs::path& dir, const MonteCarloJob& job,
+                                    const std::vector<SampleRecord>& records,
+                                    const study::MonteCarloStatistics& report) {
+  FigureSet out;
+  // A panel per metric with a value somewhere (reaching_time may have none).
+  std::vector<std::size_t> shown;
+  for (std::size_t m = 0; m < report.quantiles.size() && shown.size() < kMaxPanels; ++m) {
+    if (report.quantiles[m].defined > 0) shown.push_back(m);
+  }
+  if (shown.empty()) {
+    out.notes.push_back("no metric has a value in any sample: no histograms were drawn");
+    return out;
+  }
+  mc_histograms(out, dir, job, records, report, shown);
   // The key that drives the ranking metric, against it: only a significant one (a scatter of
   // a null relation would show noise as a finding).
   const auto q = std::find_if(report.quantiles.begin(), report.quantiles.end(),
                               [&](const auto& x) { return x.metric == job.setup.rank_by; });
   if (q != report.quantiles.end() && q->driver_test) {
-    std::size_t j = 0;
-    while (job.setup.parameters[j].key != q->driver) ++j;
-    const std::size_t m = static_cast<std::size_t>(q - report.quantiles.begin());
-    std::string csv = "x,y\n";
-    for (const SampleRecord& s : records) {
-      if (s.outcome == "completed" && s.metrics[m] && std::isfinite(*s.metrics[m])) {
-        csv += num(s.values[j]) + "," + num(*s.metrics[m]) + "\n";
-      }
-    }
-    atomic_write(dir / ".scatter.csv", csv);
-    out.data.push_back(".scatter.csv");
-    const study::RankCorrelation& c = *q->driver_test;
-    out.scripts.emplace_back(
-        "scatter.png",
-        "set terminal pngcairo noenhanced size 800,560 font 'Sans,9'\nset output "
-        "'scatter.png'\nset datafile separator ','\nset datafile columnheaders\nset key off\n"
-        "set grid\nset xlabel " +
-            gnuplot_string(key_label(q->driver, *job.flights->job().plant.plant)) +
-            "\nset ylabel " + gnuplot_string(metric_label(job.setup.rank_by, plant)) + "\n" +
-            gnuplot_canvas_title({"smc montecarlo: " + title,
-                                  "the key that drives it: Spearman " + format_number(c.rho, 2) +
-                                      " [" + format_number(c.interval.lower, 2) + ", " +
-                                      format_number(c.interval.upper, 2) + "], p = " +
-                                      format_number(c.p_value, 2) + ", n = " + std::to_string(c.n)},
-                                 800, 9) +
-            "plot '.scatter.csv' using 1:2 with points pt 7 ps 0.4 lc rgb '#1f77b4'\n");
+    mc_scatter(out, dir, job, records, report, q);
   } else if (q != report.quantiles.end()) {
     out.notes.push_back("scatter.png was not drawn: " +
                         std::string(q->tested ? "no key is significantly correlated with "
@@ -209,41 +286,9 @@ std::vector<SampleRecord> run_montecarlo(
   const fs::path csv = dir / "samples.csv", plan = dir / "run.json";
   std::vector<SampleRecord> records;
   if (resume) {
-    if (!fs::is_regular_file(plan) || !fs::is_regular_file(csv)) {
-      throw Error("--resume: '" + dir.string() +
-                  "' holds no interrupted run (run.json and samples.csv); run without --resume");
-    }
-    std::ifstream in(plan);
-    nlohmann::json given;
-    try {
-      given = nlohmann::json::parse(in);
-    } catch (const std::exception&) {
-      throw Error("--resume: '" + plan.string() + "' is not JSON; start a new run");
-    }
-    if (given != plan_json(job)) {
-      throw Error("--resume: '" + dir.string() +
-                  "' holds another run (its run.json differs: configuration, seed, samples, "
-                  "keys or metrics); resume with the same configuration and options, or start "
-                  "a new run in another folder");
-    }
-    records = read_samples(job, csv);
-    // Cut a line torn by the interruption: the samples are appended after the last whole one.
-    std::uintmax_t whole = samples_header(job).size();
-    for (const SampleRecord& r : records) whole += sample_line(r).size();
-    std::error_code ec;
-    fs::resize_file(csv, whole, ec);
-    if (ec) throw Error("--resume: cannot cut '" + csv.string() + "': " + ec.message());
+    records = mc_resume(job, dir, csv, plan);
   } else {
-    check_output_dir(dir, force);  // Never the working folder or one that holds it.
-    std::error_code ec;
-    if (fs::exists(dir, ec)) fs::remove_all(dir, ec);
-    if (!ec) fs::create_directories(dir, ec);
-    if (ec) {
-      throw Error("cannot create the output folder '" + dir.string() + "': " + ec.message() +
-                  "; choose a folder you may write");
-    }
-    atomic_write(plan, plan_json(job).dump(2) + "\n");
-    atomic_write(csv, samples_header(job));
+    mc_start(job, dir, force, csv, plan);
   }
   std::error_code ignored;
   fs::remove(dir / "interrupted.txt", ignored);
@@ -260,18 +305,7 @@ std::vector<SampleRecord> run_montecarlo(
     if (progress) progress(done.size(), total);
   };
   if (!study::run_samples(job.spec, records, append, stop, runner)) {
-    // Where a user finds it when the interruption took the console too (mpirun stops
-    // forwarding output when it ends a job after losing a rank).
-    const std::size_t n = records.size();
-    atomic_write(dir / "interrupted.txt",
-                 "smc montecarlo was interrupted (SIGINT, or SIGTERM: under mpirun, a lost rank) "
-                 "after " +
-                     std::to_string(n) + " of " + std::to_string(total) + " samples.\n" +
-                     (n == 0 ? std::string("samples.csv holds none yet")
-                             : "samples.csv keeps samples 0 to " + std::to_string(n - 1)) +
-                     "; samples " + std::to_string(n) + " to " + std::to_string(total - 1) +
-                     " are missing.\nContinue with the same command and --resume, on any "
-                     "number of ranks.\n");
+    mc_interrupted(dir, records.size(), total);
     return records;
   }
   const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);

@@ -72,59 +72,63 @@ nlohmann::json plugin_card_json(const std::string& ref, const PluginSearchPath& 
   return card;
 }
 
-void print_plugin_card(std::ostream& out, const nlohmann::json& c) {
-  out << c["name"].get<std::string>();
-  if (c.contains("version")) out << " " << c["version"].get<std::string>();
-  out << "  (" << c["path"].get<std::string>() << ")\n";
-  if (c.contains("description")) out << "  " << c["description"].get<std::string>() << "\n";
-  out << "\nParameters ([plant.params] in a configuration)\n";
-  if (c["parameters"].empty()) out << "  none\n";
-  // Columns as wide as their widest entry and two spaces, counted in characters (a unit such
-  // as "N·m" has more bytes than characters), at least `least` wide.
-  const auto chars = [](const std::string& t) {
-    return static_cast<std::size_t>(
-        std::count_if(t.begin(), t.end(), [](char ch) { return (ch & 0xC0) != 0x80; }));
-  };
-  const auto col = [&](const std::string& t, std::size_t width) {
-    return t + std::string(width > chars(t) ? width - chars(t) : 1, ' ');
-  };
-  const auto unit = [&](const nlohmann::json& j) {
-    return text(j["unit"].get<std::string>().empty() ? nlohmann::json() : j["unit"]);
-  };
-  const auto fallback = [&](const nlohmann::json& p) {
-    return p["required"].get<bool>() ? std::string("required") : "default " + text(p["default"]);
-  };
-  const auto widest = [&](const nlohmann::json& rows, std::size_t least, auto&& field) {
-    std::size_t w = least;
-    for (const auto& r : rows) w = std::max(w, chars(field(r)) + 2);
-    return w;
-  };
-  const auto name_of = [](const nlohmann::json& j) { return j["name"].get<std::string>(); };
+namespace {
+
+// Columns as wide as their widest entry and two spaces, counted in characters (a unit such
+// as "N·m" has more bytes than characters), at least `least` wide.
+std::size_t card_chars(const std::string& t) {
+  return static_cast<std::size_t>(
+      std::count_if(t.begin(), t.end(), [](char ch) { return (ch & 0xC0) != 0x80; }));
+}
+
+std::string card_col(const std::string& t, std::size_t width) {
+  return t + std::string(width > card_chars(t) ? width - card_chars(t) : 1, ' ');
+}
+
+std::string card_unit(const nlohmann::json& j) {
+  return text(j["unit"].get<std::string>().empty() ? nlohmann::json() : j["unit"]);
+}
+
+std::string card_fallback(const nlohmann::json& p) {
+  return p["required"].get<bool>() ? std::string("required") : "default " + text(p["default"]);
+}
+
+std::string card_name(const nlohmann::json& j) {
+  return j["name"].get<std::string>();
+}
+
+template <typename Field>
+std::size_t card_widest(const nlohmann::json& rows, std::size_t least, Field&& field) {
+  std::size_t w = least;
+  for (const auto& r : rows) w = std::max(w, card_chars(field(r)) + 2);
+  return w;
+}
+
+// The widths of the card's columns; the name and unit columns line up across the three tables.
+struct CardWidths {
+  std::size_t name, unit, kind, fallback;
+};
+
+CardWidths card_widths(const nlohmann::json& c) {
   const nlohmann::json none = nlohmann::json::array();
   const nlohmann::json& states = c.contains("states") ? c["states"] : none;
   const nlohmann::json& inputs = c.contains("inputs") ? c["inputs"] : none;
-  // The name and unit columns line up across the three tables.
-  const std::size_t name_width =
-      std::max({widest(c["parameters"], 20, name_of), widest(states, 20, name_of),
-                widest(inputs, 20, name_of)});
-  const std::size_t unit_width = std::max(
-      {widest(c["parameters"], 8, unit), widest(states, 10, unit), widest(inputs, 10, unit)});
-  const std::size_t kind_width = widest(
-      c["parameters"], 15, [](const nlohmann::json& p) { return p["kind"].get<std::string>(); });
-  const std::size_t default_width = widest(c["parameters"], 22, fallback);
-  for (const auto& p : c["parameters"]) {
-    out << "  " << col(name_of(p), name_width) << col(p["kind"].get<std::string>(), kind_width)
-        << col(fallback(p), default_width) << col(unit(p), unit_width)
-        << p["description"].get<std::string>() << "\n";
-  }
-  if (!c["configured"].get<bool>()) {
-    out << "\nIts states and inputs come from its parameters: " << c["needs"].get<std::string>()
-        << "\n";
-    return;
-  }
+  CardWidths w;
+  w.name = std::max({card_widest(c["parameters"], 20, card_name),
+                     card_widest(states, 20, card_name), card_widest(inputs, 20, card_name)});
+  w.unit = std::max({card_widest(c["parameters"], 8, card_unit), card_widest(states, 10, card_unit),
+                     card_widest(inputs, 10, card_unit)});
+  w.kind = card_widest(c["parameters"], 15,
+                       [](const nlohmann::json& p) { return p["kind"].get<std::string>(); });
+  w.fallback = card_widest(c["parameters"], 22, card_fallback);
+  return w;
+}
+
+// The states and inputs tables, and what the linear model is.
+void print_card_signals(std::ostream& out, const nlohmann::json& c, const CardWidths& w) {
   out << "\nStates (operating point)\n";
   for (const auto& s : c["states"]) {
-    out << "  " << col(name_of(s), name_width) << col(unit(s), unit_width)
+    out << "  " << card_col(card_name(s), w.name) << card_col(card_unit(s), w.unit)
         << text(s["operating_point"]) << "\n";
   }
   out << "\nInputs (limits, operating point)\n";
@@ -134,14 +138,37 @@ void print_plugin_card(std::ostream& out, const nlohmann::json& c) {
             ? std::string("no limits")
             : "[" + (u["min"].is_null() ? std::string("-inf") : text(u["min"])) + ", " +
                   (u["max"].is_null() ? std::string("inf") : text(u["max"])) + "]";
-    out << "  " << col(name_of(u), name_width) << col(unit(u), unit_width) << col(limits, 26)
-        << text(u["operating_point"]) << "\n";
+    out << "  " << card_col(card_name(u), w.name) << card_col(card_unit(u), w.unit)
+        << card_col(limits, 26) << text(u["operating_point"]) << "\n";
   }
   out << "\nLinear model: "
       << (c["linear_model_is_jacobian"].get<bool>()
               ? "the exact Jacobian of the derivatives at the operating point"
               : "nominal (it may leave effects of the derivatives out on purpose)")
       << "\n";
+}
+
+}  // namespace
+
+void print_plugin_card(std::ostream& out, const nlohmann::json& c) {
+  out << c["name"].get<std::string>();
+  if (c.contains("version")) out << " " << c["version"].get<std::string>();
+  out << "  (" << c["path"].get<std::string>() << ")\n";
+  if (c.contains("description")) out << "  " << c["description"].get<std::string>() << "\n";
+  out << "\nParameters ([plant.params] in a configuration)\n";
+  if (c["parameters"].empty()) out << "  none\n";
+  const CardWidths w = card_widths(c);
+  for (const auto& p : c["parameters"]) {
+    out << "  " << card_col(card_name(p), w.name) << card_col(p["kind"].get<std::string>(), w.kind)
+        << card_col(card_fallback(p), w.fallback) << card_col(card_unit(p), w.unit)
+        << p["description"].get<std::string>() << "\n";
+  }
+  if (!c["configured"].get<bool>()) {
+    out << "\nIts states and inputs come from its parameters: " << c["needs"].get<std::string>()
+        << "\n";
+    return;
+  }
+  print_card_signals(out, c, w);
 }
 
 }  // namespace smc::report
