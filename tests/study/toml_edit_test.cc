@@ -1,11 +1,11 @@
-// edit_toml (compose/toml_edit.h): the user's text with only the changed values edited, each
+// edit_toml (report/toml_edit.h): the user's text with only the changed values edited, each
 // case of where a value can stand in TOML, checked against the text written out by hand and
 // read back by toml++ itself.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <smc/compose/toml_edit.h>
+#include <smc/report/toml_edit.h>
 #include <smc/compose/toml_text.h>
 #include <cmath>
 #include <string>
@@ -27,7 +27,7 @@ struct Edited {
 Edited edit(const std::string& text, const std::string& target) {
   Edited e;
   const toml::table want = toml::parse(target);
-  e.text = compose::edit_toml(text, want, [&](const std::string& key) {
+  e.text = report::edit_toml(text, want, [&](const std::string& key) {
     e.keys.push_back(key);
     return "n";
   });
@@ -149,20 +149,20 @@ TEST(TomlEdit, CrlfLineEndingsAndAByteOrderMarkAreKept) {
 
 TEST(TomlEdit, WhatCannotBeEditedInPlaceIsRefusedByName) {
   const toml::table value = toml::parse("a = 3\n");
-  const compose::TomlNote none;
+  const report::TomlNote none;
   try {
-    (void)compose::edit_toml("[a]\nb = 1\n", value, none);
+    (void)report::edit_toml("[a]\nb = 1\n", value, none);
     ADD_FAILURE() << "a table replaced by a value was edited";
-  } catch (const compose::TomlEditError& e) {
+  } catch (const report::TomlEditError& e) {
     EXPECT_THAT(e.what(), HasSubstr("a is a table in the file"));
   }
   try {
-    (void)compose::edit_toml("x = { a = 1, b = 2 }\n", toml::parse("x = { a = 1 }"), none);
+    (void)report::edit_toml("x = { a = 1, b = 2 }\n", toml::parse("x = { a = 1 }"), none);
     ADD_FAILURE() << "a key removed from an inline table was edited";
-  } catch (const compose::TomlEditError& e) {
+  } catch (const report::TomlEditError& e) {
     EXPECT_THAT(e.what(), HasSubstr("x.b is removed"));
   }
-  EXPECT_THROW((void)compose::edit_toml("a = [\n", value, none), compose::TomlEditError);
+  EXPECT_THROW((void)report::edit_toml("a = [\n", value, none), report::TomlEditError);
 }
 
 TEST(TomlText, ValuesAreWrittenAsTomlThatReadsBackExactly) {

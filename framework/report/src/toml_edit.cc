@@ -2,7 +2,7 @@
 // by walking both, become byte edits of the text at toml++'s source positions (their columns
 // count code points; end positions are one past the value, arrays and inline tables included).
 
-#include <smc/compose/toml_edit.h>
+#include <smc/report/toml_edit.h>
 
 #include <algorithm>
 #include <map>
@@ -13,7 +13,9 @@
 
 #include <smc/compose/toml_text.h>
 
-namespace smc::compose {
+namespace smc::report {
+
+using namespace smc::compose;
 
 namespace {
 
@@ -465,4 +467,4 @@ std::string edit_toml(std::string_view text, const toml::table& target, const To
   return out;
 }
 
-}  // namespace smc::compose
+}  // namespace smc::report

@@ -9,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace smc::compose {
+namespace smc::report {
 
 /// An edit the text does not allow in place (the caller writes the whole table instead).
 class TomlEditError : public Error {
@@ -41,4 +41,4 @@ using TomlNote = std::function<std::string(const std::string& key)>;
 ///         when the edited text would not read back as `target`.
 std::string edit_toml(std::string_view text, const toml::table& target, const TomlNote& note);
 
-}  // namespace smc::compose
+}  // namespace smc::report
