@@ -5,8 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <smc/report/toml_edit.h>
 #include <smc/compose/toml_text.h>
+#include <smc/report/toml_edit.h>
 #include <cmath>
 #include <string>
 #include <vector>
