@@ -9,7 +9,6 @@
 #include <smc/output/json_values.h>
 #include <smc/output/markdown.h>
 #include <smc/output/plot_data.h>
-#include <smc/report/compare_files.h>
 #include <smc/report/run_report.h>
 
 namespace smc::report {

@@ -9,7 +9,6 @@
 
 #include <smc/compose/montecarlo_run.h>
 #include <smc/output/markdown.h>
-#include <smc/report/montecarlo_files.h>
 
 namespace smc::report {
 

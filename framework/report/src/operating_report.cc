@@ -6,7 +6,6 @@
 #include <iomanip>
 
 #include <smc/output/json_values.h>
-#include <smc/report/design_report.h>
 
 namespace smc::report {
 
@@ -39,6 +38,23 @@ bool is_free(const OperatingModel& op, const std::string& name) {
 }
 
 }  // namespace
+
+void print_matrix(std::ostream& out, const std::string& title, const Eigen::MatrixXd& M,
+                  const std::vector<std::string>& rows, const std::vector<std::string>& cols) {
+  constexpr int kWidth = 12;
+  out << "  " << title << ":\n      " << std::setw(10) << "";
+  for (Eigen::Index j = 0; j < M.cols(); ++j) {
+    out << std::setw(kWidth) << (static_cast<std::size_t>(j) < cols.size() ? cols[j] : "");
+  }
+  out << "\n";
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    out << "      " << std::setw(10) << std::left
+        << (static_cast<std::size_t>(i) < rows.size() ? rows[i] : "") << std::right;
+    for (Eigen::Index j = 0; j < M.cols(); ++j)
+      out << std::setw(kWidth) << format_number(M(i, j), 5);
+    out << "\n";
+  }
+}
 
 nlohmann::json operating_point_json(const OperatingModel& operating, const PlantInfo& info) {
   nlohmann::json j = {{"x", by_name(operating.point.x, info.state_names)},

@@ -3,9 +3,7 @@
 #include <smc/compose/tune_run.h>
 #include <smc/compose/tune_worst.h>
 #include <smc/report/tune_checks.h>
-#include <smc/report/tune_files.h>
 #include <smc/report/tune_pareto.h>
-#include <smc/report/tuned_toml.h>
 
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>

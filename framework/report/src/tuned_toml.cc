@@ -11,8 +11,6 @@
 #include <smc/compose/design_config.h>
 #include <smc/compose/tune_run.h>
 #include <smc/report/toml_edit.h>
-#include <smc/report/tune_files.h>
-#include <smc/report/tune_report.h>
 
 namespace smc::report {
 

@@ -9,15 +9,13 @@
 
 #include <smc/compose/design_config.h>
 
+#include <smc/report/operating_report.h>
+
 namespace smc::report {
 
 /// The design as one JSON object (see docs/commands.md, "smc design --json").
 /// @throws Error if any computed number is not finite (never passes a NaN on).
 nlohmann::json design_json(const compose::DesignJob& job);
-
-/// `M` as an indented table titled `title`, with row and column labels (for text reports).
-void print_matrix(std::ostream& out, const std::string& title, const Eigen::MatrixXd& M,
-                  const std::vector<std::string>& rows, const std::vector<std::string>& cols);
 
 /// The readable summary printed by `smc design`.
 void print_design(std::ostream& out, const compose::DesignJob& job);

@@ -6,6 +6,7 @@
 #include <smc/core/gain_schedule.h>
 #include <smc/core/operating_model.h>
 #include <smc/core/plant.h>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
@@ -14,6 +15,10 @@
 #include <smc/compose/trim_config.h>
 
 namespace smc::report {
+
+/// `M` as an indented table titled `title`, with row and column labels (for text reports).
+void print_matrix(std::ostream& out, const std::string& title, const Eigen::MatrixXd& M,
+                  const std::vector<std::string>& rows, const std::vector<std::string>& cols);
 
 /// {"x": {state: value}, "u": {input: value}, "trimmed": bool} and, when trimmed, "free",
 /// "residual" (by state), "residual_norm", "tolerance" and "evaluations".
