@@ -135,7 +135,7 @@ TEST(OutputFigureScripts, FiniteLimitsAreDashedOnBothInputFigures) {
   }
   // Only the finite one of a half-open range.
   free.limits = {{-inf, 2.5}};
-  const std::string& one = scripts(kTwo, free).at("commanded_inputs.png");
+  const std::string one = scripts(kTwo, free).at("commanded_inputs.png");
   EXPECT_TRUE(contains(one, ", 2.5 with lines dt 2")) << one;
   EXPECT_FALSE(contains(one, "lower limit")) << one;
 }
@@ -193,7 +193,7 @@ TEST(OutputFigureScripts, DegreesScaleTheCurve) {
   ASSERT_EQ(l.states.size(), 1u);
   EXPECT_EQ(l.states[0].unit, "deg");
   EXPECT_NEAR(l.states[0].scale, 180.0 / M_PI, 1e-12);
-  const std::string& script = scripts(kTwo, l).at("states.png");
+  const std::string script = scripts(kTwo, l).at("states.png");
   EXPECT_TRUE(contains(script, "*$2)")) << script;
   EXPECT_TRUE(contains(script, "57.29")) << script;
 }
