@@ -3,19 +3,14 @@
 /// A TOML document's own text, edited so that it reads as another table: what `smc tune`
 /// writes as tuned.toml, so that `diff start.toml tuned.toml` shows only what changed.
 
-#include <smc/base/error.h>
 #include <toml++/toml.h>
 #include <functional>
 #include <string>
 #include <string_view>
 
-namespace smc::report {
+#include <smc/report/toml_edit_error.h>
 
-/// An edit the text does not allow in place (the caller writes the whole table instead).
-class TomlEditError : public Error {
- public:
-  using Error::Error;
-};
+namespace smc::report {
 
 /// The comment for a change, by its dotted key as Config::set() spells it ("reaching.rho",
 /// "surface.Q[1][0]", "simulation.noise" for a whole table); empty for none.
