@@ -41,7 +41,7 @@ add_library(smc_core STATIC
   src/sim/perturbation.cc
   src/sim/simulation_options.cc
   # The verdict on a run: settled, and the user's requirements.
-  src/verdict/requirements.cc
+  src/verdict/verdict.cc
   src/verdict/settling.cc
   src/verdict/unmodelled_term.cc
   # Bitwise encoding of results and verdicts, to send them between processes.

@@ -1,5 +1,7 @@
 // Gain scheduling through the study API on the maglev plugin: a schedule of one point is the
 // trim it names, bit for bit, and schedule points out of order are refused, naming the point.
+// A preparation from points the caller trimmed (compose's route) is the one that trims, and a
+// redesign reuses the prepared points without trimming again.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -124,6 +126,83 @@ TEST(Schedule, PointsNotSortedAreRefusedNamingThePoint) {
   p.schedule = on_gap({gap(0.010), gap(0.010)});
   EXPECT_THROW((void)study::PreparedProblem(load_plant("maglev", {}, plugins()), p),
                InvalidArgument);
+}
+
+// Two design points about a trim between them.
+study::Problem scheduled() {
+  study::Problem p = hold();
+  p.trim = gap(0.010);
+  p.schedule = on_gap({gap(0.009), gap(0.011)});
+  return p;
+}
+
+void expect_same_design(const Design& a, const Design& b) {
+  EXPECT_TRUE(a.surface.G == b.surface.G);
+  EXPECT_TRUE(a.L == b.L);
+  EXPECT_TRUE(a.model.A == b.model.A);
+  EXPECT_TRUE(a.model.B == b.model.B);
+}
+
+TEST(Prepared, PointsTrimmedByTheCallerAreThePreparationThatTrims) {
+  const study::Problem p = scheduled();
+  const LoadedPlant plant = load_plant("maglev", {}, plugins());
+  const study::PreparedProblem trims(plant, p);
+  const study::PreparedProblem given(plant, p, operating_model(*plant.plant, p.trim),
+                                     study::schedule_points(p, *plant.plant));
+  expect_same_design(trims.design(), given.design());
+  ASSERT_EQ(trims.schedule().size(), 2u);
+  ASSERT_EQ(given.schedule().size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(trims.schedule()[k].sigma, given.schedule()[k].sigma);
+    expect_same_design(trims.schedule()[k].design, given.schedule()[k].design);
+  }
+  // The trimmed gaps are the points asked for, and the points differ from each other.
+  EXPECT_NEAR(given.schedule()[0].sigma, 0.009, 1e-12);
+  EXPECT_NEAR(given.schedule()[1].sigma, 0.011, 1e-12);
+  EXPECT_FALSE(given.schedule()[0].design.model.A == given.schedule()[1].design.model.A);
+  EXPECT_TRUE(given.problem().simulation.x_op == given.operating().point.x);
+  const SimulationResult a = study::evaluate(trims, {}, study::Log::kTrajectory).result;
+  const SimulationResult b = study::evaluate(given, {}, study::Log::kTrajectory).result;
+  ASSERT_TRUE(a.completed()) << a.message;
+  EXPECT_TRUE(a.trajectory.data == b.trajectory.data)
+      << first_difference(a.trajectory.data, b.trajectory.data);
+}
+
+TEST(Prepared, TrimmedPointsThatDoNotMatchTheScheduleAreRefused) {
+  const study::Problem p = scheduled();
+  const LoadedPlant plant = load_plant("maglev", {}, plugins());
+  std::vector<ScheduledDesign> one = study::schedule_points(p, *plant.plant);
+  one.pop_back();
+  try {
+    const study::PreparedProblem prepared(plant, p, operating_model(*plant.plant, p.trim), one);
+    FAIL() << "one trimmed point for a schedule of two was accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("1 trimmed schedule points for a schedule of 2"));
+  }
+}
+
+TEST(Prepared, ARedesignIsAFreshPreparationOfTheChangedProblem) {
+  const study::Problem p = scheduled();
+  const LoadedPlant plant = load_plant("maglev", {}, plugins());
+  const study::PreparedProblem prepared(plant, p);
+  // No change: the prepared design itself.
+  const study::Redesign same = study::redesign(prepared, {});
+  expect_same_design(same.design, prepared.design());
+  // A change of the law: the same as preparing (and trimming) the changed problem anew.
+  const Eigen::VectorXd q = Eigen::VectorXd::Constant(1, 35.0);
+  const study::Redesign r = study::redesign(prepared, {{"reaching.q", q}});
+  study::Problem changed = p;
+  changed.law.parameters.set("q", q);
+  const study::PreparedProblem fresh(plant, changed);
+  expect_same_design(r.design, fresh.design());
+  ASSERT_EQ(r.schedule.size(), fresh.schedule().size());
+  for (std::size_t k = 0; k < r.schedule.size(); ++k) {
+    expect_same_design(r.schedule[k].design, fresh.schedule()[k].design);
+  }
+  // The surface does not depend on q; the law's linear part does.
+  EXPECT_TRUE(r.design.surface.G == prepared.design().surface.G);
+  EXPECT_FALSE(r.design.L == prepared.design().L);
+  EXPECT_TRUE(std::get<Eigen::VectorXd>(r.problem.law.parameters.at("q")) == q);
 }
 
 }  // namespace schedule_test

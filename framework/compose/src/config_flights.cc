@@ -5,6 +5,7 @@
 #include <smc/base/format.h>
 #include <smc/core/metric_paths.h>
 #include <smc/study/evaluate.h>
+#include <algorithm>
 #include <cmath>
 #include <tuple>
 
@@ -202,8 +203,10 @@ study::Flight ConfigFlights::fly_config(const std::vector<double>& values,
 ConfigFlights::Changes ConfigFlights::changes_at(const std::vector<double>& values) const {
   // The plant: a new one from the loaded library when a plant parameter changes (the nominal's,
   // which a redesigning study varies, or the truth's, which only the flight sees).
-  Changes c{job_.plant.plant->parameter_values(), job_.truth.plant->parameter_values(),
-            job_.design ? job_.design->problem : study::Problem{}};
+  Changes c{job_.plant.plant->parameter_values(),
+            job_.truth.plant->parameter_values(),
+            job_.design ? job_.design->problem : study::Problem{},
+            {}};
   for (std::size_t i = 0; i < parsed_.size(); ++i) {
     const Key& key = parsed_[i];
     ParameterSet& set = key.group == "plant"      ? c.plant
@@ -220,6 +223,16 @@ ConfigFlights::Changes ConfigFlights::changes_at(const std::vector<double>& valu
     (key.group == "plant"   ? c.plant_changed
      : key.group == "truth" ? c.truth_changed
                             : c.redesign) = true;
+    if (!of_plant) {
+      const std::string name = key.group + "." + key.parameter;
+      const auto same_name = [&](const auto& o) { return o.first == name; };
+      const auto it = std::find_if(c.overrides.begin(), c.overrides.end(), same_name);
+      if (it == c.overrides.end()) {
+        c.overrides.emplace_back(name, set.at(key.parameter));
+      } else {
+        it->second = set.at(key.parameter);  // Another element of the same parameter.
+      }
+    }
   }
   if (c.plant_changed && c.truth_changed) throw Detour{};
   return c;
@@ -265,12 +278,9 @@ study::Flight ConfigFlights::fly_direct(const std::vector<double>& values,
   try {
     std::unique_ptr<Controller> controller;
     if (c.redesign) {
-      const Design design =
-          study::design_problem(c.problem, job_.design->design.model, job_.operating.point);
-      std::vector<ScheduledDesign> schedule = job_.design->schedule;
-      study::design_schedule(c.problem, schedule);
-      f.design = design_fingerprint(c.problem, design, schedule);
-      controller = study::make_controller(c.problem, design, schedule);
+      const study::Redesign r = study::redesign(*job_.design->prepared, c.overrides);
+      f.design = design_fingerprint(r.problem, r.design, r.schedule);
+      controller = study::make_controller(r.problem, r.design, r.schedule);
     } else {
       f.design = fingerprint_;
       controller = job_.make_controller();

@@ -377,10 +377,14 @@ void read_design_run_sections(const Section& top, DesignJob& job) {
 void design_configured(const Section& top, DesignJob& job) {
   job.problem.uncertainty = uncertainty(top.table("uncertainty"), *job.truth.plant, job.operating,
                                         job.uncertainty_origin);
-  job.schedule = configured_schedule_points(top.table("schedule"), job.problem, *job.plant.plant);
+  std::vector<ScheduledDesign> points =
+      configured_schedule_points(top.table("schedule"), job.problem, *job.plant.plant);
   try {
-    job.design = study::design_problem(job.problem, job.operating.model, job.operating.point);
-    study::design_schedule(job.problem, job.schedule);
+    job.prepared = std::make_shared<const study::PreparedProblem>(job.plant, job.problem,
+                                                                  job.operating, std::move(points));
+    job.problem = job.prepared->problem();
+    job.design = job.prepared->design();
+    job.schedule = job.prepared->schedule();
   } catch (const ParameterError& e) {
     // Refusals at design time, e.g. a weight Q of the wrong size for this plant, or a bound of
     // [uncertainty] that the law's ρ cannot use.

@@ -89,15 +89,16 @@ bool direct(const std::string& kind, py::handle payload, py::handle overrides) {
 }
 
 // The design of a dict as compose would report it (design.json), from the study API.
-compose::DesignJob design_job(const DictProblem& input, const study::PreparedProblem& prepared,
-                              Design design) {
+compose::DesignJob design_job(const DictProblem& input, const study::PreparedProblem& prepared) {
   compose::DesignJob job;
+  job.prepared = std::make_shared<const study::PreparedProblem>(prepared);
   job.config_source = "<dict>";
   job.plant = prepared.plant();
   job.truth = {prepared.plant().plant, {}};
   job.problem = prepared.problem();
   job.delta = input.delta;
-  job.design = std::move(design);
+  job.design = prepared.design();
+  job.schedule = prepared.schedule();
   job.operating = prepared.operating();
   if (input.has_uncertainty) job.uncertainty_origin = "declared delta_A/delta_B";
   job.config = input.config;
@@ -152,13 +153,8 @@ void bind_studies(py::module_& m) {
           std::optional<compose::DesignJob> job;
           {
             py::gil_scoped_release unlocked;
-            const study::PreparedProblem prepared = prepare_dict_problem(input, false);
-            Design design;
-            locate_study_errors(prepared.problem(), [&] {
-              design = study::design_problem(prepared.problem(), prepared.model(),
-                                             prepared.operating().point);
-            });
-            job = design_job(input, prepared, std::move(design));
+            // Preparing designs the problem at its own values, its errors located.
+            job = design_job(input, prepare_dict_problem(input, false));
           }
           return design_dict(*job);
         }
@@ -203,8 +199,7 @@ void bind_studies(py::module_& m) {
               evaluation = study::evaluate(
                   prepared, {}, log ? study::Log::kTrajectory : study::Log::kMetricsOnly);
             });
-            job = simulation_job(*input, prepared,
-                                 design_job(*input, prepared, std::move(evaluation.design)));
+            job = simulation_job(*input, prepared, design_job(*input, prepared));
             job.options.log_trajectory = log;
             result = std::move(evaluation.result);
           } else {

@@ -121,6 +121,26 @@ PreparedProblem::PreparedProblem(LoadedPlant plant, Problem problem)
     : plant_(std::move(plant)), problem_(std::move(problem)) {
   if (!plant_.plant) throw InvalidArgument("study: the plant was not loaded");
   operating_ = operating_model(*plant_.plant, problem_.trim);
+  schedule_ = schedule_points(problem_, *plant_.plant);
+  check_and_design();
+}
+
+PreparedProblem::PreparedProblem(LoadedPlant plant, Problem problem, OperatingModel operating,
+                                 std::vector<ScheduledDesign> schedule)
+    : plant_(std::move(plant)),
+      problem_(std::move(problem)),
+      operating_(std::move(operating)),
+      schedule_(std::move(schedule)) {
+  if (!plant_.plant) throw InvalidArgument("study: the plant was not loaded");
+  const std::size_t points = problem_.schedule ? problem_.schedule->points.size() : 0;
+  if (schedule_.size() != points) {
+    throw InvalidArgument("study: " + std::to_string(schedule_.size()) +
+                          " trimmed schedule points for a schedule of " + std::to_string(points));
+  }
+  check_and_design();
+}
+
+void PreparedProblem::check_and_design() {
   problem_.simulation.x_op = operating_.point.x;
   const std::vector<std::string>& states = plant_.info.state_names;
   for (const std::string& name : problem_.tracked_outputs) {
@@ -137,25 +157,30 @@ PreparedProblem::PreparedProblem(LoadedPlant plant, Problem problem)
     reference_state_ =
         static_cast<Eigen::Index>(index_of("state", problem_.tracked_outputs.front(), states));
   }
-  schedule_ = schedule_points(problem_, *plant_.plant);
   // Every component and option is checked once, here.
   (void)build_smoothing(problem_);
   (void)make_references(problem_, reference_state_);
   validate(problem_.simulation, model().num_states(), model().num_inputs(),
            problem_.reference ? 1 : 0);
-  const Design design = design_problem(problem_, model(), operating_.point);
-  std::vector<ScheduledDesign> schedule = schedule_;
-  design_schedule(problem_, schedule);
-  (void)make_controller(problem_, design, schedule);
+  design_ = design_problem(problem_, model(), operating_.point);
+  design_schedule(problem_, schedule_);
+  (void)make_controller(problem_, design_, schedule_);
+}
+
+Redesign redesign(const PreparedProblem& prepared, const Overrides& overrides) {
+  Redesign r{with_overrides(prepared.problem(), overrides), {}, prepared.schedule()};
+  r.design = design_problem(r.problem, prepared.model(), prepared.operating().point);
+  design_schedule(r.problem, r.schedule);
+  return r;
 }
 
 Evaluation evaluate(const PreparedProblem& prepared, const Overrides& overrides, const Plant& plant,
                     Log log) {
-  const Problem problem = with_overrides(prepared.problem(), overrides);
+  Redesign r = redesign(prepared, overrides);
+  const Problem& problem = r.problem;
   Evaluation e;
-  e.design = design_problem(problem, prepared.model(), prepared.operating().point);
-  e.schedule = prepared.schedule();
-  design_schedule(problem, e.schedule);
+  e.design = std::move(r.design);
+  e.schedule = std::move(r.schedule);
   const std::unique_ptr<Controller> controller = make_controller(problem, e.design, e.schedule);
   SimulationOptions options = problem.simulation;
   options.log_trajectory = log == Log::kTrajectory;

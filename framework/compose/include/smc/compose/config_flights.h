@@ -79,7 +79,8 @@ class ConfigFlights final : public study::Flights {
   struct Changes {
     ParameterSet plant;
     ParameterSet truth;
-    study::Problem problem;
+    study::Problem problem;      // The prepared problem with the values set.
+    study::Overrides overrides;  // The same, as overrides of its component parameters.
     bool plant_changed = false;
     bool truth_changed = false;
     bool redesign = false;

@@ -9,6 +9,7 @@
 #include <smc/core/reaching_law.h>
 #include <smc/core/smoothing.h>
 #include <smc/plugin_loader.h>
+#include <smc/study/evaluate.h>
 #include <smc/study/problem.h>
 #include <functional>
 #include <memory>
@@ -34,6 +35,9 @@ struct DesignJob {
   std::vector<std::string> schedule_warnings;  ///< Where interpolating them is suspect.
   std::string uncertainty_origin;              ///< How ΔA, ΔB were declared, if at all.
   nlohmann::json config;                       ///< The full configuration used, overrides applied.
+  /// The same nominal plant, problem, operating model and designed schedule, prepared for the
+  /// study API: what a study designs again from, with a few values changed.
+  std::shared_ptr<const study::PreparedProblem> prepared;
 };
 
 /// What the schedule of `job` is on: its state's name, or "the command of <output>"; "" without

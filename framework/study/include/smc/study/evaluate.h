@@ -28,13 +28,23 @@ class PreparedProblem {
   ///         or schedule points not sorted by σ; DesignError from a trim that fails.
   PreparedProblem(LoadedPlant plant, Problem problem);
 
+  /// The same about an operating model and schedule points the caller has already trimmed
+  /// (`operating` at problem.trim, `schedule` from schedule_points(), whose designs are
+  /// replaced): no trim runs again. compose trims itself, to locate a failure at its key.
+  /// @throws as above, except for the trim.
+  PreparedProblem(LoadedPlant plant, Problem problem, OperatingModel operating,
+                  std::vector<ScheduledDesign> schedule);
+
   const Problem& problem() const { return problem_; }
   const LoadedPlant& plant() const { return plant_; }
   /// The linear model about the operating point (the plant's own, or the trim's).
   const LinearModel& model() const { return operating_.model; }
   /// The operating point the design is about, its model and trim.
   const OperatingModel& operating() const { return operating_; }
-  /// With a schedule: each design point's σ and operating model (designs not yet made).
+  /// The design at the problem's own values, about the operating point.
+  const Design& design() const { return design_; }
+  /// With a schedule: each design point's σ, operating model and design at the problem's own
+  /// values.
   const std::vector<ScheduledDesign>& schedule() const { return schedule_; }
   /// Index of the state the reference drives (when the problem has a reference).
   Eigen::Index reference_state() const { return reference_state_; }
@@ -43,9 +53,12 @@ class PreparedProblem {
   std::shared_ptr<Plant> make_plant() const { return plant_.make_instance(); }
 
  private:
+  void check_and_design();
+
   LoadedPlant plant_;
   Problem problem_;
   OperatingModel operating_;
+  Design design_;
   std::vector<ScheduledDesign> schedule_;
   Eigen::Index reference_state_ = -1;
 };
@@ -86,6 +99,20 @@ std::unique_ptr<Controller> make_controller(const Problem& problem, const Design
 /// The command signals of `problem` for a plant whose tracked state is `state` (none without
 /// a reference). @throws ParameterError for the signal's parameters.
 std::vector<TrackedReference> make_references(const Problem& problem, Eigen::Index state);
+
+/// A problem designed again with a few values changed.
+struct Redesign {
+  Problem problem;                        ///< The prepared problem with the overrides applied.
+  Design design;                          ///< About the prepared operating point.
+  std::vector<ScheduledDesign> schedule;  ///< With a schedule: the design at every point.
+};
+
+/// Applies `overrides` to the prepared problem and designs it about the prepared operating
+/// point and at every prepared schedule point (nothing is trimmed again): the redesign route
+/// of every study.
+/// @throws ParameterError, InvalidArgument, DesignError, CareError when the changed problem
+///         cannot be designed.
+Redesign redesign(const PreparedProblem& prepared, const Overrides& overrides);
 
 /// What to keep of a flight.
 enum class Log {

@@ -4,7 +4,7 @@
 /// sample, a tuner's scenario and a comparison's cell fly. The study loops know only this
 /// interface; the configuration layer implements it on a prepared configuration.
 
-#include <smc/study/tune.h>
+#include <smc/study/flight.h>
 #include <cstdint>
 #include <optional>
 #include <string>

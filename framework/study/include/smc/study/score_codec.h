@@ -7,7 +7,7 @@
 /// A field added to ScenarioScore or Flight must be added here too: the codec takes each struct
 /// apart with a structured binding, so that it stops compiling until then.
 
-#include <smc/study/tune.h>
+#include <smc/study/flight.h>
 
 namespace smc {
 class ByteWriter;

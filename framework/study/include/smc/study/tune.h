@@ -8,6 +8,7 @@
 #include <smc/base/runner.h>
 #include <smc/core/simulation.h>
 #include <smc/core/verdict.h>
+#include <smc/study/flight.h>
 #include <smc/study/optimize.h>
 #include <atomic>
 #include <cstddef>
@@ -86,16 +87,6 @@ void validate(const ObjectiveTerm& term);
 ///         optimizer options, realizations = 0.
 void validate(const TuneSpec& spec);
 
-/// One flight as the tuner sees it.
-struct Flight {
-  std::string failure;  ///< Why the scenario could not be built or designed; empty when flown.
-  SimulationResult result;
-  Settling settling;
-  /// A fingerprint of the gains flown (16 hex digits), equal for equal designs; empty when the
-  /// flight has none to give (it failed before its controller was made).
-  std::string design;
-};
-
 /// The scenarios a point is flown on.
 class Scenarios {
  public:
@@ -113,17 +104,6 @@ class Scenarios {
   /// these values) are a Flight with `failure`.
   virtual Flight fly(std::size_t k, const std::vector<double>& values,
                      std::size_t realization) const = 0;
-};
-
-/// How one scenario scored at a point.
-struct ScenarioScore {
-  std::string name;
-  std::string failure;  ///< Not designed, or not completed (with the reason); empty if flown.
-  double objective = 0.0;
-  std::vector<std::optional<double>> terms;   ///< Each objective metric (none if undefined).
-  std::vector<std::optional<double>> values;  ///< Each constraint's metric.
-  std::vector<double> margins;  ///< Each constraint (completed, bounds, settled), ≤ 0 when met.
-  Settling settling;
 };
 
 /// How a point scored over every scenario.
