@@ -61,6 +61,22 @@ def test_a_bad_value_of_the_direct_route_names_its_dotted_key():
         smc.simulate(config)
 
 
+@pytest.mark.parametrize("section,key,value", [("reaching", "rho", 1e20),
+                                               ("surface", "Q", [[1e16] + [0.0] * 7] + [[0.0] * 8] * 7),
+                                               ("smoothing", "delta", 1e300)])
+def test_a_gain_too_large_to_design_with_is_refused_alike_by_dict_and_file(section, key, value):
+    config = tomllib.loads((EXAMPLES / "example2.toml").read_text())
+    config.setdefault(section, {})[key] = value
+    assert smc._smc._takes_directly(smc._config.normalize(config, ""))
+    with pytest.raises(smc.ConfigError, match=rf"^<dict>: {section}.{key}: has an entry of "
+                                              r"magnitude .* above the 1e\+?15"):
+        smc.design(config)
+    # The file route (overrides through compose) says the same of the same value.
+    with pytest.raises(smc.ConfigError, match=rf"{section}.{key}: has an entry of magnitude .* "
+                                              r"above the 1e\+?15"):
+        smc.design(EXAMPLES / "example2.toml", **{section: {key: value}})
+
+
 def test_the_study_api_designs_and_flies_a_problem():
     plant = smc.load_plant("aircraft_longitudinal")
     problem = smc.study.Problem()

@@ -33,13 +33,8 @@ Eigen::VectorXcd complex_list(const Section& s, const std::string& key) {
 }
 
 void check_numbers(const Section& s, const std::string& key, const ParameterValue& value) {
-  if (const double* d = std::get_if<double>(&value)) s.check_magnitude(key, *d);
-  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) s.check_magnitude(key, *v);
-  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) s.check_magnitude(key, *m);
-  if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) {
-    s.check_magnitude(key, Eigen::MatrixXd(c->real()));
-    s.check_magnitude(key, Eigen::MatrixXd(c->imag()));
-  }
+  const std::string refusal = magnitude_refusal(value);
+  if (!refusal.empty()) throw s.error(key, refusal);
 }
 
 }  // namespace

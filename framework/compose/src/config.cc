@@ -171,14 +171,8 @@ const toml::node& Section::node(const std::string& key) const {
 
 void Section::check_magnitude(const std::string& key, const Eigen::MatrixXd& value,
                               double limit) const {
-  if (value.size() == 0) return;
-  if (!value.allFinite()) throw error(key, "has a non-finite entry (nan or inf); give a number");
-  const double largest = value.cwiseAbs().maxCoeff();
-  if (!(largest <= limit)) {
-    throw error(key, "has an entry of magnitude " + format_number(largest) + ", above the " +
-                         format_number(limit) + " that a design can use without overflow; " +
-                         "give a smaller value");
-  }
+  const std::string refusal = magnitude_refusal(value, limit);
+  if (!refusal.empty()) throw error(key, refusal);
 }
 
 void Section::check_magnitude(const std::string& key, double value, double limit) const {

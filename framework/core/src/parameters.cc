@@ -158,4 +158,30 @@ ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs, const P
   return resolved;
 }
 
+namespace {
+
+std::string matrix_refusal(const Eigen::MatrixXd& value, double limit) {
+  if (value.size() == 0) return {};
+  if (!value.allFinite()) return "has a non-finite entry (nan or inf); give a number";
+  const double largest = value.cwiseAbs().maxCoeff();
+  if (largest <= limit) return {};
+  return "has an entry of magnitude " + format_number(largest) + ", above the " +
+         format_number(limit) + " that a design can use without overflow; give a smaller value";
+}
+
+}  // namespace
+
+std::string magnitude_refusal(const ParameterValue& value, double limit) {
+  if (const double* d = std::get_if<double>(&value)) {
+    return matrix_refusal(Eigen::MatrixXd::Constant(1, 1, *d), limit);
+  }
+  if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) return matrix_refusal(*v, limit);
+  if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) return matrix_refusal(*m, limit);
+  if (const auto* c = std::get_if<Eigen::VectorXcd>(&value)) {
+    const std::string re = matrix_refusal(c->real(), limit);
+    return re.empty() ? matrix_refusal(c->imag(), limit) : re;
+  }
+  return {};
+}
+
 }  // namespace smc

@@ -90,6 +90,12 @@ struct Table {
   }
 };
 
+// A value as a configuration file's is bounded: finite, and at most kMaxGain in magnitude.
+void check_magnitude(const Table& table, const std::string& key, const ParameterValue& value) {
+  const std::string refusal = magnitude_refusal(value);
+  if (!refusal.empty()) throw error_at(table.name, key, refusal);
+}
+
 // The entry of `family` that `table.key` names (or `fallback`).
 template <typename Entry>
 const Entry& find_named(const Table& table, const std::string& key, const std::string& fallback,
@@ -110,8 +116,10 @@ ParameterSet read_parameters(const Table& table, const ComponentInfo& info,
   ParameterSet set;
   for (const ParameterSpec& spec : info.parameters) {
     if (!table.has(spec.name)) continue;
-    set.set(spec.name, to_parameter_value(table.at(spec.name), dotted(table.name, spec.name),
-                                          kSource, spec.kind));
+    ParameterValue value =
+        to_parameter_value(table.at(spec.name), dotted(table.name, spec.name), kSource, spec.kind);
+    check_magnitude(table, spec.name, value);
+    set.set(spec.name, std::move(value));
   }
   try {
     (void)resolve_component_parameters(info, set);
@@ -143,6 +151,7 @@ study::Choice read_choice(const Table& table, const std::string& key, const std:
 
 Eigen::MatrixXd matrix(const Table& table, const std::string& key) {
   const ParameterValue value = to_parameter_value(table.at(key), dotted(table.name, key), kSource);
+  check_magnitude(table, key, value);
   if (const auto* m = std::get_if<Eigen::MatrixXd>(&value)) return *m;
   if (const auto* v = std::get_if<Eigen::VectorXd>(&value)) return Eigen::MatrixXd(*v);
   if (const auto* d = std::get_if<double>(&value)) return Eigen::MatrixXd::Constant(1, 1, *d);
@@ -158,6 +167,8 @@ void read_uncertainty(const Table& u, study::Problem& problem) {
   if (u.has("C")) b.C = matrix(u, "C");
   b.v_max = u.number_or("v_max", 0.0);
   b.w_max = u.number_or("w_max", 0.0);
+  check_magnitude(u, "v_max", b.v_max);
+  check_magnitude(u, "w_max", b.w_max);
   if (b.v_max < 0.0) throw error_at(u.name, "v_max", "must be >= 0");
   if (b.w_max < 0.0) throw error_at(u.name, "w_max", "must be >= 0");
   if (b.v_max > 0.0 && !b.C)

@@ -13,7 +13,7 @@
 namespace smc::compose {
 
 /// The keys of `section` other than `reserved`, read as the parameters of `info`. A key that is
-/// neither is refused with the nearest name; numbers beyond Section::kMaxGain are refused.
+/// neither is refused with the nearest name; numbers beyond kMaxGain are refused.
 /// @throws ConfigError naming the key, its location and the fix.
 ParameterSet read_parameters(const Section& section, const ComponentInfo& info,
                              const std::vector<std::string>& reserved);

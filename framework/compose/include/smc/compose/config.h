@@ -32,9 +32,6 @@ Location location_of(const toml::node& node, const std::string& fallback_source)
 /// The largest configuration file read (16 MiB): anything larger is refused unread.
 inline constexpr std::uintmax_t kMaxConfigBytes = 16u << 20;
 
-/// The largest magnitude of a controller gain, width or uncertainty bound (1e15).
-inline constexpr double kMaxGain = 1e15;
-
 /// A parsed configuration document.
 class Config {
  public:

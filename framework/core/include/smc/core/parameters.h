@@ -80,4 +80,12 @@ class SMC_API ParameterSet {
 SMC_API ParameterSet resolve_parameters(const std::vector<ParameterSpec>& specs,
                                         const ParameterSet& given, const std::string& owner);
 
+/// The largest magnitude of a controller gain, width or uncertainty bound: a design forms
+/// products of them, which must stay finite.
+inline constexpr double kMaxGain = 1e15;
+
+/// Why `value` cannot be given to a design: "has a non-finite entry ..." or "has an entry of
+/// magnitude M, above the `limit` ..." with the fix; empty when it can (and for strings).
+SMC_API std::string magnitude_refusal(const ParameterValue& value, double limit = kMaxGain);
+
 }  // namespace smc
