@@ -18,6 +18,7 @@ set_target_properties(smc_plant PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 
 add_library(smc_core STATIC
   src/component.cc
   src/design.cc
+  src/integral_action.cc
   src/gain_schedule.cc
   src/operating_model.cc
   src/feedforward.cc
@@ -32,6 +33,7 @@ add_library(smc_core STATIC
   # Closed-loop simulation: controllers, the simulator and its metrics.
   src/sim/controller.cc
   src/sim/sliding_mode_controller.cc
+  src/sim/integral_action_controller.cc
   src/sim/metric_paths.cc
   src/sim/metric_unit.cc
   src/sim/metrics.cc

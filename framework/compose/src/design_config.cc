@@ -326,8 +326,11 @@ void read_design_components(const Section& top, DesignJob& job) {
   const DesignerComponent& designer =
       find_configured(surface, "designer", kDefaultDesigner, surface_designers(), "designer");
   job.problem.designer = {designer.info.name,
-                          read_parameters(surface, designer.info, {"designer"})};
-  (void)build_configured(surface, designer, {"designer"}, model);
+                          read_parameters(surface, designer.info, {"designer", "integral"})};
+  job.problem.integral = surface.flag_or("integral", false);
+  // With integral action the options are of the augmented model: the design checks them.
+  if (!job.problem.integral)
+    (void)build_configured(surface, designer, {"designer", "integral"}, model);
 
   const Section reaching = top.table("reaching");
   const ReachingLawComponent& law =
@@ -355,6 +358,12 @@ void read_design_run_sections(const Section& top, DesignJob& job) {
         throw reference.error("output", no_such_name("state", name, model.state_names));
       }
     }
+  }
+  if (job.problem.integral && job.problem.tracked_outputs.empty()) {
+    throw top.table("surface").error(
+        "integral",
+        "integrates the error of the tracked outputs: add [reference] output = "
+        "\"<state>\" (and a command signal to fly), or remove integral");
   }
   if (reference.present() && reference.has("kind"))
     job.problem.reference = read_reference(reference);
@@ -391,6 +400,14 @@ void design_configured(const Section& top, DesignJob& job) {
     const Section at = e.component() == job.problem.law.name ? top.table("reaching")
                        : e.component() == "uncertainty"      ? top.table("uncertainty")
                                                              : top.table("surface");
+    if (job.problem.integral && e.component() == job.problem.designer.name) {
+      // The sizes the designer asks for are of the augmented model: say which states.
+      const LinearModel augmented =
+          integral_augmented(job.operating.model, job.problem.tracked_outputs);
+      throw ConfigError(std::string(located(at, e).what()) +
+                        " (with integral action the surface is designed on [" +
+                        join(augmented.state_names) + "], the integral states first)");
+    }
     throw located(at, e);
   } catch (const InvalidArgument& e) {
     throw model_error(e.what(), top);

@@ -23,6 +23,98 @@ auto at_stage(DesignError::Stage stage, Step&& step) {
 
 }  // namespace
 
+namespace {
+
+using Stage = DesignError::Stage;
+
+// x_op (n) and u_op (m) in full: empty vectors are the origin.
+OperatingPoint full_operating_point(const LinearModel& model, const OperatingPoint& op) {
+  const Eigen::Index n = model.num_states(), m = model.num_inputs();
+  OperatingPoint out;
+  out.x = op.x.size() == 0 ? Eigen::VectorXd::Zero(n) : op.x;
+  out.u = op.u.size() == 0 ? Eigen::VectorXd::Zero(m) : op.u;
+  if (out.x.size() != n || out.u.size() != m || !out.x.allFinite() || !out.u.allFinite()) {
+    throw InvalidArgument("design: the operating point must have " + std::to_string(n) +
+                          " finite states and " + std::to_string(m) + " finite inputs");
+  }
+  return out;
+}
+
+Feedforward feedforward_of(const LinearModel& model, const Eigen::MatrixXd& H,
+                           const Eigen::MatrixXd& L) {
+  return at_stage(Stage::kFeedforward, [&] {
+    try {
+      return command_generator_feedforward(model.A, model.B, H, L);
+    } catch (const InvalidArgument& e) {
+      // Sizes and entries come from the steps above: a failure of this step all the same.
+      throw DesignError(Stage::kFeedforward,
+                        std::string("the feedforward of the tracked outputs fails: ") + e.what());
+    }
+  });
+}
+
+// Regular form → surface → the law's terms → L, on `model` about the full point `op`.
+Design surface_and_law(const LinearModel& model, const SurfaceDesigner& designer,
+                       const ReachingLaw& law, const OperatingPoint& op,
+                       const std::optional<UncertaintyBounds>& uncertainty) {
+  const Eigen::MatrixXd& Phi = law.Phi();
+  Design d;
+  d.model = model;
+  d.operating_point = op;
+  d.regular_form = linalg::regular_form(model.A, model.B);
+  d.surface = at_stage(Stage::kSurface, [&] { return designer.design(d.regular_form); });
+  d.reaching_law = law.name();
+  d.Phi = Phi;
+  d.law = at_stage(Stage::kLaw, [&] {
+    return law.design(LawDesignContext{model, d.regular_form, d.surface, uncertainty});
+  });
+  const Eigen::MatrixXd GB = d.surface.G * model.B;
+  d.L = d.law.L
+            ? *d.law.L
+            : Eigen::MatrixXd(GB.partialPivLu().solve(Phi * d.surface.G - d.surface.G * model.A));
+  d.G_unit = GB.partialPivLu().solve(d.surface.G);
+  const Eigen::MatrixXd closed = model.A + model.B * d.L;
+  d.closed_loop_poles = linalg::sorted_by_real_part(linalg::eigenvalues(closed));
+  d.identity_residual = reaching_identity_residual(model.A, model.B, d.surface.G, d.L, Phi);
+  return d;
+}
+
+// The design on [x_r; x], and the feedforward that rests the integrals at zero: F = Ω22 − L_x
+// Ω12 from the plant's own [A B; H 0], x_ss = [0; Ω12].
+Design with_integral_action(const LinearModel& model, const SurfaceDesigner& designer,
+                            const ReachingLaw& law, const DesignOptions& options,
+                            const OperatingPoint& op) {
+  if (options.tracked_outputs.empty()) {
+    throw DesignError(Stage::kFeedforward,
+                      "integral action integrates the error of the tracked outputs; name them "
+                      "(tracked outputs, [reference] output)");
+  }
+  const Eigen::MatrixXd H = output_matrix(model, options.tracked_outputs);
+  if (const std::string refusal = integral_action_refusal(model, H); !refusal.empty()) {
+    throw DesignError(Stage::kSurface, "integral action: " + refusal);
+  }
+  const Eigen::Index p = H.rows(), n = model.num_states();
+  const LinearModel augmented = integral_augmented(model, H, options.tracked_outputs);
+  OperatingPoint op_a;
+  op_a.x = Eigen::VectorXd::Zero(p + n);
+  op_a.x.tail(n) = op.x;
+  op_a.u = op.u;
+  std::optional<UncertaintyBounds> uncertainty;
+  if (options.uncertainty) uncertainty = integral_augmented(*options.uncertainty, p);
+  Design d = surface_and_law(augmented, designer, law, op_a, uncertainty);
+  Feedforward f = feedforward_of(model, H, d.L.rightCols(n));
+  f.H = Eigen::MatrixXd::Zero(p, p + n);
+  f.H.rightCols(n) = H;
+  const Eigen::MatrixXd x_ss = f.x_ss;
+  f.x_ss = Eigen::MatrixXd::Zero(p + n, p);
+  f.x_ss.bottomRows(n) = x_ss;
+  d.feedforward = std::move(f);
+  d.integral = IntegralAction{H, model};
+  return d;
+}
+
+}  // namespace
+
 Design design_controller(const LinearModel& model, const SurfaceDesigner& designer,
                          const ReachingLaw& law, const DesignOptions& options) {
   validate(model);
@@ -36,48 +128,11 @@ Design design_controller(const LinearModel& model, const SurfaceDesigner& design
                           " linear part; the plant needs a finite " + std::to_string(m) + "x" +
                           std::to_string(m) + " one");
   }
-  Design d;
-  d.model = model;
-  const OperatingPoint& op = options.operating_point;
-  d.operating_point.x = op.x.size() == 0 ? Eigen::VectorXd::Zero(model.num_states()) : op.x;
-  d.operating_point.u = op.u.size() == 0 ? Eigen::VectorXd::Zero(m) : op.u;
-  if (d.operating_point.x.size() != model.num_states() || d.operating_point.u.size() != m ||
-      !d.operating_point.x.allFinite() || !d.operating_point.u.allFinite()) {
-    throw InvalidArgument("design: the operating point must have " +
-                          std::to_string(model.num_states()) + " finite states and " +
-                          std::to_string(m) + " finite inputs");
-  }
-  d.regular_form = linalg::regular_form(model.A, model.B);
-  using Stage = DesignError::Stage;
-  d.surface = at_stage(Stage::kSurface, [&] { return designer.design(d.regular_form); });
-  d.reaching_law = law.name();
-  d.Phi = Phi;
-  d.law = at_stage(Stage::kLaw, [&] {
-    return law.design(LawDesignContext{model, d.regular_form, d.surface, options.uncertainty});
-  });
-  const Eigen::MatrixXd GB = d.surface.G * model.B;
-  d.L = d.law.L
-            ? *d.law.L
-            : Eigen::MatrixXd(GB.partialPivLu().solve(Phi * d.surface.G - d.surface.G * model.A));
-  d.G_unit = GB.partialPivLu().solve(d.surface.G);
-  const Eigen::MatrixXd closed = model.A + model.B * d.L;
-  d.closed_loop_poles = linalg::sorted_by_real_part(linalg::eigenvalues(closed));
-  d.identity_residual = reaching_identity_residual(model.A, model.B, d.surface.G, d.L, Phi);
+  const OperatingPoint op = full_operating_point(model, options.operating_point);
+  if (options.integral) return with_integral_action(model, designer, law, options, op);
+  Design d = surface_and_law(model, designer, law, op, options.uncertainty);
   if (!options.tracked_outputs.empty()) {
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(
-        static_cast<Eigen::Index>(options.tracked_outputs.size()), model.num_states());
-    for (std::size_t i = 0; i < options.tracked_outputs.size(); ++i) {
-      H(static_cast<Eigen::Index>(i), state_index(model, options.tracked_outputs[i])) = 1.0;
-    }
-    d.feedforward = at_stage(Stage::kFeedforward, [&] {
-      try {
-        return command_generator_feedforward(model.A, model.B, H, d.L);
-      } catch (const InvalidArgument& e) {
-        // Sizes and entries come from the steps above: a failure of this step all the same.
-        throw DesignError(Stage::kFeedforward,
-                          std::string("the feedforward of the tracked outputs fails: ") + e.what());
-      }
-    });
+    d.feedforward = feedforward_of(model, output_matrix(model, options.tracked_outputs), d.L);
   }
   return d;
 }

@@ -72,6 +72,13 @@ struct Table {
   double number_or(const std::string& key, double fallback) const {
     return has(key) ? number(key) : fallback;
   }
+  bool flag_or(const std::string& key, bool fallback) const {
+    if (!has(key)) return fallback;
+    if (!py::isinstance<py::bool_>(at(key))) {
+      throw error_at(name, key, "must be True or False, got " + describe_python(at(key)));
+    }
+    return at(key).cast<bool>();
+  }
   std::string string(const std::string& key) const {
     const py::handle v = at(key);
     if (!py::isinstance<py::str>(v))
@@ -283,8 +290,10 @@ DictProblem read_dict_problem(py::handle dict) {
   }
 
   study::Problem& p = out.problem;
-  p.designer = read_choice(top.table("surface"), "designer", "lqr", surface_designers(), "designer",
-                           {"designer"});
+  const Table surface = top.table("surface");
+  p.designer = read_choice(surface, "designer", "lqr", surface_designers(), "designer",
+                           {"designer", "integral"});
+  p.integral = surface.flag_or("integral", false);
   const Table reaching = top.table("reaching");
   p.law = read_choice(reaching, "law", "unit_vector", reaching_laws(), "reaching law",
                       {"law", "nonlinear_on"});
@@ -328,6 +337,11 @@ DictProblem read_dict_problem(py::handle dict) {
     } else {
       reference.allow_only({"output", "kind"});
     }
+  }
+  if (p.integral && p.tracked_outputs.empty()) {
+    throw error_at("surface", "integral",
+                   "integrates the error of the tracked outputs: add reference.output (and a "
+                   "command signal to fly), or remove integral");
   }
   read_simulation(top.table("simulation"), out);
   read_metrics(top.table("metrics"), p.metrics);

@@ -204,6 +204,8 @@ void bind_study_api(py::module_& m) {
             p.nonlinear_on = on == "state" ? NonlinearOn::kState : NonlinearOn::kError;
           })
       .def_readwrite("tracked_outputs", &study::Problem::tracked_outputs)
+      .def_readwrite("integral", &study::Problem::integral,
+                     "Integral action on the tracked outputs ([surface] integral).")
       .def_readwrite("reference", &study::Problem::reference)
       .def_readwrite("uncertainty", &study::Problem::uncertainty)
       .def_readwrite("simulation", &study::Problem::simulation)

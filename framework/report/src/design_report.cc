@@ -131,8 +131,14 @@ void design_print_plant(std::ostream& out, const DesignJob& job) {
   if (job.config.contains("title")) out << "  " << job.config["title"].get<std::string>() << "\n";
   out << "\nPlant      " << info.name << " " << info.version << "  (" << job.plant.path.string()
       << ")\n"
-      << "           " << plural(d.model.num_states(), "state") << " [" << join(info.state_names)
-      << "], " << plural(d.model.num_inputs(), "input") << " [" << join(info.input_names) << "]\n";
+      << "           " << plural(info.state_names.size(), "state") << " [" << join(info.state_names)
+      << "], " << plural(info.input_names.size(), "input") << " [" << join(info.input_names)
+      << "]\n";
+  if (d.integral) {
+    out << "           integral action on " << join(job.problem.tracked_outputs)
+        << ": designed on the plant augmented with the integrals of their errors, ["
+        << join(d.model.state_names) << "]\n";
+  }
   if (!job.truth.overrides.values().empty()) {
     std::vector<std::string> names;
     for (const auto& [name, value] : job.truth.overrides.values()) names.push_back(name);
@@ -151,12 +157,11 @@ void design_print_plant(std::ostream& out, const DesignJob& job) {
 
 void design_print_surface(std::ostream& out, const DesignJob& job) {
   const Design& d = job.design;
-  const PlantInfo& info = job.plant.info;
   const auto sl = sliding_names(d.model.num_inputs());
   out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
   out << "  sliding poles  " << format_complex_list(d.surface.sliding_poles) << "\n";
-  print_matrix(out, "G", d.surface.G, sl, info.state_names);
-  print_matrix(out, "(G B)^-1 G (sign-free)", d.G_unit, sl, info.state_names);
+  print_matrix(out, "G", d.surface.G, sl, d.model.state_names);
+  print_matrix(out, "(G B)^-1 G (sign-free)", d.G_unit, sl, d.model.state_names);
   for (const auto& [name, value] : d.surface.diagnostics) {
     out << "  " << label(name, 22) << format_number(value, 3) << "\n";
   }
@@ -170,7 +175,7 @@ void design_print_reaching(std::ostream& out, const DesignJob& job) {
   const auto labels = [&](TermAxis axis) {
     return axis == TermAxis::kSliding  ? sl
            : axis == TermAxis::kInputs ? info.input_names
-                                       : info.state_names;
+                                       : d.model.state_names;
   };
   out << "\nReaching   " << d.reaching_law << ": " << d.law.formula << "\n"
       << "  law            "
@@ -188,7 +193,7 @@ void design_print_reaching(std::ostream& out, const DesignJob& job) {
   out << "  smoothing      " << job.problem.smoothing.name << ": "
       << find_component(smoothings(), job.problem.smoothing.name, "smoothing").info.summary
       << (job.delta > 0.0 ? ", delta = " + format_number(job.delta) : std::string()) << "\n";
-  print_matrix(out, "L", d.L, info.input_names, info.state_names);
+  print_matrix(out, "L", d.L, info.input_names, d.model.state_names);
   for (const LawMatrix& term : d.law.matrices) {
     if (term.in_report) {
       print_matrix(out, term.title, term.value, labels(term.rows), labels(term.cols));
@@ -244,6 +249,11 @@ nlohmann::json design_json(const DesignJob& job) {
   j["G"] = matrix_json(d.surface.G);
   j["G_unit"] = matrix_json(d.G_unit);
   j["sliding_poles"] = poles_json(d.surface.sliding_poles);
+  if (d.integral) {
+    // The gains' columns are of [x_r; x]: the integral states first.
+    j["integral_action"] = {{"outputs", job.problem.tracked_outputs},
+                            {"states", d.model.state_names}};
+  }
   j["reaching_law"] = d.reaching_law;
   j["L"] = matrix_json(d.L);
   // The law's own terms, by their names (the unit vector's lambda3_star, P1, M, N, rho).

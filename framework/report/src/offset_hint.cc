@@ -114,9 +114,11 @@ std::vector<std::string> offset_remedies(const SimulationJob& job, const Simulat
         ": the design is then made about the set point and feeds its input forward, which "
         "removes the offset there (and only there)");
   }
-  remedies.push_back(
-      "integral action on the tracking error, which removes a constant offset at every set "
-      "point (smc does not have it yet: integral sliding surfaces are the next feature)");
+  if (!job.design || !job.design->problem.integral) {
+    remedies.push_back(
+        "[surface] integral = true: integral action on the tracking error, which removes a "
+        "constant offset at every set point");
+  }
   if (kind.eq21) {
     remedies.insert(
         remedies.begin(),

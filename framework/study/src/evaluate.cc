@@ -25,14 +25,19 @@ std::unique_ptr<Smoothing> build_smoothing(const Problem& p) {
 
 Design design_problem(const Problem& problem, const LinearModel& model,
                       const OperatingPoint& point) {
+  // With integral action the designer's options (Q, poles, ...) are of the augmented model.
   const std::unique_ptr<SurfaceDesigner> designer =
       find_component(surface_designers(), problem.designer.name, "designer")
-          .build(problem.designer.parameters, model);
+          .build(problem.designer.parameters,
+                 problem.integral && !problem.tracked_outputs.empty()
+                     ? integral_augmented(model, problem.tracked_outputs)
+                     : model);
   const std::unique_ptr<ReachingLaw> law = build_law(problem, model.num_inputs());
   DesignOptions options;
   options.tracked_outputs = problem.tracked_outputs;
   options.uncertainty = problem.uncertainty;
   options.operating_point = point;
+  options.integral = problem.integral;
   return design_controller(model, *designer, *law, options);
 }
 
@@ -86,13 +91,12 @@ void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& point
   }
 }
 
-std::unique_ptr<Controller> make_controller(const Problem& problem, const Design& design,
-                                            const std::vector<ScheduledDesign>& schedule) {
+namespace {
+
+// The gain-scheduled controller over the designed points of `schedule`.
+std::unique_ptr<Controller> make_scheduled(const Problem& problem, const Design& design,
+                                           const std::vector<ScheduledDesign>& schedule) {
   const Eigen::Index m = design.model.num_inputs();
-  if (schedule.empty()) {
-    return make_sliding_mode_controller(sliding_mode_gains(design), build_law(problem, m),
-                                        build_smoothing(problem), problem.nonlinear_on);
-  }
   GainSchedule s;
   if (problem.schedule && problem.schedule->on == ScheduleOn::kReference) {
     s.on = ScheduleOn::kReference;
@@ -107,6 +111,22 @@ std::unique_ptr<Controller> make_controller(const Problem& problem, const Design
   }
   return make_scheduled_controller(std::move(s), build_law(problem, m), build_smoothing(problem),
                                    problem.nonlinear_on);
+}
+
+}  // namespace
+
+std::unique_ptr<Controller> make_controller(const Problem& problem, const Design& design,
+                                            const std::vector<ScheduledDesign>& schedule) {
+  const Eigen::Index m = design.model.num_inputs();
+  std::unique_ptr<Controller> controller;
+  if (schedule.empty()) {
+    controller = make_sliding_mode_controller(sliding_mode_gains(design), build_law(problem, m),
+                                              build_smoothing(problem), problem.nonlinear_on);
+  } else {
+    controller = make_scheduled(problem, design, schedule);
+  }
+  if (!design.integral) return controller;
+  return make_integral_action_controller(design.integral->H, std::move(controller));
 }
 
 std::vector<TrackedReference> make_references(const Problem& problem, Eigen::Index state) {

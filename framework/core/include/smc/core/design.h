@@ -5,6 +5,7 @@
 
 #include <smc/core/controller.h>
 #include <smc/core/feedforward.h>
+#include <smc/core/integral_action.h>
 #include <smc/core/law_design.h>
 #include <smc/core/linear_model.h>
 #include <smc/core/plant.h>
@@ -26,6 +27,9 @@ struct DesignOptions {
   /// The point the model is linearized about (the plant's operating point, or its trim); the
   /// design is on the deviations x̃ = x − x_op, ũ = u − u_op. Empty vectors: the origin.
   OperatingPoint operating_point;
+  /// Integral action on the tracked outputs (integral_action.h): the surface is designed on
+  /// the plant augmented with the integrals of their errors. Needs tracked outputs.
+  bool integral = false;
 };
 
 /// Everything the chain computes.
@@ -42,12 +46,19 @@ struct Design {
   double identity_residual = 0.0;      ///< reaching_identity_residual of L.
   std::optional<Feedforward> feedforward;
   OperatingPoint operating_point;  ///< x_op (n), u_op (m): what the gains act about.
+  /// With integral action: its outputs and the plant's model. `model`, the surface, L, the
+  /// poles, x_op and the feedforward's x_ss and H are then of the augmented model [x_r; x]
+  /// (x_r first, zero at the operating point), and F = Ω22 − L_x Ω12 with L_x the columns of
+  /// L on x: the integrals rest at zero on the nominal plant.
+  std::optional<IntegralAction> integral;
 };
 
 /// Runs the chain on a validated model for the law `law` (whose size must be m).
 /// @throws DesignError whose stage() is the step that failed: kSurface (the designer), kLaw
 ///         (the law's design, or a law whose Φ is not a finite m×m matrix), kUncertainty (ΔB
 ///         too large) or kFeedforward (the tracked outputs cannot be held).
+///         With options.integral, kSurface when the integrals cannot be driven
+///         (integral_action_refusal()) and kFeedforward without tracked outputs.
 /// @throws ParameterError from a component refusing a value, CareError from an LQR surface,
 ///         InvalidArgument for a malformed model, or an operating point of the wrong sizes or
 ///         non-finite.

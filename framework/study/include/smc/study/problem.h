@@ -44,6 +44,9 @@ struct Problem {
   NonlinearOn nonlinear_on = NonlinearOn::kError;
   /// States the command-generator feedforward F_F tracks (Eq. 27); empty for none.
   std::vector<std::string> tracked_outputs;
+  /// Integral action on the tracked outputs: the surface is designed on the plant augmented
+  /// with the integrals of their errors (smc/core/integral_action.h).
+  bool integral = false;
   /// The command signal (from references()) of the first tracked output, if it is flown.
   std::optional<Choice> reference;
   std::optional<UncertaintyBounds> uncertainty;  ///< For the law's bound on its gain.
