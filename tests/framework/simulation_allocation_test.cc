@@ -11,6 +11,7 @@
 
 #include <smc/base/error.h>
 #include <smc/core/controller.h>
+#include <smc/core/integral_action.h>
 #include <smc/core/plant.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
@@ -437,6 +438,26 @@ std::unique_ptr<smc::Controller> scheduled(const LawFactory& make_law,
   return smc::make_scheduled_controller(schedule, std::move(law), make_smoothing(), on);
 }
 
+// Integral action on the first state around sliding-mode gains of [x_r; x], with limits that
+// the integral respects.
+std::unique_ptr<smc::Controller> integral(const LawFactory& make_law,
+                                          const SmoothingFactory& make_smoothing,
+                                          smc::NonlinearOn on) {
+  std::unique_ptr<smc::ReachingLaw> law = make_law();
+  const smc::LinearModel model = plant().linear_model();
+  const Eigen::MatrixXd H = (Eigen::MatrixXd(1, 2) << 1.0, 0.0).finished();
+  const smc::LinearModel a = smc::integral_augmented(model, H, {"x1"});
+  smc::SlidingModeGains g;
+  g.G = (Eigen::MatrixXd(1, 3) << 0.5, 2.0, 1.0).finished();
+  g.W = smc::test::ref::inverse(Eigen::MatrixXd(g.G * a.B));
+  g.L = g.W * (law->Phi() * g.G - g.G * a.A);
+  g.X_ss = (Eigen::MatrixXd(3, 1) << 0.0, 1.0, 0.0).finished();
+  g.F = -g.L * g.X_ss;
+  return smc::make_integral_action_controller(
+      H, smc::make_sliding_mode_controller(g, std::move(law), make_smoothing(), on),
+      smc::InputLimits{{-100.0}, {100.0}});
+}
+
 struct Case {
   std::string name;
   std::function<std::unique_ptr<smc::Controller>()> make;
@@ -464,6 +485,10 @@ std::vector<Case> cases() {
       all.push_back({"scheduled " + law_name + " + " + smoothing_name + " on the " + where,
                      [make_law = make_law, make_smoothing = make_smoothing, on] {
                        return scheduled(make_law, make_smoothing, on);
+                     }});
+      all.push_back({"integral action, " + law_name + " + " + smoothing_name + " on the " + where,
+                     [make_law = make_law, make_smoothing = make_smoothing, on] {
+                       return integral(make_law, make_smoothing, on);
                      }});
     }
   }
@@ -500,8 +525,9 @@ void expect_steps_do_not_allocate(const std::string& integrator, int control_eve
   const std::vector<smc::TrackedReference> references = {
       {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
   const std::vector<Case> all = cases();
-  // Per placement and smoothing: each law, fixed gains with and without offsets, a schedule.
-  ASSERT_EQ(all.size(), 2u * smc::smoothings().size() * (smc::reaching_laws().size() + 3u));
+  // Per placement and smoothing: each law, fixed gains with and without offsets, a schedule,
+  // integral action.
+  ASSERT_EQ(all.size(), 2u * smc::smoothings().size() * (smc::reaching_laws().size() + 4u));
   for (const Case& c : all) {
     SCOPED_TRACE(c.name);
     const std::unique_ptr<smc::Controller> controller = c.make();

@@ -18,8 +18,9 @@ def _cli_summary(run_cli, path, tmp_path):
 
 @pytest.mark.parametrize("path", [EXAMPLES / "example2.toml",
                                   SOURCE / "plants" / "linear" / "examples" / "es_aircraft.toml",
-                                  SOURCE / "plants" / "flexible_joint" / "examples" / "step.toml"],
-                         ids=["example2", "es_aircraft_mimo", "flexible_joint"])
+                                  SOURCE / "plants" / "flexible_joint" / "examples" / "step.toml",
+                                  SOURCE / "plants" / "flexible_joint" / "examples" / "integral.toml"],
+                         ids=["example2", "es_aircraft_mimo", "flexible_joint", "integral_action"])
 def test_a_dict_flies_to_the_bits_of_the_cli_and_of_the_path(run_cli, tmp_path, path):
     config = tomllib.loads(path.read_text())
     assert smc._smc._takes_directly(smc._config.normalize(config, ""))  # No compose, no TOML.

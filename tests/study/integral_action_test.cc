@@ -12,6 +12,10 @@
 #include <smc/core/reference.h>
 #include <smc/study/evaluate.h>
 #include <cmath>
+#include <limits>
+
+#include <smc/compose/config.h>
+#include <smc/compose/simulate_config.h>
 
 namespace smc {
 namespace {
@@ -120,12 +124,17 @@ TEST(IntegralAction, TheControllerIntegratesTheErrorAtEachSample) {
   const study::PreparedProblem prepared(load_plant("flexible_joint", {}, plugins()),
                                         link_step(true));
   const Design& d = prepared.design();
-  std::unique_ptr<Controller> c = study::make_controller(prepared.problem(), d);
-  // The same gains without the wrapper, fed [x_r; x] with x_r integrated here.
-  study::Problem plain = prepared.problem();
+  // The study's controller is the wrapper, with the plant's limits of ±10 N·m.
+  EXPECT_THAT(study::make_controller(prepared.problem(), d)->describe(),
+              HasSubstr("with integral action on the tracked output"));
+  ASSERT_EQ(d.integral->limits.max, std::vector<double>{10.0});
+  // The same gains without the wrapper, fed [x_r; x] with x_r integrated here (no limits:
+  // the integral always runs; TheIntegralHoldsWhileACommandSaturates checks the limits).
   Design bare = d;
   bare.integral.reset();
-  std::unique_ptr<Controller> inner = study::make_controller(plain, bare);
+  std::unique_ptr<Controller> inner = study::make_controller(prepared.problem(), bare);
+  std::unique_ptr<Controller> c = make_integral_action_controller(
+      d.integral->H, study::make_controller(prepared.problem(), bare));
   ASSERT_EQ(c->num_states(), 4);
   ASSERT_EQ(inner->num_states(), 5);
   const double Ts = 0.01;
@@ -148,6 +157,60 @@ TEST(IntegralAction, TheControllerIntegratesTheErrorAtEachSample) {
   inner->reset();
   inner->sample(xa, r, Ts, u_ref, s_ref);
   EXPECT_EQ(u(0), u_ref(0)) << "reset() clears the integral";
+}
+
+double example_final_error(const std::string& file) {
+  const compose::Config config = compose::Config::from_file(
+      std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/" + file);
+  const compose::SimulationJob job = compose::prepare_simulation(config, plugins());
+  const SimulationResult r = compose::run_simulation(job);
+  EXPECT_TRUE(r.completed()) << file << ": " << r.message;
+  return r.metrics.tracking.at(0).final;
+}
+
+TEST(IntegralAction, TheAircraftOfExample2EndsOnItsCommand) {
+  // Example 2 (Eq. 21) holds an offset of its own; the integral of h's error removes it.
+  const double without = example_final_error("example2.toml");
+  const double with = example_final_error("example2_integral.toml");
+  EXPECT_GT(std::abs(without), 1.0) << "ft";
+  EXPECT_LT(std::abs(with), 1e-8) << "ft, of a 200 ft command";
+}
+
+TEST(IntegralAction, TheIntegralHoldsWhileACommandSaturates) {
+  const study::PreparedProblem prepared(load_plant("flexible_joint", {}, plugins()),
+                                        link_step(true));
+  Design bare = prepared.design();
+  bare.integral.reset();
+  std::unique_ptr<Controller> inner = study::make_controller(prepared.problem(), bare);
+  const Eigen::MatrixXd H = prepared.design().integral->H;
+  // Limits of ±1 N·m: beyond them the integral must stay where it is.
+  std::unique_ptr<Controller> c = make_integral_action_controller(
+      H, study::make_controller(prepared.problem(), bare), InputLimits{{-1.0}, {1.0}});
+  const double Ts = 0.01;
+  double x_r = 0.0;
+  int held = 0, integrated = 0;
+  Eigen::VectorXd u(1), s(1), u_ref(1), s_ref(1), xa(5), r(1);
+  r(0) = 1.0;
+  for (int k = 0; k < 400; ++k) {
+    const double a = 0.02 * (k % 100);  // Large and small errors in turn.
+    const Eigen::Vector4d x(a, 0.0, a, 0.0);
+    c->sample(x, r, Ts, u, s);
+    xa << x_r, x;
+    inner->sample(xa, r, Ts, u_ref, s_ref);
+    ASSERT_EQ(u(0), u_ref(0)) << "sample " << k;
+    if (std::abs(u(0)) > 1.0) {
+      ++held;
+    } else {
+      x_r += Ts * (r(0) - x(0));
+      ++integrated;
+    }
+  }
+  EXPECT_GT(held, 10);
+  EXPECT_GT(integrated, 10);
+  EXPECT_THROW(
+      (void)make_integral_action_controller(H, study::make_controller(prepared.problem(), bare),
+                                            InputLimits{{-1.0, 0.0}, {}}),
+      InvalidArgument);
 }
 
 TEST(IntegralAction, RefusesWhatItCannotDo) {

@@ -109,7 +109,7 @@ Design with_integral_action(const LinearModel& model, const SurfaceDesigner& des
   f.x_ss = Eigen::MatrixXd::Zero(p + n, p);
   f.x_ss.bottomRows(n) = x_ss;
   d.feedforward = std::move(f);
-  d.integral = IntegralAction{H, model};
+  d.integral = IntegralAction{H, model, options.input_limits};
   return d;
 }
 

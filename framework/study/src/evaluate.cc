@@ -23,8 +23,8 @@ std::unique_ptr<Smoothing> build_smoothing(const Problem& p) {
 
 }  // namespace
 
-Design design_problem(const Problem& problem, const LinearModel& model,
-                      const OperatingPoint& point) {
+Design design_problem(const Problem& problem, const LinearModel& model, const OperatingPoint& point,
+                      const InputLimits& limits) {
   // With integral action the designer's options (Q, poles, ...) are of the augmented model.
   const std::unique_ptr<SurfaceDesigner> designer =
       find_component(surface_designers(), problem.designer.name, "designer")
@@ -38,6 +38,7 @@ Design design_problem(const Problem& problem, const LinearModel& model,
   options.uncertainty = problem.uncertainty;
   options.operating_point = point;
   options.integral = problem.integral;
+  options.input_limits = limits;
   return design_controller(model, *designer, *law, options);
 }
 
@@ -83,9 +84,10 @@ std::vector<ScheduledDesign> schedule_points(const Problem& problem,
   return points;
 }
 
-void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& points) {
+void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& points,
+                     const InputLimits& limits) {
   for (ScheduledDesign& p : points) {
-    p.design = design_problem(problem, p.point.model, p.point.point);
+    p.design = design_problem(problem, p.point.model, p.point.point, limits);
     // Signs only matter between neighbours: one point stays the unscheduled design.
     if (points.size() > 1) (void)normalize_surface_signs(p.design);
   }
@@ -126,7 +128,8 @@ std::unique_ptr<Controller> make_controller(const Problem& problem, const Design
     controller = make_scheduled(problem, design, schedule);
   }
   if (!design.integral) return controller;
-  return make_integral_action_controller(design.integral->H, std::move(controller));
+  return make_integral_action_controller(design.integral->H, std::move(controller),
+                                         design.integral->limits);
 }
 
 std::vector<TrackedReference> make_references(const Problem& problem, Eigen::Index state) {
@@ -182,15 +185,16 @@ void PreparedProblem::check_and_design() {
   (void)make_references(problem_, reference_state_);
   validate(problem_.simulation, model().num_states(), model().num_inputs(),
            problem_.reference ? 1 : 0);
-  design_ = design_problem(problem_, model(), operating_.point);
-  design_schedule(problem_, schedule_);
+  design_ = design_problem(problem_, model(), operating_.point, limits());
+  design_schedule(problem_, schedule_, limits());
   (void)make_controller(problem_, design_, schedule_);
 }
 
 Redesign redesign(const PreparedProblem& prepared, const Overrides& overrides) {
   Redesign r{with_overrides(prepared.problem(), overrides), {}, prepared.schedule()};
-  r.design = design_problem(r.problem, prepared.model(), prepared.operating().point);
-  design_schedule(r.problem, r.schedule);
+  r.design =
+      design_problem(r.problem, prepared.model(), prepared.operating().point, prepared.limits());
+  design_schedule(r.problem, r.schedule, prepared.limits());
   return r;
 }
 

@@ -30,6 +30,8 @@ struct DesignOptions {
   /// Integral action on the tracked outputs (integral_action.h): the surface is designed on
   /// the plant augmented with the integrals of their errors. Needs tracked outputs.
   bool integral = false;
+  /// The plant's input limits, which the integral action's anti-windup respects.
+  InputLimits input_limits;
 };
 
 /// Everything the chain computes.

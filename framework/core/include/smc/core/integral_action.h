@@ -15,10 +15,18 @@
 
 namespace smc {
 
+/// The limits of a plant's inputs, as PlantInfo gives them: empty, or one per input (±inf
+/// for none).
+struct InputLimits {
+  std::vector<double> min;
+  std::vector<double> max;
+};
+
 /// What a design with integral action adds: the tracked outputs whose error is integrated.
 struct IntegralAction {
-  Eigen::MatrixXd H;  ///< p×n: the tracked outputs y = H x of the plant.
-  LinearModel plant;  ///< The plant's own model; the design's is the augmented one.
+  Eigen::MatrixXd H;   ///< p×n: the tracked outputs y = H x of the plant.
+  LinearModel plant;   ///< The plant's own model; the design's is the augmented one.
+  InputLimits limits;  ///< Anti-windup: the integrals hold while a command is beyond them.
 };
 
 /// The model of [x_r; x]: [0 −H; 0 A], [0; B], the p integral states first, named
@@ -46,11 +54,13 @@ std::string integral_action_refusal(const LinearModel& plant, const Eigen::Matri
 
 /// The controller of a design with integral action: keeps x_r (from 0), flies `inner` (gains
 /// designed on the augmented model, n + p states) on [x_r; x], and after each sample advances
-/// x_r by forward Euler over the control period, x_r += Ts (r − H x). Takes the plant's n
-/// states; allocation-free per sample.
+/// x_r by forward Euler over the control period, x_r += Ts (r − H x), unless a command u_j is
+/// beyond its limit (conditional integration: the integrals do not wind up while the inputs
+/// saturate). Takes the plant's n states; allocation-free per sample.
 /// @throws InvalidArgument when `inner` does not have n + p states or p commands, for H with
-///         non-finite entries.
+///         non-finite entries, or limits that are neither empty nor one per input.
 std::unique_ptr<Controller> make_integral_action_controller(const Eigen::MatrixXd& H,
-                                                            std::unique_ptr<Controller> inner);
+                                                            std::unique_ptr<Controller> inner,
+                                                            const InputLimits& limits = {});
 
 }  // namespace smc

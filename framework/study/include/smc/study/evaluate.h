@@ -49,6 +49,9 @@ class PreparedProblem {
   /// Index of the state the reference drives (when the problem has a reference).
   Eigen::Index reference_state() const { return reference_state_; }
 
+  /// The plant's input limits (from its info).
+  InputLimits limits() const { return {plant_.info.input_min, plant_.info.input_max}; }
+
   /// A fresh instance of the plant from the library already loaded, configured like the first.
   std::shared_ptr<Plant> make_plant() const { return plant_.make_instance(); }
 
@@ -64,10 +67,11 @@ class PreparedProblem {
 };
 
 /// Runs the design chain of `problem` on `model`, the linear model about `point`: builds its
-/// designer and law.
+/// designer and law. `limits` are the plant's inputs' (integral action holds its integrals
+/// while a command is beyond them).
 /// @throws ParameterError (component parameters), InvalidArgument, DesignError, CareError.
 Design design_problem(const Problem& problem, const LinearModel& model,
-                      const OperatingPoint& point = {});
+                      const OperatingPoint& point = {}, const InputLimits& limits = {});
 
 /// The operating model at every point of `problem.schedule` (none without one) on `plant`,
 /// with σ at each: the scheduling state's trimmed value, or the tracked output's.
@@ -87,7 +91,8 @@ std::vector<ScheduledDesign> schedule_points(const Problem& problem,
 /// with the signs of each surface made canonical (normalize_surface_signs()) when there are
 /// several (one point stays exactly the unscheduled design).
 /// @throws as design_problem().
-void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& points);
+void design_schedule(const Problem& problem, std::vector<ScheduledDesign>& points,
+                     const InputLimits& limits = {});
 
 /// The controller that flies `design` with the problem's law and smoothing, about the design's
 /// operating point; with a `schedule` (designed points), the gain-scheduled controller over
