@@ -325,12 +325,13 @@ void read_design_components(const Section& top, DesignJob& job) {
   const Section surface = top.table("surface");
   const DesignerComponent& designer =
       find_configured(surface, "designer", kDefaultDesigner, surface_designers(), "designer");
+  const std::vector<std::string> surface_keys = {"designer", "integral", "integral_sliding"};
   job.problem.designer = {designer.info.name,
-                          read_parameters(surface, designer.info, {"designer", "integral"})};
+                          read_parameters(surface, designer.info, surface_keys)};
   job.problem.integral = surface.flag_or("integral", false);
+  job.problem.integral_sliding = surface.flag_or("integral_sliding", false);
   // With integral action the options are of the augmented model: the design checks them.
-  if (!job.problem.integral)
-    (void)build_configured(surface, designer, {"designer", "integral"}, model);
+  if (!job.problem.integral) (void)build_configured(surface, designer, surface_keys, model);
 
   const Section reaching = top.table("reaching");
   const ReachingLawComponent& law =
@@ -371,6 +372,11 @@ void read_design_run_sections(const Section& top, DesignJob& job) {
                   job.problem.simulation, job.operating.point.x);
   job.problem.schedule = read_schedule(top.table("schedule"), top.table("plant").table("trim"),
                                        job.plant.info, job.problem.tracked_outputs);
+  if (job.problem.integral_sliding && job.problem.schedule) {
+    throw top.table("surface").error("integral_sliding",
+                                     "has no gain schedule (its integral is of one model): remove "
+                                     "[schedule] or integral_sliding");
+  }
   read_metrics(top.table("metrics"), job.problem.metrics);
   read_settling(top.table("settling"), job.problem.metrics, job.problem.settle);
   job.problem.requirements = read_requirements(

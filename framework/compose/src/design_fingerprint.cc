@@ -80,6 +80,8 @@ std::string design_fingerprint(const study::Problem& problem, const Design& desi
   f.add(problem.smoothing.name);
   f.add(problem.smoothing.parameters);
   f.add(static_cast<double>(problem.nonlinear_on == NonlinearOn::kState));
+  // The same gains fly another controller (added only when set: other designs keep their print).
+  if (problem.integral_sliding) f.add(std::string("integral_sliding"));
   return f.hex();
 }
 

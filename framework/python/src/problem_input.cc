@@ -292,8 +292,9 @@ DictProblem read_dict_problem(py::handle dict) {
   study::Problem& p = out.problem;
   const Table surface = top.table("surface");
   p.designer = read_choice(surface, "designer", "lqr", surface_designers(), "designer",
-                           {"designer", "integral"});
+                           {"designer", "integral", "integral_sliding"});
   p.integral = surface.flag_or("integral", false);
+  p.integral_sliding = surface.flag_or("integral_sliding", false);
   const Table reaching = top.table("reaching");
   p.law = read_choice(reaching, "law", "unit_vector", reaching_laws(), "reaching law",
                       {"law", "nonlinear_on"});

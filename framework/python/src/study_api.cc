@@ -206,6 +206,8 @@ void bind_study_api(py::module_& m) {
       .def_readwrite("tracked_outputs", &study::Problem::tracked_outputs)
       .def_readwrite("integral", &study::Problem::integral,
                      "Integral action on the tracked outputs ([surface] integral).")
+      .def_readwrite("integral_sliding", &study::Problem::integral_sliding,
+                     "Integral sliding mode ([surface] integral_sliding).")
       .def_readwrite("reference", &study::Problem::reference)
       .def_readwrite("uncertainty", &study::Problem::uncertainty)
       .def_readwrite("simulation", &study::Problem::simulation)

@@ -160,6 +160,10 @@ void design_print_surface(std::ostream& out, const DesignJob& job) {
   const auto sl = sliding_names(d.model.num_inputs());
   out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
   out << "  sliding poles  " << format_complex_list(d.surface.sliding_poles) << "\n";
+  if (job.problem.integral_sliding) {
+    out << "  integral sliding mode: sigma = G (x~ - x~(0) - int (A x~ + B u0) dt), zero from the "
+           "first sample (no reaching phase), u0 = L x~ + F r~\n";
+  }
   print_matrix(out, "G", d.surface.G, sl, d.model.state_names);
   print_matrix(out, "(G B)^-1 G (sign-free)", d.G_unit, sl, d.model.state_names);
   for (const auto& [name, value] : d.surface.diagnostics) {
@@ -249,6 +253,7 @@ nlohmann::json design_json(const DesignJob& job) {
   j["G"] = matrix_json(d.surface.G);
   j["G_unit"] = matrix_json(d.G_unit);
   j["sliding_poles"] = poles_json(d.surface.sliding_poles);
+  if (job.problem.integral_sliding) j["integral_sliding"] = true;
   if (d.integral) {
     // The gains' columns are of [x_r; x]: the integral states first.
     j["integral_action"] = {{"outputs", job.problem.tracked_outputs},

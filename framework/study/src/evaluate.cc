@@ -1,6 +1,7 @@
 #include <smc/base/error.h>
 #include <smc/base/format.h>
 #include <smc/base/nearest.h>
+#include <smc/core/integral_sliding.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
 #include <smc/core/smoothing.h>
@@ -121,7 +122,14 @@ std::unique_ptr<Controller> make_controller(const Problem& problem, const Design
                                             const std::vector<ScheduledDesign>& schedule) {
   const Eigen::Index m = design.model.num_inputs();
   std::unique_ptr<Controller> controller;
-  if (schedule.empty()) {
+  if (problem.integral_sliding) {
+    if (!schedule.empty()) {
+      throw InvalidArgument(
+          "study: integral sliding mode has no gain schedule: its integral is of one model");
+    }
+    controller = make_integral_sliding_controller(sliding_mode_gains(design), design.model,
+                                                  build_law(problem, m), build_smoothing(problem));
+  } else if (schedule.empty()) {
     controller = make_sliding_mode_controller(sliding_mode_gains(design), build_law(problem, m),
                                               build_smoothing(problem), problem.nonlinear_on);
   } else {

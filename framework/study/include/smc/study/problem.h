@@ -47,6 +47,9 @@ struct Problem {
   /// Integral action on the tracked outputs: the surface is designed on the plant augmented
   /// with the integrals of their errors (smc/core/integral_action.h).
   bool integral = false;
+  /// Integral sliding mode (smc/core/integral_sliding.h): σ = G (x̃ − x̃(0) − ∫(A x̃ + B u_0)),
+  /// zero from the first sample. Not with a schedule.
+  bool integral_sliding = false;
   /// The command signal (from references()) of the first tracked output, if it is flown.
   std::optional<Choice> reference;
   std::optional<UncertaintyBounds> uncertainty;  ///< For the law's bound on its gain.
