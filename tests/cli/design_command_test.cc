@@ -234,9 +234,10 @@ TEST(DesignErrors, UnknownDesignerListsTheAvailableOnes) {
 
 TEST(DesignErrors, UnknownLawAndSmoothingListTheAvailableOnes) {
   EXPECT_THAT(expect_failure("design --set reaching.law=unit").err,
-              // Every law, sorted (others may be added in between).
-              ::testing::ContainsRegex("available: constant_rate, (.*, )?exponential, (.*, )?"
-                                       "power_rate, (.*, )?super_twisting, (.*, )?unit_vector"));
+              // Every law, sorted (others may be added before or in between).
+              ::testing::ContainsRegex("available: (.*, )?constant_rate, (.*, )?exponential, "
+                                       "(.*, )?power_rate, (.*, )?super_twisting, "
+                                       "(.*, )?unit_vector"));
   const auto r = expect_failure("design --set smoothing.kind=tan");
   EXPECT_THAT(r.err, HasSubstr("available: none, saturation, tanh, unit_vector_delta"));
   EXPECT_THAT(r.err, HasSubstr("did you mean 'tanh'?"));
