@@ -59,7 +59,7 @@ std::vector<std::pair<std::vector<std::string>, std::optional<double>>> metric_l
 TEST(Compare, EveryRowOfTheShippedGridFliesAsItsOverridesFlownAlone) {
   const compose::Config grid = compose::load_config(kGrid, kCheaper);
   const compose::CompareJob job = compose::prepare_compare(grid, plugins());
-  ASSERT_EQ(job.variants.size(), 2u * 7u * 2u);
+  ASSERT_EQ(job.variants.size(), 2u * 8u * 2u);
   ASSERT_EQ(job.setup.scenarios.size(), 3u);
   const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), job.variants.size() * 3);
