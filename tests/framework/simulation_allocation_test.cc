@@ -12,6 +12,7 @@
 #include <smc/base/error.h>
 #include <smc/core/controller.h>
 #include <smc/core/integral_action.h>
+#include <smc/core/integral_sliding.h>
 #include <smc/core/plant.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
@@ -458,6 +459,20 @@ std::unique_ptr<smc::Controller> integral(const LawFactory& make_law,
       smc::InputLimits{{-100.0}, {100.0}});
 }
 
+// The same gains on an integral sliding surface.
+std::unique_ptr<smc::Controller> integral_sliding(const LawFactory& make_law,
+                                                  const SmoothingFactory& make_smoothing) {
+  std::unique_ptr<smc::ReachingLaw> law = make_law();
+  const smc::LinearModel model = plant().linear_model();
+  smc::SlidingModeGains g;
+  g.G = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
+  g.W = smc::test::ref::inverse(Eigen::MatrixXd(g.G * model.B));
+  g.L = g.W * (law->Phi() * g.G - g.G * model.A);
+  g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
+  g.F = -g.L * g.X_ss;
+  return smc::make_integral_sliding_controller(g, model, std::move(law), make_smoothing());
+}
+
 struct Case {
   std::string name;
   std::function<std::unique_ptr<smc::Controller>()> make;
@@ -485,6 +500,10 @@ std::vector<Case> cases() {
       all.push_back({"scheduled " + law_name + " + " + smoothing_name + " on the " + where,
                      [make_law = make_law, make_smoothing = make_smoothing, on] {
                        return scheduled(make_law, make_smoothing, on);
+                     }});
+      all.push_back({"integral sliding, " + law_name + " + " + smoothing_name + " (" + where + ")",
+                     [make_law = make_law, make_smoothing = make_smoothing] {
+                       return integral_sliding(make_law, make_smoothing);
                      }});
       all.push_back({"integral action, " + law_name + " + " + smoothing_name + " on the " + where,
                      [make_law = make_law, make_smoothing = make_smoothing, on] {
@@ -526,8 +545,8 @@ void expect_steps_do_not_allocate(const std::string& integrator, int control_eve
       {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
   const std::vector<Case> all = cases();
   // Per placement and smoothing: each law, fixed gains with and without offsets, a schedule,
-  // integral action.
-  ASSERT_EQ(all.size(), 2u * smc::smoothings().size() * (smc::reaching_laws().size() + 4u));
+  // integral sliding, integral action.
+  ASSERT_EQ(all.size(), 2u * smc::smoothings().size() * (smc::reaching_laws().size() + 5u));
   for (const Case& c : all) {
     SCOPED_TRACE(c.name);
     const std::unique_ptr<smc::Controller> controller = c.make();
