@@ -17,6 +17,7 @@ using test::run_smc;
 using test::to_matrix;
 using test::to_poles;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kExamples = SMC_EXAMPLES_DIR;
 
@@ -278,6 +279,18 @@ TEST(DesignErrors, ReferenceOnAMissingStateListsTheStates) {
   const auto r = expect_failure("design --set reference.output=altitude");
   EXPECT_THAT(r.err, HasSubstr("no state named 'altitude'"));
   EXPECT_THAT(r.err, HasSubstr("u, alpha, q, theta, h"));
+}
+
+TEST(DesignCommand, TwoTrackedOutputsDesignTheirFeedforwardAndSimulateSaysWhy) {
+  // The command signal drives one output: the design of two is made, a flight refused at
+  // reference.output (not at the plant, which is not at fault).
+  const nlohmann::json j = design_json("--set 'reference.output=[\"h\", \"u\"]'");
+  EXPECT_EQ(j["feedforward"]["F"].size(), 2u);
+  EXPECT_EQ(j["feedforward"]["F"][0].size(), 2u);
+  const auto r = run_smc("simulate --set 'reference.output=[\"h\", \"u\"]'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("reference.output: a simulation tracks one state"));
+  EXPECT_THAT(r.err, Not(HasSubstr("plant")));
 }
 
 TEST(DesignErrors, MissingPluginListsFoldersAndPlants) {

@@ -366,8 +366,12 @@ void read_design_run_sections(const Section& top, DesignJob& job) {
         "integrates the error of the tracked outputs: add [reference] output = "
         "\"<state>\" (and a command signal to fly), or remove integral");
   }
-  if (reference.present() && reference.has("kind"))
-    job.problem.reference = read_reference(reference);
+  // The command signal drives one output; with several, `smc design` still designs their
+  // feedforward, and `smc simulate` refuses at reference.output (read_tracked_reference()).
+  if (reference.present() && reference.has("kind")) {
+    const study::Choice signal = read_reference(reference);
+    if (job.problem.tracked_outputs.size() == 1) job.problem.reference = signal;
+  }
   read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
                   job.problem.simulation, job.operating.point.x);
   job.problem.schedule = read_schedule(top.table("schedule"), top.table("plant").table("trim"),
