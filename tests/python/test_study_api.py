@@ -98,10 +98,41 @@ def test_the_study_api_designs_and_flies_a_problem():
     assert e.metrics["tracking"]["h"] == run.summary["metrics"]["tracking"]["h"]
     softer = smc.study.evaluate(prepared, {"reaching.rho": 5.0}, trajectory=True)
     assert softer.columns[0] == "t" and softer.data.shape[1] == len(softer.columns)
+    # Rows are samples: the time column starts at 0 and steps by dt (as trajectory.csv).
+    assert softer.data[0, 0] == 0.0 and np.all(np.diff(softer.data[:, 0]) > 0)
+    assert softer.data[-1, 0] == pytest.approx(15.0)
     changed = smc.study.with_overrides(problem, {"reaching.rho": 5.0})
     assert changed.law.parameters["rho"] == 5.0 and problem.law.parameters["rho"] == 10.0
     with pytest.raises(smc.InvalidArgument):
         smc.study.evaluate(prepared, {"nogroup.rho": 1.0})
+
+
+def test_the_study_api_flies_integral_action_and_integral_sliding():
+    plant = smc.load_plant("flexible_joint")
+    problem = smc.study.Problem()
+    problem.law = smc.study.Choice("unit_vector", {"lambda": [-5.0], "rho": 20.0})
+    problem.smoothing = smc.study.Choice("unit_vector_delta", {"delta": 0.05})
+    problem.tracked_outputs = ["q1"]
+    problem.reference = smc.study.Choice("step", {"value": 1.0})
+    problem.simulation.t_final = 40.0
+    problem.simulation.dt = 0.0005
+    plain = smc.study.evaluate(smc.study.PreparedProblem(plant, problem))
+    problem.integral = True
+    prepared = smc.study.PreparedProblem(plant, problem)
+    assert prepared.A.shape == (4, 4)  # The plant's model; the design's is augmented.
+    e = smc.study.evaluate(prepared)
+    assert e.design["states"][0] == "int_q1" and len(e.design["states"]) == 5
+    # Gravity at 1 rad is unmodelled: an offset without integral action, none with it.
+    assert abs(plain.metrics["tracking"]["q1"]["final"]) > 0.05
+    assert abs(e.metrics["tracking"]["q1"]["final"]) < 1e-9
+    # The same as the file that says so.
+    run = smc.simulate(SOURCE / "plants" / "flexible_joint" / "examples" / "integral.toml",
+                       trajectory=False)
+    assert e.metrics["tracking"]["q1"] == run.summary["metrics"]["tracking"]["q1"]
+    problem.integral, problem.integral_sliding = False, True
+    sliding = smc.study.evaluate(smc.study.PreparedProblem(plant, problem), trajectory=True)
+    s1 = sliding.data[:, sliding.columns.index("s1")]
+    assert s1[0] == 0.0  # Zero from the first sample: no reaching phase.
 
 
 def test_the_docs_study_api_example_runs_as_written(capsys):

@@ -249,8 +249,9 @@ void bind_study_api(py::module_& m) {
       .def_property_readonly("columns",
                              [](const study::Evaluation& e) { return e.result.trajectory.columns; })
       .def_property_readonly("data", [](const study::Evaluation& e) {
-        const Eigen::MatrixXd& d = e.result.trajectory.data;
-        return py::array_t<double>({d.rows(), d.cols()}, d.data());
+        // Row-major, as NumPy reads the buffer (rows: samples, columns: `columns`).
+        const Trajectory& t = e.result.trajectory;
+        return py::array_t<double>({t.data.rows(), t.data.cols()}, t.data.data());
       });
 
   m.def(
