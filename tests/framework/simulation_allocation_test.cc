@@ -380,17 +380,22 @@ std::vector<std::pair<std::string, SmoothingFactory>> smoothings() {
 }
 
 // s = 2 p + v; u = W (Φ G − G A) x + F r + W ψ(s) with W = (G B)⁻¹ = 1, F = −L X_ss.
-std::unique_ptr<smc::Controller> sliding_mode(const LawFactory& make_law,
-                                              const SmoothingFactory& make_smoothing,
-                                              smc::NonlinearOn on) {
-  std::unique_ptr<smc::ReachingLaw> law = make_law();
+smc::SlidingModeGains gains_for(const smc::ReachingLaw& law) {
   const smc::LinearModel model = plant().linear_model();
   smc::SlidingModeGains g;
   g.G = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
   g.W = smc::test::ref::inverse(Eigen::MatrixXd(g.G * model.B));
-  g.L = g.W * (law->Phi() * g.G - g.G * model.A);
+  g.L = g.W * (law.Phi() * g.G - g.G * model.A);
   g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
   g.F = -g.L * g.X_ss;
+  return g;
+}
+
+std::unique_ptr<smc::Controller> sliding_mode(const LawFactory& make_law,
+                                              const SmoothingFactory& make_smoothing,
+                                              smc::NonlinearOn on) {
+  std::unique_ptr<smc::ReachingLaw> law = make_law();
+  const smc::SlidingModeGains g = gains_for(*law);
   return smc::make_sliding_mode_controller(g, std::move(law), make_smoothing(), on);
 }
 
@@ -463,14 +468,9 @@ std::unique_ptr<smc::Controller> integral(const LawFactory& make_law,
 std::unique_ptr<smc::Controller> integral_sliding(const LawFactory& make_law,
                                                   const SmoothingFactory& make_smoothing) {
   std::unique_ptr<smc::ReachingLaw> law = make_law();
-  const smc::LinearModel model = plant().linear_model();
-  smc::SlidingModeGains g;
-  g.G = (Eigen::MatrixXd(1, 2) << 2.0, 1.0).finished();
-  g.W = smc::test::ref::inverse(Eigen::MatrixXd(g.G * model.B));
-  g.L = g.W * (law->Phi() * g.G - g.G * model.A);
-  g.X_ss = (Eigen::MatrixXd(2, 1) << 1.0, 0.0).finished();
-  g.F = -g.L * g.X_ss;
-  return smc::make_integral_sliding_controller(g, model, std::move(law), make_smoothing());
+  const smc::SlidingModeGains g = gains_for(*law);
+  return smc::make_integral_sliding_controller(g, plant().linear_model(), std::move(law),
+                                               make_smoothing());
 }
 
 struct Case {

@@ -290,12 +290,19 @@ void expect_adapts_and_chatters_less(const Loop& loop, const Eigen::VectorXd& ga
   }
 }
 
-TEST(AdaptiveGain, OneChannelSettlesAtTheDisturbanceAndChattersLessThanTheWorstCase) {
+// One channel: |G B| = 4, the surface s = 2 p + 0.5 v from p = 1, over `t_final`.
+Loop one_channel(double t_final) {
   Loop loop;
   loop.B = Eigen::MatrixXd::Constant(1, 1, 4.0);
   loop.c = vec({2.0});
-  loop.g = vec({0.5});  // G B = 2: d = 0.375 needs K = 0.75.
+  loop.g = vec({0.5});
   loop.p0 = vec({1.0});
+  loop.t_final = t_final;
+  return loop;
+}
+
+TEST(AdaptiveGain, OneChannelSettlesAtTheDisturbanceAndChattersLessThanTheWorstCase) {
+  Loop loop = one_channel(20.0);  // G B = 2: d = 0.375 needs K = 0.75.
   loop.d = [](double) { return vec({0.375}); };
   expect_adapts_and_chatters_less(loop, vec({1000.0}), vec({3e-3}));
 }
@@ -312,12 +319,7 @@ TEST(AdaptiveGain, EachChannelSettlesAtItsOwnShareOfTheDisturbance) {
 
 // The gain follows the disturbance: when d drops to a third, K comes down to what it needs.
 TEST(AdaptiveGain, TheGainFollowsTheDisturbanceDown) {
-  Loop loop;
-  loop.B = Eigen::MatrixXd::Constant(1, 1, 4.0);
-  loop.c = vec({2.0});
-  loop.g = vec({0.5});
-  loop.p0 = vec({1.0});
-  loop.t_final = 30.0;
+  Loop loop = one_channel(30.0);
   loop.d = [](double t) { return vec({t < 15.0 ? 0.375 : 0.125}); };
   const auto law = adaptive(vec({0.075}), vec({1000.0}), vec({3e-3}), vec({2.25}));
   const Flight f = fly(loop, *law, *make_no_smoothing());
@@ -330,12 +332,7 @@ TEST(AdaptiveGain, TheGainFollowsTheDisturbanceDown) {
 // so K = |G B d| / tanh(ε / φ) for tanh, K = |G B d| for saturation with ε >= φ, and
 // K = |G B d| (1 + δ / ε) for unit_vector_delta.
 TEST(AdaptiveGain, SmoothedTheGainSettlesWhereTheBandMeetsTheLayer) {
-  Loop loop;
-  loop.B = Eigen::MatrixXd::Constant(1, 1, 4.0);
-  loop.c = vec({2.0});
-  loop.g = vec({0.5});
-  loop.p0 = vec({1.0});
-  loop.t_final = 30.0;
+  Loop loop = one_channel(30.0);
   loop.d = [](double) { return vec({0.375}); };
   const double level = needed(loop, 0.0)(0), width = 0.02;
   {
