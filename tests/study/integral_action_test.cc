@@ -207,6 +207,30 @@ TEST(IntegralAction, TheIntegralHoldsWhileACommandSaturates) {
   }
   EXPECT_GT(held, 10);
   EXPECT_GT(integrated, 10);
+  // With the linear part's columns on x_r, a saturated command holds the integral only while
+  // the step would push it further out; the other way, the integral unwinds.
+  const Eigen::MatrixXd L_r = prepared.design().L.leftCols(1);
+  std::unique_ptr<Controller> directed = make_integral_action_controller(
+      H, study::make_controller(prepared.problem(), bare), InputLimits{{-1.0}, {1.0}}, L_r);
+  inner->reset();
+  x_r = 0.0;
+  int unwound = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double a = 0.02 * (k % 100);
+    const Eigen::Vector4d x(a, 0.0, a, 0.0);
+    directed->sample(x, r, Ts, u, s);
+    xa << x_r, x;
+    inner->sample(xa, r, Ts, u_ref, s_ref);
+    ASSERT_EQ(u(0), u_ref(0)) << "sample " << k;
+    const double step = Ts * (r(0) - x(0));
+    const double push = L_r(0, 0) * step;
+    const bool deeper = (u(0) > 1.0 && push > 0.0) || (u(0) < -1.0 && push < 0.0);
+    if (!deeper) {
+      if (std::abs(u(0)) > 1.0) ++unwound;
+      x_r += step;
+    }
+  }
+  EXPECT_GT(unwound, 0) << "a saturated command whose integral step pulls it back integrates";
   EXPECT_THROW(
       (void)make_integral_action_controller(H, study::make_controller(prepared.problem(), bare),
                                             InputLimits{{-1.0, 0.0}, {}}),

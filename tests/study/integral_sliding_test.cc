@@ -143,6 +143,42 @@ TEST(IntegralSliding, AMatchedDisturbanceLeavesTheNominalTrajectory) {
   EXPECT_GT(conventional_off / scale, 1e-2) << "the conventional surface, while reaching";
 }
 
+TEST(IntegralSliding, RefusesALawThatLeavesTheLinearPartUnstable) {
+  // σ stays at zero, so u0 = L x flies alone: constant_rate's Φ = 0 leaves A + B L with poles
+  // at 0, and the plant would never converge.
+  study::Problem p = regulate(true, Eigen::VectorXd::Zero(5));
+  p.law = {"constant_rate", {}};
+  p.law.parameters.set("k", 10.0);
+  try {
+    const study::PreparedProblem prepared(aircraft(), p);
+    FAIL() << "a law with a singular Phi was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "integral_sliding");
+    EXPECT_THAT(e.what(), HasSubstr("constant_rate"));
+    EXPECT_THAT(e.what(), HasSubstr("Hurwitz"));
+  }
+  // The same law on the conventional surface is designed and flown.
+  p.integral_sliding = false;
+  EXPECT_NO_THROW((void)study::PreparedProblem(aircraft(), p));
+}
+
+TEST(IntegralSliding, RefusesIntegralAction) {
+  study::Problem p = regulate(true, Eigen::VectorXd::Zero(5));
+  p.integral = true;
+  p.tracked_outputs = {"x1"};
+  p.designer.parameters.set(
+      "poles", Eigen::VectorXcd(Eigen::Vector3cd(-2.0, std::complex<double>(-1.0, 1.0), -3.0)));
+  try {
+    const study::PreparedProblem prepared(aircraft(), p);
+    FAIL() << "integral sliding with integral action was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "integral_sliding");
+    EXPECT_THAT(e.what(), HasSubstr("integral action"));
+  }
+  p.integral_sliding = false;
+  EXPECT_NO_THROW((void)study::PreparedProblem(aircraft(), p));
+}
+
 TEST(IntegralSliding, RefusesASchedule) {
   study::Problem p = regulate(true, Eigen::VectorXd::Zero(5));
   const study::PreparedProblem prepared(aircraft(), regulate(false, Eigen::VectorXd::Zero(5)));

@@ -91,7 +91,7 @@ Design with_integral_action(const LinearModel& model, const SurfaceDesigner& des
   }
   const Eigen::MatrixXd H = output_matrix(model, options.tracked_outputs);
   if (const std::string refusal = integral_action_refusal(model, H); !refusal.empty()) {
-    throw DesignError(Stage::kSurface, "integral action: " + refusal);
+    throw DesignError(Stage::kFeedforward, "integral action: " + refusal);
   }
   const Eigen::Index p = H.rows(), n = model.num_states();
   const LinearModel augmented = integral_augmented(model, H, options.tracked_outputs);

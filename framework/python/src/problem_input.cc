@@ -229,7 +229,7 @@ void read_settling(const Table& s, MetricOptions& m, SettleOptions& settle) {
 
 // The section of the dict that gave the value `error` names: by the component it names.
 std::string section_of(const study::Problem& problem, const std::string& component) {
-  if (component == problem.designer.name) return "surface";
+  if (component == problem.designer.name || component == "surface") return "surface";
   if (component == problem.law.name) return "reaching";
   if (component == problem.smoothing.name) return "smoothing";
   if (problem.reference && component == problem.reference->name) return "reference";

@@ -124,8 +124,25 @@ std::unique_ptr<Controller> make_controller(const Problem& problem, const Design
   std::unique_ptr<Controller> controller;
   if (problem.integral_sliding) {
     if (!schedule.empty()) {
-      throw InvalidArgument(
-          "study: integral sliding mode has no gain schedule: its integral is of one model");
+      throw ParameterError("surface", "integral_sliding",
+                           "has no gain schedule: its integral is of one model");
+    }
+    if (design.integral) {
+      // The integrals' own input, the command, is not in the integral of A x + B u0.
+      throw ParameterError("surface", "integral_sliding",
+                           "does not combine with integral action (the integrals' own input, "
+                           "the command, is not in its integral); choose one");
+    }
+    // σ stays at zero, so only u0 = L x + F r acts: A + B L must be stable by itself, which
+    // a law with a singular linear part (Phi) does not give.
+    if (!(design.closed_loop_poles.real().maxCoeff() < 0.0)) {
+      throw ParameterError(
+          "surface", "integral_sliding",
+          "flies the linear part u0 = L x alone, and the '" + design.reaching_law +
+              "' law leaves A + B L with poles at " +
+              format_complex_list(design.closed_loop_poles) +
+              " (its Phi is singular); use a law whose Phi is Hurwitz (unit_vector, "
+              "exponential, or adaptive_gain with q > 0)");
     }
     controller = make_integral_sliding_controller(sliding_mode_gains(design), design.model,
                                                   build_law(problem, m), build_smoothing(problem));
@@ -136,8 +153,11 @@ std::unique_ptr<Controller> make_controller(const Problem& problem, const Design
     controller = make_scheduled(problem, design, schedule);
   }
   if (!design.integral) return controller;
+  // Which way an integral step pushes each input: the linear part's columns on x_r (at the
+  // operating point's design, for a schedule too).
   return make_integral_action_controller(design.integral->H, std::move(controller),
-                                         design.integral->limits);
+                                         design.integral->limits,
+                                         design.L.leftCols(design.integral->H.rows()));
 }
 
 std::vector<TrackedReference> make_references(const Problem& problem, Eigen::Index state) {

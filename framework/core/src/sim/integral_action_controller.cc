@@ -14,12 +14,14 @@ namespace {
 class IntegralActionController final : public Controller {
  public:
   IntegralActionController(const Eigen::MatrixXd& H, std::unique_ptr<Controller> inner,
-                           Eigen::VectorXd u_min, Eigen::VectorXd u_max)
+                           Eigen::VectorXd u_min, Eigen::VectorXd u_max, Eigen::MatrixXd L_r)
       : H_(H),
+        L_r_(std::move(L_r)),
         inner_(std::move(inner)),
         p_(H.rows()),
         n_(H.cols()),
         xa_(Eigen::VectorXd::Zero(p_ + n_)),
+        step_(Eigen::VectorXd::Zero(p_)),
         u_min_(std::move(u_min)),
         u_max_(std::move(u_max)) {}
 
@@ -37,10 +39,15 @@ class IntegralActionController final : public Controller {
               Eigen::Ref<Eigen::VectorXd> s) override {
     xa_.tail(n_) = x;  // xa_ = [x_r; x]; x_r is kept in its head.
     inner_->sample(xa_, r, Ts, u, s);
+    for (Eigen::Index i = 0; i < p_; ++i) step_(i) = Ts * (r(i) - H_.row(i).dot(x));
     for (Eigen::Index j = 0; j < u.size(); ++j) {
-      if (!(u(j) >= u_min_(j) && u(j) <= u_max_(j))) return;  // Saturating: hold x_r.
+      const bool above = u(j) > u_max_(j), below = u(j) < u_min_(j);
+      if (!above && !below) continue;
+      if (L_r_.size() == 0) return;  // Saturating, direction unknown: hold x_r.
+      const double push = L_r_.row(j).dot(step_);
+      if ((above && push > 0.0) || (below && push < 0.0)) return;  // Deeper: hold x_r.
     }
-    for (Eigen::Index i = 0; i < p_; ++i) xa_(i) += Ts * (r(i) - H_.row(i).dot(x));
+    xa_.head(p_) += step_;
   }
 
   void reset() override {
@@ -50,9 +57,11 @@ class IntegralActionController final : public Controller {
 
  private:
   Eigen::MatrixXd H_;
+  Eigen::MatrixXd L_r_;  // ∂u/∂x_r of the linear part; empty: hold on any saturation.
   std::unique_ptr<Controller> inner_;
   Eigen::Index p_, n_;
   Eigen::VectorXd xa_;
+  Eigen::VectorXd step_;           // This sample's Ts (r − H x).
   Eigen::VectorXd u_min_, u_max_;  // ±inf where an input has no limit.
 };
 
@@ -76,7 +85,8 @@ Eigen::VectorXd limit_or(const std::vector<double>& given, Eigen::Index m, doubl
 
 std::unique_ptr<Controller> make_integral_action_controller(const Eigen::MatrixXd& H,
                                                             std::unique_ptr<Controller> inner,
-                                                            const InputLimits& limits) {
+                                                            const InputLimits& limits,
+                                                            const Eigen::MatrixXd& L_r) {
   if (!inner) throw InvalidArgument("integral action: no controller to wrap");
   if (H.rows() == 0 || !H.allFinite()) {
     throw InvalidArgument("integral action: H needs at least one finite row");
@@ -90,10 +100,15 @@ std::unique_ptr<Controller> make_integral_action_controller(const Eigen::MatrixX
         std::to_string(inner->num_commands()));
   }
   const Eigen::Index m = inner->num_inputs();
+  if (L_r.size() > 0 && (L_r.rows() != m || L_r.cols() != H.rows() || !L_r.allFinite())) {
+    throw InvalidArgument("integral action: L_r must be a finite " + std::to_string(m) + "x" +
+                          std::to_string(H.rows()) + " matrix (inputs x integrals), got " +
+                          std::to_string(L_r.rows()) + "x" + std::to_string(L_r.cols()));
+  }
   const double inf = std::numeric_limits<double>::infinity();
   return std::make_unique<IntegralActionController>(H, std::move(inner),
                                                     limit_or(limits.min, m, -inf, "the lower"),
-                                                    limit_or(limits.max, m, inf, "the upper"));
+                                                    limit_or(limits.max, m, inf, "the upper"), L_r);
 }
 
 }  // namespace smc

@@ -59,8 +59,8 @@ struct Design {
 /// @throws DesignError whose stage() is the step that failed: kSurface (the designer), kLaw
 ///         (the law's design, or a law whose Φ is not a finite m×m matrix), kUncertainty (ΔB
 ///         too large) or kFeedforward (the tracked outputs cannot be held).
-///         With options.integral, kSurface when the integrals cannot be driven
-///         (integral_action_refusal()) and kFeedforward without tracked outputs.
+///         With options.integral, kFeedforward when the integrals cannot be driven
+///         (integral_action_refusal()) or there are no tracked outputs.
 /// @throws ParameterError from a component refusing a value, CareError from an LQR surface,
 ///         InvalidArgument for a malformed model, or an operating point of the wrong sizes or
 ///         non-finite.

@@ -54,13 +54,18 @@ std::string integral_action_refusal(const LinearModel& plant, const Eigen::Matri
 
 /// The controller of a design with integral action: keeps x_r (from 0), flies `inner` (gains
 /// designed on the augmented model, n + p states) on [x_r; x], and after each sample advances
-/// x_r by forward Euler over the control period, x_r += Ts (r − H x), unless a command u_j is
-/// beyond its limit (conditional integration: the integrals do not wind up while the inputs
-/// saturate). Takes the plant's n states; allocation-free per sample.
-/// @throws InvalidArgument when `inner` does not have n + p states or p commands, for H with
-///         non-finite entries, or limits that are neither empty nor one per input.
+/// x_r by forward Euler over the control period, x_r += Ts (r − H x), unless that would push
+/// a command already beyond its limit further out (conditional integration: the integrals do
+/// not wind up while the inputs saturate, and unwind as soon as the error turns). Which way a
+/// step pushes u is read from `L_r` (m×p, the gains' columns on x_r); without it, any command
+/// beyond its limit holds the integrals. Takes the plant's n states; allocation-free per
+/// sample.
+/// @throws InvalidArgument when `inner` does not have n + p states or p commands, for H or
+///         L_r with non-finite entries or L_r of the wrong size, or limits that are neither
+///         empty nor one per input.
 std::unique_ptr<Controller> make_integral_action_controller(const Eigen::MatrixXd& H,
                                                             std::unique_ptr<Controller> inner,
-                                                            const InputLimits& limits = {});
+                                                            const InputLimits& limits = {},
+                                                            const Eigen::MatrixXd& L_r = {});
 
 }  // namespace smc
