@@ -229,7 +229,7 @@ TEST(DesignErrors, WrongLambdaSizeNamesTheInputs) {
 
 TEST(DesignErrors, UnknownDesignerListsTheAvailableOnes) {
   const auto r = expect_failure("design --set surface.designer=lqrr");
-  EXPECT_THAT(r.err, HasSubstr("available: lqr, pole_placement"));
+  EXPECT_THAT(r.err, HasSubstr("available: eigenstructure, lqr, pole_placement"));
   EXPECT_THAT(r.err, HasSubstr("did you mean 'lqr'?"));
 }
 

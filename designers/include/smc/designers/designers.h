@@ -15,7 +15,7 @@ namespace smc {
 /// A designer as a component: built from its parameters for the plant's nominal model.
 using DesignerComponent = Component<std::unique_ptr<SurfaceDesigner>, const LinearModel&>;
 
-/// Every surface designer, sorted by name ("lqr", "pole_placement").
+/// Every surface designer, sorted by name ("eigenstructure", "lqr", "pole_placement").
 const std::vector<DesignerComponent>& surface_designers();
 
 /// The designer of a design that names none ([surface] designer, study::Problem, Python).
