@@ -100,10 +100,14 @@ TEST(IntegralSliding, SigmaIsZeroFromTheFirstSampleFor100RandomStates) {
   for (int k = 0; k < 100; ++k) {
     Eigen::VectorXd x0(5);
     for (int i = 0; i < 5; ++i) x0(i) = normal(gen);
-    const Flown ism = fly(regulate(true, x0));
+    study::Problem p = regulate(true, x0);
+    p.simulation.t_final = 2.0;  // The regulation's transient (slowest pole -1).
+    const Flown ism = fly(p);
     EXPECT_EQ(ism.sigma.row(0).norm(), 0.0) << "sample 0, state " << x0.transpose();
     worst = std::max(worst, ism.sigma.rowwise().norm().maxCoeff());
-    const Flown plain = fly(regulate(false, x0));
+    p = regulate(false, x0);
+    p.simulation.t_final = 0.01;  // Only where the conventional surface starts matters here.
+    const Flown plain = fly(p);
     conventional_worst = std::max(conventional_worst, plain.sigma.row(0).norm());
   }
   // Inside the boundary layer throughout, where the conventional surface starts far outside.
@@ -121,6 +125,7 @@ TEST(IntegralSliding, AMatchedDisturbanceLeavesTheNominalTrajectory) {
     p->law.parameters.set("rho", 40.0);
     p->smoothing.parameters.set("delta", 4e-5);
     p->simulation.dt = 1e-5;
+    p->simulation.t_final = 2.5;       // Reaching and the disturbance's transient.
     p->simulation.output_every = 100;  // Logged every millisecond.
     p->simulation.disturbance = matched(0.5);
   }
