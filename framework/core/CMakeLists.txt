@@ -25,6 +25,7 @@ add_library(smc_core STATIC
   src/law_design.cc
   src/reaching_law.cc
   src/surface_designer.cc
+  src/terminal_surface.cc
   src/uncertainty.cc
   src/trim.cc
   src/trim_path.cc
@@ -35,6 +36,7 @@ add_library(smc_core STATIC
   src/sim/sliding_mode_controller.cc
   src/sim/integral_action_controller.cc
   src/sim/integral_sliding_controller.cc
+  src/sim/terminal_controller.cc
   src/sim/metric_paths.cc
   src/sim/metric_unit.cc
   src/sim/metrics.cc

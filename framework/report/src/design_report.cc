@@ -158,7 +158,19 @@ void design_print_plant(std::ostream& out, const DesignJob& job) {
 void design_print_surface(std::ostream& out, const DesignJob& job) {
   const Design& d = job.design;
   const auto sl = sliding_names(d.model.num_inputs());
-  out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
+  if (d.surface.terminal) {
+    const TerminalSurface& t = *d.surface.terminal;
+    out << "\nSurface    " << d.surface.designer << ": " << t.formula()
+        << ", e = position - its command, v = de/dt\n";
+    out << "  positions      " << join(t.positions) << "\n";
+    out << "  beta           "
+        << format_complex_list(Eigen::VectorXcd(t.beta.cast<std::complex<double>>()))
+        << ", p = " << t.p << ", q = " << t.q << "\n";
+    out << "  the linear terms below are of its linear-equivalent surface v + beta e = 0 (p = q): "
+           "s = G x, G = [K I] T, G B = B2\n";
+  } else {
+    out << "\nSurface    " << d.surface.designer << ": s = G x, G = [K I] T, G B = B2\n";
+  }
   out << "  sliding poles  " << format_complex_list(d.surface.sliding_poles) << "\n";
   if (job.problem.integral_sliding) {
     out << "  integral sliding mode: sigma = G (x~ - x~(0) - int (A x~ + B u0) dt), zero from the "
@@ -254,6 +266,14 @@ nlohmann::json design_json(const DesignJob& job) {
   j["G_unit"] = matrix_json(d.G_unit);
   j["sliding_poles"] = poles_json(d.surface.sliding_poles);
   if (job.problem.integral_sliding) j["integral_sliding"] = true;
+  if (d.surface.terminal) {
+    const TerminalSurface& t = *d.surface.terminal;
+    j["terminal"] = {{"formula", t.formula()},
+                     {"positions", t.positions},
+                     {"beta", std::vector<double>(t.beta.data(), t.beta.data() + t.beta.size())},
+                     {"p", t.p},
+                     {"q", t.q}};
+  }
   if (d.integral) {
     // The gains' columns are of [x_r; x]: the integral states first.
     j["integral_action"] = {{"outputs", job.problem.tracked_outputs},

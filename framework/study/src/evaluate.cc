@@ -5,7 +5,9 @@
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
 #include <smc/core/smoothing.h>
+#include <smc/core/terminal_controller.h>
 #include <smc/designers/designers.h>
+#include <smc/designers/terminal.h>
 #include <smc/study/evaluate.h>
 #include <Eigen/LU>
 #include <algorithm>
@@ -26,6 +28,12 @@ std::unique_ptr<Smoothing> build_smoothing(const Problem& p) {
 
 Design design_problem(const Problem& problem, const LinearModel& model, const OperatingPoint& point,
                       const InputLimits& limits) {
+  if (problem.integral && is_terminal_designer(problem.designer.name)) {
+    throw ParameterError("surface", "integral",
+                         "does not combine with the '" + problem.designer.name +
+                             "' designer, which already drives the position errors to zero in "
+                             "finite time: remove integral, or use lqr or pole_placement");
+  }
   // With integral action the designer's options (Q, poles, ...) are of the augmented model.
   const std::unique_ptr<SurfaceDesigner> designer =
       find_component(surface_designers(), problem.designer.name, "designer")
@@ -116,12 +124,29 @@ std::unique_ptr<Controller> make_scheduled(const Problem& problem, const Design&
                                    problem.nonlinear_on);
 }
 
+// A terminal surface's own controller: one model, no integral action or integral sliding.
+std::unique_ptr<Controller> make_terminal(const Problem& problem, const Design& design,
+                                          const std::vector<ScheduledDesign>& schedule) {
+  const std::string name = design.surface.designer;
+  const auto refuse = [&](const std::string& what) {
+    throw ParameterError("surface", "designer", "'" + name + "' " + what);
+  };
+  if (!schedule.empty()) refuse("has no gain schedule: remove [schedule] or use lqr");
+  if (problem.integral_sliding) {
+    refuse("does not combine with integral_sliding (its surface is not linear); choose one");
+  }
+  return make_terminal_controller(
+      sliding_mode_gains(design), design.model, *design.surface.terminal, design.Phi,
+      build_law(problem, design.model.num_inputs()), build_smoothing(problem));
+}
+
 }  // namespace
 
 std::unique_ptr<Controller> make_controller(const Problem& problem, const Design& design,
                                             const std::vector<ScheduledDesign>& schedule) {
   const Eigen::Index m = design.model.num_inputs();
   std::unique_ptr<Controller> controller;
+  if (design.surface.terminal) return make_terminal(problem, design, schedule);
   if (problem.integral_sliding) {
     if (!schedule.empty()) {
       throw ParameterError("surface", "integral_sliding",

@@ -2,8 +2,10 @@
 /// @file surface_designer.h
 /// The abstract sliding-surface designer and the Surface it returns.
 
+#include <smc/core/terminal_surface.h>
 #include <smc/linalg/regular_form.h>
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +22,9 @@ struct Surface {
   std::vector<std::pair<std::string, double>> diagnostics;
   std::vector<std::string> notes;  ///< Human remarks (e.g. "A12 has rank 1 < m = 2").
   Eigen::MatrixXd riccati_P;       ///< Riccati solution of an LQR design; empty otherwise.
+  /// A terminal designer's surface (terminal_surface.h): G is then its linear-equivalent
+  /// surface, and the simulation flies the terminal one.
+  std::optional<TerminalSurface> terminal;
 };
 
 /// Designs K for the reduced-order system q̇1 = A11 q1 + A12 q2 (q2 as the virtual input).
