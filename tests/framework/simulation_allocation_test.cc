@@ -19,6 +19,7 @@
 #include <smc/core/rk4_step.h>
 #include <smc/core/simulation.h>
 #include <smc/core/smoothing.h>
+#include <smc/core/terminal_controller.h>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cerrno>
@@ -473,6 +474,23 @@ std::unique_ptr<smc::Controller> integral_sliding(const LawFactory& make_law,
                                                make_smoothing());
 }
 
+// The same gains on a terminal surface of the position p (G = H A + 2 H is the
+// linear-equivalent surface).
+std::unique_ptr<smc::Controller> terminal(const LawFactory& make_law,
+                                          const SmoothingFactory& make_smoothing,
+                                          smc::TerminalKind kind) {
+  std::unique_ptr<smc::ReachingLaw> law = make_law();
+  const smc::SlidingModeGains g = gains_for(*law);
+  smc::TerminalSurface t;
+  t.kind = kind;
+  t.positions = {plant().info().state_names.front()};
+  t.H = (Eigen::MatrixXd(1, 2) << 1.0, 0.0).finished();
+  t.beta = Eigen::VectorXd::Constant(1, 2.0);
+  const Eigen::MatrixXd Phi = law->Phi();
+  return smc::make_terminal_controller(g, plant().linear_model(), t, Phi, std::move(law),
+                                       make_smoothing());
+}
+
 struct Case {
   std::string name;
   std::function<std::unique_ptr<smc::Controller>()> make;
@@ -505,6 +523,19 @@ std::vector<Case> cases() {
                      [make_law = make_law, make_smoothing = make_smoothing] {
                        return integral_sliding(make_law, make_smoothing);
                      }});
+      if (on == smc::NonlinearOn::kError) {
+        for (const smc::TerminalKind kind :
+             {smc::TerminalKind::kTerminal, smc::TerminalKind::kNonsingular}) {
+          const std::string surface =
+              kind == smc::TerminalKind::kTerminal ? "terminal" : "nonsingular terminal";
+          for (const auto& [any_law, make_any] : every_law) {
+            all.push_back({surface + " surface, " + any_law + " + " + smoothing_name,
+                           [make_law = make_any, make_smoothing = make_smoothing, kind] {
+                             return terminal(make_law, make_smoothing, kind);
+                           }});
+          }
+        }
+      }
       all.push_back({"integral action, " + law_name + " + " + smoothing_name + " on the " + where,
                      [make_law = make_law, make_smoothing = make_smoothing, on] {
                        return integral(make_law, make_smoothing, on);
@@ -545,8 +576,9 @@ void expect_steps_do_not_allocate(const std::string& integrator, int control_eve
       {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
   const std::vector<Case> all = cases();
   // Per placement and smoothing: each law, fixed gains with and without offsets, a schedule,
-  // integral sliding, integral action.
-  ASSERT_EQ(all.size(), 2u * smc::smoothings().size() * (smc::reaching_laws().size() + 5u));
+  // integral sliding, integral action; and on the error, each law on both terminal surfaces.
+  ASSERT_EQ(all.size(), 2u * smc::smoothings().size() * (smc::reaching_laws().size() + 5u) +
+                            2u * smc::smoothings().size() * smc::reaching_laws().size());
   for (const Case& c : all) {
     SCOPED_TRACE(c.name);
     const std::unique_ptr<smc::Controller> controller = c.make();

@@ -31,8 +31,9 @@ Design design_problem(const Problem& problem, const LinearModel& model, const Op
   if (problem.integral && is_terminal_designer(problem.designer.name)) {
     throw ParameterError("surface", "integral",
                          "does not combine with the '" + problem.designer.name +
-                             "' designer, which already drives the position errors to zero in "
-                             "finite time: remove integral, or use lqr or pole_placement");
+                             "' designer, whose positions are the plant's own states, not the "
+                             "integral-augmented plant's: remove integral, or use lqr or "
+                             "pole_placement");
   }
   // With integral action the designer's options (Q, poles, ...) are of the augmented model.
   const std::unique_ptr<SurfaceDesigner> designer =
