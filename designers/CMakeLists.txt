@@ -3,6 +3,9 @@ add_library(smc_designers STATIC)
 smc_component_family(smc_designers NAMESPACE designer TYPE DesignerComponent
   ACCESSOR surface_designers HEADER smc/designers/designers.h
   GLOB ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cc NAME_FROM_DIRECTORY)
+# What the designers share lives beside their folders, outside the glob above (a .cc in a folder
+# would be taken for a designer).
+target_sources(smc_designers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sliding_poles.cc)
 add_library(smc::designers ALIAS smc_designers)
 smc_precompile(smc_designers)
 target_include_directories(smc_designers PUBLIC

@@ -2,6 +2,7 @@
 #include <smc/base/format.h>
 #include <smc/designers/designers.h>
 #include <smc/designers/eigenstructure.h>
+#include <smc/designers/sliding_poles.h>
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/svd.h>
 #include <algorithm>
@@ -10,7 +11,6 @@
 #include <limits>
 #include <string>
 #include <utility>
-#include <vector>
 
 namespace smc {
 
@@ -42,19 +42,113 @@ std::string column_name(Index j) {
   return "column " + std::to_string(j + 1);
 }
 
+// The assignment under way: the eigenstructure and its real form, whose columns are v (real
+// pole) or Re v, Im v (complex pair), and likewise for w.
+struct Assignment {
+  Eigenstructure e;
+  Eigen::MatrixXd Vr;
+  Eigen::MatrixXd Wr;
+};
+
+// The regular form's blocks, the number of poles and the shape of the desired vectors.
+void check_shapes(const linalg::RegularForm& rf, const Eigen::VectorXcd& poles,
+                  const Eigen::MatrixXd& vectors) {
+  designer::check_regular_form(rf, kName);
+  designer::check_pole_count(poles, rf, kName);
+  const Index r = poles.size();
+  if (vectors.rows() != r || vectors.cols() != r) {
+    throw ParameterError(kName, "vectors",
+                         "must be (n - m)x(n - m) = " + std::to_string(r) + "x" +
+                             std::to_string(r) +
+                             " (one column of length n - m per sliding "
+                             "pole, in the regular form's q1 coordinates), got " +
+                             std::to_string(vectors.rows()) + "x" + std::to_string(vectors.cols()));
+  }
+}
+
+// Column i for the real pole λ = poles(i): [λI − A11, A12] [v; w] = 0 with w = K v  ⇔
+// (A11 − A12 K) v = λ v.
+void assign_real_pole(const linalg::RegularForm& rf, const Eigen::MatrixXd& vectors, Index i,
+                      Assignment& a) {
+  const Index r = vectors.rows();
+  const Index m = rf.m();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(r, r);
+  Eigen::MatrixXd M(r, r + m);
+  M << a.e.poles(i).real() * I - rf.A11, rf.A12;
+  const Eigen::MatrixXd Z = null_space(M);
+  const Eigen::MatrixXd Nv = Z.topRows(r);
+  const Eigen::VectorXd c = linalg::pinv(Nv) * vectors.col(i);
+  a.Vr.col(i) = Nv * c;
+  a.Wr.col(i) = Z.bottomRows(m) * c;
+  a.e.V.col(i) = a.Vr.col(i).cast<Complex>();
+  a.e.W.col(i) = a.Wr.col(i).cast<Complex>();
+  a.e.max_distance =
+      std::max(a.e.max_distance, (a.Vr.col(i) - vectors.col(i)).norm() / vectors.col(i).norm());
+}
+
+// Columns i and i + 1 for the pair λ = poles(i) = re + j·im and its conjugate: with v = x + jy,
+// w = u + jz, the real and imaginary parts of (λI − A11) v + A12 w = 0 on [x; y; u; z]. Its
+// null space is the complex one made real, closed under j, so the real orthogonal projection of
+// [Re v^d; Im v^d] is the complex one.
+void assign_complex_pair(const linalg::RegularForm& rf, const Eigen::MatrixXd& vectors, Index i,
+                         Assignment& a) {
+  const Index r = vectors.rows();
+  const Index m = rf.m();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(r, r);
+  const double re = a.e.poles(i).real();
+  const double im = a.e.poles(i).imag();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * r, 2 * (r + m));
+  M.block(0, 0, r, r) = re * I - rf.A11;
+  M.block(0, r, r, r) = -im * I;
+  M.block(r, 0, r, r) = im * I;
+  M.block(r, r, r, r) = re * I - rf.A11;
+  M.block(0, 2 * r, r, m) = rf.A12;
+  M.block(r, 2 * r + m, r, m) = rf.A12;
+  const Eigen::MatrixXd Z = null_space(M);
+  const Eigen::MatrixXd Nv = Z.topRows(2 * r);
+  Eigen::VectorXd desired(2 * r);
+  desired << vectors.col(i), vectors.col(i + 1);
+  const Eigen::VectorXd c = linalg::pinv(Nv) * desired;
+  const Eigen::VectorXd v = Nv * c;
+  const Eigen::VectorXd w = Z.bottomRows(2 * m) * c;
+  a.Vr.col(i) = v.head(r);
+  a.Vr.col(i + 1) = v.tail(r);
+  a.Wr.col(i) = w.head(m);
+  a.Wr.col(i + 1) = w.tail(m);
+  const Complex j(0.0, 1.0);
+  a.e.V.col(i) = v.head(r).cast<Complex>() + j * v.tail(r).cast<Complex>();
+  a.e.V.col(i + 1) = a.e.V.col(i).conjugate();
+  a.e.W.col(i) = w.head(m).cast<Complex>() + j * w.tail(m).cast<Complex>();
+  a.e.W.col(i + 1) = a.e.W.col(i).conjugate();
+  a.e.max_distance = std::max(a.e.max_distance, (v - desired).norm() / desired.norm());
+}
+
+// K from K V = W, V real and invertible, once the assigned eigenvectors are checked independent.
+Eigenstructure with_gain(Assignment a) {
+  const Index r = a.Vr.cols();
+  const Index m = a.Wr.rows();
+  const Eigen::VectorXd sv = linalg::singular_values(a.Vr);
+  if (r > 0 && !(sv(r - 1) > kIndependentTol * sv(0))) {
+    throw ParameterError(
+        kName, "vectors",
+        "the assigned eigenvectors (the desired ones projected onto what the plant can "
+        "achieve) are linearly dependent: sigma_min/sigma_max of V = " +
+            format_number(sv(0) > 0.0 ? sv(r - 1) / sv(0) : 0.0) +
+            "; give desired vectors whose projections are independent");
+  }
+  a.e.condition = r > 0 ? sv(0) / sv(r - 1) : 1.0;
+  a.e.K = r > 0 ? Eigen::MatrixXd(a.Wr * a.Vr.inverse()) : Eigen::MatrixXd::Zero(m, 0);
+  return std::move(a.e);
+}
+
 }  // namespace
 
 EigenstructureDesigner::EigenstructureDesigner(Eigen::VectorXcd poles, Eigen::MatrixXd vectors)
     : poles_(std::move(poles)), vectors_(std::move(vectors)) {
-  if (!poles_.allFinite()) throw ParameterError(kName, "poles", "has NaN or infinite entries");
+  designer::check_finite_poles(poles_, kName);
   for (Index i = 0; i < poles_.size(); ++i) {
     const Complex p = poles_(i);
-    if (!(p.real() < 0.0)) {
-      throw ParameterError(kName, "poles",
-                           "pole " + format_complex(p) +
-                               " is not in the open left half plane; the sliding motion must be "
-                               "stable, so every sliding pole needs a negative real part");
-    }
+    designer::check_stable_pole(p, kName);
     if (p.imag() == 0.0) continue;
     if (i + 1 >= poles_.size() || poles_(i + 1) != std::conj(p)) {
       throw ParameterError(kName, "poles",
@@ -90,100 +184,24 @@ EigenstructureDesigner::EigenstructureDesigner(Eigen::VectorXcd poles, Eigen::Ma
 }
 
 Eigenstructure EigenstructureDesigner::assign(const linalg::RegularForm& rf) const {
-  const Index n = rf.n();
+  check_shapes(rf, poles_, vectors_);
+  const Index r = poles_.size();
   const Index m = rf.m();
-  const Index r = n - m;
-  if (rf.A11.rows() != r || rf.A11.cols() != r || rf.A12.rows() != r || rf.A12.cols() != m) {
-    throw InvalidArgument("eigenstructure: the regular form is inconsistent: A11 is " +
-                          std::to_string(rf.A11.rows()) + "x" + std::to_string(rf.A11.cols()) +
-                          " and A12 is " + std::to_string(rf.A12.rows()) + "x" +
-                          std::to_string(rf.A12.cols()) + " for n = " + std::to_string(n) +
-                          ", m = " + std::to_string(m));
-  }
-  if (poles_.size() != r) {
-    throw ParameterError(kName, "poles",
-                         "the plant has n - m = " + std::to_string(r) + " sliding poles (n = " +
-                             std::to_string(n) + ", m = " + std::to_string(m) + "), but " +
-                             std::to_string(poles_.size()) + " were given");
-  }
-  if (vectors_.rows() != r || vectors_.cols() != r) {
-    throw ParameterError(
-        kName, "vectors",
-        "must be (n - m)x(n - m) = " + std::to_string(r) + "x" + std::to_string(r) +
-            " (one column of length n - m per sliding "
-            "pole, in the regular form's q1 coordinates), got " +
-            std::to_string(vectors_.rows()) + "x" + std::to_string(vectors_.cols()));
-  }
-
-  Eigenstructure e;
-  e.poles = poles_;
-  e.V = Eigen::MatrixXcd::Zero(r, r);
-  e.W = Eigen::MatrixXcd::Zero(m, r);
-  Eigen::MatrixXd Vr = Eigen::MatrixXd::Zero(r, r);  // Real form: v or [Re v, Im v].
-  Eigen::MatrixXd Wr = Eigen::MatrixXd::Zero(m, r);
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(r, r);
+  Assignment a;
+  a.e.poles = poles_;
+  a.e.V = Eigen::MatrixXcd::Zero(r, r);
+  a.e.W = Eigen::MatrixXcd::Zero(m, r);
+  a.Vr = Eigen::MatrixXd::Zero(r, r);
+  a.Wr = Eigen::MatrixXd::Zero(m, r);
   for (Index i = 0; i < r; ++i) {
-    const Complex lambda = poles_(i);
-    if (lambda.imag() == 0.0) {
-      // [λI − A11, A12] [v; w] = 0 with w = K v  ⇔  (A11 − A12 K) v = λ v.
-      Eigen::MatrixXd M(r, r + m);
-      M << lambda.real() * I - rf.A11, rf.A12;
-      const Eigen::MatrixXd Z = null_space(M);
-      const Eigen::MatrixXd Nv = Z.topRows(r);
-      const Eigen::VectorXd c = linalg::pinv(Nv) * vectors_.col(i);
-      Vr.col(i) = Nv * c;
-      Wr.col(i) = Z.bottomRows(m) * c;
-      e.V.col(i) = Vr.col(i).cast<Complex>();
-      e.W.col(i) = Wr.col(i).cast<Complex>();
-      e.max_distance =
-          std::max(e.max_distance, (Vr.col(i) - vectors_.col(i)).norm() / vectors_.col(i).norm());
-      continue;
+    if (poles_(i).imag() == 0.0) {
+      assign_real_pole(rf, vectors_, i, a);
+    } else {
+      assign_complex_pair(rf, vectors_, i, a);
+      ++i;  // The conjugate partner.
     }
-    // λ = a + jb, v = x + jy, w = u + jz: the real and imaginary parts of
-    // (λI − A11) v + A12 w = 0 on [x; y; u; z]. Its null space is the complex one made real,
-    // closed under j, so the real orthogonal projection of [Re v^d; Im v^d] is the complex one.
-    const double a = lambda.real();
-    const double b = lambda.imag();
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * r, 2 * (r + m));
-    M.block(0, 0, r, r) = a * I - rf.A11;
-    M.block(0, r, r, r) = -b * I;
-    M.block(r, 0, r, r) = b * I;
-    M.block(r, r, r, r) = a * I - rf.A11;
-    M.block(0, 2 * r, r, m) = rf.A12;
-    M.block(r, 2 * r + m, r, m) = rf.A12;
-    const Eigen::MatrixXd Z = null_space(M);
-    const Eigen::MatrixXd Nv = Z.topRows(2 * r);
-    Eigen::VectorXd desired(2 * r);
-    desired << vectors_.col(i), vectors_.col(i + 1);
-    const Eigen::VectorXd c = linalg::pinv(Nv) * desired;
-    const Eigen::VectorXd v = Nv * c;
-    const Eigen::VectorXd w = Z.bottomRows(2 * m) * c;
-    Vr.col(i) = v.head(r);
-    Vr.col(i + 1) = v.tail(r);
-    Wr.col(i) = w.head(m);
-    Wr.col(i + 1) = w.tail(m);
-    const Complex j(0.0, 1.0);
-    e.V.col(i) = v.head(r).cast<Complex>() + j * v.tail(r).cast<Complex>();
-    e.V.col(i + 1) = e.V.col(i).conjugate();
-    e.W.col(i) = w.head(m).cast<Complex>() + j * w.tail(m).cast<Complex>();
-    e.W.col(i + 1) = e.W.col(i).conjugate();
-    e.max_distance = std::max(e.max_distance, (v - desired).norm() / desired.norm());
-    ++i;
   }
-
-  const Eigen::VectorXd sv = linalg::singular_values(Vr);
-  if (r > 0 && !(sv(r - 1) > kIndependentTol * sv(0))) {
-    throw ParameterError(
-        kName, "vectors",
-        "the assigned eigenvectors (the desired ones projected onto what the plant can "
-        "achieve) are linearly dependent: sigma_min/sigma_max of V = " +
-            format_number(sv(0) > 0.0 ? sv(r - 1) / sv(0) : 0.0) +
-            "; give desired vectors whose projections are independent");
-  }
-  e.condition = r > 0 ? sv(0) / sv(r - 1) : 1.0;
-  // K V = W, V real and invertible.
-  e.K = r > 0 ? Eigen::MatrixXd(Wr * Vr.inverse()) : Eigen::MatrixXd::Zero(m, 0);
-  return e;
+  return with_gain(std::move(a));
 }
 
 Surface EigenstructureDesigner::design(const linalg::RegularForm& rf) const {
@@ -224,13 +242,7 @@ const DesignerComponent& eigenstructure_component() {
       {kName,
        "Assigns the n - m sliding poles and the achievable eigenvectors nearest to desired ones "
        "(poles = [...], vectors = [[...], ...])",
-       {{"poles",
-         ParameterKind::kComplexVector,
-         "the n - m sliding poles, each with a negative real part: a real number, or "
-         "[re, im] for the pair re ± j·im",
-         "1/s",
-         std::nullopt,
-         {}},
+       {poles_parameter(),
         {"vectors",
          ParameterKind::kMatrix,
          "(n - m)×(n - m) desired eigenvectors in the regular form's q1 coordinates, one column "
@@ -242,19 +254,8 @@ const DesignerComponent& eigenstructure_component() {
        parameter_set({{"poles", Eigen::VectorXd(Eigen::VectorXd::Constant(1, -2.0))},
                       {"vectors", Eigen::MatrixXd(Eigen::MatrixXd::Constant(1, 1, 1.0))}})},
       [](const ParameterSet& p, const LinearModel& model) -> std::unique_ptr<SurfaceDesigner> {
-        const Eigen::VectorXcd& given = p.complex_vector("poles");
-        std::vector<std::complex<double>> poles;
-        for (const std::complex<double>& z : given) {
-          poles.push_back(z);
-          if (z.imag() != 0.0) poles.push_back(std::conj(z));
-        }
         const Eigen::Index want = model.num_states() - model.num_inputs();
-        if (static_cast<Eigen::Index>(poles.size()) != want) {
-          throw ParameterError(kName, "poles",
-                               "must give n - m = " + std::to_string(want) +
-                                   " sliding poles (a [re, im] entry counts as two), got " +
-                                   std::to_string(poles.size()));
-        }
+        Eigen::VectorXcd poles = sliding_poles_of(p.complex_vector("poles"), want, kName);
         const Eigen::MatrixXd& vectors = p.matrix("vectors");
         if (vectors.rows() != want || vectors.cols() != want) {
           throw ParameterError(
@@ -264,8 +265,7 @@ const DesignerComponent& eigenstructure_component() {
                   "two), got " +
                   std::to_string(vectors.rows()) + "x" + std::to_string(vectors.cols()));
         }
-        return std::make_unique<EigenstructureDesigner>(
-            Eigen::Map<const Eigen::VectorXcd>(poles.data(), want), vectors);
+        return std::make_unique<EigenstructureDesigner>(std::move(poles), vectors);
       }};
   return c;
 }

@@ -2,6 +2,7 @@
 #include <smc/base/format.h>
 #include <smc/designers/designers.h>
 #include <smc/designers/pole_placement.h>
+#include <smc/designers/sliding_poles.h>
 #include <smc/linalg/pinv.h>
 #include <smc/linalg/place.h>
 #include <smc/linalg/svd.h>
@@ -20,6 +21,7 @@ namespace {
 using Complex = std::complex<double>;
 using Eigen::Index;
 
+constexpr const char* kName = "pole_placement";
 constexpr double kSameTol = 1e-10;  // As in linalg::place: relative tolerance for equal poles.
 
 std::string format(Complex z) {
@@ -45,7 +47,7 @@ void check_conjugate_pairs(const Eigen::VectorXcd& poles) {
       if (best < 0 || std::abs(poles(j) - target) < std::abs(poles(best) - target)) best = j;
     }
     if (best < 0 || std::abs(poles(best) - target) > kSameTol * scale_of(target)) {
-      throw ParameterError("pole_placement", "poles",
+      throw ParameterError(kName, "poles",
                            "pole " + format(poles(i)) + " has no conjugate partner " +
                                format(target) +
                                "; complex sliding poles must come in conjugate pairs");
@@ -72,36 +74,16 @@ Index max_multiplicity(const Eigen::VectorXcd& poles, Complex* which) {
 }  // namespace
 
 PolePlacementDesigner::PolePlacementDesigner(Eigen::VectorXcd poles) : poles_(std::move(poles)) {
-  if (!poles_.allFinite())
-    throw ParameterError("pole_placement", "poles", "has NaN or infinite entries");
+  designer::check_finite_poles(poles_, kName);
   check_conjugate_pairs(poles_);
-  for (const Complex& p : poles_) {
-    if (!(p.real() < 0.0)) {
-      throw ParameterError("pole_placement", "poles",
-                           "pole " + format(p) +
-                               " is not in the open left half plane; the sliding motion must be "
-                               "stable, so every sliding pole needs a negative real part");
-    }
-  }
+  for (const Complex& p : poles_) designer::check_stable_pole(p, kName);
 }
 
 Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
-  const Index n = rf.n();
+  designer::check_regular_form(rf, kName);
+  designer::check_pole_count(poles_, rf, kName);
   const Index m = rf.m();
-  const Index r = n - m;
-  if (rf.A11.rows() != r || rf.A11.cols() != r || rf.A12.rows() != r || rf.A12.cols() != m) {
-    throw InvalidArgument("pole_placement: the regular form is inconsistent: A11 is " +
-                          std::to_string(rf.A11.rows()) + "x" + std::to_string(rf.A11.cols()) +
-                          " and A12 is " + std::to_string(rf.A12.rows()) + "x" +
-                          std::to_string(rf.A12.cols()) + " for n = " + std::to_string(n) +
-                          ", m = " + std::to_string(m));
-  }
-  if (poles_.size() != r) {
-    throw ParameterError("pole_placement", "poles",
-                         "the plant has n - m = " + std::to_string(r) + " sliding poles (n = " +
-                             std::to_string(n) + ", m = " + std::to_string(m) + "), but " +
-                             std::to_string(poles_.size()) + " were given");
-  }
+  const Index r = rf.n() - m;
   if (r == 0) {
     Surface surface = make_surface(name(), rf, Eigen::MatrixXd::Zero(m, 0));
     surface.diagnostics = {
@@ -115,7 +97,7 @@ Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
   Complex repeated(0.0, 0.0);
   const Index multiplicity = max_multiplicity(poles_, &repeated);
   if (q > 0 && multiplicity > q) {  // q = 0: place() reports the uncontrollable modes.
-    throw ParameterError("pole_placement", "poles",
+    throw ParameterError(kName, "poles",
                          "pole " + format(repeated) + " is requested " +
                              std::to_string(multiplicity) +
                              " times but rank A12 = " + std::to_string(q) +
@@ -149,32 +131,13 @@ namespace designer {
 
 const DesignerComponent& pole_placement_component() {
   static const DesignerComponent c{
-      {"pole_placement",
+      {kName,
        "Places the n - m sliding poles (poles = [real, [re, im], ...])",
-       {{"poles",
-         ParameterKind::kComplexVector,
-         "the n - m sliding poles, each with a negative real part: a real number, or "
-         "[re, im] for the pair re ± j·im",
-         "1/s",
-         std::nullopt,
-         {}}},
+       {poles_parameter()},
        parameter_set({{"poles", Eigen::VectorXd(Eigen::VectorXd::Constant(1, -2.0))}})},
       [](const ParameterSet& p, const LinearModel& model) -> std::unique_ptr<SurfaceDesigner> {
-        const Eigen::VectorXcd& given = p.complex_vector("poles");
-        std::vector<std::complex<double>> poles;
-        for (const std::complex<double>& z : given) {
-          poles.push_back(z);
-          if (z.imag() != 0.0) poles.push_back(std::conj(z));
-        }
-        const Eigen::Index want = model.num_states() - model.num_inputs();
-        if (static_cast<Eigen::Index>(poles.size()) != want) {
-          throw ParameterError("pole_placement", "poles",
-                               "must give n - m = " + std::to_string(want) +
-                                   " sliding poles (a [re, im] entry counts as two), got " +
-                                   std::to_string(poles.size()));
-        }
-        return std::make_unique<PolePlacementDesigner>(
-            Eigen::Map<const Eigen::VectorXcd>(poles.data(), want));
+        return std::make_unique<PolePlacementDesigner>(sliding_poles_of(
+            p.complex_vector("poles"), model.num_states() - model.num_inputs(), kName));
       }};
   return c;
 }
