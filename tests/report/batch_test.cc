@@ -13,6 +13,7 @@
 #include <fstream>
 
 #include "support/expect.h"
+#include "support/real_plugins.h"
 
 namespace smc {
 namespace {
@@ -26,12 +27,6 @@ bool contains(const std::string& text, const std::string& part) {
 
 const fs::path kAircraft = fs::path(SMC_PROJECT_DIR) / "plants/aircraft_longitudinal/examples";
 const fs::path kMaglev = fs::path(SMC_PROJECT_DIR) / "plants/maglev/examples";
-
-PluginSearchPath real_path() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 class ReportBatch : public ::testing::Test {
  protected:
@@ -47,7 +42,7 @@ class ReportBatch : public ::testing::Test {
   std::vector<report::BatchRun> batch(const std::vector<std::string>& files,
                                       std::vector<std::string> overrides = {}) {
     overrides.push_back("simulation.t_final=0.05");
-    return report::prepare_batch(files, overrides, real_path());
+    return report::prepare_batch(files, overrides, test::real_plugins());
   }
 
   struct Flown {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "support/expect.h"
+#include "support/real_plugins.h"
 
 namespace smc {
 namespace {
@@ -21,21 +22,15 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-PluginSearchPath real_path() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
-
 // The plant `name` configured with its defaults, as a configuration loads it.
 LoadedPlant load(const std::string& name) {
   const compose::Config c = compose::Config::from_string("[plant]\nplugin = \"" + name + "\"\n",
                                                          "<test>", std::filesystem::path("."));
-  return compose::load_configured_plant(c, c.top().table("plant"), real_path());
+  return compose::load_configured_plant(c, c.top().table("plant"), test::real_plugins());
 }
 
 nlohmann::json card_of(const std::string& name) {
-  return nlohmann::json::parse(report::plugin_card_json(name, real_path()).dump());
+  return nlohmann::json::parse(report::plugin_card_json(name, test::real_plugins()).dump());
 }
 
 // The card's parameter entry named `name`, or null.
@@ -134,7 +129,7 @@ TEST(ReportPluginCard, APlantThatNeedsParametersIsListedUnconfigured) {
   const std::string needs = card["needs"].get<std::string>();
   EXPECT_TRUE(contains(needs, "A") || contains(needs, "B")) << needs;
   EXPECT_EQ(card["name"], "linear");
-  const std::filesystem::path library = resolve_plugin("linear", real_path());
+  const std::filesystem::path library = resolve_plugin("linear", test::real_plugins());
   EXPECT_EQ(card["path"], std::filesystem::canonical(library).string());
   // Its parameters are still listed, A and B required.
   expect_lists_every_parameter(card, plugin_parameters(library));
@@ -147,15 +142,15 @@ TEST(ReportPluginCard, APlantThatNeedsParametersIsListedUnconfigured) {
 }
 
 TEST(ReportPluginCard, ALibraryPathWorksAsAName) {
-  const std::filesystem::path library = resolve_plugin("maglev", real_path());
+  const std::filesystem::path library = resolve_plugin("maglev", test::real_plugins());
   const nlohmann::json by_path = report::plugin_card_json(library.string(), PluginSearchPath{});
-  EXPECT_EQ(by_path, report::plugin_card_json("maglev", real_path()));
+  EXPECT_EQ(by_path, report::plugin_card_json("maglev", test::real_plugins()));
 }
 
 TEST(ReportPluginCard, AMissingPluginIsAPluginError) {
-  EXPECT_THROW((void)report::plugin_card_json("no_such_plant", real_path()), PluginError);
-  const std::string message =
-      test::message_of([] { (void)report::plugin_card_json("no_such_plant", real_path()); });
+  EXPECT_THROW((void)report::plugin_card_json("no_such_plant", test::real_plugins()), PluginError);
+  const std::string message = test::message_of(
+      [] { (void)report::plugin_card_json("no_such_plant", test::real_plugins()); });
   EXPECT_TRUE(contains(message, "no_such_plant")) << message;
 }
 

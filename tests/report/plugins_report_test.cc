@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "support/expect.h"
+#include "support/real_plugins.h"
 
 namespace smc {
 namespace {
@@ -20,12 +21,6 @@ namespace report_plugins_report_test {
 
 bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
-}
-
-PluginSearchPath real_path() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
 }
 
 // A listing written here: one good plant of fixed size, one of parameter-dependent size, one
@@ -82,7 +77,7 @@ TEST(ReportPluginsJson, TheJsonIsTheListingGiven) {
 }
 
 TEST(ReportPluginsJson, TheRealFolderListsEveryLibraryInIt) {
-  const PluginSearchPath path = real_path();
+  const PluginSearchPath path = test::real_plugins();
   const std::vector<PluginListing> found = list_plugins(path);
   const nlohmann::json j = report::plugins_json(found, path);
   // Every *.so of the folder, each under its own path.
@@ -139,11 +134,11 @@ TEST(ReportPrintPlugins, AnEmptyListingSaysHowToAddOne) {
 }
 
 TEST(ReportCheckPlugin, ARealPluginPasses) {
-  const PlantCheckReport report = report::check_plugin_ref("maglev", real_path());
+  const PlantCheckReport report = report::check_plugin_ref("maglev", test::real_plugins());
   EXPECT_TRUE(report.passed());
   EXPECT_EQ(report.plant, "maglev");
   EXPECT_EQ(std::filesystem::canonical(report.path),
-            std::filesystem::canonical(resolve_plugin("maglev", real_path())));
+            std::filesystem::canonical(resolve_plugin("maglev", test::real_plugins())));
   EXPECT_FALSE(report.items.empty());
   const nlohmann::json j = nlohmann::json::parse(report::check_report_json(report).dump());
   EXPECT_EQ(j["plant"], "maglev");
@@ -159,7 +154,7 @@ TEST(ReportCheckPlugin, ARealPluginPasses) {
 
 TEST(ReportCheckPlugin, AMissingPluginIsOneFailureNotAnException) {
   PlantCheckReport report;
-  EXPECT_NO_THROW(report = report::check_plugin_ref("no_such_plant", real_path()));
+  EXPECT_NO_THROW(report = report::check_plugin_ref("no_such_plant", test::real_plugins()));
   EXPECT_FALSE(report.passed());
   ASSERT_EQ(report.items.size(), 1u);
   EXPECT_EQ(report.items[0].level, PlantCheckItem::Level::kFailure);
@@ -178,7 +173,7 @@ TEST(ReportCheckPlugin, ALibraryThatDoesNotLoadIsAFailedReport) {
   const std::filesystem::path fake = dir / "fake.so";
   std::ofstream(fake) << "not a shared library\n";
   PlantCheckReport report;
-  EXPECT_NO_THROW(report = report::check_plugin_ref(fake.string(), real_path()));
+  EXPECT_NO_THROW(report = report::check_plugin_ref(fake.string(), test::real_plugins()));
   EXPECT_FALSE(report.passed());
   bool failed = false;
   for (const PlantCheckItem& item : report.items) {

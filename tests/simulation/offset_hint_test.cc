@@ -14,6 +14,8 @@
 #include <smc/report/offset_hint.h>
 #include <smc/report/run_report.h>
 
+#include "support/real_plugins.h"
+
 namespace smc {
 namespace {
 namespace offset_hint_test {
@@ -21,16 +23,10 @@ namespace offset_hint_test {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
-
 compose::SimulationJob prepare(const std::string& text, const std::vector<std::string>& sets = {}) {
   compose::Config c = compose::Config::from_string(text, "offset.toml", ".");
   for (const std::string& s : sets) c.apply_override(s);
-  return compose::prepare_simulation(c, plugins());
+  return compose::prepare_simulation(c, test::real_plugins());
 }
 
 struct Flown {

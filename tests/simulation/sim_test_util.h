@@ -9,13 +9,9 @@
 #include <smc/compose/config.h>
 #include <smc/compose/simulate_config.h>
 
-namespace smc::test {
+#include "support/real_plugins.h"
 
-inline PluginSearchPath real_plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
+namespace smc::test {
 
 // plants/<relative> with `overrides` applied.
 inline compose::SimulationJob example_job(const std::string& relative,

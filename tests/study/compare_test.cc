@@ -20,6 +20,7 @@
 #include <smc/report/compare_report.h>
 
 #include "support/example2.h"
+#include "support/real_plugins.h"
 #include "support/run_command.h"
 #include "support/sanitized.h"
 
@@ -28,12 +29,6 @@ namespace {
 namespace compare_test {
 
 using ::testing::HasSubstr;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 const std::string kGrid =
     std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/compare_aircraft.toml";
@@ -58,7 +53,7 @@ std::vector<std::pair<std::vector<std::string>, std::optional<double>>> metric_l
 
 TEST(Compare, EveryRowOfTheShippedGridFliesAsItsOverridesFlownAlone) {
   const compose::Config grid = compose::load_config(kGrid, kCheaper);
-  const compose::CompareJob job = compose::prepare_compare(grid, plugins());
+  const compose::CompareJob job = compose::prepare_compare(grid, test::real_plugins());
   ASSERT_EQ(job.variants.size(), 2u * 8u * 2u);
   ASSERT_EQ(job.setup.scenarios.size(), 3u);
   const study::CompareResult r = compose::run_compare(job);
@@ -70,8 +65,8 @@ TEST(Compare, EveryRowOfTheShippedGridFliesAsItsOverridesFlownAlone) {
     // What `smc simulate GRID --unset ... --set ...` reads: the row's own words, as text.
     std::vector<std::string> sets = kCheaper;
     sets.insert(sets.end(), row.set.begin(), row.set.end());
-    const compose::SimulationJob alone =
-        compose::prepare_simulation(compose::load_config(kGrid, sets, row.unset), plugins());
+    const compose::SimulationJob alone = compose::prepare_simulation(
+        compose::load_config(kGrid, sets, row.unset), test::real_plugins());
     const SimulationResult result = compose::run_simulation(alone);
     EXPECT_EQ(result.outcome, row.result.outcome);
     EXPECT_EQ(result.t_end, row.result.t_end);
@@ -95,13 +90,13 @@ TEST(Compare, EveryRowOfTheShippedGridFliesAsItsOverridesFlownAlone) {
 
 TEST(Compare, ThePolePlacementVariantIsTheLqrSlidingPolesThirtyPercentFaster) {
   const compose::Config grid = compose::load_config(kGrid, {});
-  const compose::CompareJob job = compose::prepare_compare(grid, plugins());
+  const compose::CompareJob job = compose::prepare_compare(grid, test::real_plugins());
   // Design the base (LQR) and the placed surface, and compare their sliding poles.
   const auto poles = [&](std::size_t surface) {
     std::vector<std::size_t> choice(job.setup.axes.size(), 0);
     choice[0] = surface;
     const compose::DesignJob d =
-        compose::run_design(compose::cell_config(grid, job.setup, choice, 0), plugins());
+        compose::run_design(compose::cell_config(grid, job.setup, choice, 0), test::real_plugins());
     std::vector<std::complex<double>> p(
         d.design.surface.sliding_poles.data(),
         d.design.surface.sliding_poles.data() + d.design.surface.sliding_poles.size());
@@ -147,10 +142,10 @@ set = { "plant.params.dB_LO" = -0.25 }
 
 TEST(Compare, TheAnswerIsTheSameForAnyThreadCount) {
   const compose::Config grid = config_of(small_grid(kTwoLaws));
-  const nlohmann::json one =
-      report::compare_json(compose::prepare_compare(grid, plugins(), 1),
-                           compose::run_compare(compose::prepare_compare(grid, plugins(), 1)));
-  const compose::CompareJob job = compose::prepare_compare(grid, plugins(), 2);
+  const nlohmann::json one = report::compare_json(
+      compose::prepare_compare(grid, test::real_plugins(), 1),
+      compose::run_compare(compose::prepare_compare(grid, test::real_plugins(), 1)));
+  const compose::CompareJob job = compose::prepare_compare(grid, test::real_plugins(), 2);
   const nlohmann::json two = report::compare_json(job, compose::run_compare(job));
   EXPECT_EQ(one.dump(), two.dump());
   EXPECT_EQ(one["rows"].size(), 4u);
@@ -163,7 +158,7 @@ TEST(Compare, TheAnswerIsTheSameForAnyThreadCount) {
 // that reads on its cell.
 TEST(CompareFigures, UnitsRankOrderAndTextColours) {
   const compose::CompareJob job =
-      compose::prepare_compare(config_of(small_grid(kTwoLaws)), plugins());
+      compose::prepare_compare(config_of(small_grid(kTwoLaws)), test::real_plugins());
   const study::CompareResult r = compose::run_compare(job);
   test::TempDir dir;
   const output::FigureSet f = report::compare_figure_scripts(dir.path(), job, r);
@@ -236,7 +231,7 @@ set = { "reaching.rho" = 4.0, "reaching.lambda" = [-6.0] }
 )";
   const compose::CompareJob job = compose::prepare_compare(
       compose::Config::from_string(text, "grid.toml", std::string(SMC_PROJECT_DIR) + "/plants"),
-      plugins());
+      test::real_plugins());
   const std::vector<std::string> expected = {"tracking.x1.iae",
                                              "tracking.x1.max_abs_final",
                                              "tracking.x1.overshoot",
@@ -282,7 +277,7 @@ name = "nominal"
 name = "tight"
 set = { "simulation.divergence_limit" = 10.0 }
 )"));
-  const compose::CompareJob job = compose::prepare_compare(grid, plugins());
+  const compose::CompareJob job = compose::prepare_compare(grid, test::real_plugins());
   const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), 4u);
   EXPECT_TRUE(r.rows[0].failure.empty()) << r.rows[0].failure;
@@ -345,7 +340,8 @@ set = { "plant.params.A" = [[2.0]] }
 }
 
 TEST(CompareReport, PassedIsOneColumnWithStableWhenNoBoundIsRequired) {
-  const compose::CompareJob job = compose::prepare_compare(config_of(gains_grid("")), plugins());
+  const compose::CompareJob job =
+      compose::prepare_compare(config_of(gains_grid("")), test::real_plugins());
   const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), 4u);
   // They coincide row by row, by definition: and the grid has both answers.
@@ -369,7 +365,8 @@ TEST(CompareReport, PassedIsOneColumnWithStableWhenNoBoundIsRequired) {
   EXPECT_THAT(md, ::testing::Not(HasSubstr("| soft | unstable | no | no |")));
   // A bound makes them two verdicts again.
   const compose::CompareJob bounded = compose::prepare_compare(
-      config_of(gains_grid("bounds = [\"state_deviation.x1.iae <= 0.4\"]\n")), plugins());
+      config_of(gains_grid("bounds = [\"state_deviation.x1.iae <= 0.4\"]\n")),
+      test::real_plugins());
   const study::CompareResult b = compose::run_compare(bounded);
   const std::string md2 = report::compare_markdown(bounded, b);
   EXPECT_THAT(md2, HasSubstr("| variant | scenario | stable | passed | "));
@@ -382,7 +379,7 @@ TEST(CompareReport, PassedIsOneColumnWithStableWhenNoBoundIsRequired) {
 
 void expect_refused(const std::string& axes, const std::string& words) {
   try {
-    (void)compose::prepare_compare(config_of(small_grid(axes)), plugins());
+    (void)compose::prepare_compare(config_of(small_grid(axes)), test::real_plugins());
     ADD_FAILURE() << "accepted a grid that should be refused for " << words;
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr(words));

@@ -17,17 +17,13 @@
 #include <smc/compose/config.h>
 #include <smc/compose/simulate_config.h>
 
+#include "support/real_plugins.h"
+
 namespace smc {
 namespace {
 namespace integral_action_test {
 
 using ::testing::HasSubstr;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 // plants/flexible_joint/examples/step.toml without a file; `integral` on or off.
 study::Problem link_step(bool integral, double t_final = 40.0) {
@@ -55,7 +51,7 @@ Disturbance load(const Eigen::Vector4d& C, double size) {
 }
 
 double final_error(const study::Problem& p) {
-  const study::PreparedProblem prepared(load_plant("flexible_joint", {}, plugins()), p);
+  const study::PreparedProblem prepared(load_plant("flexible_joint", {}, test::real_plugins()), p);
   const SimulationResult r = study::evaluate(prepared, {}).result;
   EXPECT_TRUE(r.completed()) << r.message;
   return r.metrics.tracking.at(0).final;
@@ -91,7 +87,8 @@ TEST(IntegralAction, TheAugmentedDesignMeetsItsIdentities) {
       p.designer.parameters.set("poles",
                                 Eigen::VectorXcd(Eigen::Vector4cd(-2.0, -3.0, -4.0, -5.0)));
     }
-    const study::PreparedProblem prepared(load_plant("flexible_joint", {}, plugins()), p);
+    const study::PreparedProblem prepared(load_plant("flexible_joint", {}, test::real_plugins()),
+                                          p);
     const Design& d = prepared.design();
     ASSERT_TRUE(d.integral.has_value());
     const LinearModel& plant = prepared.model();
@@ -121,7 +118,7 @@ TEST(IntegralAction, TheAugmentedDesignMeetsItsIdentities) {
 }
 
 TEST(IntegralAction, TheControllerIntegratesTheErrorAtEachSample) {
-  const study::PreparedProblem prepared(load_plant("flexible_joint", {}, plugins()),
+  const study::PreparedProblem prepared(load_plant("flexible_joint", {}, test::real_plugins()),
                                         link_step(true));
   const Design& d = prepared.design();
   // The study's controller is the wrapper, with the plant's limits of ±10 N·m.
@@ -162,7 +159,7 @@ TEST(IntegralAction, TheControllerIntegratesTheErrorAtEachSample) {
 double example_final_error(const std::string& file) {
   const compose::Config config = compose::Config::from_file(
       std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/" + file);
-  const compose::SimulationJob job = compose::prepare_simulation(config, plugins());
+  const compose::SimulationJob job = compose::prepare_simulation(config, test::real_plugins());
   const SimulationResult r = compose::run_simulation(job);
   EXPECT_TRUE(r.completed()) << file << ": " << r.message;
   return r.metrics.tracking.at(0).final;
@@ -177,7 +174,7 @@ TEST(IntegralAction, TheAircraftOfExample2EndsOnItsCommand) {
 }
 
 TEST(IntegralAction, TheIntegralHoldsWhileACommandSaturates) {
-  const study::PreparedProblem prepared(load_plant("flexible_joint", {}, plugins()),
+  const study::PreparedProblem prepared(load_plant("flexible_joint", {}, test::real_plugins()),
                                         link_step(true));
   Design bare = prepared.design();
   bare.integral.reset();
@@ -242,8 +239,9 @@ TEST(IntegralAction, RefusesWhatItCannotDo) {
   study::Problem none = link_step(true);
   none.tracked_outputs.clear();
   none.reference.reset();
-  EXPECT_THROW((void)study::PreparedProblem(load_plant("flexible_joint", {}, plugins()), none),
-               DesignError);
+  EXPECT_THROW(
+      (void)study::PreparedProblem(load_plant("flexible_joint", {}, test::real_plugins()), none),
+      DesignError);
   // A rate output has a zero at s = 0 from the torque: its integral cannot be held.
   LinearModel plant;
   plant.A = Eigen::Matrix2d{{0.0, 1.0}, {0.0, 0.0}};
@@ -261,8 +259,9 @@ TEST(IntegralAction, RefusesWhatItCannotDo) {
   // Designer options of the plant's size, not the augmented one's.
   study::Problem q = link_step(true);
   q.designer.parameters.set("Q", Eigen::MatrixXd(Eigen::MatrixXd::Identity(4, 4)));
-  EXPECT_THROW((void)study::PreparedProblem(load_plant("flexible_joint", {}, plugins()), q),
-               ParameterError);
+  EXPECT_THROW(
+      (void)study::PreparedProblem(load_plant("flexible_joint", {}, test::real_plugins()), q),
+      ParameterError);
 }
 
 TEST(IntegralAction, UncertaintyIsLiftedOntoTheAugmentedModel) {

@@ -15,17 +15,13 @@
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "support/real_plugins.h"
+
 namespace smc {
 namespace {
 namespace integral_sliding_test {
 
 using ::testing::HasSubstr;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 // plants/linear/examples/es_aircraft.toml without a file.
 LoadedPlant aircraft() {
@@ -36,7 +32,7 @@ LoadedPlant aircraft() {
                              {0.0, 0.0, 0.0, -20.0, 0.0},
                              {0.0, 0.0, 0.0, 0.0, -20.0}});
   p.set("B", Eigen::MatrixXd{{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {20.0, 0.0}, {0.0, 20.0}});
-  return load_plant("linear", p, plugins());
+  return load_plant("linear", p, test::real_plugins());
 }
 
 constexpr double kDelta = 0.01;  // The boundary layer of the unit vector.

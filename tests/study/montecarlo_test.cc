@@ -26,6 +26,7 @@
 #include <smc/study/montecarlo_statistics.h>
 
 #include <support/example2.h>
+#include <support/real_plugins.h>
 #include <support/run_command.h>
 
 namespace smc {
@@ -33,12 +34,6 @@ namespace {
 namespace montecarlo_test {
 
 using ::testing::HasSubstr;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 // x' = a x, x(0) = 1, no control, a ~ U[-2, 1]: x(T) = e^{aT} ≤ 1 exactly when a ≤ 0, so the
 // requirement holds with probability 2/3, and x(T)'s quantile at p is e^{T (3p − 2)}.
@@ -86,7 +81,7 @@ compose::Config config_of(const std::string& text) {
 TEST(MonteCarlo, FractionsAndQuantilesAreRightOnAPlantKnownInClosedForm) {
   const std::size_t n = 1500;
   const compose::MonteCarloJob job =
-      compose::prepare_montecarlo(config_of(first_order()), plugins(), n);
+      compose::prepare_montecarlo(config_of(first_order()), test::real_plugins(), n);
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
   ASSERT_EQ(records.size(), n);
@@ -134,7 +129,8 @@ std::string read(const std::filesystem::path& file) {
 // A title is data in report.md: a line break would end its heading and a '|' split a table cell.
 TEST(MonteCarlo, TheReportTitleIsOneMarkdownLine) {
   const compose::MonteCarloJob job = compose::prepare_montecarlo(
-      config_of("title = \"climb\\rand\\nsecond | line\"\n" + first_order()), plugins(), 20);
+      config_of("title = \"climb\\rand\\nsecond | line\"\n" + first_order()), test::real_plugins(),
+      20);
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
   const std::string md =
@@ -150,10 +146,12 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
   test::TempDir dir;
   std::vector<std::string> notes;
   // Uninterrupted on one thread.
-  const compose::MonteCarloJob one = compose::prepare_montecarlo(config, plugins(), 500, {}, 1);
+  const compose::MonteCarloJob one =
+      compose::prepare_montecarlo(config, test::real_plugins(), 500, {}, 1);
   (void)report::run_montecarlo(one, dir.path() / "one", false, false, notes);
   // Two threads, stopped after the first chunk, a torn line appended, then resumed.
-  const compose::MonteCarloJob two = compose::prepare_montecarlo(config, plugins(), 500, {}, 2);
+  const compose::MonteCarloJob two =
+      compose::prepare_montecarlo(config, test::real_plugins(), 500, {}, 2);
   std::atomic<bool> stop{false};
   const std::vector<study::SampleRecord> partial = report::run_montecarlo(
       two, dir.path() / "two", false, false, notes,
@@ -175,7 +173,8 @@ TEST(MonteCarlo, TheSameBitsForAnyThreadCountAndAfterAnInterruptAndAResume) {
     EXPECT_TRUE(read(dir.path() / "one" / file) == read(dir.path() / "two" / file)) << file;
   }
   // Another seed is another run: resuming it in that folder is refused.
-  const compose::MonteCarloJob other = compose::prepare_montecarlo(config, plugins(), 500, 8, 2);
+  const compose::MonteCarloJob other =
+      compose::prepare_montecarlo(config, test::real_plugins(), 500, 8, 2);
   try {
     (void)report::run_montecarlo(other, dir.path() / "two", false, true, notes);
     ADD_FAILURE() << "resumed another run";
@@ -191,7 +190,7 @@ TEST(MonteCarlo, ASampleOfTheAircraftFliesAsItsKeysSetAlone) {
   const std::vector<std::string> base = {"simulation.dt=0.004", "simulation.noise.std.q=0.002",
                                          "simulation.noise.bandwidth_hz=25"};
   const compose::Config config = compose::load_config(file, base);
-  const compose::MonteCarloJob job = compose::prepare_montecarlo(config, plugins(), 6);
+  const compose::MonteCarloJob job = compose::prepare_montecarlo(config, test::real_plugins(), 6);
   EXPECT_TRUE(job.flights->direct());  // Truth-only plant parameters: the nominal design flies.
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
@@ -205,7 +204,7 @@ TEST(MonteCarlo, ASampleOfTheAircraftFliesAsItsKeysSetAlone) {
       sets.push_back(job.setup.parameters[j].key + "=" + v);
     }
     const compose::SimulationJob alone =
-        compose::prepare_simulation(compose::load_config(file, sets), plugins());
+        compose::prepare_simulation(compose::load_config(file, sets), test::real_plugins());
     const SimulationResult result = compose::run_simulation(alone);
     const Verdict v = compose::judge(alone, result);
     EXPECT_EQ(v.passed(), s.passed) << s.index;
@@ -281,7 +280,7 @@ TEST(MonteCarloReport, AKeyTheDynamicsIgnoreIsNoDriver) {
   double sum_p = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const compose::MonteCarloJob job =
-        compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
+        compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), test::real_plugins());
     std::vector<study::SampleRecord> records;
     ASSERT_TRUE(study::run_samples(job.spec, records));
     const study::MonteCarloStatistics r = study::montecarlo_statistics(job.spec, records);
@@ -327,7 +326,8 @@ distribution = "uniform"
 min = 70.0
 max = 130.0
 )";
-  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text.str()), plugins());
+  const compose::MonteCarloJob job =
+      compose::prepare_montecarlo(config_of(text.str()), test::real_plugins());
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
   const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);
@@ -350,7 +350,7 @@ TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
   std::vector<std::string> notes;
   // With A sampled beside the ignored key, A is the driver, whatever the ignored key's p-value.
   const compose::MonteCarloJob both =
-      compose::prepare_montecarlo(config_of(noisy_loop(1, true)), plugins());
+      compose::prepare_montecarlo(config_of(noisy_loop(1, true)), test::real_plugins());
   const std::vector<study::SampleRecord> records =
       report::run_montecarlo(both, dir.path() / "both", false, false, notes);
   const study::MonteCarloStatistics r = study::montecarlo_statistics(both.spec, records);
@@ -374,7 +374,7 @@ TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
   std::uint64_t seed = 1;
   for (;; ++seed) {
     const compose::MonteCarloJob job =
-        compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
+        compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), test::real_plugins());
     std::vector<study::SampleRecord> rows;
     ASSERT_TRUE(study::run_samples(job.spec, rows));
     if (study::montecarlo_statistics(job.spec, rows).quantiles.at(0).driver.empty()) break;
@@ -382,7 +382,7 @@ TEST(MonteCarloReport, TheKeyThatMattersIsNamedAndTheScatterDrawnOnlyThen) {
   }
   notes.clear();
   const compose::MonteCarloJob alone =
-      compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), plugins());
+      compose::prepare_montecarlo(config_of(noisy_loop(seed, false)), test::real_plugins());
   (void)report::run_montecarlo(alone, dir.path() / "alone", false, false, notes);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "alone" / "scatter.png"));
   EXPECT_EQ(std::filesystem::exists(dir.path() / "alone" / "histograms.png"), drawn);
@@ -408,7 +408,8 @@ TEST(MonteCarloReport, AnUndefinedCorrelationIsNullAndADashNeverZero) {
   text +=
       "\n[[montecarlo.parameters]]\nkey = \"settling.error_band\"\ndistribution = "
       "\"uniform\"\nmin = 0.01\nmax = 0.2\n";
-  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 60);
+  const compose::MonteCarloJob job =
+      compose::prepare_montecarlo(config_of(text), test::real_plugins(), 60);
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
   std::size_t reached = 0;
@@ -453,7 +454,8 @@ TEST(MonteCarloReport, AConstantMetricHasNoCorrelation) {
                "settling.error_band");
   text.replace(text.find("min = -2.0\nmax = 1.0"), std::string("min = -2.0\nmax = 1.0").size(),
                "min = 0.01\nmax = 0.2");
-  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 30);
+  const compose::MonteCarloJob job =
+      compose::prepare_montecarlo(config_of(text), test::real_plugins(), 30);
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
   ASSERT_EQ(records.front().metrics[0], records.back().metrics[0]);
@@ -473,7 +475,8 @@ TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
   text.replace(text.find("settled = false\nbounds = [\"state_deviation.x1.final <= 1\"]"),
                std::string("settled = false\nbounds = [\"state_deviation.x1.final <= 1\"]").size(),
                "settled = true");
-  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins(), 90);
+  const compose::MonteCarloJob job =
+      compose::prepare_montecarlo(config_of(text), test::real_plugins(), 90);
   ASSERT_EQ(job.requirements, std::vector<std::string>{"settled"});
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
@@ -507,7 +510,7 @@ TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
   bounded.replace(bounded.find("settled = true"), 14,
                   "settled = true\nbounds = [\"state_deviation.x1.final <= 1\"]");
   const compose::MonteCarloJob job2 =
-      compose::prepare_montecarlo(config_of(bounded), plugins(), 90);
+      compose::prepare_montecarlo(config_of(bounded), test::real_plugins(), 90);
   std::vector<study::SampleRecord> records2;
   ASSERT_TRUE(study::run_samples(job2.spec, records2));
   const study::MonteCarloStatistics r2 = study::montecarlo_statistics(job2.spec, records2);
@@ -520,7 +523,7 @@ TEST(MonteCarloReport, VerdictsThatCoincideByDefinitionShareOneRow) {
 void expect_refused(const std::string& text, const std::string& words,
                     std::optional<std::size_t> samples = std::nullopt) {
   try {
-    (void)compose::prepare_montecarlo(config_of(text), plugins(), samples);
+    (void)compose::prepare_montecarlo(config_of(text), test::real_plugins(), samples);
     ADD_FAILURE() << "accepted a plan that should be refused for " << words;
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr(words));
@@ -570,7 +573,8 @@ distribution = "uniform"
 min = -0.1
 max = 0.1
 )";
-  const compose::MonteCarloJob job = compose::prepare_montecarlo(config_of(text), plugins());
+  const compose::MonteCarloJob job =
+      compose::prepare_montecarlo(config_of(text), test::real_plugins());
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
   const study::MonteCarloStatistics report = study::montecarlo_statistics(job.spec, records);

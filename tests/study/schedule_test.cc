@@ -10,17 +10,13 @@
 #include <smc/study/evaluate.h>
 #include <string>
 
+#include "support/real_plugins.h"
+
 namespace smc {
 namespace {
 namespace schedule_test {
 
 using ::testing::HasSubstr;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 TrimSpec gap(double value) {
   TrimSpec spec;
@@ -69,7 +65,7 @@ std::string first_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b)
 }
 
 SimulationResult fly(const study::Problem& problem) {
-  const study::PreparedProblem prepared(load_plant("maglev", {}, plugins()), problem);
+  const study::PreparedProblem prepared(load_plant("maglev", {}, test::real_plugins()), problem);
   return study::evaluate(prepared, {}, study::Log::kTrajectory).result;
 }
 
@@ -115,7 +111,7 @@ TEST(Schedule, PointsNotSortedAreRefusedNamingThePoint) {
   p.trim = gap(0.010);
   p.schedule = on_gap({gap(0.012), gap(0.008)});
   try {
-    const study::PreparedProblem prepared(load_plant("maglev", {}, plugins()), p);
+    const study::PreparedProblem prepared(load_plant("maglev", {}, test::real_plugins()), p);
     FAIL() << "unsorted schedule points were accepted";
   } catch (const InvalidArgument& e) {
     EXPECT_THAT(e.what(), HasSubstr("point 2"));
@@ -124,7 +120,7 @@ TEST(Schedule, PointsNotSortedAreRefusedNamingThePoint) {
   }
   // A point given twice is not increasing either.
   p.schedule = on_gap({gap(0.010), gap(0.010)});
-  EXPECT_THROW((void)study::PreparedProblem(load_plant("maglev", {}, plugins()), p),
+  EXPECT_THROW((void)study::PreparedProblem(load_plant("maglev", {}, test::real_plugins()), p),
                InvalidArgument);
 }
 
@@ -145,7 +141,7 @@ void expect_same_design(const Design& a, const Design& b) {
 
 TEST(Prepared, PointsTrimmedByTheCallerAreThePreparationThatTrims) {
   const study::Problem p = scheduled();
-  const LoadedPlant plant = load_plant("maglev", {}, plugins());
+  const LoadedPlant plant = load_plant("maglev", {}, test::real_plugins());
   const study::PreparedProblem trims(plant, p);
   const study::PreparedProblem given(plant, p, operating_model(*plant.plant, p.trim),
                                      study::schedule_points(p, *plant.plant));
@@ -170,7 +166,7 @@ TEST(Prepared, PointsTrimmedByTheCallerAreThePreparationThatTrims) {
 
 TEST(Prepared, TrimmedPointsThatDoNotMatchTheScheduleAreRefused) {
   const study::Problem p = scheduled();
-  const LoadedPlant plant = load_plant("maglev", {}, plugins());
+  const LoadedPlant plant = load_plant("maglev", {}, test::real_plugins());
   std::vector<ScheduledDesign> one = study::schedule_points(p, *plant.plant);
   one.pop_back();
   try {
@@ -183,7 +179,7 @@ TEST(Prepared, TrimmedPointsThatDoNotMatchTheScheduleAreRefused) {
 
 TEST(Prepared, ARedesignIsAFreshPreparationOfTheChangedProblem) {
   const study::Problem p = scheduled();
-  const LoadedPlant plant = load_plant("maglev", {}, plugins());
+  const LoadedPlant plant = load_plant("maglev", {}, test::real_plugins());
   const study::PreparedProblem prepared(plant, p);
   // No change: the prepared design itself.
   const study::Redesign same = study::redesign(prepared, {});

@@ -11,17 +11,13 @@
 #include <smc/compose/config.h>
 #include <smc/compose/simulate_config.h>
 
+#include "support/real_plugins.h"
+
 namespace smc {
 namespace {
 namespace study_test {
 
 using ::testing::HasSubstr;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 // The paper's example 2 (plants/aircraft_longitudinal/examples/example2.toml) without a file.
 study::Problem example2() {
@@ -43,8 +39,8 @@ study::Problem example2() {
 }
 
 const study::PreparedProblem& prepared() {
-  static const study::PreparedProblem p(load_plant("aircraft_longitudinal", {}, plugins()),
-                                        example2());
+  static const study::PreparedProblem p(
+      load_plant("aircraft_longitudinal", {}, test::real_plugins()), example2());
   return p;
 }
 
@@ -59,7 +55,7 @@ std::vector<std::pair<std::string, std::optional<double>>> values(const Metrics&
 TEST(Study, AProblemInCodeFliesLikeTheSameProblemFromToml) {
   const compose::Config config = compose::Config::from_file(
       std::string(SMC_PROJECT_DIR) + "/plants/aircraft_longitudinal/examples/example2.toml");
-  compose::SimulationJob job = compose::prepare_simulation(config, plugins());
+  compose::SimulationJob job = compose::prepare_simulation(config, test::real_plugins());
   // `smc simulate` also takes the whole run's spectrum (a second FFT), which the study API's
   // MetricOptions leave out unless asked: compare like with like.
   ASSERT_TRUE(job.metrics.spectral_run);
@@ -131,15 +127,16 @@ TEST(Study, PreparationRefusesWhatCannotFly) {
   study::Problem p = example2();
   p.tracked_outputs = {"hh"};
   try {
-    study::PreparedProblem bad(load_plant("aircraft_longitudinal", {}, plugins()), p);
+    study::PreparedProblem bad(load_plant("aircraft_longitudinal", {}, test::real_plugins()), p);
     FAIL() << "no throw";
   } catch (const InvalidArgument& e) {
     EXPECT_THAT(e.what(), HasSubstr("did you mean 'h'?"));
   }
   p = example2();
   p.law.name = "super_twisting";  // Without its k1, k2.
-  EXPECT_THROW(study::PreparedProblem(load_plant("aircraft_longitudinal", {}, plugins()), p),
-               ParameterError);
+  EXPECT_THROW(
+      study::PreparedProblem(load_plant("aircraft_longitudinal", {}, test::real_plugins()), p),
+      ParameterError);
 }
 
 }  // namespace study_test

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "support/expect.h"
+#include "support/real_plugins.h"
 
 namespace smc {
 namespace {
@@ -18,14 +19,9 @@ namespace trim_config_test {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
-
 compose::TrimJob trimmed(const std::string& toml) {
-  return compose::prepare_trim(compose::Config::from_string(toml, "<trim>", "."), plugins());
+  return compose::prepare_trim(compose::Config::from_string(toml, "<trim>", "."),
+                               test::real_plugins());
 }
 
 TEST(TrimConfig, EachConditionIsTitledAsAskedFor) {

@@ -29,17 +29,13 @@
 #include <smc/report/tune_report.h>
 #include <smc/report/tuned_toml.h>
 
+#include "support/real_plugins.h"
+
 namespace smc {
 namespace {
 namespace truth_test {
 
 using ::testing::HasSubstr;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 // The maglev held at 8 mm by a trim: its linear model is the exact Jacobian at the trim, so it
 // depends on the mass, and gravity makes a wrong mass an unmatched offset the design must ride.
@@ -74,7 +70,7 @@ compose::Config config_of(const std::string& text, const std::vector<std::string
 }
 
 compose::SimulationJob prepare(const std::string& text, const std::vector<std::string>& sets = {}) {
-  return compose::prepare_simulation(config_of(text, sets), plugins());
+  return compose::prepare_simulation(config_of(text, sets), test::real_plugins());
 }
 
 double nominal_mass(const compose::SimulationJob& job) {
@@ -143,8 +139,8 @@ max = 0.024
 }
 
 TEST(Truth, AMonteCarloOfATrimmedPlantFliesOneDesignOnEverySample) {
-  const compose::MonteCarloJob job =
-      compose::prepare_montecarlo(config_of(monte_carlo("")), plugins(), std::nullopt, 1);
+  const compose::MonteCarloJob job = compose::prepare_montecarlo(
+      config_of(monte_carlo("")), test::real_plugins(), std::nullopt, 1);
   ASSERT_EQ(job.setup.parameters.size(), 1u);
   EXPECT_EQ(job.setup.parameters[0].key, "plant.truth.mass");
   EXPECT_EQ(job.setup.design, compose::StudyDesign::kNominal);
@@ -184,7 +180,7 @@ TEST(Truth, AMonteCarloOfATrimmedPlantFliesOneDesignOnEverySample) {
 
 TEST(Truth, AMonteCarloThatRedesignsSaysSoAndFliesADesignPerSample) {
   const compose::MonteCarloJob job = compose::prepare_montecarlo(
-      config_of(monte_carlo("redesign = true\n")), plugins(), std::nullopt, 1);
+      config_of(monte_carlo("redesign = true\n")), test::real_plugins(), std::nullopt, 1);
   EXPECT_EQ(job.setup.parameters[0].key, "plant.params.mass");
   std::vector<study::SampleRecord> records;
   ASSERT_TRUE(study::run_samples(job.spec, records));
@@ -270,14 +266,15 @@ max = 0.0
     text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   try {
-    (void)compose::prepare_montecarlo(config_of(text + "[montecarlo]\n" + plan), plugins(), 2);
+    (void)compose::prepare_montecarlo(config_of(text + "[montecarlo]\n" + plan),
+                                      test::real_plugins(), 2);
     ADD_FAILURE() << "a from_truth design was kept nominal over a varied truth";
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("from_truth"));
     EXPECT_THAT(e.what(), HasSubstr("redesign = true"));
   }
   EXPECT_NO_THROW((void)compose::prepare_montecarlo(
-      config_of(text + "[montecarlo]\nredesign = true\n" + plan), plugins(), 2));
+      config_of(text + "[montecarlo]\nredesign = true\n" + plan), test::real_plugins(), 2));
 }
 
 TEST(Truth, ACompareScenarioPerturbsTheTruthOfEveryVariant) {
@@ -296,7 +293,8 @@ name = "heavy"
 set = { "plant.params.mass" = 0.024 }
 )";
   };
-  const compose::CompareJob job = compose::prepare_compare(config_of(grid("")), plugins(), 1);
+  const compose::CompareJob job =
+      compose::prepare_compare(config_of(grid("")), test::real_plugins(), 1);
   EXPECT_EQ(job.setup.scenarios[1].keys.at(0), "plant.truth.mass");
   const study::CompareResult r = compose::run_compare(job);
   ASSERT_EQ(r.rows.size(), 4u);
@@ -310,7 +308,7 @@ set = { "plant.params.mass" = 0.024 }
   EXPECT_THAT(report::compare_markdown(job, r), HasSubstr("designed once on the nominal model"));
 
   const compose::CompareJob again =
-      compose::prepare_compare(config_of(grid("redesign = true\n")), plugins(), 1);
+      compose::prepare_compare(config_of(grid("redesign = true\n")), test::real_plugins(), 1);
   EXPECT_EQ(again.setup.scenarios[1].keys.at(0), "plant.params.mass");
   const study::CompareResult r2 = compose::run_compare(again);
   EXPECT_NE(r2.rows[0].design, r2.rows[1].design);
@@ -333,7 +331,8 @@ name = "heavy"
 set = { "plant.params.mass" = 0.08 }
 )";
   };
-  const compose::TuneJob job = compose::prepare_tune(config_of(tune("")), plugins(), 1, 1);
+  const compose::TuneJob job =
+      compose::prepare_tune(config_of(tune("")), test::real_plugins(), 1, 1);
   ASSERT_EQ(job.setup.scenarios.size(), 2u);
   EXPECT_TRUE(job.setup.scenarios[1].set.contains("plant.truth.mass"));
   EXPECT_FALSE(job.setup.scenarios[1].set.contains("plant.params.mass"));
@@ -349,7 +348,8 @@ set = { "plant.params.mass" = 0.08 }
   // A scenario that redesigns flies gains of its own, and says so.
   std::string text = tune("");
   text.insert(text.find("set = { \"plant.params.mass\""), "redesign = true\n");
-  const compose::TuneJob redesigned = compose::prepare_tune(config_of(text), plugins(), 1, 1);
+  const compose::TuneJob redesigned =
+      compose::prepare_tune(config_of(text), test::real_plugins(), 1, 1);
   EXPECT_TRUE(redesigned.setup.scenarios[1].set.contains("plant.params.mass"));
   EXPECT_EQ(redesigned.setup.scenarios[1].design, compose::StudyDesign::kRedesigned);
   EXPECT_NE(redesigned.scenarios->fly(0, {7.0}).design, redesigned.scenarios->fly(1, {7.0}).design);
@@ -367,7 +367,7 @@ max = 40.0
 [[tune.scenarios]]
 name = "heavy"
 )" + both + "\n"),
-                                plugins(), 1, 1);
+                                test::real_plugins(), 1, 1);
     ADD_FAILURE() << "a tune scenario set the mass twice";
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("plant.truth.mass twice"));
@@ -379,7 +379,7 @@ name = "slow"
 [[compare.scenario]]
 name = "heavy"
 )" + both + "\n"),
-                                   plugins(), 1);
+                                   test::real_plugins(), 1);
     ADD_FAILURE() << "a compare scenario set the mass twice";
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), HasSubstr("plant.truth.mass twice"));

@@ -23,6 +23,7 @@
 #include <smc/report/tuned_toml.h>
 
 #include "support/noisy_double_integrator.h"
+#include "support/real_plugins.h"
 
 namespace smc {
 namespace {
@@ -32,15 +33,9 @@ using test::kBound;
 using test::tuning;
 using ::testing::HasSubstr;
 
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
-
 compose::TuneJob job(const std::string& text) {
   return compose::prepare_tune(compose::Config::from_string(text, "<test>", SMC_PROJECT_DIR),
-                               plugins());
+                               test::real_plugins());
 }
 
 double pass_rate(const study::TuneResult& r) {
@@ -95,7 +90,7 @@ TEST(TuneNoise, TheValidationTableCountsWhatPlainSimulationsOfItsSeedsGive) {
   const auto fly = [&](std::int64_t seed) {
     compose::Config c = j.scenarios->config_at(0, r.best.values);
     c.set("simulation.noise.seed", toml::value<std::int64_t>(seed), "test");
-    const compose::SimulationJob s = compose::prepare_simulation(c, plugins());
+    const compose::SimulationJob s = compose::prepare_simulation(c, test::real_plugins());
     return *metric_value(compose::run_simulation(s).metrics, bound.path);
   };
   // Tuned on the two seeds the JSON lists: each realization's margin, bit for bit.
@@ -182,7 +177,7 @@ TEST(TuneNoise, TheCliffFlagsAreTheFlipsOfIndependentFlightsAtEachNeighbour) {
     for (const nlohmann::json& seed : seeds) {
       compose::Config c = j.scenarios->config_at(0, {value});
       c.set("simulation.noise.seed", toml::value<std::int64_t>(seed.get<std::int64_t>()), "test");
-      const compose::SimulationJob s = compose::prepare_simulation(c, plugins());
+      const compose::SimulationJob s = compose::prepare_simulation(c, test::real_plugins());
       const double m = *metric_value(compose::run_simulation(s).metrics, bound.path);
       worst = std::max(worst, (m - bound.value) / bound.value);
     }
@@ -223,7 +218,7 @@ TEST(TuneNoise, ABadRealizationCountIsRefusedWithItsRange) {
     compose::Config c = compose::Config::from_string(base, "tune.toml", SMC_PROJECT_DIR);
     c.apply_override("tune." + key + "=" + value);
     try {
-      (void)compose::prepare_tune(c, plugins(), std::nullopt, 1);
+      (void)compose::prepare_tune(c, test::real_plugins(), std::nullopt, 1);
       ADD_FAILURE() << key << " = " << value << " was accepted";
     } catch (const ConfigError& e) {
       EXPECT_THAT(e.what(), HasSubstr("tune." + key));

@@ -21,18 +21,13 @@
 
 #include "support/example2.h"
 #include "support/expect.h"
+#include "support/real_plugins.h"
 
 namespace smc {
 namespace {
 namespace tune_test {
 
 using ::testing::HasSubstr;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 // Example 2 (examples/example2.toml) with the paper's requirements, on two scenarios, at a
 // 4 ms step (a quarter of the flights' cost, which matters under the sanitizers): the tuner and
@@ -70,7 +65,8 @@ compose::Config config(const std::string& text) {
 }
 
 compose::TuneJob job(const std::string& tune = kTune, std::size_t threads = 0) {
-  return compose::prepare_tune(config(std::string(kBase) + tune), plugins(), std::nullopt, threads);
+  return compose::prepare_tune(config(std::string(kBase) + tune), test::real_plugins(),
+                               std::nullopt, threads);
 }
 
 // One grid point scored as the manual defines it, from plain simulations of the
@@ -89,7 +85,7 @@ GridPoint grid_point(double rho, double delta) {
     c.apply_override("reaching.rho=" + exact(rho));
     c.apply_override("smoothing.delta=" + exact(delta));
     c.apply_override(std::string("plant.params.dB_LO=") + dB);
-    const compose::SimulationJob j = compose::prepare_simulation(c, plugins());
+    const compose::SimulationJob j = compose::prepare_simulation(c, test::real_plugins());
     const SimulationResult r = compose::run_simulation(j);
     const Verdict v = compose::judge(j, r);
     g.feasible = g.feasible && v.passed();
@@ -146,7 +142,7 @@ TEST(Tune, NoiseFollowsTheTuningSeedAndTheScenarioWhateverTheThreads) {
   short_tune.replace(short_tune.find("global_evaluations = 50"), 23, "global_evaluations = 20");
   const auto run = [&](std::size_t threads, std::uint64_t seed) {
     const compose::TuneJob j =
-        compose::prepare_tune(config(noisy + short_tune), plugins(), seed, threads);
+        compose::prepare_tune(config(noisy + short_tune), test::real_plugins(), seed, threads);
     return std::make_pair(compose::run_tune(j), j.scenarios);
   };
   const auto [one, scenarios] = run(1, 5);
@@ -198,7 +194,7 @@ TEST(Tune, AnImpossibleBoundEndsWithTheLeastViolatingPointAndWhatBinds) {
   std::string tune = kTune;
   tune.insert(tune.find("[tune]\n") + 7, "constraints = [\"max_abs_error.h <= 0.001\"]\n");
   compose::Config c = config(std::string(kBase) + tune);
-  const compose::TuneJob j = compose::prepare_tune(c, plugins());
+  const compose::TuneJob j = compose::prepare_tune(c, test::real_plugins());
   const study::TuneResult r = compose::run_tune(j);
   EXPECT_FALSE(r.best.feasible);
   const std::string verdict = compose::tuning_verdict(j, r);
@@ -222,7 +218,7 @@ TEST(Tune, TheBoxSearchFindsAtLeastTheWorstOfAGridOfSingleSimulations) {
   for (int i = 0; i <= 8; ++i) {
     compose::Config c = config(std::string(kBase));
     c.apply_override("plant.params.dB_LO=" + exact(-0.4 * i / 8.0));
-    const compose::SimulationJob sim = compose::prepare_simulation(c, plugins());
+    const compose::SimulationJob sim = compose::prepare_simulation(c, test::real_plugins());
     const SimulationResult r = compose::run_simulation(sim);
     const double u = *metric_value(r.metrics, "state_deviation.u.max_abs");
     const double h = *metric_value(r.metrics, "max_abs_error.h");
@@ -261,8 +257,9 @@ TEST(Tune, TheWorstCaseLoopEndsFeasibleOnWhatItAddedOrSaysWhy) {
 
 TEST(Tune, EveryBadSpecificationIsRefusedByName) {
   const auto refused = [&](const std::string& tune) {
-    return test::message_of(
-        [&] { (void)compose::prepare_tune(config(std::string(kBase) + tune), plugins()); });
+    return test::message_of([&] {
+      (void)compose::prepare_tune(config(std::string(kBase) + tune), test::real_plugins());
+    });
   };
   const std::string rho = "[[tune.variables]]\nkey = \"reaching.rho\"\nmin = 0\nmax = 20\n";
   EXPECT_THAT(refused("[[tune.variables]]\nkey = \"reaching.rhoo\"\nmin = 0\nmax = 1\n"),

@@ -16,18 +16,14 @@
 #include <smc/report/tune_report.h>
 #include <smc/report/tuned_toml.h>
 
+#include "support/real_plugins.h"
+
 namespace smc {
 namespace {
 namespace tuned_toml_test {
 
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-
-PluginSearchPath plugins() {
-  PluginSearchPath path;
-  path.folders = {SMC_REAL_PLUGIN_DIR};
-  return path;
-}
 
 // Example 2 at a 4 ms step as a user writes it: comments, a dotted key, a multi-line array,
 // an inline table (the noise, whose seed smc tune adds), three variables whose starts (the
@@ -93,7 +89,7 @@ struct Tuned {
 };
 
 Tuned tune(const compose::Config& config) {
-  Tuned t{compose::prepare_tune(config, plugins()), {}, {}};
+  Tuned t{compose::prepare_tune(config, test::real_plugins()), {}, {}};
   t.result = compose::run_tune(t.job);
   t.text = report::tuned_toml(t.job, t.result);
   return t;
@@ -209,7 +205,7 @@ TEST(TunedToml, ARelativePluginPathIsMadeAbsolute) {
   // Read from another folder, it loads the same plant.
   const compose::Config elsewhere =
       compose::Config::from_string(t.text, "tuned.toml", std::filesystem::temp_directory_path());
-  const compose::SimulationJob job = compose::prepare_simulation(elsewhere, plugins());
+  const compose::SimulationJob job = compose::prepare_simulation(elsewhere, test::real_plugins());
   EXPECT_EQ(std::filesystem::weakly_canonical(job.plant.path), absolute);
 }
 
