@@ -40,14 +40,17 @@ std::vector<std::string> unactuated_states(const LinearModel& model) {
 }
 
 Eigen::MatrixXd position_rows(const std::vector<std::string>& positions, const LinearModel& model,
-                              const std::string& component) {
+                              const std::string& component, bool by_default) {
   const Index m = model.num_inputs();
   if (static_cast<Index>(positions.size()) != m) {
+    const std::string got =
+        by_default ? "the default, the states the inputs do not act on, gives " +
+                         std::to_string(positions.size()) + " [" + join(positions) + "]"
+                   : "got " + std::to_string(positions.size());
     throw ParameterError(component, "positions",
-                         "needs one position state per input (" + std::to_string(m) + "), got " +
-                             std::to_string(positions.size()) + ": name the states [" +
-                             join(model.state_names, ", ") + "] whose second derivative the " +
-                             "inputs drive");
+                         "needs one position state per input (" + std::to_string(m) + "); " + got +
+                             ": name, among [" + join(model.state_names) +
+                             "], the states whose second derivative the inputs drive");
   }
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, model.num_states());
   for (Index i = 0; i < m; ++i) {
@@ -183,8 +186,9 @@ std::unique_ptr<SurfaceDesigner> make_terminal_designer(TerminalKind kind, const
                              " must lie in (1, 2): at 1 the surface is linear, from 2 on the "
                              "control is no longer continuous in v (e.g. p = 5, q = 3)");
   }
-  s.positions = p.has("positions") ? p.strings("positions") : unactuated_states(model);
-  s.H = position_rows(s.positions, model, component);
+  const bool by_default = !p.has("positions");
+  s.positions = by_default ? unactuated_states(model) : p.strings("positions");
+  s.H = position_rows(s.positions, model, component, by_default);
   check_relative_degree(s, model.A, model.B, component);
   return std::make_unique<TerminalDesigner>(std::move(s));
 }

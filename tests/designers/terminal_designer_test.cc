@@ -383,7 +383,8 @@ TEST(TerminalDesigner, EachBadParameterIsRefusedByName) {
                  "positions", "relative degree one");
   // Two unactuated states for one input: the default cannot choose.
   expect_refused("terminal", {}, with_zero_dynamics("terminal"), "positions",
-                 "one position state per input (1), got 2");
+                 "one position state per input (1); the default, the states the inputs do not act "
+                 "on, gives 2 [x, z]");
   // z has relative degree three (H A B = 0).
   expect_refused("terminal", params({{"positions", std::vector<std::string>{"z"}}}),
                  with_zero_dynamics("terminal"), "positions", "H A B is singular");
