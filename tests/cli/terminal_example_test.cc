@@ -49,6 +49,11 @@ TEST(TerminalExample, RefusesWhatItDoesNotCombineWith) {
   for (const Case& c : std::vector<Case>{
            {test::sh(kExample) + " --set surface.integral=true", "surface.integral: does not"},
            {test::sh(kExample) + " --set surface.integral_sliding=true", "integral_sliding"},
+           {test::sh(kExample) + " --set reaching.nonlinear_on='\"state\"'",
+            "reaching.nonlinear_on: \"state\" does not apply"},
+           {test::sh(std::string(SMC_PLANTS_DIR) + "/linear/examples/es_aircraft_ism.toml") +
+                " --set reaching.nonlinear_on='\"state\"'",
+            "does not apply to integral sliding mode"},
            {scheduled + " --unset surface --set surface.designer='\"nonsingular_terminal\"'",
             "has no gain schedule"}}) {
     const test::CommandResult r = test::run_smc("simulate " + c.args);

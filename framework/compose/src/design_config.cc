@@ -332,9 +332,10 @@ void design_configured(const Section& top, DesignJob& job) {
   } catch (const ParameterError& e) {
     // Refusals at design time, e.g. a weight Q of the wrong size for this plant, or a bound of
     // [uncertainty] that the law's ρ cannot use.
-    const Section at = e.component() == job.problem.law.name ? top.table("reaching")
-                       : e.component() == "uncertainty"      ? top.table("uncertainty")
-                                                             : top.table("surface");
+    const bool reaching = e.component() == job.problem.law.name || e.component() == "reaching";
+    const Section at = reaching                         ? top.table("reaching")
+                       : e.component() == "uncertainty" ? top.table("uncertainty")
+                                                        : top.table("surface");
     if (job.problem.integral && e.component() == job.problem.designer.name) {
       // The sizes the designer asks for are of the augmented model: say which states.
       const LinearModel augmented =

@@ -136,6 +136,12 @@ std::unique_ptr<Controller> make_terminal(const Problem& problem, const Design& 
   if (problem.integral_sliding) {
     refuse("does not combine with integral_sliding (its surface is not linear); choose one");
   }
+  if (problem.nonlinear_on == NonlinearOn::kState) {
+    throw ParameterError("reaching", "nonlinear_on",
+                         "\"state\" does not apply to the '" + name +
+                             "' surface, which acts on the error from the commanded steady "
+                             "state: remove nonlinear_on");
+  }
   return make_terminal_controller(
       sliding_mode_gains(design), design.model, *design.surface.terminal, design.Phi,
       build_law(problem, design.model.num_inputs()), build_smoothing(problem));
@@ -149,6 +155,11 @@ std::unique_ptr<Controller> make_controller(const Problem& problem, const Design
   std::unique_ptr<Controller> controller;
   if (design.surface.terminal) return make_terminal(problem, design, schedule);
   if (problem.integral_sliding) {
+    if (problem.nonlinear_on == NonlinearOn::kState) {
+      throw ParameterError("reaching", "nonlinear_on",
+                           "\"state\" does not apply to integral sliding mode, whose sigma "
+                           "starts at zero wherever the state does: remove nonlinear_on");
+    }
     if (!schedule.empty()) {
       throw ParameterError("surface", "integral_sliding",
                            "has no gain schedule: its integral is of one model");
