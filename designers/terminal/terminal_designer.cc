@@ -25,7 +25,8 @@ int positive_integer(const ParameterSet& p, const std::string& component, const 
   if (!(v >= 1.0 && v <= 1e6 && v == std::floor(v))) {
     throw ParameterError(
         component, name,
-        "must be a positive integer (Feng et al. take p and q odd), got " + format_number(v));
+        "must be a positive integer up to 1000000 (Feng et al. take p and q odd), got " +
+            format_number(v, 17));
   }
   return static_cast<int>(v);
 }

@@ -8,7 +8,9 @@
 
 #include <support/run_command.h>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace smc {
 namespace {
@@ -40,6 +42,23 @@ TEST(TerminalExample, SettlesOnTheStep) {
   EXPECT_THAT(r.out, HasSubstr("nonsingular terminal surface"));
 }
 
+// The linear-equivalent gains are the same for both kinds, any p and q, and pole placement at
+// -beta: the design fingerprint must still tell the flights apart.
+TEST(TerminalExample, TheFingerprintTellsTheSurfacesApart) {
+  std::set<std::string> prints;
+  for (const std::string& set :
+       {std::string(), std::string(" --set surface.designer='\"terminal\"'"),
+        std::string(" --set surface.p=7 --set surface.q=5"),
+        std::string(" --unset surface --set surface.designer='\"pole_placement\"' "
+                    "--set surface.poles=[-3.4]")}) {
+    const test::CommandResult r = test::run_smc("simulate --json " + test::sh(kExample) + set);
+    // (The plain terminal surface does not settle: a non-zero exit with its summary.)
+    ASSERT_FALSE(r.out.empty()) << r.err;
+    prints.insert(nlohmann::json::parse(r.out)["design_fingerprint"].get<std::string>());
+  }
+  EXPECT_EQ(prints.size(), 4u);
+}
+
 TEST(TerminalExample, RefusesWhatItDoesNotCombineWith) {
   struct Case {
     std::string args, words;
@@ -49,6 +68,10 @@ TEST(TerminalExample, RefusesWhatItDoesNotCombineWith) {
   for (const Case& c : std::vector<Case>{
            {test::sh(kExample) + " --set surface.integral=true", "surface.integral: does not"},
            {test::sh(kExample) + " --set surface.integral_sliding=true", "integral_sliding"},
+           {test::sh(kExample) +
+                " --unset reaching --set reaching.law='\"super_twisting\"' --set reaching.k1=1 "
+                "--set reaching.k2=2",
+            "does not combine with the super_twisting law"},
            {test::sh(kExample) + " --set reaching.nonlinear_on='\"state\"'",
             "reaching.nonlinear_on: \"state\" does not apply"},
            {test::sh(std::string(SMC_PLANTS_DIR) + "/linear/examples/es_aircraft_ism.toml") +

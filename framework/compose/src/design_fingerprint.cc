@@ -59,6 +59,15 @@ class Fingerprint {
       add(name);
       add(value);
     }
+    // A terminal surface flies its own controller on the same linear-equivalent gains.
+    if (d.surface.terminal) {
+      const TerminalSurface& t = *d.surface.terminal;
+      add(std::string(t.kind == TerminalKind::kTerminal ? "terminal" : "nonsingular_terminal"));
+      add(t.H);
+      add(Eigen::MatrixXd(t.beta));
+      add(static_cast<double>(t.p));
+      add(static_cast<double>(t.q));
+    }
   }
   std::string hex() const { return hash_.hex(); }
 

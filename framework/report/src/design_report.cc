@@ -161,7 +161,7 @@ void design_print_surface(std::ostream& out, const DesignJob& job) {
   if (d.surface.terminal) {
     const TerminalSurface& t = *d.surface.terminal;
     out << "\nSurface    " << d.surface.designer << ": " << t.formula()
-        << ", e = position - its command, v = de/dt\n";
+        << ", e = the position's deviation from the commanded steady state, v = de/dt\n";
     out << "  positions      " << join(t.positions) << "\n";
     out << "  beta           "
         << format_complex_list(Eigen::VectorXcd(t.beta.cast<std::complex<double>>()))

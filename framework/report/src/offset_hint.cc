@@ -114,7 +114,8 @@ std::vector<std::string> offset_remedies(const SimulationJob& job, const Simulat
         ": the design is then made about the set point and feeds its input forward, which "
         "removes the offset there (and only there)");
   }
-  if (!job.design || !job.design->problem.integral) {
+  // (Terminal surfaces refuse integral action.)
+  if (!job.design || (!job.design->problem.integral && !job.design->design.surface.terminal)) {
     remedies.push_back(
         "[surface] integral = true: integral action on the tracking error, which removes a "
         "constant offset at every set point");

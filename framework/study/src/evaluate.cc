@@ -132,7 +132,17 @@ std::unique_ptr<Controller> make_terminal(const Problem& problem, const Design& 
   const auto refuse = [&](const std::string& what) {
     throw ParameterError("surface", "designer", "'" + name + "' " + what);
   };
-  if (!schedule.empty()) refuse("has no gain schedule: remove [schedule] or use lqr");
+  if (!schedule.empty()) {
+    refuse("has no gain schedule: remove [schedule], or use lqr or pole_placement");
+  }
+  // ṡ = (p/q) |v|^(p/q−1) Y (Φ σ + ψ) stalls where v = 0, while the law's integral winds up.
+  if (design.surface.terminal->kind == TerminalKind::kNonsingular &&
+      problem.law.name == "super_twisting") {
+    refuse(
+        "does not combine with the super_twisting law: its rate factor |v|^(p/q-1) is zero "
+        "where v turns, and the law's integral winds up there (the gap of the maglev swings "
+        "+-2 mm for any gains); use the terminal designer, or another law");
+  }
   if (problem.integral_sliding) {
     refuse("does not combine with integral_sliding (its surface is not linear); choose one");
   }

@@ -175,6 +175,14 @@ std::unique_ptr<Controller> make_terminal_controller(SlidingModeGains g, const L
   detail::check_offset(g.u_op, m, "u_op");
   detail::check_offset(g.r_op, p, "r_op");
   check_surface(surface, model);
+  // σ̇ = Φ σ + ψ needs W = (G B)⁻¹ of this model.
+  const Eigen::MatrixXd WGB = g.W * g.G * model.B;
+  if ((WGB - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff() > 1e-8) {
+    throw InvalidArgument(
+        "terminal: W is not (G B)^-1 of this model (W G B - I up to " +
+        format_number((WGB - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff()) +
+        "): the gains are of another model");
+  }
   if (law->size() != m) {
     throw InvalidArgument("terminal: the reaching law has " + std::to_string(law->size()) +
                           " channels for " + std::to_string(m) + " sliding variables");

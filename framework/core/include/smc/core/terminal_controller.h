@@ -27,8 +27,9 @@ namespace smc {
 /// that it stays finite. The nonlinear term always acts on ξ (NonlinearOn does not apply). s
 /// reports σ. Allocation-free per sample.
 /// @throws InvalidArgument for inconsistent sizes, non-finite gains, a model that is not the
-///         gains', H B ≠ 0 or a singular H A B, exponents out of range (the terminal kind
-///         takes 1/2 < q/p ≤ 1, the nonsingular 1 ≤ p/q < 2), or a law whose size is not m.
+///         gains' (W G B ≠ I to 1e-8), H B ≠ 0 or a singular H A B, exponents out of range (the
+///         terminal kind takes 1/2 < q/p ≤ 1, the nonsingular 1 ≤ p/q < 2), or a law whose size is
+///         not m.
 std::unique_ptr<Controller> make_terminal_controller(SlidingModeGains gains,
                                                      const LinearModel& model,
                                                      const TerminalSurface& surface,
