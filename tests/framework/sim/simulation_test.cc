@@ -338,6 +338,12 @@ TEST(Simulation, BadOptionsAreRefusedNamingTheOption) {
   o = {};
   o.control_period = 2.5e-3;
   EXPECT_THAT(refused(o), HasSubstr("is not a multiple of dt"));
+  // A ratio beyond any step count (the config fuzz's find: UBSan saw inf cast to long long).
+  o = {};
+  o.control_period = 1e300;
+  o.dt = 1e-10;
+  o.t_final = 1e-3;
+  EXPECT_THAT(refused(o), HasSubstr("is not a multiple of dt"));
   o = {};
   o.t_final = 1.0005;
   EXPECT_THAT(refused(o), HasSubstr("make t_final a multiple of dt"));
