@@ -14,6 +14,11 @@ target_link_libraries(smc_test_reference PUBLIC Eigen3::Eigen PRIVATE smc_warnin
 target_compile_options(smc_test_reference PRIVATE $<$<CONFIG:Release>:-O1>)
 if(SMC_SANITIZE)
   target_compile_options(smc_test_reference PRIVATE -fno-sanitize=all)
+else()
+  # Eigen's kernels from smc_base, as in the tests (framework/base/src/eigen_kernels.h); not in a
+  # sanitizer build, where the references keep their own, uninstrumented.
+  target_compile_options(smc_test_reference PRIVATE -include ${SMC_PCH_KERNELS})
+  target_link_libraries(smc_test_reference PUBLIC smc::base)
 endif()
 
 # The test code itself need not be fast: -O1 in Release compiles it a quarter faster than the
@@ -28,7 +33,7 @@ target_compile_options(smc_test_pch PRIVATE ${SMC_TEST_OPTIONS})
 target_link_libraries(smc_test_pch PRIVATE Eigen3::Eigen GTest::gtest nlohmann_json::nlohmann_json
                       smc_warnings)
 if(SMC_PCH)
-  target_precompile_headers(smc_test_pch PRIVATE ${SMC_PCH_HEADERS} <gtest/gtest.h>
+  target_precompile_headers(smc_test_pch PRIVATE ${SMC_PCH_HEADERS} ${SMC_PCH_KERNELS} <gtest/gtest.h>
                             <gmock/gmock.h> <nlohmann/json.hpp>)
 endif()
 
@@ -44,8 +49,9 @@ function(smc_add_test name)
     target_precompile_headers(${name} REUSE_FROM smc_test_pch)
   endif()
   target_compile_options(${name} PRIVATE ${SMC_TEST_OPTIONS})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} smc_test_reference GTest::gtest GTest::gtest_main
-                        nlohmann_json::nlohmann_json smc_warnings)
+  # smc::base: the Eigen kernels the precompiled header declares (framework/base/src/eigen_kernels.h).
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} smc::base smc_test_reference GTest::gtest
+                        GTest::gtest_main nlohmann_json::nlohmann_json smc_warnings)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE SMC_TEST_DATA_DIR="${SMC_TEST_DATA_DIR}")
   if(SMC_SANITIZE)

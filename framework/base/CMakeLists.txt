@@ -3,6 +3,7 @@
 add_library(smc_base SHARED
   src/bytes.cc
   src/cluster.cc
+  src/eigen_kernels.cc
   src/format.cc
   src/nearest.cc
   src/parallel.cc
@@ -10,6 +11,10 @@ add_library(smc_base SHARED
 add_library(smc::base ALIAS smc_base)
 smc_precompile(smc_base)
 smc_unity(smc_base 6)
+# Eigen's kernels for every floor above (src/eigen_kernels.h): on their own, and without the
+# precompiled header, which declares them extern.
+set_source_files_properties(src/eigen_kernels.cc PROPERTIES SKIP_PRECOMPILE_HEADERS ON
+                            SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(smc_base PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -2,7 +2,7 @@
 file(GLOB SMC_COMPOSE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(smc_compose STATIC ${SMC_COMPOSE_SOURCES})
 add_library(smc::compose ALIAS smc_compose)
-smc_precompile(smc_compose <nlohmann/json.hpp> <toml++/toml.h>)
+smc_precompile(smc_compose CONFIG)
 smc_unity(smc_compose 8)
 target_include_directories(smc_compose PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

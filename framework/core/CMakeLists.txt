@@ -9,6 +9,7 @@ add_library(smc_plant SHARED
   src/parameters.cc
   src/plant.cc)
 add_library(smc::plant ALIAS smc_plant)
+smc_precompile(smc_plant)
 target_include_directories(smc_plant PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -3,7 +3,7 @@
 file(GLOB SMC_OUTPUT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(smc_output STATIC ${SMC_OUTPUT_SOURCES})
 add_library(smc::output ALIAS smc_output)
-smc_precompile(smc_output <nlohmann/json.hpp>)
+smc_precompile(smc_output CONFIG)
 smc_unity(smc_output 8)
 target_include_directories(smc_output PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -4,7 +4,7 @@
 file(GLOB SMC_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(smc_report STATIC ${SMC_REPORT_SOURCES})
 add_library(smc::report ALIAS smc_report)
-smc_precompile(smc_report <nlohmann/json.hpp> <toml++/toml.h>)
+smc_precompile(smc_report CONFIG)
 smc_unity(smc_report 8)
 target_include_directories(smc_report PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -10,10 +10,9 @@
 #include <support/json_matrix.h>
 #include <support/poles.h>
 #include <support/run_command.h>
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <complex>
 #include <string>
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -29,10 +28,8 @@ Eigen::VectorXcd projection(const Eigen::MatrixXd& A11, const Eigen::MatrixXd& A
   const Eigen::Index r = A11.rows();
   Eigen::MatrixXcd M(r, r + A12.cols());
   M << lambda * Eigen::MatrixXcd::Identity(r, r) - A11.cast<Complex>(), A12.cast<Complex>();
-  const Eigen::MatrixXcd Nv = Eigen::FullPivLU<Eigen::MatrixXcd>(M).kernel().topRows(r);
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXcd> qr(Nv);
-  qr.setThreshold(1e-12);
-  const Eigen::MatrixXcd Q = Eigen::MatrixXcd(qr.householderQ()).leftCols(qr.rank());
+  const Eigen::MatrixXcd Nv = test::ref::kernel(M).topRows(r);
+  const Eigen::MatrixXcd Q = test::ref::range_basis(Nv, 1e-12);
   return Q * (Q.adjoint() * d);
 }
 

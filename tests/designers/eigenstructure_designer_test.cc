@@ -13,9 +13,6 @@
 #include <smc/linalg/regular_form.h>
 #include <support/poles.h>
 #include <support/random.h>
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <algorithm>
 #include <complex>
 #include <cstdio>
@@ -25,6 +22,7 @@
 #include <string>
 #include <vector>
 #include "support/aircraft_model.h"
+#include "support/reference.h"
 
 namespace {
 namespace eigenstructure_designer_test {
@@ -58,12 +56,9 @@ Eigen::VectorXcd projection(const RegularForm& rf, Complex lambda, const Eigen::
   const Index m = rf.A12.cols();
   Eigen::MatrixXcd M(r, r + m);
   M << lambda * Eigen::MatrixXcd::Identity(r, r) - rf.A11.cast<Complex>(), rf.A12.cast<Complex>();
-  const Eigen::MatrixXcd kernel = Eigen::FullPivLU<Eigen::MatrixXcd>(M).kernel();
+  const Eigen::MatrixXcd kernel = smc::test::ref::kernel(M);
   const Eigen::MatrixXcd Nv = kernel.topRows(r);
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXcd> qr(Nv);
-  qr.setThreshold(1e-12);
-  const Index k = qr.rank();
-  const Eigen::MatrixXcd Q = Eigen::MatrixXcd(qr.householderQ()).leftCols(k);
+  const Eigen::MatrixXcd Q = smc::test::ref::range_basis(Nv, 1e-12);
   return Q * (Q.adjoint() * d);
 }
 
@@ -90,7 +85,7 @@ void expect_assignment(const RegularForm& rf, const Eigen::VectorXcd& poles,
   EXPECT_LE((s.K - e.K).norm(), 0.0);
   const Eigen::MatrixXd F = rf.A11 - rf.A12 * e.K;
   EXPECT_LE(pole_error(poles, s.sliding_poles), 1e-10);
-  EXPECT_LE(pole_error(poles, Eigen::EigenSolver<Eigen::MatrixXd>(F).eigenvalues()), 1e-10);
+  EXPECT_LE(pole_error(poles, smc::test::ref::eigenvalues(F)), 1e-10);
   const Eigen::MatrixXcd D = desired_complex(poles, vectors);
   const double scale = std::max(1.0, F.norm());
   double worst_projection = 0.0;
@@ -154,18 +149,19 @@ TEST(EigenstructureDesignerTest, ReproducesAPolePlacementDesignFromItsEigenvecto
     const Index m = 2 + trial % 2;
     const RegularForm rf = make_form(gen, 4 + m, m);
     const Surface placed = smc::PolePlacementDesigner(mixed_poles()).design(rf);
-    Eigen::EigenSolver<Eigen::MatrixXd> es(rf.A11 - rf.A12 * placed.K);
+    const smc::test::ref::EigenDecomposition es =
+        smc::test::ref::eigen_decomposition(rf.A11 - rf.A12 * placed.K);
     std::vector<Complex> poles;
     Eigen::MatrixXd vectors(4, 4);
     Index col = 0;
     for (Index i = 0; i < 4; ++i) {
-      const Complex l = es.eigenvalues()(i);
+      const Complex l = es.values(i);
       if (l.imag() < 0.0) continue;
       poles.push_back(l);
-      vectors.col(col++) = es.eigenvectors().col(i).real();
+      vectors.col(col++) = es.vectors.col(i).real();
       if (l.imag() > 0.0) {
         poles.push_back(std::conj(l));
-        vectors.col(col++) = es.eigenvectors().col(i).imag();
+        vectors.col(col++) = es.vectors.col(i).imag();
       }
     }
     ASSERT_EQ(col, 4);

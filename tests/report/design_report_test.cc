@@ -7,7 +7,6 @@
 #include <smc/base/error.h>
 #include <smc/compose/design_config.h>
 #include <smc/report/design_report.h>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +14,7 @@
 
 #include "support/expect.h"
 #include "support/json_matrix.h"
+#include "support/reference.h"
 
 namespace smc {
 namespace {
@@ -106,7 +106,7 @@ TEST(ReportDesignJson, TheGainsAreWhatTheConfigurationAsked) {
   const Eigen::MatrixXd& A = job.design.model.A;
   const Eigen::MatrixXd& B = job.design.model.B;
   // The closed loop of u = L x has the poles the JSON lists.
-  const Eigen::VectorXcd eig = Eigen::EigenSolver<Eigen::MatrixXd>(A + B * L).eigenvalues();
+  const Eigen::VectorXcd eig = test::ref::eigenvalues(A + B * L);
   const Eigen::VectorXcd listed = test::to_poles(j["closed_loop_poles_linear"]);
   ASSERT_EQ(listed.size(), eig.size());
   const auto a = sorted(eig);

@@ -11,6 +11,11 @@ Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M) {
   return Eigen::EigenSolver<Eigen::MatrixXd>(M, false).eigenvalues();
 }
 
+EigenDecomposition eigen_decomposition(const Eigen::MatrixXd& M) {
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(M);
+  return {es.eigenvalues(), es.eigenvectors()};
+}
+
 Eigen::VectorXd symmetric_eigenvalues(const Eigen::MatrixXd& S) {
   return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues();
 }
@@ -66,6 +71,16 @@ Eigen::MatrixXd range_basis(const Eigen::MatrixXd& M) {
   const Eigen::Index n = M.rows();
   const Eigen::MatrixXd Q = qr.householderQ() * Eigen::MatrixXd::Identity(n, n);
   return Q.leftCols(qr.rank());
+}
+
+Eigen::MatrixXcd range_basis(const Eigen::MatrixXcd& M, double threshold) {
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXcd> qr(M);
+  qr.setThreshold(threshold);
+  return Eigen::MatrixXcd(qr.householderQ()).leftCols(qr.rank());
+}
+
+Eigen::MatrixXcd kernel(const Eigen::MatrixXcd& M) {
+  return Eigen::FullPivLU<Eigen::MatrixXcd>(M).kernel();
 }
 
 Eigen::MatrixXd inverse(const Eigen::MatrixXd& M) {

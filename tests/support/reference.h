@@ -11,6 +11,14 @@ namespace smc::test::ref {
 /// Eigenvalues of a real square matrix (Eigen::EigenSolver, no eigenvectors).
 Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M);
 
+/// Eigenvalues and eigenvectors of a real square matrix (Eigen::EigenSolver): the same
+/// eigenvalues as eigenvalues(M), in the same order, and the normalized eigenvector of each.
+struct EigenDecomposition {
+  Eigen::VectorXcd values;
+  Eigen::MatrixXcd vectors;
+};
+EigenDecomposition eigen_decomposition(const Eigen::MatrixXd& M);
+
 /// Eigenvalues of a symmetric matrix in increasing order (Eigen::SelfAdjointEigenSolver; only
 /// the lower triangle is read).
 Eigen::VectorXd symmetric_eigenvalues(const Eigen::MatrixXd& S);
@@ -39,6 +47,12 @@ Eigen::MatrixXd orthogonal_factor(const Eigen::MatrixXd& M);
 
 /// An orthonormal basis of range(M), M.rows() × rank(M) (Eigen::ColPivHouseholderQR).
 Eigen::MatrixXd range_basis(const Eigen::MatrixXd& M);
+/// The same of a complex matrix, the rank decided with the given relative threshold
+/// (ColPivHouseholderQR::setThreshold).
+Eigen::MatrixXcd range_basis(const Eigen::MatrixXcd& M, double threshold);
+
+/// A basis of the null space of a complex matrix (Eigen::FullPivLU::kernel()).
+Eigen::MatrixXcd kernel(const Eigen::MatrixXcd& M);
 
 /// M⁻¹ by Eigen's partial-pivoting LU.
 Eigen::MatrixXd inverse(const Eigen::MatrixXd& M);
