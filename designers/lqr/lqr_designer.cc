@@ -4,6 +4,7 @@
 #include <smc/designers/designers.h>
 #include <smc/designers/lqr.h>
 #include <smc/linalg/care.h>
+#include <smc/linalg/dare.h>
 #include <smc/linalg/real_schur.h>
 #include <Eigen/Cholesky>
 
@@ -30,20 +31,25 @@ LqrDesigner::LqrDesigner(Eigen::MatrixXd Q) : Q_(std::move(Q)) {
   }
 }
 
+Eigen::MatrixXd LqrDesigner::regular_weight(const linalg::RegularForm& rf, double* scale) const {
+  if (Q_.rows() != rf.n()) {
+    throw ParameterError("lqr", "Q",
+                         "is " + std::to_string(Q_.rows()) + "x" + std::to_string(Q_.cols()) +
+                             " but the plant has " + plural(rf.n(), "state"));
+  }
+  // The surface does not change when Q is scaled (P scales with it, K = Q22⁻¹(Q21 + A12ᵀP)
+  // does not): solve with Q / max|Q_ij| so that 1e-300·I and 1e300·I work as well as I.
+  *scale = Q_.cwiseAbs().maxCoeff();
+  // Eq. 11: weights in regular-form coordinates.
+  return rf.T * (Q_ / *scale) * rf.T.transpose();
+}
+
 Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
   const Eigen::Index n = rf.n();
   const Eigen::Index m = rf.m();
   const Eigen::Index r = n - m;
-  if (Q_.rows() != n) {
-    throw ParameterError("lqr", "Q",
-                         "is " + std::to_string(Q_.rows()) + "x" + std::to_string(Q_.cols()) +
-                             " but the plant has " + plural(n, "state"));
-  }
-  // The surface does not change when Q is scaled (P scales with it, K = Q22⁻¹(Q21 + A12ᵀP)
-  // does not): solve with Q / max|Q_ij| so that 1e-300·I and 1e300·I work as well as I.
-  const double scale = Q_.cwiseAbs().maxCoeff();
-  // Eq. 11: weights in regular-form coordinates, cross term removed.
-  const Eigen::MatrixXd Qt = rf.T * (Q_ / scale) * rf.T.transpose();
+  double scale = 1.0;
+  const Eigen::MatrixXd Qt = regular_weight(rf, &scale);
   const Eigen::MatrixXd Q11 = Qt.topLeftCorner(r, r);
   const Eigen::MatrixXd Q12 = Qt.topRightCorner(r, m);
   const Eigen::MatrixXd Q21 = Qt.bottomLeftCorner(m, r);
@@ -61,6 +67,23 @@ Surface LqrDesigner::design(const linalg::RegularForm& rf) const {
   Surface surface = make_surface(name(), rf, K, sol.closed_loop_poles);
   surface.diagnostics.emplace_back("riccati_residual", sol.residual);
   surface.diagnostics.emplace_back("newton_steps", sol.newton_steps);
+  surface.diagnostics.emplace_back("q_min_eigenvalue", q_min_eigenvalue_);
+  surface.riccati_P = scale * sol.X;
+  return surface;
+}
+
+Surface LqrDesigner::design_discrete(const linalg::RegularForm& rf, double /*T*/) const {
+  const Eigen::Index m = rf.m();
+  const Eigen::Index r = rf.n() - m;
+  double scale = 1.0;
+  const Eigen::MatrixXd Qt = regular_weight(rf, &scale);
+  Eigen::MatrixXd Q11 = Qt.topLeftCorner(r, r), Q22 = Qt.bottomRightCorner(m, m);
+  Q11 = 0.5 * (Q11 + Q11.transpose()).eval();
+  Q22 = 0.5 * (Q22 + Q22.transpose()).eval();
+  const linalg::DareSolution sol = linalg::dare(rf.A11, rf.A12, Q11, Q22, Qt.topRightCorner(r, m));
+  Surface surface = make_surface(name(), rf, sol.K, sol.closed_loop_poles);
+  surface.diagnostics.emplace_back("riccati_residual", sol.residual);
+  surface.diagnostics.emplace_back("dare_iterations", sol.iterations);
   surface.diagnostics.emplace_back("q_min_eigenvalue", q_min_eigenvalue_);
   surface.riccati_P = scale * sol.X;
   return surface;

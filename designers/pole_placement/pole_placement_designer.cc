@@ -80,8 +80,24 @@ PolePlacementDesigner::PolePlacementDesigner(Eigen::VectorXcd poles) : poles_(st
 }
 
 Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
+  return place_surface(rf, poles_);
+}
+
+Surface PolePlacementDesigner::design_discrete(const linalg::RegularForm& rf, double T) const {
+  if (!(T > 0.0) || !std::isfinite(T)) {
+    throw InvalidArgument("pole_placement: the sample period must be > 0 and finite");
+  }
+  const Eigen::VectorXcd z = (poles_ * T).array().exp().matrix();
+  Surface surface = place_surface(rf, z);
+  surface.notes.push_back("the sampled sliding poles are z = exp(s T) of the requested s, at T = " +
+                          format_number(T));
+  return surface;
+}
+
+Surface PolePlacementDesigner::place_surface(const linalg::RegularForm& rf,
+                                             const Eigen::VectorXcd& poles) const {
   designer::check_regular_form(rf, kName);
-  designer::check_pole_count(poles_, rf, kName);
+  designer::check_pole_count(poles, rf, kName);
   const Index m = rf.m();
   const Index r = rf.n() - m;
   if (r == 0) {
@@ -95,7 +111,7 @@ Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
   // Effective virtual input: the range of A12 (A12 = U_q Σ_q V_qᵀ, K = V_q K_q).
   const Index q = linalg::rank(rf.A12);
   Complex repeated(0.0, 0.0);
-  const Index multiplicity = max_multiplicity(poles_, &repeated);
+  const Index multiplicity = max_multiplicity(poles, &repeated);
   if (q > 0 && multiplicity > q) {  // q = 0: place() reports the uncontrollable modes.
     throw ParameterError(kName, "poles",
                          "pole " + format(repeated) + " is requested " +
@@ -106,12 +122,12 @@ Surface PolePlacementDesigner::design(const linalg::RegularForm& rf) const {
   Eigen::MatrixXd K;
   linalg::PlaceResult placed;
   if (q == m) {
-    placed = linalg::place(rf.A11, rf.A12, poles_);
+    placed = linalg::place(rf.A11, rf.A12, poles);
     K = placed.K;
   } else {
     const linalg::Svd d = linalg::svd(rf.A12);
     const Eigen::MatrixXd A12q = d.U.leftCols(q) * d.S.head(q).asDiagonal();
-    placed = linalg::place(rf.A11, A12q, poles_);
+    placed = linalg::place(rf.A11, A12q, poles);
     K = d.V.leftCols(q) * placed.K;
   }
 

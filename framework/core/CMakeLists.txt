@@ -38,6 +38,7 @@ add_library(smc_core STATIC
   src/sim/integral_action_controller.cc
   src/sim/integral_sliding_controller.cc
   src/sim/terminal_controller.cc
+  src/sim/sampled_controller.cc
   src/sim/metric_paths.cc
   src/sim/metric_unit.cc
   src/sim/metrics.cc

@@ -25,6 +25,10 @@ TEST(ReachingLaws, EveryLawsLinearPartSatisfiesTheReachingIdentity) {
     SCOPED_TRACE(law.info.name);
     study::Problem problem;
     problem.law = {law.info.name, test::example_of(law)};
+    // A law of the sampled model only (discrete_equivalent) is flown on it.
+    if (law.build(problem.law.parameters, 1)->sampled_only()) {
+      problem.discretization = Discretization::kExplicit;
+    }
     problem.smoothing.parameters =
         test::example_of(find_component(smoothings(), problem.smoothing.name, "smoothing"));
     const Design d = study::design_problem(problem, model);

@@ -35,6 +35,7 @@ smc_add_test(smc_framework_tests
     sim/chatter_spectrum_test.cc
     sim/gain_schedule_test.cc
     sim/metric_unit_test.cc
+    sim/sampled_law_test.cc
     sim/simulation_test.cc
   LIBS smc::core smc::designers)
 

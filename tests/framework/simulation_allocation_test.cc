@@ -17,9 +17,11 @@
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
 #include <smc/core/rk4_step.h>
+#include <smc/core/sampled_controller.h>
 #include <smc/core/simulation.h>
 #include <smc/core/smoothing.h>
 #include <smc/core/terminal_controller.h>
+#include <smc/linalg/c2d.h>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cerrno>
@@ -496,6 +498,46 @@ struct Case {
   std::function<std::unique_ptr<smc::Controller>()> make;
 };
 
+// The same gains flown on the sampled model at the control period T, with the input limits of
+// the plant and `delay` samples of computation delay predicted.
+std::unique_ptr<smc::Controller> sampled(const LawFactory& make_law,
+                                         const SmoothingFactory& make_smoothing,
+                                         smc::Discretization d, int delay, double T) {
+  std::unique_ptr<smc::ReachingLaw> law = make_law();
+  const smc::LinearModel model = plant().linear_model();
+  smc::SampledLawOptions o;
+  o.delay = delay;
+  o.u_min = Eigen::VectorXd::Constant(1, -2.0);
+  o.u_max = Eigen::VectorXd::Constant(1, 2.0);
+  const smc::SlidingModeGains g = gains_for(*law);
+  return smc::make_sampled_controller(g, smc::linalg::c2d(model.A, model.B, T), std::move(law),
+                                      make_smoothing(), d, o);
+}
+
+// Each law explicitly with each smoothing, and each law with an implicit step with none, both
+// with and without a delay.
+std::vector<Case> sampled_cases(double T) {
+  std::vector<Case> all;
+  for (const auto& [law_name, make_law] : laws()) {
+    for (const int delay : {0, 1}) {
+      const std::string late = delay > 0 ? ", one sample late" : "";
+      for (const auto& [smoothing_name, make_smoothing] : smoothings()) {
+        all.push_back({"explicit " + law_name + " + " + smoothing_name + late,
+                       [make_law = make_law, make_smoothing = make_smoothing, delay, T] {
+                         return sampled(make_law, make_smoothing, smc::Discretization::kExplicit,
+                                        delay, T);
+                       }});
+      }
+      if (!make_law()->has_implicit_step()) continue;
+      all.push_back({"implicit " + law_name + late, [make_law = make_law, delay, T] {
+                       return sampled(make_law, smc::make_no_smoothing,
+                                      smc::Discretization::kImplicit, delay, T);
+                     }});
+    }
+  }
+  return all;
+}
+
 std::vector<Case> cases() {
   std::vector<Case> all;
   const std::vector<std::pair<std::string, LawFactory>> every_law = laws();
@@ -574,11 +616,18 @@ void expect_steps_do_not_allocate(const std::string& integrator, int control_eve
   options.x0 = Eigen::Vector2d(1.0, 0.0);
   const std::vector<smc::TrackedReference> references = {
       {0, std::shared_ptr<const smc::Reference>(smc::make_sine_reference(0.5, 0.5))}};
-  const std::vector<Case> all = cases();
+  std::vector<Case> all = cases();
   // Per placement and smoothing: each law, fixed gains with and without offsets, a schedule,
   // integral sliding, integral action; and on the error, each law on both terminal surfaces.
   ASSERT_EQ(all.size(), 2u * smc::smoothings().size() * (smc::reaching_laws().size() + 5u) +
                             2u * smc::smoothings().size() * smc::reaching_laws().size());
+  std::size_t implicit = 0;
+  for (const auto& [name, make_law] : laws()) implicit += make_law()->has_implicit_step();
+  ASSERT_GE(implicit, 4u);  // constant_rate, exponential, unit_vector, super_twisting.
+  const std::vector<Case> on_the_sampled_model = sampled_cases(options.control_period);
+  ASSERT_EQ(on_the_sampled_model.size(),
+            2u * (smc::reaching_laws().size() * smc::smoothings().size() + implicit));
+  all.insert(all.end(), on_the_sampled_model.begin(), on_the_sampled_model.end());
   for (const Case& c : all) {
     SCOPED_TRACE(c.name);
     const std::unique_ptr<smc::Controller> controller = c.make();

@@ -150,7 +150,9 @@ ConfigFlights::ConfigFlights(Config config, std::vector<std::string> keys,
     auto [group, parameter, index] = split_key(key);
     const bool component = group == "surface" || group == "reaching" || group == "smoothing";
     const bool reserved = parameter == "designer" || parameter == "law" ||
-                          parameter == "nonlinear_on" || parameter == "kind";
+                          parameter == "nonlinear_on" || parameter == "kind" ||
+                          parameter == "discretization" || parameter == "predict_disturbance" ||
+                          parameter == "domain";
     // A key of the nominal model with a truth of its own: the configuration route combines them.
     const bool own_truth = !job_.truth.overrides.values().empty();
     direct_ = direct_ && ((component && !reserved && job_.design.has_value()) ||

@@ -196,6 +196,24 @@ NonlinearOn nonlinear_on(const Section& reaching) {
                            on + "'");
 }
 
+Discretization discretization(const Section& reaching) {
+  const std::string how = reaching.string_or("discretization", "emulated");
+  if (const std::optional<Discretization> d = discretization_named(how)) return *d;
+  throw reaching.error("discretization",
+                       std::string("must be ") + kDiscretizationChoices + ", got '" + how + "'" +
+                           did_you_mean(how, {"emulated", "explicit", "implicit"}));
+}
+
+bool surface_domain(const Section& surface) {
+  const std::string domain = surface.string_or("domain", "continuous");
+  if (domain == "continuous") return false;
+  if (domain == "discrete") return true;
+  throw surface.error("domain",
+                      "must be \"continuous\" (the default) or \"discrete\" (designed on the "
+                      "ZOH model at simulation.control_period), got '" +
+                          domain + "'" + did_you_mean(domain, {"continuous", "discrete"}));
+}
+
 study::Choice read_smoothing(const Section& smoothing, double* width) {
   const SmoothingComponent& kind =
       find_configured(smoothing, "kind", kDefaultSmoothing, smoothings(), "smoothing");
@@ -250,21 +268,26 @@ void read_design_components(const Section& top, DesignJob& job) {
   const Section surface = top.table("surface");
   const DesignerComponent& designer =
       find_configured(surface, "designer", kDefaultDesigner, surface_designers(), "designer");
-  const std::vector<std::string> surface_keys = {"designer", "integral", "integral_sliding"};
+  const std::vector<std::string> surface_keys = {"designer", "integral", "integral_sliding",
+                                                 "domain"};
   job.problem.designer = {designer.info.name,
                           read_parameters(surface, designer.info, surface_keys)};
   job.problem.integral = surface.flag_or("integral", false);
   job.problem.integral_sliding = surface.flag_or("integral_sliding", false);
+  job.problem.discrete_surface = surface_domain(surface);
   // With integral action the options are of the augmented model: the design checks them.
   if (!job.problem.integral) (void)build_configured(surface, designer, surface_keys, model);
 
   const Section reaching = top.table("reaching");
   const ReachingLawComponent& law =
       find_configured(reaching, "law", kDefaultReachingLaw, reaching_laws(), "reaching law");
-  const std::vector<std::string> law_keys = {"law", "nonlinear_on"};
+  const std::vector<std::string> law_keys = {"law", "nonlinear_on", "discretization",
+                                             "predict_disturbance"};
   job.problem.law = {law.info.name, read_parameters(reaching, law.info, law_keys)};
   (void)build_configured(reaching, law, law_keys, model.num_inputs());
   job.problem.nonlinear_on = nonlinear_on(reaching);
+  job.problem.discretization = discretization(reaching);
+  job.problem.predict_disturbance = reaching.flag_or("predict_disturbance", true);
 
   job.problem.smoothing = read_smoothing(top.table("smoothing"), &job.delta);
 }
@@ -298,7 +321,7 @@ void read_design_run_sections(const Section& top, DesignJob& job) {
     if (job.problem.tracked_outputs.size() == 1) job.problem.reference = signal;
   }
   read_simulation(top.table("simulation"), job.plant.info, reference.present() ? 1 : 0,
-                  job.problem.simulation, job.operating.point.x);
+                  job.problem.simulation, job.operating.point);
   job.problem.schedule = read_schedule(top.table("schedule"), top.table("plant").table("trim"),
                                        job.plant.info, job.problem.tracked_outputs);
   if (job.problem.integral_sliding && job.problem.schedule) {

@@ -91,6 +91,15 @@ std::string design_fingerprint(const study::Problem& problem, const Design& desi
   f.add(static_cast<double>(problem.nonlinear_on == NonlinearOn::kState));
   // The same gains fly another controller (added only when set: other designs keep their print).
   if (problem.integral_sliding) f.add(std::string("integral_sliding"));
+  // A law on the sampled model flies its own controller, at its period and with its delay.
+  if (problem.discretization != Discretization::kEmulated) {
+    f.add(std::string(to_string(problem.discretization)));
+    f.add(static_cast<double>(problem.predict_disturbance));
+    f.add(study::control_period_of(problem.simulation));
+  }
+  if (problem.simulation.control_delay > 0) {
+    f.add(static_cast<double>(problem.simulation.control_delay));
+  }
   return f.hex();
 }
 

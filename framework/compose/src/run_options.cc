@@ -108,22 +108,32 @@ Disturbance read_disturbance(const Section& simulation, const PlantInfo& info) {
 }
 
 void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
-                     SimulationOptions& o, const Eigen::VectorXd& x_op) {
+                     SimulationOptions& o, const OperatingPoint& op) {
+  const Eigen::VectorXd& x_op = op.x;
   o.t_final = s.number_or("t_final", 10.0);
   o.dt = s.number_or("dt", 1e-3);
   o.control_period = s.number_or("control_period", 0.0);
+  if (s.has("control_delay")) {
+    const double delay = s.number("control_delay");
+    if (delay < 0.0 || delay != std::floor(delay) || delay > kMaxControlDelay) {
+      throw s.error("control_delay", "must be a whole number of control periods in [0, " +
+                                         std::to_string(kMaxControlDelay) +
+                                         "]: 1 is the delay of one computation step");
+    }
+    o.control_delay = static_cast<int>(delay);
+  }
   o.divergence_limit = s.number_or("divergence_limit", o.divergence_limit);
   o.max_steps = s.number_or("max_steps", o.max_steps);
   o.max_memory_mb = s.number_or("max_memory_mb", o.max_memory_mb);
   const IntegratorComponent& integrator =
       find_configured(s, "integrator", kDefaultIntegrator, integrators(), "integrator");
   // The integrator reads its own keys (rtol, atol for dopri5) from [simulation].
-  std::vector<std::string> reserved = {"t_final",          "dt",
-                                       "control_period",   "integrator",
-                                       "output_every",     "initial_state",
-                                       "divergence_limit", "max_steps",
-                                       "max_memory_mb",    "noise",
-                                       "disturbance"};
+  std::vector<std::string> reserved = {"t_final",        "dt",
+                                       "control_period", "control_delay",
+                                       "integrator",     "output_every",
+                                       "initial_state",  "divergence_limit",
+                                       "max_steps",      "max_memory_mb",
+                                       "noise",          "disturbance"};
   o.integrator = integrator.info.name;
   o.integrator_parameters = read_parameters(s, integrator.info, reserved);
   if (s.has("output_every")) {
@@ -135,6 +145,8 @@ void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index comma
   }
   const auto n = static_cast<Eigen::Index>(info.state_names.size());
   o.x_op = x_op.size() == n ? x_op : Eigen::VectorXd::Zero(n);
+  o.u_op =
+      op.u.size() == static_cast<Eigen::Index>(info.input_names.size()) ? op.u : Eigen::VectorXd();
   o.x0 = o.x_op;
   const Section x0 = s.table("initial_state");
   if (s.has("initial_state") && !x0.present()) {

@@ -82,7 +82,7 @@ void read_tracked_reference(const Config& config, SimulationJob& job) {
 void read_run_sections(const Section& top, SimulationJob& job) {
   const PlantInfo& info = job.plant.info;
   read_simulation(top.table("simulation"), info, static_cast<Eigen::Index>(job.references.size()),
-                  job.options, job.operating.point.x);
+                  job.options, job.operating.point);
   read_metrics(top.table("metrics"), job.metrics);
   job.metrics.spectral_run = true;  // One run reports every metric; a study turns off what it
                                     // does not read.

@@ -1,9 +1,12 @@
 #include <smc/base/error.h>
+#include <smc/base/format.h>
 #include <smc/core/design.h>
 #include <smc/core/unit_vector_law.h>
+#include <smc/linalg/c2d.h>
 #include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
 #include <Eigen/LU>
+#include <algorithm>
 
 namespace smc {
 
@@ -53,16 +56,48 @@ Feedforward feedforward_of(const LinearModel& model, const Eigen::MatrixXd& H,
   });
 }
 
+// The surface designed on the regular form of the ZOH model at period T, re-expressed on the
+// continuous regular form `rf`: with G Tᵀ = [M1 M2], K = M2⁻¹ M1 is the same surface (rows
+// scaled by M2⁻¹; M2 B2 = G_d B, so M2 is invertible where the sampled law can act).
+Surface discrete_surface(const LinearModel& model, const SurfaceDesigner& designer,
+                         const linalg::RegularForm& rf, double T) {
+  const linalg::SampledModel sampled = linalg::c2d(model.A, model.B, T);
+  const linalg::RegularForm rf_d = linalg::regular_form(sampled.Phi, sampled.Gamma);
+  const Surface sd = designer.design_discrete(rf_d, T);
+  const Eigen::Index m = rf.m(), r = rf.n() - m;
+  const Eigen::MatrixXd M = sd.G * rf.T.transpose();
+  const Eigen::PartialPivLU<Eigen::MatrixXd> M2(M.rightCols(m));
+  if (!(std::abs(M2.determinant()) > 0.0) || !M2.solve(M.leftCols(r)).allFinite()) {
+    throw DesignError(
+        "the surface designed on the sampled model has G B singular: the "
+        "continuous input cannot act on it; lengthen or shorten the period");
+  }
+  Surface s = make_surface(sd.designer, rf, M2.solve(M.leftCols(r)));
+  s.diagnostics = sd.diagnostics;
+  s.notes = sd.notes;
+  s.riccati_P = sd.riccati_P;
+  s.sample_period = T;
+  s.discrete_poles = sd.sliding_poles;
+  std::sort(s.discrete_poles.begin(), s.discrete_poles.end(),
+            [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  s.notes.push_back("designed on the sampled model at T = " + format_number(T) +
+                    ": sampled sliding poles z = " + format_complex_list(s.discrete_poles));
+  return s;
+}
+
 // Regular form → surface → the law's terms → L, on `model` about the full point `op`.
 Design surface_and_law(const LinearModel& model, const SurfaceDesigner& designer,
                        const ReachingLaw& law, const OperatingPoint& op,
-                       const std::optional<UncertaintyBounds>& uncertainty) {
+                       const std::optional<UncertaintyBounds>& uncertainty, double surface_period) {
   const Eigen::MatrixXd& Phi = law.Phi();
   Design d;
   d.model = model;
   d.operating_point = op;
   d.regular_form = linalg::regular_form(model.A, model.B);
-  d.surface = at_stage(Stage::kSurface, [&] { return designer.design(d.regular_form); });
+  d.surface = at_stage(Stage::kSurface, [&] {
+    return surface_period > 0.0 ? discrete_surface(model, designer, d.regular_form, surface_period)
+                                : designer.design(d.regular_form);
+  });
   d.reaching_law = law.name();
   d.Phi = Phi;
   d.law = at_stage(Stage::kLaw, [&] {
@@ -101,7 +136,7 @@ Design with_integral_action(const LinearModel& model, const SurfaceDesigner& des
   op_a.u = op.u;
   std::optional<UncertaintyBounds> uncertainty;
   if (options.uncertainty) uncertainty = integral_augmented(*options.uncertainty, p);
-  Design d = surface_and_law(augmented, designer, law, op_a, uncertainty);
+  Design d = surface_and_law(augmented, designer, law, op_a, uncertainty, options.surface_period);
   Feedforward f = feedforward_of(model, H, d.L.rightCols(n));
   f.H = Eigen::MatrixXd::Zero(p, p + n);
   f.H.rightCols(n) = H;
@@ -129,11 +164,16 @@ Design design_controller(const LinearModel& model, const SurfaceDesigner& design
                           std::to_string(m) + " one");
   }
   const OperatingPoint op = full_operating_point(model, options.operating_point);
-  if (options.integral) return with_integral_action(model, designer, law, options, op);
-  Design d = surface_and_law(model, designer, law, op, options.uncertainty);
-  if (!options.tracked_outputs.empty()) {
-    d.feedforward = feedforward_of(model, output_matrix(model, options.tracked_outputs), d.L);
+  Design d;
+  if (options.integral) {
+    d = with_integral_action(model, designer, law, options, op);
+  } else {
+    d = surface_and_law(model, designer, law, op, options.uncertainty, options.surface_period);
+    if (!options.tracked_outputs.empty()) {
+      d.feedforward = feedforward_of(model, output_matrix(model, options.tracked_outputs), d.L);
+    }
   }
+  d.input_limits = options.input_limits;
   return d;
 }
 

@@ -1,3 +1,4 @@
+#include <smc/base/error.h>
 #include <smc/core/law_design.h>
 #include <smc/core/reaching_law.h>
 
@@ -8,6 +9,20 @@ LawDesign ReachingLaw::design(const LawDesignContext& /*context*/) const {
   d.formula = "s' = Phi s + psi(s), u = L x + (G B)^-1 psi(s)";
   d.matrices = {{"Phi", "Phi", Phi(), TermAxis::kSliding, TermAxis::kSliding, false}};
   return d;
+}
+
+void ReachingLaw::explicit_step(const Eigen::Ref<const Eigen::VectorXd>& s,
+                                const Smoothing& smoothing, double T,
+                                Eigen::Ref<Eigen::VectorXd> s_next) {
+  psi(s, smoothing, s_next);
+  s_next.noalias() += Phi() * s;
+  s_next = s + T * s_next;
+  advance(s, smoothing, T);
+}
+
+void ReachingLaw::implicit_step(const Eigen::Ref<const Eigen::VectorXd>& /*s*/, double /*T*/,
+                                Eigen::Ref<Eigen::VectorXd> /*s_next*/) {
+  throw InvalidArgument("reaching law '" + name() + "' has no implicit discretization");
 }
 
 }  // namespace smc

@@ -8,6 +8,13 @@ namespace smc {
 
 SurfaceDesigner::~SurfaceDesigner() = default;
 
+Surface SurfaceDesigner::design_discrete(const linalg::RegularForm& /*rf*/, double /*T*/) const {
+  throw ParameterError("surface", "domain",
+                       "\"discrete\": the '" + name() +
+                           "' designer has no discrete-time design; use lqr or pole_placement, "
+                           "or remove domain");
+}
+
 namespace {
 
 Surface surface_of(const std::string& designer, const linalg::RegularForm& rf,

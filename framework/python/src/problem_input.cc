@@ -29,9 +29,9 @@ const std::vector<std::string> kSections = {"title",     "plant",      "surface"
                                             "settling",  "uncertainty"};
 
 const std::vector<std::string> kSimulationKeys = {
-    "t_final",          "dt",           "control_period",
-    "integrator",       "output_every", "initial_state",
-    "divergence_limit", "max_steps",    "max_memory_mb"};
+    "t_final",    "dt",           "control_period", "control_delay",
+    "integrator", "output_every", "initial_state",  "divergence_limit",
+    "max_steps",  "max_memory_mb"};
 
 std::string dotted(const std::string& section, const std::string& key) {
   return section.empty() ? key : section + "." + key;
@@ -188,6 +188,13 @@ void read_simulation(const Table& s, DictProblem& out) {
   o.t_final = s.number_or("t_final", 10.0);
   o.dt = s.number_or("dt", 1e-3);
   o.control_period = s.number_or("control_period", 0.0);
+  const double delay = s.number_or("control_delay", 0.0);
+  if (delay < 0.0 || delay != std::floor(delay) || delay > kMaxControlDelay) {
+    throw error_at(s.name, "control_delay",
+                   "must be a whole number of control periods in [0, " +
+                       std::to_string(kMaxControlDelay) + "]");
+  }
+  o.control_delay = static_cast<int>(delay);
   o.divergence_limit = s.number_or("divergence_limit", o.divergence_limit);
   o.max_steps = s.number_or("max_steps", o.max_steps);
   o.max_memory_mb = s.number_or("max_memory_mb", o.max_memory_mb);
@@ -292,12 +299,28 @@ DictProblem read_dict_problem(py::handle dict) {
   study::Problem& p = out.problem;
   const Table surface = top.table("surface");
   p.designer = read_choice(surface, "designer", "lqr", surface_designers(), "designer",
-                           {"designer", "integral", "integral_sliding"});
+                           {"designer", "integral", "integral_sliding", "domain"});
   p.integral = surface.flag_or("integral", false);
   p.integral_sliding = surface.flag_or("integral_sliding", false);
+  const std::string domain = surface.string_or("domain", "continuous");
+  if (domain != "continuous" && domain != "discrete") {
+    throw error_at("surface", "domain",
+                   "must be \"continuous\" or \"discrete\" (designed on the ZOH model at "
+                   "simulation.control_period), got '" +
+                       domain + "'");
+  }
+  p.discrete_surface = domain == "discrete";
   const Table reaching = top.table("reaching");
   p.law = read_choice(reaching, "law", "unit_vector", reaching_laws(), "reaching law",
-                      {"law", "nonlinear_on"});
+                      {"law", "nonlinear_on", "discretization", "predict_disturbance"});
+  const std::string how = reaching.string_or("discretization", "emulated");
+  const std::optional<Discretization> discretization = discretization_named(how);
+  if (!discretization) {
+    throw error_at("reaching", "discretization",
+                   std::string("must be ") + kDiscretizationChoices + ", got '" + how + "'");
+  }
+  p.discretization = *discretization;
+  p.predict_disturbance = reaching.flag_or("predict_disturbance", true);
   const std::string on = reaching.string_or("nonlinear_on", "error");
   if (on != "state" && on != "error") {
     throw error_at("reaching", "nonlinear_on",
@@ -413,6 +436,7 @@ study::PreparedProblem prepare_dict_problem(const DictProblem& input, bool simul
   const std::vector<std::string>& states = plant.info.state_names;
   const OperatingPoint op = plant.plant->operating_point();
   problem.simulation.x_op = op.x;
+  problem.simulation.u_op = op.u;
   problem.simulation.x0 = op.x;
   for (const auto& [name, value] : input.initial_state) {
     const std::optional<std::size_t> i = position_of(states, name);

@@ -184,6 +184,36 @@ void design_print_surface(std::ostream& out, const DesignJob& job) {
   for (const auto& note : d.surface.notes) out << "  note: " << note << "\n";
 }
 
+namespace {
+
+// How the law is flown on the sampled loop: emulated, or placed on the ZOH model.
+void print_sampled(std::ostream& out, const DesignJob& job) {
+  const study::Problem& p = job.problem;
+  const double T = study::control_period_of(p.simulation);
+  const int delay = p.simulation.control_delay;
+  if (p.discretization == Discretization::kEmulated) {
+    out << "  flown          emulated: the continuous law at every sample (T = " << format_number(T)
+        << "), held" << (delay > 0 ? ", acting " + plural(delay, "sample") + " late" : "") << "\n";
+    return;
+  }
+  out << "  flown          " << to_string(p.discretization)
+      << " on the ZOH model at T = " << format_number(T)
+      << ": u[k] = (G Gamma)^-1 (s[k+1] - G Phi e[k]) + the equilibrium input, s[k+1] = "
+      << (p.discretization == Discretization::kExplicit ? "s + T (Phi s + psi(s))"
+                                                        : "s + T (Phi s[k+1] + psi(s[k+1]))")
+      << "\n";
+  if (delay > 0) {
+    out << "                 the input acts " << plural(delay, "sample")
+        << " late: the law predicts e over the inputs in flight\n";
+  }
+  if (p.predict_disturbance) {
+    out << "                 disturbance predicted from the last sample's error (Acary, Brogliato "
+           "& Orlov 2012)\n";
+  }
+}
+
+}  // namespace
+
 void design_print_reaching(std::ostream& out, const DesignJob& job) {
   const Design& d = job.design;
   const PlantInfo& info = job.plant.info;
@@ -206,6 +236,7 @@ void design_print_reaching(std::ostream& out, const DesignJob& job) {
   } else {
     out << "  switching term grows with |s| (no fixed peak at the inputs)\n";
   }
+  print_sampled(out, job);
   out << "  smoothing      " << job.problem.smoothing.name << ": "
       << find_component(smoothings(), job.problem.smoothing.name, "smoothing").info.summary
       << (job.delta > 0.0 ? ", delta = " + format_number(job.delta) : std::string()) << "\n";
@@ -265,6 +296,10 @@ nlohmann::json design_json(const DesignJob& job) {
   j["G"] = matrix_json(d.surface.G);
   j["G_unit"] = matrix_json(d.G_unit);
   j["sliding_poles"] = poles_json(d.surface.sliding_poles);
+  if (d.surface.sample_period > 0.0) {
+    j["discrete_surface"] = {{"sample_period", d.surface.sample_period},
+                             {"sliding_poles", poles_json(d.surface.discrete_poles)}};
+  }
   if (job.problem.integral_sliding) j["integral_sliding"] = true;
   if (d.surface.terminal) {
     const TerminalSurface& t = *d.surface.terminal;
@@ -280,6 +315,12 @@ nlohmann::json design_json(const DesignJob& job) {
                             {"states", d.model.state_names}};
   }
   j["reaching_law"] = d.reaching_law;
+  j["discretization"] = {
+      {"kind", to_string(job.problem.discretization)},
+      {"control_period", study::control_period_of(job.problem.simulation)},
+      {"control_delay", job.problem.simulation.control_delay},
+      {"predict_disturbance",
+       job.problem.discretization != Discretization::kEmulated && job.problem.predict_disturbance}};
   j["L"] = matrix_json(d.L);
   // The law's own terms, by their names (the unit vector's lambda3_star, P1, M, N, rho).
   for (const LawMatrix& term : d.law.matrices) j[term.name] = matrix_json(term.value);

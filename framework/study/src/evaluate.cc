@@ -4,10 +4,12 @@
 #include <smc/core/integral_sliding.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/reference.h>
+#include <smc/core/sampled_controller.h>
 #include <smc/core/smoothing.h>
 #include <smc/core/terminal_controller.h>
 #include <smc/designers/designers.h>
 #include <smc/designers/terminal.h>
+#include <smc/linalg/c2d.h>
 #include <smc/study/evaluate.h>
 #include <Eigen/LU>
 #include <algorithm>
@@ -49,6 +51,7 @@ Design design_problem(const Problem& problem, const LinearModel& model, const Op
   options.operating_point = point;
   options.integral = problem.integral;
   options.input_limits = limits;
+  if (problem.discrete_surface) options.surface_period = control_period_of(problem.simulation);
   return design_controller(model, *designer, *law, options);
 }
 
@@ -157,12 +160,85 @@ std::unique_ptr<Controller> make_terminal(const Problem& problem, const Design& 
       build_law(problem, design.model.num_inputs()), build_smoothing(problem));
 }
 
+// What a sampled law does not combine with, refused at the key that chose it.
+void check_sampled(const Problem& problem, const Design& design, const ReachingLaw& law,
+                   const std::vector<ScheduledDesign>& schedule) {
+  const std::string how = to_string(problem.discretization);
+  const auto refuse = [&](const std::string& what) {
+    throw ParameterError("reaching", "discretization", "\"" + how + "\" " + what);
+  };
+  if (problem.discretization == Discretization::kEmulated) {
+    throw ParameterError("reaching", "discretization",
+                         "\"emulated\" does not apply to the '" + law.name() +
+                             "' law, which is defined on the sampled model only: set "
+                             "discretization = \"explicit\"");
+  }
+  if (law.sampled_only() && problem.discretization == Discretization::kImplicit) {
+    refuse("does not apply to the '" + law.name() +
+           "' law, which places s[k+1] = 0 and has no set-valued part: use \"explicit\"");
+  }
+  if (problem.discretization == Discretization::kImplicit && !law.has_implicit_step()) {
+    refuse("has no form for the '" + law.name() +
+           "' law; the implicit laws are constant_rate, exponential, unit_vector and "
+           "super_twisting: choose one, or use \"explicit\"");
+  }
+  if (!schedule.empty()) refuse("has no gain schedule: remove [schedule], or fly it emulated");
+  if (design.surface.terminal) {
+    refuse("does not combine with the '" + design.surface.designer +
+           "' surface, which is not linear: use lqr or pole_placement");
+  }
+  if (problem.integral_sliding) refuse("does not combine with integral_sliding: choose one");
+  if (problem.nonlinear_on == NonlinearOn::kState) {
+    throw ParameterError("reaching", "nonlinear_on",
+                         "\"state\" does not apply to a law on the sampled model, which acts on "
+                         "the error from the commanded steady state: remove nonlinear_on");
+  }
+  if (problem.discretization == Discretization::kImplicit) {
+    const std::unique_ptr<Smoothing> smoothing = build_smoothing(problem);
+    if (smoothing->width() > 0.0) {
+      throw ParameterError("smoothing", smoothing->name() == "unit_vector_delta" ? "delta" : "kind",
+                           "the implicit law solves the sign exactly and has no boundary layer: "
+                           "set [smoothing] kind = \"none\" (or delta = 0)");
+    }
+  }
+}
+
+// A law on the sampled nominal model at the control period.
+std::unique_ptr<Controller> make_sampled(const Problem& problem, const Design& design,
+                                         const std::vector<ScheduledDesign>& schedule) {
+  std::unique_ptr<ReachingLaw> law = build_law(problem, design.model.num_inputs());
+  check_sampled(problem, design, *law, schedule);
+  SampledLawOptions options;
+  options.delay = problem.simulation.control_delay;
+  options.predict_disturbance = problem.predict_disturbance;
+  const InputLimits& limits = design.input_limits;
+  const auto m = static_cast<Eigen::Index>(design.model.num_inputs());
+  if (static_cast<Eigen::Index>(limits.min.size()) == m &&
+      static_cast<Eigen::Index>(limits.max.size()) == m) {
+    options.u_min = Eigen::Map<const Eigen::VectorXd>(limits.min.data(), m);
+    options.u_max = Eigen::Map<const Eigen::VectorXd>(limits.max.data(), m);
+  }
+  const linalg::SampledModel sampled =
+      linalg::c2d(design.model.A, design.model.B, control_period_of(problem.simulation));
+  return make_sampled_controller(sliding_mode_gains(design), sampled, std::move(law),
+                                 build_smoothing(problem), problem.discretization, options);
+}
+
 }  // namespace
 
 std::unique_ptr<Controller> make_controller(const Problem& problem, const Design& design,
                                             const std::vector<ScheduledDesign>& schedule) {
   const Eigen::Index m = design.model.num_inputs();
   std::unique_ptr<Controller> controller;
+  const bool sampled =
+      problem.discretization != Discretization::kEmulated || build_law(problem, m)->sampled_only();
+  if (sampled && !design.integral) return make_sampled(problem, design, schedule);
+  if (sampled) {
+    controller = make_sampled(problem, design, schedule);
+    return make_integral_action_controller(design.integral->H, std::move(controller),
+                                           design.integral->limits,
+                                           design.L.leftCols(design.integral->H.rows()));
+  }
   if (design.surface.terminal) return make_terminal(problem, design, schedule);
   if (problem.integral_sliding) {
     if (problem.nonlinear_on == NonlinearOn::kState) {
@@ -240,6 +316,7 @@ PreparedProblem::PreparedProblem(LoadedPlant plant, Problem problem, OperatingMo
 
 void PreparedProblem::check_and_design() {
   problem_.simulation.x_op = operating_.point.x;
+  problem_.simulation.u_op = operating_.point.u;
   const std::vector<std::string>& states = plant_.info.state_names;
   for (const std::string& name : problem_.tracked_outputs) {
     if (!position_of(states, name)) {

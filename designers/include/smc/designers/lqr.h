@@ -24,9 +24,19 @@ class LqrDesigner final : public SurfaceDesigner {
   /// @throws CareError when the reduced Riccati equation has no stabilizing solution.
   Surface design(const linalg::RegularForm& rf) const override;
 
+  /// Minimizes Σ x[k]ᵀ Q x[k] over the sampled sliding motion (Q per sample, as MATLAB's
+  /// dlqr): the DARE of (Φ11, Φ12, Q11, Q22) with cross term Q12, K = (Q22 + Φ12ᵀ X Φ12)⁻¹
+  /// (Φ12ᵀ X Φ11 + Q21). Diagnostics as design()'s ("riccati_residual" of the DARE,
+  /// "dare_iterations").
+  /// @throws CareError when the reduced DARE has no stabilizing solution.
+  Surface design_discrete(const linalg::RegularForm& rf, double T) const override;
+
   const Eigen::MatrixXd& Q() const { return Q_; }
 
  private:
+  // T Q Tᵀ in rf's coordinates, scaled to max |Q_ij| = 1, checked against rf's n.
+  Eigen::MatrixXd regular_weight(const linalg::RegularForm& rf, double* scale) const;
+
   Eigen::MatrixXd Q_;
   double q_min_eigenvalue_ = 0.0;
 };

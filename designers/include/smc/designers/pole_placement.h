@@ -26,9 +26,15 @@ class PolePlacementDesigner final : public SurfaceDesigner {
   /// @throws DesignError if (A11, A12) is not controllable or placement fails.
   Surface design(const linalg::RegularForm& rf) const override;
 
+  /// Places the sampled sliding poles z = e^{s T} of the requested s on (Φ11, Φ12), the exact
+  /// discrete equivalents of the continuous poles. Throws as design().
+  Surface design_discrete(const linalg::RegularForm& rf, double T) const override;
+
   const Eigen::VectorXcd& poles() const { return poles_; }
 
  private:
+  Surface place_surface(const linalg::RegularForm& rf, const Eigen::VectorXcd& poles) const;
+
   Eigen::VectorXcd poles_;
 };
 

@@ -5,6 +5,8 @@
 #include <smc/core/reaching_law.h>
 #include <smc/core/smoothing.h>
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -30,6 +32,16 @@ class SwitchingRateLaw final : public DiagonalLaw {
   void psi(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
            Eigen::Ref<Eigen::VectorXd> psi) const override {
     for (Eigen::Index i = 0; i < s.size(); ++i) psi(i) = -k_(i) * smoothing.sign(s(i));
+  }
+  // Backward Euler per channel, (1 + T q) s' ∈ s − T k Sgn(s'): the soft threshold of s at
+  // T k, divided by 1 + T q. Zero once |s| ≤ T k.
+  bool has_implicit_step() const override { return true; }
+  void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
+                     Eigen::Ref<Eigen::VectorXd> s_next) override {
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      const double shrunk = std::max(std::abs(s(i)) - T * k_(i), 0.0);
+      s_next(i) = std::copysign(shrunk, s(i)) / (1.0 - T * Phi()(i, i));
+    }
   }
   // Every sign pattern of s occurs: input i peaks at Σ_j |(G B)⁻¹_ij| k_j.
   LawDesign design(const LawDesignContext& c) const override {

@@ -31,6 +31,27 @@ class SuperTwisting final : public detail::DiagonalLaw {
   }
   void reset() override { w_.setZero(); }
 
+  // Backward Euler of s' = −k1 |s|^½ Sgn s + w, w' = −k2 Sgn s, solved per channel in closed
+  // form: with a = s + T w, s' = 0 (and Sgn s' = a / (T² k2)) while |a| ≤ T² k2; otherwise
+  // |s'| = r² with r² + T k1 r = |a| − T² k2, sgn s' = sgn a.
+  bool has_implicit_step() const override { return true; }
+  void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
+                     Eigen::Ref<Eigen::VectorXd> s_next) override {
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      const double a = s(i) + T * w_(i);
+      const double reach = T * T * k2_(i);
+      if (std::abs(a) <= reach) {
+        s_next(i) = 0.0;
+        w_(i) -= T * k2_(i) * (a / reach);
+        continue;
+      }
+      const double b = T * k1_(i), c = std::abs(a) - reach;
+      const double r = 2.0 * c / (b + std::sqrt(b * b + 4.0 * c));  // The positive root.
+      s_next(i) = std::copysign(r * r, a);
+      w_(i) -= T * k2_(i) * std::copysign(1.0, a);
+    }
+  }
+
  private:
   Eigen::VectorXd k1_;
   Eigen::VectorXd k2_;

@@ -7,7 +7,11 @@
 #include <smc/core/uncertainty.h>
 #include <smc/core/unit_vector_law.h>
 #include <smc/linalg/lyap.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/small_product.h"
 
@@ -44,6 +48,13 @@ class UnitVectorReaching final : public ReachingLaw {
     for (Eigen::Index i = 0; i < v_.size(); ++i) psi(i) = gain * v_(i);
   }
 
+  bool has_implicit_step() const override { return true; }
+  void prepare_implicit(double T) override;
+  void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
+                     Eigen::Ref<Eigen::VectorXd> s_next) override;
+  int implicit_iterations() const override { return iterations_; }
+  int implicit_iteration_bound() const override { return bound_; }
+
   // u = L x + ρ N x / (‖M x‖ + δ) with the paper's own L = −Θ T2 T, and ρ from Eq. 22.
   LawDesign design(const LawDesignContext& c) const override {
     const UnitVectorGains g = unit_vector_law(c.regular_form, c.surface.K, lambda_);
@@ -69,7 +80,81 @@ class UnitVectorReaching final : public ReachingLaw {
   double rho_;
   Eigen::MatrixXd P1_;
   mutable Eigen::VectorXd v_;  // Work space: no allocation per sample.
+  // The implicit step: (I − T Λ)⁻¹, P1 = U diag(p) Uᵀ, the secular equation's λ_i = p_i⁻²,
+  // and work space.
+  Eigen::MatrixXd linear_step_, U_;
+  Eigen::VectorXd p_, lambda_sq_, c_, z_;
+  int iterations_ = 0, bound_ = 0;
+  double secular(double r, double Trho, double* slope) const;
 };
+
+void UnitVectorReaching::prepare_implicit(double T) {
+  const Eigen::Index m = lambda_.rows();
+  linear_step_ = (Eigen::MatrixXd::Identity(m, m) - T * lambda_).inverse();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(P1_);
+  U_ = eig.eigenvectors();
+  p_ = eig.eigenvalues();
+  lambda_sq_ = p_.cwiseInverse().cwiseAbs2();
+  c_.resize(m);
+  z_.resize(m);
+  // Bisection alone halves a bracket of relative width λmax / λmin − 1 down to one ulp.
+  bound_ =
+      64 + static_cast<int>(std::ceil(std::log2(lambda_sq_.maxCoeff() / lambda_sq_.minCoeff())));
+}
+
+// Σ c_i² / (λ_i r + Tρ)² − 1 and its slope in r.
+double UnitVectorReaching::secular(double r, double Trho, double* slope) const {
+  double f = -1.0, df = 0.0;
+  for (Eigen::Index i = 0; i < c_.size(); ++i) {
+    const double d = lambda_sq_(i) * r + Trho;
+    const double q = c_(i) * c_(i) / (d * d);
+    f += q;
+    df -= 2.0 * q * lambda_sq_(i) / d;
+  }
+  *slope = df;
+  return f;
+}
+
+// The linear part by backward Euler, ŝ = (I − T Λ)⁻¹ s, then the unit-vector part exactly:
+// z ∈ ŝ − T ρ P1 ∂‖P1 z‖. In v = P1 z this is P1⁻² v + T ρ ∂‖v‖ ∋ P1⁻¹ ŝ, the optimality
+// condition of a strongly convex problem: v = 0 while ‖P1⁻¹ ŝ‖ ≤ T ρ; otherwise, in P1's
+// eigenvectors, v_i = c_i / (λ_i + T ρ / r) with r = ‖v‖ the one root of the decreasing
+// Σ c_i² / (λ_i r + T ρ)² = 1 in [(‖c‖ − T ρ) / λmax, (‖c‖ − T ρ) / λmin]: Newton's steps kept
+// in that bracket, bisection where they leave it.
+void UnitVectorReaching::implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
+                                       Eigen::Ref<Eigen::VectorXd> s_next) {
+  iterations_ = 0;
+  z_.noalias() = linear_step_ * s;
+  c_.noalias() = U_.transpose() * z_;
+  c_.array() /= p_.array();  // c = Uᵀ P1⁻¹ ŝ.
+  const double Trho = T * rho_, norm = c_.norm();
+  if (norm <= Trho) {
+    s_next.setZero();
+    return;
+  }
+  double lo = (norm - Trho) / lambda_sq_.maxCoeff(), hi = (norm - Trho) / lambda_sq_.minCoeff();
+  // The function is convex and decreasing: from the right of the root a Newton step lands on
+  // its left, and from the left Newton's steps rise to it monotonically and quadratically.
+  // The bound caps the loop whatever rounding does.
+  const double eps = std::numeric_limits<double>::epsilon();
+  double r = 0.5 * (lo + hi), slope = 0.0;
+  while (iterations_ < bound_) {
+    ++iterations_;
+    const double f = secular(r, Trho, &slope);
+    if (f == 0.0) break;
+    (f > 0.0 ? lo : hi) = r;
+    if (hi - lo <= 4.0 * eps * hi) break;
+    const double newton = r - f / slope;
+    const double next = newton > lo && newton < hi ? newton : 0.5 * (lo + hi);
+    const bool converged = std::abs(next - r) <= 2.0 * eps * r;
+    r = next;
+    if (converged) break;
+  }
+  for (Eigen::Index i = 0; i < c_.size(); ++i) {
+    c_(i) = c_(i) / (lambda_sq_(i) + Trho / r) / p_(i);  // P1⁻¹ v, in the eigenvectors.
+  }
+  s_next.noalias() = U_ * c_;
+}
 
 // Λ3* from m diagonal entries or an m×m matrix.
 Eigen::MatrixXd lambda_matrix(const ParameterSet& p, Eigen::Index m) {

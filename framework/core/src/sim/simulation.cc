@@ -43,6 +43,11 @@ struct Simulation::State {
   bool finished = false;
 
   Eigen::VectorXd x, x_previous, measured, u, s, r, actual, lower, upper;
+  // With a computation delay: what the controller commands, and the commands still in flight
+  // (one column per pending sample, the oldest at `delay_head`).
+  Eigen::VectorXd commanded;
+  Eigen::MatrixXd in_flight;
+  Eigen::Index delay_head = 0;
   Eigen::VectorXd x_op;  // The operating state the state metrics measure from.
   // Views of x, u, s, r bound once they are sized (bind()) for the controller: binding a Ref
   // per call costs a construction and destruction. (The plant's `actual` gets a fresh Map: see
@@ -71,11 +76,20 @@ struct Simulation::State {
 
   double time(long long i) const { return static_cast<double>(i) * opt.dt; }
 
-  void bind() { views.emplace(Views{x, noise ? measured : x, u, r, u, s}); }
+  void bind() {
+    views.emplace(Views{x, noise ? measured : x, u, r, in_flight.cols() > 0 ? commanded : u, s});
+  }
 
   void sample_controller() {
     if (noise) noise->measure(x, measured);
     controller.sample(views->seen, views->r, control_every * opt.dt, views->u_out, views->s_out);
+    if (in_flight.cols() > 0) {  // u: the command of control_delay samples ago.
+      for (Eigen::Index j = 0; j < m; ++j) {
+        u(j) = in_flight(j, delay_head);
+        in_flight(j, delay_head) = commanded(j);
+      }
+      delay_head = delay_head + 1 == in_flight.cols() ? 0 : delay_head + 1;
+    }
     integrator->input_changed();
     for (Eigen::Index j = 0; j < m; ++j) record_u[j * record_count + control_samples] = u(j);
     for (Eigen::Index i = 0; i < ns; ++i) record_s[i * record_count + control_samples] = s(i);
@@ -218,6 +232,9 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
     st.disturbed = std::make_unique<detail::DisturbedPlant>(plant, options.disturbance);
   }
   st.u = Eigen::VectorXd::Zero(st.m);
+  if (options.u_op.size() == st.m) st.u = options.u_op;
+  st.commanded = st.u;
+  st.in_flight = st.u.replicate(1, options.control_delay);
   st.s = Eigen::VectorXd::Zero(st.ns);
   st.r = Eigen::VectorXd::Zero(st.p);
   st.actual = Eigen::VectorXd::Zero(st.m);

@@ -71,6 +71,12 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
                        "; give e.g. control_period = " + format_number(2.0 * o.dt));
     }
   }
+  if (o.control_delay < 0 || o.control_delay > kMaxControlDelay) {
+    throw refuse("control_delay", "must be a whole number of control periods in [0, " +
+                                      std::to_string(kMaxControlDelay) + "], got " +
+                                      std::to_string(o.control_delay) +
+                                      "; 1 is the delay of one computation step");
+  }
   // The integrator by name, and its parameters by kind; the values are checked when it is built.
   (void)resolve_component_parameters(find_component(integrators(), o.integrator, "integrator").info,
                                      o.integrator_parameters);
@@ -94,6 +100,10 @@ void validate(const SimulationOptions& o, Eigen::Index num_states, Eigen::Index 
   if ((o.x_op.size() != 0 && o.x_op.size() != num_states) || !o.x_op.allFinite()) {
     throw InvalidArgument("the operating state has " + plural(o.x_op.size(), "entry") +
                           " (or non-finite ones) for a plant of " + plural(num_states, "state"));
+  }
+  if ((o.u_op.size() != 0 && o.u_op.size() != num_inputs) || !o.u_op.allFinite()) {
+    throw InvalidArgument("the operating input has " + plural(o.u_op.size(), "entry") +
+                          " (or non-finite ones) for a plant of " + plural(num_inputs, "input"));
   }
   validate(o.noise, num_states);
   validate(o.disturbance, num_states, num_inputs);

@@ -77,6 +77,14 @@ study::Choice read_smoothing(const Section& smoothing, double* width = nullptr);
 /// command; the paper's Eq. 21 is "state").
 NonlinearOn nonlinear_on(const Section& reaching);
 
+/// [reaching] discretization: "emulated" (default), "explicit" or "implicit".
+/// @throws ConfigError for any other word, with the nearest.
+Discretization discretization(const Section& reaching);
+
+/// [surface] domain: false for "continuous" (default), true for "discrete".
+/// @throws ConfigError for any other word, with the nearest.
+bool surface_domain(const Section& surface);
+
 /// The TOML text of the embedded default: the paper's example 2 on the aircraft plant.
 const char* default_design_config();
 

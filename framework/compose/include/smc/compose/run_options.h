@@ -31,7 +31,7 @@ study::Choice read_reference(const Section& reference);
 /// state metrics measure from it (empty: the origin).
 /// @throws ConfigError at the offending key.
 void read_simulation(const Section& s, const PlantInfo& info, Eigen::Index commands,
-                     SimulationOptions& options, const Eigen::VectorXd& x_op = {});
+                     SimulationOptions& options, const OperatingPoint& op = {});
 
 /// [simulation.noise] (std and bias per state, by name or one per state; bandwidth_hz; seed):
 /// the measurement error w. Empty when absent. @throws ConfigError at the offending key.

@@ -32,6 +32,9 @@ struct DesignOptions {
   bool integral = false;
   /// The plant's input limits, which the integral action's anti-windup respects.
   InputLimits input_limits;
+  /// > 0: the surface is designed on the ZOH model at this period
+  /// (SurfaceDesigner::design_discrete(), `[surface] domain = "discrete"`); 0: continuous.
+  double surface_period = 0.0;
 };
 
 /// Everything the chain computes.
@@ -53,6 +56,8 @@ struct Design {
   /// (x_r first, zero at the operating point), and F = Ω22 − L_x Ω12 with L_x the columns of
   /// L on x: the integrals rest at zero on the nominal plant.
   std::optional<IntegralAction> integral;
+  /// The plant's input limits (DesignOptions::input_limits), which a sampled law respects.
+  InputLimits input_limits;
 };
 
 /// Runs the chain on a validated model for the law `law` (whose size must be m).

@@ -46,6 +46,40 @@ class ReachingLaw {
   /// Clears the law's own state.
   virtual void reset() {}
 
+  /// The law on the sampled nominal model, explicitly (forward Euler, Gao, Wang & Homaifa
+  /// 1995): s_next = s + T (Φ s + ψ(s)), the sliding variable the control places at the next
+  /// sample; then advance(s, smoothing, T). For the exponential law this is Gao's discrete
+  /// reaching law (1 − qT) s − kT sgn s. Must not allocate.
+  virtual void explicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+                             double T, Eigen::Ref<Eigen::VectorXd> s_next);
+
+  /// True for a law that has implicit_step().
+  virtual bool has_implicit_step() const { return false; }
+
+  /// Readies implicit_step() for the period T (factors that depend on T). Call once before
+  /// the run, not per sample; may allocate.
+  virtual void prepare_implicit(double /*T*/) {}
+
+  /// The law on the sampled nominal model, implicitly (backward Euler, Acary & Brogliato 2010):
+  /// s_next solves s_next ∈ s + T (Φ s_next + ψ(s_next)) with every sign and unit vector
+  /// set-valued at zero (so s_next is exactly 0 once the step can reach it), and the law's own
+  /// state advances with it. The unit-vector law steps its linear part first,
+  /// ŝ = (I − T Φ)⁻¹ s, then solves s_next ∈ ŝ + T ψ(s_next) exactly. No smoothing. Only where has_implicit_step(), after
+  /// prepare_implicit(T). Must not allocate, and any inner solve stops within
+  /// implicit_iteration_bound() iterations.
+  virtual void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
+                             Eigen::Ref<Eigen::VectorXd> s_next);
+
+  /// The iterations of the last implicit_step()'s inner solve (0 for a closed form).
+  virtual int implicit_iterations() const { return 0; }
+
+  /// The most iterations implicit_step() can take (0 for a closed form).
+  virtual int implicit_iteration_bound() const { return 0; }
+
+  /// True for a law defined only on the sampled model (discrete_equivalent): it has no
+  /// continuous-time form to emulate.
+  virtual bool sampled_only() const { return false; }
+
   /// What the law computes at design time once the surface is known. The default reports Φ
   /// as "Phi" and leaves L to the chain; the unit-vector law adds P1, M, N, ρ and its bound.
   /// @throws InvalidArgument or DesignError when the law cannot serve this surface.
@@ -86,6 +120,11 @@ std::unique_ptr<ReachingLaw> make_power_rate_reaching(const Eigen::VectorXd& k, 
 /// @throws ParameterError for sizes or values out of range.
 std::unique_ptr<ReachingLaw> make_super_twisting_reaching(const Eigen::VectorXd& k1,
                                                           const Eigen::VectorXd& k2);
+
+/// Utkin's discrete equivalent control (Utkin 1993; Utkin, Guldner & Shi, ch. 9): on the
+/// sampled nominal model the control places s[k+1] = 0, scaled into the input limits when it is
+/// beyond them. Only on the sampled model (sampled_only()); Φ = 0 and ψ = 0.
+std::unique_ptr<ReachingLaw> make_discrete_equivalent_reaching(Eigen::Index m);
 
 /// Double power: ṡ = −(k1 |s|^α1 + k2 |s|^α2) sgn s per component (k1, k2 > 0,
 /// 0 < α1 < 1 < α2 ≤ 10): fixed-time reaching.

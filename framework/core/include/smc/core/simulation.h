@@ -22,6 +22,10 @@ struct SimulationOptions {
   double t_final = 10.0;        ///< > 0, a multiple of dt.
   double dt = 1e-3;             ///< Integration step (RK4) or metric/log grid (dopri5), > 0.
   double control_period = 0.0;  ///< ZOH period, a multiple of dt; 0 means dt.
+  /// Computation delay, in control periods (0 to kMaxControlDelay): the input the controller
+  /// computes at sample k reaches the plant at sample k + control_delay. Until the first one
+  /// arrives the plant holds u_op.
+  int control_delay = 0;
   /// The integrator, a member of integrators(): "rk4" (fixed-step classic Runge-Kutta) or
   /// "dopri5" (Dormand-Prince 5(4) with error control, Boost.Odeint).
   std::string integrator = kDefaultIntegrator;
@@ -30,6 +34,8 @@ struct SimulationOptions {
   Eigen::VectorXd x0;  ///< Initial state (size n); empty means x_op.
   /// The plant's operating state (size n, empty for 0): the `states` metrics measure x − x_op.
   Eigen::VectorXd x_op;
+  /// The plant's operating input (size m, empty for 0): what a delayed loop holds at the start.
+  Eigen::VectorXd u_op;
   int output_every = 1;        ///< Log every k-th step (≥ 1); the last instant is always logged.
   bool log_trajectory = true;  ///< False: metrics only, the trajectory keeps no rows.
   double divergence_limit = 1e6;  ///< A state beyond ±limit ends the run as diverged; ≤ 1e100.
@@ -41,6 +47,9 @@ struct SimulationOptions {
   MeasurementNoise noise;   ///< w: what the controller's measurement adds to the state.
   Disturbance disturbance;  ///< v: what acts on the plant besides the controller.
 };
+
+/// Longest computation delay SimulationOptions::control_delay accepts, in control periods.
+inline constexpr int kMaxControlDelay = 100;
 
 /// Largest magnitude a signal (state, input, sliding variable, command) may reach in a run:
 /// beyond it, squares and sums of the metrics could overflow, so the run ends as diverged.
@@ -67,11 +76,12 @@ struct TrackedReference {
 /// without allocating the run's buffers. The integrator is checked by name and its parameters
 /// by name and kind; their values are checked when the Simulation builds it.
 /// @throws ParameterError with component() "simulation" and parameter() the option (dt ≤ 0,
-///         control_period < dt or not a multiple of it, t_final not a multiple of dt or more
+///         control_period < dt or not a multiple of it, control_delay outside
+///         [0, kMaxControlDelay], t_final not a multiple of dt or more
 ///         than max_steps steps, initial_state of the wrong size, too much memory, an unknown
 ///         integrator, ...); the detail says the fix. ParameterError from the integrator for
 ///         a parameter it does not take.
-/// @throws InvalidArgument for an operating state of the wrong size, or bad noise or
+/// @throws InvalidArgument for an operating state or input of the wrong size, or bad noise or
 ///         disturbance (see perturbation.h).
 void validate(const SimulationOptions& options, Eigen::Index num_states,
               Eigen::Index num_inputs = 1, Eigen::Index commands = 0);

@@ -25,6 +25,12 @@ struct Surface {
   /// A terminal designer's surface (terminal_surface.h): G is then its linear-equivalent
   /// surface, and the simulation flies the terminal one.
   std::optional<TerminalSurface> terminal;
+  /// > 0 for a surface designed on the sampled model at this period (SurfaceDesigner::
+  /// design_discrete()); G, K and sliding_poles are then re-expressed on the continuous
+  /// regular form (sliding_poles: of the continuous sliding motion on that surface).
+  double sample_period = 0.0;
+  /// With sample_period: eig(Φ11 − Φ12 K_d), the sampled sliding motion's poles (|z| < 1).
+  Eigen::VectorXcd discrete_poles;
 };
 
 /// Designs K for the reduced-order system q̇1 = A11 q1 + A12 q2 (q2 as the virtual input).
@@ -40,6 +46,13 @@ class SurfaceDesigner {
   /// @throws InvalidArgument when the designer's options do not fit the plant's sizes.
   /// @throws DesignError (or CareError) when the design cannot be done.
   virtual Surface design(const linalg::RegularForm& rf) const = 0;
+
+  /// Designs the surface on the regular form of the sampled model x[k+1] = Φ x + Γ u at period
+  /// T (`rf` holds Φ11, Φ12, ... in place of A11, A12, ...): K for the reduced discrete system
+  /// q1[k+1] = Φ11 q1 + Φ12 q2, whose poles lie inside the unit circle.
+  /// @throws ParameterError ("surface", "domain") for a designer with no discrete-time design
+  ///         (the default); as design() otherwise.
+  virtual Surface design_discrete(const linalg::RegularForm& rf, double T) const;
 };
 
 /// Builds the Surface record from K: G = [K I] T and the sliding poles eig(A11 − A12 K).

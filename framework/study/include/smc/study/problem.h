@@ -8,6 +8,7 @@
 #include <smc/core/metrics.h>
 #include <smc/core/parameters.h>
 #include <smc/core/reaching_law.h>
+#include <smc/core/sampled_controller.h>
 #include <smc/core/simulation.h>
 #include <smc/core/smoothing.h>
 #include <smc/core/trim.h>
@@ -50,6 +51,14 @@ struct Problem {
   /// Integral sliding mode (smc/core/integral_sliding.h): σ = G (x̃ − x̃(0) − ∫(A x̃ + B u_0)),
   /// zero from the first sample. Not with a schedule.
   bool integral_sliding = false;
+  /// Design the surface on the ZOH model at the control period (`[surface] domain =
+  /// "discrete"`; lqr and pole_placement) instead of the continuous model.
+  bool discrete_surface = false;
+  /// How the law is flown: emulated (the continuous law, sampled and held), or on the sampled
+  /// model, explicitly or implicitly (sampled_controller.h).
+  Discretization discretization = Discretization::kEmulated;
+  /// A sampled law's prediction of the disturbance from the last sample (SampledLawOptions).
+  bool predict_disturbance = true;
   /// The command signal (from references()) of the first tracked output, if it is flown.
   std::optional<Choice> reference;
   std::optional<UncertaintyBounds> uncertainty;  ///< For the law's bound on its gain.
@@ -61,6 +70,11 @@ struct Problem {
   SettleOptions settle;       ///< The settled test's tolerances.
   Requirements requirements;  ///< What a run must meet.
 };
+
+/// The control period of `options`: control_period, or dt when it is 0.
+inline double control_period_of(const SimulationOptions& options) {
+  return options.control_period > 0.0 ? options.control_period : options.dt;
+}
 
 /// Changes to a Problem, each "<group>.<parameter>" with group designer (or surface),
 /// reaching (or law), smoothing or reference: {"reaching.rho", 5.0}.
