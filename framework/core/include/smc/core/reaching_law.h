@@ -64,9 +64,9 @@ class ReachingLaw {
   /// s_next solves s_next ∈ s + T (Φ s_next + ψ(s_next)) with every sign and unit vector
   /// set-valued at zero (so s_next is exactly 0 once the step can reach it), and the law's own
   /// state advances with it. The unit-vector law steps its linear part first,
-  /// ŝ = (I − T Φ)⁻¹ s, then solves s_next ∈ ŝ + T ψ(s_next) exactly. No smoothing. Only where has_implicit_step(), after
-  /// prepare_implicit(T). Must not allocate, and any inner solve stops within
-  /// implicit_iteration_bound() iterations.
+  /// ŝ = (I − T Φ)⁻¹ s, then solves s_next ∈ ŝ + T ψ(s_next) exactly. No smoothing. Only where
+  /// has_implicit_step(), after prepare_implicit(T). Must not allocate, and any inner solve stops
+  /// within implicit_iteration_bound() iterations.
   virtual void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
                              Eigen::Ref<Eigen::VectorXd> s_next);
 
