@@ -1,8 +1,12 @@
-# Floor 1: pure numerical linear algebra (regular form, CARE, Lyapunov, placement, Schur, SVD).
+# Floor 1: pure numerical linear algebra (regular form, CARE, DARE, Lyapunov, placement,
+# Schur, SVD, matrix exponential and ZOH discretization).
 add_library(smc_linalg STATIC
   src/balance.cc
+  src/c2d.cc
   src/care.cc
   src/ctrb.cc
+  src/dare.cc
+  src/expm.cc
   src/factor.cc
   src/lyap.cc
   src/pinv.cc

@@ -1,8 +1,11 @@
 smc_add_test(smc_linalg_tests
   SOURCES
     linalg/balance_test.cc
+    linalg/c2d_test.cc
     linalg/care_test.cc
     linalg/ctrb_test.cc
+    linalg/dare_test.cc
+    linalg/expm_test.cc
     linalg/factor_test.cc
     linalg/lyap_test.cc
     linalg/pinv_test.cc
