@@ -23,9 +23,8 @@ namespace {
 using Complex = std::complex<double>;
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr int kMaxDoublings = 100;   // SDA converges quadratically: ~10-30 steps in practice.
-constexpr int kMaxRefinements = 2;   // Newton steps on an accurate X.
-constexpr int kMaxNewtonSteps = 40;  // Hewer's iteration from the regularized solution.
+constexpr int kMaxDoublings = 100;   // SDA converges quadratically: 5 to 30 steps in practice.
+constexpr int kMaxNewtonSteps = 40;  // Per Newton phase (refinement, Hewer's iteration).
 constexpr double kRefineTolerance = 1e-13;  // Refine while the residual is above this.
 constexpr double kAcceptResidual = 1e-10;   // A residual above this is a failure.
 
@@ -148,11 +147,13 @@ std::optional<Eigen::MatrixXd> newton_step(const Problem& p, const Eigen::Matrix
   return symmetric_part(X + *delta);
 }
 
-// Newton steps kept only while they lower the residual, up to `max_steps`, until the residual
-// is below kRefineTolerance. Returns the steps kept.
-int refine(const Problem& p, Eigen::MatrixXd& X, Evaluation& ev, int max_steps) {
+// Newton steps kept only while they lower the residual, until it is below kRefineTolerance:
+// one or two after an accurate doubling. Doubling is less accurate when Q does not see an
+// unstable mode (outside its convergence theory, 1e-4 residuals were seen); quadratic
+// convergence then takes a few more. Returns the steps kept.
+int refine(const Problem& p, Eigen::MatrixXd& X, Evaluation& ev) {
   int steps = 0;
-  while (steps < max_steps && !(ev.normalized <= kRefineTolerance)) {
+  while (steps < kMaxNewtonSteps && !(ev.normalized <= kRefineTolerance)) {
     const std::optional<Eigen::MatrixXd> candidate = newton_step(p, X, ev);
     if (!candidate) break;
     Evaluation cev = evaluate(p, *candidate);
@@ -309,7 +310,7 @@ DareSolution dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
   if (sda.converged) {
     Eigen::MatrixXd X = sda.X;
     Evaluation ev = evaluate(p, X);
-    iterations += refine(p, X, ev, kMaxRefinements);
+    iterations += refine(p, X, ev);
     if (std::optional<DareSolution> sol = accept(p, X, ev, iterations)) return *sol;
   }
 
@@ -330,7 +331,7 @@ DareSolution dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
     Evaluation ev = evaluate(p, X);
     if (const std::optional<int> steps = hewer(p, X, ev)) {
       iterations += *steps;
-      iterations += refine(p, X, ev, kMaxRefinements);
+      iterations += refine(p, X, ev);
       if (std::optional<DareSolution> sol = accept(p, X, ev, iterations)) return *sol;
     }
     residual = ev.normalized;

@@ -1,5 +1,6 @@
 #include <smc/base/error.h>
 #include <smc/base/format.h>
+#include <smc/linalg/balance.h>
 #include <smc/linalg/expm.h>
 #include <array>
 #include <cmath>
@@ -12,7 +13,7 @@ namespace smc::linalg {
 
 namespace {
 
-// θ_m of Higham (2005), Table 2.3: the largest ‖A‖₁ for which the [m/m] Padé approximant has
+// θ_m of Higham (2005): the largest ‖A‖₁ for which the [m/m] Padé approximant has
 // backward error ≤ 2⁻⁵³.
 constexpr std::array<double, 4> kTheta = {1.495585217958292e-2, 2.539398330063230e-1,
                                           9.504178996162932e-1, 2.097847961257068e0};
@@ -84,6 +85,28 @@ Eigen::MatrixXd pade13(const Eigen::MatrixXd& A) {
   return pade_quotient(A * odd, V);
 }
 
+// e^A by the Padé degree that ‖A‖₁ allows, or by scaling, r₁₃ and squaring.
+Eigen::MatrixXd scaled_pade(const Eigen::MatrixXd& A) {
+  const double norm = norm1(A);
+  if (norm <= kTheta[0]) return pade_low(A, kB3);
+  if (norm <= kTheta[1]) return pade_low(A, kB5);
+  if (norm <= kTheta[2]) return pade_low(A, kB7);
+  if (norm <= kTheta[3]) return pade_low(A, kB9);
+  // s = ⌈log₂(‖A‖₁ / θ₁₃)⌉, so that ‖A / 2ˢ‖₁ ≤ θ₁₃; the scaling by 2⁻ˢ is exact.
+  const double ratio = norm / kTheta13;
+  const double s_real =
+      std::isfinite(ratio) ? std::ceil(std::log2(ratio)) : std::numeric_limits<double>::infinity();
+  if (!(s_real <= kMaxSquarings)) {
+    throw InvalidArgument("expm: ‖A‖₁ = " + format_number(norm) +
+                          " needs more than 1000 squarings; e^A would overflow or lose all "
+                          "accuracy. Scale the problem (e.g. a shorter time step)");
+  }
+  const int s = static_cast<int>(std::max(0.0, s_real));
+  Eigen::MatrixXd E = pade13(A * std::ldexp(1.0, -s));
+  for (int k = 0; k < s && E.allFinite(); ++k) E = (E * E).eval();
+  return E;
+}
+
 }  // namespace
 
 Eigen::MatrixXd expm(const Eigen::MatrixXd& A) {
@@ -94,32 +117,19 @@ Eigen::MatrixXd expm(const Eigen::MatrixXd& A) {
   if (!A.allFinite()) throw InvalidArgument("expm: A has NaN or infinite entries");
   if (A.size() == 0) return A;
 
-  const double norm = norm1(A);
+  // Balancing, D⁻¹ A D with D a diagonal of powers of 2, is exact. Where it lowers ‖A‖₁ it
+  // lowers s, and a badly scaled A (entries of very different sizes) loses much less to the
+  // squarings; elsewhere it is skipped (it can raise the norm of a well-scaled A).
+  Eigen::MatrixXd balanced = A;
+  const Eigen::VectorXd d = balance(balanced);
   Eigen::MatrixXd E;
-  if (norm <= kTheta[0]) {
-    E = pade_low(A, kB3);
-  } else if (norm <= kTheta[1]) {
-    E = pade_low(A, kB5);
-  } else if (norm <= kTheta[2]) {
-    E = pade_low(A, kB7);
-  } else if (norm <= kTheta[3]) {
-    E = pade_low(A, kB9);
+  if (norm1(balanced) < norm1(A)) {
+    E = d.asDiagonal() * scaled_pade(balanced) * d.cwiseInverse().asDiagonal();
   } else {
-    // s = ⌈log₂(‖A‖₁ / θ₁₃)⌉, so that ‖A / 2ˢ‖₁ ≤ θ₁₃; the scaling by 2⁻ˢ is exact.
-    const double ratio = norm / kTheta13;
-    const double s_real = std::isfinite(ratio) ? std::ceil(std::log2(ratio))
-                                               : std::numeric_limits<double>::infinity();
-    if (!(s_real <= kMaxSquarings)) {
-      throw InvalidArgument("expm: ‖A‖₁ = " + format_number(norm) +
-                            " needs more than 1000 squarings; e^A would overflow or lose all "
-                            "accuracy. Scale the problem (e.g. a shorter time step)");
-    }
-    const int s = static_cast<int>(std::max(0.0, s_real));
-    E = pade13(A * std::ldexp(1.0, -s));
-    for (int k = 0; k < s && E.allFinite(); ++k) E = (E * E).eval();
+    E = scaled_pade(A);
   }
   if (!E.allFinite()) {
-    throw InvalidArgument("expm: e^A overflows (‖A‖₁ = " + format_number(norm) +
+    throw InvalidArgument("expm: e^A overflows (‖A‖₁ = " + format_number(norm1(A)) +
                           "): its entries exceed the range of double (about 1.8e308). Scale the "
                           "problem (e.g. a shorter time step)");
   }

@@ -23,10 +23,11 @@ struct DareSolution {
 ///
 /// Method: the cross term is removed (A − B R⁻¹ Nᵀ, Q − N R⁻¹ Nᵀ), the structure-preserving
 /// doubling algorithm (Chu, Fan and Lin 2005; at most 100 steps, quadratically convergent)
-/// solves the result, and up to two Newton-Hewer steps (each a Stein equation solved on a
-/// complex Schur form) refine X while the residual is above 1e-13. When doubling does not give
-/// a stabilizing X (an unstable mode that Q does not see, e.g. Q = 0), Hewer's iteration
-/// (at most 40 steps) starts from the solution for Q − N R⁻¹ Nᵀ + δ I instead.
+/// solves the result, and Newton-Hewer steps (each a Stein equation solved on a complex Schur
+/// form; one or two as a rule) refine X while they lower a residual above 1e-13. When that
+/// gives no stabilizing X (an unstable mode that Q does not see, e.g. Q = 0, can stop doubling
+/// at a non-stabilizing solution), Hewer's iteration (at most 40 steps) starts from the solution
+/// for Q − N R⁻¹ Nᵀ + δ I instead, δ = max(‖Q − N R⁻¹ Nᵀ‖_F, ‖R‖_F / ‖B‖_F²).
 /// @throws InvalidArgument for sizes, non-finite entries, asymmetric Q or R, R not definite.
 /// @throws CareError kUnstabilizable when (A, B) has a mode on or outside the unit circle that
 ///         B cannot reach, kImaginaryAxis when the symplectic pencil has eigenvalues on the
