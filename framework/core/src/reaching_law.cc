@@ -20,6 +20,18 @@ void ReachingLaw::explicit_step(const Eigen::Ref<const Eigen::VectorXd>& s,
   advance(s, smoothing, T);
 }
 
+bool ReachingLaw::step_reaches_zero(const Eigen::Ref<const Eigen::VectorXd>& s,
+                                    const Smoothing& smoothing, double T, bool implicit,
+                                    Eigen::Ref<Eigen::VectorXd> work) const {
+  if (implicit) return false;
+  psi(s, smoothing, work);
+  work.noalias() += Phi() * s;
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    if ((s(i) + T * work(i)) * s(i) > 0.0) return false;
+  }
+  return true;
+}
+
 void ReachingLaw::implicit_step(const Eigen::Ref<const Eigen::VectorXd>& /*s*/, double /*T*/,
                                 Eigen::Ref<Eigen::VectorXd> /*s_next*/) {
   throw InvalidArgument("reaching law '" + name() + "' has no implicit discretization");

@@ -176,14 +176,19 @@ TEST(ImplicitRelay, WithoutPredictionRestsAtTheDisturbanceOfOneSample) {
 }
 
 // A computation delay of 1 or 3 samples is predicted over the inputs in flight: s = 0 exactly
-// all the same (and the disturbance learnt).
+// all the same, once the disturbance is learnt, and u = −d. (Three samples of a disturbance of
+// 0.8 k move s by 4 T d = 1.6 T k, beyond the relay's one-sample reach T k: the prediction
+// itself brings it back within reach.)
 TEST(ImplicitRelay, PredictsAComputationDelay) {
+  const double k = 2.0, T = 1e-3;
   for (const int delay : {1, 3}) {
-    SCOPED_TRACE("delay = " + std::to_string(delay));
-    const double k = 2.0, d = 0.8, T = 1e-3;
-    const RelayRun r = fly_relay(Discretization::kImplicit, true, k, d, T, delay);
-    for (Eigen::Index i = r.s.size() / 2; i < r.s.size(); ++i) {
-      ASSERT_NEAR(r.s(i), 0.0, 1e-12) << "sample " << i;
+    for (const double d : {0.3, 0.8}) {
+      SCOPED_TRACE("delay = " + std::to_string(delay) + ", d = " + std::to_string(d));
+      const RelayRun r = fly_relay(Discretization::kImplicit, true, k, d, T, delay);
+      for (Eigen::Index i = r.s.size() / 2; i < r.s.size(); ++i) {
+        ASSERT_NEAR(r.s(i), 0.0, 1e-12) << "sample " << i;
+        ASSERT_NEAR(r.u(i), -d, 1e-9) << "sample " << i;
+      }
     }
   }
 }

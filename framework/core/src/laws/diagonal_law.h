@@ -36,6 +36,14 @@ class SwitchingRateLaw final : public DiagonalLaw {
   // Backward Euler per channel, (1 + T q) s' ∈ s − T k Sgn(s'): the soft threshold of s at
   // T k, divided by 1 + T q. Zero once |s| ≤ T k.
   bool has_implicit_step() const override { return true; }
+  bool step_reaches_zero(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+                         double T, bool implicit, Eigen::Ref<Eigen::VectorXd> work) const override {
+    if (!implicit) return ReachingLaw::step_reaches_zero(s, smoothing, T, false, work);
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      if (std::abs(s(i)) > T * k_(i)) return false;
+    }
+    return true;
+  }
   void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
                      Eigen::Ref<Eigen::VectorXd> s_next) override {
     for (Eigen::Index i = 0; i < s.size(); ++i) {

@@ -25,6 +25,11 @@ class DiscreteEquivalent final : public detail::DiagonalLaw {
     s_next.setZero();
   }
   bool sampled_only() const override { return true; }
+  bool step_reaches_zero(const Eigen::Ref<const Eigen::VectorXd>& /*s*/,
+                         const Smoothing& /*smoothing*/, double /*T*/, bool /*implicit*/,
+                         Eigen::Ref<Eigen::VectorXd> /*work*/) const override {
+    return true;
+  }
   LawDesign design(const LawDesignContext& c) const override {
     LawDesign d = ReachingLaw::design(c);
     d.formula = "u[k] = (G Gamma)^-1 (0 - G Phi x[k]): s[k+1] = 0, scaled into the input limits";

@@ -35,6 +35,14 @@ class SuperTwisting final : public detail::DiagonalLaw {
   // form: with a = s + T w, s' = 0 (and Sgn s' = a / (T² k2)) while |a| ≤ T² k2; otherwise
   // |s'| = r² with r² + T k1 r = |a| − T² k2, sgn s' = sgn a.
   bool has_implicit_step() const override { return true; }
+  bool step_reaches_zero(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+                         double T, bool implicit, Eigen::Ref<Eigen::VectorXd> work) const override {
+    if (!implicit) return ReachingLaw::step_reaches_zero(s, smoothing, T, false, work);
+    for (Eigen::Index i = 0; i < s.size(); ++i) {
+      if (std::abs(s(i) + T * w_(i)) > T * T * k2_(i)) return false;
+    }
+    return true;
+  }
   void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
                      Eigen::Ref<Eigen::VectorXd> s_next) override {
     for (Eigen::Index i = 0; i < s.size(); ++i) {

@@ -49,6 +49,8 @@ class UnitVectorReaching final : public ReachingLaw {
   }
 
   bool has_implicit_step() const override { return true; }
+  bool step_reaches_zero(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
+                         double T, bool implicit, Eigen::Ref<Eigen::VectorXd> work) const override;
   void prepare_implicit(double T) override;
   void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
                      Eigen::Ref<Eigen::VectorXd> s_next) override;
@@ -100,6 +102,20 @@ void UnitVectorReaching::prepare_implicit(double T) {
   // Bisection alone halves a bracket of relative width λmax / λmin − 1 down to one ulp.
   bound_ =
       64 + static_cast<int>(std::ceil(std::log2(lambda_sq_.maxCoeff() / lambda_sq_.minCoeff())));
+}
+
+// The implicit step is zero while ‖P1⁻¹ (I − T Λ)⁻¹ s‖ ≤ T ρ (after prepare_implicit(T)).
+bool UnitVectorReaching::step_reaches_zero(const Eigen::Ref<const Eigen::VectorXd>& s,
+                                           const Smoothing& smoothing, double T, bool implicit,
+                                           Eigen::Ref<Eigen::VectorXd> work) const {
+  if (!implicit) return ReachingLaw::step_reaches_zero(s, smoothing, T, false, work);
+  work.noalias() = linear_step_ * s;
+  double norm2 = 0.0;
+  for (Eigen::Index i = 0; i < work.size(); ++i) {
+    const double c = U_.col(i).dot(work) / p_(i);
+    norm2 += c * c;
+  }
+  return std::sqrt(norm2) <= T * rho_;
 }
 
 // Σ c_i² / (λ_i r + Tρ)² − 1 and its slope in r.

@@ -102,23 +102,29 @@ class SampledController final : public Controller {
               Eigen::Ref<Eigen::VectorXd> u, Eigen::Ref<Eigen::VectorXd> s) override {
     deviation(x, r);
     s.noalias() = G_ * e_;
-    if (predict_ && started_) {  // ŵ from the last sample's one-step prediction.
+    const bool implicit = discretization_ == Discretization::kImplicit;
+    // ŵ from the last sample's one-step prediction, after a sample within the limits (against
+    // a saturated actuator the error is not the disturbance, and cancelling it would wind up).
+    const bool predicted = predict_ && started_ && !limited_;
+    if (predicted) {
       z_.noalias() = Phi_ * e_previous_;
       z_.noalias() += Gamma_ * applied_previous_;
       s_hat_.noalias() = G_ * z_;
       s_hat_ = s - s_hat_;
       w_hat_.noalias() = Wd_ * s_hat_;
+    } else {
+      w_hat_.setZero();
     }
-    // e at the sample the new input first acts, from the inputs still in flight.
-    z_ = e_;
-    for (Eigen::Index j = 0; j < in_flight_.cols(); ++j) {
-      v_ = in_flight_.col((head_ + j) % in_flight_.cols()) + w_hat_;
-      z_next_.noalias() = Phi_ * z_;
-      z_next_.noalias() += Gamma_ * v_;
-      z_ = z_next_;
+    predict_ahead();
+    // Used only while sliding, within reach of s = 0 in delay + 1 steps: in the reaching phase
+    // the error also holds what the model misses far from the surface (an actuator's own
+    // saturation, say).
+    s_hat_ = s_z_ / static_cast<double>(in_flight_.cols() + 1);
+    if (predicted && !law_->step_reaches_zero(s_hat_, *smoothing_, T_, implicit, s_next_)) {
+      w_hat_.setZero();
+      predict_ahead();
     }
-    s_z_.noalias() = G_ * z_;
-    if (discretization_ == Discretization::kImplicit) {
+    if (implicit) {
       law_->implicit_step(s_z_, T_, s_next_);
     } else {
       law_->explicit_step(s_z_, *smoothing_, T_, s_next_);
@@ -126,7 +132,7 @@ class SampledController final : public Controller {
     s_next_.noalias() -= GPhi_ * z_;
     v_.noalias() = Wd_ * s_next_;
     v_ -= w_hat_;
-    limit();
+    limited_ = limit();
     for (Eigen::Index j = 0; j < m_; ++j) u(j) = base_(j) + v_(j);
     // What the plant receives over the coming period, for the next prediction.
     if (in_flight_.cols() > 0) {
@@ -147,9 +153,23 @@ class SampledController final : public Controller {
     applied_previous_.setZero();
     head_ = 0;
     started_ = false;
+    limited_ = false;
   }
 
  private:
+  // z = e at the sample the new input first acts, from the inputs still in flight (and ŵ),
+  // and s_z = G z.
+  void predict_ahead() {
+    z_ = e_;
+    for (Eigen::Index j = 0; j < in_flight_.cols(); ++j) {
+      v_ = in_flight_.col((head_ + j) % in_flight_.cols()) + w_hat_;
+      z_next_.noalias() = Phi_ * z_;
+      z_next_.noalias() += Gamma_ * v_;
+      z_ = z_next_;
+    }
+    s_z_.noalias() = G_ * z_;
+  }
+
   // e = x̃ − X_ss r̃ and the equilibrium input base = u_op + U_ss r̃.
   void deviation(const Eigen::Ref<const Eigen::VectorXd>& x,
                  const Eigen::Ref<const Eigen::VectorXd>& r) {
@@ -169,9 +189,10 @@ class SampledController final : public Controller {
   }
 
   // v scaled by the largest λ ∈ [0, 1] that keeps base + λ v within the limits, then the
-  // per-channel clip the plant applies: v is what the plant receives beyond base.
-  void limit() {
-    if (u_min_.size() == 0) return;
+  // per-channel clip the plant applies: v is what the plant receives beyond base. True when
+  // that changed v.
+  bool limit() {
+    if (u_min_.size() == 0) return false;
     double lambda = 1.0;
     for (Eigen::Index j = 0; j < m_; ++j) {
       const double u = base_(j) + v_(j);
@@ -179,9 +200,13 @@ class SampledController final : public Controller {
       if (u < u_min_(j) && v_(j) < 0.0) lambda = std::min(lambda, (u_min_(j) - base_(j)) / v_(j));
     }
     lambda = std::max(lambda, 0.0);
+    bool changed = lambda < 1.0;
     for (Eigen::Index j = 0; j < m_; ++j) {
-      v_(j) = std::clamp(base_(j) + lambda * v_(j), u_min_(j), u_max_(j)) - base_(j);
+      const double u = std::clamp(base_(j) + lambda * v_(j), u_min_(j), u_max_(j));
+      changed |= u != base_(j) + v_(j);
+      v_(j) = u - base_(j);
     }
+    return changed;
   }
 
   Eigen::MatrixXd G_, GPhi_, Phi_, Gamma_, Wd_, X_ss_, U_ss_;
@@ -197,6 +222,7 @@ class SampledController final : public Controller {
   Eigen::MatrixXd in_flight_;  // The inputs (beyond base) still to reach the plant, oldest first.
   Eigen::Index head_ = 0;
   bool started_ = false;
+  bool limited_ = false;  // The last input was scaled or clipped into the limits.
 };
 
 void check_limits(const SampledLawOptions& o, Eigen::Index m) {

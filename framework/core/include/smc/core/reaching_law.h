@@ -53,6 +53,14 @@ class ReachingLaw {
   virtual void explicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, const Smoothing& smoothing,
                              double T, Eigen::Ref<Eigen::VectorXd> s_next);
 
+  /// Whether the step from s (explicit_step(), or implicit_step() when `implicit`) reaches or
+  /// crosses s = 0 in every channel, without advancing the law's state: the test of a sampled
+  /// law's sliding regime. `work` has m entries. The default evaluates the explicit step and is
+  /// false for an implicit one. Must not allocate.
+  virtual bool step_reaches_zero(const Eigen::Ref<const Eigen::VectorXd>& s,
+                                 const Smoothing& smoothing, double T, bool implicit,
+                                 Eigen::Ref<Eigen::VectorXd> work) const;
+
   /// True for a law that has implicit_step().
   virtual bool has_implicit_step() const { return false; }
 

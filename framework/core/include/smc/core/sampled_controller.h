@@ -44,7 +44,12 @@ struct SampledLawOptions {
   int delay = 0;
   /// Estimate the input-equivalent disturbance from the last sample's prediction error,
   /// ŵ = (G Γ)⁻¹ (s[k] − G (Φ e[k−1] + Γ u[k−1])), and cancel it (Acary, Brogliato & Orlov
-  /// 2012): a constant matched disturbance then leaves s[k] = 0 exactly.
+  /// 2012): a constant matched disturbance then leaves s[k] = 0 exactly. Used only while
+  /// sliding, when the corrected prediction of s is within delay + 1 steps of s = 0 in every
+  /// channel (ReachingLaw::step_reaches_zero() of s / (delay + 1)), and after a sample within
+  /// the input limits:
+  /// in the reaching phase, or against a saturated actuator, the error is not the
+  /// disturbance alone, and cancelling it would wind up.
   bool predict_disturbance = true;
   /// The input limits (size m each, or empty for none): the correction beyond the equilibrium
   /// input is scaled into them, keeping its direction (Utkin), and the prediction uses what
