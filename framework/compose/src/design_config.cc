@@ -356,7 +356,10 @@ void design_configured(const Section& top, DesignJob& job) {
     // Refusals at design time, e.g. a weight Q of the wrong size for this plant, or a bound of
     // [uncertainty] that the law's ρ cannot use.
     const bool reaching = e.component() == job.problem.law.name || e.component() == "reaching";
+    const bool smoothing =
+        e.component() == job.problem.smoothing.name || e.component() == "smoothing";
     const Section at = reaching                         ? top.table("reaching")
+                       : smoothing                      ? top.table("smoothing")
                        : e.component() == "uncertainty" ? top.table("uncertainty")
                                                         : top.table("surface");
     if (job.problem.integral && e.component() == job.problem.designer.name) {
