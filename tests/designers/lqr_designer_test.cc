@@ -15,11 +15,15 @@
 #include <gtest/gtest.h>
 
 #include <smc/base/error.h>
+#include <smc/core/design.h>
+#include <smc/core/reaching_law.h>
 #include <smc/designers/lqr.h>
 #include <smc/linalg/lyap.h>
 #include <smc/linalg/regular_form.h>
+#include <support/aircraft_model.h>
 #include <support/expect.h>
 #include <support/json_matrix.h>
+#include <support/poles.h>
 #include <support/random.h>
 #include <algorithm>
 #include <complex>
@@ -327,5 +331,82 @@ TEST(LqrDesigner, BadWeightsAreRefused) {
 }
 
 }  // namespace lqr_designer_test
+}  // namespace
+}  // namespace smc
+
+namespace smc {
+namespace {
+namespace lqr_discrete_test {
+
+// The sampled reduced system's optimum by value iteration of the Riccati difference equation
+// (independent of linalg::dare), from P = 0 until it stops changing.
+Eigen::MatrixXd value_iteration_gain(const linalg::RegularForm& rf, const Eigen::MatrixXd& Qt) {
+  const Eigen::Index m = rf.m(), r = rf.n() - m;
+  const Eigen::MatrixXd Q11 = Qt.topLeftCorner(r, r), Q12 = Qt.topRightCorner(r, m),
+                        Q22 = Qt.bottomRightCorner(m, m);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(r, r), K;
+  for (int k = 0; k < 200000; ++k) {
+    const Eigen::MatrixXd S = Q22 + rf.A12.transpose() * P * rf.A12;
+    K = test::ref::inverse(S) * (rf.A12.transpose() * P * rf.A11 + Q12.transpose());
+    const Eigen::MatrixXd next =
+        Q11 + rf.A11.transpose() * P * rf.A11 - (rf.A11.transpose() * P * rf.A12 + Q12) * K;
+    const double change = (next - P).norm() / std::max(1.0, next.norm());
+    P = 0.5 * (next + next.transpose());
+    if (change < 1e-15) break;
+  }
+  return K;
+}
+
+// The discrete LQR surface minimizes Σ xᵀ Q x over the sampled sliding motion: its K is the
+// value iteration's, its sampled poles eig(Φ11 − Φ12 K) lie inside the unit circle, and the
+// chain's surface (re-expressed on the continuous regular form) is the same surface.
+TEST(LqrDesignerDiscrete, IsTheSampledOptimumOnTheAircraftAndRandomPlants) {
+  std::vector<LinearModel> plants = {test::aircraft_model()};
+  std::mt19937 rng(3);
+  for (int i = 0; i < 4; ++i) {
+    LinearModel m;
+    m.A = test::randn(rng, 5, 5) / std::sqrt(5.0);
+    m.B = test::randn(rng, 5, 2);
+    m.state_names = {"x1", "x2", "x3", "x4", "x5"};
+    m.input_names = {"u1", "u2"};
+    plants.push_back(m);
+  }
+  for (const LinearModel& model : plants) {
+    for (const double T : {0.005, 0.02}) {
+      SCOPED_TRACE("n = " + std::to_string(model.A.rows()) + ", T = " + std::to_string(T));
+      const Eigen::Index n = model.A.rows(), m = model.B.cols();
+      // Φ, Γ from Eigen's own matrix exponential of the augmented matrix.
+      Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+      M.topLeftCorner(n, n) = model.A * T;
+      M.topRightCorner(n, m) = model.B * T;
+      const Eigen::MatrixXd E = test::ref::expm(M);
+      const linalg::RegularForm rf =
+          linalg::regular_form(E.topLeftCorner(n, n), E.topRightCorner(n, m));
+      const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(n, n);
+      const LqrDesigner designer(Q);
+      const Surface s = designer.design_discrete(rf, T);
+      const Eigen::MatrixXd K = value_iteration_gain(rf, rf.T * Q * rf.T.transpose());
+      EXPECT_LE((s.K - K).norm(), 1e-8 * std::max(1.0, K.norm()));
+      for (const std::complex<double>& z : s.sliding_poles) EXPECT_LT(std::abs(z), 1.0);
+      const Eigen::VectorXcd want = test::ref::eigenvalues(rf.A11 - rf.A12 * K);
+      EXPECT_LT(test::pole_error(want, s.sliding_poles), 1e-8);
+      // The chain re-expresses it on the continuous regular form: the same surface, (G B)⁻¹ G.
+      DesignOptions options;
+      options.surface_period = T;
+      const std::unique_ptr<ReachingLaw> law =
+          make_exponential_reaching(Eigen::VectorXd::Ones(m), Eigen::VectorXd::Constant(m, 2.0));
+      const Design d = design_controller(model, designer, *law, options);
+      Eigen::MatrixXd KI(m, n);
+      KI << K, Eigen::MatrixXd::Identity(m, m);
+      const Eigen::MatrixXd Gd = KI * rf.T;
+      const Eigen::MatrixXd unit = test::ref::inverse(Eigen::MatrixXd(Gd * model.B)) * Gd;
+      EXPECT_LE((d.G_unit - unit).norm(), 1e-8 * unit.norm());
+      EXPECT_EQ(d.surface.sample_period, T);
+      EXPECT_LT(test::pole_error(want, d.surface.discrete_poles), 1e-8);
+    }
+  }
+}
+
+}  // namespace lqr_discrete_test
 }  // namespace
 }  // namespace smc

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <unsupported/Eigen/MatrixFunctions>
 
 namespace smc::test::ref {
 
@@ -105,6 +106,10 @@ Eigen::MatrixXd right_singular_vectors(const Eigen::MatrixXd& M) {
 
 Eigen::VectorXd least_squares(const Eigen::MatrixXd& M, const Eigen::VectorXd& b) {
   return Eigen::JacobiSVD<Eigen::MatrixXd>(M, Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b);
+}
+
+Eigen::MatrixXd expm(const Eigen::MatrixXd& M) {
+  return M.exp();
 }
 
 }  // namespace smc::test::ref
