@@ -157,3 +157,27 @@ def test_the_residuals_check_their_sizes():
         smc.linalg.care_residual(np.eye(1), np.ones((20000, 1)), np.eye(1), np.eye(1), np.eye(1))
     with pytest.raises(smc.InvalidArgument, match="X must be 2x2"):
         smc.linalg.care_residual(np.eye(2), np.eye(2), np.eye(2), np.eye(2), np.eye(1))
+
+
+def test_c2d_and_dare_match_scipy(es_plants):
+    import scipy.linalg
+    import scipy.signal
+    checked = 0
+    for _, A, B in controllable(es_plants, full_rank_B=True):
+        n, m = B.shape
+        for T in (0.01, 0.1):
+            Phi, Gamma, *_ = scipy.signal.cont2discrete((A, B, np.eye(n), np.zeros((n, m))), T)
+            sampled = smc.linalg.c2d(A, B, T)
+            assert np.allclose(sampled.Phi, Phi, rtol=1e-12, atol=1e-14 * np.abs(Phi).max())
+            assert np.allclose(sampled.Gamma, Gamma, rtol=1e-11, atol=1e-14 * np.abs(Gamma).max())
+            Q, R = np.eye(n), np.eye(m)
+            s = smc.linalg.dare(sampled.Phi, sampled.Gamma, Q, R)
+            X = scipy.linalg.solve_discrete_are(sampled.Phi, sampled.Gamma, Q, R)
+            assert np.allclose(s.X, X, rtol=1e-8, atol=1e-10 * np.abs(X).max())
+            assert np.all(np.abs(s.closed_loop_poles) < 1.0)
+            assert s.residual == pytest.approx(
+                smc.linalg.dare_residual(sampled.Phi, sampled.Gamma, Q, R, s.X))
+            checked += 1
+    assert checked >= 6
+    assert np.allclose(smc.linalg.expm(np.array([[0.0, 1.0], [-1.0, 0.0]])),
+                       [[np.cos(1), np.sin(1)], [-np.sin(1), np.cos(1)]], atol=1e-15)

@@ -135,6 +135,23 @@ def test_the_study_api_flies_integral_action_and_integral_sliding():
     assert s1[0] == 0.0  # Zero from the first sample: no reaching phase.
 
 
+def test_the_study_api_sets_how_the_law_is_flown():
+    problem = smc.study.Problem()
+    assert problem.discretization == "emulated" and problem.predict_disturbance
+    problem.discretization = "implicit"
+    problem.simulation.control_delay = 1
+    assert problem.discretization == "implicit" and problem.simulation.control_delay == 1
+    with pytest.raises(smc.InvalidArgument, match="discretization must be"):
+        problem.discretization = "implict"
+    with pytest.raises(smc.InvalidArgument, match="control_delay must be"):
+        problem.simulation.control_delay = -1
+    # The shipped example, from Python: the implicit law slides without switching.
+    run = smc.simulate(EXAMPLES / "sampled_aircraft.toml", trajectory=False)
+    assert run.summary["verdict"]["passed"]
+    assert run.summary["metrics"]["chatter"]["sliding"]["s1"]["sign_switch_rate"] == 0.0
+    assert "implicit on the sampled model" in run.summary["controller"]["description"]
+
+
 def test_the_docs_study_api_example_runs_as_written(capsys):
     doc = (SOURCE / "docs" / "python.md").read_text()
     section = doc[doc.index("### The study API from Python"):]

@@ -1,10 +1,15 @@
-// smc.linalg: care, lyap, sylvester, place and regular_form, NumPy in and out.
+// smc.linalg: care, dare, lyap, sylvester, place, regular_form, expm and c2d, NumPy in and out.
 
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
+
+#include <smc/linalg/c2d.h>
 #include <smc/linalg/care.h>
+#include <smc/linalg/dare.h>
+#include <smc/linalg/expm.h>
 #include <smc/linalg/lyap.h>
 #include <smc/linalg/place.h>
 #include <smc/linalg/regular_form.h>
@@ -40,6 +45,43 @@ void bind_linalg(py::module_& m) {
       "entries or an R that is not definite; CareError when no stabilizing solution exists.");
   m.def("care_residual", &care_residual, py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
         py::arg("X"), unlocked, "Normalized residual of the CARE at X.");
+  py::class_<DareSolution>(m, "DareSolution", "Stabilizing solution of the DARE")
+      .def_readonly("X", &DareSolution::X, "Stabilizing solution, symmetric")
+      .def_readonly("K", &DareSolution::K, "(R + B^T X B)^-1 (B^T X A + N^T): u[k] = -K x[k]")
+      .def_readonly("closed_loop_poles", &DareSolution::closed_loop_poles,
+                    "eig(A - B K), inside the unit circle, sorted by modulus")
+      .def_readonly("residual", &DareSolution::residual, "dare_residual() of X")
+      .def_readonly("iterations", &DareSolution::iterations, "doubling and Newton steps");
+  m.def(
+      "dare",
+      [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+         const Eigen::MatrixXd& R, const std::optional<Eigen::MatrixXd>& N) {
+        return dare(A, B, Q, R, N ? *N : Eigen::MatrixXd());
+      },
+      py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), py::arg("N") = py::none(), unlocked,
+      "Solves X = A^T X A - (A^T X B + N)(R + B^T X B)^-1 (B^T X A + N^T) + Q for the "
+      "stabilizing X (SciPy's solve_discrete_are(A, B, Q, R, s=N)).\n\nRaises InvalidArgument "
+      "for sizes, non-finite entries or an R that is not definite; CareError when no stabilizing "
+      "solution exists.");
+  m.def(
+      "dare_residual",
+      [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+         const Eigen::MatrixXd& R, const Eigen::MatrixXd& X,
+         const std::optional<Eigen::MatrixXd>& N) {
+        return dare_residual(A, B, Q, R, X, N ? *N : Eigen::MatrixXd());
+      },
+      py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), py::arg("X"),
+      py::arg("N") = py::none(), unlocked, "Normalized residual of the DARE at X.");
+  m.def("expm", &expm, py::arg("A"), unlocked,
+        "e^A by scaling and squaring with Pade approximants (Higham 2005).\n\nRaises "
+        "InvalidArgument for a non-square or non-finite A, or one whose exponential overflows.");
+  py::class_<SampledModel>(m, "SampledModel", "x[k+1] = Phi x[k] + Gamma u[k]")
+      .def_readonly("Phi", &SampledModel::Phi)
+      .def_readonly("Gamma", &SampledModel::Gamma)
+      .def_readonly("T", &SampledModel::T);
+  m.def("c2d", &c2d, py::arg("A"), py::arg("B"), py::arg("T"), unlocked,
+        "Exact zero-order-hold discretization at period T (one exponential of [[A, B], [0, 0]] "
+        "T).\n\nRaises InvalidArgument for sizes, non-finite entries or T not > 0.");
   m.def("lyap", &lyap, py::arg("A"), py::arg("Q"), unlocked,
         "Solves A X + X A^T + Q = 0 (MATLAB's convention).\n\nRaises DesignError when A and -A "
         "share an eigenvalue.");

@@ -126,6 +126,18 @@ void bind_study_api(py::module_& m) {
       .def_readwrite("dt", &SimulationOptions::dt)
       .def_readwrite("control_period", &SimulationOptions::control_period)
       .def_property(
+          "control_delay", [](const SimulationOptions& o) { return o.control_delay; },
+          [](SimulationOptions& o, int delay) {
+            if (delay < 0 || delay > kMaxControlDelay) {
+              throw InvalidArgument(
+                  "control_delay must be a whole number of control periods in "
+                  "[0, " +
+                  std::to_string(kMaxControlDelay) + "], got " + std::to_string(delay));
+            }
+            o.control_delay = delay;
+          },
+          "Computation delay in control periods ([simulation] control_delay).")
+      .def_property(
           "integrator", [](const SimulationOptions& o) { return o.integrator; },
           [](SimulationOptions& o, const std::string& name) {
             // Checked by name here, its parameters when the problem is prepared.
@@ -208,6 +220,22 @@ void bind_study_api(py::module_& m) {
                      "Integral action on the tracked outputs ([surface] integral).")
       .def_readwrite("integral_sliding", &study::Problem::integral_sliding,
                      "Integral sliding mode ([surface] integral_sliding).")
+      .def_readwrite("discrete_surface", &study::Problem::discrete_surface,
+                     "Surface designed on the ZOH model ([surface] domain = \"discrete\").")
+      .def_property(
+          "discretization",
+          [](const study::Problem& p) { return std::string(to_string(p.discretization)); },
+          [](study::Problem& p, const std::string& how) {
+            const std::optional<Discretization> d = discretization_named(how);
+            if (!d) {
+              throw InvalidArgument(std::string("discretization must be ") +
+                                    kDiscretizationChoices + ", got '" + how + "'");
+            }
+            p.discretization = *d;
+          },
+          "How the law is flown ([reaching] discretization).")
+      .def_readwrite("predict_disturbance", &study::Problem::predict_disturbance,
+                     "A sampled law's disturbance prediction ([reaching] predict_disturbance).")
       .def_readwrite("reference", &study::Problem::reference)
       .def_readwrite("uncertainty", &study::Problem::uncertainty)
       .def_readwrite("simulation", &study::Problem::simulation)
