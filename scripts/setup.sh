@@ -12,7 +12,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
   mkdocs python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel
-  python3-venv python3-pip
+  python3-venv python3-pip python3-siconos
   "$@"
 )
 

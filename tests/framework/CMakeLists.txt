@@ -39,8 +39,13 @@ smc_add_test(smc_framework_tests
     sim/gain_schedule_test.cc
     sim/metric_unit_test.cc
     sim/sampled_law_test.cc
+    sim/siconos_match_test.cc
     sim/simulation_test.cc
   LIBS smc::core smc::designers)
+# siconos_match_test.cc reads Siconos' trajectories from tests/siconos (its generator and the
+# study live there, next to the data).
+target_compile_definitions(smc_framework_tests PRIVATE
+  SMC_SICONOS_REFERENCE="${PROJECT_SOURCE_DIR}/tests/siconos/siconos_reference.json")
 
 # Its own executable: it replaces the global operator new/delete (and interposes malloc).
 smc_add_test(smc_simulation_allocation_tests
