@@ -12,6 +12,7 @@
 #include <cmath>
 #include <complex>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -87,6 +88,34 @@ TEST(SampledExample, TheImplicitLawSlidesExactlyAndMeetsThePapersRequirements) {
   }
 }
 
+// The shipped grid: the implicit law ranks first by the elevator's chatter on its worst
+// scenario, with a hundredth of the emulated law's, and is the only one that settles on the
+// weaker elevator; every variant is designed once on the nominal model.
+TEST(SampledExample, TheCompareGridRanksTheImplicitLawFirst) {
+  const test::TempDir tmp;
+  const test::CommandResult r =
+      test::run_smc("compare " + test::sh(kExample) + " --out " + test::sh(tmp.path() / "c"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(tmp.path() / "c" / "compare.json");
+  const nlohmann::json c = nlohmann::json::parse(in);
+  ASSERT_EQ(c["rows"].size(), 20u);
+  EXPECT_EQ(c["ranking"][0]["variant"], "implicit");
+  std::map<std::string, double> worst_tv;
+  std::map<std::string, int> settled_weak;
+  for (const auto& row : c["rows"]) {
+    EXPECT_EQ(row["design"], "nominal");
+    const std::string v = row["variant"];
+    const double tv = row["metrics"]["chatter"]["inputs"]["dE_cmd"]["total_variation_rate"];
+    worst_tv[v] = std::max(worst_tv[v], tv);
+    if (row["scenario"].get<std::string>().find("dB25") != std::string::npos) {
+      settled_weak[v] += row["verdict"]["settled"].get<bool>();
+    }
+  }
+  EXPECT_LT(100.0 * worst_tv["implicit"], worst_tv["emulated"]);
+  EXPECT_EQ(settled_weak["implicit"], 2);
+  EXPECT_EQ(settled_weak["emulated"] + settled_weak["emulated_delta0.5"], 0);
+}
+
 TEST(SampledExample, DiscreteSurfacesPlaceTheirSampledPoles) {
   const double T = 0.01;
   // LQR on the sampled model: its poles inside the unit circle, and the continuous sliding
@@ -157,6 +186,24 @@ TEST(SampledExample, RefusesWhatTheSampledLawsDoNotTake) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err, HasSubstr("surface.domain: \"discrete\": the 'eigenstructure' designer has no "
                                "discrete-time design"));
+}
+
+// Integral action wraps a sampled law as it wraps an emulated one: on the flexible-joint arm
+// (gravity unmodelled), with no boundary layer, the implicit law settles on the 1 rad step
+// with no offset, where the emulated one leaves the motor chattering.
+TEST(SampledExample, IntegralActionWrapsTheImplicitLaw) {
+  const std::string integral =
+      test::sh(std::string(SMC_PLANTS_DIR) + "/flexible_joint/examples/integral.toml") +
+      " --set smoothing.kind='\"none\"' --unset smoothing.delta --json";
+  const test::CommandResult implicit =
+      test::run_smc("simulate " + integral + " --set reaching.discretization='\"implicit\"'");
+  ASSERT_EQ(implicit.exit_code, 0) << implicit.err;
+  const nlohmann::json i = nlohmann::json::parse(implicit.out);
+  EXPECT_TRUE(i["verdict"]["settled"].get<bool>());
+  EXPECT_LT(std::abs(i["metrics"]["tracking"]["q1"]["final"].get<double>()), 1e-9);
+  const test::CommandResult emulated = test::run_smc("simulate " + integral);
+  ASSERT_FALSE(emulated.out.empty()) << emulated.err;
+  EXPECT_FALSE(nlohmann::json::parse(emulated.out)["verdict"]["settled"].get<bool>());
 }
 
 // One computation delay, predicted by the sampled law: still no switching after reaching, and

@@ -4,7 +4,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
-#include <unsupported/Eigen/MatrixFunctions>
+#include <cmath>
 
 namespace smc::test::ref {
 
@@ -108,8 +108,19 @@ Eigen::VectorXd least_squares(const Eigen::MatrixXd& M, const Eigen::VectorXd& b
   return Eigen::JacobiSVD<Eigen::MatrixXd>(M, Eigen::ComputeThinU | Eigen::ComputeThinV).solve(b);
 }
 
+// Taylor series in long double after scaling by 2^-s to ‖M‖₁ ≤ 1/2, then s squarings: a
+// method of its own, slower and simpler than linalg::expm's Padé (30 terms leave 2^-30/30!).
 Eigen::MatrixXd expm(const Eigen::MatrixXd& M) {
-  return M.exp();
+  const long double norm = M.cwiseAbs().colwise().sum().maxCoeff();
+  const int s = norm > 0.5L ? static_cast<int>(std::ceil(std::log2(norm / 0.5L))) : 0;
+  const MatrixXld A = M.cast<long double>() / std::ldexp(1.0L, s);
+  MatrixXld term = MatrixXld::Identity(M.rows(), M.cols()), sum = term;
+  for (int k = 1; k <= 30; ++k) {
+    term = (term * A / static_cast<long double>(k)).eval();
+    sum += term;
+  }
+  for (int i = 0; i < s; ++i) sum = (sum * sum).eval();
+  return sum.cast<double>();
 }
 
 }  // namespace smc::test::ref

@@ -57,7 +57,7 @@ Eigen::MatrixXcd kernel(const Eigen::MatrixXcd& M);
 /// M⁻¹ by Eigen's partial-pivoting LU.
 Eigen::MatrixXd inverse(const Eigen::MatrixXd& M);
 
-/// e^M by Eigen's unsupported MatrixFunctions (Padé with scaling and squaring, Eigen's own).
+/// e^M by a scaled Taylor series in long double and squaring (independent of linalg::expm).
 Eigen::MatrixXd expm(const Eigen::MatrixXd& M);
 /// The same in long double.
 MatrixXld inverse(const MatrixXld& M);

@@ -186,6 +186,16 @@ void design_print_surface(std::ostream& out, const DesignJob& job) {
 
 namespace {
 
+// The most iterations the implicit step of the job's law takes per sample (0: closed form).
+int implicit_iteration_bound(const DesignJob& job) {
+  const std::unique_ptr<ReachingLaw> law =
+      find_component(reaching_laws(), job.problem.law.name, "reaching law")
+          .build(job.problem.law.parameters, job.design.model.num_inputs());
+  if (!law->has_implicit_step()) return 0;
+  law->prepare_implicit(study::control_period_of(job.problem.simulation));
+  return law->implicit_iteration_bound();
+}
+
 // How the law is flown on the sampled loop: emulated, or placed on the ZOH model.
 void print_sampled(std::ostream& out, const DesignJob& job) {
   const study::Problem& p = job.problem;
@@ -202,6 +212,14 @@ void print_sampled(std::ostream& out, const DesignJob& job) {
       << (p.discretization == Discretization::kExplicit ? "s + T (Phi s + psi(s))"
                                                         : "s + T (Phi s[k+1] + psi(s[k+1]))")
       << "\n";
+  if (p.discretization == Discretization::kImplicit) {
+    const int bound = implicit_iteration_bound(job);
+    out << "                 implicit step: "
+        << (bound == 0 ? std::string("closed form")
+                       : "at most " + std::to_string(bound) +
+                             " iterations per sample (Newton's steps in a bracket)")
+        << "\n";
+  }
   if (delay > 0) {
     out << "                 the input acts " << plural(delay, "sample")
         << " late: the law predicts e over the inputs in flight\n";
@@ -321,6 +339,9 @@ nlohmann::json design_json(const DesignJob& job) {
       {"control_delay", job.problem.simulation.control_delay},
       {"predict_disturbance",
        job.problem.discretization != Discretization::kEmulated && job.problem.predict_disturbance}};
+  if (job.problem.discretization == Discretization::kImplicit) {
+    j["discretization"]["implicit_iteration_bound"] = implicit_iteration_bound(job);
+  }
   j["L"] = matrix_json(d.L);
   // The law's own terms, by their names (the unit vector's lambda3_star, P1, M, N, rho).
   for (const LawMatrix& term : d.law.matrices) j[term.name] = matrix_json(term.value);

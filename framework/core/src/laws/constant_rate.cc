@@ -22,7 +22,7 @@ namespace reaching_law {
 const ReachingLawComponent& constant_rate_component() {
   static const ReachingLawComponent c{
       {kName,
-       "s' = -k sgn s",
+       "s' = -k sgn s (implicit: the soft threshold at T k)",
        {{"k",
          ParameterKind::kVector,
          "rate k > 0: one number, or one per sliding variable",

@@ -24,7 +24,7 @@ namespace reaching_law {
 
 const ReachingLawComponent& exponential_component() {
   static const ReachingLawComponent c{{kName,
-                                       "s' = -k sgn s - q s",
+                                       "s' = -k sgn s - q s (explicit: Gao's (1 - qT) s - kT sgn s; implicit: soft threshold)",
                                        {{"k",
                                          ParameterKind::kVector,
                                          "switching rate k >= 0: one number, or one per channel",

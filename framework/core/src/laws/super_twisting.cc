@@ -83,7 +83,7 @@ namespace reaching_law {
 const ReachingLawComponent& super_twisting_component() {
   static const ReachingLawComponent c{
       {kName,
-       "s' = -k1 |s|^(1/2) sgn s + w, w' = -k2 sgn s (w sampled with the controller)",
+       "s' = -k1 |s|^(1/2) sgn s + w, w' = -k2 sgn s (w sampled with the controller; implicit: closed form)",
        {{"k1",
          ParameterKind::kVector,
          "gain k1 > 0 of the |s|^1/2 term, one or one per channel",
