@@ -23,26 +23,26 @@ std::unique_ptr<ReachingLaw> make_exponential_reaching(const Eigen::VectorXd& k,
 namespace reaching_law {
 
 const ReachingLawComponent& exponential_component() {
-  static const ReachingLawComponent c{{kName,
-                                       "s' = -k sgn s - q s (explicit: Gao's (1 - qT) s - kT sgn s; implicit: soft threshold)",
-                                       {{"k",
-                                         ParameterKind::kVector,
-                                         "switching rate k >= 0: one number, or one per channel",
-                                         "",
-                                         std::nullopt,
-                                         {ParameterKind::kScalar}},
-                                        {"q",
-                                         ParameterKind::kVector,
-                                         "exponential rate q > 0: one number, or one per channel",
-                                         "1/s",
-                                         std::nullopt,
-                                         {ParameterKind::kScalar}}},
-                                       parameter_set({{"k", 1.0}, {"q", 2.0}})},
-                                      [](const ParameterSet& p, Eigen::Index m) {
-                                        return make_exponential_reaching(
-                                            per_channel(p, kName, "k", m),
-                                            per_channel(p, kName, "q", m));
-                                      }};
+  static const ReachingLawComponent c{
+      {kName,
+       "s' = -k sgn s - q s (explicit: Gao's (1 - qT) s - kT sgn s; implicit: soft threshold)",
+       {{"k",
+         ParameterKind::kVector,
+         "switching rate k >= 0: one number, or one per channel",
+         "",
+         std::nullopt,
+         {ParameterKind::kScalar}},
+        {"q",
+         ParameterKind::kVector,
+         "exponential rate q > 0: one number, or one per channel",
+         "1/s",
+         std::nullopt,
+         {ParameterKind::kScalar}}},
+       parameter_set({{"k", 1.0}, {"q", 2.0}})},
+      [](const ParameterSet& p, Eigen::Index m) {
+        return make_exponential_reaching(per_channel(p, kName, "k", m),
+                                         per_channel(p, kName, "q", m));
+      }};
   return c;
 }
 

@@ -81,26 +81,27 @@ std::unique_ptr<ReachingLaw> make_super_twisting_reaching(const Eigen::VectorXd&
 namespace reaching_law {
 
 const ReachingLawComponent& super_twisting_component() {
-  static const ReachingLawComponent c{
-      {kName,
-       "s' = -k1 |s|^(1/2) sgn s + w, w' = -k2 sgn s (w sampled with the controller; implicit: closed form)",
-       {{"k1",
-         ParameterKind::kVector,
-         "gain k1 > 0 of the |s|^1/2 term, one or one per channel",
-         "",
-         std::nullopt,
-         {ParameterKind::kScalar}},
-        {"k2",
-         ParameterKind::kVector,
-         "gain k2 > 0 of the integral term, one or one per channel",
-         "",
-         std::nullopt,
-         {ParameterKind::kScalar}}},
-       parameter_set({{"k1", 1.5}, {"k2", 1.1}})},
-      [](const ParameterSet& p, Eigen::Index m) {
-        return make_super_twisting_reaching(per_channel(p, kName, "k1", m),
+  static const ReachingLawComponent c{{kName,
+                                       "s' = -k1 |s|^(1/2) sgn s + w, w' = -k2 sgn s (w sampled "
+                                       "with the controller; implicit: closed form)",
+                                       {{"k1",
+                                         ParameterKind::kVector,
+                                         "gain k1 > 0 of the |s|^1/2 term, one or one per channel",
+                                         "",
+                                         std::nullopt,
+                                         {ParameterKind::kScalar}},
+                                        {"k2",
+                                         ParameterKind::kVector,
+                                         "gain k2 > 0 of the integral term, one or one per channel",
+                                         "",
+                                         std::nullopt,
+                                         {ParameterKind::kScalar}}},
+                                       parameter_set({{"k1", 1.5}, {"k2", 1.1}})},
+                                      [](const ParameterSet& p, Eigen::Index m) {
+                                        return make_super_twisting_reaching(
+                                            per_channel(p, kName, "k1", m),
                                             per_channel(p, kName, "k2", m));
-      }};
+                                      }};
   return c;
 }
 

@@ -211,7 +211,8 @@ namespace reaching_law {
 const ReachingLawComponent& unit_vector_component() {
   static const ReachingLawComponent c{
       {kName,
-       "Ryan-Corless unit vector, s' = Lambda3* s - rho P1 s / |P1 s| (Eqs. 15-23; implicit: an exact step onto s = 0)",
+       "Ryan-Corless unit vector, s' = Lambda3* s - rho P1 s / |P1 s| (Eqs. 15-23; implicit: an "
+       "exact step onto s = 0)",
        {{"lambda",
          ParameterKind::kMatrix,
          "Λ3*, the Hurwitz reaching dynamics: m diagonal entries or an m×m matrix",
