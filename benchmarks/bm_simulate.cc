@@ -7,13 +7,16 @@
 
 #include <smc/core/design.h>
 #include <smc/core/reaching_law.h>
+#include <smc/core/sampled_controller.h>
 #include <smc/core/simulation.h>
 #include <smc/designers/lqr.h>
+#include <smc/linalg/c2d.h>
 #include <smc/plugin_loader.h>
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -236,6 +239,33 @@ void BM_SimulateAircraftTracking(benchmark::State& state) {
                                                  benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SimulateAircraftTracking)->Unit(benchmark::kMillisecond);
+
+// The same run with the unit-vector law implicit on the sampled model (the secular-equation
+// step, the disturbance prediction and Utkin's scaling into the elevator's limits), sampled at
+// every step: what the implicit law costs beside BM_SimulateAircraftTracking's emulated one.
+void BM_SimulateAircraftImplicit(benchmark::State& state) {
+  const Example2& e = example2();
+  const std::vector<smc::TrackedReference> refs = references();
+  const smc::SimulationOptions opt = options();
+  smc::SampledLawOptions o;
+  o.u_min = Eigen::Vector2d(e.elevator_min, -std::numeric_limits<double>::infinity());
+  o.u_max = Eigen::Vector2d(e.elevator_max, std::numeric_limits<double>::infinity());
+  const auto controller =
+      smc::make_sampled_controller(e.gains, smc::linalg::c2d(e.model.A, e.model.B, kDt),
+                                   smc::make_unit_vector_reaching(e.lambda3_star, kRho),
+                                   smc::make_no_smoothing(), smc::Discretization::kImplicit, o);
+  double max_abs_s = 0.0;
+  for (auto _ : state) {
+    smc::SimulationResult result = smc::simulate(*e.plant, *controller, refs, opt);
+    benchmark::DoNotOptimize(result.trajectory.data.data());
+    max_abs_s = result.trajectory.data.col(11).cwiseAbs().tail(kSteps / 2).maxCoeff();
+  }
+  // The setup check: max |s1| over the second half of the run (the ramp holds from 4 s).
+  state.counters["max_abs_s1_late"] = max_abs_s;
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(kSteps),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SimulateAircraftImplicit)->Unit(benchmark::kMillisecond);
 
 // Baseline: the same run hand-written with fixed-size Eigen types into a preallocated log.
 void BM_Baseline_HandWrittenAircraftLoop(benchmark::State& state) {
