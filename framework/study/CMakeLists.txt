@@ -3,6 +3,7 @@
 add_library(smc_study STATIC
   src/distributed.cc
   src/evaluate.cc
+  src/make_controller.cc
   src/compare.cc
   src/flights.cc
   src/montecarlo.cc
