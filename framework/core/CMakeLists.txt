@@ -45,6 +45,7 @@ add_library(smc_core STATIC
   src/sim/power_spectrum.cc
   src/sim/chatter_window.cc
   src/sim/simulation.cc
+  src/sim/simulation_finish.cc
   src/sim/perturbation.cc
   src/sim/simulation_options.cc
   # The verdict on a run: settled, and the user's requirements.

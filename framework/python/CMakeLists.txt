@@ -70,6 +70,7 @@ pybind11_add_module(smc_python MODULE NO_EXTRAS
   src/plant_bindings.cc
   src/python_plant.cc
   src/problem_input.cc
+  src/problem_prepare.cc
   src/study_api.cc
   src/study_bindings.cc
   src/sweep_bindings.cc)

@@ -145,6 +145,14 @@ def test_the_study_api_sets_how_the_law_is_flown():
         problem.discretization = "implict"
     with pytest.raises(smc.InvalidArgument, match="control_delay must be"):
         problem.simulation.control_delay = -1
+    # A dict's sampled-law refusal is located at its key (not at [simulation]).
+    config = tomllib.loads((EXAMPLES / "sampled_aircraft.toml").read_text())
+    for section in ("compare", "requirements"):
+        config.pop(section)
+    config["reaching"] = {"law": "power_rate", "k": 1.0, "alpha": 0.5,
+                          "discretization": "implicit"}
+    with pytest.raises(smc.ConfigError, match=r"<dict>: reaching\.discretization: .*power_rate"):
+        smc.simulate(config)
     # The shipped example, from Python: the implicit law slides without switching.
     run = smc.simulate(EXAMPLES / "sampled_aircraft.toml", trajectory=False)
     assert run.summary["verdict"]["passed"]

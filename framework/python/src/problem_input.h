@@ -16,6 +16,14 @@
 
 namespace smc::python {
 
+/// The source a dict's errors name ("<dict>: reaching.rho: ...").
+inline constexpr const char* kDictSource = "<dict>";
+
+/// "section.key", or "key" for the top level.
+inline std::string dotted(const std::string& section, const std::string& key) {
+  return section.empty() ? key : section + "." + key;
+}
+
 /// What a dict says: the plant to load with its parameters, and the problem to fly on it.
 struct DictProblem {
   std::string title;
