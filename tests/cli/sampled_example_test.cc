@@ -125,6 +125,12 @@ TEST(SampledExample, DiscreteSurfacesPlaceTheirSampledPoles) {
   ASSERT_EQ(lqr.exit_code, 0) << lqr.err;
   const nlohmann::json d = nlohmann::json::parse(lqr.out);
   EXPECT_EQ(d["discrete_surface"]["sample_period"].get<double>(), T);
+  // How the law is flown, with the implicit step's bound: Lambda3* = -3 I makes P1 = I / 6,
+  // cond(P1^2) = 1, so 64 + log2(1).
+  EXPECT_EQ(d["discretization"]["kind"], "implicit");
+  EXPECT_EQ(d["discretization"]["control_period"].get<double>(), T);
+  EXPECT_EQ(d["discretization"]["implicit_iteration_bound"], 64);
+  EXPECT_TRUE(d["discretization"]["predict_disturbance"].get<bool>());
   const auto& z = d["discrete_surface"]["sliding_poles"];
   ASSERT_EQ(z.size(), 6u);
   for (const auto& pole : z) {
