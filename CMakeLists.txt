@@ -68,6 +68,7 @@ add_subdirectory(framework/linalg)
 add_subdirectory(framework/core)
 add_subdirectory(designers)
 add_subdirectory(framework/estimation)
+add_subdirectory(framework/codegen)
 add_subdirectory(plugins)
 add_subdirectory(framework/study)
 add_subdirectory(framework/output)
@@ -101,13 +102,13 @@ install(TARGETS smc_base smc_plant smc_plugin_api smc_plugins smc_linalg smc_cor
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS smc_estimation smc_study smc_output smc_compose smc_report
+install(TARGETS smc_estimation smc_codegen smc_study smc_output smc_compose smc_report
         EXPORT smcStudyTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS smc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY framework/base/include/ framework/linalg/include/ framework/core/include/
-                  framework/estimation/include/ framework/study/include/
+                  framework/estimation/include/ framework/codegen/include/ framework/study/include/
                   framework/output/include/ framework/compose/include/
                   framework/report/include/ designers/include/
                   plugins/include/

@@ -9,7 +9,7 @@ target_include_directories(smc_compose PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 set_target_properties(smc_compose PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(smc_compose
-  PUBLIC smc::output smc::study smc::core smc::designers smc::plugins tomlplusplus::tomlplusplus
+  PUBLIC smc::output smc::study smc::core smc::codegen smc::designers smc::plugins tomlplusplus::tomlplusplus
          nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:smc_warnings>)
 

@@ -17,6 +17,7 @@ target_link_libraries(smc_plant PUBLIC smc::base Eigen3::Eigen PRIVATE $<BUILD_I
 set_target_properties(smc_plant PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 add_library(smc_core STATIC
+  src/code_model.cc
   src/component.cc
   src/design.cc
   src/integral_action.cc

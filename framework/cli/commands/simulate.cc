@@ -2,7 +2,9 @@
 // The batch policy (check all first, one folder per run, failures do not stop the others) is
 // compose's (compose/batch.h).
 
+#include <smc/base/error.h>
 #include <smc/cli/command.h>
+#include <smc/compose/codegen_job.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -22,11 +24,26 @@ struct Args {
   bool json = false;
   std::vector<std::string> sets;
   std::vector<std::string> unsets;
+  std::string controller;
 };
 
+// --controller generated:DIR: the folder's compiled step flies every run instead of the
+// library controller.
+void replace_controller(std::vector<report::BatchRun>& runs, const std::string& spec) {
+  if (spec.empty() || spec == "library") return;
+  const std::string tag = "generated:";
+  if (spec.rfind(tag, 0) != 0 || spec.size() == tag.size()) {
+    throw CodegenError(CodegenError::Kind::kBadOptions,
+                       "--controller '" + spec +
+                           "': give generated:DIR (a folder written by smc codegen) or library");
+  }
+  for (report::BatchRun& run : runs) compose::fly_generated(run.job, spec.substr(tag.size()));
+}
+
 int run(const Args& args) {
-  const std::vector<report::BatchRun> runs = report::prepare_batch(
+  std::vector<report::BatchRun> runs = report::prepare_batch(
       args.configs, args.sets, PluginSearchPath::from_environment(), args.unsets);
+  replace_controller(runs, args.controller);
   nlohmann::json summaries = nlohmann::json::array();
   const report::BatchVerdict verdict = report::fly_batch(
       runs, {args.out, args.force, args.degrees},
@@ -55,6 +72,9 @@ void options(CLI::App& app, Args& args) {
   app.add_flag("--force", args.force, "Replace a non-empty --out folder");
   app.add_flag("--degrees", args.degrees, "Figures with angles (rad, rad/s) in degrees");
   app.add_flag("--json", args.json, "Print summary.json instead of the summary");
+  app.add_option("--controller", args.controller,
+                 "generated:DIR flies the C that smc codegen wrote into DIR (compiled with $CC "
+                 "or cc) instead of the library controller");
   add_config_edits(app, args.sets, args.unsets);
 }
 

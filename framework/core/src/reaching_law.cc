@@ -1,6 +1,7 @@
 #include <smc/base/error.h>
 #include <smc/core/law_design.h>
 #include <smc/core/reaching_law.h>
+#include <smc/core/smoothing.h>
 
 namespace smc {
 
@@ -9,6 +10,17 @@ LawDesign ReachingLaw::design(const LawDesignContext& /*context*/) const {
   d.formula = "s' = Phi s + psi(s), u = L x + (G B)^-1 psi(s)";
   d.matrices = {{"Phi", "Phi", Phi(), TermAxis::kSliding, TermAxis::kSliding, false}};
   return d;
+}
+
+CodeModel ReachingLaw::code_model() const {
+  return CodeModel::refused(name(), "the '" + name() + "' reaching law has no code generator");
+}
+
+CodeModel code_model(const Smoothing& smoothing) {
+  CodeModel model;
+  model.kind = smoothing.name();
+  model.add("width", smoothing.width());
+  return model;
 }
 
 void ReachingLaw::explicit_step(const Eigen::Ref<const Eigen::VectorXd>& s,

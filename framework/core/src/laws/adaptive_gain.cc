@@ -55,6 +55,15 @@ class AdaptiveGain final : public detail::DiagonalLaw {
 
   void reset() override { k_ = k0_; }
 
+  // K starts at k0, advances by forward Euler after each sample, held in [k_min, k_max].
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = kName;
+    model.add("k0", k0_).add("gamma", gamma_).add("epsilon", epsilon_).add("k_min", k_min_);
+    model.add("k_max", k_max_);
+    return model;
+  }
+
   // With a ceiling, every sign pattern of s occurs at K = k_max: input i peaks at
   // Σ_j |(G B)⁻¹_ij| k_max_j. Without one the gain has no bound to report.
   LawDesign design(const LawDesignContext& c) const override {

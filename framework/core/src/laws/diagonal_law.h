@@ -51,6 +51,13 @@ class SwitchingRateLaw final : public DiagonalLaw {
       s_next(i) = std::copysign(shrunk, s(i)) / (1.0 - T * Phi()(i, i));
     }
   }
+  // ψ_i = −k_i sgn(s_i); Φ is in the controller's L already.
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = "switching_rate";
+    model.add("k", k_);
+    return model;
+  }
   // Every sign pattern of s occurs: input i peaks at Σ_j |(G B)⁻¹_ij| k_j.
   LawDesign design(const LawDesignContext& c) const override {
     LawDesign d = ReachingLaw::design(c);

@@ -25,6 +25,11 @@ class DiscreteEquivalent final : public detail::DiagonalLaw {
     s_next.setZero();
   }
   bool sampled_only() const override { return true; }
+  CodeModel code_model() const override {
+    return CodeModel::refused(kName,
+                              "Utkin's discrete equivalent control acts on the sampled model, "
+                              "whose controller is not generated yet");
+  }
   bool step_reaches_zero(const Eigen::Ref<const Eigen::VectorXd>& /*s*/,
                          const Smoothing& /*smoothing*/, double /*T*/, bool /*implicit*/,
                          Eigen::Ref<Eigen::VectorXd> /*work*/) const override {

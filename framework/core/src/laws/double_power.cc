@@ -32,6 +32,12 @@ class DoublePower final : public detail::DiagonalLaw {
           -(k1_(i) * std::pow(a, alpha1_) + k2_(i) * std::pow(a, alpha2_)) * smoothing.sign(s(i));
     }
   }
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = kName;
+    model.add("k1", k1_).add("k2", k2_).add("alpha1", alpha1_).add("alpha2", alpha2_);
+    return model;
+  }
 
  private:
   Eigen::VectorXd k1_;

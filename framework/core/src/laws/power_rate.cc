@@ -23,6 +23,12 @@ class PowerRate final : public detail::DiagonalLaw {
       psi(i) = -k_(i) * std::pow(std::abs(s(i)), alpha_) * smoothing.sign(s(i));
     }
   }
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = kName;
+    model.add("k", k_).add("alpha", alpha_);
+    return model;
+  }
 
  private:
   Eigen::VectorXd k_;

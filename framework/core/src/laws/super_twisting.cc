@@ -30,6 +30,13 @@ class SuperTwisting final : public detail::DiagonalLaw {
     for (Eigen::Index i = 0; i < s.size(); ++i) w_(i) -= Ts * k2_(i) * smoothing.sign(s(i));
   }
   void reset() override { w_.setZero(); }
+  // w starts at 0 and advances by forward Euler after each sample.
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = kName;
+    model.add("k1", k1_).add("k2", k2_);
+    return model;
+  }
 
   // Backward Euler of s' = −k1 |s|^½ Sgn s + w, w' = −k2 Sgn s, solved per channel in closed
   // form: with a = s + T w, s' = 0 (and Sgn s' = a / (T² k2)) while |a| ≤ T² k2; otherwise

@@ -54,6 +54,13 @@ class UnitVectorReaching final : public ReachingLaw {
   void prepare_implicit(double T) override;
   void implicit_step(const Eigen::Ref<const Eigen::VectorXd>& s, double T,
                      Eigen::Ref<Eigen::VectorXd> s_next) override;
+  // ψ = −ρ g(‖P1 s‖) P1 s; Λ3* is in the controller's L already.
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = kName;
+    model.add("P1", P1_).add("rho", rho_);
+    return model;
+  }
   int implicit_iterations() const override { return iterations_; }
   int implicit_iteration_bound() const override { return bound_; }
 

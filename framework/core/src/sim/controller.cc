@@ -9,6 +9,10 @@ namespace smc {
 
 namespace {
 
+Eigen::VectorXd full(const Eigen::VectorXd& v, Eigen::Index size) {
+  return v.size() == 0 ? Eigen::VectorXd::Zero(size) : v;
+}
+
 class FixedGainController final : public Controller {
  public:
   FixedGainController(FixedGains g, std::unique_ptr<Smoothing> smoothing, NonlinearOn on)
@@ -68,6 +72,18 @@ class FixedGainController final : public Controller {
   }
 
   void reset() override {}
+
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = "fixed_gains";
+    model.add("on_error", on_ == NonlinearOn::kError ? 1.0 : 0.0);
+    model.add("L", L_).add("M", M_).add("N", N_).add("F", F_).add("rho", g_.rho);
+    model.add("X_ss", X_ss_.size() > 0 ? X_ss_ : Eigen::MatrixXd::Zero(L_.cols(), F_.cols()));
+    model.add("x_op", full(g_.x_op, L_.cols())).add("u_op", full(g_.u_op, L_.rows()));
+    model.add("r_op", full(g_.r_op, F_.cols()));
+    model.parts = {smc::code_model(*smoothing_)};
+    return model;
+  }
 
  private:
   FixedGains g_;

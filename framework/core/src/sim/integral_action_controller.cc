@@ -79,6 +79,20 @@ class IntegralActionController final : public Controller {
     inner_->reset();
   }
 
+  // x_r from 0; "read" marks the tracked outputs integrated from the reading K_i y.
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = "integral_action";
+    model.add("H", H_).add("L_r", L_r_).add("u_min", u_min_).add("u_max", u_max_);
+    Eigen::VectorXd read = Eigen::VectorXd::Zero(p_);
+    for (std::size_t i = 0; i < read_.size(); ++i) {
+      read(static_cast<Eigen::Index>(i)) = read_[i] ? 1.0 : 0.0;
+    }
+    model.add("read", read).add("K_read", K_);
+    model.parts = {inner_->code_model()};
+    return model;
+  }
+
  private:
   Eigen::MatrixXd H_;
   Eigen::MatrixXd L_r_;  // ∂u/∂x_r of the linear part; empty: hold on any saturation.

@@ -89,6 +89,18 @@ class IntegralSlidingController final : public Controller {
     law_->reset();
   }
 
+  // x̃(0) is taken at the first sample; the integral z then runs at the control period.
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = "integral_sliding";
+    model.add("L", L_).add("F", F_).add("G", G_).add("W", W_).add("A", A_).add("B", B_);
+    model.add("x_op", x_op_.size() > 0 ? x_op_ : Eigen::VectorXd::Zero(n_));
+    model.add("u_op", u_op_.size() > 0 ? u_op_ : Eigen::VectorXd::Zero(m_));
+    model.add("r_op", r_op_.size() > 0 ? r_op_ : Eigen::VectorXd::Zero(p_));
+    model.parts = {law_->code_model(), smc::code_model(*smoothing_)};
+    return model;
+  }
+
  private:
   Eigen::MatrixXd L_, F_, G_, W_, A_, B_;
   Eigen::VectorXd x_op_, u_op_, r_op_;

@@ -146,6 +146,14 @@ class SampledController final : public Controller {
     started_ = true;
   }
 
+  CodeModel code_model() const override {
+    return CodeModel::refused(
+        std::string("sampled ") + to_string(discretization_),
+        std::string("the law on the sampled model ([reaching] discretization = \"") +
+            to_string(discretization_) +
+            "\") is not generated yet: generate discretization = \"emulated\"");
+  }
+
   void reset() override {
     law_->reset();
     in_flight_.setZero();

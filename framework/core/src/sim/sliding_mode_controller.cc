@@ -129,6 +129,30 @@ class SlidingModeController final : public Controller {
     restack();
   }
 
+  // One point: the stack K and W as flown. A schedule: every point's gains, blended and
+  // restacked per sample as schedule() does.
+  CodeModel code_model() const override {
+    CodeModel model;
+    model.kind = "sliding_mode";
+    model.add("on_error", on_ == NonlinearOn::kError ? 1.0 : 0.0);
+    model.add("schedule_on_reference", by_reference_ ? 1.0 : 0.0);
+    model.add("schedule_state", static_cast<double>(state_));
+    model.add("sigma", Eigen::Map<const Eigen::VectorXd>(sigma_.data(),
+                                                         static_cast<Eigen::Index>(sigma_.size())));
+    Eigen::MatrixXd K(ns_ + m_, n_ + p_);
+    stack(points_.front(), on_ == NonlinearOn::kError, K);
+    model.add("K", K);
+    for (std::size_t k = 0; k < points_.size(); ++k) {
+      const std::string i = std::to_string(k);
+      const Point& g = points_[k];
+      model.add("L" + i, g.L).add("F" + i, g.F).add("G" + i, g.G).add("W" + i, g.W);
+      model.add("X_ss" + i, g.X_ss).add("x_op" + i, g.x_op).add("u_op" + i, g.u_op);
+      model.add("r_op" + i, g.r_op);
+    }
+    model.parts = {law_->code_model(), smc::code_model(*smoothing_)};
+    return model;
+  }
+
  private:
   // The gains at σ: interpolated between the two design points around it, held outside.
   void schedule(double sigma) {

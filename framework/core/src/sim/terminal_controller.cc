@@ -110,6 +110,13 @@ class TerminalController final : public Controller {
   }
 
   void reset() override { law_->reset(); }
+  CodeModel code_model() const override {
+    return CodeModel::refused("terminal",
+                              "terminal surfaces ([surface] designer = \"terminal\" or "
+                              "\"nonsingular_terminal\") are not generated yet: generate a "
+                              "linear surface (lqr, pole_placement, eigenstructure, "
+                              "output_feedback)");
+  }
 
  private:
   Eigen::MatrixXd H_, HA_, HA2_, Dinv_, Yinv_, W_, Phi_, X_ss_, U_ss_;

@@ -138,4 +138,21 @@ class PluginError : public Error {
   Kind kind_;
 };
 
+/// Code generation (`smc codegen`) or its software-in-the-loop flight failed. `kind()` says why.
+class CodegenError : public Error {
+ public:
+  enum class Kind {
+    kNotGenerated,   ///< A part of the controller has no code generator (the message says which).
+    kBadOptions,     ///< A prefix that is not a C identifier, an unknown precision, ...
+    kNoCompiler,     ///< No C compiler to build the generated code in the loop.
+    kCompileFailed,  ///< The generated code did not compile (the compiler's words follow).
+    kBadDirectory,   ///< A folder that holds no generated controller, or one of another job.
+  };
+  CodegenError(Kind kind, const std::string& what) : Error(what), kind_(kind) {}
+  Kind kind() const noexcept { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
 }  // namespace smc

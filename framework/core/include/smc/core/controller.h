@@ -3,6 +3,7 @@
 /// Sampled controllers: at each sample instant they map the measured state x and the command r
 /// to the commanded input u and the sliding variable s. Between samples u is held (ZOH).
 
+#include <smc/core/code_model.h>
 #include <smc/core/reaching_law.h>
 #include <smc/core/smoothing.h>
 #include <Eigen/Core>
@@ -50,6 +51,12 @@ class Controller {
   /// The sensors' last reading y, before each sample() of an output-feedback run (after
   /// bind_sensors()). Default: ignored. Must not allocate.
   virtual void sensed(const Eigen::Ref<const Eigen::VectorXd>& /*y*/) {}
+
+  /// The controller as `smc codegen` generates it: its gains, its law and smoothing, its
+  /// memory. Default: refused, naming the controller. Does not throw.
+  virtual CodeModel code_model() const {
+    return CodeModel::refused("controller", describe() + ": this controller has no code generator");
+  }
 };
 
 /// Gains of a designed sliding-mode controller, acting on deviations from an operating point:

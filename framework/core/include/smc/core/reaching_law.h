@@ -8,6 +8,7 @@
 /// and each is built from a ParameterSet for m sliding variables. A law is one file in
 /// framework/src/laws/ that defines `smc::reaching_law::<name>_component()`.
 
+#include <smc/core/code_model.h>
 #include <smc/core/component.h>
 #include <smc/core/smoothing.h>
 #include <Eigen/Core>
@@ -92,6 +93,10 @@ class ReachingLaw {
   /// as "Phi" and leaves L to the chain; the unit-vector law adds P1, M, N, ρ and its bound.
   /// @throws InvalidArgument or DesignError when the law cannot serve this surface.
   virtual LawDesign design(const LawDesignContext& context) const;
+
+  /// The law as `smc codegen` generates it (its constants and its state's initial value), or a
+  /// refusal naming it and why. Default: refused. Does not throw.
+  virtual CodeModel code_model() const;
 };
 
 /// A reaching law as a component: built from its parameters for m sliding variables.

@@ -3,6 +3,7 @@
 /// Smoothing of the discontinuous primitives of a sliding-mode law: the unit vector v / ‖v‖
 /// and the componentwise sign. A reaching law calls these through the interface only.
 
+#include <smc/core/code_model.h>
 #include <smc/core/component.h>
 #include <memory>
 #include <string>
@@ -29,6 +30,9 @@ class Smoothing {
   /// Smoothed sgn(v) of one component.
   virtual double sign(double v) const = 0;
 };
+
+/// The smoothing as `smc codegen` sees it: its name as the kind and "width".
+CodeModel code_model(const Smoothing& smoothing);
 
 /// A smoothing scheme as a component (one file in framework/src/smoothings/).
 using SmoothingComponent = Component<std::unique_ptr<Smoothing>>;

@@ -1,0 +1,207 @@
+// The other controllers in C, as sim/controller.cc (fixed gains),
+// sim/integral_sliding_controller.cc and sim/integral_action_controller.cc fly them; and the
+// dispatch on the controller's kind.
+
+#include <smc/base/error.h>
+
+#include <cmath>
+
+#include "emit_parts.h"
+
+namespace smc::codegen::detail {
+
+std::string emit_sliding_mode(const CodeModel& model, const Sizes& z, const std::string& name,
+                              CWriter& w);
+
+namespace {
+
+std::string signature(const std::string& name, CWriter& w) {
+  const std::string& R = w.real();
+  return "static void " + w.prefix() + "_" + name + "(" + w.prefix() + "_state* st, const " + R +
+         "* x, const " + R + "* r, " + R + "* u, " + R + "* s) {\n";
+}
+
+// y[i] = Σ_j A[i][j] v[j] for i < rows, or y[i] += that sum when `accumulate`.
+std::string mul(const std::string& y, const std::string& A, Eigen::Index rows, Eigen::Index cols,
+                const std::string& v, CWriter& w, bool accumulate = false) {
+  return "  for (i = 0; i < " + num(rows) + "; ++i) {\n    acc = " + w.lit(0.0) +
+         ";\n    for (j = 0; j < " + num(cols) + "; ++j) acc += " + A + "[i * " + num(cols) +
+         " + j] * " + v + "[j];\n    " + y + "[i] " + (accumulate ? "+=" : "=") + " acc;\n  }\n";
+}
+
+std::string emit_fixed(const CodeModel& model, const Sizes& z, const std::string& name,
+                       CWriter& w) {
+  const std::string& R = w.real();
+  const bool on_error = model.scalar("on_error") != 0.0 && z.p > 0;
+  const bool has_x = !all_zero(model.table("x_op")), has_u = !all_zero(model.table("u_op")),
+             has_r = !all_zero(model.table("r_op"));
+  const std::string L = w.table(name + "_L", model.table("L"), "L");
+  const std::string M = w.table(name + "_M", model.table("M"), "M: s = M e");
+  const std::string N = w.table(name + "_N", model.table("N"), "N");
+  const std::string F = w.table(name + "_F", model.table("F"), "the feedforward F");
+  const std::string X = on_error ? w.table(name + "_X_ss", model.table("X_ss"), "X_ss") : "";
+  const std::string xo = has_x ? w.table(name + "_x_op", model.table("x_op"), "x_op") : "";
+  const std::string uo = has_u ? w.table(name + "_u_op", model.table("u_op"), "u_op") : "";
+  const std::string ro = has_r ? w.table(name + "_r_op", model.table("r_op"), "r_op") : "";
+  w.uses_unit_gain = true;
+  std::string b = "  " + R + " xt[" + num(z.n) + "], e[" + num(z.n) + "], ne[" + num(z.m) +
+                  "], acc, sum = " + w.lit(0.0) + ", gain;\n";
+  if (z.p > 0) b += "  " + R + " rt[" + num(z.p) + "];\n";
+  b += "  int i, j;\n  (void)r;\n  (void)st;\n";
+  b += "  for (i = 0; i < " + num(z.n) + "; ++i) xt[i] = x[i]" + (has_x ? " - " + xo + "[i]" : "") +
+       ";\n";
+  if (z.p > 0) {
+    b += "  for (i = 0; i < " + num(z.p) + "; ++i) rt[i] = r[i]" +
+         (has_r ? " - " + ro + "[i]" : "") + ";\n";
+  }
+  if (on_error) {
+    b += mul("e", X, z.n, z.p, "rt", w) + "  for (i = 0; i < " + num(z.n) +
+         "; ++i) e[i] = xt[i] - e[i];\n";
+  } else {
+    b += "  for (i = 0; i < " + num(z.n) + "; ++i) e[i] = xt[i];\n";
+  }
+  b += mul("s", M, z.ns, z.n, "e", w) + mul("u", L, z.m, z.n, "xt", w);
+  if (z.p > 0) b += mul("u", F, z.m, z.p, "rt", w, true);
+  b += mul("ne", N, z.m, z.n, "e", w);
+  b += "  for (i = 0; i < " + num(z.ns) +
+       "; ++i) sum += s[i] * s[i];\n  gain = " + w.lit(model.scalar("rho")) + " * " + w.prefix() +
+       "_unit_gain(" + w.libm("sqrt") + "(sum));\n  for (i = 0; i < " + num(z.m) +
+       "; ++i) u[i] += gain * ne[i];\n";
+  if (has_u) b += "  for (i = 0; i < " + num(z.m) + "; ++i) u[i] += " + uo + "[i];\n";
+  w.functions += "/* Fixed gains: u = u_op + L x~ + F r~ + rho g(|M e|) N e. */\n" +
+                 signature(name, w) + b + "}\n\n";
+  return w.prefix() + "_" + name;
+}
+
+std::string emit_integral_sliding(const CodeModel& model, const Sizes& z, const std::string& name,
+                                  CWriter& w) {
+  const std::string& R = w.real();
+  const LawCode law = emit_law(model.parts.at(0), z.ns, name + "_law", w);
+  const bool has_x = !all_zero(model.table("x_op")), has_u = !all_zero(model.table("u_op")),
+             has_r = !all_zero(model.table("r_op"));
+  const std::string L = w.table(name + "_L", model.table("L"), "the linear part L");
+  const std::string F = w.table(name + "_F", model.table("F"), "the feedforward F");
+  const std::string G = w.table(name + "_G", model.table("G"), "the surface G");
+  const std::string W = w.table(name + "_W", model.table("W"), "W = (G B)^-1");
+  const std::string A = w.table(name + "_A", model.table("A"), "the nominal A");
+  const std::string B = w.table(name + "_B", model.table("B"), "the nominal B");
+  const std::string xo = has_x ? w.table(name + "_x_op", model.table("x_op"), "x_op") : "";
+  const std::string uo = has_u ? w.table(name + "_u_op", model.table("u_op"), "u_op") : "";
+  const std::string ro = has_r ? w.table(name + "_r_op", model.table("r_op"), "r_op") : "";
+  const std::string f = name + "_";
+  w.fields += "  int " + f + "started; /* x~(0) taken */\n  " + R + " " + f + "x0[" + num(z.n) +
+              "], " + f + "x_prev[" + num(z.n) + "], " + f + "z[" + num(z.n) + "], " + f +
+              "u0_prev[" + num(z.m) + "]; /* the integral sliding surface's memory */\n";
+  w.init += "  st->" + f + "started = 0;\n  for (i = 0; i < " + num(z.n) + "; ++i) st->" + f +
+            "x0[i] = st->" + f + "x_prev[i] = st->" + f + "z[i] = " + w.lit(0.0) +
+            ";\n  for (i = 0; i < " + num(z.m) + "; ++i) st->" + f + "u0_prev[i] = " + w.lit(0.0) +
+            ";\n";
+  std::string b = "  " + R + " xt[" + num(z.n) + "], e[" + num(z.n) + "], u0[" + num(z.m) +
+                  "], hu[" + num(z.m) + "], psi[" + num(z.ns) + "], acc;\n";
+  if (z.p > 0) b += "  " + R + " rt[" + num(z.p) + "];\n";
+  b += "  int i, j;\n  (void)r;\n";
+  b += "  for (i = 0; i < " + num(z.n) + "; ++i) xt[i] = x[i]" + (has_x ? " - " + xo + "[i]" : "") +
+       ";\n" + mul("u0", L, z.m, z.n, "xt", w);
+  if (z.p > 0) {
+    b += "  for (i = 0; i < " + num(z.p) + "; ++i) rt[i] = r[i]" +
+         (has_r ? " - " + ro + "[i]" : "") + ";\n" + mul("u0", F, z.m, z.p, "rt", w, true);
+  }
+  const std::string h = w.lit(z.period), half_h = w.lit(0.5 * z.period);
+  b += "  if (!st->" + f + "started) {\n    for (i = 0; i < " + num(z.n) + "; ++i) {\n      st->" +
+       f + "x0[i] = xt[i];\n      st->" + f + "z[i] = " + w.lit(0.0) + ";\n    }\n    st->" + f +
+       "started = 1;\n  } else {\n    /* z += the integral over the sample just ended: A x~ by the "
+       "trapezoid, B u_0 exactly. */\n    for (i = 0; i < " +
+       num(z.n) + "; ++i) e[i] = (st->" + f + "x_prev[i] + xt[i]) * " + half_h + ";\n" +
+       mul("st->" + f + "z", A, z.n, z.n, "e", w, true) + "    for (i = 0; i < " + num(z.m) +
+       "; ++i) hu[i] = st->" + f + "u0_prev[i] * " + h + ";\n" +
+       mul("st->" + f + "z", B, z.n, z.m, "hu", w, true) + "  }\n";
+  b += "  for (i = 0; i < " + num(z.n) + "; ++i) e[i] = xt[i] - st->" + f + "x0[i] - st->" + f +
+       "z[i];\n" + mul("s", G, z.ns, z.n, "e", w);
+  b += law.psi + mul("hu", W, z.m, z.ns, "psi", w) + "  for (j = 0; j < " + num(z.m) +
+       "; ++j) u[j] = u0[j] + hu[j];\n";
+  if (has_u) b += "  for (i = 0; i < " + num(z.m) + "; ++i) u[i] += " + uo + "[i];\n";
+  b += law.advance + "  for (i = 0; i < " + num(z.n) + "; ++i) st->" + f +
+       "x_prev[i] = xt[i];\n  for (i = 0; i < " + num(z.m) + "; ++i) st->" + f +
+       "u0_prev[i] = u0[i];\n";
+  w.functions +=
+      "/* Integral sliding mode: u = u_op + u_0 + W psi(sigma), no reaching phase. */\n" +
+      signature(name, w) + b + "}\n\n";
+  return w.prefix() + "_" + name;
+}
+
+std::string emit_integral_action(const CodeModel& model, const Sizes& z, const std::string& name,
+                                 CWriter& w) {
+  const std::string& R = w.real();
+  const Eigen::MatrixXd& Hm = model.table("H");
+  const Eigen::Index p = Hm.rows();
+  if (!all_zero(model.table("read"))) {
+    throw CodegenError(CodegenError::Kind::kNotGenerated,
+                       "integral action on the sensors' reading of a tracked output is not "
+                       "generated yet: generate a full-state controller");
+  }
+  Sizes inner = z;
+  inner.n = z.n + p;
+  const std::string inner_name = emit_controller(model.parts.at(0), inner, name + "i", w);
+  const std::string H = w.table(name + "_H", Hm, "the tracked outputs y = H x");
+  const Eigen::MatrixXd& Lr = model.table("L_r");
+  const std::string L_r =
+      Lr.size() > 0 ? w.table(name + "_L_r", Lr, "du/dx_r, for the anti-windup") : "";
+  const Eigen::VectorXd lo = model.table("u_min"), hi = model.table("u_max");
+  const std::string xr = name + "_xr";
+  w.fields += "  " + R + " " + xr + "[" + num(p) + "]; /* the integrals of the tracking error */\n";
+  w.init += "  for (i = 0; i < " + num(p) + "; ++i) st->" + xr + "[i] = " + w.lit(0.0) + ";\n";
+  std::string b =
+      "  " + R + " xa[" + num(p + z.n) + "], step[" + num(p) + "], acc;\n  int i, j, hold = 0;\n";
+  b += "  for (i = 0; i < " + num(p) + "; ++i) xa[i] = st->" + xr + "[i];\n  for (i = 0; i < " +
+       num(z.n) + "; ++i) xa[" + num(p) + " + i] = x[i];\n  " + inner_name + "(st, xa, r, u, s);\n";
+  b += mul("step", H, p, z.n, "x", w) + "  for (i = 0; i < " + num(p) +
+       "; ++i) step[i] = " + w.prefix() + "_TS * (r[i] - step[i]);\n";
+  // Conditional integration: hold x_r when a step would push a command beyond its limit
+  // further out (any saturation when the direction is unknown).
+  for (Eigen::Index j = 0; j < z.m; ++j) {
+    const bool upper = std::isfinite(hi(j)), lower = std::isfinite(lo(j));
+    if (!upper && !lower) continue;
+    const std::string above = upper ? "u[" + num(j) + "] > " + w.lit(hi(j)) : "0";
+    const std::string below = lower ? "u[" + num(j) + "] < " + w.lit(lo(j)) : "0";
+    if (L_r.empty()) {
+      b += "  if (" + above + " || " + below + ") hold = 1;\n";
+      continue;
+    }
+    b += "  if (" + above + " || " + below + ") {\n    acc = " + w.lit(0.0) +
+         ";\n    for (j = 0; j < " + num(p) + "; ++j) acc += " + L_r + "[" + num(j * p) +
+         " + j] * step[j];\n    if (((" + above + ") && acc > " + w.lit(0.0) + ") || ((" + below +
+         ") && acc < " + w.lit(0.0) + ")) hold = 1;\n  }\n";
+  }
+  b += "  (void)j;\n  if (!hold) {\n    for (i = 0; i < " + num(p) + "; ++i) st->" + xr +
+       "[i] += step[i];\n  }\n";
+  w.functions +=
+      "/* Integral action: the inner controller on [x_r; x], x_r += Ts (r - H x) unless "
+      "that winds up. */\n" +
+      signature(name, w) + b + "}\n\n";
+  return w.prefix() + "_" + name;
+}
+
+}  // namespace
+
+std::string product(const std::string& y, const std::string& A, Eigen::Index rows,
+                    Eigen::Index cols, const std::string& v, int depth) {
+  const std::string in = indent(depth);
+  return in + "for (i = 0; i < " + num(rows) + "; ++i) {\n" + in + "  " + y + "[i] = 0;\n" + in +
+         "  for (j = 0; j < " + num(cols) + "; ++j) " + y + "[i] += " + A + "[i * " + num(cols) +
+         " + j] * " + v + "[j];\n" + in + "}\n";
+}
+
+std::string emit_controller(const CodeModel& model, const Sizes& z, const std::string& name,
+                            CWriter& w) {
+  if (!model.refusal.empty()) {
+    throw CodegenError(CodegenError::Kind::kNotGenerated, "controller: " + model.refusal);
+  }
+  if (model.kind == "sliding_mode") return emit_sliding_mode(model, z, name, w);
+  if (model.kind == "fixed_gains") return emit_fixed(model, z, name, w);
+  if (model.kind == "integral_sliding") return emit_integral_sliding(model, z, name, w);
+  if (model.kind == "integral_action") return emit_integral_action(model, z, name, w);
+  throw CodegenError(CodegenError::Kind::kNotGenerated,
+                     "controller '" + model.kind + "' has no code generator");
+}
+
+}  // namespace smc::codegen::detail

@@ -1,0 +1,48 @@
+#pragma once
+// The generators of each part: smoothings, reaching laws, controllers. Internal to smc_codegen.
+
+#include <smc/codegen/generate.h>
+#include <smc/core/code_model.h>
+#include <string>
+
+#include "c_writer.h"
+
+namespace smc::codegen::detail {
+
+/// The static functions PREFIX_sign(v) and PREFIX_unit_gain(norm) of the smoothing that the
+/// laws use (w.uses_sign, w.uses_unit_gain), as the library's Smoothing computes them.
+/// @throws CodegenError (kNotGenerated) for a smoothing the generator does not know.
+std::string emit_smoothing(const CodeModel& smoothing, CWriter& w);
+
+/// A reaching law's statements inside a controller function: `psi` computes psi[0..m) from
+/// s[0..m); `advance` advances the law's state in `st` after the sample. `id` prefixes its
+/// tables and state members.
+struct LawCode {
+  std::string psi;
+  std::string advance;
+};
+
+/// @throws CodegenError (kNotGenerated) for a law that refuses or that the generator does not
+///         know.
+LawCode emit_law(const CodeModel& law, Eigen::Index m, const std::string& id, CWriter& w);
+
+/// The sizes a controller function works on.
+struct Sizes {
+  Eigen::Index n = 0, m = 0, p = 0, ns = 0;
+  double period = 0.0;
+};
+
+/// Emits `static void PREFIX_<id>(PREFIX_state* st, const PREFIX_real* x, const PREFIX_real* r,
+/// PREFIX_real* u, PREFIX_real* s)` for the controller `model` (and the functions of its
+/// parts first; their tables and state members are named after `id`): u unclamped, s the sliding
+/// variable, st advanced. Returns the function's name.
+/// @throws CodegenError (kNotGenerated) for a part that refuses or is unknown.
+std::string emit_controller(const CodeModel& model, const Sizes& sizes, const std::string& name,
+                            CWriter& w);
+
+/// The C loop statements of y[i] = Σ_j A[i][j] v[j] (+ more terms), summed in order from zero
+/// as the library's products are. `A` is a row-major table of `cols` columns.
+std::string product(const std::string& y, const std::string& A, Eigen::Index rows,
+                    Eigen::Index cols, const std::string& v, int depth);
+
+}  // namespace smc::codegen::detail

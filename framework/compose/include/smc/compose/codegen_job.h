@@ -1,0 +1,51 @@
+#pragma once
+/// @file codegen_job.h
+/// A configured job's controller through `smc codegen`: the generator's spec (with test vectors
+/// flown from the job), the generated controller flown in place of the library's, and the
+/// back-to-back flight that compares them sample by sample.
+
+#include <smc/codegen/generate.h>
+#include <smc/codegen/sil.h>
+#include <smc/core/simulation.h>
+#include <smc/core/verdict.h>
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+#include <smc/compose/simulate_config.h>
+
+namespace smc::compose {
+
+/// The spec of the controller `job` flies, its test vectors the first `vectors` samples of the
+/// library controller on the job's flight. `config_name` names the configuration in the files.
+/// @throws CodegenError (kNotGenerated) for an output-feedback job or a controller that refuses,
+///         naming the part and why.
+codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string& config_name,
+                                     std::size_t vectors = 256);
+
+/// The folder compiled and checked against `job`: the same sizes and the same gains (the
+/// fingerprint of codegen.json against the job's).
+/// @throws CodegenError (kBadDirectory) for a folder of another job, or as compile() does.
+std::shared_ptr<const codegen::CompiledCode> compile_for(const SimulationJob& job,
+                                                         const std::filesystem::path& folder);
+
+/// `job` with its controller replaced by the compiled one (a fresh instance per run).
+/// @throws as compile_for().
+void fly_generated(SimulationJob& job, const std::filesystem::path& folder);
+
+/// What flying the generated controller back to back with the library's found.
+struct BackToBackRun {
+  codegen::BackToBackReport report;  ///< In the loop: the generated step; beside it, the library's.
+  SimulationResult generated;        ///< The flight on the generated commands.
+  Verdict generated_verdict;
+  SimulationResult library;  ///< The same job flown by the library alone.
+  Verdict library_verdict;
+  bool same_verdict() const;
+};
+
+/// Flies the job on the generated step of `folder` with the library controller computing every
+/// sample beside it, and flies it again on the library alone for its verdict.
+/// @throws as compile_for().
+BackToBackRun back_to_back(const SimulationJob& job, const std::filesystem::path& folder);
+
+}  // namespace smc::compose

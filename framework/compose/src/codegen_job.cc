@@ -1,0 +1,189 @@
+// A configured job's controller through the code generator and back.
+
+#include <smc/base/error.h>
+#include <smc/base/hash.h>
+#include <smc/compose/codegen_job.h>
+#include <smc/compose/design_fingerprint.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace smc::compose {
+
+namespace {
+
+// The library controller, recording its first samples: x, r and u clamped to the limits.
+class Recorder final : public Controller {
+ public:
+  Recorder(std::unique_ptr<Controller> inner, std::size_t count, const Eigen::VectorXd& lo,
+           const Eigen::VectorXd& hi, codegen::TestVectors* out)
+      : inner_(std::move(inner)),
+        count_(static_cast<Eigen::Index>(count)),
+        lo_(lo),
+        hi_(hi),
+        out_(out) {
+    out_->x.resize(count_, inner_->num_states());
+    out_->r.resize(count_, inner_->num_commands());
+    out_->u.resize(count_, inner_->num_inputs());
+  }
+  Eigen::Index num_states() const override { return inner_->num_states(); }
+  Eigen::Index num_inputs() const override { return inner_->num_inputs(); }
+  Eigen::Index num_commands() const override { return inner_->num_commands(); }
+  Eigen::Index num_sliding() const override { return inner_->num_sliding(); }
+  std::string describe() const override { return inner_->describe(); }
+  void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
+              const Eigen::Ref<const Eigen::VectorXd>& r, double Ts, Eigen::Ref<Eigen::VectorXd> u,
+              Eigen::Ref<Eigen::VectorXd> s) override {
+    inner_->sample(x, r, Ts, u, s);
+    if (taken_ >= count_) return;
+    out_->x.row(taken_) = x.transpose();
+    out_->r.row(taken_) = r.transpose();
+    for (Eigen::Index j = 0; j < u.size(); ++j)
+      out_->u(taken_, j) = std::clamp(u(j), lo_(j), hi_(j));
+    ++taken_;
+  }
+  void reset() override {
+    inner_->reset();
+    taken_ = 0;
+  }
+  Eigen::Index taken() const { return taken_; }
+
+ private:
+  std::unique_ptr<Controller> inner_;
+  Eigen::Index count_, taken_ = 0;
+  Eigen::VectorXd lo_, hi_;
+  codegen::TestVectors* out_;
+};
+
+Eigen::VectorXd limit(const std::vector<double>& given, Eigen::Index m, double none) {
+  Eigen::VectorXd v = Eigen::VectorXd::Constant(m, none);
+  for (Eigen::Index j = 0; j < m && static_cast<std::size_t>(j) < given.size(); ++j) {
+    const double g = given[static_cast<std::size_t>(j)];
+    if (!std::isnan(g)) v(j) = g;
+  }
+  return v;
+}
+
+std::string config_hash(const SimulationJob& job) {
+  ByteHash h;
+  h.add(job.config.dump());
+  return h.hex();
+}
+
+}  // namespace
+
+codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string& config_name,
+                                     std::size_t vectors) {
+  if (job.make_estimator) {
+    throw CodegenError(CodegenError::Kind::kNotGenerated,
+                       "codegen: this job flies on an estimate ([measurement] and [estimator]); "
+                       "output feedback is not generated yet: generate the full-state design "
+                       "(leave out [measurement])");
+  }
+  std::unique_ptr<Controller> controller = job.make_controller();
+  codegen::ControllerSpec spec;
+  spec.model = controller->code_model();
+  if (const std::string why = codegen::refusal(spec.model); !why.empty()) {
+    throw CodegenError(CodegenError::Kind::kNotGenerated,
+                       "codegen: this controller cannot be generated: " + why);
+  }
+  if (job.options.control_delay > 0) {
+    throw CodegenError(CodegenError::Kind::kNotGenerated,
+                       "codegen: simulation.control_delay is a property of the loop the generated "
+                       "step runs in, not of the step: generate with control_delay = 0 and delay "
+                       "its command in your loop");
+  }
+  const PlantInfo& info = job.plant.info;
+  spec.n = controller->num_states();
+  spec.m = controller->num_inputs();
+  spec.p = controller->num_commands();
+  spec.ns = controller->num_sliding();
+  spec.period = job.options.control_period > 0.0 ? job.options.control_period : job.options.dt;
+  const double inf = std::numeric_limits<double>::infinity();
+  spec.u_min = limit(info.input_min, spec.m, -inf);
+  spec.u_max = limit(info.input_max, spec.m, inf);
+  spec.u_initial =
+      job.options.u_op.size() == spec.m ? job.options.u_op : Eigen::VectorXd::Zero(spec.m);
+  spec.state_names = info.state_names;
+  spec.input_names = info.input_names;
+  for (const TrackedReference& ref : job.references) {
+    spec.command_names.push_back("r_" + info.state_names[static_cast<std::size_t>(ref.state)]);
+  }
+  spec.title = job.title;
+  spec.config_name = config_name;
+  spec.config_hash = config_hash(job);
+  spec.fingerprint = design_fingerprint(job);
+  // The vectors: the library controller on the job's own flight.
+  SimulationJob flight = job;
+  const Eigen::VectorXd lo = spec.u_min, hi = spec.u_max;
+  codegen::TestVectors* out = &spec.vectors;
+  Eigen::Index taken = 0;
+  Recorder* recorder = nullptr;
+  flight.make_controller = [&]() -> std::unique_ptr<Controller> {
+    auto r = std::make_unique<Recorder>(job.make_controller(), vectors, lo, hi, out);
+    recorder = r.get();
+    return r;
+  };
+  flight.options.log_trajectory = false;
+  run_simulation(flight);
+  if (recorder != nullptr) taken = recorder->taken();
+  spec.vectors.x.conservativeResize(taken, spec.n);
+  spec.vectors.r.conservativeResize(taken, spec.p);
+  spec.vectors.u.conservativeResize(taken, spec.m);
+  return spec;
+}
+
+std::shared_ptr<const codegen::CompiledCode> compile_for(const SimulationJob& job,
+                                                         const std::filesystem::path& folder) {
+  const codegen::GeneratedFolder f = codegen::read_folder(folder);
+  const std::string print = design_fingerprint(job);
+  if (f.fingerprint != print) {
+    throw CodegenError(CodegenError::Kind::kBadDirectory,
+                       "the controller in " + folder.string() + " was generated from gains " +
+                           f.fingerprint + ", this configuration flies gains " + print +
+                           ": regenerate it with smc codegen from this configuration");
+  }
+  return codegen::compile(f);
+}
+
+void fly_generated(SimulationJob& job, const std::filesystem::path& folder) {
+  std::shared_ptr<const codegen::CompiledCode> code = compile_for(job, folder);
+  job.make_controller = [code] { return codegen::make_generated_controller(code); };
+}
+
+bool BackToBackRun::same_verdict() const {
+  const Verdict& a = generated_verdict;
+  const Verdict& b = library_verdict;
+  if (a.completed != b.completed || a.settling.settled != b.settling.settled ||
+      a.requirements_met != b.requirements_met || a.requirements.size() != b.requirements.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.requirements.size(); ++i) {
+    if (a.requirements[i].met != b.requirements[i].met) return false;
+  }
+  return true;
+}
+
+BackToBackRun back_to_back(const SimulationJob& job, const std::filesystem::path& folder) {
+  std::shared_ptr<const codegen::CompiledCode> code = compile_for(job, folder);
+  BackToBackRun run;
+  auto report = std::make_shared<codegen::BackToBackReport>();
+  const Eigen::Index m = static_cast<Eigen::Index>(job.plant.info.input_names.size());
+  const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::VectorXd lo = limit(job.plant.info.input_min, m, -inf),
+                        hi = limit(job.plant.info.input_max, m, inf);
+  SimulationJob paired = job;
+  paired.make_controller = [&] {
+    return codegen::make_back_to_back(codegen::make_generated_controller(code),
+                                      job.make_controller(), lo, hi, report);
+  };
+  run.generated = run_simulation(paired);
+  run.report = *report;
+  run.generated_verdict = judge(job, run.generated);
+  run.library = run_simulation(job);
+  run.library_verdict = judge(job, run.library);
+  return run;
+}
+
+}  // namespace smc::compose
