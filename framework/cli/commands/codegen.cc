@@ -22,6 +22,7 @@ struct Args {
   std::string prefix = "smc_controller";
   std::size_t vectors = 256;
   bool verify = false;
+  bool no_clamp = false;
   bool force = false;
   std::vector<std::string> sets;
   std::vector<std::string> unsets;
@@ -50,7 +51,8 @@ int run(const Args& args) {
       {args.config}, args.sets, PluginSearchPath::from_environment(), args.unsets);
   const compose::SimulationJob& job = runs.front().job;
   const std::string name = args.config.empty() ? "the embedded default (example 2)" : args.config;
-  const codegen::ControllerSpec spec = compose::codegen_spec(job, name, args.vectors);
+  const codegen::ControllerSpec spec =
+      compose::codegen_spec(job, name, args.vectors, !args.no_clamp);
   const std::vector<codegen::GeneratedFile> files = codegen::generate(spec, target);
   output::write_staged(args.out, [&](const std::filesystem::path& stage) {
     for (const codegen::GeneratedFile& file : files)
@@ -77,7 +79,15 @@ int run(const Args& args) {
   const bool close = b2b.report.worst_relative() <= tolerance && b2b.report.faults == 0;
   std::cout << "  verdict: generated " << (b2b.generated_verdict.passed() ? "passed" : "not passed")
             << ", library " << (b2b.library_verdict.passed() ? "passed" : "not passed")
+            << (b2b.clamps ? " clamped as the step" : "")
             << (b2b.same_verdict() ? " (the same)" : " (DIFFERENT)") << "\n"
+            << (b2b.clamp_changes_verdict()
+                    ? std::string("  note: clamping the command at the input limits changes the "
+                                  "design's verdict (unclamped it ") +
+                          (b2b.unclamped_verdict.passed() ? "passes" : "does not pass") +
+                          "): the plant's limits act inside its actuator; --no-clamp keeps the "
+                          "library's loop\n"
+                    : std::string())
             << "  " << (close && b2b.same_verdict() ? "verified" : "NOT verified") << ": within "
             << number(tolerance) << " of each input's peak"
             << (b2b.report.faults > 0 ? ", " + std::to_string(b2b.report.faults) + " faults" : "")
@@ -99,6 +109,9 @@ void options(CLI::App& app, Args& args) {
   app.add_flag("--verify", args.verify,
                "Compile the generated C, fly it in the loop beside the library controller, and "
                "report the largest difference");
+  app.add_flag("--no-clamp", args.no_clamp,
+               "Return the command unclamped, as the library computes it (for a plant whose "
+               "limits act inside its actuator model)");
   app.add_flag("--force", args.force, "Replace a non-empty --out folder");
   add_config_edits(app, args.sets, args.unsets);
 }

@@ -29,6 +29,25 @@ std::string mul(const std::string& y, const std::string& A, Eigen::Index rows, E
          " + j] * " + v + "[j];\n    " + y + "[i] " + (accumulate ? "+=" : "=") + " acc;\n  }\n";
 }
 
+// target += value; in single precision a compensated (Kahan) sum with its carry in `carry`, so
+// that an integral of many small steps keeps float's precision instead of losing a digit per
+// thousand steps. Double adds plainly, as the library does.
+std::string add_to(const std::string& target, const std::string& carry, const std::string& value,
+                   CWriter& w) {
+  if (!w.single()) return "      " + target + " += " + value + ";\n";
+  return "      {\n        " + w.real() + " y_ = " + value + " - " + carry + ", t_ = " + target +
+         " + y_;\n        " + carry + " = (t_ - " + target + ") - y_;\n        " + target +
+         " = t_;\n      }\n";
+}
+
+// The same as mul(.., accumulate) into `target` with carries `carry`.
+std::string mul_add(const std::string& target, const std::string& carry, const std::string& A,
+                    Eigen::Index rows, Eigen::Index cols, const std::string& v, CWriter& w) {
+  return "    for (i = 0; i < " + num(rows) + "; ++i) {\n      acc = " + w.lit(0.0) +
+         ";\n      for (j = 0; j < " + num(cols) + "; ++j) acc += " + A + "[i * " + num(cols) +
+         " + j] * " + v + "[j];\n  " + add_to(target + "[i]", carry + "[i]", "acc", w) + "    }\n";
+}
+
 std::string emit_fixed(const CodeModel& model, const Sizes& z, const std::string& name,
                        CWriter& w) {
   const std::string& R = w.real();
@@ -38,8 +57,11 @@ std::string emit_fixed(const CodeModel& model, const Sizes& z, const std::string
   const std::string L = w.table(name + "_L", model.table("L"), "L");
   const std::string M = w.table(name + "_M", model.table("M"), "M: s = M e");
   const std::string N = w.table(name + "_N", model.table("N"), "N");
-  const std::string F = w.table(name + "_F", model.table("F"), "the feedforward F");
-  const std::string X = on_error ? w.table(name + "_X_ss", model.table("X_ss"), "X_ss") : "";
+  const bool exact_form = !(w.single() && z.p > 0 && z.E.rows() == z.n && z.E.cols() == z.p);
+  const std::string F =
+      exact_form ? w.table(name + "_F", model.table("F"), "the feedforward F") : "";
+  const std::string X =
+      on_error && exact_form ? w.table(name + "_X_ss", model.table("X_ss"), "X_ss") : "";
   const std::string xo = has_x ? w.table(name + "_x_op", model.table("x_op"), "x_op") : "";
   const std::string uo = has_u ? w.table(name + "_u_op", model.table("u_op"), "u_op") : "";
   const std::string ro = has_r ? w.table(name + "_r_op", model.table("r_op"), "r_op") : "";
@@ -54,15 +76,36 @@ std::string emit_fixed(const CodeModel& model, const Sizes& z, const std::string
     b += "  for (i = 0; i < " + num(z.p) + "; ++i) rt[i] = r[i]" +
          (has_r ? " - " + ro + "[i]" : "") + ";\n";
   }
-  if (on_error) {
-    b += mul("e", X, z.n, z.p, "rt", w) + "  for (i = 0; i < " + num(z.n) +
-         "; ++i) e[i] = xt[i] - e[i];\n";
+  // In single precision the products run on the tracking error d = x~ - E r~ (E: the state
+  // each command tracks; d is exact in float where x and r are close) and r~, with the
+  // coefficients of r~ formed in double: s = M d + M E' r~, L x~ + F r~ = L d + (F + L E) r~,
+  // N e = N d + N E' r~, E' = E - X_ss on the error and E on the state.
+  if (!exact_form) {
+    const Eigen::MatrixXd Ep = on_error ? Eigen::MatrixXd(z.E - model.table("X_ss")) : z.E;
+    const std::string ME = w.table(name + "_ME", model.table("M") * Ep, "M E'");
+    const std::string FL =
+        w.table(name + "_FLE", model.table("F") + model.table("L") * z.E, "F + L E");
+    const std::string NE = w.table(name + "_NE", model.table("N") * Ep, "N E'");
+    std::string d;
+    for (Eigen::Index i = 0; i < z.n; ++i) {
+      for (Eigen::Index j = 0; j < z.p; ++j) {
+        if (z.E(i, j) != 0.0) d += "  xt[" + num(i) + "] -= rt[" + num(j) + "];\n";
+      }
+    }
+    b += d + mul("s", M, z.ns, z.n, "xt", w) + mul("s", ME, z.ns, z.p, "rt", w, true) +
+         mul("u", L, z.m, z.n, "xt", w) + mul("u", FL, z.m, z.p, "rt", w, true) +
+         mul("ne", N, z.m, z.n, "xt", w) + mul("ne", NE, z.m, z.p, "rt", w, true) + "  (void)e;\n";
   } else {
-    b += "  for (i = 0; i < " + num(z.n) + "; ++i) e[i] = xt[i];\n";
+    if (on_error) {
+      b += mul("e", X, z.n, z.p, "rt", w) + "  for (i = 0; i < " + num(z.n) +
+           "; ++i) e[i] = xt[i] - e[i];\n";
+    } else {
+      b += "  for (i = 0; i < " + num(z.n) + "; ++i) e[i] = xt[i];\n";
+    }
+    b += mul("s", M, z.ns, z.n, "e", w) + mul("u", L, z.m, z.n, "xt", w);
+    if (z.p > 0) b += mul("u", F, z.m, z.p, "rt", w, true);
+    b += mul("ne", N, z.m, z.n, "e", w);
   }
-  b += mul("s", M, z.ns, z.n, "e", w) + mul("u", L, z.m, z.n, "xt", w);
-  if (z.p > 0) b += mul("u", F, z.m, z.p, "rt", w, true);
-  b += mul("ne", N, z.m, z.n, "e", w);
   b += "  for (i = 0; i < " + num(z.ns) +
        "; ++i) sum += s[i] * s[i];\n  gain = " + w.lit(model.scalar("rho")) + " * " + w.prefix() +
        "_unit_gain(" + w.libm("sqrt") + "(sum));\n  for (i = 0; i < " + num(z.m) +
@@ -92,10 +135,15 @@ std::string emit_integral_sliding(const CodeModel& model, const Sizes& z, const 
   w.fields += "  int " + f + "started; /* x~(0) taken */\n  " + R + " " + f + "x0[" + num(z.n) +
               "], " + f + "x_prev[" + num(z.n) + "], " + f + "z[" + num(z.n) + "], " + f +
               "u0_prev[" + num(z.m) + "]; /* the integral sliding surface's memory */\n";
+  if (w.single()) w.fields += "  " + R + " " + f + "z_c[" + num(z.n) + "]; /* z's carries */\n";
   w.init += "  st->" + f + "started = 0;\n  for (i = 0; i < " + num(z.n) + "; ++i) st->" + f +
             "x0[i] = st->" + f + "x_prev[i] = st->" + f + "z[i] = " + w.lit(0.0) +
             ";\n  for (i = 0; i < " + num(z.m) + "; ++i) st->" + f + "u0_prev[i] = " + w.lit(0.0) +
             ";\n";
+  if (w.single()) {
+    w.init +=
+        "  for (i = 0; i < " + num(z.n) + "; ++i) st->" + f + "z_c[i] = " + w.lit(0.0) + ";\n";
+  }
   std::string b = "  " + R + " xt[" + num(z.n) + "], e[" + num(z.n) + "], u0[" + num(z.m) +
                   "], hu[" + num(z.m) + "], psi[" + num(z.ns) + "], acc;\n";
   if (z.p > 0) b += "  " + R + " rt[" + num(z.p) + "];\n";
@@ -108,13 +156,15 @@ std::string emit_integral_sliding(const CodeModel& model, const Sizes& z, const 
   }
   const std::string h = w.lit(z.period), half_h = w.lit(0.5 * z.period);
   b += "  if (!st->" + f + "started) {\n    for (i = 0; i < " + num(z.n) + "; ++i) {\n      st->" +
-       f + "x0[i] = xt[i];\n      st->" + f + "z[i] = " + w.lit(0.0) + ";\n    }\n    st->" + f +
+       f + "x0[i] = xt[i];\n      st->" + f + "z[i] = " + w.lit(0.0) + ";\n" +
+       (w.single() ? "      st->" + f + "z_c[i] = " + w.lit(0.0) + ";\n" : std::string()) +
+       "    }\n    st->" + f +
        "started = 1;\n  } else {\n    /* z += the integral over the sample just ended: A x~ by the "
        "trapezoid, B u_0 exactly. */\n    for (i = 0; i < " +
        num(z.n) + "; ++i) e[i] = (st->" + f + "x_prev[i] + xt[i]) * " + half_h + ";\n" +
-       mul("st->" + f + "z", A, z.n, z.n, "e", w, true) + "    for (i = 0; i < " + num(z.m) +
-       "; ++i) hu[i] = st->" + f + "u0_prev[i] * " + h + ";\n" +
-       mul("st->" + f + "z", B, z.n, z.m, "hu", w, true) + "  }\n";
+       mul_add("st->" + f + "z", "st->" + f + "z_c", A, z.n, z.n, "e", w) + "    for (i = 0; i < " +
+       num(z.m) + "; ++i) hu[i] = st->" + f + "u0_prev[i] * " + h + ";\n" +
+       mul_add("st->" + f + "z", "st->" + f + "z_c", B, z.n, z.m, "hu", w) + "  }\n";
   b += "  for (i = 0; i < " + num(z.n) + "; ++i) e[i] = xt[i] - st->" + f + "x0[i] - st->" + f +
        "z[i];\n" + mul("s", G, z.ns, z.n, "e", w);
   b += law.psi + mul("hu", W, z.m, z.ns, "psi", w) + "  for (j = 0; j < " + num(z.m) +
@@ -150,6 +200,10 @@ std::string emit_integral_action(const CodeModel& model, const Sizes& z, const s
   const std::string xr = name + "_xr";
   w.fields += "  " + R + " " + xr + "[" + num(p) + "]; /* the integrals of the tracking error */\n";
   w.init += "  for (i = 0; i < " + num(p) + "; ++i) st->" + xr + "[i] = " + w.lit(0.0) + ";\n";
+  if (w.single()) {
+    w.fields += "  " + R + " " + xr + "_c[" + num(p) + "]; /* their compensated sums' carries */\n";
+    w.init += "  for (i = 0; i < " + num(p) + "; ++i) st->" + xr + "_c[i] = " + w.lit(0.0) + ";\n";
+  }
   std::string b =
       "  " + R + " xa[" + num(p + z.n) + "], step[" + num(p) + "], acc;\n  int i, j, hold = 0;\n";
   b += "  for (i = 0; i < " + num(p) + "; ++i) xa[i] = st->" + xr + "[i];\n  for (i = 0; i < " +
@@ -172,8 +226,8 @@ std::string emit_integral_action(const CodeModel& model, const Sizes& z, const s
          " + j] * step[j];\n    if (((" + above + ") && acc > " + w.lit(0.0) + ") || ((" + below +
          ") && acc < " + w.lit(0.0) + ")) hold = 1;\n  }\n";
   }
-  b += "  (void)j;\n  if (!hold) {\n    for (i = 0; i < " + num(p) + "; ++i) st->" + xr +
-       "[i] += step[i];\n  }\n";
+  b += "  (void)j;\n  if (!hold) {\n    for (i = 0; i < " + num(p) + "; ++i) {\n" +
+       add_to("st->" + xr + "[i]", "st->" + xr + "_c[i]", "step[i]", w) + "    }\n  }\n";
   w.functions +=
       "/* Integral action: the inner controller on [x_r; x], x_r += Ts (r - H x) unless "
       "that winds up. */\n" +

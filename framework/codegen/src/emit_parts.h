@@ -30,6 +30,7 @@ LawCode emit_law(const CodeModel& law, Eigen::Index m, const std::string& id, CW
 struct Sizes {
   Eigen::Index n = 0, m = 0, p = 0, ns = 0;
   double period = 0.0;
+  Eigen::MatrixXd E;  ///< n×p: the state each command tracks (empty when unknown).
 };
 
 /// Emits `static void PREFIX_<id>(PREFIX_state* st, const PREFIX_real* x, const PREFIX_real* r,

@@ -6,6 +6,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 
 #include "c_writer.h"
 #include "emit_parts.h"
@@ -209,11 +210,23 @@ std::string readme(const ControllerSpec& spec, const Target& t, const CWriter& w
          "multiply-add), so that the test vectors hold to the last digits on any target.\n";
 }
 
+// A JSON list of numbers, null for an infinite limit (none).
+std::string json_list(const Eigen::VectorXd& v) {
+  std::string text = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v(i));
+    text += (i ? ", " : "") + (std::isfinite(v(i)) ? std::string(buffer) : std::string("null"));
+  }
+  return text + "]";
+}
+
 std::string manifest(const ControllerSpec& spec, const Target& t) {
   return "{\n  \"generator\": \"smc codegen\",\n  \"version\": \"" + spec.version +
          "\",\n  \"prefix\": \"" + t.prefix + "\",\n  \"real\": \"" + to_string(t.real) +
          "\",\n  \"states\": " + num(spec.n) + ",\n  \"inputs\": " + num(spec.m) +
          ",\n  \"commands\": " + num(spec.p) + ",\n  \"sliding\": " + num(spec.ns) +
+         ",\n  \"u_min\": " + json_list(spec.u_min) + ",\n  \"u_max\": " + json_list(spec.u_max) +
          ",\n  \"fingerprint\": \"" + spec.fingerprint + "\",\n  \"config_hash\": \"" +
          spec.config_hash + "\"\n}\n";
 }
@@ -239,7 +252,7 @@ std::vector<GeneratedFile> generate(const ControllerSpec& spec, const Target& ta
                        "codegen: this controller cannot be generated: " + why);
   }
   CWriter w(target);
-  detail::Sizes sizes{spec.n, spec.m, spec.p, spec.ns, spec.period};
+  detail::Sizes sizes{spec.n, spec.m, spec.p, spec.ns, spec.period, spec.tracked};
   const std::string top = detail::emit_controller(spec.model, sizes, "c", w);
   const CodeModel* smoothing = find_smoothing(spec.model);
   if (smoothing != nullptr) w.functions = detail::emit_smoothing(*smoothing, w) + w.functions;

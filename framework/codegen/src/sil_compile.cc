@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -147,6 +148,16 @@ GeneratedFolder read_folder(const std::filesystem::path& dir) {
     f.m = j.at("inputs").get<Eigen::Index>();
     f.p = j.at("commands").get<Eigen::Index>();
     f.ns = j.at("sliding").get<Eigen::Index>();
+    const auto limits = [&](const char* key, double none) {
+      const nlohmann::json& list = j.at(key);
+      Eigen::VectorXd v(static_cast<Eigen::Index>(list.size()));
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        v(static_cast<Eigen::Index>(i)) = list[i].is_null() ? none : list[i].get<double>();
+      }
+      return v;
+    };
+    f.u_min = limits("u_min", -std::numeric_limits<double>::infinity());
+    f.u_max = limits("u_max", std::numeric_limits<double>::infinity());
     f.fingerprint = j.at("fingerprint").get<std::string>();
     f.config_hash = j.at("config_hash").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
@@ -154,6 +165,9 @@ GeneratedFolder read_folder(const std::filesystem::path& dir) {
   }
   if (const std::string why = prefix_refusal(f.prefix); !why.empty()) bad_folder(dir, why);
   if (f.n <= 0 || f.m <= 0 || f.ns <= 0 || f.p < 0) bad_folder(dir, "codegen.json has no sizes");
+  if (f.u_min.size() != f.m || f.u_max.size() != f.m) {
+    bad_folder(dir, "codegen.json's limits do not have one entry per input");
+  }
   for (const std::string& file : {f.prefix + ".c", f.prefix + ".h"}) {
     if (!std::filesystem::is_regular_file(dir / file, ec)) bad_folder(dir, "no " + file + " in it");
   }

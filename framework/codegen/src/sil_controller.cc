@@ -55,14 +55,18 @@ class GeneratedController final : public Controller {
 class BackToBack final : public Controller {
  public:
   BackToBack(std::unique_ptr<Controller> generated, std::unique_ptr<Controller> library,
-             Eigen::VectorXd u_min, Eigen::VectorXd u_max, std::shared_ptr<BackToBackReport> report)
+             Eigen::VectorXd u_min, Eigen::VectorXd u_max, std::shared_ptr<BackToBackReport> report,
+             bool single)
       : generated_(std::move(generated)),
         library_(std::move(library)),
         u_min_(std::move(u_min)),
         u_max_(std::move(u_max)),
         report_(std::move(report)),
         u_(library_->num_inputs()),
-        s_(library_->num_sliding()) {
+        s_(library_->num_sliding()),
+        x_(library_->num_states()),
+        r_(library_->num_commands()),
+        single_(single) {
     clear();
   }
   Eigen::Index num_states() const override { return generated_->num_states(); }
@@ -83,7 +87,17 @@ class BackToBack final : public Controller {
   void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
               const Eigen::Ref<const Eigen::VectorXd>& r, double Ts, Eigen::Ref<Eigen::VectorXd> u,
               Eigen::Ref<Eigen::VectorXd> s) override {
-    library_->sample(x, r, Ts, u_, s_);
+    // The library sees what the step sees: in single precision, x and r rounded to float.
+    const Eigen::Ref<const Eigen::VectorXd>* xs = &x;
+    const Eigen::Ref<const Eigen::VectorXd>* rs = &r;
+    Eigen::Ref<const Eigen::VectorXd> xf(x_), rf(r_);
+    if (single_) {
+      x_ = x.cast<float>().cast<double>();
+      r_ = r.cast<float>().cast<double>();
+      xs = &xf;
+      rs = &rf;
+    }
+    library_->sample(*xs, *rs, Ts, u_, s_);
     generated_->sample(x, r, Ts, u, s);
     const bool finite = x.allFinite() && r.allFinite();
     ++report_->samples;
@@ -113,7 +127,8 @@ class BackToBack final : public Controller {
   std::unique_ptr<Controller> generated_, library_;
   Eigen::VectorXd u_min_, u_max_;
   std::shared_ptr<BackToBackReport> report_;
-  Eigen::VectorXd u_, s_;
+  Eigen::VectorXd u_, s_, x_, r_;
+  bool single_;
 };
 
 }  // namespace
@@ -143,7 +158,8 @@ std::unique_ptr<Controller> make_generated_controller(std::shared_ptr<const Comp
 std::unique_ptr<Controller> make_back_to_back(std::unique_ptr<Controller> generated,
                                               std::unique_ptr<Controller> library,
                                               Eigen::VectorXd u_min, Eigen::VectorXd u_max,
-                                              std::shared_ptr<BackToBackReport> report) {
+                                              std::shared_ptr<BackToBackReport> report,
+                                              bool single) {
   if (!generated || !library || !report) {
     throw InvalidArgument("back to back: a controller or the report is missing");
   }
@@ -159,7 +175,7 @@ std::unique_ptr<Controller> make_back_to_back(std::unique_ptr<Controller> genera
     throw InvalidArgument("back to back: the input limits need one entry per input");
   }
   return std::make_unique<BackToBack>(std::move(generated), std::move(library), std::move(u_min),
-                                      std::move(u_max), std::move(report));
+                                      std::move(u_max), std::move(report), single);
 }
 
 }  // namespace smc::codegen

@@ -56,6 +56,31 @@ class Recorder final : public Controller {
   codegen::TestVectors* out_;
 };
 
+// The library controller with its command clamped as the generated step clamps it.
+class Clamped final : public Controller {
+ public:
+  Clamped(std::unique_ptr<Controller> inner, Eigen::VectorXd lo, Eigen::VectorXd hi)
+      : inner_(std::move(inner)), lo_(std::move(lo)), hi_(std::move(hi)) {}
+  Eigen::Index num_states() const override { return inner_->num_states(); }
+  Eigen::Index num_inputs() const override { return inner_->num_inputs(); }
+  Eigen::Index num_commands() const override { return inner_->num_commands(); }
+  Eigen::Index num_sliding() const override { return inner_->num_sliding(); }
+  std::string describe() const override { return inner_->describe() + ", clamped"; }
+  void bind_sensors(const Eigen::MatrixXd& C) override { inner_->bind_sensors(C); }
+  void sensed(const Eigen::Ref<const Eigen::VectorXd>& y) override { inner_->sensed(y); }
+  void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
+              const Eigen::Ref<const Eigen::VectorXd>& r, double Ts, Eigen::Ref<Eigen::VectorXd> u,
+              Eigen::Ref<Eigen::VectorXd> s) override {
+    inner_->sample(x, r, Ts, u, s);
+    for (Eigen::Index j = 0; j < u.size(); ++j) u(j) = std::clamp(u(j), lo_(j), hi_(j));
+  }
+  void reset() override { inner_->reset(); }
+
+ private:
+  std::unique_ptr<Controller> inner_;
+  Eigen::VectorXd lo_, hi_;
+};
+
 Eigen::VectorXd limit(const std::vector<double>& given, Eigen::Index m, double none) {
   Eigen::VectorXd v = Eigen::VectorXd::Constant(m, none);
   for (Eigen::Index j = 0; j < m && static_cast<std::size_t>(j) < given.size(); ++j) {
@@ -74,7 +99,7 @@ std::string config_hash(const SimulationJob& job) {
 }  // namespace
 
 codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string& config_name,
-                                     std::size_t vectors) {
+                                     std::size_t vectors, bool clamp) {
   if (job.make_estimator) {
     throw CodegenError(CodegenError::Kind::kNotGenerated,
                        "codegen: this job flies on an estimate ([measurement] and [estimator]); "
@@ -101,8 +126,16 @@ codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string
   spec.ns = controller->num_sliding();
   spec.period = job.options.control_period > 0.0 ? job.options.control_period : job.options.dt;
   const double inf = std::numeric_limits<double>::infinity();
-  spec.u_min = limit(info.input_min, spec.m, -inf);
-  spec.u_max = limit(info.input_max, spec.m, inf);
+  spec.u_min =
+      clamp ? limit(info.input_min, spec.m, -inf) : Eigen::VectorXd::Constant(spec.m, -inf);
+  spec.u_max = clamp ? limit(info.input_max, spec.m, inf) : Eigen::VectorXd::Constant(spec.m, inf);
+  if (static_cast<Eigen::Index>(job.references.size()) == spec.p &&
+      spec.n == static_cast<Eigen::Index>(info.state_names.size())) {
+    spec.tracked = Eigen::MatrixXd::Zero(spec.n, spec.p);
+    for (Eigen::Index i = 0; i < spec.p; ++i) {
+      spec.tracked(job.references[static_cast<std::size_t>(i)].state, i) = 1.0;
+    }
+  }
   spec.u_initial =
       job.options.u_op.size() == spec.m ? job.options.u_op : Eigen::VectorXd::Zero(spec.m);
   spec.state_names = info.state_names;
@@ -165,24 +198,33 @@ bool BackToBackRun::same_verdict() const {
   return true;
 }
 
+bool BackToBackRun::clamp_changes_verdict() const {
+  return clamps && unclamped_verdict.passed() != library_verdict.passed();
+}
+
 BackToBackRun back_to_back(const SimulationJob& job, const std::filesystem::path& folder) {
   std::shared_ptr<const codegen::CompiledCode> code = compile_for(job, folder);
+  const codegen::GeneratedFolder& f = codegen::folder_of(*code);
   BackToBackRun run;
   auto report = std::make_shared<codegen::BackToBackReport>();
-  const Eigen::Index m = static_cast<Eigen::Index>(job.plant.info.input_names.size());
-  const double inf = std::numeric_limits<double>::infinity();
-  const Eigen::VectorXd lo = limit(job.plant.info.input_min, m, -inf),
-                        hi = limit(job.plant.info.input_max, m, inf);
   SimulationJob paired = job;
   paired.make_controller = [&] {
     return codegen::make_back_to_back(codegen::make_generated_controller(code),
-                                      job.make_controller(), lo, hi, report);
+                                      job.make_controller(), f.u_min, f.u_max, report,
+                                      f.real == codegen::Real::kFloat);
   };
   run.generated = run_simulation(paired);
   run.report = *report;
   run.generated_verdict = judge(job, run.generated);
-  run.library = run_simulation(job);
+  const double inf = std::numeric_limits<double>::infinity();
+  run.clamps = (f.u_min.array() > -inf).any() || (f.u_max.array() < inf).any();
+  SimulationJob clamped = job;
+  clamped.make_controller = [&] {
+    return std::make_unique<Clamped>(job.make_controller(), f.u_min, f.u_max);
+  };
+  run.library = run_simulation(clamped);
   run.library_verdict = judge(job, run.library);
+  run.unclamped_verdict = run.clamps ? judge(job, run_simulation(job)) : run.library_verdict;
   return run;
 }
 

@@ -42,7 +42,8 @@ struct ControllerSpec {
   Eigen::Index p = 0;            ///< Commands r.
   Eigen::Index ns = 0;           ///< Sliding variables.
   double period = 0.0;           ///< The control period Ts [s], > 0.
-  Eigen::VectorXd u_min, u_max;  ///< m each; ±inf where an input has no limit.
+  Eigen::VectorXd u_min, u_max;  ///< m each: what the step clamps u to; ±inf for none.
+  Eigen::MatrixXd tracked;       ///< n×p: 1 at the state each command tracks (may be empty).
   Eigen::VectorXd u_initial;     ///< m: the command held before the first sample.
   std::vector<std::string> state_names, input_names, command_names;
   std::string title;                         ///< The configuration's title.

@@ -19,7 +19,8 @@ struct GeneratedFolder {
   std::string prefix;
   Real real = Real::kDouble;
   Eigen::Index n = 0, m = 0, p = 0, ns = 0;
-  std::string fingerprint;  ///< The gains' fingerprint when it was generated.
+  Eigen::VectorXd u_min, u_max;  ///< What the step clamps to (±inf for none).
+  std::string fingerprint;       ///< The gains' fingerprint when it was generated.
   std::string config_hash;
 };
 
@@ -59,11 +60,13 @@ struct BackToBackReport {
 };
 
 /// Flies `generated` in the loop, and at every sample evaluates `library` on the same x and r
-/// too, recording into `report` (kept by the caller; reset() clears it). u_min and u_max are the
+/// too (with `single`, x and r rounded to float, as the single-precision step receives them),
+/// recording into `report` (kept by the caller; reset() clears it). u_min and u_max are the
 /// limits the generated step clamps to (±inf for none).
 std::unique_ptr<Controller> make_back_to_back(std::unique_ptr<Controller> generated,
                                               std::unique_ptr<Controller> library,
                                               Eigen::VectorXd u_min, Eigen::VectorXd u_max,
-                                              std::shared_ptr<BackToBackReport> report);
+                                              std::shared_ptr<BackToBackReport> report,
+                                              bool single = false);
 
 }  // namespace smc::codegen

@@ -18,10 +18,13 @@ namespace smc::compose {
 
 /// The spec of the controller `job` flies, its test vectors the first `vectors` samples of the
 /// library controller on the job's flight. `config_name` names the configuration in the files.
+/// With `clamp` the step clamps its command to the plant's input limits (PlantInfo); without,
+/// it returns the command as the library computes it (for a plant whose limits act inside its
+/// actuator model, not on the command).
 /// @throws CodegenError (kNotGenerated) for an output-feedback job or a controller that refuses,
 ///         naming the part and why.
 codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string& config_name,
-                                     std::size_t vectors = 256);
+                                     std::size_t vectors = 256, bool clamp = true);
 
 /// The folder compiled and checked against `job`: the same sizes and the same gains (the
 /// fingerprint of codegen.json against the job's).
@@ -38,9 +41,16 @@ struct BackToBackRun {
   codegen::BackToBackReport report;  ///< In the loop: the generated step; beside it, the library's.
   SimulationResult generated;        ///< The flight on the generated commands.
   Verdict generated_verdict;
-  SimulationResult library;  ///< The same job flown by the library alone.
+  SimulationResult library;  ///< The job flown by the library alone, clamped as the step.
   Verdict library_verdict;
+  /// The job as configured (the library's command unclamped), when the step clamps: whether
+  /// clamping the command at the input limits changes the verdict of the design itself.
+  Verdict unclamped_verdict;
+  bool clamps = false;  ///< The step clamps at some finite limit.
+  /// The generated flight's verdict equals the library's, clamped as the step.
   bool same_verdict() const;
+  /// Clamping changed the verdict: the unclamped library flight's differs from the clamped one.
+  bool clamp_changes_verdict() const;
 };
 
 /// Flies the job on the generated step of `folder` with the library controller computing every
