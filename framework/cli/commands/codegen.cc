@@ -51,8 +51,8 @@ int run(const Args& args) {
       {args.config}, args.sets, PluginSearchPath::from_environment(), args.unsets);
   const compose::SimulationJob& job = runs.front().job;
   const std::string name = args.config.empty() ? "the embedded default (example 2)" : args.config;
-  const codegen::ControllerSpec spec =
-      compose::codegen_spec(job, name, args.vectors, !args.no_clamp);
+  const codegen::ControllerSpec spec = compose::codegen_spec(
+      job, name, {args.vectors, !args.no_clamp, target.real == codegen::Real::kFloat});
   const std::vector<codegen::GeneratedFile> files = codegen::generate(spec, target);
   output::write_staged(args.out, [&](const std::filesystem::path& stage) {
     for (const codegen::GeneratedFile& file : files)

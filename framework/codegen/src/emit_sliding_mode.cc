@@ -47,7 +47,7 @@ std::string emit_sliding_mode(const CodeModel& model, const Sizes& z, const std:
   std::string body =
       "  " + R + " xt[" + num(z.n) + "], y[" + num(rows) + "], psi[" + num(z.ns) + "], acc;\n";
   if (z.p > 0) body += "  " + R + " rt[" + num(z.p) + "];\n";
-  body += "  int i, j;\n  (void)r;\n  (void)st;\n";
+  body += "  int i, j;\n";
   const auto x_op = each(model, "x_op", points), u_op = each(model, "u_op", points),
              r_op = each(model, "r_op", points);
   const bool has_x = any_nonzero(x_op), has_u = any_nonzero(u_op), has_r = any_nonzero(r_op);
@@ -146,7 +146,7 @@ std::string emit_sliding_mode(const CodeModel& model, const Sizes& z, const std:
     uo = "uo";
     ro = "ro";
   }
-  body += deviations(z, has_x, has_r, xo, ro);
+  body += "  (void)r;\n  (void)st;\n" + deviations(z, has_x, has_r, xo, ro);
   if (error_form) {
     body += "  for (i = 0; i < " + num(z.n) + "; ++i) {\n    acc = " + w.lit(0.0) +
             ";\n    for (j = 0; j < " + num(z.p) + "; ++j) acc += " + X + "[i * " + num(z.p) +

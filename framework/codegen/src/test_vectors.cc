@@ -56,8 +56,10 @@ std::string test_vectors(const ControllerSpec& spec, const Target& t, const CWri
   }
   h += "static const " + R + " " + P + "_test_u[" + std::to_string(count) + "][" +
        std::to_string(spec.m) + "] = {\n" + rows(spec.vectors.u, w) + "};\n\n";
-  h += "static const " + R + " " + P + "_test_u_scale[" + std::to_string(spec.m) + "] = {\n" +
-       rows(scale.transpose(), w) + "};\n\n#endif\n";
+  std::string list;
+  for (Eigen::Index j = 0; j < spec.m; ++j) list += (j ? ", " : "") + w.lit(scale(j));
+  h += "static const " + R + " " + P + "_test_u_scale[" + std::to_string(spec.m) + "] = {" + list +
+       "};\n\n#endif\n";
   return h;
 }
 

@@ -16,13 +16,17 @@ namespace {
 // The library controller, recording its first samples: x, r and u clamped to the limits.
 class Recorder final : public Controller {
  public:
+  // With a `shadow`, the commands recorded are the shadow's on x and r rounded to float.
   Recorder(std::unique_ptr<Controller> inner, std::size_t count, const Eigen::VectorXd& lo,
-           const Eigen::VectorXd& hi, codegen::TestVectors* out)
+           const Eigen::VectorXd& hi, codegen::TestVectors* out, std::unique_ptr<Controller> shadow)
       : inner_(std::move(inner)),
+        shadow_(std::move(shadow)),
         count_(static_cast<Eigen::Index>(count)),
         lo_(lo),
         hi_(hi),
-        out_(out) {
+        out_(out),
+        u_(inner_->num_inputs()),
+        s_(inner_->num_sliding()) {
     out_->x.resize(count_, inner_->num_states());
     out_->r.resize(count_, inner_->num_commands());
     out_->u.resize(count_, inner_->num_inputs());
@@ -32,28 +36,48 @@ class Recorder final : public Controller {
   Eigen::Index num_commands() const override { return inner_->num_commands(); }
   Eigen::Index num_sliding() const override { return inner_->num_sliding(); }
   std::string describe() const override { return inner_->describe(); }
+  void bind_sensors(const Eigen::MatrixXd& C) override {
+    inner_->bind_sensors(C);
+    if (shadow_) shadow_->bind_sensors(C);
+  }
+  void sensed(const Eigen::Ref<const Eigen::VectorXd>& y) override {
+    inner_->sensed(y);
+    if (shadow_) shadow_->sensed(y);
+  }
   void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
               const Eigen::Ref<const Eigen::VectorXd>& r, double Ts, Eigen::Ref<Eigen::VectorXd> u,
               Eigen::Ref<Eigen::VectorXd> s) override {
     inner_->sample(x, r, Ts, u, s);
     if (taken_ >= count_) return;
-    out_->x.row(taken_) = x.transpose();
-    out_->r.row(taken_) = r.transpose();
-    for (Eigen::Index j = 0; j < u.size(); ++j)
-      out_->u(taken_, j) = std::clamp(u(j), lo_(j), hi_(j));
+    if (shadow_) {
+      const Eigen::VectorXd xf = x.cast<float>().cast<double>();
+      const Eigen::VectorXd rf = r.cast<float>().cast<double>();
+      shadow_->sample(xf, rf, Ts, u_, s_);
+      out_->x.row(taken_) = xf.transpose();
+      out_->r.row(taken_) = rf.transpose();
+    } else {
+      u_ = u;
+      out_->x.row(taken_) = x.transpose();
+      out_->r.row(taken_) = r.transpose();
+    }
+    for (Eigen::Index j = 0; j < u.size(); ++j) {
+      out_->u(taken_, j) = std::clamp(u_(j), lo_(j), hi_(j));
+    }
     ++taken_;
   }
   void reset() override {
     inner_->reset();
+    if (shadow_) shadow_->reset();
     taken_ = 0;
   }
   Eigen::Index taken() const { return taken_; }
 
  private:
-  std::unique_ptr<Controller> inner_;
+  std::unique_ptr<Controller> inner_, shadow_;
   Eigen::Index count_, taken_ = 0;
   Eigen::VectorXd lo_, hi_;
   codegen::TestVectors* out_;
+  Eigen::VectorXd u_, s_;
 };
 
 // The library controller with its command clamped as the generated step clamps it.
@@ -99,7 +123,8 @@ std::string config_hash(const SimulationJob& job) {
 }  // namespace
 
 codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string& config_name,
-                                     std::size_t vectors, bool clamp) {
+                                     const CodegenOptions& options) {
+  const bool clamp = options.clamp;
   if (job.make_estimator) {
     throw CodegenError(CodegenError::Kind::kNotGenerated,
                        "codegen: this job flies on an estimate ([measurement] and [estimator]); "
@@ -154,7 +179,8 @@ codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string
   Eigen::Index taken = 0;
   Recorder* recorder = nullptr;
   flight.make_controller = [&]() -> std::unique_ptr<Controller> {
-    auto r = std::make_unique<Recorder>(job.make_controller(), vectors, lo, hi, out);
+    auto r = std::make_unique<Recorder>(job.make_controller(), options.vectors, lo, hi, out,
+                                        options.single ? job.make_controller() : nullptr);
     recorder = r.get();
     return r;
   };

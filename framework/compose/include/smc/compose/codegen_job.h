@@ -16,15 +16,25 @@
 
 namespace smc::compose {
 
-/// The spec of the controller `job` flies, its test vectors the first `vectors` samples of the
-/// library controller on the job's flight. `config_name` names the configuration in the files.
-/// With `clamp` the step clamps its command to the plant's input limits (PlantInfo); without,
-/// it returns the command as the library computes it (for a plant whose limits act inside its
-/// actuator model, not on the command).
+/// How codegen_spec() makes the spec.
+struct CodegenOptions {
+  /// Samples of the library controller on the job's own flight written as test vectors.
+  std::size_t vectors = 256;
+  /// The step clamps its command to the plant's input limits (PlantInfo); without, it returns
+  /// the command as the library computes it (for a plant whose limits act inside its actuator
+  /// model, not on the command).
+  bool clamp = true;
+  /// The vectors' commands for a single-precision step: the library fed x and r rounded to
+  /// float, as the step receives them.
+  bool single = false;
+};
+
+/// The spec of the controller `job` flies, with test vectors from the job's flight.
+/// `config_name` names the configuration in the files.
 /// @throws CodegenError (kNotGenerated) for an output-feedback job or a controller that refuses,
 ///         naming the part and why.
 codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string& config_name,
-                                     std::size_t vectors = 256, bool clamp = true);
+                                     const CodegenOptions& options = {});
 
 /// The folder compiled and checked against `job`: the same sizes and the same gains (the
 /// fingerprint of codegen.json against the job's).
