@@ -68,6 +68,14 @@ std::string CWriter::tables(const std::string& name, const std::vector<Eigen::Ma
   return c_name;
 }
 
+std::string CWriter::add_to(const std::string& target, const std::string& carry,
+                            const std::string& value) const {
+  if (!single()) return "      " + target + " += " + value + ";\n";
+  return "      {\n        " + real_ + " y_ = " + value + " - " + carry + ", t_ = " + target +
+         " + y_;\n        " + carry + " = (t_ - " + target + ") - y_;\n        " + target +
+         " = t_;\n      }\n";
+}
+
 bool all_zero(const Eigen::MatrixXd& v) {
   return v.size() == 0 || (v.array() == 0.0).all();
 }

@@ -23,6 +23,13 @@ class CWriter {
   std::string libm(const std::string& name);
   const std::set<std::string>& libm_used() const { return libm_; }
 
+  /// The statements of target += value. In single precision a compensated (Kahan) sum with
+  /// its carry in `carry` (a state member the caller declares and zeroes), so that an integral
+  /// of many small steps keeps float's precision instead of losing a digit per thousand steps;
+  /// double adds plainly, as the library does.
+  std::string add_to(const std::string& target, const std::string& carry,
+                     const std::string& value) const;
+
   /// `static const PREFIX_real PREFIX_<name>[rows * cols]`, row-major, into tables(); nothing
   /// for an empty matrix. Returns the C name.
   std::string table(const std::string& name, const Eigen::MatrixXd& value,

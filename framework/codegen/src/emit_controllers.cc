@@ -29,23 +29,12 @@ std::string mul(const std::string& y, const std::string& A, Eigen::Index rows, E
          " + j] * " + v + "[j];\n    " + y + "[i] " + (accumulate ? "+=" : "=") + " acc;\n  }\n";
 }
 
-// target += value; in single precision a compensated (Kahan) sum with its carry in `carry`, so
-// that an integral of many small steps keeps float's precision instead of losing a digit per
-// thousand steps. Double adds plainly, as the library does.
-std::string add_to(const std::string& target, const std::string& carry, const std::string& value,
-                   CWriter& w) {
-  if (!w.single()) return "      " + target + " += " + value + ";\n";
-  return "      {\n        " + w.real() + " y_ = " + value + " - " + carry + ", t_ = " + target +
-         " + y_;\n        " + carry + " = (t_ - " + target + ") - y_;\n        " + target +
-         " = t_;\n      }\n";
-}
-
 // The same as mul(.., accumulate) into `target` with carries `carry`.
 std::string mul_add(const std::string& target, const std::string& carry, const std::string& A,
                     Eigen::Index rows, Eigen::Index cols, const std::string& v, CWriter& w) {
   return "    for (i = 0; i < " + num(rows) + "; ++i) {\n      acc = " + w.lit(0.0) +
          ";\n      for (j = 0; j < " + num(cols) + "; ++j) acc += " + A + "[i * " + num(cols) +
-         " + j] * " + v + "[j];\n  " + add_to(target + "[i]", carry + "[i]", "acc", w) + "    }\n";
+         " + j] * " + v + "[j];\n  " + w.add_to(target + "[i]", carry + "[i]", "acc") + "    }\n";
 }
 
 std::string emit_fixed(const CodeModel& model, const Sizes& z, const std::string& name,
@@ -227,7 +216,7 @@ std::string emit_integral_action(const CodeModel& model, const Sizes& z, const s
          ") && acc < " + w.lit(0.0) + ")) hold = 1;\n  }\n";
   }
   b += "  (void)j;\n  if (!hold) {\n    for (i = 0; i < " + num(p) + "; ++i) {\n" +
-       add_to("st->" + xr + "[i]", "st->" + xr + "_c[i]", "step[i]", w) + "    }\n  }\n";
+       w.add_to("st->" + xr + "[i]", "st->" + xr + "_c[i]", "step[i]") + "    }\n  }\n";
   w.functions +=
       "/* Integral action: the inner controller on [x_r; x], x_r += Ts (r - H x) unless "
       "that winds up. */\n" +

@@ -59,8 +59,17 @@ LawCode emit_law(const CodeModel& law, Eigen::Index m, const std::string& id, CW
     code.psi =
         per_channel(m, "    psi[i] = -" + k1 + "[i] * " + w.libm("sqrt") + "(" + w.libm("fabs") +
                            "(s[i])) * " + sign(w, "s[i]") + " + st->" + state + "[i];\n");
-    code.advance = per_channel(m, "    st->" + state + "[i] -= " + w.prefix() + "_TS * " + k2 +
-                                      "[i] * " + sign(w, "s[i]") + ";\n");
+    if (w.single()) {
+      w.fields += "  " + R + " " + state + "_c[" + std::to_string(m) + "]; /* w's carries */\n";
+      w.init += "  for (i = 0; i < " + std::to_string(m) + "; ++i) st->" + state +
+                "_c[i] = " + w.lit(0.0) + ";\n";
+      code.advance = per_channel(
+          m, w.add_to("st->" + state + "[i]", "st->" + state + "_c[i]",
+                      "-(" + w.prefix() + "_TS * " + k2 + "[i] * " + sign(w, "s[i]") + ")"));
+    } else {
+      code.advance = per_channel(m, "    st->" + state + "[i] -= " + w.prefix() + "_TS * " + k2 +
+                                        "[i] * " + sign(w, "s[i]") + ";\n");
+    }
     return code;
   }
   if (law.kind == "adaptive_gain") {
@@ -75,6 +84,23 @@ LawCode emit_law(const CodeModel& law, Eigen::Index m, const std::string& id, CW
         "  for (i = 0; i < " + std::to_string(m) + "; ++i) st->" + state + "[i] = " + k0 + "[i];\n";
     code.psi = per_channel(m, "    psi[i] = -st->" + state + "[i] * " + sign(w, "s[i]") + ";\n");
     const std::string one = w.lit(1.0), zero = w.lit(0.0);
+    if (w.single()) {
+      // K's increments summed with a carry (reset where K meets its floor or ceiling).
+      const std::string c = "st->" + state + "_c[i]";
+      w.fields += "  " + R + " " + state + "_c[" + std::to_string(m) + "]; /* K's carries */\n";
+      w.init += "  for (i = 0; i < " + std::to_string(m) + "; ++i) st->" + state +
+                "_c[i] = " + zero + ";\n";
+      code.advance = per_channel(
+          m, "    const " + R + " a = " + w.libm("fabs") + "(s[i]);\n    const " + R +
+                 " direction = a > " + eps + "[i] ? " + one + " : (a < " + eps + "[i] ? -" + one +
+                 " : " + zero + ");\n    const " + R + " y_ = " + w.prefix() + "_TS * " + gamma +
+                 "[i] * a * direction - " + c + ";\n    " + R + " k = st->" + state +
+                 "[i] + y_;\n    " + c + " = (k - st->" + state + "[i]) - y_;\n    if (k < " + lo +
+                 "[i]) {\n      k = " + lo + "[i];\n      " + c + " = " + zero +
+                 ";\n    }\n    if (" + hi + "[i] < k) {\n      k = " + hi + "[i];\n      " + c +
+                 " = " + zero + ";\n    }\n    st->" + state + "[i] = k;\n");
+      return code;
+    }
     code.advance = per_channel(
         m, "    const " + R + " a = " + w.libm("fabs") + "(s[i]);\n    const " + R +
                " direction = a > " + eps + "[i] ? " + one + " : (a < " + eps + "[i] ? -" + one +

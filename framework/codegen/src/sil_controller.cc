@@ -105,6 +105,14 @@ class BackToBack final : public Controller {
       ++report_->faults;
       return;
     }
+    // A sample where the two put the state on different sides of a switching surface: the
+    // discontinuous terms then differ by design, whatever the precision.
+    for (Eigen::Index i = 0; i < s.size() && i < s_.size(); ++i) {
+      if ((s(i) > 0.0 && s_(i) < 0.0) || (s(i) < 0.0 && s_(i) > 0.0)) {
+        ++report_->sides_differ;
+        return;
+      }
+    }
     for (Eigen::Index j = 0; j < u_.size(); ++j) {
       const double clamped = std::clamp(u_(j), u_min_(j), u_max_(j));
       report_->peak(j) = std::max(report_->peak(j), std::abs(clamped));
@@ -121,6 +129,7 @@ class BackToBack final : public Controller {
   void clear() {
     report_->samples = 0;
     report_->faults = 0;
+    report_->sides_differ = 0;
     report_->max_abs = Eigen::VectorXd::Zero(u_.size());
     report_->peak = Eigen::VectorXd::Zero(u_.size());
   }

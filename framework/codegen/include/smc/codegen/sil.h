@@ -53,6 +53,10 @@ struct BackToBackReport {
   Eigen::VectorXd max_abs;  ///< Per input: max |u_generated − u_library|.
   Eigen::VectorXd peak;     ///< Per input: max |u_library|.
   long long faults = 0;     ///< Samples where the generated step held its command.
+  /// Samples where the two sliding variables have opposite signs in some channel (the state
+  /// within rounding of a switching surface): left out of max_abs, since a discontinuous term
+  /// (sgn, v/|v| at 0) then differs by its jump in any precision. 0 in double.
+  long long sides_differ = 0;
   /// Per input: max_abs / peak (max_abs itself where the peak is 0).
   Eigen::VectorXd relative() const;
   /// The largest of relative().
