@@ -1,6 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
+# C: the benchmarks compile the controller `smc codegen` writes (C99) beside the library's.
 project(smc VERSION 0.1.0 DESCRIPTION "Sliding-mode controller design, simulation and tuning"
-        LANGUAGES CXX)
+        LANGUAGES CXX C)
 
 include(GNUInstallDirs)
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages smc needs, if any is missing, and any packages named as
 # arguments (e.g. clang libclang-rt-14-dev for the sanitizer build). Idempotent; needs root or
-# sudo.
+# sudo. clang, the Arm toolchains and qemu-user are the code generator's proofs: Clang's
+# -Weverything and its analyzer on the generated C, a Cortex-M4 build, and the armhf build run
+# under qemu-arm (docs/codegen.md).
 set -euo pipefail
 
 packages=(
@@ -13,6 +15,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy python3-pytest python3-scipy
   mkdocs python3-matplotlib python3-nbclient python3-nbformat python3-ipykernel
   python3-venv python3-pip python3-siconos
+  clang gcc-arm-none-eabi libnewlib-arm-none-eabi crossbuild-essential-armhf qemu-user
   "$@"
 )
 
