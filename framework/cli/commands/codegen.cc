@@ -50,9 +50,15 @@ int run(const Args& args) {
   std::vector<report::BatchRun> runs = report::prepare_batch(
       {args.config}, args.sets, PluginSearchPath::from_environment(), args.unsets);
   const compose::SimulationJob& job = runs.front().job;
-  const std::string name = args.config.empty() ? "the embedded default (example 2)" : args.config;
-  const codegen::ControllerSpec spec = compose::codegen_spec(
+  const std::string name =
+      args.config.empty() ? "the embedded default (example 2)" : "`" + args.config + "`";
+  codegen::ControllerSpec spec = compose::codegen_spec(
       job, name, {args.vectors, !args.no_clamp, target.real == codegen::Real::kFloat});
+  spec.command = "smc codegen " + (args.config.empty() ? std::string() : args.config + " ") +
+                 "--out " + args.out + " --prefix " + target.prefix + " --real " + args.real +
+                 (args.no_clamp ? " --no-clamp" : "");
+  for (const std::string& s : args.unsets) spec.command += " --unset " + s;
+  for (const std::string& s : args.sets) spec.command += " --set '" + s + "'";
   const std::vector<codegen::GeneratedFile> files = codegen::generate(spec, target);
   output::write_staged(args.out, [&](const std::filesystem::path& stage) {
     for (const codegen::GeneratedFile& file : files)

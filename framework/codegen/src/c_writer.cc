@@ -2,6 +2,7 @@
 
 #include "c_writer.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -9,6 +10,12 @@
 namespace smc::codegen::detail {
 
 CWriter::CWriter(const Target& target) : target_(target), real_(target.prefix + "_real") {}
+
+std::string CWriter::macro() const {
+  std::string m = target_.prefix;
+  for (char& c : m) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return m;
+}
 
 std::string CWriter::lit(double v) const {
   char buffer[64];

@@ -14,6 +14,8 @@ class CWriter {
   explicit CWriter(const Target& target);
 
   const std::string& prefix() const { return target_.prefix; }
+  /// The prefix in capitals, for macros (PREFIX_TS, PREFIX_OK, ...).
+  std::string macro() const;
   bool single() const { return target_.real == Real::kFloat; }
   /// The real type's name, PREFIX_real.
   const std::string& real() const { return real_; }

@@ -198,7 +198,7 @@ std::string emit_integral_action(const CodeModel& model, const Sizes& z, const s
   b += "  for (i = 0; i < " + num(p) + "; ++i) xa[i] = st->" + xr + "[i];\n  for (i = 0; i < " +
        num(z.n) + "; ++i) xa[" + num(p) + " + i] = x[i];\n  " + inner_name + "(st, xa, r, u, s);\n";
   b += mul("step", H, p, z.n, "x", w) + "  for (i = 0; i < " + num(p) +
-       "; ++i) step[i] = " + w.prefix() + "_TS * (r[i] - step[i]);\n";
+       "; ++i) step[i] = " + w.macro() + "_TS * (r[i] - step[i]);\n";
   // Conditional integration: hold x_r when a step would push a command beyond its limit
   // further out (any saturation when the direction is unknown).
   for (Eigen::Index j = 0; j < z.m; ++j) {

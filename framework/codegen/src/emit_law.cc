@@ -65,9 +65,9 @@ LawCode emit_law(const CodeModel& law, Eigen::Index m, const std::string& id, CW
                 "_c[i] = " + w.lit(0.0) + ";\n";
       code.advance = per_channel(
           m, w.add_to("st->" + state + "[i]", "st->" + state + "_c[i]",
-                      "-(" + w.prefix() + "_TS * " + k2 + "[i] * " + sign(w, "s[i]") + ")"));
+                      "-(" + w.macro() + "_TS * " + k2 + "[i] * " + sign(w, "s[i]") + ")"));
     } else {
-      code.advance = per_channel(m, "    st->" + state + "[i] -= " + w.prefix() + "_TS * " + k2 +
+      code.advance = per_channel(m, "    st->" + state + "[i] -= " + w.macro() + "_TS * " + k2 +
                                         "[i] * " + sign(w, "s[i]") + ";\n");
     }
     return code;
@@ -93,7 +93,7 @@ LawCode emit_law(const CodeModel& law, Eigen::Index m, const std::string& id, CW
       code.advance = per_channel(
           m, "    const " + R + " a = " + w.libm("fabs") + "(s[i]);\n    const " + R +
                  " direction = a > " + eps + "[i] ? " + one + " : (a < " + eps + "[i] ? -" + one +
-                 " : " + zero + ");\n    const " + R + " y_ = " + w.prefix() + "_TS * " + gamma +
+                 " : " + zero + ");\n    const " + R + " y_ = " + w.macro() + "_TS * " + gamma +
                  "[i] * a * direction - " + c + ";\n    " + R + " k = st->" + state +
                  "[i] + y_;\n    " + c + " = (k - st->" + state + "[i]) - y_;\n    if (k < " + lo +
                  "[i]) {\n      k = " + lo + "[i];\n      " + c + " = " + zero +
@@ -104,7 +104,7 @@ LawCode emit_law(const CodeModel& law, Eigen::Index m, const std::string& id, CW
     code.advance = per_channel(
         m, "    const " + R + " a = " + w.libm("fabs") + "(s[i]);\n    const " + R +
                " direction = a > " + eps + "[i] ? " + one + " : (a < " + eps + "[i] ? -" + one +
-               " : " + zero + ");\n    " + R + " k = st->" + state + "[i] + " + w.prefix() +
+               " : " + zero + ");\n    " + R + " k = st->" + state + "[i] + " + w.macro() +
                "_TS * " + gamma + "[i] * a * direction;\n    if (k < " + lo + "[i]) k = " + lo +
                "[i];\n    if (" + hi + "[i] < k) k = " + hi + "[i];\n    st->" + state +
                "[i] = k;\n");

@@ -51,6 +51,7 @@ struct ControllerSpec {
   std::string config_hash;                   ///< Hash of the configuration's text.
   std::string fingerprint;                   ///< design_fingerprint() of the gains.
   std::string version = codegen::version();  ///< smc's version.
+  std::string command;                       ///< The smc command line that regenerates the files.
   TestVectors vectors;                       ///< Written to PREFIX_test_vectors.h.
 };
 
