@@ -134,15 +134,22 @@ std::string emit_integral_action(const CodeModel& model, const Sizes& z, const s
   const std::string& R = w.real();
   const Eigen::MatrixXd& Hm = model.table("H");
   const Eigen::Index p = Hm.rows();
-  if (!all_zero(model.table("read"))) {
+  // Output feedback: the tracked outputs the sensors measure are integrated from the reading,
+  // K_read y, as IntegralActionController does.
+  const Eigen::VectorXd read = model.table("read");
+  const bool reads = !all_zero(read);
+  if (reads && (z.reading.empty() || read.size() != p || model.table("K_read").rows() != p ||
+                model.table("K_read").cols() != z.q)) {
     throw CodegenError(CodegenError::Kind::kNotGenerated,
-                       "integral action on the sensors' reading of a tracked output is not "
-                       "generated yet: generate a full-state controller");
+                       "integral action on the sensors' reading of a tracked output needs the "
+                       "estimator of the same loop: generate with its [measurement] and "
+                       "[estimator]");
   }
   Sizes inner = z;
   inner.n = z.n + p;
   const std::string inner_name = emit_controller(model.parts.at(0), inner, name + "i", w);
-  const std::string H = w.table(name + "_H", Hm, "the tracked outputs y = H x");
+  const bool reads_all = reads && (read.array() != 0.0).all();
+  const std::string H = reads_all ? "" : w.table(name + "_H", Hm, "the tracked outputs y = H x");
   const Eigen::MatrixXd& Lr = model.table("L_r");
   const std::string L_r =
       Lr.size() > 0 ? w.table(name + "_L_r", Lr, "du/dx_r, for the anti-windup") : "";
@@ -154,8 +161,21 @@ std::string emit_integral_action(const CodeModel& model, const Sizes& z, const s
       "  " + R + " xa[" + num(p + z.n) + "], step[" + num(p) + "], acc;\n  int i, j, hold = 0;\n";
   b += "  for (i = 0; i < " + num(p) + "; ++i) xa[i] = st->" + xr + "[i];\n  for (i = 0; i < " +
        num(z.n) + "; ++i) xa[" + num(p) + " + i] = x[i];\n  " + inner_name + "(st, xa, r, u, s);\n";
-  b += mul("step", H, p, z.n, "x", w) + "  for (i = 0; i < " + num(p) +
-       "; ++i) step[i] = " + w.prefix() + "_TS * (r[i] - step[i]);\n";
+  if (reads) {
+    const std::string K = w.table(name + "_K_read", model.table("K_read"),
+                                  "the measured tracked outputs from the reading: K_read y");
+    for (Eigen::Index i = 0; i < p; ++i) {
+      const bool from_y = read(i) != 0.0;
+      const std::string row = num(i * (from_y ? z.q : z.n));
+      b += "  acc = " + w.lit(0.0) + ";\n  for (j = 0; j < " + num(from_y ? z.q : z.n) +
+           "; ++j) acc += " + (from_y ? K : H) + "[" + row + " + j] * " +
+           (from_y ? z.reading : std::string("x")) + "[j];\n  step[" + num(i) + "] = acc;\n";
+    }
+  } else {
+    b += mul("step", H, p, z.n, "x", w);
+  }
+  b += "  for (i = 0; i < " + num(p) + "; ++i) step[i] = " + w.prefix() +
+       "_TS * (r[i] - step[i]);\n";
   // Conditional integration: hold x_r when a step would push a command beyond its limit
   // further out (any saturation when the direction is unknown).
   for (Eigen::Index j = 0; j < z.m; ++j) {
@@ -176,8 +196,9 @@ std::string emit_integral_action(const CodeModel& model, const Sizes& z, const s
        "[i] += step[i];\n  }\n";
   w.functions +=
       "/* Integral action: the inner controller on [x_r; x], x_r += Ts (r - H x) unless "
-      "that winds up. */\n" +
-      signature(name, w) + b + "}\n\n";
+      "that winds up" +
+      std::string(reads ? "; H x of a measured output read from the sensors (K_read y)" : "") +
+      ". */\n" + signature(name, w) + b + "}\n\n";
   return w.prefix() + "_" + name;
 }
 

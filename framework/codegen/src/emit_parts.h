@@ -30,7 +30,29 @@ LawCode emit_law(const CodeModel& law, Eigen::Index m, const std::string& id, CW
 struct Sizes {
   Eigen::Index n = 0, m = 0, p = 0, ns = 0;
   double period = 0.0;
+  /// Output feedback: the C expression of the sensors' last reading (q entries, a member of the
+  /// state `st`), for integral action on a measured output; empty under full-state feedback.
+  std::string reading;
+  Eigen::Index q = 0;
 };
+
+/// What the step needs of the generated estimator.
+struct ObserverCode {
+  std::string function;  ///< PREFIX_<id>(st, y, u, x_hat).
+  std::string fresh;     ///< C condition on `st`: this sample reads y (a sensor sample).
+  std::string reading;   ///< C expression of the last reading kept in `st` (q entries).
+};
+
+/// Emits `static void PREFIX_<id>(PREFIX_state* st, const PREFIX_real* y, const PREFIX_real* u,
+/// PREFIX_real* x_hat)` for the estimator `model` (kind "linear_observer"), as the library's
+/// LinearObserver computes it: the prediction on the last command u (skipped at the first
+/// sample), the correction on y at sensor samples, x_hat = x~ + x_op; its memory (x~, the first
+/// flag, the last reading, a sensor counter when the sensor period is longer than the control
+/// period) into the state, started at x~ = `start` - x_op.
+/// @throws CodegenError (kNotGenerated) for an estimator that refuses or is unknown;
+///         (kBadOptions) when its tables disagree with n, m, q.
+ObserverCode emit_observer(const CodeModel& model, Eigen::Index n, Eigen::Index m, Eigen::Index q,
+                           const Eigen::VectorXd& start, const std::string& id, CWriter& w);
 
 /// Emits `static void PREFIX_<id>(PREFIX_state* st, const PREFIX_real* x, const PREFIX_real* r,
 /// PREFIX_real* u, PREFIX_real* s)` for the controller `model` (and the functions of its

@@ -13,7 +13,7 @@ namespace smc::codegen {
 class CompiledCode {
  public:
   using StateSize = std::size_t (*)();
-  using Sizes = void (*)(int*, int*, int*, int*);
+  using Sizes = void (*)(int*, int*, int*, int*, int*);
   using Init = void (*)(void*);
   using Step = int (*)(void*, const double*, const double*, double*, double*);
 
@@ -28,9 +28,9 @@ class CompiledCode {
           CodegenError::Kind::kCompileFailed,
           "the compiled controller of " + folder_.dir.string() + " lacks the adapter's symbols");
     }
-    int n = 0, m = 0, p = 0, ns = 0;
-    sizes(&n, &m, &p, &ns);
-    if (n != folder_.n || m != folder_.m || p != folder_.p || ns != folder_.ns) {
+    int n = 0, m = 0, p = 0, ns = 0, q = 0;
+    sizes(&n, &m, &p, &ns, &q);
+    if (n != folder_.n || m != folder_.m || p != folder_.p || ns != folder_.ns || q != folder_.q) {
       ::dlclose(handle_);
       throw CodegenError(CodegenError::Kind::kBadDirectory,
                          "the generated controller in " + folder_.dir.string() +
@@ -44,6 +44,7 @@ class CompiledCode {
   const GeneratedFolder& folder() const { return folder_; }
   std::size_t state_size() const { return state_size_(); }
   void init(void* state) const { init_(state); }
+  /// `x`: the n states, or the q measured outputs of an output-feedback folder.
   int step(void* state, const double* x, const double* r, double* u, double* s) const {
     return step_(state, x, r, u, s);
   }

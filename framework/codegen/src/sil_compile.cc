@@ -93,24 +93,27 @@ int run(const std::vector<std::string>& argv, const std::filesystem::path& log,
 std::string adapter(const GeneratedFolder& f) {
   const std::string P = f.prefix, R = f.prefix + "_real";
   const std::string n = std::to_string(f.n), m = std::to_string(f.m), p = std::to_string(f.p),
-                    ns = std::to_string(f.ns);
+                    ns = std::to_string(f.ns), q = std::to_string(f.q);
+  // The step's first argument: the n states, or the q measured outputs.
+  const std::string in = f.q > 0 ? q : n;
   return "#include \"" + P +
          ".h\"\n#include <stddef.h>\n"
          "size_t smc_sil_state_size(void) { return sizeof(" +
          P +
          "_state); }\n"
-         "void smc_sil_sizes(int* n, int* m, int* p, int* ns) { *n = " +
-         n + "; *m = " + m + "; *p = " + p + "; *ns = " + ns +
+         "void smc_sil_sizes(int* n, int* m, int* p, int* ns, int* q) { *n = " +
+         n + "; *m = " + m + "; *p = " + p + "; *ns = " + ns + "; *q = " + q +
          "; }\n"
          "void smc_sil_init(void* st) { " +
          P + "_init((" + P +
          "_state*)st); }\n"
          "int smc_sil_step(void* st, const double* x, const double* r, double* u, double* s) {\n"
          "  " +
-         R + " xr[" + n + "], rr[" + std::to_string(std::max<Eigen::Index>(f.p, 1)) + "], ur[" + m +
+         R + " xr[" + in + "], rr[" + std::to_string(std::max<Eigen::Index>(f.p, 1)) + "], ur[" +
+         m +
          "];\n  int i, code;\n"
          "  for (i = 0; i < " +
-         n + "; ++i) xr[i] = (" + R +
+         in + "; ++i) xr[i] = (" + R +
          ")x[i];\n"
          "  for (i = 0; i < " +
          p + "; ++i) rr[i] = (" + R +
@@ -147,13 +150,16 @@ GeneratedFolder read_folder(const std::filesystem::path& dir) {
     f.m = j.at("inputs").get<Eigen::Index>();
     f.p = j.at("commands").get<Eigen::Index>();
     f.ns = j.at("sliding").get<Eigen::Index>();
+    f.q = j.value("measured", Eigen::Index{0});
     f.fingerprint = j.at("fingerprint").get<std::string>();
     f.config_hash = j.at("config_hash").get<std::string>();
   } catch (const nlohmann::json::exception& e) {
     bad_folder(dir, std::string("codegen.json is malformed (") + e.what() + ")");
   }
   if (const std::string why = prefix_refusal(f.prefix); !why.empty()) bad_folder(dir, why);
-  if (f.n <= 0 || f.m <= 0 || f.ns <= 0 || f.p < 0) bad_folder(dir, "codegen.json has no sizes");
+  if (f.n <= 0 || f.m <= 0 || f.ns <= 0 || f.p < 0 || f.q < 0) {
+    bad_folder(dir, "codegen.json has no sizes");
+  }
   for (const std::string& file : {f.prefix + ".c", f.prefix + ".h"}) {
     if (!std::filesystem::is_regular_file(dir / file, ec)) bad_folder(dir, "no " + file + " in it");
   }

@@ -19,7 +19,8 @@ class GeneratedController final : public Controller {
       : code_(std::move(code)),
         // max_align_t storage: the state struct holds doubles.
         state_((code_->state_size() + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)),
-        r_(static_cast<std::size_t>(std::max<Eigen::Index>(code_->folder().p, 1)), 0.0) {
+        r_(static_cast<std::size_t>(std::max<Eigen::Index>(code_->folder().p, 1)), 0.0),
+        y_(Eigen::VectorXd::Zero(code_->folder().q)) {
     code_->init(state_.data());
   }
   Eigen::Index num_states() const override { return code_->folder().n; }
@@ -30,11 +31,27 @@ class GeneratedController final : public Controller {
     return "generated C (" + std::string(to_string(code_->folder().real)) + ") from " +
            code_->folder().dir.string();
   }
+  // An output-feedback folder estimates the state itself, from the loop's reading.
+  void bind_sensors(const Eigen::MatrixXd& C) override {
+    const GeneratedFolder& f = code_->folder();
+    if (f.q > 0 && C.rows() != f.q) {
+      throw CodegenError(CodegenError::Kind::kBadDirectory,
+                         "the generated controller in " + f.dir.string() + " reads " +
+                             std::to_string(f.q) + " measured outputs, this loop " +
+                             (C.size() == 0 ? std::string("feeds back the full state")
+                                            : "measures " + std::to_string(C.rows())) +
+                             ": regenerate it from this configuration");
+    }
+  }
+  void sensed(const Eigen::Ref<const Eigen::VectorXd>& y) override {
+    if (y_.size() == y.size()) y_ = y;
+  }
   void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
               const Eigen::Ref<const Eigen::VectorXd>& r, double /*Ts*/,
               Eigen::Ref<Eigen::VectorXd> u, Eigen::Ref<Eigen::VectorXd> s) override {
     const double* rp = r.size() > 0 ? r.data() : r_.data();
-    last_code_ = code_->step(state_.data(), x.data(), rp, u.data(), s.data());
+    const double* in = code_->folder().q > 0 ? y_.data() : x.data();
+    last_code_ = code_->step(state_.data(), in, rp, u.data(), s.data());
     if (last_code_ != 0) ++faults_;
   }
   void reset() override {
@@ -48,6 +65,7 @@ class GeneratedController final : public Controller {
   std::shared_ptr<const CompiledCode> code_;
   std::vector<std::max_align_t> state_;
   std::vector<double> r_;
+  Eigen::VectorXd y_;  // Output feedback: the sensors' last reading (q).
   int last_code_ = 0;
   long long faults_ = 0;
 };

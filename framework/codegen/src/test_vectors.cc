@@ -28,7 +28,10 @@ std::string test_vectors(const ControllerSpec& spec, const Target& t, const CWri
   std::string U = t.prefix;
   for (char& c : U) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   const std::string P = t.prefix, R = w.real();
-  const Eigen::Index count = spec.vectors.x.rows();
+  const bool of = spec.output_feedback();
+  const std::string in = of ? "y" : "x";
+  const Eigen::MatrixXd& inputs = of ? spec.vectors.y : spec.vectors.x;
+  const Eigen::Index count = inputs.rows();
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(spec.m);
   if (count > 0) scale = spec.vectors.u.cwiseAbs().colwise().maxCoeff().transpose();
   for (Eigen::Index j = 0; j < spec.m; ++j) {
@@ -37,27 +40,30 @@ std::string test_vectors(const ControllerSpec& spec, const Target& t, const CWri
   char tol[32];
   std::snprintf(tol, sizeof tol, "%g", vector_tolerance(t.real));
   std::string h = "/*\n * " + P + "_test_vectors.h: " + std::to_string(count) +
-                  " consecutive samples of the library controller of\n * " + spec.config_name +
+                  " consecutive samples of the library " +
+                  (of ? "estimator and controller" : "controller") + " of\n * " + spec.config_name +
                   " from its reset (gains fingerprint " + spec.fingerprint + "). Call " + P +
-                  "_init(), then\n * " + P +
-                  "_step() on each row of x and r in order: each command u must equal\n * " + P +
-                  "_test_u to " + U + "_TEST_TOLERANCE times its input's " + P +
-                  "_test_u_scale.\n */\n";
+                  "_init(), then\n * " + P + "_step() on each row of " + in +
+                  " and r in order: each command u must equal\n * " + P + "_test_u to " + U +
+                  "_TEST_TOLERANCE times its input's " + P + "_test_u_scale.\n */\n";
   h += "#ifndef " + U + "_TEST_VECTORS_H\n#define " + U + "_TEST_VECTORS_H\n\n#include \"" + P +
        ".h\"\n\n";
   h += "#define " + U + "_TEST_COUNT " + std::to_string(count) + "\n#define " + U +
        "_TEST_TOLERANCE " + tol + "\n\n";
   if (count == 0) return h + "#endif\n";
-  h += "static const " + R + " " + P + "_test_x[" + std::to_string(count) + "][" +
-       std::to_string(spec.n) + "] = {\n" + rows(spec.vectors.x, w) + "};\n\n";
+  h += "static const " + R + " " + P + "_test_" + in + "[" + std::to_string(count) + "][" +
+       std::to_string(inputs.cols()) + "] = {\n" + rows(inputs, w) + "};\n\n";
   if (spec.p > 0) {
     h += "static const " + R + " " + P + "_test_r[" + std::to_string(count) + "][" +
          std::to_string(spec.p) + "] = {\n" + rows(spec.vectors.r, w) + "};\n\n";
   }
   h += "static const " + R + " " + P + "_test_u[" + std::to_string(count) + "][" +
        std::to_string(spec.m) + "] = {\n" + rows(spec.vectors.u, w) + "};\n\n";
-  h += "static const " + R + " " + P + "_test_u_scale[" + std::to_string(spec.m) + "] = {\n" +
-       rows(scale.transpose(), w) + "};\n\n#endif\n";
+  // One flat row (not a row in braces: that would initialise the first entry alone).
+  std::string flat;
+  for (Eigen::Index j = 0; j < spec.m; ++j) flat += (j ? ", " : "") + w.lit(scale(j));
+  h += "static const " + R + " " + P + "_test_u_scale[" + std::to_string(spec.m) + "] = {" + flat +
+       "};\n\n#endif\n";
   return h;
 }
 

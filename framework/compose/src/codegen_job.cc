@@ -13,17 +13,22 @@ namespace smc::compose {
 
 namespace {
 
-// The library controller, recording its first samples: x, r and u clamped to the limits.
+// The library controller, recording its first samples: x (or, under output feedback, the y it
+// is told of), r and u clamped to the limits. Under output feedback it also returns u clamped,
+// so that the estimator of the flight predicts on the command the generated step keeps (the
+// plant saturates it alike).
 class Recorder final : public Controller {
  public:
   Recorder(std::unique_ptr<Controller> inner, std::size_t count, const Eigen::VectorXd& lo,
-           const Eigen::VectorXd& hi, codegen::TestVectors* out)
+           const Eigen::VectorXd& hi, Eigen::Index q, codegen::TestVectors* out)
       : inner_(std::move(inner)),
         count_(static_cast<Eigen::Index>(count)),
         lo_(lo),
         hi_(hi),
-        out_(out) {
-    out_->x.resize(count_, inner_->num_states());
+        out_(out),
+        y_(Eigen::VectorXd::Zero(q)) {
+    out_->x.resize(q > 0 ? 0 : count_, q > 0 ? 0 : inner_->num_states());
+    out_->y.resize(q > 0 ? count_ : 0, q);
     out_->r.resize(count_, inner_->num_commands());
     out_->u.resize(count_, inner_->num_inputs());
   }
@@ -32,12 +37,25 @@ class Recorder final : public Controller {
   Eigen::Index num_commands() const override { return inner_->num_commands(); }
   Eigen::Index num_sliding() const override { return inner_->num_sliding(); }
   std::string describe() const override { return inner_->describe(); }
+  void bind_sensors(const Eigen::MatrixXd& C) override { inner_->bind_sensors(C); }
+  void sensed(const Eigen::Ref<const Eigen::VectorXd>& y) override {
+    inner_->sensed(y);
+    y_ = y;
+  }
   void sample(const Eigen::Ref<const Eigen::VectorXd>& x,
               const Eigen::Ref<const Eigen::VectorXd>& r, double Ts, Eigen::Ref<Eigen::VectorXd> u,
               Eigen::Ref<Eigen::VectorXd> s) override {
     inner_->sample(x, r, Ts, u, s);
+    const bool of = y_.size() > 0;
+    if (of) {
+      for (Eigen::Index j = 0; j < u.size(); ++j) u(j) = std::clamp(u(j), lo_(j), hi_(j));
+    }
     if (taken_ >= count_) return;
-    out_->x.row(taken_) = x.transpose();
+    if (of) {
+      out_->y.row(taken_) = y_.transpose();
+    } else {
+      out_->x.row(taken_) = x.transpose();
+    }
     out_->r.row(taken_) = r.transpose();
     for (Eigen::Index j = 0; j < u.size(); ++j)
       out_->u(taken_, j) = std::clamp(u(j), lo_(j), hi_(j));
@@ -54,6 +72,7 @@ class Recorder final : public Controller {
   Eigen::Index count_, taken_ = 0;
   Eigen::VectorXd lo_, hi_;
   codegen::TestVectors* out_;
+  Eigen::VectorXd y_;  // Output feedback: the last reading (q); empty under full state.
 };
 
 Eigen::VectorXd limit(const std::vector<double>& given, Eigen::Index m, double none) {
@@ -71,23 +90,54 @@ std::string config_hash(const SimulationJob& job) {
   return h.hex();
 }
 
+// Output feedback: the estimator's code model, checked against the job's sensors.
+void estimator_spec(const SimulationJob& job, codegen::ControllerSpec& spec) {
+  const Measurement& meas = job.options.measurement;
+  const std::unique_ptr<Estimator> estimator = job.make_estimator();
+  if (!estimator || !meas.active()) {
+    throw CodegenError(CodegenError::Kind::kBadOptions,
+                       "codegen: an output-feedback job needs [measurement] and [estimator]");
+  }
+  spec.estimator = estimator->code_model();
+  if (const std::string why = codegen::refusal(spec.estimator); !why.empty()) {
+    throw CodegenError(CodegenError::Kind::kNotGenerated,
+                       "codegen: this estimator cannot be generated: " + why);
+  }
+  spec.q = meas.C.rows();
+  spec.output_names = meas.names;
+  spec.estimator_description = estimator->describe();
+  if (spec.estimator.kind == "linear_observer") {
+    const Eigen::MatrixXd& C = spec.estimator.table("C");
+    if (C.rows() != meas.C.rows() || C.cols() != meas.C.cols() || C != meas.C) {
+      throw CodegenError(CodegenError::Kind::kBadOptions,
+                         "codegen: the estimator's C is not the measurement's");
+    }
+    const double period =
+        job.options.control_period > 0.0 ? job.options.control_period : job.options.dt;
+    const double every = meas.period > 0.0 ? std::round(meas.period / period) : 1.0;
+    if (spec.estimator.scalar("sensor_every") != every) {
+      throw CodegenError(CodegenError::Kind::kBadOptions,
+                         "codegen: the estimator's sensor period is not measurement.period");
+    }
+  }
+}
+
 }  // namespace
 
 codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string& config_name,
                                      std::size_t vectors) {
-  if (job.make_estimator) {
-    throw CodegenError(CodegenError::Kind::kNotGenerated,
-                       "codegen: this job flies on an estimate ([measurement] and [estimator]); "
-                       "output feedback is not generated yet: generate the full-state design "
-                       "(leave out [measurement])");
-  }
+  const Measurement& meas = job.options.measurement;
   std::unique_ptr<Controller> controller = job.make_controller();
+  // What the sensors measure decides which tracked outputs integral action reads (as the
+  // simulator binds them before a run).
+  controller->bind_sensors(meas.C);
   codegen::ControllerSpec spec;
   spec.model = controller->code_model();
   if (const std::string why = codegen::refusal(spec.model); !why.empty()) {
     throw CodegenError(CodegenError::Kind::kNotGenerated,
                        "codegen: this controller cannot be generated: " + why);
   }
+  if (job.make_estimator) estimator_spec(job, spec);
   if (job.options.control_delay > 0) {
     throw CodegenError(CodegenError::Kind::kNotGenerated,
                        "codegen: simulation.control_delay is a property of the loop the generated "
@@ -95,6 +145,7 @@ codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string
                        "its command in your loop");
   }
   const PlantInfo& info = job.plant.info;
+  spec.estimate_start = job.options.x_op;
   spec.n = controller->num_states();
   spec.m = controller->num_inputs();
   spec.p = controller->num_commands();
@@ -121,14 +172,18 @@ codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string
   Eigen::Index taken = 0;
   Recorder* recorder = nullptr;
   flight.make_controller = [&]() -> std::unique_ptr<Controller> {
-    auto r = std::make_unique<Recorder>(job.make_controller(), vectors, lo, hi, out);
+    auto r = std::make_unique<Recorder>(job.make_controller(), vectors, lo, hi, spec.q, out);
     recorder = r.get();
     return r;
   };
   flight.options.log_trajectory = false;
   run_simulation(flight);
   if (recorder != nullptr) taken = recorder->taken();
-  spec.vectors.x.conservativeResize(taken, spec.n);
+  if (spec.output_feedback()) {
+    spec.vectors.y.conservativeResize(taken, spec.q);
+  } else {
+    spec.vectors.x.conservativeResize(taken, spec.n);
+  }
   spec.vectors.r.conservativeResize(taken, spec.p);
   spec.vectors.u.conservativeResize(taken, spec.m);
   return spec;
@@ -137,6 +192,15 @@ codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string
 std::shared_ptr<const codegen::CompiledCode> compile_for(const SimulationJob& job,
                                                          const std::filesystem::path& folder) {
   const codegen::GeneratedFolder f = codegen::read_folder(folder);
+  const Eigen::Index q = job.options.measurement.C.rows();
+  if (f.q > 0 && f.q != q) {
+    throw CodegenError(
+        CodegenError::Kind::kBadDirectory,
+        "the controller in " + folder.string() + " was generated for " + std::to_string(f.q) +
+            " measured outputs, this configuration " +
+            (q == 0 ? std::string("feeds back the full state") : "measures " + std::to_string(q)) +
+            ": regenerate it with smc codegen from this configuration");
+  }
   const std::string print = design_fingerprint(job);
   if (f.fingerprint != print) {
     throw CodegenError(CodegenError::Kind::kBadDirectory,

@@ -3,6 +3,8 @@
 
 #include "linear_observer.h"
 
+#include <cmath>
+
 namespace smc::detail {
 
 void check_context(const EstimatorContext& c, const char* estimator) {
@@ -53,6 +55,7 @@ LinearObserver::LinearObserver(std::string description, const EstimatorContext& 
   Phi_ = d.Phi;
   Gamma_ = d.Gamma;
   y_op_ = C_ * x_op_;
+  sensor_every_ = std::round(c.sensor_period / c.period);  // A multiple of it (check_context).
   const Eigen::Index n = Phi_.rows();
   x_ = Eigen::VectorXd::Zero(n);
   predicted_ = Eigen::VectorXd::Zero(n);
@@ -82,6 +85,15 @@ void LinearObserver::sample(const Eigen::Ref<const Eigen::VectorXd>& y, bool fre
     x_.noalias() += M_ * innovation_;
   }
   x_hat = x_ + x_op_;
+}
+
+CodeModel LinearObserver::code_model() const {
+  CodeModel model;
+  model.kind = "linear_observer";
+  model.add("Phi", Phi_).add("Gamma", Gamma_).add("C", C_).add("M", M_);
+  model.add("x_op", x_op_).add("u_op", u_op_).add("y_op", y_op_);
+  model.add("sensor_every", sensor_every_);
+  return model;
 }
 
 }  // namespace smc::detail

@@ -23,12 +23,17 @@ class LinearObserver final : public Estimator {
   void sample(const Eigen::Ref<const Eigen::VectorXd>& y, bool fresh,
               const Eigen::Ref<const Eigen::VectorXd>& u, double Ts,
               Eigen::Ref<Eigen::VectorXd> x_hat, Eigen::Ref<Eigen::VectorXd> signals) override;
+  /// Kind "linear_observer": Phi and Gamma (the ZOH model at the control period), C, M, the
+  /// operating point x_op, u_op and y_op = C x_op, and sensor_every, the sensor period in
+  /// control periods (a correction at the first sample and every sensor_every-th after it).
+  CodeModel code_model() const override;
 
  private:
   std::string description_;
   Eigen::MatrixXd Phi_, Gamma_, C_, M_;
   Eigen::VectorXd x_op_, u_op_, y_op_;
   Eigen::VectorXd x_, predicted_, du_, innovation_;  // x̃ and the work of a step.
+  double sensor_every_ = 1.0;  // The sensor period in control periods (for code_model()).
   bool first_ = true;
 };
 

@@ -189,6 +189,12 @@ void SlidingModeEstimator::prepare(double T) {
   }
 }
 
+CodeModel SlidingModeEstimator::code_model() const {
+  return CodeModel::refused(spec_.name, "the " + spec_.name +
+                                            " estimator is not generated yet: generate "
+                                            "luenberger or kalman");
+}
+
 std::string SlidingModeEstimator::describe() const {
   std::string s = spec_.name + ": " + spec_.summary + ", output poles [";
   for (Eigen::Index i = 0; i < p_; ++i) {

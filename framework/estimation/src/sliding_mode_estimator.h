@@ -71,6 +71,8 @@ class SlidingModeEstimator final : public Estimator {
   Eigen::Index num_outputs() const override { return p_; }
   std::vector<std::string> signal_names() const override { return signal_names_; }
   std::string describe() const override;
+  /// Refused: the implicit injection (a secular equation per sample) has no generator yet.
+  CodeModel code_model() const override;
   void reset(const Eigen::Ref<const Eigen::VectorXd>& x0) override;
   void sample(const Eigen::Ref<const Eigen::VectorXd>& y, bool fresh,
               const Eigen::Ref<const Eigen::VectorXd>& u, double Ts,

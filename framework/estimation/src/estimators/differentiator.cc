@@ -117,6 +117,12 @@ class DifferentiatorEstimator final : public Estimator {
            bounds + "], state by least squares on the output derivatives";
   }
 
+  CodeModel code_model() const override {
+    return CodeModel::refused(kName, std::string("the ") + kName +
+                                         " estimator is not generated yet: generate luenberger "
+                                         "or kalman");
+  }
+
   void reset(const Eigen::Ref<const Eigen::VectorXd>& x0) override {
     x0_tilde_ = x0 - x_op_;
     first_ = true;

@@ -27,9 +27,12 @@ struct Target {
 };
 
 /// Consecutive samples of the library controller from its reset: the inputs it was given and
-/// the commands it returned, clamped to the input limits (one row per sample).
+/// the commands it returned, clamped to the input limits (one row per sample). Under full-state
+/// feedback the step's inputs are x (and y is empty); under output feedback they are the
+/// measured outputs y (and x is empty).
 struct TestVectors {
-  Eigen::MatrixXd x;  ///< samples × n.
+  Eigen::MatrixXd x;  ///< samples × n (full-state feedback), else empty.
+  Eigen::MatrixXd y;  ///< samples × q (output feedback), else empty.
   Eigen::MatrixXd r;  ///< samples × p.
   Eigen::MatrixXd u;  ///< samples × m.
 };
@@ -51,6 +54,18 @@ struct ControllerSpec {
   std::string fingerprint;                   ///< design_fingerprint() of the gains.
   std::string version = codegen::version();  ///< smc's version.
   TestVectors vectors;                       ///< Written to PREFIX_test_vectors.h.
+  // Output feedback: the estimator the step runs on the measured outputs before the controller.
+  /// Estimator::code_model() of the estimator flown (kind "linear_observer"); its kind empty
+  /// under full-state feedback.
+  CodeModel estimator;
+  Eigen::Index q = 0;                     ///< Measured outputs, the step's y; 0: it takes x.
+  std::vector<std::string> output_names;  ///< q names of the measured outputs.
+  std::string estimator_description;      ///< Estimator::describe(), for the README.
+  /// n: the estimate the estimator is reset to (the loop's operating state); empty for zeros.
+  Eigen::VectorXd estimate_start;
+
+  /// True when the step takes the measured outputs y and estimates x (q > 0).
+  bool output_feedback() const { return q > 0; }
 };
 
 /// One generated file.
@@ -65,9 +80,12 @@ const char* version();
 /// Why `model` cannot be generated (the first refusal, naming the part), or empty.
 std::string refusal(const CodeModel& model);
 
-/// Generates the controller of `spec` in `target`'s prefix and precision.
-/// @throws CodegenError (kNotGenerated) naming the part that has no generator and why;
-///         (kBadOptions) for a prefix that is not a C identifier or sizes that disagree.
+/// Generates the controller of `spec` in `target`'s prefix and precision. With an estimator
+/// (spec.output_feedback()) `PREFIX_step(st, y, r, u)` takes the q measured outputs, runs the
+/// estimator on them and the last command returned, then the controller on the estimate.
+/// @throws CodegenError (kNotGenerated) naming the part (controller or estimator) that has no
+///         generator and why; (kBadOptions) for a prefix that is not a C identifier or sizes
+///         that disagree.
 std::vector<GeneratedFile> generate(const ControllerSpec& spec, const Target& target);
 
 /// Whether `prefix` is a usable C identifier (letters, digits, '_', not starting with a digit,

@@ -19,6 +19,9 @@ struct GeneratedFolder {
   std::string prefix;
   Real real = Real::kDouble;
   Eigen::Index n = 0, m = 0, p = 0, ns = 0;
+  /// Output feedback: the q measured outputs the step takes instead of the states ("measured"
+  /// in codegen.json); 0 when it takes x (a full-state folder, or one without the key).
+  Eigen::Index q = 0;
   std::string fingerprint;  ///< The gains' fingerprint when it was generated.
   std::string config_hash;
 };
@@ -42,7 +45,10 @@ std::shared_ptr<const CompiledCode> compile(const GeneratedFolder& folder);
 const GeneratedFolder& folder_of(const CompiledCode& code);
 
 /// A fresh controller that flies the compiled step (its own state; reset() is PREFIX_init()).
-/// Its sizes are the manifest's; x and r go to PREFIX_real, u comes back to double.
+/// Its sizes are the manifest's; x and r go to PREFIX_real, u comes back to double. A folder of
+/// output feedback (q > 0) estimates the state itself: its step takes the last reading given to
+/// sensed() instead of the x̂ passed to sample(); bind_sensors() throws CodegenError
+/// (kBadDirectory) unless the loop measures q outputs (and a full-state folder ignores it).
 std::unique_ptr<Controller> make_generated_controller(std::shared_ptr<const CompiledCode> code);
 
 /// What a back-to-back flight found: the generated commands against the library's (clamped to

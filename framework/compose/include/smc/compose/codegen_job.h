@@ -18,13 +18,19 @@ namespace smc::compose {
 
 /// The spec of the controller `job` flies, its test vectors the first `vectors` samples of the
 /// library controller on the job's flight. `config_name` names the configuration in the files.
-/// @throws CodegenError (kNotGenerated) for an output-feedback job or a controller that refuses,
-///         naming the part and why.
+/// An output-feedback job ([measurement] and [estimator]) adds its estimator's code model, the
+/// measured outputs' count and names, and the controller bound to the sensors (integral action
+/// reads a measured output); its vectors hold the readings y the controller was told of, and
+/// the flight holds the command at the input limits, as the generated step keeps it.
+/// @throws CodegenError (kNotGenerated) for a controller or an estimator that refuses, naming
+///         the part and why, or for a computation delay; (kBadOptions) when the estimator's
+///         sensors disagree with the measurement.
 codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string& config_name,
                                      std::size_t vectors = 256);
 
-/// The folder compiled and checked against `job`: the same sizes and the same gains (the
-/// fingerprint of codegen.json against the job's).
+/// The folder compiled and checked against `job`: the same sizes, the same measured outputs
+/// for a folder of output feedback, and the same gains (the fingerprint of codegen.json against
+/// the job's).
 /// @throws CodegenError (kBadDirectory) for a folder of another job, or as compile() does.
 std::shared_ptr<const codegen::CompiledCode> compile_for(const SimulationJob& job,
                                                          const std::filesystem::path& folder);

@@ -4,6 +4,7 @@
 /// state the controller feeds back from it. The simulator measures y at the sensor rate, runs
 /// the estimator at every control instant and hands the controller x̂ instead of x.
 
+#include <smc/core/code_model.h>
 #include <smc/core/component.h>
 #include <smc/core/linear_model.h>
 #include <smc/core/perturbation.h>
@@ -68,6 +69,13 @@ class Estimator {
   virtual void sample(const Eigen::Ref<const Eigen::VectorXd>& y, bool fresh,
                       const Eigen::Ref<const Eigen::VectorXd>& u, double Ts,
                       Eigen::Ref<Eigen::VectorXd> x_hat, Eigen::Ref<Eigen::VectorXd> signals) = 0;
+
+  /// The estimator as `smc codegen` generates it: its kind, the constants that re-create its
+  /// arithmetic sample by sample, and its memory (see CodeModel). Default: refused, naming the
+  /// estimator by describe(). Does not throw.
+  virtual CodeModel code_model() const {
+    return CodeModel::refused("estimator", describe() + ": this estimator has no code generator");
+  }
 };
 
 /// What an estimator is designed from: the nominal model (on deviations from the operating
