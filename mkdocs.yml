@@ -26,6 +26,7 @@ nav:
       - Monte Carlo: notebooks/montecarlo.md
       - A plant in Python: notebooks/python_plant.md
       - Flying on what the sensors measure: notebooks/output_feedback.md
+  - Generated C: codegen.md
   - Paper reproduction: reproduction.md
   - Benchmarks: benchmarks.md
   - Contributing: contributing.md
