@@ -98,7 +98,8 @@ TEST(Codegen, MistakesAreRefusedByNameAndWriteNothing) {
       {"--prefix 9lives", "start it with a letter"},
       {"--prefix int", "C keyword"},
       {"--prefix 'a-b'", "only letters, digits and '_'"},
-      {"--vectors 1000000", "more than 100000 samples"},
+      {"--vectors 1000000", "not a number of samples in 0..100000"},
+      {"--vectors -5", "--vectors -5 is not a number of samples"},
       {sh(kExamples + "/sampled_aircraft.toml"), "discretization = \"implicit\""},
       {"--set reaching.rhoo=3", "rhoo"},
   };

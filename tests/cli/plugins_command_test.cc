@@ -196,11 +196,12 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
   const test::CommandResult r = test::run_smc("simulat");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("no command named 'simulat' (did you mean 'simulate'?)"));
-  EXPECT_THAT(r.err, HasSubstr("compare, components, config, design, montecarlo, new-plant, plot, "
-                               "plugins, reproduce, simulate, trim, tune"));
+  EXPECT_THAT(r.err, HasSubstr("codegen, compare, components, config, design, montecarlo, "
+                               "new-plant, plot, plugins, reproduce, simulate, trim, tune"));
   const test::CommandResult bare = test::run_smc("");
   EXPECT_EQ(bare.exit_code, 2);
-  EXPECT_THAT(bare.err, HasSubstr("give a command; the commands are: compare, components, config"));
+  EXPECT_THAT(bare.err,
+              HasSubstr("give a command; the commands are: codegen, compare, components"));
   const test::CommandResult help = test::run_smc("--help");
   EXPECT_EQ(help.exit_code, 0);
   // Help promises only commands that exist: none of the studies to come.
@@ -208,8 +209,8 @@ TEST(Cli, AMisspeltCommandIsNamedWithTheNearestOne) {
     EXPECT_THAT(help.out, Not(HasSubstr(missing)));
   }
   for (const char* command :
-       {"compare", "components", "config", "design", "montecarlo", "new-plant", "plot", "plugins",
-        "reproduce", "simulate", "trim", "tune"}) {
+       {"codegen", "compare", "components", "config", "design", "montecarlo", "new-plant", "plot",
+        "plugins", "reproduce", "simulate", "trim", "tune"}) {
     EXPECT_THAT(help.out, HasSubstr(command));
   }
 }

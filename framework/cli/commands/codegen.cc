@@ -20,7 +20,7 @@ struct Args {
   std::string out;
   std::string real = "double";
   std::string prefix = "smc_controller";
-  std::size_t vectors = 256;
+  long long vectors = 256;
   bool verify = false;
   bool no_clamp = false;
   bool force = false;
@@ -41,10 +41,11 @@ int run(const Args& args) {
   if (const std::string why = codegen::prefix_refusal(target.prefix); !why.empty()) {
     throw CodegenError(CodegenError::Kind::kBadOptions, "--prefix: " + why);
   }
-  if (args.vectors > 100000) {
+  if (args.vectors < 0 || args.vectors > 100000) {
     throw CodegenError(CodegenError::Kind::kBadOptions,
                        "--vectors " + std::to_string(args.vectors) +
-                           " is more than 100000 samples: give fewer (the default is 256)");
+                           " is not a number of samples in 0..100000: give fewer, or 0 for none "
+                           "(the default is 256)");
   }
   output::check_output_dir(args.out, args.force);
   std::vector<report::BatchRun> runs = report::prepare_batch(
@@ -52,8 +53,10 @@ int run(const Args& args) {
   const compose::SimulationJob& job = runs.front().job;
   const std::string name =
       args.config.empty() ? "the embedded default (example 2)" : "`" + args.config + "`";
-  codegen::ControllerSpec spec = compose::codegen_spec(
-      job, name, {args.vectors, !args.no_clamp, target.real == codegen::Real::kFloat});
+  codegen::ControllerSpec spec =
+      compose::codegen_spec(job, name,
+                            {static_cast<std::size_t>(args.vectors), !args.no_clamp,
+                             target.real == codegen::Real::kFloat});
   spec.command = "smc codegen " + (args.config.empty() ? std::string() : args.config + " ") +
                  "--out " + args.out + " --prefix " + target.prefix + " --real " + args.real +
                  (args.no_clamp ? " --no-clamp" : "");
