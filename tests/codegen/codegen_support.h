@@ -52,6 +52,22 @@ inline Generated generate(const compose::SimulationJob& job, codegen::Real real,
   return g;
 }
 
+/// A host program from `code` (C99, written as `name`.c beside the generated files) linked with
+/// the generated controller, built with gcc -O2 -ffp-contract=off, and run: its exit code and
+/// output. A failed build is reported as exit code -2 with the compiler's words in `err`.
+inline CommandResult build_and_run(const Generated& g, const std::string& name,
+                                   const std::string& code) {
+  const auto source = g.dir->write(name + ".c", code);
+  const auto exe = g.folder() / name;
+  CommandResult build = run_shell("gcc -std=c99 -O2 -ffp-contract=off -I" + sh(g.folder()) + " " +
+                                  sh(source) + " " + sh(g.c_file()) + " -lm -o " + sh(exe));
+  if (build.exit_code != 0) {
+    build.exit_code = -2;
+    return build;
+  }
+  return run_shell(sh(exe));
+}
+
 /// Whether a program is on PATH.
 inline bool have(const std::string& program) {
   return run_shell("command -v " + program + " >/dev/null").exit_code == 0;

@@ -15,8 +15,6 @@ namespace {
 namespace fault_hold_test {
 
 using codegen::Real;
-using test::run_shell;
-using test::sh;
 namespace cs = test::codegen_support;
 
 // A C program that checks the contract and exits with the number of the first check that
@@ -121,13 +119,8 @@ TEST(FaultHold, NonFiniteInputsHoldTheCommandAndLeaveTheMemory) {
     for (const Real real : {Real::kDouble, Real::kFloat}) {
       SCOPED_TRACE(file + " in " + codegen::to_string(real));
       const cs::Generated g = cs::generate(cs::job(file, sets), real);
-      const auto c = g.dir->write("faults.c", harness(g));
-      const auto exe = g.folder() / "faults";
-      // -Wno-overflow: the harness writes FLT_MAX into a float on purpose.
-      const auto build = run_shell("gcc -std=c99 -O2 -ffp-contract=off -I" + sh(g.folder()) + " " +
-                                   sh(c) + " " + sh(g.c_file()) + " -lm -o " + sh(exe));
-      ASSERT_EQ(build.exit_code, 0) << build.err;
-      const auto run = run_shell(sh(exe));
+      const auto run = cs::build_and_run(g, "faults", harness(g));
+      ASSERT_NE(run.exit_code, -2) << run.err;
       EXPECT_EQ(run.exit_code, 0) << "check " << run.exit_code << " failed: " << run.out;
       // Example 2's gains overflow on a state of the largest finite numbers: that path is seen.
       if (file.find("example2.toml") != std::string::npos) {

@@ -141,12 +141,8 @@ TEST(GeneratedC, ItsTestVectorsHoldOnTheHost) {
       const cs::Generated& g = generated(c, real);
       SCOPED_TRACE(c.name + " in " + codegen::to_string(real));
       ASSERT_GT(g.spec.vectors.x.rows(), 100);
-      const auto harness = g.dir->write("vectors.c", vectors_harness(g));
-      const auto exe = g.folder() / "vectors";
-      const auto build = run_shell("gcc -std=c99 -O2 -ffp-contract=off -I" + sh(g.folder()) + " " +
-                                   sh(harness) + " " + sh(g.c_file()) + " -lm -o " + sh(exe));
-      ASSERT_EQ(build.exit_code, 0) << build.err;
-      const auto run = run_shell(sh(exe));
+      const auto run = cs::build_and_run(g, "vectors", vectors_harness(g));
+      ASSERT_NE(run.exit_code, -2) << run.err;
       EXPECT_EQ(run.exit_code, 0) << "worst relative difference " << run.out;
     }
   }
