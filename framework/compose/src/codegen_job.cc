@@ -63,28 +63,29 @@ class Recorder final : public Controller {
     u_ = u;
     if (of) {
       out_->y.row(taken_) = y_.transpose();
-      out_->r.row(taken_) = r.transpose();
+      if (r.size() > 0) out_->r.row(taken_) = r.transpose();
     } else if (shadow_) {
       const Eigen::VectorXd xf = x.cast<float>().cast<double>();
       const Eigen::VectorXd rf = r.cast<float>().cast<double>();
       shadow_->sample(xf, rf, Ts, u_, s_);
       out_->x.row(taken_) = xf.transpose();
-      out_->r.row(taken_) = rf.transpose();
+      if (r.size() > 0) out_->r.row(taken_) = rf.transpose();
     } else {
       out_->x.row(taken_) = x.transpose();
-      out_->r.row(taken_) = r.transpose();
+      if (r.size() > 0) out_->r.row(taken_) = r.transpose();
     }
     for (Eigen::Index j = 0; j < u.size(); ++j) {
       out_->u(taken_, j) = std::clamp(u_(j), lo_(j), hi_(j));
     }
     ++taken_;
+    out_->count = taken_;
   }
   void reset() override {
     inner_->reset();
     if (shadow_) shadow_->reset();
     taken_ = 0;
+    out_->count = 0;
   }
-  Eigen::Index taken() const { return taken_; }
 
  private:
   std::unique_ptr<Controller> inner_, shadow_;
@@ -222,18 +223,16 @@ codegen::ControllerSpec codegen_spec(const SimulationJob& job, const std::string
   SimulationJob flight = job;
   const Eigen::VectorXd lo = spec.u_min, hi = spec.u_max;
   codegen::TestVectors* out = &spec.vectors;
-  Eigen::Index taken = 0;
-  Recorder* recorder = nullptr;
+  // The run destroys its controller: the count of samples taken comes back through `out`.
   flight.make_controller = [&]() -> std::unique_ptr<Controller> {
     auto r = std::make_unique<Recorder>(
         job.make_controller(), options.vectors, lo, hi, spec.q, out,
         options.single && !spec.output_feedback() ? job.make_controller() : nullptr);
-    recorder = r.get();
     return r;
   };
   flight.options.log_trajectory = false;
   run_simulation(flight);
-  if (recorder != nullptr) taken = recorder->taken();
+  const Eigen::Index taken = spec.vectors.count;
   if (spec.output_feedback()) {
     spec.vectors.y.conservativeResize(taken, spec.q);
   } else {

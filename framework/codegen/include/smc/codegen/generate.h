@@ -31,10 +31,11 @@ struct Target {
 /// feedback the step's inputs are x (and y is empty); under output feedback they are the
 /// measured outputs y (and x is empty).
 struct TestVectors {
-  Eigen::MatrixXd x;  ///< samples × n (full-state feedback), else empty.
-  Eigen::MatrixXd y;  ///< samples × q (output feedback), else empty.
-  Eigen::MatrixXd r;  ///< samples × p.
-  Eigen::MatrixXd u;  ///< samples × m.
+  Eigen::MatrixXd x;       ///< samples × n (full-state feedback), else empty.
+  Eigen::MatrixXd y;       ///< samples × q (output feedback), else empty.
+  Eigen::MatrixXd r;       ///< samples × p.
+  Eigen::MatrixXd u;       ///< samples × m.
+  Eigen::Index count = 0;  ///< Rows filled while recording (the rows' count once done).
 };
 
 /// Everything the generator needs: the controller's code model and what surrounds it.
