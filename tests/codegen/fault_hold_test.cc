@@ -23,7 +23,11 @@ std::string harness(const cs::Generated& g) {
   const std::string P = g.target.prefix;
   std::string U = P;
   for (char& ch : U) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-  const std::string n = std::to_string(g.spec.n), m = std::to_string(g.spec.m);
+  // Under output feedback the step reads the measured outputs y instead of the states x.
+  const bool of = g.spec.output_feedback();
+  const Eigen::Index inputs = of ? g.spec.q : g.spec.n;
+  const std::string n = std::to_string(inputs), m = std::to_string(g.spec.m);
+  const std::string vx = of ? "_test_y" : "_test_x";
   const std::string r = g.spec.p > 0 ? "r" : "NULL";
   std::string limits;
   for (Eigen::Index j = 0; j < g.spec.m; ++j) {
@@ -46,12 +50,12 @@ std::string harness(const cs::Generated& g) {
          P + "_state a, b, saved;\n  " + P + "_real x[" + n + "], r[" +
          std::to_string(std::max<Eigen::Index>(g.spec.p, 1)) + "], u[" + m + "], held[" + m +
          "], ub[" + m + "];\n  int k, i, code;\n  " + P + "_init(&a);\n  " + P +
-         "_init(&b);\n  for (k = 0; k < 20; ++k) {\n    " + P + "_step(&a, " + P + "_test_x[k], " +
-         (g.spec.p > 0 ? P + "_test_r[k]" : "NULL") + ", u);\n    " + P + "_step(&b, " + P +
-         "_test_x[k], " + (g.spec.p > 0 ? P + "_test_r[k]" : "NULL") +
+         "_init(&b);\n  for (k = 0; k < 20; ++k) {\n    " + P + "_step(&a, " + P + vx + "[k], " +
+         (g.spec.p > 0 ? P + "_test_r[k]" : "NULL") + ", u);\n    " + P + "_step(&b, " + P + vx +
+         "[k], " + (g.spec.p > 0 ? P + "_test_r[k]" : "NULL") +
          ", ub);\n  }\n  memcpy(held, u, sizeof u);\n  memcpy(&saved, &a, sizeof a);\n"
          "  /* 1: a NaN state. */\n  memcpy(x, " +
-         P + "_test_x[20], sizeof x);\n" +
+         P + vx + "[20], sizeof x);\n" +
          (g.spec.p > 0 ? "  memcpy(r, " + P + "_test_r[20], sizeof r);\n"
                        : std::string("  r[0] = 0;\n")) +
          "  x[0] = (" + P + "_real)NAN;\n  code = " + P + "_step(&a, x, " + r +
@@ -61,10 +65,9 @@ std::string harness(const cs::Generated& g) {
          "_FAULT_INPUT) return fail(1, \"NaN state not refused\");\n"
          "  if (memcmp(u, held, sizeof u) != 0) return fail(2, \"NaN: command not held\");\n"
          "  /* 2: an infinite command (or state when there is none). */\n  memcpy(x, " +
-         P + "_test_x[20], sizeof x);\n" +
-         (g.spec.p > 0
-              ? "  r[0] = (" + P + "_real)INFINITY;\n"
-              : "  x[" + std::to_string(g.spec.n - 1) + "] = -(" + P + "_real)INFINITY;\n") +
+         P + vx + "[20], sizeof x);\n" +
+         (g.spec.p > 0 ? "  r[0] = (" + P + "_real)INFINITY;\n"
+                       : "  x[" + std::to_string(inputs - 1) + "] = -(" + P + "_real)INFINITY;\n") +
          "  code = " + P + "_step(&a, x, " + r +
          ", u);\n"
          "  if (code != " +
@@ -94,9 +97,9 @@ std::string harness(const cs::Generated& g) {
          "  saved.fault = a.fault;\n  saved.faults = a.faults;\n"
          "  if (memcmp(&saved, &a, sizeof a) != 0) return fail(8, \"memory changed by a fault\");\n"
          "  for (k = 20; k < " +
-         U + "_TEST_COUNT; ++k) {\n    " + P + "_step(&a, " + P + "_test_x[k], " +
-         (g.spec.p > 0 ? P + "_test_r[k]" : "NULL") + ", u);\n    " + P + "_step(&b, " + P +
-         "_test_x[k], " + (g.spec.p > 0 ? P + "_test_r[k]" : "NULL") +
+         U + "_TEST_COUNT; ++k) {\n    " + P + "_step(&a, " + P + vx + "[k], " +
+         (g.spec.p > 0 ? P + "_test_r[k]" : "NULL") + ", u);\n    " + P + "_step(&b, " + P + vx +
+         "[k], " + (g.spec.p > 0 ? P + "_test_r[k]" : "NULL") +
          ", ub);\n    if (memcmp(u, ub, sizeof u) != 0) return fail(10, \"twin differs\");\n  }\n"
          "  /* Driven far, finite: every command within the limits. */\n  for (k = 1; k <= 30; "
          "++k) {\n"
@@ -114,6 +117,8 @@ TEST(FaultHold, NonFiniteInputsHoldTheCommandAndLeaveTheMemory) {
       {cs::example("aircraft_longitudinal", "example2_integral"), {}},
       {cs::example("linear", "es_aircraft_ism"), {}},
       {cs::example("linear", "adaptive_gain"), {}},
+      // The Kalman filter of the output-feedback example: a NaN reading, the observer's memory.
+      {cs::example("aircraft_longitudinal", "output_feedback_aircraft"), {}},
   };
   for (const auto& [file, sets] : configs) {
     for (const Real real : {Real::kDouble, Real::kFloat}) {
