@@ -6,7 +6,8 @@ smc_component_family(smc_designers NAMESPACE designer TYPE DesignerComponent
 # What the designers share lives beside their folders, outside the glob above (a .cc in a folder
 # would be taken for a designer).
 target_sources(smc_designers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/sliding_poles.cc
-                                     ${CMAKE_CURRENT_SOURCE_DIR}/output_feedback_surface.cc)
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/output_feedback_surface.cc
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/output_feedback_poles.cc)
 add_library(smc::designers ALIAS smc_designers)
 smc_precompile(smc_designers)
 target_include_directories(smc_designers PUBLIC
