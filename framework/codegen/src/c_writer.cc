@@ -11,10 +11,14 @@ namespace smc::codegen::detail {
 
 CWriter::CWriter(const Target& target) : target_(target), real_(target.prefix + "_real") {}
 
-std::string CWriter::macro() const {
-  std::string m = target_.prefix;
+std::string upper(const std::string& prefix) {
+  std::string m = prefix;
   for (char& c : m) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return m;
+}
+
+std::string CWriter::macro() const {
+  return upper(target_.prefix);
 }
 
 std::string CWriter::lit(double v) const {

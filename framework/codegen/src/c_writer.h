@@ -62,6 +62,9 @@ inline std::string num(Eigen::Index v) {
   return std::to_string(v);
 }
 
+/// `prefix` in capitals, for macros (PREFIX_TS, PREFIX_OK, ...).
+std::string upper(const std::string& prefix);
+
 /// "  " repeated `depth` times.
 std::string indent(int depth);
 

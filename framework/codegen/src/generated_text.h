@@ -14,8 +14,6 @@ namespace smc::codegen::detail {
 std::string names(const std::vector<std::string>& list);
 /// The step's first argument: "x" (the states) or, under output feedback, "y".
 std::string step_input(const ControllerSpec& spec);
-/// The prefix in capitals, for macros.
-std::string upper(const std::string& prefix);
 /// The comment that opens PREFIX.h and PREFIX.c: what generated them, from what.
 std::string banner(const ControllerSpec& spec, const Target& t);
 /// PREFIX.h: the sizes, the fault codes, the state struct (w.fields), init and step. Under

@@ -25,8 +25,7 @@ std::string rows(const Eigen::MatrixXd& v, const CWriter& w) {
 }  // namespace
 
 std::string test_vectors(const ControllerSpec& spec, const Target& t, const CWriter& w) {
-  std::string U = t.prefix;
-  for (char& c : U) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  const std::string U = w.macro();
   const std::string P = t.prefix, R = w.real();
   const bool of = spec.output_feedback();
   const std::string in = of ? "y" : "x";
