@@ -74,7 +74,7 @@ if(NOT SMC_PYTHON_SANITIZER_RUNTIME)
     add_test(NAME Python.PipInstallIntoAVenv
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.sh ${PROJECT_SOURCE_DIR}
                      ${PROJECT_BINARY_DIR} ${SMC_PYTHON_EXECUTABLE})
-    set_tests_properties(Python.PipInstallIntoAVenv PROPERTIES TIMEOUT 600)
+    set_tests_properties(Python.PipInstallIntoAVenv PROPERTIES TIMEOUT 600 COST 400)
   endif()
 endif()
 
@@ -91,5 +91,6 @@ elseif(NOT SMC_PYTHON_SANITIZER_RUNTIME)
   add_test(NAME Python.Notebooks
            COMMAND ${SMC_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/run_notebooks.py
                    ${smc_notebooks})
-  set_tests_properties(Python.Notebooks PROPERTIES ENVIRONMENT "${smc_python_env}" TIMEOUT 900)
+  set_tests_properties(Python.Notebooks PROPERTIES ENVIRONMENT "${smc_python_env}" TIMEOUT 900
+                       COST 500)  # among the longest: started early
 endif()
