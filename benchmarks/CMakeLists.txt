@@ -21,7 +21,7 @@ target_include_directories(smc_bm_generated PUBLIC ${SMC_BM_GENERATED}/bm_double
 target_compile_options(smc_bm_generated PRIVATE -std=c99 -O2 -ffp-contract=off -Wall -Wextra -Werror)
 set_target_properties(smc_bm_generated PROPERTIES UNITY_BUILD OFF)
 
-add_executable(smc_benchmarks bm_cluster.cc bm_codegen.cc bm_design.cc bm_montecarlo.cc bm_design_random.cc bm_schedule.cc bm_simulate.cc
+add_executable(smc_benchmarks bm_cluster.cc bm_codegen.cc bm_design.cc bm_design_stages.cc bm_montecarlo.cc bm_design_random.cc bm_schedule.cc bm_simulate.cc
                bm_study.cc bm_tune.cc)
 target_link_libraries(smc_benchmarks PRIVATE smc_bm_generated smc::report smc::study smc::designers smc::plugins benchmark::benchmark
                       smc_warnings)
