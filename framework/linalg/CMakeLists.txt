@@ -4,6 +4,7 @@ add_library(smc_linalg STATIC
   src/balance.cc
   src/c2d.cc
   src/care.cc
+  src/care_sda.cc
   src/ctrb.cc
   src/dare.cc
   src/expm.cc

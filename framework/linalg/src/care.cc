@@ -7,10 +7,12 @@
 #include <smc/linalg/real_schur.h>
 #include <smc/linalg/schur.h>
 #include <smc/linalg/schur_reorder.h>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <sstream>
 
+#include "care_sda.h"
 #include "factor.h"
 
 namespace smc::linalg {
@@ -75,10 +77,25 @@ detail::Cholesky cholesky_of_r(const Eigen::MatrixXd& R, const char* caller) {
   return factor;
 }
 CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                         const Eigen::MatrixXd& Q, const detail::Cholesky& rllt,
-                         const CareOptions& options);
+                         const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
+                         const detail::Cholesky& rllt, const CareOptions& options);
+std::optional<CareSolution> solve_sda(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                      const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
+                                      const detail::Cholesky& rllt, const CareOptions& options);
 
 }  // namespace
+
+const char* care_method_name(CareMethod method) {
+  switch (method) {
+    case CareMethod::kAuto:
+      return "auto";
+    case CareMethod::kSda:
+      return "sda";
+    case CareMethod::kSchur:
+      return "schur";
+  }
+  return "?";
+}
 
 double care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                      const Eigen::MatrixXd& R, const Eigen::MatrixXd& X) {
@@ -96,9 +113,12 @@ CareSolution care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eige
                   const Eigen::MatrixXd& R, const CareOptions& options) {
   check_inputs(A, B, Q, R);
   const detail::Cholesky rllt = cholesky_of_r(R, "care");
-
+  const Eigen::MatrixXd G = B * rllt.solve(B.transpose());
+  if (options.method != CareMethod::kSchur && A.rows() <= detail::kSdaMaxOrder) {
+    if (std::optional<CareSolution> fast = solve_sda(A, B, G, Q, rllt, options)) return *fast;
+  }
   try {
-    return solve_schur(A, B, Q, rllt, options);
+    return solve_schur(A, B, G, Q, rllt, options);
   } catch (const CareError&) {
     // Tell an unstabilizable pair (the usual cause) apart from the other failures. The PBH test
     // costs as much as the solve itself, so it runs only when the solve fails.
@@ -146,9 +166,9 @@ void throw_unless_n_stable(Eigen::Index selected, Eigen::Index n) {
 
 // U21 U11⁻¹ (real part) from a basis [U11; U21] of the stable invariant subspace.
 template <typename Matrix>
-Eigen::MatrixXd graph_of(const Matrix& U11, const Matrix& U21) {
+Eigen::MatrixXd graph_of(const Matrix& U11, const Matrix& U21, double& rcond) {
   const detail::Lu<typename Matrix::Scalar> lu(U11.transpose());
-  const double rcond = lu.rcond();
+  rcond = lu.rcond();
   if (!(rcond > 1e3 * kEps)) {
     throw CareError(CareError::Kind::kSingularU11,
                     "care: the stable invariant subspace is not the graph of a matrix (U11 has "
@@ -164,7 +184,8 @@ Eigen::MatrixXd graph_of(const Matrix& U11, const Matrix& U21) {
 // D = diag(D1, D2) of powers of 2): with [V11; V21] an orthonormal basis for Hb, [D1 V11; D2 V21]
 // spans the subspace for H, so X = D2 (V21 V11⁻¹) D1⁻¹. On a badly scaled H (entries of very
 // different sizes, as Hamiltonians of physical models have) this is much more accurate.
-Eigen::MatrixXd schur_solution(const Eigen::MatrixXd& H, Eigen::Index n) {
+// `rcond` is that of U11.
+Eigen::MatrixXd schur_solution(const Eigen::MatrixXd& H, Eigen::Index n, double& rcond) {
   const auto stable = [](std::complex<double> lambda) { return lambda.real() < 0.0; };
   Eigen::MatrixXd Hb = H;
   const Eigen::VectorXd d = balance(Hb);
@@ -174,31 +195,25 @@ Eigen::MatrixXd schur_solution(const Eigen::MatrixXd& H, Eigen::Index n) {
   if (const std::optional<Eigen::Index> selected = reorder_real_schur(schur.T, schur.Q, stable)) {
     throw_unless_n_stable(*selected, n);
     Y = graph_of(Eigen::MatrixXd(schur.Q.topLeftCorner(n, n)),
-                 Eigen::MatrixXd(schur.Q.bottomLeftCorner(n, n)));
+                 Eigen::MatrixXd(schur.Q.bottomLeftCorner(n, n)), rcond);
   } else {
     // A block swap was rejected as ill-conditioned (not observed in practice): the complex
     // ordering by Givens swaps always proceeds, and the Newton steps below refine its result.
     const OrderedSchur complex = ordered_schur(Hb, stable);
     throw_unless_n_stable(complex.selected, n);
     Y = graph_of(Eigen::MatrixXcd(complex.U.topLeftCorner(n, n)),
-                 Eigen::MatrixXcd(complex.U.bottomLeftCorner(n, n)));
+                 Eigen::MatrixXcd(complex.U.bottomLeftCorner(n, n)), rcond);
   }
   const Eigen::MatrixXd X = d.tail(n).asDiagonal() * Y * d.head(n).cwiseInverse().asDiagonal();
   return 0.5 * (X + X.transpose());
 }
 
-CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                         const Eigen::MatrixXd& Q, const detail::Cholesky& rllt,
-                         const CareOptions& options) {
-  const Eigen::Index n = A.rows();
-  const Eigen::MatrixXd G = B * rllt.solve(B.transpose());
-  Eigen::MatrixXd H(2 * n, 2 * n);
-  H << A, -G, -Q, -A.transpose();
-  Eigen::MatrixXd X = schur_solution(H, n);
-
+// Newton-Kleinman refinement of X, then K and the closed-loop poles.
+// @throws CareError kNotConverged when X does not stabilize A − B K.
+CareSolution finish(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& G,
+                    const Eigen::MatrixXd& Q, const detail::Cholesky& rllt, Eigen::MatrixXd X,
+                    double r, Eigen::MatrixXd res, const CareOptions& options) {
   CareSolution sol;
-  Eigen::MatrixXd res = riccati_operator(A, G, Q, X);
-  double r = normalized(A, G, Q, X, res);
   for (int step = 0; step < options.max_newton_steps && r > options.residual_tolerance; ++step) {
     // Newton-Kleinman: (A − G X)ᵀ ΔX + ΔX (A − G X) = −R(X).
     const Eigen::MatrixXd Ac = A - G * X;
@@ -206,7 +221,7 @@ CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     try {
       dX = lyap(Ac.transpose(), res);
     } catch (const DesignError&) {
-      break;  // Closed loop too close to singular for a Newton step; keep the Schur solution.
+      break;  // Closed loop too close to singular for a Newton step; keep the solution.
     }
     Eigen::MatrixXd candidate = X + dX;
     candidate = 0.5 * (candidate + candidate.transpose()).eval();
@@ -230,6 +245,47 @@ CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                         std::to_string(r) + "); the problem is too ill-conditioned");
   }
   return sol;
+}
+
+CareSolution solve_schur(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                         const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
+                         const detail::Cholesky& rllt, const CareOptions& options) {
+  const Eigen::Index n = A.rows();
+  Eigen::MatrixXd H(2 * n, 2 * n);
+  H << A, -G, -Q, -A.transpose();
+  double rcond = 0.0;
+  const Eigen::MatrixXd X = schur_solution(H, n, rcond);
+  Eigen::MatrixXd res = riccati_operator(A, G, Q, X);
+  const double r = normalized(A, G, Q, X, res);
+  CareSolution sol = finish(A, B, G, Q, rllt, X, r, std::move(res), options);
+  sol.method = CareMethod::kSchur;
+  sol.condition = 1.0 / rcond;
+  return sol;
+}
+
+// The SDA solution when the method allows it (see care()): nothing when the Schur method must
+// take over (no convergence, the condition estimate or residual too large for kAuto, or a
+// result that does not stabilize).
+std::optional<CareSolution> solve_sda(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                      const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
+                                      const detail::Cholesky& rllt, const CareOptions& options) {
+  detail::SdaResult sda = detail::care_sda(A, G, Q);
+  if (!sda.converged) return std::nullopt;
+  Eigen::MatrixXd res = riccati_operator(A, G, Q, sda.X);
+  const double r = normalized(A, G, Q, sda.X, res);
+  if (!std::isfinite(r)) return std::nullopt;
+  if (options.method == CareMethod::kAuto &&
+      !(sda.condition <= options.sda_max_condition && r <= options.sda_max_residual)) {
+    return std::nullopt;
+  }
+  try {
+    CareSolution sol = finish(A, B, G, Q, rllt, std::move(sda.X), r, std::move(res), options);
+    sol.method = CareMethod::kSda;
+    sol.condition = sda.condition;
+    return sol;
+  } catch (const CareError&) {
+    return std::nullopt;  // Not stabilizing: the Schur method solves or diagnoses the problem.
+  }
 }
 
 }  // namespace
