@@ -9,6 +9,7 @@
 #include <smc/designers/pole_placement.h>
 #include <smc/linalg/care.h>
 #include <smc/linalg/place.h>
+#include <smc/linalg/regular_form.h>
 #include <smc/plugin_loader.h>
 #include <Eigen/Eigenvalues>
 #include <random>
@@ -75,6 +76,43 @@ void BM_Baseline_HamiltonianSchur(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Baseline_HamiltonianSchur);
+
+// The reduced CARE of example 2 as LqrDesigner::design forms it: with Q = I the regular-form
+// weights are Q* = I (r×r), Q22 = I (m×m) and A* = A11, so care(A11, A12, I, I) (n = 6, m = 2).
+struct CareExample2 {
+  Eigen::MatrixXd A, B, Q, R;
+};
+const CareExample2& care_example2() {
+  static const CareExample2 problem = [] {
+    const smc::LinearModel model = aircraft_model();
+    const smc::linalg::RegularForm rf = smc::linalg::regular_form(model.A, model.B);
+    const Eigen::Index r = rf.A11.rows(), m = rf.A12.cols();
+    return CareExample2{rf.A11, rf.A12, Eigen::MatrixXd::Identity(r, r),
+                        Eigen::MatrixXd::Identity(m, m)};
+  }();
+  return problem;
+}
+
+void run_care_example2(benchmark::State& state, smc::linalg::CareMethod method) {
+  const CareExample2& p = care_example2();
+  smc::linalg::CareOptions options;
+  options.method = method;
+  for (auto _ : state) {
+    smc::linalg::CareSolution sol = smc::linalg::care(p.A, p.B, p.Q, p.R, options);
+    benchmark::DoNotOptimize(sol.X.data());
+  }
+}
+
+// The default method (CareMethod::kAuto: the SDA on this problem) and the Schur method forced.
+void BM_CareExample2(benchmark::State& state) {
+  run_care_example2(state, smc::linalg::CareMethod::kAuto);
+}
+BENCHMARK(BM_CareExample2);
+
+void BM_CareExample2_Schur(benchmark::State& state) {
+  run_care_example2(state, smc::linalg::CareMethod::kSchur);
+}
+BENCHMARK(BM_CareExample2_Schur);
 
 // Scaling of the two designer kernels on random systems of n states and n/10 + 1 inputs.
 std::pair<Eigen::MatrixXd, Eigen::MatrixXd> random_system(int n, int m) {

@@ -2,6 +2,7 @@ smc_add_test(smc_linalg_tests
   SOURCES
     linalg/balance_test.cc
     linalg/c2d_test.cc
+    linalg/care_carex_test.cc
     linalg/care_test.cc
     linalg/ctrb_test.cc
     linalg/dare_test.cc

@@ -280,6 +280,16 @@ std::optional<CareSolution> solve_sda(const Eigen::MatrixXd& A, const Eigen::Mat
   }
   try {
     CareSolution sol = finish(A, B, G, Q, rllt, std::move(sda.X), r, std::move(res), options);
+    // kAuto: the closed loop must clear the imaginary axis by the margins the Schur path's
+    // diagnosis uses (throw_if_on_axis, throw_if_unstabilizable), so that a problem it reports
+    // as having no stabilizing solution is still reported so.
+    const double h_norm = std::sqrt(2.0 * A.squaredNorm() + G.squaredNorm() + Q.squaredNorm());
+    const double margin =
+        std::max(1e3 * kEps * std::max(1.0, h_norm), 1e-10 * std::max(1.0, A.norm()));
+    if (options.method == CareMethod::kAuto &&
+        !(sol.closed_loop_poles.real().maxCoeff() < -margin)) {
+      return std::nullopt;
+    }
     sol.method = CareMethod::kSda;
     sol.condition = sda.condition;
     return sol;

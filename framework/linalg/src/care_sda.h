@@ -3,6 +3,7 @@
 // for small n. Internal to linalg (care.cc); the public API is care.h.
 
 #include <Eigen/Core>
+#include <utility>
 
 namespace smc::linalg::detail {
 
