@@ -148,37 +148,38 @@ TEST_P(Carex, EachMethodMatchesSlicotWithinTheConditionOfTheProblem) {
     EXPECT_FALSE(c.slicot_solved);
   }
 
-  const std::optional<double> kappa =
-      c.X_ref.size() > 0 && n <= 21 ? std::optional<double>(condition_of(c)) : std::nullopt;
-  const auto check = [&](const Outcome& out, const char* what) -> std::optional<double> {
+  // NaN: no κ (no reference, or n > 21), no error (no solution or no reference).
+  const double kNone = std::numeric_limits<double>::quiet_NaN();
+  const double kappa = c.X_ref.size() > 0 && n <= 21 ? condition_of(c) : kNone;
+  const auto check = [&](const Outcome& out, const char* what) -> double {
     SCOPED_TRACE(what);
-    if (!out.sol) return std::nullopt;
+    if (!out.sol) return kNone;
     const CareSolution& sol = *out.sol;
     const double res = residual_of(c, sol.X);
     EXPECT_LE(res, std::max(1e-13, c.ref_residual));
     EXPECT_LE((sol.X - sol.X.transpose()).norm(), nd * kEps * sol.X.norm());
     const Eigen::VectorXcd poles = smc::test::ref::eigenvalues(c.A - g_of(c) * sol.X);
     EXPECT_LT(poles.real().maxCoeff(), 0.0);
-    if (c.X_ref.size() == 0) return std::nullopt;
+    if (c.X_ref.size() == 0) return kNone;
     const double err = rel_error(sol.X, c.X_ref);
-    if (kappa) {
+    if (!std::isnan(kappa)) {
       EXPECT_LE(err,
-                10.0 * *kappa * (std::max(res, nd * kEps) + std::max(c.ref_residual, nd * kEps)))
-          << "κ = " << *kappa;
+                10.0 * kappa * (std::max(res, nd * kEps) + std::max(c.ref_residual, nd * kEps)))
+          << "κ = " << kappa;
     } else {
       EXPECT_LE(err, 1e-9);
     }
     return err;
   };
-  const std::optional<double> err_schur = check(schur, "schur");
-  const std::optional<double> err_sda =
-      sda.sol && sda.sol->method == CareMethod::kSda ? check(sda, "sda") : std::nullopt;
+  const double err_schur = check(schur, "schur");
+  const double err_sda = sda.sol && sda.sol->method == CareMethod::kSda ? check(sda, "sda") : kNone;
   check(automatic, "auto");
-  // Wherever the SDA would lose accuracy against the Schur method, kAuto does not use it.
-  if (err_sda && err_schur && *err_sda > 10.0 * *err_schur + 1e-12) {
+  // Wherever the SDA would lose accuracy against the Schur method, kAuto does not use it
+  // (false when either error is NaN).
+  if (err_sda > 10.0 * err_schur + 1e-12) {
     ASSERT_TRUE(automatic.sol.has_value());
     EXPECT_EQ(automatic.sol->method, CareMethod::kSchur)
-        << "SDA error " << *err_sda << ", Schur error " << *err_schur;
+        << "SDA error " << err_sda << ", Schur error " << err_schur;
   }
 }
 

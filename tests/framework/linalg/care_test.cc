@@ -333,7 +333,11 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
   // solution is S⁻¹ X S⁻¹. Balancing the Hamiltonian (and the closed loop for its poles) keeps
   // the forward error, against the long-double oracle, within 30 times that of the unscaled
   // problem plus 1e-12 (worst observed factor 8; without balancing the errors of such scaled
-  // problems were typically 10⁵ times larger, and some solves failed).
+  // problems were typically 10⁵ times larger, and some solves failed). A property of the Schur
+  // method, so both solves use it (CareMethod::kAuto may take the SDA for one and not the other,
+  // and the bound compares like with like).
+  CareOptions schur;
+  schur.method = CareMethod::kSchur;
   std::mt19937 gen(31);
   std::uniform_int_distribution<int> exponent(-16, 16);
   double worst = 0.0;
@@ -342,7 +346,7 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
     const int m = 1 + trial % 2;
     SCOPED_TRACE("trial=" + std::to_string(trial) + " n=" + std::to_string(n));
     const System s = random_system(n, m, true, 0.0, 100 + static_cast<unsigned>(trial));
-    const Eigen::MatrixXd X0 = care(s.A, s.B, s.Q, s.R).X;
+    const Eigen::MatrixXd X0 = care(s.A, s.B, s.Q, s.R, schur).X;
     const Eigen::MatrixXd X = long_double_solution(s.A, s.B, s.Q, s.R, X0);
     const double unscaled_error = (X0 - X).norm() / X.norm();
     Eigen::VectorXd d(n);
@@ -352,7 +356,7 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
     const Eigen::MatrixXd A = d.asDiagonal() * s.A * d.cwiseInverse().asDiagonal();
     const Eigen::MatrixXd B = d.asDiagonal() * s.B;
     const Eigen::MatrixXd Q = d.cwiseInverse().asDiagonal() * s.Q * d.cwiseInverse().asDiagonal();
-    const CareSolution sol = care(A, B, Q, s.R);
+    const CareSolution sol = care(A, B, Q, s.R, schur);
     const Eigen::MatrixXd expected =
         d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
     const double error = (sol.X - expected).norm() / expected.norm();
