@@ -373,6 +373,41 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
   RecordProperty("worst_error_over_unscaled_error", std::to_string(worst));
 }
 
+// The default method on the scaled problems of the test above: whichever method kAuto takes
+// (the SDA with its symplectic scaling, or the Schur method), its forward error against the
+// long-double oracle is within 10 times the Schur method's on the same problem, plus 1e-13.
+TEST(Care, DefaultMethodIsAsAccurateAsSchurOnBadlyScaledStates) {
+  CareOptions schur;
+  schur.method = CareMethod::kSchur;
+  std::mt19937 gen(31);
+  std::uniform_int_distribution<int> exponent(-16, 16);
+  int sda = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 3 + trial % 5;
+    const int m = 1 + trial % 2;
+    SCOPED_TRACE("trial=" + std::to_string(trial) + " n=" + std::to_string(n));
+    const System s = random_system(n, m, true, 0.0, 100 + static_cast<unsigned>(trial));
+    const Eigen::MatrixXd X =
+        long_double_solution(s.A, s.B, s.Q, s.R, care(s.A, s.B, s.Q, s.R, schur).X);
+    Eigen::VectorXd d(n);
+    for (int i = 0; i < n; ++i) d(i) = std::ldexp(1.0, exponent(gen));
+    d(0) = std::ldexp(1.0, -16);
+    d(n - 1) = std::ldexp(1.0, 16);
+    const Eigen::MatrixXd A = d.asDiagonal() * s.A * d.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd B = d.asDiagonal() * s.B;
+    const Eigen::MatrixXd Q = d.cwiseInverse().asDiagonal() * s.Q * d.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd expected =
+        d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
+    const CareSolution automatic = care(A, B, Q, s.R);
+    const CareSolution reference = care(A, B, Q, s.R, schur);
+    const double error = (automatic.X - expected).norm() / expected.norm();
+    const double schur_error = (reference.X - expected).norm() / expected.norm();
+    EXPECT_LE(error, 1e-13 + 10.0 * schur_error) << care_method_name(automatic.method);
+    if (automatic.method == CareMethod::kSda) ++sda;
+  }
+  RecordProperty("sda_trials", std::to_string(sda));
+}
+
 TEST(Care, OptimalCostIsBelowThatOfAnotherStabilizingGain) {
   // xᵀ X x is the optimal cost: for any stabilizing K', the cost matrix P' of
   // (A − BK')ᵀP' + P'(A − BK') + Q + K'ᵀRK' = 0 satisfies P' ⪰ X. P' via the Kronecker form.
