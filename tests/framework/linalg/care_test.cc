@@ -333,7 +333,11 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
   // solution is S⁻¹ X S⁻¹. Balancing the Hamiltonian (and the closed loop for its poles) keeps
   // the forward error, against the long-double oracle, within 30 times that of the unscaled
   // problem plus 1e-12 (worst observed factor 8; without balancing the errors of such scaled
-  // problems were typically 10⁵ times larger, and some solves failed).
+  // problems were typically 10⁵ times larger, and some solves failed). A property of the Schur
+  // method, so both solves use it (CareMethod::kAuto may take the SDA for one and not the other,
+  // and the bound compares like with like).
+  CareOptions schur;
+  schur.method = CareMethod::kSchur;
   std::mt19937 gen(31);
   std::uniform_int_distribution<int> exponent(-16, 16);
   double worst = 0.0;
@@ -342,7 +346,7 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
     const int m = 1 + trial % 2;
     SCOPED_TRACE("trial=" + std::to_string(trial) + " n=" + std::to_string(n));
     const System s = random_system(n, m, true, 0.0, 100 + static_cast<unsigned>(trial));
-    const Eigen::MatrixXd X0 = care(s.A, s.B, s.Q, s.R).X;
+    const Eigen::MatrixXd X0 = care(s.A, s.B, s.Q, s.R, schur).X;
     const Eigen::MatrixXd X = long_double_solution(s.A, s.B, s.Q, s.R, X0);
     const double unscaled_error = (X0 - X).norm() / X.norm();
     Eigen::VectorXd d(n);
@@ -352,7 +356,7 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
     const Eigen::MatrixXd A = d.asDiagonal() * s.A * d.cwiseInverse().asDiagonal();
     const Eigen::MatrixXd B = d.asDiagonal() * s.B;
     const Eigen::MatrixXd Q = d.cwiseInverse().asDiagonal() * s.Q * d.cwiseInverse().asDiagonal();
-    const CareSolution sol = care(A, B, Q, s.R);
+    const CareSolution sol = care(A, B, Q, s.R, schur);
     const Eigen::MatrixXd expected =
         d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
     const double error = (sol.X - expected).norm() / expected.norm();
@@ -367,6 +371,41 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
     EXPECT_LE(smc::test::eigenvalue_distance(poles, sol.closed_loop_poles), 1e-8 * closed.norm());
   }
   RecordProperty("worst_error_over_unscaled_error", std::to_string(worst));
+}
+
+// The default method on the scaled problems of the test above: whichever method kAuto takes
+// (the SDA with its symplectic scaling, or the Schur method), its forward error against the
+// long-double oracle is within 10 times the Schur method's on the same problem, plus 1e-13.
+TEST(Care, DefaultMethodIsAsAccurateAsSchurOnBadlyScaledStates) {
+  CareOptions schur;
+  schur.method = CareMethod::kSchur;
+  std::mt19937 gen(31);
+  std::uniform_int_distribution<int> exponent(-16, 16);
+  int sda = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 3 + trial % 5;
+    const int m = 1 + trial % 2;
+    SCOPED_TRACE("trial=" + std::to_string(trial) + " n=" + std::to_string(n));
+    const System s = random_system(n, m, true, 0.0, 100 + static_cast<unsigned>(trial));
+    const Eigen::MatrixXd X =
+        long_double_solution(s.A, s.B, s.Q, s.R, care(s.A, s.B, s.Q, s.R, schur).X);
+    Eigen::VectorXd d(n);
+    for (int i = 0; i < n; ++i) d(i) = std::ldexp(1.0, exponent(gen));
+    d(0) = std::ldexp(1.0, -16);
+    d(n - 1) = std::ldexp(1.0, 16);
+    const Eigen::MatrixXd A = d.asDiagonal() * s.A * d.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd B = d.asDiagonal() * s.B;
+    const Eigen::MatrixXd Q = d.cwiseInverse().asDiagonal() * s.Q * d.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd expected =
+        d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
+    const CareSolution automatic = care(A, B, Q, s.R);
+    const CareSolution reference = care(A, B, Q, s.R, schur);
+    const double error = (automatic.X - expected).norm() / expected.norm();
+    const double schur_error = (reference.X - expected).norm() / expected.norm();
+    EXPECT_LE(error, 1e-13 + 10.0 * schur_error) << care_method_name(automatic.method);
+    if (automatic.method == CareMethod::kSda) ++sda;
+  }
+  RecordProperty("sda_trials", std::to_string(sda));
 }
 
 TEST(Care, OptimalCostIsBelowThatOfAnotherStabilizingGain) {
