@@ -10,11 +10,13 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-// Compiled for each n ≤ kSdaMaxOrder: fixed-size products are unrolled and need no heap.
-template <int N>
-using Mat = Eigen::Matrix<double, N, N>;
-template <int N>
-using RowMat = Eigen::Matrix<double, N, N, Eigen::RowMajor>;
+// Storage of fixed maximum size: no heap, and one instantiation for every n ≤ kSdaMaxOrder (a
+// copy per n, with its products unrolled, was 4% faster and cost 70 s of compile time).
+constexpr int kMax = static_cast<int>(kSdaMaxOrder);
+using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+using RowMat2 =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, 2 * kMax, 2 * kMax>;
+using Vec = Eigen::Array<double, Eigen::Dynamic, 1, 0, kMax, 1>;
 
 template <typename M>
 double norm1(const M& m) {
@@ -23,44 +25,54 @@ double norm1(const M& m) {
 
 // inv = M⁻¹ by Gauss-Jordan with partial pivoting (row operations on row-major copies);
 // returns 1/(‖M‖₁‖M⁻¹‖₁), 0 when M is singular or not finite.
-template <int N>
-double invert(const Mat<N>& M, Mat<N>& inv) {
-  RowMat<N> a = M;
-  RowMat<N> b = RowMat<N>::Identity();
-  for (int k = 0; k < N; ++k) {
+double invert(const Mat& M, Mat& inv) {
+  const int n = static_cast<int>(M.rows());
+  // Row-major working copies; the columns of `a` left of the pivot are never read again, so
+  // only those right of it are updated.
+  double a[kMax][kMax], b[kMax][kMax];
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      a[i][j] = M(i, j);
+      b[i][j] = i == j ? 1.0 : 0.0;
+    }
+  }
+  for (int k = 0; k < n; ++k) {
     int p = k;
-    double best = std::abs(a(k, k));
-    for (int i = k + 1; i < N; ++i) {
-      if (std::abs(a(i, k)) > best) {
-        best = std::abs(a(i, k));
+    double best = std::abs(a[k][k]);
+    for (int i = k + 1; i < n; ++i) {
+      if (std::abs(a[i][k]) > best) {
+        best = std::abs(a[i][k]);
         p = i;
       }
     }
     if (!(best > 0.0) || !std::isfinite(best)) return 0.0;
     if (p != k) {
-      a.row(p).swap(a.row(k));
-      b.row(p).swap(b.row(k));
+      std::swap_ranges(a[p] + k, a[p] + n, a[k] + k);
+      std::swap_ranges(b[p], b[p] + n, b[k]);
     }
-    const double s = 1.0 / a(k, k);
-    a.row(k) *= s;
-    b.row(k) *= s;
-    for (int i = 0; i < N; ++i) {
-      const double f = a(i, k);
+    const double s = 1.0 / a[k][k];
+    for (int j = k + 1; j < n; ++j) a[k][j] *= s;
+    for (int j = 0; j < n; ++j) b[k][j] *= s;
+    for (int i = 0; i < n; ++i) {
+      const double f = a[i][k];
       if (i == k || f == 0.0) continue;
-      a.row(i) -= f * a.row(k);
-      b.row(i) -= f * b.row(k);
+      for (int j = k + 1; j < n; ++j) a[i][j] -= f * a[k][j];
+      for (int j = 0; j < n; ++j) b[i][j] -= f * b[k][j];
     }
   }
-  inv = b;
+  inv.resize(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) inv(i, j) = b[i][j];
+  }
   const double r = 1.0 / (norm1(M) * norm1(inv));
   return std::isfinite(r) ? r : 0.0;
 }
 
 // The geometric mean of |λ| over the eigenvalues of H = [A −G; −Q −Aᵀ], |det H|^(1/2n) (by LU
 // with partial pivoting, in logarithms); 0 when H is singular or not finite.
-template <int N>
-double eigenvalue_scale(const Mat<N>& A, const Mat<N>& G, const Mat<N>& Q) {
-  RowMat<2 * N> h;
+double eigenvalue_scale(const Mat& A, const Mat& G, const Mat& Q) {
+  const int N = static_cast<int>(A.rows());
+  RowMat2 h(2 * N, 2 * N);
   h << A, -G, -Q, -A.transpose();
   double log_det = 0.0;
   for (int k = 0; k < 2 * N; ++k) {
@@ -87,9 +99,9 @@ double eigenvalue_scale(const Mat<N>& A, const Mat<N>& G, const Mat<N>& Q) {
 // that for each state the 1-norms of what grows with s_i (column i of A, row i of Q) and of
 // what shrinks (row i of A and of G) are about equal. It maps X to S X S, and the Hamiltonian
 // to a similar one, diag(S, S⁻¹)⁻¹ H diag(S, S⁻¹).
-template <int N>
-Eigen::Array<double, N, 1> scale_symplectic(Mat<N>& A, Mat<N>& G, Mat<N>& Q) {
-  Eigen::Array<double, N, 1> s = Eigen::Array<double, N, 1>::Ones();
+Vec scale_symplectic(Mat& A, Mat& G, Mat& Q) {
+  const int N = static_cast<int>(A.rows());
+  Vec s = Vec::Ones(N);
   for (int sweep = 0; sweep < 8; ++sweep) {
     bool changed = false;
     for (int i = 0; i < N; ++i) {
@@ -116,32 +128,31 @@ Eigen::Array<double, N, 1> scale_symplectic(Mat<N>& A, Mat<N>& G, Mat<N>& Q) {
   return s;
 }
 
-template <int N>
-void symmetrize(Mat<N>& M) {
+void symmetrize(Mat& M) {
   M = 0.5 * (M + M.transpose()).eval();
 }
 
-template <int N>
 SdaResult run(const Eigen::MatrixXd& A_in, const Eigen::MatrixXd& G_in, const Eigen::MatrixXd& Q_in,
               int max_iterations) {
   SdaResult out;
-  Mat<N> A = A_in, G = G_in, Q = Q_in;
-  const Eigen::Array<double, N, 1> s = scale_symplectic<N>(A, G, Q);
-  const Mat<N> I = Mat<N>::Identity();
+  const int N = static_cast<int>(A_in.rows());
+  Mat A = A_in, G = G_in, Q = Q_in;
+  const Vec s = scale_symplectic(A, G, Q);
+  const Mat I = Mat::Identity(N, N);
   double min_rcond = 1.0;
 
   // γ: the geometric mean of the Hamiltonian's |λ| (each stable λ then maps into the unit disk
   // about as far from its edge as the others), else a norm bound; doubled while A − γI is nearly
   // singular.
-  double gamma = eigenvalue_scale<N>(A, G, Q);
+  double gamma = eigenvalue_scale(A, G, Q);
   if (!(gamma > 0.0) || !std::isfinite(gamma)) {
     gamma = std::sqrt((A.squaredNorm() + G.norm() * Q.norm()) / N);
   }
   if (!(gamma > 0.0) || !std::isfinite(gamma)) gamma = 1.0;
-  Mat<N> Ag_inv;
+  Mat Ag_inv;
   double r = 0.0;
   for (int attempt = 0; attempt < 4; ++attempt, gamma *= 2.0) {
-    r = invert<N>(A - gamma * I, Ag_inv);
+    r = invert(A - gamma * I, Ag_inv);
     if (r > 1e-8) break;
   }
   if (r == 0.0) return out;
@@ -149,30 +160,35 @@ SdaResult run(const Eigen::MatrixXd& A_in, const Eigen::MatrixXd& G_in, const Ei
   out.gamma = gamma;
 
   // W_γ = A_γᵀ + Q A_γ⁻¹ G; E_0 = I + 2γ W_γ⁻ᵀ, G_0 = 2γ A_γ⁻¹ G W_γ⁻¹, H_0 = 2γ W_γ⁻¹ Q A_γ⁻¹.
-  Mat<N> W_inv;
-  r = invert<N>((A - gamma * I).transpose() + Q * Ag_inv * G, W_inv);
+  Mat W_inv;
+  r = invert((A - gamma * I).transpose() + Q * Ag_inv * G, W_inv);
   if (r == 0.0) return out;
   min_rcond = std::min(min_rcond, r);
-  Mat<N> E = I + 2.0 * gamma * W_inv.transpose();
-  Mat<N> Gk = 2.0 * gamma * Ag_inv * G * W_inv;
-  Mat<N> Hk = 2.0 * gamma * W_inv * Q * Ag_inv;
-  symmetrize<N>(Gk);
-  symmetrize<N>(Hk);
+  Mat E = I + 2.0 * gamma * W_inv.transpose();
+  Mat Gk = 2.0 * gamma * Ag_inv * G * W_inv;
+  Mat Hk = 2.0 * gamma * W_inv * Q * Ag_inv;
+  symmetrize(Gk);
+  symmetrize(Hk);
 
-  Mat<N> Winv, Z1, Z2, dH;
+  // The products are lazy (coefficient by coefficient): at these sizes Eigen's blocked product
+  // costs more in its set-up than it saves.
+  Mat Winv, Z1, Z2, T, dH;
   for (int k = 0; k < max_iterations; ++k) {
-    r = invert<N>(I + Gk * Hk, Winv);
+    r = invert(I + Gk.lazyProduct(Hk), Winv);
     min_rcond = std::min(min_rcond, r);
     if (r == 0.0) break;
-    Z1.noalias() = Winv * E;
-    Z2.noalias() = Winv * Gk;
+    Z1.noalias() = Winv.lazyProduct(E);
+    Z2.noalias() = Winv.lazyProduct(Gk);
     // H ← H + Eᵀ H W⁻¹ E, G ← G + E W⁻¹ G Eᵀ, E ← E W⁻¹ E.
-    dH.noalias() = E.transpose() * (Hk * Z1);
-    Gk.noalias() += (E * Z2) * E.transpose();
-    E = (E * Z1).eval();
-    symmetrize<N>(dH);
+    T.noalias() = Hk.lazyProduct(Z1);
+    dH.noalias() = E.transpose().lazyProduct(T);
+    T.noalias() = E.lazyProduct(Z2);
+    Gk.noalias() += T.lazyProduct(E.transpose());
+    T.noalias() = E.lazyProduct(Z1);
+    E = T;
+    symmetrize(dH);
     Hk += dH;
-    symmetrize<N>(Gk);
+    symmetrize(Gk);
     ++out.iterations;
     if (!Hk.allFinite()) break;
     if (norm1(dH) <= kEps * norm1(Hk)) {
@@ -182,17 +198,8 @@ SdaResult run(const Eigen::MatrixXd& A_in, const Eigen::MatrixXd& G_in, const Ei
   }
   out.condition = 1.0 / min_rcond;
   // X = S⁻¹ X̃ S⁻¹.
-  const Eigen::Array<double, N, 1> s_inv = s.inverse();
+  const Vec s_inv = s.inverse();
   out.X = s_inv.matrix().asDiagonal() * Hk * s_inv.matrix().asDiagonal();
-  return out;
-}
-
-template <int... Ns>
-SdaResult dispatch(std::integer_sequence<int, Ns...>, const Eigen::MatrixXd& A,
-                   const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q, int max_iterations) {
-  SdaResult out;
-  const int n = static_cast<int>(A.rows());
-  (void)((n == Ns + 1 ? (out = run<Ns + 1>(A, G, Q, max_iterations), true) : false) || ...);
   return out;
 }
 
@@ -200,7 +207,8 @@ SdaResult dispatch(std::integer_sequence<int, Ns...>, const Eigen::MatrixXd& A,
 
 SdaResult care_sda(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,
                    int max_iterations) {
-  return dispatch(std::make_integer_sequence<int, kSdaMaxOrder>(), A, G, Q, max_iterations);
+  if (A.rows() < 1 || A.rows() > kSdaMaxOrder) return {};
+  return run(A, G, Q, max_iterations);
 }
 
 }  // namespace smc::linalg::detail
