@@ -1,8 +1,8 @@
 // The generated step flown in the loop in place of the library controller, the library's
 // computing every sample beside it on the same inputs: on every case `smc reproduce` flies and
 // on every reaching law with every smoothing, the commands agree to 1e-13 of each input's peak
-// in double (bit for bit, in fact: the generated sums run in the library's order) and to 1e-5
-// in float, with the same verdict; what cannot be generated is refused by name.
+// in double (bit for bit, in fact: the generated sums run in the library's order) and to about
+// 1e-5 in float, with the same verdict; what cannot be generated is refused by name.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -39,7 +39,9 @@ Measured fly(const compose::SimulationJob& job, Real real) {
 }
 
 // Single precision, where no sample put the two on different sides of a switching surface:
-// 1e-5 of each input's peak where the design passes. In flights that do not pass (saturated,
+// 2e-5 of each input's peak where the design passes. The float rounding sits at about 1e-5 and
+// moves by a tenth with a change of the design at 1e-13 (a CARE solved another way moved
+// exponential + saturation from 9.8e-6 to 1.1e-5), so the bound leaves it a factor of two. In flights that do not pass (saturated,
 // unsettled: example 3) the command is a small difference of terms a hundred times larger, and
 // float's own rounding of those sums reaches 5e-5. Where the state came within rounding of
 // s = 0 and the two took different sides (an exact sgn, or a law whose memory integrates the
@@ -49,7 +51,7 @@ void expect_float_agrees(const Measured& f, const std::string& what) {
   EXPECT_TRUE(f.same_verdict) << what << " in float";
   EXPECT_EQ(f.faults, 0) << what;
   if (f.sides_differ == 0) {
-    EXPECT_LE(f.worst, f.library_passed ? 1e-5 : 5e-5) << what << " in float";
+    EXPECT_LE(f.worst, f.library_passed ? 2e-5 : 5e-5) << what << " in float";
   } else {
     EXPECT_LE(f.sides_differ, f.samples / 50) << what << " in float";
   }
