@@ -29,4 +29,5 @@ nav:
   - Generated C: codegen.md
   - Paper reproduction: reproduction.md
   - Benchmarks: benchmarks.md
+  - "The CARE: doubling and Schur": care-methods.md
   - Contributing: contributing.md
