@@ -22,6 +22,8 @@
 #include <sstream>
 #include <string>
 
+#include "generic_aircraft.h"
+
 namespace {
 
 constexpr double kDt = 1e-3;
@@ -125,7 +127,16 @@ class HandWrittenLoop {
         F_(e.gains.F.col(0)) {}
 
   // Runs the whole example into `log` (kSteps + 1 rows, preallocated).
-  void run(Log& log) const {
+  void run(Log& log) const { run<true>(&log); }
+
+  // Runs the whole example without a log: returns the one metric kept, the integral of the
+  // squared altitude error (r - h)^2 over the run (trapezoid rule, in ft^2 s).
+  double run_metrics_only() const { return run<false>(nullptr); }
+
+ private:
+  template <bool kLog>
+  double run(Log* log) const {
+    double ise = 0.0;
     Vector8 x = Vector8::Zero();
     Vector2 u = Vector2::Zero();
     Vector2 s = Vector2::Zero();
@@ -133,19 +144,25 @@ class HandWrittenLoop {
     const double h = kDt;
     for (long long k = 0; k <= kSteps; ++k) {
       const double t = static_cast<double>(k) * kDt;
+      const double r = kRampRate * std::clamp(t, 0.0, kHoldAfter);
+      if constexpr (!kLog) {
+        const double e = r - x(kH);
+        ise += (k == 0 || k == kSteps ? 0.5 * kDt : kDt) * (e * e);
+      }
       if (k < kSteps) {
-        const double r = kRampRate * std::clamp(t, 0.0, kHoldAfter);
         s.noalias() = G_ * x;
         const Vector2 mx = M_ * x;
         u.noalias() = L_ * x;
         u += F_ * r;
         u.noalias() += (kRho / (mx.norm() + kDelta)) * (N_ * x);
       }
-      auto row = log.row(k);
-      row(0) = t;
-      row.segment<8>(1) = x.transpose();
-      row.segment<2>(9) = u.transpose();
-      row.segment<2>(11) = s.transpose();
+      if constexpr (kLog) {
+        auto row = log->row(k);
+        row(0) = t;
+        row.segment<8>(1) = x.transpose();
+        row.segment<2>(9) = u.transpose();
+        row.segment<2>(11) = s.transpose();
+      }
       if (k == kSteps) break;
       derivatives(x, u, k1);
       tmp = x + (0.5 * h) * k1;
@@ -156,9 +173,9 @@ class HandWrittenLoop {
       derivatives(tmp, u, k4);
       x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     }
+    return ise;
   }
 
- private:
   void derivatives(const Vector8& x, const Vector2& u, Vector8& dx) const {
     const Vector5 airframe = x.head<5>();
     const double elevator = x(5);
@@ -185,37 +202,51 @@ struct Agreement {
   double max_dh = 0.0;
 };
 
-const Agreement& agreement() {
-  static const Agreement verdict = []() -> Agreement {
-    try {
-      const Example2& e = example2();
-      const auto controller = make_controller(e);
-      const smc::SimulationResult result =
-          smc::simulate(*e.plant, *controller, references(), options());
-      if (!result.completed()) return {"the framework run did not complete: " + result.message};
-      Log log(kSteps + 1, kLogColumns);
-      HandWrittenLoop(e).run(log);
-      const auto& data = result.trajectory.data;
-      if (data.rows() != log.rows()) {
-        return {"the framework logged " + std::to_string(data.rows()) + " rows, the baseline " +
-                std::to_string(log.rows())};
-      }
-      // Framework columns: t, 8 states, 2 inputs, s1, s2, ref_h, 2 actual inputs.
-      const double dh = (data.col(1 + kH) - log.col(1 + kH)).cwiseAbs().maxCoeff();
-      const double dx = (data.middleCols(1, 8) - log.middleCols(1, 8)).cwiseAbs().maxCoeff();
-      const double du = (data.middleCols(9, 2) - log.middleCols(9, 2)).cwiseAbs().maxCoeff();
-      const double ds = (data.middleCols(11, 2) - log.middleCols(11, 2)).cwiseAbs().maxCoeff();
-      if (!(dh < 1e-9) || !(dx < 1e-9) || !(du < 1e-9) || !(ds < 1e-9)) {
-        std::ostringstream out;
-        out << "framework and baseline disagree: max |dh| = " << dh << ", max |dx| = " << dx
-            << ", max |du| = " << du << ", max |ds| = " << ds;
-        return {out.str(), dh};
-      }
-      return {"", dh};
-    } catch (const std::exception& ex) {
-      return {std::string("setup failed: ") + ex.what()};
+// The framework run on `plant` (the loaded plugin, or a plant with its derivatives) against the
+// hand-written loop.
+Agreement agree(const smc::Plant& plant) {
+  try {
+    const Example2& e = example2();
+    const auto controller = make_controller(e);
+    const smc::SimulationResult result = smc::simulate(plant, *controller, references(), options());
+    if (!result.completed()) return {"the framework run did not complete: " + result.message};
+    Log log(kSteps + 1, kLogColumns);
+    HandWrittenLoop(e).run(log);
+    const auto& data = result.trajectory.data;
+    if (data.rows() != log.rows()) {
+      return {"the framework logged " + std::to_string(data.rows()) + " rows, the baseline " +
+              std::to_string(log.rows())};
     }
-  }();
+    // Framework columns: t, 8 states, 2 inputs, s1, s2, ref_h, 2 actual inputs.
+    const double dh = (data.col(1 + kH) - log.col(1 + kH)).cwiseAbs().maxCoeff();
+    const double dx = (data.middleCols(1, 8) - log.middleCols(1, 8)).cwiseAbs().maxCoeff();
+    const double du = (data.middleCols(9, 2) - log.middleCols(9, 2)).cwiseAbs().maxCoeff();
+    const double ds = (data.middleCols(11, 2) - log.middleCols(11, 2)).cwiseAbs().maxCoeff();
+    if (!(dh < 1e-9) || !(dx < 1e-9) || !(du < 1e-9) || !(ds < 1e-9)) {
+      std::ostringstream out;
+      out << "framework and baseline disagree: max |dh| = " << dh << ", max |dx| = " << dx
+          << ", max |du| = " << du << ", max |ds| = " << ds;
+      return {out.str(), dh};
+    }
+    return {"", dh};
+  } catch (const std::exception& ex) {
+    return {std::string("setup failed: ") + ex.what()};
+  }
+}
+
+const Agreement& agreement() {
+  static const Agreement verdict = [] { return agree(*example2().plant); }();
+  return verdict;
+}
+
+// The aircraft as a plant that does not step itself (generic_aircraft.h), made once.
+const smc_bench::GenericAircraft& generic_aircraft() {
+  static const smc_bench::GenericAircraft plant(example2().plant);
+  return plant;
+}
+
+const Agreement& generic_agreement() {
+  static const Agreement verdict = [] { return agree(generic_aircraft()); }();
   return verdict;
 }
 
@@ -240,6 +271,28 @@ void BM_SimulateAircraftTracking(benchmark::State& state) {
                                                  benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SimulateAircraftTracking)->Unit(benchmark::kMillisecond);
+
+// The same run on a plant that does not step itself (generic_aircraft.h: the aircraft's
+// derivatives without SMC_PLANT_RK4_STEP): the simulator's generic RK4, four calls through
+// Plant::derivatives per step. Quote it against BM_Baseline_HandWrittenAircraftLoop.
+void BM_SimulateAircraftGenericStep(benchmark::State& state) {
+  if (!generic_agreement().error.empty()) {
+    state.SkipWithError(generic_agreement().error.c_str());
+    return;
+  }
+  const Example2& e = example2();
+  const std::vector<smc::TrackedReference> refs = references();
+  const smc::SimulationOptions opt = options();
+  const auto controller = make_controller(e);
+  for (auto _ : state) {
+    smc::SimulationResult result = smc::simulate(generic_aircraft(), *controller, refs, opt);
+    benchmark::DoNotOptimize(result.trajectory.data.data());
+  }
+  state.counters["max_abs_dh_ft"] = generic_agreement().max_dh;
+  state.counters["steps/s"] = benchmark::Counter(static_cast<double>(kSteps),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SimulateAircraftGenericStep)->Unit(benchmark::kMillisecond);
 
 // The same run with the unit-vector law implicit on the sampled model (the secular-equation
 // step, the disturbance prediction and Utkin's scaling into the elevator's limits), sampled at
@@ -326,5 +379,27 @@ void BM_Baseline_HandWrittenAircraftLoop(benchmark::State& state) {
                                                  benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Baseline_HandWrittenAircraftLoop)->Unit(benchmark::kMillisecond);
+
+// Baseline of a metrics-only flight (a Monte Carlo sample, a tuner's scenario): the same
+// hand-written loop without the log, keeping one metric, the integral of the squared altitude
+// error (one multiply-add per instant); no other metric (no state, input or sliding sums, no
+// chatter FFT, no settling time). Its counter `samples_per_s_2cores` is 2 / its time: quote
+// BM_MonteCarloAircraft's samples_per_s (bm_montecarlo.cc) against it from the same run.
+void BM_Baseline_HandWrittenAircraftMetricsOnly(benchmark::State& state) {
+  if (!agreement().error.empty()) {
+    state.SkipWithError(agreement().error.c_str());
+    return;
+  }
+  const HandWrittenLoop loop(example2());
+  double ise = 0.0;
+  for (auto _ : state) {
+    ise = loop.run_metrics_only();
+    benchmark::DoNotOptimize(ise);
+  }
+  state.counters["ise_h_ft2s"] = ise;
+  state.counters["samples_per_s_2cores"] =
+      benchmark::Counter(2.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Baseline_HandWrittenAircraftMetricsOnly)->Unit(benchmark::kMillisecond);
 
 }  // namespace
