@@ -28,7 +28,7 @@ for tool in setarch python3; do
   command -v "$tool" > /dev/null || { echo "ab_builds: $tool is missing" >&2; exit 2; }
 done
 
-filter='Baseline_HandWritten|StudyEvaluation|SimulateAircraftTracking$'
+filter='Baseline_HandWritten|StudyEvaluation|SimulateAircraftTracking$|SimulateAircraftGenericStep$'
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 for ((round = 1; round <= rounds; ++round)); do
@@ -47,7 +47,11 @@ median = {b["run_name"]: b["cpu_time"] for b in runs if b.get("aggregate_name") 
 base = median["BM_Baseline_HandWrittenAircraftLoop"]
 study = median["BM_StudyEvaluation"] / base
 simulate = median["BM_SimulateAircraftTracking"] / base
-print(f"{label}: hand-written loop {base:.3f} ms, study {study:.2f}x, simulate {simulate:.2f}x")
+line = f"{label}: hand-written loop {base:.3f} ms, study {study:.2f}x, simulate {simulate:.2f}x"
+# Builds since the benchmark was added: a plant that does not step itself.
+if "BM_SimulateAircraftGenericStep" in median:
+    line += f", generic step {median['BM_SimulateAircraftGenericStep'] / base:.2f}x"
+print(line)
 EOF
   done
 done

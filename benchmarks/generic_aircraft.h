@@ -1,6 +1,6 @@
 #pragma once
-// The aircraft of paper example 2 as a plant that does not step itself: the plugin's info,
-// nominal model and actual inputs, forwarded, and its truth derivatives written out here (the
+// The aircraft of paper example 2 as a plant that does not step itself: the plugin's info and
+// nominal model, forwarded, and its truth derivatives and actual inputs written out here (the
 // plugin's own arithmetic), without SMC_PLANT_RK4_STEP. A simulation with it takes the generic
 // RK4 path, four calls through Plant::derivatives per step.
 
@@ -12,6 +12,7 @@
 namespace smc_bench {
 
 /// The loaded aircraft plugin's truth model, nominal, stepped through derivatives().
+/// (The plugin's actual inputs: the clamped elevator deflection and the throttle position.)
 class GenericAircraft final : public smc::Plant {
  public:
   /// `aircraft`: the loaded aircraft_longitudinal plugin at its nominal parameters.
@@ -33,9 +34,10 @@ class GenericAircraft final : public smc::Plant {
   smc::PlantInfo do_info() const override { return inner_->info(); }
   smc::LinearModel do_linear_model() const override { return inner_->linear_model(); }
   void do_actual_inputs(const Eigen::Ref<const Eigen::VectorXd>& x,
-                        const Eigen::Ref<const Eigen::VectorXd>& u,
+                        const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
                         Eigen::Ref<Eigen::VectorXd> actual) const override {
-    inner_->actual_inputs(x, u, actual);
+    actual(0) = std::clamp(x(5), elevator_min_, elevator_max_);
+    actual(1) = x(6);
   }
   // The plugin's do_derivatives, entry by entry.
   void do_derivatives(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,

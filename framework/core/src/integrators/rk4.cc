@@ -8,6 +8,35 @@ namespace {
 // States up to this count get an RK4 of fixed size.
 constexpr int kFixedRk4Up = 12;
 
+// *p, loaded alone. A stage the plant has just written entry by entry, read back in 16-byte
+// packets (as GCC vectorizes the stage loops), misses store forwarding: a stall of about 20
+// cycles per pair of entries, several per stage. The empty asm keeps the load scalar.
+inline double scalar(const double* p) {
+  double v = *p;
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  asm("" : "+x"(v));
+#endif
+  return v;
+}
+
+using Pair = Eigen::Vector2d;
+using PairIn = Eigen::Map<const Pair>;
+using PairOut = Eigen::Map<Pair>;
+
+// p[0], p[1] as one packet of two scalar loads.
+inline Pair fresh_pair(const double* p) {
+  return Pair(scalar(p), scalar(p + 1));
+}
+
+// t = x + c k, entry by entry, for n entries; k fresh from the plant. Pairs of x and t go in
+// packets (t is the plant's next input, which it may read in packets).
+inline void stage(const double* __restrict x, double c, const double* __restrict k,
+                  double* __restrict t, Eigen::Index n) {
+  Eigen::Index i = 0;
+  for (; i + 2 <= n; i += 2) PairOut(t + i) = PairIn(x + i) + c * fresh_pair(k + i);
+  if (i < n) t[i] = x[i] + c * scalar(k + i);
+}
+
 // One RK4 step per call. N > 0 fixes the state count at compile time: the four stage loops of a
 // step unroll and the stage vectors live inside the object (a third fewer instructions than the
 // loops over a run-time size, for the aircraft). N = Eigen::Dynamic serves every other size.
@@ -33,21 +62,24 @@ class Rk4 final : public Integrator {
     const double* __restrict k2 = k2_.data();
     const double* __restrict k3 = k3_.data();
     const double* __restrict k4 = k4_.data();
-    // The same operations per entry as x + (h/2) k1, ..., x + (h/6) (k1 + 2 k2 + 2 k3 + k4).
-    // Outputs as fresh Maps: a stored Ref copied by value goes through a 16-byte load of two
-    // 8-byte stores, which misses store forwarding.
+    // The same operations per entry as x + (h/2) k1, ..., x + (h/6) (k1 + 2 k2 + 2 k3 + k4),
+    // each stage read back by scalar loads (stage()). Outputs as fresh Maps: a stored Ref copied by
+    // value goes through a 16-byte load of two 8-byte stores, which misses store forwarding.
     using Out = Eigen::Map<Eigen::VectorXd>;
     plant.derivatives(t0, xr, ur, Out(k1_.data(), n));
-    for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + hh * k1[i];
+    stage(xp, hh, k1, tp, n);
     plant.derivatives(t0 + hh, rt_, ur, Out(k2_.data(), n));
-    for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + hh * k2[i];
+    stage(xp, hh, k2, tp, n);
     plant.derivatives(t0 + hh, rt_, ur, Out(k3_.data(), n));
-    for (Eigen::Index i = 0; i < n; ++i) tp[i] = xp[i] + h * k3[i];
+    stage(xp, h, k3, tp, n);
     plant.derivatives(t1, rt_, ur, Out(k4_.data(), n));
     const double h6 = h / 6.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      xp[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    Eigen::Index i = 0;
+    for (; i + 2 <= n; i += 2) {
+      PairOut(xp + i) +=
+          h6 * (PairIn(k1 + i) + 2.0 * PairIn(k2 + i) + 2.0 * PairIn(k3 + i) + fresh_pair(k4 + i));
     }
+    if (i < n) xp[i] += h6 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + scalar(k4 + i));
   }
 
  private:
