@@ -220,18 +220,21 @@ class AircraftLongitudinal final : public smc::Plant {
     bool derivatives_nominal = true;
     for (const Derivative& d : kDerivatives) {
       const double change = p.scalar(d.name);
-      const std::string what = std::string(d.name) + " = " + number(change);
-      const std::string entry = std::string(d.symbol) + " = " + number(nominal_value(d));
+      // The messages' parts, written only for a refusal (a Monte Carlo configures a plant per
+      // sample).
+      const auto what = [&] { return std::string(d.name) + " = " + number(change); };
+      const auto entry = [&] { return std::string(d.symbol) + " = " + number(nominal_value(d)); };
       if (d.control && !(change > -1.0)) {
-        throw smc::InvalidArgument(what + " removes (or reverses) the control effectiveness " +
-                                   entry + "; give " + d.name + " > -1, e.g. -0.25 for a 25% loss");
+        throw smc::InvalidArgument(what() + " removes (or reverses) the control effectiveness " +
+                                   entry() + "; give " + d.name +
+                                   " > -1, e.g. -0.25 for a 25% loss");
       }
       if (!d.control && !(change >= -1.0)) {
-        throw smc::InvalidArgument(what + " reverses the sign of " + entry + "; give " + d.name +
-                                   " >= -1 (-1 removes the term)");
+        throw smc::InvalidArgument(what() + " reverses the sign of " + entry() + "; give " +
+                                   d.name + " >= -1 (-1 removes the term)");
       }
       if (!d.control && std::abs(change) > 10.0) {
-        throw smc::InvalidArgument(what + " changes " + entry +
+        throw smc::InvalidArgument(what() + " changes " + entry() +
                                    " by more than 1000%, likely a percentage; give a fraction, "
                                    "e.g. 0.1 for +10%");
       }

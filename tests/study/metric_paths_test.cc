@@ -75,6 +75,29 @@ TEST(MetricPaths, ATypoGetsTheNearestPath) {
   }
 }
 
+// metric_values() reads several paths in one pass: each as metric_value() reads it alone, in
+// the order given (a path twice, both), and the first unknown path refused as metric_value()
+// refuses it.
+TEST(MetricPaths, SeveralPathsInOnePassAreEachAsReadAlone) {
+  Metrics m = sample();
+  m.reaching_time.reset();
+  std::vector<std::string> paths = metric_paths(m);
+  paths.push_back("metrics.max_abs_error.x1");
+  paths.push_back("duration");
+  const std::vector<std::optional<double>> values = metric_values(m, paths);
+  ASSERT_EQ(values.size(), paths.size());
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    EXPECT_EQ(values[i], metric_value(m, paths[i])) << paths[i];
+  }
+  EXPECT_TRUE(metric_values(m, {}).empty());
+  try {
+    (void)metric_values(m, {"duration", "chatter.inputs.u.total_variaton_rate", "nothing"});
+    FAIL() << "no throw";
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("did you mean 'chatter.inputs.u.total_variation_rate'?"));
+  }
+}
+
 }  // namespace metric_paths_test
 }  // namespace
 }  // namespace smc

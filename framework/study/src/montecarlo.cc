@@ -44,8 +44,10 @@ SampleRecord fly_sample(const MonteCarloSpec& spec, std::size_t index) {
   }
   s.met.resize(requirements, false);
   s.passed = f.result.completed() && s.settled && met_all;
-  for (const std::string& m : spec.metrics) {
-    s.metrics.push_back(f.result.completed() ? metric_value(f.result.metrics, m) : std::nullopt);
+  if (f.result.completed()) {
+    s.metrics = metric_values(f.result.metrics, spec.metrics);
+  } else {
+    s.metrics.assign(spec.metrics.size(), std::nullopt);
   }
   return s;
 }

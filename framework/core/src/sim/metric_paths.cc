@@ -69,6 +69,32 @@ std::vector<std::string> metric_paths(const Metrics& m) {
   return paths;
 }
 
+std::vector<std::optional<double>> metric_values(const Metrics& m,
+                                                 const std::vector<std::string>& paths) {
+  std::vector<std::string> keys;
+  for (const std::string& path : paths) {
+    keys.push_back(path.rfind("metrics.", 0) == 0 ? path.substr(8) : path);
+  }
+  std::vector<std::optional<double>> values(paths.size());
+  std::vector<bool> found(paths.size(), false);
+  std::size_t left = paths.size();
+  visit_metrics(m, [&](const std::vector<std::string>& p, std::optional<double> v) {
+    if (left == 0) return;
+    const std::string joined = join(p, ".");
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (!found[i] && keys[i] == joined) {
+        found[i] = true;
+        values[i] = v;
+        --left;
+      }
+    }
+  });
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (!found[i]) (void)metric_value(m, paths[i]);  // Throws, naming the nearest path.
+  }
+  return values;
+}
+
 std::optional<double> metric_value(const Metrics& m, const std::string& path) {
   const std::string key = path.rfind("metrics.", 0) == 0 ? path.substr(8) : path;
   bool found = false;

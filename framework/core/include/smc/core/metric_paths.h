@@ -26,6 +26,12 @@ std::vector<std::string> metric_paths(const Metrics& m);
 /// @throws InvalidArgument for a path that names no metric, with the nearest valid one.
 std::optional<double> metric_value(const Metrics& m, const std::string& path);
 
+/// metric_value() of each of `paths`, in their order, from one pass over the metrics (a study
+/// reads several per flight).
+/// @throws InvalidArgument as metric_value() does, for the first path that names no metric.
+std::vector<std::optional<double>> metric_values(const Metrics& m,
+                                                 const std::vector<std::string>& paths);
+
 /// Metrics with the names, but no values, that a run of a plant with these states and inputs,
 /// `sliding` sliding variables and these tracked outputs produces: metric_paths() of it lists
 /// the paths before anything has flown. `estimated`: an output-feedback run, with the
