@@ -7,6 +7,7 @@
 #include <smc/base/error.h>
 #include <smc/core/controller.h>
 #include <smc/core/design.h>
+#include <smc/core/integrator.h>
 #include <smc/core/simulation.h>
 #include <smc/designers/pole_placement.h>
 #include <cmath>
@@ -118,6 +119,36 @@ TEST(Simulation, APlantsOwnStepDeclinesForOtherSizes) {
   Eigen::VectorXd x3 = Eigen::Vector3d(1.0, -1.0, 2.0);
   EXPECT_FALSE(three.rk4_step(0.0, 0.1, u, x3));
   EXPECT_EQ(x3, Eigen::Vector3d(1.0, -1.0, 2.0));
+}
+
+// The generic RK4 (a plant without a step of its own, here of 1, 3, 8 and 13 states: a size
+// fixed at compile time, odd and even, and the run-time one) is classic RK4 over
+// derivatives(), to the bit: its stages read back entry by entry give the same sums.
+TEST(Simulation, TheGenericRk4IsClassicRk4ToTheBit) {
+  for (const int n : {1, 3, 8, 13}) {
+    SCOPED_TRACE(n);
+    test::ResizablePlant plant;
+    ParameterSet p;
+    p.set("states", static_cast<double>(n));
+    plant.configure(p);
+    const double t0 = 0.25, t1 = 0.35, h = t1 - t0, hh = 0.5 * h;
+    const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.75);
+    Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+    Eigen::VectorXd expected = x, k1(n), k2(n), k3(n), k4(n), tmp(n);
+    plant.derivatives(t0, expected, u, k1);
+    for (int i = 0; i < n; ++i) tmp(i) = expected(i) + hh * k1(i);
+    plant.derivatives(t0 + hh, tmp, u, k2);
+    for (int i = 0; i < n; ++i) tmp(i) = expected(i) + hh * k2(i);
+    plant.derivatives(t0 + hh, tmp, u, k3);
+    for (int i = 0; i < n; ++i) tmp(i) = expected(i) + h * k3(i);
+    plant.derivatives(t1, tmp, u, k4);
+    for (int i = 0; i < n; ++i) {
+      expected(i) += (h / 6.0) * (k1(i) + 2.0 * k2(i) + 2.0 * k3(i) + k4(i));
+    }
+    const auto rk4 = find_component(integrators(), "rk4", "integrator").build({}, n, h);
+    rk4->advance(plant, t0, t1, u, x);
+    for (int i = 0; i < n; ++i) EXPECT_EQ(x(i), expected(i)) << "entry " << i;
+  }
 }
 
 TEST(Simulation, ZeroOrderHoldMatchesTheExactDiscretization) {
