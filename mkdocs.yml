@@ -30,4 +30,5 @@ nav:
   - Paper reproduction: reproduction.md
   - Benchmarks: benchmarks.md
   - "The CARE: doubling and Schur": care-methods.md
+  - Simulation speed: simulation-speed.md
   - Contributing: contributing.md

@@ -41,12 +41,13 @@ Measured fly(const compose::SimulationJob& job, Real real) {
 // Single precision, where no sample put the two on different sides of a switching surface:
 // 2e-5 of each input's peak where the design passes. The float rounding sits at about 1e-5 and
 // moves by a tenth with a change of the design at 1e-13 (a CARE solved another way moved
-// exponential + saturation from 9.8e-6 to 1.1e-5), so the bound leaves it a factor of two. In flights that do not pass (saturated,
-// unsettled: example 3) the command is a small difference of terms a hundred times larger, and
-// float's own rounding of those sums reaches 5e-5. Where the state came within rounding of
-// s = 0 and the two took different sides (an exact sgn, or a law whose memory integrates the
-// jump: super-twisting's w, the adaptive gain's K), the commands differ by the jump from there
-// on in any precision: the verdict must still agree, and such samples stay rare.
+// exponential + saturation from 9.8e-6 to 1.1e-5), so the bound leaves it a factor of two. In
+// flights that do not pass (saturated, unsettled: example 3) the command is a small difference of
+// terms a hundred times larger, and float's own rounding of those sums reaches 5e-5. Where the
+// state came within rounding of s = 0 and the two took different sides (an exact sgn, or a law
+// whose memory integrates the jump: super-twisting's w, the adaptive gain's K), the commands differ
+// by the jump from there on in any precision: the verdict must still agree, and such samples stay
+// rare.
 void expect_float_agrees(const Measured& f, const std::string& what) {
   EXPECT_TRUE(f.same_verdict) << what << " in float";
   EXPECT_EQ(f.faults, 0) << what;
