@@ -11,7 +11,8 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // Storage of fixed maximum size: no heap, and one instantiation for every n ≤ kSdaMaxOrder (a
-// copy per n, with its products unrolled, was 4% faster and cost 70 s of compile time).
+// copy per n, with its products unrolled, made the CARE of example 2 about a fifth faster and
+// cost 70 s of compile time).
 constexpr int kMax = static_cast<int>(kSdaMaxOrder);
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
 using RowMat2 =

@@ -3,7 +3,6 @@
 // for small n. Internal to linalg (care.cc); the public API is care.h.
 
 #include <Eigen/Core>
-#include <utility>
 
 namespace smc::linalg::detail {
 
@@ -23,7 +22,9 @@ struct SdaResult {
 /// the Cayley transform (H − γI)⁻¹(H + γI) of the Hamiltonian in standard symplectic form
 /// (E_0, G_0, H_0), then E ← E W⁻¹ E, G ← G + E W⁻¹ G Eᵀ, H ← H + Eᵀ H W⁻¹ E with
 /// W = I + G H, until H stops changing; H_k → X quadratically when the stabilizing solution
-/// exists. γ > 0 is chosen from ‖A‖, ‖G‖, ‖Q‖ (doubled until A − γI is well conditioned).
+/// exists. The problem is first scaled by an exact diagonal symplectic scaling; γ > 0 is
+/// |det H|^(1/2n), the geometric mean of the Hamiltonian's |λ| (a norm bound when H is
+/// singular), doubled while A − γI is nearly singular.
 /// Every inverse is explicit (Gauss-Jordan, partial pivoting) so its exact rcond is known.
 /// n = A.rows() ≤ kSdaMaxOrder. @throws nothing: failure is `converged == false`.
 SdaResult care_sda(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G, const Eigen::MatrixXd& Q,

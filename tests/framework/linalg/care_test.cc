@@ -328,6 +328,33 @@ Eigen::MatrixXd long_double_solution(const Eigen::MatrixXd& A, const Eigen::Matr
   return X.cast<double>();
 }
 
+// The problem `s` in state units x' = S x, S = diag(d) of powers of 2 drawn from `exponent`,
+// with the first state scaled by 2^-16 and the last by 2^16.
+struct ScaledStates {
+  Eigen::VectorXd d;
+  Eigen::MatrixXd A, B, Q;
+  // The solution in the scaled units of X, the unscaled problem's: S⁻¹ X S⁻¹.
+  Eigen::MatrixXd solution(const Eigen::MatrixXd& X) const {
+    return d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
+  }
+};
+
+ScaledStates scale_states(const System& s, std::mt19937& gen,
+                          std::uniform_int_distribution<int>& exponent) {
+  const Eigen::Index n = s.A.rows();
+  ScaledStates out;
+  out.d.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) out.d(i) = std::ldexp(1.0, exponent(gen));
+  out.d(0) = std::ldexp(1.0, -16);
+  out.d(n - 1) = std::ldexp(1.0, 16);
+  const auto S = out.d.asDiagonal();
+  const auto S_inv = out.d.cwiseInverse().asDiagonal();
+  out.A = S * s.A * S_inv;
+  out.B = S * s.B;
+  out.Q = S_inv * s.Q * S_inv;
+  return out;
+}
+
 TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
   // The same problems in state units scaled by powers of 2 up to 2^±16 (x' = S x): the
   // solution is S⁻¹ X S⁻¹. Balancing the Hamiltonian (and the closed loop for its poles) keeps
@@ -349,16 +376,11 @@ TEST(Care, BadlyScaledStatesAreSolvedAccurately) {
     const Eigen::MatrixXd X0 = care(s.A, s.B, s.Q, s.R, schur).X;
     const Eigen::MatrixXd X = long_double_solution(s.A, s.B, s.Q, s.R, X0);
     const double unscaled_error = (X0 - X).norm() / X.norm();
-    Eigen::VectorXd d(n);
-    for (int i = 0; i < n; ++i) d(i) = std::ldexp(1.0, exponent(gen));
-    d(0) = std::ldexp(1.0, -16);
-    d(n - 1) = std::ldexp(1.0, 16);
-    const Eigen::MatrixXd A = d.asDiagonal() * s.A * d.cwiseInverse().asDiagonal();
-    const Eigen::MatrixXd B = d.asDiagonal() * s.B;
-    const Eigen::MatrixXd Q = d.cwiseInverse().asDiagonal() * s.Q * d.cwiseInverse().asDiagonal();
+    const ScaledStates scaled = scale_states(s, gen, exponent);
+    const Eigen::VectorXd& d = scaled.d;
+    const Eigen::MatrixXd &A = scaled.A, &B = scaled.B, &Q = scaled.Q;
     const CareSolution sol = care(A, B, Q, s.R, schur);
-    const Eigen::MatrixXd expected =
-        d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
+    const Eigen::MatrixXd expected = scaled.solution(X);
     const double error = (sol.X - expected).norm() / expected.norm();
     EXPECT_LE(error, 1e-12 + 30.0 * unscaled_error) << "unscaled error " << unscaled_error;
     worst = std::max(worst, error / (1e-12 + unscaled_error));
@@ -389,17 +411,10 @@ TEST(Care, DefaultMethodIsAsAccurateAsSchurOnBadlyScaledStates) {
     const System s = random_system(n, m, true, 0.0, 100 + static_cast<unsigned>(trial));
     const Eigen::MatrixXd X =
         long_double_solution(s.A, s.B, s.Q, s.R, care(s.A, s.B, s.Q, s.R, schur).X);
-    Eigen::VectorXd d(n);
-    for (int i = 0; i < n; ++i) d(i) = std::ldexp(1.0, exponent(gen));
-    d(0) = std::ldexp(1.0, -16);
-    d(n - 1) = std::ldexp(1.0, 16);
-    const Eigen::MatrixXd A = d.asDiagonal() * s.A * d.cwiseInverse().asDiagonal();
-    const Eigen::MatrixXd B = d.asDiagonal() * s.B;
-    const Eigen::MatrixXd Q = d.cwiseInverse().asDiagonal() * s.Q * d.cwiseInverse().asDiagonal();
-    const Eigen::MatrixXd expected =
-        d.cwiseInverse().asDiagonal() * X * d.cwiseInverse().asDiagonal();
-    const CareSolution automatic = care(A, B, Q, s.R);
-    const CareSolution reference = care(A, B, Q, s.R, schur);
+    const ScaledStates scaled = scale_states(s, gen, exponent);
+    const Eigen::MatrixXd expected = scaled.solution(X);
+    const CareSolution automatic = care(scaled.A, scaled.B, scaled.Q, s.R);
+    const CareSolution reference = care(scaled.A, scaled.B, scaled.Q, s.R, schur);
     const double error = (automatic.X - expected).norm() / expected.norm();
     const double schur_error = (reference.X - expected).norm() / expected.norm();
     EXPECT_LE(error, 1e-13 + 10.0 * schur_error) << care_method_name(automatic.method);

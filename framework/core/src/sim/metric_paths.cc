@@ -69,12 +69,33 @@ std::vector<std::string> metric_paths(const Metrics& m) {
   return paths;
 }
 
+namespace {
+
+// A path as the metrics name it: without the optional "metrics." of a configuration key.
+std::string metric_key(const std::string& path) {
+  return path.rfind("metrics.", 0) == 0 ? path.substr(8) : path;
+}
+
+[[noreturn]] void throw_no_metric(const Metrics& m, const std::string& path) {
+  const std::vector<std::string> paths = metric_paths(m);
+  // The groups, each once, rather than every path of every state.
+  std::vector<std::string> groups;
+  for (const std::string& p : paths) {
+    const std::string group = p.substr(0, p.find('.'));
+    if (groups.empty() || groups.back() != group) groups.push_back(group);
+  }
+  throw InvalidArgument("no metric '" + path + "'" + did_you_mean(metric_key(path), paths) +
+                        "; this run has " + std::to_string(paths.size()) +
+                        " metric paths in the groups " + join(groups) +
+                        " (docs/concepts.md, \"Metrics\"; `smc simulate --json` shows them)");
+}
+
+}  // namespace
+
 std::vector<std::optional<double>> metric_values(const Metrics& m,
                                                  const std::vector<std::string>& paths) {
   std::vector<std::string> keys;
-  for (const std::string& path : paths) {
-    keys.push_back(path.rfind("metrics.", 0) == 0 ? path.substr(8) : path);
-  }
+  for (const std::string& path : paths) keys.push_back(metric_key(path));
   std::vector<std::optional<double>> values(paths.size());
   std::vector<bool> found(paths.size(), false);
   std::size_t left = paths.size();
@@ -90,35 +111,13 @@ std::vector<std::optional<double>> metric_values(const Metrics& m,
     }
   });
   for (std::size_t i = 0; i < paths.size(); ++i) {
-    if (!found[i]) (void)metric_value(m, paths[i]);  // Throws, naming the nearest path.
+    if (!found[i]) throw_no_metric(m, paths[i]);
   }
   return values;
 }
 
 std::optional<double> metric_value(const Metrics& m, const std::string& path) {
-  const std::string key = path.rfind("metrics.", 0) == 0 ? path.substr(8) : path;
-  bool found = false;
-  std::optional<double> value;
-  visit_metrics(m, [&](const std::vector<std::string>& p, std::optional<double> v) {
-    if (!found && join(p, ".") == key) {
-      found = true;
-      value = v;
-    }
-  });
-  if (!found) {
-    const std::vector<std::string> paths = metric_paths(m);
-    // The groups, each once, rather than every path of every state.
-    std::vector<std::string> groups;
-    for (const std::string& p : paths) {
-      const std::string group = p.substr(0, p.find('.'));
-      if (groups.empty() || groups.back() != group) groups.push_back(group);
-    }
-    throw InvalidArgument("no metric '" + path + "'" + did_you_mean(key, paths) +
-                          "; this run has " + std::to_string(paths.size()) +
-                          " metric paths in the groups " + join(groups) +
-                          " (docs/concepts.md, \"Metrics\"; `smc simulate --json` shows them)");
-  }
-  return value;
+  return metric_values(m, {path}).front();
 }
 
 Metrics metric_layout(const std::vector<std::string>& states,
