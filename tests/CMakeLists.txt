@@ -3,6 +3,16 @@ include(GoogleTest)
 
 set(SMC_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
+# Scheduling hints for the first `ctest -j` of a fresh build folder: CTest starts the tests it
+# remembers as longest first (Testing/Temporary/CTestCostData.txt, which it rewrites after each
+# run), and a clean build remembers none, so a long test drawn last ran alone at the end.
+# ctest_costs.txt holds the tests of 1 s or more in either suite, the slower suite's seconds
+# (docs/contributing.md: how to refresh it).
+set(smc_ctest_costs ${PROJECT_BINARY_DIR}/Testing/Temporary/CTestCostData.txt)
+if(NOT EXISTS ${smc_ctest_costs})
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/ctest_costs.txt ${smc_ctest_costs} COPYONLY)
+endif()
+
 # Eigen's eigen- and singular-value solvers and factorizations as independent references,
 # compiled once for all tests (support/reference.h).
 add_library(smc_test_reference STATIC support/reference.cc)

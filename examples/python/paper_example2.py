@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Thukral & Innocenti's example 2 from Python: design, fly, tune, fly again, and plot.
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/python/paper_example2.py [-o FIGURE.png] [--quick]
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/paper_example2.py [-o FIGURE.png] [--quick] [--budget N]
 
 The design is the paper's (LQR surface with Q = I_8, unit-vector law, rho = 10, delta = 0.5):
 the 200 ft climb of a 50 ft/s ramp. The tuning is the shipped tune_example2.toml ([tune]: rho,
@@ -26,6 +26,9 @@ def main():
     parser.add_argument("--quick", action="store_true",
                         help="tune on 2 noise realizations and validate on 4 fresh seeds (the "
                              "file's 32 and 20 take about a minute)")
+    parser.add_argument("--budget", type=int, metavar="N",
+                        help="at most N optimizer evaluations in each of the global and the local "
+                             "search (the file's 150 and 60)")
     args = parser.parse_args()
 
     design = smc.design()  # The embedded default: paper example 2.
@@ -41,8 +44,13 @@ def main():
     # paper's gains and the tuned ones on that same run.
     config = EXAMPLES / "tune_example2.toml"
     paper = smc.simulate(config)
-    quick = {"tune.noise_realizations": 2, "tune.validation_realizations": 4} if args.quick else {}
-    tuning = smc.tune(config, **quick)
+    overrides = {"tune.noise_realizations": 2, "tune.validation_realizations": 4} if args.quick else {}
+    if args.budget is not None:
+        if args.budget < 1:
+            parser.error(f"--budget must be a positive number of evaluations, got {args.budget}")
+        overrides.update({"tune.global_evaluations": min(args.budget, 150),
+                          "tune.local_evaluations": min(args.budget, 60)})
+    tuning = smc.tune(config, **overrides)
     print(tuning.verdict)
     tuned = smc.simulate(tuning.tuned_toml)
     for label, run in (("paper's gains", paper), ("tuned gains  ", tuned)):

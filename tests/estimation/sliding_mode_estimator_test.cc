@@ -66,23 +66,72 @@ ParameterSet parameters(const Plant& plant, double output_pole, double rho) {
       {{"sliding_poles", plant.sliding_poles}, {"output_poles", output_pole}, {"rho", rho}});
 }
 
-// ẋ = A x + B (u + f(t)) over [t, t + T], u held, by RK4 at T / 20.
-void advance(const Plant& p, double t, double T, const Eigen::VectorXd& u,
-             const std::function<Eigen::VectorXd(double)>& f, Eigen::VectorXd& x) {
-  const int steps = 20;
-  const double h = T / steps;
-  auto rhs = [&](double s, const Eigen::VectorXd& z) -> Eigen::VectorXd {
-    return p.A * z + p.B * (u + f(s));
-  };
-  for (int i = 0; i < steps; ++i) {
-    const double s = t + i * h;
-    const Eigen::VectorXd k1 = rhs(s, x);
-    const Eigen::VectorXd k2 = rhs(s + h / 2, x + h / 2 * k1);
-    const Eigen::VectorXd k3 = rhs(s + h / 2, x + h / 2 * k2);
-    const Eigen::VectorXd k4 = rhs(s + h, x + h * k3);
-    x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+// ẋ = A x + B (u + f(t)) over one period T, u held, by RK4 at h = T / 20: linear in x, u and
+// the values of f it reads (at s, s + h/2 and s + h of each substep s), so one period is
+// x⁺ = Φ x + Γ u + G [f(t + τ_0); ...; f(t + τ_59)], the matrices built once by stepping unit
+// vectors (a flight of 20,000 periods then costs one product a period, not 80 evaluations).
+class Truth {
+ public:
+  static constexpr int kSubsteps = 20;
+  static constexpr int kTimes = 3 * kSubsteps;
+
+  Truth(const Plant& p, double T) : p_(p), h_(T / kSubsteps) {
+    const Eigen::Index n = p.A.rows(), m = p.B.cols();
+    Phi_.resize(n, n);
+    Gamma_.resize(n, m);
+    G_.resize(n, kTimes * m);
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n), zero_u = Eigen::VectorXd::Zero(m);
+    Eigen::VectorXd zero_f = Eigen::VectorXd::Zero(kTimes * m);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      e.setZero();
+      e(i) = 1.0;
+      Phi_.col(i) = substeps(e, zero_u, zero_f);
+    }
+    e.setZero();
+    for (Eigen::Index j = 0; j < m; ++j)
+      Gamma_.col(j) = substeps(e, Eigen::VectorXd::Unit(m, j), zero_f);
+    for (Eigen::Index j = 0; j < kTimes * m; ++j) {
+      G_.col(j) = substeps(e, zero_u, Eigen::VectorXd::Unit(kTimes * m, j));
+    }
+    fv_.resize(kTimes * m);
   }
-}
+
+  // x over [t, t + T] with u held and the fault f.
+  void advance(double t, const Eigen::VectorXd& u, const std::function<Eigen::VectorXd(double)>& f,
+               Eigen::VectorXd& x) {
+    const Eigen::Index m = p_.B.cols();
+    for (int i = 0; i < kSubsteps; ++i) {
+      const double s = t + i * h_;
+      fv_.segment((3 * i) * m, m) = f(s);
+      fv_.segment((3 * i + 1) * m, m) = f(s + h_ / 2);
+      fv_.segment((3 * i + 2) * m, m) = f(s + h_);
+    }
+    x = Phi_ * x + Gamma_ * u + G_ * fv_;
+  }
+
+ private:
+  // The RK4 substeps from x with u held and the fault values fv (kTimes blocks of m).
+  Eigen::VectorXd substeps(Eigen::VectorXd x, const Eigen::VectorXd& u,
+                           const Eigen::VectorXd& fv) const {
+    const Eigen::Index m = p_.B.cols();
+    auto rhs = [&](int i, int at, const Eigen::VectorXd& z) -> Eigen::VectorXd {
+      return p_.A * z + p_.B * (u + fv.segment((3 * i + at) * m, m));
+    };
+    for (int i = 0; i < kSubsteps; ++i) {
+      const Eigen::VectorXd k1 = rhs(i, 0, x);
+      const Eigen::VectorXd k2 = rhs(i, 1, x + h_ / 2 * k1);
+      const Eigen::VectorXd k3 = rhs(i, 1, x + h_ / 2 * k2);
+      const Eigen::VectorXd k4 = rhs(i, 2, x + h_ * k3);
+      x += h_ / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    return x;
+  }
+
+  const Plant& p_;
+  double h_;
+  Eigen::MatrixXd Phi_, Gamma_, G_;
+  Eigen::VectorXd fv_;
+};
 
 struct Flight {
   double fault_rms_error = 0.0, fault_rms = 0.0;  // Over t >= 1 s.
@@ -104,9 +153,10 @@ Flight fly(const Plant& p, Estimator& estimator, double T, double duration,
   Flight out;
   double err2 = 0.0, ref2 = 0.0;
   const int steps = static_cast<int>(std::lround(duration / T));
+  Truth truth(p, T);
   for (int k = 1; k <= steps; ++k) {
     const double t = (k - 1) * T;
-    advance(p, t, T, u, f, x);
+    truth.advance(t, u, f, x);
     const Eigen::VectorXd y = p.C * x;
     estimator.sample(y, true, u, T, x_hat, signals);
     const double tk = k * T;

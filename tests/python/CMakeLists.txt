@@ -44,9 +44,14 @@ endforeach()
 
 # The example of docs/python.md, run as a user runs it (the figure only with matplotlib). Its last
 # line, printed only once everything before has succeeded, is the pass condition.
+# Under the sanitizers, where a flight costs 15 times more, the tuning gets a smaller budget.
+set(smc_example_budget)
+if(SMC_PYTHON_SANITIZER_RUNTIME)
+  set(smc_example_budget --budget 30)
+endif()
 add_test(NAME Python.PaperExample2
          COMMAND ${SMC_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_example2.py
-                 -o ${CMAKE_CURRENT_BINARY_DIR}/paper_example2.png --quick)
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/paper_example2.png --quick ${smc_example_budget})
 set_tests_properties(Python.PaperExample2 PROPERTIES ENVIRONMENT "${smc_python_env}"
                      PASS_REGULAR_EXPRESSION "figure written to|: no figure" TIMEOUT 600)
 
