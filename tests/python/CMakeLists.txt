@@ -47,7 +47,7 @@ endforeach()
 # Under the sanitizers, where a flight costs 15 times more, the tuning gets a smaller budget.
 set(smc_example_budget)
 if(SMC_PYTHON_SANITIZER_RUNTIME)
-  set(smc_example_budget --budget 30)
+  set(smc_example_budget --budget 12)
 endif()
 add_test(NAME Python.PaperExample2
          COMMAND ${SMC_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/paper_example2.py
