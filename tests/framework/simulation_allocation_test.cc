@@ -36,6 +36,7 @@
 #include <vector>
 #include "support/component_examples.h"
 #include "support/reference.h"
+#include "support/sanitized.h"
 
 // GCC says __SANITIZE_ADDRESS__; clang 14 says it only through __has_feature.
 #if defined(__has_feature)
@@ -588,9 +589,11 @@ std::vector<Case> cases() {
   return all;
 }
 
-constexpr int kCountedSteps = 2000;
+// Under the sanitizers (a step costs ten to twenty times more) the same cases on shorter runs.
+constexpr int kCountedSteps = smc::test::kSanitized ? 500 : 2000;
+constexpr double kRunSeconds = smc::test::kSanitized ? 0.6 : 2.5;  // At dt = 1 ms.
 
-// Builds each case's Simulation (2500 steps), then counts over kCountedSteps step() calls.
+// Builds each case's Simulation (kRunSeconds), then counts over kCountedSteps step() calls.
 enum class Perturbed { kNo, kNoiseAndInputDisturbance, kNoiseAndDisturbanceThroughC };
 
 // `integrator` (a member of smc::integrators()) with its example parameters.
@@ -612,7 +615,7 @@ void expect_steps_do_not_allocate(const std::string& integrator, int control_eve
   options.integrator_parameters =
       smc::test::example_of(smc::find_component(smc::integrators(), integrator, "integrator"));
   options.dt = 1e-3;
-  options.t_final = 2.5;
+  options.t_final = kRunSeconds;
   options.control_period = control_every * options.dt;
   options.x0 = Eigen::Vector2d(1.0, 0.0);
   const std::vector<smc::TrackedReference> references = {
@@ -690,7 +693,7 @@ TEST(SimulationStepAllocation, EveryEstimatorInTheLoop) {
     SCOPED_TRACE(e.info.name);
     smc::SimulationOptions options;
     options.dt = 1e-3;
-    options.t_final = 2.5;
+    options.t_final = kRunSeconds;
     options.control_period = 2e-3;
     options.x0 = Eigen::Vector2d(1.0, 0.0);
     options.measurement.C = Eigen::MatrixXd::Identity(2, 2);
