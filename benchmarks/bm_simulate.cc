@@ -21,6 +21,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "generic_aircraft.h"
 
@@ -401,5 +402,34 @@ void BM_Baseline_HandWrittenAircraftMetricsOnly(benchmark::State& state) {
       benchmark::Counter(2.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Baseline_HandWrittenAircraftMetricsOnly)->Unit(benchmark::kMillisecond);
+
+// The same loop flown `samples` times on two threads (half each, as BM_MonteCarloAircraft's 400
+// samples on its two): the hand-written rate two cores of this machine reach together, sharing
+// caches, memory and clock. Wall time.
+void BM_Baseline_HandWrittenAircraftMetricsOnly2Threads(benchmark::State& state) {
+  if (!agreement().error.empty()) {
+    state.SkipWithError(agreement().error.c_str());
+    return;
+  }
+  const HandWrittenLoop loop(example2());
+  const long long samples = state.range(0);
+  double ise[2] = {0.0, 0.0};
+  for (auto _ : state) {
+    const auto fly = [&](int half) {
+      for (long long i = half; i < samples; i += 2) ise[half] = loop.run_metrics_only();
+    };
+    std::thread other(fly, 1);
+    fly(0);
+    other.join();
+    benchmark::DoNotOptimize(ise);
+  }
+  if (ise[0] != ise[1]) state.SkipWithError("the two threads' flights differ");
+  state.counters["samples_per_s"] = benchmark::Counter(
+      static_cast<double>(samples), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Baseline_HandWrittenAircraftMetricsOnly2Threads)
+    ->Arg(400)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
