@@ -30,6 +30,8 @@ def main():
                         help="at most N optimizer evaluations in each of the global and the local "
                              "search (the file's 150 and 60)")
     args = parser.parse_args()
+    if args.budget is not None and args.budget < 1:
+        parser.error(f"--budget must be a positive number of evaluations, got {args.budget}")
 
     design = smc.design()  # The embedded default: paper example 2.
     print(design)
@@ -46,8 +48,6 @@ def main():
     paper = smc.simulate(config)
     overrides = {"tune.noise_realizations": 2, "tune.validation_realizations": 4} if args.quick else {}
     if args.budget is not None:
-        if args.budget < 1:
-            parser.error(f"--budget must be a positive number of evaluations, got {args.budget}")
         overrides.update({"tune.global_evaluations": min(args.budget, 150),
                           "tune.local_evaluations": min(args.budget, 60)})
     tuning = smc.tune(config, **overrides)
