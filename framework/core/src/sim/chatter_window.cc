@@ -1,5 +1,6 @@
 #include "sim/chatter_window.h"
 
+#include <algorithm>
 #include <string>
 
 namespace smc::detail {
@@ -45,9 +46,27 @@ SlidingMetrics sliding_chatter(const ControlSeries& s, Eigen::Index i, const Cha
   const auto row = s.row(i);
   const long long count = s.cols();
   sm.max_abs = count > 0 ? row.cwiseAbs().maxCoeff() : 0.0;
-  sm.sign_switch_rate_run = static_cast<double>(band_crossings(row, band)) / T;
-  sm.sign_switch_rate =
-      per_second(static_cast<double>(band_crossings(row.segment(w.from, count - w.from), band)), w);
+  // band_crossings() of the run and of the window (a suffix of it) in one pass: the window's
+  // count starts afresh (side 0) at w.from.
+  int side = 0;
+  int side_window = 0;
+  long long run = 0;
+  long long window = 0;
+  const auto out_of_band = [band](double v) { return v > band ? 1 : (v < -band ? -1 : 0); };
+  for (long long c = 0; c < std::min(w.from, count); ++c) {
+    const int now = out_of_band(row(c));
+    run += static_cast<long long>((now != 0) & (side != 0) & (now != side));
+    side = now != 0 ? now : side;
+  }
+  for (long long c = w.from; c < count; ++c) {
+    const int now = out_of_band(row(c));
+    run += static_cast<long long>((now != 0) & (side != 0) & (now != side));
+    window += static_cast<long long>((now != 0) & (side_window != 0) & (now != side_window));
+    side = now != 0 ? now : side;
+    side_window = now != 0 ? now : side_window;
+  }
+  sm.sign_switch_rate_run = static_cast<double>(run) / T;
+  sm.sign_switch_rate = per_second(static_cast<double>(window), w);
   return sm;
 }
 

@@ -60,6 +60,7 @@ Simulation::Simulation(const Plant& plant, Controller& controller,
     st.tracked.push_back(ref.state);
   }
   st.steps = multiple_of(options.t_final, options.dt);
+  st.inv_dt = 1.0 / st.opt.dt;
   st.control_every =
       options.control_period == 0.0 ? 1 : multiple_of(options.control_period, options.dt);
   st.integrator = find_component(integrators(), options.integrator, "integrator")

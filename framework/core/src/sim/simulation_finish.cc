@@ -74,9 +74,23 @@ SimulationResult Simulation::finish() {
   // Reaching: the first control instant after the last one with ‖s‖ > ε.
   double max_norm = 0.0;
   double* norms = st.record_norm;
-  for (long long c = 0; c < cs; ++c) {
-    norms[c] = control_s.col(c).norm();
-    max_norm = std::max(max_norm, norms[c]);
+  // ‖s‖ of each control sample: control_s.col(c).norm() (the squares summed in order of the
+  // variables, then the square root), computed a series at a time so that the sums run in
+  // packets, then the roots in packets (sqrtpd rounds as sqrtsd does).
+  if (st.ns == 0) {
+    std::fill_n(norms, cs, 0.0);
+  } else {
+    const double* s0 = st.record_s;
+    for (long long c = 0; c < cs; ++c) norms[c] = s0[c] * s0[c];
+    for (Eigen::Index i = 1; i < st.ns; ++i) {
+      const double* si = st.record_s + i * st.record_count;
+      for (long long c = 0; c < cs; ++c) norms[c] += si[c] * si[c];
+    }
+  }
+  Eigen::Map<Eigen::ArrayXd>(norms, cs) = Eigen::Map<const Eigen::ArrayXd>(norms, cs).sqrt();
+  // The largest: exact in any order (the norms are non-negative and never NaN), so in packets.
+  if (cs > 0) {
+    max_norm = std::max(max_norm, Eigen::Map<const Eigen::VectorXd>(norms, cs).maxCoeff());
   }
   mt.reaching_epsilon = st.metric_opt.reaching_epsilon > 0.0
                             ? st.metric_opt.reaching_epsilon

@@ -75,6 +75,7 @@ struct Simulation::State {
   detail::RunningMetrics sums;        // The per-instant metrics.
   std::vector<Eigen::Index> tracked;  // The state each reference tracks.
   long long final_from = 0;           // The first instant of the final window.
+  double inv_dt = 0.0;                // 1 / dt, divided once.
 
   State(const Plant& pl, Controller& c, std::vector<TrackedReference> rs,
         const SimulationOptions& o, const MetricOptions& mo)
@@ -150,7 +151,7 @@ struct Simulation::State {
     const double w = (k == 0 || k == steps) ? 0.5 * opt.dt : opt.dt;  // Trapezoid weights.
     const bool in_final = k >= final_from;
     sums.add_tracking(w, in_final, k, x.data(), tracked.data(), r.data());
-    const double per_dt = k > 0 ? 1.0 / opt.dt : 0.0;  // No rate at t = 0.
+    const double per_dt = k > 0 ? inv_dt : 0.0;  // No rate at t = 0.
     sums.add_states(w, in_final, per_dt, x.data(), x_previous.data(), x_op.data());
     // A fresh view: GCC copies a stored one through a 16-byte load of two 8-byte stores, which
     // misses store forwarding (a third of this function's time).
