@@ -251,13 +251,18 @@ const Agreement& generic_agreement() {
   return verdict;
 }
 
+// False, with the benchmark skipped and the disagreement as its error, when the setup check
+// failed: nothing is timed against a baseline that flies another run.
+bool agreed(benchmark::State& state, const Agreement& check = agreement()) {
+  if (check.error.empty()) return true;
+  state.SkipWithError(check.error.c_str());
+  return false;
+}
+
 // Paper example 2 through smc::simulate: RK4 at 1 ms for 15 s, ZOH every step, every step
 // logged, metrics computed. The design is done once; simulate() resets the controller each run.
 void BM_SimulateAircraftTracking(benchmark::State& state) {
-  if (!agreement().error.empty()) {
-    state.SkipWithError(agreement().error.c_str());
-    return;
-  }
+  if (!agreed(state)) return;
   const Example2& e = example2();
   const std::vector<smc::TrackedReference> refs = references();
   const smc::SimulationOptions opt = options();
@@ -277,10 +282,7 @@ BENCHMARK(BM_SimulateAircraftTracking)->Unit(benchmark::kMillisecond);
 // derivatives without SMC_PLANT_RK4_STEP): the simulator's generic RK4, four calls through
 // Plant::derivatives per step. Quote it against BM_Baseline_HandWrittenAircraftLoop.
 void BM_SimulateAircraftGenericStep(benchmark::State& state) {
-  if (!generic_agreement().error.empty()) {
-    state.SkipWithError(generic_agreement().error.c_str());
-    return;
-  }
+  if (!agreed(state, generic_agreement())) return;
   const Example2& e = example2();
   const std::vector<smc::TrackedReference> refs = references();
   const smc::SimulationOptions opt = options();
@@ -363,10 +365,7 @@ BENCHMARK(BM_SimulateAircraftKalman)->Unit(benchmark::kMillisecond);
 
 // Baseline: the same run hand-written with fixed-size Eigen types into a preallocated log.
 void BM_Baseline_HandWrittenAircraftLoop(benchmark::State& state) {
-  if (!agreement().error.empty()) {
-    state.SkipWithError(agreement().error.c_str());
-    return;
-  }
+  if (!agreed(state)) return;
   const HandWrittenLoop loop(example2());
   Log log(kSteps + 1, kLogColumns);
   for (auto _ : state) {
@@ -387,10 +386,7 @@ BENCHMARK(BM_Baseline_HandWrittenAircraftLoop)->Unit(benchmark::kMillisecond);
 // chatter FFT, no settling time). Its counter `samples_per_s_2cores` is 2 / its time: quote
 // BM_MonteCarloAircraft's samples_per_s (bm_montecarlo.cc) against it from the same run.
 void BM_Baseline_HandWrittenAircraftMetricsOnly(benchmark::State& state) {
-  if (!agreement().error.empty()) {
-    state.SkipWithError(agreement().error.c_str());
-    return;
-  }
+  if (!agreed(state)) return;
   const HandWrittenLoop loop(example2());
   double ise = 0.0;
   for (auto _ : state) {
@@ -407,10 +403,7 @@ BENCHMARK(BM_Baseline_HandWrittenAircraftMetricsOnly)->Unit(benchmark::kMillisec
 // samples on its two): the hand-written rate two cores of this machine reach together, sharing
 // caches, memory and clock. Wall time.
 void BM_Baseline_HandWrittenAircraftMetricsOnly2Threads(benchmark::State& state) {
-  if (!agreement().error.empty()) {
-    state.SkipWithError(agreement().error.c_str());
-    return;
-  }
+  if (!agreed(state)) return;
   const HandWrittenLoop loop(example2());
   const long long samples = state.range(0);
   double ise[2] = {0.0, 0.0};

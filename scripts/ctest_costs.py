@@ -3,8 +3,9 @@
 
     /usr/bin/python3 scripts/ctest_costs.py build build-asan > tests/ctest_costs.txt
 
-Reads each build folder's Testing/Temporary/CTestCostData.txt (what CTest measured in its last
-runs there) and keeps the tests of at least 1 s in any of them, with the largest of their
+Reads each build folder's Testing/Temporary/CTestCostData.txt (CTest's running average of each
+test's seconds there, into which it also folds a test's COST property: hints for the order, not
+measurements) and keeps the tests of at least 1 s in any of them, with the largest of their
 seconds, longest first, in CTest's own format (tests/CMakeLists.txt copies the file into a
 build folder that has none).
 """

@@ -182,6 +182,33 @@ Flight fly(const Plant& p, Estimator& estimator, double T, double duration,
   return out;
 }
 
+// The truth's one-period map is its RK4 substeps: against the substeps stepped directly, over a
+// period with a time-varying fault on both inputs, from a random state.
+TEST(SlidingModeEstimator, TheTruthMapIsItsRk4Substeps) {
+  const Plant p = corpus_plant("l1011r");
+  const double T = 1e-3, t = 0.37;
+  const auto f = [](double s) { return Eigen::Vector2d(std::sin(40.0 * s), std::cos(25.0 * s)); };
+  const Eigen::VectorXd u = Eigen::Vector2d(0.3, -0.2);
+  Eigen::VectorXd direct = Eigen::VectorXd::LinSpaced(5, 0.5, -0.3);
+  Eigen::VectorXd mapped = direct;
+  const double h = T / Truth::kSubsteps;
+  const auto rhs = [&](double s, const Eigen::VectorXd& z) -> Eigen::VectorXd {
+    return p.A * z + p.B * (u + f(s));
+  };
+  for (int i = 0; i < Truth::kSubsteps; ++i) {
+    const double s = t + i * h;
+    const Eigen::VectorXd k1 = rhs(s, direct);
+    const Eigen::VectorXd k2 = rhs(s + h / 2, direct + h / 2 * k1);
+    const Eigen::VectorXd k3 = rhs(s + h / 2, direct + h / 2 * k2);
+    const Eigen::VectorXd k4 = rhs(s + h, direct + h * k3);
+    direct += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  Truth truth(p, T);
+  truth.advance(t, u, f, mapped);
+  EXPECT_LE((mapped - direct).cwiseAbs().maxCoeff(), 1e-14 * (1.0 + direct.cwiseAbs().maxCoeff()));
+  EXPECT_GT((direct - Eigen::VectorXd::LinSpaced(5, 0.5, -0.3)).norm(), 1e-6);  // It moved.
+}
+
 // L-1011 (n = 5, m = 2, p = 4, no invariant zero): the matched fault f = sin t on the
 // elevator (input 1) is read back from the equivalent output injection within 1% rms after
 // 1 s, while the output error stays exactly on e_y = 0.

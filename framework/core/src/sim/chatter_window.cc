@@ -1,7 +1,8 @@
 #include "sim/chatter_window.h"
 
-#include <algorithm>
 #include <string>
+
+#include "sim/band_counter.h"
 
 namespace smc::detail {
 
@@ -47,26 +48,14 @@ SlidingMetrics sliding_chatter(const ControlSeries& s, Eigen::Index i, const Cha
   const long long count = s.cols();
   sm.max_abs = count > 0 ? row.cwiseAbs().maxCoeff() : 0.0;
   // band_crossings() of the run and of the window (a suffix of it) in one pass: the window's
-  // count starts afresh (side 0) at w.from.
-  int side = 0;
-  int side_window = 0;
-  long long run = 0;
-  long long window = 0;
-  const auto out_of_band = [band](double v) { return v > band ? 1 : (v < -band ? -1 : 0); };
-  for (long long c = 0; c < std::min(w.from, count); ++c) {
-    const int now = out_of_band(row(c));
-    run += static_cast<long long>((now != 0) & (side != 0) & (now != side));
-    side = now != 0 ? now : side;
+  // count starts afresh at w.from.
+  BandCounter run, window;
+  for (long long c = 0; c < count; ++c) {
+    run.add(row(c), band);
+    if (c >= w.from) window.add(row(c), band);
   }
-  for (long long c = w.from; c < count; ++c) {
-    const int now = out_of_band(row(c));
-    run += static_cast<long long>((now != 0) & (side != 0) & (now != side));
-    window += static_cast<long long>((now != 0) & (side_window != 0) & (now != side_window));
-    side = now != 0 ? now : side;
-    side_window = now != 0 ? now : side_window;
-  }
-  sm.sign_switch_rate_run = static_cast<double>(run) / T;
-  sm.sign_switch_rate = per_second(static_cast<double>(window), w);
+  sm.sign_switch_rate_run = static_cast<double>(run.switches) / T;
+  sm.sign_switch_rate = per_second(static_cast<double>(window.switches), w);
   return sm;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sim/band_counter.h"
 #include "sim/power_spectrum.h"
 
 namespace smc {
@@ -54,16 +55,9 @@ std::optional<Eigen::Index> reaching_index(const Eigen::Ref<const Eigen::VectorX
 }
 
 long long band_crossings(const Eigen::Ref<const Eigen::RowVectorXd>& s, double band) {
-  int side = 0;  // +1 last seen above +band, -1 below -band, 0 not yet out of the band.
-  long long switches = 0;
-  for (Eigen::Index c = 0; c < s.size(); ++c) {
-    const double v = s(c);
-    const int now = v > band ? 1 : (v < -band ? -1 : 0);
-    if (now == 0) continue;
-    if (side != 0 && now != side) ++switches;
-    side = now;
-  }
-  return switches;
+  detail::BandCounter count;
+  for (Eigen::Index c = 0; c < s.size(); ++c) count.add(s(c), band);
+  return count.switches;
 }
 
 double high_frequency_fraction(const Eigen::Ref<const Eigen::VectorXd>& x, double Ts,
