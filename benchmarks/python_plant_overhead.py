@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """What a Python plant costs per call: the plugin template's example (mass-spring-damper,
 5 s at 1 ms, RK4) flown with the C++ plugin and with the same plant written in Python
-(smc.PythonPlant, as tests/python/test_python_plant.py has it). Python plants take the
-simulator's generic RK4 (four derivatives() calls a step) and one actual_inputs() call an
-instant; the difference of the two runs, divided by the calls counted, is the overhead of one
-call, of which the bare Python call of derivatives() (timed alone) is the interpreter's share.
+(smc.PythonPlant: the class of tests/python/test_python_plant.py, imported from it). Python
+plants take the simulator's generic RK4 (four derivatives() calls a step) and one
+actual_inputs() call an instant; the difference of the two runs, divided by the calls counted,
+is the overhead of one call, of which the bare Python call of derivatives() (timed alone) is
+the interpreter's share.
 
     PYTHONPATH=build/python SMC_PLUGIN_PATH=build/tests/python/plugins \\
         python3 benchmarks/python_plant_overhead.py [repetitions]
@@ -25,35 +26,17 @@ EXAMPLE = (SOURCE / "plugins" / "template" / "example.toml").read_text()
 CALLS = {"derivatives": 0}
 
 
-class MassSpringDamper(smc.PythonPlant):
-    """plugins/template/mass_spring_damper.cc, line by line."""
+# The suite's plant (its module needs pytest, which scripts/setup.sh installs).
+sys.path.insert(0, str(SOURCE / "tests" / "python"))
+from test_python_plant import MassSpringDamper  # noqa: E402
 
-    def __init__(self):
-        self.m, self.k, self.c, self.friction, self.force_max = 1.0, 4.0, 0.4, 0.0, 20.0
 
-    def info(self):
-        return smc.PlantInfo(name="mass_spring_damper", version="1.0.0",
-                             description="mass-spring-damper driven by a limited force",
-                             states=["x", "v"], state_units=["m", "m/s"], inputs=["F"],
-                             input_units=["N"], input_min=[-self.force_max],
-                             input_max=[self.force_max], linear_model_is_jacobian=True)
-
-    def parameters(self):
-        return [smc.Parameter("m", 1.0, "kg", "mass, > 0"),
-                smc.Parameter("k", 4.0, "N/m", "spring stiffness, >= 0"),
-                smc.Parameter("c", 0.4, "N s/m", "damping, >= 0"),
-                smc.Parameter("friction", 0.0, "N", "dry friction force, >= 0"),
-                smc.Parameter("force_max", 20.0, "N", "force limit, > 0")]
-
-    def configure(self, p):
-        self.m, self.k, self.c = p["m"], p["k"], p["c"]
-        self.friction, self.force_max = p["friction"], p["force_max"]
+class Counted(MassSpringDamper):
+    """The same plant, counting its derivatives() calls: flown once, for the count only."""
 
     def derivatives(self, t, x, u):
         CALLS["derivatives"] += 1
-        force = min(max(u[0], -self.force_max), self.force_max)
-        drag = self.friction * np.tanh(x[1] / 0.01)
-        return np.array([x[1], (-self.k * x[0] - self.c * x[1] - drag + force) / self.m])
+        return super().derivatives(t, x, u)
 
 
 def best_of(repetitions, fly):
@@ -72,9 +55,9 @@ def main():
         sys.exit("set SMC_PLUGIN_PATH to the folder of the built template plugin "
                  "(build/tests/python/plugins)")
     cpp_s, cpp = best_of(repetitions, lambda: smc.simulate(EXAMPLE))
-    CALLS["derivatives"] = 0
-    py_s, py = best_of(1, lambda: smc.simulate(EXAMPLE, plant={"plugin": MassSpringDamper}))
-    calls = CALLS["derivatives"]  # One flight's, counted on the first.
+    counted = smc.register_plant(Counted, name="mass_spring_damper_counted")
+    best_of(1, lambda: smc.simulate(EXAMPLE, plant={"plugin": counted}))
+    calls = CALLS["derivatives"]  # One flight's; the timed flights below do not count.
     py_s, py = best_of(repetitions,
                        lambda: smc.simulate(EXAMPLE, plant={"plugin": MassSpringDamper}))
     instants = py.data.shape[0]
